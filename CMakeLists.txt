@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.21)
+project(deltaarray VERSION 0.1.0 DESCRIPTION "Control of delta-robot arrays" LANGUAGES CXX)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+option(DELTAARRAY_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(DELTAARRAY_BUILD_BENCHMARKS "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(DELTAARRAY_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
+option(DELTAARRAY_WITH_SIMBODY "Build the deltaarray::simbody target when Simbody is found" ON)
+option(DELTAARRAY_SANITIZE "Build our own targets with AddressSanitizer and UBSan" OFF)
+option(DELTAARRAY_CORE_ONLY "Build only what depends on the core (Eigen) target" OFF)
+set(DELTAARRAY_CXX_STANDARD 17 CACHE STRING "C++ standard of our own tests/examples (17 or 20)")
+
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+# ---- deltaarray::deltaarray: header-only core (Eigen only) -------------------------------
+add_library(deltaarray INTERFACE)
+add_library(deltaarray::deltaarray ALIAS deltaarray)
+target_include_directories(deltaarray INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(deltaarray INTERFACE Eigen3::Eigen Threads::Threads)
+target_compile_features(deltaarray INTERFACE cxx_std_17)
+set(deltaarray_export_targets deltaarray)
+
+# ---- deltaarray::simbody: the Simbody adapter (only when Simbody is found) --------------
+set(DELTAARRAY_HAS_SIMBODY OFF)
+if(DELTAARRAY_WITH_SIMBODY AND NOT DELTAARRAY_CORE_ONLY)
+  find_package(Simbody 3.7 CONFIG QUIET)
+  if(Simbody_FOUND)
+    set(DELTAARRAY_HAS_SIMBODY ON)
+    add_library(deltaarray_simbody INTERFACE)
+    add_library(deltaarray::simbody ALIAS deltaarray_simbody)
+    set_target_properties(deltaarray_simbody PROPERTIES EXPORT_NAME simbody)
+    # Simbody's headers are someone else's: include them as system headers so their
+    # warnings never show in our builds or in our users'.
+    target_include_directories(deltaarray_simbody SYSTEM INTERFACE ${Simbody_INCLUDE_DIR})
+    target_link_libraries(deltaarray_simbody INTERFACE deltaarray SimTKsimbody SimTKmath SimTKcommon)
+    list(APPEND deltaarray_export_targets deltaarray_simbody)
+    message(STATUS "deltaarray: Simbody ${Simbody_VERSION} found, deltaarray::simbody enabled")
+  else()
+    message(STATUS "deltaarray: Simbody not found, deltaarray::simbody disabled")
+  endif()
+endif()
+
+# ---- install and package config ---------------------------------------------------------
+install(TARGETS ${deltaarray_export_targets} EXPORT deltaarrayTargets)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(DELTAARRAY_CONFIG_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/deltaarray)
+install(EXPORT deltaarrayTargets NAMESPACE deltaarray:: DESTINATION ${DELTAARRAY_CONFIG_DIR})
+configure_package_config_file(cmake/deltaarrayConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/deltaarrayConfig.cmake INSTALL_DESTINATION ${DELTAARRAY_CONFIG_DIR})
+# The library is header-only: any architecture may use it.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/deltaarrayConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${PROJECT_BINARY_DIR}/deltaarrayConfig.cmake
+  ${PROJECT_BINARY_DIR}/deltaarrayConfigVersion.cmake DESTINATION ${DELTAARRAY_CONFIG_DIR})
+install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/deltaarray)
+
+# ---- our own programs ---------------------------------------------------------------------
+if(DELTAARRAY_BUILD_TESTS OR DELTAARRAY_BUILD_BENCHMARKS OR DELTAARRAY_BUILD_EXAMPLES)
+  include(cmake/DeltaarrayTargets.cmake)
+endif()
+if(DELTAARRAY_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DELTAARRAY_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(DELTAARRAY_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()

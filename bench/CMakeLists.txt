@@ -1,0 +1,24 @@
+find_package(benchmark REQUIRED)
+
+# deltaarray_bench(<name> SOURCES <src>... [SIMBODY]): a Google Benchmark program, plus a
+# ctest smoke run (tiny min time) so a benchmark that crashes fails the test suite.
+function(deltaarray_bench name)
+  deltaarray_program(${name} ${ARGN} LIBS benchmark::benchmark benchmark::benchmark_main)
+  if(DELTAARRAY_BUILD_TESTS)
+    add_test(NAME bench_smoke.${name}
+      COMMAND ${name} --benchmark_min_time=0.001 --benchmark_repetitions=1)
+    set_tests_properties(bench_smoke.${name} PROPERTIES LABELS bench TIMEOUT 600)
+  endif()
+endfunction()
+
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src IN LISTS bench_sources)
+  get_filename_component(stem ${src} NAME_WE)
+  if(stem MATCHES "^bench_simbody")
+    if(DELTAARRAY_HAS_SIMBODY)
+      deltaarray_bench(${stem} SOURCES ${src} SIMBODY)
+    endif()
+  elseif(NOT DELTAARRAY_CORE_ONLY OR NOT stem MATCHES "^bench_tasks")
+    deltaarray_bench(${stem} SOURCES ${src})
+  endif()
+endforeach()

@@ -1,0 +1,179 @@
+// Controller tick, field and trajectory costs, beside the trigonometry baseline.
+//
+// Read per-delta costs as ratios: BM_SinCosBaseline<N> evaluates std::sin and std::cos once
+// per delta, the least a controller that computes each delta's phase itself would pay.
+// Items are deltas; "ns_per_delta" is the inverse rate.
+#include <deltaarray/deltaarray.hpp>
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <vector>
+
+namespace da = deltaarray;
+
+namespace {
+
+void setDeltaCounters(benchmark::State& state, int deltas) {
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * deltas);
+  state.counters["ns_per_delta"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * deltas * 1e-9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+// One sin and one cos per delta, of an angle that differs per delta and per call.
+template <int N>
+void BM_SinCosBaseline(benchmark::State& state) {
+  std::vector<double> phase(N), out(2 * N);
+  for (int i = 0; i < N; ++i)
+    phase[static_cast<std::size_t>(i)] = 0.1 * i;
+  double t = 0.0;
+  for (auto _ : state) {
+    for (int i = 0; i < N; ++i) {
+      const double a = phase[static_cast<std::size_t>(i)] + t;
+      out[2 * static_cast<std::size_t>(i)] = std::sin(a);
+      out[2 * static_cast<std::size_t>(i) + 1] = std::cos(a);
+    }
+    t += 1e-3;
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  setDeltaCounters(state, N);
+}
+
+template <typename Grid>
+da::RadialAttractor attractorFor(const Grid& grid) {
+  return da::RadialAttractor(grid.center(Grid::kSize / 2 + Grid::kCols / 2), 2.0, 2.0);
+}
+
+template <typename Grid, typename Field>
+struct FieldFactory {
+  static Field make(const Grid& grid) {
+    if constexpr (std::is_same_v<Field, da::UniformField>) {
+      (void)grid;
+      return da::UniformField::fromAngle(0.3, 0.05);
+    } else if constexpr (std::is_same_v<Field, da::RadialAttractor>) {
+      return attractorFor(grid);
+    } else if constexpr (std::is_same_v<Field, da::GridTableField<Grid>>) {
+      return da::GridTableField<Grid>::sample(grid, attractorFor(grid));
+    } else {
+      da::WallMask mask(Grid::kSize);
+      for (int c : grid.lineOfCells(grid.center(0), grid.center(Grid::kSize - 1)))
+        mask.raise(c);
+      return da::withWalls(attractorFor(grid), mask);
+    }
+  }
+};
+
+template <typename Grid, int Phases, typename Field, typename Trajectory = da::Ellipse>
+void BM_Tick(benchmark::State& state) {
+  const Grid grid;
+  Trajectory traj = [] {
+    if constexpr (std::is_same_v<Trajectory, da::Ellipse>)
+      return da::Ellipse{};
+    else
+      return Trajectory::fromEllipse(da::Ellipse{});
+  }();
+  const da::ArrayController<Grid, da::PhasePartition<Phases>, Trajectory, Field> controller(
+      grid, da::PhasePartition<Phases>{}, traj, FieldFactory<Grid, Field>::make(grid));
+  da::PointMatrix setpoints = controller.makeSetpointMatrix();
+  double t = 0.0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(controller.setpoints(t, setpoints));
+    benchmark::ClobberMemory();
+    t += 1e-3;
+  }
+  setDeltaCounters(state, Grid::kSize);
+}
+
+template <typename Grid>
+void BM_TickWithVelocity(benchmark::State& state) {
+  const Grid grid;
+  const da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::RadialAttractor> controller(
+      grid, da::TwoPhase{}, da::Ellipse{}, attractorFor(grid));
+  da::PointMatrix p = controller.makeSetpointMatrix(), v = p;
+  double t = 0.0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(controller.setpoints(t, p, v));
+    benchmark::ClobberMemory();
+    t += 1e-3;
+  }
+  setDeltaCounters(state, Grid::kSize);
+}
+
+// The field alone: its velocity at every delta centre.
+template <typename Grid, typename Field>
+void BM_Field(benchmark::State& state) {
+  const Grid grid;
+  const Field field = FieldFactory<Grid, Field>::make(grid);
+  Eigen::Matrix<double, Eigen::Dynamic, 2> centers(Grid::kSize, 2), out(Grid::kSize, 2);
+  for (int i = 0; i < Grid::kSize; ++i)
+    centers.row(i) = grid.center(i).transpose();
+  for (auto _ : state) {
+    for (int i = 0; i < Grid::kSize; ++i)
+      out.row(i) = field.velocity(i, da::Vec2(centers(i, 0), centers(i, 1))).transpose();
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  setDeltaCounters(state, Grid::kSize);
+}
+
+// The trajectory alone: one cycle sample per call (the controller needs one per phase group).
+template <typename Trajectory>
+void BM_TrajectorySample(benchmark::State& state) {
+  const Trajectory traj = [] {
+    if constexpr (std::is_same_v<Trajectory, da::Ellipse>)
+      return da::Ellipse{};
+    else
+      return Trajectory::fromEllipse(da::Ellipse{});
+  }();
+  double psi = 0.0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(traj.sample(psi));
+    psi += 0.01;
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
+}
+
+using Hex8 = da::HexGrid<8, 8>;
+using Sq8 = da::SquareGrid<8, 8>;
+
+}  // namespace
+
+BENCHMARK_TEMPLATE(BM_SinCosBaseline, 64);
+BENCHMARK_TEMPLATE(BM_SinCosBaseline, 1024);
+BENCHMARK_TEMPLATE(BM_SinCosBaseline, 10000);
+
+// 8 x 8, both topologies, every partition, every field.
+BENCHMARK_TEMPLATE(BM_Tick, Hex8, 2, da::UniformField);
+BENCHMARK_TEMPLATE(BM_Tick, Hex8, 3, da::UniformField);
+BENCHMARK_TEMPLATE(BM_Tick, Hex8, 4, da::UniformField);
+BENCHMARK_TEMPLATE(BM_Tick, Hex8, 2, da::RadialAttractor);
+BENCHMARK_TEMPLATE(BM_Tick, Hex8, 3, da::RadialAttractor);
+BENCHMARK_TEMPLATE(BM_Tick, Hex8, 4, da::RadialAttractor);
+BENCHMARK_TEMPLATE(BM_Tick, Hex8, 2, da::GridTableField<Hex8>);
+BENCHMARK_TEMPLATE(BM_Tick, Hex8, 2, da::WithWalls<da::RadialAttractor>);
+BENCHMARK_TEMPLATE(BM_Tick, Sq8, 2, da::UniformField);
+BENCHMARK_TEMPLATE(BM_Tick, Sq8, 4, da::UniformField);
+BENCHMARK_TEMPLATE(BM_Tick, Sq8, 2, da::RadialAttractor);
+BENCHMARK_TEMPLATE(BM_Tick, Sq8, 4, da::RadialAttractor);
+BENCHMARK_TEMPLATE(BM_Tick, Sq8, 2, da::GridTableField<Sq8>);
+BENCHMARK_TEMPLATE(BM_Tick, Sq8, 2, da::WithWalls<da::RadialAttractor>);
+// The learned gait's trajectory (10 Gaussians) costs per phase group, not per delta.
+BENCHMARK_TEMPLATE(BM_Tick, Hex8, 2, da::RadialAttractor, da::GaussianZTrajectory<10>);
+BENCHMARK_TEMPLATE(BM_Tick, Hex8, 4, da::RadialAttractor, da::GaussianZTrajectory<10>);
+BENCHMARK_TEMPLATE(BM_TickWithVelocity, Hex8);
+
+// Scaling in the number of deltas.
+BENCHMARK_TEMPLATE(BM_Tick, da::HexGrid<32, 32>, 2, da::RadialAttractor);
+BENCHMARK_TEMPLATE(BM_Tick, da::HexGrid<100, 100>, 2, da::RadialAttractor);
+BENCHMARK_TEMPLATE(BM_Tick, da::SquareGrid<32, 32>, 2, da::RadialAttractor);
+BENCHMARK_TEMPLATE(BM_Tick, da::SquareGrid<100, 100>, 2, da::RadialAttractor);
+
+BENCHMARK_TEMPLATE(BM_Field, Hex8, da::UniformField);
+BENCHMARK_TEMPLATE(BM_Field, Hex8, da::RadialAttractor);
+BENCHMARK_TEMPLATE(BM_Field, Hex8, da::GridTableField<Hex8>);
+
+BENCHMARK_TEMPLATE(BM_TrajectorySample, da::Ellipse);
+BENCHMARK_TEMPLATE(BM_TrajectorySample, da::GaussianZTrajectory<10>);
+BENCHMARK_TEMPLATE(BM_TrajectorySample, da::GaussianZTrajectory<20>);

@@ -1,0 +1,295 @@
+#pragma once
+/// @file
+/// ArrayController: grid + phase partition + trajectory + field -> every fingertip setpoint.
+
+#include <array>
+#include <cmath>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "deltaarray/control/workspace.hpp"
+#include "deltaarray/core/error.hpp"
+#include "deltaarray/core/types.hpp"
+#include "deltaarray/field/field_traits.hpp"
+#include "deltaarray/gait/phase_partition.hpp"
+#include "deltaarray/grid/grid_traits.hpp"
+#include "deltaarray/trajectory/cycle_sample.hpp"
+
+namespace deltaarray {
+
+/// Settings of an ArrayController that are not part of its policy types.
+struct ControllerOptions {
+  double restHeight = 0.0;    ///< world z of a fingertip centre at rest, m
+  double zMin = -0.015;       ///< workspace floor relative to rest, m (default workspace)
+  double zMax = 0.015;        ///< workspace ceiling relative to rest, m (default workspace)
+  double cellMargin = 0.0;    ///< horizontal clearance from cell edges, m (default workspace)
+  double wallHeight = 0.012;  ///< height of raised wall fingertips above rest, m
+};
+
+/// What one control tick did.
+struct TickReport {
+  int clamped = 0;  ///< deltas whose setpoint the workspace had to clamp
+  int raised = 0;   ///< deltas standing as walls
+};
+
+/// The array's gait controller (paper Sec. IV-VI).
+///
+/// For each delta i at time t (DESIGN.md, "Data flow of one control tick"):
+/// 1. the field's velocity V_i at the delta's centre gives the push direction u = V / |V|
+///    and the stroke min(|V| / omega, d1, workspace reach along u), omega = 2 pi / period:
+///    the fingertip's speed at the top of its stroke equals |V| until the stroke saturates;
+/// 2. its group's phase psi = omega t + phi_g gives the cycle sample (h, z);
+/// 3. offset = (stroke h u, z), clamped to the workspace (counted in the TickReport);
+/// 4. setpoint = rest point (cell centre, rest height) + per-delta base offset + offset.
+/// Wall deltas (fields with walls) hold still at the wall height instead.
+///
+/// The trigonometry and the trajectory are evaluated once per phase group, not per delta,
+/// so a tick costs a few flops per delta. Nothing is allocated per tick.
+///
+/// @tparam Grid a GridTopology (HexGrid, SquareGrid).
+/// @tparam Partition a PhasePartition.
+/// @tparam Trajectory a CyclicTrajectory (Ellipse, GaussianZTrajectory<N>).
+/// @tparam Field a VelocityField (UniformField, RadialAttractor, GridTableField, WithWalls).
+/// @tparam Workspace a Workspace (CellPrismWorkspace, or a robot's reachable set).
+template <typename Grid, typename Partition, typename Trajectory, typename Field,
+          typename Workspace = CellPrismWorkspace<Grid>>
+class ArrayController {
+  static_assert(is_grid_topology_v<Grid>,
+                "deltaarray: ArrayController's first parameter must be a GridTopology "
+                "(see deltaarray/grid/grid_traits.hpp)");
+  static_assert(is_phase_partition_v<Partition>,
+                "deltaarray: ArrayController's second parameter must be a PhasePartition");
+  static_assert(is_cyclic_trajectory_v<Trajectory>,
+                "deltaarray: ArrayController's third parameter must be a CyclicTrajectory: "
+                "sample(psi), period(), stroke() (see deltaarray/trajectory/cycle_sample.hpp)");
+  static_assert(is_velocity_field_v<Field>,
+                "deltaarray: ArrayController's fourth parameter must be a VelocityField: "
+                "Vec2 velocity(int, const Vec2&) const (see deltaarray/field/field_traits.hpp)");
+  static_assert(is_workspace_v<Workspace>,
+                "deltaarray: ArrayController's fifth parameter must be a Workspace: "
+                "maxStroke(int, Vec2), clamp(int, Vec3&) (see deltaarray/control/workspace.hpp)");
+  static_assert(Grid::supportsPhases(Partition::kPhases),
+                "deltaarray: this grid topology has no colouring for this many phases");
+
+ public:
+  using GridType = Grid;
+  using PartitionType = Partition;
+  using TrajectoryType = Trajectory;
+  using FieldType = Field;
+  using WorkspaceType = Workspace;
+  static constexpr int kSize = Grid::kSize;
+  static constexpr int kPhases = Partition::kPhases;
+
+  /// With the default cell-prism workspace built from @p options.
+  /// @throws invalid_argument for invalid options.
+  template <typename W = Workspace,
+            typename = std::enable_if_t<std::is_same_v<W, CellPrismWorkspace<Grid>>>>
+  ArrayController(Grid grid, Partition partition, Trajectory trajectory, Field field,
+                  const ControllerOptions& options = {})
+      : ArrayController(
+            grid, partition, std::move(trajectory), std::move(field),
+            CellPrismWorkspace<Grid>(grid, options.zMin, options.zMax, options.cellMargin),
+            options) {}
+
+  /// With an explicit workspace model.
+  /// @throws invalid_argument for invalid options.
+  ArrayController(Grid grid, Partition partition, Trajectory trajectory, Field field,
+                  Workspace workspace, const ControllerOptions& options)
+      : grid_(std::move(grid)),
+        partition_(std::move(partition)),
+        trajectory_(std::move(trajectory)),
+        field_(std::move(field)),
+        workspace_(std::move(workspace)),
+        options_(options) {
+    checkFinite(options.restHeight, "ArrayController", "options.restHeight (m)");
+    checkFinite(options.wallHeight, "ArrayController", "options.wallHeight (m)");
+    checkPositive(trajectory_.period(), "ArrayController", "trajectory period (s)");
+    checkNonNegative(trajectory_.stroke(), "ArrayController", "trajectory stroke (m)");
+    Vec3 wall(0.0, 0.0, options.wallHeight);
+    DELTAARRAY_CHECK(!workspace_.clamp(0, wall),
+                     "ArrayController: options.wallHeight must lie inside the workspace, got "
+                         << options.wallHeight << " m");
+    centers_.resize(kSize, 2);
+    rest_.resize(kSize, 3);
+    offsets_ = PointMatrix::Zero(kSize, 3);
+    group_.resize(static_cast<std::size_t>(kSize));
+    for (int i = 0; i < kSize; ++i) {
+      centers_.row(i) = grid_.center(i).transpose();
+      group_[static_cast<std::size_t>(i)] = partition_.group(grid_, i);
+    }
+    for (int g = 0; g < kPhases; ++g)
+      phaseOffset_[static_cast<std::size_t>(g)] = partition_.phaseOffset(g);
+    updateRest();
+  }
+
+  const Grid& grid() const { return grid_; }
+  const Partition& partition() const { return partition_; }
+  const Trajectory& trajectory() const { return trajectory_; }
+  Trajectory& trajectory() { return trajectory_; }
+  const Field& field() const { return field_; }
+  /// The field, to change the policy between ticks (attractor centre, learned table, walls).
+  Field& field() { return field_; }
+  const Workspace& workspace() const { return workspace_; }
+  const ControllerOptions& options() const { return options_; }
+  double period() const { return trajectory_.period(); }
+
+  /// Group of delta @p i in the partition. @throws invalid_argument for a bad index.
+  int group(int i) const {
+    checkIndex(i, kSize, "ArrayController::group", "index");
+    return group_[static_cast<std::size_t>(i)];
+  }
+
+  /// Centre of delta @p i (world x, y, m).
+  Vec2 center(int i) const {
+    checkIndex(i, kSize, "ArrayController::center", "index");
+    return centers_.row(i).transpose();
+  }
+
+  /// Rest point of delta @p i: centre, rest height, plus its base offset (world, m).
+  Vec3 restPoint(int i) const {
+    checkIndex(i, kSize, "ArrayController::restPoint", "index");
+    return rest_.row(i).transpose();
+  }
+
+  /// A zero kSize x 3 matrix to hold setpoints (allocates; do it once).
+  PointMatrix makeSetpointMatrix() const { return PointMatrix::Zero(kSize, 3); }
+
+  /// Per-delta base offsets (kSize x 3, m): manufacturing defects, e.g. the paper's constant
+  /// z offsets. They move the whole workspace of a delta; its setpoints follow.
+  /// @throws invalid_argument for the wrong shape or non-finite values.
+  template <typename Derived>
+  void setBaseOffsets(const Eigen::MatrixBase<Derived>& offsets) {
+    checkShape(offsets, kSize, 3, "ArrayController::setBaseOffsets", "offsets");
+    checkAllFinite(offsets, "ArrayController::setBaseOffsets", "offsets");
+    offsets_ = offsets;
+    updateRest();
+  }
+  const PointMatrix& baseOffsets() const { return offsets_; }
+
+  /// World fingertip setpoints of every delta at time @p t (s) into @p positions (kSize x 3,
+  /// caller-owned; any Eigen matrix or block of that shape). Allocation-free.
+  /// @throws invalid_argument for a non-finite t, a wrong shape, or a non-finite field value.
+  template <typename P>
+  TickReport setpoints(double t, const Eigen::MatrixBase<P>& positions) const {
+    return tick<false>(t, positions, positions);
+  }
+
+  /// Setpoints and their analytic time derivatives (m/s) into @p velocities (kSize x 3).
+  template <typename P, typename V>
+  TickReport setpoints(double t, const Eigen::MatrixBase<P>& positions,
+                       const Eigen::MatrixBase<V>& velocities) const {
+    return tick<true>(t, positions, velocities);
+  }
+
+ private:
+  void updateRest() {
+    rest_.leftCols<2>() = centers_;
+    rest_.col(2).setConstant(options_.restHeight);
+    rest_ += offsets_;
+  }
+
+  template <bool WithVelocity, typename P, typename V>
+  TickReport tick(double t, const Eigen::MatrixBase<P>& positionsConst,
+                  const Eigen::MatrixBase<V>& velocitiesConst) const {
+    checkFinite(t, "ArrayController::setpoints", "time t (s)");
+    checkShape(positionsConst, kSize, 3, "ArrayController::setpoints", "positions");
+    // Eigen's documented idiom for writable expression arguments.
+    auto& out = const_cast<Eigen::MatrixBase<P>&>(positionsConst);
+    auto& vout = const_cast<Eigen::MatrixBase<V>&>(velocitiesConst);
+    if constexpr (WithVelocity)
+      checkShape(velocitiesConst, kSize, 3, "ArrayController::setpoints", "velocities");
+    if constexpr (has_walls_v<Field>) {
+      DELTAARRAY_CHECK(field_.mask().size() == kSize, "ArrayController::setpoints: wall mask has "
+                                                          << field_.mask().size()
+                                                          << " deltas, grid has " << kSize);
+    }
+
+    const double omega = kTwoPi / trajectory_.period();
+    const double invOmega = 1.0 / omega;
+    const double maxStroke = trajectory_.stroke();
+    // The phase wraps exactly once per period; reduce t first so large times keep precision.
+    const double cycles = t / trajectory_.period();
+    const double phase = kTwoPi * (cycles - std::floor(cycles));
+    std::array<CycleSample, static_cast<std::size_t>(kPhases)> samples;
+    for (int g = 0; g < kPhases; ++g)
+      samples[static_cast<std::size_t>(g)] =
+          trajectory_.sample(phase + phaseOffset_[static_cast<std::size_t>(g)]);
+
+    TickReport report;
+    for (int i = 0; i < kSize; ++i) {
+      Vec3 p, v;
+      if constexpr (has_walls_v<Field>) {
+        if (field_.raised(i)) {
+          p << field_.wallOffset(i), options_.wallHeight;
+          v.setZero();
+          if (workspace_.clamp(i, p)) ++report.clamped;
+          ++report.raised;
+          writeRow<WithVelocity>(out, vout, i, p, v);
+          continue;
+        }
+      }
+      const Vec2 c(centers_(i, 0), centers_(i, 1));
+      const Vec2 vel = field_.velocity(i, c);
+      const double speed = std::sqrt(vel.x() * vel.x() + vel.y() * vel.y());
+      DELTAARRAY_CHECK(std::isfinite(speed), "ArrayController::setpoints: field velocity at delta "
+                                                 << i << " is not finite: (" << vel.transpose()
+                                                 << ")");
+      Vec2 u(1.0, 0.0);
+      double stroke = 0.0;
+      if (speed > 0.0) {
+        u = vel * (1.0 / speed);
+        stroke = std::min({speed * invOmega, maxStroke, workspace_.maxStroke(i, u)});
+      }
+      const CycleSample& s = samples[static_cast<std::size_t>(group_[static_cast<std::size_t>(i)])];
+      p << stroke * s.h * u, s.z;
+      if constexpr (WithVelocity) v << (stroke * s.dh * omega) * u, s.dz * omega;
+      const Vec3 before = p;
+      if (workspace_.clamp(i, p)) {
+        ++report.clamped;
+        if constexpr (WithVelocity) {
+          // Derivative of the clamped path: a clipped height holds still; a clipped
+          // horizontal position keeps only its motion along the boundary.
+          if (p.z() != before.z()) v.z() = 0.0;
+          if (p.head<2>() != before.head<2>()) {
+            const double r = p.head<2>().norm();
+            if (r > 0.0) {
+              const Vec2 n = p.head<2>() / r;
+              const double outward = v.head<2>().dot(n);
+              if (outward > 0.0) v.head<2>() -= outward * n;
+            }
+          }
+        }
+      }
+      writeRow<WithVelocity>(out, vout, i, p, v);
+    }
+    return report;
+  }
+
+  template <bool WithVelocity, typename P, typename V>
+  void writeRow(Eigen::MatrixBase<P>& out, Eigen::MatrixBase<V>& vout, int i, const Vec3& p,
+                const Vec3& v) const {
+    out(i, 0) = rest_(i, 0) + p.x();
+    out(i, 1) = rest_(i, 1) + p.y();
+    out(i, 2) = rest_(i, 2) + p.z();
+    if constexpr (WithVelocity) {
+      vout(i, 0) = v.x();
+      vout(i, 1) = v.y();
+      vout(i, 2) = v.z();
+    }
+  }
+
+  Grid grid_;
+  Partition partition_;
+  Trajectory trajectory_;
+  Field field_;
+  Workspace workspace_;
+  ControllerOptions options_;
+  Eigen::Matrix<double, Eigen::Dynamic, 2> centers_;
+  PointMatrix rest_;
+  PointMatrix offsets_;
+  std::vector<int> group_;
+  std::array<double, static_cast<std::size_t>(kPhases)> phaseOffset_{};
+};
+
+}  // namespace deltaarray

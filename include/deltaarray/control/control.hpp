@@ -1,0 +1,7 @@
+#pragma once
+/// @file
+/// Umbrella header of the control module.
+
+#include "deltaarray/control/array_controller.hpp"
+#include "deltaarray/control/defects.hpp"
+#include "deltaarray/control/workspace.hpp"

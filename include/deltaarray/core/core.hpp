@@ -1,0 +1,9 @@
+#pragma once
+/// @file
+/// Umbrella header of the core module: types, errors and checks, seeded random numbers.
+
+#include "deltaarray/core/error.hpp"
+#include "deltaarray/core/fixed_list.hpp"
+#include "deltaarray/core/random.hpp"
+#include "deltaarray/core/types.hpp"
+#include "deltaarray/core/version.hpp"

@@ -1,0 +1,12 @@
+#pragma once
+/// @file
+/// The whole core of deltaarray (Eigen only). The Simbody adapter is separate:
+/// `#include <deltaarray/simbody/simbody.hpp>` with the deltaarray::simbody target.
+
+#include "deltaarray/core/core.hpp"
+#include "deltaarray/grid/grid.hpp"
+#include "deltaarray/gait/gait.hpp"
+#include "deltaarray/trajectory/trajectory.hpp"
+#include "deltaarray/field/field.hpp"
+#include "deltaarray/control/control.hpp"
+#include "deltaarray/fwd.hpp"

@@ -1,0 +1,8 @@
+#pragma once
+/// @file
+/// Umbrella header of the field module.
+
+#include "deltaarray/field/compose.hpp"
+#include "deltaarray/field/field_traits.hpp"
+#include "deltaarray/field/fields.hpp"
+#include "deltaarray/field/walls.hpp"

@@ -1,0 +1,5 @@
+#pragma once
+/// @file
+/// Umbrella header of the gait module.
+
+#include "deltaarray/gait/phase_partition.hpp"

@@ -1,0 +1,7 @@
+#pragma once
+/// @file
+/// Umbrella header of the io module: SVG figures and CSV tables (not part of deltaarray.hpp:
+/// include it where you write files).
+
+#include "deltaarray/io/array_figure.hpp"
+#include "deltaarray/io/svg.hpp"

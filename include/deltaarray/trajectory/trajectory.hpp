@@ -1,0 +1,7 @@
+#pragma once
+/// @file
+/// Umbrella header of the trajectory module.
+
+#include "deltaarray/trajectory/cycle_sample.hpp"
+#include "deltaarray/trajectory/ellipse.hpp"
+#include "deltaarray/trajectory/gaussian_profile.hpp"

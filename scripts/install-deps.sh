@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs the Debian packages deltaarray builds, tests and runs with (Debian 12).
+# Does nothing when they are all present; uses sudo when not run as root.
+set -euo pipefail
+
+packages=(cmake make g++ pkg-config libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
+          libsimbody-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "deltaarray: installing ${missing[*]}" >&2
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,20 @@
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+deltaarray_test(test_control SOURCES ${sources})
+# Every TU of this executable counts Eigen's heap allocations (see test_no_allocation.cpp).
+target_compile_definitions(test_control PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+
+# Template misuse must fail at compile time with a message that says what is missing.
+foreach(case field trajectory grid)
+  add_executable(compile_fail_${case} EXCLUDE_FROM_ALL compile_fail/${case}.cpp)
+  target_link_libraries(compile_fail_${case} PRIVATE deltaarray::deltaarray)
+  add_test(NAME compile_fail.${case}
+    COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target compile_fail_${case})
+endforeach()
+set_tests_properties(compile_fail.field compile_fail.trajectory compile_fail.grid PROPERTIES
+  RESOURCE_LOCK deltaarray_build_tree LABELS compile_fail)
+set_tests_properties(compile_fail.field PROPERTIES
+  PASS_REGULAR_EXPRESSION "fourth parameter must be a VelocityField")
+set_tests_properties(compile_fail.trajectory PROPERTIES
+  PASS_REGULAR_EXPRESSION "third parameter must be a CyclicTrajectory")
+set_tests_properties(compile_fail.grid PROPERTIES
+  PASS_REGULAR_EXPRESSION "no colouring for this many phases")

@@ -1,0 +1,11 @@
+// Must not compile: a "field" without velocity(int, Vec2).
+#include <deltaarray/deltaarray.hpp>
+struct NotAField {
+  double speed() const { return 1.0; }
+};
+int main() {
+  using namespace deltaarray;
+  ArrayController<HexGrid<4, 4>, TwoPhase, Ellipse, NotAField> c(HexGrid<4, 4>{}, TwoPhase{},
+                                                                 Ellipse{}, NotAField{});
+  (void)c;
+}
