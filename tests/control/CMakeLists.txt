@@ -1,7 +1,7 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 deltaarray_test(test_control SOURCES ${sources})
-# Every TU of this executable counts Eigen's heap allocations (see test_no_allocation.cpp).
-target_compile_definitions(test_control PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+# Every TU of this executable guards Eigen's heap allocations (see test_no_allocation.cpp).
+deltaarray_guard_allocations(test_control)
 
 # Template misuse must fail at compile time with a message that says what is missing.
 foreach(case field trajectory grid)

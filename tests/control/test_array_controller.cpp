@@ -175,12 +175,12 @@ TEST(ArrayController, BaseOffsetsShiftTheWholeWorkspace) {
       grid, da::TwoPhase{}, kEllipse, da::RadialAttractor(Vec2(0.1, 0.1)));
   da::PointMatrix before = c.makeSetpointMatrix(), after = before;
   c.setpoints(0.2, before);
-  const da::PointMatrix defects = da::uniformZDefects(Grid::kSize, 0.001, 17);
+  const da::PointMatrix defects = da::drawBaseZOffsets(Grid::kSize, 0.004, 17);
   EXPECT_LE(defects.col(2).cwiseAbs().maxCoeff(), 0.001);
   EXPECT_GT(defects.col(2).cwiseAbs().maxCoeff(), 0.0008);
   EXPECT_TRUE(defects.leftCols<2>().isZero());
-  EXPECT_EQ(defects, da::uniformZDefects(Grid::kSize, 0.001, 17));
-  EXPECT_NE(defects, da::uniformZDefects(Grid::kSize, 0.001, 18));
+  EXPECT_EQ(defects, da::drawBaseZOffsets(Grid::kSize, 0.004, 17));
+  EXPECT_NE(defects, da::drawBaseZOffsets(Grid::kSize, 0.004, 18));
   c.setBaseOffsets(defects);
   c.setpoints(0.2, after);
   EXPECT_LT((after - before - defects).cwiseAbs().maxCoeff(), 1e-15);
@@ -189,7 +189,6 @@ TEST(ArrayController, BaseOffsetsShiftTheWholeWorkspace) {
   da::PointMatrix nan = defects;
   nan(5, 2) = da::test::kNaN;
   da::test::expectInvalid([&] { c.setBaseOffsets(nan); }, "offsets must be finite");
-  da::test::expectInvalid([] { da::uniformZDefects(4, -1.0, 1); }, "uniformZDefects: halfRange");
 }
 
 TEST(ArrayController, ProfilesBeyondTheWorkspaceAreClampedAndCounted) {

@@ -1,6 +1,7 @@
-// The control tick is a hot path: it must not touch the heap. EIGEN_RUNTIME_NO_MALLOC is
-// defined for this whole test executable, so Eigen asserts on any allocation while
-// set_is_malloc_allowed(false) is in force; a global operator new counts the rest.
+// The control tick is a hot path: it must not touch the heap. This program is built with
+// Eigen's allocation guard live in every build type (tests/common/eigen_no_malloc.hpp:
+// an Eigen allocation while set_is_malloc_allowed(false) throws), and a global operator new
+// counts every other allocation.
 #include <deltaarray/deltaarray.hpp>
 
 #include <gtest/gtest.h>
@@ -10,21 +11,9 @@
 #include <new>
 #include <string>
 
-namespace {
-std::atomic<long> gNews{0};
-}  // namespace
+#include "counting_new.hpp"
 
-void* operator new(std::size_t n) {
-  ++gNews;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
+using deltaarray::test::gNews;
 
 namespace da = deltaarray;
 
@@ -66,8 +55,16 @@ TEST(NoAllocation, GaussianProfileTableAndWallsTick) {
       da::withWalls(table, mask)));
 }
 
-TEST(NoAllocation, TheGuardItselfWorks) {
-  // If the counting operator new were not in effect, the tests above would prove nothing.
+TEST(NoAllocation, TheGuardsThemselvesWork) {
+  // If either guard were not in effect, the tests above would prove nothing.
+  Eigen::internal::set_is_malloc_allowed(false);
+  EXPECT_THROW(
+      {
+        Eigen::MatrixXd m(20, 20);
+        m.setZero();
+      },
+      std::logic_error);
+  Eigen::internal::set_is_malloc_allowed(true);
   const long before = gNews.load();
   std::string s(200, 'x');  // heap-allocated (beyond any small-string buffer)
   EXPECT_EQ(s.size(), 200u);

@@ -18,6 +18,23 @@
 
 namespace deltaarray {
 
+namespace detail {
+template <typename W, typename = void>
+struct has_min_reach : std::false_type {};
+template <typename W>
+struct has_min_reach<W, std::void_t<decltype(double(std::declval<const W&>().minReach(0)))>>
+    : std::true_type {};
+
+/// A lower bound of the workspace's horizontal reach in every direction (0 if unknown).
+template <typename W>
+double minReach(const W& w, int i) {
+  if constexpr (has_min_reach<W>::value)
+    return w.minReach(i);
+  else
+    return 0.0;
+}
+}  // namespace detail
+
 /// Settings of an ArrayController that are not part of its policy types.
 struct ControllerOptions {
   double restHeight = 0.0;    ///< world z of a fingertip centre at rest, m
@@ -239,7 +256,10 @@ class ArrayController {
       double stroke = 0.0;
       if (speed > 0.0) {
         u = vel * (1.0 / speed);
-        stroke = std::min({speed * invOmega, maxStroke, workspace_.maxStroke(i, u)});
+        stroke = std::min(speed * invOmega, maxStroke);
+        // Ask the workspace for its reach along u only where the stroke could exceed it.
+        if (stroke > detail::minReach(workspace_, i))
+          stroke = std::min(stroke, workspace_.maxStroke(i, u));
       }
       const CycleSample& s = samples[static_cast<std::size_t>(group_[static_cast<std::size_t>(i)])];
       p << stroke * s.h * u, s.z;

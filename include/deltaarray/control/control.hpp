@@ -3,5 +3,4 @@
 /// Umbrella header of the control module.
 
 #include "deltaarray/control/array_controller.hpp"
-#include "deltaarray/control/defects.hpp"
 #include "deltaarray/control/workspace.hpp"

@@ -24,6 +24,8 @@ namespace deltaarray {
 /// double maxStroke(int index, const Vec2& u) const;  // largest s >= 0 with s u reachable, m
 /// bool clamp(int index, Vec3& p) const;              // moves p into the workspace;
 ///                                                    // true when p changed
+/// double minReach(int index) const;                  // optional: reach in every
+///                                                    // direction, m (a fast path)
 /// @endcode
 template <typename Grid>
 class CellPrismWorkspace {
@@ -63,6 +65,9 @@ class CellPrismWorkspace {
   double zMax() const { return zMax_; }
   /// Distance from the centre to each (shrunk) cell edge, m.
   double inradius() const { return reach_; }
+
+  /// Reach in every direction (the inradius): strokes up to it need no maxStroke() call.
+  double minReach(int /*index*/) const { return reach_; }
 
   /// Largest horizontal excursion along unit @p u that stays in the cell, m.
   double maxStroke(int /*index*/, const Vec2& u) const { return reach_ / support(u); }

@@ -4,4 +4,6 @@
 /// include it where you write files).
 
 #include "deltaarray/io/array_figure.hpp"
+#include "deltaarray/io/json.hpp"
 #include "deltaarray/io/svg.hpp"
+#include "deltaarray/io/svg_writer.hpp"

@@ -1,0 +1,285 @@
+// deltaarray: simbody
+//
+// Hybrid control with raised wall deltas (paper Sec. VI-B, Fig. 8).
+//
+// Walls are contiguous lines of raised deltas between the object's start and the attractor
+// centre, drawn by rejection sampling (walls too close to the start are rejected). A
+// self-supervised dataset of wall rollouts (label: where the object ended) trains an MLP that
+// outputs the two 8 x 8 velocity tables and an 8 x 8 wall mask. Evaluated on fresh tasks
+// against the paper's 0.418 +- 0.053, beside two references on the same tasks: the plain
+// attractor, and a designed wall policy that places a continuous wall from the object's size
+// (the paper's continuous variant, reported as a 0.120 reduction).
+#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/io/io.hpp>
+#include <deltaarray/simbody/simbody.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/cli.hpp"
+#include "common/rollouts.hpp"
+
+namespace da = deltaarray;
+using da::Vec2;
+
+namespace {
+
+using Grid = da::HexGrid8x8;
+using Table = da::GridTableField<Grid>;
+using Field = da::WithWalls<Table>;
+using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, Field>;
+using Worker = examples::SimWorker<Controller>;
+constexpr int kN = Grid::kSize;
+constexpr double kGain = 2.0;
+constexpr double kTipRadius = 0.006;  // the scene's default fingertip radius
+const da::Ellipse kGait({0.008, 0.004, 0.5});
+
+Table attractorTable(const Grid& grid, const Vec2& c) {
+  return Table::sample(grid, da::RadialAttractor(c, kGain, kGain));
+}
+
+// The MLP of Sec. VI-B: goal -> (Vx, Vy, wall), 2 -> 10 -> 10 -> 3 x 64.
+da::nn::Sequential makeNet(std::uint64_t seed) {
+  da::nn::Sequential net(da::nn::flatShape(2));
+  net.add<da::nn::Dense>(10);
+  net.add<da::nn::Activation>(da::nn::ActivationKind::kRelu);
+  net.add<da::nn::Dense>(10);
+  net.add<da::nn::Activation>(da::nn::ActivationKind::kRelu);
+  net.add<da::nn::Dense>(3 * kN);
+  net.initialize(seed);
+  return net;
+}
+
+// A designed hybrid policy from the object's size: a straight wall just beyond the goal,
+// perpendicular to the approach, its fingertips shifted continuously onto the line where the
+// object's leading edge must stop, and the attractor centre behind it.
+Field designedPolicy(const Grid& grid, const Vec2& start, const Vec2& goal, double halfSide) {
+  const Vec2 n = (goal - start).normalized();
+  const Vec2 along(-n.y(), n.x());
+  const Vec2 wallPoint = goal + (halfSide + kTipRadius) * n;
+  da::Wall w;
+  w.a = wallPoint - 2.0 * grid.spacing() * along;
+  w.b = wallPoint + 2.0 * grid.spacing() * along;
+  w.normal = n;
+  w.cells = grid.lineOfCells(w.a, w.b);
+  return da::withWalls(attractorTable(grid, goal + 2.0 * halfSide * n),
+                       da::wallMask(grid, w, true, 0.0, 0.45 * grid.spacing()));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const auto opt = examples::parse(argc, argv, "out/hybrid_walls",
+                                   "hybrid_walls: attractor + raised walls (Sec. VI-B, Fig. 8)");
+  const auto t0 = std::chrono::steady_clock::now();
+  const int nData = opt.quick ? 100 : 2000;
+  const int nEval = 20;
+  const int epochs = opt.quick ? 150 : 400;
+
+  const Grid grid;
+  const double side = std::sqrt(9.0 * grid.cellArea());
+  const double halfSide = 0.5 * side;
+  const da::ObjectSpec object = da::ObjectSpec::cuboid(side, side, 0.01, 0.1);
+  const da::TaskRegion region(grid, halfSide + 0.005);
+  da::WallSamplingOptions wallOpt;
+  // Reject walls whose fingertips could touch the object where it starts.
+  wallOpt.startClearance = object.footprintCircumradius() + kTipRadius + 0.003;
+
+  std::vector<std::unique_ptr<Worker>> workers;
+  for (unsigned t = 0; t < opt.threads; ++t)
+    workers.push_back(std::make_unique<Worker>(
+        Controller(grid, da::TwoPhase{}, kGait, da::withWalls(Table(), da::WallMask(kN))), object,
+        da::simbody::SceneOptions{}));
+
+  // ---- dataset: random start, attractor centre and separating wall ----------------------
+  struct Sample {
+    Vec2 start, center;
+    da::Wall wall;
+    bool valid = false;
+  };
+  std::vector<Sample> samples(static_cast<std::size_t>(nData));
+  for (int k = 0; k < nData; ++k) {
+    da::Rng rng(da::Rng::derive(opt.seed, 100000 + static_cast<std::uint64_t>(k)));
+    for (int tries = 0; tries < 100 && !samples[static_cast<std::size_t>(k)].valid; ++tries) {
+      Sample s;
+      s.start = region.sample(rng);
+      s.center = region.sample(rng);
+      if ((s.center - s.start).norm() < 3 * grid.spacing()) continue;
+      const auto wall = da::sampleWall(grid, s.start, s.center, rng, wallOpt);
+      if (!wall) continue;
+      s.wall = *wall;
+      s.valid = true;
+      samples[static_cast<std::size_t>(k)] = s;
+    }
+  }
+  std::vector<examples::Outcome> out(samples.size());
+  da::ProgressReporter progress("wall dataset", nData);
+  da::parallelFor(
+      nData, opt.threads,
+      [&](long k, unsigned w) {
+        const Sample& s = samples[static_cast<std::size_t>(k)];
+        if (!s.valid) return;
+        out[static_cast<std::size_t>(k)] = examples::translate(
+            *workers[w], da::withWalls(attractorTable(grid, s.center), da::wallMask(grid, s.wall)),
+            s.start, 400, false);
+      },
+      &progress);
+  std::vector<int> good;
+  int invalid = 0, failed = 0;
+  for (int k = 0; k < nData; ++k) {
+    if (!samples[static_cast<std::size_t>(k)].valid)
+      ++invalid;
+    else if (!out[static_cast<std::size_t>(k)].ok)
+      ++failed;
+    else
+      good.push_back(k);
+  }
+  const auto n = static_cast<Eigen::Index>(good.size());
+  Eigen::MatrixXd goals(2, n), targets(3 * kN, n);
+  da::io::CsvWriter dataCsv(
+      {"start_x", "start_y", "center_x", "center_y", "final_x", "final_y", "wall_cells"});
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const Sample& s = samples[static_cast<std::size_t>(good[static_cast<std::size_t>(j)])];
+    const Vec2 fin = out[static_cast<std::size_t>(good[static_cast<std::size_t>(j)])].final;
+    goals(0, j) = fin.x();
+    goals(1, j) = fin.y();
+    const Table t = attractorTable(grid, s.center);
+    targets.col(j).head(2 * kN) << t.table().col(0), t.table().col(1);
+    targets.col(j).tail(kN).setZero();
+    for (int c : s.wall.cells)
+      targets(2 * kN + c, j) = 1.0;
+    dataCsv.row({s.start.x(), s.start.y(), s.center.x(), s.center.y(), goals(0, j), goals(1, j),
+                 double(s.wall.cells.size())});
+  }
+  dataCsv.save(opt.out + "/dataset.csv");
+
+  da::nn::Standardizer standardizer(2);
+  standardizer.fit(goals);
+  da::nn::Sequential net = makeNet(opt.seed + 7);
+  da::nn::Adam adam(da::nn::AdamOptions{1e-2});
+  da::nn::TrainOptions train;
+  train.epochs = epochs;
+  train.batchSize = 32;
+  train.seed = da::Rng::derive(opt.seed, 77);
+  const auto trained = da::nn::fit(net, adam, standardizer.transform(goals), targets, train);
+  std::fprintf(stderr, "trained wall MLP: loss %.3g after %d epochs (%s)\n", trained.loss,
+               trained.epochs, da::nn::trainStatusName(trained.status));
+
+  // ---- evaluation: learned walls, designed continuous walls, plain attractor --------------
+  const auto tasks =
+      da::sampleTasks(region, nEval, da::Rng::derive(opt.seed, 2), 3 * grid.spacing());
+  const char* names[3] = {"learned_walls_mlp", "designed_continuous_walls", "attractor_no_walls"};
+  std::vector<Field> policies[3];
+  for (const auto& t : tasks) {
+    const Eigen::VectorXd y = net.predict(standardizer.transform(t.goal));
+    Table table;
+    da::WallMask mask(kN);
+    for (int i = 0; i < kN; ++i) {
+      table.set(i, Vec2(y[i], y[kN + i]));
+      // A predicted wall delta under the start position would lift the object: not raised.
+      if (y[2 * kN + i] > 0.5 && (grid.center(i) - t.start).norm() > wallOpt.startClearance)
+        mask.raise(i);
+    }
+    policies[0].push_back(da::withWalls(table, mask));
+    policies[1].push_back(designedPolicy(grid, t.start, t.goal, halfSide));
+    policies[2].push_back(da::withWalls(attractorTable(grid, t.goal), da::WallMask(kN)));
+  }
+  std::vector<examples::Outcome> res[3];
+  for (int p = 0; p < 3; ++p) {
+    res[p].resize(tasks.size());
+    da::ProgressReporter pr(std::string("evaluate ") + names[p], nEval);
+    da::parallelFor(
+        nEval, opt.threads,
+        [&](long k, unsigned w) {
+          const auto& pol = policies[p][static_cast<std::size_t>(k)];
+          // A designed wall may still stand under the start (goal close to start): skip it.
+          bool clear = true;
+          for (int i = 0; i < kN; ++i)
+            if (pol.raised(i) &&
+                (grid.center(i) - tasks[static_cast<std::size_t>(k)].start).norm() <
+                    wallOpt.startClearance)
+              clear = false;
+          if (!clear) {
+            res[p][static_cast<std::size_t>(k)].status = "wall_under_start";
+            return;
+          }
+          res[p][static_cast<std::size_t>(k)] = examples::translate(
+              *workers[w], pol, tasks[static_cast<std::size_t>(k)].start, 400, true);
+        },
+        &pr);
+  }
+
+  // ---- report --------------------------------------------------------------------------------
+  da::io::Json summary;
+  summary["dataset_size"] = nData;
+  summary["dataset_used"] = static_cast<double>(good.size());
+  summary["dataset_no_wall_found"] = invalid;
+  summary["dataset_failed_rollouts"] = failed;
+  summary["train_loss"] = trained.loss;
+  summary["tasks"] = nEval;
+  summary["paper_error_units"] = 0.418;
+  summary["paper_std_units"] = 0.053;
+  summary["paper_continuous_reduction_units"] = 0.120;
+  std::ostringstream md;
+  md << "| policy | error (m) | spacings | failed |\n|---|---|---|---|\n";
+  da::io::CsvWriter csv(
+      {"task", "policy", "goal_x", "goal_y", "final_x", "final_y", "error_m", "ok"});
+  for (int p = 0; p < 3; ++p) {
+    std::vector<double> err;
+    int bad = 0;
+    da::io::Json statuses;
+    for (std::size_t k = 0; k < tasks.size(); ++k) {
+      const auto& o = res[p][k];
+      auto& count = statuses[o.status.empty() ? "not_run" : o.status];
+      count = (count.type() == da::io::Json::Type::null ? 0.0 : count.number()) + 1.0;
+      const double e = (o.final - tasks[k].goal).norm();
+      if (o.ok)
+        err.push_back(e);
+      else
+        ++bad;
+      csv.row({double(k), double(p), tasks[k].goal.x(), tasks[k].goal.y(), o.final.x(), o.final.y(),
+               o.ok ? e : std::numeric_limits<double>::quiet_NaN(), o.ok ? 1.0 : 0.0});
+    }
+    const auto s = da::summarize(err, bad);
+    md << "| " << names[p] << " | " << examples::meanStd(s, 1) << " | "
+       << examples::meanStd(s, 1 / grid.spacing()) << " | " << bad << " |\n";
+    da::io::Json j;
+    j["mean_m"] = s.mean;
+    j["std_m"] = s.stddev;
+    j["mean_spacings"] = s.mean / grid.spacing();
+    j["std_spacings"] = s.stddev / grid.spacing();
+    j["count"] = s.count;
+    j["failed"] = s.failed;
+    j["statuses"] = statuses;
+    summary[names[p]] = j;
+  }
+  summary["wall_seconds"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary.save(opt.out + "/summary.json");
+  csv.save(opt.out + "/tasks.csv");
+  da::io::writeText(opt.out + "/table.md", md.str());
+
+  // Fig. 8: a few tasks of each policy: walls, path, goal.
+  for (int p = 0; p < 2; ++p)
+    for (std::size_t k = 0; k < std::min<std::size_t>(4, tasks.size()); ++k) {
+      const auto& pol = policies[p][k];
+      da::io::SvgCanvas svg = da::io::arrayCanvas(grid, 420.0);
+      da::io::drawCells(svg, grid, [&](int i) { return pol.raised(i) ? "#7f7f7f" : "#f4f4f4"; });
+      for (int i = 0; i < kN; ++i)
+        if (pol.raised(i)) svg.circle(grid.center(i) + pol.wallOffset(i), kTipRadius, "#333");
+      svg.polyline(res[p][k].path, "#1f77b4", 2.0);
+      svg.circle(tasks[k].start, 0.003, "#2ca02c");
+      svg.circle(tasks[k].goal, 0.003, "#d62728");
+      svg.save(opt.out + "/fig8_" + names[p] + "_task" + std::to_string(k) + ".svg");
+    }
+  std::printf("%s(paper: learned walls 0.418 ± 0.053 units; continuous walls 0.120 lower)\n",
+              md.str().c_str());
+  std::printf("wrote %s\n", opt.out.c_str());
+  return 0;
+}

@@ -1,0 +1,254 @@
+// deltaarray: simbody
+/// @file
+/// The main job (paper Sec. VI): an 8x8 hexagonal delta array carries a flat cuboid of about
+/// nine cells in area from a start to a goal with a radial attractor field and a 2-phase
+/// gait, simulated in Simbody. Prints the final error in metres and in delta spacings and
+/// writes the object's path as CSV and as an SVG drawing over the array.
+///
+///   translate [--out DIR] [--seed N] [--ticks N] [--gain K] [--defects]
+///             [--start X,Y] [--goal X,Y]
+///
+/// Start and goal are drawn from --seed unless given (metres, world frame). --defects adds
+/// the paper's z-defects: base offsets uniform in (-d2/4, d2/4), drawn from the seed.
+
+#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/io/io.hpp>
+#include <deltaarray/simbody/simbody.hpp>
+
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace deltaarray;
+using deltaarray::io::SvgWriter;
+using Grid = HexGrid<8, 8>;
+using Controller = ArrayController<Grid, TwoPhase, Ellipse, RadialAttractor>;
+
+struct Args {
+  std::string out = "out/translate";
+  std::uint64_t seed = 1;
+  int ticks = 400;
+  double gain = 2.0;
+  bool defects = false;
+  std::optional<Vec2> start, goal;
+};
+
+void usage() {
+  std::cout << "usage: translate [--out DIR] [--seed N] [--ticks N] [--gain K] [--defects]\n"
+               "                 [--start X,Y] [--goal X,Y]\n";
+}
+
+Vec2 parsePoint(const std::string& s) {
+  std::istringstream is(s);
+  double x = 0, y = 0;
+  char comma = 0;
+  if (!(is >> x >> comma >> y) || comma != ',')
+    throw invalid_argument("translate: expected a point X,Y in metres, got '" + s + "'");
+  return Vec2(x, y);
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw invalid_argument("translate: " + k + " needs a value");
+      return argv[++i];
+    };
+    if (k == "--out")
+      a.out = value();
+    else if (k == "--seed")
+      a.seed = std::stoull(value());
+    else if (k == "--ticks")
+      a.ticks = std::stoi(value());
+    else if (k == "--gain")
+      a.gain = std::stod(value());
+    else if (k == "--defects")
+      a.defects = true;
+    else if (k == "--start")
+      a.start = parsePoint(value());
+    else if (k == "--goal")
+      a.goal = parsePoint(value());
+    else if (k == "--help" || k == "-h") {
+      usage();
+      std::exit(0);
+    } else {
+      usage();
+      throw invalid_argument("translate: unknown option " + k);
+    }
+  }
+  return a;
+}
+
+// A point where the object fits over the array: within the box of delta centres shrunk by
+// a margin, over a cell.
+Vec2 samplePoint(const Grid& grid, Rng& rng, double margin) {
+  Box2 centres;
+  for (int i = 0; i < Grid::kSize; ++i)
+    centres.extend(grid.center(i));
+  for (;;) {
+    const Vec2 p(rng.uniform(centres.min().x() + margin, centres.max().x() - margin),
+                 rng.uniform(centres.min().y() + margin, centres.max().y() - margin));
+    if (grid.cellContaining(p)) return p;
+  }
+}
+
+// Footprint corners of the cuboid at (centre, yaw), world frame.
+std::vector<Vec2> footprint(const ObjectSpec& obj, const Vec2& c, double yaw) {
+  const Eigen::Rotation2Dd R(yaw);
+  std::vector<Vec2> out;
+  for (const Vec2& d : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1)})
+    out.push_back(c + R * Vec2(0.5 * obj.sizeX * d.x(), 0.5 * obj.sizeY * d.y()));
+  return out;
+}
+
+void writeSvg(const std::string& file, const Controller& ctrl, const ObjectSpec& obj,
+              const RolloutResult& r, const Vec2& goal) {
+  const Grid& grid = ctrl.grid();
+  const Box2 b = grid.bounds();
+  const double scale = 2000.0, margin = 40.0;  // px per m, px
+  const double W = b.sizes().x() * scale + 2 * margin, H = b.sizes().y() * scale + 2 * margin + 40;
+  auto px = [&](const Vec2& p) {
+    return Vec2(margin + (p.x() - b.min().x()) * scale, margin + (b.max().y() - p.y()) * scale);
+  };
+  SvgWriter svg(W, H);
+  for (int i = 0; i < Grid::kSize; ++i) {
+    const auto poly = grid.cellPolygon(i);
+    std::vector<Vec2> pts;
+    for (int k = 0; k < poly.cols(); ++k)
+      pts.push_back(px(poly.col(k)));
+    svg.path(pts, true, ctrl.group(i) == 0 ? "#eef2f7" : "#e2e8f0", "#b8c2cc", 0.8);
+    // Field arrow: direction of the attractor's velocity at this delta, length by speed.
+    const Vec2 c = grid.center(i);
+    const Vec2 v = ctrl.field().velocity(i, c);
+    const double len = std::min(1.0, v.norm() / 0.1) * 0.4 * grid.spacing();
+    const Vec2 tip = v.norm() > 0 ? Vec2(c + v.normalized() * len) : c;
+    svg.arrow(px(c).x(), px(c).y(), px(tip).x(), px(tip).y(), "#9aa5b1", 1.0);
+  }
+  const ObjectSample& s0 = r.trajectory.front();
+  const ObjectSample& s1 = r.trajectory.back();
+  auto yawOf = [](const ObjectSample& s) {
+    return rollPitchYaw(s.orientation.toRotationMatrix()).z();
+  };
+  std::vector<Vec2> start, end, path;
+  for (const Vec2& p : footprint(obj, s0.position.head<2>(), yawOf(s0)))
+    start.push_back(px(p));
+  for (const Vec2& p : footprint(obj, s1.position.head<2>(), yawOf(s1)))
+    end.push_back(px(p));
+  for (const ObjectSample& s : r.trajectory)
+    path.push_back(px(s.position.head<2>()));
+  svg.path(start, true, "none", "#1f77b4", 1.5, "stroke-dasharray=\"6,4\"");
+  svg.path(end, true, "rgba(44,160,44,0.12)", "#2ca02c", 1.5);
+  svg.path(path, false, "none", "#111", 1.6);
+  for (std::size_t k = 0; k < r.trajectory.size(); k += 20)
+    svg.circle(path[k].x(), path[k].y(), 2.2, "#111");
+  const Vec2 g = px(goal);
+  svg.line(g.x() - 7, g.y() - 7, g.x() + 7, g.y() + 7, "#d62728", 2.5);
+  svg.line(g.x() - 7, g.y() + 7, g.x() + 7, g.y() - 7, "#d62728", 2.5);
+  std::ostringstream caption;
+  caption.precision(3);
+  caption << "path (dots every 1 s), start (dashed blue), end (green), goal (red x); status "
+          << toString(r.status);
+  if (r.metrics && r.metrics->finalError)
+    caption << ", final error " << *r.metrics->finalError * 1000
+            << " mm = " << *r.metrics->finalErrorSpacings << " spacings";
+  svg.text(margin, H - 18, caption.str(), 12);
+  svg.save(file);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const Args args = parse(argc, argv);
+    const Grid grid(Grid::kDefaultSpacing);
+    const double side = std::sqrt(9.0 * grid.cellArea());
+    const ObjectSpec obj = ObjectSpec::cuboid(side, side, 0.010, 0.10);
+    Rng rng(args.seed);
+    const double margin = 0.5 * side;
+    Vec2 start = args.start ? *args.start : samplePoint(grid, rng, margin);
+    Vec2 goal = args.goal ? *args.goal : samplePoint(grid, rng, margin);
+    while (!args.goal && (goal - start).norm() < 2.0 * grid.spacing())
+      goal = samplePoint(grid, rng, margin);
+
+    const EllipseParams ellipse{};  // d1 = 10 mm, d2 = 4 mm, period 0.5 s
+    Controller ctrl(grid, TwoPhase{}, Ellipse(ellipse),
+                    RadialAttractor(goal, args.gain, args.gain));
+    simbody::SceneOptions scene;
+    if (args.defects)
+      scene.baseZOffsets =
+          drawBaseZOffsets(Grid::kSize, ellipse.d2, Rng::derive(args.seed, 1)).col(2);
+    simbody::ArraySimulator<Controller> sim(ctrl, obj, scene);
+
+    RolloutRequest rq;
+    rq.start.position = start;
+    rq.ticks = args.ticks;
+    rq.metrics.goal = goal;
+    rq.metrics.spacing = grid.spacing();
+    const auto t0 = std::chrono::steady_clock::now();
+    const RolloutResult r = sim.rollout(rq);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    std::filesystem::create_directories(args.out);
+    {
+      std::ofstream csv(args.out + "/trajectory.csv");
+      r.trajectory.writeCsv(csv);
+    }
+    writeSvg(args.out + "/path.svg", ctrl, obj, r, goal);
+
+    const ObjectSample& last = r.trajectory.back();
+    const double err = (last.position.head<2>() - goal).norm();
+    std::printf(
+        "deltaarray translate: 8x8 hex array (spacing %.1f mm), 2-phase gait, radial "
+        "attractor k = %.2f 1/s%s\n",
+        grid.spacing() * 1e3, args.gain, args.defects ? ", z-defects" : "");
+    std::printf("object: cuboid %.1f x %.1f x %.1f mm, %.3f kg (%.1f cells); seed %llu\n",
+                obj.sizeX * 1e3, obj.sizeY * 1e3, obj.thickness * 1e3, obj.mass,
+                obj.footprintArea() / grid.cellArea(), static_cast<unsigned long long>(args.seed));
+    std::printf("start (%.4f, %.4f) m -> goal (%.4f, %.4f) m, distance %.4f m\n", start.x(),
+                start.y(), goal.x(), goal.y(), (goal - start).norm());
+    std::printf(
+        "status %s after %d of %d ticks (%.2f s simulated in %.2f s wall, %.0fx real "
+        "time)%s%s\n",
+        toString(r.status), r.ticksCompleted, args.ticks, last.t, wall, last.t / wall,
+        r.message.empty() ? "" : ": ", r.message.c_str());
+    std::printf("final position (%.4f, %.4f) m\n", last.position.x(), last.position.y());
+    std::printf("final error %.4f m = %.3f delta spacings%s\n", err, err / grid.spacing(),
+                r.ok() ? "" : " (rollout did not finish: not a valid result)");
+    {
+      std::ofstream js(args.out + "/summary.json");
+      js.precision(10);
+      js << "{\n  \"status\": \"" << toString(r.status) << "\",\n  \"ticks\": " << r.ticksCompleted
+         << ",\n  \"tick_length_s\": " << sim.tickLength() << ",\n  \"seed\": " << args.seed
+         << ",\n  \"start\": [" << start.x() << ", " << start.y() << "],\n  \"goal\": [" << goal.x()
+         << ", " << goal.y() << "],\n  \"final\": [" << last.position.x() << ", "
+         << last.position.y() << "],\n  \"final_error_m\": ";
+      if (r.ok())
+        js << err;
+      else
+        js << "null";
+      js << ",\n  \"final_error_spacings\": ";
+      if (r.ok())
+        js << err / grid.spacing();
+      else
+        js << "null";
+      js << ",\n  \"wall_s\": " << wall << "\n}\n";
+    }
+    std::printf("wrote %s/trajectory.csv, %s/path.svg, %s/summary.json\n", args.out.c_str(),
+                args.out.c_str(), args.out.c_str());
+    return r.ok() ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "translate: %s\n", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,90 @@
+#pragma once
+/// @file
+/// Per-feature standardisation to zero mean and unit variance (the paper normalises goals).
+
+#include <Eigen/Core>
+#include <cmath>
+
+#include "deltaarray/core/error.hpp"
+#include "deltaarray/learning/nn/layer.hpp"
+
+namespace deltaarray::nn {
+
+/// z = (x - mean) / stddev per feature, with mean and (population) stddev fitted on data.
+/// A feature of zero variance keeps stddev 1 (it maps to 0), so a constant input is harmless.
+class Standardizer {
+ public:
+  /// An identity standardiser of @p features features (mean 0, stddev 1).
+  /// @throws invalid_argument if features < 1.
+  explicit Standardizer(Eigen::Index features = 1) {
+    DELTAARRAY_CHECK(features >= 1, "Standardizer: features must be >= 1, got " << features);
+    mean_.setZero(features);
+    stddev_.setOnes(features);
+  }
+
+  /// Fits mean and stddev to @p data (features x N, one sample per column).
+  /// @throws invalid_argument on an empty or non-finite data set.
+  void fit(ConstBatchRef data) {
+    DELTAARRAY_CHECK(
+        data.rows() >= 1 && data.cols() >= 1,
+        "Standardizer::fit: data must be non-empty, got " << data.rows() << " x " << data.cols());
+    checkAllFinite(data, "Standardizer::fit", "data");
+    mean_ = data.rowwise().mean();
+    stddev_ = ((data.colwise() - mean_).array().square().rowwise().mean()).sqrt().matrix();
+    for (Eigen::Index i = 0; i < stddev_.size(); ++i) {
+      if (!(stddev_[i] > 0.0)) stddev_[i] = 1.0;
+    }
+  }
+
+  /// Sets mean and stddev directly. @throws invalid_argument on a size mismatch, a
+  /// non-finite mean or a stddev that is not finite and > 0.
+  void set(const Eigen::VectorXd& mean, const Eigen::VectorXd& stddev) {
+    DELTAARRAY_CHECK(mean.size() >= 1 && mean.size() == stddev.size(),
+                     "Standardizer::set: mean and stddev must have the same size >= 1, got "
+                         << mean.size() << " and " << stddev.size());
+    checkAllFinite(mean, "Standardizer::set", "mean");
+    for (Eigen::Index i = 0; i < stddev.size(); ++i) {
+      checkPositive(stddev[i], "Standardizer::set", "stddev");
+    }
+    mean_ = mean;
+    stddev_ = stddev;
+  }
+
+  /// Number of features.
+  Eigen::Index features() const { return mean_.size(); }
+  /// Fitted means.
+  const Eigen::VectorXd& mean() const { return mean_; }
+  /// Fitted standard deviations (> 0).
+  const Eigen::VectorXd& stddev() const { return stddev_; }
+
+  /// out = (in - mean) / stddev column by column (in and out may alias).
+  /// @throws invalid_argument on a shape mismatch.
+  void transform(ConstBatchRef in, BatchRef out) const {
+    check(in, out, "Standardizer::transform");
+    out = ((in.colwise() - mean_).array().colwise() / stddev_.array()).matrix();
+  }
+  /// The standardised copy of @p in.
+  Eigen::MatrixXd transform(ConstBatchRef in) const {
+    Eigen::MatrixXd out(in.rows(), in.cols());
+    transform(in, out);
+    return out;
+  }
+  /// out = in * stddev + mean (the inverse map). @throws invalid_argument on a shape mismatch.
+  void inverseTransform(ConstBatchRef in, BatchRef out) const {
+    check(in, out, "Standardizer::inverseTransform");
+    out = ((in.array().colwise() * stddev_.array()).matrix()).colwise() + mean_;
+  }
+
+ private:
+  void check(ConstBatchRef in, BatchRef out, const char* where) const {
+    DELTAARRAY_CHECK(in.rows() == features() && out.rows() == features() && in.cols() == out.cols(),
+                     where << ": expected " << features() << " x N input and output, got "
+                           << in.rows() << " x " << in.cols() << " and " << out.rows() << " x "
+                           << out.cols());
+  }
+
+  Eigen::VectorXd mean_;
+  Eigen::VectorXd stddev_;
+};
+
+}  // namespace deltaarray::nn

@@ -1,0 +1,96 @@
+#pragma once
+/// @file
+/// Sphere-versus-object contact geometry (cuboid and disk), engine-agnostic: the narrow
+/// phase that the Simbody force element uses for every fingertip.
+
+#include <algorithm>
+#include <cmath>
+
+#include "deltaarray/core/types.hpp"
+#include "deltaarray/sim/object.hpp"
+
+namespace deltaarray {
+
+/// Contact between a sphere and the object, in the object's body frame.
+struct SphereContact {
+  bool touching = false;        ///< true when the sphere overlaps the object (depth > 0)
+  double depth = 0.0;           ///< overlap along the normal, m (> 0 when touching)
+  Vec3 normal = Vec3::UnitZ();  ///< unit, from the object's surface towards the sphere centre
+  Vec3 point = Vec3::Zero();    ///< contact point on the object's surface, body frame, m
+};
+
+/// Overlap of a sphere of @p radius centred at @p center (object body frame, m) with the
+/// object @p spec (a box of half sides sizeX/2, sizeY/2, thickness/2, or a disk).
+///
+/// Outside the solid the normal joins the closest surface point to the centre and the depth
+/// is radius - distance. A centre inside the solid (deep penetration) is pushed out through
+/// the nearest face, with depth radius + distance to that face.
+inline SphereContact sphereObjectContact(const ObjectSpec& spec, const Vec3& center,
+                                         double radius) {
+  SphereContact c;
+  const double hz = 0.5 * spec.thickness;
+  if (spec.shape == ObjectShape::cuboid) {
+    const Vec3 half(0.5 * spec.sizeX, 0.5 * spec.sizeY, hz);
+    const Vec3 q = center.cwiseMax(-half).cwiseMin(half);
+    const Vec3 d = center - q;
+    const double dist2 = d.squaredNorm();
+    if (dist2 > 0.0) {
+      if (dist2 >= radius * radius) return c;
+      const double dist = std::sqrt(dist2);
+      c.touching = true;
+      c.depth = radius - dist;
+      c.normal = d / dist;
+      c.point = q;
+      return c;
+    }
+    // Centre inside the box: leave through the nearest face.
+    int axis = 0;
+    double best = half.x() - std::abs(center.x());
+    for (int k = 1; k < 3; ++k) {
+      const double s = half[k] - std::abs(center[k]);
+      if (s < best) {
+        best = s;
+        axis = k;
+      }
+    }
+    c.touching = true;
+    c.depth = radius + best;
+    c.normal = Vec3::Zero();
+    c.normal[axis] = center[axis] >= 0.0 ? 1.0 : -1.0;
+    c.point = center;
+    c.point[axis] = c.normal[axis] * half[axis];
+    return c;
+  }
+  // Disk: a cylinder of radius R along body z.
+  const double R = spec.radius();
+  const double rho = std::hypot(center.x(), center.y());
+  const Vec2 radial = rho > 0.0 ? Vec2(center.x() / rho, center.y() / rho) : Vec2(1.0, 0.0);
+  const double qr = std::min(rho, R);
+  const double qz = std::clamp(center.z(), -hz, hz);
+  const Vec3 q(radial.x() * qr, radial.y() * qr, qz);
+  const Vec3 d = center - q;
+  const double dist2 = d.squaredNorm();
+  if (dist2 > 0.0) {
+    if (dist2 >= radius * radius) return c;
+    const double dist = std::sqrt(dist2);
+    c.touching = true;
+    c.depth = radius - dist;
+    c.normal = d / dist;
+    c.point = q;
+    return c;
+  }
+  const double side = R - rho, cap = hz - std::abs(center.z());
+  c.touching = true;
+  if (cap <= side) {
+    c.depth = radius + cap;
+    c.normal = Vec3(0.0, 0.0, center.z() >= 0.0 ? 1.0 : -1.0);
+    c.point = Vec3(center.x(), center.y(), c.normal.z() * hz);
+  } else {
+    c.depth = radius + side;
+    c.normal = Vec3(radial.x(), radial.y(), 0.0);
+    c.point = Vec3(radial.x() * R, radial.y() * R, center.z());
+  }
+  return c;
+}
+
+}  // namespace deltaarray

@@ -1,0 +1,94 @@
+#pragma once
+/// @file
+/// The carried object: a flat cuboid or a disk, described independently of any engine.
+
+#include <cmath>
+
+#include "deltaarray/core/error.hpp"
+#include "deltaarray/core/types.hpp"
+
+namespace deltaarray {
+
+/// Shape of the carried object.
+enum class ObjectShape {
+  cuboid,  ///< rectangular box, sides sizeX x sizeY x thickness
+  disk     ///< flat cylinder of the given radius and thickness, axis along body z
+};
+
+/// A rigid flat object lying on the array: shape, size and mass (SI units).
+///
+/// The body frame has its origin at the centre of mass (the geometric centre, uniform
+/// density) and its z axis along the thickness. Build one with cuboid() or disk(), which
+/// validate every number.
+struct ObjectSpec {
+  ObjectShape shape = ObjectShape::cuboid;
+  double sizeX = 0.1;       ///< cuboid side along body x, m (disk: 2 * radius)
+  double sizeY = 0.1;       ///< cuboid side along body y, m (disk: 2 * radius)
+  double thickness = 0.01;  ///< along body z, m
+  double mass = 0.1;        ///< kg
+
+  /// A cuboid of sides @p sx x @p sy x @p thickness (m) and @p mass (kg).
+  /// @throws invalid_argument unless every value is finite and > 0.
+  static ObjectSpec cuboid(double sx, double sy, double thickness, double mass) {
+    ObjectSpec s{ObjectShape::cuboid, sx, sy, thickness, mass};
+    s.validate();
+    return s;
+  }
+
+  /// A disk of @p radius and @p thickness (m) and @p mass (kg).
+  /// @throws invalid_argument unless every value is finite and > 0.
+  static ObjectSpec disk(double radius, double thickness, double mass) {
+    ObjectSpec s{ObjectShape::disk, 2.0 * radius, 2.0 * radius, thickness, mass};
+    s.validate();
+    return s;
+  }
+
+  /// Throws invalid_argument unless sizes and mass are finite and > 0 and a disk is round.
+  void validate() const {
+    checkPositive(sizeX, "ObjectSpec", "sizeX (m)");
+    checkPositive(sizeY, "ObjectSpec", "sizeY (m)");
+    checkPositive(thickness, "ObjectSpec", "thickness (m)");
+    checkPositive(mass, "ObjectSpec", "mass (kg)");
+    DELTAARRAY_CHECK(
+        shape != ObjectShape::disk || sizeX == sizeY,
+        "ObjectSpec: a disk needs sizeX == sizeY (= 2 radius), got " << sizeX << " and " << sizeY);
+  }
+
+  /// Disk radius (m); for a cuboid, half its x side.
+  double radius() const { return 0.5 * sizeX; }
+
+  /// Area of the footprint (the face lying on the fingertips), m^2.
+  double footprintArea() const {
+    return shape == ObjectShape::cuboid ? sizeX * sizeY : kPi * radius() * radius();
+  }
+
+  /// Radius of the smallest circle around the footprint, m.
+  double footprintCircumradius() const {
+    return shape == ObjectShape::cuboid ? 0.5 * std::hypot(sizeX, sizeY) : radius();
+  }
+
+  /// Principal moments of inertia about the centre of mass (body axes), kg m^2.
+  Vec3 principalInertia() const {
+    const double h2 = thickness * thickness;
+    if (shape == ObjectShape::cuboid) {
+      const double x2 = sizeX * sizeX, y2 = sizeY * sizeY;
+      return mass / 12.0 * Vec3(y2 + h2, x2 + h2, x2 + y2);
+    }
+    const double r2 = radius() * radius();
+    const double side = mass * (3.0 * r2 + h2) / 12.0;
+    return Vec3(side, side, 0.5 * mass * r2);
+  }
+
+  /// True when world point @p p (x, y) lies inside the footprint of the object centred at
+  /// @p center with heading @p yaw (rad), both in the world frame.
+  bool footprintContains(const Vec2& center, double yaw, const Vec2& p) const {
+    const Vec2 d = p - center;
+    const double c = std::cos(yaw), s = std::sin(yaw);
+    const Vec2 local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+    if (shape == ObjectShape::cuboid)
+      return std::abs(local.x()) <= 0.5 * sizeX && std::abs(local.y()) <= 0.5 * sizeY;
+    return local.norm() <= radius();
+  }
+};
+
+}  // namespace deltaarray

@@ -1,0 +1,87 @@
+#pragma once
+/// @file
+/// What a rollout is asked to do and what it returns, independent of the physics engine.
+
+#include <optional>
+#include <string>
+
+#include "deltaarray/core/error.hpp"
+#include "deltaarray/core/types.hpp"
+#include "deltaarray/sim/metrics.hpp"
+#include "deltaarray/sim/object_trajectory.hpp"
+
+namespace deltaarray {
+
+/// How a rollout ended. Anything but ok means the metrics must not be read as a result.
+enum class RolloutStatus {
+  ok,         ///< ran every requested tick with the object on the array
+  leftArray,  ///< the object's centre left the array's bounds
+  tipped,     ///< the object tipped over or fell between/below the fingertips
+  diverged    ///< the state became non-finite, penetration exceeded its bound, or the
+              ///< integrator failed
+};
+
+/// Lower-case name of @p s ("ok", "left_array", "tipped", "diverged").
+inline const char* toString(RolloutStatus s) {
+  switch (s) {
+    case RolloutStatus::ok:
+      return "ok";
+    case RolloutStatus::leftArray:
+      return "left_array";
+    case RolloutStatus::tipped:
+      return "tipped";
+    case RolloutStatus::diverged:
+      return "diverged";
+  }
+  return "unknown";
+}
+
+/// Where the object starts: centre (x, y) and heading over the array. The object is placed
+/// level; by default its bottom face just touches the highest fingertip under it at t = 0.
+struct ObjectStart {
+  Vec2 position = Vec2::Zero();  ///< world x, y of the centre, m
+  double yaw = 0.0;              ///< heading about world z, rad
+  /// World z of the bottom face, m. Unset: resting on the highest fingertip below it. Set
+  /// lower than that: the rollout is refused (the object would start inside a fingertip).
+  std::optional<double> bottomZ;
+  /// Initial linear velocity of the centre of mass, world frame, m/s (default at rest).
+  Vec3 velocity = Vec3::Zero();
+};
+
+/// One rollout: start pose, number of control ticks, and what to measure.
+struct RolloutRequest {
+  ObjectStart start;
+  int ticks = 400;  ///< control ticks to run (the paper evaluates after 400 timesteps)
+  /// Options for the metrics computed at the end (goal, direction, spacing, settling).
+  MetricsOptions metrics;
+
+  /// @throws invalid_argument for a non-finite start or ticks < 1.
+  void validate() const {
+    checkAllFinite(start.position, "RolloutRequest", "start.position (m)");
+    checkFinite(start.yaw, "RolloutRequest", "start.yaw (rad)");
+    if (start.bottomZ) checkFinite(*start.bottomZ, "RolloutRequest", "start.bottomZ (m)");
+    checkAllFinite(start.velocity, "RolloutRequest", "start.velocity (m/s)");
+    DELTAARRAY_CHECK(ticks >= 1, "RolloutRequest: ticks must be >= 1, got " << ticks);
+  }
+};
+
+/// The outcome of one rollout: status, the recorded trajectory (one sample at t = 0 and one
+/// per completed tick; only finite samples), and metrics when the status is ok.
+struct RolloutResult {
+  RolloutStatus status = RolloutStatus::ok;
+  /// Ticks completed (status ok: all requested).
+  int ticksCompleted = 0;
+  /// The tick (1-based) at which the rollout stopped, when status is not ok.
+  std::optional<int> failedTick;
+  /// Human-readable reason when status is not ok.
+  std::string message;
+  ObjectTrajectory trajectory;
+  /// The paper's metrics of the trajectory; present only when status is ok.
+  std::optional<ObjectMetrics> metrics;
+  /// Integrator steps taken (for benchmarks).
+  long steps = 0;
+
+  bool ok() const { return status == RolloutStatus::ok; }
+};
+
+}  // namespace deltaarray

@@ -1,0 +1,13 @@
+#pragma once
+/// @file
+/// Umbrella header of the sim module: engine-agnostic object trajectories, the paper's
+/// metrics, rollout requests and results, the engine interface and parallel rollouts.
+/// No physics engine is included; the Simbody adapter is deltaarray/simbody/simbody.hpp.
+
+#include "deltaarray/sim/contact_geometry.hpp"
+#include "deltaarray/sim/engine.hpp"
+#include "deltaarray/sim/metrics.hpp"
+#include "deltaarray/sim/object.hpp"
+#include "deltaarray/sim/object_trajectory.hpp"
+#include "deltaarray/sim/parallel.hpp"
+#include "deltaarray/sim/rollout.hpp"

@@ -1,0 +1,176 @@
+#pragma once
+/// @file
+/// One Simbody force element for the contact of every fingertip sphere with the object:
+/// Hunt-Crossley normal force and regularized Coulomb friction, with the fingertips'
+/// positions and velocities taken analytically from the controller.
+
+#include "deltaarray/simbody/detail/simbody_include.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "deltaarray/core/error.hpp"
+#include "deltaarray/core/types.hpp"
+#include "deltaarray/sim/contact_geometry.hpp"
+#include "deltaarray/sim/object.hpp"
+
+namespace deltaarray::simbody {
+
+/// Parameters of the fingertip-object contact model.
+///
+/// Normal force (Hunt & Crossley 1975, in the form Simbody's HuntCrossleyForce uses):
+///   f_n = k x^{3/2} (1 + 3/2 c xdot),  clamped at >= 0,
+/// with penetration x (m) and penetration rate xdot (m/s). For a Hertz sphere on a flat,
+/// k = 4/3 E* sqrt(R). Friction (regularized Coulomb) opposes the tangential slip velocity
+/// v_t with magnitude mu f_n g(|v_t| / v_tr), g(s) = s (2 - s) for s < 1 and 1 above: C1,
+/// linear near zero slip so that the ODE stays smooth. Defaults are measured; see
+/// docs/physics.md.
+struct ContactParams {
+  double stiffness = 2.0e5;          ///< k, N / m^{3/2}
+  double dissipation = 2.0;          ///< c, s / m
+  double friction = 0.6;             ///< Coulomb coefficient mu (>= 0)
+  double transitionVelocity = 0.01;  ///< slip speed v_tr where friction saturates, m/s
+
+  /// @throws invalid_argument for non-finite values, k <= 0, c < 0, mu < 0 or v_tr <= 0.
+  void validate() const {
+    checkPositive(stiffness, "ContactParams", "stiffness (N/m^1.5)");
+    checkNonNegative(dissipation, "ContactParams", "dissipation (s/m)");
+    checkNonNegative(friction, "ContactParams", "friction");
+    checkPositive(transitionVelocity, "ContactParams", "transitionVelocity (m/s)");
+  }
+};
+
+/// Where the fingertips are: the force element asks for their world positions (sphere
+/// centres) and velocities at time t. Implemented by ArraySimulator over a controller.
+class FingertipSource {
+ public:
+  virtual ~FingertipSource() = default;
+  /// Number of fingertips (rows of P and V).
+  virtual int fingertipCount() const = 0;
+  /// Fills @p P and @p V (fingertipCount() x 3, world frame, m and m/s) for time @p t.
+  virtual void fingertips(double t, PointMatrix& P, PointMatrix& V) const = 0;
+};
+
+/// Totals of the contact forces at one state.
+struct ContactSummary {
+  int contacts = 0;              ///< fingertips overlapping the object
+  double normalForce = 0.0;      ///< sum of normal-force magnitudes, N
+  double maxPenetration = 0.0;   ///< largest overlap, m
+  Vec3 force = Vec3::Zero();     ///< net force on the object, world frame, N
+  Vec3 torque = Vec3::Zero();    ///< net torque about its centre of mass, world frame, N m
+  double potentialEnergy = 0.0;  ///< elastic energy 2/5 k x^{5/2} summed, J
+};
+
+/// The force element (a Force::Custom implementation) for all fingertips.
+///
+/// Not thread safe across states (it keeps a fingertip workspace): one per simulator.
+class FingertipContactForce : public SimTK::Force::Custom::Implementation {
+ public:
+  /// @param object the free body of the object; its body frame is at the centre of mass.
+  /// @param spec object shape (validated).
+  /// @param fingertipRadius sphere radius, m (> 0).
+  /// @param params contact model (validated).
+  /// @param source fingertip positions and velocities; must outlive this force.
+  /// @throws invalid_argument for invalid spec, radius or params.
+  FingertipContactForce(const SimTK::MobilizedBody& object, const ObjectSpec& spec,
+                        double fingertipRadius, const ContactParams& params,
+                        const FingertipSource& source)
+      : object_(object), spec_(spec), radius_(fingertipRadius), params_(params), source_(source) {
+    spec.validate();
+    params.validate();
+    checkPositive(fingertipRadius, "FingertipContactForce", "fingertipRadius (m)");
+    P_.resize(source.fingertipCount(), 3);
+    V_.resize(source.fingertipCount(), 3);
+    boundRadius_ =
+        std::hypot(0.5 * spec.sizeX, 0.5 * spec.sizeY, 0.5 * spec.thickness) + fingertipRadius;
+  }
+
+  /// Adds the net contact force and torque to the object's entry of @p bodyForces.
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                 SimTK::Vector_<SimTK::Vec3>& /*particleForces*/,
+                 SimTK::Vector& /*mobilityForces*/) const override {
+    const ContactSummary s = summarize(state);
+    SimTK::SpatialVec& f = bodyForces[object_.getMobilizedBodyIndex()];
+    f[0] += SimTK::Vec3(s.torque.x(), s.torque.y(), s.torque.z());
+    f[1] += SimTK::Vec3(s.force.x(), s.force.y(), s.force.z());
+  }
+
+  /// Elastic energy stored in the contacts, J.
+  SimTK::Real calcPotentialEnergy(const SimTK::State& state) const override {
+    return summarize(state).potentialEnergy;
+  }
+
+  /// Evaluates every fingertip's contact at @p state (realized to Velocity stage).
+  ContactSummary summarize(const SimTK::State& state) const {
+    source_.fingertips(state.getTime(), P_, V_);
+    const SimTK::Transform& X = object_.getBodyTransform(state);
+    const SimTK::SpatialVec& vel = object_.getBodyVelocity(state);
+    Mat3 R;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        R(i, j) = X.R()[i][j];
+    const Vec3 p(X.p()[0], X.p()[1], X.p()[2]);
+    const Vec3 w(vel[0][0], vel[0][1], vel[0][2]);
+    const Vec3 v(vel[1][0], vel[1][1], vel[1][2]);
+    ContactSummary out;
+    if (!P_.allFinite() || !V_.allFinite()) {
+      // A broken fingertip source must not vanish into a clamp: poison the force so that the
+      // state turns non-finite and the rollout reports divergence.
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      out.force.setConstant(nan);
+      out.torque.setConstant(nan);
+      out.normalForce = out.maxPenetration = out.potentialEnergy = nan;
+      return out;
+    }
+    const double k = params_.stiffness, c = params_.dissipation, mu = params_.friction;
+    const double vtr = params_.transitionVelocity;
+    const Eigen::Index n = P_.rows();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Vec3 tip = P_.row(i).transpose();
+      const Vec3 rel = tip - p;
+      if (rel.squaredNorm() >= boundRadius_ * boundRadius_) continue;  // broad phase
+      const SphereContact sc = sphereObjectContact(spec_, R.transpose() * rel, radius_);
+      if (!sc.touching) continue;
+      const Vec3 nrm = R * sc.normal;                  // from object towards fingertip
+      const Vec3 arm = R * sc.point;                   // contact point relative to the COM
+      const Vec3 vObj = v + w.cross(arm);              // object material point velocity
+      const Vec3 vRel = vObj - V_.row(i).transpose();  // object relative to fingertip
+      const double xdot = vRel.dot(nrm);               // > 0: penetration growing
+      const double x = sc.depth;
+      const double fe = k * x * std::sqrt(x);
+      const double fn = std::max(0.0, fe * (1.0 + 1.5 * c * xdot));  // finite inputs here
+      Vec3 f = -fn * nrm;  // fingertip pushes the object away
+      const Vec3 vt = vRel - xdot * nrm;
+      const double slip = vt.norm();
+      if (fn > 0.0 && mu > 0.0 && slip > 0.0) {
+        const double s = slip / vtr;
+        // mu fn g(s) vt/|vt| with g(s) = s(2 - s): written without dividing by |vt| below vtr.
+        f -= s < 1.0 ? (mu * fn * (2.0 - s) / vtr) * vt : (mu * fn / slip) * vt;
+      }
+      out.force += f;
+      out.torque += arm.cross(f);
+      ++out.contacts;
+      out.normalForce += fn;
+      out.maxPenetration = std::max(out.maxPenetration, x);
+      out.potentialEnergy += 0.4 * fe * x;
+    }
+    return out;
+  }
+
+  /// The contact model.
+  const ContactParams& params() const { return params_; }
+  /// Fingertip sphere radius, m.
+  double fingertipRadius() const { return radius_; }
+
+ private:
+  SimTK::MobilizedBody object_;
+  ObjectSpec spec_;
+  double radius_;
+  ContactParams params_;
+  const FingertipSource& source_;
+  double boundRadius_ = 0.0;
+  mutable PointMatrix P_, V_;
+};
+
+}  // namespace deltaarray::simbody

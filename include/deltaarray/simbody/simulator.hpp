@@ -1,0 +1,427 @@
+#pragma once
+/// @file
+/// ArraySimulator: the delta array and one carried object in Simbody.
+///
+/// The fingertips are kinematic spheres that follow the controller's setpoints exactly (as
+/// the paper's prescribed x/y/z joints do); the object is a Simbody free body; their contact
+/// is one FingertipContactForce. A rollout steps the system tick by tick, records the object's
+/// state at every tick, and stops with a status when the object leaves the array, tips over
+/// or the state diverges.
+
+#include "deltaarray/simbody/detail/simbody_include.hpp"
+
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <string>
+#include <type_traits>
+#include <utility>
+
+#include "deltaarray/core/error.hpp"
+#include "deltaarray/core/types.hpp"
+#include "deltaarray/sim/engine.hpp"
+#include "deltaarray/sim/metrics.hpp"
+#include "deltaarray/sim/object.hpp"
+#include "deltaarray/sim/rollout.hpp"
+#include "deltaarray/simbody/contact_force.hpp"
+
+namespace deltaarray::simbody {
+
+namespace detail {
+/// True when every entry of @p v is finite.
+inline bool allFinite(const SimTK::Vector& v) {
+  for (int i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i])) return false;
+  return true;
+}
+}  // namespace detail
+
+/// Simbody integrators that a scene can use.
+enum class IntegratorKind {
+  rungeKuttaMerson,    ///< 4th order, error controlled
+  rungeKutta3,         ///< 3rd order, error controlled
+  rungeKuttaFeldberg,  ///< 4/5th order, error controlled
+  semiExplicitEuler2,  ///< 1st/2nd order semi-explicit Euler, error controlled (default;
+                       ///< chosen by measurement, docs/physics.md)
+  verlet,              ///< 2nd order velocity Verlet, error controlled
+};
+
+/// Lower-case name of @p k.
+inline const char* toString(IntegratorKind k) {
+  switch (k) {
+    case IntegratorKind::rungeKuttaMerson:
+      return "rk_merson";
+    case IntegratorKind::rungeKutta3:
+      return "rk3";
+    case IntegratorKind::rungeKuttaFeldberg:
+      return "rk_feldberg";
+    case IntegratorKind::semiExplicitEuler2:
+      return "semi_explicit_euler2";
+    case IntegratorKind::verlet:
+      return "verlet";
+  }
+  return "unknown";
+}
+
+/// Everything about the scene that is not the controller or the object. Defaults are chosen
+/// by measurement (docs/physics.md).
+struct SceneOptions {
+  double fingertipRadius = 0.006;  ///< fingertip sphere radius, m
+  ContactParams contact;           ///< fingertip-object contact model
+  double gravity = 9.81;           ///< m/s^2, along -z
+  /// Length of one control tick, s: the interval at which the trajectory is recorded and
+  /// statuses are checked. 0.05 s is CoppeliaSim's default time step, so 400 ticks = 20 s.
+  double tickLength = 0.05;
+  /// The integrator. Semi-explicit Euler 2 at accuracy 0.1 is the fastest setting that is
+  /// converged (docs/physics.md): over four 20 s attractor tasks the worst x-y displacement
+  /// is within 1.8 % of the 10x tighter run, and a resting object drifts < 0.1 mm in 4 s.
+  /// Error-controlled RK methods need accuracy <= 3e-3 for the same resting drift (Simbody
+  /// weighs velocity errors in absolute m/s), which costs 3x more.
+  IntegratorKind integrator = IntegratorKind::semiExplicitEuler2;
+  double accuracy = 0.1;     ///< integrator accuracy, in (0, 1]
+  double maxStepSize = 0.0;  ///< integrator step cap, s; 0: the tick length
+  /// Per-delta z offsets of the bases (the paper's manufacturing defects, Sec. VI), m:
+  /// added to the fingertip positions in the scene, unknown to the controller. Empty: none;
+  /// otherwise one entry per delta.
+  Eigen::VectorXd baseZOffsets;
+  /// The object counts as tipped when its z axis leans more than this from world z, rad.
+  double tipAngle = kPi / 3.0;
+  /// A penetration deeper than this fraction of the fingertip radius means divergence.
+  double maxPenetrationFraction = 0.75;
+
+  /// @throws invalid_argument for any invalid value (see each field).
+  void validate(int deltas) const {
+    constexpr const char* kWhere = "SceneOptions";
+    checkPositive(fingertipRadius, kWhere, "fingertipRadius (m)");
+    contact.validate();
+    checkNonNegative(gravity, kWhere, "gravity (m/s^2)");
+    checkPositive(tickLength, kWhere, "tickLength (s)");
+    DELTAARRAY_CHECK(std::isfinite(accuracy) && accuracy > 0.0 && accuracy <= 1.0,
+                     kWhere << ": accuracy must be in (0, 1], got " << accuracy);
+    checkNonNegative(maxStepSize, kWhere, "maxStepSize (s)");
+    DELTAARRAY_CHECK(baseZOffsets.size() == 0 || baseZOffsets.size() == deltas,
+                     kWhere << ": baseZOffsets must be empty or have one entry per delta ("
+                            << deltas << "), got " << baseZOffsets.size()
+                            << " (hint: the grid of the controller does not match)");
+    if (baseZOffsets.size() > 0) checkAllFinite(baseZOffsets, kWhere, "baseZOffsets (m)");
+    DELTAARRAY_CHECK(std::isfinite(tipAngle) && tipAngle > 0.0 && tipAngle <= kPi,
+                     kWhere << ": tipAngle must be in (0, pi], got " << tipAngle);
+    DELTAARRAY_CHECK(std::isfinite(maxPenetrationFraction) && maxPenetrationFraction > 0.0,
+                     kWhere << ": maxPenetrationFraction must be finite and > 0, got "
+                            << maxPenetrationFraction);
+  }
+};
+
+/// The array with one object in Simbody; an ArrayEngine.
+///
+/// @tparam Controller provides `grid()` (a GridTopology with kSize, bounds(),
+///   cellContaining(), spacing()) and `setpoints(t, P, V)` filling kSize x 3 world
+///   fingertip-centre positions (m) and velocities (m/s) — deltaarray::ArrayController does.
+///   The controller must outlive the simulator; changes to it (its field, base offsets)
+///   apply to the next force evaluation.
+///
+/// Not thread safe: use one simulator (and controller) per thread.
+template <typename Controller>
+class ArraySimulator final : public ArrayEngine, private FingertipSource {
+ public:
+  /// The controller's grid type.
+  using Grid = std::decay_t<decltype(std::declval<const Controller&>().grid())>;
+  /// Number of deltas.
+  static constexpr int kSize = Grid::kSize;
+
+  /// Builds the scene.
+  /// @param controller fingertip setpoints; must outlive the simulator.
+  /// @param object the carried object (validated).
+  /// @param options fingertips, contact model, integrator, defects (validated).
+  /// @throws invalid_argument for invalid object or options.
+  ArraySimulator(Controller& controller, const ObjectSpec& object, SceneOptions options = {})
+      : controller_(&controller),
+        spec_(object),
+        options_(std::move(options)),
+        matter_(system_),
+        forces_(system_) {
+    spec_.validate();
+    options_.validate(kSize);
+    P_.resize(kSize, 3);
+    V_.resize(kSize, 3);
+    cacheP_.resize(kSize, 3);
+    cacheV_.resize(kSize, 3);
+    SimTK::Force::UniformGravity(forces_, matter_, SimTK::Vec3(0, 0, -options_.gravity));
+    const Vec3 I = spec_.principalInertia();
+    const SimTK::Body::Rigid body(SimTK::MassProperties(
+        spec_.mass, SimTK::Vec3(0), SimTK::Inertia(SimTK::Vec3(I.x(), I.y(), I.z()))));
+    object_ =
+        SimTK::MobilizedBody::Free(matter_.Ground(), SimTK::Transform(), body, SimTK::Transform());
+    contact_ = new FingertipContactForce(object_, spec_, options_.fingertipRadius, options_.contact,
+                                         *this);
+    SimTK::Force::Custom(forces_, contact_);  // the force subsystem owns contact_
+    defaultState_ = system_.realizeTopology();
+  }
+
+  ArraySimulator(const ArraySimulator&) = delete;
+  ArraySimulator& operator=(const ArraySimulator&) = delete;
+
+  /// Runs one rollout (see ArrayEngine::rollout()).
+  /// @throws invalid_argument for a bad request, an object whose centre is off the array,
+  ///   without a fingertip under it, or intersecting a fingertip at t = 0.
+  RolloutResult rollout(const RolloutRequest& request) override;
+
+  /// The initial state of a rollout from @p start (validated as in rollout()).
+  SimTK::State initialState(const ObjectStart& start) const;
+
+  /// Forgets the cached fingertip setpoints. Call after changing the controller (its field,
+  /// trajectory or base offsets) while driving the system yourself; rollout(),
+  /// initialState() and restingBottomZ() do it.
+  void invalidateFingertipCache() const { cacheValid_ = false; }
+
+  /// World z at which the bottom of the object, centred at @p xy with heading @p yaw, rests
+  /// on the highest fingertip at time @p t, m; -infinity when no fingertip is below it.
+  double restingBottomZ(const Vec2& xy, double yaw, double t = 0.0) const;
+
+  /// Contact totals at @p state (realizes it to Velocity stage).
+  ContactSummary contactSummary(const SimTK::State& state) const {
+    system_.realize(state, SimTK::Stage::Velocity);
+    return contact_->summarize(state);
+  }
+
+  /// Length of one control tick, s.
+  double tickLength() const override { return options_.tickLength; }
+  /// "simbody".
+  std::string name() const override { return "simbody"; }
+
+  /// The scene's options (validated).
+  const SceneOptions& options() const { return options_; }
+  /// The carried object.
+  const ObjectSpec& object() const { return spec_; }
+  /// The controller driving the fingertips.
+  const Controller& controller() const { return *controller_; }
+  /// The Simbody system (for driving it yourself, e.g. with your own integrator).
+  const SimTK::MultibodySystem& system() const { return system_; }
+  /// The object's free mobilized body.
+  const SimTK::MobilizedBody::Free& objectBody() const { return object_; }
+
+ private:
+  int fingertipCount() const override { return kSize; }
+  void fingertips(double t, PointMatrix& P, PointMatrix& V) const override {
+    // Runge-Kutta stages and the per-tick bookkeeping ask for the same time repeatedly.
+    if (cacheValid_ && t == cacheTime_) {
+      P = cacheP_;
+      V = cacheV_;
+      return;
+    }
+    controller_->setpoints(t, P, V);
+    if (options_.baseZOffsets.size() > 0) P.col(2) += options_.baseZOffsets;
+    cacheP_ = P;
+    cacheV_ = V;
+    cacheTime_ = t;
+    cacheValid_ = true;
+  }
+  std::unique_ptr<SimTK::Integrator> makeIntegrator() const;
+  ObjectSample sample(const SimTK::State& state, ContactSummary* summary = nullptr) const;
+
+  Controller* controller_;
+  ObjectSpec spec_;
+  SceneOptions options_;
+  SimTK::MultibodySystem system_;
+  SimTK::SimbodyMatterSubsystem matter_;
+  SimTK::GeneralForceSubsystem forces_;
+  SimTK::MobilizedBody::Free object_;
+  FingertipContactForce* contact_ = nullptr;  // owned by forces_
+  SimTK::State defaultState_;
+  mutable PointMatrix P_, V_;
+  // Setpoints of the last time asked for; invalidated at the start of every rollout since
+  // the controller may have changed in between.
+  mutable PointMatrix cacheP_, cacheV_;
+  mutable double cacheTime_ = 0.0;
+  mutable bool cacheValid_ = false;
+};
+
+// ---- definitions ------------------------------------------------------------------------
+
+template <typename Controller>
+double ArraySimulator<Controller>::restingBottomZ(const Vec2& xy, double yaw, double t) const {
+  cacheValid_ = false;  // the controller may have changed since the last evaluation
+  fingertips(t, P_, V_);
+  const double r = options_.fingertipRadius;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  double top = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < kSize; ++i) {
+    const Vec2 d = P_.row(i).head<2>().transpose() - xy;
+    const Vec2 local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+    double horiz = 0.0;  // horizontal distance from the sphere centre to the footprint
+    if (spec_.shape == ObjectShape::cuboid) {
+      horiz = Vec2(std::max(0.0, std::abs(local.x()) - 0.5 * spec_.sizeX),
+                   std::max(0.0, std::abs(local.y()) - 0.5 * spec_.sizeY))
+                  .norm();
+    } else {
+      horiz = std::max(0.0, local.norm() - spec_.radius());
+    }
+    if (horiz >= r) continue;
+    top = std::max(top, P_(i, 2) + std::sqrt(r * r - horiz * horiz));
+  }
+  return top;
+}
+
+template <typename Controller>
+SimTK::State ArraySimulator<Controller>::initialState(const ObjectStart& start) const {
+  constexpr const char* kWhere = "ArraySimulator::rollout";
+  checkAllFinite(start.position, kWhere, "start.position (m)");
+  checkFinite(start.yaw, kWhere, "start.yaw (rad)");
+  const Grid& grid = controller_->grid();
+  DELTAARRAY_CHECK(grid.cellContaining(start.position).has_value(),
+                   kWhere << ": the object's centre (" << start.position.x() << ", "
+                          << start.position.y() << ") m is off the array (hint: the array "
+                          << "spans " << grid.bounds().min().transpose() << " to "
+                          << grid.bounds().max().transpose() << " m)");
+  const double rest = restingBottomZ(start.position, start.yaw, 0.0);
+  DELTAARRAY_CHECK(std::isfinite(rest), kWhere << ": no fingertip lies under the object at ("
+                                               << start.position.x() << ", " << start.position.y()
+                                               << ") m");
+  double bottom = rest;
+  if (start.bottomZ) {
+    checkFinite(*start.bottomZ, kWhere, "start.bottomZ (m)");
+    DELTAARRAY_CHECK(*start.bottomZ >= rest - 1e-12,
+                     kWhere << ": the object would start intersecting a fingertip: bottom z "
+                            << *start.bottomZ << " m is below the highest fingertip top " << rest
+                            << " m (hint: leave bottomZ unset to rest on them)");
+    bottom = *start.bottomZ;
+  }
+  SimTK::State state = defaultState_;
+  state.setTime(0.0);
+  // Free mobilizer q = (quaternion w, x, y, z; position): a level pose at heading yaw.
+  object_.setQ(state,
+               SimTK::Vec7(std::cos(0.5 * start.yaw), 0.0, 0.0, std::sin(0.5 * start.yaw),
+                           start.position.x(), start.position.y(), bottom + 0.5 * spec_.thickness));
+  checkAllFinite(start.velocity, kWhere, "start.velocity (m/s)");
+  state.updU() = 0.0;
+  object_.setUToFitLinearVelocity(
+      state, SimTK::Vec3(start.velocity.x(), start.velocity.y(), start.velocity.z()));
+  // Any fingertip not under the footprint could still cut into the object's side.
+  const ContactSummary cs = contactSummary(state);
+  DELTAARRAY_CHECK(cs.maxPenetration <= 1e-9,
+                   kWhere << ": the object would start intersecting a fingertip by "
+                          << cs.maxPenetration << " m (hint: move it or raise bottomZ)");
+  return state;
+}
+
+template <typename Controller>
+std::unique_ptr<SimTK::Integrator> ArraySimulator<Controller>::makeIntegrator() const {
+  std::unique_ptr<SimTK::Integrator> integ;
+  switch (options_.integrator) {
+    case IntegratorKind::rungeKuttaMerson:
+      integ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system_);
+      break;
+    case IntegratorKind::rungeKutta3:
+      integ = std::make_unique<SimTK::RungeKutta3Integrator>(system_);
+      break;
+    case IntegratorKind::rungeKuttaFeldberg:
+      integ = std::make_unique<SimTK::RungeKuttaFeldbergIntegrator>(system_);
+      break;
+    case IntegratorKind::semiExplicitEuler2:
+      integ = std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system_);
+      break;
+    case IntegratorKind::verlet:
+      integ = std::make_unique<SimTK::VerletIntegrator>(system_);
+      break;
+  }
+  integ->setAccuracy(options_.accuracy);
+  integ->setMaximumStepSize(options_.maxStepSize > 0.0 ? options_.maxStepSize
+                                                       : options_.tickLength);
+  return integ;
+}
+
+template <typename Controller>
+ObjectSample ArraySimulator<Controller>::sample(const SimTK::State& state,
+                                                ContactSummary* summary) const {
+  system_.realize(state, SimTK::Stage::Acceleration);
+  ObjectSample s;
+  s.t = state.getTime();
+  const SimTK::Transform& X = object_.getBodyTransform(state);
+  const SimTK::Quaternion q = X.R().convertRotationToQuaternion();
+  s.position = Vec3(X.p()[0], X.p()[1], X.p()[2]);
+  s.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+  const SimTK::Vec3& v = object_.getBodyOriginVelocity(state);
+  const SimTK::Vec3& w = object_.getBodyAngularVelocity(state);
+  const SimTK::Vec3& a = object_.getBodyOriginAcceleration(state);
+  s.linearVelocity = Vec3(v[0], v[1], v[2]);
+  s.angularVelocity = Vec3(w[0], w[1], w[2]);
+  s.linearAcceleration = Vec3(a[0], a[1], a[2]);
+  const ContactSummary cs = contact_->summarize(state);
+  s.contacts = cs.contacts;
+  s.normalForce = cs.normalForce;
+  if (summary) *summary = cs;
+  return s;
+}
+
+template <typename Controller>
+RolloutResult ArraySimulator<Controller>::rollout(const RolloutRequest& request) {
+  request.validate();
+  checkPositive(request.metrics.spacing, "ArraySimulator::rollout", "metrics.spacing (m)");
+  checkNonNegative(request.metrics.skipTime, "ArraySimulator::rollout", "metrics.skipTime (s)");
+  RolloutResult result;
+  invalidateFingertipCache();
+  SimTK::State state = initialState(request.start);
+  std::unique_ptr<SimTK::Integrator> integ = makeIntegrator();
+  SimTK::TimeStepper stepper(system_, *integ);
+  stepper.initialize(state);
+  result.trajectory.reserve(static_cast<std::size_t>(request.ticks) + 1);
+  result.trajectory.push_back(sample(integ->getState()));
+
+  const Grid& grid = controller_->grid();
+  const Box2 bounds = grid.bounds();
+  const double cosTip = std::cos(options_.tipAngle);
+  const double maxPen = options_.maxPenetrationFraction * options_.fingertipRadius;
+  auto stop = [&](RolloutStatus status, int tick, std::string why) {
+    result.status = status;
+    result.failedTick = tick;
+    result.message = std::move(why);
+  };
+  for (int tick = 1; tick <= request.ticks; ++tick) {
+    try {
+      stepper.stepTo(tick * options_.tickLength);
+    } catch (const std::exception& e) {
+      stop(RolloutStatus::diverged, tick, std::string("integrator failed: ") + e.what());
+      break;
+    }
+    const SimTK::State& s = integ->getState();
+    if (!detail::allFinite(s.getQ()) || !detail::allFinite(s.getU())) {
+      stop(RolloutStatus::diverged, tick, "non-finite state");
+      break;
+    }
+    ContactSummary cs;
+    const ObjectSample smp = sample(s, &cs);
+    if (!smp.allFinite()) {
+      stop(RolloutStatus::diverged, tick, "non-finite acceleration or contact force");
+      break;
+    }
+    if (cs.maxPenetration > maxPen) {
+      stop(RolloutStatus::diverged, tick,
+           "penetration " + std::to_string(cs.maxPenetration) + " m exceeds the bound " +
+               std::to_string(maxPen) + " m");
+      break;
+    }
+    result.trajectory.push_back(smp);
+    result.ticksCompleted = tick;
+    const Mat3 R = smp.orientation.toRotationMatrix();
+    if (!bounds.contains(smp.position.head<2>())) {
+      stop(RolloutStatus::leftArray, tick, "the object's centre left the array");
+      break;
+    }
+    if (R(2, 2) < cosTip) {
+      stop(RolloutStatus::tipped, tick, "the object tipped over");
+      break;
+    }
+    // Fell: the centre dropped below every fingertip (between or off them).
+    fingertips(smp.t, P_, V_);
+    if (smp.position.z() < P_.col(2).minCoeff() - options_.fingertipRadius) {
+      stop(RolloutStatus::tipped, tick, "the object fell below the fingertips");
+      break;
+    }
+  }
+  result.steps = integ->getNumStepsTaken();
+  if (result.ok()) result.metrics = computeMetrics(result.trajectory, request.metrics);
+  return result;
+}
+
+}  // namespace deltaarray::simbody

@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// Summaries of per-task errors, with failed tasks counted apart.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace deltaarray {
+
+/// Mean, sample standard deviation and range of the finite values; failures counted apart.
+struct ErrorSummary {
+  int count = 0;   ///< values summarised
+  int failed = 0;  ///< tasks whose rollout failed (not averaged in)
+  double mean = std::numeric_limits<double>::quiet_NaN();
+  double stddev = std::numeric_limits<double>::quiet_NaN();
+  double min = std::numeric_limits<double>::quiet_NaN();
+  double max = std::numeric_limits<double>::quiet_NaN();
+  double median = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// Summarises @p values; @p failed is the number of tasks that produced no value.
+/// With fewer than two values the standard deviation stays NaN (unknown, not zero).
+inline ErrorSummary summarize(std::vector<double> values, int failed = 0) {
+  ErrorSummary s;
+  s.failed = failed;
+  values.erase(
+      std::remove_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); }),
+      values.end());
+  s.count = static_cast<int>(values.size());
+  if (values.empty()) return s;
+  double sum = 0;
+  for (double v : values)
+    sum += v;
+  s.mean = sum / s.count;
+  if (s.count > 1) {
+    double ss = 0;
+    for (double v : values)
+      ss += (v - s.mean) * (v - s.mean);
+    s.stddev = std::sqrt(ss / (s.count - 1));
+  }
+  std::sort(values.begin(), values.end());
+  s.min = values.front();
+  s.max = values.back();
+  s.median = s.count % 2 ? values[static_cast<std::size_t>(s.count / 2)]
+                         : 0.5 * (values[static_cast<std::size_t>(s.count / 2 - 1)] +
+                                  values[static_cast<std::size_t>(s.count / 2)]);
+  return s;
+}
+
+}  // namespace deltaarray

@@ -1,0 +1,106 @@
+#pragma once
+/// @file
+/// Walls for hybrid control (paper Sec. VI-B): contiguous lines of raised deltas between the
+/// object's start and the attractor centre, drawn by rejection sampling.
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <vector>
+
+#include "deltaarray/core/error.hpp"
+#include "deltaarray/core/random.hpp"
+#include "deltaarray/core/types.hpp"
+#include "deltaarray/field/walls.hpp"
+#include "deltaarray/grid/grid_traits.hpp"
+
+namespace deltaarray {
+
+/// A wall: the ideal straight segment and the raised cells along it.
+struct Wall {
+  Vec2 a = Vec2::Zero(), b = Vec2::Zero();  ///< end points of the ideal segment, m
+  std::vector<int> cells;                   ///< contiguous raised deltas, from a to b
+  /// Unit normal of the segment pointing from the start's side to the attractor's side.
+  Vec2 normal = Vec2::UnitX();
+};
+
+/// How walls are drawn.
+struct WallSamplingOptions {
+  double minHalfLength = 1.5;  ///< half-length of the segment, in spacings
+  double maxHalfLength = 3.0;  ///< half-length of the segment, in spacings
+  double maxTilt = 0.5;        ///< largest tilt from perpendicular to start -> centre, rad
+  double minFraction = 0.35;   ///< where the wall crosses start -> centre: fraction range
+  double maxFraction = 0.8;
+  /// Reject walls with a cell centre closer than this to the start, m (the paper: "too close
+  /// to the start position"; use the object's half-diagonal plus a fingertip radius).
+  double startClearance = 0.06;
+  int maxTries = 200;
+};
+
+/// Draws a wall separating @p start from the attractor centre @p center by rejection sampling
+/// (paper Sec. VI-B). Returns nothing when no acceptable wall was found in maxTries draws.
+/// @throws invalid_argument for non-finite points or inconsistent options.
+template <typename Grid>
+std::optional<Wall> sampleWall(const Grid& grid, const Vec2& start, const Vec2& center, Rng& rng,
+                               const WallSamplingOptions& o = {}) {
+  DELTAARRAY_CHECK(start.allFinite() && center.allFinite(),
+                   "sampleWall: start and center must be finite");
+  DELTAARRAY_CHECK(o.minHalfLength > 0 && o.minHalfLength <= o.maxHalfLength &&
+                       o.minFraction >= 0 && o.minFraction <= o.maxFraction && o.maxFraction <= 1 &&
+                       o.maxTilt >= 0 && o.maxTries >= 1 && std::isfinite(o.startClearance) &&
+                       o.startClearance >= 0,
+                   "sampleWall: inconsistent WallSamplingOptions");
+  const Vec2 d = center - start;
+  if (d.norm() < 1e-12) return std::nullopt;
+  const Vec2 n = d.normalized();
+  for (int attempt = 0; attempt < o.maxTries; ++attempt) {
+    const Vec2 p = start + rng.uniform(o.minFraction, o.maxFraction) * d;
+    const double tilt = rng.uniform(-o.maxTilt, o.maxTilt);
+    const Vec2 normal(std::cos(tilt) * n.x() - std::sin(tilt) * n.y(),
+                      std::sin(tilt) * n.x() + std::cos(tilt) * n.y());
+    const Vec2 along(-normal.y(), normal.x());
+    const double half = rng.uniform(o.minHalfLength, o.maxHalfLength) * grid.spacing();
+    Wall w;
+    w.a = p - half * along;
+    w.b = p + half * along;
+    w.normal = normal;
+    w.cells = grid.lineOfCells(w.a, w.b);
+    if (w.cells.size() < 2) continue;
+    bool ok = true;
+    for (int c : w.cells) {
+      if ((grid.center(c) - start).norm() < o.startClearance) ok = false;
+      if ((grid.center(c) - center).norm() < 0.5 * grid.spacing()) ok = false;
+    }
+    for (std::size_t k = 1; ok && k < w.cells.size(); ++k)
+      ok = grid.areNeighbours(w.cells[k - 1], w.cells[k]);  // contiguous
+    if (ok) return w;
+  }
+  return std::nullopt;
+}
+
+/// The raised-delta mask of @p wall. With @p continuous, each wall fingertip is moved within
+/// its cell (up to @p reach, m) onto the ideal segment, shifted by @p shift (m) along the
+/// wall's normal: the paper's variant that places walls continuously, e.g. using the object's
+/// size. Without it, wall fingertips stand at their cell centres.
+template <typename Grid>
+WallMask wallMask(const Grid& grid, const Wall& wall, bool continuous = false, double shift = 0.0,
+                  double reach = 0.0) {
+  checkFinite(shift, "wallMask", "shift (m)");
+  checkNonNegative(reach, "wallMask", "reach (m)");
+  WallMask mask(Grid::kSize);
+  const Vec2 along = (wall.b - wall.a).normalized();
+  for (int c : wall.cells) {
+    Vec2 offset = Vec2::Zero();
+    if (continuous) {
+      const Vec2 rel = grid.center(c) - wall.a;
+      const Vec2 onLine = wall.a + along * rel.dot(along) + shift * wall.normal;
+      offset = onLine - grid.center(c);
+      const double len = offset.norm();
+      if (len > reach && len > 0) offset *= reach / len;
+    }
+    mask.raise(c, offset);
+  }
+  return mask;
+}
+
+}  // namespace deltaarray

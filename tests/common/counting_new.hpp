@@ -1,0 +1,37 @@
+#pragma once
+// Counting replacements of the global allocation functions (C++17 [new.delete]) for the
+// no-allocation tests. Include in exactly ONE translation unit of a test program: the
+// replacements are program-wide. gNews counts every operator new call.
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+namespace deltaarray::test {
+inline std::atomic<long> gNews{0};
+}  // namespace deltaarray::test
+
+// They pair malloc with free, which GCC's heuristic cannot see through.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+void* operator new(std::size_t n) {
+  deltaarray::test::gNews.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  return ::operator new(n);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}

@@ -1,0 +1,67 @@
+// Figure and table writers: well-formed output, bad input rejected.
+#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/io/io.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "test_support.hpp"
+
+namespace da = deltaarray;
+
+TEST(Json, WritesNestedValuesAndNonFiniteAsNull) {
+  da::io::Json j;
+  j["name"] = "attractor \"ideal\"";
+  j["mean"] = 0.125;
+  j["missing"] = da::test::kNaN;
+  j["ok"] = true;
+  j["errors"] = std::vector<double>{1.0, 2.5};
+  da::io::Json rows = da::io::Json::array();
+  da::io::Json row;
+  row["k"] = 3;
+  rows.push(row);
+  j["rows"] = rows;
+  const std::string s = j.dump();
+  EXPECT_NE(s.find("\"name\": \"attractor \\\"ideal\\\"\""), std::string::npos) << s;
+  EXPECT_NE(s.find("\"mean\": 0.125"), std::string::npos);
+  EXPECT_NE(s.find("\"missing\": null"), std::string::npos);
+  EXPECT_NE(s.find("\"errors\": [1, 2.5]"), std::string::npos);
+  EXPECT_NE(s.find("\"k\": 3"), std::string::npos);
+  da::test::expectInvalid([&] { j["mean"].push(1.0); }, "Json::push: not an array");
+}
+
+TEST(Csv, RowsMustMatchTheHeader) {
+  da::io::CsvWriter csv({"a", "b"});
+  csv.row({1.0, 0.1});
+  EXPECT_EQ(csv.str(), "a,b\n1,0.10000000000000001\n");
+  da::test::expectInvalid([&] { csv.row({1.0}); }, "CsvWriter::row: expected 2 values, got 1");
+}
+
+TEST(Svg, ArrayFigureHasOnePolygonPerCell) {
+  const da::HexGrid<3, 4> grid;
+  da::io::SvgCanvas svg = da::io::arrayCanvas(grid, 300.0);
+  da::io::drawCells(svg, grid, [](int) { return "#ccc"; });
+  svg.arrow(grid.center(0), grid.center(5), "#000");
+  const std::string s = svg.str();
+  std::size_t polygons = 0;
+  for (std::size_t p = s.find("<polygon"); p != std::string::npos; p = s.find("<polygon", p + 1))
+    ++polygons;
+  EXPECT_EQ(polygons, 12u + 1u);  // cells + the arrow head
+  EXPECT_EQ(s.rfind("</svg>"), s.size() - 7);
+  // y is flipped: a higher world point is drawn higher (smaller pixel y).
+  EXPECT_LT(svg.px(grid.center(grid.index(2, 0))).y(), svg.px(grid.center(0)).y());
+  da::test::expectInvalid([] { da::io::SvgCanvas(da::Box2(da::Vec2(0, 0), da::Vec2(0, 1))); },
+                          "SvgCanvas");
+}
+
+TEST(LinePlot, SeriesLengthsMustMatch) {
+  da::io::LinePlot plot("t", "x", "y");
+  plot.add("a", {0, 1, 2}, {1, 4, 9}, true);
+  plot.shadeX(0.5, 1.5);
+  const std::string s = plot.str();
+  EXPECT_NE(s.find("<polyline"), std::string::npos);
+  EXPECT_NE(s.find(">a</text>"), std::string::npos);
+  da::test::expectInvalid([&] { plot.add("b", {0, 1}, {1}); }, "LinePlot::add");
+}

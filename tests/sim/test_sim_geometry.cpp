@@ -1,0 +1,73 @@
+// Tests of the sphere-object narrow phase and of ObjectSpec.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "deltaarray/sim/sim.hpp"
+
+namespace {
+
+using deltaarray::ObjectSpec;
+using deltaarray::sphereObjectContact;
+using deltaarray::Vec3;
+
+TEST(SimGeometry, SphereUnderABoxFaceTouchesAlongMinusZ) {
+  const ObjectSpec box = ObjectSpec::cuboid(0.1, 0.06, 0.01, 0.1);
+  const auto c = sphereObjectContact(box, Vec3(0.02, -0.01, -0.005 - 0.004), 0.006);
+  ASSERT_TRUE(c.touching);
+  EXPECT_NEAR(c.depth, 0.002, 1e-12);
+  EXPECT_TRUE(c.normal.isApprox(Vec3(0, 0, -1)));
+  EXPECT_TRUE(c.point.isApprox(Vec3(0.02, -0.01, -0.005)));
+  EXPECT_FALSE(sphereObjectContact(box, Vec3(0.0, 0.0, -0.012), 0.006).touching);
+}
+
+TEST(SimGeometry, SphereAtAnEdgePushesDiagonally) {
+  const ObjectSpec box = ObjectSpec::cuboid(0.1, 0.06, 0.01, 0.1);
+  // Centre beyond the x face and below the bottom face: closest point is the edge.
+  const double e = 0.003;
+  const auto c = sphereObjectContact(box, Vec3(0.05 + e, 0.0, -0.005 - e), 0.006);
+  ASSERT_TRUE(c.touching);
+  EXPECT_NEAR(c.depth, 0.006 - std::sqrt(2.0) * e, 1e-12);
+  EXPECT_TRUE(c.normal.isApprox(Vec3(1, 0, -1).normalized()));
+  EXPECT_TRUE(c.point.isApprox(Vec3(0.05, 0.0, -0.005)));
+}
+
+TEST(SimGeometry, CentreInsideTheBoxLeavesThroughTheNearestFace) {
+  const ObjectSpec box = ObjectSpec::cuboid(0.1, 0.06, 0.01, 0.1);
+  const auto c = sphereObjectContact(box, Vec3(0.0, 0.0, -0.004), 0.006);
+  ASSERT_TRUE(c.touching);
+  EXPECT_NEAR(c.depth, 0.006 + 0.001, 1e-12);
+  EXPECT_TRUE(c.normal.isApprox(Vec3(0, 0, -1)));
+}
+
+TEST(SimGeometry, DiskBottomRimAndSide) {
+  const ObjectSpec disk = ObjectSpec::disk(0.05, 0.01, 0.1);
+  auto c = sphereObjectContact(disk, Vec3(0.03, 0.0, -0.010), 0.006);
+  ASSERT_TRUE(c.touching);
+  EXPECT_NEAR(c.depth, 0.001, 1e-12);
+  EXPECT_TRUE(c.normal.isApprox(Vec3(0, 0, -1)));
+  // At 45 degrees just outside the rim, level with the mid-plane: pushed radially.
+  const Vec3 radial = Vec3(1, 1, 0).normalized();
+  c = sphereObjectContact(disk, 0.054 * radial, 0.006);
+  ASSERT_TRUE(c.touching);
+  EXPECT_NEAR(c.depth, 0.002, 1e-12);
+  EXPECT_TRUE(c.normal.isApprox(radial));
+  // Inside the disk's square bounding box but outside the disk: no contact.
+  EXPECT_FALSE(sphereObjectContact(disk, Vec3(0.045, 0.045, 0.0), 0.006).touching);
+}
+
+TEST(SimObject, ValidatesAndDescribes) {
+  EXPECT_THROW(ObjectSpec::cuboid(std::nan(""), 0.1, 0.01, 0.1), deltaarray::invalid_argument);
+  EXPECT_THROW(ObjectSpec::cuboid(0.1, 0.1, 0.01, -1.0), deltaarray::invalid_argument);
+  EXPECT_THROW(ObjectSpec::cuboid(0.1, 0.1, 0.0, 0.1), deltaarray::invalid_argument);
+  EXPECT_THROW(ObjectSpec::disk(0.05, 0.01, std::nan("")), deltaarray::invalid_argument);
+  const ObjectSpec box = ObjectSpec::cuboid(0.2, 0.1, 0.01, 0.3);
+  EXPECT_NEAR(box.footprintArea(), 0.02, 1e-15);
+  const Vec3 I = box.principalInertia();
+  EXPECT_NEAR(I.z(), 0.3 / 12.0 * (0.04 + 0.01), 1e-15);
+  EXPECT_TRUE(box.footprintContains({0, 0}, deltaarray::kPi / 2, {0.0, 0.09}));
+  EXPECT_FALSE(box.footprintContains({0, 0}, 0.0, {0.0, 0.09}));
+  EXPECT_NEAR(ObjectSpec::disk(0.05, 0.01, 0.1).footprintArea(), deltaarray::kPi * 0.0025, 1e-15);
+}
+
+}  // namespace

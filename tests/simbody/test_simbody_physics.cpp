@@ -1,0 +1,285 @@
+// Physical validation of the Simbody array simulator (issue: physics, item 3). Every test
+// compares against a physical expectation that a wrong sign, a wrong frame or a missing
+// term would violate.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <utility>
+
+#include "test_support.hpp"
+
+namespace {
+
+using namespace deltaarray;
+using deltaarray::test::arrayCentre;
+using deltaarray::test::FakeController;
+using deltaarray::test::nineCellSquare;
+
+template <typename Grid, typename Partition>
+using UniformController = ArrayController<Grid, Partition, Ellipse, UniformField>;
+
+double angleOf(const Vec2& v) {
+  return std::atan2(v.y(), v.x());
+}
+double angleDiff(double a, double b) {
+  return std::remainder(a - b, kTwoPi);
+}
+
+// Runs a uniform-field rollout and returns the metrics (asserting status ok).
+template <typename Grid, typename Partition>
+ObjectMetrics uniformRollout(const Grid& grid, double theta, double speed, int ticks,
+                             EllipseParams ellipse = {}) {
+  UniformController<Grid, Partition> ctrl(grid, Partition{}, Ellipse(ellipse),
+                                          UniformField::fromAngle(theta, speed));
+  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, nineCellSquare(grid));
+  RolloutRequest rq;
+  rq.start.position = arrayCentre(grid);
+  rq.ticks = ticks;
+  rq.metrics.direction = Vec2(std::cos(theta), std::sin(theta));
+  rq.metrics.spacing = grid.spacing();
+  const RolloutResult r = sim.rollout(rq);
+  EXPECT_EQ(r.status, RolloutStatus::ok) << r.message;
+  return r.metrics.value_or(ObjectMetrics{});
+}
+
+// Rests on motionless level fingertips: returns {x-y drift, |yaw drift|} over the last 1.5 s
+// of a 2 s rollout, after checking the weight balance.
+std::pair<double, double> restDrift(double transitionVelocity, bool tightIntegration) {
+  const HexGrid<8, 8> grid(0.0375);
+  // Zero field: no stroke; d2 = 0: no lift. Every fingertip holds still at z = 0.
+  UniformController<HexGrid<8, 8>, TwoPhase> ctrl(
+      grid, TwoPhase{}, Ellipse(EllipseParams{0.01, 0.0, 0.5}), UniformField(Vec2::Zero()));
+  const ObjectSpec obj = nineCellSquare(grid, 0.1);
+  simbody::SceneOptions opts;
+  opts.contact.transitionVelocity = transitionVelocity;
+  if (tightIntegration) {  // isolates the friction model's creep from integration error
+    opts.integrator = simbody::IntegratorKind::rungeKuttaMerson;
+    opts.accuracy = 1e-4;
+  }
+  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, obj, opts);
+  RolloutRequest rq;
+  rq.start.position = arrayCentre(grid) + Vec2(0.004, -0.003);
+  rq.start.yaw = 0.3;
+  rq.ticks = 40;  // 2 s
+  const RolloutResult r = sim.rollout(rq);
+  EXPECT_EQ(r.status, RolloutStatus::ok) << r.message;
+  const ObjectSample& settled = r.trajectory[10];  // t = 0.5 s
+  const ObjectSample& last = r.trajectory.back();
+  // The fingertips carry the weight: the sum of normal forces equals m g within 0.5 % with
+  // tight integration; with the default (fast) integrator it chatters by a few percent from
+  // tick to tick, so its mean over the last second is held to 5 %.
+  double meanNormal = 0.0;
+  for (std::size_t k = 20; k < r.trajectory.size(); ++k)
+    meanNormal += r.trajectory[k].normalForce;
+  meanNormal /= static_cast<double>(r.trajectory.size() - 20);
+  const double weight = obj.mass * 9.81;
+  if (tightIntegration) {
+    EXPECT_NEAR(last.normalForce, weight, 0.005 * weight);
+  } else {
+    EXPECT_NEAR(meanNormal, weight, 0.05 * weight);
+  }
+  EXPECT_GE(last.contacts, 3);
+  EXPECT_LT(std::abs(last.position.z() - settled.position.z()), 1e-5);
+  // Resting on the fingertip tops: centre at radius + half thickness, minus a small
+  // Hertz penetration (< 0.1 mm).
+  const double top = sim.options().fingertipRadius + 0.5 * obj.thickness;
+  EXPECT_LT(last.position.z(), top);
+  EXPECT_GT(last.position.z(), top - 1e-4);
+  const double yaw = rollPitchYaw(last.orientation.toRotationMatrix() *
+                                  settled.orientation.toRotationMatrix().transpose())
+                         .z();
+  return {(last.position - settled.position).head<2>().norm(), std::abs(yaw)};
+}
+
+TEST(SimbodyPhysics, ObjectRestsOnMotionlessLevelFingertipsAndWeighsItsWeight) {
+  // Regularized Coulomb friction has no true stiction: fingertips touching the object's
+  // bottom edge push sideways and it creeps at about v_tr * (F_t / F_n) / (2 mu). At the
+  // default settings (v_tr = 0.01 m/s, default integrator) the object stays within 0.1 mm
+  // and 0.01 rad over 1.5 s. With tight integration the creep is ~4e-5 m and shrinks with
+  // v_tr, which shows where it comes from.
+  const auto [drift, yaw] = restDrift(0.01, false);
+  EXPECT_LT(drift, 1e-4);
+  EXPECT_LT(yaw, 0.01);
+  const auto [driftTight, yawTight] = restDrift(0.001, true);
+  EXPECT_LT(driftTight, 2e-5);
+  EXPECT_LT(yawTight, 0.002);
+}
+
+template <typename Grid, typename Partition>
+void expectMovesAlong(const Grid& grid, double theta) {
+  const ObjectMetrics m = uniformRollout<Grid, Partition>(grid, theta, 0.05, 60);
+  // Moves (at least 2 mm/s along theta) and within 0.15 rad of the commanded direction.
+  EXPECT_GT(m.averageSpeedAlong, 0.002) << "phases " << Partition::kPhases << " theta " << theta;
+  EXPECT_LT(m.headingError, 0.15) << "phases " << Partition::kPhases << " theta " << theta;
+}
+
+TEST(SimbodyPhysics, UniformFieldMovesTheObjectInTheCommandedDirectionHex) {
+  const HexGrid<8, 8> grid(0.0375);
+  for (double theta : {0.0, 2.2}) {
+    expectMovesAlong<HexGrid<8, 8>, TwoPhase>(grid, theta);
+    expectMovesAlong<HexGrid<8, 8>, ThreePhase>(grid, theta);
+    expectMovesAlong<HexGrid<8, 8>, FourPhase>(grid, theta);
+  }
+}
+
+TEST(SimbodyPhysics, UniformFieldMovesTheObjectInTheCommandedDirectionSquare) {
+  const SquareGrid<8, 8> grid(0.0375);
+  for (double theta : {0.0, -2.0}) {
+    expectMovesAlong<SquareGrid<8, 8>, TwoPhase>(grid, theta);
+    expectMovesAlong<SquareGrid<8, 8>, FourPhase>(grid, theta);
+  }
+}
+
+TEST(SimbodyPhysics, LargerStrokeOrHigherFrequencyMovesFaster) {
+  const HexGrid<8, 8> grid(0.0375);
+  // A fast field saturates the stroke at d1, so d1 and the period set the fingertip speed.
+  const double speed = 1.0;
+  const double vSmall = uniformRollout<HexGrid<8, 8>, TwoPhase>(grid, 0.0, speed, 30,
+                                                                EllipseParams{0.005, 0.004, 0.5})
+                            .averageSpeedAlong;
+  const double vLarge = uniformRollout<HexGrid<8, 8>, TwoPhase>(grid, 0.0, speed, 30,
+                                                                EllipseParams{0.010, 0.004, 0.5})
+                            .averageSpeedAlong;
+  const double vFast = uniformRollout<HexGrid<8, 8>, TwoPhase>(grid, 0.0, speed, 30,
+                                                               EllipseParams{0.005, 0.004, 0.3})
+                           .averageSpeedAlong;
+  EXPECT_GT(vSmall, 0.002);
+  EXPECT_GT(vLarge, 1.4 * vSmall);  // kinematically 2x; slip makes it somewhat less
+  EXPECT_GT(vFast, 1.3 * vSmall);   // kinematically 5/3 x
+}
+
+TEST(SimbodyPhysics, RotatingTheFieldRotatesThePath) {
+  const HexGrid<8, 8> grid(0.0375);
+  const double a = 0.4, b = a + kPi / 2.0;
+  const ObjectMetrics ma = uniformRollout<HexGrid<8, 8>, TwoPhase>(grid, a, 0.05, 60);
+  const ObjectMetrics mb = uniformRollout<HexGrid<8, 8>, TwoPhase>(grid, b, 0.05, 60);
+  EXPECT_NEAR(angleDiff(angleOf(mb.displacement), angleOf(ma.displacement)), kPi / 2.0, 0.15);
+  EXPECT_NEAR(mb.displacement.norm(), ma.displacement.norm(), 0.25 * ma.displacement.norm());
+}
+
+TEST(SimbodyPhysics, RadialAttractorBringsTheObjectTowardsItsCentre) {
+  const HexGrid<8, 8> grid(0.0375);
+  const Vec2 goal = arrayCentre(grid) + Vec2(0.05, 0.03);
+  ArrayController<HexGrid<8, 8>, TwoPhase, Ellipse, RadialAttractor> ctrl(
+      grid, TwoPhase{}, Ellipse{}, RadialAttractor(goal, 1.0, 1.0));
+  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, nineCellSquare(grid));
+  RolloutRequest rq;
+  rq.start.position = arrayCentre(grid) - Vec2(0.04, 0.03);
+  rq.ticks = 200;
+  rq.metrics.goal = goal;
+  const RolloutResult r = sim.rollout(rq);
+  ASSERT_EQ(r.status, RolloutStatus::ok) << r.message;
+  const double initial = (rq.start.position - goal).norm();
+  EXPECT_LT(*r.metrics->finalError, 0.35 * initial);
+}
+
+TEST(SimbodyPhysics, SameSeedGivesIdenticalTrajectories) {
+  const HexGrid<8, 8> grid(0.0375);
+  auto run = [&](std::uint64_t seed) {
+    ArrayController<HexGrid<8, 8>, TwoPhase, Ellipse, RadialAttractor> ctrl(
+        grid, TwoPhase{}, Ellipse{}, RadialAttractor(arrayCentre(grid), 1.0, 1.0));
+    simbody::SceneOptions opts;
+    opts.baseZOffsets = drawBaseZOffsets(64, 0.004, seed).col(2);
+    simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, nineCellSquare(grid), opts);
+    RolloutRequest rq;
+    rq.start.position = arrayCentre(grid) + Vec2(0.03, -0.02);
+    rq.ticks = 30;
+    return sim.rollout(rq).trajectory;
+  };
+  const ObjectTrajectory a = run(7), b = run(7), c = run(8);
+  EXPECT_TRUE(a == b);
+  EXPECT_FALSE(a == c);
+}
+
+TEST(SimbodyPhysics, RepeatedRolloutsOnOneSimulatorAreIdentical) {
+  const HexGrid<8, 8> grid(0.0375);
+  UniformController<HexGrid<8, 8>, TwoPhase> ctrl(grid, TwoPhase{}, Ellipse{},
+                                                  UniformField(Vec2(0.05, 0.0)));
+  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, nineCellSquare(grid));
+  RolloutRequest rq;
+  rq.start.position = arrayCentre(grid);
+  rq.ticks = 20;
+  const RolloutResult a = sim.rollout(rq), b = sim.rollout(rq);
+  EXPECT_TRUE(a.trajectory == b.trajectory);
+  EXPECT_EQ(a.steps, b.steps);
+}
+
+TEST(SimbodyStatus, LeavingTheArrayStopsWithLeftArrayAndNoMetrics) {
+  const HexGrid<8, 8> grid(0.0375);
+  UniformController<HexGrid<8, 8>, TwoPhase> ctrl(grid, TwoPhase{}, Ellipse{},
+                                                  UniformField(Vec2(0.2, 0.0)));
+  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, nineCellSquare(grid));
+  RolloutRequest rq;
+  rq.start.position = Vec2(grid.bounds().max().x() - 0.06, arrayCentre(grid).y());
+  rq.ticks = 400;
+  const RolloutResult r = sim.rollout(rq);
+  // Either it leaves the bounds, or it tips off the last row first: both end the rollout.
+  ASSERT_TRUE(r.status == RolloutStatus::leftArray || r.status == RolloutStatus::tipped)
+      << toString(r.status);
+  ASSERT_TRUE(r.failedTick.has_value());
+  EXPECT_LT(*r.failedTick, 400);
+  EXPECT_EQ(r.ticksCompleted, *r.failedTick);
+  EXPECT_FALSE(r.metrics.has_value());
+  EXPECT_FALSE(r.message.empty());
+}
+
+TEST(SimbodyStatus, ObjectOverhangingASunkenHalfTipsOver) {
+  const HexGrid<8, 8> grid(0.0375);
+  const double xCut = arrayCentre(grid).x();
+  // Fingertips right of xCut are 50 cm down: the object, centred 2.5 cm right of the cut,
+  // has its centre of mass beyond its support and must tip over the edge.
+  FakeController<HexGrid<8, 8>> ctrl(grid, [&](double, PointMatrix& P, PointMatrix& V) {
+    for (int i = 0; i < 64; ++i) {
+      const Vec2 c = grid.center(i);
+      P.row(i) << c.x(), c.y(), c.x() > xCut ? -0.5 : 0.0;
+    }
+    V.setZero();
+  });
+  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, nineCellSquare(grid));
+  RolloutRequest rq;
+  rq.start.position = Vec2(xCut + 0.025, arrayCentre(grid).y());
+  rq.ticks = 60;
+  const RolloutResult r = sim.rollout(rq);
+  EXPECT_EQ(r.status, RolloutStatus::tipped) << r.message;
+  EXPECT_FALSE(r.metrics.has_value());
+}
+
+TEST(SimbodyStatus, NonFiniteFingertipsEndWithDivergedAndTheTick) {
+  const HexGrid<8, 8> grid(0.0375);
+  FakeController<HexGrid<8, 8>> ctrl(grid, [&](double t, PointMatrix& P, PointMatrix& V) {
+    for (int i = 0; i < 64; ++i) {
+      const Vec2 c = grid.center(i);
+      P.row(i) << c.x(), c.y(), 0.0;
+    }
+    V.setZero();
+    if (t > 0.22) V(27, 0) = std::nan("");  // a broken controller
+  });
+  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, nineCellSquare(grid));
+  RolloutRequest rq;
+  rq.start.position = arrayCentre(grid);
+  rq.ticks = 20;
+  const RolloutResult r = sim.rollout(rq);
+  ASSERT_EQ(r.status, RolloutStatus::diverged);
+  EXPECT_EQ(r.failedTick.value_or(-1), 5);  // t in (0.20, 0.25]
+  EXPECT_FALSE(r.metrics.has_value());
+  for (const ObjectSample& s : r.trajectory)
+    EXPECT_TRUE(s.allFinite());
+}
+
+TEST(SimbodyPhysics, DiskIsCarriedToo) {
+  const HexGrid<8, 8> grid(0.0375);
+  UniformController<HexGrid<8, 8>, TwoPhase> ctrl(grid, TwoPhase{}, Ellipse{},
+                                                  UniformField(Vec2(0.0, 0.05)));
+  const double radius = std::sqrt(9.0 * grid.cellArea() / kPi);
+  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, ObjectSpec::disk(radius, 0.01, 0.1));
+  RolloutRequest rq;
+  rq.start.position = arrayCentre(grid) - Vec2(0.0, 0.04);
+  rq.ticks = 40;
+  rq.metrics.direction = Vec2(0.0, 1.0);
+  const RolloutResult r = sim.rollout(rq);
+  ASSERT_EQ(r.status, RolloutStatus::ok) << r.message;
+  EXPECT_GT(r.metrics->averageSpeedAlong, 0.002);
+  EXPECT_LT(r.metrics->headingError, 0.15);
+}
+
+}  // namespace

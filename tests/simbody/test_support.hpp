@@ -1,0 +1,40 @@
+#pragma once
+// Shared helpers of the Simbody adapter tests.
+
+#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/simbody/simbody.hpp>
+
+#include <cmath>
+#include <functional>
+#include <utility>
+
+namespace deltaarray::test {
+
+/// A controller stand-in: any setpoint function over a real grid.
+template <typename Grid>
+class FakeController {
+ public:
+  using Fn = std::function<void(double, PointMatrix&, PointMatrix&)>;
+  FakeController(Grid grid, Fn fn) : grid_(std::move(grid)), fn_(std::move(fn)) {}
+  const Grid& grid() const { return grid_; }
+  void setpoints(double t, PointMatrix& P, PointMatrix& V) const { fn_(t, P, V); }
+
+ private:
+  Grid grid_;
+  Fn fn_;
+};
+
+/// The paper's object (Sec. VI): a flat square of about nine cells in area.
+template <typename Grid>
+ObjectSpec nineCellSquare(const Grid& grid, double mass = 0.1) {
+  const double side = std::sqrt(9.0 * grid.cellArea());
+  return ObjectSpec::cuboid(side, side, 0.01, mass);
+}
+
+/// Centre of the array's bounds.
+template <typename Grid>
+Vec2 arrayCentre(const Grid& grid) {
+  return grid.bounds().center();
+}
+
+}  // namespace deltaarray::test

@@ -1,0 +1,175 @@
+// Task sampling, parallel execution, summaries and wall sampling (engine-agnostic parts).
+#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/tasks/tasks.hpp>
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+#include "test_support.hpp"
+
+namespace da = deltaarray;
+using da::Vec2;
+
+TEST(ParallelFor, ResultsDoNotDependOnTheThreadCount) {
+  auto run = [](unsigned threads) {
+    std::vector<double> out(500);
+    da::parallelFor(500, threads, [&](long i, unsigned) {
+      da::Rng rng(da::Rng::derive(99, static_cast<std::uint64_t>(i)));
+      double s = 0;
+      for (int k = 0; k < 100; ++k)
+        s += rng.normal();
+      out[static_cast<std::size_t>(i)] = s;
+    });
+    return out;
+  };
+  const auto one = run(1);
+  EXPECT_EQ(one, run(2));
+  EXPECT_EQ(one, run(7));
+}
+
+TEST(ParallelFor, RunsEveryIndexOnceAndReportsProgress) {
+  std::vector<std::atomic<int>> hits(300);
+  da::ProgressReporter progress("", 300);
+  std::set<unsigned> workers;
+  std::mutex m;
+  da::parallelFor(
+      300, 3,
+      [&](long i, unsigned w) {
+        ++hits[static_cast<std::size_t>(i)];
+        std::lock_guard<std::mutex> lock(m);
+        workers.insert(w);
+      },
+      &progress);
+  for (auto& h : hits)
+    EXPECT_EQ(h.load(), 1);
+  EXPECT_EQ(progress.done(), 300);
+  for (unsigned w : workers)
+    EXPECT_LT(w, 3u);
+}
+
+TEST(ParallelFor, RethrowsTheFirstFailure) {
+  EXPECT_THROW(da::parallelFor(100, 2,
+                               [](long i, unsigned) {
+                                 if (i == 17) throw std::runtime_error("job 17 failed");
+                               }),
+               std::runtime_error);
+  da::test::expectInvalid([] { da::parallelFor(-1, 1, [](long, unsigned) {}); },
+                          "parallelFor: n must be >= 0, got -1");
+}
+
+TEST(Summarize, MeanStdAndFailuresCountedApart) {
+  const auto s = da::summarize({1.0, 2.0, 3.0, 4.0, da::test::kNaN}, 2);
+  EXPECT_EQ(s.count, 4);
+  EXPECT_EQ(s.failed, 2);
+  EXPECT_DOUBLE_EQ(s.mean, 2.5);
+  EXPECT_NEAR(s.stddev, std::sqrt(5.0 / 3.0), 1e-15);
+  EXPECT_DOUBLE_EQ(s.median, 2.5);
+  EXPECT_DOUBLE_EQ(s.min, 1.0);
+  EXPECT_DOUBLE_EQ(s.max, 4.0);
+  const auto single = da::summarize({3.0});
+  EXPECT_TRUE(std::isnan(single.stddev));  // unknown, not zero
+  EXPECT_TRUE(std::isnan(da::summarize({}).mean));
+}
+
+TEST(TranslationTasks, SampledInsideTheRegionDeterministicAndApart) {
+  const da::HexGrid<8, 8> grid;
+  const da::TaskRegion region(grid, 0.06);
+  const auto tasks = da::sampleTasks(region, 50, 7, 0.05);
+  ASSERT_EQ(tasks.size(), 50u);
+  for (const auto& t : tasks) {
+    EXPECT_TRUE(region.contains(t.start));
+    EXPECT_TRUE(region.contains(t.goal));
+    EXPECT_GE((t.goal - t.start).norm(), 0.05);
+    EXPECT_TRUE(grid.cellContaining(t.goal).has_value());
+  }
+  const auto again = da::sampleTasks(region, 50, 7, 0.05);
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    EXPECT_EQ(tasks[k].start, again[k].start);
+    EXPECT_EQ(tasks[k].seed, again[k].seed);
+  }
+  // The first tasks do not change when more are drawn.
+  const auto more = da::sampleTasks(region, 80, 7, 0.05);
+  EXPECT_EQ(more[49].goal, tasks[49].goal);
+  EXPECT_NE(da::sampleTasks(region, 1, 8)[0].start, tasks[0].start);
+}
+
+TEST(TranslationTasks, RejectsBadInput) {
+  const da::HexGrid<8, 8> grid;
+  da::test::expectInvalid([&] { da::TaskRegion(grid, 0.5); },
+                          "TaskRegion: margin 0.5 m leaves no room");
+  da::test::expectInvalid([&] { da::TaskRegion(grid, -0.01); }, "TaskRegion: margin");
+  const da::TaskRegion region(grid, 0.05);
+  da::test::expectInvalid([&] { da::sampleTasks(region, -3, 1); }, "sampleTasks: n");
+  da::test::expectInvalid([&] { da::sampleTasks(region, 3, 1, 10.0); }, "too large");
+  da::test::expectInvalid([&] { da::checkOnArray(grid, Vec2(1.0, 1.0), "Task", "goal"); },
+                          "Task: goal must lie on the array, got (1 1)");
+  EXPECT_NO_THROW(da::checkOnArray(grid, grid.center(10), "Task", "goal"));
+}
+
+namespace {
+// True when segments p0-p1 and q0-q1 cross.
+bool segmentsCross(const Vec2& p0, const Vec2& p1, const Vec2& q0, const Vec2& q1) {
+  auto cross = [](const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); };
+  const Vec2 r = p1 - p0, s = q1 - q0;
+  const double den = cross(r, s);
+  if (std::abs(den) < 1e-15) return false;
+  const double t = cross(q0 - p0, s) / den, u = cross(q0 - p0, r) / den;
+  return t >= 0 && t <= 1 && u >= 0 && u <= 1;
+}
+}  // namespace
+
+TEST(WallSampling, WallsSeparateStartFromCentreAreContiguousAndClearTheStart) {
+  const da::HexGrid<8, 8> grid;
+  const da::TaskRegion region(grid, 0.05);
+  da::WallSamplingOptions opt;
+  opt.startClearance = 0.05;
+  int found = 0, considered = 0;
+  for (int k = 0; k < 100; ++k) {
+    da::Rng rng(da::Rng::derive(3, static_cast<std::uint64_t>(k)));
+    const Vec2 s = region.sample(rng), c = region.sample(rng);
+    if ((s - c).norm() < 0.12) continue;
+    ++considered;
+    const auto wall = da::sampleWall(grid, s, c, rng, opt);
+    if (!wall) continue;
+    ++found;
+    EXPECT_TRUE(segmentsCross(s, c, wall->a, wall->b));
+    EXPECT_GT(wall->normal.dot(c - s), 0.0);
+    for (std::size_t i = 1; i < wall->cells.size(); ++i)
+      EXPECT_TRUE(grid.areNeighbours(wall->cells[i - 1], wall->cells[i]));
+    for (int cell : wall->cells)
+      EXPECT_GE((grid.center(cell) - s).norm(), opt.startClearance);
+    // Continuous placement: every wall fingertip on the ideal line when within reach.
+    const double reach = 0.45 * grid.spacing();
+    const da::WallMask mask = da::wallMask(grid, *wall, true, 0.0, reach);
+    const Vec2 along = (wall->b - wall->a).normalized();
+    for (int cell : wall->cells) {
+      EXPECT_TRUE(mask.raised(cell));
+      const Vec2 tip = grid.center(cell) + mask.offset(cell);
+      EXPECT_LE(mask.offset(cell).norm(), reach + 1e-12);
+      const double distToLine = std::abs((tip - wall->a).dot(Vec2(-along.y(), along.x())));
+      if (mask.offset(cell).norm() < reach - 1e-9) {
+        EXPECT_LT(distToLine, 1e-12);
+      }
+    }
+    EXPECT_EQ(mask.count(), static_cast<int>(wall->cells.size()));
+  }
+  EXPECT_GT(considered, 20);
+  EXPECT_GE(found, 0.7 * considered);
+}
+
+TEST(WallSampling, ImpossibleClearanceFindsNoWall) {
+  const da::HexGrid<8, 8> grid;
+  da::Rng rng(1);
+  da::WallSamplingOptions opt;
+  opt.startClearance = 1.0;  // no cell of the array is that far from the start
+  opt.maxTries = 20;
+  EXPECT_FALSE(da::sampleWall(grid, grid.center(0), grid.center(63), rng, opt).has_value());
+  opt = {};
+  opt.minHalfLength = -1;
+  da::test::expectInvalid([&] { da::sampleWall(grid, grid.center(0), grid.center(63), rng, opt); },
+                          "sampleWall: inconsistent");
+}
