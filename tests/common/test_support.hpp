@@ -24,6 +24,17 @@ void expectInvalid(F&& f, const std::string& needle) {
   }
 }
 
+/// The message of the deltaarray::invalid_argument that @p f throws, or "" if it throws none.
+template <typename F>
+std::string thrownMessage(F&& f) {
+  try {
+    f();
+  } catch (const deltaarray::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
 /// Central finite difference of a scalar function of one variable.
 template <typename F>
 double centralDifference(F&& f, double x, double h) {

@@ -1,6 +1,8 @@
 // Tests of the Gaussian search distribution.
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <cmath>
 #include <string>
 
@@ -13,15 +15,7 @@ using deltaarray::CovarianceKind;
 using deltaarray::GaussianPolicy;
 using deltaarray::Rng;
 
-template <typename F>
-std::string thrownMessage(F&& f) {
-  try {
-    f();
-  } catch (const deltaarray::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using deltaarray::test::thrownMessage;
 
 Eigen::MatrixXd spd3() {
   Eigen::MatrixXd c(3, 3);

@@ -2,6 +2,8 @@
 // Tests of saving and loading networks and inverse models.
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <cstdio>
 #include <sstream>
 #include <string>
@@ -13,15 +15,7 @@ namespace {
 using namespace deltaarray::nn;
 using deltaarray::Rng;
 
-template <typename F>
-std::string thrownMessage(F&& f) {
-  try {
-    f();
-  } catch (const deltaarray::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using deltaarray::test::thrownMessage;
 
 Eigen::MatrixXd randomInputs(Eigen::Index n, std::uint64_t seed) {
   Rng rng(seed);

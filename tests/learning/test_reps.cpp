@@ -1,6 +1,8 @@
 // Tests of episodic REPS: the dual, its solvers, the weighting and the search.
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -22,15 +24,7 @@ using deltaarray::RepsType;
 using deltaarray::repsWeighting;
 using deltaarray::Rng;
 
-template <typename F>
-std::string thrownMessage(F&& f) {
-  try {
-    f();
-  } catch (const deltaarray::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using deltaarray::test::thrownMessage;
 
 Eigen::VectorXd randomReturns(Rng& rng, Eigen::Index n, double scale, double offset) {
   Eigen::VectorXd r(n);
