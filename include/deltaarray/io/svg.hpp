@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Minimal SVG and CSV writers for figures: array maps (cells, arrows, paths) and line plots.
+/// Figures and tables for the examples: SvgCanvas (array maps in world coordinates), LinePlot
+/// and CsvWriter, all drawn with SvgWriter's primitives (svg_writer.hpp).
 ///
 /// Not a plotting library: just enough to draw the paper's kinds of figures from examples
 /// without a dependency. Nothing here is used on a hot path.
@@ -17,66 +18,25 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
+#include "deltaarray/io/svg_writer.hpp"
 
 namespace deltaarray::io {
 
-/// Writes @p text to @p path. @throws std::runtime_error naming the path if it fails.
-inline void writeText(const std::string& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary);
-  f << text;
-  if (!f) throw std::runtime_error("deltaarray::io::writeText: cannot write " + path);
-}
-
-/// A colour from a categorical palette (index wraps).
-inline const char* paletteColor(int i) {
-  static const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
-                                  "#9467bd", "#8c564b", "#e377c2", "#17becf"};
-  return kColors[((i % 8) + 8) % 8];
-}
-
-/// Escapes text for an SVG/XML text node or attribute.
-inline std::string xmlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-/// An SVG canvas drawing in world coordinates (m, y up) mapped to pixels with equal aspect.
+/// An SVG canvas drawing in world coordinates (m, y up) mapped to pixels with equal aspect;
+/// the primitives are SvgWriter's.
 class SvgCanvas {
  public:
   /// @param world the region to show; @param widthPx image width; margin in pixels.
   /// @throws invalid_argument for an empty region or non-positive sizes.
   SvgCanvas(const Box2& world, double widthPx = 800.0, double marginPx = 40.0,
             double extraBottomPx = 0.0)
-      : world_(world), margin_(marginPx) {
-    DELTAARRAY_CHECK(!world.isEmpty() && world.sizes().minCoeff() > 0.0,
-                     "SvgCanvas: world region must have positive width and height");
-    checkPositive(widthPx, "SvgCanvas", "widthPx");
-    checkNonNegative(marginPx, "SvgCanvas", "marginPx");
-    scale_ = (widthPx - 2 * marginPx) / world.sizes().x();
-    width_ = widthPx;
-    height_ = world.sizes().y() * scale_ + 2 * marginPx + extraBottomPx;
-  }
+      : world_(checkedWorld(world)),
+        margin_(marginPx),
+        scale_((checkedWidth(widthPx, marginPx) - 2 * marginPx) / world.sizes().x()),
+        out_(widthPx, world.sizes().y() * scale_ + 2 * marginPx + extraBottomPx) {}
 
-  double width() const { return width_; }
-  double height() const { return height_; }
+  double width() const { return out_.width(); }
+  double height() const { return out_.height(); }
   /// Pixels per metre.
   double scale() const { return scale_; }
 
@@ -88,52 +48,33 @@ class SvgCanvas {
 
   void polygon(const std::vector<Vec2>& pts, const std::string& fill,
                const std::string& stroke = "#555", double strokeWidth = 1.0, double opacity = 1.0) {
-    body_ << "<polygon points=\"";
-    for (const Vec2& p : pts)
-      body_ << fmt(px(p).x()) << ',' << fmt(px(p).y()) << ' ';
-    body_ << "\" fill=\"" << fill << "\" stroke=\"" << stroke << "\" stroke-width=\"" << strokeWidth
-          << "\" fill-opacity=\"" << opacity << "\"/>\n";
+    out_.path(toPx(pts), true, fill, stroke, strokeWidth, opacityAttr("fill-opacity", opacity));
   }
 
-  /// A circle of radius @p radius metres.
+  /// A circle of radius @p radius metres (at least half a pixel).
   void circle(const Vec2& c, double radius, const std::string& fill,
               const std::string& stroke = "none", double opacity = 1.0) {
-    body_ << "<circle cx=\"" << fmt(px(c).x()) << "\" cy=\"" << fmt(px(c).y()) << "\" r=\""
-          << fmt(std::max(radius * scale_, 0.5)) << "\" fill=\"" << fill << "\" stroke=\"" << stroke
-          << "\" fill-opacity=\"" << opacity << "\"/>\n";
+    const Vec2 p = px(c);
+    out_.circle(p.x(), p.y(), std::max(radius * scale_, 0.5), fill, stroke, 1.0,
+                opacityAttr("fill-opacity", opacity));
   }
 
   void line(const Vec2& a, const Vec2& b, const std::string& stroke, double width = 1.0,
             const std::string& dash = "") {
-    body_ << "<line x1=\"" << fmt(px(a).x()) << "\" y1=\"" << fmt(px(a).y()) << "\" x2=\""
-          << fmt(px(b).x()) << "\" y2=\"" << fmt(px(b).y()) << "\" stroke=\"" << stroke
-          << "\" stroke-width=\"" << width << '"';
-    if (!dash.empty()) body_ << " stroke-dasharray=\"" << dash << '"';
-    body_ << "/>\n";
+    const Vec2 pa = px(a), pb = px(b);
+    out_.line(pa.x(), pa.y(), pb.x(), pb.y(), stroke, width,
+              dash.empty() ? "" : "stroke-dasharray=\"" + dash + "\"");
   }
 
   /// An arrow from @p a to @p b (world) with a head scaled to the stroke width.
   void arrow(const Vec2& a, const Vec2& b, const std::string& stroke, double width = 1.5) {
-    line(a, b, stroke, width);
     const Vec2 pa = px(a), pb = px(b);
-    const Vec2 d = pb - pa;
-    const double len = d.norm();
-    if (len < 1e-9) return;
-    const Vec2 u = d / len, n(-u.y(), u.x());
-    const double head = std::min(4.0 + 2.0 * width, 0.5 * len);
-    const Vec2 l = pb - head * u + 0.5 * head * n, r = pb - head * u - 0.5 * head * n;
-    body_ << "<polygon points=\"" << fmt(pb.x()) << ',' << fmt(pb.y()) << ' ' << fmt(l.x()) << ','
-          << fmt(l.y()) << ' ' << fmt(r.x()) << ',' << fmt(r.y()) << "\" fill=\"" << stroke
-          << "\"/>\n";
+    out_.arrow(pa.x(), pa.y(), pb.x(), pb.y(), stroke, width);
   }
 
   void polyline(const std::vector<Vec2>& pts, const std::string& stroke, double width = 1.5,
                 double opacity = 1.0) {
-    body_ << "<polyline fill=\"none\" stroke=\"" << stroke << "\" stroke-width=\"" << width
-          << "\" stroke-opacity=\"" << opacity << "\" points=\"";
-    for (const Vec2& p : pts)
-      body_ << fmt(px(p).x()) << ',' << fmt(px(p).y()) << ' ';
-    body_ << "\"/>\n";
+    out_.path(toPx(pts), false, "none", stroke, width, opacityAttr("stroke-opacity", opacity));
   }
 
   /// Text at world point @p p (anchor: start, middle, end).
@@ -145,34 +86,46 @@ class SvgCanvas {
   /// Text at pixel position @p p.
   void textPx(const Vec2& p, const std::string& s, double sizePx = 12.0,
               const std::string& anchor = "start", const std::string& fill = "#222") {
-    body_ << "<text x=\"" << fmt(p.x()) << "\" y=\"" << fmt(p.y()) << "\" font-size=\"" << sizePx
-          << "\" font-family=\"sans-serif\" text-anchor=\"" << anchor << "\" fill=\"" << fill
-          << "\">" << xmlEscape(s) << "</text>\n";
+    out_.text(p.x(), p.y(), s, sizePx, anchor, fill);
   }
 
   /// The complete SVG document.
-  std::string str() const {
-    std::ostringstream out;
-    out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(width_) << "\" height=\""
-        << fmt(height_) << "\" viewBox=\"0 0 " << fmt(width_) << ' ' << fmt(height_)
-        << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-        << body_.str() << "</svg>\n";
-    return out.str();
-  }
+  std::string str() const { return out_.str(); }
 
   /// Writes the document. @throws std::runtime_error if the file cannot be written.
-  void save(const std::string& path) const { writeText(path, str()); }
+  void save(const std::string& path) const { out_.save(path); }
 
  private:
-  static std::string fmt(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.2f", v);
-    return buf;
+  static const Box2& checkedWorld(const Box2& world) {
+    DELTAARRAY_CHECK(!world.isEmpty() && world.sizes().minCoeff() > 0.0,
+                     "SvgCanvas: world region must have positive width and height");
+    return world;
+  }
+  static double checkedWidth(double widthPx, double marginPx) {
+    checkPositive(widthPx, "SvgCanvas", "widthPx");
+    checkNonNegative(marginPx, "SvgCanvas", "marginPx");
+    DELTAARRAY_CHECK(widthPx > 2 * marginPx, "SvgCanvas: widthPx "
+                                                 << widthPx << " leaves no room inside margins of "
+                                                 << marginPx << " px");
+    return widthPx;
+  }
+  static std::string opacityAttr(const char* name, double opacity) {
+    if (opacity == 1.0) return "";
+    std::ostringstream a;
+    a << name << "=\"" << opacity << '"';
+    return a.str();
+  }
+  std::vector<Vec2> toPx(const std::vector<Vec2>& pts) const {
+    std::vector<Vec2> out;
+    out.reserve(pts.size());
+    for (const Vec2& p : pts)
+      out.push_back(px(p));
+    return out;
   }
 
   Box2 world_;
-  double margin_, scale_ = 1.0, width_ = 0.0, height_ = 0.0;
-  std::ostringstream body_;
+  double margin_, scale_;
+  SvgWriter out_;
 };
 
 /// A line plot: several named series over shared axes, with ticks and a legend.
@@ -214,55 +167,36 @@ class LinePlot {
     const double W = widthPx - L - R, H = heightPx - T - B;
     auto X = [&](double x) { return L + (x - x0) / (x1 - x0) * W; };
     auto Y = [&](double y) { return T + (y1 - y) / (y1 - y0) * H; };
-    std::ostringstream o;
-    o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << widthPx << "\" height=\""
-      << heightPx << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+    SvgWriter o(widthPx, heightPx);
     for (const auto& sh : shades_)
-      o << "<rect x=\"" << X(std::max(sh.a, x0)) << "\" y=\"" << T << "\" width=\""
-        << std::max(0.0, X(std::min(sh.b, x1)) - X(std::max(sh.a, x0))) << "\" height=\"" << H
-        << "\" fill=\"" << sh.color << "\" fill-opacity=\"0.35\"/>\n";
-    o << "<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << W << "\" height=\"" << H
-      << "\" fill=\"none\" stroke=\"#333\"/>\n";
+      o.rect(X(std::max(sh.a, x0)), T, std::max(0.0, X(std::min(sh.b, x1)) - X(std::max(sh.a, x0))),
+             H, sh.color, "none", 1.0, "fill-opacity=\"0.35\"");
+    o.rect(L, T, W, H, "none", "#333");
     for (int k = 0; k <= 5; ++k) {
       const double xv = x0 + (x1 - x0) * k / 5, yv = y0 + (y1 - y0) * k / 5;
-      o << "<line x1=\"" << X(xv) << "\" y1=\"" << T + H << "\" x2=\"" << X(xv) << "\" y2=\""
-        << T + H + 5 << "\" stroke=\"#333\"/>\n<text x=\"" << X(xv) << "\" y=\"" << T + H + 18
-        << "\" font-size=\"11\" font-family=\"sans-serif\" text-anchor=\"middle\">" << tick(xv)
-        << "</text>\n";
-      o << "<line x1=\"" << L - 5 << "\" y1=\"" << Y(yv) << "\" x2=\"" << L << "\" y2=\"" << Y(yv)
-        << "\" stroke=\"#333\"/>\n<text x=\"" << L - 8 << "\" y=\"" << Y(yv) + 4
-        << "\" font-size=\"11\" font-family=\"sans-serif\" text-anchor=\"end\">" << tick(yv)
-        << "</text>\n";
+      o.line(X(xv), T + H, X(xv), T + H + 5, "#333");
+      o.text(X(xv), T + H + 18, tick(xv), 11, "middle");
+      o.line(L - 5, Y(yv), L, Y(yv), "#333");
+      o.text(L - 8, Y(yv) + 4, tick(yv), 11, "end");
     }
-    o << "<text x=\"" << L + W / 2 << "\" y=\"" << 22
-      << "\" font-size=\"14\" font-family=\"sans-serif\" text-anchor=\"middle\">"
-      << xmlEscape(title_) << "</text>\n";
-    o << "<text x=\"" << L + W / 2 << "\" y=\"" << heightPx - 10
-      << "\" font-size=\"12\" font-family=\"sans-serif\" text-anchor=\"middle\">"
-      << xmlEscape(xLabel_) << "</text>\n";
-    o << "<text transform=\"translate(16," << T + H / 2
-      << ") rotate(-90)\" font-size=\"12\" font-family=\"sans-serif\" text-anchor=\"middle\">"
-      << xmlEscape(yLabel_) << "</text>\n";
+    o.text(L + W / 2, 22, title_, 14, "middle");
+    o.text(L + W / 2, heightPx - 10, xLabel_, 12, "middle");
+    o.text(16, T + H / 2, yLabel_, 12, "middle", "#222", -90.0);
     for (std::size_t s = 0; s < series_.size(); ++s) {
       const auto& se = series_[s];
       const char* c = paletteColor(static_cast<int>(s));
-      o << "<polyline fill=\"none\" stroke=\"" << c << "\" stroke-width=\"1.8\" points=\"";
+      std::vector<Vec2> pts;
       for (std::size_t k = 0; k < se.x.size(); ++k)
         if (std::isfinite(se.x[k]) && std::isfinite(se.y[k]))
-          o << X(se.x[k]) << ',' << Y(se.y[k]) << ' ';
-      o << "\"/>\n";
+          pts.emplace_back(X(se.x[k]), Y(se.y[k]));
+      o.path(pts, false, "none", c, 1.8);
       if (se.markers)
-        for (std::size_t k = 0; k < se.x.size(); ++k)
-          if (std::isfinite(se.x[k]) && std::isfinite(se.y[k]))
-            o << "<circle cx=\"" << X(se.x[k]) << "\" cy=\"" << Y(se.y[k]) << "\" r=\"3\" fill=\""
-              << c << "\"/>\n";
+        for (const Vec2& p : pts)
+          o.circle(p.x(), p.y(), 3, c);
       const double ly = T + 14 + 18.0 * static_cast<double>(s);
-      o << "<line x1=\"" << L + W + 10 << "\" y1=\"" << ly << "\" x2=\"" << L + W + 30 << "\" y2=\""
-        << ly << "\" stroke=\"" << c << "\" stroke-width=\"2\"/>\n<text x=\"" << L + W + 35
-        << "\" y=\"" << ly + 4 << "\" font-size=\"11\" font-family=\"sans-serif\">"
-        << xmlEscape(se.name) << "</text>\n";
+      o.line(L + W + 10, ly, L + W + 30, ly, c, 2);
+      o.text(L + W + 35, ly + 4, se.name, 11);
     }
-    o << "</svg>\n";
     return o.str();
   }
 

@@ -1,7 +1,10 @@
 #pragma once
 /// @file
-/// SvgWriter: SVG primitives in pixel coordinates, for multi-panel figures laid out by hand
-/// (SvgCanvas in svg.hpp draws in world coordinates instead).
+/// SvgWriter: SVG primitives in pixel coordinates, the one place deltaarray writes SVG markup.
+/// Multi-panel figures use it directly; SvgCanvas and LinePlot (svg.hpp) draw through it.
+///
+/// Not a plotting library: just enough to draw the paper's kinds of figures from examples
+/// without a dependency. Nothing here is used on a hot path.
 
 #include <algorithm>
 #include <cmath>
@@ -13,9 +16,46 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
-#include "deltaarray/io/svg.hpp"
 
 namespace deltaarray::io {
+
+/// Writes @p text to @p path. @throws std::runtime_error naming the path if it fails.
+inline void writeText(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+  if (!f) throw std::runtime_error("deltaarray::io::writeText: cannot write " + path);
+}
+
+/// A colour from a categorical palette (index wraps).
+inline const char* paletteColor(int i) {
+  static const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+                                  "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+  return kColors[((i % 8) + 8) % 8];
+}
+
+/// Escapes text for an SVG/XML text node or attribute.
+inline std::string xmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
 
 /// Builds an SVG document from primitives in pixel coordinates (origin top left, y down).
 ///
@@ -30,12 +70,17 @@ class SvgWriter {
     checkPositive(height, "SvgWriter", "height (px)");
   }
 
-  /// Axis-aligned rectangle with top-left corner (x, y), px.
+  double width() const { return width_; }
+  double height() const { return height_; }
+
+  /// Axis-aligned rectangle with top-left corner (x, y), px; @p extra is inserted verbatim as
+  /// further attributes.
   void rect(double x, double y, double w, double h, const std::string& fill,
-            const std::string& stroke = "none", double strokeWidth = 1.0) {
+            const std::string& stroke = "none", double strokeWidth = 1.0,
+            const std::string& extra = "") {
     body_ << "<rect x=\"" << x << "\" y=\"" << y << "\" width=\"" << w << "\" height=\"" << h
           << "\" fill=\"" << fill << "\" stroke=\"" << stroke << "\" stroke-width=\"" << strokeWidth
-          << "\"/>\n";
+          << "\" " << extra << "/>\n";
   }
   /// Straight segment; @p extra is inserted verbatim as further attributes.
   void line(double x1, double y1, double x2, double y2, const std::string& stroke,
@@ -46,9 +91,11 @@ class SvgWriter {
   }
   /// Circle of radius @p r centred at (cx, cy), px.
   void circle(double cx, double cy, double r, const std::string& fill,
-              const std::string& stroke = "none", double strokeWidth = 1.0) {
+              const std::string& stroke = "none", double strokeWidth = 1.0,
+              const std::string& extra = "") {
     body_ << "<circle cx=\"" << cx << "\" cy=\"" << cy << "\" r=\"" << r << "\" fill=\"" << fill
-          << "\" stroke=\"" << stroke << "\" stroke-width=\"" << strokeWidth << "\"/>\n";
+          << "\" stroke=\"" << stroke << "\" stroke-width=\"" << strokeWidth << "\" " << extra
+          << "/>\n";
   }
   /// Polygon (closed) or polyline (open) through @p pts (px).
   void path(const std::vector<Vec2>& pts, bool closed, const std::string& fill,
@@ -70,13 +117,13 @@ class SvgWriter {
       body_ << " transform=\"rotate(" << rotateDeg << ' ' << x << ' ' << y << ")\"";
     body_ << '>' << escape(s) << "</text>\n";
   }
-  /// An arrow from (x1, y1) to (x2, y2) with a small head.
+  /// An arrow from (x1, y1) to (x2, y2) with a head scaled to the stroke width.
   void arrow(double x1, double y1, double x2, double y2, const std::string& stroke,
              double strokeWidth = 1.0) {
     line(x1, y1, x2, y2, stroke, strokeWidth);
     const double dx = x2 - x1, dy = y2 - y1, len = std::hypot(dx, dy);
-    if (len <= 0.0) return;
-    const double ux = dx / len, uy = dy / len, h = std::min(6.0, 0.4 * len);
+    if (len < 1e-9) return;
+    const double ux = dx / len, uy = dy / len, h = std::min(4.0 + 2.0 * strokeWidth, 0.5 * len);
     path({Vec2(x2, y2), Vec2(x2 - h * ux + 0.5 * h * uy, y2 - h * uy - 0.5 * h * ux),
           Vec2(x2 - h * ux - 0.5 * h * uy, y2 - h * uy + 0.5 * h * ux)},
          true, stroke, "none");

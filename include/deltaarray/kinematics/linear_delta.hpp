@@ -18,6 +18,7 @@
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/kinematics/detail/delta_common.hpp"
+#include "deltaarray/kinematics/detail/delta_robot_base.hpp"
 #include "deltaarray/kinematics/reach.hpp"
 
 namespace deltaarray {
@@ -56,8 +57,10 @@ struct LinearDeltaGeometry {
 ///
 /// Immutable after construction, cheap to copy, all queries const and allocation-free.
 /// Every query returns a Reach status and writes its output only when the status is kOk.
-/// Satisfies the DeltaRobot interface (deltaarray/kinematics/delta_robot_traits.hpp).
-class LinearDelta {
+/// Satisfies the DeltaRobot interface (deltaarray/kinematics/delta_robot_traits.hpp); the
+/// Jacobians, singularity measure, limits and home pose come from detail::DeltaRobotBase,
+/// with b_k = -(p - c_k) . e_z (a leg's height over its carriage).
+class LinearDelta : public detail::DeltaRobotBase<LinearDelta> {
  public:
   /// The geometry type.
   using Geometry = LinearDeltaGeometry;
@@ -89,50 +92,25 @@ class LinearDelta {
   /// @throws invalid_argument when @p q is not finite.
   Reach forward(const Vec3& q, Vec3& p) const;
 
-  /// Jacobian J = dp/dq (3 x 3, dimensionless) at carriage heights @p q:
-  /// J = -(dF/dp)^-1 dF/dq with dF_k/dp = 2 w_k^T, dF_k/ds_k = -2 w_k.z, w_k = p - c_k.
-  /// @return the status of forward(), or kSingular when dF/dp is singular.
-  /// @throws invalid_argument when @p q is not finite.
-  Reach jacobian(const Vec3& q, Mat3& jac) const;
-
-  /// Inverse Jacobian dq/dp (dimensionless) at effector position @p p, for velocity commands.
-  /// @return the status of inverse(), or kSingular when a leg is horizontal.
-  /// @throws invalid_argument when @p p is not finite.
-  Reach inverseJacobian(const Vec3& p, Mat3& jacInv) const;
-
-  /// Inverse condition number of J at @p q, in [0, 1]; 0 at a singularity.
-  /// @return the status of forward(); @p measure is written when it is kOk.
-  /// @throws invalid_argument when @p q is not finite.
-  Reach singularityMeasure(const Vec3& q, double& measure) const;
-
-  /// True when every carriage height is within [strokeMin, strokeMax].
-  bool withinLimits(const Vec3& q) const {
-    return (q.array() >= g_.strokeMin).all() && (q.array() <= g_.strokeMax).all();
-  }
-  /// Lower joint limits, m.
-  Vec3 lowerLimits() const { return Vec3::Constant(g_.strokeMin); }
-  /// Upper joint limits, m.
-  Vec3 upperLimits() const { return Vec3::Constant(g_.strokeMax); }
-  /// Home carriage heights (homeStroke x 3), m.
-  const Vec3& homeJoints() const { return homeJoints_; }
-  /// Effector position at the home joints: (0, 0, homeStroke + sqrt(l^2 - e^2)), m.
-  const Vec3& homePosition() const { return homePosition_; }
-  /// Radius of a ball around homePosition() that holds every reachable point, m.
-  double reachRadius() const { return reachRadius_; }
-
   /// Sphere centre c_k = e u_k + s e_z (carriage joint moved inwards by r), m.
   Vec3 sphereCentre(int k, double s) const {
     return Vec3(e_ * detail::kArmCos[k], e_ * detail::kArmSin[k], s);
   }
 
  private:
+  friend class detail::DeltaRobotBase<LinearDelta>;
+  // Constraint rows w_k = p - c_k and half-derivatives b_k = -w_k.z.
+  void constraints(const Vec3& p, const Vec3& q, Mat3& w, Vec3& b) const {
+    for (int k = 0; k < 3; ++k)
+      w.row(k) = (p - sphereCentre(k, q(k))).transpose();
+    b = -w.col(2);
+  }
+  double legLength() const { return g_.leg; }
+
   Geometry g_;
   double e_ = 0.0;  // R - r
   double minCosTilt_ = 0.0;
   double limitTol_ = 0.0;  // rounding slack at the stroke limits, m
-  Vec3 homeJoints_ = Vec3::Zero();
-  Vec3 homePosition_ = Vec3::Zero();
-  double reachRadius_ = 0.0;
 };
 
 // ---- definitions -------------------------------------------------------------------------
@@ -150,6 +128,7 @@ inline LinearDelta::LinearDelta(const Geometry& geometry) : g_(geometry) {
                "homeStroke (m, within the stroke)");
   DELTAARRAY_CHECK(std::isfinite(g_.maxLegTilt) && g_.maxLegTilt > 0.0 && g_.maxLegTilt <= kPi / 2,
                    "LinearDelta: maxLegTilt must be in (0, pi/2] rad, got " << g_.maxLegTilt);
+  setJointLimits(g_.strokeMin, g_.strokeMax);
   e_ = g_.baseRadius - g_.platformRadius;
   limitTol_ = 1e-12 * (g_.strokeMax - g_.strokeMin);
   DELTAARRAY_CHECK(e_ > 0.0, "LinearDelta: baseRadius R = "
@@ -164,9 +143,9 @@ inline LinearDelta::LinearDelta(const Geometry& geometry) : g_(geometry) {
                    "LinearDelta: the home pose tilts the legs by "
                        << std::asin(e_ / g_.leg) << " rad, more than maxLegTilt = " << g_.maxLegTilt
                        << " rad");
-  homeJoints_ = Vec3::Constant(g_.homeStroke);
-  homePosition_ = Vec3(0.0, 0.0, g_.homeStroke + std::sqrt(g_.leg * g_.leg - e_ * e_));
-  reachRadius_ = e_ + g_.leg + (g_.strokeMax - g_.strokeMin) + g_.leg;
+  setHome(Vec3::Constant(g_.homeStroke),
+          Vec3(0.0, 0.0, g_.homeStroke + std::sqrt(g_.leg * g_.leg - e_ * e_)),
+          e_ + g_.leg + (g_.strokeMax - g_.strokeMin) + g_.leg);
 }
 
 inline Reach LinearDelta::inverse(const Vec3& p, Vec3& q) const {
@@ -206,40 +185,6 @@ inline Reach LinearDelta::forward(const Vec3& q, Vec3& p) const {
       if (x.z() - q(k) < minCosTilt_ * g_.leg) return Reach::kJointLimit;
   }
   p = x;
-  return Reach::kOk;
-}
-
-inline Reach LinearDelta::jacobian(const Vec3& q, Mat3& jac) const {
-  Vec3 p;
-  const Reach r = forward(q, p);
-  if (!ok(r)) return r;
-  Mat3 w;
-  for (int k = 0; k < 3; ++k)
-    w.row(k) = (p - sphereCentre(k, q(k))).transpose();
-  const Vec3 b = -w.col(2);
-  return detail::jacobianFromConstraints(w, b, g_.leg, jac);
-}
-
-inline Reach LinearDelta::inverseJacobian(const Vec3& p, Mat3& jacInv) const {
-  Vec3 q;
-  const Reach r = inverse(p, q);
-  if (!ok(r)) return r;
-  Mat3 w;
-  for (int k = 0; k < 3; ++k)
-    w.row(k) = (p - sphereCentre(k, q(k))).transpose();
-  // dq/dp = -diag(b)^-1 W with b_k = -w_k.z > 0 never 0 here: inverse() requires h > 0.
-  jacInv.noalias() = w.col(2).cwiseInverse().asDiagonal() * w;
-  return Reach::kOk;
-}
-
-inline Reach LinearDelta::singularityMeasure(const Vec3& q, double& measure) const {
-  Vec3 p;
-  const Reach r = forward(q, p);
-  if (!ok(r)) return r;
-  Mat3 w;
-  for (int k = 0; k < 3; ++k)
-    w.row(k) = (p - sphereCentre(k, q(k))).transpose();
-  measure = detail::inverseConditionFromConstraints(w, -w.col(2));
   return Reach::kOk;
 }
 

@@ -25,6 +25,7 @@
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/kinematics/detail/delta_common.hpp"
+#include "deltaarray/kinematics/detail/delta_robot_base.hpp"
 #include "deltaarray/kinematics/reach.hpp"
 
 namespace deltaarray {
@@ -50,8 +51,10 @@ struct RotaryDeltaGeometry {
 ///
 /// Immutable after construction, cheap to copy, all queries const and allocation-free.
 /// Every query returns a Reach status and writes its output only when the status is kOk.
-/// Satisfies the DeltaRobot interface (deltaarray/kinematics/delta_robot_traits.hpp).
-class RotaryDelta {
+/// Satisfies the DeltaRobot interface (deltaarray/kinematics/delta_robot_traits.hpp); the
+/// Jacobians, singularity measure, limits and home pose come from detail::DeltaRobotBase,
+/// with b_k = -L (p - c_k) . t_k, t_k = -sin theta_k u_k + cos theta_k e_z.
+class RotaryDelta : public detail::DeltaRobotBase<RotaryDelta> {
  public:
   /// The geometry type.
   using Geometry = RotaryDeltaGeometry;
@@ -93,40 +96,6 @@ class RotaryDelta {
   /// @throws invalid_argument when @p q is not finite.
   Reach forward(const Vec3& q, Vec3& p) const;
 
-  /// Jacobian J = dp/dq (3 x 3, m/rad) at joint angles @p q, analytic from the constraints:
-  /// J = -(dF/dp)^-1 dF/dq, dF_k/dp = 2 (p - c_k)^T, dF_k/dtheta_k = -2 L (p - c_k) . t_k,
-  /// t_k = -sin theta_k u_k + cos theta_k e_z.
-  /// @return the status of forward(), or kSingular when dF/dp is singular.
-  /// @throws invalid_argument when @p q is not finite.
-  Reach jacobian(const Vec3& q, Mat3& jac) const;
-
-  /// Inverse Jacobian dq/dp = -(dF/dq)^-1 dF/dp (rad/m) at effector position @p p, for joint
-  /// velocity commands qdot = Jinv pdot. @return the status of inverse(), or kSingular at a
-  /// serial singularity (an arm stretched or folded, dF_k/dtheta_k = 0).
-  /// @throws invalid_argument when @p p is not finite.
-  Reach inverseJacobian(const Vec3& p, Mat3& jacInv) const;
-
-  /// Singularity measure at joint angles @p q: the inverse condition number
-  /// sigma_min(J) / sigma_max(J) in [0, 1]; 1 is isotropic, 0 a singularity of either kind.
-  /// @return the status of forward(); @p measure is written when it is kOk.
-  /// @throws invalid_argument when @p q is not finite.
-  Reach singularityMeasure(const Vec3& q, double& measure) const;
-
-  /// True when every joint angle is within [jointMin, jointMax].
-  bool withinLimits(const Vec3& q) const {
-    return (q.array() >= g_.jointMin).all() && (q.array() <= g_.jointMax).all();
-  }
-  /// Lower joint limits, rad (all three equal to jointMin).
-  Vec3 lowerLimits() const { return Vec3::Constant(g_.jointMin); }
-  /// Upper joint limits, rad.
-  Vec3 upperLimits() const { return Vec3::Constant(g_.jointMax); }
-  /// Home joint angles (homeAngle, homeAngle, homeAngle), rad.
-  const Vec3& homeJoints() const { return homeJoints_; }
-  /// Effector position at the home joints, m; on the axis (x = y = 0) by symmetry.
-  const Vec3& homePosition() const { return homePosition_; }
-  /// Radius of a ball around homePosition() that holds every reachable point, m (for searches).
-  double reachRadius() const { return reachRadius_; }
-
   /// Sphere centre c_k(theta) = elbow of arm k moved inwards by r, robot frame, m.
   Vec3 sphereCentre(int k, double theta) const {
     const double rho = e_ + g_.upperArm * std::cos(theta);
@@ -139,15 +108,14 @@ class RotaryDelta {
   }
 
  private:
+  friend class detail::DeltaRobotBase<RotaryDelta>;
   // Constraint rows w_k = p - c_k and half-derivatives b_k = -L w_k . t_k.
   void constraints(const Vec3& p, const Vec3& q, Mat3& w, Vec3& b) const;
+  double legLength() const { return g_.forearm; }
 
   Geometry g_;
   double e_ = 0.0;         // R - r
   double limitTol_ = 0.0;  // rounding slack at the joint limits, rad
-  Vec3 homeJoints_ = Vec3::Zero();
-  Vec3 homePosition_ = Vec3::Zero();
-  double reachRadius_ = 0.0;
 };
 
 // ---- definitions -------------------------------------------------------------------------
@@ -163,6 +131,7 @@ inline RotaryDelta::RotaryDelta(const Geometry& geometry) : g_(geometry) {
                                                   << g_.jointMin << ", " << g_.jointMax << "] rad");
   checkInRange(g_.homeAngle, g_.jointMin, g_.jointMax, "RotaryDelta",
                "homeAngle (rad, within the joint limits)");
+  setJointLimits(g_.jointMin, g_.jointMax);
   e_ = g_.baseRadius - g_.effectorRadius;
   limitTol_ = 1e-12 * (g_.jointMax - g_.jointMin);
   const double span = g_.upperArm + g_.forearm;
@@ -176,18 +145,19 @@ inline RotaryDelta::RotaryDelta(const Geometry& geometry) : g_(geometry) {
                        << g_.homeAngle << " rad: the radial distance elbow -> effector joint "
                        << "R - r + L cos(homeAngle) = " << rho << " m must be in (0, forearm = "
                        << g_.forearm << " m) (forearm too short, or elbows past the axis)");
-  homeJoints_ = Vec3::Constant(g_.homeAngle);
-  const Reach fk = forward(homeJoints_, homePosition_);
+  const Vec3 homeJoints = Vec3::Constant(g_.homeAngle);
+  Vec3 homePosition = Vec3::Zero();
+  const Reach fk = forward(homeJoints, homePosition);
   DELTAARRAY_CHECK(ok(fk), "RotaryDelta: the home pose (all joints at "
                                << g_.homeAngle << " rad) does not assemble: " << fk);
   Vec3 q = Vec3::Zero();
-  const Reach ik = inverse(homePosition_, q);
-  DELTAARRAY_CHECK(ok(ik) && (q - homeJoints_).cwiseAbs().maxCoeff() < 1e-9,
+  const Reach ik = inverse(homePosition, q);
+  DELTAARRAY_CHECK(ok(ik) && (q - homeJoints).cwiseAbs().maxCoeff() < 1e-9,
                    "RotaryDelta: the home pose (all joints at "
                        << g_.homeAngle
                        << " rad) is not on the elbow-out branch or is singular (inverse: " << ik
                        << "); choose another homeAngle");
-  reachRadius_ = homePosition_.norm() + std::abs(e_) + span;
+  setHome(homeJoints, homePosition, homePosition.norm() + std::abs(e_) + span);
 }
 
 inline Reach RotaryDelta::inverse(const Vec3& p, Vec3& q) const {
@@ -252,40 +222,6 @@ inline void RotaryDelta::constraints(const Vec3& p, const Vec3& q, Mat3& w, Vec3
     w.row(k) = wk.transpose();
     b(k) = -g_.upperArm * wk.dot(t);
   }
-}
-
-inline Reach RotaryDelta::jacobian(const Vec3& q, Mat3& jac) const {
-  Vec3 p;
-  const Reach r = forward(q, p);
-  if (!ok(r)) return r;
-  Mat3 w;
-  Vec3 b;
-  constraints(p, q, w, b);
-  return detail::jacobianFromConstraints(w, b, g_.forearm, jac);
-}
-
-inline Reach RotaryDelta::inverseJacobian(const Vec3& p, Mat3& jacInv) const {
-  Vec3 q;
-  const Reach r = inverse(p, q);
-  if (!ok(r)) return r;
-  Mat3 w;
-  Vec3 b;
-  constraints(p, q, w, b);
-  const double scale = g_.upperArm * g_.forearm;
-  if (!(b.cwiseAbs().minCoeff() > 1e-12 * scale)) return Reach::kSingular;
-  jacInv.noalias() = -(b.cwiseInverse().asDiagonal() * w);
-  return Reach::kOk;
-}
-
-inline Reach RotaryDelta::singularityMeasure(const Vec3& q, double& measure) const {
-  Vec3 p;
-  const Reach r = forward(q, p);
-  if (!ok(r)) return r;
-  Mat3 w;
-  Vec3 b;
-  constraints(p, q, w, b);
-  measure = detail::inverseConditionFromConstraints(w, b);
-  return Reach::kOk;
 }
 
 }  // namespace deltaarray

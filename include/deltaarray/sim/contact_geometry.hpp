@@ -19,6 +19,24 @@ struct SphereContact {
   Vec3 point = Vec3::Zero();    ///< contact point on the object's surface, body frame, m
 };
 
+namespace detail {
+/// Contact of a sphere at @p center with a solid whose closest surface point is @p q
+/// (q != center: the centre is outside): along q -> centre, depth radius - distance; none
+/// when they are a radius or more apart.
+inline SphereContact outsideContact(const Vec3& center, const Vec3& q, double radius) {
+  SphereContact c;
+  const Vec3 d = center - q;
+  const double dist2 = d.squaredNorm();
+  if (dist2 >= radius * radius) return c;
+  const double dist = std::sqrt(dist2);
+  c.touching = true;
+  c.depth = radius - dist;
+  c.normal = d / dist;
+  c.point = q;
+  return c;
+}
+}  // namespace detail
+
 /// Overlap of a sphere of @p radius centred at @p center (object body frame, m) with the
 /// object @p spec (a box of half sides sizeX/2, sizeY/2, thickness/2, or a disk).
 ///
@@ -32,17 +50,7 @@ inline SphereContact sphereObjectContact(const ObjectSpec& spec, const Vec3& cen
   if (spec.shape == ObjectShape::cuboid) {
     const Vec3 half(0.5 * spec.sizeX, 0.5 * spec.sizeY, hz);
     const Vec3 q = center.cwiseMax(-half).cwiseMin(half);
-    const Vec3 d = center - q;
-    const double dist2 = d.squaredNorm();
-    if (dist2 > 0.0) {
-      if (dist2 >= radius * radius) return c;
-      const double dist = std::sqrt(dist2);
-      c.touching = true;
-      c.depth = radius - dist;
-      c.normal = d / dist;
-      c.point = q;
-      return c;
-    }
+    if ((center - q).squaredNorm() > 0.0) return detail::outsideContact(center, q, radius);
     // Centre inside the box: leave through the nearest face.
     int axis = 0;
     double best = half.x() - std::abs(center.x());
@@ -68,17 +76,7 @@ inline SphereContact sphereObjectContact(const ObjectSpec& spec, const Vec3& cen
   const double qr = std::min(rho, R);
   const double qz = std::clamp(center.z(), -hz, hz);
   const Vec3 q(radial.x() * qr, radial.y() * qr, qz);
-  const Vec3 d = center - q;
-  const double dist2 = d.squaredNorm();
-  if (dist2 > 0.0) {
-    if (dist2 >= radius * radius) return c;
-    const double dist = std::sqrt(dist2);
-    c.touching = true;
-    c.depth = radius - dist;
-    c.normal = d / dist;
-    c.point = q;
-    return c;
-  }
+  if ((center - q).squaredNorm() > 0.0) return detail::outsideContact(center, q, radius);
   const double side = R - rho, cap = hz - std::abs(center.z());
   c.touching = true;
   if (cap <= side) {
