@@ -10,6 +10,8 @@
 //    of each rollout is where the object actually ended after 400 ticks.
 // 3. The paper's MLP and transposed-convolution inverse models (goal -> Vx, Vy tables),
 //    trained on them and evaluated on the same tasks.
+// 4. Beyond the paper: position feedback (PositionFeedback), a uniform field proportional to
+//    the remaining error of the measured object position, on the same tasks and arrays.
 // Writes table.md, summary.json, tasks.csv, dataset CSVs, Fig. 6 paths and Fig. 7 arrows.
 #include <deltaarray/deltaarray.hpp>
 #include <deltaarray/io/io.hpp>
@@ -23,7 +25,6 @@
 #include <vector>
 
 #include "common/cli.hpp"
-#include "common/rollouts.hpp"
 
 namespace da = deltaarray;
 using da::Vec2;
@@ -38,7 +39,11 @@ using Model = da::nn::InverseModel<Grid::kRows, Grid::kCols>;
 constexpr double kGain = 2.0;  // attractor gains kx = ky, 1/s
 const da::Ellipse kGait({0.008, 0.004, 0.5});
 
-using Worker = examples::SimWorker<Controller>;
+using Simulator = da::simbody::ArraySimulator<Controller>;
+using Workers = da::RolloutWorkers<Controller, Simulator>;
+using Job = da::TranslationJob<Table>;
+constexpr double kFeedbackGain = 3.0;       // 1/s
+constexpr double kFeedbackMaxSpeed = 0.05;  // m/s
 
 Table attractorTable(const Grid& grid, const Vec2& center) {
   return Table::sample(grid, da::RadialAttractor(center, kGain, kGain));
@@ -50,6 +55,22 @@ Table modelTable(Model& model, const Vec2& goal) {
   return Table(vx, vy);
 }
 
+Table uniformTable(const Grid& grid, const Vec2& v) {
+  return Table::sample(grid, da::UniformField(v));
+}
+
+// Closed loop on the measured object: every tick, the uniform field PositionFeedback asks for.
+Job feedbackJob(const Grid& grid, const da::TranslationTask& task) {
+  const da::PositionFeedback law(task.goal, kFeedbackGain, kFeedbackMaxSpeed);
+  Job j;
+  j.start = task.start;
+  j.field = uniformTable(grid, law.velocity(task.start));
+  j.feedback = [law, grid](const da::ObjectSample& s, Table& f) {
+    f = uniformTable(grid, law.velocity(s.position.head<2>()));
+  };
+  return j;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -57,8 +78,8 @@ int main(int argc, char** argv) {
                                    "attractor_accuracy: the paper's Table (Sec. VI) and Figs. 6-7");
   const auto wallStart = std::chrono::steady_clock::now();
   const int nEval = opt.quick ? 6 : 30;
-  const int nData = opt.quick ? 120 : 1000;
-  const int epochs = opt.quick ? 150 : 400;
+  const int nData = opt.quick ? 60 : 1000;
+  const int epochs = opt.quick ? 100 : 400;
 
   const Grid grid;
   const double side = std::sqrt(9.0 * grid.cellArea());  // ~9 cells of area (paper Sec. VI)
@@ -72,11 +93,11 @@ int main(int argc, char** argv) {
   const da::simbody::SceneOptions* scenes[2] = {&ideal, &defect};
   const char* sceneName[2] = {"ideal", "defect"};
 
-  std::vector<std::vector<std::unique_ptr<Worker>>> workers(2);
+  std::vector<Workers> workers;
   for (int s = 0; s < 2; ++s)
-    for (unsigned t = 0; t < opt.threads; ++t)
-      workers[static_cast<std::size_t>(s)].push_back(std::make_unique<Worker>(
-          Controller(grid, da::TwoPhase{}, kGait, Table()), object, *scenes[s]));
+    workers.emplace_back(
+        opt.threads, Controller(grid, da::TwoPhase{}, kGait, Table()),
+        [&](Controller& c) { return std::make_unique<Simulator>(c, object, *scenes[s]); });
 
   // ---- self-supervised datasets ---------------------------------------------------------
   Model models[2][2] = {{Model::mlp(opt.seed + 1), Model::transposeConv(opt.seed + 2)},
@@ -88,43 +109,34 @@ int main(int argc, char** argv) {
   summary["dataset_size"] = nData;
   summary["object_side_m"] = side;
   for (int s = 0; s < 2; ++s) {
+    // Each task's goal is the attractor centre; the label is where the object ended.
     const auto data = da::sampleTasks(region, nData, da::Rng::derive(opt.seed, 10 + s), 0.0);
-    std::vector<examples::Outcome> out(data.size());
+    std::vector<Job> jobs(data.size());
+    for (std::size_t k = 0; k < data.size(); ++k) {
+      jobs[k].start = data[k].start;
+      jobs[k].field = attractorTable(grid, data[k].goal);
+    }
     da::ProgressReporter progress(std::string("dataset (") + sceneName[s] + ")", nData);
-    da::parallelFor(
-        nData, opt.threads,
-        [&](long k, unsigned w) {
-          // data[k].goal is the attractor centre; the label is where the object ended.
-          out[static_cast<std::size_t>(k)] =
-              examples::translate(*workers[static_cast<std::size_t>(s)][w],
-                                  attractorTable(grid, data[static_cast<std::size_t>(k)].goal),
-                                  data[static_cast<std::size_t>(k)].start, 400, false);
-        },
-        &progress);
-    std::vector<int> good;
-    for (int k = 0; k < nData; ++k)
-      if (out[static_cast<std::size_t>(k)].ok) good.push_back(k);
-    Eigen::MatrixXd goals(2, static_cast<Eigen::Index>(good.size()));
-    Eigen::MatrixXd fields(Model::kOutputs, static_cast<Eigen::Index>(good.size()));
+    const auto out = da::runTranslations(workers[static_cast<std::size_t>(s)], jobs, {}, &progress);
+    const da::InverseDataset dataset = da::makeInverseDataset(out, [&](int k) {
+      const Table& t = *jobs[static_cast<std::size_t>(k)].field;
+      return Model::encode(t.component(0), t.component(1));
+    });
     da::io::CsvWriter csv({"start_x", "start_y", "center_x", "center_y", "final_x", "final_y"});
-    for (std::size_t j = 0; j < good.size(); ++j) {
-      const auto& task = data[static_cast<std::size_t>(good[j])];
-      const Vec2 fin = out[static_cast<std::size_t>(good[j])].final;
-      goals(0, static_cast<Eigen::Index>(j)) = fin.x();
-      goals(1, static_cast<Eigen::Index>(j)) = fin.y();
-      const Table t = attractorTable(grid, task.goal);
-      fields.col(static_cast<Eigen::Index>(j)) = Model::encode(t.component(0), t.component(1));
-      csv.row({task.start.x(), task.start.y(), task.goal.x(), task.goal.y(), fin.x(), fin.y()});
+    for (Eigen::Index j = 0; j < dataset.size(); ++j) {
+      const auto& task = data[static_cast<std::size_t>(dataset.used[static_cast<std::size_t>(j)])];
+      csv.row({task.start.x(), task.start.y(), task.goal.x(), task.goal.y(), dataset.inputs(0, j),
+               dataset.inputs(1, j)});
     }
     csv.save(opt.out + "/dataset_" + sceneName[s] + ".csv");
-    summary[std::string("dataset_failed_") + sceneName[s]] = nData - static_cast<int>(good.size());
+    summary[std::string("dataset_failed_") + sceneName[s]] = dataset.failed;
     for (int m = 0; m < 2; ++m) {
       da::nn::Adam adam(da::nn::AdamOptions{1e-2});
       da::nn::TrainOptions train;
       train.epochs = epochs;
       train.batchSize = 32;
       train.seed = da::Rng::derive(opt.seed, 20 + 2 * s + m);
-      const auto r = models[s][m].fit(goals, fields, adam, train);
+      const auto r = models[s][m].fit(dataset.inputs, dataset.targets, adam, train);
       std::fprintf(stderr, "trained %s on %s data: loss %.3g after %d epochs (%s)\n",
                    m ? "TC" : "MLP", sceneName[s], r.loss, r.epochs,
                    da::nn::trainStatusName(r.status));
@@ -135,78 +147,85 @@ int main(int argc, char** argv) {
   // ---- evaluation -------------------------------------------------------------------------
   const auto tasks =
       da::sampleTasks(region, nEval, da::Rng::derive(opt.seed, 1), 2 * grid.spacing());
-  const char* policyName[3] = {"ideal_attractor", "mlp", "tc"};
-  std::vector<examples::Outcome> results[2][3];
+  constexpr int kPolicies = 4;
+  const char* policyName[kPolicies] = {"ideal_attractor", "mlp", "tc", "position_feedback"};
+  std::vector<Vec2> goals;
+  for (const auto& t : tasks)
+    goals.push_back(t.goal);
+  std::vector<da::TranslationOutcome> results[2][kPolicies];
+  da::TranslationEvaluation evaluation[2][kPolicies];
+  da::TranslationOptions evalOptions;
+  evalOptions.keepPath = true;
   for (int s = 0; s < 2; ++s)
-    for (int p = 0; p < 3; ++p) {
-      auto& res = results[s][p];
-      res.resize(tasks.size());
-      // Tables are predicted up front: the models are not shared across threads.
-      std::vector<Table> tables;
-      for (const auto& t : tasks)
-        tables.push_back(p == 0 ? attractorTable(grid, t.goal)
-                                : modelTable(models[s][p - 1], t.goal));
+    for (int p = 0; p < kPolicies; ++p) {
+      // Fields are predicted up front: the models are not shared across threads.
+      std::vector<Job> jobs;
+      for (const auto& t : tasks) {
+        Job j;
+        j.start = t.start;
+        if (p == 0) j.field = attractorTable(grid, t.goal);
+        if (p == 1 || p == 2) j.field = modelTable(models[s][p - 1], t.goal);
+        jobs.push_back(p == 3 ? feedbackJob(grid, t) : j);
+      }
       da::ProgressReporter progress(
           std::string("evaluate ") + policyName[p] + " (" + sceneName[s] + ")", nEval);
-      da::parallelFor(
-          nEval, opt.threads,
-          [&](long k, unsigned w) {
-            res[static_cast<std::size_t>(k)] = examples::translate(
-                *workers[static_cast<std::size_t>(s)][w], tables[static_cast<std::size_t>(k)],
-                tasks[static_cast<std::size_t>(k)].start, 400, true);
-          },
-          &progress);
+      results[s][p] =
+          da::runTranslations(workers[static_cast<std::size_t>(s)], jobs, evalOptions, &progress);
+      evaluation[s][p] = da::evaluateTranslations(results[s][p], goals);
     }
 
   // ---- report -------------------------------------------------------------------------------
+  // The paper's Table (units not stated; compared with our delta spacings). Position
+  // feedback is not in the paper.
   const double paper[3][2][2] = {{{0.143, 0.093}, {0.197, 0.076}},
                                  {{0.129, 0.011}, {0.124, 0.012}},
                                  {{0.114, 0.011}, {0.128, 0.012}}};
+  auto paperCell = [&](int p, int s) {
+    if (p >= 3) return std::string("—");
+    std::ostringstream c;
+    c << paper[p][s][0] << " ± " << paper[p][s][1];
+    return c.str();
+  };
   std::ostringstream md;
-  md << "| policy | mean error (m) | spacings | with z-defect (m) | spacings | paper | paper, "
-        "z-defect |\n"
-        "|---|---|---|---|---|---|---|\n";
+  md << "| policy | mean error (mm) | spacings | with z-defect (mm) | spacings | paper | paper, "
+        "z-defect | failed |\n"
+        "|---|---|---|---|---|---|---|---|\n";
   da::io::CsvWriter csv({"task", "scene", "policy", "start_x", "start_y", "goal_x", "goal_y",
                          "final_x", "final_y", "error_m", "ok"});
   da::io::Json table = da::io::Json::array();
-  for (int p = 0; p < 3; ++p) {
-    da::ErrorSummary sum[2];
-    da::io::Json statuses[2];
-    for (int s = 0; s < 2; ++s) {
-      std::vector<double> err;
-      int failed = 0;
-      for (std::size_t k = 0; k < tasks.size(); ++k) {
-        const auto& o = results[s][p][k];
-        auto& count = statuses[s][o.status];
-        count = (count.type() == da::io::Json::Type::null ? 0.0 : count.number()) + 1.0;
-        const double e = (o.final - tasks[k].goal).norm();
-        if (o.ok)
-          err.push_back(e);
-        else
-          ++failed;
-        csv.row({double(k), double(s), double(p), tasks[k].start.x(), tasks[k].start.y(),
-                 tasks[k].goal.x(), tasks[k].goal.y(), o.final.x(), o.final.y(), e,
-                 o.ok ? 1.0 : 0.0});
-      }
-      sum[s] = da::summarize(err, failed);
-    }
-    md << "| " << policyName[p] << " | " << examples::meanStd(sum[0], 1) << " | "
-       << examples::meanStd(sum[0], 1 / grid.spacing()) << " | " << examples::meanStd(sum[1], 1)
-       << " | " << examples::meanStd(sum[1], 1 / grid.spacing()) << " | " << paper[p][0][0] << " ± "
-       << paper[p][0][1] << " | " << paper[p][1][0] << " ± " << paper[p][1][1] << " |\n";
+  for (int p = 0; p < kPolicies; ++p) {
+    const da::ErrorSummary& onIdeal = evaluation[0][p].errors;
+    const da::ErrorSummary& onDefect = evaluation[1][p].errors;
+    md << "| " << policyName[p] << " | " << da::meanStd(onIdeal, 1e3, 1) << " | "
+       << da::meanStd(onIdeal, 1 / grid.spacing()) << " | " << da::meanStd(onDefect, 1e3, 1)
+       << " | " << da::meanStd(onDefect, 1 / grid.spacing()) << " | " << paperCell(p, 0) << " | "
+       << paperCell(p, 1) << " | " << onIdeal.failed + onDefect.failed << " |\n";
     da::io::Json row;
     row["policy"] = policyName[p];
     for (int s = 0; s < 2; ++s) {
+      const auto& ev = evaluation[s][p];
+      for (std::size_t k = 0; k < tasks.size(); ++k) {
+        const auto& o = results[s][p][k];
+        csv.row({double(k), double(s), double(p), tasks[k].start.x(), tasks[k].start.y(),
+                 tasks[k].goal.x(), tasks[k].goal.y(), o.final.x(), o.final.y(), ev.perTask[k],
+                 o.ok() ? 1.0 : 0.0});
+      }
+      da::io::Json statuses;
+      for (const auto& [name, count] : ev.statuses)
+        statuses[name] = count;
       da::io::Json e;
-      e["mean_m"] = sum[s].mean;
-      e["std_m"] = sum[s].stddev;
-      e["mean_spacings"] = sum[s].mean / grid.spacing();
-      e["std_spacings"] = sum[s].stddev / grid.spacing();
-      e["count"] = sum[s].count;
-      e["failed"] = sum[s].failed;
-      e["statuses"] = statuses[s];
-      e["paper_mean_units"] = paper[p][s][0];
-      e["paper_std_units"] = paper[p][s][1];
+      e["mean_m"] = ev.errors.mean;
+      e["std_m"] = ev.errors.stddev;
+      e["mean_spacings"] = ev.errors.mean / grid.spacing();
+      e["std_spacings"] = ev.errors.stddev / grid.spacing();
+      e["max_m"] = ev.errors.max;
+      e["count"] = ev.errors.count;
+      e["failed"] = ev.errors.failed;
+      e["statuses"] = statuses;
+      if (p < 3) {
+        e["paper_mean_units"] = paper[p][s][0];
+        e["paper_std_units"] = paper[p][s][1];
+      }
       row[sceneName[s]] = e;
     }
     table.push(row);
@@ -223,20 +242,22 @@ int main(int argc, char** argv) {
   // Fig. 6: the ideal attractor's paths without and with defects. Fig. 7: arrows from the
   // intended to the achieved final position, per policy and array.
   for (int s = 0; s < 2; ++s) {
-    da::io::SvgCanvas fig6 = da::io::arrayCanvas(grid, 520.0);
-    da::io::drawCells(fig6, grid, [](int) { return "#f4f4f4"; });
-    for (std::size_t k = 0; k < tasks.size(); ++k) {
-      fig6.polyline(results[s][0][k].path, da::io::paletteColor(static_cast<int>(k)), 1.5);
-      fig6.circle(tasks[k].goal, 0.002, da::io::paletteColor(static_cast<int>(k)));
+    for (int p : {0, 3}) {
+      da::io::SvgCanvas fig6 = da::io::arrayCanvas(grid, 520.0);
+      da::io::drawCells(fig6, grid, [](int) { return "#f4f4f4"; });
+      for (std::size_t k = 0; k < tasks.size(); ++k) {
+        fig6.polyline(results[s][p][k].path, da::io::paletteColor(static_cast<int>(k)), 1.5);
+        fig6.circle(tasks[k].goal, 0.002, da::io::paletteColor(static_cast<int>(k)));
+      }
+      fig6.save(opt.out + "/fig6_paths_" + (p ? "feedback_" : "") + sceneName[s] + ".svg");
     }
-    fig6.save(opt.out + "/fig6_paths_" + sceneName[s] + ".svg");
-    for (int p = 0; p < 3; ++p) {
+    for (int p = 0; p < kPolicies; ++p) {
       da::io::SvgCanvas fig7 = da::io::arrayCanvas(grid, 420.0, 0.01, 24.0);
       da::io::drawCells(fig7, grid, [](int) { return "#f4f4f4"; });
       for (std::size_t k = 0; k < tasks.size(); ++k) {
         fig7.circle(tasks[k].goal, 0.0015, "#333");
-        fig7.arrow(tasks[k].goal, results[s][p][k].final, results[s][p][k].ok ? "#d62728" : "#999",
-                   1.4);
+        fig7.arrow(tasks[k].goal, results[s][p][k].final,
+                   results[s][p][k].ok() ? "#d62728" : "#999", 1.4);
       }
       fig7.textPx(Vec2(fig7.width() / 2, fig7.height() - 8),
                   std::string(policyName[p]) + ", " + sceneName[s] + " array", 13, "middle");
@@ -244,8 +265,8 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("%s", md.str().c_str());
-  std::printf("(errors in metres and in delta spacings of %.4f m; paper's units not stated)\n",
-              grid.spacing());
+  std::printf("(errors in mm and in delta spacings of %.1f mm; paper's units not stated)\n",
+              grid.spacing() * 1e3);
   std::printf("wrote %s in %.0f s on %u threads\n", opt.out.c_str(), seconds, opt.threads);
   return 0;
 }

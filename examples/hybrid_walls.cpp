@@ -23,7 +23,6 @@
 #include <vector>
 
 #include "common/cli.hpp"
-#include "common/rollouts.hpp"
 
 namespace da = deltaarray;
 using da::Vec2;
@@ -34,7 +33,9 @@ using Grid = da::HexGrid8x8;
 using Table = da::GridTableField<Grid>;
 using Field = da::WithWalls<Table>;
 using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, Field>;
-using Worker = examples::SimWorker<Controller>;
+using Simulator = da::simbody::ArraySimulator<Controller>;
+using Workers = da::RolloutWorkers<Controller, Simulator>;
+using Job = da::TranslationJob<Field>;
 constexpr int kN = Grid::kSize;
 constexpr double kGain = 2.0;
 constexpr double kTipRadius = 0.006;  // the scene's default fingertip radius
@@ -78,9 +79,9 @@ int main(int argc, char** argv) {
   const auto opt = examples::parse(argc, argv, "out/hybrid_walls",
                                    "hybrid_walls: attractor + raised walls (Sec. VI-B, Fig. 8)");
   const auto t0 = std::chrono::steady_clock::now();
-  const int nData = opt.quick ? 100 : 2000;
-  const int nEval = 20;
-  const int epochs = opt.quick ? 150 : 400;
+  const int nData = opt.quick ? 60 : 2000;
+  const int nEval = opt.quick ? 6 : 20;
+  const int epochs = opt.quick ? 100 : 400;
 
   const Grid grid;
   const double side = std::sqrt(9.0 * grid.cellArea());
@@ -91,11 +92,11 @@ int main(int argc, char** argv) {
   // Reject walls whose fingertips could touch the object where it starts.
   wallOpt.startClearance = object.footprintCircumradius() + kTipRadius + 0.003;
 
-  std::vector<std::unique_ptr<Worker>> workers;
-  for (unsigned t = 0; t < opt.threads; ++t)
-    workers.push_back(std::make_unique<Worker>(
-        Controller(grid, da::TwoPhase{}, kGait, da::withWalls(Table(), da::WallMask(kN))), object,
-        da::simbody::SceneOptions{}));
+  Workers workers(opt.threads,
+                  Controller(grid, da::TwoPhase{}, kGait, da::withWalls(Table(), da::WallMask(kN))),
+                  [&](Controller& c) {
+                    return std::make_unique<Simulator>(c, object, da::simbody::SceneOptions{});
+                  });
 
   // ---- dataset: random start, attractor centre and separating wall ----------------------
   struct Sample {
@@ -118,56 +119,51 @@ int main(int argc, char** argv) {
       samples[static_cast<std::size_t>(k)] = s;
     }
   }
-  std::vector<examples::Outcome> out(samples.size());
-  da::ProgressReporter progress("wall dataset", nData);
-  da::parallelFor(
-      nData, opt.threads,
-      [&](long k, unsigned w) {
-        const Sample& s = samples[static_cast<std::size_t>(k)];
-        if (!s.valid) return;
-        out[static_cast<std::size_t>(k)] = examples::translate(
-            *workers[w], da::withWalls(attractorTable(grid, s.center), da::wallMask(grid, s.wall)),
-            s.start, 400, false);
-      },
-      &progress);
-  std::vector<int> good;
-  int invalid = 0, failed = 0;
-  for (int k = 0; k < nData; ++k) {
-    if (!samples[static_cast<std::size_t>(k)].valid)
-      ++invalid;
-    else if (!out[static_cast<std::size_t>(k)].ok)
-      ++failed;
-    else
-      good.push_back(k);
+  std::vector<Job> jobs(samples.size());
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const Sample& s = samples[k];
+    if (!s.valid) {
+      jobs[k].skipReason = "no_wall_found";
+      continue;
+    }
+    jobs[k].start = s.start;
+    jobs[k].field = da::withWalls(attractorTable(grid, s.center), da::wallMask(grid, s.wall));
   }
-  const auto n = static_cast<Eigen::Index>(good.size());
-  Eigen::MatrixXd goals(2, n), targets(3 * kN, n);
+  da::ProgressReporter progress("wall dataset", nData);
+  const auto out = da::runTranslations(workers, jobs, {}, &progress);
+  int invalid = 0;
+  for (const auto& o : out)
+    invalid += o.statusName() == "no_wall_found";
+  // Target: the attractor's two tables and the wall mask (1 where a delta is raised).
+  const da::InverseDataset dataset = da::makeInverseDataset(out, [&](int k) {
+    const Sample& s = samples[static_cast<std::size_t>(k)];
+    const Table t = attractorTable(grid, s.center);
+    Eigen::VectorXd target = Eigen::VectorXd::Zero(3 * kN);
+    target << t.table().col(0), t.table().col(1), Eigen::VectorXd::Zero(kN);
+    for (int c : s.wall.cells)
+      target[2 * kN + c] = 1.0;
+    return target;
+  });
+  const int failed = dataset.failed - invalid;
   da::io::CsvWriter dataCsv(
       {"start_x", "start_y", "center_x", "center_y", "final_x", "final_y", "wall_cells"});
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const Sample& s = samples[static_cast<std::size_t>(good[static_cast<std::size_t>(j)])];
-    const Vec2 fin = out[static_cast<std::size_t>(good[static_cast<std::size_t>(j)])].final;
-    goals(0, j) = fin.x();
-    goals(1, j) = fin.y();
-    const Table t = attractorTable(grid, s.center);
-    targets.col(j).head(2 * kN) << t.table().col(0), t.table().col(1);
-    targets.col(j).tail(kN).setZero();
-    for (int c : s.wall.cells)
-      targets(2 * kN + c, j) = 1.0;
-    dataCsv.row({s.start.x(), s.start.y(), s.center.x(), s.center.y(), goals(0, j), goals(1, j),
-                 double(s.wall.cells.size())});
+  for (Eigen::Index j = 0; j < dataset.size(); ++j) {
+    const Sample& s = samples[static_cast<std::size_t>(dataset.used[static_cast<std::size_t>(j)])];
+    dataCsv.row({s.start.x(), s.start.y(), s.center.x(), s.center.y(), dataset.inputs(0, j),
+                 dataset.inputs(1, j), double(s.wall.cells.size())});
   }
   dataCsv.save(opt.out + "/dataset.csv");
 
   da::nn::Standardizer standardizer(2);
-  standardizer.fit(goals);
+  standardizer.fit(dataset.inputs);
   da::nn::Sequential net = makeNet(opt.seed + 7);
   da::nn::Adam adam(da::nn::AdamOptions{1e-2});
   da::nn::TrainOptions train;
   train.epochs = epochs;
   train.batchSize = 32;
   train.seed = da::Rng::derive(opt.seed, 77);
-  const auto trained = da::nn::fit(net, adam, standardizer.transform(goals), targets, train);
+  const auto trained =
+      da::nn::fit(net, adam, standardizer.transform(dataset.inputs), dataset.targets, train);
   std::fprintf(stderr, "trained wall MLP: loss %.3g after %d epochs (%s)\n", trained.loss,
                trained.epochs, da::nn::trainStatusName(trained.status));
 
@@ -190,35 +186,33 @@ int main(int argc, char** argv) {
     policies[1].push_back(designedPolicy(grid, t.start, t.goal, halfSide));
     policies[2].push_back(da::withWalls(attractorTable(grid, t.goal), da::WallMask(kN)));
   }
-  std::vector<examples::Outcome> res[3];
+  std::vector<Vec2> goals;
+  for (const auto& t : tasks)
+    goals.push_back(t.goal);
+  std::vector<da::TranslationOutcome> res[3];
+  da::TranslationEvaluation evaluation[3];
+  da::TranslationOptions evalOptions;
+  evalOptions.keepPath = true;
   for (int p = 0; p < 3; ++p) {
-    res[p].resize(tasks.size());
+    std::vector<Job> evalJobs(tasks.size());
+    for (std::size_t k = 0; k < tasks.size(); ++k) {
+      evalJobs[k].start = tasks[k].start;
+      evalJobs[k].field = policies[p][k];
+      // A designed wall may still stand under the start (goal close to start): not run.
+      for (int i = 0; i < kN; ++i)
+        if (policies[p][k].raised(i) &&
+            (grid.center(i) - tasks[k].start).norm() < wallOpt.startClearance)
+          evalJobs[k].skipReason = "wall_under_start";
+    }
     da::ProgressReporter pr(std::string("evaluate ") + names[p], nEval);
-    da::parallelFor(
-        nEval, opt.threads,
-        [&](long k, unsigned w) {
-          const auto& pol = policies[p][static_cast<std::size_t>(k)];
-          // A designed wall may still stand under the start (goal close to start): skip it.
-          bool clear = true;
-          for (int i = 0; i < kN; ++i)
-            if (pol.raised(i) &&
-                (grid.center(i) - tasks[static_cast<std::size_t>(k)].start).norm() <
-                    wallOpt.startClearance)
-              clear = false;
-          if (!clear) {
-            res[p][static_cast<std::size_t>(k)].status = "wall_under_start";
-            return;
-          }
-          res[p][static_cast<std::size_t>(k)] = examples::translate(
-              *workers[w], pol, tasks[static_cast<std::size_t>(k)].start, 400, true);
-        },
-        &pr);
+    res[p] = da::runTranslations(workers, evalJobs, evalOptions, &pr);
+    evaluation[p] = da::evaluateTranslations(res[p], goals);
   }
 
   // ---- report --------------------------------------------------------------------------------
   da::io::Json summary;
   summary["dataset_size"] = nData;
-  summary["dataset_used"] = static_cast<double>(good.size());
+  summary["dataset_used"] = static_cast<double>(dataset.size());
   summary["dataset_no_wall_found"] = invalid;
   summary["dataset_failed_rollouts"] = failed;
   summary["train_loss"] = trained.loss;
@@ -227,28 +221,22 @@ int main(int argc, char** argv) {
   summary["paper_std_units"] = 0.053;
   summary["paper_continuous_reduction_units"] = 0.120;
   std::ostringstream md;
-  md << "| policy | error (m) | spacings | failed |\n|---|---|---|---|\n";
+  md << "| policy | error (mm) | spacings | failed |\n|---|---|---|---|\n";
   da::io::CsvWriter csv(
       {"task", "policy", "goal_x", "goal_y", "final_x", "final_y", "error_m", "ok"});
   for (int p = 0; p < 3; ++p) {
-    std::vector<double> err;
-    int bad = 0;
-    da::io::Json statuses;
+    const auto& ev = evaluation[p];
     for (std::size_t k = 0; k < tasks.size(); ++k) {
       const auto& o = res[p][k];
-      auto& count = statuses[o.status.empty() ? "not_run" : o.status];
-      count = (count.type() == da::io::Json::Type::null ? 0.0 : count.number()) + 1.0;
-      const double e = (o.final - tasks[k].goal).norm();
-      if (o.ok)
-        err.push_back(e);
-      else
-        ++bad;
       csv.row({double(k), double(p), tasks[k].goal.x(), tasks[k].goal.y(), o.final.x(), o.final.y(),
-               o.ok ? e : std::numeric_limits<double>::quiet_NaN(), o.ok ? 1.0 : 0.0});
+               ev.perTask[k], o.ok() ? 1.0 : 0.0});
     }
-    const auto s = da::summarize(err, bad);
-    md << "| " << names[p] << " | " << examples::meanStd(s, 1) << " | "
-       << examples::meanStd(s, 1 / grid.spacing()) << " | " << bad << " |\n";
+    const auto& s = ev.errors;
+    md << "| " << names[p] << " | " << da::meanStd(s, 1e3, 1) << " | "
+       << da::meanStd(s, 1 / grid.spacing()) << " | " << s.failed << " |\n";
+    da::io::Json statuses;
+    for (const auto& [name, count] : ev.statuses)
+      statuses[name] = count;
     da::io::Json j;
     j["mean_m"] = s.mean;
     j["std_m"] = s.stddev;

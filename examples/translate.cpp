@@ -5,11 +5,13 @@
 /// gait, simulated in Simbody. Prints the final error in metres and in delta spacings and
 /// writes the object's path as CSV and as an SVG drawing over the array.
 ///
-///   translate [--out DIR] [--seed N] [--ticks N] [--gain K] [--defects]
+///   translate [--out DIR] [--seed N] [--ticks N] [--gain K] [--defects] [--feedback]
 ///             [--start X,Y] [--goal X,Y]
 ///
 /// Start and goal are drawn from --seed unless given (metres, world frame). --defects adds
 /// the paper's z-defects: base offsets uniform in (-d2/4, d2/4), drawn from the seed.
+/// --feedback closes the loop on the measured object position instead (PositionFeedback:
+/// a uniform field K (goal - p) every tick, capped at 0.05 m/s; K from --gain, default 3).
 
 #include <deltaarray/deltaarray.hpp>
 #include <deltaarray/io/io.hpp>
@@ -31,20 +33,23 @@ namespace {
 using namespace deltaarray;
 using deltaarray::io::SvgWriter;
 using Grid = HexGrid<8, 8>;
-using Controller = ArrayController<Grid, TwoPhase, Ellipse, RadialAttractor>;
+using Table = GridTableField<Grid>;
+using Controller = ArrayController<Grid, TwoPhase, Ellipse, Table>;
+constexpr double kFeedbackMaxSpeed = 0.05;  // m/s
 
 struct Args {
   std::string out = "out/translate";
   std::uint64_t seed = 1;
   int ticks = 400;
-  double gain = 2.0;
+  std::optional<double> gain;
   bool defects = false;
+  bool feedback = false;
   std::optional<Vec2> start, goal;
 };
 
 void usage() {
   std::cout << "usage: translate [--out DIR] [--seed N] [--ticks N] [--gain K] [--defects]\n"
-               "                 [--start X,Y] [--goal X,Y]\n";
+               "                 [--feedback] [--start X,Y] [--goal X,Y]\n";
 }
 
 Vec2 parsePoint(const std::string& s) {
@@ -74,6 +79,8 @@ Args parse(int argc, char** argv) {
       a.gain = std::stod(value());
     else if (k == "--defects")
       a.defects = true;
+    else if (k == "--feedback")
+      a.feedback = true;
     else if (k == "--start")
       a.start = parsePoint(value());
     else if (k == "--goal")
@@ -127,7 +134,7 @@ void writeSvg(const std::string& file, const Controller& ctrl, const ObjectSpec&
     for (int k = 0; k < poly.cols(); ++k)
       pts.push_back(px(poly.col(k)));
     svg.path(pts, true, ctrl.group(i) == 0 ? "#eef2f7" : "#e2e8f0", "#b8c2cc", 0.8);
-    // Field arrow: direction of the attractor's velocity at this delta, length by speed.
+    // Field arrow: direction of the final field's velocity at this delta, length by speed.
     const Vec2 c = grid.center(i);
     const Vec2 v = ctrl.field().velocity(i, c);
     const double len = std::min(1.0, v.norm() / 0.1) * 0.4 * grid.spacing();
@@ -175,14 +182,22 @@ int main(int argc, char** argv) {
     const ObjectSpec obj = ObjectSpec::cuboid(side, side, 0.010, 0.10);
     Rng rng(args.seed);
     const double margin = 0.5 * side;
+    if (args.start) checkOnArray(grid, *args.start, "translate", "--start");
+    if (args.goal) checkOnArray(grid, *args.goal, "translate", "--goal");
     Vec2 start = args.start ? *args.start : samplePoint(grid, rng, margin);
     Vec2 goal = args.goal ? *args.goal : samplePoint(grid, rng, margin);
     while (!args.goal && (goal - start).norm() < 2.0 * grid.spacing())
       goal = samplePoint(grid, rng, margin);
 
     const EllipseParams ellipse{};  // d1 = 10 mm, d2 = 4 mm, period 0.5 s
+    const double gain = args.gain.value_or(args.feedback ? 3.0 : 2.0);
+    const PositionFeedback law(goal, gain, kFeedbackMaxSpeed);
+    auto feedbackTable = [&](const Vec2& p) {
+      return Table::sample(grid, UniformField(law.velocity(p)));
+    };
     Controller ctrl(grid, TwoPhase{}, Ellipse(ellipse),
-                    RadialAttractor(goal, args.gain, args.gain));
+                    args.feedback ? feedbackTable(start)
+                                  : Table::sample(grid, RadialAttractor(goal, gain, gain)));
     simbody::SceneOptions scene;
     if (args.defects)
       scene.baseZOffsets =
@@ -194,6 +209,10 @@ int main(int argc, char** argv) {
     rq.ticks = args.ticks;
     rq.metrics.goal = goal;
     rq.metrics.spacing = grid.spacing();
+    if (args.feedback)
+      rq.onTick = [&](int, const ObjectSample& smp) {
+        ctrl.field() = feedbackTable(smp.position.head<2>());
+      };
     const auto t0 = std::chrono::steady_clock::now();
     const RolloutResult r = sim.rollout(rq);
     const double wall =
@@ -209,9 +228,11 @@ int main(int argc, char** argv) {
     const ObjectSample& last = r.trajectory.back();
     const double err = (last.position.head<2>() - goal).norm();
     std::printf(
-        "deltaarray translate: 8x8 hex array (spacing %.1f mm), 2-phase gait, radial "
-        "attractor k = %.2f 1/s%s\n",
-        grid.spacing() * 1e3, args.gain, args.defects ? ", z-defects" : "");
+        "deltaarray translate: 8x8 hex array (spacing %.1f mm), 2-phase gait, %s k = %.2f "
+        "1/s%s\n",
+        grid.spacing() * 1e3,
+        args.feedback ? "position feedback on the measured object," : "radial attractor", gain,
+        args.defects ? ", z-defects" : "");
     std::printf("object: cuboid %.1f x %.1f x %.1f mm, %.3f kg (%.1f cells); seed %llu\n",
                 obj.sizeX * 1e3, obj.sizeY * 1e3, obj.thickness * 1e3, obj.mass,
                 obj.footprintArea() / grid.cellArea(), static_cast<unsigned long long>(args.seed));
@@ -228,7 +249,9 @@ int main(int argc, char** argv) {
     {
       std::ofstream js(args.out + "/summary.json");
       js.precision(10);
-      js << "{\n  \"status\": \"" << toString(r.status) << "\",\n  \"ticks\": " << r.ticksCompleted
+      js << "{\n  \"policy\": \"" << (args.feedback ? "position_feedback" : "radial_attractor")
+         << "\",\n  \"gain_per_s\": " << gain << ",\n  \"status\": \"" << toString(r.status)
+         << "\",\n  \"ticks\": " << r.ticksCompleted
          << ",\n  \"tick_length_s\": " << sim.tickLength() << ",\n  \"seed\": " << args.seed
          << ",\n  \"start\": [" << start.x() << ", " << start.y() << "],\n  \"goal\": [" << goal.x()
          << ", " << goal.y() << "],\n  \"final\": [" << last.position.x() << ", "
@@ -248,7 +271,7 @@ int main(int argc, char** argv) {
                 args.out.c_str(), args.out.c_str());
     return r.ok() ? 0 : 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "translate: %s\n", e.what());
+    std::fprintf(stderr, "%s\n", e.what());  // our messages name the function
     return 2;
   }
 }

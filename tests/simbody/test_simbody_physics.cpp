@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <utility>
+#include <vector>
 
 #include "test_support.hpp"
 
@@ -283,3 +285,47 @@ TEST(SimbodyPhysics, DiskIsCarriedToo) {
 }
 
 }  // namespace
+
+// The per-tick hook closes the loop: position feedback through tasks/ on Simbody carries the
+// object to the goal far closer than the open-loop attractor on the same task.
+TEST(SimbodyFeedback, OnTickSeesEveryTickAndFeedbackBeatsTheOpenLoopAttractor) {
+  using Grid = HexGrid<8, 8>;
+  using Ctrl = ArrayController<Grid, TwoPhase, Ellipse, UniformField>;
+  const Grid grid;
+  const Ellipse gait({0.008, 0.004, 0.5});
+  const Vec2 start = arrayCentre(grid) - Vec2(0.04, 0.03);
+  const Vec2 goal = arrayCentre(grid) + Vec2(0.05, 0.03);
+  RolloutWorkers<Ctrl, simbody::ArraySimulator<Ctrl>> workers(
+      1, Ctrl(grid, TwoPhase{}, gait, UniformField(Vec2::Zero())), [&](Ctrl& c) {
+        return std::make_unique<simbody::ArraySimulator<Ctrl>>(c, nineCellSquare(grid));
+      });
+  const PositionFeedback law(goal, 3.0, 0.05);
+  std::vector<int> ticks;
+  TranslationJob<UniformField> job;
+  job.start = start;
+  job.field = UniformField(law.velocity(start));
+  job.feedback = [&](const ObjectSample& s, UniformField& f) {
+    ticks.push_back(static_cast<int>(std::lround(s.t / 0.05)));
+    f.setVelocity(law.velocity(s.position.head<2>()));
+  };
+  TranslationOptions opt;
+  opt.ticks = 300;
+  const TranslationOutcome closed = runTranslation(workers, 0, job, opt);
+  ASSERT_TRUE(closed.ok()) << closed.statusName();
+  ASSERT_EQ(ticks.size(), 299u);
+  for (std::size_t k = 0; k < ticks.size(); ++k)
+    ASSERT_EQ(ticks[k], static_cast<int>(k) + 1);
+
+  ArrayController<Grid, TwoPhase, Ellipse, RadialAttractor> open(grid, TwoPhase{}, gait,
+                                                                 RadialAttractor(goal, 2.0, 2.0));
+  simbody::ArraySimulator<decltype(open)> sim(open, nineCellSquare(grid));
+  RolloutRequest rq;
+  rq.start.position = start;
+  rq.ticks = 300;
+  const RolloutResult r = sim.rollout(rq);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const double openError = (r.trajectory.back().position.head<2>() - goal).norm();
+  const double closedError = (closed.final - goal).norm();
+  EXPECT_LT(closedError, 0.003);
+  EXPECT_LT(closedError, 0.25 * openError) << "open loop " << openError;
+}

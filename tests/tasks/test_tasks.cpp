@@ -75,6 +75,13 @@ TEST(Summarize, MeanStdAndFailuresCountedApart) {
   EXPECT_TRUE(std::isnan(da::summarize({}).mean));
 }
 
+TEST(Summarize, MeanStdFormatsScaledValues) {
+  const auto s = da::summarize({1.0, 3.0});
+  EXPECT_EQ(da::meanStd(s, 0.5), "1.000 ± 0.707");
+  EXPECT_EQ(da::meanStd(s, 1.0, 1), "2.0 ± 1.4");
+  EXPECT_EQ(da::meanStd(da::summarize({}, 3)), "nan ± nan");
+}
+
 TEST(TranslationTasks, SampledInsideTheRegionDeterministicAndApart) {
   const da::HexGrid<8, 8> grid;
   const da::TaskRegion region(grid, 0.06);
@@ -106,7 +113,7 @@ TEST(TranslationTasks, RejectsBadInput) {
   da::test::expectInvalid([&] { da::sampleTasks(region, -3, 1); }, "sampleTasks: n");
   da::test::expectInvalid([&] { da::sampleTasks(region, 3, 1, 10.0); }, "too large");
   da::test::expectInvalid([&] { da::checkOnArray(grid, Vec2(1.0, 1.0), "Task", "goal"); },
-                          "Task: goal must lie on the array, got (1 1)");
+                          "Task: goal must lie on the array, got (1, 1) m; the array spans (");
   EXPECT_NO_THROW(da::checkOnArray(grid, grid.center(10), "Task", "goal"));
 }
 

@@ -3,4 +3,5 @@
 /// Umbrella header of the control module.
 
 #include "deltaarray/control/array_controller.hpp"
+#include "deltaarray/control/feedback.hpp"
 #include "deltaarray/control/workspace.hpp"

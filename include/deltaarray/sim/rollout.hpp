@@ -2,6 +2,7 @@
 /// @file
 /// What a rollout is asked to do and what it returns, independent of the physics engine.
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -54,6 +55,13 @@ struct RolloutRequest {
   int ticks = 400;  ///< control ticks to run (the paper evaluates after 400 timesteps)
   /// Options for the metrics computed at the end (goal, direction, spacing, settling).
   MetricsOptions metrics;
+  /// Called after every completed tick with its sample, before the next tick starts: the
+  /// place to close a loop on the measured object (e.g. set the controller's field from the
+  /// object's position). The engine forgets any cached fingertip setpoints after the call,
+  /// so the next tick drives the controller as it is then. Keep changes to the fingertip
+  /// path small from tick to tick: a jump in a setpoint is a jump in the contact force.
+  /// Not called at t = 0, after the last tick, or after a tick that ended the rollout.
+  std::function<void(int tick, const ObjectSample& sample)> onTick;
 
   /// @throws invalid_argument for a non-finite start or ticks < 1.
   void validate() const {

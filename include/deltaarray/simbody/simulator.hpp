@@ -418,6 +418,10 @@ RolloutResult ArraySimulator<Controller>::rollout(const RolloutRequest& request)
       stop(RolloutStatus::tipped, tick, "the object fell below the fingertips");
       break;
     }
+    if (request.onTick && tick < request.ticks) {
+      request.onTick(tick, smp);
+      invalidateFingertipCache();
+    }
   }
   result.steps = integ->getNumStepsTaken();
   if (result.ok()) result.metrics = computeMetrics(result.trajectory, request.metrics);

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace deltaarray {
@@ -47,6 +49,14 @@ inline ErrorSummary summarize(std::vector<double> values, int failed = 0) {
                          : 0.5 * (values[static_cast<std::size_t>(s.count / 2 - 1)] +
                                   values[static_cast<std::size_t>(s.count / 2)]);
   return s;
+}
+
+/// "mean ± std" of @p s scaled by @p scale (e.g. 1 / spacing for delta spacings), with
+/// @p digits decimals; "nan" where a value is unknown.
+inline std::string meanStd(const ErrorSummary& s, double scale = 1.0, int digits = 3) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.*f ± %.*f", digits, s.mean * scale, digits, s.stddev * scale);
+  return buf;
 }
 
 }  // namespace deltaarray

@@ -2,6 +2,7 @@
 /// @file
 /// Umbrella header of the tasks module (engine-agnostic parts).
 
+#include "deltaarray/tasks/evaluation.hpp"
 #include "deltaarray/tasks/parallel.hpp"
 #include "deltaarray/tasks/statistics.hpp"
 #include "deltaarray/tasks/translation_task.hpp"

@@ -77,10 +77,11 @@ inline std::vector<TranslationTask> sampleTasks(const TaskRegion& region, int n,
 /// Requires @p goal to lie on @p grid. @throws invalid_argument naming @p where otherwise.
 template <typename Grid>
 void checkOnArray(const Grid& grid, const Vec2& goal, const char* where, const char* what) {
+  const Box2 b = grid.bounds();
   DELTAARRAY_CHECK(goal.allFinite() && grid.cellContaining(goal).has_value(),
-                   where << ": " << what << " must lie on the array, got (" << goal.transpose()
-                         << ") m; the array spans " << grid.bounds().min().transpose() << " to "
-                         << grid.bounds().max().transpose() << " m");
+                   where << ": " << what << " must lie on the array, got (" << goal.x() << ", "
+                         << goal.y() << ") m; the array spans (" << b.min().x() << ", "
+                         << b.min().y() << ") to (" << b.max().x() << ", " << b.max().y() << ") m");
 }
 
 }  // namespace deltaarray

@@ -1,0 +1,63 @@
+#pragma once
+/// @file
+/// Closing the loop on the measured object position (an extension of the paper, whose
+/// policies are open loop).
+///
+/// The radial attractor asks the deltas under the object to push in different directions
+/// (towards a point inside the footprint); near the goal the fingertips on either side work
+/// against each other and the object sticks where their frictional pushes balance, which in
+/// our simulation is 0.5 delta spacings away on average. PositionFeedback instead asks every
+/// delta for the same velocity, proportional to the remaining error of the measured object
+/// position and capped, so all fingertips in contact agree and the object is carried until
+/// the error vanishes. It needs the object's position once per control tick (a camera or a
+/// motion-capture marker on hardware; the ObjectSample in simulation, see
+/// RolloutRequest::onTick).
+
+#include <cmath>
+
+#include "deltaarray/core/error.hpp"
+#include "deltaarray/core/types.hpp"
+
+namespace deltaarray {
+
+/// Proportional position feedback: V = K (goal - p), its magnitude capped at maxSpeed.
+class PositionFeedback {
+ public:
+  /// @param goal where the object's centre should go (world x, y, m; finite).
+  /// @param gain K, 1/s (> 0). With the ellipse gait of period T the loop gain per cycle is
+  ///   about K T / (2 pi) times the fraction of the stroke the object follows; 3 / s at
+  ///   T = 1 s converges in a few cycles without overshoot in our simulation.
+  /// @param maxSpeed cap of |V|, m/s (> 0): far from the goal the array runs its gait at the
+  ///   stroke this speed asks for (it saturates at the trajectory's stroke anyway).
+  /// @throws invalid_argument for a non-finite goal or a non-positive gain or cap.
+  PositionFeedback(const Vec2& goal, double gain, double maxSpeed) {
+    checkAllFinite(goal, "PositionFeedback", "goal (m)");
+    checkPositive(gain, "PositionFeedback", "gain (1/s)");
+    checkPositive(maxSpeed, "PositionFeedback", "maxSpeed (m/s)");
+    goal_ = goal;
+    gain_ = gain;
+    maxSpeed_ = maxSpeed;
+  }
+
+  /// The commanded object velocity for a measured centre @p p, m/s.
+  /// @throws invalid_argument for a non-finite measurement (a lost track must not become a
+  ///   NaN velocity on the hardware).
+  Vec2 velocity(const Vec2& p) const {
+    checkAllFinite(p, "PositionFeedback::velocity", "measured position (m)");
+    Vec2 v = gain_ * (goal_ - p);
+    const double speed = v.norm();
+    if (speed > maxSpeed_) v *= maxSpeed_ / speed;
+    return v;
+  }
+
+  const Vec2& goal() const { return goal_; }
+  double gain() const { return gain_; }
+  double maxSpeed() const { return maxSpeed_; }
+
+ private:
+  Vec2 goal_ = Vec2::Zero();
+  double gain_ = 1.0;
+  double maxSpeed_ = 1.0;
+};
+
+}  // namespace deltaarray

@@ -1,0 +1,237 @@
+#pragma once
+/// @file
+/// Running translation rollouts in bulk and turning them into results (paper Sec. VI):
+/// per-thread workers, parallel batches of rollouts with optional feedback, error summaries
+/// that keep failed rollouts apart, and the self-supervised datasets of the inverse models.
+///
+/// Engine-agnostic: an Engine is anything with `RolloutResult rollout(const RolloutRequest&)`
+/// bound to a controller (deltaarray::simbody::ArraySimulator is one; the tests use a
+/// kinematic stand-in).
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "deltaarray/core/error.hpp"
+#include "deltaarray/core/types.hpp"
+#include "deltaarray/sim/rollout.hpp"
+#include "deltaarray/tasks/parallel.hpp"
+#include "deltaarray/tasks/statistics.hpp"
+
+namespace deltaarray {
+
+/// One controller and the engine bound to it per worker thread (neither is thread safe).
+template <typename Controller, typename Engine>
+class RolloutWorkers {
+ public:
+  /// @param threads worker count (0: all cores).
+  /// @param prototype copied into every worker.
+  /// @param makeEngine `std::unique_ptr<Engine>(Controller&)`: builds the engine of one
+  ///   worker, bound to that worker's controller (which stays at a fixed address).
+  template <typename MakeEngine>
+  RolloutWorkers(unsigned threads, const Controller& prototype, MakeEngine&& makeEngine) {
+    const unsigned n = threads == 0 ? hardwareThreads() : threads;
+    slots_.reserve(n);
+    for (unsigned w = 0; w < n; ++w) {
+      auto slot = std::make_unique<Slot>(prototype);
+      slot->engine = makeEngine(slot->controller);
+      DELTAARRAY_CHECK(slot->engine != nullptr, "RolloutWorkers: makeEngine returned null");
+      slots_.push_back(std::move(slot));
+    }
+  }
+
+  unsigned size() const { return static_cast<unsigned>(slots_.size()); }
+  Controller& controller(unsigned w) { return slots_.at(w)->controller; }
+  Engine& engine(unsigned w) { return *slots_.at(w)->engine; }
+
+ private:
+  struct Slot {
+    explicit Slot(const Controller& c) : controller(c) {}
+    Controller controller;
+    std::unique_ptr<Engine> engine;
+  };
+  std::vector<std::unique_ptr<Slot>> slots_;
+};
+
+/// One translation rollout to run: where the object starts, the field the controller gets,
+/// and optionally a feedback law that updates the field after every tick from the measured
+/// object (closing the loop; see PositionFeedback).
+template <typename Field>
+struct TranslationJob {
+  Vec2 start = Vec2::Zero();
+  std::optional<Field> field;  ///< required unless the job is skipped
+  /// Called after every tick with the object's sample and the controller's field.
+  std::function<void(const ObjectSample&, Field&)> feedback;
+  /// Set to skip the rollout (e.g. a wall would stand under the start); the reason is kept
+  /// as the outcome's status and the task counts as failed.
+  std::string skipReason;
+};
+
+/// What a translation rollout did.
+struct TranslationOutcome {
+  bool ran = false;  ///< false: the job was skipped
+  RolloutStatus status = RolloutStatus::ok;
+  std::string skipReason;
+  Vec2 final = Vec2::Zero();  ///< the object's centre at the last recorded tick
+  std::vector<Vec2> path;     ///< centre at every tick (when kept)
+
+  /// Ran every tick with the object on the array: the final position is a result.
+  bool ok() const { return ran && status == RolloutStatus::ok; }
+  /// "ok", "tipped", ... or the skip reason.
+  std::string statusName() const { return ran ? toString(status) : skipReason; }
+};
+
+/// Options of a batch of translation rollouts.
+struct TranslationOptions {
+  int ticks = 400;        ///< control ticks per rollout (the paper: 400)
+  bool keepPath = false;  ///< record the object's path in every outcome
+};
+
+/// Runs @p job on worker @p w of @p workers.
+template <typename Controller, typename Engine>
+TranslationOutcome runTranslation(RolloutWorkers<Controller, Engine>& workers, unsigned w,
+                                  const TranslationJob<typename Controller::FieldType>& job,
+                                  const TranslationOptions& options = {}) {
+  TranslationOutcome out;
+  if (!job.skipReason.empty()) {
+    out.skipReason = job.skipReason;
+    return out;
+  }
+  DELTAARRAY_CHECK(job.field.has_value(),
+                   "runTranslation: the job has neither a field nor a skip reason");
+  Controller& controller = workers.controller(w);
+  controller.field() = *job.field;
+  RolloutRequest req;
+  req.start.position = job.start;
+  req.ticks = options.ticks;
+  if (job.feedback)
+    req.onTick = [&](int, const ObjectSample& s) { job.feedback(s, controller.field()); };
+  const RolloutResult r = workers.engine(w).rollout(req);
+  out.ran = true;
+  out.status = r.status;
+  if (!r.trajectory.empty()) out.final = r.trajectory.back().position.template head<2>();
+  if (options.keepPath) {
+    out.path.reserve(r.trajectory.size());
+    for (std::size_t k = 0; k < r.trajectory.size(); ++k)
+      out.path.push_back(r.trajectory[k].position.template head<2>());
+  }
+  return out;
+}
+
+/// Runs every job on all of @p workers' threads, each job's outcome in its own slot, so the
+/// outcomes do not depend on the thread count. Progress goes to @p progress when given.
+template <typename Controller, typename Engine>
+std::vector<TranslationOutcome> runTranslations(
+    RolloutWorkers<Controller, Engine>& workers,
+    const std::vector<TranslationJob<typename Controller::FieldType>>& jobs,
+    const TranslationOptions& options = {}, ProgressReporter* progress = nullptr) {
+  DELTAARRAY_CHECK(options.ticks >= 1,
+                   "runTranslations: ticks must be >= 1, got " << options.ticks);
+  std::vector<TranslationOutcome> out(jobs.size());
+  parallelFor(
+      static_cast<long>(jobs.size()), workers.size(),
+      [&](long k, unsigned w) {
+        const auto i = static_cast<std::size_t>(k);
+        out[i] = runTranslation(workers, w, jobs[i], options);
+      },
+      progress);
+  return out;
+}
+
+/// Errors of a batch against its goals: the summary over the rollouts that ran to the end,
+/// the others counted by status.
+struct TranslationEvaluation {
+  ErrorSummary errors;                  ///< distance final -> goal, m, over ok outcomes
+  std::vector<double> perTask;          ///< error per task, NaN where the rollout failed
+  std::map<std::string, int> statuses;  ///< outcome count per status name
+};
+
+/// Evaluates @p outcomes against @p goals (same order). @throws invalid_argument when the
+/// sizes differ or a goal is not finite.
+inline TranslationEvaluation evaluateTranslations(const std::vector<TranslationOutcome>& outcomes,
+                                                  const std::vector<Vec2>& goals) {
+  DELTAARRAY_CHECK(outcomes.size() == goals.size(),
+                   "evaluateTranslations: expected one goal per outcome, got "
+                       << goals.size() << " goals for " << outcomes.size() << " outcomes");
+  TranslationEvaluation e;
+  e.perTask.assign(outcomes.size(), std::numeric_limits<double>::quiet_NaN());
+  int failed = 0;
+  for (std::size_t k = 0; k < outcomes.size(); ++k) {
+    checkAllFinite(goals[k], "evaluateTranslations", "goal (m)");
+    ++e.statuses[outcomes[k].statusName()];
+    if (outcomes[k].ok())
+      e.perTask[k] = (outcomes[k].final - goals[k]).norm();
+    else
+      ++failed;
+  }
+  e.errors = summarize(e.perTask, failed);
+  return e;
+}
+
+/// A self-supervised inverse-model dataset (paper Sec. VI): each column pairs where the
+/// object actually ended (input, 2 rows) with the command that took it there (target).
+struct InverseDataset {
+  Eigen::MatrixXd inputs;   ///< 2 x n final positions, m
+  Eigen::MatrixXd targets;  ///< m x n encoded commands (e.g. InverseModel::encode)
+  std::vector<int> used;    ///< index of the outcome behind each column
+  int failed = 0;           ///< rollouts left out because they did not finish ok
+
+  Eigen::Index size() const { return inputs.cols(); }
+
+  /// @throws invalid_argument naming @p where for mismatched shapes or non-finite entries.
+  void validate(const char* where) const {
+    DELTAARRAY_CHECK(inputs.rows() == 2 && targets.cols() == inputs.cols() &&
+                         static_cast<Eigen::Index>(used.size()) == inputs.cols(),
+                     where << ": dataset must have 2 x n inputs, m x n targets and n indices, got "
+                           << inputs.rows() << " x " << inputs.cols() << " inputs, "
+                           << targets.rows() << " x " << targets.cols() << " targets and "
+                           << used.size() << " indices");
+    for (Eigen::Index j = 0; j < inputs.cols(); ++j)
+      DELTAARRAY_CHECK(inputs.col(j).allFinite() && targets.col(j).allFinite(),
+                       where << ": dataset column " << j << " (outcome "
+                             << used[static_cast<std::size_t>(j)] << ") has non-finite entries");
+  }
+};
+
+/// Builds the dataset of the ok @p outcomes: input = final position, target =
+/// @p encode(k) for outcome k (an Eigen vector of a fixed length m). Failed rollouts are
+/// counted in `failed` and left out.
+/// @throws invalid_argument when encode returns vectors of different lengths or non-finite
+///   entries, or when no rollout finished.
+template <typename Encode>
+InverseDataset makeInverseDataset(const std::vector<TranslationOutcome>& outcomes,
+                                  Encode&& encode) {
+  InverseDataset d;
+  for (std::size_t k = 0; k < outcomes.size(); ++k) {
+    if (outcomes[k].ok())
+      d.used.push_back(static_cast<int>(k));
+    else
+      ++d.failed;
+  }
+  DELTAARRAY_CHECK(!d.used.empty(), "makeInverseDataset: none of the " << outcomes.size()
+                                                                       << " rollouts finished ok");
+  const auto n = static_cast<Eigen::Index>(d.used.size());
+  d.inputs.resize(2, n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const auto k = d.used[static_cast<std::size_t>(j)];
+    const Eigen::VectorXd t = encode(k);
+    if (j == 0) d.targets.resize(t.size(), n);
+    DELTAARRAY_CHECK(t.size() == d.targets.rows(), "makeInverseDataset: encode("
+                                                       << k << ") returned " << t.size()
+                                                       << " values, expected " << d.targets.rows());
+    d.inputs.col(j) = outcomes[static_cast<std::size_t>(k)].final;
+    d.targets.col(j) = t;
+  }
+  d.validate("makeInverseDataset");
+  return d;
+}
+
+}  // namespace deltaarray

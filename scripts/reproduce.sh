@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The paper's experiments at full size, one after another, each timed: the gait study
+# (Sec. IV), the learned gait (Sec. V), attractor accuracy with the learned inverse models
+# (Sec. VI) and hybrid walls (Sec. VI-B). Results go to out/<example>/, the wall time of each
+# to out/reproduce-times.txt. Extra arguments go to every program (e.g. --seed 2).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${DELTAARRAY_BUILD_DIR:-$root/build}/release"
+programs=(gait_comparison learn_gait attractor_accuracy hybrid_walls)
+
+"$root/scripts/install-deps.sh"
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release > /dev/null
+cmake --build "$build" -j "${JOBS:-$(nproc)}" --target "${programs[@]}"
+
+times="$root/out/reproduce-times.txt"
+mkdir -p "$root/out"
+echo "# wall seconds per experiment, $(nproc) cores, $(date -u +%Y-%m-%dT%H:%MZ)" > "$times"
+total=0
+for p in "${programs[@]}"; do
+  start=$(date +%s)
+  "$build/examples/$p" --out "$root/out/$p" "$@"
+  seconds=$(( $(date +%s) - start ))
+  total=$(( total + seconds ))
+  echo "$p $seconds" | tee -a "$times"
+done
+echo "total $total" | tee -a "$times"

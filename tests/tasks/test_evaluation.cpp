@@ -1,0 +1,238 @@
+// Batches of translation rollouts, their evaluation and the inverse-model datasets, run on a
+// kinematic stand-in engine (the object moves with the field at its centre) so the logic is
+// tested without a physics engine; tests/simbody runs the same code on Simbody.
+#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/tasks/tasks.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "test_support.hpp"
+
+namespace da = deltaarray;
+using da::Vec2;
+using namespace deltaarray::test;
+
+namespace {
+
+using Grid = da::HexGrid<4, 4>;
+using AttractorController =
+    da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::RadialAttractor>;
+using UniformController = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::UniformField>;
+const da::Ellipse kGait({0.008, 0.004, 0.5});
+
+// Moves the object's centre with the controller's field evaluated there; leaves the array
+// like the real engine does. Counts its rollouts.
+template <typename Controller>
+class KinematicEngine {
+ public:
+  explicit KinematicEngine(Controller& c) : controller_(&c) {}
+
+  da::RolloutResult rollout(const da::RolloutRequest& req) {
+    req.validate();
+    ++rollouts;
+    da::RolloutResult r;
+    da::ObjectSample s;
+    s.position << req.start.position, 0.01;
+    r.trajectory.push_back(s);
+    const da::Box2 bounds = controller_->grid().bounds();
+    for (int tick = 1; tick <= req.ticks; ++tick) {
+      const Vec2 p = s.position.head<2>();
+      s.position.head<2>() = p + kTick * controller_->field().velocity(0, p);
+      s.t = tick * kTick;
+      r.trajectory.push_back(s);
+      r.ticksCompleted = tick;
+      if (!bounds.contains(Vec2(s.position.head<2>()))) {
+        r.status = da::RolloutStatus::leftArray;
+        r.failedTick = tick;
+        break;
+      }
+      if (req.onTick && tick < req.ticks) req.onTick(tick, s);
+    }
+    return r;
+  }
+
+  int rollouts = 0;
+  static constexpr double kTick = 0.05;
+
+ private:
+  Controller* controller_;
+};
+
+template <typename Controller>
+using Workers = da::RolloutWorkers<Controller, KinematicEngine<Controller>>;
+
+template <typename Controller>
+Workers<Controller> makeWorkers(unsigned threads, const typename Controller::FieldType& field) {
+  return Workers<Controller>(
+      threads, Controller(Grid{}, da::TwoPhase{}, kGait, field),
+      [](Controller& c) { return std::make_unique<KinematicEngine<Controller>>(c); });
+}
+
+std::vector<da::TranslationJob<da::RadialAttractor>> attractorJobs(
+    const std::vector<da::TranslationTask>& tasks) {
+  std::vector<da::TranslationJob<da::RadialAttractor>> jobs;
+  for (const auto& t : tasks) {
+    da::TranslationJob<da::RadialAttractor> j;
+    j.start = t.start;
+    j.field = da::RadialAttractor(t.goal, 0.5, 0.5);
+    jobs.push_back(j);
+  }
+  return jobs;
+}
+
+}  // namespace
+
+TEST(RolloutWorkers, EachWorkerOwnsItsControllerAndEngine) {
+  auto w = makeWorkers<AttractorController>(3, da::RadialAttractor(Vec2::Zero(), 1, 1));
+  ASSERT_EQ(w.size(), 3u);
+  w.controller(1).field() = da::RadialAttractor(Vec2(0.05, 0.05), 1, 1);
+  EXPECT_EQ(w.controller(0).field().center(), Vec2::Zero());
+  EXPECT_EQ(w.controller(1).field().center(), Vec2(0.05, 0.05));
+  EXPECT_NE(&w.controller(0), &w.controller(1));
+  EXPECT_NE(&w.engine(0), &w.engine(1));
+}
+
+TEST(RunTranslations, OutcomesFollowTheFieldsAndDoNotDependOnTheThreadCount) {
+  const Grid grid;
+  const da::TaskRegion region(grid, 0.01);
+  const auto tasks = da::sampleTasks(region, 9, 42, 0.02);
+  const auto jobs = attractorJobs(tasks);
+  da::TranslationOptions opt;
+  opt.keepPath = true;
+  auto one = makeWorkers<AttractorController>(1, da::RadialAttractor());
+  auto three = makeWorkers<AttractorController>(3, da::RadialAttractor());
+  const auto a = da::runTranslations(one, jobs, opt);
+  const auto b = da::runTranslations(three, jobs, opt);
+  ASSERT_EQ(a.size(), tasks.size());
+  std::vector<Vec2> goals;
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    goals.push_back(tasks[k].goal);
+    EXPECT_TRUE(a[k].ok());
+    EXPECT_EQ(a[k].final, b[k].final) << "task " << k;
+    ASSERT_EQ(a[k].path.size(), 401u);
+    EXPECT_EQ(a[k].path.front(), tasks[k].start);
+    EXPECT_EQ(a[k].path.back(), a[k].final);
+    // 20 s at 0.5 / s: the distance shrinks by exp(-10) up to the Euler step's (0.975^400).
+    const double d0 = (tasks[k].goal - tasks[k].start).norm();
+    EXPECT_NEAR((a[k].final - tasks[k].goal).norm(), d0 * std::pow(0.975, 400), 1e-12);
+  }
+  const auto e = da::evaluateTranslations(a, goals);
+  EXPECT_EQ(e.errors.count, 9);
+  EXPECT_EQ(e.errors.failed, 0);
+  EXPECT_EQ(e.statuses.at("ok"), 9);
+  EXPECT_LT(e.errors.max, 1e-5);
+}
+
+TEST(RunTranslations, FeedbackClosesTheLoopEveryTick) {
+  const Vec2 start(0.03, 0.03), goal(0.09, 0.06);
+  auto w = makeWorkers<UniformController>(2, da::UniformField(Vec2::Zero()));
+  const da::PositionFeedback law(goal, 2.0, 0.02);
+  int calls = 0;
+  std::vector<da::TranslationJob<da::UniformField>> jobs(2);
+  for (auto& j : jobs) {
+    j.start = start;
+    j.field = da::UniformField(Vec2::Zero());
+  }
+  jobs[1].feedback = [&](const da::ObjectSample& s, da::UniformField& f) {
+    ++calls;
+    f.setVelocity(law.velocity(s.position.head<2>()));
+  };
+  da::TranslationOptions opt;
+  opt.ticks = 200;
+  const auto out = da::runTranslations(w, jobs, opt);
+  EXPECT_EQ(out[0].final, start);  // open loop at zero velocity: nothing moves
+  EXPECT_EQ(calls, 200 - 1);       // not after the last tick: nothing follows it
+  EXPECT_LT((out[1].final - goal).norm(), 1e-6);
+}
+
+TEST(EvaluateTranslations, FailedAndSkippedRolloutsAreCountedApartNeverAveraged) {
+  const Grid grid;
+  auto w = makeWorkers<UniformController>(2, da::UniformField(Vec2::Zero()));
+  std::vector<da::TranslationJob<da::UniformField>> jobs(3);
+  for (auto& j : jobs)
+    j.start = Vec2(0.05, 0.05);
+  jobs[0].field = da::UniformField(Vec2(0.001, 0.0));  // ends 20 mm further in x
+  jobs[1].field = da::UniformField(Vec2(-1.0, 0.0));   // leaves the array
+  jobs[2].skipReason = "wall_under_start";
+  const auto out = da::runTranslations(w, jobs);
+  EXPECT_TRUE(out[0].ok());
+  EXPECT_FALSE(out[1].ok());
+  EXPECT_EQ(out[1].statusName(), "left_array");
+  EXPECT_FALSE(out[2].ran);
+  EXPECT_EQ(out[2].statusName(), "wall_under_start");
+  EXPECT_EQ(w.engine(0).rollouts + w.engine(1).rollouts, 2);
+  const std::vector<Vec2> goals(3, Vec2(0.05, 0.05));
+  const auto e = da::evaluateTranslations(out, goals);
+  EXPECT_EQ(e.errors.count, 1);
+  EXPECT_EQ(e.errors.failed, 2);
+  EXPECT_NEAR(e.errors.mean, 0.02, 1e-12);
+  EXPECT_TRUE(std::isnan(e.perTask[1]) && std::isnan(e.perTask[2]));
+  EXPECT_EQ(e.statuses.at("left_array"), 1);
+  EXPECT_EQ(e.statuses.at("wall_under_start"), 1);
+
+  expectInvalid([&] { da::evaluateTranslations(out, std::vector<Vec2>(2)); },
+                "evaluateTranslations: expected one goal per outcome, got 2 goals for 3");
+  expectInvalid([&] { da::evaluateTranslations(out, std::vector<Vec2>(3, Vec2(kNaN, 0))); },
+                "evaluateTranslations: goal");
+  da::TranslationOptions bad;
+  bad.ticks = 0;
+  expectInvalid([&] { da::runTranslations(w, jobs, bad); }, "runTranslations: ticks must be >= 1");
+  jobs[2].skipReason.clear();
+  expectInvalid([&] { da::runTranslations(w, jobs); },
+                "runTranslation: the job has neither a field nor a skip reason");
+}
+
+TEST(InverseDataset, PairsFinalPositionsWithCommandsAndLeavesFailuresOut) {
+  std::vector<da::TranslationOutcome> out(4);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    out[k].ran = true;
+    out[k].final = Vec2(0.01 * double(k), 0.02);
+  }
+  out[2].status = da::RolloutStatus::tipped;
+  const auto d = da::makeInverseDataset(out, [](int k) {
+    Eigen::VectorXd t(3);
+    t << k, 2 * k, 3 * k;
+    return t;
+  });
+  ASSERT_EQ(d.size(), 3);
+  EXPECT_EQ(d.failed, 1);
+  EXPECT_EQ(d.used, (std::vector<int>{0, 1, 3}));
+  EXPECT_EQ(Vec2(d.inputs.col(2)), out[3].final);
+  EXPECT_EQ(d.targets(2, 2), 9.0);
+
+  expectInvalid(
+      [&] {
+        da::makeInverseDataset(out, [](int k) {
+          Eigen::VectorXd t = Eigen::VectorXd::Zero(2);
+          t[1] = k == 3 ? kInf : 0.0;
+          return t;
+        });
+      },
+      "makeInverseDataset: dataset column 2 (outcome 3) has non-finite entries");
+  expectInvalid(
+      [&] {
+        da::makeInverseDataset(out, [](int k) { return Eigen::VectorXd::Zero(k == 0 ? 2 : 3); });
+      },
+      "makeInverseDataset: encode(1) returned 3 values, expected 2");
+  std::vector<da::TranslationOutcome> none(2);
+  expectInvalid([&] { da::makeInverseDataset(none, [](int) { return Eigen::VectorXd(1); }); },
+                "makeInverseDataset: none of the 2 rollouts finished ok");
+}
+
+TEST(PositionFeedback, ProportionalToTheErrorCappedAndCheckedInput) {
+  const da::PositionFeedback f(Vec2(0.1, 0.1), 3.0, 0.03);
+  EXPECT_TRUE(f.velocity(Vec2(0.1, 0.1)).isZero());
+  EXPECT_TRUE(f.velocity(Vec2(0.098, 0.1)).isApprox(Vec2(0.006, 0.0)));
+  const Vec2 far = f.velocity(Vec2(0.0, 0.1 - 0.1));
+  EXPECT_NEAR(far.norm(), 0.03, 1e-15);
+  EXPECT_TRUE(far.normalized().isApprox(Vec2(1, 1).normalized()));
+  expectInvalid([] { da::PositionFeedback(Vec2(kNaN, 0), 1, 1); }, "PositionFeedback: goal");
+  expectInvalid([] { da::PositionFeedback(Vec2::Zero(), 0, 1); }, "PositionFeedback: gain");
+  expectInvalid([] { da::PositionFeedback(Vec2::Zero(), 1, -1); }, "PositionFeedback: maxSpeed");
+  expectInvalid([&] { f.velocity(Vec2(0, kNaN)); },
+                "PositionFeedback::velocity: measured position");
+}
