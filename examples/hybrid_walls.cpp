@@ -131,9 +131,8 @@ int main(int argc, char** argv) {
   }
   da::ProgressReporter progress("wall dataset", nData);
   const auto out = da::runTranslations(workers, jobs, {}, &progress);
-  int invalid = 0;
-  for (const auto& o : out)
-    invalid += o.statusName() == "no_wall_found";
+  const auto invalid = static_cast<int>(
+      std::count_if(samples.begin(), samples.end(), [](const Sample& smp) { return !smp.valid; }));
   // Target: the attractor's two tables and the wall mask (1 where a delta is raised).
   const da::InverseDataset dataset = da::makeInverseDataset(out, [&](int k) {
     const Sample& s = samples[static_cast<std::size_t>(k)];

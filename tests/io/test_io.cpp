@@ -53,7 +53,10 @@ TEST(Svg, ArrayFigureHasOnePolygonPerCell) {
   // y is flipped: a higher world point is drawn higher (smaller pixel y).
   EXPECT_LT(svg.px(grid.center(grid.index(2, 0))).y(), svg.px(grid.center(0)).y());
   da::test::expectInvalid([] { da::io::SvgCanvas(da::Box2(da::Vec2(0, 0), da::Vec2(0, 1))); },
-                          "SvgCanvas");
+                          "SvgCanvas: world region must have positive width and height");
+  const da::Box2 unit(da::Vec2(0, 0), da::Vec2(1, 1));
+  da::test::expectInvalid([&] { da::io::SvgCanvas(unit, 60.0, 40.0); },
+                          "SvgCanvas: widthPx 60 leaves no room inside margins of 40 px");
 }
 
 TEST(LinePlot, SeriesLengthsMustMatch) {

@@ -94,6 +94,8 @@ TEST(RolloutWorkers, EachWorkerOwnsItsControllerAndEngine) {
   EXPECT_EQ(w.controller(1).field().center(), Vec2(0.05, 0.05));
   EXPECT_NE(&w.controller(0), &w.controller(1));
   EXPECT_NE(&w.engine(0), &w.engine(1));
+  expectInvalid([&] { w.controller(3); }, "RolloutWorkers::controller: worker");
+  expectInvalid([&] { w.engine(7); }, "RolloutWorkers::engine: worker");
 }
 
 TEST(RunTranslations, OutcomesFollowTheFieldsAndDoNotDependOnTheThreadCount) {
@@ -227,7 +229,7 @@ TEST(PositionFeedback, ProportionalToTheErrorCappedAndCheckedInput) {
   const da::PositionFeedback f(Vec2(0.1, 0.1), 3.0, 0.03);
   EXPECT_TRUE(f.velocity(Vec2(0.1, 0.1)).isZero());
   EXPECT_TRUE(f.velocity(Vec2(0.098, 0.1)).isApprox(Vec2(0.006, 0.0)));
-  const Vec2 far = f.velocity(Vec2(0.0, 0.1 - 0.1));
+  const Vec2 far = f.velocity(Vec2(0.0, 0.0));
   EXPECT_NEAR(far.norm(), 0.03, 1e-15);
   EXPECT_TRUE(far.normalized().isApprox(Vec2(1, 1).normalized()));
   expectInvalid([] { da::PositionFeedback(Vec2(kNaN, 0), 1, 1); }, "PositionFeedback: goal");

@@ -49,8 +49,10 @@ class RolloutWorkers {
   }
 
   unsigned size() const { return static_cast<unsigned>(slots_.size()); }
-  Controller& controller(unsigned w) { return slots_.at(w)->controller; }
-  Engine& engine(unsigned w) { return *slots_.at(w)->engine; }
+  /// Worker @p w's controller. @throws invalid_argument unless w < size().
+  Controller& controller(unsigned w) { return slot(w, "RolloutWorkers::controller").controller; }
+  /// Worker @p w's engine. @throws invalid_argument unless w < size().
+  Engine& engine(unsigned w) { return *slot(w, "RolloutWorkers::engine").engine; }
 
  private:
   struct Slot {
@@ -58,6 +60,10 @@ class RolloutWorkers {
     Controller controller;
     std::unique_ptr<Engine> engine;
   };
+  Slot& slot(unsigned w, const char* where) {
+    checkIndex(static_cast<long>(w), static_cast<long>(slots_.size()), where, "worker");
+    return *slots_[w];
+  }
   std::vector<std::unique_ptr<Slot>> slots_;
 };
 

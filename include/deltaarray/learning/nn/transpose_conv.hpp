@@ -93,23 +93,13 @@ class TransposeConv2d final : public Layer {
     // With k == s every output pixel receives exactly one tap: assign instead of add.
     const bool tiles = k_ == s_;
     if (!tiles) y.setZero();
-    for (Eigen::Index n = 0; n < b; ++n) {
-      for (Eigen::Index iy = 0; iy < in_.height; ++iy) {
-        for (Eigen::Index ix = 0; ix < in_.width; ++ix) {
-          const Eigen::Index pc = n * pixIn + iy * in_.width + ix;
-          for (Eigen::Index ky = 0; ky < k_; ++ky) {
-            for (Eigen::Index kx = 0; kx < k_; ++kx) {
-              const Eigen::Index oc = n * pixOut + (iy * s_ + ky) * os.width + ix * s_ + kx;
-              if (tiles) {
-                y.col(oc) = p.col(pc).segment((ky * k_ + kx) * cout_, cout_);
-              } else {
-                y.col(oc) += p.col(pc).segment((ky * k_ + kx) * cout_, cout_);
-              }
-            }
-          }
-        }
+    forEachTap(b, [&](Eigen::Index pc, Eigen::Index oc, Eigen::Index row) {
+      if (tiles) {
+        y.col(oc) = p.col(pc).segment(row, cout_);
+      } else {
+        y.col(oc) += p.col(pc).segment(row, cout_);
       }
-    }
+    });
     y.colwise() += bias();
   }
 
@@ -131,19 +121,9 @@ class TransposeConv2d final : public Layer {
     Eigen::Map<const Eigen::MatrixXd> gy(gradOut.data(), cout_, pixOut * b);
     reserve(pixIn * b);
     auto dp = p_.leftCols(pixIn * b);
-    for (Eigen::Index n = 0; n < b; ++n) {
-      for (Eigen::Index iy = 0; iy < in_.height; ++iy) {
-        for (Eigen::Index ix = 0; ix < in_.width; ++ix) {
-          const Eigen::Index pc = n * pixIn + iy * in_.width + ix;
-          for (Eigen::Index ky = 0; ky < k_; ++ky) {
-            for (Eigen::Index kx = 0; kx < k_; ++kx) {
-              const Eigen::Index oc = n * pixOut + (iy * s_ + ky) * os.width + ix * s_ + kx;
-              dp.col(pc).segment((ky * k_ + kx) * cout_, cout_) = gy.col(oc);
-            }
-          }
-        }
-      }
-    }
+    forEachTap(b, [&](Eigen::Index pc, Eigen::Index oc, Eigen::Index row) {
+      dp.col(pc).segment(row, cout_) = gy.col(oc);
+    });
     Eigen::Map<Eigen::MatrixXd> gk(grads_, taps() * cout_, in_.channels);
     Eigen::Map<Eigen::VectorXd> gb(grads_ + taps() * cout_ * in_.channels, cout_);
     gk.noalias() = dp * x.transpose();
@@ -183,6 +163,24 @@ class TransposeConv2d final : public Layer {
 
  private:
   Eigen::Index taps() const { return k_ * k_; }
+  // Calls f(pc, oc, row) for every kernel tap of a batch of @p b samples: input pixel column
+  // pc of P (one per sample and input pixel), the output pixel column oc it lands on, and the
+  // first of the tap's cout_ rows in P. The scatter of forward() and the gather of backward()
+  // walk the same map.
+  template <typename F>
+  void forEachTap(Eigen::Index b, F&& f) const {
+    const Eigen::Index pixIn = in_.height * in_.width;
+    const Shape os = outputShape();
+    const Eigen::Index pixOut = os.height * os.width;
+    for (Eigen::Index n = 0; n < b; ++n)
+      for (Eigen::Index iy = 0; iy < in_.height; ++iy)
+        for (Eigen::Index ix = 0; ix < in_.width; ++ix) {
+          const Eigen::Index pc = n * pixIn + iy * in_.width + ix;
+          for (Eigen::Index ky = 0; ky < k_; ++ky)
+            for (Eigen::Index kx = 0; kx < k_; ++kx)
+              f(pc, n * pixOut + (iy * s_ + ky) * os.width + ix * s_ + kx, (ky * k_ + kx) * cout_);
+        }
+  }
   // Workspace for P (forward) and dP (backward): grows to the largest batch, then stays.
   void reserve(Eigen::Index cols) {
     if (p_.cols() < cols || p_.rows() != taps() * cout_) p_.resize(taps() * cout_, cols);
