@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -116,6 +117,75 @@ TYPED_TEST(RobotConformance, ForwardOfInverseIsIdentityOnThousandsOfReachablePoi
   }
   EXPECT_LT(worst, 1e-9);
   EXPECT_LT(worstJoint, 1e-9);
+}
+
+// Geometries a user may build, each with how far apart random joints may be for its legs to
+// close often: the default, one with the joint range widened until the legs bound the reach,
+// and ones far from the defaults (for the linear delta: R 200 mm, leg 300 mm, stroke
+// -100..250 mm, where legs can point below their carriages, and a 2 m stroke).
+template <typename Robot>
+struct GeometryCase {
+  Robot robot;
+  double jointSpread;  // rad or m
+};
+template <typename Robot>
+std::vector<GeometryCase<Robot>> variedGeometries();
+template <>
+std::vector<GeometryCase<RotaryDelta>> variedGeometries<RotaryDelta>() {
+  RotaryDeltaGeometry big;
+  big.baseRadius = 0.2;
+  big.effectorRadius = 0.05;
+  big.upperArm = 0.15;
+  big.forearm = 0.4;
+  return {{RotaryDelta(), kPi}, {widened<RotaryDelta>(), kPi}, {RotaryDelta(big), kPi}};
+}
+template <>
+std::vector<GeometryCase<LinearDelta>> variedGeometries<LinearDelta>() {
+  LinearDeltaGeometry big;
+  big.baseRadius = 0.2;
+  big.platformRadius = 0.05;
+  big.leg = 0.3;
+  big.strokeMin = -0.1;
+  big.strokeMax = 0.25;
+  big.homeStroke = 0.0;
+  LinearDeltaGeometry longStroke;  // default triangles and leg, a 2 m stroke
+  longStroke.strokeMin = -1.0;
+  longStroke.strokeMax = 1.0;
+  longStroke.homeStroke = 0.0;
+  return {{LinearDelta(), 0.02},
+          {widened<LinearDelta>(), 0.09},
+          {LinearDelta(big), 0.35},
+          {LinearDelta(longStroke), 0.09}};
+}
+
+// Forward and inverse describe one assembly branch: every pose forward() accepts is one that
+// inverse() returns the same joints for, over random joints anywhere in the joint box.
+TYPED_TEST(RobotConformance, InverseOfForwardIsIdentityOverRandomJointsForVariedGeometries) {
+  int geometry = 0;
+  for (const auto& [robot, jointSpread] : variedGeometries<TypeParam>()) {
+    std::mt19937_64 rng(20261214 + static_cast<unsigned>(geometry));
+    const Vec3 lo = robot.lowerLimits(), hi = robot.upperLimits();
+    int accepted = 0, mismatched = 0;
+    for (int i = 0; i < 4000; ++i) {
+      const double centre = std::uniform_real_distribution<double>(lo(0), hi(0))(rng);
+      Vec3 q;
+      for (int k = 0; k < 3; ++k)
+        q(k) = std::clamp(
+            centre + std::uniform_real_distribution<double>(-jointSpread, jointSpread)(rng), lo(k),
+            hi(k));
+      Vec3 p, q2 = Vec3::Zero();
+      if (!deltaarray::ok(robot.forward(q, p))) continue;
+      ++accepted;
+      if (robot.inverse(p, q2) != Reach::kOk || !((q2 - q).cwiseAbs().maxCoeff() < 1e-9)) {
+        if (mismatched++ < 3)
+          ADD_FAILURE() << "geometry " << geometry << ": q = " << q.transpose()
+                        << " -> p = " << p.transpose() << " -> " << q2.transpose();
+      }
+    }
+    EXPECT_EQ(mismatched, 0) << "geometry " << geometry << " of " << accepted << " accepted";
+    EXPECT_GT(accepted, 400) << "geometry " << geometry;
+    ++geometry;
+  }
 }
 
 TYPED_TEST(RobotConformance, JacobianMatchesCentralDifferencesOfForward) {

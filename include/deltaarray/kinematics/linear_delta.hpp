@@ -87,8 +87,10 @@ class LinearDelta : public detail::DeltaRobotBase<LinearDelta> {
 
   /// Forward kinematics: effector position @p p (m) for carriage heights @p q (m), by the
   /// closed-form intersection of the spheres of radius l around e u_k + s_k e_z, keeping the
-  /// solution above their plane (det[p - c_k] > 0).
-  /// @return kOk (p written), kJointLimit, kOutOfReach or kSingular.
+  /// solution above their plane (det[p - c_k] > 0) and with every leg above its carriage, so
+  /// that inverse(forward(q)) == q for every q it accepts.
+  /// @return kOk (p written), kJointLimit (stroke, or a leg at or past horizontal or beyond
+  ///   maxLegTilt), kOutOfReach or kSingular.
   /// @throws invalid_argument when @p q is not finite.
   Reach forward(const Vec3& q, Vec3& p) const;
 
@@ -180,10 +182,17 @@ inline Reach LinearDelta::forward(const Vec3& q, Vec3& p) const {
   const Reach r = detail::intersectThreeSpheres(sphereCentre(0, q(0)), sphereCentre(1, q(1)),
                                                 sphereCentre(2, q(2)), g_.leg, x);
   if (!ok(r)) return r;
-  if (minCosTilt_ > 0.0) {
-    for (int k = 0; k < 3; ++k)
-      if (x.z() - q(k) < minCosTilt_ * g_.leg) return Reach::kJointLimit;
+  // Only the branch inverse() returns: every leg rises from its carriage (h_k = z - s_k > 0,
+  // within the tilt limit) and the pose passes inverse()'s singularity test. The sphere
+  // intersection alone also admits legs pointing down past a carriage when the stroke is long.
+  for (int k = 0; k < 3; ++k) {
+    const double h = x.z() - q(k);
+    if (!(h > 0.0) || h < minCosTilt_ * g_.leg) return Reach::kJointLimit;
   }
+  if (!(detail::assemblyDet(x, sphereCentre(0, q(0)), sphereCentre(1, q(1)),
+                            sphereCentre(2, q(2))) >
+        detail::kSingularTol * g_.leg * g_.leg * g_.leg))
+    return Reach::kSingular;
   p = x;
   return Reach::kOk;
 }

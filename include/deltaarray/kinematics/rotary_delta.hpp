@@ -91,8 +91,11 @@ class RotaryDelta : public detail::DeltaRobotBase<RotaryDelta> {
   /// Intersects the three spheres of radius l around c_k(theta_k) in closed form (circumcentre
   /// of the centres plus the height along their plane's normal) and keeps the solution on the
   /// working side of that plane (det[p - c_k] > 0, the larger z; Clavel's "below the base").
+  /// Every arm must be on the elbow-out branch inverse() returns, so that
+  /// inverse(forward(q)) == q for every q it accepts.
   /// @return kOk (p written), kJointLimit, kOutOfReach (the spheres do not meet), or kSingular
-  ///   (centres collinear or elbows past the axis).
+  ///   (centres collinear, elbows past the axis, an elbow folded in past its serial
+  ///   singularity, or a pose inverse() would call singular).
   /// @throws invalid_argument when @p q is not finite.
   Reach forward(const Vec3& q, Vec3& p) const;
 
@@ -210,8 +213,23 @@ inline Reach RotaryDelta::inverse(const Vec3& p, Vec3& q) const {
 inline Reach RotaryDelta::forward(const Vec3& q, Vec3& p) const {
   checkAllFinite(q, "RotaryDelta::forward", "joint angles q (rad)");
   if (!withinLimits(q)) return Reach::kJointLimit;
-  return detail::intersectThreeSpheres(sphereCentre(0, q(0)), sphereCentre(1, q(1)),
-                                       sphereCentre(2, q(2)), g_.forearm, p);
+  const Vec3 c0 = sphereCentre(0, q(0)), c1 = sphereCentre(1, q(1)), c2 = sphereCentre(2, q(2));
+  Vec3 x;
+  const Reach r = detail::intersectThreeSpheres(c0, c1, c2, g_.forearm, x);
+  if (!ok(r)) return r;
+  // Only the branch inverse() returns. Per arm, inverse() takes the elbow-out root
+  // theta = atan2(B, A) - acos(C / sqrt(A^2 + B^2)), i.e. sin(theta - atan2(B, A)) <= 0, which
+  // is b_k = -L (p - c_k) . t_k < 0 (t_k: the elbow's direction of motion); with a wide joint
+  // range the sphere intersection also admits elbows folded in past that serial singularity.
+  Mat3 w;
+  Vec3 b;
+  constraints(x, q, w, b);
+  if (!(b.maxCoeff() < 0.0)) return Reach::kSingular;
+  const double ll = g_.forearm * g_.forearm;
+  if (!(detail::assemblyDet(x, c0, c1, c2) > detail::kSingularTol * g_.forearm * ll))
+    return Reach::kSingular;
+  p = x;
+  return Reach::kOk;
 }
 
 inline void RotaryDelta::constraints(const Vec3& p, const Vec3& q, Mat3& w, Vec3& b) const {
