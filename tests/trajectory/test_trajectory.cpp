@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "test_support.hpp"
 
@@ -180,11 +183,116 @@ TEST(GaussianZTrajectory, KeepsTheEllipsesHorizontalMotion) {
   expectDerivativesMatchFiniteDifferences(g);
 }
 
+namespace {
+// Brute-force reference of z, dz/dpsi, d2z/dpsi2: every Gaussian summed over many images, in
+// long double, with every exponent shifted by the largest one (so nothing underflows).
+template <int N>
+Eigen::Vector3d bruteForceProfile(const typename da::GaussianZProfile<N>::Weights& w, double width,
+                                  double psi) {
+  using Real = long double;
+  const Real sigma = width, s = Real(psi) / Real(da::kTwoPi);
+  const int images = 4 + static_cast<int>(std::ceil(10.0 * width));
+  std::vector<Real> x, exponent;
+  std::vector<int> owner;
+  for (int i = 0; i < N; ++i)
+    for (int k = -images; k <= images; ++k) {
+      const Real d = s - Real(i) / N - std::floor(s) + k;
+      x.push_back(d);
+      exponent.push_back(-d * d / (2 * sigma * sigma));
+      owner.push_back(i);
+    }
+  const Real top = *std::max_element(exponent.begin(), exponent.end());
+  Real A[3] = {0, 0, 0}, B[3] = {0, 0, 0};
+  for (std::size_t j = 0; j < x.size(); ++j) {
+    const Real e = std::exp(exponent[j] - top), is2 = 1 / (sigma * sigma);
+    const Real g[3] = {e, -x[j] * is2 * e, (x[j] * x[j] * is2 - 1) * is2 * e};
+    for (int c = 0; c < 3; ++c) {
+      A[c] += Real(w[owner[j]]) * g[c];
+      B[c] += g[c];
+    }
+  }
+  const Real z = A[0] / B[0], dz = (A[1] - z * B[1]) / B[0];
+  const Real ddz = (A[2] - z * B[2] - 2 * dz * B[1]) / B[0];
+  const Real k1 = 1 / Real(da::kTwoPi);
+  return {double(z), double(dz * k1), double(ddz * k1 * k1)};
+}
+
+// The profile against the brute force over the accepted widths, down to the smallest, at
+// phases on a fine grid and just either side of every centre and every midpoint.
+template <int N>
+void expectProfileMatchesBruteForce(std::uint64_t seed) {
+  using P = da::GaussianZProfile<N>;
+  da::Rng rng(seed);
+  typename P::Weights w;
+  for (int i = 0; i < N; ++i)
+    w[i] = rng.uniform(-0.005, 0.005);
+  std::vector<double> phases;
+  for (int k = 0; k <= 400; ++k)
+    phases.push_back(da::kTwoPi * (k / 400.0) - 0.01);
+  for (int i = 0; i < 2 * N; ++i)
+    for (double eps : {-1e-9, 1e-9, -1e-4, 1e-4})
+      phases.push_back(da::kTwoPi * (i / (2.0 * N)) + eps);
+  for (double width :
+       {1.0, 0.3, 0.1, 0.0562, 0.056, 0.05, 0.02, 0.005, 0.0013, 0.001, 0.0005, P::kMinWidth}) {
+    const P p(w, width);
+    const double wmax = w.cwiseAbs().maxCoeff();
+    // Exact up to rounding: the result lies within z's scale (times 1e-12) of the brute force
+    // at a phase at most a few ulps away (narrow profiles are steep between the centres).
+    const double scale[3] = {1e-12 * wmax, 1e-9 * wmax / (width * da::kTwoPi),
+                             1e-7 * wmax / std::pow(width * da::kTwoPi, 2)};
+    int bad = 0;
+    for (double psi : phases) {
+      const Eigen::Vector3d got = p.evaluate(psi), want = bruteForceProfile<N>(w, width, psi);
+      if (((got - want).cwiseAbs().array() <= Eigen::Array3d(scale[0], scale[1], scale[2])).all())
+        continue;
+      const double ulps = 16 * std::numeric_limits<double>::epsilon() * (std::abs(psi) + 1);
+      const Eigen::Vector3d below = bruteForceProfile<N>(w, width, psi - ulps);
+      const Eigen::Vector3d above = bruteForceProfile<N>(w, width, psi + ulps);
+      for (int c = 0; c < 3; ++c)
+        if (!(got[c] >= std::min({below[c], want[c], above[c]}) - scale[c] &&
+              got[c] <= std::max({below[c], want[c], above[c]}) + scale[c]) &&
+            bad++ < 3)
+          ADD_FAILURE() << "N " << N << " width " << width << " psi " << psi << " derivative " << c
+                        << ": got " << got[c] << ", brute force " << want[c];
+    }
+    EXPECT_EQ(bad, 0) << "N " << N << " width " << width;
+  }
+}
+}  // namespace
+
+TEST(GaussianZProfile, MatchesBruteForceImageSumsDownToTheNarrowestWidth) {
+  expectProfileMatchesBruteForce<2>(1);
+  expectProfileMatchesBruteForce<3>(2);
+  expectProfileMatchesBruteForce<4>(3);
+  expectProfileMatchesBruteForce<10>(4);
+  expectProfileMatchesBruteForce<20>(5);
+}
+
+TEST(GaussianZProfile, NarrowWidthsTakeTheNearestImageOfEveryCentre) {
+  // N = 2, weights (0, 4 mm), width 0.05: just past a quarter cycle the nearest centre is the
+  // one at s = 0.5 and the other is 0.25 behind, not 0.75: z stays near the 2 mm midpoint.
+  const da::GaussianZProfile<2> p(da::GaussianZProfile<2>::Weights(0.0, 0.004), 0.05);
+  EXPECT_NEAR(p.evaluate(da::kTwoPi * 0.25)[0], 0.002, 1e-15);
+  EXPECT_NEAR(p.evaluate(da::kTwoPi * 0.2501)[0], 0.002, 1e-4);
+  EXPECT_NEAR(p.evaluate(da::kTwoPi * 0.2499)[0], 0.002, 1e-4);
+  // N = 10 at width 0.0013: midway between centres 4 (4 mm) and 5 (5 mm) z is 4.5 mm.
+  da::GaussianZProfile<10>::Weights w;
+  for (int i = 0; i < 10; ++i)
+    w[i] = 0.001 * i;
+  for (double width : {0.0013, 0.001, 0.0005}) {
+    const da::GaussianZProfile<10> narrow(w, width);
+    const Eigen::Vector3d z = narrow.evaluate(da::kTwoPi * 0.45);
+    EXPECT_NEAR(z[0], 0.0045, 1e-12) << width;
+    EXPECT_TRUE(z.allFinite()) << width;
+  }
+}
+
 TEST(GaussianZProfile, RejectsBadInput) {
   using P = da::GaussianZProfile<4>;
   P::Weights w = P::Weights::Zero();
   da::test::expectInvalid([&] { P(w, 0.0); },
-                          "GaussianZProfile: width (cycle fraction) must be in (0, 1], got 0");
+                          "GaussianZProfile: width (cycle fraction) must be in [0.0001, 1], got 0");
+  da::test::expectInvalid([&] { P(w, 0.5 * P::kMinWidth); }, "got 5e-05");
   da::test::expectInvalid([&] { P(w, 1.5); }, "got 1.5");
   w[2] = da::test::kNaN;
   da::test::expectInvalid([&] { P p(w); }, "GaussianZProfile: weights must be finite");

@@ -22,7 +22,10 @@ namespace deltaarray {
 /// the dropped images weigh less than 1e-17 of the nearest one (K = 0, the nearest image
 /// only, for sigma below about 0.056 cycles; the loop is then smooth to that precision). All
 /// Gaussians share one width sigma, so the normalisation constants cancel; z is a partition of
-/// unity weighting of the w_i and stays within [min w, max w].
+/// unity weighting of the w_i and stays within [min w, max w]. The same common factor lets the
+/// evaluation divide every Gaussian by the nearest centre's, so that narrow widths, whose
+/// Gaussians are all far below the smallest double between the centres, stay exact: z and its
+/// derivatives match a brute-force image sum for every accepted width, [kMinWidth, 1].
 ///
 /// @tparam N number of Gaussians (compile time, >= 2).
 template <int N>
@@ -35,15 +38,20 @@ class GaussianZProfile {
 
   /// Default width: sigma = 1 / (2 N), half the spacing of the centres.
   static constexpr double kDefaultWidth = 0.5 / N;
+  /// Narrowest accepted width, cycle fraction. Narrower profiles are steps between the
+  /// centres whose derivatives (~ w / sigma^2) are no fingertip command; 1e-4 of a 0.5 s cycle
+  /// is 50 us.
+  static constexpr double kMinWidth = 1e-4;
 
   /// @param weights heights w_i at the centres, m.
-  /// @param width sigma as a fraction of the cycle (> 0, <= 1).
-  /// @throws invalid_argument for non-finite weights or a width outside (0, 1].
+  /// @param width sigma as a fraction of the cycle, in [kMinWidth, 1].
+  /// @throws invalid_argument for non-finite weights or a width outside [kMinWidth, 1].
   explicit GaussianZProfile(const Weights& weights = Weights::Zero(), double width = kDefaultWidth)
       : w_(weights), sigma_(width) {
     checkAllFinite(weights, "GaussianZProfile", "weights");
-    DELTAARRAY_CHECK(std::isfinite(width) && width > 0.0 && width <= 1.0,
-                     "GaussianZProfile: width (cycle fraction) must be in (0, 1], got " << width);
+    DELTAARRAY_CHECK(std::isfinite(width) && width >= kMinWidth && width <= 1.0,
+                     "GaussianZProfile: width (cycle fraction) must be in ["
+                         << kMinWidth << ", 1], got " << width);
     // Images k with |k| > K lie at least K + 1/2 cycles away; keep every one whose weight
     // exp(-(K + 1/2)^2 / (2 sigma^2)) could exceed 1e-17 relative to the nearest.
     images_ = std::max(0, static_cast<int>(std::ceil(8.9 * sigma_ - 0.5)));
@@ -115,7 +123,9 @@ class GaussianZProfile {
   // When the width is small enough that only the nearest image of each Gaussian matters
   // (images_ == 0), the N exponentials of equally spaced centres follow a recurrence: going
   // one centre further, the exponent changes by a term that itself changes by a constant, so
-  // two exponentials per direction replace N. The ratios are <= 1, so nothing overflows.
+  // two exponentials per direction replace N. Every Gaussian is divided by the nearest
+  // centre's (a factor common to all, which z and its derivatives do not see), so the largest
+  // is 1 and the ratios are <= 1: nothing underflows that matters, nothing overflows.
   void gaussians(double psi, Weights& g0, Weights& g1, Weights& g2) const {
     double s = psi / kTwoPi;
     s -= std::floor(s);
@@ -129,13 +139,15 @@ class GaussianZProfile {
     if (images_ == 0) {
       const int i0 = static_cast<int>(std::lround(s * N)) % N;  // nearest centre
       double d0 = s - center(i0);
-      d0 -= std::round(d0);
-      const double e0 = std::exp(-0.5 * d0 * d0 * invs2);
+      d0 -= std::round(d0);   // in [-h/2, h/2]
+      const double e0 = 1.0;  // exp(-d0^2 / (2 sigma^2)), divided out
       store(i0, d0, e0);
       const double q = std::exp(-h * h * invs2);  // second-order ratio
-      // Upwards: centre i0 + j is at offset d0 - j h.
+      // Centre i0 + j is at offset d0 - j h, which is its nearest image while it lies in
+      // [-1/2, 1/2]. For even N the opposite centre (j = N / 2) is nearest going up when
+      // d0 >= 0 and going down when d0 < 0; for odd N both ways hold (N - 1) / 2 centres.
+      const int up = (N % 2 == 0 && d0 < 0.0) ? N / 2 - 1 : N / 2, down = N - 1 - up;
       double e = e0, r = std::exp((d0 * h - 0.5 * h * h) * invs2);
-      const int up = N / 2, down = N - 1 - up;
       for (int j = 1; j <= up; ++j) {
         e *= r;
         r *= q;
