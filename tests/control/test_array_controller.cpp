@@ -239,7 +239,43 @@ struct NaNField {
     return i == 3 ? Vec2(da::test::kNaN, 0.0) : Vec2(0.1, 0.0);
   }
 };
+// Finite but huge: 1e200 m/s along (3, 4), whose squares overflow a double.
+struct HugeField {
+  Vec2 velocity(int, const Vec2&) const { return Vec2(3e200, 4e200); }
+};
+struct InfiniteField {
+  Vec2 velocity(int i, const Vec2&) const {
+    return i == 2 ? Vec2(0.0, -da::test::kInf) : Vec2(0.1, 0.0);
+  }
+};
+// An ellipse whose z turns NaN in the second half of the cycle (a broken user trajectory).
+struct NaNTrajectory {
+  da::Ellipse e = kEllipse;
+  da::CycleSample sample(double psi) const {
+    da::CycleSample s = e.sample(psi);
+    if (std::sin(psi) < 0.0) s.z = da::test::kNaN;
+    return s;
+  }
+  double period() const { return e.period(); }
+  double stroke() const { return e.stroke(); }
+};
 }  // namespace
+
+TEST(ArrayController, FiniteHugeFieldVelocitiesSaturateTheStrokeAlongTheirDirection) {
+  using Grid = da::HexGrid<4, 4>;
+  da::ArrayController<Grid, da::TwoPhase, da::Ellipse, HugeField> huge(Grid{}, da::TwoPhase{},
+                                                                       kEllipse, HugeField{});
+  da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::UniformField> unit(
+      Grid{}, da::TwoPhase{}, kEllipse, da::UniformField(Vec2(0.3, 0.4)));
+  da::PointMatrix p = huge.makeSetpointMatrix(), q = unit.makeSetpointMatrix();
+  // 0.5 m/s saturates the stroke too, along the same direction: the same setpoints.
+  for (double t : {0.0, 0.07, 0.19}) {
+    ASSERT_NO_THROW(huge.setpoints(t, p));
+    unit.setpoints(t, q);
+    EXPECT_TRUE(p.allFinite());
+    EXPECT_LT((p - q).cwiseAbs().maxCoeff(), 1e-15) << "t " << t;
+  }
+}
 
 TEST(ArrayController, RejectsBadInput) {
   using Grid = da::HexGrid<4, 4>;
@@ -257,6 +293,14 @@ TEST(ArrayController, RejectsBadInput) {
   da::ArrayController<Grid, da::TwoPhase, da::Ellipse, NaNField> n(Grid{}, da::TwoPhase{}, kEllipse,
                                                                    NaNField{});
   da::test::expectInvalid([&] { n.setpoints(0.0, p); }, "field velocity at delta 3 is not finite");
+  da::ArrayController<Grid, da::TwoPhase, da::Ellipse, InfiniteField> inf(
+      Grid{}, da::TwoPhase{}, kEllipse, InfiniteField{});
+  da::test::expectInvalid([&] { inf.setpoints(0.0, p); },
+                          "field velocity at delta 2 is not finite: (   0 -inf) m/s");
+  da::ArrayController<Grid, da::TwoPhase, NaNTrajectory, da::UniformField> broken(
+      Grid{}, da::TwoPhase{}, NaNTrajectory{}, da::UniformField(Vec2(0.01, 0.0)));
+  da::test::expectInvalid([&] { broken.setpoints(0.125, p); },
+                          "ArrayController::setpoints: the trajectory's sample for phase group 1");
 
   da::ControllerOptions opt;
   opt.zMin = 0.01;

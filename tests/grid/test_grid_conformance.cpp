@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "test_support.hpp"
@@ -94,6 +95,19 @@ TYPED_TEST(GridConformance, CellsTileTheArrayWithoutOverlap) {
   EXPECT_GT(onArray, 0);
   da::test::expectInvalid([&] { g.cellContaining(Vec2(da::test::kNaN, 0)); },
                           "Grid::cellContaining");
+}
+
+// Points far off the array are off it, however far: no rounding to a lattice index that
+// wraps around an int (1.6e8 m is about 2^32 spacings of 37.5 mm).
+TYPED_TEST(GridConformance, FarAwayPointsAreOffTheArray) {
+  const TypeParam g;
+  const double s = g.spacing();
+  for (double far : {1e300, -1e300, 1.6e8, -1.6e8, 4294967296.0 * s, 2147483648.0 * s,
+                     -2147483649.0 * s, 1e19, 1e10, 3.0e3, std::numeric_limits<double>::max()})
+    for (const Vec2& p : {Vec2(far, 0.0), Vec2(0.0, far), Vec2(far, far), Vec2(far, -far),
+                          Vec2(g.center(0).x() + far, g.center(0).y()),
+                          Vec2(g.center(0).x(), g.center(0).y() + far)})
+      EXPECT_FALSE(g.cellContaining(p).has_value()) << "(" << p.x() << ", " << p.y() << ")";
 }
 
 TYPED_TEST(GridConformance, BoundsEncloseEveryCellTightly) {

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -229,9 +230,15 @@ class ArrayController {
     const double cycles = t / trajectory_.period();
     const double phase = kTwoPi * (cycles - std::floor(cycles));
     std::array<CycleSample, static_cast<std::size_t>(kPhases)> samples;
-    for (int g = 0; g < kPhases; ++g)
-      samples[static_cast<std::size_t>(g)] =
-          trajectory_.sample(phase + phaseOffset_[static_cast<std::size_t>(g)]);
+    for (int g = 0; g < kPhases; ++g) {
+      const double psi = phase + phaseOffset_[static_cast<std::size_t>(g)];
+      const CycleSample& s = samples[static_cast<std::size_t>(g)] = trajectory_.sample(psi);
+      DELTAARRAY_CHECK(
+          std::isfinite(s.h) && std::isfinite(s.dh) && std::isfinite(s.z) && std::isfinite(s.dz),
+          "ArrayController::setpoints: the trajectory's sample for phase group "
+              << g << " at phase " << psi << " rad is not finite: h " << s.h << ", dh " << s.dh
+              << ", z " << s.z << " m, dz " << s.dz << " m/rad");
+    }
 
     TickReport report;
     for (int i = 0; i < kSize; ++i) {
@@ -248,14 +255,21 @@ class ArrayController {
       }
       const Vec2 c(centers_(i, 0), centers_(i, 1));
       const Vec2 vel = field_.velocity(i, c);
-      const double speed = std::sqrt(vel.x() * vel.x() + vel.y() * vel.y());
-      DELTAARRAY_CHECK(std::isfinite(speed), "ArrayController::setpoints: field velocity at delta "
-                                                 << i << " is not finite: (" << vel.transpose()
-                                                 << ")");
+      double speed = std::sqrt(vel.x() * vel.x() + vel.y() * vel.y());
       Vec2 u(1.0, 0.0);
+      if (speed > 0.0 && speed <= std::numeric_limits<double>::max()) {
+        u = vel * (1.0 / speed);
+      } else if (!(speed == 0.0)) {
+        // NaN or infinity in the field, or the squares of a large finite velocity overflowed.
+        DELTAARRAY_CHECK(vel.allFinite(), "ArrayController::setpoints: field velocity at delta "
+                                              << i << " is not finite: (" << vel.transpose()
+                                              << ") m/s");
+        const Vec2 scaled = vel / vel.cwiseAbs().maxCoeff();
+        u = scaled / scaled.norm();
+        speed = std::numeric_limits<double>::infinity();  // past any stroke: saturates
+      }
       double stroke = 0.0;
       if (speed > 0.0) {
-        u = vel * (1.0 / speed);
         stroke = std::min(speed * invOmega, maxStroke);
         // Ask the workspace for its reach along u only where the stroke could exceed it.
         if (stroke > detail::minReach(workspace_, i))

@@ -159,6 +159,16 @@ class GridBase {
   std::optional<int> cellContaining(const Vec2& p) const {
     DELTAARRAY_CHECK(p.allFinite(), "Grid::cellContaining: point must be finite, got ("
                                         << p.x() << ", " << p.y() << ")");
+    // Far points are off the array before any rounding to a lattice index, which would
+    // overflow an int (and wrap onto the array) beyond about 2^31 spacings.
+    const Vec2 first = self().latticeCenter(0, 0),
+               last = self().latticeCenter(kRows - 1, kCols - 1);
+    const double margin = 2.0 * spacing();
+    if (!(p.x() >= std::min(first.x(), last.x()) - margin &&
+          p.x() <= std::max(first.x(), last.x()) + margin &&
+          p.y() >= std::min(first.y(), last.y()) - margin &&
+          p.y() <= std::max(first.y(), last.y()) + margin))
+      return std::nullopt;
     const RowCol rc = self().nearestLattice(p);
     if (rc.row < 0 || rc.row >= kRows || rc.col < 0 || rc.col >= kCols) return std::nullopt;
     return rc.row * kCols + rc.col;
