@@ -5,17 +5,85 @@
 #include "test_support.hpp"
 
 #include <cstdio>
+#include <fstream>
 #include <sstream>
+#include <streambuf>
 #include <string>
 
 #include "deltaarray/learning/nn/nn.hpp"
+
+// An address-space cap makes a test that would allocate gigabytes fail fast with
+// std::bad_alloc instead. Not under sanitizers: their shadow memory needs the address space.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
+#define DELTAARRAY_TEST_SANITIZED 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define DELTAARRAY_TEST_SANITIZED 1
+#endif
+#if defined(__linux__) && !defined(DELTAARRAY_TEST_SANITIZED)
+#include <sys/resource.h>
+#include <unistd.h>
+#define DELTAARRAY_TEST_CAP_MEMORY 1
+#endif
 
 namespace {
 
 using namespace deltaarray::nn;
 using deltaarray::Rng;
 
+using deltaarray::test::expectInvalid;
 using deltaarray::test::thrownMessage;
+
+// While alive, caps the process's address space at its current size plus @p extraBytes (on
+// Linux without sanitizers; elsewhere a no-op), so an allocation of more fails with
+// std::bad_alloc rather than filling memory.
+class AddressSpaceCap {
+ public:
+  explicit AddressSpaceCap(std::size_t extraBytes) {
+#ifdef DELTAARRAY_TEST_CAP_MEMORY
+    std::ifstream statm("/proc/self/statm");
+    std::size_t pages = 0;
+    if (!(statm >> pages) || getrlimit(RLIMIT_AS, &old_) != 0) return;
+    const rlim_t cap =
+        static_cast<rlim_t>(pages * static_cast<std::size_t>(sysconf(_SC_PAGESIZE)) + extraBytes);
+    if (old_.rlim_cur != RLIM_INFINITY && old_.rlim_cur <= cap) return;
+    rlimit capped = old_;
+    capped.rlim_cur = cap;
+    active_ = setrlimit(RLIMIT_AS, &capped) == 0;
+#else
+    (void)extraBytes;
+#endif
+  }
+  ~AddressSpaceCap() {
+#ifdef DELTAARRAY_TEST_CAP_MEMORY
+    if (active_) setrlimit(RLIMIT_AS, &old_);
+#endif
+  }
+  AddressSpaceCap(const AddressSpaceCap&) = delete;
+  AddressSpaceCap& operator=(const AddressSpaceCap&) = delete;
+
+ private:
+#ifdef DELTAARRAY_TEST_CAP_MEMORY
+  rlimit old_{};
+  bool active_ = false;
+#endif
+};
+
+// A stream that cannot seek (like a pipe): the loader cannot learn how much input is left.
+class UnseekableBuf : public std::streambuf {
+ public:
+  explicit UnseekableBuf(std::string text) : text_(std::move(text)) {
+    setg(text_.data(), text_.data(), text_.data() + text_.size());
+  }
+
+ private:
+  std::string text_;
+};
+
+constexpr std::size_t kHeadroom = std::size_t{64} << 20;  // 64 MiB
 
 Eigen::MatrixXd randomInputs(Eigen::Index n, std::uint64_t seed) {
   Rng rng(seed);
@@ -146,6 +214,68 @@ TEST(ModelIo, MalformedFilesAreRejected) {
   EXPECT_NE(
       thrownMessage([] { loadSequentialFile("/nonexistent/dir/model.txt"); }).find("cannot open"),
       std::string::npos);
+}
+
+// A 90-byte file declaring a 1000 -> 10^6 dense layer made the loader zero-fill 8 GB before
+// it found the parameters missing. The declared count is now checked against the rest of
+// the input first, and values are stored only as they are read, so memory stays small.
+// (Under the cap, the old loader fails with std::bad_alloc instead of a named error.)
+TEST(ModelIo, DeclaredParametersBeyondTheInputAreRejectedBeforeAllocating) {
+  const std::string text =
+      "deltaarray-nn 1\ninput 1 1 1000\nlayers 1\ndense 1 1 1000 1000000\n"
+      "parameters 1001000000\n0.5\nend\n";
+  {
+    AddressSpaceCap cap(kHeadroom);
+    std::istringstream is(text);
+    expectInvalid([&] { loadSequential(is); },
+                  "loadSequential: 1001000000 parameter values are declared but only 9 "
+                  "characters remain");
+  }
+  {
+    AddressSpaceCap cap(kHeadroom);
+    UnseekableBuf buf(text);
+    std::istream is(&buf);
+    expectInvalid([&] { loadSequential(is); }, "parameter 1 must be a finite number, got 'end'");
+  }
+}
+
+// A layer whose parameter count no memory holds (2^48 values: the old loader threw
+// std::bad_alloc), and shapes whose feature count overflows (the old loader accepted them).
+TEST(ModelIo, OversizedDeclarationsAreNamedErrors) {
+  AddressSpaceCap cap(kHeadroom);
+  auto loadText = [](const std::string& t) {
+    return [t] {
+      std::istringstream in(t);
+      loadSequential(in);
+    };
+  };
+  expectInvalid(loadText("deltaarray-nn 1\ninput 1 1 16777216\nlayers 1\n"
+                         "dense 1 1 16777216 16777216\nparameters 0\nend\n"),
+                "Dense: 16777216 outputs of 16777216 inputs need more than 2147483648");
+  expectInvalid(loadText("deltaarray-nn 1\ninput 8388608 8388608 8388608\nlayers 0\n"
+                         "parameters 0\nend\n"),
+                "loadSequential: input shape 8388608 x 8388608 x 8388608 has more than 16777216 "
+                "features");
+  expectInvalid(loadText("deltaarray-nn 1\ninput 1 1 1\nlayers 1\n"
+                         "transpose_conv 1 1 1 16777216 4096 1\nparameters 0\nend\n"),
+                "TransposeConv2d: the output of 16777216 channels, kernel 4096");
+  expectInvalid(loadText("deltaarray-nn 1\ninput 1 1 1\nlayers 1\n"
+                         "transpose_conv 1 1 1 2 4096 1\nparameters 0\nend\n"),
+                "loadSequential: layer 'transpose_conv' outputs 2 x 4096 x 4096, more than "
+                "16777216 features");
+}
+
+// The standardiser block declared 2^24 features, and the old loader allocated 256 MB for
+// them before reading one.
+TEST(ModelIo, DeclaredStandardizerBeyondTheInputIsRejectedBeforeAllocating) {
+  AddressSpaceCap cap(kHeadroom);
+  std::istringstream is("standardizer 16777216\n0\n1\n");
+  expectInvalid([&] { loadStandardizer(is); },
+                "loadStandardizer: 33554432 standardizer values are declared but only 5 "
+                "characters remain");
+  UnseekableBuf buf("standardizer 16777216\n0\n1\n");
+  std::istream unseekable(&buf);
+  expectInvalid([&] { loadStandardizer(unseekable); }, "unexpected end of input");
 }
 
 }  // namespace

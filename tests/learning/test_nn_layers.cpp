@@ -8,11 +8,13 @@
 #include <string>
 
 #include "deltaarray/learning/nn/nn.hpp"
+#include "test_support.hpp"
 
 namespace {
 
 using namespace deltaarray::nn;
 using deltaarray::Rng;
+using deltaarray::test::expectInvalid;
 
 Eigen::MatrixXd randomMatrix(Eigen::Index r, Eigen::Index c, Rng& rng, double scale = 1.0) {
   Eigen::MatrixXd m(r, c);
@@ -318,6 +320,42 @@ TEST(Layers, RejectBadConfigurationAndInput) {
   EXPECT_THROW(net.setParameters(Eigen::VectorXd::Zero(3)), deltaarray::invalid_argument);
   EXPECT_THROW(net.setParameters(Eigen::VectorXd::Constant(12, NAN)), deltaarray::invalid_argument);
   EXPECT_THROW(net.layer(1), deltaarray::invalid_argument);
+}
+
+// Extents each under the file format's 2^24 cap multiply past 2^63 (signed overflow). The
+// products are now formed without overflow, and such shapes and layers are rejected by name.
+TEST(Layers, SizeProductsThatOverflowAreRejected) {
+  const Eigen::Index e = Eigen::Index{1} << 23;
+  const Eigen::Index k16 = Eigen::Index{1} << 16;
+  EXPECT_FALSE((Shape{e, e, e}.valid()));         // 2^69 features
+  EXPECT_FALSE((Shape{2, k16, k16}.valid()));     // 2^33 > kMaxShapeSize
+  EXPECT_TRUE((Shape{1, k16, k16 / 2}.valid()));  // 2^31 = kMaxShapeSize
+  expectInvalid([&] { (void)Dense(Shape{e, e, e}, 1); }, "Dense: input shape must be valid");
+  expectInvalid([&] { (void)Sequential(Shape{e, e, e}); }, "Sequential: input shape must be valid");
+  expectInvalid(
+      [&] {
+        (void)Activation(Shape{e, e, e}, ActivationKind::kRelu);
+      },
+      "Activation: shape must be valid");
+  // 2^24 outputs of 2^24 inputs: 2^48 parameters (a 2 PB vector once added to a network).
+  expectInvalid([] { (void)Dense(flatShape(Eigen::Index{1} << 24), Eigen::Index{1} << 24); },
+                "Dense: 16777216 outputs of 16777216 inputs need more than 2147483648 parameters");
+  // k^2 Cout Cin = 2^36 parameters.
+  expectInvalid(
+      [] {
+        (void)TransposeConv2d(Shape{1 << 12, 1, 1}, 1 << 12, 64, 1);
+      },
+      "need more than 2147483648 parameters");
+  // An output of (2^15 - 1) 2^20 + 2 rows.
+  expectInvalid(
+      [] {
+        (void)TransposeConv2d(Shape{1, 1 << 15, 1 << 15}, 1, 2, 1 << 20);
+      },
+      "has more than 2147483648 features");
+  // Large but representable layers stay accepted.
+  EXPECT_EQ(Dense(flatShape(1 << 15), 1 << 15).parameterCount(),
+            (Eigen::Index{1} << 30) + (1 << 15));
+  EXPECT_EQ(TransposeConv2d(Shape{4, 8, 8}, 2, 3, 2).outputShape(), (Shape{2, 17, 17}));
 }
 
 }  // namespace

@@ -19,10 +19,17 @@ namespace deltaarray::nn {
 class Dense final : public Layer {
  public:
   /// @param input shape of one input sample (flattened). @param outputs number of outputs >= 1.
-  /// @throws invalid_argument on an invalid shape or outputs < 1.
+  /// @throws invalid_argument on an invalid shape, outputs < 1 or > kMaxShapeSize, or more
+  ///         than kMaxLayerParameters parameters (outputs (inputs + 1)).
   Dense(Shape input, Eigen::Index outputs) : in_(input), out_(outputs) {
-    DELTAARRAY_CHECK(input.valid(), "Dense: input shape must be valid, got " << input);
-    DELTAARRAY_CHECK(outputs >= 1, "Dense: outputs must be >= 1, got " << outputs);
+    DELTAARRAY_CHECK(input.valid(), "Dense: input shape must be valid (extents >= 1, at most "
+                                        << kMaxShapeSize << " features), got " << input);
+    DELTAARRAY_CHECK(outputs >= 1 && outputs <= kMaxShapeSize,
+                     "Dense: outputs must be in [1, " << kMaxShapeSize << "], got " << outputs);
+    DELTAARRAY_CHECK(detail::productAtMost(outputs, input.size() + 1, kMaxLayerParameters) >= 0,
+                     "Dense: " << outputs << " outputs of " << input.size()
+                               << " inputs need more than " << kMaxLayerParameters
+                               << " parameters (outputs x (inputs + 1))");
   }
 
   /// "dense".

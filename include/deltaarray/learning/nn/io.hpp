@@ -19,7 +19,15 @@
 /// checks every token: a wrong magic, a newer version, an unknown layer, inconsistent
 /// shapes, a parameter count that does not match the layers, a truncated file or a
 /// non-finite number gives deltaarray::invalid_argument saying what and where.
+///
+/// Sizes in a file are bounded before anything is allocated: every extent and every shape
+/// in a file has at most kMaxFileShapeSize (2^24) features, each layer at most
+/// kMaxLayerParameters parameters, and a declared count of values (parameters, standardiser
+/// entries) must fit in what is left of a seekable input (every value takes at least two
+/// characters). Values are stored as they are read, so even a stream that cannot tell its
+/// length never makes the loader allocate much more than the input it actually holds.
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -30,6 +38,8 @@
 #include <memory>
 #include <ostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/learning/nn/activation.hpp"
@@ -43,6 +53,8 @@ namespace deltaarray::nn {
 
 /// Version of the model file format written by save().
 inline constexpr int kModelFormatVersion = 1;
+/// Largest extent, and largest number of features C H W, of a shape in a model file (2^24).
+inline constexpr long kMaxFileShapeSize = 1L << 24;
 
 namespace detail {
 
@@ -85,15 +97,52 @@ class TokenReader {
     return v;
   }
   Shape shape(const char* what) {
-    constexpr long kMax = 1L << 24;
     Shape s;
-    s.channels = integer(what, 1, kMax);
-    s.height = integer(what, 1, kMax);
-    s.width = integer(what, 1, kMax);
+    s.channels = integer(what, 1, kMaxFileShapeSize);
+    s.height = integer(what, 1, kMaxFileShapeSize);
+    s.width = integer(what, 1, kMaxFileShapeSize);
+    DELTAARRAY_CHECK(productAtMost(productAtMost(s.channels, s.height, kMaxFileShapeSize), s.width,
+                                   kMaxFileShapeSize) >= 0,
+                     where_ << ": " << what << " " << s << " has more than " << kMaxFileShapeSize
+                            << " features");
     return s;
+  }
+  /// Requires that @p count values of at least two characters each ("0" and a separator)
+  /// fit in the rest of the input, when the stream can tell (a seekable one); a declared
+  /// count is checked this way before anything is allocated for it.
+  void checkFits(long count, const char* what) {
+    const std::streamoff left = remaining();
+    DELTAARRAY_CHECK(left < 0 || count <= left / 2 + 1,
+                     where_ << ": " << count << ' ' << what << " values are declared but only "
+                            << left << " characters remain (truncated or corrupt file?)");
+  }
+  /// @p count finite numbers, stored as they are read (no allocation ahead of the input).
+  Eigen::VectorXd reals(long count, const char* what) {
+    checkFits(count, what);
+    std::vector<double> v;
+    v.reserve(static_cast<std::size_t>(std::min(count, 1L << 16)));
+    for (long i = 0; i < count; ++i)
+      v.push_back(real(what, i));
+    return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
   }
 
  private:
+  // Characters left after the read position, or -1 when the stream cannot tell.
+  std::streamoff remaining() {
+    if (!is_) return -1;
+    const std::istream::pos_type here = is_.tellg();
+    if (here == std::istream::pos_type(-1)) return -1;
+    is_.seekg(0, std::ios_base::end);
+    const std::istream::pos_type end = is_.tellg();
+    is_.clear();
+    is_.seekg(here);
+    if (end == std::istream::pos_type(-1) || !is_) {
+      is_.clear();
+      return -1;
+    }
+    return static_cast<std::streamoff>(end - here);
+  }
+
   std::istream& is_;
   const char* where_;
 };
@@ -109,7 +158,7 @@ inline std::unique_ptr<Layer> readLayer(TokenReader& in, const Shape& expectedIn
   std::unique_ptr<Layer> layer;
   if (kind == "dense") {
     const Shape s = in.shape("dense input shape");
-    layer = std::make_unique<Dense>(s, in.integer("dense outputs", 1, 1L << 24));
+    layer = std::make_unique<Dense>(s, in.integer("dense outputs", 1, kMaxFileShapeSize));
   } else if (kind == "activation") {
     const ActivationKind fn = activationFromName(in.token("activation name"));
     layer = std::make_unique<Activation>(in.shape("activation shape"), fn);
@@ -118,7 +167,7 @@ inline std::unique_ptr<Layer> readLayer(TokenReader& in, const Shape& expectedIn
     layer = std::make_unique<Reshape>(a, in.shape("reshape output shape"));
   } else if (kind == "transpose_conv") {
     const Shape s = in.shape("transpose_conv input shape");
-    const long cout = in.integer("transpose_conv output channels", 1, 1L << 24);
+    const long cout = in.integer("transpose_conv output channels", 1, kMaxFileShapeSize);
     const long k = in.integer("transpose_conv kernel", 1, 1L << 12);
     layer = std::make_unique<TransposeConv2d>(s, cout, k,
                                               in.integer("transpose_conv stride", 1, 1L << 12));
@@ -131,6 +180,9 @@ inline std::unique_ptr<Layer> readLayer(TokenReader& in, const Shape& expectedIn
   DELTAARRAY_CHECK(layer->inputShape() == expectedInput,
                    "loadSequential: layer '" << kind << "' expects input " << layer->inputShape()
                                              << " but the previous layer gives " << expectedInput);
+  DELTAARRAY_CHECK(layer->outputShape().size() <= kMaxFileShapeSize,
+                   "loadSequential: layer '" << kind << "' outputs " << layer->outputShape()
+                                             << ", more than " << kMaxFileShapeSize << " features");
   return layer;
 }
 
@@ -155,7 +207,10 @@ inline void save(std::ostream& os, const Sequential& net) {
 }
 
 /// Reads a network written by save().
-/// @throws invalid_argument on any malformed, inconsistent or truncated input.
+///
+/// The layers are built (they hold no storage) and their parameter count checked against the
+/// declared one and the rest of the input before the network allocates its parameters.
+/// @throws invalid_argument on any malformed, inconsistent, oversized or truncated input.
 inline Sequential loadSequential(std::istream& is) {
   detail::TokenReader in(is, "loadSequential");
   in.expect("deltaarray-nn");
@@ -165,20 +220,24 @@ inline Sequential loadSequential(std::istream& is) {
                                                        << "build reads version "
                                                        << kModelFormatVersion << ")");
   in.expect("input");
-  Sequential net(in.shape("input shape"));
+  const Shape input = in.shape("input shape");
   in.expect("layers");
-  const long layers = in.integer("layer count", 0, 1L << 16);
-  for (long i = 0; i < layers; ++i)
-    net.add(detail::readLayer(in, net.outputShape()));
+  const long layerCount = in.integer("layer count", 0, 1L << 16);
+  std::vector<std::unique_ptr<Layer>> layers;
+  Eigen::Index total = 0;  // <= 2^16 layers of <= kMaxLayerParameters each: no overflow
+  for (long i = 0; i < layerCount; ++i) {
+    layers.push_back(detail::readLayer(in, layers.empty() ? input : layers.back()->outputShape()));
+    total += layers.back()->parameterCount();
+  }
   in.expect("parameters");
   const long count = in.integer("parameter count", 0, std::numeric_limits<long>::max());
-  DELTAARRAY_CHECK(count == net.parameterCount(), "loadSequential: the layers have "
-                                                      << net.parameterCount()
-                                                      << " parameters, the file lists " << count);
-  Eigen::VectorXd p(count);
-  for (long i = 0; i < count; ++i)
-    p[i] = in.real("parameter", i);
+  DELTAARRAY_CHECK(count == total, "loadSequential: the layers have "
+                                       << total << " parameters, the file lists " << count);
+  const Eigen::VectorXd p = in.reals(count, "parameter");
   in.expect("end");
+  Sequential net(input);
+  for (auto& l : layers)
+    net.add(std::move(l));
   net.setParameters(p);
   return net;
 }
@@ -197,12 +256,10 @@ inline void save(std::ostream& os, const Standardizer& s) {
 inline Standardizer loadStandardizer(std::istream& is) {
   detail::TokenReader in(is, "loadStandardizer");
   in.expect("standardizer");
-  const long n = in.integer("feature count", 1, 1L << 24);
-  Eigen::VectorXd mean(n), sd(n);
-  for (long i = 0; i < n; ++i)
-    mean[i] = in.real("mean", i);
-  for (long i = 0; i < n; ++i)
-    sd[i] = in.real("stddev", i);
+  const long n = in.integer("feature count", 1, kMaxFileShapeSize);
+  in.checkFits(2 * n, "standardizer");
+  const Eigen::VectorXd mean = in.reals(n, "mean");
+  const Eigen::VectorXd sd = in.reals(n, "stddev");
   Standardizer s(n);
   s.set(mean, sd);
   return s;

@@ -18,16 +18,40 @@
 
 namespace deltaarray::nn {
 
+/// Largest number of features C H W of one sample (2^31) that a Shape may describe: every
+/// size and index product the layers form from it then fits in Eigen::Index.
+inline constexpr Eigen::Index kMaxShapeSize = Eigen::Index{1} << 31;
+/// Largest number of trainable parameters of one layer (2^31 values, 16 GiB).
+inline constexpr Eigen::Index kMaxLayerParameters = Eigen::Index{1} << 31;
+
+namespace detail {
+/// a b when a, b >= 0 and a b <= @p limit, else -1; never overflows (and -1 propagates).
+inline Eigen::Index productAtMost(Eigen::Index a, Eigen::Index b, Eigen::Index limit) {
+  if (a < 0 || b < 0) return -1;
+  if (b != 0 && a > limit / b) return -1;
+  return a * b;
+}
+/// a + b when a, b >= 0 and a + b <= @p limit, else -1; never overflows.
+inline Eigen::Index sumAtMost(Eigen::Index a, Eigen::Index b, Eigen::Index limit) {
+  if (a < 0 || b < 0 || a > limit - b) return -1;
+  return a + b;
+}
+}  // namespace detail
+
 /// Shape of one sample: channels x height x width (a flat vector is n x 1 x 1).
 struct Shape {
   Eigen::Index channels = 1;  ///< C
   Eigen::Index height = 1;    ///< H
   Eigen::Index width = 1;     ///< W
 
-  /// Number of features C H W.
+  /// Number of features C H W. Precondition: valid() (otherwise the product may overflow).
   Eigen::Index size() const { return channels * height * width; }
-  /// True when every extent is >= 1.
-  bool valid() const { return channels >= 1 && height >= 1 && width >= 1; }
+  /// True when every extent is >= 1 and C H W <= kMaxShapeSize (checked without overflow).
+  bool valid() const {
+    return channels >= 1 && height >= 1 && width >= 1 &&
+           detail::productAtMost(detail::productAtMost(channels, height, kMaxShapeSize), width,
+                                 kMaxShapeSize) >= 0;
+  }
   /// Shapes are equal when all extents are.
   friend bool operator==(const Shape& a, const Shape& b) {
     return a.channels == b.channels && a.height == b.height && a.width == b.width;

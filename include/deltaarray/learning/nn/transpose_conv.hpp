@@ -33,13 +33,38 @@ class TransposeConv2d final : public Layer {
  public:
   /// @param input input shape Cin x H x W. @param outChannels Cout >= 1.
   /// @param kernel k >= 1 (pixels). @param stride s >= 1 (pixels).
-  /// @throws invalid_argument on an invalid shape or a parameter < 1.
+  /// @throws invalid_argument on an invalid shape, a parameter < 1, an output shape of more
+  ///         than kMaxShapeSize features or more than kMaxLayerParameters parameters.
   TransposeConv2d(Shape input, Eigen::Index outChannels, Eigen::Index kernel, Eigen::Index stride)
       : in_(input), cout_(outChannels), k_(kernel), s_(stride) {
-    DELTAARRAY_CHECK(input.valid(), "TransposeConv2d: input shape must be valid, got " << input);
+    DELTAARRAY_CHECK(input.valid(),
+                     "TransposeConv2d: input shape must be valid (extents >= 1, "
+                     "at most "
+                         << kMaxShapeSize << " features), got " << input);
     DELTAARRAY_CHECK(outChannels >= 1 && kernel >= 1 && stride >= 1,
                      "TransposeConv2d: outChannels, kernel and stride must be >= 1, got "
                          << outChannels << ", " << kernel << ", " << stride);
+    // Every product below is formed without overflow before outputShape() and
+    // parameterCount() form it plainly.
+    using detail::productAtMost;
+    using detail::sumAtMost;
+    const Eigen::Index m = kMaxShapeSize;
+    const Eigen::Index h = sumAtMost(productAtMost(input.height - 1, stride, m), kernel, m);
+    const Eigen::Index w = sumAtMost(productAtMost(input.width - 1, stride, m), kernel, m);
+    DELTAARRAY_CHECK(outChannels <= m && stride <= m && h >= 0 && w >= 0 &&
+                         productAtMost(productAtMost(outChannels, h, m), w, m) >= 0,
+                     "TransposeConv2d: the output of " << outChannels << " channels, kernel "
+                                                       << kernel << ", stride " << stride << " on "
+                                                       << input << " has more than " << m
+                                                       << " features (or a stride above it)");
+    const Eigen::Index p = kMaxLayerParameters;
+    DELTAARRAY_CHECK(
+        sumAtMost(productAtMost(productAtMost(productAtMost(kernel, kernel, p), outChannels, p),
+                                input.channels, p),
+                  outChannels, p) >= 0,
+        "TransposeConv2d: kernel " << kernel << ", " << input.channels << " -> " << outChannels
+                                   << " channels need more than " << p
+                                   << " parameters (k^2 Cout Cin + Cout)");
   }
 
   /// "transpose_conv".
