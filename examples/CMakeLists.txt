@@ -32,6 +32,11 @@ if(DELTAARRAY_BUILD_TESTS)
       set_tests_properties(example.${stem} PROPERTIES LABELS example TIMEOUT 600)
     endif()
   endforeach()
+  if(TARGET gait_speed_bounds)  # docs/gait_speed.md; --quick takes about 16 s
+    add_test(NAME example.gait_speed_bounds COMMAND gait_speed_bounds --quick
+      --out ${CMAKE_BINARY_DIR}/example-out/gait_speed_bounds)
+    set_tests_properties(example.gait_speed_bounds PROPERTIES LABELS example TIMEOUT 600)
+  endif()
   if(TARGET translate)
     # The main job closed on the measured object: must end within 0.1 spacings (3.75 mm).
     add_test(NAME example.translate_feedback
@@ -46,5 +51,52 @@ if(DELTAARRAY_BUILD_TESTS)
     set_tests_properties(example.translate_goal_off_array PROPERTIES LABELS example
       PASS_REGULAR_EXPRESSION "translate: --goal must lie on the array, got \\(1, 1\\) m"
       FAIL_REGULAR_EXPRESSION "translate: translate:")
+    # Far away is off the array too (a lattice index rounded through an int once wrapped
+    # (1e300, 1e300) onto cell 0).
+    add_test(NAME example.translate_goal_far_away
+      COMMAND translate --goal 1e300,1e300 --out ${CMAKE_BINARY_DIR}/example-out/translate_far)
+    set_tests_properties(example.translate_goal_far_away PROPERTIES LABELS example
+      PASS_REGULAR_EXPRESSION "translate: --goal must lie on the array, got \\(1e\\+300, 1e\\+300\\) m")
   endif()
+
+  # Bad command lines (common/cli.hpp): one case per class of bad flag, each requiring exit
+  # code 2 and the message that names the program and the flag (expect_usage_error.cmake).
+  function(example_usage_error name program args expect)
+    if(TARGET ${program})
+      add_test(NAME example.cli.${name}
+        COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${program}> "-DARGS=${args}"
+          "-DEXPECT=${expect}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_usage_error.cmake)
+      set_tests_properties(example.cli.${name} PROPERTIES LABELS "example;cli" TIMEOUT 60)
+    endif()
+  endfunction()
+  set(not_a_dir ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt/out)  # a path under a file
+  example_usage_error(negative_threads attractor_accuracy "--threads|-1"
+    "attractor_accuracy: --threads expects an integer in \\[1, 256\\], got '-1'")
+  example_usage_error(negative_seed learn_gait "--seed|-5"
+    "learn_gait: --seed expects an integer in \\[0, [0-9]+\\], got '-5'")
+  example_usage_error(wrapped_threads gait_comparison "--threads|99999999999"
+    "gait_comparison: --threads expects an integer in \\[1, 256\\], got '99999999999'")
+  example_usage_error(too_large_seed quickstart "--seed|18446744073709551616"
+    "quickstart: --seed expects an integer in \\[0, 18446744073709551615\\], got '18446744073709551616' \\(too large\\)")
+  example_usage_error(trailing_garbage translate "--goal|0.1,0.1junk"
+    "translate: --goal expects two numbers x,y in m, got '0.1,0.1junk'")
+  example_usage_error(trailing_garbage_integer kinematics "--steps|8x"
+    "kinematics: --steps expects an integer in \\[1, 100000\\], got '8x'")
+  example_usage_error(wrong_component_count translate "--goal|0.1,0.1,7"
+    "translate: --goal expects two numbers x,y in m, got '0.1,0.1,7'")
+  example_usage_error(non_numeric translate "--gain|fast"
+    "translate: --gain expects a finite number in \\[0.001, 1000\\] 1/s, got 'fast'")
+  example_usage_error(non_finite translate "--start|nan,0"
+    "translate: --start expects two numbers x,y in m, got 'nan,0'")
+  example_usage_error(missing_value topology_swap "--out"
+    "topology_swap: --out expects DIR, got nothing")
+  foreach(stem attractor_accuracy hybrid_walls learn_gait translate)
+    example_usage_error(unwritable_out_${stem} ${stem} "--out|${not_a_dir}"
+      "${stem}: --out: cannot create directory .*CMakeLists.txt/out: ")
+  endforeach()
+  foreach(stem quickstart topology_swap kinematics translate gait_comparison learn_gait
+      attractor_accuracy hybrid_walls gait_speed_bounds)
+    example_usage_error(unknown_flag_${stem} ${stem} "--bogus"
+      "${stem}: unknown option '--bogus' \\(see --help\\)")
+  endforeach()
 endif()

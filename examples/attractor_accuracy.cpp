@@ -71,11 +71,10 @@ Job feedbackJob(const Grid& grid, const da::TranslationTask& task) {
   return j;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const auto opt = examples::parse(argc, argv, "out/attractor_accuracy",
-                                   "attractor_accuracy: the paper's Table (Sec. VI) and Figs. 6-7");
+int exampleMain(int argc, char** argv) {
+  const auto opt =
+      examples::parseCommon("attractor_accuracy", argc, argv, "out/attractor_accuracy",
+                            "attractor_accuracy: the paper's Table (Sec. VI) and Figs. 6-7");
   const auto wallStart = std::chrono::steady_clock::now();
   const int nEval = opt.quick ? 6 : 30;
   const int nData = opt.quick ? 60 : 1000;
@@ -269,4 +268,10 @@ int main(int argc, char** argv) {
               grid.spacing() * 1e3);
   std::printf("wrote %s in %.0f s on %u threads\n", opt.out.c_str(), seconds, opt.threads);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return examples::run("attractor_accuracy", [&] { return exampleMain(argc, argv); });
 }

@@ -32,6 +32,8 @@
 #include <string>
 #include <vector>
 
+#include "common/cli.hpp"
+
 namespace {
 
 using namespace deltaarray;
@@ -273,261 +275,246 @@ const char* kMetricNames[] = {"max_vertical_deviation_mm",
                               "heading_error_deg"};
 constexpr int kMetrics = 8;
 
-}  // namespace
+int gaitComparison(int argc, char** argv) {
+  examples::Options opt;
+  opt.out = "out/gait_comparison";
+  examples::Cli cli("gait_comparison", "gait-pattern study (Sec. IV-A, Figs. 3 and 4)");
+  cli.common(opt, examples::kOut | examples::kThreads | examples::kQuick).parse(argc, argv);
+  const bool quick = opt.quick;
+  const std::string& out = opt.out;
+  const unsigned threads = opt.threads;
+  const std::vector<int> gaits = {2, 3, 4};
+  const std::vector<double> directions =
+      quick ? std::vector<double>{0.0, 90.0} : std::vector<double>{0, 30, 60, 90, 120, 150};
+  const std::vector<double> areas = quick ? std::vector<double>{2, 4, 8, 16}
+                                          : std::vector<double>{2, 3, 4, 5, 6, 8, 10, 12, 14, 16};
+  const std::vector<double> sizeDirections =
+      quick ? std::vector<double>{0.0} : std::vector<double>{0.0, 90.0};
+  const int ticks = quick ? 60 : 80;
 
-int main(int argc, char** argv) {
-  try {
-    bool quick = false;
-    std::string out = "out/gait_comparison";
-    unsigned threads = hardwareThreads();
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "--quick")
-        quick = true;
-      else if (a == "--out" && i + 1 < argc)
-        out = argv[++i];
-      else if (a == "--threads" && i + 1 < argc)
-        threads = static_cast<unsigned>(std::stoul(argv[++i]));
-      else {
-        std::cout << "usage: gait_comparison [--quick] [--out DIR] [--threads N]\n";
-        return a == "--help" || a == "-h" ? 0 : 2;
+  std::vector<Task> tasks;
+  for (int g : gaits)
+    for (double d : directions)
+      tasks.push_back({1, g, d, 9.0, ticks});
+  for (int g : gaits)
+    for (double a : areas)
+      for (double d : sizeDirections)
+        tasks.push_back({2, g, d, a, ticks});
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<Outcome> outcomes = parallelMap(
+      tasks.size(), threads, [](unsigned) { return 0; },
+      [&](int&, std::size_t i) { return runAny(tasks[i]); });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::filesystem::create_directories(out);
+
+  // runs.csv
+  {
+    std::ofstream csv(out + "/runs.csv");
+    csv << "study,phases,theta_deg,area_cells,status,ticks";
+    for (const char* n : kMetricNames)
+      csv << ',' << n;
+    csv << ",max_tilt_deg\n";
+    for (const Outcome& o : outcomes) {
+      csv << (o.task.study == 1 ? "gaits" : "sizes") << ',' << o.task.phases << ','
+          << o.task.thetaDeg << ',' << o.task.areaCells << ',' << toString(o.status) << ','
+          << o.ticksCompleted;
+      for (int m = 0; m < kMetrics; ++m) {
+        const double v = metricOf(o, m);
+        csv << ',';
+        if (std::isfinite(v)) csv << v;  // empty field: no valid metric (rollout failed)
       }
+      csv << ',' << o.maxTiltSeen * 180.0 / kPi << '\n';
     }
-    const std::vector<int> gaits = {2, 3, 4};
-    const std::vector<double> directions =
-        quick ? std::vector<double>{0.0, 90.0} : std::vector<double>{0, 30, 60, 90, 120, 150};
-    const std::vector<double> areas = quick ? std::vector<double>{2, 4, 8, 16}
-                                            : std::vector<double>{2, 3, 4, 5, 6, 8, 10, 12, 14, 16};
-    const std::vector<double> sizeDirections =
-        quick ? std::vector<double>{0.0} : std::vector<double>{0.0, 90.0};
-    const int ticks = quick ? 60 : 80;
+  }
 
-    std::vector<Task> tasks;
-    for (int g : gaits)
-      for (double d : directions)
-        tasks.push_back({1, g, d, 9.0, ticks});
-    for (int g : gaits)
-      for (double a : areas)
-        for (double d : sizeDirections)
-          tasks.push_back({2, g, d, a, ticks});
-
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<Outcome> outcomes = parallelMap(
-        tasks.size(), threads, [](unsigned) { return 0; },
-        [&](int&, std::size_t i) { return runAny(tasks[i]); });
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::filesystem::create_directories(out);
-
-    // runs.csv
-    {
-      std::ofstream csv(out + "/runs.csv");
-      csv << "study,phases,theta_deg,area_cells,status,ticks";
-      for (const char* n : kMetricNames)
-        csv << ',' << n;
-      csv << ",max_tilt_deg\n";
-      for (const Outcome& o : outcomes) {
-        csv << (o.task.study == 1 ? "gaits" : "sizes") << ',' << o.task.phases << ','
-            << o.task.thetaDeg << ',' << o.task.areaCells << ',' << toString(o.status) << ','
-            << o.ticksCompleted;
-        for (int m = 0; m < kMetrics; ++m) {
-          const double v = metricOf(o, m);
-          csv << ',';
-          if (std::isfinite(v)) csv << v;  // empty field: no valid metric (rollout failed)
+  // Aggregates: per gait, means over directions (study 1) and over directions per area (2).
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0.0;
+    int n = 0;
+    for (double x : v)
+      if (std::isfinite(x)) s += x, ++n;
+    return n ? s / n : std::numeric_limits<double>::quiet_NaN();
+  };
+  std::vector<std::vector<double>> gaitMean(gaits.size(), std::vector<double>(kMetrics));
+  std::vector<int> gaitFailed(gaits.size(), 0);
+  for (std::size_t g = 0; g < gaits.size(); ++g)
+    for (int m = 0; m < kMetrics; ++m) {
+      std::vector<double> v;
+      for (const Outcome& o : outcomes)
+        if (o.task.study == 1 && o.task.phases == gaits[g]) {
+          v.push_back(metricOf(o, m));
+          if (m == 0 && !o.metrics) ++gaitFailed[g];
         }
-        csv << ',' << o.maxTiltSeen * 180.0 / kPi << '\n';
-      }
+      gaitMean[g][m] = mean(v);
     }
-
-    // Aggregates: per gait, means over directions (study 1) and over directions per area (2).
-    auto mean = [](const std::vector<double>& v) {
-      double s = 0.0;
-      int n = 0;
-      for (double x : v)
-        if (std::isfinite(x)) s += x, ++n;
-      return n ? s / n : std::numeric_limits<double>::quiet_NaN();
-    };
-    std::vector<std::vector<double>> gaitMean(gaits.size(), std::vector<double>(kMetrics));
-    std::vector<int> gaitFailed(gaits.size(), 0);
-    for (std::size_t g = 0; g < gaits.size(); ++g)
+  // sizeMean[g][a][m], sizeFailed[g][a]
+  std::vector<std::vector<std::vector<double>>> sizeMean(
+      gaits.size(), std::vector<std::vector<double>>(areas.size(), std::vector<double>(kMetrics)));
+  std::vector<std::vector<int>> sizeFailed(gaits.size(), std::vector<int>(areas.size(), 0));
+  for (std::size_t g = 0; g < gaits.size(); ++g)
+    for (std::size_t a = 0; a < areas.size(); ++a)
       for (int m = 0; m < kMetrics; ++m) {
         std::vector<double> v;
         for (const Outcome& o : outcomes)
-          if (o.task.study == 1 && o.task.phases == gaits[g]) {
+          if (o.task.study == 2 && o.task.phases == gaits[g] && o.task.areaCells == areas[a]) {
             v.push_back(metricOf(o, m));
-            if (m == 0 && !o.metrics) ++gaitFailed[g];
+            if (m == 0 && !o.metrics) ++sizeFailed[g][a];
           }
-        gaitMean[g][m] = mean(v);
+        sizeMean[g][a][m] = mean(v);
       }
-    // sizeMean[g][a][m], sizeFailed[g][a]
-    std::vector<std::vector<std::vector<double>>> sizeMean(
-        gaits.size(),
-        std::vector<std::vector<double>>(areas.size(), std::vector<double>(kMetrics)));
-    std::vector<std::vector<int>> sizeFailed(gaits.size(), std::vector<int>(areas.size(), 0));
-    for (std::size_t g = 0; g < gaits.size(); ++g)
-      for (std::size_t a = 0; a < areas.size(); ++a)
-        for (int m = 0; m < kMetrics; ++m) {
-          std::vector<double> v;
-          for (const Outcome& o : outcomes)
-            if (o.task.study == 2 && o.task.phases == gaits[g] && o.task.areaCells == areas[a]) {
-              v.push_back(metricOf(o, m));
-              if (m == 0 && !o.metrics) ++sizeFailed[g][a];
-            }
-          sizeMean[g][a][m] = mean(v);
-        }
-    // Stabilisation: smallest area from which every later area of the gait has valid metrics
-    // within 25 % (or 0.3 mm / 0.2 m/s^2 / 3 deg) of the largest area's value.
-    std::vector<double> stableFrom(gaits.size(), std::numeric_limits<double>::quiet_NaN());
-    const double absTol[] = {0.3, 0.2, 3.0, 3.0, 3.0};
-    for (std::size_t g = 0; g < gaits.size(); ++g) {
-      for (std::size_t a = areas.size(); a-- > 0;) {
-        bool ok = sizeFailed[g][a] == 0;
-        for (int m = 0; m < 5 && ok; ++m) {
-          const double ref = sizeMean[g].back()[m], v = sizeMean[g][a][m];
-          ok = std::isfinite(v) && std::abs(v - ref) <= std::max(0.25 * std::abs(ref), absTol[m]);
-        }
-        if (!ok) break;
-        stableFrom[g] = areas[a];
+  // Stabilisation: smallest area from which every later area of the gait has valid metrics
+  // within 25 % (or 0.3 mm / 0.2 m/s^2 / 3 deg) of the largest area's value.
+  std::vector<double> stableFrom(gaits.size(), std::numeric_limits<double>::quiet_NaN());
+  const double absTol[] = {0.3, 0.2, 3.0, 3.0, 3.0};
+  for (std::size_t g = 0; g < gaits.size(); ++g) {
+    for (std::size_t a = areas.size(); a-- > 0;) {
+      bool ok = sizeFailed[g][a] == 0;
+      for (int m = 0; m < 5 && ok; ++m) {
+        const double ref = sizeMean[g].back()[m], v = sizeMean[g][a][m];
+        ok = std::isfinite(v) && std::abs(v - ref) <= std::max(0.25 * std::abs(ref), absTol[m]);
       }
+      if (!ok) break;
+      stableFrom[g] = areas[a];
     }
-
-    // fig3_gaits.svg: paths, z(t), and mean acceleration / vertical deviation per gait.
-    {
-      SvgWriter svg(1500, 430);
-      std::vector<Series> paths, heights;
-      for (int g : gaits)
-        for (const Outcome& o : outcomes) {
-          if (o.task.study != 1 || o.task.phases != g) continue;
-          Series s{o.task.thetaDeg == 0.0 ? std::to_string(g) + "-phase" : "",
-                   gaitColour(g),
-                   {},
-                   {},
-                   {}};
-          for (const Vec3& p : o.path)
-            s.x.push_back(p.x() * 1e3), s.y.push_back(p.y() * 1e3);
-          if (s.name.empty()) s.name = " ";
-          paths.push_back(s);
-          if (o.task.thetaDeg == 0.0) {
-            Series h{std::to_string(g) + "-phase", gaitColour(g), o.t, {}, {}};
-            for (const Vec3& p : o.path)
-              h.y.push_back(p.z() * 1e3);
-            heights.push_back(h);
-          }
-        }
-      // Keep one legend entry per gait.
-      for (Series& s : paths)
-        if (s.name == " ") s.name.clear();
-      linePlot(svg, 0, 0, 380, 420, "object paths (all directions)", "x (mm)", "y (mm)", paths,
-               std::nullopt, false);
-      linePlot(svg, 380, 0, 420, 420, "object height, direction 0 deg", "t (s)", "z (mm)", heights,
-               std::nullopt, false);
-      std::vector<std::string> labels, colours;
-      std::vector<double> acc, vdev;
-      for (std::size_t g = 0; g < gaits.size(); ++g) {
-        labels.push_back(std::to_string(gaits[g]) + "-phase");
-        colours.push_back(gaitColour(gaits[g]));
-        acc.push_back(gaitMean[g][1]);
-        vdev.push_back(gaitMean[g][0]);
-      }
-      barPlot(svg, 800, 0, 350, 420, "mean acceleration", "m/s^2", labels, acc, colours);
-      barPlot(svg, 1150, 0, 350, 420, "max vertical deviation", "mm", labels, vdev, colours);
-      svg.save(out + "/fig3_gaits.svg");
-    }
-    // fig4_sizes.svg: metric vs object area / cell area, one line per gait.
-    {
-      SvgWriter svg(1750, 395);
-      const char* titles[] = {"max vertical deviation", "mean acceleration", "max roll deviation",
-                              "max pitch deviation", "max yaw deviation"};
-      const char* units[] = {"mm", "m/s^2", "deg", "deg", "deg"};
-      for (int m = 0; m < 5; ++m) {
-        std::vector<Series> series;
-        for (std::size_t g = 0; g < gaits.size(); ++g) {
-          Series s{std::to_string(gaits[g]) + "-phase", gaitColour(gaits[g]), areas, {}, {}};
-          for (std::size_t a = 0; a < areas.size(); ++a) {
-            s.y.push_back(sizeMean[g][a][m]);
-            s.failed.push_back(sizeFailed[g][a] > 0);
-          }
-          series.push_back(s);
-        }
-        linePlot(svg, 350.0 * m, 0, 350, 370, titles[m], "object area / cell area", units[m],
-                 series, 8.0);
-      }
-      svg.text(10, 388,
-               "crosses above a panel: that gait tipped, fell or diverged at that size "
-               "(no valid metric)",
-               11);
-      svg.save(out + "/fig4_sizes.svg");
-    }
-    // summary.json: every plotted number.
-    {
-      std::ofstream js(out + "/summary.json");
-      js << "{\n  \"quick\": " << (quick ? "true" : "false") << ",\n  \"ticks\": " << ticks
-         << ",\n  \"tick_length_s\": 0.05,\n  \"field_speed_mps\": " << kFieldSpeed
-         << ",\n  \"skip_time_s\": " << kSkip << ",\n  \"rollouts\": " << outcomes.size()
-         << ",\n  \"wall_s\": " << fmt(wall) << ",\n  \"gaits\": {\n";
-      for (std::size_t g = 0; g < gaits.size(); ++g) {
-        js << "    \"" << gaits[g] << "\": {\"failed\": " << gaitFailed[g];
-        for (int m = 0; m < kMetrics; ++m)
-          js << ", \"mean_" << kMetricNames[m] << "\": " << jsonNumber(gaitMean[g][m]);
-        js << "}" << (g + 1 < gaits.size() ? "," : "") << "\n";
-      }
-      js << "  },\n  \"sizes\": {\n    \"area_cells\": [";
-      for (std::size_t a = 0; a < areas.size(); ++a)
-        js << (a ? ", " : "") << areas[a];
-      js << "],\n";
-      for (std::size_t g = 0; g < gaits.size(); ++g) {
-        js << "    \"" << gaits[g]
-           << "\": {\"stable_from_area_cells\": " << jsonNumber(stableFrom[g]) << ", \"failed\": [";
-        for (std::size_t a = 0; a < areas.size(); ++a)
-          js << (a ? ", " : "") << sizeFailed[g][a];
-        js << "]";
-        for (int m = 0; m < kMetrics; ++m) {
-          js << ", \"" << kMetricNames[m] << "\": [";
-          for (std::size_t a = 0; a < areas.size(); ++a)
-            js << (a ? ", " : "") << jsonNumber(sizeMean[g][a][m]);
-          js << "]";
-        }
-        js << "}" << (g + 1 < gaits.size() ? "," : "") << "\n";
-      }
-      js << "  },\n  \"runs\": [\n";
-      for (std::size_t i = 0; i < outcomes.size(); ++i) {
-        const Outcome& o = outcomes[i];
-        js << "    {\"study\": \"" << (o.task.study == 1 ? "gaits" : "sizes")
-           << "\", \"phases\": " << o.task.phases << ", \"theta_deg\": " << o.task.thetaDeg
-           << ", \"area_cells\": " << o.task.areaCells << ", \"status\": \"" << toString(o.status)
-           << "\", \"ticks\": " << o.ticksCompleted;
-        for (int m = 0; m < kMetrics; ++m)
-          js << ", \"" << kMetricNames[m] << "\": " << jsonNumber(metricOf(o, m));
-        js << ", \"max_tilt_deg\": " << jsonNumber(o.maxTiltSeen * 180.0 / kPi) << "}"
-           << (i + 1 < outcomes.size() ? "," : "") << "\n";
-      }
-      js << "  ]\n}\n";
-    }
-
-    std::printf("gait_comparison%s: %zu rollouts in %.1f s wall on %u threads\n",
-                quick ? " --quick" : "", outcomes.size(), wall, threads);
-    std::printf("Fig. 3 (9-cell square, mean over %zu directions):\n", directions.size());
-    std::printf(
-        "  gait  failed  speed mm/s  vdev mm  mean acc  max acc  roll deg  pitch deg  yaw deg\n");
-    for (std::size_t g = 0; g < gaits.size(); ++g)
-      std::printf("  %d     %d       %7.2f     %6.3f   %7.3f   %7.3f   %6.2f    %6.2f     %6.2f\n",
-                  gaits[g], gaitFailed[g], gaitMean[g][5], gaitMean[g][0], gaitMean[g][1],
-                  gaitMean[g][6], gaitMean[g][2], gaitMean[g][3], gaitMean[g][4]);
-    std::printf("Fig. 4 (area / cell area; x = tipped, fell or left the array):\n");
-    for (std::size_t g = 0; g < gaits.size(); ++g) {
-      std::printf("  %d-phase vdev mm:", gaits[g]);
-      for (std::size_t a = 0; a < areas.size(); ++a) {
-        if (sizeFailed[g][a])
-          std::printf("  %4.0f:x", areas[a]);
-        else
-          std::printf("  %4.0f:%.2f", areas[a], sizeMean[g][a][0]);
-      }
-      std::printf("   stable from %s cells\n", jsonNumber(stableFrom[g]).c_str());
-    }
-    std::printf("wrote %s/runs.csv, fig3_gaits.svg, fig4_sizes.svg, summary.json\n", out.c_str());
-    return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "gait_comparison: %s\n", e.what());
-    return 2;
   }
+
+  // fig3_gaits.svg: paths, z(t), and mean acceleration / vertical deviation per gait.
+  {
+    SvgWriter svg(1500, 430);
+    std::vector<Series> paths, heights;
+    for (int g : gaits)
+      for (const Outcome& o : outcomes) {
+        if (o.task.study != 1 || o.task.phases != g) continue;
+        Series s{
+            o.task.thetaDeg == 0.0 ? std::to_string(g) + "-phase" : "", gaitColour(g), {}, {}, {}};
+        for (const Vec3& p : o.path)
+          s.x.push_back(p.x() * 1e3), s.y.push_back(p.y() * 1e3);
+        if (s.name.empty()) s.name = " ";
+        paths.push_back(s);
+        if (o.task.thetaDeg == 0.0) {
+          Series h{std::to_string(g) + "-phase", gaitColour(g), o.t, {}, {}};
+          for (const Vec3& p : o.path)
+            h.y.push_back(p.z() * 1e3);
+          heights.push_back(h);
+        }
+      }
+    // Keep one legend entry per gait.
+    for (Series& s : paths)
+      if (s.name == " ") s.name.clear();
+    linePlot(svg, 0, 0, 380, 420, "object paths (all directions)", "x (mm)", "y (mm)", paths,
+             std::nullopt, false);
+    linePlot(svg, 380, 0, 420, 420, "object height, direction 0 deg", "t (s)", "z (mm)", heights,
+             std::nullopt, false);
+    std::vector<std::string> labels, colours;
+    std::vector<double> acc, vdev;
+    for (std::size_t g = 0; g < gaits.size(); ++g) {
+      labels.push_back(std::to_string(gaits[g]) + "-phase");
+      colours.push_back(gaitColour(gaits[g]));
+      acc.push_back(gaitMean[g][1]);
+      vdev.push_back(gaitMean[g][0]);
+    }
+    barPlot(svg, 800, 0, 350, 420, "mean acceleration", "m/s^2", labels, acc, colours);
+    barPlot(svg, 1150, 0, 350, 420, "max vertical deviation", "mm", labels, vdev, colours);
+    svg.save(out + "/fig3_gaits.svg");
+  }
+  // fig4_sizes.svg: metric vs object area / cell area, one line per gait.
+  {
+    SvgWriter svg(1750, 395);
+    const char* titles[] = {"max vertical deviation", "mean acceleration", "max roll deviation",
+                            "max pitch deviation", "max yaw deviation"};
+    const char* units[] = {"mm", "m/s^2", "deg", "deg", "deg"};
+    for (int m = 0; m < 5; ++m) {
+      std::vector<Series> series;
+      for (std::size_t g = 0; g < gaits.size(); ++g) {
+        Series s{std::to_string(gaits[g]) + "-phase", gaitColour(gaits[g]), areas, {}, {}};
+        for (std::size_t a = 0; a < areas.size(); ++a) {
+          s.y.push_back(sizeMean[g][a][m]);
+          s.failed.push_back(sizeFailed[g][a] > 0);
+        }
+        series.push_back(s);
+      }
+      linePlot(svg, 350.0 * m, 0, 350, 370, titles[m], "object area / cell area", units[m], series,
+               8.0);
+    }
+    svg.text(10, 388,
+             "crosses above a panel: that gait tipped, fell or diverged at that size "
+             "(no valid metric)",
+             11);
+    svg.save(out + "/fig4_sizes.svg");
+  }
+  // summary.json: every plotted number.
+  {
+    std::ofstream js(out + "/summary.json");
+    js << "{\n  \"quick\": " << (quick ? "true" : "false") << ",\n  \"ticks\": " << ticks
+       << ",\n  \"tick_length_s\": 0.05,\n  \"field_speed_mps\": " << kFieldSpeed
+       << ",\n  \"skip_time_s\": " << kSkip << ",\n  \"rollouts\": " << outcomes.size()
+       << ",\n  \"wall_s\": " << fmt(wall) << ",\n  \"gaits\": {\n";
+    for (std::size_t g = 0; g < gaits.size(); ++g) {
+      js << "    \"" << gaits[g] << "\": {\"failed\": " << gaitFailed[g];
+      for (int m = 0; m < kMetrics; ++m)
+        js << ", \"mean_" << kMetricNames[m] << "\": " << jsonNumber(gaitMean[g][m]);
+      js << "}" << (g + 1 < gaits.size() ? "," : "") << "\n";
+    }
+    js << "  },\n  \"sizes\": {\n    \"area_cells\": [";
+    for (std::size_t a = 0; a < areas.size(); ++a)
+      js << (a ? ", " : "") << areas[a];
+    js << "],\n";
+    for (std::size_t g = 0; g < gaits.size(); ++g) {
+      js << "    \"" << gaits[g] << "\": {\"stable_from_area_cells\": " << jsonNumber(stableFrom[g])
+         << ", \"failed\": [";
+      for (std::size_t a = 0; a < areas.size(); ++a)
+        js << (a ? ", " : "") << sizeFailed[g][a];
+      js << "]";
+      for (int m = 0; m < kMetrics; ++m) {
+        js << ", \"" << kMetricNames[m] << "\": [";
+        for (std::size_t a = 0; a < areas.size(); ++a)
+          js << (a ? ", " : "") << jsonNumber(sizeMean[g][a][m]);
+        js << "]";
+      }
+      js << "}" << (g + 1 < gaits.size() ? "," : "") << "\n";
+    }
+    js << "  },\n  \"runs\": [\n";
+    for (std::size_t i = 0; i < outcomes.size(); ++i) {
+      const Outcome& o = outcomes[i];
+      js << "    {\"study\": \"" << (o.task.study == 1 ? "gaits" : "sizes")
+         << "\", \"phases\": " << o.task.phases << ", \"theta_deg\": " << o.task.thetaDeg
+         << ", \"area_cells\": " << o.task.areaCells << ", \"status\": \"" << toString(o.status)
+         << "\", \"ticks\": " << o.ticksCompleted;
+      for (int m = 0; m < kMetrics; ++m)
+        js << ", \"" << kMetricNames[m] << "\": " << jsonNumber(metricOf(o, m));
+      js << ", \"max_tilt_deg\": " << jsonNumber(o.maxTiltSeen * 180.0 / kPi) << "}"
+         << (i + 1 < outcomes.size() ? "," : "") << "\n";
+    }
+    js << "  ]\n}\n";
+  }
+
+  std::printf("gait_comparison%s: %zu rollouts in %.1f s wall on %u threads\n",
+              quick ? " --quick" : "", outcomes.size(), wall, threads);
+  std::printf("Fig. 3 (9-cell square, mean over %zu directions):\n", directions.size());
+  std::printf(
+      "  gait  failed  speed mm/s  vdev mm  mean acc  max acc  roll deg  pitch deg  yaw deg\n");
+  for (std::size_t g = 0; g < gaits.size(); ++g)
+    std::printf("  %d     %d       %7.2f     %6.3f   %7.3f   %7.3f   %6.2f    %6.2f     %6.2f\n",
+                gaits[g], gaitFailed[g], gaitMean[g][5], gaitMean[g][0], gaitMean[g][1],
+                gaitMean[g][6], gaitMean[g][2], gaitMean[g][3], gaitMean[g][4]);
+  std::printf("Fig. 4 (area / cell area; x = tipped, fell or left the array):\n");
+  for (std::size_t g = 0; g < gaits.size(); ++g) {
+    std::printf("  %d-phase vdev mm:", gaits[g]);
+    for (std::size_t a = 0; a < areas.size(); ++a) {
+      if (sizeFailed[g][a])
+        std::printf("  %4.0f:x", areas[a]);
+      else
+        std::printf("  %4.0f:%.2f", areas[a], sizeMean[g][a][0]);
+    }
+    std::printf("   stable from %s cells\n", jsonNumber(stableFrom[g]).c_str());
+  }
+  std::printf("wrote %s/runs.csv, fig3_gaits.svg, fig4_sizes.svg, summary.json\n", out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return examples::run("gait_comparison", [&] { return gaitComparison(argc, argv); });
 }

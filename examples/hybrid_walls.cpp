@@ -73,11 +73,10 @@ Field designedPolicy(const Grid& grid, const Vec2& start, const Vec2& goal, doub
                        da::wallMask(grid, w, true, 0.0, 0.45 * grid.spacing()));
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const auto opt = examples::parse(argc, argv, "out/hybrid_walls",
-                                   "hybrid_walls: attractor + raised walls (Sec. VI-B, Fig. 8)");
+int exampleMain(int argc, char** argv) {
+  const auto opt =
+      examples::parseCommon("hybrid_walls", argc, argv, "out/hybrid_walls",
+                            "hybrid_walls: attractor + raised walls (Sec. VI-B, Fig. 8)");
   const auto t0 = std::chrono::steady_clock::now();
   const int nData = opt.quick ? 60 : 2000;
   const int nEval = opt.quick ? 6 : 20;
@@ -269,4 +268,10 @@ int main(int argc, char** argv) {
               md.str().c_str());
   std::printf("wrote %s\n", opt.out.c_str());
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return examples::run("hybrid_walls", [&] { return exampleMain(argc, argv); });
 }

@@ -27,6 +27,8 @@
 #include <deltaarray/kinematics/kinematics.hpp>
 #include <deltaarray/trajectory/ellipse.hpp>
 
+#include "common/cli.hpp"
+
 namespace {
 
 using namespace deltaarray;
@@ -158,34 +160,22 @@ int run(const Robot& robot, const std::string& outDir, int steps) {
   return unreachable == 0 ? 0 : 1;
 }
 
+int kinematics(int argc, char** argv) {
+  std::string outDir = "./out/kinematics";
+  unsigned steps = 8;
+  bool linear = false;
+  examples::Cli cli("kinematics", "joint commands for one gait cycle of an 8 x 8 delta array");
+  cli.out(outDir, "where workspace.svg goes")
+      .integer("--steps", steps, 1u, 100000u, "N", "samples per gait cycle")
+      .flag("--linear", linear, "use the linear delta instead of the rotary one");
+  cli.parse(argc, argv);
+  const int n = static_cast<int>(steps);
+  return linear ? run(deltaarray::LinearDelta{}, outDir, n)
+                : run(deltaarray::RotaryDelta{}, outDir, n);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string outDir = "./out/kinematics";
-  int steps = 8;
-  bool linear = false;
-  for (int a = 1; a < argc; ++a) {
-    const std::string arg = argv[a];
-    if (arg == "--out" && a + 1 < argc) {
-      outDir = argv[++a];
-    } else if (arg == "--steps" && a + 1 < argc) {
-      steps = std::atoi(argv[++a]);
-    } else if (arg == "--linear") {
-      linear = true;
-    } else {
-      std::fprintf(stderr, "usage: %s [--out DIR] [--steps N] [--linear]\n", argv[0]);
-      return 2;
-    }
-  }
-  if (steps < 1) {
-    std::fprintf(stderr, "kinematics: --steps must be >= 1, got %d\n", steps);
-    return 2;
-  }
-  try {
-    return linear ? run(deltaarray::LinearDelta{}, outDir, steps)
-                  : run(deltaarray::RotaryDelta{}, outDir, steps);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "kinematics: %s\n", e.what());
-    return 1;
-  }
+  return examples::run("kinematics", [&] { return kinematics(argc, argv); });
 }

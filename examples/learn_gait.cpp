@@ -223,11 +223,10 @@ da::io::Json learn(const examples::Options& opt, const da::ObjectSpec& object, i
   return j;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const auto opt = examples::parse(argc, argv, "out/learn_gait",
-                                   "learn_gait: REPS over the Gaussian z profile (Sec. V, Fig. 5)");
+int exampleMain(int argc, char** argv) {
+  const auto opt =
+      examples::parseCommon("learn_gait", argc, argv, "out/learn_gait",
+                            "learn_gait: REPS over the Gaussian z profile (Sec. V, Fig. 5)");
   const auto t0 = std::chrono::steady_clock::now();
   const int epochs = opt.quick ? 4 : 40;
   const Grid grid;
@@ -252,4 +251,10 @@ int main(int argc, char** argv) {
   profiles.save(opt.out + "/profiles.svg");
   std::printf("wrote %s\n", opt.out.c_str());
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return examples::run("learn_gait", [&] { return exampleMain(argc, argv); });
 }

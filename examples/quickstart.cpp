@@ -31,11 +31,10 @@ void drawPartition(const da::HexGrid8x8& grid, const std::string& path) {
   svg.save(path);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const auto opt = examples::parse(argc, argv, "out/quickstart",
-                                   "quickstart: an 8x8 hex delta array with a radial attractor");
+int exampleMain(int argc, char** argv) {
+  const auto opt =
+      examples::parseCommon("quickstart", argc, argv, "out/quickstart",
+                            "quickstart: an 8x8 hex delta array with a radial attractor");
   using Grid = da::HexGrid8x8;
   const Grid grid;  // 37.5 mm spacing, as the published hardware
   const da::Vec2 goal = grid.center(grid.index(5, 5));
@@ -79,4 +78,10 @@ int main(int argc, char** argv) {
   std::printf("wrote %s/{phases_2,phases_3,phases_4,attractor_field}.svg and attractor_field.csv\n",
               opt.out.c_str());
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return examples::run("quickstart", [&] { return exampleMain(argc, argv); });
 }

@@ -40,13 +40,21 @@ void runOn(const char* name, const std::string& out) {
   svg.save(out + "/" + name + "_" + std::to_string(Phases) + "phase.svg");
 }
 
-int main(int argc, char** argv) {
-  const auto opt = examples::parse(argc, argv, "out/topology_swap",
-                                   "topology_swap: one control code, two grid topologies");
+namespace {
+
+int exampleMain(int argc, char** argv) {
+  const auto opt = examples::parseCommon("topology_swap", argc, argv, "out/topology_swap",
+                                         "topology_swap: one control code, two grid topologies");
   runOn<da::HexGrid<8, 8>, 2>("hex8x8", opt.out);
   runOn<da::HexGrid<8, 8>, 3>("hex8x8", opt.out);
   runOn<da::SquareGrid<8, 8>, 2>("square8x8", opt.out);
   runOn<da::SquareGrid<8, 8>, 4>("square8x8", opt.out);
   std::printf("wrote SVGs to %s\n", opt.out.c_str());
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return examples::run("topology_swap", [&] { return exampleMain(argc, argv); });
 }

@@ -23,10 +23,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "common/cli.hpp"
 
 namespace {
 
@@ -47,52 +50,23 @@ struct Args {
   std::optional<Vec2> start, goal;
 };
 
-void usage() {
-  std::cout << "usage: translate [--out DIR] [--seed N] [--ticks N] [--gain K] [--defects]\n"
-               "                 [--feedback] [--start X,Y] [--goal X,Y]\n";
-}
-
-Vec2 parsePoint(const std::string& s) {
-  std::istringstream is(s);
-  double x = 0, y = 0;
-  char comma = 0;
-  if (!(is >> x >> comma >> y) || comma != ',')
-    throw invalid_argument("translate: expected a point X,Y in metres, got '" + s + "'");
-  return Vec2(x, y);
-}
-
+// The command line, through the examples' shared parser (common/cli.hpp).
 Args parse(int argc, char** argv) {
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw invalid_argument("translate: " + k + " needs a value");
-      return argv[++i];
-    };
-    if (k == "--out")
-      a.out = value();
-    else if (k == "--seed")
-      a.seed = std::stoull(value());
-    else if (k == "--ticks")
-      a.ticks = std::stoi(value());
-    else if (k == "--gain")
-      a.gain = std::stod(value());
-    else if (k == "--defects")
-      a.defects = true;
-    else if (k == "--feedback")
-      a.feedback = true;
-    else if (k == "--start")
-      a.start = parsePoint(value());
-    else if (k == "--goal")
-      a.goal = parsePoint(value());
-    else if (k == "--help" || k == "-h") {
-      usage();
-      std::exit(0);
-    } else {
-      usage();
-      throw invalid_argument("translate: unknown option " + k);
-    }
-  }
+  examples::Cli cli("translate", "the main job (Sec. VI): carry a cuboid from start to goal");
+  unsigned ticks = static_cast<unsigned>(a.ticks);
+  cli.out(a.out, "where trajectory.csv, path.svg and summary.json go")
+      .integer<std::uint64_t>("--seed", a.seed, 0, std::numeric_limits<std::uint64_t>::max(), "N",
+                              "seed of start, goal and z-defects")
+      .integer("--ticks", ticks, 1u, 1000000u, "N", "controller ticks")
+      .real("--gain", a.gain, 1e-3, 1e3, "1/s",
+            "attractor or feedback gain K (default 2, with --feedback 3)")
+      .flag("--defects", a.defects, "add the paper's z-defects, drawn from --seed")
+      .flag("--feedback", a.feedback, "close the loop on the measured object position")
+      .point("--start", a.start, "m", "start, world frame (default: drawn from --seed)")
+      .point("--goal", a.goal, "m", "goal, world frame (default: drawn from --seed)");
+  cli.parse(argc, argv);
+  a.ticks = static_cast<int>(ticks);
   return a;
 }
 
@@ -172,106 +146,102 @@ void writeSvg(const std::string& file, const Controller& ctrl, const ObjectSpec&
   svg.save(file);
 }
 
+int translate(int argc, char** argv) {
+  const Args args = parse(argc, argv);
+  const Grid grid(Grid::kDefaultSpacing);
+  const double side = std::sqrt(9.0 * grid.cellArea());
+  const ObjectSpec obj = ObjectSpec::cuboid(side, side, 0.010, 0.10);
+  Rng rng(args.seed);
+  const double margin = 0.5 * side;
+  if (args.start) checkOnArray(grid, *args.start, "translate", "--start");
+  if (args.goal) checkOnArray(grid, *args.goal, "translate", "--goal");
+  Vec2 start = args.start ? *args.start : samplePoint(grid, rng, margin);
+  Vec2 goal = args.goal ? *args.goal : samplePoint(grid, rng, margin);
+  while (!args.goal && (goal - start).norm() < 2.0 * grid.spacing())
+    goal = samplePoint(grid, rng, margin);
+
+  const EllipseParams ellipse{};  // d1 = 10 mm, d2 = 4 mm, period 0.5 s
+  const double gain = args.gain.value_or(args.feedback ? 3.0 : 2.0);
+  const PositionFeedback law(goal, gain, kFeedbackMaxSpeed);
+  auto feedbackTable = [&](const Vec2& p) {
+    return Table::sample(grid, UniformField(law.velocity(p)));
+  };
+  Controller ctrl(grid, TwoPhase{}, Ellipse(ellipse),
+                  args.feedback ? feedbackTable(start)
+                                : Table::sample(grid, RadialAttractor(goal, gain, gain)));
+  simbody::SceneOptions scene;
+  if (args.defects)
+    scene.baseZOffsets =
+        drawBaseZOffsets(Grid::kSize, ellipse.d2, Rng::derive(args.seed, 1)).col(2);
+  simbody::ArraySimulator<Controller> sim(ctrl, obj, scene);
+
+  RolloutRequest rq;
+  rq.start.position = start;
+  rq.ticks = args.ticks;
+  rq.metrics.goal = goal;
+  rq.metrics.spacing = grid.spacing();
+  if (args.feedback)
+    rq.onTick = [&](int, const ObjectSample& smp) {
+      ctrl.field() = feedbackTable(smp.position.head<2>());
+    };
+  const auto t0 = std::chrono::steady_clock::now();
+  const RolloutResult r = sim.rollout(rq);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  {
+    std::ofstream csv(args.out + "/trajectory.csv");
+    r.trajectory.writeCsv(csv);
+  }
+  writeSvg(args.out + "/path.svg", ctrl, obj, r, goal);
+
+  const ObjectSample& last = r.trajectory.back();
+  const double err = (last.position.head<2>() - goal).norm();
+  std::printf(
+      "deltaarray translate: 8x8 hex array (spacing %.1f mm), 2-phase gait, %s k = %.2f "
+      "1/s%s\n",
+      grid.spacing() * 1e3,
+      args.feedback ? "position feedback on the measured object," : "radial attractor", gain,
+      args.defects ? ", z-defects" : "");
+  std::printf("object: cuboid %.1f x %.1f x %.1f mm, %.3f kg (%.1f cells); seed %llu\n",
+              obj.sizeX * 1e3, obj.sizeY * 1e3, obj.thickness * 1e3, obj.mass,
+              obj.footprintArea() / grid.cellArea(), static_cast<unsigned long long>(args.seed));
+  std::printf("start (%.4f, %.4f) m -> goal (%.4f, %.4f) m, distance %.4f m\n", start.x(),
+              start.y(), goal.x(), goal.y(), (goal - start).norm());
+  std::printf(
+      "status %s after %d of %d ticks (%.2f s simulated in %.2f s wall, %.0fx real "
+      "time)%s%s\n",
+      toString(r.status), r.ticksCompleted, args.ticks, last.t, wall, last.t / wall,
+      r.message.empty() ? "" : ": ", r.message.c_str());
+  std::printf("final position (%.4f, %.4f) m\n", last.position.x(), last.position.y());
+  std::printf("final error %.4f m = %.3f delta spacings%s\n", err, err / grid.spacing(),
+              r.ok() ? "" : " (rollout did not finish: not a valid result)");
+  {
+    std::ofstream js(args.out + "/summary.json");
+    js.precision(10);
+    js << "{\n  \"policy\": \"" << (args.feedback ? "position_feedback" : "radial_attractor")
+       << "\",\n  \"gain_per_s\": " << gain << ",\n  \"status\": \"" << toString(r.status)
+       << "\",\n  \"ticks\": " << r.ticksCompleted << ",\n  \"tick_length_s\": " << sim.tickLength()
+       << ",\n  \"seed\": " << args.seed << ",\n  \"start\": [" << start.x() << ", " << start.y()
+       << "],\n  \"goal\": [" << goal.x() << ", " << goal.y() << "],\n  \"final\": ["
+       << last.position.x() << ", " << last.position.y() << "],\n  \"final_error_m\": ";
+    if (r.ok())
+      js << err;
+    else
+      js << "null";
+    js << ",\n  \"final_error_spacings\": ";
+    if (r.ok())
+      js << err / grid.spacing();
+    else
+      js << "null";
+    js << ",\n  \"wall_s\": " << wall << "\n}\n";
+  }
+  std::printf("wrote %s/trajectory.csv, %s/path.svg, %s/summary.json\n", args.out.c_str(),
+              args.out.c_str(), args.out.c_str());
+  return r.ok() ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    const Args args = parse(argc, argv);
-    const Grid grid(Grid::kDefaultSpacing);
-    const double side = std::sqrt(9.0 * grid.cellArea());
-    const ObjectSpec obj = ObjectSpec::cuboid(side, side, 0.010, 0.10);
-    Rng rng(args.seed);
-    const double margin = 0.5 * side;
-    if (args.start) checkOnArray(grid, *args.start, "translate", "--start");
-    if (args.goal) checkOnArray(grid, *args.goal, "translate", "--goal");
-    Vec2 start = args.start ? *args.start : samplePoint(grid, rng, margin);
-    Vec2 goal = args.goal ? *args.goal : samplePoint(grid, rng, margin);
-    while (!args.goal && (goal - start).norm() < 2.0 * grid.spacing())
-      goal = samplePoint(grid, rng, margin);
-
-    const EllipseParams ellipse{};  // d1 = 10 mm, d2 = 4 mm, period 0.5 s
-    const double gain = args.gain.value_or(args.feedback ? 3.0 : 2.0);
-    const PositionFeedback law(goal, gain, kFeedbackMaxSpeed);
-    auto feedbackTable = [&](const Vec2& p) {
-      return Table::sample(grid, UniformField(law.velocity(p)));
-    };
-    Controller ctrl(grid, TwoPhase{}, Ellipse(ellipse),
-                    args.feedback ? feedbackTable(start)
-                                  : Table::sample(grid, RadialAttractor(goal, gain, gain)));
-    simbody::SceneOptions scene;
-    if (args.defects)
-      scene.baseZOffsets =
-          drawBaseZOffsets(Grid::kSize, ellipse.d2, Rng::derive(args.seed, 1)).col(2);
-    simbody::ArraySimulator<Controller> sim(ctrl, obj, scene);
-
-    RolloutRequest rq;
-    rq.start.position = start;
-    rq.ticks = args.ticks;
-    rq.metrics.goal = goal;
-    rq.metrics.spacing = grid.spacing();
-    if (args.feedback)
-      rq.onTick = [&](int, const ObjectSample& smp) {
-        ctrl.field() = feedbackTable(smp.position.head<2>());
-      };
-    const auto t0 = std::chrono::steady_clock::now();
-    const RolloutResult r = sim.rollout(rq);
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-    std::filesystem::create_directories(args.out);
-    {
-      std::ofstream csv(args.out + "/trajectory.csv");
-      r.trajectory.writeCsv(csv);
-    }
-    writeSvg(args.out + "/path.svg", ctrl, obj, r, goal);
-
-    const ObjectSample& last = r.trajectory.back();
-    const double err = (last.position.head<2>() - goal).norm();
-    std::printf(
-        "deltaarray translate: 8x8 hex array (spacing %.1f mm), 2-phase gait, %s k = %.2f "
-        "1/s%s\n",
-        grid.spacing() * 1e3,
-        args.feedback ? "position feedback on the measured object," : "radial attractor", gain,
-        args.defects ? ", z-defects" : "");
-    std::printf("object: cuboid %.1f x %.1f x %.1f mm, %.3f kg (%.1f cells); seed %llu\n",
-                obj.sizeX * 1e3, obj.sizeY * 1e3, obj.thickness * 1e3, obj.mass,
-                obj.footprintArea() / grid.cellArea(), static_cast<unsigned long long>(args.seed));
-    std::printf("start (%.4f, %.4f) m -> goal (%.4f, %.4f) m, distance %.4f m\n", start.x(),
-                start.y(), goal.x(), goal.y(), (goal - start).norm());
-    std::printf(
-        "status %s after %d of %d ticks (%.2f s simulated in %.2f s wall, %.0fx real "
-        "time)%s%s\n",
-        toString(r.status), r.ticksCompleted, args.ticks, last.t, wall, last.t / wall,
-        r.message.empty() ? "" : ": ", r.message.c_str());
-    std::printf("final position (%.4f, %.4f) m\n", last.position.x(), last.position.y());
-    std::printf("final error %.4f m = %.3f delta spacings%s\n", err, err / grid.spacing(),
-                r.ok() ? "" : " (rollout did not finish: not a valid result)");
-    {
-      std::ofstream js(args.out + "/summary.json");
-      js.precision(10);
-      js << "{\n  \"policy\": \"" << (args.feedback ? "position_feedback" : "radial_attractor")
-         << "\",\n  \"gain_per_s\": " << gain << ",\n  \"status\": \"" << toString(r.status)
-         << "\",\n  \"ticks\": " << r.ticksCompleted
-         << ",\n  \"tick_length_s\": " << sim.tickLength() << ",\n  \"seed\": " << args.seed
-         << ",\n  \"start\": [" << start.x() << ", " << start.y() << "],\n  \"goal\": [" << goal.x()
-         << ", " << goal.y() << "],\n  \"final\": [" << last.position.x() << ", "
-         << last.position.y() << "],\n  \"final_error_m\": ";
-      if (r.ok())
-        js << err;
-      else
-        js << "null";
-      js << ",\n  \"final_error_spacings\": ";
-      if (r.ok())
-        js << err / grid.spacing();
-      else
-        js << "null";
-      js << ",\n  \"wall_s\": " << wall << "\n}\n";
-    }
-    std::printf("wrote %s/trajectory.csv, %s/path.svg, %s/summary.json\n", args.out.c_str(),
-                args.out.c_str(), args.out.c_str());
-    return r.ok() ? 0 : 1;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s\n", e.what());  // our messages name the function
-    return 2;
-  }
+  return examples::run("translate", [&] { return translate(argc, argv); });
 }

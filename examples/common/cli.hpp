@@ -1,69 +1,382 @@
 #pragma once
-// Command-line options shared by the examples: --out DIR, --seed N, --threads N, --quick.
+/// @file
+/// The one command-line parser of the examples: every flag is declared once, with its type,
+/// range, unit and help line, and parsed strictly.
+///
+///     int main(int argc, char** argv) {
+///       return examples::run("translate", [&] {
+///         examples::Options opt;
+///         opt.out = "out/translate";
+///         std::optional<deltaarray::Vec2> goal;
+///         examples::Cli cli("translate", "the main job (Sec. VI)");
+///         cli.common(opt, examples::kOut | examples::kSeed).point("--goal", goal, "m", "goal");
+///         cli.parse(argc, argv);  // --help: prints usage and exits 0
+///         ...
+///         return 0;
+///       });
+///     }
+///
+/// Values are checked whole: an unsigned integer is digits only and within its range (no
+/// sign, no wrap-around: "-1" and "99999999999" for a 32-bit count are errors), a number is
+/// finite and within its range, a point "x,y" has exactly two finite components, and
+/// nothing may follow a value ("0.1junk"). Every error names the program and the flag,
+///
+///     translate: --goal expects two numbers x,y in m, got '0.1,0.1junk'
+///
+/// and run() turns it, and any other exception, into that line on stderr and exit code 2.
+///
+/// --threads is capped at kMaxThreads (256): a worker thread builds its own simulator, and
+/// more threads than that only cost memory on any machine the examples target; the default
+/// is every hardware thread, at most the cap. The output folder (--out) is created, and
+/// checked to be writable, when the command line is parsed, so a bad --out fails at once
+/// with "--out: cannot create directory X: reason" instead of after the run.
 
 #include <algorithm>
+#include <cerrno>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <iostream>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
 #include <string>
+#include <system_error>
 #include <thread>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <deltaarray/core/types.hpp>
 
 namespace examples {
 
-struct Options {
-  std::string out;         // output folder (created)
-  std::uint64_t seed = 1;  // every random draw derives from it
-  unsigned threads = 0;    // 0: all cores
-  bool quick = false;      // reduced run (CI)
+/// Largest accepted --threads (see the file comment).
+inline constexpr unsigned kMaxThreads = 256;
+
+/// A bad command line or output folder; what() is the whole message, program name first.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
-// Parses the common options; prints usage and exits on --help or on a bad option.
-inline Options parse(int argc, char** argv, const std::string& defaultOut,
-                     const std::string& description) {
-  Options o;
-  o.out = defaultOut;
-  auto usage = [&](int code) {
-    (code ? std::cerr : std::cout)
-        << description << "\n\nusage: " << argv[0]
-        << " [--out DIR] [--seed N] [--threads N] [--quick]\n"
-        << "  --out DIR    where CSV, SVG and JSON results go (default " << defaultOut << ")\n"
-        << "  --seed N     seed of every random draw (default 1)\n"
-        << "  --threads N  worker threads (default: all cores)\n"
-        << "  --quick      a reduced run\n";
-    std::exit(code);
-  };
-  for (int k = 1; k < argc; ++k) {
-    const std::string a = argv[k];
-    auto value = [&]() -> std::string {
-      if (k + 1 >= argc) {
-        std::cerr << argv[0] << ": " << a << " needs a value\n";
-        usage(2);
-      }
-      return argv[++k];
-    };
-    try {
-      if (a == "--out") {
-        o.out = value();
-      } else if (a == "--seed") {
-        o.seed = std::stoull(value());
-      } else if (a == "--threads") {
-        o.threads = static_cast<unsigned>(std::stoul(value()));
-      } else if (a == "--quick") {
-        o.quick = true;
-      } else if (a == "--help" || a == "-h") {
-        usage(0);
-      } else {
-        std::cerr << argv[0] << ": unknown option " << a << "\n";
-        usage(2);
-      }
-    } catch (const std::exception&) {
-      std::cerr << argv[0] << ": bad value for " << a << "\n";
-      usage(2);
+/// The options most examples share.
+struct Options {
+  std::string out;         ///< output folder (created by the parser)
+  std::uint64_t seed = 1;  ///< every random draw derives from it
+  unsigned threads = 0;    ///< worker threads; 0 before parsing: all cores, at most kMaxThreads
+  bool quick = false;      ///< reduced run (CI)
+};
+
+/// Which common options Cli::common() declares.
+enum CommonFlags : unsigned {
+  kOut = 1u << 0,      ///< --out DIR
+  kSeed = 1u << 1,     ///< --seed N
+  kThreads = 1u << 2,  ///< --threads N
+  kQuick = 1u << 3,    ///< --quick
+  kAllCommon = kOut | kSeed | kThreads | kQuick,
+};
+
+/// Every hardware thread, at least 1 and at most kMaxThreads.
+inline unsigned defaultThreads() {
+  return std::clamp(std::thread::hardware_concurrency(), 1u, kMaxThreads);
+}
+
+/// Creates @p dir (and parents) and checks that a file can be written in it.
+/// @throws UsageError "<program>: --out: cannot create directory DIR: reason" otherwise.
+inline void prepareOutputDirectory(const std::string& program, const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec)
+    throw UsageError(program + ": --out: cannot create directory " + dir + ": " + ec.message());
+  if (!std::filesystem::is_directory(dir, ec))
+    throw UsageError(program + ": --out: " + dir + " is not a directory");
+  const std::filesystem::path probe = std::filesystem::path(dir) / ".deltaarray-write-probe";
+  {
+    std::ofstream os(probe);
+    if (!os) {
+      const int err = errno;
+      throw UsageError(program + ": --out: cannot write to directory " + dir + ": " +
+                       std::generic_category().message(err));
     }
   }
-  if (o.threads == 0) o.threads = std::max(1u, std::thread::hardware_concurrency());
-  std::filesystem::create_directories(o.out);
+  std::filesystem::remove(probe, ec);
+}
+
+/// A declarative parser: declare each flag with the variable it sets (holding its default),
+/// then parse(). Flags may be repeated (the last wins); there are no positional arguments.
+class Cli {
+ public:
+  /// @param program name used in messages and usage. @param description first usage line.
+  Cli(std::string program, std::string description)
+      : program_(std::move(program)), description_(std::move(description)) {}
+  // The declared flags refer to this object: neither copied nor moved.
+  Cli(const Cli&) = delete;
+  Cli& operator=(const Cli&) = delete;
+
+  /// A switch without a value: sets @p target to true.
+  Cli& flag(const std::string& name, bool& target, const std::string& help) {
+    return add(name, "", help, false, [&target](const std::string&) { target = true; });
+  }
+
+  /// An unsigned integer in [@p lo, @p hi]: digits only, no sign, no wrap-around.
+  template <typename UInt>
+  Cli& integer(const std::string& name, UInt& target, UInt lo, UInt hi, const std::string& metavar,
+               const std::string& help) {
+    static_assert(std::is_integral_v<UInt> && std::is_unsigned_v<UInt>,
+                  "Cli::integer takes an unsigned integer type");
+    return add(name, metavar,
+               help + ", in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (default " +
+                   std::to_string(target) + ")",
+               true, [this, name, &target, lo, hi](const std::string& v) {
+                 target = static_cast<UInt>(parseUnsigned(name, v, lo, hi));
+               });
+  }
+
+  /// A finite number in [@p lo, @p hi] (unit @p unit, may be empty).
+  Cli& real(const std::string& name, double& target, double lo, double hi, const std::string& unit,
+            const std::string& help) {
+    return add(name, "X",
+               help + ", in" + rangeText(lo, hi, unit) + " (default " + number(target) + ")", true,
+               [this, name, &target, lo, hi, unit](const std::string& v) {
+                 target = parseReal(name, v, lo, hi, unit);
+               });
+  }
+  /// As real(), for a value without a fixed default (the program picks one when unset).
+  Cli& real(const std::string& name, std::optional<double>& target, double lo, double hi,
+            const std::string& unit, const std::string& help) {
+    return add(name, "X", help + ", in" + rangeText(lo, hi, unit), true,
+               [this, name, &target, lo, hi, unit](const std::string& v) {
+                 target = parseReal(name, v, lo, hi, unit);
+               });
+  }
+
+  /// A point "x,y": exactly two finite numbers separated by one comma (unit @p unit).
+  Cli& point(const std::string& name, std::optional<deltaarray::Vec2>& target,
+             const std::string& unit, const std::string& help) {
+    return add(name, "X,Y", help, true, [this, name, &target, unit](const std::string& v) {
+      target = parsePoint(name, v, unit);
+    });
+  }
+
+  /// A string (any non-empty value).
+  Cli& text(const std::string& name, std::string& target, const std::string& metavar,
+            const std::string& help) {
+    return add(name, metavar, help + " (default " + target + ")", true,
+               [this, name, metavar, &target](const std::string& v) {
+                 if (v.empty()) fail(name + " expects a non-empty " + metavar + ", got ''");
+                 target = v;
+               });
+  }
+
+  /// The output folder --out DIR: parse() creates it and checks that it is writable.
+  Cli& out(std::string& dir, const std::string& help) {
+    text("--out", dir, "DIR", help);
+    outDir_ = &dir;
+    return *this;
+  }
+
+  /// Declares the common options selected by @p which (CommonFlags) on @p o. Unset
+  /// o.threads becomes defaultThreads(); with kOut, parse() creates and checks o.out.
+  Cli& common(Options& o, unsigned which = kAllCommon) {
+    if (which & kOut) out(o.out, "where CSV, SVG and JSON results go");
+    if (which & kSeed)
+      integer<std::uint64_t>("--seed", o.seed, 0, std::numeric_limits<std::uint64_t>::max(), "N",
+                             "seed of every random draw");
+    if (which & kThreads) {
+      if (o.threads == 0) o.threads = defaultThreads();
+      integer("--threads", o.threads, 1u, kMaxThreads, "N",
+              "worker threads (the default is every hardware thread)");
+    }
+    if (which & kQuick) flag("--quick", o.quick, "a reduced run (as CI does)");
+    return *this;
+  }
+
+  /// The usage text.
+  std::string usage() const {
+    std::ostringstream os;
+    os << program_ << ": " << description_ << "\n\n";
+    std::string line = "usage: " + program_;
+    const std::size_t indent = line.size();
+    for (const Spec& s : specs_) {
+      const std::string item = " [" + s.name + (s.takesValue ? " " + s.metavar : "") + "]";
+      if (line.size() + item.size() > 92) {
+        os << line << '\n';
+        line = std::string(indent, ' ');
+      }
+      line += item;
+    }
+    os << line << '\n';
+    for (const Spec& s : specs_) {
+      std::string head = "  " + s.name + (s.takesValue ? " " + s.metavar : "");
+      head.resize(std::max<std::size_t>(head.size() + 2, 18), ' ');
+      os << head << s.help << '\n';
+    }
+    os << "  --help          this text\n";
+    return os.str();
+  }
+
+  /// Parses the command line. --help / -h prints usage() and exits with code 0.
+  /// @throws UsageError on an unknown flag, a missing or bad value, or an unusable --out.
+  void parse(int argc, char** argv) {
+    for (int k = 1; k < argc; ++k) {
+      const std::string a = argv[k];
+      if (a == "--help" || a == "-h") {
+        std::cout << usage();
+        std::exit(0);
+      }
+      const Spec* spec = find(a);
+      if (!spec) fail("unknown option '" + a + "' (see --help)");
+      if (!spec->takesValue) {
+        spec->apply("");
+        continue;
+      }
+      if (k + 1 >= argc) fail(a + " expects " + spec->metavar + ", got nothing");
+      spec->apply(argv[++k]);
+    }
+    if (outDir_) prepareOutputDirectory(program_, *outDir_);
+  }
+
+  /// The program name given at construction.
+  const std::string& program() const { return program_; }
+
+  /// Throws UsageError "<program>: @p what".
+  [[noreturn]] void fail(const std::string& what) const {
+    throw UsageError(program_ + ": " + what);
+  }
+
+ private:
+  struct Spec {
+    std::string name, metavar, help;
+    bool takesValue;
+    std::function<void(const std::string&)> apply;
+  };
+
+  Cli& add(const std::string& name, const std::string& metavar, const std::string& help,
+           bool takesValue, std::function<void(const std::string&)> apply) {
+    if (find(name)) fail("internal error: option " + name + " declared twice");
+    specs_.push_back(Spec{name, metavar, help, takesValue, std::move(apply)});
+    return *this;
+  }
+  const Spec* find(const std::string& name) const {
+    for (const Spec& s : specs_)
+      if (s.name == name) return &s;
+    return nullptr;
+  }
+
+  static std::string number(double v) {
+    std::ostringstream os;
+    os << v;
+    return os.str();
+  }
+  static std::string rangeText(double lo, double hi, const std::string& unit) {
+    return " [" + number(lo) + ", " + number(hi) + "]" + (unit.empty() ? "" : " " + unit);
+  }
+
+  std::uint64_t parseUnsigned(const std::string& name, const std::string& v, std::uint64_t lo,
+                              std::uint64_t hi) const {
+    const std::string expected =
+        name + " expects an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    const bool digits =
+        !v.empty() && std::all_of(v.begin(), v.end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (!digits) fail(expected + ", got '" + v + "'");
+    errno = 0;
+    char* end = nullptr;
+    const unsigned long long x = std::strtoull(v.c_str(), &end, 10);
+    if (errno == ERANGE || *end != '\0' || x < lo || x > hi)
+      fail(expected + ", got '" + v + "'" + (errno == ERANGE ? " (too large)" : ""));
+    return static_cast<std::uint64_t>(x);
+  }
+
+  // One finite number that fills all of @p v, or nothing.
+  static std::optional<double> wholeNumber(const std::string& v) {
+    if (v.empty() || std::isspace(static_cast<unsigned char>(v.front()))) return std::nullopt;
+    char* end = nullptr;
+    errno = 0;
+    const double x = std::strtod(v.c_str(), &end);
+    if (end == v.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(x))
+      return std::nullopt;
+    return x;
+  }
+
+  double parseReal(const std::string& name, const std::string& v, double lo, double hi,
+                   const std::string& unit) const {
+    const std::optional<double> x = wholeNumber(v);
+    if (!x || *x < lo || *x > hi)
+      fail(name + " expects a finite number in" + rangeText(lo, hi, unit) + ", got '" + v + "'");
+    return *x;
+  }
+
+  deltaarray::Vec2 parsePoint(const std::string& name, const std::string& v,
+                              const std::string& unit) const {
+    const std::size_t comma = v.find(',');
+    std::optional<double> x, y;
+    if (comma != std::string::npos) {
+      x = wholeNumber(v.substr(0, comma));
+      y = wholeNumber(v.substr(comma + 1));
+    }
+    if (!x || !y)
+      fail(name + " expects two numbers x,y" + (unit.empty() ? "" : " in " + unit) + ", got '" + v +
+           "'");
+    return deltaarray::Vec2(*x, *y);
+  }
+
+  std::string program_, description_;
+  std::vector<Spec> specs_;
+  std::string* outDir_ = nullptr;
+};
+
+/// Runs an example's body (a callable returning the exit code): any exception becomes
+/// "<program>: <what>" on stderr and exit code 2 (a message that already starts with
+/// "<program>: " is printed as is).
+template <typename Body>
+int run(const std::string& program, Body&& body) noexcept {
+  try {
+    return std::forward<Body>(body)();
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    const std::string prefix = program + ": ";
+    std::cerr << (what.compare(0, prefix.size(), prefix) == 0 ? what : prefix + what) << '\n';
+  } catch (...) {
+    std::cerr << program << ": unknown exception\n";
+  }
+  return 2;
+}
+
+/// The common options only, for examples that need no others: --out DIR (default
+/// @p defaultOut; created), --seed, --threads, --quick and --help (prints usage, exits 0).
+/// @param description usage line (a leading "<program>: " is dropped: usage() adds it).
+/// @throws UsageError on a bad command line (run() reports it).
+inline Options parseCommon(const std::string& program, int argc, char** argv,
+                           const std::string& defaultOut, const std::string& description) {
+  std::string about = description;
+  if (about.compare(0, program.size() + 2, program + ": ") == 0)
+    about = about.substr(program.size() + 2);
+  Options o;
+  o.out = defaultOut;
+  Cli cli(program, about);
+  cli.common(o);
+  cli.parse(argc, argv);
+  return o;
+}
+
+/// parseCommon() for a `main` not wrapped in run(), the program named after argv[0]: on a
+/// bad command line prints "<program>: <what>" and exits with code 2.
+inline Options parse(int argc, char** argv, const std::string& defaultOut,
+                     const std::string& description) {
+  std::string program = argc > 0 ? std::filesystem::path(argv[0]).filename().string() : "";
+  if (program.empty()) program = "example";
+  Options o;
+  const int code = run(program, [&] {
+    o = parseCommon(program, argc, argv, defaultOut, description);
+    return 0;
+  });
+  if (code != 0) std::exit(code);
   return o;
 }
 
