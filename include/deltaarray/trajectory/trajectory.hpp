@@ -5,3 +5,4 @@
 #include "deltaarray/trajectory/cycle_sample.hpp"
 #include "deltaarray/trajectory/ellipse.hpp"
 #include "deltaarray/trajectory/gaussian_profile.hpp"
+#include "deltaarray/trajectory/speed_bounds.hpp"
