@@ -56,6 +56,37 @@ TEST(SimGeometry, DiskBottomRimAndSide) {
   EXPECT_FALSE(sphereObjectContact(disk, Vec3(0.045, 0.045, 0.0), 0.006).touching);
 }
 
+// The swept test behind the `tunnelled` status (issue 10 item 9): a fingertip path that
+// crosses the object between two steps meets it even when both ends are clear of it.
+TEST(SimGeometry, SegmentThroughTheObjectMeetsItEvenWithBothEndsOutside) {
+  using deltaarray::segmentMeetsGrownObject;
+  const ObjectSpec box = ObjectSpec::cuboid(0.1, 0.06, 0.01, 0.1);
+  // Straight through the plate, top to bottom: both ends 2 cm clear.
+  EXPECT_TRUE(segmentMeetsGrownObject(box, Vec3(0.01, 0.0, 0.025), Vec3(0.01, 0.0, -0.025), 0.0));
+  // Beside it, and ending short of it.
+  EXPECT_FALSE(segmentMeetsGrownObject(box, Vec3(0.06, 0.0, 0.025), Vec3(0.06, 0.0, -0.025), 0.0));
+  EXPECT_FALSE(segmentMeetsGrownObject(box, Vec3(0.0, 0.0, -0.02), Vec3(0.0, 0.0, -0.008), 0.0));
+  // The margin grows it: ending 2 mm below the bottom face meets it grown by 2.5 mm.
+  EXPECT_TRUE(segmentMeetsGrownObject(box, Vec3(0.0, 0.0, -0.02), Vec3(0.0, 0.0, -0.007), 0.0025));
+  // Diagonal through a corner region only.
+  EXPECT_TRUE(segmentMeetsGrownObject(box, Vec3(0.06, 0.0, 0.0), Vec3(0.0, 0.04, 0.0), 0.0));
+  EXPECT_FALSE(segmentMeetsGrownObject(box, Vec3(0.12, 0.0, 0.0), Vec3(0.0, 0.07, 0.0), 0.0));
+  // A degenerate segment is a point test.
+  EXPECT_TRUE(segmentMeetsGrownObject(box, Vec3(0.0, 0.0, 0.0), Vec3(0.0, 0.0, 0.0), 0.0));
+  // A box shrunk to nothing is never met.
+  EXPECT_FALSE(segmentMeetsGrownObject(box, Vec3(0.0, 0.0, 0.1), Vec3(0.0, 0.0, -0.1), -0.006));
+
+  const ObjectSpec disk = ObjectSpec::disk(0.05, 0.01, 0.1);
+  // A chord of the rim's plane through the disk, and one that passes outside the rim.
+  EXPECT_TRUE(segmentMeetsGrownObject(disk, Vec3(-0.07, 0.04, 0.0), Vec3(0.07, 0.04, 0.0), 0.0));
+  EXPECT_FALSE(segmentMeetsGrownObject(disk, Vec3(-0.07, 0.06, 0.0), Vec3(0.07, 0.06, 0.0), 0.0));
+  EXPECT_TRUE(
+      segmentMeetsGrownObject(disk, Vec3(-0.07, 0.052, 0.0), Vec3(0.07, 0.052, 0.0), 0.003));
+  // Through the faces, and above them.
+  EXPECT_TRUE(segmentMeetsGrownObject(disk, Vec3(0.03, 0.0, 0.02), Vec3(0.03, 0.0, -0.02), 0.0));
+  EXPECT_FALSE(segmentMeetsGrownObject(disk, Vec3(0.03, 0.0, 0.02), Vec3(-0.03, 0.0, 0.01), 0.0));
+}
+
 TEST(SimObject, ValidatesAndDescribes) {
   EXPECT_THROW(ObjectSpec::cuboid(std::nan(""), 0.1, 0.01, 0.1), deltaarray::invalid_argument);
   EXPECT_THROW(ObjectSpec::cuboid(0.1, 0.1, 0.01, -1.0), deltaarray::invalid_argument);

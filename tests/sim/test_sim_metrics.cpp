@@ -144,6 +144,7 @@ TEST(SimRollout, StatusNames) {
   EXPECT_STREQ(deltaarray::toString(deltaarray::RolloutStatus::leftArray), "left_array");
   EXPECT_STREQ(deltaarray::toString(deltaarray::RolloutStatus::tipped), "tipped");
   EXPECT_STREQ(deltaarray::toString(deltaarray::RolloutStatus::diverged), "diverged");
+  EXPECT_STREQ(deltaarray::toString(deltaarray::RolloutStatus::tunnelled), "tunnelled");
   deltaarray::RolloutRequest rq;
   rq.ticks = 0;
   EXPECT_THROW(rq.validate(), deltaarray::invalid_argument);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "test_support.hpp"
 
@@ -72,6 +73,40 @@ TEST(SimbodyInput, RejectsBadIntegratorSettings) {
   o = {};
   o.gravity = kNan;
   expectSceneRejected(o);
+}
+
+// Issue 10 item 4: Simbody asserts 0 < accuracy < 1 (abort, rc 134, at the first rollout),
+// and an IntegratorKind outside its enumerators left the integrator null (segfault). Both
+// must be rejected when the scene is built, naming what was expected and what came.
+TEST(SimbodyInput, RejectsAccuracyOneAndUnknownIntegrators) {
+  for (double a : {1.0, 1.5}) {
+    simbody::SceneOptions o;
+    o.accuracy = a;
+    expectSceneRejected(o);
+  }
+  for (int k : {-1, 5, 99}) {
+    simbody::SceneOptions o;
+    o.integrator = static_cast<simbody::IntegratorKind>(k);
+    expectSceneRejected(o);
+    Controller ctrl = makeController();
+    std::string what;
+    try {
+      simbody::ArraySimulator<Controller> sim(ctrl, nineCellSquare(ctrl.grid()), o);
+    } catch (const invalid_argument& e) {
+      what = e.what();
+    }
+    EXPECT_NE(what.find("SceneOptions: integrator"), std::string::npos) << what;
+    EXPECT_NE(what.find("got " + std::to_string(k)), std::string::npos) << what;
+  }
+  // The largest accuracy Simbody takes still runs.
+  Controller ctrl = makeController();
+  simbody::SceneOptions o;
+  o.accuracy = 0.999;
+  simbody::ArraySimulator<Controller> sim(ctrl, nineCellSquare(ctrl.grid()), o);
+  RolloutRequest req;
+  req.start.position = arrayCentre(ctrl.grid());
+  req.ticks = 2;
+  EXPECT_NO_THROW(sim.rollout(req));
 }
 
 TEST(SimbodyInput, RejectsBadObjects) {

@@ -3,8 +3,10 @@
 // term would violate.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -266,6 +268,103 @@ TEST(SimbodyStatus, NonFiniteFingertipsEndWithDivergedAndTheTick) {
   EXPECT_FALSE(r.metrics.has_value());
   for (const ObjectSample& s : r.trajectory)
     EXPECT_TRUE(s.allFinite());
+}
+
+// Issue 10 item 8: dataset rollout 31 of attractor_accuracy's z-defect array (seed 1)
+// diverged at tick 78 (penetration 5.0 mm > 4.5 mm). Measured cause: the 2-phase hand-off
+// throws the object (vz 0.2 m/s, no contact at t = 3.85 s); without contact the integrator's
+// error estimate is zero, so it took one 50 ms step (the old cap, one tick) and the object
+// landed 5 mm deep on rising fingertips. The automatic cap, which shrinks the step with the
+// object's speed, resolves the landing.
+TEST(SimbodyStatus, AThrownObjectLandsWithoutDiverging) {
+  using Grid = HexGrid8x8;
+  using Table = GridTableField<Grid>;
+  using Ctrl = ArrayController<Grid, TwoPhase, Ellipse, Table>;
+  const Grid grid;
+  const Ellipse gait({0.008, 0.004, 0.5});
+  const double side = std::sqrt(9.0 * grid.cellArea());
+  const TaskRegion region(grid, 0.5 * side + 0.005);
+  const TranslationTask task = sampleTasks(region, 32, Rng::derive(1, 11), 0.0)[31];
+  simbody::SceneOptions scene;
+  scene.baseZOffsets = drawBaseZOffsets(Grid::kSize, gait.lift(), Rng::derive(1, 1000)).col(2);
+  Ctrl ctrl(grid, TwoPhase{}, gait, Table::sample(grid, RadialAttractor(task.goal, 2.0, 2.0)));
+  simbody::ArraySimulator<Ctrl> sim(ctrl, ObjectSpec::cuboid(side, side, 0.01, 0.1), scene);
+  RolloutRequest rq;
+  rq.start.position = task.start;
+  rq.ticks = 90;
+  const RolloutResult r = sim.rollout(rq);
+  EXPECT_EQ(r.status, RolloutStatus::ok) << r.message;
+  double maxZ = 0.0;  // the throws stay small: under 1 cm above the fingertip tops
+  for (const ObjectSample& smp : r.trajectory)
+    maxZ = std::max(maxZ, smp.position.z());
+  EXPECT_LT(maxZ, 0.006 + 0.004 + 0.001 + 0.005 + 0.01);
+}
+
+// Issue 10 item 9: an object dropped from 0.5 m hits the fingertips at 3.1 m/s. With a
+// fixed cap of one tick (50 ms, the old default) a step carries it from clear of the
+// fingertips to through them without resolving the contact: that is tunnelling and must be
+// reported as such (it was reported `tipped`, having fallen below the fingertips). The
+// automatic cap shrinks the steps with the object's speed and resolves the landing.
+TEST(SimbodyStatus, ADropThroughTheFingertipsIsTunnelledNotTipped) {
+  const HexGrid<8, 8> grid(0.0375);
+  FakeController<HexGrid<8, 8>> ctrl(grid, [&](double, PointMatrix& P, PointMatrix& V) {
+    for (int i = 0; i < 64; ++i) {
+      const Vec2 c = grid.center(i);
+      P.row(i) << c.x(), c.y(), 0.0;
+    }
+    V.setZero();
+  });
+  RolloutRequest rq;
+  rq.start.position = arrayCentre(grid);
+  rq.start.bottomZ = 0.006 + 0.5;
+  rq.ticks = 20;
+  simbody::SceneOptions coarse;
+  coarse.maxStepSize = coarse.tickLength;
+  simbody::ArraySimulator<decltype(ctrl)> coarseSim(ctrl, nineCellSquare(grid), coarse);
+  const RolloutResult r = coarseSim.rollout(rq);
+  EXPECT_EQ(r.status, RolloutStatus::tunnelled) << toString(r.status) << ": " << r.message;
+  EXPECT_STREQ(toString(r.status), "tunnelled");
+  EXPECT_FALSE(r.metrics.has_value());
+  // It fell for sqrt(2 h / g) = 0.32 s: the status comes at the landing tick, not later.
+  EXPECT_EQ(r.failedTick.value_or(-1), 7);
+  // The automatic cap: the landing is resolved (not tunnelled, not fallen through).
+  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, nineCellSquare(grid));
+  const RolloutResult landed = sim.rollout(rq);
+  EXPECT_NE(landed.status, RolloutStatus::tunnelled) << landed.message;
+  EXPECT_NE(landed.status, RolloutStatus::tipped) << landed.message;
+}
+
+// Issue 10 item 9: a gait period of 1e-6 s (fingertips at ~5e4 m/s) ran to `ok` in 362 steps
+// that sampled the cycle at aliased phases. A motion the integrator cannot resolve within
+// kMaxStepsPerTick steps per tick, or a step cap coarser than it needs, is refused.
+TEST(SimbodyInput, RejectsFingertipMotionTheIntegratorCannotResolve) {
+  const HexGrid<8, 8> grid(0.0375);
+  auto rolloutWith = [&](double period, double maxStep) {
+    UniformController<HexGrid<8, 8>, TwoPhase> ctrl(
+        grid, TwoPhase{}, Ellipse({0.008, 0.004, period}), UniformField(Vec2(0.05, 0.0)));
+    simbody::SceneOptions o;
+    o.maxStepSize = maxStep;
+    simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, nineCellSquare(grid), o);
+    RolloutRequest rq;
+    rq.start.position = arrayCentre(grid);
+    rq.ticks = 2;
+    return sim.rollout(rq);
+  };
+  for (double period : {1e-6, 5e-4}) {
+    try {
+      rolloutWith(period, 0.0);
+      ADD_FAILURE() << "period " << period << " s was accepted";
+    } catch (const invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("ArraySimulator::rollout: the fingertip motion "
+                                           "cannot be resolved"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  // A period of 50 ms needs steps <= 2.5 ms: an explicit 50 ms cap is refused, the automatic
+  // cap runs.
+  EXPECT_THROW(rolloutWith(0.05, 0.05), invalid_argument);
+  EXPECT_EQ(rolloutWith(0.05, 0.0).status, RolloutStatus::ok);
 }
 
 TEST(SimbodyPhysics, DiskIsCarriedToo) {

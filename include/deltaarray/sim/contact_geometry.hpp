@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/sim/object.hpp"
@@ -89,6 +90,44 @@ inline SphereContact sphereObjectContact(const ObjectSpec& spec, const Vec3& cen
     c.point = Vec3(radial.x() * R, radial.y() * R, center.z());
   }
   return c;
+}
+
+/// True when the segment from @p a to @p b (object body frame, m) meets the object @p spec
+/// grown by @p margin on every side (m; negative shrinks it): the swept test that catches a
+/// fingertip centre passing into or through the solid between two integrator steps.
+///
+/// The grown solid has sharp edges (a box of half sides size/2 + margin; a cylinder of radius
+/// R + margin and half height thickness/2 + margin), so near an edge it reaches up to
+/// (sqrt(3) - 1) margin further than the exact rounded offset: conservative for detection.
+/// A solid shrunk to nothing is never met.
+inline bool segmentMeetsGrownObject(const ObjectSpec& spec, const Vec3& a, const Vec3& b,
+                                    double margin) {
+  const double hz = 0.5 * spec.thickness + margin;
+  if (hz <= 0.0) return false;
+  const Vec3 d = b - a;
+  double lo = 0.0, hi = 1.0;  // the part of the segment a + s d, s in [lo, hi], still inside
+  // Clips [lo, hi] to the slab |a_k + s d_k| <= h; false when nothing is left.
+  auto slab = [&](double ak, double dk, double h) {
+    if (dk == 0.0) return std::abs(ak) <= h;
+    double s0 = (-h - ak) / dk, s1 = (h - ak) / dk;
+    if (s0 > s1) std::swap(s0, s1);
+    lo = std::max(lo, s0);
+    hi = std::min(hi, s1);
+    return lo <= hi;
+  };
+  if (!slab(a.z(), d.z(), hz)) return false;
+  if (spec.shape == ObjectShape::cuboid) {
+    const double hx = 0.5 * spec.sizeX + margin, hy = 0.5 * spec.sizeY + margin;
+    if (hx <= 0.0 || hy <= 0.0) return false;
+    return slab(a.x(), d.x(), hx) && slab(a.y(), d.y(), hy);
+  }
+  // Disk: the smallest horizontal distance from the axis over s in [lo, hi] (a quadratic).
+  const double R = spec.radius() + margin;
+  if (R <= 0.0) return false;
+  const Vec2 a2(a.x(), a.y()), d2(d.x(), d.y());
+  const double dd = d2.squaredNorm();
+  const double s = dd > 0.0 ? std::clamp(-a2.dot(d2) / dd, lo, hi) : lo;
+  return (a2 + s * d2).squaredNorm() <= R * R;
 }
 
 }  // namespace deltaarray

@@ -18,11 +18,13 @@ enum class RolloutStatus {
   ok,         ///< ran every requested tick with the object on the array
   leftArray,  ///< the object's centre left the array's bounds
   tipped,     ///< the object tipped over or fell between/below the fingertips
-  diverged    ///< the state became non-finite, penetration exceeded its bound, or the
+  diverged,   ///< the state became non-finite, penetration exceeded its bound, or the
               ///< integrator failed
+  tunnelled   ///< within one integrator step a fingertip went from clear of the object to
+              ///< beyond the penetration bound (or through it): the contact was not resolved
 };
 
-/// Lower-case name of @p s ("ok", "left_array", "tipped", "diverged").
+/// Lower-case name of @p s ("ok", "left_array", "tipped", "diverged", "tunnelled").
 inline const char* toString(RolloutStatus s) {
   switch (s) {
     case RolloutStatus::ok:
@@ -33,6 +35,8 @@ inline const char* toString(RolloutStatus s) {
       return "tipped";
     case RolloutStatus::diverged:
       return "diverged";
+    case RolloutStatus::tunnelled:
+      return "tunnelled";
   }
   return "unknown";
 }
@@ -88,6 +92,10 @@ struct RolloutResult {
   std::optional<ObjectMetrics> metrics;
   /// Integrator steps taken (for benchmarks).
   long steps = 0;
+  /// Time with no fingertip touching the object (in flight), s, from metrics.skipTime to the
+  /// end, summed over integrator steps (trapezoid rule on the contact state at each step's
+  /// ends; docs/gait_speed.md). Divide by the measured duration for a flight fraction.
+  double airborneTime = 0.0;
 
   bool ok() const { return status == RolloutStatus::ok; }
 };

@@ -10,6 +10,7 @@
 
 #include "deltaarray/simbody/detail/simbody_include.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -35,6 +36,13 @@ inline bool allFinite(const SimTK::Vector& v) {
     if (!std::isfinite(v[i])) return false;
   return true;
 }
+
+/// Whether a controller has `period()` (the cycle of its fingertip trajectory, s).
+template <typename C, typename = void>
+struct HasPeriod : std::false_type {};
+template <typename C>
+struct HasPeriod<C, std::void_t<decltype(double(std::declval<const C&>().period()))>>
+    : std::true_type {};
 }  // namespace detail
 
 /// Simbody integrators that a scene can use.
@@ -46,6 +54,19 @@ enum class IntegratorKind {
                        ///< chosen by measurement, docs/physics.md)
   verlet,              ///< 2nd order velocity Verlet, error controlled
 };
+
+/// True when @p k is one of the IntegratorKind enumerators (not an out-of-range cast).
+inline bool isKnown(IntegratorKind k) {
+  switch (k) {
+    case IntegratorKind::rungeKuttaMerson:
+    case IntegratorKind::rungeKutta3:
+    case IntegratorKind::rungeKuttaFeldberg:
+    case IntegratorKind::semiExplicitEuler2:
+    case IntegratorKind::verlet:
+      return true;
+  }
+  return false;
+}
 
 /// Lower-case name of @p k.
 inline const char* toString(IntegratorKind k) {
@@ -79,8 +100,28 @@ struct SceneOptions {
   /// Error-controlled RK methods need accuracy <= 3e-3 for the same resting drift (Simbody
   /// weighs velocity errors in absolute m/s), which costs 3x more.
   IntegratorKind integrator = IntegratorKind::semiExplicitEuler2;
-  double accuracy = 0.1;     ///< integrator accuracy, in (0, 1]
-  double maxStepSize = 0.0;  ///< integrator step cap, s; 0: the tick length
+  /// Integrator accuracy, in (0, 1): Simbody's `Integrator::setAccuracy` asserts
+  /// 0 < accuracy < 1 and aborts the process otherwise (Integrator.cpp:269; the Debian
+  /// Simbody keeps its assertions), so 1 itself is rejected by validate().
+  double accuracy = 0.1;
+  /// Integrator step cap, s. 0 (default): automatic and set before every step, so that no
+  /// point of the object moves more than kStepTravel fingertip radii relative to a fingertip
+  /// in one step: the smallest of the tick length, the period / kStepsPerPeriod (when the
+  /// fingertips move) and kStepTravel r / (peak fingertip speed + |v| + |w| * the object's
+  /// bounding radius).
+  /// A step that lands in a contact it did not see coming stores elastic energy for free:
+  /// with the old cap of one tick (50 ms) an object in flight (the error estimate is zero
+  /// without contact) landed up to 1.3 r deep in one step and was thrown, or the state
+  /// diverged (docs/physics.md, "Diverged rollouts"). A fixed cap above what the fingertip
+  /// motion needs, or a motion that would need more than kMaxStepsPerTick steps per tick, is
+  /// refused by ArraySimulator::rollout().
+  double maxStepSize = 0.0;
+  /// Integrator steps the cap must allow per fingertip cycle.
+  static constexpr double kStepsPerPeriod = 20.0;
+  /// Largest fingertip travel per capped step, in fingertip radii.
+  static constexpr double kStepTravel = 0.25;
+  /// Largest number of capped steps per tick before a motion counts as unresolvable.
+  static constexpr double kMaxStepsPerTick = 1000.0;
   /// Per-delta z offsets of the bases (the paper's manufacturing defects, Sec. VI), m:
   /// added to the fingertip positions in the scene, unknown to the controller. Empty: none;
   /// otherwise one entry per delta.
@@ -97,8 +138,12 @@ struct SceneOptions {
     contact.validate();
     checkNonNegative(gravity, kWhere, "gravity (m/s^2)");
     checkPositive(tickLength, kWhere, "tickLength (s)");
-    DELTAARRAY_CHECK(std::isfinite(accuracy) && accuracy > 0.0 && accuracy <= 1.0,
-                     kWhere << ": accuracy must be in (0, 1], got " << accuracy);
+    DELTAARRAY_CHECK(isKnown(integrator),
+                     kWhere << ": integrator must be one of the IntegratorKind enumerators "
+                            << "(0 to 4), got " << static_cast<int>(integrator));
+    DELTAARRAY_CHECK(
+        std::isfinite(accuracy) && accuracy > 0.0 && accuracy < 1.0,
+        kWhere << ": accuracy must be in (0, 1) (Simbody aborts on 1 or more), got " << accuracy);
     checkNonNegative(maxStepSize, kWhere, "maxStepSize (s)");
     DELTAARRAY_CHECK(baseZOffsets.size() == 0 || baseZOffsets.size() == deltas,
                      kWhere << ": baseZOffsets must be empty or have one entry per delta ("
@@ -157,6 +202,7 @@ class ArraySimulator final : public ArrayEngine, private FingertipSource {
                                          *this);
     SimTK::Force::Custom(forces_, contact_);  // the force subsystem owns contact_
     defaultState_ = system_.realizeTopology();
+    boundRadius_ = std::hypot(0.5 * spec_.sizeX, 0.5 * spec_.sizeY, 0.5 * spec_.thickness);
   }
 
   ArraySimulator(const ArraySimulator&) = delete;
@@ -164,7 +210,10 @@ class ArraySimulator final : public ArrayEngine, private FingertipSource {
 
   /// Runs one rollout (see ArrayEngine::rollout()).
   /// @throws invalid_argument for a bad request, an object whose centre is off the array,
-  ///   without a fingertip under it, or intersecting a fingertip at t = 0.
+  ///   without a fingertip under it, or intersecting a fingertip at t = 0, or a fingertip
+  ///   motion the integrator cannot resolve (its peak speed and period, sampled over one
+  ///   cycle at the start, need steps below tick / SceneOptions::kMaxStepsPerTick, or below
+  ///   an explicit SceneOptions::maxStepSize; see there).
   RolloutResult rollout(const RolloutRequest& request) override;
 
   /// The initial state of a rollout from @p start (validated as in rollout()).
@@ -218,6 +267,9 @@ class ArraySimulator final : public ArrayEngine, private FingertipSource {
     cacheValid_ = true;
   }
   std::unique_ptr<SimTK::Integrator> makeIntegrator() const;
+  double resolveStepCap() const;
+  double stepCapAt(const SimTK::State& state) const;
+  int tunnellingFingertip(const SimTK::State& state) const;
   ObjectSample sample(const SimTK::State& state, ContactSummary* summary = nullptr) const;
 
   Controller* controller_;
@@ -235,6 +287,12 @@ class ArraySimulator final : public ArrayEngine, private FingertipSource {
   mutable PointMatrix cacheP_, cacheV_;
   mutable double cacheTime_ = 0.0;
   mutable bool cacheValid_ = false;
+  double stepCap_ = 0.0;  // the rollout's largest integrator step, s (resolveStepCap())
+  mutable double peakTipSpeed_ = 0.0;  // over one cycle, m/s (resolveStepCap())
+  double boundRadius_ = 0.0;           // the object's bounding-sphere radius, m
+  // Fingertip centres in the object frame after the previous integrator step, for the swept
+  // tunnelling test; a row of NaN: not known yet.
+  mutable PointMatrix prevLocal_;
 };
 
 // ---- definitions ------------------------------------------------------------------------
@@ -306,6 +364,87 @@ SimTK::State ArraySimulator<Controller>::initialState(const ObjectStart& start) 
 }
 
 template <typename Controller>
+double ArraySimulator<Controller>::resolveStepCap() const {
+  constexpr const char* kWhere = "ArraySimulator::rollout";
+  // Peak fingertip speed over one cycle (or one tick when the controller has no period).
+  const double span = [&] {
+    if constexpr (detail::HasPeriod<Controller>::value) return controller_->period();
+    return options_.tickLength;
+  }();
+  constexpr int kSamples = 64;
+  double peak = 0.0;
+  for (int k = 0; k < kSamples; ++k) {
+    controller_->setpoints(span * k / kSamples, P_, V_);
+    for (int i = 0; i < kSize; ++i)
+      if (V_.row(i).allFinite()) peak = std::max(peak, V_.row(i).norm());  // NaN: see summarize()
+  }
+  invalidateFingertipCache();
+  // Largest step the motion allows; motionless fingertips have no cycle to resolve.
+  double need = std::numeric_limits<double>::infinity();
+  if (peak > 0.0) {
+    need = SceneOptions::kStepTravel * options_.fingertipRadius / peak;
+    if constexpr (detail::HasPeriod<Controller>::value)
+      need = std::min(need, controller_->period() / SceneOptions::kStepsPerPeriod);
+  }
+  const double floor = options_.tickLength / SceneOptions::kMaxStepsPerTick;
+  DELTAARRAY_CHECK(need >= floor, kWhere
+                                      << ": the fingertip motion cannot be resolved: a period of "
+                                      << span << " s and a peak fingertip speed of " << peak
+                                      << " m/s need integrator steps of at most " << need
+                                      << " s, more than " << SceneOptions::kMaxStepsPerTick
+                                      << " per tick of " << options_.tickLength
+                                      << " s (hint: a longer period or a smaller stroke)");
+  if (options_.maxStepSize > 0.0) {
+    DELTAARRAY_CHECK(options_.maxStepSize <= need,
+                     kWhere << ": maxStepSize must be <= " << need
+                            << " s to resolve the fingertip motion (period " << span
+                            << " s, peak speed " << peak << " m/s), got " << options_.maxStepSize
+                            << " s (hint: 0 picks the cap automatically)");
+    return options_.maxStepSize;
+  }
+  peakTipSpeed_ = peak;
+  return std::min(options_.tickLength, need);
+}
+
+template <typename Controller>
+double ArraySimulator<Controller>::stepCapAt(const SimTK::State& state) const {
+  if (options_.maxStepSize > 0.0) return stepCap_;
+  system_.realize(state, SimTK::Stage::Velocity);
+  const double speed = peakTipSpeed_ + object_.getBodyOriginVelocity(state).norm() +
+                       object_.getBodyAngularVelocity(state).norm() * boundRadius_;
+  const double travel = SceneOptions::kStepTravel * options_.fingertipRadius;
+  return speed * stepCap_ > travel ? travel / speed : stepCap_;
+}
+
+template <typename Controller>
+int ArraySimulator<Controller>::tunnellingFingertip(const SimTK::State& state) const {
+  system_.realize(state, SimTK::Stage::Position);
+  fingertips(state.getTime(), P_, V_);
+  const SimTK::Transform& X = object_.getBodyTransform(state);
+  Mat3 R;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      R(i, j) = X.R()[i][j];
+  const Vec3 p(X.p()[0], X.p()[1], X.p()[2]);
+  const double r = options_.fingertipRadius;
+  // Depth > maxPen means the centre is within r - maxPen of the solid (or inside it).
+  const double core = r - options_.maxPenetrationFraction * r;
+  int found = -1;
+  for (int i = 0; i < kSize; ++i) {
+    const Vec3 now = R.transpose() * (P_.row(i).transpose() - p);
+    const Vec3 before = prevLocal_.row(i).transpose();
+    // Tunnelling: clear of the object (no contact) before the step, and the centre's path
+    // reached the core during it; a contact that deepens over several steps is not this.
+    if (found < 0 && before.allFinite() && now.allFinite() &&
+        !sphereObjectContact(spec_, before, r).touching &&
+        segmentMeetsGrownObject(spec_, before, now, core))
+      found = i;
+    prevLocal_.row(i) = now.transpose();
+  }
+  return found;
+}
+
+template <typename Controller>
 std::unique_ptr<SimTK::Integrator> ArraySimulator<Controller>::makeIntegrator() const {
   std::unique_ptr<SimTK::Integrator> integ;
   switch (options_.integrator) {
@@ -325,9 +464,12 @@ std::unique_ptr<SimTK::Integrator> ArraySimulator<Controller>::makeIntegrator() 
       integ = std::make_unique<SimTK::VerletIntegrator>(system_);
       break;
   }
+  DELTAARRAY_CHECK(integ != nullptr,
+                   "ArraySimulator: integrator must be one of the "
+                   "IntegratorKind enumerators, got "
+                       << static_cast<int>(options_.integrator));
   integ->setAccuracy(options_.accuracy);
-  integ->setMaximumStepSize(options_.maxStepSize > 0.0 ? options_.maxStepSize
-                                                       : options_.tickLength);
+  integ->setMaximumStepSize(stepCap_);
   return integ;
 }
 
@@ -360,6 +502,7 @@ RolloutResult ArraySimulator<Controller>::rollout(const RolloutRequest& request)
   checkPositive(request.metrics.spacing, "ArraySimulator::rollout", "metrics.spacing (m)");
   checkNonNegative(request.metrics.skipTime, "ArraySimulator::rollout", "metrics.skipTime (s)");
   RolloutResult result;
+  stepCap_ = resolveStepCap();
   invalidateFingertipCache();
   SimTK::State state = initialState(request.start);
   std::unique_ptr<SimTK::Integrator> integ = makeIntegrator();
@@ -377,11 +520,35 @@ RolloutResult ArraySimulator<Controller>::rollout(const RolloutRequest& request)
     result.failedTick = tick;
     result.message = std::move(why);
   };
+  // One integrator step per stepTo() call (same steps as before), to total the flight time.
+  integ->setReturnEveryInternalStep(true);
+  stepper.setReportAllSignificantStates(true);
+  bool airborne = contactSummary(integ->getState()).contacts == 0;
+  prevLocal_.setConstant(kSize, 3, std::numeric_limits<double>::quiet_NaN());
+  tunnellingFingertip(integ->getState());
+  int tunnel = -1;
   for (int tick = 1; tick <= request.ticks; ++tick) {
     try {
-      stepper.stepTo(tick * options_.tickLength);
+      const double tEnd = tick * options_.tickLength;
+      while (integ->getTime() < tEnd) {
+        const double t0 = std::max(integ->getTime(), request.metrics.skipTime);
+        integ->setMaximumStepSize(stepCapAt(integ->getState()));
+        stepper.stepTo(tEnd);
+        const bool nowAirborne = contactSummary(integ->getState()).contacts == 0;
+        if (integ->getTime() > t0)
+          result.airborneTime += 0.5 * (integ->getTime() - t0) * (airborne + nowAirborne);
+        airborne = nowAirborne;
+        if ((tunnel = tunnellingFingertip(integ->getState())) >= 0) break;
+      }
     } catch (const std::exception& e) {
       stop(RolloutStatus::diverged, tick, std::string("integrator failed: ") + e.what());
+      break;
+    }
+    if (tunnel >= 0) {
+      stop(RolloutStatus::tunnelled, tick,
+           "fingertip " + std::to_string(tunnel) + " passed into the object within one " +
+               "integrator step of " + std::to_string(integ->getPreviousStepSizeTaken()) +
+               " s (hint: a smaller maxStepSize, or a slower object)");
       break;
     }
     const SimTK::State& s = integ->getState();
