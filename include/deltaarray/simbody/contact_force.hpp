@@ -17,6 +17,16 @@
 
 namespace deltaarray::simbody {
 
+namespace detail {
+/// Rotation @p R and origin @p p of the Simbody transform @p X, as Eigen types.
+inline void toEigen(const SimTK::Transform& X, Mat3& R, Vec3& p) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      R(i, j) = X.R()[i][j];
+  p = Vec3(X.p()[0], X.p()[1], X.p()[2]);
+}
+}  // namespace detail
+
 /// Parameters of the fingertip-object contact model.
 ///
 /// Normal force (Hunt & Crossley 1975, in the form Simbody's HuntCrossleyForce uses):
@@ -104,13 +114,10 @@ class FingertipContactForce : public SimTK::Force::Custom::Implementation {
   /// Evaluates every fingertip's contact at @p state (realized to Velocity stage).
   ContactSummary summarize(const SimTK::State& state) const {
     source_.fingertips(state.getTime(), P_, V_);
-    const SimTK::Transform& X = object_.getBodyTransform(state);
     const SimTK::SpatialVec& vel = object_.getBodyVelocity(state);
     Mat3 R;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        R(i, j) = X.R()[i][j];
-    const Vec3 p(X.p()[0], X.p()[1], X.p()[2]);
+    Vec3 p;
+    detail::toEigen(object_.getBodyTransform(state), R, p);
     const Vec3 w(vel[0][0], vel[0][1], vel[0][2]);
     const Vec3 v(vel[1][0], vel[1][1], vel[1][2]);
     ContactSummary out;

@@ -420,12 +420,9 @@ template <typename Controller>
 int ArraySimulator<Controller>::tunnellingFingertip(const SimTK::State& state) const {
   system_.realize(state, SimTK::Stage::Position);
   fingertips(state.getTime(), P_, V_);
-  const SimTK::Transform& X = object_.getBodyTransform(state);
   Mat3 R;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      R(i, j) = X.R()[i][j];
-  const Vec3 p(X.p()[0], X.p()[1], X.p()[2]);
+  Vec3 p;
+  detail::toEigen(object_.getBodyTransform(state), R, p);
   const double r = options_.fingertipRadius;
   // Depth > maxPen means the centre is within r - maxPen of the solid (or inside it).
   const double core = r - options_.maxPenetrationFraction * r;
