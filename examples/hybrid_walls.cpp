@@ -9,14 +9,23 @@
 // against the paper's 0.418 +- 0.053, beside two references on the same tasks: the plain
 // attractor, and a designed wall policy that places a continuous wall from the object's size
 // (the paper's continuous variant, reported as a 0.120 reduction).
-#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
 #include <deltaarray/io/io.hpp>
+#include <deltaarray/learning/learning.hpp>
+#include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
+#include <deltaarray/tasks/tasks.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -38,7 +47,8 @@ using Workers = da::RolloutWorkers<Controller, Simulator>;
 using Job = da::TranslationJob<Field>;
 constexpr int kN = Grid::kSize;
 constexpr double kGain = 2.0;
-constexpr double kTipRadius = 0.006;  // the scene's default fingertip radius
+constexpr double kTipRadius = 0.006;           // the scene's default fingertip radius
+constexpr double kFingertipForceLimit = 20.0;  // N, about 20x the plate's weight
 const da::Ellipse kGait({0.008, 0.004, 0.5});
 
 Table attractorTable(const Grid& grid, const Vec2& c) {
@@ -91,11 +101,14 @@ int exampleMain(int argc, char** argv) {
   // Reject walls whose fingertips could touch the object where it starts.
   wallOpt.startClearance = object.footprintCircumradius() + kTipRadius + 0.003;
 
+  // Force-limited fingertips: without a limit a plate lifted onto raised fingertips can jam
+  // against a moving one beside it, which then drives into its side face without bound
+  // (2 % of the dataset ended `diverged` so; docs/physics.md, "Jams against raised walls").
+  da::simbody::SceneOptions scene;
+  scene.yield.maxForce = kFingertipForceLimit;
   Workers workers(opt.threads,
                   Controller(grid, da::TwoPhase{}, kGait, da::withWalls(Table(), da::WallMask(kN))),
-                  [&](Controller& c) {
-                    return std::make_unique<Simulator>(c, object, da::simbody::SceneOptions{});
-                  });
+                  [&](Controller& c) { return std::make_unique<Simulator>(c, object, scene); });
 
   // ---- dataset: random start, attractor centre and separating wall ----------------------
   struct Sample {
@@ -213,6 +226,21 @@ int exampleMain(int argc, char** argv) {
   summary["dataset_used"] = static_cast<double>(dataset.size());
   summary["dataset_no_wall_found"] = invalid;
   summary["dataset_failed_rollouts"] = failed;
+  {
+    std::map<std::string, int> counts;
+    int yielded = 0;
+    for (const auto& o : out) {
+      if (!o.ran) continue;
+      ++counts[o.statusName()];
+      yielded += o.ok() && o.yieldedSteps > 0;
+    }
+    da::io::Json statuses;
+    for (const auto& [name, count] : counts)
+      statuses[name] = count;
+    summary["dataset_statuses"] = statuses;
+    summary["dataset_ok_rollouts_with_yield"] = yielded;
+    summary["fingertip_force_limit_N"] = kFingertipForceLimit;
+  }
   summary["train_loss"] = trained.loss;
   summary["tasks"] = nEval;
   summary["paper_error_units"] = 0.418;

@@ -1,1 +1,1 @@
-deltaarray_test(test_sim SOURCES test_sim_metrics.cpp test_sim_geometry.cpp)
+deltaarray_test(test_sim SOURCES test_sim_metrics.cpp test_sim_geometry.cpp test_fingertip_yield.cpp)

@@ -96,6 +96,9 @@ struct RolloutResult {
   /// end, summed over integrator steps (trapezoid rule on the contact state at each step's
   /// ends; docs/gait_speed.md). Divide by the measured duration for a flight fraction.
   double airborneTime = 0.0;
+  /// Integrator steps after which some force-limited fingertip was held back from its
+  /// setpoint (0 without a force limit; SceneOptions::yield in the Simbody engine).
+  long yieldedSteps = 0;
 
   bool ok() const { return status == RolloutStatus::ok; }
 };

@@ -22,6 +22,7 @@
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/sim/engine.hpp"
+#include "deltaarray/sim/fingertip_yield.hpp"
 #include "deltaarray/sim/metrics.hpp"
 #include "deltaarray/sim/object.hpp"
 #include "deltaarray/sim/rollout.hpp"
@@ -126,6 +127,11 @@ struct SceneOptions {
   /// added to the fingertip positions in the scene, unknown to the controller. Empty: none;
   /// otherwise one entry per delta.
   Eigen::VectorXd baseZOffsets;
+  /// The fingertips' force limit (default: none, the paper's prescribed fingertips). With a
+  /// finite limit, rollout() holds back a fingertip whose elastic contact force would exceed
+  /// it (docs/physics.md, "Jams against raised walls"); RolloutResult::yieldedSteps counts
+  /// the integrator steps after which one was held back.
+  FingertipYieldOptions yield;
   /// The object counts as tipped when its z axis leans more than this from world z, rad.
   double tipAngle = kPi / 3.0;
   /// A penetration deeper than this fraction of the fingertip radius means divergence.
@@ -150,6 +156,7 @@ struct SceneOptions {
                             << deltas << "), got " << baseZOffsets.size()
                             << " (hint: the grid of the controller does not match)");
     if (baseZOffsets.size() > 0) checkAllFinite(baseZOffsets, kWhere, "baseZOffsets (m)");
+    yield.validate();
     DELTAARRAY_CHECK(std::isfinite(tipAngle) && tipAngle > 0.0 && tipAngle <= kPi,
                      kWhere << ": tipAngle must be in (0, pi], got " << tipAngle);
     DELTAARRAY_CHECK(std::isfinite(maxPenetrationFraction) && maxPenetrationFraction > 0.0,
@@ -190,6 +197,8 @@ class ArraySimulator final : public ArrayEngine, private FingertipSource {
     options_.validate(kSize);
     P_.resize(kSize, 3);
     V_.resize(kSize, 3);
+    yieldOffsets_.setZero(kSize, 3);
+    yieldDepth_ = std::pow(options_.yield.maxForce / options_.contact.stiffness, 2.0 / 3.0);
     cacheP_.resize(kSize, 3);
     cacheV_.resize(kSize, 3);
     SimTK::Force::UniformGravity(forces_, matter_, SimTK::Vec3(0, 0, -options_.gravity));
@@ -261,6 +270,7 @@ class ArraySimulator final : public ArrayEngine, private FingertipSource {
     }
     controller_->setpoints(t, P, V);
     if (options_.baseZOffsets.size() > 0) P.col(2) += options_.baseZOffsets;
+    if (yielded_) P += yieldOffsets_;
     cacheP_ = P;
     cacheV_ = V;
     cacheTime_ = t;
@@ -271,6 +281,7 @@ class ArraySimulator final : public ArrayEngine, private FingertipSource {
   double stepCapAt(const SimTK::State& state) const;
   int tunnellingFingertip(const SimTK::State& state) const;
   ObjectSample sample(const SimTK::State& state, ContactSummary* summary = nullptr) const;
+  bool yieldStep(const SimTK::State& state, double step);
 
   Controller* controller_;
   ObjectSpec spec_;
@@ -290,6 +301,11 @@ class ArraySimulator final : public ArrayEngine, private FingertipSource {
   double stepCap_ = 0.0;  // the rollout's largest integrator step, s (resolveStepCap())
   mutable double peakTipSpeed_ = 0.0;  // over one cycle, m/s (resolveStepCap())
   double boundRadius_ = 0.0;           // the object's bounding-sphere radius, m
+  // Yield offsets of force-limited fingertips (world frame, m; SceneOptions::yield), added to
+  // the setpoints while yielded_; zero outside rollout().
+  PointMatrix yieldOffsets_;
+  bool yielded_ = false;
+  double yieldDepth_ = 0.0;  // penetration at which the elastic force reaches the limit, m
   // Fingertip centres in the object frame after the previous integrator step, for the swept
   // tunnelling test; a row of NaN: not known yet.
   mutable PointMatrix prevLocal_;
@@ -494,12 +510,29 @@ ObjectSample ArraySimulator<Controller>::sample(const SimTK::State& state,
 }
 
 template <typename Controller>
+bool ArraySimulator<Controller>::yieldStep(const SimTK::State& state, double step) {
+  system_.realize(state, SimTK::Stage::Position);
+  controller_->setpoints(state.getTime(), P_, V_);
+  if (options_.baseZOffsets.size() > 0) P_.col(2) += options_.baseZOffsets;
+  Mat3 R;
+  Vec3 p;
+  detail::toEigen(object_.getBodyTransform(state), R, p);
+  const bool changed = yieldFingertips(spec_, R, p, P_, options_.fingertipRadius, yieldDepth_,
+                                       options_.yield.recoverySpeed * step, yieldOffsets_);
+  yielded_ = (yieldOffsets_.array() != 0.0).any();
+  invalidateFingertipCache();
+  return changed;
+}
+
+template <typename Controller>
 RolloutResult ArraySimulator<Controller>::rollout(const RolloutRequest& request) {
   request.validate();
   checkPositive(request.metrics.spacing, "ArraySimulator::rollout", "metrics.spacing (m)");
   checkNonNegative(request.metrics.skipTime, "ArraySimulator::rollout", "metrics.skipTime (s)");
   RolloutResult result;
   stepCap_ = resolveStepCap();
+  yieldOffsets_.setZero();
+  yielded_ = false;
   invalidateFingertipCache();
   SimTK::State state = initialState(request.start);
   std::unique_ptr<SimTK::Integrator> integ = makeIntegrator();
@@ -524,6 +557,7 @@ RolloutResult ArraySimulator<Controller>::rollout(const RolloutRequest& request)
   prevLocal_.setConstant(kSize, 3, std::numeric_limits<double>::quiet_NaN());
   tunnellingFingertip(integ->getState());
   int tunnel = -1;
+  double yieldTime = 0.0;  // when the yield offsets were last updated, s
   for (int tick = 1; tick <= request.ticks; ++tick) {
     try {
       const double tEnd = tick * options_.tickLength;
@@ -531,6 +565,18 @@ RolloutResult ArraySimulator<Controller>::rollout(const RolloutRequest& request)
         const double t0 = std::max(integ->getTime(), request.metrics.skipTime);
         integ->setMaximumStepSize(stepCapAt(integ->getState()));
         stepper.stepTo(tEnd);
+        // Force-limited fingertips yield once per step that advanced time (after a
+        // reinitialize() the stepper returns once without advancing).
+        if (options_.yield.limited() && integ->getTime() > yieldTime) {
+          const double dt = integ->getTime() - yieldTime;
+          yieldTime = integ->getTime();
+          if (yieldStep(integ->getState(), dt)) {
+            // The fingertips moved under the state's cached forces: recompute them.
+            integ->updAdvancedState().invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
+            integ->reinitialize(SimTK::Stage::Dynamics, false);
+            if (yielded_) ++result.yieldedSteps;
+          }
+        }
         const bool nowAirborne = contactSummary(integ->getState()).contacts == 0;
         if (integ->getTime() > t0)
           result.airborneTime += 0.5 * (integ->getTime() - t0) * (airborne + nowAirborne);
@@ -588,6 +634,9 @@ RolloutResult ArraySimulator<Controller>::rollout(const RolloutRequest& request)
     }
   }
   result.steps = integ->getNumStepsTaken();
+  yieldOffsets_.setZero();
+  yielded_ = false;
+  invalidateFingertipCache();
   if (result.ok()) result.metrics = computeMetrics(result.trajectory, request.metrics);
   return result;
 }

@@ -88,6 +88,7 @@ struct TranslationOutcome {
   std::string skipReason;
   Vec2 final = Vec2::Zero();  ///< the object's centre at the last recorded tick
   std::vector<Vec2> path;     ///< centre at every tick (when kept)
+  long yieldedSteps = 0;      ///< RolloutResult::yieldedSteps (force-limited fingertips)
 
   /// Ran every tick with the object on the array: the final position is a result.
   bool ok() const { return ran && status == RolloutStatus::ok; }
@@ -123,6 +124,7 @@ TranslationOutcome runTranslation(RolloutWorkers<Controller, Engine>& workers, u
   const RolloutResult r = workers.engine(w).rollout(req);
   out.ran = true;
   out.status = r.status;
+  out.yieldedSteps = r.yieldedSteps;
   if (!r.trajectory.empty()) out.final = r.trajectory.back().position.template head<2>();
   if (options.keepPath) {
     out.path.reserve(r.trajectory.size());
