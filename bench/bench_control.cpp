@@ -3,7 +3,12 @@
 // Read per-delta costs as ratios: BM_SinCosBaseline<N> evaluates std::sin and std::cos once
 // per delta, the least a controller that computes each delta's phase itself would pay.
 // Items are deltas; "ns_per_delta" is the inverse rate.
-#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
 
 #include <benchmark/benchmark.h>
 

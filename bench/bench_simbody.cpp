@@ -10,8 +10,14 @@
 // the object's net x-y displacement after the rollout (compare across accuracies for convergence).
 #include <benchmark/benchmark.h>
 
-#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
+#include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
 
 #include <cmath>
 #include <memory>
@@ -131,14 +137,18 @@ BENCHMARK(BM_SimbodyConvergence)
 void BM_SimbodyParallelRollouts(benchmark::State& state) {
   const unsigned threads = static_cast<unsigned>(state.range(0));
   constexpr std::size_t kTasks = 8;
+  std::vector<std::unique_ptr<Scene>> scenes;  // one simulator per thread, built once
+  for (unsigned t = 0; t < threads; ++t)
+    scenes.push_back(std::make_unique<Scene>());
+  std::vector<double> finals(kTasks);
   for (auto _ : state) {
-    const auto finals = parallelMap(
-        kTasks, threads, [](unsigned) { return std::make_unique<Scene>(); },
-        [](std::unique_ptr<Scene>& scene, std::size_t task) {
-          scene->ctrl.field().setCenter(Scene::goal(scene->grid, task));
-          scene->request.ticks = kTicks / 2;
-          return scene->sim.rollout(scene->request).trajectory.back().position.x();
-        });
+    parallelFor(static_cast<long>(kTasks), {threads}, [&](long task, unsigned t) {
+      Scene& scene = *scenes[t];
+      scene.ctrl.field().setCenter(Scene::goal(scene.grid, static_cast<std::uint64_t>(task)));
+      scene.request.ticks = kTicks / 2;
+      finals[static_cast<std::size_t>(task)] =
+          scene.sim.rollout(scene.request).trajectory.back().position.x();
+    });
     benchmark::DoNotOptimize(finals.data());
   }
   state.counters["rollouts_per_s"] = benchmark::Counter(

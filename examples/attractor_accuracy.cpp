@@ -13,9 +13,18 @@
 // 4. Beyond the paper: position feedback (PositionFeedback), a uniform field proportional to
 //    the remaining error of the measured object position, on the same tasks and arrays.
 // Writes table.md, summary.json, tasks.csv, dataset CSVs, Fig. 6 paths and Fig. 7 arrows.
-#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
 #include <deltaarray/io/io.hpp>
+#include <deltaarray/kinematics/kinematics.hpp>
+#include <deltaarray/learning/learning.hpp>
+#include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
+#include <deltaarray/tasks/tasks.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
 
 #include <chrono>
 #include <cstdio>
@@ -137,8 +146,7 @@ int exampleMain(int argc, char** argv) {
       train.seed = da::Rng::derive(opt.seed, 20 + 2 * s + m);
       const auto r = models[s][m].fit(dataset.inputs, dataset.targets, adam, train);
       std::fprintf(stderr, "trained %s on %s data: loss %.3g after %d epochs (%s)\n",
-                   m ? "TC" : "MLP", sceneName[s], r.loss, r.epochs,
-                   da::nn::trainStatusName(r.status));
+                   m ? "TC" : "MLP", sceneName[s], r.loss, r.epochs, da::nn::toString(r.status));
       models[s][m].saveFile(opt.out + "/" + (m ? "tc_" : "mlp_") + sceneName[s] + ".model");
     }
   }

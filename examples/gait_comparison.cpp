@@ -14,9 +14,15 @@
 /// Writes DIR/runs.csv (one line per rollout), DIR/fig3_gaits.svg, DIR/fig4_sizes.svg and
 /// DIR/summary.json (every plotted number). --quick runs a reduced study (< 1 min).
 
-#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
 #include <deltaarray/io/io.hpp>
+#include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -55,7 +61,7 @@ struct Task {
 
 struct Outcome {
   Task task;
-  RolloutStatus status = RolloutStatus::ok;
+  RolloutStatus status = RolloutStatus::kOk;
   int ticksCompleted = 0;
   std::optional<ObjectMetrics> metrics;
   double maxTiltSeen = 0.0;  // over the recorded samples, also for failed rollouts
@@ -302,9 +308,10 @@ int gaitComparison(int argc, char** argv) {
         tasks.push_back({2, g, d, a, ticks});
 
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<Outcome> outcomes = parallelMap(
-      tasks.size(), threads, [](unsigned) { return 0; },
-      [&](int&, std::size_t i) { return runAny(tasks[i]); });
+  std::vector<Outcome> outcomes(tasks.size());
+  parallelFor(static_cast<long>(tasks.size()), {threads}, [&](long i, unsigned) {
+    outcomes[static_cast<std::size_t>(i)] = runAny(tasks[static_cast<std::size_t>(i)]);
+  });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::filesystem::create_directories(out);
 

@@ -3,9 +3,17 @@
 // Gait speed bounds and flight (docs/gait_speed.md): 2, 3, 4 phases, the ellipse's x/y fixed:
 // kinematic bounds; speed, flight, vertical deviation, peak acceleration of the ellipse and of
 // hopping z profiles; REPS from the ellipse and the fastest hop (episodes.csv: every episode).
-#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
 #include <deltaarray/io/io.hpp>
+#include <deltaarray/learning/learning.hpp>
+#include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
+#include <deltaarray/tasks/tasks.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
 
 #include <algorithm>
 #include <array>
@@ -90,7 +98,7 @@ struct Bench {
       return {};
     }
     auto m = r.metrics;
-    if (r.status == da::RolloutStatus::leftArray && r.trajectory.size() > 20)
+    if (r.status == da::RolloutStatus::kLeftArray && r.trajectory.size() > 20)
       m = da::computeMetrics(r.trajectory, req.metrics);
     if (!m) return {};
     return {1, m->averageSpeedAlong, r.airborneTime / std::max(1e-9, r.trajectory.back().t - kSkip),
@@ -106,12 +114,9 @@ template <int P>
 std::vector<Measure> evaluate(Bench<P>& b, const std::vector<Profile>& ws, unsigned threads,
                               da::ProgressReporter* progress = nullptr) {
   std::vector<Measure> ep(3 * ws.size()), out;
-  da::parallelFor(
-      static_cast<long>(ep.size()), threads,
-      [&](long i, unsigned wk) {
-        ep[std::size_t(i)] = b.run(wk, ws[std::size_t(i / 3)].w, double(i % 3) * da::kPi / 3.0);
-      },
-      progress);
+  da::parallelFor(static_cast<long>(ep.size()), {threads, progress}, [&](long i, unsigned wk) {
+    ep[std::size_t(i)] = b.run(wk, ws[std::size_t(i / 3)].w, double(i % 3) * da::kPi / 3.0);
+  });
   for (std::size_t k = 0; k < ws.size(); ++k) {  // mean over the ok episodes
     Measure s;
     for (const Measure& m : {ep[3 * k], ep[3 * k + 1], ep[3 * k + 2]})
@@ -182,7 +187,7 @@ void study(const examples::Options& opt, da::io::CsvWriter& profilesCsv,
     for (int e = 0; e < epochs; ++e) {
       const Eigen::MatrixXd& w = reps.ask();
       std::vector<Measure> ep(std::size_t(w.cols()));
-      da::parallelFor(w.cols(), opt.threads, [&](long k, unsigned wk) {
+      da::parallelFor(w.cols(), {opt.threads}, [&](long k, unsigned wk) {
         ep[std::size_t(k)] = bench.run(wk, w.col(k), double((e + k) % 3) * da::kPi / 3.0);
       });
       Eigen::VectorXd returns(w.cols());

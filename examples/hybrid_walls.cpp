@@ -176,7 +176,7 @@ int exampleMain(int argc, char** argv) {
   const auto trained =
       da::nn::fit(net, adam, standardizer.transform(dataset.inputs), dataset.targets, train);
   std::fprintf(stderr, "trained wall MLP: loss %.3g after %d epochs (%s)\n", trained.loss,
-               trained.epochs, da::nn::trainStatusName(trained.status));
+               trained.epochs, da::nn::toString(trained.status));
 
   // ---- evaluation: learned walls, designed continuous walls, plain attractor --------------
   const auto tasks =

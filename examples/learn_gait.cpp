@@ -9,9 +9,17 @@
 // ellipse itself (weights sampled from its z). Reports the learned gait's speed relative to
 // the ellipse (the paper: about 1.5x) and plots the learned profiles with their contact
 // periods (Fig. 5) and the learning curves.
-#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
 #include <deltaarray/io/io.hpp>
+#include <deltaarray/learning/learning.hpp>
+#include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
+#include <deltaarray/tasks/tasks.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -91,7 +99,7 @@ struct Experiment {
     // An object carried off the array's edge still moved as the gait made it: measure the
     // part before it left. Tipping or divergence is a failed episode.
     std::optional<da::ObjectMetrics> metrics = r.metrics;
-    if (r.status == da::RolloutStatus::leftArray && r.trajectory.size() > 20)
+    if (r.status == da::RolloutStatus::kLeftArray && r.trajectory.size() > 20)
       metrics = da::computeMetrics(r.trajectory, req.metrics);
     e.ok = metrics.has_value();
     if (!e.ok) {
@@ -109,7 +117,7 @@ struct Experiment {
   // Evaluates @p weights in three directions (0, 60, 120 degrees) in parallel.
   std::vector<Episode> evaluate(const Weights& weights, unsigned threads) {
     std::vector<Episode> out(3);
-    da::parallelFor(3, threads, [&](long k, unsigned wk) {
+    da::parallelFor(3, {threads}, [&](long k, unsigned wk) {
       out[static_cast<std::size_t>(k)] =
           run(*workers[wk], weights, static_cast<double>(k) * da::kPi / 3.0);
     });
@@ -142,7 +150,7 @@ da::io::Json learn(const examples::Options& opt, const da::ObjectSpec& object, i
   for (int e = 0; e < epochs; ++e) {
     const Eigen::MatrixXd& w = reps.ask();
     Eigen::VectorXd returns(w.cols());
-    da::parallelFor(w.cols(), opt.threads, [&](long k, unsigned wk) {
+    da::parallelFor(w.cols(), {opt.threads}, [&](long k, unsigned wk) {
       // Episodes alternate direction so the gait does not overfit one heading.
       returns[k] =
           ex.run(*ex.workers[wk], w.col(k), static_cast<double>((e + k) % 3) * da::kPi / 3.0).ret;

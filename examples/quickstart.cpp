@@ -3,8 +3,13 @@
 // Prints a few fingertip setpoints and draws the array: the phase groups of the 2-, 3- and
 // 4-phase gaits (the paper's Fig. 2) and the attractor's field arrows over the 2-phase groups
 // (Fig. 7, left).
-#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
 #include <deltaarray/io/io.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
 
 #include <algorithm>
 #include <cstdio>
@@ -39,9 +44,10 @@ int exampleMain(int argc, char** argv) {
   const Grid grid;  // 37.5 mm spacing, as the published hardware
   const da::Vec2 goal = grid.center(grid.index(5, 5));
 
-  // Everything the controller is made of is a type: swap any of them at compile time.
-  da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::RadialAttractor> controller(
-      grid, da::TwoPhase{}, da::Ellipse({0.008, 0.004, 0.5}), da::RadialAttractor(goal, 2.0, 2.0));
+  // Everything the controller is made of is a type: swap any of them at compile time. The
+  // type, ArrayController<Grid, TwoPhase, Ellipse, RadialAttractor>, is deduced.
+  da::ArrayController controller(grid, da::TwoPhase{}, da::Ellipse({0.008, 0.004, 0.5}),
+                                 da::RadialAttractor(goal, 2.0, 2.0));
 
   da::PointMatrix setpoints = controller.makeSetpointMatrix();
   const auto report = controller.setpoints(0.1, setpoints);

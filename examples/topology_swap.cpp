@@ -3,8 +3,13 @@
 // runOn<Grid>() is written once; it compiles for HexGrid and SquareGrid alike, and for the
 // partitions each supports. It carries a uniform field through one gait cycle and reports
 // each array's geometry and how far the fingertips of one phase group travel.
-#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
 #include <deltaarray/io/io.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
 
 #include <algorithm>
 #include <cstdio>

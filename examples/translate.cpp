@@ -13,9 +13,17 @@
 /// --feedback closes the loop on the measured object position instead (PositionFeedback:
 /// a uniform field K (goal - p) every tick, capped at 0.05 m/s; K from --gain, default 3).
 
-#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
 #include <deltaarray/io/io.hpp>
+#include <deltaarray/kinematics/kinematics.hpp>
+#include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
+#include <deltaarray/tasks/translation_task.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
 
 #include <chrono>
 #include <cstdint>

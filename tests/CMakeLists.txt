@@ -1,11 +1,23 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Test executables are unity builds: their sources compile as one translation unit, so the
+# headers are parsed and the templates they share (a simulator, a controller) instantiated
+# and optimised once per executable, not once per source (the three Simbody test sources: 43 s
+# as one TU against 211 s apart, measured with g++ 12 -O3 on the project's 2-core VM). A
+# source must therefore not define a name another source of its executable defines, also in
+# an anonymous namespace. OFF builds every source on its own (to find such a clash, or an
+# include a source forgot and its neighbour supplied).
+option(DELTAARRAY_UNITY_TESTS "Build each test executable as one translation unit" ON)
+
 # deltaarray_test(<name> SOURCES <src>... [SIMBODY] [LIBS ...]): one test executable whose
 # GoogleTest cases are registered with ctest one by one.
 function(deltaarray_test name)
   deltaarray_program(${name} ${ARGN} LIBS GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common)
+  if(DELTAARRAY_UNITY_TESTS)
+    set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
 endfunction()
 

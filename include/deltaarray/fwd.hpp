@@ -1,21 +1,56 @@
 #pragma once
 /// @file
-/// Everyday aliases.
-
-#include "deltaarray/control/array_controller.hpp"
-#include "deltaarray/field/fields.hpp"
-#include "deltaarray/gait/phase_partition.hpp"
-#include "deltaarray/grid/hex_grid.hpp"
-#include "deltaarray/grid/square_grid.hpp"
-#include "deltaarray/trajectory/ellipse.hpp"
+/// Forward declarations of the library's main types and the everyday aliases, for headers
+/// that only name them (a function taking `const HexGrid8x8&`, a member pointer). Include the
+/// defining header (or its module's umbrella) to use one. Default template arguments live
+/// with the definitions: ArrayController declared here takes all five.
 
 namespace deltaarray {
 
-/// The paper's array: 8 x 8 deltas in hexagonal packing.
+// grid/
+template <int Rows, int Cols>
+class HexGrid;
+template <int Rows, int Cols>
+class SquareGrid;
+/// The paper's array: 8 x 8 deltas in hexagonal packing (also in grid/hex_grid.hpp).
 using HexGrid8x8 = HexGrid<8, 8>;
+/// 8 x 8 deltas on a square lattice (also in grid/square_grid.hpp).
 using SquareGrid8x8 = SquareGrid<8, 8>;
 
-/// The paper's main controller: 8 x 8 hex array, 2-phase gait, ellipse, radial attractor.
-using PaperAttractorController = ArrayController<HexGrid8x8, TwoPhase, Ellipse, RadialAttractor>;
+// gait/
+template <int Phases>
+class PhasePartition;
+using TwoPhase = PhasePartition<2>;
+using ThreePhase = PhasePartition<3>;
+using FourPhase = PhasePartition<4>;
+
+// trajectory/
+class Ellipse;
+template <int N>
+class GaussianZProfile;
+template <int N>
+class GaussianZTrajectory;
+
+// field/
+class UniformField;
+class RadialAttractor;
+template <typename Grid>
+class GridTableField;
+class WallMask;
+template <typename F>
+class WithWalls;
+
+// control/
+template <typename Grid>
+class CellPrismWorkspace;
+template <typename Grid, typename Partition, typename Trajectory, typename Field,
+          typename Workspace>
+class ArrayController;
+
+// sim/
+struct ObjectSpec;
+class ArrayEngine;
+struct RolloutRequest;
+struct RolloutResult;
 
 }  // namespace deltaarray

@@ -1,10 +1,17 @@
 // ArrayController: every setpoint against the formula it implements, for both topologies.
-#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
+#include <deltaarray/kinematics/kinematics.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "test_support.hpp"
 
@@ -91,6 +98,18 @@ TYPED_TEST(ControllerOnGrid, UniformFieldMovesEachGroupAsOne) {
     const double along = local.head<2>().dot(Vec2(std::cos(0.4), std::sin(0.4)));
     EXPECT_NEAR(local.head<2>().norm(), std::abs(along), 1e-12);
   }
+}
+
+TEST(ArrayController, ClassTemplateArgumentDeductionGivesTheSpelledOutType) {
+  const da::HexGrid<8, 8> grid;
+  da::ArrayController controller(grid, da::TwoPhase{}, da::Ellipse{},
+                                 da::RadialAttractor(Vec2(0.1, 0.1), 2, 2));
+  static_assert(
+      std::is_same_v<
+          decltype(controller),
+          da::ArrayController<da::HexGrid<8, 8>, da::TwoPhase, da::Ellipse, da::RadialAttractor,
+                              da::CellPrismWorkspace<da::HexGrid<8, 8>>>>);
+  EXPECT_EQ(controller.grid().spacing(), grid.spacing());
 }
 
 TEST(ArrayController, StrokeSaturatesAtTheCellAndEverythingStaysInItsPrism) {

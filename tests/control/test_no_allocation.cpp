@@ -2,7 +2,12 @@
 // Eigen's allocation guard live in every build type (tests/common/eigen_no_malloc.hpp:
 // an Eigen allocation while set_is_malloc_allowed(false) throws), and a global operator new
 // counts every other allocation.
-#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,11 @@
 // Figure and table writers: well-formed output, bad input rejected.
-#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
 #include <deltaarray/io/io.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
 
 #include <gtest/gtest.h>
 

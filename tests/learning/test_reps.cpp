@@ -51,6 +51,13 @@ static_assert(deltaarray::is_reps_dual_solver_v<NewtonDual>);
 static_assert(deltaarray::is_reps_dual_solver_v<BisectionDual>);
 static_assert(!deltaarray::is_reps_dual_solver_v<int>);
 
+TEST(RepsDual, StatusNames) {
+  EXPECT_STREQ(toString(RepsDualStatus::kConverged), "converged");
+  EXPECT_STREQ(toString(RepsDualStatus::kConstraintInactive), "constraint_inactive");
+  EXPECT_STREQ(toString(RepsDualStatus::kNoInformation), "no_information");
+  EXPECT_STREQ(toString(RepsDualStatus::kMaxIterations), "max_iterations");
+}
+
 TEST(RepsDual, MatchesDefinitionAndItsDerivatives) {
   Rng rng(1);
   const Eigen::VectorXd r = randomReturns(rng, 20, 2.0, 1.0);

@@ -1,1 +1,2 @@
-deltaarray_test(test_sim SOURCES test_sim_metrics.cpp test_sim_geometry.cpp test_fingertip_yield.cpp)
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+deltaarray_test(test_sim SOURCES ${sources})

@@ -6,7 +6,7 @@
 #include "deltaarray/sim/sim.hpp"
 #include "test_support.hpp"
 
-namespace {
+namespace fingertip_yield_test {
 
 using namespace deltaarray;
 
@@ -20,8 +20,6 @@ PointMatrix sideFaceTip(const Vec3& p, double yaw, double depth) {
   P.row(0) = (p + R * Vec3(0.05 + kRadius - depth, 0.01, 0.0)).transpose();
   return P;
 }
-
-}  // namespace
 
 TEST(FingertipYield, OptionsRejectWhatIsNotALimit) {
   FingertipYieldOptions o;
@@ -85,3 +83,5 @@ TEST(FingertipYield, AYieldedFingertipReturnsAtTheRecoverySpeedUntilItPressesAga
       yieldFingertips(kBox, Mat3::Identity(), Vec3::Zero(), Q, kRadius, 0.001, 0.0005, offsets));
   EXPECT_NEAR(offsets(0, 0), 0.003, 1e-15);
 }
+
+}  // namespace fingertip_yield_test

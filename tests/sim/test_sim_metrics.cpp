@@ -1,4 +1,4 @@
-// Tests of the engine-agnostic sim/ layer: trajectory record, metrics, statuses, parallelMap.
+// Tests of the engine-agnostic sim/ layer: trajectory record, metrics, statuses.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -140,40 +140,17 @@ TEST(SimTrajectory, CsvHasHeaderAndOneLinePerSample) {
 }
 
 TEST(SimRollout, StatusNames) {
-  EXPECT_STREQ(deltaarray::toString(deltaarray::RolloutStatus::ok), "ok");
-  EXPECT_STREQ(deltaarray::toString(deltaarray::RolloutStatus::leftArray), "left_array");
-  EXPECT_STREQ(deltaarray::toString(deltaarray::RolloutStatus::tipped), "tipped");
-  EXPECT_STREQ(deltaarray::toString(deltaarray::RolloutStatus::diverged), "diverged");
-  EXPECT_STREQ(deltaarray::toString(deltaarray::RolloutStatus::tunnelled), "tunnelled");
+  EXPECT_STREQ(deltaarray::toString(deltaarray::RolloutStatus::kOk), "ok");
+  EXPECT_STREQ(deltaarray::toString(deltaarray::RolloutStatus::kLeftArray), "left_array");
+  EXPECT_STREQ(deltaarray::toString(deltaarray::RolloutStatus::kTipped), "tipped");
+  EXPECT_STREQ(deltaarray::toString(deltaarray::RolloutStatus::kDiverged), "diverged");
+  EXPECT_STREQ(deltaarray::toString(deltaarray::RolloutStatus::kTunnelled), "tunnelled");
   deltaarray::RolloutRequest rq;
   rq.ticks = 0;
   EXPECT_THROW(rq.validate(), deltaarray::invalid_argument);
   rq.ticks = 1;
   rq.start.yaw = std::nan("");
   EXPECT_THROW(rq.validate(), deltaarray::invalid_argument);
-}
-
-TEST(SimParallel, ResultsAreInTaskOrderWhateverTheThreadCount) {
-  auto run = [](unsigned threads) {
-    return deltaarray::parallelMap(
-        50, threads, [](unsigned worker) { return worker; },
-        [](unsigned&, std::size_t i) { return static_cast<double>(i * i); });
-  };
-  const auto one = run(1), four = run(4);
-  ASSERT_EQ(one.size(), 50u);
-  EXPECT_EQ(one, four);
-  EXPECT_EQ(one[7], 49.0);
-  EXPECT_THROW(run(0), deltaarray::invalid_argument);
-}
-
-TEST(SimParallel, RethrowsATaskException) {
-  EXPECT_THROW(deltaarray::parallelMap(
-                   20, 3, [](unsigned) { return 0; },
-                   [](int&, std::size_t i) -> int {
-                     if (i == 13) throw std::runtime_error("task 13");
-                     return 0;
-                   }),
-               std::runtime_error);
 }
 
 }  // namespace

@@ -27,14 +27,14 @@ TEST(SimbodyAirborne, RestingObjectIsNeverAirborne) {
   // Tight integration, so that the integrator itself does not make the contact chatter: the
   // object placed on the fingertips never leaves them.
   simbody::SceneOptions opts;
-  opts.integrator = simbody::IntegratorKind::rungeKuttaMerson;
+  opts.integrator = simbody::IntegratorKind::kRungeKuttaMerson;
   opts.accuracy = 1e-4;
   simbody::ArraySimulator<Controller> sim(ctrl, nineCellSquare(grid), opts);
   RolloutRequest rq;
   rq.start.position = arrayCentre(grid);
   rq.ticks = 40;  // 2 s
   const RolloutResult r = sim.rollout(rq);
-  ASSERT_EQ(r.status, RolloutStatus::ok) << r.message;
+  ASSERT_EQ(r.status, RolloutStatus::kOk) << r.message;
   EXPECT_LT(r.airborneTime, 1e-3);
 }
 
@@ -53,7 +53,7 @@ TEST(SimbodyAirborne, DroppedObjectFallsForTheFreeFallTime) {
     rq.start.bottomZ = sim.restingBottomZ(rq.start.position, 0.0) + height;
     rq.ticks = 10;  // 0.5 s: fall, land and rest
     const RolloutResult r = sim.rollout(rq);
-    ASSERT_EQ(r.status, RolloutStatus::ok) << r.message;
+    ASSERT_EQ(r.status, RolloutStatus::kOk) << r.message;
     const double fall = std::sqrt(2.0 * height / 9.81);  // 0.032 s, 0.064 s
     EXPECT_NEAR(r.airborneTime, fall, 0.03 * fall) << "drop height " << height << " m";
     // Counted from the settling time on: a fall that ends before it is not flight.

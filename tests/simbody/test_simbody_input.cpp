@@ -176,7 +176,7 @@ TEST(SimbodyInput, RejectsAnObjectIntersectingTheFingertips) {
   rq.start.bottomZ = rest - 0.001;  // 1 mm inside the highest fingertip
   EXPECT_THROW(sim.rollout(rq), invalid_argument);
   rq.start.bottomZ = rest + 0.002;  // dropped from 2 mm: fine
-  EXPECT_EQ(sim.rollout(rq).status, RolloutStatus::ok);
+  EXPECT_EQ(sim.rollout(rq).status, RolloutStatus::kOk);
 }
 
 }  // namespace

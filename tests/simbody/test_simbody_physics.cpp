@@ -12,6 +12,9 @@
 
 #include "test_support.hpp"
 
+#include <deltaarray/kinematics/kinematics.hpp>
+#include <deltaarray/tasks/tasks.hpp>
+
 namespace {
 
 using namespace deltaarray;
@@ -42,7 +45,7 @@ ObjectMetrics uniformRollout(const Grid& grid, double theta, double speed, int t
   rq.metrics.direction = Vec2(std::cos(theta), std::sin(theta));
   rq.metrics.spacing = grid.spacing();
   const RolloutResult r = sim.rollout(rq);
-  EXPECT_EQ(r.status, RolloutStatus::ok) << r.message;
+  EXPECT_EQ(r.status, RolloutStatus::kOk) << r.message;
   return r.metrics.value_or(ObjectMetrics{});
 }
 
@@ -57,7 +60,7 @@ std::pair<double, double> restDrift(double transitionVelocity, bool tightIntegra
   simbody::SceneOptions opts;
   opts.contact.transitionVelocity = transitionVelocity;
   if (tightIntegration) {  // isolates the friction model's creep from integration error
-    opts.integrator = simbody::IntegratorKind::rungeKuttaMerson;
+    opts.integrator = simbody::IntegratorKind::kRungeKuttaMerson;
     opts.accuracy = 1e-4;
   }
   simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, obj, opts);
@@ -66,7 +69,7 @@ std::pair<double, double> restDrift(double transitionVelocity, bool tightIntegra
   rq.start.yaw = 0.3;
   rq.ticks = 40;  // 2 s
   const RolloutResult r = sim.rollout(rq);
-  EXPECT_EQ(r.status, RolloutStatus::ok) << r.message;
+  EXPECT_EQ(r.status, RolloutStatus::kOk) << r.message;
   const ObjectSample& settled = r.trajectory[10];  // t = 0.5 s
   const ObjectSample& last = r.trajectory.back();
   // The fingertips carry the weight: the sum of normal forces equals m g within 0.5 % with
@@ -172,7 +175,7 @@ TEST(SimbodyPhysics, RadialAttractorBringsTheObjectTowardsItsCentre) {
   rq.ticks = 200;
   rq.metrics.goal = goal;
   const RolloutResult r = sim.rollout(rq);
-  ASSERT_EQ(r.status, RolloutStatus::ok) << r.message;
+  ASSERT_EQ(r.status, RolloutStatus::kOk) << r.message;
   const double initial = (rq.start.position - goal).norm();
   EXPECT_LT(*r.metrics->finalError, 0.35 * initial);
 }
@@ -218,7 +221,7 @@ TEST(SimbodyStatus, LeavingTheArrayStopsWithLeftArrayAndNoMetrics) {
   rq.ticks = 400;
   const RolloutResult r = sim.rollout(rq);
   // Either it leaves the bounds, or it tips off the last row first: both end the rollout.
-  ASSERT_TRUE(r.status == RolloutStatus::leftArray || r.status == RolloutStatus::tipped)
+  ASSERT_TRUE(r.status == RolloutStatus::kLeftArray || r.status == RolloutStatus::kTipped)
       << toString(r.status);
   ASSERT_TRUE(r.failedTick.has_value());
   EXPECT_LT(*r.failedTick, 400);
@@ -244,7 +247,7 @@ TEST(SimbodyStatus, ObjectOverhangingASunkenHalfTipsOver) {
   rq.start.position = Vec2(xCut + 0.025, arrayCentre(grid).y());
   rq.ticks = 60;
   const RolloutResult r = sim.rollout(rq);
-  EXPECT_EQ(r.status, RolloutStatus::tipped) << r.message;
+  EXPECT_EQ(r.status, RolloutStatus::kTipped) << r.message;
   EXPECT_FALSE(r.metrics.has_value());
 }
 
@@ -263,7 +266,7 @@ TEST(SimbodyStatus, NonFiniteFingertipsEndWithDivergedAndTheTick) {
   rq.start.position = arrayCentre(grid);
   rq.ticks = 20;
   const RolloutResult r = sim.rollout(rq);
-  ASSERT_EQ(r.status, RolloutStatus::diverged);
+  ASSERT_EQ(r.status, RolloutStatus::kDiverged);
   EXPECT_EQ(r.failedTick.value_or(-1), 5);  // t in (0.20, 0.25]
   EXPECT_FALSE(r.metrics.has_value());
   for (const ObjectSample& s : r.trajectory)
@@ -293,7 +296,7 @@ TEST(SimbodyStatus, AThrownObjectLandsWithoutDiverging) {
   rq.start.position = task.start;
   rq.ticks = 90;
   const RolloutResult r = sim.rollout(rq);
-  EXPECT_EQ(r.status, RolloutStatus::ok) << r.message;
+  EXPECT_EQ(r.status, RolloutStatus::kOk) << r.message;
   double maxZ = 0.0;  // the throws stay small: under 1 cm above the fingertip tops
   for (const ObjectSample& smp : r.trajectory)
     maxZ = std::max(maxZ, smp.position.z());
@@ -322,7 +325,7 @@ TEST(SimbodyStatus, ADropThroughTheFingertipsIsTunnelledNotTipped) {
   coarse.maxStepSize = coarse.tickLength;
   simbody::ArraySimulator<decltype(ctrl)> coarseSim(ctrl, nineCellSquare(grid), coarse);
   const RolloutResult r = coarseSim.rollout(rq);
-  EXPECT_EQ(r.status, RolloutStatus::tunnelled) << toString(r.status) << ": " << r.message;
+  EXPECT_EQ(r.status, RolloutStatus::kTunnelled) << toString(r.status) << ": " << r.message;
   EXPECT_STREQ(toString(r.status), "tunnelled");
   EXPECT_FALSE(r.metrics.has_value());
   // It fell for sqrt(2 h / g) = 0.32 s: the status comes at the landing tick, not later.
@@ -330,8 +333,8 @@ TEST(SimbodyStatus, ADropThroughTheFingertipsIsTunnelledNotTipped) {
   // The automatic cap: the landing is resolved (not tunnelled, not fallen through).
   simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, nineCellSquare(grid));
   const RolloutResult landed = sim.rollout(rq);
-  EXPECT_NE(landed.status, RolloutStatus::tunnelled) << landed.message;
-  EXPECT_NE(landed.status, RolloutStatus::tipped) << landed.message;
+  EXPECT_NE(landed.status, RolloutStatus::kTunnelled) << landed.message;
+  EXPECT_NE(landed.status, RolloutStatus::kTipped) << landed.message;
 }
 
 // Issue 10 item 9: a gait period of 1e-6 s (fingertips at ~5e4 m/s) ran to `ok` in 362 steps
@@ -364,7 +367,7 @@ TEST(SimbodyInput, RejectsFingertipMotionTheIntegratorCannotResolve) {
   // A period of 50 ms needs steps <= 2.5 ms: an explicit 50 ms cap is refused, the automatic
   // cap runs.
   EXPECT_THROW(rolloutWith(0.05, 0.05), invalid_argument);
-  EXPECT_EQ(rolloutWith(0.05, 0.0).status, RolloutStatus::ok);
+  EXPECT_EQ(rolloutWith(0.05, 0.0).status, RolloutStatus::kOk);
 }
 
 TEST(SimbodyPhysics, DiskIsCarriedToo) {
@@ -378,7 +381,7 @@ TEST(SimbodyPhysics, DiskIsCarriedToo) {
   rq.ticks = 40;
   rq.metrics.direction = Vec2(0.0, 1.0);
   const RolloutResult r = sim.rollout(rq);
-  ASSERT_EQ(r.status, RolloutStatus::ok) << r.message;
+  ASSERT_EQ(r.status, RolloutStatus::kOk) << r.message;
   EXPECT_GT(r.metrics->averageSpeedAlong, 0.002);
   EXPECT_LT(r.metrics->headingError, 0.15);
 }

@@ -50,7 +50,7 @@ TEST(SimbodyYield, WithoutAForceLimitASqueezedPlateEndsAsDivergence) {
   rq.start.position = grid.bounds().center();
   rq.ticks = 40;  // 2 s: the pusher drives 36 mm into a plate held by the wall
   const RolloutResult r = sim.rollout(rq);
-  EXPECT_EQ(r.status, RolloutStatus::diverged) << r.message;
+  EXPECT_EQ(r.status, RolloutStatus::kDiverged) << r.message;
   EXPECT_NE(r.message.find("penetration"), std::string::npos) << r.message;
   EXPECT_EQ(r.yieldedSteps, 0);
 }
@@ -68,7 +68,7 @@ TEST(SimbodyYield, ForceLimitedFingertipsHoldTheSqueezeAtTheLimit) {
   double peak = 0.0;  // largest total normal force while squeezed, N
   rq.onTick = [&](int, const ObjectSample& s) { peak = std::max(peak, s.normalForce); };
   const RolloutResult r = sim.rollout(rq);
-  ASSERT_EQ(r.status, RolloutStatus::ok) << r.message;
+  ASSERT_EQ(r.status, RolloutStatus::kOk) << r.message;
   EXPECT_GT(r.yieldedSteps, 0);
   // Squeezed from both sides at the limit, plus the plate's weight on the fingertips under it
   // (about 1 N) and the damping part of the force (not limited): well below what the

@@ -1,8 +1,14 @@
 #pragma once
 // Shared helpers of the Simbody adapter tests.
 
-#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
+#include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
 
 #include <cmath>
 #include <functional>

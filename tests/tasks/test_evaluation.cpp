@@ -1,8 +1,14 @@
 // Batches of translation rollouts, their evaluation and the inverse-model datasets, run on a
 // kinematic stand-in engine (the object moves with the field at its centre) so the logic is
 // tested without a physics engine; tests/simbody runs the same code on Simbody.
-#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
+#include <deltaarray/sim/sim.hpp>
 #include <deltaarray/tasks/tasks.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
 
 #include <gtest/gtest.h>
 
@@ -46,7 +52,7 @@ class KinematicEngine {
       r.trajectory.push_back(s);
       r.ticksCompleted = tick;
       if (!bounds.contains(Vec2(s.position.head<2>()))) {
-        r.status = da::RolloutStatus::leftArray;
+        r.status = da::RolloutStatus::kLeftArray;
         r.failedTick = tick;
         break;
       }
@@ -194,7 +200,7 @@ TEST(InverseDataset, PairsFinalPositionsWithCommandsAndLeavesFailuresOut) {
     out[k].ran = true;
     out[k].final = Vec2(0.01 * double(k), 0.02);
   }
-  out[2].status = da::RolloutStatus::tipped;
+  out[2].status = da::RolloutStatus::kTipped;
   const auto d = da::makeInverseDataset(out, [](int k) {
     Eigen::VectorXd t(3);
     t << k, 2 * k, 3 * k;

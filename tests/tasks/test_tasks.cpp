@@ -1,6 +1,11 @@
 // Task sampling, parallel execution, summaries and wall sampling (engine-agnostic parts).
-#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
 #include <deltaarray/tasks/tasks.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
 
 #include <gtest/gtest.h>
 
@@ -13,53 +18,6 @@
 
 namespace da = deltaarray;
 using da::Vec2;
-
-TEST(ParallelFor, ResultsDoNotDependOnTheThreadCount) {
-  auto run = [](unsigned threads) {
-    std::vector<double> out(500);
-    da::parallelFor(500, threads, [&](long i, unsigned) {
-      da::Rng rng(da::Rng::derive(99, static_cast<std::uint64_t>(i)));
-      double s = 0;
-      for (int k = 0; k < 100; ++k)
-        s += rng.normal();
-      out[static_cast<std::size_t>(i)] = s;
-    });
-    return out;
-  };
-  const auto one = run(1);
-  EXPECT_EQ(one, run(2));
-  EXPECT_EQ(one, run(7));
-}
-
-TEST(ParallelFor, RunsEveryIndexOnceAndReportsProgress) {
-  std::vector<std::atomic<int>> hits(300);
-  da::ProgressReporter progress("", 300);
-  std::set<unsigned> workers;
-  std::mutex m;
-  da::parallelFor(
-      300, 3,
-      [&](long i, unsigned w) {
-        ++hits[static_cast<std::size_t>(i)];
-        std::lock_guard<std::mutex> lock(m);
-        workers.insert(w);
-      },
-      &progress);
-  for (auto& h : hits)
-    EXPECT_EQ(h.load(), 1);
-  EXPECT_EQ(progress.done(), 300);
-  for (unsigned w : workers)
-    EXPECT_LT(w, 3u);
-}
-
-TEST(ParallelFor, RethrowsTheFirstFailure) {
-  EXPECT_THROW(da::parallelFor(100, 2,
-                               [](long i, unsigned) {
-                                 if (i == 17) throw std::runtime_error("job 17 failed");
-                               }),
-               std::runtime_error);
-  da::test::expectInvalid([] { da::parallelFor(-1, 1, [](long, unsigned) {}); },
-                          "parallelFor: n must be >= 0, got -1");
-}
 
 TEST(Summarize, MeanStdAndFailuresCountedApart) {
   const auto s = da::summarize({1.0, 2.0, 3.0, 4.0, da::test::kNaN}, 2);

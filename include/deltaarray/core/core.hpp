@@ -4,6 +4,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/fixed_list.hpp"
+#include "deltaarray/core/parallel.hpp"
 #include "deltaarray/core/random.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/core/version.hpp"

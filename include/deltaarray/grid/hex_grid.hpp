@@ -114,4 +114,7 @@ class HexGrid : public GridBase<HexGrid<Rows, Cols>, Rows, Cols, 6, 6> {
   }
 };
 
+/// The paper's array: 8 x 8 deltas in hexagonal packing.
+using HexGrid8x8 = HexGrid<8, 8>;
+
 }  // namespace deltaarray

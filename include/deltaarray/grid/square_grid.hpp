@@ -78,4 +78,7 @@ class SquareGrid : public GridBase<SquareGrid<Rows, Cols>, Rows, Cols, 4, 4> {
   }
 };
 
+/// 8 x 8 deltas on a square lattice.
+using SquareGrid8x8 = SquareGrid<8, 8>;
+
 }  // namespace deltaarray

@@ -4,6 +4,8 @@
 /// include it where you write files).
 
 #include "deltaarray/io/array_figure.hpp"
+#include "deltaarray/io/csv.hpp"
 #include "deltaarray/io/json.hpp"
 #include "deltaarray/io/svg.hpp"
 #include "deltaarray/io/svg_writer.hpp"
+#include "deltaarray/io/text_file.hpp"

@@ -12,51 +12,51 @@
 #include <vector>
 
 #include "deltaarray/core/error.hpp"
-#include "deltaarray/io/svg.hpp"
+#include "deltaarray/io/text_file.hpp"
 
 namespace deltaarray::io {
 
 /// A JSON value: null, bool, number, string, array or object (keys keep insertion order).
 class Json {
  public:
-  enum class Type { null, boolean, number, string, array, object };
+  enum class Type { kNull, kBoolean, kNumber, kString, kArray, kObject };
 
   Json() = default;
   Json(std::nullptr_t) {}
-  Json(bool b) : type_(Type::boolean), bool_(b) {}
-  Json(double v) : type_(Type::number), number_(v) {}
+  Json(bool b) : type_(Type::kBoolean), bool_(b) {}
+  Json(double v) : type_(Type::kNumber), number_(v) {}
   Json(int v) : Json(static_cast<double>(v)) {}
   Json(long v) : Json(static_cast<double>(v)) {}
   Json(unsigned v) : Json(static_cast<double>(v)) {}
   Json(unsigned long v) : Json(static_cast<double>(v)) {}
-  Json(const char* s) : type_(Type::string), string_(s) {}
-  Json(std::string s) : type_(Type::string), string_(std::move(s)) {}
-  Json(const std::vector<double>& v) : type_(Type::array) {
+  Json(const char* s) : type_(Type::kString), string_(s) {}
+  Json(std::string s) : type_(Type::kString), string_(std::move(s)) {}
+  Json(const std::vector<double>& v) : type_(Type::kArray) {
     for (double x : v)
       items_.emplace_back(x);
   }
 
   static Json array() {
     Json j;
-    j.type_ = Type::array;
+    j.type_ = Type::kArray;
     return j;
   }
   static Json object() {
     Json j;
-    j.type_ = Type::object;
+    j.type_ = Type::kObject;
     return j;
   }
 
   Type type() const { return type_; }
   /// The number of a number value. @throws invalid_argument for other types.
   double number() const {
-    DELTAARRAY_CHECK(type_ == Type::number, "Json::number: not a number");
+    DELTAARRAY_CHECK(type_ == Type::kNumber, "Json::number: not a number");
     return number_;
   }
 
   /// Appends to an array. @throws invalid_argument if this is not an array.
   Json& push(Json v) {
-    DELTAARRAY_CHECK(type_ == Type::array, "Json::push: not an array");
+    DELTAARRAY_CHECK(type_ == Type::kArray, "Json::push: not an array");
     items_.push_back(std::move(v));
     return *this;
   }
@@ -64,8 +64,8 @@ class Json {
   /// Member @p key of an object, created (null) if absent. A null value becomes an object.
   /// @throws invalid_argument if this is neither an object nor null.
   Json& operator[](const std::string& key) {
-    if (type_ == Type::null) type_ = Type::object;
-    DELTAARRAY_CHECK(type_ == Type::object, "Json::operator[]: not an object (key " << key << ")");
+    if (type_ == Type::kNull) type_ = Type::kObject;
+    DELTAARRAY_CHECK(type_ == Type::kObject, "Json::operator[]: not an object (key " << key << ")");
     for (auto& kv : members_)
       if (kv.first == key) return kv.second;
     members_.emplace_back(key, Json());
@@ -87,13 +87,13 @@ class Json {
   void write(std::ostringstream& o, int indent) const {
     const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
     switch (type_) {
-      case Type::null:
+      case Type::kNull:
         o << "null";
         break;
-      case Type::boolean:
+      case Type::kBoolean:
         o << (bool_ ? "true" : "false");
         break;
-      case Type::number:
+      case Type::kNumber:
         if (!std::isfinite(number_)) {
           o << "null";
         } else {
@@ -102,13 +102,13 @@ class Json {
           o << buf;
         }
         break;
-      case Type::string:
+      case Type::kString:
         o << '"' << escape(string_) << '"';
         break;
-      case Type::array: {
+      case Type::kArray: {
         bool flat = true;
         for (const auto& it : items_)
-          flat = flat && it.type_ != Type::array && it.type_ != Type::object;
+          flat = flat && it.type_ != Type::kArray && it.type_ != Type::kObject;
         o << '[';
         for (std::size_t k = 0; k < items_.size(); ++k) {
           if (k) o << (flat ? ", " : ",");
@@ -120,7 +120,7 @@ class Json {
         o << ']';
         break;
       }
-      case Type::object: {
+      case Type::kObject: {
         o << '{';
         for (std::size_t k = 0; k < members_.size(); ++k) {
           o << (k ? ",\n" : "\n") << pad << '"' << escape(members_[k].first) << "\": ";
@@ -152,7 +152,7 @@ class Json {
     return out;
   }
 
-  Type type_ = Type::null;
+  Type type_ = Type::kNull;
   bool bool_ = false;
   double number_ = 0.0;
   std::string string_;

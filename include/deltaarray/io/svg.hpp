@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// Figures and tables for the examples: SvgCanvas (array maps in world coordinates), LinePlot
-/// and CsvWriter, all drawn with SvgWriter's primitives (svg_writer.hpp).
+/// Figures for the examples: SvgCanvas (array maps in world coordinates) and LinePlot, drawn
+/// with SvgWriter's primitives (svg_writer.hpp). Tables: csv.hpp; summaries: json.hpp.
 ///
 /// Not a plotting library: just enough to draw the paper's kinds of figures from examples
 /// without a dependency. Nothing here is used on a hot path.
@@ -223,34 +223,6 @@ class LinePlot {
   std::string title_, xLabel_, yLabel_;
   std::vector<Series> series_;
   std::vector<Shade> shades_;
-};
-
-/// A CSV table built row by row; numbers written with full precision.
-class CsvWriter {
- public:
-  explicit CsvWriter(const std::vector<std::string>& header) : columns_(header.size()) {
-    DELTAARRAY_CHECK(!header.empty(), "CsvWriter: header must not be empty");
-    for (std::size_t k = 0; k < header.size(); ++k)
-      out_ << (k ? "," : "") << header[k];
-    out_ << '\n';
-  }
-  /// Appends a row. @throws invalid_argument if its length differs from the header's.
-  void row(const std::vector<double>& values) {
-    DELTAARRAY_CHECK(values.size() == columns_,
-                     "CsvWriter::row: expected " << columns_ << " values, got " << values.size());
-    char buf[40];
-    for (std::size_t k = 0; k < values.size(); ++k) {
-      std::snprintf(buf, sizeof buf, "%.17g", values[k]);
-      out_ << (k ? "," : "") << buf;
-    }
-    out_ << '\n';
-  }
-  std::string str() const { return out_.str(); }
-  void save(const std::string& path) const { writeText(path, str()); }
-
- private:
-  std::size_t columns_;
-  std::ostringstream out_;
 };
 
 }  // namespace deltaarray::io

@@ -16,15 +16,9 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
+#include "deltaarray/io/text_file.hpp"
 
 namespace deltaarray::io {
-
-/// Writes @p text to @p path. @throws std::runtime_error naming the path if it fails.
-inline void writeText(const std::string& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary);
-  f << text;
-  if (!f) throw std::runtime_error("deltaarray::io::writeText: cannot write " + path);
-}
 
 /// A colour from a categorical palette (index wraps).
 inline const char* paletteColor(int i) {

@@ -7,3 +7,4 @@
 #include "deltaarray/learning/gaussian_policy.hpp"
 #include "deltaarray/learning/nn/nn.hpp"
 #include "deltaarray/learning/reps.hpp"
+#include "deltaarray/learning/reps_dual.hpp"

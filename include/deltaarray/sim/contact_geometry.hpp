@@ -48,7 +48,7 @@ inline SphereContact sphereObjectContact(const ObjectSpec& spec, const Vec3& cen
                                          double radius) {
   SphereContact c;
   const double hz = 0.5 * spec.thickness;
-  if (spec.shape == ObjectShape::cuboid) {
+  if (spec.shape == ObjectShape::kCuboid) {
     const Vec3 half(0.5 * spec.sizeX, 0.5 * spec.sizeY, hz);
     const Vec3 q = center.cwiseMax(-half).cwiseMin(half);
     if ((center - q).squaredNorm() > 0.0) return detail::outsideContact(center, q, radius);
@@ -116,7 +116,7 @@ inline bool segmentMeetsGrownObject(const ObjectSpec& spec, const Vec3& a, const
     return lo <= hi;
   };
   if (!slab(a.z(), d.z(), hz)) return false;
-  if (spec.shape == ObjectShape::cuboid) {
+  if (spec.shape == ObjectShape::kCuboid) {
     const double hx = 0.5 * spec.sizeX + margin, hy = 0.5 * spec.sizeY + margin;
     if (hx <= 0.0 || hy <= 0.0) return false;
     return slab(a.x(), d.x(), hx) && slab(a.y(), d.y(), hy);

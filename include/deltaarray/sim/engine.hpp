@@ -11,7 +11,7 @@ namespace deltaarray {
 /// A physics engine bound to one array scene (grid, controller, object, contact model).
 ///
 /// An implementation owns its engine state; it is not thread safe — run parallel rollouts
-/// with one engine per thread (see parallelMap()). Contract of rollout():
+/// with one engine per thread (see parallelFor()). Contract of rollout():
 /// - validates the request and throws invalid_argument for bad input (non-finite start,
 ///   an object placed off the array or intersecting a fingertip);
 /// - starts from the request's pose and velocity at t = 0 (at rest by default), and steps

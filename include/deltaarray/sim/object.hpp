@@ -11,8 +11,8 @@ namespace deltaarray {
 
 /// Shape of the carried object.
 enum class ObjectShape {
-  cuboid,  ///< rectangular box, sides sizeX x sizeY x thickness
-  disk     ///< flat cylinder of the given radius and thickness, axis along body z
+  kCuboid,  ///< rectangular box, sides sizeX x sizeY x thickness
+  kDisk     ///< flat cylinder of the given radius and thickness, axis along body z
 };
 
 /// A rigid flat object lying on the array: shape, size and mass (SI units).
@@ -21,7 +21,7 @@ enum class ObjectShape {
 /// density) and its z axis along the thickness. Build one with cuboid() or disk(), which
 /// validate every number.
 struct ObjectSpec {
-  ObjectShape shape = ObjectShape::cuboid;
+  ObjectShape shape = ObjectShape::kCuboid;
   double sizeX = 0.1;       ///< cuboid side along body x, m (disk: 2 * radius)
   double sizeY = 0.1;       ///< cuboid side along body y, m (disk: 2 * radius)
   double thickness = 0.01;  ///< along body z, m
@@ -30,7 +30,7 @@ struct ObjectSpec {
   /// A cuboid of sides @p sx x @p sy x @p thickness (m) and @p mass (kg).
   /// @throws invalid_argument unless every value is finite and > 0.
   static ObjectSpec cuboid(double sx, double sy, double thickness, double mass) {
-    ObjectSpec s{ObjectShape::cuboid, sx, sy, thickness, mass};
+    ObjectSpec s{ObjectShape::kCuboid, sx, sy, thickness, mass};
     s.validate();
     return s;
   }
@@ -38,7 +38,7 @@ struct ObjectSpec {
   /// A disk of @p radius and @p thickness (m) and @p mass (kg).
   /// @throws invalid_argument unless every value is finite and > 0.
   static ObjectSpec disk(double radius, double thickness, double mass) {
-    ObjectSpec s{ObjectShape::disk, 2.0 * radius, 2.0 * radius, thickness, mass};
+    ObjectSpec s{ObjectShape::kDisk, 2.0 * radius, 2.0 * radius, thickness, mass};
     s.validate();
     return s;
   }
@@ -50,7 +50,7 @@ struct ObjectSpec {
     checkPositive(thickness, "ObjectSpec", "thickness (m)");
     checkPositive(mass, "ObjectSpec", "mass (kg)");
     DELTAARRAY_CHECK(
-        shape != ObjectShape::disk || sizeX == sizeY,
+        shape != ObjectShape::kDisk || sizeX == sizeY,
         "ObjectSpec: a disk needs sizeX == sizeY (= 2 radius), got " << sizeX << " and " << sizeY);
   }
 
@@ -59,18 +59,18 @@ struct ObjectSpec {
 
   /// Area of the footprint (the face lying on the fingertips), m^2.
   double footprintArea() const {
-    return shape == ObjectShape::cuboid ? sizeX * sizeY : kPi * radius() * radius();
+    return shape == ObjectShape::kCuboid ? sizeX * sizeY : kPi * radius() * radius();
   }
 
   /// Radius of the smallest circle around the footprint, m.
   double footprintCircumradius() const {
-    return shape == ObjectShape::cuboid ? 0.5 * std::hypot(sizeX, sizeY) : radius();
+    return shape == ObjectShape::kCuboid ? 0.5 * std::hypot(sizeX, sizeY) : radius();
   }
 
   /// Principal moments of inertia about the centre of mass (body axes), kg m^2.
   Vec3 principalInertia() const {
     const double h2 = thickness * thickness;
-    if (shape == ObjectShape::cuboid) {
+    if (shape == ObjectShape::kCuboid) {
       const double x2 = sizeX * sizeX, y2 = sizeY * sizeY;
       return mass / 12.0 * Vec3(y2 + h2, x2 + h2, x2 + y2);
     }
@@ -85,7 +85,7 @@ struct ObjectSpec {
     const Vec2 d = p - center;
     const double c = std::cos(yaw), s = std::sin(yaw);
     const Vec2 local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
-    if (shape == ObjectShape::cuboid)
+    if (shape == ObjectShape::kCuboid)
       return std::abs(local.x()) <= 0.5 * sizeX && std::abs(local.y()) <= 0.5 * sizeY;
     return local.norm() <= radius();
   }

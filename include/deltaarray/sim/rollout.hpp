@@ -15,27 +15,27 @@ namespace deltaarray {
 
 /// How a rollout ended. Anything but ok means the metrics must not be read as a result.
 enum class RolloutStatus {
-  ok,         ///< ran every requested tick with the object on the array
-  leftArray,  ///< the object's centre left the array's bounds
-  tipped,     ///< the object tipped over or fell between/below the fingertips
-  diverged,   ///< the state became non-finite, penetration exceeded its bound, or the
-              ///< integrator failed
-  tunnelled   ///< within one integrator step a fingertip went from clear of the object to
-              ///< beyond the penetration bound (or through it): the contact was not resolved
+  kOk,         ///< ran every requested tick with the object on the array
+  kLeftArray,  ///< the object's centre left the array's bounds
+  kTipped,     ///< the object tipped over or fell between/below the fingertips
+  kDiverged,   ///< the state became non-finite, penetration exceeded its bound, or the
+               ///< integrator failed
+  kTunnelled   ///< within one integrator step a fingertip went from clear of the object to
+               ///< beyond the penetration bound (or through it): the contact was not resolved
 };
 
 /// Lower-case name of @p s ("ok", "left_array", "tipped", "diverged", "tunnelled").
 inline const char* toString(RolloutStatus s) {
   switch (s) {
-    case RolloutStatus::ok:
+    case RolloutStatus::kOk:
       return "ok";
-    case RolloutStatus::leftArray:
+    case RolloutStatus::kLeftArray:
       return "left_array";
-    case RolloutStatus::tipped:
+    case RolloutStatus::kTipped:
       return "tipped";
-    case RolloutStatus::diverged:
+    case RolloutStatus::kDiverged:
       return "diverged";
-    case RolloutStatus::tunnelled:
+    case RolloutStatus::kTunnelled:
       return "tunnelled";
   }
   return "unknown";
@@ -80,7 +80,7 @@ struct RolloutRequest {
 /// The outcome of one rollout: status, the recorded trajectory (one sample at t = 0 and one
 /// per completed tick; only finite samples), and metrics when the status is ok.
 struct RolloutResult {
-  RolloutStatus status = RolloutStatus::ok;
+  RolloutStatus status = RolloutStatus::kOk;
   /// Ticks completed (status ok: all requested).
   int ticksCompleted = 0;
   /// The tick (1-based) at which the rollout stopped, when status is not ok.
@@ -100,7 +100,7 @@ struct RolloutResult {
   /// setpoint (0 without a force limit; SceneOptions::yield in the Simbody engine).
   long yieldedSteps = 0;
 
-  bool ok() const { return status == RolloutStatus::ok; }
+  bool ok() const { return status == RolloutStatus::kOk; }
 };
 
 }  // namespace deltaarray

@@ -10,5 +10,5 @@
 #include "deltaarray/sim/metrics.hpp"
 #include "deltaarray/sim/object.hpp"
 #include "deltaarray/sim/object_trajectory.hpp"
-#include "deltaarray/sim/parallel.hpp"
 #include "deltaarray/sim/rollout.hpp"
+#include "deltaarray/sim/termination.hpp"

@@ -5,4 +5,5 @@
 
 #include "deltaarray/sim/sim.hpp"
 #include "deltaarray/simbody/contact_force.hpp"
+#include "deltaarray/simbody/scene_options.hpp"
 #include "deltaarray/simbody/simulator.hpp"

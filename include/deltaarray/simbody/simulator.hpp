@@ -15,6 +15,7 @@
 #include <exception>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -22,11 +23,12 @@
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/sim/engine.hpp"
-#include "deltaarray/sim/fingertip_yield.hpp"
 #include "deltaarray/sim/metrics.hpp"
 #include "deltaarray/sim/object.hpp"
 #include "deltaarray/sim/rollout.hpp"
+#include "deltaarray/sim/termination.hpp"
 #include "deltaarray/simbody/contact_force.hpp"
+#include "deltaarray/simbody/scene_options.hpp"
 
 namespace deltaarray::simbody {
 
@@ -45,125 +47,6 @@ template <typename C>
 struct HasPeriod<C, std::void_t<decltype(double(std::declval<const C&>().period()))>>
     : std::true_type {};
 }  // namespace detail
-
-/// Simbody integrators that a scene can use.
-enum class IntegratorKind {
-  rungeKuttaMerson,    ///< 4th order, error controlled
-  rungeKutta3,         ///< 3rd order, error controlled
-  rungeKuttaFeldberg,  ///< 4/5th order, error controlled
-  semiExplicitEuler2,  ///< 1st/2nd order semi-explicit Euler, error controlled (default;
-                       ///< chosen by measurement, docs/physics.md)
-  verlet,              ///< 2nd order velocity Verlet, error controlled
-};
-
-/// True when @p k is one of the IntegratorKind enumerators (not an out-of-range cast).
-inline bool isKnown(IntegratorKind k) {
-  switch (k) {
-    case IntegratorKind::rungeKuttaMerson:
-    case IntegratorKind::rungeKutta3:
-    case IntegratorKind::rungeKuttaFeldberg:
-    case IntegratorKind::semiExplicitEuler2:
-    case IntegratorKind::verlet:
-      return true;
-  }
-  return false;
-}
-
-/// Lower-case name of @p k.
-inline const char* toString(IntegratorKind k) {
-  switch (k) {
-    case IntegratorKind::rungeKuttaMerson:
-      return "rk_merson";
-    case IntegratorKind::rungeKutta3:
-      return "rk3";
-    case IntegratorKind::rungeKuttaFeldberg:
-      return "rk_feldberg";
-    case IntegratorKind::semiExplicitEuler2:
-      return "semi_explicit_euler2";
-    case IntegratorKind::verlet:
-      return "verlet";
-  }
-  return "unknown";
-}
-
-/// Everything about the scene that is not the controller or the object. Defaults are chosen
-/// by measurement (docs/physics.md).
-struct SceneOptions {
-  double fingertipRadius = 0.006;  ///< fingertip sphere radius, m
-  ContactParams contact;           ///< fingertip-object contact model
-  double gravity = 9.81;           ///< m/s^2, along -z
-  /// Length of one control tick, s: the interval at which the trajectory is recorded and
-  /// statuses are checked. 0.05 s is CoppeliaSim's default time step, so 400 ticks = 20 s.
-  double tickLength = 0.05;
-  /// The integrator. Semi-explicit Euler 2 at accuracy 0.1 is the fastest setting that is
-  /// converged (docs/physics.md): over four 20 s attractor tasks the worst x-y displacement
-  /// is within 1.8 % of the 10x tighter run, and a resting object drifts < 0.1 mm in 4 s.
-  /// Error-controlled RK methods need accuracy <= 3e-3 for the same resting drift (Simbody
-  /// weighs velocity errors in absolute m/s), which costs 3x more.
-  IntegratorKind integrator = IntegratorKind::semiExplicitEuler2;
-  /// Integrator accuracy, in (0, 1): Simbody's `Integrator::setAccuracy` asserts
-  /// 0 < accuracy < 1 and aborts the process otherwise (Integrator.cpp:269; the Debian
-  /// Simbody keeps its assertions), so 1 itself is rejected by validate().
-  double accuracy = 0.1;
-  /// Integrator step cap, s. 0 (default): automatic and set before every step, so that no
-  /// point of the object moves more than kStepTravel fingertip radii relative to a fingertip
-  /// in one step: the smallest of the tick length, the period / kStepsPerPeriod (when the
-  /// fingertips move) and kStepTravel r / (peak fingertip speed + |v| + |w| * the object's
-  /// bounding radius).
-  /// A step that lands in a contact it did not see coming stores elastic energy for free:
-  /// with the old cap of one tick (50 ms) an object in flight (the error estimate is zero
-  /// without contact) landed up to 1.3 r deep in one step and was thrown, or the state
-  /// diverged (docs/physics.md, "Diverged rollouts"). A fixed cap above what the fingertip
-  /// motion needs, or a motion that would need more than kMaxStepsPerTick steps per tick, is
-  /// refused by ArraySimulator::rollout().
-  double maxStepSize = 0.0;
-  /// Integrator steps the cap must allow per fingertip cycle.
-  static constexpr double kStepsPerPeriod = 20.0;
-  /// Largest fingertip travel per capped step, in fingertip radii.
-  static constexpr double kStepTravel = 0.25;
-  /// Largest number of capped steps per tick before a motion counts as unresolvable.
-  static constexpr double kMaxStepsPerTick = 1000.0;
-  /// Per-delta z offsets of the bases (the paper's manufacturing defects, Sec. VI), m:
-  /// added to the fingertip positions in the scene, unknown to the controller. Empty: none;
-  /// otherwise one entry per delta.
-  Eigen::VectorXd baseZOffsets;
-  /// The fingertips' force limit (default: none, the paper's prescribed fingertips). With a
-  /// finite limit, rollout() holds back a fingertip whose elastic contact force would exceed
-  /// it (docs/physics.md, "Jams against raised walls"); RolloutResult::yieldedSteps counts
-  /// the integrator steps after which one was held back.
-  FingertipYieldOptions yield;
-  /// The object counts as tipped when its z axis leans more than this from world z, rad.
-  double tipAngle = kPi / 3.0;
-  /// A penetration deeper than this fraction of the fingertip radius means divergence.
-  double maxPenetrationFraction = 0.75;
-
-  /// @throws invalid_argument for any invalid value (see each field).
-  void validate(int deltas) const {
-    constexpr const char* kWhere = "SceneOptions";
-    checkPositive(fingertipRadius, kWhere, "fingertipRadius (m)");
-    contact.validate();
-    checkNonNegative(gravity, kWhere, "gravity (m/s^2)");
-    checkPositive(tickLength, kWhere, "tickLength (s)");
-    DELTAARRAY_CHECK(isKnown(integrator),
-                     kWhere << ": integrator must be one of the IntegratorKind enumerators "
-                            << "(0 to 4), got " << static_cast<int>(integrator));
-    DELTAARRAY_CHECK(
-        std::isfinite(accuracy) && accuracy > 0.0 && accuracy < 1.0,
-        kWhere << ": accuracy must be in (0, 1) (Simbody aborts on 1 or more), got " << accuracy);
-    checkNonNegative(maxStepSize, kWhere, "maxStepSize (s)");
-    DELTAARRAY_CHECK(baseZOffsets.size() == 0 || baseZOffsets.size() == deltas,
-                     kWhere << ": baseZOffsets must be empty or have one entry per delta ("
-                            << deltas << "), got " << baseZOffsets.size()
-                            << " (hint: the grid of the controller does not match)");
-    if (baseZOffsets.size() > 0) checkAllFinite(baseZOffsets, kWhere, "baseZOffsets (m)");
-    yield.validate();
-    DELTAARRAY_CHECK(std::isfinite(tipAngle) && tipAngle > 0.0 && tipAngle <= kPi,
-                     kWhere << ": tipAngle must be in (0, pi], got " << tipAngle);
-    DELTAARRAY_CHECK(std::isfinite(maxPenetrationFraction) && maxPenetrationFraction > 0.0,
-                     kWhere << ": maxPenetrationFraction must be finite and > 0, got "
-                            << maxPenetrationFraction);
-  }
-};
 
 /// The array with one object in Simbody; an ArrayEngine.
 ///
@@ -324,7 +207,7 @@ double ArraySimulator<Controller>::restingBottomZ(const Vec2& xy, double yaw, do
     const Vec2 d = P_.row(i).head<2>().transpose() - xy;
     const Vec2 local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
     double horiz = 0.0;  // horizontal distance from the sphere centre to the footprint
-    if (spec_.shape == ObjectShape::cuboid) {
+    if (spec_.shape == ObjectShape::kCuboid) {
       horiz = Vec2(std::max(0.0, std::abs(local.x()) - 0.5 * spec_.sizeX),
                    std::max(0.0, std::abs(local.y()) - 0.5 * spec_.sizeY))
                   .norm();
@@ -441,7 +324,7 @@ int ArraySimulator<Controller>::tunnellingFingertip(const SimTK::State& state) c
   detail::toEigen(object_.getBodyTransform(state), R, p);
   const double r = options_.fingertipRadius;
   // Depth > maxPen means the centre is within r - maxPen of the solid (or inside it).
-  const double core = r - options_.maxPenetrationFraction * r;
+  const double core = r - options_.termination.maxPenetrationFraction * r;
   int found = -1;
   for (int i = 0; i < kSize; ++i) {
     const Vec3 now = R.transpose() * (P_.row(i).transpose() - p);
@@ -461,19 +344,19 @@ template <typename Controller>
 std::unique_ptr<SimTK::Integrator> ArraySimulator<Controller>::makeIntegrator() const {
   std::unique_ptr<SimTK::Integrator> integ;
   switch (options_.integrator) {
-    case IntegratorKind::rungeKuttaMerson:
+    case IntegratorKind::kRungeKuttaMerson:
       integ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system_);
       break;
-    case IntegratorKind::rungeKutta3:
+    case IntegratorKind::kRungeKutta3:
       integ = std::make_unique<SimTK::RungeKutta3Integrator>(system_);
       break;
-    case IntegratorKind::rungeKuttaFeldberg:
+    case IntegratorKind::kRungeKuttaFeldberg:
       integ = std::make_unique<SimTK::RungeKuttaFeldbergIntegrator>(system_);
       break;
-    case IntegratorKind::semiExplicitEuler2:
+    case IntegratorKind::kSemiExplicitEuler2:
       integ = std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system_);
       break;
-    case IntegratorKind::verlet:
+    case IntegratorKind::kVerlet:
       integ = std::make_unique<SimTK::VerletIntegrator>(system_);
       break;
   }
@@ -543,8 +426,6 @@ RolloutResult ArraySimulator<Controller>::rollout(const RolloutRequest& request)
 
   const Grid& grid = controller_->grid();
   const Box2 bounds = grid.bounds();
-  const double cosTip = std::cos(options_.tipAngle);
-  const double maxPen = options_.maxPenetrationFraction * options_.fingertipRadius;
   auto stop = [&](RolloutStatus status, int tick, std::string why) {
     result.status = status;
     result.failedTick = tick;
@@ -584,11 +465,11 @@ RolloutResult ArraySimulator<Controller>::rollout(const RolloutRequest& request)
         if ((tunnel = tunnellingFingertip(integ->getState())) >= 0) break;
       }
     } catch (const std::exception& e) {
-      stop(RolloutStatus::diverged, tick, std::string("integrator failed: ") + e.what());
+      stop(RolloutStatus::kDiverged, tick, std::string("integrator failed: ") + e.what());
       break;
     }
     if (tunnel >= 0) {
-      stop(RolloutStatus::tunnelled, tick,
+      stop(RolloutStatus::kTunnelled, tick,
            "fingertip " + std::to_string(tunnel) + " passed into the object within one " +
                "integrator step of " + std::to_string(integ->getPreviousStepSizeTaken()) +
                " s (hint: a smaller maxStepSize, or a slower object)");
@@ -596,36 +477,27 @@ RolloutResult ArraySimulator<Controller>::rollout(const RolloutRequest& request)
     }
     const SimTK::State& s = integ->getState();
     if (!detail::allFinite(s.getQ()) || !detail::allFinite(s.getU())) {
-      stop(RolloutStatus::diverged, tick, "non-finite state");
+      stop(RolloutStatus::kDiverged, tick, "non-finite state");
       break;
     }
     ContactSummary cs;
     const ObjectSample smp = sample(s, &cs);
     if (!smp.allFinite()) {
-      stop(RolloutStatus::diverged, tick, "non-finite acceleration or contact force");
+      stop(RolloutStatus::kDiverged, tick, "non-finite acceleration or contact force");
       break;
     }
-    if (cs.maxPenetration > maxPen) {
-      stop(RolloutStatus::diverged, tick,
-           "penetration " + std::to_string(cs.maxPenetration) + " m exceeds the bound " +
-               std::to_string(maxPen) + " m");
+    fingertips(smp.t, P_, V_);
+    const TerminationContext context{bounds, P_.col(2).minCoeff(), options_.fingertipRadius,
+                                     cs.maxPenetration};
+    const std::optional<Termination> end = checkTermination(smp, context, options_.termination);
+    if (end && end->status == RolloutStatus::kDiverged) {  // the sample is not a result
+      stop(end->status, tick, end->message);
       break;
     }
     result.trajectory.push_back(smp);
     result.ticksCompleted = tick;
-    const Mat3 R = smp.orientation.toRotationMatrix();
-    if (!bounds.contains(smp.position.head<2>())) {
-      stop(RolloutStatus::leftArray, tick, "the object's centre left the array");
-      break;
-    }
-    if (R(2, 2) < cosTip) {
-      stop(RolloutStatus::tipped, tick, "the object tipped over");
-      break;
-    }
-    // Fell: the centre dropped below every fingertip (between or off them).
-    fingertips(smp.t, P_, V_);
-    if (smp.position.z() < P_.col(2).minCoeff() - options_.fingertipRadius) {
-      stop(RolloutStatus::tipped, tick, "the object fell below the fingertips");
+    if (end) {
+      stop(end->status, tick, end->message);
       break;
     }
     if (request.onTick && tick < request.ticks) {

@@ -21,9 +21,9 @@
 #include <Eigen/Core>
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/parallel.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/sim/rollout.hpp"
-#include "deltaarray/tasks/parallel.hpp"
 #include "deltaarray/tasks/statistics.hpp"
 
 namespace deltaarray {
@@ -84,14 +84,14 @@ struct TranslationJob {
 /// What a translation rollout did.
 struct TranslationOutcome {
   bool ran = false;  ///< false: the job was skipped
-  RolloutStatus status = RolloutStatus::ok;
+  RolloutStatus status = RolloutStatus::kOk;
   std::string skipReason;
   Vec2 final = Vec2::Zero();  ///< the object's centre at the last recorded tick
   std::vector<Vec2> path;     ///< centre at every tick (when kept)
   long yieldedSteps = 0;      ///< RolloutResult::yieldedSteps (force-limited fingertips)
 
   /// Ran every tick with the object on the array: the final position is a result.
-  bool ok() const { return ran && status == RolloutStatus::ok; }
+  bool ok() const { return ran && status == RolloutStatus::kOk; }
   /// "ok", "tipped", ... or the skip reason.
   std::string statusName() const { return ran ? toString(status) : skipReason; }
 };
@@ -144,13 +144,10 @@ std::vector<TranslationOutcome> runTranslations(
   DELTAARRAY_CHECK(options.ticks >= 1,
                    "runTranslations: ticks must be >= 1, got " << options.ticks);
   std::vector<TranslationOutcome> out(jobs.size());
-  parallelFor(
-      static_cast<long>(jobs.size()), workers.size(),
-      [&](long k, unsigned w) {
-        const auto i = static_cast<std::size_t>(k);
-        out[i] = runTranslation(workers, w, jobs[i], options);
-      },
-      progress);
+  parallelFor(static_cast<long>(jobs.size()), {workers.size(), progress}, [&](long k, unsigned w) {
+    const auto i = static_cast<std::size_t>(k);
+    out[i] = runTranslation(workers, w, jobs[i], options);
+  });
   return out;
 }
 

@@ -1,5 +1,9 @@
 // Must not compile: a "field" without velocity(int, Vec2).
-#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
 struct NotAField {
   double speed() const { return 1.0; }
 };

@@ -1,5 +1,9 @@
 // Must not compile: a "trajectory" without sample(psi) / stroke().
-#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
 struct NotATrajectory {
   double period() const { return 1.0; }
 };

@@ -1,5 +1,9 @@
 // A downstream program: uses both grid topologies through the installed/added package.
+// fwd.hpp first: its declarations must agree with the definitions that follow.
+#include <deltaarray/fwd.hpp>
+// clang-format off
 #include <deltaarray/deltaarray.hpp>
+// clang-format on
 
 #include <cstdio>
 

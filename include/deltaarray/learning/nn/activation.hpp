@@ -19,7 +19,7 @@ enum class ActivationKind {
 };
 
 /// Name of an activation as written in model files: "identity", "relu", "tanh".
-inline const char* activationName(ActivationKind k) {
+inline const char* toString(ActivationKind k) {
   switch (k) {
     case ActivationKind::kRelu:
       return "relu";
@@ -93,8 +93,8 @@ class Activation final : public Layer {
 
   /// "activation NAME C H W".
   void writeConfig(std::ostream& os) const override {
-    os << kind() << ' ' << activationName(fn_) << ' ' << shape_.channels << ' ' << shape_.height
-       << ' ' << shape_.width;
+    os << kind() << ' ' << toString(fn_) << ' ' << shape_.channels << ' ' << shape_.height << ' '
+       << shape_.width;
   }
   /// A copy.
   std::unique_ptr<Layer> clone() const override {

@@ -37,7 +37,7 @@ enum class TrainStatus {
 };
 
 /// Readable name of a TrainStatus.
-inline const char* trainStatusName(TrainStatus s) {
+inline const char* toString(TrainStatus s) {
   switch (s) {
     case TrainStatus::kTargetReached:
       return "target reached";
