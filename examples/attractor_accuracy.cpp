@@ -51,6 +51,12 @@ const da::Ellipse kGait({0.008, 0.004, 0.5});
 using Simulator = da::simbody::ArraySimulator<Controller>;
 using Workers = da::RolloutWorkers<Controller, Simulator>;
 using Job = da::TranslationJob<Table>;
+// Closed loop: the same controller with the feedback law as its field.
+using FeedbackController =
+    da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::PositionFeedback>;
+using FeedbackWorkers =
+    da::RolloutWorkers<FeedbackController, da::simbody::ArraySimulator<FeedbackController>>;
+using FeedbackJob = da::TranslationJob<da::PositionFeedback>;
 constexpr double kFeedbackGain = 3.0;       // 1/s
 constexpr double kFeedbackMaxSpeed = 0.05;  // m/s
 
@@ -64,18 +70,15 @@ Table modelTable(Model& model, const Vec2& goal) {
   return Table(vx, vy);
 }
 
-Table uniformTable(const Grid& grid, const Vec2& v) {
-  return Table::sample(grid, da::UniformField(v));
-}
-
-// Closed loop on the measured object: every tick, the uniform field PositionFeedback asks for.
-Job feedbackJob(const Grid& grid, const da::TranslationTask& task) {
-  const da::PositionFeedback law(task.goal, kFeedbackGain, kFeedbackMaxSpeed);
-  Job j;
+// Closed loop on the measured object: the field measures it after every tick.
+FeedbackJob feedbackJob(const da::TranslationTask& task) {
+  da::PositionFeedback law(task.goal, kFeedbackGain, kFeedbackMaxSpeed);
+  law.measure(task.start);
+  FeedbackJob j;
   j.start = task.start;
-  j.field = uniformTable(grid, law.velocity(task.start));
-  j.feedback = [law, grid](const da::ObjectSample& s, Table& f) {
-    f = uniformTable(grid, law.velocity(s.position.head<2>()));
+  j.field = law;
+  j.feedback = [](const da::ObjectSample& s, da::PositionFeedback& f) {
+    f.measure(s.position.head<2>());
   };
   return j;
 }
@@ -85,8 +88,8 @@ int exampleMain(int argc, char** argv) {
       examples::parseCommon("attractor_accuracy", argc, argv, "out/attractor_accuracy",
                             "attractor_accuracy: the paper's Table (Sec. VI) and Figs. 6-7");
   const auto wallStart = std::chrono::steady_clock::now();
-  const int nEval = opt.quick ? 6 : 30;
-  const int nData = opt.quick ? 60 : 1000;
+  const int nEval = opt.quick ? 4 : 30;
+  const int nData = opt.quick ? 30 : 1000;
   const int epochs = opt.quick ? 100 : 400;
 
   const Grid grid;
@@ -106,6 +109,16 @@ int exampleMain(int argc, char** argv) {
     workers.emplace_back(
         opt.threads, Controller(grid, da::TwoPhase{}, kGait, Table()),
         [&](Controller& c) { return std::make_unique<Simulator>(c, object, *scenes[s]); });
+  std::vector<FeedbackWorkers> feedbackWorkers;
+  for (int s = 0; s < 2; ++s)
+    feedbackWorkers.emplace_back(
+        opt.threads,
+        FeedbackController(grid, da::TwoPhase{}, kGait,
+                           da::PositionFeedback(Vec2::Zero(), kFeedbackGain, kFeedbackMaxSpeed)),
+        [&](FeedbackController& c) {
+          return std::make_unique<da::simbody::ArraySimulator<FeedbackController>>(c, object,
+                                                                                   *scenes[s]);
+        });
 
   // ---- self-supervised datasets ---------------------------------------------------------
   Model models[2][2] = {{Model::mlp(opt.seed + 1), Model::transposeConv(opt.seed + 2)},
@@ -167,17 +180,23 @@ int exampleMain(int argc, char** argv) {
     for (int p = 0; p < kPolicies; ++p) {
       // Fields are predicted up front: the models are not shared across threads.
       std::vector<Job> jobs;
+      std::vector<FeedbackJob> closedJobs;
       for (const auto& t : tasks) {
         Job j;
         j.start = t.start;
         if (p == 0) j.field = attractorTable(grid, t.goal);
         if (p == 1 || p == 2) j.field = modelTable(models[s][p - 1], t.goal);
-        jobs.push_back(p == 3 ? feedbackJob(grid, t) : j);
+        if (p == 3)
+          closedJobs.push_back(feedbackJob(t));
+        else
+          jobs.push_back(j);
       }
       da::ProgressReporter progress(
           std::string("evaluate ") + policyName[p] + " (" + sceneName[s] + ")", nEval);
+      const auto w = static_cast<std::size_t>(s);
       results[s][p] =
-          da::runTranslations(workers[static_cast<std::size_t>(s)], jobs, evalOptions, &progress);
+          p == 3 ? da::runTranslations(feedbackWorkers[w], closedJobs, evalOptions, &progress)
+                 : da::runTranslations(workers[w], jobs, evalOptions, &progress);
       evaluation[s][p] = da::evaluateTranslations(results[s][p], goals);
     }
 

@@ -88,8 +88,8 @@ int exampleMain(int argc, char** argv) {
       examples::parseCommon("hybrid_walls", argc, argv, "out/hybrid_walls",
                             "hybrid_walls: attractor + raised walls (Sec. VI-B, Fig. 8)");
   const auto t0 = std::chrono::steady_clock::now();
-  const int nData = opt.quick ? 60 : 2000;
-  const int nEval = opt.quick ? 6 : 20;
+  const int nData = opt.quick ? 30 : 2000;
+  const int nEval = opt.quick ? 4 : 20;
   const int epochs = opt.quick ? 100 : 400;
 
   const Grid grid;

@@ -35,6 +35,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "common/cli.hpp"
@@ -46,6 +47,7 @@ using deltaarray::io::SvgWriter;
 using Grid = HexGrid<8, 8>;
 using Table = GridTableField<Grid>;
 using Controller = ArrayController<Grid, TwoPhase, Ellipse, Table>;
+using FeedbackController = ArrayController<Grid, TwoPhase, Ellipse, PositionFeedback>;
 constexpr double kFeedbackMaxSpeed = 0.05;  // m/s
 
 struct Args {
@@ -100,7 +102,8 @@ std::vector<Vec2> footprint(const ObjectSpec& obj, const Vec2& c, double yaw) {
   return out;
 }
 
-void writeSvg(const std::string& file, const Controller& ctrl, const ObjectSpec& obj,
+template <typename Ctrl>
+void writeSvg(const std::string& file, const Ctrl& ctrl, const ObjectSpec& obj,
               const RolloutResult& r, const Vec2& goal) {
   const Grid& grid = ctrl.grid();
   const Box2 b = grid.bounds();
@@ -170,37 +173,44 @@ int translate(int argc, char** argv) {
 
   const EllipseParams ellipse{};  // d1 = 10 mm, d2 = 4 mm, period 0.5 s
   const double gain = args.gain.value_or(args.feedback ? 3.0 : 2.0);
-  const PositionFeedback law(goal, gain, kFeedbackMaxSpeed);
-  auto feedbackTable = [&](const Vec2& p) {
-    return Table::sample(grid, UniformField(law.velocity(p)));
-  };
-  Controller ctrl(grid, TwoPhase{}, Ellipse(ellipse),
-                  args.feedback ? feedbackTable(start)
-                                : Table::sample(grid, RadialAttractor(goal, gain, gain)));
   simbody::SceneOptions scene;
   if (args.defects)
     scene.baseZOffsets =
         drawBaseZOffsets(Grid::kSize, ellipse.d2, Rng::derive(args.seed, 1)).col(2);
-  simbody::ArraySimulator<Controller> sim(ctrl, obj, scene);
 
   RolloutRequest rq;
   rq.start.position = start;
   rq.ticks = args.ticks;
   rq.metrics.goal = goal;
   rq.metrics.spacing = grid.spacing();
-  if (args.feedback)
-    rq.onTick = [&](int, const ObjectSample& smp) {
-      ctrl.field() = feedbackTable(smp.position.head<2>());
-    };
-  const auto t0 = std::chrono::steady_clock::now();
-  const RolloutResult r = sim.rollout(rq);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // One controller per policy; they differ only in the field: the attractor's table, or the
+  // feedback law, which measures the object after every tick.
+  double wall = 0.0;
+  auto run = [&](auto& ctrl) {
+    simbody::ArraySimulator<std::decay_t<decltype(ctrl)>> sim(ctrl, obj, scene);
+    const auto t0 = std::chrono::steady_clock::now();
+    RolloutResult result = sim.rollout(rq);
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    writeSvg(args.out + "/path.svg", ctrl, obj, result, goal);
+    return result;
+  };
+  RolloutResult r;
+  if (args.feedback) {
+    FeedbackController ctrl(grid, TwoPhase{}, Ellipse(ellipse),
+                            PositionFeedback(goal, gain, kFeedbackMaxSpeed));
+    ctrl.field().measure(start);
+    rq.onTick = [&](int, const ObjectSample& s) { ctrl.field().measure(s.position.head<2>()); };
+    r = run(ctrl);
+  } else {
+    Controller ctrl(grid, TwoPhase{}, Ellipse(ellipse),
+                    Table::sample(grid, RadialAttractor(goal, gain, gain)));
+    r = run(ctrl);
+  }
 
   {
     std::ofstream csv(args.out + "/trajectory.csv");
     r.trajectory.writeCsv(csv);
   }
-  writeSvg(args.out + "/path.svg", ctrl, obj, r, goal);
 
   const ObjectSample& last = r.trajectory.back();
   const double err = (last.position.head<2>() - goal).norm();
@@ -228,7 +238,7 @@ int translate(int argc, char** argv) {
     js.precision(10);
     js << "{\n  \"policy\": \"" << (args.feedback ? "position_feedback" : "radial_attractor")
        << "\",\n  \"gain_per_s\": " << gain << ",\n  \"status\": \"" << toString(r.status)
-       << "\",\n  \"ticks\": " << r.ticksCompleted << ",\n  \"tick_length_s\": " << sim.tickLength()
+       << "\",\n  \"ticks\": " << r.ticksCompleted << ",\n  \"tick_length_s\": " << scene.tickLength
        << ",\n  \"seed\": " << args.seed << ",\n  \"start\": [" << start.x() << ", " << start.y()
        << "],\n  \"goal\": [" << goal.x() << ", " << goal.y() << "],\n  \"final\": ["
        << last.position.x() << ", " << last.position.y() << "],\n  \"final_error_m\": ";

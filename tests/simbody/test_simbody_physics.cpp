@@ -392,23 +392,24 @@ TEST(SimbodyPhysics, DiskIsCarriedToo) {
 // object to the goal far closer than the open-loop attractor on the same task.
 TEST(SimbodyFeedback, OnTickSeesEveryTickAndFeedbackBeatsTheOpenLoopAttractor) {
   using Grid = HexGrid<8, 8>;
-  using Ctrl = ArrayController<Grid, TwoPhase, Ellipse, UniformField>;
+  using Ctrl = ArrayController<Grid, TwoPhase, Ellipse, PositionFeedback>;
   const Grid grid;
   const Ellipse gait({0.008, 0.004, 0.5});
   const Vec2 start = arrayCentre(grid) - Vec2(0.04, 0.03);
   const Vec2 goal = arrayCentre(grid) + Vec2(0.05, 0.03);
+  const PositionFeedback law(goal, 3.0, 0.05);
   RolloutWorkers<Ctrl, simbody::ArraySimulator<Ctrl>> workers(
-      1, Ctrl(grid, TwoPhase{}, gait, UniformField(Vec2::Zero())), [&](Ctrl& c) {
+      1, Ctrl(grid, TwoPhase{}, gait, law), [&](Ctrl& c) {
         return std::make_unique<simbody::ArraySimulator<Ctrl>>(c, nineCellSquare(grid));
       });
-  const PositionFeedback law(goal, 3.0, 0.05);
   std::vector<int> ticks;
-  TranslationJob<UniformField> job;
+  TranslationJob<PositionFeedback> job;
   job.start = start;
-  job.field = UniformField(law.velocity(start));
-  job.feedback = [&](const ObjectSample& s, UniformField& f) {
+  job.field = law;
+  job.field->measure(start);
+  job.feedback = [&](const ObjectSample& s, PositionFeedback& f) {
     ticks.push_back(static_cast<int>(std::lround(s.t / 0.05)));
-    f.setVelocity(law.velocity(s.position.head<2>()));
+    f.measure(s.position.head<2>());
   };
   TranslationOptions opt;
   opt.ticks = 300;

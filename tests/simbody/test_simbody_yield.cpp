@@ -19,7 +19,7 @@ using Grid = HexGrid<8, 8>;
 using Controller = FakeController<Grid>;
 
 constexpr double kRadius = 0.006;
-constexpr double kPushSpeed = 0.02;  // m/s, the driven fingertip's speed into the side face
+constexpr double kPushSpeed = 0.04;  // m/s, the driven fingertip's speed into the side face
 
 // Every fingertip still at z = 0 under its delta, except two at the plate's mid-height on
 // either side of it: one fixed just clear of the +x face (a wall), one starting just clear of
@@ -48,7 +48,7 @@ TEST(SimbodyYield, WithoutAForceLimitASqueezedPlateEndsAsDivergence) {
   simbody::ArraySimulator<Controller> sim(ctrl, plate);
   RolloutRequest rq;
   rq.start.position = grid.bounds().center();
-  rq.ticks = 40;  // 2 s: the pusher drives 36 mm into a plate held by the wall
+  rq.ticks = 20;  // 1 s: the pusher drives 32 mm into a plate held by the wall
   const RolloutResult r = sim.rollout(rq);
   EXPECT_EQ(r.status, RolloutStatus::kDiverged) << r.message;
   EXPECT_NE(r.message.find("penetration"), std::string::npos) << r.message;
@@ -64,7 +64,7 @@ TEST(SimbodyYield, ForceLimitedFingertipsHoldTheSqueezeAtTheLimit) {
   simbody::ArraySimulator<Controller> sim(ctrl, plate, opts);
   RolloutRequest rq;
   rq.start.position = grid.bounds().center();
-  rq.ticks = 40;
+  rq.ticks = 20;
   double peak = 0.0;  // largest total normal force while squeezed, N
   rq.onTick = [&](int, const ObjectSample& s) { peak = std::max(peak, s.normalForce); };
   const RolloutResult r = sim.rollout(rq);

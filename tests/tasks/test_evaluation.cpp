@@ -28,6 +28,8 @@ using Grid = da::HexGrid<4, 4>;
 using AttractorController =
     da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::RadialAttractor>;
 using UniformController = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::UniformField>;
+using FeedbackController =
+    da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::PositionFeedback>;
 const da::Ellipse kGait({0.008, 0.004, 0.5});
 
 // Moves the object's centre with the controller's field evaluated there; leaves the array
@@ -136,23 +138,24 @@ TEST(RunTranslations, OutcomesFollowTheFieldsAndDoNotDependOnTheThreadCount) {
 }
 
 TEST(RunTranslations, FeedbackClosesTheLoopEveryTick) {
+  // A closed-loop controller is an ordinary controller whose field is the feedback law.
   const Vec2 start(0.03, 0.03), goal(0.09, 0.06);
-  auto w = makeWorkers<UniformController>(2, da::UniformField(Vec2::Zero()));
-  const da::PositionFeedback law(goal, 2.0, 0.02);
+  auto w = makeWorkers<FeedbackController>(2, da::PositionFeedback(goal, 2.0, 0.02));
   int calls = 0;
-  std::vector<da::TranslationJob<da::UniformField>> jobs(2);
+  std::vector<da::TranslationJob<da::PositionFeedback>> jobs(2);
   for (auto& j : jobs) {
     j.start = start;
-    j.field = da::UniformField(Vec2::Zero());
+    j.field = da::PositionFeedback(goal, 2.0, 0.02);
   }
-  jobs[1].feedback = [&](const da::ObjectSample& s, da::UniformField& f) {
+  jobs[1].field->measure(start);
+  jobs[1].feedback = [&](const da::ObjectSample& s, da::PositionFeedback& f) {
     ++calls;
-    f.setVelocity(law.velocity(s.position.head<2>()));
+    f.measure(s.position.head<2>());
   };
   da::TranslationOptions opt;
   opt.ticks = 200;
   const auto out = da::runTranslations(w, jobs, opt);
-  EXPECT_EQ(out[0].final, start);  // open loop at zero velocity: nothing moves
+  EXPECT_EQ(out[0].final, start);  // never measured: a zero command, nothing moves
   EXPECT_EQ(calls, 200 - 1);       // not after the last tick: nothing follows it
   EXPECT_LT((out[1].final - goal).norm(), 1e-6);
 }
@@ -233,14 +236,27 @@ TEST(InverseDataset, PairsFinalPositionsWithCommandsAndLeavesFailuresOut) {
 
 TEST(PositionFeedback, ProportionalToTheErrorCappedAndCheckedInput) {
   const da::PositionFeedback f(Vec2(0.1, 0.1), 3.0, 0.03);
-  EXPECT_TRUE(f.velocity(Vec2(0.1, 0.1)).isZero());
-  EXPECT_TRUE(f.velocity(Vec2(0.098, 0.1)).isApprox(Vec2(0.006, 0.0)));
-  const Vec2 far = f.velocity(Vec2(0.0, 0.0));
+  EXPECT_TRUE(f.commandFor(Vec2(0.1, 0.1)).isZero());
+  EXPECT_TRUE(f.commandFor(Vec2(0.098, 0.1)).isApprox(Vec2(0.006, 0.0)));
+  const Vec2 far = f.commandFor(Vec2(0.0, 0.0));
   EXPECT_NEAR(far.norm(), 0.03, 1e-15);
   EXPECT_TRUE(far.normalized().isApprox(Vec2(1, 1).normalized()));
   expectInvalid([] { da::PositionFeedback(Vec2(kNaN, 0), 1, 1); }, "PositionFeedback: goal");
   expectInvalid([] { da::PositionFeedback(Vec2::Zero(), 0, 1); }, "PositionFeedback: gain");
   expectInvalid([] { da::PositionFeedback(Vec2::Zero(), 1, -1); }, "PositionFeedback: maxSpeed");
-  expectInvalid([&] { f.velocity(Vec2(0, kNaN)); },
-                "PositionFeedback::velocity: measured position");
+  expectInvalid([&] { (void)f.commandFor(Vec2(0, kNaN)); },
+                "PositionFeedback::commandFor: measured position");
+}
+
+TEST(PositionFeedback, IsAFieldThatHoldsItsLastMeasurement) {
+  static_assert(da::is_velocity_field_v<da::PositionFeedback>);
+  da::PositionFeedback f(Vec2(0.1, 0.1), 3.0, 0.03);
+  EXPECT_TRUE(f.velocity(5, Vec2(0.3, 0.3)).isZero());  // nothing measured yet
+  f.measure(Vec2(0.098, 0.1));
+  for (const int i : {0, 7, 15})  // the same command at every delta, wherever it is
+    EXPECT_TRUE(f.velocity(i, Vec2(0.01 * i, 0.2)).isApprox(Vec2(0.006, 0.0)));
+  EXPECT_TRUE(f.command().isApprox(Vec2(0.006, 0.0)));
+  // A lost track is an error and leaves the last command in place.
+  expectInvalid([&] { f.measure(Vec2(kNaN, 0.1)); }, "PositionFeedback::commandFor");
+  EXPECT_TRUE(f.command().isApprox(Vec2(0.006, 0.0)));
 }

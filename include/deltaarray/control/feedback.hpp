@@ -17,10 +17,23 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
+#include "deltaarray/field/field_traits.hpp"
 
 namespace deltaarray {
 
-/// Proportional position feedback: V = K (goal - p), its magnitude capped at maxSpeed.
+/// Proportional position feedback as a VelocityField: every delta is asked for the same
+/// velocity V = K (goal - p) for the last measured object centre p, its magnitude capped at
+/// maxSpeed. A closed-loop controller is an ordinary
+/// `ArrayController<Grid, Partition, Trajectory, PositionFeedback>` whose field measure()s the
+/// object once per tick:
+/// @code
+/// ArrayController controller(grid, TwoPhase{}, Ellipse{}, PositionFeedback(goal, 3.0, 0.05));
+/// controller.field().measure(start);
+/// request.onTick = [&](int, const ObjectSample& s) {
+///   controller.field().measure(s.position.head<2>());
+/// };
+/// @endcode
+/// Before the first measurement the command is zero (the fingertips lift in place).
 class PositionFeedback {
  public:
   /// @param goal where the object's centre should go (world x, y, m; finite).
@@ -39,17 +52,26 @@ class PositionFeedback {
     maxSpeed_ = maxSpeed;
   }
 
-  /// The commanded object velocity for a measured centre @p p, m/s.
+  /// VelocityField: the current command, the same at every delta, m/s.
+  Vec2 velocity(int /*index*/, const Vec2& /*world_p*/) const { return command_; }
+
+  /// Closes the loop: the command becomes commandFor(@p p) for a measured centre @p p.
+  /// @throws invalid_argument for a non-finite measurement (the command is kept).
+  void measure(const Vec2& p) { command_ = commandFor(p); }
+
+  /// The command the law gives for a measured centre @p p, m/s (the field is not changed).
   /// @throws invalid_argument for a non-finite measurement (a lost track must not become a
   ///   NaN velocity on the hardware).
-  Vec2 velocity(const Vec2& p) const {
-    checkAllFinite(p, "PositionFeedback::velocity", "measured position (m)");
+  Vec2 commandFor(const Vec2& p) const {
+    checkAllFinite(p, "PositionFeedback::commandFor", "measured position (m)");
     Vec2 v = gain_ * (goal_ - p);
     const double speed = v.norm();
     if (speed > maxSpeed_) v *= maxSpeed_ / speed;
     return v;
   }
 
+  /// The current command, m/s.
+  const Vec2& command() const { return command_; }
   const Vec2& goal() const { return goal_; }
   double gain() const { return gain_; }
   double maxSpeed() const { return maxSpeed_; }
@@ -58,6 +80,10 @@ class PositionFeedback {
   Vec2 goal_ = Vec2::Zero();
   double gain_ = 1.0;
   double maxSpeed_ = 1.0;
+  Vec2 command_ = Vec2::Zero();
 };
+
+static_assert(is_velocity_field_v<PositionFeedback>,
+              "deltaarray: PositionFeedback must be a VelocityField");
 
 }  // namespace deltaarray

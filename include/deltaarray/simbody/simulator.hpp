@@ -48,57 +48,17 @@ struct HasPeriod<C, std::void_t<decltype(double(std::declval<const C&>().period(
     : std::true_type {};
 }  // namespace detail
 
-/// The array with one object in Simbody; an ArrayEngine.
-///
-/// @tparam Controller provides `grid()` (a GridTopology with kSize, bounds(),
-///   cellContaining(), spacing()) and `setpoints(t, P, V)` filling kSize x 3 world
-///   fingertip-centre positions (m) and velocities (m/s) — deltaarray::ArrayController does.
-///   The controller must outlive the simulator; changes to it (its field, base offsets)
-///   apply to the next force evaluation.
-///
-/// Not thread safe: use one simulator (and controller) per thread.
-template <typename Controller>
-class ArraySimulator final : public ArrayEngine, private FingertipSource {
+namespace detail {
+
+/// Everything of ArraySimulator that does not depend on the controller's type: the Simbody
+/// system, the contact force, the stepping loop and its statuses. Compiled once per
+/// translation unit however many controller types a program simulates; ArraySimulator adds
+/// the controller through the four hooks below.
+class ArrayScene : private FingertipSource {
  public:
-  /// The controller's grid type.
-  using Grid = std::decay_t<decltype(std::declval<const Controller&>().grid())>;
-  /// Number of deltas.
-  static constexpr int kSize = Grid::kSize;
-
-  /// Builds the scene.
-  /// @param controller fingertip setpoints; must outlive the simulator.
-  /// @param object the carried object (validated).
-  /// @param options fingertips, contact model, integrator, defects (validated).
-  /// @throws invalid_argument for invalid object or options.
-  ArraySimulator(Controller& controller, const ObjectSpec& object, SceneOptions options = {})
-      : controller_(&controller),
-        spec_(object),
-        options_(std::move(options)),
-        matter_(system_),
-        forces_(system_) {
-    spec_.validate();
-    options_.validate(kSize);
-    P_.resize(kSize, 3);
-    V_.resize(kSize, 3);
-    yieldOffsets_.setZero(kSize, 3);
-    yieldDepth_ = std::pow(options_.yield.maxForce / options_.contact.stiffness, 2.0 / 3.0);
-    cacheP_.resize(kSize, 3);
-    cacheV_.resize(kSize, 3);
-    SimTK::Force::UniformGravity(forces_, matter_, SimTK::Vec3(0, 0, -options_.gravity));
-    const Vec3 I = spec_.principalInertia();
-    const SimTK::Body::Rigid body(SimTK::MassProperties(
-        spec_.mass, SimTK::Vec3(0), SimTK::Inertia(SimTK::Vec3(I.x(), I.y(), I.z()))));
-    object_ =
-        SimTK::MobilizedBody::Free(matter_.Ground(), SimTK::Transform(), body, SimTK::Transform());
-    contact_ = new FingertipContactForce(object_, spec_, options_.fingertipRadius, options_.contact,
-                                         *this);
-    SimTK::Force::Custom(forces_, contact_);  // the force subsystem owns contact_
-    defaultState_ = system_.realizeTopology();
-    boundRadius_ = std::hypot(0.5 * spec_.sizeX, 0.5 * spec_.sizeY, 0.5 * spec_.thickness);
-  }
-
-  ArraySimulator(const ArraySimulator&) = delete;
-  ArraySimulator& operator=(const ArraySimulator&) = delete;
+  ArrayScene(const ArrayScene&) = delete;
+  ArrayScene& operator=(const ArrayScene&) = delete;
+  virtual ~ArrayScene() = default;
 
   /// Runs one rollout (see ArrayEngine::rollout()).
   /// @throws invalid_argument for a bad request, an object whose centre is off the array,
@@ -106,7 +66,7 @@ class ArraySimulator final : public ArrayEngine, private FingertipSource {
   ///   motion the integrator cannot resolve (its peak speed and period, sampled over one
   ///   cycle at the start, need steps below tick / SceneOptions::kMaxStepsPerTick, or below
   ///   an explicit SceneOptions::maxStepSize; see there).
-  RolloutResult rollout(const RolloutRequest& request) override;
+  RolloutResult runRollout(const RolloutRequest& request);
 
   /// The initial state of a rollout from @p start (validated as in rollout()).
   SimTK::State initialState(const ObjectStart& start) const;
@@ -126,24 +86,31 @@ class ArraySimulator final : public ArrayEngine, private FingertipSource {
     return contact_->summarize(state);
   }
 
-  /// Length of one control tick, s.
-  double tickLength() const override { return options_.tickLength; }
-  /// "simbody".
-  std::string name() const override { return "simbody"; }
-
   /// The scene's options (validated).
   const SceneOptions& options() const { return options_; }
   /// The carried object.
   const ObjectSpec& object() const { return spec_; }
-  /// The controller driving the fingertips.
-  const Controller& controller() const { return *controller_; }
   /// The Simbody system (for driving it yourself, e.g. with your own integrator).
   const SimTK::MultibodySystem& system() const { return system_; }
   /// The object's free mobilized body.
   const SimTK::MobilizedBody::Free& objectBody() const { return object_; }
 
+ protected:
+  /// Builds the scene for @p deltas fingertips.
+  /// @throws invalid_argument for invalid object or options.
+  ArrayScene(int deltas, const ObjectSpec& object, SceneOptions options);
+
+  /// The controller's setpoints at @p t (deltas x 3, world frame, m and m/s).
+  virtual void setpointsAt(double t, PointMatrix& P, PointMatrix& V) const = 0;
+  /// The array's bounds (world x, y).
+  virtual Box2 arrayBounds() const = 0;
+  /// Whether @p p lies over a cell of the array.
+  virtual bool onArray(const Vec2& p) const = 0;
+  /// The fingertip trajectory's cycle, s; empty when the controller has none.
+  virtual std::optional<double> cyclePeriod() const = 0;
+
  private:
-  int fingertipCount() const override { return kSize; }
+  int fingertipCount() const override { return deltas_; }
   void fingertips(double t, PointMatrix& P, PointMatrix& V) const override {
     // Runge-Kutta stages and the per-tick bookkeeping ask for the same time repeatedly.
     if (cacheValid_ && t == cacheTime_) {
@@ -151,7 +118,7 @@ class ArraySimulator final : public ArrayEngine, private FingertipSource {
       V = cacheV_;
       return;
     }
-    controller_->setpoints(t, P, V);
+    setpointsAt(t, P, V);
     if (options_.baseZOffsets.size() > 0) P.col(2) += options_.baseZOffsets;
     if (yielded_) P += yieldOffsets_;
     cacheP_ = P;
@@ -166,7 +133,7 @@ class ArraySimulator final : public ArrayEngine, private FingertipSource {
   ObjectSample sample(const SimTK::State& state, ContactSummary* summary = nullptr) const;
   bool yieldStep(const SimTK::State& state, double step);
 
-  Controller* controller_;
+  int deltas_;
   ObjectSpec spec_;
   SceneOptions options_;
   SimTK::MultibodySystem system_;
@@ -194,16 +161,99 @@ class ArraySimulator final : public ArrayEngine, private FingertipSource {
   mutable PointMatrix prevLocal_;
 };
 
+}  // namespace detail
+
+/// The array with one object in Simbody; an ArrayEngine.
+///
+/// @tparam Controller provides `grid()` (a GridTopology with kSize, bounds(),
+///   cellContaining(), spacing()) and `setpoints(t, P, V)` filling kSize x 3 world
+///   fingertip-centre positions (m) and velocities (m/s) — deltaarray::ArrayController does.
+///   The controller must outlive the simulator; changes to it (its field, base offsets)
+///   apply to the next force evaluation.
+///
+/// All the work is done by detail::ArrayScene, which is not a template: a program that
+/// simulates several controller types compiles the scene once.
+///
+/// Not thread safe: use one simulator (and controller) per thread.
+template <typename Controller>
+class ArraySimulator final : public ArrayEngine, public detail::ArrayScene {
+ public:
+  /// The controller's grid type.
+  using Grid = std::decay_t<decltype(std::declval<const Controller&>().grid())>;
+  /// Number of deltas.
+  static constexpr int kSize = Grid::kSize;
+
+  /// Builds the scene.
+  /// @param controller fingertip setpoints; must outlive the simulator.
+  /// @param object the carried object (validated).
+  /// @param options fingertips, contact model, integrator, defects (validated).
+  /// @throws invalid_argument for invalid object or options.
+  ArraySimulator(Controller& controller, const ObjectSpec& object, SceneOptions options = {})
+      : detail::ArrayScene(kSize, object, std::move(options)), controller_(&controller) {}
+
+  /// Runs one rollout (see ArrayEngine::rollout() and detail::ArrayScene::runRollout()).
+  RolloutResult rollout(const RolloutRequest& request) override { return runRollout(request); }
+  /// Length of one control tick, s.
+  double tickLength() const override { return options().tickLength; }
+  /// "simbody".
+  std::string name() const override { return "simbody"; }
+  /// The controller driving the fingertips.
+  const Controller& controller() const { return *controller_; }
+
+ private:
+  void setpointsAt(double t, PointMatrix& P, PointMatrix& V) const override {
+    controller_->setpoints(t, P, V);
+  }
+  Box2 arrayBounds() const override { return controller_->grid().bounds(); }
+  bool onArray(const Vec2& p) const override {
+    return controller_->grid().cellContaining(p).has_value();
+  }
+  std::optional<double> cyclePeriod() const override {
+    if constexpr (detail::HasPeriod<Controller>::value) return controller_->period();
+    return std::nullopt;
+  }
+
+  Controller* controller_;
+};
+
 // ---- definitions ------------------------------------------------------------------------
 
-template <typename Controller>
-double ArraySimulator<Controller>::restingBottomZ(const Vec2& xy, double yaw, double t) const {
+namespace detail {
+
+inline ArrayScene::ArrayScene(int deltas, const ObjectSpec& object, SceneOptions options)
+    : deltas_(deltas),
+      spec_(object),
+      options_(std::move(options)),
+      matter_(system_),
+      forces_(system_) {
+  spec_.validate();
+  options_.validate(deltas_);
+  P_.resize(deltas_, 3);
+  V_.resize(deltas_, 3);
+  yieldOffsets_.setZero(deltas_, 3);
+  yieldDepth_ = std::pow(options_.yield.maxForce / options_.contact.stiffness, 2.0 / 3.0);
+  cacheP_.resize(deltas_, 3);
+  cacheV_.resize(deltas_, 3);
+  SimTK::Force::UniformGravity(forces_, matter_, SimTK::Vec3(0, 0, -options_.gravity));
+  const Vec3 I = spec_.principalInertia();
+  const SimTK::Body::Rigid body(SimTK::MassProperties(
+      spec_.mass, SimTK::Vec3(0), SimTK::Inertia(SimTK::Vec3(I.x(), I.y(), I.z()))));
+  object_ =
+      SimTK::MobilizedBody::Free(matter_.Ground(), SimTK::Transform(), body, SimTK::Transform());
+  contact_ =
+      new FingertipContactForce(object_, spec_, options_.fingertipRadius, options_.contact, *this);
+  SimTK::Force::Custom(forces_, contact_);  // the force subsystem owns contact_
+  defaultState_ = system_.realizeTopology();
+  boundRadius_ = std::hypot(0.5 * spec_.sizeX, 0.5 * spec_.sizeY, 0.5 * spec_.thickness);
+}
+
+inline double ArrayScene::restingBottomZ(const Vec2& xy, double yaw, double t) const {
   cacheValid_ = false;  // the controller may have changed since the last evaluation
   fingertips(t, P_, V_);
   const double r = options_.fingertipRadius;
   const double c = std::cos(yaw), s = std::sin(yaw);
   double top = -std::numeric_limits<double>::infinity();
-  for (int i = 0; i < kSize; ++i) {
+  for (int i = 0; i < deltas_; ++i) {
     const Vec2 d = P_.row(i).head<2>().transpose() - xy;
     const Vec2 local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
     double horiz = 0.0;  // horizontal distance from the sphere centre to the footprint
@@ -220,17 +270,16 @@ double ArraySimulator<Controller>::restingBottomZ(const Vec2& xy, double yaw, do
   return top;
 }
 
-template <typename Controller>
-SimTK::State ArraySimulator<Controller>::initialState(const ObjectStart& start) const {
+inline SimTK::State ArrayScene::initialState(const ObjectStart& start) const {
   constexpr const char* kWhere = "ArraySimulator::rollout";
   checkAllFinite(start.position, kWhere, "start.position (m)");
   checkFinite(start.yaw, kWhere, "start.yaw (rad)");
-  const Grid& grid = controller_->grid();
-  DELTAARRAY_CHECK(grid.cellContaining(start.position).has_value(),
+  const Box2 bounds = arrayBounds();
+  DELTAARRAY_CHECK(onArray(start.position),
                    kWhere << ": the object's centre (" << start.position.x() << ", "
                           << start.position.y() << ") m is off the array (hint: the array "
-                          << "spans " << grid.bounds().min().transpose() << " to "
-                          << grid.bounds().max().transpose() << " m)");
+                          << "spans " << bounds.min().transpose() << " to "
+                          << bounds.max().transpose() << " m)");
   const double rest = restingBottomZ(start.position, start.yaw, 0.0);
   DELTAARRAY_CHECK(std::isfinite(rest), kWhere << ": no fingertip lies under the object at ("
                                                << start.position.x() << ", " << start.position.y()
@@ -262,19 +311,16 @@ SimTK::State ArraySimulator<Controller>::initialState(const ObjectStart& start) 
   return state;
 }
 
-template <typename Controller>
-double ArraySimulator<Controller>::resolveStepCap() const {
+inline double ArrayScene::resolveStepCap() const {
   constexpr const char* kWhere = "ArraySimulator::rollout";
   // Peak fingertip speed over one cycle (or one tick when the controller has no period).
-  const double span = [&] {
-    if constexpr (detail::HasPeriod<Controller>::value) return controller_->period();
-    return options_.tickLength;
-  }();
+  const std::optional<double> period = cyclePeriod();
+  const double span = period ? *period : options_.tickLength;
   constexpr int kSamples = 64;
   double peak = 0.0;
   for (int k = 0; k < kSamples; ++k) {
-    controller_->setpoints(span * k / kSamples, P_, V_);
-    for (int i = 0; i < kSize; ++i)
+    setpointsAt(span * k / kSamples, P_, V_);
+    for (int i = 0; i < deltas_; ++i)
       if (V_.row(i).allFinite()) peak = std::max(peak, V_.row(i).norm());  // NaN: see summarize()
   }
   invalidateFingertipCache();
@@ -282,8 +328,7 @@ double ArraySimulator<Controller>::resolveStepCap() const {
   double need = std::numeric_limits<double>::infinity();
   if (peak > 0.0) {
     need = SceneOptions::kStepTravel * options_.fingertipRadius / peak;
-    if constexpr (detail::HasPeriod<Controller>::value)
-      need = std::min(need, controller_->period() / SceneOptions::kStepsPerPeriod);
+    if (period) need = std::min(need, *period / SceneOptions::kStepsPerPeriod);
   }
   const double floor = options_.tickLength / SceneOptions::kMaxStepsPerTick;
   DELTAARRAY_CHECK(need >= floor, kWhere
@@ -305,8 +350,7 @@ double ArraySimulator<Controller>::resolveStepCap() const {
   return std::min(options_.tickLength, need);
 }
 
-template <typename Controller>
-double ArraySimulator<Controller>::stepCapAt(const SimTK::State& state) const {
+inline double ArrayScene::stepCapAt(const SimTK::State& state) const {
   if (options_.maxStepSize > 0.0) return stepCap_;
   system_.realize(state, SimTK::Stage::Velocity);
   const double speed = peakTipSpeed_ + object_.getBodyOriginVelocity(state).norm() +
@@ -315,8 +359,7 @@ double ArraySimulator<Controller>::stepCapAt(const SimTK::State& state) const {
   return speed * stepCap_ > travel ? travel / speed : stepCap_;
 }
 
-template <typename Controller>
-int ArraySimulator<Controller>::tunnellingFingertip(const SimTK::State& state) const {
+inline int ArrayScene::tunnellingFingertip(const SimTK::State& state) const {
   system_.realize(state, SimTK::Stage::Position);
   fingertips(state.getTime(), P_, V_);
   Mat3 R;
@@ -326,7 +369,7 @@ int ArraySimulator<Controller>::tunnellingFingertip(const SimTK::State& state) c
   // Depth > maxPen means the centre is within r - maxPen of the solid (or inside it).
   const double core = r - options_.termination.maxPenetrationFraction * r;
   int found = -1;
-  for (int i = 0; i < kSize; ++i) {
+  for (int i = 0; i < deltas_; ++i) {
     const Vec3 now = R.transpose() * (P_.row(i).transpose() - p);
     const Vec3 before = prevLocal_.row(i).transpose();
     // Tunnelling: clear of the object (no contact) before the step, and the centre's path
@@ -340,8 +383,7 @@ int ArraySimulator<Controller>::tunnellingFingertip(const SimTK::State& state) c
   return found;
 }
 
-template <typename Controller>
-std::unique_ptr<SimTK::Integrator> ArraySimulator<Controller>::makeIntegrator() const {
+inline std::unique_ptr<SimTK::Integrator> ArrayScene::makeIntegrator() const {
   std::unique_ptr<SimTK::Integrator> integ;
   switch (options_.integrator) {
     case IntegratorKind::kRungeKuttaMerson:
@@ -369,9 +411,7 @@ std::unique_ptr<SimTK::Integrator> ArraySimulator<Controller>::makeIntegrator() 
   return integ;
 }
 
-template <typename Controller>
-ObjectSample ArraySimulator<Controller>::sample(const SimTK::State& state,
-                                                ContactSummary* summary) const {
+inline ObjectSample ArrayScene::sample(const SimTK::State& state, ContactSummary* summary) const {
   system_.realize(state, SimTK::Stage::Acceleration);
   ObjectSample s;
   s.t = state.getTime();
@@ -392,10 +432,9 @@ ObjectSample ArraySimulator<Controller>::sample(const SimTK::State& state,
   return s;
 }
 
-template <typename Controller>
-bool ArraySimulator<Controller>::yieldStep(const SimTK::State& state, double step) {
+inline bool ArrayScene::yieldStep(const SimTK::State& state, double step) {
   system_.realize(state, SimTK::Stage::Position);
-  controller_->setpoints(state.getTime(), P_, V_);
+  setpointsAt(state.getTime(), P_, V_);
   if (options_.baseZOffsets.size() > 0) P_.col(2) += options_.baseZOffsets;
   Mat3 R;
   Vec3 p;
@@ -407,8 +446,7 @@ bool ArraySimulator<Controller>::yieldStep(const SimTK::State& state, double ste
   return changed;
 }
 
-template <typename Controller>
-RolloutResult ArraySimulator<Controller>::rollout(const RolloutRequest& request) {
+inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
   request.validate();
   checkPositive(request.metrics.spacing, "ArraySimulator::rollout", "metrics.spacing (m)");
   checkNonNegative(request.metrics.skipTime, "ArraySimulator::rollout", "metrics.skipTime (s)");
@@ -424,8 +462,7 @@ RolloutResult ArraySimulator<Controller>::rollout(const RolloutRequest& request)
   result.trajectory.reserve(static_cast<std::size_t>(request.ticks) + 1);
   result.trajectory.push_back(sample(integ->getState()));
 
-  const Grid& grid = controller_->grid();
-  const Box2 bounds = grid.bounds();
+  const Box2 bounds = arrayBounds();
   auto stop = [&](RolloutStatus status, int tick, std::string why) {
     result.status = status;
     result.failedTick = tick;
@@ -435,7 +472,7 @@ RolloutResult ArraySimulator<Controller>::rollout(const RolloutRequest& request)
   integ->setReturnEveryInternalStep(true);
   stepper.setReportAllSignificantStates(true);
   bool airborne = contactSummary(integ->getState()).contacts == 0;
-  prevLocal_.setConstant(kSize, 3, std::numeric_limits<double>::quiet_NaN());
+  prevLocal_.setConstant(deltas_, 3, std::numeric_limits<double>::quiet_NaN());
   tunnellingFingertip(integ->getState());
   int tunnel = -1;
   double yieldTime = 0.0;  // when the yield offsets were last updated, s
@@ -512,5 +549,7 @@ RolloutResult ArraySimulator<Controller>::rollout(const RolloutRequest& request)
   if (result.ok()) result.metrics = computeMetrics(result.trajectory, request.metrics);
   return result;
 }
+
+}  // namespace detail
 
 }  // namespace deltaarray::simbody
