@@ -233,26 +233,20 @@ int translate(int argc, char** argv) {
   std::printf("final position (%.4f, %.4f) m\n", last.position.x(), last.position.y());
   std::printf("final error %.4f m = %.3f delta spacings%s\n", err, err / grid.spacing(),
               r.ok() ? "" : " (rollout did not finish: not a valid result)");
-  {
-    std::ofstream js(args.out + "/summary.json");
-    js.precision(10);
-    js << "{\n  \"policy\": \"" << (args.feedback ? "position_feedback" : "radial_attractor")
-       << "\",\n  \"gain_per_s\": " << gain << ",\n  \"status\": \"" << toString(r.status)
-       << "\",\n  \"ticks\": " << r.ticksCompleted << ",\n  \"tick_length_s\": " << scene.tickLength
-       << ",\n  \"seed\": " << args.seed << ",\n  \"start\": [" << start.x() << ", " << start.y()
-       << "],\n  \"goal\": [" << goal.x() << ", " << goal.y() << "],\n  \"final\": ["
-       << last.position.x() << ", " << last.position.y() << "],\n  \"final_error_m\": ";
-    if (r.ok())
-      js << err;
-    else
-      js << "null";
-    js << ",\n  \"final_error_spacings\": ";
-    if (r.ok())
-      js << err / grid.spacing();
-    else
-      js << "null";
-    js << ",\n  \"wall_s\": " << wall << "\n}\n";
-  }
+  io::Json summary;
+  summary["policy"] = args.feedback ? "position_feedback" : "radial_attractor";
+  summary["gain_per_s"] = gain;
+  summary["status"] = toString(r.status);
+  summary["ticks"] = r.ticksCompleted;
+  summary["tick_length_s"] = scene.tickLength;
+  summary["seed"] = static_cast<double>(args.seed);
+  summary["start"] = std::vector<double>{start.x(), start.y()};
+  summary["goal"] = std::vector<double>{goal.x(), goal.y()};
+  summary["final"] = std::vector<double>{last.position.x(), last.position.y()};
+  summary["final_error_m"] = r.ok() ? io::Json(err) : io::Json(nullptr);
+  summary["final_error_spacings"] = r.ok() ? io::Json(err / grid.spacing()) : io::Json(nullptr);
+  summary["wall_s"] = wall;
+  summary.save(args.out + "/summary.json");
   std::printf("wrote %s/trajectory.csv, %s/path.svg, %s/summary.json\n", args.out.c_str(),
               args.out.c_str(), args.out.c_str());
   return r.ok() ? 0 : 1;

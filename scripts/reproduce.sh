@@ -2,7 +2,8 @@
 # The paper's experiments at full size, one after another, each timed: the gait study
 # (Sec. IV), the learned gait (Sec. V), attractor accuracy with the learned inverse models
 # (Sec. VI) and hybrid walls (Sec. VI-B). Results go to out/<example>/, the wall time of each
-# to out/reproduce-times.txt. Extra arguments go to every program (e.g. --seed 2).
+# to out/reproduce-times.txt. Extra arguments (e.g. --seed 2) go to the three seeded
+# experiments; gait_comparison draws nothing at random and takes no --seed.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${DELTAARRAY_BUILD_DIR:-$root/build}/release"
@@ -18,7 +19,11 @@ echo "# wall seconds per experiment, $(nproc) cores, $(date -u +%Y-%m-%dT%H:%MZ)
 total=0
 for p in "${programs[@]}"; do
   start=$(date +%s)
-  "$build/examples/$p" --out "$root/out/$p" "$@"
+  if [ "$p" = gait_comparison ]; then
+    "$build/examples/$p" --out "$root/out/$p"
+  else
+    "$build/examples/$p" --out "$root/out/$p" "$@"
+  fi
   seconds=$(( $(date +%s) - start ))
   total=$(( total + seconds ))
   echo "$p $seconds" | tee -a "$times"

@@ -2,6 +2,8 @@
 # The test command: installs what is missing, then configures, builds and runs every test in
 # three builds: Release (all tests, benchmark smoke runs, examples, packaging), AddressSanitizer
 # + UndefinedBehaviorSanitizer (the test suite, assertions on), and the core tests as C++20.
+# A build's tests run while the next build compiles; a failure is reported (and the script
+# stops) once that build is done.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${DELTAARRAY_BUILD_DIR:-$root/build}"
@@ -11,22 +13,46 @@ jobs="${JOBS:-$(nproc)}"
 
 step() { printf '\n==== %s ====\n' "$*"; }
 
-step "Release: all tests, benchmark smoke runs, examples, packaging"
+# A build's tests run in the background while the next build compiles (the test runs leave a
+# core idle for long stretches: single long cases, linking); their output is printed, and
+# their result checked, before the script goes on.
+tests_in_background() {  # <build dir> [ctest args...]
+  local dir="$1"
+  shift
+  (
+    set +e
+    ctest --test-dir "$dir" -j "$jobs" --output-on-failure "$@" > "$dir/ctest.log" 2>&1
+    echo $? > "$dir/ctest.rc"
+  ) &
+  background_tests=$!
+}
+finish_tests() {  # <build dir> <title>
+  wait "$background_tests" || true
+  step "$2"
+  cat "$1/ctest.log"
+  [ "$(cat "$1/ctest.rc")" = 0 ]
+}
+
+step "Release: build (tests, benchmarks, examples)"
 cmake -S "$root" -B "$build/release" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build/release" -j "$jobs"
-ctest --test-dir "$build/release" -j "$jobs" --output-on-failure
+tests_in_background "$build/release"
 
-step "ASan + UBSan: the test suite with assertions enabled"
+step "ASan + UBSan: build (the test suite with assertions enabled)"
 cmake -S "$root" -B "$build/asan" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g0" \
   -DDELTAARRAY_SANITIZE=ON -DDELTAARRAY_BUILD_BENCHMARKS=OFF -DDELTAARRAY_BUILD_EXAMPLES=OFF
 cmake --build "$build/asan" -j "$jobs"
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir "$build/asan" -j "$jobs" --output-on-failure -LE compile_fail
+finish_tests "$build/release" "Release: all tests, benchmark smoke runs, examples, packaging"
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1
+tests_in_background "$build/asan" -LE compile_fail
 
-step "C++20: the core tests (Eigen only)"
+step "C++20: build (the core tests, Eigen only)"
 cmake -S "$root" -B "$build/cxx20" -DCMAKE_BUILD_TYPE=Release -DDELTAARRAY_CXX_STANDARD=20 \
   -DDELTAARRAY_CORE_ONLY=ON -DDELTAARRAY_BUILD_BENCHMARKS=OFF -DDELTAARRAY_BUILD_EXAMPLES=OFF
 cmake --build "$build/cxx20" -j "$jobs"
+finish_tests "$build/asan" "ASan + UBSan: the test suite"
+unset ASAN_OPTIONS UBSAN_OPTIONS
+step "C++20: the core tests"
 ctest --test-dir "$build/cxx20" -j "$jobs" --output-on-failure -LE compile_fail
 
 step "all test builds passed"

@@ -73,5 +73,7 @@ TEST(GaitSpeedBounds, ScalesWithStrokeAndPeriod) {
 TEST(GaitSpeedBounds, RejectsBadInput) {
   EXPECT_THROW(da::gaitSpeedBounds(kEllipse, da::TwoPhase{}, -0.001), da::invalid_argument);
   EXPECT_THROW(da::gaitSpeedBounds(kEllipse, da::TwoPhase{}, INFINITY), da::invalid_argument);
+  // NaN is bad input, not "the trajectory's stroke" (it once was the default's sentinel).
+  EXPECT_THROW(da::gaitSpeedBounds(kEllipse, da::TwoPhase{}, NAN), da::invalid_argument);
   EXPECT_THROW(da::gaitSpeedBounds(kEllipse, da::TwoPhase{}, 0.008, 8), da::invalid_argument);
 }

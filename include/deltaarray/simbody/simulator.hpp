@@ -127,7 +127,7 @@ class ArrayScene : private FingertipSource {
     cacheValid_ = true;
   }
   std::unique_ptr<SimTK::Integrator> makeIntegrator() const;
-  double resolveStepCap() const;
+  double resolveStepCap();
   double stepCapAt(const SimTK::State& state) const;
   int tunnellingFingertip(const SimTK::State& state) const;
   ObjectSample sample(const SimTK::State& state, ContactSummary* summary = nullptr) const;
@@ -148,9 +148,9 @@ class ArrayScene : private FingertipSource {
   mutable PointMatrix cacheP_, cacheV_;
   mutable double cacheTime_ = 0.0;
   mutable bool cacheValid_ = false;
-  double stepCap_ = 0.0;  // the rollout's largest integrator step, s (resolveStepCap())
-  mutable double peakTipSpeed_ = 0.0;  // over one cycle, m/s (resolveStepCap())
-  double boundRadius_ = 0.0;           // the object's bounding-sphere radius, m
+  double stepCap_ = 0.0;       // the rollout's largest integrator step, s (resolveStepCap())
+  double peakTipSpeed_ = 0.0;  // over one cycle, m/s (resolveStepCap())
+  double boundRadius_ = 0.0;   // the object's bounding-sphere radius, m
   // Yield offsets of force-limited fingertips (world frame, m; SceneOptions::yield), added to
   // the setpoints while yielded_; zero outside rollout().
   PointMatrix yieldOffsets_;
@@ -311,7 +311,7 @@ inline SimTK::State ArrayScene::initialState(const ObjectStart& start) const {
   return state;
 }
 
-inline double ArrayScene::resolveStepCap() const {
+inline double ArrayScene::resolveStepCap() {
   constexpr const char* kWhere = "ArraySimulator::rollout";
   // Peak fingertip speed over one cycle (or one tick when the controller has no period).
   const std::optional<double> period = cyclePeriod();

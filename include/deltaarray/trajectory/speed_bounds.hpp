@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
@@ -42,21 +43,20 @@ struct GaitSpeedBounds {
 /// @param trajectory a CyclicTrajectory (its period sets omega = 2 pi / period).
 /// @param partition a PhasePartition (kPhases groups, phaseOffset(g) in rad).
 /// @param stroke horizontal half-amplitude used by the controller, m (>= 0; the controller
-///   caps it at trajectory.stroke(), which is the default).
+///   caps it at trajectory.stroke(), which is used when it is empty).
 /// @param samples number of phase samples over one cycle (>= 16).
 /// @throws invalid_argument for a negative or non-finite stroke, or samples < 16.
 template <typename Trajectory, typename Partition>
 GaitSpeedBounds gaitSpeedBounds(const Trajectory& trajectory, const Partition& partition,
-                                double stroke = std::numeric_limits<double>::quiet_NaN(),
-                                int samples = 4096) {
+                                std::optional<double> stroke = std::nullopt, int samples = 4096) {
   static_assert(is_cyclic_trajectory_v<Trajectory>,
                 "deltaarray: gaitSpeedBounds needs a CyclicTrajectory: sample(psi), period(), "
                 "stroke() (see deltaarray/trajectory/cycle_sample.hpp)");
   static_assert(is_phase_partition_v<Partition>,
                 "deltaarray: gaitSpeedBounds needs a PhasePartition: kPhases and "
                 "phaseOffset(g) (see deltaarray/gait/phase_partition.hpp)");
-  if (std::isnan(stroke)) stroke = trajectory.stroke();
-  checkNonNegative(stroke, "gaitSpeedBounds", "stroke (m)");
+  const double h = stroke.value_or(trajectory.stroke());
+  checkNonNegative(h, "gaitSpeedBounds", "stroke (m)");
   DELTAARRAY_CHECK(samples >= 16, "gaitSpeedBounds: samples must be >= 16, got " << samples);
   const double omega = kTwoPi / trajectory.period();
   constexpr int kGroups = Partition::kPhases;
@@ -68,7 +68,7 @@ GaitSpeedBounds gaitSpeedBounds(const Trajectory& trajectory, const Partition& p
     double highestZ = -std::numeric_limits<double>::infinity(), highestV = 0.0;
     for (int g = 0; g < kGroups; ++g) {
       const CycleSample s = trajectory.sample(psi + partition.phaseOffset(g));
-      const double v = stroke * omega * s.dh;
+      const double v = h * omega * s.dh;
       fastest = std::max(fastest, v);
       if (s.z > highestZ) highestZ = s.z, highestV = v;
     }
