@@ -11,6 +11,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
+#include "deltaarray/core/workspace_traits.hpp"
 #include "deltaarray/grid/grid_traits.hpp"
 
 namespace deltaarray {
@@ -113,19 +114,5 @@ class CellPrismWorkspace {
   double reach_ = 0.0;
   double zMin_, zMax_;
 };
-
-namespace detail {
-template <typename T, typename = void>
-struct is_workspace_impl : std::false_type {};
-template <typename T>
-struct is_workspace_impl<
-    T, std::void_t<decltype(double(std::declval<const T&>().maxStroke(0, Vec2()))),
-                   decltype(bool(std::declval<const T&>().clamp(0, std::declval<Vec3&>())))>>
-    : std::true_type {};
-}  // namespace detail
-
-/// True when @p T provides the Workspace API (see CellPrismWorkspace).
-template <typename T>
-inline constexpr bool is_workspace_v = detail::is_workspace_impl<T>::value;
 
 }  // namespace deltaarray

@@ -8,3 +8,4 @@
 #include "deltaarray/core/random.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/core/version.hpp"
+#include "deltaarray/core/workspace_traits.hpp"

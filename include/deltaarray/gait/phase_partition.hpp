@@ -7,6 +7,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
+#include "deltaarray/gait/phase_partition_traits.hpp"
 #include "deltaarray/grid/grid_traits.hpp"
 
 namespace deltaarray {
@@ -53,23 +54,5 @@ class PhasePartition {
 using TwoPhase = PhasePartition<2>;
 using ThreePhase = PhasePartition<3>;
 using FourPhase = PhasePartition<4>;
-
-namespace detail {
-template <typename T, typename = void>
-struct is_phase_partition_impl : std::false_type {};
-template <typename T>
-struct is_phase_partition_impl<
-    T, std::void_t<decltype(T::kPhases), decltype(std::declval<const T&>().phaseOffset(0))>>
-    : std::true_type {};
-}  // namespace detail
-
-/// True when @p T provides the PhasePartition API.
-template <typename T>
-inline constexpr bool is_phase_partition_v = detail::is_phase_partition_impl<T>::value;
-
-#ifdef __cpp_concepts
-template <typename T>
-concept PhasePartitionType = is_phase_partition_v<T>;
-#endif
 
 }  // namespace deltaarray

@@ -18,6 +18,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
+#include "deltaarray/core/workspace_traits.hpp"
 #include "deltaarray/kinematics/defects.hpp"
 #include "deltaarray/kinematics/delta_robot_traits.hpp"
 #include "deltaarray/kinematics/workspace.hpp"
@@ -68,6 +69,9 @@ class RobotWorkspace {
   ///   (naming the delta).
   RobotWorkspace(const Robot& robot, const PointMatrix& robot_p_rest, Bound bound = Bound{})
       : robot_(robot), rest_(robot_p_rest), bound_(std::move(bound)) {
+    static_assert(is_workspace_v<RobotWorkspace>,
+                  "deltaarray: RobotWorkspace must provide the Workspace API "
+                  "(deltaarray/core/workspace_traits.hpp)");
     DELTAARRAY_CHECK(rest_.rows() >= 1,
                      "RobotWorkspace: expected at least one delta, got " << rest_.rows());
     checkAllFinite(rest_, "RobotWorkspace", "robot_p_rest (m)");
