@@ -43,7 +43,6 @@
 namespace {
 
 using namespace deltaarray;
-using deltaarray::io::SvgWriter;
 using Grid = HexGrid<8, 8>;
 using Table = GridTableField<Grid>;
 using Controller = ArrayController<Grid, TwoPhase, Ellipse, Table>;
@@ -80,72 +79,19 @@ Args parse(int argc, char** argv) {
   return a;
 }
 
-// A point where the object fits over the array: within the box of delta centres shrunk by
-// a margin, over a cell.
-Vec2 samplePoint(const Grid& grid, Rng& rng, double margin) {
-  Box2 centres;
-  for (int i = 0; i < Grid::kSize; ++i)
-    centres.extend(grid.center(i));
-  for (;;) {
-    const Vec2 p(rng.uniform(centres.min().x() + margin, centres.max().x() - margin),
-                 rng.uniform(centres.min().y() + margin, centres.max().y() - margin));
-    if (grid.cellContaining(p)) return p;
-  }
-}
-
-// Footprint corners of the cuboid at (centre, yaw), world frame.
-std::vector<Vec2> footprint(const ObjectSpec& obj, const Vec2& c, double yaw) {
-  const Eigen::Rotation2Dd R(yaw);
-  std::vector<Vec2> out;
-  for (const Vec2& d : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1)})
-    out.push_back(c + R * Vec2(0.5 * obj.sizeX * d.x(), 0.5 * obj.sizeY * d.y()));
-  return out;
-}
-
+// The path over the array: cells by phase group, the final field, start and end footprints,
+// the path (a dot every second) and the goal.
 template <typename Ctrl>
 void writeSvg(const std::string& file, const Ctrl& ctrl, const ObjectSpec& obj,
               const RolloutResult& r, const Vec2& goal) {
-  const Grid& grid = ctrl.grid();
-  const Box2 b = grid.bounds();
-  const double scale = 2000.0, margin = 40.0;  // px per m, px
-  const double W = b.sizes().x() * scale + 2 * margin, H = b.sizes().y() * scale + 2 * margin + 40;
-  auto px = [&](const Vec2& p) {
-    return Vec2(margin + (p.x() - b.min().x()) * scale, margin + (b.max().y() - p.y()) * scale);
-  };
-  SvgWriter svg(W, H);
-  for (int i = 0; i < Grid::kSize; ++i) {
-    const auto poly = grid.cellPolygon(i);
-    std::vector<Vec2> pts;
-    for (int k = 0; k < poly.cols(); ++k)
-      pts.push_back(px(poly.col(k)));
-    svg.path(pts, true, ctrl.group(i) == 0 ? "#eef2f7" : "#e2e8f0", "#b8c2cc", 0.8);
-    // Field arrow: direction of the final field's velocity at this delta, length by speed.
-    const Vec2 c = grid.center(i);
-    const Vec2 v = ctrl.field().velocity(i, c);
-    const double len = std::min(1.0, v.norm() / 0.1) * 0.4 * grid.spacing();
-    const Vec2 tip = v.norm() > 0 ? Vec2(c + v.normalized() * len) : c;
-    svg.arrow(px(c).x(), px(c).y(), px(tip).x(), px(tip).y(), "#9aa5b1", 1.0);
-  }
-  const ObjectSample& s0 = r.trajectory.front();
-  const ObjectSample& s1 = r.trajectory.back();
-  auto yawOf = [](const ObjectSample& s) {
-    return rollPitchYaw(s.orientation.toRotationMatrix()).z();
-  };
-  std::vector<Vec2> start, end, path;
-  for (const Vec2& p : footprint(obj, s0.position.head<2>(), yawOf(s0)))
-    start.push_back(px(p));
-  for (const Vec2& p : footprint(obj, s1.position.head<2>(), yawOf(s1)))
-    end.push_back(px(p));
-  for (const ObjectSample& s : r.trajectory)
-    path.push_back(px(s.position.head<2>()));
-  svg.path(start, true, "none", "#1f77b4", 1.5, "stroke-dasharray=\"6,4\"");
-  svg.path(end, true, "rgba(44,160,44,0.12)", "#2ca02c", 1.5);
-  svg.path(path, false, "none", "#111", 1.6);
-  for (std::size_t k = 0; k < r.trajectory.size(); k += 20)
-    svg.circle(path[k].x(), path[k].y(), 2.2, "#111");
-  const Vec2 g = px(goal);
-  svg.line(g.x() - 7, g.y() - 7, g.x() + 7, g.y() + 7, "#d62728", 2.5);
-  svg.line(g.x() - 7, g.y() + 7, g.x() + 7, g.y() - 7, "#d62728", 2.5);
+  io::SvgCanvas svg = io::arrayCanvas(ctrl.grid(), 700.0, 0.01, 40.0);
+  io::drawCells(svg, ctrl.grid(),
+                [&](int i) { return ctrl.group(i) == 0 ? "#eef2f7" : "#e2e8f0"; });
+  io::drawFieldArrows(svg, ctrl.grid(), ctrl.field());
+  io::drawFootprint(svg, obj, r.trajectory.front(), "none", "#1f77b4", 1.0, "6,4");
+  io::drawFootprint(svg, obj, r.trajectory.back(), "#2ca02c", "#2ca02c", 0.12);
+  io::drawPath(svg, r.trajectory, "#111", 1.6, 20);
+  io::drawCross(svg, goal);
   std::ostringstream caption;
   caption.precision(3);
   caption << "path (dots every 1 s), start (dashed blue), end (green), goal (red x); status "
@@ -153,7 +99,7 @@ void writeSvg(const std::string& file, const Ctrl& ctrl, const ObjectSpec& obj,
   if (r.metrics && r.metrics->finalError)
     caption << ", final error " << *r.metrics->finalError * 1000
             << " mm = " << *r.metrics->finalErrorSpacings << " spacings";
-  svg.text(margin, H - 18, caption.str(), 12);
+  svg.textPx(Vec2(20, svg.height() - 18), caption.str(), 12);
   svg.save(file);
 }
 
@@ -162,14 +108,13 @@ int translate(int argc, char** argv) {
   const Grid grid(Grid::kDefaultSpacing);
   const double side = std::sqrt(9.0 * grid.cellArea());
   const ObjectSpec obj = ObjectSpec::cuboid(side, side, 0.010, 0.10);
-  Rng rng(args.seed);
-  const double margin = 0.5 * side;
   if (args.start) checkOnArray(grid, *args.start, "translate", "--start");
   if (args.goal) checkOnArray(grid, *args.goal, "translate", "--goal");
-  Vec2 start = args.start ? *args.start : samplePoint(grid, rng, margin);
-  Vec2 goal = args.goal ? *args.goal : samplePoint(grid, rng, margin);
-  while (!args.goal && (goal - start).norm() < 2.0 * grid.spacing())
-    goal = samplePoint(grid, rng, margin);
+  // The seed's task, drawn as the experiments draw theirs (start and goal at least two
+  // spacings apart, the object over the array); --start and --goal override it.
+  const TranslationTask task =
+      sampleTasks(TaskRegion(grid, 0.5 * side + 0.005), 1, args.seed, 2.0 * grid.spacing())[0];
+  const Vec2 start = args.start.value_or(task.start), goal = args.goal.value_or(task.goal);
 
   const EllipseParams ellipse{};  // d1 = 10 mm, d2 = 4 mm, period 0.5 s
   const double gain = args.gain.value_or(args.feedback ? 3.0 : 2.0);

@@ -351,16 +351,18 @@ int run(const std::string& program, Body&& body) noexcept {
 /// The common options only, for examples that need no others: --out DIR (default
 /// @p defaultOut; created), --seed, --threads, --quick and --help (prints usage, exits 0).
 /// @param description usage line (a leading "<program>: " is dropped: usage() adds it).
+/// @param which the common options the program takes (CommonOption bits).
 /// @throws UsageError on a bad command line (run() reports it).
 inline Options parseCommon(const std::string& program, int argc, char** argv,
-                           const std::string& defaultOut, const std::string& description) {
+                           const std::string& defaultOut, const std::string& description,
+                           unsigned which = kAllCommon) {
   std::string about = description;
   if (about.compare(0, program.size() + 2, program + ": ") == 0)
     about = about.substr(program.size() + 2);
   Options o;
   o.out = defaultOut;
   Cli cli(program, about);
-  cli.common(o);
+  cli.common(o, which);
   cli.parse(argc, argv);
   return o;
 }

@@ -73,6 +73,22 @@ TEST(SimMetrics, RollPitchYawDeviationsAreSeparatedAndYawUnwraps) {
   EXPECT_NEAR(std::max(m.maxRollDeviation, m.maxPitchDeviation), 0.1, 1e-9);
 }
 
+TEST(SimMetrics, MaxTiltCoversEverySampleAlsoBeforeTheMetricsSpan) {
+  // Tilted 0.3 rad about an axis in the plane early on, then flat: computeMetrics skips the
+  // settling time, maxTiltOf() does not.
+  const auto traj = sampled(101, 0.01, [&](ObjectSample& s) {
+    s.orientation = Eigen::AngleAxisd(s.t < 0.2 ? 0.3 : 0.0, Vec3(1, 1, 0).normalized());
+  });
+  deltaarray::MetricsOptions skip;
+  skip.skipTime = 0.5;
+  EXPECT_NEAR(deltaarray::computeMetrics(traj, skip).maxTilt, 0.0, 1e-12);
+  EXPECT_NEAR(deltaarray::maxTiltOf(traj), 0.3, 1e-12);
+  EXPECT_NEAR(
+      deltaarray::tiltAngle(Eigen::AngleAxisd(deltaarray::kPi, Vec3::UnitX()).toRotationMatrix()),
+      deltaarray::kPi, 1e-12);
+  EXPECT_EQ(deltaarray::maxTiltOf(ObjectTrajectory{}), 0.0);
+}
+
 TEST(SimMetrics, FinalErrorInMetresAndSpacings) {
   const auto traj =
       sampled(11, 0.1, [&](ObjectSample& s) { s.position = Vec3(s.t * 0.1, 0.0, 0.0); });

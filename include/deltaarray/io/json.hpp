@@ -54,6 +54,33 @@ class Json {
     return number_;
   }
 
+  /// The text of a string value. @throws invalid_argument for other types.
+  const std::string& string() const {
+    DELTAARRAY_CHECK(type_ == Type::kString, "Json::string: not a string");
+    return string_;
+  }
+  /// The value of a boolean. @throws invalid_argument for other types.
+  bool boolean() const {
+    DELTAARRAY_CHECK(type_ == Type::kBoolean, "Json::boolean: not a boolean");
+    return bool_;
+  }
+  /// The last element of an array. @throws invalid_argument if this is not a non-empty array.
+  Json& back() {
+    DELTAARRAY_CHECK(type_ == Type::kArray && !items_.empty(), "Json::back: not a non-empty array");
+    return items_.back();
+  }
+  /// The elements of an array. @throws invalid_argument for other types.
+  const std::vector<Json>& items() const {
+    DELTAARRAY_CHECK(type_ == Type::kArray, "Json::items: not an array");
+    return items_;
+  }
+  /// The (key, value) members of an object, in insertion order.
+  /// @throws invalid_argument for other types.
+  const std::vector<std::pair<std::string, Json>>& members() const {
+    DELTAARRAY_CHECK(type_ == Type::kObject, "Json::members: not an object");
+    return members_;
+  }
+
   /// Appends to an array. @throws invalid_argument if this is not an array.
   Json& push(Json v) {
     DELTAARRAY_CHECK(type_ == Type::kArray, "Json::push: not an array");

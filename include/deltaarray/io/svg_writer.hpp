@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// SvgWriter: SVG primitives in pixel coordinates, the one place deltaarray writes SVG markup.
-/// Multi-panel figures use it directly; SvgCanvas and LinePlot (svg.hpp) draw through it.
+/// Multi-panel figures use it directly; SvgCanvas (svg.hpp), LinePlot and BarPlot (plot.hpp)
+/// draw through it.
 ///
 /// Not a plotting library: just enough to draw the paper's kinds of figures from examples
 /// without a dependency. Nothing here is used on a hot path.

@@ -65,6 +65,20 @@ inline Vec3 rollPitchYaw(const Mat3& R) {
   return Vec3(std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0)));
 }
 
+/// Tilt of rotation matrix @p R: the angle between its body z axis and world z, rad in [0, pi].
+inline double tiltAngle(const Mat3& R) {
+  return std::acos(std::clamp(R(2, 2), -1.0, 1.0));
+}
+
+/// The largest tilt over every sample of @p traj (also before a metrics span and in a failed
+/// rollout), rad; 0 for an empty trajectory.
+inline double maxTiltOf(const ObjectTrajectory& traj) {
+  double tilt = 0.0;
+  for (std::size_t i = 0; i < traj.size(); ++i)
+    tilt = std::max(tilt, tiltAngle(traj[i].orientation.toRotationMatrix()));
+  return tilt;
+}
+
 /// Computes the metrics of @p traj.
 /// @param traj at least two finite samples within the measured span.
 /// @param opts direction, goal, spacing and skipped settling time.
@@ -128,7 +142,7 @@ inline ObjectMetrics computeMetrics(const ObjectTrajectory& traj, const MetricsO
     m.maxRollDeviation = std::max(m.maxRollDeviation, std::abs(rpy.x()));
     m.maxPitchDeviation = std::max(m.maxPitchDeviation, std::abs(rpy.y()));
     m.maxYawDeviation = std::max(m.maxYawDeviation, std::abs(yawUnwrapped));
-    m.maxTilt = std::max(m.maxTilt, std::acos(std::clamp(R(2, 2), -1.0, 1.0)));
+    m.maxTilt = std::max(m.maxTilt, tiltAngle(R));
     if (i > first) {
       const ObjectSample& p = traj[i - 1];
       m.pathLength += (s.position - p.position).head<2>().norm();

@@ -3,6 +3,7 @@
 /// The carried object: a flat cuboid or a disk, described independently of any engine.
 
 #include <cmath>
+#include <vector>
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
@@ -88,6 +89,30 @@ struct ObjectSpec {
     if (shape == ObjectShape::kCuboid)
       return std::abs(local.x()) <= 0.5 * sizeX && std::abs(local.y()) <= 0.5 * sizeY;
     return local.norm() <= radius();
+  }
+
+  /// The footprint's outline with centre @p center and heading @p yaw (rad), world frame,
+  /// counter-clockwise: a cuboid's four corners, a disk as a regular @p diskVertices-gon.
+  /// @throws invalid_argument for a non-finite pose or fewer than 3 disk vertices.
+  std::vector<Vec2> footprintOutline(const Vec2& center, double yaw, int diskVertices = 48) const {
+    DELTAARRAY_CHECK(center.allFinite() && std::isfinite(yaw),
+                     "ObjectSpec::footprintOutline: expected a finite pose, got ("
+                         << center.x() << ", " << center.y() << ", " << yaw << ")");
+    DELTAARRAY_CHECK(
+        diskVertices >= 3,
+        "ObjectSpec::footprintOutline: diskVertices must be >= 3, got " << diskVertices);
+    const Eigen::Rotation2Dd R(yaw);
+    std::vector<Vec2> out;
+    if (shape == ObjectShape::kCuboid) {
+      for (const Vec2& d : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1)})
+        out.push_back(center + R * Vec2(0.5 * sizeX * d.x(), 0.5 * sizeY * d.y()));
+      return out;
+    }
+    for (int k = 0; k < diskVertices; ++k) {
+      const double a = kTwoPi * k / diskVertices;
+      out.push_back(center + radius() * Vec2(std::cos(a), std::sin(a)));
+    }
+    return out;
   }
 };
 

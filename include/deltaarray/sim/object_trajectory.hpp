@@ -2,6 +2,7 @@
 /// @file
 /// The recorded motion of the carried object: one sample per control tick.
 
+#include <cmath>
 #include <cstddef>
 #include <ostream>
 #include <vector>
@@ -21,6 +22,13 @@ struct ObjectSample {
   Vec3 linearAcceleration = Vec3::Zero();                           ///< instantaneous, m/s^2
   int contacts = 0;          ///< fingertips touching the object
   double normalForce = 0.0;  ///< sum of the contact normal-force magnitudes, N
+
+  /// The heading: the angle of the body x axis projected on the world x-y plane, rad in
+  /// (-pi, pi] (the yaw of the Z-Y-X angles).
+  double heading() const {
+    const Mat3 R = orientation.toRotationMatrix();
+    return std::atan2(R(1, 0), R(0, 0));
+  }
 
   /// True when every number of the sample is finite.
   bool allFinite() const {

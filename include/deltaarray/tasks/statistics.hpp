@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "deltaarray/core/error.hpp"
+
 namespace deltaarray {
 
 /// Mean, sample standard deviation and range of the finite values; failures counted apart.
@@ -49,6 +51,26 @@ inline ErrorSummary summarize(std::vector<double> values, int failed = 0) {
                          : 0.5 * (values[static_cast<std::size_t>(s.count / 2 - 1)] +
                                   values[static_cast<std::size_t>(s.count / 2)]);
   return s;
+}
+
+/// Where a sequence settles: the first x[k] from which every value up to the last is finite
+/// and within max(@p relTol |v_last|, @p absTol) of the last value; NaN if the last value is
+/// not finite (it never settles). E.g. the object size from which a metric stops changing.
+/// @throws invalid_argument for empty or mismatched inputs, or negative tolerances.
+inline double settlesFrom(const std::vector<double>& x, const std::vector<double>& v, double relTol,
+                          double absTol) {
+  DELTAARRAY_CHECK(!x.empty() && x.size() == v.size(),
+                   "settlesFrom: expected x and v of one non-zero length, got "
+                       << x.size() << " and " << v.size());
+  DELTAARRAY_CHECK(relTol >= 0.0 && absTol >= 0.0,
+                   "settlesFrom: tolerances must be >= 0, got " << relTol << " and " << absTol);
+  const double last = v.back(), tol = std::max(relTol * std::abs(last), absTol);
+  double from = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t k = v.size(); k-- > 0;) {
+    if (!std::isfinite(v[k]) || !(std::abs(v[k] - last) <= tol)) break;
+    from = x[k];
+  }
+  return from;
 }
 
 /// "mean ± std" of @p s scaled by @p scale (e.g. 1 / spacing for delta spacings), with

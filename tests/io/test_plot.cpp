@@ -1,0 +1,125 @@
+// Charts (io/plot.hpp): where things are drawn, failures marked, bad input rejected.
+#include <deltaarray/io/plot.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "test_support.hpp"
+
+namespace da = deltaarray;
+
+namespace plot_test {
+
+/// Every value of attribute @p name in the elements <@p tag ...> of @p svg, in order.
+std::vector<double> attributes(const std::string& svg, const std::string& tag,
+                               const std::string& name) {
+  std::vector<double> out;
+  const std::regex element("<" + tag + "[^>]*>");
+  const std::regex attribute(" " + name + "=\"([-0-9.e]+)\"");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), element);
+       it != std::sregex_iterator(); ++it) {
+    std::smatch m;
+    const std::string e = it->str();
+    if (std::regex_search(e, m, attribute)) out.push_back(std::stod(m[1]));
+  }
+  return out;
+}
+
+std::size_t count(const std::string& s, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1))
+    ++n;
+  return n;
+}
+
+}  // namespace plot_test
+
+TEST(PlotTicks, StepsAreOneTwoOrFiveTimesAPowerOfTenGivingAboutFiveTicks) {
+  EXPECT_DOUBLE_EQ(da::io::detail::niceStep(10.0), 2.0);
+  EXPECT_DOUBLE_EQ(da::io::detail::niceStep(1.0), 0.2);
+  EXPECT_DOUBLE_EQ(da::io::detail::niceStep(7.3), 2.0);
+  EXPECT_DOUBLE_EQ(da::io::detail::niceStep(0.049), 0.01);
+  EXPECT_DOUBLE_EQ(da::io::detail::niceStep(2400.0), 500.0);
+  const std::vector<double> t = da::io::detail::ticks(-0.3, 1.0, 0.2);
+  ASSERT_EQ(t.size(), 7u);  // -0.2 ... 1.0
+  EXPECT_NEAR(t.front(), -0.2, 1e-12);
+  EXPECT_NEAR(t.back(), 1.0, 1e-12);
+}
+
+TEST(LinePlot, DrawsInsideItsBoxOfASharedFigure) {
+  da::io::SvgWriter svg(800, 300);
+  da::io::LinePlot left("left", "x", "y"), right("right", "x", "y");
+  left.add("a", {0, 1, 2}, {0, 1, 4}, true);
+  right.add("b", {0, 1, 2}, {3, 2, 1}, true);
+  left.draw(svg, {0, 0, 400, 300});
+  right.draw(svg, {400, 0, 400, 300});
+  const std::vector<double> cx = plot_test::attributes(svg.str(), "circle", "cx");
+  ASSERT_EQ(cx.size(), 6u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_GT(cx[static_cast<std::size_t>(k)], 0.0);
+    EXPECT_LT(cx[static_cast<std::size_t>(k)], 400.0);
+    EXPECT_GT(cx[static_cast<std::size_t>(k) + 3], 400.0);
+    EXPECT_LT(cx[static_cast<std::size_t>(k) + 3], 800.0);
+  }
+  // Equal x steps are equal pixel steps; y grows upwards.
+  EXPECT_NEAR(cx[1] - cx[0], cx[2] - cx[1], 1e-9);
+  const std::vector<double> cy = plot_test::attributes(svg.str(), "circle", "cy");
+  EXPECT_LT(cy[2], cy[1]);
+  EXPECT_LT(cy[1], cy[0]);
+  // Quadratic data: the pixel rise from x = 1 to 2 is three times the one from 0 to 1.
+  EXPECT_NEAR((cy[1] - cy[2]) / (cy[0] - cy[1]), 3.0, 1e-9);
+}
+
+TEST(LinePlot, MissingValuesAreGapsOrFailureCrosses) {
+  const std::vector<double> x = {1, 2, 3}, y = {1.0, da::test::kNaN, 2.0};
+  da::io::LinePlot gaps("t", "x", "y"), failures("t", "x", "y");
+  gaps.add({"s", x, y, "#123456", true, false});
+  failures.add({"s", x, y, "#123456", true, true});
+  const std::string g = gaps.str(), f = failures.str();
+  EXPECT_EQ(plot_test::count(g, "<circle"), 2u);
+  EXPECT_EQ(plot_test::count(f, "<circle"), 2u);
+  // A cross is two more segments in the series colour than the legend's one.
+  EXPECT_EQ(plot_test::count(g, "<line") + 2, plot_test::count(f, "<line"));
+  EXPECT_EQ(plot_test::count(g, "stroke=\"#123456\"") + 2,
+            plot_test::count(f, "stroke=\"#123456\""));
+}
+
+TEST(LinePlot, ReferenceLineAndZeroBasedAxis) {
+  da::io::LinePlot plot("t", "x", "y");
+  plot.add("s", {2, 4}, {1, 6}).referenceX(8.0, "paper: 8x").yFromZero();
+  const std::string s = plot.str();
+  EXPECT_NE(s.find("stroke-dasharray"), std::string::npos);
+  EXPECT_NE(s.find(">paper: 8x</text>"), std::string::npos);
+  EXPECT_NE(s.find(">0</text>"), std::string::npos);  // y from zero: a 0 tick label
+  da::test::expectInvalid([&] { plot.referenceX(da::test::kNaN, "x"); },
+                          "LinePlot::referenceX: x must be finite");
+  da::io::SvgWriter svg(100, 100);
+  da::test::expectInvalid(
+      [&] {
+        plot.draw(svg, {0, 0, 100, 100});
+      },
+      "LinePlot::draw: the box must be finite and at least 120 x 120 px");
+}
+
+TEST(BarPlot, BarHeightsAreProportionalToTheValues) {
+  da::io::BarPlot bars("speed", "mm/s");
+  bars.add("a", 1.0).add("b", 2.0, "#abcdef").add("none", da::test::kNaN);
+  const std::string s = bars.str();
+  std::vector<double> h;
+  for (const char* colour : {da::io::paletteColor(0), "#abcdef"}) {
+    const std::regex bar("<rect[^>]*height=\"([-0-9.e]+)\" fill=\"" + std::string(colour) + "\"");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(s, m, bar)) << colour;
+    h.push_back(std::stod(m[1]));
+  }
+  EXPECT_NEAR(h[1] / h[0], 2.0, 1e-9);
+  EXPECT_NE(s.find(">n/a</text>"), std::string::npos);  // no result: no bar, a note
+  da::test::expectInvalid([&] { bars.add("c", -1.0); },
+                          "BarPlot::add: bar 'c' must not be negative, got -1");
+  da::test::expectInvalid([] { da::io::BarPlot("empty", "y").str(); },
+                          "BarPlot::draw: 'empty' has no bars");
+}
