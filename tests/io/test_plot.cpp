@@ -1,5 +1,9 @@
 // Charts (io/plot.hpp): where things are drawn, failures marked, bad input rejected.
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/grid/grid.hpp>
+#include <deltaarray/io/array_figure.hpp>
 #include <deltaarray/io/plot.hpp>
+#include <deltaarray/io/rollout_figure.hpp>
 
 #include <gtest/gtest.h>
 
@@ -122,4 +126,31 @@ TEST(BarPlot, BarHeightsAreProportionalToTheValues) {
                           "BarPlot::add: bar 'c' must not be negative, got -1");
   da::test::expectInvalid([] { da::io::BarPlot("empty", "y").str(); },
                           "BarPlot::draw: 'empty' has no bars");
+}
+
+TEST(RolloutFigure, FieldArrowsPathAndFootprintsAreDrawn) {
+  const da::HexGrid<3, 4> grid;
+  da::io::SvgCanvas svg = da::io::arrayCanvas(grid, 300.0);
+  const da::Vec2 goal = grid.center(5);
+  // Zero velocity at the attractor's own centre: every delta but the one at the goal.
+  da::io::drawFieldArrows(svg, grid, da::RadialAttractor(goal, 2.0, 2.0));
+  const std::string arrows = svg.str();
+  EXPECT_EQ(plot_test::count(arrows, "<polygon"), 11u);  // one arrow head per moving delta
+  da::ObjectTrajectory traj;
+  for (int k = 0; k < 5; ++k) {
+    da::ObjectSample s;
+    s.t = k;
+    s.position = da::Vec3(0.01 * k, 0.02, 0.01);
+    traj.push_back(s);
+  }
+  da::io::drawPath(svg, traj, "#111", 1.6, 2);
+  da::io::drawFootprint(svg, da::ObjectSpec::cuboid(0.05, 0.05, 0.01, 0.1), traj.back(), "none",
+                        "#000", 1.0, "6,4");
+  da::io::drawCross(svg, goal);
+  const std::string s = svg.str();
+  EXPECT_EQ(plot_test::count(s, "<polyline"), 1u);
+  EXPECT_EQ(plot_test::count(s, "<circle"), 3u);  // samples 0, 2, 4
+  EXPECT_EQ(plot_test::count(s, "stroke-dasharray=\"6,4\""), 1u);
+  da::test::expectInvalid([&] { da::io::drawPath(svg, traj, "#111", 1.6, -1); },
+                          "drawPath: dotEvery must be >= 0, got -1");
 }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "deltaarray/sim/sim.hpp"
 
@@ -102,3 +103,38 @@ TEST(SimObject, ValidatesAndDescribes) {
 }
 
 }  // namespace
+
+TEST(ObjectFootprint, OutlineEnclosesTheFootprintArea) {
+  using deltaarray::Vec2;
+  const auto area = [](const std::vector<Vec2>& p) {  // shoelace: > 0 counter-clockwise
+    double a = 0.0;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const Vec2& u = p[k];
+      const Vec2& v = p[(k + 1) % p.size()];
+      a += 0.5 * (u.x() * v.y() - v.x() * u.y());
+    }
+    return a;
+  };
+  const ObjectSpec box = ObjectSpec::cuboid(0.10, 0.06, 0.01, 0.1);
+  const Vec2 c(0.2, -0.1);
+  const auto corners = box.footprintOutline(c, 0.7);
+  ASSERT_EQ(corners.size(), 4u);
+  EXPECT_NEAR(area(corners), box.footprintArea(), 1e-15);
+  for (const Vec2& p : corners) {  // on the boundary: inside when pulled in, outside pushed out
+    EXPECT_TRUE(box.footprintContains(c, 0.7, c + 0.999 * (p - c)));
+    EXPECT_FALSE(box.footprintContains(c, 0.7, c + 1.001 * (p - c)));
+  }
+  const ObjectSpec disk = ObjectSpec::disk(0.05, 0.01, 0.1);
+  const auto ring = disk.footprintOutline(c, 0.0, 360);
+  EXPECT_NEAR(area(ring), disk.footprintArea(), 1e-4 * disk.footprintArea());
+  EXPECT_THROW(box.footprintOutline(Vec2(std::nan(""), 0), 0.0), deltaarray::invalid_argument);
+  EXPECT_THROW(disk.footprintOutline(c, 0.0, 2), deltaarray::invalid_argument);
+}
+
+TEST(ObjectFootprint, HeadingIsTheYawOfTheSample) {
+  deltaarray::ObjectSample s;
+  s.orientation = Eigen::AngleAxisd(2.5, Vec3::UnitZ()) * Eigen::AngleAxisd(0.1, Vec3::UnitX());
+  EXPECT_NEAR(s.heading(), 2.5, 1e-12);
+  s.orientation = Eigen::AngleAxisd(-3.0, Vec3::UnitZ());
+  EXPECT_NEAR(s.heading(), -3.0, 1e-12);
+}
