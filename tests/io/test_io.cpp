@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <string>
 
 #include "test_support.hpp"
@@ -72,4 +73,20 @@ TEST(LinePlot, SeriesLengthsMustMatch) {
   EXPECT_NE(s.find("<polyline"), std::string::npos);
   EXPECT_NE(s.find(">a</text>"), std::string::npos);
   da::test::expectInvalid([&] { plot.add("b", {0, 1}, {1}); }, "LinePlot::add");
+}
+
+TEST(Json, CountsBecomeAnObjectInKeyOrder) {
+  da::io::Json j;
+  j["statuses"] = std::map<std::string, int>{{"tipped", 2}, {"ok", 7}};
+  EXPECT_EQ(j.dump(), "{\n  \"statuses\": {\n    \"ok\": 7,\n    \"tipped\": 2\n  }\n}\n");
+  EXPECT_EQ(da::io::Json(std::map<std::string, int>{}).dump(), "{}\n");
+}
+
+TEST(Markdown, TableHasAHeaderRuleAndRowsOfTheHeadersLength) {
+  da::io::MarkdownTable md({"policy", "error (mm)"});
+  md.row({"attractor", "1.0 ± 0.5"});
+  EXPECT_EQ(md.str(), "| policy | error (mm) |\n|---|---|\n| attractor | 1.0 ± 0.5 |\n");
+  da::test::expectInvalid([&] { md.row({"x"}); }, "MarkdownTable::row: expected 2 cells, got 1");
+  da::test::expectInvalid([] { da::io::MarkdownTable({}); },
+                          "MarkdownTable: header must not be empty");
 }

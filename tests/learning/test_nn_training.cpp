@@ -334,4 +334,26 @@ TEST(NoAllocation, TheGuardIsLive) {
   EXPECT_TRUE(caught);
 }
 
+TEST(Training, InverseMlpWithMoreOutputsPerDelta) {
+  // Hybrid control's MLP (Sec. VI-B): (Vx, Vy, wall) per delta, else the paper's MLP.
+  InverseMlpOptions o;
+  o.outputsPerDelta = 3;
+  Sequential net = makeInverseMlp<4, 4>(7, o);
+  EXPECT_EQ(net.outputShape().size(), 3 * 16);
+  EXPECT_EQ((makeInverseMlp<4, 4>(7).outputShape().size()), 2 * 16);
+  Sequential byHand(flatShape(2));  // the same layers, initialised from the same seed
+  byHand.add<Dense>(10);
+  byHand.add<Activation>(ActivationKind::kRelu);
+  byHand.add<Dense>(10);
+  byHand.add<Activation>(ActivationKind::kRelu);
+  byHand.add<Dense>(3 * 16);
+  byHand.initialize(7);
+  const Eigen::VectorXd x = Vec2(0.3, -1.2);
+  EXPECT_EQ(net.predict(x), byHand.predict(x));
+  // InverseModel decodes two outputs per delta only.
+  EXPECT_THROW((InverseModel<4, 4>::mlp(7, o)), deltaarray::invalid_argument);
+  o.outputsPerDelta = 0;
+  EXPECT_THROW((makeInverseMlp<4, 4>(7, o)), deltaarray::invalid_argument);
+}
+
 }  // namespace

@@ -13,7 +13,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <memory>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 #include "test_support.hpp"
@@ -259,4 +262,78 @@ TEST(PositionFeedback, IsAFieldThatHoldsItsLastMeasurement) {
   // A lost track is an error and leaves the last command in place.
   expectInvalid([&] { f.measure(Vec2(kNaN, 0.1)); }, "PositionFeedback::commandFor");
   EXPECT_TRUE(f.command().isApprox(Vec2(0.006, 0.0)));
+}
+
+TEST(RolloutWorkers, WithEngineArgsBuildsOneEngineOnEachWorkersController) {
+  auto w = Workers<UniformController>::withEngineArgs(
+      2, UniformController(Grid{}, da::TwoPhase{}, kGait, da::UniformField(Vec2(0.001, 0.0))));
+  ASSERT_EQ(w.size(), 2u);
+  w.controller(1).field() = da::UniformField(Vec2(0.0, 0.001));
+  da::RolloutRequest req;
+  req.start.position = Vec2(0.05, 0.05);
+  req.ticks = 10;
+  // Each engine moves the object with its own worker's field.
+  EXPECT_GT(w.engine(0).rollout(req).trajectory.back().position.x(), 0.05);
+  EXPECT_GT(w.engine(1).rollout(req).trajectory.back().position.y(), 0.05);
+}
+
+TEST(TranslationJobs, OneJobPerTaskFromItsStartAndTheFieldOfTheTask) {
+  const Grid grid;
+  const auto tasks = da::sampleTasks(da::TaskRegion(grid, 0.01), 5, 7, 0.02);
+  const auto jobs = da::translationJobs(
+      tasks, [](const da::TranslationTask& t) { return da::RadialAttractor(t.goal, 0.5, 0.5); });
+  static_assert(
+      std::is_same_v<decltype(jobs)::value_type, da::TranslationJob<da::RadialAttractor>>);
+  ASSERT_EQ(jobs.size(), tasks.size());
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    EXPECT_EQ(jobs[k].start, tasks[k].start);
+    EXPECT_EQ(jobs[k].field->center(), tasks[k].goal);
+    EXPECT_FALSE(jobs[k].feedback);
+    EXPECT_TRUE(jobs[k].skipReason.empty());
+  }
+  // The same outcomes as jobs built by hand, evaluated against the tasks' goals.
+  auto w = makeWorkers<AttractorController>(2, da::RadialAttractor());
+  const auto a = da::runTranslations(w, jobs);
+  const auto b = da::runTranslations(w, attractorJobs(tasks));
+  std::vector<Vec2> goals;
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    EXPECT_EQ(a[k].final, b[k].final);
+    goals.push_back(tasks[k].goal);
+  }
+  EXPECT_EQ(da::evaluateTranslations(a, tasks).perTask, da::evaluateTranslations(a, goals).perTask);
+  expectInvalid([&] { da::evaluateTranslations(a, std::vector<da::TranslationTask>(2)); },
+                "evaluateTranslations: expected one goal per outcome, got 2 goals for 5");
+}
+
+TEST(FeedbackJobs, TheLawMeasuresTheStartAndThenEveryTick) {
+  const Grid grid;
+  const auto tasks = da::sampleTasks(da::TaskRegion(grid, 0.01), 3, 11, 0.03);
+  const auto jobs = da::feedbackJobs(
+      tasks, [](const da::TranslationTask& t) { return da::PositionFeedback(t.goal, 2.0, 0.02); });
+  ASSERT_EQ(jobs.size(), 3u);
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    EXPECT_EQ(jobs[k].start, tasks[k].start);
+    // Measured at the start: the first tick already pushes towards the goal.
+    EXPECT_TRUE(jobs[k].field->command().isApprox(
+        da::PositionFeedback(tasks[k].goal, 2.0, 0.02).commandFor(tasks[k].start)));
+    ASSERT_TRUE(jobs[k].feedback);
+  }
+  auto w = makeWorkers<FeedbackController>(2, da::PositionFeedback(Vec2::Zero(), 2.0, 0.02));
+  da::TranslationOptions opt;
+  opt.ticks = 300;
+  const auto e = da::evaluateTranslations(da::runTranslations(w, jobs, opt), tasks);
+  EXPECT_EQ(e.errors.count, 3);
+  EXPECT_LT(e.errors.max, 1e-6);
+}
+
+TEST(CountStatuses, SkippedJobsUnderTheirReasonUnlessLeftOut) {
+  std::vector<da::TranslationOutcome> out(4);
+  out[0].ran = out[1].ran = out[2].ran = true;
+  out[1].status = da::RolloutStatus::kTipped;
+  out[3].skipReason = "no_wall_found";
+  const auto all = da::countStatuses(out);
+  EXPECT_EQ(all, (std::map<std::string, int>{{"ok", 2}, {"tipped", 1}, {"no_wall_found", 1}}));
+  EXPECT_EQ(da::countStatuses(out, false), (std::map<std::string, int>{{"ok", 2}, {"tipped", 1}}));
+  // evaluateTranslations counts the same way.
+  EXPECT_EQ(da::evaluateTranslations(out, std::vector<Vec2>(4)).statuses, all);
 }

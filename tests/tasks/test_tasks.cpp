@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -137,4 +138,79 @@ TEST(WallSampling, ImpossibleClearanceFindsNoWall) {
   opt.minHalfLength = -1;
   da::test::expectInvalid([&] { da::sampleWall(grid, grid.center(0), grid.center(63), rng, opt); },
                           "sampleWall: inconsistent");
+}
+
+TEST(WallSampling, WallTasksAreTheRejectionLoopOverStartCentreAndWall) {
+  const da::HexGrid<8, 8> grid;
+  const da::TaskRegion region(grid, 0.05);
+  da::WallSamplingOptions opt;
+  opt.startClearance = 0.05;
+  int found = 0;
+  for (int k = 0; k < 30; ++k) {
+    da::Rng rng(da::Rng::derive(5, static_cast<std::uint64_t>(k)));
+    const auto task = da::sampleWallTask(grid, region, rng, 0.1, opt);
+    // The same draws by hand: start, centre, (distance check), wall, until a wall is found.
+    da::Rng ref(da::Rng::derive(5, static_cast<std::uint64_t>(k)));
+    std::optional<da::WallTask> expected;
+    for (int tries = 0; tries < 100 && !expected; ++tries) {
+      da::WallTask t;
+      t.start = region.sample(ref);
+      t.center = region.sample(ref);
+      if ((t.center - t.start).norm() < 0.1) continue;
+      const auto wall = da::sampleWall(grid, t.start, t.center, ref, opt);
+      if (!wall) continue;
+      t.wall = *wall;
+      expected = t;
+    }
+    ASSERT_EQ(task.has_value(), expected.has_value());
+    if (!task) continue;
+    ++found;
+    EXPECT_EQ(task->start, expected->start);
+    EXPECT_EQ(task->center, expected->center);
+    EXPECT_EQ(task->wall.cells, expected->wall.cells);
+    EXPECT_TRUE(region.contains(task->start) && region.contains(task->center));
+    EXPECT_GE((task->center - task->start).norm(), 0.1);
+    for (int cell : task->wall.cells)
+      EXPECT_GE((grid.center(cell) - task->start).norm(), opt.startClearance);
+  }
+  EXPECT_GT(found, 20);
+  da::Rng rng(1);
+  opt.startClearance = 1.0;  // no wall can clear the start
+  EXPECT_FALSE(da::sampleWallTask(grid, region, rng, 0.0, opt, 3).has_value());
+  da::test::expectInvalid([&] { da::sampleWallTask(grid, region, rng, -0.1); },
+                          "sampleWallTask: minDistance (m) must be");
+  da::test::expectInvalid([&] { da::sampleWallTask(grid, region, rng, 0.1, {}, 0); },
+                          "sampleWallTask: maxTries must be >= 1, got 0");
+}
+
+TEST(WallSampling, StopWallStandsPerpendicularBeyondTheGoal) {
+  const da::HexGrid<8, 8> grid;
+  const Vec2 start = grid.center(grid.index(2, 1)), goal = grid.center(grid.index(2, 5));
+  const double standoff = 0.03, half = 2.0 * grid.spacing();
+  const da::Wall w = da::stopWall(grid, start, goal, standoff, half);
+  const Vec2 n = (goal - start).normalized();
+  EXPECT_TRUE(w.normal.isApprox(n));
+  EXPECT_NEAR((0.5 * (w.a + w.b) - goal).dot(n), standoff, 1e-15);  // its middle: beyond
+  EXPECT_NEAR((0.5 * (w.a + w.b) - goal).dot(Vec2(-n.y(), n.x())), 0.0, 1e-15);
+  EXPECT_NEAR((w.b - w.a).norm(), 2 * half, 1e-15);
+  EXPECT_NEAR((w.b - w.a).dot(n), 0.0, 1e-15);  // perpendicular to the approach
+  EXPECT_EQ(w.cells, grid.lineOfCells(w.a, w.b));
+  EXPECT_GE(w.cells.size(), 3u);
+  da::test::expectInvalid([&] { da::stopWall(grid, start, start, standoff, half); },
+                          "stopWall: start and goal must be finite and apart");
+  da::test::expectInvalid([&] { da::stopWall(grid, start, goal, -1.0, half); },
+                          "stopWall: standoff (m)");
+  da::test::expectInvalid([&] { da::stopWall(grid, start, goal, standoff, 0.0); },
+                          "stopWall: halfLength (m)");
+}
+
+TEST(WallSampling, RaisedNearFindsAWallDeltaUnderAPoint) {
+  const da::HexGrid<4, 4> grid;
+  da::WallMask mask(grid.kSize);
+  const Vec2 p = grid.center(5);
+  EXPECT_FALSE(da::raisedNear(grid, mask, p, 1.0));  // nothing raised
+  mask.raise(6);                                     // the neighbour, one spacing away
+  EXPECT_FALSE(da::raisedNear(grid, mask, p, 0.999 * grid.spacing()));
+  EXPECT_TRUE(da::raisedNear(grid, mask, p, 1.001 * grid.spacing()));
+  EXPECT_TRUE(da::raisedNear(grid, da::withWalls(da::UniformField(), mask), p, 0.05));
 }

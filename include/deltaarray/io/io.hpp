@@ -1,11 +1,12 @@
 #pragma once
 /// @file
-/// Umbrella header of the io module: SVG figures and CSV tables (not part of deltaarray.hpp:
-/// include it where you write files).
+/// Umbrella header of the io module: SVG figures, CSV and Markdown tables, JSON summaries
+/// (not part of deltaarray.hpp: include it where you write files).
 
 #include "deltaarray/io/array_figure.hpp"
 #include "deltaarray/io/csv.hpp"
 #include "deltaarray/io/json.hpp"
+#include "deltaarray/io/markdown.hpp"
 #include "deltaarray/io/svg.hpp"
 #include "deltaarray/io/svg_writer.hpp"
 #include "deltaarray/io/text_file.hpp"

@@ -35,6 +35,11 @@ class Json {
     for (double x : v)
       items_.emplace_back(x);
   }
+  /// An object of counts, e.g. outcomes per status name (keys in the map's order).
+  Json(const std::map<std::string, int>& counts) : type_(Type::kObject) {
+    for (const auto& [key, count] : counts)
+      members_.emplace_back(key, Json(count));
+  }
 
   static Json array() {
     Json j;

@@ -15,6 +15,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -25,6 +26,7 @@
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/sim/rollout.hpp"
 #include "deltaarray/tasks/statistics.hpp"
+#include "deltaarray/tasks/translation_task.hpp"
 
 namespace deltaarray {
 
@@ -46,6 +48,16 @@ class RolloutWorkers {
       DELTAARRAY_CHECK(slot->engine != nullptr, "RolloutWorkers: makeEngine returned null");
       slots_.push_back(std::move(slot));
     }
+  }
+
+  /// Workers whose engines are built as `Engine(controller, args...)`, the usual case
+  /// (e.g. `ArraySimulator(controller, object, scene)`); every engine gets copies of @p args.
+  /// @param threads worker count (0: all cores). @param prototype copied into every worker.
+  template <typename... Args>
+  static RolloutWorkers withEngineArgs(unsigned threads, const Controller& prototype,
+                                       const Args&... args) {
+    return RolloutWorkers(threads, prototype,
+                          [&](Controller& c) { return std::make_unique<Engine>(c, args...); });
   }
 
   unsigned size() const { return static_cast<unsigned>(slots_.size()); }
@@ -80,6 +92,36 @@ struct TranslationJob {
   /// as the outcome's status and the task counts as failed.
   std::string skipReason;
 };
+
+/// One job per task: the task's start and the field @p fieldOf(task) returns (its type is the
+/// jobs' field type), without feedback.
+template <typename FieldOf>
+auto translationJobs(const std::vector<TranslationTask>& tasks, FieldOf&& fieldOf) {
+  using Field = std::decay_t<std::invoke_result_t<FieldOf&, const TranslationTask&>>;
+  std::vector<TranslationJob<Field>> jobs(tasks.size());
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    jobs[k].start = tasks[k].start;
+    jobs[k].field = fieldOf(tasks[k]);
+  }
+  return jobs;
+}
+
+/// Closed-loop jobs, one per task: the field is the feedback law @p lawOf(task) (a
+/// VelocityField with `measure(const Vec2&)`, e.g. PositionFeedback), which measures the
+/// object's centre at the task's start and then after every tick.
+template <typename LawOf>
+auto feedbackJobs(const std::vector<TranslationTask>& tasks, LawOf&& lawOf) {
+  using Law = std::decay_t<std::invoke_result_t<LawOf&, const TranslationTask&>>;
+  std::vector<TranslationJob<Law>> jobs(tasks.size());
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    Law law = lawOf(tasks[k]);
+    law.measure(tasks[k].start);
+    jobs[k].start = tasks[k].start;
+    jobs[k].field = law;
+    jobs[k].feedback = [](const ObjectSample& s, Law& f) { f.measure(s.position.head<2>()); };
+  }
+  return jobs;
+}
 
 /// What a translation rollout did.
 struct TranslationOutcome {
@@ -179,6 +221,27 @@ inline TranslationEvaluation evaluateTranslations(const std::vector<TranslationO
   }
   e.errors = summarize(e.perTask, failed);
   return e;
+}
+
+/// Evaluates @p outcomes against the goals of @p tasks (same order).
+/// @throws invalid_argument as evaluateTranslations(outcomes, goals).
+inline TranslationEvaluation evaluateTranslations(const std::vector<TranslationOutcome>& outcomes,
+                                                  const std::vector<TranslationTask>& tasks) {
+  std::vector<Vec2> goals;
+  goals.reserve(tasks.size());
+  for (const TranslationTask& t : tasks)
+    goals.push_back(t.goal);
+  return evaluateTranslations(outcomes, goals);
+}
+
+/// Outcome count per status name ("ok", "tipped", ...); skipped jobs under their skip reason
+/// unless @p includeSkipped is false (then only the rollouts that ran are counted).
+inline std::map<std::string, int> countStatuses(const std::vector<TranslationOutcome>& outcomes,
+                                                bool includeSkipped = true) {
+  std::map<std::string, int> counts;
+  for (const TranslationOutcome& o : outcomes)
+    if (o.ran || includeSkipped) ++counts[o.statusName()];
+  return counts;
 }
 
 /// A self-supervised inverse-model dataset (paper Sec. VI): each column pairs where the

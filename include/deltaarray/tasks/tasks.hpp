@@ -3,6 +3,7 @@
 /// Umbrella header of the tasks module (engine-agnostic parts).
 
 #include "deltaarray/tasks/evaluation.hpp"
+#include "deltaarray/tasks/gait_episode.hpp"
 #include "deltaarray/tasks/statistics.hpp"
 #include "deltaarray/tasks/translation_task.hpp"
 #include "deltaarray/tasks/wall_sampling.hpp"

@@ -13,6 +13,7 @@
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/field/walls.hpp"
 #include "deltaarray/grid/grid_traits.hpp"
+#include "deltaarray/tasks/translation_task.hpp"
 
 namespace deltaarray {
 
@@ -76,6 +77,74 @@ std::optional<Wall> sampleWall(const Grid& grid, const Vec2& start, const Vec2& 
     if (ok) return w;
   }
   return std::nullopt;
+}
+
+/// A hybrid-control task (paper Sec. VI-B): where the object starts, the attractor centre, and
+/// a wall between them.
+struct WallTask {
+  Vec2 start = Vec2::Zero();   ///< object centre at the start, m
+  Vec2 center = Vec2::Zero();  ///< attractor centre, m
+  Wall wall;                   ///< separates start from center (sampleWall)
+};
+
+/// Draws a WallTask by rejection sampling: start and centre uniformly from @p region, at least
+/// @p minDistance (m) apart, then a wall between them (sampleWall with @p options); up to
+/// @p maxTries draws of start and centre, all from @p rng. Returns nothing when none of them
+/// gave a wall.
+/// @throws invalid_argument for a negative or non-finite minDistance, maxTries < 1, or
+///   options sampleWall rejects.
+template <typename Grid>
+std::optional<WallTask> sampleWallTask(const Grid& grid, const TaskRegion& region, Rng& rng,
+                                       double minDistance, const WallSamplingOptions& options = {},
+                                       int maxTries = 100) {
+  checkNonNegative(minDistance, "sampleWallTask", "minDistance (m)");
+  DELTAARRAY_CHECK(maxTries >= 1, "sampleWallTask: maxTries must be >= 1, got " << maxTries);
+  for (int attempt = 0; attempt < maxTries; ++attempt) {
+    WallTask t;
+    t.start = region.sample(rng);
+    t.center = region.sample(rng);
+    if ((t.center - t.start).norm() < minDistance) continue;
+    const std::optional<Wall> wall = sampleWall(grid, t.start, t.center, rng, options);
+    if (!wall) continue;
+    t.wall = *wall;
+    return t;
+  }
+  return std::nullopt;
+}
+
+/// A designed wall that stops the object at @p goal (the paper's continuous variant, placed
+/// from the object's size): a straight segment perpendicular to the approach start -> goal,
+/// @p standoff (m) beyond the goal (e.g. the object's half-side plus a fingertip radius), of
+/// half-length @p halfLength (m), its normal along the approach.
+/// @throws invalid_argument for non-finite points, start == goal, a negative or non-finite
+///   standoff, or a non-positive halfLength.
+template <typename Grid>
+Wall stopWall(const Grid& grid, const Vec2& start, const Vec2& goal, double standoff,
+              double halfLength) {
+  DELTAARRAY_CHECK(start.allFinite() && goal.allFinite() && (goal - start).norm() > 0.0,
+                   "stopWall: start and goal must be finite and apart, got ("
+                       << start.transpose() << ") and (" << goal.transpose() << ")");
+  checkNonNegative(standoff, "stopWall", "standoff (m)");
+  checkPositive(halfLength, "stopWall", "halfLength (m)");
+  const Vec2 n = (goal - start).normalized();
+  const Vec2 along(-n.y(), n.x());
+  const Vec2 wallPoint = goal + standoff * n;
+  Wall w;
+  w.a = wallPoint - halfLength * along;
+  w.b = wallPoint + halfLength * along;
+  w.normal = n;
+  w.cells = grid.lineOfCells(w.a, w.b);
+  return w;
+}
+
+/// Whether a raised delta of @p walls (anything with `bool raised(int) const`: a WallMask,
+/// a WithWalls field) has its cell centre closer than @p clearance (m) to @p p, where a wall
+/// fingertip would touch an object resting there.
+template <typename Grid, typename Walls>
+bool raisedNear(const Grid& grid, const Walls& walls, const Vec2& p, double clearance) {
+  for (int i = 0; i < Grid::kSize; ++i)
+    if (walls.raised(i) && (grid.center(i) - p).norm() < clearance) return true;
+  return false;
 }
 
 /// The raised-delta mask of @p wall. With @p continuous, each wall fingertip is moved within

@@ -36,6 +36,10 @@ struct InverseMlpOptions {
   Eigen::Index hidden1 = 10;                          ///< units of the first hidden layer
   Eigen::Index hidden2 = 10;                          ///< units of the second hidden layer
   ActivationKind activation = ActivationKind::kRelu;  ///< hidden activation
+  /// Outputs per delta: 2 for the field (Vx, Vy) of InverseModel; more for a model with
+  /// further per-delta outputs, such as the wall mask of hybrid control (Sec. VI-B: 3). The
+  /// network is dense, so the layout of the outputs is that of the training targets.
+  Eigen::Index outputsPerDelta = 2;
 };
 
 /// Options of the transposed-convolution inverse model. The paper gives the structure
@@ -47,18 +51,21 @@ struct InverseTransposeConvOptions {
   ActivationKind activation = ActivationKind::kRelu;  ///< activation after the hidden layers
 };
 
-/// The MLP: 2 -> hidden1 -> hidden2 -> 2 Rows Cols (linear output), seeded initialisation.
+/// The MLP: 2 -> hidden1 -> hidden2 -> outputsPerDelta Rows Cols (linear output), seeded
+/// initialisation.
 /// @tparam Rows, Cols the array size (>= 1).
-/// @throws invalid_argument on hidden widths < 1.
+/// @throws invalid_argument on hidden widths or outputsPerDelta < 1.
 template <int Rows, int Cols>
 Sequential makeInverseMlp(std::uint64_t seed, const InverseMlpOptions& options = {}) {
   static_assert(Rows >= 1 && Cols >= 1, "makeInverseMlp<Rows, Cols>: need Rows, Cols >= 1");
+  DELTAARRAY_CHECK(options.outputsPerDelta >= 1,
+                   "makeInverseMlp: outputsPerDelta must be >= 1, got " << options.outputsPerDelta);
   Sequential net(flatShape(2));
   net.add<Dense>(options.hidden1);
   net.add<Activation>(options.activation);
   net.add<Dense>(options.hidden2);
   net.add<Activation>(options.activation);
-  net.add<Dense>(Eigen::Index{2} * Rows * Cols);
+  net.add<Dense>(options.outputsPerDelta * Rows * Cols);
   net.initialize(seed);
   return net;
 }

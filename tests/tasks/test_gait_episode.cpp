@@ -1,0 +1,194 @@
+// Gait episodes (tasks/gait_episode.hpp) on a kinematic stand-in engine: the object slides
+// with a fixed fraction of the field's velocity, so speed, flight and the left-array rule
+// have known values.
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
+#include <deltaarray/sim/sim.hpp>
+#include <deltaarray/tasks/tasks.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "test_support.hpp"
+
+namespace gait_episode_test {
+
+namespace da = deltaarray;
+using da::Vec2;
+
+using Grid = da::HexGrid<8, 8>;
+using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::UniformField>;
+
+// The object slides at `scale` times the field's velocity, 0.05 s per tick, and is airborne
+// a fixed 0.5 s; it throws (refuses) when told to.
+class SlidingEngine {
+ public:
+  explicit SlidingEngine(Controller& c) : controller_(&c) {}
+
+  da::RolloutResult rollout(const da::RolloutRequest& req) {
+    if (refuse) throw da::invalid_argument("SlidingEngine: motion cannot be resolved");
+    lastStart = req.start.position;
+    da::RolloutResult r;
+    da::ObjectSample s;
+    s.position << req.start.position, 0.01;
+    r.trajectory.push_back(s);
+    const Vec2 v = scale * controller_->field().velocity(0, Vec2::Zero());
+    for (int tick = 1; tick <= req.ticks; ++tick) {
+      s.t = 0.05 * tick;
+      s.position.head<2>() += 0.05 * v;
+      s.linearVelocity.head<2>() = v;
+      r.trajectory.push_back(s);
+      r.ticksCompleted = tick;
+      if (!controller_->grid().bounds().contains(Vec2(s.position.head<2>()))) {
+        r.status = da::RolloutStatus::kLeftArray;
+        break;
+      }
+    }
+    r.airborneTime = 0.5;
+    if (r.ok()) r.metrics = da::computeMetrics(r.trajectory, req.metrics);
+    return r;
+  }
+
+  double scale = 0.01;  // 1 cm/s at the default field speed
+  bool refuse = false;
+  Vec2 lastStart = Vec2::Zero();
+
+ private:
+  Controller* controller_;
+};
+
+using Workers = da::RolloutWorkers<Controller, SlidingEngine>;
+
+Workers makeWorkers(unsigned threads) {
+  return Workers::withEngineArgs(
+      threads, Controller(Grid{}, da::TwoPhase{}, da::Ellipse{}, da::UniformField(Vec2::Zero())));
+}
+
+}  // namespace gait_episode_test
+
+namespace da = deltaarray;
+namespace ge = gait_episode_test;
+using da::Vec2;
+
+TEST(GaitEpisode, MeasuresSpeedAlongTheDirectionAndTheFlightFraction) {
+  auto w = ge::makeWorkers(1);
+  const double theta = da::kPi / 3;
+  const Vec2 u(std::cos(theta), std::sin(theta));
+  const da::GaitEpisode e = da::runGaitEpisode(w.controller(0), w.engine(0), theta);
+  EXPECT_TRUE(e.measured);
+  EXPECT_EQ(e.status, da::RolloutStatus::kOk);
+  EXPECT_FALSE(e.refused);
+  EXPECT_NEAR(e.speed, 0.01, 1e-12);  // the saturated field: 1 m/s, scaled by the engine
+  EXPECT_NEAR(e.vertical, 0.0, 1e-15);
+  EXPECT_NEAR(e.accel, 0.0, 1e-9);
+  EXPECT_NEAR(e.flight, 0.5 / (2.5 - 0.5), 1e-12);  // airborne 0.5 s of the measured 2 s
+  // The field pushes along theta; the object starts 7 cm behind the array's centre.
+  EXPECT_TRUE(w.controller(0).field().velocity().isApprox(u));
+  EXPECT_TRUE(w.engine(0).lastStart.isApprox(ge::Grid{}.bounds().center() - 0.07 * u));
+}
+
+TEST(GaitEpisode, LeavingTheArrayIsMeasuredOnlyAfterEnoughSamples) {
+  auto w = ge::makeWorkers(1);
+  const da::GaitEpisodeOptions o;  // more than 20 samples are measured
+  const da::Box2 bounds = ge::Grid{}.bounds();
+  const double toEdge = bounds.max().x() - (bounds.center().x() - o.startOffset);
+  w.engine(0).scale = toEdge / (0.05 * 40);  // leaves at tick 40 or 41: measured
+  const da::GaitEpisode late = da::runGaitEpisode(w.controller(0), w.engine(0), 0.0, o);
+  EXPECT_EQ(late.status, da::RolloutStatus::kLeftArray);
+  EXPECT_TRUE(late.measured);
+  EXPECT_NEAR(late.speed, w.engine(0).scale, 1e-9);
+  w.engine(0).scale = toEdge / (0.05 * 10);  // leaves at tick 10 or 11: not measured
+  const da::GaitEpisode early = da::runGaitEpisode(w.controller(0), w.engine(0), 0.0, o);
+  EXPECT_EQ(early.status, da::RolloutStatus::kLeftArray);
+  EXPECT_FALSE(early.measured);
+  EXPECT_EQ(early.speed, 0.0);
+  EXPECT_EQ(da::GaitReturn{}(early), -3.0);
+}
+
+TEST(GaitEpisode, ARefusedRolloutIsAFailedEpisodeAndBadInputThrows) {
+  auto w = ge::makeWorkers(1);
+  w.engine(0).refuse = true;
+  const da::GaitEpisode e = da::runGaitEpisode(w.controller(0), w.engine(0), 0.0);
+  EXPECT_TRUE(e.refused);
+  EXPECT_FALSE(e.measured);
+  EXPECT_NE(e.message.find("cannot be resolved"), std::string::npos);
+  da::test::expectInvalid([&] { da::runGaitEpisode(w.controller(0), w.engine(0), da::test::kNaN); },
+                          "runGaitEpisode: direction theta (rad)");
+  da::GaitEpisodeOptions bad;
+  bad.ticks = 0;
+  da::test::expectInvalid([&] { da::runGaitEpisode(w.controller(0), w.engine(0), 0.0, bad); },
+                          "runGaitEpisode: ticks must be >= 1, got 0");
+  bad = {};
+  bad.skipTime = -1;
+  da::test::expectInvalid([&] { da::runGaitEpisode(w.controller(0), w.engine(0), 0.0, bad); },
+                          "runGaitEpisode: skipTime (s)");
+}
+
+TEST(GaitEpisode, BatchesPrepareEachEpisodeAndDoNotDependOnTheThreadCount) {
+  auto one = ge::makeWorkers(1);
+  auto three = ge::makeWorkers(3);
+  // Episode k pushes along k * 60 degrees; prepare() gets a worker's controller first.
+  std::atomic<int> calls{0};
+  const auto prepare = [&](long k, ge::Controller& c) {
+    ++calls;
+    EXPECT_TRUE(&c == &one.controller(0) || &c == &three.controller(0) ||
+                &c == &three.controller(1) || &c == &three.controller(2));
+    return static_cast<double>(k % 6) * da::kPi / 3.0;
+  };
+  const auto a = da::runGaitEpisodes(one, 7, prepare);
+  const auto b = da::runGaitEpisodes(three, 7, prepare);
+  EXPECT_EQ(calls.load(), 14);
+  ASSERT_EQ(a.size(), 7u);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_TRUE(a[k].measured);
+    EXPECT_NEAR(a[k].speed, 0.01, 1e-12);  // along its own direction, whichever it is
+    EXPECT_EQ(a[k].speed, b[k].speed) << k;
+    EXPECT_EQ(a[k].flight, b[k].flight) << k;
+  }
+  da::test::expectInvalid([&] { da::runGaitEpisodes(one, -1, prepare); },
+                          "runGaitEpisodes: n must be >= 0, got -1");
+}
+
+TEST(GaitReturn, IsThePapersReturnAndFailedEpisodesGetTheFailedValue) {
+  da::GaitEpisode e;
+  e.measured = true;
+  e.speed = 0.02;
+  e.vertical = 0.001;
+  e.accel = 0.4;
+  const da::GaitReturn r;
+  EXPECT_DOUBLE_EQ(r(e), 100 * 0.02 - 250 * 0.001 - 0.5 * 0.4);
+  const da::GaitReturn speedOnly{100.0, 0.0, 0.0};
+  EXPECT_DOUBLE_EQ(speedOnly(e), 2.0);
+  da::GaitEpisode failed;
+  const Eigen::VectorXd all = r(std::vector<da::GaitEpisode>{e, failed});
+  ASSERT_EQ(all.size(), 2);
+  EXPECT_EQ(all[0], r(e));
+  EXPECT_EQ(all[1], -3.0);
+}
+
+TEST(GaitEpisode, MeansCountOnlyMeasuredEpisodes) {
+  std::vector<da::GaitEpisode> es(4);
+  es[0].measured = es[2].measured = true;
+  es[0].speed = 0.01;
+  es[2].speed = 0.03;
+  es[1].speed = 9.0;  // not measured: left out
+  es[2].flight = 0.4;
+  const da::GaitEpisodeMeans m = da::meanOfMeasured(es);
+  EXPECT_EQ(m.measured, 2);
+  EXPECT_DOUBLE_EQ(m.speed, 0.02);
+  EXPECT_DOUBLE_EQ(m.flight, 0.2);
+  const da::GaitEpisodeMeans none = da::meanOfMeasured(es, 3, 1);
+  EXPECT_EQ(none.measured, 0);
+  EXPECT_EQ(none.speed, 0.0);
+  EXPECT_EQ(da::meanOfMeasured(es, 2, 2).speed, 0.03);
+  da::test::expectInvalid([&] { da::meanOfMeasured(es, 3, 2); },
+                          "meanOfMeasured: range [3, 5) must lie within the 4 episodes");
+}
