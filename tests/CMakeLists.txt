@@ -30,7 +30,7 @@ function(deltaarray_guard_allocations target)
 endfunction()
 
 # Every module's tests live in tests/<module>/ (mirroring include/deltaarray/<module>/).
-set(DELTAARRAY_TEST_MODULES "core;grid;gait;trajectory;field;control;kinematics;learning;sim;tasks;io"
+set(DELTAARRAY_TEST_MODULES "core;grid;gait;trajectory;field;control;kinematics;learning;sim;tasks;io;report"
   CACHE STRING "Modules whose tests are built (tests/<module>/)")
 foreach(module IN LISTS DELTAARRAY_TEST_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)

@@ -1,0 +1,6 @@
+#pragma once
+/// @file
+/// Umbrella header of the report module: translation results as summary entries and figures
+/// (not part of deltaarray.hpp, like io/).
+
+#include "deltaarray/report/translation_report.hpp"
