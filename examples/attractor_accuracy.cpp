@@ -21,6 +21,7 @@
 #include <deltaarray/io/io.hpp>
 #include <deltaarray/kinematics/kinematics.hpp>
 #include <deltaarray/learning/learning.hpp>
+#include <deltaarray/report/report.hpp>
 #include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/tasks.hpp>
@@ -28,7 +29,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -56,7 +56,6 @@ using FeedbackController =
     da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::PositionFeedback>;
 using FeedbackWorkers =
     da::RolloutWorkers<FeedbackController, da::simbody::ArraySimulator<FeedbackController>>;
-using FeedbackJob = da::TranslationJob<da::PositionFeedback>;
 constexpr double kFeedbackGain = 3.0;       // 1/s
 constexpr double kFeedbackMaxSpeed = 0.05;  // m/s
 
@@ -68,19 +67,6 @@ Table modelTable(Model& model, const Vec2& goal) {
   Model::Field vx, vy;
   model.predict(goal, vx, vy);
   return Table(vx, vy);
-}
-
-// Closed loop on the measured object: the field measures it after every tick.
-FeedbackJob feedbackJob(const da::TranslationTask& task) {
-  da::PositionFeedback law(task.goal, kFeedbackGain, kFeedbackMaxSpeed);
-  law.measure(task.start);
-  FeedbackJob j;
-  j.start = task.start;
-  j.field = law;
-  j.feedback = [](const da::ObjectSample& s, da::PositionFeedback& f) {
-    f.measure(s.position.head<2>());
-  };
-  return j;
 }
 
 int exampleMain(int argc, char** argv) {
@@ -104,21 +90,17 @@ int exampleMain(int argc, char** argv) {
   const da::simbody::SceneOptions* scenes[2] = {&ideal, &defect};
   const char* sceneName[2] = {"ideal", "defect"};
 
+  const Controller prototype(grid, da::TwoPhase{}, kGait, Table());
+  const FeedbackController feedbackPrototype(
+      grid, da::TwoPhase{}, kGait,
+      da::PositionFeedback(Vec2::Zero(), kFeedbackGain, kFeedbackMaxSpeed));
   std::vector<Workers> workers;
-  for (int s = 0; s < 2; ++s)
-    workers.emplace_back(
-        opt.threads, Controller(grid, da::TwoPhase{}, kGait, Table()),
-        [&](Controller& c) { return std::make_unique<Simulator>(c, object, *scenes[s]); });
   std::vector<FeedbackWorkers> feedbackWorkers;
-  for (int s = 0; s < 2; ++s)
-    feedbackWorkers.emplace_back(
-        opt.threads,
-        FeedbackController(grid, da::TwoPhase{}, kGait,
-                           da::PositionFeedback(Vec2::Zero(), kFeedbackGain, kFeedbackMaxSpeed)),
-        [&](FeedbackController& c) {
-          return std::make_unique<da::simbody::ArraySimulator<FeedbackController>>(c, object,
-                                                                                   *scenes[s]);
-        });
+  for (int s = 0; s < 2; ++s) {
+    workers.push_back(Workers::withEngineArgs(opt.threads, prototype, object, *scenes[s]));
+    feedbackWorkers.push_back(
+        FeedbackWorkers::withEngineArgs(opt.threads, feedbackPrototype, object, *scenes[s]));
+  }
 
   // ---- self-supervised datasets ---------------------------------------------------------
   Model models[2][2] = {{Model::mlp(opt.seed + 1), Model::transposeConv(opt.seed + 2)},
@@ -132,30 +114,20 @@ int exampleMain(int argc, char** argv) {
   for (int s = 0; s < 2; ++s) {
     // Each task's goal is the attractor centre; the label is where the object ended.
     const auto data = da::sampleTasks(region, nData, da::Rng::derive(opt.seed, 10 + s), 0.0);
-    std::vector<Job> jobs(data.size());
-    for (std::size_t k = 0; k < data.size(); ++k) {
-      jobs[k].start = data[k].start;
-      jobs[k].field = attractorTable(grid, data[k].goal);
-    }
+    const std::vector<Job> jobs = da::translationJobs(
+        data, [&](const da::TranslationTask& t) { return attractorTable(grid, t.goal); });
     da::ProgressReporter progress(std::string("dataset (") + sceneName[s] + ")", nData);
     const auto out = da::runTranslations(workers[static_cast<std::size_t>(s)], jobs, {}, &progress);
     const da::InverseDataset dataset = da::makeInverseDataset(out, [&](int k) {
       const Table& t = *jobs[static_cast<std::size_t>(k)].field;
       return Model::encode(t.component(0), t.component(1));
     });
-    da::io::CsvWriter csv({"start_x", "start_y", "center_x", "center_y", "final_x", "final_y"});
-    for (Eigen::Index j = 0; j < dataset.size(); ++j) {
-      const auto& task = data[static_cast<std::size_t>(dataset.used[static_cast<std::size_t>(j)])];
-      csv.row({task.start.x(), task.start.y(), task.goal.x(), task.goal.y(), dataset.inputs(0, j),
-               dataset.inputs(1, j)});
-    }
-    csv.save(opt.out + "/dataset_" + sceneName[s] + ".csv");
+    da::report::datasetCsv(dataset, data).save(opt.out + "/dataset_" + sceneName[s] + ".csv");
     summary[std::string("dataset_failed_") + sceneName[s]] = dataset.failed;
     for (int m = 0; m < 2; ++m) {
       da::nn::Adam adam(da::nn::AdamOptions{1e-2});
       da::nn::TrainOptions train;
       train.epochs = epochs;
-      train.batchSize = 32;
       train.seed = da::Rng::derive(opt.seed, 20 + 2 * s + m);
       const auto r = models[s][m].fit(dataset.inputs, dataset.targets, adam, train);
       std::fprintf(stderr, "trained %s on %s data: loss %.3g after %d epochs (%s)\n",
@@ -169,35 +141,29 @@ int exampleMain(int argc, char** argv) {
       da::sampleTasks(region, nEval, da::Rng::derive(opt.seed, 1), 2 * grid.spacing());
   constexpr int kPolicies = 4;
   const char* policyName[kPolicies] = {"ideal_attractor", "mlp", "tc", "position_feedback"};
-  std::vector<Vec2> goals;
-  for (const auto& t : tasks)
-    goals.push_back(t.goal);
   std::vector<da::TranslationOutcome> results[2][kPolicies];
   da::TranslationEvaluation evaluation[2][kPolicies];
   da::TranslationOptions evalOptions;
   evalOptions.keepPath = true;
   for (int s = 0; s < 2; ++s)
     for (int p = 0; p < kPolicies; ++p) {
-      // Fields are predicted up front: the models are not shared across threads.
-      std::vector<Job> jobs;
-      std::vector<FeedbackJob> closedJobs;
-      for (const auto& t : tasks) {
-        Job j;
-        j.start = t.start;
-        if (p == 0) j.field = attractorTable(grid, t.goal);
-        if (p == 1 || p == 2) j.field = modelTable(models[s][p - 1], t.goal);
-        if (p == 3)
-          closedJobs.push_back(feedbackJob(t));
-        else
-          jobs.push_back(j);
-      }
       da::ProgressReporter progress(
           std::string("evaluate ") + policyName[p] + " (" + sceneName[s] + ")", nEval);
       const auto w = static_cast<std::size_t>(s);
-      results[s][p] =
-          p == 3 ? da::runTranslations(feedbackWorkers[w], closedJobs, evalOptions, &progress)
-                 : da::runTranslations(workers[w], jobs, evalOptions, &progress);
-      evaluation[s][p] = da::evaluateTranslations(results[s][p], goals);
+      if (p == 3) {
+        // Closed loop on the measured object: the field measures it after every tick.
+        const auto jobs = da::feedbackJobs(tasks, [](const da::TranslationTask& t) {
+          return da::PositionFeedback(t.goal, kFeedbackGain, kFeedbackMaxSpeed);
+        });
+        results[s][p] = da::runTranslations(feedbackWorkers[w], jobs, evalOptions, &progress);
+      } else {
+        // Fields are predicted up front: the models are not shared across threads.
+        const auto jobs = da::translationJobs(tasks, [&](const da::TranslationTask& t) {
+          return p == 0 ? attractorTable(grid, t.goal) : modelTable(models[s][p - 1], t.goal);
+        });
+        results[s][p] = da::runTranslations(workers[w], jobs, evalOptions, &progress);
+      }
+      evaluation[s][p] = da::evaluateTranslations(results[s][p], tasks);
     }
 
   // ---- report -------------------------------------------------------------------------------
@@ -212,20 +178,17 @@ int exampleMain(int argc, char** argv) {
     c << paper[p][s][0] << " ± " << paper[p][s][1];
     return c.str();
   };
-  std::ostringstream md;
-  md << "| policy | mean error (mm) | spacings | with z-defect (mm) | spacings | paper | paper, "
-        "z-defect | failed |\n"
-        "|---|---|---|---|---|---|---|---|\n";
+  da::io::MarkdownTable md({"policy", "mean error (mm)", "spacings", "with z-defect (mm)",
+                            "spacings", "paper", "paper, z-defect", "failed"});
   da::io::CsvWriter csv({"task", "scene", "policy", "start_x", "start_y", "goal_x", "goal_y",
                          "final_x", "final_y", "error_m", "ok"});
   da::io::Json table = da::io::Json::array();
   for (int p = 0; p < kPolicies; ++p) {
     const da::ErrorSummary& onIdeal = evaluation[0][p].errors;
     const da::ErrorSummary& onDefect = evaluation[1][p].errors;
-    md << "| " << policyName[p] << " | " << da::meanStd(onIdeal, 1e3, 1) << " | "
-       << da::meanStd(onIdeal, 1 / grid.spacing()) << " | " << da::meanStd(onDefect, 1e3, 1)
-       << " | " << da::meanStd(onDefect, 1 / grid.spacing()) << " | " << paperCell(p, 0) << " | "
-       << paperCell(p, 1) << " | " << onIdeal.failed + onDefect.failed << " |\n";
+    md.row({policyName[p], da::meanStd(onIdeal, 1e3, 1), da::meanStd(onIdeal, 1 / grid.spacing()),
+            da::meanStd(onDefect, 1e3, 1), da::meanStd(onDefect, 1 / grid.spacing()),
+            paperCell(p, 0), paperCell(p, 1), std::to_string(onIdeal.failed + onDefect.failed)});
     da::io::Json row;
     row["policy"] = policyName[p];
     for (int s = 0; s < 2; ++s) {
@@ -236,18 +199,7 @@ int exampleMain(int argc, char** argv) {
                  tasks[k].goal.x(), tasks[k].goal.y(), o.final.x(), o.final.y(), ev.perTask[k],
                  o.ok() ? 1.0 : 0.0});
       }
-      da::io::Json statuses;
-      for (const auto& [name, count] : ev.statuses)
-        statuses[name] = count;
-      da::io::Json e;
-      e["mean_m"] = ev.errors.mean;
-      e["std_m"] = ev.errors.stddev;
-      e["mean_spacings"] = ev.errors.mean / grid.spacing();
-      e["std_spacings"] = ev.errors.stddev / grid.spacing();
-      e["max_m"] = ev.errors.max;
-      e["count"] = ev.errors.count;
-      e["failed"] = ev.errors.failed;
-      e["statuses"] = statuses;
+      da::io::Json e = da::report::evaluationJson(ev, grid.spacing());
       if (p < 3) {
         e["paper_mean_units"] = paper[p][s][0];
         e["paper_std_units"] = paper[p][s][1];
@@ -263,7 +215,7 @@ int exampleMain(int argc, char** argv) {
   summary["threads"] = static_cast<double>(opt.threads);
   summary.save(opt.out + "/summary.json");
   csv.save(opt.out + "/tasks.csv");
-  da::io::writeText(opt.out + "/table.md", md.str());
+  md.save(opt.out + "/table.md");
 
   // Fig. 6: the ideal attractor's paths without and with defects. Fig. 7: arrows from the
   // intended to the achieved final position, per policy and array.
@@ -271,20 +223,13 @@ int exampleMain(int argc, char** argv) {
     for (int p : {0, 3}) {
       da::io::SvgCanvas fig6 = da::io::arrayCanvas(grid, 520.0);
       da::io::drawCells(fig6, grid, [](int) { return "#f4f4f4"; });
-      for (std::size_t k = 0; k < tasks.size(); ++k) {
-        fig6.polyline(results[s][p][k].path, da::io::paletteColor(static_cast<int>(k)), 1.5);
-        fig6.circle(tasks[k].goal, 0.002, da::io::paletteColor(static_cast<int>(k)));
-      }
+      da::report::drawPaths(fig6, tasks, results[s][p]);
       fig6.save(opt.out + "/fig6_paths_" + (p ? "feedback_" : "") + sceneName[s] + ".svg");
     }
     for (int p = 0; p < kPolicies; ++p) {
       da::io::SvgCanvas fig7 = da::io::arrayCanvas(grid, 420.0, 0.01, 24.0);
       da::io::drawCells(fig7, grid, [](int) { return "#f4f4f4"; });
-      for (std::size_t k = 0; k < tasks.size(); ++k) {
-        fig7.circle(tasks[k].goal, 0.0015, "#333");
-        fig7.arrow(tasks[k].goal, results[s][p][k].final,
-                   results[s][p][k].ok() ? "#d62728" : "#999", 1.4);
-      }
+      da::report::drawErrorArrows(fig7, tasks, results[s][p]);
       fig7.textPx(Vec2(fig7.width() / 2, fig7.height() - 8),
                   std::string(policyName[p]) + ", " + sceneName[s] + " array", 13, "middle");
       fig7.save(opt.out + "/fig7_errors_" + policyName[p] + "_" + sceneName[s] + ".svg");

@@ -16,11 +16,8 @@
 #include <deltaarray/trajectory/trajectory.hpp>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdio>
-#include <exception>
-#include <memory>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -36,96 +33,54 @@ using Grid = da::HexGrid8x8;
 using Traj = da::GaussianZTrajectory<kN>;
 using Weights = Traj::Profile::Weights;
 const da::Ellipse kEllipse({0.008, 0.004, 0.5});  // learn_gait's
-constexpr int kTicks = 50;                        // 2.5 s episodes, as learn_gait
-constexpr double kSkip = 0.5;                     // settling, excluded from every measure
+// Episodes as learn_gait's (2.5 s; tasks/gait_episode.hpp), with the flight fraction; a
+// motion the simulator cannot resolve is refused: a failed episode.
+const da::GaitEpisodeOptions kEpisode;
 
 // learn_gait's return R = c1 v - c2 h - c3 a (per m/s, per m, per m/s^2), and speed alone.
-using Reward = std::array<double, 3>;
-const Reward kPaperReturn{100.0, 250.0, 0.5}, kSpeedOnly{100.0, 0.0, 0.0};
-struct Measure {  // one episode, or the mean over the ok episodes of an evaluation
-  int ok = 0;
-  double speed = 0, flight = 0, vertical = 0, accel = 0;
-  double ret(const Reward& r) const {
-    return ok ? r[0] * speed - r[1] * vertical - r[2] * accel : -3.0;
-  }
-  std::vector<double> json(double boundA) const {  // [v, v / (a), flight, h, a, ok of 3]
-    return {speed, speed / boundA, flight, vertical, accel, double(ok)};
-  }
-  std::string str(double boundA) const {
-    char b[160];
-    std::snprintf(b, sizeof b, "%.4f m/s = %.3f x (a), flight %.1f%%, h %.2f mm, a %.2f m/s^2",
-                  speed, speed / boundA, 100 * flight, 1e3 * vertical, accel);
-    return b;
-  }
-};
+const da::GaitReturn kPaperReturn{100.0, 250.0, 0.5}, kSpeedOnly{100.0, 0.0, 0.0};
+using Measure = da::GaitEpisodeMeans;  // the mean over the measured episodes of an evaluation
+std::vector<double> json(const Measure& m, double boundA) {  // [v, v / (a), flight, h, a, ok]
+  return {m.speed, m.speed / boundA, m.flight, m.vertical, m.accel, double(m.measured)};
+}
+std::string str(const Measure& m, double boundA) {
+  char b[160];
+  std::snprintf(b, sizeof b, "%.4f m/s = %.3f x (a), flight %.1f%%, h %.2f mm, a %.2f m/s^2",
+                m.speed, m.speed / boundA, 100 * m.flight, 1e3 * m.vertical, m.accel);
+  return b;
+}
 
 template <int P>
-struct Bench {
-  using Controller = da::ArrayController<Grid, da::PhasePartition<P>, Traj, da::UniformField>;
-  using Sim = da::simbody::ArraySimulator<Controller>;
-  struct Worker {
-    Controller c{Grid{}, da::PhasePartition<P>{}, Traj::fromEllipse(kEllipse),
-                 da::UniformField(da::Vec2::Zero())};
-    std::unique_ptr<Sim> sim;
-  };
-  Grid grid;
-  std::vector<std::unique_ptr<Worker>> workers;
-  Bench(unsigned threads, double maxStepSize) {  // 0: SceneOptions' default
-    const double side = std::sqrt(9.0 * grid.cellArea());
-    da::simbody::SceneOptions scene;
-    scene.maxStepSize = maxStepSize;
-    for (unsigned t = 0; t < threads; ++t) {
-      auto& wk = *workers.emplace_back(std::make_unique<Worker>());
-      wk.sim = std::make_unique<Sim>(wk.c, da::ObjectSpec::cuboid(side, side, 0.01, 0.1), scene);
-    }
-  }
-  // One episode along theta exactly as learn_gait's, plus the flight fraction.
-  Measure run(unsigned wk, const Weights& w, double theta) const {
-    Worker& k = *workers[wk];
-    k.c.trajectory().profile().setWeights(w);
-    k.c.field() = da::UniformField::fromAngle(theta, 1.0);  // saturated: full stroke
-    const da::Vec2 u(std::cos(theta), std::sin(theta));
-    da::RolloutRequest req;
-    req.start.position = grid.bounds().center() - 0.07 * u;
-    req.ticks = kTicks;
-    req.metrics.direction = u;
-    req.metrics.spacing = grid.spacing();
-    req.metrics.skipTime = kSkip;
-    da::RolloutResult r;
-    try {  // a motion the simulator cannot resolve is refused: a failed episode
-      r = k.sim->rollout(req);
-    } catch (const da::invalid_argument&) {
-      return {};
-    }
-    auto m = r.metrics;
-    if (r.status == da::RolloutStatus::kLeftArray && r.trajectory.size() > 20)
-      m = da::computeMetrics(r.trajectory, req.metrics);
-    if (!m) return {};
-    return {1, m->averageSpeedAlong, r.airborneTime / std::max(1e-9, r.trajectory.back().t - kSkip),
-            m->maxVerticalDeviation, m->maxAcceleration};
-  }
-};
+using Controller = da::ArrayController<Grid, da::PhasePartition<P>, Traj, da::UniformField>;
+template <int P>
+using Bench = da::RolloutWorkers<Controller<P>, da::simbody::ArraySimulator<Controller<P>>>;
+template <int P>
+Bench<P> makeBench(unsigned threads, double maxStepSize) {  // 0: SceneOptions' default
+  const Grid grid;
+  const double side = std::sqrt(9.0 * grid.cellArea());
+  da::simbody::SceneOptions scene;
+  scene.maxStepSize = maxStepSize;
+  const Controller<P> prototype(grid, da::PhasePartition<P>{}, Traj::fromEllipse(kEllipse),
+                                da::UniformField(da::Vec2::Zero()));
+  return Bench<P>::withEngineArgs(threads, prototype, da::ObjectSpec::cuboid(side, side, 0.01, 0.1),
+                                  scene);
+}
 struct Profile {  // kind (profiles.csv): 0 ellipse, 1 hop, 10 + r: mean learned by REPS run r
   Weights w;
   double kind = 0, amplitude = 0, first = 0, count = 0;
 };
 // Evaluates every weight vector in the three directions 0, 60, 120 degrees, in parallel.
 template <int P>
-std::vector<Measure> evaluate(Bench<P>& b, const std::vector<Profile>& ws, unsigned threads,
+std::vector<Measure> evaluate(Bench<P>& b, const std::vector<Profile>& ws,
                               da::ProgressReporter* progress = nullptr) {
-  std::vector<Measure> ep(3 * ws.size()), out;
-  da::parallelFor(static_cast<long>(ep.size()), {threads, progress}, [&](long i, unsigned wk) {
-    ep[std::size_t(i)] = b.run(wk, ws[std::size_t(i / 3)].w, double(i % 3) * da::kPi / 3.0);
-  });
-  for (std::size_t k = 0; k < ws.size(); ++k) {  // mean over the ok episodes
-    Measure s;
-    for (const Measure& m : {ep[3 * k], ep[3 * k + 1], ep[3 * k + 2]})
-      if (m.ok)
-        s = {s.ok + 1, s.speed + m.speed, s.flight + m.flight, s.vertical + m.vertical,
-             s.accel + m.accel};
-    const double n = std::max(1, s.ok);
-    out.push_back({s.ok, s.speed / n, s.flight / n, s.vertical / n, s.accel / n});
-  }
+  const auto setUp = [&](long i, Controller<P>& c) {
+    c.trajectory().profile().setWeights(ws[std::size_t(i / 3)].w);
+    return double(i % 3) * da::kPi / 3.0;
+  };
+  const auto ep = da::runGaitEpisodes(b, long(3 * ws.size()), setUp, kEpisode, progress);
+  std::vector<Measure> out;
+  for (std::size_t k = 0; k < ws.size(); ++k)
+    out.push_back(da::meanOfMeasured(ep, 3 * k, 3));
   return out;
 }
 
@@ -135,7 +90,7 @@ void study(const examples::Options& opt, da::io::CsvWriter& profilesCsv,
   const da::GaitSpeedBounds exact = da::gaitSpeedBounds(kEllipse, da::PhasePartition<P>{});
   const double a = exact.fastestGroupMean;
   // Steps of at most 1 ms: with a 50 ms cap (one tick) hops' fast fingertips cut into the object.
-  Bench<P> bench(opt.threads, 1e-3);
+  Bench<P> bench = makeBench<P>(opt.threads, 1e-3);
   // The ellipse (in Gaussian form, as learn_gait starts) and the hopping family.
   std::vector<Profile> ps{{Traj::Profile::ellipseWeights(kEllipse.lift())}};
   const std::vector<double> amps =
@@ -148,28 +103,28 @@ void study(const examples::Options& opt, da::io::CsvWriter& profilesCsv,
                           [&](Eigen::Index i) { return (i - first + kN) % kN < count ? A : -A; }),
                       1.0, A, double(first), double(count)});
   da::ProgressReporter sweep(std::to_string(P) + "-phase profiles", long(3 * ps.size()));
-  const std::vector<Measure> ms = evaluate(bench, ps, opt.threads, &sweep);
+  const std::vector<Measure> ms = evaluate(bench, ps, &sweep);
   auto row = [&](const Profile& p, const Measure& m) {
     const double kin =
         da::gaitSpeedBounds(Traj(kEllipse, Traj::Profile(p.w)), da::PhasePartition<P>{})
             .highestGroupMean;
     profilesCsv.row({double(P), p.kind, p.amplitude, p.first, p.count, kin, m.speed, m.speed / a,
-                     m.flight, m.vertical, m.accel, double(m.ok)});
+                     m.flight, m.vertical, m.accel, double(m.measured)});
   };
   std::size_t best = 1;
   std::vector<double> px, py;
   for (std::size_t k = 0; k < ps.size(); ++k) {
     row(ps[k], ms[k]);
-    if (ms[k].ok < 3) continue;  // plotted sorted by flight fraction
+    if (ms[k].measured < 3) continue;  // plotted sorted by flight fraction
     const auto at = std::upper_bound(px.begin(), px.end(), ms[k].flight) - px.begin();
     px.insert(px.begin() + at, ms[k].flight), py.insert(py.begin() + at, ms[k].speed / a);
-    if (k > 0 && (ms[best].ok < 3 || ms[k].speed > ms[best].speed)) best = k;
+    if (k > 0 && (ms[best].measured < 3 || ms[k].speed > ms[best].speed)) best = k;
   }
   plot.add(std::to_string(P) + "-phase profiles", px, py, true);
-  Bench<P> plain(opt.threads, 0.0);  // learn_gait's scene: the default step cap
-  const Measure ellipseDefault = evaluate(plain, {ps[0]}, opt.threads)[0];
+  Bench<P> plain = makeBench<P>(opt.threads, 0.0);  // learn_gait's scene: the default step cap
+  const Measure ellipseDefault = evaluate(plain, {ps[0]})[0];
   // REPS as learn_gait's (its seed for run 0): name, start, initial sd of each weight (m), return.
-  const std::vector<std::tuple<std::string, Weights, double, Reward>> runs{
+  const std::vector<std::tuple<std::string, Weights, double, da::GaitReturn>> runs{
       {"ellipse_paper_return", ps[0].w, 0.3 * kEllipse.lift(), kPaperReturn},
       {"best_hop_paper_return", ps[best].w, 0.002, kPaperReturn},
       {"best_hop_speed_only", ps[best].w, 0.002, kSpeedOnly}};
@@ -186,42 +141,42 @@ void study(const examples::Options& opt, da::io::CsvWriter& profilesCsv,
     double flightSum = 0, flightMax = 0;
     for (int e = 0; e < epochs; ++e) {
       const Eigen::MatrixXd& w = reps.ask();
-      std::vector<Measure> ep(std::size_t(w.cols()));
-      da::parallelFor(w.cols(), {opt.threads}, [&](long k, unsigned wk) {
-        ep[std::size_t(k)] = bench.run(wk, w.col(k), double((e + k) % 3) * da::kPi / 3.0);
-      });
-      Eigen::VectorXd returns(w.cols());
+      const auto setUp = [&](long k, Controller<P>& c) {
+        c.trajectory().profile().setWeights(w.col(k));
+        return double((e + k) % 3) * da::kPi / 3.0;
+      };
+      const auto ep = da::runGaitEpisodes(bench, w.cols(), setUp, kEpisode);
+      const Eigen::VectorXd returns = reward(ep);
       for (long k = 0; k < w.cols(); ++k) {
-        const Measure& m = ep[std::size_t(k)];
-        returns[k] = m.ret(reward);
+        const da::GaitEpisode& m = ep[std::size_t(k)];
         flightSum += m.flight, flightMax = std::max(flightMax, m.flight);
-        episodesCsv.row({double(P), double(r), double(e), double(k), double(m.ok), returns[k],
+        episodesCsv.row({double(P), double(r), double(e), double(k), double(m.measured), returns[k],
                          m.speed, m.flight, m.vertical, m.accel});
       }
       reps.tell(returns);
       progress.advance();
     }
-    const Measure m = evaluate(bench, {{reps.policy().mean()}}, opt.threads)[0];
+    const Measure m = evaluate(bench, {{reps.policy().mean()}})[0];
     row({reps.policy().mean(), 10.0 + double(r)}, m);
-    g["reps_" + name] = m.json(a);
+    g["reps_" + name] = json(m, a);
     g["reps_" + name + "_episode_flight_mean_max"] =
         std::vector<double>{flightSum / (5.0 * epochs), flightMax};
     std::printf("%d-phase REPS %-21s %s; episodes' flight mean %.1f%%, max %.1f%%\n", P,
-                name.c_str(), m.str(a).c_str(), 100 * flightSum / (5.0 * epochs), 100 * flightMax);
+                name.c_str(), str(m, a).c_str(), 100 * flightSum / (5.0 * epochs), 100 * flightMax);
   }
   g["bounds_a_b_mps"] = std::vector<double>{a, exact.peakSpeed};
-  g["ellipse"] = ms[0].json(a);
-  g["ellipse_default_scene"] = ellipseDefault.json(a);
+  g["ellipse"] = json(ms[0], a);
+  g["ellipse_default_scene"] = json(ellipseDefault, a);
   g["best_hop_amplitude_first_count"] =
       std::vector<double>{ps[best].amplitude, ps[best].first, ps[best].count};
-  g["best_hop_measure"] = ms[best].json(a);
+  g["best_hop_measure"] = json(ms[best], a);
   gaits.push(g);
   std::printf(
       "%d-phase: bound (a) %.4f m/s, (b) %.4f m/s = %.3f x (a)\n  ellipse: %s\n  "
       "ellipse, default scene: %s\n  best hop (A %.0f mm, first %.0f, count %.0f): %s\n",
-      P, a, exact.peakSpeed, exact.peakSpeed / a, ms[0].str(a).c_str(),
-      ellipseDefault.str(a).c_str(), 1e3 * ps[best].amplitude, ps[best].first, ps[best].count,
-      ms[best].str(a).c_str());
+      P, a, exact.peakSpeed, exact.peakSpeed / a, str(ms[0], a).c_str(),
+      str(ellipseDefault, a).c_str(), 1e3 * ps[best].amplitude, ps[best].first, ps[best].count,
+      str(ms[best], a).c_str());
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <deltaarray/grid/grid.hpp>
 #include <deltaarray/io/io.hpp>
 #include <deltaarray/learning/learning.hpp>
+#include <deltaarray/report/report.hpp>
 #include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/tasks.hpp>
@@ -24,10 +25,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <limits>
-#include <map>
-#include <memory>
-#include <sstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,31 +53,12 @@ Table attractorTable(const Grid& grid, const Vec2& c) {
   return Table::sample(grid, da::RadialAttractor(c, kGain, kGain));
 }
 
-// The MLP of Sec. VI-B: goal -> (Vx, Vy, wall), 2 -> 10 -> 10 -> 3 x 64.
-da::nn::Sequential makeNet(std::uint64_t seed) {
-  da::nn::Sequential net(da::nn::flatShape(2));
-  net.add<da::nn::Dense>(10);
-  net.add<da::nn::Activation>(da::nn::ActivationKind::kRelu);
-  net.add<da::nn::Dense>(10);
-  net.add<da::nn::Activation>(da::nn::ActivationKind::kRelu);
-  net.add<da::nn::Dense>(3 * kN);
-  net.initialize(seed);
-  return net;
-}
-
 // A designed hybrid policy from the object's size: a straight wall just beyond the goal,
 // perpendicular to the approach, its fingertips shifted continuously onto the line where the
 // object's leading edge must stop, and the attractor centre behind it.
 Field designedPolicy(const Grid& grid, const Vec2& start, const Vec2& goal, double halfSide) {
-  const Vec2 n = (goal - start).normalized();
-  const Vec2 along(-n.y(), n.x());
-  const Vec2 wallPoint = goal + (halfSide + kTipRadius) * n;
-  da::Wall w;
-  w.a = wallPoint - 2.0 * grid.spacing() * along;
-  w.b = wallPoint + 2.0 * grid.spacing() * along;
-  w.normal = n;
-  w.cells = grid.lineOfCells(w.a, w.b);
-  return da::withWalls(attractorTable(grid, goal + 2.0 * halfSide * n),
+  const da::Wall w = da::stopWall(grid, start, goal, halfSide + kTipRadius, 2.0 * grid.spacing());
+  return da::withWalls(attractorTable(grid, goal + 2.0 * halfSide * w.normal),
                        da::wallMask(grid, w, true, 0.0, 0.45 * grid.spacing()));
 }
 
@@ -106,48 +85,30 @@ int exampleMain(int argc, char** argv) {
   // (2 % of the dataset ended `diverged` so; docs/physics.md, "Jams against raised walls").
   da::simbody::SceneOptions scene;
   scene.yield.maxForce = kFingertipForceLimit;
-  Workers workers(opt.threads,
-                  Controller(grid, da::TwoPhase{}, kGait, da::withWalls(Table(), da::WallMask(kN))),
-                  [&](Controller& c) { return std::make_unique<Simulator>(c, object, scene); });
+  const Controller prototype(grid, da::TwoPhase{}, kGait, da::withWalls(Table(), da::WallMask(kN)));
+  Workers workers = Workers::withEngineArgs(opt.threads, prototype, object, scene);
 
   // ---- dataset: random start, attractor centre and separating wall ----------------------
-  struct Sample {
-    Vec2 start, center;
-    da::Wall wall;
-    bool valid = false;
-  };
-  std::vector<Sample> samples(static_cast<std::size_t>(nData));
+  std::vector<std::optional<da::WallTask>> samples;
+  std::vector<Job> jobs(static_cast<std::size_t>(nData));
   for (int k = 0; k < nData; ++k) {
     da::Rng rng(da::Rng::derive(opt.seed, 100000 + static_cast<std::uint64_t>(k)));
-    for (int tries = 0; tries < 100 && !samples[static_cast<std::size_t>(k)].valid; ++tries) {
-      Sample s;
-      s.start = region.sample(rng);
-      s.center = region.sample(rng);
-      if ((s.center - s.start).norm() < 3 * grid.spacing()) continue;
-      const auto wall = da::sampleWall(grid, s.start, s.center, rng, wallOpt);
-      if (!wall) continue;
-      s.wall = *wall;
-      s.valid = true;
-      samples[static_cast<std::size_t>(k)] = s;
-    }
-  }
-  std::vector<Job> jobs(samples.size());
-  for (std::size_t k = 0; k < samples.size(); ++k) {
-    const Sample& s = samples[k];
-    if (!s.valid) {
-      jobs[k].skipReason = "no_wall_found";
+    const auto& s =
+        samples.emplace_back(da::sampleWallTask(grid, region, rng, 3 * grid.spacing(), wallOpt));
+    Job& job = jobs[static_cast<std::size_t>(k)];
+    if (!s) {
+      job.skipReason = "no_wall_found";
       continue;
     }
-    jobs[k].start = s.start;
-    jobs[k].field = da::withWalls(attractorTable(grid, s.center), da::wallMask(grid, s.wall));
+    job.start = s->start;
+    job.field = da::withWalls(attractorTable(grid, s->center), da::wallMask(grid, s->wall));
   }
   da::ProgressReporter progress("wall dataset", nData);
   const auto out = da::runTranslations(workers, jobs, {}, &progress);
-  const auto invalid = static_cast<int>(
-      std::count_if(samples.begin(), samples.end(), [](const Sample& smp) { return !smp.valid; }));
+  const auto invalid = static_cast<int>(std::count(samples.begin(), samples.end(), std::nullopt));
   // Target: the attractor's two tables and the wall mask (1 where a delta is raised).
   const da::InverseDataset dataset = da::makeInverseDataset(out, [&](int k) {
-    const Sample& s = samples[static_cast<std::size_t>(k)];
+    const da::WallTask& s = *samples[static_cast<std::size_t>(k)];
     const Table t = attractorTable(grid, s.center);
     Eigen::VectorXd target = Eigen::VectorXd::Zero(3 * kN);
     target << t.table().col(0), t.table().col(1), Eigen::VectorXd::Zero(kN);
@@ -159,7 +120,8 @@ int exampleMain(int argc, char** argv) {
   da::io::CsvWriter dataCsv(
       {"start_x", "start_y", "center_x", "center_y", "final_x", "final_y", "wall_cells"});
   for (Eigen::Index j = 0; j < dataset.size(); ++j) {
-    const Sample& s = samples[static_cast<std::size_t>(dataset.used[static_cast<std::size_t>(j)])];
+    const da::WallTask& s =
+        *samples[static_cast<std::size_t>(dataset.used[static_cast<std::size_t>(j)])];
     dataCsv.row({s.start.x(), s.start.y(), s.center.x(), s.center.y(), dataset.inputs(0, j),
                  dataset.inputs(1, j), double(s.wall.cells.size())});
   }
@@ -167,11 +129,12 @@ int exampleMain(int argc, char** argv) {
 
   da::nn::Standardizer standardizer(2);
   standardizer.fit(dataset.inputs);
-  da::nn::Sequential net = makeNet(opt.seed + 7);
+  da::nn::InverseMlpOptions wallNet;  // the MLP of Sec. VI-B: goal -> (Vx, Vy, wall) per delta
+  wallNet.outputsPerDelta = 3;        // 2 -> 10 -> 10 -> 3 x 64
+  da::nn::Sequential net = da::nn::makeInverseMlp<Grid::kRows, Grid::kCols>(opt.seed + 7, wallNet);
   da::nn::Adam adam(da::nn::AdamOptions{1e-2});
   da::nn::TrainOptions train;
   train.epochs = epochs;
-  train.batchSize = 32;
   train.seed = da::Rng::derive(opt.seed, 77);
   const auto trained =
       da::nn::fit(net, adam, standardizer.transform(dataset.inputs), dataset.targets, train);
@@ -197,9 +160,6 @@ int exampleMain(int argc, char** argv) {
     policies[1].push_back(designedPolicy(grid, t.start, t.goal, halfSide));
     policies[2].push_back(da::withWalls(attractorTable(grid, t.goal), da::WallMask(kN)));
   }
-  std::vector<Vec2> goals;
-  for (const auto& t : tasks)
-    goals.push_back(t.goal);
   std::vector<da::TranslationOutcome> res[3];
   da::TranslationEvaluation evaluation[3];
   da::TranslationOptions evalOptions;
@@ -210,14 +170,12 @@ int exampleMain(int argc, char** argv) {
       evalJobs[k].start = tasks[k].start;
       evalJobs[k].field = policies[p][k];
       // A designed wall may still stand under the start (goal close to start): not run.
-      for (int i = 0; i < kN; ++i)
-        if (policies[p][k].raised(i) &&
-            (grid.center(i) - tasks[k].start).norm() < wallOpt.startClearance)
-          evalJobs[k].skipReason = "wall_under_start";
+      if (da::raisedNear(grid, policies[p][k], tasks[k].start, wallOpt.startClearance))
+        evalJobs[k].skipReason = "wall_under_start";
     }
     da::ProgressReporter pr(std::string("evaluate ") + names[p], nEval);
     res[p] = da::runTranslations(workers, evalJobs, evalOptions, &pr);
-    evaluation[p] = da::evaluateTranslations(res[p], goals);
+    evaluation[p] = da::evaluateTranslations(res[p], tasks);
   }
 
   // ---- report --------------------------------------------------------------------------------
@@ -226,28 +184,16 @@ int exampleMain(int argc, char** argv) {
   summary["dataset_used"] = static_cast<double>(dataset.size());
   summary["dataset_no_wall_found"] = invalid;
   summary["dataset_failed_rollouts"] = failed;
-  {
-    std::map<std::string, int> counts;
-    int yielded = 0;
-    for (const auto& o : out) {
-      if (!o.ran) continue;
-      ++counts[o.statusName()];
-      yielded += o.ok() && o.yieldedSteps > 0;
-    }
-    da::io::Json statuses;
-    for (const auto& [name, count] : counts)
-      statuses[name] = count;
-    summary["dataset_statuses"] = statuses;
-    summary["dataset_ok_rollouts_with_yield"] = yielded;
-    summary["fingertip_force_limit_N"] = kFingertipForceLimit;
-  }
+  summary["dataset_statuses"] = da::countStatuses(out, false);  // of the rollouts that ran
+  summary["dataset_ok_rollouts_with_yield"] = std::count_if(
+      out.begin(), out.end(), [](const auto& o) { return o.ok() && o.yieldedSteps > 0; });
+  summary["fingertip_force_limit_N"] = kFingertipForceLimit;
   summary["train_loss"] = trained.loss;
   summary["tasks"] = nEval;
   summary["paper_error_units"] = 0.418;
   summary["paper_std_units"] = 0.053;
   summary["paper_continuous_reduction_units"] = 0.120;
-  std::ostringstream md;
-  md << "| policy | error (mm) | spacings | failed |\n|---|---|---|---|\n";
+  da::io::MarkdownTable md({"policy", "error (mm)", "spacings", "failed"});
   da::io::CsvWriter csv(
       {"task", "policy", "goal_x", "goal_y", "final_x", "final_y", "error_m", "ok"});
   for (int p = 0; p < 3; ++p) {
@@ -258,26 +204,15 @@ int exampleMain(int argc, char** argv) {
                ev.perTask[k], o.ok() ? 1.0 : 0.0});
     }
     const auto& s = ev.errors;
-    md << "| " << names[p] << " | " << da::meanStd(s, 1e3, 1) << " | "
-       << da::meanStd(s, 1 / grid.spacing()) << " | " << s.failed << " |\n";
-    da::io::Json statuses;
-    for (const auto& [name, count] : ev.statuses)
-      statuses[name] = count;
-    da::io::Json j;
-    j["mean_m"] = s.mean;
-    j["std_m"] = s.stddev;
-    j["mean_spacings"] = s.mean / grid.spacing();
-    j["std_spacings"] = s.stddev / grid.spacing();
-    j["count"] = s.count;
-    j["failed"] = s.failed;
-    j["statuses"] = statuses;
-    summary[names[p]] = j;
+    md.row({names[p], da::meanStd(s, 1e3, 1), da::meanStd(s, 1 / grid.spacing()),
+            std::to_string(s.failed)});
+    summary[names[p]] = da::report::evaluationJson(ev, grid.spacing());
   }
   summary["wall_seconds"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary.save(opt.out + "/summary.json");
   csv.save(opt.out + "/tasks.csv");
-  da::io::writeText(opt.out + "/table.md", md.str());
+  md.save(opt.out + "/table.md");
 
   // Fig. 8: a few tasks of each policy: walls, path, goal.
   for (int p = 0; p < 2; ++p)

@@ -25,8 +25,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,100 +41,42 @@ using Traj = da::GaussianZTrajectory<kGaussians>;
 using Weights = Traj::Profile::Weights;
 const da::Ellipse kEllipse({0.008, 0.004, 0.5});
 
-// Reward factors, chosen so that each term is of order one for the ellipse gait:
-// 1 cm/s of speed, 2 mm of vertical deviation and 1 m/s^2 of peak acceleration.
-struct Reward {
-  double c1 = 1.0 / 0.01;   // per m/s
-  double c2 = 0.5 / 0.002;  // per m
-  double c3 = 0.5 / 1.0;    // per m/s^2
-  double failed = -3.0;     // a rollout that tipped, diverged or left the array
-};
-
-struct Episode {
-  bool ok = false;
-  double ret = 0.0, speed = 0.0, vertical = 0.0, accel = 0.0;
-};
+// Episodes (tasks/gait_episode.hpp): 50 ticks (2.5 s: the object stays on the array) along
+// a direction theta from the far side of the array, the field saturated (full stroke); the
+// return is GaitReturn's, each term of order one for the ellipse gait. An object carried off
+// the array's edge is measured before it left; tipping or divergence is a failed episode.
+const da::GaitEpisodeOptions kEpisode;
+const da::GaitReturn kReturn;
 
 template <int P>
-struct Experiment {
-  using Controller = da::ArrayController<Grid, da::PhasePartition<P>, Traj, da::UniformField>;
-  using Simulator = da::simbody::ArraySimulator<Controller>;
-  struct Worker {
-    Controller controller;
-    std::unique_ptr<Simulator> sim;
-    Worker(const Grid& g, const da::ObjectSpec& o)
-        : controller(g, da::PhasePartition<P>{}, Traj::fromEllipse(kEllipse),
-                     da::UniformField::fromAngle(0.0, 1.0)) {
-      sim = std::make_unique<Simulator>(controller, o);
-    }
-  };
+using Controller = da::ArrayController<Grid, da::PhasePartition<P>, Traj, da::UniformField>;
+template <int P>
+using Workers = da::RolloutWorkers<Controller<P>, da::simbody::ArraySimulator<Controller<P>>>;
 
-  const Grid grid;
-  da::ObjectSpec object;
-  Reward reward;
-  int ticks;
-  std::vector<std::unique_ptr<Worker>> workers;
+// @p weights in the three directions 0, 60 and 120 degrees, in parallel.
+template <int P>
+std::vector<da::GaitEpisode> evaluate(Workers<P>& workers, const Weights& weights) {
+  return da::runGaitEpisodes(
+      workers, 3,
+      [&](long k, Controller<P>& c) {
+        c.trajectory().profile().setWeights(weights);
+        return static_cast<double>(k) * da::kPi / 3.0;
+      },
+      kEpisode);
+}
 
-  Experiment(const da::ObjectSpec& o, int ticks_, unsigned threads) : object(o), ticks(ticks_) {
-    for (unsigned t = 0; t < threads; ++t)
-      workers.push_back(std::make_unique<Worker>(grid, object));
-  }
-
-  // One episode: translation along direction theta from the far side of the array.
-  Episode run(Worker& w, const Weights& weights, double theta) const {
-    w.controller.trajectory().profile().setWeights(weights);
-    w.controller.field() = da::UniformField::fromAngle(theta, 1.0);  // saturated: full stroke
-    const Vec2 u(std::cos(theta), std::sin(theta));
-    const Vec2 mid = grid.bounds().center();
-    da::RolloutRequest req;
-    req.start.position = mid - 0.07 * u;
-    req.ticks = ticks;
-    req.metrics.direction = u;
-    req.metrics.spacing = grid.spacing();
-    req.metrics.skipTime = 0.5;  // let the dropped object settle
-    const da::RolloutResult r = w.sim->rollout(req);
-    Episode e;
-    // An object carried off the array's edge still moved as the gait made it: measure the
-    // part before it left. Tipping or divergence is a failed episode.
-    std::optional<da::ObjectMetrics> metrics = r.metrics;
-    if (r.status == da::RolloutStatus::kLeftArray && r.trajectory.size() > 20)
-      metrics = da::computeMetrics(r.trajectory, req.metrics);
-    e.ok = metrics.has_value();
-    if (!e.ok) {
-      e.ret = reward.failed;
-      return e;
-    }
-    const auto& m = *metrics;
-    e.speed = m.averageSpeedAlong;
-    e.vertical = m.maxVerticalDeviation;
-    e.accel = m.maxAcceleration;
-    e.ret = reward.c1 * e.speed - reward.c2 * e.vertical - reward.c3 * e.accel;
-    return e;
-  }
-
-  // Evaluates @p weights in three directions (0, 60, 120 degrees) in parallel.
-  std::vector<Episode> evaluate(const Weights& weights, unsigned threads) {
-    std::vector<Episode> out(3);
-    da::parallelFor(3, {threads}, [&](long k, unsigned wk) {
-      out[static_cast<std::size_t>(k)] =
-          run(*workers[wk], weights, static_cast<double>(k) * da::kPi / 3.0);
-    });
-    return out;
-  }
-};
-
-double meanSpeed(const std::vector<Episode>& es) {
-  double s = 0;
-  int n = 0;
-  for (const auto& e : es)
-    if (e.ok) s += e.speed, ++n;
-  return n ? s / n : std::numeric_limits<double>::quiet_NaN();
+// Mean speed of the measured episodes (NaN when none was).
+double meanSpeed(const std::vector<da::GaitEpisode>& es) {
+  const da::GaitEpisodeMeans m = da::meanOfMeasured(es);
+  return m.measured ? m.speed : std::numeric_limits<double>::quiet_NaN();
 }
 
 template <int P>
 da::io::Json learn(const examples::Options& opt, const da::ObjectSpec& object, int epochs,
                    da::io::LinePlot& curves, da::io::LinePlot& profiles, std::vector<double>& xs) {
-  Experiment<P> ex(object, 50, opt.threads);  // 2.5 s: the object stays on the array
+  const Controller<P> prototype(Grid{}, da::PhasePartition<P>{}, Traj::fromEllipse(kEllipse),
+                                da::UniformField::fromAngle(0.0, 1.0));
+  auto workers = Workers<P>::withEngineArgs(opt.threads, prototype, object);
   const Weights start = Traj::Profile::ellipseWeights(kEllipse.lift());
   da::RepsOptions ro;
   ro.epsilon = 0.5;
@@ -149,21 +89,23 @@ da::io::Json learn(const examples::Options& opt, const da::ObjectSpec& object, i
   da::ProgressReporter progress(std::to_string(P) + "-phase REPS", epochs);
   for (int e = 0; e < epochs; ++e) {
     const Eigen::MatrixXd& w = reps.ask();
-    Eigen::VectorXd returns(w.cols());
-    da::parallelFor(w.cols(), {opt.threads}, [&](long k, unsigned wk) {
-      // Episodes alternate direction so the gait does not overfit one heading.
-      returns[k] =
-          ex.run(*ex.workers[wk], w.col(k), static_cast<double>((e + k) % 3) * da::kPi / 3.0).ret;
-    });
-    const da::RepsUpdate up = reps.tell(returns);
+    // Episodes alternate direction so the gait does not overfit one heading.
+    const auto episodes = da::runGaitEpisodes(
+        workers, w.cols(),
+        [&](long k, Controller<P>& c) {
+          c.trajectory().profile().setWeights(w.col(k));
+          return static_cast<double>((e + k) % 3) * da::kPi / 3.0;
+        },
+        kEpisode);
+    const da::RepsUpdate up = reps.tell(kReturn(episodes));
     epochAxis.push_back(e);
     meanReturn.push_back(up.meanReturn);
     bestReturn.push_back(reps.bestReturn());
     progress.advance();
   }
   const Weights learned = reps.policy().mean();
-  const auto base = ex.evaluate(start, opt.threads);
-  const auto mine = ex.evaluate(learned, opt.threads);
+  const auto base = evaluate<P>(workers, start);
+  const auto mine = evaluate<P>(workers, learned);
   const double vBase = meanSpeed(base), vMine = meanSpeed(mine);
   curves.add(std::to_string(P) + "-phase mean return", epochAxis, meanReturn);
 
@@ -219,9 +161,9 @@ da::io::Json learn(const examples::Options& opt, const da::ObjectSpec& object, i
   j["learned_weights_m"] = lw;
   std::vector<double> ev, lv;
   for (const auto& e : base)
-    ev.push_back(e.ok ? e.speed : std::numeric_limits<double>::quiet_NaN());
+    ev.push_back(e.measured ? e.speed : std::numeric_limits<double>::quiet_NaN());
   for (const auto& e : mine)
-    lv.push_back(e.ok ? e.speed : std::numeric_limits<double>::quiet_NaN());
+    lv.push_back(e.measured ? e.speed : std::numeric_limits<double>::quiet_NaN());
   j["ellipse_speed_by_direction_mps"] = ev;
   j["learned_speed_by_direction_mps"] = lv;
   std::printf(
