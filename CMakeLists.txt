@@ -10,7 +10,8 @@ option(DELTAARRAY_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 option(DELTAARRAY_WITH_SIMBODY "Build the deltaarray::simbody target when Simbody is found" ON)
 option(DELTAARRAY_SANITIZE "Build our own targets with AddressSanitizer and UBSan" OFF)
 option(DELTAARRAY_CORE_ONLY "Build only what depends on the core (Eigen) target" OFF)
-set(DELTAARRAY_CXX_STANDARD 17 CACHE STRING "C++ standard of our own tests/examples (17 or 20)")
+set(DELTAARRAY_CXX_STANDARD 17 CACHE STRING
+  "C++ standard of our own tests/examples (17 or 20; those including Simbody stay 17)")
 
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

@@ -16,7 +16,14 @@ endif()
 function(deltaarray_program name)
   cmake_parse_arguments(ARG "SIMBODY" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  set_target_properties(${name} PROPERTIES CXX_STANDARD ${DELTAARRAY_CXX_STANDARD}
+  # Simbody 3.7's own headers do not compile as C++20 (its Vec/Mat comparison operators become
+  # ambiguous with the rewritten candidates of C++20's operator==), so programs that include
+  # them stay C++17 whatever DELTAARRAY_CXX_STANDARD says.
+  set(standard ${DELTAARRAY_CXX_STANDARD})
+  if(ARG_SIMBODY)
+    set(standard 17)
+  endif()
+  set_target_properties(${name} PROPERTIES CXX_STANDARD ${standard}
     CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
   target_link_libraries(${name} PRIVATE deltaarray::deltaarray deltaarray_dev_flags ${ARG_LIBS})
   if(ARG_SIMBODY)

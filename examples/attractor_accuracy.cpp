@@ -1,7 +1,6 @@
 // deltaarray: simbody
 //
-// Attractor accuracy with and without z-defects, and learned inverse models (paper Sec. VI,
-// its Table and Figs. 6-7).
+// Accuracy of the attractor and learned inverse models, with and without z-defects (Sec. VI).
 //
 // 1. The ideal radial attractor, centred on the goal, on evaluation tasks, on the ideal array
 //    and on an array whose bases carry z-defects drawn uniformly from (-d2/4, d2/4)
@@ -74,9 +73,10 @@ int exampleMain(int argc, char** argv) {
       examples::parseCommon("attractor_accuracy", argc, argv, "out/attractor_accuracy",
                             "attractor_accuracy: the paper's Table (Sec. VI) and Figs. 6-7");
   const auto wallStart = std::chrono::steady_clock::now();
-  const int nEval = opt.quick ? 4 : 30;
-  const int nData = opt.quick ? 30 : 1000;
+  const int nEval = opt.quick ? 3 : 30;
+  const int nData = opt.quick ? 16 : 1000;
   const int epochs = opt.quick ? 100 : 400;
+  const da::TranslationOptions runOptions{opt.quick ? 200 : 400, false};  // ticks, keepPath
 
   const Grid grid;
   const double side = std::sqrt(9.0 * grid.cellArea());  // ~9 cells of area (paper Sec. VI)
@@ -109,6 +109,7 @@ int exampleMain(int argc, char** argv) {
   summary["seed"] = static_cast<double>(opt.seed);
   summary["quick"] = opt.quick;
   summary["tasks"] = nEval;
+  summary["ticks"] = runOptions.ticks;
   summary["dataset_size"] = nData;
   summary["object_side_m"] = side;
   for (int s = 0; s < 2; ++s) {
@@ -117,7 +118,8 @@ int exampleMain(int argc, char** argv) {
     const std::vector<Job> jobs = da::translationJobs(
         data, [&](const da::TranslationTask& t) { return attractorTable(grid, t.goal); });
     da::ProgressReporter progress(std::string("dataset (") + sceneName[s] + ")", nData);
-    const auto out = da::runTranslations(workers[static_cast<std::size_t>(s)], jobs, {}, &progress);
+    const auto out =
+        da::runTranslations(workers[static_cast<std::size_t>(s)], jobs, runOptions, &progress);
     const da::InverseDataset dataset = da::makeInverseDataset(out, [&](int k) {
       const Table& t = *jobs[static_cast<std::size_t>(k)].field;
       return Model::encode(t.component(0), t.component(1));
@@ -143,8 +145,7 @@ int exampleMain(int argc, char** argv) {
   const char* policyName[kPolicies] = {"ideal_attractor", "mlp", "tc", "position_feedback"};
   std::vector<da::TranslationOutcome> results[2][kPolicies];
   da::TranslationEvaluation evaluation[2][kPolicies];
-  da::TranslationOptions evalOptions;
-  evalOptions.keepPath = true;
+  const da::TranslationOptions evalOptions{runOptions.ticks, true};
   for (int s = 0; s < 2; ++s)
     for (int p = 0; p < kPolicies; ++p) {
       da::ProgressReporter progress(

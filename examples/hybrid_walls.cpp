@@ -67,9 +67,10 @@ int exampleMain(int argc, char** argv) {
       examples::parseCommon("hybrid_walls", argc, argv, "out/hybrid_walls",
                             "hybrid_walls: attractor + raised walls (Sec. VI-B, Fig. 8)");
   const auto t0 = std::chrono::steady_clock::now();
-  const int nData = opt.quick ? 30 : 2000;
-  const int nEval = opt.quick ? 4 : 20;
+  const int nData = opt.quick ? 16 : 2000;
+  const int nEval = opt.quick ? 3 : 20;
   const int epochs = opt.quick ? 100 : 400;
+  const da::TranslationOptions runOptions{opt.quick ? 200 : 400, false};  // ticks, keepPath
 
   const Grid grid;
   const double side = std::sqrt(9.0 * grid.cellArea());
@@ -104,7 +105,7 @@ int exampleMain(int argc, char** argv) {
     job.field = da::withWalls(attractorTable(grid, s->center), da::wallMask(grid, s->wall));
   }
   da::ProgressReporter progress("wall dataset", nData);
-  const auto out = da::runTranslations(workers, jobs, {}, &progress);
+  const auto out = da::runTranslations(workers, jobs, runOptions, &progress);
   const auto invalid = static_cast<int>(std::count(samples.begin(), samples.end(), std::nullopt));
   // Target: the attractor's two tables and the wall mask (1 where a delta is raised).
   const da::InverseDataset dataset = da::makeInverseDataset(out, [&](int k) {
@@ -162,8 +163,7 @@ int exampleMain(int argc, char** argv) {
   }
   std::vector<da::TranslationOutcome> res[3];
   da::TranslationEvaluation evaluation[3];
-  da::TranslationOptions evalOptions;
-  evalOptions.keepPath = true;
+  const da::TranslationOptions evalOptions{runOptions.ticks, true};
   for (int p = 0; p < 3; ++p) {
     std::vector<Job> evalJobs(tasks.size());
     for (std::size_t k = 0; k < tasks.size(); ++k) {
@@ -190,6 +190,7 @@ int exampleMain(int argc, char** argv) {
   summary["fingertip_force_limit_N"] = kFingertipForceLimit;
   summary["train_loss"] = trained.loss;
   summary["tasks"] = nEval;
+  summary["ticks"] = runOptions.ticks;
   summary["paper_error_units"] = 0.418;
   summary["paper_std_units"] = 0.053;
   summary["paper_continuous_reduction_units"] = 0.120;

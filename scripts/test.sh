@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The test command: installs what is missing, then configures, builds and runs every test in
-# three builds: Release (all tests, benchmark smoke runs, examples, packaging), AddressSanitizer
-# + UndefinedBehaviorSanitizer (the test suite, assertions on), and the core tests as C++20.
-# A build's tests run while the next build compiles; a failure is reported (and the script
-# stops) once that build is done.
+# two builds: Release (all tests, benchmark smoke runs, examples, packaging), and
+# AddressSanitizer + UndefinedBehaviorSanitizer with assertions on, the library as C++20.
+# The Release tests run while the second build compiles; a failure is reported (and the
+# script stops) once that build is done.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${DELTAARRAY_BUILD_DIR:-$root/build}"
@@ -38,21 +38,17 @@ cmake -S "$root" -B "$build/release" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build/release" -j "$jobs"
 tests_in_background "$build/release"
 
-step "ASan + UBSan: build (the test suite with assertions enabled)"
+step "ASan + UBSan, C++20: build (the test suite with assertions enabled)"
+# One build finds both kinds of bug: sanitizers on every test, and the library compiled as
+# C++20 (its concepts instead of the C++17 traits). Programs that include Simbody stay C++17
+# (Simbody 3.7's headers are not C++20 clean; cmake/DeltaarrayTargets.cmake).
 cmake -S "$root" -B "$build/asan" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g0" \
-  -DDELTAARRAY_SANITIZE=ON -DDELTAARRAY_BUILD_BENCHMARKS=OFF -DDELTAARRAY_BUILD_EXAMPLES=OFF
+  -DDELTAARRAY_SANITIZE=ON -DDELTAARRAY_CXX_STANDARD=20 \
+  -DDELTAARRAY_BUILD_BENCHMARKS=OFF -DDELTAARRAY_BUILD_EXAMPLES=OFF
 cmake --build "$build/asan" -j "$jobs"
 finish_tests "$build/release" "Release: all tests, benchmark smoke runs, examples, packaging"
-export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1
-tests_in_background "$build/asan" -LE compile_fail
-
-step "C++20: build (the core tests, Eigen only)"
-cmake -S "$root" -B "$build/cxx20" -DCMAKE_BUILD_TYPE=Release -DDELTAARRAY_CXX_STANDARD=20 \
-  -DDELTAARRAY_CORE_ONLY=ON -DDELTAARRAY_BUILD_BENCHMARKS=OFF -DDELTAARRAY_BUILD_EXAMPLES=OFF
-cmake --build "$build/cxx20" -j "$jobs"
-finish_tests "$build/asan" "ASan + UBSan: the test suite"
-unset ASAN_OPTIONS UBSAN_OPTIONS
-step "C++20: the core tests"
-ctest --test-dir "$build/cxx20" -j "$jobs" --output-on-failure -LE compile_fail
+step "ASan + UBSan, C++20: the test suite"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir "$build/asan" -j "$jobs" --output-on-failure -LE compile_fail
 
 step "all test builds passed"

@@ -30,9 +30,21 @@ function(deltaarray_guard_allocations target)
 endfunction()
 
 # Every module's tests live in tests/<module>/ (mirroring include/deltaarray/<module>/).
-set(DELTAARRAY_TEST_MODULES "core;grid;gait;trajectory;field;control;kinematics;learning;sim;tasks;io;report"
-  CACHE STRING "Modules whose tests are built (tests/<module>/)")
-foreach(module IN LISTS DELTAARRAY_TEST_MODULES)
+# ("all": every directory here with a CMakeLists.txt, so a new module's tests are built in an
+# existing build tree too; simbody/ and package/ have their own conditions below).
+set(DELTAARRAY_TEST_MODULES "all"
+  CACHE STRING "Modules whose tests are built (tests/<module>/; all: every one)")
+set(modules ${DELTAARRAY_TEST_MODULES})
+if(modules STREQUAL "all")
+  file(GLOB entries RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+  set(modules "")
+  foreach(entry IN LISTS entries)
+    if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${entry} AND NOT entry MATCHES "^(simbody|package|common)$")
+      list(APPEND modules ${entry})
+    endif()
+  endforeach()
+endif()
+foreach(module IN LISTS modules)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
