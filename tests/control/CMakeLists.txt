@@ -4,13 +4,14 @@ deltaarray_test(test_control SOURCES ${sources})
 deltaarray_guard_allocations(test_control)
 
 # Template misuse must fail at compile time with a message that says what is missing.
-foreach(case field trajectory grid)
+foreach(case field trajectory grid workspace)
   add_executable(compile_fail_${case} EXCLUDE_FROM_ALL compile_fail/${case}.cpp)
   target_link_libraries(compile_fail_${case} PRIVATE deltaarray::deltaarray)
   add_test(NAME compile_fail.${case}
     COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target compile_fail_${case})
 endforeach()
-set_tests_properties(compile_fail.field compile_fail.trajectory compile_fail.grid PROPERTIES
+set_tests_properties(compile_fail.field compile_fail.trajectory compile_fail.grid
+  compile_fail.workspace PROPERTIES
   RESOURCE_LOCK deltaarray_build_tree LABELS compile_fail)
 set_tests_properties(compile_fail.field PROPERTIES
   PASS_REGULAR_EXPRESSION "fourth parameter must be a VelocityField")
@@ -18,3 +19,5 @@ set_tests_properties(compile_fail.trajectory PROPERTIES
   PASS_REGULAR_EXPRESSION "third parameter must be a CyclicTrajectory")
 set_tests_properties(compile_fail.grid PROPERTIES
   PASS_REGULAR_EXPRESSION "no colouring for this many phases")
+set_tests_properties(compile_fail.workspace PROPERTIES
+  PASS_REGULAR_EXPRESSION "fifth parameter must be a Workspace: it needs")

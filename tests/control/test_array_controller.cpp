@@ -361,3 +361,65 @@ TEST(ArrayController, WritesIntoAnyMatrixOfTheRightShape) {
   EXPECT_TRUE(big.middleRows(3, 4).isApprox(ref));
   EXPECT_TRUE(big.topRows(3).isZero());
 }
+
+namespace controller_clamp_velocity {
+// d/dh clamp(p + h v) at h = 0+ by Richardson extrapolation of one-sided differences.
+template <typename W>
+Vec3 clampDerivative(const W& w, int i, const Vec3& p, const Vec3& v, double h) {
+  auto clamped = [&](Vec3 q) {
+    w.clamp(i, q);
+    return q;
+  };
+  const Vec3 c = clamped(p);
+  return 2.0 * (clamped(Vec3(p + 0.5 * h * v)) - c) / (0.5 * h) -
+         (clamped(Vec3(p + h * v)) - c) / h;
+}
+}  // namespace controller_clamp_velocity
+
+// The clamped branch of a tick: a robot's reachable set intersected with a low prism, so that
+// setpoints are pulled in by the robot and clipped by the ceiling, alone and at once. The
+// velocity of a clamped setpoint must be the derivative of the clamped path, that is of
+// clamp(p + h v) for the unclamped offset p and its velocity v.
+TEST(ArrayController, ClampedVelocitiesAreTheDerivativeOfTheClampedPath) {
+  using Grid = da::HexGrid<4, 4>;
+  using Prism = da::CellPrismWorkspace<Grid>;
+  using Real = da::RobotWorkspace<da::RotaryDelta, Prism>;
+  const Grid grid;
+  const da::RotaryDelta robot;
+  da::ControllerOptions options;
+  options.zMax = 0.006;
+  options.wallHeight = 0.005;
+  const da::Ellipse big({0.030, 0.012, 0.5});
+  const auto field = da::UniformField::fromAngle(0.3, 1.0);
+  const Real ws(robot, Grid::kSize, robot.homePosition(), Prism(grid, options.zMin, options.zMax));
+  const da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::UniformField, Real> c(
+      grid, da::TwoPhase{}, big, field, ws, options);
+  da::PointMatrix p = c.makeSetpointMatrix(), v = p;
+  const double omega = da::kTwoPi / c.period();
+  const Vec2 u(std::cos(0.3), std::sin(0.3));
+  int clamped = 0, ceiling = 0, pulled = 0;
+  for (int k = 0; k < 24; ++k) {
+    const double t = c.period() * (k + 0.37) / 24;
+    c.setpoints(t, p, v);
+    for (int i = 0; i < Grid::kSize; ++i) {
+      const double stroke = std::min({1.0 / omega, big.stroke(), ws.maxStroke(i, u)});
+      const auto s = da::tipState(big, t, c.partition().phaseOffset(c.group(i)), u, stroke);
+      Vec3 q = s.p;
+      if (!ws.clamp(i, q)) continue;
+      ++clamped;
+      ceiling += s.p.z() > options.zMax;
+      pulled += q.z() < std::min(s.p.z(), options.zMax);  // the robot moved it further
+      const Vec3 got = v.row(i).transpose();
+      EXPECT_LT((p.row(i).transpose() - c.restPoint(i) - q).norm(), 1e-15);
+      const Vec3 fd =
+          controller_clamp_velocity::clampDerivative(ws, i, s.p, s.v, 3e-5 / s.v.norm());
+      EXPECT_LT((got - fd).norm(), 2e-3 * s.v.norm())
+          << "delta " << i << " t " << t << ": offset " << s.p.transpose() << " velocity "
+          << s.v.transpose() << ", controller " << got.transpose() << ", finite differences "
+          << fd.transpose();
+    }
+  }
+  EXPECT_GT(clamped, 50);
+  EXPECT_GT(ceiling, 10);
+  EXPECT_GT(pulled, 10);
+}

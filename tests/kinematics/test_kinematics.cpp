@@ -795,6 +795,23 @@ struct BoxWorkspace {
     p.z() = std::clamp(p.z(), lo, hi);
     return p != old;
   }
+  // The derivative of the clamp above (CellPrismWorkspace's, for a square of half-width a).
+  Vec3 clampVelocity(int, const Vec3& p, const Vec3& v) const {
+    Vec3 out = v;
+    const double m = std::max(std::abs(p.x()), std::abs(p.y()));
+    double rate = -1e300;  // largest outward rate over the active faces
+    if (std::abs(p.x()) == m) rate = std::max(rate, std::copysign(1.0, p.x()) * v.x());
+    if (std::abs(p.y()) == m) rate = std::max(rate, std::copysign(1.0, p.y()) * v.y());
+    if (m > a) {
+      out.head<2>() = (a / m) * (v.head<2>() - p.head<2>() * (rate / m));
+    } else if (m == a && rate > 0.0) {
+      out.head<2>() = v.head<2>() - p.head<2>() * (rate / m);
+    }
+    if (p.z() > hi || p.z() < lo) out.z() = 0.0;
+    if (p.z() == hi) out.z() = std::min(v.z(), 0.0);
+    if (p.z() == lo) out.z() = std::max(v.z(), 0.0);
+    return out;
+  }
 };
 
 template <typename Robot>

@@ -12,24 +12,21 @@
 #include "deltaarray/control/workspace.hpp"
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
+#include "deltaarray/core/workspace_traits.hpp"
 #include "deltaarray/field/field_traits.hpp"
 #include "deltaarray/gait/phase_partition.hpp"
+#include "deltaarray/gait/phase_partition_traits.hpp"
 #include "deltaarray/grid/grid_traits.hpp"
 #include "deltaarray/trajectory/cycle_sample.hpp"
+#include "deltaarray/trajectory/cyclic_trajectory_traits.hpp"
 
 namespace deltaarray {
 
 namespace detail {
-template <typename W, typename = void>
-struct has_min_reach : std::false_type {};
-template <typename W>
-struct has_min_reach<W, std::void_t<decltype(double(std::declval<const W&>().minReach(0)))>>
-    : std::true_type {};
-
 /// A lower bound of the workspace's horizontal reach in every direction (0 if unknown).
 template <typename W>
 double minReach(const W& w, int i) {
-  if constexpr (has_min_reach<W>::value)
+  if constexpr (has_min_reach_v<W>)
     return w.minReach(i);
   else
     return 0.0;
@@ -58,7 +55,9 @@ struct TickReport {
 ///    and the stroke min(|V| / omega, d1, workspace reach along u), omega = 2 pi / period:
 ///    the fingertip's speed at the top of its stroke equals |V| until the stroke saturates;
 /// 2. its group's phase psi = omega t + phi_g gives the cycle sample (h, z);
-/// 3. offset = (stroke h u, z), clamped to the workspace (counted in the TickReport);
+/// 3. offset = (stroke h u, z), clamped to the workspace (counted in the TickReport); the
+///    velocity of a clamped offset is the workspace's clampVelocity, the derivative of its
+///    clamp (deltaarray/core/workspace_traits.hpp);
 /// 4. setpoint = rest point (cell centre, rest height) + per-delta base offset + offset.
 /// Wall deltas (fields with walls) hold still at the wall height instead.
 ///
@@ -74,19 +73,24 @@ template <typename Grid, typename Partition, typename Trajectory, typename Field
           typename Workspace = CellPrismWorkspace<Grid>>
 class ArrayController {
   static_assert(is_grid_topology_v<Grid>,
-                "deltaarray: ArrayController's first parameter must be a GridTopology "
-                "(see deltaarray/grid/grid_traits.hpp)");
+                "deltaarray: ArrayController's first parameter must be a GridTopology: it needs "
+                "the GridTopology API (see deltaarray/grid/grid_traits.hpp)");
   static_assert(is_phase_partition_v<Partition>,
-                "deltaarray: ArrayController's second parameter must be a PhasePartition");
+                "deltaarray: ArrayController's second parameter must be a PhasePartition: it "
+                "needs kPhases, phaseOffset(int), group(grid, int) (see "
+                "deltaarray/gait/phase_partition_traits.hpp)");
   static_assert(is_cyclic_trajectory_v<Trajectory>,
-                "deltaarray: ArrayController's third parameter must be a CyclicTrajectory: "
-                "sample(psi), period(), stroke() (see deltaarray/trajectory/cycle_sample.hpp)");
+                "deltaarray: ArrayController's third parameter must be a CyclicTrajectory: it "
+                "needs sample(psi), period(), stroke() (see "
+                "deltaarray/trajectory/cyclic_trajectory_traits.hpp)");
   static_assert(is_velocity_field_v<Field>,
-                "deltaarray: ArrayController's fourth parameter must be a VelocityField: "
-                "Vec2 velocity(int, const Vec2&) const (see deltaarray/field/field_traits.hpp)");
+                "deltaarray: ArrayController's fourth parameter must be a VelocityField: it "
+                "needs Vec2 velocity(int, const Vec2&) const (see "
+                "deltaarray/field/field_traits.hpp)");
   static_assert(is_workspace_v<Workspace>,
-                "deltaarray: ArrayController's fifth parameter must be a Workspace: "
-                "maxStroke(int, Vec2), clamp(int, Vec3&) (see deltaarray/control/workspace.hpp)");
+                "deltaarray: ArrayController's fifth parameter must be a Workspace: it needs "
+                "maxStroke(int, Vec2), clamp(int, Vec3&), clampVelocity(int, Vec3, Vec3) (see "
+                "deltaarray/core/workspace_traits.hpp)");
   static_assert(Grid::supportsPhases(Partition::kPhases),
                 "deltaarray: this grid topology has no colouring for this many phases");
 
@@ -281,19 +285,9 @@ class ArrayController {
       const Vec3 before = p;
       if (workspace_.clamp(i, p)) {
         ++report.clamped;
-        if constexpr (WithVelocity) {
-          // Derivative of the clamped path: a clipped height holds still; a clipped
-          // horizontal position keeps only its motion along the boundary.
-          if (p.z() != before.z()) v.z() = 0.0;
-          if (p.head<2>() != before.head<2>()) {
-            const double r = p.head<2>().norm();
-            if (r > 0.0) {
-              const Vec2 n = p.head<2>() / r;
-              const double outward = v.head<2>().dot(n);
-              if (outward > 0.0) v.head<2>() -= outward * n;
-            }
-          }
-        }
+        // The setpoint path is clamp(offset(t)); its derivative is the workspace's to give
+        // (motion along every active face kept, the part that would leave removed).
+        if constexpr (WithVelocity) v = workspace_.clampVelocity(i, before, v);
       }
       writeRow<WithVelocity>(out, vout, i, p, v);
     }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <type_traits>
 #include <utility>
 
@@ -19,15 +20,8 @@ namespace deltaarray {
 /// The paper's workspace (Sec. III): the prism above the delta's cell polygon, between
 /// zMin and zMax relative to the rest height. Offsets are from the delta's rest point.
 ///
-/// Workspace API (any type with these members can replace it, e.g. a robot's real reachable
-/// set from the kinematics module):
-/// @code
-/// double maxStroke(int index, const Vec2& u) const;  // largest s >= 0 with s u reachable, m
-/// bool clamp(int index, Vec3& p) const;              // moves p into the workspace;
-///                                                    // true when p changed
-/// double minReach(int index) const;                  // optional: reach in every
-///                                                    // direction, m (a fast path)
-/// @endcode
+/// A model of the Workspace interface (deltaarray/core/workspace_traits.hpp); any other model
+/// can replace it, e.g. a robot's real reachable set from the kinematics module.
 template <typename Grid>
 class CellPrismWorkspace {
  public:
@@ -80,7 +74,7 @@ class CellPrismWorkspace {
     const Vec2 xy = p.head<2>();
     const double m = support(xy);
     // A relative tolerance: a stroke saturated at maxStroke lands on the edge up to rounding.
-    if (m > reach_ * (1.0 + 1e-12)) {
+    if (m > reach_ * (1.0 + kEdgeTolerance)) {
       p.head<2>() *= reach_ / m;
       moved = true;
     }
@@ -94,7 +88,54 @@ class CellPrismWorkspace {
     return moved;
   }
 
+  /// The derivative of clamp() at offset @p p along @p v: d/dh clamp(p + h v) at h = 0+,
+  /// m/s (the Workspace contract, deltaarray/core/workspace_traits.hpp).
+  ///
+  /// The clamp is a product of a horizontal and a vertical map, and so is its derivative;
+  /// on an edge of the prism (a wall face and the floor or ceiling) both parts apply at once.
+  /// Horizontally the clamp scales x = p_xy by R / m(x), where m(x) = max_k n_k . x is the
+  /// cell's support function (n_k the face normals, R = inradius()). With
+  /// a = max_k n_k . v_xy over the faces active at x (those attaining m; two at a vertex):
+  /// - inside, m < R: v_xy;
+  /// - on the boundary, m = R up to the clamp's relative tolerance 1e-12:
+  ///   v_xy - x max(a, 0) / m: inward motion is kept, the outward part is removed along x
+  ///   (the clamp's pull direction), which leaves the motion along the active face;
+  /// - outside, m > R: (R / m) (v_xy - x a / m), tangent to the active face.
+  /// Vertically: v_z between zMin and zMax, min(v_z, 0) on zMax, max(v_z, 0) on zMin, 0
+  /// beyond them.
+  /// @throws invalid_argument for a non-finite @p p or @p v.
+  Vec3 clampVelocity(int /*index*/, const Vec3& p, const Vec3& v) const {
+    checkAllFinite(p, "CellPrismWorkspace::clampVelocity", "offset p (m)");
+    checkAllFinite(v, "CellPrismWorkspace::clampVelocity", "velocity v (m/s)");
+    Vec3 out = v;
+    const Vec2 x = p.head<2>(), vxy = v.head<2>();
+    const double m = support(x);
+    if (m >= reach_ * (1.0 - kEdgeTolerance)) {
+      double a = -std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < kFaces; ++k) {
+        if (normals_[k].dot(x) >= m - kEdgeTolerance * reach_)
+          a = std::max(a, normals_[k].dot(vxy));
+      }
+      if (m > reach_ * (1.0 + kEdgeTolerance)) {
+        out.head<2>() = (reach_ / m) * (vxy - x * (a / m));
+      } else if (a > 0.0) {
+        out.head<2>() = vxy - x * (a / m);
+      }
+    }
+    if (p.z() > zMax_ || p.z() < zMin_) {
+      out.z() = 0.0;
+    } else if (p.z() == zMax_) {
+      out.z() = std::min(v.z(), 0.0);
+    } else if (p.z() == zMin_) {
+      out.z() = std::max(v.z(), 0.0);
+    }
+    return out;
+  }
+
  private:
+  // Relative tolerance of the cell's edge: points within it of the edge are on it.
+  static constexpr double kEdgeTolerance = 1e-12;
+
   // max_k n_k . v: the polygon's gauge times the inradius.
   double support(const Vec2& v) const {
     double m = 0.0;

@@ -53,10 +53,11 @@ template <typename T>
 struct is_grid_topology : std::bool_constant<detail::has_grid_constants<T>::value &&
                                              detail::has_grid_geometry<T>::value> {};
 
+/// is_grid_topology<T>::value.
 template <typename T>
 inline constexpr bool is_grid_topology_v = is_grid_topology<T>::value;
 
-/// Fails compilation with a readable message when @p T is not a grid topology.
+/// Fails compilation with a message naming what is missing when @p T is not a GridTopology.
 template <typename T>
 constexpr void assertGridTopology() {
   static_assert(detail::has_grid_constants<T>::value,
@@ -66,13 +67,16 @@ constexpr void assertGridTopology() {
   static_assert(detail::has_grid_geometry<T>::value,
                 "deltaarray: this type is not a GridTopology: it needs spacing(), center(i), "
                 "phaseGroup(row, col, phases), supportsPhases(phases), and the GridBase API "
-                "(derive from deltaarray::GridBase<Derived>; see docs/extending.md)");
+                "(derive from deltaarray::GridBase<Derived>; see "
+                "deltaarray/grid/grid_traits.hpp and docs/extending.md)");
 }
 
 #ifdef __cpp_concepts
+namespace concepts {
 /// C++20 concept form of is_grid_topology_v.
 template <typename T>
 concept GridTopology = is_grid_topology_v<T>;
+}  // namespace concepts
 #endif
 
 }  // namespace deltaarray

@@ -98,9 +98,11 @@ constexpr void assertDeltaRobot() {
 }
 
 #ifdef __cpp_concepts
+namespace concepts {
 /// C++20 concept form of is_delta_robot_v.
 template <typename T>
 concept DeltaRobot = is_delta_robot_v<T>;
+}  // namespace concepts
 #endif
 
 }  // namespace deltaarray

@@ -124,10 +124,21 @@ struct is_reps_dual_solver<
 template <typename T>
 inline constexpr bool is_reps_dual_solver_v = is_reps_dual_solver<T>::value;
 
-#if defined(__cpp_concepts)
+/// Fails compilation with a message naming what is missing when @p T is not a RepsDualSolver.
+template <typename T>
+constexpr void assertRepsDualSolver() {
+  static_assert(is_reps_dual_solver_v<T>,
+                "deltaarray: this type is not a RepsDualSolver: it needs `RepsDualSolution "
+                "solve(const RepsDualProblem&) const` (see NewtonDual in "
+                "deltaarray/learning/reps_dual.hpp)");
+}
+
+#ifdef __cpp_concepts
+namespace concepts {
 /// C++20 concept form of is_reps_dual_solver_v.
 template <typename T>
 concept RepsDualSolver = is_reps_dual_solver_v<T>;
+}  // namespace concepts
 #endif
 
 /// The REPS weighting of one batch of returns.

@@ -1,9 +1,8 @@
 #pragma once
 /// @file
-/// CycleSample and the CyclicTrajectory interface.
-
-#include <type_traits>
-#include <utility>
+/// CycleSample, one point of a fingertip cycle, and TipState. The CyclicTrajectory interface
+/// that returns CycleSamples is in deltaarray/trajectory/cyclic_trajectory_traits.hpp, and
+/// tipState() in deltaarray/trajectory/tip_state.hpp.
 
 #include "deltaarray/core/types.hpp"
 
@@ -31,46 +30,5 @@ struct TipState {
   Vec3 v = Vec3::Zero();
   Vec3 a = Vec3::Zero();
 };
-
-namespace detail {
-template <typename T, typename = void>
-struct is_cyclic_trajectory_impl : std::false_type {};
-template <typename T>
-struct is_cyclic_trajectory_impl<
-    T, std::void_t<decltype(CycleSample(std::declval<const T&>().sample(0.0))),
-                   decltype(double(std::declval<const T&>().period())),
-                   decltype(double(std::declval<const T&>().stroke()))>> : std::true_type {};
-}  // namespace detail
-
-/// True when @p T provides the CyclicTrajectory API:
-/// @code
-/// CycleSample sample(double psi) const;  // shape of the cycle at phase psi
-/// double period() const;                 // s, > 0
-/// double stroke() const;                 // largest horizontal half-amplitude, m
-/// @endcode
-template <typename T>
-inline constexpr bool is_cyclic_trajectory_v = detail::is_cyclic_trajectory_impl<T>::value;
-
-#ifdef __cpp_concepts
-template <typename T>
-concept CyclicTrajectory = is_cyclic_trajectory_v<T>;
-#endif
-
-/// Full fingertip state of a cyclic trajectory at time @p t (s) for a delta whose phase
-/// offset is @p phi (rad), pushing along unit direction @p u with stroke @p stroke (m).
-/// Offsets are from the rest point. Used by tests and by anyone who wants one delta's path.
-template <typename Trajectory>
-TipState tipState(const Trajectory& traj, double t, double phi, const Vec2& u, double stroke) {
-  static_assert(is_cyclic_trajectory_v<Trajectory>,
-                "deltaarray: not a CyclicTrajectory: it needs sample(psi), period(), stroke() "
-                "(see deltaarray/trajectory/cycle_sample.hpp)");
-  const double w = kTwoPi / traj.period();
-  const CycleSample s = traj.sample(phi + w * t);
-  TipState out;
-  out.p << stroke * s.h * u, s.z;
-  out.v << stroke * s.dh * w * u, s.dz * w;
-  out.a << stroke * s.ddh * w * w * u, s.ddz * w * w;
-  return out;
-}
 
 }  // namespace deltaarray

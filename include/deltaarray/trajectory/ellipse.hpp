@@ -6,6 +6,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/trajectory/cycle_sample.hpp"
+#include "deltaarray/trajectory/cyclic_trajectory_traits.hpp"
 
 namespace deltaarray {
 
@@ -49,5 +50,7 @@ class Ellipse {
  private:
   EllipseParams p_;
 };
+
+static_assert(is_cyclic_trajectory_v<Ellipse>, "deltaarray: Ellipse must be a CyclicTrajectory");
 
 }  // namespace deltaarray

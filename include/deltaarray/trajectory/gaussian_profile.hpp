@@ -9,6 +9,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/trajectory/cycle_sample.hpp"
+#include "deltaarray/trajectory/cyclic_trajectory_traits.hpp"
 #include "deltaarray/trajectory/ellipse.hpp"
 
 namespace deltaarray {
@@ -221,5 +222,8 @@ class GaussianZTrajectory {
   Ellipse xy_;
   Profile z_;
 };
+
+static_assert(is_cyclic_trajectory_v<GaussianZTrajectory<2>>,
+              "deltaarray: GaussianZTrajectory must be a CyclicTrajectory");
 
 }  // namespace deltaarray

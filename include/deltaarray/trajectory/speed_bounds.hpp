@@ -9,8 +9,9 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
-#include "deltaarray/gait/phase_partition.hpp"
+#include "deltaarray/gait/phase_partition_traits.hpp"
 #include "deltaarray/trajectory/cycle_sample.hpp"
+#include "deltaarray/trajectory/cyclic_trajectory_traits.hpp"
 
 namespace deltaarray {
 
@@ -50,11 +51,11 @@ template <typename Trajectory, typename Partition>
 GaitSpeedBounds gaitSpeedBounds(const Trajectory& trajectory, const Partition& partition,
                                 std::optional<double> stroke = std::nullopt, int samples = 4096) {
   static_assert(is_cyclic_trajectory_v<Trajectory>,
-                "deltaarray: gaitSpeedBounds needs a CyclicTrajectory: sample(psi), period(), "
-                "stroke() (see deltaarray/trajectory/cycle_sample.hpp)");
+                "deltaarray: gaitSpeedBounds needs a CyclicTrajectory: it needs sample(psi), "
+                "period(), stroke() (see deltaarray/trajectory/cyclic_trajectory_traits.hpp)");
   static_assert(is_phase_partition_v<Partition>,
-                "deltaarray: gaitSpeedBounds needs a PhasePartition: kPhases and "
-                "phaseOffset(g) (see deltaarray/gait/phase_partition.hpp)");
+                "deltaarray: gaitSpeedBounds needs a PhasePartition: it needs kPhases and "
+                "phaseOffset(g) (see deltaarray/gait/phase_partition_traits.hpp)");
   const double h = stroke.value_or(trajectory.stroke());
   checkNonNegative(h, "gaitSpeedBounds", "stroke (m)");
   DELTAARRAY_CHECK(samples >= 16, "gaitSpeedBounds: samples must be >= 16, got " << samples);
