@@ -1,0 +1,199 @@
+// One conformance suite for every VelocityField model (the contract in
+// deltaarray/field/field_traits.hpp): finite velocities over the whole array, no side
+// effects, each model's documented law, its finite-difference Jacobian in the position and
+// its saturation bound, and consistent walls.
+#include <deltaarray/control/feedback.hpp>
+#include <deltaarray/core/random.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/grid/grid.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "test_support.hpp"
+
+namespace da = deltaarray;
+using da::Mat2;
+using da::Vec2;
+
+namespace field_conformance {
+
+using Grid = da::HexGrid<8, 8>;
+using Table = da::GridTableField<Grid>;
+using Sum = da::SumField<da::UniformField, da::RadialAttractor>;
+using Scaled = da::ScaledField<da::RadialAttractor>;
+using Walled = da::WithWalls<da::RadialAttractor>;
+
+// Each model: a typical instance, its documented law V(index, p), the law's Jacobian dV/dp
+// and the bound of |V| (infinity when unbounded).
+template <typename F>
+struct Case;
+template <>
+struct Case<da::UniformField> {
+  static da::UniformField make() { return da::UniformField(Vec2(0.03, -0.04)); }
+  static Vec2 law(const da::UniformField& f, int, const Vec2&) { return f.velocity(); }
+  static Mat2 jacobian(const da::UniformField&) { return Mat2::Zero(); }
+  static double maxSpeed(const da::UniformField& f) { return f.velocity().norm(); }
+};
+template <>
+struct Case<da::RadialAttractor> {
+  static da::RadialAttractor make() { return da::RadialAttractor(Vec2(0.11, 0.09), 2.5, 0.7); }
+  // V = -K (p - p_e), K = diag(kx, ky) (paper Sec. VI).
+  static Vec2 law(const da::RadialAttractor& f, int, const Vec2& p) {
+    return Vec2(-f.gains().x() * (p.x() - f.center().x()),
+                -f.gains().y() * (p.y() - f.center().y()));
+  }
+  static Mat2 jacobian(const da::RadialAttractor& f) {
+    return -f.gains().asDiagonal().toDenseMatrix();
+  }
+  static double maxSpeed(const da::RadialAttractor&) {
+    return std::numeric_limits<double>::infinity();
+  }
+};
+template <>
+struct Case<Table> {
+  static Table make() {
+    Table t;
+    da::Rng rng(5);
+    for (int i = 0; i < Grid::kSize; ++i)
+      t.set(i, Vec2(0.05 * rng.normal(), 0.05 * rng.normal()));
+    return t;
+  }
+  // Entry (row, col) belongs to delta row * Cols + col, whatever the position.
+  static Vec2 law(const Table& f, int i, const Vec2&) { return f.table().row(i).transpose(); }
+  static Mat2 jacobian(const Table&) { return Mat2::Zero(); }
+  static double maxSpeed(const Table& f) { return f.table().rowwise().norm().maxCoeff(); }
+};
+template <>
+struct Case<Sum> {
+  static Sum make() {
+    return da::sum(Case<da::UniformField>::make(), Case<da::RadialAttractor>::make());
+  }
+  static Vec2 law(const Sum& f, int i, const Vec2& p) {
+    return Case<da::UniformField>::law(f.first(), i, p) +
+           Case<da::RadialAttractor>::law(f.second(), i, p);
+  }
+  static Mat2 jacobian(const Sum& f) {
+    return Case<da::UniformField>::jacobian(f.first()) +
+           Case<da::RadialAttractor>::jacobian(f.second());
+  }
+  static double maxSpeed(const Sum&) { return std::numeric_limits<double>::infinity(); }
+};
+template <>
+struct Case<Scaled> {
+  static Scaled make() { return da::scaled(Case<da::RadialAttractor>::make(), -0.4); }
+  static Vec2 law(const Scaled& f, int i, const Vec2& p) {
+    return f.factor() * Case<da::RadialAttractor>::law(f.inner(), i, p);
+  }
+  static Mat2 jacobian(const Scaled& f) {
+    return f.factor() * Case<da::RadialAttractor>::jacobian(f.inner());
+  }
+  static double maxSpeed(const Scaled&) { return std::numeric_limits<double>::infinity(); }
+};
+template <>
+struct Case<Walled> {
+  static Walled make() {
+    const Grid grid;
+    da::WallMask mask =
+        da::WallMask::fromCells(grid, grid.lineOfCells(Vec2(0.0, 0.1), Vec2(0.3, 0.1)));
+    mask.raise(3, Vec2(0.002, -0.001));
+    return da::withWalls(Case<da::RadialAttractor>::make(), mask);
+  }
+  // Wall deltas leave the gait, but the field still answers for them.
+  static Vec2 law(const Walled& f, int i, const Vec2& p) {
+    return Case<da::RadialAttractor>::law(f.inner(), i, p);
+  }
+  static Mat2 jacobian(const Walled& f) { return Case<da::RadialAttractor>::jacobian(f.inner()); }
+  static double maxSpeed(const Walled&) { return std::numeric_limits<double>::infinity(); }
+};
+template <>
+struct Case<da::PositionFeedback> {
+  static da::PositionFeedback make() {
+    da::PositionFeedback f(Vec2(0.12, 0.1), 3.0, 0.05);
+    f.measure(Vec2(0.02, 0.03));  // far from the goal: the cap is active
+    return f;
+  }
+  // The same command K (goal - p_measured), capped, at every delta and position.
+  static Vec2 law(const da::PositionFeedback& f, int, const Vec2&) {
+    return f.commandFor(Vec2(0.02, 0.03));
+  }
+  static Mat2 jacobian(const da::PositionFeedback&) { return Mat2::Zero(); }
+  static double maxSpeed(const da::PositionFeedback& f) { return f.maxSpeed(); }
+};
+
+}  // namespace field_conformance
+
+template <typename F>
+class FieldConformance : public ::testing::Test {
+ protected:
+  using Case = field_conformance::Case<F>;
+  const field_conformance::Grid grid;
+  const F field = Case::make();
+};
+
+using FieldTypes = ::testing::Types<da::UniformField, da::RadialAttractor, field_conformance::Table,
+                                    field_conformance::Sum, field_conformance::Scaled,
+                                    field_conformance::Walled, da::PositionFeedback>;
+TYPED_TEST_SUITE(FieldConformance, FieldTypes);
+
+TYPED_TEST(FieldConformance, SatisfiesTheFieldTrait) {
+  static_assert(da::is_velocity_field_v<TypeParam>);
+  da::assertVelocityField<TypeParam>();
+#ifdef __cpp_concepts
+  static_assert(da::concepts::VelocityField<TypeParam>);
+#endif
+  static_assert(!da::is_velocity_field_v<int>);
+}
+
+TYPED_TEST(FieldConformance, FiniteAndFollowingItsLawOverTheWholeArray) {
+  da::Rng rng(2);
+  const da::Box2 box = this->grid.bounds();
+  for (int i = 0; i < field_conformance::Grid::kSize; ++i) {
+    const Vec2 c = this->grid.center(i);
+    const Vec2 r(rng.uniform(box.min().x(), box.max().x()),
+                 rng.uniform(box.min().y(), box.max().y()));
+    for (const Vec2& p : {c, r}) {
+      const Vec2 v = this->field.velocity(i, p);
+      ASSERT_TRUE(v.allFinite()) << "delta " << i;
+      EXPECT_EQ(this->field.velocity(i, p), v);  // no side effects
+      const Vec2 law = TestFixture::Case::law(this->field, i, p);
+      EXPECT_LT((v - law).norm(), 1e-15 + 1e-13 * law.norm())
+          << "delta " << i << " at " << p.transpose();
+      EXPECT_LE(v.norm(), TestFixture::Case::maxSpeed(this->field) * (1 + 1e-12));
+    }
+  }
+}
+
+TYPED_TEST(FieldConformance, JacobianInThePositionMatchesFiniteDifferences) {
+  const double h = 1e-4;
+  const Mat2 J = TestFixture::Case::jacobian(this->field);
+  for (int i = 0; i < field_conformance::Grid::kSize; i += 5) {
+    const Vec2 c = this->grid.center(i);
+    Mat2 fd;
+    for (int k = 0; k < 2; ++k) {
+      const Vec2 e = h * Vec2::Unit(k);
+      fd.col(k) = (this->field.velocity(i, c + e) - this->field.velocity(i, c - e)) / (2 * h);
+    }
+    EXPECT_LT((fd - J).cwiseAbs().maxCoeff(), 1e-9) << "delta " << i << "\n" << fd << "\nvs\n" << J;
+  }
+}
+
+TYPED_TEST(FieldConformance, WallsAreConsistentWhereTheFieldHasThem) {
+  if constexpr (da::has_walls_v<TypeParam>) {
+    int raised = 0;
+    for (int i = 0; i < field_conformance::Grid::kSize; ++i) {
+      EXPECT_TRUE(this->field.wallOffset(i).allFinite());
+      if (this->field.raised(i)) {
+        ++raised;
+      } else {
+        EXPECT_EQ(this->field.wallOffset(i), Vec2::Zero()) << "delta " << i;
+      }
+    }
+    EXPECT_EQ(raised, this->field.mask().count());
+    EXPECT_GT(raised, 1);
+  } else {
+    static_assert(!da::has_walls_v<TypeParam>);
+  }
+}
