@@ -56,6 +56,8 @@ struct Args {
   std::optional<double> gain;
   bool defects = false;
   bool feedback = false;
+  bool footprint = false;
+  double margin = 0.0;
   std::optional<Vec2> start, goal;
 };
 
@@ -72,6 +74,9 @@ Args parse(int argc, char** argv) {
             "attractor or feedback gain K (default 2, with --feedback 3)")
       .flag("--defects", a.defects, "add the paper's z-defects, drawn from --seed")
       .flag("--feedback", a.feedback, "close the loop on the measured object position")
+      .flag("--footprint", a.footprint,
+            "footprint activation: only the deltas under the object move")
+      .real("--margin", a.margin, -0.05, 0.05, "m", "footprint activation margin (default 0)")
       .point("--start", a.start, "m", "start, world frame (default: drawn from --seed)")
       .point("--goal", a.goal, "m", "goal, world frame (default: drawn from --seed)");
   cli.parse(argc, argv);
@@ -131,7 +136,17 @@ int translate(int argc, char** argv) {
   // One controller per policy; they differ only in the field: the attractor's table, or the
   // feedback law, which measures the object after every tick.
   double wall = 0.0;
-  auto run = [&](auto& ctrl) {
+  auto run = [&](auto& ctrl, auto&& feedback) {
+    if (args.footprint) {
+      FootprintActivationOptions activation;
+      activation.margin = args.margin;
+      ctrl.setActivation(FootprintActivation(obj, activation));
+      ctrl.observeObject(0.0, start, 0.0, true);
+    }
+    rq.onTick = [&](int, const ObjectSample& s) {
+      ctrl.observeObject(s.t, s.position.head<2>(), s.heading());
+      feedback(s);
+    };
     simbody::ArraySimulator<std::decay_t<decltype(ctrl)>> sim(ctrl, obj, scene);
     const auto t0 = std::chrono::steady_clock::now();
     RolloutResult result = sim.rollout(rq);
@@ -144,12 +159,11 @@ int translate(int argc, char** argv) {
     FeedbackController ctrl(grid, TwoPhase{}, Ellipse(ellipse),
                             PositionFeedback(goal, gain, kFeedbackMaxSpeed));
     ctrl.field().measure(start);
-    rq.onTick = [&](int, const ObjectSample& s) { ctrl.field().measure(s.position.head<2>()); };
-    r = run(ctrl);
+    r = run(ctrl, [&](const ObjectSample& s) { ctrl.field().measure(s.position.head<2>()); });
   } else {
     Controller ctrl(grid, TwoPhase{}, Ellipse(ellipse),
                     Table::sample(grid, RadialAttractor(goal, gain, gain)));
-    r = run(ctrl);
+    r = run(ctrl, [](const ObjectSample&) {});
   }
 
   {

@@ -7,6 +7,7 @@
 #include <deltaarray/field/field.hpp>
 #include <deltaarray/gait/gait.hpp>
 #include <deltaarray/grid/grid.hpp>
+#include <deltaarray/sim/object.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
 
 #include <gtest/gtest.h>
@@ -74,4 +75,24 @@ TEST(NoAllocation, TheGuardsThemselvesWork) {
   std::string s(200, 'x');  // heap-allocated (beyond any small-string buffer)
   EXPECT_EQ(s.size(), 200u);
   EXPECT_GE(gNews.load(), before + 1);
+}
+
+TEST(NoAllocation, FootprintActivatedTickAndObservation) {
+  using Grid = da::HexGrid<8, 8>;
+  da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::RadialAttractor> c(
+      Grid{}, da::TwoPhase{}, da::Ellipse{}, da::RadialAttractor(da::Vec2(0.1, 0.1)));
+  c.setActivation(da::FootprintActivation(da::ObjectSpec::cuboid(0.1, 0.1, 0.01, 0.1)));
+  const da::Vec2 start = c.grid().bounds().center();
+  c.observeObject(0.0, start, 0.0, true);
+  da::PointMatrix p = c.makeSetpointMatrix(), v = p;
+  c.setpoints(0.0, p, v);
+  const long before = gNews.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int k = 1; k < 100; ++k) {
+    c.observeObject(0.05 * k, start + da::Vec2(0.0005 * k, 0.0), 0.01 * k);
+    c.setpoints(0.05 * k + 0.01, p);
+    c.setpoints(0.05 * k + 0.02, p, v);
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(gNews.load(), before);
 }

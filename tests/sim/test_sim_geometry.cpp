@@ -138,3 +138,26 @@ TEST(ObjectFootprint, HeadingIsTheYawOfTheSample) {
   s.orientation = Eigen::AngleAxisd(-3.0, Vec3::UnitZ());
   EXPECT_NEAR(s.heading(), -3.0, 1e-12);
 }
+
+TEST(ObjectFootprint, SignedDistanceIsPositiveInsideAndExactForBothShapes) {
+  using deltaarray::Vec2;
+  const ObjectSpec box = ObjectSpec::cuboid(0.10, 0.06, 0.01, 0.1);
+  const Vec2 c(0.2, -0.1);
+  const double yaw = deltaarray::kPi / 2;  // body x along world y
+  // Body (0.02, 0): 0.03 from the x side, 0.03 from the y side.
+  EXPECT_NEAR(box.footprintSignedDistance(c, yaw, c + Vec2(0.0, 0.02)), 0.03, 1e-12);
+  EXPECT_NEAR(box.footprintSignedDistance(c, yaw, c + Vec2(0.01, 0.0)), 0.02, 1e-12);
+  // Outside a side, and beyond a corner (Euclidean distance to it).
+  EXPECT_NEAR(box.footprintSignedDistance(c, yaw, c + Vec2(0.04, 0.0)), -0.01, 1e-12);
+  EXPECT_NEAR(box.footprintSignedDistance(c, yaw, c + Vec2(0.034, 0.054)),
+              -std::hypot(0.004, 0.004), 1e-12);
+  const ObjectSpec disk = ObjectSpec::disk(0.05, 0.01, 0.1);
+  EXPECT_NEAR(disk.footprintSignedDistance(c, 1.0, c + Vec2(0.03, 0.0)), 0.02, 1e-12);
+  EXPECT_NEAR(disk.footprintSignedDistance(c, 1.0, c + Vec2(0.0, -0.08)), -0.03, 1e-12);
+  // Consistent with footprintContains.
+  for (double x = -0.07; x <= 0.07; x += 0.0133)
+    for (double y = -0.07; y <= 0.07; y += 0.0117) {
+      const Vec2 p = c + Vec2(x, y);
+      EXPECT_EQ(box.footprintSignedDistance(c, 0.4, p) >= 0.0, box.footprintContains(c, 0.4, p));
+    }
+}

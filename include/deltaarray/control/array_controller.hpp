@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "deltaarray/control/footprint_activation.hpp"
 #include "deltaarray/control/workspace.hpp"
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
@@ -44,8 +45,10 @@ struct ControllerOptions {
 
 /// What one control tick did.
 struct TickReport {
-  int clamped = 0;  ///< deltas whose setpoint the workspace had to clamp
-  int raised = 0;   ///< deltas standing as walls
+  int clamped = 0;   ///< deltas whose setpoint the workspace had to clamp
+  int raised = 0;    ///< deltas standing as walls
+  int parked = 0;    ///< deltas parked by footprint activation (weight 0)
+  int blending = 0;  ///< deltas between their gait and their parking point
 };
 
 /// The array's gait controller (paper Sec. IV-VI).
@@ -59,6 +62,8 @@ struct TickReport {
 ///    velocity of a clamped offset is the workspace's clampVelocity, the derivative of its
 ///    clamp (deltaarray/core/workspace_traits.hpp);
 /// 4. setpoint = rest point (cell centre, rest height) + per-delta base offset + offset.
+/// 5. with footprint activation (setActivation), the offset is blended with the delta's
+///    parking point by its activation weight (1 under the object's footprint, 0 away from it).
 /// Wall deltas (fields with walls) hold still at the wall height instead.
 ///
 /// The trigonometry and the trajectory are evaluated once per phase group, not per delta,
@@ -155,6 +160,35 @@ class ArrayController {
   const Workspace& workspace() const { return workspace_; }
   const ControllerOptions& options() const { return options_; }
   double period() const { return trajectory_.period(); }
+
+  /// Footprint-aware activation (footprint_activation.hpp): from now on only the deltas under
+  /// the object's footprint run their gait, the others park; observeObject() tells the
+  /// controller where the object is. A default-constructed FootprintActivation turns it off.
+  /// Allocates (once). @throws invalid_argument if a parked fingertip would leave the
+  ///   workspace (parkDepth below its floor).
+  void setActivation(FootprintActivation activation) {
+    if (activation.enabled()) {
+      activation.resize(kSize);
+      for (int i = 0; i < kSize; ++i) {
+        Vec3 parked(0.0, 0.0, -activation.options().parkDepth);
+        DELTAARRAY_CHECK(!workspace_.clamp(i, parked),
+                         "ArrayController::setActivation: parkDepth "
+                             << activation.options().parkDepth << " m puts delta " << i
+                             << "'s parked fingertip outside its workspace");
+      }
+    }
+    activation_ = std::move(activation);
+  }
+  const FootprintActivation& activation() const { return activation_; }
+
+  /// The object is at @p center with heading @p yaw (world, m and rad) at time @p t (s), as
+  /// measured or estimated: with footprint activation on, the deltas under it blend into
+  /// their gait and the others out of it from @p t on (@p instant: at once, for the start of
+  /// a rollout). Does nothing without footprint activation. Allocation-free.
+  /// @throws invalid_argument for a non-finite pose or a footprint that covers no delta.
+  void observeObject(double t, const Vec2& center, double yaw, bool instant = false) {
+    activation_.observe(t, centers_, center, yaw, instant);
+  }
 
   /// Group of delta @p i in the partition. @throws invalid_argument for a bad index.
   int group(int i) const {
@@ -289,9 +323,23 @@ class ArrayController {
         // (motion along every active face kept, the part that would leave removed).
         if constexpr (WithVelocity) v = workspace_.clampVelocity(i, before, v);
       }
+      if (activation_.enabled()) blendWithParking<WithVelocity>(i, t, p, v, report);
       writeRow<WithVelocity>(out, vout, i, p, v);
     }
     return report;
+  }
+
+  /// Footprint activation: delta i's gait offset p (velocity v) weighted against its parking
+  /// point by its activation weight at t; the blend's own rate moves it between the two.
+  template <bool WithVelocity>
+  void blendWithParking(int i, double t, Vec3& p, Vec3& v, TickReport& report) const {
+    double rate = 0.0;
+    const double w = activation_.weight(i, t, rate);
+    if (w >= 1.0) return;
+    const Vec3 parked(0.0, 0.0, -activation_.options().parkDepth);  // inside: setActivation
+    if constexpr (WithVelocity) v = w * v + rate * (p - parked);
+    p = w * p + (1.0 - w) * parked;
+    ++(w <= 0.0 ? report.parked : report.blending);
   }
 
   template <bool WithVelocity, typename P, typename V>
@@ -318,6 +366,7 @@ class ArrayController {
   PointMatrix offsets_;
   std::vector<int> group_;
   std::array<double, static_cast<std::size_t>(kPhases)> phaseOffset_{};
+  FootprintActivation activation_;
 };
 
 }  // namespace deltaarray

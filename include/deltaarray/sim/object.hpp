@@ -91,6 +91,18 @@ struct ObjectSpec {
     return local.norm() <= radius();
   }
 
+  /// Signed distance from world point @p p to the edge of the footprint centred at @p center
+  /// with heading @p yaw (m): positive inside (how far in), negative outside (how far out).
+  double footprintSignedDistance(const Vec2& center, double yaw, const Vec2& p) const {
+    const Vec2 d = p - center;
+    const double c = std::cos(yaw), s = std::sin(yaw);
+    const Vec2 local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+    if (shape == ObjectShape::kDisk) return radius() - local.norm();
+    const Vec2 q = local.cwiseAbs() - Vec2(0.5 * sizeX, 0.5 * sizeY);  // > 0: beyond that side
+    if (q.maxCoeff() <= 0.0) return -q.maxCoeff();
+    return -q.cwiseMax(0.0).norm();
+  }
+
   /// The footprint's outline with centre @p center and heading @p yaw (rad), world frame,
   /// counter-clockwise: a cuboid's four corners, a disk as a regular @p diskVertices-gon.
   /// @throws invalid_argument for a non-finite pose or fewer than 3 disk vertices.

@@ -30,6 +30,17 @@
 
 namespace deltaarray {
 
+namespace detail {
+/// Whether controller C takes observations of the object (ArrayController::observeObject).
+template <typename C, typename = void>
+struct observes_object : std::false_type {};
+template <typename C>
+struct observes_object<C, std::void_t<decltype(std::declval<C&>().observeObject(
+                              0.0, std::declval<const Vec2&>(), 0.0, true))>> : std::true_type {};
+template <typename C>
+inline constexpr bool observes_object_v = observes_object<C>::value;
+}  // namespace detail
+
 /// One controller and the engine bound to it per worker thread (neither is thread safe).
 template <typename Controller, typename Engine>
 class RolloutWorkers {
@@ -161,8 +172,16 @@ TranslationOutcome runTranslation(RolloutWorkers<Controller, Engine>& workers, u
   RolloutRequest req;
   req.start.position = job.start;
   req.ticks = options.ticks;
-  if (job.feedback)
-    req.onTick = [&](int, const ObjectSample& s) { job.feedback(s, controller.field()); };
+  // A controller with footprint activation learns where the object is: at the start (at
+  // once), then from every tick's sample (the simulator's measurement).
+  constexpr bool observes = detail::observes_object_v<Controller>;
+  if constexpr (observes) controller.observeObject(0.0, req.start.position, req.start.yaw, true);
+  if (job.feedback || observes)
+    req.onTick = [&](int, const ObjectSample& s) {
+      if constexpr (observes)
+        controller.observeObject(s.t, s.position.template head<2>(), s.heading());
+      if (job.feedback) job.feedback(s, controller.field());
+    };
   const RolloutResult r = workers.engine(w).rollout(req);
   out.ran = true;
   out.status = r.status;
