@@ -11,7 +11,10 @@
 //    trained on them and evaluated on the same tasks.
 // 4. Beyond the paper: position feedback (PositionFeedback), a uniform field proportional to
 //    the remaining error of the measured object position, on the same tasks and arrays.
-// Writes table.md, summary.json, tasks.csv, dataset CSVs, Fig. 6 paths and Fig. 7 arrows.
+// 5. Beyond the paper: all of it again with footprint activation (only the deltas under the
+//    measured object move; the models trained on footprint-activated rollouts).
+// --variants plain|footprint|both. Writes table.md, summary.json, tasks.csv, dataset CSVs,
+// Fig. 6 paths and Fig. 7 arrows.
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/field/field.hpp>
@@ -68,147 +71,174 @@ Table modelTable(Model& model, const Vec2& goal) {
   return Table(vx, vy);
 }
 
-int exampleMain(int argc, char** argv) {
-  const auto opt =
-      examples::parseCommon("attractor_accuracy", argc, argv, "out/attractor_accuracy",
-                            "attractor_accuracy: the paper's Table (Sec. VI) and Figs. 6-7");
-  const auto wallStart = std::chrono::steady_clock::now();
-  const int nEval = opt.quick ? 3 : 30;
-  const int nData = opt.quick ? 16 : 1000;
-  const int epochs = opt.quick ? 100 : 400;
-  const da::TranslationOptions runOptions{opt.quick ? 200 : 400, false};  // ticks, keepPath
+constexpr int kPolicies = 4;
+const char* const kPolicyName[kPolicies] = {"ideal_attractor", "mlp", "tc", "position_feedback"};
+const char* const kSceneName[2] = {"ideal", "defect"};
 
-  const Grid grid;
-  const double side = std::sqrt(9.0 * grid.cellArea());  // ~9 cells of area (paper Sec. VI)
-  const da::ObjectSpec object = da::ObjectSpec::cuboid(side, side, 0.01, 0.1);
-  const da::TaskRegion region(grid, 0.5 * side + 0.005);
+/// What every variant shares: the array, the object, the scenes, the task sets and sizes.
+struct Setup {
+  examples::Options opt;
+  Grid grid;
+  da::ObjectSpec object;
+  da::simbody::SceneOptions scenes[2];  // ideal, z-defects
+  std::vector<da::TranslationTask> data[2], tasks;
+  int epochs = 0;
+  da::TranslationOptions run;
+};
 
-  da::simbody::SceneOptions ideal;
-  da::simbody::SceneOptions defect = ideal;
-  defect.baseZOffsets =
-      da::drawBaseZOffsets(Grid::kSize, kGait.lift(), da::Rng::derive(opt.seed, 1000)).col(2);
-  const da::simbody::SceneOptions* scenes[2] = {&ideal, &defect};
-  const char* sceneName[2] = {"ideal", "defect"};
+/// One variant of the whole experiment: datasets, trained models and the evaluation of every
+/// policy on both arrays, with or without footprint activation (@p footprint).
+struct Variant {
+  std::string suffix;  // of its file names and table rows: "" or "_footprint"
+  std::vector<da::TranslationOutcome> results[2][kPolicies];
+  da::TranslationEvaluation evaluation[2][kPolicies];
+};
 
-  const Controller prototype(grid, da::TwoPhase{}, kGait, Table());
-  const FeedbackController feedbackPrototype(
-      grid, da::TwoPhase{}, kGait,
+Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
+  Variant v;
+  v.suffix = footprint ? "_footprint" : "";
+  Controller prototype(x.grid, da::TwoPhase{}, kGait, Table());
+  FeedbackController feedbackPrototype(
+      x.grid, da::TwoPhase{}, kGait,
       da::PositionFeedback(Vec2::Zero(), kFeedbackGain, kFeedbackMaxSpeed));
-  std::vector<Workers> workers;
-  std::vector<FeedbackWorkers> feedbackWorkers;
-  for (int s = 0; s < 2; ++s) {
-    workers.push_back(Workers::withEngineArgs(opt.threads, prototype, object, *scenes[s]));
-    feedbackWorkers.push_back(
-        FeedbackWorkers::withEngineArgs(opt.threads, feedbackPrototype, object, *scenes[s]));
+  if (footprint) {
+    prototype.setActivation(da::FootprintActivation(x.object));
+    feedbackPrototype.setActivation(da::FootprintActivation(x.object));
   }
-
-  // ---- self-supervised datasets ---------------------------------------------------------
-  Model models[2][2] = {{Model::mlp(opt.seed + 1), Model::transposeConv(opt.seed + 2)},
-                        {Model::mlp(opt.seed + 3), Model::transposeConv(opt.seed + 4)}};
-  da::io::Json summary;
-  summary["seed"] = static_cast<double>(opt.seed);
-  summary["quick"] = opt.quick;
-  summary["tasks"] = nEval;
-  summary["ticks"] = runOptions.ticks;
-  summary["dataset_size"] = nData;
-  summary["object_side_m"] = side;
+  const da::TranslationOptions evalOptions{x.run.ticks, true};
   for (int s = 0; s < 2; ++s) {
-    // Each task's goal is the attractor centre; the label is where the object ended.
-    const auto data = da::sampleTasks(region, nData, da::Rng::derive(opt.seed, 10 + s), 0.0);
+    const std::string scene = kSceneName[s] + v.suffix;
+    auto workers = Workers::withEngineArgs(x.opt.threads, prototype, x.object, x.scenes[s]);
+    // Self-supervised dataset: each task's goal is the attractor centre; the label is where
+    // the object ended. The paper's MLP and TC models learn goal -> field from it.
     const std::vector<Job> jobs = da::translationJobs(
-        data, [&](const da::TranslationTask& t) { return attractorTable(grid, t.goal); });
-    da::ProgressReporter progress(std::string("dataset (") + sceneName[s] + ")", nData);
-    const auto out =
-        da::runTranslations(workers[static_cast<std::size_t>(s)], jobs, runOptions, &progress);
+        x.data[s], [&](const da::TranslationTask& t) { return attractorTable(x.grid, t.goal); });
+    da::ProgressReporter progress("dataset (" + scene + ")", static_cast<long>(jobs.size()));
+    const auto out = da::runTranslations(workers, jobs, x.run, &progress);
     const da::InverseDataset dataset = da::makeInverseDataset(out, [&](int k) {
       const Table& t = *jobs[static_cast<std::size_t>(k)].field;
       return Model::encode(t.component(0), t.component(1));
     });
-    da::report::datasetCsv(dataset, data).save(opt.out + "/dataset_" + sceneName[s] + ".csv");
-    summary[std::string("dataset_failed_") + sceneName[s]] = dataset.failed;
+    da::report::datasetCsv(dataset, x.data[s]).save(x.opt.out + "/dataset_" + scene + ".csv");
+    summary["dataset_failed_" + scene] = dataset.failed;
+    Model models[2] = {Model::mlp(x.opt.seed + 1 + 2 * s),
+                       Model::transposeConv(x.opt.seed + 2 + 2 * s)};
     for (int m = 0; m < 2; ++m) {
       da::nn::Adam adam(da::nn::AdamOptions{1e-2});
       da::nn::TrainOptions train;
-      train.epochs = epochs;
-      train.seed = da::Rng::derive(opt.seed, 20 + 2 * s + m);
-      const auto r = models[s][m].fit(dataset.inputs, dataset.targets, adam, train);
+      train.epochs = x.epochs;
+      train.seed = da::Rng::derive(x.opt.seed, 20 + 2 * s + m);
+      const auto r = models[m].fit(dataset.inputs, dataset.targets, adam, train);
       std::fprintf(stderr, "trained %s on %s data: loss %.3g after %d epochs (%s)\n",
-                   m ? "TC" : "MLP", sceneName[s], r.loss, r.epochs, da::nn::toString(r.status));
-      models[s][m].saveFile(opt.out + "/" + (m ? "tc_" : "mlp_") + sceneName[s] + ".model");
+                   m ? "TC" : "MLP", scene.c_str(), r.loss, r.epochs, da::nn::toString(r.status));
+      models[m].saveFile(x.opt.out + "/" + (m ? "tc_" : "mlp_") + scene + ".model");
     }
-  }
-
-  // ---- evaluation -------------------------------------------------------------------------
-  const auto tasks =
-      da::sampleTasks(region, nEval, da::Rng::derive(opt.seed, 1), 2 * grid.spacing());
-  constexpr int kPolicies = 4;
-  const char* policyName[kPolicies] = {"ideal_attractor", "mlp", "tc", "position_feedback"};
-  std::vector<da::TranslationOutcome> results[2][kPolicies];
-  da::TranslationEvaluation evaluation[2][kPolicies];
-  const da::TranslationOptions evalOptions{runOptions.ticks, true};
-  for (int s = 0; s < 2; ++s)
+    // Evaluation of every policy on the same tasks.
+    auto feedbackWorkers =
+        FeedbackWorkers::withEngineArgs(x.opt.threads, feedbackPrototype, x.object, x.scenes[s]);
     for (int p = 0; p < kPolicies; ++p) {
-      da::ProgressReporter progress(
-          std::string("evaluate ") + policyName[p] + " (" + sceneName[s] + ")", nEval);
-      const auto w = static_cast<std::size_t>(s);
+      da::ProgressReporter pr(std::string("evaluate ") + kPolicyName[p] + " (" + scene + ")",
+                              static_cast<long>(x.tasks.size()));
       if (p == 3) {
         // Closed loop on the measured object: the field measures it after every tick.
-        const auto jobs = da::feedbackJobs(tasks, [](const da::TranslationTask& t) {
+        const auto closed = da::feedbackJobs(x.tasks, [](const da::TranslationTask& t) {
           return da::PositionFeedback(t.goal, kFeedbackGain, kFeedbackMaxSpeed);
         });
-        results[s][p] = da::runTranslations(feedbackWorkers[w], jobs, evalOptions, &progress);
+        v.results[s][p] = da::runTranslations(feedbackWorkers, closed, evalOptions, &pr);
       } else {
         // Fields are predicted up front: the models are not shared across threads.
-        const auto jobs = da::translationJobs(tasks, [&](const da::TranslationTask& t) {
-          return p == 0 ? attractorTable(grid, t.goal) : modelTable(models[s][p - 1], t.goal);
+        const auto open = da::translationJobs(x.tasks, [&](const da::TranslationTask& t) {
+          return p == 0 ? attractorTable(x.grid, t.goal) : modelTable(models[p - 1], t.goal);
         });
-        results[s][p] = da::runTranslations(workers[w], jobs, evalOptions, &progress);
+        v.results[s][p] = da::runTranslations(workers, open, evalOptions, &pr);
       }
-      evaluation[s][p] = da::evaluateTranslations(results[s][p], tasks);
+      v.evaluation[s][p] = da::evaluateTranslations(v.results[s][p], x.tasks);
+      // Fig. 6: paths of the attractor and the feedback; Fig. 7: goal -> final arrows.
+      const std::string name = kPolicyName[p] + ("_" + scene);
+      if (p == 0 || p == 3)
+        da::report::savePathFigure(
+            x.opt.out + "/fig6_paths_" + (p ? "feedback_" : "") + scene + ".svg", x.grid, x.tasks,
+            v.results[s][p]);
+      da::report::saveErrorFigure(x.opt.out + "/fig7_errors_" + name + ".svg", x.grid, x.tasks,
+                                  v.results[s][p],
+                                  kPolicyName[p] + v.suffix + ", " + kSceneName[s] + " array");
     }
+  }
+  return v;
+}
+
+int exampleMain(int argc, char** argv) {
+  Setup x;
+  x.opt.out = "out/attractor_accuracy";
+  std::string variants = "both";
+  examples::Cli cli("attractor_accuracy", "the paper's Table (Sec. VI) and Figs. 6-7");
+  cli.common(x.opt).choice("--variants", variants, {"plain", "footprint", "both"},
+                           "without and/or with footprint activation");
+  cli.parse(argc, argv);
+  const examples::Options& opt = x.opt;
+  const auto wallStart = std::chrono::steady_clock::now();
+  const int nEval = opt.quick ? 3 : 30;
+  const int nData = opt.quick ? 16 : 1000;
+  x.epochs = opt.quick ? 100 : 400;
+  x.run = {opt.quick ? 200 : 400, false};  // ticks, keepPath
+
+  const Grid& grid = x.grid;
+  const double side = std::sqrt(9.0 * grid.cellArea());  // ~9 cells of area (paper Sec. VI)
+  x.object = da::ObjectSpec::cuboid(side, side, 0.01, 0.1);
+  const da::TaskRegion region(grid, 0.5 * side + 0.005);
+  x.scenes[1].baseZOffsets =
+      da::drawBaseZOffsets(Grid::kSize, kGait.lift(), da::Rng::derive(opt.seed, 1000)).col(2);
+  for (int s = 0; s < 2; ++s)
+    x.data[s] = da::sampleTasks(region, nData, da::Rng::derive(opt.seed, 10 + s), 0.0);
+  x.tasks = da::sampleTasks(region, nEval, da::Rng::derive(opt.seed, 1), 2 * grid.spacing());
+
+  da::io::Json summary;
+  summary["seed"] = static_cast<double>(opt.seed);
+  summary["quick"] = opt.quick;
+  summary["tasks"] = nEval;
+  summary["ticks"] = x.run.ticks;
+  summary["dataset_size"] = nData;
+  summary["object_side_m"] = side;
+  std::vector<Variant> done;
+  for (bool footprint : {false, true})
+    if (variants == "both" || (variants == "footprint") == footprint)
+      done.push_back(runVariant(x, footprint, summary));
 
   // ---- report -------------------------------------------------------------------------------
   // The paper's Table (units not stated; compared with our delta spacings). Position
-  // feedback is not in the paper.
-  const double paper[3][2][2] = {{{0.143, 0.093}, {0.197, 0.076}},
-                                 {{0.129, 0.011}, {0.124, 0.012}},
-                                 {{0.114, 0.011}, {0.128, 0.012}}};
-  auto paperCell = [&](int p, int s) {
-    if (p >= 3) return std::string("—");
-    std::ostringstream c;
-    c << paper[p][s][0] << " ± " << paper[p][s][1];
-    return c.str();
+  // feedback and footprint activation are not in the paper.
+  const auto& paper = da::report::paper::kTable1;
+  auto paperCell = [&](int p, int s) {  // "mean ± std" of the paper's entry, if it has one
+    return p < 3 ? da::meanStd({0, 0, paper[p][s].mean, paper[p][s].stddev}, 1.0, 3) : "—";
   };
   da::io::MarkdownTable md({"policy", "mean error (mm)", "spacings", "with z-defect (mm)",
                             "spacings", "paper", "paper, z-defect", "failed"});
-  da::io::CsvWriter csv({"task", "scene", "policy", "start_x", "start_y", "goal_x", "goal_y",
-                         "final_x", "final_y", "error_m", "ok"});
+  da::report::TaskTable csv({"scene", "policy", "footprint"});
   da::io::Json table = da::io::Json::array();
-  for (int p = 0; p < kPolicies; ++p) {
-    const da::ErrorSummary& onIdeal = evaluation[0][p].errors;
-    const da::ErrorSummary& onDefect = evaluation[1][p].errors;
-    md.row({policyName[p], da::meanStd(onIdeal, 1e3, 1), da::meanStd(onIdeal, 1 / grid.spacing()),
-            da::meanStd(onDefect, 1e3, 1), da::meanStd(onDefect, 1 / grid.spacing()),
-            paperCell(p, 0), paperCell(p, 1), std::to_string(onIdeal.failed + onDefect.failed)});
-    da::io::Json row;
-    row["policy"] = policyName[p];
-    for (int s = 0; s < 2; ++s) {
-      const auto& ev = evaluation[s][p];
-      for (std::size_t k = 0; k < tasks.size(); ++k) {
-        const auto& o = results[s][p][k];
-        csv.row({double(k), double(s), double(p), tasks[k].start.x(), tasks[k].start.y(),
-                 tasks[k].goal.x(), tasks[k].goal.y(), o.final.x(), o.final.y(), ev.perTask[k],
-                 o.ok() ? 1.0 : 0.0});
+  const std::vector<da::TranslationTask>& tasks = x.tasks;
+  for (const Variant& v : done)
+    for (int p = 0; p < kPolicies; ++p) {
+      const std::string name = kPolicyName[p] + v.suffix;
+      const da::ErrorSummary& onIdeal = v.evaluation[0][p].errors;
+      const da::ErrorSummary& onDefect = v.evaluation[1][p].errors;
+      md.row({name, da::meanStd(onIdeal, 1e3, 1), da::meanStd(onIdeal, 1 / grid.spacing()),
+              da::meanStd(onDefect, 1e3, 1), da::meanStd(onDefect, 1 / grid.spacing()),
+              paperCell(p, 0), paperCell(p, 1), std::to_string(onIdeal.failed + onDefect.failed)});
+      da::io::Json row;
+      row["policy"] = name;
+      row["footprint_activation"] = !v.suffix.empty();
+      for (int s = 0; s < 2; ++s) {
+        const auto& ev = v.evaluation[s][p];
+        csv.add({double(s), double(p), v.suffix.empty() ? 0.0 : 1.0}, tasks, v.results[s][p], ev);
+        da::io::Json e = da::report::evaluationJson(ev, grid.spacing());
+        if (p < 3) {
+          e["paper_mean_units"] = paper[p][s].mean;
+          e["paper_std_units"] = paper[p][s].stddev;
+        }
+        row[kSceneName[s]] = e;
       }
-      da::io::Json e = da::report::evaluationJson(ev, grid.spacing());
-      if (p < 3) {
-        e["paper_mean_units"] = paper[p][s][0];
-        e["paper_std_units"] = paper[p][s][1];
-      }
-      row[sceneName[s]] = e;
+      table.push(row);
     }
-    table.push(row);
-  }
   summary["table"] = table;
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
@@ -218,24 +248,6 @@ int exampleMain(int argc, char** argv) {
   csv.save(opt.out + "/tasks.csv");
   md.save(opt.out + "/table.md");
 
-  // Fig. 6: the ideal attractor's paths without and with defects. Fig. 7: arrows from the
-  // intended to the achieved final position, per policy and array.
-  for (int s = 0; s < 2; ++s) {
-    for (int p : {0, 3}) {
-      da::io::SvgCanvas fig6 = da::io::arrayCanvas(grid, 520.0);
-      da::io::drawCells(fig6, grid, [](int) { return "#f4f4f4"; });
-      da::report::drawPaths(fig6, tasks, results[s][p]);
-      fig6.save(opt.out + "/fig6_paths_" + (p ? "feedback_" : "") + sceneName[s] + ".svg");
-    }
-    for (int p = 0; p < kPolicies; ++p) {
-      da::io::SvgCanvas fig7 = da::io::arrayCanvas(grid, 420.0, 0.01, 24.0);
-      da::io::drawCells(fig7, grid, [](int) { return "#f4f4f4"; });
-      da::report::drawErrorArrows(fig7, tasks, results[s][p]);
-      fig7.textPx(Vec2(fig7.width() / 2, fig7.height() - 8),
-                  std::string(policyName[p]) + ", " + sceneName[s] + " array", 13, "middle");
-      fig7.save(opt.out + "/fig7_errors_" + policyName[p] + "_" + sceneName[s] + ".svg");
-    }
-  }
   std::printf("%s", md.str().c_str());
   std::printf("(errors in mm and in delta spacings of %.1f mm; paper's units not stated)\n",
               grid.spacing() * 1e3);

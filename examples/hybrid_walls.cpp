@@ -191,19 +191,14 @@ int exampleMain(int argc, char** argv) {
   summary["train_loss"] = trained.loss;
   summary["tasks"] = nEval;
   summary["ticks"] = runOptions.ticks;
-  summary["paper_error_units"] = 0.418;
-  summary["paper_std_units"] = 0.053;
-  summary["paper_continuous_reduction_units"] = 0.120;
+  summary["paper_error_units"] = da::report::paper::kLearnedWalls.mean;
+  summary["paper_std_units"] = da::report::paper::kLearnedWalls.stddev;
+  summary["paper_continuous_reduction_units"] = da::report::paper::kContinuousWallReduction;
   da::io::MarkdownTable md({"policy", "error (mm)", "spacings", "failed"});
-  da::io::CsvWriter csv(
-      {"task", "policy", "goal_x", "goal_y", "final_x", "final_y", "error_m", "ok"});
+  da::report::TaskTable csv({"policy"});
   for (int p = 0; p < 3; ++p) {
     const auto& ev = evaluation[p];
-    for (std::size_t k = 0; k < tasks.size(); ++k) {
-      const auto& o = res[p][k];
-      csv.row({double(k), double(p), tasks[k].goal.x(), tasks[k].goal.y(), o.final.x(), o.final.y(),
-               ev.perTask[k], o.ok() ? 1.0 : 0.0});
-    }
+    csv.add({double(p)}, tasks, res[p], ev);
     const auto& s = ev.errors;
     md.row({names[p], da::meanStd(s, 1e3, 1), da::meanStd(s, 1 / grid.spacing()),
             std::to_string(s.failed)});

@@ -174,6 +174,20 @@ class Cli {
                });
   }
 
+  /// One of @p choices (e.g. --policy pose|attractor|feedback).
+  Cli& choice(const std::string& name, std::string& target, const std::vector<std::string>& choices,
+              const std::string& help) {
+    std::string list;
+    for (const std::string& c : choices)
+      list += (list.empty() ? "" : "|") + c;
+    return add(name, list, help + " (default " + target + ")", true,
+               [this, name, list, choices, &target](const std::string& v) {
+                 if (std::find(choices.begin(), choices.end(), v) == choices.end())
+                   fail(name + " expects one of " + list + ", got '" + v + "'");
+                 target = v;
+               });
+  }
+
   /// The output folder --out DIR: parse() creates it and checks that it is writable.
   Cli& out(std::string& dir, const std::string& help) {
     text("--out", dir, "DIR", help);

@@ -3,4 +3,5 @@
 /// Umbrella header of the report module: translation results as summary entries and figures
 /// (not part of deltaarray.hpp, like io/).
 
+#include "deltaarray/report/paper.hpp"
 #include "deltaarray/report/translation_report.hpp"

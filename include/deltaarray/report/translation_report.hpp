@@ -11,6 +11,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
+#include "deltaarray/io/array_figure.hpp"
 #include "deltaarray/io/csv.hpp"
 #include "deltaarray/io/json.hpp"
 #include "deltaarray/io/svg.hpp"
@@ -89,5 +90,81 @@ inline void drawErrorArrows(io::SvgCanvas& canvas, const std::vector<Translation
     canvas.arrow(tasks[k].goal, outcomes[k].final, outcomes[k].ok() ? "#d62728" : "#999", width);
   }
 }
+
+/// Fig. 6 of a batch as the SVG file @p path: its paths (drawPaths) over @p grid's cells.
+/// @throws invalid_argument unless there is one outcome per task; std::runtime_error if the
+///   file cannot be written.
+template <typename Grid>
+void savePathFigure(const std::string& path, const Grid& grid,
+                    const std::vector<TranslationTask>& tasks,
+                    const std::vector<TranslationOutcome>& outcomes) {
+  io::SvgCanvas figure = io::arrayCanvas(grid, 520.0);
+  io::drawCells(figure, grid, [](int) { return "#f4f4f4"; });
+  drawPaths(figure, tasks, outcomes);
+  figure.save(path);
+}
+
+/// Fig. 7 of a batch as the SVG file @p path: its error arrows (drawErrorArrows) over
+/// @p grid's cells, with @p caption under them.
+/// @throws invalid_argument unless there is one outcome per task; std::runtime_error if the
+///   file cannot be written.
+template <typename Grid>
+void saveErrorFigure(const std::string& path, const Grid& grid,
+                     const std::vector<TranslationTask>& tasks,
+                     const std::vector<TranslationOutcome>& outcomes, const std::string& caption) {
+  io::SvgCanvas figure = io::arrayCanvas(grid, 420.0, 0.01, 24.0);
+  io::drawCells(figure, grid, [](int) { return "#f4f4f4"; });
+  drawErrorArrows(figure, tasks, outcomes);
+  figure.textPx(Vec2(figure.width() / 2, figure.height() - 8), caption, 13, "middle");
+  figure.save(path);
+}
+
+/// The per-task table of evaluated batches (tasks.csv): one row per task of every batch added,
+/// `task`, the batch's label columns, then start_x, start_y, goal_x, goal_y, final_x, final_y,
+/// error_m (empty where the rollout failed) and ok (1 or 0).
+class TaskTable {
+ public:
+  /// @param labels the names of the columns that tell batches apart (e.g. scene, policy).
+  explicit TaskTable(const std::vector<std::string>& labels)
+      : csv_(header(labels)), labels_(labels.size()) {}
+
+  /// Appends one row per task of a batch labelled @p labels.
+  /// @throws invalid_argument for the wrong number of labels, or unless there is one outcome
+  ///   and one error per task.
+  void add(const std::vector<double>& labels, const std::vector<TranslationTask>& tasks,
+           const std::vector<TranslationOutcome>& outcomes,
+           const TranslationEvaluation& evaluation) {
+    DELTAARRAY_CHECK(labels.size() == labels_,
+                     "TaskTable::add: expected " << labels_ << " labels, got " << labels.size());
+    DELTAARRAY_CHECK(outcomes.size() == tasks.size() && evaluation.perTask.size() == tasks.size(),
+                     "TaskTable::add: expected one outcome and one error per task, got "
+                         << outcomes.size() << " outcomes and " << evaluation.perTask.size()
+                         << " errors for " << tasks.size() << " tasks");
+    for (std::size_t k = 0; k < tasks.size(); ++k) {
+      std::vector<double> row = {static_cast<double>(k)};
+      row.insert(row.end(), labels.begin(), labels.end());
+      const TranslationOutcome& o = outcomes[k];
+      row.insert(row.end(),
+                 {tasks[k].start.x(), tasks[k].start.y(), tasks[k].goal.x(), tasks[k].goal.y(),
+                  o.final.x(), o.final.y(), evaluation.perTask[k], o.ok() ? 1.0 : 0.0});
+      csv_.row(row);
+    }
+  }
+
+  std::string str() const { return csv_.str(); }
+  /// Writes the table. @throws std::runtime_error if the file cannot be written.
+  void save(const std::string& path) const { csv_.save(path); }
+
+ private:
+  static std::vector<std::string> header(const std::vector<std::string>& labels) {
+    std::vector<std::string> h = {"task"};
+    h.insert(h.end(), labels.begin(), labels.end());
+    h.insert(h.end(),
+             {"start_x", "start_y", "goal_x", "goal_y", "final_x", "final_y", "error_m", "ok"});
+    return h;
+  }
+  io::CsvWriter csv_;
+  std::size_t labels_;
+};
 
 }  // namespace deltaarray::report
