@@ -1,10 +1,13 @@
 #pragma once
 /// @file
-/// Umbrella header of the core module: types, errors and checks, seeded random numbers.
+/// Umbrella header of the core module: types, errors and checks, seeded random numbers,
+/// planar poses, twists and pose paths.
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/fixed_list.hpp"
 #include "deltaarray/core/parallel.hpp"
+#include "deltaarray/core/pose.hpp"
+#include "deltaarray/core/pose_path.hpp"
 #include "deltaarray/core/random.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/core/version.hpp"
