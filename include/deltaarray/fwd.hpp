@@ -7,6 +7,11 @@
 
 namespace deltaarray {
 
+// core/
+struct Pose2;
+struct Twist2;
+class PosePath;
+
 // grid/
 template <int Rows, int Cols>
 class HexGrid;
@@ -36,6 +41,7 @@ class UniformField;
 class RadialAttractor;
 template <typename Grid>
 class GridTableField;
+class TwistField;
 class WallMask;
 template <typename F>
 class WithWalls;
@@ -46,6 +52,10 @@ class CellPrismWorkspace;
 template <typename Grid, typename Partition, typename Trajectory, typename Field,
           typename Workspace>
 class ArrayController;
+class PositionFeedback;
+struct PoseFeedbackOptions;
+class PoseFeedback;
+class PathTracker;
 
 // sim/
 struct ObjectSpec;

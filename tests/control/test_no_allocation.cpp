@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <new>
 #include <string>
@@ -58,6 +59,54 @@ TEST(NoAllocation, GaussianProfileTableAndWallsTick) {
                                                 da::WithWalls<da::GridTableField<Grid>>>(
       grid, da::ThreePhase{}, da::GaussianZTrajectory<10>::fromEllipse(da::Ellipse{}),
       da::withWalls(table, mask)));
+}
+
+TEST(NoAllocation, TwistAndPoseFeedbackTicks) {
+  using Grid = da::HexGrid<8, 8>;
+  const Grid grid;
+  expectTickDoesNotAllocate(da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::TwistField>(
+      grid, da::TwoPhase{}, da::Ellipse{}, da::TwistField::rotation(da::Vec2(0.1, 0.1), 0.5)));
+  da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::PoseFeedback> pose(
+      grid, da::TwoPhase{}, da::Ellipse{}, da::PoseFeedback(da::Pose2(0.15, 0.13, 1.0), 0.1, 0.07));
+  pose.field().measure(da::Pose2(0.1, 0.1, -2.0));
+  expectTickDoesNotAllocate(pose);
+  da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::PathTracker> tracker(
+      grid, da::TwoPhase{}, da::Ellipse{},
+      da::PathTracker(
+          da::PosePath::fromSpeed(
+              {da::Pose2(0.1, 0.1, 0.0), da::Pose2(0.2, 0.1, 1.0), da::Pose2(0.2, 0.2, 2.0)}, 0.02),
+          0.1, 0.07));
+  tracker.field().measure(1.0, da::Pose2(0.1, 0.1, 0.0));
+  expectTickDoesNotAllocate(tracker);
+}
+
+TEST(NoAllocation, MeasurementsAndFieldSamplesOfTheClosedLoopLaws) {
+  // The calls a control loop makes every tick: measure the object, sample the field.
+  da::PoseFeedback feedback(da::Pose2(0.15, 0.13, 1.0), 0.1, 0.07);
+  const da::PosePath path(
+      {da::Pose2(0.1, 0.1, 3.0), da::Pose2(0.2, 0.1, -3.0), da::Pose2(0.2, 0.2, 0.0)},
+      {0.0, 2.0, 5.0});
+  da::PathTracker tracker(path, 0.1, 0.07);
+  const da::TwistField twist(da::Vec2(0.01, 0.0), 0.3, da::Vec2(0.1, 0.1));
+  feedback.measure(da::Pose2(0.0, 0.0, 0.0));  // warm-up
+  tracker.measure(0.0, da::Pose2(0.0, 0.0, 0.0));
+  double sink = 0.0;
+  const long before = gNews.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int k = 0; k < 200; ++k) {
+    const da::Pose2 measured(0.1 + 0.001 * k, 0.1, -3.0 + 0.03 * k);
+    const da::Vec2 p(0.0375 * (k % 8), 0.0325 * (k / 8 % 8));
+    feedback.measure(measured);
+    feedback.measure(measured, da::Twist2(da::Vec2(0.01, 0.0), 0.1));
+    tracker.measure(0.03 * k, measured);
+    sink += feedback.velocity(k, p).x() + tracker.velocity(k, p).y() + twist.velocity(k, p).x();
+    sink += feedback.commandFor(measured).omega + tracker.commandFor(0.03 * k, measured).omega;
+    sink += path.pose(0.03 * k).yaw + path.twist(0.03 * k).omega;
+    sink += da::between(measured, path.pose(0.02 * k)).x;
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(gNews.load(), before);
+  EXPECT_TRUE(std::isfinite(sink));
 }
 
 TEST(NoAllocation, TheGuardsThemselvesWork) {

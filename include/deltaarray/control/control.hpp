@@ -4,4 +4,6 @@
 
 #include "deltaarray/control/array_controller.hpp"
 #include "deltaarray/control/feedback.hpp"
+#include "deltaarray/control/path_tracker.hpp"
+#include "deltaarray/control/pose_feedback.hpp"
 #include "deltaarray/control/workspace.hpp"

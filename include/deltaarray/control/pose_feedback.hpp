@@ -1,0 +1,179 @@
+#pragma once
+/// @file
+/// Closing the loop on the measured object pose (position and heading): the twist extension
+/// of PositionFeedback (control/feedback.hpp), an extension of the paper, whose policies are
+/// open loop and translate only.
+
+#include <algorithm>
+#include <cmath>
+
+#include "deltaarray/core/error.hpp"
+#include "deltaarray/core/pose.hpp"
+#include "deltaarray/core/types.hpp"
+#include "deltaarray/field/field_traits.hpp"
+
+namespace deltaarray {
+
+/// Settings of a PoseFeedback besides its goal and its speed budget.
+struct PoseFeedbackOptions {
+  /// k_p, 1/s (> 0): v = k_p (goal - p) before the cap. 3 / s at a gait period of 1 s
+  /// converges in a few cycles without overshoot (as PositionFeedback's gain).
+  double positionGain = 3.0;
+  /// k_theta, 1/s (> 0): omega = k_theta e_theta before the cap.
+  double headingGain = 3.0;
+  /// Fraction of maxSpeed reserved for turning, in (0, 1): the speed cap is
+  /// (1 - share) maxSpeed, the angular-speed cap share maxSpeed / footprintRadius.
+  double rotationShare = 0.5;
+  /// n >= 1: the footprint looks the same after a turn of 2 pi / n (a rectangle 2, a square
+  /// 4, an equilateral triangle 3), so the heading goal is the nearest of goal.yaw + 2 pi k / n.
+  int symmetry = 1;
+};
+
+/// Proportional pose feedback as a VelocityField: a rigid twist about the measured object
+/// centre c that drives the measured pose (x, y, yaw) to a goal pose.
+///
+/// For a measured pose (p, theta) and an optional feed-forward twist (v_ff, omega_ff):
+/// @code
+/// e_theta = wrapAngle(goal.yaw - theta, 2 pi / n)              // in (-pi / n, pi / n]
+/// v       = v_ff + k_p (goal.position - p),   |v| capped at maxLinearSpeed()
+/// omega   = omega_ff + k_theta e_theta,       |omega| capped at maxAngularSpeed()
+/// V_i     = v + omega x r_i,   r_i = p_i - c, shortened to length R beyond R
+/// @endcode
+/// where p_i is delta i's centre and R the footprint's circumradius about its centre (every
+/// point of the object lies within R of c). The caps are maxLinearSpeed = (1 - s) maxSpeed
+/// and maxAngularSpeed = s maxSpeed / R for the rotation share s, so every delta under the
+/// object is asked for |V_i| <= |v| + |omega| R <= maxSpeed (Twist2::maxSpeedWithin), and by
+/// the shortening beyond R so is every other delta: the whole array stays within the budget.
+///
+/// Why the budget keeps strokes inside the workspace: the ArrayController turns |V_i| into
+/// the stroke min(|V_i| / omega_gait, d1, reach along V_i), omega_gait = 2 pi / period. With
+/// maxSpeed <= omega_gait min(d1, reach) no stroke saturates, so every fingertip under the
+/// object moves at exactly the velocity of the one rigid motion asked for and none is clamped
+/// by its workspace; the fingertips in contact agree instead of slipping against each other.
+/// (For the default Ellipse, d1 = 0.01 m and period 0.5 s: maxSpeed <= 0.126 m/s; a cell
+/// prism's reach, about half a spacing less the margin, bounds it too.) A larger budget is still
+/// safe — the controller keeps every stroke inside the workspace — but the outer deltas then
+/// saturate and the motion they ask for is no longer rigid.
+///
+/// It is the field of an ordinary `ArrayController<Grid, Partition, Trajectory,
+/// PoseFeedback>` that measure()s the object once per tick (as PositionFeedback):
+/// @code
+/// ArrayController controller(grid, TwoPhase{}, Ellipse{},
+///                            PoseFeedback(Pose2(0.1, 0.1, 0.5), 0.05, 0.071, {3.0, 3.0, 0.5, 4}));
+/// request.onTick = [&](int, const ObjectSample& s) {
+///   controller.field().measure(Pose2(s.position.head<2>(), s.heading()));
+/// };
+/// @endcode
+/// Before the first measurement the command is zero (the fingertips lift in place).
+class PoseFeedback {
+ public:
+  /// @param goal the pose the object should reach (world x, y, m; yaw, rad; finite).
+  /// @param maxSpeed the largest speed asked of any delta, m/s (> 0).
+  /// @param footprintRadius R: the largest distance of a point of the object's footprint from
+  ///   its centre, m (> 0; a square of side a: a / sqrt(2)).
+  /// @param options gains, rotation share and symmetry (see PoseFeedbackOptions).
+  /// @throws invalid_argument for a non-finite goal, a non-positive maxSpeed, footprintRadius
+  ///   or gain, a rotation share outside (0, 1) or a symmetry < 1.
+  PoseFeedback(const Pose2& goal, double maxSpeed, double footprintRadius,
+               const PoseFeedbackOptions& options = {}) {
+    checkPositive(maxSpeed, "PoseFeedback", "maxSpeed (m/s)");
+    checkPositive(footprintRadius, "PoseFeedback", "footprintRadius (m)");
+    checkPositive(options.positionGain, "PoseFeedback", "options.positionGain (1/s)");
+    checkPositive(options.headingGain, "PoseFeedback", "options.headingGain (1/s)");
+    DELTAARRAY_CHECK(
+        std::isfinite(options.rotationShare) && options.rotationShare > 0.0 &&
+            options.rotationShare < 1.0,
+        "PoseFeedback: options.rotationShare must be in (0, 1), got " << options.rotationShare);
+    DELTAARRAY_CHECK(options.symmetry >= 1,
+                     "PoseFeedback: options.symmetry must be >= 1 (turns of 2 pi / n that leave "
+                     "the footprint unchanged), got "
+                         << options.symmetry);
+    setGoal(goal);
+    maxSpeed_ = maxSpeed;
+    radius_ = footprintRadius;
+    options_ = options;
+    maxLinear_ = (1.0 - options.rotationShare) * maxSpeed;
+    maxAngular_ = options.rotationShare * maxSpeed / footprintRadius;
+    symmetryPeriod_ = kTwoPi / options.symmetry;
+  }
+
+  /// VelocityField: v + omega x r for the current command, r = @p world_p - c shortened to
+  /// length footprintRadius() beyond it (c: the last measured centre), m/s.
+  Vec2 velocity(int /*index*/, const Vec2& world_p) const {
+    Vec2 r = world_p - center_;
+    const double n2 = r.squaredNorm();
+    if (n2 > radius_ * radius_) r *= radius_ / std::sqrt(n2);
+    return command_.velocityAt(r);
+  }
+
+  /// Closes the loop: the command becomes commandFor(@p pose, @p feedForward) and its centre
+  /// the measured one. Allocation-free.
+  /// @throws invalid_argument for a non-finite pose or feed-forward (the command is kept).
+  void measure(const Pose2& pose, const Twist2& feedForward = Twist2()) {
+    command_ = commandFor(pose, feedForward);
+    center_ = pose.position();
+  }
+
+  /// The twist (about the measured centre) the law gives for a measured @p pose and a
+  /// feed-forward twist (the reference's velocity, PathTracker), capped; the field is not
+  /// changed.
+  /// @throws invalid_argument for a non-finite pose or feed-forward (a lost track must not
+  ///   become a NaN velocity on the hardware).
+  Twist2 commandFor(const Pose2& pose, const Twist2& feedForward = Twist2()) const {
+    DELTAARRAY_CHECK(pose.isFinite(),
+                     "PoseFeedback::commandFor: measured pose must be finite, got " << pose);
+    DELTAARRAY_CHECK(
+        feedForward.isFinite(),
+        "PoseFeedback::commandFor: feed-forward twist must be finite, got " << feedForward);
+    Twist2 out(feedForward.v + options_.positionGain * (goal_.position() - pose.position()),
+               feedForward.omega + options_.headingGain * headingError(pose.yaw));
+    const double speed = out.v.norm();
+    if (speed > maxLinear_) out.v *= maxLinear_ / speed;
+    out.omega = std::clamp(out.omega, -maxAngular_, maxAngular_);
+    return out;
+  }
+
+  /// The heading error to the nearest equivalent goal heading, rad in (-pi / n, pi / n]:
+  /// wrapAngle(goal.yaw - @p yaw, 2 pi / n). Not validated (NaN in, NaN out).
+  double headingError(double yaw) const {
+    return options_.symmetry == 1 ? wrapAngle(goal_.yaw - yaw)
+                                  : wrapAngle(goal_.yaw - yaw, symmetryPeriod_);
+  }
+
+  /// Replaces the goal (a path's reference each tick, PathTracker).
+  /// @throws invalid_argument for a non-finite goal (the goal is kept).
+  void setGoal(const Pose2& goal) {
+    DELTAARRAY_CHECK(goal.isFinite(), "PoseFeedback: goal must be finite, got " << goal);
+    goal_ = Pose2(goal.x, goal.y, wrapAngle(goal.yaw));
+  }
+
+  /// The current command: a twist about center(), m/s and rad/s.
+  const Twist2& command() const { return command_; }
+  /// The last measured centre (the twist's reference point), m; the origin before any.
+  const Vec2& center() const { return center_; }
+  /// The goal (heading wrapped to (-pi, pi]).
+  const Pose2& goal() const { return goal_; }
+  double maxSpeed() const { return maxSpeed_; }
+  double footprintRadius() const { return radius_; }
+  /// Cap of |v|: (1 - rotationShare) maxSpeed, m/s.
+  double maxLinearSpeed() const { return maxLinear_; }
+  /// Cap of |omega|: rotationShare maxSpeed / footprintRadius, rad/s.
+  double maxAngularSpeed() const { return maxAngular_; }
+  const PoseFeedbackOptions& options() const { return options_; }
+
+ private:
+  Pose2 goal_;
+  double maxSpeed_ = 1.0;
+  double radius_ = 1.0;
+  PoseFeedbackOptions options_;
+  double maxLinear_ = 0.5;
+  double maxAngular_ = 0.5;
+  double symmetryPeriod_ = kTwoPi;
+  Twist2 command_;
+  Vec2 center_ = Vec2::Zero();
+};
+
+static_assert(is_velocity_field_v<PoseFeedback>,
+              "deltaarray: PoseFeedback must be a VelocityField");
+
+}  // namespace deltaarray
