@@ -38,25 +38,37 @@ if(DELTAARRAY_BUILD_TESTS)
     set_tests_properties(example.gait_speed_bounds PROPERTIES LABELS example TIMEOUT 600)
   endif()
   if(TARGET translate)
-    # The main job closed on the measured object: must end within 0.1 spacings (3.75 mm).
+    # The main job (pose feedback with footprint activation, the default policy) must end
+    # within 0.05 spacings and 1 degree of its goal pose; position feedback within 0.1
+    # spacings. (A pass needs the error lines with an ok status; the exit code alone is not
+    # enough under PASS_REGULAR_EXPRESSION, so the lines must end right after the numbers.)
+    set_tests_properties(example.translate PROPERTIES
+      PASS_REGULAR_EXPRESSION "final heading error -?0\\.[0-9]+ deg\nfinal error [0-9.]+ m = 0\\.0[0-4][0-9] delta spacings\n")
     add_test(NAME example.translate_feedback
-      COMMAND translate --feedback --out ${CMAKE_BINARY_DIR}/example-out/translate_feedback)
-    # (A pass needs the error line below 0.100 spacings with an ok status; the exit code alone
-    # is not enough under PASS_REGULAR_EXPRESSION, so the line must end right after it.)
+      COMMAND translate --policy feedback --out ${CMAKE_BINARY_DIR}/example-out/translate_feedback)
     set_tests_properties(example.translate_feedback PROPERTIES LABELS example TIMEOUT 600
       PASS_REGULAR_EXPRESSION "= 0\\.0[0-9][0-9] delta spacings\n")
-    # A goal off the array is bad input: a clear message, not a rollout.
+    # The paper's open-loop attractor runs too (no accuracy asked of it here).
+    add_test(NAME example.translate_attractor
+      COMMAND translate --policy attractor --out ${CMAKE_BINARY_DIR}/example-out/translate_attractor)
+    set_tests_properties(example.translate_attractor PROPERTIES LABELS example TIMEOUT 600)
+    # A goal whose footprint leaves the array is bad input: a clear message, not a rollout.
     add_test(NAME example.translate_goal_off_array
       COMMAND translate --goal 1,1 --out ${CMAKE_BINARY_DIR}/example-out/translate_off)
     set_tests_properties(example.translate_goal_off_array PROPERTIES LABELS example
-      PASS_REGULAR_EXPRESSION "translate: --goal must lie on the array, got \\(1, 1\\) m"
+      PASS_REGULAR_EXPRESSION "translate: --goal must keep the object's whole footprint on the array; at \\(1, 1\\) m"
       FAIL_REGULAR_EXPRESSION "translate: translate:")
+    # Near the edge the centre is on the array but a corner is not.
+    add_test(NAME example.translate_goal_footprint_off
+      COMMAND translate --goal 0.03,0.03,45 --out ${CMAKE_BINARY_DIR}/example-out/translate_edge)
+    set_tests_properties(example.translate_goal_footprint_off PROPERTIES LABELS example
+      PASS_REGULAR_EXPRESSION "translate: --goal must keep the object's whole footprint on the array; at \\(0.03, 0.03\\) m, heading 45 deg it reaches")
     # Far away is off the array too (a lattice index rounded through an int once wrapped
     # (1e300, 1e300) onto cell 0).
     add_test(NAME example.translate_goal_far_away
       COMMAND translate --goal 1e300,1e300 --out ${CMAKE_BINARY_DIR}/example-out/translate_far)
     set_tests_properties(example.translate_goal_far_away PROPERTIES LABELS example
-      PASS_REGULAR_EXPRESSION "translate: --goal must lie on the array, got \\(1e\\+300, 1e\\+300\\) m")
+      PASS_REGULAR_EXPRESSION "translate: --goal must keep the object's whole footprint on the array; at \\(1e\\+300, 1e\\+300\\) m")
   endif()
 
   # Bad command lines (common/cli.hpp): one case per class of bad flag, each requiring exit
@@ -79,11 +91,13 @@ if(DELTAARRAY_BUILD_TESTS)
   example_usage_error(too_large_seed quickstart "--seed|18446744073709551616"
     "quickstart: --seed expects an integer in \\[0, 18446744073709551615\\], got '18446744073709551616' \\(too large\\)")
   example_usage_error(trailing_garbage translate "--goal|0.1,0.1junk"
-    "translate: --goal expects two numbers x,y in m, got '0.1,0.1junk'")
+    "translate: --goal expects x,y or x,y,yaw \\(m, m, deg\\), got '0.1,0.1junk'")
   example_usage_error(trailing_garbage_integer kinematics "--steps|8x"
     "kinematics: --steps expects an integer in \\[1, 100000\\], got '8x'")
-  example_usage_error(wrong_component_count translate "--goal|0.1,0.1,7"
-    "translate: --goal expects two numbers x,y in m, got '0.1,0.1,7'")
+  example_usage_error(wrong_component_count translate "--goal|0.1,0.1,7,8"
+    "translate: --goal expects x,y or x,y,yaw \\(m, m, deg\\), got '0.1,0.1,7,8'")
+  example_usage_error(unknown_policy translate "--policy|magic"
+    "translate: --policy expects one of pose\\|attractor\\|feedback, got 'magic'")
   example_usage_error(non_numeric translate "--gain|fast"
     "translate: --gain expects a finite number in \\[0.001, 1000\\] 1/s, got 'fast'")
   example_usage_error(non_finite translate "--start|nan,0"

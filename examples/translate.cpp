@@ -1,17 +1,22 @@
 // deltaarray: simbody
 /// @file
-/// The main job (paper Sec. VI): an 8x8 hexagonal delta array carries a flat cuboid of about
-/// nine cells in area from a start to a goal with a radial attractor field and a 2-phase
-/// gait, simulated in Simbody. Prints the final error in metres and in delta spacings and
-/// writes the object's path as CSV and as an SVG drawing over the array.
+/// The main job (paper Sec. VI, and beyond it): an 8x8 hexagonal delta array carries a flat
+/// cuboid of about nine cells in area from a start to a goal pose with a 2-phase gait,
+/// simulated in Simbody. Prints the final position and heading errors and writes the
+/// object's path as CSV and as an SVG drawing over the array.
 ///
-///   translate [--out DIR] [--seed N] [--ticks N] [--gain K] [--defects] [--feedback]
-///             [--start X,Y] [--goal X,Y]
+///   translate [--out DIR] [--seed N] [--ticks N] [--policy pose|attractor|feedback]
+///             [--gain K] [--footprint auto|on|off] [--margin M] [--defects]
+///             [--start X,Y] [--goal X,Y[,YAW_DEG]]
 ///
-/// Start and goal are drawn from --seed unless given (metres, world frame). --defects adds
-/// the paper's z-defects: base offsets uniform in (-d2/4, d2/4), drawn from the seed.
-/// --feedback closes the loop on the measured object position instead (PositionFeedback:
-/// a uniform field K (goal - p) every tick, capped at 0.05 m/s; K from --gain, default 3).
+/// Start and goal (position and heading) are drawn from --seed unless given (metres and
+/// degrees, world frame). Policies: `pose` (the default and the most accurate) closes the
+/// loop on the measured pose (PoseFeedback: a rigid twist towards the goal pose, capped so
+/// that no stroke saturates); `attractor` is the paper's radial attractor (open loop, gain
+/// --gain, default 2 /s); `feedback` closes the loop on the measured position only
+/// (PositionFeedback, K = --gain, default 3 /s). --footprint (default auto: on for pose)
+/// moves only the deltas under the object. --defects adds the paper's z-defects: base
+/// offsets uniform in (-d2/4, d2/4), drawn from the seed.
 
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
@@ -22,20 +27,19 @@
 #include <deltaarray/kinematics/kinematics.hpp>
 #include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
+#include <deltaarray/tasks/pose_outcome.hpp>
 #include <deltaarray/tasks/translation_task.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
 
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
 #include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "common/cli.hpp"
@@ -47,7 +51,10 @@ using Grid = HexGrid<8, 8>;
 using Table = GridTableField<Grid>;
 using Controller = ArrayController<Grid, TwoPhase, Ellipse, Table>;
 using FeedbackController = ArrayController<Grid, TwoPhase, Ellipse, PositionFeedback>;
+using PoseController = ArrayController<Grid, TwoPhase, Ellipse, PoseFeedback>;
 constexpr double kFeedbackMaxSpeed = 0.05;  // m/s
+constexpr double kDeg = 180.0 / kPi;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct Args {
   std::string out = "out/translate";
@@ -55,10 +62,11 @@ struct Args {
   int ticks = 400;
   std::optional<double> gain;
   bool defects = false;
-  bool feedback = false;
-  bool footprint = false;
+  std::string policy = "pose";
+  std::string footprint = "auto";
   double margin = 0.0;
-  std::optional<Vec2> start, goal;
+  std::optional<Vec2> start;
+  std::optional<examples::PoseArg> goal;
 };
 
 // The command line, through the examples' shared parser (common/cli.hpp).
@@ -70,41 +78,43 @@ Args parse(int argc, char** argv) {
       .integer<std::uint64_t>("--seed", a.seed, 0, std::numeric_limits<std::uint64_t>::max(), "N",
                               "seed of start, goal and z-defects")
       .integer("--ticks", ticks, 1u, 1000000u, "N", "controller ticks")
+      .choice("--policy", a.policy, {"pose", "attractor", "feedback"},
+              "pose feedback, the paper's radial attractor, or position feedback")
       .real("--gain", a.gain, 1e-3, 1e3, "1/s",
-            "attractor or feedback gain K (default 2, with --feedback 3)")
+            "attractor or position-feedback gain K (default 2, with feedback 3)")
+      .choice("--footprint", a.footprint, {"auto", "on", "off"},
+              "footprint activation: only the deltas under the object move (auto: for pose)")
+      .real("--margin", a.margin, -0.05, 0.05, "m", "footprint activation margin")
       .flag("--defects", a.defects, "add the paper's z-defects, drawn from --seed")
-      .flag("--feedback", a.feedback, "close the loop on the measured object position")
-      .flag("--footprint", a.footprint,
-            "footprint activation: only the deltas under the object move")
-      .real("--margin", a.margin, -0.05, 0.05, "m", "footprint activation margin (default 0)")
       .point("--start", a.start, "m", "start, world frame (default: drawn from --seed)")
-      .point("--goal", a.goal, "m", "goal, world frame (default: drawn from --seed)");
+      .pose("--goal", a.goal, "m", "goal, world frame (default: drawn from --seed)");
   cli.parse(argc, argv);
   a.ticks = static_cast<int>(ticks);
   return a;
 }
 
-// The path over the array: cells by phase group, the final field, start and end footprints,
-// the path (a dot every second) and the goal.
+// The path over the array: cells by phase group, the final field, start, end and goal
+// footprints with their headings, the path (a dot every second), and a two-line caption.
 template <typename Ctrl>
 void writeSvg(const std::string& file, const Ctrl& ctrl, const ObjectSpec& obj,
-              const RolloutResult& r, const Vec2& goal) {
-  io::SvgCanvas svg = io::arrayCanvas(ctrl.grid(), 700.0, 0.01, 40.0);
+              const RolloutResult& r, const Pose2& goal, const std::string& caption) {
+  io::SvgCanvas svg = io::arrayCanvas(ctrl.grid(), 700.0, 0.01, 52.0);
   io::drawCells(svg, ctrl.grid(),
                 [&](int i) { return ctrl.group(i) == 0 ? "#eef2f7" : "#e2e8f0"; });
   io::drawFieldArrows(svg, ctrl.grid(), ctrl.field());
-  io::drawFootprint(svg, obj, r.trajectory.front(), "none", "#1f77b4", 1.0, "6,4");
-  io::drawFootprint(svg, obj, r.trajectory.back(), "#2ca02c", "#2ca02c", 0.12);
+  ObjectSample target;
+  target.position << goal.position(), 0.0;
+  target.orientation = Eigen::AngleAxisd(goal.yaw, Vec3::UnitZ());
+  io::drawPose(svg, obj, target, "none", "#d62728", 1.0, "2,3");
+  io::drawPose(svg, obj, r.trajectory.front(), "none", "#1f77b4", 1.0, "6,4");
+  io::drawPose(svg, obj, r.trajectory.back(), "#2ca02c", "#2ca02c", 0.12);
   io::drawPath(svg, r.trajectory, "#111", 1.6, 20);
-  io::drawCross(svg, goal);
-  std::ostringstream caption;
-  caption.precision(3);
-  caption << "path (dots every 1 s), start (dashed blue), end (green), goal (red x); status "
-          << toString(r.status);
-  if (r.metrics && r.metrics->finalError)
-    caption << ", final error " << *r.metrics->finalError * 1000
-            << " mm = " << *r.metrics->finalErrorSpacings << " spacings";
-  svg.textPx(Vec2(20, svg.height() - 18), caption.str(), 12);
+  io::drawCross(svg, goal.position());
+  svg.textPx(Vec2(20, svg.height() - 32),
+             "path (dots every 1 s); start dashed blue, end green, goal dotted red (x); "
+             "lines: headings",
+             12);
+  svg.textPx(Vec2(20, svg.height() - 14), caption, 12);
   svg.save(file);
 }
 
@@ -113,97 +123,117 @@ int translate(int argc, char** argv) {
   const Grid grid(Grid::kDefaultSpacing);
   const double side = std::sqrt(9.0 * grid.cellArea());
   const ObjectSpec obj = ObjectSpec::cuboid(side, side, 0.010, 0.10);
-  if (args.start) checkOnArray(grid, *args.start, "translate", "--start");
-  if (args.goal) checkOnArray(grid, *args.goal, "translate", "--goal");
   // The seed's task, drawn as the experiments draw theirs (start and goal at least two
-  // spacings apart, the object over the array); --start and --goal override it.
-  const TranslationTask task =
-      sampleTasks(TaskRegion(grid, 0.5 * side + 0.005), 1, args.seed, 2.0 * grid.spacing())[0];
-  const Vec2 start = args.start.value_or(task.start), goal = args.goal.value_or(task.goal);
+  // spacings apart, the object over the array at any heading); --start and --goal override it.
+  const TranslationTask task = sampleTasks(TaskRegion(grid, obj.footprintCircumradius() + 0.005), 1,
+                                           args.seed, 2.0 * grid.spacing())[0];
+  const Pose2 start(args.start.value_or(task.start), 0.0);
+  const double drawnYaw = Rng(task.seed).uniform(-kPi, kPi);
+  const Pose2 goal(args.goal ? args.goal->position : task.goal,
+                   args.goal && args.goal->yawDeg ? *args.goal->yawDeg / kDeg : drawnYaw);
+  checkFootprintOnArray(grid, obj, start, "translate", "--start");
+  checkFootprintOnArray(grid, obj, goal, "translate", "--goal");
 
   const EllipseParams ellipse{};  // d1 = 10 mm, d2 = 4 mm, period 0.5 s
-  const double gain = args.gain.value_or(args.feedback ? 3.0 : 2.0);
+  const bool attractor = args.policy == "attractor", pose = args.policy == "pose";
+  const double gain = args.gain.value_or(attractor ? 2.0 : 3.0);
+  const bool footprint = args.footprint == "on" || (args.footprint == "auto" && pose);
   simbody::SceneOptions scene;
   if (args.defects)
     scene.baseZOffsets =
         drawBaseZOffsets(Grid::kSize, ellipse.d2, Rng::derive(args.seed, 1)).col(2);
 
   RolloutRequest rq;
-  rq.start.position = start;
+  rq.start.position = start.position();
+  rq.start.yaw = start.yaw;
   rq.ticks = args.ticks;
-  rq.metrics.goal = goal;
+  rq.metrics.goal = goal.position();
   rq.metrics.spacing = grid.spacing();
-  // One controller per policy; they differ only in the field: the attractor's table, or the
-  // feedback law, which measures the object after every tick.
+  // One controller per policy; they differ only in the field: the attractor's table, or a
+  // feedback law that measures the object after every tick.
   double wall = 0.0;
-  auto run = [&](auto& ctrl, auto&& feedback) {
-    if (args.footprint) {
+  std::string caption;
+  auto run = [&](auto& ctrl, auto&& measure) {
+    if (footprint) {
       FootprintActivationOptions activation;
       activation.margin = args.margin;
       ctrl.setActivation(FootprintActivation(obj, activation));
-      ctrl.observeObject(0.0, start, 0.0, true);
+      ctrl.observeObject(0.0, start.position(), start.yaw, true);
     }
+    measure(start);
     rq.onTick = [&](int, const ObjectSample& s) {
       ctrl.observeObject(s.t, s.position.head<2>(), s.heading());
-      feedback(s);
+      measure(Pose2(s.position.head<2>(), s.heading()));
     };
-    simbody::ArraySimulator<std::decay_t<decltype(ctrl)>> sim(ctrl, obj, scene);
+    simbody::ArraySimulator sim(ctrl, obj, scene);
     const auto t0 = std::chrono::steady_clock::now();
     RolloutResult result = sim.rollout(rq);
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    writeSvg(args.out + "/path.svg", ctrl, obj, result, goal);
+    const PoseOutcome o = poseOutcome(result.trajectory, goal);
+    std::ostringstream c;
+    c.precision(3);
+    c << args.policy << (footprint ? " + footprint activation" : "") << ": "
+      << toString(result.status) << ", final error " << o.positionError * 1e3
+      << " mm = " << o.positionError / grid.spacing() << " spacings, heading "
+      << o.headingError * kDeg << " deg";
+    caption = c.str();
+    writeSvg(args.out + "/path.svg", ctrl, obj, result, goal, caption);
     return result;
   };
   RolloutResult r;
-  if (args.feedback) {
+  if (pose) {
+    PoseController ctrl(grid, TwoPhase{}, Ellipse(ellipse),
+                        PoseFeedback(goal, kFeedbackMaxSpeed, obj.footprintCircumradius()));
+    r = run(ctrl, [&](const Pose2& p) { ctrl.field().measure(p); });
+  } else if (!attractor) {
     FeedbackController ctrl(grid, TwoPhase{}, Ellipse(ellipse),
-                            PositionFeedback(goal, gain, kFeedbackMaxSpeed));
-    ctrl.field().measure(start);
-    r = run(ctrl, [&](const ObjectSample& s) { ctrl.field().measure(s.position.head<2>()); });
+                            PositionFeedback(goal.position(), gain, kFeedbackMaxSpeed));
+    r = run(ctrl, [&](const Pose2& p) { ctrl.field().measure(p.position()); });
   } else {
     Controller ctrl(grid, TwoPhase{}, Ellipse(ellipse),
-                    Table::sample(grid, RadialAttractor(goal, gain, gain)));
-    r = run(ctrl, [](const ObjectSample&) {});
+                    Table::sample(grid, RadialAttractor(goal.position(), gain, gain)));
+    r = run(ctrl, [](const Pose2&) {});
   }
-
-  {
-    std::ofstream csv(args.out + "/trajectory.csv");
-    r.trajectory.writeCsv(csv);
-  }
+  r.trajectory.saveCsv(args.out + "/trajectory.csv");
 
   const ObjectSample& last = r.trajectory.back();
-  const double err = (last.position.head<2>() - goal).norm();
-  std::printf(
-      "deltaarray translate: 8x8 hex array (spacing %.1f mm), 2-phase gait, %s k = %.2f "
-      "1/s%s\n",
-      grid.spacing() * 1e3,
-      args.feedback ? "position feedback on the measured object," : "radial attractor", gain,
-      args.defects ? ", z-defects" : "");
+  const PoseOutcome o = poseOutcome(r.trajectory, goal);
+  std::printf("deltaarray translate: 8x8 hex array (spacing %.1f mm), 2-phase gait, %s%s\n",
+              grid.spacing() * 1e3, caption.substr(0, caption.find(':')).c_str(),
+              args.defects ? ", z-defects" : "");
   std::printf("object: cuboid %.1f x %.1f x %.1f mm, %.3f kg (%.1f cells); seed %llu\n",
               obj.sizeX * 1e3, obj.sizeY * 1e3, obj.thickness * 1e3, obj.mass,
               obj.footprintArea() / grid.cellArea(), static_cast<unsigned long long>(args.seed));
-  std::printf("start (%.4f, %.4f) m -> goal (%.4f, %.4f) m, distance %.4f m\n", start.x(),
-              start.y(), goal.x(), goal.y(), (goal - start).norm());
-  std::printf(
-      "status %s after %d of %d ticks (%.2f s simulated in %.2f s wall, %.0fx real "
-      "time)%s%s\n",
-      toString(r.status), r.ticksCompleted, args.ticks, last.t, wall, last.t / wall,
-      r.message.empty() ? "" : ": ", r.message.c_str());
-  std::printf("final position (%.4f, %.4f) m\n", last.position.x(), last.position.y());
-  std::printf("final error %.4f m = %.3f delta spacings%s\n", err, err / grid.spacing(),
+  std::printf("start (%.4f, %.4f) m, %.1f deg -> goal (%.4f, %.4f) m, %.1f deg; distance %.4f m\n",
+              start.x, start.y, start.yaw * kDeg, goal.x, goal.y, goal.yaw * kDeg,
+              (goal.position() - start.position()).norm());
+  std::printf("status %s after %d of %d ticks (%.2f s simulated in %.2f s wall)%s%s\n",
+              toString(r.status), r.ticksCompleted, args.ticks, last.t, wall,
+              r.message.empty() ? "" : ": ", r.message.c_str());
+  std::printf("final pose (%.4f, %.4f) m, %.2f deg; within 0.05 spacings and 1 deg from %.2f s\n",
+              last.position.x(), last.position.y(), last.heading() * kDeg,
+              o.timeToGoal.value_or(kNaN));
+  std::printf("final heading error %.3f deg\n", o.headingError * kDeg);
+  std::printf("final error %.4f m = %.3f delta spacings%s\n", o.positionError,
+              o.positionError / grid.spacing(),
               r.ok() ? "" : " (rollout did not finish: not a valid result)");
+  auto valid = [&](double v) { return r.ok() ? io::Json(v) : io::Json(nullptr); };
   io::Json summary;
-  summary["policy"] = args.feedback ? "position_feedback" : "radial_attractor";
-  summary["gain_per_s"] = gain;
+  summary["policy"] = pose ? "pose_feedback" : attractor ? "radial_attractor" : "position_feedback";
+  summary["footprint_activation"] = footprint;
+  summary["gain_per_s"] = pose ? io::Json(nullptr) : io::Json(gain);
   summary["status"] = toString(r.status);
   summary["ticks"] = r.ticksCompleted;
   summary["tick_length_s"] = scene.tickLength;
   summary["seed"] = static_cast<double>(args.seed);
-  summary["start"] = std::vector<double>{start.x(), start.y()};
-  summary["goal"] = std::vector<double>{goal.x(), goal.y()};
-  summary["final"] = std::vector<double>{last.position.x(), last.position.y()};
-  summary["final_error_m"] = r.ok() ? io::Json(err) : io::Json(nullptr);
-  summary["final_error_spacings"] = r.ok() ? io::Json(err / grid.spacing()) : io::Json(nullptr);
+  summary["start"] = std::vector<double>{start.x, start.y, start.yaw * kDeg};
+  summary["goal"] = std::vector<double>{goal.x, goal.y, goal.yaw * kDeg};
+  summary["final"] =
+      std::vector<double>{last.position.x(), last.position.y(), last.heading() * kDeg};
+  summary["final_error_m"] = valid(o.positionError);
+  summary["final_error_spacings"] = valid(o.positionError / grid.spacing());
+  summary["final_yaw_error_deg"] = valid(o.headingError * kDeg);
+  summary["time_to_goal_s"] = r.ok() && o.timeToGoal ? io::Json(*o.timeToGoal) : io::Json(nullptr);
   summary["wall_s"] = wall;
   summary.save(args.out + "/summary.json");
   std::printf("wrote %s/trajectory.csv, %s/path.svg, %s/summary.json\n", args.out.c_str(),

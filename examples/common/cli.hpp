@@ -108,6 +108,12 @@ inline void prepareOutputDirectory(const std::string& program, const std::string
   std::filesystem::remove(probe, ec);
 }
 
+/// A pose given on the command line: a position, and a heading if one was given.
+struct PoseArg {
+  deltaarray::Vec2 position = deltaarray::Vec2::Zero();
+  std::optional<double> yawDeg;  ///< degrees, as typed
+};
+
 /// A declarative parser: declare each flag with the variable it sets (holding its default),
 /// then parse(). Flags may be repeated (the last wins); there are no positional arguments.
 class Cli {
@@ -162,6 +168,33 @@ class Cli {
     return add(name, "X,Y", help, true, [this, name, &target, unit](const std::string& v) {
       target = parsePoint(name, v, unit);
     });
+  }
+
+  /// A planar pose "x,y" or "x,y,yaw" (@p unit for x and y, degrees for yaw); the yaw stays
+  /// unset when only x,y is given.
+  Cli& pose(const std::string& name, std::optional<PoseArg>& target, const std::string& unit,
+            const std::string& help) {
+    return add(
+        name, "X,Y[,YAW_DEG]", help, true, [this, name, &target, unit](const std::string& v) {
+          std::vector<std::optional<double>> parts;
+          for (std::size_t begin = 0;;) {
+            const std::size_t comma = v.find(',', begin);
+            parts.push_back(
+                wholeNumber(v.substr(begin, comma == std::string::npos ? comma : comma - begin)));
+            if (comma == std::string::npos) break;
+            begin = comma + 1;
+          }
+          bool ok = parts.size() == 2 || parts.size() == 3;
+          for (const auto& p : parts)
+            ok = ok && p.has_value();
+          if (!ok)
+            fail(name + " expects x,y or x,y,yaw (" + unit + ", " + unit + ", deg), got '" + v +
+                 "'");
+          PoseArg a;
+          a.position = deltaarray::Vec2(*parts[0], *parts[1]);
+          if (parts.size() == 3) a.yawDeg = *parts[2];
+          target = a;
+        });
   }
 
   /// A string (any non-empty value).

@@ -4,6 +4,7 @@
 /// controller ran, the object's footprint at a sample, its path, and marks for goals.
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -42,6 +43,24 @@ inline void drawFootprint(SvgCanvas& canvas, const ObjectSpec& object, const Obj
                           const std::string& dash = "") {
   canvas.polygon(object.footprintOutline(sample.position.head<2>(), sample.heading()), fill, stroke,
                  1.5, opacity, dash);
+}
+
+/// A heading mark: a line of @p length (m) from the centre of @p sample along its body x axis
+/// projected on the plane.
+inline void drawHeading(SvgCanvas& canvas, const ObjectSample& sample, double length,
+                        const std::string& colour, double width = 2.0) {
+  const Vec2 c = sample.position.head<2>();
+  const double yaw = sample.heading();
+  canvas.line(c, c + length * Vec2(std::cos(yaw), std::sin(yaw)), colour, width);
+}
+
+/// The footprint of @p object at @p sample's pose with its heading mark (drawFootprint and
+/// drawHeading, the mark from the centre to the edge along the body x axis).
+inline void drawPose(SvgCanvas& canvas, const ObjectSpec& object, const ObjectSample& sample,
+                     const std::string& fill, const std::string& stroke, double opacity = 1.0,
+                     const std::string& dash = "") {
+  drawFootprint(canvas, object, sample, fill, stroke, opacity, dash);
+  drawHeading(canvas, sample, 0.5 * object.sizeX, stroke);
 }
 
 /// The x-y path of @p trajectory, with a dot on every @p dotEvery-th sample (0: none).

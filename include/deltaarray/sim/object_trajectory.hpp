@@ -4,7 +4,10 @@
 
 #include <cmath>
 #include <cstddef>
+#include <fstream>
 #include <ostream>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "deltaarray/core/error.hpp"
@@ -88,6 +91,14 @@ class ObjectTrajectory {
          << s.linearAcceleration.z() << ',' << s.contacts << ',' << s.normalForce << '\n';
     }
     os.precision(prec);
+  }
+
+  /// writeCsv() into the file @p path. @throws std::runtime_error if it cannot be written.
+  void saveCsv(const std::string& path) const {
+    std::ofstream file(path);
+    writeCsv(file);
+    file.flush();
+    if (!file) throw std::runtime_error("ObjectTrajectory::saveCsv: cannot write " + path);
   }
 
   /// True when both record exactly the same numbers (bitwise reproducibility checks).

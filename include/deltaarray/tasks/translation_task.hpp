@@ -6,9 +6,11 @@
 #include <vector>
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/pose.hpp"
 #include "deltaarray/core/random.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/grid/grid_traits.hpp"
+#include "deltaarray/sim/object.hpp"
 
 namespace deltaarray {
 
@@ -82,6 +84,33 @@ void checkOnArray(const Grid& grid, const Vec2& goal, const char* where, const c
                    where << ": " << what << " must lie on the array, got (" << goal.x() << ", "
                          << goal.y() << ") m; the array spans (" << b.min().x() << ", "
                          << b.min().y() << ") to (" << b.max().x() << ", " << b.max().y() << ") m");
+}
+
+/// Requires the whole footprint of @p object at @p pose to lie on @p grid (its outline,
+/// sampled every few millimetres, over cells). @throws invalid_argument naming @p where and
+/// @p what, the pose, and the first point of the footprint that is off the array.
+template <typename Grid>
+void checkFootprintOnArray(const Grid& grid, const ObjectSpec& object, const Pose2& pose,
+                           const char* where, const char* what) {
+  const Box2 b = grid.bounds();
+  DELTAARRAY_CHECK(pose.isFinite(), where << ": " << what << " must be a finite pose, got ("
+                                          << pose.x << ", " << pose.y << ", " << pose.yaw << ")");
+  const std::vector<Vec2> outline = object.footprintOutline(pose.position(), pose.yaw);
+  for (std::size_t k = 0; k < outline.size(); ++k) {
+    const Vec2& a = outline[k];
+    const Vec2& c = outline[(k + 1) % outline.size()];
+    const int steps = 1 + static_cast<int>((c - a).norm() / 0.002);
+    for (int j = 0; j < steps; ++j) {
+      const Vec2 p = a + (c - a) * (static_cast<double>(j) / steps);
+      DELTAARRAY_CHECK(grid.cellContaining(p).has_value(),
+                       where << ": " << what << " must keep the object's whole footprint on the "
+                             << "array; at (" << pose.x << ", " << pose.y << ") m, heading "
+                             << pose.yaw * 180.0 / kPi << " deg it reaches (" << p.x() << ", "
+                             << p.y() << ") m, off the array spanning (" << b.min().x() << ", "
+                             << b.min().y() << ") to (" << b.max().x() << ", " << b.max().y()
+                             << ") m");
+    }
+  }
 }
 
 }  // namespace deltaarray

@@ -1,0 +1,76 @@
+// Pose outcomes (tasks/pose_outcome.hpp) and footprints on the array (translation_task.hpp).
+#include <deltaarray/grid/grid.hpp>
+#include <deltaarray/sim/object.hpp>
+#include <deltaarray/tasks/pose_outcome.hpp>
+#include <deltaarray/tasks/translation_task.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_support.hpp"
+
+namespace da = deltaarray;
+
+namespace pose_outcome_test {
+
+/// A trajectory closing in on (0.1, 0.1, 0.5 rad): error halves every 0.1 s.
+da::ObjectTrajectory closingIn() {
+  da::ObjectTrajectory traj;
+  for (int k = 0; k <= 40; ++k) {
+    da::ObjectSample s;
+    s.t = 0.1 * k;
+    const double f = std::pow(0.5, k);
+    s.position = da::Vec3(0.1 + 0.02 * f, 0.1, 0.01);
+    s.orientation = Eigen::AngleAxisd(0.5 + 1.0 * f, da::Vec3::UnitZ());
+    traj.push_back(s);
+  }
+  return traj;
+}
+
+}  // namespace pose_outcome_test
+
+TEST(PoseOutcome, FinalErrorsAndTheFirstTimeWithinTolerance) {
+  const auto traj = pose_outcome_test::closingIn();
+  const da::PoseOutcome o = da::poseOutcome(traj, da::Pose2(0.1, 0.1, 0.5));
+  EXPECT_NEAR(o.positionError, 0.02 * std::pow(0.5, 40), 1e-15);
+  EXPECT_NEAR(o.headingError, std::pow(0.5, 40), 1e-12);
+  // Within 1.875 mm from k = 4 (1.25 mm), within 1 degree from k = 6 (1/64 rad = 0.9 deg).
+  ASSERT_TRUE(o.timeToGoal.has_value());
+  EXPECT_NEAR(*o.timeToGoal, 0.6, 1e-12);
+  da::PoseTolerance loose;
+  loose.heading = 0.3;  // now the position decides: k = 4
+  EXPECT_NEAR(*da::poseOutcome(traj, da::Pose2(0.1, 0.1, 0.5), loose).timeToGoal, 0.4, 1e-12);
+  EXPECT_FALSE(da::poseOutcome(traj, da::Pose2(0.2, 0.1, 0.5)).timeToGoal.has_value());
+}
+
+TEST(PoseOutcome, HeadingsWrapAndRespectTheShapesSymmetry) {
+  EXPECT_NEAR(da::headingError(3.1, -3.1), 6.2 - da::kTwoPi, 1e-12);
+  EXPECT_NEAR(da::headingError(da::kPi / 2 + 0.01, 0.0, 4), 0.01, 1e-12);  // a square
+  EXPECT_NEAR(da::headingError(da::kPi / 2 + 0.01, 0.0, 1), da::kPi / 2 + 0.01, 1e-12);
+  da::test::expectInvalid([] { da::headingError(0.0, 0.0, 0); },
+                          "headingError: symmetry must be >= 1, got 0");
+  da::test::expectInvalid([] { da::poseOutcome(da::ObjectTrajectory{}, da::Pose2()); },
+                          "poseOutcome: the trajectory is empty");
+  da::test::expectInvalid(
+      [] { da::poseOutcome(pose_outcome_test::closingIn(), da::Pose2(0, da::test::kNaN, 0)); },
+      "poseOutcome: expected a finite goal");
+}
+
+TEST(FootprintOnArray, TheWholeFootprintMustFitNotOnlyItsCentre) {
+  const da::HexGrid<8, 8> grid;
+  const da::ObjectSpec plate = da::ObjectSpec::cuboid(0.1047, 0.1047, 0.01, 0.1);
+  const da::Vec2 middle = grid.bounds().center();
+  da::checkFootprintOnArray(grid, plate, da::Pose2(middle, 0.7), "f", "goal");  // fits
+  // Centre on the array, a corner off it.
+  const da::Vec2 nearEdge = grid.center(0);
+  ASSERT_TRUE(grid.cellContaining(nearEdge).has_value());
+  da::test::expectInvalid(
+      [&] { da::checkFootprintOnArray(grid, plate, da::Pose2(nearEdge, 0.0), "f", "goal"); },
+      "f: goal must keep the object's whole footprint on the array; at (");
+  da::test::expectInvalid(
+      [&] {
+        da::checkFootprintOnArray(grid, plate, da::Pose2(middle, da::test::kInf), "f", "goal");
+      },
+      "f: goal must be a finite pose");
+}
