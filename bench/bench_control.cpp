@@ -8,6 +8,7 @@
 #include <deltaarray/field/field.hpp>
 #include <deltaarray/gait/gait.hpp>
 #include <deltaarray/grid/grid.hpp>
+#include <deltaarray/sim/object.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
 
 #include <benchmark/benchmark.h>
@@ -106,6 +107,47 @@ void BM_TickWithVelocity(benchmark::State& state) {
   setDeltaCounters(state, Grid::kSize);
 }
 
+// The attractor tick with footprint activation: a 9-cell plate at the array's centre, its
+// deltas active and the others parked (steady), or all of them blending (right after the
+// object moved by a spacing).
+template <typename Grid, bool Blending>
+void BM_TickFootprint(benchmark::State& state) {
+  const Grid grid;
+  da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::RadialAttractor> controller(
+      grid, da::TwoPhase{}, da::Ellipse{}, attractorFor(grid));
+  const double side = std::sqrt(9.0 * grid.cellArea());
+  controller.setActivation(da::FootprintActivation(da::ObjectSpec::cuboid(side, side, 0.01, 0.1)));
+  const da::Vec2 c = grid.bounds().center();
+  controller.observeObject(0.0, c, 0.0, true);
+  if (Blending) controller.observeObject(0.0, c + da::Vec2(grid.spacing(), 0.0), 0.0);
+  da::PointMatrix setpoints = controller.makeSetpointMatrix();
+  double t = 0.0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(controller.setpoints(Blending ? 0.1 + 1e-9 * t : t, setpoints));
+    benchmark::ClobberMemory();
+    t += 1e-3;
+  }
+  setDeltaCounters(state, Grid::kSize);
+}
+
+// observeObject alone: which deltas lie under the footprint, every tick.
+template <typename Grid>
+void BM_ObserveObject(benchmark::State& state) {
+  const Grid grid;
+  da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::RadialAttractor> controller(
+      grid, da::TwoPhase{}, da::Ellipse{}, attractorFor(grid));
+  const double side = std::sqrt(9.0 * grid.cellArea());
+  controller.setActivation(da::FootprintActivation(da::ObjectSpec::cuboid(side, side, 0.01, 0.1)));
+  const da::Vec2 c = grid.bounds().center();
+  double t = 0.0;
+  for (auto _ : state) {
+    controller.observeObject(t, c + da::Vec2(1e-3 * std::sin(t), 0.0), 0.1 * t);
+    benchmark::ClobberMemory();
+    t += 0.05;
+  }
+  setDeltaCounters(state, Grid::kSize);
+}
+
 // The field alone: its velocity at every delta centre.
 template <typename Grid, typename Field>
 void BM_Field(benchmark::State& state) {
@@ -168,6 +210,9 @@ BENCHMARK_TEMPLATE(BM_Tick, Sq8, 2, da::WithWalls<da::RadialAttractor>);
 BENCHMARK_TEMPLATE(BM_Tick, Hex8, 2, da::RadialAttractor, da::GaussianZTrajectory<10>);
 BENCHMARK_TEMPLATE(BM_Tick, Hex8, 4, da::RadialAttractor, da::GaussianZTrajectory<10>);
 BENCHMARK_TEMPLATE(BM_TickWithVelocity, Hex8);
+BENCHMARK_TEMPLATE(BM_TickFootprint, Hex8, false);
+BENCHMARK_TEMPLATE(BM_TickFootprint, Hex8, true);
+BENCHMARK_TEMPLATE(BM_ObserveObject, Hex8);
 
 // Scaling in the number of deltas.
 BENCHMARK_TEMPLATE(BM_Tick, da::HexGrid<32, 32>, 2, da::RadialAttractor);

@@ -3,6 +3,7 @@
 // effects, each model's documented law, its finite-difference Jacobian in the position and
 // its saturation bound, and consistent walls.
 #include <deltaarray/control/feedback.hpp>
+#include <deltaarray/control/pose_feedback.hpp>
 #include <deltaarray/core/random.hpp>
 #include <deltaarray/field/field.hpp>
 #include <deltaarray/grid/grid.hpp>
@@ -34,7 +35,7 @@ template <>
 struct Case<da::UniformField> {
   static da::UniformField make() { return da::UniformField(Vec2(0.03, -0.04)); }
   static Vec2 law(const da::UniformField& f, int, const Vec2&) { return f.velocity(); }
-  static Mat2 jacobian(const da::UniformField&) { return Mat2::Zero(); }
+  static Mat2 jacobian(const da::UniformField&, const Vec2&) { return Mat2::Zero(); }
   static double maxSpeed(const da::UniformField& f) { return f.velocity().norm(); }
 };
 template <>
@@ -45,7 +46,7 @@ struct Case<da::RadialAttractor> {
     return Vec2(-f.gains().x() * (p.x() - f.center().x()),
                 -f.gains().y() * (p.y() - f.center().y()));
   }
-  static Mat2 jacobian(const da::RadialAttractor& f) {
+  static Mat2 jacobian(const da::RadialAttractor& f, const Vec2&) {
     return -f.gains().asDiagonal().toDenseMatrix();
   }
   static double maxSpeed(const da::RadialAttractor&) {
@@ -63,7 +64,7 @@ struct Case<Table> {
   }
   // Entry (row, col) belongs to delta row * Cols + col, whatever the position.
   static Vec2 law(const Table& f, int i, const Vec2&) { return f.table().row(i).transpose(); }
-  static Mat2 jacobian(const Table&) { return Mat2::Zero(); }
+  static Mat2 jacobian(const Table&, const Vec2&) { return Mat2::Zero(); }
   static double maxSpeed(const Table& f) { return f.table().rowwise().norm().maxCoeff(); }
 };
 template <>
@@ -75,9 +76,9 @@ struct Case<Sum> {
     return Case<da::UniformField>::law(f.first(), i, p) +
            Case<da::RadialAttractor>::law(f.second(), i, p);
   }
-  static Mat2 jacobian(const Sum& f) {
-    return Case<da::UniformField>::jacobian(f.first()) +
-           Case<da::RadialAttractor>::jacobian(f.second());
+  static Mat2 jacobian(const Sum& f, const Vec2& p) {
+    return Case<da::UniformField>::jacobian(f.first(), p) +
+           Case<da::RadialAttractor>::jacobian(f.second(), p);
   }
   static double maxSpeed(const Sum&) { return std::numeric_limits<double>::infinity(); }
 };
@@ -87,8 +88,8 @@ struct Case<Scaled> {
   static Vec2 law(const Scaled& f, int i, const Vec2& p) {
     return f.factor() * Case<da::RadialAttractor>::law(f.inner(), i, p);
   }
-  static Mat2 jacobian(const Scaled& f) {
-    return f.factor() * Case<da::RadialAttractor>::jacobian(f.inner());
+  static Mat2 jacobian(const Scaled& f, const Vec2& p) {
+    return f.factor() * Case<da::RadialAttractor>::jacobian(f.inner(), p);
   }
   static double maxSpeed(const Scaled&) { return std::numeric_limits<double>::infinity(); }
 };
@@ -105,7 +106,9 @@ struct Case<Walled> {
   static Vec2 law(const Walled& f, int i, const Vec2& p) {
     return Case<da::RadialAttractor>::law(f.inner(), i, p);
   }
-  static Mat2 jacobian(const Walled& f) { return Case<da::RadialAttractor>::jacobian(f.inner()); }
+  static Mat2 jacobian(const Walled& f, const Vec2& p) {
+    return Case<da::RadialAttractor>::jacobian(f.inner(), p);
+  }
   static double maxSpeed(const Walled&) { return std::numeric_limits<double>::infinity(); }
 };
 template <>
@@ -119,8 +122,48 @@ struct Case<da::PositionFeedback> {
   static Vec2 law(const da::PositionFeedback& f, int, const Vec2&) {
     return f.commandFor(Vec2(0.02, 0.03));
   }
-  static Mat2 jacobian(const da::PositionFeedback&) { return Mat2::Zero(); }
+  static Mat2 jacobian(const da::PositionFeedback&, const Vec2&) { return Mat2::Zero(); }
   static double maxSpeed(const da::PositionFeedback& f) { return f.maxSpeed(); }
+};
+
+template <>
+struct Case<da::TwistField> {
+  static da::TwistField make() { return da::TwistField(Vec2(0.01, -0.02), 0.3, Vec2(0.1, 0.12)); }
+  // A rigid planar twist: V = v + omega x (p - c).
+  static Vec2 law(const da::TwistField& f, int, const Vec2& p) {
+    const Vec2 r = p - f.center();
+    return f.velocity() + f.omega() * Vec2(-r.y(), r.x());
+  }
+  static Mat2 jacobian(const da::TwistField& f, const Vec2&) {
+    return (Mat2() << 0.0, -f.omega(), f.omega(), 0.0).finished();
+  }
+  static double maxSpeed(const da::TwistField&) { return std::numeric_limits<double>::infinity(); }
+};
+template <>
+struct Case<da::PoseFeedback> {
+  static da::PoseFeedback make() {
+    da::PoseFeedback f(da::Pose2(0.15, 0.12, 1.0), 0.05, 0.07);
+    f.measure(da::Pose2(0.08, 0.1, -0.5));  // far in position and heading: both caps act
+    return f;
+  }
+  // The command twist about the measured centre, its lever arm capped at the footprint
+  // radius R: V = v + omega x r, r = (p - c) min(1, R / |p - c|).
+  static Vec2 arm(const da::PoseFeedback& f, const Vec2& p) {
+    const Vec2 d = p - f.center();
+    return d.norm() > f.footprintRadius() ? Vec2(d * (f.footprintRadius() / d.norm())) : d;
+  }
+  static Vec2 law(const da::PoseFeedback& f, int, const Vec2& p) {
+    const Vec2 r = arm(f, p);
+    return f.command().v + f.command().omega * Vec2(-r.y(), r.x());
+  }
+  static Mat2 jacobian(const da::PoseFeedback& f, const Vec2& p) {
+    const Vec2 d = p - f.center();
+    const Mat2 cross = (Mat2() << 0.0, -f.command().omega, f.command().omega, 0.0).finished();
+    if (d.norm() <= f.footprintRadius()) return cross;
+    const Vec2 u = d.normalized();  // d(R d / |d|)/dp = R / |d| (I - u u^T)
+    return cross * (f.footprintRadius() / d.norm()) * (Mat2::Identity() - u * u.transpose());
+  }
+  static double maxSpeed(const da::PoseFeedback& f) { return f.maxSpeed(); }
 };
 
 }  // namespace field_conformance
@@ -133,9 +176,10 @@ class FieldConformance : public ::testing::Test {
   const F field = Case::make();
 };
 
-using FieldTypes = ::testing::Types<da::UniformField, da::RadialAttractor, field_conformance::Table,
-                                    field_conformance::Sum, field_conformance::Scaled,
-                                    field_conformance::Walled, da::PositionFeedback>;
+using FieldTypes =
+    ::testing::Types<da::UniformField, da::RadialAttractor, field_conformance::Table,
+                     field_conformance::Sum, field_conformance::Scaled, field_conformance::Walled,
+                     da::PositionFeedback, da::TwistField, da::PoseFeedback>;
 TYPED_TEST_SUITE(FieldConformance, FieldTypes);
 
 TYPED_TEST(FieldConformance, SatisfiesTheFieldTrait) {
@@ -167,10 +211,12 @@ TYPED_TEST(FieldConformance, FiniteAndFollowingItsLawOverTheWholeArray) {
 }
 
 TYPED_TEST(FieldConformance, JacobianInThePositionMatchesFiniteDifferences) {
-  const double h = 1e-4;
-  const Mat2 J = TestFixture::Case::jacobian(this->field);
+  // Central differences: truncation ~ h^2 |d3V| (the pose feedback's lever arm bends beyond
+  // the footprint radius), rounding ~ 1e-16 |V| / h; h = 1e-6 keeps both under 1e-10.
+  const double h = 1e-6;
   for (int i = 0; i < field_conformance::Grid::kSize; i += 5) {
     const Vec2 c = this->grid.center(i);
+    const Mat2 J = TestFixture::Case::jacobian(this->field, c);
     Mat2 fd;
     for (int k = 0; k < 2; ++k) {
       const Vec2 e = h * Vec2::Unit(k);

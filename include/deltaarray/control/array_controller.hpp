@@ -291,6 +291,18 @@ class ArrayController {
           continue;
         }
       }
+      // Footprint activation: a parked delta holds its parking point (no field, no gait).
+      double weight = 1.0, weightRate = 0.0;
+      if (activation_.enabled()) {
+        weight = activation_.weight(i, t, weightRate);
+        if (weight <= 0.0) {
+          p << 0.0, 0.0, -activation_.options().parkDepth;  // inside: setActivation checked
+          v.setZero();
+          ++report.parked;
+          writeRow<WithVelocity>(out, vout, i, p, v);
+          continue;
+        }
+      }
       const Vec2 c(centers_(i, 0), centers_(i, 1));
       const Vec2 vel = field_.velocity(i, c);
       double speed = std::sqrt(vel.x() * vel.x() + vel.y() * vel.y());
@@ -323,23 +335,20 @@ class ArrayController {
         // (motion along every active face kept, the part that would leave removed).
         if constexpr (WithVelocity) v = workspace_.clampVelocity(i, before, v);
       }
-      if (activation_.enabled()) blendWithParking<WithVelocity>(i, t, p, v, report);
+      if (weight < 1.0) blendWithParking<WithVelocity>(weight, weightRate, p, v, report);
       writeRow<WithVelocity>(out, vout, i, p, v);
     }
     return report;
   }
 
-  /// Footprint activation: delta i's gait offset p (velocity v) weighted against its parking
-  /// point by its activation weight at t; the blend's own rate moves it between the two.
+  /// Footprint activation: a delta's gait offset p (velocity v) weighted against its parking
+  /// point by its activation weight @p w; the blend's own rate @p rate moves it between them.
   template <bool WithVelocity>
-  void blendWithParking(int i, double t, Vec3& p, Vec3& v, TickReport& report) const {
-    double rate = 0.0;
-    const double w = activation_.weight(i, t, rate);
-    if (w >= 1.0) return;
+  void blendWithParking(double w, double rate, Vec3& p, Vec3& v, TickReport& report) const {
     const Vec3 parked(0.0, 0.0, -activation_.options().parkDepth);  // inside: setActivation
     if constexpr (WithVelocity) v = w * v + rate * (p - parked);
     p = w * p + (1.0 - w) * parked;
-    ++(w <= 0.0 ? report.parked : report.blending);
+    ++report.blending;
   }
 
   template <bool WithVelocity, typename P, typename V>

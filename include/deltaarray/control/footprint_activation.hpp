@@ -70,6 +70,7 @@ class FootprintActivation {
     DELTAARRAY_CHECK(n >= 1, "FootprintActivation::resize: expected n >= 1, got " << n);
     level_.assign(static_cast<std::size_t>(n), 1.0);
     target_.assign(static_cast<std::size_t>(n), 1.0);
+    next_.assign(static_cast<std::size_t>(n), 1.0);
     since_ = 0.0;
   }
   int size() const { return static_cast<int>(level_.size()); }
@@ -92,10 +93,15 @@ class FootprintActivation {
     DELTAARRAY_CHECK(static_cast<int>(centers.rows()) == size(),
                      "FootprintActivation::observe: expected " << size() << " delta centres, got "
                                                                << centers.rows());
+    // Targets first (into next_, so that a footprint covering no delta changes nothing).
+    const double c = std::cos(yaw), s = std::sin(yaw);
     int active = 0;
     for (int i = 0; i < size(); ++i) {
-      const Vec2 c(centers(i, 0), centers(i, 1));
-      active += object_.footprintSignedDistance(center, yaw, c) >= options_.margin ? 1 : 0;
+      const Vec2 d(centers(i, 0) - center.x(), centers(i, 1) - center.y());
+      const Vec2 local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+      const bool in = object_.footprintSignedDistanceLocal(local) >= options_.margin;
+      next_[static_cast<std::size_t>(i)] = in ? 1.0 : 0.0;
+      active += in ? 1 : 0;
     }
     DELTAARRAY_CHECK(active > 0, "FootprintActivation::observe: the footprint at ("
                                      << center.x() << ", " << center.y() << ") m, heading " << yaw
@@ -103,11 +109,8 @@ class FootprintActivation {
                                      << options_.margin << " m: nothing could carry the object");
     for (int i = 0; i < size(); ++i) {
       const auto k = static_cast<std::size_t>(i);
-      const Vec2 c(centers(i, 0), centers(i, 1));
-      const double target =
-          object_.footprintSignedDistance(center, yaw, c) >= options_.margin ? 1.0 : 0.0;
-      level_[k] = instant ? target : ramp(i, t);
-      target_[k] = target;
+      level_[k] = instant ? next_[k] : ramp(i, t);
+      target_[k] = next_[k];
     }
     since_ = t;
   }
@@ -141,6 +144,7 @@ class FootprintActivation {
   bool enabled_ = false;
   std::vector<double> level_;   // ramp value at the last observation, per delta
   std::vector<double> target_;  // 1: gait, 0: parked
+  std::vector<double> next_;    // observe()'s scratch: the new targets
   double since_ = 0.0;          // time of the last observation, s
 };
 

@@ -96,7 +96,11 @@ struct ObjectSpec {
   double footprintSignedDistance(const Vec2& center, double yaw, const Vec2& p) const {
     const Vec2 d = p - center;
     const double c = std::cos(yaw), s = std::sin(yaw);
-    const Vec2 local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+    return footprintSignedDistanceLocal(Vec2(c * d.x() + s * d.y(), -s * d.x() + c * d.y()));
+  }
+
+  /// footprintSignedDistance() of a point given in the body frame (@p local, m).
+  double footprintSignedDistanceLocal(const Vec2& local) const {
     if (shape == ObjectShape::kDisk) return radius() - local.norm();
     const Vec2 q = local.cwiseAbs() - Vec2(0.5 * sizeX, 0.5 * sizeY);  // > 0: beyond that side
     if (q.maxCoeff() <= 0.0) return -q.maxCoeff();
