@@ -2,19 +2,16 @@
 //
 // Accuracy of the attractor and learned inverse models, with and without z-defects (Sec. VI).
 //
-// 1. The ideal radial attractor, centred on the goal, on evaluation tasks, on the ideal array
-//    and on an array whose bases carry z-defects drawn uniformly from (-d2/4, d2/4)
-//    (unknown to the controller).
-// 2. Self-supervised datasets, one per array: random starts and attractor centres; the label
-//    of each rollout is where the object actually ended after 400 ticks.
+// 1. The radial attractor centred on the goal, on the ideal array and on one whose bases
+//    carry z-defects uniform in (-d2/4, d2/4), unknown to the controller.
+// 2. Self-supervised datasets, one per array: random starts and attractor centres; a
+//    rollout's label is where the object ended.
 // 3. The paper's MLP and transposed-convolution inverse models (goal -> Vx, Vy tables),
-//    trained on them and evaluated on the same tasks.
-// 4. Beyond the paper: position feedback (PositionFeedback), a uniform field proportional to
-//    the remaining error of the measured object position, on the same tasks and arrays.
+//    trained on them and evaluated on the same tasks as the attractor.
+// 4. Beyond the paper: position feedback (PositionFeedback) on the measured object.
 // 5. Beyond the paper: all of it again with footprint activation (only the deltas under the
-//    measured object move; the models trained on footprint-activated rollouts).
-// --variants plain|footprint|both. Writes table.md, summary.json, tasks.csv, dataset CSVs,
-// Fig. 6 paths and Fig. 7 arrows.
+//    object move; the models trained on footprint-activated rollouts), --variants.
+// Writes table.md, summary.json, tasks.csv, dataset CSVs, Fig. 6 paths and Fig. 7 arrows.
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/field/field.hpp>
@@ -29,9 +26,7 @@
 #include <deltaarray/tasks/tasks.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
 
-#include <chrono>
 #include <cstdio>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -82,7 +77,6 @@ struct Setup {
   da::ObjectSpec object;
   da::simbody::SceneOptions scenes[2];  // ideal, z-defects
   std::vector<da::TranslationTask> data[2], tasks;
-  int epochs = 0;
   da::TranslationOptions run;
 };
 
@@ -97,15 +91,14 @@ struct Variant {
 Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
   Variant v;
   v.suffix = footprint ? "_footprint" : "";
-  Controller prototype(x.grid, da::TwoPhase{}, kGait, Table());
-  FeedbackController feedbackPrototype(
-      x.grid, da::TwoPhase{}, kGait,
-      da::PositionFeedback(Vec2::Zero(), kFeedbackGain, kFeedbackMaxSpeed));
-  if (footprint) {
-    prototype.setActivation(da::FootprintActivation(x.object));
-    feedbackPrototype.setActivation(da::FootprintActivation(x.object));
-  }
-  const da::TranslationOptions evalOptions{x.run.ticks, true};
+  auto activated = [&](auto controller) {  // only the deltas under the object move
+    if (footprint) controller.setActivation(da::FootprintActivation(x.object));
+    return controller;
+  };
+  const Controller prototype = activated(Controller(x.grid, da::TwoPhase{}, kGait, Table()));
+  const FeedbackController feedbackPrototype = activated(
+      FeedbackController(x.grid, da::TwoPhase{}, kGait,
+                         da::PositionFeedback(Vec2::Zero(), kFeedbackGain, kFeedbackMaxSpeed)));
   for (int s = 0; s < 2; ++s) {
     const std::string scene = kSceneName[s] + v.suffix;
     auto workers = Workers::withEngineArgs(x.opt.threads, prototype, x.object, x.scenes[s]);
@@ -126,7 +119,7 @@ Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
     for (int m = 0; m < 2; ++m) {
       da::nn::Adam adam(da::nn::AdamOptions{1e-2});
       da::nn::TrainOptions train;
-      train.epochs = x.epochs;
+      train.epochs = x.opt.quick ? 100 : 400;
       train.seed = da::Rng::derive(x.opt.seed, 20 + 2 * s + m);
       const auto r = models[m].fit(dataset.inputs, dataset.targets, adam, train);
       std::fprintf(stderr, "trained %s on %s data: loss %.3g after %d epochs (%s)\n",
@@ -144,24 +137,23 @@ Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
         const auto closed = da::feedbackJobs(x.tasks, [](const da::TranslationTask& t) {
           return da::PositionFeedback(t.goal, kFeedbackGain, kFeedbackMaxSpeed);
         });
-        v.results[s][p] = da::runTranslations(feedbackWorkers, closed, evalOptions, &pr);
+        v.results[s][p] = da::runTranslations(feedbackWorkers, closed, x.run, &pr);
       } else {
         // Fields are predicted up front: the models are not shared across threads.
         const auto open = da::translationJobs(x.tasks, [&](const da::TranslationTask& t) {
           return p == 0 ? attractorTable(x.grid, t.goal) : modelTable(models[p - 1], t.goal);
         });
-        v.results[s][p] = da::runTranslations(workers, open, evalOptions, &pr);
+        v.results[s][p] = da::runTranslations(workers, open, x.run, &pr);
       }
       v.evaluation[s][p] = da::evaluateTranslations(v.results[s][p], x.tasks);
       // Fig. 6: paths of the attractor and the feedback; Fig. 7: goal -> final arrows.
-      const std::string name = kPolicyName[p] + ("_" + scene);
       if (p == 0 || p == 3)
         da::report::savePathFigure(
             x.opt.out + "/fig6_paths_" + (p ? "feedback_" : "") + scene + ".svg", x.grid, x.tasks,
             v.results[s][p]);
-      da::report::saveErrorFigure(x.opt.out + "/fig7_errors_" + name + ".svg", x.grid, x.tasks,
-                                  v.results[s][p],
-                                  kPolicyName[p] + v.suffix + ", " + kSceneName[s] + " array");
+      da::report::saveErrorFigure(
+          x.opt.out + "/fig7_errors_" + kPolicyName[p] + "_" + scene + ".svg", x.grid, x.tasks,
+          v.results[s][p], kPolicyName[p] + v.suffix + ", " + kSceneName[s] + " array");
     }
   }
   return v;
@@ -176,11 +168,10 @@ int exampleMain(int argc, char** argv) {
                            "without and/or with footprint activation");
   cli.parse(argc, argv);
   const examples::Options& opt = x.opt;
-  const auto wallStart = std::chrono::steady_clock::now();
+  const da::Stopwatch wallStart;
   const int nEval = opt.quick ? 3 : 30;
   const int nData = opt.quick ? 16 : 1000;
-  x.epochs = opt.quick ? 100 : 400;
-  x.run = {opt.quick ? 200 : 400, false};  // ticks, keepPath
+  x.run = {opt.quick ? 200 : 400, true};  // ticks, keepPath (Fig. 6)
 
   const Grid& grid = x.grid;
   const double side = std::sqrt(9.0 * grid.cellArea());  // ~9 cells of area (paper Sec. VI)
@@ -204,18 +195,14 @@ int exampleMain(int argc, char** argv) {
     if (variants == "both" || (variants == "footprint") == footprint)
       done.push_back(runVariant(x, footprint, summary));
 
-  // ---- report -------------------------------------------------------------------------------
-  // The paper's Table (units not stated; compared with our delta spacings). Position
-  // feedback and footprint activation are not in the paper.
+  // The paper's Table beside ours (its units not stated; ours in mm and delta spacings).
+  // Position feedback and footprint activation are not in the paper.
   const auto& paper = da::report::paper::kTable1;
-  auto paperCell = [&](int p, int s) {  // "mean ± std" of the paper's entry, if it has one
-    return p < 3 ? da::meanStd({0, 0, paper[p][s].mean, paper[p][s].stddev}, 1.0, 3) : "—";
-  };
+  auto paperCell = [&](int p, int s) { return p < 3 ? da::report::paper::text(paper[p][s]) : "—"; };
   da::io::MarkdownTable md({"policy", "mean error (mm)", "spacings", "with z-defect (mm)",
                             "spacings", "paper", "paper, z-defect", "failed"});
   da::report::TaskTable csv({"scene", "policy", "footprint"});
   da::io::Json table = da::io::Json::array();
-  const std::vector<da::TranslationTask>& tasks = x.tasks;
   for (const Variant& v : done)
     for (int p = 0; p < kPolicies; ++p) {
       const std::string name = kPolicyName[p] + v.suffix;
@@ -229,7 +216,7 @@ int exampleMain(int argc, char** argv) {
       row["footprint_activation"] = !v.suffix.empty();
       for (int s = 0; s < 2; ++s) {
         const auto& ev = v.evaluation[s][p];
-        csv.add({double(s), double(p), v.suffix.empty() ? 0.0 : 1.0}, tasks, v.results[s][p], ev);
+        csv.add({double(s), double(p), v.suffix.empty() ? 0.0 : 1.0}, x.tasks, v.results[s][p], ev);
         da::io::Json e = da::report::evaluationJson(ev, grid.spacing());
         if (p < 3) {
           e["paper_mean_units"] = paper[p][s].mean;
@@ -240,8 +227,7 @@ int exampleMain(int argc, char** argv) {
       table.push(row);
     }
   summary["table"] = table;
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+  const double seconds = wallStart.seconds();
   summary["wall_seconds"] = seconds;
   summary["threads"] = static_cast<double>(opt.threads);
   summary.save(opt.out + "/summary.json");

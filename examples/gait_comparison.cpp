@@ -24,7 +24,6 @@
 #include <deltaarray/tasks/statistics.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -126,7 +125,7 @@ int gaitComparison(int argc, char** argv) {
       for (double d : sizeDirections)
         tasks.push_back({2, g, d, a, ticks});
 
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch t0;
   std::vector<Outcome> outcomes(tasks.size());
   parallelFor(long(tasks.size()), {opt.threads}, [&](long i, unsigned) {
     const Task& t = tasks[std::size_t(i)];
@@ -134,7 +133,7 @@ int gaitComparison(int argc, char** argv) {
                                    : t.phases == 3 ? run<ThreePhase>(t)
                                                    : run<FourPhase>(t)};
   });
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = t0.seconds();
 
   // Aggregates: per gait, means over the directions (Fig. 3) and per area (Fig. 4).
   std::vector<MetricMeans> perGait;

@@ -23,7 +23,6 @@
 #include <deltaarray/trajectory/trajectory.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -66,7 +65,7 @@ int exampleMain(int argc, char** argv) {
   const auto opt =
       examples::parseCommon("hybrid_walls", argc, argv, "out/hybrid_walls",
                             "hybrid_walls: attractor + raised walls (Sec. VI-B, Fig. 8)");
-  const auto t0 = std::chrono::steady_clock::now();
+  const da::Stopwatch t0;
   const int nData = opt.quick ? 16 : 2000;
   const int nEval = opt.quick ? 3 : 20;
   const int epochs = opt.quick ? 100 : 400;
@@ -204,8 +203,7 @@ int exampleMain(int argc, char** argv) {
             std::to_string(s.failed)});
     summary[names[p]] = da::report::evaluationJson(ev, grid.spacing());
   }
-  summary["wall_seconds"] =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary["wall_seconds"] = t0.seconds();
   summary.save(opt.out + "/summary.json");
   csv.save(opt.out + "/tasks.csv");
   md.save(opt.out + "/table.md");

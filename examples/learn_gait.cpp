@@ -21,7 +21,6 @@
 #include <deltaarray/tasks/tasks.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -177,7 +176,7 @@ int exampleMain(int argc, char** argv) {
   const auto opt =
       examples::parseCommon("learn_gait", argc, argv, "out/learn_gait",
                             "learn_gait: REPS over the Gaussian z profile (Sec. V, Fig. 5)");
-  const auto t0 = std::chrono::steady_clock::now();
+  const da::Stopwatch t0;
   const int epochs = opt.quick ? 4 : 40;
   const Grid grid;
   const double side = std::sqrt(9.0 * grid.cellArea());
@@ -194,8 +193,7 @@ int exampleMain(int argc, char** argv) {
   gaits.push(learn<3>(opt, object, epochs, curves, profiles, xs));
   gaits.push(learn<4>(opt, object, epochs, curves, profiles, xs));
   summary["gaits"] = gaits;
-  summary["wall_seconds"] =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary["wall_seconds"] = t0.seconds();
   summary.save(opt.out + "/summary.json");
   curves.save(opt.out + "/learning_curves.svg");
   profiles.save(opt.out + "/profiles.svg");

@@ -31,7 +31,6 @@
 #include <deltaarray/tasks/translation_task.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
 
-#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <limits>
@@ -166,9 +165,9 @@ int translate(int argc, char** argv) {
       measure(Pose2(s.position.head<2>(), s.heading()));
     };
     simbody::ArraySimulator sim(ctrl, obj, scene);
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch t0;
     RolloutResult result = sim.rollout(rq);
-    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    wall = t0.seconds();
     const PoseOutcome o = poseOutcome(result.trajectory, goal);
     std::ostringstream c;
     c.precision(3);

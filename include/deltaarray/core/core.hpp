@@ -9,6 +9,7 @@
 #include "deltaarray/core/pose.hpp"
 #include "deltaarray/core/pose_path.hpp"
 #include "deltaarray/core/random.hpp"
+#include "deltaarray/core/stopwatch.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/core/version.hpp"
 #include "deltaarray/core/workspace_traits.hpp"

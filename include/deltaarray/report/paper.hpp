@@ -5,6 +5,8 @@
 /// and compare them with our errors in delta spacings, never converted.
 
 #include <array>
+#include <cstdio>
+#include <string>
 
 namespace deltaarray::report::paper {
 
@@ -13,6 +15,13 @@ struct Reported {
   double mean;
   double stddev;
 };
+
+/// "mean ± std" of @p r as published (three decimals).
+inline std::string text(const Reported& r) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3f ± %.3f", r.mean, r.stddev);
+  return buf;
+}
 
 /// Table I: final error of the ideal attractor, the MLP and the transposed-convolution
 /// inverse model (rows, in that order), on the ideal array and with z-defects (columns).
