@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/pose.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/grid/grid_traits.hpp"
 #include "deltaarray/io/svg.hpp"
@@ -42,6 +43,14 @@ inline void drawFootprint(SvgCanvas& canvas, const ObjectSpec& object, const Obj
                           const std::string& dash = "") {
   canvas.polygon(object.footprintOutline(sample.position.head<2>(), sample.heading()), fill, stroke,
                  1.5, opacity, dash);
+}
+
+/// The footprint of @p object at @p pose (centre, m; heading, rad).
+inline void drawFootprint(SvgCanvas& canvas, const ObjectSpec& object, const Pose2& pose,
+                          const std::string& fill, const std::string& stroke, double opacity = 1.0,
+                          const std::string& dash = "") {
+  canvas.polygon(object.footprintOutline(pose.position(), pose.yaw), fill, stroke, 1.5, opacity,
+                 dash);
 }
 
 /// The x-y path of @p trajectory, with a dot on every @p dotEvery-th sample (0: none).

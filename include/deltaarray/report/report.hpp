@@ -4,4 +4,5 @@
 /// (not part of deltaarray.hpp, like io/).
 
 #include "deltaarray/report/paper.hpp"
+#include "deltaarray/report/pose_report.hpp"
 #include "deltaarray/report/translation_report.hpp"

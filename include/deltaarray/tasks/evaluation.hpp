@@ -96,6 +96,7 @@ class RolloutWorkers {
 template <typename Field>
 struct TranslationJob {
   Vec2 start = Vec2::Zero();
+  double startYaw = 0.0;       ///< the object's heading at the start, rad (pose tasks)
   std::optional<Field> field;  ///< required unless the job is skipped
   /// Called after every tick with the object's sample and the controller's field.
   std::function<void(const ObjectSample&, Field&)> feedback;
@@ -139,9 +140,12 @@ struct TranslationOutcome {
   bool ran = false;  ///< false: the job was skipped
   RolloutStatus status = RolloutStatus::kOk;
   std::string skipReason;
-  Vec2 final = Vec2::Zero();  ///< the object's centre at the last recorded tick
-  std::vector<Vec2> path;     ///< centre at every tick (when kept)
-  long yieldedSteps = 0;      ///< RolloutResult::yieldedSteps (force-limited fingertips)
+  Vec2 final = Vec2::Zero();     ///< the object's centre at the last recorded tick
+  double finalYaw = 0.0;         ///< its heading then, rad in (-pi, pi] (ObjectSample::heading)
+  std::vector<Vec2> path;        ///< centre at every tick (when kept)
+  std::vector<double> headings;  ///< heading at every tick, rad (when kept; as path)
+  std::vector<double> times;     ///< time of every sample of path, s (when kept)
+  long yieldedSteps = 0;         ///< RolloutResult::yieldedSteps (force-limited fingertips)
 
   /// Ran every tick with the object on the array: the final position is a result.
   bool ok() const { return ran && status == RolloutStatus::kOk; }
@@ -152,7 +156,7 @@ struct TranslationOutcome {
 /// Options of a batch of translation rollouts.
 struct TranslationOptions {
   int ticks = 400;        ///< control ticks per rollout (the paper: 400)
-  bool keepPath = false;  ///< record the object's path in every outcome
+  bool keepPath = false;  ///< record the object's path (centres, headings, times) in every outcome
 };
 
 /// Runs @p job on worker @p w of @p workers.
@@ -171,6 +175,7 @@ TranslationOutcome runTranslation(RolloutWorkers<Controller, Engine>& workers, u
   controller.field() = *job.field;
   RolloutRequest req;
   req.start.position = job.start;
+  req.start.yaw = job.startYaw;
   req.ticks = options.ticks;
   // A controller with footprint activation learns where the object is: at the start (at
   // once), then from every tick's sample (the simulator's measurement).
@@ -186,11 +191,19 @@ TranslationOutcome runTranslation(RolloutWorkers<Controller, Engine>& workers, u
   out.ran = true;
   out.status = r.status;
   out.yieldedSteps = r.yieldedSteps;
-  if (!r.trajectory.empty()) out.final = r.trajectory.back().position.template head<2>();
+  if (!r.trajectory.empty()) {
+    out.final = r.trajectory.back().position.template head<2>();
+    out.finalYaw = r.trajectory.back().heading();
+  }
   if (options.keepPath) {
     out.path.reserve(r.trajectory.size());
-    for (std::size_t k = 0; k < r.trajectory.size(); ++k)
+    out.headings.reserve(r.trajectory.size());
+    out.times.reserve(r.trajectory.size());
+    for (std::size_t k = 0; k < r.trajectory.size(); ++k) {
       out.path.push_back(r.trajectory[k].position.template head<2>());
+      out.headings.push_back(r.trajectory[k].heading());
+      out.times.push_back(r.trajectory[k].t);
+    }
   }
   return out;
 }

@@ -5,6 +5,7 @@
 #include "deltaarray/tasks/evaluation.hpp"
 #include "deltaarray/tasks/gait_episode.hpp"
 #include "deltaarray/tasks/metric_table.hpp"
+#include "deltaarray/tasks/pose_task.hpp"
 #include "deltaarray/tasks/statistics.hpp"
 #include "deltaarray/tasks/translation_task.hpp"
 #include "deltaarray/tasks/wall_sampling.hpp"

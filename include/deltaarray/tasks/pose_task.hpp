@@ -1,0 +1,264 @@
+#pragma once
+/// @file
+/// Pose tasks (an extension of the paper's translation tasks, Sec. VI): carry the object from
+/// a start pose to a goal pose, position and heading. The SE(2) error of a pose modulo the
+/// footprint's symmetry, jobs that close the loop on the measured pose (PoseFeedback) or
+/// follow a timed path (PathTracker), and the evaluation of their rollouts.
+///
+/// Like the rest of tasks/, engine- and controller-agnostic: a law is anything with
+/// `measure(const Pose2&)` (pose jobs) or `measure(double t, const Pose2&)` and `path()`
+/// (tracking jobs).
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "deltaarray/core/error.hpp"
+#include "deltaarray/core/pose.hpp"
+#include "deltaarray/core/pose_path.hpp"
+#include "deltaarray/core/random.hpp"
+#include "deltaarray/core/types.hpp"
+#include "deltaarray/sim/object_trajectory.hpp"
+#include "deltaarray/tasks/evaluation.hpp"
+#include "deltaarray/tasks/statistics.hpp"
+#include "deltaarray/tasks/translation_task.hpp"
+
+namespace deltaarray {
+
+/// One pose task: start and goal poses of the object (world x, y, m; heading, rad).
+struct PoseTask {
+  Pose2 start;
+  Pose2 goal;
+  std::uint64_t seed = 0;  ///< seed of anything random inside this task
+};
+
+/// @p n pose tasks: positions as sampleTasks(@p region, @p n, @p seed, @p minDistance) (the
+/// same positions for the same arguments), start and goal headings independent and uniform
+/// in (-pi, pi].
+/// @throws invalid_argument as sampleTasks.
+inline std::vector<PoseTask> samplePoseTasks(const TaskRegion& region, int n, std::uint64_t seed,
+                                             double minDistance = 0.0) {
+  const std::vector<TranslationTask> positions = sampleTasks(region, n, seed, minDistance);
+  std::vector<PoseTask> tasks(positions.size());
+  for (std::size_t k = 0; k < positions.size(); ++k) {
+    Rng rng(Rng::derive(positions[k].seed, 1));
+    // uniform in [-pi, pi); wrapAngle maps -pi to pi.
+    tasks[k].start = Pose2(positions[k].start, wrapAngle(rng.uniform(-kPi, kPi)));
+    tasks[k].goal = Pose2(positions[k].goal, wrapAngle(rng.uniform(-kPi, kPi)));
+    tasks[k].seed = rng.bits();
+  }
+  return tasks;
+}
+
+/// The error of a pose against a goal: distance of the centres, m, and the heading error
+/// to the nearest equivalent goal heading, rad in [0, pi / n].
+struct PoseError {
+  double position = 0.0;  ///< |p - goal.p|, m
+  double heading = 0.0;   ///< |wrapAngle(goal.yaw - yaw, 2 pi / n)|, rad
+};
+
+/// How close counts as reached: both errors at most these.
+struct PoseTolerance {
+  double position = 0.0;  ///< m
+  double heading = 0.0;   ///< rad
+};
+
+/// The error of @p pose against @p goal for a footprint of @p symmetry-fold symmetry (it
+/// looks the same after a turn of 2 pi / symmetry; a square: 4), as PoseFeedback measures it.
+/// @throws invalid_argument for a symmetry < 1.
+inline PoseError poseError(const Pose2& pose, const Pose2& goal, int symmetry = 1) {
+  DELTAARRAY_CHECK(symmetry >= 1, "poseError: symmetry must be >= 1, got " << symmetry);
+  return {(pose.position() - goal.position()).norm(),
+          std::abs(wrapAngle(goal.yaw - pose.yaw, kTwoPi / symmetry))};
+}
+
+/// True when both errors of @p e are within @p tolerance.
+inline bool within(const PoseError& e, const PoseTolerance& tolerance) {
+  return e.position <= tolerance.position && e.heading <= tolerance.heading;
+}
+
+/// The pose of an outcome's sample @p k (a kept path: TranslationOptions::keepPath).
+inline Pose2 poseAt(const TranslationOutcome& o, std::size_t k) {
+  return Pose2(o.path[k], o.headings[k]);
+}
+
+/// Errors over time of a rollout kept with its path (TranslationOptions::keepPath).
+struct PoseErrorTrace {
+  std::vector<double> times;     ///< s
+  std::vector<double> position;  ///< m
+  std::vector<double> heading;   ///< rad
+};
+
+/// The errors of every kept sample of @p outcome against @p goal (poseError).
+/// @throws invalid_argument when the path, headings and times differ in length, or for a
+///   symmetry < 1.
+inline PoseErrorTrace poseErrorTrace(const TranslationOutcome& outcome, const Pose2& goal,
+                                     int symmetry = 1) {
+  DELTAARRAY_CHECK(
+      outcome.headings.size() == outcome.path.size() && outcome.times.size() == outcome.path.size(),
+      "poseErrorTrace: expected a kept path (keepPath) with one heading and time per "
+      "sample, got "
+          << outcome.path.size() << " positions, " << outcome.headings.size() << " headings and "
+          << outcome.times.size() << " times");
+  PoseErrorTrace t;
+  for (std::size_t k = 0; k < outcome.path.size(); ++k) {
+    const PoseError e = poseError(poseAt(outcome, k), goal, symmetry);
+    t.times.push_back(outcome.times[k]);
+    t.position.push_back(e.position);
+    t.heading.push_back(e.heading);
+  }
+  return t;
+}
+
+/// The first time of @p trace at which both errors are within @p tolerance, s; NaN if never.
+inline double firstTimeWithin(const PoseErrorTrace& trace, const PoseTolerance& tolerance) {
+  for (std::size_t k = 0; k < trace.times.size(); ++k)
+    if (within(PoseError{trace.position[k], trace.heading[k]}, tolerance)) return trace.times[k];
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+/// Final errors of a batch of pose rollouts: summaries over the rollouts that ran to the
+/// end (failed ones counted by status, never averaged in).
+struct PoseEvaluation {
+  int tasks = 0;
+  ErrorSummary position;    ///< final position error, m
+  ErrorSummary heading;     ///< final heading error, rad
+  ErrorSummary timeToGoal;  ///< first time within the tolerance, s, over the ok rollouts
+                            ///< that got there (its `failed`: the tasks that did not)
+  int succeeded = 0;        ///< ok rollouts whose final pose is within the tolerance
+  std::vector<double> perTaskPosition, perTaskHeading, perTaskTimeToGoal;  ///< NaN: none
+  std::map<std::string, int> statuses;  ///< outcome count per status name
+
+  /// succeeded / tasks (failed rollouts count as unsuccessful); NaN without tasks.
+  double successRate() const {
+    return tasks > 0 ? static_cast<double>(succeeded) / tasks
+                     : std::numeric_limits<double>::quiet_NaN();
+  }
+};
+
+/// Evaluates @p outcomes against the goals of @p tasks (same order) for a footprint of
+/// @p symmetry-fold symmetry. Times to goal need kept paths (NaN otherwise).
+/// @throws invalid_argument when the sizes differ or for a symmetry < 1.
+inline PoseEvaluation evaluatePoses(const std::vector<TranslationOutcome>& outcomes,
+                                    const std::vector<PoseTask>& tasks, int symmetry,
+                                    const PoseTolerance& tolerance) {
+  DELTAARRAY_CHECK(outcomes.size() == tasks.size(),
+                   "evaluatePoses: expected one task per outcome, got "
+                       << tasks.size() << " tasks for " << outcomes.size() << " outcomes");
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  PoseEvaluation e;
+  e.tasks = static_cast<int>(tasks.size());
+  e.perTaskPosition.assign(tasks.size(), kNaN);
+  e.perTaskHeading.assign(tasks.size(), kNaN);
+  e.perTaskTimeToGoal.assign(tasks.size(), kNaN);
+  int failed = 0, neverReached = 0;
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    const TranslationOutcome& o = outcomes[k];
+    ++e.statuses[o.statusName()];
+    if (!o.ok()) {
+      ++failed;
+      ++neverReached;
+      continue;
+    }
+    const PoseError err = poseError(Pose2(o.final, o.finalYaw), tasks[k].goal, symmetry);
+    e.perTaskPosition[k] = err.position;
+    e.perTaskHeading[k] = err.heading;
+    e.succeeded += within(err, tolerance) ? 1 : 0;
+    if (!o.path.empty())
+      e.perTaskTimeToGoal[k] =
+          firstTimeWithin(poseErrorTrace(o, tasks[k].goal, symmetry), tolerance);
+    neverReached += std::isnan(e.perTaskTimeToGoal[k]) ? 1 : 0;
+  }
+  e.position = summarize(e.perTaskPosition, failed);
+  e.heading = summarize(e.perTaskHeading, failed);
+  e.timeToGoal = summarize(e.perTaskTimeToGoal, neverReached);
+  return e;
+}
+
+/// Closed-loop pose jobs, one per task: the field is the law @p lawOf(task) (a VelocityField
+/// with `measure(const Pose2&)`, e.g. PoseFeedback), which measures the start pose and then
+/// the object's pose (centre, ObjectSample::heading()) after every tick.
+template <typename LawOf>
+auto poseJobs(const std::vector<PoseTask>& tasks, LawOf&& lawOf) {
+  using Law = std::decay_t<std::invoke_result_t<LawOf&, const PoseTask&>>;
+  std::vector<TranslationJob<Law>> jobs(tasks.size());
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    Law law = lawOf(tasks[k]);
+    law.measure(tasks[k].start);
+    jobs[k].start = tasks[k].start.position();
+    jobs[k].startYaw = tasks[k].start.yaw;
+    jobs[k].field = std::move(law);
+    jobs[k].feedback = [](const ObjectSample& s, Law& f) {
+      f.measure(Pose2(s.position.x(), s.position.y(), s.heading()));
+    };
+  }
+  return jobs;
+}
+
+/// A path-tracking job: the object starts at the path's first pose, and @p tracker (a
+/// VelocityField with `path()` and `measure(double t, const Pose2&)`, e.g. PathTracker)
+/// measures it there at the path's start time and then after every tick at the sample's time.
+template <typename Tracker>
+TranslationJob<Tracker> trackingJob(Tracker tracker) {
+  const double t0 = tracker.path().startTime();
+  const Pose2 start = tracker.path().pose(t0);
+  tracker.measure(t0, start);
+  TranslationJob<Tracker> job;
+  job.start = start.position();
+  job.startYaw = start.yaw;
+  job.field = std::move(tracker);
+  job.feedback = [](const ObjectSample& s, Tracker& f) {
+    f.measure(s.t, Pose2(s.position.x(), s.position.y(), s.heading()));
+  };
+  return job;
+}
+
+/// Tracking errors of a rollout against a timed path, over the samples from a settling time.
+struct TrackingErrors {
+  int samples = 0;             ///< samples summarised
+  double rmsCrossTrack = 0.0;  ///< m
+  double maxCrossTrack = 0.0;  ///< m
+  double rmsHeading = 0.0;     ///< rad
+  double maxHeading = 0.0;     ///< rad
+  double rmsAlongTrack = 0.0;  ///< m (lag or lead along the reference heading)
+};
+
+/// The errors of @p outcome's kept samples at times t >= @p from (s) against @p path: the
+/// pose seen from the reference, e = between(path.pose(t), pose) (PathTracker::error):
+/// cross-track |e.y|, along-track |e.x|, heading |wrapAngle(e.yaw, 2 pi / symmetry)|. Zero
+/// errors and no samples when none is that late.
+/// @throws invalid_argument for a path not kept (keepPath) or a symmetry < 1.
+inline TrackingErrors trackingErrors(const PosePath& path, const TranslationOutcome& outcome,
+                                     double from, int symmetry = 1) {
+  DELTAARRAY_CHECK(symmetry >= 1, "trackingErrors: symmetry must be >= 1, got " << symmetry);
+  DELTAARRAY_CHECK(
+      outcome.headings.size() == outcome.path.size() && outcome.times.size() == outcome.path.size(),
+      "trackingErrors: expected a kept path (keepPath) with one heading and time per sample");
+  TrackingErrors e;
+  double cross2 = 0.0, along2 = 0.0, heading2 = 0.0;
+  for (std::size_t k = 0; k < outcome.path.size(); ++k) {
+    if (outcome.times[k] < from) continue;
+    const Pose2 err = between(path.pose(outcome.times[k]), poseAt(outcome, k));
+    const double heading = std::abs(wrapAngle(err.yaw, kTwoPi / symmetry));
+    cross2 += err.y * err.y;
+    along2 += err.x * err.x;
+    heading2 += heading * heading;
+    e.maxCrossTrack = std::max(e.maxCrossTrack, std::abs(err.y));
+    e.maxHeading = std::max(e.maxHeading, heading);
+    ++e.samples;
+  }
+  if (e.samples > 0) {
+    e.rmsCrossTrack = std::sqrt(cross2 / e.samples);
+    e.rmsAlongTrack = std::sqrt(along2 / e.samples);
+    e.rmsHeading = std::sqrt(heading2 / e.samples);
+  }
+  return e;
+}
+
+}  // namespace deltaarray

@@ -1,0 +1,99 @@
+// Reporting pose tasks and path tracking: summary entries in spacings and degrees, and the
+// footprints along a rollout.
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/grid/grid.hpp>
+#include <deltaarray/io/io.hpp>
+#include <deltaarray/report/report.hpp>
+#include <deltaarray/sim/sim.hpp>
+#include <deltaarray/tasks/tasks.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "test_support.hpp"
+
+namespace pose_report_test {
+
+namespace da = deltaarray;
+
+std::size_t countOf(const std::string& s, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1))
+    ++n;
+  return n;
+}
+
+std::string number(const char* key, double v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "\"%s\": %.10g", key, v);
+  return buf;
+}
+
+}  // namespace pose_report_test
+
+namespace da = deltaarray;
+namespace prt = pose_report_test;
+using da::Pose2;
+
+TEST(PoseEvaluationJson, ErrorsInSpacingsAndDegreesSuccessAndFailuresByStatus) {
+  da::PoseEvaluation e;
+  e.tasks = 4;
+  e.position = da::summarize({0.001, 0.003, std::nan("")}, 1);
+  e.heading = da::summarize({0.01, 0.03, std::nan("")}, 1);
+  e.timeToGoal = da::summarize({4.0, std::nan(""), std::nan("")}, 3);
+  e.succeeded = 2;
+  e.statuses = {{"ok", 3}, {"tipped", 1}};
+  const std::string s = da::report::poseEvaluationJson(e, 0.04).dump();
+  EXPECT_NE(s.find(prt::number("position_error_spacings_mean", 0.002 / 0.04)), std::string::npos)
+      << s;
+  EXPECT_NE(s.find(prt::number("yaw_error_deg_mean", 0.02 * 180 / da::kPi)), std::string::npos)
+      << s;
+  EXPECT_NE(s.find("\"time_to_goal_s_mean\": 4"), std::string::npos) << s;
+  EXPECT_NE(s.find("\"time_to_goal_s_std\": null"), std::string::npos) << s;  // one value
+  EXPECT_NE(s.find("\"reached\": 1"), std::string::npos) << s;
+  EXPECT_NE(s.find("\"success_rate\": 0.5"), std::string::npos) << s;
+  EXPECT_NE(s.find("\"failed\": 1"), std::string::npos) << s;
+  EXPECT_NE(s.find("\"tipped\": 1"), std::string::npos) << s;
+  da::test::expectInvalid([&] { da::report::poseEvaluationJson(e, -1.0); }, "spacing (m)");
+
+  da::TrackingErrors t;
+  t.rmsCrossTrack = 0.0005;
+  t.rmsHeading = 0.5 * da::kPi / 180;
+  const std::string j = da::report::trackingJson(t).dump();
+  EXPECT_NE(j.find(prt::number("rms_cross_track_mm", 0.5)), std::string::npos) << j;
+  EXPECT_NE(j.find(prt::number("rms_yaw_error_deg", 0.5)), std::string::npos) << j;
+}
+
+TEST(DrawPoseRollouts, GoalDashedStartFilledAndAnOutlineEverySecond) {
+  const da::HexGrid<4, 4> grid;
+  const da::ObjectSpec object = da::ObjectSpec::cuboid(0.05, 0.05, 0.01, 0.1);
+  da::TranslationOutcome o;
+  o.ran = true;
+  for (int k = 0; k <= 50; ++k) {  // 2.5 s: outlines at 0 (start), 1 and 2 s
+    o.path.push_back(da::Vec2(0.05 + 0.001 * k, 0.06));
+    o.headings.push_back(0.01 * k);
+    o.times.push_back(0.05 * k);
+  }
+  da::TranslationOutcome notKept;
+  da::io::SvgCanvas svg = da::io::arrayCanvas(grid, 300.0);
+  da::report::drawPoseRollouts(svg, object, {Pose2(0.1, 0.06, 0.5), Pose2(0.05, 0.05, 0.0)},
+                               {o, notKept});
+  const std::string s = svg.str();
+  // Outlines: goal, start, 1 s, 2 s, the second goal; and one path.
+  EXPECT_EQ(prt::countOf(s, "<polygon"), 5u) << s;
+  EXPECT_EQ(prt::countOf(s, "<polyline"), 1u);
+  EXPECT_EQ(prt::countOf(s, "stroke-dasharray=\"5,3\""), 2u);
+  da::test::expectInvalid([&] { da::report::drawPoseRollouts(svg, object, {}, {o}); },
+                          "drawPoseRollouts: expected one goal per outcome, got 0 goals");
+  // The pose overload draws what the sample overload draws.
+  da::ObjectSample sample;
+  sample.position << 0.07, 0.06, 0.01;
+  sample.orientation = Eigen::AngleAxisd(0.4, da::Vec3::UnitZ());
+  da::io::SvgCanvas a = da::io::arrayCanvas(grid, 300.0), b = da::io::arrayCanvas(grid, 300.0);
+  da::io::drawFootprint(a, object, sample, "none", "#123");
+  da::io::drawFootprint(b, object, Pose2(0.07, 0.06, 0.4), "none", "#123");
+  EXPECT_EQ(a.str(), b.str());
+}

@@ -1,0 +1,220 @@
+// Pose tasks: the sampler, the SE(2) error modulo symmetry, the evaluation of a batch (failed
+// rollouts counted apart), pose and tracking jobs, tracking errors, and the start heading and
+// kept headings of runTranslation (on a kinematic stand-in engine).
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/grid/grid.hpp>
+#include <deltaarray/sim/sim.hpp>
+#include <deltaarray/tasks/tasks.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "test_support.hpp"
+
+namespace pose_task_test {
+
+namespace da = deltaarray;
+using da::Pose2;
+using da::Vec2;
+
+constexpr double kDeg = da::kPi / 180.0;
+
+// An outcome that ran to the end along @p poses, one sample every 0.05 s.
+da::TranslationOutcome ranAlong(const std::vector<Pose2>& poses) {
+  da::TranslationOutcome o;
+  o.ran = true;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    o.path.push_back(poses[k].position());
+    o.headings.push_back(poses[k].yaw);
+    o.times.push_back(0.05 * static_cast<double>(k));
+  }
+  o.final = o.path.back();
+  o.finalYaw = o.headings.back();
+  return o;
+}
+
+// A law that remembers what it measured (a stand-in for PoseFeedback / PathTracker).
+struct Law {
+  Pose2 last;
+  double lastTime = -1.0;
+  int measurements = 0;
+  void measure(const Pose2& p) { last = p, ++measurements; }
+  void measure(double t, const Pose2& p) { lastTime = t, measure(p); }
+  const da::PosePath& path() const { return *path_; }
+  std::shared_ptr<da::PosePath> path_;
+};
+
+// The controller and engine of a rollout: the object turns at 0.1 rad/s from its start.
+struct Controller {
+  using FieldType = Law;
+  Law& field() { return law; }
+  Law law;
+};
+struct TurningEngine {
+  explicit TurningEngine(Controller& c) : controller(&c) {}
+  da::RolloutResult rollout(const da::RolloutRequest& req) {
+    startYaw = req.start.yaw;
+    da::RolloutResult r;
+    for (int tick = 0; tick <= req.ticks; ++tick) {
+      da::ObjectSample s;
+      s.t = 0.05 * tick;
+      s.position << req.start.position, 0.01;
+      s.orientation = Eigen::AngleAxisd(req.start.yaw + 0.1 * s.t, da::Vec3::UnitZ());
+      r.trajectory.push_back(s);
+      if (tick > 0 && tick < req.ticks && req.onTick) req.onTick(tick, s);
+    }
+    r.ticksCompleted = req.ticks;
+    return r;
+  }
+  Controller* controller;
+  double startYaw = 0.0;
+};
+
+}  // namespace pose_task_test
+
+namespace da = deltaarray;
+namespace pt = pose_task_test;
+using da::Pose2;
+using da::Vec2;
+
+TEST(SamplePoseTasks, PositionsAsSampleTasksHeadingsUniformOverTheCircle) {
+  const da::HexGrid<8, 8> grid;
+  const da::TaskRegion region(grid, 0.06);
+  const auto poses = da::samplePoseTasks(region, 200, 7, 2 * grid.spacing());
+  const auto plain = da::sampleTasks(region, 200, 7, 2 * grid.spacing());
+  ASSERT_EQ(poses.size(), 200u);
+  double lo = 10, hi = -10, mean = 0;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    EXPECT_EQ(poses[k].start.position(), plain[k].start);
+    EXPECT_EQ(poses[k].goal.position(), plain[k].goal);
+    for (double yaw : {poses[k].start.yaw, poses[k].goal.yaw}) {
+      EXPECT_GT(yaw, -da::kPi);
+      EXPECT_LE(yaw, da::kPi);
+      lo = std::min(lo, yaw), hi = std::max(hi, yaw), mean += yaw / 400;
+    }
+  }
+  EXPECT_LT(lo, -3.0);  // 400 uniform draws cover the circle
+  EXPECT_GT(hi, 3.0);
+  EXPECT_NEAR(mean, 0.0, 0.3);  // 4 standard errors of 1.81 / sqrt(400)
+  EXPECT_NE(poses[0].start.yaw, poses[0].goal.yaw);
+  EXPECT_EQ(da::samplePoseTasks(region, 200, 7, 0.075)[5].goal.yaw, poses[5].goal.yaw);
+}
+
+TEST(PoseError, DistanceAndHeadingToTheNearestEquivalentGoal) {
+  const Pose2 goal(0.1, 0.1, 0.0);
+  const da::PoseError e = da::poseError(Pose2(0.103, 0.104, 89 * pt::kDeg), goal, 4);
+  EXPECT_NEAR(e.position, 0.005, 1e-12);
+  EXPECT_NEAR(e.heading, 1 * pt::kDeg, 1e-12);  // 89 degrees is 1 from the goal's 90
+  EXPECT_NEAR(da::poseError(Pose2(0.1, 0.1, 89 * pt::kDeg), goal).heading, 89 * pt::kDeg, 1e-12);
+  EXPECT_NEAR(da::poseError(Pose2(0, 0, 179 * pt::kDeg), Pose2(0, 0, -179 * pt::kDeg)).heading,
+              2 * pt::kDeg,
+              1e-12);  // across the wrap
+  EXPECT_NEAR(da::poseError(Pose2(0, 0, 100 * pt::kDeg), goal, 2).heading, 80 * pt::kDeg, 1e-12);
+  EXPECT_TRUE(da::within(e, {0.005, 1.01 * pt::kDeg}));
+  EXPECT_FALSE(da::within(e, {0.0049, 1.01 * pt::kDeg}));
+  da::test::expectInvalid([&] { da::poseError(goal, goal, 0); }, "poseError: symmetry");
+}
+
+TEST(EvaluatePoses, FinalErrorsTimesToGoalAndFailuresCountedApart) {
+  std::vector<da::PoseTask> tasks(3);
+  for (auto& t : tasks)
+    t.goal = Pose2(0.1, 0.1, 0.0);
+  // Task 0 arrives at its third sample and stays; task 1 ends 2 mm off; task 2 tipped.
+  std::vector<da::TranslationOutcome> out = {
+      pt::ranAlong({Pose2(0.0, 0.1, 0.5), Pose2(0.09, 0.1, 0.1), Pose2(0.1, 0.1, 0.2 * pt::kDeg),
+                    Pose2(0.1005, 0.1, 90.1 * pt::kDeg)}),
+      pt::ranAlong({Pose2(0.0, 0.1, 0.0), Pose2(0.098, 0.1, 0.0)}),
+      pt::ranAlong({Pose2(0.0, 0.1, 0.0), Pose2(0.1, 0.1, 0.0)})};
+  out[2].status = da::RolloutStatus::kTipped;
+  const da::PoseTolerance tol{0.001, 1 * pt::kDeg};
+  const da::PoseEvaluation e = da::evaluatePoses(out, tasks, 4, tol);
+  EXPECT_EQ(e.tasks, 3);
+  EXPECT_EQ(e.succeeded, 1);
+  EXPECT_NEAR(e.successRate(), 1.0 / 3.0, 1e-15);
+  EXPECT_EQ(e.position.count, 2);
+  EXPECT_EQ(e.position.failed, 1);
+  EXPECT_NEAR(e.position.mean, 0.5 * (0.0005 + 0.002), 1e-12);
+  EXPECT_NEAR(e.perTaskHeading[0], 0.1 * pt::kDeg, 1e-12);  // modulo 90 degrees
+  EXPECT_TRUE(std::isnan(e.perTaskPosition[2]));            // never averaged in
+  EXPECT_NEAR(e.perTaskTimeToGoal[0], 0.10, 1e-12);
+  EXPECT_TRUE(std::isnan(e.perTaskTimeToGoal[1]));  // never within 1 mm
+  EXPECT_EQ(e.timeToGoal.count, 1);
+  EXPECT_EQ(e.timeToGoal.failed, 2);
+  EXPECT_EQ(e.statuses.at("ok"), 2);
+  EXPECT_EQ(e.statuses.at("tipped"), 1);
+  da::test::expectInvalid([&] { da::evaluatePoses(out, {}, 4, tol); },
+                          "evaluatePoses: expected one task per outcome");
+  da::TranslationOutcome notKept = out[0];
+  notKept.headings.clear();
+  da::test::expectInvalid([&] { da::poseErrorTrace(notKept, tasks[0].goal); },
+                          "poseErrorTrace: expected a kept path");
+}
+
+TEST(PoseJobs, TheLawMeasuresTheStartPoseAndThenEveryTickAndTheStartHeadingIsUsed) {
+  std::vector<da::PoseTask> tasks(2);
+  tasks[0].start = Pose2(0.05, 0.06, 1.0);
+  tasks[1].start = Pose2(0.07, 0.08, -2.0);
+  const auto jobs = da::poseJobs(tasks, [](const da::PoseTask&) { return pt::Law(); });
+  ASSERT_EQ(jobs.size(), 2u);
+  EXPECT_EQ(jobs[1].start, Vec2(0.07, 0.08));
+  EXPECT_EQ(jobs[1].startYaw, -2.0);
+  EXPECT_EQ(jobs[1].field->measurements, 1);
+  EXPECT_EQ(jobs[1].field->last.yaw, -2.0);
+
+  auto workers =
+      da::RolloutWorkers<pt::Controller, pt::TurningEngine>::withEngineArgs(1, pt::Controller{});
+  const auto out = da::runTranslations(workers, jobs, {10, true});
+  EXPECT_EQ(workers.engine(0).startYaw, -2.0);
+  EXPECT_EQ(workers.controller(0).law.measurements, 1 + 9);  // start, then ticks 1..9
+  EXPECT_NEAR(workers.controller(0).law.last.yaw, -2.0 + 0.1 * 0.45, 1e-12);
+  ASSERT_EQ(out[1].headings.size(), 11u);
+  ASSERT_EQ(out[1].times.size(), 11u);
+  EXPECT_NEAR(out[1].headings[4], -2.0 + 0.1 * 0.2, 1e-12);
+  EXPECT_NEAR(out[1].times[4], 0.2, 1e-12);
+  EXPECT_NEAR(out[1].finalYaw, -2.0 + 0.1 * 0.5, 1e-12);
+  EXPECT_TRUE(da::runTranslations(workers, jobs, {10, false})[0].headings.empty());
+}
+
+TEST(TrackingJob, StartsAtThePathsFirstPoseMeasuredAtItsStartTime) {
+  pt::Law law;
+  law.path_ = std::make_shared<da::PosePath>(
+      std::vector<Pose2>{Pose2(0.05, 0.05, 0.3), Pose2(0.10, 0.05, 0.3)},
+      std::vector<double>{1.0, 6.0});
+  const da::TranslationJob<pt::Law> job = da::trackingJob(law);
+  EXPECT_EQ(job.start, Vec2(0.05, 0.05));
+  EXPECT_EQ(job.startYaw, 0.3);
+  EXPECT_EQ(job.field->lastTime, 1.0);
+  pt::Law copy = *job.field;
+  da::ObjectSample s;
+  s.t = 2.5;
+  job.feedback(s, copy);
+  EXPECT_EQ(copy.lastTime, 2.5);
+}
+
+TEST(TrackingErrors, CrossAndAlongTrackAndHeadingFromTheSettlingTimeOn) {
+  // A straight path along +x at 0.02 m/s; the object 1 mm to its left, 2 mm behind it and
+  // turned by 0.5 degrees, except before 0.1 s, when it is far off.
+  const da::PosePath path({Pose2(0, 0, 0), Pose2(0.1, 0, 0)}, {0.0, 5.0});
+  std::vector<Pose2> poses;
+  for (int k = 0; k <= 40; ++k) {
+    const double t = 0.05 * k;
+    poses.emplace_back(0.02 * t - 0.002, 0.001, 0.5 * pt::kDeg);
+    if (t < 0.1) poses.back() = Pose2(0.5, 0.5, 1.0);
+  }
+  const da::TrackingErrors e = da::trackingErrors(path, pt::ranAlong(poses), 0.1);
+  EXPECT_EQ(e.samples, 39);
+  EXPECT_NEAR(e.rmsCrossTrack, 0.001, 1e-12);
+  EXPECT_NEAR(e.maxCrossTrack, 0.001, 1e-12);
+  EXPECT_NEAR(e.rmsAlongTrack, 0.002, 1e-12);
+  EXPECT_NEAR(e.rmsHeading, 0.5 * pt::kDeg, 1e-12);
+  // 90.5 degrees is 0.5 modulo a square's symmetry.
+  for (auto& p : poses)
+    p.yaw += 0.5 * da::kPi;
+  EXPECT_NEAR(da::trackingErrors(path, pt::ranAlong(poses), 0.1, 4).rmsHeading, 0.5 * pt::kDeg,
+              1e-12);
+  EXPECT_EQ(da::trackingErrors(path, pt::ranAlong(poses), 10.0).samples, 0);
+}
