@@ -24,8 +24,9 @@ if(DELTAARRAY_BUILD_TESTS)
   set(example_args_learn_gait --quick)
   set(example_args_attractor_accuracy --quick)
   set(example_args_hybrid_walls --quick)
+  set(example_args_pose_control --quick)  # about 3 s on 2 threads
   foreach(stem quickstart topology_swap kinematics translate gait_comparison learn_gait
-      attractor_accuracy hybrid_walls)
+      attractor_accuracy hybrid_walls pose_control)
     if(TARGET ${stem})
       add_test(NAME example.${stem}
         COMMAND ${stem} --out ${CMAKE_BINARY_DIR}/example-out/${stem} ${example_args_${stem}})
@@ -95,7 +96,7 @@ if(DELTAARRAY_BUILD_TESTS)
       "${stem}: --out: cannot create directory .*CMakeLists.txt/out: ")
   endforeach()
   foreach(stem quickstart topology_swap kinematics translate gait_comparison learn_gait
-      attractor_accuracy hybrid_walls gait_speed_bounds)
+      attractor_accuracy hybrid_walls gait_speed_bounds pose_control)
     example_usage_error(unknown_flag_${stem} ${stem} "--bogus"
       "${stem}: unknown option '--bogus' \\(see --help\\)")
   endforeach()
