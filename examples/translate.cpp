@@ -27,7 +27,7 @@
 #include <deltaarray/kinematics/kinematics.hpp>
 #include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
-#include <deltaarray/tasks/pose_outcome.hpp>
+#include <deltaarray/tasks/pose_task.hpp>
 #include <deltaarray/tasks/translation_task.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
 
@@ -54,6 +54,7 @@ using PoseController = ArrayController<Grid, TwoPhase, Ellipse, PoseFeedback>;
 constexpr double kFeedbackMaxSpeed = 0.05;  // m/s
 constexpr double kDeg = 180.0 / kPi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+const PoseTolerance kAtGoal{0.05 * HexGrid8x8::kDefaultSpacing, 1.0 / kDeg};  // 0.05 sp, 1 deg
 
 struct Args {
   std::string out = "out/translate";
@@ -168,7 +169,7 @@ int translate(int argc, char** argv) {
     const Stopwatch t0;
     RolloutResult result = sim.rollout(rq);
     wall = t0.seconds();
-    const PoseOutcome o = poseOutcome(result.trajectory, goal);
+    const PoseOutcome o = poseOutcome(result.trajectory, goal, kAtGoal);
     std::ostringstream c;
     c.precision(3);
     c << args.policy << (footprint ? " + footprint activation" : "") << ": "
@@ -196,7 +197,7 @@ int translate(int argc, char** argv) {
   r.trajectory.saveCsv(args.out + "/trajectory.csv");
 
   const ObjectSample& last = r.trajectory.back();
-  const PoseOutcome o = poseOutcome(r.trajectory, goal);
+  const PoseOutcome o = poseOutcome(r.trajectory, goal, kAtGoal);
   std::printf("deltaarray translate: 8x8 hex array (spacing %.1f mm), 2-phase gait, %s%s\n",
               grid.spacing() * 1e3, caption.substr(0, caption.find(':')).c_str(),
               args.defects ? ", z-defects" : "");

@@ -1,7 +1,7 @@
 // Pose outcomes (tasks/pose_outcome.hpp) and footprints on the array (translation_task.hpp).
 #include <deltaarray/grid/grid.hpp>
 #include <deltaarray/sim/object.hpp>
-#include <deltaarray/tasks/pose_outcome.hpp>
+#include <deltaarray/tasks/pose_task.hpp>
 #include <deltaarray/tasks/translation_task.hpp>
 
 #include <gtest/gtest.h>
@@ -32,29 +32,40 @@ da::ObjectTrajectory closingIn() {
 
 TEST(PoseOutcome, FinalErrorsAndTheFirstTimeWithinTolerance) {
   const auto traj = pose_outcome_test::closingIn();
-  const da::PoseOutcome o = da::poseOutcome(traj, da::Pose2(0.1, 0.1, 0.5));
+  const da::PoseTolerance tolerance{0.05 * 0.0375, da::kPi / 180.0};
+  const da::PoseOutcome o = da::poseOutcome(traj, da::Pose2(0.1, 0.1, 0.5), tolerance);
   EXPECT_NEAR(o.positionError, 0.02 * std::pow(0.5, 40), 1e-15);
   EXPECT_NEAR(o.headingError, std::pow(0.5, 40), 1e-12);
   // Within 1.875 mm from k = 4 (1.25 mm), within 1 degree from k = 6 (1/64 rad = 0.9 deg).
   ASSERT_TRUE(o.timeToGoal.has_value());
   EXPECT_NEAR(*o.timeToGoal, 0.6, 1e-12);
-  da::PoseTolerance loose;
+  da::PoseTolerance loose = tolerance;
   loose.heading = 0.3;  // now the position decides: k = 4
   EXPECT_NEAR(*da::poseOutcome(traj, da::Pose2(0.1, 0.1, 0.5), loose).timeToGoal, 0.4, 1e-12);
-  EXPECT_FALSE(da::poseOutcome(traj, da::Pose2(0.2, 0.1, 0.5)).timeToGoal.has_value());
+  EXPECT_FALSE(da::poseOutcome(traj, da::Pose2(0.2, 0.1, 0.5), tolerance).timeToGoal.has_value());
 }
 
 TEST(PoseOutcome, HeadingsWrapAndRespectTheShapesSymmetry) {
-  EXPECT_NEAR(da::headingError(3.1, -3.1), 6.2 - da::kTwoPi, 1e-12);
-  EXPECT_NEAR(da::headingError(da::kPi / 2 + 0.01, 0.0, 4), 0.01, 1e-12);  // a square
-  EXPECT_NEAR(da::headingError(da::kPi / 2 + 0.01, 0.0, 1), da::kPi / 2 + 0.01, 1e-12);
-  da::test::expectInvalid([] { da::headingError(0.0, 0.0, 0); },
-                          "headingError: symmetry must be >= 1, got 0");
-  da::test::expectInvalid([] { da::poseOutcome(da::ObjectTrajectory{}, da::Pose2()); },
+  da::ObjectTrajectory turned;
+  da::ObjectSample s;
+  s.orientation = Eigen::AngleAxisd(da::kPi / 2 + 0.01, da::Vec3::UnitZ());
+  turned.push_back(s);
+  const da::PoseTolerance tolerance{0.001, 0.02};
+  EXPECT_NEAR(da::poseOutcome(turned, da::Pose2(0, 0, 0), tolerance, 4).headingError, 0.01, 1e-12);
+  EXPECT_NEAR(da::poseOutcome(turned, da::Pose2(0, 0, 0), tolerance, 1).headingError,
+              da::kPi / 2 + 0.01, 1e-12);
+  EXPECT_NEAR(da::poseOutcome(turned, da::Pose2(0, 0, da::kPi), tolerance).headingError,
+              0.01 - da::kPi / 2, 1e-12);  // wrapped: the short way round
+  EXPECT_TRUE(da::poseOutcome(turned, da::Pose2(0, 0, 0), tolerance, 4).timeToGoal.has_value());
+  da::test::expectInvalid([&] { da::poseOutcome(turned, da::Pose2(), tolerance, 0); },
+                          "poseError: symmetry must be >= 1, got 0");
+  da::test::expectInvalid([&] { da::poseOutcome(da::ObjectTrajectory{}, da::Pose2(), tolerance); },
                           "poseOutcome: the trajectory is empty");
   da::test::expectInvalid(
-      [] { da::poseOutcome(pose_outcome_test::closingIn(), da::Pose2(0, da::test::kNaN, 0)); },
+      [&] { da::poseOutcome(turned, da::Pose2(0, da::test::kNaN, 0), tolerance); },
       "poseOutcome: expected a finite goal");
+  da::test::expectInvalid([&] { da::poseOutcome(turned, da::Pose2(), da::PoseTolerance{}); },
+                          "poseOutcome: tolerance.position (m)");
 }
 
 TEST(FootprintOnArray, TheWholeFootprintMustFitNotOnlyItsCentre) {
