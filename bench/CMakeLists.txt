@@ -1,12 +1,15 @@
 find_package(benchmark REQUIRED)
 
-# deltaarray_bench(<name> SOURCES <src>... [SIMBODY]): a Google Benchmark program, plus a
-# ctest smoke run (tiny min time) so a benchmark that crashes fails the test suite.
+# deltaarray_bench(<name> SOURCES <src>... [SIMBODY] [SMOKE_ARGS <arg>...]): a Google
+# Benchmark program, plus a ctest smoke run (tiny min time, and SMOKE_ARGS, e.g. a filter) so a
+# benchmark that crashes fails the test suite.
 function(deltaarray_bench name)
-  deltaarray_program(${name} ${ARGN} LIBS benchmark::benchmark benchmark::benchmark_main)
+  cmake_parse_arguments(BENCH "" "" "SMOKE_ARGS" ${ARGN})
+  deltaarray_program(${name} ${BENCH_UNPARSED_ARGUMENTS}
+    LIBS benchmark::benchmark benchmark::benchmark_main)
   if(DELTAARRAY_BUILD_TESTS)
     add_test(NAME bench_smoke.${name}
-      COMMAND ${name} --benchmark_min_time=0.001 --benchmark_repetitions=1)
+      COMMAND ${name} --benchmark_min_time=0.001 --benchmark_repetitions=1 ${BENCH_SMOKE_ARGS})
     set_tests_properties(bench_smoke.${name} PROPERTIES LABELS bench TIMEOUT 600)
   endif()
 endfunction()
@@ -16,7 +19,10 @@ foreach(src IN LISTS bench_sources)
   get_filename_component(stem ${src} NAME_WE)
   if(stem MATCHES "^bench_simbody")
     if(DELTAARRAY_HAS_SIMBODY)
-      deltaarray_bench(${stem} SOURCES ${src} SIMBODY)
+      # The rotation convergence set (270 rollouts, Iterations(1)) would take minutes: the
+      # smoke run keeps one row per gait (scene 0, the default setting).
+      deltaarray_bench(${stem} SOURCES ${src} SIMBODY
+        SMOKE_ARGS "--benchmark_filter=-BM_SimbodyRotation.*(scene:[1-9]|setting:[1-9])")
     endif()
   elseif(NOT DELTAARRAY_CORE_ONLY OR NOT stem MATCHES "^bench_tasks")
     deltaarray_bench(${stem} SOURCES ${src})

@@ -1,7 +1,8 @@
 // Benchmarks of the Simbody array simulator: simulated seconds per wall second for the 8x8
 // scene (a cuboid of about nine cells, 2-phase gait, radial attractor), the cost of one
 // integration step, the object's displacement at each accuracy (convergence), and parallel
-// rollouts with one simulator per thread.
+// rollouts with one simulator per thread; and the rotation convergence set (BM_SimbodyRotation:
+// yaw rate, tilt and per-tick jumps under rigid twist fields at each integrator setting).
 //
 //   bench_simbody --benchmark_counters_tabular=true
 //
@@ -19,6 +20,7 @@
 #include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -130,6 +132,158 @@ BENCHMARK(BM_SimbodyConvergence)
     ->Args({3, 20})
     ->Args({0, 30})
     ->Args({0, 40})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+// Rotation convergence (issue 12.8): the 9-cell cuboid under a rigid twist field, one 10 s
+// rollout per iteration, for gait Partition on grid G. range(0), the scene:
+//   0  rotation: TwistField::rotation(array centre, kOmega), the object starts at the centre;
+//   1  combined twist: v = kTwistSpeed along +x plus kOmega, about the object's measured centre
+//      (moved to it after every tick, as PoseFeedback does), starting kTwistStart left of it;
+//   2, 3  the same with footprint activation (only the deltas under the object run: the
+//      setting of the pose controller, examples/translate.cpp);
+//   4, 5  scenes 0 and 2 from a perturbed start (kPerturbedStart off the centre, yawed
+//      kPerturbedYaw): is an artefact a property of the setting or of one trajectory?
+// range(1), the setting: kRotationSettings[range(1)]. Counters: yaw_rate = unwrapped heading
+// change / 10 s (rad/s), trans_mm = net x-y displacement, tilt_deg = largest tilt,
+// jump_mm = largest per-tick x-y displacement of the centre of mass and t_jump_s its time
+// (x-y only: the gait's heave moves z by ~1-2 mm per tick in every setting), kick_mm = largest
+// change of that displacement between two ticks (a kick, independent of a steady drift), ok = 1
+// when the rollout ended ok (a failed one still reports its counters).
+//
+// kOmega = 0.3 rad/s: the pose controller's angular-speed cap (PoseFeedback: rotation share
+// 0.5 of 0.05 m/s over the footprint circumradius, 74 mm on the hex grid: 0.34 rad/s). A
+// fingertip at the footprint's corner then asks for 22 mm/s (stroke 1.8 mm of d1 = 10 mm at
+// the 0.5 s period) and one at the array's corner (about 0.2 m from the centre) for 60 mm/s
+// (4.8 mm): no stroke saturates anywhere, so every fingertip asks for the same rigid motion;
+// and the command turns the object 3 rad in 10 s (measured: 1.9-2.7 rad), never near a turn
+// that would make the square footprint look unturned.
+constexpr double kOmega = 0.3;             // rad/s
+constexpr double kTwistSpeed = 0.02;       // m/s
+constexpr double kTwistStart = 0.08;       // m left of the array centre (the combined twist)
+constexpr int kRotationTicks = 200;        // 10 s
+constexpr double kPerturbedYaw = 0.2;      // rad
+const Vec2 kPerturbedStart(0.002, 0.001);  // m
+
+struct RotationSetting {
+  simbody::IntegratorKind integrator;
+  double accuracy;
+  double transitionVelocity;  // m/s
+};
+constexpr simbody::IntegratorKind kSee2 = simbody::IntegratorKind::kSemiExplicitEuler2;
+constexpr simbody::IntegratorKind kMerson = simbody::IntegratorKind::kRungeKuttaMerson;
+constexpr RotationSetting kRotationSettings[] = {
+    {kSee2, 1e-1, 0.01},     // 0: the default
+    {kSee2, 3e-2, 0.01},     // 1
+    {kSee2, 1e-2, 0.01},     // 2
+    {kMerson, 3e-3, 0.01},   // 3
+    {kMerson, 3e-4, 0.01},   // 4: the reference
+    {kMerson, 1e-4, 0.01},   // 5: the reference's own scatter
+    {kSee2, 1e-1, 0.001},    // 6: friction transition 1 mm/s at the default integrator
+    {kMerson, 3e-4, 0.001},  // 7: ... and its reference
+    {kSee2, 3e-2, 0.001},    // 8
+};
+constexpr int kRotationSettingCount =
+    static_cast<int>(sizeof(kRotationSettings) / sizeof(kRotationSettings[0]));
+
+template <typename G, typename Partition>
+void BM_SimbodyRotation(benchmark::State& state) {
+  using Ctrl = ArrayController<G, Partition, Ellipse, TwistField>;
+  const int scene = static_cast<int>(state.range(0));
+  const RotationSetting& setting = kRotationSettings[state.range(1)];
+  simbody::SceneOptions opts;
+  opts.integrator = setting.integrator;
+  opts.accuracy = setting.accuracy;
+  opts.contact.transitionVelocity = setting.transitionVelocity;
+  const G grid(G::kDefaultSpacing);
+  const Vec2 c = grid.bounds().center();
+  const double side = std::sqrt(9.0 * grid.cellArea());
+  const ObjectSpec obj = ObjectSpec::cuboid(side, side, 0.01, 0.1);
+  const bool combined = scene == 1 || scene == 3, perturbed = scene >= 4;
+  const bool footprint = scene == 2 || scene == 3 || scene == 5;
+  double yawRate = 0.0, trans = 0.0, tilt = 0.0, jump = 0.0, tJump = 0.0, kick = 0.0;
+  long steps = 0;
+  bool ok = true;
+  for (auto _ : state) {
+    Ctrl ctrl(grid, Partition{}, Ellipse{},
+              combined ? TwistField(Vec2(kTwistSpeed, 0.0), kOmega, c - Vec2(kTwistStart, 0.0))
+                       : TwistField::rotation(c, kOmega));
+    RolloutRequest rq;
+    rq.start.position = ctrl.field().center() + (perturbed ? kPerturbedStart : Vec2::Zero());
+    rq.start.yaw = perturbed ? kPerturbedYaw : 0.0;
+    rq.ticks = kRotationTicks;
+    if (footprint) {
+      ctrl.setActivation(FootprintActivation(obj));
+      ctrl.observeObject(0.0, rq.start.position, rq.start.yaw, true);
+    }
+    rq.onTick = [&](int, const ObjectSample& s) {
+      if (footprint) ctrl.observeObject(s.t, s.position.head<2>(), s.heading());
+      if (combined) ctrl.field().setCenter(s.position.head<2>());
+    };
+    simbody::ArraySimulator<Ctrl> sim(ctrl, obj, opts);
+    const RolloutResult r = sim.rollout(rq);
+    ok = r.ok();
+    steps = r.steps;
+    const ObjectTrajectory& traj = r.trajectory;
+    double yaw = 0.0, prevHeading = traj[0].heading();
+    Vec2 prevStep = Vec2::Zero();
+    jump = kick = 0.0;
+    for (std::size_t i = 1; i < traj.size(); ++i) {
+      yaw += std::remainder(traj[i].heading() - prevHeading, kTwoPi);
+      prevHeading = traj[i].heading();
+      const Vec2 step = (traj[i].position - traj[i - 1].position).template head<2>();
+      if (step.norm() > jump) {
+        jump = step.norm();
+        tJump = traj[i].t;
+      }
+      if (i > 1) kick = std::max(kick, (step - prevStep).norm());
+      prevStep = step;
+    }
+    yawRate = yaw / (traj.back().t - traj[0].t);
+    trans = (traj.back().position - traj[0].position).template head<2>().norm();
+    tilt = maxTiltOf(traj);
+  }
+  state.counters["yaw_rate"] = yawRate;
+  state.counters["trans_mm"] = trans * 1e3;
+  state.counters["tilt_deg"] = tilt * 180.0 / kPi;
+  state.counters["jump_mm"] = jump * 1e3;
+  state.counters["t_jump_s"] = tJump;
+  state.counters["kick_mm"] = kick * 1e3;
+  state.counters["steps"] = static_cast<double>(steps);
+  state.counters["ok"] = ok ? 1.0 : 0.0;
+  state.SetLabel(std::string(simbody::toString(opts.integrator)) + " " +
+                 std::to_string(opts.accuracy) + " vtr " +
+                 std::to_string(opts.contact.transitionVelocity));
+}
+void rotationArgs(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"scene", "setting"});
+  for (int scene = 0; scene < 6; ++scene)
+    for (int setting = 0; setting < kRotationSettingCount; ++setting)
+      b->Args({scene, setting});
+}
+using Hex = HexGrid<8, 8>;
+using Square = SquareGrid<8, 8>;
+// The whole set is 270 rollouts (about 4 CPU minutes); the ctest smoke run keeps only
+// scene 0 at setting 0 (bench/CMakeLists.txt). For the table of docs/physics.md:
+//   bench_simbody --benchmark_filter=Rotation --benchmark_counters_tabular=true
+BENCHMARK_TEMPLATE(BM_SimbodyRotation, Hex, TwoPhase)
+    ->Apply(rotationArgs)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_TEMPLATE(BM_SimbodyRotation, Hex, ThreePhase)
+    ->Apply(rotationArgs)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_TEMPLATE(BM_SimbodyRotation, Hex, FourPhase)
+    ->Apply(rotationArgs)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_TEMPLATE(BM_SimbodyRotation, Square, TwoPhase)
+    ->Apply(rotationArgs)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_TEMPLATE(BM_SimbodyRotation, Square, FourPhase)
+    ->Apply(rotationArgs)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
