@@ -29,7 +29,6 @@
 #include <deltaarray/tasks/tasks.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -43,7 +42,6 @@ using da::Pose2;
 namespace {
 
 const da::Ellipse kGait({0.008, 0.004, 0.5});  // d1, d2 (m), period (s), as attractor_accuracy
-constexpr double kMaxSpeed = 0.08;             // m/s: below 2 pi d1 / period = 0.1 m/s
 constexpr int kSymmetry = 4;                   // a square looks the same after 90 degrees
 constexpr double kDeg = da::kPi / 180.0;
 
@@ -53,11 +51,9 @@ struct Setup {
   da::ObjectSpec object;
   double side = 0.0, radius = 0.0;  // the square's side and circumradius, m
   int tasks = 30, ticks = 700;
-  da::PoseFeedbackOptions law{10.0, 10.0, 0.5, kSymmetry};  // gains 1/s, rotation share
-  // Deltas up to 10 mm outside the footprint stay active: at margin 0 a phase group can
-  // hold the object on one row of deltas only, and it rocks about that row.
-  da::FootprintActivationOptions activation{-0.010};
-  da::simbody::SceneOptions scene;  // the ideal array
+  // Gains, speed budget and activation margin as chosen by the sweep in docs/results.md.
+  da::PoseControlSettings settings = da::simulatedPoseControl(kSymmetry);
+  da::simbody::SceneOptions scene = da::simbody::poseControlScene();  // the ideal array
 };
 
 template <typename Field, typename Grid>
@@ -65,7 +61,7 @@ auto makeWorkers(const Setup& x, const Grid& grid, const Field& field,
                  const da::simbody::SceneOptions& scene) {
   using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, Field>;
   Controller prototype(grid, da::TwoPhase{}, kGait, field);
-  prototype.setActivation(da::FootprintActivation(x.object, x.activation));
+  prototype.setActivation(da::FootprintActivation(x.object, x.settings.activation));
   return da::RolloutWorkers<Controller, da::simbody::ArraySimulator<Controller>>::withEngineArgs(
       x.opt.threads, prototype, x.object, scene);
 }
@@ -77,9 +73,10 @@ da::io::Json poseTasks(const Setup& x, const Grid& grid, const da::simbody::Scen
   const double s = grid.spacing();
   const da::TaskRegion region(grid, 0.5 * x.side + 0.005);
   const auto tasks = da::samplePoseTasks(region, x.tasks, da::Rng::derive(x.opt.seed, 1), 2 * s);
-  auto workers = makeWorkers(x, grid, da::PoseFeedback(Pose2(), kMaxSpeed, x.radius, x.law), scene);
+  auto workers = makeWorkers(
+      x, grid, da::PoseFeedback(Pose2(), x.settings.maxSpeed, x.radius, x.settings.law), scene);
   const auto jobs = da::poseJobs(tasks, [&](const da::PoseTask& t) {
-    return da::PoseFeedback(t.goal, kMaxSpeed, x.radius, x.law);
+    return da::PoseFeedback(t.goal, x.settings.maxSpeed, x.radius, x.settings.law);
   });
   da::ProgressReporter progress("pose tasks (" + name + ")", static_cast<long>(jobs.size()));
   const auto out = da::runTranslations(workers, jobs, {x.ticks, true}, &progress);
@@ -152,9 +149,9 @@ da::PosePath tangentPath(bool square, const da::Vec2& c, double a, double speed,
 template <typename Grid>
 da::io::Json trackPath(const Setup& x, const Grid& grid, const std::string& name,
                        const da::PosePath& path, double settle) {
-  da::PoseFeedbackOptions law = x.law;
+  da::PoseFeedbackOptions law = x.settings.law;
   law.symmetry = 1;  // the heading follows the tangent: a full turn must be tracked as one
-  const da::PathTracker tracker(path, kMaxSpeed, x.radius, law);
+  const da::PathTracker tracker(path, x.settings.maxSpeed, x.radius, law);
   auto workers = makeWorkers(x, grid, tracker, x.scene);
   const int ticks = static_cast<int>(std::ceil(path.endTime() / x.scene.tickLength));
   const auto out = da::runTranslations(workers, {da::trackingJob(tracker)}, {ticks, true});
@@ -183,13 +180,13 @@ int exampleMain(int argc, char** argv) {
   Setup x;
   x.opt = examples::parseCommon("pose_control", argc, argv, "out/pose_control",
                                 "pose tasks and path tracking with PoseFeedback (issue 12)");
-  const auto wallStart = std::chrono::steady_clock::now();
+  const da::Stopwatch wallStart;
   if (x.opt.quick) x.tasks = 2, x.ticks = 200;
   const da::HexGrid8x8 hex;
   x.side = std::sqrt(9.0 * hex.cellArea());  // ~9 hex cells of area, as attractor_accuracy
   x.radius = x.side / std::sqrt(2.0);
   x.object = da::ObjectSpec::cuboid(x.side, x.side, 0.01, 0.1);
-  da::simbody::SceneOptions defects;
+  da::simbody::SceneOptions defects = da::simbody::poseControlScene();
   defects.baseZOffsets =
       da::drawBaseZOffsets(da::HexGrid8x8::kSize, kGait.lift(), da::Rng::derive(x.opt.seed, 1000))
           .col(2);
@@ -201,11 +198,11 @@ int exampleMain(int argc, char** argv) {
   summary["tick_length_s"] = x.scene.tickLength;
   summary["object_side_m"] = x.side;
   summary["symmetry"] = kSymmetry;
-  summary["max_speed_m_per_s"] = kMaxSpeed;
-  summary["position_gain_per_s"] = x.law.positionGain;
-  summary["heading_gain_per_s"] = x.law.headingGain;
-  summary["rotation_share"] = x.law.rotationShare;
-  summary["activation_margin_m"] = x.activation.margin;
+  summary["max_speed_m_per_s"] = x.settings.maxSpeed;
+  summary["position_gain_per_s"] = x.settings.law.positionGain;
+  summary["heading_gain_per_s"] = x.settings.law.headingGain;
+  summary["rotation_share"] = x.settings.law.rotationShare;
+  summary["activation_margin_m"] = x.settings.activation.margin;
   summary["ideal"] = poseTasks(x, hex, x.scene, "ideal");
   summary["defect"] = poseTasks(x, hex, defects, "defect");
 
@@ -220,8 +217,7 @@ int exampleMain(int argc, char** argv) {
   summary["paths"] = paths;
 
   summary["square"] = poseTasks(x, da::SquareGrid<8, 8>(), x.scene, "square");
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+  const double seconds = wallStart.seconds();
   summary["wall_seconds"] = seconds;
   summary["threads"] = static_cast<double>(x.opt.threads);
   summary.save(x.opt.out + "/summary.json");

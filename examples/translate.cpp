@@ -64,7 +64,7 @@ struct Args {
   bool defects = false;
   std::string policy = "pose";
   std::string footprint = "auto";
-  double margin = 0.0;
+  std::optional<double> margin;
   std::optional<Vec2> start;
   std::optional<examples::PoseArg> goal;
 };
@@ -84,7 +84,7 @@ Args parse(int argc, char** argv) {
             "attractor or position-feedback gain K (default 2, with feedback 3)")
       .choice("--footprint", a.footprint, {"auto", "on", "off"},
               "footprint activation: only the deltas under the object move (auto: for pose)")
-      .real("--margin", a.margin, -0.05, 0.05, "m", "footprint activation margin")
+      .real("--margin", a.margin, -0.05, 0.05, "m", "activation margin (default 0, pose -0.01)")
       .flag("--defects", a.defects, "add the paper's z-defects, drawn from --seed")
       .point("--start", a.start, "m", "start, world frame (default: drawn from --seed)")
       .pose("--goal", a.goal, "m", "goal, world frame (default: drawn from --seed)");
@@ -138,7 +138,8 @@ int translate(int argc, char** argv) {
   const bool attractor = args.policy == "attractor", pose = args.policy == "pose";
   const double gain = args.gain.value_or(attractor ? 2.0 : 3.0);
   const bool footprint = args.footprint == "on" || (args.footprint == "auto" && pose);
-  simbody::SceneOptions scene;
+  const PoseControlSettings posePolicy = simulatedPoseControl();  // docs/results.md
+  simbody::SceneOptions scene = pose ? simbody::poseControlScene() : simbody::SceneOptions{};
   if (args.defects)
     scene.baseZOffsets =
         drawBaseZOffsets(Grid::kSize, ellipse.d2, Rng::derive(args.seed, 1)).col(2);
@@ -155,8 +156,9 @@ int translate(int argc, char** argv) {
   std::string caption;
   auto run = [&](auto& ctrl, auto&& measure) {
     if (footprint) {
-      FootprintActivationOptions activation;
-      activation.margin = args.margin;
+      FootprintActivationOptions activation =
+          pose ? posePolicy.activation : FootprintActivationOptions{};
+      activation.margin = args.margin.value_or(activation.margin);
       ctrl.setActivation(FootprintActivation(obj, activation));
       ctrl.observeObject(0.0, start.position(), start.yaw, true);
     }
@@ -182,8 +184,9 @@ int translate(int argc, char** argv) {
   };
   RolloutResult r;
   if (pose) {
-    PoseController ctrl(grid, TwoPhase{}, Ellipse(ellipse),
-                        PoseFeedback(goal, kFeedbackMaxSpeed, obj.footprintCircumradius()));
+    PoseController ctrl(
+        grid, TwoPhase{}, Ellipse(ellipse),
+        PoseFeedback(goal, posePolicy.maxSpeed, obj.footprintCircumradius(), posePolicy.law));
     r = run(ctrl, [&](const Pose2& p) { ctrl.field().measure(p); });
   } else if (!attractor) {
     FeedbackController ctrl(grid, TwoPhase{}, Ellipse(ellipse),

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "deltaarray/control/footprint_activation.hpp"
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/pose.hpp"
 #include "deltaarray/core/types.hpp"
@@ -175,5 +176,27 @@ class PoseFeedback {
 
 static_assert(is_velocity_field_v<PoseFeedback>,
               "deltaarray: PoseFeedback must be a VelocityField");
+
+/// Pose control as it ran best in simulation: the law's options, its speed budget and the
+/// footprint activation it runs with.
+struct PoseControlSettings {
+  PoseFeedbackOptions law;
+  double maxSpeed = 0.05;  ///< PoseFeedback's maxSpeed, m/s
+  FootprintActivationOptions activation;
+};
+
+/// The settings chosen by a sweep on the simulated 8x8 arrays (docs/results.md, "Pose
+/// control"): position and heading gains 10 /s, rotation share 0.5, speed budget 0.08 m/s
+/// (below 2 pi d1 / period of the paper's ellipses, 0.10-0.13 m/s: no stroke saturates), and
+/// activation margin -10 mm (at margin 0 a phase group can hold the object on one row of
+/// deltas only, and it rocks about that row, measured at 7 of 9 rocking goals), for an object
+/// of @p symmetry-fold symmetry.
+inline PoseControlSettings simulatedPoseControl(int symmetry = 1) {
+  PoseControlSettings s;
+  s.law = PoseFeedbackOptions{10.0, 10.0, 0.5, symmetry};
+  s.maxSpeed = 0.08;
+  s.activation.margin = -0.010;
+  return s;
+}
 
 }  // namespace deltaarray

@@ -129,4 +129,14 @@ struct SceneOptions {
   }
 };
 
+/// The scene pose control runs in: the defaults at integrator accuracy 1e-2, the cheapest
+/// setting measured to match the tight references on rotation and twist scenes (docs/physics.md,
+/// "Rotation and twist scenes": at the default 0.1, 6 of 30 scenes show tilts or jumps no
+/// tight run shows); it costs about 2x the CPU of the default.
+inline SceneOptions poseControlScene() {
+  SceneOptions options;
+  options.accuracy = 1e-2;
+  return options;
+}
+
 }  // namespace deltaarray::simbody
