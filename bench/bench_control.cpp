@@ -107,16 +107,23 @@ void BM_TickWithVelocity(benchmark::State& state) {
   setDeltaCounters(state, Grid::kSize);
 }
 
-// The attractor tick with footprint activation: a 9-cell plate at the array's centre, its
-// deltas active and the others parked (steady), or all of them blending (right after the
-// object moved by a spacing).
-template <typename Grid, bool Blending>
-void BM_TickFootprint(benchmark::State& state) {
-  const Grid grid;
+// An 8x8-style attractor controller with footprint activation for a 9-cell plate.
+template <typename Grid>
+auto footprintController(const Grid& grid) {
   da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::RadialAttractor> controller(
       grid, da::TwoPhase{}, da::Ellipse{}, attractorFor(grid));
   const double side = std::sqrt(9.0 * grid.cellArea());
   controller.setActivation(da::FootprintActivation(da::ObjectSpec::cuboid(side, side, 0.01, 0.1)));
+  return controller;
+}
+
+// The attractor tick with footprint activation: the plate at the array's centre, its deltas
+// active and the others parked (steady), or right after the object moved by a spacing (the
+// deltas entering and leaving blend).
+template <typename Grid, bool Blending>
+void BM_TickFootprint(benchmark::State& state) {
+  const Grid grid;
+  auto controller = footprintController(grid);
   const da::Vec2 c = grid.bounds().center();
   controller.observeObject(0.0, c, 0.0, true);
   if (Blending) controller.observeObject(0.0, c + da::Vec2(grid.spacing(), 0.0), 0.0);
@@ -134,10 +141,7 @@ void BM_TickFootprint(benchmark::State& state) {
 template <typename Grid>
 void BM_ObserveObject(benchmark::State& state) {
   const Grid grid;
-  da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::RadialAttractor> controller(
-      grid, da::TwoPhase{}, da::Ellipse{}, attractorFor(grid));
-  const double side = std::sqrt(9.0 * grid.cellArea());
-  controller.setActivation(da::FootprintActivation(da::ObjectSpec::cuboid(side, side, 0.01, 0.1)));
+  auto controller = footprintController(grid);
   const da::Vec2 c = grid.bounds().center();
   double t = 0.0;
   for (auto _ : state) {

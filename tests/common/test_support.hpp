@@ -41,4 +41,12 @@ double centralDifference(F&& f, double x, double h) {
   return (f(x + h) - f(x - h)) / (2.0 * h);
 }
 
+/// How often @p what occurs in @p s (e.g. SVG elements of a kind).
+inline std::size_t countOf(const std::string& s, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1))
+    ++n;
+  return n;
+}
+
 }  // namespace deltaarray::test

@@ -33,13 +33,6 @@ std::vector<double> attributes(const std::string& svg, const std::string& tag,
   return out;
 }
 
-std::size_t count(const std::string& s, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1))
-    ++n;
-  return n;
-}
-
 }  // namespace plot_test
 
 TEST(PlotTicks, StepsAreOneTwoOrFiveTimesAPowerOfTenGivingAboutFiveTicks) {
@@ -84,12 +77,12 @@ TEST(LinePlot, MissingValuesAreGapsOrFailureCrosses) {
   gaps.add({"s", x, y, "#123456", true, false});
   failures.add({"s", x, y, "#123456", true, true});
   const std::string g = gaps.str(), f = failures.str();
-  EXPECT_EQ(plot_test::count(g, "<circle"), 2u);
-  EXPECT_EQ(plot_test::count(f, "<circle"), 2u);
+  EXPECT_EQ(da::test::countOf(g, "<circle"), 2u);
+  EXPECT_EQ(da::test::countOf(f, "<circle"), 2u);
   // A cross is two more segments in the series colour than the legend's one.
-  EXPECT_EQ(plot_test::count(g, "<line") + 2, plot_test::count(f, "<line"));
-  EXPECT_EQ(plot_test::count(g, "stroke=\"#123456\"") + 2,
-            plot_test::count(f, "stroke=\"#123456\""));
+  EXPECT_EQ(da::test::countOf(g, "<line") + 2, da::test::countOf(f, "<line"));
+  EXPECT_EQ(da::test::countOf(g, "stroke=\"#123456\"") + 2,
+            da::test::countOf(f, "stroke=\"#123456\""));
 }
 
 TEST(LinePlot, ReferenceLineAndZeroBasedAxis) {
@@ -135,7 +128,7 @@ TEST(RolloutFigure, FieldArrowsPathAndFootprintsAreDrawn) {
   // Zero velocity at the attractor's own centre: every delta but the one at the goal.
   da::io::drawFieldArrows(svg, grid, da::RadialAttractor(goal, 2.0, 2.0));
   const std::string arrows = svg.str();
-  EXPECT_EQ(plot_test::count(arrows, "<polygon"), 11u);  // one arrow head per moving delta
+  EXPECT_EQ(da::test::countOf(arrows, "<polygon"), 11u);  // one arrow head per moving delta
   da::ObjectTrajectory traj;
   for (int k = 0; k < 5; ++k) {
     da::ObjectSample s;
@@ -148,9 +141,9 @@ TEST(RolloutFigure, FieldArrowsPathAndFootprintsAreDrawn) {
                         "#000", 1.0, "6,4");
   da::io::drawCross(svg, goal);
   const std::string s = svg.str();
-  EXPECT_EQ(plot_test::count(s, "<polyline"), 1u);
-  EXPECT_EQ(plot_test::count(s, "<circle"), 3u);  // samples 0, 2, 4
-  EXPECT_EQ(plot_test::count(s, "stroke-dasharray=\"6,4\""), 1u);
+  EXPECT_EQ(da::test::countOf(s, "<polyline"), 1u);
+  EXPECT_EQ(da::test::countOf(s, "<circle"), 3u);  // samples 0, 2, 4
+  EXPECT_EQ(da::test::countOf(s, "stroke-dasharray=\"6,4\""), 1u);
   da::test::expectInvalid([&] { da::io::drawPath(svg, traj, "#111", 1.6, -1); },
                           "drawPath: dotEvery must be >= 0, got -1");
 }

@@ -19,13 +19,6 @@ namespace pose_report_test {
 
 namespace da = deltaarray;
 
-std::size_t countOf(const std::string& s, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1))
-    ++n;
-  return n;
-}
-
 std::string number(const char* key, double v) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "\"%s\": %.10g", key, v);
@@ -83,9 +76,9 @@ TEST(DrawPoseRollouts, GoalDashedStartFilledAndAnOutlineEverySecond) {
                                {o, notKept});
   const std::string s = svg.str();
   // Outlines: goal, start, 1 s, 2 s, the second goal; and one path.
-  EXPECT_EQ(prt::countOf(s, "<polygon"), 5u) << s;
-  EXPECT_EQ(prt::countOf(s, "<polyline"), 1u);
-  EXPECT_EQ(prt::countOf(s, "stroke-dasharray=\"5,3\""), 2u);
+  EXPECT_EQ(da::test::countOf(s, "<polygon"), 5u) << s;
+  EXPECT_EQ(da::test::countOf(s, "<polyline"), 1u);
+  EXPECT_EQ(da::test::countOf(s, "stroke-dasharray=\"5,3\""), 2u);
   da::test::expectInvalid([&] { da::report::drawPoseRollouts(svg, object, {}, {o}); },
                           "drawPoseRollouts: expected one goal per outcome, got 0 goals");
   // The pose overload draws what the sample overload draws.

@@ -42,13 +42,6 @@ Batch twoTasks() {
   return b;
 }
 
-std::size_t countOf(const std::string& s, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1))
-    ++n;
-  return n;
-}
-
 }  // namespace translation_report_test
 
 namespace da = deltaarray;
@@ -94,15 +87,15 @@ TEST(TranslationFigures, OnePathAndGoalPerTaskAndArrowsColouredByStatus) {
   da::io::SvgCanvas paths = da::io::arrayCanvas(grid, 300.0);
   da::report::drawPaths(paths, b.tasks, b.outcomes);
   const std::string p = paths.str();
-  EXPECT_EQ(tr::countOf(p, "<circle"), 2u);
-  EXPECT_EQ(tr::countOf(p, da::io::paletteColor(0)), 2u);  // task 0's path and goal
-  EXPECT_EQ(tr::countOf(p, da::io::paletteColor(1)), 2u);
+  EXPECT_EQ(da::test::countOf(p, "<circle"), 2u);
+  EXPECT_EQ(da::test::countOf(p, da::io::paletteColor(0)), 2u);  // task 0's path and goal
+  EXPECT_EQ(da::test::countOf(p, da::io::paletteColor(1)), 2u);
   da::io::SvgCanvas arrows = da::io::arrayCanvas(grid, 300.0);
   da::report::drawErrorArrows(arrows, b.tasks, b.outcomes);
   const std::string a = arrows.str();
-  EXPECT_EQ(tr::countOf(a, "<circle"), 2u);
-  EXPECT_GE(tr::countOf(a, "#d62728"), 1u);  // ran to the end: red
-  EXPECT_GE(tr::countOf(a, "#999"), 1u);     // tipped: grey
+  EXPECT_EQ(da::test::countOf(a, "<circle"), 2u);
+  EXPECT_GE(da::test::countOf(a, "#d62728"), 1u);  // ran to the end: red
+  EXPECT_GE(da::test::countOf(a, "#999"), 1u);     // tipped: grey
   da::test::expectInvalid([&] { da::report::drawPaths(paths, b.tasks, {}); },
                           "drawPaths: expected one outcome per task, got 0 outcomes for 2 tasks");
   da::test::expectInvalid([&] { da::report::drawErrorArrows(arrows, {}, b.outcomes); },
