@@ -149,6 +149,7 @@ da::PosePath tangentPath(bool square, const da::Vec2& c, double a, double speed,
 template <typename Grid>
 da::io::Json trackPath(const Setup& x, const Grid& grid, const std::string& name,
                        const da::PosePath& path, double settle) {
+  da::checkPathOnArray(grid, x.object, path, "pose_control");
   da::PoseFeedbackOptions law = x.settings.law;
   law.symmetry = 1;  // the heading follows the tangent: a full turn must be tracked as one
   const da::PathTracker tracker(path, x.settings.maxSpeed, x.radius, law);

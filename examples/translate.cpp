@@ -1,9 +1,8 @@
 // deltaarray: simbody
 /// @file
-/// The main job (paper Sec. VI, and beyond it): an 8x8 hexagonal delta array carries a flat
-/// cuboid of about nine cells in area from a start to a goal pose with a 2-phase gait,
-/// simulated in Simbody. Prints the final position and heading errors and writes the
-/// object's path as CSV and as an SVG drawing over the array.
+/// The main job (paper Sec. VI, and beyond it): an 8x8 hex delta array carries a cuboid of
+/// about nine cells from a start to a goal pose with a 2-phase gait, simulated in Simbody.
+/// Prints the final position and heading errors; writes the path as CSV and SVG.
 ///
 ///   translate [--out DIR] [--seed N] [--ticks N] [--policy pose|attractor|feedback]
 ///             [--gain K] [--footprint auto|on|off] [--margin M] [--defects]

@@ -50,7 +50,8 @@ static_assert(deltaarray::is_delta_robot_v<LinearDelta>);
 static_assert(!deltaarray::is_delta_robot_v<int>);
 static_assert(!deltaarray::is_delta_robot_v<OnlyInverse>);
 #ifdef __cpp_concepts
-static_assert(deltaarray::DeltaRobot<RotaryDelta> && !deltaarray::DeltaRobot<OnlyInverse>);
+static_assert(deltaarray::concepts::DeltaRobot<RotaryDelta> &&
+              !deltaarray::concepts::DeltaRobot<OnlyInverse>);
 #endif
 
 // Rz(angle) p.

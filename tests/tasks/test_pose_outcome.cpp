@@ -1,4 +1,5 @@
 // Pose outcomes (tasks/pose_outcome.hpp) and footprints on the array (translation_task.hpp).
+#include <deltaarray/core/pose_path.hpp>
 #include <deltaarray/grid/grid.hpp>
 #include <deltaarray/sim/object.hpp>
 #include <deltaarray/tasks/pose_task.hpp>
@@ -84,4 +85,17 @@ TEST(FootprintOnArray, TheWholeFootprintMustFitNotOnlyItsCentre) {
         da::checkFootprintOnArray(grid, plate, da::Pose2(middle, da::test::kInf), "f", "goal");
       },
       "f: goal must be a finite pose");
+}
+
+TEST(FootprintOnArray, APathMustKeepTheFootprintOnTheArrayAllAlong) {
+  const da::HexGrid<8, 8> grid;
+  const da::ObjectSpec plate = da::ObjectSpec::cuboid(0.06, 0.06, 0.01, 0.1);
+  const da::Vec2 c = grid.bounds().center();
+  const da::PosePath inside({da::Pose2(c, 0.0), da::Pose2(c + da::Vec2(0.03, 0.0), 1.0)}, {0, 2});
+  da::checkPathOnArray(grid, plate, inside, "f");
+  // A waypoint beyond the array's edge: the motion towards it leaves the array on the way.
+  const da::Vec2 far(grid.bounds().max().x() + 0.2, c.y());
+  const da::PosePath out({da::Pose2(c, 0.0), da::Pose2(far, 0.0)}, {0, 2});
+  da::test::expectInvalid([&] { da::checkPathOnArray(grid, plate, out, "f"); },
+                          "f: the path's pose at t = ");
 }

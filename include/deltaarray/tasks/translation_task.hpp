@@ -2,11 +2,15 @@
 /// @file
 /// Translation tasks (paper Sec. VI): move the object from a start to a goal on the array.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/pose.hpp"
+#include "deltaarray/core/pose_path.hpp"
 #include "deltaarray/core/random.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/grid/grid_traits.hpp"
@@ -109,6 +113,26 @@ void checkFootprintOnArray(const Grid& grid, const ObjectSpec& object, const Pos
                              << p.y() << ") m, off the array spanning (" << b.min().x() << ", "
                              << b.min().y() << ") to (" << b.max().x() << ", " << b.max().y()
                              << ") m");
+    }
+  }
+}
+
+/// Requires the whole footprint of @p object to stay on @p grid along @p path: at every
+/// waypoint and every 2 mm or 0.02 rad of the interpolated motion between them.
+/// @throws invalid_argument naming @p where, as checkFootprintOnArray(), with the time of the
+///   first pose that leaves the array.
+template <typename Grid>
+void checkPathOnArray(const Grid& grid, const ObjectSpec& object, const PosePath& path,
+                      const char* where) {
+  for (int k = 0; k + 1 < path.size(); ++k) {
+    const Pose2 a = path.waypoint(k), b = path.waypoint(k + 1);
+    const double turn = std::abs(wrapAngle(b.yaw - a.yaw));
+    const int steps =
+        1 + static_cast<int>(std::max((b.position() - a.position()).norm() / 0.002, turn / 0.02));
+    for (int j = 0; j <= steps; ++j) {
+      const double t = path.time(k) + (path.time(k + 1) - path.time(k)) * j / double(steps);
+      const std::string what = "the path's pose at t = " + std::to_string(t) + " s";
+      checkFootprintOnArray(grid, object, path.pose(t), where, what.c_str());
     }
   }
 }
