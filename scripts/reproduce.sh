@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # The paper's experiments at full size, one after another, each timed: the gait study
 # (Sec. IV), the learned gait (Sec. V), attractor accuracy with the learned inverse models
-# (Sec. VI) and hybrid walls (Sec. VI-B). Results go to out/<example>/, the wall time of each
-# to out/reproduce-times.txt. Extra arguments (e.g. --seed 2) go to the three seeded
-# experiments; gait_comparison draws nothing at random and takes no --seed.
+# (Sec. VI, also with footprint activation) and hybrid walls (Sec. VI-B); then pose control
+# (beyond the paper). Results go to out/<example>/, the wall time of each to
+# out/reproduce-times.txt. Extra arguments (e.g. --seed 2) go to the seeded experiments;
+# gait_comparison draws nothing at random and takes no --seed.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${DELTAARRAY_BUILD_DIR:-$root/build}/release"
-programs=(gait_comparison learn_gait attractor_accuracy hybrid_walls)
+programs=(gait_comparison learn_gait attractor_accuracy hybrid_walls pose_control)
 
 "$root/scripts/install-deps.sh"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release > /dev/null
