@@ -9,7 +9,8 @@
 #include <deltaarray/gait/gait.hpp>
 #include <deltaarray/grid/grid.hpp>
 #include <deltaarray/io/io.hpp>
-#include <deltaarray/learning/learning.hpp>
+#include <deltaarray/learning/gaussian_policy.hpp>
+#include <deltaarray/learning/reps.hpp>
 #include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/tasks.hpp>
