@@ -106,3 +106,17 @@ TEST(FixedList, HoldsUpToCapacityAndRejectsMore) {
   EXPECT_FALSE(l.contains(5));
   expectInvalid([&] { l.push_back(5); }, "capacity 2");
 }
+
+TEST(Stopwatch, CountsUpFromItsStartAndRestarts) {
+  deltaarray::Stopwatch watch;
+  const double a = watch.seconds();
+  volatile double sink = 0.0;
+  for (int k = 0; k < 200000; ++k)
+    sink = sink + 1e-9 * k;
+  const double b = watch.seconds();
+  EXPECT_GE(a, 0.0);
+  EXPECT_GT(b, a);  // steady clock: strictly later after real work
+  watch.restart();
+  EXPECT_LT(watch.seconds(), b);  // restarted: less time than the loop alone took
+  EXPECT_GE(watch.seconds(), 0.0);
+}

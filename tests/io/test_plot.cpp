@@ -147,3 +147,23 @@ TEST(RolloutFigure, FieldArrowsPathAndFootprintsAreDrawn) {
   da::test::expectInvalid([&] { da::io::drawPath(svg, traj, "#111", 1.6, -1); },
                           "drawPath: dotEvery must be >= 0, got -1");
 }
+
+TEST(RolloutFigure, APoseIsItsFootprintAndAHeadingMarkAlongBodyX) {
+  const da::HexGrid<3, 4> grid;
+  da::io::SvgCanvas svg = da::io::arrayCanvas(grid, 300.0);
+  da::ObjectSample s;
+  s.position = da::Vec3(grid.bounds().center().x(), grid.bounds().center().y(), 0.01);
+  s.orientation = Eigen::AngleAxisd(da::kPi / 2, da::Vec3::UnitZ());
+  const da::ObjectSpec plate = da::ObjectSpec::cuboid(0.04, 0.02, 0.01, 0.1);
+  da::io::drawPose(svg, plate, s, "none", "#123456");
+  const std::string out = svg.str();
+  EXPECT_EQ(da::test::countOf(out, "<polygon"), 1u);
+  const std::regex mark(
+      "<line x1=\"([-0-9.e]+)\" y1=\"([-0-9.e]+)\" x2=\"([-0-9.e]+)\" y2=\"([-0-9.e]+)\" "
+      "stroke=\"#123456\"");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(out, m, mark)) << out;
+  // Heading pi / 2: the mark points up the page (pixel y falls), half the body-x side long.
+  EXPECT_NEAR(std::stod(m[3]), std::stod(m[1]), 1e-6);
+  EXPECT_NEAR(std::stod(m[2]) - std::stod(m[4]), 0.02 * svg.scale(), 1e-3);
+}

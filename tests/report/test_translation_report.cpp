@@ -101,3 +101,9 @@ TEST(TranslationFigures, OnePathAndGoalPerTaskAndArrowsColouredByStatus) {
   da::test::expectInvalid([&] { da::report::drawErrorArrows(arrows, {}, b.outcomes); },
                           "drawErrorArrows: expected one outcome per task, got 2 outcomes");
 }
+
+TEST(PaperNumbers, AreQuotedAsPublished) {
+  EXPECT_EQ(da::report::paper::text(da::report::paper::kTable1[0][0]), "0.143 ± 0.093");
+  EXPECT_EQ(da::report::paper::text(da::report::paper::kTable1[2][1]), "0.128 ± 0.012");
+  EXPECT_EQ(da::report::paper::text(da::report::paper::kLearnedWalls), "0.418 ± 0.053");
+}
