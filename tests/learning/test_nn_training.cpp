@@ -357,3 +357,73 @@ TEST(Training, InverseMlpWithMoreOutputsPerDelta) {
 }
 
 }  // namespace
+
+namespace {
+
+// A linear net, inputs -> outputs, no hidden layer.
+deltaarray::nn::Sequential linear(Eigen::Index in, Eigen::Index out, std::uint64_t seed) {
+  deltaarray::nn::Sequential net(deltaarray::nn::flatShape(in));
+  net.add<deltaarray::nn::Dense>(out);
+  net.initialize(seed);
+  return net;
+}
+
+}  // namespace
+
+// The distal teacher on a problem with a known answer: the forward model learns
+// outcome = context + command; trained through it, the inverse model must find
+// command = goal - context, and the forward model must not change.
+TEST(DistalTeacher, FindsTheCommandThroughAFrozenForwardModel) {
+  namespace nn = deltaarray::nn;
+  deltaarray::Rng rng(3);
+  const Eigen::Index n = 256;
+  Eigen::MatrixXd cu(4, n), y(2, n), cg(4, n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (int r = 0; r < 4; ++r) {
+      cu(r, j) = rng.uniform(-1.0, 1.0);
+      cg(r, j) = rng.uniform(-1.0, 1.0);
+    }
+    y.col(j) = cu.col(j).head<2>() + cu.col(j).tail<2>();
+  }
+  nn::Sequential forward = linear(4, 2, 1);
+  nn::Adam fa(nn::AdamOptions{1e-2});
+  nn::TrainOptions t;
+  t.epochs = 300;
+  ASSERT_LT(nn::fit(forward, fa, cu, y, t).loss, 1e-8);
+  const Eigen::VectorXd frozen = forward.parameters();
+
+  nn::Sequential inverse = linear(4, 2, 2);
+  nn::Adam ia(nn::AdamOptions{1e-2});
+  nn::DistalTeacherOptions o;
+  o.epochs = 300;
+  o.contextRows = 2;
+  const nn::TrainResult r = nn::trainThroughForwardModel(inverse, forward, ia, cg, o);
+  EXPECT_EQ(r.epochs, 300);
+  EXPECT_LT(r.loss, 1e-6);
+  EXPECT_EQ(forward.parameters(), frozen);
+  Eigen::VectorXd x(4);
+  x << 0.3, -0.2, 0.5, 0.1;  // context (0.3, -0.2), goal (0.5, 0.1)
+  const Eigen::VectorXd u = inverse.predict(x);
+  EXPECT_NEAR(u[0], 0.2, 1e-3);
+  EXPECT_NEAR(u[1], 0.3, 1e-3);
+}
+
+TEST(DistalTeacher, ModelsThatDoNotChainAreRefused) {
+  namespace nn = deltaarray::nn;
+  nn::Sequential inverse = linear(4, 2, 1), forward = linear(3, 2, 2);
+  nn::Adam a;
+  nn::DistalTeacherOptions o;
+  o.contextRows = 2;
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Zero(4, 8);
+  try {
+    nn::trainThroughForwardModel(inverse, forward, a, x, o);
+    FAIL() << "expected invalid_argument";
+  } catch (const deltaarray::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("do not chain"), std::string::npos) << e.what();
+  }
+  nn::Sequential forward4 = linear(4, 2, 3);
+  Eigen::MatrixXd bad = x;
+  bad(0, 0) = NAN;
+  EXPECT_THROW(nn::trainThroughForwardModel(inverse, forward4, a, bad, o),
+               deltaarray::invalid_argument);
+}

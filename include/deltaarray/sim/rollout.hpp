@@ -8,6 +8,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
+#include "deltaarray/sim/fingertip_record.hpp"
 #include "deltaarray/sim/metrics.hpp"
 #include "deltaarray/sim/object_trajectory.hpp"
 
@@ -66,6 +67,9 @@ struct RolloutRequest {
   /// path small from tick to tick: a jump in a setpoint is a jump in the contact force.
   /// Not called at t = 0, after the last tick, or after a tick that ended the rollout.
   std::function<void(int tick, const ObjectSample& sample)> onTick;
+  /// Record every fingertip's position and contact with each trajectory sample
+  /// (RolloutResult::fingertips): for diagnosis and replays; costs memory, not speed.
+  bool recordFingertips = false;
 
   /// @throws invalid_argument for a non-finite start or ticks < 1.
   void validate() const {
@@ -88,6 +92,8 @@ struct RolloutResult {
   /// Human-readable reason when status is not ok.
   std::string message;
   ObjectTrajectory trajectory;
+  /// One frame per sample of trajectory when RolloutRequest::recordFingertips; else empty.
+  FingertipRecord fingertips;
   /// The paper's metrics of the trajectory; present only when status is ok.
   std::optional<ObjectMetrics> metrics;
   /// Integrator steps taken (for benchmarks).

@@ -6,6 +6,7 @@
 
 #include "deltaarray/sim/contact_geometry.hpp"
 #include "deltaarray/sim/engine.hpp"
+#include "deltaarray/sim/fingertip_record.hpp"
 #include "deltaarray/sim/fingertip_yield.hpp"
 #include "deltaarray/sim/metrics.hpp"
 #include "deltaarray/sim/object.hpp"

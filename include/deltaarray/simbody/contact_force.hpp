@@ -13,6 +13,7 @@
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/sim/contact_geometry.hpp"
+#include "deltaarray/sim/fingertip_record.hpp"
 #include "deltaarray/sim/object.hpp"
 
 namespace deltaarray::simbody {
@@ -111,8 +112,9 @@ class FingertipContactForce : public SimTK::Force::Custom::Implementation {
     return summarize(state).potentialEnergy;
   }
 
-  /// Evaluates every fingertip's contact at @p state (realized to Velocity stage).
-  ContactSummary summarize(const SimTK::State& state) const {
+  /// Evaluates every fingertip's contact at @p state (realized to Velocity stage). With
+  /// @p frame, also fills it with every fingertip's position and contact (allocates).
+  ContactSummary summarize(const SimTK::State& state, FingertipFrame* frame = nullptr) const {
     source_.fingertips(state.getTime(), P_, V_);
     const SimTK::SpatialVec& vel = object_.getBodyVelocity(state);
     Mat3 R;
@@ -129,6 +131,10 @@ class FingertipContactForce : public SimTK::Force::Custom::Implementation {
       out.torque.setConstant(nan);
       out.normalForce = out.maxPenetration = out.potentialEnergy = nan;
       return out;
+    }
+    if (frame) {
+      *frame = FingertipFrame::zero(static_cast<int>(P_.rows()), state.getTime());
+      frame->positions = P_;
     }
     const double k = params_.stiffness, c = params_.dissipation, mu = params_.friction;
     const double vtr = params_.transitionVelocity;
@@ -154,6 +160,12 @@ class FingertipContactForce : public SimTK::Force::Custom::Implementation {
         const double s = slip / vtr;
         // mu fn g(s) vt/|vt| with g(s) = s(2 - s): written without dividing by |vt| below vtr.
         f -= s < 1.0 ? (mu * fn * (2.0 - s) / vtr) * vt : (mu * fn / slip) * vt;
+      }
+      if (frame) {
+        frame->forces.row(i) = f.transpose();
+        frame->normals.row(i) = nrm.transpose();
+        frame->points.row(i) = (p + arm).transpose();
+        frame->depths[i] = x;
       }
       out.force += f;
       out.torque += arm.cross(f);

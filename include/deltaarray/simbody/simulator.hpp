@@ -130,7 +130,8 @@ class ArrayScene : private FingertipSource {
   double resolveStepCap();
   double stepCapAt(const SimTK::State& state) const;
   int tunnellingFingertip(const SimTK::State& state) const;
-  ObjectSample sample(const SimTK::State& state, ContactSummary* summary = nullptr) const;
+  ObjectSample sample(const SimTK::State& state, ContactSummary* summary = nullptr,
+                      FingertipFrame* frame = nullptr) const;
   bool yieldStep(const SimTK::State& state, double step);
 
   int deltas_;
@@ -411,7 +412,8 @@ inline std::unique_ptr<SimTK::Integrator> ArrayScene::makeIntegrator() const {
   return integ;
 }
 
-inline ObjectSample ArrayScene::sample(const SimTK::State& state, ContactSummary* summary) const {
+inline ObjectSample ArrayScene::sample(const SimTK::State& state, ContactSummary* summary,
+                                      FingertipFrame* frame) const {
   system_.realize(state, SimTK::Stage::Acceleration);
   ObjectSample s;
   s.t = state.getTime();
@@ -425,7 +427,7 @@ inline ObjectSample ArrayScene::sample(const SimTK::State& state, ContactSummary
   s.linearVelocity = Vec3(v[0], v[1], v[2]);
   s.angularVelocity = Vec3(w[0], w[1], w[2]);
   s.linearAcceleration = Vec3(a[0], a[1], a[2]);
-  const ContactSummary cs = contact_->summarize(state);
+  const ContactSummary cs = contact_->summarize(state, frame);
   s.contacts = cs.contacts;
   s.normalForce = cs.normalForce;
   if (summary) *summary = cs;
@@ -460,7 +462,11 @@ inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
   SimTK::TimeStepper stepper(system_, *integ);
   stepper.initialize(state);
   result.trajectory.reserve(static_cast<std::size_t>(request.ticks) + 1);
-  result.trajectory.push_back(sample(integ->getState()));
+  FingertipFrame frame;
+  FingertipFrame* const record = request.recordFingertips ? &frame : nullptr;
+  if (record) result.fingertips.reserve(static_cast<std::size_t>(request.ticks) + 1);
+  result.trajectory.push_back(sample(integ->getState(), nullptr, record));
+  if (record) result.fingertips.push_back(frame);
 
   const Box2 bounds = arrayBounds();
   auto stop = [&](RolloutStatus status, int tick, std::string why) {
@@ -518,7 +524,7 @@ inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
       break;
     }
     ContactSummary cs;
-    const ObjectSample smp = sample(s, &cs);
+    const ObjectSample smp = sample(s, &cs, record);
     if (!smp.allFinite()) {
       stop(RolloutStatus::kDiverged, tick, "non-finite acceleration or contact force");
       break;
@@ -532,6 +538,7 @@ inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
       break;
     }
     result.trajectory.push_back(smp);
+    if (record) result.fingertips.push_back(frame);
     result.ticksCompleted = tick;
     if (end) {
       stop(end->status, tick, end->message);

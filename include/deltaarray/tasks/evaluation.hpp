@@ -146,6 +146,9 @@ struct TranslationOutcome {
   std::vector<double> headings;  ///< heading at every tick, rad (when kept; as path)
   std::vector<double> times;     ///< time of every sample of path, s (when kept)
   long yieldedSteps = 0;         ///< RolloutResult::yieldedSteps (force-limited fingertips)
+  std::string message;           ///< RolloutResult::message (why it stopped, when not ok)
+  ObjectTrajectory trajectory;   ///< every sample of the object's state (when the record is kept)
+  FingertipRecord fingertips;    ///< every fingertip at each of them (when the record is kept)
 
   /// Ran every tick with the object on the array: the final position is a result.
   bool ok() const { return ran && status == RolloutStatus::kOk; }
@@ -157,6 +160,9 @@ struct TranslationOutcome {
 struct TranslationOptions {
   int ticks = 400;        ///< control ticks per rollout (the paper: 400)
   bool keepPath = false;  ///< record the object's path (centres, headings, times) in every outcome
+  /// Keep the rollout's full record in every outcome: the object's trajectory and every
+  /// fingertip's position and contact at each sample (for diagnosis and replays; memory).
+  bool keepRecord = false;
 };
 
 /// Runs @p job on worker @p w of @p workers.
@@ -177,6 +183,7 @@ TranslationOutcome runTranslation(RolloutWorkers<Controller, Engine>& workers, u
   req.start.position = job.start;
   req.start.yaw = job.startYaw;
   req.ticks = options.ticks;
+  req.recordFingertips = options.keepRecord;
   // A controller with footprint activation learns where the object is: at the start (at
   // once), then from every tick's sample (the simulator's measurement).
   constexpr bool observes = detail::observes_object_v<Controller>;
@@ -187,10 +194,11 @@ TranslationOutcome runTranslation(RolloutWorkers<Controller, Engine>& workers, u
         controller.observeObject(s.t, s.position.template head<2>(), s.heading());
       if (job.feedback) job.feedback(s, controller.field());
     };
-  const RolloutResult r = workers.engine(w).rollout(req);
+  RolloutResult r = workers.engine(w).rollout(req);
   out.ran = true;
   out.status = r.status;
   out.yieldedSteps = r.yieldedSteps;
+  out.message = r.message;
   if (!r.trajectory.empty()) {
     out.final = r.trajectory.back().position.template head<2>();
     out.finalYaw = r.trajectory.back().heading();
@@ -204,6 +212,10 @@ TranslationOutcome runTranslation(RolloutWorkers<Controller, Engine>& workers, u
       out.headings.push_back(r.trajectory[k].heading());
       out.times.push_back(r.trajectory[k].t);
     }
+  }
+  if (options.keepRecord) {
+    out.trajectory = std::move(r.trajectory);
+    out.fingertips = std::move(r.fingertips);
   }
   return out;
 }

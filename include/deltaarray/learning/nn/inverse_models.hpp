@@ -10,6 +10,7 @@
 /// Use InverseModel::encode / decode rather than indexing by hand.
 
 #include <Eigen/Core>
+#include <vector>
 #include <cstdint>
 #include <fstream>
 #include <istream>
@@ -41,6 +42,24 @@ struct InverseMlpOptions {
   /// network is dense, so the layout of the outputs is that of the training targets.
   Eigen::Index outputsPerDelta = 2;
 };
+
+/// A dense network @p inputs -> hidden[0] -> ... -> @p outputs, @p activation after every
+/// hidden layer and a linear output, initialised from @p seed.
+/// @throws invalid_argument for a non-positive size.
+inline Sequential makeMlp(Eigen::Index inputs, const std::vector<Eigen::Index>& hidden,
+                          Eigen::Index outputs, ActivationKind activation, std::uint64_t seed) {
+  DELTAARRAY_CHECK(inputs >= 1 && outputs >= 1, "makeMlp: inputs and outputs must be >= 1, got "
+                                                    << inputs << " and " << outputs);
+  Sequential net(flatShape(inputs));
+  for (Eigen::Index h : hidden) {
+    DELTAARRAY_CHECK(h >= 1, "makeMlp: hidden layer sizes must be >= 1, got " << h);
+    net.add<Dense>(h);
+    net.add<Activation>(activation);
+  }
+  net.add<Dense>(outputs);
+  net.initialize(seed);
+  return net;
+}
 
 /// Options of the transposed-convolution inverse model. The paper gives the structure
 /// (dense, then two 2 x 2 stride-2 transposed convolutions, linear output) but not the

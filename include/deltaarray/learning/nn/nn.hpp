@@ -5,6 +5,7 @@
 #include "deltaarray/learning/nn/activation.hpp"
 #include "deltaarray/learning/nn/adam.hpp"
 #include "deltaarray/learning/nn/dense.hpp"
+#include "deltaarray/learning/nn/distal_teacher.hpp"
 #include "deltaarray/learning/nn/inverse_models.hpp"
 #include "deltaarray/learning/nn/io.hpp"
 #include "deltaarray/learning/nn/layer.hpp"

@@ -1,0 +1,82 @@
+// RolloutRequest::recordFingertips: every fingertip's position and contact at every sample,
+// the record the wall-failure diagnosis of hybrid_walls was made with (docs/results.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_support.hpp"
+
+// One namespace for the whole file: the executable is a unity build (tests/CMakeLists.txt).
+namespace simbody_record_test {
+
+using namespace deltaarray;
+using deltaarray::test::FakeController;
+using deltaarray::test::nineCellSquare;
+
+using Grid = HexGrid<8, 8>;
+using Controller = FakeController<Grid>;
+
+// Every fingertip still at its cell centre, z = 0: a plate put down on them comes to rest.
+Controller still(const Grid& grid) {
+  return Controller(grid, [=](double, PointMatrix& P, PointMatrix& V) {
+    for (int i = 0; i < Grid::kSize; ++i) {
+      P.row(i) << grid.center(i).x(), grid.center(i).y(), 0.0;
+      V.row(i).setZero();
+    }
+  });
+}
+
+TEST(SimbodyRecord, OneFramePerSampleMatchingItsContactTotals) {
+  const Grid grid(0.0375);
+  const ObjectSpec plate = nineCellSquare(grid);
+  Controller ctrl = still(grid);
+  simbody::ArraySimulator<Controller> sim(ctrl, plate);
+  RolloutRequest rq;
+  rq.start.position = grid.bounds().center();
+  rq.ticks = 20;
+  rq.recordFingertips = true;
+  const RolloutResult r = sim.rollout(rq);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.fingertips.size(), r.trajectory.size());
+  for (std::size_t k = 0; k < r.trajectory.size(); ++k) {
+    const FingertipFrame& f = r.fingertips[k];
+    const ObjectSample& s = r.trajectory[k];
+    ASSERT_EQ(f.size(), Grid::kSize);
+    EXPECT_EQ(f.t, s.t);
+    EXPECT_EQ(f.contacts(), s.contacts) << "at t = " << s.t;
+    double normal = 0.0;
+    for (int i = 0; i < f.size(); ++i) {
+      EXPECT_EQ(f.positions.row(i), Vec3(grid.center(i).x(), grid.center(i).y(), 0.0).transpose());
+      if (!f.touching(i)) {
+        EXPECT_EQ(f.forces.row(i).norm(), 0.0);
+        continue;
+      }
+      normal += f.normalForce(i);
+      EXPECT_NEAR(f.normals.row(i).norm(), 1.0, 1e-12);
+      // The contact point lies on the object's surface, a radius minus the overlap from the
+      // fingertip's centre against the normal.
+      const Vec3 expected =
+          f.positions.row(i).transpose() - (0.006 - f.depths[i]) * f.normals.row(i).transpose();
+      EXPECT_LT((f.points.row(i).transpose() - expected).norm(), 1e-12);
+    }
+    EXPECT_NEAR(normal, s.normalForce, 1e-9 * (1.0 + s.normalForce));
+    // Newton: the recorded contact forces and gravity accelerate the plate as sampled.
+    const Vec3 net = f.forces.colwise().sum().transpose() - plate.mass * Vec3(0, 0, 9.81);
+    EXPECT_LT((net - plate.mass * s.linearAcceleration).norm(), 1e-9) << "at t = " << s.t;
+  }
+}
+
+TEST(SimbodyRecord, NothingRecordedUnlessAsked) {
+  const Grid grid(0.0375);
+  const ObjectSpec plate = nineCellSquare(grid);
+  Controller ctrl = still(grid);
+  simbody::ArraySimulator<Controller> sim(ctrl, plate);
+  RolloutRequest rq;
+  rq.start.position = grid.bounds().center();
+  rq.ticks = 2;
+  const RolloutResult r = sim.rollout(rq);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_TRUE(r.fingertips.empty());
+}
+
+}  // namespace simbody_record_test
