@@ -92,19 +92,18 @@ int exampleMain(int argc, char** argv) {
   Workers footprintWorkers = Workers::withEngineArgs(opt.threads, footprinted, object, scene);
 
   // ---- dataset: random start and stop point, the corner fixture designed for it ----------
-  std::vector<std::optional<da::CornerWallTask>> samples;
-  std::vector<Job> jobs(static_cast<std::size_t>(nData));
-  for (int k = 0; k < nData; ++k) {
-    da::Rng rng(da::Rng::derive(opt.seed, 100000 + static_cast<std::uint64_t>(k)));
-    const auto& s = samples.emplace_back(da::sampleCornerWallTask(
-        grid, region, rng, 3 * grid.spacing(), object, 0.0, kTipRadius, kStartClearance, corner));
-    Job& job = jobs[static_cast<std::size_t>(k)];
-    if (!s) {
-      job.skipReason = "no_wall_found";
+  const auto samples = da::sampleCornerWallTasks(grid, region, nData, opt.seed, 3 * grid.spacing(),
+                                                 object, 0.0, kTipRadius, kStartClearance, corner);
+  std::vector<Job> jobs(samples.size());
+  std::vector<da::TranslationTask> dataTasks(samples.size());  // start, the fixture's stop point
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    if (!samples[k]) {
+      jobs[k].skipReason = "no_wall_found";
       continue;
     }
-    job.start = s->start;
-    job.field = fixture(grid, s->walls);
+    dataTasks[k] = {samples[k]->start, samples[k]->walls.goal};
+    jobs[k].start = samples[k]->start;
+    jobs[k].field = fixture(grid, samples[k]->walls);
   }
   da::ProgressReporter progress("wall dataset", nData);
   const auto out = da::runTranslations(workers, jobs, runOptions, &progress);
@@ -121,14 +120,9 @@ int exampleMain(int argc, char** argv) {
   });
   const int failed = dataset.failed - invalid;
   const auto n = dataset.size();
-  auto task = [&](Eigen::Index j) -> const da::CornerWallTask& {
-    return *samples[static_cast<std::size_t>(dataset.used[static_cast<std::size_t>(j)])];
-  };
-  da::io::CsvWriter dataCsv({"start_x", "start_y", "stop_x", "stop_y", "final_x", "final_y"});
-  for (Eigen::Index j = 0; j < n; ++j)
-    dataCsv.row({task(j).start.x(), task(j).start.y(), task(j).walls.goal.x(),
-                 task(j).walls.goal.y(), dataset.inputs(0, j), dataset.inputs(1, j)});
-  dataCsv.save(opt.out + "/dataset.csv");
+  auto task = [&](Eigen::Index j) { return dataTasks[std::size_t(dataset.used[std::size_t(j)])]; };
+  da::report::datasetCsv(dataset, dataTasks).save(opt.out + "/dataset.csv");
+
   // ---- inverse models ------------------------------------------------------------------------
   nn::Standardizer goalScale(2);  // one scale for every position (start, stop, final)
   goalScale.fit(dataset.inputs);
@@ -146,7 +140,7 @@ int exampleMain(int argc, char** argv) {
   // final; (d) distal teacher: (b) refined so that (c) predicts the goal.
   Eigen::MatrixXd startFinal(4, n), startStop(4, n), stop(2, n);
   for (Eigen::Index j = 0; j < n; ++j) {
-    const Vec2 s = goalScale.transform(task(j).start), g = goalScale.transform(task(j).walls.goal);
+    const Vec2 s = goalScale.transform(task(j).start), g = goalScale.transform(task(j).goal);
     const Vec2 f = goalScale.transform(dataset.inputs.col(j));
     startFinal.col(j) << s, f;
     startStop.col(j) << s, g;
@@ -177,48 +171,61 @@ int exampleMain(int argc, char** argv) {
                                           "attractor_footprint"};
   const std::size_t kPolicies = names.size();
   std::vector<std::vector<Job>> policyJobs(kPolicies, std::vector<Job>(tasks.size()));
+  // The fixture for a stop point; none (a skipped task) when its walls would stand on the
+  // object where it starts (cornerWalls refuses, naming the delta).
+  auto cornerFor = [&](const da::TranslationTask& t, const Vec2& stopAt) -> std::optional<Field> {
+    try {
+      return fixture(grid, da::cornerWalls(grid, t.start, stopAt, object, 0.0, kTipRadius, corner));
+    } catch (const da::invalid_argument& e) {
+      std::fprintf(stderr, "skipped: %s\n", e.what());
+      return std::nullopt;
+    }
+  };
   auto learnedCorner = [&](nn::Sequential& net, const da::TranslationTask& t) {
     Eigen::VectorXd x(4);
     x << goalScale.transform(t.start), goalScale.transform(t.goal);
     Vec2 stopAt;
     goalScale.inverseTransform(net.predict(x), stopAt);
-    return fixture(grid, da::cornerWalls(grid, t.start, stopAt, object, 0.0, kTipRadius, corner));
+    return cornerFor(t, stopAt);
   };
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     const auto& t = tasks[k];
     const Eigen::VectorXd y = binary.predict(goalScale.transform(t.goal));
     Table table;
-    da::WallMask mask(kN);
-    for (int i = 0; i < kN; ++i) {
+    for (int i = 0; i < kN; ++i)
       table.set(i, Vec2(y[i], y[kN + i]));
-      if (y[2 * kN + i] > 0.5) mask.raise(i);
-    }
-    const auto designed = da::cornerWalls(grid, t.start, t.goal, object, 0.0, kTipRadius, corner);
-    const Field fields[] = {da::withWalls(table, mask),
-                            learnedCorner(wellPosed, t),
-                            learnedCorner(distal, t),
-                            fixture(grid, designed),
-                            singleWall(grid, t.start, t.goal, halfSide),
-                            plain(grid, t.goal),
-                            plain(grid, t.goal)};
+    const da::WallMask mask = da::WallMask::fromScores(y.tail(kN), 0.5);  // raised above 0.5
+    const Field single = singleWall(grid, t.start, t.goal, halfSide), at = plain(grid, t.goal);
+    const std::optional<Field> fields[] = {da::withWalls(table, mask),
+                                           learnedCorner(wellPosed, t),
+                                           learnedCorner(distal, t),
+                                           cornerFor(t, t.goal),
+                                           single,
+                                           at,
+                                           at};
     for (std::size_t p = 0; p < kPolicies; ++p) {
       Job& job = policyJobs[p][k];
       job.start = t.start;
       job.field = fields[p];
       // A wall on the object where it starts would lift it: not run, counted.
-      if (da::wallTouchesFootprint(grid, fields[p].mask(), object, t.start, 0.0, kTipRadius, 0.0))
-        job.skipReason = "wall_under_start";
+      if (!job.field ||
+          da::wallTouchesFootprint(grid, job.field->mask(), object, t.start, 0.0, kTipRadius, 0.0))
+        job.skipReason = "wall_under_start", job.field.reset();
     }
   }
   std::vector<std::vector<da::TranslationOutcome>> res(kPolicies);
   std::vector<da::TranslationEvaluation> evaluation(kPolicies);
-  const da::TranslationOptions evalOptions{runOptions.ticks, true};
+  // Every rollout's record, summarised (where wall tips touched it, how it tilted), dropped.
+  const da::TranslationOptions evalOptions{runOptions.ticks, true, true};
+  da::report::WallContactTable contacts;
   for (std::size_t p = 0; p < kPolicies; ++p) {
     da::ProgressReporter pr("evaluate " + names[p], nEval);
     Workers& w = names[p] == "attractor_footprint" ? footprintWorkers : workers;
     res[p] = da::runTranslations(w, policyJobs[p], evalOptions, &pr);
     evaluation[p] = da::evaluateTranslations(res[p], tasks);
+    contacts.add(static_cast<int>(p), policyJobs[p], res[p], object);
   }
+  contacts.save(opt.out + "/wall_contacts.csv");
 
   // ---- report --------------------------------------------------------------------------------
   da::io::Json summary;
@@ -234,9 +241,10 @@ int exampleMain(int argc, char** argv) {
   summary["train_losses"] = std::vector<double>{wellFit.loss, forwardFit.loss, distalFit.loss};
   summary["tasks"] = nEval;
   summary["ticks"] = runOptions.ticks;
-  summary["paper_error_units"] = da::report::paper::kLearnedWalls.mean;
-  summary["paper_std_units"] = da::report::paper::kLearnedWalls.stddev;
-  summary["paper_continuous_reduction_units"] = da::report::paper::kContinuousWallReduction;
+  namespace paper = da::report::paper;
+  summary["paper_error_units"] = paper::kLearnedWalls.mean;
+  summary["paper_std_units"] = paper::kLearnedWalls.stddev;
+  summary["paper_continuous_reduction_units"] = paper::kContinuousWallReduction;
   da::io::MarkdownTable md({"policy", "error (mm)", "spacings", "failed"});
   da::report::TaskTable csv({"policy"});
   for (std::size_t p = 0; p < kPolicies; ++p) {
@@ -256,7 +264,8 @@ int exampleMain(int argc, char** argv) {
     for (std::size_t k = 0; k < std::min<std::size_t>(4, tasks.size()); ++k)
       da::report::saveWallFigure(
           opt.out + "/fig8_" + names[p] + "_task" + std::to_string(k) + ".svg", grid,
-          *policyJobs[p][k].field, tasks[k], res[p][k], kTipRadius);
+          policyJobs[p][k].field.value_or(plain(grid, tasks[k].goal)), tasks[k], res[p][k],
+          kTipRadius);
   std::printf("%s(paper: learned walls 0.418 ± 0.053 units; continuous walls 0.120 lower)\n",
               md.str().c_str());
   std::printf("wrote %s\n", opt.out.c_str());

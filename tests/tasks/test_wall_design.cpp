@@ -6,6 +6,7 @@
 #include <string>
 
 #include "deltaarray/grid/grid.hpp"
+#include "deltaarray/sim/sim.hpp"
 #include "deltaarray/tasks/tasks.hpp"
 
 // One namespace for the whole file: the executable is a unity build (tests/CMakeLists.txt).
@@ -163,6 +164,100 @@ TEST(SampleCornerWallTask, CompleteFixturesClearOfTheStartAndSeeded) {
     EXPECT_FALSE(wallTouchesFootprint(grid, t->walls.mask, object, t->start, 0.0, kTip, 0.003));
   }
   EXPECT_GE(found, 18);
+}
+
+TEST(CornerWalls, AWallThroughTheStartFootprintIsRefused) {
+  const Grid grid;
+  const ObjectSpec object = plate(grid);
+  // An object just inside the fixture's corner: its walls would stand on it. (cornerWalls
+  // runs this check for the start; its walls lead the start, so only a start at the goal
+  // itself can trip it.)
+  const Vec2 goal(0.15, 0.12);
+  const CornerWalls w = cornerWalls(grid, Vec2(0.06, 0.05), goal, object, 0.0, kTip);
+  const std::string e = errorOf([&] {
+    checkWallsClear(grid, w.mask, object, w.corner - Vec2(0.03, 0.03), 0.0, kTip, "here");
+  });
+  EXPECT_NE(e.find("here: wall delta"), std::string::npos) << e;
+  EXPECT_NE(e.find("runs through the object"), std::string::npos) << e;
+  EXPECT_NE(errorOf([&] {
+              cornerWalls(grid, goal - Vec2(0.01, 0.01), goal, object, 0.0, kTip);
+            }).find("cornerWalls: wall delta"),
+            std::string::npos);
+  EXPECT_EQ(errorOf([&] { checkWallsClear(grid, w.mask, object, goal, 0.0, kTip, "x"); }), "");
+}
+
+TEST(WallMaskFromScores, RaisesAboveTheThresholdAndRefusesNaN) {
+  Eigen::VectorXd y(4);
+  y << 0.2, 0.51, 0.5, 3.0;
+  const WallMask m = WallMask::fromScores(y, 0.5);
+  EXPECT_EQ(m.size(), 4);
+  EXPECT_FALSE(m.raised(0));
+  EXPECT_TRUE(m.raised(1));
+  EXPECT_FALSE(m.raised(2));
+  EXPECT_TRUE(m.raised(3));
+  y[2] = NAN;
+  EXPECT_NE(errorOf([&] { WallMask::fromScores(y, 0.5); }).find("WallMask::fromScores"),
+            std::string::npos);
+}
+
+TEST(WallSampling, WallMaskRefusesAZeroLengthOrOffArrayWall) {
+  const Grid grid;
+  Wall w;
+  w.a = w.b = Vec2(0.1, 0.1);
+  w.cells = {3};
+  EXPECT_NE(errorOf([&] { wallMask(grid, w); }).find("zero length"), std::string::npos);
+  w.b = Vec2(0.2, 0.1);
+  w.cells.clear();
+  EXPECT_NE(errorOf([&] { wallMask(grid, w); }).find("off the array"), std::string::npos);
+  w.cells = {3};
+  w.a.x() = INFINITY;
+  EXPECT_NE(errorOf([&] { wallMask(grid, w); }).find("wall.a"), std::string::npos);
+}
+
+// A synthetic record: a plate at rest, tilted 10 degrees, with one wall tip on its top face,
+// one on a side face and one gait tip under it.
+TEST(WallContacts, SitesTiltAndLargestForceFromARecord) {
+  const ObjectSpec object = ObjectSpec::cuboid(0.1, 0.1, 0.01, 0.1);
+  WallMask walls(3);
+  walls.raise(0);
+  walls.raise(1);
+  ObjectTrajectory traj;
+  FingertipRecord rec;
+  for (int k = 0; k < 40; ++k) {  // the 95th percentile of 40 tilts: the 39th, 0
+    ObjectSample s;
+    s.t = 0.05 * k;
+    s.position = Vec3(0.0, 0.0, 0.02);
+    const double a = k == 10 ? 10.0 * M_PI / 180.0 : 0.0;
+    s.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(a, Vec3::UnitX()));
+    traj.push_back(s);
+    FingertipFrame f = FingertipFrame::zero(3, s.t);
+    const Mat3 R = s.orientation.toRotationMatrix();
+    f.depths << 1e-4, (k == 10 ? 1e-4 : 0.0), 1e-4;
+    f.points.row(0) = (s.position + R * Vec3(0.05, 0.0, 0.005)).transpose();  // top edge
+    f.normals.row(0) = Vec3(1, 0, 0).transpose();
+    f.forces.row(0) = -2.0 * f.normals.row(0);
+    f.points.row(1) = (s.position + R * Vec3(-0.05, 0.0, 0.0)).transpose();  // side
+    f.normals.row(1) = Vec3(-1, 0, 0).transpose();
+    f.forces.row(1) = -3.0 * f.normals.row(1);
+    f.points.row(2) = (s.position + R * Vec3(0.0, 0.0, -0.005)).transpose();  // under: gait
+    f.normals.row(2) = Vec3(0, 0, -1).transpose();
+    f.forces.row(2) = -9.0 * f.normals.row(2);
+    rec.push_back(f);
+  }
+  const WallContactSummary c = summarizeWallContacts(walls, object, traj, rec);
+  EXPECT_EQ(c.samples, 40);
+  EXPECT_EQ(c.topSamples, 40);
+  EXPECT_EQ(c.sideSamples, 1);
+  EXPECT_EQ(c.bottomSamples, 0);  // the gait tip under the plate is not a wall
+  EXPECT_NEAR(c.maxTilt, 10.0 * M_PI / 180.0, 1e-12);
+  EXPECT_NEAR(c.tilt95, 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(c.maxWallForce, 3.0);
+  EXPECT_EQ(c.maxForceSite, ContactSite::kSide);
+  rec.pop_back();
+  EXPECT_NE(errorOf([&] {
+              summarizeWallContacts(walls, object, traj, rec);
+            }).find("one fingertip frame per sample"),
+            std::string::npos);
 }
 
 }  // namespace wall_design_test

@@ -37,6 +37,17 @@ class WallMask {
     return m;
   }
 
+  /// Raises every delta whose score in @p scores (one per delta, e.g. a learned model's wall
+  /// outputs) exceeds @p threshold. @throws invalid_argument for non-finite scores or threshold.
+  static WallMask fromScores(const Eigen::Ref<const Eigen::VectorXd>& scores, double threshold) {
+    checkAllFinite(scores, "WallMask::fromScores", "scores");
+    checkFinite(threshold, "WallMask::fromScores", "threshold");
+    WallMask m(static_cast<int>(scores.size()));
+    for (Eigen::Index i = 0; i < scores.size(); ++i)
+      if (scores[i] > threshold) m.raise(static_cast<int>(i));
+    return m;
+  }
+
   int size() const { return static_cast<int>(raised_.size()); }
 
   /// Raises delta @p index, its fingertip offset from the cell centre by @p offset (m).

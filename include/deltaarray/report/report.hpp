@@ -6,3 +6,4 @@
 #include "deltaarray/report/paper.hpp"
 #include "deltaarray/report/pose_report.hpp"
 #include "deltaarray/report/translation_report.hpp"
+#include "deltaarray/report/wall_report.hpp"

@@ -104,24 +104,6 @@ void savePathFigure(const std::string& path, const Grid& grid,
   figure.save(path);
 }
 
-/// Fig. 8 of one hybrid-control rollout as the SVG file @p path: @p grid's cells (raised
-/// ones grey), the wall fingertips of @p walls (anything with raised(i) and wallOffset(i):
-/// a WithWalls field) as discs of @p tipRadius, the object's path, start (green) and goal
-/// (red). @throws std::runtime_error if the file cannot be written.
-template <typename Grid, typename Walls>
-void saveWallFigure(const std::string& path, const Grid& grid, const Walls& walls,
-                    const TranslationTask& task, const TranslationOutcome& outcome,
-                    double tipRadius) {
-  io::SvgCanvas svg = io::arrayCanvas(grid, 420.0);
-  io::drawCells(svg, grid, [&](int i) { return walls.raised(i) ? "#7f7f7f" : "#f4f4f4"; });
-  for (int i = 0; i < Grid::kSize; ++i)
-    if (walls.raised(i)) svg.circle(grid.center(i) + walls.wallOffset(i), tipRadius, "#333");
-  svg.polyline(outcome.path, "#1f77b4", 2.0);
-  svg.circle(task.start, 0.003, "#2ca02c");
-  svg.circle(task.goal, 0.003, "#d62728");
-  svg.save(path);
-}
-
 /// Fig. 7 of a batch as the SVG file @p path: its error arrows (drawErrorArrows) over
 /// @p grid's cells, with @p caption under them.
 /// @throws invalid_argument unless there is one outcome per task; std::runtime_error if the

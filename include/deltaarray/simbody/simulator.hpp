@@ -413,7 +413,7 @@ inline std::unique_ptr<SimTK::Integrator> ArrayScene::makeIntegrator() const {
 }
 
 inline ObjectSample ArrayScene::sample(const SimTK::State& state, ContactSummary* summary,
-                                      FingertipFrame* frame) const {
+                                       FingertipFrame* frame) const {
   system_.realize(state, SimTK::Stage::Acceleration);
   ObjectSample s;
   s.t = state.getTime();

@@ -8,5 +8,6 @@
 #include "deltaarray/tasks/pose_task.hpp"
 #include "deltaarray/tasks/statistics.hpp"
 #include "deltaarray/tasks/translation_task.hpp"
+#include "deltaarray/tasks/wall_contacts.hpp"
 #include "deltaarray/tasks/wall_design.hpp"
 #include "deltaarray/tasks/wall_sampling.hpp"

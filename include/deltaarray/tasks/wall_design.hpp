@@ -131,21 +131,13 @@ struct CornerWalls {
   bool complete() const { return wallX && wallY; }
 };
 
-/// Designs the corner fixture that stops @p object (footprint half-extents from its spec) at
-/// @p goal with heading @p yaw when pushed from @p start: two walls against the two faces
-/// that lead on the way start -> goal, meeting at a corner beyond the goal, the attractor
-/// centre behind the corner. Pushed diagonally into a corner, a cuboid slides along one wall
-/// into the other and seats against both (measured: docs/results.md). A wall that fewer than
-/// options.minTips deltas can reach is left out and the attractor does not pull beyond the
-/// goal on its axis.
-/// @throws invalid_argument for non-finite input, start == goal, a non-cuboid object, a
-///   non-positive tipRadius, or bad options.
+namespace detail {
 template <typename Grid>
-CornerWalls cornerWalls(const Grid& grid, const Vec2& start, const Vec2& goal,
-                        const ObjectSpec& object, double yaw, double tipRadius,
-                        const CornerWallOptions& options = {}) {
+CornerWalls designCornerWalls(const Grid& grid, const Vec2& start, const Vec2& goal,
+                              const ObjectSpec& object, double yaw, double tipRadius,
+                              const CornerWallOptions& options = {}) {
   static_assert(is_grid_topology_v<Grid>, "deltaarray: cornerWalls needs a Grid type");
-  constexpr const char* kWhere = "cornerWalls";
+  constexpr const char* kWhere = "cornerWalls";  // the public name: errors speak of it
   checkAllFinite(start, kWhere, "start (m)");
   checkAllFinite(goal, kWhere, "goal (m)");
   checkFinite(yaw, kWhere, "yaw (rad)");
@@ -198,6 +190,46 @@ CornerWalls cornerWalls(const Grid& grid, const Vec2& start, const Vec2& goal,
   if (out.wallY) out.attractorCenter += sy * (wy + options.attractorBehind * hy) * ey;
   return out;
 }
+}  // namespace detail
+
+/// Checks that no raised fingertip of @p mask (a sphere of @p tipRadius) touches the
+/// footprint of @p object at @p center and @p yaw: a wall through the object where it starts
+/// would lift it onto the wall.
+/// @throws invalid_argument naming @p where, the delta and its distance otherwise.
+template <typename Grid>
+void checkWallsClear(const Grid& grid, const WallMask& mask, const ObjectSpec& object,
+                     const Vec2& center, double yaw, double tipRadius, const char* where) {
+  for (int i = 0; i < mask.size(); ++i) {
+    if (!mask.raised(i)) continue;
+    const Vec2 tip = grid.center(i) + mask.offset(i);
+    const double d = -object.footprintSignedDistance(center, yaw, tip);  // > 0 outside
+    DELTAARRAY_CHECK(d > tipRadius,
+                     where << ": wall delta " << i << " at (" << tip.transpose() << ") m stands "
+                           << d * 1e3 << " mm from the object's footprint at ("
+                           << center.transpose() << "), within its " << tipRadius * 1e3
+                           << " mm fingertip radius: the wall runs through the "
+                              "object where it starts");
+  }
+}
+
+/// Designs the corner fixture that stops @p object (footprint half-extents from its spec) at
+/// @p goal with heading @p yaw when pushed from @p start: two walls against the two faces
+/// that lead on the way start -> goal, meeting at a corner beyond the goal, the attractor
+/// centre behind the corner. Pushed diagonally into a corner, a cuboid slides along one wall
+/// into the other and seats against both (measured: docs/results.md). A wall that fewer than
+/// options.minTips deltas can reach is left out and the attractor does not pull beyond the
+/// goal on its axis.
+/// @throws invalid_argument for non-finite input, start == goal, a non-cuboid object, a
+///   non-positive tipRadius, bad options, or a wall fingertip that would touch the object
+///   where it starts (checkWallsClear).
+template <typename Grid>
+CornerWalls cornerWalls(const Grid& grid, const Vec2& start, const Vec2& goal,
+                        const ObjectSpec& object, double yaw, double tipRadius,
+                        const CornerWallOptions& options = {}) {
+  CornerWalls w = detail::designCornerWalls(grid, start, goal, object, yaw, tipRadius, options);
+  checkWallsClear(grid, w.mask, object, start, yaw, tipRadius, "cornerWalls");
+  return w;
+}
 
 /// A corner-fixture task for a self-supervised data set: where the object starts and the
 /// fixture designed for a stop point drawn uniformly from the region.
@@ -227,13 +259,31 @@ std::optional<CornerWallTask> sampleCornerWallTask(const Grid& grid, const TaskR
     t.start = region.sample(rng);
     const Vec2 goal = region.sample(rng);
     if ((goal - t.start).norm() < minDistance) continue;
-    t.walls = cornerWalls(grid, t.start, goal, object, yaw, tipRadius, options);
+    t.walls = detail::designCornerWalls(grid, t.start, goal, object, yaw, tipRadius, options);
     if (!t.walls.complete()) continue;
     if (wallTouchesFootprint(grid, t.walls.mask, object, t.start, yaw, tipRadius, startClearance))
       continue;
     return t;
   }
   return std::nullopt;
+}
+
+/// @p count corner-wall tasks (sampleCornerWallTask), task k drawn from its own generator
+/// Rng::derive(@p seed, 100000 + k), so that each task is the same whatever the count.
+template <typename Grid>
+std::vector<std::optional<CornerWallTask>> sampleCornerWallTasks(
+    const Grid& grid, const TaskRegion& region, int count, std::uint64_t seed, double minDistance,
+    const ObjectSpec& object, double yaw, double tipRadius, double startClearance,
+    const CornerWallOptions& options = {}) {
+  DELTAARRAY_CHECK(count >= 0, "sampleCornerWallTasks: count must be >= 0, got " << count);
+  std::vector<std::optional<CornerWallTask>> out;
+  out.reserve(static_cast<std::size_t>(count));
+  for (int k = 0; k < count; ++k) {
+    Rng rng(Rng::derive(seed, 100000 + static_cast<std::uint64_t>(k)));
+    out.push_back(sampleCornerWallTask(grid, region, rng, minDistance, object, yaw, tipRadius,
+                                       startClearance, options));
+  }
+  return out;
 }
 
 }  // namespace deltaarray

@@ -156,6 +156,14 @@ WallMask wallMask(const Grid& grid, const Wall& wall, bool continuous = false, d
                   double reach = 0.0) {
   checkFinite(shift, "wallMask", "shift (m)");
   checkNonNegative(reach, "wallMask", "reach (m)");
+  checkAllFinite(wall.a, "wallMask", "wall.a (m)");
+  checkAllFinite(wall.b, "wallMask", "wall.b (m)");
+  checkAllFinite(wall.normal, "wallMask", "wall.normal");
+  DELTAARRAY_CHECK((wall.b - wall.a).norm() > 0.0,
+                   "wallMask: the wall segment has zero length, at (" << wall.a.transpose() << ")");
+  DELTAARRAY_CHECK(!wall.cells.empty(), "wallMask: the wall from ("
+                                            << wall.a.transpose() << ") to (" << wall.b.transpose()
+                                            << ") m crosses no cell (off the array)");
   WallMask mask(Grid::kSize);
   const Vec2 along = (wall.b - wall.a).normalized();
   for (int c : wall.cells) {
