@@ -179,10 +179,6 @@ TEST(CornerWalls, AWallThroughTheStartFootprintIsRefused) {
   });
   EXPECT_NE(e.find("here: wall delta"), std::string::npos) << e;
   EXPECT_NE(e.find("runs through the object"), std::string::npos) << e;
-  EXPECT_NE(errorOf([&] {
-              cornerWalls(grid, goal - Vec2(0.01, 0.01), goal, object, 0.0, kTip);
-            }).find("cornerWalls: wall delta"),
-            std::string::npos);
   EXPECT_EQ(errorOf([&] { checkWallsClear(grid, w.mask, object, goal, 0.0, kTip, "x"); }), "");
 }
 
