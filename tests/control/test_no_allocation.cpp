@@ -7,6 +7,7 @@
 #include <deltaarray/field/field.hpp>
 #include <deltaarray/gait/gait.hpp>
 #include <deltaarray/grid/grid.hpp>
+#include <deltaarray/sim/faults.hpp>
 #include <deltaarray/sim/object.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
 
@@ -144,4 +145,27 @@ TEST(NoAllocation, FootprintActivatedTickAndObservation) {
   }
   Eigen::internal::set_is_malloc_allowed(true);
   EXPECT_EQ(gNews.load(), before);
+}
+
+TEST(NoAllocation, FaultMaskedTick) {
+  // Known-faulty deltas are parked inside the same tick: no allocation, with or without walls
+  // and footprint activation.
+  using Grid = da::HexGrid<8, 8>;
+  const da::FaultSet known = da::randomFaults(Grid::kSize, {3, 1, 2}, 11);
+  da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::RadialAttractor> c(
+      Grid{}, da::TwoPhase{}, da::Ellipse{}, da::RadialAttractor(da::Vec2(0.1, 0.1)));
+  c.setFaultMask(known);
+  expectTickDoesNotAllocate(c);
+  da::WallMask mask(Grid::kSize);
+  mask.raise(known.faultyDeltas().front());
+  mask.raise(known.faultyDeltas().front() == 3 ? 4 : 3);
+  da::ArrayController<Grid, da::ThreePhase, da::Ellipse, da::WithWalls<da::UniformField>> walls(
+      Grid{}, da::ThreePhase{}, da::Ellipse{}, da::withWalls(da::UniformField{}, mask));
+  walls.setFaultMask(known);
+  walls.setActivation(da::FootprintActivation(da::ObjectSpec::cuboid(0.1, 0.1, 0.01, 0.1)));
+  walls.observeObject(0.0, walls.grid().bounds().center(), 0.0, true);
+  expectTickDoesNotAllocate(walls);
+  da::PointMatrix p = c.makeSetpointMatrix();
+  EXPECT_EQ(c.setpoints(0.3, p).faulty, 6);
+  EXPECT_EQ(walls.setpoints(0.3, p).faulty, 6);
 }

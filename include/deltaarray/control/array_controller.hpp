@@ -4,7 +4,9 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <optional>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -18,6 +20,7 @@
 #include "deltaarray/gait/phase_partition.hpp"
 #include "deltaarray/gait/phase_partition_traits.hpp"
 #include "deltaarray/grid/grid_traits.hpp"
+#include "deltaarray/sim/faults.hpp"
 #include "deltaarray/trajectory/cycle_sample.hpp"
 #include "deltaarray/trajectory/cyclic_trajectory_traits.hpp"
 
@@ -49,6 +52,7 @@ struct TickReport {
   int raised = 0;    ///< deltas standing as walls
   int parked = 0;    ///< deltas parked by footprint activation (weight 0)
   int blending = 0;  ///< deltas between their gait and their parking point
+  int faulty = 0;    ///< deltas parked because the fault mask marks them (not in `parked`)
 };
 
 /// The array's gait controller (paper Sec. IV-VI).
@@ -64,7 +68,8 @@ struct TickReport {
 /// 4. setpoint = rest point (cell centre, rest height) + per-delta base offset + offset.
 /// 5. with footprint activation (setActivation), the offset is blended with the delta's
 ///    parking point by its activation weight (1 under the object's footprint, 0 away from it).
-/// Wall deltas (fields with walls) hold still at the wall height instead.
+/// Wall deltas (fields with walls) hold still at the wall height instead, and deltas known to
+/// be faulty (setFaultMask) are parked before anything else.
 ///
 /// The trigonometry and the trajectory are evaluated once per phase group, not per delta,
 /// so a tick costs a few flops per delta. Nothing is allocated per tick.
@@ -181,6 +186,55 @@ class ArrayController {
   }
   const FootprintActivation& activation() const { return activation_; }
 
+  /// Default depth below the rest point at which known-faulty deltas are parked, m (that of
+  /// FootprintActivationOptions::parkDepth).
+  static constexpr double kFaultParkDepth = 0.010;
+
+  /// Tells the controller which deltas are faulty (@p known: kSize entries, or empty to
+  /// clear the mask). From now on each faulty delta gets no field, no stroke and no gait: it
+  /// is parked at its rest point lowered by @p parkDepth (m), whatever its fault, before walls
+  /// and footprint activation are considered, and counted in TickReport::faulty; the other
+  /// deltas are unchanged. The faults' kinds and positions do not change the command; they
+  /// tell a planner where known dead or stuck fingertips stand (knownFaultyFingertip()), so
+  /// it can route the object around a stuck-raised one. Allocates (once).
+  /// @throws invalid_argument for a set of neither size, an invalid fault, or a parkDepth
+  ///   that is not finite and > 0 or puts a parked fingertip outside its workspace.
+  void setFaultMask(FaultSet known, double parkDepth = kFaultParkDepth) {
+    constexpr const char* kWhere = "ArrayController::setFaultMask";
+    known.validate(kSize, kWhere);
+    checkPositive(parkDepth, kWhere, "parkDepth (m)");
+    std::vector<std::uint8_t> masked(known.size() > 0 ? static_cast<std::size_t>(kSize) : 0u, 0);
+    for (int i = 0; i < known.size(); ++i) {
+      if (!known.faulty(i)) continue;
+      Vec3 parked(0.0, 0.0, -parkDepth);
+      DELTAARRAY_CHECK(!workspace_.clamp(i, parked),
+                       kWhere << ": parkDepth " << parkDepth << " m puts faulty delta " << i
+                              << "'s parked fingertip outside its workspace");
+      masked[static_cast<std::size_t>(i)] = 1;
+    }
+    if (known.count() == 0) masked.clear();  // nothing masked: the tick skips the test
+    faultMask_ = std::move(known);
+    faultMasked_ = std::move(masked);
+    faultParkDepth_ = parkDepth;
+  }
+  /// The known faults (empty: no mask).
+  const FaultSet& faultMask() const { return faultMask_; }
+  /// Depth below the rest point at which known-faulty deltas are parked, m.
+  double faultParkDepth() const { return faultParkDepth_; }
+  /// Whether the fault mask marks delta @p i. @throws invalid_argument for a bad index.
+  bool knownFaulty(int i) const {
+    checkIndex(i, kSize, "ArrayController::knownFaulty", "index");
+    return !faultMasked_.empty() && faultMasked_[static_cast<std::size_t>(i)] != 0;
+  }
+  /// Where the fingertip of delta @p i stands if the mask knows it as dead or stuck: its rest
+  /// point plus the fault's offset (world, m; a stuck-raised one is an obstacle there). Empty
+  /// for healthy, weak or unmasked deltas. @throws invalid_argument for a bad index.
+  std::optional<Vec3> knownFaultyFingertip(int i) const {
+    checkIndex(i, kSize, "ArrayController::knownFaultyFingertip", "index");
+    if (!knownFaulty(i) || !faultMask_[i].fixed()) return std::nullopt;
+    return Vec3(rest_.row(i).transpose() + faultMask_[i].offset);
+  }
+
   /// The object is at @p center with heading @p yaw (world, m and rad) at time @p t (s), as
   /// measured or estimated: with footprint activation on, the deltas under it blend into
   /// their gait and the others out of it from @p t on (@p instant: at once, for the start of
@@ -279,8 +333,17 @@ class ArrayController {
     }
 
     TickReport report;
+    const bool masking = !faultMasked_.empty();
     for (int i = 0; i < kSize; ++i) {
       Vec3 p, v;
+      // Known-faulty deltas hold their parking point (no field, no gait, no wall).
+      if (masking && faultMasked_[static_cast<std::size_t>(i)]) {
+        p << 0.0, 0.0, -faultParkDepth_;  // inside: setFaultMask checked
+        v.setZero();
+        ++report.faulty;
+        writeRow<WithVelocity>(out, vout, i, p, v);
+        continue;
+      }
       if constexpr (has_walls_v<Field>) {
         if (field_.raised(i)) {
           p << field_.wallOffset(i), options_.wallHeight;
@@ -376,6 +439,9 @@ class ArrayController {
   std::vector<int> group_;
   std::array<double, static_cast<std::size_t>(kPhases)> phaseOffset_{};
   FootprintActivation activation_;
+  FaultSet faultMask_;                     // the known faults (empty: none)
+  std::vector<std::uint8_t> faultMasked_;  // 1: masked; empty when nothing is
+  double faultParkDepth_ = kFaultParkDepth;
 };
 
 }  // namespace deltaarray

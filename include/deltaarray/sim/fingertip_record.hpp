@@ -17,8 +17,8 @@ namespace deltaarray {
 /// not touch the object has zero rows in forces, normals and points and depth 0.
 struct FingertipFrame {
   double t = 0.0;          ///< time, s (equal to the trajectory sample's)
-  PointMatrix positions;   ///< sphere centres as the engine placed them (base offsets and
-                           ///< force-limit yield included), world, m
+  PointMatrix positions;   ///< sphere centres as the engine placed them (faults, base
+                           ///< offsets and force-limit yield included), world, m
   PointMatrix forces;      ///< force the fingertip applies to the object, world, N
   PointMatrix normals;     ///< unit contact normal, from the object towards the fingertip
   PointMatrix points;      ///< contact point on the object's surface, world, m

@@ -1,11 +1,13 @@
 #pragma once
 /// @file
 /// Umbrella header of the sim module: engine-agnostic object trajectories, the paper's
-/// metrics, rollout requests and results, the engine interface and parallel rollouts.
+/// metrics, rollout requests and results, the engine interface, parallel rollouts and the
+/// fault model (dead, stuck, weak deltas).
 /// No physics engine is included; the Simbody adapter is deltaarray/simbody/simbody.hpp.
 
 #include "deltaarray/sim/contact_geometry.hpp"
 #include "deltaarray/sim/engine.hpp"
+#include "deltaarray/sim/faults.hpp"
 #include "deltaarray/sim/fingertip_record.hpp"
 #include "deltaarray/sim/fingertip_yield.hpp"
 #include "deltaarray/sim/metrics.hpp"

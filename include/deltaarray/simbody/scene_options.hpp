@@ -1,14 +1,15 @@
 #pragma once
 /// @file
 /// SceneOptions: everything about a Simbody scene that is not the controller or the object
-/// (fingertips, contact model, integrator, step cap, defects, force limit, stop thresholds),
-/// and the integrators it can use.
+/// (fingertips, contact model, integrator, step cap, defects, faults, force limit, stop
+/// thresholds), and the integrators it can use.
 
 #include <Eigen/Core>
 #include <cmath>
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
+#include "deltaarray/sim/faults.hpp"
 #include "deltaarray/sim/fingertip_yield.hpp"
 #include "deltaarray/sim/termination.hpp"
 #include "deltaarray/simbody/contact_force.hpp"
@@ -96,6 +97,11 @@ struct SceneOptions {
   /// added to the fingertip positions in the scene, unknown to the controller. Empty: none;
   /// otherwise one entry per delta.
   Eigen::VectorXd baseZOffsets;
+  /// Faulty deltas (sim/faults.hpp: dead, stuck, weak), unknown to the controller: the scene
+  /// moves their fingertips as the faults say instead of as commanded, relative to the
+  /// controller's rest points (its `restPoint(int)`), before baseZOffsets and the force limit
+  /// apply. Empty (the default): none; otherwise one entry per delta.
+  FaultSet faults;
   /// The fingertips' force limit (default: none, the paper's prescribed fingertips). With a
   /// finite limit, rollout() holds back a fingertip whose elastic contact force would exceed
   /// it (docs/physics.md, "Jams against raised walls"); RolloutResult::yieldedSteps counts
@@ -124,6 +130,7 @@ struct SceneOptions {
                             << deltas << "), got " << baseZOffsets.size()
                             << " (hint: the grid of the controller does not match)");
     if (baseZOffsets.size() > 0) checkAllFinite(baseZOffsets, kWhere, "baseZOffsets (m)");
+    faults.validate(deltas, kWhere);
     yield.validate();
     termination.validate();
   }

@@ -23,6 +23,7 @@
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/sim/engine.hpp"
+#include "deltaarray/sim/faults.hpp"
 #include "deltaarray/sim/metrics.hpp"
 #include "deltaarray/sim/object.hpp"
 #include "deltaarray/sim/rollout.hpp"
@@ -45,6 +46,13 @@ template <typename C, typename = void>
 struct HasPeriod : std::false_type {};
 template <typename C>
 struct HasPeriod<C, std::void_t<decltype(double(std::declval<const C&>().period()))>>
+    : std::true_type {};
+
+/// Whether a controller has `restPoint(int)` (delta i's rest point, world, m).
+template <typename C, typename = void>
+struct HasRestPoint : std::false_type {};
+template <typename C>
+struct HasRestPoint<C, std::void_t<decltype(Vec3(std::declval<const C&>().restPoint(0)))>>
     : std::true_type {};
 }  // namespace detail
 
@@ -71,10 +79,13 @@ class ArrayScene : private FingertipSource {
   /// The initial state of a rollout from @p start (validated as in rollout()).
   SimTK::State initialState(const ObjectStart& start) const;
 
-  /// Forgets the cached fingertip setpoints. Call after changing the controller (its field,
-  /// trajectory or base offsets) while driving the system yourself; rollout(),
-  /// initialState() and restingBottomZ() do it.
-  void invalidateFingertipCache() const { cacheValid_ = false; }
+  /// Forgets the cached fingertip setpoints (and the faulty deltas' rest points). Call after
+  /// changing the controller (its field, trajectory or base offsets) while driving the system
+  /// yourself; rollout(), initialState() and restingBottomZ() do it.
+  void invalidateFingertipCache() const {
+    cacheValid_ = false;
+    faultRestValid_ = false;
+  }
 
   /// World z at which the bottom of the object, centred at @p xy with heading @p yaw, rests
   /// on the highest fingertip at time @p t, m; -infinity when no fingertip is below it.
@@ -108,6 +119,9 @@ class ArrayScene : private FingertipSource {
   virtual bool onArray(const Vec2& p) const = 0;
   /// The fingertip trajectory's cycle, s; empty when the controller has none.
   virtual std::optional<double> cyclePeriod() const = 0;
+  /// Rest point of delta @p i (world, m), which fault offsets are relative to; only asked for
+  /// when SceneOptions::faults has a fault.
+  virtual Vec3 restPointAt(int i) const = 0;
 
  private:
   int fingertipCount() const override { return deltas_; }
@@ -118,13 +132,28 @@ class ArrayScene : private FingertipSource {
       V = cacheV_;
       return;
     }
-    setpointsAt(t, P, V);
-    if (options_.baseZOffsets.size() > 0) P.col(2) += options_.baseZOffsets;
+    commandedFingertips(t, P, V);
     if (yielded_) P += yieldOffsets_;
     cacheP_ = P;
     cacheV_ = V;
     cacheTime_ = t;
     cacheValid_ = true;
+  }
+  /// The fingertips as the scene moves them before the force limit: the controller's
+  /// setpoints, then the faults (SceneOptions::faults), then the base z offsets.
+  void commandedFingertips(double t, PointMatrix& P, PointMatrix& V) const {
+    setpointsAt(t, P, V);
+    if (faulted_.any()) {
+      refreshFaultRest();
+      faulted_.apply(t, P, V);
+    }
+    if (options_.baseZOffsets.size() > 0) P.col(2) += options_.baseZOffsets;
+  }
+  /// The faulty deltas' rest points, from the controller, once after every invalidation.
+  void refreshFaultRest() const {
+    if (faultRestValid_) return;
+    faulted_.setRest([this](int i) { return restPointAt(i); });
+    faultRestValid_ = true;
   }
   std::unique_ptr<SimTK::Integrator> makeIntegrator() const;
   double resolveStepCap();
@@ -157,6 +186,11 @@ class ArrayScene : private FingertipSource {
   PointMatrix yieldOffsets_;
   bool yielded_ = false;
   double yieldDepth_ = 0.0;  // penetration at which the elastic force reaches the limit, m
+  // Faulty fingertips (SceneOptions::faults): their rest points, refreshed from the
+  // controller after every cache invalidation, and the weak ones' lags, which run only
+  // inside rollout().
+  mutable FaultedFingertips faulted_;
+  mutable bool faultRestValid_ = false;
   // Fingertip centres in the object frame after the previous integrator step, for the swept
   // tunnelling test; a row of NaN: not known yet.
   mutable PointMatrix prevLocal_;
@@ -170,7 +204,9 @@ class ArrayScene : private FingertipSource {
 ///   cellContaining(), spacing()) and `setpoints(t, P, V)` filling kSize x 3 world
 ///   fingertip-centre positions (m) and velocities (m/s) — deltaarray::ArrayController does.
 ///   The controller must outlive the simulator; changes to it (its field, base offsets)
-///   apply to the next force evaluation.
+///   apply to the next force evaluation. With SceneOptions::faults it must also provide
+///   `restPoint(int)` (delta i's rest point, world, m; ArrayController does), which the
+///   faults' positions are relative to.
 ///
 /// All the work is done by detail::ArrayScene, which is not a template: a program that
 /// simulates several controller types compiles the scene once.
@@ -187,10 +223,16 @@ class ArraySimulator final : public ArrayEngine, public detail::ArrayScene {
   /// Builds the scene.
   /// @param controller fingertip setpoints; must outlive the simulator.
   /// @param object the carried object (validated).
-  /// @param options fingertips, contact model, integrator, defects (validated).
-  /// @throws invalid_argument for invalid object or options.
+  /// @param options fingertips, contact model, integrator, defects, faults (validated).
+  /// @throws invalid_argument for invalid object or options, or faults with a controller
+  ///   that has no restPoint(int).
   ArraySimulator(Controller& controller, const ObjectSpec& object, SceneOptions options = {})
-      : detail::ArrayScene(kSize, object, std::move(options)), controller_(&controller) {}
+      : detail::ArrayScene(kSize, object, std::move(options)), controller_(&controller) {
+    DELTAARRAY_CHECK(detail::HasRestPoint<Controller>::value || !this->options().faults.any(),
+                     "ArraySimulator: SceneOptions::faults are relative to the deltas' rest "
+                     "points, but this controller type has no restPoint(int) (hint: "
+                     "ArrayController has one)");
+  }
 
   /// Runs one rollout (see ArrayEngine::rollout() and detail::ArrayScene::runRollout()).
   RolloutResult rollout(const RolloutRequest& request) override { return runRollout(request); }
@@ -213,6 +255,14 @@ class ArraySimulator final : public ArrayEngine, public detail::ArrayScene {
     if constexpr (detail::HasPeriod<Controller>::value) return controller_->period();
     return std::nullopt;
   }
+  Vec3 restPointAt(int i) const override {
+    if constexpr (detail::HasRestPoint<Controller>::value) {
+      return controller_->restPoint(i);
+    } else {
+      static_cast<void>(i);  // the constructor refused faults for this controller
+      return Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+    }
+  }
 
   Controller* controller_;
 };
@@ -229,6 +279,7 @@ inline ArrayScene::ArrayScene(int deltas, const ObjectSpec& object, SceneOptions
       forces_(system_) {
   spec_.validate();
   options_.validate(deltas_);
+  faulted_ = FaultedFingertips(options_.faults);
   P_.resize(deltas_, 3);
   V_.resize(deltas_, 3);
   yieldOffsets_.setZero(deltas_, 3);
@@ -249,7 +300,7 @@ inline ArrayScene::ArrayScene(int deltas, const ObjectSpec& object, SceneOptions
 }
 
 inline double ArrayScene::restingBottomZ(const Vec2& xy, double yaw, double t) const {
-  cacheValid_ = false;  // the controller may have changed since the last evaluation
+  invalidateFingertipCache();  // the controller may have changed since the last evaluation
   fingertips(t, P_, V_);
   const double r = options_.fingertipRadius;
   const double c = std::cos(yaw), s = std::sin(yaw);
@@ -413,7 +464,7 @@ inline std::unique_ptr<SimTK::Integrator> ArrayScene::makeIntegrator() const {
 }
 
 inline ObjectSample ArrayScene::sample(const SimTK::State& state, ContactSummary* summary,
-                                      FingertipFrame* frame) const {
+                                       FingertipFrame* frame) const {
   system_.realize(state, SimTK::Stage::Acceleration);
   ObjectSample s;
   s.t = state.getTime();
@@ -436,8 +487,7 @@ inline ObjectSample ArrayScene::sample(const SimTK::State& state, ContactSummary
 
 inline bool ArrayScene::yieldStep(const SimTK::State& state, double step) {
   system_.realize(state, SimTK::Stage::Position);
-  setpointsAt(state.getTime(), P_, V_);
-  if (options_.baseZOffsets.size() > 0) P_.col(2) += options_.baseZOffsets;
+  commandedFingertips(state.getTime(), P_, V_);
   Mat3 R;
   Vec3 p;
   detail::toEigen(object_.getBodyTransform(state), R, p);
@@ -458,6 +508,13 @@ inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
   yielded_ = false;
   invalidateFingertipCache();
   SimTK::State state = initialState(request.start);
+  if (faulted_.anyWeak()) {
+    // The lags start on their targets at t = 0, where initialState() put them.
+    setpointsAt(0.0, P_, V_);
+    refreshFaultRest();
+    faulted_.start(0.0, P_);
+    invalidateFingertipCache();
+  }
   std::unique_ptr<SimTK::Integrator> integ = makeIntegrator();
   SimTK::TimeStepper stepper(system_, *integ);
   stepper.initialize(state);
@@ -482,6 +539,7 @@ inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
   tunnellingFingertip(integ->getState());
   int tunnel = -1;
   double yieldTime = 0.0;  // when the yield offsets were last updated, s
+  double lagTime = 0.0;    // when the weak fingertips' lags were last advanced, s
   for (int tick = 1; tick <= request.ticks; ++tick) {
     try {
       const double tEnd = tick * options_.tickLength;
@@ -489,6 +547,14 @@ inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
         const double t0 = std::max(integ->getTime(), request.metrics.skipTime);
         integ->setMaximumStepSize(stepCapAt(integ->getState()));
         stepper.stepTo(tEnd);
+        // Weak fingertips' lags advance once per step that advanced time. Their positions and
+        // velocities at the new time do not change (FaultedFingertips::advance), so neither
+        // the fingertip cache nor the state's forces need recomputing.
+        if (faulted_.lagging() && integ->getTime() > lagTime) {
+          lagTime = integ->getTime();
+          setpointsAt(lagTime, P_, V_);
+          faulted_.advance(lagTime, P_);
+        }
         // Force-limited fingertips yield once per step that advanced time (after a
         // reinitialize() the stepper returns once without advancing).
         if (options_.yield.limited() && integ->getTime() > yieldTime) {
@@ -552,6 +618,7 @@ inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
   result.steps = integ->getNumStepsTaken();
   yieldOffsets_.setZero();
   yielded_ = false;
+  faulted_.stop();
   invalidateFingertipCache();
   if (result.ok()) result.metrics = computeMetrics(result.trajectory, request.metrics);
   return result;
