@@ -6,5 +6,6 @@
 #include "deltaarray/control/feedback.hpp"
 #include "deltaarray/control/footprint_activation.hpp"
 #include "deltaarray/control/path_tracker.hpp"
+#include "deltaarray/control/pose_estimator.hpp"
 #include "deltaarray/control/pose_feedback.hpp"
 #include "deltaarray/control/workspace.hpp"

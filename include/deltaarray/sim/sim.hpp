@@ -1,9 +1,11 @@
 #pragma once
 /// @file
 /// Umbrella header of the sim module: engine-agnostic object trajectories, the paper's
-/// metrics, rollout requests and results, the engine interface and parallel rollouts.
+/// metrics, rollout requests and results, the engine interface and parallel rollouts, the
+/// simulated camera.
 /// No physics engine is included; the Simbody adapter is deltaarray/simbody/simbody.hpp.
 
+#include "deltaarray/sim/camera.hpp"
 #include "deltaarray/sim/contact_geometry.hpp"
 #include "deltaarray/sim/engine.hpp"
 #include "deltaarray/sim/fingertip_record.hpp"
