@@ -79,4 +79,31 @@ TEST(SimbodyRecord, NothingRecordedUnlessAsked) {
   EXPECT_TRUE(r.fingertips.empty());
 }
 
+TEST(SimbodyStopWhen, TheCallerStopsTheRolloutWithAStatusAndItsReason) {
+  const Grid grid(0.0375);
+  const ObjectSpec plate = nineCellSquare(grid);
+  Controller ctrl = still(grid);
+  simbody::ArraySimulator<Controller> sim(ctrl, plate);
+  RolloutRequest rq;
+  rq.start.position = grid.bounds().center();
+  rq.ticks = 10;
+  int asked = 0, ticked = 0;
+  rq.stopWhen = [&](int tick, const ObjectSample&) -> std::optional<std::string> {
+    ++asked;
+    if (tick == 3) return std::string("sensor gone");
+    return std::nullopt;
+  };
+  rq.onTick = [&](int, const ObjectSample&) { ++ticked; };
+  const RolloutResult r = sim.rollout(rq);
+  EXPECT_EQ(r.status, RolloutStatus::kStopped);
+  EXPECT_STREQ(toString(r.status), "stopped");
+  EXPECT_EQ(r.message, "sensor gone");
+  EXPECT_EQ(r.failedTick, 3);
+  EXPECT_EQ(r.ticksCompleted, 3);
+  EXPECT_EQ(r.trajectory.size(), 4u);  // t = 0 and ticks 1-3
+  EXPECT_EQ(asked, 3);
+  EXPECT_EQ(ticked, 2);  // not after the tick that stopped it
+  EXPECT_FALSE(r.metrics);
+}
+
 }  // namespace simbody_record_test

@@ -65,6 +65,14 @@ struct TurningEngine {
       s.position << req.start.position, 0.01;
       s.orientation = Eigen::AngleAxisd(req.start.yaw + 0.1 * s.t, da::Vec3::UnitZ());
       r.trajectory.push_back(s);
+      if (tick > 0 && tick < req.ticks && req.stopWhen) {
+        if (auto why = req.stopWhen(tick, s)) {
+          r.status = da::RolloutStatus::kStopped;
+          r.message = *why;
+          r.ticksCompleted = tick;
+          return r;
+        }
+      }
       if (tick > 0 && tick < req.ticks && req.onTick) req.onTick(tick, s);
     }
     r.ticksCompleted = req.ticks;
@@ -177,6 +185,40 @@ TEST(PoseJobs, TheLawMeasuresTheStartPoseAndThenEveryTickAndTheStartHeadingIsUse
   EXPECT_NEAR(out[1].times[4], 0.2, 1e-12);
   EXPECT_NEAR(out[1].finalYaw, -2.0 + 0.1 * 0.5, 1e-12);
   EXPECT_TRUE(da::runTranslations(workers, jobs, {10, false})[0].headings.empty());
+}
+
+// A sensor that sees the object 1 mm to the side, nothing at t = 0.1 s, and is lost after
+// t = 0.325 s.
+struct SideSensor {
+  std::optional<Pose2> step(double t, const Pose2& truth) {
+    ++steps;
+    if (std::abs(t - 0.1) < 1e-9) return std::nullopt;
+    return Pose2(truth.x + 0.001, truth.y, truth.yaw);
+  }
+  std::optional<std::string> lostReason(double t) const {
+    if (t > 0.325) return std::string("lost at ") + std::to_string(t);
+    return std::nullopt;
+  }
+  int steps = 0;
+};
+
+TEST(SensedPoseJobs, TheLawMeasuresWhatTheSensorSeesAndALostSensorStopsTheRollout) {
+  std::vector<da::PoseTask> tasks(1);
+  tasks[0].start = Pose2(0.05, 0.06, 1.0);
+  const auto jobs = da::sensedPoseJobs(
+      tasks, [](const da::PoseTask&) { return pt::Law(); },
+      [](const da::PoseTask&) { return SideSensor(); });
+  EXPECT_EQ(jobs[0].field->measurements, 1);  // the known start
+  EXPECT_EQ(jobs[0].field->last.x, 0.05);
+  auto workers =
+      da::RolloutWorkers<pt::Controller, pt::TurningEngine>::withEngineArgs(1, pt::Controller{});
+  const auto out = da::runTranslations(workers, jobs, {10, true});
+  EXPECT_EQ(out[0].status, da::RolloutStatus::kStopped);
+  EXPECT_EQ(out[0].statusName(), "stopped");
+  EXPECT_NE(out[0].message.find("lost at 0.35"), std::string::npos) << out[0].message;
+  // Ticks 1..6 fed (t = 0.05 .. 0.30), the one at t = 0.1 seen nothing: 1 + 5 measurements.
+  EXPECT_EQ(workers.controller(0).law.measurements, 1 + 5);
+  EXPECT_NEAR(workers.controller(0).law.last.x, 0.05 + 0.001, 1e-12);
 }
 
 TEST(TrackingJob, StartsAtThePathsFirstPoseMeasuredAtItsStartTime) {

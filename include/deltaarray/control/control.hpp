@@ -3,6 +3,7 @@
 /// Umbrella header of the control module.
 
 #include "deltaarray/control/array_controller.hpp"
+#include "deltaarray/control/camera_loop.hpp"
 #include "deltaarray/control/feedback.hpp"
 #include "deltaarray/control/footprint_activation.hpp"
 #include "deltaarray/control/path_tracker.hpp"

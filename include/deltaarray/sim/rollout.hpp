@@ -21,11 +21,14 @@ enum class RolloutStatus {
   kTipped,     ///< the object tipped over or fell between/below the fingertips
   kDiverged,   ///< the state became non-finite, penetration exceeded its bound, or the
                ///< integrator failed
-  kTunnelled   ///< within one integrator step a fingertip went from clear of the object to
+  kTunnelled,  ///< within one integrator step a fingertip went from clear of the object to
                ///< beyond the penetration bound (or through it): the contact was not resolved
+  kStopped     ///< stopped by the caller (RolloutRequest::stopWhen), e.g. a closed loop whose
+               ///< measurement stream was lost
 };
 
-/// Lower-case name of @p s ("ok", "left_array", "tipped", "diverged", "tunnelled").
+/// Lower-case name of @p s ("ok", "left_array", "tipped", "diverged", "tunnelled",
+/// "stopped").
 inline const char* toString(RolloutStatus s) {
   switch (s) {
     case RolloutStatus::kOk:
@@ -38,6 +41,8 @@ inline const char* toString(RolloutStatus s) {
       return "diverged";
     case RolloutStatus::kTunnelled:
       return "tunnelled";
+    case RolloutStatus::kStopped:
+      return "stopped";
   }
   return "unknown";
 }
@@ -67,6 +72,10 @@ struct RolloutRequest {
   /// path small from tick to tick: a jump in a setpoint is a jump in the contact force.
   /// Not called at t = 0, after the last tick, or after a tick that ended the rollout.
   std::function<void(int tick, const ObjectSample& sample)> onTick;
+  /// Asked after every completed tick but the last, before onTick: a reason to stop the
+  /// rollout there (status kStopped, the reason its message), e.g. a closed loop whose
+  /// measurement stream stopped; nothing to go on.
+  std::function<std::optional<std::string>(int tick, const ObjectSample& sample)> stopWhen;
   /// Record every fingertip's position and contact with each trajectory sample
   /// (RolloutResult::fingertips): for diagnosis and replays; costs memory, not speed.
   bool recordFingertips = false;

@@ -610,6 +610,12 @@ inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
       stop(end->status, tick, end->message);
       break;
     }
+    if (request.stopWhen && tick < request.ticks) {
+      if (std::optional<std::string> why = request.stopWhen(tick, smp)) {
+        stop(RolloutStatus::kStopped, tick, std::move(*why));
+        break;
+      }
+    }
     if (request.onTick && tick < request.ticks) {
       request.onTick(tick, smp);
       invalidateFingertipCache();

@@ -100,6 +100,9 @@ struct TranslationJob {
   std::optional<Field> field;  ///< required unless the job is skipped
   /// Called after every tick with the object's sample and the controller's field.
   std::function<void(const ObjectSample&, Field&)> feedback;
+  /// Asked after every tick but the last: a reason to stop the rollout there (its status is
+  /// then `stopped`), e.g. the feedback's measurement stream was lost.
+  std::function<std::optional<std::string>(const ObjectSample&)> stopWhen;
   /// Set to skip the rollout (e.g. a wall would stand under the start); the reason is kept
   /// as the outcome's status and the task counts as failed.
   std::string skipReason;
@@ -194,6 +197,7 @@ TranslationOutcome runTranslation(RolloutWorkers<Controller, Engine>& workers, u
         controller.observeObject(s.t, s.position.template head<2>(), s.heading());
       if (job.feedback) job.feedback(s, controller.field());
     };
+  if (job.stopWhen) req.stopWhen = [&](int, const ObjectSample& s) { return job.stopWhen(s); };
   RolloutResult r = workers.engine(w).rollout(req);
   out.ran = true;
   out.status = r.status;

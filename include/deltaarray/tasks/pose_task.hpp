@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -227,6 +228,35 @@ auto poseJobs(const std::vector<PoseTask>& tasks, LawOf&& lawOf) {
     jobs[k].feedback = [](const ObjectSample& s, Law& f) {
       f.measure(Pose2(s.position.x(), s.position.y(), s.heading()));
     };
+  }
+  return jobs;
+}
+
+/// Pose jobs whose law sees the object through a sensor: @p sensorOf(task) returns one per
+/// task (e.g. a CameraLoop seeded from the task's seed) with `std::optional<Pose2> step(double
+/// t, const Pose2& truth)` (the pose to act on, nothing before its first measurement) and
+/// `std::optional<std::string> lostReason(double t)`. The law knows the start pose; after
+/// every tick the sensor is fed the true pose and the law measures what it returns, and the
+/// rollout stops (status `stopped`) when the sensor is lost.
+template <typename LawOf, typename SensorOf>
+auto sensedPoseJobs(const std::vector<PoseTask>& tasks, LawOf&& lawOf, SensorOf&& sensorOf) {
+  using Law = std::decay_t<std::invoke_result_t<LawOf&, const PoseTask&>>;
+  using Sensor = std::decay_t<std::invoke_result_t<SensorOf&, const PoseTask&>>;
+  std::vector<TranslationJob<Law>> jobs(tasks.size());
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    Law law = lawOf(tasks[k]);
+    law.measure(tasks[k].start);
+    auto sensor = std::make_shared<Sensor>(sensorOf(tasks[k]));
+    sensor->step(0.0, tasks[k].start);
+    jobs[k].start = tasks[k].start.position();
+    jobs[k].startYaw = tasks[k].start.yaw;
+    jobs[k].field = std::move(law);
+    jobs[k].feedback = [sensor](const ObjectSample& s, Law& f) {
+      if (const std::optional<Pose2> seen =
+              sensor->step(s.t, Pose2(s.position.x(), s.position.y(), s.heading())))
+        f.measure(*seen);
+    };
+    jobs[k].stopWhen = [sensor](const ObjectSample& s) { return sensor->lostReason(s.t); };
   }
   return jobs;
 }
