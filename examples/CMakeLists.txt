@@ -25,8 +25,9 @@ if(DELTAARRAY_BUILD_TESTS)
   set(example_args_attractor_accuracy --quick)
   set(example_args_hybrid_walls --quick)
   set(example_args_pose_control --quick)  # about 3 s on 2 threads
+  set(example_args_robustness --quick)
   foreach(stem quickstart topology_swap kinematics translate gait_comparison learn_gait
-      attractor_accuracy hybrid_walls pose_control)
+      attractor_accuracy hybrid_walls pose_control robustness)
     if(TARGET ${stem})
       add_test(NAME example.${stem}
         COMMAND ${stem} --out ${CMAKE_BINARY_DIR}/example-out/${stem} ${example_args_${stem}})

@@ -33,6 +33,24 @@ std::vector<double> attributes(const std::string& svg, const std::string& tag,
   return out;
 }
 
+TEST(HeatMap, OneColouredCellPerValueWithLabelsAndBadInputRefused) {
+  const std::vector<std::vector<double>> v = {{0.0, 1.0}, {0.5, std::nan("")}};
+  const std::string svg = da::io::heatMap(v, {"row a", "row b"}, {"left", "right"}, "title").str();
+  EXPECT_EQ(attributes(svg, "rect", "width").size(), 4u);
+  EXPECT_NE(svg.find("fill=\"#dc2840\""), std::string::npos);  // 0: red
+  EXPECT_NE(svg.find("fill=\"#00d240\""), std::string::npos);  // 1: green
+  EXPECT_NE(svg.find("fill=\"#bbbbbb\""), std::string::npos);  // NaN: grey
+  for (const char* s : {"row a", "row b", "left", "right", "title", "0.50", "n/a"})
+    EXPECT_NE(svg.find(s), std::string::npos) << s;
+  da::test::expectInvalid(
+      [&] {
+        da::io::heatMap(v, {"one"}, {"l", "r"}, "");
+      },
+      "one label per row");
+  da::test::expectInvalid([&] { da::io::heatMap({{0.5}}, {"a"}, {"l", "r"}, ""); }, "row 0 has 1");
+  da::test::expectInvalid([&] { da::io::heatMap({{1.5, 0}}, {"a"}, {"l", "r"}, ""); }, "[0, 1]");
+}
+
 }  // namespace plot_test
 
 TEST(PlotTicks, StepsAreOneTwoOrFiveTimesAPowerOfTenGivingAboutFiveTicks) {

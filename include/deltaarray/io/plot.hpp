@@ -326,4 +326,60 @@ class BarPlot {
   std::vector<Bar> bars_;
 };
 
+/// A heat map of @p values (rows x columns, each in [0, 1]; NaN: no value, grey): a cell per
+/// value coloured from red (0) to green (1) with the value written in it, row labels on the
+/// left, column labels on top, @p title above.
+/// @throws invalid_argument for ragged rows, label counts that do not match, or a finite value
+///   outside [0, 1].
+inline SvgWriter heatMap(const std::vector<std::vector<double>>& values,
+                         const std::vector<std::string>& rowLabels,
+                         const std::vector<std::string>& columnLabels, const std::string& title) {
+  constexpr const char* kWhere = "heatMap";
+  DELTAARRAY_CHECK(values.size() == rowLabels.size(), kWhere << ": expected one label per row ("
+                                                             << values.size() << "), got "
+                                                             << rowLabels.size());
+  const std::size_t cols = columnLabels.size();
+  for (std::size_t r = 0; r < values.size(); ++r) {
+    DELTAARRAY_CHECK(values[r].size() == cols, kWhere << ": row " << r << " has "
+                                                      << values[r].size() << " values, expected "
+                                                      << cols);
+    for (double v : values[r])
+      DELTAARRAY_CHECK(!std::isfinite(v) || (v >= 0.0 && v <= 1.0),
+                       kWhere << ": values must be in [0, 1] or NaN, got " << v << " in row " << r);
+  }
+  const double cw = 110.0, ch = 18.0, left = 260.0, top = 70.0;
+  SvgWriter svg(left + cw * static_cast<double>(cols) + 20.0,
+                top + ch * static_cast<double>(values.size()) + 20.0);
+  svg.text(10.0, 20.0, title, 14.0);
+  for (std::size_t c = 0; c < cols; ++c)
+    svg.text(left + cw * (static_cast<double>(c) + 0.5), top - 8.0, columnLabels[c], 11.0,
+             "middle");
+  for (std::size_t r = 0; r < values.size(); ++r) {
+    const double y = top + ch * static_cast<double>(r);
+    svg.text(left - 6.0, y + 13.0, rowLabels[r], 10.0, "end");
+    for (std::size_t c = 0; c < cols; ++c) {
+      const double v = values[r][c];
+      char fill[8] = "#bbbbbb";
+      if (std::isfinite(v))
+        std::snprintf(fill, sizeof fill, "#%02x%02x40",
+                      static_cast<int>(std::lround(220 * (1 - v))),
+                      static_cast<int>(std::lround(40 + 170 * v)));
+      const double x = left + cw * static_cast<double>(c);
+      svg.rect(x, y, cw - 2.0, ch - 2.0, fill);
+      char label[16] = "n/a";
+      if (std::isfinite(v)) std::snprintf(label, sizeof label, "%.2f", v);
+      svg.text(x + 0.5 * cw, y + 13.0, label, 10.0, "middle", "#fff");
+    }
+  }
+  return svg;
+}
+
+/// heatMap() as the SVG file @p path.
+/// @throws as heatMap(); std::runtime_error if the file cannot be written.
+inline void saveHeatMap(const std::string& path, const std::vector<std::vector<double>>& values,
+                        const std::vector<std::string>& rowLabels,
+                        const std::vector<std::string>& columnLabels, const std::string& title) {
+  heatMap(values, rowLabels, columnLabels, title).save(path);
+}
+
 }  // namespace deltaarray::io

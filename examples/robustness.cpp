@@ -1,0 +1,270 @@
+// deltaarray: simbody
+//
+// Robust manipulation (issue 14, beyond the paper): the paper's attractor, translation
+// feedback and the pose controller with and without a fault mask, under dead, stuck and weak
+// deltas unknown to the controller, a camera in the loop (30 Hz, 50 ms late, 0.5 mm and 0.5
+// degrees of noise, 10 % of frames dropped) instead of perfect sensing, the paper's z-defects,
+// and objects that differ from the one the controllers were tuned for.
+// The matrix: every fault condition x sensing x z-defects for the nominal object, then every
+// other object with no fault, 6 dead and 1 stuck-raised delta, camera on, z-defects off and on.
+// Success: the rollout ran to the end and the final position is within 0.05 spacings (and,
+// for the pose controllers, the heading within 2 degrees). Writes summary.json (`cells`),
+// cells.csv and heatmap.svg.
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
+#include <deltaarray/io/io.hpp>
+#include <deltaarray/kinematics/defects.hpp>
+#include <deltaarray/report/report.hpp>
+#include <deltaarray/sim/sim.hpp>
+#include <deltaarray/simbody/simbody.hpp>
+#include <deltaarray/tasks/tasks.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "common/cli.hpp"
+
+namespace da = deltaarray;
+using da::Pose2;
+using da::Vec2;
+
+namespace {
+
+using Grid = da::HexGrid8x8;
+const da::Ellipse kGait({0.008, 0.004, 0.5});
+constexpr double kDeg = da::kPi / 180.0;
+const char* kPolicies[] = {"attractor", "translation_feedback", "pose", "pose_fault_mask"};
+
+// Translation feedback acting on a measured pose (its position).
+struct PositionLaw : da::PositionFeedback {
+  using da::PositionFeedback::measure;
+  using da::PositionFeedback::PositionFeedback;
+  void measure(const Pose2& p) { da::PositionFeedback::measure(p.position()); }
+};
+
+struct Object {
+  std::string name;
+  da::ObjectSpec spec;
+  double friction = 0.6;
+};
+
+struct Condition {
+  std::string faults;  // none, 3_dead, 6_dead, 1_stuck_raised, 3_weak
+  bool camera = false, defects = false;
+  Object object;
+  da::io::Json json() const {
+    da::io::Json j;
+    j["faults"] = faults;
+    j["sensing"] = camera ? "camera" : "perfect";
+    j["z_defects"] = defects;
+    j["object"] = object.name;
+    j["mass_kg"] = object.spec.mass;
+    j["friction"] = object.friction;
+    j["footprint_cells"] = object.spec.footprintArea() / Grid().cellArea();
+    return j;
+  }
+};
+
+struct Setup {
+  examples::Options opt;
+  Grid grid;
+  int tasks = 20, ticks = 700;
+  da::PoseControlSettings settings = da::simulatedPoseControl(4);
+  da::CameraLoopOptions camera;
+};
+
+// The faults of a condition (unknown to the controller unless masked); a stuck-raised delta
+// stands near the array's centre, where the condition's tasks are chosen to pass.
+da::FaultSet faultsOf(const Setup& x, const std::string& f) {
+  da::FaultCounts counts;
+  da::RandomFaultOptions o;
+  if (f == "3_dead") counts.dead = 3;
+  if (f == "6_dead") counts.dead = 6;
+  if (f == "3_weak") counts.weak = 3, o.weakTauMin = 0.1, o.weakTauMax = 0.3;
+  if (f == "1_stuck_raised") {
+    counts.stuckRaised = 1;
+    for (int i = 0; i < Grid::kSize; ++i)
+      if ((x.grid.center(i) - x.grid.bounds().center()).norm() < x.grid.spacing())
+        o.candidates.push_back(i);
+  }
+  return da::randomFaults(Grid::kSize, counts, da::Rng::derive(x.opt.seed, 500), o);
+}
+
+// Pose tasks for a condition: for a stuck-raised delta, only tasks whose straight path takes
+// the footprint over it.
+std::vector<da::PoseTask> tasksOf(const Setup& x, const Condition& c, const da::FaultSet& faults) {
+  const double half = 0.5 * std::sqrt(c.object.spec.footprintArea());
+  const da::TaskRegion region(x.grid, c.object.spec.footprintCircumradius() + 0.005);
+  auto all = da::samplePoseTasks(region, 20 * x.tasks, da::Rng::derive(x.opt.seed, 1),
+                                 2 * x.grid.spacing());
+  std::vector<da::PoseTask> out;
+  for (const da::PoseTask& t : all) {
+    bool keep = true;
+    for (int i = 0; i < Grid::kSize; ++i)
+      if (faults.kind(i) == da::FaultKind::kStuck) {
+        const Vec2 a = t.start.position(), d = t.goal.position() - a, p = x.grid.center(i);
+        const double s = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+        keep = (a + s * d - p).norm() < half;
+      }
+    if (keep && static_cast<int>(out.size()) < x.tasks) out.push_back(t);
+  }
+  return out;
+}
+
+// Runs one policy's jobs on controllers built like @p prototype in the condition's scene.
+template <typename Field, typename Jobs>
+std::vector<da::TranslationOutcome> run(const Setup& x, const Condition& c,
+                                        const da::FaultSet& faults, const Field& field, bool pose,
+                                        bool mask, const Jobs& jobs) {
+  using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, Field>;
+  Controller prototype(x.grid, da::TwoPhase{}, kGait, field);
+  if (pose) prototype.setActivation(da::FootprintActivation(c.object.spec, x.settings.activation));
+  if (mask) prototype.setFaultMask(faults);
+  da::simbody::SceneOptions scene = da::simbody::poseControlScene();
+  scene.contact.friction = c.object.friction;
+  scene.faults = faults;
+  if (c.defects)
+    scene.baseZOffsets =
+        da::drawBaseZOffsets(Grid::kSize, kGait.lift(), da::Rng::derive(x.opt.seed, 1000)).col(2);
+  auto workers =
+      da::RolloutWorkers<Controller, da::simbody::ArraySimulator<Controller>>::withEngineArgs(
+          x.opt.threads, prototype, c.object.spec, scene);
+  return da::runTranslations(workers, jobs, {x.ticks, true});
+}
+
+// One cell: a policy under a condition.
+da::io::Json runCell(const Setup& x, const Condition& c, int policy,
+                     std::vector<std::vector<double>>& heat, da::io::CsvWriter& csv) {
+  const da::FaultSet faults = faultsOf(x, c.faults);
+  const auto tasks = tasksOf(x, c, faults);
+  const double radius = c.object.spec.footprintCircumradius(), s = x.grid.spacing();
+  auto sensor = [&](const da::PoseTask& t) {
+    return da::CameraLoop(x.camera, 0.05, da::Rng::derive(t.seed, 9));
+  };
+  auto poseLaw = [&](const da::PoseTask& t) {
+    return da::PoseFeedback(t.goal, x.settings.maxSpeed, radius, x.settings.law);
+  };
+  auto positionLaw = [&](const da::PoseTask& t) {
+    return PositionLaw(t.goal.position(), 3.0, 0.05);
+  };
+  std::vector<da::TranslationOutcome> out;
+  if (policy == 0) {
+    std::vector<da::TranslationTask> goals;
+    for (const auto& t : tasks)
+      goals.push_back({t.start.position(), t.goal.position(), t.seed});
+    auto jobs = da::translationJobs(
+        goals, [](const da::TranslationTask& t) { return da::RadialAttractor(t.goal, 2.0, 2.0); });
+    for (std::size_t k = 0; k < jobs.size(); ++k)
+      jobs[k].startYaw = tasks[k].start.yaw;
+    out = run(x, c, faults, da::RadialAttractor(Vec2::Zero(), 2.0, 2.0), false, false, jobs);
+  } else if (policy == 1) {
+    const PositionLaw prototype(Vec2::Zero(), 3.0, 0.05);
+    out = c.camera ? run(x, c, faults, prototype, false, false,
+                         da::sensedPoseJobs(tasks, positionLaw, sensor))
+                   : run(x, c, faults, prototype, false, false, da::poseJobs(tasks, positionLaw));
+  } else {
+    const da::PoseFeedback prototype(Pose2(), x.settings.maxSpeed, radius, x.settings.law);
+    out = c.camera ? run(x, c, faults, prototype, true, policy == 3,
+                         da::sensedPoseJobs(tasks, poseLaw, sensor))
+                   : run(x, c, faults, prototype, true, policy == 3, da::poseJobs(tasks, poseLaw));
+  }
+  const double headingTolerance = policy >= 2 ? 2.0 * kDeg : da::kPi;
+  const da::PoseEvaluation ev =
+      da::evaluatePoses(out, tasks, 4, da::PoseTolerance{0.05 * s, headingTolerance});
+  da::io::Json j;
+  j["condition"] = c.json();
+  j["policy"] = kPolicies[policy];
+  j["tasks"] = static_cast<double>(tasks.size());
+  j["success_rate"] = ev.successRate();
+  j["position_error_spacings_mean"] = ev.position.mean / s;
+  j["position_error_spacings_std"] = ev.position.stddev / s;
+  j["yaw_error_deg_mean"] = ev.heading.mean / kDeg;
+  std::map<std::string, int> failed = ev.statuses;  // by status, the ok ones left out
+  failed.erase("ok");
+  j["failed"] = failed;
+  heat.back().push_back(ev.successRate());
+  csv.row({double(heat.size() - 1), double(policy), double(tasks.size()), ev.successRate(),
+           ev.position.mean / s, ev.position.stddev / s, ev.heading.mean / kDeg,
+           double(ev.position.failed)});
+  std::fprintf(
+      stderr,
+      "%-15s %-7s %-3s %-9s %-21s success %.2f, %.4f ± %.4f spacings, %.2f deg, failed %d\n",
+      c.faults.c_str(), c.camera ? "camera" : "perfect", c.defects ? "zd" : "",
+      c.object.name.c_str(), kPolicies[policy], ev.successRate(), ev.position.mean / s,
+      ev.position.stddev / s, ev.heading.mean / kDeg, ev.position.failed);
+  return j;
+}
+
+int exampleMain(int argc, char** argv) {
+  Setup x;
+  x.opt = examples::parseCommon("robustness", argc, argv, "out/robustness",
+                                "faults, a camera and object variation (issue 14)");
+  if (x.opt.quick) x.tasks = 1, x.ticks = 150;
+  const da::Stopwatch t0;
+  x.camera.camera.dropoutProbability = 0.1;
+  x.camera.estimator.accelerationDensity = 1e-3;  // bandwidth ~19 rad/s, above the loop's 10 /s
+  x.camera.estimator.angularAccelerationDensity = 0.3;
+  x.camera.hold = da::HoldPolicy::kPredict;
+  const double cell = x.grid.cellArea(), side = std::sqrt(9.0 * cell);
+  const Object nominal{"nominal", da::ObjectSpec::cuboid(side, side, 0.01, 0.1)};
+  std::vector<Object> others = {
+      {"heavy_0.5kg", da::ObjectSpec::cuboid(side, side, 0.01, 0.5)},
+      {"light_0.05kg", da::ObjectSpec::cuboid(side, side, 0.01, 0.05)},
+      {"slippery_mu0.3", nominal.spec, 0.3},
+      {"grippy_mu1.0", nominal.spec, 1.0},
+      {"small_6cells", da::ObjectSpec::cuboid(std::sqrt(6 * cell), std::sqrt(6 * cell), 0.01, 0.1)},
+      {"large_20cells",
+       da::ObjectSpec::cuboid(std::sqrt(20 * cell), std::sqrt(20 * cell), 0.01, 0.1)},
+      {"disk_9cells", da::ObjectSpec::disk(std::sqrt(9 * cell / da::kPi), 0.01, 0.1)}};
+  std::vector<Condition> conditions;
+  for (const char* f : {"none", "3_dead", "6_dead", "1_stuck_raised", "3_weak"})
+    for (bool camera : {false, true})
+      for (bool defects : {false, true})
+        conditions.push_back({f, camera, defects, nominal});
+  for (const Object& o : others)
+    for (const char* f : {"none", "6_dead", "1_stuck_raised"})
+      for (bool defects : {false, true})
+        conditions.push_back({f, true, defects, o});
+  if (x.opt.quick) conditions = {conditions[0], conditions[7], conditions[13], conditions[21]};
+
+  da::io::Json summary, cells = da::io::Json::array();
+  da::io::CsvWriter csv({"condition", "policy", "tasks", "success_rate",
+                         "position_error_spacings_mean", "position_error_spacings_std",
+                         "yaw_error_deg_mean", "failed"});
+  std::vector<std::vector<double>> heat;
+  std::vector<std::string> rows;
+  for (const Condition& c : conditions) {
+    heat.emplace_back();
+    rows.push_back(c.faults + (c.camera ? " cam" : "") + (c.defects ? " zd" : "") + " " +
+                   c.object.name);
+    for (int p = 0; p < 4; ++p)
+      cells.push(runCell(x, c, p, heat, csv));
+  }
+  summary["cells"] = cells;
+  summary["tasks_per_cell"] = x.tasks;
+  summary["ticks"] = x.ticks;
+  summary["camera_rate_hz"] = x.camera.camera.rate;
+  summary["camera_latency_s"] = x.camera.camera.latency;
+  summary["camera_dropout"] = x.camera.camera.dropoutProbability;
+  summary["wall_seconds"] = t0.seconds();
+  summary.save(x.opt.out + "/summary.json");
+  csv.save(x.opt.out + "/cells.csv");
+  da::io::saveHeatMap(x.opt.out + "/heatmap.svg", heat, rows, {kPolicies, kPolicies + 4},
+                      "success rate (conditions x policies)");
+  std::printf("wrote %s (%zu conditions x 4 policies, %d tasks each) in %.0f s\n",
+              x.opt.out.c_str(), conditions.size(), x.tasks, t0.seconds());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return examples::run("robustness", [&] { return exampleMain(argc, argv); });
+}
