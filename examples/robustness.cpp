@@ -204,8 +204,12 @@ da::io::Json runCell(const Setup& x, const Condition& c, int policy,
 
 int exampleMain(int argc, char** argv) {
   Setup x;
-  x.opt = examples::parseCommon("robustness", argc, argv, "out/robustness",
-                                "faults, a camera and object variation (issue 14)");
+  x.opt.out = "out/robustness";
+  std::string matrix = "all";
+  examples::Cli cli("robustness", "faults, a camera and object variation (issue 14)");
+  cli.common(x.opt).choice("--matrix", matrix, {"nominal", "objects", "all"},
+                           "the nominal object's conditions, the other objects', or both");
+  cli.parse(argc, argv);
   if (x.opt.quick) x.tasks = 1, x.ticks = 150;
   const da::Stopwatch t0;
   x.camera.camera.dropoutProbability = 0.1;
@@ -227,12 +231,13 @@ int exampleMain(int argc, char** argv) {
   for (const char* f : {"none", "3_dead", "6_dead", "1_stuck_raised", "3_weak"})
     for (bool camera : {false, true})
       for (bool defects : {false, true})
-        conditions.push_back({f, camera, defects, nominal});
+        if (matrix != "objects") conditions.push_back({f, camera, defects, nominal});
   for (const Object& o : others)
     for (const char* f : {"none", "6_dead", "1_stuck_raised"})
       for (bool defects : {false, true})
-        conditions.push_back({f, true, defects, o});
-  if (x.opt.quick) conditions = {conditions[0], conditions[7], conditions[13], conditions[21]};
+        if (matrix != "nominal") conditions.push_back({f, true, defects, o});
+  if (x.opt.quick)  // one of each kind: ideal, dead and camera, stuck, another object
+    conditions = {conditions[0], conditions[5], conditions[13], conditions.back()};
 
   da::io::Json summary, cells = da::io::Json::array();
   da::io::CsvWriter csv({"condition", "policy", "tasks", "success_rate",
@@ -244,8 +249,13 @@ int exampleMain(int argc, char** argv) {
     heat.emplace_back();
     rows.push_back(c.faults + (c.camera ? " cam" : "") + (c.defects ? " zd" : "") + " " +
                    c.object.name);
-    for (int p = 0; p < 4; ++p)
+    for (int p = 0; p < 4; ++p) {
+      if (p == 0 && c.camera) {  // open loop: the camera changes nothing, not run again
+        heat.back().push_back(std::nan(""));
+        continue;
+      }
       cells.push(runCell(x, c, p, heat, csv));
+    }
   }
   summary["cells"] = cells;
   summary["tasks_per_cell"] = x.tasks;
