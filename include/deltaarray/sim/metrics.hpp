@@ -41,7 +41,8 @@ struct ObjectMetrics {
   /// Angle between the net displacement and the desired direction, rad in [0, pi]
   /// (0 without a direction or when the object did not move).
   double headingError = 0.0;
-  /// max |z - mean z| of the centre of mass over the span, m (the paper's h, Figs. 3-4).
+  /// max |z - mean z| of the object's centre (ObjectSample::position) over the span, m (the
+  /// paper's h, Figs. 3-4).
   double maxVerticalDeviation = 0.0;
   /// Mean and maximum magnitude of the tick-averaged acceleration (Delta v / Delta t between
   /// consecutive samples, 3-D), m/s^2 (the paper's a, Figs. 3-4).

@@ -3,6 +3,8 @@
 /// The carried object: a flat cuboid or a disk, described independently of any engine.
 
 #include <cmath>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "deltaarray/core/error.hpp"
@@ -16,22 +18,30 @@ enum class ObjectShape {
   kDisk     ///< flat cylinder of the given radius and thickness, axis along body z
 };
 
-/// A rigid flat object lying on the array: shape, size and mass (SI units).
+/// A rigid flat object lying on the array: shape, size, mass and where the mass centre lies
+/// (SI units).
 ///
-/// The body frame has its origin at the centre of mass (the geometric centre, uniform
-/// density) and its z axis along the thickness. Build one with cuboid() or disk(), which
-/// validate every number.
+/// The body frame has its origin at the geometric centre of the shape and its z axis along
+/// the thickness; the contact geometry is centred on it. The centre of mass sits at
+/// comOffset in that frame (zero by default: uniform density). The point the library calls
+/// "the object's position" (ObjectSample::position, ObjectStart::position, every task,
+/// metric and controller) is the geometric centre, which is what a camera sees; the centre
+/// of mass only enters the dynamics. Build one with cuboid() or disk(), which validate every
+/// number, and move its mass centre with withComOffset().
 struct ObjectSpec {
   ObjectShape shape = ObjectShape::kCuboid;
   double sizeX = 0.1;       ///< cuboid side along body x, m (disk: 2 * radius)
   double sizeY = 0.1;       ///< cuboid side along body y, m (disk: 2 * radius)
   double thickness = 0.01;  ///< along body z, m
   double mass = 0.1;        ///< kg
+  /// From the geometric centre to the centre of mass, body frame, m; inside the object
+  /// (footprint in x-y, |z| <= thickness / 2). Zero: uniform density.
+  Vec3 comOffset = Vec3::Zero();
 
   /// A cuboid of sides @p sx x @p sy x @p thickness (m) and @p mass (kg).
   /// @throws invalid_argument unless every value is finite and > 0.
   static ObjectSpec cuboid(double sx, double sy, double thickness, double mass) {
-    ObjectSpec s{ObjectShape::kCuboid, sx, sy, thickness, mass};
+    ObjectSpec s{ObjectShape::kCuboid, sx, sy, thickness, mass, Vec3::Zero()};
     s.validate();
     return s;
   }
@@ -39,12 +49,25 @@ struct ObjectSpec {
   /// A disk of @p radius and @p thickness (m) and @p mass (kg).
   /// @throws invalid_argument unless every value is finite and > 0.
   static ObjectSpec disk(double radius, double thickness, double mass) {
-    ObjectSpec s{ObjectShape::kDisk, 2.0 * radius, 2.0 * radius, thickness, mass};
+    ObjectSpec s{ObjectShape::kDisk, 2.0 * radius, 2.0 * radius, thickness, mass, Vec3::Zero()};
     s.validate();
     return s;
   }
 
-  /// Throws invalid_argument unless sizes and mass are finite and > 0 and a disk is round.
+  /// This object with its centre of mass moved to @p offset (body frame, from the geometric
+  /// centre, m); the shape, mass and principalInertia() stay.
+  /// @throws invalid_argument as validate() does, for an offset that is not finite or lies
+  ///   outside the object.
+  ObjectSpec withComOffset(const Vec3& offset) const {
+    ObjectSpec s = *this;
+    s.comOffset = offset;
+    s.validate();
+    return s;
+  }
+
+  /// @throws invalid_argument unless sizes and mass are finite and > 0, a disk is round, and
+  ///   comOffset is finite and inside the object: within the footprint in x-y (its edge
+  ///   included) and |z| <= thickness / 2.
   void validate() const {
     checkPositive(sizeX, "ObjectSpec", "sizeX (m)");
     checkPositive(sizeY, "ObjectSpec", "sizeY (m)");
@@ -53,7 +76,22 @@ struct ObjectSpec {
     DELTAARRAY_CHECK(
         shape != ObjectShape::kDisk || sizeX == sizeY,
         "ObjectSpec: a disk needs sizeX == sizeY (= 2 radius), got " << sizeX << " and " << sizeY);
+    DELTAARRAY_CHECK(comOffset.allFinite(), "ObjectSpec: comOffset (m) must be finite, got ("
+                                                << comOffset.x() << ", " << comOffset.y() << ", "
+                                                << comOffset.z() << ")");
+    DELTAARRAY_CHECK(footprintSignedDistanceLocal(comOffset.head<2>()) >= 0.0,
+                     "ObjectSpec: comOffset (m) must lie inside the footprint (the centre of "
+                     "mass is inside the object), got ("
+                         << comOffset.x() << ", " << comOffset.y() << ") in x-y, "
+                         << -footprintSignedDistanceLocal(comOffset.head<2>()) << " m outside the "
+                         << footprintDescription());
+    DELTAARRAY_CHECK(std::abs(comOffset.z()) <= 0.5 * thickness,
+                     "ObjectSpec: comOffset (m) must lie inside the object, |z| <= thickness / 2 = "
+                         << 0.5 * thickness << ", got z = " << comOffset.z());
   }
+
+  /// True when the centre of mass is off the geometric centre (comOffset != 0).
+  bool hasComOffset() const { return !(comOffset.array() == 0.0).all(); }
 
   /// Disk radius (m); for a cuboid, half its x side.
   double radius() const { return 0.5 * sizeX; }
@@ -63,12 +101,20 @@ struct ObjectSpec {
     return shape == ObjectShape::kCuboid ? sizeX * sizeY : kPi * radius() * radius();
   }
 
-  /// Radius of the smallest circle around the footprint, m.
+  /// Radius of the smallest circle around the footprint, m (centred on the geometric centre,
+  /// which is the object's position; comOffset does not change it).
   double footprintCircumradius() const {
     return shape == ObjectShape::kCuboid ? 0.5 * std::hypot(sizeX, sizeY) : radius();
   }
 
-  /// Principal moments of inertia about the centre of mass (body axes), kg m^2.
+  /// Principal moments of inertia about the centre of mass (body axes), kg m^2: those of the
+  /// uniform shape about its centroid, whatever comOffset is.
+  ///
+  /// With a comOffset the mass distribution is not known, so this is a model: the inertia
+  /// about the centre of mass is the uniform shape's, and about the geometric centre it
+  /// follows by the parallel axis theorem (inertiaAboutGeometricCentre()). Unlike keeping
+  /// the uniform inertia about the geometric centre and shifting it to the offset centre of
+  /// mass, this stays a physical inertia for every offset inside the object.
   Vec3 principalInertia() const {
     const double h2 = thickness * thickness;
     if (shape == ObjectShape::kCuboid) {
@@ -78,6 +124,25 @@ struct ObjectSpec {
     const double r2 = radius() * radius();
     const double side = mass * (3.0 * r2 + h2) / 12.0;
     return Vec3(side, side, 0.5 * mass * r2);
+  }
+
+  /// Inertia matrix about the geometric centre (body axes), kg m^2: principalInertia() as a
+  /// diagonal matrix shifted by the parallel axis theorem,
+  ///   I_O = I_C + m (|c|^2 1 - c c^T),  c = comOffset.
+  Mat3 inertiaAboutGeometricCentre() const {
+    const Vec3& c = comOffset;
+    return Mat3(principalInertia().asDiagonal()) +
+           mass * (c.squaredNorm() * Mat3::Identity() - c * c.transpose());
+  }
+
+  /// "cuboid sx x sy m footprint" or "disk of radius r m footprint", for messages.
+  std::string footprintDescription() const {
+    std::ostringstream o;
+    if (shape == ObjectShape::kCuboid)
+      o << sizeX << " x " << sizeY << " m cuboid footprint";
+    else
+      o << "disk footprint of radius " << radius() << " m";
+    return o.str();
   }
 
   /// True when world point @p p (x, y) lies inside the footprint of the object centred at

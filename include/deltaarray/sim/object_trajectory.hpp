@@ -17,14 +17,17 @@ namespace deltaarray {
 
 /// State of the object at one instant (world frame, SI units).
 struct ObjectSample {
-  double t = 0.0;                                                   ///< time, s
-  Vec3 position = Vec3::Zero();                                     ///< centre of mass, m
+  double t = 0.0;  ///< time, s
+  /// The geometric centre of the shape (the body-frame origin, ObjectSpec), m: what a camera
+  /// sees and what tasks, metrics and controllers steer; the centre of mass only when
+  /// ObjectSpec::comOffset is zero (it lies at position + orientation * comOffset).
+  Vec3 position = Vec3::Zero();
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< world_R_object
-  Vec3 linearVelocity = Vec3::Zero();                               ///< of the centre of mass, m/s
-  Vec3 angularVelocity = Vec3::Zero();                              ///< world frame, rad/s
-  Vec3 linearAcceleration = Vec3::Zero();                           ///< instantaneous, m/s^2
-  int contacts = 0;          ///< fingertips touching the object
-  double normalForce = 0.0;  ///< sum of the contact normal-force magnitudes, N
+  Vec3 linearVelocity = Vec3::Zero();      ///< of the geometric centre, m/s
+  Vec3 angularVelocity = Vec3::Zero();     ///< world frame, rad/s
+  Vec3 linearAcceleration = Vec3::Zero();  ///< of the geometric centre, instantaneous, m/s^2
+  int contacts = 0;                        ///< fingertips touching the object
+  double normalForce = 0.0;                ///< sum of the contact normal-force magnitudes, N
 
   /// The heading: the angle of the body x axis projected on the world x-y plane, rad in
   /// (-pi, pi] (the yaw of the Z-Y-X angles).

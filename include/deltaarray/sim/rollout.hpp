@@ -50,12 +50,13 @@ inline const char* toString(RolloutStatus s) {
 /// Where the object starts: centre (x, y) and heading over the array. The object is placed
 /// level; by default its bottom face just touches the highest fingertip under it at t = 0.
 struct ObjectStart {
-  Vec2 position = Vec2::Zero();  ///< world x, y of the centre, m
+  Vec2 position = Vec2::Zero();  ///< world x, y of the geometric centre (ObjectSpec), m
   double yaw = 0.0;              ///< heading about world z, rad
   /// World z of the bottom face, m. Unset: resting on the highest fingertip below it. Set
   /// lower than that: the rollout is refused (the object would start inside a fingertip).
   std::optional<double> bottomZ;
-  /// Initial linear velocity of the centre of mass, world frame, m/s (default at rest).
+  /// Initial linear velocity of the geometric centre, world frame, m/s (default at rest; the
+  /// object starts without spin, so every point of it, the centre of mass too, moves so).
   Vec3 velocity = Vec3::Zero();
 };
 

@@ -65,11 +65,13 @@ class FingertipSource {
 
 /// Totals of the contact forces at one state.
 struct ContactSummary {
-  int contacts = 0;              ///< fingertips overlapping the object
-  double normalForce = 0.0;      ///< sum of normal-force magnitudes, N
-  double maxPenetration = 0.0;   ///< largest overlap, m
-  Vec3 force = Vec3::Zero();     ///< net force on the object, world frame, N
-  Vec3 torque = Vec3::Zero();    ///< net torque about its centre of mass, world frame, N m
+  int contacts = 0;             ///< fingertips overlapping the object
+  double normalForce = 0.0;     ///< sum of normal-force magnitudes, N
+  double maxPenetration = 0.0;  ///< largest overlap, m
+  Vec3 force = Vec3::Zero();    ///< net force on the object, world frame, N
+  /// Net torque about the body origin (the geometric centre; the centre of mass too unless
+  /// ObjectSpec::comOffset is set), world frame, N m.
+  Vec3 torque = Vec3::Zero();
   double potentialEnergy = 0.0;  ///< elastic energy 2/5 k x^{5/2} summed, J
 };
 
@@ -78,7 +80,8 @@ struct ContactSummary {
 /// Not thread safe across states (it keeps a fingertip workspace): one per simulator.
 class FingertipContactForce : public SimTK::Force::Custom::Implementation {
  public:
-  /// @param object the free body of the object; its body frame is at the centre of mass.
+  /// @param object the free body of the object; its body frame is at the shape's geometric
+  ///   centre (the centre of mass lies at spec.comOffset in it), where the geometry is.
   /// @param spec object shape (validated).
   /// @param fingertipRadius sphere radius, m (> 0).
   /// @param params contact model (validated).
@@ -93,6 +96,7 @@ class FingertipContactForce : public SimTK::Force::Custom::Implementation {
     checkPositive(fingertipRadius, "FingertipContactForce", "fingertipRadius (m)");
     P_.resize(source.fingertipCount(), 3);
     V_.resize(source.fingertipCount(), 3);
+    // Broad phase about the body origin, the geometric centre the geometry is centred on.
     boundRadius_ =
         std::hypot(0.5 * spec.sizeX, 0.5 * spec.sizeY, 0.5 * spec.thickness) + fingertipRadius;
   }
@@ -102,6 +106,7 @@ class FingertipContactForce : public SimTK::Force::Custom::Implementation {
                  SimTK::Vector_<SimTK::Vec3>& /*particleForces*/,
                  SimTK::Vector& /*mobilityForces*/) const override {
     const ContactSummary s = summarize(state);
+    // Simbody applies body forces at the body origin (torque about it), expressed in Ground.
     SimTK::SpatialVec& f = bodyForces[object_.getMobilizedBodyIndex()];
     f[0] += SimTK::Vec3(s.torque.x(), s.torque.y(), s.torque.z());
     f[1] += SimTK::Vec3(s.force.x(), s.force.y(), s.force.z());
@@ -146,7 +151,7 @@ class FingertipContactForce : public SimTK::Force::Custom::Implementation {
       const SphereContact sc = sphereObjectContact(spec_, R.transpose() * rel, radius_);
       if (!sc.touching) continue;
       const Vec3 nrm = R * sc.normal;                  // from object towards fingertip
-      const Vec3 arm = R * sc.point;                   // contact point relative to the COM
+      const Vec3 arm = R * sc.point;                   // contact point from the body origin
       const Vec3 vObj = v + w.cross(arm);              // object material point velocity
       const Vec3 vRel = vObj - V_.row(i).transpose();  // object relative to fingertip
       const double xdot = vRel.dot(nrm);               // > 0: penetration growing

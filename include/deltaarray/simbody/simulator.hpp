@@ -287,15 +287,26 @@ inline ArrayScene::ArrayScene(int deltas, const ObjectSpec& object, SceneOptions
   cacheP_.resize(deltas_, 3);
   cacheV_.resize(deltas_, 3);
   SimTK::Force::UniformGravity(forces_, matter_, SimTK::Vec3(0, 0, -options_.gravity));
+  // The body frame sits at the shape's geometric centre (the contact geometry, the sample's
+  // position and the start pose all refer to it); the centre of mass at spec_.comOffset.
+  // Simbody takes the inertia about the body origin: the central one shifted by the parallel
+  // axis theorem (ObjectSpec::inertiaAboutGeometricCentre()).
   const Vec3 I = spec_.principalInertia();
-  const SimTK::Body::Rigid body(SimTK::MassProperties(
-      spec_.mass, SimTK::Vec3(0), SimTK::Inertia(SimTK::Vec3(I.x(), I.y(), I.z()))));
+  const SimTK::Inertia central(SimTK::Vec3(I.x(), I.y(), I.z()));
+  const Vec3& c = spec_.comOffset;
+  const SimTK::Vec3 com(c.x(), c.y(), c.z());
+  const SimTK::Body::Rigid body(
+      spec_.hasComOffset()
+          ? SimTK::MassProperties(spec_.mass, com, central.shiftFromMassCenter(-com, spec_.mass))
+          : SimTK::MassProperties(spec_.mass, SimTK::Vec3(0), central));
   object_ =
       SimTK::MobilizedBody::Free(matter_.Ground(), SimTK::Transform(), body, SimTK::Transform());
   contact_ =
       new FingertipContactForce(object_, spec_, options_.fingertipRadius, options_.contact, *this);
   SimTK::Force::Custom(forces_, contact_);  // the force subsystem owns contact_
   defaultState_ = system_.realizeTopology();
+  // About the body origin (the geometric centre, whatever comOffset is): stepCapAt() adds it
+  // to the origin's speed.
   boundRadius_ = std::hypot(0.5 * spec_.sizeX, 0.5 * spec_.sizeY, 0.5 * spec_.thickness);
 }
 
@@ -348,6 +359,8 @@ inline SimTK::State ArrayScene::initialState(const ObjectStart& start) const {
   SimTK::State state = defaultState_;
   state.setTime(0.0);
   // Free mobilizer q = (quaternion w, x, y, z; position): a level pose at heading yaw.
+  // The mobilizer moves the body origin, the geometric centre: the start pose is the
+  // shape's, wherever the centre of mass lies.
   object_.setQ(state,
                SimTK::Vec7(std::cos(0.5 * start.yaw), 0.0, 0.0, std::sin(0.5 * start.yaw),
                            start.position.x(), start.position.y(), bottom + 0.5 * spec_.thickness));
@@ -405,6 +418,7 @@ inline double ArrayScene::resolveStepCap() {
 inline double ArrayScene::stepCapAt(const SimTK::State& state) const {
   if (options_.maxStepSize > 0.0) return stepCap_;
   system_.realize(state, SimTK::Stage::Velocity);
+  // Fastest object point: origin speed + |w| x the bound radius about the origin.
   const double speed = peakTipSpeed_ + object_.getBodyOriginVelocity(state).norm() +
                        object_.getBodyAngularVelocity(state).norm() * boundRadius_;
   const double travel = SceneOptions::kStepTravel * options_.fingertipRadius;
@@ -466,6 +480,8 @@ inline std::unique_ptr<SimTK::Integrator> ArrayScene::makeIntegrator() const {
 inline ObjectSample ArrayScene::sample(const SimTK::State& state, ContactSummary* summary,
                                        FingertipFrame* frame) const {
   system_.realize(state, SimTK::Stage::Acceleration);
+  // Position, velocity and acceleration of the body origin: the geometric centre, not the
+  // centre of mass (ObjectSpec); the two coincide without a comOffset.
   ObjectSample s;
   s.t = state.getTime();
   const SimTK::Transform& X = object_.getBodyTransform(state);
