@@ -4,7 +4,8 @@
 // feedback and the pose controller with and without a fault mask, under dead, stuck and weak
 // deltas unknown to the controller, a camera in the loop (30 Hz, 50 ms late, 0.5 mm and 0.5
 // degrees of noise, 10 % of frames dropped) instead of perfect sensing, the paper's z-defects,
-// and objects that differ from the one the controllers were tuned for.
+// and objects that differ from the one the controllers were tuned for (mass, friction, size,
+// shape, centre of mass 10 % of the side off the geometric centre).
 // The matrix: every fault condition x sensing x z-defects for the nominal object, then every
 // other object with no fault, 6 dead and 1 stuck-raised delta, camera on, z-defects off and on.
 // Success: the rollout ran to the end and the final position is within 0.05 spacings (and,
@@ -226,7 +227,8 @@ int exampleMain(int argc, char** argv) {
       {"small_6cells", da::ObjectSpec::cuboid(std::sqrt(6 * cell), std::sqrt(6 * cell), 0.01, 0.1)},
       {"large_20cells",
        da::ObjectSpec::cuboid(std::sqrt(20 * cell), std::sqrt(20 * cell), 0.01, 0.1)},
-      {"disk_9cells", da::ObjectSpec::disk(std::sqrt(9 * cell / da::kPi), 0.01, 0.1)}};
+      {"disk_9cells", da::ObjectSpec::disk(std::sqrt(9 * cell / da::kPi), 0.01, 0.1)},
+      {"com_offset_10pct", nominal.spec.withComOffset(da::Vec3(0.1 * side, 0.0, 0.0))}};
   std::vector<Condition> conditions;
   for (const char* f : {"none", "3_dead", "6_dead", "1_stuck_raised", "3_weak"})
     for (bool camera : {false, true})
