@@ -10,7 +10,7 @@
 // other object with no fault, 6 dead and 1 stuck-raised delta, camera on, z-defects off and on.
 // Success: the rollout ran to the end and the final position is within 0.05 spacings (and,
 // for the pose controllers, the heading within 2 degrees). Writes summary.json (`cells`),
-// cells.csv and heatmap.svg.
+// heatmap.svg.
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/field/field.hpp>
@@ -142,7 +142,7 @@ std::vector<da::TranslationOutcome> run(const Setup& x, const Condition& c,
 
 // One cell: a policy under a condition.
 da::io::Json runCell(const Setup& x, const Condition& c, int policy,
-                     std::vector<std::vector<double>>& heat, da::io::CsvWriter& csv) {
+                     std::vector<std::vector<double>>& heat) {
   const da::FaultSet faults = faultsOf(x, c.faults);
   const auto tasks = tasksOf(x, c, faults);
   const double radius = c.object.spec.footprintCircumradius(), s = x.grid.spacing();
@@ -179,21 +179,13 @@ da::io::Json runCell(const Setup& x, const Condition& c, int policy,
   const double headingTolerance = policy >= 2 ? 2.0 * kDeg : da::kPi;
   const da::PoseEvaluation ev =
       da::evaluatePoses(out, tasks, 4, da::PoseTolerance{0.05 * s, headingTolerance});
-  da::io::Json j;
+  da::io::Json j = da::report::poseEvaluationJson(ev, s);  // errors, success_rate, tasks
   j["condition"] = c.json();
   j["policy"] = kPolicies[policy];
-  j["tasks"] = static_cast<double>(tasks.size());
-  j["success_rate"] = ev.successRate();
-  j["position_error_spacings_mean"] = ev.position.mean / s;
-  j["position_error_spacings_std"] = ev.position.stddev / s;
-  j["yaw_error_deg_mean"] = ev.heading.mean / kDeg;
   std::map<std::string, int> failed = ev.statuses;  // by status, the ok ones left out
   failed.erase("ok");
   j["failed"] = failed;
   heat.back().push_back(ev.successRate());
-  csv.row({double(heat.size() - 1), double(policy), double(tasks.size()), ev.successRate(),
-           ev.position.mean / s, ev.position.stddev / s, ev.heading.mean / kDeg,
-           double(ev.position.failed)});
   std::fprintf(
       stderr,
       "%-15s %-7s %-3s %-9s %-21s success %.2f, %.4f ± %.4f spacings, %.2f deg, failed %d\n",
@@ -242,9 +234,6 @@ int exampleMain(int argc, char** argv) {
     conditions = {conditions[0], conditions[5], conditions[13], conditions.back()};
 
   da::io::Json summary, cells = da::io::Json::array();
-  da::io::CsvWriter csv({"condition", "policy", "tasks", "success_rate",
-                         "position_error_spacings_mean", "position_error_spacings_std",
-                         "yaw_error_deg_mean", "failed"});
   std::vector<std::vector<double>> heat;
   std::vector<std::string> rows;
   for (const Condition& c : conditions) {
@@ -256,7 +245,7 @@ int exampleMain(int argc, char** argv) {
         heat.back().push_back(std::nan(""));
         continue;
       }
-      cells.push(runCell(x, c, p, heat, csv));
+      cells.push(runCell(x, c, p, heat));
     }
   }
   summary["cells"] = cells;
@@ -267,7 +256,6 @@ int exampleMain(int argc, char** argv) {
   summary["camera_dropout"] = x.camera.camera.dropoutProbability;
   summary["wall_seconds"] = t0.seconds();
   summary.save(x.opt.out + "/summary.json");
-  csv.save(x.opt.out + "/cells.csv");
   da::io::saveHeatMap(x.opt.out + "/heatmap.svg", heat, rows, {kPolicies, kPolicies + 4},
                       "success rate (conditions x policies)");
   std::printf("wrote %s (%zu conditions x 4 policies, %d tasks each) in %.0f s\n",
