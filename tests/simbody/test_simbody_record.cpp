@@ -16,14 +16,8 @@ using deltaarray::test::nineCellSquare;
 using Grid = HexGrid<8, 8>;
 using Controller = FakeController<Grid>;
 
-// Every fingertip still at its cell centre, z = 0: a plate put down on them comes to rest.
 Controller still(const Grid& grid) {
-  return Controller(grid, [=](double, PointMatrix& P, PointMatrix& V) {
-    for (int i = 0; i < Grid::kSize; ++i) {
-      P.row(i) << grid.center(i).x(), grid.center(i).y(), 0.0;
-      V.row(i).setZero();
-    }
-  });
+  return deltaarray::test::stillFingertips(grid);
 }
 
 TEST(SimbodyRecord, OneFramePerSampleMatchingItsContactTotals) {

@@ -37,6 +37,17 @@ ObjectSpec nineCellSquare(const Grid& grid, double mass = 0.1) {
   return ObjectSpec::cuboid(side, side, 0.01, mass);
 }
 
+/// Every fingertip still at its cell centre, z = 0: a plate put down on them comes to rest.
+template <typename Grid>
+FakeController<Grid> stillFingertips(const Grid& grid) {
+  return FakeController<Grid>(grid, [=](double, PointMatrix& P, PointMatrix& V) {
+    for (int i = 0; i < Grid::kSize; ++i) {
+      P.row(i) << grid.center(i).x(), grid.center(i).y(), 0.0;
+      V.row(i).setZero();
+    }
+  });
+}
+
 /// Centre of the array's bounds.
 template <typename Grid>
 Vec2 arrayCentre(const Grid& grid) {
