@@ -10,13 +10,13 @@
 /// Use InverseModel::encode / decode rather than indexing by hand.
 
 #include <Eigen/Core>
-#include <vector>
 #include <cstdint>
 #include <fstream>
 #include <istream>
 #include <ostream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
