@@ -208,9 +208,11 @@ int exampleMain(int argc, char** argv) {
       job.start = t.start;
       job.field = fields[p];
       // A wall on the object where it starts would lift it: not run, counted.
-      if (!job.field ||
-          da::wallTouchesFootprint(grid, job.field->mask(), object, t.start, 0.0, kTipRadius, 0.0))
-        job.skipReason = "wall_under_start", job.field.reset();
+      if (!job.field || da::wallTouchesFootprint(grid, job.field->mask(), object, t.start, 0.0,
+                                                 kTipRadius, 0.0)) {
+        job.skipReason = "wall_under_start";
+        job.field.reset();
+      }
     }
   }
   std::vector<std::vector<da::TranslationOutcome>> res(kPolicies);

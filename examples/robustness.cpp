@@ -8,9 +8,11 @@
 // shape, centre of mass 10 % of the side off the geometric centre).
 // The matrix: every fault condition x sensing x z-defects for the nominal object, then every
 // other object with no fault, 6 dead and 1 stuck-raised delta, camera on, z-defects off and on.
-// Success: the rollout ran to the end and the final position is within 0.05 spacings (and,
-// for the pose controllers, the heading within 2 degrees). Writes summary.json (`cells`),
-// heatmap.svg.
+// The closed loops run a 1.5 mm gait (the attractor the paper's 4 mm one): it rocks the plate
+// less, and told of a stuck-raised fingertip the controller carries the plate over it
+// (control/lift_over.hpp). Success: the rollout ran to the end and the final position is within
+// 0.05 spacings (and, for the pose controllers, the heading within 2 degrees). Writes
+// summary.json (`cells`), heatmap.svg, and the paths of the three hardest closed-loop cells.
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/field/field.hpp>
@@ -24,6 +26,7 @@
 #include <deltaarray/tasks/tasks.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -39,7 +42,8 @@ using da::Vec2;
 namespace {
 
 using Grid = da::HexGrid8x8;
-const da::Ellipse kGait({0.008, 0.004, 0.5});
+const da::Ellipse kGait({0.008, 0.004, 0.5});      // the paper's, for the attractor
+const da::Ellipse kLowGait({0.008, 0.0015, 0.5});  // the closed loops'
 constexpr double kDeg = da::kPi / 180.0;
 const char* kPolicies[] = {"attractor", "translation_feedback", "pose", "pose_fault_mask"};
 
@@ -60,6 +64,9 @@ struct Condition {
   std::string faults;  // none, 3_dead, 6_dead, 1_stuck_raised, 3_weak
   bool camera = false, defects = false;
   Object object;
+  std::string name() const {
+    return faults + (camera ? " cam" : "") + (defects ? " zd" : "") + " " + object.name;
+  }
   da::io::Json json() const {
     da::io::Json j;
     j["faults"] = faults;
@@ -88,7 +95,11 @@ da::FaultSet faultsOf(const Setup& x, const std::string& f) {
   da::RandomFaultOptions o;
   if (f == "3_dead") counts.dead = 3;
   if (f == "6_dead") counts.dead = 6;
-  if (f == "3_weak") counts.weak = 3, o.weakTauMin = 0.1, o.weakTauMax = 0.3;
+  if (f == "3_weak") {
+    counts.weak = 3;
+    o.weakTauMin = 0.1;
+    o.weakTauMax = 0.3;
+  }
   if (f == "1_stuck_raised") {
     counts.stuckRaised = 1;
     for (int i = 0; i < Grid::kSize; ++i)
@@ -122,10 +133,17 @@ std::vector<da::PoseTask> tasksOf(const Setup& x, const Condition& c, const da::
 // Runs one policy's jobs on controllers built like @p prototype in the condition's scene.
 template <typename Field, typename Jobs>
 std::vector<da::TranslationOutcome> run(const Setup& x, const Condition& c,
-                                        const da::FaultSet& faults, const Field& field, bool pose,
-                                        bool mask, const Jobs& jobs) {
+                                        const da::FaultSet& faults, const da::Ellipse& gait,
+                                        const Field& field, bool pose, bool mask,
+                                        const Jobs& jobs) {
   using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, Field>;
-  Controller prototype(x.grid, da::TwoPhase{}, kGait, field);
+  // Told the faults, the controller parks them and carries the plate 1.25 mm clear of a
+  // fingertip stuck above the gait.
+  da::ControllerOptions options;
+  if (mask)
+    options.carryHeight =
+        da::liftOverHeight(faults, da::supportFloor(kLowGait, da::TwoPhase{}), 0.00125);
+  Controller prototype(x.grid, da::TwoPhase{}, gait, field, options);
   if (pose) prototype.setActivation(da::FootprintActivation(c.object.spec, x.settings.activation));
   if (mask) prototype.setFaultMask(faults);
   da::simbody::SceneOptions scene = da::simbody::poseControlScene();
@@ -140,9 +158,28 @@ std::vector<da::TranslationOutcome> run(const Setup& x, const Condition& c,
   return da::runTranslations(workers, jobs, {x.ticks, true});
 }
 
+// A closed-loop cell, its missed tasks kept for the figure of the hardest cells.
+struct Hard {
+  double success = 1.0;
+  std::string title;
+  Object object;
+  da::FaultSet faults;
+  std::vector<Pose2> goals;
+  std::vector<da::TranslationOutcome> missed;
+};
+
+// Keeps the three cells of lowest success (the first found among equals).
+void keepHardest(std::vector<Hard>& hardest, Hard cell) {
+  if (cell.missed.empty()) return;
+  hardest.push_back(std::move(cell));
+  std::stable_sort(hardest.begin(), hardest.end(),
+                   [](const Hard& a, const Hard& b) { return a.success < b.success; });
+  if (hardest.size() > 3) hardest.pop_back();
+}
+
 // One cell: a policy under a condition.
 da::io::Json runCell(const Setup& x, const Condition& c, int policy,
-                     std::vector<std::vector<double>>& heat) {
+                     std::vector<std::vector<double>>& heat, std::vector<Hard>& hardest) {
   const da::FaultSet faults = faultsOf(x, c.faults);
   const auto tasks = tasksOf(x, c, faults);
   const double radius = c.object.spec.footprintCircumradius(), s = x.grid.spacing();
@@ -164,17 +201,19 @@ da::io::Json runCell(const Setup& x, const Condition& c, int policy,
         goals, [](const da::TranslationTask& t) { return da::RadialAttractor(t.goal, 2.0, 2.0); });
     for (std::size_t k = 0; k < jobs.size(); ++k)
       jobs[k].startYaw = tasks[k].start.yaw;
-    out = run(x, c, faults, da::RadialAttractor(Vec2::Zero(), 2.0, 2.0), false, false, jobs);
+    out = run(x, c, faults, kGait, da::RadialAttractor(Vec2::Zero(), 2.0, 2.0), false, false, jobs);
   } else if (policy == 1) {
     const PositionLaw prototype(Vec2::Zero(), 3.0, 0.05);
-    out = c.camera ? run(x, c, faults, prototype, false, false,
+    out = c.camera ? run(x, c, faults, kLowGait, prototype, false, false,
                          da::sensedPoseJobs(tasks, positionLaw, sensor))
-                   : run(x, c, faults, prototype, false, false, da::poseJobs(tasks, positionLaw));
+                   : run(x, c, faults, kLowGait, prototype, false, false,
+                         da::poseJobs(tasks, positionLaw));
   } else {
     const da::PoseFeedback prototype(Pose2(), x.settings.maxSpeed, radius, x.settings.law);
-    out = c.camera ? run(x, c, faults, prototype, true, policy == 3,
+    out = c.camera ? run(x, c, faults, kLowGait, prototype, true, policy == 3,
                          da::sensedPoseJobs(tasks, poseLaw, sensor))
-                   : run(x, c, faults, prototype, true, policy == 3, da::poseJobs(tasks, poseLaw));
+                   : run(x, c, faults, kLowGait, prototype, true, policy == 3,
+                         da::poseJobs(tasks, poseLaw));
   }
   const double headingTolerance = policy >= 2 ? 2.0 * kDeg : da::kPi;
   const da::PoseEvaluation ev =
@@ -186,6 +225,16 @@ da::io::Json runCell(const Setup& x, const Condition& c, int policy,
   failed.erase("ok");
   j["failed"] = failed;
   heat.back().push_back(ev.successRate());
+  if (policy > 0) {
+    Hard h{ev.successRate(), c.name() + " " + kPolicies[policy], c.object, faults, {}, {}};
+    for (std::size_t k = 0; k < out.size(); ++k)
+      if (!(out[k].ok() && ev.perTaskPosition[k] <= 0.05 * s &&
+            ev.perTaskHeading[k] <= headingTolerance)) {
+        h.goals.push_back(tasks[k].goal);
+        h.missed.push_back(std::move(out[k]));
+      }
+    keepHardest(hardest, std::move(h));
+  }
   std::fprintf(
       stderr,
       "%-15s %-7s %-3s %-9s %-21s success %.2f, %.4f ± %.4f spacings, %.2f deg, failed %d\n",
@@ -203,7 +252,10 @@ int exampleMain(int argc, char** argv) {
   cli.common(x.opt).choice("--matrix", matrix, {"nominal", "objects", "all"},
                            "the nominal object's conditions, the other objects', or both");
   cli.parse(argc, argv);
-  if (x.opt.quick) x.tasks = 1, x.ticks = 150;
+  if (x.opt.quick) {
+    x.tasks = 1;
+    x.ticks = 150;
+  }
   const da::Stopwatch t0;
   x.camera.camera.dropoutProbability = 0.1;
   x.camera.estimator.accelerationDensity = 1e-3;  // bandwidth ~19 rad/s, above the loop's 10 /s
@@ -236,16 +288,16 @@ int exampleMain(int argc, char** argv) {
   da::io::Json summary, cells = da::io::Json::array();
   std::vector<std::vector<double>> heat;
   std::vector<std::string> rows;
+  std::vector<Hard> hardest;
   for (const Condition& c : conditions) {
     heat.emplace_back();
-    rows.push_back(c.faults + (c.camera ? " cam" : "") + (c.defects ? " zd" : "") + " " +
-                   c.object.name);
+    rows.push_back(c.name());
     for (int p = 0; p < 4; ++p) {
       if (p == 0 && c.camera) {  // open loop: the camera changes nothing, not run again
         heat.back().push_back(std::nan(""));
         continue;
       }
-      cells.push(runCell(x, c, p, heat));
+      cells.push(runCell(x, c, p, heat, hardest));
     }
   }
   summary["cells"] = cells;
@@ -258,6 +310,11 @@ int exampleMain(int argc, char** argv) {
   summary.save(x.opt.out + "/summary.json");
   da::io::saveHeatMap(x.opt.out + "/heatmap.svg", heat, rows, {kPolicies, kPolicies + 4},
                       "success rate (conditions x policies)");
+  for (std::size_t k = 0; k < hardest.size(); ++k)
+    da::report::savePoseFigure(x.opt.out + "/hardest_" + std::to_string(k + 1) + ".svg", x.grid,
+                               hardest[k].object.spec, hardest[k].goals, hardest[k].missed,
+                               hardest[k].title + ": missed tasks (faulty cells shaded)", 1.0,
+                               hardest[k].faults);
   std::printf("wrote %s (%zu conditions x 4 policies, %d tasks each) in %.0f s\n",
               x.opt.out.c_str(), conditions.size(), x.tasks, t0.seconds());
   return 0;

@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -89,4 +91,25 @@ TEST(DrawPoseRollouts, GoalDashedStartFilledAndAnOutlineEverySecond) {
   da::io::drawFootprint(a, object, sample, "none", "#123");
   da::io::drawFootprint(b, object, Pose2(0.07, 0.06, 0.4), "none", "#123");
   EXPECT_EQ(a.str(), b.str());
+}
+
+TEST(SavePoseFigure, ShadesTheFaultyCellsByKind) {
+  const da::HexGrid<4, 4> grid;
+  const da::ObjectSpec object = da::ObjectSpec::cuboid(0.05, 0.05, 0.01, 0.1);
+  const std::string file = ::testing::TempDir() + "pose_figure_faults.svg";
+  const da::FaultSet faults =
+      da::FaultSet(grid.kSize).setDead(1).setDead(2).setStuck(5, da::Vec3(0, 0, 0.012));
+  da::report::savePoseFigure(file, grid, object, {Pose2(0.1, 0.06, 0.5)},
+                             {da::TranslationOutcome{}}, "caption", 1.0, faults);
+  std::ifstream in(file);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string s = buffer.str();
+  EXPECT_EQ(da::test::countOf(s, "fill=\"#9e9e9e\""), 2u);  // dead
+  EXPECT_EQ(da::test::countOf(s, "fill=\"#e57373\""), 1u);  // stuck
+  EXPECT_EQ(da::test::countOf(s, "fill=\"#ffd54f\""), 0u);  // no weak one
+  EXPECT_EQ(da::test::countOf(s, "fill=\"#f4f4f4\""), 13u);
+  da::test::expectInvalid(
+      [&] { da::report::savePoseFigure(file, grid, object, {}, {}, "c", 1.0, da::FaultSet(3)); },
+      "savePoseFigure: expected a fault set of 0 or 16 deltas, got 3");
 }

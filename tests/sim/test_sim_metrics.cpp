@@ -87,6 +87,12 @@ TEST(SimMetrics, MaxTiltCoversEverySampleAlsoBeforeTheMetricsSpan) {
       deltaarray::tiltAngle(Eigen::AngleAxisd(deltaarray::kPi, Vec3::UnitX()).toRotationMatrix()),
       deltaarray::kPi, 1e-12);
   EXPECT_EQ(deltaarray::maxTiltOf(ObjectTrajectory{}), 0.0);
+  // A sample's own tilt: the same angle, whatever the heading.
+  deltaarray::ObjectSample tilted;
+  tilted.orientation =
+      Eigen::AngleAxisd(1.1, Vec3::UnitZ()) * Eigen::AngleAxisd(0.2, Vec3::UnitY());
+  EXPECT_NEAR(tilted.tilt(), 0.2, 1e-12);
+  EXPECT_EQ(deltaarray::ObjectSample{}.tilt(), 0.0);
 }
 
 TEST(SimMetrics, FinalErrorInMetresAndSpacings) {

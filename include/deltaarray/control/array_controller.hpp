@@ -44,6 +44,10 @@ struct ControllerOptions {
   double zMax = 0.015;        ///< workspace ceiling relative to rest, m (default workspace)
   double cellMargin = 0.0;    ///< horizontal clearance from cell edges, m (default workspace)
   double wallHeight = 0.012;  ///< height of raised wall fingertips above rest, m
+  /// Height of the gait's centre above rest, m: the level at which the array carries the
+  /// object. Raise it to lift the object over a fingertip stuck above the gait
+  /// (control/lift_over.hpp: liftOverHeight); parking points and walls do not move with it.
+  double carryHeight = 0.0;
 };
 
 /// What one control tick did.
@@ -65,7 +69,8 @@ struct TickReport {
 /// 3. offset = (stroke h u, z), clamped to the workspace (counted in the TickReport); the
 ///    velocity of a clamped offset is the workspace's clampVelocity, the derivative of its
 ///    clamp (deltaarray/core/workspace_traits.hpp);
-/// 4. setpoint = rest point (cell centre, rest height) + per-delta base offset + offset.
+/// 4. setpoint = rest point (cell centre, rest height) + per-delta base offset + offset, the
+///    offset's z raised by ControllerOptions::carryHeight (0 by default);
 /// 5. with footprint activation (setActivation), the offset is blended with the delta's
 ///    parking point by its activation weight (1 under the object's footprint, 0 away from it).
 /// Wall deltas (fields with walls) hold still at the wall height instead, and deltas known to
@@ -142,6 +147,7 @@ class ArrayController {
     DELTAARRAY_CHECK(!workspace_.clamp(0, wall),
                      "ArrayController: options.wallHeight must lie inside the workspace, got "
                          << options.wallHeight << " m");
+    checkCarryHeight();
     centers_.resize(kSize, 2);
     rest_.resize(kSize, 3);
     offsets_ = PointMatrix::Zero(kSize, 3);
@@ -389,7 +395,7 @@ class ArrayController {
           stroke = std::min(stroke, workspace_.maxStroke(i, u));
       }
       const CycleSample& s = samples[static_cast<std::size_t>(group_[static_cast<std::size_t>(i)])];
-      p << stroke * s.h * u, s.z;
+      p << stroke * s.h * u, s.z + options_.carryHeight;
       if constexpr (WithVelocity) v << (stroke * s.dh * omega) * u, s.dz * omega;
       const Vec3 before = p;
       if (workspace_.clamp(i, p)) {
@@ -402,6 +408,31 @@ class ArrayController {
       writeRow<WithVelocity>(out, vout, i, p, v);
     }
     return report;
+  }
+
+  /// A raised gait must stay inside the workspace at a cell centre: its z over one cycle
+  /// (sampled finely) plus carryHeight, checked against delta 0's workspace. (Without a carry
+  /// height a gait beyond the workspace is clamped and counted, as it always was.)
+  void checkCarryHeight() const {
+    constexpr const char* kWhere = "ArrayController";
+    checkFinite(options_.carryHeight, kWhere, "options.carryHeight (m)");
+    if (options_.carryHeight == 0.0) return;
+    constexpr int kSamples = 256;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (int k = 0; k < kSamples; ++k) {
+      const double z = trajectory_.sample(kTwoPi * k / kSamples).z;
+      lo = std::min(lo, z);
+      hi = std::max(hi, z);
+    }
+    for (double z : {lo, hi}) {
+      Vec3 p(0.0, 0.0, z + options_.carryHeight);
+      DELTAARRAY_CHECK(!workspace_.clamp(0, p),
+                       kWhere << ": options.carryHeight " << options_.carryHeight
+                              << " m raises the gait's z range [" << lo << ", " << hi << "] m to ["
+                              << lo + options_.carryHeight << ", " << hi + options_.carryHeight
+                              << "] m, outside the workspace (hint: a smaller carry height or "
+                                 "gait lift)");
+    }
   }
 
   /// Footprint activation: a delta's gait offset p (velocity v) weighted against its parking

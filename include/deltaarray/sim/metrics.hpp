@@ -76,7 +76,7 @@ inline double tiltAngle(const Mat3& R) {
 inline double maxTiltOf(const ObjectTrajectory& traj) {
   double tilt = 0.0;
   for (std::size_t i = 0; i < traj.size(); ++i)
-    tilt = std::max(tilt, tiltAngle(traj[i].orientation.toRotationMatrix()));
+    tilt = std::max(tilt, traj[i].tilt());
   return tilt;
 }
 

@@ -2,6 +2,7 @@
 /// @file
 /// The recorded motion of the carried object: one sample per control tick.
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <fstream>
@@ -34,6 +35,12 @@ struct ObjectSample {
   double heading() const {
     const Mat3 R = orientation.toRotationMatrix();
     return std::atan2(R(1, 0), R(0, 0));
+  }
+
+  /// The tilt of the body z axis from the world's vertical, rad in [0, pi] (tiltAngle of the
+  /// orientation).
+  double tilt() const {
+    return std::acos(std::clamp(orientation.toRotationMatrix()(2, 2), -1.0, 1.0));
   }
 
   /// True when every number of the sample is finite.

@@ -237,7 +237,9 @@ auto poseJobs(const std::vector<PoseTask>& tasks, LawOf&& lawOf) {
 /// t, const Pose2& truth)` (the pose to act on, nothing before its first measurement) and
 /// `std::optional<std::string> lostReason(double t)`. The law knows the start pose; after
 /// every tick the sensor is fed the true pose and the law measures what it returns, and the
-/// rollout stops (status `stopped`) when the sensor is lost.
+/// rollout stops (status `stopped`) when the sensor is lost. The jobs run once: each holds its
+/// sensor's state (shared by copies of the job), so running them again would feed a sensor
+/// times that go backwards (the camera refuses them); build the jobs again for a second run.
 template <typename LawOf, typename SensorOf>
 auto sensedPoseJobs(const std::vector<PoseTask>& tasks, LawOf&& lawOf, SensorOf&& sensorOf) {
   using Law = std::decay_t<std::invoke_result_t<LawOf&, const PoseTask&>>;

@@ -39,11 +39,6 @@ inline ContactSite contactSite(const ObjectSpec& object, const Vec3& pointLocal,
   return ContactSite::kSide;
 }
 
-/// The tilt of the object's z axis from the world's vertical in @p s, rad.
-inline double tilt(const ObjectSample& s) {
-  return std::acos(std::clamp(s.orientation.toRotationMatrix()(2, 2), -1.0, 1.0));
-}
-
 /// What the wall fingertips did over one rollout.
 struct WallContactSummary {
   int samples = 0;            ///< recorded samples read
@@ -80,7 +75,7 @@ inline WallContactSummary summarizeWallContacts(const WallMask& walls, const Obj
                                                       << f.size() << " fingertips, the walls "
                                                       << walls.size() << " deltas");
     const Mat3 R = s.orientation.toRotationMatrix();
-    tilts.push_back(tilt(s));
+    tilts.push_back(s.tilt());
     bool side = false, top = false, bottom = false;
     for (int i = 0; i < f.size(); ++i) {
       if (!walls.raised(i) || !f.touching(i)) continue;
