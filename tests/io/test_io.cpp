@@ -38,6 +38,37 @@ TEST(Json, WritesNestedValuesAndNonFiniteAsNull) {
   da::test::expectInvalid([&] { j["mean"].push(1.0); }, "Json::push: not an array");
 }
 
+TEST(Json, ParsesWhatItWritesAndReportsWhereTextIsNotJson) {
+  da::io::Json j;
+  j["name"] = "tab\there \"quoted\" \\ slash";
+  j["values"] = std::vector<double>{1.5, -2e-7, 0.0};
+  j["nested"]["ok"] = true;
+  j["nested"]["missing"] = nullptr;
+  const da::io::Json back = da::io::Json::parse(j.dump());
+  EXPECT_EQ(back.dump(), j.dump());
+  EXPECT_EQ(back.at("name").string(), "tab\there \"quoted\" \\ slash");
+  EXPECT_EQ(back.at("values").at(1).number(), -2e-7);
+  EXPECT_TRUE(back.at("nested").at("ok").boolean());
+  EXPECT_TRUE(back.contains("nested"));
+  EXPECT_FALSE(back.contains("other"));
+  // \u escapes become UTF-8, surrogate pairs too.
+  EXPECT_EQ(da::io::Json::parse(R"("\u00e9\u20ac\ud83d\ude00 \/")").string(),
+            "\xc3\xa9\xe2\x82\xac\xf0\x9f\x98\x80 /");
+  EXPECT_EQ(da::io::Json::parse(" [ ] ").size(), 0u);
+  da::test::expectInvalid([] { da::io::Json::parse("[1, 2"); },
+                          "Json::parse: expected ',' or ']' at offset 5, got the end of the text");
+  da::test::expectInvalid([] { da::io::Json::parse("{\"a\" 1}"); },
+                          "Json::parse: expected ':' at offset 5, got '1}'");
+  da::test::expectInvalid([] { da::io::Json::parse("01"); },
+                          "Json::parse: expected the end of the text at offset 1");
+  da::test::expectInvalid([] { da::io::Json::parse("NaN"); },
+                          "Json::parse: expected a value at offset 0");
+  da::test::expectInvalid([] { da::io::Json::parse("\"a\nb\""); }, "an escaped control character");
+  da::test::expectInvalid([] { da::io::Json::parse(std::string(300, '[')); },
+                          "256 levels of nesting");
+  da::test::expectInvalid([&] { back.at("other"); }, "Json::at: no member 'other'");
+}
+
 TEST(Csv, RowsMustMatchTheHeader) {
   da::io::CsvWriter csv({"a", "b"});
   csv.row({1.0, 0.1});
