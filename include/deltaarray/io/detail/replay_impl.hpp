@@ -1,0 +1,471 @@
+#pragma once
+/// @file
+/// Definitions of io/replay.hpp: validation and the data encoding. Not API.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "deltaarray/io/replay.hpp"
+
+namespace deltaarray::detail {
+
+/// Quantisation steps of the replay data ("units" in the JSON).
+inline constexpr double kReplayLengthUnit = 1e-4;  ///< fingertips, cells, centres: 0.1 mm
+inline constexpr double kReplayPoseUnit = 1e-5;    ///< the object's position: 0.01 mm
+inline constexpr double kReplayQuatUnit = 1e-6;    ///< unit quaternion components
+inline constexpr double kReplayTimeUnit = 1e-6;    ///< times: 1 us
+inline constexpr double kReplaySpeedUnit = 1e-5;   ///< field velocities: 0.01 mm/s
+/// Largest |coordinate| accepted, m: keeps every quantised value well inside 2^53 (exact in
+/// a JavaScript number) and rejects a record that blew up while staying finite.
+inline constexpr double kReplayMaxCoordinate = 1000.0;
+
+/// Appends JSON text to a string, compactly (no white space): the page's data blob.
+class ReplayJsonOut {
+ public:
+  std::string& str() { return s_; }
+  void raw(const char* t) { s_ += t; }
+  void key(const char* k) {
+    comma();
+    s_ += '"';
+    s_ += k;
+    s_ += "\":";
+    fresh_ = true;
+  }
+  void open(char c) {
+    comma();
+    s_ += c;
+    fresh_ = true;
+  }
+  void close(char c) {
+    s_ += c;
+    fresh_ = false;
+  }
+  void integer(long long v) {
+    comma();
+    s_ += std::to_string(v);
+  }
+  void number(double v) {
+    comma();
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+    s_ += buf;
+  }
+  void null() {
+    comma();
+    s_ += "null";
+  }
+  /// A JSON string; '<' is escaped too, so no text can close the page's script element.
+  void string(const std::string& v) {
+    comma();
+    s_ += '"';
+    for (char c : v) {
+      const auto u = static_cast<unsigned char>(c);
+      if (c == '"' || c == '\\') {
+        s_ += '\\';
+        s_ += c;
+      } else if (u < 0x20 || c == '<' || c == '>' || c == '&') {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(u));
+        s_ += buf;
+      } else {
+        s_ += c;
+      }
+    }
+    s_ += '"';
+  }
+  void optionalNumber(const std::optional<double>& v) {
+    if (v)
+      number(*v);
+    else
+      null();
+  }
+
+ private:
+  void comma() {
+    if (!fresh_) s_ += ',';
+    fresh_ = false;
+  }
+  std::string s_;
+  bool fresh_ = true;
+};
+
+/// round(v / unit) as an integer (v already checked finite and bounded).
+inline long long replayQuantise(double v, double unit) {
+  return static_cast<long long>(std::llround(v / unit));
+}
+
+/// Text for HTML: & < > " escaped.
+inline std::string replayHtmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '&')
+      out += "&amp;";
+    else if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '"')
+      out += "&quot;";
+    else
+      out += c;
+  }
+  return out;
+}
+
+inline bool replayBounded(double v) {
+  return std::isfinite(v) && std::abs(v) <= kReplayMaxCoordinate;
+}
+
+}  // namespace deltaarray::detail
+
+namespace deltaarray::io {
+
+inline void validateReplay(const ReplayScene& scene, const ObjectTrajectory& trajectory,
+                           const FingertipRecord& fingertips, const char* where) {
+  using deltaarray::detail::replayBounded;
+  const std::size_t n = scene.centres.size();
+  DELTAARRAY_CHECK(n >= 1, where << ": expected at least one delta (scene.centres), got none");
+  auto perDelta = [&](std::size_t size, const char* what) {
+    DELTAARRAY_CHECK(size == 0 || size == n, where << ": " << what << " must have one entry per "
+                                                   << "delta (" << n << ") or none, got " << size);
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    DELTAARRAY_CHECK(replayBounded(scene.centres[i].x()) && replayBounded(scene.centres[i].y()),
+                     where << ": scene.centres[" << i << "] must be finite, within "
+                           << deltaarray::detail::kReplayMaxCoordinate << " m, got ("
+                           << scene.centres[i].x() << ", " << scene.centres[i].y() << ")");
+  perDelta(scene.cells.size(), "scene.cells");
+  for (std::size_t i = 0; i < scene.cells.size(); ++i) {
+    DELTAARRAY_CHECK(scene.cells[i].size() >= 3, where << ": scene.cells[" << i
+                                                       << "] must have at least 3 vertices, got "
+                                                       << scene.cells[i].size());
+    for (const Vec2& v : scene.cells[i])
+      DELTAARRAY_CHECK(replayBounded(v.x()) && replayBounded(v.y()),
+                       where << ": scene.cells[" << i << "] must be finite, within "
+                             << deltaarray::detail::kReplayMaxCoordinate << " m, got a vertex ("
+                             << v.x() << ", " << v.y() << ")");
+  }
+  DELTAARRAY_CHECK(std::isfinite(scene.spacing) && scene.spacing > 0.0,
+                   where << ": scene.spacing (m) must be finite and > 0, got " << scene.spacing);
+  DELTAARRAY_CHECK(scene.phases >= 1, where << ": scene.phases must be >= 1, got " << scene.phases);
+  perDelta(scene.groups.size(), "scene.groups");
+  for (std::size_t i = 0; i < scene.groups.size(); ++i)
+    DELTAARRAY_CHECK(scene.groups[i] >= 0 && scene.groups[i] < scene.phases,
+                     where << ": scene.groups[" << i << "] must be in [0, " << scene.phases
+                           << "), got " << scene.groups[i]);
+  perDelta(scene.walls.size(), "scene.walls");
+  perDelta(scene.parked.size(), "scene.parked");
+  perDelta(scene.faults.size(), "scene.faults");
+  for (std::size_t i = 0; i < scene.faults.size(); ++i)
+    DELTAARRAY_CHECK(scene.faults[i] == FaultKind::kNone || scene.faults[i] == FaultKind::kDead ||
+                         scene.faults[i] == FaultKind::kStuck ||
+                         scene.faults[i] == FaultKind::kWeak,
+                     where << ": scene.faults[" << i << "] must be a FaultKind, got "
+                           << static_cast<int>(scene.faults[i]));
+  try {
+    scene.object.validate();
+  } catch (const invalid_argument& e) {
+    DELTAARRAY_CHECK(false, where << ": scene.object: " << e.what());
+  }
+  DELTAARRAY_CHECK(replayBounded(scene.object.sizeX) && replayBounded(scene.object.sizeY),
+                   where << ": scene.object must be at most "
+                         << deltaarray::detail::kReplayMaxCoordinate << " m across, got "
+                         << scene.object.sizeX << " x " << scene.object.sizeY << " m");
+  DELTAARRAY_CHECK(
+      std::isfinite(scene.fingertipRadius) && scene.fingertipRadius > 0.0,
+      where << ": scene.fingertipRadius (m) must be finite and > 0, got " << scene.fingertipRadius);
+  auto checkPose = [&](const std::optional<Pose2>& p, const char* what) {
+    DELTAARRAY_CHECK(!p || (replayBounded(p->x) && replayBounded(p->y) && std::isfinite(p->yaw)),
+                     where << ": " << what << " must be a finite pose within "
+                           << deltaarray::detail::kReplayMaxCoordinate << " m, got (" << p->x
+                           << ", " << p->y << ", " << p->yaw << ")");
+  };
+  checkPose(scene.start, "scene.start");
+  checkPose(scene.goal, "scene.goal");
+  DELTAARRAY_CHECK(
+      !scene.finalError || (std::isfinite(*scene.finalError) && *scene.finalError >= 0),
+      where << ": scene.finalError (m) must be finite and >= 0 (or unset), got "
+            << *scene.finalError);
+  DELTAARRAY_CHECK(!scene.finalHeadingError || std::isfinite(*scene.finalHeadingError),
+                   where << ": scene.finalHeadingError (rad) must be finite (or unset), got "
+                         << *scene.finalHeadingError);
+
+  const std::size_t frames = trajectory.size();
+  DELTAARRAY_CHECK(frames >= 2, where << ": expected a record of at least one tick (2 samples: "
+                                      << "the start and a tick), got " << frames << " sample"
+                                      << (frames == 1 ? " (zero ticks)" : "s"));
+  const std::size_t fieldFrames = scene.fieldFrames.size();
+  DELTAARRAY_CHECK(fieldFrames <= 1 || fieldFrames == frames,
+                   where << ": scene.fieldFrames must hold no frame, one, or one per sample ("
+                         << frames << "), got " << fieldFrames);
+  for (std::size_t k = 0; k < fieldFrames; ++k) {
+    DELTAARRAY_CHECK(scene.fieldFrames[k].size() == n,
+                     where << ": scene.fieldFrames[" << k << "] must have one velocity per delta ("
+                           << n << "), got " << scene.fieldFrames[k].size());
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2& v = scene.fieldFrames[k][i];
+      DELTAARRAY_CHECK(replayBounded(v.x()) && replayBounded(v.y()),
+                       where << ": scene.fieldFrames[" << k << "][" << i
+                             << "] (m/s) must be finite, got (" << v.x() << ", " << v.y() << ")");
+    }
+  }
+  for (std::size_t k = 0; k < frames; ++k) {
+    const ObjectSample& s = trajectory[k];
+    DELTAARRAY_CHECK(
+        s.allFinite() && replayBounded(s.position.x()) && replayBounded(s.position.y()) &&
+            replayBounded(s.position.z()),
+        where << ": trajectory sample " << k << " (t = " << s.t << " s) must be finite, within "
+              << deltaarray::detail::kReplayMaxCoordinate << " m, got position (" << s.position.x()
+              << ", " << s.position.y() << ", " << s.position.z() << ")");
+    DELTAARRAY_CHECK(std::abs(s.orientation.norm() - 1.0) <= 1e-6,
+                     where << ": trajectory sample " << k << " must have a unit quaternion, got "
+                           << "norm " << s.orientation.norm());
+    DELTAARRAY_CHECK(k == 0 || s.t > trajectory[k - 1].t,
+                     where << ": trajectory times must increase, got " << s.t << " s after "
+                           << trajectory[k - 1].t << " s at sample " << k);
+  }
+  DELTAARRAY_CHECK(
+      fingertips.size() == frames,
+      where << ": expected one fingertip frame per trajectory sample (" << frames << "), got "
+            << fingertips.size()
+            << (fingertips.empty() ? " (hint: RolloutRequest::recordFingertips)" : ""));
+  for (std::size_t k = 0; k < frames; ++k) {
+    const FingertipFrame& f = fingertips[k];
+    DELTAARRAY_CHECK(static_cast<std::size_t>(f.positions.rows()) == n && f.positions.cols() == 3 &&
+                         static_cast<std::size_t>(f.depths.size()) == n,
+                     where << ": fingertip frame " << k << " must have " << n
+                           << " fingertips (one per delta: positions " << n << " x 3, depths " << n
+                           << "), got positions " << f.positions.rows() << " x "
+                           << f.positions.cols() << ", depths " << f.depths.size());
+    const double t = trajectory[k].t;
+    DELTAARRAY_CHECK(std::abs(f.t - t) <= 1e-9 * std::max(1.0, std::abs(t)),
+                     where << ": fingertip frame " << k << " must be at its sample's time " << t
+                           << " s, got " << f.t << " s");
+    for (Eigen::Index i = 0; i < f.positions.rows(); ++i) {
+      for (Eigen::Index c = 0; c < 3; ++c)
+        DELTAARRAY_CHECK(replayBounded(f.positions(i, c)),
+                         where << ": fingertip " << i << " of frame " << k << " (t = " << t
+                               << " s) must be finite, within "
+                               << deltaarray::detail::kReplayMaxCoordinate << " m, got ("
+                               << f.positions(i, 0) << ", " << f.positions(i, 1) << ", "
+                               << f.positions(i, 2) << ")");
+      DELTAARRAY_CHECK(std::isfinite(f.depths[i]), where << ": depth of fingertip " << i
+                                                         << " of frame " << k
+                                                         << " must be finite, got " << f.depths[i]);
+    }
+  }
+}
+
+inline std::string replayData(const ReplayScene& scene, const ObjectTrajectory& trajectory,
+                              const FingertipRecord& fingertips) {
+  validateReplay(scene, trajectory, fingertips, "replayData");
+  using deltaarray::detail::replayQuantise;
+  const std::size_t n = scene.centres.size(), frames = trajectory.size();
+  deltaarray::detail::ReplayJsonOut o;
+  o.open('{');
+  o.key("format");
+  o.string("deltaarray-replay");
+  o.key("version");
+  o.integer(1);
+  o.key("title");
+  o.string(scene.title);
+  o.key("deltas");
+  o.integer(static_cast<long long>(n));
+  o.key("frames");
+  o.integer(static_cast<long long>(frames));
+  o.key("units");
+  o.open('{');
+  o.key("length");
+  o.number(deltaarray::detail::kReplayLengthUnit);
+  o.key("pose");
+  o.number(deltaarray::detail::kReplayPoseUnit);
+  o.key("quaternion");
+  o.number(deltaarray::detail::kReplayQuatUnit);
+  o.key("time");
+  o.number(deltaarray::detail::kReplayTimeUnit);
+  o.key("speed");
+  o.number(deltaarray::detail::kReplaySpeedUnit);
+  o.close('}');
+  o.key("spacing");
+  o.number(scene.spacing);
+  o.key("tipRadius");
+  o.number(scene.fingertipRadius);
+
+  // The array: centres (length units), cells as offsets from their centres.
+  std::vector<long long> cx(n), cy(n);
+  o.key("centres");
+  o.open('[');
+  for (std::size_t i = 0; i < n; ++i) {
+    cx[i] = replayQuantise(scene.centres[i].x(), deltaarray::detail::kReplayLengthUnit);
+    cy[i] = replayQuantise(scene.centres[i].y(), deltaarray::detail::kReplayLengthUnit);
+    o.integer(cx[i]);
+    o.integer(cy[i]);
+  }
+  o.close(']');
+  o.key("cells");
+  o.open('[');
+  for (const std::vector<Vec2>& cell : scene.cells) {
+    o.open('[');
+    const std::size_t i = static_cast<std::size_t>(&cell - scene.cells.data());
+    for (const Vec2& v : cell) {
+      o.integer(replayQuantise(v.x(), deltaarray::detail::kReplayLengthUnit) - cx[i]);
+      o.integer(replayQuantise(v.y(), deltaarray::detail::kReplayLengthUnit) - cy[i]);
+    }
+    o.close(']');
+  }
+  o.close(']');
+  o.key("phases");
+  o.integer(scene.phases);
+  o.key("groups");
+  o.open('[');
+  for (int g : scene.groups)
+    o.integer(g);
+  o.close(']');
+  auto indices = [&](const char* key, auto&& pick) {
+    o.key(key);
+    o.open('[');
+    for (std::size_t i = 0; i < n; ++i)
+      if (pick(i)) o.integer(static_cast<long long>(i));
+    o.close(']');
+  };
+  indices("walls", [&](std::size_t i) { return !scene.walls.empty() && scene.walls[i] != 0; });
+  indices("parked", [&](std::size_t i) { return !scene.parked.empty() && scene.parked[i] != 0; });
+  o.key("faults");
+  o.open('{');
+  for (FaultKind kind : {FaultKind::kDead, FaultKind::kStuck, FaultKind::kWeak})
+    indices(toString(kind),
+            [&](std::size_t i) { return !scene.faults.empty() && scene.faults[i] == kind; });
+  o.close('}');
+
+  // The task and the outcome.
+  o.key("object");
+  o.open('{');
+  o.key("shape");
+  o.string(scene.object.shape == ObjectShape::kDisk ? "disk" : "cuboid");
+  o.key("sizeX");
+  o.number(scene.object.sizeX);
+  o.key("sizeY");
+  o.number(scene.object.sizeY);
+  o.key("thickness");
+  o.number(scene.object.thickness);
+  o.close('}');
+  auto pose = [&](const char* key, const std::optional<Pose2>& p) {
+    o.key(key);
+    if (!p) return o.null();
+    o.open('[');
+    o.number(p->x);
+    o.number(p->y);
+    o.number(p->yaw);
+    o.close(']');
+  };
+  const ObjectSample& first = trajectory.front();
+  pose("start", scene.start ? scene.start : Pose2(first.position.head<2>(), first.heading()));
+  pose("goal", scene.goal);
+  o.key("status");
+  o.string(scene.status);
+  o.key("finalError");
+  o.optionalNumber(scene.finalError);
+  o.key("finalHeadingError");
+  o.optionalNumber(scene.finalHeadingError);
+
+  // The record. Times and the object's pose per sample; times as differences.
+  o.key("t");
+  o.open('[');
+  long long lastT = 0;
+  for (const ObjectSample& s : trajectory) {
+    const long long q = replayQuantise(s.t, deltaarray::detail::kReplayTimeUnit);
+    o.integer(q - lastT);
+    lastT = q;
+  }
+  o.close(']');
+  o.key("pose");
+  o.open('[');
+  for (const ObjectSample& s : trajectory) {
+    for (int c = 0; c < 3; ++c)
+      o.integer(replayQuantise(s.position[c], deltaarray::detail::kReplayPoseUnit));
+    const Eigen::Quaterniond q = s.orientation.normalized();
+    o.integer(replayQuantise(q.w(), deltaarray::detail::kReplayQuatUnit));
+    o.integer(replayQuantise(q.x(), deltaarray::detail::kReplayQuatUnit));
+    o.integer(replayQuantise(q.y(), deltaarray::detail::kReplayQuatUnit));
+    o.integer(replayQuantise(q.z(), deltaarray::detail::kReplayQuatUnit));
+  }
+  o.close(']');
+  // Fingertips: x, y from the cell centre and z, in length units; each frame as its
+  // difference from the previous one (the first from zero), so a still fingertip costs "0".
+  o.key("tips");
+  o.open('[');
+  std::vector<long long> last(3 * n, 0);
+  for (const FingertipFrame& f : fingertips) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto r = static_cast<Eigen::Index>(i);
+      const long long q[3] = {
+          replayQuantise(f.positions(r, 0), deltaarray::detail::kReplayLengthUnit) - cx[i],
+          replayQuantise(f.positions(r, 1), deltaarray::detail::kReplayLengthUnit) - cy[i],
+          replayQuantise(f.positions(r, 2), deltaarray::detail::kReplayLengthUnit)};
+      for (std::size_t c = 0; c < 3; ++c) {
+        o.integer(q[c] - last[3 * i + c]);
+        last[3 * i + c] = q[c];
+      }
+    }
+  }
+  o.close(']');
+  // Contacts: one hexadecimal string per frame; character j holds deltas 4j..4j+3, bit b of
+  // its value delta 4j+b (touching: depth > 0).
+  o.key("contacts");
+  o.open('[');
+  for (const FingertipFrame& f : fingertips) {
+    std::string hex((n + 3) / 4, '0');
+    for (std::size_t i = 0; i < n; ++i)
+      if (f.depths[static_cast<Eigen::Index>(i)] > 0.0) {
+        const int v = (hex[i / 4] <= '9' ? hex[i / 4] - '0' : hex[i / 4] - 'a' + 10) |
+                      (1 << static_cast<int>(i % 4));
+        hex[i / 4] = "0123456789abcdef"[v];
+      }
+    o.string(hex);
+  }
+  o.close(']');
+  o.key("field");
+  o.open('[');
+  for (const std::vector<Vec2>& frame : scene.fieldFrames) {
+    o.open('[');
+    for (const Vec2& v : frame) {
+      o.integer(replayQuantise(v.x(), deltaarray::detail::kReplaySpeedUnit));
+      o.integer(replayQuantise(v.y(), deltaarray::detail::kReplaySpeedUnit));
+    }
+    o.close(']');
+  }
+  o.close(']');
+  o.close('}');
+  return std::move(o.str());
+}
+
+inline std::string replayHtml(const ReplayScene& scene, const ObjectTrajectory& trajectory,
+                              const FingertipRecord& fingertips) {
+  const std::string data = replayData(scene, trajectory, fingertips);
+  const std::string title =
+      deltaarray::detail::replayHtmlEscape(scene.title.empty() ? "deltaarray replay" : scene.title);
+  std::string html;
+  html.reserve(data.size() + 40000);
+  html += deltaarray::detail::kReplayPageHead;
+  html += title;
+  html += deltaarray::detail::kReplayPageStyle;
+  html += deltaarray::detail::kReplayPageBody;
+  html += data;
+  html += deltaarray::detail::kReplayPageScript1;
+  html += deltaarray::detail::kReplayPageScript2;
+  html += deltaarray::detail::kReplayPageEnd;
+  return html;
+}
+
+inline void writeReplay(const std::string& path, const ReplayScene& scene,
+                        const ObjectTrajectory& trajectory, const FingertipRecord& fingertips) {
+  validateReplay(scene, trajectory, fingertips, "writeReplay");
+  writeTextAtomically(path, replayHtml(scene, trajectory, fingertips), "writeReplay");
+}
+
+}  // namespace deltaarray::io

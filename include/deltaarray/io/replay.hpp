@@ -1,0 +1,176 @@
+#pragma once
+/// @file
+/// A rollout's replay: one self-contained HTML page (inline JavaScript and CSS, no network,
+/// no other file) that plays the rollout in any browser, also opened from disk (file://).
+///
+/// The page shows a top view of the array (cells by phase group, raised wall deltas, parked
+/// and faulty deltas, the field as arrows that can be hidden, every fingertip coloured by its
+/// height and ringed while it touches the object), the object's outline and heading, its path
+/// so far, its start and goal poses; a side view along the direction of travel of the
+/// fingertips under the object; the time, the rollout's status and its final error. Controls:
+/// play/pause, a scrubber, speed 0.25x-4x, a tick back and forward; keys space, left/right,
+/// Home/End, f (field), - and + (speed). URL options after '#', joined by '&': `tick=K`
+/// (open at tick K), `speed=S`, `play`, `field=0`, `test` (the object filled opaque #ff00ff,
+/// for screenshot tests). The page exports `window.replay` (frames, seek(k), state(),
+/// objectPixel(k), worldToPixel(x, y), frameTimeMs(), measureFrames(n), ...) and writes its
+/// state as JSON into `<pre id="replay-query">` after every drawn frame. docs/design.md,
+/// "Replays", describes the page, its size and its measured frame time.
+///
+/// What goes in is engine-agnostic: a ReplayScene (the array, the task, the outcome) and the
+/// record of a rollout (ObjectTrajectory and the FingertipRecord of
+/// RolloutRequest::recordFingertips or TranslationOptions::keepRecord); replayScene() builds
+/// the scene from a controller. Everything is validated before a file is opened, and the file
+/// is written all or nothing (writeTextAtomically).
+///
+/// Size: positions are stored as integers (fingertips and cells in 0.1 mm, the object in
+/// 0.01 mm, its orientation in 1e-6 of a unit quaternion, times in microseconds), fingertips
+/// relative to their cell centres and as differences from the previous frame, contacts as one
+/// bit per fingertip; an 8x8 array over 400 ticks takes well under 1 MB (tests/io).
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "deltaarray/core/error.hpp"
+#include "deltaarray/core/pose.hpp"
+#include "deltaarray/core/types.hpp"
+#include "deltaarray/field/field_traits.hpp"
+#include "deltaarray/grid/grid_traits.hpp"
+#include "deltaarray/io/detail/replay_page.hpp"
+#include "deltaarray/io/text_file.hpp"
+#include "deltaarray/sim/faults.hpp"
+#include "deltaarray/sim/fingertip_record.hpp"
+#include "deltaarray/sim/object.hpp"
+#include "deltaarray/sim/object_trajectory.hpp"
+#include "deltaarray/sim/rollout.hpp"
+
+namespace deltaarray::io {
+
+/// Everything a replay shows besides the record itself: the array, the task and the outcome.
+/// World frame, SI units. Per-delta vectors hold one entry per delta, in the grid's order, or
+/// none (nothing of that kind to show). Build one with replayScene() and adjust its fields.
+struct ReplayScene {
+  std::string title;  ///< first line of the page (and its window title)
+  /// Delta (cell) centres, world x-y, m; at least one. Fingertips are drawn over them.
+  std::vector<Vec2> centres;
+  /// Each delta's cell outline (world x-y, m, at least 3 vertices), or none: no cells drawn.
+  std::vector<std::vector<Vec2>> cells;
+  double spacing = 0.0;     ///< centre-to-centre distance of neighbouring deltas, m (> 0)
+  int phases = 1;           ///< number of phase groups (>= 1)
+  std::vector<int> groups;  ///< phase group per delta, in [0, phases) (none: all in group 0)
+  /// The field's velocity at each delta's centre, m/s (drawn as arrows): no frame, one frame
+  /// (shown throughout), or one frame per sample of the record (a closed loop's field as it
+  /// changed; replayFieldArrows() samples one).
+  std::vector<std::vector<Vec2>> fieldFrames;
+  std::vector<std::uint8_t> walls;   ///< 1 for a raised wall delta (none: no walls)
+  std::vector<std::uint8_t> parked;  ///< 1 for a delta the controller parks (its fault mask)
+  std::vector<FaultKind> faults;     ///< the scene's faults, unknown to the controller (none)
+  ObjectSpec object;                 ///< the carried object's shape and size
+  double fingertipRadius = 0.006;    ///< fingertip sphere radius, m (> 0)
+  std::optional<Pose2> start;        ///< start pose (unset: the record's first sample)
+  std::optional<Pose2> goal;         ///< goal pose (unset: none shown)
+  std::string status = "ok";         ///< how the rollout ended (toString(RolloutStatus))
+  std::optional<double> finalError;  ///< final distance to the goal, m (>= 0; unset: unknown)
+  std::optional<double> finalHeadingError;  ///< final heading error, rad (unset: unknown)
+};
+
+/// The field of @p controller sampled at every delta centre, m/s: one entry of
+/// ReplayScene::fieldFrames (for a closed loop, take one after every tick).
+template <typename Controller>
+std::vector<Vec2> replayFieldArrows(const Controller& controller) {
+  using Grid = std::decay_t<decltype(controller.grid())>;
+  assertGridTopology<Grid>();
+  std::vector<Vec2> v(static_cast<std::size_t>(Grid::kSize));
+  for (int i = 0; i < Grid::kSize; ++i)
+    v[static_cast<std::size_t>(i)] = controller.field().velocity(i, controller.grid().center(i));
+  return v;
+}
+
+/// The scene of a rollout driven by @p controller (an ArrayController: its grid's cells,
+/// phase groups, walls if its field has them, the deltas its fault mask parks, and its field
+/// now as one frame of arrows) carrying @p object, with the scene's faults @p sceneFaults
+/// (unknown to the controller; empty: none). Start, goal, status and errors are left for the
+/// caller (setReplayOutcome() fills the status and errors).
+/// @throws invalid_argument for a fault set of the wrong size.
+template <typename Controller>
+ReplayScene replayScene(const Controller& controller, const ObjectSpec& object,
+                        const FaultSet& sceneFaults = FaultSet()) {
+  using Grid = std::decay_t<decltype(controller.grid())>;
+  using Field = std::decay_t<decltype(controller.field())>;
+  assertGridTopology<Grid>();
+  sceneFaults.validate(Grid::kSize, "replayScene");
+  const Grid& grid = controller.grid();
+  ReplayScene s;
+  s.spacing = grid.spacing();
+  s.phases = Controller::kPhases;
+  s.object = object;
+  for (int i = 0; i < Grid::kSize; ++i) {
+    s.centres.push_back(grid.center(i));
+    const auto poly = grid.cellPolygon(i);
+    std::vector<Vec2> cell;
+    for (int k = 0; k < Grid::kCellVertices; ++k)
+      cell.push_back(poly.col(k));
+    s.cells.push_back(std::move(cell));
+    s.groups.push_back(controller.group(i));
+    if constexpr (has_walls_v<Field>) s.walls.push_back(controller.field().raised(i) ? 1 : 0);
+    s.parked.push_back(controller.knownFaulty(i) ? 1 : 0);
+    s.faults.push_back(sceneFaults.kind(i));
+  }
+  s.fieldFrames.push_back(replayFieldArrows(controller));
+  return s;
+}
+
+/// Sets @p scene's status from @p status and, when it has a goal, its final errors from the
+/// last sample of @p trajectory (distance and wrapped heading difference, no symmetry; set
+/// finalHeadingError yourself for a symmetric object). Nothing else changes.
+inline void setReplayOutcome(ReplayScene& scene, const std::string& status,
+                             const ObjectTrajectory& trajectory) {
+  scene.status = status;
+  if (scene.goal && !trajectory.empty()) {
+    const ObjectSample& last = trajectory.back();
+    scene.finalError = (last.position.head<2>() - scene.goal->position()).norm();
+    scene.finalHeadingError = wrapAngle(last.heading() - scene.goal->yaw);
+  }
+}
+
+/// Checks @p scene and the record (@p trajectory, @p fingertips) for a replay: at least one
+/// delta and per-delta vectors of one entry per delta (or none); finite, bounded numbers
+/// everywhere (|coordinate| <= 1000 m); at least two samples (a rollout of at least one
+/// tick); unit quaternions; one fingertip frame per sample, at the sample's time, with one
+/// row per delta. @param where the caller's name, first in every message.
+/// @throws invalid_argument naming @p where, what was expected and what came.
+inline void validateReplay(const ReplayScene& scene, const ObjectTrajectory& trajectory,
+                           const FingertipRecord& fingertips, const char* where = "validateReplay");
+
+/// The replay's data: the JSON text the page embeds (format "deltaarray-replay", version 1;
+/// the encoding is described in the file comment and in detail/replay_page.hpp).
+/// @throws invalid_argument as validateReplay().
+inline std::string replayData(const ReplayScene& scene, const ObjectTrajectory& trajectory,
+                              const FingertipRecord& fingertips);
+
+/// The whole replay page (HTML with its data, script and style inline).
+/// @throws invalid_argument as validateReplay().
+inline std::string replayHtml(const ReplayScene& scene, const ObjectTrajectory& trajectory,
+                              const FingertipRecord& fingertips);
+
+/// Validates everything, then writes the replay page to @p path all or nothing (a temporary
+/// file beside it, renamed): a bad record or path leaves no file behind.
+/// @throws invalid_argument as validateReplay() (before any file is opened);
+///   std::runtime_error "writeReplay: cannot write PATH: reason" if the file cannot be written.
+inline void writeReplay(const std::string& path, const ReplayScene& scene,
+                        const ObjectTrajectory& trajectory, const FingertipRecord& fingertips);
+
+/// writeReplay() of a rollout's record (RolloutRequest::recordFingertips must have been set).
+inline void writeReplay(const std::string& path, const ReplayScene& scene,
+                        const RolloutResult& result) {
+  writeReplay(path, scene, result.trajectory, result.fingertips);
+}
+
+}  // namespace deltaarray::io
+
+#include "deltaarray/io/detail/replay_impl.hpp"

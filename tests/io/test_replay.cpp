@@ -1,0 +1,278 @@
+// io/replay.hpp: the data a replay page embeds decodes to the record, the page is
+// self-contained and small, and bad records or paths are refused before any file is written.
+// (The page itself runs in a real browser in tests/io/browser/.)
+#include <deltaarray/io/json.hpp>
+#include <deltaarray/io/replay.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "replay_fixture.hpp"
+#include "test_support.hpp"
+
+// One namespace for the whole file: the executable is a unity build (tests/CMakeLists.txt).
+namespace replay_test {
+
+namespace da = deltaarray;
+namespace fs = std::filesystem;
+using da::io::Json;
+
+// A fresh empty folder under the system's temporary one, removed at the end of the test.
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& name)
+      : path(fs::temp_directory_path() / ("deltaarray-replay-" + name)) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  std::size_t entries() const {
+    return static_cast<std::size_t>(std::distance(fs::directory_iterator(path), {}));
+  }
+};
+
+std::string readFile(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::vector<double> numbers(const Json& array) {
+  std::vector<double> v;
+  for (const Json& x : array.items())
+    v.push_back(x.number());
+  return v;
+}
+
+TEST(ReplayData, DecodesToTheRecord) {
+  const da::test::ReplayCase c = da::test::syntheticReplay(60);
+  const Json d = Json::parse(da::io::replayData(c.scene, c.trajectory, c.fingertips));
+  const std::size_t n = c.scene.centres.size(), frames = c.trajectory.size();
+  EXPECT_EQ(d.at("format").string(), "deltaarray-replay");
+  EXPECT_EQ(d.at("deltas").number(), 64.0);
+  EXPECT_EQ(d.at("frames").number(), 61.0);
+  const Json& u = d.at("units");
+  const double length = u.at("length").number(), pose = u.at("pose").number();
+  const double quat = u.at("quaternion").number(), time = u.at("time").number();
+
+  const std::vector<double> centres = numbers(d.at("centres"));
+  ASSERT_EQ(centres.size(), 2 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_NEAR(centres[2 * i] * length, c.scene.centres[i].x(), 0.5 * length + 1e-12);
+    EXPECT_NEAR(centres[2 * i + 1] * length, c.scene.centres[i].y(), 0.5 * length + 1e-12);
+  }
+  // Times and poses, sample by sample; fingertips summed over the frames' differences.
+  const std::vector<double> t = numbers(d.at("t")), p = numbers(d.at("pose"));
+  const std::vector<double> tips = numbers(d.at("tips"));
+  ASSERT_EQ(t.size(), frames);
+  ASSERT_EQ(p.size(), 7 * frames);
+  ASSERT_EQ(tips.size(), 3 * n * frames);
+  std::vector<double> acc(3 * n, 0.0);
+  double tk = 0.0;
+  for (std::size_t k = 0; k < frames; ++k) {
+    const da::ObjectSample& s = c.trajectory[k];
+    tk += t[k];
+    EXPECT_NEAR(tk * time, s.t, 1e-9);
+    for (int j = 0; j < 3; ++j)
+      EXPECT_NEAR(p[7 * k + static_cast<std::size_t>(j)] * pose, s.position[j], 0.5 * pose + 1e-12);
+    const Eigen::Quaterniond q(p[7 * k + 3] * quat, p[7 * k + 4] * quat, p[7 * k + 5] * quat,
+                               p[7 * k + 6] * quat);
+    EXPECT_LT(q.angularDistance(s.orientation), 1e-5) << "sample " << k;
+    const da::FingertipFrame& f = c.fingertips[k];
+    const std::string hex = d.at("contacts").at(k).string();
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < 3; ++j) {
+        acc[3 * i + j] += tips[3 * n * k + 3 * i + j];
+        const double centre = j == 0 ? centres[2 * i] : j == 1 ? centres[2 * i + 1] : 0.0;
+        EXPECT_NEAR((acc[3 * i + j] + centre) * length,
+                    f.positions(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)), length)
+            << "fingertip " << i << " at sample " << k;
+      }
+      const int nibble = std::stoi(hex.substr(i / 4, 1), nullptr, 16);
+      EXPECT_EQ(((nibble >> (i % 4)) & 1) == 1, f.touching(static_cast<int>(i)))
+          << "contact of fingertip " << i << " at sample " << k;
+    }
+  }
+  // The scene: walls, parked and faulty deltas by index, the task and the outcome.
+  EXPECT_EQ(numbers(d.at("walls")), (std::vector<double>{62, 63}));
+  EXPECT_EQ(numbers(d.at("parked")), (std::vector<double>{1}));
+  EXPECT_EQ(numbers(d.at("faults").at("dead")), (std::vector<double>{1}));
+  EXPECT_EQ(numbers(d.at("faults").at("stuck")), (std::vector<double>{7}));
+  EXPECT_EQ(numbers(d.at("faults").at("weak")), (std::vector<double>{8}));
+  EXPECT_EQ(d.at("phases").number(), 2.0);
+  EXPECT_EQ(d.at("cells").size(), n);
+  EXPECT_EQ(d.at("cells").at(0).size(), 12u);  // a hexagon's six vertices
+  const std::vector<double> goal = numbers(d.at("goal"));
+  EXPECT_NEAR(goal[0], c.scene.goal->x, 1e-8);
+  EXPECT_NEAR(goal[2], c.scene.goal->yaw, 1e-8);
+  const std::vector<double> start = numbers(d.at("start"));  // unset: the first sample
+  EXPECT_NEAR(start[0], c.trajectory.front().position.x(), 1e-8);
+  EXPECT_NEAR(start[2], c.trajectory.front().heading(), 1e-8);
+  EXPECT_EQ(d.at("status").string(), "ok");
+  EXPECT_NEAR(d.at("finalError").number(), *c.scene.finalError, 1e-9);
+  EXPECT_EQ(d.at("field").size(), 1u);
+  EXPECT_EQ(d.at("object").at("shape").string(), "cuboid");
+  EXPECT_NEAR(d.at("object").at("sizeY").number(), 0.05, 1e-12);
+}
+
+TEST(ReplayData, FieldFramesEveryTickAndAnUnsetOutcome) {
+  da::test::ReplayCase c = da::test::syntheticReplay(10, 0.05, true);
+  c.scene.finalError.reset();
+  c.scene.finalHeadingError.reset();
+  c.scene.goal.reset();
+  const Json d = Json::parse(da::io::replayData(c.scene, c.trajectory, c.fingertips));
+  ASSERT_EQ(d.at("field").size(), 11u);
+  EXPECT_EQ(d.at("field").at(3).size(), 128u);
+  // The attractor points at its goal from every delta: the first delta's arrow agrees.
+  const da::Vec2 expected = c.scene.fieldFrames[3][0] / d.at("units").at("speed").number();
+  EXPECT_NEAR(d.at("field").at(3).at(0).number(), expected.x(), 0.5);
+  EXPECT_NEAR(d.at("field").at(3).at(1).number(), expected.y(), 0.5);
+  EXPECT_GT(expected.norm(), 100.0);  // a real arrow, not zeros
+  EXPECT_EQ(d.at("goal").type(), Json::Type::kNull);
+  EXPECT_EQ(d.at("finalError").type(), Json::Type::kNull);
+}
+
+TEST(ReplayHtml, SelfContainedAndItsTitleEscaped) {
+  da::test::ReplayCase c = da::test::syntheticReplay(20);
+  c.scene.title = "a </script><b>title</b> & \"more\"";
+  const std::string html = da::io::replayHtml(c.scene, c.trajectory, c.fingertips);
+  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+  // Nothing is fetched: no URL, no external script, style, image or font.
+  for (const char* outside : {"http:", "https:", "src=", "<link", "@import", "url(", "<img"})
+    EXPECT_EQ(html.find(outside), std::string::npos) << outside;
+  // The title cannot end a script or open an element: three script elements, one <b> (none).
+  EXPECT_EQ(da::test::countOf(html, "</script>"), 3u);
+  EXPECT_EQ(da::test::countOf(html, "<b>"), 0u);
+  EXPECT_NE(html.find("<title>a &lt;/script&gt;&lt;b&gt;title&lt;/b&gt; &amp; &quot;more&quot;"),
+            std::string::npos);
+  EXPECT_NE(html.find("window.replay = {"), std::string::npos);
+}
+
+TEST(ReplayHtml, An8x8RolloutOf400TicksIsWellUnder2MB) {
+  const da::test::ReplayCase c = da::test::syntheticReplay(400);
+  const std::string html = da::io::replayHtml(c.scene, c.trajectory, c.fingertips);
+  const double mb = static_cast<double>(html.size()) / (1024.0 * 1024.0);
+  std::printf("replay of an 8x8 array over 400 ticks: %zu bytes (%.3f MiB)\n", html.size(), mb);
+  RecordProperty("bytes", static_cast<int>(html.size()));
+  EXPECT_LT(html.size(), 2u * 1024u * 1024u);
+  EXPECT_LT(html.size(), 1024u * 1024u);  // the encoding's own budget (docs/design.md)
+}
+
+TEST(WriteReplay, WritesThePageAndReplacesAnOldOne) {
+  const TempDir dir("write");
+  const da::test::ReplayCase c = da::test::syntheticReplay(12);
+  const fs::path file = dir.path / "replay.html";
+  {
+    std::ofstream old(file);
+    old << "old";
+  }
+  da::io::writeReplay(file.string(), c.scene, c.trajectory, c.fingertips);
+  EXPECT_EQ(readFile(file), da::io::replayHtml(c.scene, c.trajectory, c.fingertips));
+  EXPECT_EQ(dir.entries(), 1u);  // no temporary file left beside it
+}
+
+// Every bad record throws invalid_argument naming writeReplay and the value, and leaves the
+// folder as it was: no page, no temporary file.
+TEST(WriteReplay, BadRecordsAreRefusedBeforeAnyFileIsWritten) {
+  const TempDir dir("bad");
+  const std::string file = (dir.path / "replay.html").string();
+  const da::test::ReplayCase good = da::test::syntheticReplay(8);
+  auto refused = [&](const std::string& needle, auto&& spoil) {
+    da::test::ReplayCase c = good;
+    spoil(c);
+    da::test::expectInvalid([&] { da::io::writeReplay(file, c.scene, c.trajectory, c.fingertips); },
+                            needle);
+    EXPECT_EQ(dir.entries(), 0u) << "after: " << needle;
+  };
+  using C = da::test::ReplayCase;
+  refused("writeReplay: fingertip 5 of frame 3 (t = 0.15 s) must be finite",
+          [](C& c) { c.fingertips[3].positions(5, 2) = da::test::kNaN; });
+  refused("writeReplay: scene.goal must be a finite pose within 1000 m, got (nan",
+          [](C& c) { c.scene.goal->x = da::test::kNaN; });
+  refused("writeReplay: scene.start must be a finite pose",
+          [](C& c) { c.scene.start = da::Pose2(0.1, 0.1, da::test::kInf); });
+  refused(
+      "writeReplay: fingertip frame 2 must have 64 fingertips (one per delta: positions 64 x "
+      "3, depths 64), got positions 63 x 3, depths 64",
+      [](C& c) { c.fingertips[2].positions.conservativeResize(63, 3); });
+  refused("writeReplay: expected one fingertip frame per trajectory sample (9), got 8",
+          [](C& c) { c.fingertips.pop_back(); });
+  refused("got 0 (hint: RolloutRequest::recordFingertips)", [](C& c) { c.fingertips.clear(); });
+  refused(
+      "writeReplay: expected a record of at least one tick (2 samples: the start and a tick), "
+      "got 1 sample (zero ticks)",
+      [](C& c) {
+        da::ObjectTrajectory one;
+        one.push_back(c.trajectory.front());
+        c.trajectory = one;
+        c.fingertips.resize(1);
+      });
+  refused("got 0 samples", [](C& c) { c.trajectory.clear(); });
+  refused("writeReplay: fingertip frame 4 must be at its sample's time 0.2 s, got 0.25 s",
+          [](C& c) { c.fingertips[4].t = 0.25; });
+  refused("writeReplay: depth of fingertip 0 of frame 1 must be finite, got inf",
+          [](C& c) { c.fingertips[1].depths[0] = da::test::kInf; });
+  refused("writeReplay: fingertip 9 of frame 0 (t = 0 s) must be finite, within 1000 m, got (1e+06",
+          [](C& c) { c.fingertips[0].positions(9, 0) = 1e6; });
+  refused("writeReplay: trajectory sample 0 must have a unit quaternion, got norm 2", [](C& c) {
+    da::ObjectTrajectory t;
+    for (da::ObjectSample s : c.trajectory) {
+      if (t.empty()) s.orientation.coeffs() *= 2.0;
+      t.push_back(s);
+    }
+    c.trajectory = t;
+  });
+  refused("writeReplay: scene.fieldFrames must hold no frame, one, or one per sample (9), got 2",
+          [](C& c) { c.scene.fieldFrames.push_back(c.scene.fieldFrames[0]); });
+  refused("writeReplay: scene.fieldFrames[0][3] (m/s) must be finite, got (nan",
+          [](C& c) { c.scene.fieldFrames[0][3].x() = da::test::kNaN; });
+  refused("writeReplay: scene.groups[4] must be in [0, 2), got 2",
+          [](C& c) { c.scene.groups[4] = 2; });
+  refused("writeReplay: scene.walls must have one entry per delta (64) or none, got 3",
+          [](C& c) { c.scene.walls.resize(3); });
+  refused("writeReplay: expected at least one delta (scene.centres), got none",
+          [](C& c) { c.scene.centres.clear(); });
+  refused("writeReplay: scene.spacing (m) must be finite and > 0, got 0",
+          [](C& c) { c.scene.spacing = 0.0; });
+  refused("writeReplay: scene.finalError (m) must be finite and >= 0 (or unset), got nan",
+          [](C& c) { c.scene.finalError = da::test::kNaN; });
+  refused("writeReplay: scene.object: ObjectSpec: sizeX (m) must be finite and > 0, got -1",
+          [](C& c) { c.scene.object.sizeX = -1.0; });
+  refused("writeReplay: scene.cells[2] must have at least 3 vertices, got 2",
+          [](C& c) { c.scene.cells[2].resize(2); });
+}
+
+TEST(WriteReplay, AnUnwritablePathThrowsAndLeavesNoFile) {
+  const TempDir dir("unwritable");
+  const da::test::ReplayCase c = da::test::syntheticReplay(5);
+  auto refused = [&](const fs::path& file, const std::string& reason) {
+    try {
+      da::io::writeReplay(file.string(), c.scene, c.trajectory, c.fingertips);
+      ADD_FAILURE() << "expected std::runtime_error for " << file;
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind("writeReplay: cannot write " + file.string() + ": ", 0), 0u) << what;
+      EXPECT_NE(what.find(reason), std::string::npos) << what;
+    }
+  };
+  refused(dir.path / "missing" / "replay.html", "No such file or directory");
+  {
+    std::ofstream plain(dir.path / "plain");
+    plain << "a file";
+  }
+  refused(dir.path / "plain" / "replay.html", "Not a directory");
+  refused(dir.path, "it is a directory");
+  EXPECT_EQ(dir.entries(), 1u);  // only "plain": no page and no temporary file
+}
+
+}  // namespace replay_test
