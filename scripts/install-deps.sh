@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Installs the Debian packages deltaarray builds, tests and runs with (Debian 12).
+# Installs the Debian packages deltaarray builds, tests and runs with (Debian 12). chromium
+# and libpng-dev serve one test only: the replay page's, in a real browser (tests/io/browser).
 # Does nothing when they are all present; uses sudo when not run as root.
 set -euo pipefail
 
 packages=(cmake make g++ pkg-config libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
-          libsimbody-dev)
+          libsimbody-dev chromium libpng-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

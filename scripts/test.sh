@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The test command: installs what is missing, then configures, builds and runs every test in
-# two builds: Release (all tests, benchmark smoke runs, examples, packaging), and
+# two builds: Release (all tests, the replay page in headless Chromium, benchmark smoke runs,
+# examples, packaging), and
 # AddressSanitizer + UndefinedBehaviorSanitizer with assertions on, the library as C++20.
 # The Release tests run while the second build compiles; a failure is reported (and the
 # script stops) once that build is done.
@@ -34,7 +35,8 @@ finish_tests() {  # <build dir> <title>
 }
 
 step "Release: build (tests, benchmarks, examples)"
-cmake -S "$root" -B "$build/release" -DCMAKE_BUILD_TYPE=Release
+# The replay page's browser test must run here: without Chromium configuring fails.
+cmake -S "$root" -B "$build/release" -DCMAKE_BUILD_TYPE=Release -DDELTAARRAY_REQUIRE_BROWSER=ON
 cmake --build "$build/release" -j "$jobs"
 tests_in_background "$build/release"
 

@@ -1,2 +1,41 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 deltaarray_test(test_io SOURCES ${sources})
+
+# The replay page (io/replay.hpp) in a real browser: headless Chromium driven over the
+# DevTools protocol, libpng to read its screenshots (browser/test_replay_browser.cpp). One
+# ctest case (label browser) runs the whole program, so one browser serves every check (about
+# 10 s). Release-type builds only: the sanitizer build skips it (it would test the browser's
+# pipe, not our code, under ASan). Without Chromium or libpng the case is reported as skipped,
+# never passed; -DDELTAARRAY_REQUIRE_BROWSER=ON (scripts/test.sh) makes that a configure error.
+option(DELTAARRAY_REQUIRE_BROWSER "Fail configuring when the browser test cannot be built" OFF)
+find_program(DELTAARRAY_CHROMIUM NAMES chromium chromium-browser google-chrome-stable google-chrome
+  DOC "headless browser for the replay page's test")
+find_package(PNG QUIET)
+if(DELTAARRAY_SANITIZE)
+  message(STATUS "deltaarray: the browser test runs in the Release build, not with sanitizers")
+elseif(DELTAARRAY_CHROMIUM AND PNG_FOUND)
+  message(STATUS "deltaarray: browser test with ${DELTAARRAY_CHROMIUM}")
+  deltaarray_program(test_replay_browser SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_replay_browser.cpp
+    LIBS GTest::gtest GTest::gtest_main PNG::PNG)
+  target_include_directories(test_replay_browser PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+  add_test(NAME browser.replay COMMAND test_replay_browser)
+  set_tests_properties(browser.replay PROPERTIES LABELS browser TIMEOUT 120
+    ENVIRONMENT "DELTAARRAY_CHROMIUM=${DELTAARRAY_CHROMIUM}")
+else()
+  set(missing "")
+  if(NOT DELTAARRAY_CHROMIUM)
+    list(APPEND missing "Chromium (Debian package chromium)")
+  endif()
+  if(NOT PNG_FOUND)
+    list(APPEND missing "libpng (Debian package libpng-dev)")
+  endif()
+  list(JOIN missing " and " missing)
+  if(DELTAARRAY_REQUIRE_BROWSER)
+    message(FATAL_ERROR "deltaarray: DELTAARRAY_REQUIRE_BROWSER is ON but ${missing} not found "
+      "(scripts/install-deps.sh installs them)")
+  endif()
+  message(WARNING "deltaarray: ${missing} not found: the replay page's browser test is skipped "
+    "(scripts/install-deps.sh installs them)")
+  add_test(NAME browser.replay COMMAND sh -c "echo 'skipped: ${missing} not found at configure time'; exit 77")
+  set_tests_properties(browser.replay PROPERTIES LABELS browser SKIP_RETURN_CODE 77)
+endif()

@@ -193,7 +193,8 @@ inline constexpr const char* kReplayPageScript2 = R"JS(
   // ---- view state -------------------------------------------------------------------------
   var top = document.getElementById('top'), side = document.getElementById('side');
   var g = top.getContext('2d'), h = side.getContext('2d');
-  var S = { tick: 0, playing: false, speed: 1, simTime: 0, showField: FIELD.length > 0,
+  // simTime: the playing clock (s of the record); played: real seconds played since play().
+  var S = { tick: 0, playing: false, speed: 1, simTime: 0, played: 0, showField: FIELD.length > 0,
             showPath: true, test: false };
   var view = { scale: 1, pad: 14, width: 600, height: 500 };
   var drawn = null, drawTimes = [], lastFrameStamp = null;
@@ -404,7 +405,10 @@ inline constexpr const char* kReplayPageScript2 = R"JS(
   }
   function frame(stamp) {
     if (!S.playing) return;
-    if (lastFrameStamp !== null) S.simTime += (stamp - lastFrameStamp) / 1000 * S.speed;
+    if (lastFrameStamp !== null) {
+      S.simTime += (stamp - lastFrameStamp) / 1000 * S.speed;
+      S.played += (stamp - lastFrameStamp) / 1000;
+    }
     lastFrameStamp = stamp;
     if (S.simTime >= T[F - 1]) { S.simTime = T[F - 1]; S.playing = false; }
     draw(tickAt(S.simTime));
@@ -413,7 +417,7 @@ inline constexpr const char* kReplayPageScript2 = R"JS(
   function play() {
     if (S.playing) return;
     if (S.tick >= F - 1) S.tick = 0;
-    S.simTime = T[S.tick]; S.playing = true; lastFrameStamp = null;
+    S.simTime = T[S.tick]; S.played = 0; S.playing = true; lastFrameStamp = null;
     draw(S.tick);
     requestAnimationFrame(frame);
   }
@@ -425,7 +429,8 @@ inline constexpr const char* kReplayPageScript2 = R"JS(
     document.getElementById('speed').value = String(S.speed);
   }
   function state() {
-    return { ready: true, frames: F, deltas: N, tick: S.tick, t: T[S.tick], playing: S.playing, speed: S.speed,
+    return { ready: true, frames: F, deltas: N, tick: S.tick, t: T[S.tick], simTime: S.simTime, played: S.played,
+             playing: S.playing, speed: S.speed,
              showField: S.showField, showPath: S.showPath, test: S.test, object: drawn,
              contacts: CONTACTS[S.tick], errors: window.replayErrors, frameTime: frameTimeMs() };
   }

@@ -1,0 +1,363 @@
+// The replay page (io/replay.hpp) in a real browser: headless Chromium, driven over the
+// DevTools protocol (chromium.hpp), loads a replay of an 8x8 array over 400 ticks from disk
+// and must render it without a JavaScript error and without fetching anything, hold one frame
+// per sample, draw the object where the record puts it at any tick it is sent to (read back
+// through its query API and measured in a screenshot), answer its keys and controls, and
+// report its frame time. One browser serves every case (ctest runs this program as one test).
+#include <deltaarray/io/replay.hpp>
+
+#include <gtest/gtest.h>
+#include <png.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "../replay_fixture.hpp"
+#include "chromium.hpp"
+
+namespace replay_browser {
+
+namespace da = deltaarray;
+namespace fs = std::filesystem;
+
+constexpr int kWidth = 1280, kHeight = 1000;  // the viewport, CSS pixels at scale 1
+constexpr int kTicks = 400;
+constexpr int kOpenTick = 37;  // the tick in the URL the page is opened with
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<unsigned char> rgb;  // row-major, 3 bytes a pixel
+  const unsigned char* at(int x, int y) const {
+    return &rgb[3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                     static_cast<std::size_t>(x))];
+  }
+};
+
+Image decodePng(const std::vector<unsigned char>& png) {
+  png_image image;
+  std::memset(&image, 0, sizeof image);
+  image.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_memory(&image, png.data(), png.size()))
+    throw std::runtime_error(std::string("decodePng: ") + image.message);
+  image.format = PNG_FORMAT_RGB;
+  Image out;
+  out.width = static_cast<int>(image.width);
+  out.height = static_cast<int>(image.height);
+  out.rgb.resize(PNG_IMAGE_SIZE(image));
+  if (!png_image_finish_read(&image, nullptr, out.rgb.data(), 0, nullptr))
+    throw std::runtime_error(std::string("decodePng: ") + image.message);
+  return out;
+}
+
+// The object in test mode: #ff00ff on white, so a pixel's green channel tells how much of it
+// the object covers (g = 255 (1 - coverage), red and blue 255). Its covered area, centroid
+// and principal axis, each pixel weighted by its coverage.
+struct Blob {
+  double area = 0.0, x = 0.0, y = 0.0, angle = 0.0;  // px^2, px, px, rad (screen axes, y down)
+  int exact = 0;                                     // pixels of exactly #ff00ff
+};
+Blob magenta(const Image& im) {
+  auto coverage = [&](int x, int y) {
+    const unsigned char* p = im.at(x, y);
+    return p[0] == 255 && p[2] == 255 ? 1.0 - p[1] / 255.0 : 0.0;
+  };
+  Blob b;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) {
+      const double a = coverage(x, y);
+      b.area += a;
+      b.x += a * (x + 0.5);  // a pixel's centre
+      b.y += a * (y + 0.5);
+      b.exact += a == 1.0;
+    }
+  if (b.area == 0.0) return b;
+  b.x /= b.area;
+  b.y /= b.area;
+  double sxx = 0.0, syy = 0.0, sxy = 0.0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) {
+      const double a = coverage(x, y), dx = x + 0.5 - b.x, dy = y + 0.5 - b.y;
+      sxx += a * dx * dx;
+      syy += a * dy * dy;
+      sxy += a * dx * dy;
+    }
+  b.angle = 0.5 * std::atan2(2.0 * sxy, sxx - syy);  // the axis of the larger second moment
+  return b;
+}
+
+class ReplayInBrowser : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    start_ = std::chrono::steady_clock::now();
+    record_ = std::make_unique<da::test::ReplayCase>(da::test::syntheticReplay(kTicks, 0.05, true));
+    dir_ = fs::temp_directory_path() / ("deltaarray-replay-browser-" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    file_ = dir_ / "replay.html";
+    da::io::writeReplay(file_.string(), record_->scene, record_->trajectory, record_->fingertips);
+    const char* exe = std::getenv("DELTAARRAY_CHROMIUM");
+    browser_ = std::make_unique<Chromium>(exe && *exe ? exe : "/usr/bin/chromium", kWidth, kHeight);
+    const auto t0 = std::chrono::steady_clock::now();
+    browser_->navigate(url() + "#tick=" + std::to_string(kOpenTick));
+    opened_ = browser_->evaluate("window.replay.state()");
+    loadSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  static void TearDownTestSuite() {
+    browser_.reset();
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+    record_.reset();
+    std::printf("browser test: page loaded in %.2f s; the whole suite took %.1f s\n", loadSeconds_,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+  }
+  static std::string url() { return "file://" + file_.string(); }
+  static std::string number(double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+  }
+  static Chromium& page() { return *browser_; }
+  static const da::ObjectSample& sample(int k) {
+    return record_->trajectory[static_cast<std::size_t>(k)];
+  }
+  // The page's pixel for world point (x, y).
+  static Json pixel(double x, double y) {
+    return page().evaluate("replay.worldToPixel(" + number(x) + ", " + number(y) + ")");
+  }
+  // Sets the URL's fragment and waits for the page to apply it and paint twice.
+  static Json setHash(const std::string& hash) {
+    return page().evaluate(
+        "new Promise(r => { addEventListener('hashchange', () => requestAnimationFrame(() => "
+        "requestAnimationFrame(() => r(replay.state()))), {once: true}); location.hash = '" +
+        hash + "'; })");
+  }
+
+  static inline std::chrono::steady_clock::time_point start_;
+  static inline std::unique_ptr<da::test::ReplayCase> record_;
+  static inline std::unique_ptr<Chromium> browser_;
+  static inline fs::path dir_, file_;
+  static inline Json opened_;
+  static inline double loadSeconds_ = 0.0;
+};
+
+TEST_F(ReplayInBrowser, LoadsWithoutAJavaScriptErrorAndFetchesNothingElse) {
+  ASSERT_EQ(opened_.type(), Json::Type::kObject) << opened_.dump();
+  EXPECT_TRUE(opened_.at("ready").boolean());
+  EXPECT_EQ(opened_.at("errors").size(), 0u) << opened_.at("errors").dump();
+  EXPECT_EQ(page().evaluate("window.replayErrors.length").number(), 0.0);
+  std::vector<std::string> requests;
+  for (const Json& e : page().events()) {
+    const std::string& m = e.at("method").string();
+    EXPECT_NE(m, "Runtime.exceptionThrown") << e.dump();
+    if (m == "Runtime.consoleAPICalled") {
+      const std::string& type = e.at("params").at("type").string();
+      EXPECT_TRUE(type != "error" && type != "assert") << e.dump();
+    }
+    if (m == "Log.entryAdded") {
+      EXPECT_NE(e.at("params").at("entry").at("level").string(), "error") << e.dump();
+    }
+    if (m == "Network.requestWillBeSent")
+      requests.push_back(e.at("params").at("request").at("url").string());
+  }
+  // The page itself and nothing else: no script, style, font or image from anywhere.
+  ASSERT_EQ(requests.size(), 1u) << (requests.size() > 1 ? requests[1] : "");
+  EXPECT_EQ(requests[0], url());
+}
+
+TEST_F(ReplayInBrowser, OpensAtTheTickOfItsUrl) {
+  EXPECT_EQ(opened_.at("tick").number(), kOpenTick);
+  EXPECT_NEAR(opened_.at("t").number(), sample(kOpenTick).t, 1e-6);
+  EXPECT_FALSE(opened_.at("playing").boolean());
+}
+
+TEST_F(ReplayInBrowser, HasOneFramePerSampleTicksPlusOne) {
+  EXPECT_EQ(page().evaluate("replay.frames").number(), kTicks + 1.0);
+  EXPECT_EQ(record_->trajectory.size(), static_cast<std::size_t>(kTicks + 1));
+  EXPECT_EQ(page().evaluate("document.getElementById('scrub').max").string(),
+            std::to_string(kTicks));
+  EXPECT_EQ(page().evaluate("replay.seek(100000).tick").number(), kTicks);  // clamped
+  EXPECT_EQ(page().evaluate("replay.seek(-3).tick").number(), 0.0);
+}
+
+// The transform the page draws with maps the array into its canvas, y up, at one scale.
+TEST_F(ReplayInBrowser, ItsTransformIsASimilarityFramingTheArray) {
+  const double scale = page().evaluate("replay.scale()").number();
+  const Json o = pixel(0.1, 0.1), ex = pixel(0.2, 0.1), ey = pixel(0.1, 0.2);
+  EXPECT_NEAR(ex.at("x").number() - o.at("x").number(), 0.1 * scale, 1e-6);
+  EXPECT_NEAR(ex.at("y").number() - o.at("y").number(), 0.0, 1e-6);
+  EXPECT_NEAR(ey.at("x").number() - o.at("x").number(), 0.0, 1e-6);
+  EXPECT_NEAR(ey.at("y").number() - o.at("y").number(), -0.1 * scale, 1e-6);
+  const Json rect = page().evaluate("replay.canvasRect()");
+  const double left = rect.at("left").number(), top = rect.at("top").number();
+  const double right = left + rect.at("width").number(), bottom = top + rect.at("height").number();
+  double minX = 1e9, maxX = -1e9;
+  for (const auto& cell : record_->scene.cells)
+    for (const da::Vec2& v : cell) {
+      const Json p = pixel(v.x(), v.y());
+      const double x = p.at("x").number(), y = p.at("y").number();
+      EXPECT_TRUE(x > left + 5 && x < right - 5 && y > top + 5 && y < bottom - 5)
+          << "cell vertex (" << v.x() << ", " << v.y() << ") at pixel (" << x << ", " << y << ")";
+      minX = std::min(minX, x);
+      maxX = std::max(maxX, x);
+    }
+  EXPECT_GT(maxX - minX, 0.85 * (right - left));  // the array fills its view
+  EXPECT_LT(bottom, kHeight);                     // and fits in the viewport
+}
+
+// Seeking to tick k draws the object at the record's pose of tick k (not at a neighbour's, not
+// at the last): its drawn centre within a pixel, its heading within 1e-4 rad.
+TEST_F(ReplayInBrowser, SeekingDrawsTheObjectWhereTheRecordSays) {
+  std::vector<int> ticks = {0, 1, 2, 57, 199, 200, 333, 399, 400};
+  da::Rng rng(7);
+  for (int j = 0; j < 15; ++j)
+    ticks.push_back(static_cast<int>(rng.uniform(0.0, kTicks + 0.999)));
+  for (int k : ticks) {
+    const da::ObjectSample& s = sample(k);
+    const Json r = page().evaluate("(() => { const s = replay.seek(" + std::to_string(k) +
+                                   "); return {s: s, p: replay.objectPixel(" + std::to_string(k) +
+                                   "), w: replay.worldToPixel(" + number(s.position.x()) + ", " +
+                                   number(s.position.y()) + ")}; })()");
+    const Json& st = r.at("s");
+    EXPECT_EQ(st.at("tick").number(), k);
+    EXPECT_NEAR(st.at("t").number(), s.t, 1e-6) << "tick " << k;
+    EXPECT_EQ(st.at("contacts").number(), s.contacts) << "tick " << k;
+    const double dx = r.at("p").at("x").number() - r.at("w").at("x").number();
+    const double dy = r.at("p").at("y").number() - r.at("w").at("y").number();
+    EXPECT_LT(std::hypot(dx, dy), 1.0) << "tick " << k << ": drawn " << r.at("p").dump()
+                                       << ", the record's pose at " << r.at("w").dump();
+    EXPECT_NEAR(st.at("object").at("yaw").number(), s.heading(), 1e-4) << "tick " << k;
+    // The query element in the DOM says the same.
+    const Json q = Json::parse(
+        page().evaluate("document.getElementById('replay-query').textContent").string());
+    EXPECT_EQ(q.at("tick").number(), k);
+    EXPECT_NEAR(q.at("object").at("x").number(), r.at("p").at("x").number(), 1e-9);
+  }
+}
+
+// A screenshot at a fixed tick in test mode (only the object, filled opaque #ff00ff on
+// white): the pixels it covers are its footprint at the record's pose, scaled as the page
+// says: area within 0.5 %, centroid within half a pixel, long axis within half a degree.
+TEST_F(ReplayInBrowser, AScreenshotShowsTheObjectWhereAndAsLargeAsTheRecordSays) {
+  constexpr int kTick = 250;
+  const Json st = setHash("tick=" + std::to_string(kTick) + "&test");
+  ASSERT_EQ(st.at("tick").number(), kTick);
+  ASSERT_TRUE(st.at("test").boolean());
+  const std::vector<unsigned char> png = page().screenshot();
+  if (const char* keep = std::getenv("DELTAARRAY_REPLAY_SCREENSHOT")) {  // to look at it
+    std::ofstream f(keep, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  }
+  const Image im = decodePng(png);
+  ASSERT_EQ(im.width, kWidth);
+  ASSERT_EQ(im.height, kHeight);
+  const Blob b = magenta(im);
+  const da::ObjectSample& s = sample(kTick);
+  const double scale = page().evaluate("replay.scale()").number();
+  const Json w = pixel(s.position.x(), s.position.y());
+  const da::ObjectSpec& obj = record_->scene.object;
+  EXPECT_NEAR(b.x, w.at("x").number(), 0.5);
+  EXPECT_NEAR(b.y, w.at("y").number(), 0.5);
+  const double area = obj.sizeX * obj.sizeY * scale * scale;
+  EXPECT_NEAR(b.area, area, 0.005 * area) << "scale " << scale << " px/m";
+  EXPECT_GT(b.exact, 0.95 * area);  // filled, not outlined
+  // The long side (body x) along the record's heading; screen y points down.
+  const double angle = da::wrapAngle(b.angle + s.heading(), da::kPi);
+  EXPECT_LT(std::abs(angle), 0.5 * da::kPi / 180.0)
+      << "blob axis " << b.angle << " rad, heading " << s.heading() << " rad";
+  // Out of test mode no pixel has that colour: it tells the object apart.
+  const Json normal = setHash("tick=" + std::to_string(kTick));
+  ASSERT_FALSE(normal.at("test").boolean());
+  EXPECT_EQ(magenta(decodePng(page().screenshot())).exact, 0);
+}
+
+TEST_F(ReplayInBrowser, KeysAndControlsStepPlayAndPause) {
+  auto tick = [] { return page().evaluate("replay.state().tick").number(); };
+  page().evaluate("replay.seek(100)");
+  page().press("ArrowRight", "ArrowRight", 39);
+  EXPECT_EQ(tick(), 101);
+  page().press("ArrowLeft", "ArrowLeft", 37);
+  page().press("ArrowLeft", "ArrowLeft", 37);
+  EXPECT_EQ(tick(), 99);
+  page().press("End", "End", 35);
+  EXPECT_EQ(tick(), kTicks);
+  page().press("Home", "Home", 36);
+  EXPECT_EQ(tick(), 0);
+  page().evaluate(
+      "(() => { const s = document.getElementById('scrub'); s.value = '123'; "
+      "s.dispatchEvent(new Event('input')); })()");
+  EXPECT_EQ(tick(), 123);
+  page().evaluate("document.getElementById('fwd').click()");
+  EXPECT_EQ(tick(), 124);
+  page().evaluate("document.getElementById('back').click()");
+  EXPECT_EQ(tick(), 123);
+  page().press("+", "Equal", 187, "+");
+  EXPECT_EQ(page().evaluate("replay.state().speed").number(), 2.0);
+  page().press("-", "Minus", 189, "-");
+  EXPECT_EQ(page().evaluate("replay.state().speed").number(), 1.0);
+  const bool field = page().evaluate("replay.state().showField").boolean();
+  page().press("f", "KeyF", 70, "f");
+  EXPECT_NE(page().evaluate("replay.state().showField").boolean(), field);
+  page().press("f", "KeyF", 70, "f");
+
+  // Play at 4x from tick 0 for about 0.6 s: the record's clock runs at four times the pace of
+  // the animation frames' (their timestamps, so the check holds on a loaded machine too), and
+  // the tick shown is the one the clock is in.
+  page().evaluate(
+      "(() => { replay.seek(0); const e = document.getElementById('speed'); e.value = '4'; "
+      "e.dispatchEvent(new Event('change')); })()");
+  page().press(" ", "Space", 32, " ");
+  EXPECT_TRUE(page().evaluate("replay.state().playing").boolean());
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  page().press(" ", "Space", 32, " ");
+  const Json paused = page().evaluate("replay.state()");
+  EXPECT_FALSE(paused.at("playing").boolean());
+  const double played = paused.at("played").number(), clock = paused.at("simTime").number();
+  EXPECT_GT(played, 0.1);
+  EXPECT_NEAR(clock, 4.0 * played, 1e-9);
+  const int shown = static_cast<int>(paused.at("tick").number());
+  EXPECT_LE(sample(shown).t, clock + 1e-9);
+  if (shown < kTicks) {
+    EXPECT_GT(sample(shown + 1).t, clock);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(page().evaluate("replay.state().tick").number(), paused.at("tick").number());
+  // Playing to the end stops there.
+  page().evaluate("replay.seek(" + std::to_string(kTicks - 3) + ")");
+  page().evaluate("replay.play()");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const Json end = page().evaluate("replay.state()");
+  EXPECT_EQ(end.at("tick").number(), kTicks);
+  EXPECT_FALSE(end.at("playing").boolean());
+  page().evaluate("replay.setSpeed(1)");
+}
+
+// The goal: 60 frames per second, i.e. each frame drawn well within 16.7 ms. Measured in the
+// page over 120 animation frames, each timed from its requestAnimationFrame callback to the
+// end of its drawing with both canvases flushed (a pixel read back). Reported, and bounded
+// only loosely: timings are not asserted tightly in tests (docs/design.md), and the machine
+// is shared.
+TEST_F(ReplayInBrowser, FrameTimeIsMeasuredInThePage) {
+  const Json r = page().evaluate("replay.measureFrames(120)");
+  const Json& draw = r.at("draw");
+  const Json& interval = r.at("interval");
+  std::printf(
+      "replay frame time (8x8, %d ticks, headless Chromium): draw mean %.2f ms, p95 %.2f ms, "
+      "max %.2f ms; frame interval mean %.2f ms, p95 %.2f ms\n",
+      kTicks, draw.at("mean").number(), draw.at("p95").number(), draw.at("max").number(),
+      interval.at("mean").number(), interval.at("p95").number());
+  RecordProperty("draw_mean_ms", std::to_string(draw.at("mean").number()));
+  RecordProperty("draw_p95_ms", std::to_string(draw.at("p95").number()));
+  EXPECT_EQ(r.at("frames").number(), 120.0);
+  EXPECT_GT(draw.at("mean").number(), 0.0);
+  EXPECT_LT(draw.at("p95").number(), 50.0);  // a gross regression, not the 16.7 ms goal
+}
+
+}  // namespace replay_browser
