@@ -140,6 +140,22 @@ TEST(RunTranslations, OutcomesFollowTheFieldsAndDoNotDependOnTheThreadCount) {
   EXPECT_LT(e.errors.max, 1e-5);
 }
 
+TEST(RunTranslations, AJobCanKeepItsRecordAlone) {
+  const auto tasks = da::sampleTasks(da::TaskRegion(Grid(), 0.02), 3, 11);
+  auto jobs = attractorJobs(tasks);
+  jobs[1].keepRecord = true;
+  auto w = makeWorkers<AttractorController>(2, da::RadialAttractor());
+  da::TranslationOptions opt;
+  opt.ticks = 30;
+  const auto out = da::runTranslations(w, jobs, opt);
+  EXPECT_TRUE(out[0].trajectory.empty());
+  EXPECT_TRUE(out[2].trajectory.empty());
+  ASSERT_EQ(out[1].trajectory.size(), 31u);  // the start and every tick
+  EXPECT_EQ(Vec2(out[1].trajectory.back().position.head<2>()), out[1].final);
+  opt.keepRecord = true;  // the batch's option still keeps every record
+  EXPECT_EQ(da::runTranslations(w, jobs, opt)[0].trajectory.size(), 31u);
+}
+
 TEST(RunTranslations, FeedbackClosesTheLoopEveryTick) {
   // A closed-loop controller is an ordinary controller whose field is the feedback law.
   const Vec2 start(0.03, 0.03), goal(0.09, 0.06);

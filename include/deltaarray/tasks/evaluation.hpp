@@ -106,6 +106,10 @@ struct TranslationJob {
   /// Set to skip the rollout (e.g. a wall would stand under the start); the reason is kept
   /// as the outcome's status and the task counts as failed.
   std::string skipReason;
+  /// Keep this rollout's full record in its outcome (as TranslationOptions::keepRecord does
+  /// for every job of a batch): e.g. for the replay of one task of an experiment, exactly the
+  /// rollout that was evaluated, without the memory of every task's record.
+  bool keepRecord = false;
 };
 
 /// One job per task: the task's start and the field @p fieldOf(task) returns (its type is the
@@ -186,7 +190,8 @@ TranslationOutcome runTranslation(RolloutWorkers<Controller, Engine>& workers, u
   req.start.position = job.start;
   req.start.yaw = job.startYaw;
   req.ticks = options.ticks;
-  req.recordFingertips = options.keepRecord;
+  const bool keepRecord = options.keepRecord || job.keepRecord;
+  req.recordFingertips = keepRecord;
   // A controller with footprint activation learns where the object is: at the start (at
   // once), then from every tick's sample (the simulator's measurement).
   constexpr bool observes = detail::observes_object_v<Controller>;
@@ -217,7 +222,7 @@ TranslationOutcome runTranslation(RolloutWorkers<Controller, Engine>& workers, u
       out.times.push_back(r.trajectory[k].t);
     }
   }
-  if (options.keepRecord) {
+  if (keepRecord) {
     out.trajectory = std::move(r.trajectory);
     out.fingertips = std::move(r.fingertips);
   }
