@@ -118,6 +118,7 @@ TEST(ReplayData, DecodesToTheRecord) {
   const std::vector<double> start = numbers(d.at("start"));  // unset: the first sample
   EXPECT_NEAR(start[0], c.trajectory.front().position.x(), 1e-8);
   EXPECT_NEAR(start[2], c.trajectory.front().heading(), 1e-8);
+  EXPECT_TRUE(d.at("goalHeading").boolean());
   EXPECT_EQ(d.at("status").string(), "ok");
   EXPECT_NEAR(d.at("finalError").number(), *c.scene.finalError, 1e-9);
   EXPECT_EQ(d.at("field").size(), 1u);

@@ -74,6 +74,7 @@ struct ReplayScene {
   double fingertipRadius = 0.006;    ///< fingertip sphere radius, m (> 0)
   std::optional<Pose2> start;        ///< start pose (unset: the record's first sample)
   std::optional<Pose2> goal;         ///< goal pose (unset: none shown)
+  bool goalHeading = true;           ///< false: the goal is a position only (a cross, no outline)
   std::string status = "ok";         ///< how the rollout ended (toString(RolloutStatus))
   std::optional<double> finalError;  ///< final distance to the goal, m (>= 0; unset: unknown)
   std::optional<double> finalHeadingError;  ///< final heading error, rad (unset: unknown)
@@ -126,15 +127,16 @@ ReplayScene replayScene(const Controller& controller, const ObjectSpec& object,
 }
 
 /// Sets @p scene's status from @p status and, when it has a goal, its final errors from the
-/// last sample of @p trajectory (distance and wrapped heading difference, no symmetry; set
-/// finalHeadingError yourself for a symmetric object). Nothing else changes.
+/// last sample of @p trajectory (distance, and the wrapped heading difference when the goal
+/// has a heading; no symmetry: set finalHeadingError yourself for a symmetric object).
+/// Nothing else changes.
 inline void setReplayOutcome(ReplayScene& scene, const std::string& status,
                              const ObjectTrajectory& trajectory) {
   scene.status = status;
   if (scene.goal && !trajectory.empty()) {
     const ObjectSample& last = trajectory.back();
     scene.finalError = (last.position.head<2>() - scene.goal->position()).norm();
-    scene.finalHeadingError = wrapAngle(last.heading() - scene.goal->yaw);
+    if (scene.goalHeading) scene.finalHeadingError = wrapAngle(last.heading() - scene.goal->yaw);
   }
 }
 

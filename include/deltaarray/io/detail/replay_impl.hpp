@@ -28,7 +28,10 @@ inline constexpr double kReplayMaxCoordinate = 1000.0;
 class ReplayJsonOut {
  public:
   std::string& str() { return s_; }
-  void raw(const char* t) { s_ += t; }
+  void raw(const char* t) {
+    comma();
+    s_ += t;
+  }
   void key(const char* k) {
     comma();
     s_ += '"';
@@ -366,6 +369,8 @@ inline std::string replayData(const ReplayScene& scene, const ObjectTrajectory& 
   const ObjectSample& first = trajectory.front();
   pose("start", scene.start ? scene.start : Pose2(first.position.head<2>(), first.heading()));
   pose("goal", scene.goal);
+  o.key("goalHeading");
+  o.raw(scene.goalHeading ? "true" : "false");
   o.key("status");
   o.string(scene.status);
   o.key("finalError");

@@ -197,12 +197,14 @@ inline constexpr const char* kReplayPageScript2 = R"JS(
   var S = { tick: 0, playing: false, speed: 1, simTime: 0, played: 0, showField: FIELD.length > 0,
             showPath: true, test: false };
   var view = { scale: 1, pad: 14, width: 600, height: 500 };
-  var drawn = null, drawTimes = [], lastFrameStamp = null;
+  var drawn = null, drawTimes = [], drawCount = 0, lastFrameStamp = null;
   var dpr = Math.max(1, window.devicePixelRatio || 1);
   function layout() {
+    // As large as the window allows beside the panel and above the controls.
     var w = Math.max(320, Math.min(860, window.innerWidth - 470));
-    view.scale = (w - 2 * view.pad) / (maxX - minX);
-    view.width = w;
+    var hh = Math.max(300, window.innerHeight - 130);
+    view.scale = Math.min((w - 2 * view.pad) / (maxX - minX), (hh - 2 * view.pad) / (maxY - minY));
+    view.width = Math.round((maxX - minX) * view.scale + 2 * view.pad);
     view.height = Math.round((maxY - minY) * view.scale + 2 * view.pad);
     [[top, view.width, view.height], [side, 400, 230]].forEach(function (e) {
       e[0].style.width = e[1] + 'px'; e[0].style.height = e[2] + 'px';
@@ -272,7 +274,7 @@ inline constexpr const char* kReplayPageScript2 = R"JS(
     path(ctx, poseOutline(D.start).map(px), true); ctx.stroke();
     if (D.goal) {
       ctx.setLineDash([2, 3]); ctx.strokeStyle = GOAL;
-      path(ctx, poseOutline(D.goal).map(px), true); ctx.stroke();
+      if (D.goalHeading) { path(ctx, poseOutline(D.goal).map(px), true); ctx.stroke(); }
       ctx.setLineDash([]); ctx.lineWidth = 2.2;
       var gx = cx(D.goal[0]), gy = cy(D.goal[1]);
       ctx.beginPath(); ctx.moveTo(gx - 6, gy - 6); ctx.lineTo(gx + 6, gy + 6); ctx.moveTo(gx - 6, gy + 6); ctx.lineTo(gx + 6, gy - 6); ctx.stroke();
@@ -376,7 +378,7 @@ inline constexpr const char* kReplayPageScript2 = R"JS(
       (yawOf(q) * 180 / Math.PI).toFixed(1) + '\u00b0, z ' + (P[7 * k + 2] * 1000).toFixed(1) + ' mm, tilt ' + (tiltOf(q) * 180 / Math.PI).toFixed(1) + '\u00b0';
     document.getElementById('contacts').textContent = CONTACTS[k] + ' of ' + N + ' fingertips touch the object';
     var ft = frameTimeMs();
-    document.getElementById('perf').textContent = ft.count ? 'draw ' + ft.mean.toFixed(2) + ' ms (p95 ' + ft.p95.toFixed(2) + ' ms) over ' + ft.count + ' frames' : '';
+    document.getElementById('perf').textContent = ft.count >= 30 ? 'draw ' + ft.mean.toFixed(2) + ' ms (p95 ' + ft.p95.toFixed(2) + ' ms) over the last ' + ft.count + ' frames' : '';
   }
   function draw(k) {
     var t0 = performance.now();
@@ -385,7 +387,7 @@ inline constexpr const char* kReplayPageScript2 = R"JS(
     drawTop(k); drawSide(k); drawInfo(k);
     document.getElementById('scrub').value = String(k);
     document.getElementById('play').innerHTML = S.playing ? '&#10074;&#10074;' : '&#9654;';
-    drawTimes.push(performance.now() - t0);
+    if (drawCount++ > 0) drawTimes.push(performance.now() - t0);  // not the first (cold) one
     if (drawTimes.length > 120) drawTimes.shift();
     document.getElementById('replay-query').textContent = JSON.stringify(state());
   }
@@ -511,7 +513,7 @@ inline constexpr const char* kReplayPageScript2 = R"JS(
   item('border: 2.5px solid ' + CONTACT_RING + '; border-radius: 50%', 'fingertip touching the object');
   item('background: rgba(44,160,44,0.22); border: 2px solid ' + OBJECT, 'object, heading line, path so far');
   item('border: 2px dashed ' + START, 'start');
-  item('border: 2px dotted ' + GOAL, 'goal (x)');
+  if (D.goal) item('border: 2px dotted ' + GOAL, D.goalHeading ? 'goal pose (x: its centre)' : 'goal position (x)');
   for (var p0 = 0; p0 < D.phases; ++p0) item('background: ' + GROUP_FILL[p0 % GROUP_FILL.length], 'phase group ' + p0);
   if (D.walls.length) item('background: #52606d', 'raised wall delta (' + D.walls.length + ')');
   if (D.parked.length) item('background: #c3cad3', 'parked by the fault mask (' + D.parked.length + ')');
