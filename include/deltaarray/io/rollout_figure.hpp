@@ -72,6 +72,16 @@ inline void drawPose(SvgCanvas& canvas, const ObjectSpec& object, const ObjectSa
   drawHeading(canvas, sample, 0.5 * object.sizeX, stroke);
 }
 
+/// drawPose() of an object lying level at @p pose (centre, m; heading, rad), e.g. a goal.
+inline void drawPose(SvgCanvas& canvas, const ObjectSpec& object, const Pose2& pose,
+                     const std::string& fill, const std::string& stroke, double opacity = 1.0,
+                     const std::string& dash = "") {
+  ObjectSample s;
+  s.position << pose.position(), 0.0;
+  s.orientation = Eigen::AngleAxisd(pose.yaw, Vec3::UnitZ());
+  drawPose(canvas, object, s, fill, stroke, opacity, dash);
+}
+
 /// The x-y path of @p trajectory, with a dot on every @p dotEvery-th sample (0: none).
 /// @throws invalid_argument for a negative dotEvery.
 inline void drawPath(SvgCanvas& canvas, const ObjectTrajectory& trajectory,
