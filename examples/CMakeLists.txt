@@ -24,7 +24,7 @@ if(DELTAARRAY_BUILD_TESTS)
   set(example_args_learn_gait --quick)
   set(example_args_attractor_accuracy --quick)
   set(example_args_hybrid_walls --quick)
-  set(example_args_pose_control --quick)  # about 3 s on 2 threads
+  set(example_args_pose_control --quick --replay 0)  # about 3 s on 2 threads
   set(example_args_robustness --quick)
   foreach(stem quickstart topology_swap kinematics translate gait_comparison learn_gait
       attractor_accuracy hybrid_walls pose_control robustness)
@@ -104,6 +104,8 @@ if(DELTAARRAY_BUILD_TESTS)
     "translate: --gain expects a finite number in \\[0.001, 1000\\] 1/s, got 'fast'")
   example_usage_error(non_finite translate "--start|nan,0"
     "translate: --start expects two numbers x,y in m, got 'nan,0'")
+  example_usage_error(replay_out_of_range pose_control "--quick|--replay|2|--out|${CMAKE_BINARY_DIR}/example-out/pose_control_bad"
+    "pose_control: --replay expects a task number below 2, got 2")
   example_usage_error(missing_value topology_swap "--out"
     "topology_swap: --out expects DIR, got nothing")
   foreach(stem attractor_accuracy hybrid_walls learn_gait translate)

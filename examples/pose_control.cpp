@@ -9,7 +9,8 @@
 //    circle, the heading following the tangent.
 // 3. The pose tasks again on the 8x8 square array: one template over the grid type.
 // Writes summary.json, tasks_<scene>.csv, traces_<scene>.csv (errors every tick), track_<path>.csv
-// and SVG figures (paths with the outline every second, errors over time).
+// and SVG figures (paths with the outline every second, errors over time); with --replay N the
+// replay page of task N of each scene, replay_<scene>.html.
 //
 // Pose tasks are told the square's 4-fold symmetry (a heading goal is any of four equivalent
 // ones; the heading error is reported modulo 90 degrees); the paths are told none, so the
@@ -35,6 +36,7 @@
 #include <vector>
 
 #include "common/cli.hpp"
+#include "common/replay.hpp"
 
 namespace da = deltaarray;
 using da::Pose2;
@@ -75,11 +77,21 @@ da::io::Json poseTasks(const Setup& x, const Grid& grid, const da::simbody::Scen
   const auto tasks = da::samplePoseTasks(region, x.tasks, da::Rng::derive(x.opt.seed, 1), 2 * s);
   auto workers = makeWorkers(
       x, grid, da::PoseFeedback(Pose2(), x.settings.maxSpeed, x.radius, x.settings.law), scene);
-  const auto jobs = da::poseJobs(tasks, [&](const da::PoseTask& t) {
+  auto jobs = da::poseJobs(tasks, [&](const da::PoseTask& t) {
     return da::PoseFeedback(t.goal, x.settings.maxSpeed, x.radius, x.settings.law);
   });
+  const auto fields = examples::keepForReplay(jobs, x.opt.replay, grid);  // --replay N
   da::ProgressReporter progress("pose tasks (" + name + ")", static_cast<long>(jobs.size()));
   const auto out = da::runTranslations(workers, jobs, {x.ticks, true}, &progress);
+  if (fields) {
+    const unsigned n = *x.opt.replay;
+    examples::ReplayInfo info("pose_control, " + name + " array: task " + std::to_string(n) + " (" +
+                                  out[n].statusName() + ")",
+                              tasks[n].goal);
+    info.symmetry = kSymmetry;
+    examples::saveReplay(x.opt.out + "/replay_" + name + ".html", workers.controller(0), x.object,
+                         out[n], fields.get(), info);
+  }
   const da::PoseTolerance tolerance{0.05 * s, 1.0 * kDeg};
   const da::PoseEvaluation ev = da::evaluatePoses(out, tasks, kSymmetry, tolerance);
 
@@ -180,7 +192,8 @@ da::io::Json trackPath(const Setup& x, const Grid& grid, const std::string& name
 int exampleMain(int argc, char** argv) {
   Setup x;
   x.opt = examples::parseCommon("pose_control", argc, argv, "out/pose_control",
-                                "pose tasks and path tracking with PoseFeedback (issue 12)");
+                                "pose tasks and path tracking with PoseFeedback (issue 12)",
+                                examples::kAllCommon | examples::kReplay);
   const da::Stopwatch wallStart;
   if (x.opt.quick) x.tasks = 2, x.ticks = 200;
   const da::HexGrid8x8 hex;

@@ -2,20 +2,19 @@
 /// @file
 /// The main job (paper Sec. VI, and beyond it): an 8x8 hex delta array carries a cuboid of
 /// about nine cells from a start to a goal pose with a 2-phase gait, simulated in Simbody.
-/// Prints the final position and heading errors; writes the path as CSV and SVG.
+/// Prints the final position and heading errors; writes the path (CSV, SVG), its replay page.
 ///
 ///   translate [--out DIR] [--seed N] [--ticks N] [--policy pose|attractor|feedback]
 ///             [--gain K] [--footprint auto|on|off] [--margin M] [--defects]
 ///             [--start X,Y] [--goal X,Y[,YAW_DEG]]
 ///
-/// Start and goal (position and heading) are drawn from --seed unless given (metres and
-/// degrees, world frame). Policies: `pose` (the default and the most accurate) closes the
-/// loop on the measured pose (PoseFeedback: a rigid twist towards the goal pose, capped so
-/// that no stroke saturates); `attractor` is the paper's radial attractor (open loop, gain
-/// --gain, default 2 /s); `feedback` closes the loop on the measured position only
-/// (PositionFeedback, K = --gain, default 3 /s). --footprint (default auto: on for pose)
-/// moves only the deltas under the object. --defects adds the paper's z-defects: base
-/// offsets uniform in (-d2/4, d2/4), drawn from the seed.
+/// Start and goal (position and heading) are drawn from --seed unless given (metres and degrees,
+/// world frame). Policies: `pose` (the default and the most accurate) closes the loop on the
+/// measured pose (PoseFeedback: a rigid twist towards the goal pose, capped so that no stroke
+/// saturates); `attractor` is the paper's radial attractor (open loop, gain --gain, default 2 /s);
+/// `feedback` closes the loop on the measured position only (PositionFeedback, K = --gain, default
+/// 3 /s). --footprint (default auto: on for pose) moves only the deltas under the object. --defects
+/// adds the paper's z-defects: base offsets uniform in (-d2/4, d2/4), drawn from the seed.
 
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
@@ -36,11 +35,10 @@
 #include <optional>
 #include <sstream>
 #include <string>
-#include <type_traits>
-#include <utility>
 #include <vector>
 
 #include "common/cli.hpp"
+#include "common/replay.hpp"
 
 namespace {
 
@@ -73,7 +71,7 @@ Args parse(int argc, char** argv) {
   Args a;
   examples::Cli cli("translate", "the main job (Sec. VI): carry a cuboid from start to goal");
   unsigned ticks = static_cast<unsigned>(a.ticks);
-  cli.out(a.out, "where trajectory.csv, path.svg and summary.json go")
+  cli.out(a.out, "where trajectory.csv, path.svg, replay.html and summary.json go")
       .integer<std::uint64_t>("--seed", a.seed, 0, std::numeric_limits<std::uint64_t>::max(), "N",
                               "seed of start, goal and z-defects")
       .integer("--ticks", ticks, 1u, 1000000u, "N", "controller ticks")
@@ -101,10 +99,7 @@ void writeSvg(const std::string& file, const Ctrl& ctrl, const ObjectSpec& obj,
   io::drawCells(svg, ctrl.grid(),
                 [&](int i) { return ctrl.group(i) == 0 ? "#eef2f7" : "#e2e8f0"; });
   io::drawFieldArrows(svg, ctrl.grid(), ctrl.field());
-  ObjectSample target;
-  target.position << goal.position(), 0.0;
-  target.orientation = Eigen::AngleAxisd(goal.yaw, Vec3::UnitZ());
-  io::drawPose(svg, obj, target, "none", "#d62728", 1.0, "2,3");
+  io::drawPose(svg, obj, goal, "none", "#d62728", 1.0, "2,3");
   io::drawPose(svg, obj, r.trajectory.front(), "none", "#1f77b4", 1.0, "6,4");
   io::drawPose(svg, obj, r.trajectory.back(), "#2ca02c", "#2ca02c", 0.12);
   io::drawPath(svg, r.trajectory, "#111", 1.6, 20);
@@ -149,6 +144,7 @@ int translate(int argc, char** argv) {
   rq.ticks = args.ticks;
   rq.metrics.goal = goal.position();
   rq.metrics.spacing = grid.spacing();
+  rq.recordFingertips = true;  // for the replay
   // One controller per policy; they differ only in the field: the attractor's table, or a
   // feedback law that measures the object after every tick.
   double wall = 0.0;
@@ -162,9 +158,11 @@ int translate(int argc, char** argv) {
       ctrl.observeObject(0.0, start.position(), start.yaw, true);
     }
     measure(start);
+    examples::ReplayFields fields(ctrl.grid(), ctrl.field());  // the field run, for the replay
     rq.onTick = [&](int, const ObjectSample& s) {
       ctrl.observeObject(s.t, s.position.head<2>(), s.heading());
       measure(Pose2(s.position.head<2>(), s.heading()));
+      fields.add(ctrl.grid(), ctrl.field());
     };
     simbody::ArraySimulator sim(ctrl, obj, scene);
     const Stopwatch t0;
@@ -179,6 +177,7 @@ int translate(int argc, char** argv) {
       << o.headingError * kDeg << " deg";
     caption = c.str();
     writeSvg(args.out + "/path.svg", ctrl, obj, result, goal, caption);
+    examples::saveReplay(args.out + "/replay.html", ctrl, obj, result, &fields, {caption, goal});
     return result;
   };
   RolloutResult r;
@@ -238,8 +237,7 @@ int translate(int argc, char** argv) {
   summary["time_to_goal_s"] = r.ok() && o.timeToGoal ? io::Json(*o.timeToGoal) : io::Json(nullptr);
   summary["wall_s"] = wall;
   summary.save(args.out + "/summary.json");
-  std::printf("wrote %s/trajectory.csv, %s/path.svg, %s/summary.json\n", args.out.c_str(),
-              args.out.c_str(), args.out.c_str());
+  std::printf("wrote %s: trajectory.csv, path.svg, summary.json\n", args.out.c_str());
   return r.ok() ? 0 : 1;
 }
 

@@ -71,6 +71,8 @@ struct Options {
   std::uint64_t seed = 1;  ///< every random draw derives from it
   unsigned threads = 0;    ///< worker threads; 0 before parsing: all cores, at most kMaxThreads
   bool quick = false;      ///< reduced run (CI)
+  /// --replay N: write the replay page of task N (common/replay.hpp); unset: none.
+  std::optional<unsigned> replay;
 };
 
 /// Which common options Cli::common() declares.
@@ -80,6 +82,7 @@ enum CommonFlags : unsigned {
   kThreads = 1u << 2,  ///< --threads N
   kQuick = 1u << 3,    ///< --quick
   kAllCommon = kOut | kSeed | kThreads | kQuick,
+  kReplay = 1u << 4,  ///< --replay N (not in kAllCommon: only the experiments that write one)
 };
 
 /// Every hardware thread, at least 1 and at most kMaxThreads.
@@ -140,6 +143,19 @@ class Cli {
                help + ", in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (default " +
                    std::to_string(target) + ")",
                true, [this, name, &target, lo, hi](const std::string& v) {
+                 target = static_cast<UInt>(parseUnsigned(name, v, lo, hi));
+               });
+  }
+
+  /// As integer(), for a value without a default (unset unless given).
+  template <typename UInt>
+  Cli& integer(const std::string& name, std::optional<UInt>& target, UInt lo, UInt hi,
+               const std::string& metavar, const std::string& help) {
+    static_assert(std::is_integral_v<UInt> && std::is_unsigned_v<UInt>,
+                  "Cli::integer takes an unsigned integer type");
+    return add(name, metavar,
+               help + ", in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", true,
+               [this, name, &target, lo, hi](const std::string& v) {
                  target = static_cast<UInt>(parseUnsigned(name, v, lo, hi));
                });
   }
@@ -241,6 +257,9 @@ class Cli {
               "worker threads (the default is every hardware thread)");
     }
     if (which & kQuick) flag("--quick", o.quick, "a reduced run (as CI does)");
+    if (which & kReplay)
+      integer<unsigned>("--replay", o.replay, 0u, 1000000u, "N",
+                        "write replay*.html, the replay page of task N (0-based)");
     return *this;
   }
 

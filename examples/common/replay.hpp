@@ -1,0 +1,145 @@
+#pragma once
+/// @file
+/// Replay pages for the examples (deltaarray/io/replay.hpp): translate writes one for its
+/// rollout; the experiments write one for task N with --replay N (Options::replay).
+///
+///     auto jobs = da::poseJobs(tasks, law);
+///     const auto fields = examples::keepForReplay(jobs, opt.replay, grid);  // null: no replay
+///     const auto out = da::runTranslations(workers, jobs, {ticks, true});
+///     examples::saveReplay(opt.out + "/replay.html", workers.controller(0), object,
+///                          out[*opt.replay], fields.get(), info);
+///
+/// The replayed rollout is the one evaluated (TranslationJob::keepRecord), with the field the
+/// controller ran after every tick.
+
+#include <deltaarray/field/field_traits.hpp>
+#include <deltaarray/io/replay.hpp>
+#include <deltaarray/tasks/evaluation.hpp>
+
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace examples {
+
+/// What a replay shows besides the record and the array.
+struct ReplayInfo {
+  ReplayInfo(std::string title_ = "", std::optional<deltaarray::Pose2> goal_ = {})
+      : title(std::move(title_)), goal(goal_) {}
+  std::string title;                      ///< the page's first line
+  std::optional<deltaarray::Pose2> goal;  ///< the goal (unset: none)
+  bool goalHeading = true;                ///< false: a goal position only
+  int symmetry = 1;  ///< the object looks the same after 2 pi / symmetry (its heading error)
+  deltaarray::FaultSet faults;  ///< the scene's faults, unknown to the controller
+};
+
+/// The field a rollout ran, at every delta centre (m/s): a frame at the start and one after
+/// every tick; and the walls of its field, if it has walls.
+struct ReplayFields {
+  std::vector<std::vector<deltaarray::Vec2>> frames;
+  std::vector<std::uint8_t> walls;
+
+  ReplayFields() = default;
+  /// The first frame: @p field at @p grid's centres.
+  template <typename Grid, typename Field>
+  ReplayFields(const Grid& grid, const Field& field) {
+    add(grid, field);
+  }
+
+  /// Appends @p field at @p grid's centres (and takes its walls the first time).
+  template <typename Grid, typename Field>
+  void add(const Grid& grid, const Field& field) {
+    std::vector<deltaarray::Vec2> v;
+    for (int i = 0; i < Grid::kSize; ++i)
+      v.push_back(field.velocity(i, grid.center(i)));
+    frames.push_back(std::move(v));
+    if constexpr (deltaarray::has_walls_v<Field>)
+      if (walls.empty())
+        for (int i = 0; i < Grid::kSize; ++i)
+          walls.push_back(field.raised(i) ? 1 : 0);
+  }
+};
+
+/// Job @p n of @p jobs keeps its record (TranslationJob::keepRecord) and its field after
+/// every tick, into the returned recorder; nothing is changed (and null returned) when @p n
+/// is unset. @throws std::runtime_error "--replay expects ..." when there is no task @p n.
+template <typename Field, typename Grid>
+std::shared_ptr<ReplayFields> keepForReplay(std::vector<deltaarray::TranslationJob<Field>>& jobs,
+                                            std::optional<unsigned> n, const Grid& grid) {
+  if (!n) return nullptr;
+  if (*n >= jobs.size())
+    throw std::runtime_error("--replay expects a task number below " + std::to_string(jobs.size()) +
+                             ", got " + std::to_string(*n));
+  auto fields = std::make_shared<ReplayFields>();
+  deltaarray::TranslationJob<Field>& job = jobs[*n];
+  job.keepRecord = true;
+  if (job.field) fields->add(grid, *job.field);
+  auto inner = std::move(job.feedback);
+  if (inner)
+    job.feedback = [inner, fields, grid](const deltaarray::ObjectSample& s, Field& f) {
+      inner(s, f);
+      fields->add(grid, f);
+    };
+  return fields;
+}
+
+/// Writes the replay page of the rollout in @p trajectory and @p fingertips (status
+/// @p status) driven by @p controller (cells, phase groups, walls, fault mask) carrying
+/// @p object, its field from @p fields (null: the controller's now), to @p path, and prints
+/// "wrote PATH (N kB)".
+/// @throws as io::writeReplay.
+template <typename Controller>
+void saveReplay(const std::string& path, const Controller& controller,
+                const deltaarray::ObjectSpec& object,
+                const deltaarray::ObjectTrajectory& trajectory,
+                const deltaarray::FingertipRecord& fingertips, const std::string& status,
+                const ReplayFields* fields, const ReplayInfo& info) {
+  namespace da = deltaarray;
+  if (trajectory.size() < 2) {  // a replay needs a tick (a skipped job has no record at all)
+    std::printf("no replay %s: the rollout has no tick (%s)\n", path.c_str(), status.c_str());
+    return;
+  }
+  da::io::ReplayScene scene = da::io::replayScene(controller, object, info.faults);
+  scene.title = info.title;
+  scene.goal = info.goal;
+  scene.goalHeading = info.goalHeading;
+  if (fields && !fields->frames.empty()) {
+    // One frame per sample: the field is not sampled after the last tick (nothing follows it).
+    scene.fieldFrames = fields->frames;
+    scene.fieldFrames.resize(trajectory.size(), scene.fieldFrames.back());
+  }
+  if (fields && !fields->walls.empty()) scene.walls = fields->walls;
+  da::io::setReplayOutcome(scene, status, trajectory);
+  if (info.goal && info.goalHeading && !trajectory.empty())
+    scene.finalHeadingError =
+        da::wrapAngle(trajectory.back().heading() - info.goal->yaw, da::kTwoPi / info.symmetry);
+  da::io::writeReplay(path, scene, trajectory, fingertips);
+  std::printf("wrote %s (%.0f kB)\n", path.c_str(),
+              static_cast<double>(std::filesystem::file_size(path)) / 1e3);
+}
+
+/// saveReplay() of a rollout (RolloutRequest::recordFingertips set).
+template <typename Controller>
+void saveReplay(const std::string& path, const Controller& controller,
+                const deltaarray::ObjectSpec& object, const deltaarray::RolloutResult& result,
+                const ReplayFields* fields, const ReplayInfo& info) {
+  saveReplay(path, controller, object, result.trajectory, result.fingertips,
+             deltaarray::toString(result.status), fields, info);
+}
+
+/// saveReplay() of an experiment's outcome (its record kept: keepForReplay()).
+template <typename Controller>
+void saveReplay(const std::string& path, const Controller& controller,
+                const deltaarray::ObjectSpec& object, const deltaarray::TranslationOutcome& outcome,
+                const ReplayFields* fields, const ReplayInfo& info) {
+  saveReplay(path, controller, object, outcome.trajectory, outcome.fingertips, outcome.statusName(),
+             fields, info);
+}
+
+}  // namespace examples
