@@ -12,7 +12,10 @@
 /// The replayed rollout is the one evaluated (TranslationJob::keepRecord), with the field the
 /// controller ran after every tick.
 
+#include <deltaarray/control/feedback.hpp>
+#include <deltaarray/control/pose_feedback.hpp>
 #include <deltaarray/field/field_traits.hpp>
+#include <deltaarray/field/fields.hpp>
 #include <deltaarray/io/replay.hpp>
 #include <deltaarray/tasks/evaluation.hpp>
 
@@ -23,6 +26,8 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -30,8 +35,9 @@ namespace examples {
 
 /// What a replay shows besides the record and the array.
 struct ReplayInfo {
-  ReplayInfo(std::string title_ = "", std::optional<deltaarray::Pose2> goal_ = {})
-      : title(std::move(title_)), goal(goal_) {}
+  ReplayInfo(std::string title_ = "", std::optional<deltaarray::Pose2> goal_ = {},
+             deltaarray::FaultSet faults_ = {}, int symmetry_ = 1)
+      : title(std::move(title_)), goal(goal_), symmetry(symmetry_), faults(std::move(faults_)) {}
   std::string title;                      ///< the page's first line
   std::optional<deltaarray::Pose2> goal;  ///< the goal (unset: none)
   bool goalHeading = true;                ///< false: a goal position only
@@ -39,11 +45,31 @@ struct ReplayInfo {
   deltaarray::FaultSet faults;  ///< the scene's faults, unknown to the controller
 };
 
+/// The goal a field steers to, if it tells: a pose feedback's pose, a position feedback's
+/// position, a radial attractor's centre (also inside walls); else nothing. Second: whether
+/// the goal has a heading.
+template <typename Field>
+std::optional<std::pair<deltaarray::Pose2, bool>> goalOf(const Field& f) {
+  namespace da = deltaarray;
+  if constexpr (da::has_walls_v<Field>) {
+    return goalOf(f.inner());
+  } else if constexpr (std::is_same_v<Field, da::RadialAttractor>) {
+    return std::make_pair(da::Pose2(f.center(), 0.0), false);
+  } else if constexpr (std::is_base_of_v<da::PoseFeedback, Field>) {
+    return std::make_pair(f.goal(), true);
+  } else if constexpr (std::is_base_of_v<da::PositionFeedback, Field>) {
+    return std::make_pair(da::Pose2(f.goal(), 0.0), false);
+  } else {
+    return std::nullopt;
+  }
+}
+
 /// The field a rollout ran, at every delta centre (m/s): a frame at the start and one after
-/// every tick; and the walls of its field, if it has walls.
+/// every tick; the walls of its field, if it has walls; its goal, if it tells (goalOf()).
 struct ReplayFields {
   std::vector<std::vector<deltaarray::Vec2>> frames;
   std::vector<std::uint8_t> walls;
+  std::optional<std::pair<deltaarray::Pose2, bool>> goal;
 
   ReplayFields() = default;
   /// The first frame: @p field at @p grid's centres.
@@ -58,6 +84,7 @@ struct ReplayFields {
     std::vector<deltaarray::Vec2> v;
     for (int i = 0; i < Grid::kSize; ++i)
       v.push_back(field.velocity(i, grid.center(i)));
+    if (frames.empty()) goal = goalOf(field);
     frames.push_back(std::move(v));
     if constexpr (deltaarray::has_walls_v<Field>)
       if (walls.empty())
@@ -67,8 +94,9 @@ struct ReplayFields {
 };
 
 /// Job @p n of @p jobs keeps its record (TranslationJob::keepRecord) and its field after
-/// every tick, into the returned recorder; nothing is changed (and null returned) when @p n
-/// is unset. @throws std::runtime_error "--replay expects ..." when there is no task @p n.
+/// every tick (and its goal), into the returned recorder; nothing is changed (and null returned)
+/// when @p n is unset. @throws std::runtime_error "--replay expects ..." when there is no task @p
+/// n.
 template <typename Field, typename Grid>
 std::shared_ptr<ReplayFields> keepForReplay(std::vector<deltaarray::TranslationJob<Field>>& jobs,
                                             std::optional<unsigned> n, const Grid& grid) {
@@ -91,7 +119,8 @@ std::shared_ptr<ReplayFields> keepForReplay(std::vector<deltaarray::TranslationJ
 
 /// Writes the replay page of the rollout in @p trajectory and @p fingertips (status
 /// @p status) driven by @p controller (cells, phase groups, walls, fault mask) carrying
-/// @p object, its field from @p fields (null: the controller's now), to @p path, and prints
+/// @p object, its field from @p fields (null: the controller's now; also the goal unless
+/// @p info has one), to @p path, and prints
 /// "wrote PATH (N kB)".
 /// @throws as io::writeReplay.
 template <typename Controller>
@@ -109,6 +138,8 @@ void saveReplay(const std::string& path, const Controller& controller,
   scene.title = info.title;
   scene.goal = info.goal;
   scene.goalHeading = info.goalHeading;
+  if (!info.goal && fields && fields->goal)  // the goal the field steered to
+    std::tie(scene.goal, scene.goalHeading) = *fields->goal;
   if (fields && !fields->frames.empty()) {
     // One frame per sample: the field is not sampled after the last tick (nothing follows it).
     scene.fieldFrames = fields->frames;
@@ -116,9 +147,9 @@ void saveReplay(const std::string& path, const Controller& controller,
   }
   if (fields && !fields->walls.empty()) scene.walls = fields->walls;
   da::io::setReplayOutcome(scene, status, trajectory);
-  if (info.goal && info.goalHeading && !trajectory.empty())
+  if (scene.goal && scene.goalHeading)
     scene.finalHeadingError =
-        da::wrapAngle(trajectory.back().heading() - info.goal->yaw, da::kTwoPi / info.symmetry);
+        da::wrapAngle(trajectory.back().heading() - scene.goal->yaw, da::kTwoPi / info.symmetry);
   da::io::writeReplay(path, scene, trajectory, fingertips);
   std::printf("wrote %s (%.0f kB)\n", path.c_str(),
               static_cast<double>(std::filesystem::file_size(path)) / 1e3);
