@@ -25,7 +25,7 @@ if(DELTAARRAY_BUILD_TESTS)
   set(example_args_attractor_accuracy --quick)
   set(example_args_hybrid_walls --quick)
   set(example_args_pose_control --quick --replay 0)  # about 3 s on 2 threads
-  set(example_args_robustness --quick)
+  set(example_args_robustness --quick --replay 0)
   foreach(stem quickstart topology_swap kinematics translate gait_comparison learn_gait
       attractor_accuracy hybrid_walls pose_control robustness)
     if(TARGET ${stem})

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "common/cli.hpp"
+#include "common/replay.hpp"
 
 namespace da = deltaarray;
 using da::Pose2;
@@ -137,7 +138,17 @@ std::vector<da::TranslationOutcome> run(const Setup& x, const Condition& c,
   auto workers =
       da::RolloutWorkers<Controller, da::simbody::ArraySimulator<Controller>>::withEngineArgs(
           x.opt.threads, prototype, c.object.spec, scene);
-  return da::runTranslations(workers, jobs, {x.ticks, true});
+  Jobs all = jobs;  // --replay N: task N keeps its record for its replay page
+  const auto fields = examples::keepForReplay(all, x.opt.replay, x.grid);
+  auto out = da::runTranslations(workers, all, {x.ticks, true});
+  if (fields) {  // replay_<faults>[_camera][_zd]_<object>_<policy>.html
+    const int p = pose ? 2 + mask : !std::is_same_v<Field, da::RadialAttractor>;
+    const std::string name = c.faults + (c.camera ? "_camera" : "") + (c.defects ? "_zd" : "") +
+                             "_" + c.object.name + "_" + kPolicies[p];
+    examples::saveReplay(x.opt.out + "/replay_" + name + ".html", workers.controller(0),
+                         c.object.spec, out[*x.opt.replay], fields.get(), {name, {}, faults, 4});
+  }
+  return out;
 }
 
 // One cell: a policy under a condition.
@@ -200,8 +211,9 @@ int exampleMain(int argc, char** argv) {
   x.opt.out = "out/robustness";
   std::string matrix = "all";
   examples::Cli cli("robustness", "faults, a camera and object variation (issue 14)");
-  cli.common(x.opt).choice("--matrix", matrix, {"nominal", "objects", "all"},
-                           "the nominal object's conditions, the other objects', or both");
+  cli.common(x.opt, examples::kAllCommon | examples::kReplay)
+      .choice("--matrix", matrix, {"nominal", "objects", "all"},
+              "the nominal object's conditions, the other objects', or both");
   cli.parse(argc, argv);
   if (x.opt.quick) x.tasks = 1, x.ticks = 150;
   const da::Stopwatch t0;
