@@ -135,10 +135,18 @@ TEST(ReplayData, FieldFramesEveryTickAndAnUnsetOutcome) {
   ASSERT_EQ(d.at("field").size(), 11u);
   EXPECT_EQ(d.at("field").at(3).size(), 128u);
   // The attractor points at its goal from every delta: the first delta's arrow agrees.
-  const da::Vec2 expected = c.scene.fieldFrames[3][0] / d.at("units").at("speed").number();
-  EXPECT_NEAR(d.at("field").at(3).at(0).number(), expected.x(), 0.5);
-  EXPECT_NEAR(d.at("field").at(3).at(1).number(), expected.y(), 0.5);
-  EXPECT_GT(expected.norm(), 100.0);  // a real arrow, not zeros
+  // Frames are differences from the previous one: summed, every arrow of every frame.
+  const double speed = d.at("units").at("speed").number();
+  std::vector<double> acc(128, 0.0);
+  for (std::size_t k = 0; k < 11; ++k)
+    for (std::size_t j = 0; j < 128; ++j) {
+      acc[j] += d.at("field").at(k).at(j).number();
+      EXPECT_NEAR(acc[j] * speed, c.scene.fieldFrames[k][j / 2][static_cast<Eigen::Index>(j % 2)],
+                  0.5 * speed + 1e-12)
+          << "frame " << k << ", delta " << j / 2;
+    }
+  EXPECT_GT(c.scene.fieldFrames[3][0].norm(), 0.01);                // real arrows, not zeros
+  EXPECT_NE(c.scene.fieldFrames[3][0], c.scene.fieldFrames[4][0]);  // that change
   EXPECT_EQ(d.at("goal").type(), Json::Type::kNull);
   EXPECT_EQ(d.at("finalError").type(), Json::Type::kNull);
 }
@@ -159,14 +167,20 @@ TEST(ReplayHtml, SelfContainedAndItsTitleEscaped) {
   EXPECT_NE(html.find("window.replay = {"), std::string::npos);
 }
 
+// The size goal: an 8x8 rollout of 400 ticks well under 2 MB, also with the field recorded
+// every tick (a closed loop's). (Measured: docs/design.md, "Replays".)
 TEST(ReplayHtml, An8x8RolloutOf400TicksIsWellUnder2MB) {
-  const da::test::ReplayCase c = da::test::syntheticReplay(400);
-  const std::string html = da::io::replayHtml(c.scene, c.trajectory, c.fingertips);
-  const double mb = static_cast<double>(html.size()) / (1024.0 * 1024.0);
-  std::printf("replay of an 8x8 array over 400 ticks: %zu bytes (%.3f MiB)\n", html.size(), mb);
-  RecordProperty("bytes", static_cast<int>(html.size()));
-  EXPECT_LT(html.size(), 2u * 1024u * 1024u);
-  EXPECT_LT(html.size(), 1024u * 1024u);  // the encoding's own budget (docs/design.md)
+  for (bool fieldEveryTick : {false, true}) {
+    const da::test::ReplayCase c = da::test::syntheticReplay(400, 0.05, fieldEveryTick);
+    const std::string html = da::io::replayHtml(c.scene, c.trajectory, c.fingertips);
+    std::printf("replay of an 8x8 array over 400 ticks, field %s: %zu bytes (%.3f MiB)\n",
+                fieldEveryTick ? "every tick" : "fixed", html.size(),
+                static_cast<double>(html.size()) / (1024.0 * 1024.0));
+    RecordProperty(fieldEveryTick ? "bytes_field_every_tick" : "bytes",
+                   static_cast<int>(html.size()));
+    EXPECT_LT(html.size(), 2u * 1024u * 1024u);
+    EXPECT_LT(html.size(), 1024u * 1024u);  // the encoding's own budget
+  }
 }
 
 TEST(WriteReplay, WritesThePageAndReplacesAnOldOne) {

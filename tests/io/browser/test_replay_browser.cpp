@@ -242,6 +242,33 @@ TEST_F(ReplayInBrowser, SeekingDrawsTheObjectWhereTheRecordSays) {
   }
 }
 
+// What the page decoded from its data is the record: every fingertip (within the 0.1 mm
+// step) and its contact, and the field, at a spread of ticks.
+TEST_F(ReplayInBrowser, ItDecodesEveryFingertipAndTheFieldOfTheRecord) {
+  for (int k : {0, 1, 133, 250, kTicks}) {
+    const Json tips =
+        page().evaluate("Array.from({length: replay.deltas}, (_, i) => replay.fingertip(" +
+                        std::to_string(k) + ", i))");
+    const da::FingertipFrame& f = record_->fingertips[static_cast<std::size_t>(k)];
+    ASSERT_EQ(tips.size(), static_cast<std::size_t>(f.size()));
+    for (int i = 0; i < f.size(); ++i) {
+      const Json& t = tips.at(static_cast<std::size_t>(i));
+      EXPECT_NEAR(t.at("x").number(), f.positions(i, 0), 5.1e-5) << "tick " << k << ", tip " << i;
+      EXPECT_NEAR(t.at("y").number(), f.positions(i, 1), 5.1e-5) << "tick " << k << ", tip " << i;
+      EXPECT_NEAR(t.at("z").number(), f.positions(i, 2), 5.1e-5) << "tick " << k << ", tip " << i;
+      EXPECT_EQ(t.at("touching").boolean(), f.touching(i)) << "tick " << k << ", tip " << i;
+    }
+    for (int i : {0, 17, 40}) {
+      const Json v =
+          page().evaluate("replay.field(" + std::to_string(k) + ", " + std::to_string(i) + ")");
+      const da::Vec2& e =
+          record_->scene.fieldFrames[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)];
+      EXPECT_NEAR(v.at("x").number(), e.x(), 5.1e-5) << "tick " << k << ", delta " << i;
+      EXPECT_NEAR(v.at("y").number(), e.y(), 5.1e-5) << "tick " << k << ", delta " << i;
+    }
+  }
+}
+
 // A screenshot at a fixed tick in test mode (only the object, filled opaque #ff00ff on
 // white): the pixels it covers are its footprint at the record's pose, scaled as the page
 // says: area within 0.5 %, centroid within half a pixel, long axis within half a degree.

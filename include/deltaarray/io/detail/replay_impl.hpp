@@ -19,7 +19,7 @@ inline constexpr double kReplayLengthUnit = 1e-4;  ///< fingertips, cells, centr
 inline constexpr double kReplayPoseUnit = 1e-5;    ///< the object's position: 0.01 mm
 inline constexpr double kReplayQuatUnit = 1e-6;    ///< unit quaternion components
 inline constexpr double kReplayTimeUnit = 1e-6;    ///< times: 1 us
-inline constexpr double kReplaySpeedUnit = 1e-5;   ///< field velocities: 0.01 mm/s
+inline constexpr double kReplaySpeedUnit = 1e-4;   ///< field velocities: 0.1 mm/s
 /// Largest |coordinate| accepted, m: keeps every quantised value well inside 2^53 (exact in
 /// a JavaScript number) and rejects a record that blew up while staying finite.
 inline constexpr double kReplayMaxCoordinate = 1000.0;
@@ -434,14 +434,19 @@ inline std::string replayData(const ReplayScene& scene, const ObjectTrajectory& 
     o.string(hex);
   }
   o.close(']');
+  // The field: frames of vx, vy per delta, each the difference from the previous frame.
   o.key("field");
   o.open('[');
+  std::vector<long long> lastV(2 * n, 0);
   for (const std::vector<Vec2>& frame : scene.fieldFrames) {
     o.open('[');
-    for (const Vec2& v : frame) {
-      o.integer(replayQuantise(v.x(), deltaarray::detail::kReplaySpeedUnit));
-      o.integer(replayQuantise(v.y(), deltaarray::detail::kReplaySpeedUnit));
-    }
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t c = 0; c < 2; ++c) {
+        const long long q = replayQuantise(frame[i][static_cast<Eigen::Index>(c)],
+                                           deltaarray::detail::kReplaySpeedUnit);
+        o.integer(q - lastV[2 * i + c]);
+        lastV[2 * i + c] = q;
+      }
     o.close(']');
   }
   o.close(']');

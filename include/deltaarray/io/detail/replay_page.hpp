@@ -11,7 +11,8 @@
 /// - "tips": per sample and fingertip x - cx, y - cy, z, each the difference from the same
 ///   value in the previous sample (the first sample's from 0);
 /// - "contacts": per sample a hexadecimal string, bit b of character j for fingertip 4j + b;
-/// - "field": none, one or one frame per sample of vx0, vy0, vx1, ...
+/// - "field": none, one or one frame per sample of vx0, vy0, vx1, ..., each frame the
+///   difference from the previous one (the first from 0);
 /// - "walls", "parked", "faults.dead/stuck/weak": delta indices.
 /// No library, no network: canvas 2D, requestAnimationFrame while playing.
 
@@ -136,7 +137,10 @@ inline constexpr const char* kReplayPageScript1 = R"JS(</script>
       }
     }
   })();
-  var FIELD = D.field.map(function (f) { return f.map(function (v) { return v * U.speed; }); });
+  var FIELD = (function () {  // frames as differences from the previous one
+    var acc = new Float64Array(2 * N);
+    return D.field.map(function (f) { return f.map(function (v, j) { acc[j] += v; return acc[j] * U.speed; }); });
+  })();
   var maxSpeed = 0;
   FIELD.forEach(function (f) { for (var j = 0; j < N; ++j) maxSpeed = Math.max(maxSpeed, Math.hypot(f[2 * j], f[2 * j + 1])); });
   var WALL = new Uint8Array(N), PARKED = new Uint8Array(N), FAULT = new Array(N).fill('');
@@ -533,7 +537,18 @@ inline constexpr const char* kReplayPageScript2 = R"JS(
     },
     scale: function () { return view.scale; },
     canvasRect: function () { var r = top.getBoundingClientRect(); return { left: r.left + window.scrollX, top: r.top + window.scrollY, width: r.width, height: r.height }; },
-    frameTimeMs: frameTimeMs, measureFrames: measureFrames
+    frameTimeMs: frameTimeMs, measureFrames: measureFrames,
+    // What the page decoded, for tests: fingertip i at tick k (m, and whether it touches) and
+    // the field at delta i shown at tick k (m/s; null without a field).
+    fingertip: function (k, i) {
+      var m = 3 * (N * k + i);
+      return { x: TIPS[m], y: TIPS[m + 1], z: TIPS[m + 2], touching: CONTACT[k * N + i] === 1 };
+    },
+    field: function (k, i) {
+      if (!FIELD.length) return null;
+      var f = FIELD[FIELD.length === F ? k : 0];
+      return { x: f[2 * i], y: f[2 * i + 1] };
+    }
   };
   layout();
   applyHash();
