@@ -349,7 +349,7 @@ inline constexpr const char* kReplayPageScript2 = R"JS(
       var y = sz(zl);
       if (y < 0 || y > H) continue;
       ctx.beginPath(); ctx.moveTo(0, y); ctx.lineTo(W, y); ctx.stroke();
-      ctx.fillText((zl * 1000).toFixed(0) + ' mm', 3, y - 2);
+      ctx.textAlign = 'right'; ctx.fillText((zl * 1000).toFixed(0) + ' mm', W - 3, y - 2); ctx.textAlign = 'left';
     }
     var m = 3 * N * k, r = Math.max(1.5, D.tipRadius * s), shown = 0;
     for (var t = 0; t < N; ++t) {  // the fingertips within the object's reach across the travel
