@@ -238,12 +238,16 @@ da::io::Json runCell(const Setup& x, const Condition& c, int policy,
   heat.back().push_back(ev.successRate());
   if (policy > 0) {
     Hard h{ev.successRate(), c.name() + " " + kPolicies[policy], c.object, faults, {}, {}};
+    int missed = 0;
     for (std::size_t k = 0; k < out.size(); ++k)
       if (!(out[k].ok() && ev.perTaskPosition[k] <= 0.05 * s &&
-            ev.perTaskHeading[k] <= headingTolerance)) {
+            ev.perTaskHeading[k] <= headingTolerance) &&
+          ++missed <= 4) {  // the first four, for a readable figure
         h.goals.push_back(tasks[k].goal);
         h.missed.push_back(std::move(out[k]));
       }
+    h.title +=
+        ": " + std::to_string(h.missed.size()) + " of " + std::to_string(missed) + " missed tasks";
     keepHardest(hardest, std::move(h));
   }
   std::fprintf(
@@ -258,11 +262,13 @@ da::io::Json runCell(const Setup& x, const Condition& c, int policy,
 int exampleMain(int argc, char** argv) {
   Setup x;
   x.opt.out = "out/robustness";
-  std::string matrix = "all";
+  std::string matrix = "all", only = "all";
   examples::Cli cli("robustness", "faults, a camera and object variation (issue 14)");
   cli.common(x.opt, examples::kAllCommon | examples::kReplay)
       .choice("--matrix", matrix, {"nominal", "objects", "all"},
-              "the nominal object's conditions, the other objects', or both");
+              "the nominal object's conditions, the other objects', or both")
+      .choice("--faults", only, {"all", "none", "3_dead", "6_dead", "1_stuck_raised", "3_weak"},
+              "only the conditions with these faults");
   cli.parse(argc, argv);
   if (x.opt.quick) {
     x.tasks = 1;
@@ -296,6 +302,10 @@ int exampleMain(int argc, char** argv) {
         if (matrix != "nominal") conditions.push_back({f, true, defects, o});
   if (x.opt.quick)  // one of each kind: ideal, dead and camera, stuck, another object
     conditions = {conditions[0], conditions[5], conditions[13], conditions.back()};
+  if (only != "all")
+    conditions.erase(std::remove_if(conditions.begin(), conditions.end(),
+                                    [&](const Condition& c) { return c.faults != only; }),
+                     conditions.end());
 
   da::io::Json summary, cells = da::io::Json::array();
   std::vector<std::vector<double>> heat;
@@ -325,7 +335,7 @@ int exampleMain(int argc, char** argv) {
   for (std::size_t k = 0; k < hardest.size(); ++k)
     da::report::savePoseFigure(x.opt.out + "/hardest_" + std::to_string(k + 1) + ".svg", x.grid,
                                hardest[k].object.spec, hardest[k].goals, hardest[k].missed,
-                               hardest[k].title + ": missed tasks (faulty cells shaded)", 1.0,
+                               hardest[k].title + " (outlines every 4 s, faulty cells shaded)", 4.0,
                                hardest[k].faults);
   std::printf("wrote %s (%zu conditions x 4 policies, %d tasks each) in %.0f s\n",
               x.opt.out.c_str(), conditions.size(), x.tasks, t0.seconds());
