@@ -31,6 +31,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <iomanip>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -170,10 +171,10 @@ int translate(int argc, char** argv) {
     wall = t0.seconds();
     const PoseOutcome o = poseOutcome(result.trajectory, goal, kAtGoal);
     std::ostringstream c;
-    c.precision(3);
-    c << args.policy << (footprint ? " + footprint activation" : "") << ": "
-      << toString(result.status) << ", final error " << o.positionError * 1e3
-      << " mm = " << o.positionError / grid.spacing() << " spacings, heading "
+    c << std::fixed << std::setprecision(2) << args.policy
+      << (footprint ? " + footprint activation" : "") << ": " << toString(result.status)
+      << ", final error " << o.positionError * 1e3 << " mm = " << std::setprecision(4)
+      << o.positionError / grid.spacing() << " spacings, heading " << std::setprecision(2)
       << o.headingError * kDeg << " deg";
     caption = c.str();
     writeSvg(args.out + "/path.svg", ctrl, obj, result, goal, caption);
@@ -237,7 +238,7 @@ int translate(int argc, char** argv) {
   summary["time_to_goal_s"] = r.ok() && o.timeToGoal ? io::Json(*o.timeToGoal) : io::Json(nullptr);
   summary["wall_s"] = wall;
   summary.save(args.out + "/summary.json");
-  std::printf("wrote %s: trajectory.csv, path.svg, summary.json\n", args.out.c_str());
+  std::printf("wrote %s: trajectory.csv, path.svg, replay.html, summary.json\n", args.out.c_str());
   return r.ok() ? 0 : 1;
 }
 
