@@ -166,6 +166,27 @@ struct Case<da::PoseFeedback> {
   static double maxSpeed(const da::PoseFeedback& f) { return f.maxSpeed(); }
 };
 
+using Probed = da::ProbedField<da::PoseFeedback>;
+template <>
+struct Case<Probed> {
+  static Probed make() {
+    da::ProbeOptions o;
+    o.amplitude = 0.01;
+    o.seed = 3;
+    Probed f(Case<da::PoseFeedback>::make(), o);
+    f.setTime(1.3);
+    return f;
+  }
+  // The wrapped law plus the delta's probe, constant in the position.
+  static Vec2 law(const Probed& f, int i, const Vec2& p) {
+    return Case<da::PoseFeedback>::law(f.inner(), i, p) + f.offset(i);
+  }
+  static Mat2 jacobian(const Probed& f, const Vec2& p) {
+    return Case<da::PoseFeedback>::jacobian(f.inner(), p);
+  }
+  static double maxSpeed(const Probed& f) { return f.inner().maxSpeed() + f.options().amplitude; }
+};
+
 }  // namespace field_conformance
 
 template <typename F>
@@ -176,10 +197,10 @@ class FieldConformance : public ::testing::Test {
   const F field = Case::make();
 };
 
-using FieldTypes =
-    ::testing::Types<da::UniformField, da::RadialAttractor, field_conformance::Table,
-                     field_conformance::Sum, field_conformance::Scaled, field_conformance::Walled,
-                     da::PositionFeedback, da::TwistField, da::PoseFeedback>;
+using FieldTypes = ::testing::Types<da::UniformField, da::RadialAttractor, field_conformance::Table,
+                                    field_conformance::Sum, field_conformance::Scaled,
+                                    field_conformance::Walled, da::PositionFeedback, da::TwistField,
+                                    da::PoseFeedback, field_conformance::Probed>;
 TYPED_TEST_SUITE(FieldConformance, FieldTypes);
 
 TYPED_TEST(FieldConformance, SatisfiesTheFieldTrait) {

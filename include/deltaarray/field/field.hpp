@@ -5,5 +5,6 @@
 #include "deltaarray/field/compose.hpp"
 #include "deltaarray/field/field_traits.hpp"
 #include "deltaarray/field/fields.hpp"
+#include "deltaarray/field/probe.hpp"
 #include "deltaarray/field/twist.hpp"
 #include "deltaarray/field/walls.hpp"
