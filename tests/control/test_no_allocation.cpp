@@ -2,6 +2,7 @@
 // Eigen's allocation guard live in every build type (tests/common/eigen_no_malloc.hpp:
 // an Eigen allocation while set_is_malloc_allowed(false) throws), and a global operator new
 // counts every other allocation.
+#include <deltaarray/control/anomaly_score.hpp>
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/field/field.hpp>
@@ -168,4 +169,56 @@ TEST(NoAllocation, FaultMaskedTick) {
   da::PointMatrix p = c.makeSetpointMatrix();
   EXPECT_EQ(c.setpoints(0.3, p).faulty, 6);
   EXPECT_EQ(walls.setpoints(0.3, p).faulty, 6);
+}
+
+TEST(NoAllocation, AnomalyScoreRecorderAndMonitor) {
+  // The calls a fault detector makes every tick (record the commands, mirror the
+  // observation, feed the score, or let a monitor do it all) and the solve behind its results.
+  using Grid = da::HexGrid<8, 8>;
+  using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::PoseFeedback>;
+  const Grid grid;
+  Controller c(grid, da::TwoPhase{}, da::Ellipse({0.008, 0.004, 0.5}),
+               da::PoseFeedback(da::Pose2(0.15, 0.13, 1.0), 0.08, 0.07));
+  const da::ObjectSpec plate = da::ObjectSpec::cuboid(0.11, 0.11, 0.01, 0.1);
+  c.setActivation(da::FootprintActivation(plate));
+  da::ContactCommandRecorder<Controller> recorder(c, plate);
+  da::DeltaAnomalyScore<Grid> score(grid);
+  da::AnomalyMonitorOptions windows;
+  windows.window = 5;
+  da::AnomalyMonitor<Controller> perfect(c, plate), late(c, plate, windows);
+  da::PoseEstimator estimator;
+  da::PoseFeedback law = c.field();
+  da::Pose2 pose(grid.bounds().center(), 0.2);
+  recorder.start(0.0, pose);
+  perfect.start(0.0, pose);
+  late.start(0.0, pose);
+  estimator.update({0.0, 0.0, pose, 0});
+  law.measure(pose);
+  recorder.record(law, 0.05, pose);  // warm-up
+  score.observe(pose.position(), da::Twist2(da::Vec2(0.01, 0.0), 0.1), recorder.points(),
+                recorder.commanded(), recorder.weights());
+  (void)score.scores();
+  double sink = 0.0;
+  const long before = gNews.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int k = 2; k < 60; ++k) {
+    const double t = 0.05 * k;
+    recorder.record(law, t, pose);
+    recorder.observeObject(t, pose);
+    pose = da::Pose2(pose.x + 0.0004, pose.y, pose.yaw + 0.002);
+    law.measure(pose);
+    score.observe(pose.position(), da::Twist2(da::Vec2(0.008, 0.001 * (k % 3)), 0.04),
+                  recorder.points(), recorder.commanded(), recorder.weights());
+    recorder.clear();
+    perfect.tick(law, t, pose, pose, da::Twist2(da::Vec2(0.008, 0.0), 0.04));
+    estimator.update({t - 0.05, t, pose, k});
+    late.tick(law, t, pose, estimator);
+    if (k % 10 == 0) sink += score.scores().sum() + score.effectiveness().sum() + score.drag().x();
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(gNews.load(), before);
+  EXPECT_TRUE(std::isfinite(sink));
+  EXPECT_GT(score.observedCount(), 5);
+  EXPECT_GT(perfect.score().observations(), 50);
+  EXPECT_GT(late.score().observations(), 8);
 }

@@ -2,6 +2,7 @@
 /// @file
 /// Umbrella header of the control module.
 
+#include "deltaarray/control/anomaly_score.hpp"
 #include "deltaarray/control/array_controller.hpp"
 #include "deltaarray/control/camera_loop.hpp"
 #include "deltaarray/control/feedback.hpp"

@@ -1,0 +1,839 @@
+#pragma once
+/// @file
+/// Which deltas behave unlike their commands, from the object's response alone (issue 14:
+/// unknown faults are detectable): a per-delta anomaly score from a quasi-static friction
+/// model of the commanded fingertip motion and the measured object motion, the recorder that
+/// tells what the controller commanded each delta in contact, and the top-k hit counts that
+/// measure how often the true faulty deltas rank first.
+///
+/// The model (an extension of the paper, whose deltas are all healthy). While the object is
+/// carried, each delta i in contact pushes it along its slip, the commanded fingertip velocity
+/// u_i relative to the object's velocity at the contact point c_i, v(c_i) = v + omega x r_i,
+/// r_i = c_i - p, with a force proportional to its contact weight a_i, its share n_i of the
+/// object's weight, and an unknown effectiveness e_i (healthy 1; dead, never touching, 0).
+/// Friction in its linear range (the slips of a carried object stay below the simulator's
+/// transition velocity, 1 cm/s, most of the time) and quasi-static equilibrium of the planar
+/// force and of the torque about p make the object's twist z = (v, omega L) the weighted
+/// rigid fit of the commands:
+/// @code
+/// G(e) z = h(e),  G = sum_i w_i [I, J r_i / L; (J r_i / L)^T, |r_i|^2 / L^2],
+///                 h = sum_i w_i [u_i; r_i x u_i / L],  w_i = e_i a_i n_i,  J r = (-r_y, r_x)
+/// @endcode
+/// (L: a length that puts the rotation in velocity units). Each observation compares the
+/// measured twist z with the prediction zh of an all-healthy array (e = 1). To first order in
+/// d = e - 1 (Sec. "Observability" below for why this form):
+/// @code
+/// y = G(1) (z - zh) = sum_i d_i c_i + k_v q_v + k_w q_w,
+/// c_i = a_i n_i [s_i; r_i x s_i / L],  s_i = u_i - zh(c_i)    (the slip the command asks of i)
+/// q_v = -G(1) (zh_v, 0),  q_w = -G(1) (0, zh_w)                  (a free drag: the object lags)
+/// @endcode
+/// a linear regression whose regressors c_i come from the commands alone and whose response y
+/// carries the measurement noise. Over the observations, with B = sum C^T C, b = sum C^T y and
+/// a ridge towards "healthy" scaled by each delta's own commanded motion
+/// m_i = sum a_i n_i |u_i|^2:
+/// @code
+/// (B + lambda diag(m, 0, 0)) (d, k) = b,   e = 1 + d,   score_i = (1 - e_i) / sd_i
+/// @endcode
+/// so lambda is dimensionless: delta i's data outweigh its prior once its excitation
+/// B_ii / m_i exceeds about lambda. The score is the effect in standard errors,
+/// sd_i^2 = sigma^2 (K^-1)_ii with K the matrix above and sigma^2 the residual per degree of
+/// freedom: a delta seen briefly or barely excited cannot rank high on a noisy e_i alone.
+/// The load shares n_i are those of a rigid object on equally stiff contacts at one height
+/// (planar deflection): n_i = alpha + beta . r_i with sum a_i n_i = sum a_i and
+/// sum a_i n_i r_i = 0 about the reference point (the centre of mass), contacts with a
+/// negative share dropped (loadShares()).
+///
+/// The gauge. A fit's residuals balance (sum_i c_i = 0 in every observation), so the data fix
+/// e only up to a common factor over each set of deltas that share observations (in a
+/// two-phase gait, each phase group under the object): the object's motion depends on how
+/// the contacts share the work, not on its total. The ridge sets that factor (the faulty
+/// deltas pull the set's healthy ones away from 1 a little; putting each set's median at 1
+/// instead ranked no better in simulation, docs/results.md).
+///
+/// Observability. When the command is a rigid twist (a uniform translation, PoseFeedback's
+/// twist, unsaturated), every s_i is zero: B = 0, every e_i stays at 1 and every score at 0
+/// whatever the object does. The live deltas alone reproduce the motion and a dead one leaves
+/// no trace. Only commands that differ from the rigid fit (a probe, field/probe.hpp;
+/// saturation; the blend at the footprint's edge) carry information; excitation() reports how
+/// much each delta got. Why regressors from the commands and not from the measured motion:
+/// the equivalent homogeneous form sum_i e_i a_i n_i (u_i - v(c_i)) = 0 puts the measurement
+/// noise into every column; its least-squares fit is then pulled towards e = 0 for every
+/// delta at once (noise penalizes the common scale of e), which hides the dead ones (measured
+/// in docs/results.md, "Detecting unknown faults").
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <Eigen/QR>
+
+#include "deltaarray/control/pose_estimator.hpp"
+#include "deltaarray/core/error.hpp"
+#include "deltaarray/core/pose.hpp"
+#include "deltaarray/core/types.hpp"
+#include "deltaarray/grid/grid_traits.hpp"
+#include "deltaarray/sim/object.hpp"
+
+namespace deltaarray {
+
+/// Settings of a DeltaAnomalyScore.
+struct AnomalyScoreOptions {
+  /// lambda: the ridge towards e_i = 1, relative to each delta's commanded motion (finite,
+  /// > 0; dimensionless, see the file comment).
+  double ridge = 0.1;
+  /// L: the length that turns the rotation into velocity units, m (finite, >= 0; 0: the grid's
+  /// spacing).
+  double lengthScale = 0.0;
+  /// Fit the free drag (k_v, k_w) (two unknowns beside e): without it a lag common to every
+  /// delta (the object slower than its command) must be explained by the e_i.
+  bool drag = true;
+  /// Weigh each contact by its load share n_i (planar deflection about the reference point);
+  /// false: n_i = 1.
+  bool loadSharing = true;
+  /// A delta counts as excited once excitation() >= this (finite, >= 0).
+  double minExcitation = 1e-3;
+
+  /// @throws invalid_argument naming @p where for a value outside the ranges above.
+  void validate(const char* where) const {
+    checkPositive(ridge, where, "options.ridge");
+    checkNonNegative(lengthScale, where, "options.lengthScale (m)");
+    checkNonNegative(minExcitation, where, "options.minExcitation");
+  }
+};
+
+/// The load shares n_i of the file comment: the share of an object's weight each contact
+/// carries (relative to the mean: sum a_i n_i = sum a_i), for a rigid object whose centre of
+/// mass is at @p center (world, m) resting on equally stiff contacts at one height at the rows
+/// of @p points (world, m), weighted by @p weights (in contact for that fraction of the time):
+/// the planar deflection n_i = alpha + beta . (c_i - center) that balances the moments about
+/// the centre, refitted without the contacts whose share would be negative (the object
+/// pivots off them). Colinear contacts (or fewer than three) get equal shares. Writes
+/// @p shares (one entry per row, 0 where the weight is 0). Allocation-free; not validated
+/// (DeltaAnomalyScore::observe validates its input first).
+template <typename Points, typename Weights, typename Shares>
+void loadShares(const Vec2& center, const Eigen::MatrixBase<Points>& points,
+                const Eigen::MatrixBase<Weights>& weights,
+                const Eigen::MatrixBase<Shares>& sharesOut) {
+  auto& shares = const_cast<Eigen::MatrixBase<Shares>&>(sharesOut);  // Eigen's output idiom
+  const Eigen::Index n = weights.size();
+  for (Eigen::Index i = 0; i < n; ++i)
+    shares(i) = weights(i) > 0.0 ? 1.0 : 0.0;
+  for (Eigen::Index round = 0; round < n; ++round) {
+    Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+    double total = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (shares(i) <= 0.0) continue;
+      const Eigen::Vector3d q(1.0, points(i, 0) - center.x(), points(i, 1) - center.y());
+      M += weights(i) * q * q.transpose();
+      total += weights(i);
+    }
+    const Eigen::FullPivLU<Eigen::Matrix3d> lu(M);
+    if (lu.rank() < 3) {  // colinear (or too few) contacts: equal shares
+      for (Eigen::Index i = 0; i < n; ++i)
+        shares(i) = weights(i) > 0.0 ? 1.0 : 0.0;
+      return;
+    }
+    const Eigen::Vector3d ab = lu.solve(Eigen::Vector3d(total, 0.0, 0.0));
+    bool dropped = false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (shares(i) <= 0.0) continue;
+      shares(i) = ab(0) + ab(1) * (points(i, 0) - center.x()) + ab(2) * (points(i, 1) - center.y());
+      if (shares(i) <= 0.0) shares(i) = 0.0, dropped = true;
+    }
+    if (!dropped) return;
+  }
+}
+
+/// The per-delta anomaly score of the file comment, for the deltas of @p Grid.
+///
+/// Use: observe() once per observation (a control tick, or a stance window: the motion of
+/// the object and each delta's commanded contact velocity over it, e.g. from a
+/// ContactCommandRecorder, or let an AnomalyMonitor do it); then scores() (the anomaly in
+/// standard errors, what ranking() sorts by), effectiveness() (e), effect() (|1 - e|).
+/// e is relative within each set of co-observed deltas (the gauge, file comment): with
+/// several faults in a set its healthy deltas sit above 1.
+/// observe() never allocates, nor does the solve behind the results (everything is sized at
+/// construction).
+/// @tparam Grid a GridTopology (its kSize and its delta centres).
+template <typename Grid>
+class DeltaAnomalyScore {
+  static_assert(is_grid_topology_v<Grid>,
+                "deltaarray: DeltaAnomalyScore needs a GridTopology (see "
+                "deltaarray/grid/grid_traits.hpp)");
+
+ public:
+  static constexpr int kSize = Grid::kSize;
+  using Rows = Eigen::Matrix<double, Eigen::Dynamic, 2>;
+
+  /// For the deltas of @p grid. Allocates (once).
+  /// @throws invalid_argument for invalid @p options.
+  explicit DeltaAnomalyScore(const Grid& grid, const AnomalyScoreOptions& options = {})
+      : options_(options) {
+    options.validate("DeltaAnomalyScore");
+    length_ = options.lengthScale > 0.0 ? options.lengthScale : grid.spacing();
+    unknowns_ = kSize + (options.drag ? 2 : 0);
+    centers_.resize(kSize, 2);
+    for (int i = 0; i < kSize; ++i)
+      centers_.row(i) = grid.center(i).transpose();
+    B_.resize(unknowns_, unknowns_);
+    b_.resize(unknowns_);
+    K_.resize(unknowns_, unknowns_);
+    x_.resize(unknowns_);
+    work_.resize(unknowns_);
+    unit_.resize(unknowns_);
+    cols_.resize(3, unknowns_);
+    motion_.resize(kSize);
+    contact_.resize(kSize);
+    share_.resize(kSize);
+    e_.resize(kSize);
+    effect_.resize(kSize);
+    z_.resize(kSize);
+    active_.resize(static_cast<std::size_t>(unknowns_));
+    ldlt_ = Eigen::LDLT<Eigen::MatrixXd>(unknowns_);
+    reset();
+  }
+
+  /// Forgets every observation.
+  void reset() {
+    B_.setZero();
+    b_.setZero();
+    yy_ = 0.0;
+    motion_.setZero();
+    contact_.setZero();
+    cols_.setZero();
+    observations_ = 0;
+    dirty_ = true;
+  }
+
+  /// One observation: over it the object's reference point @p center (world, m; its centre
+  /// of mass) moved at @p object.v and the object turned at @p object.omega (m/s, rad/s), and
+  /// delta i's fingertip was commanded row i of @p commanded (kSize x 2, world, m/s) while it
+  /// touched the object at row i of @p points (kSize x 2, world, m), for the fraction
+  /// @p weights(i) of the observation (kSize entries, in [0, 1]; 0: not in contact, the row is
+  /// not used). An observation without contacts changes nothing but the count.
+  /// Allocation-free.
+  /// @throws invalid_argument for wrong shapes, non-finite values, or a weight outside [0, 1].
+  template <typename Points, typename Commanded, typename Weights>
+  void observe(const Vec2& center, const Twist2& object, const Eigen::MatrixBase<Points>& points,
+               const Eigen::MatrixBase<Commanded>& commanded,
+               const Eigen::MatrixBase<Weights>& weights) {
+    constexpr const char* kWhere = "DeltaAnomalyScore::observe";
+    checkAllFinite(center, kWhere, "center (m)");
+    DELTAARRAY_CHECK(object.isFinite(), kWhere << ": object motion must be finite, got " << object);
+    checkShape(points, kSize, 2, kWhere, "points");
+    checkShape(commanded, kSize, 2, kWhere, "commanded");
+    DELTAARRAY_CHECK(weights.size() == kSize, kWhere << ": weights must have " << kSize
+                                                     << " entries, got " << weights.size());
+    // Validate everything before changing anything.
+    for (int i = 0; i < kSize; ++i) {
+      const double a = weights(i);
+      DELTAARRAY_CHECK(std::isfinite(a) && a >= 0.0 && a <= 1.0,
+                       kWhere << ": weight of delta " << i << " must be in [0, 1], got " << a);
+      if (a == 0.0) continue;
+      DELTAARRAY_CHECK(std::isfinite(points(i, 0)) && std::isfinite(points(i, 1)),
+                       kWhere << ": point of delta " << i << " must be finite, got ("
+                              << points(i, 0) << ", " << points(i, 1) << ") m");
+      DELTAARRAY_CHECK(std::isfinite(commanded(i, 0)) && std::isfinite(commanded(i, 1)),
+                       kWhere << ": commanded motion of delta " << i << " must be finite, got ("
+                              << commanded(i, 0) << ", " << commanded(i, 1) << ") m/s");
+    }
+    ++observations_;
+    int n = 0;
+    for (int i = 0; i < kSize; ++i)
+      if (weights(i) > 0.0) active_[static_cast<std::size_t>(n++)] = i;
+    if (n == 0) return;
+    if (options_.loadSharing) {
+      loadShares(center, points, weights, share_);
+    } else {
+      for (int i = 0; i < kSize; ++i)
+        share_(i) = weights(i) > 0.0 ? 1.0 : 0.0;
+    }
+    // The all-healthy prediction zh = G^-1 h (a pseudo-inverse where the contacts do not fix
+    // the rotation, e.g. a single contact).
+    Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d h = Eigen::Vector3d::Zero();
+    const double L = length_;
+    for (int p = 0; p < n; ++p) {
+      const int i = active_[static_cast<std::size_t>(p)];
+      const double w = weights(i) * share_(i);
+      const Vec2 r(points(i, 0) - center.x(), points(i, 1) - center.y());
+      const Vec2 u(commanded(i, 0), commanded(i, 1));
+      const Eigen::Vector3d jx(1.0, 0.0, -r.y() / L), jy(0.0, 1.0, r.x() / L);
+      G += w * (jx * jx.transpose() + jy * jy.transpose());
+      h += w * (u.x() * jx + u.y() * jy);
+      motion_(i) += w * u.squaredNorm();
+      contact_(i) += weights(i);
+    }
+    const Eigen::CompleteOrthogonalDecomposition<Eigen::Matrix3d> cod(G);
+    const Eigen::Vector3d zh = cod.solve(h);
+    const Eigen::Vector3d zm(object.v.x(), object.v.y(), object.omega * L);
+    const Eigen::Vector3d y = G * zm - h;
+    for (int p = 0; p < n; ++p) {
+      const int i = active_[static_cast<std::size_t>(p)];
+      const double w = weights(i) * share_(i);
+      const Vec2 r(points(i, 0) - center.x(), points(i, 1) - center.y());
+      const Vec2 s(commanded(i, 0) - zh(0) + zh(2) * r.y() / L,
+                   commanded(i, 1) - zh(1) - zh(2) * r.x() / L);
+      cols_(0, i) = w * s.x();
+      cols_(1, i) = w * s.y();
+      cols_(2, i) = w * (r.x() * s.y() - r.y() * s.x()) / L;
+    }
+    if (options_.drag) {
+      cols_.col(kSize) = -G * Eigen::Vector3d(zh(0), zh(1), 0.0);
+      cols_.col(kSize + 1) = -G * Eigen::Vector3d(0.0, 0.0, zh(2));
+      active_[static_cast<std::size_t>(n++)] = kSize;
+      active_[static_cast<std::size_t>(n++)] = kSize + 1;
+    }
+    // B += C^T C and b += C^T y over the columns in use (the others are zero).
+    for (int p = 0; p < n; ++p) {
+      const int j = active_[static_cast<std::size_t>(p)];
+      b_(j) += cols_.col(j).dot(y);
+      for (int q = 0; q <= p; ++q) {
+        const int k = active_[static_cast<std::size_t>(q)];
+        const double v = cols_.col(j).dot(cols_.col(k));
+        B_(j, k) += v;
+        if (j != k) B_(k, j) += v;
+      }
+    }
+    yy_ += y.squaredNorm();
+    dirty_ = true;
+  }
+
+  /// As observe() with every delta acting at its centre.
+  template <typename Commanded, typename Weights>
+  void observe(const Vec2& center, const Twist2& object,
+               const Eigen::MatrixBase<Commanded>& commanded,
+               const Eigen::MatrixBase<Weights>& weights) {
+    observe(center, object, centers_, commanded, weights);
+  }
+
+  /// Observations so far.
+  long observations() const { return observations_; }
+  /// Whether delta @p i was in contact with some commanded motion (m_i > 0): unobserved
+  /// deltas keep e_i = 1, score 0, and are left out of ranking().
+  /// @throws invalid_argument for a bad index.
+  bool observed(int i) const {
+    checkIndex(i, kSize, "DeltaAnomalyScore::observed", "delta index");
+    return motion_(i) > 0.0;
+  }
+  /// Number of observed deltas.
+  int observedCount() const { return static_cast<int>((motion_.array() > 0.0).count()); }
+  /// Sum of delta @p i's contact weights a_i over the observations (observations in contact).
+  /// @throws invalid_argument for a bad index.
+  double contact(int i) const {
+    checkIndex(i, kSize, "DeltaAnomalyScore::contact", "delta index");
+    return contact_(i);
+  }
+  /// m_i = sum a_i n_i |u_i|^2, delta @p i's commanded motion (the ridge's scale), m^2/s^2.
+  /// @throws invalid_argument for a bad index.
+  double commandedMotion(int i) const {
+    checkIndex(i, kSize, "DeltaAnomalyScore::commandedMotion", "delta index");
+    return motion_(i);
+  }
+  /// B_ii / m_i: the share of delta @p i's commanded motion that differs from the rigid fit
+  /// of all the commands (0 under a rigid command; 0 for an unobserved delta).
+  /// @throws invalid_argument for a bad index.
+  double excitation(int i) const {
+    checkIndex(i, kSize, "DeltaAnomalyScore::excitation", "delta index");
+    return motion_(i) > 0.0 ? B_(i, i) / motion_(i) : 0.0;
+  }
+  /// Whether delta @p i is observed and excitation(i) >= options().minExcitation: whether its
+  /// score can say anything. @throws invalid_argument for a bad index.
+  bool excited(int i) const { return observed(i) && excitation(i) >= options_.minExcitation; }
+
+  /// e (kSize): each delta's estimated effectiveness (1 for an unobserved delta).
+  const Eigen::VectorXd& effectiveness() const {
+    solve();
+    return e_;
+  }
+  /// |1 - e_i| per delta (kSize; 0 for an unobserved delta): the size of the anomaly.
+  const Eigen::VectorXd& effect() const {
+    solve();
+    return effect_;
+  }
+  /// The anomaly score z_i = (1 - e_i) / sd_i per delta (kSize; 0 for an unobserved delta):
+  /// how many standard errors delta i's effectiveness lies below 1, with sd_i^2 =
+  /// sigma^2 (K^-1)_ii, K = B + lambda diag(m, 0, 0), and sigma^2 the residual per degree of
+  /// freedom. A briefly observed or barely excited delta has a wide sd and a small score, so
+  /// it does not rank high on a noisy e alone (measured: docs/results.md, "Detecting unknown
+  /// faults").
+  const Eigen::VectorXd& scores() const {
+    solve();
+    return z_;
+  }
+  /// The fitted drag (k_v, k_w) (the object's lag behind the all-healthy prediction, a share:
+  /// 0.1 = 10 % slower); zero without options().drag.
+  Vec2 drag() const {
+    solve();
+    return options_.drag ? Vec2(x_(kSize), x_(kSize + 1)) : Vec2::Zero();
+  }
+  /// The observed deltas by decreasing score, the most anomalous first (ties by index).
+  /// Allocates.
+  std::vector<int> ranking() const {
+    solve();
+    std::vector<int> out;
+    for (int i = 0; i < kSize; ++i)
+      if (motion_(i) > 0.0) out.push_back(i);
+    std::stable_sort(out.begin(), out.end(), [&](int a, int b) { return z_(a) > z_(b); });
+    return out;
+  }
+  /// The accumulated regressor matrix B ((kSize + 2) square with the drag, kSize without).
+  const Eigen::MatrixXd& normalMatrix() const { return B_; }
+  /// The accumulated C^T y (as normalMatrix()).
+  const Eigen::VectorXd& normalVector() const { return b_; }
+  const AnomalyScoreOptions& options() const { return options_; }
+  /// L, m.
+  double lengthScale() const { return length_; }
+
+ private:
+  void solve() const {
+    if (!dirty_) return;
+    const double lambda = options_.ridge;
+    K_ = B_;
+    x_ = b_;
+    double trace = 0.0;
+    for (int i = 0; i < unknowns_; ++i)
+      trace += B_(i, i);
+    for (int i = 0; i < kSize; ++i) {
+      if (motion_(i) > 0.0) {
+        K_(i, i) += lambda * motion_(i);
+        trace += lambda * motion_(i);
+      } else {  // unobserved: d_i = 0 exactly
+        K_.row(i).setZero();
+        K_.col(i).setZero();
+        K_(i, i) = 1.0;
+        x_(i) = 0.0;
+      }
+    }
+    // The drag is free; a floor far below everything else keeps K positive definite when the
+    // object was never commanded to move (its columns are zero then).
+    const double floor = 1e-12 * (trace / unknowns_ + 1e-300);
+    for (int i = kSize; i < unknowns_; ++i)
+      K_(i, i) += floor;
+    ldlt_.compute(K_);
+    work_ = x_;
+    x_ = ldlt_.solve(work_);
+    // sigma^2: the residual sum yy - 2 x.b + x^T B x per degree of freedom; standard errors
+    // from (K^-1)_ii, column by column (no allocation: unit_ and work_ are sized).
+    work_.noalias() = B_ * x_;
+    const double residual = std::max(0.0, yy_ - 2.0 * x_.dot(b_) + x_.dot(work_));
+    for (int i = 0; i < kSize; ++i) {
+      e_(i) = 1.0 + x_(i);
+      effect_(i) = motion_(i) > 0.0 ? std::abs(x_(i)) : 0.0;
+    }
+    const double dof = std::max(1.0, 3.0 * static_cast<double>(observations_) - unknowns_);
+    const double sigma2 = residual / dof;
+    for (int i = 0; i < kSize; ++i) {
+      z_(i) = 0.0;
+      if (!(motion_(i) > 0.0)) continue;
+      unit_.setZero();
+      unit_(i) = 1.0;
+      work_ = ldlt_.solve(unit_);
+      const double sd = std::sqrt(sigma2 * std::max(work_(i), 0.0));
+      if (sd > 0.0) z_(i) = -x_(i) / sd;
+    }
+    dirty_ = false;
+  }
+
+  AnomalyScoreOptions options_;
+  double length_ = 1.0;
+  int unknowns_ = kSize;
+  Rows centers_;
+  Eigen::MatrixXd B_;                              // accumulated C^T C
+  Eigen::VectorXd b_;                              // accumulated C^T y
+  double yy_ = 0.0;                                // accumulated y^T y
+  Eigen::Matrix<double, 3, Eigen::Dynamic> cols_;  // one observation's regressors (scratch)
+  Eigen::VectorXd motion_, contact_, share_;       // m_i, sum a_i, n_i (scratch)
+  std::vector<int> active_;                        // observe()'s scratch: the columns in use
+  long observations_ = 0;
+  mutable bool dirty_ = true;
+  mutable Eigen::MatrixXd K_;
+  mutable Eigen::VectorXd x_, work_, unit_, e_, effect_, z_;
+  mutable Eigen::LDLT<Eigen::MatrixXd> ldlt_;
+};
+
+/// What the controller commanded each delta while it touched the object, accumulated over an
+/// observation window: it mirrors the controller (a copy with the same field, activation and
+/// fault mask, fed the same observations) and integrates every delta's commanded fingertip
+/// velocity over the times its setpoint is in the upper half of its gait (z above its rest
+/// point by more than zContact) and under the object's footprint at the given pose (the
+/// measured or estimated one).
+///
+/// Use, per rollout: start() at the controller's first observation; after every tick,
+/// record() with the field that drove it (before the law updates it) and then
+/// observeObject() with what the controller observed; at the end of each window read
+/// commanded(), weights(), points() into DeltaAnomalyScore::observe() and clear(). Nothing
+/// allocates after construction.
+/// @tparam Controller an ArrayController (its copy is the mirror).
+template <typename Controller>
+class ContactCommandRecorder {
+ public:
+  using Field = typename Controller::FieldType;
+  static constexpr int kSize = Controller::kSize;
+
+  /// Mirrors @p prototype (copied, with its activation and fault mask) for @p object; the
+  /// commands of a tick are sampled at @p substeps midpoints (>= 1); a setpoint counts as in
+  /// contact when it stands more than @p zContact (m, finite) above its rest point.
+  /// Allocates (once). @throws invalid_argument for an invalid object, substeps < 1 or a
+  /// non-finite zContact.
+  ContactCommandRecorder(const Controller& prototype, const ObjectSpec& object, int substeps = 10,
+                         double zContact = 0.0)
+      : mirror_(prototype), object_(object), substeps_(substeps), zContact_(zContact) {
+    object_.validate();
+    DELTAARRAY_CHECK(substeps >= 1,
+                     "ContactCommandRecorder: substeps must be >= 1, got " << substeps);
+    checkFinite(zContact, "ContactCommandRecorder", "zContact (m)");
+    positions_ = mirror_.makeSetpointMatrix();
+    velocities_ = positions_;
+    displacement_ = Eigen::Matrix<double, Eigen::Dynamic, 2>::Zero(kSize, 2);
+    moment_ = displacement_;
+    commanded_ = displacement_;
+    points_ = displacement_;
+    time_.setZero(kSize);
+    weights_.setZero(kSize);
+    restZ_.resize(kSize);
+    for (int i = 0; i < kSize; ++i)
+      restZ_(i) = mirror_.restPoint(i).z();
+  }
+
+  /// A rollout starts at time @p t with the object at @p observed (what the controller is told
+  /// at once, ArrayController::observeObject(t, ..., instant)); the window is cleared.
+  /// @throws invalid_argument as ArrayController::observeObject.
+  void start(double t, const Pose2& observed) {
+    checkFinite(t, "ContactCommandRecorder::start", "time t (s)");
+    mirror_.observeObject(t, observed.position(), observed.yaw, true);
+    last_ = t;
+    clear();
+  }
+
+  /// The tick from the last record() (or start()) to @p t (s, later) was driven by @p field;
+  /// the object's footprint at @p footprintPose decides which fingertips touch it.
+  /// Allocation-free. @throws invalid_argument for a time not after the last one, a
+  ///   non-finite pose, or as ArrayController::setpoints.
+  void record(const Field& field, double t, const Pose2& footprintPose) {
+    constexpr const char* kWhere = "ContactCommandRecorder::record";
+    checkFinite(t, kWhere, "time t (s)");
+    DELTAARRAY_CHECK(t > last_,
+                     kWhere << ": time must advance, got " << t << " s after " << last_ << " s");
+    DELTAARRAY_CHECK(footprintPose.isFinite(),
+                     kWhere << ": footprint pose must be finite, got " << footprintPose);
+    mirror_.field() = field;
+    const double dt = (t - last_) / substeps_;
+    const double c = std::cos(footprintPose.yaw), s = std::sin(footprintPose.yaw);
+    for (int k = 0; k < substeps_; ++k) {
+      mirror_.setpoints(last_ + (k + 0.5) * dt, positions_, velocities_);
+      for (int i = 0; i < kSize; ++i) {
+        if (positions_(i, 2) - restZ_(i) <= zContact_) continue;
+        const Vec2 d(positions_(i, 0) - footprintPose.x, positions_(i, 1) - footprintPose.y);
+        if (object_.footprintSignedDistanceLocal(
+                Vec2(c * d.x() + s * d.y(), -s * d.x() + c * d.y())) < 0.0)
+          continue;
+        time_(i) += dt;
+        displacement_(i, 0) += velocities_(i, 0) * dt;
+        displacement_(i, 1) += velocities_(i, 1) * dt;
+        moment_(i, 0) += positions_(i, 0) * dt;
+        moment_(i, 1) += positions_(i, 1) * dt;
+      }
+    }
+    window_ += t - last_;
+    last_ = t;
+    dirty_ = true;
+  }
+
+  /// The controller observed the object at @p observed at time @p t (ArrayController::
+  /// observeObject, after the tick). Allocation-free.
+  /// @throws invalid_argument as ArrayController::observeObject.
+  void observeObject(double t, const Pose2& observed) {
+    mirror_.observeObject(t, observed.position(), observed.yaw);
+  }
+
+  /// Starts a new window at the last recorded time.
+  void clear() {
+    displacement_.setZero();
+    moment_.setZero();
+    time_.setZero();
+    window_ = 0.0;
+    dirty_ = true;
+  }
+
+  /// Length of the current window, s.
+  double window() const { return window_; }
+  /// Time of the last record() (or start()), s.
+  double time() const { return last_; }
+  /// Per delta, the commanded fingertip velocity averaged over its contact time in the window
+  /// (kSize x 2, m/s; zero without contact).
+  const Eigen::Matrix<double, Eigen::Dynamic, 2>& commanded() const {
+    update();
+    return commanded_;
+  }
+  /// Per delta, the fraction of the window it was in contact (kSize, in [0, 1]).
+  const Eigen::VectorXd& weights() const {
+    update();
+    return weights_;
+  }
+  /// Per delta, its mean fingertip position while in contact (kSize x 2, world, m; its rest
+  /// point without contact).
+  const Eigen::Matrix<double, Eigen::Dynamic, 2>& points() const {
+    update();
+    return points_;
+  }
+  /// Per delta, the commanded contact displacement over the window (kSize x 2, m).
+  const Eigen::Matrix<double, Eigen::Dynamic, 2>& displacement() const { return displacement_; }
+  const Controller& mirror() const { return mirror_; }
+  const ObjectSpec& object() const { return object_; }
+
+ private:
+  void update() const {
+    if (!dirty_) return;
+    for (int i = 0; i < kSize; ++i) {
+      const double ti = time_(i);
+      weights_(i) = window_ > 0.0 ? std::min(1.0, ti / window_) : 0.0;
+      if (ti > 0.0) {
+        commanded_.row(i) = displacement_.row(i) / ti;
+        points_.row(i) = moment_.row(i) / ti;
+      } else {
+        commanded_.row(i).setZero();
+        points_.row(i) = mirror_.restPoint(i).template head<2>().transpose();
+      }
+    }
+    dirty_ = false;
+  }
+
+  Controller mirror_;
+  ObjectSpec object_;
+  int substeps_ = 10;
+  double zContact_ = 0.0;
+  PointMatrix positions_, velocities_;
+  Eigen::Matrix<double, Eigen::Dynamic, 2> displacement_, moment_;
+  Eigen::VectorXd time_, restZ_;
+  double window_ = 0.0, last_ = 0.0;
+  mutable bool dirty_ = true;
+  mutable Eigen::Matrix<double, Eigen::Dynamic, 2> commanded_, points_;
+  mutable Eigen::VectorXd weights_;
+};
+
+/// Settings of an AnomalyMonitor.
+struct AnomalyMonitorOptions {
+  AnomalyScoreOptions score;  ///< the score's settings
+  /// Ticks per observation (>= 1). With pose differences, a window must not straddle a change
+  /// of the phase group in stance (the two-phase gait at 0.05 s ticks and a 0.5 s period: 1
+  /// or 5).
+  int window = 1;
+  /// Observe the object's velocity at each tick's end against the tick's commands instead of
+  /// its pose difference over each window (measured worse: docs/results.md).
+  bool velocity = false;
+  int substeps = 10;      ///< ContactCommandRecorder's substeps per tick (>= 1)
+  double zContact = 0.0;  ///< ContactCommandRecorder's contact height, m
+  /// Windows kept while a camera's estimate catches up with their end (>= 1); beyond it the
+  /// oldest is dropped (counted in AnomalyMonitor::dropped()).
+  int maxPending = 8;
+
+  /// @throws invalid_argument naming @p where for a value outside the ranges above.
+  void validate(const char* where) const {
+    score.validate(where);
+    DELTAARRAY_CHECK(window >= 1, where << ": window must be >= 1 tick, got " << window);
+    DELTAARRAY_CHECK(maxPending >= 1, where << ": maxPending must be >= 1, got " << maxPending);
+  }
+};
+
+/// A DeltaAnomalyScore hooked into a closed loop: after every tick it records what the
+/// controller commanded (ContactCommandRecorder), and feeds the score the object's motion over
+/// each window from the measured poses, or from a PoseEstimator, whose estimate of a window's
+/// end waits until a camera frame captured after it has been fused (the filter's state then
+/// predicted back to the end: the camera's latency is waited out, not extrapolated).
+///
+/// Use, per rollout (e.g. in a TranslationJob's feedback, which sees the field that drove the
+/// tick before the law measures):
+/// @code
+/// AnomalyMonitor<Controller> monitor(prototype, object);
+/// monitor.start(0.0, start);
+/// job.feedback = [&](const ObjectSample& s, Field& f) {
+///   const Pose2 truth(s.position.x(), s.position.y(), s.heading());
+///   monitor.tick(f, s.t, truth, truth, Twist2(s.linearVelocity.head<2>(), s.angularVelocity.z()));
+///   f.measure(truth);
+/// };
+/// ... monitor.score().ranking();
+/// @endcode
+/// Nothing allocates after construction.
+template <typename Controller>
+class AnomalyMonitor {
+ public:
+  using Field = typename Controller::FieldType;
+  using Grid = typename Controller::GridType;
+  static constexpr int kSize = Controller::kSize;
+
+  /// For a controller like @p prototype carrying @p object. Allocates (once).
+  /// @throws invalid_argument for invalid options or object.
+  AnomalyMonitor(const Controller& prototype, const ObjectSpec& object,
+                 const AnomalyMonitorOptions& options = {})
+      : options_((options.validate("AnomalyMonitor"), options)),
+        recorder_(prototype, object, options.substeps, options.zContact),
+        score_(prototype.grid(), options.score) {
+    pending_.resize(static_cast<std::size_t>(options.maxPending));
+    for (Window& w : pending_) {
+      w.commanded.setZero(kSize, 2);
+      w.points.setZero(kSize, 2);
+      w.weights.setZero(kSize);
+    }
+  }
+
+  /// A rollout starts at time @p t with the object at @p observed (the controller's first
+  /// observation); the score is reset.
+  /// @throws invalid_argument as ContactCommandRecorder::start.
+  void start(double t, const Pose2& observed) {
+    recorder_.start(t, observed);
+    score_.reset();
+    ticks_ = 0;
+    head_ = count_ = 0;
+    dropped_ = 0;
+    resync_ = false;
+    boundary_ = observed;
+    since_ = t;
+  }
+
+  /// After the tick that ended at @p t (s), driven by @p field: @p observed is what the
+  /// controller observed then (ArrayController::observeObject), @p measured the object's pose
+  /// and @p velocity its twist at t (perfect sensing). Allocation-free.
+  /// @throws invalid_argument as ContactCommandRecorder::record and DeltaAnomalyScore::observe.
+  void tick(const Field& field, double t, const Pose2& observed, const Pose2& measured,
+            const Twist2& velocity) {
+    recorder_.record(field, t, measured);
+    recorder_.observeObject(t, observed);
+    if (options_.velocity) {
+      score_.observe(measured.position(), velocity, recorder_.points(), recorder_.commanded(),
+                     recorder_.weights());
+      recorder_.clear();
+      return;
+    }
+    if (++ticks_ % options_.window != 0) return;
+    push(t);
+    close(measured);
+  }
+
+  /// As tick() with the object seen through @p estimator (e.g. CameraLoop::estimator(), after
+  /// this tick's step): the footprint at its estimate, each window observed once
+  /// estimator.time() has passed its end. Before the estimator's first measurement nothing is
+  /// observed. Allocation-free.
+  /// @throws invalid_argument as the other tick().
+  void tick(const Field& field, double t, const Pose2& observed, const PoseEstimator& estimator) {
+    const bool seen = estimator.initialized();
+    recorder_.record(field, t, seen ? estimator.estimate(t) : observed);
+    recorder_.observeObject(t, observed);
+    if (options_.velocity) {
+      if (seen)
+        score_.observe(estimator.estimate(t).position(), estimator.velocity(t), recorder_.points(),
+                       recorder_.commanded(), recorder_.weights());
+      recorder_.clear();
+      return;
+    }
+    if (++ticks_ % options_.window == 0) push(t);
+    while (count_ > 0 && seen &&
+           estimator.time() >= pending_[static_cast<std::size_t>(head_)].end) {
+      const PoseState& q = estimator.state();  // back to the window's end along the velocity
+      const double back = pending_[static_cast<std::size_t>(head_)].end - estimator.time();
+      close(Pose2(q(0) + back * q(3), q(1) + back * q(4), wrapAngle(q(2) + back * q(5))));
+    }
+  }
+
+  const DeltaAnomalyScore<Grid>& score() const { return score_; }
+  const ContactCommandRecorder<Controller>& recorder() const { return recorder_; }
+  const AnomalyMonitorOptions& options() const { return options_; }
+  /// Windows waiting for the estimator.
+  int pending() const { return count_; }
+  /// Windows dropped because more than maxPending were waiting.
+  long dropped() const { return dropped_; }
+
+ private:
+  struct Window {
+    double end = 0.0;
+    Eigen::Matrix<double, Eigen::Dynamic, 2> commanded, points;
+    Eigen::VectorXd weights;
+  };
+
+  // Queues the window that ends at t and starts the next one.
+  void push(double t) {
+    const int n = static_cast<int>(pending_.size());
+    if (count_ == n) {  // full: the oldest gives way, and the next one only resynchronizes
+      head_ = (head_ + 1) % n;
+      --count_;
+      ++dropped_;
+      resync_ = true;
+    }
+    Window& w = pending_[static_cast<std::size_t>((head_ + count_) % n)];
+    w.end = t;
+    w.commanded = recorder_.commanded();
+    w.points = recorder_.points();
+    w.weights = recorder_.weights();
+    ++count_;
+    recorder_.clear();
+  }
+
+  // The oldest pending window ended at @p end: the object moved from the last boundary there.
+  void close(const Pose2& end) {
+    const Window& w = pending_[static_cast<std::size_t>(head_)];
+    const double T = w.end - since_;
+    if (T > 0.0 && !resync_)
+      score_.observe(0.5 * (boundary_.position() + end.position()),
+                     Twist2((end.position() - boundary_.position()) / T,
+                            wrapAngle(end.yaw - boundary_.yaw) / T),
+                     w.points, w.commanded, w.weights);
+    boundary_ = end;
+    since_ = w.end;
+    resync_ = false;
+    head_ = (head_ + 1) % static_cast<int>(pending_.size());
+    --count_;
+  }
+
+  AnomalyMonitorOptions options_;
+  ContactCommandRecorder<Controller> recorder_;
+  DeltaAnomalyScore<Grid> score_;
+  std::vector<Window> pending_;  // a ring of maxPending windows
+  int head_ = 0, count_ = 0;
+  long ticks_ = 0, dropped_ = 0;
+  bool resync_ = false;  // a window was dropped: the next one's start pose is unknown
+  Pose2 boundary_;
+  double since_ = 0.0;
+};
+
+/// How many of a task's true faulty deltas rank in the top k of an anomaly ranking.
+struct TopKHits {
+  int k = 0;           ///< the cut
+  int truths = 0;      ///< true faulty deltas that were observed (in the ranking)
+  int hits = 0;        ///< of them, those ranked in the top k
+  int candidates = 0;  ///< observed deltas (the ranking's length)
+
+  /// hits / truths; NaN without observed truths.
+  double hitRate() const { return truths > 0 ? double(hits) / truths : std::nan(""); }
+  /// hits / min(k, candidates): the share of the top k that is truly faulty; NaN for k = 0.
+  double precision() const {
+    const int top = std::min(k, candidates);
+    return top > 0 ? double(hits) / top : std::nan("");
+  }
+  /// The hit rate of a uniformly random ranking: min(1, k / candidates); NaN without
+  /// candidates.
+  double chance() const {
+    return candidates > 0 ? std::min(1.0, double(k) / candidates) : std::nan("");
+  }
+};
+
+/// The top-@p k hits of @p ranking (observed deltas, most anomalous first) against the true
+/// faulty deltas @p truth (those not in the ranking, never observed, are not counted).
+/// @throws invalid_argument for a negative k.
+inline TopKHits topKHits(const std::vector<int>& ranking, const std::vector<int>& truth, int k) {
+  DELTAARRAY_CHECK(k >= 0, "topKHits: k must be >= 0, got " << k);
+  TopKHits h;
+  h.k = k;
+  h.candidates = static_cast<int>(ranking.size());
+  for (int t : truth) {
+    const auto it = std::find(ranking.begin(), ranking.end(), t);
+    if (it == ranking.end()) continue;
+    ++h.truths;
+    if (it - ranking.begin() < k) ++h.hits;
+  }
+  return h;
+}
+
+}  // namespace deltaarray

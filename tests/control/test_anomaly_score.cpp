@@ -1,0 +1,567 @@
+// The per-delta anomaly score (control/anomaly_score.hpp) on synthetic data with a known
+// truth: object motion generated from the model itself, some deltas dead. With commands that
+// differ between deltas the dead ones rank first; with a rigid command nothing is observable
+// and every score stays 0. Also the contact recorder and the top-k hit counts.
+#include <deltaarray/control/anomaly_score.hpp>
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
+#include <deltaarray/sim/object.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "test_support.hpp"
+
+namespace anomaly_score_test {
+
+namespace da = deltaarray;
+using da::Twist2;
+using da::Vec2;
+using Grid = da::HexGrid<8, 8>;
+using Score = da::DeltaAnomalyScore<Grid>;
+using Rows = Eigen::Matrix<double, Eigen::Dynamic, 2>;
+constexpr int kN = Grid::kSize;
+
+// The model's own response: the twist z = (v, omega L) of the weighted rigid fit G z = h of
+// the commands u over the live contacts (weight w_i = a_i n_i, n_i their load shares about c).
+Twist2 respond(const Rows& u, const Eigen::VectorXd& live, const Grid& g, const Vec2& c, double L) {
+  Rows pts(kN, 2);
+  for (int i = 0; i < kN; ++i)
+    pts.row(i) = g.center(i).transpose();
+  Eigen::VectorXd n(kN);
+  da::loadShares(c, pts, live, n);
+  Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d h = Eigen::Vector3d::Zero();
+  for (int i = 0; i < kN; ++i) {
+    if (live(i) == 0.0) continue;
+    const Vec2 r = g.center(i) - c;
+    const Eigen::Vector3d jx(1.0, 0.0, -r.y() / L), jy(0.0, 1.0, r.x() / L);
+    const double w = live(i) * n(i);
+    G += w * (jx * jx.transpose() + jy * jy.transpose());
+    h += w * (u(i, 0) * jx + u(i, 1) * jy);
+  }
+  const Eigen::Vector3d z = G.ldlt().solve(h);
+  return Twist2(Vec2(z(0), z(1)), z(2) / L);
+}
+
+struct Synthetic {
+  Grid grid;
+  Vec2 center = grid.bounds().center();
+  std::vector<int> contact;  // the deltas under the object
+  std::vector<int> dead = {};
+};
+
+// Deltas within 1.6 spacings of the centre (about a 9-cell plate), and three of them dead.
+Synthetic plate() {
+  Synthetic s;
+  for (int i = 0; i < kN; ++i)
+    if ((s.grid.center(i) - s.center).norm() < 1.6 * s.grid.spacing()) s.contact.push_back(i);
+  s.dead = {s.contact[1], s.contact[4], s.contact[7]};
+  return s;
+}
+
+// Feeds @p observations observations of a twist command (v, omega about the centre) plus a
+// per-delta probe of @p probe m/s (a fresh random direction each time), the object responding
+// as the model says with the dead deltas absent.
+void feed(Score& score, const Synthetic& s, int observations, double probe, std::uint64_t seed,
+          double lag = 1.0) {
+  da::Rng rng(seed);
+  Rows u = Rows::Zero(kN, 2);
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(kN), live = w;
+  for (int i : s.contact)
+    w(i) = live(i) = 1.0;
+  for (int i : s.dead)
+    live(i) = 0.0;
+  for (int k = 0; k < observations; ++k) {
+    const Twist2 command(Vec2(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)),
+                         rng.uniform(-0.3, 0.3));
+    for (int i : s.contact) {
+      const double a = rng.uniform(0.0, da::kTwoPi);
+      u.row(i) =
+          (command.velocityAt(s.grid.center(i) - s.center) + probe * Vec2(std::cos(a), std::sin(a)))
+              .transpose();
+    }
+    Twist2 object = respond(u, live, s.grid, s.center, s.grid.spacing());
+    object.v *= lag;
+    object.omega *= lag;
+    score.observe(s.center, object, u, w);
+  }
+}
+
+bool isDead(const Synthetic& s, int i) {
+  return std::find(s.dead.begin(), s.dead.end(), i) != s.dead.end();
+}
+
+TEST(DeltaAnomalyScore, DeadDeltasRankFirstUnderNonRigidCommands) {
+  // The probe's share of the command (0.02 of ~0.05 m/s) is all the information there is;
+  // the dead deltas' load goes to the live ones, which the score does not know.
+  const Synthetic s = plate();
+  Score score(s.grid);
+  feed(score, s, 60, 0.02, 3);
+  const std::vector<int> ranking = score.ranking();
+  ASSERT_EQ(ranking.size(), s.contact.size());
+  std::vector<int> top(ranking.begin(), ranking.begin() + 3);
+  std::sort(top.begin(), top.end());
+  EXPECT_EQ(top, s.dead);
+  // e is relative within each set of co-observed deltas (the gauge, see the header): the
+  // dead ones lie far below every healthy one, and many standard errors below 1.
+  double deadE = -1e9, healthyE = 1e9, deadZ = 1e9, healthyZ = -1e9;
+  for (int i : s.contact) {
+    const double e = score.effectiveness()(i), z = score.scores()(i);
+    EXPECT_TRUE(score.excited(i)) << i;
+    EXPECT_NEAR(score.effect()(i), std::abs(1.0 - e), 1e-12);
+    if (isDead(s, i)) {
+      deadE = std::max(deadE, e), deadZ = std::min(deadZ, z);
+      EXPECT_LT(e, 0.25) << "dead delta " << i;
+    } else {
+      healthyE = std::min(healthyE, e), healthyZ = std::max(healthyZ, z);
+      EXPECT_GT(e, 0.75) << "healthy delta " << i;
+    }
+  }
+  EXPECT_GT(healthyE - deadE, 0.7);
+  EXPECT_GT(deadZ, 5.0);
+  EXPECT_GT(deadZ, 2.0 * healthyZ);
+  EXPECT_LT(score.drag().norm(), 0.05);  // the data need no drag
+  const da::TopKHits hits = da::topKHits(ranking, s.dead, 3);
+  EXPECT_EQ(hits.hits, 3);
+  EXPECT_DOUBLE_EQ(hits.hitRate(), 1.0);
+  EXPECT_DOUBLE_EQ(hits.precision(), 1.0);
+}
+
+TEST(DeltaAnomalyScore, RigidCommandsAreUnobservable) {
+  // The live deltas alone reproduce a rigid command: every regressor is zero whatever the
+  // object does, so nothing is excited and every score stays at 0 although three deltas are
+  // dead.
+  const Synthetic s = plate();
+  Score score(s.grid);
+  feed(score, s, 40, 0.0, 4);
+  for (int i = 0; i < kN; ++i) {
+    EXPECT_LT(std::abs(score.scores()(i)), 1e-9) << i;  // rounding only
+    EXPECT_NEAR(score.effectiveness()(i), 1.0, 1e-12) << i;
+    EXPECT_LT(score.excitation(i), 1e-20) << i;
+    EXPECT_FALSE(score.excited(i)) << i;
+  }
+  EXPECT_EQ(score.observedCount(), static_cast<int>(s.contact.size()));
+}
+
+TEST(DeltaAnomalyScore, TheDragMeasuresACommonLag) {
+  // An object that moves at 70 % of what its live deltas ask: the free drag takes the 30 %
+  // and the dead deltas still rank first.
+  const Synthetic s = plate();
+  Score score(s.grid);
+  feed(score, s, 60, 0.02, 5, 0.7);
+  EXPECT_NEAR(score.drag().x(), 0.3, 0.05);
+  EXPECT_NEAR(score.drag().y(), 0.3, 0.05);
+  std::vector<int> top = score.ranking();
+  top.resize(3);
+  std::sort(top.begin(), top.end());
+  EXPECT_EQ(top, s.dead);
+}
+
+TEST(DeltaAnomalyScore, RegressorsAreTheModelsColumns) {
+  // Three deltas in contact, one observation, against the file comment's formulas (equal
+  // load shares).
+  const Grid grid;
+  da::AnomalyScoreOptions o;
+  o.lengthScale = 0.05;
+  o.loadSharing = false;
+  Score score(grid, o);
+  Rows u = Rows::Zero(kN, 2), pts = Rows::Zero(kN, 2);
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(kN);
+  const Vec2 c(0.1, 0.1);
+  const Twist2 object(Vec2(0.01, -0.004), 0.2);
+  const int idx[3] = {10, 11, 20};
+  pts.row(10) << 0.12, 0.09;
+  pts.row(11) << 0.08, 0.13;
+  pts.row(20) << 0.09, 0.08;
+  u.row(10) << 0.03, 0.001;
+  u.row(11) << 0.004, 0.002;
+  u.row(20) << -0.01, 0.02;
+  w(10) = 1.0;
+  w(11) = 0.5;
+  w(20) = 0.25;
+  score.observe(c, object, pts, u, w);
+  const double L = 0.05;
+  Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d h = Eigen::Vector3d::Zero();
+  for (int i : idx) {
+    const Vec2 r = pts.row(i).transpose() - c;
+    const Eigen::Vector3d jx(1.0, 0.0, -r.y() / L), jy(0.0, 1.0, r.x() / L);
+    G += w(i) * (jx * jx.transpose() + jy * jy.transpose());
+    h += w(i) * (u(i, 0) * jx + u(i, 1) * jy);
+  }
+  const Eigen::Vector3d zh = G.inverse() * h;
+  const Eigen::Vector3d y = G * Eigen::Vector3d(0.01, -0.004, 0.2 * L) - h;
+  Eigen::Matrix<double, 3, 5> C;
+  for (int k = 0; k < 3; ++k) {
+    const int i = idx[k];
+    const Vec2 r = pts.row(i).transpose() - c;
+    const Vec2 s = u.row(i).transpose() - (Vec2(zh(0), zh(1)) + zh(2) / L * Vec2(-r.y(), r.x()));
+    C.col(k) << w(i) * s.x(), w(i) * s.y(), w(i) * (r.x() * s.y() - r.y() * s.x()) / L;
+  }
+  C.col(3) = -G * Eigen::Vector3d(zh(0), zh(1), 0.0);
+  C.col(4) = -G * Eigen::Vector3d(0.0, 0.0, zh(2));
+  EXPECT_LT((C.leftCols<3>().rowwise().sum()).norm(), 1e-15);  // a fit's residuals balance
+  const int at[5] = {10, 11, 20, kN, kN + 1};
+  const Eigen::Matrix<double, 5, 5> B = C.transpose() * C;
+  const Eigen::Matrix<double, 5, 1> b = C.transpose() * y;
+  for (int p = 0; p < 5; ++p) {
+    EXPECT_NEAR(score.normalVector()(at[p]), b(p), 1e-16) << at[p];
+    for (int q = 0; q < 5; ++q)
+      EXPECT_NEAR(score.normalMatrix()(at[p], at[q]), B(p, q), 1e-16) << at[p] << ", " << at[q];
+  }
+  EXPECT_NEAR(score.normalMatrix().cwiseAbs().sum(), B.cwiseAbs().sum(), 1e-15);  // no others
+  EXPECT_DOUBLE_EQ(score.commandedMotion(11), 0.5 * u.row(11).squaredNorm());
+  EXPECT_DOUBLE_EQ(score.contact(20), 0.25);
+  EXPECT_EQ(score.observations(), 1);
+}
+
+TEST(LoadShares, BalanceTheWeightAndTheMomentsAboutTheCentre) {
+  const Vec2 c(0.1, 0.1);
+  Rows pts(5, 2);
+  pts << 0.13, 0.1, 0.07, 0.1, 0.1, 0.13, 0.1, 0.07, 0.2, 0.2;
+  Eigen::VectorXd w(5), n(5);
+  w << 1.0, 1.0, 1.0, 1.0, 0.0;
+  da::loadShares(c, pts, w, n);  // symmetric: equal shares; no weight: no share
+  EXPECT_LT((n - Eigen::Vector<double, 5>(1, 1, 1, 1, 0)).norm(), 1e-12);
+  // Off centre: the near contacts carry more; the weight and the moments balance.
+  pts.row(4) << 0.16, 0.12;
+  w << 1.0, 0.5, 1.0, 1.0, 1.0;
+  da::loadShares(c, pts, w, n);
+  EXPECT_NEAR(w.dot(n), w.sum(), 1e-12);
+  Vec2 moment = Vec2::Zero();
+  for (int i = 0; i < 5; ++i)
+    moment += w(i) * n(i) * (pts.row(i).transpose() - c);
+  EXPECT_LT(moment.norm(), 1e-14);
+  EXPECT_LT(n(4), n(1));
+  // A contact far beyond the others would need a negative share: it is dropped (the object
+  // pivots off it) and the rest refitted.
+  pts.row(4) << 0.4, 0.1;
+  da::loadShares(c, pts, w, n);
+  EXPECT_EQ(n(4), 0.0);
+  EXPECT_NEAR(w.head<4>().dot(n.head<4>()), w.head<4>().sum(), 1e-12);
+  // Colinear contacts: equal shares.
+  pts << 0.0, 0.0, 0.1, 0.1, 0.2, 0.2, 0.3, 0.3, 0.4, 0.4;
+  da::loadShares(c, pts, w, n);
+  EXPECT_EQ(n, Eigen::VectorXd::Ones(5));
+}
+
+TEST(DeltaAnomalyScore, UnobservedDeltasScoreZeroAndAreNotRanked) {
+  const Synthetic s = plate();
+  Score score(s.grid);
+  EXPECT_EQ(score.observedCount(), 0);
+  EXPECT_TRUE(score.ranking().empty());
+  EXPECT_EQ(score.scores(), Eigen::VectorXd::Zero(kN));
+  EXPECT_EQ(score.effectiveness(), Eigen::VectorXd::Ones(kN));
+  feed(score, s, 20, 0.02, 6);
+  const std::vector<int> ranking = score.ranking();
+  for (int i = 0; i < kN; ++i) {
+    const bool in = std::find(s.contact.begin(), s.contact.end(), i) != s.contact.end();
+    EXPECT_EQ(score.observed(i), in) << i;
+    EXPECT_EQ(std::find(ranking.begin(), ranking.end(), i) != ranking.end(), in) << i;
+    if (!in) {
+      EXPECT_EQ(score.scores()(i), 0.0);
+      EXPECT_EQ(score.effectiveness()(i), 1.0);
+      EXPECT_EQ(score.excitation(i), 0.0);
+    }
+  }
+  for (std::size_t k = 1; k < ranking.size(); ++k)
+    EXPECT_GE(score.scores()(ranking[k - 1]), score.scores()(ranking[k]));
+  score.reset();
+  EXPECT_EQ(score.observedCount(), 0);
+  EXPECT_EQ(score.observations(), 0);
+  EXPECT_EQ(score.scores(), Eigen::VectorXd::Zero(kN));
+}
+
+TEST(DeltaAnomalyScore, BadInputIsRejectedWithClearMessages) {
+  using da::test::expectInvalid;
+  const Grid grid;
+  da::AnomalyScoreOptions o;
+  o.ridge = -1.0;
+  expectInvalid([&] { Score s(grid, o); },
+                "DeltaAnomalyScore: options.ridge must be finite and > 0, got -1");
+  o.ridge = 0.0;
+  expectInvalid([&] { Score s(grid, o); }, "options.ridge must be finite and > 0, got 0");
+  o = {};
+  o.lengthScale = da::test::kNaN;
+  expectInvalid([&] { Score s(grid, o); }, "options.lengthScale (m) must be finite and >= 0");
+  o = {};
+  o.minExcitation = -0.1;
+  expectInvalid([&] { Score s(grid, o); }, "options.minExcitation must be finite and >= 0");
+
+  Score score(grid);
+  Rows u = Rows::Zero(kN, 2);
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(kN);
+  const Vec2 c(0.1, 0.1);
+  expectInvalid([&] { score.observe(c, Twist2(), Rows::Zero(kN - 1, 2), w); },
+                "DeltaAnomalyScore::observe: commanded must be 64 x 2, got 63 x 2");
+  expectInvalid([&] { score.observe(c, Twist2(), u, Eigen::VectorXd::Zero(3)); },
+                "DeltaAnomalyScore::observe: weights must have 64 entries, got 3");
+  expectInvalid([&] { score.observe(c, Twist2(), Rows::Zero(2, 2), u, w); },
+                "points must be 64 x 2, got 2 x 2");
+  expectInvalid([&] { score.observe(Vec2(da::test::kNaN, 0.0), Twist2(), u, w); },
+                "DeltaAnomalyScore::observe: center (m) must be finite");
+  expectInvalid([&] { score.observe(c, Twist2(Vec2::Zero(), da::test::kInf), u, w); },
+                "DeltaAnomalyScore::observe: object motion must be finite, got (0, 0; inf)");
+  w(3) = 1.5;
+  expectInvalid([&] { score.observe(c, Twist2(), u, w); },
+                "DeltaAnomalyScore::observe: weight of delta 3 must be in [0, 1], got 1.5");
+  w(3) = 1.0;
+  u(3, 1) = da::test::kNaN;
+  expectInvalid(
+      [&] { score.observe(c, Twist2(), u, w); },
+      "DeltaAnomalyScore::observe: commanded motion of delta 3 must be finite, got (0, nan) m/s");
+  u(3, 1) = 0.0;
+  Rows pts = Rows::Zero(kN, 2);
+  pts(3, 0) = da::test::kInf;
+  expectInvalid([&] { score.observe(c, Twist2(), pts, u, w); }, "point of delta 3 must be finite");
+  EXPECT_EQ(score.observations(), 0);  // nothing was half-taken
+  EXPECT_EQ(score.normalMatrix().cwiseAbs().maxCoeff(), 0.0);
+  expectInvalid([&] { score.observed(64); },
+                "DeltaAnomalyScore::observed: delta index must be in [0, 64), got 64");
+  expectInvalid([&] { da::topKHits({1, 2}, {1}, -1); }, "topKHits: k must be >= 0, got -1");
+}
+
+TEST(TopKHits, CountsObservedTruthsInTheTopK) {
+  const std::vector<int> ranking = {7, 3, 9, 1, 4};
+  const da::TopKHits h = da::topKHits(ranking, {3, 4, 60}, 2);  // 60 never observed
+  EXPECT_EQ(h.truths, 2);
+  EXPECT_EQ(h.hits, 1);
+  EXPECT_EQ(h.candidates, 5);
+  EXPECT_DOUBLE_EQ(h.hitRate(), 0.5);
+  EXPECT_DOUBLE_EQ(h.precision(), 0.5);
+  EXPECT_DOUBLE_EQ(h.chance(), 0.4);
+  EXPECT_DOUBLE_EQ(da::topKHits(ranking, {3, 4}, 10).chance(), 1.0);
+  EXPECT_DOUBLE_EQ(da::topKHits(ranking, {3, 4}, 10).precision(), 2.0 / 5.0);
+  EXPECT_TRUE(std::isnan(da::topKHits(ranking, {60}, 2).hitRate()));
+  EXPECT_TRUE(std::isnan(da::topKHits({}, {1}, 2).chance()));
+}
+
+using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::UniformField>;
+
+TEST(ContactCommandRecorder, IntegratesTheStanceOfTheDeltasUnderTheObject) {
+  // A uniform field V: over the first half period group 0 is in stance (z = d2 sin(psi) > 0)
+  // and its fingertips travel 2 d1' along V, d1' = |V| / omega, at a mean (2 / pi) |V|;
+  // group 1 is in its swing. Deltas off the footprint never count.
+  const Vec2 V(0.03, -0.02);
+  const da::Ellipse gait({0.008, 0.004, 0.5});
+  const Controller c(Grid{}, da::TwoPhase{}, gait, da::UniformField(V));
+  const da::ObjectSpec plate = da::ObjectSpec::cuboid(0.12, 0.12, 0.01, 0.1);
+  da::ContactCommandRecorder<Controller> rec(c, plate);
+  const da::Pose2 pose(c.grid().bounds().center(), 0.3);
+  rec.start(0.0, pose);
+  for (int k = 1; k <= 5; ++k)
+    rec.record(da::UniformField(V), 0.05 * k, pose);
+  EXPECT_DOUBLE_EQ(rec.window(), 0.25);
+  const double omega = da::kTwoPi / 0.5, stroke = V.norm() / omega;
+  int inStance = 0, off = 0;
+  for (int i = 0; i < kN; ++i) {
+    const Vec2 p = c.grid().center(i);
+    // Fingertips within a stroke of the edge may cross it; test the clear cases.
+    const double inside = plate.footprintSignedDistance(pose.position(), pose.yaw, p);
+    if (inside < -stroke) {
+      EXPECT_EQ(rec.weights()(i), 0.0) << i;
+      EXPECT_EQ(rec.commanded().row(i).norm(), 0.0) << i;
+      EXPECT_EQ(rec.points().row(i), c.restPoint(i).head<2>().transpose()) << i;
+      ++off;
+      continue;
+    }
+    if (inside < stroke) continue;
+    if (c.group(i) == 0) {
+      ++inStance;
+      EXPECT_NEAR(rec.weights()(i), 1.0, 1e-12) << i;
+      EXPECT_LT((rec.displacement().row(i).transpose() - 2.0 * stroke * V.normalized()).norm(),
+                2e-3 * stroke)
+          << i;
+      EXPECT_LT((rec.commanded().row(i).transpose() - (2.0 / da::kPi) * V).norm(), 2e-3 * V.norm())
+          << i;
+      EXPECT_LT((rec.points().row(i).transpose() - p).norm(), 1e-3 * stroke) << i;
+    } else {
+      EXPECT_EQ(rec.weights()(i), 0.0) << i;
+    }
+  }
+  EXPECT_GE(inStance, 4);
+  EXPECT_GE(off, 20);
+  rec.clear();
+  EXPECT_EQ(rec.window(), 0.0);
+  EXPECT_EQ(rec.weights().sum(), 0.0);
+  // The next half period is group 1's stance.
+  for (int k = 6; k <= 10; ++k)
+    rec.record(da::UniformField(V), 0.05 * k, pose);
+  for (int i = 0; i < kN; ++i) {
+    if (plate.footprintSignedDistance(pose.position(), pose.yaw, c.grid().center(i)) > stroke) {
+      EXPECT_NEAR(rec.weights()(i), c.group(i) == 1 ? 1.0 : 0.0, 1e-12) << i;
+    }
+  }
+}
+
+TEST(ContactCommandRecorder, BadInputIsRejected) {
+  using da::test::expectInvalid;
+  const Controller c(Grid{}, da::TwoPhase{}, da::Ellipse{}, da::UniformField(Vec2(0.01, 0.0)));
+  const da::ObjectSpec plate = da::ObjectSpec::cuboid(0.1, 0.1, 0.01, 0.1);
+  expectInvalid([&] { da::ContactCommandRecorder<Controller> r(c, plate, 0); },
+                "ContactCommandRecorder: substeps must be >= 1, got 0");
+  expectInvalid([&] { da::ContactCommandRecorder<Controller> r(c, plate, 10, da::test::kNaN); },
+                "ContactCommandRecorder: zContact (m) must be finite");
+  da::ContactCommandRecorder<Controller> rec(c, plate);
+  const da::Pose2 pose(0.15, 0.13, 0.0);
+  rec.start(0.0, pose);
+  rec.record(c.field(), 0.05, pose);
+  expectInvalid([&] { rec.record(c.field(), 0.05, pose); },
+                "ContactCommandRecorder::record: time must advance, got 0.05 s after 0.05 s");
+  expectInvalid([&] { rec.record(c.field(), 0.1, da::Pose2(da::test::kNaN, 0.0, 0.0)); },
+                "ContactCommandRecorder::record: footprint pose must be finite");
+}
+
+}  // namespace anomaly_score_test
+
+namespace anomaly_score_test {
+
+using Probed = da::ProbedField<da::UniformField>;
+using ProbedController = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, Probed>;
+
+// A kinematic world for the monitor: each tick the plate moves with the fit of what its live
+// deltas in contact were commanded (the model, dead deltas absent), and the monitor is fed
+// either the true poses or a PoseEstimator that receives them one tick late.
+struct World {
+  ProbedController controller{
+      Grid{}, da::TwoPhase{}, da::Ellipse({0.008, 0.004, 0.5}),
+      da::probed(da::UniformField(Vec2(0.008, 0.002)), {0.01, 0.5, da::test::kInf, 11})};
+  da::ObjectSpec plate = da::ObjectSpec::cuboid(0.11, 0.11, 0.01, 0.1);
+  std::vector<int> dead;
+  da::Pose2 start;
+  World() {
+    controller.setActivation(da::FootprintActivation(plate));
+    start = da::Pose2(controller.grid().bounds().center() - Vec2(0.03, 0.01), 0.1);
+    for (int i = 0; i < kN && dead.size() < 3; ++i)
+      if ((controller.grid().center(i) - start.position()).norm() < 0.8 * Grid{}.spacing())
+        dead.push_back(i);
+  }
+
+  // Runs @p ticks ticks, calling @p feed(field, t, pose, twist) after each.
+  template <typename Feed>
+  void run(int ticks, Feed&& feed) {
+    da::ContactCommandRecorder<ProbedController> world(controller, plate);
+    Probed field = controller.field();
+    da::Pose2 pose = start;
+    world.start(0.0, pose);
+    for (int k = 1; k <= ticks; ++k) {
+      const double t = 0.05 * k;
+      world.record(field, t, pose);
+      Eigen::VectorXd live = world.weights();
+      for (int i : dead)
+        live(i) = 0.0;
+      Rows u = world.commanded();
+      // The live fit about the plate's centre (the test's respond() uses delta centres;
+      // here the contact points).
+      Eigen::VectorXd n(kN);
+      da::loadShares(pose.position(), world.points(), live, n);
+      Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d h = Eigen::Vector3d::Zero();
+      const double L = Grid{}.spacing();
+      for (int i = 0; i < kN; ++i) {
+        if (live(i) == 0.0) continue;
+        const Vec2 r = world.points().row(i).transpose() - pose.position();
+        const Eigen::Vector3d jx(1.0, 0.0, -r.y() / L), jy(0.0, 1.0, r.x() / L);
+        G += live(i) * n(i) * (jx * jx.transpose() + jy * jy.transpose());
+        h += live(i) * n(i) * (u(i, 0) * jx + u(i, 1) * jy);
+      }
+      const Eigen::Vector3d z = G.ldlt().solve(h);
+      const Twist2 twist(Vec2(z(0), z(1)), z(2) / L);
+      pose = da::Pose2(pose.position() + 0.05 * twist.v, pose.yaw + 0.05 * twist.omega);
+      feed(field, t, pose, twist);
+      world.observeObject(t, pose);
+      world.clear();
+      field.setTime(t);
+    }
+  }
+
+  std::vector<int> top3(const da::DeltaAnomalyScore<Grid>& score) const {
+    std::vector<int> top = score.ranking();
+    top.resize(std::min<std::size_t>(top.size(), 3));
+    std::sort(top.begin(), top.end());
+    return top;
+  }
+};
+
+TEST(AnomalyMonitor, RanksTheDeadDeltasFirstFromPosesAndFromALateEstimator) {
+  World w;
+  ASSERT_EQ(w.dead.size(), 3u);
+  for (int window : {1, 5}) {
+    da::AnomalyMonitorOptions o;
+    o.window = window;
+    da::AnomalyMonitor<ProbedController> perfect(w.controller, w.plate, o),
+        late(w.controller, w.plate, o);
+    perfect.start(0.0, w.start);
+    late.start(0.0, w.start);
+    da::PoseEstimatorOptions eo;
+    eo.accelerationDensity = 1.0;  // a filter that follows the (noise-free) frames closely
+    eo.angularAccelerationDensity = 10.0;
+    eo.positionNoise = 1e-6;
+    eo.headingNoise = 1e-5;
+    da::PoseEstimator estimator(eo);
+    da::Pose2 last = w.start;
+    double lastTime = 0.0;
+    int maxPending = 0;
+    w.run(200, [&](const Probed& f, double t, const da::Pose2& pose, const Twist2& twist) {
+      perfect.tick(f, t, pose, pose, twist);
+      estimator.update({lastTime, t, last, 0});  // the previous tick's frame arrives now
+      late.tick(f, t, pose, estimator);
+      maxPending = std::max(maxPending, late.pending());
+      last = pose;
+      lastTime = t;
+    });
+    EXPECT_EQ(w.top3(perfect.score()), w.dead) << "window " << window;
+    EXPECT_EQ(w.top3(late.score()), w.dead) << "window " << window;
+    EXPECT_EQ(maxPending, 1);  // a window waits for one late frame
+    EXPECT_EQ(late.dropped(), 0);
+    EXPECT_EQ(perfect.score().observations(), 200 / window);
+    EXPECT_EQ(late.score().observations(), 200 / window - 1);  // the last one still waits
+  }
+}
+
+TEST(AnomalyMonitor, VelocityModeAndDroppedWindowsAndBadOptions) {
+  World w;
+  da::AnomalyMonitorOptions o;
+  o.velocity = true;
+  da::AnomalyMonitor<ProbedController> byVelocity(w.controller, w.plate, o);
+  byVelocity.start(0.0, w.start);
+  // A stream that never delivers: with maxPending 2 the oldest windows give way, and nothing
+  // is observed.
+  o = {};
+  o.maxPending = 2;
+  da::AnomalyMonitor<ProbedController> starved(w.controller, w.plate, o);
+  starved.start(0.0, w.start);
+  const da::PoseEstimator silent;
+  w.run(100, [&](const Probed& f, double t, const da::Pose2& pose, const Twist2& twist) {
+    byVelocity.tick(f, t, pose, pose, twist);
+    starved.tick(f, t, pose, silent);
+  });
+  EXPECT_EQ(w.top3(byVelocity.score()), w.dead);
+  EXPECT_EQ(byVelocity.score().observations(), 100);
+  EXPECT_EQ(starved.pending(), 2);
+  EXPECT_EQ(starved.dropped(), 98);
+  EXPECT_EQ(starved.score().observations(), 0);
+  using da::test::expectInvalid;
+  o = {};
+  o.window = 0;
+  expectInvalid([&] { da::AnomalyMonitor<ProbedController> m(w.controller, w.plate, o); },
+                "AnomalyMonitor: window must be >= 1 tick, got 0");
+  o = {};
+  o.maxPending = 0;
+  expectInvalid([&] { da::AnomalyMonitor<ProbedController> m(w.controller, w.plate, o); },
+                "AnomalyMonitor: maxPending must be >= 1, got 0");
+  o = {};
+  o.score.ridge = da::test::kNaN;
+  expectInvalid([&] { da::AnomalyMonitor<ProbedController> m(w.controller, w.plate, o); },
+                "AnomalyMonitor: options.ridge must be finite and > 0, got nan");
+}
+
+}  // namespace anomaly_score_test
