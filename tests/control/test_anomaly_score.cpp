@@ -101,38 +101,43 @@ bool isDead(const Synthetic& s, int i) {
 
 TEST(DeltaAnomalyScore, DeadDeltasRankFirstUnderNonRigidCommands) {
   // The probe's share of the command (0.02 of ~0.05 m/s) is all the information there is;
-  // the dead deltas' load goes to the live ones, which the score does not know.
-  const Synthetic s = plate();
-  Score score(s.grid);
-  feed(score, s, 60, 0.02, 3);
-  const std::vector<int> ranking = score.ranking();
-  ASSERT_EQ(ranking.size(), s.contact.size());
-  std::vector<int> top(ranking.begin(), ranking.begin() + 3);
-  std::sort(top.begin(), top.end());
-  EXPECT_EQ(top, s.dead);
-  // e is relative within each set of co-observed deltas (the gauge, see the header): the
-  // dead ones lie far below every healthy one, and many standard errors below 1.
-  double deadE = -1e9, healthyE = 1e9, deadZ = 1e9, healthyZ = -1e9;
-  for (int i : s.contact) {
-    const double e = score.effectiveness()(i), z = score.scores()(i);
-    EXPECT_TRUE(score.excited(i)) << i;
-    EXPECT_NEAR(score.effect()(i), std::abs(1.0 - e), 1e-12);
-    if (isDead(s, i)) {
-      deadE = std::max(deadE, e), deadZ = std::min(deadZ, z);
-      EXPECT_LT(e, 0.25) << "dead delta " << i;
-    } else {
-      healthyE = std::min(healthyE, e), healthyZ = std::max(healthyZ, z);
-      EXPECT_GT(e, 0.75) << "healthy delta " << i;
+  // the dead deltas' load goes to the live ones, which the score does not know. With and
+  // without the free drag.
+  for (bool drag : {false, true}) {
+    const Synthetic s = plate();
+    da::AnomalyScoreOptions o;
+    o.drag = drag;
+    Score score(s.grid, o);
+    feed(score, s, 60, 0.02, 3);
+    const std::vector<int> ranking = score.ranking();
+    ASSERT_EQ(ranking.size(), s.contact.size());
+    std::vector<int> top(ranking.begin(), ranking.begin() + 3);
+    std::sort(top.begin(), top.end());
+    EXPECT_EQ(top, s.dead);
+    // e is relative within each set of co-observed deltas (the gauge, see the header): the
+    // dead ones lie far below every healthy one, and many standard errors below 1.
+    double deadE = -1e9, healthyE = 1e9, deadZ = 1e9, healthyZ = -1e9;
+    for (int i : s.contact) {
+      const double e = score.effectiveness()(i), z = score.scores()(i);
+      EXPECT_TRUE(score.excited(i)) << i;
+      EXPECT_NEAR(score.effect()(i), std::abs(1.0 - e), 1e-12);
+      if (isDead(s, i)) {
+        deadE = std::max(deadE, e), deadZ = std::min(deadZ, z);
+        EXPECT_LT(e, 0.25) << "dead delta " << i;
+      } else {
+        healthyE = std::min(healthyE, e), healthyZ = std::max(healthyZ, z);
+        EXPECT_GT(e, 0.75) << "healthy delta " << i;
+      }
     }
+    EXPECT_GT(healthyE - deadE, 0.7);
+    EXPECT_GT(deadZ, 5.0);
+    EXPECT_GT(deadZ, 2.0 * healthyZ);
+    EXPECT_LT(score.drag().norm(), 0.05);  // the data need no drag
+    const da::TopKHits hits = da::topKHits(ranking, s.dead, 3);
+    EXPECT_EQ(hits.hits, 3);
+    EXPECT_DOUBLE_EQ(hits.hitRate(), 1.0);
+    EXPECT_DOUBLE_EQ(hits.precision(), 1.0);
   }
-  EXPECT_GT(healthyE - deadE, 0.7);
-  EXPECT_GT(deadZ, 5.0);
-  EXPECT_GT(deadZ, 2.0 * healthyZ);
-  EXPECT_LT(score.drag().norm(), 0.05);  // the data need no drag
-  const da::TopKHits hits = da::topKHits(ranking, s.dead, 3);
-  EXPECT_EQ(hits.hits, 3);
-  EXPECT_DOUBLE_EQ(hits.hitRate(), 1.0);
-  EXPECT_DOUBLE_EQ(hits.precision(), 1.0);
 }
 
 TEST(DeltaAnomalyScore, RigidCommandsAreUnobservable) {
@@ -155,7 +160,9 @@ TEST(DeltaAnomalyScore, TheDragMeasuresACommonLag) {
   // An object that moves at 70 % of what its live deltas ask: the free drag takes the 30 %
   // and the dead deltas still rank first.
   const Synthetic s = plate();
-  Score score(s.grid);
+  da::AnomalyScoreOptions o;
+  o.drag = true;
+  Score score(s.grid, o);
   feed(score, s, 60, 0.02, 5, 0.7);
   EXPECT_NEAR(score.drag().x(), 0.3, 0.05);
   EXPECT_NEAR(score.drag().y(), 0.3, 0.05);
@@ -167,11 +174,12 @@ TEST(DeltaAnomalyScore, TheDragMeasuresACommonLag) {
 
 TEST(DeltaAnomalyScore, RegressorsAreTheModelsColumns) {
   // Three deltas in contact, one observation, against the file comment's formulas (equal
-  // load shares).
+  // load shares, with the drag).
   const Grid grid;
   da::AnomalyScoreOptions o;
   o.lengthScale = 0.05;
   o.loadSharing = false;
+  o.drag = true;
   Score score(grid, o);
   Rows u = Rows::Zero(kN, 2), pts = Rows::Zero(kN, 2);
   Eigen::VectorXd w = Eigen::VectorXd::Zero(kN);

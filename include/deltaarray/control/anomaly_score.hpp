@@ -87,9 +87,11 @@ struct AnomalyScoreOptions {
   /// L: the length that turns the rotation into velocity units, m (finite, >= 0; 0: the grid's
   /// spacing).
   double lengthScale = 0.0;
-  /// Fit the free drag (k_v, k_w) (two unknowns beside e): without it a lag common to every
-  /// delta (the object slower than its command) must be explained by the e_i.
-  bool drag = true;
+  /// Fit the free drag (k_v, k_w) (two unknowns beside e), which takes up a lag common to every
+  /// delta (the object slower than its command) that the e_i would otherwise have to explain.
+  /// Off by default: in simulation the plate follows its contacts, and through the camera the
+  /// ranking was better without it (docs/results.md, "Detecting unknown faults").
+  bool drag = false;
   /// Weigh each contact by its load share n_i (planar deflection about the reference point);
   /// false: n_i = 1.
   bool loadSharing = true;
