@@ -26,8 +26,9 @@ if(DELTAARRAY_BUILD_TESTS)
   set(example_args_hybrid_walls --quick)
   set(example_args_pose_control --quick)  # about 3 s on 2 threads
   set(example_args_robustness --quick)
+  set(example_args_fault_detection --quick)  # 6 dead, 2 tasks of 200 ticks, probe off/on
   foreach(stem quickstart topology_swap kinematics translate gait_comparison learn_gait
-      attractor_accuracy hybrid_walls pose_control robustness)
+      attractor_accuracy hybrid_walls pose_control robustness fault_detection)
     if(TARGET ${stem})
       add_test(NAME example.${stem}
         COMMAND ${stem} --out ${CMAKE_BINARY_DIR}/example-out/${stem} ${example_args_${stem}})
@@ -111,7 +112,7 @@ if(DELTAARRAY_BUILD_TESTS)
       "${stem}: --out: cannot create directory .*CMakeLists.txt/out: ")
   endforeach()
   foreach(stem quickstart topology_swap kinematics translate gait_comparison learn_gait
-      attractor_accuracy hybrid_walls gait_speed_bounds pose_control)
+      attractor_accuracy hybrid_walls gait_speed_bounds pose_control fault_detection)
     example_usage_error(unknown_flag_${stem} ${stem} "--bogus"
       "${stem}: unknown option '--bogus' \\(see --help\\)")
   endforeach()

@@ -1,0 +1,249 @@
+// deltaarray: simbody
+//
+// Detecting unknown faults (issue 14): the pose controller (footprint activation, camera)
+// carries the 9-cell plate through random pose tasks among dead, weak or stuck-raised deltas
+// it is not told of; AnomalyMonitors rank the deltas from the plate's response (camera, and
+// perfect sensing). Per condition, without and with a probe (ProbedField): the share of the
+// observed true faults in the top k (k = their number, 2k), chance, precision, and the pose
+// tasks' success and error. Writes summary.json, hit_rates.svg and scores.svg.
+#include <deltaarray/deltaarray.hpp>
+#include <deltaarray/io/io.hpp>
+#include <deltaarray/report/report.hpp>
+#include <deltaarray/simbody/simbody.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/cli.hpp"
+#include "common/fault_conditions.hpp"
+
+namespace da = deltaarray;
+using da::Pose2;
+using da::Vec2;
+
+namespace {
+
+using Grid = da::HexGrid8x8;
+using Law = da::ProbedField<da::PoseFeedback>;
+using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, Law>;
+using Monitor = da::AnomalyMonitor<Controller>;
+const da::Ellipse kGait({0.008, 0.004, 0.5});
+constexpr double kDeg = da::kPi / 180.0, kTick = 0.05;
+
+struct Setup {
+  examples::Options opt;
+  Grid grid;
+  int tasks = 20, ticks = 700;
+  bool effectRank = false;
+  double amplitude = 0.01, until = 0.5;  // probe: m/s; on for this share of the rollout
+  da::AnomalyMonitorOptions monitor;
+  da::PoseControlSettings settings = da::simulatedPoseControl(4);
+  da::CameraLoopOptions camera = examples::robustnessCamera();
+  double side = std::sqrt(9.0 * grid.cellArea());  // the nominal plate: 9 cells, 0.1 kg
+  da::ObjectSpec object = da::ObjectSpec::cuboid(side, side, 0.01, 0.1);
+};
+
+// One rollout's camera loop (the law's sensing) and a monitor per sensing (perfect, camera).
+struct Detector {
+  Detector(const Setup& x, const Controller& c, const da::PoseTask& t)
+      : camera(x.camera, kTick, da::Rng::derive(t.seed, 9)),
+        monitors{{Monitor(c, x.object, x.monitor), Monitor(c, x.object, x.monitor)}} {
+    camera.step(0.0, t.start);
+    monitors[0].start(0.0, t.start), monitors[1].start(0.0, t.start);
+  }
+  da::CameraLoop camera;
+  std::array<Monitor, 2> monitors;
+};
+
+// After every tick, before the law measures (the field is still the one that drove it): the
+// monitors record it, seen perfectly and through the camera (the controller saw the truth).
+void feedback(Detector& d, const da::ObjectSample& s, Law& law) {
+  const Pose2 truth(s.position.x(), s.position.y(), s.heading());
+  const std::optional<Pose2> seen = d.camera.step(s.t, truth);
+  d.monitors[0].tick(law, s.t, truth, truth,
+                     da::Twist2(s.linearVelocity.head<2>(), s.angularVelocity.z()));
+  d.monitors[1].tick(law, s.t, truth, d.camera.estimator());
+  if (seen) law.measure(*seen);
+  law.setTime(s.t);  // the next tick's probe
+}
+
+// Hits of one sensing over a cell's tasks (those with an observed true fault), and the mean
+// estimates of the true faults and of the healthy deltas (the instrumented reason).
+// With @p shown, the scores of the first task with an observed fault go there.
+da::io::Json hitsJson(const Setup& x, const std::vector<std::shared_ptr<Detector>>& ds,
+                      const da::FaultSet& faults, int k, double& hitRate,
+                      std::vector<double>* shown = nullptr) {
+  double h1 = 0, h2 = 0, c1 = 0, c2 = 0, p1 = 0, stat[2][3] = {};
+  int n = 0, truths = 0;
+  for (const auto& d : ds) {
+    const da::DeltaAnomalyScore<Grid>& sc = d->monitors[static_cast<std::size_t>(k)].score();
+    std::vector<int> rank = sc.ranking();
+    if (x.effectRank)
+      std::stable_sort(rank.begin(), rank.end(),
+                       [&](int a, int b) { return sc.effect()(a) > sc.effect()(b); });
+    for (int i : rank) {
+      double* s = stat[faults.faulty(i) ? 0 : 1];
+      s[0] += 1, s[1] += sc.effectiveness()(i), s[2] += sc.excitation(i);
+    }
+    const std::vector<int> truth = faults.faultyDeltas();
+    const int m = da::topKHits(rank, truth, 0).truths;
+    if (m == 0) continue;
+    if (shown && shown->empty())
+      shown->assign(sc.scores().data(), sc.scores().data() + Grid::kSize);
+    const da::TopKHits a = da::topKHits(rank, truth, m), b = da::topKHits(rank, truth, 2 * m);
+    h1 += a.hitRate(), h2 += b.hitRate(), c1 += a.chance(), c2 += b.chance(), p1 += a.precision();
+    ++n, truths += m;
+  }
+  const double w = std::max(n, 1);
+  da::io::Json j;
+  j["tasks_with_observed_faults"] = n;
+  j["observed_faults"] = truths;
+  j["hit_rate_top_k"] = hitRate = h1 / w;
+  j["hit_rate_top_2k"] = h2 / w;
+  j["chance_top_k"] = c1 / w;
+  j["chance_top_2k"] = c2 / w;
+  j["precision_top_k"] = p1 / w;
+  for (int g = 0; g < 2; ++g) {
+    const std::string who = g == 0 ? "faulty" : "healthy";
+    j[who + "_mean_effectiveness"] = stat[g][1] / std::max(stat[g][0], 1.0);
+    j[who + "_mean_excitation"] = stat[g][2] / std::max(stat[g][0], 1.0);
+  }
+  return j;
+}
+
+struct Cell {
+  da::io::Json json;
+  double hit[2] = {0, 0};
+  std::vector<double> shown;  // camera scores of the first task with an observed fault
+};
+
+Cell runCell(const Setup& x, const std::string& fault, bool probe) {
+  const da::FaultSet faults = examples::faultCondition(x.grid, fault, x.opt.seed);
+  const auto tasks = examples::conditionTasks(x.grid, x.object, faults, x.tasks, x.opt.seed);
+  const double radius = x.object.footprintCircumradius(), s = x.grid.spacing();
+  auto law = [&](const Pose2& goal, std::uint64_t seed) {
+    return Law(da::PoseFeedback(goal, x.settings.maxSpeed, radius, x.settings.law),
+               {probe ? x.amplitude : 0.0, kGait.period(), x.until * x.ticks * kTick, seed});
+  };
+  Controller prototype(x.grid, da::TwoPhase{}, kGait, law(Pose2(), 0));
+  prototype.setActivation(da::FootprintActivation(x.object, x.settings.activation));
+  std::vector<std::shared_ptr<Detector>> ds;
+  std::vector<da::TranslationJob<Law>> jobs(tasks.size());
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    auto d = std::make_shared<Detector>(x, prototype, tasks[k]);
+    ds.push_back(d);
+    jobs[k].start = tasks[k].start.position();
+    jobs[k].startYaw = tasks[k].start.yaw;
+    jobs[k].field = law(tasks[k].goal, da::Rng::derive(tasks[k].seed, 21));
+    jobs[k].field->measure(tasks[k].start);
+    jobs[k].feedback = [d](const da::ObjectSample& smp, Law& f) { feedback(*d, smp, f); };
+    jobs[k].stopWhen = [d](const da::ObjectSample& smp) { return d->camera.lostReason(smp.t); };
+  }
+  da::simbody::SceneOptions scene = da::simbody::poseControlScene();
+  scene.faults = faults;
+  auto workers =
+      da::RolloutWorkers<Controller, da::simbody::ArraySimulator<Controller>>::withEngineArgs(
+          x.opt.threads, prototype, x.object, scene);
+  const da::PoseEvaluation ev =
+      da::evaluatePoses(da::runTranslations(workers, jobs, {x.ticks, true}), tasks, 4,
+                        da::PoseTolerance{0.05 * s, 2.0 * kDeg});
+  Cell c;
+  c.json = da::report::poseEvaluationJson(ev, s);
+  c.json["faults"] = fault;
+  c.json["probe"] = probe;
+  c.json["perfect"] = hitsJson(x, ds, faults, 0, c.hit[0]);
+  c.json["camera"] = hitsJson(x, ds, faults, 1, c.hit[1], &c.shown);
+  std::fprintf(stderr, "%-15s probe %-3s hit@k perfect %.2f camera %.2f | success %.2f, %.4f sp\n",
+               fault.c_str(), probe ? "on" : "off", c.hit[0], c.hit[1], ev.successRate(),
+               ev.position.mean / s);
+  return c;
+}
+
+int exampleMain(int argc, char** argv) {
+  Setup x;
+  x.opt.out = "out/fault_detection";
+  std::string motion = "displacement", only = "all";
+  unsigned window = 1, tasks = 20;
+  bool flat = false;
+  examples::Cli cli("fault_detection", "per-delta anomaly scores of unknown faults (issue 14)");
+  cli.common(x.opt)
+      .choice("--motion", motion, {"displacement", "velocity"},
+              "pose differences over windows, or velocities")
+      .integer("--window", window, 1u, 100u, "TICKS", "ticks per displacement window")
+      .real("--amplitude", x.amplitude, 0.0, 0.05, "m/s", "probe speed")
+      .real("--until", x.until, 0.0, 1.0, "", "share of the rollout the probe is on for")
+      .real("--ridge", x.monitor.score.ridge, 1e-6, 1e3, "", "ridge towards healthy")
+      .flag("--flat", flat, "equal load shares")
+      .flag("--drag", x.monitor.score.drag, "fit the free drag")
+      .flag("--rank-effect", x.effectRank, "rank by |1 - e|, not by standard errors")
+      .integer("--tasks", tasks, 1u, 1000u, "N", "pose tasks per condition")
+      .choice("--faults", only, {"all", "3_dead", "6_dead", "3_weak", "1_stuck_raised"},
+              "one condition");
+  cli.parse(argc, argv);
+  x.monitor.velocity = motion == "velocity";
+  x.monitor.window = static_cast<int>(window);
+  x.tasks = x.opt.quick ? 2 : static_cast<int>(tasks);
+  if (x.opt.quick) x.ticks = 200;
+  x.monitor.score.loadSharing = !flat;
+  std::vector<std::string> conditions = {"3_dead", "6_dead", "3_weak", "1_stuck_raised"};
+  if (only != "all" || x.opt.quick) conditions = {x.opt.quick ? "6_dead" : only};
+  const da::Stopwatch t0;
+  da::io::Json summary, cells = da::io::Json::array();
+  std::vector<std::vector<double>> heat;  // perfect off, on; camera off, on; chance
+  std::vector<double> shown;
+  for (const std::string& c : conditions) {
+    heat.emplace_back(5, 0.0);
+    for (bool probe : {false, true}) {
+      Cell r = runCell(x, c, probe);
+      cells.push(r.json);
+      heat.back()[probe ? 1 : 0] = r.hit[0], heat.back()[probe ? 3 : 2] = r.hit[1];
+      heat.back()[4] = r.json["camera"]["chance_top_k"].number();
+      if (probe && shown.empty()) shown = r.shown;
+    }
+  }
+  summary["cells"] = cells;
+  summary["motion"] = motion;
+  summary["window_ticks"] = x.monitor.window;
+  summary["probe_amplitude_m_per_s"] = x.amplitude;
+  summary["probe_until_share"] = x.until;
+  summary["ridge"] = x.monitor.score.ridge;
+  summary["load_sharing"] = x.monitor.score.loadSharing;
+  summary["drag"] = x.monitor.score.drag;
+  summary["rank_by"] = x.effectRank ? "effect" : "standard_errors";
+  summary["tasks_per_cell"] = x.tasks;
+  summary["ticks"] = x.ticks;
+  summary["wall_seconds"] = t0.seconds();
+  summary.save(x.opt.out + "/summary.json");
+  da::io::saveHeatMap(x.opt.out + "/hit_rates.svg", heat, conditions,
+                      {"perfect", "perfect, probe", "camera", "camera, probe", "chance"},
+                      "share of the observed true faults ranked in the top k (k = their number)");
+  da::io::SvgCanvas svg = da::io::arrayCanvas(x.grid, 520.0, 0.01, 24.0);
+  shown.resize(Grid::kSize, 0.0);  // none when no task observed a fault
+  const double top = std::max(1e-9, *std::max_element(shown.begin(), shown.end()));
+  da::io::drawCells(svg, x.grid, [&](int i) {
+    const double v = std::clamp(shown[static_cast<std::size_t>(i)] / top, 0.0, 1.0);
+    const int g = 255 - static_cast<int>(200.0 * v);
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "#ff%02x%02x", g, g);
+    return std::string(buf);
+  });
+  for (int i : examples::faultCondition(x.grid, conditions.front(), x.opt.seed).faultyDeltas())
+    svg.circle(x.grid.center(i), 0.004, "#111");
+  svg.textPx(Vec2(20, svg.height() - 10),
+             conditions.front() + ", probe, camera: one task's scores (red), true faults (dots)");
+  svg.save(x.opt.out + "/scores.svg");
+  std::printf("wrote %s (%zu conditions x probe off/on, %d tasks each) in %.0f s\n",
+              x.opt.out.c_str(), conditions.size(), x.tasks, t0.seconds());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return examples::run("fault_detection", [&] { return exampleMain(argc, argv); });
+}
