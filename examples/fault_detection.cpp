@@ -78,7 +78,7 @@ void feedback(Detector& d, const da::ObjectSample& s, Law& law) {
 da::io::Json hitsJson(const Setup& x, const std::vector<std::shared_ptr<Detector>>& ds,
                       const da::FaultSet& faults, int k, double& hitRate,
                       std::vector<double>* shown = nullptr) {
-  double h1 = 0, h2 = 0, c1 = 0, c2 = 0, p1 = 0, stat[2][3] = {};
+  double h1 = 0, h2 = 0, c1 = 0, c2 = 0, p2 = 0, stat[2][3] = {};
   int n = 0, truths = 0;
   for (const auto& d : ds) {
     const da::DeltaAnomalyScore<Grid>& sc = d->monitors[static_cast<std::size_t>(k)].score();
@@ -96,7 +96,7 @@ da::io::Json hitsJson(const Setup& x, const std::vector<std::shared_ptr<Detector
     if (shown && shown->empty())
       shown->assign(sc.scores().data(), sc.scores().data() + Grid::kSize);
     const da::TopKHits a = da::topKHits(rank, truth, m), b = da::topKHits(rank, truth, 2 * m);
-    h1 += a.hitRate(), h2 += b.hitRate(), c1 += a.chance(), c2 += b.chance(), p1 += a.precision();
+    h1 += a.hitRate(), h2 += b.hitRate(), c1 += a.chance(), c2 += b.chance(), p2 += b.precision();
     ++n, truths += m;
   }
   const double w = std::max(n, 1);
@@ -107,7 +107,7 @@ da::io::Json hitsJson(const Setup& x, const std::vector<std::shared_ptr<Detector
   j["hit_rate_top_2k"] = h2 / w;
   j["chance_top_k"] = c1 / w;
   j["chance_top_2k"] = c2 / w;
-  j["precision_top_k"] = p1 / w;
+  j["precision_top_2k"] = p2 / w;  // (at k, precision is the hit rate: k = the true faults)
   for (int g = 0; g < 2; ++g) {
     const std::string who = g == 0 ? "faulty" : "healthy";
     j[who + "_mean_effectiveness"] = stat[g][1] / std::max(stat[g][0], 1.0);
@@ -207,15 +207,13 @@ int exampleMain(int argc, char** argv) {
     }
   }
   summary["cells"] = cells;
-  summary["motion"] = motion;
-  summary["window_ticks"] = x.monitor.window;
+  summary["motion"] = motion + (x.monitor.velocity ? "" : " per " + std::to_string(window));
   summary["probe_amplitude_m_per_s"] = x.amplitude;
   summary["probe_until_share"] = x.until;
   summary["ridge"] = x.monitor.score.ridge;
   summary["load_sharing"] = x.monitor.score.loadSharing;
   summary["drag"] = x.monitor.score.drag;
   summary["rank_by"] = x.effectRank ? "effect" : "standard_errors";
-  summary["tasks_per_cell"] = x.tasks;
   summary["ticks"] = x.ticks;
   summary["wall_seconds"] = t0.seconds();
   summary.save(x.opt.out + "/summary.json");
@@ -225,20 +223,23 @@ int exampleMain(int argc, char** argv) {
   da::io::SvgCanvas svg = da::io::arrayCanvas(x.grid, 520.0, 0.01, 24.0);
   shown.resize(Grid::kSize, 0.0);  // none when no task observed a fault
   const double top = std::max(1e-9, *std::max_element(shown.begin(), shown.end()));
-  da::io::drawCells(svg, x.grid, [&](int i) {
-    const double v = std::clamp(shown[static_cast<std::size_t>(i)] / top, 0.0, 1.0);
-    const int g = 255 - static_cast<int>(200.0 * v);
-    char buf[16];
+  char buf[16];
+  da::io::drawCells(svg, x.grid, [&](int i) {  // the top score full red
+    const int g = 255 - static_cast<int>(200.0 * std::clamp(shown[std::size_t(i)] / top, 0.0, 1.0));
     std::snprintf(buf, sizeof buf, "#ff%02x%02x", g, g);
     return std::string(buf);
   });
   for (int i : examples::faultCondition(x.grid, conditions.front(), x.opt.seed).faultyDeltas())
-    svg.circle(x.grid.center(i), 0.004, "#111");
+    svg.circle(x.grid.center(i) + Vec2(0.0, 0.008), 0.004, "#111");
+  for (int i = 0; i < Grid::kSize; ++i) {
+    if (shown[std::size_t(i)] < 0.25 * top) continue;  // the higher scores written
+    std::snprintf(buf, sizeof buf, "%.2f", shown[std::size_t(i)]);
+    svg.text(x.grid.center(i) - Vec2(0.0, 0.004), buf, 10, "middle");
+  }
   svg.textPx(Vec2(20, svg.height() - 10),
-             conditions.front() + ", probe, camera: one task's scores (red), true faults (dots)");
+             conditions.front() + ", probe, camera: a task's scores (std. errors); dots: faults");
   svg.save(x.opt.out + "/scores.svg");
-  std::printf("wrote %s (%zu conditions x probe off/on, %d tasks each) in %.0f s\n",
-              x.opt.out.c_str(), conditions.size(), x.tasks, t0.seconds());
+  std::printf("wrote %s in %.0f s\n", x.opt.out.c_str(), t0.seconds());
   return 0;
 }
 

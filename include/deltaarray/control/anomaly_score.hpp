@@ -25,7 +25,7 @@
 /// @code
 /// y = G(1) (z - zh) = sum_i d_i c_i + k_v q_v + k_w q_w,
 /// c_i = a_i n_i [s_i; r_i x s_i / L],  s_i = u_i - zh(c_i)    (the slip the command asks of i)
-/// q_v = -G(1) (zh_v, 0),  q_w = -G(1) (0, zh_w)                  (a free drag: the object lags)
+/// q_v = -G(1) (zh_v, 0),  q_w = -G(1) (0, zh_w)      (an optional free drag: the object lags)
 /// @endcode
 /// a linear regression whose regressors c_i come from the commands alone and whose response y
 /// carries the measurement noise. Over the observations, with B = sum C^T C, b = sum C^T y and
@@ -46,9 +46,9 @@
 /// The gauge. A fit's residuals balance (sum_i c_i = 0 in every observation), so the data fix
 /// e only up to a common factor over each set of deltas that share observations (in a
 /// two-phase gait, each phase group under the object): the object's motion depends on how
-/// the contacts share the work, not on its total. The ridge sets that factor (the faulty
-/// deltas pull the set's healthy ones away from 1 a little; putting each set's median at 1
-/// instead ranked no better in simulation, docs/results.md).
+/// the contacts share the work, not on its total. The ridge sets that factor, so the faulty
+/// deltas pull their set's healthy ones above 1 (to 1.1-1.5 with 3 dead of 13 in the tests);
+/// putting each set's median at 1 instead ranked no better in simulation (docs/results.md).
 ///
 /// Observability. When the command is a rigid twist (a uniform translation, PoseFeedback's
 /// twist, unsaturated), every s_i is zero: B = 0, every e_i stays at 1 and every score at 0
@@ -58,8 +58,9 @@
 /// much each delta got. Why regressors from the commands and not from the measured motion:
 /// the equivalent homogeneous form sum_i e_i a_i n_i (u_i - v(c_i)) = 0 puts the measurement
 /// noise into every column; its least-squares fit is then pulled towards e = 0 for every
-/// delta at once (noise penalizes the common scale of e), which hides the dead ones (measured
-/// in docs/results.md, "Detecting unknown faults").
+/// delta at once (noise penalizes the common scale of e: healthy deltas at 0.3-0.6 in
+/// simulation), and it ranked worse through the camera (docs/results.md, "Detecting unknown
+/// faults").
 
 #include <algorithm>
 #include <cmath>
