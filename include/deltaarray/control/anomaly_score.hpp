@@ -195,7 +195,8 @@ class DeltaAnomalyScore {
     effect_.resize(kSize);
     z_.resize(kSize);
     active_.resize(static_cast<std::size_t>(unknowns_));
-    ldlt_ = Eigen::LDLT<Eigen::MatrixXd>(unknowns_);
+    // Sized (and its state set, so a copy reads no uninitialised member) once, here.
+    ldlt_.compute(Eigen::MatrixXd::Identity(unknowns_, unknowns_));
     reset();
   }
 
