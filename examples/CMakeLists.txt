@@ -20,10 +20,10 @@ if(DELTAARRAY_BUILD_TESTS)
   set(example_args_topology_swap "")
   set(example_args_kinematics "")
   set(example_args_translate "")
-  set(example_args_gait_comparison --quick)
+  set(example_args_gait_comparison --quick --replay 0)
   set(example_args_learn_gait --quick)
-  set(example_args_attractor_accuracy --quick)
-  set(example_args_hybrid_walls --quick)
+  set(example_args_attractor_accuracy --quick --replay 0)
+  set(example_args_hybrid_walls --quick --replay 0)
   set(example_args_pose_control --quick --replay 0)  # about 3 s on 2 threads
   set(example_args_robustness --quick --replay 0)
   set(example_args_fault_detection --quick)  # 6 dead, 2 tasks of 200 ticks, probe off/on

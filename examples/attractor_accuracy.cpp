@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "common/cli.hpp"
+#include "common/replay.hpp"
 
 namespace da = deltaarray;
 using da::Vec2;
@@ -130,21 +131,23 @@ Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
     auto feedbackWorkers =
         FeedbackWorkers::withEngineArgs(x.opt.threads, feedbackPrototype, x.object, x.scenes[s]);
     for (int p = 0; p < kPolicies; ++p) {
-      da::ProgressReporter pr(std::string("evaluate ") + kPolicyName[p] + " (" + scene + ")",
-                              static_cast<long>(x.tasks.size()));
-      if (p == 3) {
-        // Closed loop on the measured object: the field measures it after every tick.
-        const auto closed = da::feedbackJobs(x.tasks, [](const da::TranslationTask& t) {
-          return da::PositionFeedback(t.goal, kFeedbackGain, kFeedbackMaxSpeed);
-        });
-        v.results[s][p] = da::runTranslations(feedbackWorkers, closed, x.run, &pr);
-      } else {
-        // Fields are predicted up front: the models are not shared across threads.
-        const auto open = da::translationJobs(x.tasks, [&](const da::TranslationTask& t) {
-          return p == 0 ? attractorTable(x.grid, t.goal) : modelTable(models[p - 1], t.goal);
-        });
-        v.results[s][p] = da::runTranslations(workers, open, x.run, &pr);
-      }
+      const std::string name = kPolicyName[p] + ("_" + scene);
+      da::ProgressReporter pr("evaluate " + name, static_cast<long>(x.tasks.size()));
+      auto evaluate = [&](auto& w, auto policyJobs) {  // --replay N: replay_<policy>_<scene>.html
+        const examples::TaskReplay replay(policyJobs, x.opt.replay, x.grid);
+        v.results[s][p] = da::runTranslations(w, policyJobs, x.run, &pr);
+        replay.save(x.opt.out + "/replay_" + name + ".html", w.controller(0), x.object,
+                    v.results[s][p], x.tasks, {"attractor_accuracy, " + name});
+      };
+      if (p == 3)  // closed loop on the measured object: the field measures it every tick
+        evaluate(feedbackWorkers, da::feedbackJobs(x.tasks, [](const da::TranslationTask& t) {
+                   return da::PositionFeedback(t.goal, kFeedbackGain, kFeedbackMaxSpeed);
+                 }));
+      else  // fields predicted up front: the models are not shared across threads
+        evaluate(workers, da::translationJobs(x.tasks, [&](const da::TranslationTask& t) {
+                   return p == 0 ? attractorTable(x.grid, t.goal)
+                                 : modelTable(models[p - 1], t.goal);
+                 }));
       v.evaluation[s][p] = da::evaluateTranslations(v.results[s][p], x.tasks);
       // Fig. 6: paths of the attractor and the feedback; Fig. 7: goal -> final arrows.
       if (p == 0 || p == 3)
@@ -164,8 +167,9 @@ int exampleMain(int argc, char** argv) {
   x.opt.out = "out/attractor_accuracy";
   std::string variants = "both";
   examples::Cli cli("attractor_accuracy", "the paper's Table (Sec. VI) and Figs. 6-7");
-  cli.common(x.opt).choice("--variants", variants, {"plain", "footprint", "both"},
-                           "without and/or with footprint activation");
+  cli.common(x.opt, examples::kAllCommon | examples::kReplay)
+      .choice("--variants", variants, {"plain", "footprint", "both"},
+              "without and/or with footprint activation");
   cli.parse(argc, argv);
   const examples::Options& opt = x.opt;
   const da::Stopwatch wallStart;

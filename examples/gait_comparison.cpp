@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "common/cli.hpp"
+#include "common/replay.hpp"
 
 namespace {
 
@@ -56,8 +57,9 @@ struct Outcome {
   RolloutResult result;
 };
 
+/// One rollout of @p task; with a @p replay path, its replay page there too.
 template <typename Partition>
-RolloutResult run(const Task& task) {
+RolloutResult run(const Task& task, const std::string& replay) {
   const Grid grid(Grid::kDefaultSpacing);
   const double theta = task.thetaDeg * kPi / 180.0;
   const Vec2 dir(std::cos(theta), std::sin(theta));
@@ -75,7 +77,15 @@ RolloutResult run(const Task& task) {
   rq.metrics.direction = dir;
   rq.metrics.spacing = grid.spacing();
   rq.metrics.skipTime = kSkip;
-  return sim.rollout(rq);
+  rq.recordFingertips = !replay.empty();
+  const RolloutResult r = sim.rollout(rq);
+  if (!replay.empty()) {
+    char title[96];
+    std::snprintf(title, sizeof title, "gait_comparison: %d-phase, %g deg, %g cells", task.phases,
+                  task.thetaDeg, task.areaCells);
+    examples::saveReplay(replay, ctrl, obj, r, nullptr, {title});
+  }
+  return r;
 }
 
 // ---- aggregates --------------------------------------------------------------------------
@@ -105,9 +115,10 @@ MetricMeans meansOf(const std::vector<Outcome>& outcomes, int study, int phases,
 // ---- the study ------------------------------------------------------------------------------
 
 int gaitComparison(int argc, char** argv) {
-  const auto opt = examples::parseCommon("gait_comparison", argc, argv, "out/gait_comparison",
-                                         "gait-pattern study (Sec. IV-A, Figs. 3 and 4)",
-                                         examples::kOut | examples::kThreads | examples::kQuick);
+  const auto opt = examples::parseCommon(
+      "gait_comparison", argc, argv, "out/gait_comparison",
+      "gait-pattern study (Sec. IV-A, Figs. 3 and 4)",
+      examples::kOut | examples::kThreads | examples::kQuick | examples::kReplay);
   const std::vector<int> gaits = {2, 3, 4};
   const auto directions =
       opt.quick ? std::vector<double>{0, 90} : std::vector<double>{0, 30, 60, 90, 120, 150};
@@ -127,11 +138,13 @@ int gaitComparison(int argc, char** argv) {
 
   const Stopwatch t0;
   std::vector<Outcome> outcomes(tasks.size());
+  const auto replay = examples::checkedReplay(opt.replay, tasks.size());  // --replay N
   parallelFor(long(tasks.size()), {opt.threads}, [&](long i, unsigned) {
     const Task& t = tasks[std::size_t(i)];
-    outcomes[std::size_t(i)] = {t, t.phases == 2   ? run<TwoPhase>(t)
-                                   : t.phases == 3 ? run<ThreePhase>(t)
-                                                   : run<FourPhase>(t)};
+    const std::string page = replay == unsigned(i) ? opt.out + "/replay.html" : "";
+    outcomes[std::size_t(i)] = {t, t.phases == 2   ? run<TwoPhase>(t, page)
+                                   : t.phases == 3 ? run<ThreePhase>(t, page)
+                                                   : run<FourPhase>(t, page)};
   });
   const double wall = t0.seconds();
 

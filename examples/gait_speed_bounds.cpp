@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "common/cli.hpp"
+#include "common/replay.hpp"
 
 namespace da = deltaarray;
 
@@ -122,6 +123,9 @@ void study(const examples::Options& opt, da::io::CsvWriter& profilesCsv,
     if (k > 0 && (ms[best].measured < 3 || ms[k].speed > ms[best].speed)) best = k;
   }
   plot.add(std::to_string(P) + "-phase profiles", px, py, true);
+  examples::saveGaitReplay(opt.out + "/replay_" + std::to_string(P) + "phase_best_hop.html", bench,
+                           ps[best].w, 0.0, kEpisode,
+                           std::to_string(P) + "-phase, the fastest hopping profile, 0 deg");
   Bench<P> plain = makeBench<P>(opt.threads, 0.0);  // learn_gait's scene: the default step cap
   const Measure ellipseDefault = evaluate(plain, {ps[0]})[0];
   // REPS as learn_gait's (its seed for run 0): name, start, initial sd of each weight (m), return.

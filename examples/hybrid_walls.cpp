@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "common/cli.hpp"
+#include "common/replay.hpp"
 
 namespace da = deltaarray;
 namespace nn = deltaarray::nn;
@@ -68,7 +69,8 @@ Field singleWall(const Grid& grid, const Vec2& start, const Vec2& goal, double h
 int exampleMain(int argc, char** argv) {
   const auto opt =
       examples::parseCommon("hybrid_walls", argc, argv, "out/hybrid_walls",
-                            "hybrid_walls: attractor + raised walls (Sec. VI-B, Fig. 8)");
+                            "hybrid_walls: attractor + raised walls (Sec. VI-B, Fig. 8)",
+                            examples::kAllCommon | examples::kReplay);
   const da::Stopwatch t0;
   const int nData = opt.quick ? 16 : 2000, nEval = opt.quick ? 3 : 20;
   const int epochs = opt.quick ? 100 : 400;
@@ -223,7 +225,10 @@ int exampleMain(int argc, char** argv) {
   for (std::size_t p = 0; p < kPolicies; ++p) {
     da::ProgressReporter pr("evaluate " + names[p], nEval);
     Workers& w = names[p] == "attractor_footprint" ? footprintWorkers : workers;
+    const examples::TaskReplay replay(policyJobs[p], opt.replay, grid);  // --replay N
     res[p] = da::runTranslations(w, policyJobs[p], evalOptions, &pr);
+    replay.save(opt.out + "/replay_" + names[p] + ".html", w.controller(0), object, res[p], tasks,
+                {"hybrid_walls, " + names[p]});
     evaluation[p] = da::evaluateTranslations(res[p], tasks);
     contacts.add(static_cast<int>(p), policyJobs[p], res[p], object);
   }

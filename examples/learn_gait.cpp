@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "common/cli.hpp"
+#include "common/replay.hpp"
 
 namespace da = deltaarray;
 using da::Vec2;
@@ -106,6 +107,9 @@ da::io::Json learn(const examples::Options& opt, const da::ObjectSpec& object, i
   const Weights learned = reps.policy().mean();
   const auto base = evaluate<P>(workers, start);
   const auto mine = evaluate<P>(workers, learned);
+  examples::saveGaitReplay(opt.out + "/replay_" + std::to_string(P) + "phase.html", workers,
+                           learned, 0.0, kEpisode,
+                           std::to_string(P) + "-phase learned gait, 0 deg");
   const double vBase = meanSpeed(base), vMine = meanSpeed(mine);
   curves.add(std::to_string(P) + "-phase mean return", epochAxis, meanReturn);
 

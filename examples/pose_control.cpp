@@ -80,18 +80,11 @@ da::io::Json poseTasks(const Setup& x, const Grid& grid, const da::simbody::Scen
   auto jobs = da::poseJobs(tasks, [&](const da::PoseTask& t) {
     return da::PoseFeedback(t.goal, x.settings.maxSpeed, x.radius, x.settings.law);
   });
-  const auto fields = examples::keepForReplay(jobs, x.opt.replay, grid);  // --replay N
+  const examples::TaskReplay replay(jobs, x.opt.replay, grid);  // --replay N
   da::ProgressReporter progress("pose tasks (" + name + ")", static_cast<long>(jobs.size()));
   const auto out = da::runTranslations(workers, jobs, {x.ticks, true}, &progress);
-  if (fields) {
-    const unsigned n = *x.opt.replay;
-    examples::ReplayInfo info("pose_control, " + name + " array: task " + std::to_string(n) + " (" +
-                                  out[n].statusName() + ")",
-                              tasks[n].goal);
-    info.symmetry = kSymmetry;
-    examples::saveReplay(x.opt.out + "/replay_" + name + ".html", workers.controller(0), x.object,
-                         out[n], fields.get(), info);
-  }
+  replay.save(x.opt.out + "/replay_" + name + ".html", workers.controller(0), x.object, out,
+              {"pose_control, " + name + " array", {}, {}, kSymmetry});
   const da::PoseTolerance tolerance{0.05 * s, 1.0 * kDeg};
   const da::PoseEvaluation ev = da::evaluatePoses(out, tasks, kSymmetry, tolerance);
 

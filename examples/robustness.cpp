@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "common/cli.hpp"
+#include "common/fault_conditions.hpp"
 #include "common/replay.hpp"
 
 namespace da = deltaarray;
@@ -86,50 +87,8 @@ struct Setup {
   Grid grid;
   int tasks = 20, ticks = 700;
   da::PoseControlSettings settings = da::simulatedPoseControl(4);
-  da::CameraLoopOptions camera;
+  da::CameraLoopOptions camera = examples::robustnessCamera();
 };
-
-// The faults of a condition (unknown to the controller unless masked); a stuck-raised delta
-// stands near the array's centre, where the condition's tasks are chosen to pass.
-da::FaultSet faultsOf(const Setup& x, const std::string& f) {
-  da::FaultCounts counts;
-  da::RandomFaultOptions o;
-  if (f == "3_dead") counts.dead = 3;
-  if (f == "6_dead") counts.dead = 6;
-  if (f == "3_weak") {
-    counts.weak = 3;
-    o.weakTauMin = 0.1;
-    o.weakTauMax = 0.3;
-  }
-  if (f == "1_stuck_raised") {
-    counts.stuckRaised = 1;
-    for (int i = 0; i < Grid::kSize; ++i)
-      if ((x.grid.center(i) - x.grid.bounds().center()).norm() < x.grid.spacing())
-        o.candidates.push_back(i);
-  }
-  return da::randomFaults(Grid::kSize, counts, da::Rng::derive(x.opt.seed, 500), o);
-}
-
-// Pose tasks for a condition: for a stuck-raised delta, only tasks whose straight path takes
-// the footprint over it.
-std::vector<da::PoseTask> tasksOf(const Setup& x, const Condition& c, const da::FaultSet& faults) {
-  const double half = 0.5 * std::sqrt(c.object.spec.footprintArea());
-  const da::TaskRegion region(x.grid, c.object.spec.footprintCircumradius() + 0.005);
-  auto all = da::samplePoseTasks(region, 20 * x.tasks, da::Rng::derive(x.opt.seed, 1),
-                                 2 * x.grid.spacing());
-  std::vector<da::PoseTask> out;
-  for (const da::PoseTask& t : all) {
-    bool keep = true;
-    for (int i = 0; i < Grid::kSize; ++i)
-      if (faults.kind(i) == da::FaultKind::kStuck) {
-        const Vec2 a = t.start.position(), d = t.goal.position() - a, p = x.grid.center(i);
-        const double s = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
-        keep = (a + s * d - p).norm() < half;
-      }
-    if (keep && static_cast<int>(out.size()) < x.tasks) out.push_back(t);
-  }
-  return out;
-}
 
 // Runs one policy's jobs on controllers built like @p prototype in the condition's scene.
 template <typename Field, typename Jobs>
@@ -157,15 +116,14 @@ std::vector<da::TranslationOutcome> run(const Setup& x, const Condition& c,
       da::RolloutWorkers<Controller, da::simbody::ArraySimulator<Controller>>::withEngineArgs(
           x.opt.threads, prototype, c.object.spec, scene);
   Jobs all = jobs;  // --replay N: task N keeps its record for its replay page
-  const auto fields = examples::keepForReplay(all, x.opt.replay, x.grid);
+  const examples::TaskReplay replay(all, x.opt.replay, x.grid);
   auto out = da::runTranslations(workers, all, {x.ticks, true});
-  if (fields) {  // replay_<faults>[_camera][_zd]_<object>_<policy>.html
-    const int p = pose ? 2 + mask : !std::is_same_v<Field, da::RadialAttractor>;
-    const std::string name = c.faults + (c.camera ? "_camera" : "") + (c.defects ? "_zd" : "") +
-                             "_" + c.object.name + "_" + kPolicies[p];
-    examples::saveReplay(x.opt.out + "/replay_" + name + ".html", workers.controller(0),
-                         c.object.spec, out[*x.opt.replay], fields.get(), {name, {}, faults, 4});
-  }
+  // replay_<faults>[_camera][_zd]_<object>_<policy>.html
+  const int p = pose ? 2 + mask : !std::is_same_v<Field, da::RadialAttractor>;
+  const std::string name = c.faults + (c.camera ? "_camera" : "") + (c.defects ? "_zd" : "") + "_" +
+                           c.object.name + "_" + kPolicies[p];
+  replay.save(x.opt.out + "/replay_" + name + ".html", workers.controller(0), c.object.spec, out,
+              {name, {}, faults, 4});
   return out;
 }
 
@@ -191,8 +149,8 @@ void keepHardest(std::vector<Hard>& hardest, Hard cell) {
 // One cell: a policy under a condition.
 da::io::Json runCell(const Setup& x, const Condition& c, int policy,
                      std::vector<std::vector<double>>& heat, std::vector<Hard>& hardest) {
-  const da::FaultSet faults = faultsOf(x, c.faults);
-  const auto tasks = tasksOf(x, c, faults);
+  const da::FaultSet faults = examples::faultCondition(x.grid, c.faults, x.opt.seed);
+  const auto tasks = examples::conditionTasks(x.grid, c.object.spec, faults, x.tasks, x.opt.seed);
   const double radius = c.object.spec.footprintCircumradius(), s = x.grid.spacing();
   auto sensor = [&](const da::PoseTask& t) {
     return da::CameraLoop(x.camera, 0.05, da::Rng::derive(t.seed, 9));
@@ -275,10 +233,6 @@ int exampleMain(int argc, char** argv) {
     x.ticks = 150;
   }
   const da::Stopwatch t0;
-  x.camera.camera.dropoutProbability = 0.1;
-  x.camera.estimator.accelerationDensity = 1e-3;  // bandwidth ~19 rad/s, above the loop's 10 /s
-  x.camera.estimator.angularAccelerationDensity = 0.3;
-  x.camera.hold = da::HoldPolicy::kPredict;
   const double cell = x.grid.cellArea(), side = std::sqrt(9.0 * cell);
   const Object nominal{"nominal", da::ObjectSpec::cuboid(side, side, 0.01, 0.1)};
   std::vector<Object> others = {

@@ -40,7 +40,11 @@ deltaarray::FaultSet faultCondition(const Grid& grid, const std::string& name, s
   deltaarray::RandomFaultOptions o;
   if (name == "3_dead") counts.dead = 3;
   if (name == "6_dead") counts.dead = 6;
-  if (name == "3_weak") counts.weak = 3, o.weakTauMin = 0.1, o.weakTauMax = 0.3;
+  if (name == "3_weak") {
+    counts.weak = 3;
+    o.weakTauMin = 0.1;
+    o.weakTauMax = 0.3;
+  }
   if (name == "1_stuck_raised") {
     counts.stuckRaised = 1;
     for (int i = 0; i < Grid::kSize; ++i)

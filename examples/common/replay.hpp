@@ -1,14 +1,7 @@
 #pragma once
 /// @file
 /// Replay pages for the examples (deltaarray/io/replay.hpp): translate writes one for its
-/// rollout; the experiments write one for task N with --replay N (Options::replay).
-///
-///     auto jobs = da::poseJobs(tasks, law);
-///     const auto fields = examples::keepForReplay(jobs, opt.replay, grid);  // null: no replay
-///     const auto out = da::runTranslations(workers, jobs, {ticks, true});
-///     examples::saveReplay(opt.out + "/replay.html", workers.controller(0), object,
-///                          out[*opt.replay], fields.get(), info);
-///
+/// rollout; the experiments write one for task N with --replay N (Options::replay, TaskReplay).
 /// The replayed rollout is the one evaluated (TranslationJob::keepRecord), with the field the
 /// controller ran after every tick.
 
@@ -18,6 +11,7 @@
 #include <deltaarray/field/fields.hpp>
 #include <deltaarray/io/replay.hpp>
 #include <deltaarray/tasks/evaluation.hpp>
+#include <deltaarray/tasks/gait_episode.hpp>
 
 #include <cstdint>
 #include <cstdio>
@@ -93,6 +87,15 @@ struct ReplayFields {
   }
 };
 
+/// --replay @p n for an experiment of @p count rollouts: @p n itself (unset: no replay).
+/// @throws std::runtime_error "--replay expects ..." when there is no rollout @p n.
+inline std::optional<unsigned> checkedReplay(std::optional<unsigned> n, std::size_t count) {
+  if (n && *n >= count)
+    throw std::runtime_error("--replay expects a task number below " + std::to_string(count) +
+                             ", got " + std::to_string(*n));
+  return n;
+}
+
 /// Job @p n of @p jobs keeps its record (TranslationJob::keepRecord) and its field after
 /// every tick (and its goal), into the returned recorder; nothing is changed (and null returned)
 /// when @p n is unset. @throws std::runtime_error "--replay expects ..." when there is no task @p
@@ -100,10 +103,7 @@ struct ReplayFields {
 template <typename Field, typename Grid>
 std::shared_ptr<ReplayFields> keepForReplay(std::vector<deltaarray::TranslationJob<Field>>& jobs,
                                             std::optional<unsigned> n, const Grid& grid) {
-  if (!n) return nullptr;
-  if (*n >= jobs.size())
-    throw std::runtime_error("--replay expects a task number below " + std::to_string(jobs.size()) +
-                             ", got " + std::to_string(*n));
+  if (!checkedReplay(n, jobs.size())) return nullptr;
   auto fields = std::make_shared<ReplayFields>();
   deltaarray::TranslationJob<Field>& job = jobs[*n];
   job.keepRecord = true;
@@ -116,6 +116,61 @@ std::shared_ptr<ReplayFields> keepForReplay(std::vector<deltaarray::TranslationJ
     };
   return fields;
 }
+
+template <typename Controller>
+void saveReplay(const std::string& path, const Controller& controller,
+                const deltaarray::ObjectSpec& object, const deltaarray::TranslationOutcome& outcome,
+                const ReplayFields* fields, const ReplayInfo& info);
+
+/// --replay N of an experiment's job list: job N keeps its record and its field after every
+/// tick (keepForReplay()); save() writes its page once the jobs have run. Does nothing when N
+/// is unset.
+///
+///     auto jobs = da::poseJobs(tasks, law);
+///     const examples::TaskReplay replay(jobs, opt.replay, grid);
+///     const auto out = da::runTranslations(workers, jobs, {ticks, true});
+///     replay.save(opt.out + "/replay.html", workers.controller(0), object, out, {"pose"});
+class TaskReplay {
+ public:
+  /// @throws std::runtime_error "--replay expects ..." when there is no job @p n.
+  template <typename Field, typename Grid>
+  TaskReplay(std::vector<deltaarray::TranslationJob<Field>>& jobs, std::optional<unsigned> n,
+             const Grid& grid)
+      : n_(n), fields_(keepForReplay(jobs, n, grid)) {}
+
+  /// Writes @p path, the page of job N of @p outcomes run by @p controller carrying
+  /// @p object; its title is @p info's followed by ": task N (status)".
+  template <typename Controller>
+  void save(const std::string& path, const Controller& controller,
+            const deltaarray::ObjectSpec& object,
+            const std::vector<deltaarray::TranslationOutcome>& outcomes, ReplayInfo info) const {
+    if (!fields_) return;
+    const deltaarray::TranslationOutcome& o = outcomes.at(*n_);
+    info.title += ": task " + std::to_string(*n_) + " (" + o.statusName() + ")";
+    saveReplay(path, controller, object, o, fields_.get(), info);
+  }
+  /// save(), the goal shown that of task N of @p tasks (TranslationTask: a position, PoseTask:
+  /// a pose), for fields that do not tell their goal (a table).
+  template <typename Controller, typename Task>
+  void save(const std::string& path, const Controller& controller,
+            const deltaarray::ObjectSpec& object,
+            const std::vector<deltaarray::TranslationOutcome>& outcomes,
+            const std::vector<Task>& tasks, ReplayInfo info) const {
+    if (!fields_) return;
+    const auto& goal = tasks.at(*n_).goal;
+    if constexpr (std::is_same_v<std::decay_t<decltype(goal)>, deltaarray::Pose2>) {
+      info.goal = goal;
+    } else {
+      info.goal = deltaarray::Pose2(goal, 0.0);
+      info.goalHeading = false;
+    }
+    save(path, controller, object, outcomes, std::move(info));
+  }
+
+ private:
+  std::optional<unsigned> n_;
+  std::shared_ptr<ReplayFields> fields_;
+};
 
 /// Writes the replay page of the rollout in @p trajectory and @p fingertips (status
 /// @p status) driven by @p controller (cells, phase groups, walls, fault mask) carrying
@@ -171,6 +226,19 @@ void saveReplay(const std::string& path, const Controller& controller,
                 const ReplayFields* fields, const ReplayInfo& info) {
   saveReplay(path, controller, object, outcome.trajectory, outcome.fingertips, outcome.statusName(),
              fields, info);
+}
+
+/// Writes @p path, the replay page of a gait episode (tasks/gait_episode.hpp) along @p theta
+/// (rad) on worker 0 of @p workers, its trajectory's profile weights set to @p weights.
+template <typename Workers, typename Weights>
+void saveGaitReplay(const std::string& path, Workers& workers, const Weights& weights, double theta,
+                    const deltaarray::GaitEpisodeOptions& options, const std::string& title) {
+  auto& controller = workers.controller(0);
+  controller.trajectory().profile().setWeights(weights);
+  deltaarray::RolloutRequest rq = deltaarray::gaitEpisodeRequest(controller, theta, options);
+  rq.recordFingertips = true;
+  saveReplay(path, controller, workers.engine(0).object(), workers.engine(0).rollout(rq), nullptr,
+             {title});
 }
 
 }  // namespace examples

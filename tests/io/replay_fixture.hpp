@@ -34,9 +34,10 @@ inline Pose2 syntheticPose(const Pose2& a, const Pose2& b, double u) {
 }
 
 /// The kinematic record of @p ticks ticks of @p tickLength s (see the file comment); the
-/// field is recorded every tick when @p fieldEveryTick.
-inline ReplayCase syntheticReplay(int ticks, double tickLength = 0.05,
-                                  bool fieldEveryTick = false) {
+/// field is recorded every tick when @p fieldEveryTick; with @p footprint only the deltas
+/// under the object run their gait (footprint activation), the others park.
+inline ReplayCase syntheticReplay(int ticks, double tickLength = 0.05, bool fieldEveryTick = false,
+                                  bool footprint = false) {
   using Grid = HexGrid<8, 8>;
   using Field = WithWalls<RadialAttractor>;
   const Grid grid;
@@ -55,6 +56,10 @@ inline ReplayCase syntheticReplay(int ticks, double tickLength = 0.05,
   mask.setDead(1);
   ctrl.setFaultMask(mask);
   const ObjectSpec object = ObjectSpec::cuboid(0.09, 0.05, 0.01, 0.1);
+  if (footprint) {
+    ctrl.setActivation(FootprintActivation(object));
+    ctrl.observeObject(0.0, start.position(), start.yaw, true);
+  }
 
   ReplayCase c;
   c.scene = io::replayScene(ctrl, object, faults);
@@ -77,6 +82,11 @@ inline ReplayCase syntheticReplay(int ticks, double tickLength = 0.05,
     s.orientation = Eigen::AngleAxisd(p.yaw, Vec3::UnitZ());
     FingertipFrame f = FingertipFrame::zero(Grid::kSize, t);
     f.positions = tips;
+    if (footprint) {
+      f.activation.resize(Grid::kSize);
+      for (int i = 0; i < Grid::kSize; ++i)
+        f.activation[i] = ctrl.activationWeight(i, t);
+    }
     for (int i = 0; i < Grid::kSize; ++i) {
       const bool under =
           object.footprintContains(p.position(), p.yaw, tips.row(i).head<2>().transpose());
@@ -87,6 +97,7 @@ inline ReplayCase syntheticReplay(int ticks, double tickLength = 0.05,
     c.trajectory.push_back(s);
     c.fingertips.push_back(f);
     if (fieldEveryTick) c.scene.fieldFrames.push_back(io::replayFieldArrows(ctrl));
+    if (footprint) ctrl.observeObject(t, p.position(), p.yaw);
     ctrl.field().inner() =
         RadialAttractor(goal.position() + 0.01 * Vec2(std::cos(t), 0.0), 2.0, 2.0);
   }

@@ -126,6 +126,35 @@ TEST(ReplayData, DecodesToTheRecord) {
   EXPECT_NEAR(d.at("object").at("sizeY").number(), 0.05, 1e-12);
 }
 
+// Footprint activation: per frame, the deltas whose weight is below 1/2, as the contacts; a
+// record without weights has none at all.
+TEST(ReplayData, DeltasParkedByFootprintActivationPerFrame) {
+  const da::test::ReplayCase c = da::test::syntheticReplay(60, 0.05, false, true);
+  const Json d = Json::parse(da::io::replayData(c.scene, c.trajectory, c.fingertips));
+  const std::size_t n = c.scene.centres.size();
+  ASSERT_EQ(d.at("asleep").size(), c.trajectory.size());
+  std::size_t parked = 0, changed = 0;
+  for (std::size_t k = 0; k < c.trajectory.size(); ++k) {
+    const std::string hex = d.at("asleep").at(k).string();
+    const da::FingertipFrame& f = c.fingertips[k];
+    for (std::size_t i = 0; i < n; ++i) {
+      const int nibble = std::stoi(hex.substr(i / 4, 1), nullptr, 16);
+      const bool asleep = ((nibble >> (i % 4)) & 1) == 1;
+      EXPECT_EQ(asleep, f.activation[static_cast<Eigen::Index>(i)] < 0.5)
+          << "delta " << i << " at sample " << k;
+      parked += asleep;
+      if (k > 0) changed += asleep != c.fingertips[k - 1].parked(static_cast<int>(i));
+    }
+  }
+  EXPECT_GT(parked, 20 * c.trajectory.size());  // most of the array sleeps under a small plate
+  EXPECT_GT(changed, 0u);                       // and wakes and sleeps as it moves
+  const da::test::ReplayCase plain = da::test::syntheticReplay(5);
+  EXPECT_EQ(Json::parse(da::io::replayData(plain.scene, plain.trajectory, plain.fingertips))
+                .at("asleep")
+                .size(),
+            0u);
+}
+
 TEST(ReplayData, FieldFramesEveryTickAndAnUnsetOutcome) {
   da::test::ReplayCase c = da::test::syntheticReplay(10, 0.05, true);
   c.scene.finalError.reset();
@@ -265,6 +294,14 @@ TEST(WriteReplay, BadRecordsAreRefusedBeforeAnyFileIsWritten) {
           [](C& c) { c.scene.object.sizeX = -1.0; });
   refused("writeReplay: scene.cells[2] must have at least 3 vertices, got 2",
           [](C& c) { c.scene.cells[2].resize(2); });
+  refused(
+      "writeReplay: fingertip frame 1 must have no activation weight or one per delta (64), "
+      "got 3",
+      [](C& c) { c.fingertips[1].activation.setOnes(3); });
+  refused("writeReplay: activation weight of delta 2 of frame 0 must be finite, got nan", [](C& c) {
+    c.fingertips[0].activation.setOnes(64);
+    c.fingertips[0].activation[2] = da::test::kNaN;
+  });
 }
 
 TEST(WriteReplay, AnUnwritablePathThrowsAndLeavesNoFile) {

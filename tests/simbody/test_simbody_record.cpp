@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "test_support.hpp"
 
@@ -58,6 +59,63 @@ TEST(SimbodyRecord, OneFramePerSampleMatchingItsContactTotals) {
     const Vec3 net = f.forces.colwise().sum().transpose() - plate.mass * Vec3(0, 0, 9.81);
     EXPECT_LT((net - plate.mass * s.linearAcceleration).norm(), 1e-9) << "at t = " << s.t;
   }
+}
+
+// With footprint activation the record says which deltas were parked at every sample: the
+// controller's weights at the sample's time (before it observes that sample), so a parked
+// delta's recorded fingertip stands at its parking point. A controller without it: none.
+TEST(SimbodyRecord, FootprintActivationWeightsPerSample) {
+  const Grid grid(0.0375);
+  const ObjectSpec plate = nineCellSquare(grid);
+  ArrayController ctrl(grid, TwoPhase{}, Ellipse(), UniformField(Vec2(0.01, 0.0)));
+  ctrl.setActivation(FootprintActivation(plate));
+  simbody::ArraySimulator sim(ctrl, plate);
+  RolloutRequest rq;
+  rq.start.position = grid.bounds().center();
+  rq.ticks = 10;
+  rq.recordFingertips = true;
+  ctrl.observeObject(0.0, rq.start.position, 0.0, true);
+  std::vector<Eigen::VectorXd> expected;  // the weights at each sample, before observing it
+  auto weights = [&](double t) {
+    Eigen::VectorXd w(Grid::kSize);
+    for (int i = 0; i < Grid::kSize; ++i)
+      w[i] = ctrl.activationWeight(i, t);
+    return w;
+  };
+  expected.push_back(weights(0.0));
+  rq.onTick = [&](int, const ObjectSample& s) {
+    expected.push_back(weights(s.t));
+    ctrl.observeObject(s.t, s.position.head<2>(), s.heading());
+  };
+  const RolloutResult r = sim.rollout(rq);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.fingertips.size(), r.trajectory.size());
+  int parked = 0;
+  for (std::size_t k = 0; k < r.fingertips.size(); ++k) {
+    const FingertipFrame& f = r.fingertips[k];
+    ASSERT_EQ(f.activation.size(), Grid::kSize);
+    if (k < expected.size()) {
+      EXPECT_EQ(f.activation, expected[k]) << "sample " << k;
+    }
+    for (int i = 0; i < Grid::kSize; ++i) {
+      EXPECT_GE(f.activation[i], 0.0);
+      EXPECT_LE(f.activation[i], 1.0);
+      if (f.activation[i] == 0.0) {  // parked: at its rest point, lowered by parkDepth
+        ++parked;
+        EXPECT_NEAR(f.positions(i, 2), -ctrl.activation().options().parkDepth, 1e-12);
+        EXPECT_TRUE(f.parked(i));
+      }
+    }
+  }
+  EXPECT_GT(parked, 40 * static_cast<int>(r.fingertips.size()));  // a 9-cell plate on 64 cells
+
+  Controller still = deltaarray::test::stillFingertips(grid);
+  simbody::ArraySimulator<Controller> plain(still, plate);
+  rq.onTick = nullptr;
+  const RolloutResult q = plain.rollout(rq);
+  ASSERT_TRUE(q.ok()) << q.message;
+  for (const FingertipFrame& f : q.fingertips)
+    EXPECT_EQ(f.activation.size(), 0);
 }
 
 TEST(SimbodyRecord, NothingRecordedUnlessAsked) {

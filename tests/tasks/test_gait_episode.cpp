@@ -132,6 +132,35 @@ TEST(GaitEpisode, ARefusedRolloutIsAFailedEpisodeAndBadInputThrows) {
                           "runGaitEpisode: skipTime (s)");
 }
 
+// The request an episode runs: the push along theta set on the controller, the start behind
+// the centre, the options' ticks and metrics; bad input named after gaitEpisodeRequest.
+TEST(GaitEpisode, TheRequestIsTheEpisodes) {
+  auto w = ge::makeWorkers(1);
+  da::GaitEpisodeOptions o;
+  o.ticks = 17;
+  o.startOffset = 0.02;
+  o.skipTime = 0.25;
+  const double theta = da::kPi / 3.0;
+  const da::RolloutRequest rq = da::gaitEpisodeRequest(w.controller(0), theta, o);
+  const Vec2 u(std::cos(theta), std::sin(theta));
+  EXPECT_EQ(rq.ticks, 17);
+  EXPECT_LT((rq.start.position - (w.controller(0).grid().bounds().center() - 0.02 * u)).norm(),
+            1e-15);
+  ASSERT_TRUE(rq.metrics.direction.has_value());
+  EXPECT_LT((*rq.metrics.direction - u).norm(), 1e-15);
+  EXPECT_EQ(rq.metrics.skipTime, 0.25);
+  EXPECT_EQ(rq.metrics.spacing, w.controller(0).grid().spacing());
+  EXPECT_LT((w.controller(0).field().velocity(5, Vec2::Zero()) - o.fieldSpeed * u).norm(), 1e-15);
+  // runGaitEpisode runs exactly this request: the engine saw its start.
+  da::runGaitEpisode(w.controller(0), w.engine(0), theta, o);
+  EXPECT_EQ(w.engine(0).lastStart, rq.start.position);
+  da::test::expectInvalid([&] { da::gaitEpisodeRequest(w.controller(0), da::test::kInf, o); },
+                          "gaitEpisodeRequest: direction theta (rad)");
+  o.ticks = 0;
+  da::test::expectInvalid([&] { da::gaitEpisodeRequest(w.controller(0), 0.0, o); },
+                          "gaitEpisodeRequest: ticks must be >= 1, got 0");
+}
+
 TEST(GaitEpisode, BatchesPrepareEachEpisodeAndDoNotDependOnTheThreadCount) {
   auto one = ge::makeWorkers(1);
   auto three = ge::makeWorkers(3);

@@ -191,6 +191,15 @@ class ArrayController {
     activation_ = std::move(activation);
   }
   const FootprintActivation& activation() const { return activation_; }
+  /// Footprint activation weight of delta @p i at time @p t: 1 runs its gait, 0 parked,
+  /// between: blending (always 1 without footprint activation). The fingertip records of a
+  /// rollout hold it (FingertipFrame::activation). @throws invalid_argument for a bad index.
+  double activationWeight(int i, double t) const {
+    checkIndex(i, kSize, "ArrayController::activationWeight", "index");
+    if (!activation_.enabled()) return 1.0;
+    double rate = 0.0;
+    return activation_.weight(i, t, rate);
+  }
 
   /// Default depth below the rest point at which known-faulty deltas are parked, m (that of
   /// FootprintActivationOptions::parkDepth).

@@ -23,6 +23,9 @@ struct FingertipFrame {
   PointMatrix normals;     ///< unit contact normal, from the object towards the fingertip
   PointMatrix points;      ///< contact point on the object's surface, world, m
   Eigen::VectorXd depths;  ///< overlap, m
+  /// Footprint activation weight of each delta at t (ArrayController::activationWeight():
+  /// 1 runs its gait, 0 parked, between: blending); empty when the controller parks none.
+  Eigen::VectorXd activation;
 
   /// A frame of @p n fingertips at time @p time, none touching.
   static FingertipFrame zero(int n, double time = 0.0) {
@@ -44,6 +47,9 @@ struct FingertipFrame {
   /// Magnitude of fingertip @p i's normal force on the object, N (0 without contact).
   /// The friction force is tangential, so this is the force's component against the normal.
   double normalForce(int i) const { return -forces.row(i).dot(normals.row(i)); }
+  /// Whether delta @p i is parked or on its way there (activation weight below 1/2); false
+  /// when the frame has no activation weights.
+  bool parked(int i) const { return activation.size() > 0 && activation[i] < 0.5; }
   /// Number of fingertips touching the object.
   int contacts() const { return static_cast<int>((depths.array() > 0.0).count()); }
 };

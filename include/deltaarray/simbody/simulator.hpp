@@ -54,6 +54,16 @@ struct HasRestPoint : std::false_type {};
 template <typename C>
 struct HasRestPoint<C, std::void_t<decltype(Vec3(std::declval<const C&>().restPoint(0)))>>
     : std::true_type {};
+
+/// Whether a controller has footprint activation (`activation()` and
+/// `activationWeight(int, double)`).
+template <typename C, typename = void>
+struct HasActivation : std::false_type {};
+template <typename C>
+struct HasActivation<
+    C, std::void_t<decltype(bool(std::declval<const C&>().activation().enabled())),
+                   decltype(double(std::declval<const C&>().activationWeight(0, 0.0)))>>
+    : std::true_type {};
 }  // namespace detail
 
 namespace detail {
@@ -122,6 +132,9 @@ class ArrayScene : private FingertipSource {
   /// Rest point of delta @p i (world, m), which fault offsets are relative to; only asked for
   /// when SceneOptions::faults has a fault.
   virtual Vec3 restPointAt(int i) const = 0;
+  /// The controller's footprint activation weight of every delta at @p t into @p w (sized by
+  /// the callee); empty when it parks none.
+  virtual void activationAt(double t, Eigen::VectorXd& w) const = 0;
 
  private:
   int fingertipCount() const override { return deltas_; }
@@ -262,6 +275,18 @@ class ArraySimulator final : public ArrayEngine, public detail::ArrayScene {
       static_cast<void>(i);  // the constructor refused faults for this controller
       return Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
     }
+  }
+  void activationAt(double t, Eigen::VectorXd& w) const override {
+    if constexpr (detail::HasActivation<Controller>::value) {
+      if (controller_->activation().enabled()) {
+        w.resize(kSize);
+        for (int i = 0; i < kSize; ++i)
+          w[i] = controller_->activationWeight(i, t);
+        return;
+      }
+    }
+    static_cast<void>(t);
+    w.resize(0);
   }
 
   Controller* controller_;
@@ -495,6 +520,7 @@ inline ObjectSample ArrayScene::sample(const SimTK::State& state, ContactSummary
   s.angularVelocity = Vec3(w[0], w[1], w[2]);
   s.linearAcceleration = Vec3(a[0], a[1], a[2]);
   const ContactSummary cs = contact_->summarize(state, frame);
+  if (frame) activationAt(s.t, frame->activation);
   s.contacts = cs.contacts;
   s.normalForce = cs.normalForce;
   if (summary) *summary = cs;

@@ -97,15 +97,17 @@ struct GaitEpisodeMeans {
 /// Runs one episode on @p engine, bound to @p controller: the controller's field becomes
 /// UniformField::fromAngle(@p theta, fieldSpeed); the object starts startOffset behind the
 /// centre of the controller's grid and is pushed for `ticks` ticks.
-/// @throws invalid_argument for a non-finite theta or bad options (a refused rollout is a
-///   result, GaitEpisode::refused).
-template <typename Controller, typename Engine>
-GaitEpisode runGaitEpisode(Controller& controller, Engine& engine, double theta,
-                           const GaitEpisodeOptions& options = {}) {
+/// The rollout of an episode in direction @p theta (rad): sets @p controller's field to the
+/// push along it and returns the request (start, ticks, metrics) runGaitEpisode() runs, e.g.
+/// to run it once more with RolloutRequest::recordFingertips.
+/// @throws invalid_argument for a non-finite theta or bad options.
+template <typename Controller>
+RolloutRequest gaitEpisodeRequest(Controller& controller, double theta,
+                                  const GaitEpisodeOptions& options = {}) {
   static_assert(std::is_same_v<typename Controller::FieldType, UniformField>,
-                "runGaitEpisode: the controller's field must be a UniformField");
-  checkFinite(theta, "runGaitEpisode", "direction theta (rad)");
-  options.validate("runGaitEpisode");
+                "gaitEpisodeRequest: the controller's field must be a UniformField");
+  checkFinite(theta, "gaitEpisodeRequest", "direction theta (rad)");
+  options.validate("gaitEpisodeRequest");
   controller.field() = UniformField::fromAngle(theta, options.fieldSpeed);
   const Vec2 u(std::cos(theta), std::sin(theta));
   RolloutRequest req;
@@ -114,6 +116,17 @@ GaitEpisode runGaitEpisode(Controller& controller, Engine& engine, double theta,
   req.metrics.direction = u;
   req.metrics.spacing = controller.grid().spacing();
   req.metrics.skipTime = options.skipTime;
+  return req;
+}
+
+/// @throws invalid_argument for a non-finite theta or bad options (a refused rollout is a
+///   result, GaitEpisode::refused).
+template <typename Controller, typename Engine>
+GaitEpisode runGaitEpisode(Controller& controller, Engine& engine, double theta,
+                           const GaitEpisodeOptions& options = {}) {
+  checkFinite(theta, "runGaitEpisode", "direction theta (rad)");
+  options.validate("runGaitEpisode");
+  const RolloutRequest req = gaitEpisodeRequest(controller, theta, options);
   GaitEpisode e;
   RolloutResult r;
   try {

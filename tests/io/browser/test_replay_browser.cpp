@@ -98,7 +98,8 @@ class ReplayInBrowser : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     start_ = std::chrono::steady_clock::now();
-    record_ = std::make_unique<da::test::ReplayCase>(da::test::syntheticReplay(kTicks, 0.05, true));
+    record_ =
+        std::make_unique<da::test::ReplayCase>(da::test::syntheticReplay(kTicks, 0.05, true, true));
     dir_ = fs::temp_directory_path() / ("deltaarray-replay-browser-" + std::to_string(::getpid()));
     fs::create_directories(dir_);
     file_ = dir_ / "replay.html";
@@ -229,6 +230,11 @@ TEST_F(ReplayInBrowser, SeekingDrawsTheObjectWhereTheRecordSays) {
     EXPECT_EQ(st.at("tick").number(), k);
     EXPECT_NEAR(st.at("t").number(), s.t, 1e-6) << "tick " << k;
     EXPECT_EQ(st.at("contacts").number(), s.contacts) << "tick " << k;
+    const da::FingertipFrame& f = record_->fingertips[static_cast<std::size_t>(k)];
+    int asleep = 0;
+    for (int i = 0; i < f.size(); ++i)
+      asleep += f.parked(i);
+    EXPECT_EQ(st.at("asleep").number(), asleep) << "tick " << k;
     const double dx = r.at("p").at("x").number() - r.at("w").at("x").number();
     const double dy = r.at("p").at("y").number() - r.at("w").at("y").number();
     EXPECT_LT(std::hypot(dx, dy), 1.0) << "tick " << k << ": drawn " << r.at("p").dump()

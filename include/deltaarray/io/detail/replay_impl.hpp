@@ -120,6 +120,20 @@ inline std::string replayHtmlEscape(const std::string& s) {
   return out;
 }
 
+/// One bit per delta as a hexadecimal string: character j holds deltas 4j..4j+3, bit b of its
+/// value delta 4j+b (set: @p bit(i)).
+template <typename Bit>
+std::string replayBits(std::size_t n, Bit&& bit) {
+  std::string hex((n + 3) / 4, '0');
+  for (std::size_t i = 0; i < n; ++i)
+    if (bit(i)) {
+      const int v = (hex[i / 4] <= '9' ? hex[i / 4] - '0' : hex[i / 4] - 'a' + 10) |
+                    (1 << static_cast<int>(i % 4));
+      hex[i / 4] = "0123456789abcdef"[v];
+    }
+  return hex;
+}
+
 inline bool replayBounded(double v) {
   return std::isfinite(v) && std::abs(v) <= kReplayMaxCoordinate;
 }
@@ -261,6 +275,14 @@ inline void validateReplay(const ReplayScene& scene, const ObjectTrajectory& tra
                                                          << " of frame " << k
                                                          << " must be finite, got " << f.depths[i]);
     }
+    DELTAARRAY_CHECK(f.activation.size() == 0 || static_cast<std::size_t>(f.activation.size()) == n,
+                     where << ": fingertip frame " << k
+                           << " must have no activation weight or one per delta (" << n << "), got "
+                           << f.activation.size());
+    for (Eigen::Index i = 0; i < f.activation.size(); ++i)
+      DELTAARRAY_CHECK(std::isfinite(f.activation[i]),
+                       where << ": activation weight of delta " << i << " of frame " << k
+                             << " must be finite, got " << f.activation[i]);
   }
 }
 
@@ -419,20 +441,24 @@ inline std::string replayData(const ReplayScene& scene, const ObjectTrajectory& 
     }
   }
   o.close(']');
-  // Contacts: one hexadecimal string per frame; character j holds deltas 4j..4j+3, bit b of
-  // its value delta 4j+b (touching: depth > 0).
+  // Contacts: one string of bits (replayBits()) per frame, set: touching (depth > 0).
   o.key("contacts");
   o.open('[');
-  for (const FingertipFrame& f : fingertips) {
-    std::string hex((n + 3) / 4, '0');
-    for (std::size_t i = 0; i < n; ++i)
-      if (f.depths[static_cast<Eigen::Index>(i)] > 0.0) {
-        const int v = (hex[i / 4] <= '9' ? hex[i / 4] - '0' : hex[i / 4] - 'a' + 10) |
-                      (1 << static_cast<int>(i % 4));
-        hex[i / 4] = "0123456789abcdef"[v];
-      }
-    o.string(hex);
-  }
+  for (const FingertipFrame& f : fingertips)
+    o.string(deltaarray::detail::replayBits(
+        n, [&](std::size_t i) { return f.touching(static_cast<int>(i)); }));
+  o.close(']');
+  // Deltas parked by footprint activation (FingertipFrame::parked()), bits per frame; no
+  // string at all when no frame holds activation weights.
+  o.key("asleep");
+  o.open('[');
+  const bool anyActivation =
+      std::any_of(fingertips.begin(), fingertips.end(),
+                  [](const FingertipFrame& f) { return f.activation.size() > 0; });
+  if (anyActivation)
+    for (const FingertipFrame& f : fingertips)
+      o.string(deltaarray::detail::replayBits(
+          n, [&](std::size_t i) { return f.parked(static_cast<int>(i)); }));
   o.close(']');
   // The field: frames of vx, vy per delta, each the difference from the previous frame.
   o.key("field");

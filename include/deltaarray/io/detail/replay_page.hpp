@@ -11,6 +11,7 @@
 /// - "tips": per sample and fingertip x - cx, y - cy, z, each the difference from the same
 ///   value in the previous sample (the first sample's from 0);
 /// - "contacts": per sample a hexadecimal string, bit b of character j for fingertip 4j + b;
+/// - "asleep": none, or per sample the deltas parked by footprint activation, as "contacts";
 /// - "field": none, one or one frame per sample of vx0, vy0, vx1, ..., each frame the
 ///   difference from the previous one (the first from 0);
 /// - "walls", "parked", "faults.dead/stuck/weak": delta indices.
@@ -122,6 +123,13 @@ inline constexpr const char* kReplayPageScript1 = R"JS(</script>
   var CX = new Float64Array(N), CY = new Float64Array(N);
   for (var i = 0; i < N; ++i) { CX[i] = D.centres[2 * i] * U.length; CY[i] = D.centres[2 * i + 1] * U.length; }
   var TIPS = new Float64Array(3 * N * F), CONTACT = new Uint8Array(N * F), CONTACTS = new Int32Array(F);
+  var ASLEEP = new Uint8Array(N * F), ASLEEPS = new Int32Array(F);
+  function bits(hex, k, out, counts) {  // one bit per delta (replayBits)
+    for (var d = 0; d < N; ++d) {
+      var on = (parseInt(hex.charAt(d >> 2), 16) >> (d & 3)) & 1;
+      out[k * N + d] = on; counts[k] += on;
+    }
+  }
   (function () {
     var acc = new Float64Array(3 * N), m = 3 * N;
     for (var k = 0; k < F; ++k) {
@@ -130,11 +138,8 @@ inline constexpr const char* kReplayPageScript1 = R"JS(</script>
         var c = j % 3, d = (j - c) / 3;
         TIPS[k * m + j] = acc[j] * U.length + (c === 0 ? CX[d] : c === 1 ? CY[d] : 0);
       }
-      var hex = D.contacts[k];
-      for (var d2 = 0; d2 < N; ++d2) {
-        var on = (parseInt(hex.charAt(d2 >> 2), 16) >> (d2 & 3)) & 1;
-        CONTACT[k * N + d2] = on; CONTACTS[k] += on;
-      }
+      bits(D.contacts[k], k, CONTACT, CONTACTS);
+      if (D.asleep.length) bits(D.asleep[k], k, ASLEEP, ASLEEPS);
     }
   })();
   var FIELD = (function () {  // frames as differences from the previous one
@@ -226,6 +231,7 @@ inline constexpr const char* kReplayPageScript2 = R"JS(
     return 'rgb(' + Math.round(a[0] + f * (b[0] - a[0])) + ',' + Math.round(a[1] + f * (b[1] - a[1])) + ',' + Math.round(a[2] + f * (b[2] - a[2])) + ')';
   }
   var GROUP_FILL = ['#eef2f7', '#dde5ee', '#f3eee3', '#e4efe4', '#efe6f0', '#e6eef0'];
+  var ASLEEP_FILL = '#ffffff';  // parked by footprint activation: white, fingertip faded
   var CONTACT_RING = '#e4572e', OBJECT = '#2ca02c', START = '#1f77b4', GOAL = '#d62728';
 
   // ---- drawing ----------------------------------------------------------------------------
@@ -253,20 +259,20 @@ inline constexpr const char* kReplayPageScript2 = R"JS(
   }
   function drawArray(ctx, k, s) {
     ctx.lineWidth = 0.8;
-    for (var i = 0; i < N; ++i) {  // cells: phase group, walls dark, parked grey
+    for (var i = 0; i < N; ++i) {  // cells: phase group, walls dark, parked grey, asleep pale
       var cell = D.cells[i];
       if (!cell) continue;
       var pts = [];
       for (var v = 0; v < cell.length; v += 2) pts.push([cx(CX[i] + cell[v] * U.length), cy(CY[i] + cell[v + 1] * U.length)]);
       path(ctx, pts, true);
-      ctx.fillStyle = WALL[i] ? '#52606d' : PARKED[i] ? '#c3cad3' : GROUP_FILL[(D.groups[i] || 0) % GROUP_FILL.length];
+      ctx.fillStyle = WALL[i] ? '#52606d' : PARKED[i] ? '#c3cad3' : ASLEEP[k * N + i] ? ASLEEP_FILL : GROUP_FILL[(D.groups[i] || 0) % GROUP_FILL.length];
       ctx.fill(); ctx.strokeStyle = '#9aa5b1'; ctx.stroke();
     }
     if (S.showField && FIELD.length && maxSpeed > 0) {  // the field, longest arrow 0.45 spacing
       var f = FIELD[FIELD.length === F ? k : 0];
       ctx.strokeStyle = '#7b8794'; ctx.lineWidth = 1.2;
       for (var j = 0; j < N; ++j) {
-        if (WALL[j] || PARKED[j]) continue;
+        if (WALL[j] || PARKED[j] || ASLEEP[k * N + j]) continue;
         var vx = f[2 * j], vy = f[2 * j + 1], sp = Math.hypot(vx, vy);
         if (!(sp > 1e-9)) continue;
         var len = 0.45 * D.spacing * sp / maxSpeed;
@@ -294,7 +300,9 @@ inline constexpr const char* kReplayPageScript2 = R"JS(
     for (var t = 0; t < N; ++t) {
       var tx = cx(TIPS[m + 3 * t]), ty = cy(TIPS[m + 3 * t + 1]);
       ctx.beginPath(); ctx.arc(tx, ty, r, 0, 2 * Math.PI);
+      ctx.globalAlpha = ASLEEP[k * N + t] ? 0.35 : 1;
       ctx.fillStyle = heightColour(TIPS[m + 3 * t + 2]); ctx.fill();
+      ctx.globalAlpha = 1;
       if (CONTACT[k * N + t]) { ctx.lineWidth = 2.5; ctx.strokeStyle = CONTACT_RING; ctx.stroke(); }
       else { ctx.lineWidth = 0.6; ctx.strokeStyle = 'rgba(31,41,51,0.55)'; ctx.stroke(); }
     }
@@ -380,7 +388,8 @@ inline constexpr const char* kReplayPageScript2 = R"JS(
     var q = quat(k);
     document.getElementById('pose').textContent = 'object (' + (P[7 * k] * 1000).toFixed(1) + ', ' + (P[7 * k + 1] * 1000).toFixed(1) + ') mm, ' +
       (yawOf(q) * 180 / Math.PI).toFixed(1) + '\u00b0, z ' + (P[7 * k + 2] * 1000).toFixed(1) + ' mm, tilt ' + (tiltOf(q) * 180 / Math.PI).toFixed(1) + '\u00b0';
-    document.getElementById('contacts').textContent = CONTACTS[k] + ' of ' + N + ' fingertips touch the object';
+    document.getElementById('contacts').textContent = CONTACTS[k] + ' of ' + N + ' fingertips touch the object' +
+      (D.asleep.length ? ', ' + ASLEEPS[k] + ' parked by footprint activation' : '');
     var ft = frameTimeMs();
     document.getElementById('perf').textContent = ft.count >= 30 ? 'draw ' + ft.mean.toFixed(2) + ' ms (p95 ' + ft.p95.toFixed(2) + ' ms) over the last ' + ft.count + ' frames' : '';
   }
@@ -438,7 +447,7 @@ inline constexpr const char* kReplayPageScript2 = R"JS(
     return { ready: true, frames: F, deltas: N, tick: S.tick, t: T[S.tick], simTime: S.simTime, played: S.played,
              playing: S.playing, speed: S.speed,
              showField: S.showField, showPath: S.showPath, test: S.test, object: drawn,
-             contacts: CONTACTS[S.tick], errors: window.replayErrors, frameTime: frameTimeMs() };
+             contacts: CONTACTS[S.tick], asleep: ASLEEPS[S.tick], errors: window.replayErrors, frameTime: frameTimeMs() };
   }
   // n frames played through requestAnimationFrame, each timed from the callback to the end of
   // its drawing (the canvases flushed by reading a pixel back): what 60 frames per second needs.
@@ -521,6 +530,7 @@ inline constexpr const char* kReplayPageScript2 = R"JS(
   for (var p0 = 0; p0 < D.phases; ++p0) item('background: ' + GROUP_FILL[p0 % GROUP_FILL.length], 'phase group ' + p0);
   if (D.walls.length) item('background: #52606d', 'raised wall delta (' + D.walls.length + ')');
   if (D.parked.length) item('background: #c3cad3', 'parked by the fault mask (' + D.parked.length + ')');
+  if (D.asleep.length) item('background: ' + ASLEEP_FILL, 'parked by footprint activation (now)');
   ['dead', 'stuck', 'weak'].forEach(function (kind) {
     if (D.faults[kind].length) item('border: 2px ' + (kind === 'weak' ? 'dashed #b7950b' : kind === 'stuck' ? 'solid #d97706' : 'solid #111'),
       kind + ' delta (' + D.faults[kind].length + '; ' + (kind === 'dead' ? 'x' : kind === 'stuck' ? 'square' : 'dashed ring') + ')');
