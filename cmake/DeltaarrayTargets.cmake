@@ -30,3 +30,33 @@ function(deltaarray_program name)
     target_link_libraries(${name} PRIVATE deltaarray::simbody)
   endif()
 endfunction()
+
+# deltaarray_mpi_launch(<out-var> <ranks>): the command line that starts <ranks> ranks with
+# the MPI launcher FindMPI found, for tests. Open MPI refuses more ranks than cores unless
+# oversubscribed (CI has 2 cores shared with other jobs), and refuses to run as root unless
+# allowed: DELTAARRAY_MPI_TEST_ENV holds the environment that allows it (CI runs as root;
+# newer versions read the variables, older ones the flag, so both are given when root).
+if(DELTAARRAY_HAS_MPI)
+  set(DELTAARRAY_MPI_IS_OPENMPI OFF)
+  execute_process(COMMAND ${MPIEXEC_EXECUTABLE} --version OUTPUT_VARIABLE launcher_version
+    ERROR_QUIET TIMEOUT 10)
+  if(launcher_version MATCHES "Open MPI|OpenRTE")
+    set(DELTAARRAY_MPI_IS_OPENMPI ON)
+  endif()
+  set(DELTAARRAY_MPI_TEST_ENV "")
+  if(DELTAARRAY_MPI_IS_OPENMPI)
+    set(DELTAARRAY_MPI_TEST_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+      OMPI_MCA_rmaps_base_oversubscribe=1)
+  endif()
+endif()
+function(deltaarray_mpi_launch out ranks)
+  set(cmd ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks})
+  if(DELTAARRAY_MPI_IS_OPENMPI)
+    list(APPEND cmd --oversubscribe)
+    execute_process(COMMAND id -u OUTPUT_VARIABLE uid OUTPUT_STRIP_TRAILING_WHITESPACE)
+    if(uid STREQUAL "0")
+      list(APPEND cmd --allow-run-as-root)
+    endif()
+  endif()
+  set(${out} ${cmd} ${MPIEXEC_PREFLAGS} PARENT_SCOPE)
+endfunction()
