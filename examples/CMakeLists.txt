@@ -11,6 +11,11 @@ foreach(src IN LISTS example_sources)
   else()
     deltaarray_program(${stem} SOURCES ${src})
   endif()
+  # Under an MPI launcher the experiments share their rollouts (common/distributed.hpp).
+  if(DELTAARRAY_HAS_MPI AND TARGET ${stem})
+    target_link_libraries(${stem} PRIVATE deltaarray::mpi)
+    target_compile_definitions(${stem} PRIVATE DELTAARRAY_EXAMPLES_MPI=1)
+  endif()
 endforeach()
 
 # Every example runs in ctest (the experiments in their reduced --quick form), so an example
@@ -72,6 +77,26 @@ if(DELTAARRAY_BUILD_TESTS)
       COMMAND translate --goal 1e300,1e300 --out ${CMAKE_BINARY_DIR}/example-out/translate_far)
     set_tests_properties(example.translate_goal_far_away PROPERTIES LABELS example
       PASS_REGULAR_EXPRESSION "translate: --goal must keep the object's whole footprint on the array; at \\(1e\\+300, 1e\\+300\\) m")
+  endif()
+
+  # Under mpirun -np 2 (one thread per rank) a quick experiment writes the same files as one
+  # process on two threads: summary.json without its wall-clock time (wall_seconds) and
+  # thread count (threads), every other file byte for byte (expect_same_under_mpi.cmake).
+  # Ranks started with different seeds fail, every one of them, without hanging.
+  if(DELTAARRAY_HAS_MPI AND TARGET pose_control)
+    deltaarray_mpi_launch(launch2 2)
+    add_test(NAME example.mpi.pose_control
+      COMMAND ${CMAKE_COMMAND} "-DLAUNCH=${launch2}" -DPROGRAM=$<TARGET_FILE:pose_control>
+        "-DARGS=--quick;--replay;0" -DOUT=${CMAKE_BINARY_DIR}/example-out/mpi_pose_control
+        "-DIGNORE=wall_seconds;threads" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_same_under_mpi.cmake)
+    deltaarray_mpi_launch(launch1 1)  # rank 0 with --seed 1, rank 1 with --seed 2
+    set(mismatch_out ${CMAKE_BINARY_DIR}/example-out/mpi_mismatch)
+    add_test(NAME example.mpi.seed_mismatch
+      COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${launch1};$<TARGET_FILE:pose_control>;--quick;--seed;1;--out;${mismatch_out};:;${MPIEXEC_NUMPROC_FLAG};1;$<TARGET_FILE:pose_control>;--quick;--seed;2;--out;${mismatch_out}"
+        "-DEXPECT=pose_control: the 2 ranks must build the same command line, got rank 1 has 5 arguments .*: same size, different arguments \\(this is rank 0\\) \\(rank 0 of 2\\);\\(this is rank 1\\) \\(rank 1 of 2\\)"
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_failure.cmake)
+    set_tests_properties(example.mpi.pose_control example.mpi.seed_mismatch PROPERTIES
+      LABELS "example;mpi" TIMEOUT 300 ENVIRONMENT "${DELTAARRAY_MPI_TEST_ENV}")
   endif()
 
   # Bad command lines (common/cli.hpp): one case per class of bad flag, each requiring exit

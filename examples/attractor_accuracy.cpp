@@ -107,7 +107,7 @@ Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
     const std::vector<Job> jobs = da::translationJobs(
         x.data[s], [&](const da::TranslationTask& t) { return attractorTable(x.grid, t.goal); });
     da::ProgressReporter progress("dataset (" + scene + ")", static_cast<long>(jobs.size()));
-    const auto out = da::runTranslations(workers, jobs, x.run, &progress);
+    const auto out = examples::runTranslations(workers, jobs, x.run, &progress);
     const da::InverseDataset dataset = da::makeInverseDataset(out, [&](int k) {
       const Table& t = *jobs[static_cast<std::size_t>(k)].field;
       return Model::encode(t.component(0), t.component(1));
@@ -137,13 +137,13 @@ Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
         const auto closed = da::feedbackJobs(x.tasks, [](const da::TranslationTask& t) {
           return da::PositionFeedback(t.goal, kFeedbackGain, kFeedbackMaxSpeed);
         });
-        v.results[s][p] = da::runTranslations(feedbackWorkers, closed, x.run, &pr);
+        v.results[s][p] = examples::runTranslations(feedbackWorkers, closed, x.run, &pr);
       } else {
         // Fields are predicted up front: the models are not shared across threads.
         const auto open = da::translationJobs(x.tasks, [&](const da::TranslationTask& t) {
           return p == 0 ? attractorTable(x.grid, t.goal) : modelTable(models[p - 1], t.goal);
         });
-        v.results[s][p] = da::runTranslations(workers, open, x.run, &pr);
+        v.results[s][p] = examples::runTranslations(workers, open, x.run, &pr);
       }
       v.evaluation[s][p] = da::evaluateTranslations(v.results[s][p], x.tasks);
       // Fig. 6: paths of the attractor and the feedback; Fig. 7: goal -> final arrows.

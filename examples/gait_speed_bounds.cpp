@@ -78,7 +78,7 @@ std::vector<Measure> evaluate(Bench<P>& b, const std::vector<Profile>& ws,
     c.trajectory().profile().setWeights(ws[std::size_t(i / 3)].w);
     return double(i % 3) * da::kPi / 3.0;
   };
-  const auto ep = da::runGaitEpisodes(b, long(3 * ws.size()), setUp, kEpisode, progress);
+  const auto ep = examples::runGaitEpisodes(b, long(3 * ws.size()), setUp, kEpisode, progress);
   std::vector<Measure> out;
   for (std::size_t k = 0; k < ws.size(); ++k)
     out.push_back(da::meanOfMeasured(ep, 3 * k, 3));
@@ -146,7 +146,7 @@ void study(const examples::Options& opt, da::io::CsvWriter& profilesCsv,
         c.trajectory().profile().setWeights(w.col(k));
         return double((e + k) % 3) * da::kPi / 3.0;
       };
-      const auto ep = da::runGaitEpisodes(bench, w.cols(), setUp, kEpisode);
+      const auto ep = examples::runGaitEpisodes(bench, w.cols(), setUp, kEpisode);
       const Eigen::VectorXd returns = reward(ep);
       for (long k = 0; k < w.cols(); ++k) {
         const da::GaitEpisode& m = ep[std::size_t(k)];

@@ -106,7 +106,7 @@ int exampleMain(int argc, char** argv) {
     jobs[k].field = fixture(grid, samples[k]->walls);
   }
   da::ProgressReporter progress("wall dataset", nData);
-  const auto out = da::runTranslations(workers, jobs, runOptions, &progress);
+  const auto out = examples::runTranslations(workers, jobs, runOptions, &progress);
   const auto invalid = static_cast<int>(std::count(samples.begin(), samples.end(), std::nullopt));
   // The paper's target: the attractor's two tables and the wall mask (1 where raised).
   const da::InverseDataset dataset = da::makeInverseDataset(out, [&](int k) {
@@ -223,7 +223,7 @@ int exampleMain(int argc, char** argv) {
   for (std::size_t p = 0; p < kPolicies; ++p) {
     da::ProgressReporter pr("evaluate " + names[p], nEval);
     Workers& w = names[p] == "attractor_footprint" ? footprintWorkers : workers;
-    res[p] = da::runTranslations(w, policyJobs[p], evalOptions, &pr);
+    res[p] = examples::runTranslations(w, policyJobs[p], evalOptions, &pr);
     evaluation[p] = da::evaluateTranslations(res[p], tasks);
     contacts.add(static_cast<int>(p), policyJobs[p], res[p], object);
   }

@@ -56,7 +56,7 @@ using Workers = da::RolloutWorkers<Controller<P>, da::simbody::ArraySimulator<Co
 // @p weights in the three directions 0, 60 and 120 degrees, in parallel.
 template <int P>
 std::vector<da::GaitEpisode> evaluate(Workers<P>& workers, const Weights& weights) {
-  return da::runGaitEpisodes(
+  return examples::runGaitEpisodes(
       workers, 3,
       [&](long k, Controller<P>& c) {
         c.trajectory().profile().setWeights(weights);
@@ -90,7 +90,7 @@ da::io::Json learn(const examples::Options& opt, const da::ObjectSpec& object, i
   for (int e = 0; e < epochs; ++e) {
     const Eigen::MatrixXd& w = reps.ask();
     // Episodes alternate direction so the gait does not overfit one heading.
-    const auto episodes = da::runGaitEpisodes(
+    const auto episodes = examples::runGaitEpisodes(
         workers, w.cols(),
         [&](long k, Controller<P>& c) {
           c.trajectory().profile().setWeights(w.col(k));

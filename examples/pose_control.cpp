@@ -82,7 +82,7 @@ da::io::Json poseTasks(const Setup& x, const Grid& grid, const da::simbody::Scen
   });
   const auto fields = examples::keepForReplay(jobs, x.opt.replay, grid);  // --replay N
   da::ProgressReporter progress("pose tasks (" + name + ")", static_cast<long>(jobs.size()));
-  const auto out = da::runTranslations(workers, jobs, {x.ticks, true}, &progress);
+  const auto out = examples::runTranslations(workers, jobs, {x.ticks, true}, &progress);
   if (fields) {
     const unsigned n = *x.opt.replay;
     examples::ReplayInfo info("pose_control, " + name + " array: task " + std::to_string(n) + " (" +
@@ -167,7 +167,7 @@ da::io::Json trackPath(const Setup& x, const Grid& grid, const std::string& name
   const da::PathTracker tracker(path, x.settings.maxSpeed, x.radius, law);
   auto workers = makeWorkers(x, grid, tracker, x.scene);
   const int ticks = static_cast<int>(std::ceil(path.endTime() / x.scene.tickLength));
-  const auto out = da::runTranslations(workers, {da::trackingJob(tracker)}, {ticks, true});
+  const auto out = examples::runTranslations(workers, {da::trackingJob(tracker)}, {ticks, true});
   const da::TrackingErrors e = da::trackingErrors(path, out[0], settle, 1);
   da::io::CsvWriter csv({"t", "x", "y", "yaw", "ref_x", "ref_y", "ref_yaw"});
   for (std::size_t k = 0; k < out[0].path.size(); ++k) {

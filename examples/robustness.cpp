@@ -158,7 +158,7 @@ std::vector<da::TranslationOutcome> run(const Setup& x, const Condition& c,
           x.opt.threads, prototype, c.object.spec, scene);
   Jobs all = jobs;  // --replay N: task N keeps its record for its replay page
   const auto fields = examples::keepForReplay(all, x.opt.replay, x.grid);
-  auto out = da::runTranslations(workers, all, {x.ticks, true});
+  auto out = examples::runTranslations(workers, all, {x.ticks, true});
   if (fields) {  // replay_<faults>[_camera][_zd]_<object>_<policy>.html
     const int p = pose ? 2 + mask : !std::is_same_v<Field, da::RadialAttractor>;
     const std::string name = c.faults + (c.camera ? "_camera" : "") + (c.defects ? "_zd" : "") +

@@ -42,6 +42,7 @@
 #include <functional>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -53,6 +54,8 @@
 #include <vector>
 
 #include <deltaarray/core/types.hpp>
+
+#include "distributed.hpp"
 
 namespace examples {
 
@@ -305,6 +308,10 @@ class Cli {
       if (k + 1 >= argc) fail(a + " expects " + spec->metavar + ", got nothing");
       spec->apply(argv[++k]);
     }
+    if (Session* session = Session::current()) {  // under MPI (distributed.hpp)
+      session->agreeOnCommandLine(program_, std::vector<std::string>(argv + 1, argv + argc));
+      if (outDir_ && session->rank() != 0) *outDir_ = session->scratchFor(program_);
+    }
     if (outDir_) prepareOutputDirectory(program_, *outDir_);
   }
 
@@ -399,16 +406,22 @@ class Cli {
 
 /// Runs an example's body (a callable returning the exit code): any exception becomes
 /// "<program>: <what>" on stderr and exit code 2 (a message that already starts with
-/// "<program>: " is printed as is).
+/// "<program>: " is printed as is). Under an MPI launcher the body runs on every rank
+/// (distributed.hpp: only rank 0 writes; an error on one rank ends them all).
 template <typename Body>
 int run(const std::string& program, Body&& body) noexcept {
+  std::unique_ptr<Session> session;
   try {
+    session = std::make_unique<Session>();
     return std::forward<Body>(body)();
   } catch (const std::exception& e) {
     const std::string what = e.what();
     const std::string prefix = program + ": ";
-    std::cerr << (what.compare(0, prefix.size(), prefix) == 0 ? what : prefix + what) << '\n';
+    const std::string message = what.compare(0, prefix.size(), prefix) == 0 ? what : prefix + what;
+    if (session) return session->fail(message, &e);
+    std::cerr << message << '\n';
   } catch (...) {
+    if (session) return session->fail(program + ": unknown exception", nullptr);
     std::cerr << program << ": unknown exception\n";
   }
   return 2;

@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <climits>
 #include <cstdint>
 #include <exception>
@@ -29,6 +30,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -142,8 +144,11 @@ inline std::vector<std::string> allgatherStrings(MPI_Comm comm, const std::strin
   return out;
 }
 
-/// Throws JobListMismatch on every rank unless all agree on @p n and @p fingerprint.
-inline void checkAgreement(MPI_Comm comm, const char* where, long n, std::uint64_t fingerprint) {
+/// Throws JobListMismatch on every rank unless all agree on @p n and @p fingerprint (of
+/// @p n @p items of a @p list: "jobs" of a "job list" by default).
+inline void checkAgreement(MPI_Comm comm, const std::string& where, long n,
+                           std::uint64_t fingerprint, const char* items = "jobs",
+                           const char* list = "job list (same seed, sizes and options)") {
   struct Claim {
     std::int64_t n;
     std::uint64_t fingerprint;
@@ -153,22 +158,32 @@ inline void checkAgreement(MPI_Comm comm, const char* where, long n, std::uint64
   std::ostringstream diff;
   for (std::size_t r = 1; r < all.size(); ++r) {
     if (all[r].n == all[0].n && all[r].fingerprint == all[0].fingerprint) continue;
-    diff << (diff.tellp() > 0 ? "; " : "") << "rank " << r << " has " << all[r].n
-         << " jobs (fingerprint " << hex(all[r].fingerprint) << ") where rank 0 has " << all[0].n
+    diff << (diff.tellp() > 0 ? "; " : "") << "rank " << r << " has " << all[r].n << ' ' << items
+         << " (fingerprint " << hex(all[r].fingerprint) << ") where rank 0 has " << all[0].n
          << " (fingerprint " << hex(all[0].fingerprint) << ")"
-         << (all[r].n == all[0].n ? ": same size, different jobs" : ": different sizes");
+         << (all[r].n == all[0].n ? std::string(": same size, different ") + items
+                                  : std::string(": different sizes"));
   }
   if (diff.tellp() > 0)
-    throw JobListMismatch(std::string(where) + ": the " + std::to_string(all.size()) +
-                          " ranks must build the same job list (same seed, sizes and options), "
-                          "got " +
-                          diff.str() + " (this is rank " + std::to_string(rankOf(comm)) + ")");
+    throw JobListMismatch(where + ": the " + std::to_string(all.size()) +
+                          " ranks must build the same " + list + ", got " + diff.str() +
+                          " (this is rank " + std::to_string(rankOf(comm)) + ")");
 }
 
 /// Throws RankFailure on every rank if any rank's @p error is non-empty.
 inline void checkFailures(MPI_Comm comm, const char* where, long n, const std::string& error) {
   int failed = error.empty() ? 0 : 1, anyFailed = 0;
-  MPI_Allreduce(&failed, &anyFailed, 1, MPI_INT, MPI_MAX, comm);
+  // The first collective after the work: a rank that finished its share early waits here
+  // for the slowest. MPI_Allreduce would spin a core while it waits (Open MPI polls), taking
+  // it from the ranks still working when ranks share cores; polling a non-blocking
+  // reduction with a short sleep leaves it to them and costs at most a millisecond.
+  MPI_Request request = MPI_REQUEST_NULL;
+  MPI_Iallreduce(&failed, &anyFailed, 1, MPI_INT, MPI_MAX, comm, &request);
+  for (int done = 0;;) {
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (done) break;
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
   if (!anyFailed) return;
   const std::vector<std::string> errors = allgatherStrings(comm, error);
   std::ostringstream os;

@@ -13,3 +13,12 @@ endif()
 
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE deltaarray::deltaarray)
+
+# deltaarray::mpi, when the package has it: a program on it must build (and link MPI).
+if(TARGET deltaarray::mpi)
+  add_executable(consumer_mpi main_mpi.cpp)
+  target_link_libraries(consumer_mpi PRIVATE deltaarray::mpi)
+  message(STATUS "consumer: deltaarray::mpi found")
+elseif(deltaarray_HAS_MPI)
+  message(FATAL_ERROR "deltaarray says it was built with MPI, but deltaarray::mpi is missing")
+endif()
