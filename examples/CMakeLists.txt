@@ -80,6 +80,7 @@ if(DELTAARRAY_BUILD_TESTS)
   endif()
 
   # Under mpirun -np 2 (one thread per rank) a quick experiment writes the same files as one
+  # (--replay 1: the replayed task lies in rank 1's block, its page is still rank 0's)
   # process on two threads: summary.json without its wall-clock time (wall_seconds) and
   # thread count (threads), every other file byte for byte (expect_same_under_mpi.cmake).
   # Ranks started with different seeds fail, every one of them, without hanging.
@@ -87,7 +88,7 @@ if(DELTAARRAY_BUILD_TESTS)
     deltaarray_mpi_launch(launch2 2)
     add_test(NAME example.mpi.pose_control
       COMMAND ${CMAKE_COMMAND} "-DLAUNCH=${launch2}" -DPROGRAM=$<TARGET_FILE:pose_control>
-        "-DARGS=--quick;--replay;0" -DOUT=${CMAKE_BINARY_DIR}/example-out/mpi_pose_control
+        "-DARGS=--quick;--replay;1" -DOUT=${CMAKE_BINARY_DIR}/example-out/mpi_pose_control
         "-DIGNORE=wall_seconds;threads" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_same_under_mpi.cmake)
     deltaarray_mpi_launch(launch1 1)  # rank 0 with --seed 1, rank 1 with --seed 2
     set(mismatch_out ${CMAKE_BINARY_DIR}/example-out/mpi_mismatch)

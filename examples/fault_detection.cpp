@@ -150,7 +150,9 @@ Cell runCell(const Setup& x, const std::string& fault, bool probe) {
       da::RolloutWorkers<Controller, da::simbody::ArraySimulator<Controller>>::withEngineArgs(
           x.opt.threads, prototype, x.object, scene);
   const da::PoseEvaluation ev =
-      da::evaluatePoses(examples::runTranslations(workers, jobs, {x.ticks, true}), tasks, 4,
+      // Not examples::runTranslations: the detectors the jobs feed are read below, and only
+      // outcomes travel between MPI ranks; under mpirun every rank runs every job.
+      da::evaluatePoses(da::runTranslations(workers, jobs, {x.ticks, true}), tasks, 4,
                         da::PoseTolerance{0.05 * s, 2.0 * kDeg});
   Cell c;
   c.json = da::report::poseEvaluationJson(ev, s);

@@ -134,6 +134,12 @@ class Session {
 
 /// deltaarray::runTranslations(), spread over the ranks when the example runs under MPI
 /// (deltaarray::mpi::runTranslations; every rank gets every outcome).
+///
+/// Only the outcomes travel between ranks, not what a job's feedback or stop rule leaves in
+/// the objects its closures share (a sensor, a detector). The replay job (keepRecord, see
+/// replay.hpp) records its fields that way, so it runs on every rank instead (once more
+/// per rank: one rollout); a program whose jobs all keep such state (fault_detection's
+/// detectors) calls deltaarray::runTranslations, each rank running every job.
 template <typename Controller, typename Engine>
 std::vector<deltaarray::TranslationOutcome> runTranslations(
     deltaarray::RolloutWorkers<Controller, Engine>& workers,
@@ -141,8 +147,24 @@ std::vector<deltaarray::TranslationOutcome> runTranslations(
     const deltaarray::TranslationOptions& options = {},
     deltaarray::ProgressReporter* progress = nullptr) {
 #if DELTAARRAY_EXAMPLES_MPI
-  if (Session::current() && Session::current()->distributed())
-    return deltaarray::mpi::runTranslations(MPI_COMM_WORLD, workers, jobs, options, progress);
+  if (Session::current() && Session::current()->distributed()) {
+    auto shared = jobs;
+    std::vector<deltaarray::TranslationJob<typename Controller::FieldType>> everywhere;
+    std::vector<std::size_t> at;
+    for (std::size_t k = 0; k < jobs.size(); ++k)
+      if (jobs[k].keepRecord && jobs[k].skipReason.empty()) {
+        everywhere.push_back(jobs[k]);
+        at.push_back(k);
+        shared[k].skipReason = "runs on every rank";
+        shared[k].feedback = nullptr;
+        shared[k].stopWhen = nullptr;
+      }
+    auto out = deltaarray::mpi::runTranslations(MPI_COMM_WORLD, workers, shared, options, progress);
+    const auto local = deltaarray::runTranslations(workers, everywhere, options);
+    for (std::size_t i = 0; i < at.size(); ++i)
+      out[at[i]] = local[i];
+    return out;
+  }
 #endif
   return deltaarray::runTranslations(workers, jobs, options, progress);
 }

@@ -1,3 +1,4 @@
+cmake_minimum_required(VERSION 3.21)
 # Runs ${LAUNCH} ${DRIVER} ${MODE} (2 ranks, failure_driver.cpp) and requires a non-zero
 # exit within 30 s and, per mode, the messages that show each rank learnt what went wrong.
 execute_process(COMMAND ${LAUNCH} ${DRIVER} ${MODE}
