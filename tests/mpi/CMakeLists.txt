@@ -2,11 +2,16 @@
 # and under the MPI launcher with 2 ranks; the failure driver checks that a rank that throws,
 # or ranks that disagree on their jobs, end every rank with a non-zero exit and no hang.
 #
-# Not in the sanitizer build: Open MPI's own start-up allocations that it never frees
-# (opal/pmix/hwloc internals) are reported as leaks by LeakSanitizer, which no suppression
-# list of ours keeps stable across Open MPI versions; the code under test is the same.
-if(NOT DELTAARRAY_HAS_MPI OR DELTAARRAY_SANITIZE)
+# In the sanitizer build they run with AddressSanitizer and UBSan but without LeakSanitizer:
+# Open MPI never frees part of what MPI_Init allocates (libmpi, open-pal, hwloc, and MCA
+# plugins it has unloaded by exit, which LSan reports as "<unknown module>", so a suppression
+# list cannot name them: about 120 kB in 3300 allocations with Open MPI 4.1.4).
+if(NOT DELTAARRAY_HAS_MPI)
   return()
+endif()
+set(env ${DELTAARRAY_MPI_TEST_ENV})
+if(DELTAARRAY_SANITIZE)
+  list(APPEND env ASAN_OPTIONS=detect_leaks=0:abort_on_error=1)
 endif()
 
 deltaarray_program(test_mpi SOURCES test_mpi.cpp LIBS deltaarray::mpi GTest::gtest)
@@ -16,12 +21,12 @@ deltaarray_mpi_launch(launch2 2)
 add_test(NAME mpi.unit.np1 COMMAND test_mpi)
 add_test(NAME mpi.unit.np2 COMMAND ${launch2} $<TARGET_FILE:test_mpi> ${MPIEXEC_POSTFLAGS})
 set_tests_properties(mpi.unit.np1 mpi.unit.np2 PROPERTIES LABELS "unit;mpi" TIMEOUT 60
-  ENVIRONMENT "${DELTAARRAY_MPI_TEST_ENV}")
+  ENVIRONMENT "${env}")
 
 foreach(mode throw mismatch abort)
   add_test(NAME mpi.failure.${mode}
     COMMAND ${CMAKE_COMMAND} "-DLAUNCH=${launch2}" -DDRIVER=$<TARGET_FILE:mpi_failure_driver>
       -DMODE=${mode} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
   set_tests_properties(mpi.failure.${mode} PROPERTIES LABELS "unit;mpi" TIMEOUT 60
-    ENVIRONMENT "${DELTAARRAY_MPI_TEST_ENV}")
+    ENVIRONMENT "${env}")
 endforeach()
