@@ -11,8 +11,9 @@
 ///     the jobs over the ranks (deltaarray::mpi) and give every rank all the outcomes, bit-
 ///     identical to one process's, so that every step after them (training, the next job
 ///     list, the summary) is computed alike on every rank,
-///   - leave the output to rank 0: the others print nothing on stdout, and their --out is a
-///     scratch folder removed at exit, so only rank 0 writes files and the summary.
+///   - leave the output to rank 0: the others print nothing (stdout, and stderr but for
+///     their errors), and their --out is a scratch folder removed at exit, so only rank 0
+///     writes files, progress and the summary.
 /// An error every rank learnt together (deltaarray::mpi::isCollective) ends each rank with
 /// exit code 2; any other error under MPI ends all ranks through MPI_Abort (the others
 /// might otherwise wait for this rank forever). Started plainly, nothing of this happens.
@@ -47,12 +48,19 @@ class Session {
     env_ = std::make_unique<deltaarray::mpi::Environment>();
     rank_ = env_->rank();
     size_ = env_->size();
-    if (rank_ != 0 && !std::freopen("/dev/null", "w", stdout))
-      std::fprintf(stderr, "rank %d: cannot silence stdout\n", rank_);
+    if (rank_ != 0) {
+      // Rank 0 speaks for all: the others' stdout and stderr (results, progress) go to
+      // /dev/null; their errors still reach the original stderr (fail()).
+      const int fd = ::dup(2);
+      if (fd >= 0) errors_ = ::fdopen(fd, "w");
+      if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr))
+        std::fprintf(errors(), "rank %d: cannot silence stdout and stderr\n", rank_);
+    }
 #endif
     current() = this;
   }
   ~Session() {
+    if (errors_) std::fclose(errors_);
     if (!scratch_.empty()) {
       std::error_code ec;
       std::filesystem::remove_all(scratch_, ec);
@@ -112,8 +120,8 @@ class Session {
   int fail(const std::string& message, const std::exception* e) const {
 #if DELTAARRAY_EXAMPLES_MPI
     if (distributed()) {
-      std::fprintf(stderr, "%s (rank %d of %d)\n", message.c_str(), rank_, size_);
-      std::fflush(stderr);
+      std::fprintf(errors(), "%s (rank %d of %d)\n", message.c_str(), rank_, size_);
+      std::fflush(errors());
       if (!e || !deltaarray::mpi::isCollective(*e)) deltaarray::mpi::Environment::abort(2);
       return 2;
     }
@@ -125,9 +133,16 @@ class Session {
   }
 
  private:
+  // Where this rank's errors go: stderr, or on ranks other than 0 a copy of it taken before
+  // stderr was silenced.
+  std::FILE* errors() const {
+    return errors_ ? errors_ : stderr;
+  }
+
 #if DELTAARRAY_EXAMPLES_MPI
   std::unique_ptr<deltaarray::mpi::Environment> env_;
 #endif
+  std::FILE* errors_ = nullptr;
   int rank_ = 0, size_ = 1;
   std::string scratch_;
 };
