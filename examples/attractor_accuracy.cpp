@@ -108,7 +108,7 @@ Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
     const std::vector<Job> jobs = da::translationJobs(
         x.data[s], [&](const da::TranslationTask& t) { return attractorTable(x.grid, t.goal); });
     da::ProgressReporter progress("dataset (" + scene + ")", static_cast<long>(jobs.size()));
-    const auto out = da::runTranslations(workers, jobs, x.run, &progress);
+    const auto out = examples::runTranslations(workers, jobs, x.run, &progress);
     const da::InverseDataset dataset = da::makeInverseDataset(out, [&](int k) {
       const Table& t = *jobs[static_cast<std::size_t>(k)].field;
       return Model::encode(t.component(0), t.component(1));
@@ -135,7 +135,7 @@ Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
       da::ProgressReporter pr("evaluate " + name, static_cast<long>(x.tasks.size()));
       auto evaluate = [&](auto& w, auto policyJobs) {  // --replay N: replay_<policy>_<scene>.html
         const examples::TaskReplay replay(policyJobs, x.opt.replay, x.grid);
-        v.results[s][p] = da::runTranslations(w, policyJobs, x.run, &pr);
+        v.results[s][p] = examples::runTranslations(w, policyJobs, x.run, &pr);
         replay.save(x.opt.out + "/replay_" + name + ".html", w.controller(0), x.object,
                     v.results[s][p], x.tasks, {"attractor_accuracy, " + name});
       };

@@ -21,6 +21,7 @@
 
 #include "common/cli.hpp"
 #include "common/fault_conditions.hpp"
+#include "common/replay.hpp"
 
 namespace da = deltaarray;
 using da::Pose2;
@@ -149,9 +150,17 @@ Cell runCell(const Setup& x, const std::string& fault, bool probe) {
   auto workers =
       da::RolloutWorkers<Controller, da::simbody::ArraySimulator<Controller>>::withEngineArgs(
           x.opt.threads, prototype, x.object, scene);
+  // --replay N: replay_<faults>_probe_<on|off>.html, the faults drawn (the controller does not
+  // know them)
+  const examples::TaskReplay replay(jobs, x.opt.replay, x.grid);
+  // Not examples::runTranslations: the detectors the jobs feed are read below, and only
+  // outcomes travel between MPI ranks; under mpirun every rank runs every job.
+  const auto out = da::runTranslations(workers, jobs, {x.ticks, true});
+  const std::string name = fault + "_probe_" + (probe ? "on" : "off");
+  replay.save(x.opt.out + "/replay_" + name + ".html", workers.controller(0), x.object, out, tasks,
+              {"fault_detection, " + name, {}, faults, 4});
   const da::PoseEvaluation ev =
-      da::evaluatePoses(da::runTranslations(workers, jobs, {x.ticks, true}), tasks, 4,
-                        da::PoseTolerance{0.05 * s, 2.0 * kDeg});
+      da::evaluatePoses(out, tasks, 4, da::PoseTolerance{0.05 * s, 2.0 * kDeg});
   Cell c;
   c.json = da::report::poseEvaluationJson(ev, s);
   c.json["faults"] = fault;
@@ -171,7 +180,7 @@ int exampleMain(int argc, char** argv) {
   unsigned window = 1, tasks = 20;
   bool flat = false;
   examples::Cli cli("fault_detection", "per-delta anomaly scores of unknown faults (issue 14)");
-  cli.common(x.opt)
+  cli.common(x.opt, examples::kAllCommon | examples::kReplay)
       .choice("--motion", motion, {"displacement", "velocity"},
               "pose differences over windows, or velocities")
       .integer("--window", window, 1u, 100u, "TICKS", "ticks per displacement window")

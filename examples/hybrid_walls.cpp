@@ -108,7 +108,7 @@ int exampleMain(int argc, char** argv) {
     jobs[k].field = fixture(grid, samples[k]->walls);
   }
   da::ProgressReporter progress("wall dataset", nData);
-  const auto out = da::runTranslations(workers, jobs, runOptions, &progress);
+  const auto out = examples::runTranslations(workers, jobs, runOptions, &progress);
   const auto invalid = static_cast<int>(std::count(samples.begin(), samples.end(), std::nullopt));
   // The paper's target: the attractor's two tables and the wall mask (1 where raised).
   const da::InverseDataset dataset = da::makeInverseDataset(out, [&](int k) {
@@ -226,7 +226,7 @@ int exampleMain(int argc, char** argv) {
     da::ProgressReporter pr("evaluate " + names[p], nEval);
     Workers& w = names[p] == "attractor_footprint" ? footprintWorkers : workers;
     const examples::TaskReplay replay(policyJobs[p], opt.replay, grid);  // --replay N
-    res[p] = da::runTranslations(w, policyJobs[p], evalOptions, &pr);
+    res[p] = examples::runTranslations(w, policyJobs[p], evalOptions, &pr);
     replay.save(opt.out + "/replay_" + names[p] + ".html", w.controller(0), object, res[p], tasks,
                 {"hybrid_walls, " + names[p]});
     evaluation[p] = da::evaluateTranslations(res[p], tasks);
