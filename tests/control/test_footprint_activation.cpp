@@ -32,10 +32,6 @@ bool under(const Controller& c, int i, const da::Vec2& center, double yaw, doubl
   return kPlate.footprintSignedDistance(center, yaw, c.center(i)) >= margin;
 }
 
-}  // namespace footprint_activation_test
-
-using namespace footprint_activation_test;
-
 TEST(FootprintActivation, DeltasUnderTheFootprintRunTheGaitTheOthersPark) {
   Controller plain = controller(), active = controller();
   active.setActivation(da::FootprintActivation(kPlate));
@@ -151,3 +147,5 @@ TEST(FootprintActivation, RejectsBadInput) {
                           "FootprintActivation::observe: the footprint at (2, 2) m, heading 0 "
                           "rad covers no delta centre by the margin of 0 m");
 }
+
+}  // namespace footprint_activation_test

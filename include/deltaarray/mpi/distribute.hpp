@@ -229,8 +229,9 @@ std::vector<Result> distributedFor(MPI_Comm comm, const char* where, long n,
                    where << ": root must be a rank in [0, " << size << "), got " << options.root);
 
   // This rank's share, on its threads.
-  const auto [first, last] = blockOf(n, size, rank);
-  const long mine = last - first;
+  // (Not a structured binding: C++17 lets no lambda capture one; clang refuses, g++ allows.)
+  const auto block = blockOf(n, size, rank);
+  const long first = block.first, mine = block.second - block.first;
   std::vector<Result> local(static_cast<std::size_t>(mine));
   ProgressReporter* progress = rank == options.root ? options.progress : nullptr;
   std::atomic<long> finished{0};
