@@ -8,7 +8,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
+#include <optional>
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
@@ -61,6 +64,11 @@ class FingertipSource {
   virtual int fingertipCount() const = 0;
   /// Fills @p P and @p V (fingertipCount() x 3, world frame, m and m/s) for time @p t.
   virtual void fingertips(double t, PointMatrix& P, PointMatrix& V) const = 0;
+  /// A number that changes whenever fingertips(t, ...) may give another answer for the same
+  /// t. With one, FingertipContactForce reuses the contact summary of a state whose time and
+  /// object pose and velocity it has just evaluated (Simbody realizes the same state several
+  /// times per step). Empty (the default): unknown, every summary is computed afresh.
+  virtual std::optional<std::uint64_t> revision() const { return std::nullopt; }
 };
 
 /// Totals of the contact forces at one state.
@@ -120,13 +128,57 @@ class FingertipContactForce : public SimTK::Force::Custom::Implementation {
   /// Evaluates every fingertip's contact at @p state (realized to Velocity stage). With
   /// @p frame, also fills it with every fingertip's position and contact (allocates).
   ContactSummary summarize(const SimTK::State& state, FingertipFrame* frame = nullptr) const {
-    source_.fingertips(state.getTime(), P_, V_);
     const SimTK::SpatialVec& vel = object_.getBodyVelocity(state);
+    const SimTK::Transform& X = object_.getBodyTransform(state);
+    // Everything the summary depends on: the source's revision, time, pose and velocity.
+    const std::optional<std::uint64_t> revision = source_.revision();
+    MemoKey key;
+    key.t = state.getTime();
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        key.x[3 * i + j] = X.R()[i][j];
+    for (int i = 0; i < 3; ++i) {
+      key.x[9 + i] = X.p()[i];
+      key.x[12 + i] = vel[0][i];
+      key.x[15 + i] = vel[1][i];
+    }
+    if (!frame && revision && memoValid_ && *revision == memoRevision_ && key == memoKey_)
+      return memo_;
+    ContactSummary out = evaluate(key, X, frame);
+    memoValid_ = revision.has_value();
+    if (memoValid_) {
+      memoRevision_ = *revision;
+      memoKey_ = key;
+      memo_ = out;
+    }
+    return out;
+  }
+
+  /// The contact model.
+  const ContactParams& params() const { return params_; }
+  /// Fingertip sphere radius, m.
+  double fingertipRadius() const { return radius_; }
+
+ private:
+  /// Time, rotation (row-major), origin, angular and linear velocity of the object: the state
+  /// a summary depends on (with the source's revision). Compared bit for bit: the same bits
+  /// in give the same summary out, NaN included.
+  struct MemoKey {
+    double t = 0.0;
+    double x[18] = {};
+    bool operator==(const MemoKey& o) const {
+      return std::memcmp(&t, &o.t, sizeof(double)) == 0 && std::memcmp(x, o.x, sizeof(x)) == 0;
+    }
+  };
+
+  ContactSummary evaluate(const MemoKey& key, const SimTK::Transform& X,
+                          FingertipFrame* frame) const {
+    source_.fingertips(key.t, P_, V_);
     Mat3 R;
     Vec3 p;
-    detail::toEigen(object_.getBodyTransform(state), R, p);
-    const Vec3 w(vel[0][0], vel[0][1], vel[0][2]);
-    const Vec3 v(vel[1][0], vel[1][1], vel[1][2]);
+    detail::toEigen(X, R, p);
+    const Vec3 w(key.x[12], key.x[13], key.x[14]);
+    const Vec3 v(key.x[15], key.x[16], key.x[17]);
     ContactSummary out;
     if (!P_.allFinite() || !V_.allFinite()) {
       // A broken fingertip source must not vanish into a clamp: poison the force so that the
@@ -138,7 +190,7 @@ class FingertipContactForce : public SimTK::Force::Custom::Implementation {
       return out;
     }
     if (frame) {
-      *frame = FingertipFrame::zero(static_cast<int>(P_.rows()), state.getTime());
+      *frame = FingertipFrame::zero(static_cast<int>(P_.rows()), key.t);
       frame->positions = P_;
     }
     const double k = params_.stiffness, c = params_.dissipation, mu = params_.friction;
@@ -182,12 +234,6 @@ class FingertipContactForce : public SimTK::Force::Custom::Implementation {
     return out;
   }
 
-  /// The contact model.
-  const ContactParams& params() const { return params_; }
-  /// Fingertip sphere radius, m.
-  double fingertipRadius() const { return radius_; }
-
- private:
   SimTK::MobilizedBody object_;
   ObjectSpec spec_;
   double radius_;
@@ -195,6 +241,11 @@ class FingertipContactForce : public SimTK::Force::Custom::Implementation {
   const FingertipSource& source_;
   double boundRadius_ = 0.0;
   mutable PointMatrix P_, V_;
+  // The last summary computed, for a source with a revision (summarize()).
+  mutable bool memoValid_ = false;
+  mutable std::uint64_t memoRevision_ = 0;
+  mutable MemoKey memoKey_;
+  mutable ContactSummary memo_;
 };
 
 }  // namespace deltaarray::simbody

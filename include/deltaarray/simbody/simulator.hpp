@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <exception>
 #include <limits>
 #include <memory>
@@ -95,6 +96,7 @@ class ArrayScene : private FingertipSource {
   void invalidateFingertipCache() const {
     cacheValid_ = false;
     faultRestValid_ = false;
+    ++revision_;  // the force element's contact summaries are stale too
   }
 
   /// World z at which the bottom of the object, centred at @p xy with heading @p yaw, rests
@@ -138,6 +140,7 @@ class ArrayScene : private FingertipSource {
 
  private:
   int fingertipCount() const override { return deltas_; }
+  std::optional<std::uint64_t> revision() const override { return revision_; }
   void fingertips(double t, PointMatrix& P, PointMatrix& V) const override {
     // Runge-Kutta stages and the per-tick bookkeeping ask for the same time repeatedly.
     if (cacheValid_ && t == cacheTime_) {
@@ -191,6 +194,8 @@ class ArrayScene : private FingertipSource {
   mutable PointMatrix cacheP_, cacheV_;
   mutable double cacheTime_ = 0.0;
   mutable bool cacheValid_ = false;
+  // Bumped by every invalidateFingertipCache(): FingertipSource::revision().
+  mutable std::uint64_t revision_ = 0;
   double stepCap_ = 0.0;       // the rollout's largest integrator step, s (resolveStepCap())
   double peakTipSpeed_ = 0.0;  // over one cycle, m/s (resolveStepCap())
   double boundRadius_ = 0.0;   // the object's bounding-sphere radius, m
@@ -465,9 +470,10 @@ inline int ArrayScene::tunnellingFingertip(const SimTK::State& state) const {
     const Vec3 before = prevLocal_.row(i).transpose();
     // Tunnelling: clear of the object (no contact) before the step, and the centre's path
     // reached the core during it; a contact that deepens over several steps is not this.
+    // The cheap swept test first: it is false for almost every fingertip.
     if (found < 0 && before.allFinite() && now.allFinite() &&
-        !sphereObjectContact(spec_, before, r).touching &&
-        segmentMeetsGrownObject(spec_, before, now, core))
+        segmentMeetsGrownObject(spec_, before, now, core) &&
+        !sphereObjectContact(spec_, before, r).touching)
       found = i;
     prevLocal_.row(i) = now.transpose();
   }
@@ -558,8 +564,10 @@ inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
     invalidateFingertipCache();
   }
   std::unique_ptr<SimTK::Integrator> integ = makeIntegrator();
-  SimTK::TimeStepper stepper(system_, *integ);
-  stepper.initialize(state);
+  // The integrator is stepped directly, not through a SimTK::TimeStepper: the scene has no
+  // events, so the stepper's per-step event bookkeeping (scheduled event and report times,
+  // handleEvents() and reinitialize() after every step) changed nothing but cost time.
+  integ->initialize(state);
   result.trajectory.reserve(static_cast<std::size_t>(request.ticks) + 1);
   FingertipFrame frame;
   FingertipFrame* const record = request.recordFingertips ? &frame : nullptr;
@@ -573,9 +581,8 @@ inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
     result.failedTick = tick;
     result.message = std::move(why);
   };
-  // One integrator step per stepTo() call (same steps as before), to total the flight time.
+  // One integrator step per stepTo() call, to total the flight time.
   integ->setReturnEveryInternalStep(true);
-  stepper.setReportAllSignificantStates(true);
   bool airborne = contactSummary(integ->getState()).contacts == 0;
   prevLocal_.setConstant(deltas_, 3, std::numeric_limits<double>::quiet_NaN());
   tunnellingFingertip(integ->getState());
@@ -588,7 +595,9 @@ inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
       while (integ->getTime() < tEnd) {
         const double t0 = std::max(integ->getTime(), request.metrics.skipTime);
         integ->setMaximumStepSize(stepCapAt(integ->getState()));
-        stepper.stepTo(tEnd);
+        // tEnd also as the scheduled event time, as TimeStepper passed it: the step ends on
+        // the tick exactly (a report time alone would let the step overshoot and interpolate).
+        integ->stepTo(tEnd, tEnd);
         // Weak fingertips' lags advance once per step that advanced time. Their positions and
         // velocities at the new time do not change (FaultedFingertips::advance), so neither
         // the fingertip cache nor the state's forces need recomputing.
