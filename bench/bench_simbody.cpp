@@ -127,11 +127,117 @@ void BM_SimbodyConvergence(benchmark::State& state) {
                                                benchmark::Counter::kIsRate);
   state.SetLabel(simbody::toString(opts.integrator));
 }
+// SEE2 at 0.5 and 0.32 (with their 10x tighter rows) converge on these moving tasks as well
+// as the default does, but fail the resting-object test (BM_SimbodyRestDrift): that, not
+// this table, is what keeps the default at 0.1 (docs/physics.md, "Speed").
 BENCHMARK(BM_SimbodyConvergence)
+    ->Args({3, 3})
+    ->Args({3, 13})
+    ->Args({3, 5})
+    ->Args({3, 15})
     ->Args({3, 10})
     ->Args({3, 20})
     ->Args({0, 30})
     ->Args({0, 40})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+// Where a step's CPU goes (issue 16): the benchmark scene at the default settings, with the
+// controller's setpoints counted. Counters: steps per rollout, setpoint evaluations (the
+// controller ticks the force element asks for: one per distinct time, the scene caches them)
+// per step and per simulated second, us_per_step. The rest of the profile (Simbody's own
+// realizations, allocations) needs a profiler: docs/physics.md gives the callgrind command.
+struct CountingController : Controller {
+  using Controller::Controller;
+  mutable long evaluations = 0;
+  template <typename P, typename V>
+  void setpoints(double t, P& positions, V& velocities) const {
+    ++evaluations;
+    Controller::setpoints(t, positions, velocities);
+  }
+};
+
+void BM_SimbodyStepProfile(benchmark::State& state) {
+  const Grid grid(Grid::kDefaultSpacing);
+  CountingController ctrl(grid, TwoPhase{}, Ellipse{},
+                          RadialAttractor(Scene::goal(grid, 0), 2.0, 2.0));
+  simbody::ArraySimulator<CountingController> sim(ctrl, Scene::object(grid));
+  RolloutRequest rq;
+  rq.start.position = grid.bounds().center() - Vec2(0.05, 0.03);
+  rq.ticks = kTicks;
+  long steps = 0;
+  for (auto _ : state) {
+    const RolloutResult r = sim.rollout(rq);
+    if (!r.ok()) state.SkipWithError("rollout did not finish");
+    steps += r.steps;
+  }
+  const double it = static_cast<double>(state.iterations());
+  state.counters["steps"] = static_cast<double>(steps) / it;
+  state.counters["evals_per_step"] =
+      static_cast<double>(ctrl.evaluations) / static_cast<double>(steps);
+  state.counters["evals_per_sim_s"] =
+      static_cast<double>(ctrl.evaluations) / (it * kTicks * sim.tickLength());
+  state.counters["us_per_step"] = benchmark::Counter(
+      static_cast<double>(steps) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["sim_x"] =
+      benchmark::Counter(it * kTicks * sim.tickLength(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SimbodyStepProfile)->Unit(benchmark::kMillisecond);
+
+// The resting-object test (tests/simbody, SimbodyPhysics.ObjectRestsOnMotionless...) at
+// integrator range(0), accuracy range(1) / 100: the 9-cell plate put down on motionless
+// level fingertips (yawed 0.3 rad, 5 mm off the centre), 2 s. Counters: drift_um = its x-y
+// drift over the last 1.5 s (the test's bound: 100 um at the defaults), yaw_mrad, and
+// normal_ratio = the mean total normal force over the last second / m g (bound: 1 +- 0.05).
+// A looser accuracy that still converges on moving tasks (BM_SimbodyConvergence) can fail
+// here: stick at rest is the hardest part of the regularized friction to integrate.
+void BM_SimbodyRestDrift(benchmark::State& state) {
+  using Uniform = ArrayController<Grid, TwoPhase, Ellipse, UniformField>;
+  const Grid grid(Grid::kDefaultSpacing);
+  Uniform ctrl(grid, TwoPhase{}, Ellipse(EllipseParams{0.01, 0.0, 0.5}),
+               UniformField(Vec2::Zero()));
+  simbody::SceneOptions opts;
+  opts.integrator = static_cast<simbody::IntegratorKind>(state.range(0));
+  opts.accuracy = static_cast<double>(state.range(1)) / 100.0;
+  simbody::ArraySimulator<Uniform> sim(ctrl, Scene::object(grid), opts);
+  RolloutRequest rq;
+  rq.start.position = grid.bounds().center() + Vec2(0.004, -0.003);
+  rq.start.yaw = 0.3;
+  rq.ticks = 40;
+  double drift = 0.0, yaw = 0.0, normal = 0.0;
+  long steps = 0;
+  for (auto _ : state) {
+    const RolloutResult r = sim.rollout(rq);
+    if (!r.ok()) state.SkipWithError("rollout did not finish");
+    const ObjectSample& settled = r.trajectory[10];
+    const ObjectSample& last = r.trajectory.back();
+    drift = (last.position - settled.position).head<2>().norm();
+    yaw = std::abs(rollPitchYaw(last.orientation.toRotationMatrix() *
+                                settled.orientation.toRotationMatrix().transpose())
+                       .z());
+    normal = 0.0;
+    for (std::size_t k = 20; k < r.trajectory.size(); ++k)
+      normal += r.trajectory[k].normalForce;
+    normal /= static_cast<double>(r.trajectory.size() - 20) * Scene::object(grid).mass * 9.81;
+    steps = r.steps;
+  }
+  state.counters["drift_um"] = drift * 1e6;
+  state.counters["yaw_mrad"] = yaw * 1e3;
+  state.counters["normal_ratio"] = normal;
+  state.counters["steps"] = static_cast<double>(steps);
+  state.counters["accuracy"] = opts.accuracy;
+  state.SetLabel(simbody::toString(opts.integrator));
+}
+BENCHMARK(BM_SimbodyRestDrift)
+    ->Args({3, 10})
+    ->Args({3, 12})
+    ->Args({3, 15})
+    ->Args({3, 20})
+    ->Args({3, 30})
+    ->Args({3, 50})
+    ->Args({1, 10})
+    ->Args({1, 1})
+    ->Args({0, 3})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

@@ -1,0 +1,88 @@
+// Proof that our part of a Simbody force evaluation never touches the heap (issue 16 part 2):
+// the fingertip setpoints (ArrayController::setpoints through the scene's per-time cache),
+// the contact loop of FingertipContactForce and the reuse of its last summary. A count of
+// every global operator new in this program (tests/common/counting_new.hpp: program-wide,
+// hence its own executable) and Eigen's allocation guard (tests/common/eigen_no_malloc.hpp,
+// force-included by CMake).
+//
+// Simbody itself allocates inside every integrator step (temporary Vector_ copies and views:
+// about 150 per step in a 1 s rollout of the benchmark scene, setup included; docs/physics.md
+// "Speed"); that is not ours and is only reported here, never asserted.
+
+#include <Eigen/Core>
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdio>
+#include <string>
+
+#include "counting_new.hpp"
+#include "test_support.hpp"
+
+// One namespace for the whole file, as in the unity-built test_simbody.
+namespace simbody_nomalloc_test {
+
+using namespace deltaarray;
+using deltaarray::test::gNews;
+using deltaarray::test::nineCellSquare;
+
+using Grid = HexGrid<8, 8>;
+using Controller = ArrayController<Grid, TwoPhase, Ellipse, RadialAttractor>;
+
+// Runs @p f with Eigen's heap guard on and returns the number of operator new calls it made.
+template <typename F>
+long allocationsDuring(F&& f) {
+  const long before = gNews.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  f();
+  Eigen::internal::set_is_malloc_allowed(true);
+  return gNews.load() - before;
+}
+
+TEST(SimbodyNoAllocation, ContactEvaluationAtNewTimesAndItsReuse) {
+  const Grid grid(Grid::kDefaultSpacing);
+  const Vec2 c = grid.bounds().center();
+  Controller ctrl(grid, TwoPhase{}, Ellipse{}, RadialAttractor(c + Vec2(0.06, 0.04), 2.0, 2.0));
+  simbody::ArraySimulator<Controller> sim(ctrl, nineCellSquare(grid));
+  ObjectStart start;
+  start.position = c - Vec2(0.05, 0.03);
+  SimTK::State state = sim.initialState(start);
+  int touching = 0;
+  for (int k = 1; k <= 50; ++k) {
+    // A new time: Simbody realizes it (its business, outside the count), then our part runs
+    // uncached (setpoints, contact loop) and once more from the reused summary.
+    state.setTime(0.0037 * k);
+    sim.system().realize(state, SimTK::Stage::Velocity);
+    simbody::ContactSummary first, again;
+    const long n = allocationsDuring([&] {
+      first = sim.contactSummary(state);
+      again = sim.contactSummary(state);
+    });
+    EXPECT_EQ(n, 0) << "at t = " << state.getTime() << " s";
+    EXPECT_EQ(first.normalForce, again.normalForce);
+    touching += first.contacts > 0;
+  }
+  EXPECT_GT(touching, 0);  // the loop saw real contacts, not only broad-phase misses
+}
+
+TEST(SimbodyNoAllocation, ReportsSimbodysOwnAllocationsPerStep) {
+  const Grid grid(Grid::kDefaultSpacing);
+  const Vec2 c = grid.bounds().center();
+  Controller ctrl(grid, TwoPhase{}, Ellipse{}, RadialAttractor(c + Vec2(0.06, 0.04), 2.0, 2.0));
+  simbody::ArraySimulator<Controller> sim(ctrl, nineCellSquare(grid));
+  RolloutRequest rq;
+  rq.start.position = c - Vec2(0.05, 0.03);
+  rq.ticks = 20;
+  const long before = gNews.load();
+  const RolloutResult r = sim.rollout(rq);
+  const long n = gNews.load() - before;
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_GT(r.steps, 0);
+  const double perStep = static_cast<double>(n) / static_cast<double>(r.steps);
+  RecordProperty("allocations_per_step", std::to_string(perStep));
+  std::printf("[ info ] %ld allocations in %ld integrator steps: %.1f per step (Simbody's)\n", n,
+              static_cast<long>(r.steps), perStep);
+}
+
+}  // namespace simbody_nomalloc_test
