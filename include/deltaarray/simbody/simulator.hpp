@@ -94,9 +94,9 @@ class ArrayScene : private FingertipSource {
   /// changing the controller (its field, trajectory or base offsets) while driving the system
   /// yourself; rollout(), initialState() and restingBottomZ() do it.
   void invalidateFingertipCache() const {
-    cacheValid_ = false;
+    setpointCacheValid_ = false;
     faultRestValid_ = false;
-    ++revision_;  // the force element's contact summaries are stale too
+    forgetFingertips();
   }
 
   /// World z at which the bottom of the object, centred at @p xy with heading @p yaw, rests
@@ -155,10 +155,31 @@ class ArrayScene : private FingertipSource {
     cacheTime_ = t;
     cacheValid_ = true;
   }
+  /// Forgets the fingertips (and the force element's summaries) but not the controller's
+  /// setpoints: after the yield offsets changed.
+  void forgetFingertips() const {
+    cacheValid_ = false;
+    ++revision_;  // the force element's contact summaries are stale too
+  }
+  /// The controller's setpoints at @p t, from the cache when the last time asked for was @p t:
+  /// the force limit and the weak fingertips' lags ask for the time of the step just taken,
+  /// whose forces the integrator has just evaluated.
+  void controllerSetpoints(double t, PointMatrix& P, PointMatrix& V) const {
+    if (setpointCacheValid_ && t == setpointTime_) {
+      P = setpointP_;
+      V = setpointV_;
+      return;
+    }
+    setpointsAt(t, P, V);
+    setpointP_ = P;
+    setpointV_ = V;
+    setpointTime_ = t;
+    setpointCacheValid_ = true;
+  }
   /// The fingertips as the scene moves them before the force limit: the controller's
   /// setpoints, then the faults (SceneOptions::faults), then the base z offsets.
   void commandedFingertips(double t, PointMatrix& P, PointMatrix& V) const {
-    setpointsAt(t, P, V);
+    controllerSetpoints(t, P, V);
     if (faulted_.any()) {
       refreshFaultRest();
       faulted_.apply(t, P, V);
@@ -194,8 +215,13 @@ class ArrayScene : private FingertipSource {
   mutable PointMatrix cacheP_, cacheV_;
   mutable double cacheTime_ = 0.0;
   mutable bool cacheValid_ = false;
-  // Bumped by every invalidateFingertipCache(): FingertipSource::revision().
+  // Bumped whenever the fingertips at a time may change: FingertipSource::revision().
   mutable std::uint64_t revision_ = 0;
+  // The controller's setpoints of the last time asked for (controllerSetpoints()), before
+  // faults, base offsets and yield; invalidated with the fingertip cache, but not by yielding.
+  mutable PointMatrix setpointP_, setpointV_;
+  mutable double setpointTime_ = 0.0;
+  mutable bool setpointCacheValid_ = false;
   double stepCap_ = 0.0;       // the rollout's largest integrator step, s (resolveStepCap())
   double peakTipSpeed_ = 0.0;  // over one cycle, m/s (resolveStepCap())
   double boundRadius_ = 0.0;   // the object's bounding-sphere radius, m
@@ -316,6 +342,8 @@ inline ArrayScene::ArrayScene(int deltas, const ObjectSpec& object, SceneOptions
   yieldDepth_ = std::pow(options_.yield.maxForce / options_.contact.stiffness, 2.0 / 3.0);
   cacheP_.resize(deltas_, 3);
   cacheV_.resize(deltas_, 3);
+  setpointP_.resize(deltas_, 3);
+  setpointV_.resize(deltas_, 3);
   SimTK::Force::UniformGravity(forces_, matter_, SimTK::Vec3(0, 0, -options_.gravity));
   // The body frame sits at the shape's geometric centre (the contact geometry, the sample's
   // position and the start pose all refer to it); the centre of mass at spec_.comOffset.
@@ -542,7 +570,9 @@ inline bool ArrayScene::yieldStep(const SimTK::State& state, double step) {
   const bool changed = yieldFingertips(spec_, R, p, P_, options_.fingertipRadius, yieldDepth_,
                                        options_.yield.recoverySpeed * step, yieldOffsets_);
   yielded_ = (yieldOffsets_.array() != 0.0).any();
-  invalidateFingertipCache();
+  // Unchanged offsets are all zero before and after (yieldFingertips()): the cached
+  // fingertips stay right. The controller's setpoints stay right either way.
+  if (changed) forgetFingertips();
   return changed;
 }
 
@@ -558,7 +588,7 @@ inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
   SimTK::State state = initialState(request.start);
   if (faulted_.anyWeak()) {
     // The lags start on their targets at t = 0, where initialState() put them.
-    setpointsAt(0.0, P_, V_);
+    controllerSetpoints(0.0, P_, V_);
     refreshFaultRest();
     faulted_.start(0.0, P_);
     invalidateFingertipCache();
@@ -603,7 +633,7 @@ inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
         // the fingertip cache nor the state's forces need recomputing.
         if (faulted_.lagging() && integ->getTime() > lagTime) {
           lagTime = integ->getTime();
-          setpointsAt(lagTime, P_, V_);
+          controllerSetpoints(lagTime, P_, V_);
           faulted_.advance(lagTime, P_);
         }
         // Force-limited fingertips yield once per step that advanced time (after a
