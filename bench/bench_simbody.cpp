@@ -143,7 +143,8 @@ BENCHMARK(BM_SimbodyConvergence)
     ->Iterations(1);
 
 // Where a step's CPU goes (issue 16): the benchmark scene at the default settings, with the
-// controller's setpoints counted. Counters: steps per rollout, setpoint evaluations (the
+// controller's setpoints counted; range(0): the fingertips' force limit in N (0: none, the
+// default; hybrid_walls uses 20). Counters: steps per rollout, setpoint evaluations (the
 // controller ticks the force element asks for: one per distinct time, the scene caches them)
 // per step and per simulated second, us_per_step. The rest of the profile (Simbody's own
 // realizations, allocations) needs a profiler: docs/physics.md gives the callgrind command.
@@ -161,15 +162,18 @@ void BM_SimbodyStepProfile(benchmark::State& state) {
   const Grid grid(Grid::kDefaultSpacing);
   CountingController ctrl(grid, TwoPhase{}, Ellipse{},
                           RadialAttractor(Scene::goal(grid, 0), 2.0, 2.0));
-  simbody::ArraySimulator<CountingController> sim(ctrl, Scene::object(grid));
+  simbody::SceneOptions opts;
+  if (state.range(0) > 0) opts.yield.maxForce = static_cast<double>(state.range(0));
+  simbody::ArraySimulator<CountingController> sim(ctrl, Scene::object(grid), opts);
   RolloutRequest rq;
   rq.start.position = grid.bounds().center() - Vec2(0.05, 0.03);
   rq.ticks = kTicks;
-  long steps = 0;
+  long steps = 0, yielded = 0;
   for (auto _ : state) {
     const RolloutResult r = sim.rollout(rq);
     if (!r.ok()) state.SkipWithError("rollout did not finish");
     steps += r.steps;
+    yielded += r.yieldedSteps;
   }
   const double it = static_cast<double>(state.iterations());
   state.counters["steps"] = static_cast<double>(steps) / it;
@@ -181,8 +185,9 @@ void BM_SimbodyStepProfile(benchmark::State& state) {
       static_cast<double>(steps) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["sim_x"] =
       benchmark::Counter(it * kTicks * sim.tickLength(), benchmark::Counter::kIsRate);
+  state.counters["yielded_steps"] = static_cast<double>(yielded) / it;
 }
-BENCHMARK(BM_SimbodyStepProfile)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimbodyStepProfile)->Arg(0)->Arg(20)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // The resting-object test (tests/simbody, SimbodyPhysics.ObjectRestsOnMotionless...) at
 // integrator range(0), accuracy range(1) / 100: the 9-cell plate put down on motionless
