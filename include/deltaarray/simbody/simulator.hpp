@@ -637,7 +637,7 @@ inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
           faulted_.advance(lagTime, P_);
         }
         // Force-limited fingertips yield once per step that advanced time (after a
-        // reinitialize() the stepper returns once without advancing).
+        // reinitialize() the integrator returns once without advancing).
         if (options_.yield.limited() && integ->getTime() > yieldTime) {
           const double dt = integ->getTime() - yieldTime;
           yieldTime = integ->getTime();
