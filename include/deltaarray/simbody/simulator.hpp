@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <exception>
 #include <limits>
 #include <memory>
@@ -93,8 +94,9 @@ class ArrayScene : private FingertipSource {
   /// changing the controller (its field, trajectory or base offsets) while driving the system
   /// yourself; rollout(), initialState() and restingBottomZ() do it.
   void invalidateFingertipCache() const {
-    cacheValid_ = false;
+    setpointCacheValid_ = false;
     faultRestValid_ = false;
+    forgetFingertips();
   }
 
   /// World z at which the bottom of the object, centred at @p xy with heading @p yaw, rests
@@ -138,6 +140,7 @@ class ArrayScene : private FingertipSource {
 
  private:
   int fingertipCount() const override { return deltas_; }
+  std::optional<std::uint64_t> revision() const override { return revision_; }
   void fingertips(double t, PointMatrix& P, PointMatrix& V) const override {
     // Runge-Kutta stages and the per-tick bookkeeping ask for the same time repeatedly.
     if (cacheValid_ && t == cacheTime_) {
@@ -152,10 +155,31 @@ class ArrayScene : private FingertipSource {
     cacheTime_ = t;
     cacheValid_ = true;
   }
+  /// Forgets the fingertips (and the force element's summaries) but not the controller's
+  /// setpoints: after the yield offsets changed.
+  void forgetFingertips() const {
+    cacheValid_ = false;
+    ++revision_;  // the force element's contact summaries are stale too
+  }
+  /// The controller's setpoints at @p t, from the cache when the last time asked for was @p t:
+  /// the force limit and the weak fingertips' lags ask for the time of the step just taken,
+  /// whose forces the integrator has just evaluated.
+  void controllerSetpoints(double t, PointMatrix& P, PointMatrix& V) const {
+    if (setpointCacheValid_ && t == setpointTime_) {
+      P = setpointP_;
+      V = setpointV_;
+      return;
+    }
+    setpointsAt(t, P, V);
+    setpointP_ = P;
+    setpointV_ = V;
+    setpointTime_ = t;
+    setpointCacheValid_ = true;
+  }
   /// The fingertips as the scene moves them before the force limit: the controller's
   /// setpoints, then the faults (SceneOptions::faults), then the base z offsets.
   void commandedFingertips(double t, PointMatrix& P, PointMatrix& V) const {
-    setpointsAt(t, P, V);
+    controllerSetpoints(t, P, V);
     if (faulted_.any()) {
       refreshFaultRest();
       faulted_.apply(t, P, V);
@@ -191,6 +215,13 @@ class ArrayScene : private FingertipSource {
   mutable PointMatrix cacheP_, cacheV_;
   mutable double cacheTime_ = 0.0;
   mutable bool cacheValid_ = false;
+  // Bumped whenever the fingertips at a time may change: FingertipSource::revision().
+  mutable std::uint64_t revision_ = 0;
+  // The controller's setpoints of the last time asked for (controllerSetpoints()), before
+  // faults, base offsets and yield; invalidated with the fingertip cache, but not by yielding.
+  mutable PointMatrix setpointP_, setpointV_;
+  mutable double setpointTime_ = 0.0;
+  mutable bool setpointCacheValid_ = false;
   double stepCap_ = 0.0;       // the rollout's largest integrator step, s (resolveStepCap())
   double peakTipSpeed_ = 0.0;  // over one cycle, m/s (resolveStepCap())
   double boundRadius_ = 0.0;   // the object's bounding-sphere radius, m
@@ -311,6 +342,8 @@ inline ArrayScene::ArrayScene(int deltas, const ObjectSpec& object, SceneOptions
   yieldDepth_ = std::pow(options_.yield.maxForce / options_.contact.stiffness, 2.0 / 3.0);
   cacheP_.resize(deltas_, 3);
   cacheV_.resize(deltas_, 3);
+  setpointP_.resize(deltas_, 3);
+  setpointV_.resize(deltas_, 3);
   SimTK::Force::UniformGravity(forces_, matter_, SimTK::Vec3(0, 0, -options_.gravity));
   // The body frame sits at the shape's geometric centre (the contact geometry, the sample's
   // position and the start pose all refer to it); the centre of mass at spec_.comOffset.
@@ -465,9 +498,10 @@ inline int ArrayScene::tunnellingFingertip(const SimTK::State& state) const {
     const Vec3 before = prevLocal_.row(i).transpose();
     // Tunnelling: clear of the object (no contact) before the step, and the centre's path
     // reached the core during it; a contact that deepens over several steps is not this.
+    // The cheap swept test first: it is false for almost every fingertip.
     if (found < 0 && before.allFinite() && now.allFinite() &&
-        !sphereObjectContact(spec_, before, r).touching &&
-        segmentMeetsGrownObject(spec_, before, now, core))
+        segmentMeetsGrownObject(spec_, before, now, core) &&
+        !sphereObjectContact(spec_, before, r).touching)
       found = i;
     prevLocal_.row(i) = now.transpose();
   }
@@ -536,7 +570,9 @@ inline bool ArrayScene::yieldStep(const SimTK::State& state, double step) {
   const bool changed = yieldFingertips(spec_, R, p, P_, options_.fingertipRadius, yieldDepth_,
                                        options_.yield.recoverySpeed * step, yieldOffsets_);
   yielded_ = (yieldOffsets_.array() != 0.0).any();
-  invalidateFingertipCache();
+  // Unchanged offsets are all zero before and after (yieldFingertips()): the cached
+  // fingertips stay right. The controller's setpoints stay right either way.
+  if (changed) forgetFingertips();
   return changed;
 }
 
@@ -552,14 +588,16 @@ inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
   SimTK::State state = initialState(request.start);
   if (faulted_.anyWeak()) {
     // The lags start on their targets at t = 0, where initialState() put them.
-    setpointsAt(0.0, P_, V_);
+    controllerSetpoints(0.0, P_, V_);
     refreshFaultRest();
     faulted_.start(0.0, P_);
     invalidateFingertipCache();
   }
   std::unique_ptr<SimTK::Integrator> integ = makeIntegrator();
-  SimTK::TimeStepper stepper(system_, *integ);
-  stepper.initialize(state);
+  // The integrator is stepped directly, not through a SimTK::TimeStepper: the scene has no
+  // events, so the stepper's per-step event bookkeeping (scheduled event and report times,
+  // handleEvents() and reinitialize() after every step) changed nothing but cost time.
+  integ->initialize(state);
   result.trajectory.reserve(static_cast<std::size_t>(request.ticks) + 1);
   FingertipFrame frame;
   FingertipFrame* const record = request.recordFingertips ? &frame : nullptr;
@@ -573,9 +611,8 @@ inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
     result.failedTick = tick;
     result.message = std::move(why);
   };
-  // One integrator step per stepTo() call (same steps as before), to total the flight time.
+  // One integrator step per stepTo() call, to total the flight time.
   integ->setReturnEveryInternalStep(true);
-  stepper.setReportAllSignificantStates(true);
   bool airborne = contactSummary(integ->getState()).contacts == 0;
   prevLocal_.setConstant(deltas_, 3, std::numeric_limits<double>::quiet_NaN());
   tunnellingFingertip(integ->getState());
@@ -588,17 +625,19 @@ inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
       while (integ->getTime() < tEnd) {
         const double t0 = std::max(integ->getTime(), request.metrics.skipTime);
         integ->setMaximumStepSize(stepCapAt(integ->getState()));
-        stepper.stepTo(tEnd);
+        // tEnd also as the scheduled event time, as TimeStepper passed it: the step ends on
+        // the tick exactly (a report time alone would let the step overshoot and interpolate).
+        integ->stepTo(tEnd, tEnd);
         // Weak fingertips' lags advance once per step that advanced time. Their positions and
         // velocities at the new time do not change (FaultedFingertips::advance), so neither
         // the fingertip cache nor the state's forces need recomputing.
         if (faulted_.lagging() && integ->getTime() > lagTime) {
           lagTime = integ->getTime();
-          setpointsAt(lagTime, P_, V_);
+          controllerSetpoints(lagTime, P_, V_);
           faulted_.advance(lagTime, P_);
         }
         // Force-limited fingertips yield once per step that advanced time (after a
-        // reinitialize() the stepper returns once without advancing).
+        // reinitialize() the integrator returns once without advancing).
         if (options_.yield.limited() && integ->getTime() > yieldTime) {
           const double dt = integ->getTime() - yieldTime;
           yieldTime = integ->getTime();
