@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # Installs the Debian packages deltaarray builds, tests and runs with (Debian 12). chromium
 # and libpng-dev serve one test only: the replay page's, in a real browser (tests/io/browser).
+# clang and its sanitizer runtime (libclang-rt-14-dev) compile the test command's sanitizer
+# build (scripts/test.sh): a second compiler, and a faster one.
 # Does nothing when they are all present; uses sudo when not run as root.
 set -euo pipefail
 
-packages=(cmake make g++ pkg-config libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
-          libsimbody-dev chromium libpng-dev libopenmpi-dev openmpi-bin)
+packages=(cmake make g++ clang libclang-rt-14-dev pkg-config libeigen3-dev libgtest-dev
+          libgmock-dev libbenchmark-dev libsimbody-dev chromium libpng-dev libopenmpi-dev
+          openmpi-bin)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

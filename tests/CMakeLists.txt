@@ -10,15 +10,42 @@ include(GoogleTest)
 # include a source forgot and its neighbour supplied).
 option(DELTAARRAY_UNITY_TESTS "Build each test executable as one translation unit" ON)
 
+# How ctest sees a GoogleTest program. "case": every case is a ctest test of its own
+# (`ctest -R Suite.Case`, a failure reported by its name). "program": each program runs once
+# with all its cases, so a failure is reported by the program and its output names the case.
+# The test command's sanitizer build uses "program" (scripts/test.sh): there a process start
+# costs about 0.2 s, more than most cases (664 cases: 163 s of test time per case against
+# about 40 s per program, clang ASan+UBSan on the project's 2-core VM).
+set(DELTAARRAY_TEST_GRANULARITY "case" CACHE STRING
+  "Register GoogleTest cases with ctest one by one (case) or one test per program (program)")
+set_property(CACHE DELTAARRAY_TEST_GRANULARITY PROPERTY STRINGS case program)
+if(NOT DELTAARRAY_TEST_GRANULARITY MATCHES "^(case|program)$")
+  message(FATAL_ERROR "DELTAARRAY_TEST_GRANULARITY must be case or program, got "
+    "'${DELTAARRAY_TEST_GRANULARITY}'")
+endif()
+
+# deltaarray_register_gtest(<program> [PREFIX <prefix>]): <program>'s cases as ctest tests
+# (labelled unit), per DELTAARRAY_TEST_GRANULARITY.
+function(deltaarray_register_gtest name)
+  cmake_parse_arguments(ARG "" "PREFIX" "" ${ARGN})
+  if(DELTAARRAY_TEST_GRANULARITY STREQUAL "program")
+    add_test(NAME ${ARG_PREFIX}${name} COMMAND ${name})
+    set_tests_properties(${ARG_PREFIX}${name} PROPERTIES LABELS unit TIMEOUT 1200)
+  else()
+    gtest_discover_tests(${name} TEST_PREFIX "${ARG_PREFIX}" DISCOVERY_TIMEOUT 120
+      PROPERTIES LABELS unit)
+  endif()
+endfunction()
+
 # deltaarray_test(<name> SOURCES <src>... [SIMBODY] [LIBS ...]): one test executable whose
-# GoogleTest cases are registered with ctest one by one.
+# GoogleTest cases are registered with ctest (deltaarray_register_gtest).
 function(deltaarray_test name)
   deltaarray_program(${name} ${ARGN} LIBS GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common)
   if(DELTAARRAY_UNITY_TESTS)
     set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
+  deltaarray_register_gtest(${name})
 endfunction()
 
 # deltaarray_guard_allocations(<target>): every TU of <target> sees Eigen with

@@ -5,8 +5,7 @@ foreach(name test_kinematics test_kinematics_nomalloc)
   deltaarray_program(${name} SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp
     LIBS GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
-  gtest_discover_tests(${name} TEST_PREFIX "kinematics." DISCOVERY_TIMEOUT 120
-    PROPERTIES LABELS unit)
+  deltaarray_register_gtest(${name} PREFIX "kinematics.")
 endforeach()
 deltaarray_guard_allocations(test_kinematics_nomalloc)
 

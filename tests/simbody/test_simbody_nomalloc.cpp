@@ -1,9 +1,9 @@
 // Proof that our part of a Simbody force evaluation never touches the heap (issue 16 part 2):
 // the fingertip setpoints (ArrayController::setpoints through the scene's per-time cache),
 // the contact loop of FingertipContactForce and the reuse of its last summary. A count of
-// every global operator new in this program (tests/common/counting_new.hpp: program-wide,
-// hence its own executable) and Eigen's allocation guard (tests/common/eigen_no_malloc.hpp,
-// force-included by CMake).
+// every global operator new in test_simbody (tests/common/counting_new.hpp: program-wide,
+// included by this source only) and Eigen's allocation guard (tests/common/eigen_no_malloc.hpp,
+// force-included by CMake in every TU of test_simbody).
 //
 // Simbody itself allocates inside every integrator step (temporary Vector_ copies and views:
 // about 150 per step in a 1 s rollout of the benchmark scene, setup included; docs/physics.md
