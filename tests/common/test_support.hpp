@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 #include <string>
 
@@ -47,6 +48,35 @@ inline std::size_t countOf(const std::string& s, const std::string& what) {
   for (std::size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1))
     ++n;
   return n;
+}
+
+/// Whether this build may contract a * b + c into one fused multiply-add (hardware FMA, e.g.
+/// -march=native on an AVX2 or AVX-512 machine, and g++'s default -ffp-contract=fast for C++):
+/// then two codes that write the same operations in the same order may still round
+/// differently, at the compiler's discretion, and can only be compared to a few ulp. (The
+/// project's default build targets the x86-64 baseline, which has no FMA.)
+#ifdef __FP_FAST_FMA
+inline constexpr bool kMayContractFma = true;
+#else
+inline constexpr bool kMayContractFma = false;
+#endif
+
+/// @p got equals @p expected bit for bit (as doubles compare: -0 == +0) where the build
+/// cannot contract multiply-adds; otherwise within 8 ulp of @p scale, the magnitude of the
+/// terms that were summed (a fused multiply-add rounds once where the plain one rounds twice:
+/// at most half an ulp of each term per contracted operation, a few per computed value).
+inline ::testing::AssertionResult sameUpToContraction(double got, double expected, double scale) {
+  if (got == expected) return ::testing::AssertionSuccess();
+  const double tolerance = 8.0 * std::numeric_limits<double>::epsilon() * scale;
+  if (kMayContractFma && std::abs(got - expected) <= tolerance)
+    return ::testing::AssertionSuccess();
+  ::testing::AssertionResult failure = ::testing::AssertionFailure();
+  failure << "got " << got << ", expected " << expected << " (difference " << got - expected;
+  if (kMayContractFma)
+    failure << ", tolerance " << tolerance << ")";
+  else
+    failure << "; bit for bit: this build does not contract multiply-adds)";
+  return failure;
 }
 
 }  // namespace deltaarray::test

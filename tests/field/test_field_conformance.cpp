@@ -10,8 +10,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "test_support.hpp"
 
@@ -263,4 +265,82 @@ TYPED_TEST(FieldConformance, WallsAreConsistentWhereTheFieldHasThem) {
   } else {
     static_assert(!da::has_walls_v<TypeParam>);
   }
+}
+
+namespace field_conformance {
+// The fields whose batched velocities() the library provides (the rest take the per-point
+// fallback of fieldVelocities).
+template <typename F>
+constexpr bool kBatched =
+    !std::is_same_v<F, da::PositionFeedback> && !std::is_same_v<F, da::PoseFeedback>;
+}  // namespace field_conformance
+
+TYPED_TEST(FieldConformance, BatchedVelocitiesEqualVelocityRowByRowBitForBit) {
+  static_assert(da::has_batch_velocities_v<TypeParam> == field_conformance::kBatched<TypeParam>);
+  constexpr int kSize = field_conformance::Grid::kSize;
+  da::Rng rng(4);
+  const da::Box2 box = this->grid.bounds();
+  Eigen::ArrayX2d points(kSize, 2);
+  for (int i = 0; i < kSize; ++i) {
+    // Odd rows at the delta centres, even rows anywhere over the array.
+    const Vec2 p = i % 2 ? this->grid.center(i)
+                         : Vec2(rng.uniform(box.min().x(), box.max().x()),
+                                rng.uniform(box.min().y(), box.max().y()));
+    points.row(i) = p.transpose().array();
+  }
+  // Blocks of every length that leaves a SIMD tail, at several starts, up to the whole array.
+  int checked = 0;
+  for (int n : {1, 2, 3, 5, 7, 16, 31, kSize}) {
+    for (int first = 0; first + n <= kSize; first += std::max(n, 9)) {
+      Eigen::ArrayX2d out = Eigen::ArrayX2d::Constant(n, 2, -7.0);
+      da::fieldVelocities(this->field, first, points.middleRows(first, n), out);
+      for (int k = 0; k < n; ++k) {
+        const int i = first + k;
+        const Vec2 v = this->field.velocity(i, Vec2(points(i, 0), points(i, 1)));
+        // Bit for bit, but where the build contracts multiply-adds (test_support.hpp): then
+        // to a few ulp of 1 m/s, above every term of these fields.
+        const double scale = 1.0 + v.norm();
+        EXPECT_TRUE(da::test::sameUpToContraction(out(k, 0), v.x(), scale))
+            << "delta " << i << ", block " << first << "+" << n;
+        EXPECT_TRUE(da::test::sameUpToContraction(out(k, 1), v.y(), scale))
+            << "delta " << i << ", block " << first << "+" << n;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 4 * kSize);
+  // Blocks of different sizes are bad input.
+  Eigen::ArrayX2d wrong(3, 2);
+  da::test::expectInvalid([&] { da::fieldVelocities(this->field, 0, points.topRows(4), wrong); },
+                          "as many rows");
+}
+
+TEST(BatchedVelocities, CompositionsOfBatchedAndPerPointFieldsBeyondOneChunk) {
+  // A sum of a batched and a per-point field, scaled, over more rows than SumField's stack
+  // chunk (64): each row as velocity() gives it.
+  const da::PoseFeedback pose = field_conformance::Case<da::PoseFeedback>::make();
+  const auto f =
+      da::scaled(da::sum(da::TwistField(Vec2(0.01, -0.02), 0.3, Vec2(0.1, 0.12)), pose), -1.5);
+  static_assert(da::has_batch_velocities_v<decltype(f)>);
+  static_assert(!da::has_batch_velocities_v<da::PoseFeedback>);
+  const int n = 150;
+  Eigen::ArrayX2d points(n, 2), out(n, 2);
+  da::Rng rng(8);
+  for (int k = 0; k < n; ++k)
+    points.row(k) << rng.uniform(-0.1, 0.4), rng.uniform(-0.1, 0.4);
+  da::fieldVelocities(f, 5, points, out);
+  for (int k = 0; k < n; ++k) {
+    const Vec2 v = f.velocity(5 + k, Vec2(points(k, 0), points(k, 1)));
+    EXPECT_TRUE(da::test::sameUpToContraction(out(k, 0), v.x(), 1.0 + v.norm())) << k;
+    EXPECT_TRUE(da::test::sameUpToContraction(out(k, 1), v.y(), 1.0 + v.norm())) << k;
+  }
+}
+
+TEST(BatchedVelocities, TableRowsOutsideTheArrayAreRejected) {
+  const field_conformance::Table table = field_conformance::Case<field_conformance::Table>::make();
+  Eigen::ArrayX2d points = Eigen::ArrayX2d::Zero(10, 2), out(10, 2);
+  da::test::expectInvalid([&] { table.velocities(60, points, out); }, "GridTableField::velocities");
+  da::test::expectInvalid([&] { table.velocities(-1, points, out); }, "GridTableField::velocities");
+  table.velocities(54, points, out);  // rows 54 .. 63: the last ten
+  EXPECT_EQ(Vec2(out.row(9).transpose()), table.velocity(63, Vec2::Zero()));
 }

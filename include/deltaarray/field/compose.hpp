@@ -2,6 +2,9 @@
 /// @file
 /// Field composition: sums and scalings of fields.
 
+#include <algorithm>
+#include <utility>
+
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/field/field_traits.hpp"
 
@@ -19,6 +22,22 @@ class SumField {
   SumField(A a, B b) : a_(std::move(a)), b_(std::move(b)) {}
   Vec2 velocity(int index, const Vec2& p) const {
     return a_.velocity(index, p) + b_.velocity(index, p);
+  }
+  /// Batched velocity() (field_traits.hpp): each term batched when it is; allocation-free.
+  /// @throws invalid_argument for blocks of different sizes or a negative @p first.
+  void velocities(int first, const Eigen::Ref<const Eigen::ArrayX2d>& world_p,
+                  Eigen::Ref<Eigen::ArrayX2d> out) const {
+    checkVelocityBlock(first, world_p.rows(), out.rows(), -1, "SumField::velocities");
+    constexpr Eigen::Index kChunk = 64;  // the second term's scratch lives on the stack
+    Eigen::Array<double, Eigen::Dynamic, 2, Eigen::ColMajor, kChunk, 2> b;
+    for (Eigen::Index k = 0; k < world_p.rows(); k += kChunk) {
+      const Eigen::Index n = std::min(kChunk, world_p.rows() - k);
+      const int at = first + static_cast<int>(k);
+      b.resize(n, 2);
+      fieldVelocities(a_, at, world_p.middleRows(k, n), out.middleRows(k, n));
+      fieldVelocities(b_, at, world_p.middleRows(k, n), b);
+      out.middleRows(k, n) += b;
+    }
   }
   A& first() { return a_; }
   B& second() { return b_; }
@@ -42,6 +61,12 @@ class ScaledField {
     checkFinite(factor, "ScaledField", "factor");
   }
   Vec2 velocity(int index, const Vec2& p) const { return k_ * f_.velocity(index, p); }
+  /// Batched velocity() (field_traits.hpp): the wrapped field's, batched when it is.
+  void velocities(int first, const Eigen::Ref<const Eigen::ArrayX2d>& world_p,
+                  Eigen::Ref<Eigen::ArrayX2d> out) const {
+    fieldVelocities(f_, first, world_p, out);
+    out *= k_;
+  }
   F& inner() { return f_; }
   const F& inner() const { return f_; }
   double factor() const { return k_; }

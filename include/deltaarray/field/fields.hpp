@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "deltaarray/core/detail/simd.hpp"
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/field/field_traits.hpp"
@@ -33,6 +34,15 @@ class UniformField {
   const Vec2& velocity() const { return v_; }
 
   Vec2 velocity(int /*index*/, const Vec2& /*world_p*/) const { return v_; }
+
+  /// Batched velocity() of deltas first .. first + n - 1 (field_traits.hpp).
+  /// @throws invalid_argument for blocks of different sizes or a negative @p first.
+  void velocities(int first, const Eigen::Ref<const Eigen::ArrayX2d>& world_p,
+                  Eigen::Ref<Eigen::ArrayX2d> out) const {
+    checkVelocityBlock(first, world_p.rows(), out.rows(), -1, "UniformField::velocities");
+    out.col(0).setConstant(v_.x());
+    out.col(1).setConstant(v_.y());
+  }
 
  private:
   Vec2 v_;
@@ -65,6 +75,27 @@ class RadialAttractor {
   const Vec2& gains() const { return k_; }
 
   Vec2 velocity(int /*index*/, const Vec2& p) const { return -k_.cwiseProduct(p - c_); }
+
+  /// Batched velocity() of deltas first .. first + n - 1 (field_traits.hpp): the same bits.
+  /// @throws invalid_argument for blocks of different sizes or a negative @p first.
+  void velocities(int first, const Eigen::Ref<const Eigen::ArrayX2d>& world_p,
+                  Eigen::Ref<Eigen::ArrayX2d> out) const {
+    checkVelocityBlock(first, world_p.rows(), out.rows(), -1, "RadialAttractor::velocities");
+    // Both components in one pass (core/detail/simd.hpp), each as velocity() computes it.
+    namespace simd = detail::simd;
+    const double *const x = world_p.col(0).data(), *const y = world_p.col(1).data();
+    double *const vx = out.col(0).data(), *const vy = out.col(1).data();
+    const double kx = k_.x(), ky = k_.y(), cx = c_.x(), cy = c_.y();
+    simd::forEachLane(static_cast<int>(world_p.rows()), [&](auto lane, int i) {
+      using T = decltype(lane);
+      simd::store(vx + i,
+                  simd::pnegate(simd::pmul(simd::set1<T>(kx),
+                                           simd::psub(simd::load<T>(x + i), simd::set1<T>(cx)))));
+      simd::store(vy + i,
+                  simd::pnegate(simd::pmul(simd::set1<T>(ky),
+                                           simd::psub(simd::load<T>(y + i), simd::set1<T>(cy)))));
+    });
+  }
 
  private:
   Vec2 c_;
@@ -136,6 +167,14 @@ class GridTableField {
   Vec2 velocity(int index, const Vec2& /*world_p*/) const {
     DELTAARRAY_ASSERT(index >= 0 && index < kSize);
     return v_.row(index).transpose();
+  }
+
+  /// Batched velocity() of deltas first .. first + n - 1 (field_traits.hpp): rows of the table.
+  /// @throws invalid_argument for blocks of different sizes or rows outside the array.
+  void velocities(int first, const Eigen::Ref<const Eigen::ArrayX2d>& world_p,
+                  Eigen::Ref<Eigen::ArrayX2d> out) const {
+    checkVelocityBlock(first, world_p.rows(), out.rows(), kSize, "GridTableField::velocities");
+    out = v_.middleRows(first, world_p.rows()).array();
   }
 
  private:

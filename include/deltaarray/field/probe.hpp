@@ -73,6 +73,19 @@ class ProbedField {
     return inner_.velocity(index, world_p) + offset(index);
   }
 
+  /// Batched velocity() (field_traits.hpp): the wrapped field's, batched when it is, plus
+  /// each row's offset (one hash and one sine and cosine per delta while the probe is on).
+  void velocities(int first, const Eigen::Ref<const Eigen::ArrayX2d>& world_p,
+                  Eigen::Ref<Eigen::ArrayX2d> out) const {
+    fieldVelocities(inner_, first, world_p, out);
+    if (!on_) return;
+    for (Eigen::Index k = 0; k < out.rows(); ++k) {
+      const Vec2 o = offset(first + static_cast<int>(k));
+      out(k, 0) += o.x();
+      out(k, 1) += o.y();
+    }
+  }
+
   /// The probe's velocity at delta @p index for the current draw, m/s (zero when off).
   Vec2 offset(int index) const {
     if (!on_) return Vec2::Zero();

@@ -85,6 +85,15 @@ class TwistField {
     return v_ + crossZ(omega_, world_p - c_);
   }
 
+  /// Batched velocity() of deltas first .. first + n - 1 (field_traits.hpp): the same bits.
+  /// @throws invalid_argument for blocks of different sizes or a negative @p first.
+  void velocities(int first, const Eigen::Ref<const Eigen::ArrayX2d>& world_p,
+                  Eigen::Ref<Eigen::ArrayX2d> out) const {
+    checkVelocityBlock(first, world_p.rows(), out.rows(), -1, "TwistField::velocities");
+    out.col(0) = v_.x() + (-omega_) * (world_p.col(1) - c_.y());
+    out.col(1) = v_.y() + omega_ * (world_p.col(0) - c_.x());
+  }
+
  private:
   Vec2 v_ = Vec2::Zero();
   double omega_ = 0.0;

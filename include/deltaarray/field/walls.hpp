@@ -104,6 +104,11 @@ class WithWalls {
   WithWalls(F field, WallMask mask) : f_(std::move(field)), mask_(std::move(mask)) {}
 
   Vec2 velocity(int index, const Vec2& p) const { return f_.velocity(index, p); }
+  /// Batched velocity() (field_traits.hpp): the wrapped field's, batched when it is.
+  void velocities(int first, const Eigen::Ref<const Eigen::ArrayX2d>& world_p,
+                  Eigen::Ref<Eigen::ArrayX2d> out) const {
+    fieldVelocities(f_, first, world_p, out);
+  }
   bool raised(int index) const { return mask_.raised(index); }
   Vec2 wallOffset(int index) const { return mask_.offset(index); }
 
