@@ -304,3 +304,114 @@ TEST(WorkspaceConformanceInput, NonFiniteInputIsRejectedNamingTheFunction) {
   da::test::expectInvalid([&] { robot.clampVelocity(3, ok, ok); },
                           "RobotWorkspace::clampVelocity: delta index i");
 }
+
+namespace workspace_conformance {
+
+// Rows for the batched clamp: inside, exactly on the boundary (clamped points), within the
+// clamp's edge tolerance outside it, just beyond the tolerance, far outside, at the floor and
+// ceiling and just past them.
+template <typename W>
+std::vector<Vec3> batchRows(const W& w, int i) {
+  std::vector<Vec3> out;
+  da::Rng rng(17);
+  const double s = Case<W>::kScale;
+  for (int k = 0; k < 40; ++k)
+    out.emplace_back(0.2 * s * rng.uniform(-1.0, 1.0), 0.2 * s * rng.uniform(-1.0, 1.0),
+                     0.1 * s * rng.uniform(-1.0, 1.0));
+  for (const Vec3& b : boundaryPoints(w, i)) {
+    out.push_back(b);
+    for (double f : {1.0 - 1e-9, 1.0 + 1e-13, 1.0 + 1e-9, 3.0}) {
+      out.emplace_back(f * b.x(), f * b.y(), b.z());
+      out.emplace_back(b.x(), b.y(), f * b.z());
+    }
+  }
+  return out;
+}
+
+}  // namespace workspace_conformance
+
+TYPED_TEST(WorkspaceConformance, BatchedClampEqualsClampRowByRow) {
+  // The workspace's batched clamp where it has one (CellPrismWorkspace: one SIMD pass, then
+  // the rows one by one), clamp() row by row otherwise: the same points, the same flags.
+  const std::vector<Vec3> rows = workspace_conformance::batchRows(this->ws, this->kDelta);
+  const bool bounded = rows.size() > 40;  // the unbounded workspace has no boundary points
+  // Prisms ignore the delta index; the robot workspaces have three deltas.
+  const int maxBlock = da::has_batch_clamp_v<TypeParam> ? 67 : 1;
+  int blocks = 0, movedRows = 0, insideBlocks = 0;
+  for (int n : {1, 2, 3, 5, 8, 13, 64, maxBlock}) {
+    if (n > maxBlock) continue;
+    for (std::size_t start = 0; start + static_cast<std::size_t>(n) <= rows.size();
+         start += static_cast<std::size_t>(n)) {
+      Eigen::ArrayX3d p(n, 3);
+      for (int k = 0; k < n; ++k)
+        p.row(k) = rows[start + static_cast<std::size_t>(k)].transpose().array();
+      da::FlagArray moved = da::FlagArray::Constant(n, true);
+      const int first = da::has_batch_clamp_v<TypeParam> ? 2 * n : this->kDelta;
+      const int count = da::workspaceClamp(this->ws, first, p, moved);
+      int expected = 0;
+      for (int k = 0; k < n; ++k) {
+        Vec3 q = rows[start + static_cast<std::size_t>(k)];
+        const bool m = this->ws.clamp(da::has_batch_clamp_v<TypeParam> ? first + k : first, q);
+        expected += m;
+        EXPECT_EQ(moved(k), m) << "row " << start + static_cast<std::size_t>(k) << ", block " << n;
+        for (int c = 0; c < 3; ++c)
+          EXPECT_EQ(p(k, c), q(c)) << "row " << start + static_cast<std::size_t>(k);
+      }
+      EXPECT_EQ(count, expected);
+      ++blocks;
+      movedRows += expected;
+      insideBlocks += expected == 0;
+    }
+  }
+  EXPECT_GT(blocks, bounded ? 100 : 30);
+  if (bounded) {
+    EXPECT_GT(movedRows, 50);  // the row-by-row path ran
+  }
+  EXPECT_GT(insideBlocks, 20);  // and the all-inside one
+}
+
+TEST(BatchedClamp, PrismsFindTheOneOutsideRowOfABlockWhereverItIs) {
+  // Every lane of a SIMD packet and of the scalar tail: one row beyond a face (inside the
+  // inscribed disk's test but not the face's), the floor or the ceiling, the rest inside.
+  const workspace_conformance::HexPrism ws =
+      workspace_conformance::Case<workspace_conformance::HexPrism>::make();
+  const Vec2 vertex = ws.inradius() / std::cos(da::kPi / 6.0) *
+                      Vec2(std::cos(da::kPi / 6.0), std::sin(da::kPi / 6.0));
+  for (int n : {1, 7, 16, 33}) {
+    for (int at = 0; at < n; ++at) {
+      for (const Vec3& bad :
+           {Vec3(vertex.x() * 0.999, vertex.y() * 0.999, 0.0),
+            Vec3(0.0, 0.0, ws.zMax() * (1 + 1e-12)), Vec3(0.001, 0.0, ws.zMin() - 1e-9),
+            Vec3(ws.inradius() * (1 + 1e-9), 0.0, ws.zMax())}) {
+        Eigen::ArrayX3d p = Eigen::ArrayX3d::Zero(n, 3);
+        p.col(2).setConstant(ws.zMin());  // on the floor: inside
+        p.row(at) = bad.transpose().array();
+        Vec3 q = bad;
+        const bool outside = ws.clamp(0, q);
+        da::FlagArray moved(n);
+        EXPECT_EQ(ws.clamp(0, p, moved), outside ? 1 : 0)
+            << n << " " << at << " " << bad.transpose();
+        EXPECT_EQ(moved(at), outside);
+        EXPECT_EQ(moved.count(), outside ? 1 : 0);
+        EXPECT_EQ(Vec3(p.row(at).transpose()), q);
+      }
+    }
+  }
+  // The vertex direction: inside the face test up to the tolerance, outside the disk.
+  Vec3 nearVertex(vertex.x() * 0.999, vertex.y() * 0.999, 0.0);
+  EXPECT_FALSE(ws.clamp(0, nearVertex));
+  EXPECT_GT(nearVertex.head<2>().norm(), ws.inradius());
+}
+
+TEST(BatchedClamp, BadBlocksAreRejected) {
+  const workspace_conformance::HexPrism ws =
+      workspace_conformance::Case<workspace_conformance::HexPrism>::make();
+  Eigen::ArrayX3d p = Eigen::ArrayX3d::Zero(4, 3);
+  da::FlagArray moved(3);
+  da::test::expectInvalid([&] { ws.clamp(0, p, moved); }, "CellPrismWorkspace::clamp");
+  moved.resize(4);
+  da::test::expectInvalid([&] { ws.clamp(-1, p, moved); }, "first >= 0");
+  const da::UnboundedWorkspace unbounded;
+  moved.resize(2);
+  da::test::expectInvalid([&] { da::workspaceClamp(unbounded, 0, p, moved); }, "workspaceClamp");
+}

@@ -10,6 +10,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "deltaarray/core/detail/simd.hpp"
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/core/workspace_traits.hpp"
@@ -86,6 +87,71 @@ class CellPrismWorkspace {
       moved = true;
     }
     return moved;
+  }
+
+  /// Batched clamp() of deltas first .. first + n - 1 (the optional Workspace API,
+  /// deltaarray/core/workspace_traits.hpp): the same result as clamp() row by row, @p moved(k)
+  /// its return value for row k; returns how many moved. One vectorised pass finds whether any
+  /// row is outside (the support function's maximum over the block and z's range); only then
+  /// are rows clamped one by one. Allocation-free.
+  /// @throws invalid_argument for @p moved and @p p of different sizes or a negative @p first.
+  int clamp(int first, Eigen::Ref<Eigen::ArrayX3d> p, Eigen::Ref<FlagArray> moved) const {
+    DELTAARRAY_CHECK(moved.rows() == p.rows() && first >= 0,
+                     "CellPrismWorkspace::clamp: expected moved with as many rows as p ("
+                         << p.rows() << ") and first >= 0, got " << moved.rows() << " rows, first "
+                         << first);
+    if (p.rows() == 0) return 0;
+    // One pass in SIMD packets flags rows outside the inscribed disk |p_xy| <= R (inside it
+    // the support function max_k n_k . p_xy is at most R, to rounding far inside the edge
+    // tolerance) or outside [zMin, zMax]; a NaN flags too (and takes the row-by-row path,
+    // which treats it as clamp() does). Only past the disk do the faces decide, as in clamp().
+    namespace simd = detail::simd;
+    const int n = static_cast<int>(p.rows());
+    const double* x = p.col(0).data();
+    const double* y = p.col(1).data();
+    const double* z = p.col(2).data();
+    const double r2 = reach_ * reach_;
+    auto outsideZ = [&](auto lane, int k) {
+      using T = decltype(lane);
+      const T pz = simd::load<T>(z + k);
+      return simd::por(simd::pcmp_lt_or_nan(pz, simd::set1<T>(zMin_)),
+                       simd::pcmp_lt_or_nan(simd::set1<T>(zMax_), pz));
+    };
+    bool inside = !simd::anyLane(n, [&](auto lane, int k) {
+      using T = decltype(lane);
+      const T px = simd::load<T>(x + k), py = simd::load<T>(y + k);
+      return simd::por(outsideZ(lane, k),
+                       simd::pcmp_lt_or_nan(simd::set1<T>(r2),
+                                            simd::padd(simd::pmul(px, px), simd::pmul(py, py))));
+    });
+    if (!inside && !simd::anyLane(n, outsideZ)) {
+      // z inside everywhere, p_xy beyond the disk somewhere: the faces decide.
+      const double limit = reach_ * (1.0 + kEdgeTolerance);
+      inside = true;
+      for (std::size_t f = 0; inside && f < used_; ++f) {
+        const double nx = normals_[f].x(), ny = normals_[f].y();
+        inside = !simd::anyLane(n, [&](auto lane, int k) {
+          using T = decltype(lane);
+          const T dot = simd::padd(simd::pmul(simd::set1<T>(nx), simd::load<T>(x + k)),
+                                   simd::pmul(simd::set1<T>(ny), simd::load<T>(y + k)));
+          return simd::pcmp_lt_or_nan(simd::set1<T>(limit), symmetric_ ? simd::pabs(dot) : dot);
+        });
+      }
+    }
+    if (inside) {
+      moved.setConstant(false);
+      return 0;
+    }
+    int count = 0;
+    for (Eigen::Index k = 0; k < p.rows(); ++k) {
+      Vec3 q(p(k, 0), p(k, 1), p(k, 2));
+      moved(k) = clamp(first + static_cast<int>(k), q);
+      if (moved(k)) {
+        p.row(k) = q.transpose().array();
+        ++count;
+      }
+    }
+    return count;
   }
 
   /// The derivative of clamp() at offset @p p along @p v: d/dh clamp(p + h v) at h = 0+,

@@ -13,6 +13,11 @@
 ///                                                // d/dh clamp(p + h v) at h = 0+, m/s
 /// double minReach(int i) const;                  // optional: a horizontal reach in every
 ///                                                // direction, m (a fast path)
+/// int clamp(int first, Eigen::Ref<Eigen::ArrayX3d> p,
+///           Eigen::Ref<Eigen::Array<bool, Eigen::Dynamic, 1>> moved) const;
+///                                                // optional: clamp() of deltas first + k,
+///                                                // row k of p, moved(k) its result; returns
+///                                                // how many moved (a vectorised fast path)
 /// @endcode
 ///
 /// Contract (checked for every model by tests/core/test_workspace_conformance.cpp):
@@ -32,6 +37,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
 
 namespace deltaarray {
@@ -70,6 +76,55 @@ template <typename T>
 struct has_min_reach<T, std::void_t<decltype(double(std::declval<const T&>().minReach(0)))>>
     : std::true_type {};
 /// @endcond
+
+/// A block of per-delta flags (one per row of a batched call).
+using FlagArray = Eigen::Array<bool, Eigen::Dynamic, 1>;
+
+namespace detail {
+template <typename T, typename = void>
+struct has_workspace_batch_clamp : std::false_type {};
+template <typename T>
+struct has_workspace_batch_clamp<T, std::void_t<decltype(int(std::declval<const T&>().clamp(
+                                        0, std::declval<Eigen::Ref<Eigen::ArrayX3d>>(),
+                                        std::declval<Eigen::Ref<FlagArray>>())))>>
+    : std::true_type {};
+}  // namespace detail
+
+/// True when workspace @p T also provides the optional batched `clamp(first, p, moved)`.
+template <typename T>
+struct has_batch_clamp : std::bool_constant<detail::has_workspace_batch_clamp<T>::value> {};
+
+/// has_batch_clamp<T>::value.
+template <typename T>
+inline constexpr bool has_batch_clamp_v = has_batch_clamp<T>::value;
+
+/// clamp() of deltas first .. first + n - 1 on the rows of @p p (n x 3 offsets from their rest
+/// points, m, clamped in place), @p moved(k) whether row k moved; returns how many moved. The
+/// workspace's batched clamp when it has one, clamp() row by row otherwise; the same result
+/// either way. Allocation-free. @throws invalid_argument for blocks of different sizes or a
+/// negative @p first.
+template <typename W>
+int workspaceClamp(const W& workspace, int first, Eigen::Ref<Eigen::ArrayX3d> p,
+                   Eigen::Ref<FlagArray> moved) {
+  if constexpr (has_batch_clamp_v<W>) {
+    return workspace.clamp(first, p, moved);
+  } else {
+    DELTAARRAY_CHECK(moved.rows() == p.rows() && first >= 0,
+                     "workspaceClamp: expected moved with as many rows as p ("
+                         << p.rows() << ") and first >= 0, got " << moved.rows() << " rows, first "
+                         << first);
+    int count = 0;
+    for (Eigen::Index k = 0; k < p.rows(); ++k) {
+      Vec3 q(p(k, 0), p(k, 1), p(k, 2));
+      moved(k) = workspace.clamp(first + static_cast<int>(k), q);
+      if (moved(k)) {
+        p.row(k) = q.transpose().array();
+        ++count;
+      }
+    }
+    return count;
+  }
+}
 
 /// has_min_reach<T>::value.
 template <typename T>
