@@ -112,6 +112,50 @@ TEST(NoAllocation, MeasurementsAndFieldSamplesOfTheClosedLoopLaws) {
   EXPECT_TRUE(std::isfinite(sink));
 }
 
+TEST(NoAllocation, BatchedTickPathsOnPartialBlocks) {
+  // The batched tick's paths (issue 16): blocks with a partial tail (12 x 12 = 2 blocks + 16;
+  // 5 x 7 = 35), strokes limited by the workspace with clamps in z (a 5 cm, 2 cm-lift ellipse
+  // in a 3.75 cm cell), a per-point field inside a batched sum, a table with a zero entry,
+  // walls and faults.
+  using Grid = da::SquareGrid<12, 12>;
+  const Grid grid;
+  da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::TwistField> reach(
+      grid, da::TwoPhase{}, da::Ellipse({0.05, 0.02, 0.4}),
+      da::TwistField(da::Vec2(0.02, -0.01), 1.5, grid.bounds().center()));
+  expectTickDoesNotAllocate(reach);
+  da::PoseFeedback pose(da::Pose2(0.15, 0.13, 1.0), 0.1, 0.07);
+  pose.measure(da::Pose2(0.1, 0.1, -2.0));
+  expectTickDoesNotAllocate(
+      da::ArrayController<da::HexGrid<5, 7>, da::ThreePhase, da::Ellipse,
+                          da::SumField<da::RadialAttractor, da::PoseFeedback>>(
+          da::HexGrid<5, 7>{}, da::ThreePhase{}, da::Ellipse{},
+          da::sum(da::RadialAttractor(da::Vec2(0.1, 0.1)), pose)));
+  auto table = da::GridTableField<Grid>::sample(grid, da::RadialAttractor(da::Vec2(0.1, 0.1)));
+  table.set(5, da::Vec2::Zero());
+  da::WallMask mask(Grid::kSize);
+  mask.raise(7, da::Vec2(0.05, 0.0));  // clamped
+  da::ArrayController<Grid, da::FourPhase, da::GaussianZTrajectory<10>,
+                      da::WithWalls<da::GridTableField<Grid>>>
+      walled(grid, da::FourPhase{}, da::GaussianZTrajectory<10>::fromEllipse(da::Ellipse{}),
+             da::withWalls(table, mask));
+  da::FaultSet faults(Grid::kSize);
+  faults.set(3, da::DeltaFault::dead());
+  walled.setFaultMask(faults);
+  expectTickDoesNotAllocate(walled);
+  // The batched field and clamp calls on their own.
+  Eigen::ArrayX2d points = Eigen::ArrayX2d::Random(100, 2), v(100, 2);
+  Eigen::ArrayX3d p = 0.1 * Eigen::ArrayX3d::Random(100, 3);
+  da::FlagArray moved(100);
+  const da::CellPrismWorkspace<Grid> ws(grid, -0.01, 0.01);
+  const auto field = da::scaled(da::sum(da::TwistField(da::Vec2(0.01, 0.0), 0.3), pose), 2.0);
+  const long before = gNews.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  da::fieldVelocities(field, 0, points, v);
+  EXPECT_GT(da::workspaceClamp(ws, 0, p, moved), 0);
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(gNews.load(), before);
+}
+
 TEST(NoAllocation, TheGuardsThemselvesWork) {
   // If either guard were not in effect, the tests above would prove nothing.
   Eigen::internal::set_is_malloc_allowed(false);

@@ -2,6 +2,7 @@
 /// @file
 /// ArrayController: grid + phase partition + trajectory + field -> every fingertip setpoint.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -13,6 +14,7 @@
 
 #include "deltaarray/control/footprint_activation.hpp"
 #include "deltaarray/control/workspace.hpp"
+#include "deltaarray/core/detail/simd.hpp"
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/core/workspace_traits.hpp"
@@ -77,7 +79,11 @@ struct TickReport {
 /// be faulty (setFaultMask) are parked before anything else.
 ///
 /// The trigonometry and the trajectory are evaluated once per phase group, not per delta,
-/// so a tick costs a few flops per delta. Nothing is allocated per tick.
+/// so a tick costs a few flops per delta. Those run over blocks of 64 deltas as structure of
+/// arrays in Eigen's SIMD packets (the field batched where it has velocities(), the clamp where
+/// the workspace has a batched clamp; field_traits.hpp, workspace_traits.hpp), with the same
+/// setpoints as the per-delta steps above; with footprint activation on, the tick runs one
+/// delta at a time. Nothing is allocated per tick.
 ///
 /// @tparam Grid a GridTopology (HexGrid, SquareGrid).
 /// @tparam Partition a PhasePartition.
@@ -152,9 +158,21 @@ class ArrayController {
     rest_.resize(kSize, 3);
     offsets_ = PointMatrix::Zero(kSize, 3);
     group_.resize(static_cast<std::size_t>(kSize));
+    minReach_.resize(kSize);
     for (int i = 0; i < kSize; ++i) {
       centers_.row(i) = grid_.center(i).transpose();
       group_[static_cast<std::size_t>(i)] = partition_.group(grid_, i);
+      // A negative or NaN reach guarantees nothing: 0, so that a stroke beyond it is > 0
+      // (a zero field never asks for maxStroke, in either path of the tick).
+      minReach_(i) = std::max(0.0, detail::minReach(workspace_, i));
+    }
+    minReachMin_ = minReach_.minCoeff();
+    if constexpr (kPhases == 2) {
+      // All bits set (a NaN pattern, only ever used as a mask) for group 1, zero for group 0.
+      const double ones = detail::simd::allOnes();
+      groupMask_ = Eigen::ArrayXd::Zero(kSize);
+      for (int i = 0; i < kSize; ++i)
+        if (group_[static_cast<std::size_t>(i)] == 1) groupMask_(i) = ones;
     }
     for (int g = 0; g < kPhases; ++g)
       phaseOffset_[static_cast<std::size_t>(g)] = partition_.phaseOffset(g);
@@ -321,16 +339,17 @@ class ArrayController {
                                                           << " deltas, grid has " << kSize);
     }
 
-    const double omega = kTwoPi / trajectory_.period();
-    const double invOmega = 1.0 / omega;
-    const double maxStroke = trajectory_.stroke();
+    TickConstants c;
+    c.t = t;
+    c.omega = kTwoPi / trajectory_.period();
+    c.invOmega = 1.0 / c.omega;
+    c.maxStroke = trajectory_.stroke();
     // The phase wraps exactly once per period; reduce t first so large times keep precision.
     const double cycles = t / trajectory_.period();
     const double phase = kTwoPi * (cycles - std::floor(cycles));
-    std::array<CycleSample, static_cast<std::size_t>(kPhases)> samples;
     for (int g = 0; g < kPhases; ++g) {
       const double psi = phase + phaseOffset_[static_cast<std::size_t>(g)];
-      const CycleSample& s = samples[static_cast<std::size_t>(g)] = trajectory_.sample(psi);
+      const CycleSample& s = c.samples[static_cast<std::size_t>(g)] = trajectory_.sample(psi);
       DELTAARRAY_CHECK(
           std::isfinite(s.h) && std::isfinite(s.dh) && std::isfinite(s.z) && std::isfinite(s.dz),
           "ArrayController::setpoints: the trajectory's sample for phase group "
@@ -339,75 +358,352 @@ class ArrayController {
     }
 
     TickReport report;
-    const bool masking = !faultMasked_.empty();
-    for (int i = 0; i < kSize; ++i) {
-      Vec3 p, v;
-      // Known-faulty deltas hold their parking point (no field, no gait, no wall).
-      if (masking && faultMasked_[static_cast<std::size_t>(i)]) {
-        p << 0.0, 0.0, -faultParkDepth_;  // inside: setFaultMask checked
-        v.setZero();
-        ++report.faulty;
+    if (activation_.enabled()) {
+      // Footprint activation weighs every delta on its own: one delta at a time.
+      for (int i = 0; i < kSize; ++i) {
+        Vec3 p, v;
+        deltaOffset<WithVelocity>(i, c, p, v, report);
         writeRow<WithVelocity>(out, vout, i, p, v);
-        continue;
       }
-      if constexpr (has_walls_v<Field>) {
-        if (field_.raised(i)) {
-          p << field_.wallOffset(i), options_.wallHeight;
-          v.setZero();
-          if (workspace_.clamp(i, p)) ++report.clamped;
-          ++report.raised;
-          writeRow<WithVelocity>(out, vout, i, p, v);
-          continue;
+      return report;
+    }
+    for (int first = 0; first < kSize; first += kBlock)
+      tickBlock<WithVelocity>(first, std::min(kBlock, kSize - first), c, out, vout, report);
+    return report;
+  }
+
+  /// What a tick computes once, for every delta.
+  struct TickConstants {
+    double t = 0.0;          // time, s
+    double omega = 0.0;      // 2 pi / period, rad/s
+    double invOmega = 0.0;   // 1 / omega, s/rad
+    double maxStroke = 0.0;  // the trajectory's stroke, m
+    std::array<CycleSample, static_cast<std::size_t>(kPhases)> samples;  // one per phase group
+  };
+
+  /// Deltas per block of the batched tick: a block's scratch (a dozen arrays of kBlock
+  /// doubles, 6 kB) lives on the stack and stays in L1.
+  static constexpr int kBlock = 64;
+  template <int Cols>
+  using BlockArray = Eigen::Array<double, Eigen::Dynamic, Cols, Eigen::ColMajor, kBlock, Cols>;
+
+  /// Whether the tick can store into @p M's columns through pointers (doubles, column-major,
+  /// unit inner stride: a PointMatrix, a block of rows of one, a Ref or Map of one).
+  template <typename M>
+  static constexpr bool kDirectColumns = std::is_same_v<typename M::Scalar, double> &&
+                                         (int(M::Flags) & Eigen::DirectAccessBit) != 0 &&
+                                         (int(M::Flags) & Eigen::RowMajorBit) == 0 &&
+                                         int(M::InnerStrideAtCompileTime) == 1;
+
+  /// The tick of deltas first .. first + n - 1 (n <= kBlock), as structure of arrays: the
+  /// field once for the block (batched when the field has velocities()), then one loop over
+  /// the block in SIMD packets (core/detail/simd.hpp) for speed, push direction, stroke and
+  /// offset, the workspace's clamp for the whole block (batched when it has one), and each
+  /// output column written contiguously. What a delta needs beyond the common case is done
+  /// for that delta alone, by deltaOffset(), the per-delta definition of the tick: a stroke
+  /// beyond the workspace's minReach (its maxStroke), a clamp (and the clamped velocity), a
+  /// fault or a wall. A non-finite field or overflowing speed anywhere in the block sends the
+  /// whole block through deltaOffset() (its error, or its saturation of an infinite speed).
+  /// Every lane computes deltaOffset()'s operations in deltaOffset()'s order, each a correctly
+  /// rounded IEEE operation: the same bits (tests/control/test_batched_tick.cpp; where the
+  /// build contracts multiply-adds into FMA, to a few ulp: core/detail/simd.hpp), but for a
+  /// zero |V|, whose direction is 0 here and +x there, times a zero stroke: the same offset
+  /// (up to the sign of a zero). (1 / |V| is floored at the smallest normal double only for
+  /// |V| = 0: a nonzero |V| is at least sqrt of the smallest subnormal, about 2.2e-162.)
+  template <bool WithVelocity, typename P, typename V>
+  void tickBlock(int first, int n, const TickConstants& c, Eigen::MatrixBase<P>& out,
+                 Eigen::MatrixBase<V>& vout, TickReport& report) const {
+    namespace simd = detail::simd;
+    BlockArray<2> vel(n, 2);
+    fieldVelocities(field_, first, centers_.middleRows(first, n).array(), vel);
+    BlockArray<1> inv(n), stroke(n), h(n), dh(WithVelocity ? n : 0);
+    BlockArray<3> p(n, 3), v(WithVelocity ? n : 0, 3);
+    // The phase group's cycle sample at each delta: h and z (plus the carry height), and for
+    // velocities dh and dz omega.
+    std::array<double, static_cast<std::size_t>(kPhases)> hs, zs, dhs, dzs;
+    for (std::size_t g = 0; g < hs.size(); ++g) {
+      hs[g] = c.samples[g].h;
+      zs[g] = c.samples[g].z + options_.carryHeight;
+      dhs[g] = c.samples[g].dh;
+      dzs[g] = c.samples[g].dz * c.omega;
+    }
+    const int* group = group_.data() + first;
+    // Two phases (the usual gait): each lane selects its group's sample by a bit mask, in the
+    // loop below; more phases: gathered here.
+    constexpr bool kSelect = kPhases == 2;
+    for (int k = 0; k < (kSelect ? 0 : n); ++k) {
+      const auto g = static_cast<std::size_t>(group[k]);
+      h(k) = hs[g];
+      p(k, 2) = zs[g];
+      if constexpr (WithVelocity) {
+        dh(k) = dhs[g];
+        v(k, 2) = dzs[g];
+      }
+    }
+    const double* vx = vel.col(0).data();
+    const double* vy = vel.col(1).data();
+    // Positions go straight to the caller's columns where they can (and the rows the clamp,
+    // a wall or a fault changes are written again below); the offsets stay in p for the clamp.
+    constexpr bool kDirect = kDirectColumns<P>;
+    const std::array<const double*, 3> rest{
+        rest_.col(0).data() + first, rest_.col(1).data() + first, rest_.col(2).data() + first};
+    const double *const rx = rest[0], *const ry = rest[1], *const rz = rest[2];
+    double *ox = nullptr, *oy = nullptr, *oz = nullptr;
+    if constexpr (kDirect) {
+      ox = &out.derived().coeffRef(first, 0);
+      oy = &out.derived().coeffRef(first, 1);
+      oz = &out.derived().coeffRef(first, 2);
+    }
+    // Locals, not members or references: the compiler keeps them in registers across the
+    // loops' stores.
+    const double* const hp = h.data();
+    double* const px = p.col(0).data();
+    double* const py = p.col(1).data();
+    double* const pz = p.col(2).data();
+    double* const vxp = v.col(0).data();
+    double* const vyp = v.col(1).data();
+    double* const vzp = v.col(2).data();
+    const double* const dhp = dh.data();
+    const double* const select = kSelect ? groupMask_.data() + first : nullptr;
+    const double omega = c.omega, invOmega = c.invOmega, maxStroke = c.maxStroke;
+    // The offset (stroke h u, z) and its velocity ((stroke dh omega) u, dz omega) of the lanes
+    // at k, from the stroke s and 1 / |V| r.
+    auto offsets = [&](auto lane, int k, const auto& s, const auto& r) {
+      using T = decltype(lane);
+      T hk{}, zk{}, dhk{};
+      if constexpr (kSelect) {
+        const T m = simd::load<T>(select + k);
+        hk = simd::pselect(m, simd::set1<T>(hs[1]), simd::set1<T>(hs[0]));
+        zk = simd::pselect(m, simd::set1<T>(zs[1]), simd::set1<T>(zs[0]));
+        simd::store(pz + k, zk);
+        if constexpr (WithVelocity) {
+          dhk = simd::pselect(m, simd::set1<T>(dhs[1]), simd::set1<T>(dhs[0]));
+          simd::store(vzp + k, simd::pselect(m, simd::set1<T>(dzs[1]), simd::set1<T>(dzs[0])));
+        }
+      } else {
+        hk = simd::load<T>(hp + k);
+        zk = simd::load<T>(pz + k);
+        if constexpr (WithVelocity) dhk = simd::load<T>(dhp + k);
+      }
+      const T ux = simd::pmul(simd::load<T>(vx + k), r);
+      const T uy = simd::pmul(simd::load<T>(vy + k), r);
+      const T sh = simd::pmul(s, hk);
+      const T x = simd::pmul(sh, ux), y = simd::pmul(sh, uy);
+      simd::store(px + k, x);
+      simd::store(py + k, y);
+      if constexpr (kDirect) {
+        simd::store(ox + k, simd::padd(simd::load<T>(rx + k), x));
+        simd::store(oy + k, simd::padd(simd::load<T>(ry + k), y));
+        simd::store(oz + k, simd::padd(simd::load<T>(rz + k), zk));
+      }
+      if constexpr (WithVelocity) {
+        const T a = simd::pmul(simd::pmul(s, dhk), simd::set1<T>(omega));
+        simd::store(vxp + k, simd::pmul(a, ux));
+        simd::store(vyp + k, simd::pmul(a, uy));
+      }
+    };
+    // |V|, 1 / |V| (floored: a zero field gives u = 0, see above) and the stroke
+    // min(|V| / omega, d1); returns the mask of lanes whose |V| is NaN or infinite.
+    auto strokes = [&](auto lane, int k, auto& s, auto& r) {
+      using T = decltype(lane);
+      const T x = simd::load<T>(vx + k), y = simd::load<T>(vy + k);
+      const T speed = simd::psqrt(simd::padd(simd::pmul(x, x), simd::pmul(y, y)));
+      r = simd::pdiv(simd::set1<T>(1.0),
+                     simd::pmax(speed, simd::set1<T>(std::numeric_limits<double>::min())));
+      s = simd::pmin(simd::pmul(speed, simd::set1<T>(invOmega)), simd::set1<T>(maxStroke));
+      return simd::pcmp_lt_or_nan(simd::set1<T>(std::numeric_limits<double>::max()), speed);
+    };
+    const bool reachLimited = c.maxStroke > minReachMin_;
+    if (!reachLimited) {
+      // Within every delta's minReach: no stroke needs the workspace's reach, one pass.
+      const bool bad = simd::anyLane(n, [&](auto lane, int k) {
+        decltype(lane) s{}, r{};
+        const auto mask = strokes(lane, k, s, r);
+        offsets(lane, k, s, r);
+        return mask;
+      });
+      if (bad) {
+        tickBlockPerDelta<WithVelocity>(first, n, c, out, vout, report);
+        return;
+      }
+    } else {
+      const bool bad = simd::anyLane(n, [&](auto lane, int k) {
+        decltype(lane) s{}, r{};
+        const auto mask = strokes(lane, k, s, r);
+        simd::store(stroke.data() + k, s);
+        simd::store(inv.data() + k, r);
+        return mask;
+      });
+      if (bad) {
+        tickBlockPerDelta<WithVelocity>(first, n, c, out, vout, report);
+        return;
+      }
+      // Ask the workspace for its reach along u only where the stroke could exceed it.
+      for (int k = 0; k < n; ++k) {
+        if (stroke(k) > minReach_(first + k)) {
+          const Vec2 u(vx[k] * inv(k), vy[k] * inv(k));
+          stroke(k) = std::min(stroke(k), workspace_.maxStroke(first + k, u));
         }
       }
-      // Footprint activation: a parked delta holds its parking point (no field, no gait).
-      double weight = 1.0, weightRate = 0.0;
-      if (activation_.enabled()) {
-        weight = activation_.weight(i, t, weightRate);
-        if (weight <= 0.0) {
-          p << 0.0, 0.0, -activation_.options().parkDepth;  // inside: setActivation checked
-          v.setZero();
-          ++report.parked;
-          writeRow<WithVelocity>(out, vout, i, p, v);
-          continue;
+      simd::forEachLane(n, [&](auto lane, int k) {
+        using T = decltype(lane);
+        offsets(lane, k, simd::load<T>(stroke.data() + k), simd::load<T>(inv.data() + k));
+      });
+    }
+    Eigen::Array<bool, Eigen::Dynamic, 1, Eigen::ColMajor, kBlock, 1> moved(n);
+    const int clamped = workspaceClamp(workspace_, first, p, moved);
+    report.clamped += clamped;
+    if constexpr (WithVelocity) {
+      if (clamped > 0) {
+        for (int k = 0; k < n; ++k) {
+          if (!moved(k)) continue;
+          // The setpoint path is clamp(offset(t)); its derivative is the workspace's to give.
+          // The lane's offset before the clamp, recomputed as the loop computed it.
+          const double speed = std::sqrt(vx[k] * vx[k] + vy[k] * vy[k]);
+          const double r = 1.0 / std::max(speed, std::numeric_limits<double>::min());
+          const double s = reachLimited ? stroke(k) : std::min(speed * invOmega, maxStroke);
+          const auto g = static_cast<std::size_t>(group[k]);
+          const double sh = s * hs[g];
+          const Vec3 before(sh * (vx[k] * r), sh * (vy[k] * r), zs[g]);
+          const Vec3 vk =
+              workspace_.clampVelocity(first + k, before, Vec3(v(k, 0), v(k, 1), v(k, 2)));
+          v.row(k) = vk.transpose().array();
         }
       }
-      const Vec2 c(centers_(i, 0), centers_(i, 1));
-      const Vec2 vel = field_.velocity(i, c);
-      double speed = std::sqrt(vel.x() * vel.x() + vel.y() * vel.y());
-      Vec2 u(1.0, 0.0);
-      if (speed > 0.0 && speed <= std::numeric_limits<double>::max()) {
-        u = vel * (1.0 / speed);
-      } else if (!(speed == 0.0)) {
-        // NaN or infinity in the field, or the squares of a large finite velocity overflowed.
-        DELTAARRAY_CHECK(vel.allFinite(), "ArrayController::setpoints: field velocity at delta "
-                                              << i << " is not finite: (" << vel.transpose()
-                                              << ") m/s");
-        const Vec2 scaled = vel / vel.cwiseAbs().maxCoeff();
-        u = scaled / scaled.norm();
-        speed = std::numeric_limits<double>::infinity();  // past any stroke: saturates
+    }
+    // Known-faulty and wall deltas leave the gait: theirs is deltaOffset()'s case.
+    const bool masking = !faultMasked_.empty();
+    if (masking || has_walls_v<Field>) {
+      for (int k = 0; k < n; ++k) {
+        const int i = first + k;
+        bool special = masking && faultMasked_[static_cast<std::size_t>(i)];
+        if constexpr (has_walls_v<Field>) special = special || field_.raised(i);
+        if (!special) continue;
+        if (moved(k)) --report.clamped;  // the gait offset it does not take
+        moved(k) = true;                 // its row is written again below
+        Vec3 pk, vk;
+        deltaOffset<WithVelocity>(i, c, pk, vk, report);
+        p.row(k) = pk.transpose().array();
+        if constexpr (WithVelocity) v.row(k) = vk.transpose().array();
       }
-      double stroke = 0.0;
-      if (speed > 0.0) {
-        stroke = std::min(speed * invOmega, maxStroke);
-        // Ask the workspace for its reach along u only where the stroke could exceed it.
-        if (stroke > detail::minReach(workspace_, i))
-          stroke = std::min(stroke, workspace_.maxStroke(i, u));
+    }
+    if constexpr (kDirect) {
+      if (clamped > 0 || masking || has_walls_v<Field>) {
+        for (int k = 0; k < n; ++k) {
+          if (!moved(k)) continue;
+          for (int col = 0; col < 3; ++col)
+            out(first + k, col) = rest_(first + k, col) + p(k, col);
+        }
       }
-      const CycleSample& s = samples[static_cast<std::size_t>(group_[static_cast<std::size_t>(i)])];
-      p << stroke * s.h * u, s.z + options_.carryHeight;
-      if constexpr (WithVelocity) v << (stroke * s.dh * omega) * u, s.dz * omega;
-      const Vec3 before = p;
-      if (workspace_.clamp(i, p)) {
-        ++report.clamped;
-        // The setpoint path is clamp(offset(t)); its derivative is the workspace's to give
-        // (motion along every active face kept, the part that would leave removed).
-        if constexpr (WithVelocity) v = workspace_.clampVelocity(i, before, v);
+    } else {
+      for (int col = 0; col < 3; ++col)
+        storeColumn(out, col, first, n, rest[static_cast<std::size_t>(col)], p.col(col).data());
+    }
+    if constexpr (WithVelocity) {
+      for (int col = 0; col < 3; ++col)
+        storeColumn(vout, col, first, n, nullptr, v.col(col).data());
+    }
+  }
+
+  /// Rows first .. first + n - 1 of column @p col of @p m: @p base + @p offset (@p base null:
+  /// @p offset), through a pointer where @p m allows it.
+  template <typename M>
+  static void storeColumn(Eigen::MatrixBase<M>& m, int col, int first, int n, const double* base,
+                          const double* offset) {
+    if constexpr (kDirectColumns<M>) {
+      namespace simd = detail::simd;
+      double* dst = &m.derived().coeffRef(first, col);
+      if (base) {
+        simd::forEachLane(n, [&](auto lane, int k) {
+          using T = decltype(lane);
+          simd::store(dst + k, simd::padd(simd::load<T>(base + k), simd::load<T>(offset + k)));
+        });
+      } else {
+        simd::forEachLane(n, [&](auto lane, int k) {
+          using T = decltype(lane);
+          simd::store(dst + k, simd::load<T>(offset + k));
+        });
       }
-      if (weight < 1.0) blendWithParking<WithVelocity>(weight, weightRate, p, v, report);
+    } else {
+      for (int k = 0; k < n; ++k)
+        m(first + k, col) = base ? base[k] + offset[k] : offset[k];
+    }
+  }
+
+  /// tickBlock() one delta at a time.
+  template <bool WithVelocity, typename P, typename V>
+  void tickBlockPerDelta(int first, int n, const TickConstants& c, Eigen::MatrixBase<P>& out,
+                         Eigen::MatrixBase<V>& vout, TickReport& report) const {
+    for (int i = first; i < first + n; ++i) {
+      Vec3 p, v;
+      deltaOffset<WithVelocity>(i, c, p, v, report);
       writeRow<WithVelocity>(out, vout, i, p, v);
     }
-    return report;
+  }
+
+  /// The tick of delta @p i: its offset @p p from its rest point and velocity @p v, counted in
+  /// @p report (the class documentation's steps, for one delta).
+  template <bool WithVelocity>
+  void deltaOffset(int i, const TickConstants& c, Vec3& p, Vec3& v, TickReport& report) const {
+    // Known-faulty deltas hold their parking point (no field, no gait, no wall).
+    if (!faultMasked_.empty() && faultMasked_[static_cast<std::size_t>(i)]) {
+      p << 0.0, 0.0, -faultParkDepth_;  // inside: setFaultMask checked
+      v.setZero();
+      ++report.faulty;
+      return;
+    }
+    if constexpr (has_walls_v<Field>) {
+      if (field_.raised(i)) {
+        p << field_.wallOffset(i), options_.wallHeight;
+        v.setZero();
+        if (workspace_.clamp(i, p)) ++report.clamped;
+        ++report.raised;
+        return;
+      }
+    }
+    // Footprint activation: a parked delta holds its parking point (no field, no gait).
+    double weight = 1.0, weightRate = 0.0;
+    if (activation_.enabled()) {
+      weight = activation_.weight(i, c.t, weightRate);
+      if (weight <= 0.0) {
+        p << 0.0, 0.0, -activation_.options().parkDepth;  // inside: setActivation checked
+        v.setZero();
+        ++report.parked;
+        return;
+      }
+    }
+    const Vec2 center(centers_(i, 0), centers_(i, 1));
+    const Vec2 vel = field_.velocity(i, center);
+    double speed = std::sqrt(vel.x() * vel.x() + vel.y() * vel.y());
+    Vec2 u(1.0, 0.0);
+    if (speed > 0.0 && speed <= std::numeric_limits<double>::max()) {
+      u = vel * (1.0 / speed);
+    } else if (!(speed == 0.0)) {
+      // NaN or infinity in the field, or the squares of a large finite velocity overflowed.
+      DELTAARRAY_CHECK(vel.allFinite(), "ArrayController::setpoints: field velocity at delta "
+                                            << i << " is not finite: (" << vel.transpose()
+                                            << ") m/s");
+      const Vec2 scaled = vel / vel.cwiseAbs().maxCoeff();
+      u = scaled / scaled.norm();
+      speed = std::numeric_limits<double>::infinity();  // past any stroke: saturates
+    }
+    double stroke = 0.0;
+    if (speed > 0.0) {
+      stroke = std::min(speed * c.invOmega, c.maxStroke);
+      // Ask the workspace for its reach along u only where the stroke could exceed it.
+      if (stroke > minReach_(i)) stroke = std::min(stroke, workspace_.maxStroke(i, u));
+    }
+    const CycleSample& s = c.samples[static_cast<std::size_t>(group_[static_cast<std::size_t>(i)])];
+    p << stroke * s.h * u, s.z + options_.carryHeight;
+    if constexpr (WithVelocity) v << (stroke * s.dh * c.omega) * u, s.dz * c.omega;
+    const Vec3 before = p;
+    if (workspace_.clamp(i, p)) {
+      ++report.clamped;
+      // The setpoint path is clamp(offset(t)); its derivative is the workspace's to give
+      // (motion along every active face kept, the part that would leave removed).
+      if constexpr (WithVelocity) v = workspace_.clampVelocity(i, before, v);
+    }
+    if (weight < 1.0) blendWithParking<WithVelocity>(weight, weightRate, p, v, report);
   }
 
   /// A raised gait must stay inside the workspace at a cell centre: its z over one cycle
@@ -468,6 +764,9 @@ class ArrayController {
   PointMatrix rest_;
   PointMatrix offsets_;
   std::vector<int> group_;
+  Eigen::ArrayXd minReach_;   // detail::minReach of every delta, m
+  double minReachMin_ = 0.0;  // its minimum
+  Eigen::ArrayXd groupMask_;  // two phases: per delta, a bit mask of "in group 1"
   std::array<double, static_cast<std::size_t>(kPhases)> phaseOffset_{};
   FootprintActivation activation_;
   FaultSet faultMask_;                     // the known faults (empty: none)
