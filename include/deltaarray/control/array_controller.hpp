@@ -359,12 +359,7 @@ class ArrayController {
 
     TickReport report;
     if (activation_.enabled()) {
-      // Footprint activation weighs every delta on its own: one delta at a time.
-      for (int i = 0; i < kSize; ++i) {
-        Vec3 p, v;
-        deltaOffset<WithVelocity>(i, c, p, v, report);
-        writeRow<WithVelocity>(out, vout, i, p, v);
-      }
+      tickWithActivation<WithVelocity>(c, out, vout, report);
       return report;
     }
     for (int first = 0; first < kSize; first += kBlock)
@@ -380,6 +375,36 @@ class ArrayController {
     double maxStroke = 0.0;  // the trajectory's stroke, m
     std::array<CycleSample, static_cast<std::size_t>(kPhases)> samples;  // one per phase group
   };
+
+  /// The tick with footprint activation, which weighs every delta on its own: one delta at a
+  /// time, the parked ones (most of a large array) without a call. Out of line, so that its
+  /// loop is compiled as on its own, not inside the batched tick's registers.
+  template <bool WithVelocity, typename P, typename V>
+  EIGEN_DONT_INLINE void tickWithActivation(const TickConstants& c, Eigen::MatrixBase<P>& out,
+                                            Eigen::MatrixBase<V>& vout, TickReport& report) const {
+    const double t = c.t;
+    const bool masking = !faultMasked_.empty();
+    const double parkZ = -activation_.options().parkDepth;  // inside: setActivation checked
+    for (int i = 0; i < kSize; ++i) {
+      Vec3 p, v;
+      bool special = masking && faultMasked_[static_cast<std::size_t>(i)];
+      if constexpr (has_walls_v<Field>) special = special || field_.raised(i);
+      if (special) {
+        deltaOffset<WithVelocity>(i, c, p, v, report);
+      } else {
+        double weightRate = 0.0;
+        const double weight = activation_.weight(i, t, weightRate);
+        if (weight <= 0.0) {
+          p << 0.0, 0.0, parkZ;
+          v.setZero();
+          ++report.parked;
+        } else {
+          gaitOffset<WithVelocity>(i, c, weight, weightRate, p, v, report);
+        }
+      }
+      writeRow<WithVelocity>(out, vout, i, p, v);
+    }
+  }
 
   /// Deltas per block of the batched tick: a block's scratch (a dozen arrays of kBlock
   /// doubles, 6 kB) lives on the stack and stays in L1.
@@ -644,7 +669,8 @@ class ArrayController {
   /// The tick of delta @p i: its offset @p p from its rest point and velocity @p v, counted in
   /// @p report (the class documentation's steps, for one delta).
   template <bool WithVelocity>
-  void deltaOffset(int i, const TickConstants& c, Vec3& p, Vec3& v, TickReport& report) const {
+  EIGEN_ALWAYS_INLINE void deltaOffset(int i, const TickConstants& c, Vec3& p, Vec3& v,
+                                       TickReport& report) const {
     // Known-faulty deltas hold their parking point (no field, no gait, no wall).
     if (!faultMasked_.empty() && faultMasked_[static_cast<std::size_t>(i)]) {
       p << 0.0, 0.0, -faultParkDepth_;  // inside: setFaultMask checked
@@ -672,6 +698,15 @@ class ArrayController {
         return;
       }
     }
+    gaitOffset<WithVelocity>(i, c, weight, weightRate, p, v, report);
+  }
+
+  /// deltaOffset() of a delta in its gait, at activation weight @p weight in (0, 1] (rate
+  /// @p weightRate, 1/s).
+  template <bool WithVelocity>
+  EIGEN_ALWAYS_INLINE void gaitOffset(int i, const TickConstants& c, double weight,
+                                      double weightRate, Vec3& p, Vec3& v,
+                                      TickReport& report) const {
     const Vec2 center(centers_(i, 0), centers_(i, 1));
     const Vec2 vel = field_.velocity(i, center);
     double speed = std::sqrt(vel.x() * vel.x() + vel.y() * vel.y());
