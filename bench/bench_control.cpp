@@ -2,7 +2,8 @@
 //
 // Read per-delta costs as ratios: BM_SinCosBaseline<N> evaluates std::sin and std::cos once
 // per delta, the least a controller that computes each delta's phase itself would pay.
-// Items are deltas; "ns_per_delta" is the inverse rate.
+// Items are deltas; "ns_per_delta" is the inverse rate. bench/tick_before_after.sh runs this
+// program from an older commit and from the working tree side by side (docs/core.md).
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/field/field.hpp>
@@ -169,6 +170,23 @@ void BM_Field(benchmark::State& state) {
   setDeltaCounters(state, Grid::kSize);
 }
 
+// The field alone, batched: fieldVelocities over the whole array, as the tick calls it (the
+// field's velocities() where it has one, velocity() per row otherwise).
+template <typename Grid, typename Field>
+void BM_FieldBatched(benchmark::State& state) {
+  const Grid grid;
+  const Field field = FieldFactory<Grid, Field>::make(grid);
+  Eigen::ArrayX2d centers(Grid::kSize, 2), out(Grid::kSize, 2);
+  for (int i = 0; i < Grid::kSize; ++i)
+    centers.row(i) = grid.center(i).transpose().array();
+  for (auto _ : state) {
+    da::fieldVelocities(field, 0, centers, out);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  setDeltaCounters(state, Grid::kSize);
+}
+
 // The trajectory alone: one cycle sample per call (the controller needs one per phase group).
 template <typename Trajectory>
 void BM_TrajectorySample(benchmark::State& state) {
@@ -227,6 +245,9 @@ BENCHMARK_TEMPLATE(BM_Tick, da::SquareGrid<100, 100>, 2, da::RadialAttractor);
 BENCHMARK_TEMPLATE(BM_Field, Hex8, da::UniformField);
 BENCHMARK_TEMPLATE(BM_Field, Hex8, da::RadialAttractor);
 BENCHMARK_TEMPLATE(BM_Field, Hex8, da::GridTableField<Hex8>);
+BENCHMARK_TEMPLATE(BM_FieldBatched, Hex8, da::UniformField);
+BENCHMARK_TEMPLATE(BM_FieldBatched, Hex8, da::RadialAttractor);
+BENCHMARK_TEMPLATE(BM_FieldBatched, Hex8, da::GridTableField<Hex8>);
 
 BENCHMARK_TEMPLATE(BM_TrajectorySample, da::Ellipse);
 BENCHMARK_TEMPLATE(BM_TrajectorySample, da::GaussianZTrajectory<10>);
