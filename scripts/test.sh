@@ -4,8 +4,8 @@
 # examples, packaging), and
 # AddressSanitizer + UndefinedBehaviorSanitizer with assertions on, the library as C++20,
 # compiled by clang (the Release build by g++: two compilers accept the code; clang compiles
-# the sanitizer build in about 0.6x g++'s CPU time, measured on test_control's translation unit
-# and the whole build, docs/design.md "The test loop"; DELTAARRAY_SANITIZE_CXX=g++ uses g++).
+# the sanitizer build in about 0.6x g++'s CPU time, measured on test_control's translation unit,
+# docs/design.md "The test loop"; DELTAARRAY_SANITIZE_CXX=g++ uses g++).
 # The Release tests run while the second build compiles; a failure is reported (and the
 # script stops) once that build is done.
 set -euo pipefail
