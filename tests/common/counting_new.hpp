@@ -3,12 +3,25 @@
 // no-allocation tests. Include in exactly ONE translation unit of a test program: the
 // replacements are program-wide. gNews counts every operator new call.
 
+#include <Eigen/Core>
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
 
 namespace deltaarray::test {
 inline std::atomic<long> gNews{0};
+
+/// Runs @p f with Eigen's heap guard on (tests/common/eigen_no_malloc.hpp: an Eigen allocation
+/// throws) and returns the number of operator new calls it made.
+template <typename F>
+long allocationsDuring(F&& f) {
+  const long before = gNews.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  f();
+  Eigen::internal::set_is_malloc_allowed(true);
+  return gNews.load() - before;
+}
 }  // namespace deltaarray::test
 
 // They pair malloc with free, which GCC's heuristic cannot see through.

@@ -21,7 +21,6 @@
 
 #include "counting_new.hpp"
 
-using deltaarray::test::gNews;
 
 namespace {
 
@@ -29,15 +28,7 @@ using deltaarray::PointMatrix;
 using deltaarray::Vec2;
 using deltaarray::Vec3;
 
-// Runs @p f with Eigen's heap guard on and returns the number of operator new calls it made.
-template <typename F>
-long allocationsDuring(F&& f) {
-  const long before = gNews.load();
-  Eigen::internal::set_is_malloc_allowed(false);
-  f();
-  Eigen::internal::set_is_malloc_allowed(true);
-  return gNews.load() - before;
-}
+using deltaarray::test::allocationsDuring;
 
 PointMatrix restPoints() {
   PointMatrix rest(64, 3);

@@ -30,15 +30,7 @@ using deltaarray::test::nineCellSquare;
 using Grid = HexGrid<8, 8>;
 using Controller = ArrayController<Grid, TwoPhase, Ellipse, RadialAttractor>;
 
-// Runs @p f with Eigen's heap guard on and returns the number of operator new calls it made.
-template <typename F>
-long allocationsDuring(F&& f) {
-  const long before = gNews.load();
-  Eigen::internal::set_is_malloc_allowed(false);
-  f();
-  Eigen::internal::set_is_malloc_allowed(true);
-  return gNews.load() - before;
-}
+using deltaarray::test::allocationsDuring;
 
 TEST(SimbodyNoAllocation, ContactEvaluationAtNewTimesAndItsReuse) {
   const Grid grid(Grid::kDefaultSpacing);
