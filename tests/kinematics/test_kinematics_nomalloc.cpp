@@ -21,7 +21,6 @@
 
 #include "counting_new.hpp"
 
-
 namespace {
 
 using deltaarray::PointMatrix;
