@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "test_support.hpp"
 
@@ -60,6 +61,27 @@ TEST(FootprintActivation, DeltasUnderTheFootprintRunTheGaitTheOthersPark) {
   }
   EXPECT_GE(inside, 6);  // a plate of 9 cell areas covers about 9 centres
   EXPECT_LE(inside, 12);
+}
+
+TEST(FootprintActivation, ActivationWeightIsTheParkingTheTickApplies) {
+  Controller plain = controller(), active = controller();
+  active.setActivation(da::FootprintActivation(kPlate));
+  const da::Vec2 center = active.grid().bounds().center();
+  active.observeObject(0.0, center, 0.3, true);
+  da::PointMatrix p = active.makeSetpointMatrix(), v = p;
+  const da::TickReport report = active.setpoints(0.2, p, v);
+  int parked = 0;
+  for (int i = 0; i < Grid::kSize; ++i) {
+    EXPECT_EQ(plain.activationWeight(i, 0.2), 1.0) << i;  // no activation: every delta runs
+    const double w = active.activationWeight(i, 0.2);
+    EXPECT_EQ(w, under(active, i, center, 0.3) ? 1.0 : 0.0) << i;
+    parked += w == 0.0;
+  }
+  EXPECT_EQ(parked, report.parked);
+  EXPECT_THROW(active.activationWeight(-1, 0.2), da::invalid_argument);
+  EXPECT_THROW(active.activationWeight(Grid::kSize, 0.2), da::invalid_argument);
+  EXPECT_THROW(active.activationWeight(0, std::numeric_limits<double>::quiet_NaN()),
+               da::invalid_argument);
 }
 
 TEST(FootprintActivation, SwitchingBlendsContinuouslyAndVelocitiesAreTheDerivative) {

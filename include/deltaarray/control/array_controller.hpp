@@ -211,9 +211,12 @@ class ArrayController {
   const FootprintActivation& activation() const { return activation_; }
   /// Footprint activation weight of delta @p i at time @p t: 1 runs its gait, 0 parked,
   /// between: blending (always 1 without footprint activation). The fingertip records of a
-  /// rollout hold it (FingertipFrame::activation). @throws invalid_argument for a bad index.
+  /// rollout hold it (FingertipFrame::activation). @throws invalid_argument for a bad index or
+  /// a non-finite @p t.
   double activationWeight(int i, double t) const {
     checkIndex(i, kSize, "ArrayController::activationWeight", "index");
+    DELTAARRAY_CHECK(std::isfinite(t),
+                     "ArrayController::activationWeight: expected a finite time, got " << t);
     if (!activation_.enabled()) return 1.0;
     double rate = 0.0;
     return activation_.weight(i, t, rate);
