@@ -46,16 +46,14 @@ using Model = da::nn::InverseModel<Grid::kRows, Grid::kCols>;
 constexpr double kGain = 2.0;  // attractor gains kx = ky, 1/s
 const da::Ellipse kGait({0.008, 0.004, 0.5});
 
-using Simulator = da::simbody::ArraySimulator<Controller>;
-using Workers = da::RolloutWorkers<Controller, Simulator>;
+using Workers = da::RolloutWorkers<Controller, da::simbody::ArraySimulator<Controller>>;
 using Job = da::TranslationJob<Table>;
 // Closed loop: the same controller with the feedback law as its field.
 using FeedbackController =
     da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::PositionFeedback>;
 using FeedbackWorkers =
     da::RolloutWorkers<FeedbackController, da::simbody::ArraySimulator<FeedbackController>>;
-constexpr double kFeedbackGain = 3.0;       // 1/s
-constexpr double kFeedbackMaxSpeed = 0.05;  // m/s
+constexpr double kFeedbackGain = 3.0, kFeedbackMaxSpeed = 0.05;  // 1/s, m/s
 
 Table attractorTable(const Grid& grid, const Vec2& center) {
   return Table::sample(grid, da::RadialAttractor(center, kGain, kGain));
@@ -115,13 +113,13 @@ Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
     });
     da::report::datasetCsv(dataset, x.data[s]).save(x.opt.out + "/dataset_" + scene + ".csv");
     summary["dataset_failed_" + scene] = dataset.failed;
-    Model models[2] = {Model::mlp(x.opt.seed + 1 + 2 * s),
-                       Model::transposeConv(x.opt.seed + 2 + 2 * s)};
+    Model models[2] = {Model::mlp(x.opt.seed + 1 + 2 * unsigned(s)),
+                       Model::transposeConv(x.opt.seed + 2 + 2 * unsigned(s))};
     for (int m = 0; m < 2; ++m) {
       da::nn::Adam adam(da::nn::AdamOptions{1e-2});
       da::nn::TrainOptions train;
       train.epochs = x.opt.quick ? 100 : 400;
-      train.seed = da::Rng::derive(x.opt.seed, 20 + 2 * s + m);
+      train.seed = da::Rng::derive(x.opt.seed, 20 + 2 * unsigned(s) + unsigned(m));
       const auto r = models[m].fit(dataset.inputs, dataset.targets, adam, train);
       std::fprintf(stderr, "trained %s on %s data: loss %.3g after %d epochs (%s)\n",
                    m ? "TC" : "MLP", scene.c_str(), r.loss, r.epochs, da::nn::toString(r.status));
@@ -173,8 +171,7 @@ int exampleMain(int argc, char** argv) {
   cli.parse(argc, argv);
   const examples::Options& opt = x.opt;
   const da::Stopwatch wallStart;
-  const int nEval = opt.quick ? 3 : 30;
-  const int nData = opt.quick ? 16 : 1000;
+  const int nEval = opt.quick ? 3 : 30, nData = opt.quick ? 16 : 1000;
   x.run = {opt.quick ? 200 : 400, true};  // ticks, keepPath (Fig. 6)
 
   const Grid& grid = x.grid;
@@ -184,7 +181,7 @@ int exampleMain(int argc, char** argv) {
   x.scenes[1].baseZOffsets =
       da::drawBaseZOffsets(Grid::kSize, kGait.lift(), da::Rng::derive(opt.seed, 1000)).col(2);
   for (int s = 0; s < 2; ++s)
-    x.data[s] = da::sampleTasks(region, nData, da::Rng::derive(opt.seed, 10 + s), 0.0);
+    x.data[s] = da::sampleTasks(region, nData, da::Rng::derive(opt.seed, 10 + unsigned(s)), 0.0);
   x.tasks = da::sampleTasks(region, nEval, da::Rng::derive(opt.seed, 1), 2 * grid.spacing());
 
   da::io::Json summary;
@@ -201,8 +198,10 @@ int exampleMain(int argc, char** argv) {
 
   // The paper's Table beside ours (its units not stated; ours in mm and delta spacings).
   // Position feedback and footprint activation are not in the paper.
-  const auto& paper = da::report::paper::kTable1;
-  auto paperCell = [&](int p, int s) { return p < 3 ? da::report::paper::text(paper[p][s]) : "—"; };
+  const auto& paper = da::report::paper::kTable1;  // [policy][scene]
+  auto paperCell = [&](int p, int s) {
+    return p < 3 ? da::report::paper::text(paper[std::size_t(p)][std::size_t(s)]) : "—";
+  };
   da::io::MarkdownTable md({"policy", "mean error (mm)", "spacings", "with z-defect (mm)",
                             "spacings", "paper", "paper, z-defect", "failed"});
   da::report::TaskTable csv({"scene", "policy", "footprint"});
@@ -223,8 +222,8 @@ int exampleMain(int argc, char** argv) {
         csv.add({double(s), double(p), v.suffix.empty() ? 0.0 : 1.0}, x.tasks, v.results[s][p], ev);
         da::io::Json e = da::report::evaluationJson(ev, grid.spacing());
         if (p < 3) {
-          e["paper_mean_units"] = paper[p][s].mean;
-          e["paper_std_units"] = paper[p][s].stddev;
+          const da::report::paper::Reported& r = paper[std::size_t(p)][std::size_t(s)];
+          e["paper_mean_units"] = r.mean, e["paper_std_units"] = r.stddev;
         }
         row[kSceneName[s]] = e;
       }
@@ -238,9 +237,8 @@ int exampleMain(int argc, char** argv) {
   csv.save(opt.out + "/tasks.csv");
   md.save(opt.out + "/table.md");
 
-  std::printf("%s", md.str().c_str());
-  std::printf("(errors in mm and in delta spacings of %.1f mm; paper's units not stated)\n",
-              grid.spacing() * 1e3);
+  std::printf("%s(errors in mm and in delta spacings of %.1f mm; paper's units not stated)\n",
+              md.str().c_str(), grid.spacing() * 1e3);
   std::printf("wrote %s in %.0f s on %u threads\n", opt.out.c_str(), seconds, opt.threads);
   return 0;
 }

@@ -230,21 +230,10 @@ int exampleMain(int argc, char** argv) {
                       {"perfect", "perfect, probe", "camera", "camera, probe", "chance"},
                       "share of the observed true faults ranked in the top k (k = their number)");
   da::io::SvgCanvas svg = da::io::arrayCanvas(x.grid, 520.0, 0.01, 24.0);
-  shown.resize(Grid::kSize, 0.0);  // none when no task observed a fault
-  const double top = std::max(1e-9, *std::max_element(shown.begin(), shown.end()));
-  char buf[16];
-  da::io::drawCells(svg, x.grid, [&](int i) {  // the top score full red
-    const int g = 255 - static_cast<int>(200.0 * std::clamp(shown[std::size_t(i)] / top, 0.0, 1.0));
-    std::snprintf(buf, sizeof buf, "#ff%02x%02x", g, g);
-    return std::string(buf);
-  });
+  shown.resize(Grid::kSize, 0.0);               // none when no task observed a fault
+  da::io::drawDeltaScores(svg, x.grid, shown);  // the top score full red, the higher written
   for (int i : examples::faultCondition(x.grid, conditions.front(), x.opt.seed).faultyDeltas())
     svg.circle(x.grid.center(i) + Vec2(0.0, 0.008), 0.004, "#111");
-  for (int i = 0; i < Grid::kSize; ++i) {
-    if (shown[std::size_t(i)] < 0.25 * top) continue;  // the higher scores written
-    std::snprintf(buf, sizeof buf, "%.2f", shown[std::size_t(i)]);
-    svg.text(x.grid.center(i) - Vec2(0.0, 0.004), buf, 10, "middle");
-  }
   svg.textPx(Vec2(20, svg.height() - 10),
              conditions.front() + ", probe, camera: a task's scores (std. errors); dots: faults");
   svg.save(x.opt.out + "/scores.svg");

@@ -20,6 +20,7 @@
 #include <deltaarray/io/io.hpp>
 #include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
+#include <deltaarray/tasks/gait_episode.hpp>
 #include <deltaarray/tasks/metric_table.hpp>
 #include <deltaarray/tasks/statistics.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
@@ -61,22 +62,19 @@ struct Outcome {
 template <typename Partition>
 RolloutResult run(const Task& task, const std::string& replay) {
   const Grid grid(Grid::kDefaultSpacing);
-  const double theta = task.thetaDeg * kPi / 180.0;
-  const Vec2 dir(std::cos(theta), std::sin(theta));
-  ArrayController ctrl(grid, Partition{}, Ellipse{}, UniformField::fromAngle(theta, kFieldSpeed));
+  ArrayController ctrl(grid, Partition{}, Ellipse{}, UniformField{});
   const double side = std::sqrt(task.areaCells * grid.cellArea());
   const ObjectSpec obj =
       ObjectSpec::cuboid(side, side, kThickness, kDensity * side * side * kThickness);
   simbody::ArraySimulator sim(ctrl, obj);
-  RolloutRequest rq;
   // Start behind the centre so that the path crosses the middle of the array (the fastest
   // gait travels at about 45 mm/s: the object stays over the array).
-  const double travel = 0.045 * task.ticks * sim.tickLength();
-  rq.start.position = grid.bounds().center() - 0.5 * travel * dir;
-  rq.ticks = task.ticks;
-  rq.metrics.direction = dir;
-  rq.metrics.spacing = grid.spacing();
-  rq.metrics.skipTime = kSkip;
+  GaitEpisodeOptions episode;
+  episode.ticks = task.ticks;
+  episode.startOffset = 0.5 * 0.045 * task.ticks * sim.tickLength();
+  episode.skipTime = kSkip;
+  episode.fieldSpeed = kFieldSpeed;
+  RolloutRequest rq = gaitEpisodeRequest(ctrl, task.thetaDeg * kPi / 180.0, episode);
   rq.recordFingertips = !replay.empty();
   const RolloutResult r = sim.rollout(rq);
   if (!replay.empty()) {
@@ -96,18 +94,11 @@ constexpr std::size_t kFigureMetrics = 5;  // Fig. 4's panels: the table's first
 // 4's metrics stay within 25 % (or these absolute amounts) of the largest area's values.
 const std::vector<double> kSettled = {0.3, 0.2, 3.0, 3.0, 3.0};  // mm, m/s^2, deg, deg, deg
 
-const char* gaitColour(int phases) {
-  return io::paletteColor(phases - 2);
-}
-std::string gaitName(int phases) {
-  return std::to_string(phases) + "-phase";
-}
-
-/// The metric means of the rollouts of study @p study with @p phases (and area @p area).
+/// The metric means of the rollouts of study @p study with @p phases (and area @p area > 0).
 MetricMeans meansOf(const std::vector<Outcome>& outcomes, int study, int phases, double area = 0) {
   std::vector<std::optional<ObjectMetrics>> runs;
   for (const Outcome& o : outcomes)
-    if (o.task.study == study && o.task.phases == phases && (!area || o.task.areaCells == area))
+    if (o.task.study == study && o.task.phases == phases && (area <= 0 || o.task.areaCells == area))
       runs.push_back(o.result.metrics);
   return metricMeans(kMetrics, runs);
 }
@@ -120,6 +111,7 @@ int gaitComparison(int argc, char** argv) {
       "gait-pattern study (Sec. IV-A, Figs. 3 and 4)",
       examples::kOut | examples::kThreads | examples::kQuick | examples::kReplay);
   const std::vector<int> gaits = {2, 3, 4};
+  const std::vector<std::string> names = {"2-phase", "3-phase", "4-phase"};
   const auto directions =
       opt.quick ? std::vector<double>{0, 90} : std::vector<double>{0, 30, 60, 90, 120, 150};
   const auto areas = opt.quick ? std::vector<double>{2, 4, 8, 16}
@@ -206,9 +198,8 @@ int gaitComparison(int argc, char** argv) {
     for (const Outcome& o : outcomes) {
       if (o.task.study != 1 || o.task.phases != gaits[g]) continue;
       const bool first = o.task.thetaDeg == 0.0;  // one legend entry per gait
-      io::PlotSeries path{
-          first ? gaitName(gaits[g]) : "", {}, {}, gaitColour(gaits[g]), false, false};
-      io::PlotSeries z{gaitName(gaits[g]), {}, {}, gaitColour(gaits[g]), false, false};
+      io::PlotSeries path{first ? names[g] : "", {}, {}, io::paletteColor(int(g)), false, false};
+      io::PlotSeries z{names[g], {}, {}, io::paletteColor(int(g)), false, false};
       for (const ObjectSample& s : o.result.trajectory) {
         path.x.push_back(s.position.x() * 1e3), path.y.push_back(s.position.y() * 1e3);
         z.x.push_back(s.t), z.y.push_back(s.position.z() * 1e3);
@@ -216,8 +207,8 @@ int gaitComparison(int argc, char** argv) {
       paths.add(path);
       if (first) heights.add(z);
     }
-    acc.add(gaitName(gaits[g]), perGait[g].mean[1], gaitColour(gaits[g]));
-    vdev.add(gaitName(gaits[g]), perGait[g].mean[0], gaitColour(gaits[g]));
+    acc.add(names[g], perGait[g].mean[1], io::paletteColor(int(g)));
+    vdev.add(names[g], perGait[g].mean[0], io::paletteColor(int(g)));
   }
   paths.legendInside().draw(fig3, {0, 0, 380, 420});
   heights.legendInside().draw(fig3, {380, 0, 420, 420});
@@ -230,8 +221,8 @@ int gaitComparison(int argc, char** argv) {
   for (std::size_t m = 0; m < kFigureMetrics; ++m) {
     io::LinePlot plot(kMetrics[m].title, "object area / cell area", kMetrics[m].unit);
     for (std::size_t g = 0; g < gaits.size(); ++g) {
-      plot.add({gaitName(gaits[g]), areas, meanColumn(perSize[g], m, true), gaitColour(gaits[g]),
-                true, true});
+      plot.add(
+          {names[g], areas, meanColumn(perSize[g], m, true), io::paletteColor(int(g)), true, true});
     }
     plot.referenceX(8.0, "paper: 8x").yFromZero().legendInside();
     plot.draw(fig4, {350.0 * static_cast<double>(m), 0, 350, 370});
@@ -241,15 +232,12 @@ int gaitComparison(int argc, char** argv) {
 
   std::printf("gait_comparison%s: %zu rollouts in %.1f s wall on %u threads\n",
               opt.quick ? " --quick" : "", outcomes.size(), wall, opt.threads);
-  for (std::size_t g = 0; g < gaits.size(); ++g) {
-    std::printf("%d-phase, Fig. 3 (9 cells, mean over %zu directions): %d failed", gaits[g],
+  for (std::size_t g = 0; g < gaits.size(); ++g) {  // (failures per size: summary.json)
+    std::printf("%d-phase, Fig. 3 (9 cells, %zu directions): %d failed", gaits[g],
                 directions.size(), perGait[g].failed);
     for (std::size_t m = 0; m < kMetrics.size(); ++m)
       std::printf(", %s %.3g %s", kMetrics[m].title, perGait[g].mean[m], kMetrics[m].unit);
-    std::printf("\n  Fig. 4 (%g to %g cells): failed per size [", areas.front(), areas.back());
-    for (const MetricMeans& c : perSize[g])
-      std::printf(" %d", c.failed);
-    std::printf(" ], settled from %.3g cells\n", stableFrom[g]);
+    std::printf("; Fig. 4: settled from %.3g cells\n", stableFrom[g]);
   }
   std::printf("wrote %s/runs.csv, fig3_gaits.svg, fig4_sizes.svg, summary.json\n", opt.out.c_str());
   return 0;

@@ -37,12 +37,10 @@ namespace {
 
 using Grid = da::HexGrid8x8;
 using Table = da::GridTableField<Grid>;
-using Field = da::WithWalls<Table>;
+using Field = da::WallTableField<Grid>;
 using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, Field>;
-using Simulator = da::simbody::ArraySimulator<Controller>;
-using Workers = da::RolloutWorkers<Controller, Simulator>;
+using Workers = da::RolloutWorkers<Controller, da::simbody::ArraySimulator<Controller>>;
 using Job = da::TranslationJob<Field>;
-constexpr int kN = Grid::kSize;
 constexpr double kGain = 2.0;
 constexpr double kTipRadius = 0.006;           // the scene's default fingertip radius
 constexpr double kFingertipForceLimit = 20.0;  // N, about 20x the plate's weight
@@ -55,7 +53,7 @@ Field fixture(const Grid& grid, const da::CornerWalls& w) {
   return da::withWalls(attractorTable(grid, w.attractorCenter), w.mask);
 }
 Field plain(const Grid& grid, const Vec2& c) {
-  return da::withWalls(attractorTable(grid, c), da::WallMask(kN));
+  return da::withWalls(attractorTable(grid, c), da::WallMask(Grid::kSize));
 }
 
 // The paper's continuous variant as we first built it: one wall across the approach just
@@ -110,23 +108,15 @@ int exampleMain(int argc, char** argv) {
   da::ProgressReporter progress("wall dataset", nData);
   const auto out = examples::runTranslations(workers, jobs, runOptions, &progress);
   const auto invalid = static_cast<int>(std::count(samples.begin(), samples.end(), std::nullopt));
-  // The paper's target: the attractor's two tables and the wall mask (1 where raised).
-  const da::InverseDataset dataset = da::makeInverseDataset(out, [&](int k) {
-    const da::CornerWallTask& s = *samples[static_cast<std::size_t>(k)];
-    const Table t = attractorTable(grid, s.walls.attractorCenter);
-    Eigen::VectorXd target = Eigen::VectorXd::Zero(3 * kN);
-    target << t.table().col(0), t.table().col(1), Eigen::VectorXd::Zero(kN);
-    for (int i = 0; i < kN; ++i)
-      target[2 * kN + i] = s.walls.mask.raised(i) ? 1.0 : 0.0;
-    return target;
-  });
-  const int failed = dataset.failed - invalid;
+  // The paper's target: the fixture's attractor table and wall mask (1 where raised).
+  const da::InverseDataset dataset = da::makeInverseDataset(
+      out, [&](int k) { return da::encodeWallTable(*jobs[static_cast<std::size_t>(k)].field); });
   const auto n = dataset.size();
   auto task = [&](Eigen::Index j) { return dataTasks[std::size_t(dataset.used[std::size_t(j)])]; };
   da::report::datasetCsv(dataset, dataTasks).save(opt.out + "/dataset.csv");
 
   // ---- inverse models ------------------------------------------------------------------------
-  nn::Standardizer goalScale(2);  // one scale for every position (start, stop, final)
+  nn::Standardizer goalScale(2);  // the wall MLP's input: the goal (scaled as the finals)
   goalScale.fit(dataset.inputs);
   nn::TrainOptions train;
   train.epochs = epochs;
@@ -138,31 +128,18 @@ int exampleMain(int argc, char** argv) {
   nn::Adam adamBinary(nn::AdamOptions{1e-2});
   const auto binaryFit =
       nn::fit(binary, adamBinary, goalScale.transform(dataset.inputs), dataset.targets, train);
-  // (b) Well-posed: (start, goal) -> the fixture's stop point; (c) forward: (start, stop) ->
+  // (b) Well-posed: (start, final) -> the fixture's stop point; (c) forward: (start, stop) ->
   // final; (d) distal teacher: (b) refined so that (c) predicts the goal.
-  Eigen::MatrixXd startFinal(4, n), startStop(4, n), stop(2, n);
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const Vec2 s = goalScale.transform(task(j).start), g = goalScale.transform(task(j).goal);
-    const Vec2 f = goalScale.transform(dataset.inputs.col(j));
-    startFinal.col(j) << s, f;
-    startStop.col(j) << s, g;
-    stop.col(j) = g;
-  }
-  // 4 -> 32 -> 32 -> 2, tanh: smooth, for the distal teacher's gradients.
-  const auto kTanh = nn::ActivationKind::kTanh;
-  nn::Sequential wellPosed = nn::makeMlp(4, {32, 32}, 2, kTanh, opt.seed + 8);
-  nn::Sequential forward = nn::makeMlp(4, {32, 32}, 2, kTanh, opt.seed + 9);
-  nn::Adam adamWell(nn::AdamOptions{3e-3}), adamForward(nn::AdamOptions{3e-3});
-  const auto wellFit = nn::fit(wellPosed, adamWell, startFinal, stop, train);
-  const auto forwardFit = nn::fit(forward, adamForward, startStop, startFinal.bottomRows(2), train);
-  nn::Sequential distal = wellPosed;
-  nn::Adam adamDistal(nn::AdamOptions{1e-3});
-  nn::DistalTeacherOptions teacher;
-  teacher.epochs = epochs / 2;
-  teacher.contextRows = 2;
-  teacher.seed = da::Rng::derive(opt.seed, 78);
-  const auto distalFit =
-      nn::trainThroughForwardModel(distal, forward, adamDistal, startFinal, teacher);
+  Eigen::MatrixXd starts(2, n), stops(2, n);
+  for (Eigen::Index j = 0; j < n; ++j)
+    starts.col(j) = task(j).start, stops.col(j) = task(j).goal;
+  nn::PointInverseOptions stopOptions;  // 4 -> 32 -> 32 -> 2, tanh
+  stopOptions.train = train;
+  stopOptions.teacher.epochs = epochs / 2;
+  stopOptions.teacher.seed = da::Rng::derive(opt.seed, 78);
+  stopOptions.seed = opt.seed + 8;
+  nn::PointInverseModel stopModel(2, stopOptions);
+  const nn::PointInverseFit stopFit = stopModel.fit(starts, stops, dataset.inputs);
 
   // ---- evaluation: every policy on the same fresh tasks ---------------------------------------
   const auto tasks =
@@ -183,28 +160,15 @@ int exampleMain(int argc, char** argv) {
       return std::nullopt;
     }
   };
-  auto learnedCorner = [&](nn::Sequential& net, const da::TranslationTask& t) {
-    Eigen::VectorXd x(4);
-    x << goalScale.transform(t.start), goalScale.transform(t.goal);
-    Vec2 stopAt;
-    goalScale.inverseTransform(net.predict(x), stopAt);
-    return cornerFor(t, stopAt);
-  };
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     const auto& t = tasks[k];
-    const Eigen::VectorXd y = binary.predict(goalScale.transform(t.goal));
-    Table table;
-    for (int i = 0; i < kN; ++i)
-      table.set(i, Vec2(y[i], y[kN + i]));
-    const da::WallMask mask = da::WallMask::fromScores(y.tail(kN), 0.5);  // raised above 0.5
+    const Field learned = da::decodeWallTable<Grid>(binary.predict(goalScale.transform(t.goal)));
     const Field single = singleWall(grid, t.start, t.goal, halfSide), at = plain(grid, t.goal);
-    const std::optional<Field> fields[] = {da::withWalls(table, mask),
-                                           learnedCorner(wellPosed, t),
-                                           learnedCorner(distal, t),
-                                           cornerFor(t, t.goal),
-                                           single,
-                                           at,
-                                           at};
+    auto learnedCorner = [&](bool distal) {  // the stop point of (b) or (d)
+      return cornerFor(t, stopModel.command(t.start, t.goal, distal));
+    };
+    const std::optional<Field> fields[] = {
+        learned, learnedCorner(false), learnedCorner(true), cornerFor(t, t.goal), single, at, at};
     for (std::size_t p = 0; p < kPolicies; ++p) {
       Job& job = policyJobs[p][k];
       job.start = t.start;
@@ -239,19 +203,19 @@ int exampleMain(int argc, char** argv) {
   summary["dataset_size"] = nData;
   summary["dataset_used"] = static_cast<double>(n);
   summary["dataset_no_wall_found"] = invalid;
-  summary["dataset_failed_rollouts"] = failed;
+  summary["dataset_failed_rollouts"] = dataset.failed - invalid;
   summary["dataset_statuses"] = da::countStatuses(out, false);  // of the rollouts that ran
   summary["fingertip_force_limit_N"] = kFingertipForceLimit;
   summary["gait_lift_m"] = kWallGait.lift();
   summary["wall_height_m"] = wallOptions.wallHeight;
   summary["train_loss"] = binaryFit.loss;  // and of the well-posed, forward and distal models:
-  summary["train_losses"] = std::vector<double>{wellFit.loss, forwardFit.loss, distalFit.loss};
+  summary["train_losses"] =
+      std::vector<double>{stopFit.direct.loss, stopFit.forward.loss, stopFit.distal.loss};
   summary["tasks"] = nEval;
   summary["ticks"] = runOptions.ticks;
-  namespace paper = da::report::paper;
-  summary["paper_error_units"] = paper::kLearnedWalls.mean;
-  summary["paper_std_units"] = paper::kLearnedWalls.stddev;
-  summary["paper_continuous_reduction_units"] = paper::kContinuousWallReduction;
+  summary["paper_error_units"] = da::report::paper::kLearnedWalls.mean;
+  summary["paper_std_units"] = da::report::paper::kLearnedWalls.stddev;
+  summary["paper_continuous_reduction_units"] = da::report::paper::kContinuousWallReduction;
   da::io::MarkdownTable md({"policy", "error (mm)", "spacings", "failed"});
   da::report::TaskTable csv({"policy"});
   for (std::size_t p = 0; p < kPolicies; ++p) {
@@ -273,9 +237,9 @@ int exampleMain(int argc, char** argv) {
           opt.out + "/fig8_" + names[p] + "_task" + std::to_string(k) + ".svg", grid,
           policyJobs[p][k].field.value_or(plain(grid, tasks[k].goal)), tasks[k], res[p][k],
           kTipRadius);
-  std::printf("%s(paper: learned walls 0.418 ± 0.053 units; continuous walls 0.120 lower)\n",
-              md.str().c_str());
-  std::printf("wrote %s\n", opt.out.c_str());
+  std::printf(
+      "%s(paper: learned walls 0.418 ± 0.053 units; continuous walls 0.120 lower)\nwrote %s\n",
+      md.str().c_str(), opt.out.c_str());
   return 0;
 }
 

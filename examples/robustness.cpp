@@ -49,13 +49,6 @@ const da::Ellipse kLowGait({0.008, 0.0015, 0.5});  // the closed loops'
 constexpr double kDeg = da::kPi / 180.0;
 const char* kPolicies[] = {"attractor", "translation_feedback", "pose", "pose_fault_mask"};
 
-// Translation feedback acting on a measured pose (its position).
-struct PositionLaw : da::PositionFeedback {
-  using da::PositionFeedback::measure;
-  using da::PositionFeedback::PositionFeedback;
-  void measure(const Pose2& p) { da::PositionFeedback::measure(p.position()); }
-};
-
 struct Object {
   std::string name;
   da::ObjectSpec spec;
@@ -90,13 +83,14 @@ struct Setup {
   da::CameraLoopOptions camera = examples::robustnessCamera();
 };
 
-// Runs one policy's jobs on controllers built like @p prototype in the condition's scene.
+// Runs policy @p policy's jobs on controllers whose field starts as @p field, in the
+// condition's scene.
 template <typename Field, typename Jobs>
 std::vector<da::TranslationOutcome> run(const Setup& x, const Condition& c,
                                         const da::FaultSet& faults, const da::Ellipse& gait,
-                                        const Field& field, bool pose, bool mask,
-                                        const Jobs& jobs) {
+                                        const Field& field, int policy, const Jobs& jobs) {
   using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, Field>;
+  const bool pose = policy >= 2, mask = policy == 3;  // kPolicies
   // Told the faults, the controller parks them and carries the plate 1.25 mm clear of a
   // fingertip stuck above the gait.
   da::ControllerOptions options;
@@ -119,71 +113,42 @@ std::vector<da::TranslationOutcome> run(const Setup& x, const Condition& c,
   const examples::TaskReplay replay(all, x.opt.replay, x.grid);
   auto out = examples::runTranslations(workers, all, {x.ticks, true});
   // replay_<faults>[_camera][_zd]_<object>_<policy>.html
-  const int p = pose ? 2 + mask : !std::is_same_v<Field, da::RadialAttractor>;
   const std::string name = c.faults + (c.camera ? "_camera" : "") + (c.defects ? "_zd" : "") + "_" +
-                           c.object.name + "_" + kPolicies[p];
+                           c.object.name + "_" + kPolicies[policy];
   replay.save(x.opt.out + "/replay_" + name + ".html", workers.controller(0), c.object.spec, out,
               {name, {}, faults, 4});
   return out;
 }
 
-// A closed-loop cell, its missed tasks kept for the figure of the hardest cells.
-struct Hard {
-  double success = 1.0;
-  std::string title;
-  Object object;
-  da::FaultSet faults;
-  std::vector<Pose2> goals;
-  std::vector<da::TranslationOutcome> missed;
-};
-
-// Keeps the three cells of lowest success (the first found among equals).
-void keepHardest(std::vector<Hard>& hardest, Hard cell) {
-  if (cell.missed.empty()) return;
-  hardest.push_back(std::move(cell));
-  std::stable_sort(hardest.begin(), hardest.end(),
-                   [](const Hard& a, const Hard& b) { return a.success < b.success; });
-  if (hardest.size() > 3) hardest.pop_back();
-}
-
 // One cell: a policy under a condition.
 da::io::Json runCell(const Setup& x, const Condition& c, int policy,
-                     std::vector<std::vector<double>>& heat, std::vector<Hard>& hardest) {
+                     std::vector<std::vector<double>>& heat, da::report::HardestCells& hardest) {
   const da::FaultSet faults = examples::faultCondition(x.grid, c.faults, x.opt.seed);
   const auto tasks = examples::conditionTasks(x.grid, c.object.spec, faults, x.tasks, x.opt.seed);
   const double radius = c.object.spec.footprintCircumradius(), s = x.grid.spacing();
   auto sensor = [&](const da::PoseTask& t) {
     return da::CameraLoop(x.camera, 0.05, da::Rng::derive(t.seed, 9));
   };
-  auto poseLaw = [&](const da::PoseTask& t) {
-    return da::PoseFeedback(t.goal, x.settings.maxSpeed, radius, x.settings.law);
-  };
-  auto positionLaw = [&](const da::PoseTask& t) {
-    return PositionLaw(t.goal.position(), 3.0, 0.05);
+  auto closedLoop = [&](const auto& prototype, auto lawOf) {  // through the camera or not
+    return c.camera ? run(x, c, faults, kLowGait, prototype, policy,
+                          da::sensedPoseJobs(tasks, lawOf, sensor))
+                    : run(x, c, faults, kLowGait, prototype, policy, da::poseJobs(tasks, lawOf));
   };
   std::vector<da::TranslationOutcome> out;
-  if (policy == 0) {
-    std::vector<da::TranslationTask> goals;
-    for (const auto& t : tasks)
-      goals.push_back({t.start.position(), t.goal.position(), t.seed});
-    auto jobs = da::translationJobs(
-        goals, [](const da::TranslationTask& t) { return da::RadialAttractor(t.goal, 2.0, 2.0); });
-    for (std::size_t k = 0; k < jobs.size(); ++k)
-      jobs[k].startYaw = tasks[k].start.yaw;
-    out = run(x, c, faults, kGait, da::RadialAttractor(Vec2::Zero(), 2.0, 2.0), false, false, jobs);
-  } else if (policy == 1) {
-    const PositionLaw prototype(Vec2::Zero(), 3.0, 0.05);
-    out = c.camera ? run(x, c, faults, kLowGait, prototype, false, false,
-                         da::sensedPoseJobs(tasks, positionLaw, sensor))
-                   : run(x, c, faults, kLowGait, prototype, false, false,
-                         da::poseJobs(tasks, positionLaw));
-  } else {
-    const da::PoseFeedback prototype(Pose2(), x.settings.maxSpeed, radius, x.settings.law);
-    out = c.camera ? run(x, c, faults, kLowGait, prototype, true, policy == 3,
-                         da::sensedPoseJobs(tasks, poseLaw, sensor))
-                   : run(x, c, faults, kLowGait, prototype, true, policy == 3,
-                         da::poseJobs(tasks, poseLaw));
-  }
+  if (policy == 0)
+    out = run(x, c, faults, kGait, da::RadialAttractor(Vec2::Zero(), 2.0, 2.0), policy,
+              da::translationJobs(tasks, [](const da::PoseTask& t) {
+                return da::RadialAttractor(t.goal.position(), 2.0, 2.0);
+              }));
+  else if (policy == 1)
+    out = closedLoop(da::PositionFeedback(Vec2::Zero(), 3.0, 0.05), [](const da::PoseTask& t) {
+      return da::PositionFeedback(t.goal.position(), 3.0, 0.05);
+    });
+  else
+    out = closedLoop(da::PoseFeedback(Pose2(), x.settings.maxSpeed, radius, x.settings.law),
+                     [&](const da::PoseTask& t) {
+                       return da::PoseFeedback(t.goal, x.settings.maxSpeed, radius, x.settings.law);
+                     });
   const double headingTolerance = policy >= 2 ? 2.0 * kDeg : da::kPi;
   const da::PoseEvaluation ev =
       da::evaluatePoses(out, tasks, 4, da::PoseTolerance{0.05 * s, headingTolerance});
@@ -194,20 +159,8 @@ da::io::Json runCell(const Setup& x, const Condition& c, int policy,
   failed.erase("ok");
   j["failed"] = failed;
   heat.back().push_back(ev.successRate());
-  if (policy > 0) {
-    Hard h{ev.successRate(), c.name() + " " + kPolicies[policy], c.object, faults, {}, {}};
-    int missed = 0;
-    for (std::size_t k = 0; k < out.size(); ++k)
-      if (!(out[k].ok() && ev.perTaskPosition[k] <= 0.05 * s &&
-            ev.perTaskHeading[k] <= headingTolerance) &&
-          ++missed <= 4) {  // the first four, for a readable figure
-        h.goals.push_back(tasks[k].goal);
-        h.missed.push_back(std::move(out[k]));
-      }
-    h.title +=
-        ": " + std::to_string(h.missed.size()) + " of " + std::to_string(missed) + " missed tasks";
-    keepHardest(hardest, std::move(h));
-  }
+  if (policy > 0)  // the closed loops' cells, for the figures of the hardest
+    hardest.offer(c.name() + " " + kPolicies[policy], c.object.spec, faults, ev, tasks, out);
   std::fprintf(
       stderr,
       "%-15s %-7s %-3s %-9s %-21s success %.2f, %.4f ± %.4f spacings, %.2f deg, failed %d\n",
@@ -228,10 +181,7 @@ int exampleMain(int argc, char** argv) {
       .choice("--faults", only, {"all", "none", "3_dead", "6_dead", "1_stuck_raised", "3_weak"},
               "only the conditions with these faults");
   cli.parse(argc, argv);
-  if (x.opt.quick) {
-    x.tasks = 1;
-    x.ticks = 150;
-  }
+  if (x.opt.quick) x.tasks = 1, x.ticks = 150;
   const da::Stopwatch t0;
   const double cell = x.grid.cellArea(), side = std::sqrt(9.0 * cell);
   const Object nominal{"nominal", da::ObjectSpec::cuboid(side, side, 0.01, 0.1)};
@@ -264,7 +214,7 @@ int exampleMain(int argc, char** argv) {
   da::io::Json summary, cells = da::io::Json::array();
   std::vector<std::vector<double>> heat;
   std::vector<std::string> rows;
-  std::vector<Hard> hardest;
+  da::report::HardestCells hardest(3, 4);  // with their first four missed tasks
   for (const Condition& c : conditions) {
     heat.emplace_back();
     rows.push_back(c.name());
@@ -286,11 +236,7 @@ int exampleMain(int argc, char** argv) {
   summary.save(x.opt.out + "/summary.json");
   da::io::saveHeatMap(x.opt.out + "/heatmap.svg", heat, rows, {kPolicies, kPolicies + 4},
                       "success rate (conditions x policies)");
-  for (std::size_t k = 0; k < hardest.size(); ++k)
-    da::report::savePoseFigure(x.opt.out + "/hardest_" + std::to_string(k + 1) + ".svg", x.grid,
-                               hardest[k].object.spec, hardest[k].goals, hardest[k].missed,
-                               hardest[k].title + " (outlines every 4 s, faulty cells shaded)", 4.0,
-                               hardest[k].faults);
+  hardest.save(x.opt.out + "/hardest_", x.grid, "outlines every 4 s, faulty cells shaded", 4.0);
   std::printf("wrote %s (%zu conditions x 4 policies, %d tasks each) in %.0f s\n",
               x.opt.out.c_str(), conditions.size(), x.tasks, t0.seconds());
   return 0;

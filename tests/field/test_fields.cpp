@@ -113,3 +113,37 @@ TEST(Walls, MaskRaisesALineOfCellsAndTheFieldReportsIt) {
                           "offset must be finite");
   da::test::expectInvalid([] { da::WallMask(-1); }, "WallMask: size");
 }
+
+TEST(WallTable, TheWallPolicyVectorRoundTripsAndItsLayoutIsVxVyWall) {
+  using Grid = da::HexGrid<3, 4>;
+  const Grid grid;
+  da::WallMask mask(Grid::kSize);
+  mask.raise(5), mask.raise(11, Vec2(0.001, 0.0));
+  const auto field = da::withWalls(
+      da::GridTableField<Grid>::sample(grid, da::RadialAttractor(grid.center(6), 2.0, 3.0)), mask);
+  const Eigen::VectorXd y = da::encodeWallTable(field);
+  ASSERT_EQ(y.size(), 36);
+  for (int i = 0; i < Grid::kSize; ++i) {
+    const Vec2 v = field.velocity(i, grid.center(i));
+    EXPECT_EQ(y[i], v.x());
+    EXPECT_EQ(y[12 + i], v.y());
+    EXPECT_EQ(y[24 + i], i == 5 || i == 11 ? 1.0 : 0.0);
+  }
+  Eigen::VectorXd scores = y;
+  scores[24 + 5] = 0.6, scores[24 + 11] = 0.5, scores[24 + 2] = 0.51;  // above 0.5: raised
+  const auto back = da::decodeWallTable<Grid>(scores);
+  EXPECT_EQ(back.inner().table(), field.inner().table());
+  for (int i = 0; i < Grid::kSize; ++i)
+    EXPECT_EQ(back.raised(i), i == 5 || i == 2) << i;
+  EXPECT_EQ(da::decodeWallTable<Grid>(scores, 0.55).mask().count(), 1);
+  da::test::expectInvalid([&] { da::decodeWallTable<Grid>(y.head(24)); },
+                          "decodeWallTable: the vector must hold 3 values per delta (36), got 24");
+  scores[3] = da::test::kNaN;
+  da::test::expectInvalid([&] { da::decodeWallTable<Grid>(scores); }, "decodeWallTable: y");
+  da::test::expectInvalid([&] { da::decodeWallTable<Grid>(y, da::test::kNaN); },
+                          "decodeWallTable: threshold must be finite");
+  const auto small = da::withWalls(da::GridTableField<Grid>(), da::WallMask(3));
+  da::test::expectInvalid(
+      [&] { da::encodeWallTable(small); },
+      "encodeWallTable: the wall mask must hold one entry per delta (12), got 3");
+}

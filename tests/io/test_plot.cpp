@@ -185,3 +185,33 @@ TEST(RolloutFigure, APoseIsItsFootprintAndAHeadingMarkAlongBodyX) {
   EXPECT_NEAR(std::stod(m[3]), std::stod(m[1]), 1e-6);
   EXPECT_NEAR(std::stod(m[2]) - std::stod(m[4]), 0.02 * svg.scale(), 1e-3);
 }
+
+TEST(ArrayFigure, DeltaScoresShadeTheirCellsAndLabelTheHighOnes) {
+  const da::HexGrid<3, 4> grid;
+  std::vector<double> scores(12, 0.0);
+  scores[2] = 4.0;    // the top: full red, labelled
+  scores[7] = 2.0;    // half the top: labelled
+  scores[9] = 0.5;    // below a quarter of the top: shaded, not labelled
+  scores[10] = -1.0;  // below zero: white
+  da::io::SvgCanvas svg = da::io::arrayCanvas(grid, 300.0);
+  da::io::drawDeltaScores(svg, grid, scores);
+  const std::string s = svg.str();
+  EXPECT_EQ(da::test::countOf(s, "fill=\"#ff3737\""), 1u);  // 255 - 200
+  EXPECT_EQ(da::test::countOf(s, "fill=\"#ff9b9b\""), 1u);  // 255 - 100
+  EXPECT_EQ(da::test::countOf(s, "fill=\"#ffe6e6\""), 1u);  // 255 - 25
+  EXPECT_EQ(da::test::countOf(s, "fill=\"#ffffff\""), 9u);  // zero and below
+  EXPECT_EQ(da::test::countOf(s, ">4.00<"), 1u);
+  EXPECT_EQ(da::test::countOf(s, ">2.00<"), 1u);
+  EXPECT_EQ(da::test::countOf(s, ">0.50<"), 0u);
+  da::test::expectInvalid(
+      [&] {
+        da::io::drawDeltaScores(svg, grid, {1.0, 2.0});
+      },
+      "drawDeltaScores: scores must hold one value per delta (12), got 2");
+  scores[3] = std::nan("");
+  da::test::expectInvalid([&] { da::io::drawDeltaScores(svg, grid, scores); },
+                          "drawDeltaScores: score of delta 3 must be finite, got nan");
+  scores[3] = 0.0;
+  da::test::expectInvalid([&] { da::io::drawDeltaScores(svg, grid, scores, 1.5); },
+                          "drawDeltaScores: labelShare must be in [0, 1], got 1.5");
+}

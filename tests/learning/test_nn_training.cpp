@@ -427,3 +427,48 @@ TEST(DistalTeacher, ModelsThatDoNotChainAreRefused) {
   EXPECT_THROW(nn::trainThroughForwardModel(inverse, forward4, a, bad, o),
                deltaarray::invalid_argument);
 }
+
+TEST(PointInverseModel, LearnsTheCommandThatReachesTheGoalDirectlyAndThroughTheForwardModel) {
+  namespace nn = deltaarray::nn;
+  // The system: the outcome is the command pulled 30 % of the way back to the context and
+  // shifted by 0.1 (an object that stops short of the point it was sent to); the inverse
+  // sends it beyond.
+  deltaarray::Rng rng(11);
+  const Eigen::Index n = 200;
+  Eigen::MatrixXd contexts(2, n), commands(2, n), outcomes(2, n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    contexts.col(j) << rng.uniform(0.0, 0.3), rng.uniform(0.0, 0.3);
+    commands.col(j) << rng.uniform(0.0, 0.3), rng.uniform(0.0, 0.3);
+    outcomes.col(j) = 0.7 * commands.col(j) + 0.3 * contexts.col(j) + Eigen::Vector2d(0.1, 0.1);
+  }
+  nn::PointInverseOptions o;
+  o.hidden = {16};
+  o.learningRate = 1e-2;
+  o.train.epochs = 300;
+  o.teacher.epochs = 100;
+  o.seed = 5;
+  nn::PointInverseModel model(2, o);
+  const nn::PointInverseFit fit = model.fit(contexts, commands, outcomes);
+  EXPECT_EQ(fit.direct.epochs, 300);
+  EXPECT_EQ(fit.forward.epochs, 300);
+  EXPECT_EQ(fit.distal.epochs, 100);
+  // One standardisation, the outcomes' (about 0.25: the contexts' and commands' are 0.15).
+  EXPECT_TRUE(model.scale().mean().isApprox(outcomes.rowwise().mean(), 1e-12));
+  const Eigen::Vector2d context(0.1, 0.2), goal(0.3, 0.25);
+  const Eigen::Vector2d exact = (goal - 0.3 * context - Eigen::Vector2d(0.1, 0.1)) / 0.7;
+  for (bool distal : {false, true}) {
+    const Eigen::VectorXd u = model.command(context, goal, distal);
+    EXPECT_LT((u - exact).norm(), 0.01) << "distal " << distal << ": " << u.transpose();
+  }
+  EXPECT_EQ(model.command(context, goal, false), model.command(context, goal, false));
+  // Same seed, same models.
+  nn::PointInverseModel again(2, o);
+  again.fit(contexts, commands, outcomes);
+  EXPECT_EQ(again.distal().parameters(), model.distal().parameters());
+  EXPECT_THROW(model.fit(contexts, commands, outcomes.leftCols(3)), deltaarray::invalid_argument);
+  EXPECT_THROW(model.command(Eigen::Vector3d::Zero(), goal), deltaarray::invalid_argument);
+  EXPECT_THROW(model.command(context, Eigen::Vector2d(NAN, 0.0)), deltaarray::invalid_argument);
+  EXPECT_THROW(nn::PointInverseModel(0), deltaarray::invalid_argument);
+  o.distalLearningRate = -1.0;
+  EXPECT_THROW(nn::PointInverseModel(2, o), deltaarray::invalid_argument);
+}

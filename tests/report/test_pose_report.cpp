@@ -113,3 +113,50 @@ TEST(SavePoseFigure, ShadesTheFaultyCellsByKind) {
       [&] { da::report::savePoseFigure(file, grid, object, {}, {}, "c", 1.0, da::FaultSet(3)); },
       "savePoseFigure: expected a fault set of 0 or 16 deltas, got 3");
 }
+
+TEST(HardestCells, KeepsTheLowestSuccessCellsWithTheirFirstMissedTasks) {
+  // A cell of n tasks, the first `miss` of them missed (their rollouts tipped).
+  auto cell = [](int n, int miss, std::vector<da::PoseTask>& tasks,
+                 std::vector<da::TranslationOutcome>& out) {
+    tasks.assign(std::size_t(n), da::PoseTask{});
+    out.assign(std::size_t(n), da::TranslationOutcome{});
+    for (int k = 0; k < n; ++k) {
+      tasks[std::size_t(k)].goal = Pose2(0.01 * k, 0.0, 0.0);
+      da::TranslationOutcome& o = out[std::size_t(k)];
+      o.ran = true;
+      o.final = da::Vec2(0.01 * k, 0.0);
+      o.path = {o.final}, o.headings = {0.0}, o.times = {0.0};
+      if (k < miss) o.status = da::RolloutStatus::kTipped;
+    }
+    return da::evaluatePoses(out, tasks, 4, da::PoseTolerance{0.001, 0.01});
+  };
+  const da::ObjectSpec plate = da::ObjectSpec::cuboid(0.05, 0.05, 0.01, 0.1);
+  da::report::HardestCells hardest(2, 3);
+  std::vector<da::PoseTask> tasks;
+  std::vector<da::TranslationOutcome> out;
+  for (const auto& [name, miss] : std::vector<std::pair<std::string, int>>{
+           {"none", 0}, {"half", 5}, {"most", 8}, {"also half", 5}, {"some", 2}}) {
+    const da::PoseEvaluation ev = cell(10, miss, tasks, out);
+    hardest.offer(name, plate, da::FaultSet(), ev, tasks, out);
+    if (miss > 0) {
+      EXPECT_TRUE(out[0].path.empty()) << "a kept outcome is moved out";
+    }
+  }
+  ASSERT_EQ(hardest.size(), 2u);
+  EXPECT_EQ(hardest.title(0), "most: 3 of 8 missed tasks");
+  EXPECT_EQ(hardest.title(1), "half: 3 of 5 missed tasks");  // the first of two equals
+  const std::string prefix = ::testing::TempDir() + "hardest_";
+  hardest.save(prefix, da::HexGrid<4, 4>(), "note", 1.0);
+  std::ifstream in(prefix + "2.svg");
+  std::stringstream svg;
+  svg << in.rdbuf();
+  EXPECT_NE(svg.str().find("half: 3 of 5 missed tasks (note)"), std::string::npos);
+  da::test::expectInvalid([&] { hardest.title(2); }, "HardestCells::title: k");
+  da::test::expectInvalid([] { da::report::HardestCells(0, 1); }, "keep must be >= 1, got 0");
+  da::test::expectInvalid([] { da::report::HardestCells(1, 0); }, "tasksPerCell must be >= 1");
+  const da::PoseEvaluation ev = cell(3, 1, tasks, out);
+  out.pop_back();
+  da::test::expectInvalid([&] { hardest.offer("bad", plate, da::FaultSet(), ev, tasks, out); },
+                          "HardestCells::offer: expected as many tasks as outcomes and "
+                          "evaluated tasks, got 3, 2 and 3");
+}

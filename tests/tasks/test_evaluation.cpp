@@ -278,6 +278,11 @@ TEST(PositionFeedback, IsAFieldThatHoldsItsLastMeasurement) {
   // A lost track is an error and leaves the last command in place.
   expectInvalid([&] { f.measure(Vec2(kNaN, 0.1)); }, "PositionFeedback::commandFor");
   EXPECT_TRUE(f.command().isApprox(Vec2(0.006, 0.0)));
+  // A measured pose: its position, whatever its heading.
+  f.measure(da::Pose2(0.1, 0.097, 2.5));
+  EXPECT_TRUE(f.command().isApprox(Vec2(0.0, 0.009)));
+  expectInvalid([&] { f.measure(da::Pose2(kNaN, 0.1, 0.0)); }, "PositionFeedback::commandFor");
+  EXPECT_TRUE(f.command().isApprox(Vec2(0.0, 0.009)));
 }
 
 TEST(RolloutWorkers, WithEngineArgsBuildsOneEngineOnEachWorkersController) {

@@ -142,6 +142,7 @@ TEST(EvaluatePoses, FinalErrorsTimesToGoalAndFailuresCountedApart) {
   const da::PoseEvaluation e = da::evaluatePoses(out, tasks, 4, tol);
   EXPECT_EQ(e.tasks, 3);
   EXPECT_EQ(e.succeeded, 1);
+  EXPECT_EQ(e.missed, (std::vector<std::size_t>{1, 2}));  // 2 mm off; tipped
   EXPECT_NEAR(e.successRate(), 1.0 / 3.0, 1e-15);
   EXPECT_EQ(e.position.count, 2);
   EXPECT_EQ(e.position.failed, 1);
@@ -160,6 +161,21 @@ TEST(EvaluatePoses, FinalErrorsTimesToGoalAndFailuresCountedApart) {
   notKept.headings.clear();
   da::test::expectInvalid([&] { da::poseErrorTrace(notKept, tasks[0].goal); },
                           "poseErrorTrace: expected a kept path");
+}
+
+TEST(PoseJobs, OpenLoopJobsStartAtTheStartPoseWithTheFieldOfTheTask) {
+  std::vector<da::PoseTask> tasks(2);
+  tasks[0].start = Pose2(0.05, 0.06, 1.0);
+  tasks[1].start = Pose2(0.07, 0.08, -2.0);
+  tasks[1].goal = Pose2(0.11, 0.12, 0.5);
+  const auto jobs = da::translationJobs(tasks, [](const da::PoseTask& t) {
+    return da::RadialAttractor(t.goal.position(), 2.0, 2.0);
+  });
+  ASSERT_EQ(jobs.size(), 2u);
+  EXPECT_EQ(jobs[1].start, Vec2(0.07, 0.08));
+  EXPECT_EQ(jobs[1].startYaw, -2.0);
+  EXPECT_EQ(jobs[1].field->velocity(0, Vec2(0.11, 0.12)), Vec2::Zero());  // on its goal
+  EXPECT_FALSE(jobs[1].feedback);
 }
 
 TEST(PoseJobs, TheLawMeasuresTheStartPoseAndThenEveryTickAndTheStartHeadingIsUsed) {

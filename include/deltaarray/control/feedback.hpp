@@ -16,6 +16,7 @@
 #include <cmath>
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/pose.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/field/field_traits.hpp"
 
@@ -58,6 +59,10 @@ class PositionFeedback {
   /// Closes the loop: the command becomes commandFor(@p p) for a measured centre @p p.
   /// @throws invalid_argument for a non-finite measurement (the command is kept).
   void measure(const Vec2& p) { command_ = commandFor(p); }
+  /// Closes the loop on a measured pose (a camera's, a pose estimator's): its position; the
+  /// heading is not controlled. Lets the law run where pose feedback does (poseJobs,
+  /// sensedPoseJobs). @throws invalid_argument for a non-finite position (the command is kept).
+  void measure(const Pose2& pose) { measure(pose.position()); }
 
   /// The command the law gives for a measured centre @p p, m/s (the field is not changed).
   /// @throws invalid_argument for a non-finite measurement (a lost track must not become a

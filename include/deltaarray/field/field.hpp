@@ -7,4 +7,5 @@
 #include "deltaarray/field/fields.hpp"
 #include "deltaarray/field/probe.hpp"
 #include "deltaarray/field/twist.hpp"
+#include "deltaarray/field/wall_table.hpp"
 #include "deltaarray/field/walls.hpp"

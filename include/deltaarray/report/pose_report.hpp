@@ -3,9 +3,11 @@
 /// Reporting pose tasks and path tracking (tasks/pose_task.hpp): summary.json entries, the
 /// object's footprint along its paths over the array, and errors over time.
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "deltaarray/core/error.hpp"
@@ -127,6 +129,81 @@ void savePoseFigure(const std::string& file, const Grid& grid, const ObjectSpec&
   svg.textPx(Vec2(svg.width() / 2, svg.height() - 10), caption, 12, "middle");
   svg.save(file);
 }
+
+/// The cells of a sweep (a condition, a policy) with the lowest pose success rates, kept to
+/// be drawn: each with its title, object, faults and its first missed tasks (goal and
+/// rollout), for figures of where a controller fails.
+class HardestCells {
+ public:
+  /// Keeps the @p keep cells of lowest success rate (the first offered among equals), each
+  /// with at most @p tasksPerCell of its missed tasks.
+  /// @throws invalid_argument for keep or tasksPerCell of 0.
+  explicit HardestCells(std::size_t keep = 3, std::size_t tasksPerCell = 4)
+      : keep_(keep), tasksPerCell_(tasksPerCell) {
+    DELTAARRAY_CHECK(keep >= 1, "HardestCells: keep must be >= 1, got " << keep);
+    DELTAARRAY_CHECK(tasksPerCell >= 1,
+                     "HardestCells: tasksPerCell must be >= 1, got " << tasksPerCell);
+  }
+
+  /// Offers the cell @p title: @p evaluation of @p outcomes on @p tasks (same order). A cell
+  /// that missed no task is not kept; the outcomes of the missed tasks it keeps are moved out
+  /// of @p outcomes. Its figure is titled "<title>: <kept> of <missed> missed tasks".
+  /// @throws invalid_argument unless tasks, outcomes and the evaluation have the same size.
+  void offer(const std::string& title, const ObjectSpec& object, const FaultSet& faults,
+             const PoseEvaluation& evaluation, const std::vector<PoseTask>& tasks,
+             std::vector<TranslationOutcome>& outcomes) {
+    DELTAARRAY_CHECK(
+        tasks.size() == outcomes.size() && evaluation.tasks == static_cast<int>(tasks.size()),
+        "HardestCells::offer: expected as many tasks as outcomes and evaluated "
+        "tasks, got "
+            << tasks.size() << ", " << outcomes.size() << " and " << evaluation.tasks);
+    if (evaluation.missed.empty()) return;
+    Cell c{evaluation.successRate(), title, object, faults, {}, {}};
+    for (std::size_t k : evaluation.missed) {
+      if (c.goals.size() == tasksPerCell_) break;
+      c.goals.push_back(tasks[k].goal);
+      c.missed.push_back(std::move(outcomes[k]));
+    }
+    c.title += ": " + std::to_string(c.missed.size()) + " of " +
+               std::to_string(evaluation.missed.size()) + " missed tasks";
+    cells_.push_back(std::move(c));
+    std::stable_sort(cells_.begin(), cells_.end(),
+                     [](const Cell& a, const Cell& b) { return a.success < b.success; });
+    if (cells_.size() > keep_) cells_.pop_back();
+  }
+
+  /// Cells kept, at most `keep`.
+  std::size_t size() const { return cells_.size(); }
+  /// Title of kept cell @p k (lowest success first). @throws invalid_argument for a bad k.
+  const std::string& title(std::size_t k) const {
+    checkIndex(long(k), long(cells_.size()), "HardestCells::title", "k");
+    return cells_[k].title;
+  }
+
+  /// Writes kept cell k's figure to @p prefix + (k + 1) + ".svg" (savePoseFigure): the missed
+  /// tasks' paths, an outline every @p every seconds, its faulty cells shaded, the caption
+  /// "<title> (@p note)".
+  template <typename Grid>
+  void save(const std::string& prefix, const Grid& grid, const std::string& note,
+            double every) const {
+    for (std::size_t k = 0; k < cells_.size(); ++k)
+      savePoseFigure(prefix + std::to_string(k + 1) + ".svg", grid, cells_[k].object,
+                     cells_[k].goals, cells_[k].missed, cells_[k].title + " (" + note + ")", every,
+                     cells_[k].faults);
+  }
+
+ private:
+  struct Cell {
+    double success = 1.0;
+    std::string title;
+    ObjectSpec object;
+    FaultSet faults;
+    std::vector<Pose2> goals;
+    std::vector<TranslationOutcome> missed;
+  };
+  std::size_t keep_, tasksPerCell_;
+  std::vector<Cell> cells_;
+};
 
 /// Errors over time as the SVG file @p file: position error (delta spacings) and heading
 /// error (degrees) of every trace in two panels, trace k named @p names[k].

@@ -163,6 +163,8 @@ struct PoseEvaluation {
   ErrorSummary timeToGoal;  ///< first time within the tolerance, s, over the ok rollouts
                             ///< that got there (its `failed`: the tasks that did not)
   int succeeded = 0;        ///< ok rollouts whose final pose is within the tolerance
+  /// The other tasks (failed rollouts, final poses outside the tolerance), in task order.
+  std::vector<std::size_t> missed;
   std::vector<double> perTaskPosition, perTaskHeading, perTaskTimeToGoal;  ///< NaN: none
   std::map<std::string, int> statuses;  ///< outcome count per status name
 
@@ -195,12 +197,16 @@ inline PoseEvaluation evaluatePoses(const std::vector<TranslationOutcome>& outco
     if (!o.ok()) {
       ++failed;
       ++neverReached;
+      e.missed.push_back(k);
       continue;
     }
     const PoseError err = poseError(Pose2(o.final, o.finalYaw), tasks[k].goal, symmetry);
     e.perTaskPosition[k] = err.position;
     e.perTaskHeading[k] = err.heading;
-    e.succeeded += within(err, tolerance) ? 1 : 0;
+    if (within(err, tolerance))
+      ++e.succeeded;
+    else
+      e.missed.push_back(k);
     if (!o.path.empty())
       e.perTaskTimeToGoal[k] =
           firstTimeWithin(poseErrorTrace(o, tasks[k].goal, symmetry), tolerance);
@@ -210,6 +216,21 @@ inline PoseEvaluation evaluatePoses(const std::vector<TranslationOutcome>& outco
   e.heading = summarize(e.perTaskHeading, failed);
   e.timeToGoal = summarize(e.perTaskTimeToGoal, neverReached);
   return e;
+}
+
+/// Open-loop jobs for pose tasks, one per task: the task's start pose (centre and heading)
+/// and the field @p fieldOf(task) returns (e.g. an attractor on the goal's position), without
+/// feedback; as translationJobs() does for translation tasks.
+template <typename FieldOf>
+auto translationJobs(const std::vector<PoseTask>& tasks, FieldOf&& fieldOf) {
+  using Field = std::decay_t<std::invoke_result_t<FieldOf&, const PoseTask&>>;
+  std::vector<TranslationJob<Field>> jobs(tasks.size());
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    jobs[k].start = tasks[k].start.position();
+    jobs[k].startYaw = tasks[k].start.yaw;
+    jobs[k].field = fieldOf(tasks[k]);
+  }
+  return jobs;
 }
 
 /// Closed-loop pose jobs, one per task: the field is the law @p lawOf(task) (a VelocityField

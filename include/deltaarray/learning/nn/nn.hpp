@@ -10,6 +10,7 @@
 #include "deltaarray/learning/nn/io.hpp"
 #include "deltaarray/learning/nn/layer.hpp"
 #include "deltaarray/learning/nn/loss.hpp"
+#include "deltaarray/learning/nn/point_inverse.hpp"
 #include "deltaarray/learning/nn/reshape.hpp"
 #include "deltaarray/learning/nn/sequential.hpp"
 #include "deltaarray/learning/nn/sgd.hpp"
