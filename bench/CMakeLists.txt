@@ -20,9 +20,11 @@ foreach(src IN LISTS bench_sources)
   if(stem MATCHES "^bench_simbody")
     if(DELTAARRAY_HAS_SIMBODY)
       # The rotation convergence set (270 rollouts, Iterations(1)) would take minutes: the
-      # smoke run keeps one row per gait (scene 0, the default setting).
+      # smoke run keeps one row per gait (scene 0, the default setting). Of the accuracy
+      # sweeps it keeps a row per integrator of the rollout and the loosest of the convergence
+      # set (the others: 14 s of the smoke run's 19, measured on the project's idle VM).
       deltaarray_bench(${stem} SOURCES ${src} SIMBODY
-        SMOKE_ARGS "--benchmark_filter=-BM_SimbodyRotation.*(scene:[1-9]|setting:[1-9])")
+        SMOKE_ARGS "--benchmark_filter=-BM_SimbodyRotation.*(scene:[1-9]|setting:[1-9])|BM_SimbodyConvergence/(3/[^3]|0/)|BM_SimbodyRollout8x8/(3/(15|20)|0/(20|25|30|40))")
     endif()
   elseif(NOT DELTAARRAY_CORE_ONLY OR NOT stem MATCHES "^bench_tasks")
     deltaarray_bench(${stem} SOURCES ${src})

@@ -417,10 +417,10 @@ void BM_SimbodyParallelRollouts(benchmark::State& state) {
     benchmark::DoNotOptimize(finals.data());
   }
   state.counters["rollouts_per_s"] = benchmark::Counter(
-      static_cast<double>(state.iterations() * kTasks), benchmark::Counter::kIsRate);
-  state.counters["sim_x"] =
-      benchmark::Counter(static_cast<double>(state.iterations() * kTasks) * (kTicks / 2) * 0.05,
-                         benchmark::Counter::kIsRate);
+      static_cast<double>(state.iterations()) * double(kTasks), benchmark::Counter::kIsRate);
+  state.counters["sim_x"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * double(kTasks) * (kTicks / 2) * 0.05,
+      benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SimbodyParallelRollouts)
     ->Arg(1)

@@ -18,6 +18,35 @@ foreach(src IN LISTS example_sources)
   endif()
 endforeach()
 
+# The Simbody examples parse the same headers: with DELTAARRAY_EXAMPLES_PCH they share one
+# precompiled header of them (the library, deltaarray::simbody and, when built, deltaarray::mpi).
+# Measured with clang 14 -O3 on the project's 2-core VM: fault_detection.cpp 25.8 -> 18.0 CPU s,
+# hybrid_walls.cpp 22.1 -> 14.0, the header itself 13 s; a header of the third-party libraries
+# alone saves 1-3 s. With g++ 12 it saves nothing (its 680 MB header takes as long to load as
+# the headers to parse). The test command's clang build of the examples turns it on; off, each
+# example compiles as written, so an include an example forgot is noticed.
+option(DELTAARRAY_EXAMPLES_PCH "Compile the Simbody examples with one precompiled header" OFF)
+if(DELTAARRAY_EXAMPLES_PCH AND DELTAARRAY_HAS_SIMBODY)
+  set(pch_owner "")
+  foreach(src IN LISTS example_sources)
+    get_filename_component(stem ${src} NAME_WE)
+    file(STRINGS ${src} first_line LIMIT_COUNT 1)
+    if(NOT first_line MATCHES "deltaarray: simbody")
+      continue()
+    endif()
+    if(pch_owner STREQUAL "")
+      set(pch_owner ${stem})
+      set(pch_headers <deltaarray/deltaarray.hpp> <deltaarray/simbody/simbody.hpp>)
+      if(DELTAARRAY_HAS_MPI)
+        list(APPEND pch_headers <deltaarray/mpi/mpi.hpp>)
+      endif()
+      target_precompile_headers(${stem} PRIVATE ${pch_headers})
+    else()
+      target_precompile_headers(${stem} REUSE_FROM ${pch_owner})
+    endif()
+  endforeach()
+endif()
+
 # Every example runs in ctest (the experiments in their reduced --quick form), so an example
 # that crashes or rejects its own defaults fails the suite. Outputs go to the build tree.
 if(DELTAARRAY_BUILD_TESTS)

@@ -1,13 +1,21 @@
 #!/usr/bin/env bash
 # The test command: installs what is missing, then configures, builds and runs every test in
-# two builds: Release (all tests, the replay page in headless Chromium, benchmark smoke runs,
-# examples, packaging), and
-# AddressSanitizer + UndefinedBehaviorSanitizer with assertions on, the library as C++20,
-# compiled by clang (the Release build by g++: two compilers accept the code; clang compiles
-# the sanitizer build in about 0.6x g++'s CPU time, measured on test_control's translation unit,
-# docs/design.md "The test loop"; DELTAARRAY_SANITIZE_CXX=g++ uses g++).
-# The Release tests run while the second build compiles; a failure is reported (and the
-# script stops) once that build is done.
+# three builds (docs/design.md "The test loop" has the measurements behind this layout):
+#  1. Release, g++ -O3: every test program (each GoogleTest case a ctest test), the replay
+#     page in headless Chromium, the package tests, the compile-fail tests.
+#  2. Release, clang -O3: the examples (each run in its --quick form, also under mpirun) and
+#     the benchmarks' smoke runs. clang compiles them in about 0.6x g++'s CPU time; g++ still
+#     compiles every library header and every template the tests instantiate (build 1).
+#  3. AddressSanitizer + UndefinedBehaviorSanitizer with assertions on, the library as C++20,
+#     compiled by clang at -O0 (programs that run long numerical loops at -O1, marked in
+#     tests/: deltaarray_sanitizer_optimize), every test program run once.
+# Two compilers accept the code (clang found two bugs g++ accepted). The three builds compile
+# at the same time, and then their three test sets run at the same time: the work is
+# compiling, so this keeps both cores busy to the end (one build after another left a core
+# idle while a build's last, longest translation units compiled). Each build's and each test
+# set's output is printed when all are done; any failure fails the command.
+# DELTAARRAY_PROGRAMS_CXX and DELTAARRAY_SANITIZE_CXX choose the compilers of builds 2 and 3
+# (default clang++); JOBS the parallel jobs of each build and test set (default: the cores).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${DELTAARRAY_BUILD_DIR:-$root/build}"
@@ -17,45 +25,71 @@ jobs="${JOBS:-$(nproc)}"
 
 step() { printf '\n==== %s ====\n' "$*"; }
 
-# A build's tests run in the background while the next build compiles (the test runs leave a
-# core idle for long stretches: single long cases, linking); their output is printed, and
-# their result checked, before the script goes on.
-tests_in_background() {  # <build dir> [ctest args...]
-  local dir="$1"
-  shift
+# <dir> <log> <command...>: runs the command in the background, its output into <dir>/<log>
+# and its exit status into <dir>/<log>.rc.
+in_background() {
+  local dir="$1" log="$2"
+  shift 2
   (
     set +e
-    ctest --test-dir "$dir" -j "$jobs" --output-on-failure "$@" > "$dir/ctest.log" 2>&1
-    echo $? > "$dir/ctest.rc"
+    "$@" > "$dir/$log" 2>&1
+    echo $? > "$dir/$log.rc"
   ) &
-  background_tests=$!
 }
-finish_tests() {  # <build dir> <title>
-  wait "$background_tests" || true
-  step "$2"
-  cat "$1/ctest.log"
-  [ "$(cat "$1/ctest.rc")" = 0 ]
+# <dir> <log> <title>: prints the output of a finished background command; fails if it failed.
+report() {
+  step "$3"
+  cat "$1/$2"
+  [ "$(cat "$1/$2.rc")" = 0 ] || { echo "FAILED: $3" >&2; return 1; }
 }
 
-step "Release: build (tests, benchmarks, examples)"
-# The replay page's browser test must run here: without Chromium configuring fails.
-cmake -S "$root" -B "$build/release" -DCMAKE_BUILD_TYPE=Release -DDELTAARRAY_REQUIRE_BROWSER=ON
-cmake --build "$build/release" -j "$jobs"
-tests_in_background "$build/release"
-
-step "ASan + UBSan, C++20, clang: build (the test suite with assertions enabled)"
-# One build finds three kinds of bug: sanitizers on every test, the library compiled as C++20
+step "configure: Release (g++), Release (clang), ASan + UBSan (clang)"
+# Build 1. The replay page's browser test must run here: without Chromium configuring fails.
+cmake -S "$root" -B "$build/release" -DCMAKE_BUILD_TYPE=Release -DDELTAARRAY_REQUIRE_BROWSER=ON \
+  -DDELTAARRAY_BUILD_EXAMPLES=OFF -DDELTAARRAY_BUILD_BENCHMARKS=OFF
+# Build 2: no test program, the examples with one precompiled header (examples/CMakeLists.txt).
+cmake -S "$root" -B "$build/programs" -DCMAKE_CXX_COMPILER="${DELTAARRAY_PROGRAMS_CXX:-clang++}" \
+  -DCMAKE_BUILD_TYPE=Release -DDELTAARRAY_TEST_MODULES=none -DDELTAARRAY_EXAMPLES_PCH=ON
+# Build 3 finds three kinds of bug: sanitizers on every test, the library compiled as C++20
 # (its concepts instead of the C++17 traits), and by a second compiler. Programs that include
 # Simbody stay C++17 (Simbody 3.7's headers are not C++20 clean; cmake/DeltaarrayTargets.cmake).
 cmake -S "$root" -B "$build/asan" -DCMAKE_CXX_COMPILER="${DELTAARRAY_SANITIZE_CXX:-clang++}" \
-  -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g0" \
+  -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O0 -g0" \
   -DDELTAARRAY_SANITIZE=ON -DDELTAARRAY_CXX_STANDARD=20 \
   -DDELTAARRAY_BUILD_BENCHMARKS=OFF -DDELTAARRAY_BUILD_EXAMPLES=OFF \
   -DDELTAARRAY_TEST_GRANULARITY=program
-cmake --build "$build/asan" -j "$jobs"
-finish_tests "$build/release" "Release: all tests, benchmark smoke runs, examples, packaging"
-step "ASan + UBSan, C++20, clang: the test suite"
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir "$build/asan" -j "$jobs" --output-on-failure -LE compile_fail
+
+step "build: the three at once, $jobs compile jobs in all (output below when all are done)"
+# One make jobserver for the three builds: exactly $jobs compilers run at any time, and a core
+# freed by one build's last translation unit takes the next build's. (Three builds with
+# $jobs jobs each, 3x oversubscribed, cost 20-40 % more CPU time per translation unit on the
+# project's 2-core VM: caches and memory bandwidth are shared.)
+printf '.PHONY: all release asan programs\nall: release asan programs\nrelease asan programs:\n\t+@$(MAKE) -C "%s/$@" > "%s/$@/build.log" 2>&1; echo $$? > "%s/$@/build.log.rc"\n' \
+  "$build" "$build" "$build" > "$build/builds.mk"
+make -j "$jobs" -f "$build/builds.mk" all
+failed=0
+report "$build/release" build.log "Release, g++: build (the tests)" || failed=1
+report "$build/programs" build.log "Release, clang: build (the examples and the benchmarks)" ||
+  failed=1
+report "$build/asan" build.log "ASan + UBSan, C++20, clang: build (the test suite)" || failed=1
+[ "$failed" = 0 ]
+
+step "tests: the three sets at once (output below when all are done)"
+# The Release set has the longest chains (install, then the package consumers; the
+# compile-fail builds one after another): it gets the jobs, the others one each.
+in_background "$build/release" ctest.log ctest --test-dir "$build/release" -j "$jobs" \
+  --output-on-failure
+in_background "$build/programs" ctest.log ctest --test-dir "$build/programs" -j 1 \
+  --output-on-failure
+in_background "$build/asan" ctest.log env ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+  UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir "$build/asan" -j 1 \
+  --output-on-failure -LE compile_fail
+wait
+report "$build/release" ctest.log \
+  "Release, g++: all tests, the browser test, packaging, compile-fail" || failed=1
+report "$build/programs" ctest.log \
+  "Release, clang: the examples' runs and the benchmarks' smoke runs" || failed=1
+report "$build/asan" ctest.log "ASan + UBSan, C++20, clang: the test suite" || failed=1
+[ "$failed" = 0 ]
 
 step "all test builds passed"

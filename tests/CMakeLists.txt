@@ -56,13 +56,30 @@ function(deltaarray_guard_allocations target)
     -include ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common/eigen_no_malloc.hpp)
 endfunction()
 
+# deltaarray_sanitizer_optimize(<target>): <target>'s cases run long numerical loops (training,
+# rollouts, estimators over many ticks), so a sanitizer build optimises it (-O1) whatever its
+# flags say. The test command compiles the sanitizer build at -O0 (scripts/test.sh): clang
+# ASan+UBSan at -O0 takes 0.2-0.5x the CPU time of -O1 to compile (test_control 53 against 230
+# CPU s, test_tasks 13 against 28), but Eigen unoptimised runs 7-14x slower (test_simbody 174
+# against 23 s, test_learning_nn 99 against 8.5 s); measured on the project's 2-core VM.
+function(deltaarray_sanitizer_optimize target)
+  if(DELTAARRAY_SANITIZE)
+    target_compile_options(${target} PRIVATE -O1)
+  endif()
+endfunction()
+
 # Every module's tests live in tests/<module>/ (mirroring include/deltaarray/<module>/).
-# ("all": every directory here with a CMakeLists.txt, so a new module's tests are built in an
-# existing build tree too; simbody/ and package/ have their own conditions below).
-set(DELTAARRAY_TEST_MODULES "all"
-  CACHE STRING "Modules whose tests are built (tests/<module>/; all: every one)")
+# "all": every directory here with a CMakeLists.txt (a new module's tests are built in an
+# existing build tree too), simbody/ when Simbody is found and package/ (the consumer
+# projects) unless the build is sanitized or core-only; "none": no test program, only the
+# runs of the examples and benchmarks (DELTAARRAY_BUILD_TESTS registers them: the test
+# command's second Release build); or a list of directories.
+set(DELTAARRAY_TEST_MODULES "all" CACHE STRING
+  "Test directories built (tests/<module>/; all: every one, none: only example and benchmark runs)")
 set(modules ${DELTAARRAY_TEST_MODULES})
-if(modules STREQUAL "all")
+if(modules STREQUAL "none")
+  set(modules "")
+elseif(modules STREQUAL "all")
   file(GLOB entries RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
   set(modules "")
   foreach(entry IN LISTS entries)
@@ -70,15 +87,18 @@ if(modules STREQUAL "all")
       list(APPEND modules ${entry})
     endif()
   endforeach()
+  if(DELTAARRAY_HAS_SIMBODY)
+    list(APPEND modules simbody)
+  endif()
+  if(NOT DELTAARRAY_CORE_ONLY AND NOT DELTAARRAY_SANITIZE)
+    list(APPEND modules package)
+  endif()
 endif()
 foreach(module IN LISTS modules)
+  if(module STREQUAL "simbody" AND NOT DELTAARRAY_HAS_SIMBODY)
+    continue()  # listed by name, but the build has no Simbody target
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
 endforeach()
-if(DELTAARRAY_HAS_SIMBODY AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/simbody/CMakeLists.txt)
-  add_subdirectory(simbody)
-endif()
-if(NOT DELTAARRAY_CORE_ONLY AND NOT DELTAARRAY_SANITIZE)
-  add_subdirectory(package)
-endif()

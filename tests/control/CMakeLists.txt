@@ -1,7 +1,15 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+list(REMOVE_ITEM sources ${CMAKE_CURRENT_SOURCE_DIR}/test_batched_tick.cpp)
 deltaarray_test(test_control SOURCES ${sources})
 # Every TU of this executable guards Eigen's heap allocations (see test_no_allocation.cpp).
 deltaarray_guard_allocations(test_control)
+# Estimators, feedback laws and anomaly scores over many ticks: optimised under sanitizers.
+deltaarray_sanitizer_optimize(test_control)
+# The batched tick against its per-delta definition: some fifty controller types, so most of
+# the module's compile time (clang ASan+UBSan: 118 CPU s at -O1, 31 at -O0) and little run
+# time (1.9 s at -O0). Its own program: built beside test_control, and at -O0 under sanitizers.
+deltaarray_test(test_control_batched SOURCES test_batched_tick.cpp)
+deltaarray_guard_allocations(test_control_batched)
 
 # Template misuse must fail at compile time with a message that says what is missing.
 foreach(case field trajectory grid workspace)

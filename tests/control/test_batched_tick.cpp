@@ -177,15 +177,26 @@ da::WallMask wallLine(const Grid& grid) {
 
 }  // namespace batched_tick
 
+// The block loop on every kind of array size: 64 (one block), 35 (a partial block with a
+// packet tail), 144 (two blocks and a tail), 1; hex and square.
 template <typename Grid>
-class BatchedTick : public ::testing::Test {};
-// 64 (one block), 35 (a partial block with a packet tail), 144 (two blocks and a tail), 1.
-using BatchedTickGrids =
+class BatchedTickSizes : public ::testing::Test {};
+using BatchedTickSizeGrids =
     ::testing::Types<da::HexGrid<8, 8>, da::SquareGrid<8, 8>, da::HexGrid<5, 7>,
                      da::SquareGrid<12, 12>, da::HexGrid<1, 1>>;
+TYPED_TEST_SUITE(BatchedTickSizes, BatchedTickSizeGrids);
+// Every field, trajectory, workspace and option on the sizes that reach every part of a block
+// (a full block, a partial one with a packet tail, a lone delta); each controller type is
+// compiled once per grid, so this set is kept to three (all five grids here too cost 91
+// against 67 CPU s to compile with g++ -O3, for two 64-delta arrays whose single full block
+// the 144-delta array's first two blocks already are).
+template <typename Grid>
+class BatchedTick : public ::testing::Test {};
+using BatchedTickGrids =
+    ::testing::Types<da::HexGrid<5, 7>, da::SquareGrid<12, 12>, da::HexGrid<1, 1>>;
 TYPED_TEST_SUITE(BatchedTick, BatchedTickGrids);
 
-TYPED_TEST(BatchedTick, AttractorAndUniformOnEveryPartition) {
+TYPED_TEST(BatchedTickSizes, AttractorAndUniformOnEveryPartition) {
   using Grid = TypeParam;
   const Grid grid;
   // The attractor's centre on a delta: a zero field there.

@@ -5,3 +5,5 @@ deltaarray_test(test_learning_reps SOURCES test_gaussian_policy.cpp test_reps.cp
 deltaarray_test(test_learning_nn
   SOURCES test_nn_layers.cpp test_nn_training.cpp test_nn_io.cpp)
 deltaarray_guard_allocations(test_learning_nn)
+deltaarray_sanitizer_optimize(test_learning_reps)
+deltaarray_sanitizer_optimize(test_learning_nn)

@@ -6,6 +6,7 @@ deltaarray_test(test_simbody SOURCES ${sources} SIMBODY)
 # guards Eigen's heap (as test_control's), and its counting operator new is program-wide
 # (tests/common/counting_new.hpp, included once).
 deltaarray_guard_allocations(test_simbody)
+deltaarray_sanitizer_optimize(test_simbody)  # whole rollouts
 if(DELTAARRAY_TEST_GRANULARITY STREQUAL "program")
   # The longest program (about 20 s under the sanitizers): ctest starts it first.
   set_tests_properties(test_simbody PROPERTIES COST 1000)

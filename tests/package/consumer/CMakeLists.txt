@@ -13,6 +13,9 @@ endif()
 
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE deltaarray::deltaarray)
+if(CONSUMER_MODE STREQUAL "add_subdirectory")
+  target_compile_definitions(consumer PRIVATE CONSUMER_HEADERS_IT_USES=1)
+endif()
 
 # deltaarray::mpi, when the package has it: a program on it must build (and link MPI).
 if(TARGET deltaarray::mpi)

@@ -2,7 +2,18 @@
 // fwd.hpp first: its declarations must agree with the definitions that follow.
 #include <deltaarray/fwd.hpp>
 // clang-format off
+#ifdef CONSUMER_HEADERS_IT_USES
+// add_subdirectory: the targets and include paths, with the headers this program uses (an
+// installed tree that lacks a header is find_package's part, which includes them all; the
+// umbrella costs about 17 of this program's 22 CPU s with g++ -O3).
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
+#else
 #include <deltaarray/deltaarray.hpp>
+#endif
 // clang-format on
 
 #include <cstdio>
