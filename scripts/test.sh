@@ -12,8 +12,9 @@
 # Two compilers accept the code (clang found two bugs g++ accepted). The three builds compile
 # at the same time, and then their three test sets run at the same time: the work is
 # compiling, so this keeps both cores busy to the end (one build after another left a core
-# idle while a build's last, longest translation units compiled). Each build's and each test
-# set's output is printed when all are done; any failure fails the command.
+# idle while a build's last, longest translation units compiled). A line says when each build
+# and each test set is done; their output is printed when all are; any failure fails the
+# command.
 # DELTAARRAY_PROGRAMS_CXX and DELTAARRAY_SANITIZE_CXX choose the compilers of builds 2 and 3
 # (default clang++); JOBS the parallel jobs of each build and test set (default: the cores).
 set -euo pipefail
@@ -26,14 +27,16 @@ jobs="${JOBS:-$(nproc)}"
 step() { printf '\n==== %s ====\n' "$*"; }
 
 # <dir> <log> <command...>: runs the command in the background, its output into <dir>/<log>
-# and its exit status into <dir>/<log>.rc.
+# and its exit status into <dir>/<log>.rc; says when it is done.
 in_background() {
   local dir="$1" log="$2"
   shift 2
   (
     set +e
     "$@" > "$dir/$log" 2>&1
-    echo $? > "$dir/$log.rc"
+    rc=$?
+    echo $rc > "$dir/$log.rc"
+    echo "  $(basename "$dir"): $log done (exit $rc) at $(date +%T)"
   ) &
 }
 # <dir> <log> <title>: prints the output of a finished background command; fails if it failed.
@@ -64,7 +67,7 @@ step "build: the three at once, $jobs compile jobs in all (output below when all
 # freed by one build's last translation unit takes the next build's. (Three builds with
 # $jobs jobs each, 3x oversubscribed, cost 20-40 % more CPU time per translation unit on the
 # project's 2-core VM: caches and memory bandwidth are shared.)
-printf '.PHONY: all release asan programs\nall: release asan programs\nrelease asan programs:\n\t+@$(MAKE) -C "%s/$@" > "%s/$@/build.log" 2>&1; echo $$? > "%s/$@/build.log.rc"\n' \
+printf '.PHONY: all release asan programs\nall: release asan programs\nrelease asan programs:\n\t+@$(MAKE) -C "%s/$@" > "%s/$@/build.log" 2>&1; rc=$$?; echo $$rc > "%s/$@/build.log.rc"; echo "  $@: build done (exit $$rc) at $$(date +%%T)"\n' \
   "$build" "$build" "$build" > "$build/builds.mk"
 make -j "$jobs" -f "$build/builds.mk" all
 failed=0
