@@ -58,7 +58,8 @@ class PointInverseModel {
 
   /// Trains the three models on samples k (columns) @p contexts, @p commands, @p outcomes:
   /// the direct inverse and the forward model first (TrainOptions), then the distal inverse
-  /// from the direct one.
+  /// from the direct one. The standardisation is refitted on every call; the direct inverse
+  /// and the forward model continue from their weights (a second call trains them further).
   /// @throws invalid_argument unless all three are dim x N with N >= 1, and what the
   ///   training refuses (non-finite data).
   PointInverseFit fit(const Eigen::MatrixXd& contexts, const Eigen::MatrixXd& commands,
