@@ -65,7 +65,7 @@ cmake -S "$root" -B "$build/asan" -DCMAKE_CXX_COMPILER="${DELTAARRAY_SANITIZE_CX
 step "build: the three at once, $jobs compile jobs in all (output below when all are done)"
 # One make jobserver for the three builds: exactly $jobs compilers run at any time, and a core
 # freed by one build's last translation unit takes the next build's. (Three builds with
-# $jobs jobs each, 3x oversubscribed, cost 20-40 % more CPU time per translation unit on the
+# $jobs jobs each, 3x oversubscribed, cost 20-45 % more CPU time per translation unit on the
 # project's 2-core VM: caches and memory bandwidth are shared.)
 printf '.PHONY: all release asan programs\nall: release asan programs\nrelease asan programs:\n\t+@$(MAKE) -C "%s/$@" > "%s/$@/build.log" 2>&1; rc=$$?; echo $$rc > "%s/$@/build.log.rc"; echo "  $@: build done (exit $$rc) at $$(date +%%T)"\n' \
   "$build" "$build" "$build" > "$build/builds.mk"
