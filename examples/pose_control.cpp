@@ -110,12 +110,11 @@ da::io::Json poseTasks(const Setup& x, const Grid& grid, const da::simbody::Scen
       names.push_back("task " + std::to_string(k));
     }
     if (k < 4) goals.push_back(t.goal);
-    if (!out[k].ok() || !(ev.perTaskPosition[k] <= tolerance.position) ||
-        !(ev.perTaskHeading[k] <= tolerance.heading))
-      std::fprintf(stderr, "%s task %zu: %s, final error %.4f spacings, %.3f deg\n", name.c_str(),
-                   k, out[k].statusName().c_str(), ev.perTaskPosition[k] / s,
-                   ev.perTaskHeading[k] / kDeg);
   }
+  for (std::size_t k : ev.missed)
+    std::fprintf(stderr, "%s task %zu: %s, final error %.4f spacings, %.3f deg\n", name.c_str(), k,
+                 out[k].statusName().c_str(), ev.perTaskPosition[k] / s,
+                 ev.perTaskHeading[k] / kDeg);
   csv.save(x.opt.out + "/tasks_" + name + ".csv");
   traces.save(x.opt.out + "/traces_" + name + ".csv");
   const std::vector<da::TranslationOutcome> first(out.begin(), out.begin() + long(goals.size()));

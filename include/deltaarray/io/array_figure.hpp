@@ -39,9 +39,9 @@ void drawCells(SvgCanvas& canvas, const Grid& grid, FillOf&& fillOf, double opac
 }
 
 /// Draws a per-delta score on @p grid's cells: white (score 0 or less) to full red (the top
-/// score), and writes the scores of at least @p labelShare x the top one on their cells with
-/// two decimals. All zero (nothing scored) draws every cell white. @p scores holds one finite
-/// value per delta.
+/// score), and writes the positive scores of at least @p labelShare x the top one on their
+/// cells with two decimals. All zero (nothing scored) draws every cell white. @p scores holds one
+/// finite value per delta.
 template <typename Grid>
 void drawDeltaScores(SvgCanvas& canvas, const Grid& grid, const std::vector<double>& scores,
                      double labelShare = 0.25) {
