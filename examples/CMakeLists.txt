@@ -1,18 +1,44 @@
-# Every examples/<name>.cpp is one program. Programs that need the physics engine declare it
-# with a first line "// deltaarray: simbody" and are built only when Simbody is found.
+# Every examples/<name>.cpp is one program, and its own first lines say how it is built and run:
+#   // deltaarray: simbody        it needs the physics engine: built only when Simbody is found
+#   // deltaarray-ctest: ARGS     ctest runs it as example.<name> with ARGS (its --quick form)
+# so adding an example is adding its file: it is built, run in ctest and its command line
+# checked (example.cli.unknown_flag_<name>) with no list here to extend.
 file(GLOB example_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+set(example_stems "")
+set(simbody_example_stems "")
 foreach(src IN LISTS example_sources)
   get_filename_component(stem ${src} NAME_WE)
-  file(STRINGS ${src} first_line LIMIT_COUNT 1)
-  if(first_line MATCHES "deltaarray: simbody")
-    if(DELTAARRAY_HAS_SIMBODY)
-      deltaarray_program(${stem} SOURCES ${src} SIMBODY)
+  file(STRINGS ${src} tags REGEX "^// deltaarray(-ctest)?:")
+  set(needs_simbody OFF)
+  set(ctest_args_${stem} "")
+  set(has_ctest_line OFF)
+  foreach(tag IN LISTS tags)
+    if(tag MATCHES "^// deltaarray: simbody$")
+      set(needs_simbody ON)
+    elseif(tag MATCHES "^// deltaarray-ctest:(.*)$")
+      separate_arguments(ctest_args_${stem} UNIX_COMMAND "${CMAKE_MATCH_1}")
+      set(has_ctest_line ON)
+    else()
+      message(FATAL_ERROR "${src}: unknown tag '${tag}' (expected '// deltaarray: simbody' or "
+        "'// deltaarray-ctest: ARGS')")
     endif()
+  endforeach()
+  if(NOT has_ctest_line)
+    message(FATAL_ERROR "${src}: no '// deltaarray-ctest: ARGS' line (the arguments of its ctest "
+      "run, possibly none; examples/CMakeLists.txt)")
+  endif()
+  if(needs_simbody)
+    if(NOT DELTAARRAY_HAS_SIMBODY)
+      continue()
+    endif()
+    deltaarray_program(${stem} SOURCES ${src} SIMBODY)
+    list(APPEND simbody_example_stems ${stem})
   else()
     deltaarray_program(${stem} SOURCES ${src})
   endif()
+  list(APPEND example_stems ${stem})
   # Under an MPI launcher the experiments share their rollouts (common/distributed.hpp).
-  if(DELTAARRAY_HAS_MPI AND TARGET ${stem})
+  if(DELTAARRAY_HAS_MPI)
     target_link_libraries(${stem} PRIVATE deltaarray::mpi)
     target_compile_definitions(${stem} PRIVATE DELTAARRAY_EXAMPLES_MPI=1)
   endif()
@@ -28,12 +54,7 @@ endforeach()
 option(DELTAARRAY_EXAMPLES_PCH "Compile the Simbody examples with one precompiled header" OFF)
 if(DELTAARRAY_EXAMPLES_PCH AND DELTAARRAY_HAS_SIMBODY)
   set(pch_owner "")
-  foreach(src IN LISTS example_sources)
-    get_filename_component(stem ${src} NAME_WE)
-    file(STRINGS ${src} first_line LIMIT_COUNT 1)
-    if(NOT first_line MATCHES "deltaarray: simbody")
-      continue()
-    endif()
+  foreach(stem IN LISTS simbody_example_stems)
     if(pch_owner STREQUAL "")
       set(pch_owner ${stem})
       set(pch_headers <deltaarray/deltaarray.hpp> <deltaarray/simbody/simbody.hpp>)
@@ -50,30 +71,11 @@ endif()
 # Every example runs in ctest (the experiments in their reduced --quick form), so an example
 # that crashes or rejects its own defaults fails the suite. Outputs go to the build tree.
 if(DELTAARRAY_BUILD_TESTS)
-  set(example_args_quickstart "")
-  set(example_args_topology_swap "")
-  set(example_args_kinematics "")
-  set(example_args_translate "")
-  set(example_args_gait_comparison --quick --replay 0)
-  set(example_args_learn_gait --quick)
-  set(example_args_attractor_accuracy --quick --replay 0)
-  set(example_args_hybrid_walls --quick --replay 0)
-  set(example_args_pose_control --quick --replay 0)  # about 3 s on 2 threads
-  set(example_args_robustness --quick --replay 0)
-  set(example_args_fault_detection --quick --replay 0)  # 6 dead, 2 tasks of 200 ticks, probe off/on
-  foreach(stem quickstart topology_swap kinematics translate gait_comparison learn_gait
-      attractor_accuracy hybrid_walls pose_control robustness fault_detection)
-    if(TARGET ${stem})
-      add_test(NAME example.${stem}
-        COMMAND ${stem} --out ${CMAKE_BINARY_DIR}/example-out/${stem} ${example_args_${stem}})
-      set_tests_properties(example.${stem} PROPERTIES LABELS example TIMEOUT 600)
-    endif()
+  foreach(stem IN LISTS example_stems)
+    add_test(NAME example.${stem}
+      COMMAND ${stem} --out ${CMAKE_BINARY_DIR}/example-out/${stem} ${ctest_args_${stem}})
+    set_tests_properties(example.${stem} PROPERTIES LABELS example TIMEOUT 600)
   endforeach()
-  if(TARGET gait_speed_bounds)  # docs/gait_speed.md; --quick takes about 16 s
-    add_test(NAME example.gait_speed_bounds COMMAND gait_speed_bounds --quick
-      --out ${CMAKE_BINARY_DIR}/example-out/gait_speed_bounds)
-    set_tests_properties(example.gait_speed_bounds PROPERTIES LABELS example TIMEOUT 600)
-  endif()
   if(TARGET translate)
     # The main job (pose feedback with footprint activation, the default policy) must end
     # within 0.05 spacings and 1 degree of its goal pose; position feedback within 0.1
@@ -168,8 +170,7 @@ if(DELTAARRAY_BUILD_TESTS)
     example_usage_error(unwritable_out_${stem} ${stem} "--out|${not_a_dir}"
       "${stem}: --out: cannot create directory .*CMakeLists.txt/out: ")
   endforeach()
-  foreach(stem quickstart topology_swap kinematics translate gait_comparison learn_gait
-      attractor_accuracy hybrid_walls gait_speed_bounds pose_control fault_detection)
+  foreach(stem IN LISTS example_stems)
     example_usage_error(unknown_flag_${stem} ${stem} "--bogus"
       "${stem}: unknown option '--bogus' \\(see --help\\)")
   endforeach()

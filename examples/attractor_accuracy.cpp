@@ -1,4 +1,5 @@
 // deltaarray: simbody
+// deltaarray-ctest: --quick --replay 0
 //
 // Accuracy of the attractor and learned inverse models, with and without z-defects (Sec. VI).
 //

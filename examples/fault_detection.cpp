@@ -1,4 +1,5 @@
 // deltaarray: simbody
+// deltaarray-ctest: --quick --replay 0
 //
 // Detecting unknown faults (issue 14): the pose controller (footprint activation, camera)
 // carries the 9-cell plate through random pose tasks among dead, weak or stuck-raised deltas

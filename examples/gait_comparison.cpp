@@ -1,4 +1,5 @@
 // deltaarray: simbody
+// deltaarray-ctest: --quick --replay 0
 /// @file
 /// Gait-pattern study (paper Sec. IV-A, Figs. 3 and 4) in the Simbody simulator.
 ///

@@ -1,4 +1,5 @@
 // deltaarray: simbody
+// deltaarray-ctest: --quick
 //
 // Gait speed bounds and flight (docs/gait_speed.md): 2, 3, 4 phases, the ellipse's x/y fixed:
 // kinematic bounds; speed, flight, vertical deviation, peak acceleration of the ellipse and of

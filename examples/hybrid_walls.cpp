@@ -1,4 +1,5 @@
 // deltaarray: simbody
+// deltaarray-ctest: --quick --replay 0
 //
 // Hybrid control with raised wall deltas (paper Sec. VI-B, Fig. 8), and beyond it. A dataset
 // of random stop points, each with its corner fixture (tasks/wall_design.hpp); three inverse

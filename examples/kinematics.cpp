@@ -1,3 +1,4 @@
+// deltaarray-ctest:
 // Joint commands for one gait cycle of an 8 x 8 hexagonal array of rotary deltas, and an SVG
 // of one delta's reachable workspace with its gait ellipse drawn inside.
 //

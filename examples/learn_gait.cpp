@@ -1,4 +1,5 @@
 // deltaarray: simbody
+// deltaarray-ctest: --quick
 //
 // Learning the z profile of the gait with episodic REPS (paper Sec. V, Fig. 5).
 //

@@ -1,3 +1,4 @@
+// deltaarray-ctest:
 // Quick start: an 8 x 8 hexagonal delta array driven by a radial attractor (paper Sec. VI).
 //
 // Prints a few fingertip setpoints and draws the array: the phase groups of the 2-, 3- and

@@ -1,4 +1,5 @@
 // deltaarray: simbody
+// deltaarray-ctest: --quick --replay 0
 //
 // Robust manipulation (issue 14, beyond the paper): the paper's attractor, translation
 // feedback and the pose controller with and without a fault mask, under dead, stuck and weak

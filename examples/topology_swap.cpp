@@ -1,3 +1,4 @@
+// deltaarray-ctest:
 // The same control code for two topologies: a one-word change swaps the grid.
 //
 // runOn<Grid>() is written once; it compiles for HexGrid and SquareGrid alike, and for the

@@ -1,4 +1,5 @@
 // deltaarray: simbody
+// deltaarray-ctest:
 /// @file
 /// The main job (paper Sec. VI, and beyond it): an 8x8 hex delta array carries a cuboid of
 /// about nine cells from a start to a goal pose with a 2-phase gait, simulated in Simbody.

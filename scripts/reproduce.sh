@@ -11,7 +11,8 @@ build="${DELTAARRAY_BUILD_DIR:-$root/build}/release"
 programs=(gait_comparison learn_gait attractor_accuracy hybrid_walls pose_control)
 
 "$root/scripts/install-deps.sh"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release > /dev/null
+# Examples on explicitly: the test command's Release build shares this folder and turns them off.
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DDELTAARRAY_BUILD_EXAMPLES=ON > /dev/null
 cmake --build "$build" -j "${JOBS:-$(nproc)}" --target "${programs[@]}"
 
 times="$root/out/reproduce-times.txt"

@@ -1,0 +1,15 @@
+# The docs' result tables against the committed result files they come from (docs_tables.cpp
+# says how a block is marked). Not a GoogleTest program: a tool that scripts/main_job_table.sh
+# also runs with --write.
+deltaarray_program(docs_tables SOURCES docs_tables.cpp)
+add_test(NAME docs.tables COMMAND docs_tables ${PROJECT_SOURCE_DIR}/docs)
+# The check itself: a fixture whose blocks match passes, one whose block is stale fails and
+# says which block (the exit code alone would not tell a stale block from a missing file).
+add_test(NAME docs.tables_fixture_fresh
+  COMMAND docs_tables ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/fresh)
+add_test(NAME docs.tables_fixture_stale
+  COMMAND docs_tables ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/stale)
+set_tests_properties(docs.tables_fixture_stale PROPERTIES
+  PASS_REGULAR_EXPRESSION "stale.md: the block 'file table.md' differs.*1 differ from their result files")
+set_tests_properties(docs.tables docs.tables_fixture_fresh docs.tables_fixture_stale
+  PROPERTIES LABELS docs)

@@ -1,0 +1,259 @@
+/// @file
+/// docs_tables: the tables in docs/ that are results, checked against (or rewritten from) the
+/// committed result files they come from, so that a number in the docs cannot drift from the
+/// run that produced it.
+///
+/// A generated block in a Markdown file under the docs folder is
+///
+///     <!-- generated: KIND ARG -->
+///     ...the table...
+///     <!-- end generated -->
+///
+/// KIND `file`: the block is the text of DOCS/ARG, as an example wrote it (a table.md).
+/// KIND `translate-seeds`: the block is the table of `translate`'s summary.json files in
+///   DOCS/ARG/<variant>/seed_<N>.json, one row a variant, in the order and with the command line
+///   of DOCS/ARG/variants.txt (lines "<variant> <command line>"); scripts/main_job_table.sh runs
+///   them and writes those files.
+///
+/// Usage: docs_tables [--write] DOCS
+///   Without --write: exit 0 when every block equals what its files give; else exit 1, naming
+///   each block that differs and printing what it should be. With --write: rewrite those blocks.
+///   Exit 2 for bad usage, a malformed block or a missing file.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "deltaarray/io/json.hpp"
+#include "deltaarray/io/markdown.hpp"
+#include "deltaarray/io/text_file.hpp"
+
+namespace fs = std::filesystem;
+using deltaarray::io::Json;
+
+namespace {
+
+const std::string kBegin = "<!-- generated: ";
+const std::string kEnd = "<!-- end generated -->";
+
+std::string readText(const fs::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error("cannot read " + path.string());
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+/// printf-style formatting of one number.
+std::string format(const char* spec, double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, spec, v);
+  return buffer;
+}
+
+/// Mean and sample standard deviation of @p v (sd 0 for one value).
+struct MeanSd {
+  double mean = 0;
+  double sd = 0;
+};
+
+MeanSd meanSd(const std::vector<double>& v) {
+  MeanSd r;
+  if (v.empty()) return r;
+  for (double x : v)
+    r.mean += x;
+  r.mean /= static_cast<double>(v.size());
+  if (v.size() < 2) return r;
+  double sum = 0;
+  for (double x : v)
+    sum += (x - r.mean) * (x - r.mean);
+  r.sd = std::sqrt(sum / static_cast<double>(v.size() - 1));
+  return r;
+}
+
+/// The number @p key of @p summary, or NaN where it is null or absent (a rollout that did not
+/// end ok has no error to report).
+double numberOr(const Json& summary, const std::string& key) {
+  if (!summary.contains(key) || summary.at(key).type() != Json::Type::kNumber) return std::nan("");
+  return summary.at(key).number();
+}
+
+/// The table of translate's seeds: mean ± sd of the final error, its mean in spacings, the
+/// heading error where the policy controls heading, the last gait cycle's errors where the
+/// summaries have them, and the time to goal.
+std::string translateSeedsTable(const fs::path& dir) {
+  std::istringstream variants(readText(dir / "variants.txt"));
+  struct Row {
+    std::string command;
+    std::vector<Json> summaries;
+  };
+  std::vector<Row> rows;
+  bool lastCycle = false;
+  for (std::string line; std::getline(variants, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::size_t space = line.find(' ');
+    if (space == std::string::npos)
+      throw std::runtime_error("variants.txt: no command in '" + line + "'");
+    Row row{line.substr(space + 1), {}};
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::directory_iterator(dir / line.substr(0, space)))
+      if (entry.path().extension() == ".json") files.push_back(entry.path());
+    if (files.empty())
+      throw std::runtime_error("no summaries in " + (dir / line.substr(0, space)).string());
+    std::sort(files.begin(), files.end());
+    for (const fs::path& f : files) {
+      row.summaries.push_back(Json::parse(readText(f)));
+      lastCycle = lastCycle || row.summaries.back().contains("last_cycle_mean_error_spacings");
+    }
+    rows.push_back(std::move(row));
+  }
+  std::vector<std::string> header{"command",         "seeds",    "ok",
+                                  "final error, mm", "spacings", "abs. heading error, deg"};
+  if (lastCycle) {
+    header.emplace_back("last cycle: mean, max error, spacings");
+    header.emplace_back("last cycle: max heading error, deg");
+  }
+  header.emplace_back("time to goal, s");
+  deltaarray::io::MarkdownTable table(header);
+  for (const Row& row : rows) {
+    std::vector<double> errorMm;
+    std::vector<double> spacings;
+    std::vector<double> heading;
+    std::vector<double> cycleMean;
+    std::vector<double> cycleMax;
+    std::vector<double> cycleHeading;
+    std::vector<double> toGoal;
+    int ok = 0;
+    bool headingControlled = false;
+    for (const Json& s : row.summaries) {
+      if (s.at("status").string() != "ok") continue;
+      ++ok;
+      headingControlled = s.at("policy").string() == "pose_feedback";
+      errorMm.push_back(1e3 * numberOr(s, "final_error_m"));
+      spacings.push_back(numberOr(s, "final_error_spacings"));
+      heading.push_back(std::abs(numberOr(s, "final_yaw_error_deg")));
+      cycleMean.push_back(numberOr(s, "last_cycle_mean_error_spacings"));
+      cycleMax.push_back(numberOr(s, "last_cycle_max_error_spacings"));
+      cycleHeading.push_back(numberOr(s, "last_cycle_max_heading_error_deg"));
+      const double t = numberOr(s, "time_to_goal_s");
+      if (!std::isnan(t)) toGoal.push_back(t);
+    }
+    const MeanSd error = meanSd(errorMm);
+    std::vector<std::string> cells{
+        "`" + row.command + "`",
+        std::to_string(row.summaries.size()),
+        std::to_string(ok),
+        format("%.3g", error.mean) + " ± " + format("%.2g", error.sd),
+        format("%.3g", meanSd(spacings).mean),
+        headingControlled ? format("%.3g", meanSd(heading).mean) : std::string("not controlled")};
+    if (lastCycle) {
+      const double worst =
+          cycleMax.empty() ? std::nan("") : *std::max_element(cycleMax.begin(), cycleMax.end());
+      const double worstHeading = cycleHeading.empty()
+                                      ? std::nan("")
+                                      : *std::max_element(cycleHeading.begin(), cycleHeading.end());
+      cells.push_back(format("%.3g", meanSd(cycleMean).mean) + ", " + format("%.3g", worst));
+      cells.push_back(headingControlled ? format("%.3g", worstHeading)
+                                        : std::string("not controlled"));
+    }
+    if (toGoal.empty()) {
+      cells.emplace_back("—");
+    } else {
+      const auto [lo, hi] = std::minmax_element(toGoal.begin(), toGoal.end());
+      cells.push_back(format("%.1f", *lo) + "-" + format("%.1f", *hi) + " (" +
+                      std::to_string(toGoal.size()) + " of " + std::to_string(ok) + ")");
+    }
+    table.row(cells);
+  }
+  return table.str();
+}
+
+/// What the block `KIND ARG` must hold.
+std::string expectedBlock(const fs::path& docs, const std::string& kind, const std::string& arg) {
+  if (kind == "file") return readText(docs / arg);
+  if (kind == "translate-seeds") return translateSeedsTable(docs / arg);
+  throw std::runtime_error("unknown kind '" + kind + "' (expected file or translate-seeds)");
+}
+
+/// Checks (or rewrites) every generated block of one Markdown file; returns the number of
+/// blocks that differ from their files.
+int processFile(const fs::path& docs, const fs::path& path, bool write) {
+  const std::string text = readText(path);
+  std::string out;
+  int stale = 0;
+  std::size_t pos = 0;
+  for (std::size_t begin; (begin = text.find(kBegin, pos)) != std::string::npos;) {
+    const std::size_t headerEnd = text.find(" -->\n", begin);
+    const std::size_t end = text.find(kEnd, begin);
+    if (headerEnd == std::string::npos || end == std::string::npos || end < headerEnd)
+      throw std::runtime_error(path.string() + ": a generated block without its end marker");
+    std::istringstream header(
+        text.substr(begin + kBegin.size(), headerEnd - begin - kBegin.size()));
+    std::string kind;
+    std::string arg;
+    header >> kind >> arg;
+    const std::size_t bodyBegin = headerEnd + 5;
+    const std::string body = text.substr(bodyBegin, end - bodyBegin);
+    const std::string expected = expectedBlock(docs, kind, arg);
+    out += text.substr(pos, bodyBegin - pos) + expected;
+    if (body != expected) {
+      ++stale;
+      std::cerr << path.string() << ": the block '" << kind << " " << arg
+                << "' differs from its files." << (write ? " Rewritten." : " It should read:\n")
+                << (write ? "" : expected) << "\n";
+    }
+    pos = end;
+  }
+  out += text.substr(pos);
+  if (write && stale > 0) deltaarray::io::writeTextAtomically(path.string(), out, "docs_tables");
+  return stale;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool write = argc == 3 && std::string(argv[1]) == "--write";
+  if (!(argc == 2 || write)) {
+    std::cerr << "usage: docs_tables [--write] DOCS_DIR\n";
+    return 2;
+  }
+  try {
+    const fs::path docs = fs::weakly_canonical(fs::absolute(argv[argc - 1]));
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::recursive_directory_iterator(docs))
+      if (entry.path().extension() == ".md") files.push_back(entry.path());
+    const fs::path readme = docs.parent_path() / "README.md";
+    if (fs::exists(readme)) files.push_back(readme);
+    std::sort(files.begin(), files.end());
+    int stale = 0;
+    int blocks = 0;
+    for (const fs::path& f : files) {
+      const std::string text = readText(f);
+      for (std::size_t p = 0; (p = text.find(kBegin, p)) != std::string::npos; p += kBegin.size())
+        ++blocks;
+      stale += processFile(docs, f, write);
+    }
+    if (blocks == 0) {
+      std::cerr << "docs_tables: no generated block under " << docs.string() << "\n";
+      return 2;
+    }
+    std::cout << "docs_tables: " << blocks << " generated blocks, " << stale
+              << (write ? " rewritten\n" : " differ from their result files\n");
+    if (!write && stale > 0) {
+      std::cout << "Regenerate with scripts/main_job_table.sh (the main job's runs) or rerun the "
+                   "example that wrote the file; then docs_tables --write docs.\n";
+    }
+    return write || stale == 0 ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::cerr << "docs_tables: " << e.what() << "\n";
+    return 2;
+  }
+}
