@@ -8,7 +8,7 @@ set -euo pipefail
 
 packages=(cmake make g++ clang libclang-rt-14-dev pkg-config libeigen3-dev libgtest-dev
           libgmock-dev libbenchmark-dev libsimbody-dev chromium libpng-dev libopenmpi-dev
-          openmpi-bin)
+          openmpi-bin nodejs)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

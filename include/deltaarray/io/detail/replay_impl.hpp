@@ -487,14 +487,14 @@ inline std::string replayHtml(const ReplayScene& scene, const ObjectTrajectory& 
       deltaarray::detail::replayHtmlEscape(scene.title.empty() ? "deltaarray replay" : scene.title);
   std::string html;
   html.reserve(data.size() + 40000);
-  html += deltaarray::detail::kReplayPageHead;
+  for (const char* piece : deltaarray::detail::kReplayPageBeforeTitle)
+    html += piece;
   html += title;
-  html += deltaarray::detail::kReplayPageStyle;
-  html += deltaarray::detail::kReplayPageBody;
+  for (const char* piece : deltaarray::detail::kReplayPageBeforeData)
+    html += piece;
   html += data;
-  html += deltaarray::detail::kReplayPageScript1;
-  html += deltaarray::detail::kReplayPageScript2;
-  html += deltaarray::detail::kReplayPageEnd;
+  for (const char* piece : deltaarray::detail::kReplayPageAfterData)
+    html += piece;
   return html;
 }
 

@@ -1,33 +1,30 @@
 #pragma once
 /// @file
-/// The replay page's HTML, CSS and JavaScript (io/replay.hpp). Not API.
+/// The replay page (io/replay.hpp), inlined from assets/replay/page.html, page.css and
+/// page.js by tests/io/replay_assets.cpp: edit those files, then run
+/// `replay_assets --write .` (ctest io.replay_assets fails while this header and the
+/// assets differ). Not API.
 ///
-/// The page is kReplayPageHead + title + kReplayPageStyle + kReplayPageBody + data (the JSON
-/// of replayData()) + kReplayPageScript1 + kReplayPageScript2 + kReplayPageEnd. The data
-/// encoding it decodes (all integers in the "units" of the data, m, s and m/s):
-/// - "centres": x0, y0, x1, y1, ...; "cells": per delta, vertex offsets from its centre;
-/// - "t": sample times as differences from the previous one (the first from 0);
-/// - "pose": per sample x, y, z, qw, qx, qy, qz (world_R_object);
-/// - "tips": per sample and fingertip x - cx, y - cy, z, each the difference from the same
-///   value in the previous sample (the first sample's from 0);
-/// - "contacts": per sample a hexadecimal string, bit b of character j for fingertip 4j + b;
-/// - "asleep": none, or per sample the deltas parked by footprint activation, as "contacts";
-/// - "field": none, one or one frame per sample of vx0, vy0, vx1, ..., each frame the
-///   difference from the previous one (the first from 0);
-/// - "walls", "parked", "faults.dead/stuck/weak": delta indices.
-/// No library, no network: canvas 2D, requestAnimationFrame while playing.
+/// The page is kReplayPageBeforeTitle, the title (HTML-escaped), kReplayPageBeforeData,
+/// the JSON of replayData(), kReplayPageAfterData; each an array of pieces to append in
+/// order. The data's encoding is documented in assets/replay/page.js.
 
 namespace deltaarray::detail {
 
-inline constexpr const char* kReplayPageHead = R"HTML(<!DOCTYPE html>
+/// From the page's start to its title.
+inline constexpr const char* kReplayPageBeforeTitle[] = {
+    R"deltaarray_page(<!DOCTYPE html>
 <html lang="en">
 <head>
 <meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1">
 <meta name="generator" content="deltaarray io::writeReplay">
-<title>)HTML";
+<title>)deltaarray_page",
+};
 
-inline constexpr const char* kReplayPageStyle = R"HTML(</title>
+/// From the title's end to the data: the style, the page's body.
+inline constexpr const char* kReplayPageBeforeData[] = {
+    R"deltaarray_page(</title>
 <style>
   :root { --ink: #1f2933; --muted: #616e7c; --line: #cbd2d9; --panel: #f5f7fa; }
   * { box-sizing: border-box; }
@@ -70,9 +67,7 @@ inline constexpr const char* kReplayPageStyle = R"HTML(</title>
     window.replayErrors.push('unhandled rejection: ' + e.reason);
   });
 </script>
-)HTML";
-
-inline constexpr const char* kReplayPageBody = R"HTML(<h1 id="title"></h1>
+<h1 id="title"></h1>
 <div id="layout">
   <div>
     <canvas id="top" width="600" height="500" aria-label="top view of the array"></canvas>
@@ -102,10 +97,27 @@ inline constexpr const char* kReplayPageBody = R"HTML(<h1 id="title"></h1>
   </div>
 </div>
 <pre id="replay-query">{"ready": false}</pre>
-<script type="application/json" id="replay-data">)HTML";
+<script type="application/json" id="replay-data">)deltaarray_page",
+};
 
-inline constexpr const char* kReplayPageScript1 = R"JS(</script>
+/// From the data's end to the page's end: the script.
+inline constexpr const char* kReplayPageAfterData[] = {
+    R"deltaarray_page(</script>
 <script>
+// The replay page's script (io/replay.hpp; inlined into io/detail/replay_page.hpp by
+// tests/io/replay_assets.cpp). The encoding of the data it decodes (all integers in the
+// "units" of the data, m, s and m/s):
+// - "centres": x0, y0, x1, y1, ...; "cells": per delta, vertex offsets from its centre;
+// - "t": sample times as differences from the previous one (the first from 0);
+// - "pose": per sample x, y, z, qw, qx, qy, qz (world_R_object);
+// - "tips": per sample and fingertip x - cx, y - cy, z, each the difference from the same
+//   value in the previous sample (the first sample's from 0);
+// - "contacts": per sample a hexadecimal string, bit b of character j for fingertip 4j + b;
+// - "asleep": none, or per sample the deltas parked by footprint activation, as "contacts";
+// - "field": none, one or one frame per sample of vx0, vy0, vx1, ..., each frame the
+//   difference from the previous one (the first from 0);
+// - "walls", "parked", "faults.dead/stuck/weak": delta indices.
+// No library, no network: canvas 2D, requestAnimationFrame while playing.
 (function () {
   'use strict';
   var D = JSON.parse(document.getElementById('replay-data').textContent);
@@ -196,9 +208,7 @@ inline constexpr const char* kReplayPageScript1 = R"JS(</script>
     var l = Math.hypot(dx, dy);
     return l > 1e-6 ? [dx / l, dy / l] : [1, 0];
   })();
-)JS";
 
-inline constexpr const char* kReplayPageScript2 = R"JS(
   // ---- view state -------------------------------------------------------------------------
   var top = document.getElementById('top'), side = document.getElementById('side');
   var g = top.getContext('2d'), h = side.getContext('2d');
@@ -363,7 +373,8 @@ inline constexpr const char* kReplayPageScript2 = R"JS(
     for (var t = 0; t < N; ++t) {  // the fingertips within the object's reach across the travel
       var p = [TIPS[m + 3 * t], TIPS[m + 3 * t + 1]];
       var across = Math.abs((p[0] - c[0]) * n[0] + (p[1] - c[1]) * n[1]);
-      var along = Math.abs((p[0] - c[0]) * travel[0] + (p[1] - c[1]) * travel[1]);
+)deltaarray_page",
+    R"deltaarray_page(      var along = Math.abs((p[0] - c[0]) * travel[0] + (p[1] - c[1]) * travel[1]);
       if (across > RADIUS + 0.5 * D.spacing || along > half) continue;
       ++shown;
       ctx.beginPath(); ctx.arc(sx(p), sz(TIPS[m + 3 * t + 2]), r, 0, 2 * Math.PI);
@@ -563,11 +574,10 @@ inline constexpr const char* kReplayPageScript2 = R"JS(
   layout();
   applyHash();
 })();
-)JS";
-
-inline constexpr const char* kReplayPageEnd = R"HTML(</script>
+</script>
 </body>
 </html>
-)HTML";
+)deltaarray_page",
+};
 
 }  // namespace deltaarray::detail
