@@ -45,7 +45,8 @@ foreach(src IN LISTS example_sources)
 endforeach()
 
 # The Simbody examples parse the same headers: with DELTAARRAY_EXAMPLES_PCH they share one
-# precompiled header of them (the library, deltaarray::simbody and, when built, deltaarray::mpi).
+# precompiled header of them (the library's umbrellas, deltaarray::simbody and, when built,
+# deltaarray::mpi).
 # Measured with clang 14 -O3 on the project's 2-core VM: fault_detection.cpp 25.8 -> 18.0 CPU s,
 # hybrid_walls.cpp 22.1 -> 14.0, the header itself 13 s; a header of the third-party libraries
 # alone saves 1-3 s. With g++ 12 it saves nothing (its 680 MB header takes as long to load as
@@ -57,7 +58,9 @@ if(DELTAARRAY_EXAMPLES_PCH AND DELTAARRAY_HAS_SIMBODY)
   foreach(stem IN LISTS simbody_example_stems)
     if(pch_owner STREQUAL "")
       set(pch_owner ${stem})
-      set(pch_headers <deltaarray/deltaarray.hpp> <deltaarray/simbody/simbody.hpp>)
+      set(pch_headers <deltaarray/deltaarray.hpp> <deltaarray/control/anomaly_score.hpp>
+        <deltaarray/learning/learning.hpp> <deltaarray/tasks/tasks.hpp>
+        <deltaarray/simbody/simbody.hpp>)
       if(DELTAARRAY_HAS_MPI)
         list(APPEND pch_headers <deltaarray/mpi/mpi.hpp>)
       endif()

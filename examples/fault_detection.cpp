@@ -7,6 +7,7 @@
 // perfect sensing). Per condition, without and with a probe (ProbedField): the share of the
 // observed true faults in the top k (k = their number, 2k), chance, precision, and the pose
 // tasks' success and error. Writes summary.json, hit_rates.svg and scores.svg.
+#include <deltaarray/control/anomaly_score.hpp>
 #include <deltaarray/deltaarray.hpp>
 #include <deltaarray/io/io.hpp>
 #include <deltaarray/report/report.hpp>

@@ -217,7 +217,7 @@ TEST(Training, DivergenceStopsWithAStatus) {
   EXPECT_EQ(callbacks, r.epochs);
   EXPECT_EQ(r.lossHistory.size(), static_cast<std::size_t>(r.epochs));
   EXPECT_TRUE(net.parameters().allFinite());  // restored to the start of the failing epoch
-  EXPECT_EQ(std::string(toString(r.status)), "diverged (non-finite loss)");
+  EXPECT_EQ(std::string(toString(r.status)), "diverged");
 }
 
 TEST(Training, TargetLossAndCallbackStop) {

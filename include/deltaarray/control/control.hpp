@@ -1,8 +1,10 @@
 #pragma once
 /// @file
-/// Umbrella header of the control module.
+/// Umbrella header of the control module: the controller and what closes its loop. The
+/// per-delta anomaly score (fault diagnosis from the object's response,
+/// `deltaarray/control/anomaly_score.hpp`) is included on its own: it costs as much to
+/// compile as the rest of the module, and a controller does not need it.
 
-#include "deltaarray/control/anomaly_score.hpp"
 #include "deltaarray/control/array_controller.hpp"
 #include "deltaarray/control/camera_loop.hpp"
 #include "deltaarray/control/feedback.hpp"

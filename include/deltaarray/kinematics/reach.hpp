@@ -19,15 +19,16 @@ enum class Reach : std::uint8_t {
   kSingular = 3,    ///< at or past a parallel (type II) singularity / the other assembly mode
 };
 
-/// Short English name of @p r, e.g. "out of reach".
+/// The name of @p r as a snake_case token, e.g. "out_of_reach" (every toString of the
+/// library names an enumerator this way, so that it can stand in a file and be parsed back).
 inline const char* toString(Reach r) {
   switch (r) {
     case Reach::kOk:
       return "ok";
     case Reach::kOutOfReach:
-      return "out of reach";
+      return "out_of_reach";
     case Reach::kJointLimit:
-      return "joint limit";
+      return "joint_limit";
     case Reach::kSingular:
       return "singular";
   }

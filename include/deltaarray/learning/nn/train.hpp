@@ -36,15 +36,16 @@ enum class TrainStatus {
   kStoppedByCallback  ///< the per-epoch callback returned false
 };
 
-/// Readable name of a TrainStatus.
+/// The name of @p s as a snake_case token, e.g. "target_reached" (as every toString of the
+/// library).
 inline const char* toString(TrainStatus s) {
   switch (s) {
     case TrainStatus::kTargetReached:
-      return "target reached";
+      return "target_reached";
     case TrainStatus::kDiverged:
-      return "diverged (non-finite loss)";
+      return "diverged";
     case TrainStatus::kStoppedByCallback:
-      return "stopped by callback";
+      return "stopped_by_callback";
     case TrainStatus::kCompleted:
       break;
   }
