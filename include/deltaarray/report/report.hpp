@@ -5,5 +5,6 @@
 
 #include "deltaarray/report/paper.hpp"
 #include "deltaarray/report/pose_report.hpp"
+#include "deltaarray/report/task_replay.hpp"
 #include "deltaarray/report/translation_report.hpp"
 #include "deltaarray/report/wall_report.hpp"
