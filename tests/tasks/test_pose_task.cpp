@@ -21,8 +21,6 @@ namespace da = deltaarray;
 using da::Pose2;
 using da::Vec2;
 
-constexpr double kDeg = da::kPi / 180.0;
-
 // An outcome that ran to the end along @p poses, one sample every 0.05 s.
 da::TranslationOutcome ranAlong(const std::vector<Pose2>& poses) {
   da::TranslationOutcome o;
@@ -114,16 +112,19 @@ TEST(SamplePoseTasks, PositionsAsSampleTasksHeadingsUniformOverTheCircle) {
 
 TEST(PoseError, DistanceAndHeadingToTheNearestEquivalentGoal) {
   const Pose2 goal(0.1, 0.1, 0.0);
-  const da::PoseError e = da::poseError(Pose2(0.103, 0.104, 89 * pt::kDeg), goal, 4);
+  const da::PoseError e = da::poseError(Pose2(0.103, 0.104, 89 * da::kRadPerDeg), goal, 4);
   EXPECT_NEAR(e.position, 0.005, 1e-12);
-  EXPECT_NEAR(e.heading, 1 * pt::kDeg, 1e-12);  // 89 degrees is 1 from the goal's 90
-  EXPECT_NEAR(da::poseError(Pose2(0.1, 0.1, 89 * pt::kDeg), goal).heading, 89 * pt::kDeg, 1e-12);
-  EXPECT_NEAR(da::poseError(Pose2(0, 0, 179 * pt::kDeg), Pose2(0, 0, -179 * pt::kDeg)).heading,
-              2 * pt::kDeg,
-              1e-12);  // across the wrap
-  EXPECT_NEAR(da::poseError(Pose2(0, 0, 100 * pt::kDeg), goal, 2).heading, 80 * pt::kDeg, 1e-12);
-  EXPECT_TRUE(da::within(e, {0.005, 1.01 * pt::kDeg}));
-  EXPECT_FALSE(da::within(e, {0.0049, 1.01 * pt::kDeg}));
+  EXPECT_NEAR(e.heading, 1 * da::kRadPerDeg, 1e-12);  // 89 degrees is 1 from the goal's 90
+  EXPECT_NEAR(da::poseError(Pose2(0.1, 0.1, 89 * da::kRadPerDeg), goal).heading,
+              89 * da::kRadPerDeg, 1e-12);
+  EXPECT_NEAR(
+      da::poseError(Pose2(0, 0, 179 * da::kRadPerDeg), Pose2(0, 0, -179 * da::kRadPerDeg)).heading,
+      2 * da::kRadPerDeg,
+      1e-12);  // across the wrap
+  EXPECT_NEAR(da::poseError(Pose2(0, 0, 100 * da::kRadPerDeg), goal, 2).heading,
+              80 * da::kRadPerDeg, 1e-12);
+  EXPECT_TRUE(da::within(e, {0.005, 1.01 * da::kRadPerDeg}));
+  EXPECT_FALSE(da::within(e, {0.0049, 1.01 * da::kRadPerDeg}));
   da::test::expectInvalid([&] { da::poseError(goal, goal, 0); }, "poseError: symmetry");
 }
 
@@ -133,12 +134,13 @@ TEST(EvaluatePoses, FinalErrorsTimesToGoalAndFailuresCountedApart) {
     t.goal = Pose2(0.1, 0.1, 0.0);
   // Task 0 arrives at its third sample and stays; task 1 ends 2 mm off; task 2 tipped.
   std::vector<da::TranslationOutcome> out = {
-      pt::ranAlong({Pose2(0.0, 0.1, 0.5), Pose2(0.09, 0.1, 0.1), Pose2(0.1, 0.1, 0.2 * pt::kDeg),
-                    Pose2(0.1005, 0.1, 90.1 * pt::kDeg)}),
+      pt::ranAlong({Pose2(0.0, 0.1, 0.5), Pose2(0.09, 0.1, 0.1),
+                    Pose2(0.1, 0.1, 0.2 * da::kRadPerDeg),
+                    Pose2(0.1005, 0.1, 90.1 * da::kRadPerDeg)}),
       pt::ranAlong({Pose2(0.0, 0.1, 0.0), Pose2(0.098, 0.1, 0.0)}),
       pt::ranAlong({Pose2(0.0, 0.1, 0.0), Pose2(0.1, 0.1, 0.0)})};
   out[2].status = da::RolloutStatus::kTipped;
-  const da::PoseTolerance tol{0.001, 1 * pt::kDeg};
+  const da::PoseTolerance tol{0.001, 1 * da::kRadPerDeg};
   const da::PoseEvaluation e = da::evaluatePoses(out, tasks, 4, tol);
   EXPECT_EQ(e.tasks, 3);
   EXPECT_EQ(e.succeeded, 1);
@@ -147,8 +149,8 @@ TEST(EvaluatePoses, FinalErrorsTimesToGoalAndFailuresCountedApart) {
   EXPECT_EQ(e.position.count, 2);
   EXPECT_EQ(e.position.failed, 1);
   EXPECT_NEAR(e.position.mean, 0.5 * (0.0005 + 0.002), 1e-12);
-  EXPECT_NEAR(e.perTaskHeading[0], 0.1 * pt::kDeg, 1e-12);  // modulo 90 degrees
-  EXPECT_TRUE(std::isnan(e.perTaskPosition[2]));            // never averaged in
+  EXPECT_NEAR(e.perTaskHeading[0], 0.1 * da::kRadPerDeg, 1e-12);  // modulo 90 degrees
+  EXPECT_TRUE(std::isnan(e.perTaskPosition[2]));                  // never averaged in
   EXPECT_NEAR(e.perTaskTimeToGoal[0], 0.10, 1e-12);
   EXPECT_TRUE(std::isnan(e.perTaskTimeToGoal[1]));  // never within 1 mm
   EXPECT_EQ(e.timeToGoal.count, 1);
@@ -260,7 +262,7 @@ TEST(TrackingErrors, CrossAndAlongTrackAndHeadingFromTheSettlingTimeOn) {
   std::vector<Pose2> poses;
   for (int k = 0; k <= 40; ++k) {
     const double t = 0.05 * k;
-    poses.emplace_back(0.02 * t - 0.002, 0.001, 0.5 * pt::kDeg);
+    poses.emplace_back(0.02 * t - 0.002, 0.001, 0.5 * da::kRadPerDeg);
     if (t < 0.1) poses.back() = Pose2(0.5, 0.5, 1.0);
   }
   const da::TrackingErrors e = da::trackingErrors(path, pt::ranAlong(poses), 0.1);
@@ -268,11 +270,11 @@ TEST(TrackingErrors, CrossAndAlongTrackAndHeadingFromTheSettlingTimeOn) {
   EXPECT_NEAR(e.rmsCrossTrack, 0.001, 1e-12);
   EXPECT_NEAR(e.maxCrossTrack, 0.001, 1e-12);
   EXPECT_NEAR(e.rmsAlongTrack, 0.002, 1e-12);
-  EXPECT_NEAR(e.rmsHeading, 0.5 * pt::kDeg, 1e-12);
+  EXPECT_NEAR(e.rmsHeading, 0.5 * da::kRadPerDeg, 1e-12);
   // 90.5 degrees is 0.5 modulo a square's symmetry.
   for (auto& p : poses)
     p.yaw += 0.5 * da::kPi;
-  EXPECT_NEAR(da::trackingErrors(path, pt::ranAlong(poses), 0.1, 4).rmsHeading, 0.5 * pt::kDeg,
-              1e-12);
+  EXPECT_NEAR(da::trackingErrors(path, pt::ranAlong(poses), 0.1, 4).rmsHeading,
+              0.5 * da::kRadPerDeg, 1e-12);
   EXPECT_EQ(da::trackingErrors(path, pt::ranAlong(poses), 10.0).samples, 0);
 }

@@ -20,5 +20,11 @@ using PointMatrix = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 /// Pi, as a constant usable in constexpr contexts.
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kTwoPi = 2.0 * kPi;
+/// Degrees in a radian: `angleRad * kDegPerRad` is the angle in degrees. (The one name for
+/// each direction of the conversion: a bare `kDeg` meant 180 / pi in some files, pi / 180 in
+/// others.)
+inline constexpr double kDegPerRad = 180.0 / kPi;
+/// Radians in a degree: `angleDeg * kRadPerDeg` is the angle in radians.
+inline constexpr double kRadPerDeg = kPi / 180.0;
 
 }  // namespace deltaarray

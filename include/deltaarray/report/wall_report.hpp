@@ -59,15 +59,14 @@ class WallContactTable {
                      "per outcome, got "
                          << jobs.size() << " and " << outcomes.size());
     std::vector<WallContactSummary> out;
-    constexpr double kDeg = 57.29577951308232;
     for (std::size_t k = 0; k < outcomes.size(); ++k) {
       TranslationOutcome& o = outcomes[k];
       if (!o.ran) continue;
       const WallContactSummary c =
           summarizeWallContacts(jobs[k].field->mask(), object, o.trajectory, o.fingertips);
-      csv_.row({double(policy), double(k), double(o.ok()), c.maxTilt * kDeg, c.tilt95 * kDeg,
-                c.maxWallForce, c.maxForceHeight * 1e3, double(c.sideSamples), double(c.topSamples),
-                double(c.bottomSamples)});
+      csv_.row({double(policy), double(k), double(o.ok()), c.maxTilt * kDegPerRad,
+                c.tilt95 * kDegPerRad, c.maxWallForce, c.maxForceHeight * 1e3,
+                double(c.sideSamples), double(c.topSamples), double(c.bottomSamples)});
       o.trajectory = {};
       o.fingertips = {};
       out.push_back(c);

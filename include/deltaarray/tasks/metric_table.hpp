@@ -36,24 +36,23 @@ struct MetricColumn {
 /// and yaw deviations: the first five, in that order) and the ones beside them (speed along
 /// the direction, peak acceleration, heading error), in display units.
 inline const std::vector<MetricColumn>& objectMetricColumns() {
-  constexpr double kDeg = 180.0 / kPi;
   static const std::vector<MetricColumn> columns = {
       {"max_vertical_deviation_mm", "max vertical deviation", "mm",
        [](const ObjectMetrics& m) { return m.maxVerticalDeviation * 1e3; }},
       {"average_acceleration_mps2", "mean acceleration", "m/s^2",
        [](const ObjectMetrics& m) { return m.averageAcceleration; }},
       {"max_roll_deg", "max roll deviation", "deg",
-       [](const ObjectMetrics& m) { return m.maxRollDeviation * kDeg; }},
+       [](const ObjectMetrics& m) { return m.maxRollDeviation * kDegPerRad; }},
       {"max_pitch_deg", "max pitch deviation", "deg",
-       [](const ObjectMetrics& m) { return m.maxPitchDeviation * kDeg; }},
+       [](const ObjectMetrics& m) { return m.maxPitchDeviation * kDegPerRad; }},
       {"max_yaw_deg", "max yaw deviation", "deg",
-       [](const ObjectMetrics& m) { return m.maxYawDeviation * kDeg; }},
+       [](const ObjectMetrics& m) { return m.maxYawDeviation * kDegPerRad; }},
       {"average_speed_along_mmps", "mean speed along the direction", "mm/s",
        [](const ObjectMetrics& m) { return m.averageSpeedAlong * 1e3; }},
       {"max_acceleration_mps2", "max acceleration", "m/s^2",
        [](const ObjectMetrics& m) { return m.maxAcceleration; }},
       {"heading_error_deg", "heading error", "deg",
-       [](const ObjectMetrics& m) { return m.headingError * kDeg; }},
+       [](const ObjectMetrics& m) { return m.headingError * kDegPerRad; }},
   };
   return columns;
 }
