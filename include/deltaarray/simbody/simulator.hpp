@@ -44,24 +44,24 @@ inline bool allFinite(const SimTK::Vector& v) {
 
 /// Whether a controller has `period()` (the cycle of its fingertip trajectory, s).
 template <typename C, typename = void>
-struct HasPeriod : std::false_type {};
+struct has_period : std::false_type {};
 template <typename C>
-struct HasPeriod<C, std::void_t<decltype(double(std::declval<const C&>().period()))>>
+struct has_period<C, std::void_t<decltype(double(std::declval<const C&>().period()))>>
     : std::true_type {};
 
 /// Whether a controller has `restPoint(int)` (delta i's rest point, world, m).
 template <typename C, typename = void>
-struct HasRestPoint : std::false_type {};
+struct has_rest_point : std::false_type {};
 template <typename C>
-struct HasRestPoint<C, std::void_t<decltype(Vec3(std::declval<const C&>().restPoint(0)))>>
+struct has_rest_point<C, std::void_t<decltype(Vec3(std::declval<const C&>().restPoint(0)))>>
     : std::true_type {};
 
 /// Whether a controller has footprint activation (`activation()` and
 /// `activationWeight(int, double)`).
 template <typename C, typename = void>
-struct HasActivation : std::false_type {};
+struct has_footprint_activation : std::false_type {};
 template <typename C>
-struct HasActivation<
+struct has_footprint_activation<
     C, std::void_t<decltype(bool(std::declval<const C&>().activation().enabled())),
                    decltype(double(std::declval<const C&>().activationWeight(0, 0.0)))>>
     : std::true_type {};
@@ -272,7 +272,7 @@ class ArraySimulator final : public ArrayEngine, public detail::ArrayScene {
   ///   that has no restPoint(int).
   ArraySimulator(Controller& controller, const ObjectSpec& object, SceneOptions options = {})
       : detail::ArrayScene(kSize, object, std::move(options)), controller_(&controller) {
-    DELTAARRAY_CHECK(detail::HasRestPoint<Controller>::value || !this->options().faults.any(),
+    DELTAARRAY_CHECK(detail::has_rest_point<Controller>::value || !this->options().faults.any(),
                      "ArraySimulator: SceneOptions::faults are relative to the deltas' rest "
                      "points, but this controller type has no restPoint(int) (hint: "
                      "ArrayController has one)");
@@ -296,11 +296,11 @@ class ArraySimulator final : public ArrayEngine, public detail::ArrayScene {
     return controller_->grid().cellContaining(p).has_value();
   }
   std::optional<double> cyclePeriod() const override {
-    if constexpr (detail::HasPeriod<Controller>::value) return controller_->period();
+    if constexpr (detail::has_period<Controller>::value) return controller_->period();
     return std::nullopt;
   }
   Vec3 restPointAt(int i) const override {
-    if constexpr (detail::HasRestPoint<Controller>::value) {
+    if constexpr (detail::has_rest_point<Controller>::value) {
       return controller_->restPoint(i);
     } else {
       static_cast<void>(i);  // the constructor refused faults for this controller
@@ -308,7 +308,7 @@ class ArraySimulator final : public ArrayEngine, public detail::ArrayScene {
     }
   }
   void activationAt(double t, Eigen::VectorXd& w) const override {
-    if constexpr (detail::HasActivation<Controller>::value) {
+    if constexpr (detail::has_footprint_activation<Controller>::value) {
       if (controller_->activation().enabled()) {
         w.resize(kSize);
         for (int i = 0; i < kSize; ++i)
