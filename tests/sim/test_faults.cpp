@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "deltaarray/sim/sim.hpp"
@@ -13,6 +15,30 @@
 namespace faults_test {
 
 using namespace deltaarray;
+
+// The one table of fault kinds: every kind but kNone has exactly one entry, in the enum's
+// order, whose name is toString's; colours are CSS hex colours and marks are the replay
+// page's glyphs (tests/io/test_replay.cpp checks that the page draws each of them).
+TEST(Faults, EveryKindHasOneEntryInTheTableThatToStringAndFiguresRead) {
+  const FaultKind kinds[] = {FaultKind::kDead, FaultKind::kStuck, FaultKind::kWeak};
+  ASSERT_EQ(std::size(kFaultKinds), std::size(kinds));
+  for (std::size_t k = 0; k < std::size(kinds); ++k) {
+    const FaultKindInfo* info = faultKindInfo(kinds[k]);
+    ASSERT_NE(info, nullptr) << toString(kinds[k]);
+    EXPECT_EQ(info, &kFaultKinds[k]);
+    EXPECT_STREQ(toString(kinds[k]), info->name);
+    for (const char* colour : {info->colour, info->fill}) {
+      const std::string c(colour);
+      EXPECT_EQ(c.size(), 7u) << c;
+      EXPECT_EQ(c[0], '#') << c;
+      EXPECT_EQ(c.find_first_not_of("0123456789abcdef", 1), std::string::npos) << c;
+    }
+    const std::set<std::string> marks{"cross", "square", "dashed_ring"};
+    EXPECT_EQ(marks.count(info->mark), 1u) << info->mark;
+  }
+  EXPECT_EQ(faultKindInfo(FaultKind::kNone), nullptr);
+  EXPECT_STREQ(toString(FaultKind::kNone), "none");
+}
 
 TEST(Faults, NamedConstructorsBuildTheFaultTheySay) {
   const DeltaFault dead = DeltaFault::dead(0.012);

@@ -101,8 +101,8 @@ inline void drawPoseRollouts(io::SvgCanvas& canvas, const ObjectSpec& object,
 /// drawPoseRollouts over @p grid's cells as the SVG file @p file, @p caption under the array.
 /// @throws invalid_argument as drawPoseRollouts; std::runtime_error if the file cannot be
 ///   written.
-/// Cells of the deltas that @p faults marks are filled by kind (dead grey, stuck red, weak
-/// amber); an empty FaultSet marks none.
+/// Cells of the deltas that @p faults marks are filled by kind (FaultKindInfo::fill: dead
+/// grey, stuck red, weak amber); an empty FaultSet marks none.
 template <typename Grid>
 void savePoseFigure(const std::string& file, const Grid& grid, const ObjectSpec& object,
                     const std::vector<Pose2>& goals,
@@ -113,17 +113,8 @@ void savePoseFigure(const std::string& file, const Grid& grid, const ObjectSpec&
                                                                    << faults.size());
   io::SvgCanvas svg = io::arrayCanvas(grid, 640.0, 0.03, 30.0);
   io::drawCells(svg, grid, [&](int i) {
-    switch (faults.size() == 0 ? FaultKind::kNone : faults.kind(i)) {
-      case FaultKind::kDead:
-        return "#9e9e9e";
-      case FaultKind::kStuck:
-        return "#e57373";
-      case FaultKind::kWeak:
-        return "#ffd54f";
-      case FaultKind::kNone:
-        break;
-    }
-    return "#f4f4f4";
+    const FaultKindInfo* info = faults.size() == 0 ? nullptr : faultKindInfo(faults.kind(i));
+    return info ? info->fill : "#f4f4f4";
   });
   drawPoseRollouts(svg, object, goals, outcomes, every);
   svg.textPx(Vec2(svg.width() / 2, svg.height() - 10), caption, 12, "middle");

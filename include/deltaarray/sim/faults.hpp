@@ -40,19 +40,37 @@ enum class FaultKind : std::uint8_t {
   kWeak,   ///< lagged and with a reduced stroke
 };
 
-/// Lower-case name of @p k ("none", "dead", "stuck", "weak").
+/// What the library shows of a fault kind, written once: toString(), the replay page (which
+/// reads names, colours and marks from its data, io/replay.hpp) and the report figures take it
+/// from kFaultKinds, so that a new kind is added here (the enum, this table, FaultSet and
+/// FaultedFingertips) and nowhere else.
+struct FaultKindInfo {
+  FaultKind kind;
+  const char* name;     ///< snake_case token: toString(), summary files, the page's data
+  const char* colour;   ///< CSS colour of its mark (the page's glyph and legend)
+  const char* fill;     ///< CSS colour of its cell in static figures (lighter, for text on it)
+  const char* mark;     ///< the page's glyph: "cross", "square" or "dashed_ring"
+  const char* meaning;  ///< a few words for legends
+};
+
+/// Every fault kind but kNone, in the enum's order.
+inline constexpr FaultKindInfo kFaultKinds[] = {
+    {FaultKind::kDead, "dead", "#111111", "#9e9e9e", "cross", "parked at its lowest point"},
+    {FaultKind::kStuck, "stuck", "#d97706", "#e57373", "square", "frozen in place"},
+    {FaultKind::kWeak, "weak", "#b7950b", "#ffd54f", "dashed_ring", "lagged, reduced stroke"},
+};
+
+/// The entry of @p k in kFaultKinds; null for kNone (and for a value outside the enum).
+constexpr const FaultKindInfo* faultKindInfo(FaultKind k) {
+  for (const FaultKindInfo& info : kFaultKinds)
+    if (info.kind == k) return &info;
+  return nullptr;
+}
+
+/// The name of @p k: "none", or its kFaultKinds name ("dead", "stuck", "weak").
 inline const char* toString(FaultKind k) {
-  switch (k) {
-    case FaultKind::kNone:
-      return "none";
-    case FaultKind::kDead:
-      return "dead";
-    case FaultKind::kStuck:
-      return "stuck";
-    case FaultKind::kWeak:
-      return "weak";
-  }
-  return "unknown";
+  const FaultKindInfo* info = faultKindInfo(k);
+  return info ? info->name : k == FaultKind::kNone ? "none" : "unknown";
 }
 
 /// The fault of one delta; build it with the named constructors, which validate.
