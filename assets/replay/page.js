@@ -10,12 +10,15 @@
 // - "asleep": none, or per sample the deltas parked by footprint activation, as "contacts";
 // - "field": none, one or one frame per sample of vx0, vy0, vx1, ..., each frame the
 //   difference from the previous one (the first from 0);
-// - "walls", "parked", "faults.dead/stuck/weak": delta indices.
+// - "walls", "parked": delta indices;
+// - "faults": per fault kind (sim/faults.hpp kFaultKinds) its name, colour, mark ("cross",
+//   "square" or "dashed_ring"), meaning and its "deltas" (indices). Version 2: version 1 had
+//   "faults" as {dead, stuck, weak} index lists.
 // No library, no network: canvas 2D, requestAnimationFrame while playing.
 (function () {
   'use strict';
   var D = JSON.parse(document.getElementById('replay-data').textContent);
-  if (D.format !== 'deltaarray-replay' || D.version !== 1) throw new Error('not a replay: ' + D.format);
+  if (D.format !== 'deltaarray-replay' || D.version !== 2) throw new Error('not a replay: ' + D.format);
   var N = D.deltas, F = D.frames, U = D.units;
   var TEST_COLOUR = '#ff00ff';  // only the object in test mode is drawn in this colour
 
@@ -54,10 +57,10 @@
   })();
   var maxSpeed = 0;
   FIELD.forEach(function (f) { for (var j = 0; j < N; ++j) maxSpeed = Math.max(maxSpeed, Math.hypot(f[2 * j], f[2 * j + 1])); });
-  var WALL = new Uint8Array(N), PARKED = new Uint8Array(N), FAULT = new Array(N).fill('');
+  var WALL = new Uint8Array(N), PARKED = new Uint8Array(N), FAULT = new Array(N).fill(null);
   D.walls.forEach(function (j) { WALL[j] = 1; });
   D.parked.forEach(function (j) { PARKED[j] = 1; });
-  ['dead', 'stuck', 'weak'].forEach(function (kind) { D.faults[kind].forEach(function (j) { FAULT[j] = kind; }); });
+  D.faults.forEach(function (kind) { kind.deltas.forEach(function (j) { FAULT[j] = kind; }); });
   var zMin = Infinity, zMax = -Infinity;
   for (var k0 = 0; k0 < F * N; ++k0) { zMin = Math.min(zMin, TIPS[3 * k0 + 2]); zMax = Math.max(zMax, TIPS[3 * k0 + 2]); }
   if (!(zMax > zMin)) { zMax = zMin + 1e-3; }
@@ -210,16 +213,22 @@
       if (CONTACT[k * N + t]) { ctx.lineWidth = 2.5; ctx.strokeStyle = CONTACT_RING; ctx.stroke(); }
       else { ctx.lineWidth = 0.6; ctx.strokeStyle = 'rgba(31,41,51,0.55)'; ctx.stroke(); }
     }
-    for (var u = 0; u < N; ++u) {  // faults: dead x, stuck square, weak dashed ring
+    for (var u = 0; u < N; ++u) {  // faults: each kind's mark in its colour (the data's)
       if (!FAULT[u]) continue;
       var fx = cx(CX[u]), fy = cy(CY[u]), a = 0.28 * D.spacing * s;
-      ctx.lineWidth = 2; ctx.strokeStyle = FAULT[u] === 'dead' ? '#111' : FAULT[u] === 'stuck' ? '#d97706' : '#b7950b';
+      ctx.lineWidth = 2; ctx.strokeStyle = FAULT[u].colour;
       ctx.beginPath();
-      if (FAULT[u] === 'dead') { ctx.moveTo(fx - a, fy - a); ctx.lineTo(fx + a, fy + a); ctx.moveTo(fx - a, fy + a); ctx.lineTo(fx + a, fy - a); }
-      else if (FAULT[u] === 'stuck') ctx.rect(fx - a, fy - a, 2 * a, 2 * a);
-      else { ctx.setLineDash([3, 2]); ctx.arc(fx, fy, a, 0, 2 * Math.PI); }
+      drawMark(ctx, FAULT[u].mark, fx, fy, a);
       ctx.stroke(); ctx.setLineDash([]);
     }
+  }
+  // The path of a fault mark of half-size a at (x, y): the marks sim/faults.hpp may name.
+  var MARK_WORDS = { cross: 'x', square: 'square', dashed_ring: 'dashed ring' };
+  function drawMark(ctx, mark, x, y, a) {
+    if (mark === 'cross') { ctx.moveTo(x - a, y - a); ctx.lineTo(x + a, y + a); ctx.moveTo(x - a, y + a); ctx.lineTo(x + a, y - a); }
+    else if (mark === 'square') ctx.rect(x - a, y - a, 2 * a, 2 * a);
+    else if (mark === 'dashed_ring') { ctx.setLineDash([3, 2]); ctx.arc(x, y, a, 0, 2 * Math.PI); }
+    else throw new Error('unknown fault mark: ' + mark);
   }
   function drawObject(ctx, k) {  // its footprint (the bottom face, tilt included), heading
     var foot = BOTTOM.map(function (b) { return px(bodyToWorld(k, b)); });
@@ -435,9 +444,9 @@
   if (D.walls.length) item('background: #52606d', 'raised wall delta (' + D.walls.length + ')');
   if (D.parked.length) item('background: #c3cad3', 'parked by the fault mask (' + D.parked.length + ')');
   if (D.asleep.length) item('background: ' + ASLEEP_FILL, 'parked by footprint activation (now)');
-  ['dead', 'stuck', 'weak'].forEach(function (kind) {
-    if (D.faults[kind].length) item('border: 2px ' + (kind === 'weak' ? 'dashed #b7950b' : kind === 'stuck' ? 'solid #d97706' : 'solid #111'),
-      kind + ' delta (' + D.faults[kind].length + '; ' + (kind === 'dead' ? 'x' : kind === 'stuck' ? 'square' : 'dashed ring') + ')');
+  D.faults.forEach(function (kind) {
+    if (kind.deltas.length) item('border: 2px ' + (kind.mark === 'dashed_ring' ? 'dashed ' : 'solid ') + kind.colour,
+      kind.name + ' delta (' + kind.deltas.length + '; ' + MARK_WORDS[kind.mark] + ': ' + kind.meaning + ')');
   });
   if (FIELD.length) item('border-top: 2px solid #7b8794', 'field (' + (FIELD.length === F ? 'every tick' : 'fixed') + '), longest ' + (maxSpeed * 1000).toFixed(1) + ' mm/s');
 

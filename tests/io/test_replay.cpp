@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -106,9 +107,17 @@ TEST(ReplayData, DecodesToTheRecord) {
   // The scene: walls, parked and faulty deltas by index, the task and the outcome.
   EXPECT_EQ(numbers(d.at("walls")), (std::vector<double>{62, 63}));
   EXPECT_EQ(numbers(d.at("parked")), (std::vector<double>{1}));
-  EXPECT_EQ(numbers(d.at("faults").at("dead")), (std::vector<double>{1}));
-  EXPECT_EQ(numbers(d.at("faults").at("stuck")), (std::vector<double>{7}));
-  EXPECT_EQ(numbers(d.at("faults").at("weak")), (std::vector<double>{8}));
+  // Every fault kind of the table, in its order, with its deltas and how the page shows it.
+  ASSERT_EQ(d.at("faults").size(), std::size(da::kFaultKinds));
+  const std::vector<double> faulty[] = {{1}, {7}, {8}};  // dead, stuck, weak
+  for (std::size_t k = 0; k < std::size(da::kFaultKinds); ++k) {
+    const Json& kind = d.at("faults").at(k);
+    EXPECT_EQ(kind.at("name").string(), da::kFaultKinds[k].name);
+    EXPECT_EQ(kind.at("colour").string(), da::kFaultKinds[k].colour);
+    EXPECT_EQ(kind.at("mark").string(), da::kFaultKinds[k].mark);
+    EXPECT_EQ(kind.at("meaning").string(), da::kFaultKinds[k].meaning);
+    EXPECT_EQ(numbers(kind.at("deltas")), faulty[k]) << da::kFaultKinds[k].name;
+  }
   EXPECT_EQ(d.at("phases").number(), 2.0);
   EXPECT_EQ(d.at("cells").size(), n);
   EXPECT_EQ(d.at("cells").at(0).size(), 12u);  // a hexagon's six vertices

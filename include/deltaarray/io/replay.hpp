@@ -149,7 +149,7 @@ inline void setReplayOutcome(ReplayScene& scene, const std::string& status,
 inline void validateReplay(const ReplayScene& scene, const ObjectTrajectory& trajectory,
                            const FingertipRecord& fingertips, const char* where = "validateReplay");
 
-/// The replay's data: the JSON text the page embeds (format "deltaarray-replay", version 1;
+/// The replay's data: the JSON text the page embeds (format "deltaarray-replay", version 2;
 /// the encoding is described in the file comment and in assets/replay/page.js).
 /// @throws invalid_argument as validateReplay().
 inline std::string replayData(const ReplayScene& scene, const ObjectTrajectory& trajectory,

@@ -173,6 +173,24 @@ TEST_F(ReplayInBrowser, LoadsWithoutAJavaScriptErrorAndFetchesNothingElse) {
   EXPECT_EQ(requests[0], url());
 }
 
+// The page names and draws the fault kinds from its data alone (sim/faults.hpp kFaultKinds):
+// the legend lists every kind the scene has with the table's words.
+TEST_F(ReplayInBrowser, LegendNamesEveryFaultKindFromTheData) {
+  const std::string legend =
+      page().evaluate("document.getElementById('legend').textContent").string();
+  const char* words[] = {"x", "square", "dashed ring"};  // the page's words for the marks
+  const char* marks[] = {"cross", "square", "dashed_ring"};
+  for (const deltaarray::FaultKindInfo& kind : deltaarray::kFaultKinds) {
+    std::string word;
+    for (int m = 0; m < 3; ++m)
+      if (std::string(kind.mark) == marks[m]) word = words[m];
+    ASSERT_FALSE(word.empty()) << kind.mark;
+    const std::string line =
+        std::string(kind.name) + " delta (1; " + word + ": " + kind.meaning + ")";
+    EXPECT_NE(legend.find(line), std::string::npos) << line << " not in: " << legend;
+  }
+}
+
 TEST_F(ReplayInBrowser, OpensAtTheTickOfItsUrl) {
   EXPECT_EQ(opened_.at("tick").number(), kOpenTick);
   EXPECT_NEAR(opened_.at("t").number(), sample(kOpenTick).t, 1e-6);

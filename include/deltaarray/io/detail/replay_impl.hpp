@@ -296,7 +296,7 @@ inline std::string replayData(const ReplayScene& scene, const ObjectTrajectory& 
   o.key("format");
   o.string("deltaarray-replay");
   o.key("version");
-  o.integer(1);
+  o.integer(2);
   o.key("title");
   o.string(scene.title);
   o.key("deltas");
@@ -360,12 +360,25 @@ inline std::string replayData(const ReplayScene& scene, const ObjectTrajectory& 
   };
   indices("walls", [&](std::size_t i) { return !scene.walls.empty() && scene.walls[i] != 0; });
   indices("parked", [&](std::size_t i) { return !scene.parked.empty() && scene.parked[i] != 0; });
+  // Every fault kind as sim/faults.hpp's table describes it: the page draws and names a kind
+  // from these fields alone, so a new kind needs nothing here nor in the page.
   o.key("faults");
-  o.open('{');
-  for (FaultKind kind : {FaultKind::kDead, FaultKind::kStuck, FaultKind::kWeak})
-    indices(toString(kind),
-            [&](std::size_t i) { return !scene.faults.empty() && scene.faults[i] == kind; });
-  o.close('}');
+  o.open('[');
+  for (const FaultKindInfo& kind : kFaultKinds) {
+    o.open('{');
+    o.key("name");
+    o.string(kind.name);
+    o.key("colour");
+    o.string(kind.colour);
+    o.key("mark");
+    o.string(kind.mark);
+    o.key("meaning");
+    o.string(kind.meaning);
+    indices("deltas",
+            [&](std::size_t i) { return !scene.faults.empty() && scene.faults[i] == kind.kind; });
+    o.close('}');
+  }
+  o.close(']');
 
   // The task and the outcome.
   o.key("object");
