@@ -13,6 +13,7 @@ seeds=(1 2 3 4 5 6 7 8 9 10)
 # <variant directory> <translate's flags>; the table's rows, in this order.
 variants=(
   "pose|--policy pose"
+  "pose_no_hold|--policy pose --hold off"
   "pose_defects|--policy pose --defects"
   "feedback|--policy feedback"
   "attractor|--policy attractor"

@@ -142,7 +142,7 @@ std::string translateSeedsTable(const fs::path& dir) {
       heading.push_back(std::abs(numberOr(s, "final_yaw_error_deg")));
       cycleMean.push_back(numberOr(s, "last_cycle_mean_error_spacings"));
       cycleMax.push_back(numberOr(s, "last_cycle_max_error_spacings"));
-      cycleHeading.push_back(numberOr(s, "last_cycle_max_heading_error_deg"));
+      cycleHeading.push_back(numberOr(s, "last_cycle_max_heading_deg"));
       const double t = numberOr(s, "time_to_goal_s");
       if (!std::isnan(t)) toGoal.push_back(t);
     }
