@@ -99,3 +99,78 @@ TEST(FootprintOnArray, APathMustKeepTheFootprintOnTheArrayAllAlong) {
   da::test::expectInvalid([&] { da::checkPathOnArray(grid, plate, out, "f"); },
                           "f: the path's pose at t = ");
 }
+
+namespace pose_outcome_test {
+/// 2 s at 0.05 s a sample about the goal (0.1, 0.1, 0.5 rad): in the last cycle of 0.5 s
+/// (samples 31-40) the position error is 1 mm (k mod 10) along x and the heading error
+/// 0.01 rad (k mod 5), so the final sample (k = 40) is exactly on the goal; sample 30, a
+/// period before the last (the same gait phase), is 0.5 m and 1 rad off and not in the cycle.
+da::ObjectTrajectory wobblingAtTheGoal() {
+  da::ObjectTrajectory traj;
+  for (int k = 0; k <= 40; ++k) {
+    da::ObjectSample s;
+    s.t = 0.05 * k;
+    const bool before = k == 30;
+    s.position = da::Vec3(0.1 + (before ? 0.5 : 0.001 * (k % 10)), 0.1, 0.01);
+    s.orientation = Eigen::AngleAxisd(0.5 + (before ? 1.0 : 0.01 * (k % 5)), da::Vec3::UnitZ());
+    traj.push_back(s);
+  }
+  return traj;
+}
+}  // namespace pose_outcome_test
+
+TEST(LastCycleErrors, MeanAndWorstOverTheLastPeriodBesideTheFinalSample) {
+  const da::ObjectTrajectory traj = pose_outcome_test::wobblingAtTheGoal();
+  const da::Pose2 goal(0.1, 0.1, 0.5);
+  const da::PoseOutcome o = da::poseOutcome(traj, goal, {0.01, 0.1});
+  EXPECT_NEAR(o.positionError, 0.0, 1e-15);  // the final sample says: on the goal
+  const da::LastCycleErrors c = da::lastCycleErrors(traj, goal, 0.5);
+  EXPECT_EQ(c.samples, 10);
+  EXPECT_NEAR(c.meanPosition, 0.0045, 1e-12);  // 1 mm x (1 + ... + 9 + 0) / 10
+  EXPECT_NEAR(c.maxPosition, 0.009, 1e-12);
+  EXPECT_NEAR(c.meanHeading, 0.02, 1e-12);  // 0.01 x 2 (1 + 2 + 3 + 4 + 0) / 10
+  EXPECT_NEAR(c.maxHeading, 0.04, 1e-12);
+  // A longer period reaches sample 30.
+  EXPECT_NEAR(da::lastCycleErrors(traj, goal, 0.52).maxPosition, 0.5, 1e-12);
+  // The kept path of an outcome gives the same, and evaluatePoses reports it per task.
+  da::TranslationOutcome out;
+  out.ran = true;
+  for (const da::ObjectSample& s : traj) {
+    out.path.push_back(s.position.head<2>());
+    out.headings.push_back(s.heading());
+    out.times.push_back(s.t);
+  }
+  out.final = out.path.back();
+  out.finalYaw = out.headings.back();
+  const da::LastCycleErrors k = da::lastCycleErrors(out, goal, 0.5);
+  EXPECT_EQ(k.samples, 10);
+  EXPECT_NEAR(k.meanPosition, c.meanPosition, 1e-12);
+  EXPECT_NEAR(k.maxHeading, c.maxHeading, 1e-12);
+  da::PoseTask task;
+  task.goal = goal;
+  const da::PoseEvaluation e = da::evaluatePoses({out, out}, {task, task}, 1, {0.01, 0.1}, 0.5);
+  EXPECT_NEAR(e.perTaskLastCycleMeanPosition[1], 0.0045, 1e-12);
+  EXPECT_NEAR(e.perTaskLastCycleMaxPosition[0], 0.009, 1e-12);
+  EXPECT_NEAR(e.perTaskLastCycleMaxHeading[0], 0.04, 1e-12);
+  EXPECT_EQ(e.lastCycleMaxPosition.count, 2);
+  EXPECT_NEAR(e.lastCycleMeanPosition.mean, 0.0045, 1e-12);
+  // Without the period: not computed.
+  const da::PoseEvaluation none = da::evaluatePoses({out}, {task}, 1, {0.01, 0.1});
+  EXPECT_TRUE(std::isnan(none.perTaskLastCycleMaxPosition[0]));
+  EXPECT_EQ(none.lastCycleMaxPosition.failed, 1);
+  // Bad input.
+  da::test::expectInvalid([&] { da::lastCycleErrors(traj, goal, 0.0); },
+                          "lastCycleErrors: period (s) must be finite and > 0, got 0");
+  da::test::expectInvalid([&] { da::lastCycleErrors(da::ObjectTrajectory(), goal, 0.5); },
+                          "lastCycleErrors: expected at least one sample");
+  da::test::expectInvalid([&] { da::lastCycleErrors(da::TranslationOutcome(), goal, 0.5); },
+                          "lastCycleErrors: expected at least one sample");
+  out.times.pop_back();
+  da::test::expectInvalid([&] { da::lastCycleErrors(out, goal, 0.5); },
+                          "lastCycleErrors: expected a kept path");
+  da::test::expectInvalid(
+      [&] {
+        da::evaluatePoses({}, {}, 1, {0.01, 0.1}, -1.0);
+      },
+      "evaluatePoses: gaitPeriod (s) must be finite and >= 0, got -1");
+}

@@ -154,6 +154,83 @@ inline PoseOutcome poseOutcome(const ObjectTrajectory& trajectory, const Pose2& 
   return o;
 }
 
+/// The errors over the last gait cycle of a rollout: a single final sample can fall where a
+/// part that keeps moving at its goal happens to pass it (at a whole cycle, the gait's phase
+/// repeats), so the mean and the worst over the samples of the last period say whether it
+/// stays there.
+struct LastCycleErrors {
+  int samples = 0;            ///< samples in the last cycle
+  double meanPosition = 0.0;  ///< mean |p - goal.p| over them, m
+  double maxPosition = 0.0;   ///< largest |p - goal.p|, m
+  double meanHeading = 0.0;   ///< mean |heading error| (as poseError), rad
+  double maxHeading = 0.0;    ///< largest |heading error|, rad
+};
+
+namespace detail {
+/// lastCycleErrors() over @p n samples whose time and pose @p sample(k, t, pose) gives.
+template <typename Sample>
+LastCycleErrors lastCycleErrorsOf(std::size_t n, const Pose2& goal, double period, int symmetry,
+                                  const char* where, Sample&& sample) {
+  DELTAARRAY_CHECK(n > 0, where << ": expected at least one sample, got none");
+  DELTAARRAY_CHECK(goal.isFinite(), where << ": expected a finite goal, got " << goal);
+  checkPositive(period, where, "period (s)");
+  DELTAARRAY_CHECK(symmetry >= 1, where << ": symmetry must be >= 1, got " << symmetry);
+  double tLast = 0.0;
+  Pose2 pose;
+  sample(n - 1, tLast, pose);
+  // The samples of (tLast - period, tLast]: one whole cycle, the sample a period before the
+  // last (the same phase) left out, allowing for rounding in the sample times.
+  const double from = tLast - period * (1.0 - 1e-9);
+  LastCycleErrors e;
+  for (std::size_t k = n; k-- > 0;) {
+    double t = 0.0;
+    sample(k, t, pose);
+    if (!(t > from)) break;
+    const PoseError err = poseError(pose, goal, symmetry);
+    e.meanPosition += err.position;
+    e.meanHeading += err.heading;
+    e.maxPosition = std::max(e.maxPosition, err.position);
+    e.maxHeading = std::max(e.maxHeading, err.heading);
+    ++e.samples;
+  }
+  e.meanPosition /= e.samples;  // >= 1: the last sample is always in
+  e.meanHeading /= e.samples;
+  return e;
+}
+}  // namespace detail
+
+/// The errors against @p goal of the samples of @p trajectory in its last @p period (s, the
+/// gait's period; times in (t_last - period, t_last]), for a footprint of @p symmetry-fold
+/// symmetry (poseError).
+/// @throws invalid_argument for an empty trajectory, a non-finite goal, a period that is not
+///   > 0, or a symmetry < 1.
+inline LastCycleErrors lastCycleErrors(const ObjectTrajectory& trajectory, const Pose2& goal,
+                                       double period, int symmetry = 1) {
+  return detail::lastCycleErrorsOf(trajectory.size(), goal, period, symmetry, "lastCycleErrors",
+                                   [&](std::size_t k, double& t, Pose2& pose) {
+                                     t = trajectory[k].t;
+                                     pose = Pose2(trajectory[k].position.head<2>(),
+                                                  trajectory[k].heading());
+                                   });
+}
+
+/// lastCycleErrors() of an outcome kept with its path (TranslationOptions::keepPath).
+/// @throws invalid_argument as the other overload, or for an outcome without a kept path.
+inline LastCycleErrors lastCycleErrors(const TranslationOutcome& outcome, const Pose2& goal,
+                                       double period, int symmetry = 1) {
+  DELTAARRAY_CHECK(
+      outcome.headings.size() == outcome.path.size() && outcome.times.size() == outcome.path.size(),
+      "lastCycleErrors: expected a kept path (keepPath) with one heading and time per sample, "
+      "got "
+          << outcome.path.size() << " positions, " << outcome.headings.size() << " headings and "
+          << outcome.times.size() << " times");
+  return detail::lastCycleErrorsOf(outcome.path.size(), goal, period, symmetry, "lastCycleErrors",
+                                   [&](std::size_t k, double& t, Pose2& pose) {
+                                     t = outcome.times[k];
+                                     pose = poseAt(outcome, k);
+                                   });
+}
+
 /// Final errors of a batch of pose rollouts: summaries over the rollouts that ran to the
 /// end (failed ones counted by status, never averaged in).
 struct PoseEvaluation {
@@ -166,6 +243,14 @@ struct PoseEvaluation {
   /// The other tasks (failed rollouts, final poses outside the tolerance), in task order.
   std::vector<std::size_t> missed;
   std::vector<double> perTaskPosition, perTaskHeading, perTaskTimeToGoal;  ///< NaN: none
+  /// Over the last gait cycle of each ok rollout with a kept path, when evaluatePoses() was
+  /// given the period (lastCycleErrors; NaN otherwise): mean and largest position error, m,
+  /// and largest heading error, rad.
+  std::vector<double> perTaskLastCycleMeanPosition, perTaskLastCycleMaxPosition,
+      perTaskLastCycleMaxHeading;
+  ErrorSummary lastCycleMeanPosition;   ///< of perTaskLastCycleMeanPosition, m
+  ErrorSummary lastCycleMaxPosition;    ///< of perTaskLastCycleMaxPosition, m
+  ErrorSummary lastCycleMaxHeading;     ///< of perTaskLastCycleMaxHeading, rad
   std::map<std::string, int> statuses;  ///< outcome count per status name
 
   /// succeeded / tasks (failed rollouts count as unsuccessful); NaN without tasks.
@@ -176,27 +261,34 @@ struct PoseEvaluation {
 };
 
 /// Evaluates @p outcomes against the goals of @p tasks (same order) for a footprint of
-/// @p symmetry-fold symmetry. Times to goal need kept paths (NaN otherwise).
-/// @throws invalid_argument when the sizes differ or for a symmetry < 1.
+/// @p symmetry-fold symmetry. Times to goal need kept paths (NaN otherwise), and so do the
+/// errors over the last gait cycle, computed for a @p gaitPeriod (s) > 0 (0: not computed).
+/// @throws invalid_argument when the sizes differ, for a symmetry < 1 or for a gait period
+///   that is negative or not finite.
 inline PoseEvaluation evaluatePoses(const std::vector<TranslationOutcome>& outcomes,
                                     const std::vector<PoseTask>& tasks, int symmetry,
-                                    const PoseTolerance& tolerance) {
+                                    const PoseTolerance& tolerance, double gaitPeriod = 0.0) {
   DELTAARRAY_CHECK(outcomes.size() == tasks.size(),
                    "evaluatePoses: expected one task per outcome, got "
                        << tasks.size() << " tasks for " << outcomes.size() << " outcomes");
+  checkNonNegative(gaitPeriod, "evaluatePoses", "gaitPeriod (s)");
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   PoseEvaluation e;
   e.tasks = static_cast<int>(tasks.size());
   e.perTaskPosition.assign(tasks.size(), kNaN);
   e.perTaskHeading.assign(tasks.size(), kNaN);
   e.perTaskTimeToGoal.assign(tasks.size(), kNaN);
-  int failed = 0, neverReached = 0;
+  e.perTaskLastCycleMeanPosition.assign(tasks.size(), kNaN);
+  e.perTaskLastCycleMaxPosition.assign(tasks.size(), kNaN);
+  e.perTaskLastCycleMaxHeading.assign(tasks.size(), kNaN);
+  int failed = 0, neverReached = 0, noCycle = 0;
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     const TranslationOutcome& o = outcomes[k];
     ++e.statuses[o.statusName()];
     if (!o.ok()) {
       ++failed;
       ++neverReached;
+      ++noCycle;
       e.missed.push_back(k);
       continue;
     }
@@ -211,10 +303,21 @@ inline PoseEvaluation evaluatePoses(const std::vector<TranslationOutcome>& outco
       e.perTaskTimeToGoal[k] =
           firstTimeWithin(poseErrorTrace(o, tasks[k].goal, symmetry), tolerance);
     neverReached += std::isnan(e.perTaskTimeToGoal[k]) ? 1 : 0;
+    if (gaitPeriod > 0.0 && !o.path.empty()) {
+      const LastCycleErrors c = lastCycleErrors(o, tasks[k].goal, gaitPeriod, symmetry);
+      e.perTaskLastCycleMeanPosition[k] = c.meanPosition;
+      e.perTaskLastCycleMaxPosition[k] = c.maxPosition;
+      e.perTaskLastCycleMaxHeading[k] = c.maxHeading;
+    } else {
+      ++noCycle;
+    }
   }
   e.position = summarize(e.perTaskPosition, failed);
   e.heading = summarize(e.perTaskHeading, failed);
   e.timeToGoal = summarize(e.perTaskTimeToGoal, neverReached);
+  e.lastCycleMeanPosition = summarize(e.perTaskLastCycleMeanPosition, noCycle);
+  e.lastCycleMaxPosition = summarize(e.perTaskLastCycleMaxPosition, noCycle);
+  e.lastCycleMaxHeading = summarize(e.perTaskLastCycleMaxHeading, noCycle);
   return e;
 }
 
