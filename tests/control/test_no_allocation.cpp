@@ -266,3 +266,32 @@ TEST(NoAllocation, AnomalyScoreRecorderAndMonitor) {
   EXPECT_GT(perfect.score().observations(), 50);
   EXPECT_GT(late.score().observations(), 8);
 }
+
+TEST(NoAllocation, HoldingPoseFeedbackTicks) {
+  // The hold of a reached goal (issue 25): the law's decision in measure(), the controller's
+  // in observeObject(), and the held and blending ticks, with and without footprint activation.
+  using Grid = da::HexGrid<8, 8>;
+  const da::Pose2 goal(0.15, 0.13, 1.0);
+  da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::PoseFeedback> c(
+      Grid{}, da::TwoPhase{}, da::Ellipse{}, da::PoseFeedback(goal, 0.08, 0.07));
+  da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::PoseFeedback> footprint = c;
+  footprint.setActivation(da::FootprintActivation(da::ObjectSpec::cuboid(0.1, 0.1, 0.01, 0.1)));
+  da::PointMatrix p = c.makeSetpointMatrix(), v = p;
+  for (auto* ctrl : {&c, &footprint}) {
+    ctrl->observeObject(0.0, goal.position(), goal.yaw, true);
+    ctrl->setpoints(0.0, p, v);
+    const long before = gNews.load();
+    Eigen::internal::set_is_malloc_allowed(false);
+    for (int k = 1; k < 100; ++k) {
+      // In and out of the hold every 20 ticks: the goal, then 2 mm away from it.
+      const double dx = (k / 20) % 2 == 0 ? 0.0 : 0.002;
+      const double t = 0.05 * k;
+      ctrl->observeObject(t, goal.position() + da::Vec2(dx, 0.0), goal.yaw);
+      ctrl->field().measure(da::Pose2(goal.x + dx, goal.y, goal.yaw));
+      ctrl->setpoints(t + 0.01, p);
+      ctrl->setpoints(t + 0.02, p, v);
+    }
+    Eigen::internal::set_is_malloc_allowed(true);
+    EXPECT_EQ(gNews.load(), before);
+  }
+}

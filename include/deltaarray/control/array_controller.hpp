@@ -37,6 +37,15 @@ double minReach(const W& w, int i) {
   else
     return 0.0;
 }
+
+/// Whether field F can hold a reached goal: `bool holding() const` (PoseFeedback).
+template <typename F, typename = void>
+struct has_hold_state : std::false_type {};
+template <typename F>
+struct has_hold_state<F, std::void_t<decltype(bool(std::declval<const F&>().holding()))>>
+    : std::true_type {};
+template <typename F>
+inline constexpr bool has_hold_state_v = has_hold_state<F>::value;
 }  // namespace detail
 
 /// Settings of an ArrayController that are not part of its policy types.
@@ -50,6 +59,10 @@ struct ControllerOptions {
   /// object. Raise it to lift the object over a fingertip stuck above the gait
   /// (control/lift_over.hpp: liftOverHeight); parking points and walls do not move with it.
   double carryHeight = 0.0;
+  /// Time over which the fingertips blend between their gait and the level stand of a hold
+  /// (ArrayController::hold), s (> 0); the default is one cycle of the paper's gait, as
+  /// FootprintActivationOptions::blendTime.
+  double holdBlendTime = 0.5;
 };
 
 /// What one control tick did.
@@ -59,6 +72,7 @@ struct TickReport {
   int parked = 0;    ///< deltas parked by footprint activation (weight 0)
   int blending = 0;  ///< deltas between their gait and their parking point
   int faulty = 0;    ///< deltas parked because the fault mask marks them (not in `parked`)
+  int held = 0;      ///< gait deltas standing level for a hold, or blending to or from it
 };
 
 /// The array's gait controller (paper Sec. IV-VI).
@@ -75,6 +89,11 @@ struct TickReport {
 ///    offset's z raised by ControllerOptions::carryHeight (0 by default);
 /// 5. with footprint activation (setActivation), the offset is blended with the delta's
 ///    parking point by its activation weight (1 under the object's footprint, 0 away from it).
+/// 6. while the controller holds (hold(), or a field that holds a reached goal, PoseFeedback:
+///    observeObject()), the offset of step 3 (before the clamp) is blended, by the hold's
+///    weight, with the level stand (0, 0, z_top + carryHeight), z_top the gait's highest z:
+///    every fingertip in its gait stands still at the same height, so the object rests level
+///    on all of them instead of being handed from one phase group to the other.
 /// Wall deltas (fields with walls) hold still at the wall height instead, and deltas known to
 /// be faulty (setFaultMask) are parked before anything else.
 ///
@@ -148,12 +167,14 @@ class ArrayController {
     checkFinite(options.restHeight, "ArrayController", "options.restHeight (m)");
     checkFinite(options.wallHeight, "ArrayController", "options.wallHeight (m)");
     checkPositive(trajectory_.period(), "ArrayController", "trajectory period (s)");
+    checkPositive(options.holdBlendTime, "ArrayController", "options.holdBlendTime (s)");
     checkNonNegative(trajectory_.stroke(), "ArrayController", "trajectory stroke (m)");
     Vec3 wall(0.0, 0.0, options.wallHeight);
     DELTAARRAY_CHECK(!workspace_.clamp(0, wall),
                      "ArrayController: options.wallHeight must lie inside the workspace, got "
                          << options.wallHeight << " m");
     checkCarryHeight();
+    holdZ_ = gaitZRange().second + options_.carryHeight;
     centers_.resize(kSize, 2);
     rest_.resize(kSize, 3);
     offsets_ = PointMatrix::Zero(kSize, 3);
@@ -274,12 +295,39 @@ class ArrayController {
   /// The object is at @p center with heading @p yaw (world, m and rad) at time @p t (s), as
   /// measured or estimated: with footprint activation on, the deltas under it blend into
   /// their gait and the others out of it from @p t on (@p instant: at once, for the start of
-  /// a rollout). Does nothing without footprint activation. Allocation-free.
+  /// a rollout). With a field that holds a reached goal (`bool holding() const`,
+  /// PoseFeedback), the controller also holds or releases as the field last decided:
+  /// hold(@p t, field().holding(), @p instant). Otherwise does nothing. Allocation-free.
   /// @throws invalid_argument for a non-finite pose or a footprint that covers no delta.
   void observeObject(double t, const Vec2& center, double yaw, bool instant = false) {
     activation_.observe(t, centers_, center, yaw, instant);
+    if constexpr (detail::has_hold_state_v<Field>) hold(t, field_.holding(), instant);
   }
 
+  /// Holds (@p on) or releases the object from time @p t (s): every fingertip in its gait
+  /// blends, along a smoothstep in time over ControllerOptions::holdBlendTime, to the level
+  /// stand (its rest point at the gait's highest z plus carryHeight: no stroke, no lift) or
+  /// back into its gait (@p instant: at once). Parked, faulty and wall deltas are not moved. A
+  /// call that changes nothing (the same @p on) keeps the blend under way. Allocation-free.
+  /// @throws invalid_argument for a non-finite @p t.
+  void hold(double t, bool on, bool instant = false) {
+    checkFinite(t, "ArrayController::hold", "time t (s)");
+    if (on == holdOn_ && !instant) return;
+    holdLevel_ = instant ? (on ? 1.0 : 0.0) : holdRamp(t);
+    holdOn_ = on;
+    holdSince_ = t;
+  }
+  /// Whether the controller is holding, or blending into the hold (hold()).
+  bool holding() const { return holdOn_; }
+  /// The hold's weight at time @p t (s), in [0, 1]: 0 the gait, 1 the level stand.
+  /// @throws invalid_argument for a non-finite @p t.
+  double holdWeight(double t) const {
+    checkFinite(t, "ArrayController::holdWeight", "time t (s)");
+    double rate = 0.0;
+    return holdWeightAt(t, rate);
+  }
+  /// Height of the level stand above the rest point: the gait's highest z plus carryHeight, m.
+  double holdHeight() const { return holdZ_; }
   /// Group of delta @p i in the partition. @throws invalid_argument for a bad index.
   int group(int i) const {
     checkIndex(i, kSize, "ArrayController::group", "index");
@@ -369,9 +417,15 @@ class ArrayController {
               << ", z " << s.z << " m, dz " << s.dz << " m/rad");
     }
 
+    c.hold = holdWeightAt(t, c.holdRate);
+
     TickReport report;
     if (activation_.enabled()) {
       tickWithActivation<WithVelocity>(c, out, vout, report);
+      return report;
+    }
+    if (c.hold > 0.0) {  // the hold's blend is per delta (gaitOffset)
+      tickBlockPerDelta<WithVelocity>(0, kSize, c, out, vout, report);
       return report;
     }
     for (int first = 0; first < kSize; first += kBlock)
@@ -386,7 +440,24 @@ class ArrayController {
     double invOmega = 0.0;   // 1 / omega, s/rad
     double maxStroke = 0.0;  // the trajectory's stroke, m
     std::array<CycleSample, static_cast<std::size_t>(kPhases)> samples;  // one per phase group
+    double hold = 0.0;      // the hold's weight (0: the gait, 1: the level stand)
+    double holdRate = 0.0;  // its time derivative, 1/s
   };
+
+  /// The hold's linear ramp at time t, from its level at the last change towards its target.
+  double holdRamp(double t) const {
+    const double step = std::max(0.0, t - holdSince_) / options_.holdBlendTime;
+    return holdOn_ ? std::min(1.0, holdLevel_ + step) : std::max(0.0, holdLevel_ - step);
+  }
+  /// The hold's weight at time t (smoothstep of its ramp: continuous setpoint velocities at
+  /// both ends, as FootprintActivation::weight) and its rate into @p rate, 1/s.
+  double holdWeightAt(double t, double& rate) const {
+    const double r = holdRamp(t);
+    const double target = holdOn_ ? 1.0 : 0.0;
+    const bool moving = r != target && t > holdSince_;
+    rate = moving ? 6.0 * r * (1.0 - r) * (holdOn_ ? 1.0 : -1.0) / options_.holdBlendTime : 0.0;
+    return r * r * (3.0 - 2.0 * r);
+  }
 
   /// The tick with footprint activation, which weighs every delta on its own: one delta at a
   /// time, the parked ones (most of a large array) without a call. Out of line, so that its
@@ -743,6 +814,14 @@ class ArrayController {
     const CycleSample& s = c.samples[static_cast<std::size_t>(group_[static_cast<std::size_t>(i)])];
     p << stroke * s.h * u, s.z + options_.carryHeight;
     if constexpr (WithVelocity) v << (stroke * s.dh * c.omega) * u, s.dz * c.omega;
+    if (c.hold > 0.0) {
+      // The hold: blended with the level stand L, p = (1 - w) p + w L, whose velocity is
+      // (1 - w) v + w' (L - p).
+      const Vec3 level(0.0, 0.0, holdZ_);
+      if constexpr (WithVelocity) v = (1.0 - c.hold) * v + c.holdRate * (level - p);
+      p = (1.0 - c.hold) * p + c.hold * level;
+      ++report.held;
+    }
     const Vec3 before = p;
     if (workspace_.clamp(i, p)) {
       ++report.clamped;
@@ -760,13 +839,7 @@ class ArrayController {
     constexpr const char* kWhere = "ArrayController";
     checkFinite(options_.carryHeight, kWhere, "options.carryHeight (m)");
     if (options_.carryHeight == 0.0) return;
-    constexpr int kSamples = 256;
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (int k = 0; k < kSamples; ++k) {
-      const double z = trajectory_.sample(kTwoPi * k / kSamples).z;
-      lo = std::min(lo, z);
-      hi = std::max(hi, z);
-    }
+    const auto [lo, hi] = gaitZRange();
     for (double z : {lo, hi}) {
       Vec3 p(0.0, 0.0, z + options_.carryHeight);
       DELTAARRAY_CHECK(!workspace_.clamp(0, p),
@@ -776,6 +849,18 @@ class ArrayController {
                               << "] m, outside the workspace (hint: a smaller carry height or "
                                  "gait lift)");
     }
+  }
+
+  /// The lowest and highest z of the gait over one cycle (sampled finely), m.
+  std::pair<double, double> gaitZRange() const {
+    constexpr int kSamples = 256;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (int k = 0; k < kSamples; ++k) {
+      const double z = trajectory_.sample(kTwoPi * k / kSamples).z;
+      lo = std::min(lo, z);
+      hi = std::max(hi, z);
+    }
+    return {lo, hi};
   }
 
   /// Footprint activation: a delta's gait offset p (velocity v) weighted against its parking
@@ -819,6 +904,10 @@ class ArrayController {
   FaultSet faultMask_;                     // the known faults (empty: none)
   std::vector<std::uint8_t> faultMasked_;  // 1: masked; empty when nothing is
   double faultParkDepth_ = kFaultParkDepth;
+  double holdZ_ = 0.0;      // the level stand's z above rest, m (holdHeight())
+  bool holdOn_ = false;     // hold()'s target
+  double holdLevel_ = 0.0;  // the hold's ramp at its last change
+  double holdSince_ = 0.0;  // time of its last change, s
 };
 
 }  // namespace deltaarray

@@ -15,6 +15,32 @@
 
 namespace deltaarray {
 
+/// When a PoseFeedback holds a reached goal (holding()), with hysteresis: the hold starts once
+/// both errors of the measured pose are within the hold tolerances and ends once either
+/// exceeds its release tolerance. While it holds, an ArrayController stops the gait and stands
+/// the fingertips level (ArrayController::hold); see PoseFeedback::holding().
+///
+/// On by default. A demanding user expects a part that has reached its goal to stay put: with
+/// the gait running at the goal the two phase groups keep taking turns to lift the part, and
+/// where one row of fingertips carries it the part rocks about that row every cycle (measured
+/// 8.5-14 deg of tilt and 1.1-1.6 mm of centre swing on 3 of 15 simulated pose tasks, issue 25).
+/// Turn it off (`enabled = false`) to keep the gait running, e.g. to compare with the law alone.
+struct PoseHoldOptions {
+  bool enabled = true;
+  /// The hold starts when |goal - p| <= position, m (> 0). 0.25 mm: well inside the tasks'
+  /// success tolerance (0.05 spacings, 1.9 mm on the 37.5 mm grid), and reached within a few
+  /// cycles by the simulated law (its error averages 0.08 mm over a cycle at the goal), so the
+  /// error it freezes is small.
+  double position = 0.00025;
+  /// The hold starts when the heading error is <= heading, rad (> 0): 0.25 deg.
+  double heading = 0.25 * kPi / 180.0;
+  /// The hold ends when |goal - p| > releasePosition, m (>= position): 1 mm, above the shift
+  /// of the measured centre when a rocking part settles level.
+  double releasePosition = 0.001;
+  /// The hold ends when the heading error is > releaseHeading, rad (>= heading): 1 deg.
+  double releaseHeading = 1.0 * kPi / 180.0;
+};
+
 /// Settings of a PoseFeedback besides its goal and its speed budget.
 struct PoseFeedbackOptions {
   /// k_p, 1/s (> 0): v = k_p (goal - p) before the cap. 3 / s at a gait period of 1 s
@@ -28,6 +54,8 @@ struct PoseFeedbackOptions {
   /// n >= 1: the footprint looks the same after a turn of 2 pi / n (a rectangle 2, a square
   /// 4, an equilateral triangle 3), so the heading goal is the nearest of goal.yaw + 2 pi k / n.
   int symmetry = 1;
+  /// Holding a reached goal (see PoseHoldOptions; on by default).
+  PoseHoldOptions hold;
 };
 
 /// Proportional pose feedback as a VelocityField: a rigid twist about the measured object
@@ -66,6 +94,17 @@ struct PoseFeedbackOptions {
 /// };
 /// @endcode
 /// Before the first measurement the command is zero (the fingertips lift in place).
+///
+/// Holding a reached goal (options.hold, on by default): measure() also decides whether the
+/// goal is reached (holding(), with hysteresis: PoseHoldOptions). The law decides, because only
+/// it knows the goal and its error; the ArrayController carries it out, because only it knows
+/// the gait and the fingertips' heights: its observeObject(), called every tick before the law
+/// measures (as runTranslation and the examples do), reads holding() and blends every carrying
+/// fingertip from its gait to a level stand (no stroke, the height of the gait's top) over
+/// ControllerOptions::holdBlendTime, and back into the gait when the hold ends. The command
+/// itself is not changed by the hold (the controller fades the whole gait, stroke and lift,
+/// along one smoothstep, so the setpoints stay continuous). PathTracker, whose reference moves,
+/// does not hold.
 class PoseFeedback {
  public:
   /// @param goal the pose the object should reach (world x, y, m; yaw, rad; finite).
@@ -74,7 +113,8 @@ class PoseFeedback {
   ///   its centre, m (> 0; a square of side a: a / sqrt(2)).
   /// @param options gains, rotation share and symmetry (see PoseFeedbackOptions).
   /// @throws invalid_argument for a non-finite goal, a non-positive maxSpeed, footprintRadius
-  ///   or gain, a rotation share outside (0, 1) or a symmetry < 1.
+  ///   or gain, a rotation share outside (0, 1), a symmetry < 1, or hold tolerances that are
+  ///   not > 0 or whose release tolerances are below them.
   PoseFeedback(const Pose2& goal, double maxSpeed, double footprintRadius,
                const PoseFeedbackOptions& options = {}) {
     checkPositive(maxSpeed, "PoseFeedback", "maxSpeed (m/s)");
@@ -89,6 +129,18 @@ class PoseFeedback {
                      "PoseFeedback: options.symmetry must be >= 1 (turns of 2 pi / n that leave "
                      "the footprint unchanged), got "
                          << options.symmetry);
+    checkPositive(options.hold.position, "PoseFeedback", "options.hold.position (m)");
+    checkPositive(options.hold.heading, "PoseFeedback", "options.hold.heading (rad)");
+    DELTAARRAY_CHECK(std::isfinite(options.hold.releasePosition) &&
+                         options.hold.releasePosition >= options.hold.position,
+                     "PoseFeedback: options.hold.releasePosition must be finite and >= "
+                     "options.hold.position ("
+                         << options.hold.position << " m), got " << options.hold.releasePosition);
+    DELTAARRAY_CHECK(std::isfinite(options.hold.releaseHeading) &&
+                         options.hold.releaseHeading >= options.hold.heading,
+                     "PoseFeedback: options.hold.releaseHeading must be finite and >= "
+                     "options.hold.heading ("
+                         << options.hold.heading << " rad), got " << options.hold.releaseHeading);
     setGoal(goal);
     maxSpeed_ = maxSpeed;
     radius_ = footprintRadius;
@@ -108,12 +160,24 @@ class PoseFeedback {
   }
 
   /// Closes the loop: the command becomes commandFor(@p pose, @p feedForward) and its centre
-  /// the measured one. Allocation-free.
-  /// @throws invalid_argument for a non-finite pose or feed-forward (the command is kept).
+  /// the measured one; with the hold enabled, holding() is updated (PoseHoldOptions: it starts
+  /// within the hold tolerances, ends beyond the release ones). Allocation-free.
+  /// @throws invalid_argument for a non-finite pose or feed-forward (command and hold kept).
   void measure(const Pose2& pose, const Twist2& feedForward = Twist2()) {
     command_ = commandFor(pose, feedForward);
     center_ = pose.position();
+    if (!options_.hold.enabled) return;
+    const double position = (goal_.position() - pose.position()).norm();
+    const double heading = std::abs(headingError(pose.yaw));
+    const PoseHoldOptions& h = options_.hold;
+    holding_ = holding_ ? position <= h.releasePosition && heading <= h.releaseHeading
+                        : position <= h.position && heading <= h.heading;
   }
+
+  /// Whether the goal counts as reached and held (options.hold; false when the hold is
+  /// disabled, before the first measurement and after setGoal()): an ArrayController with this
+  /// law stops the gait while it is true (see the class documentation).
+  bool holding() const { return holding_; }
 
   /// The twist (about the measured centre) the law gives for a measured @p pose and a
   /// feed-forward twist (the reference's velocity, PathTracker), capped; the field is not
@@ -141,11 +205,13 @@ class PoseFeedback {
                                   : wrapAngle(goal_.yaw - yaw, symmetryPeriod_);
   }
 
-  /// Replaces the goal (a path's reference each tick, PathTracker).
-  /// @throws invalid_argument for a non-finite goal (the goal is kept).
+  /// Replaces the goal (a path's reference each tick, PathTracker); the hold ends until a
+  /// measurement within the hold tolerances of the new goal.
+  /// @throws invalid_argument for a non-finite goal (the goal and the hold are kept).
   void setGoal(const Pose2& goal) {
     DELTAARRAY_CHECK(goal.isFinite(), "PoseFeedback: goal must be finite, got " << goal);
     goal_ = Pose2(goal.x, goal.y, wrapAngle(goal.yaw));
+    holding_ = false;
   }
 
   /// The current command: a twist about center(), m/s and rad/s.
@@ -172,6 +238,7 @@ class PoseFeedback {
   double symmetryPeriod_ = kTwoPi;
   Twist2 command_;
   Vec2 center_ = Vec2::Zero();
+  bool holding_ = false;
 };
 
 static_assert(is_velocity_field_v<PoseFeedback>,
@@ -193,7 +260,7 @@ struct PoseControlSettings {
 /// of @p symmetry-fold symmetry.
 inline PoseControlSettings simulatedPoseControl(int symmetry = 1) {
   PoseControlSettings s;
-  s.law = PoseFeedbackOptions{10.0, 10.0, 0.5, symmetry};
+  s.law = PoseFeedbackOptions{10.0, 10.0, 0.5, symmetry, PoseHoldOptions{}};
   s.maxSpeed = 0.08;
   s.activation.margin = -0.010;
   return s;
