@@ -1,0 +1,93 @@
+// Holding a reached goal (issue 25, D6), physically: a 9-cell plate put down at a goal pose
+// where the gait rocks it about one row of fingertips (the goal of `translate --seed 8`)
+// stays put once the controller holds it, and keeps rocking without the hold. The library's
+// path (poseJobs, runTranslation: observeObject reads the law's hold), as pose_control runs it.
+#include <deltaarray/tasks/pose_task.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+
+#include "test_support.hpp"
+
+using namespace deltaarray;
+using namespace deltaarray::test;
+
+namespace simbody_hold_test {
+using Grid = HexGrid<8, 8>;
+using Ctrl = ArrayController<Grid, TwoPhase, Ellipse, PoseFeedback>;
+
+struct Swing {
+  LastCycleErrors errors;
+  double maxTilt = 0.0;  ///< rad, over the last cycle
+  double zSwing = 0.0;   ///< max - min of the centre's height over the last cycle, m
+};
+
+/// 2.5 s (five gait cycles) at @p goal, starting on it, with or without the hold.
+Swing runAtGoal(const Pose2& goal, bool hold) {
+  const Grid grid;
+  const ObjectSpec plate = nineCellSquare(grid);
+  PoseControlSettings settings = simulatedPoseControl();
+  settings.law.hold.enabled = hold;
+  const Ellipse gait{EllipseParams{}};
+  Ctrl prototype(
+      grid, TwoPhase{}, gait,
+      PoseFeedback(goal, settings.maxSpeed, plate.footprintCircumradius(), settings.law));
+  prototype.setActivation(FootprintActivation(plate, settings.activation));
+  RolloutWorkers<Ctrl, simbody::ArraySimulator<Ctrl>> workers(1, prototype, [&](Ctrl& c) {
+    return std::make_unique<simbody::ArraySimulator<Ctrl>>(c, plate, simbody::poseControlScene());
+  });
+  PoseTask task;
+  task.start = goal;
+  task.goal = goal;
+  auto jobs = poseJobs(std::vector<PoseTask>{task}, [&](const PoseTask&) {
+    return PoseFeedback(goal, settings.maxSpeed, plate.footprintCircumradius(), settings.law);
+  });
+  TranslationOptions options;
+  options.ticks = 50;  // 2.5 s at 0.05 s a tick
+  options.keepRecord = true;
+  const TranslationOutcome out = runTranslation(workers, 0, jobs[0], options);
+  EXPECT_TRUE(out.ok()) << out.statusName() << ": " << out.message;
+  Swing s;
+  if (out.trajectory.empty()) return s;
+  const double period = gait.period();
+  s.errors = lastCycleErrors(out.trajectory, goal, period);
+  double zLo = 1e9, zHi = -1e9;
+  const double from = out.trajectory.back().t - period * (1.0 - 1e-9);
+  for (const ObjectSample& sample : out.trajectory) {
+    if (!(sample.t > from)) continue;
+    s.maxTilt = std::max(s.maxTilt, sample.tilt());
+    zLo = std::min(zLo, sample.position.z());
+    zHi = std::max(zHi, sample.position.z());
+  }
+  s.zSwing = zHi - zLo;
+  return s;
+}
+}  // namespace simbody_hold_test
+
+TEST(SimbodyHold, AHeldPlateStaysPutWhereTheGaitRocksIt) {
+  const Pose2 goal(0.1171, 0.1591, -98.2 * kPi / 180.0);  // translate --seed 8's goal
+  const simbody_hold_test::Swing gait = simbody_hold_test::runAtGoal(goal, false);
+  const simbody_hold_test::Swing held = simbody_hold_test::runAtGoal(goal, true);
+  constexpr double kDeg = kPi / 180.0;
+  std::printf(
+      "[ info ] last cycle, gait / held: tilt %.3f / %.3f deg, height swing %.4f / %.4f mm, "
+      "error mean %.4f / %.4f mm, max %.4f / %.4f mm, heading max %.4f / %.4f deg\n",
+      gait.maxTilt / kDeg, held.maxTilt / kDeg, gait.zSwing * 1e3, held.zSwing * 1e3,
+      gait.errors.meanPosition * 1e3, held.errors.meanPosition * 1e3, gait.errors.maxPosition * 1e3,
+      held.errors.maxPosition * 1e3, gait.errors.maxHeading / kDeg, held.errors.maxHeading / kDeg);
+  // The gait at the goal: the plate rocks about a row (degrees of tilt) and is lifted and
+  // dropped by the phase groups' hand-over (mm of height) every cycle.
+  EXPECT_GT(gait.maxTilt, 3.0 * kDeg);
+  EXPECT_GT(gait.zSwing, 0.002);
+  // Held: level and still, ten times less of each, and no farther from the goal.
+  EXPECT_LT(held.maxTilt, 0.3 * kDeg);
+  EXPECT_LT(held.maxTilt, 0.1 * gait.maxTilt);
+  EXPECT_LT(held.zSwing, 1e-4);
+  EXPECT_LT(held.errors.maxPosition - held.errors.meanPosition, 1e-5);  // m: it does not swing
+  EXPECT_LT(held.errors.maxPosition, 2.5e-4);  // within the hold's tolerance of its goal
+  EXPECT_LT(held.errors.maxHeading, 0.25 * kDeg);
+  EXPECT_LT(held.errors.maxPosition, gait.errors.maxPosition);
+}
