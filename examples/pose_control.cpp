@@ -86,12 +86,14 @@ da::io::Json poseTasks(const Setup& x, const Grid& grid, const da::simbody::Scen
   replay.save(x.opt.out + "/replay_" + name + ".html", workers.controller(0), x.object, out,
               {"pose_control, " + name + " array", {}, {}, kSymmetry});
   const da::PoseTolerance tolerance{0.05 * s, 1.0 * kDeg};
-  const da::PoseEvaluation ev = da::evaluatePoses(out, tasks, kSymmetry, tolerance);
+  const da::PoseEvaluation ev = da::evaluatePoses(out, tasks, kSymmetry, tolerance, kGait.period());
 
   // Per task: final errors and status; per tick: the error traces (to explain failures).
   da::io::CsvWriter csv({"task", "start_x", "start_y", "start_yaw", "goal_x", "goal_y", "goal_yaw",
                          "final_x", "final_y", "final_yaw", "position_error_spacings",
-                         "yaw_error_deg", "time_to_goal_s", "ok"});
+                         "yaw_error_deg", "last_cycle_mean_error_spacings",
+                         "last_cycle_max_error_spacings", "last_cycle_max_heading_deg",
+                         "time_to_goal_s", "ok"});
   da::io::CsvWriter traces({"task", "t", "position_error_spacings", "yaw_error_deg"});
   std::vector<da::PoseErrorTrace> shown;
   std::vector<std::string> names;
@@ -101,7 +103,9 @@ da::io::Json poseTasks(const Setup& x, const Grid& grid, const da::simbody::Scen
     const double kk = static_cast<double>(k);
     csv.row({kk, t.start.x, t.start.y, t.start.yaw, t.goal.x, t.goal.y, t.goal.yaw,
              out[k].final.x(), out[k].final.y(), out[k].finalYaw, ev.perTaskPosition[k] / s,
-             ev.perTaskHeading[k] / kDeg, ev.perTaskTimeToGoal[k], out[k].ok() ? 1.0 : 0.0});
+             ev.perTaskHeading[k] / kDeg, ev.perTaskLastCycleMeanPosition[k] / s,
+             ev.perTaskLastCycleMaxPosition[k] / s, ev.perTaskLastCycleMaxHeading[k] / kDeg,
+             ev.perTaskTimeToGoal[k], out[k].ok() ? 1.0 : 0.0});
     const da::PoseErrorTrace trace = da::poseErrorTrace(out[k], t.goal, kSymmetry);
     for (std::size_t i = 0; i < trace.times.size(); ++i)
       traces.row({kk, trace.times[i], trace.position[i] / s, trace.heading[i] / kDeg});
@@ -125,10 +129,14 @@ da::io::Json poseTasks(const Setup& x, const Grid& grid, const da::simbody::Scen
   da::io::Json j = da::report::poseEvaluationJson(ev, s);
   std::printf(
       "%-7s position %.4f ± %.4f spacings, heading %.3f ± %.3f deg, success %d/%d, "
-      "time to goal %.1f s (%d reached), failed %d\n",
+      "time to goal %.1f s (%d reached), failed %d\n"
+      "        last gait cycle: error mean %.4f spacings, max %.4f (worst task %.4f), heading "
+      "max %.3f deg (worst task %.3f)\n",
       name.c_str(), ev.position.mean / s, ev.position.stddev / s, ev.heading.mean / kDeg,
       ev.heading.stddev / kDeg, ev.succeeded, ev.tasks, ev.timeToGoal.mean, ev.timeToGoal.count,
-      ev.position.failed);
+      ev.position.failed, ev.lastCycleMeanPosition.mean / s, ev.lastCycleMaxPosition.mean / s,
+      ev.lastCycleMaxPosition.max / s, ev.lastCycleMaxHeading.mean / kDeg,
+      ev.lastCycleMaxHeading.max / kDeg);
   return j;
 }
 

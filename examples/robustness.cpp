@@ -150,8 +150,9 @@ da::io::Json runCell(const Setup& x, const Condition& c, int policy,
                        return da::PoseFeedback(t.goal, x.settings.maxSpeed, radius, x.settings.law);
                      });
   const double headingTolerance = policy >= 2 ? 2.0 * kDeg : da::kPi;
+  const double period = policy == 0 ? kGait.period() : kLowGait.period();
   const da::PoseEvaluation ev =
-      da::evaluatePoses(out, tasks, 4, da::PoseTolerance{0.05 * s, headingTolerance});
+      da::evaluatePoses(out, tasks, 4, da::PoseTolerance{0.05 * s, headingTolerance}, period);
   da::io::Json j = da::report::poseEvaluationJson(ev, s);  // errors, success_rate, tasks
   j["condition"] = c.json();
   j["policy"] = kPolicies[policy];
@@ -163,10 +164,13 @@ da::io::Json runCell(const Setup& x, const Condition& c, int policy,
     hardest.offer(c.name() + " " + kPolicies[policy], c.object.spec, faults, ev, tasks, out);
   std::fprintf(
       stderr,
-      "%-15s %-7s %-3s %-9s %-21s success %.2f, %.4f ± %.4f spacings, %.2f deg, failed %d\n",
+      "%-15s %-7s %-3s %-9s %-21s success %.2f, %.4f ± %.4f spacings, %.2f deg, failed %d; "
+      "last cycle: mean %.4f, max %.4f spacings, %.2f deg\n",
       c.faults.c_str(), c.camera ? "camera" : "perfect", c.defects ? "zd" : "",
       c.object.name.c_str(), kPolicies[policy], ev.successRate(), ev.position.mean / s,
-      ev.position.stddev / s, ev.heading.mean / kDeg, ev.position.failed);
+      ev.position.stddev / s, ev.heading.mean / kDeg, ev.position.failed,
+      ev.lastCycleMeanPosition.mean / s, ev.lastCycleMaxPosition.mean / s,
+      ev.lastCycleMaxHeading.mean / kDeg);
   return j;
 }
 

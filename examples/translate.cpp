@@ -5,7 +5,7 @@
 /// Prints the final position and heading errors; writes the path (CSV, SVG), its replay page.
 ///
 ///   translate [--out DIR] [--seed N] [--ticks N] [--policy pose|attractor|feedback]
-///             [--gain K] [--footprint auto|on|off] [--margin M] [--defects]
+///             [--gain K] [--footprint auto|on|off] [--margin M] [--hold on|off] [--defects]
 ///             [--start X,Y] [--goal X,Y[,YAW_DEG]]
 ///
 /// Start and goal (position and heading) are drawn from --seed unless given (metres and degrees,
@@ -13,7 +13,10 @@
 /// measured pose (PoseFeedback: a rigid twist towards the goal pose, capped so that no stroke
 /// saturates); `attractor` is the paper's radial attractor (open loop, gain --gain, default 2 /s);
 /// `feedback` closes the loop on the measured position only (PositionFeedback, K = --gain, default
-/// 3 /s). --footprint (default auto: on for pose) moves only the deltas under the object. --defects
+/// 3 /s). --footprint (default auto: on for pose) moves only the deltas under the object. --hold
+/// (pose only, default on) stops the gait and stands the fingertips level once the goal is
+/// reached (PoseHoldOptions), so the object stays put; off keeps the gait running. Besides the
+/// final sample, the errors over the last gait cycle (mean and largest) are reported. --defects
 /// adds the paper's z-defects: base offsets uniform in (-d2/4, d2/4), drawn from the seed.
 
 #include <deltaarray/control/control.hpp>
@@ -62,6 +65,7 @@ struct Args {
   bool defects = false;
   std::string policy = "pose";
   std::string footprint = "auto";
+  std::string hold = "on";
   std::optional<double> margin;
   std::optional<Vec2> start;
   std::optional<examples::PoseArg> goal;
@@ -82,6 +86,8 @@ Args parse(int argc, char** argv) {
             "attractor or position-feedback gain K (default 2, with feedback 3)")
       .choice("--footprint", a.footprint, {"auto", "on", "off"},
               "footprint activation: only the deltas under the object move (auto: for pose)")
+      .choice("--hold", a.hold, {"on", "off"},
+              "pose: hold a reached goal (stop the gait, fingertips level)")
       .real("--margin", a.margin, -0.05, 0.05, "m", "activation margin (default 0, pose -0.01)")
       .flag("--defects", a.defects, "add the paper's z-defects, drawn from --seed")
       .point("--start", a.start, "m", "start, world frame (default: drawn from --seed)")
@@ -133,7 +139,8 @@ int translate(int argc, char** argv) {
   const bool attractor = args.policy == "attractor", pose = args.policy == "pose";
   const double gain = args.gain.value_or(attractor ? 2.0 : 3.0);
   const bool footprint = args.footprint == "on" || (args.footprint == "auto" && pose);
-  const PoseControlSettings posePolicy = simulatedPoseControl();  // docs/results.md
+  PoseControlSettings posePolicy = simulatedPoseControl();  // docs/results.md
+  posePolicy.law.hold.enabled = args.hold == "on";
   simbody::SceneOptions scene = pose ? simbody::poseControlScene() : simbody::SceneOptions{};
   if (args.defects)
     scene.baseZOffsets =
@@ -200,6 +207,7 @@ int translate(int argc, char** argv) {
 
   const ObjectSample& last = r.trajectory.back();
   const PoseOutcome o = poseOutcome(r.trajectory, goal, kAtGoal);
+  const LastCycleErrors cycle = lastCycleErrors(r.trajectory, goal, ellipse.period);
   std::printf("deltaarray translate: 8x8 hex array (spacing %.1f mm), 2-phase gait, %s%s\n",
               grid.spacing() * 1e3, caption.substr(0, caption.find(':')).c_str(),
               args.defects ? ", z-defects" : "");
@@ -219,10 +227,16 @@ int translate(int argc, char** argv) {
   std::printf("final error %.4f m = %.3f delta spacings%s\n", o.positionError,
               o.positionError / grid.spacing(),
               r.ok() ? "" : " (rollout did not finish: not a valid result)");
+  std::printf(
+      "last gait cycle (%d samples): error mean %.4f, max %.4f spacings; heading error "
+      "mean %.3f, max %.3f deg\n",
+      cycle.samples, cycle.meanPosition / grid.spacing(), cycle.maxPosition / grid.spacing(),
+      cycle.meanHeading * kDeg, cycle.maxHeading * kDeg);
   auto valid = [&](double v) { return r.ok() ? io::Json(v) : io::Json(nullptr); };
   io::Json summary;
   summary["policy"] = pose ? "pose_feedback" : attractor ? "radial_attractor" : "position_feedback";
   summary["footprint_activation"] = footprint;
+  summary["hold"] = pose && posePolicy.law.hold.enabled;
   summary["gain_per_s"] = pose ? io::Json(nullptr) : io::Json(gain);
   summary["status"] = toString(r.status);
   summary["ticks"] = r.ticksCompleted;
@@ -235,6 +249,10 @@ int translate(int argc, char** argv) {
   summary["final_error_m"] = valid(o.positionError);
   summary["final_error_spacings"] = valid(o.positionError / grid.spacing());
   summary["final_yaw_error_deg"] = valid(o.headingError * kDeg);
+  summary["last_cycle_mean_error_spacings"] = valid(cycle.meanPosition / grid.spacing());
+  summary["last_cycle_max_error_spacings"] = valid(cycle.maxPosition / grid.spacing());
+  summary["last_cycle_mean_heading_deg"] = valid(cycle.meanHeading * kDeg);
+  summary["last_cycle_max_heading_deg"] = valid(cycle.maxHeading * kDeg);
   summary["time_to_goal_s"] = r.ok() && o.timeToGoal ? io::Json(*o.timeToGoal) : io::Json(nullptr);
   summary["wall_s"] = wall;
   summary.save(args.out + "/summary.json");

@@ -41,7 +41,20 @@ TEST(PoseEvaluationJson, ErrorsInSpacingsAndDegreesSuccessAndFailuresByStatus) {
   e.timeToGoal = da::summarize({4.0, std::nan(""), std::nan("")}, 3);
   e.succeeded = 2;
   e.statuses = {{"ok", 3}, {"tipped", 1}};
+  e.lastCycleMeanPosition = da::summarize({0.002, 0.004}, 2);
+  e.lastCycleMaxPosition = da::summarize({0.004, 0.008}, 2);
+  e.lastCycleMaxHeading = da::summarize({0.01, 0.02}, 2);
   const std::string s = da::report::poseEvaluationJson(e, 0.04).dump();
+  // Over the last gait cycle (issue 25), beside the final errors.
+  EXPECT_NE(s.find(prt::number("last_cycle_mean_error_spacings_mean", 0.003 / 0.04)),
+            std::string::npos)
+      << s;
+  EXPECT_NE(s.find(prt::number("last_cycle_max_error_spacings_max", 0.008 / 0.04)),
+            std::string::npos)
+      << s;
+  EXPECT_NE(s.find(prt::number("last_cycle_max_heading_deg_mean", 0.015 * 180 / da::kPi)),
+            std::string::npos)
+      << s;
   EXPECT_NE(s.find(prt::number("position_error_spacings_mean", 0.002 / 0.04)), std::string::npos)
       << s;
   EXPECT_NE(s.find(prt::number("yaw_error_deg_mean", 0.02 * 180 / da::kPi)), std::string::npos)

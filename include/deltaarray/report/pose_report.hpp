@@ -30,8 +30,10 @@ namespace deltaarray::report {
 /// _max, yaw_error_deg_mean / _std / _max, time_to_goal_s_mean / _std (over the rollouts
 /// that got within the tolerance; null if none did), reached (how many did), success_rate
 /// and succeeded (final pose within the tolerance, out of all tasks), count (rollouts that
-/// ran to the end), failed (the others) and statuses (outcomes per status name). Unknown
-/// values are null.
+/// ran to the end), failed (the others), statuses (outcomes per status name), and over the
+/// last gait cycle of each task (PoseEvaluation's lastCycle*, when evaluatePoses had the gait
+/// period) last_cycle_mean_error_spacings_mean / _max, last_cycle_max_error_spacings_mean /
+/// _max and last_cycle_max_heading_deg_mean / _max. Unknown values are null.
 /// @param spacing delta spacing, m (> 0). @throws invalid_argument for a bad spacing.
 inline io::Json poseEvaluationJson(const PoseEvaluation& evaluation, double spacing) {
   checkPositive(spacing, "poseEvaluationJson", "spacing (m)");
@@ -52,6 +54,12 @@ inline io::Json poseEvaluationJson(const PoseEvaluation& evaluation, double spac
   j["count"] = evaluation.position.count;
   j["failed"] = evaluation.position.failed;
   j["statuses"] = evaluation.statuses;
+  j["last_cycle_mean_error_spacings_mean"] = evaluation.lastCycleMeanPosition.mean / spacing;
+  j["last_cycle_mean_error_spacings_max"] = evaluation.lastCycleMeanPosition.max / spacing;
+  j["last_cycle_max_error_spacings_mean"] = evaluation.lastCycleMaxPosition.mean / spacing;
+  j["last_cycle_max_error_spacings_max"] = evaluation.lastCycleMaxPosition.max / spacing;
+  j["last_cycle_max_heading_deg_mean"] = evaluation.lastCycleMaxHeading.mean * deg;
+  j["last_cycle_max_heading_deg_max"] = evaluation.lastCycleMaxHeading.max * deg;
   return j;
 }
 
