@@ -165,7 +165,7 @@ da::io::Json runCell(const Setup& x, const Condition& c, int policy,
   std::fprintf(
       stderr,
       "%-15s %-7s %-3s %-9s %-21s success %.2f, %.4f ± %.4f spacings, %.2f deg, failed %d; "
-      "last cycle: mean %.4f, max %.4f spacings, %.2f deg\n",
+      "last cycle: mean %.4f, max %.4f spacings, max heading %.2f deg\n",
       c.faults.c_str(), c.camera ? "camera" : "perfect", c.defects ? "zd" : "",
       c.object.name.c_str(), kPolicies[policy], ev.successRate(), ev.position.mean / s,
       ev.position.stddev / s, ev.heading.mean / kDeg, ev.position.failed,
