@@ -101,8 +101,8 @@ struct TickReport {
 /// so a tick costs a few flops per delta. Those run over blocks of 64 deltas as structure of
 /// arrays in Eigen's SIMD packets (the field batched where it has velocities(), the clamp where
 /// the workspace has a batched clamp; field_traits.hpp, workspace_traits.hpp), with the same
-/// setpoints as the per-delta steps above; with footprint activation on, the tick runs one
-/// delta at a time. Nothing is allocated per tick.
+/// setpoints as the per-delta steps above; with footprint activation on or while holding, the
+/// tick runs one delta at a time. Nothing is allocated per tick.
 ///
 /// @tparam Grid a GridTopology (HexGrid, SquareGrid).
 /// @tparam Partition a PhasePartition.
@@ -313,6 +313,8 @@ class ArrayController {
   void hold(double t, bool on, bool instant = false) {
     checkFinite(t, "ArrayController::hold", "time t (s)");
     if (on == holdOn_ && !instant) return;
+    // The stand's height from the gait as it is now (trajectory() may have changed it).
+    if (on) holdZ_ = gaitZRange().second + options_.carryHeight;
     holdLevel_ = instant ? (on ? 1.0 : 0.0) : holdRamp(t);
     holdOn_ = on;
     holdSince_ = t;
@@ -326,7 +328,8 @@ class ArrayController {
     double rate = 0.0;
     return holdWeightAt(t, rate);
   }
-  /// Height of the level stand above the rest point: the gait's highest z plus carryHeight, m.
+  /// Height of the level stand above the rest point: the gait's highest z plus carryHeight, m
+  /// (of the gait when the hold last started, or at construction).
   double holdHeight() const { return holdZ_; }
   /// Group of delta @p i in the partition. @throws invalid_argument for a bad index.
   int group(int i) const {

@@ -257,7 +257,8 @@ struct PoseControlSettings {
 /// (below 2 pi d1 / period of the paper's ellipses, 0.10-0.13 m/s: no stroke saturates), and
 /// activation margin -10 mm (at margin 0 a phase group can hold the object on one row of
 /// deltas only, and it rocks about that row, measured at 7 of 9 rocking goals), for an object
-/// of @p symmetry-fold symmetry.
+/// of @p symmetry-fold symmetry. A reached goal is held (PoseHoldOptions' defaults): even at
+/// margin -10 mm the gait running at the goal rocks the plate on some goals (issue 25).
 inline PoseControlSettings simulatedPoseControl(int symmetry = 1) {
   PoseControlSettings s;
   s.law = PoseFeedbackOptions{10.0, 10.0, 0.5, symmetry, PoseHoldOptions{}};
