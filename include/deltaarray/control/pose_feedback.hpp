@@ -35,7 +35,10 @@ struct PoseHoldOptions {
   /// The hold starts when the heading error is <= heading, rad (> 0): 0.25 deg.
   double heading = 0.25 * kPi / 180.0;
   /// The hold ends when |goal - p| > releasePosition, m (>= position): 1 mm, above the shift
-  /// of the measured centre when a rocking part settles level.
+  /// of the measured centre when a rocking part settles level and above the simulator's
+  /// resting creep over a rollout (regularized friction, docs/physics.md: about 0.06 mm/s). A
+  /// release of 0.5 mm and 0.5 deg ended the hold on 2 of translate's 10 seeds, which then
+  /// rocked again (their error too large to hold again while rocking).
   double releasePosition = 0.001;
   /// The hold ends when the heading error is > releaseHeading, rad (>= heading): 1 deg.
   double releaseHeading = 1.0 * kPi / 180.0;
