@@ -16,6 +16,7 @@
 #include "deltaarray/control/workspace.hpp"
 #include "deltaarray/core/detail/simd.hpp"
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/core/workspace_traits.hpp"
 #include "deltaarray/field/field_traits.hpp"
@@ -315,7 +316,8 @@ class ArrayController {
 
   /// World fingertip setpoints of every delta at time @p t (s) into @p positions (kSize x 3,
   /// caller-owned; any Eigen matrix or block of that shape). Allocation-free.
-  /// @throws invalid_argument for a non-finite t, a wrong shape, or a non-finite field value.
+  /// @throws invalid_argument for a t outside the time range (core/ranges.hpp), a wrong shape,
+  ///   or a non-finite field value.
   template <typename P>
   TickReport setpoints(double t, const Eigen::MatrixBase<P>& positions) const {
     return tick<false>(t, positions, positions);
@@ -338,7 +340,7 @@ class ArrayController {
   template <bool WithVelocity, typename P, typename V>
   TickReport tick(double t, const Eigen::MatrixBase<P>& positionsConst,
                   const Eigen::MatrixBase<V>& velocitiesConst) const {
-    checkFinite(t, "ArrayController::setpoints", "time t (s)");
+    checkTime(t, "ArrayController::setpoints", "time t (s)");
     checkShape(positionsConst, kSize, 3, "ArrayController::setpoints", "positions");
     // Eigen's documented idiom for writable expression arguments.
     auto& out = const_cast<Eigen::MatrixBase<P>&>(positionsConst);

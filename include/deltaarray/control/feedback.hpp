@@ -17,6 +17,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/pose.hpp"
+#include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/field/field_traits.hpp"
 
@@ -37,15 +38,17 @@ namespace deltaarray {
 /// Before the first measurement the command is zero (the fingertips lift in place).
 class PositionFeedback {
  public:
-  /// @param goal where the object's centre should go (world x, y, m; finite).
+  /// @param goal where the object's centre should go (world x, y, m; finite, within
+  ///   +-kMaxPositionM, core/ranges.hpp).
   /// @param gain K, 1/s (> 0). With the ellipse gait of period T the loop gain per cycle is
   ///   about K T / (2 pi) times the fraction of the stroke the object follows; 3 / s at
   ///   T = 1 s converges in a few cycles without overshoot in our simulation.
   /// @param maxSpeed cap of |V|, m/s (> 0): far from the goal the array runs its gait at the
   ///   stroke this speed asks for (it saturates at the trajectory's stroke anyway).
-  /// @throws invalid_argument for a non-finite goal or a non-positive gain or cap.
+  /// @throws invalid_argument for a goal outside the position range or a non-positive gain or
+  ///   cap.
   PositionFeedback(const Vec2& goal, double gain, double maxSpeed) {
-    checkAllFinite(goal, "PositionFeedback", "goal (m)");
+    checkPositions(goal, "PositionFeedback", "goal (m)");
     checkPositive(gain, "PositionFeedback", "gain (1/s)");
     checkPositive(maxSpeed, "PositionFeedback", "maxSpeed (m/s)");
     goal_ = goal;
@@ -57,18 +60,21 @@ class PositionFeedback {
   Vec2 velocity(int /*index*/, const Vec2& /*world_p*/) const { return command_; }
 
   /// Closes the loop: the command becomes commandFor(@p p) for a measured centre @p p.
-  /// @throws invalid_argument for a non-finite measurement (the command is kept).
+  /// @throws invalid_argument for a measurement outside the position range (the command is
+  ///   kept).
   void measure(const Vec2& p) { command_ = commandFor(p); }
   /// Closes the loop on a measured pose (a camera's, a pose estimator's): its position; the
   /// heading is not controlled. Lets the law run where pose feedback does (poseJobs,
-  /// sensedPoseJobs). @throws invalid_argument for a non-finite position (the command is kept).
+  /// sensedPoseJobs). @throws invalid_argument for a position outside the position range (the
+  /// command is kept).
   void measure(const Pose2& pose) { measure(pose.position()); }
 
   /// The command the law gives for a measured centre @p p, m/s (the field is not changed).
-  /// @throws invalid_argument for a non-finite measurement (a lost track must not become a
-  ///   NaN velocity on the hardware).
+  /// @throws invalid_argument for a measurement that is not finite or not within
+  ///   +-kMaxPositionM (core/ranges.hpp): a lost track must not become a NaN velocity on the
+  ///   hardware.
   Vec2 commandFor(const Vec2& p) const {
-    checkAllFinite(p, "PositionFeedback::commandFor", "measured position (m)");
+    checkPositions(p, "PositionFeedback::commandFor", "measured position (m)");
     Vec2 v = gain_ * (goal_ - p);
     const double speed = v.norm();
     if (speed > maxSpeed_) v *= maxSpeed_ / speed;

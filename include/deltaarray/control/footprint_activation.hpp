@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/sim/object.hpp"
 
@@ -80,16 +81,18 @@ class FootprintActivation {
   /// the footprint becomes a target for its gait, the others for parking. With @p instant
   /// the weights jump to their targets (the start of a rollout); otherwise each blends from
   /// its value at @p t. Does nothing when disabled. Allocation-free.
-  /// @throws invalid_argument for a non-finite time or pose, or a footprint that covers no
+  /// @throws invalid_argument for a non-finite time or pose, a time outside the time range or
+  ///   a centre outside the position range (core/ranges.hpp), or a footprint that covers no
   ///   delta (nothing could carry the object there).
   template <typename Centers>
   void observe(double t, const Centers& centers, const Vec2& center, double yaw,
                bool instant = false) {
     if (!enabled_) return;
-    checkFinite(t, "FootprintActivation::observe", "time t (s)");
+    checkTime(t, "FootprintActivation::observe", "time t (s)");
     DELTAARRAY_CHECK(center.allFinite() && std::isfinite(yaw),
                      "FootprintActivation::observe: expected a finite pose, got ("
                          << center.x() << ", " << center.y() << ", " << yaw << ")");
+    checkPositions(center, "FootprintActivation::observe", "object centre (m)");
     DELTAARRAY_CHECK(static_cast<int>(centers.rows()) == size(),
                      "FootprintActivation::observe: expected " << size() << " delta centres, got "
                                                                << centers.rows());

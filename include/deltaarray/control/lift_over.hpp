@@ -22,6 +22,7 @@
 #include <limits>
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/gait/phase_partition_traits.hpp"
 #include "deltaarray/sim/faults.hpp"
@@ -60,11 +61,14 @@ double supportFloor(const Trajectory& trajectory, const Partition& partition, in
 /// somewhere (its horizontal offset changes nothing: the whole carried plane is raised).
 /// Base z offsets (defects) are not known to the controller and not included; leave them in
 /// the clearance.
-/// @throws invalid_argument for a non-finite floor or a negative or non-finite clearance.
+/// @throws invalid_argument for a floor or a clearance outside the position range (+-1 km,
+///   core/ranges.hpp) or a negative clearance. With them and the faults' offsets (validated
+///   by FaultSet) in that range, the height is finite.
 inline double liftOverHeight(const FaultSet& known, double floor, double clearance) {
   constexpr const char* kWhere = "liftOverHeight";
-  checkFinite(floor, kWhere, "floor (m)");
+  checkPosition(floor, kWhere, "floor (m)");
   checkNonNegative(clearance, kWhere, "clearance (m)");
+  checkPosition(clearance, kWhere, "clearance (m)");
   double height = 0.0;
   for (int i = 0; i < known.size(); ++i)
     if (known.kind(i) == FaultKind::kStuck)

@@ -8,6 +8,7 @@
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/pose.hpp"
 #include "deltaarray/core/pose_path.hpp"
+#include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/field/field_traits.hpp"
 
@@ -43,7 +44,8 @@ class PathTracker {
 
   /// Closes the loop at time @p t (s) on the measured @p pose: the reference becomes
   /// path().pose(t) and the command commandFor(t, pose). Allocation-free.
-  /// @throws invalid_argument for a non-finite t or pose (the command is kept).
+  /// @throws invalid_argument for a t outside the time range or a pose outside the position
+  ///   range (core/ranges.hpp; the command is kept).
   void measure(double t, const Pose2& pose) {
     checkInputs(t, pose, "PathTracker::measure");
     feedback_.setGoal(path_.pose(t));
@@ -51,7 +53,8 @@ class PathTracker {
   }
 
   /// The command at time @p t for a measured @p pose; the field is not changed.
-  /// @throws invalid_argument for a non-finite t or pose.
+  /// @throws invalid_argument for a t outside the time range or a pose outside the position
+  ///   range (core/ranges.hpp).
   Twist2 commandFor(double t, const Pose2& pose) const {
     checkInputs(t, pose, "PathTracker::commandFor");
     PoseFeedback law = feedback_;
@@ -73,8 +76,8 @@ class PathTracker {
 
  private:
   static void checkInputs(double t, const Pose2& pose, const char* where) {
-    checkFinite(t, where, "time t (s)");
-    DELTAARRAY_CHECK(pose.isFinite(), where << ": measured pose must be finite, got " << pose);
+    checkTime(t, where, "time t (s)");
+    checkPose(pose, where, "measured pose");
   }
 
   PosePath path_;

@@ -12,6 +12,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/pose.hpp"
+#include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/sim/camera.hpp"
 
@@ -117,20 +118,21 @@ using PoseCovariance = Eigen::Matrix<double, 6, 6>;
 class PoseEstimator {
  public:
   /// @param options noise model and maxAge (validated).
-  /// @param startTime when the stream is expected to start, s (finite): before the first
-  ///   measurement age(t) = t - startTime, so a stream that never starts is lost() too.
-  /// @throws invalid_argument for invalid @p options or a non-finite @p startTime.
+  /// @param startTime when the stream is expected to start, s (within +-kMaxTimeS,
+  ///   core/ranges.hpp): before the first measurement age(t) = t - startTime, so a stream
+  ///   that never starts is lost() too.
+  /// @throws invalid_argument for invalid @p options or a @p startTime outside the time range.
   explicit PoseEstimator(const PoseEstimatorOptions& options = {}, double startTime = 0.0)
       : options_(options) {
     options.validate();
-    checkFinite(startTime, "PoseEstimator", "startTime (s)");
+    checkTime(startTime, "PoseEstimator", "startTime (s)");
     reset(startTime);
   }
 
-  /// Forgets every measurement; the stream is expected from @p startTime (s, finite) on.
-  /// @throws invalid_argument for a non-finite @p startTime.
+  /// Forgets every measurement; the stream is expected from @p startTime (s, within
+  /// +-kMaxTimeS) on. @throws invalid_argument for a @p startTime outside the time range.
   void reset(double startTime = 0.0) {
-    checkFinite(startTime, "PoseEstimator::reset", "startTime (s)");
+    checkTime(startTime, "PoseEstimator::reset", "startTime (s)");
     initialized_ = false;
     time_ = startTime;
     state_.setZero();
@@ -144,13 +146,14 @@ class PoseEstimator {
   /// from time() to m.captureTime and corrects it with m.pose (a measurement captured at
   /// time() exactly is fused without a prediction); one captured before time() is rejected.
   /// Allocation-free.
-  /// @throws invalid_argument for a non-finite capture time, arrival time or pose, or an
-  ///   arrival before the capture (the state is unchanged).
+  /// @throws invalid_argument for a capture or arrival time outside the time range
+  ///   (+-kMaxTimeS), a pose outside the position range (x, y within +-kMaxPositionM;
+  ///   core/ranges.hpp), or an arrival before the capture (the state is unchanged). The
+  ///   ranges keep the prediction finite: its dt^3 over a gap of 1e200 s would overflow.
   EstimatorUpdate update(const PoseMeasurement& m) {
-    checkFinite(m.captureTime, "PoseEstimator::update", "measurement captureTime (s)");
-    checkFinite(m.arrivalTime, "PoseEstimator::update", "measurement arrivalTime (s)");
-    DELTAARRAY_CHECK(m.pose.isFinite(),
-                     "PoseEstimator::update: measured pose must be finite, got " << m.pose);
+    checkTime(m.captureTime, "PoseEstimator::update", "measurement captureTime (s)");
+    checkTime(m.arrivalTime, "PoseEstimator::update", "measurement arrivalTime (s)");
+    checkPose(m.pose, "PoseEstimator::update", "measured pose");
     DELTAARRAY_CHECK(m.arrivalTime >= m.captureTime,
                      "PoseEstimator::update: a measurement arrives after its capture, got "
                      "arrivalTime "
@@ -173,8 +176,8 @@ class PoseEstimator {
 
   /// The pose predicted to time @p t (s, >= time()): position + velocity (t - time()),
   /// heading wrapped to (-pi, pi]. The state is not changed. Allocation-free.
-  /// @throws invalid_argument before the first measurement, or for a non-finite @p t or one
-  ///   before time() (the filter holds no past).
+  /// @throws invalid_argument before the first measurement, or for a @p t outside the time
+  ///   range (core/ranges.hpp) or before time() (the filter holds no past).
   Pose2 estimate(double t) const {
     const double dt = stepTo(t, "PoseEstimator::estimate");
     return Pose2(state_(0) + dt * state_(3), state_(1) + dt * state_(4),
@@ -214,16 +217,16 @@ class PoseEstimator {
   /// Time since the capture of the last measurement used (before any: since the start time),
   /// s; it grows through dropouts and after the stream stops. Not negative-checked: a @p t
   /// before time() gives a negative age.
-  /// @throws invalid_argument for a non-finite @p t.
+  /// @throws invalid_argument for a @p t outside the time range (core/ranges.hpp).
   double age(double t) const {
-    checkFinite(t, "PoseEstimator::age", "time t (s)");
+    checkTime(t, "PoseEstimator::age", "time t (s)");
     return t - time_;
   }
 
   /// True when age(@p t) > maxAge: no usable measurement for too long (the stream stopped, or
   /// never started), so a closed loop should stop with a status instead of steering on an
   /// extrapolation.
-  /// @throws invalid_argument for a non-finite @p t.
+  /// @throws invalid_argument for a @p t outside the time range.
   bool lost(double t) const { return age(t) > options_.maxAge; }
 
   /// True once a measurement has been fused.
@@ -257,7 +260,7 @@ class PoseEstimator {
 
   double stepTo(double t, const char* where) const {
     DELTAARRAY_CHECK(initialized_, where << ": no measurement yet (check initialized())");
-    checkFinite(t, where, "time t (s)");
+    checkTime(t, where, "time t (s)");
     DELTAARRAY_CHECK(t >= time_, where << ": time t must be >= time() = " << time_
                                        << " s (the capture time of the last measurement "
                                           "used; the filter holds no past), got "

@@ -10,6 +10,7 @@
 #include "deltaarray/control/footprint_activation.hpp"
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/pose.hpp"
+#include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/field/field_traits.hpp"
 
@@ -68,12 +69,14 @@ struct PoseFeedbackOptions {
 /// Before the first measurement the command is zero (the fingertips lift in place).
 class PoseFeedback {
  public:
-  /// @param goal the pose the object should reach (world x, y, m; yaw, rad; finite).
+  /// @param goal the pose the object should reach (world x, y, m, within +-kMaxPositionM;
+  ///   yaw, rad; finite).
   /// @param maxSpeed the largest speed asked of any delta, m/s (> 0).
   /// @param footprintRadius R: the largest distance of a point of the object's footprint from
   ///   its centre, m (> 0; a square of side a: a / sqrt(2)).
   /// @param options gains, rotation share and symmetry (see PoseFeedbackOptions).
-  /// @throws invalid_argument for a non-finite goal, a non-positive maxSpeed, footprintRadius
+  /// @throws invalid_argument for a goal outside the position range (core/ranges.hpp), a
+  ///   non-positive maxSpeed, footprintRadius
   ///   or gain, a rotation share outside (0, 1) or a symmetry < 1.
   PoseFeedback(const Pose2& goal, double maxSpeed, double footprintRadius,
                const PoseFeedbackOptions& options = {}) {
@@ -109,7 +112,8 @@ class PoseFeedback {
 
   /// Closes the loop: the command becomes commandFor(@p pose, @p feedForward) and its centre
   /// the measured one. Allocation-free.
-  /// @throws invalid_argument for a non-finite pose or feed-forward (the command is kept).
+  /// @throws invalid_argument for a pose outside the position range (core/ranges.hpp) or a
+  ///   non-finite feed-forward (the command is kept).
   void measure(const Pose2& pose, const Twist2& feedForward = Twist2()) {
     command_ = commandFor(pose, feedForward);
     center_ = pose.position();
@@ -118,11 +122,11 @@ class PoseFeedback {
   /// The twist (about the measured centre) the law gives for a measured @p pose and a
   /// feed-forward twist (the reference's velocity, PathTracker), capped; the field is not
   /// changed.
-  /// @throws invalid_argument for a non-finite pose or feed-forward (a lost track must not
-  ///   become a NaN velocity on the hardware).
+  /// @throws invalid_argument for a pose outside the position range (x, y within
+  ///   +-kMaxPositionM, core/ranges.hpp) or a non-finite feed-forward (a lost track must not
+  ///   become a NaN velocity on the hardware; a pose at 1e308 m would, through goal - p).
   Twist2 commandFor(const Pose2& pose, const Twist2& feedForward = Twist2()) const {
-    DELTAARRAY_CHECK(pose.isFinite(),
-                     "PoseFeedback::commandFor: measured pose must be finite, got " << pose);
+    checkPose(pose, "PoseFeedback::commandFor", "measured pose");
     DELTAARRAY_CHECK(
         feedForward.isFinite(),
         "PoseFeedback::commandFor: feed-forward twist must be finite, got " << feedForward);
@@ -142,9 +146,10 @@ class PoseFeedback {
   }
 
   /// Replaces the goal (a path's reference each tick, PathTracker).
-  /// @throws invalid_argument for a non-finite goal (the goal is kept).
+  /// @throws invalid_argument for a goal outside the position range (core/ranges.hpp; the
+  ///   goal is kept).
   void setGoal(const Pose2& goal) {
-    DELTAARRAY_CHECK(goal.isFinite(), "PoseFeedback: goal must be finite, got " << goal);
+    checkPose(goal, "PoseFeedback", "goal");
     goal_ = Pose2(goal.x, goal.y, wrapAngle(goal.yaw));
   }
 

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Umbrella header of the core module: types, errors and checks, seeded random numbers,
-/// planar poses, twists and pose paths.
+/// planar poses, twists and pose paths, the physical ranges of positions, times and speeds.
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/fixed_list.hpp"
@@ -9,6 +9,7 @@
 #include "deltaarray/core/pose.hpp"
 #include "deltaarray/core/pose_path.hpp"
 #include "deltaarray/core/random.hpp"
+#include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/stopwatch.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/core/version.hpp"

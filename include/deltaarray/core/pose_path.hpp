@@ -11,6 +11,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/pose.hpp"
+#include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
 
 namespace deltaarray {
@@ -25,10 +26,13 @@ namespace deltaarray {
 /// and twist(t) do not (a binary search over the times).
 class PosePath {
  public:
-  /// @param waypoints at least two poses (finite; headings in any range, rad).
-  /// @param times one per waypoint, strictly increasing, finite, s.
-  /// @throws invalid_argument for fewer than two waypoints, a different number of times,
-  ///   non-finite values or times that do not increase.
+  /// @param waypoints at least two poses: x, y within +-kMaxPositionM (1 km), m; headings
+  ///   finite, in any range, rad.
+  /// @param times one per waypoint, s: within +-kMaxTimeS (about a year), each at least
+  ///   kMinTimeStepS (1 ns) after the one before (so the feed-forward twist, a difference of
+  ///   waypoints over a difference of times, stays finite).
+  /// @throws invalid_argument for fewer than two waypoints, a different number of times, or
+  ///   values outside these ranges (core/ranges.hpp).
   PosePath(std::vector<Pose2> waypoints, std::vector<double> times)
       : waypoints_(std::move(waypoints)), times_(std::move(times)) {
     validateWaypoints(waypoints_, "PosePath");
@@ -38,9 +42,16 @@ class PosePath {
     for (std::size_t k = 0; k < times_.size(); ++k) {
       DELTAARRAY_CHECK(std::isfinite(times_[k]),
                        "PosePath: time " << k << " must be finite, got " << times_[k] << " s");
+      DELTAARRAY_CHECK(isTimeInRange(times_[k]),
+                       "PosePath: time " << k << " must be within +-" << kMaxTimeS
+                                         << " s (core/ranges.hpp), got " << times_[k] << " s");
       DELTAARRAY_CHECK(k == 0 || times_[k] > times_[k - 1],
                        "PosePath: times must increase strictly, got time "
                            << k << " = " << times_[k] << " s after " << times_[k - 1] << " s");
+      DELTAARRAY_CHECK(k == 0 || times_[k] - times_[k - 1] >= kMinTimeStepS,
+                       "PosePath: consecutive times must be at least "
+                           << kMinTimeStepS << " s apart (core/ranges.hpp), got time " << k << " = "
+                           << times_[k] << " s after " << times_[k - 1] << " s");
     }
     for (auto& w : waypoints_)
       w.yaw = wrapAngle(w.yaw);
@@ -51,15 +62,16 @@ class PosePath {
   /// longer (so turns in place get time), starting at @p startTime (s).
   /// @param angularSpeed rad/s, >= 0; 0: the headings do not set the times (a segment that
   ///   does not move then has no duration and is rejected).
-  /// @throws invalid_argument for fewer than two waypoints, non-finite values, a speed that
-  ///   is not > 0, a negative angularSpeed, or a segment of zero duration (a repeated
-  ///   waypoint).
+  /// @throws invalid_argument for fewer than two waypoints, waypoints outside the position
+  ///   range, a speed that is not > 0, a negative angularSpeed, a segment of zero duration (a
+  ///   repeated waypoint), or times the constructor refuses (a segment shorter than
+  ///   kMinTimeStepS, a path that ends beyond kMaxTimeS).
   static PosePath fromSpeed(std::vector<Pose2> waypoints, double speed, double angularSpeed = 0.0,
                             double startTime = 0.0) {
     validateWaypoints(waypoints, "PosePath::fromSpeed");
     checkPositive(speed, "PosePath::fromSpeed", "speed (m/s)");
     checkNonNegative(angularSpeed, "PosePath::fromSpeed", "angularSpeed (rad/s)");
-    checkFinite(startTime, "PosePath::fromSpeed", "startTime (s)");
+    checkTime(startTime, "PosePath::fromSpeed", "startTime (s)");
     std::vector<double> times(waypoints.size());
     times[0] = startTime;
     for (std::size_t k = 0; k + 1 < waypoints.size(); ++k) {
@@ -160,9 +172,13 @@ class PosePath {
  private:
   static void validateWaypoints(const std::vector<Pose2>& w, const char* where) {
     DELTAARRAY_CHECK(w.size() >= 2, where << ": expected at least two waypoints, got " << w.size());
-    for (std::size_t k = 0; k < w.size(); ++k)
+    for (std::size_t k = 0; k < w.size(); ++k) {
       DELTAARRAY_CHECK(w[k].isFinite(),
                        where << ": waypoint " << k << " must be finite, got " << w[k]);
+      DELTAARRAY_CHECK(isPositionInRange(w[k].x) && isPositionInRange(w[k].y),
+                       where << ": waypoint " << k << " must have x and y within +-"
+                             << kMaxPositionM << " m (core/ranges.hpp), got " << w[k]);
+    }
   }
 
   int segmentOf(double t) const {

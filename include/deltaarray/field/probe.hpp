@@ -12,6 +12,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/random.hpp"
+#include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/field/field_traits.hpp"
 
@@ -23,8 +24,9 @@ struct ProbeOptions {
   /// field's largest speed plus a below 2 pi d1 / period (the gait's unsaturated range, see
   /// PoseFeedback) so that the probe is not clipped by the stroke limit.
   double amplitude = 0.01;
-  /// How long each draw holds, s (finite, > 0); one gait period keeps every stance of every
-  /// delta on one draw.
+  /// How long each draw holds, s (finite, >= kMinTimeStepS = 1 ns, core/ranges.hpp, so that
+  /// a time within the time range is at most 3.2e16 draws); one gait period keeps every
+  /// stance of every delta on one draw.
   double interval = 0.5;
   /// The probe is off from this time on, s (>= 0; infinity: always on). Probing only the first
   /// part of a task leaves its end to the wrapped field alone.
@@ -35,6 +37,9 @@ struct ProbeOptions {
   void validate(const char* where) const {
     checkNonNegative(amplitude, where, "probe amplitude (m/s)");
     checkPositive(interval, where, "probe interval (s)");
+    DELTAARRAY_CHECK(interval >= kMinTimeStepS,
+                     where << ": probe interval must be >= " << kMinTimeStepS
+                           << " s (core/ranges.hpp), got " << interval << " s");
     DELTAARRAY_CHECK(
         !std::isnan(until) && until >= 0.0,
         where << ": probe 'until' must be >= 0 s (infinity: always on), got " << until);
@@ -98,9 +103,10 @@ class ProbedField {
   /// Selects the draw for time @p t (s): k = floor(t / interval) (times within 1e-9 of an
   /// interval's end count as the next one, so tick times that are sums of tick lengths land
   /// where they should), off from options().until on. Allocation-free.
-  /// @throws invalid_argument for a non-finite time (the draw is kept).
+  /// @throws invalid_argument for a time outside the time range, +-kMaxTimeS
+  ///   (core/ranges.hpp; the draw is kept): t / interval must fit the draw's 64-bit index.
   void setTime(double t) {
-    checkFinite(t, "ProbedField::setTime", "time t (s)");
+    checkTime(t, "ProbedField::setTime", "time t (s)");
     time_ = t;
     draw_ = static_cast<std::int64_t>(std::floor(t / options_.interval + 1e-9));
     drawSeed_ = Rng::derive(options_.seed, static_cast<std::uint64_t>(draw_));

@@ -18,6 +18,7 @@
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/pose.hpp"
 #include "deltaarray/core/random.hpp"
+#include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/sim/object_trajectory.hpp"
 
@@ -41,22 +42,24 @@ struct CameraOptions {
   double positionNoise = 0.0005;            ///< standard deviation per axis (x, y), m (>= 0)
   double headingNoise = 0.5 * kPi / 180.0;  ///< standard deviation of the heading, rad (>= 0)
   double dropoutProbability = 0.0;          ///< each frame is lost with this probability, [0, 1]
-  double startTime = 0.0;  ///< capture time of frame 0, s (finite): the frame clock's phase
+  /// Capture time of frame 0, s (within +-kMaxTimeS, core/ranges.hpp): the frame clock's
+  /// phase.
+  double startTime = 0.0;
   std::uint64_t seed = 0;  ///< seeds the noise and the dropouts
 
   /// The time between frames, 1 / rate, s.
   double framePeriod() const { return 1.0 / rate; }
 
   /// @throws invalid_argument for a rate that is not finite and > 0, a latency or a noise that
-  ///   is negative or not finite, a dropout probability outside [0, 1] (or NaN), a non-finite
-  ///   startTime.
+  ///   is negative or not finite, a dropout probability outside [0, 1] (or NaN), a startTime
+  ///   outside the time range.
   void validate() const {
     checkPositive(rate, "CameraOptions", "rate (frames/s)");
     checkNonNegative(latency, "CameraOptions", "latency (s)");
     checkNonNegative(positionNoise, "CameraOptions", "positionNoise (m)");
     checkNonNegative(headingNoise, "CameraOptions", "headingNoise (rad)");
     checkInRange(dropoutProbability, 0.0, 1.0, "CameraOptions", "dropoutProbability");
-    checkFinite(startTime, "CameraOptions", "startTime (s)");
+    checkTime(startTime, "CameraOptions", "startTime (s)");
   }
 };
 
@@ -99,12 +102,12 @@ class SimulatedCamera {
   /// time lies in (t_prev, t] (t_prev: the previous call; the first call captures a frame at
   /// exactly t only), with the truth interpolated between the two calls. Allocation-free
   /// unless more than the buffer's frames are in flight.
-  /// @throws invalid_argument for a non-finite @p t or @p truth, or a @p t earlier than the
-  ///   previous call's (t equal to it is fine: the truth there is replaced).
+  /// @throws invalid_argument for a @p t outside the time range or a @p truth outside the
+  ///   position range (core/ranges.hpp), or a @p t earlier than the previous call's (t equal
+  ///   to it is fine: the truth there is replaced).
   void observe(double t, const Pose2& truth) {
-    checkFinite(t, "SimulatedCamera::observe", "time t (s)");
-    DELTAARRAY_CHECK(truth.isFinite(),
-                     "SimulatedCamera::observe: true pose must be finite, got " << truth);
+    checkTime(t, "SimulatedCamera::observe", "time t (s)");
+    checkPose(truth, "SimulatedCamera::observe", "true pose");
     const bool first = !observed_;
     if (first) {
       nextFrame_ = firstFrameAtOrAfter(t);

@@ -28,6 +28,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/random.hpp"
+#include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
 
 namespace deltaarray {
@@ -71,27 +72,32 @@ struct DeltaFault {
   /// Healthy.
   static DeltaFault none() { return {}; }
   /// Dead: parked @p parkDepth (m, finite, >= 0) below its rest point.
-  /// @throws invalid_argument for a negative or non-finite depth.
+  /// @throws invalid_argument for a negative depth or one outside the position range
+  ///   (core/ranges.hpp).
   static DeltaFault dead(double parkDepth = kDefaultParkDepth) {
     checkNonNegative(parkDepth, "DeltaFault::dead", "parkDepth (m)");
+    checkPosition(parkDepth, "DeltaFault::dead", "parkDepth (m)");
     DeltaFault f;
     f.kind = FaultKind::kDead;
     f.offset = Vec3(0.0, 0.0, -parkDepth);
     return f;
   }
-  /// Stuck at @p offset (m) from its rest point. @throws invalid_argument for a non-finite one.
+  /// Stuck at @p offset (m) from its rest point. @throws invalid_argument for a non-finite one
+  /// or one outside the position range (core/ranges.hpp).
   static DeltaFault stuck(const Vec3& offset) {
     DELTAARRAY_CHECK(offset.allFinite(), "DeltaFault::stuck: offset must be finite, got ("
                                              << offset.x() << ", " << offset.y() << ", "
                                              << offset.z() << ") m");
+    checkPositions(offset, "DeltaFault::stuck", "offset (m)");
     DeltaFault f;
     f.kind = FaultKind::kStuck;
     f.offset = offset;
     return f;
   }
-  /// Stuck raised: frozen @p height (m, finite) above its rest point, over the cell centre.
+  /// Stuck raised: frozen @p height (m, within the position range) above its rest point, over
+  /// the cell centre. @throws invalid_argument otherwise.
   static DeltaFault stuckRaised(double height) {
-    checkFinite(height, "DeltaFault::stuckRaised", "height (m)");
+    checkPosition(height, "DeltaFault::stuckRaised", "height (m)");
     return stuck(Vec3(0.0, 0.0, height));
   }
   /// Weak: lag @p tau (s, finite, > 0), stroke scaled by @p strokeFactor (in (0, 1]).
@@ -117,7 +123,7 @@ struct DeltaFault {
         return;
       case FaultKind::kDead:
       case FaultKind::kStuck:
-        checkAllFinite(offset, where, "fault offset (m)");
+        checkPositions(offset, where, "fault offset (m)");
         return;
       case FaultKind::kWeak:
         checkPositive(tau, where, "weak fault tau (s)");
@@ -221,7 +227,11 @@ struct FaultCounts {
   int stuckRaised = 0;  ///< deltas stuck at RandomFaultOptions::raisedHeight
   int weak = 0;         ///< weak deltas
 
-  int total() const { return dead + stuckRaised + weak; }
+  /// dead + stuckRaised + weak, summed in 64 bits (counts near INT_MAX must not overflow
+  /// before randomFaults() compares the sum with the number of deltas).
+  std::int64_t total() const {
+    return std::int64_t{dead} + std::int64_t{stuckRaised} + std::int64_t{weak};
+  }
 };
 
 /// The faults randomFaults() draws.
@@ -252,7 +262,8 @@ inline FaultSet randomFaults(int deltas, const FaultCounts& counts, std::uint64_
                    kWhere << ": fault counts must be >= 0, got dead " << counts.dead
                           << ", stuckRaised " << counts.stuckRaised << ", weak " << counts.weak);
   checkNonNegative(options.parkDepth, kWhere, "options.parkDepth (m)");
-  checkFinite(options.raisedHeight, kWhere, "options.raisedHeight (m)");
+  checkPosition(options.parkDepth, kWhere, "options.parkDepth (m)");
+  checkPosition(options.raisedHeight, kWhere, "options.raisedHeight (m)");
   checkPositive(options.weakTauMin, kWhere, "options.weakTauMin (s)");
   DELTAARRAY_CHECK(std::isfinite(options.weakTauMax) && options.weakTauMax >= options.weakTauMin,
                    kWhere << ": options.weakTauMax must be finite and >= weakTauMin ("
@@ -275,11 +286,12 @@ inline FaultSet randomFaults(int deltas, const FaultCounts& counts, std::uint64_
       seen[static_cast<std::size_t>(c)] = 1;
     }
   }
-  const int total = counts.total();
-  DELTAARRAY_CHECK(total <= static_cast<int>(pool.size()),
-                   kWhere << ": " << total << " faults need as many distinct deltas, but only "
+  const std::int64_t total64 = counts.total();
+  DELTAARRAY_CHECK(total64 <= static_cast<std::int64_t>(pool.size()),
+                   kWhere << ": " << total64 << " faults need as many distinct deltas, but only "
                           << pool.size() << (options.candidates.empty() ? " deltas" : " candidates")
                           << " are given");
+  const int total = static_cast<int>(total64);  // <= pool.size() <= deltas: fits an int
   Rng rng(seed);
   // Partial Fisher-Yates: the first `total` entries of pool become a uniform random draw.
   for (int k = 0; k < total; ++k) {

@@ -2,11 +2,13 @@
 /// @file
 /// What a rollout is asked to do and what it returns, independent of the physics engine.
 
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <string>
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/sim/fingertip_record.hpp"
 #include "deltaarray/sim/metrics.hpp"
@@ -57,6 +59,9 @@ struct ObjectStart {
   std::optional<double> bottomZ;
   /// Initial linear velocity of the geometric centre, world frame, m/s (default at rest; the
   /// object starts without spin, so every point of it, the centre of mass too, moves so).
+  /// Its speed must be at most kMaxSpeedMps (10 m/s, core/ranges.hpp); an engine may refuse
+  /// less (the Simbody scene: a speed its step cap cannot resolve within
+  /// SceneOptions::kMaxStepsPerTick steps a tick).
   Vec3 velocity = Vec3::Zero();
 };
 
@@ -81,12 +86,16 @@ struct RolloutRequest {
   /// (RolloutResult::fingertips): for diagnosis and replays; costs memory, not speed.
   bool recordFingertips = false;
 
-  /// @throws invalid_argument for a non-finite start or ticks < 1.
+  /// @throws invalid_argument for a non-finite start, a start position or bottomZ outside the
+  ///   position range, a start speed above kMaxSpeedMps (core/ranges.hpp), or ticks < 1.
   void validate() const {
-    checkAllFinite(start.position, "RolloutRequest", "start.position (m)");
+    checkPositions(start.position, "RolloutRequest", "start.position (m)");
     checkFinite(start.yaw, "RolloutRequest", "start.yaw (rad)");
-    if (start.bottomZ) checkFinite(*start.bottomZ, "RolloutRequest", "start.bottomZ (m)");
+    if (start.bottomZ) checkPosition(*start.bottomZ, "RolloutRequest", "start.bottomZ (m)");
     checkAllFinite(start.velocity, "RolloutRequest", "start.velocity (m/s)");
+    // hypot, not norm(): components beyond 1e154 would square to infinity.
+    checkSpeed(std::hypot(start.velocity.x(), start.velocity.y(), start.velocity.z()),
+               "RolloutRequest", "start speed |start.velocity|");
     DELTAARRAY_CHECK(ticks >= 1, "RolloutRequest: ticks must be >= 1, got " << ticks);
   }
 };

@@ -60,8 +60,10 @@ class PointInverseModel {
   /// the direct inverse and the forward model first (TrainOptions), then the distal inverse
   /// from the direct one. The standardisation is refitted on every call; the direct inverse
   /// and the forward model continue from their weights (a second call trains them further).
-  /// @throws invalid_argument unless all three are dim x N with N >= 1, and what the
-  ///   training refuses (non-finite data).
+  /// @throws invalid_argument unless all three are dim x N with N >= 1, for outcomes the
+  ///   standardisation cannot fit (Standardizer::fit: non-finite, or so spread that their
+  ///   variance overflows, such as +-1e200), for contexts or commands that are not finite
+  ///   once standardised by the outcomes' scale, and what the training refuses.
   PointInverseFit fit(const Eigen::MatrixXd& contexts, const Eigen::MatrixXd& commands,
                       const Eigen::MatrixXd& outcomes) {
     const Eigen::Index d = scale_.features(), n = contexts.cols();
@@ -75,6 +77,8 @@ class PointInverseModel {
     Eigen::MatrixXd contextOutcome(2 * d, n), contextCommand(2 * d, n);
     contextOutcome << scale_.transform(contexts), scale_.transform(outcomes);
     contextCommand << contextOutcome.topRows(d), scale_.transform(commands);
+    checkAllFinite(contextCommand, "PointInverseModel::fit",
+                   "contexts and commands standardised by the outcomes' mean and stddev");
     PointInverseFit out;
     Adam directAdam(AdamOptions{options_.learningRate}),
         forwardAdam(AdamOptions{options_.learningRate});
@@ -91,7 +95,9 @@ class PointInverseModel {
 
   /// The command for @p goal from @p context: the distal inverse's, or with @p distal false
   /// the direct one's. Not thread-safe (the networks' buffers): copy the model per thread.
-  /// @throws invalid_argument for points that are not dim long or not finite.
+  /// @throws invalid_argument for points that are not dim long or not finite, or whose
+  ///   command is not finite (points so far outside the training data that the networks
+  ///   overflow, or weights a diverged training left non-finite): never a NaN command.
   Eigen::VectorXd command(const Eigen::VectorXd& context, const Eigen::VectorXd& goal,
                           bool distal = true) {
     const Eigen::Index d = scale_.features();
@@ -104,6 +110,12 @@ class PointInverseModel {
     x << scale_.transform(context), scale_.transform(goal);
     Eigen::VectorXd u(d);
     scale_.inverseTransform((distal ? distal_ : direct_).predict(x), u);
+    DELTAARRAY_CHECK(u.allFinite(), "PointInverseModel::command: the "
+                                        << (distal ? "distal" : "direct")
+                                        << " inverse's command must be finite, got ("
+                                        << u.transpose()
+                                        << ") (context and goal far outside the training "
+                                           "data, or a training that diverged)");
     return u;
   }
 

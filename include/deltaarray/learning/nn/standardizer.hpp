@@ -23,17 +23,28 @@ class Standardizer {
   }
 
   /// Fits mean and stddev to @p data (features x N, one sample per column).
-  /// @throws invalid_argument on an empty or non-finite data set.
+  /// @throws invalid_argument on an empty or non-finite data set, or one whose mean or
+  ///   standard deviation overflows (values near 1e154 and beyond square to infinity): its
+  ///   transform would be NaN (the fit is kept).
   void fit(ConstBatchRef data) {
     DELTAARRAY_CHECK(
         data.rows() >= 1 && data.cols() >= 1,
         "Standardizer::fit: data must be non-empty, got " << data.rows() << " x " << data.cols());
     checkAllFinite(data, "Standardizer::fit", "data");
-    mean_ = data.rowwise().mean();
-    stddev_ = ((data.colwise() - mean_).array().square().rowwise().mean()).sqrt().matrix();
-    for (Eigen::Index i = 0; i < stddev_.size(); ++i) {
-      if (!(stddev_[i] > 0.0)) stddev_[i] = 1.0;
+    const Eigen::VectorXd mean = data.rowwise().mean();
+    Eigen::VectorXd stddev =
+        ((data.colwise() - mean).array().square().rowwise().mean()).sqrt().matrix();
+    for (Eigen::Index i = 0; i < stddev.size(); ++i) {
+      DELTAARRAY_CHECK(std::isfinite(mean[i]) && std::isfinite(stddev[i]),
+                       "Standardizer::fit: feature "
+                           << i << " must have a finite mean and standard deviation, got mean "
+                           << mean[i] << " and stddev " << stddev[i] << " (values from "
+                           << data.row(i).minCoeff() << " to " << data.row(i).maxCoeff()
+                           << ": rescale the data)");
+      if (!(stddev[i] > 0.0)) stddev[i] = 1.0;
     }
+    mean_ = mean;
+    stddev_ = stddev;
   }
 
   /// Sets mean and stddev directly. @throws invalid_argument on a size mismatch, a
