@@ -79,8 +79,13 @@ class ArrayScene : private FingertipSource {
   ArrayScene& operator=(const ArrayScene&) = delete;
   virtual ~ArrayScene() = default;
 
-  /// Runs one rollout (see ArrayEngine::rollout()).
-  /// @throws invalid_argument for a bad request, an object whose centre is off the array,
+  /// Runs one rollout (see ArrayEngine::rollout()). An object that speeds up past what the
+  /// automatic step cap can resolve (its step would fall below tick / kMaxStepsPerTick) ends
+  /// the rollout with status kDiverged, so a tick takes a bounded number of capped steps.
+  /// @throws invalid_argument for a bad request (RolloutRequest::validate()), a start speed
+  ///   the scene cannot resolve (above maxResolvableObjectSpeed(): SceneOptions::kStepTravel
+  ///   fingertip radii per step at kMaxStepsPerTick steps a tick, less the fingertips' peak
+  ///   speed; 30 m/s minus that for the defaults), an object whose centre is off the array,
   ///   without a fingertip under it, or intersecting a fingertip at t = 0, or a fingertip
   ///   motion the integrator cannot resolve (its peak speed and period, sampled over one
   ///   cycle at the start, need steps below tick / SceneOptions::kMaxStepsPerTick, or below
@@ -195,6 +200,12 @@ class ArrayScene : private FingertipSource {
   std::unique_ptr<SimTK::Integrator> makeIntegrator() const;
   double resolveStepCap();
   double stepCapAt(const SimTK::State& state) const;
+  // The fastest object point (m/s) whose automatic step cap stays at or above the floor
+  // tick / kMaxStepsPerTick, given the fingertips' peak speed (resolveStepCap()).
+  double maxResolvableObjectSpeed() const {
+    const double floor = options_.tickLength / SceneOptions::kMaxStepsPerTick;
+    return SceneOptions::kStepTravel * options_.fingertipRadius / floor - peakTipSpeed_;
+  }
   int tunnellingFingertip(const SimTK::State& state) const;
   ObjectSample sample(const SimTK::State& state, ContactSummary* summary = nullptr,
                       FingertipFrame* frame = nullptr) const;
@@ -467,6 +478,7 @@ inline double ArrayScene::resolveStepCap() {
                             << " s to resolve the fingertip motion (period " << span
                             << " s, peak speed " << peak << " m/s), got " << options_.maxStepSize
                             << " s (hint: 0 picks the cap automatically)");
+    peakTipSpeed_ = peak;
     return options_.maxStepSize;
   }
   peakTipSpeed_ = peak;
@@ -586,6 +598,16 @@ inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
   yielded_ = false;
   invalidateFingertipCache();
   SimTK::State state = initialState(request.start);
+  // A start the step cap cannot resolve would take unbounded steps per tick (1e4 m/s: 333 337
+  // steps in the first tick): refuse it before anything runs.
+  DELTAARRAY_CHECK(request.start.velocity.norm() <= maxResolvableObjectSpeed(),
+                   "ArraySimulator::rollout: start speed |start.velocity| must be at most "
+                       << maxResolvableObjectSpeed() << " m/s (" << SceneOptions::kStepTravel
+                       << " fingertip radii per integrator step at "
+                       << SceneOptions::kMaxStepsPerTick << " steps per tick of "
+                       << options_.tickLength << " s, less the fingertips' peak speed "
+                       << peakTipSpeed_ << " m/s), got " << request.start.velocity.norm()
+                       << " m/s (hint: a longer tick or a slower start)");
   if (faulted_.anyWeak()) {
     // The lags start on their targets at t = 0, where initialState() put them.
     controllerSetpoints(0.0, P_, V_);
@@ -619,12 +641,21 @@ inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
   int tunnel = -1;
   double yieldTime = 0.0;  // when the yield offsets were last updated, s
   double lagTime = 0.0;    // when the weak fingertips' lags were last advanced, s
+  // The automatic cap's floor: an object faster than the scene resolves ends the rollout.
+  const double capFloor =
+      options_.maxStepSize > 0.0 ? 0.0 : options_.tickLength / SceneOptions::kMaxStepsPerTick;
+  bool tooFast = false;
   for (int tick = 1; tick <= request.ticks; ++tick) {
     try {
       const double tEnd = tick * options_.tickLength;
       while (integ->getTime() < tEnd) {
         const double t0 = std::max(integ->getTime(), request.metrics.skipTime);
-        integ->setMaximumStepSize(stepCapAt(integ->getState()));
+        const double cap = stepCapAt(integ->getState());
+        if (cap < capFloor) {
+          tooFast = true;
+          break;
+        }
+        integ->setMaximumStepSize(cap);
         // tEnd also as the scheduled event time, as TimeStepper passed it: the step ends on
         // the tick exactly (a report time alone would let the step overshoot and interpolate).
         integ->stepTo(tEnd, tEnd);
@@ -656,6 +687,15 @@ inline RolloutResult ArrayScene::runRollout(const RolloutRequest& request) {
       }
     } catch (const std::exception& e) {
       stop(RolloutStatus::kDiverged, tick, std::string("integrator failed: ") + e.what());
+      break;
+    }
+    if (tooFast) {
+      stop(RolloutStatus::kDiverged, tick,
+           "the object moves faster than the scene resolves: its step cap fell below " +
+               std::to_string(capFloor) + " s (more than " +
+               std::to_string(static_cast<int>(SceneOptions::kMaxStepsPerTick)) +
+               " steps per tick; object speed above " + std::to_string(maxResolvableObjectSpeed()) +
+               " m/s)");
       break;
     }
     if (tunnel >= 0) {
