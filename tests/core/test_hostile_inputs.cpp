@@ -8,10 +8,13 @@
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/core/ranges.hpp>
 #include <deltaarray/field/field.hpp>
+#include <deltaarray/grid/grid.hpp>
 #include <deltaarray/learning/nn/point_inverse.hpp>
 #include <deltaarray/sim/camera.hpp>
 #include <deltaarray/sim/faults.hpp>
 #include <deltaarray/sim/rollout.hpp>
+#include <deltaarray/tasks/pose_task.hpp>
+#include <deltaarray/tasks/wall_sampling.hpp>
 
 #include <gtest/gtest.h>
 
@@ -329,6 +332,26 @@ TEST(HostileInputs, RolloutRequestRefusesAStartOutsideThePhysicalRanges) {
   rq.start.position = Vec2(1e308, 0);
   expectInvalid([&] { rq.validate(); },
                 "RolloutRequest: start.position (m) must be within +-1000 m");
+}
+
+TEST(HostileInputs, FieldAndTaskPositionsAreCheckedTheSameWay) {
+  // A twist field about a centre at 1e308 m gives omega x (p - c) = inf at every delta.
+  expectInvalid([] { da::TwistField::rotation(Vec2(1e308, 0), 1.0); },
+                "TwistField::rotation: center (m) must be within +-1000 m");
+  da::TwistField f(Vec2::Zero(), 1.0, Vec2(1e3, -1e3));
+  expectInvalid([&] { f.setCenter(Vec2(0, -1e200)); },
+                "TwistField::setCenter: center (m) must be within +-1000 m");
+  EXPECT_TRUE(f.velocity(0, Vec2(-1e3, 1e3)).allFinite());
+  da::ObjectTrajectory trajectory;
+  trajectory.push_back(da::ObjectSample{});
+  expectInvalid(
+      [&] {
+        da::poseOutcome(trajectory, Pose2(1e308, 0, 0), {0.01, 0.1});
+      },
+      "poseOutcome: goal must have x and y within +-1000 m");
+  const da::HexGrid<4, 4> grid(0.0375);
+  expectInvalid([&] { da::stopWall(grid, Vec2(0.05, 0.05), Vec2(1e300, 0.05), 0.02, 0.05); },
+                "stopWall: goal (m) must be within +-1000 m");
 }
 
 }  // namespace hostile_test

@@ -356,5 +356,5 @@ TEST(CountStatuses, SkippedJobsUnderTheirReasonUnlessLeftOut) {
   EXPECT_EQ(all, (std::map<std::string, int>{{"ok", 2}, {"tipped", 1}, {"no_wall_found", 1}}));
   EXPECT_EQ(da::countStatuses(out, false), (std::map<std::string, int>{{"ok", 2}, {"tipped", 1}}));
   // evaluateTranslations counts the same way.
-  EXPECT_EQ(da::evaluateTranslations(out, std::vector<Vec2>(4)).statuses, all);
+  EXPECT_EQ(da::evaluateTranslations(out, std::vector<Vec2>(4, Vec2::Zero())).statuses, all);
 }

@@ -7,6 +7,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/pose.hpp"
+#include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/field/field_traits.hpp"
 
@@ -29,8 +30,8 @@ class TwistField {
  public:
   /// @param velocity v, velocity of the point @p center, m/s (finite).
   /// @param omega angular velocity about +z, rad/s (finite; > 0 turns counter-clockwise).
-  /// @param center c, world x, y, m (finite).
-  /// @throws invalid_argument for a non-finite value.
+  /// @param center c, world x, y, m (finite, within +-kMaxPositionM, core/ranges.hpp).
+  /// @throws invalid_argument for a non-finite value or a centre outside the position range.
   explicit TwistField(const Vec2& velocity = Vec2::Zero(), double omega = 0.0,
                       const Vec2& center = Vec2::Zero()) {
     setVelocity(velocity);
@@ -45,7 +46,7 @@ class TwistField {
   /// A pure rotation at @p omega (rad/s) about @p center (m): V(p) = omega x (p - c).
   /// @throws invalid_argument for a non-finite value.
   static TwistField rotation(const Vec2& center, double omega) {
-    checkAllFinite(center, "TwistField::rotation", "center (m)");
+    checkPositions(center, "TwistField::rotation", "center (m)");
     checkFinite(omega, "TwistField::rotation", "omega (rad/s)");
     return TwistField(Vec2::Zero(), omega, center);
   }
@@ -60,9 +61,10 @@ class TwistField {
     checkFinite(omega, "TwistField::setOmega", "omega (rad/s)");
     omega_ = omega;
   }
-  /// @throws invalid_argument for a non-finite centre (the field is kept).
+  /// @throws invalid_argument for a centre that is not finite or outside the position range
+  ///   (core/ranges.hpp; the field is kept).
   void setCenter(const Vec2& center) {
-    checkAllFinite(center, "TwistField::setCenter", "center (m)");
+    checkPositions(center, "TwistField::setCenter", "center (m)");
     c_ = center;
   }
   /// Sets v and omega from @p twist (its reference point is the centre).

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/sim/object_trajectory.hpp"
 
@@ -84,7 +85,8 @@ inline double maxTiltOf(const ObjectTrajectory& traj) {
 /// @param traj at least two finite samples within the measured span.
 /// @param opts direction, goal, spacing and skipped settling time.
 /// @throws invalid_argument for fewer than two samples in the span, a zero or non-finite
-///   direction, a non-finite goal, or a non-positive spacing.
+///   direction, a goal outside the position range (core/ranges.hpp), or a non-positive
+///   spacing.
 inline ObjectMetrics computeMetrics(const ObjectTrajectory& traj, const MetricsOptions& opts = {}) {
   constexpr const char* kWhere = "computeMetrics";
   checkPositive(opts.spacing, kWhere, "spacing (m)");
@@ -96,7 +98,7 @@ inline ObjectMetrics computeMetrics(const ObjectTrajectory& traj, const MetricsO
                      kWhere << ": direction must be non-zero, got (0, 0)");
     dir = opts.direction->normalized();
   }
-  if (opts.goal) checkAllFinite(*opts.goal, kWhere, "goal (m)");
+  if (opts.goal) checkPositions(*opts.goal, kWhere, "goal (m)");
   DELTAARRAY_CHECK(!traj.empty(), kWhere << ": expected at least 2 samples, got 0");
 
   std::size_t first = 0;

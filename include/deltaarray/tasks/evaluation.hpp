@@ -23,6 +23,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/parallel.hpp"
+#include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/sim/rollout.hpp"
 #include "deltaarray/tasks/statistics.hpp"
@@ -255,7 +256,7 @@ struct TranslationEvaluation {
 };
 
 /// Evaluates @p outcomes against @p goals (same order). @throws invalid_argument when the
-/// sizes differ or a goal is not finite.
+/// sizes differ or a goal is not finite or outside the position range (core/ranges.hpp).
 inline TranslationEvaluation evaluateTranslations(const std::vector<TranslationOutcome>& outcomes,
                                                   const std::vector<Vec2>& goals) {
   DELTAARRAY_CHECK(outcomes.size() == goals.size(),
@@ -265,7 +266,7 @@ inline TranslationEvaluation evaluateTranslations(const std::vector<TranslationO
   e.perTask.assign(outcomes.size(), std::numeric_limits<double>::quiet_NaN());
   int failed = 0;
   for (std::size_t k = 0; k < outcomes.size(); ++k) {
-    checkAllFinite(goals[k], "evaluateTranslations", "goal (m)");
+    checkPositions(goals[k], "evaluateTranslations", "goal (m)");
     ++e.statuses[outcomes[k].statusName()];
     if (outcomes[k].ok())
       e.perTask[k] = (outcomes[k].final - goals[k]).norm();

@@ -25,6 +25,7 @@
 #include "deltaarray/core/pose.hpp"
 #include "deltaarray/core/pose_path.hpp"
 #include "deltaarray/core/random.hpp"
+#include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/sim/object_trajectory.hpp"
 #include "deltaarray/tasks/evaluation.hpp"
@@ -134,13 +135,15 @@ struct PoseOutcome {
 };
 
 /// The outcome of @p trajectory (every sample of a rollout) against @p goal.
-/// @throws invalid_argument for an empty trajectory, a non-finite goal, a tolerance that is
-///   not positive, or a symmetry < 1.
+/// @throws invalid_argument for an empty trajectory, a goal that is not finite or outside
+///   the position range (core/ranges.hpp), a tolerance that is not positive, or a symmetry
+///   < 1.
 inline PoseOutcome poseOutcome(const ObjectTrajectory& trajectory, const Pose2& goal,
                                const PoseTolerance& tolerance, int symmetry = 1) {
   DELTAARRAY_CHECK(!trajectory.empty(), "poseOutcome: the trajectory is empty");
   DELTAARRAY_CHECK(goal.isFinite(), "poseOutcome: expected a finite goal, got ("
                                         << goal.x << ", " << goal.y << ", " << goal.yaw << ")");
+  checkPose(goal, "poseOutcome", "goal");
   checkPositive(tolerance.position, "poseOutcome", "tolerance.position (m)");
   checkPositive(tolerance.heading, "poseOutcome", "tolerance.heading (rad)");
   PoseOutcome o;

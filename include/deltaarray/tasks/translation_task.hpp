@@ -12,6 +12,7 @@
 #include "deltaarray/core/pose.hpp"
 #include "deltaarray/core/pose_path.hpp"
 #include "deltaarray/core/random.hpp"
+#include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/grid/grid_traits.hpp"
 #include "deltaarray/sim/object.hpp"
@@ -92,13 +93,15 @@ void checkOnArray(const Grid& grid, const Vec2& goal, const char* where, const c
 
 /// Requires the whole footprint of @p object at @p pose to lie on @p grid (its outline,
 /// sampled every few millimetres, over cells). @throws invalid_argument naming @p where and
-/// @p what, the pose, and the first point of the footprint that is off the array.
+/// @p what, the pose, and the first point of the footprint that is off the array (a pose
+/// outside the position range, core/ranges.hpp, by that range).
 template <typename Grid>
 void checkFootprintOnArray(const Grid& grid, const ObjectSpec& object, const Pose2& pose,
                            const char* where, const char* what) {
   const Box2 b = grid.bounds();
   DELTAARRAY_CHECK(pose.isFinite(), where << ": " << what << " must be a finite pose, got ("
                                           << pose.x << ", " << pose.y << ", " << pose.yaw << ")");
+  checkPose(pose, where, what);
   const std::vector<Vec2> outline = object.footprintOutline(pose.position(), pose.yaw);
   for (std::size_t k = 0; k < outline.size(); ++k) {
     const Vec2& a = outline[k];

@@ -13,6 +13,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/random.hpp"
+#include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/field/walls.hpp"
 #include "deltaarray/grid/grid_traits.hpp"
@@ -39,15 +40,16 @@ struct WallTipOptions {
 /// delta whose cell centre lies within options.reach spacings of it, nearest first, its tip
 /// moved onto the segment's closest point, skipping one that would stand closer than
 /// options.minGap to a tip already on a wall of @p mask. Returns the number raised.
-/// @throws invalid_argument for non-finite or equal end points (a wall of zero length), a
+/// @throws invalid_argument for end points that are non-finite, outside the position range
+///   (core/ranges.hpp) or equal (a wall of zero length), a
 ///   mask of the wrong size, bad options, or a segment no delta can reach (off the array).
 template <typename Grid>
 int raiseWallTips(const Grid& grid, WallMask& mask, const Vec2& a, const Vec2& b,
                   const WallTipOptions& options = {}) {
   static_assert(is_grid_topology_v<Grid>, "deltaarray: raiseWallTips needs a Grid type");
   constexpr const char* kWhere = "raiseWallTips";
-  checkAllFinite(a, kWhere, "a (m)");
-  checkAllFinite(b, kWhere, "b (m)");
+  checkPositions(a, kWhere, "a (m)");
+  checkPositions(b, kWhere, "b (m)");
   options.validate(kWhere);
   DELTAARRAY_CHECK(mask.size() == Grid::kSize,
                    kWhere << ": mask has " << mask.size() << " deltas, grid has " << Grid::kSize);
@@ -138,8 +140,8 @@ CornerWalls designCornerWalls(const Grid& grid, const Vec2& start, const Vec2& g
                               const CornerWallOptions& options = {}) {
   static_assert(is_grid_topology_v<Grid>, "deltaarray: cornerWalls needs a Grid type");
   constexpr const char* kWhere = "cornerWalls";  // the public name: errors speak of it
-  checkAllFinite(start, kWhere, "start (m)");
-  checkAllFinite(goal, kWhere, "goal (m)");
+  checkPositions(start, kWhere, "start (m)");
+  checkPositions(goal, kWhere, "goal (m)");
   checkFinite(yaw, kWhere, "yaw (rad)");
   checkPositive(tipRadius, kWhere, "tipRadius (m)");
   options.validate();
@@ -219,7 +221,8 @@ void checkWallsClear(const Grid& grid, const WallMask& mask, const ObjectSpec& o
 /// into the other and seats against both (measured: docs/results.md). A wall that fewer than
 /// options.minTips deltas can reach is left out and the attractor does not pull beyond the
 /// goal on its axis.
-/// @throws invalid_argument for non-finite input, start == goal, a non-cuboid object, a
+/// @throws invalid_argument for non-finite input, a start or goal outside the position range
+///   (core/ranges.hpp), start == goal, a non-cuboid object, a
 ///   non-positive tipRadius, bad options, or a wall fingertip that would touch the object
 ///   where it starts (checkWallsClear).
 template <typename Grid>

@@ -10,6 +10,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/random.hpp"
+#include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/field/walls.hpp"
 #include "deltaarray/grid/grid_traits.hpp"
@@ -40,12 +41,15 @@ struct WallSamplingOptions {
 
 /// Draws a wall separating @p start from the attractor centre @p center by rejection sampling
 /// (paper Sec. VI-B). Returns nothing when no acceptable wall was found in maxTries draws.
-/// @throws invalid_argument for non-finite points or inconsistent options.
+/// @throws invalid_argument for points that are not finite or outside the position range
+///   (core/ranges.hpp), or inconsistent options.
 template <typename Grid>
 std::optional<Wall> sampleWall(const Grid& grid, const Vec2& start, const Vec2& center, Rng& rng,
                                const WallSamplingOptions& o = {}) {
   DELTAARRAY_CHECK(start.allFinite() && center.allFinite(),
                    "sampleWall: start and center must be finite");
+  checkPositions(start, "sampleWall", "start (m)");
+  checkPositions(center, "sampleWall", "center (m)");
   DELTAARRAY_CHECK(o.minHalfLength > 0 && o.minHalfLength <= o.maxHalfLength &&
                        o.minFraction >= 0 && o.minFraction <= o.maxFraction && o.maxFraction <= 1 &&
                        o.maxTilt >= 0 && o.maxTries >= 1 && std::isfinite(o.startClearance) &&
@@ -117,15 +121,20 @@ std::optional<WallTask> sampleWallTask(const Grid& grid, const TaskRegion& regio
 /// @p standoff (m) beyond the goal (e.g. the object's half-side plus a fingertip radius), of
 /// half-length @p halfLength (m), its normal along the approach.
 /// @throws invalid_argument for non-finite points, start == goal, a negative or non-finite
-///   standoff, or a non-positive halfLength.
+///   standoff, a non-positive halfLength, or points or lengths outside the position range
+///   (core/ranges.hpp).
 template <typename Grid>
 Wall stopWall(const Grid& grid, const Vec2& start, const Vec2& goal, double standoff,
               double halfLength) {
   DELTAARRAY_CHECK(start.allFinite() && goal.allFinite() && (goal - start).norm() > 0.0,
                    "stopWall: start and goal must be finite and apart, got ("
                        << start.transpose() << ") and (" << goal.transpose() << ")");
+  checkPositions(start, "stopWall", "start (m)");
+  checkPositions(goal, "stopWall", "goal (m)");
   checkNonNegative(standoff, "stopWall", "standoff (m)");
+  checkPosition(standoff, "stopWall", "standoff (m)");
   checkPositive(halfLength, "stopWall", "halfLength (m)");
+  checkPosition(halfLength, "stopWall", "halfLength (m)");
   const Vec2 n = (goal - start).normalized();
   const Vec2 along(-n.y(), n.x());
   const Vec2 wallPoint = goal + standoff * n;
@@ -151,13 +160,16 @@ bool raisedNear(const Grid& grid, const Walls& walls, const Vec2& p, double clea
 /// its cell (up to @p reach, m) onto the ideal segment, shifted by @p shift (m) along the
 /// wall's normal: the paper's variant that places walls continuously, e.g. using the object's
 /// size. Without it, wall fingertips stand at their cell centres.
+/// @throws invalid_argument for a non-finite shift or normal, a negative or non-finite reach,
+///   wall end points that are not finite or outside the position range (core/ranges.hpp),
+///   a wall of zero length, or one that crosses no cell.
 template <typename Grid>
 WallMask wallMask(const Grid& grid, const Wall& wall, bool continuous = false, double shift = 0.0,
                   double reach = 0.0) {
   checkFinite(shift, "wallMask", "shift (m)");
   checkNonNegative(reach, "wallMask", "reach (m)");
-  checkAllFinite(wall.a, "wallMask", "wall.a (m)");
-  checkAllFinite(wall.b, "wallMask", "wall.b (m)");
+  checkPositions(wall.a, "wallMask", "wall.a (m)");
+  checkPositions(wall.b, "wallMask", "wall.b (m)");
   checkAllFinite(wall.normal, "wallMask", "wall.normal");
   DELTAARRAY_CHECK((wall.b - wall.a).norm() > 0.0,
                    "wallMask: the wall segment has zero length, at (" << wall.a.transpose() << ")");
