@@ -185,7 +185,7 @@ int exampleMain(int argc, char** argv) {
   x.tasks = da::sampleTasks(region, nEval, da::Rng::derive(opt.seed, 1), 2 * grid.spacing());
 
   da::io::Json summary;
-  summary["seed"] = static_cast<double>(opt.seed);
+  summary["seed"] = opt.seed;
   summary["quick"] = opt.quick;
   summary["tasks"] = nEval;
   summary["ticks"] = x.run.ticks;
@@ -232,7 +232,7 @@ int exampleMain(int argc, char** argv) {
   summary["table"] = table;
   const double seconds = wallStart.seconds();
   summary["wall_seconds"] = seconds;
-  summary["threads"] = static_cast<double>(opt.threads);
+  summary["threads"] = opt.threads;
   summary.save(opt.out + "/summary.json");
   csv.save(opt.out + "/tasks.csv");
   md.save(opt.out + "/table.md");

@@ -197,7 +197,7 @@ int exampleMain(int argc, char** argv) {
       da::drawBaseZOffsets(da::HexGrid8x8::kSize, kGait.lift(), da::Rng::derive(x.opt.seed, 1000))
           .col(2);
   da::io::Json summary;
-  summary["seed"] = static_cast<double>(x.opt.seed);
+  summary["seed"] = x.opt.seed;
   summary["quick"] = x.opt.quick;
   summary["tasks"] = x.tasks;
   summary["ticks"] = x.ticks;
@@ -225,7 +225,7 @@ int exampleMain(int argc, char** argv) {
   summary["square"] = poseTasks(x, da::SquareGrid<8, 8>(), x.scene, "square");
   const double seconds = wallStart.seconds();
   summary["wall_seconds"] = seconds;
-  summary["threads"] = static_cast<double>(x.opt.threads);
+  summary["threads"] = x.opt.threads;
   summary.save(x.opt.out + "/summary.json");
   std::printf("wrote %s in %.0f s on %u threads\n", x.opt.out.c_str(), seconds, x.opt.threads);
   return 0;

@@ -227,7 +227,7 @@ int translate(int argc, char** argv) {
   summary["status"] = toString(r.status);
   summary["ticks"] = r.ticksCompleted;
   summary["tick_length_s"] = scene.tickLength;
-  summary["seed"] = static_cast<double>(args.seed);
+  summary["seed"] = args.seed;
   summary["start"] = std::vector<double>{start.x, start.y, start.yaw * kDeg};
   summary["goal"] = std::vector<double>{goal.x, goal.y, goal.yaw * kDeg};
   summary["final"] =

@@ -21,10 +21,10 @@ namespace pose_report_test {
 
 namespace da = deltaarray;
 
+// `"key": v` as summary.json writes it (Json's number format, without dump()'s newline).
 std::string number(const char* key, double v) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "\"%s\": %.10g", key, v);
-  return buf;
+  const std::string text = da::io::Json(v).dump();
+  return "\"" + std::string(key) + "\": " + text.substr(0, text.size() - 1);
 }
 
 }  // namespace pose_report_test

@@ -51,12 +51,13 @@ TEST(EvaluationJson, ErrorsInMetresAndSpacingsWithTheStatuses) {
   const tr::Batch b = tr::twoTasks();
   const da::TranslationEvaluation ev = da::evaluateTranslations(b.outcomes, b.tasks);
   const std::string s = da::report::evaluationJson(ev, 0.0375).dump();
-  char mean[64];
-  std::snprintf(mean, sizeof mean, "\"mean_spacings\": %.10g", 0.003 / 0.0375);
-  EXPECT_NE(s.find("\"mean_m\": 0.003"), std::string::npos) << s;
-  EXPECT_NE(s.find(mean), std::string::npos) << s;
+  // The numbers as computed (summary.json writes every digit: 0.002999999999999989, not 0.003).
+  const da::io::Json back = da::io::Json::parse(s);
+  EXPECT_NEAR(back.at("mean_m").number(), 0.003, 1e-15) << s;
+  EXPECT_EQ(back.at("mean_m").number(), ev.errors.mean) << s;
+  EXPECT_EQ(back.at("mean_spacings").number(), ev.errors.mean / 0.0375) << s;
   EXPECT_NE(s.find("\"std_m\": null"), std::string::npos) << s;  // one value: unknown
-  EXPECT_NE(s.find("\"max_m\": 0.003"), std::string::npos) << s;
+  EXPECT_EQ(back.at("max_m").number(), ev.errors.max) << s;
   EXPECT_NE(s.find("\"count\": 1"), std::string::npos) << s;
   EXPECT_NE(s.find("\"failed\": 1"), std::string::npos) << s;
   EXPECT_NE(s.find("\"statuses\": {\n    \"ok\": 1,\n    \"tipped\": 1\n  }"), std::string::npos)

@@ -3,11 +3,20 @@
 /// A small JSON value for result summaries (summary.json). Non-finite numbers are written as
 /// null: JSON has no NaN, and a missing result must not read as a number. Json::parse reads
 /// such text back (and any other JSON text: RFC 8259).
+///
+/// Numbers round-trip exactly: an integer given as one (int, long, std::uint64_t, ...) is
+/// written with all its digits, a double with the fewest significant digits (at most 17) that
+/// read back to the same double, so `Json::parse(Json(x).dump()).number() == x` bit for bit
+/// for every finite x (-0.0 included). Text is UTF-8: parse() rejects invalid UTF-8 (overlong
+/// forms, surrogates, truncated sequences, lone \u surrogates), and dump() refuses to write a
+/// string that is not valid UTF-8.
 
 #include <cctype>
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
+#include <iomanip>
+#include <limits>
 #include <locale>
 #include <map>
 #include <sstream>
@@ -29,10 +38,23 @@ class Json {
   Json(std::nullptr_t) {}
   Json(bool b) : type_(Type::kBoolean), bool_(b) {}
   Json(double v) : type_(Type::kNumber), number_(v) {}
-  Json(int v) : Json(static_cast<double>(v)) {}
-  Json(long v) : Json(static_cast<double>(v)) {}
-  Json(unsigned v) : Json(static_cast<double>(v)) {}
-  Json(unsigned long v) : Json(static_cast<double>(v)) {}
+  /// An integer, written with all its digits (not rounded to a double).
+  Json(long long v)
+      : type_(Type::kNumber), number_(static_cast<double>(v)), exact_(Exact::kSigned), signed_(v) {}
+  Json(int v) : Json(static_cast<long long>(v)) {}
+  Json(long v) : Json(static_cast<long long>(v)) {}
+  /// An unsigned integer, written with all its digits (up to 2^64 - 1).
+  Json(unsigned long long v) : type_(Type::kNumber), number_(static_cast<double>(v)) {
+    if (v <= static_cast<unsigned long long>(std::numeric_limits<long long>::max())) {
+      exact_ = Exact::kSigned;
+      signed_ = static_cast<long long>(v);
+    } else {
+      exact_ = Exact::kUnsigned;
+      unsigned_ = v;
+    }
+  }
+  Json(unsigned v) : Json(static_cast<unsigned long long>(v)) {}
+  Json(unsigned long v) : Json(static_cast<unsigned long long>(v)) {}
   Json(const char* s) : type_(Type::kString), string_(s) {}
   Json(std::string s) : type_(Type::kString), string_(std::move(s)) {}
   Json(const std::vector<double>& v) : type_(Type::kArray) {
@@ -56,11 +78,29 @@ class Json {
     return j;
   }
 
+  /// Deepest nesting of arrays and objects parse() accepts (a top-level `[]` is 1 level): a
+  /// deeper text cannot overflow the stack.
+  static constexpr int kMaxDepth = 256;
+
   Type type() const { return type_; }
-  /// The number of a number value. @throws invalid_argument for other types.
+  /// The number of a number value (an integer beyond 2^53 rounded to the nearest double).
+  /// @throws invalid_argument for other types.
   double number() const {
     DELTAARRAY_CHECK(type_ == Type::kNumber, "Json::number: not a number");
     return number_;
+  }
+  /// The exact value of an integral number in the range of long long (given as an integer,
+  /// parsed from digits without fraction or exponent, or a double holding an integer).
+  /// @throws invalid_argument for other types, fractions and integers out of that range.
+  long long integer() const {
+    DELTAARRAY_CHECK(type_ == Type::kNumber, "Json::integer: not a number");
+    if (exact_ == Exact::kSigned) return signed_;
+    constexpr double kTwo63 = 9223372036854775808.0;
+    DELTAARRAY_CHECK(
+        exact_ == Exact::kNone && std::floor(number_) == number_ && number_ >= -kTwo63 &&
+            number_ < kTwo63,
+        "Json::integer: not an integer in the range of long long, got " << formatNumber());
+    return static_cast<long long>(number_);
   }
 
   /// The text of a string value. @throws invalid_argument for other types.
@@ -137,9 +177,14 @@ class Json {
   }
 
   /// The value of JSON text @p text (RFC 8259: one value, surrounded by white space only;
-  /// numbers become doubles, \u escapes UTF-8, duplicate keys are kept in order).
+  /// numbers become doubles, and integers without fraction or exponent that fit in 64 bits
+  /// keep their exact value (integer()); \u escapes become UTF-8; duplicate keys are kept in
+  /// order).
   /// @throws invalid_argument "Json::parse: expected ... at offset N, got ..." for text that
-  ///   is not JSON.
+  ///   is not JSON, for a number beyond the range of double (such as 1e400: JSON cannot hold
+  ///   infinity, and it is not silently made +-HUGE_VAL or DBL_MAX; a number too small for a
+  ///   double becomes 0 or a subnormal, as JSON allows), for nesting deeper than kMaxDepth and
+  ///   for strings that are not valid UTF-8.
   static Json parse(const std::string& text) {
     std::size_t pos = 0;
     Json v = parseValue(text, pos, 0);
@@ -149,6 +194,7 @@ class Json {
   }
 
   /// Serialised text with two-space indentation.
+  /// @throws invalid_argument "Json::dump: ..." if a string or key is not valid UTF-8.
   std::string dump() const {
     std::ostringstream o;
     write(o, 0);
@@ -156,8 +202,22 @@ class Json {
     return o.str();
   }
 
-  /// Writes the text. @throws std::runtime_error if the file cannot be written.
-  void save(const std::string& path) const { writeText(path, dump()); }
+  /// Writes dump() to @p path, all or nothing (writeTextAtomically()).
+  /// @throws io_error "Json::save: cannot write PATH: reason" if the file cannot be written
+  ///   (@p path is then as it was); invalid_argument as dump().
+  void save(const std::string& path) const { writeTextAtomically(path, dump(), "Json::save"); }
+
+  /// The offset of the first byte of @p s that does not begin a valid UTF-8 sequence
+  /// (RFC 3629: no overlong forms, no surrogates, nothing above U+10FFFF, no truncated
+  /// sequence), or std::string::npos if all of @p s is valid UTF-8.
+  static std::size_t invalidUtf8(const std::string& s) {
+    for (std::size_t i = 0; i < s.size();) {
+      const std::size_t n = utf8Length(s, i);
+      if (n == 0) return i;
+      i += n;
+    }
+    return std::string::npos;
+  }
 
  private:
   void write(std::ostringstream& o, int indent) const {
@@ -170,13 +230,7 @@ class Json {
         o << (bool_ ? "true" : "false");
         break;
       case Type::kNumber:
-        if (!std::isfinite(number_)) {
-          o << "null";
-        } else {
-          char buf[40];
-          std::snprintf(buf, sizeof buf, "%.10g", number_);
-          o << buf;
-        }
+        o << formatNumber();
         break;
       case Type::kString:
         o << '"' << escape(string_) << '"';
@@ -209,8 +263,37 @@ class Json {
     }
   }
 
+  /// The number's text: all digits of an integer; for a double, null if it is not finite,
+  /// else the integer digits when it holds an integer below 2^53, else the shortest of
+  /// %.15g, %.16g, %.17g that reads back to the same double (17 always does).
+  std::string formatNumber() const {
+    if (exact_ == Exact::kSigned) return std::to_string(signed_);
+    if (exact_ == Exact::kUnsigned) return std::to_string(unsigned_);
+    if (!std::isfinite(number_)) return "null";
+    constexpr double kTwo53 = 9007199254740992.0;
+    if (number_ == 0.0) return std::signbit(number_) ? "-0" : "0";
+    if (std::floor(number_) == number_ && std::fabs(number_) < kTwo53)
+      return std::to_string(static_cast<long long>(number_));
+    std::string text;
+    for (int digits = 15; digits <= 17; ++digits) {
+      std::ostringstream o;
+      o.imbue(std::locale::classic());
+      o << std::setprecision(digits) << number_;
+      text = o.str();
+      if (readDouble(text) == number_) break;
+    }
+    return text;
+  }
+  /// @p text (a valid JSON number) as a double; NaN if it is beyond the range of double.
+  static double readDouble(const std::string& text) {
+    std::istringstream in(text);
+    in.imbue(std::locale::classic());
+    double v = 0.0;
+    in >> v;  // overflow sets failbit (and v to +-DBL_MAX); underflow gives 0 or a subnormal
+    return in.fail() || !std::isfinite(v) ? std::numeric_limits<double>::quiet_NaN() : v;
+  }
+
   // ---- parsing (parse()) ----
-  static constexpr int kMaxDepth = 256;  // nesting bound: a deep text cannot overflow the stack
 
   [[noreturn]] static void parseError(const std::string& text, std::size_t pos,
                                       const char* expected) {
@@ -232,11 +315,13 @@ class Json {
     pos += n;
     return true;
   }
+  // @p depth: the number of arrays and objects around the value at @p pos.
   static Json parseValue(const std::string& t, std::size_t& pos, int depth) {
-    if (depth > kMaxDepth) parseError(t, pos, "at most 256 levels of nesting");
     skipSpace(t, pos);
     if (pos >= t.size()) parseError(t, pos, "a value");
     const char c = t[pos];
+    if ((c == '{' || c == '[') && depth + 1 > kMaxDepth)
+      parseError(t, pos, "at most 256 levels of nesting (Json::kMaxDepth)");
     if (c == '{') {
       Json o = object();
       ++pos;
@@ -279,9 +364,9 @@ class Json {
     if (consume(t, pos, "true")) return Json(true);
     if (consume(t, pos, "false")) return Json(false);
     if (consume(t, pos, "null")) return Json();
-    return Json(parseNumber(t, pos));
+    return parseNumber(t, pos);
   }
-  static double parseNumber(const std::string& t, std::size_t& pos) {
+  static Json parseNumber(const std::string& t, std::size_t& pos) {
     // The grammar first (strtod alone would take "inf", hex and a leading '+').
     const std::size_t begin = pos;
     auto digits = [&] {
@@ -295,20 +380,40 @@ class Json {
       ++pos;
     else if (!digits())
       parseError(t, begin, "a value");
+    bool integral = true;
     if (pos < t.size() && t[pos] == '.') {
       ++pos;
+      integral = false;
       if (!digits()) parseError(t, pos, "a digit");
     }
     if (pos < t.size() && (t[pos] == 'e' || t[pos] == 'E')) {
       ++pos;
+      integral = false;
       if (pos < t.size() && (t[pos] == '+' || t[pos] == '-')) ++pos;
       if (!digits()) parseError(t, pos, "a digit");
     }
-    std::istringstream in(t.substr(begin, pos - begin));
-    in.imbue(std::locale::classic());
-    double v = 0.0;
-    in >> v;  // out of range: +-HUGE_VAL or 0, as JSON leaves it to the reader
-    return v;
+    const std::string text = t.substr(begin, pos - begin);
+    const bool negative = text[0] == '-';
+    if (integral && text != "-0") {  // "-0" is the double -0.0
+      // The exact value while it fits in 64 bits (a seed, a count), a double beyond.
+      unsigned long long magnitude = 0;
+      bool fits = true;
+      constexpr unsigned long long kMax = std::numeric_limits<unsigned long long>::max();
+      for (std::size_t k = negative ? 1 : 0; k < text.size() && fits; ++k) {
+        const auto d = static_cast<unsigned long long>(text[k] - '0');
+        fits = magnitude <= (kMax - d) / 10;
+        magnitude = magnitude * 10 + d;
+      }
+      constexpr auto kMaxSigned =
+          static_cast<unsigned long long>(std::numeric_limits<long long>::max());
+      if (fits && !negative) return Json(magnitude);
+      if (fits && magnitude <= kMaxSigned) return Json(-static_cast<long long>(magnitude));
+      if (fits && magnitude == kMaxSigned + 1) return Json(std::numeric_limits<long long>::min());
+    }
+    const double v = readDouble(text);
+    if (std::isnan(v))
+      parseError(t, begin, "a number within the range of double (JSON cannot hold infinity)");
+    return Json(v);
   }
   static std::string parseString(const std::string& t, std::size_t& pos) {
     ++pos;  // the opening quote
@@ -319,6 +424,13 @@ class Json {
       if (c == '"') return out;
       if (static_cast<unsigned char>(c) < 0x20)
         parseError(t, pos - 1, "an escaped control character");
+      if (static_cast<unsigned char>(c) >= 0x80) {
+        const std::size_t n = utf8Length(t, pos - 1);
+        if (n == 0) parseError(t, pos - 1, "valid UTF-8");
+        out.append(t, pos - 1, n);
+        pos += n - 1;
+        continue;
+      }
       if (c != '\\') {
         out += c;
         continue;
@@ -348,7 +460,11 @@ class Json {
           break;
         case 'u': {
           unsigned long cp = parseHex4(t, pos);
-          if (cp >= 0xD800 && cp < 0xDC00 && t.compare(pos, 2, "\\u") == 0) {  // a surrogate pair
+          if (cp >= 0xDC00 && cp < 0xE000)  // a surrogate is not a character: UTF-8 has none
+            parseError(t, pos - 6, "a high surrogate before a low one");
+          if (cp >= 0xD800 && cp < 0xDC00) {  // a surrogate pair
+            if (t.compare(pos, 2, "\\u") != 0)
+              parseError(t, pos, "a low surrogate after a high one");
             pos += 2;
             const unsigned long low = parseHex4(t, pos);
             if (low < 0xDC00 || low >= 0xE000) parseError(t, pos - 4, "a low surrogate");
@@ -390,7 +506,35 @@ class Json {
     }
   }
 
+  /// The length (1 to 4) of the valid UTF-8 sequence at @p s[@p i], 0 if there is none.
+  static std::size_t utf8Length(const std::string& s, std::size_t i) {
+    auto at = [&](std::size_t k) {
+      return i + k < s.size() ? static_cast<unsigned>(static_cast<unsigned char>(s[i + k])) : 0u;
+    };
+    auto next = [&](std::size_t k, unsigned lo, unsigned hi) { return at(k) >= lo && at(k) <= hi; };
+    const unsigned c = at(0);
+    if (c < 0x80) return 1;
+    if (c >= 0xC2 && c <= 0xDF) return next(1, 0x80, 0xBF) ? 2 : 0;  // C0, C1: overlong
+    if (c >= 0xE0 && c <= 0xEF) {
+      const unsigned lo = c == 0xE0 ? 0xA0 : 0x80;  // E0 80-9F: overlong
+      const unsigned hi = c == 0xED ? 0x9F : 0xBF;  // ED A0-BF: surrogates
+      return next(1, lo, hi) && next(2, 0x80, 0xBF) ? 3 : 0;
+    }
+    if (c >= 0xF0 && c <= 0xF4) {
+      const unsigned lo = c == 0xF0 ? 0x90 : 0x80;  // F0 80-8F: overlong
+      const unsigned hi = c == 0xF4 ? 0x8F : 0xBF;  // F4 90-: beyond U+10FFFF
+      return next(1, lo, hi) && next(2, 0x80, 0xBF) && next(3, 0x80, 0xBF) ? 4 : 0;
+    }
+    return 0;  // a continuation byte, or F5-FF
+  }
+
   static std::string escape(const std::string& s) {
+    const std::size_t bad = invalidUtf8(s);
+    DELTAARRAY_CHECK(bad == std::string::npos,
+                     "Json::dump: strings must be valid UTF-8, got byte 0x"
+                         << std::hex << static_cast<unsigned>(static_cast<unsigned char>(s[bad]))
+                         << std::dec << " at offset " << bad << " of a " << s.size()
+                         << "-byte string");
     std::string out;
     for (char c : s) {
       if (c == '"' || c == '\\') {
@@ -412,6 +556,11 @@ class Json {
   Type type_ = Type::kNull;
   bool bool_ = false;
   double number_ = 0.0;
+  // An integer given or parsed as one keeps its exact value beside number_.
+  enum class Exact : unsigned char { kNone, kSigned, kUnsigned };
+  Exact exact_ = Exact::kNone;
+  long long signed_ = 0;
+  unsigned long long unsigned_ = 0;
   std::string string_;
   std::vector<Json> items_;
   std::vector<std::pair<std::string, Json>> members_;
