@@ -17,13 +17,14 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <deltaarray/control/array_controller.hpp>
 #include <deltaarray/field/fields.hpp>
 #include <deltaarray/gait/phase_partition.hpp>
 #include <deltaarray/grid/hex_grid.hpp>
+#include <deltaarray/io/text_file.hpp>
 #include <deltaarray/kinematics/kinematics.hpp>
 #include <deltaarray/trajectory/ellipse.hpp>
 
@@ -74,7 +75,7 @@ void writeSvg(const std::string& file, const Robot& robot, const Vec3& rest, dou
     e(j, 1) = 1e3 * lift * std::sin(psi);
   }
   const double w = 420, ht = 420;
-  std::ofstream out(file);
+  std::ostringstream out;
   out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << 2 * w << "\" height=\"" << ht
       << "\" viewBox=\"0 0 " << 2 * w << " " << ht << "\" font-family=\"sans-serif\" "
       << "font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
@@ -103,6 +104,7 @@ void writeSvg(const std::string& file, const Robot& robot, const Vec3& rest, dou
   out << "<circle cx=\"" << hx << "\" cy=\"" << cy << "\" r=\"3\" fill=\"black\"/>\n";
   out << "<text x=\"10\" y=\"" << ht - 10
       << "\">blue: reachable set; red: gait ellipse; dashed: cell prism</text>\n</svg>\n";
+  deltaarray::io::writeText(file, out.str());  // all or nothing, a named error if it fails
 }
 
 template <typename Robot>

@@ -41,9 +41,26 @@ TEST(ObjectTrajectoryIo, SaveCsvNamesThePathItCannotWrite) {
   const auto traj = object_trajectory_io_test::twoSamples();
   try {
     traj.saveCsv("/nonexistent-dir/trajectory.csv");
-    FAIL() << "expected std::runtime_error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "ObjectTrajectory::saveCsv: cannot write /nonexistent-dir/trajectory.csv");
+    FAIL() << "expected deltaarray::io_error";
+  } catch (const deltaarray::io_error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(
+        what.rfind("ObjectTrajectory::saveCsv: cannot write /nonexistent-dir/trajectory.csv: ", 0),
+        0u)
+        << what;
+    EXPECT_NE(what.find("No such file or directory"), std::string::npos) << what;
   }
 }
+
+#ifdef __linux__
+// /dev/full fails every write with ENOSPC, as a full disk does: the error says so.
+TEST(ObjectTrajectoryIo, SaveCsvOnAFullDeviceThrows) {
+  const auto traj = object_trajectory_io_test::twoSamples();
+  try {
+    traj.saveCsv("/dev/full");
+    FAIL() << "expected deltaarray::io_error";
+  } catch (const deltaarray::io_error& e) {
+    EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos) << e.what();
+  }
+}
+#endif

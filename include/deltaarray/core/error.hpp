@@ -23,6 +23,14 @@ class invalid_argument : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// Thrown when a file cannot be written (or read) whole: the folder is missing, the disk is
+/// full, a rename fails. what() names the caller, the path and the reason. Derives from
+/// std::runtime_error, which such failures were thrown as before it existed.
+class io_error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace deltaarray
 
 /// Validates user input; always on. @p msg is a stream expression, evaluated only on failure:

@@ -37,7 +37,9 @@ class CsvWriter {
     out_ << '\n';
   }
   std::string str() const { return out_.str(); }
-  void save(const std::string& path) const { writeText(path, str()); }
+  /// Writes str() to @p path, all or nothing (writeTextAtomically()).
+  /// @throws io_error naming the path if the file cannot be written.
+  void save(const std::string& path) const { writeTextAtomically(path, str(), "CsvWriter::save"); }
 
  private:
   std::size_t columns_;

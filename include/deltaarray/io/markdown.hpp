@@ -33,8 +33,11 @@ class MarkdownTable {
 
   /// The table's text, one line per row, each ending in a newline.
   std::string str() const { return out_.str(); }
-  /// Writes str() to @p path. @throws std::runtime_error if the file cannot be written.
-  void save(const std::string& path) const { writeText(path, str()); }
+  /// Writes str() to @p path, all or nothing (writeTextAtomically()).
+  /// @throws io_error naming the path if the file cannot be written.
+  void save(const std::string& path) const {
+    writeTextAtomically(path, str(), "MarkdownTable::save");
+  }
 
  private:
   void line(const std::vector<std::string>& cells) {

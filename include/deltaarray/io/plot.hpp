@@ -229,9 +229,10 @@ class LinePlot {
     return svg.str();
   }
 
-  /// Writes the plot. @throws std::runtime_error if the file cannot be written.
+  /// Writes the plot, all or nothing (writeTextAtomically()).
+  /// @throws io_error naming the path if the file cannot be written.
   void save(const std::string& path, double widthPx = 640.0, double heightPx = 400.0) const {
-    writeText(path, str(widthPx, heightPx));
+    writeTextAtomically(path, str(widthPx, heightPx), "LinePlot::save");
   }
 
  private:
@@ -311,9 +312,10 @@ class BarPlot {
     return svg.str();
   }
 
-  /// Writes the chart. @throws std::runtime_error if the file cannot be written.
+  /// Writes the chart, all or nothing (writeTextAtomically()).
+  /// @throws io_error naming the path if the file cannot be written.
   void save(const std::string& path, double widthPx = 400.0, double heightPx = 400.0) const {
-    writeText(path, str(widthPx, heightPx));
+    writeTextAtomically(path, str(widthPx, heightPx), "BarPlot::save");
   }
 
  private:

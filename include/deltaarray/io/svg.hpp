@@ -97,7 +97,8 @@ class SvgCanvas {
   /// The complete SVG document.
   std::string str() const { return out_.str(); }
 
-  /// Writes the document. @throws std::runtime_error if the file cannot be written.
+  /// Writes the document, all or nothing (SvgWriter::save()).
+  /// @throws io_error naming the path if the file cannot be written.
   void save(const std::string& path) const { out_.save(path); }
 
  private:

@@ -134,8 +134,11 @@ class SvgWriter {
     return os.str();
   }
 
-  /// Writes the document to @p filename. @throws std::runtime_error if it cannot.
-  void save(const std::string& filename) const { writeText(filename, str()); }
+  /// Writes the document to @p filename, all or nothing (writeTextAtomically()).
+  /// @throws io_error naming the path if it cannot.
+  void save(const std::string& filename) const {
+    writeTextAtomically(filename, str(), "SvgWriter::save");
+  }
 
   /// XML-escapes @p s.
   static std::string escape(const std::string& s) { return xmlEscape(s); }

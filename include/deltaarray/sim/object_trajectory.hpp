@@ -13,6 +13,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
+#include "deltaarray/io/text_file.hpp"
 
 namespace deltaarray {
 
@@ -103,12 +104,12 @@ class ObjectTrajectory {
     os.precision(prec);
   }
 
-  /// writeCsv() into the file @p path. @throws std::runtime_error if it cannot be written.
+  /// writeCsv() into the file @p path, all or nothing (io::writeFileAtomically()).
+  /// @throws io_error "ObjectTrajectory::saveCsv: cannot write PATH: reason" if it cannot be
+  ///   written; @p path is then as it was.
   void saveCsv(const std::string& path) const {
-    std::ofstream file(path);
-    writeCsv(file);
-    file.flush();
-    if (!file) throw std::runtime_error("ObjectTrajectory::saveCsv: cannot write " + path);
+    io::writeFileAtomically(
+        path, [this](std::ostream& os) { writeCsv(os); }, "ObjectTrajectory::saveCsv");
   }
 
   /// True when both record exactly the same numbers (bitwise reproducibility checks).

@@ -237,13 +237,12 @@ class InverseModel {
     m.setStandardizer(s);
     return m;
   }
-  /// save() to a file. @throws invalid_argument if it cannot be written.
+  /// save() to a file, all or nothing (io::writeFileAtomically()).
+  /// @throws io_error "InverseModel::saveFile: cannot write PATH: reason" if it cannot be
+  ///   written; @p path is then as it was.
   void saveFile(const std::string& path) const {
-    std::ofstream os(path);
-    DELTAARRAY_CHECK(static_cast<bool>(os), "InverseModel::saveFile: cannot open '" << path << "'");
-    save(os);
-    DELTAARRAY_CHECK(static_cast<bool>(os),
-                     "InverseModel::saveFile: writing '" << path << "' failed");
+    io::writeFileAtomically(
+        path, [this](std::ostream& os) { save(os); }, "InverseModel::saveFile");
   }
   /// load() from a file. @throws invalid_argument if it cannot be opened or is malformed.
   static InverseModel loadFile(const std::string& path) {

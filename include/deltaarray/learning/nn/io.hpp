@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/io/text_file.hpp"
 #include "deltaarray/learning/nn/activation.hpp"
 #include "deltaarray/learning/nn/dense.hpp"
 #include "deltaarray/learning/nn/reshape.hpp"
@@ -265,11 +266,12 @@ inline Standardizer loadStandardizer(std::istream& is) {
   return s;
 }
 
-/// Saves @p net to the file @p path. @throws invalid_argument if the file cannot be written.
+/// Saves @p net to the file @p path, all or nothing (io::writeFileAtomically()).
+/// @throws io_error "saveFile: cannot write PATH: reason" if the file cannot be written;
+///   @p path is then as it was.
 inline void saveFile(const std::string& path, const Sequential& net) {
-  std::ofstream os(path);
-  DELTAARRAY_CHECK(static_cast<bool>(os), "saveFile: cannot open '" << path << "' for writing");
-  save(os, net);
+  io::writeFileAtomically(
+      path, [&net](std::ostream& os) { save(os, net); }, "saveFile");
 }
 
 /// Loads a network from the file @p path.
