@@ -106,6 +106,20 @@ if(DELTAARRAY_BUILD_TESTS)
       COMMAND translate --goal 1e300,1e300 --out ${CMAKE_BINARY_DIR}/example-out/translate_far)
     set_tests_properties(example.translate_goal_far_away PROPERTIES LABELS example
       PASS_REGULAR_EXPRESSION "translate: --goal must keep the object's whole footprint on the array; at \\(1e\\+300, 1e\\+300\\) m")
+    # A full disk (a link to /dev/full) fails with the file and the reason, exit code 2; Ctrl-C
+    # stops the run and says so (exit code 130, "interrupted": true). Linux: /dev/full, kill.
+    if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+      add_test(NAME example.translate_full_disk
+        COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:translate>
+          -DOUT=${CMAKE_BINARY_DIR}/example-out/translate_full
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_full_disk.cmake)
+      add_test(NAME example.translate_interrupted
+        COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:translate>
+          -DOUT=${CMAKE_BINARY_DIR}/example-out/translate_interrupted
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_interrupt.cmake)
+      set_tests_properties(example.translate_full_disk example.translate_interrupted PROPERTIES
+        LABELS example TIMEOUT 300)
+    endif()
   endif()
 
   # Under mpirun -np 2 (one thread per rank) a quick experiment writes the same files as one

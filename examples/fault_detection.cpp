@@ -225,6 +225,7 @@ int exampleMain(int argc, char** argv) {
   summary["rank_by"] = x.effectRank ? "effect" : "standard_errors";
   summary["ticks"] = x.ticks;
   summary["wall_seconds"] = t0.seconds();
+  summary["interrupted"] = examples::interrupted();  // Ctrl-C: a partial run
   summary.save(x.opt.out + "/summary.json");
   da::io::saveHeatMap(x.opt.out + "/hit_rates.svg", heat, conditions,
                       {"perfect", "perfect, probe", "camera", "camera, probe", "chance"},

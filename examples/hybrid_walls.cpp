@@ -226,6 +226,7 @@ int exampleMain(int argc, char** argv) {
     summary[names[p]] = da::report::evaluationJson(ev, grid.spacing());
   }
   summary["wall_seconds"] = t0.seconds();
+  summary["interrupted"] = examples::interrupted();  // Ctrl-C: a partial run
   summary.save(opt.out + "/summary.json");
   csv.save(opt.out + "/tasks.csv");
   md.save(opt.out + "/table.md");

@@ -233,6 +233,7 @@ int exampleMain(int argc, char** argv) {
   summary["camera_latency_s"] = x.camera.camera.latency;
   summary["camera_dropout"] = x.camera.camera.dropoutProbability;
   summary["wall_seconds"] = t0.seconds();
+  summary["interrupted"] = examples::interrupted();  // Ctrl-C: a partial run
   summary.save(x.opt.out + "/summary.json");
   da::io::saveHeatMap(x.opt.out + "/heatmap.svg", heat, rows, {kPolicies, kPolicies + 4},
                       "success rate (conditions x policies)");

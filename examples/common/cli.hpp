@@ -56,6 +56,7 @@
 #include <deltaarray/core/types.hpp>
 
 #include "distributed.hpp"
+#include "interrupt.hpp"
 
 namespace examples {
 
@@ -408,12 +409,23 @@ class Cli {
 /// "<program>: <what>" on stderr and exit code 2 (a message that already starts with
 /// "<program>: " is printed as is). Under an MPI launcher the body runs on every rank
 /// (distributed.hpp: only rank 0 writes; an error on one rank ends them all).
+/// While the body runs, Ctrl-C asks it to stop (interrupt.hpp); a body that was interrupted
+/// ends with "<program>: interrupted (Ctrl-C): ..." on stderr and exit code 130.
 template <typename Body>
 int run(const std::string& program, Body&& body) noexcept {
   std::unique_ptr<Session> session;
+  struct InterruptHandler {  // installed for the body only: parse() alone keeps Ctrl-C's default
+    InterruptHandler() { std::signal(SIGINT, onInterrupt); }
+    ~InterruptHandler() { std::signal(SIGINT, SIG_DFL); }
+  } handler;
   try {
     session = std::make_unique<Session>();
-    return std::forward<Body>(body)();
+    const int code = std::forward<Body>(body)();
+    if (!interrupted()) return code;
+    std::cerr << program << ": " << kInterrupted
+              << ": the run stopped early; the files it wrote are whole but hold a partial "
+                 "run (summary.json: \"interrupted\": true)\n";
+    return 130;
   } catch (const std::exception& e) {
     const std::string what = e.what();
     const std::string prefix = program + ": ";

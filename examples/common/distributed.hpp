@@ -31,6 +31,8 @@
 #include <deltaarray/tasks/evaluation.hpp>
 #include <deltaarray/tasks/gait_episode.hpp>
 
+#include "interrupt.hpp"
+
 #if DELTAARRAY_EXAMPLES_MPI
 #include <unistd.h>
 
@@ -155,6 +157,9 @@ class Session {
 /// replay.hpp) records its fields that way, so it runs on every rank instead (once more
 /// per rank: one rollout); a program whose jobs all keep such state (fault_detection's
 /// detectors) calls deltaarray::runTranslations, each rank running every job.
+///
+/// Ctrl-C (interrupt.hpp) stops every rollout after its current tick (status stopped, message
+/// kInterrupted), on one process; under MPI the flag is not looked at.
 template <typename Controller, typename Engine>
 std::vector<deltaarray::TranslationOutcome> runTranslations(
     deltaarray::RolloutWorkers<Controller, Engine>& workers,
@@ -181,7 +186,13 @@ std::vector<deltaarray::TranslationOutcome> runTranslations(
     return out;
   }
 #endif
-  return deltaarray::runTranslations(workers, jobs, options, progress);
+  auto stoppable = jobs;
+  for (auto& job : stoppable)
+    job.stopWhen = [rule = std::move(job.stopWhen)](const deltaarray::ObjectSample& s) {
+      if (interrupted()) return stopIfInterrupted();
+      return rule ? rule(s) : std::nullopt;
+    };
+  return deltaarray::runTranslations(workers, stoppable, options, progress);
 }
 
 /// deltaarray::runGaitEpisodes(), spread over the ranks when the example runs under MPI.
