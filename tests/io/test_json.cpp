@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "test_support.hpp"
@@ -162,6 +163,40 @@ TEST(JsonDump, RefusesToWriteInvalidUtf8) {
   Json k;
   k["\xed\xa0\x80"] = 1;
   da::test::expectInvalid([&] { k.dump(); }, "Json::dump: strings must be valid UTF-8");
+}
+
+// The compact writer (the replay page's record) writes numbers and strings as Json does.
+TEST(JsonWriter, WritesCompactTextWithJsonsNumbersAndStrings) {
+  da::io::JsonWriter w;
+  w.open('{');
+  w.key("n");
+  w.open('[');
+  w.integer(12345678901LL);
+  w.number(0.1 + 0.2);
+  w.number(-0.0);
+  w.number(std::optional<double>());
+  w.number(std::nan(""));
+  w.boolean(true);
+  w.close(']');
+  w.key("s");
+  w.string("a\"b\\c\nd\t<&>");
+  w.close('}');
+  EXPECT_EQ(w.str(), R"({"n":[12345678901,0.30000000000000004,-0,null,null,true],)"
+                     R"("s":"a\"b\\c\nd\u0009<&>"})");
+  const Json back = Json::parse(w.str());
+  EXPECT_EQ(back.at("n").at(1).number(), 0.1 + 0.2);
+  EXPECT_EQ(back.at("s").string(), "a\"b\\c\nd\t<&>");
+  Json same;
+  same["s"] = "a\"b\\c\nd\t<&>";
+  EXPECT_NE(same.dump().find(R"("a\"b\\c\nd\u0009<&>")"), std::string::npos) << same.dump();
+  // In an HTML page no string may open or close an element.
+  da::io::JsonWriter html("Test", true);
+  html.string("</script><b>&");
+  EXPECT_EQ(html.str(), R"("\u003c/script\u003e\u003cb\u003e\u0026")");
+  EXPECT_EQ(Json::parse(html.str()).string(), "</script><b>&");
+  da::io::JsonWriter bad("Test");
+  da::test::expectInvalid([&] { bad.string("\xff"); },
+                          "Test: strings must be valid UTF-8, got byte 0xff at offset 0");
 }
 
 }  // namespace json_test

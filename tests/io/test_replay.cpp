@@ -327,4 +327,18 @@ TEST(WriteReplay, AnUnwritablePathThrowsAndLeavesNoFile) {
   EXPECT_EQ(dir.entries(), 1u);  // only "plain": no page and no temporary file
 }
 
+// The page's record is written by io/json's JsonWriter: a title that is not UTF-8 is refused
+// before any file is written (a JSON text cannot hold it), as every bad record is.
+TEST(WriteReplay, ATitleThatIsNotUtf8IsRefused) {
+  const TempDir dir("utf8");
+  da::test::ReplayCase c = da::test::syntheticReplay(4);
+  c.scene.title = "caf\xe9";  // Latin-1
+  da::test::expectInvalid(
+      [&] {
+        da::io::writeReplay((dir.path / "r.html").string(), c.scene, c.trajectory, c.fingertips);
+      },
+      "replayData: strings must be valid UTF-8, got byte 0xe9 at offset 3");
+  EXPECT_EQ(dir.entries(), 0u);
+}
+
 }  // namespace replay_test

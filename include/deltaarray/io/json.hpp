@@ -19,6 +19,7 @@
 #include <limits>
 #include <locale>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -26,6 +27,100 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/io/text_file.hpp"
+
+namespace deltaarray::detail {
+
+/// The length (1 to 4) of the valid UTF-8 sequence at @p s[@p i], 0 if there is none
+/// (RFC 3629: no overlong forms, no surrogates, nothing above U+10FFFF, no truncation).
+inline std::size_t jsonUtf8Length(const std::string& s, std::size_t i) {
+  auto at = [&](std::size_t k) {
+    return i + k < s.size() ? static_cast<unsigned>(static_cast<unsigned char>(s[i + k])) : 0u;
+  };
+  auto next = [&](std::size_t k, unsigned lo, unsigned hi) { return at(k) >= lo && at(k) <= hi; };
+  const unsigned c = at(0);
+  if (c < 0x80) return 1;
+  if (c >= 0xC2 && c <= 0xDF) return next(1, 0x80, 0xBF) ? 2 : 0;  // C0, C1: overlong
+  if (c >= 0xE0 && c <= 0xEF) {
+    const unsigned lo = c == 0xE0 ? 0xA0 : 0x80;  // E0 80-9F: overlong
+    const unsigned hi = c == 0xED ? 0x9F : 0xBF;  // ED A0-BF: surrogates
+    return next(1, lo, hi) && next(2, 0x80, 0xBF) ? 3 : 0;
+  }
+  if (c >= 0xF0 && c <= 0xF4) {
+    const unsigned lo = c == 0xF0 ? 0x90 : 0x80;  // F0 80-8F: overlong
+    const unsigned hi = c == 0xF4 ? 0x8F : 0xBF;  // F4 90-: beyond U+10FFFF
+    return next(1, lo, hi) && next(2, 0x80, 0xBF) && next(3, 0x80, 0xBF) ? 4 : 0;
+  }
+  return 0;  // a continuation byte, or F5-FF
+}
+
+/// @p text (a valid JSON number) as a double; NaN if it is beyond the range of double.
+inline double jsonReadDouble(const std::string& text) {
+  std::istringstream in(text);
+  in.imbue(std::locale::classic());
+  double v = 0.0;
+  in >> v;  // overflow sets failbit (and v to +-DBL_MAX); underflow gives 0 or a subnormal
+  return in.fail() || !std::isfinite(v) ? std::numeric_limits<double>::quiet_NaN() : v;
+}
+
+/// Appends the JSON text of @p v: null if it is not finite, the integer digits when it holds
+/// an integer below 2^53 (-0.0 as -0), else the shortest of %.15g, %.16g, %.17g that reads
+/// back to the same double (17 always does). Locale-independent.
+inline void appendJsonDouble(std::string& out, double v) {
+  constexpr double kTwo53 = 9007199254740992.0;
+  if (!std::isfinite(v)) {
+    out += "null";
+  } else if (v == 0.0) {
+    out += std::signbit(v) ? "-0" : "0";
+  } else if (std::floor(v) == v && std::fabs(v) < kTwo53) {
+    out += std::to_string(static_cast<long long>(v));
+  } else {
+    std::string text;
+    for (int digits = 15; digits <= 17; ++digits) {
+      std::ostringstream o;
+      o.imbue(std::locale::classic());
+      o << std::setprecision(digits) << v;
+      text = o.str();
+      if (jsonReadDouble(text) == v) break;
+    }
+    out += text;
+  }
+}
+
+/// Appends @p s as a quoted JSON string: '"' and '\\' escaped, a newline as \\n, other
+/// control characters as \\u00XX; with @p htmlSafe also '<', '>' and '&', so the text cannot
+/// close or open an element of the HTML page it is embedded in.
+/// @throws invalid_argument "<where>: strings must be valid UTF-8, got byte 0xXX at offset
+///   N of a K-byte string": JSON text is UTF-8, and a byte sequence cannot be escaped into it.
+inline void appendJsonString(std::string& out, const std::string& s, const char* where,
+                             bool htmlSafe = false) {
+  for (std::size_t i = 0; i < s.size();) {
+    const std::size_t n = jsonUtf8Length(s, i);
+    DELTAARRAY_CHECK(n != 0, where << ": strings must be valid UTF-8, got byte 0x" << std::hex
+                                   << static_cast<unsigned>(static_cast<unsigned char>(s[i]))
+                                   << std::dec << " at offset " << i << " of a " << s.size()
+                                   << "-byte string");
+    i += n;
+  }
+  out += '"';
+  for (char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (u < 0x20 || (htmlSafe && (c == '<' || c == '>' || c == '&'))) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(u));
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  out += '"';
+}
+
+}  // namespace deltaarray::detail
 
 namespace deltaarray::io {
 
@@ -196,10 +291,10 @@ class Json {
   /// Serialised text with two-space indentation.
   /// @throws invalid_argument "Json::dump: ..." if a string or key is not valid UTF-8.
   std::string dump() const {
-    std::ostringstream o;
+    std::string o;
     write(o, 0);
-    o << '\n';
-    return o.str();
+    o += '\n';
+    return o;
   }
 
   /// Writes dump() to @p path, all or nothing (writeTextAtomically()).
@@ -212,7 +307,7 @@ class Json {
   /// sequence), or std::string::npos if all of @p s is valid UTF-8.
   static std::size_t invalidUtf8(const std::string& s) {
     for (std::size_t i = 0; i < s.size();) {
-      const std::size_t n = utf8Length(s, i);
+      const std::size_t n = deltaarray::detail::jsonUtf8Length(s, i);
       if (n == 0) return i;
       i += n;
     }
@@ -220,77 +315,58 @@ class Json {
   }
 
  private:
-  void write(std::ostringstream& o, int indent) const {
+  void write(std::string& o, int indent) const {
     const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
     switch (type_) {
       case Type::kNull:
-        o << "null";
+        o += "null";
         break;
       case Type::kBoolean:
-        o << (bool_ ? "true" : "false");
+        o += bool_ ? "true" : "false";
         break;
       case Type::kNumber:
-        o << formatNumber();
+        o += formatNumber();
         break;
       case Type::kString:
-        o << '"' << escape(string_) << '"';
+        deltaarray::detail::appendJsonString(o, string_, "Json::dump");
         break;
       case Type::kArray: {
         bool flat = true;
         for (const auto& it : items_)
           flat = flat && it.type_ != Type::kArray && it.type_ != Type::kObject;
-        o << '[';
+        o += '[';
         for (std::size_t k = 0; k < items_.size(); ++k) {
-          if (k) o << (flat ? ", " : ",");
-          if (!flat) o << '\n' << pad;
+          if (k) o += flat ? ", " : ",";
+          if (!flat) o += '\n' + pad;
           items_[k].write(o, indent + 2);
         }
         if (!flat && !items_.empty())
-          o << '\n' << std::string(static_cast<std::size_t>(indent), ' ');
-        o << ']';
+          o += '\n' + std::string(static_cast<std::size_t>(indent), ' ');
+        o += ']';
         break;
       }
       case Type::kObject: {
-        o << '{';
+        o += '{';
         for (std::size_t k = 0; k < members_.size(); ++k) {
-          o << (k ? ",\n" : "\n") << pad << '"' << escape(members_[k].first) << "\": ";
+          o += (k ? ",\n" : "\n") + pad;
+          deltaarray::detail::appendJsonString(o, members_[k].first, "Json::dump");
+          o += ": ";
           members_[k].second.write(o, indent + 2);
         }
-        if (!members_.empty()) o << '\n' << std::string(static_cast<std::size_t>(indent), ' ');
-        o << '}';
+        if (!members_.empty()) o += '\n' + std::string(static_cast<std::size_t>(indent), ' ');
+        o += '}';
         break;
       }
     }
   }
 
-  /// The number's text: all digits of an integer; for a double, null if it is not finite,
-  /// else the integer digits when it holds an integer below 2^53, else the shortest of
-  /// %.15g, %.16g, %.17g that reads back to the same double (17 always does).
+  /// The number's text: all digits of an integer, else appendJsonDouble().
   std::string formatNumber() const {
     if (exact_ == Exact::kSigned) return std::to_string(signed_);
     if (exact_ == Exact::kUnsigned) return std::to_string(unsigned_);
-    if (!std::isfinite(number_)) return "null";
-    constexpr double kTwo53 = 9007199254740992.0;
-    if (number_ == 0.0) return std::signbit(number_) ? "-0" : "0";
-    if (std::floor(number_) == number_ && std::fabs(number_) < kTwo53)
-      return std::to_string(static_cast<long long>(number_));
     std::string text;
-    for (int digits = 15; digits <= 17; ++digits) {
-      std::ostringstream o;
-      o.imbue(std::locale::classic());
-      o << std::setprecision(digits) << number_;
-      text = o.str();
-      if (readDouble(text) == number_) break;
-    }
+    deltaarray::detail::appendJsonDouble(text, number_);
     return text;
-  }
-  /// @p text (a valid JSON number) as a double; NaN if it is beyond the range of double.
-  static double readDouble(const std::string& text) {
-    std::istringstream in(text);
-    in.imbue(std::locale::classic());
-    double v = 0.0;
-    in >> v;  // overflow sets failbit (and v to +-DBL_MAX); underflow gives 0 or a subnormal
-    return in.fail() || !std::isfinite(v) ? std::numeric_limits<double>::quiet_NaN() : v;
   }
 
   // ---- parsing (parse()) ----
@@ -410,7 +486,7 @@ class Json {
       if (fits && magnitude <= kMaxSigned) return Json(-static_cast<long long>(magnitude));
       if (fits && magnitude == kMaxSigned + 1) return Json(std::numeric_limits<long long>::min());
     }
-    const double v = readDouble(text);
+    const double v = deltaarray::detail::jsonReadDouble(text);
     if (std::isnan(v))
       parseError(t, begin, "a number within the range of double (JSON cannot hold infinity)");
     return Json(v);
@@ -425,7 +501,7 @@ class Json {
       if (static_cast<unsigned char>(c) < 0x20)
         parseError(t, pos - 1, "an escaped control character");
       if (static_cast<unsigned char>(c) >= 0x80) {
-        const std::size_t n = utf8Length(t, pos - 1);
+        const std::size_t n = deltaarray::detail::jsonUtf8Length(t, pos - 1);
         if (n == 0) parseError(t, pos - 1, "valid UTF-8");
         out.append(t, pos - 1, n);
         pos += n - 1;
@@ -506,53 +582,6 @@ class Json {
     }
   }
 
-  /// The length (1 to 4) of the valid UTF-8 sequence at @p s[@p i], 0 if there is none.
-  static std::size_t utf8Length(const std::string& s, std::size_t i) {
-    auto at = [&](std::size_t k) {
-      return i + k < s.size() ? static_cast<unsigned>(static_cast<unsigned char>(s[i + k])) : 0u;
-    };
-    auto next = [&](std::size_t k, unsigned lo, unsigned hi) { return at(k) >= lo && at(k) <= hi; };
-    const unsigned c = at(0);
-    if (c < 0x80) return 1;
-    if (c >= 0xC2 && c <= 0xDF) return next(1, 0x80, 0xBF) ? 2 : 0;  // C0, C1: overlong
-    if (c >= 0xE0 && c <= 0xEF) {
-      const unsigned lo = c == 0xE0 ? 0xA0 : 0x80;  // E0 80-9F: overlong
-      const unsigned hi = c == 0xED ? 0x9F : 0xBF;  // ED A0-BF: surrogates
-      return next(1, lo, hi) && next(2, 0x80, 0xBF) ? 3 : 0;
-    }
-    if (c >= 0xF0 && c <= 0xF4) {
-      const unsigned lo = c == 0xF0 ? 0x90 : 0x80;  // F0 80-8F: overlong
-      const unsigned hi = c == 0xF4 ? 0x8F : 0xBF;  // F4 90-: beyond U+10FFFF
-      return next(1, lo, hi) && next(2, 0x80, 0xBF) && next(3, 0x80, 0xBF) ? 4 : 0;
-    }
-    return 0;  // a continuation byte, or F5-FF
-  }
-
-  static std::string escape(const std::string& s) {
-    const std::size_t bad = invalidUtf8(s);
-    DELTAARRAY_CHECK(bad == std::string::npos,
-                     "Json::dump: strings must be valid UTF-8, got byte 0x"
-                         << std::hex << static_cast<unsigned>(static_cast<unsigned char>(s[bad]))
-                         << std::dec << " at offset " << bad << " of a " << s.size()
-                         << "-byte string");
-    std::string out;
-    for (char c : s) {
-      if (c == '"' || c == '\\') {
-        out += '\\';
-        out += c;
-      } else if (c == '\n') {
-        out += "\\n";
-      } else if (static_cast<unsigned char>(c) < 0x20) {
-        char buf[8];
-        std::snprintf(buf, sizeof buf, "\\u%04x", c);
-        out += buf;
-      } else {
-        out += c;
-      }
-    }
-    return out;
-  }
-
   Type type_ = Type::kNull;
   bool bool_ = false;
   double number_ = 0.0;
@@ -564,6 +593,88 @@ class Json {
   std::string string_;
   std::vector<Json> items_;
   std::vector<std::pair<std::string, Json>> members_;
+};
+
+/// Appends compact JSON text (no white space) to a string as it is produced, with the numbers
+/// and strings written exactly as Json writes them: for large generated data (the replay
+/// page's record, io/replay.hpp) where a Json tree would cost a node per number. The caller
+/// keeps the structure well formed (a key before each member value, matching closes).
+///
+///     JsonWriter w;
+///     w.open('{');
+///     w.key("t");
+///     w.open('[');
+///     w.integer(0);
+///     w.number(0.05);
+///     w.close(']');
+///     w.close('}');  // w.str() == R"({"t":[0,0.05]})"
+class JsonWriter {
+ public:
+  /// @param where the caller's name, for a string that is not valid UTF-8.
+  /// @param htmlSafe escape '<', '>' and '&' in strings too (text inside an HTML page).
+  explicit JsonWriter(const char* where = "JsonWriter", bool htmlSafe = false)
+      : where_(where), htmlSafe_(htmlSafe) {}
+
+  /// The text so far.
+  std::string& str() { return s_; }
+  /// A member name (plain text, escaped as a string). @throws invalid_argument if not UTF-8.
+  void key(const std::string& k) {
+    comma();
+    deltaarray::detail::appendJsonString(s_, k, where_, htmlSafe_);
+    s_ += ':';
+    fresh_ = true;
+  }
+  /// Opens an object ('{') or an array ('[').
+  void open(char c) {
+    comma();
+    s_ += c;
+    fresh_ = true;
+  }
+  /// Closes an object ('}') or an array (']').
+  void close(char c) {
+    s_ += c;
+    fresh_ = false;
+  }
+  /// An integer, every digit.
+  void integer(long long v) {
+    comma();
+    s_ += std::to_string(v);
+  }
+  /// A double as Json writes it (null if not finite; shortest text that reads back exactly).
+  void number(double v) {
+    comma();
+    deltaarray::detail::appendJsonDouble(s_, v);
+  }
+  /// @p v, or null when it is empty.
+  void number(const std::optional<double>& v) {
+    if (v)
+      number(*v);
+    else
+      null();
+  }
+  void boolean(bool v) {
+    comma();
+    s_ += v ? "true" : "false";
+  }
+  void null() {
+    comma();
+    s_ += "null";
+  }
+  /// A string. @throws invalid_argument if @p v is not valid UTF-8.
+  void string(const std::string& v) {
+    comma();
+    deltaarray::detail::appendJsonString(s_, v, where_, htmlSafe_);
+  }
+
+ private:
+  void comma() {
+    if (!fresh_) s_ += ',';
+    fresh_ = false;
+  }
+  std::string s_;
+  bool fresh_ = true;
+  const char* where_;
+  bool htmlSafe_;
 };
 
 }  // namespace deltaarray::io

@@ -25,7 +25,10 @@
 /// Size: positions are stored as integers (fingertips and cells in 0.1 mm, the object in
 /// 0.01 mm, its orientation in 1e-6 of a unit quaternion, times in microseconds), fingertips
 /// relative to their cell centres and as differences from the previous frame, contacts as one
-/// bit per fingertip; an 8x8 array over 400 ticks takes well under 1 MB (tests/io).
+/// bit per fingertip; an 8x8 array over 400 ticks takes well under 1 MB (tests/io). The data
+/// is written by io/json.hpp's JsonWriter (the few non-integer numbers, such as the start and
+/// goal poses, with the digits that read back to the same double; strings must be UTF-8 and
+/// have '<', '>', '&' escaped).
 
 #include <cmath>
 #include <cstddef>

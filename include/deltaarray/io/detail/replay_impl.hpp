@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "deltaarray/io/json.hpp"
 #include "deltaarray/io/replay.hpp"
 
 namespace deltaarray::detail {
@@ -23,79 +24,6 @@ inline constexpr double kReplaySpeedUnit = 1e-4;   ///< field velocities: 0.1 mm
 /// Largest |coordinate| accepted, m: keeps every quantised value well inside 2^53 (exact in
 /// a JavaScript number) and rejects a record that blew up while staying finite.
 inline constexpr double kReplayMaxCoordinate = 1000.0;
-
-/// Appends JSON text to a string, compactly (no white space): the page's data blob.
-class ReplayJsonOut {
- public:
-  std::string& str() { return s_; }
-  void raw(const char* t) {
-    comma();
-    s_ += t;
-  }
-  void key(const char* k) {
-    comma();
-    s_ += '"';
-    s_ += k;
-    s_ += "\":";
-    fresh_ = true;
-  }
-  void open(char c) {
-    comma();
-    s_ += c;
-    fresh_ = true;
-  }
-  void close(char c) {
-    s_ += c;
-    fresh_ = false;
-  }
-  void integer(long long v) {
-    comma();
-    s_ += std::to_string(v);
-  }
-  void number(double v) {
-    comma();
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.9g", v);
-    s_ += buf;
-  }
-  void null() {
-    comma();
-    s_ += "null";
-  }
-  /// A JSON string; '<' is escaped too, so no text can close the page's script element.
-  void string(const std::string& v) {
-    comma();
-    s_ += '"';
-    for (char c : v) {
-      const auto u = static_cast<unsigned char>(c);
-      if (c == '"' || c == '\\') {
-        s_ += '\\';
-        s_ += c;
-      } else if (u < 0x20 || c == '<' || c == '>' || c == '&') {
-        char buf[8];
-        std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(u));
-        s_ += buf;
-      } else {
-        s_ += c;
-      }
-    }
-    s_ += '"';
-  }
-  void optionalNumber(const std::optional<double>& v) {
-    if (v)
-      number(*v);
-    else
-      null();
-  }
-
- private:
-  void comma() {
-    if (!fresh_) s_ += ',';
-    fresh_ = false;
-  }
-  std::string s_;
-  bool fresh_ = true;
-};
 
 /// round(v / unit) as an integer (v already checked finite and bounded).
 inline long long replayQuantise(double v, double unit) {
@@ -291,7 +219,9 @@ inline std::string replayData(const ReplayScene& scene, const ObjectTrajectory& 
   validateReplay(scene, trajectory, fingertips, "replayData");
   using deltaarray::detail::replayQuantise;
   const std::size_t n = scene.centres.size(), frames = trajectory.size();
-  deltaarray::detail::ReplayJsonOut o;
+  // Compact, and '<', '>', '&' escaped in strings: the text sits in the page's script
+  // element, which no title may close.
+  JsonWriter o("replayData", true);
   o.open('{');
   o.key("format");
   o.string("deltaarray-replay");
@@ -392,13 +322,13 @@ inline std::string replayData(const ReplayScene& scene, const ObjectTrajectory& 
   pose("start", scene.start ? scene.start : Pose2(first.position.head<2>(), first.heading()));
   pose("goal", scene.goal);
   o.key("goalHeading");
-  o.raw(scene.goalHeading ? "true" : "false");
+  o.boolean(scene.goalHeading);
   o.key("status");
   o.string(scene.status);
   o.key("finalError");
-  o.optionalNumber(scene.finalError);
+  o.number(scene.finalError);
   o.key("finalHeadingError");
-  o.optionalNumber(scene.finalHeadingError);
+  o.number(scene.finalHeadingError);
 
   // The record. Times and the object's pose per sample; times as differences.
   o.key("t");
