@@ -111,6 +111,21 @@ TEST(WriteFileAtomically, AWriterThatThrowsLeavesTheOldFileIntact) {
                                            }),
                std::logic_error);
   EXPECT_EQ(contentOf(target), "old model");
+  // A writer that throws because its stream failed (nn::save checks its stream) reports a
+  // write failure: io_error naming the path.
+  const std::string message = ioErrorOf([&] {
+    da::io::writeFileAtomically(
+        target.string(),
+        [](std::ostream& os) {
+          os.setstate(std::ios::badbit);
+          throw std::runtime_error("writer saw its stream fail");
+        },
+        "Test::save");
+  });
+  EXPECT_EQ(message.rfind("Test::save: cannot write " + target.string() + ": writing failed", 0),
+            0u)
+      << message;
+  EXPECT_EQ(contentOf(target), "old model");
   EXPECT_EQ(dir.entries(), 1u);
 }
 

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <streambuf>
 #include <string>
@@ -276,6 +277,30 @@ TEST(ModelIo, DeclaredStandardizerBeyondTheInputIsRejectedBeforeAllocating) {
   UnseekableBuf buf("standardizer 16777216\n0\n1\n");
   std::istream unseekable(&buf);
   expectInvalid([&] { loadStandardizer(unseekable); }, "unexpected end of input");
+}
+
+// A model file is written whole or not at all (io::writeFileAtomically): on a full disk
+// (/dev/full fails every write with ENOSPC) both savers throw io_error naming the reason, and
+// a model that cannot be written over an old file leaves the old file as it was. Before, they
+// wrote in place with a bare ofstream.
+TEST(ModelIo, SavingToAFullDiskFailsLoudly) {
+#ifdef __linux__
+  auto model = InverseModel<4, 8>::transposeConv(4);
+  for (auto&& save : {std::function<void()>([&] { model.saveFile("/dev/full"); }),
+                      std::function<void()>([&] { saveFile("/dev/full", model.network()); })}) {
+    try {
+      save();
+      ADD_FAILURE() << "expected deltaarray::io_error";
+    } catch (const deltaarray::io_error& e) {
+      EXPECT_NE(std::string(e.what()).find("cannot write /dev/full: "), std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos)
+          << e.what();
+    }
+  }
+#else
+  GTEST_SKIP() << "needs /dev/full";
+#endif
 }
 
 }  // namespace

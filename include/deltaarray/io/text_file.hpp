@@ -43,11 +43,17 @@ inline std::string streamFailure(int err, const char* what) {
 }
 
 /// Runs @p write on @p f, then flushes and closes it, checking the stream after each step;
-/// returns "" or the reason of the first failure. An exception from @p write propagates.
+/// returns "" or the reason of the first failure. An exception from @p write propagates,
+/// unless the stream had failed: a writer that checks its own stream (nn::save) throws on a
+/// full disk, and that is the stream's failure, reported as such.
 template <typename Writer>
 std::string writeAndClose(std::ofstream& f, Writer& write) {
   errno = 0;
-  write(static_cast<std::ostream&>(f));
+  try {
+    write(static_cast<std::ostream&>(f));
+  } catch (...) {
+    if (f) throw;
+  }
   if (!f) return streamFailure(errno, "writing failed");
   errno = 0;
   f.flush();  // a buffered tail is only written (and can only fail) here
@@ -72,9 +78,9 @@ std::string writeAndClose(std::ofstream& f, Writer& write) {
 ///   failbit/badbit to report a failure, or throw.
 /// @param where the caller's name, for the message.
 /// @throws io_error "<where>: cannot write PATH: reason" if any step fails (the folder is
-///   missing, the disk is full, the stream failed, the rename failed); an exception thrown by
-///   @p write propagates unchanged. Either way no temporary file is left and @p path is as it
-///   was before the call.
+///   missing, the disk is full, the stream failed, the rename failed), also when @p write
+///   throws after its stream failed; any other exception thrown by @p write propagates
+///   unchanged. Either way no temporary file is left and @p path is as it was before the call.
 template <typename Writer>
 void writeFileAtomically(const std::string& path, Writer&& write,
                          const char* where = "deltaarray::io::writeFileAtomically") {
