@@ -154,6 +154,7 @@ int translate(int argc, char** argv) {
   rq.metrics.goal = goal.position();
   rq.metrics.spacing = grid.spacing();
   rq.recordFingertips = true;  // for the replay
+  rq.stopWhen = [](int, const ObjectSample&) { return examples::stopIfInterrupted(); };
   // One controller per policy; they differ only in the field: the attractor's table, or a
   // feedback law that measures the object after every tick.
   double wall = 0.0;
@@ -242,7 +243,7 @@ int translate(int argc, char** argv) {
   summary["status"] = toString(r.status);
   summary["ticks"] = r.ticksCompleted;
   summary["tick_length_s"] = scene.tickLength;
-  summary["seed"] = static_cast<double>(args.seed);
+  summary["seed"] = args.seed;
   summary["start"] = std::vector<double>{start.x, start.y, start.yaw * kDeg};
   summary["goal"] = std::vector<double>{goal.x, goal.y, goal.yaw * kDeg};
   summary["final"] =
@@ -256,6 +257,7 @@ int translate(int argc, char** argv) {
   summary["last_cycle_max_heading_deg"] = valid(cycle.maxHeading * kDeg);
   summary["time_to_goal_s"] = r.ok() && o.timeToGoal ? io::Json(*o.timeToGoal) : io::Json(nullptr);
   summary["wall_s"] = wall;
+  summary["interrupted"] = examples::interrupted();  // Ctrl-C: a partial run
   summary.save(args.out + "/summary.json");
   std::printf("wrote %s: trajectory.csv, path.svg, replay.html, summary.json\n", args.out.c_str());
   return r.ok() ? 0 : 1;
