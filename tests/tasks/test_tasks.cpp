@@ -77,6 +77,78 @@ TEST(TranslationTasks, RejectsBadInput) {
 }
 
 namespace {
+// The translate example's draw for seeds 0-199 on @p Grid: a cuboid of nine cells' area,
+// start and goal at least two spacings apart in the region of its circumradius + 5 mm. Every
+// start and goal must keep the whole footprint on the array at any heading (the check
+// translate applies to --start and --goal), and the same seed must give the same task.
+template <typename Grid>
+void expectDrawnFootprintsOnTheArray() {
+  const Grid grid(Grid::kDefaultSpacing);
+  const double side = std::sqrt(9.0 * grid.cellArea());
+  const da::ObjectSpec obj = da::ObjectSpec::cuboid(side, side, 0.010, 0.10);
+  const da::TaskRegion region(grid, obj.footprintCircumradius() + 0.005);
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    const auto task = da::sampleTasks(region, 1, seed, 2.0 * grid.spacing())[0];
+    for (int h = 0; h < 16; ++h) {
+      const double yaw = h * da::kPi / 8.0;
+      EXPECT_NO_THROW(
+          da::checkFootprintOnArray(grid, obj, da::Pose2(task.start, yaw), "test", "start"))
+          << "seed " << seed;
+      EXPECT_NO_THROW(
+          da::checkFootprintOnArray(grid, obj, da::Pose2(task.goal, yaw), "test", "goal"))
+          << "seed " << seed;
+    }
+    const auto again = da::sampleTasks(region, 1, seed, 2.0 * grid.spacing())[0];
+    EXPECT_EQ(again.start, task.start);
+    EXPECT_EQ(again.goal, task.goal);
+    EXPECT_EQ(again.seed, task.seed);
+  }
+}
+}  // namespace
+
+TEST(TaskRegion, EveryDrawnTaskKeepsTheFootprintOnAHexOrSquareArray) {
+  expectDrawnFootprintsOnTheArray<da::HexGrid<8, 8>>();
+  expectDrawnFootprintsOnTheArray<da::SquareGrid<8, 8>>();
+}
+
+TEST(TaskRegion, ExcludesTheBoxCornersAHexArraysZigzagLeavesOff) {
+  const da::HexGrid<8, 8> grid;
+  const double margin = 0.02;
+  const da::TaskRegion region(grid, margin);
+  EXPECT_EQ(region.margin(), margin);
+  // A point is in the region exactly when its disc is on the array: probe a lattice of points
+  // against 64 points of the disc's rim.
+  int inside = 0, outside = 0;
+  const da::Box2 box = region.box();
+  for (int i = 0; i <= 40; ++i)
+    for (int j = 0; j <= 40; ++j) {
+      const Vec2 p = box.min() + (box.max() - box.min()).cwiseProduct(Vec2(i, j) / 40.0);
+      bool rimOn = true;
+      for (int k = 0; k < 64; ++k) {
+        const double a = k * da::kTwoPi / 64.0;
+        rimOn = rimOn && grid.cellContaining(p + margin * Vec2(std::cos(a), std::sin(a)));
+      }
+      if (region.contains(p)) {
+        ++inside;
+        EXPECT_TRUE(rimOn) << p.transpose();
+      } else {
+        ++outside;
+      }
+    }
+  EXPECT_GT(inside, 0);
+  EXPECT_GT(outside, 0);  // the box's corners: over the zigzag, off the region
+  EXPECT_FALSE(region.contains(box.min()));
+  EXPECT_FALSE(region.contains(Vec2(da::test::kNaN, 0.0)));
+  // Two cells in offset rows: a margin of 0.6 spacings leaves room in their bounding box but
+  // no disc on them (the widest fits in one cell, 0.5 spacings): a named error.
+  const da::HexGrid<2, 1> pair;
+  const da::TaskRegion none(pair, 0.6 * pair.spacing());
+  da::Rng rng(3);
+  da::test::expectInvalid([&] { none.sample(rng); },
+                          "TaskRegion::sample: expected a point whose disc of radius");
+}
+
+namespace {
 // True when segments p0-p1 and q0-q1 cross.
 bool segmentsCross(const Vec2& p0, const Vec2& p1, const Vec2& q0, const Vec2& q1) {
   auto cross = [](const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); };

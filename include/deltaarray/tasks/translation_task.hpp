@@ -25,15 +25,27 @@ struct TranslationTask {
   std::uint64_t seed = 0;  ///< seed of anything random inside this task (defects, noise)
 };
 
-/// Where starts and goals may lie: the array's bounds shrunk by a margin, so that an object
-/// of the given half-size stays over the array.
+/// Where starts and goals may lie: the points whose disc of radius `margin` lies wholly on
+/// the array, so that an object within that radius of its centre (e.g. margin = its
+/// footprintCircumradius(): at any heading) stays over the cells. Not the array's bounding
+/// box shrunk by the margin: a hex array's edges zigzag, and the box's corners overhang them.
+///
+/// The test is exact: a point is in the region when it lies over a cell and at least `margin`
+/// from every edge of the array's outline (the cell edges that no neighbour shares), as a
+/// disc that contains no point of the outline and whose centre is on the array lies on it.
 class TaskRegion {
  public:
+  /// Most draws sample() makes before it gives up on a region too thin to hit.
+  static constexpr int kMaxDraws = 10000;
+
   /// @param grid the array.
-  /// @param margin inset from the array's bounds, m (>= 0; e.g. the object's half-side).
-  /// @throws invalid_argument if the margin is negative or leaves no region.
+  /// @param margin radius that must lie on the array around every point of the region, m
+  ///   (>= 0; e.g. the object's footprintCircumradius(), or its half-side for a footprint
+  ///   that stays axis-aligned).
+  /// @throws invalid_argument if the margin is negative or non-finite, or leaves no room in the
+  ///   array's bounding box.
   template <typename Grid>
-  TaskRegion(const Grid& grid, double margin) {
+  TaskRegion(const Grid& grid, double margin) : margin_(margin) {
     assertGridTopology<Grid>();
     checkNonNegative(margin, "TaskRegion", "margin (m)");
     box_ = grid.bounds();
@@ -42,24 +54,77 @@ class TaskRegion {
     DELTAARRAY_CHECK(!box_.isEmpty() && (box_.max() - box_.min()).minCoeff() > 0.0,
                      "TaskRegion: margin " << margin << " m leaves no room on an array of "
                                            << grid.bounds().sizes().transpose() << " m");
+    // The outline: a cell's edge is on it when the point just outside its midpoint is off
+    // the array (cells tile the plane, so a shared edge has a cell on its other side).
+    const double probe = 1e-6 * grid.spacing();
+    for (int i = 0; i < Grid::kSize; ++i) {
+      const auto poly = grid.cellPolygon(i);
+      const auto nv = static_cast<int>(poly.cols());
+      for (int k = 0; k < nv; ++k) {
+        const Vec2 a = poly.col(k), b = poly.col((k + 1) % nv);
+        const Vec2 outward = Vec2(b.y() - a.y(), a.x() - b.x()).normalized();  // CCW cell
+        if (!grid.cellContaining(0.5 * (a + b) + probe * outward)) outline_.push_back({a, b});
+      }
+    }
   }
 
+  /// The array's bounding box shrunk by the margin: every point of the region lies in it.
   const Box2& box() const { return box_; }
-  bool contains(const Vec2& p) const { return box_.contains(p); }
+  /// The margin the region keeps from the array's outline, m.
+  double margin() const { return margin_; }
 
-  /// A point drawn uniformly from the region.
+  /// Whether the disc of radius margin() around @p p lies on the array (the class comment).
+  bool contains(const Vec2& p) const {
+    if (!p.allFinite() || !box_.contains(p)) return false;
+    bool inside = false;  // even-odd crossings of a ray towards +x with the outline
+    for (const Edge& e : outline_) {
+      if ((e.a.y() > p.y()) != (e.b.y() > p.y()) &&
+          p.x() < e.a.x() + (p.y() - e.a.y()) * (e.b.x() - e.a.x()) / (e.b.y() - e.a.y()))
+        inside = !inside;
+      if (distanceToSegment(p, e) <= margin_) return false;
+    }
+    return inside;
+  }
+
+  /// A point drawn uniformly from the region: uniform in box() and redrawn (from @p rng) until
+  /// contains() holds, so the same stream gives the same point.
+  /// @throws invalid_argument when kMaxDraws draws found none (the region is empty or a sliver).
   Vec2 sample(Rng& rng) const {
-    return {rng.uniform(box_.min().x(), box_.max().x()),
-            rng.uniform(box_.min().y(), box_.max().y())};
+    Vec2 p;
+    int draws = 0;
+    do {
+      DELTAARRAY_CHECK(draws++ < kMaxDraws, "TaskRegion::sample: expected a point whose disc of "
+                                                << "radius " << margin_
+                                                << " m lies on the array, got none in " << kMaxDraws
+                                                << " draws; the margin leaves "
+                                                << "(almost) no room");
+      p = Vec2(rng.uniform(box_.min().x(), box_.max().x()),
+               rng.uniform(box_.min().y(), box_.max().y()));
+    } while (!contains(p));
+    return p;
   }
 
  private:
+  struct Edge {
+    Vec2 a, b;
+  };
+  static double distanceToSegment(const Vec2& p, const Edge& e) {
+    const Vec2 d = e.b - e.a;
+    const double s = std::clamp((p - e.a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    return (p - (e.a + s * d)).norm();
+  }
+
   Box2 box_;
+  double margin_ = 0.0;
+  std::vector<Edge> outline_;
 };
 
 /// @p n tasks with start and goal drawn independently and uniformly from @p region, each at
-/// least @p minDistance apart (m), with per-task seeds derived from @p seed.
-/// @throws invalid_argument for n < 0 or a negative or unreachable minDistance.
+/// least @p minDistance apart (m), with per-task seeds derived from @p seed. Every start and
+/// goal lies in the region (TaskRegion::contains): a draw outside it, or a pair too close, is
+/// drawn again from the task's stream, so task k depends only on (@p seed, k).
+/// @throws invalid_argument for n < 0, a negative or unreachable minDistance, or when
+///   TaskRegion::kMaxDraws pairs of a task were all too close.
 inline std::vector<TranslationTask> sampleTasks(const TaskRegion& region, int n, std::uint64_t seed,
                                                 double minDistance = 0.0) {
   DELTAARRAY_CHECK(n >= 0, "sampleTasks: n must be >= 0, got " << n);
@@ -71,7 +136,12 @@ inline std::vector<TranslationTask> sampleTasks(const TaskRegion& region, int n,
   for (int k = 0; k < n; ++k) {
     Rng rng(Rng::derive(seed, static_cast<std::uint64_t>(k)));
     TranslationTask& t = tasks[static_cast<std::size_t>(k)];
+    int draws = 0;
     do {
+      DELTAARRAY_CHECK(draws++ < TaskRegion::kMaxDraws,
+                       "sampleTasks: expected start and goal at least "
+                           << minDistance << " m apart in the region, got none in "
+                           << TaskRegion::kMaxDraws << " draws of task " << k);
       t.start = region.sample(rng);
       t.goal = region.sample(rng);
     } while ((t.goal - t.start).norm() < minDistance);
