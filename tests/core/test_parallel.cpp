@@ -8,6 +8,7 @@
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "test_support.hpp"
@@ -73,6 +74,18 @@ TEST(ParallelFor, RethrowsTheFirstFailureAndRejectsANegativeCount) {
                std::runtime_error);
   da::test::expectInvalid([] { da::parallelFor(-1, {1}, [](long, unsigned) {}); },
                           "parallelFor: n must be >= 0, got -1");
+}
+
+TEST(ParallelFor, RefusesMoreThreadsThanTheCapBeforeStartingAny) {
+  int calls = 0;
+  for (unsigned threads : {da::kMaxThreadCount + 1, 1u << 31})
+    da::test::expectInvalid(
+        [&] { da::parallelFor(10, {threads}, [&](long, unsigned) { ++calls; }); },
+        "parallelFor: threads must be at most kMaxThreadCount (1024; 0: all cores), got " +
+            std::to_string(threads));
+  EXPECT_EQ(calls, 0);
+  da::parallelFor(3, {da::kMaxThreadCount}, [&](long, unsigned) { ++calls; });  // the cap: ok
+  EXPECT_EQ(calls, 3);
 }
 
 }  // namespace parallel_test

@@ -6,6 +6,10 @@
 # Open MPI never frees part of what MPI_Init allocates (libmpi, open-pal, hwloc, and MCA
 # plugins it has unloaded by exit, which LSan reports as "<unknown module>", so a suppression
 # list cannot name them: about 120 kB in 3300 allocations with Open MPI 4.1.4).
+#
+# The serializer's byte packing needs no MPI: its tests are built in every build.
+deltaarray_test(test_mpi_serialize SOURCES test_serialize.cpp)
+
 if(NOT DELTAARRAY_HAS_MPI)
   return()
 endif()

@@ -13,8 +13,8 @@ if(NOT rc MATCHES "^[0-9]+$")
 endif()
 if(MODE STREQUAL "throw")
   set(expect
-    "rank 0: deltaarray::mpi::runTranslations: a job of the 6 failed; rank 1: KinematicEngine: asked to fail at start"
-    "rank 1: deltaarray::mpi::runTranslations: a job of the 6 failed; rank 1: KinematicEngine"
+    "rank 0: mpi_failure_driver: a job of the 6 failed; rank 1: job 4 asked to fail"
+    "rank 1: mpi_failure_driver: a job of the 6 failed; rank 1: job 4 asked to fail"
     "rank 0 exits with 3" "rank 1 exits with 3")
 elseif(MODE STREQUAL "mismatch")
   set(expect

@@ -4,7 +4,8 @@
 // rank through MPI_Abort (exit code 4). tests/mpi/expect_failure.cmake checks that both
 // ranks end non-zero, in time, with messages that name the rank and what went wrong.
 //
-//   mpi_failure_driver throw     a job on rank 1 throws during its share
+//   mpi_failure_driver throw     a job on rank 1 throws during its share (distributedFor;
+//                                runTranslations keeps a throwing job as an outcome instead)
 //   mpi_failure_driver mismatch  rank 1 builds its jobs from another seed
 //   mpi_failure_driver abort     rank 1 throws before the collective call
 #include <deltaarray/mpi/mpi.hpp>
@@ -27,8 +28,17 @@ int main(int argc, char** argv) {
           "abort, got '" +
           mode + "'");
     auto jobs = mpi_test::makeJobs(6, mode == "mismatch" && rank == 1 ? 43 : 42);
-    if (mode == "throw") jobs[4].startYaw = mpi_test::kThrowYaw;  // rank 1's block: [3, 6)
     if (mode == "abort" && rank == 1) throw std::runtime_error("rank-local failure");
+    if (mode == "throw") {
+      const auto out = dm::distributedFor<double>(
+          MPI_COMM_WORLD, "mpi_failure_driver", 6, 0, {2, nullptr}, [](long k, unsigned) {
+            // rank 1's block: [3, 6)
+            if (k == 4) throw std::runtime_error("job 4 asked to fail");
+            return double(k);
+          });
+      std::printf("rank %d: %zu outcomes\n", rank, out.size());
+      return 0;
+    }
     auto workers = mpi_test::makeWorkers(2);
     const auto out = dm::runTranslations(MPI_COMM_WORLD, workers, jobs, {20});
     std::printf("rank %d: %zu outcomes\n", rank, out.size());

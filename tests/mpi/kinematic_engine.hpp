@@ -56,6 +56,7 @@ class KinematicEngine {
         da::FingertipFrame f = da::FingertipFrame::zero(3, s.t);
         f.positions.col(0).setConstant(p.x());
         f.depths << std::sqrt(2.0) * tick, -0.0, std::log1p(p.y());
+        f.activation = Eigen::Vector3d(1.0, 1.0 / (1.0 + tick), std::exp(p.x()) - 1.0);
         r.fingertips.push_back(f);
       }
       if (!bounds.contains(da::Vec2(s.position.head<2>()))) {

@@ -1,7 +1,8 @@
 // deltaarray::mpi: the scatter/gather of rollouts across ranks. Run under mpirun -np 2 (and
 // alone): every outcome must be bit-identical to a single process's, for 1 and 2 ranks
 // (MPI_COMM_SELF and MPI_COMM_WORLD), 1 and 2 threads per rank, n < ranks and n = 0; ranks
-// that disagree on their jobs, or a rank whose job throws, make every rank throw.
+// that disagree on their jobs, or a rank whose distributedFor() job throws, make every rank
+// throw; a translation job that throws is an outcome with its error, as in one process.
 #include <deltaarray/mpi/mpi.hpp>
 
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -194,26 +196,53 @@ TEST(MpiRunTranslations, RanksThatDisagreeOnTheJobsAllThrow) {
   EXPECT_EQ(dm::runTranslations(MPI_COMM_WORLD, workers, makeJobs(4, 42), {10}).size(), 4u);
 }
 
-TEST(MpiRunTranslations, AJobThatThrowsOnOneRankMakesEveryRankThrow) {
+TEST(MpiRunTranslations, AJobThatThrowsIsAnOutcomeNamingItAndTheOthersAreKept) {
   auto jobs = makeJobs(7, 42);
   jobs[5].startYaw = mpi_test::kThrowYaw;  // in the last rank's block
   auto workers = makeWorkers(2);
+  const auto out = dm::runTranslations(MPI_COMM_WORLD, workers, jobs, {20});
+  ASSERT_EQ(out.size(), 7u);
+  EXPECT_TRUE(out[5].failed());
+  EXPECT_EQ(out[5].statusName(), "error");
+  EXPECT_NE(out[5].error.find("deltaarray::mpi::runTranslations: job 5 of 7 threw: "
+                              "KinematicEngine: asked to fail"),
+            std::string::npos)
+      << out[5].error;
+  // The others bit-identical to a single process's, the failed one with the same error.
+  auto single = makeWorkers(1);
+  const auto reference = da::runTranslations(single, jobs, {20});
+  EXPECT_TRUE(reference[5].failed());
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    if (k == 5) continue;
+    EXPECT_FALSE(out[k].failed()) << "job " << k;
+    EXPECT_EQ(bytesOf(std::vector<da::TranslationOutcome>{out[k]}),
+              bytesOf(std::vector<da::TranslationOutcome>{reference[k]}))
+        << "job " << k;
+  }
+  EXPECT_EQ(reference[5].error.substr(reference[5].error.find(": job")),
+            out[5].error.substr(out[5].error.find(": job")));
+  // A bad option is the same error on every rank, after they agreed on it.
+  EXPECT_THROW(dm::runTranslations(MPI_COMM_WORLD, workers, makeJobs(2, 1), {0}),
+               da::invalid_argument);
+}
+
+TEST(MpiDistributedFor, AJobThatThrowsOnOneRankMakesEveryRankThrow) {
   const int owner = worldSize() - 1;
   try {
-    dm::runTranslations(MPI_COMM_WORLD, workers, jobs, {20});
+    dm::distributedFor<double>(MPI_COMM_WORLD, "test", 7, 0, {2, nullptr}, [](long k, unsigned) {
+      if (k == 6) throw std::runtime_error("job 6 asked to fail");
+      return double(k);
+    });
     ADD_FAILURE() << "expected RankFailure on rank " << worldRank();
   } catch (const dm::RankFailure& e) {
     const std::string what = e.what();
     EXPECT_TRUE(dm::isCollective(e));
-    EXPECT_NE(what.find("deltaarray::mpi::runTranslations: a job of the 7 failed; rank " +
-                        std::to_string(owner) + ": KinematicEngine: asked to fail"),
+    EXPECT_NE(what.find("test: a job of the 7 failed; rank " + std::to_string(owner) +
+                        ": job 6 asked to fail"),
               std::string::npos)
         << what;
     EXPECT_NE(what.find("(this is rank " + std::to_string(worldRank()) + ")"), std::string::npos);
   }
-  // A bad option is the same error on every rank, after they agreed on it.
-  EXPECT_THROW(dm::runTranslations(MPI_COMM_WORLD, workers, makeJobs(2, 1), {0}),
-               da::invalid_argument);
 }
 
 TEST(MpiDistributedFor, AnySerialisableResultInJobOrder) {

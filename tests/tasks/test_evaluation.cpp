@@ -15,6 +15,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -211,9 +212,51 @@ TEST(EvaluateTranslations, FailedAndSkippedRolloutsAreCountedApartNeverAveraged)
   da::TranslationOptions bad;
   bad.ticks = 0;
   expectInvalid([&] { da::runTranslations(w, jobs, bad); }, "runTranslations: ticks must be >= 1");
+  // A job with neither field nor skip reason is an outcome with its error, the others kept.
   jobs[2].skipReason.clear();
-  expectInvalid([&] { da::runTranslations(w, jobs); },
-                "runTranslation: the job has neither a field nor a skip reason");
+  const auto withError = da::runTranslations(w, jobs);
+  EXPECT_TRUE(withError[0].ok());
+  EXPECT_TRUE(withError[2].failed());
+  EXPECT_NE(withError[2].error.find("runTranslations: job 2 of 3 threw: runTranslation: the job "
+                                    "has neither a field nor a skip reason"),
+            std::string::npos)
+      << withError[2].error;
+}
+
+TEST(RunTranslations, AJobThatThrowsIsAnOutcomeNamingItAndTheOthersAreKept) {
+  const auto tasks = da::sampleTasks(da::TaskRegion(Grid(), 0.01), 5, 7, 0.02);
+  auto jobs = attractorJobs(tasks);
+  auto w = makeWorkers<AttractorController>(2, da::RadialAttractor());
+  const auto reference = da::runTranslations(w, jobs);
+  jobs[3].feedback = [](const da::ObjectSample& s, da::RadialAttractor&) {
+    if (s.t > 0.5) throw std::runtime_error("feedback lost the object");
+  };
+  const auto out = da::runTranslations(w, jobs);
+  ASSERT_EQ(out.size(), 5u);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    if (k == 3) continue;
+    EXPECT_TRUE(out[k].ok()) << "job " << k;
+    EXPECT_EQ(out[k].final, reference[k].final) << "job " << k;
+  }
+  EXPECT_TRUE(out[3].failed());
+  EXPECT_FALSE(out[3].ok() || out[3].ran);
+  EXPECT_EQ(out[3].error, "runTranslations: job 3 of 5 threw: feedback lost the object");
+  EXPECT_EQ(out[3].statusName(), "error");
+  // Counted apart, never averaged.
+  const auto e = da::evaluateTranslations(out, tasks);
+  EXPECT_EQ(e.errors.count, 4);
+  EXPECT_EQ(e.errors.failed, 1);
+  EXPECT_TRUE(std::isnan(e.perTask[3]));
+  EXPECT_EQ(e.statuses.at("error"), 1);
+  EXPECT_EQ(da::countStatuses(out, false), (std::map<std::string, int>{{"ok", 4}, {"error", 1}}));
+}
+
+TEST(RolloutWorkers, RefusesMoreThreadsThanTheCap) {
+  for (unsigned threads : {da::kMaxThreadCount + 1, 1u << 31})
+    expectInvalid([&] { makeWorkers<AttractorController>(threads, da::RadialAttractor()); },
+                  "RolloutWorkers: threads must be at most kMaxThreadCount (1024; 0: all "
+                  "cores), got " +
+                      std::to_string(threads));
 }
 
 TEST(InverseDataset, PairsFinalPositionsWithCommandsAndLeavesFailuresOut) {

@@ -4,6 +4,7 @@
 /// planar poses, twists and pose paths.
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/fields.hpp"
 #include "deltaarray/core/fixed_list.hpp"
 #include "deltaarray/core/parallel.hpp"
 #include "deltaarray/core/pose.hpp"

@@ -24,6 +24,20 @@ inline unsigned hardwareThreads() {
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
+/// Most threads parallelFor() and RolloutWorkers accept: each thread has a stack (and a
+/// worker its own engine), so a count far beyond any machine's cores (`1u << 31`, a wrapped
+/// negative) would only exhaust memory; 1024 is above the hardware threads of the machines
+/// the library targets (the examples cap --threads at 256, below it).
+inline constexpr unsigned kMaxThreadCount = 1024;
+
+/// Requires @p threads <= kMaxThreadCount (0, all cores, is accepted).
+/// @throws invalid_argument naming @p where otherwise.
+inline void checkThreadCount(unsigned threads, const char* where) {
+  DELTAARRAY_CHECK(threads <= kMaxThreadCount,
+                   where << ": threads must be at most kMaxThreadCount (" << kMaxThreadCount
+                         << "; 0: all cores), got " << threads);
+}
+
 /// Progress of a long run, written to stderr: "label: k/n (p%), elapsed, ~remaining".
 ///
 /// Thread-safe; prints at most every @p intervalSeconds (and at the end) so it does not slow
@@ -70,7 +84,7 @@ class ProgressReporter {
 
 /// How parallelFor() runs.
 struct ParallelOptions {
-  unsigned threads = 0;                  ///< threads to use; 0: hardwareThreads()
+  unsigned threads = 0;  ///< threads to use (at most kMaxThreadCount); 0: hardwareThreads()
   ProgressReporter* progress = nullptr;  ///< advanced once per finished job when set
 };
 
@@ -83,10 +97,11 @@ struct ParallelOptions {
 /// (one simulator per thread, as RolloutWorkers keeps). More threads than jobs are not
 /// started; thread 0 is the caller's. The first exception thrown by a job is rethrown after
 /// all threads have stopped (the others stop taking jobs).
-/// @throws invalid_argument for n < 0.
+/// @throws invalid_argument for n < 0 or more than kMaxThreadCount threads.
 template <typename Job>
 void parallelFor(long n, const ParallelOptions& options, Job&& job) {
   DELTAARRAY_CHECK(n >= 0, "parallelFor: n must be >= 0, got " << n);
+  checkThreadCount(options.threads, "parallelFor");
   const unsigned threads = options.threads == 0 ? hardwareThreads() : options.threads;
   std::atomic<long> next{0};
   std::exception_ptr error;

@@ -52,8 +52,10 @@ std::uint64_t jobsFingerprint(const std::vector<TranslationJob<Field>>& jobs,
 /// its block of @p jobs on all of @p workers' threads; the outcomes come back in job order on
 /// every rank (Gather::kAll, the default) or on rank 0 only (Gather::kRoot). Progress goes to
 /// @p progress on rank 0 (pass it on every rank or on rank 0 only).
+/// A job that throws is, as in deltaarray::runTranslations(), an outcome that failed(), its
+/// error naming the job (its index in @p jobs) and what it threw; the other outcomes are kept.
 /// @throws invalid_argument for ticks < 1 (every rank); JobListMismatch when the ranks'
-///   jobs or options differ; RankFailure when a rollout threw on any rank (every rank).
+///   jobs or options differ; RankFailure when anything else failed on a rank (every rank).
 template <typename Controller, typename Engine>
 std::vector<TranslationOutcome> runTranslations(
     MPI_Comm comm, RolloutWorkers<Controller, Engine>& workers,
@@ -71,7 +73,7 @@ std::vector<TranslationOutcome> runTranslations(
   detail::checkAgreement(comm, where, n, fp);
   DELTAARRAY_CHECK(options.ticks >= 1, where << ": ticks must be >= 1, got " << options.ticks);
   return distributedFor<TranslationOutcome>(comm, where, n, fp, d, [&](long k, unsigned w) {
-    return runTranslation(workers, w, jobs[static_cast<std::size_t>(k)], options);
+    return deltaarray::detail::runTranslationJob(workers, w, jobs, k, options, where);
   });
 }
 

@@ -14,8 +14,12 @@
 ///     static void read(ByteReader& r, T& value);
 ///
 /// Provided here: bool, integral and enum types, double, std::string, std::vector, std::map,
-/// fixed and dynamic Eigen matrices of doubles, quaternions, ObjectSample, ObjectTrajectory,
-/// FingertipFrame, TranslationOutcome and GaitEpisode.
+/// fixed and dynamic Eigen matrices of doubles, quaternions, ObjectTrajectory, and every record
+/// that lists its fields (core/fields.hpp: ObjectSample, FingertipFrame, TranslationOutcome,
+/// GaitEpisode), written field by field from that list.
+///
+/// Byte packing only: this header needs no MPI (it includes no <mpi.h>), so the round trips
+/// are tested in the ordinary build (tests/mpi/test_serialize.cpp, built with or without MPI).
 
 #include <cstddef>
 #include <cstdint>
@@ -30,6 +34,7 @@
 #include <Eigen/Geometry>
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/fields.hpp"
 #include "deltaarray/sim/fingertip_record.hpp"
 #include "deltaarray/sim/object_trajectory.hpp"
 #include "deltaarray/tasks/evaluation.hpp"
@@ -226,27 +231,17 @@ struct Serializer<Eigen::Quaterniond> {
   static void read(ByteReader& r, Eigen::Quaterniond& q) { q.coeffs() = r.get<Eigen::Vector4d>(); }
 };
 
-template <>
-struct Serializer<ObjectSample> {
-  static void write(ByteWriter& w, const ObjectSample& s) {
-    w.put(s.t);
-    w.put(s.position);
-    w.put(s.orientation);
-    w.put(s.linearVelocity);
-    w.put(s.angularVelocity);
-    w.put(s.linearAcceleration);
-    w.put(s.contacts);
-    w.put(s.normalForce);
+/// A record that lists its fields (core/fields.hpp: ObjectSample, FingertipFrame,
+/// TranslationOutcome, GaitEpisode, or a user's own): every field, in the list's order. The
+/// list is the record's, so a field added to it travels without a change here.
+template <typename T>
+struct Serializer<T, std::enable_if_t<has_fields_v<T>>> {
+  static_assert(listsEveryField<T>(), "mpi::Serializer: T::fields() must list every member");
+  static void write(ByteWriter& w, const T& value) {
+    forEachField(value, [&](const char*, const auto& member) { w.put(member); });
   }
-  static void read(ByteReader& r, ObjectSample& s) {
-    r.get(s.t);
-    r.get(s.position);
-    r.get(s.orientation);
-    r.get(s.linearVelocity);
-    r.get(s.angularVelocity);
-    r.get(s.linearAcceleration);
-    r.get(s.contacts);
-    r.get(s.normalForce);
+  static void read(ByteReader& r, T& value) {
+    forEachField(value, [&](const char*, auto& member) { r.get(member); });
   }
 };
 
@@ -264,82 +259,6 @@ struct Serializer<ObjectTrajectory> {
     t.reserve(n);
     for (std::size_t i = 0; i < n; ++i)
       t.push_back(r.get<ObjectSample>());
-  }
-};
-
-template <>
-struct Serializer<FingertipFrame> {
-  static void write(ByteWriter& w, const FingertipFrame& f) {
-    w.put(f.t);
-    w.put(f.positions);
-    w.put(f.forces);
-    w.put(f.normals);
-    w.put(f.points);
-    w.put(f.depths);
-  }
-  static void read(ByteReader& r, FingertipFrame& f) {
-    r.get(f.t);
-    r.get(f.positions);
-    r.get(f.forces);
-    r.get(f.normals);
-    r.get(f.points);
-    r.get(f.depths);
-  }
-};
-
-template <>
-struct Serializer<TranslationOutcome> {
-  static void write(ByteWriter& w, const TranslationOutcome& o) {
-    w.put(o.ran);
-    w.put(o.status);
-    w.put(o.skipReason);
-    w.put(o.final);
-    w.put(o.finalYaw);
-    w.put(o.path);
-    w.put(o.headings);
-    w.put(o.times);
-    w.put(o.yieldedSteps);
-    w.put(o.message);
-    w.put(o.trajectory);
-    w.put(o.fingertips);
-  }
-  static void read(ByteReader& r, TranslationOutcome& o) {
-    r.get(o.ran);
-    r.get(o.status);
-    r.get(o.skipReason);
-    r.get(o.final);
-    r.get(o.finalYaw);
-    r.get(o.path);
-    r.get(o.headings);
-    r.get(o.times);
-    r.get(o.yieldedSteps);
-    r.get(o.message);
-    r.get(o.trajectory);
-    r.get(o.fingertips);
-  }
-};
-
-template <>
-struct Serializer<GaitEpisode> {
-  static void write(ByteWriter& w, const GaitEpisode& e) {
-    w.put(e.status);
-    w.put(e.refused);
-    w.put(e.message);
-    w.put(e.measured);
-    w.put(e.speed);
-    w.put(e.vertical);
-    w.put(e.accel);
-    w.put(e.flight);
-  }
-  static void read(ByteReader& r, GaitEpisode& e) {
-    r.get(e.status);
-    r.get(e.refused);
-    r.get(e.message);
-    r.get(e.measured);
-    r.get(e.speed);
-    r.get(e.vertical);
-    r.get(e.accel);
-    r.get(e.flight);
   }
 };
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/fields.hpp"
 #include "deltaarray/core/types.hpp"
 
 namespace deltaarray {
@@ -26,6 +27,15 @@ struct FingertipFrame {
   /// Footprint activation weight of each delta at t (ArrayController::activationWeight():
   /// 1 runs its gait, 0 parked, between: blending); empty when the controller parks none.
   Eigen::VectorXd activation;
+
+  /// Every member, once (core/fields.hpp): what mpi::Serializer writes.
+  static constexpr auto fields() {
+    return std::make_tuple(
+        field("t", &FingertipFrame::t), field("positions", &FingertipFrame::positions),
+        field("forces", &FingertipFrame::forces), field("normals", &FingertipFrame::normals),
+        field("points", &FingertipFrame::points), field("depths", &FingertipFrame::depths),
+        field("activation", &FingertipFrame::activation));
+  }
 
   /// A frame of @p n fingertips at time @p time, none touching.
   static FingertipFrame zero(int n, double time = 0.0) {
@@ -53,6 +63,9 @@ struct FingertipFrame {
   /// Number of fingertips touching the object.
   int contacts() const { return static_cast<int>((depths.array() > 0.0).count()); }
 };
+
+static_assert(listsEveryField<FingertipFrame>(),
+              "FingertipFrame::fields() must list every member (core/fields.hpp)");
 
 /// The fingertips of a rollout: one frame per sample of its trajectory, in the same order.
 using FingertipRecord = std::vector<FingertipFrame>;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/fields.hpp"
 #include "deltaarray/core/types.hpp"
 
 namespace deltaarray {
@@ -29,6 +30,17 @@ struct ObjectSample {
   Vec3 linearAcceleration = Vec3::Zero();  ///< of the geometric centre, instantaneous, m/s^2
   int contacts = 0;                        ///< fingertips touching the object
   double normalForce = 0.0;                ///< sum of the contact normal-force magnitudes, N
+
+  /// Every member, once (core/fields.hpp): what mpi::Serializer writes.
+  static constexpr auto fields() {
+    return std::make_tuple(field("t", &ObjectSample::t), field("position", &ObjectSample::position),
+                           field("orientation", &ObjectSample::orientation),
+                           field("linearVelocity", &ObjectSample::linearVelocity),
+                           field("angularVelocity", &ObjectSample::angularVelocity),
+                           field("linearAcceleration", &ObjectSample::linearAcceleration),
+                           field("contacts", &ObjectSample::contacts),
+                           field("normalForce", &ObjectSample::normalForce));
+  }
 
   /// The heading: the angle of the body x axis projected on the world x-y plane, rad in
   /// (-pi, pi] (the yaw of the Z-Y-X angles).
@@ -50,6 +62,8 @@ struct ObjectSample {
            linearAcceleration.allFinite() && std::isfinite(normalForce);
   }
 };
+static_assert(listsEveryField<ObjectSample>(),
+              "ObjectSample::fields() must list every member (core/fields.hpp)");
 
 /// Samples of the object's state in time order; what a rollout records at every tick.
 class ObjectTrajectory {

@@ -9,6 +9,7 @@
 /// kinematic stand-in).
 
 #include <cmath>
+#include <exception>
 #include <functional>
 #include <limits>
 #include <map>
@@ -22,6 +23,7 @@
 #include <Eigen/Core>
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/fields.hpp"
 #include "deltaarray/core/parallel.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/sim/rollout.hpp"
@@ -45,12 +47,14 @@ inline constexpr bool observes_object_v = observes_object<C>::value;
 template <typename Controller, typename Engine>
 class RolloutWorkers {
  public:
-  /// @param threads worker count (0: all cores).
+  /// @param threads worker count (0: all cores; at most kMaxThreadCount).
   /// @param prototype copied into every worker.
   /// @param makeEngine `std::unique_ptr<Engine>(Controller&)`: builds the engine of one
   ///   worker, bound to that worker's controller (which stays at a fixed address).
+  /// @throws invalid_argument for threads > kMaxThreadCount or a null engine.
   template <typename MakeEngine>
   RolloutWorkers(unsigned threads, const Controller& prototype, MakeEngine&& makeEngine) {
+    checkThreadCount(threads, "RolloutWorkers");
     const unsigned n = threads == 0 ? hardwareThreads() : threads;
     slots_.reserve(n);
     for (unsigned w = 0; w < n; ++w) {
@@ -63,7 +67,9 @@ class RolloutWorkers {
 
   /// Workers whose engines are built as `Engine(controller, args...)`, the usual case
   /// (e.g. `ArraySimulator(controller, object, scene)`); every engine gets copies of @p args.
-  /// @param threads worker count (0: all cores). @param prototype copied into every worker.
+  /// @param threads worker count (0: all cores; at most kMaxThreadCount).
+  /// @param prototype copied into every worker.
+  /// @throws as the constructor.
   template <typename... Args>
   static RolloutWorkers withEngineArgs(unsigned threads, const Controller& prototype,
                                        const Args&... args) {
@@ -156,12 +162,34 @@ struct TranslationOutcome {
   std::string message;           ///< RolloutResult::message (why it stopped, when not ok)
   ObjectTrajectory trajectory;   ///< every sample of the object's state (when the record is kept)
   FingertipRecord fingertips;    ///< every fingertip at each of them (when the record is kept)
+  /// What the job threw, naming it ("runTranslations: job 3 of 8 threw: ..."); empty unless
+  /// the job failed (runTranslations() keeps the batch's other outcomes). Not ran then.
+  std::string error;
 
   /// Ran every tick with the object on the array: the final position is a result.
   bool ok() const { return ran && status == RolloutStatus::kOk; }
-  /// "ok", "tipped", ... or the skip reason.
-  std::string statusName() const { return ran ? toString(status) : skipReason; }
+  /// Whether the job threw (error holds what).
+  bool failed() const { return !error.empty(); }
+  /// "ok", "tipped", ..., the skip reason, or "error" for a job that threw.
+  std::string statusName() const {
+    if (failed()) return "error";
+    return ran ? toString(status) : skipReason;
+  }
+
+  /// Every member, once (core/fields.hpp): what mpi::Serializer writes.
+  static constexpr auto fields() {
+    using O = TranslationOutcome;
+    return std::make_tuple(field("ran", &O::ran), field("status", &O::status),
+                           field("skipReason", &O::skipReason), field("final", &O::final),
+                           field("finalYaw", &O::finalYaw), field("path", &O::path),
+                           field("headings", &O::headings), field("times", &O::times),
+                           field("yieldedSteps", &O::yieldedSteps), field("message", &O::message),
+                           field("trajectory", &O::trajectory), field("fingertips", &O::fingertips),
+                           field("error", &O::error));
+  }
 };
+static_assert(listsEveryField<TranslationOutcome>(),
+              "TranslationOutcome::fields() must list every member (core/fields.hpp)");
 
 /// Options of a batch of translation rollouts.
 struct TranslationOptions {
@@ -229,8 +257,35 @@ TranslationOutcome runTranslation(RolloutWorkers<Controller, Engine>& workers, u
   return out;
 }
 
+namespace detail {
+/// runTranslation() of job @p k of @p jobs on worker @p w, a job that throws becoming an
+/// outcome whose error names it (@p where, the job's index and what it threw).
+template <typename Controller, typename Engine>
+TranslationOutcome runTranslationJob(
+    RolloutWorkers<Controller, Engine>& workers, unsigned w,
+    const std::vector<TranslationJob<typename Controller::FieldType>>& jobs, long k,
+    const TranslationOptions& options, const char* where) {
+  std::string what;
+  try {
+    return runTranslation(workers, w, jobs[static_cast<std::size_t>(k)], options);
+  } catch (const std::exception& e) {
+    what = e.what();
+  } catch (...) {
+    what = "an exception that is not a std::exception";
+  }
+  TranslationOutcome out;
+  out.error = std::string(where) + ": job " + std::to_string(k) + " of " +
+              std::to_string(jobs.size()) + " threw: " + what;
+  return out;
+}
+}  // namespace detail
+
 /// Runs every job on all of @p workers' threads, each job's outcome in its own slot, so the
 /// outcomes do not depend on the thread count. Progress goes to @p progress when given.
+/// A job that throws (an engine's error, a job with neither field nor skip reason) is an
+/// outcome that failed(), its error naming the job and what it threw; the batch's other
+/// outcomes are kept, and evaluations count it apart under the status "error".
+/// @throws invalid_argument for ticks < 1.
 template <typename Controller, typename Engine>
 std::vector<TranslationOutcome> runTranslations(
     RolloutWorkers<Controller, Engine>& workers,
@@ -240,8 +295,8 @@ std::vector<TranslationOutcome> runTranslations(
                    "runTranslations: ticks must be >= 1, got " << options.ticks);
   std::vector<TranslationOutcome> out(jobs.size());
   parallelFor(static_cast<long>(jobs.size()), {workers.size(), progress}, [&](long k, unsigned w) {
-    const auto i = static_cast<std::size_t>(k);
-    out[i] = runTranslation(workers, w, jobs[i], options);
+    out[static_cast<std::size_t>(k)] =
+        detail::runTranslationJob(workers, w, jobs, k, options, "runTranslations");
   });
   return out;
 }
@@ -287,13 +342,14 @@ inline TranslationEvaluation evaluateTranslations(const std::vector<TranslationO
   return evaluateTranslations(outcomes, goals);
 }
 
-/// Outcome count per status name ("ok", "tipped", ...); skipped jobs under their skip reason
-/// unless @p includeSkipped is false (then only the rollouts that ran are counted).
+/// Outcome count per status name ("ok", "tipped", ...; "error" for jobs that threw); skipped
+/// jobs under their skip reason unless @p includeSkipped is false (then only the rollouts that
+/// ran and the jobs that threw are counted).
 inline std::map<std::string, int> countStatuses(const std::vector<TranslationOutcome>& outcomes,
                                                 bool includeSkipped = true) {
   std::map<std::string, int> counts;
   for (const TranslationOutcome& o : outcomes)
-    if (o.ran || includeSkipped) ++counts[o.statusName()];
+    if (o.ran || o.failed() || includeSkipped) ++counts[o.statusName()];
   return counts;
 }
 

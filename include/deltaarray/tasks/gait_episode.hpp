@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/fields.hpp"
 #include "deltaarray/core/parallel.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/field/fields.hpp"
@@ -64,7 +65,18 @@ struct GaitEpisode {
   double vertical = 0.0;  ///< maximum vertical deviation, m (the paper's h)
   double accel = 0.0;     ///< maximum acceleration, m/s^2 (the paper's a)
   double flight = 0.0;    ///< fraction of the measured time with no fingertip touching
+
+  /// Every member, once (core/fields.hpp): what mpi::Serializer writes.
+  static constexpr auto fields() {
+    return std::make_tuple(
+        field("status", &GaitEpisode::status), field("refused", &GaitEpisode::refused),
+        field("message", &GaitEpisode::message), field("measured", &GaitEpisode::measured),
+        field("speed", &GaitEpisode::speed), field("vertical", &GaitEpisode::vertical),
+        field("accel", &GaitEpisode::accel), field("flight", &GaitEpisode::flight));
+  }
 };
+static_assert(listsEveryField<GaitEpisode>(),
+              "GaitEpisode::fields() must list every member (core/fields.hpp)");
 
 /// The REPS return of a gait episode (paper Sec. V), R = c1 v - c2 h - c3 a. The default
 /// factors make each term of order one for the ellipse gait: 1 cm/s of speed, 2 mm of
