@@ -120,8 +120,8 @@ int translate(int argc, char** argv) {
   const ObjectSpec obj = ObjectSpec::cuboid(side, side, 0.010, 0.10);
   // The seed's task, drawn as the experiments draw theirs (start and goal at least two
   // spacings apart, the object over the array at any heading); --start and --goal override it.
-  const TranslationTask task = sampleTasks(TaskRegion(grid, obj.footprintCircumradius() + 0.005), 1,
-                                           args.seed, 2.0 * grid.spacing())[0];
+  const TaskRegion region(grid, obj.footprintCircumradius() + 0.005, TaskRegion::Shape::kDisc);
+  const TranslationTask task = sampleTasks(region, 1, args.seed, 2.0 * grid.spacing())[0];
   const Pose2 start(args.start.value_or(task.start), 0.0);
   const double drawnYaw = Rng(task.seed).uniform(-kPi, kPi);
   const Pose2 goal(args.goal ? args.goal->position : task.goal,

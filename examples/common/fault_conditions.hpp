@@ -63,7 +63,8 @@ std::vector<deltaarray::PoseTask> conditionTasks(const Grid& grid,
                                                  std::uint64_t seed) {
   namespace da = deltaarray;
   const double half = 0.5 * std::sqrt(object.footprintArea());
-  const da::TaskRegion region(grid, object.footprintCircumradius() + 0.005);
+  const da::TaskRegion region(grid, object.footprintCircumradius() + 0.005,
+                              da::TaskRegion::Shape::kDisc);  // any heading
   std::vector<da::PoseTask> out;
   for (const da::PoseTask& t :
        da::samplePoseTasks(region, 20 * n, da::Rng::derive(seed, 1), 2 * grid.spacing())) {

@@ -80,13 +80,15 @@ namespace {
 // The translate example's draw for seeds 0-199 on @p Grid: a cuboid of nine cells' area,
 // start and goal at least two spacings apart in the region of its circumradius + 5 mm. Every
 // start and goal must keep the whole footprint on the array at any heading (the check
-// translate applies to --start and --goal), and the same seed must give the same task.
+// translate applies to --start and --goal), and the same seed must give the same task; in the
+// region of its half-side + 5 mm, at heading 0.
 template <typename Grid>
 void expectDrawnFootprintsOnTheArray() {
   const Grid grid(Grid::kDefaultSpacing);
   const double side = std::sqrt(9.0 * grid.cellArea());
   const da::ObjectSpec obj = da::ObjectSpec::cuboid(side, side, 0.010, 0.10);
-  const da::TaskRegion region(grid, obj.footprintCircumradius() + 0.005);
+  const da::TaskRegion region(grid, obj.footprintCircumradius() + 0.005,
+                              da::TaskRegion::Shape::kDisc);
   for (std::uint64_t seed = 0; seed < 200; ++seed) {
     const auto task = da::sampleTasks(region, 1, seed, 2.0 * grid.spacing())[0];
     for (int h = 0; h < 16; ++h) {
@@ -103,6 +105,13 @@ void expectDrawnFootprintsOnTheArray() {
     EXPECT_EQ(again.goal, task.goal);
     EXPECT_EQ(again.seed, task.seed);
   }
+  // The experiments that keep the object axis-aligned (attractor_accuracy, hybrid_walls) take
+  // its half-side plus 5 mm.
+  const da::TaskRegion aligned(grid, 0.5 * side + 0.005);
+  for (const auto& t : da::sampleTasks(aligned, 200, 1, 2.0 * grid.spacing())) {
+    EXPECT_NO_THROW(da::checkFootprintOnArray(grid, obj, da::Pose2(t.start, 0.0), "test", "start"));
+    EXPECT_NO_THROW(da::checkFootprintOnArray(grid, obj, da::Pose2(t.goal, 0.0), "test", "goal"));
+  }
 }
 }  // namespace
 
@@ -116,17 +125,19 @@ TEST(TaskRegion, ExcludesTheBoxCornersAHexArraysZigzagLeavesOff) {
   const double margin = 0.02;
   const da::TaskRegion region(grid, margin);
   EXPECT_EQ(region.margin(), margin);
-  // A point is in the region exactly when its disc is on the array: probe a lattice of points
-  // against 64 points of the disc's rim.
-  int inside = 0, outside = 0;
+  const da::TaskRegion disc(grid, margin, da::TaskRegion::Shape::kDisc);
+  // A point is in the region exactly when its square (disc) is on the array: probe a lattice
+  // of points against 64 points of the rim.
+  int inside = 0, outside = 0, insideDisc = 0;
   const da::Box2 box = region.box();
   for (int i = 0; i <= 40; ++i)
     for (int j = 0; j <= 40; ++j) {
       const Vec2 p = box.min() + (box.max() - box.min()).cwiseProduct(Vec2(i, j) / 40.0);
       bool rimOn = true;
       for (int k = 0; k < 64; ++k) {
-        const double a = k * da::kTwoPi / 64.0;
-        rimOn = rimOn && grid.cellContaining(p + margin * Vec2(std::cos(a), std::sin(a)));
+        const double u = -1.0 + (k % 16) / 8.0;  // each side from one corner to the next
+        const Vec2 side[4] = {Vec2(u, -1), Vec2(1, u), Vec2(-u, 1), Vec2(-1, -u)};
+        rimOn = rimOn && grid.cellContaining(p + margin * side[k / 16]);
       }
       if (region.contains(p)) {
         ++inside;
@@ -134,18 +145,34 @@ TEST(TaskRegion, ExcludesTheBoxCornersAHexArraysZigzagLeavesOff) {
       } else {
         ++outside;
       }
+      bool discOn = true;
+      for (int k = 0; k < 64; ++k) {
+        const double a = k * da::kTwoPi / 64.0;
+        discOn = discOn && grid.cellContaining(p + margin * Vec2(std::cos(a), std::sin(a)));
+      }
+      if (disc.contains(p)) {
+        ++insideDisc;
+        EXPECT_TRUE(discOn) << p.transpose();
+      }
+      // The square holds the disc: a point of the square region is one of the disc region.
+      if (region.contains(p)) {
+        EXPECT_TRUE(disc.contains(p)) << p.transpose();
+      }
     }
   EXPECT_GT(inside, 0);
+  EXPECT_GT(insideDisc, inside);
   EXPECT_GT(outside, 0);  // the box's corners: over the zigzag, off the region
   EXPECT_FALSE(region.contains(box.min()));
   EXPECT_FALSE(region.contains(Vec2(da::test::kNaN, 0.0)));
   // Two cells in offset rows: a margin of 0.6 spacings leaves room in their bounding box but
-  // no disc on them (the widest fits in one cell, 0.5 spacings): a named error.
+  // no square on them (the widest fits in one cell, half-side under 0.5 spacings): a named
+  // error.
   const da::HexGrid<2, 1> pair;
   const da::TaskRegion none(pair, 0.6 * pair.spacing());
   da::Rng rng(3);
   da::test::expectInvalid([&] { none.sample(rng); },
-                          "TaskRegion::sample: expected a point whose disc of radius");
+                          "TaskRegion::sample: expected a point whose square of half-side 0.0225 m "
+                          "lies on the array, got none in 10000 draws");
 }
 
 namespace {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "deltaarray/core/error.hpp"
@@ -25,27 +26,37 @@ struct TranslationTask {
   std::uint64_t seed = 0;  ///< seed of anything random inside this task (defects, noise)
 };
 
-/// Where starts and goals may lie: the points whose disc of radius `margin` lies wholly on
-/// the array, so that an object within that radius of its centre (e.g. margin = its
-/// footprintCircumradius(): at any heading) stays over the cells. Not the array's bounding
-/// box shrunk by the margin: a hex array's edges zigzag, and the box's corners overhang them.
+/// Where starts and goals may lie: the points around which a square of half-side `margin`
+/// (Shape::kSquare, the default), or a disc of radius `margin` (Shape::kDisc), lies wholly on
+/// the array. A square suits an object of that half-size that keeps its heading (margin = its
+/// half-side plus a clearance); a disc one that may turn (margin = its footprintCircumradius()
+/// plus a clearance: its footprint at any heading lies in the disc). Not the array's bounding
+/// box shrunk by the margin: a hex array's edges zigzag, and the box overhangs them.
 ///
-/// The test is exact: a point is in the region when it lies over a cell and at least `margin`
-/// from every edge of the array's outline (the cell edges that no neighbour shares), as a
-/// disc that contains no point of the outline and whose centre is on the array lies on it.
+/// The test is exact: a point is in the region when it lies over a cell and the square or disc
+/// meets no edge of the array's outline (the cell edges that no neighbour shares), as a
+/// connected shape that contains no point of the outline and whose centre is on the array
+/// lies on it.
 class TaskRegion {
  public:
   /// Most draws sample() makes before it gives up on a region too thin to hit.
   static constexpr int kMaxDraws = 10000;
 
+  /// What must lie on the array around a point of the region (the class comment).
+  enum class Shape {
+    kSquare,  ///< the axis-aligned square of half-side margin
+    kDisc,    ///< the disc of radius margin
+  };
+
   /// @param grid the array.
-  /// @param margin radius that must lie on the array around every point of the region, m
-  ///   (>= 0; e.g. the object's footprintCircumradius(), or its half-side for a footprint
-  ///   that stays axis-aligned).
+  /// @param margin half-side of the square, or radius of the disc, that must lie on the array
+  ///   around every point of the region, m (>= 0).
+  /// @param shape square or disc.
   /// @throws invalid_argument if the margin is negative or non-finite, or leaves no room in the
   ///   array's bounding box.
   template <typename Grid>
-  TaskRegion(const Grid& grid, double margin) : margin_(margin) {
+  TaskRegion(const Grid& grid, double margin, Shape shape = Shape::kSquare)
+      : margin_(margin), shape_(shape) {
     assertGridTopology<Grid>();
     checkNonNegative(margin, "TaskRegion", "margin (m)");
     box_ = grid.bounds();
@@ -70,10 +81,13 @@ class TaskRegion {
 
   /// The array's bounding box shrunk by the margin: every point of the region lies in it.
   const Box2& box() const { return box_; }
-  /// The margin the region keeps from the array's outline, m.
+  /// The half-side of the square, or the radius of the disc, kept on the array, m.
   double margin() const { return margin_; }
+  /// Square or disc.
+  Shape shape() const { return shape_; }
 
-  /// Whether the disc of radius margin() around @p p lies on the array (the class comment).
+  /// Whether the square or disc of margin() around @p p lies on the array (the class comment);
+  /// false for a non-finite p.
   bool contains(const Vec2& p) const {
     if (!p.allFinite() || !box_.contains(p)) return false;
     bool inside = false;  // even-odd crossings of a ray towards +x with the outline
@@ -81,7 +95,7 @@ class TaskRegion {
       if ((e.a.y() > p.y()) != (e.b.y() > p.y()) &&
           p.x() < e.a.x() + (p.y() - e.a.y()) * (e.b.x() - e.a.x()) / (e.b.y() - e.a.y()))
         inside = !inside;
-      if (distanceToSegment(p, e) <= margin_) return false;
+      if (shape_ == Shape::kSquare ? meetsSquare(e, p) : distanceTo(e, p) <= margin_) return false;
     }
     return inside;
   }
@@ -93,13 +107,16 @@ class TaskRegion {
     Vec2 p;
     int draws = 0;
     do {
-      DELTAARRAY_CHECK(draws++ < kMaxDraws, "TaskRegion::sample: expected a point whose disc of "
-                                                << "radius " << margin_
-                                                << " m lies on the array, got none in " << kMaxDraws
-                                                << " draws; the margin leaves "
-                                                << "(almost) no room");
-      p = Vec2(rng.uniform(box_.min().x(), box_.max().x()),
-               rng.uniform(box_.min().y(), box_.max().y()));
+      DELTAARRAY_CHECK(
+          draws++ < kMaxDraws,
+          "TaskRegion::sample: expected a point whose "
+              << (shape_ == Shape::kSquare ? "square of half-side " : "disc of radius ") << margin_
+              << " m lies on the array, got none in " << kMaxDraws
+              << " draws; the margin leaves (almost) no room");
+      // x first, then y (as before the region was exact), so a valid first draw is unchanged.
+      const double x = rng.uniform(box_.min().x(), box_.max().x());
+      const double y = rng.uniform(box_.min().y(), box_.max().y());
+      p = Vec2(x, y);
     } while (!contains(p));
     return p;
   }
@@ -108,7 +125,28 @@ class TaskRegion {
   struct Edge {
     Vec2 a, b;
   };
-  static double distanceToSegment(const Vec2& p, const Edge& e) {
+  /// Whether edge @p e meets the closed square of half-side margin_ around @p p (the segment
+  /// clipped to the square, Liang-Barsky, is not empty).
+  bool meetsSquare(const Edge& e, const Vec2& p) const {
+    const Vec2 d = e.b - e.a;
+    double t0 = 0.0, t1 = 1.0;
+    for (int k = 0; k < 2; ++k) {
+      const double lo = p[k] - margin_ - e.a[k], hi = p[k] + margin_ - e.a[k];
+      if (d[k] == 0.0) {
+        if (lo > 0.0 || hi < 0.0) return false;
+        continue;
+      }
+      double ta = lo / d[k], tb = hi / d[k];
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+      if (t0 > t1) return false;
+    }
+    return true;
+  }
+
+  /// Distance from @p p to edge @p e, m.
+  static double distanceTo(const Edge& e, const Vec2& p) {
     const Vec2 d = e.b - e.a;
     const double s = std::clamp((p - e.a).dot(d) / d.squaredNorm(), 0.0, 1.0);
     return (p - (e.a + s * d)).norm();
@@ -116,6 +154,7 @@ class TaskRegion {
 
   Box2 box_;
   double margin_ = 0.0;
+  Shape shape_ = Shape::kSquare;
   std::vector<Edge> outline_;
 };
 
