@@ -73,7 +73,8 @@ template <typename Grid>
 da::io::Json poseTasks(const Setup& x, const Grid& grid, const da::simbody::SceneOptions& scene,
                        const std::string& name) {
   const double s = grid.spacing();
-  const da::TaskRegion region(grid, 0.5 * x.side + 0.005);
+  // Start and goal headings are random: the footprint at any heading must stay on the array.
+  const da::TaskRegion region(grid, x.radius + 0.005, da::TaskRegion::Shape::kDisc);
   const auto tasks = da::samplePoseTasks(region, x.tasks, da::Rng::derive(x.opt.seed, 1), 2 * s);
   auto workers = makeWorkers(
       x, grid, da::PoseFeedback(Pose2(), x.settings.maxSpeed, x.radius, x.settings.law), scene);
