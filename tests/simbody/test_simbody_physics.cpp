@@ -286,8 +286,12 @@ TEST(SimbodyStatus, AThrownObjectLandsWithoutDiverging) {
   const Grid grid;
   const Ellipse gait({0.008, 0.004, 0.5});
   const double side = std::sqrt(9.0 * grid.cellArea());
-  const TaskRegion region(grid, 0.5 * side + 0.005);
-  const TranslationTask task = sampleTasks(region, 32, Rng::derive(1, 11), 0.0)[31];
+  // The task that threw the object: task 31 of sampleTasks(TaskRegion(grid, 0.5 * side +
+  // 0.005), 32, Rng::derive(1, 11)), attractor_accuracy's data draw, as drawn before the
+  // region became exact (issue 25 D1 redraws its goal, which overhung the hex array's edge).
+  TranslationTask task;
+  task.start = Vec2(0.11414024593976971, 0.14253308760639619);
+  task.goal = Vec2(0.22444509119730657, 0.11878629925809135);
   simbody::SceneOptions scene;
   scene.baseZOffsets = drawBaseZOffsets(Grid::kSize, gait.lift(), Rng::derive(1, 1000)).col(2);
   Ctrl ctrl(grid, TwoPhase{}, gait, Table::sample(grid, RadialAttractor(task.goal, 2.0, 2.0)));

@@ -4,7 +4,7 @@
 /// from the list, and a compile-time guard makes the list follow the struct.
 ///
 /// A record (a plain aggregate: public members, no constructors, no base class) lists every
-/// member, in declaration order, as
+/// member once, as
 ///
 ///     struct Sample {
 ///       double t = 0.0;
@@ -15,14 +15,16 @@
 ///     };
 ///     static_assert(listsEveryField<Sample>(), "Sample::fields() must list every member");
 ///
-/// and forEachField(record, visit) calls `visit(name, member)` for each. listsEveryField()
-/// counts the aggregate's members (the most initialisers `T{...}` takes, each one an object
-/// that converts to anything) and requires the list to name as many, each once (the order
-/// is the list's, e.g. of the bytes a serializer writes): a member added to the struct and not to
-/// fields() stops the build at that static_assert. The count is exact for members that are not
-/// themselves aggregates (numbers, enums, strings, containers, Eigen types); a member that is an
-/// aggregate struct may be over-counted (brace elision), which fails the assert too: the guard can
-/// refuse a correct list, never accept an incomplete one.
+/// and forEachField(record, visit) calls `visit(name, member)` for each, in the list's order
+/// (the order of the bytes a serializer writes). listsEveryField() counts the aggregate's
+/// members (the most initialisers `T{...}` takes, each an object that converts to anything)
+/// and requires the list to name as many, each once: a member added to the struct and not to
+/// fields() stops the build at that static_assert. The count is exact for the member types
+/// records hold (numbers, enums, strings, containers, Eigen types, records with constructors
+/// such as ObjectTrajectory); a member that is itself an aggregate can be over-counted (brace
+/// elision: the assert then refuses a correct list), and one that nothing converts to (a
+/// reference) ends the count early, so a record with such members needs its count checked
+/// by hand.
 
 #include <cstddef>
 #include <tuple>
