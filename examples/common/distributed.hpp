@@ -176,8 +176,12 @@ std::vector<deltaarray::TranslationOutcome> runTranslations(
       }
     auto out = deltaarray::mpi::runTranslations(MPI_COMM_WORLD, workers, shared, options, progress);
     const auto local = deltaarray::runTranslations(workers, everywhere, options);
-    for (std::size_t i = 0; i < at.size(); ++i)
+    for (std::size_t i = 0; i < at.size(); ++i) {
       out[at[i]] = local[i];
+      // Its error numbers it among the jobs run everywhere; name it in the batch too.
+      if (out[at[i]].failed())
+        out[at[i]].error += " (job " + std::to_string(at[i]) + " of the batch)";
+    }
     return out;
   }
 #endif
