@@ -180,7 +180,7 @@ if(DELTAARRAY_BUILD_TESTS)
   example_usage_error(non_finite translate "--start|nan,0"
     "translate: --start expects two numbers x,y in m, got 'nan,0'")
   example_usage_error(replay_out_of_range pose_control "--quick|--replay|2|--out|${CMAKE_BINARY_DIR}/example-out/pose_control_bad"
-    "pose_control: --replay expects a task number below 2, got 2")
+    "pose_control: TaskReplay: expected a job number below 2, got 2")
   example_usage_error(missing_value topology_swap "--out"
     "topology_swap: --out expects DIR, got nothing")
   foreach(stem attractor_accuracy hybrid_walls learn_gait translate)

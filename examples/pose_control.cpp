@@ -26,6 +26,7 @@
 #include <deltaarray/io/io.hpp>
 #include <deltaarray/kinematics/defects.hpp>
 #include <deltaarray/report/report.hpp>
+#include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/tasks.hpp>
@@ -37,7 +38,6 @@
 #include <vector>
 
 #include "common/cli.hpp"
-#include "common/replay.hpp"
 
 namespace da = deltaarray;
 using da::Pose2;
@@ -46,14 +46,15 @@ namespace {
 
 const da::Ellipse kGait({0.008, 0.004, 0.5});  // d1, d2 (m), period (s), as attractor_accuracy
 constexpr int kSymmetry = 4;                   // a square looks the same after 90 degrees
-constexpr double kDeg = da::kPi / 180.0;
 
 /// What every part shares.
 struct Setup {
   examples::Options opt;
   da::ObjectSpec object;
-  double side = 0.0, radius = 0.0;  // the square's side and circumradius, m
-  int tasks = 30, ticks = 700;
+  double side = 0.0;    // the square's side, m
+  double radius = 0.0;  // its circumradius, m
+  int tasks = 30;
+  int ticks = 700;
   // Gains, speed budget and activation margin as chosen by the sweep in docs/results.md.
   da::PoseControlSettings settings = da::simulatedPoseControl(kSymmetry);
   da::simbody::SceneOptions scene = da::simbody::poseControlScene();  // the ideal array
@@ -82,12 +83,14 @@ da::io::Json poseTasks(const Setup& x, const Grid& grid, const da::simbody::Scen
   auto jobs = da::poseJobs(tasks, [&](const da::PoseTask& t) {
     return da::PoseFeedback(t.goal, x.settings.maxSpeed, x.radius, x.settings.law);
   });
-  const examples::TaskReplay replay(jobs, x.opt.replay, grid);  // --replay N
+  const da::report::TaskReplay replay(jobs, x.opt.replay, grid);  // --replay N
   da::ProgressReporter progress("pose tasks (" + name + ")", static_cast<long>(jobs.size()));
   const auto out = examples::runTranslations(workers, jobs, {x.ticks, true}, &progress);
-  replay.save(x.opt.out + "/replay_" + name + ".html", workers.controller(0), x.object, out,
-              {"pose_control, " + name + " array", {}, {}, kSymmetry});
-  const da::PoseTolerance tolerance{0.05 * s, 1.0 * kDeg};
+  const std::string replayPath = x.opt.out + "/replay_" + name + ".html";
+  if (replay.save(replayPath, workers.controller(0), x.object, out,
+                  {"pose_control, " + name + " array", {}, {}, kSymmetry}))
+    std::printf("wrote %s\n", replayPath.c_str());
+  const da::PoseTolerance tolerance{0.05 * s, 1.0 * da::kRadPerDeg};
   const da::PoseEvaluation ev = da::evaluatePoses(out, tasks, kSymmetry, tolerance, kGait.period());
 
   // Per task: final errors and status; per tick: the error traces (to explain failures).
@@ -105,12 +108,13 @@ da::io::Json poseTasks(const Setup& x, const Grid& grid, const da::simbody::Scen
     const double kk = static_cast<double>(k);
     csv.row({kk, t.start.x, t.start.y, t.start.yaw, t.goal.x, t.goal.y, t.goal.yaw,
              out[k].final.x(), out[k].final.y(), out[k].finalYaw, ev.perTaskPosition[k] / s,
-             ev.perTaskHeading[k] / kDeg, ev.perTaskLastCycleMeanPosition[k] / s,
-             ev.perTaskLastCycleMaxPosition[k] / s, ev.perTaskLastCycleMaxHeading[k] / kDeg,
-             ev.perTaskTimeToGoal[k], out[k].ok() ? 1.0 : 0.0});
+             ev.perTaskHeading[k] * da::kDegPerRad, ev.perTaskLastCycleMeanPosition[k] / s,
+             ev.perTaskLastCycleMaxPosition[k] / s,
+             ev.perTaskLastCycleMaxHeading[k] * da::kDegPerRad, ev.perTaskTimeToGoal[k],
+             out[k].ok() ? 1.0 : 0.0});
     const da::PoseErrorTrace trace = da::poseErrorTrace(out[k], t.goal, kSymmetry);
     for (std::size_t i = 0; i < trace.times.size(); ++i)
-      traces.row({kk, trace.times[i], trace.position[i] / s, trace.heading[i] / kDeg});
+      traces.row({kk, trace.times[i], trace.position[i] / s, trace.heading[i] * da::kDegPerRad});
     if (k < 6) {
       shown.push_back(trace);
       names.push_back("task " + std::to_string(k));
@@ -120,7 +124,7 @@ da::io::Json poseTasks(const Setup& x, const Grid& grid, const da::simbody::Scen
   for (std::size_t k : ev.missed)
     std::fprintf(stderr, "%s task %zu: %s, final error %.4f spacings, %.3f deg\n", name.c_str(), k,
                  out[k].statusName().c_str(), ev.perTaskPosition[k] / s,
-                 ev.perTaskHeading[k] / kDeg);
+                 ev.perTaskHeading[k] * da::kDegPerRad);
   csv.save(x.opt.out + "/tasks_" + name + ".csv");
   traces.save(x.opt.out + "/traces_" + name + ".csv");
   const std::vector<da::TranslationOutcome> first(out.begin(), out.begin() + long(goals.size()));
@@ -134,11 +138,11 @@ da::io::Json poseTasks(const Setup& x, const Grid& grid, const da::simbody::Scen
       "time to goal %.1f s (%d reached), failed %d\n"
       "        last gait cycle: error mean %.4f spacings, max %.4f (worst task %.4f), heading "
       "max %.3f deg (worst task %.3f)\n",
-      name.c_str(), ev.position.mean / s, ev.position.stddev / s, ev.heading.mean / kDeg,
-      ev.heading.stddev / kDeg, ev.succeeded, ev.tasks, ev.timeToGoal.mean, ev.timeToGoal.count,
-      ev.position.failed, ev.lastCycleMeanPosition.mean / s, ev.lastCycleMaxPosition.mean / s,
-      ev.lastCycleMaxPosition.max / s, ev.lastCycleMaxHeading.mean / kDeg,
-      ev.lastCycleMaxHeading.max / kDeg);
+      name.c_str(), ev.position.mean / s, ev.position.stddev / s, ev.heading.mean * da::kDegPerRad,
+      ev.heading.stddev * da::kDegPerRad, ev.succeeded, ev.tasks, ev.timeToGoal.mean,
+      ev.timeToGoal.count, ev.position.failed, ev.lastCycleMeanPosition.mean / s,
+      ev.lastCycleMaxPosition.mean / s, ev.lastCycleMaxPosition.max / s,
+      ev.lastCycleMaxHeading.mean * da::kDegPerRad, ev.lastCycleMaxHeading.max * da::kDegPerRad);
   return j;
 }
 
@@ -173,7 +177,8 @@ da::io::Json trackPath(const Setup& x, const Grid& grid, const std::string& name
   const da::TrackingErrors e = da::trackingErrors(path, out[0], settle, 1);
   da::io::CsvWriter csv({"t", "x", "y", "yaw", "ref_x", "ref_y", "ref_yaw"});
   for (std::size_t k = 0; k < out[0].path.size(); ++k) {
-    const Pose2 p = da::poseAt(out[0], k), r = path.pose(out[0].times[k]);
+    const Pose2 p = da::poseAt(out[0], k);
+    const Pose2 r = path.pose(out[0].times[k]);
     csv.row({out[0].times[k], p.x, p.y, p.yaw, r.x, r.y, r.yaw});
   }
   csv.save(x.opt.out + "/track_" + name + ".csv");
@@ -184,7 +189,7 @@ da::io::Json trackPath(const Setup& x, const Grid& grid, const std::string& name
       "path %-6s %s: cross-track rms %.3f mm, max %.3f mm; heading rms %.3f deg "
       "(%.0f s, from %.0f s on)\n",
       name.c_str(), out[0].statusName().c_str(), e.rmsCrossTrack * 1e3, e.maxCrossTrack * 1e3,
-      e.rmsHeading / kDeg, path.endTime(), settle);
+      e.rmsHeading * da::kDegPerRad, path.endTime(), settle);
   da::io::Json j = da::report::trackingJson(e);
   j["status"] = out[0].statusName();
   j["duration_s"] = path.endTime();

@@ -22,6 +22,7 @@
 #include <deltaarray/io/io.hpp>
 #include <deltaarray/kinematics/defects.hpp>
 #include <deltaarray/report/report.hpp>
+#include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/tasks.hpp>
@@ -36,7 +37,6 @@
 
 #include "common/cli.hpp"
 #include "common/fault_conditions.hpp"
-#include "common/replay.hpp"
 
 namespace da = deltaarray;
 using da::Pose2;
@@ -47,8 +47,10 @@ namespace {
 using Grid = da::HexGrid8x8;
 const da::Ellipse kGait({0.008, 0.004, 0.5});      // the paper's, for the attractor
 const da::Ellipse kLowGait({0.008, 0.0015, 0.5});  // the closed loops'
-constexpr double kDeg = da::kPi / 180.0;
-const char* kPolicies[] = {"attractor", "translation_feedback", "pose", "pose_fault_mask"};
+// The policies compared in every cell, in the heat map's column order.
+enum Policy : int { kAttractor, kTranslationFeedback, kPose, kPoseFaultMask, kPolicyCount };
+const char* const kPolicies[kPolicyCount] = {"attractor", "translation_feedback", "pose",
+                                             "pose_fault_mask"};
 
 struct Object {
   std::string name;
@@ -58,7 +60,8 @@ struct Object {
 
 struct Condition {
   std::string faults;  // none, 3_dead, 6_dead, 1_stuck_raised, 3_weak
-  bool camera = false, defects = false;
+  bool camera = false;
+  bool defects = false;
   Object object;
   std::string name() const {
     return faults + (camera ? " cam" : "") + (defects ? " zd" : "") + " " + object.name;
@@ -79,7 +82,8 @@ struct Condition {
 struct Setup {
   examples::Options opt;
   Grid grid;
-  int tasks = 20, ticks = 700;
+  int tasks = 20;
+  int ticks = 700;
   da::PoseControlSettings settings = da::simulatedPoseControl(4);
   da::CameraLoopOptions camera = examples::robustnessCamera();
 };
@@ -91,7 +95,8 @@ std::vector<da::TranslationOutcome> run(const Setup& x, const Condition& c,
                                         const da::FaultSet& faults, const da::Ellipse& gait,
                                         const Field& field, int policy, const Jobs& jobs) {
   using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, Field>;
-  const bool pose = policy >= 2, mask = policy == 3;  // kPolicies
+  const bool mask = policy == kPoseFaultMask;
+  const bool pose = policy == kPose || mask;
   // Told the faults, the controller parks them and carries the plate 1.25 mm clear of a
   // fingertip stuck above the gait.
   da::ControllerOptions options;
@@ -111,13 +116,14 @@ std::vector<da::TranslationOutcome> run(const Setup& x, const Condition& c,
       da::RolloutWorkers<Controller, da::simbody::ArraySimulator<Controller>>::withEngineArgs(
           x.opt.threads, prototype, c.object.spec, scene);
   Jobs all = jobs;  // --replay N: task N keeps its record for its replay page
-  const examples::TaskReplay replay(all, x.opt.replay, x.grid);
+  const da::report::TaskReplay replay(all, x.opt.replay, x.grid);
   auto out = examples::runTranslations(workers, all, {x.ticks, true});
   // replay_<faults>[_camera][_zd]_<object>_<policy>.html
   const std::string name = c.faults + (c.camera ? "_camera" : "") + (c.defects ? "_zd" : "") + "_" +
                            c.object.name + "_" + kPolicies[policy];
-  replay.save(x.opt.out + "/replay_" + name + ".html", workers.controller(0), c.object.spec, out,
-              {name, {}, faults, 4});
+  const std::string replayPath = x.opt.out + "/replay_" + name + ".html";
+  if (replay.save(replayPath, workers.controller(0), c.object.spec, out, {name, {}, faults, 4}))
+    std::printf("wrote %s\n", replayPath.c_str());
   return out;
 }
 
@@ -126,7 +132,8 @@ da::io::Json runCell(const Setup& x, const Condition& c, int policy,
                      std::vector<std::vector<double>>& heat, da::report::HardestCells& hardest) {
   const da::FaultSet faults = examples::faultCondition(x.grid, c.faults, x.opt.seed);
   const auto tasks = examples::conditionTasks(x.grid, c.object.spec, faults, x.tasks, x.opt.seed);
-  const double radius = c.object.spec.footprintCircumradius(), s = x.grid.spacing();
+  const double radius = c.object.spec.footprintCircumradius();
+  const double s = x.grid.spacing();
   auto sensor = [&](const da::PoseTask& t) {
     return da::CameraLoop(x.camera, 0.05, da::Rng::derive(t.seed, 9));
   };
@@ -136,12 +143,12 @@ da::io::Json runCell(const Setup& x, const Condition& c, int policy,
                     : run(x, c, faults, kLowGait, prototype, policy, da::poseJobs(tasks, lawOf));
   };
   std::vector<da::TranslationOutcome> out;
-  if (policy == 0)
+  if (policy == kAttractor)
     out = run(x, c, faults, kGait, da::RadialAttractor(Vec2::Zero(), 2.0, 2.0), policy,
               da::translationJobs(tasks, [](const da::PoseTask& t) {
                 return da::RadialAttractor(t.goal.position(), 2.0, 2.0);
               }));
-  else if (policy == 1)
+  else if (policy == kTranslationFeedback)
     out = closedLoop(da::PositionFeedback(Vec2::Zero(), 3.0, 0.05), [](const da::PoseTask& t) {
       return da::PositionFeedback(t.goal.position(), 3.0, 0.05);
     });
@@ -150,8 +157,9 @@ da::io::Json runCell(const Setup& x, const Condition& c, int policy,
                      [&](const da::PoseTask& t) {
                        return da::PoseFeedback(t.goal, x.settings.maxSpeed, radius, x.settings.law);
                      });
-  const double headingTolerance = policy >= 2 ? 2.0 * kDeg : da::kPi;
-  const double period = policy == 0 ? kGait.period() : kLowGait.period();
+  const bool controlsHeading = policy == kPose || policy == kPoseFaultMask;
+  const double headingTolerance = controlsHeading ? 2.0 * da::kRadPerDeg : da::kPi;
+  const double period = policy == kAttractor ? kGait.period() : kLowGait.period();
   const da::PoseEvaluation ev =
       da::evaluatePoses(out, tasks, 4, da::PoseTolerance{0.05 * s, headingTolerance}, period);
   da::io::Json j = da::report::poseEvaluationJson(ev, s);  // errors, success_rate, tasks
@@ -161,7 +169,7 @@ da::io::Json runCell(const Setup& x, const Condition& c, int policy,
   failed.erase("ok");
   j["failed"] = failed;
   heat.back().push_back(ev.successRate());
-  if (policy > 0)  // the closed loops' cells, for the figures of the hardest
+  if (policy != kAttractor)  // the closed loops' cells, for the figures of the hardest
     hardest.offer(c.name() + " " + kPolicies[policy], c.object.spec, faults, ev, tasks, out);
   std::fprintf(
       stderr,
@@ -169,16 +177,17 @@ da::io::Json runCell(const Setup& x, const Condition& c, int policy,
       "last cycle: mean %.4f, max %.4f spacings, max heading %.2f deg\n",
       c.faults.c_str(), c.camera ? "camera" : "perfect", c.defects ? "zd" : "",
       c.object.name.c_str(), kPolicies[policy], ev.successRate(), ev.position.mean / s,
-      ev.position.stddev / s, ev.heading.mean / kDeg, ev.position.failed,
+      ev.position.stddev / s, ev.heading.mean * da::kDegPerRad, ev.position.failed,
       ev.lastCycleMeanPosition.mean / s, ev.lastCycleMaxPosition.mean / s,
-      ev.lastCycleMaxHeading.mean / kDeg);
+      ev.lastCycleMaxHeading.mean * da::kDegPerRad);
   return j;
 }
 
 int exampleMain(int argc, char** argv) {
   Setup x;
   x.opt.out = "out/robustness";
-  std::string matrix = "all", only = "all";
+  std::string matrix = "all";
+  std::string only = "all";
   examples::Cli cli("robustness", "faults, a camera and object variation (issue 14)");
   cli.common(x.opt, examples::kAllCommon | examples::kReplay)
       .choice("--matrix", matrix, {"nominal", "objects", "all"},
@@ -186,9 +195,13 @@ int exampleMain(int argc, char** argv) {
       .choice("--faults", only, {"all", "none", "3_dead", "6_dead", "1_stuck_raised", "3_weak"},
               "only the conditions with these faults");
   cli.parse(argc, argv);
-  if (x.opt.quick) x.tasks = 1, x.ticks = 150;
+  if (x.opt.quick) {
+    x.tasks = 1;
+    x.ticks = 150;
+  }
   const da::Stopwatch t0;
-  const double cell = x.grid.cellArea(), side = std::sqrt(9.0 * cell);
+  const double cell = x.grid.cellArea();
+  const double side = std::sqrt(9.0 * cell);
   const Object nominal{"nominal", da::ObjectSpec::cuboid(side, side, 0.01, 0.1)};
   std::vector<Object> others = {
       {"heavy_0.5kg", da::ObjectSpec::cuboid(side, side, 0.01, 0.5)},
@@ -209,22 +222,25 @@ int exampleMain(int argc, char** argv) {
     for (const char* f : {"none", "6_dead", "1_stuck_raised"})
       for (bool defects : {false, true})
         if (matrix != "nominal") conditions.push_back({f, true, defects, o});
-  if (x.opt.quick)  // one of each kind: ideal, dead and camera, stuck, another object
-    conditions = {conditions[0], conditions[5], conditions[13], conditions.back()};
+  // --quick: one of each kind. The nominal conditions are in the order faults, camera,
+  // z-defects (4 per fault kind): [0] none, [5] 3_dead with z-defects, [13] 1_stuck_raised
+  // with z-defects, all with perfect sensing; and the last, another object with a camera.
+  if (x.opt.quick) conditions = {conditions[0], conditions[5], conditions[13], conditions.back()};
   if (only != "all")
     conditions.erase(std::remove_if(conditions.begin(), conditions.end(),
                                     [&](const Condition& c) { return c.faults != only; }),
                      conditions.end());
 
-  da::io::Json summary, cells = da::io::Json::array();
+  da::io::Json summary;
+  da::io::Json cells = da::io::Json::array();
   std::vector<std::vector<double>> heat;
   std::vector<std::string> rows;
   da::report::HardestCells hardest(3, 4);  // with their first four missed tasks
   for (const Condition& c : conditions) {
     heat.emplace_back();
     rows.push_back(c.name());
-    for (int p = 0; p < 4; ++p) {
-      if (p == 0 && c.camera) {  // open loop: the camera changes nothing, not run again
+    for (int p = 0; p < kPolicyCount; ++p) {
+      if (p == kAttractor && c.camera) {  // open loop: the camera changes nothing, not run again
         heat.back().push_back(std::nan(""));
         continue;
       }
@@ -240,7 +256,7 @@ int exampleMain(int argc, char** argv) {
   summary["wall_seconds"] = t0.seconds();
   summary["interrupted"] = examples::interrupted();  // Ctrl-C: a partial run
   summary.save(x.opt.out + "/summary.json");
-  da::io::saveHeatMap(x.opt.out + "/heatmap.svg", heat, rows, {kPolicies, kPolicies + 4},
+  da::io::saveHeatMap(x.opt.out + "/heatmap.svg", heat, rows, {kPolicies, kPolicies + kPolicyCount},
                       "success rate (conditions x policies)");
   hardest.save(x.opt.out + "/hardest_", x.grid, "outlines every 4 s, faulty cells shaded", 4.0);
   std::printf("wrote %s (%zu conditions x 4 policies, %d tasks each) in %.0f s\n",

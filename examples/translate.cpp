@@ -27,6 +27,7 @@
 #include <deltaarray/grid/grid.hpp>
 #include <deltaarray/io/io.hpp>
 #include <deltaarray/kinematics/kinematics.hpp>
+#include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/pose_task.hpp>
@@ -43,7 +44,6 @@
 #include <vector>
 
 #include "common/cli.hpp"
-#include "common/replay.hpp"
 
 namespace {
 
@@ -54,9 +54,9 @@ using Controller = ArrayController<Grid, TwoPhase, Ellipse, Table>;
 using FeedbackController = ArrayController<Grid, TwoPhase, Ellipse, PositionFeedback>;
 using PoseController = ArrayController<Grid, TwoPhase, Ellipse, PoseFeedback>;
 constexpr double kFeedbackMaxSpeed = 0.05;  // m/s
-constexpr double kDeg = 180.0 / kPi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-const PoseTolerance kAtGoal{0.05 * HexGrid8x8::kDefaultSpacing, 1.0 / kDeg};  // 0.05 sp, 1 deg
+const PoseTolerance kAtGoal{0.05 * HexGrid8x8::kDefaultSpacing,
+                            1.0 * kRadPerDeg};  // 0.05 sp, 1 deg
 
 struct Args {
   std::string out = "out/translate";
@@ -132,12 +132,13 @@ int translate(int argc, char** argv) {
   const Pose2 start(args.start.value_or(task.start), 0.0);
   const double drawnYaw = Rng(task.seed).uniform(-kPi, kPi);
   const Pose2 goal(args.goal ? args.goal->position : task.goal,
-                   args.goal && args.goal->yawDeg ? *args.goal->yawDeg / kDeg : drawnYaw);
+                   args.goal && args.goal->yawDeg ? *args.goal->yawDeg * kRadPerDeg : drawnYaw);
   checkFootprintOnArray(grid, obj, start, "translate", "--start");
   checkFootprintOnArray(grid, obj, goal, "translate", "--goal");
 
   const EllipseParams ellipse{};  // d1 = 10 mm, d2 = 4 mm, period 0.5 s
-  const bool attractor = args.policy == "attractor", pose = args.policy == "pose";
+  const bool attractor = args.policy == "attractor";
+  const bool pose = args.policy == "pose";
   const double gain = args.gain.value_or(attractor ? 2.0 : 3.0);
   const bool footprint = args.footprint == "on" || (args.footprint == "auto" && pose);
   PoseControlSettings posePolicy = simulatedPoseControl();  // docs/results.md
@@ -168,7 +169,7 @@ int translate(int argc, char** argv) {
       ctrl.observeObject(0.0, start.position(), start.yaw, true);
     }
     measure(start);
-    examples::ReplayFields fields(ctrl.grid(), ctrl.field());  // the field run, for the replay
+    report::ReplayFields fields(ctrl.grid(), ctrl.field());  // the field run, for the replay
     rq.onTick = [&](int, const ObjectSample& s) {
       ctrl.observeObject(s.t, s.position.head<2>(), s.heading());
       measure(Pose2(s.position.head<2>(), s.heading()));
@@ -184,10 +185,12 @@ int translate(int argc, char** argv) {
       << (footprint ? " + footprint activation" : "") << ": " << toString(result.status)
       << ", final error " << o.positionError * 1e3 << " mm = " << std::setprecision(4)
       << o.positionError / grid.spacing() << " spacings, heading " << std::setprecision(2)
-      << o.headingError * kDeg << " deg";
+      << o.headingError * kDegPerRad << " deg";
     caption = c.str();
     writeSvg(args.out + "/path.svg", ctrl, obj, result, goal, caption);
-    examples::saveReplay(args.out + "/replay.html", ctrl, obj, result, &fields, {caption, goal});
+    const std::string replayPath = args.out + "/replay.html";
+    if (report::saveReplay(replayPath, ctrl, obj, result, &fields, {caption, goal}))
+      std::printf("wrote %s\n", replayPath.c_str());
     return result;
   };
   RolloutResult r;
@@ -217,15 +220,15 @@ int translate(int argc, char** argv) {
               obj.sizeX * 1e3, obj.sizeY * 1e3, obj.thickness * 1e3, obj.mass,
               obj.footprintArea() / grid.cellArea(), static_cast<unsigned long long>(args.seed));
   std::printf("start (%.4f, %.4f) m, %.1f deg -> goal (%.4f, %.4f) m, %.1f deg; distance %.4f m\n",
-              start.x, start.y, start.yaw * kDeg, goal.x, goal.y, goal.yaw * kDeg,
+              start.x, start.y, start.yaw * kDegPerRad, goal.x, goal.y, goal.yaw * kDegPerRad,
               (goal.position() - start.position()).norm());
   std::printf("status %s after %d of %d ticks (%.2f s simulated in %.2f s wall)%s%s\n",
               toString(r.status), r.ticksCompleted, args.ticks, last.t, wall,
               r.message.empty() ? "" : ": ", r.message.c_str());
   std::printf("final pose (%.4f, %.4f) m, %.2f deg; within 0.05 spacings and 1 deg from %.2f s\n",
-              last.position.x(), last.position.y(), last.heading() * kDeg,
+              last.position.x(), last.position.y(), last.heading() * kDegPerRad,
               o.timeToGoal.value_or(kNaN));
-  std::printf("final heading error %.3f deg\n", o.headingError * kDeg);
+  std::printf("final heading error %.3f deg\n", o.headingError * kDegPerRad);
   std::printf("final error %.4f m = %.3f delta spacings%s\n", o.positionError,
               o.positionError / grid.spacing(),
               r.ok() ? "" : " (rollout did not finish: not a valid result)");
@@ -233,7 +236,7 @@ int translate(int argc, char** argv) {
       "last gait cycle (%d samples): error mean %.4f, max %.4f spacings; heading error "
       "mean %.3f, max %.3f deg\n",
       cycle.samples, cycle.meanPosition / grid.spacing(), cycle.maxPosition / grid.spacing(),
-      cycle.meanHeading * kDeg, cycle.maxHeading * kDeg);
+      cycle.meanHeading * kDegPerRad, cycle.maxHeading * kDegPerRad);
   auto valid = [&](double v) { return r.ok() ? io::Json(v) : io::Json(nullptr); };
   io::Json summary;
   summary["policy"] = pose ? "pose_feedback" : attractor ? "radial_attractor" : "position_feedback";
@@ -244,17 +247,17 @@ int translate(int argc, char** argv) {
   summary["ticks"] = r.ticksCompleted;
   summary["tick_length_s"] = scene.tickLength;
   summary["seed"] = args.seed;
-  summary["start"] = std::vector<double>{start.x, start.y, start.yaw * kDeg};
-  summary["goal"] = std::vector<double>{goal.x, goal.y, goal.yaw * kDeg};
+  summary["start"] = std::vector<double>{start.x, start.y, start.yaw * kDegPerRad};
+  summary["goal"] = std::vector<double>{goal.x, goal.y, goal.yaw * kDegPerRad};
   summary["final"] =
-      std::vector<double>{last.position.x(), last.position.y(), last.heading() * kDeg};
+      std::vector<double>{last.position.x(), last.position.y(), last.heading() * kDegPerRad};
   summary["final_error_m"] = valid(o.positionError);
   summary["final_error_spacings"] = valid(o.positionError / grid.spacing());
-  summary["final_yaw_error_deg"] = valid(o.headingError * kDeg);
+  summary["final_yaw_error_deg"] = valid(o.headingError * kDegPerRad);
   summary["last_cycle_mean_error_spacings"] = valid(cycle.meanPosition / grid.spacing());
   summary["last_cycle_max_error_spacings"] = valid(cycle.maxPosition / grid.spacing());
-  summary["last_cycle_mean_heading_deg"] = valid(cycle.meanHeading * kDeg);
-  summary["last_cycle_max_heading_deg"] = valid(cycle.maxHeading * kDeg);
+  summary["last_cycle_mean_heading_deg"] = valid(cycle.meanHeading * kDegPerRad);
+  summary["last_cycle_max_heading_deg"] = valid(cycle.maxHeading * kDegPerRad);
   summary["time_to_goal_s"] = r.ok() && o.timeToGoal ? io::Json(*o.timeToGoal) : io::Json(nullptr);
   summary["wall_s"] = wall;
   summary["interrupted"] = examples::interrupted();  // Ctrl-C: a partial run
