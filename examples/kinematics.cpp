@@ -36,6 +36,10 @@ using namespace deltaarray;
 
 using Grid = HexGrid<8, 8>;
 
+constexpr int kSliceSamples = 360;    // points of each workspace slice's outline
+constexpr int kEllipseSamples = 180;  // segments of the drawn gait ellipse
+constexpr double kPanelSize = 420;    // px, each of the two square panels
+
 // Polyline of (horizontal, z) points in mm, as SVG path data in the panel's pixel frame.
 std::string pathData(const Eigen::Matrix<double, Eigen::Dynamic, 2>& pts, double x0, double y0,
                      double scale, bool close) {
@@ -57,9 +61,11 @@ void writeSvg(const std::string& file, const Robot& robot, const Vec3& rest, dou
               double stroke, double lift, double cellStroke, double zMin, double zMax) {
   const double scale = 7.0;  // px per mm
   const Vec3 u(std::cos(theta), std::sin(theta), 0.0);
-  const PointMatrix vs = verticalSlice(robot, rest, theta, 360);
-  const PointMatrix hs = horizontalSlice(robot, rest, 360);
-  Eigen::Matrix<double, Eigen::Dynamic, 2> v(vs.rows(), 2), h(hs.rows(), 2), e(181, 2);
+  const PointMatrix vs = verticalSlice(robot, rest, theta, kSliceSamples);
+  const PointMatrix hs = horizontalSlice(robot, rest, kSliceSamples);
+  Eigen::Matrix<double, Eigen::Dynamic, 2> v(vs.rows(), 2);            // vertical slice: along u, z
+  Eigen::Matrix<double, Eigen::Dynamic, 2> h(hs.rows(), 2);            // horizontal slice: x, y
+  Eigen::Matrix<double, Eigen::Dynamic, 2> e(kEllipseSamples + 1, 2);  // the gait ellipse
   for (int j = 0; j < vs.rows(); ++j) {
     const Vec3 d = vs.row(j).transpose() - rest;
     v(j, 0) = 1e3 * d.dot(u);
@@ -69,18 +75,20 @@ void writeSvg(const std::string& file, const Robot& robot, const Vec3& rest, dou
     h(j, 0) = 1e3 * (hs(j, 0) - rest.x());
     h(j, 1) = 1e3 * (hs(j, 1) - rest.y());
   }
-  for (int j = 0; j <= 180; ++j) {
-    const double psi = kTwoPi * j / 180.0;
+  for (int j = 0; j <= kEllipseSamples; ++j) {
+    const double psi = kTwoPi * j / double(kEllipseSamples);
     e(j, 0) = 1e3 * stroke * std::cos(psi);
     e(j, 1) = 1e3 * lift * std::sin(psi);
   }
-  const double w = 420, ht = 420;
+  const double w = kPanelSize;
+  const double ht = kPanelSize;
   std::ofstream out(file);
   out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << 2 * w << "\" height=\"" << ht
       << "\" viewBox=\"0 0 " << 2 * w << " " << ht << "\" font-family=\"sans-serif\" "
       << "font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   // Left: vertical slice through the rest point along the push direction.
-  const double cx = w / 2, cy = ht / 2;
+  const double cx = w / 2;
+  const double cy = ht / 2;
   out << "<text x=\"10\" y=\"18\">" << Robot::kName << ": vertical slice along theta = " << theta
       << " rad (mm; z up)</text>\n";
   out << "<path d=\"" << pathData(v, cx, cy, scale, true)
@@ -131,16 +139,17 @@ int run(const Robot& robot, const std::string& outDir, int steps) {
   PointMatrix commands = array.makeJointMatrix();
   ReachVector status = array.makeStatus();
   const bool rotary = std::strcmp(Robot::kName, "RotaryDelta") == 0;
-  const double unit = rotary ? 180.0 / kPi : 1e3;  // degrees or mm
+  const double unit = rotary ? kDegPerRad : 1e3;  // degrees or mm
   const EllipseAmplitudes largest = largestEllipse(robot, robot.homePosition(), 0.4);
   std::printf("# %s 8x8 hex array, 2-phase gait, ellipse d1 %.1f mm d2 %.1f mm, theta %.2f rad\n",
               Robot::kName, 1e3 * controller.trajectory().stroke(),
               1e3 * controller.trajectory().lift(), theta);
   std::printf("# largest reachable ellipse of aspect 0.4 around home: d1 %.2f mm, d2 %.2f mm\n",
               1e3 * largest.d1, 1e3 * largest.d2);
-  std::printf("step,t_s,delta,q0_%s,q1_%s,q2_%s\n", rotary ? "deg" : "mm", rotary ? "deg" : "mm",
-              rotary ? "deg" : "mm");
-  int unreachable = 0, clamped = 0;
+  const char* const unitName = rotary ? "deg" : "mm";
+  std::printf("step,t_s,delta,q0_%s,q1_%s,q2_%s\n", unitName, unitName, unitName);
+  int unreachable = 0;
+  int clamped = 0;
   for (int k = 0; k < steps; ++k) {
     const double t = controller.period() * k / steps;
     clamped += controller.setpoints(t, setpoints).clamped;

@@ -47,6 +47,8 @@ int exampleMain(int argc, char** argv) {
 
   // Everything the controller is made of is a type: swap any of them at compile time. The
   // type, ArrayController<Grid, TwoPhase, Ellipse, RadialAttractor>, is deduced.
+  // The gait: an ellipse of half-amplitudes d1 = 8 mm, d2 = 4 mm, 0.5 s a cycle; the
+  // attractor's gains kx = ky = 2 1/s.
   da::ArrayController controller(grid, da::TwoPhase{}, da::Ellipse({0.008, 0.004, 0.5}),
                                  da::RadialAttractor(goal, 2.0, 2.0));
 
@@ -55,7 +57,7 @@ int exampleMain(int argc, char** argv) {
   std::printf("8x8 hex array, radial attractor at (%.4f, %.4f) m, 2-phase ellipse gait\n", goal.x(),
               goal.y());
   std::printf("setpoints at t = 0.1 s (%d clamped):\n", report.clamped);
-  for (int i : {0, 1, 8, 27, 63})
+  for (int i : {0, 1, 8, 27, 63})  // a corner, its neighbours, near the middle, the far corner
     std::printf("  delta %2d (row %d, col %d): (%+.5f, %+.5f, %+.5f) m\n", i, grid.rowCol(i).row,
                 grid.rowCol(i).col, setpoints(i, 0), setpoints(i, 1), setpoints(i, 2));
 
@@ -73,7 +75,8 @@ int exampleMain(int argc, char** argv) {
       svg, grid, [&](int i) { return kGroupFill[controller.group(i)]; }, 0.6);
   da::io::CsvWriter csv({"delta", "row", "col", "x", "y", "vx", "vy", "group", "sx", "sy", "sz"});
   for (int i = 0; i < grid.size(); ++i) {
-    const da::Vec2 c = grid.center(i), v = controller.field().velocity(i, c);
+    const da::Vec2 c = grid.center(i);
+    const da::Vec2 v = controller.field().velocity(i, c);
     svg.arrow(c, c + arrowScale * v, "#333", 1.4);
     csv.row({double(i), double(grid.rowCol(i).row), double(grid.rowCol(i).col), c.x(), c.y(), v.x(),
              v.y(), double(controller.group(i)), setpoints(i, 0), setpoints(i, 1),

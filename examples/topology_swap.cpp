@@ -21,17 +21,19 @@
 
 namespace da = deltaarray;
 
+constexpr int kCycleSamples = 100;  // setpoints over the gait cycle
+
 template <typename Grid, int Phases>
 void runOn(const char* name, const std::string& out) {
   const Grid grid;
   da::ArrayController<Grid, da::PhasePartition<Phases>, da::Ellipse, da::UniformField> c(
       grid, da::PhasePartition<Phases>{}, da::Ellipse{},
-      da::UniformField::fromAngle(da::kPi / 6, 0.05));
+      da::UniformField::fromAngle(da::kPi / 6, 0.05));  // 30 degrees, 0.05 m/s
   da::PointMatrix p = c.makeSetpointMatrix();
   std::vector<da::Vec2> path;
   double top = -1e9;
-  for (int k = 0; k <= 100; ++k) {
-    c.setpoints(c.period() * k / 100.0, p);
+  for (int k = 0; k <= kCycleSamples; ++k) {
+    c.setpoints(c.period() * k / double(kCycleSamples), p);
     path.emplace_back(p(0, 0), p(0, 1));
     top = std::max(top, p(0, 2));
   }
