@@ -9,7 +9,8 @@
 //    rollout's label is where the object ended.
 // 3. The paper's MLP and transposed-convolution inverse models (goal -> Vx, Vy tables),
 //    trained on them and evaluated on the same tasks as the attractor.
-// 4. Beyond the paper: position feedback (PositionFeedback) on the measured object.
+// 4. Beyond the paper: position feedback (PositionFeedback), a uniform field proportional to
+//    the remaining error of the measured object position.
 // 5. Beyond the paper: all of it again with footprint activation (only the deltas under the
 //    object move; the models trained on footprint-activated rollouts), --variants.
 // Writes table.md, summary.json, tasks.csv, dataset CSVs, Fig. 6 paths and Fig. 7 arrows.
@@ -27,12 +28,13 @@
 #include <deltaarray/tasks/tasks.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
 
+#include <deltaarray/report/task_replay.hpp>
+
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include "common/cli.hpp"
-#include "common/replay.hpp"
 
 namespace da = deltaarray;
 using da::Vec2;
@@ -54,29 +56,43 @@ using FeedbackController =
     da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::PositionFeedback>;
 using FeedbackWorkers =
     da::RolloutWorkers<FeedbackController, da::simbody::ArraySimulator<FeedbackController>>;
-constexpr double kFeedbackGain = 3.0, kFeedbackMaxSpeed = 0.05;  // 1/s, m/s
+constexpr double kFeedbackGain = 3.0;       // 1/s
+constexpr double kFeedbackMaxSpeed = 0.05;  // m/s
 
 Table attractorTable(const Grid& grid, const Vec2& center) {
   return Table::sample(grid, da::RadialAttractor(center, kGain, kGain));
 }
 
 Table modelTable(Model& model, const Vec2& goal) {
-  Model::Field vx, vy;
+  Model::Field vx;
+  Model::Field vy;
   model.predict(goal, vx, vy);
   return Table(vx, vy);
 }
 
-constexpr int kPolicies = 4;
+// The policies, in the table's order; the first kPaperPolicies are the paper's Table rows
+// (report::paper::kTable1), position feedback is ours.
+enum Policy : int { kIdealAttractor, kMlp, kTc, kPositionFeedback, kPolicies };
+constexpr int kPaperPolicies = kPositionFeedback;
 const char* const kPolicyName[kPolicies] = {"ideal_attractor", "mlp", "tc", "position_feedback"};
-const char* const kSceneName[2] = {"ideal", "defect"};
+
+// The two arrays: ideal, and with z-defects of the bases (unknown to the controller).
+enum Scene : int { kIdeal, kDefect, kScenes };
+const char* const kSceneName[kScenes] = {"ideal", "defect"};
+
+// The paper's two inverse models, trained per array: its MLP and transposed convolution.
+enum ModelKind : int { kMlpModel, kTcModel, kModels };
+const char* const kModelName[kModels] = {"MLP", "TC"};
+const char* const kModelFilePrefix[kModels] = {"mlp_", "tc_"};
 
 /// What every variant shares: the array, the object, the scenes, the task sets and sizes.
 struct Setup {
   examples::Options opt;
   Grid grid;
   da::ObjectSpec object;
-  da::simbody::SceneOptions scenes[2];  // ideal, z-defects
-  std::vector<da::TranslationTask> data[2], tasks;
+  da::simbody::SceneOptions scenes[kScenes];
+  std::vector<da::TranslationTask> data[kScenes];  // the dataset tasks, per array
+  std::vector<da::TranslationTask> tasks;          // the evaluation tasks, every policy's
   da::TranslationOptions run;
 };
 
@@ -84,8 +100,8 @@ struct Setup {
 /// policy on both arrays, with or without footprint activation (@p footprint).
 struct Variant {
   std::string suffix;  // of its file names and table rows: "" or "_footprint"
-  std::vector<da::TranslationOutcome> results[2][kPolicies];
-  da::TranslationEvaluation evaluation[2][kPolicies];
+  std::vector<da::TranslationOutcome> results[kScenes][kPolicies];
+  da::TranslationEvaluation evaluation[kScenes][kPolicies];
 };
 
 Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
@@ -99,7 +115,7 @@ Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
   const FeedbackController feedbackPrototype = activated(
       FeedbackController(x.grid, da::TwoPhase{}, kGait,
                          da::PositionFeedback(Vec2::Zero(), kFeedbackGain, kFeedbackMaxSpeed)));
-  for (int s = 0; s < 2; ++s) {
+  for (int s = 0; s < kScenes; ++s) {
     const std::string scene = kSceneName[s] + v.suffix;
     auto workers = Workers::withEngineArgs(x.opt.threads, prototype, x.object, x.scenes[s]);
     // Self-supervised dataset: each task's goal is the attractor centre; the label is where
@@ -114,17 +130,17 @@ Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
     });
     da::report::datasetCsv(dataset, x.data[s]).save(x.opt.out + "/dataset_" + scene + ".csv");
     summary["dataset_failed_" + scene] = dataset.failed;
-    Model models[2] = {Model::mlp(x.opt.seed + 1 + 2 * unsigned(s)),
-                       Model::transposeConv(x.opt.seed + 2 + 2 * unsigned(s))};
-    for (int m = 0; m < 2; ++m) {
+    Model models[kModels] = {Model::mlp(x.opt.seed + 1 + 2 * unsigned(s)),
+                             Model::transposeConv(x.opt.seed + 2 + 2 * unsigned(s))};
+    for (int m = 0; m < kModels; ++m) {
       da::nn::Adam adam(da::nn::AdamOptions{1e-2});
       da::nn::TrainOptions train;
       train.epochs = x.opt.quick ? 100 : 400;
       train.seed = da::Rng::derive(x.opt.seed, 20 + 2 * unsigned(s) + unsigned(m));
       const auto r = models[m].fit(dataset.inputs, dataset.targets, adam, train);
-      std::fprintf(stderr, "trained %s on %s data: loss %.3g after %d epochs (%s)\n",
-                   m ? "TC" : "MLP", scene.c_str(), r.loss, r.epochs, da::nn::toString(r.status));
-      models[m].saveFile(x.opt.out + "/" + (m ? "tc_" : "mlp_") + scene + ".model");
+      std::fprintf(stderr, "trained %s on %s data: loss %.3g after %d epochs (%s)\n", kModelName[m],
+                   scene.c_str(), r.loss, r.epochs, da::nn::toString(r.status));
+      models[m].saveFile(x.opt.out + "/" + kModelFilePrefix[m] + scene + ".model");
     }
     // Evaluation of every policy on the same tasks.
     auto feedbackWorkers =
@@ -133,26 +149,31 @@ Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
       const std::string name = kPolicyName[p] + ("_" + scene);
       da::ProgressReporter pr("evaluate " + name, static_cast<long>(x.tasks.size()));
       auto evaluate = [&](auto& w, auto policyJobs) {  // --replay N: replay_<policy>_<scene>.html
-        const examples::TaskReplay replay(policyJobs, x.opt.replay, x.grid);
+        const da::report::TaskReplay replay(policyJobs, x.opt.replay, x.grid);
         v.results[s][p] = examples::runTranslations(w, policyJobs, x.run, &pr);
-        replay.save(x.opt.out + "/replay_" + name + ".html", w.controller(0), x.object,
-                    v.results[s][p], x.tasks, {"attractor_accuracy, " + name});
+        const std::string page = x.opt.out + "/replay_" + name + ".html";
+        if (replay.save(page, w.controller(0), x.object, v.results[s][p], x.tasks,
+                        {"attractor_accuracy, " + name}))
+          std::printf("wrote %s\n", page.c_str());
       };
-      if (p == 3)  // closed loop on the measured object: the field measures it every tick
+      if (p == kPositionFeedback) {  // closed loop on the measured object: it measures every tick
         evaluate(feedbackWorkers, da::feedbackJobs(x.tasks, [](const da::TranslationTask& t) {
                    return da::PositionFeedback(t.goal, kFeedbackGain, kFeedbackMaxSpeed);
                  }));
-      else  // fields predicted up front: the models are not shared across threads
+      } else {  // fields predicted up front: the models are not shared across threads
         evaluate(workers, da::translationJobs(x.tasks, [&](const da::TranslationTask& t) {
-                   return p == 0 ? attractorTable(x.grid, t.goal)
-                                 : modelTable(models[p - 1], t.goal);
+                   if (p == kIdealAttractor) return attractorTable(x.grid, t.goal);
+                   const ModelKind m = p == kMlp ? kMlpModel : kTcModel;
+                   return modelTable(models[m], t.goal);
                  }));
+      }
       v.evaluation[s][p] = da::evaluateTranslations(v.results[s][p], x.tasks);
       // Fig. 6: paths of the attractor and the feedback; Fig. 7: goal -> final arrows.
-      if (p == 0 || p == 3)
-        da::report::savePathFigure(
-            x.opt.out + "/fig6_paths_" + (p ? "feedback_" : "") + scene + ".svg", x.grid, x.tasks,
-            v.results[s][p]);
+      if (p == kIdealAttractor || p == kPositionFeedback) {
+        const std::string figure = p == kPositionFeedback ? "feedback_" : "";
+        da::report::savePathFigure(x.opt.out + "/fig6_paths_" + figure + scene + ".svg", x.grid,
+                                   x.tasks, v.results[s][p]);
+      }
       da::report::saveErrorFigure(
           x.opt.out + "/fig7_errors_" + kPolicyName[p] + "_" + scene + ".svg", x.grid, x.tasks,
           v.results[s][p], kPolicyName[p] + v.suffix + ", " + kSceneName[s] + " array");
@@ -172,16 +193,18 @@ int exampleMain(int argc, char** argv) {
   cli.parse(argc, argv);
   const examples::Options& opt = x.opt;
   const da::Stopwatch wallStart;
-  const int nEval = opt.quick ? 3 : 30, nData = opt.quick ? 16 : 1000;
-  x.run = {opt.quick ? 200 : 400, true};  // ticks, keepPath (Fig. 6)
+  const int nEval = opt.quick ? 3 : 30;
+  const int nData = opt.quick ? 16 : 1000;
+  x.run.ticks = opt.quick ? 200 : 400;
+  x.run.keepPath = true;  // Fig. 6
 
   const Grid& grid = x.grid;
   const double side = std::sqrt(9.0 * grid.cellArea());  // ~9 cells of area (paper Sec. VI)
   x.object = da::ObjectSpec::cuboid(side, side, 0.01, 0.1);
   const da::TaskRegion region(grid, 0.5 * side + 0.005);
-  x.scenes[1].baseZOffsets =
+  x.scenes[kDefect].baseZOffsets =
       da::drawBaseZOffsets(Grid::kSize, kGait.lift(), da::Rng::derive(opt.seed, 1000)).col(2);
-  for (int s = 0; s < 2; ++s)
+  for (int s = 0; s < kScenes; ++s)
     x.data[s] = da::sampleTasks(region, nData, da::Rng::derive(opt.seed, 10 + unsigned(s)), 0.0);
   x.tasks = da::sampleTasks(region, nEval, da::Rng::derive(opt.seed, 1), 2 * grid.spacing());
 
@@ -201,7 +224,8 @@ int exampleMain(int argc, char** argv) {
   // Position feedback and footprint activation are not in the paper.
   const auto& paper = da::report::paper::kTable1;  // [policy][scene]
   auto paperCell = [&](int p, int s) {
-    return p < 3 ? da::report::paper::text(paper[std::size_t(p)][std::size_t(s)]) : "—";
+    if (p >= kPaperPolicies) return std::string("—");
+    return da::report::paper::text(paper[std::size_t(p)][std::size_t(s)]);
   };
   da::io::MarkdownTable md({"policy", "mean error (mm)", "spacings", "with z-defect (mm)",
                             "spacings", "paper", "paper, z-defect", "failed"});
@@ -210,21 +234,23 @@ int exampleMain(int argc, char** argv) {
   for (const Variant& v : done)
     for (int p = 0; p < kPolicies; ++p) {
       const std::string name = kPolicyName[p] + v.suffix;
-      const da::ErrorSummary& onIdeal = v.evaluation[0][p].errors;
-      const da::ErrorSummary& onDefect = v.evaluation[1][p].errors;
+      const da::ErrorSummary& onIdeal = v.evaluation[kIdeal][p].errors;
+      const da::ErrorSummary& onDefect = v.evaluation[kDefect][p].errors;
       md.row({name, da::meanStd(onIdeal, 1e3, 1), da::meanStd(onIdeal, 1 / grid.spacing()),
               da::meanStd(onDefect, 1e3, 1), da::meanStd(onDefect, 1 / grid.spacing()),
-              paperCell(p, 0), paperCell(p, 1), std::to_string(onIdeal.failed + onDefect.failed)});
+              paperCell(p, kIdeal), paperCell(p, kDefect),
+              std::to_string(onIdeal.failed + onDefect.failed)});
       da::io::Json row;
       row["policy"] = name;
       row["footprint_activation"] = !v.suffix.empty();
-      for (int s = 0; s < 2; ++s) {
+      for (int s = 0; s < kScenes; ++s) {
         const auto& ev = v.evaluation[s][p];
         csv.add({double(s), double(p), v.suffix.empty() ? 0.0 : 1.0}, x.tasks, v.results[s][p], ev);
         da::io::Json e = da::report::evaluationJson(ev, grid.spacing());
-        if (p < 3) {
+        if (p < kPaperPolicies) {
           const da::report::paper::Reported& r = paper[std::size_t(p)][std::size_t(s)];
-          e["paper_mean_units"] = r.mean, e["paper_std_units"] = r.stddev;
+          e["paper_mean_units"] = r.mean;
+          e["paper_std_units"] = r.stddev;
         }
         row[kSceneName[s]] = e;
       }
@@ -238,8 +264,9 @@ int exampleMain(int argc, char** argv) {
   csv.save(opt.out + "/tasks.csv");
   md.save(opt.out + "/table.md");
 
-  std::printf("%s(errors in mm and in delta spacings of %.1f mm; paper's units not stated)\n",
-              md.str().c_str(), grid.spacing() * 1e3);
+  std::printf("%s", md.str().c_str());
+  std::printf("(errors in mm and in delta spacings of %.1f mm; paper's units not stated)\n",
+              grid.spacing() * 1e3);
   std::printf("wrote %s in %.0f s on %u threads\n", opt.out.c_str(), seconds, opt.threads);
   return 0;
 }
