@@ -11,6 +11,7 @@
 #include <deltaarray/deltaarray.hpp>
 #include <deltaarray/io/io.hpp>
 #include <deltaarray/report/report.hpp>
+#include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/simbody/simbody.hpp>
 
 #include <algorithm>
@@ -23,7 +24,6 @@
 
 #include "common/cli.hpp"
 #include "common/fault_conditions.hpp"
-#include "common/replay.hpp"
 
 namespace da = deltaarray;
 using da::Pose2;
@@ -36,16 +36,22 @@ using Law = da::ProbedField<da::PoseFeedback>;
 using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, Law>;
 using Monitor = da::AnomalyMonitor<Controller>;
 const da::Ellipse kGait({0.008, 0.004, 0.5});
-constexpr double kDeg = da::kPi / 180.0, kTick = 0.05;
+constexpr double kTick = 0.05;  // s, the scene's control tick (SceneOptions::tickLength)
+constexpr int kSymmetry = 4;    // the square plate looks the same after a quarter turn
+
+// The two sensings each rollout's deltas are ranked under (Detector::monitors).
+enum Sensing : int { kPerfect, kCamera, kSensings };
 
 struct Setup {
   examples::Options opt;
   Grid grid;
-  int tasks = 20, ticks = 700;
+  int tasks = 20;
+  int ticks = 700;
   bool effectRank = false;
-  double amplitude = 0.01, until = 0.5;  // probe: m/s; on for this share of the rollout
+  double amplitude = 0.01;  // probe speed, m/s
+  double until = 0.5;       // the probe is on for this share of the rollout
   da::AnomalyMonitorOptions monitor;
-  da::PoseControlSettings settings = da::simulatedPoseControl(4);
+  da::PoseControlSettings settings = da::simulatedPoseControl(kSymmetry);
   da::CameraLoopOptions camera = examples::robustnessCamera();
   double side = std::sqrt(9.0 * grid.cellArea());  // the nominal plate: 9 cells, 0.1 kg
   da::ObjectSpec object = da::ObjectSpec::cuboid(side, side, 0.01, 0.1);
@@ -57,10 +63,11 @@ struct Detector {
       : camera(x.camera, kTick, da::Rng::derive(t.seed, 9)),
         monitors{{Monitor(c, x.object, x.monitor), Monitor(c, x.object, x.monitor)}} {
     camera.step(0.0, t.start);
-    monitors[0].start(0.0, t.start), monitors[1].start(0.0, t.start);
+    monitors[kPerfect].start(0.0, t.start);
+    monitors[kCamera].start(0.0, t.start);
   }
   da::CameraLoop camera;
-  std::array<Monitor, 2> monitors;
+  std::array<Monitor, kSensings> monitors;
 };
 
 // After every tick, before the law measures (the field is still the one that drove it): the
@@ -68,67 +75,92 @@ struct Detector {
 void feedback(Detector& d, const da::ObjectSample& s, Law& law) {
   const Pose2 truth(s.position.x(), s.position.y(), s.heading());
   const std::optional<Pose2> seen = d.camera.step(s.t, truth);
-  d.monitors[0].tick(law, s.t, truth, truth,
-                     da::Twist2(s.linearVelocity.head<2>(), s.angularVelocity.z()));
-  d.monitors[1].tick(law, s.t, truth, d.camera.estimator());
+  d.monitors[kPerfect].tick(law, s.t, truth, truth,
+                            da::Twist2(s.linearVelocity.head<2>(), s.angularVelocity.z()));
+  d.monitors[kCamera].tick(law, s.t, truth, d.camera.estimator());
   if (seen) law.measure(*seen);
   law.setTime(s.t);  // the next tick's probe
 }
+
+// Sums over the deltas of one health (the true faults, or the healthy deltas) of every task.
+struct DeltaSums {
+  double count = 0;
+  double effectiveness = 0;
+  double excitation = 0;
+};
 
 // Hits of one sensing over a cell's tasks (those with an observed true fault), and the mean
 // estimates of the true faults and of the healthy deltas (the instrumented reason).
 // With @p shown, the scores of the first task with an observed fault go there.
 da::io::Json hitsJson(const Setup& x, const std::vector<std::shared_ptr<Detector>>& ds,
-                      const da::FaultSet& faults, int k, double& hitRate,
+                      const da::FaultSet& faults, Sensing sensing, double& hitRate,
                       std::vector<double>* shown = nullptr) {
-  double h1 = 0, h2 = 0, c1 = 0, c2 = 0, p2 = 0, stat[2][3] = {};
-  int n = 0, truths = 0;
+  // Sums over the tasks with an observed fault: hit rates and chance in the top k and 2k.
+  double hitsTopK = 0;
+  double hitsTop2k = 0;
+  double chanceTopK = 0;
+  double chanceTop2k = 0;
+  double precisionTop2k = 0;
+  DeltaSums faulty;
+  DeltaSums healthy;
+  int n = 0;
+  int truths = 0;
   for (const auto& d : ds) {
-    const da::DeltaAnomalyScore<Grid>& sc = d->monitors[static_cast<std::size_t>(k)].score();
+    const da::DeltaAnomalyScore<Grid>& sc = d->monitors[static_cast<std::size_t>(sensing)].score();
     std::vector<int> rank = sc.ranking();
     if (x.effectRank)
       std::stable_sort(rank.begin(), rank.end(),
                        [&](int a, int b) { return sc.effect()(a) > sc.effect()(b); });
     for (int i : rank) {
-      double* s = stat[faults.faulty(i) ? 0 : 1];
-      s[0] += 1, s[1] += sc.effectiveness()(i), s[2] += sc.excitation(i);
+      DeltaSums& sums = faults.faulty(i) ? faulty : healthy;
+      sums.count += 1;
+      sums.effectiveness += sc.effectiveness()(i);
+      sums.excitation += sc.excitation(i);
     }
     const std::vector<int> truth = faults.faultyDeltas();
     const int m = da::topKHits(rank, truth, 0).truths;
     if (m == 0) continue;
     if (shown && shown->empty())
       shown->assign(sc.scores().data(), sc.scores().data() + Grid::kSize);
-    const da::TopKHits a = da::topKHits(rank, truth, m), b = da::topKHits(rank, truth, 2 * m);
-    h1 += a.hitRate(), h2 += b.hitRate(), c1 += a.chance(), c2 += b.chance(), p2 += b.precision();
-    ++n, truths += m;
+    const da::TopKHits topK = da::topKHits(rank, truth, m);
+    const da::TopKHits top2k = da::topKHits(rank, truth, 2 * m);
+    hitsTopK += topK.hitRate();
+    hitsTop2k += top2k.hitRate();
+    chanceTopK += topK.chance();
+    chanceTop2k += top2k.chance();
+    precisionTop2k += top2k.precision();
+    ++n;
+    truths += m;
   }
   const double w = std::max(n, 1);
+  hitRate = hitsTopK / w;
   da::io::Json j;
   j["tasks_with_observed_faults"] = n;
   j["observed_faults"] = truths;
-  j["hit_rate_top_k"] = hitRate = h1 / w;
-  j["hit_rate_top_2k"] = h2 / w;
-  j["chance_top_k"] = c1 / w;
-  j["chance_top_2k"] = c2 / w;
-  j["precision_top_2k"] = p2 / w;  // (at k, precision is the hit rate: k = the true faults)
-  for (int g = 0; g < 2; ++g) {
-    const std::string who = g == 0 ? "faulty" : "healthy";
-    j[who + "_mean_effectiveness"] = stat[g][1] / std::max(stat[g][0], 1.0);
-    j[who + "_mean_excitation"] = stat[g][2] / std::max(stat[g][0], 1.0);
-  }
+  j["hit_rate_top_k"] = hitRate;
+  j["hit_rate_top_2k"] = hitsTop2k / w;
+  j["chance_top_k"] = chanceTopK / w;
+  j["chance_top_2k"] = chanceTop2k / w;
+  // (At k, precision is the hit rate: k is the number of true faults.)
+  j["precision_top_2k"] = precisionTop2k / w;
+  j["faulty_mean_effectiveness"] = faulty.effectiveness / std::max(faulty.count, 1.0);
+  j["faulty_mean_excitation"] = faulty.excitation / std::max(faulty.count, 1.0);
+  j["healthy_mean_effectiveness"] = healthy.effectiveness / std::max(healthy.count, 1.0);
+  j["healthy_mean_excitation"] = healthy.excitation / std::max(healthy.count, 1.0);
   return j;
 }
 
 struct Cell {
   da::io::Json json;
-  double hit[2] = {0, 0};
+  double hit[kSensings] = {0, 0};
   std::vector<double> shown;  // camera scores of the first task with an observed fault
 };
 
 Cell runCell(const Setup& x, const std::string& fault, bool probe) {
   const da::FaultSet faults = examples::faultCondition(x.grid, fault, x.opt.seed);
   const auto tasks = examples::conditionTasks(x.grid, x.object, faults, x.tasks, x.opt.seed);
-  const double radius = x.object.footprintCircumradius(), s = x.grid.spacing();
+  const double radius = x.object.footprintCircumradius();
+  const double s = x.grid.spacing();
   auto law = [&](const Pose2& goal, std::uint64_t seed) {
     return Law(da::PoseFeedback(goal, x.settings.maxSpeed, radius, x.settings.law),
                {probe ? x.amplitude : 0.0, kGait.period(), x.until * x.ticks * kTick, seed});
@@ -154,32 +186,36 @@ Cell runCell(const Setup& x, const std::string& fault, bool probe) {
           x.opt.threads, prototype, x.object, scene);
   // --replay N: replay_<faults>_probe_<on|off>.html, the faults drawn (the controller does not
   // know them)
-  const examples::TaskReplay replay(jobs, x.opt.replay, x.grid);
+  const da::report::TaskReplay replay(jobs, x.opt.replay, x.grid);
   // Not examples::runTranslations: the detectors the jobs feed are read below, and only
   // outcomes travel between MPI ranks; under mpirun every rank runs every job.
   const auto out = da::runTranslations(workers, jobs, {x.ticks, true});
   const std::string name = fault + "_probe_" + (probe ? "on" : "off");
-  replay.save(x.opt.out + "/replay_" + name + ".html", workers.controller(0), x.object, out, tasks,
-              {"fault_detection, " + name, {}, faults, 4});
+  const std::string page = x.opt.out + "/replay_" + name + ".html";
+  if (replay.save(page, workers.controller(0), x.object, out, tasks,
+                  {"fault_detection, " + name, {}, faults, kSymmetry}))
+    std::printf("wrote %s\n", page.c_str());
   const da::PoseEvaluation ev =
-      da::evaluatePoses(out, tasks, 4, da::PoseTolerance{0.05 * s, 2.0 * kDeg});
+      da::evaluatePoses(out, tasks, kSymmetry, da::PoseTolerance{0.05 * s, 2.0 * da::kRadPerDeg});
   Cell c;
   c.json = da::report::poseEvaluationJson(ev, s);
   c.json["faults"] = fault;
   c.json["probe"] = probe;
-  c.json["perfect"] = hitsJson(x, ds, faults, 0, c.hit[0]);
-  c.json["camera"] = hitsJson(x, ds, faults, 1, c.hit[1], &c.shown);
+  c.json["perfect"] = hitsJson(x, ds, faults, kPerfect, c.hit[kPerfect]);
+  c.json["camera"] = hitsJson(x, ds, faults, kCamera, c.hit[kCamera], &c.shown);
   std::fprintf(stderr, "%-15s probe %-3s hit@k perfect %.2f camera %.2f | success %.2f, %.4f sp\n",
-               fault.c_str(), probe ? "on" : "off", c.hit[0], c.hit[1], ev.successRate(),
-               ev.position.mean / s);
+               fault.c_str(), probe ? "on" : "off", c.hit[kPerfect], c.hit[kCamera],
+               ev.successRate(), ev.position.mean / s);
   return c;
 }
 
 int exampleMain(int argc, char** argv) {
   Setup x;
   x.opt.out = "out/fault_detection";
-  std::string motion = "displacement", only = "all";
-  unsigned window = 1, tasks = 20;
+  std::string motion = "displacement";
+  std::string only = "all";
+  unsigned window = 1;
+  unsigned tasks = 20;
   bool flat = false;
   examples::Cli cli("fault_detection", "per-delta anomaly scores of unknown faults (issue 14)");
   cli.common(x.opt, examples::kAllCommon | examples::kReplay)
@@ -204,16 +240,27 @@ int exampleMain(int argc, char** argv) {
   std::vector<std::string> conditions = {"3_dead", "6_dead", "3_weak", "1_stuck_raised"};
   if (only != "all" || x.opt.quick) conditions = {x.opt.quick ? "6_dead" : only};
   const da::Stopwatch t0;
-  da::io::Json summary, cells = da::io::Json::array();
-  std::vector<std::vector<double>> heat;  // perfect off, on; camera off, on; chance
+  da::io::Json summary;
+  da::io::Json cells = da::io::Json::array();
+  // The heat map's columns, per condition (their labels at saveHeatMap below).
+  enum HeatColumn : int {
+    kPerfectOff,
+    kPerfectProbe,
+    kCameraOff,
+    kCameraProbe,
+    kChance,
+    kHeatColumns
+  };
+  std::vector<std::vector<double>> heat;
   std::vector<double> shown;
   for (const std::string& c : conditions) {
-    heat.emplace_back(5, 0.0);
+    heat.emplace_back(kHeatColumns, 0.0);
     for (bool probe : {false, true}) {
       Cell r = runCell(x, c, probe);
       cells.push(r.json);
-      heat.back()[probe ? 1 : 0] = r.hit[0], heat.back()[probe ? 3 : 2] = r.hit[1];
-      heat.back()[4] = r.json["camera"]["chance_top_k"].number();
+      heat.back()[probe ? kPerfectProbe : kPerfectOff] = r.hit[kPerfect];
+      heat.back()[probe ? kCameraProbe : kCameraOff] = r.hit[kCamera];
+      heat.back()[kChance] = r.json["camera"]["chance_top_k"].number();
       if (probe && shown.empty()) shown = r.shown;
     }
   }
