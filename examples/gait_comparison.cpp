@@ -19,6 +19,7 @@
 #include <deltaarray/gait/gait.hpp>
 #include <deltaarray/grid/grid.hpp>
 #include <deltaarray/io/io.hpp>
+#include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/gait_episode.hpp>
@@ -34,7 +35,6 @@
 #include <vector>
 
 #include "common/cli.hpp"
-#include "common/replay.hpp"
 
 namespace {
 
@@ -45,9 +45,17 @@ constexpr double kFieldSpeed = 0.05;  // m/s: fingertip speed at the top of the 
 constexpr double kThickness = 0.01;   // m
 constexpr double kDensity = 1000.0;   // kg/m^3 (a light plastic plate)
 constexpr double kSkip = 0.5;         // s of settling excluded from the metrics
+// The fastest gait's speed, m/s: each rollout starts half its travel behind the centre.
+constexpr double kFastestGaitSpeed = 0.045;
+constexpr double kFig3AreaCells = 9.0;  // Fig. 3's square: about nine cells of area
+
+enum Study : int {
+  kGaitStudy = 1,  // gaits x directions (Fig. 3)
+  kSizeStudy = 2,  // gaits x sizes (Fig. 4)
+};
 
 struct Task {
-  int study = 0;  // 1: gaits x directions (Fig. 3), 2: gaits x sizes (Fig. 4)
+  Study study = kGaitStudy;
   int phases = 2;
   double thetaDeg = 0.0;
   double areaCells = 9.0;
@@ -72,7 +80,7 @@ RolloutResult run(const Task& task, const std::string& replay) {
   // gait travels at about 45 mm/s: the object stays over the array).
   GaitEpisodeOptions episode;
   episode.ticks = task.ticks;
-  episode.startOffset = 0.5 * 0.045 * task.ticks * sim.tickLength();
+  episode.startOffset = 0.5 * kFastestGaitSpeed * task.ticks * sim.tickLength();
   episode.skipTime = kSkip;
   episode.fieldSpeed = kFieldSpeed;
   RolloutRequest rq = gaitEpisodeRequest(ctrl, task.thetaDeg * kPi / 180.0, episode);
@@ -82,21 +90,39 @@ RolloutResult run(const Task& task, const std::string& replay) {
     char title[96];
     std::snprintf(title, sizeof title, "gait_comparison: %d-phase, %g deg, %g cells", task.phases,
                   task.thetaDeg, task.areaCells);
-    examples::saveReplay(replay, ctrl, obj, r, nullptr, {title});
+    if (report::saveReplay(replay, ctrl, obj, r, nullptr, {title}))
+      std::printf("wrote %s\n", replay.c_str());
   }
   return r;
+}
+
+/// run() with the partition of @p task's gait (2, 3 or 4 phases).
+RolloutResult runGait(const Task& task, const std::string& replay) {
+  switch (task.phases) {
+    case 2:
+      return run<TwoPhase>(task, replay);
+    case 3:
+      return run<ThreePhase>(task, replay);
+    default:
+      return run<FourPhase>(task, replay);
+  }
 }
 
 // ---- aggregates --------------------------------------------------------------------------
 
 const std::vector<MetricColumn>& kMetrics = objectMetricColumns();
 constexpr std::size_t kFigureMetrics = 5;  // Fig. 4's panels: the table's first five
+// Fig. 3's bars: these columns of kMetrics.
+constexpr std::size_t kVerticalDeviationColumn = 0;  // max vertical deviation, mm
+constexpr std::size_t kAccelerationColumn = 1;       // mean acceleration, m/s^2
 // A size sweep has settled from the smallest area from which no larger one fails and Fig.
 // 4's metrics stay within 25 % (or these absolute amounts) of the largest area's values.
+constexpr double kSettledShare = 0.25;
 const std::vector<double> kSettled = {0.3, 0.2, 3.0, 3.0, 3.0};  // mm, m/s^2, deg, deg, deg
 
 /// The metric means of the rollouts of study @p study with @p phases (and area @p area > 0).
-MetricMeans meansOf(const std::vector<Outcome>& outcomes, int study, int phases, double area = 0) {
+MetricMeans meansOf(const std::vector<Outcome>& outcomes, Study study, int phases,
+                    double area = 0) {
   std::vector<std::optional<ObjectMetrics>> runs;
   for (const Outcome& o : outcomes)
     if (o.task.study == study && o.task.phases == phases && (area <= 0 || o.task.areaCells == area))
@@ -123,21 +149,19 @@ int gaitComparison(int argc, char** argv) {
   std::vector<Task> tasks;
   for (int g : gaits)
     for (double d : directions)
-      tasks.push_back({1, g, d, 9.0, ticks});
+      tasks.push_back({kGaitStudy, g, d, kFig3AreaCells, ticks});
   for (int g : gaits)
     for (double a : areas)
       for (double d : sizeDirections)
-        tasks.push_back({2, g, d, a, ticks});
+        tasks.push_back({kSizeStudy, g, d, a, ticks});
 
   const Stopwatch t0;
   std::vector<Outcome> outcomes(tasks.size());
-  const auto replay = examples::checkedReplay(opt.replay, tasks.size());  // --replay N
+  const auto replay = report::checkedReplay(opt.replay, tasks.size());  // --replay N
   parallelFor(long(tasks.size()), {opt.threads}, [&](long i, unsigned) {
     const Task& t = tasks[std::size_t(i)];
     const std::string page = replay == unsigned(i) ? opt.out + "/replay.html" : "";
-    outcomes[std::size_t(i)] = {t, t.phases == 2   ? run<TwoPhase>(t, page)
-                                   : t.phases == 3 ? run<ThreePhase>(t, page)
-                                                   : run<FourPhase>(t, page)};
+    outcomes[std::size_t(i)] = {t, runGait(t, page)};
   });
   const double wall = t0.seconds();
 
@@ -146,17 +170,18 @@ int gaitComparison(int argc, char** argv) {
   std::vector<std::vector<MetricMeans>> perSize(gaits.size());
   std::vector<double> stableFrom;
   for (std::size_t g = 0; g < gaits.size(); ++g) {
-    perGait.push_back(meansOf(outcomes, 1, gaits[g]));
+    perGait.push_back(meansOf(outcomes, kGaitStudy, gaits[g]));
     for (double a : areas)
-      perSize[g].push_back(meansOf(outcomes, 2, gaits[g], a));
-    stableFrom.push_back(sweepSettlesFrom(areas, perSize[g], 0.25, kSettled));
+      perSize[g].push_back(meansOf(outcomes, kSizeStudy, gaits[g], a));
+    stableFrom.push_back(sweepSettlesFrom(areas, perSize[g], kSettledShare, kSettled));
   }
 
   // runs.csv and summary.json: every rollout and every plotted number.
-  io::Json summary, runs = io::Json::array();
+  io::Json summary;
+  io::Json runs = io::Json::array();
   for (const Outcome& o : outcomes) {
     io::Json& run = runs.push(io::Json::object()).back();
-    run["study"] = o.task.study == 1 ? "gaits" : "sizes";
+    run["study"] = o.task.study == kGaitStudy ? "gaits" : "sizes";
     run["phases"] = o.task.phases;
     run["theta_deg"] = o.task.thetaDeg;
     run["area_cells"] = o.task.areaCells;
@@ -194,22 +219,25 @@ int gaitComparison(int argc, char** argv) {
   io::SvgWriter fig3(1500, 430);
   io::LinePlot paths("object paths (all directions)", "x (mm)", "y (mm)");
   io::LinePlot heights("object height, direction 0 deg", "t (s)", "z (mm)");
-  io::BarPlot acc("mean acceleration", "m/s^2"), vdev("max vertical deviation", "mm");
+  io::BarPlot acc("mean acceleration", "m/s^2");
+  io::BarPlot vdev("max vertical deviation", "mm");
   for (std::size_t g = 0; g < gaits.size(); ++g) {
     for (const Outcome& o : outcomes) {
-      if (o.task.study != 1 || o.task.phases != gaits[g]) continue;
+      if (o.task.study != kGaitStudy || o.task.phases != gaits[g]) continue;
       const bool first = o.task.thetaDeg == 0.0;  // one legend entry per gait
       io::PlotSeries path{first ? names[g] : "", {}, {}, io::paletteColor(int(g)), false, false};
       io::PlotSeries z{names[g], {}, {}, io::paletteColor(int(g)), false, false};
       for (const ObjectSample& s : o.result.trajectory) {
-        path.x.push_back(s.position.x() * 1e3), path.y.push_back(s.position.y() * 1e3);
-        z.x.push_back(s.t), z.y.push_back(s.position.z() * 1e3);
+        path.x.push_back(s.position.x() * 1e3);
+        path.y.push_back(s.position.y() * 1e3);
+        z.x.push_back(s.t);
+        z.y.push_back(s.position.z() * 1e3);
       }
       paths.add(path);
       if (first) heights.add(z);
     }
-    acc.add(names[g], perGait[g].mean[1], io::paletteColor(int(g)));
-    vdev.add(names[g], perGait[g].mean[0], io::paletteColor(int(g)));
+    acc.add(names[g], perGait[g].mean[kAccelerationColumn], io::paletteColor(int(g)));
+    vdev.add(names[g], perGait[g].mean[kVerticalDeviationColumn], io::paletteColor(int(g)));
   }
   paths.legendInside().draw(fig3, {0, 0, 380, 420});
   heights.legendInside().draw(fig3, {380, 0, 420, 420});
