@@ -12,6 +12,7 @@
 #include <deltaarray/io/io.hpp>
 #include <deltaarray/learning/gaussian_policy.hpp>
 #include <deltaarray/learning/reps.hpp>
+#include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/tasks.hpp>
@@ -21,11 +22,9 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
-#include <tuple>
 #include <vector>
 
 #include "common/cli.hpp"
-#include "common/replay.hpp"
 
 namespace da = deltaarray;
 
@@ -39,9 +38,12 @@ const da::Ellipse kEllipse({0.008, 0.004, 0.5});  // learn_gait's
 // Episodes as learn_gait's (2.5 s; tasks/gait_episode.hpp), with the flight fraction; a
 // motion the simulator cannot resolve is refused: a failed episode.
 const da::GaitEpisodeOptions kEpisode;
+// A profile is evaluated in kDirections directions over a half turn: 0, 60 and 120 degrees.
+constexpr int kDirections = 3;
 
 // learn_gait's return R = c1 v - c2 h - c3 a (per m/s, per m, per m/s^2), and speed alone.
-const da::GaitReturn kPaperReturn{100.0, 250.0, 0.5}, kSpeedOnly{100.0, 0.0, 0.0};
+const da::GaitReturn kPaperReturn{100.0, 250.0, 0.5};
+const da::GaitReturn kSpeedOnly{100.0, 0.0, 0.0};
 using Measure = da::GaitEpisodeMeans;  // the mean over the measured episodes of an evaluation
 std::vector<double> json(const Measure& m, double boundA) {  // [v, v / (a), flight, h, a, ok]
   return {m.speed, m.speed / boundA, m.flight, m.vertical, m.accel, double(m.measured)};
@@ -68,24 +70,41 @@ Bench<P> makeBench(unsigned threads, double maxStepSize) {  // 0: SceneOptions' 
   return Bench<P>::withEngineArgs(threads, prototype, da::ObjectSpec::cuboid(side, side, 0.01, 0.1),
                                   scene);
 }
-struct Profile {  // kind (profiles.csv): 0 ellipse, 1 hop, 10 + r: mean learned by REPS run r
+// A profile's kind in profiles.csv: the ellipse, a hop, or kRepsProfile + r, the mean
+// learned by REPS run r.
+constexpr double kEllipseProfile = 0.0;
+constexpr double kHopProfile = 1.0;
+constexpr double kRepsProfile = 10.0;
+struct Profile {
   Weights w;
-  double kind = 0, amplitude = 0, first = 0, count = 0;
+  double kind = kEllipseProfile;
+  double amplitude = 0;  // a hop's: m
+  double first = 0;      // a hop's first raised Gaussian
+  double count = 0;      // a hop's raised Gaussians
 };
-// Evaluates every weight vector in the three directions 0, 60, 120 degrees, in parallel.
+// Evaluates every weight vector in the kDirections directions, in parallel.
 template <int P>
 std::vector<Measure> evaluate(Bench<P>& b, const std::vector<Profile>& ws,
                               da::ProgressReporter* progress = nullptr) {
   const auto setUp = [&](long i, Controller<P>& c) {
-    c.trajectory().profile().setWeights(ws[std::size_t(i / 3)].w);
-    return double(i % 3) * da::kPi / 3.0;
+    c.trajectory().profile().setWeights(ws[std::size_t(i / kDirections)].w);
+    return double(i % kDirections) * da::kPi / kDirections;
   };
-  const auto ep = examples::runGaitEpisodes(b, long(3 * ws.size()), setUp, kEpisode, progress);
+  const long episodes = long(kDirections * ws.size());
+  const auto ep = examples::runGaitEpisodes(b, episodes, setUp, kEpisode, progress);
   std::vector<Measure> out;
   for (std::size_t k = 0; k < ws.size(); ++k)
-    out.push_back(da::meanOfMeasured(ep, 3 * k, 3));
+    out.push_back(da::meanOfMeasured(ep, kDirections * k, kDirections));
   return out;
 }
+
+// A REPS run: its name, start, initial standard deviation of each weight (m) and return.
+struct RepsRun {
+  std::string name;
+  Weights start;
+  double sd;
+  da::GaitReturn reward;
+};
 
 template <int P>
 void study(const examples::Options& opt, da::io::CsvWriter& profilesCsv,
@@ -98,64 +117,76 @@ void study(const examples::Options& opt, da::io::CsvWriter& profilesCsv,
   std::vector<Profile> ps{{Traj::Profile::ellipseWeights(kEllipse.lift())}};
   const std::vector<double> amps =
       opt.quick ? std::vector<double>{0.008} : std::vector<double>{0.004, 0.008, 0.012, 0.015};
-  const int c0 = (kN + P - 1) / P;
+  // A hop raises `count` consecutive Gaussians from `first` (weight A, the others -A): about
+  // one group's share of the cycle, kN / P of them, and a few shorter hops.
+  const int groupShare = (kN + P - 1) / P;
+  const int minCount = std::max(1, groupShare - (opt.quick ? 1 : 2));
+  const int maxCount = opt.quick ? groupShare - 1 : groupShare;
+  const int firstBegin = opt.quick ? 1 : 0;
+  const int firstEnd = opt.quick ? 2 : 5;
   for (double A : amps)
-    for (int count = std::max(1, c0 - (opt.quick ? 1 : 2)); count <= c0 - opt.quick; ++count)
-      for (int first = opt.quick; first < (opt.quick ? 2 : 5); ++first)
-        ps.push_back({Weights::NullaryExpr(
-                          [&](Eigen::Index i) { return (i - first + kN) % kN < count ? A : -A; }),
-                      1.0, A, double(first), double(count)});
-  da::ProgressReporter sweep(std::to_string(P) + "-phase profiles", long(3 * ps.size()));
+    for (int count = minCount; count <= maxCount; ++count)
+      for (int first = firstBegin; first < firstEnd; ++first) {
+        const Weights hop = Weights::NullaryExpr(
+            [&](Eigen::Index i) { return (i - first + kN) % kN < count ? A : -A; });
+        ps.push_back({hop, kHopProfile, A, double(first), double(count)});
+      }
+  da::ProgressReporter sweep(std::to_string(P) + "-phase profiles", long(kDirections * ps.size()));
   const std::vector<Measure> ms = evaluate(bench, ps, &sweep);
   auto row = [&](const Profile& p, const Measure& m) {
-    const double kin =
+    const double kinematic =
         da::gaitSpeedBounds(Traj(kEllipse, Traj::Profile(p.w)), da::PhasePartition<P>{})
             .highestGroupMean;
-    profilesCsv.row({double(P), p.kind, p.amplitude, p.first, p.count, kin, m.speed, m.speed / a,
-                     m.flight, m.vertical, m.accel, double(m.measured)});
+    profilesCsv.row({double(P), p.kind, p.amplitude, p.first, p.count, kinematic, m.speed,
+                     m.speed / a, m.flight, m.vertical, m.accel, double(m.measured)});
   };
-  std::size_t best = 1;
-  std::vector<double> px, py;
+  std::size_t best = 1;    // the fastest hop measured in every direction (ps[0]: the ellipse)
+  std::vector<double> px;  // flight fraction, sorted
+  std::vector<double> py;  // speed / bound (a)
   for (std::size_t k = 0; k < ps.size(); ++k) {
     row(ps[k], ms[k]);
-    if (ms[k].measured < 3) continue;  // plotted sorted by flight fraction
+    if (ms[k].measured < kDirections) continue;  // plotted sorted by flight fraction
     const auto at = std::upper_bound(px.begin(), px.end(), ms[k].flight) - px.begin();
-    px.insert(px.begin() + at, ms[k].flight), py.insert(py.begin() + at, ms[k].speed / a);
-    if (k > 0 && (ms[best].measured < 3 || ms[k].speed > ms[best].speed)) best = k;
+    px.insert(px.begin() + at, ms[k].flight);
+    py.insert(py.begin() + at, ms[k].speed / a);
+    if (k > 0 && (ms[best].measured < kDirections || ms[k].speed > ms[best].speed)) best = k;
   }
   plot.add(std::to_string(P) + "-phase profiles", px, py, true);
-  examples::saveGaitReplay(opt.out + "/replay_" + std::to_string(P) + "phase_best_hop.html", bench,
-                           ps[best].w, 0.0, kEpisode,
-                           std::to_string(P) + "-phase, the fastest hopping profile, 0 deg");
+  const std::string page = opt.out + "/replay_" + std::to_string(P) + "phase_best_hop.html";
+  if (da::report::saveGaitReplay(page, bench, ps[best].w, 0.0, kEpisode,
+                                 std::to_string(P) + "-phase, the fastest hopping profile, 0 deg"))
+    std::printf("wrote %s\n", page.c_str());
   Bench<P> plain = makeBench<P>(opt.threads, 0.0);  // learn_gait's scene: the default step cap
   const Measure ellipseDefault = evaluate(plain, {ps[0]})[0];
-  // REPS as learn_gait's (its seed for run 0): name, start, initial sd of each weight (m), return.
-  const std::vector<std::tuple<std::string, Weights, double, da::GaitReturn>> runs{
+  // REPS as learn_gait's (its seed for run 0).
+  const std::vector<RepsRun> runs{
       {"ellipse_paper_return", ps[0].w, 0.3 * kEllipse.lift(), kPaperReturn},
       {"best_hop_paper_return", ps[best].w, 0.002, kPaperReturn},
       {"best_hop_speed_only", ps[best].w, 0.002, kSpeedOnly}};
   const int epochs = opt.quick ? 1 : 40;
   da::io::Json g;
   for (std::size_t r = 0; r < runs.size(); ++r) {
-    const auto& [name, start, sd, reward] = runs[r];
+    const RepsRun& run = runs[r];
     da::RepsOptions ro;  // learn_gait's: epsilon 0.5, 5 samples per epoch
     ro.reuseEpochs = 2;
     ro.covarianceFloor = std::pow(0.02 * kEllipse.lift(), 2);
-    da::Reps reps(da::GaussianPolicy::isotropic(start, sd), ro,
+    da::Reps reps(da::GaussianPolicy::isotropic(run.start, run.sd), ro,
                   da::Rng::derive(opt.seed, r == 0 ? std::uint64_t(P) : 100u * P + r));
-    da::ProgressReporter progress(std::to_string(P) + "-phase REPS " + name, epochs);
-    double flightSum = 0, flightMax = 0;
+    da::ProgressReporter progress(std::to_string(P) + "-phase REPS " + run.name, epochs);
+    double flightSum = 0;
+    double flightMax = 0;
     for (int e = 0; e < epochs; ++e) {
       const Eigen::MatrixXd& w = reps.ask();
       const auto setUp = [&](long k, Controller<P>& c) {
         c.trajectory().profile().setWeights(w.col(k));
-        return double((e + k) % 3) * da::kPi / 3.0;
+        return double((e + k) % kDirections) * da::kPi / kDirections;
       };
       const auto ep = examples::runGaitEpisodes(bench, w.cols(), setUp, kEpisode);
-      const Eigen::VectorXd returns = reward(ep);
+      const Eigen::VectorXd returns = run.reward(ep);
       for (long k = 0; k < w.cols(); ++k) {
         const da::GaitEpisode& m = ep[std::size_t(k)];
-        flightSum += m.flight, flightMax = std::max(flightMax, m.flight);
+        flightSum += m.flight;
+        flightMax = std::max(flightMax, m.flight);
         episodesCsv.row({double(P), double(r), double(e), double(k), double(m.measured), returns[k],
                          m.speed, m.flight, m.vertical, m.accel});
       }
@@ -163,12 +194,13 @@ void study(const examples::Options& opt, da::io::CsvWriter& profilesCsv,
       progress.advance();
     }
     const Measure m = evaluate(bench, {{reps.policy().mean()}})[0];
-    row({reps.policy().mean(), 10.0 + double(r)}, m);
-    g["reps_" + name] = json(m, a);
-    g["reps_" + name + "_episode_flight_mean_max"] =
-        std::vector<double>{flightSum / (5.0 * epochs), flightMax};
+    row({reps.policy().mean(), kRepsProfile + double(r)}, m);
+    const double episodes = double(ro.samplesPerEpoch) * epochs;
+    g["reps_" + run.name] = json(m, a);
+    g["reps_" + run.name + "_episode_flight_mean_max"] =
+        std::vector<double>{flightSum / episodes, flightMax};
     std::printf("%d-phase REPS %-21s %s; episodes' flight mean %.1f%%, max %.1f%%\n", P,
-                name.c_str(), str(m, a).c_str(), 100 * flightSum / (5.0 * epochs), 100 * flightMax);
+                run.name.c_str(), str(m, a).c_str(), 100 * flightSum / episodes, 100 * flightMax);
   }
   g["bounds_a_b_mps"] = std::vector<double>{a, exact.peakSpeed};
   g["ellipse"] = json(ms[0], a);
@@ -177,12 +209,12 @@ void study(const examples::Options& opt, da::io::CsvWriter& profilesCsv,
       std::vector<double>{ps[best].amplitude, ps[best].first, ps[best].count};
   g["best_hop_measure"] = json(ms[best], a);
   gaits.push(g);
-  std::printf(
-      "%d-phase: bound (a) %.4f m/s, (b) %.4f m/s = %.3f x (a)\n  ellipse: %s\n  "
-      "ellipse, default scene: %s\n  best hop (A %.0f mm, first %.0f, count %.0f): %s\n",
-      P, a, exact.peakSpeed, exact.peakSpeed / a, str(ms[0], a).c_str(),
-      str(ellipseDefault, a).c_str(), 1e3 * ps[best].amplitude, ps[best].first, ps[best].count,
-      str(ms[best], a).c_str());
+  std::printf("%d-phase: bound (a) %.4f m/s, (b) %.4f m/s = %.3f x (a)\n", P, a, exact.peakSpeed,
+              exact.peakSpeed / a);
+  std::printf("  ellipse: %s\n", str(ms[0], a).c_str());
+  std::printf("  ellipse, default scene: %s\n", str(ellipseDefault, a).c_str());
+  std::printf("  best hop (A %.0f mm, first %.0f, count %.0f): %s\n", 1e3 * ps[best].amplitude,
+              ps[best].first, ps[best].count, str(ms[best], a).c_str());
 }
 
 }  // namespace
