@@ -18,6 +18,7 @@
 #include <deltaarray/io/io.hpp>
 #include <deltaarray/learning/gaussian_policy.hpp>
 #include <deltaarray/learning/reps.hpp>
+#include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/tasks.hpp>
@@ -30,7 +31,6 @@
 #include <vector>
 
 #include "common/cli.hpp"
-#include "common/replay.hpp"
 
 namespace da = deltaarray;
 using da::Vec2;
@@ -49,22 +49,37 @@ const da::Ellipse kEllipse({0.008, 0.004, 0.5});
 // the array's edge is measured before it left; tipping or divergence is a failed episode.
 const da::GaitEpisodeOptions kEpisode;
 const da::GaitReturn kReturn;
+constexpr int kSamplesPerEpoch = 5;  // episodes per REPS epoch: the paper's setting
+// A gait is evaluated in kDirections directions over a half turn: 0, 60 and 120 degrees.
+constexpr int kDirections = 3;
+constexpr int kProfileSamples = 200;  // points of a plotted profile over one cycle
+// A flat object rests on the highest fingertips: a group carries it where its fingertip is
+// within this height of the highest of all groups (m).
+constexpr double kContactTolerance = 3e-4;
 
 template <int P>
 using Controller = da::ArrayController<Grid, da::PhasePartition<P>, Traj, da::UniformField>;
 template <int P>
 using Workers = da::RolloutWorkers<Controller<P>, da::simbody::ArraySimulator<Controller<P>>>;
 
-// @p weights in the three directions 0, 60 and 120 degrees, in parallel.
+// @p weights in the kDirections directions, in parallel.
 template <int P>
 std::vector<da::GaitEpisode> evaluate(Workers<P>& workers, const Weights& weights) {
   return examples::runGaitEpisodes(
-      workers, 3,
+      workers, kDirections,
       [&](long k, Controller<P>& c) {
         c.trajectory().profile().setWeights(weights);
-        return static_cast<double>(k) * da::kPi / 3.0;
+        return static_cast<double>(k) * da::kPi / kDirections;
       },
       kEpisode);
+}
+
+// The speeds of @p episodes (NaN where one was not measured).
+std::vector<double> speeds(const std::vector<da::GaitEpisode>& episodes) {
+  std::vector<double> v;
+  for (const auto& e : episodes)
+    v.push_back(e.measured ? e.speed : std::numeric_limits<double>::quiet_NaN());
+  return v;
 }
 
 // Mean speed of the measured episodes (NaN when none was).
@@ -82,12 +97,14 @@ da::io::Json learn(const examples::Options& opt, const da::ObjectSpec& object, i
   const Weights start = Traj::Profile::ellipseWeights(kEllipse.lift());
   da::RepsOptions ro;
   ro.epsilon = 0.5;
-  ro.samplesPerEpoch = 5;  // the paper's setting
-  ro.reuseEpochs = 2;      // weight the two previous epochs too (docs/results.md)
+  ro.samplesPerEpoch = kSamplesPerEpoch;
+  ro.reuseEpochs = 2;  // weight the two previous epochs too (docs/results.md)
   ro.covarianceFloor = std::pow(0.02 * kEllipse.lift(), 2);
   da::Reps reps(da::GaussianPolicy::isotropic(start, 0.3 * kEllipse.lift()), ro,
                 da::Rng::derive(opt.seed, static_cast<std::uint64_t>(P)));
-  std::vector<double> epochAxis, meanReturn, bestReturn;
+  std::vector<double> epochAxis;
+  std::vector<double> meanReturn;
+  std::vector<double> bestReturn;
   da::ProgressReporter progress(std::to_string(P) + "-phase REPS", epochs);
   for (int e = 0; e < epochs; ++e) {
     const Eigen::MatrixXd& w = reps.ask();
@@ -96,7 +113,7 @@ da::io::Json learn(const examples::Options& opt, const da::ObjectSpec& object, i
         workers, w.cols(),
         [&](long k, Controller<P>& c) {
           c.trajectory().profile().setWeights(w.col(k));
-          return static_cast<double>((e + k) % 3) * da::kPi / 3.0;
+          return static_cast<double>((e + k) % kDirections) * da::kPi / kDirections;
         },
         kEpisode);
     const da::RepsUpdate up = reps.tell(kReturn(episodes));
@@ -108,19 +125,23 @@ da::io::Json learn(const examples::Options& opt, const da::ObjectSpec& object, i
   const Weights learned = reps.policy().mean();
   const auto base = evaluate<P>(workers, start);
   const auto mine = evaluate<P>(workers, learned);
-  examples::saveGaitReplay(opt.out + "/replay_" + std::to_string(P) + "phase.html", workers,
-                           learned, 0.0, kEpisode,
-                           std::to_string(P) + "-phase learned gait, 0 deg");
-  const double vBase = meanSpeed(base), vMine = meanSpeed(mine);
+  const std::string page = opt.out + "/replay_" + std::to_string(P) + "phase.html";
+  if (da::report::saveGaitReplay(page, workers, learned, 0.0, kEpisode,
+                                 std::to_string(P) + "-phase learned gait, 0 deg"))
+    std::printf("wrote %s\n", page.c_str());
+  const double vBase = meanSpeed(base);
+  const double vMine = meanSpeed(mine);
   curves.add(std::to_string(P) + "-phase mean return", epochAxis, meanReturn);
 
   // Profiles over one cycle (Fig. 5), with the contact period of the learned gait.
-  const Traj::Profile learnedProfile(learned), ellipseProfile(start);
-  std::vector<double> zl, ze;
+  const Traj::Profile learnedProfile(learned);
+  const Traj::Profile ellipseProfile(start);
+  std::vector<double> zl;  // learned, mm
+  std::vector<double> ze;  // ellipse, mm
   xs.clear();
-  for (int k = 0; k <= 200; ++k) {
-    const double psi = da::kTwoPi * k / 200.0;
-    xs.push_back(k / 200.0);
+  for (int k = 0; k <= kProfileSamples; ++k) {
+    const double psi = da::kTwoPi * k / double(kProfileSamples);
+    xs.push_back(k / double(kProfileSamples));
     zl.push_back(1e3 * learnedProfile.evaluate(psi)[0]);
     ze.push_back(1e3 * ellipseProfile.evaluate(psi)[0]);
   }
@@ -132,18 +153,18 @@ da::io::Json learn(const examples::Options& opt, const da::ObjectSpec& object, i
   fig5.add("learned", xs, zl);
   fig5.add("ellipse", xs, ze);
   // Contact period of group 0 (Fig. 5), kinematically: a flat object rests on the highest
-  // fingertips, so group 0 carries it where its fingertip is within 0.3 mm of the highest
-  // fingertip of all groups.
+  // fingertips, so group 0 carries it where its fingertip is within kContactTolerance of the
+  // highest fingertip of all groups.
   const da::PhasePartition<P> partition;
   double contactFraction = 0;
-  const int bins = 200;
+  const int bins = kProfileSamples;
   int runStart = -1;
   for (int k = 0; k <= bins; ++k) {
     const double psi = da::kTwoPi * (k + 0.5) / bins;
-    double top = -1e9;
+    double top = -std::numeric_limits<double>::infinity();
     for (int g = 0; g < P; ++g)
       top = std::max(top, learnedProfile.evaluate(psi + partition.phaseOffset(g))[0]);
-    const bool contact = k < bins && learnedProfile.evaluate(psi)[0] >= top - 3e-4;
+    const bool contact = k < bins && learnedProfile.evaluate(psi)[0] >= top - kContactTolerance;
     contactFraction += contact ? 1.0 / bins : 0.0;
     if (contact && runStart < 0) runStart = k;
     if (!contact && runStart >= 0) {
@@ -164,13 +185,8 @@ da::io::Json learn(const examples::Options& opt, const da::ObjectSpec& object, i
   j["best_return"] = bestReturn;
   std::vector<double> lw(learned.data(), learned.data() + kGaussians);
   j["learned_weights_m"] = lw;
-  std::vector<double> ev, lv;
-  for (const auto& e : base)
-    ev.push_back(e.measured ? e.speed : std::numeric_limits<double>::quiet_NaN());
-  for (const auto& e : mine)
-    lv.push_back(e.measured ? e.speed : std::numeric_limits<double>::quiet_NaN());
-  j["ellipse_speed_by_direction_mps"] = ev;
-  j["learned_speed_by_direction_mps"] = lv;
+  j["ellipse_speed_by_direction_mps"] = speeds(base);
+  j["learned_speed_by_direction_mps"] = speeds(mine);
   std::printf(
       "%d-phase: ellipse %.4f m/s, learned %.4f m/s, ratio %.2f (paper: ~1.5); contact %.0f%% of "
       "the cycle\n",
@@ -192,7 +208,7 @@ int exampleMain(int argc, char** argv) {
   std::vector<double> xs;
   da::io::Json summary;
   summary["gaussians"] = kGaussians;
-  summary["samples_per_epoch"] = 5;
+  summary["samples_per_epoch"] = kSamplesPerEpoch;
   summary["quick"] = opt.quick;
   da::io::Json gaits = da::io::Json::array();
   gaits.push(learn<2>(opt, object, epochs, curves, profiles, xs));
