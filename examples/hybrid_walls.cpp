@@ -16,6 +16,7 @@
 #include <deltaarray/io/io.hpp>
 #include <deltaarray/learning/learning.hpp>
 #include <deltaarray/report/report.hpp>
+#include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
 #include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/tasks.hpp>
@@ -28,7 +29,6 @@
 #include <vector>
 
 #include "common/cli.hpp"
-#include "common/replay.hpp"
 
 namespace da = deltaarray;
 namespace nn = deltaarray::nn;
@@ -46,6 +46,24 @@ constexpr double kGain = 2.0;
 constexpr double kTipRadius = 0.006;           // the scene's default fingertip radius
 constexpr double kFingertipForceLimit = 20.0;  // N, about 20x the plate's weight
 const da::Ellipse kWallGait({0.008, 0.0015, 0.5});
+
+// The policies evaluated, in the table's order: the three learned ones, (a), (b) and (d)
+// below; the designed fixtures; the attractor without walls.
+enum Policy : int {
+  kLearnedWallsMlp,      // (a) the paper's MLP: velocity tables and a binary wall mask
+  kLearnedCornerMlp,     // (b) the well-posed MLP's stop point, its corner fixture
+  kLearnedCornerDistal,  // (d) the distal teacher's stop point, its corner fixture
+  kDesignedCornerWalls,  // the corner fixture designed for the goal itself
+  kDesignedSingleWall,   // one wall across the approach (singleWall)
+  kAttractorNoWalls,
+  kAttractorFootprint,  // with footprint activation: only the deltas under the object move
+  kPolicies
+};
+const char* const kPolicyName[kPolicies] = {
+    "learned_walls_mlp",    "learned_corner_mlp", "learned_corner_distal", "designed_corner_walls",
+    "designed_single_wall", "attractor_no_walls", "attractor_footprint"};
+constexpr int kWallPolicies = kAttractorNoWalls;  // the first ones raise walls (Fig. 8)
+constexpr std::size_t kFig8Tasks = 4;             // Fig. 8 draws the first tasks of each
 
 Table attractorTable(const Grid& grid, const Vec2& c) {
   return Table::sample(grid, da::RadialAttractor(c, kGain, kGain));
@@ -71,12 +89,15 @@ int exampleMain(int argc, char** argv) {
                             "hybrid_walls: attractor + raised walls (Sec. VI-B, Fig. 8)",
                             examples::kAllCommon | examples::kReplay);
   const da::Stopwatch t0;
-  const int nData = opt.quick ? 16 : 2000, nEval = opt.quick ? 3 : 20;
+  const int nData = opt.quick ? 16 : 2000;
+  const int nEval = opt.quick ? 3 : 20;
   const int epochs = opt.quick ? 100 : 400;
-  const da::TranslationOptions runOptions{opt.quick ? 200 : 400, false};  // ticks, keepPath
+  da::TranslationOptions runOptions;
+  runOptions.ticks = opt.quick ? 200 : 400;
 
   const Grid grid;
-  const double side = std::sqrt(9.0 * grid.cellArea()), halfSide = 0.5 * side;
+  const double side = std::sqrt(9.0 * grid.cellArea());
+  const double halfSide = 0.5 * side;
   const da::ObjectSpec object = da::ObjectSpec::cuboid(side, side, 0.01, 0.1);
   const da::TaskRegion region(grid, halfSide + 0.005);
   const da::CornerWallOptions corner;
@@ -131,10 +152,14 @@ int exampleMain(int argc, char** argv) {
       nn::fit(binary, adamBinary, goalScale.transform(dataset.inputs), dataset.targets, train);
   // (b) Well-posed: (start, final) -> the fixture's stop point; (c) forward: (start, stop) ->
   // final; (d) distal teacher: (b) refined so that (c) predicts the goal.
-  Eigen::MatrixXd starts(2, n), stops(2, n);
-  for (Eigen::Index j = 0; j < n; ++j)
-    starts.col(j) = task(j).start, stops.col(j) = task(j).goal;
-  nn::PointInverseOptions stopOptions;  // 4 -> 32 -> 32 -> 2, tanh
+  Eigen::MatrixXd starts(2, n);
+  Eigen::MatrixXd stops(2, n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    starts.col(j) = task(j).start;
+    stops.col(j) = task(j).goal;
+  }
+  // 4 -> 32 -> 32 -> 2, tanh: smooth, for the distal teacher's gradients.
+  nn::PointInverseOptions stopOptions;
   stopOptions.train = train;
   stopOptions.teacher.epochs = epochs / 2;
   stopOptions.teacher.seed = da::Rng::derive(opt.seed, 78);
@@ -145,11 +170,6 @@ int exampleMain(int argc, char** argv) {
   // ---- evaluation: every policy on the same fresh tasks ---------------------------------------
   const auto tasks =
       da::sampleTasks(region, nEval, da::Rng::derive(opt.seed, 2), 3 * grid.spacing());
-  const std::vector<std::string> names = {"learned_walls_mlp",     "learned_corner_mlp",
-                                          "learned_corner_distal", "designed_corner_walls",
-                                          "designed_single_wall",  "attractor_no_walls",
-                                          "attractor_footprint"};
-  const std::size_t kPolicies = names.size();
   std::vector<std::vector<Job>> policyJobs(kPolicies, std::vector<Job>(tasks.size()));
   // The fixture for a stop point; none (a skipped task) when its walls would stand on the
   // object where it starts (cornerWalls refuses, naming the delta).
@@ -163,13 +183,18 @@ int exampleMain(int argc, char** argv) {
   };
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     const auto& t = tasks[k];
-    const Field learned = da::decodeWallTable<Grid>(binary.predict(goalScale.transform(t.goal)));
-    const Field single = singleWall(grid, t.start, t.goal, halfSide), at = plain(grid, t.goal);
     auto learnedCorner = [&](bool distal) {  // the stop point of (b) or (d)
       return cornerFor(t, stopModel.command(t.start, t.goal, distal));
     };
-    const std::optional<Field> fields[] = {
-        learned, learnedCorner(false), learnedCorner(true), cornerFor(t, t.goal), single, at, at};
+    std::optional<Field> fields[kPolicies];
+    fields[kLearnedWallsMlp] =
+        da::decodeWallTable<Grid>(binary.predict(goalScale.transform(t.goal)));
+    fields[kLearnedCornerMlp] = learnedCorner(false);
+    fields[kLearnedCornerDistal] = learnedCorner(true);
+    fields[kDesignedCornerWalls] = cornerFor(t, t.goal);
+    fields[kDesignedSingleWall] = singleWall(grid, t.start, t.goal, halfSide);
+    fields[kAttractorNoWalls] = plain(grid, t.goal);
+    fields[kAttractorFootprint] = plain(grid, t.goal);
     for (std::size_t p = 0; p < kPolicies; ++p) {
       Job& job = policyJobs[p][k];
       job.start = t.start;
@@ -188,12 +213,18 @@ int exampleMain(int argc, char** argv) {
   const da::TranslationOptions evalOptions{runOptions.ticks, true, true};
   da::report::WallContactTable contacts;
   for (std::size_t p = 0; p < kPolicies; ++p) {
-    da::ProgressReporter pr("evaluate " + names[p], nEval);
-    Workers& w = names[p] == "attractor_footprint" ? footprintWorkers : workers;
-    const examples::TaskReplay replay(policyJobs[p], opt.replay, grid);  // --replay N
+    const std::string name = kPolicyName[p];
+    da::ProgressReporter pr("evaluate " + name, nEval);
+    Workers& w = p == kAttractorFootprint ? footprintWorkers : workers;
+    const da::report::TaskReplay replay(policyJobs[p], opt.replay, grid);  // --replay N
     res[p] = examples::runTranslations(w, policyJobs[p], evalOptions, &pr);
-    replay.save(opt.out + "/replay_" + names[p] + ".html", w.controller(0), object, res[p], tasks,
-                {"hybrid_walls, " + names[p]});
+    const std::string page = opt.out + "/replay_" + name + ".html";
+    if (replay.save(page, w.controller(0), object, res[p], tasks, {"hybrid_walls, " + name})) {
+      std::printf("wrote %s\n", page.c_str());
+    } else if (opt.replay) {  // a skipped task (a wall under its start) was not rolled out
+      std::printf("no replay %s: the rollout has no tick (%s)\n", page.c_str(),
+                  res[p][*opt.replay].statusName().c_str());
+    }
     evaluation[p] = da::evaluateTranslations(res[p], tasks);
     contacts.add(static_cast<int>(p), policyJobs[p], res[p], object);
   }
@@ -222,9 +253,9 @@ int exampleMain(int argc, char** argv) {
   for (std::size_t p = 0; p < kPolicies; ++p) {
     const auto& ev = evaluation[p];
     csv.add({double(p)}, tasks, res[p], ev);
-    md.row({names[p], da::meanStd(ev.errors, 1e3, 1), da::meanStd(ev.errors, 1 / grid.spacing()),
-            std::to_string(ev.errors.failed)});
-    summary[names[p]] = da::report::evaluationJson(ev, grid.spacing());
+    md.row({kPolicyName[p], da::meanStd(ev.errors, 1e3, 1),
+            da::meanStd(ev.errors, 1 / grid.spacing()), std::to_string(ev.errors.failed)});
+    summary[kPolicyName[p]] = da::report::evaluationJson(ev, grid.spacing());
   }
   summary["wall_seconds"] = t0.seconds();
   summary.save(opt.out + "/summary.json");
@@ -232,15 +263,15 @@ int exampleMain(int argc, char** argv) {
   md.save(opt.out + "/table.md");
 
   // Fig. 8: a few tasks of the wall policies: walls, path, goal.
-  for (std::size_t p = 0; p < 5; ++p)
-    for (std::size_t k = 0; k < std::min<std::size_t>(4, tasks.size()); ++k)
+  for (std::size_t p = 0; p < kWallPolicies; ++p)
+    for (std::size_t k = 0; k < std::min(kFig8Tasks, tasks.size()); ++k)
       da::report::saveWallFigure(
-          opt.out + "/fig8_" + names[p] + "_task" + std::to_string(k) + ".svg", grid,
+          opt.out + "/fig8_" + kPolicyName[p] + "_task" + std::to_string(k) + ".svg", grid,
           policyJobs[p][k].field.value_or(plain(grid, tasks[k].goal)), tasks[k], res[p][k],
           kTipRadius);
-  std::printf(
-      "%s(paper: learned walls 0.418 ± 0.053 units; continuous walls 0.120 lower)\nwrote %s\n",
-      md.str().c_str(), opt.out.c_str());
+  std::printf("%s", md.str().c_str());
+  std::printf("(paper: learned walls 0.418 ± 0.053 units; continuous walls 0.120 lower)\n");
+  std::printf("wrote %s\n", opt.out.c_str());
   return 0;
 }
 
