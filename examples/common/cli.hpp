@@ -75,7 +75,7 @@ struct Options {
   std::uint64_t seed = 1;  ///< every random draw derives from it
   unsigned threads = 0;    ///< worker threads; 0 before parsing: all cores, at most kMaxThreads
   bool quick = false;      ///< reduced run (CI)
-  /// --replay N: write the replay page of task N (common/replay.hpp); unset: none.
+  /// --replay N: write the replay page of task N (report::TaskReplay); unset: none.
   std::optional<unsigned> replay;
 };
 

@@ -154,7 +154,7 @@ class Session {
 ///
 /// Only the outcomes travel between ranks, not what a job's feedback or stop rule leaves in
 /// the objects its closures share (a sensor, a detector). The replay job (keepRecord, see
-/// replay.hpp) records its fields that way, so it runs on every rank instead (once more
+/// report/task_replay.hpp) records its fields that way, so it runs on every rank instead (once more
 /// per rank: one rollout); a program whose jobs all keep such state (fault_detection's
 /// detectors) calls deltaarray::runTranslations, each rank running every job.
 ///

@@ -120,14 +120,14 @@ bool saveReplay(const std::string& path, const Controller& controller, const Obj
                 const TranslationOutcome& outcome, const ReplayFields* fields,
                 const ReplayInfo& info);
 
-/// --replay N of an experiment's job list: job N keeps its record and its field after every
-/// tick (keepForReplay()); save() writes its page once the jobs have run. Does nothing when N
-/// is unset.
+/// The replay of job N of an experiment's job list: job N keeps its record and its field
+/// after every tick (keepForReplay()); save() writes its page once the jobs have run. Does
+/// nothing when N is unset (an experiment run without a replay).
 ///
 ///     auto jobs = poseJobs(tasks, law);
-///     const examples::TaskReplay replay(jobs, opt.replay, grid);
+///     const report::TaskReplay replay(jobs, n, grid);
 ///     const auto out = runTranslations(workers, jobs, {ticks, true});
-///     replay.save(opt.out + "/replay.html", workers.controller(0), object, out, {"pose"});
+///     replay.save(dir + "/replay.html", workers.controller(0), object, out, {"pose"});
 class TaskReplay {
  public:
   /// @throws invalid_argument as checkedReplay() when there is no job @p n.
