@@ -153,9 +153,9 @@ class Session {
 /// (deltaarray::mpi::runTranslations; every rank gets every outcome).
 ///
 /// Only the outcomes travel between ranks, not what a job's feedback or stop rule leaves in
-/// the objects its closures share (a sensor, a detector). The replay job (keepRecord, see
-/// report/task_replay.hpp) records its fields that way, so it runs on every rank instead (once more
-/// per rank: one rollout); a program whose jobs all keep such state (fault_detection's
+/// the objects its closures share (a sensor, a detector). The replay job (keepRecord,
+/// report/task_replay.hpp) records its fields that way, so it runs on every rank instead (once
+/// more per rank: one rollout); a program whose jobs all keep such state (fault_detection's
 /// detectors) calls deltaarray::runTranslations, each rank running every job.
 ///
 /// Ctrl-C (interrupt.hpp) stops every rollout after its current tick (status stopped, message
