@@ -7,17 +7,19 @@
 /// The packet is Eigen's for the translation unit's instruction set (two doubles with SSE2,
 /// four with AVX, eight with AVX-512; one, a plain double, with EIGEN_DONT_VECTORIZE), so the
 /// library itself needs no ISA flag. It uses Eigen's packet primitives (ploadu, pstoreu,
-/// pset1, pabs, padd, psub, pmul, pdiv, pnegate, pmin, pmax, psqrt (but see psqrt() below),
-/// pselect, por, pcmp_lt_or_nan, predux_any), which are Eigen::internal but the ones Eigen's own
-/// evaluators are built on, present since Eigen 3.3 (predux_any since 3.4). Each primitive is the
-/// correctly rounded IEEE operation, so a lane computes the same bits as the scalar code it
-/// replaces, written in the same order; pmin and pmax return the same values as std::min and
-/// std::max for non-NaN operands. (Unless the compiler contracts a multiply and an add into one
+/// pset1, pabs, padd, psub, pmul, pdiv, pmin, pmax, psqrt and pnegate (but see psqrt() and
+/// pnegate() below), pselect, por, pxor, pcmp_lt_or_nan, predux_any), which are Eigen::internal
+/// but the ones Eigen's own evaluators are built on, present since Eigen 3.3 (predux_any since
+/// 3.4). Each primitive is the correctly rounded IEEE operation, so a lane computes the same
+/// bits as the scalar code it replaces, written in the same order, the sign of a zero
+/// included; pmin and pmax return the same values as std::min and std::max for non-NaN
+/// operands. (Unless the compiler contracts a multiply and an add into one
 /// FMA, which g++ does by default where the ISA has FMA, e.g. with -march=native: then either
 /// code may be contracted, at the compiler's choice, and they agree to a few ulp.)
 
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include <Eigen/Core>
 
@@ -53,7 +55,6 @@ using Eigen::internal::pdiv;
 using Eigen::internal::pmax;
 using Eigen::internal::pmin;
 using Eigen::internal::pmul;
-using Eigen::internal::pnegate;
 using Eigen::internal::por;
 using Eigen::internal::pselect;
 using Eigen::internal::psub;
@@ -66,6 +67,17 @@ inline T psqrt(const T& x) {
   if constexpr (sizeof(T) == sizeof(Eigen::internal::Packet8d)) return _mm512_sqrt_pd(x);
 #endif
   return Eigen::internal::psqrt(x);
+}
+
+/// -x in every lane, as the scalar -x: the sign bit flipped, so -(+0) is -0. (Eigen 3.4's
+/// pnegate is 0 - x for AVX and AVX-512 packets, which gives +0 there: issue 25.)
+template <typename T>
+inline T pnegate(const T& x) {
+  if constexpr (std::is_same_v<T, double>) {
+    return -x;
+  } else {
+    return Eigen::internal::pxor(x, Eigen::internal::pset1<T>(-0.0));
+  }
 }
 
 /// A double whose bits are all set: the lane mask pselect() takes for "true".
