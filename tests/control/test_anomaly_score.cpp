@@ -58,12 +58,15 @@ struct Synthetic {
   std::vector<int> dead = {};
 };
 
-// Deltas within 1.6 spacings of the centre (about a 9-cell plate), and three of them dead.
+// Deltas within 1.6 spacings of the centre (a 10-cell plate), and three of them dead. (Not
+// contacts 1, 4 and 7: without them the plain planar fit puts the centre exactly on the line of
+// four of the live ones, which carry it all, and the other three live contacts carry nothing,
+// so they look as dead as the dead. loadShares() used to hide that by sharing equally.)
 Synthetic plate() {
   Synthetic s;
   for (int i = 0; i < kN; ++i)
     if ((s.grid.center(i) - s.center).norm() < 1.6 * s.grid.spacing()) s.contact.push_back(i);
-  s.dead = {s.contact[1], s.contact[4], s.contact[7]};
+  s.dead = {s.contact[1], s.contact[4], s.contact[8]};
   return s;
 }
 
@@ -115,7 +118,11 @@ TEST(DeltaAnomalyScore, DeadDeltasRankFirstUnderNonRigidCommands) {
     std::sort(top.begin(), top.end());
     EXPECT_EQ(top, s.dead);
     // e is relative within each set of co-observed deltas (the gauge, see the header): the
-    // dead ones lie far below every healthy one, and many standard errors below 1.
+    // dead ones lie far below every healthy one, and many standard errors below 1. (Dead:
+    // 0.28-0.30 here, because the score gives them the load the live ones carry in truth.
+    // The bounds were 0.25 and a gap of 0.7 while loadShares() shared the truth's load
+    // equally, issue 25. Over all 100 sets of three dead whose live contacts each carry
+    // > 0.3, the dead rank first in every one.)
     double deadE = -1e9, healthyE = 1e9, deadZ = 1e9, healthyZ = -1e9;
     for (int i : s.contact) {
       const double e = score.effectiveness()(i), z = score.scores()(i);
@@ -123,13 +130,13 @@ TEST(DeltaAnomalyScore, DeadDeltasRankFirstUnderNonRigidCommands) {
       EXPECT_NEAR(score.effect()(i), std::abs(1.0 - e), 1e-12);
       if (isDead(s, i)) {
         deadE = std::max(deadE, e), deadZ = std::min(deadZ, z);
-        EXPECT_LT(e, 0.25) << "dead delta " << i;
+        EXPECT_LT(e, 0.35) << "dead delta " << i;
       } else {
         healthyE = std::min(healthyE, e), healthyZ = std::max(healthyZ, z);
         EXPECT_GT(e, 0.75) << "healthy delta " << i;
       }
     }
-    EXPECT_GT(healthyE - deadE, 0.7);
+    EXPECT_GT(healthyE - deadE, 0.6);
     EXPECT_GT(deadZ, 5.0);
     EXPECT_GT(deadZ, 2.0 * healthyZ);
     EXPECT_LT(score.drag().norm(), 0.05);  // the data need no drag
@@ -254,11 +261,159 @@ TEST(LoadShares, BalanceTheWeightAndTheMomentsAboutTheCentre) {
   pts.row(4) << 0.4, 0.1;
   da::loadShares(c, pts, w, n);
   EXPECT_EQ(n(4), 0.0);
-  EXPECT_NEAR(w.head<4>().dot(n.head<4>()), w.head<4>().sum(), 1e-12);
-  // Colinear contacts: equal shares.
+  EXPECT_NEAR(w.dot(n), w.sum(), 1e-12);
+  // Colinear contacts with the centre on their line: the plane along the line,
+  // n = 1.5 - 0.5 t at t = -1 .. 3 tenths of a diagonal from the centre (weight and moment).
   pts << 0.0, 0.0, 0.1, 0.1, 0.2, 0.2, 0.3, 0.3, 0.4, 0.4;
+  w.setOnes();
   da::loadShares(c, pts, w, n);
+  EXPECT_LT((n - Eigen::Vector<double, 5>(2.0, 1.5, 1.0, 0.5, 0.0)).norm(), 1e-12) << n.transpose();
+  // The centre off their line: the object tips, no share balances it; equal shares.
+  da::loadShares(Vec2(0.1, 0.1002), pts, w, n);
   EXPECT_EQ(n, Eigen::VectorXd::Ones(5));
+}
+
+// Issue 25 (D5): a row of contacts, one beside it, the centre 0.2 mm off the row above its
+// end contact. The plain fit loads the far end of the row negatively; dropping it and
+// refitting used to leave a colinear remainder, and then every contact came back at share 1.
+// The equilibrium: only the row's end contact and the one beside it carry the object (the
+// two at x = 0.01, the centre between them on their line), n_end y_end + n_side y_side = 0
+// and n_end + n_side = 5: n_side = 5 * 0.2 mm / 10 mm = 0.1; the rest pivot off.
+TEST(LoadShares, AContactDroppedIsNotBroughtBackWhenTheRestAreColinear) {
+  Rows pts(5, 2);
+  pts << -0.02, 0.0, -0.01, 0.0, 0.0, 0.0, 0.01, 0.0, 0.01, 0.01;
+  const Eigen::VectorXd w = Eigen::VectorXd::Ones(5);
+  Eigen::VectorXd n(5);
+  da::loadShares(Vec2(0.01, 0.0002), pts, w, n);
+  EXPECT_LT((n - Eigen::Vector<double, 5>(0.0, 0.0, 0.0, 4.9, 0.1)).norm(), 1e-12) << n.transpose();
+  // Seeded random contact sets beside a row, the centre 0.2 mm off it: wherever the shares
+  // are not the equal fallback they balance the weight and the moments, and they are the
+  // fallback only where no equilibrium exists (the centre outside the contacts' hull).
+  da::Rng rng(25);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int k = 3 + trial % 5;
+    Rows p(k, 2);
+    for (int i = 0; i < k; ++i)
+      p.row(i) << rng.uniform(-0.01, 0.01), i < k - 1 - trial % 2 ? 0.0 : rng.uniform(-0.01, 0.01);
+    const Vec2 c(rng.uniform(-0.01, 0.01), trial % 3 == 0 ? -0.0002 : 0.0002);
+    const Eigen::VectorXd a = Eigen::VectorXd::Ones(k);
+    Eigen::VectorXd m(k);
+    da::loadShares(c, p, a, m);
+    bool outside = false;  // some line through c has every contact strictly on one side
+    for (int i = 0; i < k; ++i) {
+      const Vec2 r = p.row(i).transpose() - c;
+      for (const Vec2& side : {Vec2(-r.y(), r.x()), Vec2(r.y(), -r.x())}) {
+        for (double tilt : {1e-9, -1e-9}) {
+          const Vec2 u = side + tilt * r;
+          bool all = true;
+          for (int j = 0; j < k; ++j)
+            all = all && u.dot(p.row(j).transpose() - c) < 0.0;
+          outside = outside || all;
+        }
+      }
+    }
+    if (outside) {
+      EXPECT_EQ(m, Eigen::VectorXd::Ones(k)) << "trial " << trial;
+      continue;
+    }
+    Vec2 moment = Vec2::Zero();
+    for (int i = 0; i < k; ++i)
+      moment += m(i) * (p.row(i).transpose() - c);
+    EXPECT_GE(m.minCoeff(), 0.0) << "trial " << trial;
+    EXPECT_NEAR(m.sum(), k, 1e-11) << "trial " << trial;
+    EXPECT_LT(moment.norm(), 1e-13) << "trial " << trial << ": " << m.transpose();
+  }
+}
+
+// Issue 25 (D5): the residual's degrees of freedom are 3 per observation with a contact less
+// the unknowns fitted. 30 contactless observations used to add 90 (every score times 1.49
+// after 20 observed ones) and the grid's never-observed deltas counted as unknowns.
+TEST(DeltaAnomalyScore, OnlyObservationsWithContactAndObservedDeltasCountAsDegreesOfFreedom) {
+  for (bool drag : {false, true}) {
+    const Synthetic s = plate();
+    da::AnomalyScoreOptions o;
+    o.drag = drag;
+    Score score(s.grid, o);
+    feed(score, s, 20, 0.02, 11, 0.9);
+    const Eigen::VectorXd before = score.scores();
+    ASSERT_GT(before.cwiseAbs().maxCoeff(), 0.0);
+    const Rows none = Rows::Zero(kN, 2);
+    for (int k = 0; k < 30; ++k)
+      score.observe(s.center, Twist2(Vec2(0.01, 0.0), 0.1), none, Eigen::VectorXd::Zero(kN));
+    EXPECT_EQ(score.observations(), 50);
+    EXPECT_EQ(score.scores(), before) << "drag " << drag;
+    // The same observations in a grid of 16 deltas (rows 0 .. 8 for the plate's contacts,
+    // the same points and length scale): the same scores, to rounding, although the grid of
+    // 64 has 55 deltas never observed.
+    using Small = da::HexGrid<4, 4>;
+    da::AnomalyScoreOptions so = o;
+    so.lengthScale = s.grid.spacing();
+    da::DeltaAnomalyScore<Small> small(Small{}, so);
+    Score big(s.grid, so);
+    da::Rng rng(12);
+    const int m = static_cast<int>(s.contact.size());
+    for (int k = 0; k < 20; ++k) {
+      Rows u = Rows::Zero(kN, 2), pts = Rows::Zero(kN, 2);
+      Rows us = Rows::Zero(Small::kSize, 2), ps = Rows::Zero(Small::kSize, 2);
+      Eigen::VectorXd w = Eigen::VectorXd::Zero(kN), ws = Eigen::VectorXd::Zero(Small::kSize);
+      for (int j = 0; j < m; ++j) {
+        const int i = s.contact[static_cast<std::size_t>(j)];
+        u.row(i) << rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05);
+        pts.row(i) = s.grid.center(i).transpose();
+        w(i) = 1.0;
+        us.row(j) = u.row(i);
+        ps.row(j) = pts.row(i);
+        ws(j) = 1.0;
+      }
+      const Twist2 object(Vec2(rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02)),
+                          rng.uniform(-0.1, 0.1));
+      big.observe(s.center, object, pts, u, w);
+      small.observe(s.center, object, ps, us, ws);
+    }
+    for (int j = 0; j < m; ++j) {
+      const double z = big.scores()(s.contact[static_cast<std::size_t>(j)]);
+      EXPECT_NEAR(small.scores()(j), z, 1e-9 * std::abs(z)) << "drag " << drag << " " << j;
+    }
+  }
+}
+
+// Issue 25 (D3): extreme finite input (1e200 m/s) made the effectiveness NaN; input outside
+// the documented physical range is rejected by name, and input at its edge stays finite.
+TEST(DeltaAnomalyScore, InputOutsideThePhysicalRangeIsRejected) {
+  const Synthetic s = plate();
+  Score score(s.grid);
+  Rows u = Rows::Zero(kN, 2);
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(kN);
+  for (int i : s.contact)
+    w(i) = 1.0;
+  u(s.contact[0], 0) = 1e200;
+  da::test::expectInvalid([&] { score.observe(s.center, Twist2(), u, w); },
+                          "commanded speed of delta");
+  u(s.contact[0], 0) = 0.0;
+  da::test::expectInvalid([&] { score.observe(s.center, Twist2(Vec2(1e200, 0.0), 0.0), u, w); },
+                          "object motion must be within");
+  da::test::expectInvalid([&] { score.observe(s.center, Twist2(Vec2::Zero(), 1e200), u, w); },
+                          "object motion must be within");
+  Rows far(kN, 2);
+  for (int i = 0; i < kN; ++i)
+    far.row(i) = s.grid.center(i).transpose();
+  far(s.contact[1], 1) = 1e200;
+  da::test::expectInvalid([&] { score.observe(s.center, Twist2(), far, u, w); }, "m of the center");
+  EXPECT_EQ(score.observations(), 0);
+  da::AnomalyScoreOptions o;
+  o.lengthScale = 1e-9;
+  da::test::expectInvalid([&] { Score bad(s.grid, o); }, "length scale L must be in");
+  // At the edge of the range: finite results.
+  da::Rng rng(13);
+  for (int k = 0; k < 10; ++k) {
+    for (int i : s.contact) {
+      const double a = rng.uniform(0.0, da::kTwoPi);
+      u.row(i) << 0.999 * Score::kMaxSpeed * std::cos(a), 0.999 * Score::kMaxSpeed * std::sin(a);
+    }
+    score.observe(s.center, Twist2(Vec2(Score::kMaxSpeed, 0.0), Score::kMaxTurnRate), u, w);
+  }
+  EXPECT_TRUE(score.effectiveness().allFinite());
+  EXPECT_TRUE(score.scores().allFinite());
 }
 
 TEST(DeltaAnomalyScore, UnobservedDeltasScoreZeroAndAreNotRanked) {

@@ -37,11 +37,12 @@
 /// so lambda is dimensionless: delta i's data outweigh its prior once its excitation
 /// B_ii / m_i exceeds about lambda. The score is the effect in standard errors,
 /// sd_i^2 = sigma^2 (K^-1)_ii with K the matrix above and sigma^2 the residual per degree of
-/// freedom: a delta seen briefly or barely excited cannot rank high on a noisy e_i alone.
+/// freedom (3 per observation with a contact, less the observed deltas and the drag): a delta
+/// seen briefly or barely excited cannot rank high on a noisy e_i alone.
 /// The load shares n_i are those of a rigid object on equally stiff contacts at one height
-/// (planar deflection): n_i = alpha + beta . r_i with sum a_i n_i = sum a_i and
-/// sum a_i n_i r_i = 0 about the reference point (the centre of mass), contacts with a
-/// negative share dropped (loadShares()).
+/// (planar deflection): n_i = max(0, alpha + beta . r_i) with sum a_i n_i = sum a_i and
+/// sum a_i n_i r_i = 0 about the reference point (the centre of mass); the contacts the
+/// object pivots off carry nothing (loadShares(): the equilibrium on contacts that only push).
 ///
 /// The gauge. A fit's residuals balance (sum_i c_i = 0 in every observation), so the data fix
 /// e only up to a common factor over each set of deltas that share observations (in a
@@ -64,6 +65,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -110,44 +112,113 @@ struct AnomalyScoreOptions {
 /// The load shares n_i of the file comment: the share of an object's weight each contact
 /// carries (relative to the mean: sum a_i n_i = sum a_i), for a rigid object whose centre of
 /// mass is at @p center (world, m) resting on equally stiff contacts at one height at the rows
-/// of @p points (world, m), weighted by @p weights (in contact for that fraction of the time):
-/// the planar deflection n_i = alpha + beta . (c_i - center) that balances the moments about
-/// the centre, refitted without the contacts whose share would be negative (the object
-/// pivots off them). Colinear contacts (or fewer than three) get equal shares. Writes
-/// @p shares (one entry per row, 0 where the weight is 0). Allocation-free; not validated
-/// (DeltaAnomalyScore::observe validates its input first).
+/// of @p points (world, m), weighted by @p weights (in contact for that fraction of the time).
+///
+/// The contacts only push, so the object's deflection is a plane d_i = alpha + beta . r_i,
+/// r_i = c_i - center, and contact i carries n_i = max(0, d_i): the plane that balances the
+/// weight and the moments about the centre with those loads (sum a_i n_i = sum a_i,
+/// sum a_i n_i r_i = 0). A contact with d_i <= 0 is one the object pivots off (share 0). This
+/// is the minimum of the convex potential E = sum a_i max(0, d_i)^2 / 2 - alpha sum a_i,
+/// found by Newton steps with an exact line search: a step may unload contacts and load
+/// again ones unloaded before, so the result is the equilibrium whatever the order (refitting
+/// without the negative ones, as before issue 25, could end on a colinear remainder that
+/// cannot carry an off-line centre, and then shared equally). When every contact gets a
+/// positive share this is the plain planar-deflection fit.
+///
+/// Where no equilibrium exists, the centre of mass lying outside the convex hull of the
+/// contacts (colinear contacts with the centre off their line; one or two contacts elsewhere
+/// than under it), the object tips and the model says nothing about the shares: then every
+/// contact gets the equal share 1. Colinear contacts with the centre on their line (to
+/// rounding) share along the line as above.
+///
+/// Writes @p shares (one entry per row, 0 where the weight is 0). Allocation-free; not
+/// validated (DeltaAnomalyScore::observe validates its input first).
 template <typename Points, typename Weights, typename Shares>
 void loadShares(const Vec2& center, const Eigen::MatrixBase<Points>& points,
                 const Eigen::MatrixBase<Weights>& weights,
                 const Eigen::MatrixBase<Shares>& sharesOut) {
   auto& shares = const_cast<Eigen::MatrixBase<Shares>&>(sharesOut);  // Eigen's output idiom
   const Eigen::Index n = weights.size();
-  for (Eigen::Index i = 0; i < n; ++i)
-    shares(i) = weights(i) > 0.0 ? 1.0 : 0.0;
-  for (Eigen::Index round = 0; round < n; ++round) {
-    Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
-    double total = 0.0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      if (shares(i) <= 0.0) continue;
-      const Eigen::Vector3d q(1.0, points(i, 0) - center.x(), points(i, 1) - center.y());
-      M += weights(i) * q * q.transpose();
-      total += weights(i);
-    }
-    const Eigen::FullPivLU<Eigen::Matrix3d> lu(M);
-    if (lu.rank() < 3) {  // colinear (or too few) contacts: equal shares
-      for (Eigen::Index i = 0; i < n; ++i)
-        shares(i) = weights(i) > 0.0 ? 1.0 : 0.0;
-      return;
-    }
-    const Eigen::Vector3d ab = lu.solve(Eigen::Vector3d(total, 0.0, 0.0));
-    bool dropped = false;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      if (shares(i) <= 0.0) continue;
-      shares(i) = ab(0) + ab(1) * (points(i, 0) - center.x()) + ab(2) * (points(i, 1) - center.y());
-      if (shares(i) <= 0.0) shares(i) = 0.0, dropped = true;
-    }
-    if (!dropped) return;
+  // Lengths in units of the contacts' largest distance from the centre, so that the
+  // tolerances below are relative to the weight alone.
+  double total = 0.0, reach = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (!(weights(i) > 0.0)) continue;
+    total += weights(i);
+    reach = std::max(reach, std::hypot(points(i, 0) - center.x(), points(i, 1) - center.y()));
   }
+  const auto equal = [&] {
+    for (Eigen::Index i = 0; i < n; ++i)
+      shares(i) = weights(i) > 0.0 ? 1.0 : 0.0;
+  };
+  if (!(reach > 0.0)) return equal();  // no contact, or all at the centre
+  const auto q = [&](Eigen::Index i) {
+    return Eigen::Vector3d(1.0, (points(i, 0) - center.x()) / reach,
+                           (points(i, 1) - center.y()) / reach);
+  };
+  // The plain fit over every contact as the start (the answer when all its shares are > 0).
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (weights(i) > 0.0) H += weights(i) * q(i) * q(i).transpose();
+  const Eigen::Vector3d e0(total, 0.0, 0.0);
+  Eigen::CompleteOrthogonalDecomposition<Eigen::Matrix3d> cod(H);
+  Eigen::Vector3d theta = cod.solve(e0);
+  const double tolerance = 1e-12 * total;
+  // A cap on the steps: once the loaded set is the equilibrium's, one Newton step lands on
+  // it; without an equilibrium the steps never balance (below).
+  const Eigen::Index maxSteps = 4 * n + 8;
+  bool balanced = false;
+  for (Eigen::Index step = 0; step < maxSteps && !balanced; ++step) {
+    Eigen::Vector3d g = -e0;
+    H.setZero();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (!(weights(i) > 0.0)) continue;
+      const Eigen::Vector3d qi = q(i);
+      const double d = qi.dot(theta);
+      if (d <= 0.0) continue;
+      g += weights(i) * d * qi;
+      H += weights(i) * qi * qi.transpose();
+    }
+    balanced = g.lpNorm<Eigen::Infinity>() <= tolerance;
+    if (balanced) break;
+    // Newton's direction on the contacts now loaded, plus, where they do not fix the plane
+    // (colinear or fewer than three), steepest descent across: still downhill.
+    cod.compute(H);
+    const Eigen::Vector3d newton = cod.solve(g);
+    const Eigen::Vector3d p = -newton - (g - H * newton);  // H H^+ g: g's part H reaches
+    // Exact line search: E'(t) = sum a_i max(0, d_i + t s_i) s_i - p(0) sum a_i is piecewise
+    // linear and increasing; walk its breakpoints to its zero.
+    double t = 0.0;
+    for (;;) {
+      double slope = 0.0, derivative = -total * p(0);
+      double next = std::numeric_limits<double>::infinity();
+      for (Eigen::Index i = 0; i < n; ++i) {
+        if (!(weights(i) > 0.0)) continue;
+        const Eigen::Vector3d qi = q(i);
+        const double d = qi.dot(theta), s = qi.dot(p);
+        const double dt = d + t * s;
+        if (dt > 0.0 || (dt == 0.0 && s > 0.0)) {
+          derivative += weights(i) * std::max(dt, 0.0) * s;
+          slope += weights(i) * s * s;
+        }
+        if (s != 0.0 && -d / s > t) next = std::min(next, -d / s);
+      }
+      if (derivative >= 0.0) break;
+      if (slope > 0.0 && t - derivative / slope <= next) {
+        t -= derivative / slope;
+        break;
+      }
+      if (!(next < std::numeric_limits<double>::infinity()))
+        return equal();  // tips: no equilibrium
+      t = next;
+    }
+    theta += t * p;
+  }
+  // Without an equilibrium E has no minimum: the steps run on (each to the next breakpoint
+  // or further) and never balance.
+  if (!balanced) return equal();
+  for (Eigen::Index i = 0; i < n; ++i)
+    shares(i) = weights(i) > 0.0 ? std::max(0.0, q(i).dot(theta)) : 0.0;
 }
 
 /// The per-delta anomaly score of the file comment, for the deltas of @p Grid.
@@ -171,12 +242,28 @@ class DeltaAnomalyScore {
   static constexpr int kSize = Grid::kSize;
   using Rows = Eigen::Matrix<double, Eigen::Dynamic, 2>;
 
+  /// The physical range observe() accepts, far beyond any delta array's and far inside what
+  /// the sums of squares it accumulates can hold: past it (1e200 m/s, say) they overflow and
+  /// the effectiveness came out NaN, so such input is rejected instead (issue 25).
+  /// Commanded and object speeds, m/s.
+  static constexpr double kMaxSpeed = 1e3;
+  /// The object's turn rate, rad/s.
+  static constexpr double kMaxTurnRate = 1e4;
+  /// A contact's distance from the reference point, and the length scale L, m.
+  static constexpr double kMaxDistance = 1e3;
+  /// The smallest length scale L, m (rotation regressors scale with 1 / L).
+  static constexpr double kMinLengthScale = 1e-6;
+
   /// For the deltas of @p grid. Allocates (once).
-  /// @throws invalid_argument for invalid @p options.
+  /// @throws invalid_argument for invalid @p options, or a length scale L (options' or the
+  ///   grid's spacing) outside [kMinLengthScale, kMaxDistance].
   explicit DeltaAnomalyScore(const Grid& grid, const AnomalyScoreOptions& options = {})
       : options_(options) {
     options.validate("DeltaAnomalyScore");
     length_ = options.lengthScale > 0.0 ? options.lengthScale : grid.spacing();
+    DELTAARRAY_CHECK(length_ >= kMinLengthScale && length_ <= kMaxDistance,
+                     "DeltaAnomalyScore: length scale L must be in ["
+                         << kMinLengthScale << ", " << kMaxDistance << "] m, got " << length_);
     unknowns_ = kSize + (options.drag ? 2 : 0);
     centers_.resize(kSize, 2);
     for (int i = 0; i < kSize; ++i)
@@ -209,6 +296,7 @@ class DeltaAnomalyScore {
     contact_.setZero();
     cols_.setZero();
     observations_ = 0;
+    fitted_ = 0;
     dirty_ = true;
   }
 
@@ -217,9 +305,11 @@ class DeltaAnomalyScore {
   /// delta i's fingertip was commanded row i of @p commanded (kSize x 2, world, m/s) while it
   /// touched the object at row i of @p points (kSize x 2, world, m), for the fraction
   /// @p weights(i) of the observation (kSize entries, in [0, 1]; 0: not in contact, the row is
-  /// not used). An observation without contacts changes nothing but the count.
+  /// not used). An observation without contacts changes nothing but observations(): it
+  /// brings no equation, so it adds no degree of freedom to the scores' residual.
   /// Allocation-free.
-  /// @throws invalid_argument for wrong shapes, non-finite values, or a weight outside [0, 1].
+  /// @throws invalid_argument for wrong shapes, non-finite values, a weight outside [0, 1],
+  ///   or a value outside the physical range (kMaxSpeed, kMaxTurnRate, kMaxDistance).
   template <typename Points, typename Commanded, typename Weights>
   void observe(const Vec2& center, const Twist2& object, const Eigen::MatrixBase<Points>& points,
                const Eigen::MatrixBase<Commanded>& commanded,
@@ -227,6 +317,9 @@ class DeltaAnomalyScore {
     constexpr const char* kWhere = "DeltaAnomalyScore::observe";
     checkAllFinite(center, kWhere, "center (m)");
     DELTAARRAY_CHECK(object.isFinite(), kWhere << ": object motion must be finite, got " << object);
+    DELTAARRAY_CHECK(object.v.norm() <= kMaxSpeed && std::abs(object.omega) <= kMaxTurnRate,
+                     kWhere << ": object motion must be within " << kMaxSpeed << " m/s and "
+                            << kMaxTurnRate << " rad/s, got " << object);
     checkShape(points, kSize, 2, kWhere, "points");
     checkShape(commanded, kSize, 2, kWhere, "commanded");
     DELTAARRAY_CHECK(weights.size() == kSize, kWhere << ": weights must have " << kSize
@@ -243,12 +336,21 @@ class DeltaAnomalyScore {
       DELTAARRAY_CHECK(std::isfinite(commanded(i, 0)) && std::isfinite(commanded(i, 1)),
                        kWhere << ": commanded motion of delta " << i << " must be finite, got ("
                               << commanded(i, 0) << ", " << commanded(i, 1) << ") m/s");
+      DELTAARRAY_CHECK(std::hypot(commanded(i, 0), commanded(i, 1)) <= kMaxSpeed,
+                       kWhere << ": commanded speed of delta " << i << " must be <= " << kMaxSpeed
+                              << " m/s, got (" << commanded(i, 0) << ", " << commanded(i, 1)
+                              << ") m/s");
+      DELTAARRAY_CHECK(
+          std::hypot(points(i, 0) - center.x(), points(i, 1) - center.y()) <= kMaxDistance,
+          kWhere << ": point of delta " << i << " must be within " << kMaxDistance
+                 << " m of the center, got (" << points(i, 0) << ", " << points(i, 1) << ") m");
     }
     ++observations_;
     int n = 0;
     for (int i = 0; i < kSize; ++i)
       if (weights(i) > 0.0) active_[static_cast<std::size_t>(n++)] = i;
     if (n == 0) return;
+    ++fitted_;
     if (options_.loadSharing) {
       loadShares(center, points, weights, share_);
     } else {
@@ -428,7 +530,11 @@ class DeltaAnomalyScore {
       e_(i) = 1.0 + x_(i);
       effect_(i) = motion_(i) > 0.0 ? std::abs(x_(i)) : 0.0;
     }
-    const double dof = std::max(1.0, 3.0 * static_cast<double>(observations_) - unknowns_);
+    // Degrees of freedom: 3 equations per observation with a contact, less the unknowns
+    // fitted (the observed deltas and the drag; an unobserved delta is pinned at d = 0).
+    const int fittedUnknowns = observedCount() + (options_.drag && fitted_ > 0 ? 2 : 0);
+    const double dof =
+        std::max(1.0, 3.0 * static_cast<double>(fitted_) - static_cast<double>(fittedUnknowns));
     const double sigma2 = residual / dof;
     for (int i = 0; i < kSize; ++i) {
       z_(i) = 0.0;
@@ -453,6 +559,7 @@ class DeltaAnomalyScore {
   Eigen::VectorXd motion_, contact_, share_;       // m_i, sum a_i, n_i (scratch)
   std::vector<int> active_;                        // observe()'s scratch: the columns in use
   long observations_ = 0;
+  long fitted_ = 0;  // observations with a contact: 3 equations each
   mutable bool dirty_ = true;
   mutable Eigen::MatrixXd K_;
   mutable Eigen::VectorXd x_, work_, unit_, e_, effect_, z_;
