@@ -251,6 +251,11 @@ TYPED_TEST(FieldConformance, JacobianInThePositionMatchesFiniteDifferences) {
 
 TYPED_TEST(FieldConformance, WallsAreConsistentWhereTheFieldHasThem) {
   if constexpr (da::has_walls_v<TypeParam>) {
+    // The whole wall-field API the controller and the wall designs use (issue 25).
+    static_assert(da::is_wall_field_v<TypeParam>);
+#ifdef __cpp_concepts
+    static_assert(da::concepts::WallField<TypeParam>);
+#endif
     int raised = 0;
     for (int i = 0; i < field_conformance::Grid::kSize; ++i) {
       EXPECT_TRUE(this->field.wallOffset(i).allFinite());
@@ -263,7 +268,7 @@ TYPED_TEST(FieldConformance, WallsAreConsistentWhereTheFieldHasThem) {
     EXPECT_EQ(raised, this->field.mask().count());
     EXPECT_GT(raised, 1);
   } else {
-    static_assert(!da::has_walls_v<TypeParam>);
+    static_assert(!da::has_walls_v<TypeParam> && !da::is_wall_field_v<TypeParam>);
   }
 }
 

@@ -108,6 +108,7 @@ class ArrayController {
                 "deltaarray: ArrayController's fourth parameter must be a VelocityField: it "
                 "needs Vec2 velocity(int, const Vec2&) const (see "
                 "deltaarray/field/field_traits.hpp)");
+  static_assert((assertWallField<Field>(), true));  // a field with walls: mask() and inner()
   static_assert(is_workspace_v<Workspace>,
                 "deltaarray: ArrayController's fifth parameter must be a Workspace: it needs "
                 "maxStroke(int, Vec2), clamp(int, Vec3&), clampVelocity(int, Vec3, Vec3) (see "

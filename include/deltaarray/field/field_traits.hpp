@@ -8,6 +8,10 @@
 /// @endcode
 /// A field may also mark raised "wall" deltas (paper Sec. VI-B) by providing
 /// `bool raised(int index) const` and `Vec2 wallOffset(int index) const` (see WithWalls).
+/// Such a wall field must then also provide `mask()`, whose `size()` is the number of deltas
+/// (the controller checks it against its grid's; WithWalls: its WallMask), and `inner()`, the
+/// field without its walls (a VelocityField: what wall designs and replays read). The
+/// controller checks all four at compile time (is_wall_field_v, assertWallField()).
 ///
 /// A field may also evaluate a block of consecutive deltas at once (the controller's hot path
 /// calls it once per block of deltas, so its arithmetic vectorises):
@@ -55,6 +59,19 @@ template <typename T>
 struct has_field_walls<T, std::void_t<decltype(bool(std::declval<const T&>().raised(0))),
                                       decltype(Vec2(std::declval<const T&>().wallOffset(0)))>>
     : std::true_type {};
+
+template <typename T, typename = void>
+struct has_field_wall_mask : std::false_type {};
+template <typename T>
+struct has_field_wall_mask<
+    T, std::void_t<decltype(static_cast<Eigen::Index>(std::declval<const T&>().mask().size()))>>
+    : std::true_type {};
+
+template <typename T, typename = void>
+struct has_field_inner : std::false_type {};
+template <typename T>
+struct has_field_inner<T, std::void_t<decltype(std::declval<const T&>().inner())>>
+    : has_field_velocity<std::decay_t<decltype(std::declval<const T&>().inner())>> {};
 }  // namespace detail
 
 /// True when @p T provides the VelocityField API (see this file's documentation).
@@ -72,6 +89,32 @@ struct has_walls : std::bool_constant<detail::has_field_walls<T>::value> {};
 /// has_walls<T>::value.
 template <typename T>
 inline constexpr bool has_walls_v = has_walls<T>::value;
+
+/// True when field @p T is a complete wall field: it marks wall deltas (has_walls) and has
+/// the `mask()` (with `size()`) and the `inner()` (a VelocityField) a wall field needs.
+template <typename T>
+struct is_wall_field : std::bool_constant<has_walls_v<T> && detail::has_field_wall_mask<T>::value &&
+                                          detail::has_field_inner<T>::value> {};
+
+/// is_wall_field<T>::value.
+template <typename T>
+inline constexpr bool is_wall_field_v = is_wall_field<T>::value;
+
+/// Fails compilation with a message naming what is missing when @p T marks wall deltas
+/// (has_walls_v) but lacks the rest of a wall field's API (nothing for a field without walls).
+template <typename T>
+constexpr void assertWallField() {
+  if constexpr (has_walls_v<T>) {
+    static_assert(detail::has_field_wall_mask<T>::value,
+                  "deltaarray: this field has walls (raised(), wallOffset()), so it needs "
+                  "mask(): a wall field needs mask(), whose size() is the number of deltas (see "
+                  "deltaarray/field/field_traits.hpp and docs/extending.md)");
+    static_assert(detail::has_field_inner<T>::value,
+                  "deltaarray: this field has walls (raised(), wallOffset()), so it needs "
+                  "inner(): a wall field needs inner(), the field without its walls, a "
+                  "VelocityField (see deltaarray/field/field_traits.hpp and docs/extending.md)");
+  }
+}
 
 /// True when field @p T provides the optional batched `velocities(first, world_p, out)`.
 template <typename T>
@@ -127,6 +170,9 @@ namespace concepts {
 /// C++20 concept form of is_velocity_field_v.
 template <typename T>
 concept VelocityField = is_velocity_field_v<T>;
+/// C++20 concept form of is_wall_field_v.
+template <typename T>
+concept WallField = is_wall_field_v<T>;
 }  // namespace concepts
 #endif
 
