@@ -113,6 +113,16 @@ int expectTickEqualsReference(const C& c, double t, const std::string& what,
         EXPECT_TRUE(da::test::sameUpToContraction(v(i, k), vi(k), vscale))
             << what << ": delta " << i << " velocity " << k << " t " << t;
       }
+      // The sign of a zero velocity too (== does not see it), where the field pushes: a
+      // field's -0 (an attractor's component on its centre's axis) reaches the velocity
+      // through u (issue 25: +0 with AVX, where Eigen's pnegate is 0 - x). Not where the
+      // field is zero: there the reference takes u = (1, 0) and the batched tick u = V (1 /
+      // DBL_MIN), and the zero velocity's sign may differ.
+      if (!da::test::kMayContractFma && v(i, k) == 0.0 && vi(k) == 0.0 &&
+          !(c.field().velocity(i, c.center(i)).array() == 0.0).all()) {
+        EXPECT_EQ(std::signbit(v(i, k)), std::signbit(vi(k)))
+            << what << ": delta " << i << " velocity " << k << " t " << t << " (sign of zero)";
+      }
     }
   }
   for (const da::TickReport& got : {r, ronly}) {
