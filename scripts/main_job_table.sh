@@ -15,6 +15,7 @@ variants=(
   "pose|--policy pose"
   "pose_no_hold|--policy pose --hold off"
   "pose_defects|--policy pose --defects"
+  "pose_defects_no_hold|--policy pose --defects --hold off"
   "feedback|--policy feedback"
   "attractor|--policy attractor"
   "attractor_footprint|--policy attractor --footprint on"
