@@ -105,12 +105,12 @@ if(DELTAARRAY_BUILD_TESTS)
       COMMAND translate --goal 0.03,0.03,45 --out ${CMAKE_BINARY_DIR}/example-out/translate_edge)
     set_tests_properties(example.translate_goal_footprint_off PROPERTIES LABELS example
       PASS_REGULAR_EXPRESSION "translate: --goal must keep the object's whole footprint on the array; at \\(0.03, 0.03\\) m, heading 45 deg it reaches")
-    # Far away is off the array too (a lattice index rounded through an int once wrapped
-    # (1e300, 1e300) onto cell 0).
+    # Far away is outside the library's position range (a lattice index rounded through an int
+    # once wrapped (1e300, 1e300) onto cell 0).
     add_test(NAME example.translate_goal_far_away
       COMMAND translate --goal 1e300,1e300 --out ${CMAKE_BINARY_DIR}/example-out/translate_far)
     set_tests_properties(example.translate_goal_far_away PROPERTIES LABELS example
-      PASS_REGULAR_EXPRESSION "translate: --goal must keep the object's whole footprint on the array; at \\(1e\\+300, 1e\\+300\\) m")
+      PASS_REGULAR_EXPRESSION "translate: --goal must have x and y within \\+-1000 m \\(the library's position range, core/ranges.hpp\\), got \\(1e\\+300, 1e\\+300")
     # A full disk (a link to /dev/full) fails with the file and the reason, exit code 2; Ctrl-C
     # stops the run and says so (exit code 130, "interrupted": true). Linux: /dev/full, kill.
     if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
