@@ -36,21 +36,17 @@
 #include "deltaarray/io/markdown.hpp"
 #include "deltaarray/io/text_file.hpp"
 
+#include "../common/check_tool.hpp"
+
 namespace fs = std::filesystem;
 using deltaarray::io::Json;
 
 namespace {
 
+using deltaarray::test::readText;
+
 const std::string kBegin = "<!-- generated: ";
 const std::string kEnd = "<!-- end generated -->";
-
-std::string readText(const fs::path& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error("cannot read " + path.string());
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 /// printf-style formatting of one number.
 std::string format(const char* spec, double v) {
@@ -220,13 +216,11 @@ int processFile(const fs::path& docs, const fs::path& path, bool write) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool write = argc == 3 && std::string(argv[1]) == "--write";
-  if (!(argc == 2 || write)) {
-    std::cerr << "usage: docs_tables [--write] DOCS_DIR\n";
-    return 2;
-  }
+  const auto args = deltaarray::test::parseCheckToolArgs(argc, argv, "docs_tables", "DOCS_DIR");
+  if (!args) return 2;
+  const bool write = args->write;
   try {
-    const fs::path docs = fs::weakly_canonical(fs::absolute(argv[argc - 1]));
+    const fs::path docs = fs::weakly_canonical(fs::absolute(args->dir));
     std::vector<fs::path> files;
     for (const auto& entry : fs::recursive_directory_iterator(docs))
       if (entry.path().extension() == ".md") files.push_back(entry.path());

@@ -27,20 +27,16 @@
 
 #include "deltaarray/io/text_file.hpp"
 
+#include "../common/check_tool.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
+using deltaarray::test::readText;
+
 constexpr std::size_t kMaxLiteral = 16000;
 const std::string kDelimiter = "deltaarray_page";
-
-std::string readText(const fs::path& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error("cannot read " + path.string());
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 /// @p text with its one mark @p mark replaced by @p with. @throws if the mark is not there once.
 std::string replaceOnce(const std::string& text, const std::string& mark, const std::string& with) {
@@ -113,13 +109,11 @@ std::string header(const fs::path& root) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool write = argc == 3 && std::string(argv[1]) == "--write";
-  if (!(argc == 2 || write)) {
-    std::cerr << "usage: replay_assets [--write] ROOT\n";
-    return 2;
-  }
+  const auto args = deltaarray::test::parseCheckToolArgs(argc, argv, "replay_assets", "ROOT");
+  if (!args) return 2;
+  const bool write = args->write;
   try {
-    const fs::path root(argv[argc - 1]);
+    const fs::path root = args->dir;
     const fs::path target = root / "include" / "deltaarray" / "io" / "detail" / "replay_page.hpp";
     const std::string expected = header(root);
     const bool current = fs::exists(target) && readText(target) == expected;
