@@ -48,6 +48,22 @@ function(deltaarray_test name)
   deltaarray_register_gtest(${name})
 endfunction()
 
+# deltaarray_compile_fail(<test> <source> <regex>): <source> (a misuse of a template) must fail
+# to compile with a message matching <regex>. It is compiled directly (-fsyntax-only, the
+# library's include directories, its language level), not as a target of this build tree: a
+# `cmake --build` of the tree per case took 15-22 s of wall time each, one after another under
+# the tree's lock (the test command, 2026-12-24).
+function(deltaarray_compile_fail name source regex)
+  set(includes -I${PROJECT_SOURCE_DIR}/include)
+  get_target_property(eigen_dirs Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  foreach(dir IN LISTS eigen_dirs)
+    list(APPEND includes -I${dir})
+  endforeach()
+  add_test(NAME ${name} COMMAND ${CMAKE_CXX_COMPILER} -std=c++${DELTAARRAY_CXX_STANDARD}
+    -fsyntax-only ${includes} ${CMAKE_CURRENT_SOURCE_DIR}/${source})
+  set_tests_properties(${name} PROPERTIES LABELS compile_fail PASS_REGULAR_EXPRESSION "${regex}")
+endfunction()
+
 # deltaarray_guard_allocations(<target>): every TU of <target> sees Eigen with
 # EIGEN_RUNTIME_NO_MALLOC and an eigen_assert that throws, also in Release where NDEBUG
 # would compile the guard out (tests/common/eigen_no_malloc.hpp, force-included first).

@@ -12,22 +12,13 @@ deltaarray_test(test_control_batched SOURCES test_batched_tick.cpp)
 deltaarray_guard_allocations(test_control_batched)
 
 # Template misuse must fail at compile time with a message that says what is missing.
-foreach(case field trajectory grid workspace wall_field)
-  add_executable(compile_fail_${case} EXCLUDE_FROM_ALL compile_fail/${case}.cpp)
-  target_link_libraries(compile_fail_${case} PRIVATE deltaarray::deltaarray)
-  add_test(NAME compile_fail.${case}
-    COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target compile_fail_${case})
-endforeach()
-set_tests_properties(compile_fail.field compile_fail.trajectory compile_fail.grid
-  compile_fail.workspace compile_fail.wall_field PROPERTIES
-  RESOURCE_LOCK deltaarray_build_tree LABELS compile_fail)
-set_tests_properties(compile_fail.field PROPERTIES
-  PASS_REGULAR_EXPRESSION "fourth parameter must be a VelocityField")
-set_tests_properties(compile_fail.trajectory PROPERTIES
-  PASS_REGULAR_EXPRESSION "third parameter must be a CyclicTrajectory")
-set_tests_properties(compile_fail.grid PROPERTIES
-  PASS_REGULAR_EXPRESSION "no colouring for this many phases")
-set_tests_properties(compile_fail.workspace PROPERTIES
-  PASS_REGULAR_EXPRESSION "fifth parameter must be a Workspace: it needs")
-set_tests_properties(compile_fail.wall_field PROPERTIES
-  PASS_REGULAR_EXPRESSION "a wall field needs inner")
+deltaarray_compile_fail(compile_fail.field compile_fail/field.cpp
+  "fourth parameter must be a VelocityField")
+deltaarray_compile_fail(compile_fail.trajectory compile_fail/trajectory.cpp
+  "third parameter must be a CyclicTrajectory")
+deltaarray_compile_fail(compile_fail.grid compile_fail/grid.cpp
+  "no colouring for this many phases")
+deltaarray_compile_fail(compile_fail.workspace compile_fail/workspace.cpp
+  "fifth parameter must be a Workspace: it needs")
+deltaarray_compile_fail(compile_fail.wall_field compile_fail/wall_field.cpp
+  "a wall field needs inner")

@@ -11,10 +11,5 @@ deltaarray_guard_allocations(test_kinematics_nomalloc)
 
 # A type that is not a DeltaRobot must fail at compile time with a message naming what is
 # missing.
-add_executable(compile_fail_kinematics EXCLUDE_FROM_ALL compile_fail/not_a_robot.cpp)
-target_link_libraries(compile_fail_kinematics PRIVATE deltaarray::deltaarray)
-add_test(NAME kinematics.compile_fail.not_a_robot
-  COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target compile_fail_kinematics)
-set_tests_properties(kinematics.compile_fail.not_a_robot PROPERTIES
-  PASS_REGULAR_EXPRESSION "this type is not a DeltaRobot: it needs `Reach inverse"
-  LABELS compile_fail RESOURCE_LOCK deltaarray_build_tree)
+deltaarray_compile_fail(kinematics.compile_fail.not_a_robot compile_fail/not_a_robot.cpp
+  "this type is not a DeltaRobot: it needs `Reach inverse")
