@@ -108,9 +108,8 @@ class Session {
     if (!distributed()) return;
     deltaarray::mpi::ByteWriter w;
     w.put(args);
-    deltaarray::mpi::detail::checkAgreement(MPI_COMM_WORLD, program, static_cast<long>(args.size()),
-                                            deltaarray::mpi::fingerprint(w), "arguments",
-                                            "command line");
+    deltaarray::mpi::checkAgreement(MPI_COMM_WORLD, program, static_cast<long>(args.size()),
+                                    deltaarray::mpi::fingerprint(w), "arguments", "command line");
 #else
     (void)program;
     (void)args;

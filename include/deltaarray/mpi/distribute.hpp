@@ -144,8 +144,14 @@ inline std::vector<std::string> allgatherStrings(MPI_Comm comm, const std::strin
   return out;
 }
 
-/// Throws JobListMismatch on every rank unless all agree on @p n and @p fingerprint (of
-/// @p n @p items of a @p list: "jobs" of a "job list" by default).
+}  // namespace detail
+
+/// Checks that every rank of @p comm built the same list (collective: every rank calls it).
+/// Each rank passes the list's length @p n and its @p fingerprint (mpi::fingerprint of its
+/// serialised items). @p items and @p list name them in the message ("jobs" of a "job list"
+/// by default; a program that checks its command line passes "arguments" and "command line").
+/// @throws JobListMismatch on every rank unless all agree, naming each rank that differs, its
+///   length and fingerprint against rank 0's, and the rank that throws.
 inline void checkAgreement(MPI_Comm comm, const std::string& where, long n,
                            std::uint64_t fingerprint, const char* items = "jobs",
                            const char* list = "job list (same seed, sizes and options)") {
@@ -154,13 +160,13 @@ inline void checkAgreement(MPI_Comm comm, const std::string& where, long n,
     std::uint64_t fingerprint;
   };
   const Claim mine{static_cast<std::int64_t>(n), fingerprint};
-  const std::vector<Claim> all = allgather(comm, mine);
+  const std::vector<Claim> all = detail::allgather(comm, mine);
   std::ostringstream diff;
   for (std::size_t r = 1; r < all.size(); ++r) {
     if (all[r].n == all[0].n && all[r].fingerprint == all[0].fingerprint) continue;
     diff << (diff.tellp() > 0 ? "; " : "") << "rank " << r << " has " << all[r].n << ' ' << items
-         << " (fingerprint " << hex(all[r].fingerprint) << ") where rank 0 has " << all[0].n
-         << " (fingerprint " << hex(all[0].fingerprint) << ")"
+         << " (fingerprint " << detail::hex(all[r].fingerprint) << ") where rank 0 has " << all[0].n
+         << " (fingerprint " << detail::hex(all[0].fingerprint) << ")"
          << (all[r].n == all[0].n ? std::string(": same size, different ") + items
                                   : std::string(": different sizes"));
   }
@@ -169,6 +175,8 @@ inline void checkAgreement(MPI_Comm comm, const std::string& where, long n,
                           " ranks must build the same " + list + ", got " + diff.str() +
                           " (this is rank " + std::to_string(rankOf(comm)) + ")");
 }
+
+namespace detail {
 
 /// Throws RankFailure on every rank if any rank's @p error is non-empty.
 inline void checkFailures(MPI_Comm comm, const char* where, long n, const std::string& error) {
@@ -223,7 +231,7 @@ std::vector<Result> distributedFor(MPI_Comm comm, const char* where, long n,
   claim.put(fingerprint);
   claim.put(options.root);
   claim.put(options.gather);
-  detail::checkAgreement(comm, where, n, mpi::fingerprint(claim));
+  checkAgreement(comm, where, n, mpi::fingerprint(claim));
   DELTAARRAY_CHECK(n >= 0, where << ": the job count must be >= 0, got " << n);
   DELTAARRAY_CHECK(options.root >= 0 && options.root < size,
                    where << ": root must be a rank in [0, " << size << "), got " << options.root);

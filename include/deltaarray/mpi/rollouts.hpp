@@ -70,7 +70,7 @@ std::vector<TranslationOutcome> runTranslations(
   const auto n = static_cast<long>(jobs.size());
   const std::uint64_t fp = jobsFingerprint(jobs, options);
   // Agreed first, so that the check throws on every rank or on none.
-  detail::checkAgreement(comm, where, n, fp);
+  checkAgreement(comm, where, n, fp);
   DELTAARRAY_CHECK(options.ticks >= 1, where << ": ticks must be >= 1, got " << options.ticks);
   return distributedFor<TranslationOutcome>(comm, where, n, fp, d, [&](long k, unsigned w) {
     return deltaarray::detail::runTranslationJob(workers, w, jobs, k, options, where);
@@ -101,7 +101,7 @@ std::vector<GaitEpisode> runGaitEpisodes(MPI_Comm comm, RolloutWorkers<Controlle
   d.progress = progress;
   d.gather = gather;
   const char* where = "deltaarray::mpi::runGaitEpisodes";
-  detail::checkAgreement(comm, where, n, mpi::fingerprint(w));
+  checkAgreement(comm, where, n, mpi::fingerprint(w));
   options.validate(where);
   return distributedFor<GaitEpisode>(
       comm, where, n, mpi::fingerprint(w), d, [&](long k, unsigned thread) {
