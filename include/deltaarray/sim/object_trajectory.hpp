@@ -13,8 +13,8 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/fields.hpp"
+#include "deltaarray/core/text_file.hpp"
 #include "deltaarray/core/types.hpp"
-#include "deltaarray/io/text_file.hpp"
 
 namespace deltaarray {
 
@@ -118,11 +118,11 @@ class ObjectTrajectory {
     os.precision(prec);
   }
 
-  /// writeCsv() into the file @p path, all or nothing (io::writeFileAtomically()).
+  /// writeCsv() into the file @p path, all or nothing (writeFileAtomically(), core/text_file.hpp).
   /// @throws io_error "ObjectTrajectory::saveCsv: cannot write PATH: reason" if it cannot be
   ///   written; @p path is then as it was.
   void saveCsv(const std::string& path) const {
-    io::writeFileAtomically(
+    deltaarray::writeFileAtomically(
         path, [this](std::ostream& os) { writeCsv(os); }, "ObjectTrajectory::saveCsv");
   }
 

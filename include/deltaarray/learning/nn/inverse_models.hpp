@@ -237,11 +237,11 @@ class InverseModel {
     m.setStandardizer(s);
     return m;
   }
-  /// save() to a file, all or nothing (io::writeFileAtomically()).
+  /// save() to a file, all or nothing (writeFileAtomically(), core/text_file.hpp).
   /// @throws io_error "InverseModel::saveFile: cannot write PATH: reason" if it cannot be
   ///   written; @p path is then as it was.
   void saveFile(const std::string& path) const {
-    io::writeFileAtomically(
+    deltaarray::writeFileAtomically(
         path, [this](std::ostream& os) { save(os); }, "InverseModel::saveFile");
   }
   /// load() from a file. @throws invalid_argument if it cannot be opened or is malformed.

@@ -42,7 +42,7 @@
 #include <vector>
 
 #include "deltaarray/core/error.hpp"
-#include "deltaarray/io/text_file.hpp"
+#include "deltaarray/core/text_file.hpp"
 #include "deltaarray/learning/nn/activation.hpp"
 #include "deltaarray/learning/nn/dense.hpp"
 #include "deltaarray/learning/nn/reshape.hpp"
@@ -266,11 +266,11 @@ inline Standardizer loadStandardizer(std::istream& is) {
   return s;
 }
 
-/// Saves @p net to the file @p path, all or nothing (io::writeFileAtomically()).
+/// Saves @p net to the file @p path, all or nothing (writeFileAtomically(), core/text_file.hpp).
 /// @throws io_error "saveFile: cannot write PATH: reason" if the file cannot be written;
 ///   @p path is then as it was.
 inline void saveFile(const std::string& path, const Sequential& net) {
-  io::writeFileAtomically(
+  deltaarray::writeFileAtomically(
       path, [&net](std::ostream& os) { save(os, net); }, "saveFile");
 }
 
