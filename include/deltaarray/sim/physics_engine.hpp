@@ -1,0 +1,179 @@
+#pragma once
+/// @file
+/// The physics-engine plug-in interface: what an engine must do so that the one rollout
+/// protocol of sim/ (deltaarray::ArraySimulator) can run the array on it. An engine moves
+/// bodies and resolves contact; everything else (where the object starts, how the fingertip
+/// positions are composed, faults, force-limit yield, flight time, tunnelling, recording,
+/// termination, metrics) is the protocol's, written once.
+///
+/// An engine type E provides (checked by is_physics_engine, with a static_assert message per
+/// missing member):
+/// - `typename E::Options`: the engine's own knobs (integrator, accuracy, timestep, solver),
+///   default-constructible; the world description has none of them;
+/// - `static constexpr const char* kName`: the engine's name as the command line and
+///   summary.json spell it ("simbody", "mujoco");
+/// - `E(const World& world, int fingertips, const FingertipSource& source, const Options&)`:
+///   builds the bodies: @p fingertips kinematic spheres of world.fingertipRadius whose centres
+///   follow @p source, and the object world.object as a free body under gravity. Throws
+///   invalid_argument for a world it cannot represent (say which part and why);
+/// - `void reset(const BodyState& start, const FingertipMotion& motion)`: puts the object at
+///   @p start at t = 0 (the protocol has placed and checked it) and readies a rollout whose
+///   fingertips move as @p motion bounds them; throws invalid_argument for a start or a
+///   motion it cannot resolve (e.g. a start speed its steps cannot follow);
+/// - `StepStatus step(double tEnd)`: advances by one internal step, ending at tEnd or
+///   before, never after (the engine chooses the step); after it time() is the step's end. A
+///   step that goes non-finite or that the engine cannot take returns kDiverged with a
+///   message, never throws for that;
+/// - `double time() const`, `long steps() const` (internal steps taken since reset()),
+///   `double lastStepSize() const` (s);
+/// - `BodyState body() const`: the object now (pose, velocities and acceleration);
+/// - `ContactSummary contacts(FingertipFrame* frame = nullptr) const`: every fingertip's
+///   contact now; with @p frame, also each fingertip's force, normal, point and depth;
+/// - `void fingertipsChanged()`: the source now answers differently at the current time
+///   (a force-limited fingertip yielded): recompute whatever depends on the fingertips.
+///
+/// An engine is not thread safe; one per thread (RolloutWorkers).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <utility>
+
+#include <Eigen/Geometry>
+
+#include "deltaarray/core/types.hpp"
+#include "deltaarray/sim/fingertip_record.hpp"
+#include "deltaarray/sim/world.hpp"
+
+namespace deltaarray {
+
+/// Where the fingertips are: the engine asks for their world positions (sphere centres) and
+/// velocities at any time t it integrates over. The rollout protocol implements it (the
+/// controller's setpoints, then faults, base z offsets and yield).
+class FingertipSource {
+ public:
+  virtual ~FingertipSource() = default;
+  /// Number of fingertips (rows of P and V).
+  virtual int fingertipCount() const = 0;
+  /// Fills @p P and @p V (fingertipCount() x 3, world frame, m and m/s) for time @p t.
+  virtual void fingertips(double t, PointMatrix& P, PointMatrix& V) const = 0;
+  /// A number that changes whenever fingertips(t, ...) may give another answer for the same
+  /// t: an engine may reuse what it computed for the same time, pose and revision. Empty
+  /// (the default): unknown, compute afresh.
+  virtual std::optional<std::uint64_t> revision() const { return std::nullopt; }
+};
+
+/// The rigid object's state in the world frame, at its body origin (the shape's geometric
+/// centre, ObjectSpec; the centre of mass lies at comOffset in the body frame).
+struct BodyState {
+  Vec3 position = Vec3::Zero();                                     ///< m
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< world_R_body
+  Vec3 linearVelocity = Vec3::Zero();                               ///< of the origin, m/s
+  Vec3 angularVelocity = Vec3::Zero();                              ///< world frame, rad/s
+  Vec3 linearAcceleration = Vec3::Zero();  ///< of the origin, m/s^2 (body() only)
+};
+
+/// How fast the fingertips move over a rollout, sampled by the protocol over one cycle of
+/// their trajectory (or one tick when it has no cycle) before it starts.
+struct FingertipMotion {
+  double peakSpeed = 0.0;        ///< fastest fingertip, m/s
+  std::optional<double> period;  ///< the trajectory's cycle, s; empty: none
+};
+
+/// Totals of the fingertip-object contact at one instant.
+struct ContactSummary {
+  int contacts = 0;             ///< fingertips overlapping the object
+  double normalForce = 0.0;     ///< sum of normal-force magnitudes, N
+  double maxPenetration = 0.0;  ///< largest overlap, m
+  Vec3 force = Vec3::Zero();    ///< net force on the object, world frame, N
+  /// Net torque about the body origin, world frame, N m.
+  Vec3 torque = Vec3::Zero();
+  double potentialEnergy = 0.0;  ///< elastic energy stored in the contacts, J
+};
+
+/// How one internal step went.
+struct StepStatus {
+  bool ok = true;
+  std::string message;  ///< why not, when !ok (the rollout ends as kDiverged)
+};
+
+namespace detail {
+template <typename E, typename = void>
+struct has_engine_options : std::false_type {};
+template <typename E>
+struct has_engine_options<E, std::void_t<typename E::Options>>
+    : std::is_default_constructible<typename E::Options> {};
+
+template <typename E, typename = void>
+struct has_engine_name : std::false_type {};
+template <typename E>
+struct has_engine_name<E, std::void_t<decltype(std::string(E::kName))>> : std::true_type {};
+
+template <typename E, typename = void>
+struct has_engine_constructor : std::false_type {};
+template <typename E>
+struct has_engine_constructor<E, std::void_t<typename E::Options>>
+    : std::is_constructible<E, const World&, int, const FingertipSource&,
+                            const typename E::Options&> {};
+
+template <typename E, typename = void>
+struct has_engine_reset : std::false_type {};
+template <typename E>
+struct has_engine_reset<
+    E, std::void_t<decltype(std::declval<E&>().reset(std::declval<const BodyState&>(),
+                                                     std::declval<const FingertipMotion&>()))>>
+    : std::true_type {};
+
+template <typename E, typename = void>
+struct has_engine_step : std::false_type {};
+template <typename E>
+struct has_engine_step<E, std::void_t<decltype(StepStatus(std::declval<E&>().step(0.0))),
+                                      decltype(double(std::declval<const E&>().time())),
+                                      decltype(long(std::declval<const E&>().steps())),
+                                      decltype(double(std::declval<const E&>().lastStepSize()))>>
+    : std::true_type {};
+
+template <typename E, typename = void>
+struct has_engine_state : std::false_type {};
+template <typename E>
+struct has_engine_state<E, std::void_t<decltype(BodyState(std::declval<const E&>().body())),
+                                       decltype(ContactSummary(std::declval<const E&>().contacts(
+                                           std::declval<FingertipFrame*>()))),
+                                       decltype(std::declval<E&>().fingertipsChanged())>>
+    : std::true_type {};
+}  // namespace detail
+
+/// Whether E is a physics engine (see the file's documentation for the members).
+template <typename E>
+struct is_physics_engine
+    : std::bool_constant<
+          detail::has_engine_options<E>::value && detail::has_engine_name<E>::value &&
+          detail::has_engine_constructor<E>::value && detail::has_engine_reset<E>::value &&
+          detail::has_engine_step<E>::value && detail::has_engine_state<E>::value> {};
+template <typename E>
+inline constexpr bool is_physics_engine_v = is_physics_engine<E>::value;
+
+/// Fails to compile, with a message naming the missing member, unless E is a physics engine.
+template <typename E>
+constexpr bool checkPhysicsEngine() {
+  static_assert(detail::has_engine_options<E>::value,
+                "deltaarray: a physics engine needs a default-constructible nested Options type");
+  static_assert(detail::has_engine_name<E>::value,
+                "deltaarray: a physics engine needs static constexpr const char* kName");
+  static_assert(detail::has_engine_constructor<E>::value,
+                "deltaarray: a physics engine needs a constructor (const World&, int fingertips, "
+                "const FingertipSource&, const Options&)");
+  static_assert(detail::has_engine_reset<E>::value,
+                "deltaarray: a physics engine needs reset(const BodyState&, const "
+                "FingertipMotion&)");
+  static_assert(detail::has_engine_step<E>::value,
+                "deltaarray: a physics engine needs StepStatus step(double tEnd), double time() "
+                "const, long steps() const and double lastStepSize() const");
+  static_assert(detail::has_engine_state<E>::value,
+                "deltaarray: a physics engine needs BodyState body() const, ContactSummary "
+                "contacts(FingertipFrame*) const and void fingertipsChanged()");
+  return true;
+}
+
+}  // namespace deltaarray
