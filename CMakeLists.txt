@@ -9,6 +9,8 @@ option(DELTAARRAY_BUILD_BENCHMARKS "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL
 option(DELTAARRAY_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 option(DELTAARRAY_WITH_SIMBODY "Build the deltaarray::simbody target when Simbody is found" ON)
 option(DELTAARRAY_WITH_MPI "Build the deltaarray::mpi target when MPI is found" ON)
+option(DELTAARRAY_WITH_MUJOCO "Build the deltaarray::mujoco target when MuJoCo is found" ON)
+option(DELTAARRAY_REQUIRE_MUJOCO "Fail the configuration when MuJoCo is not found" OFF)
 option(DELTAARRAY_SANITIZE "Build our own targets with AddressSanitizer and UBSan" OFF)
 option(DELTAARRAY_CORE_ONLY "Build only what depends on the core (Eigen) target" OFF)
 set(DELTAARRAY_CXX_STANDARD 17 CACHE STRING
@@ -70,6 +72,31 @@ if(DELTAARRAY_WITH_MPI AND NOT DELTAARRAY_CORE_ONLY)
   endif()
 endif()
 
+# ---- deltaarray::mujoco: the MuJoCo physics engine (only when MuJoCo is found) -----------
+# cmake/FindMuJoCo.cmake, not MuJoCo's own package config: Debian's libmujoco-dev 2.2.2 ships
+# one whose imported target names /usr/include/libqhull_r/, a directory no package provides,
+# so every target linking it fails CMake's generate step.
+set(DELTAARRAY_HAS_MUJOCO OFF)
+if((DELTAARRAY_WITH_MUJOCO OR DELTAARRAY_REQUIRE_MUJOCO) AND NOT DELTAARRAY_CORE_ONLY)
+  list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+  if(DELTAARRAY_REQUIRE_MUJOCO)
+    find_package(MuJoCo 2.2 REQUIRED)
+  else()
+    find_package(MuJoCo 2.2 QUIET)
+  endif()
+  if(MuJoCo_FOUND)
+    set(DELTAARRAY_HAS_MUJOCO ON)
+    add_library(deltaarray_mujoco INTERFACE)
+    add_library(deltaarray::mujoco ALIAS deltaarray_mujoco)
+    set_target_properties(deltaarray_mujoco PROPERTIES EXPORT_NAME mujoco)
+    target_link_libraries(deltaarray_mujoco INTERFACE deltaarray MuJoCo::MuJoCo)
+    list(APPEND deltaarray_export_targets deltaarray_mujoco)
+    message(STATUS "deltaarray: MuJoCo ${MuJoCo_VERSION} found, deltaarray::mujoco enabled")
+  else()
+    message(STATUS "deltaarray: MuJoCo not found, deltaarray::mujoco disabled")
+  endif()
+endif()
+
 # ---- install and package config ---------------------------------------------------------
 install(TARGETS ${deltaarray_export_targets} EXPORT deltaarrayTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
@@ -81,7 +108,8 @@ configure_package_config_file(cmake/deltaarrayConfig.cmake.in
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/deltaarrayConfigVersion.cmake
   COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
 install(FILES ${PROJECT_BINARY_DIR}/deltaarrayConfig.cmake
-  ${PROJECT_BINARY_DIR}/deltaarrayConfigVersion.cmake DESTINATION ${DELTAARRAY_CONFIG_DIR})
+  ${PROJECT_BINARY_DIR}/deltaarrayConfigVersion.cmake cmake/FindMuJoCo.cmake
+  DESTINATION ${DELTAARRAY_CONFIG_DIR})
 install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/deltaarray)
 
 # ---- our own programs ---------------------------------------------------------------------

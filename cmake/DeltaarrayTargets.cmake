@@ -12,9 +12,9 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   endif()
 endif()
 
-# deltaarray_program(<name> SOURCES <src>... [SIMBODY] [LIBS <lib>...])
+# deltaarray_program(<name> SOURCES <src>... [SIMBODY] [MUJOCO] [LIBS <lib>...])
 function(deltaarray_program name)
-  cmake_parse_arguments(ARG "SIMBODY" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "SIMBODY;MUJOCO" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   # Simbody 3.7's own headers do not compile as C++20 (its Vec/Mat comparison operators become
   # ambiguous with the rewritten candidates of C++20's operator==), so programs that include
@@ -28,6 +28,9 @@ function(deltaarray_program name)
   target_link_libraries(${name} PRIVATE deltaarray::deltaarray deltaarray_dev_flags ${ARG_LIBS})
   if(ARG_SIMBODY)
     target_link_libraries(${name} PRIVATE deltaarray::simbody)
+  endif()
+  if(ARG_MUJOCO)
+    target_link_libraries(${name} PRIVATE deltaarray::mujoco)
   endif()
 endfunction()
 

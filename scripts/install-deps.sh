@@ -2,12 +2,13 @@
 # Installs the Debian packages deltaarray builds, tests and runs with (Debian 12). chromium
 # and libpng-dev serve one test only: the replay page's, in a real browser (tests/io/browser).
 # clang and its sanitizer runtime (libclang-rt-14-dev) compile the test command's sanitizer
-# build (scripts/test.sh): a second compiler, and a faster one.
+# build (scripts/test.sh): a second compiler, and a faster one. libmujoco-dev: the MuJoCo
+# engine (deltaarray::mujoco, built when CMake finds it).
 # Does nothing when they are all present; uses sudo when not run as root.
 set -euo pipefail
 
 packages=(cmake make g++ clang libclang-rt-14-dev pkg-config libeigen3-dev libgtest-dev
-          libgmock-dev libbenchmark-dev libsimbody-dev chromium libpng-dev libopenmpi-dev
+          libgmock-dev libbenchmark-dev libsimbody-dev libmujoco-dev chromium libpng-dev libopenmpi-dev
           openmpi-bin nodejs)
 missing=()
 for p in "${packages[@]}"; do

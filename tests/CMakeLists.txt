@@ -86,7 +86,7 @@ endfunction()
 
 # Every module's tests live in tests/<module>/ (mirroring include/deltaarray/<module>/).
 # "all": every directory here with a CMakeLists.txt (a new module's tests are built in an
-# existing build tree too), simbody/ when Simbody is found and package/ (the consumer
+# existing build tree too), simbody/ when Simbody is found, mujoco/ when MuJoCo is found and package/ (the consumer
 # projects) unless the build is sanitized or core-only; "none": no test program, only the
 # runs of the examples and benchmarks (DELTAARRAY_BUILD_TESTS registers them: the test
 # command's second Release build); or a list of directories.
@@ -99,12 +99,15 @@ elseif(modules STREQUAL "all")
   file(GLOB entries RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
   set(modules "")
   foreach(entry IN LISTS entries)
-    if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${entry} AND NOT entry MATCHES "^(simbody|package|common)$")
+    if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${entry} AND NOT entry MATCHES "^(simbody|mujoco|package|common)$")
       list(APPEND modules ${entry})
     endif()
   endforeach()
   if(DELTAARRAY_HAS_SIMBODY)
     list(APPEND modules simbody)
+  endif()
+  if(DELTAARRAY_HAS_MUJOCO)
+    list(APPEND modules mujoco)
   endif()
   if(NOT DELTAARRAY_CORE_ONLY AND NOT DELTAARRAY_SANITIZE)
     list(APPEND modules package)
@@ -113,6 +116,9 @@ endif()
 foreach(module IN LISTS modules)
   if(module STREQUAL "simbody" AND NOT DELTAARRAY_HAS_SIMBODY)
     continue()  # listed by name, but the build has no Simbody target
+  endif()
+  if(module STREQUAL "mujoco" AND NOT DELTAARRAY_HAS_MUJOCO)
+    continue()  # listed by name, but the build has no MuJoCo target
   endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
