@@ -1,0 +1,10 @@
+# The MuJoCo engine (deltaarray::mujoco): its contract and its physics, the latter also
+# against the Simbody engine on the same scenes when Simbody is found. One executable.
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+if(DELTAARRAY_HAS_SIMBODY)
+  deltaarray_test(test_mujoco SOURCES ${sources} MUJOCO SIMBODY)
+  target_compile_definitions(test_mujoco PRIVATE DELTAARRAY_TEST_WITH_SIMBODY=1)
+else()
+  deltaarray_test(test_mujoco SOURCES ${sources} MUJOCO)
+endif()
+deltaarray_sanitizer_optimize(test_mujoco)  # whole rollouts
