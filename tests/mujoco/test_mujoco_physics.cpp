@@ -225,11 +225,14 @@ TEST(MujocoPhysics, MocapFingertipsDoNotCarryPrescribedJointsDo) {
   EXPECT_LT(std::abs(mocap), 0.05 * joints);
 }
 
-// Average speed along theta of the plate carried by a uniform 2-phase field for 3 s.
+// Average speed along theta of the plate carried by a uniform field with gait Partition
+// for 3 s.
+template <typename Partition = TwoPhase>
 double mujocoCarrySpeed(double theta, const mujoco::EngineOptions& options = {}) {
   const HexGrid<8, 8> grid(0.0375);
-  UniformHex ctrl(grid, TwoPhase{}, Ellipse(EllipseParams{}), UniformField::fromAngle(theta, 0.05));
-  ControllerSource<UniformHex> source(ctrl);
+  using Ctrl = ArrayController<HexGrid<8, 8>, Partition, Ellipse, UniformField>;
+  Ctrl ctrl(grid, Partition{}, Ellipse(EllipseParams{}), UniformField::fromAngle(theta, 0.05));
+  ControllerSource<Ctrl> source(ctrl);
   World w;
   w.object = nineCells(grid);
   mujoco::Engine e(w, 64, source, options);
@@ -243,25 +246,35 @@ double mujocoCarrySpeed(double theta, const mujoco::EngineOptions& options = {})
 }
 
 #if DELTAARRAY_TEST_WITH_SIMBODY
+// The Simbody engine's average speed along theta on the same scene (its defaults, whose
+// speeds agree with accuracy 1e-2 to 0.4 %).
+template <typename Partition = TwoPhase>
+double simbodyCarrySpeed(double theta) {
+  const HexGrid<8, 8> grid(0.0375);
+  using Ctrl = ArrayController<HexGrid<8, 8>, Partition, Ellipse, UniformField>;
+  Ctrl ctrl(grid, Partition{}, Ellipse(EllipseParams{}), UniformField::fromAngle(theta, 0.05));
+  simbody::ArraySimulator<Ctrl> sim(ctrl, nineCells(grid));
+  RolloutRequest rq;
+  rq.start.position = grid.bounds().center();
+  rq.ticks = 60;
+  rq.metrics.direction = Vec2(std::cos(theta), std::sin(theta));
+  const RolloutResult ref = sim.rollout(rq);
+  EXPECT_EQ(ref.status, RolloutStatus::kOk) << ref.message;
+  return ref.metrics ? ref.metrics->averageSpeedAlong : 0.0;
+}
+
 TEST(MujocoPhysics, CarriesThePlateAtSimbodysSpeed) {
-  // The same controller, plate and start on both engines (Simbody at its default accuracy,
-  // whose speed agrees with accuracy 1e-2 to 0.1 %): the goal is 2.5 %.
+  // The same controller, plate and start on both engines; the goal is 2.5 %
+  // (measured: 0.1-0.9 %).
   for (double theta : {0.0, 2.2}) {
-    const HexGrid<8, 8> grid(0.0375);
-    UniformHex ctrl(grid, TwoPhase{}, Ellipse(EllipseParams{}),
-                    UniformField::fromAngle(theta, 0.05));
-    simbody::ArraySimulator<UniformHex> sim(ctrl, nineCells(grid));
-    RolloutRequest rq;
-    rq.start.position = grid.bounds().center();
-    rq.ticks = 60;
-    rq.metrics.direction = Vec2(std::cos(theta), std::sin(theta));
-    const RolloutResult ref = sim.rollout(rq);
-    ASSERT_EQ(ref.status, RolloutStatus::kOk) << ref.message;
-    const double simbodySpeed = ref.metrics->averageSpeedAlong;
-    const double mujocoSpeed = mujocoCarrySpeed(theta);
+    const double simbodySpeed = simbodyCarrySpeed(theta);
     EXPECT_GT(simbodySpeed, 0.02);
-    EXPECT_NEAR(mujocoSpeed, simbodySpeed, 0.025 * simbodySpeed) << "theta " << theta;
+    EXPECT_NEAR(mujocoCarrySpeed(theta), simbodySpeed, 0.025 * simbodySpeed) << theta;
   }
+  const double three = simbodyCarrySpeed<ThreePhase>(0.0);
+  EXPECT_NEAR(mujocoCarrySpeed<ThreePhase>(0.0), three, 0.025 * three);
+  const double four = simbodyCarrySpeed<FourPhase>(0.0);
+  EXPECT_NEAR(mujocoCarrySpeed<FourPhase>(0.0), four, 0.025 * four);
 }
 
 TEST(MujocoPhysics, DropReboundsAsHighAsOnSimbody) {
