@@ -34,7 +34,9 @@ foreach(src IN LISTS bench_sources)
       if(DELTAARRAY_HAS_SIMBODY)
         list(APPEND engines SIMBODY)
       endif()
-      deltaarray_bench(${stem} SOURCES ${src} ${engines})
+      # The smoke run keeps one row of the sweep (the default setting).
+      deltaarray_bench(${stem} SOURCES ${src} ${engines}
+        SMOKE_ARGS "--benchmark_filter=-BM_MujocoSweep/([^5]|5[^0]|500/[^1]|500/1[0-9])")
       target_include_directories(${stem} PRIVATE ${PROJECT_SOURCE_DIR}/tests/mujoco)
       if(DELTAARRAY_HAS_SIMBODY)
         target_compile_definitions(${stem} PRIVATE DELTAARRAY_BENCH_WITH_SIMBODY=1)

@@ -5,6 +5,9 @@
 //
 //   bench_mujoco --benchmark_counters_tabular=true
 //
+// The sweep of docs/physics.md: bench_mujoco --benchmark_filter=Sweep
+// --benchmark_counters_tabular=true (about 20 s).
+//
 // Counters: cpu_per_sim_s = CPU seconds per simulated second (the CPU column divided by 1 s),
 // sim_x = simulated seconds per CPU second, us_per_step = CPU microseconds per engine step,
 // speed_mm_s = the plate's speed along the field over the second (carrying scenes).
@@ -17,6 +20,7 @@
 #endif
 
 #include <cmath>
+#include <functional>
 
 namespace {
 
@@ -72,6 +76,83 @@ void BM_MujocoArray(benchmark::State& state) {
 }
 BENCHMARK_TEMPLATE(BM_MujocoArray, HexGrid<8, 8>)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_MujocoArray, HexGrid<16, 16>)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The timestep and impedance sweep of docs/physics.md ("MuJoCo engine"): one iteration runs
+// the resting plate (4 s, 8x8, off-centre and turned), the 5 mm drop and 3 s of uniform-field
+// carrying with 2 (theta 0 and 2.2), 3 and 4 phases, at timestep range(0) us and impedance
+// 10^(-range(1)/10). Counters: drift_um (x-y, 0.5-4 s), normal_N (at 4 s), rebound_mm,
+// v2_0, v2_22, v3, v4 (mm/s along the field).
+template <typename Partition>
+double sweepCarry(const mujoco::EngineOptions& o, double theta) {
+  const HexGrid<8, 8> grid;
+  using Ctrl = ArrayController<HexGrid<8, 8>, Partition, Ellipse, UniformField>;
+  Ctrl ctrl(grid, Partition{}, Ellipse(EllipseParams{}), UniformField::fromAngle(theta, 0.05));
+  test::ControllerSource<Ctrl> source(ctrl);
+  World w;
+  w.object = test::nineCells(grid);
+  mujoco::Engine e(w, 64, source, o);
+  e.reset(test::levelStart(w.object, source, w.fingertipRadius, grid.bounds().center(), 0.0),
+          FingertipMotion{test::peakSpeed(source, ctrl.period()), ctrl.period()});
+  const test::BareRollout r = test::runTicks(e, 60, kTick);
+  if (r.failure) return std::nan("");
+  MetricsOptions mo;
+  mo.direction = Vec2(std::cos(theta), std::sin(theta));
+  return computeMetrics(r.trajectory, mo).averageSpeedAlong;
+}
+
+void BM_MujocoSweep(benchmark::State& state) {
+  mujoco::EngineOptions o;
+  o.timestep = static_cast<double>(state.range(0)) * 1e-6;
+  o.impedance = static_cast<double>(state.range(1)) * 1e-4;
+  const HexGrid<8, 8> grid;
+  World w;
+  w.object = test::nineCells(grid);
+  const test::FunctionSource still = test::stillSource(grid);
+  for (auto _ : state) {
+    mujoco::Engine rest(w, 64, still, o);
+    rest.reset(test::levelStart(w.object, still, w.fingertipRadius,
+                                grid.bounds().center() + Vec2(0.004, -0.003), 0.3),
+               FingertipMotion{});
+    const test::BareRollout r = test::runTicks(rest, 80, kTick);
+    state.counters["drift_um"] =
+        1e6 * (r.trajectory.back().position - r.trajectory[10].position).head<2>().norm();
+    state.counters["normal_N"] = rest.contacts().normalForce;
+    mujoco::Engine drop(w, 64, still, o);
+    const BodyState start =
+        test::levelStart(w.object, still, w.fingertipRadius, grid.bounds().center(), 0.0, 0.005);
+    const double touch = start.position.z() - 0.005;
+    drop.reset(start, FingertipMotion{});
+    double first = -1.0, rebound = -1.0;
+    bool left = false;
+    const std::function<void(const mujoco::Engine&)> watch = [&](const mujoco::Engine& en) {
+      const int contacts = en.contacts().contacts;
+      if (first < 0.0 && contacts > 0) first = en.time();
+      if (first >= 0.0 && contacts == 0) left = true;
+      if (left && en.time() < first + 0.2)
+        rebound = std::max(rebound, en.body().position.z() - touch);
+    };
+    test::runTicks(drop, 8, kTick, watch);
+    state.counters["rebound_mm"] = 1e3 * rebound;
+    state.counters["v2_0"] = 1e3 * sweepCarry<TwoPhase>(o, 0.0);
+    state.counters["v2_22"] = 1e3 * sweepCarry<TwoPhase>(o, 2.2);
+    state.counters["v3"] = 1e3 * sweepCarry<ThreePhase>(o, 0.0);
+    state.counters["v4"] = 1e3 * sweepCarry<FourPhase>(o, 0.0);
+  }
+}
+BENCHMARK(BM_MujocoSweep)
+    ->Args({200, 1})
+    ->Args({300, 1})
+    ->Args({500, 1})
+    ->Args({700, 1})
+    ->Args({1000, 1})
+    ->Args({1500, 1})
+    ->Args({2000, 1})
+    ->Args({500, 10})
+    ->Args({500, 100})
+    ->Args({500, 1000})
+    ->Args({500, 9000})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 
 #if DELTAARRAY_BENCH_WITH_SIMBODY
 // The same scenes on the Simbody engine at its defaults (one rollout of 1 s per iteration:
