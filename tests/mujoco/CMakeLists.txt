@@ -8,3 +8,6 @@ else()
   deltaarray_test(test_mujoco SOURCES ${sources} MUJOCO)
 endif()
 deltaarray_sanitizer_optimize(test_mujoco)  # whole rollouts
+# test_mujoco_nomalloc.cpp proves the hot path allocates nothing: every TU guards Eigen's heap
+# (as test_simbody's), and its counting operator new is program-wide.
+deltaarray_guard_allocations(test_mujoco)

@@ -1,0 +1,47 @@
+// The MuJoCo engine's hot path never touches the heap: step() (the fingertip source, the
+// prescribed joints, MuJoCo's own preallocated stack), body(), contacts() without a frame and
+// fingertipsChanged(). A count of every global operator new in test_mujoco
+// (tests/common/counting_new.hpp: program-wide, included by this source only) and Eigen's
+// allocation guard (tests/common/eigen_no_malloc.hpp, force-included by CMake in every TU of
+// test_mujoco). MuJoCo allocates with malloc only when its model and data are made.
+
+#include <gtest/gtest.h>
+
+#include "counting_new.hpp"
+#include "mujoco_support.hpp"
+#include "test_support.hpp"
+
+// One namespace for the whole file, as in the unity-built test_mujoco.
+namespace mujoco_nomalloc_test {
+
+using namespace deltaarray;
+
+TEST(MujocoNoAllocation, StepsBodyAndContactsOfACarriedPlate) {
+  const HexGrid<8, 8> grid(0.0375);
+  using Ctrl = ArrayController<HexGrid<8, 8>, TwoPhase, Ellipse, UniformField>;
+  Ctrl ctrl(grid, TwoPhase{}, Ellipse(EllipseParams{}), UniformField::fromAngle(0.5, 0.05));
+  test::ControllerSource<Ctrl> source(ctrl);
+  World w;
+  w.object = test::nineCells(grid);
+  mujoco::Engine e(w, 64, source);
+  e.reset(test::levelStart(w.object, source, w.fingertipRadius, grid.bounds().center(), 0.0),
+          FingertipMotion{test::peakSpeed(source, 0.5), 0.5});
+  int touching = 0;
+  bool ok = true;
+  const long n = test::allocationsDuring([&] {
+    for (int tick = 1; tick <= 6; ++tick) {
+      while (e.time() < 0.05 * tick) {
+        ok = ok && e.step(0.05 * tick).ok;
+        const BodyState b = e.body();
+        const ContactSummary c = e.contacts();
+        touching += c.contacts > 0 && b.position.allFinite();
+      }
+      e.fingertipsChanged();
+    }
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_TRUE(ok);
+  EXPECT_GT(touching, 300);  // the loop saw real contacts
+}
+
+}  // namespace mujoco_nomalloc_test
