@@ -32,6 +32,7 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -43,6 +44,15 @@
 #include "deltaarray/sim/world.hpp"
 
 namespace deltaarray::mujoco {
+
+namespace detail {
+/// Serialises MuJoCo's XML compiler: engines are built one per thread (RolloutWorkers), and
+/// MuJoCo 2.2 does not document mj_loadXML as thread safe (stepping separate mjData is).
+inline std::mutex& compilerMutex() {
+  static std::mutex m;
+  return m;
+}
+}  // namespace detail
 
 /// MuJoCo's constraint solvers.
 enum class Solver {
@@ -262,7 +272,10 @@ inline Engine::Engine(const World& world, int fingertips, const FingertipSource&
   const int file = mj_findFileVFS(vfs.get(), "deltaarray.xml");
   std::memcpy(vfs->filedata[file], mjcf_.data(), mjcf_.size());
   char error[1000] = "";
-  model_.reset(mj_loadXML("deltaarray.xml", vfs.get(), error, sizeof(error)));
+  {
+    const std::lock_guard<std::mutex> lock(detail::compilerMutex());
+    model_.reset(mj_loadXML("deltaarray.xml", vfs.get(), error, sizeof(error)));
+  }
   mj_deleteVFS(vfs.get());
   DELTAARRAY_CHECK(model_ != nullptr, kWhere << ": MuJoCo did not compile the model: " << error);
   data_.reset(mj_makeData(model_.get()));
