@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <utility>
 
 #include "mujoco_support.hpp"
 #include "test_support.hpp"
@@ -275,6 +276,53 @@ TEST(MujocoPhysics, CarriesThePlateAtSimbodysSpeed) {
   EXPECT_NEAR(mujocoCarrySpeed<ThreePhase>(0.0), three, 0.025 * three);
   const double four = simbodyCarrySpeed<FourPhase>(0.0);
   EXPECT_NEAR(mujocoCarrySpeed<FourPhase>(0.0), four, 0.025 * four);
+}
+
+// Unwrapped heading change over the trajectory per second, rad/s.
+double meanYawRate(const ObjectTrajectory& traj) {
+  double yaw = 0.0, previous = traj.front().heading();
+  for (const ObjectSample& s : traj) {
+    yaw += std::remainder(s.heading() - previous, kTwoPi);
+    previous = s.heading();
+  }
+  return yaw / (traj.back().t - traj.front().t);
+}
+
+// The plate at the array's centre turned by TwistField::rotation(centre, 0.3 rad/s) for 5 s
+// on both engines: {MuJoCo's, Simbody's} yaw rate (rad/s). Simbody at accuracy 1e-2, the
+// setting measured to match its tight references on rotation scenes (poseControlScene()).
+template <typename Grid>
+std::pair<double, double> yawRates() {
+  using Ctrl = ArrayController<Grid, TwoPhase, Ellipse, TwistField>;
+  const Grid grid(Grid::kDefaultSpacing);
+  const Vec2 c = grid.bounds().center();
+  Ctrl ctrl(grid, TwoPhase{}, Ellipse{}, TwistField::rotation(c, 0.3));
+  simbody::ArraySimulator<Ctrl> sim(ctrl, nineCells(grid), simbody::poseControlScene());
+  RolloutRequest rq;
+  rq.start.position = c;
+  rq.ticks = 100;
+  const RolloutResult ref = sim.rollout(rq);
+  EXPECT_EQ(ref.status, RolloutStatus::kOk) << ref.message;
+  ControllerSource<Ctrl> source(ctrl);
+  World w;
+  w.object = nineCells(grid);
+  mujoco::Engine e(w, Grid::kSize, source);
+  e.reset(levelStart(w.object, source, w.fingertipRadius, c, 0.0),
+          FingertipMotion{deltaarray::test::peakSpeed(source, 0.5), 0.5});
+  const BareRollout r = runTicks(e, 100, 0.05);
+  EXPECT_FALSE(r.failure);
+  return {meanYawRate(r.trajectory), meanYawRate(ref.trajectory)};
+}
+
+TEST(MujocoPhysics, TurnsThePlateAtSimbodysYawRate) {
+  // The friction torque of every fingertip about the plate's centre: the goal is
+  // 2.5 % (measured: +1.0 % hex, +1.7 % square).
+  const auto [hexMujoco, hexSimbody] = yawRates<HexGrid<8, 8>>();
+  EXPECT_GT(hexSimbody, 0.15);
+  EXPECT_NEAR(hexMujoco, hexSimbody, 0.025 * hexSimbody);
+  const auto [squareMujoco, squareSimbody] = yawRates<SquareGrid<8, 8>>();
+  EXPECT_GT(squareSimbody, 0.15);
+  EXPECT_NEAR(squareMujoco, squareSimbody, 0.025 * squareSimbody);
 }
 
 TEST(MujocoPhysics, DropReboundsAsHighAsOnSimbody) {
