@@ -121,8 +121,11 @@ struct EngineOptions {
   }
 };
 
-/// The array's world in MuJoCo: a physics engine (sim/physics_engine.hpp). Not thread safe;
-/// one per thread. Movable, not copyable.
+/// The array's world in MuJoCo: a physics engine (sim/physics_engine.hpp). Of the World it
+/// builds the object, the fingertip radius, the contact and gravity; the tick, base offsets,
+/// faults, force limit and termination are the rollout protocol's (they reach the engine
+/// through the FingertipSource and fingertipsChanged()). Not thread safe; one per thread.
+/// Movable, not copyable.
 class Engine {
  public:
   using Options = EngineOptions;
