@@ -40,9 +40,9 @@ struct Scene {
   simbody::ArraySimulator<Controller> sim;
   RolloutRequest request;
 
-  explicit Scene(simbody::SceneOptions opts = {}, std::uint64_t task = 0)
+  explicit Scene(simbody::EngineOptions opts = {}, std::uint64_t task = 0)
       : ctrl(grid, TwoPhase{}, Ellipse{}, RadialAttractor(goal(grid, task), 2.0, 2.0)),
-        sim(ctrl, object(grid), opts) {
+        sim(ctrl, world(grid), opts) {
     request.start.position = grid.bounds().center() - Vec2(0.05, 0.03);
     request.ticks = kTicks;
   }
@@ -54,12 +54,17 @@ struct Scene {
     const double side = std::sqrt(9.0 * g.cellArea());
     return ObjectSpec::cuboid(side, side, 0.01, 0.1);
   }
+  static World world(const Grid& g) {
+    World w;
+    w.object = object(g);
+    return w;
+  }
 };
 
 // One rollout of kTicks ticks per iteration with integrator range(0) (IntegratorKind) at
 // accuracy 10^(-range(1)/10).
 void BM_SimbodyRollout8x8(benchmark::State& state) {
-  simbody::SceneOptions opts;
+  simbody::EngineOptions opts;
   opts.integrator = static_cast<simbody::IntegratorKind>(state.range(0));
   opts.accuracy = std::pow(10.0, -static_cast<double>(state.range(1)) / 10.0);
   Scene scene(opts);
@@ -99,7 +104,7 @@ BENCHMARK(BM_SimbodyRollout8x8)
 // range(0) at accuracy 10^(-range(1)/10); counters d0_mm..d3_mm are each task's net x-y
 // displacement. Compare a row with the row of 10x tighter accuracy (docs/physics.md).
 void BM_SimbodyConvergence(benchmark::State& state) {
-  simbody::SceneOptions opts;
+  simbody::EngineOptions opts;
   opts.integrator = static_cast<simbody::IntegratorKind>(state.range(0));
   opts.accuracy = std::pow(10.0, -static_cast<double>(state.range(1)) / 10.0);
   const Grid grid(Grid::kDefaultSpacing);
@@ -112,7 +117,7 @@ void BM_SimbodyConvergence(benchmark::State& state) {
   for (auto _ : state) {
     for (int k = 0; k < 4; ++k) {
       Controller ctrl(grid, TwoPhase{}, Ellipse{}, RadialAttractor(tasks[k][1], 2.0, 2.0));
-      simbody::ArraySimulator<Controller> sim(ctrl, Scene::object(grid), opts);
+      simbody::ArraySimulator<Controller> sim(ctrl, Scene::world(grid), opts);
       RolloutRequest rq;
       rq.start.position = tasks[k][0];
       rq.ticks = 400;
@@ -162,9 +167,9 @@ void BM_SimbodyStepProfile(benchmark::State& state) {
   const Grid grid(Grid::kDefaultSpacing);
   CountingController ctrl(grid, TwoPhase{}, Ellipse{},
                           RadialAttractor(Scene::goal(grid, 0), 2.0, 2.0));
-  simbody::SceneOptions opts;
-  if (state.range(0) > 0) opts.yield.maxForce = static_cast<double>(state.range(0));
-  simbody::ArraySimulator<CountingController> sim(ctrl, Scene::object(grid), opts);
+  World world = Scene::world(grid);
+  if (state.range(0) > 0) world.yield.maxForce = static_cast<double>(state.range(0));
+  simbody::ArraySimulator<CountingController> sim(ctrl, world);
   RolloutRequest rq;
   rq.start.position = grid.bounds().center() - Vec2(0.05, 0.03);
   rq.ticks = kTicks;
@@ -201,10 +206,10 @@ void BM_SimbodyRestDrift(benchmark::State& state) {
   const Grid grid(Grid::kDefaultSpacing);
   Uniform ctrl(grid, TwoPhase{}, Ellipse(EllipseParams{0.01, 0.0, 0.5}),
                UniformField(Vec2::Zero()));
-  simbody::SceneOptions opts;
+  simbody::EngineOptions opts;
   opts.integrator = static_cast<simbody::IntegratorKind>(state.range(0));
   opts.accuracy = static_cast<double>(state.range(1)) / 100.0;
-  simbody::ArraySimulator<Uniform> sim(ctrl, Scene::object(grid), opts);
+  simbody::ArraySimulator<Uniform> sim(ctrl, Scene::world(grid), opts);
   RolloutRequest rq;
   rq.start.position = grid.bounds().center() + Vec2(0.004, -0.003);
   rq.start.yaw = 0.3;
@@ -302,14 +307,16 @@ void BM_SimbodyRotation(benchmark::State& state) {
   using Ctrl = ArrayController<G, Partition, Ellipse, TwistField>;
   const int scene = static_cast<int>(state.range(0));
   const RotationSetting& setting = kRotationSettings[state.range(1)];
-  simbody::SceneOptions opts;
+  simbody::EngineOptions opts;
   opts.integrator = setting.integrator;
   opts.accuracy = setting.accuracy;
-  opts.contact.transitionVelocity = setting.transitionVelocity;
   const G grid(G::kDefaultSpacing);
   const Vec2 c = grid.bounds().center();
   const double side = std::sqrt(9.0 * grid.cellArea());
   const ObjectSpec obj = ObjectSpec::cuboid(side, side, 0.01, 0.1);
+  World world;
+  world.object = obj;
+  world.contact.transitionVelocity = setting.transitionVelocity;
   const bool combined = scene == 1 || scene == 3, perturbed = scene >= 4;
   const bool footprint = scene == 2 || scene == 3 || scene == 5;
   double yawRate = 0.0, trans = 0.0, tilt = 0.0, jump = 0.0, tJump = 0.0, kick = 0.0;
@@ -331,7 +338,7 @@ void BM_SimbodyRotation(benchmark::State& state) {
       if (footprint) ctrl.observeObject(s.t, s.position.head<2>(), s.heading());
       if (combined) ctrl.field().setCenter(s.position.head<2>());
     };
-    simbody::ArraySimulator<Ctrl> sim(ctrl, obj, opts);
+    simbody::ArraySimulator<Ctrl> sim(ctrl, world, opts);
     const RolloutResult r = sim.rollout(rq);
     ok = r.ok();
     steps = r.steps;

@@ -90,7 +90,7 @@ struct Setup {
   examples::Options opt;
   Grid grid;
   da::ObjectSpec object;
-  da::simbody::SceneOptions scenes[kScenes];
+  da::World scenes[kScenes];                       // the object and the array's defects
   std::vector<da::TranslationTask> data[kScenes];  // the dataset tasks, per array
   std::vector<da::TranslationTask> tasks;          // the evaluation tasks, every policy's
   da::TranslationOptions run;
@@ -117,7 +117,7 @@ Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
                          da::PositionFeedback(Vec2::Zero(), kFeedbackGain, kFeedbackMaxSpeed)));
   for (int s = 0; s < kScenes; ++s) {
     const std::string scene = kSceneName[s] + v.suffix;
-    auto workers = Workers::withEngineArgs(x.opt.threads, prototype, x.object, x.scenes[s]);
+    auto workers = Workers::withEngineArgs(x.opt.threads, prototype, x.scenes[s]);
     // Self-supervised dataset: each task's goal is the attractor centre; the label is where
     // the object ended. The paper's MLP and TC models learn goal -> field from it.
     const std::vector<Job> jobs = da::translationJobs(
@@ -144,7 +144,7 @@ Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
     }
     // Evaluation of every policy on the same tasks.
     auto feedbackWorkers =
-        FeedbackWorkers::withEngineArgs(x.opt.threads, feedbackPrototype, x.object, x.scenes[s]);
+        FeedbackWorkers::withEngineArgs(x.opt.threads, feedbackPrototype, x.scenes[s]);
     for (int p = 0; p < kPolicies; ++p) {
       const std::string name = kPolicyName[p] + ("_" + scene);
       da::ProgressReporter pr("evaluate " + name, static_cast<long>(x.tasks.size()));
@@ -202,6 +202,8 @@ int exampleMain(int argc, char** argv) {
   const double side = std::sqrt(9.0 * grid.cellArea());  // ~9 cells of area (paper Sec. VI)
   x.object = da::ObjectSpec::cuboid(side, side, 0.01, 0.1);
   const da::TaskRegion region(grid, 0.5 * side + 0.005);
+  for (da::World& scene : x.scenes)
+    scene.object = x.object;
   x.scenes[kDefect].baseZOffsets =
       da::drawBaseZOffsets(Grid::kSize, kGait.lift(), da::Rng::derive(opt.seed, 1000)).col(2);
   for (int s = 0; s < kScenes; ++s)

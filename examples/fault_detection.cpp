@@ -36,7 +36,7 @@ using Law = da::ProbedField<da::PoseFeedback>;
 using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, Law>;
 using Monitor = da::AnomalyMonitor<Controller>;
 const da::Ellipse kGait({0.008, 0.004, 0.5});
-constexpr double kTick = 0.05;  // s, the scene's control tick (SceneOptions::tickLength)
+constexpr double kTick = 0.05;  // s, the scene's control tick (World::tickLength)
 constexpr int kSymmetry = 4;    // the square plate looks the same after a quarter turn
 
 // The two sensings each rollout's deltas are ranked under (Detector::monitors).
@@ -179,11 +179,12 @@ Cell runCell(const Setup& x, const std::string& fault, bool probe) {
     jobs[k].feedback = [d](const da::ObjectSample& smp, Law& f) { feedback(*d, smp, f); };
     jobs[k].stopWhen = [d](const da::ObjectSample& smp) { return d->camera.lostReason(smp.t); };
   }
-  da::simbody::SceneOptions scene = da::simbody::poseControlScene();
+  da::World scene;
+  scene.object = x.object;
   scene.faults = faults;
   auto workers =
       da::RolloutWorkers<Controller, da::simbody::ArraySimulator<Controller>>::withEngineArgs(
-          x.opt.threads, prototype, x.object, scene);
+          x.opt.threads, prototype, scene, da::simbody::poseControlOptions());
   // --replay N: replay_<faults>_probe_<on|off>.html, the faults drawn (the controller does not
   // know them)
   const da::report::TaskReplay replay(jobs, x.opt.replay, x.grid);

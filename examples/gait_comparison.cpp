@@ -75,7 +75,9 @@ RolloutResult run(const Task& task, const std::string& replay) {
   const double side = std::sqrt(task.areaCells * grid.cellArea());
   const ObjectSpec obj =
       ObjectSpec::cuboid(side, side, kThickness, kDensity * side * side * kThickness);
-  simbody::ArraySimulator sim(ctrl, obj);
+  World world;
+  world.object = obj;
+  ArraySimulator sim(ctrl, world, simbody::EngineOptions{});
   // Start behind the centre so that the path crosses the middle of the array (the fastest
   // gait travels at about 45 mm/s: the object stays over the array).
   GaitEpisodeOptions episode;
@@ -194,7 +196,7 @@ int gaitComparison(int argc, char** argv) {
   io::writeText(opt.out + "/runs.csv", io::recordsCsv(runs));
   summary["quick"] = opt.quick;
   summary["ticks"] = ticks;
-  summary["tick_length_s"] = simbody::SceneOptions{}.tickLength;
+  summary["tick_length_s"] = World{}.tickLength;
   summary["field_speed_mps"] = kFieldSpeed;
   summary["skip_time_s"] = kSkip;
   summary["rollouts"] = outcomes.size();

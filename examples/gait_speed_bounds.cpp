@@ -60,15 +60,16 @@ using Controller = da::ArrayController<Grid, da::PhasePartition<P>, Traj, da::Un
 template <int P>
 using Bench = da::RolloutWorkers<Controller<P>, da::simbody::ArraySimulator<Controller<P>>>;
 template <int P>
-Bench<P> makeBench(unsigned threads, double maxStepSize) {  // 0: SceneOptions' default
+Bench<P> makeBench(unsigned threads, double maxStepSize) {  // 0: the engine's default
   const Grid grid;
   const double side = std::sqrt(9.0 * grid.cellArea());
-  da::simbody::SceneOptions scene;
-  scene.maxStepSize = maxStepSize;
+  da::World world;
+  world.object = da::ObjectSpec::cuboid(side, side, 0.01, 0.1);
+  da::simbody::EngineOptions engine;
+  engine.maxStepSize = maxStepSize;
   const Controller<P> prototype(grid, da::PhasePartition<P>{}, Traj::fromEllipse(kEllipse),
                                 da::UniformField(da::Vec2::Zero()));
-  return Bench<P>::withEngineArgs(threads, prototype, da::ObjectSpec::cuboid(side, side, 0.01, 0.1),
-                                  scene);
+  return Bench<P>::withEngineArgs(threads, prototype, world, engine);
 }
 // A profile's kind in profiles.csv: the ellipse, a hop, or kRepsProfile + r, the mean
 // learned by REPS run r.

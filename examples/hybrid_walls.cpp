@@ -102,16 +102,17 @@ int exampleMain(int argc, char** argv) {
   const da::TaskRegion region(grid, halfSide + 0.005);
   const da::CornerWallOptions corner;
   constexpr double kStartClearance = 0.003;  // m between a wall tip and the start footprint
-  da::simbody::SceneOptions scene;
+  da::World scene;
+  scene.object = object;
   scene.yield.maxForce = kFingertipForceLimit;  // docs/physics.md, "Jams against raised walls"
   da::ControllerOptions wallOptions;
   wallOptions.wallHeight = 0.010;
   const Controller prototype(grid, da::TwoPhase{}, kWallGait, plain(grid, Vec2::Zero()),
                              wallOptions);
-  Workers workers = Workers::withEngineArgs(opt.threads, prototype, object, scene);
+  Workers workers = Workers::withEngineArgs(opt.threads, prototype, scene);
   Controller footprinted = prototype;  // only the deltas under the object move
   footprinted.setActivation(da::FootprintActivation(object));
-  Workers footprintWorkers = Workers::withEngineArgs(opt.threads, footprinted, object, scene);
+  Workers footprintWorkers = Workers::withEngineArgs(opt.threads, footprinted, scene);
 
   // ---- dataset: random start and stop point, the corner fixture designed for it ----------
   const auto samples = da::sampleCornerWallTasks(grid, region, nData, opt.seed, 3 * grid.spacing(),

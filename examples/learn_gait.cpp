@@ -93,7 +93,9 @@ da::io::Json learn(const examples::Options& opt, const da::ObjectSpec& object, i
                    da::io::LinePlot& curves, da::io::LinePlot& profiles, std::vector<double>& xs) {
   const Controller<P> prototype(Grid{}, da::PhasePartition<P>{}, Traj::fromEllipse(kEllipse),
                                 da::UniformField::fromAngle(0.0, 1.0));
-  auto workers = Workers<P>::withEngineArgs(opt.threads, prototype, object);
+  da::World world;
+  world.object = object;
+  auto workers = Workers<P>::withEngineArgs(opt.threads, prototype, world);
   const Weights start = Traj::Profile::ellipseWeights(kEllipse.lift());
   da::RepsOptions ro;
   ro.epsilon = 0.5;

@@ -57,22 +57,23 @@ struct Setup {
   int ticks = 700;
   // Gains, speed budget and activation margin as chosen by the sweep in docs/results.md.
   da::PoseControlSettings settings = da::simulatedPoseControl(kSymmetry);
-  da::simbody::SceneOptions scene = da::simbody::poseControlScene();  // the ideal array
+  da::World scene;  // the ideal array (the object set in makeWorkers())
 };
 
 template <typename Field, typename Grid>
-auto makeWorkers(const Setup& x, const Grid& grid, const Field& field,
-                 const da::simbody::SceneOptions& scene) {
+auto makeWorkers(const Setup& x, const Grid& grid, const Field& field, const da::World& scene) {
   using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, Field>;
   Controller prototype(grid, da::TwoPhase{}, kGait, field);
   prototype.setActivation(da::FootprintActivation(x.object, x.settings.activation));
+  da::World world = scene;
+  world.object = x.object;
   return da::RolloutWorkers<Controller, da::simbody::ArraySimulator<Controller>>::withEngineArgs(
-      x.opt.threads, prototype, x.object, scene);
+      x.opt.threads, prototype, world, da::simbody::poseControlOptions());
 }
 
 /// The pose tasks of one array: the same code for every grid type.
 template <typename Grid>
-da::io::Json poseTasks(const Setup& x, const Grid& grid, const da::simbody::SceneOptions& scene,
+da::io::Json poseTasks(const Setup& x, const Grid& grid, const da::World& scene,
                        const std::string& name) {
   const double s = grid.spacing();
   // Start and goal headings are random: the footprint at any heading must stay on the array.
@@ -207,7 +208,7 @@ int exampleMain(int argc, char** argv) {
   x.side = std::sqrt(9.0 * hex.cellArea());  // ~9 hex cells of area, as attractor_accuracy
   x.radius = x.side / std::sqrt(2.0);
   x.object = da::ObjectSpec::cuboid(x.side, x.side, 0.01, 0.1);
-  da::simbody::SceneOptions defects = da::simbody::poseControlScene();
+  da::World defects;
   defects.baseZOffsets =
       da::drawBaseZOffsets(da::HexGrid8x8::kSize, kGait.lift(), da::Rng::derive(x.opt.seed, 1000))
           .col(2);

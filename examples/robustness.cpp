@@ -106,15 +106,17 @@ std::vector<da::TranslationOutcome> run(const Setup& x, const Condition& c,
   Controller prototype(x.grid, da::TwoPhase{}, gait, field, options);
   if (pose) prototype.setActivation(da::FootprintActivation(c.object.spec, x.settings.activation));
   if (mask) prototype.setFaultMask(faults);
-  da::simbody::SceneOptions scene = da::simbody::poseControlScene();
-  scene.contact.friction = c.object.friction;
+  da::World scene;
+  scene.object = c.object.spec;
+  scene.contact.staticFriction = c.object.friction;
+  scene.contact.dynamicFriction = c.object.friction;
   scene.faults = faults;
   if (c.defects)
     scene.baseZOffsets =
         da::drawBaseZOffsets(Grid::kSize, kGait.lift(), da::Rng::derive(x.opt.seed, 1000)).col(2);
   auto workers =
       da::RolloutWorkers<Controller, da::simbody::ArraySimulator<Controller>>::withEngineArgs(
-          x.opt.threads, prototype, c.object.spec, scene);
+          x.opt.threads, prototype, scene, da::simbody::poseControlOptions());
   Jobs all = jobs;  // --replay N: task N keeps its record for its replay page
   const da::report::TaskReplay replay(all, x.opt.replay, x.grid);
   auto out = examples::runTranslations(workers, all, {x.ticks, true});

@@ -143,9 +143,12 @@ int translate(int argc, char** argv) {
   const bool footprint = args.footprint == "on" || (args.footprint == "auto" && pose);
   PoseControlSettings posePolicy = simulatedPoseControl();  // docs/results.md
   posePolicy.law.hold.enabled = args.hold == "on";
-  simbody::SceneOptions scene = pose ? simbody::poseControlScene() : simbody::SceneOptions{};
+  World world;
+  world.object = obj;
+  const simbody::EngineOptions engine =
+      pose ? simbody::poseControlOptions() : simbody::EngineOptions{};
   if (args.defects)
-    scene.baseZOffsets =
+    world.baseZOffsets =
         drawBaseZOffsets(Grid::kSize, ellipse.d2, Rng::derive(args.seed, 1)).col(2);
 
   RolloutRequest rq;
@@ -175,7 +178,7 @@ int translate(int argc, char** argv) {
       measure(Pose2(s.position.head<2>(), s.heading()));
       fields.add(ctrl.grid(), ctrl.field());
     };
-    simbody::ArraySimulator sim(ctrl, obj, scene);
+    ArraySimulator sim(ctrl, world, engine);
     const Stopwatch t0;
     RolloutResult result = sim.rollout(rq);
     wall = t0.seconds();
@@ -245,7 +248,7 @@ int translate(int argc, char** argv) {
   summary["gain_per_s"] = pose ? io::Json(nullptr) : io::Json(gain);
   summary["status"] = toString(r.status);
   summary["ticks"] = r.ticksCompleted;
-  summary["tick_length_s"] = scene.tickLength;
+  summary["tick_length_s"] = world.tickLength;
   summary["seed"] = args.seed;
   summary["start"] = std::vector<double>{start.x, start.y, start.yaw * kDegPerRad};
   summary["goal"] = std::vector<double>{goal.x, goal.y, goal.yaw * kDegPerRad};

@@ -118,10 +118,10 @@ TEST(Faults, SetHoldsOneFaultPerDeltaAndValidatesIndicesAndFaults) {
   test::expectInvalid([] { FaultSet(-1); }, "FaultSet: number of deltas must be >= 0, got -1");
 
   // Against the array it is meant for: empty (no faults) or one entry per delta.
-  FaultSet().validate(64, "SceneOptions");
+  FaultSet().validate(64, "World");
   EXPECT_FALSE(FaultSet().faulty(12));  // an empty set knows no fault on any delta
-  EXPECT_EQ(test::thrownMessage([&] { f.validate(16, "SceneOptions"); }),
-            "SceneOptions: faults must be empty or have one entry per delta (16), got 64 (hint: "
+  EXPECT_EQ(test::thrownMessage([&] { f.validate(16, "World"); }),
+            "World: faults must be empty or have one entry per delta (16), got 64 (hint: "
             "FaultSet(n) for the grid's kSize deltas)");
 }
 

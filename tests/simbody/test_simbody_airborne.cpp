@@ -10,6 +10,7 @@ namespace {
 using namespace deltaarray;
 using deltaarray::test::arrayCentre;
 using deltaarray::test::nineCellSquare;
+using deltaarray::test::worldOf;
 
 using Controller = ArrayController<HexGrid<8, 8>, TwoPhase, Ellipse, UniformField>;
 
@@ -26,10 +27,10 @@ TEST(SimbodyAirborne, RestingObjectIsNeverAirborne) {
   Controller ctrl = stillController(grid);
   // Tight integration, so that the integrator itself does not make the contact chatter: the
   // object placed on the fingertips never leaves them.
-  simbody::SceneOptions opts;
+  simbody::EngineOptions opts;
   opts.integrator = simbody::IntegratorKind::kRungeKuttaMerson;
   opts.accuracy = 1e-4;
-  simbody::ArraySimulator<Controller> sim(ctrl, nineCellSquare(grid), opts);
+  simbody::ArraySimulator<Controller> sim(ctrl, worldOf(nineCellSquare(grid)), opts);
   RolloutRequest rq;
   rq.start.position = arrayCentre(grid);
   rq.ticks = 40;  // 2 s
@@ -41,12 +42,13 @@ TEST(SimbodyAirborne, RestingObjectIsNeverAirborne) {
 TEST(SimbodyAirborne, DroppedObjectFallsForTheFreeFallTime) {
   const HexGrid<8, 8> grid(0.0375);
   Controller ctrl = stillController(grid);
-  simbody::SceneOptions opts;
+  World world = worldOf(nineCellSquare(grid));
+  simbody::EngineOptions opts;
   // A strongly damped contact, so that the object lands without bouncing and all its flight
   // is the fall; steps of at most 1 ms, so that the landing is resolved.
-  opts.contact.dissipation = 20.0;
+  world.contact.dissipation = 20.0;
   opts.maxStepSize = 1e-3;
-  simbody::ArraySimulator<Controller> sim(ctrl, nineCellSquare(grid), opts);
+  simbody::ArraySimulator<Controller> sim(ctrl, world, opts);
   for (const double height : {0.005, 0.02}) {
     RolloutRequest rq;
     rq.start.position = arrayCentre(grid);

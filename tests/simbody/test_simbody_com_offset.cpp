@@ -13,6 +13,7 @@ namespace simbody_com_offset_test {
 using namespace deltaarray;
 using deltaarray::test::FakeController;
 using deltaarray::test::nineCellSquare;
+using deltaarray::test::worldOf;
 
 using Grid = HexGrid<8, 8>;
 using Controller = FakeController<Grid>;
@@ -37,18 +38,18 @@ Controller row(const Grid& grid) {
 }
 
 // Tight integration: the resting balance without the default integrator's chatter.
-simbody::SceneOptions tight() {
-  simbody::SceneOptions o;
+simbody::EngineOptions tight() {
+  simbody::EngineOptions o;
   o.integrator = simbody::IntegratorKind::kRungeKuttaMerson;
   o.accuracy = 1e-4;
   return o;
 }
 
 RolloutResult rest(const ObjectSpec& plate, const Vec2& start, int ticks, bool record,
-                   const simbody::SceneOptions& options) {
+                   const simbody::EngineOptions& options) {
   const Grid grid(0.0375);
   Controller ctrl = still(grid);
-  simbody::ArraySimulator<Controller> sim(ctrl, plate, options);
+  simbody::ArraySimulator<Controller> sim(ctrl, worldOf(plate), options);
   RolloutRequest rq;
   rq.start.position = start;
   rq.start.yaw = 0.2;
@@ -118,7 +119,7 @@ double tipDrop(double cy, RolloutStatus* status = nullptr, ObjectTrajectory* pat
   const Grid grid(0.0375);
   const ObjectSpec plate = nineCellSquare(grid).withComOffset(Vec3(0.0, cy, 0.0));
   Controller ctrl = row(grid);
-  simbody::ArraySimulator<Controller> sim(ctrl, plate);
+  simbody::ArraySimulator<Controller> sim(ctrl, worldOf(plate));
   RolloutRequest rq;
   rq.start.position = grid.bounds().center();
   rq.ticks = 10;  // 0.5 s

@@ -1,4 +1,4 @@
-// Faulty deltas in the Simbody scene (SceneOptions::faults, sim/faults.hpp): unknown to the
+// Faulty deltas in the Simbody scene (World::faults, sim/faults.hpp): unknown to the
 // controller, dead and stuck fingertips stand still, weak ones lag with a reduced stroke.
 #include <gtest/gtest.h>
 
@@ -14,6 +14,7 @@ namespace simbody_faults_test {
 using namespace deltaarray;
 using deltaarray::test::FakeController;
 using deltaarray::test::nineCellSquare;
+using deltaarray::test::worldOf;
 
 using Grid = HexGrid<8, 8>;
 using Controller = ArrayController<Grid, TwoPhase, Ellipse, UniformField>;
@@ -41,11 +42,11 @@ Controller gait() {
 TEST(SimbodyFaults, DeadAndStuckFingertipsStandStillWhileTheOthersRunTheGait) {
   Controller ctrl = gait();
   const int dead = kGrid.index(0, 0), stuck = kGrid.index(7, 7), healthy = kGrid.index(0, 7);
-  simbody::SceneOptions opts;
+  World opts = worldOf(nineCellSquare(kGrid));
   opts.faults = FaultSet(Grid::kSize).setDead(dead, 0.012).setStuck(stuck, Vec3(0.002, 0, 0.012));
   opts.baseZOffsets = Eigen::VectorXd::Zero(Grid::kSize);
   opts.baseZOffsets[dead] = 0.0005;  // an unknown base defect moves a dead delta too
-  simbody::ArraySimulator<Controller> sim(ctrl, nineCellSquare(kGrid), opts);
+  simbody::ArraySimulator<Controller> sim(ctrl, opts);
   RolloutRequest rq;
   rq.start.position = kGrid.bounds().center();
   rq.ticks = 12;
@@ -78,12 +79,12 @@ TEST(SimbodyFaults, DeadAndStuckFingertipsStandStillWhileTheOthersRunTheGait) {
 TEST(SimbodyFaults, AStuckRaisedFingertipCarriesTheObjectPlacedOverIt) {
   Controller ctrl = gait();
   const int stuck = kGrid.index(4, 3);
-  simbody::SceneOptions opts;
+  World opts = worldOf(nineCellSquare(kGrid));
   opts.faults = FaultSet(Grid::kSize).set(stuck, DeltaFault::stuckRaised(0.012));
-  simbody::ArraySimulator<Controller> sim(ctrl, nineCellSquare(kGrid), opts);
+  simbody::ArraySimulator<Controller> sim(ctrl, opts);
   // The highest fingertip under the footprint is the stuck one, 12 mm above its rest point.
   EXPECT_NEAR(sim.restingBottomZ(kGrid.center(stuck), 0.0), 0.002 + 0.012 + 0.006, 1e-12);
-  simbody::ArraySimulator<Controller> healthy(ctrl, nineCellSquare(kGrid));
+  simbody::ArraySimulator<Controller> healthy(ctrl, worldOf(nineCellSquare(kGrid)));
   EXPECT_LT(healthy.restingBottomZ(kGrid.center(stuck), 0.0), 0.002 + 0.006 + 0.004 + 1e-12);
 }
 
@@ -108,9 +109,9 @@ TEST(SimbodyFaults, AWeakFingertipFollowsAStepWithItsTimeConstantAndReducedStrok
   const int weak = kGrid.index(0, 0), neighbour = kGrid.index(0, 1);
   const double tau = 0.2, stroke = 0.5;
   StepController ctrl(weak);
-  simbody::SceneOptions opts;
+  World opts = worldOf(nineCellSquare(kGrid));
   opts.faults = FaultSet(Grid::kSize).setWeak(weak, tau, stroke);
-  simbody::ArraySimulator<StepController> sim(ctrl, nineCellSquare(kGrid), opts);
+  simbody::ArraySimulator<StepController> sim(ctrl, opts);
   RolloutRequest rq;
   rq.start.position = kGrid.bounds().center();
   rq.ticks = 30;  // 1.5 s: 5 tau after the step
@@ -145,12 +146,10 @@ TEST(SimbodyFaults, AWeakFingertipFollowsAStepWithItsTimeConstantAndReducedStrok
 
 TEST(SimbodyFaults, FaultsAreValidatedAgainstTheArrayAndNeedRestPoints) {
   Controller ctrl = gait();
-  simbody::SceneOptions opts;
+  World opts = worldOf(nineCellSquare(kGrid));
   opts.faults = FaultSet(16).setDead(2);
-  EXPECT_EQ(messageOf([&] {
-              simbody::ArraySimulator<Controller> sim(ctrl, nineCellSquare(kGrid), opts);
-            }),
-            "SceneOptions: faults must be empty or have one entry per delta (64), got 16 (hint: "
+  EXPECT_EQ(messageOf([&] { simbody::ArraySimulator<Controller> sim(ctrl, opts); }),
+            "World: faults must be empty or have one entry per delta (64), got 16 (hint: "
             "FaultSet(n) for the grid's kSize deltas)");
   // A controller without rest points cannot place faulty fingertips.
   FakeController<Grid> fake(kGrid, [](double, PointMatrix& P, PointMatrix& V) {
@@ -158,16 +157,15 @@ TEST(SimbodyFaults, FaultsAreValidatedAgainstTheArrayAndNeedRestPoints) {
     V.setZero();
   });
   opts.faults = FaultSet(Grid::kSize).setDead(2);
-  const std::string what = messageOf([&] {
-    simbody::ArraySimulator<FakeController<Grid>> sim(fake, nineCellSquare(kGrid), opts);
-  });
-  EXPECT_NE(what.find("ArraySimulator: SceneOptions::faults are relative to the deltas' rest "
+  const std::string what =
+      messageOf([&] { simbody::ArraySimulator<FakeController<Grid>> sim(fake, opts); });
+  EXPECT_NE(what.find("ArraySimulator: World::faults are relative to the deltas' rest "
                       "points, but this controller type has no restPoint(int)"),
             std::string::npos)
       << what;
   opts.faults = FaultSet(Grid::kSize);  // no faults: no rest points needed
-  simbody::ArraySimulator<FakeController<Grid>> fine(fake, nineCellSquare(kGrid), opts);
-  EXPECT_EQ(fine.options().faults.count(), 0);
+  simbody::ArraySimulator<FakeController<Grid>> fine(fake, opts);
+  EXPECT_EQ(fine.world().faults.count(), 0);
 }
 
 }  // namespace simbody_faults_test

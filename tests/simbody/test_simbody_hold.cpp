@@ -37,7 +37,8 @@ Swing runAtGoal(const Pose2& goal, bool hold) {
       PoseFeedback(goal, settings.maxSpeed, plate.footprintCircumradius(), settings.law));
   prototype.setActivation(FootprintActivation(plate, settings.activation));
   RolloutWorkers<Ctrl, simbody::ArraySimulator<Ctrl>> workers(1, prototype, [&](Ctrl& c) {
-    return std::make_unique<simbody::ArraySimulator<Ctrl>>(c, plate, simbody::poseControlScene());
+    return std::make_unique<simbody::ArraySimulator<Ctrl>>(c, worldOf(plate),
+                                                           simbody::poseControlOptions());
   });
   PoseTask task;
   task.start = goal;

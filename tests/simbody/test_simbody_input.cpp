@@ -13,6 +13,7 @@ namespace {
 using namespace deltaarray;
 using deltaarray::test::arrayCentre;
 using deltaarray::test::nineCellSquare;
+using deltaarray::test::worldOf;
 
 using Controller = ArrayController<HexGrid<8, 8>, TwoPhase, Ellipse, UniformField>;
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
@@ -22,15 +23,22 @@ Controller makeController() {
   return Controller(HexGrid<8, 8>(0.0375), TwoPhase{}, Ellipse{}, UniformField(Vec2(0.05, 0)));
 }
 
-void expectSceneRejected(const simbody::SceneOptions& opts) {
+void expectSceneRejected(World world) {
   Controller ctrl = makeController();
-  EXPECT_THROW(simbody::ArraySimulator<Controller>(ctrl, nineCellSquare(ctrl.grid()), opts),
-               invalid_argument);
+  world.object = nineCellSquare(ctrl.grid());
+  EXPECT_THROW(simbody::ArraySimulator<Controller>(ctrl, world), invalid_argument);
+}
+
+void expectSceneRejected(const simbody::EngineOptions& opts) {
+  Controller ctrl = makeController();
+  EXPECT_THROW(
+      simbody::ArraySimulator<Controller>(ctrl, worldOf(nineCellSquare(ctrl.grid())), opts),
+      invalid_argument);
 }
 
 TEST(SimbodyInput, RejectsBadFingertipRadius) {
   for (double r : {kNan, kInf, 0.0, -0.006}) {
-    simbody::SceneOptions o;
+    World o;
     o.fingertipRadius = r;
     expectSceneRejected(o);
   }
@@ -38,7 +46,7 @@ TEST(SimbodyInput, RejectsBadFingertipRadius) {
 
 TEST(SimbodyInput, RejectsBadContactParameters) {
   for (double v : {kNan, 0.0, -1.0}) {
-    simbody::SceneOptions o;
+    World o;
     o.contact.stiffness = v;
     expectSceneRejected(o);
     o = {};
@@ -46,33 +54,40 @@ TEST(SimbodyInput, RejectsBadContactParameters) {
     expectSceneRejected(o);
   }
   for (double v : {kNan, -0.1}) {
-    simbody::SceneOptions o;
+    World o;
     o.contact.dissipation = v;
     expectSceneRejected(o);
     o = {};
-    o.contact.friction = v;
+    o.contact.dynamicFriction = v;
+    expectSceneRejected(o);
+    o = {};
+    o.contact.staticFriction = v;
     expectSceneRejected(o);
   }
+  World o;  // static friction below dynamic
+  o.contact.staticFriction = 0.5;
+  o.contact.dynamicFriction = 0.6;
+  expectSceneRejected(o);
 }
 
 TEST(SimbodyInput, RejectsBadIntegratorSettings) {
   // Simbody aborts the process on setAccuracy(NaN): it must never get there.
   for (double a : {kNan, kInf, 0.0, -1e-3, 2.0}) {
-    simbody::SceneOptions o;
+    simbody::EngineOptions o;
     o.accuracy = a;
     expectSceneRejected(o);
   }
   for (double dt : {kNan, 0.0, -0.05}) {
-    simbody::SceneOptions o;
+    World o;
     o.tickLength = dt;
     expectSceneRejected(o);
   }
-  simbody::SceneOptions o;
+  simbody::EngineOptions o;
   o.maxStepSize = -1.0;
   expectSceneRejected(o);
-  o = {};
-  o.gravity = kNan;
-  expectSceneRejected(o);
+  World w;
+  w.gravity = kNan;
+  expectSceneRejected(w);
 }
 
 // Issue 10 item 4: Simbody asserts 0 < accuracy < 1 (abort, rc 134, at the first rollout),
@@ -80,29 +95,29 @@ TEST(SimbodyInput, RejectsBadIntegratorSettings) {
 // must be rejected when the scene is built, naming what was expected and what came.
 TEST(SimbodyInput, RejectsAccuracyOneAndUnknownIntegrators) {
   for (double a : {1.0, 1.5}) {
-    simbody::SceneOptions o;
+    simbody::EngineOptions o;
     o.accuracy = a;
     expectSceneRejected(o);
   }
   for (int k : {-1, 5, 99}) {
-    simbody::SceneOptions o;
+    simbody::EngineOptions o;
     o.integrator = static_cast<simbody::IntegratorKind>(k);
     expectSceneRejected(o);
     Controller ctrl = makeController();
     std::string what;
     try {
-      simbody::ArraySimulator<Controller> sim(ctrl, nineCellSquare(ctrl.grid()), o);
+      simbody::ArraySimulator<Controller> sim(ctrl, worldOf(nineCellSquare(ctrl.grid())), o);
     } catch (const invalid_argument& e) {
       what = e.what();
     }
-    EXPECT_NE(what.find("SceneOptions: integrator"), std::string::npos) << what;
+    EXPECT_NE(what.find("simbody::EngineOptions: integrator"), std::string::npos) << what;
     EXPECT_NE(what.find("got " + std::to_string(k)), std::string::npos) << what;
   }
   // The largest accuracy Simbody takes still runs.
   Controller ctrl = makeController();
-  simbody::SceneOptions o;
+  simbody::EngineOptions o;
   o.accuracy = 0.999;
-  simbody::ArraySimulator<Controller> sim(ctrl, nineCellSquare(ctrl.grid()), o);
+  simbody::ArraySimulator<Controller> sim(ctrl, worldOf(nineCellSquare(ctrl.grid())), o);
   RolloutRequest req;
   req.start.position = arrayCentre(ctrl.grid());
   req.ticks = 2;
@@ -113,17 +128,17 @@ TEST(SimbodyInput, RejectsBadObjects) {
   Controller ctrl = makeController();
   ObjectSpec spec = nineCellSquare(ctrl.grid());
   spec.mass = kNan;  // Simbody would silently accept a NaN mass
-  EXPECT_THROW(simbody::ArraySimulator<Controller>(ctrl, spec), invalid_argument);
+  EXPECT_THROW(simbody::ArraySimulator<Controller>(ctrl, worldOf(spec)), invalid_argument);
   spec = nineCellSquare(ctrl.grid());
   spec.sizeX = -0.1;
-  EXPECT_THROW(simbody::ArraySimulator<Controller>(ctrl, spec), invalid_argument);
+  EXPECT_THROW(simbody::ArraySimulator<Controller>(ctrl, worldOf(spec)), invalid_argument);
   spec = nineCellSquare(ctrl.grid());
   spec.thickness = kInf;
-  EXPECT_THROW(simbody::ArraySimulator<Controller>(ctrl, spec), invalid_argument);
+  EXPECT_THROW(simbody::ArraySimulator<Controller>(ctrl, worldOf(spec)), invalid_argument);
 }
 
 TEST(SimbodyInput, RejectsDefectsThatDoNotMatchTheGrid) {
-  simbody::SceneOptions o;
+  World o;
   o.baseZOffsets = Eigen::VectorXd::Zero(63);
   expectSceneRejected(o);
   o.baseZOffsets = Eigen::VectorXd::Zero(64);
@@ -133,7 +148,7 @@ TEST(SimbodyInput, RejectsDefectsThatDoNotMatchTheGrid) {
 
 TEST(SimbodyInput, RejectsBadRolloutRequests) {
   Controller ctrl = makeController();
-  simbody::ArraySimulator<Controller> sim(ctrl, nineCellSquare(ctrl.grid()));
+  simbody::ArraySimulator<Controller> sim(ctrl, worldOf(nineCellSquare(ctrl.grid())));
   const Vec2 c = arrayCentre(ctrl.grid());
   RolloutRequest rq;
   rq.start.position = c;
@@ -157,7 +172,7 @@ TEST(SimbodyInput, RejectsBadRolloutRequests) {
 
 TEST(SimbodyInput, RejectsAnObjectOffTheArray) {
   Controller ctrl = makeController();
-  simbody::ArraySimulator<Controller> sim(ctrl, nineCellSquare(ctrl.grid()));
+  simbody::ArraySimulator<Controller> sim(ctrl, worldOf(nineCellSquare(ctrl.grid())));
   RolloutRequest rq;
   rq.ticks = 2;
   rq.start.position = ctrl.grid().bounds().max() + Vec2(0.05, 0.05);
@@ -168,7 +183,7 @@ TEST(SimbodyInput, RejectsAnObjectOffTheArray) {
 
 TEST(SimbodyInput, RejectsAnObjectIntersectingTheFingertips) {
   Controller ctrl = makeController();
-  simbody::ArraySimulator<Controller> sim(ctrl, nineCellSquare(ctrl.grid()));
+  simbody::ArraySimulator<Controller> sim(ctrl, worldOf(nineCellSquare(ctrl.grid())));
   RolloutRequest rq;
   rq.ticks = 2;
   rq.start.position = arrayCentre(ctrl.grid());

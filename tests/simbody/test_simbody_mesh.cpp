@@ -15,6 +15,7 @@ namespace {
 
 using namespace deltaarray;
 using deltaarray::test::FakeController;
+using deltaarray::test::worldOf;
 
 constexpr double kMu = 0.3, kG = 9.81, kV0 = 0.3, kMass = 0.1, kRadius = 0.006;
 constexpr double kTick = 0.01;
@@ -59,14 +60,15 @@ std::vector<double> oursSpeeds(const HexGrid<8, 8>& grid, const Vec2& c) {
       P.row(k) << tips[static_cast<std::size_t>(k)].x(), tips[static_cast<std::size_t>(k)].y(), 0.0;
     V.setZero();
   });
-  simbody::SceneOptions opts;
-  opts.fingertipRadius = kRadius;
-  opts.contact.friction = kMu;
-  simbody::ArraySimulator<decltype(ctrl)> sim(
-      ctrl, ObjectSpec::cuboid(2 * kHalf.x(), 2 * kHalf.y(), 2 * kHalf.z(), kMass), opts);
+  World world = worldOf(ObjectSpec::cuboid(2 * kHalf.x(), 2 * kHalf.y(), 2 * kHalf.z(), kMass));
+  world.fingertipRadius = kRadius;
+  world.contact.staticFriction = kMu;
+  world.contact.dynamicFriction = kMu;
+  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, world);
   ObjectStart start;
   start.position = c;
-  return settleKickAndRecord(sim.system(), sim.objectBody(), sim.initialState(start));
+  return settleKickAndRecord(sim.engine().system(), sim.engine().objectBody(),
+                             sim.engine().makeState(sim.startState(start)));
 }
 
 // Simbody's model: sphere contact surfaces on Ground, a brick mesh with an elastic layer.

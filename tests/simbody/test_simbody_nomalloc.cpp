@@ -26,6 +26,7 @@ namespace simbody_nomalloc_test {
 using namespace deltaarray;
 using deltaarray::test::gNews;
 using deltaarray::test::nineCellSquare;
+using deltaarray::test::worldOf;
 
 using Grid = HexGrid<8, 8>;
 using Controller = ArrayController<Grid, TwoPhase, Ellipse, RadialAttractor>;
@@ -36,20 +37,20 @@ TEST(SimbodyNoAllocation, ContactEvaluationAtNewTimesAndItsReuse) {
   const Grid grid(Grid::kDefaultSpacing);
   const Vec2 c = grid.bounds().center();
   Controller ctrl(grid, TwoPhase{}, Ellipse{}, RadialAttractor(c + Vec2(0.06, 0.04), 2.0, 2.0));
-  simbody::ArraySimulator<Controller> sim(ctrl, nineCellSquare(grid));
+  simbody::ArraySimulator<Controller> sim(ctrl, worldOf(nineCellSquare(grid)));
   ObjectStart start;
   start.position = c - Vec2(0.05, 0.03);
-  SimTK::State state = sim.initialState(start);
+  SimTK::State state = sim.engine().makeState(sim.startState(start));
   int touching = 0;
   for (int k = 1; k <= 50; ++k) {
     // A new time: Simbody realizes it (its business, outside the count), then our part runs
     // uncached (setpoints, contact loop) and once more from the reused summary.
     state.setTime(0.0037 * k);
-    sim.system().realize(state, SimTK::Stage::Velocity);
-    simbody::ContactSummary first, again;
+    sim.engine().system().realize(state, SimTK::Stage::Velocity);
+    ContactSummary first, again;
     const long n = allocationsDuring([&] {
-      first = sim.contactSummary(state);
-      again = sim.contactSummary(state);
+      first = sim.engine().contactSummary(state);
+      again = sim.engine().contactSummary(state);
     });
     EXPECT_EQ(n, 0) << "at t = " << state.getTime() << " s";
     EXPECT_EQ(first.normalForce, again.normalForce);
@@ -62,7 +63,7 @@ TEST(SimbodyNoAllocation, ReportsSimbodysOwnAllocationsPerStep) {
   const Grid grid(Grid::kDefaultSpacing);
   const Vec2 c = grid.bounds().center();
   Controller ctrl(grid, TwoPhase{}, Ellipse{}, RadialAttractor(c + Vec2(0.06, 0.04), 2.0, 2.0));
-  simbody::ArraySimulator<Controller> sim(ctrl, nineCellSquare(grid));
+  simbody::ArraySimulator<Controller> sim(ctrl, worldOf(nineCellSquare(grid)));
   RolloutRequest rq;
   rq.start.position = c - Vec2(0.05, 0.03);
   rq.ticks = 20;

@@ -21,6 +21,7 @@ using namespace deltaarray;
 using deltaarray::test::arrayCentre;
 using deltaarray::test::FakeController;
 using deltaarray::test::nineCellSquare;
+using deltaarray::test::worldOf;
 
 template <typename Grid, typename Partition>
 using UniformController = ArrayController<Grid, Partition, Ellipse, UniformField>;
@@ -38,7 +39,7 @@ ObjectMetrics uniformRollout(const Grid& grid, double theta, double speed, int t
                              EllipseParams ellipse = {}) {
   UniformController<Grid, Partition> ctrl(grid, Partition{}, Ellipse(ellipse),
                                           UniformField::fromAngle(theta, speed));
-  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, nineCellSquare(grid));
+  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, worldOf(nineCellSquare(grid)));
   RolloutRequest rq;
   rq.start.position = arrayCentre(grid);
   rq.ticks = ticks;
@@ -57,13 +58,14 @@ std::pair<double, double> restDrift(double transitionVelocity, bool tightIntegra
   UniformController<HexGrid<8, 8>, TwoPhase> ctrl(
       grid, TwoPhase{}, Ellipse(EllipseParams{0.01, 0.0, 0.5}), UniformField(Vec2::Zero()));
   const ObjectSpec obj = nineCellSquare(grid, 0.1);
-  simbody::SceneOptions opts;
-  opts.contact.transitionVelocity = transitionVelocity;
+  World world = worldOf(obj);
+  world.contact.transitionVelocity = transitionVelocity;
+  simbody::EngineOptions opts;
   if (tightIntegration) {  // isolates the friction model's creep from integration error
     opts.integrator = simbody::IntegratorKind::kRungeKuttaMerson;
     opts.accuracy = 1e-4;
   }
-  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, obj, opts);
+  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, world, opts);
   RolloutRequest rq;
   rq.start.position = arrayCentre(grid) + Vec2(0.004, -0.003);
   rq.start.yaw = 0.3;
@@ -89,7 +91,7 @@ std::pair<double, double> restDrift(double transitionVelocity, bool tightIntegra
   EXPECT_LT(std::abs(last.position.z() - settled.position.z()), 1e-5);
   // Resting on the fingertip tops: centre at radius + half thickness, minus a small
   // Hertz penetration (< 0.1 mm).
-  const double top = sim.options().fingertipRadius + 0.5 * obj.thickness;
+  const double top = sim.world().fingertipRadius + 0.5 * obj.thickness;
   EXPECT_LT(last.position.z(), top);
   EXPECT_GT(last.position.z(), top - 1e-4);
   const double yaw = rollPitchYaw(last.orientation.toRotationMatrix() *
@@ -169,7 +171,7 @@ TEST(SimbodyPhysics, RadialAttractorBringsTheObjectTowardsItsCentre) {
   const Vec2 goal = arrayCentre(grid) + Vec2(0.05, 0.03);
   ArrayController<HexGrid<8, 8>, TwoPhase, Ellipse, RadialAttractor> ctrl(
       grid, TwoPhase{}, Ellipse{}, RadialAttractor(goal, 1.0, 1.0));
-  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, nineCellSquare(grid));
+  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, worldOf(nineCellSquare(grid)));
   RolloutRequest rq;
   rq.start.position = arrayCentre(grid) - Vec2(0.04, 0.03);
   rq.ticks = 200;
@@ -185,9 +187,9 @@ TEST(SimbodyPhysics, SameSeedGivesIdenticalTrajectories) {
   auto run = [&](std::uint64_t seed) {
     ArrayController<HexGrid<8, 8>, TwoPhase, Ellipse, RadialAttractor> ctrl(
         grid, TwoPhase{}, Ellipse{}, RadialAttractor(arrayCentre(grid), 1.0, 1.0));
-    simbody::SceneOptions opts;
+    World opts = worldOf(nineCellSquare(grid));
     opts.baseZOffsets = drawBaseZOffsets(64, 0.004, seed).col(2);
-    simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, nineCellSquare(grid), opts);
+    simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, opts);
     RolloutRequest rq;
     rq.start.position = arrayCentre(grid) + Vec2(0.03, -0.02);
     rq.ticks = 30;
@@ -202,7 +204,7 @@ TEST(SimbodyPhysics, RepeatedRolloutsOnOneSimulatorAreIdentical) {
   const HexGrid<8, 8> grid(0.0375);
   UniformController<HexGrid<8, 8>, TwoPhase> ctrl(grid, TwoPhase{}, Ellipse{},
                                                   UniformField(Vec2(0.05, 0.0)));
-  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, nineCellSquare(grid));
+  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, worldOf(nineCellSquare(grid)));
   RolloutRequest rq;
   rq.start.position = arrayCentre(grid);
   rq.ticks = 20;
@@ -215,7 +217,7 @@ TEST(SimbodyStatus, LeavingTheArrayStopsWithLeftArrayAndNoMetrics) {
   const HexGrid<8, 8> grid(0.0375);
   UniformController<HexGrid<8, 8>, TwoPhase> ctrl(grid, TwoPhase{}, Ellipse{},
                                                   UniformField(Vec2(0.2, 0.0)));
-  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, nineCellSquare(grid));
+  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, worldOf(nineCellSquare(grid)));
   RolloutRequest rq;
   rq.start.position = Vec2(grid.bounds().max().x() - 0.06, arrayCentre(grid).y());
   rq.ticks = 400;
@@ -242,7 +244,7 @@ TEST(SimbodyStatus, ObjectOverhangingASunkenHalfTipsOver) {
     }
     V.setZero();
   });
-  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, nineCellSquare(grid));
+  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, worldOf(nineCellSquare(grid)));
   RolloutRequest rq;
   rq.start.position = Vec2(xCut + 0.025, arrayCentre(grid).y());
   rq.ticks = 60;
@@ -261,7 +263,7 @@ TEST(SimbodyStatus, NonFiniteFingertipsEndWithDivergedAndTheTick) {
     V.setZero();
     if (t > 0.22) V(27, 0) = std::nan("");  // a broken controller
   });
-  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, nineCellSquare(grid));
+  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, worldOf(nineCellSquare(grid)));
   RolloutRequest rq;
   rq.start.position = arrayCentre(grid);
   rq.ticks = 20;
@@ -292,10 +294,10 @@ TEST(SimbodyStatus, AThrownObjectLandsWithoutDiverging) {
   TranslationTask task;
   task.start = Vec2(0.11414024593976971, 0.14253308760639619);
   task.goal = Vec2(0.22444509119730657, 0.11878629925809135);
-  simbody::SceneOptions scene;
+  World scene = worldOf(ObjectSpec::cuboid(side, side, 0.01, 0.1));
   scene.baseZOffsets = drawBaseZOffsets(Grid::kSize, gait.lift(), Rng::derive(1, 1000)).col(2);
   Ctrl ctrl(grid, TwoPhase{}, gait, Table::sample(grid, RadialAttractor(task.goal, 2.0, 2.0)));
-  simbody::ArraySimulator<Ctrl> sim(ctrl, ObjectSpec::cuboid(side, side, 0.01, 0.1), scene);
+  simbody::ArraySimulator<Ctrl> sim(ctrl, scene);
   RolloutRequest rq;
   rq.start.position = task.start;
   rq.ticks = 90;
@@ -325,9 +327,9 @@ TEST(SimbodyStatus, ADropThroughTheFingertipsIsTunnelledNotTipped) {
   rq.start.position = arrayCentre(grid);
   rq.start.bottomZ = 0.006 + 0.5;
   rq.ticks = 20;
-  simbody::SceneOptions coarse;
-  coarse.maxStepSize = coarse.tickLength;
-  simbody::ArraySimulator<decltype(ctrl)> coarseSim(ctrl, nineCellSquare(grid), coarse);
+  simbody::EngineOptions coarse;
+  coarse.maxStepSize = World{}.tickLength;
+  simbody::ArraySimulator<decltype(ctrl)> coarseSim(ctrl, worldOf(nineCellSquare(grid)), coarse);
   const RolloutResult r = coarseSim.rollout(rq);
   EXPECT_EQ(r.status, RolloutStatus::kTunnelled) << toString(r.status) << ": " << r.message;
   EXPECT_STREQ(toString(r.status), "tunnelled");
@@ -335,7 +337,7 @@ TEST(SimbodyStatus, ADropThroughTheFingertipsIsTunnelledNotTipped) {
   // It fell for sqrt(2 h / g) = 0.32 s: the status comes at the landing tick, not later.
   EXPECT_EQ(r.failedTick.value_or(-1), 7);
   // The automatic cap: the landing is resolved (not tunnelled, not fallen through).
-  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, nineCellSquare(grid));
+  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, worldOf(nineCellSquare(grid)));
   const RolloutResult landed = sim.rollout(rq);
   EXPECT_NE(landed.status, RolloutStatus::kTunnelled) << landed.message;
   EXPECT_NE(landed.status, RolloutStatus::kTipped) << landed.message;
@@ -349,9 +351,9 @@ TEST(SimbodyInput, RejectsFingertipMotionTheIntegratorCannotResolve) {
   auto rolloutWith = [&](double period, double maxStep) {
     UniformController<HexGrid<8, 8>, TwoPhase> ctrl(
         grid, TwoPhase{}, Ellipse({0.008, 0.004, period}), UniformField(Vec2(0.05, 0.0)));
-    simbody::SceneOptions o;
+    simbody::EngineOptions o;
     o.maxStepSize = maxStep;
-    simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, nineCellSquare(grid), o);
+    simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, worldOf(nineCellSquare(grid)), o);
     RolloutRequest rq;
     rq.start.position = arrayCentre(grid);
     rq.ticks = 2;
@@ -362,7 +364,7 @@ TEST(SimbodyInput, RejectsFingertipMotionTheIntegratorCannotResolve) {
       rolloutWith(period, 0.0);
       ADD_FAILURE() << "period " << period << " s was accepted";
     } catch (const invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("ArraySimulator::rollout: the fingertip motion "
+      EXPECT_NE(std::string(e.what()).find("simbody::Engine::reset: the fingertip motion "
                                            "cannot be resolved"),
                 std::string::npos)
           << e.what();
@@ -379,7 +381,7 @@ TEST(SimbodyPhysics, DiskIsCarriedToo) {
   UniformController<HexGrid<8, 8>, TwoPhase> ctrl(grid, TwoPhase{}, Ellipse{},
                                                   UniformField(Vec2(0.0, 0.05)));
   const double radius = std::sqrt(9.0 * grid.cellArea() / kPi);
-  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, ObjectSpec::disk(radius, 0.01, 0.1));
+  simbody::ArraySimulator<decltype(ctrl)> sim(ctrl, worldOf(ObjectSpec::disk(radius, 0.01, 0.1)));
   RolloutRequest rq;
   rq.start.position = arrayCentre(grid) - Vec2(0.0, 0.04);
   rq.ticks = 40;
@@ -404,7 +406,7 @@ TEST(SimbodyFeedback, OnTickSeesEveryTickAndFeedbackBeatsTheOpenLoopAttractor) {
   const PositionFeedback law(goal, 3.0, 0.05);
   RolloutWorkers<Ctrl, simbody::ArraySimulator<Ctrl>> workers(
       1, Ctrl(grid, TwoPhase{}, gait, law), [&](Ctrl& c) {
-        return std::make_unique<simbody::ArraySimulator<Ctrl>>(c, nineCellSquare(grid));
+        return std::make_unique<simbody::ArraySimulator<Ctrl>>(c, worldOf(nineCellSquare(grid)));
       });
   std::vector<int> ticks;
   TranslationJob<PositionFeedback> job;
@@ -425,7 +427,7 @@ TEST(SimbodyFeedback, OnTickSeesEveryTickAndFeedbackBeatsTheOpenLoopAttractor) {
 
   ArrayController<Grid, TwoPhase, Ellipse, RadialAttractor> open(grid, TwoPhase{}, gait,
                                                                  RadialAttractor(goal, 2.0, 2.0));
-  simbody::ArraySimulator<decltype(open)> sim(open, nineCellSquare(grid));
+  simbody::ArraySimulator<decltype(open)> sim(open, worldOf(nineCellSquare(grid)));
   RolloutRequest rq;
   rq.start.position = start;
   rq.ticks = 300;

@@ -13,6 +13,7 @@ namespace simbody_record_test {
 using namespace deltaarray;
 using deltaarray::test::FakeController;
 using deltaarray::test::nineCellSquare;
+using deltaarray::test::worldOf;
 
 using Grid = HexGrid<8, 8>;
 using Controller = FakeController<Grid>;
@@ -25,7 +26,7 @@ TEST(SimbodyRecord, OneFramePerSampleMatchingItsContactTotals) {
   const Grid grid(0.0375);
   const ObjectSpec plate = nineCellSquare(grid);
   Controller ctrl = still(grid);
-  simbody::ArraySimulator<Controller> sim(ctrl, plate);
+  simbody::ArraySimulator<Controller> sim(ctrl, worldOf(plate));
   RolloutRequest rq;
   rq.start.position = grid.bounds().center();
   rq.ticks = 20;
@@ -69,7 +70,8 @@ TEST(SimbodyRecord, FootprintActivationWeightsPerSample) {
   const ObjectSpec plate = nineCellSquare(grid);
   ArrayController ctrl(grid, TwoPhase{}, Ellipse(), UniformField(Vec2(0.01, 0.0)));
   ctrl.setActivation(FootprintActivation(plate));
-  simbody::ArraySimulator sim(ctrl, plate);
+  // The controller and the engine deduced (the guide in simbody/simulator.hpp).
+  ArraySimulator sim(ctrl, worldOf(plate), simbody::EngineOptions{});
   RolloutRequest rq;
   rq.start.position = grid.bounds().center();
   rq.ticks = 10;
@@ -110,7 +112,7 @@ TEST(SimbodyRecord, FootprintActivationWeightsPerSample) {
   EXPECT_GT(parked, 40 * static_cast<int>(r.fingertips.size()));  // a 9-cell plate on 64 cells
 
   Controller still = deltaarray::test::stillFingertips(grid);
-  simbody::ArraySimulator<Controller> plain(still, plate);
+  simbody::ArraySimulator<Controller> plain(still, worldOf(plate));
   rq.onTick = nullptr;
   const RolloutResult q = plain.rollout(rq);
   ASSERT_TRUE(q.ok()) << q.message;
@@ -122,7 +124,7 @@ TEST(SimbodyRecord, NothingRecordedUnlessAsked) {
   const Grid grid(0.0375);
   const ObjectSpec plate = nineCellSquare(grid);
   Controller ctrl = still(grid);
-  simbody::ArraySimulator<Controller> sim(ctrl, plate);
+  simbody::ArraySimulator<Controller> sim(ctrl, worldOf(plate));
   RolloutRequest rq;
   rq.start.position = grid.bounds().center();
   rq.ticks = 2;
@@ -135,7 +137,7 @@ TEST(SimbodyStopWhen, TheCallerStopsTheRolloutWithAStatusAndItsReason) {
   const Grid grid(0.0375);
   const ObjectSpec plate = nineCellSquare(grid);
   Controller ctrl = still(grid);
-  simbody::ArraySimulator<Controller> sim(ctrl, plate);
+  simbody::ArraySimulator<Controller> sim(ctrl, worldOf(plate));
   RolloutRequest rq;
   rq.start.position = grid.bounds().center();
   rq.ticks = 10;

@@ -12,6 +12,7 @@ namespace simbody_start_speed_test {
 using namespace deltaarray;
 using deltaarray::test::arrayCentre;
 using deltaarray::test::nineCellSquare;
+using deltaarray::test::worldOf;
 
 using SpeedController = ArrayController<HexGrid<8, 8>, TwoPhase, Ellipse, UniformField>;
 
@@ -32,7 +33,7 @@ SpeedController makeSpeedController() {
 
 TEST(SimbodyStartSpeed, RefusesAStartFasterThanThePhysicalRangeBeforeAnyStep) {
   SpeedController ctrl = makeSpeedController();
-  simbody::ArraySimulator<SpeedController> sim(ctrl, nineCellSquare(ctrl.grid()));
+  simbody::ArraySimulator<SpeedController> sim(ctrl, worldOf(nineCellSquare(ctrl.grid())));
   RolloutRequest rq;
   rq.start.position = arrayCentre(ctrl.grid());
   rq.ticks = 1;
@@ -50,22 +51,22 @@ TEST(SimbodyStartSpeed, RefusesAStartTheStepCapCannotResolve) {
   // per step resolves 3 m/s less the fingertips' peak speed, so 5 m/s is inside the physical
   // range but not representable in this scene.
   SpeedController ctrl = makeSpeedController();
-  simbody::SceneOptions o;
+  World o = worldOf(nineCellSquare(ctrl.grid()));
   o.tickLength = 0.5;
-  simbody::ArraySimulator<SpeedController> sim(ctrl, nineCellSquare(ctrl.grid()), o);
+  simbody::ArraySimulator<SpeedController> sim(ctrl, o);
   RolloutRequest rq;
   rq.start.position = arrayCentre(ctrl.grid());
   rq.ticks = 1;
   rq.start.velocity = Vec3(5.0, 0, 0);
   const std::string why = refusal([&] { sim.rollout(rq); });
-  EXPECT_NE(why.find("ArraySimulator::rollout: start speed |start.velocity| must be at most"),
+  EXPECT_NE(why.find("simbody::Engine::reset: start speed |start.velocity| must be at most"),
             std::string::npos)
       << why;
 }
 
 TEST(SimbodyStartSpeed, AStartWithinRangeRuns) {
   SpeedController ctrl = makeSpeedController();
-  simbody::ArraySimulator<SpeedController> sim(ctrl, nineCellSquare(ctrl.grid()));
+  simbody::ArraySimulator<SpeedController> sim(ctrl, worldOf(nineCellSquare(ctrl.grid())));
   RolloutRequest rq;
   rq.start.position = arrayCentre(ctrl.grid());
   rq.ticks = 2;
@@ -86,9 +87,9 @@ TEST(SimbodyStartSpeed, AnObjectFasterThanTheSceneResolvesEndsTheRolloutByStatus
   // rollout stops there. (Under 1000 g it would fall through the fingertips within its first
   // step, capped by its speed at rest, and stop as tunnelled.)
   SpeedController ctrl = makeSpeedController();
-  simbody::SceneOptions o;
+  World o = worldOf(nineCellSquare(ctrl.grid()));
   o.gravity = 1e3;
-  simbody::ArraySimulator<SpeedController> sim(ctrl, nineCellSquare(ctrl.grid()), o);
+  simbody::ArraySimulator<SpeedController> sim(ctrl, o);
   RolloutRequest rq;
   rq.start.position = arrayCentre(ctrl.grid());
   rq.start.bottomZ = sim.restingBottomZ(rq.start.position, 0.0) + 0.9;

@@ -15,6 +15,7 @@ namespace simbody_summary_reuse_test {
 using namespace deltaarray;
 using deltaarray::test::FakeController;
 using deltaarray::test::nineCellSquare;
+using deltaarray::test::worldOf;
 
 using Grid = HexGrid<8, 8>;
 
@@ -32,27 +33,29 @@ TEST(SimbodySummaryReuse, ASummaryFollowsTheControllerAfterInvalidation) {
   const Grid grid(0.0375);
   auto z = std::make_shared<double>(0.0);
   FakeController<Grid> ctrl = liftedFingertips(grid, z);
-  simbody::ArraySimulator<FakeController<Grid>> sim(ctrl, nineCellSquare(grid));
+  simbody::ArraySimulator<FakeController<Grid>> sim(ctrl, worldOf(nineCellSquare(grid)));
   ObjectStart start;
   start.position = grid.bounds().center();
-  const SimTK::State state = sim.initialState(start);  // bottom on the fingertip tops
-  const simbody::ContactSummary before = sim.contactSummary(state);
-  EXPECT_EQ(sim.contactSummary(state).maxPenetration, before.maxPenetration);  // same state
+  const SimTK::State state =
+      sim.engine().makeState(sim.startState(start));  // bottom on the fingertip tops
+  const ContactSummary before = sim.engine().contactSummary(state);
+  EXPECT_EQ(sim.engine().contactSummary(state).maxPenetration,
+            before.maxPenetration);  // same state
   // The same state after the fingertips rose 0.5 mm: 0.5 mm deeper, a larger force.
   *z = 5e-4;
   sim.invalidateFingertipCache();
-  const simbody::ContactSummary after = sim.contactSummary(state);
+  const ContactSummary after = sim.engine().contactSummary(state);
   EXPECT_GT(after.contacts, 0);
   EXPECT_NEAR(after.maxPenetration, before.maxPenetration + 5e-4, 1e-9);
   EXPECT_GT(after.normalForce, before.normalForce + 1.0);
   // And back: the summary of the first fingertips again, bit for bit.
   *z = 0.0;
   sim.invalidateFingertipCache();
-  EXPECT_EQ(sim.contactSummary(state).normalForce, before.normalForce);
+  EXPECT_EQ(sim.engine().contactSummary(state).normalForce, before.normalForce);
 }
 
 // A source without a revision (the default): nothing is reused, whatever the state.
-class MovingSource final : public simbody::FingertipSource {
+class MovingSource final : public FingertipSource {
  public:
   explicit MovingSource(const Grid& grid) : grid_(grid) {}
   int fingertipCount() const override { return Grid::kSize; }
@@ -72,7 +75,7 @@ TEST(SimbodySummaryReuse, ASourceWithoutRevisionIsAskedEveryTime) {
   const Grid grid(0.0375);
   const ObjectSpec plate = nineCellSquare(grid);
   MovingSource source(grid);
-  EXPECT_FALSE(static_cast<const simbody::FingertipSource&>(source).revision().has_value());
+  EXPECT_FALSE(static_cast<const FingertipSource&>(source).revision().has_value());
   SimTK::MultibodySystem system;
   SimTK::SimbodyMatterSubsystem matter(system);
   SimTK::GeneralForceSubsystem forces(system);
@@ -86,9 +89,9 @@ TEST(SimbodySummaryReuse, ASourceWithoutRevisionIsAskedEveryTime) {
   // Bottom 0.1 mm into fingertips of radius 6 mm at z = 0.
   object.setQToFitTranslation(state, SimTK::Vec3(c.x(), c.y(), 0.006 + 0.005 - 1e-4));
   system.realize(state, SimTK::Stage::Velocity);
-  const simbody::ContactSummary low = contact->summarize(state);
+  const ContactSummary low = contact->summarize(state);
   source.z = 2e-4;
-  const simbody::ContactSummary high = contact->summarize(state);
+  const ContactSummary high = contact->summarize(state);
   EXPECT_GT(low.contacts, 0);
   EXPECT_NEAR(low.maxPenetration, 1e-4, 1e-9);
   EXPECT_NEAR(high.maxPenetration, 3e-4, 1e-9);

@@ -1,4 +1,4 @@
-// Force-limited fingertips in the Simbody scene (SceneOptions::yield): a plate squeezed
+// Force-limited fingertips in the Simbody scene (World::yield): a plate squeezed
 // between a fixed fingertip and one driven into its side face, the jam that ended 2 % of
 // hybrid_walls' dataset rollouts as `diverged` (docs/physics.md, "Jams against raised walls").
 #include <gtest/gtest.h>
@@ -14,6 +14,7 @@ namespace simbody_yield_test {
 using namespace deltaarray;
 using deltaarray::test::FakeController;
 using deltaarray::test::nineCellSquare;
+using deltaarray::test::worldOf;
 
 using Grid = HexGrid<8, 8>;
 using Controller = FakeController<Grid>;
@@ -45,7 +46,7 @@ TEST(SimbodyYield, WithoutAForceLimitASqueezedPlateEndsAsDivergence) {
   const Grid grid(0.0375);
   const ObjectSpec plate = nineCellSquare(grid);
   Controller ctrl = squeeze(grid, plate);
-  simbody::ArraySimulator<Controller> sim(ctrl, plate);
+  simbody::ArraySimulator<Controller> sim(ctrl, worldOf(plate));
   RolloutRequest rq;
   rq.start.position = grid.bounds().center();
   rq.ticks = 20;  // 1 s: the pusher drives 32 mm into a plate held by the wall
@@ -59,9 +60,9 @@ TEST(SimbodyYield, ForceLimitedFingertipsHoldTheSqueezeAtTheLimit) {
   const Grid grid(0.0375);
   const ObjectSpec plate = nineCellSquare(grid);
   Controller ctrl = squeeze(grid, plate);
-  simbody::SceneOptions opts;
+  World opts = worldOf(plate);
   opts.yield.maxForce = 20.0;
-  simbody::ArraySimulator<Controller> sim(ctrl, plate, opts);
+  simbody::ArraySimulator<Controller> sim(ctrl, opts);
   RolloutRequest rq;
   rq.start.position = grid.bounds().center();
   rq.ticks = 20;

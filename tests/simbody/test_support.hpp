@@ -37,6 +37,13 @@ ObjectSpec nineCellSquare(const Grid& grid, double mass = 0.1) {
   return ObjectSpec::cuboid(side, side, 0.01, mass);
 }
 
+/// The default world carrying @p object (faults, offsets and the rest at their defaults).
+inline World worldOf(const ObjectSpec& object) {
+  World world;
+  world.object = object;
+  return world;
+}
+
 /// Every fingertip still at its cell centre, z = 0: a plate put down on them comes to rest.
 template <typename Grid>
 FakeController<Grid> stillFingertips(const Grid& grid) {

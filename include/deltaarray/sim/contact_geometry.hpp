@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// Sphere-versus-object contact geometry (cuboid and disk), engine-agnostic: the narrow
-/// phase that the Simbody force element uses for every fingertip.
+/// Sphere-versus-object contact geometry (cuboid and disk), engine-agnostic: the rollout
+/// protocol's start and tunnelling checks, and the narrow phase an engine with its own
+/// contact force (simbody::FingertipContactForce) may use for every fingertip.
 
 #include <algorithm>
 #include <cmath>
@@ -94,7 +95,7 @@ inline SphereContact sphereObjectContact(const ObjectSpec& spec, const Vec3& cen
 
 /// True when the segment from @p a to @p b (object body frame, m) meets the object @p spec
 /// grown by @p margin on every side (m; negative shrinks it): the swept test that catches a
-/// fingertip centre passing into or through the solid between two integrator steps.
+/// fingertip centre passing into or through the solid between two engine steps.
 ///
 /// The grown solid has sharp edges (a box of half sides size/2 + margin; a cylinder of radius
 /// R + margin and half height thickness/2 + margin), so near an edge it reaches up to

@@ -334,10 +334,10 @@ inline FaultSet randomFaults(int deltas, const FaultCounts& counts, std::uint64_
 /// The faulty fingertips of a scene: applies a FaultSet to the controller's setpoints and
 /// holds the weak fingertips' lag state. Everything but the constructor is allocation-free.
 ///
-/// Use (an engine): construct once from the scene's faults; setRest() whenever the
-/// controller's rest points may have changed; start() at the beginning of a rollout;
-/// apply() to every setpoint matrix the contact model sees; advance() once after every
-/// integrator step; stop() at the end. Outside start()/stop() a weak fingertip sits on its
+/// Use (the rollout protocol, sim/simulator.hpp): construct once from the world's faults;
+/// setRest() whenever the controller's rest points may have changed; start() at the
+/// beginning of a rollout; apply() to every setpoint matrix the engine sees; advance() once
+/// after every engine step; stop() at the end. Outside start()/stop() a weak fingertip sits on its
 /// target (no lag).
 ///
 /// Within a step from t0 a weak fingertip stands at x(t) = x0 + (1 - exp(-(t - t0) / tau))

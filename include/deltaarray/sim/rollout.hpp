@@ -22,8 +22,8 @@ enum class RolloutStatus {
   kLeftArray,  ///< the object's centre left the array's bounds
   kTipped,     ///< the object tipped over or fell between/below the fingertips
   kDiverged,   ///< the state became non-finite, penetration exceeded its bound, or the
-               ///< integrator failed
-  kTunnelled,  ///< within one integrator step a fingertip went from clear of the object to
+               ///< engine could not take a step
+  kTunnelled,  ///< within one engine step a fingertip went from clear of the object to
                ///< beyond the penetration bound (or through it): the contact was not resolved
   kStopped     ///< stopped by the caller (RolloutRequest::stopWhen), e.g. a closed loop whose
                ///< measurement stream was lost
@@ -60,8 +60,7 @@ struct ObjectStart {
   /// Initial linear velocity of the geometric centre, world frame, m/s (default at rest; the
   /// object starts without spin, so every point of it, the centre of mass too, moves so).
   /// Its speed must be at most kMaxSpeedMps (10 m/s, core/ranges.hpp); an engine may refuse
-  /// less (the Simbody scene: a speed its step cap cannot resolve within
-  /// SceneOptions::kMaxStepsPerTick steps a tick).
+  /// less (a speed it cannot resolve: its reset() says why).
   Vec3 velocity = Vec3::Zero();
 };
 
@@ -115,14 +114,14 @@ struct RolloutResult {
   FingertipRecord fingertips;
   /// The paper's metrics of the trajectory; present only when status is ok.
   std::optional<ObjectMetrics> metrics;
-  /// Integrator steps taken (for benchmarks).
+  /// Engine steps taken (for benchmarks).
   long steps = 0;
   /// Time with no fingertip touching the object (in flight), s, from metrics.skipTime to the
-  /// end, summed over integrator steps (trapezoid rule on the contact state at each step's
+  /// end, summed over engine steps (trapezoid rule on the contact state at each step's
   /// ends; docs/gait_speed.md). Divide by the measured duration for a flight fraction.
   double airborneTime = 0.0;
-  /// Integrator steps after which some force-limited fingertip was held back from its
-  /// setpoint (0 without a force limit; SceneOptions::yield in the Simbody engine).
+  /// Engine steps after which some force-limited fingertip was held back from its
+  /// setpoint (0 without a force limit, World::yield).
   long yieldedSteps = 0;
 
   bool ok() const { return status == RolloutStatus::kOk; }

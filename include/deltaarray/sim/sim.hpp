@@ -1,9 +1,10 @@
 #pragma once
 /// @file
 /// Umbrella header of the sim module: engine-agnostic object trajectories, the paper's
-/// metrics, rollout requests and results, the engine interface, parallel rollouts, the
-/// fault model (dead, stuck, weak deltas) and the simulated camera.
-/// No physics engine is included; the Simbody adapter is deltaarray/simbody/simbody.hpp.
+/// metrics, rollout requests and results, the world description, the physics-engine
+/// interface and the rollout protocol over it (ArraySimulator), the fault model (dead, stuck,
+/// weak deltas) and the simulated camera.
+/// No physics engine is included; the Simbody engine is deltaarray/simbody/simbody.hpp.
 
 #include "deltaarray/sim/camera.hpp"
 #include "deltaarray/sim/contact_geometry.hpp"
@@ -14,5 +15,8 @@
 #include "deltaarray/sim/metrics.hpp"
 #include "deltaarray/sim/object.hpp"
 #include "deltaarray/sim/object_trajectory.hpp"
+#include "deltaarray/sim/physics_engine.hpp"
 #include "deltaarray/sim/rollout.hpp"
+#include "deltaarray/sim/simulator.hpp"
 #include "deltaarray/sim/termination.hpp"
+#include "deltaarray/sim/world.hpp"

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
 /// One Simbody force element for the contact of every fingertip sphere with the object:
-/// Hunt-Crossley normal force and regularized Coulomb friction, with the fingertips'
-/// positions and velocities taken analytically from the controller.
+/// Hunt-Crossley normal force and regularized friction (deltaarray::ContactModel), with the
+/// fingertips' positions and velocities taken analytically from the rollout protocol's
+/// FingertipSource.
 
 #include "deltaarray/simbody/detail/simbody_include.hpp"
 
@@ -18,6 +19,8 @@
 #include "deltaarray/sim/contact_geometry.hpp"
 #include "deltaarray/sim/fingertip_record.hpp"
 #include "deltaarray/sim/object.hpp"
+#include "deltaarray/sim/physics_engine.hpp"
+#include "deltaarray/sim/world.hpp"
 
 namespace deltaarray::simbody {
 
@@ -31,59 +34,19 @@ inline void toEigen(const SimTK::Transform& X, Mat3& R, Vec3& p) {
 }
 }  // namespace detail
 
-/// Parameters of the fingertip-object contact model.
-///
-/// Normal force (Hunt & Crossley 1975, in the form Simbody's HuntCrossleyForce uses):
-///   f_n = k x^{3/2} (1 + 3/2 c xdot),  clamped at >= 0,
-/// with penetration x (m) and penetration rate xdot (m/s). For a Hertz sphere on a flat,
-/// k = 4/3 E* sqrt(R). Friction (regularized Coulomb) opposes the tangential slip velocity
-/// v_t with magnitude mu f_n g(|v_t| / v_tr), g(s) = s (2 - s) for s < 1 and 1 above: C1,
-/// linear near zero slip so that the ODE stays smooth. Defaults are measured; see
-/// docs/physics.md.
-struct ContactParams {
-  double stiffness = 2.0e5;          ///< k, N / m^{3/2}
-  double dissipation = 2.0;          ///< c, s / m
-  double friction = 0.6;             ///< Coulomb coefficient mu (>= 0)
-  double transitionVelocity = 0.01;  ///< slip speed v_tr where friction saturates, m/s
-
-  /// @throws invalid_argument for non-finite values, k <= 0, c < 0, mu < 0 or v_tr <= 0.
-  void validate() const {
-    checkPositive(stiffness, "ContactParams", "stiffness (N/m^1.5)");
-    checkNonNegative(dissipation, "ContactParams", "dissipation (s/m)");
-    checkNonNegative(friction, "ContactParams", "friction");
-    checkPositive(transitionVelocity, "ContactParams", "transitionVelocity (m/s)");
-  }
-};
-
-/// Where the fingertips are: the force element asks for their world positions (sphere
-/// centres) and velocities at time t. Implemented by ArraySimulator over a controller.
-class FingertipSource {
- public:
-  virtual ~FingertipSource() = default;
-  /// Number of fingertips (rows of P and V).
-  virtual int fingertipCount() const = 0;
-  /// Fills @p P and @p V (fingertipCount() x 3, world frame, m and m/s) for time @p t.
-  virtual void fingertips(double t, PointMatrix& P, PointMatrix& V) const = 0;
-  /// A number that changes whenever fingertips(t, ...) may give another answer for the same
-  /// t. With one, FingertipContactForce reuses the contact summary of a state whose time and
-  /// object pose and velocity it has just evaluated (Simbody realizes the same state several
-  /// times per step). Empty (the default): unknown, every summary is computed afresh.
-  virtual std::optional<std::uint64_t> revision() const { return std::nullopt; }
-};
-
-/// Totals of the contact forces at one state.
-struct ContactSummary {
-  int contacts = 0;             ///< fingertips overlapping the object
-  double normalForce = 0.0;     ///< sum of normal-force magnitudes, N
-  double maxPenetration = 0.0;  ///< largest overlap, m
-  Vec3 force = Vec3::Zero();    ///< net force on the object, world frame, N
-  /// Net torque about the body origin (the geometric centre; the centre of mass too unless
-  /// ObjectSpec::comOffset is set), world frame, N m.
-  Vec3 torque = Vec3::Zero();
-  double potentialEnergy = 0.0;  ///< elastic energy 2/5 k x^{5/2} summed, J
-};
-
 /// The force element (a Force::Custom implementation) for all fingertips.
+///
+/// Normal force: Hunt & Crossley, f_n = k x^{3/2} (1 + 3/2 c xdot) clamped at >= 0, in the
+/// form Simbody's HuntCrossleyForce uses (ContactModel). Friction opposes the tangential slip
+/// velocity v_t with magnitude mu(s) f_n, s = |v_t| / v_tr:
+///   mu(s) = mu_s s (2 - s)                              for s < 1,
+///   mu(s) = mu_d + (mu_s - mu_d) / (1 + (s - 1)^2)      for s >= 1.
+/// Below the transition velocity the force rises linearly from zero slip (so that the ODE
+/// stays smooth) to mu_s at s = 1 with zero slope; above it, a Stribeck-like fall to mu_d
+/// (the excess halves at s = 2 and decays as 1/s^2, as in Simbody's HuntCrossleyForce,
+/// f = f_n min(s, 1) (mu_d + 2 (mu_s - mu_d) / (1 + s^2)), whose peak is also mu_s at
+/// s = 1; ours is C1 there). With mu_s = mu_d (the default) it is regularized Coulomb
+/// friction, mu_d f_n s (2 - s) below v_tr and mu_d f_n above.
 ///
 /// Not thread safe across states (it keeps a fingertip workspace): one per simulator.
 class FingertipContactForce : public SimTK::Force::Custom::Implementation {
@@ -93,10 +56,13 @@ class FingertipContactForce : public SimTK::Force::Custom::Implementation {
   /// @param spec object shape (validated).
   /// @param fingertipRadius sphere radius, m (> 0).
   /// @param params contact model (validated).
-  /// @param source fingertip positions and velocities; must outlive this force.
+  /// @param source fingertip positions and velocities; must outlive this force. With a
+  ///   revision (FingertipSource::revision()), the force reuses the contact summary of a
+  ///   state whose time and object pose and velocity it has just evaluated (Simbody realizes
+  ///   the same state several times per step).
   /// @throws invalid_argument for invalid spec, radius or params.
   FingertipContactForce(const SimTK::MobilizedBody& object, const ObjectSpec& spec,
-                        double fingertipRadius, const ContactParams& params,
+                        double fingertipRadius, const ContactModel& params,
                         const FingertipSource& source)
       : object_(object), spec_(spec), radius_(fingertipRadius), params_(params), source_(source) {
     spec.validate();
@@ -155,7 +121,7 @@ class FingertipContactForce : public SimTK::Force::Custom::Implementation {
   }
 
   /// The contact model.
-  const ContactParams& params() const { return params_; }
+  const ContactModel& params() const { return params_; }
   /// Fingertip sphere radius, m.
   double fingertipRadius() const { return radius_; }
 
@@ -193,7 +159,8 @@ class FingertipContactForce : public SimTK::Force::Custom::Implementation {
       *frame = FingertipFrame::zero(static_cast<int>(P_.rows()), key.t);
       frame->positions = P_;
     }
-    const double k = params_.stiffness, c = params_.dissipation, mu = params_.friction;
+    const double k = params_.stiffness, c = params_.dissipation;
+    const double mus = params_.staticFriction, mud = params_.dynamicFriction;
     const double vtr = params_.transitionVelocity;
     const Eigen::Index n = P_.rows();
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -213,9 +180,11 @@ class FingertipContactForce : public SimTK::Force::Custom::Implementation {
       Vec3 f = -fn * nrm;  // fingertip pushes the object away
       const Vec3 vt = vRel - xdot * nrm;
       const double slip = vt.norm();
-      if (fn > 0.0 && mu > 0.0 && slip > 0.0) {
+      if (fn > 0.0 && mus > 0.0 && slip > 0.0) {
         const double s = slip / vtr;
-        // mu fn g(s) vt/|vt| with g(s) = s(2 - s): written without dividing by |vt| below vtr.
+        // mu(s) fn vt/|vt| (class docs): written without dividing by |vt| below vtr. With
+        // mu_s = mu_d the tail adds an exact 0: Coulomb's force, bit for bit.
+        const double mu = s < 1.0 ? mus : mud + (mus - mud) / (1.0 + (s - 1.0) * (s - 1.0));
         f -= s < 1.0 ? (mu * fn * (2.0 - s) / vtr) * vt : (mu * fn / slip) * vt;
       }
       if (frame) {
@@ -237,7 +206,7 @@ class FingertipContactForce : public SimTK::Force::Custom::Implementation {
   SimTK::MobilizedBody object_;
   ObjectSpec spec_;
   double radius_;
-  ContactParams params_;
+  ContactModel params_;
   const FingertipSource& source_;
   double boundRadius_ = 0.0;
   mutable PointMatrix P_, V_;

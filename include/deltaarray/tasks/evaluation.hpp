@@ -5,8 +5,7 @@
 /// that keep failed rollouts apart, and the self-supervised datasets of the inverse models.
 ///
 /// Engine-agnostic: an Engine is anything with `RolloutResult rollout(const RolloutRequest&)`
-/// bound to a controller (deltaarray::simbody::ArraySimulator is one; the tests use a
-/// kinematic stand-in).
+/// bound to a controller (deltaarray::ArraySimulator on any physics engine is one).
 
 #include <cmath>
 #include <exception>
@@ -67,7 +66,8 @@ class RolloutWorkers {
   }
 
   /// Workers whose engines are built as `Engine(controller, args...)`, the usual case
-  /// (e.g. `ArraySimulator(controller, object, scene)`); every engine gets copies of @p args.
+  /// (e.g. `ArraySimulator(controller, world, engineOptions)`); every engine gets copies of @p
+  /// args.
   /// @param threads worker count (0: all cores; at most kMaxThreadCount).
   /// @param prototype copied into every worker.
   /// @throws as the constructor.
