@@ -1,0 +1,401 @@
+#pragma once
+// The physics-engine conformance suite: what every engine (sim/physics_engine.hpp) run through
+// the rollout protocol (deltaarray::ArraySimulator) must do, with the same cases and
+// tolerances for all. An engine E instantiates it with
+//
+//   template <> struct deltaarray::test::EngineUnderTest<E> {
+//     static constexpr bool kDynamic = ...;  // resolves contact forces and rigid-body motion
+//     static E::Options options();          // the options the suite runs it with
+//   };
+//   INSTANTIATE_TYPED_TEST_SUITE_P(MyEngine, EngineConformance, ::testing::Types<E>);
+//
+// Cases that only a dynamic engine can pass (an object tipping over an edge, force-limited
+// fingertips holding back) are reported as skipped, with the reason, on a kinematic one.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <string>
+
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/grid/grid.hpp>
+#include <deltaarray/sim/sim.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
+
+namespace deltaarray::test {
+
+/// What the suite needs to know of an engine; specialised by each instantiation.
+template <typename E>
+struct EngineUnderTest;
+
+namespace conformance {
+
+using Grid = HexGrid<8, 8>;
+using GaitController = ArrayController<Grid, TwoPhase, Ellipse, UniformField>;
+
+inline const Grid kGrid(0.0375);
+
+/// The paper's object: a flat square of about nine cells in area (100 g).
+inline World plateWorld() {
+  World world;
+  const double side = std::sqrt(9.0 * kGrid.cellArea());
+  world.object = ObjectSpec::cuboid(side, side, 0.01, 0.1);
+  return world;
+}
+
+/// The paper's gait carrying along +x at @p speed (m/s, the field's).
+inline GaitController gaitController(double speed) {
+  ControllerOptions o;
+  o.restHeight = 0.002;
+  return GaitController(kGrid, TwoPhase{}, Ellipse(EllipseParams{0.008, 0.004, 0.5}),
+                        UniformField::fromAngle(0.0, speed), o);
+}
+
+/// Every fingertip at its cell centre, z = @p z(x, t); at rest.
+template <typename ZOf>
+class StillController {
+ public:
+  explicit StillController(ZOf z) : z_(z) {}
+  const Grid& grid() const { return kGrid; }
+  void setpoints(double t, PointMatrix& P, PointMatrix& V) const {
+    for (int i = 0; i < Grid::kSize; ++i) {
+      P.row(i) << kGrid.center(i).x(), kGrid.center(i).y(), z_(kGrid.center(i).x(), t);
+      V.row(i).setZero();
+    }
+  }
+  Vec3 restPoint(int i) const {
+    return Vec3(kGrid.center(i).x(), kGrid.center(i).y(), z_(kGrid.center(i).x(), 0.0));
+  }
+
+ private:
+  ZOf z_;
+};
+template <typename ZOf>
+StillController<ZOf> stillController(ZOf z) {
+  return StillController<ZOf>(z);
+}
+inline auto levelController() {
+  return stillController([](double, double) { return 0.0; });
+}
+
+/// Whether two frames hold the same numbers, bit for bit.
+inline bool sameFrame(const FingertipFrame& a, const FingertipFrame& b) {
+  return a.t == b.t && a.positions == b.positions && a.forces == b.forces &&
+         a.normals == b.normals && a.points == b.points && a.depths == b.depths &&
+         a.activation == b.activation;
+}
+
+}  // namespace conformance
+
+template <typename E>
+class EngineConformance : public ::testing::Test {
+ protected:
+  static constexpr bool kDynamic = EngineUnderTest<E>::kDynamic;
+  template <typename Controller>
+  using Simulator = ArraySimulator<Controller, E>;
+  static typename E::Options options() { return EngineUnderTest<E>::options(); }
+};
+
+TYPED_TEST_SUITE_P(EngineConformance);
+
+// The same request on the same simulator gives the same numbers, bit for bit: trajectory,
+// frames, step count and flight time.
+TYPED_TEST_P(EngineConformance, RepeatedRolloutsAreBitIdentical) {
+  namespace c = conformance;
+  c::GaitController ctrl = c::gaitController(0.05);
+  typename TestFixture::template Simulator<c::GaitController> sim(ctrl, c::plateWorld(),
+                                                                  TestFixture::options());
+  RolloutRequest rq;
+  rq.start.position = c::kGrid.bounds().center();
+  rq.ticks = 20;
+  rq.recordFingertips = true;
+  const RolloutResult a = sim.rollout(rq);
+  const RolloutResult b = sim.rollout(rq);
+  ASSERT_TRUE(a.ok()) << a.message;
+  EXPECT_TRUE(a.trajectory == b.trajectory);
+  ASSERT_EQ(a.fingertips.size(), b.fingertips.size());
+  for (std::size_t k = 0; k < a.fingertips.size(); ++k)
+    EXPECT_TRUE(c::sameFrame(a.fingertips[k], b.fingertips[k])) << "frame " << k;
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.airborneTime, b.airborneTime);
+  // And the gait carried it (forward, along the field).
+  EXPECT_GT(a.trajectory.back().position.x() - a.trajectory.front().position.x(), 0.002);
+}
+
+// One recorded frame per sample, matching it: time, contact count, total normal force; unit
+// normals, contact points a radius less the overlap from the fingertip centres against the
+// normal; and Newton: the recorded forces and gravity accelerate the plate as sampled.
+TYPED_TEST_P(EngineConformance, RecordedFramesMatchTheSamples) {
+  namespace c = conformance;
+  c::GaitController ctrl = c::gaitController(0.05);
+  const World world = c::plateWorld();
+  typename TestFixture::template Simulator<c::GaitController> sim(ctrl, world,
+                                                                  TestFixture::options());
+  RolloutRequest rq;
+  rq.start.position = c::kGrid.bounds().center();
+  rq.ticks = 20;
+  rq.recordFingertips = true;
+  const RolloutResult r = sim.rollout(rq);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.fingertips.size(), r.trajectory.size());
+  for (std::size_t k = 0; k < r.trajectory.size(); ++k) {
+    const FingertipFrame& f = r.fingertips[k];
+    const ObjectSample& s = r.trajectory[k];
+    ASSERT_EQ(f.size(), c::Grid::kSize);
+    EXPECT_EQ(f.t, s.t);
+    EXPECT_EQ(f.contacts(), s.contacts) << "at t = " << s.t;
+    double normal = 0.0;
+    for (int i = 0; i < f.size(); ++i) {
+      if (!f.touching(i)) {
+        EXPECT_EQ(f.forces.row(i).norm(), 0.0);
+        continue;
+      }
+      normal += f.normalForce(i);
+      EXPECT_NEAR(f.normals.row(i).norm(), 1.0, 1e-12);
+      const Vec3 expected = f.positions.row(i).transpose() -
+                            (world.fingertipRadius - f.depths[i]) * f.normals.row(i).transpose();
+      EXPECT_LT((f.points.row(i).transpose() - expected).norm(), 1e-12);
+    }
+    EXPECT_NEAR(normal, s.normalForce, 1e-9 * (1.0 + s.normalForce));
+    const Vec3 net =
+        f.forces.colwise().sum().transpose() - world.object.mass * Vec3(0, 0, world.gravity);
+    EXPECT_LT((net - world.object.mass * s.linearAcceleration).norm(), 1e-9) << "at t = " << s.t;
+  }
+}
+
+// A plate put down on level motionless fingertips runs every tick with status ok: one sample
+// at t = 0 and one per tick, at the tick times; its weight rests on the fingertips (normal
+// force m g within 1 % over the last half) and it stays put (within 0.1 mm).
+TYPED_TEST_P(EngineConformance, APlateAtRestIsOkAndCarriesItsWeight) {
+  namespace c = conformance;
+  auto ctrl = c::levelController();
+  const World world = c::plateWorld();
+  typename TestFixture::template Simulator<decltype(ctrl)> sim(ctrl, world, TestFixture::options());
+  RolloutRequest rq;
+  rq.start.position = c::kGrid.bounds().center() + Vec2(0.004, -0.003);
+  rq.start.yaw = 0.3;
+  rq.ticks = 40;
+  const RolloutResult r = sim.rollout(rq);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.ticksCompleted, 40);
+  EXPECT_FALSE(r.failedTick.has_value());
+  ASSERT_TRUE(r.metrics.has_value());
+  ASSERT_EQ(r.trajectory.size(), 41u);
+  for (std::size_t k = 0; k < r.trajectory.size(); ++k)
+    EXPECT_NEAR(r.trajectory[k].t, static_cast<double>(k) * sim.tickLength(), 1e-12);
+  const double weight = world.object.mass * world.gravity;
+  double normal = 0.0;
+  for (std::size_t k = 20; k < r.trajectory.size(); ++k)
+    normal += r.trajectory[k].normalForce;
+  normal /= static_cast<double>(r.trajectory.size() - 20);
+  EXPECT_NEAR(normal / weight, 1.0, 0.01);
+  const Vec2 drift = (r.trajectory.back().position - r.trajectory[20].position).head<2>();
+  EXPECT_LT(drift.norm(), 1e-4);
+  EXPECT_EQ(sim.name(), TypeParam::kName);
+}
+
+// Carried off the array's edge, the rollout ends before its last tick with a status and no
+// metrics: left_array (a dynamic engine may tip it off the last row first).
+TYPED_TEST_P(EngineConformance, CarriedOffTheEdgeTheRolloutEnds) {
+  namespace c = conformance;
+  c::GaitController ctrl = c::gaitController(0.2);
+  typename TestFixture::template Simulator<c::GaitController> sim(ctrl, c::plateWorld(),
+                                                                  TestFixture::options());
+  RolloutRequest rq;
+  rq.start.position = Vec2(c::kGrid.bounds().max().x() - 0.06, c::kGrid.bounds().center().y());
+  rq.ticks = 400;
+  const RolloutResult r = sim.rollout(rq);
+  if (TestFixture::kDynamic) {
+    EXPECT_TRUE(r.status == RolloutStatus::kLeftArray || r.status == RolloutStatus::kTipped)
+        << toString(r.status) << ": " << r.message;
+  } else {
+    EXPECT_EQ(r.status, RolloutStatus::kLeftArray) << toString(r.status) << ": " << r.message;
+  }
+  ASSERT_TRUE(r.failedTick.has_value());
+  EXPECT_LT(*r.failedTick, 400);
+  EXPECT_EQ(r.ticksCompleted, *r.failedTick);
+  EXPECT_FALSE(r.metrics.has_value());
+  EXPECT_FALSE(r.message.empty());
+}
+
+// stopWhen ends the rollout at its tick (status stopped, its reason as the message); onTick
+// runs after every earlier tick and not after that one.
+TYPED_TEST_P(EngineConformance, StopWhenStopsAtItsTick) {
+  namespace c = conformance;
+  c::GaitController ctrl = c::gaitController(0.05);
+  typename TestFixture::template Simulator<c::GaitController> sim(ctrl, c::plateWorld(),
+                                                                  TestFixture::options());
+  RolloutRequest rq;
+  rq.start.position = c::kGrid.bounds().center();
+  rq.ticks = 10;
+  int lastOnTick = 0;
+  rq.onTick = [&](int tick, const ObjectSample&) { lastOnTick = tick; };
+  rq.stopWhen = [](int tick, const ObjectSample&) -> std::optional<std::string> {
+    if (tick == 3) return std::string("measurement lost");
+    return std::nullopt;
+  };
+  const RolloutResult r = sim.rollout(rq);
+  EXPECT_EQ(r.status, RolloutStatus::kStopped);
+  EXPECT_EQ(r.failedTick.value_or(-1), 3);
+  EXPECT_EQ(r.ticksCompleted, 3);
+  EXPECT_EQ(r.message, "measurement lost");
+  EXPECT_EQ(r.trajectory.size(), 4u);
+  EXPECT_EQ(lastOnTick, 2);
+  EXPECT_FALSE(r.metrics.has_value());
+}
+
+// The three fault kinds, seen in the recorded fingertip frames: a dead fingertip sits its
+// drop below the rest point (plus its base offset), a stuck one at its offset from the rest
+// point, a weak one follows a step of its target with its time constant and reduced stroke;
+// every other fingertip is where the controller puts it.
+TYPED_TEST_P(EngineConformance, FaultsPlaceTheRecordedFingertips) {
+  namespace c = conformance;
+  c::GaitController ctrl = c::gaitController(0.03);
+  const int dead = c::kGrid.index(0, 0), stuck = c::kGrid.index(7, 7);
+  World world = c::plateWorld();
+  world.faults =
+      FaultSet(c::Grid::kSize).setDead(dead, 0.012).setStuck(stuck, Vec3(0.002, 0, 0.012));
+  world.baseZOffsets = Eigen::VectorXd::Zero(c::Grid::kSize);
+  world.baseZOffsets[dead] = 0.0005;
+  typename TestFixture::template Simulator<c::GaitController> sim(ctrl, world,
+                                                                  TestFixture::options());
+  RolloutRequest rq;
+  rq.start.position = c::kGrid.bounds().center();
+  rq.ticks = 12;
+  rq.recordFingertips = true;
+  const RolloutResult r = sim.rollout(rq);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.fingertips.size(), 13u);
+  const Vec3 deadAt = ctrl.restPoint(dead) + Vec3(0.0, 0.0, -0.012 + 0.0005);
+  const Vec3 stuckAt = ctrl.restPoint(stuck) + Vec3(0.002, 0.0, 0.012);
+  PointMatrix P = ctrl.makeSetpointMatrix(), V = P;
+  for (const FingertipFrame& f : r.fingertips) {
+    ASSERT_EQ(f.size(), c::Grid::kSize);
+    EXPECT_EQ(f.positions.row(dead), deadAt.transpose()) << "t = " << f.t;
+    EXPECT_EQ(f.positions.row(stuck), stuckAt.transpose()) << "t = " << f.t;
+    ctrl.setpoints(f.t, P, V);
+    for (int i = 0; i < c::Grid::kSize; ++i)
+      if (i != dead && i != stuck) {
+        ASSERT_EQ(f.positions.row(i), P.row(i)) << i << " " << f.t;
+      }
+  }
+
+  // Weak: the target steps 8 mm along x at t = 0.25 s; the fingertip follows half of it
+  // with tau = 0.2 s, 1 - exp(-(t - 0.25) / tau), exactly (the lag is integrated exactly
+  // over every engine step).
+  const int weak = c::kGrid.index(0, 0);
+  constexpr double kStepTime = 0.25, tau = 0.2, stroke = 0.5;
+  const Vec3 kStep(0.008, 0.0, 0.0);
+  auto stepping = c::stillController([](double, double) { return 0.0; });
+  struct StepController {
+    const c::Grid& grid() const { return c::kGrid; }
+    void setpoints(double t, PointMatrix& P, PointMatrix& V) const {
+      still.setpoints(t, P, V);
+      if (t > kStepTime + 1e-12) P.row(weakIndex) += step.transpose();
+    }
+    Vec3 restPoint(int i) const { return still.restPoint(i); }
+    decltype(stepping) still;
+    int weakIndex;
+    Vec3 step;
+  };
+  StepController stepper{stepping, weak, kStep};
+  World weakWorld = c::plateWorld();
+  weakWorld.faults = FaultSet(c::Grid::kSize).setWeak(weak, tau, stroke);
+  typename TestFixture::template Simulator<StepController> weakSim(stepper, weakWorld,
+                                                                   TestFixture::options());
+  rq.ticks = 30;
+  const RolloutResult w = weakSim.rollout(rq);
+  ASSERT_TRUE(w.ok()) << w.message;
+  const Vec3 rest = stepper.restPoint(weak), reach = stroke * kStep;
+  for (const FingertipFrame& f : w.fingertips) {
+    const Vec3 moved = f.positions.row(weak).transpose() - rest;
+    const double frac = 1.0 - std::exp(-std::max(0.0, f.t - kStepTime) / tau);
+    EXPECT_NEAR((moved - frac * reach).norm(), 0.0, 1e-12) << "t = " << f.t;
+  }
+}
+
+// An object overhanging a sunken half of the array tips over its edge (dynamic engines).
+TYPED_TEST_P(EngineConformance, AnOverhangingObjectTipsOver) {
+  if (!TestFixture::kDynamic)
+    GTEST_SKIP() << "dynamic engines only: a kinematic object does not tip";
+  namespace c = conformance;
+  const double xCut = c::kGrid.bounds().center().x();
+  // Fingertips right of xCut are 50 cm down: the object, centred 2.5 cm right of the cut,
+  // has its centre of mass beyond its support.
+  auto ctrl = c::stillController([xCut](double x, double) { return x > xCut ? -0.5 : 0.0; });
+  typename TestFixture::template Simulator<decltype(ctrl)> sim(ctrl, c::plateWorld(),
+                                                               TestFixture::options());
+  RolloutRequest rq;
+  rq.start.position = Vec2(xCut + 0.025, c::kGrid.bounds().center().y());
+  rq.ticks = 60;
+  const RolloutResult r = sim.rollout(rq);
+  EXPECT_EQ(r.status, RolloutStatus::kTipped) << r.message;
+  EXPECT_FALSE(r.metrics.has_value());
+}
+
+// Force-limited fingertips (World::yield): a plate squeezed between a wall fingertip and a
+// pusher driven 32 mm into its side ends unresolved without a limit (penetration beyond its
+// bound); with a 20 N limit the fingertips hold back, the squeeze stays at the limit and the
+// plate level (dynamic engines: the limit is on a contact force). Was test_simbody_yield.
+TYPED_TEST_P(EngineConformance, ForceLimitedFingertipsHoldBack) {
+  if (!TestFixture::kDynamic) GTEST_SKIP() << "dynamic engines only: no contact forces to limit";
+  namespace c = conformance;
+  const World plate = c::plateWorld();
+  const double r = plate.fingertipRadius;
+  const double half = 0.5 * plate.object.sizeX, zMid = r + 0.5 * plate.object.thickness;
+  const Vec2 centre = c::kGrid.bounds().center();
+  const int wall = *c::kGrid.cellContaining(centre + Vec2(half + r, 0.0));
+  const int pusher = *c::kGrid.cellContaining(centre - Vec2(half + r, 0.0));
+  constexpr double kPushSpeed = 0.04;  // m/s, from t = 0.2 s
+  struct Squeeze {
+    const c::Grid& grid() const { return c::kGrid; }
+    void setpoints(double t, PointMatrix& P, PointMatrix& V) const {
+      for (int i = 0; i < c::Grid::kSize; ++i) {
+        P.row(i) << c::kGrid.center(i).x(), c::kGrid.center(i).y(), 0.0;
+        V.row(i).setZero();
+      }
+      P.row(wall) << centre.x() + half + r + 1e-4, centre.y(), zMid;
+      const double drive = std::max(0.0, t - 0.2);
+      P.row(pusher) << centre.x() - half - r - 1e-4 + kPushSpeed * drive, centre.y(), zMid;
+      if (t > 0.2) V(pusher, 0) = kPushSpeed;
+    }
+    Vec2 centre;
+    double half, r, zMid;
+    int wall, pusher;
+  };
+  Squeeze ctrl{centre, half, r, zMid, wall, pusher};
+  RolloutRequest rq;
+  rq.start.position = centre;
+  rq.ticks = 20;
+  typename TestFixture::template Simulator<Squeeze> hard(ctrl, plate, TestFixture::options());
+  const RolloutResult jammed = hard.rollout(rq);
+  EXPECT_EQ(jammed.status, RolloutStatus::kDiverged) << jammed.message;
+  EXPECT_NE(jammed.message.find("penetration"), std::string::npos) << jammed.message;
+  EXPECT_EQ(jammed.yieldedSteps, 0);
+  World world = plate;
+  world.yield.maxForce = 20.0;
+  typename TestFixture::template Simulator<Squeeze> sim(ctrl, world, TestFixture::options());
+  double peak = 0.0;  // largest total normal force while squeezed, N
+  rq.onTick = [&](int, const ObjectSample& s) { peak = std::max(peak, s.normalForce); };
+  const RolloutResult held = sim.rollout(rq);
+  ASSERT_EQ(held.status, RolloutStatus::kOk) << held.message;
+  EXPECT_GT(held.yieldedSteps, 0);
+  // Both sides at the limit, plus the weight (about 1 N) and the unlimited damping part.
+  EXPECT_GT(peak, 2.0 * 20.0 * 0.9);
+  EXPECT_LT(peak, 2.0 * 20.0 * 1.2);
+  // Level throughout: held, not levered up between the two.
+  for (const ObjectSample& s : held.trajectory)
+    ASSERT_GT(s.orientation.toRotationMatrix()(2, 2), std::cos(0.05)) << "t = " << s.t << " s";
+}
+
+REGISTER_TYPED_TEST_SUITE_P(EngineConformance, RepeatedRolloutsAreBitIdentical,
+                            RecordedFramesMatchTheSamples, APlateAtRestIsOkAndCarriesItsWeight,
+                            CarriedOffTheEdgeTheRolloutEnds, StopWhenStopsAtItsTick,
+                            FaultsPlaceTheRecordedFingertips, AnOverhangingObjectTipsOver,
+                            ForceLimitedFingertipsHoldBack);
+
+}  // namespace deltaarray::test
