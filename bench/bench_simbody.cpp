@@ -371,7 +371,7 @@ void BM_SimbodyRotation(benchmark::State& state) {
   state.counters["ok"] = ok ? 1.0 : 0.0;
   state.SetLabel(std::string(simbody::toString(opts.integrator)) + " " +
                  std::to_string(opts.accuracy) + " vtr " +
-                 std::to_string(opts.contact.transitionVelocity));
+                 std::to_string(world.contact.transitionVelocity));
 }
 void rotationArgs(benchmark::internal::Benchmark* b) {
   b->ArgNames({"scene", "setting"});
