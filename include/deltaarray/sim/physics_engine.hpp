@@ -32,6 +32,11 @@
 /// - `void fingertipsChanged()`: the source now answers differently at the current time
 ///   (a force-limited fingertip yielded): recompute whatever depends on the fingertips.
 ///
+/// Optional: `void pose(Mat3& world_R_body, Vec3& origin) const`, the object's pose as the
+/// engine holds it; the protocol's per-step tunnelling and yield geometry then use that exact
+/// rotation (the one the engine's contact uses) instead of rebuilding it from body()
+/// (deltaarray::detail::has_engine_pose, sim/simulator.hpp).
+///
 /// An engine is not thread safe; one per thread (RolloutWorkers).
 
 #include <cstdint>

@@ -66,6 +66,16 @@ struct has_footprint_activation<
                    decltype(double(std::declval<const C&>().activationWeight(0, 0.0)))>>
     : std::true_type {};
 
+/// Whether an engine has the optional `void pose(Mat3& world_R_body, Vec3& origin) const`:
+/// the object's pose now as the engine holds it. The protocol's per-step geometry (tunnelling,
+/// force-limit yield) then uses the very rotation the engine's contact force uses, instead of
+/// one rebuilt from body().orientation (equal to the last bits only), and skips body().
+template <typename E, typename = void>
+struct has_engine_pose : std::false_type {};
+template <typename E>
+struct has_engine_pose<E, std::void_t<decltype(std::declval<const E&>().pose(
+                              std::declval<Mat3&>(), std::declval<Vec3&>()))>> : std::true_type {};
+
 /// Everything of ArraySimulator that does not depend on the controller's type: the world,
 /// the engine, the fingertip composition and the rollout protocol. A template of the engine
 /// only: a program that simulates several controller types on one engine compiles the
@@ -191,6 +201,16 @@ class RolloutCore : private FingertipSource {
   /// The fastest fingertip over one cycle of the controller's trajectory (one tick without
   /// one), from 64 samples of its setpoints.
   FingertipMotion sampleMotion() const;
+  /// The object's rotation and origin now (has_engine_pose).
+  void objectPose(Mat3& R, Vec3& p) const {
+    if constexpr (has_engine_pose<Engine>::value) {
+      engine_.pose(R, p);
+    } else {
+      const BodyState b = engine_.body();
+      R = b.orientation.toRotationMatrix();
+      p = b.position;
+    }
+  }
   int tunnellingFingertip() const;
   ObjectSample sample(ContactSummary* summary = nullptr, FingertipFrame* frame = nullptr) const;
   bool yieldStep(double step);
@@ -438,10 +458,10 @@ FingertipMotion RolloutCore<Engine>::sampleMotion() const {
 
 template <typename Engine>
 int RolloutCore<Engine>::tunnellingFingertip() const {
-  const BodyState b = engine_.body();
+  Mat3 R;
+  Vec3 p;
+  objectPose(R, p);
   fingertips(engine_.time(), P_, V_);
-  const Mat3 R = b.orientation.toRotationMatrix();
-  const Vec3& p = b.position;
   const double r = world_.fingertipRadius;
   // Depth > maxPen means the centre is within r - maxPen of the solid (or inside it).
   const double core = r - world_.termination.maxPenetrationFraction * r;
@@ -483,12 +503,12 @@ ObjectSample RolloutCore<Engine>::sample(ContactSummary* summary, FingertipFrame
 
 template <typename Engine>
 bool RolloutCore<Engine>::yieldStep(double step) {
-  const BodyState b = engine_.body();
+  Mat3 R;
+  Vec3 p;
+  objectPose(R, p);
   commandedFingertips(engine_.time(), P_, V_);
-  const Mat3 R = b.orientation.toRotationMatrix();
-  const bool changed =
-      yieldFingertips(world_.object, R, b.position, P_, world_.fingertipRadius, yieldDepth_,
-                      world_.yield.recoverySpeed * step, yieldOffsets_);
+  const bool changed = yieldFingertips(world_.object, R, p, P_, world_.fingertipRadius, yieldDepth_,
+                                       world_.yield.recoverySpeed * step, yieldOffsets_);
   yielded_ = (yieldOffsets_.array() != 0.0).any();
   // Unchanged offsets are all zero before and after (yieldFingertips()): the cached
   // fingertips stay right. The controller's setpoints stay right either way.

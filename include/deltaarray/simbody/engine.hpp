@@ -167,6 +167,14 @@ class Engine {
   }
   /// The fingertips moved under the state's cached forces: recompute them.
   void fingertipsChanged();
+  /// The object's rotation world_R_body and origin now (m), as the contact force sees them
+  /// (realizes the state to Position stage): the optional pose member the protocol's
+  /// tunnelling and yield tests use (sim/simulator.hpp, has_engine_pose).
+  void pose(Mat3& R, Vec3& p) const {
+    const SimTK::State& state = current();
+    system_.realize(state, SimTK::Stage::Position);
+    detail::toEigen(object_.getBodyTransform(state), R, p);
+  }
 
   /// The state of a rollout's start at @p body (t = 0).
   SimTK::State makeState(const BodyState& body) const;
