@@ -1,7 +1,9 @@
 #pragma once
 /// @file
-/// A record's fields, listed once: the encoders that walk a record (mpi::Serializer) derive
-/// from the list, and a compile-time guard makes the list follow the struct.
+/// A record's fields, listed once: the encoders that walk a record (mpi::Serializer, the JSON
+/// of io/record_json.hpp) derive from the list, a compile-time guard makes the list follow
+/// the struct, and fieldsAre() makes an encoder of a derived view (a few fields, or values
+/// computed from them) follow the list.
 ///
 /// A record (a plain aggregate: public members, no constructors, no base class) lists every
 /// member once, as
@@ -102,6 +104,15 @@ constexpr std::size_t countSame(const A& a, const Tuple& fs) {
       [&](const auto&... b) { return (std::size_t{0} + ... + (sameMember(a, b) ? 1u : 0u)); }, fs);
 }
 
+/// Whether the strings @p a and @p b are equal (constexpr, as std::strcmp is not).
+constexpr bool sameName(const char* a, const char* b) {
+  while (*a != '\0' && *a == *b) {
+    ++a;
+    ++b;
+  }
+  return *a == *b;
+}
+
 /// Whether the fields of @p T are pairwise distinct members.
 template <typename T>
 constexpr bool distinctFields() {
@@ -109,6 +120,31 @@ constexpr bool distinctFields() {
   return std::apply([&](const auto&... a) { return ((countSame(a, fs) == 1) && ...); }, fs);
 }
 }  // namespace detail
+
+/// Whether @p T's fields are named @p names, in this order (the names of its fields() list).
+/// An encoder that writes a record's derived view rather than every field (a replay frame
+/// of a pose, a CSV row of a few results) states the fields it knows of in a
+///
+///     static_assert(fieldsAre<ObjectSample>("t", "position", ...), "replayData: ...");
+///
+/// beside its code: a field added to the record (or renamed) then stops the build there
+/// until the encoder has been looked at, as listsEveryField() stops it at the record.
+template <typename T, typename... Names>
+constexpr bool fieldsAre(const Names&... names) {
+  static_assert(has_fields_v<T>, "fieldsAre: the record must list its fields (core/fields.hpp)");
+  constexpr std::size_t kCount = std::tuple_size_v<decltype(T::fields())>;
+  if constexpr (sizeof...(Names) != kCount) {
+    return false;
+  } else {
+    const char* const expected[kCount + 1] = {names..., nullptr};
+    std::size_t k = 0;
+    bool same = true;
+    std::apply(
+        [&](const auto&... f) { ((same = same && detail::sameName(f.name, expected[k++])), ...); },
+        T::fields());
+    return same;
+  }
+}
 
 /// Whether @p T::fields() names every member of the aggregate @p T, each once (file comment).
 template <typename T>

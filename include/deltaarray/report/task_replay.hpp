@@ -9,6 +9,7 @@
 #include "deltaarray/control/feedback.hpp"
 #include "deltaarray/control/pose_feedback.hpp"
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/fields.hpp"
 #include "deltaarray/field/field_traits.hpp"
 #include "deltaarray/field/fields.hpp"
 #include "deltaarray/io/replay.hpp"
@@ -209,6 +210,16 @@ bool saveReplay(const std::string& path, const Controller& controller, const Obj
   return saveReplay(path, controller, object, result.trajectory, result.fingertips,
                     toString(result.status), fields, info);
 }
+
+// An outcome's replay shows its record (trajectory, fingertips) and its status (statusName():
+// ran, status, skipReason, error); the path, headings and times repeat the trajectory, and
+// final, finalYaw, yieldedSteps and message are not on the page. A field added to
+// TranslationOutcome stops the build here until it is shown or named as left out.
+static_assert(fieldsAre<TranslationOutcome>("ran", "status", "skipReason", "final", "finalYaw",
+                                            "path", "headings", "times", "yieldedSteps", "message",
+                                            "trajectory", "fingertips", "error"),
+              "saveReplay: TranslationOutcome's fields changed: decide whether the replay shows "
+              "the new one, then update this list (report/task_replay.hpp)");
 
 /// saveReplay() of an experiment's outcome (its record kept: keepForReplay()).
 template <typename Controller>

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/fields.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/io/array_figure.hpp"
 #include "deltaarray/io/csv.hpp"
@@ -118,6 +119,15 @@ void saveErrorFigure(const std::string& path, const Grid& grid,
   figure.textPx(Vec2(figure.width() / 2, figure.height() - 8), caption, 13, "middle");
   figure.save(path);
 }
+
+// tasks.csv is a derived view of each outcome: its final position and ok() (ran, status),
+// beside the task and the evaluation's error. A field added to TranslationOutcome stops the
+// build here until it is written or named as left out.
+static_assert(fieldsAre<TranslationOutcome>("ran", "status", "skipReason", "final", "finalYaw",
+                                            "path", "headings", "times", "yieldedSteps", "message",
+                                            "trajectory", "fingertips", "error"),
+              "TaskTable: TranslationOutcome's fields changed: decide whether tasks.csv writes "
+              "the new one, then update this list (report/translation_report.hpp)");
 
 /// The per-task table of evaluated batches (tasks.csv): one row per task of every batch added,
 /// `task`, the batch's label columns, then start_x, start_y, goal_x, goal_y, final_x, final_y,

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "deltaarray/core/fields.hpp"
 #include "deltaarray/io/json.hpp"
 #include "deltaarray/io/replay.hpp"
 
@@ -213,6 +214,23 @@ inline void validateReplay(const ReplayScene& scene, const ObjectTrajectory& tra
                              << " must be finite, got " << f.activation[i]);
   }
 }
+
+// The replay's data is a derived view of the record, not every field: of an ObjectSample the
+// time and the pose (t, position, orientation; quantised), of a FingertipFrame the positions,
+// contacts (from depths) and footprint activation (the asleep bits; t is checked equal to the
+// sample's). Left out on purpose: the object's velocities, acceleration, contact count and
+// normal force, the fingertips' forces, normals and contact points (the page does not draw
+// them). A field added to either record stops the build here until it is written or named as
+// left out, with the format's version raised if the page must read it (core/fields.hpp).
+static_assert(fieldsAre<ObjectSample>("t", "position", "orientation", "linearVelocity",
+                                      "angularVelocity", "linearAcceleration", "contacts",
+                                      "normalForce"),
+              "replayData: ObjectSample's fields changed: decide whether the replay shows the new "
+              "one, then update this list (io/detail/replay_impl.hpp)");
+static_assert(fieldsAre<FingertipFrame>("t", "positions", "forces", "normals", "points", "depths",
+                                        "activation"),
+              "replayData: FingertipFrame's fields changed: decide whether the replay shows the "
+              "new one, then update this list (io/detail/replay_impl.hpp)");
 
 inline std::string replayData(const ReplayScene& scene, const ObjectTrajectory& trajectory,
                               const FingertipRecord& fingertips) {
