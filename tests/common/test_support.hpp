@@ -8,11 +8,19 @@
 #include <string>
 
 #include <deltaarray/core/error.hpp>
+#include <deltaarray/core/interrupt.hpp>
 
 namespace deltaarray::test {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Clears the interrupt flag (core/interrupt.hpp) when it goes out of scope, so a test that
+/// requests an interrupt leaves none behind for the next, also when it fails.
+struct ClearInterruptAtExit {
+  ClearInterruptAtExit() { deltaarray::clearInterrupt(); }
+  ~ClearInterruptAtExit() { deltaarray::clearInterrupt(); }
+};
 
 /// Expects @p f to throw deltaarray::invalid_argument whose message contains @p needle.
 template <typename F>

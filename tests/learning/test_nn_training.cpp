@@ -10,6 +10,7 @@
 #include <string>
 
 #include "deltaarray/learning/nn/nn.hpp"
+#include "test_support.hpp"
 
 #ifndef EIGEN_RUNTIME_NO_MALLOC
 #error "test_learning_nn must be compiled with EIGEN_RUNTIME_NO_MALLOC (see CMakeLists.txt)"
@@ -239,6 +240,30 @@ TEST(Training, TargetLossAndCallbackStop) {
   EXPECT_EQ(s.epochs, 5);
 }
 
+// Ctrl-C (core/interrupt.hpp) during training: the epoch running finishes, no other starts,
+// and the training throws instead of returning a half-trained network as a result.
+TEST(Training, AnInterruptStopsTrainingWithinOneEpoch) {
+  const deltaarray::test::ClearInterruptAtExit clear;
+  const Eigen::MatrixXd goals = uniformGoals(20, 6);
+  const Eigen::MatrixXd fields = attractorFields<4, 4>(goals);
+  Sequential net = makeInverseMlp<4, 4>(2);
+  Adam adam(AdamOptions{0.01});
+  TrainOptions o;
+  o.epochs = 100;
+  int callbacks = 0;
+  const auto interruptAfterTheFirst = [&](int, double) {
+    ++callbacks;
+    deltaarray::requestInterrupt();  // as the SIGINT handler does
+  };
+  try {
+    fit(net, adam, goals, fields, o, interruptAfterTheFirst);
+    ADD_FAILURE() << "expected interrupted_error";
+  } catch (const deltaarray::interrupted_error& e) {
+    EXPECT_EQ(std::string(e.what()), "Trainer::run: interrupted (Ctrl-C)");
+  }
+  EXPECT_EQ(callbacks, 1);
+}
+
 TEST(Training, SameSeedGivesBitIdenticalNetworks) {
   const Eigen::MatrixXd goals = uniformGoals(100, 7);
   const Eigen::MatrixXd fields = attractorFields<8, 8>(goals);
@@ -406,6 +431,26 @@ TEST(DistalTeacher, FindsTheCommandThroughAFrozenForwardModel) {
   const Eigen::VectorXd u = inverse.predict(x);
   EXPECT_NEAR(u[0], 0.2, 1e-3);
   EXPECT_NEAR(u[1], 0.3, 1e-3);
+}
+
+TEST(DistalTeacher, AnInterruptStopsTrainingBeforeTheNextEpoch) {
+  namespace nn = deltaarray::nn;
+  const deltaarray::test::ClearInterruptAtExit clear;
+  nn::Sequential inverse = linear(4, 2, 1);
+  nn::Sequential forward = linear(4, 2, 2);
+  const Eigen::VectorXd before = inverse.parameters();
+  nn::Adam a;
+  nn::DistalTeacherOptions o;
+  o.contextRows = 2;
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Zero(4, 8);
+  deltaarray::requestInterrupt();
+  try {
+    nn::trainThroughForwardModel(inverse, forward, a, x, o);
+    ADD_FAILURE() << "expected interrupted_error";
+  } catch (const deltaarray::interrupted_error& e) {
+    EXPECT_EQ(std::string(e.what()), "trainThroughForwardModel: interrupted (Ctrl-C)");
+  }
+  EXPECT_EQ(inverse.parameters(), before);  // no epoch ran
 }
 
 TEST(DistalTeacher, ModelsThatDoNotChainAreRefused) {

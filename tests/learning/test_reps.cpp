@@ -194,6 +194,26 @@ TEST(RepsWeighting, InactiveConstraintSharesWeightAmongTheBest) {
   EXPECT_DOUBLE_EQ(w.eta, 0.0);
 }
 
+// Ctrl-C (core/interrupt.hpp) during a search: the epoch running is told, no other is asked.
+TEST(Reps, AnInterruptStopsTheRunWithinOneEpoch) {
+  const deltaarray::test::ClearInterruptAtExit clear;
+  Reps reps(GaussianPolicy::isotropic(Eigen::Vector2d::Zero(), 1.0), RepsOptions{}, 4);
+  int episodes = 0;
+  const auto objective = [&](const Eigen::VectorXd& w) {
+    ++episodes;
+    deltaarray::requestInterrupt();  // as the SIGINT handler does, in the first episode
+    return -w.squaredNorm();
+  };
+  try {
+    reps.run(objective, 10);
+    ADD_FAILURE() << "expected interrupted_error";
+  } catch (const deltaarray::interrupted_error& e) {
+    EXPECT_EQ(std::string(e.what()), "RepsType::run: interrupted (Ctrl-C)");
+  }
+  EXPECT_EQ(episodes, RepsOptions{}.samplesPerEpoch);
+  EXPECT_EQ(reps.epoch(), 1);
+}
+
 TEST(Reps, EqualReturnsLeaveTheDistributionUnchanged) {
   const GaussianPolicy init(Eigen::Vector3d(1.0, 2.0, 3.0), 0.5 * Eigen::MatrixXd::Identity(3, 3));
   Reps reps(init, RepsOptions{}, 4);

@@ -162,6 +162,28 @@ TEST(MpiRunTranslations, BitIdenticalToOneProcessForAnyRanksThreadsAndSize) {
   }
 }
 
+// A job that keeps its record runs on every rank that gets the outcomes, so state its
+// feedback records (report::TaskReplay's fields) exists on each; its outcome is unchanged.
+TEST(MpiRunTranslations, AJobThatKeepsItsRecordRunsOnEveryRank) {
+  auto jobs = makeJobs(7, 42);
+  int ticksSeen = 0;
+  jobs[1].feedback = [&](const da::ObjectSample&, da::RadialAttractor&) { ++ticksSeen; };
+  const da::TranslationOptions options{40, true, false};
+  auto single = makeWorkers(1);
+  const auto reference = da::runTranslations(single, jobs, options);
+  ASSERT_EQ(ticksSeen, 39);  // every tick but the last
+  ticksSeen = 0;
+  auto workers = makeWorkers(2);
+  const auto out = dm::runTranslations(MPI_COMM_WORLD, workers, jobs, options);
+  EXPECT_EQ(ticksSeen, 39) << "rank " << worldRank();
+  EXPECT_TRUE(bytesOf(out) == bytesOf(reference));
+  ticksSeen = 0;
+  const auto rooted =
+      dm::runTranslations(MPI_COMM_WORLD, workers, jobs, options, nullptr, dm::Gather::kRoot);
+  EXPECT_EQ(ticksSeen, worldRank() == 0 ? 39 : 0);  // only where the outcomes go
+  EXPECT_TRUE(worldRank() != 0 || bytesOf(rooted) == bytesOf(reference));
+}
+
 TEST(MpiRunTranslations, ProgressOnTheRootCountsTheWholeList) {
   const auto jobs = makeJobs(7, 3);
   auto workers = makeWorkers(2);
@@ -243,6 +265,30 @@ TEST(MpiDistributedFor, AJobThatThrowsOnOneRankMakesEveryRankThrow) {
         << what;
     EXPECT_NE(what.find("(this is rank " + std::to_string(worldRank()) + ")"), std::string::npos);
   }
+}
+
+// Ctrl-C on one rank (core/interrupt.hpp; requested as the SIGINT handler does, in the first
+// job of the last rank's share): that rank runs no other job, and every rank throws
+// Interrupted together, naming it, instead of gathering results that were never computed.
+TEST(MpiDistributedFor, AnInterruptOnOneRankStopsItWithinOneJobAndEveryRankThrows) {
+  const int owner = worldSize() - 1;
+  const long first = dm::blockOf(7, worldSize(), owner).first;
+  long ran = 0;
+  try {
+    dm::distributedFor<double>(MPI_COMM_WORLD, "test", 7, 0, {1, nullptr}, [&](long k, unsigned) {
+      ++ran;
+      if (k == first) da::requestInterrupt();
+      return double(k);
+    });
+    ADD_FAILURE() << "expected Interrupted on rank " << worldRank();
+  } catch (const dm::Interrupted& e) {
+    EXPECT_TRUE(dm::isCollective(e));
+    EXPECT_EQ(std::string(e.what()), "test: interrupted (Ctrl-C) on rank " + std::to_string(owner) +
+                                         " (this is rank " + std::to_string(worldRank()) + ")");
+  }
+  const auto block = dm::blockOf(7, worldSize(), worldRank());
+  EXPECT_EQ(ran, worldRank() == owner ? 1 : block.second - block.first);
+  da::clearInterrupt();
 }
 
 TEST(MpiDistributedFor, AnySerialisableResultInJobOrder) {

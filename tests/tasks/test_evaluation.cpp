@@ -63,6 +63,12 @@ class KinematicEngine {
         break;
       }
       if (req.onTick && tick < req.ticks) req.onTick(tick, s);
+      if (req.stopWhen && tick < req.ticks)
+        if (const auto why = req.stopWhen(tick, s)) {
+          r.status = da::RolloutStatus::kStopped;
+          r.message = *why;
+          break;
+        }
     }
     return r;
   }
@@ -155,6 +161,34 @@ TEST(RunTranslations, AJobCanKeepItsRecordAlone) {
   EXPECT_EQ(Vec2(out[1].trajectory.back().position.head<2>()), out[1].final);
   opt.keepRecord = true;  // the batch's option still keeps every record
   EXPECT_EQ(da::runTranslations(w, jobs, opt)[0].trajectory.size(), 31u);
+}
+
+// Ctrl-C (core/interrupt.hpp) during a batch: the rollout running ends after its tick, and
+// so does every job left, each an outcome with status stopped saying why.
+TEST(RunTranslations, AnInterruptStopsEveryRolloutAfterItsTick) {
+  const ClearInterruptAtExit clear;
+  const auto tasks = da::sampleTasks(da::TaskRegion(Grid(), 0.02), 3, 11);
+  auto jobs = attractorJobs(tasks);
+  jobs[0].feedback = [](const da::ObjectSample&, da::RadialAttractor&) {
+    da::requestInterrupt();  // as the SIGINT handler does, after the first tick
+  };
+  auto w = makeWorkers<AttractorController>(1, da::RadialAttractor());
+  da::TranslationOptions opt;
+  opt.ticks = 30;
+  opt.keepRecord = true;
+  const auto out = da::runTranslations(w, jobs, opt);
+  for (const da::TranslationOutcome& o : out) {
+    EXPECT_TRUE(o.ran);
+    EXPECT_EQ(o.status, da::RolloutStatus::kStopped);
+    EXPECT_EQ(o.message, da::kInterrupted);
+    EXPECT_EQ(o.trajectory.size(), 2u);  // the start and one tick
+  }
+  da::clearInterrupt();
+  jobs[0].feedback = nullptr;
+  for (const da::TranslationOutcome& o : da::runTranslations(w, jobs, opt)) {
+    EXPECT_NE(o.status, da::RolloutStatus::kStopped);
+    EXPECT_GT(o.trajectory.size(), 2u);
+  }
 }
 
 TEST(RunTranslations, FeedbackClosesTheLoopEveryTick) {

@@ -186,6 +186,26 @@ TEST(GaitEpisode, BatchesPrepareEachEpisodeAndDoNotDependOnTheThreadCount) {
                           "runGaitEpisodes: n must be >= 0, got -1");
 }
 
+// Ctrl-C during a batch (core/interrupt.hpp): the episode running finishes, no other starts,
+// and the batch throws instead of returning episodes that were never run.
+TEST(GaitEpisode, ABatchStopsWithinOneEpisodeOfAnInterrupt) {
+  const da::test::ClearInterruptAtExit clear;
+  auto one = ge::makeWorkers(1);
+  int calls = 0;
+  const auto prepare = [&](long, ge::Controller&) {
+    ++calls;
+    da::requestInterrupt();  // as the SIGINT handler does, during the first episode
+    return 0.0;
+  };
+  try {
+    da::runGaitEpisodes(one, 5, prepare);
+    ADD_FAILURE() << "expected interrupted_error";
+  } catch (const da::interrupted_error& e) {
+    EXPECT_EQ(std::string(e.what()), "runGaitEpisodes: interrupted (Ctrl-C)");
+  }
+  EXPECT_EQ(calls, 1);
+}
+
 TEST(GaitReturn, IsThePapersReturnAndFailedEpisodesGetTheFailedValue) {
   da::GaitEpisode e;
   e.measured = true;

@@ -6,6 +6,7 @@
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/fields.hpp"
 #include "deltaarray/core/fixed_list.hpp"
+#include "deltaarray/core/interrupt.hpp"
 #include "deltaarray/core/parallel.hpp"
 #include "deltaarray/core/pose.hpp"
 #include "deltaarray/core/pose_path.hpp"

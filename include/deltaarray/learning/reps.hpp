@@ -19,6 +19,7 @@
 #include <utility>
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/interrupt.hpp"
 #include "deltaarray/core/random.hpp"
 #include "deltaarray/learning/gaussian_policy.hpp"
 #include "deltaarray/learning/reps_dual.hpp"
@@ -141,6 +142,8 @@ class RepsType {
   /// @param epochs number of epochs, >= 0.
   /// @param callback callable `bool(const RepsEpoch&)` (return false to stop) or
   ///        `void(const RepsEpoch&)`, called after every update.
+  /// @throws interrupted_error once Ctrl-C was pressed (core/interrupt.hpp), before the next
+  ///   epoch starts.
   template <typename Objective, typename Callback>
   RepsRunResult run(Objective&& objective, int epochs, Callback&& callback);
 
@@ -298,6 +301,7 @@ RepsRunResult RepsType<Dual>::run(Objective&& objective, int epochs, Callback&& 
   Eigen::VectorXd returns(options_.samplesPerEpoch);
   Eigen::VectorXd omega(policy_.dim());
   for (int e = 0; e < epochs; ++e) {
+    throwIfInterrupted("RepsType::run");  // Ctrl-C (core/interrupt.hpp)
     const Eigen::MatrixXd& w = ask();
     for (Eigen::Index i = 0; i < w.cols(); ++i) {
       omega = w.col(i);

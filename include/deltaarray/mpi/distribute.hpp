@@ -16,7 +16,8 @@
 /// some ranks waiting for others: before the work, the ranks compare the job count and a
 /// fingerprint of the job list and, when any differs, every rank throws JobListMismatch naming
 /// the ranks and what differed; after the work, the ranks agree on whether any job threw, and
-/// if one did every rank throws RankFailure with the failed ranks' messages.
+/// if one did every rank throws RankFailure with the failed ranks' messages; likewise, when
+/// Ctrl-C reached a rank, every rank throws Interrupted.
 
 #include <mpi.h>
 
@@ -35,6 +36,7 @@
 #include <vector>
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/interrupt.hpp"
 #include "deltaarray/core/parallel.hpp"
 #include "deltaarray/mpi/serialize.hpp"
 
@@ -61,7 +63,16 @@ class RankFailure : public std::runtime_error, public CollectiveError {
   using std::runtime_error::runtime_error;
 };
 
-/// True when @p e was thrown on every rank together (JobListMismatch, RankFailure).
+/// Ctrl-C reached a rank during a collective call (core/interrupt.hpp): that rank stopped
+/// before its next job and, once the ranks agreed that one was interrupted, every rank throws
+/// this (naming the interrupted ranks), so the program ends alike on all of them.
+class Interrupted : public interrupted_error, public CollectiveError {
+ public:
+  using interrupted_error::interrupted_error;
+};
+
+/// True when @p e was thrown on every rank together (JobListMismatch, RankFailure,
+/// Interrupted).
 inline bool isCollective(const std::exception& e) {
   return dynamic_cast<const CollectiveError*>(&e) != nullptr;
 }
@@ -178,21 +189,39 @@ inline void checkAgreement(MPI_Comm comm, const std::string& where, long n,
 
 namespace detail {
 
-/// Throws RankFailure on every rank if any rank's @p error is non-empty.
-inline void checkFailures(MPI_Comm comm, const char* where, long n, const std::string& error) {
-  int failed = error.empty() ? 0 : 1, anyFailed = 0;
+/// Throws RankFailure on every rank if any rank's @p error is non-empty, else Interrupted on
+/// every rank if any rank was @p interrupted.
+inline void checkFailures(MPI_Comm comm, const char* where, long n, const std::string& error,
+                          bool interrupted = false) {
+  constexpr int kFailedBit = 1;
+  constexpr int kInterruptedBit = 2;
+  int failed = (error.empty() ? 0 : kFailedBit) | (interrupted ? kInterruptedBit : 0);
+  int anyFailed = 0;
   // The first collective after the work: a rank that finished its share early waits here
   // for the slowest. MPI_Allreduce would spin a core while it waits (Open MPI polls), taking
   // it from the ranks still working when ranks share cores; polling a non-blocking
   // reduction with a short sleep leaves it to them and costs at most a millisecond.
   MPI_Request request = MPI_REQUEST_NULL;
-  MPI_Iallreduce(&failed, &anyFailed, 1, MPI_INT, MPI_MAX, comm, &request);
+  MPI_Iallreduce(&failed, &anyFailed, 1, MPI_INT, MPI_BOR, comm, &request);
   for (int done = 0;;) {
     MPI_Test(&request, &done, MPI_STATUS_IGNORE);
     if (done) break;
     std::this_thread::sleep_for(std::chrono::microseconds(500));
   }
-  if (!anyFailed) return;
+  if (anyFailed == 0) return;
+  if ((anyFailed & kFailedBit) == 0) {
+    const std::vector<int> stopped = allgather<int>(comm, interrupted ? 1 : 0);
+    std::ostringstream os;
+    os << where << ": " << kInterrupted << " on rank";
+    const char* separator = " ";
+    for (std::size_t r = 0; r < stopped.size(); ++r)
+      if (stopped[r] != 0) {
+        os << separator << r;
+        separator = ", ";
+      }
+    os << " (this is rank " << rankOf(comm) << ")";
+    throw Interrupted(os.str());
+  }
   const std::vector<std::string> errors = allgatherStrings(comm, error);
   std::ostringstream os;
   os << where << ": a job of the " << n << " failed; ";
@@ -219,7 +248,9 @@ inline void checkFailures(MPI_Comm comm, const char* where, long n, const std::s
 ///   finished scaled to the whole list, so its estimate covers every rank: they run at
 ///   about the same pace), gather mode and root.
 /// @throws JobListMismatch (every rank) when the ranks disagree on n or the fingerprint;
-///   RankFailure (every rank) when a job threw on any rank; invalid_argument for n < 0 or a
+///   RankFailure (every rank) when a job threw on any rank; Interrupted (every rank) when
+///   Ctrl-C reached any rank (core/interrupt.hpp: that rank stops before its next job, the
+///   others finish their share unless it reached them too); invalid_argument for n < 0 or a
 ///   root outside the communicator (the same on every rank).
 template <typename Result, typename Job>
 std::vector<Result> distributedFor(MPI_Comm comm, const char* where, long n,
@@ -244,8 +275,10 @@ std::vector<Result> distributedFor(MPI_Comm comm, const char* where, long n,
   ProgressReporter* progress = rank == options.root ? options.progress : nullptr;
   std::atomic<long> finished{0};
   std::string error;
+  bool interrupted = false;
   try {
     parallelFor(mine, {options.threads, nullptr}, [&](long k, unsigned thread) {
+      throwIfInterrupted(where);  // Ctrl-C: this rank stops; the ranks agree below
       local[static_cast<std::size_t>(k)] = job(first + k, thread);
       if (progress) {  // job c of mine stands for jobs [c n / mine, (c + 1) n / mine)
         const auto [from, to] =
@@ -253,13 +286,15 @@ std::vector<Result> distributedFor(MPI_Comm comm, const char* where, long n,
         progress->advance(to - from);
       }
     });
+  } catch (const interrupted_error&) {
+    interrupted = true;
   } catch (const std::exception& e) {
     error = e.what();
     if (error.empty()) error = "an exception with an empty message";
   } catch (...) {
     error = "an exception not derived from std::exception";
   }
-  detail::checkFailures(comm, where, n, error);
+  detail::checkFailures(comm, where, n, error, interrupted);
   if (progress && mine == 0 && n > 0) progress->advance(n);
 
   // Gather the serialised shares in rank order.

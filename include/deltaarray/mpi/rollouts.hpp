@@ -54,8 +54,15 @@ std::uint64_t jobsFingerprint(const std::vector<TranslationJob<Field>>& jobs,
 /// @p progress on rank 0 (pass it on every rank or on rank 0 only).
 /// A job that throws is, as in deltaarray::runTranslations(), an outcome that failed(), its
 /// error naming the job (its index in @p jobs) and what it threw; the other outcomes are kept.
+///
+/// A job that keeps its record (TranslationJob::keepRecord, e.g. report::TaskReplay's) runs
+/// on every rank that receives the outcomes instead of on one: its feedback and stop rule may
+/// leave state in objects the caller shares with them (TaskReplay records the field after
+/// every tick), and only outcomes travel between ranks. Its outcome is the one a single rank
+/// would give; it costs one rollout per such job on every rank.
 /// @throws invalid_argument for ticks < 1 (every rank); JobListMismatch when the ranks'
-///   jobs or options differ; RankFailure when anything else failed on a rank (every rank).
+///   jobs or options differ; RankFailure when anything else failed on a rank (every rank);
+///   Interrupted (every rank) after Ctrl-C (core/interrupt.hpp, distributedFor()).
 template <typename Controller, typename Engine>
 std::vector<TranslationOutcome> runTranslations(
     MPI_Comm comm, RolloutWorkers<Controller, Engine>& workers,
@@ -72,9 +79,25 @@ std::vector<TranslationOutcome> runTranslations(
   // Agreed first, so that the check throws on every rank or on none.
   checkAgreement(comm, where, n, fp);
   DELTAARRAY_CHECK(options.ticks >= 1, where << ": ticks must be >= 1, got " << options.ticks);
-  return distributedFor<TranslationOutcome>(comm, where, n, fp, d, [&](long k, unsigned w) {
-    return deltaarray::detail::runTranslationJob(workers, w, jobs, k, options, where);
+  std::vector<long> everywhere;  // the jobs that keep their record (see above)
+  for (long k = 0; k < n; ++k)
+    if (jobs[static_cast<std::size_t>(k)].keepRecord &&
+        jobs[static_cast<std::size_t>(k)].skipReason.empty())
+      everywhere.push_back(k);
+  std::vector<TranslationOutcome> out =
+      distributedFor<TranslationOutcome>(comm, where, n, fp, d, [&](long k, unsigned w) {
+        const auto& job = jobs[static_cast<std::size_t>(k)];
+        if (job.keepRecord && job.skipReason.empty()) return TranslationOutcome();  // below
+        return deltaarray::detail::runTranslationJob(workers, w, jobs, k, options, where);
+      });
+  if (out.empty()) return out;  // Gather::kRoot, not the root
+  const ParallelOptions local{workers.size(), nullptr};
+  parallelFor(static_cast<long>(everywhere.size()), local, [&](long i, unsigned w) {
+    const long k = everywhere[static_cast<std::size_t>(i)];
+    out[static_cast<std::size_t>(k)] =
+        deltaarray::detail::runTranslationJob(workers, w, jobs, k, options, where);
   });
+  return out;
 }
 
 /// deltaarray::runGaitEpisodes() across the ranks of @p comm (collective): episode k runs on

@@ -24,6 +24,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/fields.hpp"
+#include "deltaarray/core/interrupt.hpp"
 #include "deltaarray/core/parallel.hpp"
 #include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
@@ -201,7 +202,9 @@ struct TranslationOptions {
   bool keepRecord = false;
 };
 
-/// Runs @p job on worker @p w of @p workers.
+/// Runs @p job on worker @p w of @p workers. Once Ctrl-C was pressed (core/interrupt.hpp) the
+/// rollout ends after its current tick with status stopped and message kInterrupted (a batch
+/// that was interrupted then finishes in one tick per job left; its outcomes are no result).
 template <typename Controller, typename Engine>
 TranslationOutcome runTranslation(RolloutWorkers<Controller, Engine>& workers, unsigned w,
                                   const TranslationJob<typename Controller::FieldType>& job,
@@ -231,7 +234,12 @@ TranslationOutcome runTranslation(RolloutWorkers<Controller, Engine>& workers, u
         controller.observeObject(s.t, s.position.template head<2>(), s.heading());
       if (job.feedback) job.feedback(s, controller.field());
     };
-  if (job.stopWhen) req.stopWhen = [&](int, const ObjectSample& s) { return job.stopWhen(s); };
+  // Ctrl-C (core/interrupt.hpp) ends the rollout after its current tick, as a stop rule would:
+  // status stopped, message kInterrupted, its record up to then kept.
+  req.stopWhen = [&](int, const ObjectSample& s) -> std::optional<std::string> {
+    if (interruptRequested()) return std::string(kInterrupted);
+    return job.stopWhen ? job.stopWhen(s) : std::nullopt;
+  };
   RolloutResult r = workers.engine(w).rollout(req);
   out.ran = true;
   out.status = r.status;

@@ -21,6 +21,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/fields.hpp"
+#include "deltaarray/core/interrupt.hpp"
 #include "deltaarray/core/parallel.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/field/fields.hpp"
@@ -164,7 +165,8 @@ GaitEpisode runGaitEpisode(Controller& controller, Engine& engine, double theta,
 /// Runs @p n episodes on all of @p workers' threads, episode k's result in slot k: each calls
 /// @p prepare(k, controller) on its worker's controller first (e.g. to set the trajectory's
 /// weights), which returns the push direction theta (rad). Progress goes to @p progress.
-/// @throws invalid_argument for n < 0, and what runGaitEpisode throws.
+/// @throws invalid_argument for n < 0, and what runGaitEpisode throws; interrupted_error
+///   once Ctrl-C was pressed (core/interrupt.hpp), before the next episode starts.
 template <typename Controller, typename Engine, typename Prepare>
 std::vector<GaitEpisode> runGaitEpisodes(RolloutWorkers<Controller, Engine>& workers, long n,
                                          Prepare&& prepare, const GaitEpisodeOptions& options = {},
@@ -172,6 +174,7 @@ std::vector<GaitEpisode> runGaitEpisodes(RolloutWorkers<Controller, Engine>& wor
   DELTAARRAY_CHECK(n >= 0, "runGaitEpisodes: n must be >= 0, got " << n);
   std::vector<GaitEpisode> out(static_cast<std::size_t>(n));
   parallelFor(n, {workers.size(), progress}, [&](long k, unsigned w) {
+    throwIfInterrupted("runGaitEpisodes");  // Ctrl-C: a batch of episodes is no result
     Controller& c = workers.controller(w);
     const double theta = prepare(k, c);
     out[static_cast<std::size_t>(k)] = runGaitEpisode(c, workers.engine(w), theta, options);

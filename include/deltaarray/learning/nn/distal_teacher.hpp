@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/interrupt.hpp"
 #include "deltaarray/core/random.hpp"
 #include "deltaarray/learning/nn/loss.hpp"
 #include "deltaarray/learning/nn/sequential.hpp"
@@ -40,7 +41,8 @@ struct DistalTeacherOptions {
 /// epoch's start, on a non-finite loss).
 /// @throws invalid_argument when the shapes do not chain (inverse input contextRows + G
 ///   rows, inverse output U rows, forward input contextRows + U, forward output G), on an
-///   empty or non-finite data set, or bad options.
+///   empty or non-finite data set, or bad options; interrupted_error once Ctrl-C was pressed
+///   (core/interrupt.hpp), before the next epoch starts.
 template <typename Optimizer>
 TrainResult trainThroughForwardModel(Sequential& inverse, Sequential& forward, Optimizer& optimizer,
                                      ConstBatchRef inputs,
@@ -71,6 +73,7 @@ TrainResult trainThroughForwardModel(Sequential& inverse, Sequential& forward, O
   TrainResult r;
   r.lossHistory.reserve(static_cast<std::size_t>(options.epochs));
   for (int e = 0; e < options.epochs; ++e) {
+    throwIfInterrupted(kWhere);  // Ctrl-C (core/interrupt.hpp)
     for (std::size_t i = perm.size(); i-- > 1;)
       std::swap(perm[i], perm[static_cast<std::size_t>(rng.below(i + 1))]);
     const Eigen::VectorXd snapshot = inverse.parameters();

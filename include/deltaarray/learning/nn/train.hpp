@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/interrupt.hpp"
 #include "deltaarray/core/random.hpp"
 #include "deltaarray/learning/nn/loss.hpp"
 #include "deltaarray/learning/nn/sequential.hpp"
@@ -142,13 +143,15 @@ class Trainer {
 
   /// Runs options().epochs epochs (or until the target loss, divergence or the callback).
   /// @param callback `bool(int epoch, double loss)` (false stops) or `void(int, double)`.
-  /// @throws invalid_argument on bad data (see checkData()).
+  /// @throws invalid_argument on bad data (see checkData()); interrupted_error once Ctrl-C was
+  ///   pressed (core/interrupt.hpp), before the next epoch starts.
   template <typename Callback>
   TrainResult run(ConstBatchRef inputs, ConstBatchRef targets, Callback&& callback) {
     checkData(inputs, targets);
     TrainResult r;
     r.lossHistory.reserve(static_cast<std::size_t>(o_.epochs));
     for (int e = 0; e < o_.epochs; ++e) {
+      throwIfInterrupted("Trainer::run");  // Ctrl-C (core/interrupt.hpp)
       const double loss = epoch(inputs, targets);
       if (!std::isfinite(loss)) {
         r.status = TrainStatus::kDiverged;
