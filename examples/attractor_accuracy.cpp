@@ -260,7 +260,7 @@ int exampleMain(int argc, char** argv) {
   const double seconds = wallStart.seconds();
   summary["wall_seconds"] = seconds;
   summary["threads"] = opt.threads;
-  summary["interrupted"] = examples::interrupted();  // Ctrl-C: a partial run
+  summary["interrupted"] = da::interruptRequested();  // Ctrl-C: a partial run
   summary.save(opt.out + "/summary.json");
   csv.save(opt.out + "/tasks.csv");
   md.save(opt.out + "/table.md");

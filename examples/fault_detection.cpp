@@ -13,6 +13,7 @@
 #include <deltaarray/report/report.hpp>
 #include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/simbody/simbody.hpp>
+#include <deltaarray/tasks/fault_conditions.hpp>
 
 #include <algorithm>
 #include <array>
@@ -23,7 +24,6 @@
 #include <vector>
 
 #include "common/cli.hpp"
-#include "common/fault_conditions.hpp"
 
 namespace da = deltaarray;
 using da::Pose2;
@@ -52,7 +52,7 @@ struct Setup {
   double until = 0.5;       // the probe is on for this share of the rollout
   da::AnomalyMonitorOptions monitor;
   da::PoseControlSettings settings = da::simulatedPoseControl(kSymmetry);
-  da::CameraLoopOptions camera = examples::robustnessCamera();
+  da::CameraLoopOptions camera = da::robustnessCameraLoop();
   double side = std::sqrt(9.0 * grid.cellArea());  // the nominal plate: 9 cells, 0.1 kg
   da::ObjectSpec object = da::ObjectSpec::cuboid(side, side, 0.01, 0.1);
 };
@@ -157,8 +157,8 @@ struct Cell {
 };
 
 Cell runCell(const Setup& x, const std::string& fault, bool probe) {
-  const da::FaultSet faults = examples::faultCondition(x.grid, fault, x.opt.seed);
-  const auto tasks = examples::conditionTasks(x.grid, x.object, faults, x.tasks, x.opt.seed);
+  const da::FaultSet faults = da::faultCondition(x.grid, fault, x.opt.seed);
+  const auto tasks = da::faultConditionTasks(x.grid, x.object, faults, x.tasks, x.opt.seed);
   const double radius = x.object.footprintCircumradius();
   const double s = x.grid.spacing();
   auto law = [&](const Pose2& goal, std::uint64_t seed) {
@@ -274,7 +274,7 @@ int exampleMain(int argc, char** argv) {
   summary["rank_by"] = x.effectRank ? "effect" : "standard_errors";
   summary["ticks"] = x.ticks;
   summary["wall_seconds"] = t0.seconds();
-  summary["interrupted"] = examples::interrupted();  // Ctrl-C: a partial run
+  summary["interrupted"] = da::interruptRequested();  // Ctrl-C: a partial run
   summary.save(x.opt.out + "/summary.json");
   da::io::saveHeatMap(x.opt.out + "/hit_rates.svg", heat, conditions,
                       {"perfect", "perfect, probe", "camera", "camera, probe", "chance"},
@@ -282,7 +282,7 @@ int exampleMain(int argc, char** argv) {
   da::io::SvgCanvas svg = da::io::arrayCanvas(x.grid, 520.0, 0.01, 24.0);
   shown.resize(Grid::kSize, 0.0);               // none when no task observed a fault
   da::io::drawDeltaScores(svg, x.grid, shown);  // the top score full red, the higher written
-  for (int i : examples::faultCondition(x.grid, conditions.front(), x.opt.seed).faultyDeltas())
+  for (int i : da::faultCondition(x.grid, conditions.front(), x.opt.seed).faultyDeltas())
     svg.circle(x.grid.center(i) + Vec2(0.0, 0.008), 0.004, "#111");
   svg.textPx(Vec2(20, svg.height() - 10),
              conditions.front() + ", probe, camera: a task's scores (std. errors); dots: faults");

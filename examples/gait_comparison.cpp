@@ -213,7 +213,7 @@ int gaitComparison(int argc, char** argv) {
     }
   }
   summary["runs"] = runs;
-  summary["interrupted"] = examples::interrupted();  // Ctrl-C: a partial run
+  summary["interrupted"] = interruptRequested();  // Ctrl-C: a partial run
   summary.save(opt.out + "/summary.json");
 
   // fig3_gaits.svg: paths, z(t), and mean acceleration / vertical deviation per gait.

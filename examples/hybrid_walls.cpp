@@ -258,7 +258,7 @@ int exampleMain(int argc, char** argv) {
     summary[kPolicyName[p]] = da::report::evaluationJson(ev, grid.spacing());
   }
   summary["wall_seconds"] = t0.seconds();
-  summary["interrupted"] = examples::interrupted();  // Ctrl-C: a partial run
+  summary["interrupted"] = da::interruptRequested();  // Ctrl-C: a partial run
   summary.save(opt.out + "/summary.json");
   csv.save(opt.out + "/tasks.csv");
   md.save(opt.out + "/table.md");

@@ -216,7 +216,7 @@ int exampleMain(int argc, char** argv) {
   gaits.push(learn<4>(opt, object, epochs, curves, profiles, xs));
   summary["gaits"] = gaits;
   summary["wall_seconds"] = t0.seconds();
-  summary["interrupted"] = examples::interrupted();  // Ctrl-C: a partial run
+  summary["interrupted"] = da::interruptRequested();  // Ctrl-C: a partial run
   summary.save(opt.out + "/summary.json");
   curves.save(opt.out + "/learning_curves.svg");
   profiles.save(opt.out + "/profiles.svg");

@@ -241,7 +241,7 @@ int exampleMain(int argc, char** argv) {
   const double seconds = wallStart.seconds();
   summary["wall_seconds"] = seconds;
   summary["threads"] = x.opt.threads;
-  summary["interrupted"] = examples::interrupted();  // Ctrl-C: a partial run
+  summary["interrupted"] = da::interruptRequested();  // Ctrl-C: a partial run
   summary.save(x.opt.out + "/summary.json");
   std::printf("wrote %s in %.0f s on %u threads\n", x.opt.out.c_str(), seconds, x.opt.threads);
   return 0;

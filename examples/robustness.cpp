@@ -36,7 +36,6 @@
 #include <vector>
 
 #include "common/cli.hpp"
-#include "common/fault_conditions.hpp"
 
 namespace da = deltaarray;
 using da::Pose2;
@@ -85,7 +84,7 @@ struct Setup {
   int tasks = 20;
   int ticks = 700;
   da::PoseControlSettings settings = da::simulatedPoseControl(4);
-  da::CameraLoopOptions camera = examples::robustnessCamera();
+  da::CameraLoopOptions camera = da::robustnessCameraLoop();
 };
 
 // Runs policy @p policy's jobs on controllers whose field starts as @p field, in the
@@ -130,8 +129,8 @@ std::vector<da::TranslationOutcome> run(const Setup& x, const Condition& c,
 // One cell: a policy under a condition.
 da::io::Json runCell(const Setup& x, const Condition& c, int policy,
                      std::vector<std::vector<double>>& heat, da::report::HardestCells& hardest) {
-  const da::FaultSet faults = examples::faultCondition(x.grid, c.faults, x.opt.seed);
-  const auto tasks = examples::conditionTasks(x.grid, c.object.spec, faults, x.tasks, x.opt.seed);
+  const da::FaultSet faults = da::faultCondition(x.grid, c.faults, x.opt.seed);
+  const auto tasks = da::faultConditionTasks(x.grid, c.object.spec, faults, x.tasks, x.opt.seed);
   const double radius = c.object.spec.footprintCircumradius();
   const double s = x.grid.spacing();
   auto sensor = [&](const da::PoseTask& t) {
@@ -254,7 +253,7 @@ int exampleMain(int argc, char** argv) {
   summary["camera_latency_s"] = x.camera.camera.latency;
   summary["camera_dropout"] = x.camera.camera.dropoutProbability;
   summary["wall_seconds"] = t0.seconds();
-  summary["interrupted"] = examples::interrupted();  // Ctrl-C: a partial run
+  summary["interrupted"] = da::interruptRequested();  // Ctrl-C: a partial run
   summary.save(x.opt.out + "/summary.json");
   da::io::saveHeatMap(x.opt.out + "/heatmap.svg", heat, rows, {kPolicies, kPolicies + kPolicyCount},
                       "success rate (conditions x policies)");

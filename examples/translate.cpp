@@ -155,7 +155,7 @@ int translate(int argc, char** argv) {
   rq.metrics.goal = goal.position();
   rq.metrics.spacing = grid.spacing();
   rq.recordFingertips = true;  // for the replay
-  rq.stopWhen = [](int, const ObjectSample&) { return examples::stopIfInterrupted(); };
+  rq.stopWhen = [](int, const ObjectSample&) { return stopIfInterrupted(); };
   // One controller per policy; they differ only in the field: the attractor's table, or a
   // feedback law that measures the object after every tick.
   double wall = 0.0;
@@ -260,7 +260,7 @@ int translate(int argc, char** argv) {
   summary["last_cycle_max_heading_deg"] = valid(cycle.maxHeading * kDegPerRad);
   summary["time_to_goal_s"] = r.ok() && o.timeToGoal ? io::Json(*o.timeToGoal) : io::Json(nullptr);
   summary["wall_s"] = wall;
-  summary["interrupted"] = examples::interrupted();  // Ctrl-C: a partial run
+  summary["interrupted"] = interruptRequested();  // Ctrl-C: a partial run
   summary.save(args.out + "/summary.json");
   std::printf("wrote %s: trajectory.csv, path.svg, replay.html, summary.json\n", args.out.c_str());
   return r.ok() ? 0 : 1;

@@ -1,7 +1,13 @@
 #pragma once
 /// @file
 /// The one command-line parser of the examples: every flag is declared once, with its type,
-/// range, unit and help line, and parsed strictly.
+/// range, unit and help line, and parsed strictly; and run(), the frame of every example's
+/// main (errors to exit codes, Ctrl-C, the MPI session of distributed.hpp).
+///
+/// Example plumbing, not library API: the flags, their spelling, the exit codes and the output
+/// folder are the example programs' conventions (their ctest cases and docs rely on them); a
+/// program built on the library brings its own command line. What the examples compute goes
+/// through the library.
 ///
 ///     int main(int argc, char** argv) {
 ///       return examples::run("translate", [&] {
@@ -53,10 +59,10 @@
 #include <utility>
 #include <vector>
 
+#include <deltaarray/core/interrupt.hpp>
 #include <deltaarray/core/types.hpp>
 
 #include "distributed.hpp"
-#include "interrupt.hpp"
 
 namespace examples {
 
@@ -269,13 +275,15 @@ class Cli {
 
   /// The usage text.
   std::string usage() const {
+    constexpr std::size_t kLineWidth = 92;   // characters of the synopsis before a wrap
+    constexpr std::size_t kHelpColumn = 18;  // where a flag's help starts
     std::ostringstream os;
     os << program_ << ": " << description_ << "\n\n";
     std::string line = "usage: " + program_;
     const std::size_t indent = line.size();
     for (const Spec& s : specs_) {
       const std::string item = " [" + s.name + (s.takesValue ? " " + s.metavar : "") + "]";
-      if (line.size() + item.size() > 92) {
+      if (line.size() + item.size() > kLineWidth) {
         os << line << '\n';
         line = std::string(indent, ' ');
       }
@@ -284,7 +292,7 @@ class Cli {
     os << line << '\n';
     for (const Spec& s : specs_) {
       std::string head = "  " + s.name + (s.takesValue ? " " + s.metavar : "");
-      head.resize(std::max<std::size_t>(head.size() + 2, 18), ' ');
+      head.resize(std::max<std::size_t>(head.size() + 2, kHelpColumn), ' ');
       os << head << s.help << '\n';
     }
     os << "  --help          this text\n";
@@ -316,9 +324,6 @@ class Cli {
     if (outDir_) prepareOutputDirectory(program_, *outDir_);
   }
 
-  /// The program name given at construction.
-  const std::string& program() const { return program_; }
-
   /// Throws UsageError "<program>: @p what".
   [[noreturn]] void fail(const std::string& what) const {
     throw UsageError(program_ + ": " + what);
@@ -326,7 +331,9 @@ class Cli {
 
  private:
   struct Spec {
-    std::string name, metavar, help;
+    std::string name;
+    std::string metavar;
+    std::string help;
     bool takesValue;
     std::function<void(const std::string&)> apply;
   };
@@ -389,7 +396,8 @@ class Cli {
   deltaarray::Vec2 parsePoint(const std::string& name, const std::string& v,
                               const std::string& unit) const {
     const std::size_t comma = v.find(',');
-    std::optional<double> x, y;
+    std::optional<double> x;
+    std::optional<double> y;
     if (comma != std::string::npos) {
       x = wholeNumber(v.substr(0, comma));
       y = wholeNumber(v.substr(comma + 1));
@@ -400,7 +408,8 @@ class Cli {
     return deltaarray::Vec2(*x, *y);
   }
 
-  std::string program_, description_;
+  std::string program_;
+  std::string description_;
   std::vector<Spec> specs_;
   std::string* outDir_ = nullptr;
 };
@@ -409,23 +418,34 @@ class Cli {
 /// "<program>: <what>" on stderr and exit code 2 (a message that already starts with
 /// "<program>: " is printed as is). Under an MPI launcher the body runs on every rank
 /// (distributed.hpp: only rank 0 writes; an error on one rank ends them all).
-/// While the body runs, Ctrl-C asks it to stop (interrupt.hpp); a body that was interrupted
-/// ends with "<program>: interrupted (Ctrl-C): ..." on stderr and exit code 130.
+/// While the body runs, Ctrl-C asks it to stop (deltaarray/core/interrupt.hpp), and a body
+/// that was interrupted ends with exit code 130 and "<program>: ...interrupted (Ctrl-C)..." on
+/// stderr: after its batches of rollouts stopped early (the files it then wrote are whole, with
+/// "interrupted": true in summary.json), or when a loop whose partial result is no result
+/// (gait episodes, REPS, training, an MPI batch) threw interrupted_error (no file is written
+/// after it).
 template <typename Body>
 int run(const std::string& program, Body&& body) noexcept {
   std::unique_ptr<Session> session;
-  struct InterruptHandler {  // installed for the body only: parse() alone keeps Ctrl-C's default
-    InterruptHandler() { std::signal(SIGINT, onInterrupt); }
-    ~InterruptHandler() { std::signal(SIGINT, SIG_DFL); }
-  } handler;
+  const deltaarray::InterruptHandler handler;
   try {
     session = std::make_unique<Session>();
     const int code = std::forward<Body>(body)();
-    if (!interrupted()) return code;
-    std::cerr << program << ": " << kInterrupted
+    if (!deltaarray::interruptRequested()) return code;
+    std::cerr << program << ": " << deltaarray::kInterrupted
               << ": the run stopped early; the files it wrote are whole but hold a partial "
                  "run (summary.json: \"interrupted\": true)\n";
-    return 130;
+    return deltaarray::kInterruptedExitCode;
+  } catch (const deltaarray::interrupted_error& e) {
+    const std::string message =
+        program + ": " + e.what() + ": the run stopped; the step it was in wrote no file";
+#if DELTAARRAY_EXAMPLES_MPI
+    // Thrown on this rank alone (not agreed by the ranks): end them all.
+    if (session && session->distributed() && !deltaarray::mpi::isCollective(e))
+      return session->fail(message, &e);
+#endif
+    std::cerr << message << '\n';
+    return deltaarray::kInterruptedExitCode;
   } catch (const std::exception& e) {
     const std::string what = e.what();
     const std::string prefix = program + ": ";
@@ -455,21 +475,6 @@ inline Options parseCommon(const std::string& program, int argc, char** argv,
   Cli cli(program, about);
   cli.common(o, which);
   cli.parse(argc, argv);
-  return o;
-}
-
-/// parseCommon() for a `main` not wrapped in run(), the program named after argv[0]: on a
-/// bad command line prints "<program>: <what>" and exits with code 2.
-inline Options parse(int argc, char** argv, const std::string& defaultOut,
-                     const std::string& description) {
-  std::string program = argc > 0 ? std::filesystem::path(argv[0]).filename().string() : "";
-  if (program.empty()) program = "example";
-  Options o;
-  const int code = run(program, [&] {
-    o = parseCommon(program, argc, argv, defaultOut, description);
-    return 0;
-  });
-  if (code != 0) std::exit(code);
   return o;
 }
 

@@ -2,6 +2,13 @@
 /// @file
 /// The experiments under an MPI launcher (mpirun, srun): one hook for every example.
 ///
+/// Example plumbing, not library API: the Session is a program's policy for its process
+/// (which rank prints, where the other ranks' --out goes, MPI_Abort on a rank's own error),
+/// which a library must not impose on its users; and the examples build from one source with
+/// or without MPI, so the choice between deltaarray:: and deltaarray::mpi:: batches is made
+/// here, at compile time and by the launcher. The batches themselves are the library's
+/// (tasks/evaluation.hpp, tasks/gait_episode.hpp, mpi/rollouts.hpp).
+///
 /// examples::run() starts a Session: when the program was started by an MPI launcher and
 /// built with deltaarray::mpi, MPI is initialised and every rank runs the whole program
 /// (SPMD). The ranks then
@@ -30,8 +37,6 @@
 
 #include <deltaarray/tasks/evaluation.hpp>
 #include <deltaarray/tasks/gait_episode.hpp>
-
-#include "interrupt.hpp"
 
 #if DELTAARRAY_EXAMPLES_MPI
 #include <unistd.h>
@@ -144,21 +149,18 @@ class Session {
   std::unique_ptr<deltaarray::mpi::Environment> env_;
 #endif
   std::FILE* errors_ = nullptr;
-  int rank_ = 0, size_ = 1;
+  int rank_ = 0;
+  int size_ = 1;
   std::string scratch_;
 };
 
-/// deltaarray::runTranslations(), spread over the ranks when the example runs under MPI
-/// (deltaarray::mpi::runTranslations; every rank gets every outcome).
-///
-/// Only the outcomes travel between ranks, not what a job's feedback or stop rule leaves in
-/// the objects its closures share (a sensor, a detector). The replay job (keepRecord,
-/// report/task_replay.hpp) records its fields that way, so it runs on every rank instead (once
-/// more per rank: one rollout); a program whose jobs all keep such state (fault_detection's
-/// detectors) calls deltaarray::runTranslations, each rank running every job.
-///
-/// Ctrl-C (interrupt.hpp) stops every rollout after its current tick (status stopped, message
-/// kInterrupted), on one process; under MPI the flag is not looked at.
+/// deltaarray::runTranslations(), or deltaarray::mpi::runTranslations() over every rank when
+/// the example runs under MPI: every rank gets every outcome (the jobs that keep their record,
+/// such as report::TaskReplay's, run on every rank: mpi/rollouts.hpp says why). Ctrl-C
+/// (deltaarray/core/interrupt.hpp) stops each rollout after its current tick on one process;
+/// under MPI the batch throws mpi::Interrupted on every rank. A program whose jobs all keep
+/// state in their closures (fault_detection's detectors) calls deltaarray::runTranslations,
+/// each rank running every job.
 template <typename Controller, typename Engine>
 std::vector<deltaarray::TranslationOutcome> runTranslations(
     deltaarray::RolloutWorkers<Controller, Engine>& workers,
@@ -166,36 +168,10 @@ std::vector<deltaarray::TranslationOutcome> runTranslations(
     const deltaarray::TranslationOptions& options = {},
     deltaarray::ProgressReporter* progress = nullptr) {
 #if DELTAARRAY_EXAMPLES_MPI
-  if (Session::current() && Session::current()->distributed()) {
-    auto shared = jobs;
-    std::vector<deltaarray::TranslationJob<typename Controller::FieldType>> everywhere;
-    std::vector<std::size_t> at;
-    for (std::size_t k = 0; k < jobs.size(); ++k)
-      if (jobs[k].keepRecord && jobs[k].skipReason.empty()) {
-        everywhere.push_back(jobs[k]);
-        at.push_back(k);
-        shared[k].skipReason = "runs on every rank";
-        shared[k].feedback = nullptr;
-        shared[k].stopWhen = nullptr;
-      }
-    auto out = deltaarray::mpi::runTranslations(MPI_COMM_WORLD, workers, shared, options, progress);
-    const auto local = deltaarray::runTranslations(workers, everywhere, options);
-    for (std::size_t i = 0; i < at.size(); ++i) {
-      out[at[i]] = local[i];
-      // Its error numbers it among the jobs run everywhere; name it in the batch too.
-      if (out[at[i]].failed())
-        out[at[i]].error += " (job " + std::to_string(at[i]) + " of the batch)";
-    }
-    return out;
-  }
+  if (Session::current() && Session::current()->distributed())
+    return deltaarray::mpi::runTranslations(MPI_COMM_WORLD, workers, jobs, options, progress);
 #endif
-  auto stoppable = jobs;
-  for (auto& job : stoppable)
-    job.stopWhen = [rule = std::move(job.stopWhen)](const deltaarray::ObjectSample& s) {
-      if (interrupted()) return stopIfInterrupted();
-      return rule ? rule(s) : std::nullopt;
-    };
-  return deltaarray::runTranslations(workers, stoppable, options, progress);
+  return deltaarray::runTranslations(workers, jobs, options, progress);
 }
 
 /// deltaarray::runGaitEpisodes(), spread over the ranks when the example runs under MPI.

@@ -31,6 +31,22 @@ struct CameraLoopOptions {
   }
 };
 
+/// The camera loop of the robustness experiments (issue 14; tasks/fault_conditions.hpp): 30 Hz,
+/// 50 ms late, 0.5 mm and 0.5 degree noise (the CameraOptions defaults), 10 % of the frames
+/// dropped, a constant-velocity Kalman filter with process noise 1e-3 m^2/s^3 (bandwidth about
+/// 19 rad/s, above the pose law's 10 /s) and 0.3 rad^2/s^3, predicting to the present.
+inline CameraLoopOptions robustnessCameraLoop() {
+  constexpr double kDropout = 0.1;
+  constexpr double kAccelerationDensity = 1e-3;        // m^2/s^3
+  constexpr double kAngularAccelerationDensity = 0.3;  // rad^2/s^3
+  CameraLoopOptions o;
+  o.camera.dropoutProbability = kDropout;
+  o.estimator.accelerationDensity = kAccelerationDensity;
+  o.estimator.angularAccelerationDensity = kAngularAccelerationDensity;
+  o.hold = HoldPolicy::kPredict;
+  return o;
+}
+
 /// One rollout's camera and estimator. Copyable (a job holds one per rollout).
 class CameraLoop {
  public:

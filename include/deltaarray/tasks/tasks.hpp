@@ -3,6 +3,7 @@
 /// Umbrella header of the tasks module (engine-agnostic parts).
 
 #include "deltaarray/tasks/evaluation.hpp"
+#include "deltaarray/tasks/fault_conditions.hpp"
 #include "deltaarray/tasks/gait_episode.hpp"
 #include "deltaarray/tasks/metric_table.hpp"
 #include "deltaarray/tasks/pose_task.hpp"
