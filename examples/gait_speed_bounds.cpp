@@ -44,6 +44,13 @@ constexpr int kDirections = 3;
 // learn_gait's return R = c1 v - c2 h - c3 a (per m/s, per m, per m/s^2), and speed alone.
 const da::GaitReturn kPaperReturn{100.0, 250.0, 0.5};
 const da::GaitReturn kSpeedOnly{100.0, 0.0, 0.0};
+// episodes.csv is a derived view of each GaitEpisode: measured, speed, flight, vertical and
+// accel beside its return (status, refused and message are in measured). A field added to
+// GaitEpisode stops the build here until it is written or named as left out (core/fields.hpp).
+static_assert(da::fieldsAre<da::GaitEpisode>("status", "refused", "message", "measured", "speed",
+                                             "vertical", "accel", "flight"),
+              "episodes.csv: GaitEpisode's fields changed: decide whether the table writes the "
+              "new one, then update this list (examples/gait_speed_bounds.cpp)");
 using Measure = da::GaitEpisodeMeans;  // the mean over the measured episodes of an evaluation
 std::vector<double> json(const Measure& m, double boundA) {  // [v, v / (a), flight, h, a, ok]
   return {m.speed, m.speed / boundA, m.flight, m.vertical, m.accel, double(m.measured)};
