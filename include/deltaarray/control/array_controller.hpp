@@ -472,14 +472,11 @@ class ArrayController {
   EIGEN_DONT_INLINE void tickWithActivation(const TickConstants& c, Eigen::MatrixBase<P>& out,
                                             Eigen::MatrixBase<V>& vout, TickReport& report) const {
     const double t = c.t;
-    const bool masking = !faultMasked_.empty();
     const double parkZ = -activation_.options().parkDepth;  // inside: setActivation checked
     for (int i = 0; i < kSize; ++i) {
       Vec3 p, v;
-      bool special = masking && faultMasked_[static_cast<std::size_t>(i)];
-      if constexpr (has_walls_v<Field>) special = special || field_.raised(i);
-      if (special) {
-        deltaOffset<WithVelocity>(i, c, p, v, report);
+      if (const GaitExit exit = gaitExit(i); exit != GaitExit::kNone) {
+        fixedOffset(exit, i, p, v, report);
       } else {
         double weightRate = 0.0;
         const double weight = activation_.weight(i, t, weightRate);
@@ -685,24 +682,23 @@ class ArrayController {
         }
       }
     }
-    // Known-faulty and wall deltas leave the gait: theirs is deltaOffset()'s case.
-    const bool masking = !faultMasked_.empty();
-    if (masking || has_walls_v<Field>) {
+    // Known-faulty and wall deltas leave the gait (gaitExit(), fixedOffset()).
+    const bool someLeaveGait = mayLeaveGait();
+    if (someLeaveGait) {
       for (int k = 0; k < n; ++k) {
         const int i = first + k;
-        bool special = masking && faultMasked_[static_cast<std::size_t>(i)];
-        if constexpr (has_walls_v<Field>) special = special || field_.raised(i);
-        if (!special) continue;
+        const GaitExit exit = gaitExit(i);
+        if (exit == GaitExit::kNone) continue;
         if (moved(k)) --report.clamped;  // the gait offset it does not take
         moved(k) = true;                 // its row is written again below
         Vec3 pk, vk;
-        deltaOffset<WithVelocity>(i, c, pk, vk, report);
+        fixedOffset(exit, i, pk, vk, report);
         p.row(k) = pk.transpose().array();
         if constexpr (WithVelocity) v.row(k) = vk.transpose().array();
       }
     }
     if constexpr (kDirect) {
-      if (clamped > 0 || masking || has_walls_v<Field>) {
+      if (clamped > 0 || someLeaveGait) {
         for (int k = 0; k < n; ++k) {
           if (!moved(k)) continue;
           for (int col = 0; col < 3; ++col)
@@ -755,26 +751,53 @@ class ArrayController {
     }
   }
 
+  /// Whether any delta may leave the gait this tick: a fault mask is set or the field has
+  /// walls. False lets the batched tick skip the per-delta test.
+  bool mayLeaveGait() const { return !faultMasked_.empty() || has_walls_v<Field>; }
+
+  /// Why a delta leaves the gait this tick, if it does.
+  enum class GaitExit : std::uint8_t {
+    kNone,    ///< it follows the gait (or footprint activation parks it)
+    kFaulty,  ///< the fault mask marks it: it holds its parking point (no field, gait or wall)
+    kWall     ///< the field raises it as a wall: it stands at its wall offset and height
+  };
+
+  /// Whether and why delta @p i leaves the gait this tick: the one place the three tick paths
+  /// (per delta, batched, with footprint activation) decide it, a known fault before a wall.
+  EIGEN_ALWAYS_INLINE GaitExit gaitExit(int i) const {
+    if (!faultMasked_.empty() && faultMasked_[static_cast<std::size_t>(i)])
+      return GaitExit::kFaulty;
+    if constexpr (has_walls_v<Field>) {
+      if (field_.raised(i)) return GaitExit::kWall;
+    }
+    return GaitExit::kNone;
+  }
+
+  /// The offset @p p and velocity @p v (zero) of delta @p i, which leaves the gait for
+  /// @p exit (not kNone), counted in @p report.
+  EIGEN_ALWAYS_INLINE void fixedOffset(GaitExit exit, int i, Vec3& p, Vec3& v,
+                                       TickReport& report) const {
+    v.setZero();
+    if (exit == GaitExit::kFaulty) {
+      p << 0.0, 0.0, -faultParkDepth_;  // inside: setFaultMask checked
+      ++report.faulty;
+      return;
+    }
+    if constexpr (has_walls_v<Field>) {
+      p << field_.wallOffset(i), options_.wallHeight;
+      if (workspace_.clamp(i, p)) ++report.clamped;
+      ++report.raised;
+    }
+  }
+
   /// The tick of delta @p i: its offset @p p from its rest point and velocity @p v, counted in
   /// @p report (the class documentation's steps, for one delta).
   template <bool WithVelocity>
   EIGEN_ALWAYS_INLINE void deltaOffset(int i, const TickConstants& c, Vec3& p, Vec3& v,
                                        TickReport& report) const {
-    // Known-faulty deltas hold their parking point (no field, no gait, no wall).
-    if (!faultMasked_.empty() && faultMasked_[static_cast<std::size_t>(i)]) {
-      p << 0.0, 0.0, -faultParkDepth_;  // inside: setFaultMask checked
-      v.setZero();
-      ++report.faulty;
+    if (const GaitExit exit = gaitExit(i); exit != GaitExit::kNone) {
+      fixedOffset(exit, i, p, v, report);
       return;
-    }
-    if constexpr (has_walls_v<Field>) {
-      if (field_.raised(i)) {
-        p << field_.wallOffset(i), options_.wallHeight;
-        v.setZero();
-        if (workspace_.clamp(i, p)) ++report.clamped;
-        ++report.raised;
-        return;
-      }
     }
     // Footprint activation: a parked delta holds its parking point (no field, no gait).
     double weight = 1.0, weightRate = 0.0;
