@@ -11,6 +11,9 @@ option(DELTAARRAY_WITH_SIMBODY "Build the deltaarray::simbody target when Simbod
 option(DELTAARRAY_WITH_MPI "Build the deltaarray::mpi target when MPI is found" ON)
 option(DELTAARRAY_SANITIZE "Build our own targets with AddressSanitizer and UBSan" OFF)
 option(DELTAARRAY_CORE_ONLY "Build only what depends on the core (Eigen) target" OFF)
+option(DELTAARRAY_COMPILED_LIB
+  "Build deltaarray::compiled (the heavy non-template code compiled once, core/compiled_lib.hpp) and our programs against it"
+  OFF)
 set(DELTAARRAY_CXX_STANDARD 17 CACHE STRING
   "C++ standard of our own tests/examples (17 or 20; those including Simbody stay 17)")
 
@@ -30,6 +33,22 @@ target_include_directories(deltaarray INTERFACE
 target_link_libraries(deltaarray INTERFACE Eigen3::Eigen Threads::Threads)
 target_compile_features(deltaarray INTERFACE cxx_std_17)
 set(deltaarray_export_targets deltaarray)
+
+# ---- deltaarray::compiled: the compiled mode (optional; core/compiled_lib.hpp) -----------
+# A static library of src/*.cpp, which compile the definitions the headers hold in their
+# compiled-mode sections once. Linking it defines DELTAARRAY_COMPILED_LIB for the program, so
+# its translation units see only the declarations of that code.
+if(DELTAARRAY_COMPILED_LIB)
+  file(GLOB deltaarray_compiled_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+  add_library(deltaarray_compiled STATIC ${deltaarray_compiled_sources})
+  add_library(deltaarray::compiled ALIAS deltaarray_compiled)
+  set_target_properties(deltaarray_compiled PROPERTIES EXPORT_NAME compiled
+    POSITION_INDEPENDENT_CODE ON)
+  target_link_libraries(deltaarray_compiled PUBLIC deltaarray)
+  target_compile_definitions(deltaarray_compiled PUBLIC DELTAARRAY_COMPILED_LIB
+    PRIVATE DELTAARRAY_COMPILING_LIB)
+  list(APPEND deltaarray_export_targets deltaarray_compiled)
+endif()
 
 # ---- deltaarray::simbody: the Simbody adapter (only when Simbody is found) --------------
 set(DELTAARRAY_HAS_SIMBODY OFF)
@@ -77,9 +96,13 @@ set(DELTAARRAY_CONFIG_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/deltaarray)
 install(EXPORT deltaarrayTargets NAMESPACE deltaarray:: DESTINATION ${DELTAARRAY_CONFIG_DIR})
 configure_package_config_file(cmake/deltaarrayConfig.cmake.in
   ${PROJECT_BINARY_DIR}/deltaarrayConfig.cmake INSTALL_DESTINATION ${DELTAARRAY_CONFIG_DIR})
-# The library is header-only: any architecture may use it.
+# Header-only, any architecture may use it; with the compiled mode's library only its own.
+set(deltaarray_arch_independent ARCH_INDEPENDENT)
+if(DELTAARRAY_COMPILED_LIB)
+  set(deltaarray_arch_independent "")
+endif()
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/deltaarrayConfigVersion.cmake
-  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+  COMPATIBILITY SameMinorVersion ${deltaarray_arch_independent})
 install(FILES ${PROJECT_BINARY_DIR}/deltaarrayConfig.cmake
   ${PROJECT_BINARY_DIR}/deltaarrayConfigVersion.cmake DESTINATION ${DELTAARRAY_CONFIG_DIR})
 install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/deltaarray)

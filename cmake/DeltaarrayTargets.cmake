@@ -12,9 +12,16 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   endif()
 endif()
 
-# deltaarray_program(<name> SOURCES <src>... [SIMBODY] [LIBS <lib>...])
+# The compiled mode's library is ours too: the same warnings and sanitizers.
+if(TARGET deltaarray_compiled)
+  target_link_libraries(deltaarray_compiled PRIVATE $<BUILD_INTERFACE:deltaarray_dev_flags>)
+endif()
+
+# deltaarray_program(<name> SOURCES <src>... [SIMBODY] [HEADER_ONLY] [LIBS <lib>...]): with
+# DELTAARRAY_COMPILED_LIB ON our programs are built in the compiled mode (they link
+# deltaarray::compiled, core/compiled_lib.hpp) unless HEADER_ONLY.
 function(deltaarray_program name)
-  cmake_parse_arguments(ARG "SIMBODY" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "SIMBODY;HEADER_ONLY" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   # Simbody 3.7's own headers do not compile as C++20 (its Vec/Mat comparison operators become
   # ambiguous with the rewritten candidates of C++20's operator==), so programs that include
@@ -26,6 +33,9 @@ function(deltaarray_program name)
   set_target_properties(${name} PROPERTIES CXX_STANDARD ${standard}
     CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
   target_link_libraries(${name} PRIVATE deltaarray::deltaarray deltaarray_dev_flags ${ARG_LIBS})
+  if(TARGET deltaarray::compiled AND NOT ARG_HEADER_ONLY)
+    target_link_libraries(${name} PRIVATE deltaarray::compiled)
+  endif()
   if(ARG_SIMBODY)
     target_link_libraries(${name} PRIVATE deltaarray::simbody)
   endif()

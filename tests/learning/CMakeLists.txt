@@ -7,3 +7,16 @@ deltaarray_test(test_learning_nn
 deltaarray_guard_allocations(test_learning_nn)
 deltaarray_sanitizer_optimize(test_learning_reps)
 deltaarray_sanitizer_optimize(test_learning_nn)
+
+# The two modes give the same results, bit for bit (core/compiled_lib.hpp): one program built
+# header-only and against deltaarray::compiled, their outputs compared. Where the build has the
+# compiled mode (DELTAARRAY_COMPILED_LIB: the test command's Release build).
+if(TARGET deltaarray::compiled)
+  deltaarray_program(learning_modes_compiled SOURCES modes_results.cpp)
+  deltaarray_program(learning_modes_header_only SOURCES modes_results.cpp HEADER_ONLY)
+  add_test(NAME learning.modes_agree COMMAND ${CMAKE_COMMAND}
+    -DFIRST=$<TARGET_FILE:learning_modes_header_only>
+    -DSECOND=$<TARGET_FILE:learning_modes_compiled>
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_outputs.cmake)
+  set_tests_properties(learning.modes_agree PROPERTIES LABELS unit)
+endif()

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "deltaarray/core/compiled_lib.hpp"
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/pose.hpp"
 #include "deltaarray/core/ranges.hpp"
@@ -47,17 +48,7 @@ struct PoseEstimatorOptions {
   double maxAge = 0.5;
 
   /// @throws invalid_argument for any setting that is not finite and > 0.
-  void validate() const {
-    checkPositive(accelerationDensity, "PoseEstimatorOptions", "accelerationDensity (m^2/s^3)");
-    checkPositive(angularAccelerationDensity, "PoseEstimatorOptions",
-                  "angularAccelerationDensity (rad^2/s^3)");
-    checkPositive(positionNoise, "PoseEstimatorOptions", "positionNoise (m)");
-    checkPositive(headingNoise, "PoseEstimatorOptions", "headingNoise (rad)");
-    checkPositive(initialVelocityStd, "PoseEstimatorOptions", "initialVelocityStd (m/s)");
-    checkPositive(initialAngularVelocityStd, "PoseEstimatorOptions",
-                  "initialAngularVelocityStd (rad/s)");
-    checkPositive(maxAge, "PoseEstimatorOptions", "maxAge (s)");
-  }
+  void validate() const;
 };
 
 /// What PoseEstimator::update did with a measurement.
@@ -122,25 +113,11 @@ class PoseEstimator {
   ///   core/ranges.hpp): before the first measurement age(t) = t - startTime, so a stream
   ///   that never starts is lost() too.
   /// @throws invalid_argument for invalid @p options or a @p startTime outside the time range.
-  explicit PoseEstimator(const PoseEstimatorOptions& options = {}, double startTime = 0.0)
-      : options_(options) {
-    options.validate();
-    checkTime(startTime, "PoseEstimator", "startTime (s)");
-    reset(startTime);
-  }
+  explicit PoseEstimator(const PoseEstimatorOptions& options = {}, double startTime = 0.0);
 
   /// Forgets every measurement; the stream is expected from @p startTime (s, within
   /// +-kMaxTimeS) on. @throws invalid_argument for a @p startTime outside the time range.
-  void reset(double startTime = 0.0) {
-    checkTime(startTime, "PoseEstimator::reset", "startTime (s)");
-    initialized_ = false;
-    time_ = startTime;
-    state_.setZero();
-    covariance_.setZero();
-    last_ = PoseMeasurement();
-    updates_ = 0;
-    rejected_ = 0;
-  }
+  void reset(double startTime = 0.0);
 
   /// Fuses @p m: initialises the state on the first measurement; otherwise predicts the state
   /// from time() to m.captureTime and corrects it with m.pose (a measurement captured at
@@ -150,78 +127,35 @@ class PoseEstimator {
   ///   (+-kMaxTimeS), a pose outside the position range (x, y within +-kMaxPositionM;
   ///   core/ranges.hpp), or an arrival before the capture (the state is unchanged). The
   ///   ranges keep the prediction finite: its dt^3 over a gap of 1e200 s would overflow.
-  EstimatorUpdate update(const PoseMeasurement& m) {
-    checkTime(m.captureTime, "PoseEstimator::update", "measurement captureTime (s)");
-    checkTime(m.arrivalTime, "PoseEstimator::update", "measurement arrivalTime (s)");
-    checkPose(m.pose, "PoseEstimator::update", "measured pose");
-    DELTAARRAY_CHECK(m.arrivalTime >= m.captureTime,
-                     "PoseEstimator::update: a measurement arrives after its capture, got "
-                     "arrivalTime "
-                         << m.arrivalTime << " s before captureTime " << m.captureTime << " s");
-    if (!initialized_) {
-      initialize(m);
-      return EstimatorUpdate::kInitialized;
-    }
-    if (m.captureTime < time_) {
-      ++rejected_;
-      return EstimatorUpdate::kRejectedOutOfOrder;
-    }
-    predictInPlace(m.captureTime - time_);
-    time_ = m.captureTime;
-    correct(m.pose);
-    last_ = m;
-    ++updates_;
-    return EstimatorUpdate::kUpdated;
-  }
+  EstimatorUpdate update(const PoseMeasurement& m);
 
   /// The pose predicted to time @p t (s, >= time()): position + velocity (t - time()),
   /// heading wrapped to (-pi, pi]. The state is not changed. Allocation-free.
   /// @throws invalid_argument before the first measurement, or for a @p t outside the time
   ///   range (core/ranges.hpp) or before time() (the filter holds no past).
-  Pose2 estimate(double t) const {
-    const double dt = stepTo(t, "PoseEstimator::estimate");
-    return Pose2(state_(0) + dt * state_(3), state_(1) + dt * state_(4),
-                 wrapAngle(state_(2) + dt * state_(5)));
-  }
+  Pose2 estimate(double t) const;
 
   /// The velocity at time @p t (s, >= time()): the centre's world-frame velocity, m/s, and the
   /// turn rate, rad/s (the same at every t under the constant-velocity model; the time is
   /// validated as for estimate() so that another model can take this one's place).
   /// @throws invalid_argument as estimate().
-  Twist2 velocity(double t) const {
-    stepTo(t, "PoseEstimator::velocity");
-    return Twist2(Vec2(state_(3), state_(4)), state_(5));
-  }
+  Twist2 velocity(double t) const;
 
   /// The state's covariance predicted to time @p t (s, >= time()): F P F^T + Q(t - time()),
   /// in the order (x, y, theta, v_x, v_y, omega); m, rad, s units.
   /// @throws invalid_argument as estimate().
-  PoseCovariance covariance(double t) const {
-    const double dt = stepTo(t, "PoseEstimator::covariance");
-    PoseCovariance p = covariance_;
-    predictCovariance(p, dt);
-    return p;
-  }
+  PoseCovariance covariance(double t) const;
 
   /// The pose a loop using @p policy acts on at time @p t: the last measurement's pose as it
   /// arrived for kHoldLast, estimate(t) for kPredict.
   /// @throws invalid_argument for kUnset, and as estimate().
-  Pose2 poseFor(double t, HoldPolicy policy) const {
-    DELTAARRAY_CHECK(policy != HoldPolicy::kUnset,
-                     "PoseEstimator::poseFor: a hold policy must be stated (kHoldLast or "
-                     "kPredict), got kUnset");
-    const Pose2 predicted = estimate(t);  // validates t and the initialisation
-    return policy == HoldPolicy::kHoldLast ? last_.pose : predicted;
-  }
+  Pose2 poseFor(double t, HoldPolicy policy) const;
 
   /// Time since the capture of the last measurement used (before any: since the start time),
   /// s; it grows through dropouts and after the stream stops. Not negative-checked: a @p t
   /// before time() gives a negative age.
   /// @throws invalid_argument for a @p t outside the time range (core/ranges.hpp).
-  double age(double t) const {
-    checkTime(t, "PoseEstimator::age", "time t (s)");
-    return t - time_;
-  }
+  double age(double t) const;
 
   /// True when age(@p t) > maxAge: no usable measurement for too long (the stream stopped, or
   /// never started), so a closed loop should stop with a status instead of steering on an
@@ -247,73 +181,16 @@ class PoseEstimator {
   const PoseEstimatorOptions& options() const { return options_; }
 
  private:
-  void initialize(const PoseMeasurement& m) {
-    state_ << m.pose.x, m.pose.y, wrapAngle(m.pose.yaw), 0.0, 0.0, 0.0;
-    const double sp = options_.positionNoise, sh = options_.headingNoise;
-    const double sv = options_.initialVelocityStd, sw = options_.initialAngularVelocityStd;
-    covariance_.setZero();
-    covariance_.diagonal() << sp * sp, sp * sp, sh * sh, sv * sv, sv * sv, sw * sw;
-    time_ = m.captureTime;
-    last_ = m;
-    initialized_ = true;
-  }
+  void initialize(const PoseMeasurement& m);
 
-  double stepTo(double t, const char* where) const {
-    DELTAARRAY_CHECK(initialized_, where << ": no measurement yet (check initialized())");
-    checkTime(t, where, "time t (s)");
-    DELTAARRAY_CHECK(t >= time_, where << ": time t must be >= time() = " << time_
-                                       << " s (the capture time of the last measurement "
-                                          "used; the filter holds no past), got "
-                                       << t);
-    return t - time_;
-  }
+  double stepTo(double t, const char* where) const;
 
-  void predictInPlace(double dt) {
-    state_.head<3>() += dt * state_.tail<3>();
-    state_(2) = wrapAngle(state_(2));
-    predictCovariance(covariance_, dt);
-  }
+  void predictInPlace(double dt);
 
   // P <- F P F^T + Q for F = [I dt I; 0 I], blockwise (no 6 x 6 products).
-  void predictCovariance(PoseCovariance& p, double dt) const {
-    if (dt == 0.0) return;
-    const Mat3 a = p.topLeftCorner<3, 3>(), b = p.topRightCorner<3, 3>(),
-               d = p.bottomRightCorner<3, 3>();
-    // [A B; B^T D] -> [A + dt (B + B^T) + dt^2 D,  B + dt D;  (.)^T,  D]
-    const Mat3 bd = b + dt * d;
-    p.topLeftCorner<3, 3>() = a + dt * (b + b.transpose()) + dt * dt * d;
-    p.topRightCorner<3, 3>() = bd;
-    p.bottomLeftCorner<3, 3>() = bd.transpose();
-    const Vec3 qc(options_.accelerationDensity, options_.accelerationDensity,
-                  options_.angularAccelerationDensity);
-    const double dt2 = dt * dt, dt3 = dt2 * dt;
-    for (int i = 0; i < 3; ++i) {
-      p(i, i) += qc(i) * dt3 / 3.0;
-      p(i, i + 3) += qc(i) * dt2 / 2.0;
-      p(i + 3, i) += qc(i) * dt2 / 2.0;
-      p(i + 3, i + 3) += qc(i) * dt;
-    }
-  }
+  void predictCovariance(PoseCovariance& p, double dt) const;
 
-  void correct(const Pose2& z) {
-    const Vec3 innovation(z.x - state_(0), z.y - state_(1), wrapAngle(z.yaw - state_(2)));
-    const double sp2 = options_.positionNoise * options_.positionNoise;
-    const double sh2 = options_.headingNoise * options_.headingNoise;
-    const Vec3 r(sp2, sp2, sh2);
-    Mat3 s = covariance_.topLeftCorner<3, 3>();
-    s.diagonal() += r;
-    // K = P H^T S^-1 = P.leftCols<3>() S^-1 (S symmetric positive definite).
-    const Eigen::Matrix<double, 6, 3> k =
-        s.llt().solve(covariance_.leftCols<3>().transpose()).transpose();
-    state_ += k * innovation;
-    state_(2) = wrapAngle(state_(2));
-    // Joseph form: (I - K H) P (I - K H)^T + K R K^T.
-    PoseCovariance ikh = PoseCovariance::Identity();
-    ikh.leftCols<3>() -= k;
-    PoseCovariance p = ikh * covariance_ * ikh.transpose();
-    p.noalias() += k * r.asDiagonal() * k.transpose();
-    covariance_ = 0.5 * (p + p.transpose());
-  }
+  void correct(const Pose2& z);
 
   PoseEstimatorOptions options_;
   bool initialized_ = false;
@@ -331,7 +208,166 @@ class PoseEstimator {
 /// fast as the tick needs no policy.
 /// @throws invalid_argument for invalid camera options, a tickLength that is not finite and
 ///   > 0, or a camera slower than the tick with HoldPolicy::kUnset.
-inline void checkCameraLoop(const CameraOptions& camera, HoldPolicy policy, double tickLength) {
+void checkCameraLoop(const CameraOptions& camera, HoldPolicy policy, double tickLength);
+
+// Definitions: inline in the header-only mode, compiled once into
+// deltaarray::compiled in the compiled mode (core/compiled_lib.hpp).
+#if !defined(DELTAARRAY_COMPILED_LIB) || defined(DELTAARRAY_COMPILING_LIB)
+DELTAARRAY_INLINE void PoseEstimatorOptions::validate() const {
+  checkPositive(accelerationDensity, "PoseEstimatorOptions", "accelerationDensity (m^2/s^3)");
+  checkPositive(angularAccelerationDensity, "PoseEstimatorOptions",
+                "angularAccelerationDensity (rad^2/s^3)");
+  checkPositive(positionNoise, "PoseEstimatorOptions", "positionNoise (m)");
+  checkPositive(headingNoise, "PoseEstimatorOptions", "headingNoise (rad)");
+  checkPositive(initialVelocityStd, "PoseEstimatorOptions", "initialVelocityStd (m/s)");
+  checkPositive(initialAngularVelocityStd, "PoseEstimatorOptions",
+                "initialAngularVelocityStd (rad/s)");
+  checkPositive(maxAge, "PoseEstimatorOptions", "maxAge (s)");
+}
+
+DELTAARRAY_INLINE PoseEstimator::PoseEstimator(const PoseEstimatorOptions& options,
+                                               double startTime)
+    : options_(options) {
+  options.validate();
+  checkTime(startTime, "PoseEstimator", "startTime (s)");
+  reset(startTime);
+}
+
+DELTAARRAY_INLINE void PoseEstimator::reset(double startTime) {
+  checkTime(startTime, "PoseEstimator::reset", "startTime (s)");
+  initialized_ = false;
+  time_ = startTime;
+  state_.setZero();
+  covariance_.setZero();
+  last_ = PoseMeasurement();
+  updates_ = 0;
+  rejected_ = 0;
+}
+
+DELTAARRAY_INLINE EstimatorUpdate PoseEstimator::update(const PoseMeasurement& m) {
+  checkTime(m.captureTime, "PoseEstimator::update", "measurement captureTime (s)");
+  checkTime(m.arrivalTime, "PoseEstimator::update", "measurement arrivalTime (s)");
+  checkPose(m.pose, "PoseEstimator::update", "measured pose");
+  DELTAARRAY_CHECK(m.arrivalTime >= m.captureTime,
+                   "PoseEstimator::update: a measurement arrives after its capture, got "
+                   "arrivalTime "
+                       << m.arrivalTime << " s before captureTime " << m.captureTime << " s");
+  if (!initialized_) {
+    initialize(m);
+    return EstimatorUpdate::kInitialized;
+  }
+  if (m.captureTime < time_) {
+    ++rejected_;
+    return EstimatorUpdate::kRejectedOutOfOrder;
+  }
+  predictInPlace(m.captureTime - time_);
+  time_ = m.captureTime;
+  correct(m.pose);
+  last_ = m;
+  ++updates_;
+  return EstimatorUpdate::kUpdated;
+}
+
+DELTAARRAY_INLINE Pose2 PoseEstimator::estimate(double t) const {
+  const double dt = stepTo(t, "PoseEstimator::estimate");
+  return Pose2(state_(0) + dt * state_(3), state_(1) + dt * state_(4),
+               wrapAngle(state_(2) + dt * state_(5)));
+}
+
+DELTAARRAY_INLINE Twist2 PoseEstimator::velocity(double t) const {
+  stepTo(t, "PoseEstimator::velocity");
+  return Twist2(Vec2(state_(3), state_(4)), state_(5));
+}
+
+DELTAARRAY_INLINE PoseCovariance PoseEstimator::covariance(double t) const {
+  const double dt = stepTo(t, "PoseEstimator::covariance");
+  PoseCovariance p = covariance_;
+  predictCovariance(p, dt);
+  return p;
+}
+
+DELTAARRAY_INLINE Pose2 PoseEstimator::poseFor(double t, HoldPolicy policy) const {
+  DELTAARRAY_CHECK(policy != HoldPolicy::kUnset,
+                   "PoseEstimator::poseFor: a hold policy must be stated (kHoldLast or "
+                   "kPredict), got kUnset");
+  const Pose2 predicted = estimate(t);  // validates t and the initialisation
+  return policy == HoldPolicy::kHoldLast ? last_.pose : predicted;
+}
+
+DELTAARRAY_INLINE double PoseEstimator::age(double t) const {
+  checkTime(t, "PoseEstimator::age", "time t (s)");
+  return t - time_;
+}
+
+DELTAARRAY_INLINE void PoseEstimator::initialize(const PoseMeasurement& m) {
+  state_ << m.pose.x, m.pose.y, wrapAngle(m.pose.yaw), 0.0, 0.0, 0.0;
+  const double sp = options_.positionNoise, sh = options_.headingNoise;
+  const double sv = options_.initialVelocityStd, sw = options_.initialAngularVelocityStd;
+  covariance_.setZero();
+  covariance_.diagonal() << sp * sp, sp * sp, sh * sh, sv * sv, sv * sv, sw * sw;
+  time_ = m.captureTime;
+  last_ = m;
+  initialized_ = true;
+}
+
+DELTAARRAY_INLINE double PoseEstimator::stepTo(double t, const char* where) const {
+  DELTAARRAY_CHECK(initialized_, where << ": no measurement yet (check initialized())");
+  checkTime(t, where, "time t (s)");
+  DELTAARRAY_CHECK(t >= time_, where << ": time t must be >= time() = " << time_
+                                     << " s (the capture time of the last measurement "
+                                        "used; the filter holds no past), got "
+                                     << t);
+  return t - time_;
+}
+
+DELTAARRAY_INLINE void PoseEstimator::predictInPlace(double dt) {
+  state_.head<3>() += dt * state_.tail<3>();
+  state_(2) = wrapAngle(state_(2));
+  predictCovariance(covariance_, dt);
+}
+
+DELTAARRAY_INLINE void PoseEstimator::predictCovariance(PoseCovariance& p, double dt) const {
+  if (dt == 0.0) return;
+  const Mat3 a = p.topLeftCorner<3, 3>(), b = p.topRightCorner<3, 3>(),
+             d = p.bottomRightCorner<3, 3>();
+  // [A B; B^T D] -> [A + dt (B + B^T) + dt^2 D,  B + dt D;  (.)^T,  D]
+  const Mat3 bd = b + dt * d;
+  p.topLeftCorner<3, 3>() = a + dt * (b + b.transpose()) + dt * dt * d;
+  p.topRightCorner<3, 3>() = bd;
+  p.bottomLeftCorner<3, 3>() = bd.transpose();
+  const Vec3 qc(options_.accelerationDensity, options_.accelerationDensity,
+                options_.angularAccelerationDensity);
+  const double dt2 = dt * dt, dt3 = dt2 * dt;
+  for (int i = 0; i < 3; ++i) {
+    p(i, i) += qc(i) * dt3 / 3.0;
+    p(i, i + 3) += qc(i) * dt2 / 2.0;
+    p(i + 3, i) += qc(i) * dt2 / 2.0;
+    p(i + 3, i + 3) += qc(i) * dt;
+  }
+}
+
+DELTAARRAY_INLINE void PoseEstimator::correct(const Pose2& z) {
+  const Vec3 innovation(z.x - state_(0), z.y - state_(1), wrapAngle(z.yaw - state_(2)));
+  const double sp2 = options_.positionNoise * options_.positionNoise;
+  const double sh2 = options_.headingNoise * options_.headingNoise;
+  const Vec3 r(sp2, sp2, sh2);
+  Mat3 s = covariance_.topLeftCorner<3, 3>();
+  s.diagonal() += r;
+  // K = P H^T S^-1 = P.leftCols<3>() S^-1 (S symmetric positive definite).
+  const Eigen::Matrix<double, 6, 3> k =
+      s.llt().solve(covariance_.leftCols<3>().transpose()).transpose();
+  state_ += k * innovation;
+  state_(2) = wrapAngle(state_(2));
+  // Joseph form: (I - K H) P (I - K H)^T + K R K^T.
+  PoseCovariance ikh = PoseCovariance::Identity();
+  ikh.leftCols<3>() -= k;
+  PoseCovariance p = ikh * covariance_ * ikh.transpose();
+  p.noalias() += k * r.asDiagonal() * k.transpose();
+  covariance_ = 0.5 * (p + p.transpose());
+}
+
+DELTAARRAY_INLINE void checkCameraLoop(const CameraOptions& camera, HoldPolicy policy,
+                                       double tickLength) {
   camera.validate();
   checkPositive(tickLength, "checkCameraLoop", "tickLength (s)");
   DELTAARRAY_CHECK(policy != HoldPolicy::kUnset || camera.framePeriod() <= tickLength,
@@ -341,5 +377,6 @@ inline void checkCameraLoop(const CameraOptions& camera, HoldPolicy policy, doub
                        << " s, so some ticks get no frame: state a hold policy "
                           "(HoldPolicy::kHoldLast or HoldPolicy::kPredict), got kUnset");
 }
+#endif
 
 }  // namespace deltaarray

@@ -325,4 +325,12 @@ RepsRunResult RepsType<Dual>::run(Objective&& objective, int epochs, Callback&& 
   return result;
 }
 
+// The compiled mode (core/compiled_lib.hpp): REPS with the default solver is instantiated once
+// in deltaarray::compiled (its member templates, such as run(), still where they are used).
+#if defined(DELTAARRAY_COMPILED_LIB) && !defined(DELTAARRAY_COMPILING_LIB)
+extern template class RepsType<NewtonDual>;
+extern template RepsWeighting repsWeighting<NewtonDual>(const Eigen::VectorXd&, double,
+                                                        const NewtonDual&);
+#endif
+
 }  // namespace deltaarray

@@ -23,6 +23,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "deltaarray/core/compiled_lib.hpp"
 #include "deltaarray/core/error.hpp"
 
 namespace deltaarray {
@@ -39,19 +40,7 @@ enum class RepsDualStatus {
 };
 
 /// Name of @p s: "converged", "constraint_inactive", "no_information", "max_iterations".
-inline const char* toString(RepsDualStatus s) {
-  switch (s) {
-    case RepsDualStatus::kConverged:
-      return "converged";
-    case RepsDualStatus::kConstraintInactive:
-      return "constraint_inactive";
-    case RepsDualStatus::kNoInformation:
-      return "no_information";
-    case RepsDualStatus::kMaxIterations:
-      return "max_iterations";
-  }
-  return "unknown";
-}
+const char* toString(RepsDualStatus s);
 
 /// Value and derivatives of the REPS dual at one eta (all finite for eta > 0).
 struct RepsDualValue {
@@ -65,7 +54,7 @@ struct RepsDualValue {
 /// evaluated stably (shift by max R).
 /// @param returns N >= 1 finite returns. @param epsilon KL bound > 0. @param eta > 0.
 /// @throws invalid_argument on empty or non-finite returns, epsilon or eta not finite and > 0.
-inline RepsDualValue repsDual(const Eigen::VectorXd& returns, double epsilon, double eta);
+RepsDualValue repsDual(const Eigen::VectorXd& returns, double epsilon, double eta);
 
 /// The problem a dual solver sees: returns shifted so that max r_i = 0, not all equal, and
 /// an epsilon for which a finite minimiser exists, with a guaranteed bracket of log(eta):
@@ -96,7 +85,7 @@ struct NewtonDual {
   int maxIterations = 100;   ///< dual evaluations
 
   /// Solves @p problem. Preconditions as documented on RepsDualProblem.
-  inline RepsDualSolution solve(const RepsDualProblem& problem) const;
+  RepsDualSolution solve(const RepsDualProblem& problem) const;
 };
 
 /// A reference dual solver: bisection on log(eta) to a bracket width of 1e-12 (about 45
@@ -106,7 +95,7 @@ struct BisectionDual {
   int maxIterations = 400;   ///< dual evaluations
 
   /// Solves @p problem. Preconditions as documented on RepsDualProblem.
-  inline RepsDualSolution solve(const RepsDualProblem& problem) const;
+  RepsDualSolution solve(const RepsDualProblem& problem) const;
 };
 
 /// True when @p T is a REPS dual solver: `RepsDualSolution T::solve(const RepsDualProblem&)
@@ -208,7 +197,25 @@ inline void checkReturns(const Eigen::VectorXd& returns, const char* where) {
 
 }  // namespace detail
 
-inline RepsDualValue repsDual(const Eigen::VectorXd& returns, double epsilon, double eta) {
+// Definitions: inline in the header-only mode, compiled once into
+// deltaarray::compiled in the compiled mode (core/compiled_lib.hpp).
+#if !defined(DELTAARRAY_COMPILED_LIB) || defined(DELTAARRAY_COMPILING_LIB)
+DELTAARRAY_INLINE const char* toString(RepsDualStatus s) {
+  switch (s) {
+    case RepsDualStatus::kConverged:
+      return "converged";
+    case RepsDualStatus::kConstraintInactive:
+      return "constraint_inactive";
+    case RepsDualStatus::kNoInformation:
+      return "no_information";
+    case RepsDualStatus::kMaxIterations:
+      return "max_iterations";
+  }
+  return "unknown";
+}
+
+DELTAARRAY_INLINE RepsDualValue repsDual(const Eigen::VectorXd& returns, double epsilon,
+                                         double eta) {
   detail::checkReturns(returns, "repsDual");
   checkPositive(epsilon, "repsDual", "epsilon");
   checkPositive(eta, "repsDual", "eta");
@@ -223,7 +230,7 @@ inline RepsDualValue repsDual(const Eigen::VectorXd& returns, double epsilon, do
   return v;
 }
 
-inline RepsDualSolution NewtonDual::solve(const RepsDualProblem& problem) const {
+DELTAARRAY_INLINE RepsDualSolution NewtonDual::solve(const RepsDualProblem& problem) const {
   const Eigen::VectorXd& r = problem.shiftedReturns;
   const double eps = problem.epsilon;
   double lo = problem.logEtaLow, hi = problem.logEtaHigh;
@@ -262,7 +269,7 @@ inline RepsDualSolution NewtonDual::solve(const RepsDualProblem& problem) const 
   return sol;
 }
 
-inline RepsDualSolution BisectionDual::solve(const RepsDualProblem& problem) const {
+DELTAARRAY_INLINE RepsDualSolution BisectionDual::solve(const RepsDualProblem& problem) const {
   double lo = problem.logEtaLow, hi = problem.logEtaHigh;
   RepsDualSolution sol;
   while (hi - lo > tolerance && sol.iterations < maxIterations) {
@@ -278,6 +285,7 @@ inline RepsDualSolution BisectionDual::solve(const RepsDualProblem& problem) con
   sol.converged = hi - lo <= tolerance;
   return sol;
 }
+#endif
 
 template <typename Dual>
 RepsWeighting repsWeighting(const Eigen::VectorXd& returns, double epsilon, const Dual& dual) {

@@ -16,6 +16,12 @@ target_link_libraries(consumer PRIVATE deltaarray::deltaarray)
 if(CONSUMER_MODE STREQUAL "add_subdirectory")
   target_compile_definitions(consumer PRIVATE CONSUMER_HEADERS_IT_USES=1)
 endif()
+# The compiled mode, when the package has its library (built with DELTAARRAY_COMPILED_LIB=ON):
+# the consumer links it, so the installed library is used as a user would.
+if(TARGET deltaarray::compiled)
+  target_link_libraries(consumer PRIVATE deltaarray::compiled)
+  message(STATUS "consumer: deltaarray::compiled found, built in the compiled mode")
+endif()
 
 # deltaarray::mpi, when the package has it: a program on it must build (and link MPI).
 if(TARGET deltaarray::mpi)

@@ -7,6 +7,7 @@
 #include <memory>
 #include <ostream>
 
+#include "deltaarray/core/compiled_lib.hpp"
 #include "deltaarray/learning/nn/layer.hpp"
 
 namespace deltaarray::nn {
@@ -21,16 +22,7 @@ class Dense final : public Layer {
   /// @param input shape of one input sample (flattened). @param outputs number of outputs >= 1.
   /// @throws invalid_argument on an invalid shape, outputs < 1 or > kMaxShapeSize, or more
   ///         than kMaxLayerParameters parameters (outputs (inputs + 1)).
-  Dense(Shape input, Eigen::Index outputs) : in_(input), out_(outputs) {
-    DELTAARRAY_CHECK(input.valid(), "Dense: input shape must be valid (extents >= 1, at most "
-                                        << kMaxShapeSize << " features), got " << input);
-    DELTAARRAY_CHECK(outputs >= 1 && outputs <= kMaxShapeSize,
-                     "Dense: outputs must be in [1, " << kMaxShapeSize << "], got " << outputs);
-    DELTAARRAY_CHECK(detail::productAtMost(outputs, input.size() + 1, kMaxLayerParameters) >= 0,
-                     "Dense: " << outputs << " outputs of " << input.size()
-                               << " inputs need more than " << kMaxLayerParameters
-                               << " parameters (outputs x (inputs + 1))");
-  }
+  Dense(Shape input, Eigen::Index outputs);
 
   /// "dense".
   const char* kind() const override { return "dense"; }
@@ -46,39 +38,19 @@ class Dense final : public Layer {
     grads_ = grads;
   }
   /// Glorot-uniform weights, zero biases.
-  void initialize(Rng& rng) override {
-    const double a = std::sqrt(6.0 / static_cast<double>(in_.size() + out_));
-    auto w = weights();
-    for (Eigen::Index j = 0; j < w.cols(); ++j) {
-      for (Eigen::Index i = 0; i < w.rows(); ++i)
-        w(i, j) = rng.uniform(-a, a);
-    }
-    bias().setZero();
-  }
+  void initialize(Rng& rng) override;
 
   /// Y = W X + b 1^T (one matrix product).
-  void forward(ConstBatchRef in, BatchRef out) override {
-    detail::checkBatch(in, out, in_, outputShape(), "Dense::forward");
-    out.noalias() = weights() * in;
-    out.colwise() += bias();
-  }
+  void forward(ConstBatchRef in, BatchRef out) override;
 
   /// dW = dY X^T, db = dY 1, dX = W^T dY.
   void backward(ConstBatchRef in, ConstBatchRef /*out*/, ConstBatchRef gradOut, BatchRef gradIn,
-                bool computeGradIn) override {
-    Eigen::Map<Eigen::MatrixXd> gw(grads_, out_, in_.size());
-    Eigen::Map<Eigen::VectorXd> gb(grads_ + out_ * in_.size(), out_);
-    gw.noalias() = gradOut * in.transpose();
-    gb.noalias() = gradOut.rowwise().sum();
-    if (computeGradIn) gradIn.noalias() = weights().transpose() * gradOut;
-  }
+                bool computeGradIn) override;
 
   /// "dense C H W outputs".
-  void writeConfig(std::ostream& os) const override {
-    os << kind() << ' ' << in_.channels << ' ' << in_.height << ' ' << in_.width << ' ' << out_;
-  }
+  void writeConfig(std::ostream& os) const override;
   /// An unbound copy.
-  std::unique_ptr<Layer> clone() const override { return std::make_unique<Dense>(in_, out_); }
+  std::unique_ptr<Layer> clone() const override;
 
   /// The weight matrix W (out x in), a view of the bound parameters.
   Eigen::Map<Eigen::MatrixXd> weights() const {
@@ -95,5 +67,53 @@ class Dense final : public Layer {
   double* params_ = nullptr;
   double* grads_ = nullptr;
 };
+
+// Definitions: inline in the header-only mode, compiled once into
+// deltaarray::compiled in the compiled mode (core/compiled_lib.hpp).
+#if !defined(DELTAARRAY_COMPILED_LIB) || defined(DELTAARRAY_COMPILING_LIB)
+DELTAARRAY_INLINE Dense::Dense(Shape input, Eigen::Index outputs) : in_(input), out_(outputs) {
+  DELTAARRAY_CHECK(input.valid(), "Dense: input shape must be valid (extents >= 1, at most "
+                                      << kMaxShapeSize << " features), got " << input);
+  DELTAARRAY_CHECK(outputs >= 1 && outputs <= kMaxShapeSize,
+                   "Dense: outputs must be in [1, " << kMaxShapeSize << "], got " << outputs);
+  DELTAARRAY_CHECK(detail::productAtMost(outputs, input.size() + 1, kMaxLayerParameters) >= 0,
+                   "Dense: " << outputs << " outputs of " << input.size()
+                             << " inputs need more than " << kMaxLayerParameters
+                             << " parameters (outputs x (inputs + 1))");
+}
+
+DELTAARRAY_INLINE void Dense::initialize(Rng& rng) {
+  const double a = std::sqrt(6.0 / static_cast<double>(in_.size() + out_));
+  auto w = weights();
+  for (Eigen::Index j = 0; j < w.cols(); ++j) {
+    for (Eigen::Index i = 0; i < w.rows(); ++i)
+      w(i, j) = rng.uniform(-a, a);
+  }
+  bias().setZero();
+}
+
+DELTAARRAY_INLINE void Dense::forward(ConstBatchRef in, BatchRef out) {
+  detail::checkBatch(in, out, in_, outputShape(), "Dense::forward");
+  out.noalias() = weights() * in;
+  out.colwise() += bias();
+}
+
+DELTAARRAY_INLINE void Dense::backward(ConstBatchRef in, ConstBatchRef /*out*/,
+                                       ConstBatchRef gradOut, BatchRef gradIn, bool computeGradIn) {
+  Eigen::Map<Eigen::MatrixXd> gw(grads_, out_, in_.size());
+  Eigen::Map<Eigen::VectorXd> gb(grads_ + out_ * in_.size(), out_);
+  gw.noalias() = gradOut * in.transpose();
+  gb.noalias() = gradOut.rowwise().sum();
+  if (computeGradIn) gradIn.noalias() = weights().transpose() * gradOut;
+}
+
+DELTAARRAY_INLINE void Dense::writeConfig(std::ostream& os) const {
+  os << kind() << ' ' << in_.channels << ' ' << in_.height << ' ' << in_.width << ' ' << out_;
+}
+
+DELTAARRAY_INLINE std::unique_ptr<Layer> Dense::clone() const {
+  return std::make_unique<Dense>(in_, out_);
+}
+#endif
 
 }  // namespace deltaarray::nn

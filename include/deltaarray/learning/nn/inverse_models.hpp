@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "deltaarray/core/compiled_lib.hpp"
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/learning/nn/activation.hpp"
@@ -46,20 +47,8 @@ struct InverseMlpOptions {
 /// A dense network @p inputs -> hidden[0] -> ... -> @p outputs, @p activation after every
 /// hidden layer and a linear output, initialised from @p seed.
 /// @throws invalid_argument for a non-positive size.
-inline Sequential makeMlp(Eigen::Index inputs, const std::vector<Eigen::Index>& hidden,
-                          Eigen::Index outputs, ActivationKind activation, std::uint64_t seed) {
-  DELTAARRAY_CHECK(inputs >= 1 && outputs >= 1, "makeMlp: inputs and outputs must be >= 1, got "
-                                                    << inputs << " and " << outputs);
-  Sequential net(flatShape(inputs));
-  for (Eigen::Index h : hidden) {
-    DELTAARRAY_CHECK(h >= 1, "makeMlp: hidden layer sizes must be >= 1, got " << h);
-    net.add<Dense>(h);
-    net.add<Activation>(activation);
-  }
-  net.add<Dense>(outputs);
-  net.initialize(seed);
-  return net;
-}
+Sequential makeMlp(Eigen::Index inputs, const std::vector<Eigen::Index>& hidden,
+                   Eigen::Index outputs, ActivationKind activation, std::uint64_t seed);
 
 /// Options of the transposed-convolution inverse model. The paper gives the structure
 /// (dense, then two 2 x 2 stride-2 transposed convolutions, linear output) but not the
@@ -256,5 +245,25 @@ class InverseModel {
   Standardizer std_;
   Eigen::MatrixXd input_;
 };
+
+// Definitions: inline in the header-only mode, compiled once into
+// deltaarray::compiled in the compiled mode (core/compiled_lib.hpp).
+#if !defined(DELTAARRAY_COMPILED_LIB) || defined(DELTAARRAY_COMPILING_LIB)
+DELTAARRAY_INLINE Sequential makeMlp(Eigen::Index inputs, const std::vector<Eigen::Index>& hidden,
+                                     Eigen::Index outputs, ActivationKind activation,
+                                     std::uint64_t seed) {
+  DELTAARRAY_CHECK(inputs >= 1 && outputs >= 1, "makeMlp: inputs and outputs must be >= 1, got "
+                                                    << inputs << " and " << outputs);
+  Sequential net(flatShape(inputs));
+  for (Eigen::Index h : hidden) {
+    DELTAARRAY_CHECK(h >= 1, "makeMlp: hidden layer sizes must be >= 1, got " << h);
+    net.add<Dense>(h);
+    net.add<Activation>(activation);
+  }
+  net.add<Dense>(outputs);
+  net.initialize(seed);
+  return net;
+}
+#endif
 
 }  // namespace deltaarray::nn

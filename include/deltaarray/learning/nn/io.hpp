@@ -41,6 +41,7 @@
 #include <utility>
 #include <vector>
 
+#include "deltaarray/core/compiled_lib.hpp"
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/text_file.hpp"
 #include "deltaarray/learning/nn/activation.hpp"
@@ -64,97 +65,148 @@ class TokenReader {
  public:
   TokenReader(std::istream& is, const char* where) : is_(is), where_(where) {}
 
-  std::string token(const char* what) {
-    std::string t;
-    DELTAARRAY_CHECK(
-        static_cast<bool>(is_ >> t),
-        where_ << ": unexpected end of input (truncated file?) while reading " << what);
-    return t;
-  }
-  void expect(const char* word) {
-    const std::string t = token(word);
-    DELTAARRAY_CHECK(t == word, where_ << ": expected '" << word << "', got '" << t << "'");
-  }
-  long integer(const char* what, long lo, long hi) {
-    const std::string t = token(what);
-    char* end = nullptr;
-    errno = 0;
-    const long v = std::strtol(t.c_str(), &end, 10);
-    DELTAARRAY_CHECK(errno == 0 && end != t.c_str() && *end == '\0' && v >= lo && v <= hi,
-                     where_ << ": " << what << " must be an integer in [" << lo << ", " << hi
-                            << "], got '" << t << "'");
-    return v;
-  }
-  double real(const char* what, long index) {
-    std::string t;
-    DELTAARRAY_CHECK(static_cast<bool>(is_ >> t),
-                     where_ << ": unexpected end of input (truncated file?) while reading " << what
-                            << ' ' << index);
-    char* end = nullptr;
-    const double v = std::strtod(t.c_str(), &end);
-    DELTAARRAY_CHECK(
-        end != t.c_str() && *end == '\0' && std::isfinite(v),
-        where_ << ": " << what << ' ' << index << " must be a finite number, got '" << t << "'");
-    return v;
-  }
-  Shape shape(const char* what) {
-    Shape s;
-    s.channels = integer(what, 1, kMaxFileShapeSize);
-    s.height = integer(what, 1, kMaxFileShapeSize);
-    s.width = integer(what, 1, kMaxFileShapeSize);
-    DELTAARRAY_CHECK(productAtMost(productAtMost(s.channels, s.height, kMaxFileShapeSize), s.width,
-                                   kMaxFileShapeSize) >= 0,
-                     where_ << ": " << what << " " << s << " has more than " << kMaxFileShapeSize
-                            << " features");
-    return s;
-  }
+  std::string token(const char* what);
+  void expect(const char* word);
+  long integer(const char* what, long lo, long hi);
+  double real(const char* what, long index);
+  Shape shape(const char* what);
   /// Requires that @p count values of at least two characters each ("0" and a separator)
   /// fit in the rest of the input, when the stream can tell (a seekable one); a declared
   /// count is checked this way before anything is allocated for it.
-  void checkFits(long count, const char* what) {
-    const std::streamoff left = remaining();
-    DELTAARRAY_CHECK(left < 0 || count <= left / 2 + 1,
-                     where_ << ": " << count << ' ' << what << " values are declared but only "
-                            << left << " characters remain (truncated or corrupt file?)");
-  }
+  void checkFits(long count, const char* what);
   /// @p count finite numbers, stored as they are read (no allocation ahead of the input).
-  Eigen::VectorXd reals(long count, const char* what) {
-    checkFits(count, what);
-    std::vector<double> v;
-    v.reserve(static_cast<std::size_t>(std::min(count, 1L << 16)));
-    for (long i = 0; i < count; ++i)
-      v.push_back(real(what, i));
-    return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-  }
+  Eigen::VectorXd reals(long count, const char* what);
 
  private:
   // Characters left after the read position, or -1 when the stream cannot tell.
-  std::streamoff remaining() {
-    if (!is_) return -1;
-    const std::istream::pos_type here = is_.tellg();
-    if (here == std::istream::pos_type(-1)) return -1;
-    is_.seekg(0, std::ios_base::end);
-    const std::istream::pos_type end = is_.tellg();
-    is_.clear();
-    is_.seekg(here);
-    if (end == std::istream::pos_type(-1) || !is_) {
-      is_.clear();
-      return -1;
-    }
-    return static_cast<std::streamoff>(end - here);
-  }
+  std::streamoff remaining();
 
   std::istream& is_;
   const char* where_;
 };
 
-inline void writeReal(std::ostream& os, double v) {
+void writeReal(std::ostream& os, double v);
+
+std::unique_ptr<Layer> readLayer(TokenReader& in, const Shape& expectedInput);
+
+}  // namespace detail
+
+/// Writes @p net in the format of io.hpp.
+/// @throws invalid_argument if the stream fails.
+void save(std::ostream& os, const Sequential& net);
+
+/// Reads a network written by save().
+///
+/// The layers are built (they hold no storage) and their parameter count checked against the
+/// declared one and the rest of the input before the network allocates its parameters.
+/// @throws invalid_argument on any malformed, inconsistent, oversized or truncated input.
+Sequential loadSequential(std::istream& is);
+
+/// Writes @p s as a `standardizer` block. @throws invalid_argument if the stream fails.
+void save(std::ostream& os, const Standardizer& s);
+
+/// Reads a `standardizer` block. @throws invalid_argument on malformed or truncated input.
+Standardizer loadStandardizer(std::istream& is);
+
+/// Saves @p net to the file @p path, all or nothing (writeFileAtomically(), core/text_file.hpp).
+/// @throws io_error "saveFile: cannot write PATH: reason" if the file cannot be written;
+///   @p path is then as it was.
+void saveFile(const std::string& path, const Sequential& net);
+
+/// Loads a network from the file @p path.
+/// @throws invalid_argument if the file cannot be opened or is malformed.
+Sequential loadSequentialFile(const std::string& path);
+
+// Definitions: inline in the header-only mode, compiled once into
+// deltaarray::compiled in the compiled mode (core/compiled_lib.hpp).
+#if !defined(DELTAARRAY_COMPILED_LIB) || defined(DELTAARRAY_COMPILING_LIB)
+DELTAARRAY_INLINE std::string detail::TokenReader::token(const char* what) {
+  std::string t;
+  DELTAARRAY_CHECK(static_cast<bool>(is_ >> t),
+                   where_ << ": unexpected end of input (truncated file?) while reading " << what);
+  return t;
+}
+
+DELTAARRAY_INLINE void detail::TokenReader::expect(const char* word) {
+  const std::string t = token(word);
+  DELTAARRAY_CHECK(t == word, where_ << ": expected '" << word << "', got '" << t << "'");
+}
+
+DELTAARRAY_INLINE long detail::TokenReader::integer(const char* what, long lo, long hi) {
+  const std::string t = token(what);
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(t.c_str(), &end, 10);
+  DELTAARRAY_CHECK(errno == 0 && end != t.c_str() && *end == '\0' && v >= lo && v <= hi,
+                   where_ << ": " << what << " must be an integer in [" << lo << ", " << hi
+                          << "], got '" << t << "'");
+  return v;
+}
+
+DELTAARRAY_INLINE double detail::TokenReader::real(const char* what, long index) {
+  std::string t;
+  DELTAARRAY_CHECK(static_cast<bool>(is_ >> t),
+                   where_ << ": unexpected end of input (truncated file?) while reading " << what
+                          << ' ' << index);
+  char* end = nullptr;
+  const double v = std::strtod(t.c_str(), &end);
+  DELTAARRAY_CHECK(
+      end != t.c_str() && *end == '\0' && std::isfinite(v),
+      where_ << ": " << what << ' ' << index << " must be a finite number, got '" << t << "'");
+  return v;
+}
+
+DELTAARRAY_INLINE Shape detail::TokenReader::shape(const char* what) {
+  Shape s;
+  s.channels = integer(what, 1, kMaxFileShapeSize);
+  s.height = integer(what, 1, kMaxFileShapeSize);
+  s.width = integer(what, 1, kMaxFileShapeSize);
+  DELTAARRAY_CHECK(
+      productAtMost(productAtMost(s.channels, s.height, kMaxFileShapeSize), s.width,
+                    kMaxFileShapeSize) >= 0,
+      where_ << ": " << what << " " << s << " has more than " << kMaxFileShapeSize << " features");
+  return s;
+}
+
+DELTAARRAY_INLINE void detail::TokenReader::checkFits(long count, const char* what) {
+  const std::streamoff left = remaining();
+  DELTAARRAY_CHECK(left < 0 || count <= left / 2 + 1,
+                   where_ << ": " << count << ' ' << what << " values are declared but only "
+                          << left << " characters remain (truncated or corrupt file?)");
+}
+
+DELTAARRAY_INLINE Eigen::VectorXd detail::TokenReader::reals(long count, const char* what) {
+  checkFits(count, what);
+  std::vector<double> v;
+  v.reserve(static_cast<std::size_t>(std::min(count, 1L << 16)));
+  for (long i = 0; i < count; ++i)
+    v.push_back(real(what, i));
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+DELTAARRAY_INLINE std::streamoff detail::TokenReader::remaining() {
+  if (!is_) return -1;
+  const std::istream::pos_type here = is_.tellg();
+  if (here == std::istream::pos_type(-1)) return -1;
+  is_.seekg(0, std::ios_base::end);
+  const std::istream::pos_type end = is_.tellg();
+  is_.clear();
+  is_.seekg(here);
+  if (end == std::istream::pos_type(-1) || !is_) {
+    is_.clear();
+    return -1;
+  }
+  return static_cast<std::streamoff>(end - here);
+}
+
+DELTAARRAY_INLINE void detail::writeReal(std::ostream& os, double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   os << buf << '\n';
 }
 
-inline std::unique_ptr<Layer> readLayer(TokenReader& in, const Shape& expectedInput) {
+DELTAARRAY_INLINE std::unique_ptr<Layer> detail::readLayer(TokenReader& in,
+                                                           const Shape& expectedInput) {
   const std::string kind = in.token("layer kind");
   std::unique_ptr<Layer> layer;
   if (kind == "dense") {
@@ -187,11 +239,7 @@ inline std::unique_ptr<Layer> readLayer(TokenReader& in, const Shape& expectedIn
   return layer;
 }
 
-}  // namespace detail
-
-/// Writes @p net in the format of io.hpp.
-/// @throws invalid_argument if the stream fails.
-inline void save(std::ostream& os, const Sequential& net) {
+DELTAARRAY_INLINE void save(std::ostream& os, const Sequential& net) {
   os << "deltaarray-nn " << kModelFormatVersion << '\n';
   const Shape in = net.inputShape();
   os << "input " << in.channels << ' ' << in.height << ' ' << in.width << '\n';
@@ -207,12 +255,7 @@ inline void save(std::ostream& os, const Sequential& net) {
   DELTAARRAY_CHECK(static_cast<bool>(os), "save: writing the network failed");
 }
 
-/// Reads a network written by save().
-///
-/// The layers are built (they hold no storage) and their parameter count checked against the
-/// declared one and the rest of the input before the network allocates its parameters.
-/// @throws invalid_argument on any malformed, inconsistent, oversized or truncated input.
-inline Sequential loadSequential(std::istream& is) {
+DELTAARRAY_INLINE Sequential loadSequential(std::istream& is) {
   detail::TokenReader in(is, "loadSequential");
   in.expect("deltaarray-nn");
   const long version = in.integer("format version", 1, std::numeric_limits<long>::max());
@@ -243,8 +286,7 @@ inline Sequential loadSequential(std::istream& is) {
   return net;
 }
 
-/// Writes @p s as a `standardizer` block. @throws invalid_argument if the stream fails.
-inline void save(std::ostream& os, const Standardizer& s) {
+DELTAARRAY_INLINE void save(std::ostream& os, const Standardizer& s) {
   os << "standardizer " << s.features() << '\n';
   for (Eigen::Index i = 0; i < s.features(); ++i)
     detail::writeReal(os, s.mean()[i]);
@@ -253,8 +295,7 @@ inline void save(std::ostream& os, const Standardizer& s) {
   DELTAARRAY_CHECK(static_cast<bool>(os), "save: writing the standardizer failed");
 }
 
-/// Reads a `standardizer` block. @throws invalid_argument on malformed or truncated input.
-inline Standardizer loadStandardizer(std::istream& is) {
+DELTAARRAY_INLINE Standardizer loadStandardizer(std::istream& is) {
   detail::TokenReader in(is, "loadStandardizer");
   in.expect("standardizer");
   const long n = in.integer("feature count", 1, kMaxFileShapeSize);
@@ -266,20 +307,16 @@ inline Standardizer loadStandardizer(std::istream& is) {
   return s;
 }
 
-/// Saves @p net to the file @p path, all or nothing (writeFileAtomically(), core/text_file.hpp).
-/// @throws io_error "saveFile: cannot write PATH: reason" if the file cannot be written;
-///   @p path is then as it was.
-inline void saveFile(const std::string& path, const Sequential& net) {
+DELTAARRAY_INLINE void saveFile(const std::string& path, const Sequential& net) {
   deltaarray::writeFileAtomically(
       path, [&net](std::ostream& os) { save(os, net); }, "saveFile");
 }
 
-/// Loads a network from the file @p path.
-/// @throws invalid_argument if the file cannot be opened or is malformed.
-inline Sequential loadSequentialFile(const std::string& path) {
+DELTAARRAY_INLINE Sequential loadSequentialFile(const std::string& path) {
   std::ifstream is(path);
   DELTAARRAY_CHECK(static_cast<bool>(is), "loadSequentialFile: cannot open '" << path << "'");
   return loadSequential(is);
 }
+#endif
 
 }  // namespace deltaarray::nn

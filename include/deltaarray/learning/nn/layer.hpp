@@ -13,6 +13,7 @@
 #include <memory>
 #include <ostream>
 
+#include "deltaarray/core/compiled_lib.hpp"
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/random.hpp"
 
@@ -115,14 +116,21 @@ class Layer {
 };
 
 namespace detail {
-inline void checkBatch(ConstBatchRef in, BatchRef out, const Shape& inShape, const Shape& outShape,
-                       const char* where) {
+void checkBatch(ConstBatchRef in, BatchRef out, const Shape& inShape, const Shape& outShape,
+                const char* where);
+}  // namespace detail
+
+// Definitions: inline in the header-only mode, compiled once into
+// deltaarray::compiled in the compiled mode (core/compiled_lib.hpp).
+#if !defined(DELTAARRAY_COMPILED_LIB) || defined(DELTAARRAY_COMPILING_LIB)
+DELTAARRAY_INLINE void detail::checkBatch(ConstBatchRef in, BatchRef out, const Shape& inShape,
+                                          const Shape& outShape, const char* where) {
   DELTAARRAY_CHECK(in.rows() == inShape.size() && out.rows() == outShape.size() &&
                        in.cols() == out.cols() && in.cols() >= 1,
                    where << ": expected input " << inShape.size() << " x B and output "
                          << outShape.size() << " x B with B >= 1, got " << in.rows() << " x "
                          << in.cols() << " and " << out.rows() << " x " << out.cols());
 }
-}  // namespace detail
+#endif
 
 }  // namespace deltaarray::nn

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "deltaarray/core/compiled_lib.hpp"
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/learning/nn/activation.hpp"
 #include "deltaarray/learning/nn/adam.hpp"
@@ -49,12 +50,7 @@ class PointInverseModel {
  public:
   /// Untrained models for points of @p dim coordinates.
   /// @throws invalid_argument for dim < 1 and what makeMlp refuses.
-  explicit PointInverseModel(Eigen::Index dim, const PointInverseOptions& options = {})
-      : options_(checkedOptions(dim, options)),
-        scale_(dim),
-        direct_(makeMlp(2 * dim, options.hidden, dim, options.activation, options.seed)),
-        forward_(makeMlp(2 * dim, options.hidden, dim, options.activation, options.seed + 1)),
-        distal_(direct_) {}
+  explicit PointInverseModel(Eigen::Index dim, const PointInverseOptions& options = {});
 
   /// Trains the three models on samples k (columns) @p contexts, @p commands, @p outcomes:
   /// the direct inverse and the forward model first (TrainOptions), then the distal inverse
@@ -65,33 +61,7 @@ class PointInverseModel {
   ///   variance overflows, such as +-1e200), for contexts or commands that are not finite
   ///   once standardised by the outcomes' scale, and what the training refuses.
   PointInverseFit fit(const Eigen::MatrixXd& contexts, const Eigen::MatrixXd& commands,
-                      const Eigen::MatrixXd& outcomes) {
-    const Eigen::Index d = scale_.features(), n = contexts.cols();
-    DELTAARRAY_CHECK(n >= 1 && contexts.rows() == d && commands.rows() == d &&
-                         outcomes.rows() == d && commands.cols() == n && outcomes.cols() == n,
-                     "PointInverseModel::fit: contexts, commands and outcomes must be "
-                         << d << " x N with N >= 1, got " << contexts.rows() << " x " << n << ", "
-                         << commands.rows() << " x " << commands.cols() << " and "
-                         << outcomes.rows() << " x " << outcomes.cols());
-    scale_.fit(outcomes);
-    Eigen::MatrixXd contextOutcome(2 * d, n), contextCommand(2 * d, n);
-    contextOutcome << scale_.transform(contexts), scale_.transform(outcomes);
-    contextCommand << contextOutcome.topRows(d), scale_.transform(commands);
-    checkAllFinite(contextCommand, "PointInverseModel::fit",
-                   "contexts and commands standardised by the outcomes' mean and stddev");
-    PointInverseFit out;
-    Adam directAdam(AdamOptions{options_.learningRate}),
-        forwardAdam(AdamOptions{options_.learningRate});
-    out.direct =
-        nn::fit(direct_, directAdam, contextOutcome, contextCommand.bottomRows(d), options_.train);
-    out.forward = nn::fit(forward_, forwardAdam, contextCommand, contextOutcome.bottomRows(d),
-                          options_.train);
-    distal_ = direct_;
-    Adam distalAdam(AdamOptions{options_.distalLearningRate});
-    out.distal =
-        trainThroughForwardModel(distal_, forward_, distalAdam, contextOutcome, options_.teacher);
-    return out;
-  }
+                      const Eigen::MatrixXd& outcomes);
 
   /// The command for @p goal from @p context: the distal inverse's, or with @p distal false
   /// the direct one's. Not thread-safe (the networks' buffers): copy the model per thread.
@@ -99,25 +69,7 @@ class PointInverseModel {
   ///   command is not finite (points so far outside the training data that the networks
   ///   overflow, or weights a diverged training left non-finite): never a NaN command.
   Eigen::VectorXd command(const Eigen::VectorXd& context, const Eigen::VectorXd& goal,
-                          bool distal = true) {
-    const Eigen::Index d = scale_.features();
-    DELTAARRAY_CHECK(context.size() == d && goal.size() == d,
-                     "PointInverseModel::command: context and goal must have "
-                         << d << " coordinates, got " << context.size() << " and " << goal.size());
-    checkAllFinite(context, "PointInverseModel::command", "context");
-    checkAllFinite(goal, "PointInverseModel::command", "goal");
-    Eigen::VectorXd x(2 * d);
-    x << scale_.transform(context), scale_.transform(goal);
-    Eigen::VectorXd u(d);
-    scale_.inverseTransform((distal ? distal_ : direct_).predict(x), u);
-    DELTAARRAY_CHECK(u.allFinite(), "PointInverseModel::command: the "
-                                        << (distal ? "distal" : "direct")
-                                        << " inverse's command must be finite, got ("
-                                        << u.transpose()
-                                        << ") (context and goal far outside the training "
-                                           "data, or a training that diverged)");
-    return u;
-  }
+                          bool distal = true);
 
   const Sequential& direct() const { return direct_; }
   const Sequential& forward() const { return forward_; }
@@ -126,17 +78,83 @@ class PointInverseModel {
   const Standardizer& scale() const { return scale_; }
 
  private:
-  static PointInverseOptions checkedOptions(Eigen::Index dim, PointInverseOptions options) {
-    DELTAARRAY_CHECK(dim >= 1, "PointInverseModel: dim must be >= 1, got " << dim);
-    checkPositive(options.learningRate, "PointInverseModel", "learningRate");
-    checkPositive(options.distalLearningRate, "PointInverseModel", "distalLearningRate");
-    options.teacher.contextRows = dim;
-    return options;
-  }
+  static PointInverseOptions checkedOptions(Eigen::Index dim, PointInverseOptions options);
 
   PointInverseOptions options_;
   Standardizer scale_;
   Sequential direct_, forward_, distal_;
 };
+
+// Definitions: inline in the header-only mode, compiled once into
+// deltaarray::compiled in the compiled mode (core/compiled_lib.hpp).
+#if !defined(DELTAARRAY_COMPILED_LIB) || defined(DELTAARRAY_COMPILING_LIB)
+DELTAARRAY_INLINE PointInverseModel::PointInverseModel(Eigen::Index dim,
+                                                       const PointInverseOptions& options)
+    : options_(checkedOptions(dim, options)),
+      scale_(dim),
+      direct_(makeMlp(2 * dim, options.hidden, dim, options.activation, options.seed)),
+      forward_(makeMlp(2 * dim, options.hidden, dim, options.activation, options.seed + 1)),
+      distal_(direct_) {}
+
+DELTAARRAY_INLINE PointInverseFit PointInverseModel::fit(const Eigen::MatrixXd& contexts,
+                                                         const Eigen::MatrixXd& commands,
+                                                         const Eigen::MatrixXd& outcomes) {
+  const Eigen::Index d = scale_.features(), n = contexts.cols();
+  DELTAARRAY_CHECK(n >= 1 && contexts.rows() == d && commands.rows() == d && outcomes.rows() == d &&
+                       commands.cols() == n && outcomes.cols() == n,
+                   "PointInverseModel::fit: contexts, commands and outcomes must be "
+                       << d << " x N with N >= 1, got " << contexts.rows() << " x " << n << ", "
+                       << commands.rows() << " x " << commands.cols() << " and " << outcomes.rows()
+                       << " x " << outcomes.cols());
+  scale_.fit(outcomes);
+  Eigen::MatrixXd contextOutcome(2 * d, n), contextCommand(2 * d, n);
+  contextOutcome << scale_.transform(contexts), scale_.transform(outcomes);
+  contextCommand << contextOutcome.topRows(d), scale_.transform(commands);
+  checkAllFinite(contextCommand, "PointInverseModel::fit",
+                 "contexts and commands standardised by the outcomes' mean and stddev");
+  PointInverseFit out;
+  Adam directAdam(AdamOptions{options_.learningRate}),
+      forwardAdam(AdamOptions{options_.learningRate});
+  out.direct =
+      nn::fit(direct_, directAdam, contextOutcome, contextCommand.bottomRows(d), options_.train);
+  out.forward =
+      nn::fit(forward_, forwardAdam, contextCommand, contextOutcome.bottomRows(d), options_.train);
+  distal_ = direct_;
+  Adam distalAdam(AdamOptions{options_.distalLearningRate});
+  out.distal =
+      trainThroughForwardModel(distal_, forward_, distalAdam, contextOutcome, options_.teacher);
+  return out;
+}
+
+DELTAARRAY_INLINE Eigen::VectorXd PointInverseModel::command(const Eigen::VectorXd& context,
+                                                             const Eigen::VectorXd& goal,
+                                                             bool distal) {
+  const Eigen::Index d = scale_.features();
+  DELTAARRAY_CHECK(context.size() == d && goal.size() == d,
+                   "PointInverseModel::command: context and goal must have "
+                       << d << " coordinates, got " << context.size() << " and " << goal.size());
+  checkAllFinite(context, "PointInverseModel::command", "context");
+  checkAllFinite(goal, "PointInverseModel::command", "goal");
+  Eigen::VectorXd x(2 * d);
+  x << scale_.transform(context), scale_.transform(goal);
+  Eigen::VectorXd u(d);
+  scale_.inverseTransform((distal ? distal_ : direct_).predict(x), u);
+  DELTAARRAY_CHECK(u.allFinite(), "PointInverseModel::command: the "
+                                      << (distal ? "distal" : "direct")
+                                      << " inverse's command must be finite, got (" << u.transpose()
+                                      << ") (context and goal far outside the training "
+                                         "data, or a training that diverged)");
+  return u;
+}
+
+DELTAARRAY_INLINE PointInverseOptions
+PointInverseModel::checkedOptions(Eigen::Index dim, PointInverseOptions options) {
+  DELTAARRAY_CHECK(dim >= 1, "PointInverseModel: dim must be >= 1, got " << dim);
+  checkPositive(options.learningRate, "PointInverseModel", "learningRate");
+  checkPositive(options.distalLearningRate, "PointInverseModel", "distalLearningRate");
+  options.teacher.contextRows = dim;
+  return options;
+}
+#endif
 
 }  // namespace deltaarray::nn

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include "deltaarray/core/compiled_lib.hpp"
 #include "deltaarray/core/error.hpp"
 
 namespace deltaarray::nn {
@@ -19,28 +20,10 @@ struct SgdOptions {
 class Sgd {
  public:
   /// @throws invalid_argument on an option out of range.
-  explicit Sgd(const SgdOptions& options = SgdOptions{}) : o_(options) {
-    checkPositive(o_.learningRate, "Sgd", "learningRate");
-    DELTAARRAY_CHECK(o_.momentum >= 0.0 && o_.momentum < 1.0,
-                     "Sgd: momentum must be in [0, 1), got " << o_.momentum);
-  }
+  explicit Sgd(const SgdOptions& options = SgdOptions{});
   /// One update of @p params with gradient @p grads (same size).
   /// @throws invalid_argument on a size mismatch.
-  void step(Eigen::Ref<Eigen::VectorXd> params, const Eigen::Ref<const Eigen::VectorXd>& grads) {
-    DELTAARRAY_CHECK(params.size() == grads.size() && (t_ == 0 || u_.size() == params.size()),
-                     "Sgd::step: parameters (" << params.size() << ") and gradients ("
-                                               << grads.size()
-                                               << ") must match the first step's size " << u_.size()
-                                               << " (hint: reset())");
-    if (t_ == 0) u_.setZero(params.size());
-    ++t_;
-    if (o_.momentum == 0.0) {
-      params -= o_.learningRate * grads;
-      return;
-    }
-    u_ = o_.momentum * u_ - o_.learningRate * grads;
-    params += u_;
-  }
+  void step(Eigen::Ref<Eigen::VectorXd> params, const Eigen::Ref<const Eigen::VectorXd>& grads);
   /// Forgets the velocity.
   void reset() { t_ = 0; }
   /// Steps taken since construction or reset().
@@ -53,5 +36,31 @@ class Sgd {
   Eigen::VectorXd u_;
   long t_ = 0;
 };
+
+// Definitions: inline in the header-only mode, compiled once into
+// deltaarray::compiled in the compiled mode (core/compiled_lib.hpp).
+#if !defined(DELTAARRAY_COMPILED_LIB) || defined(DELTAARRAY_COMPILING_LIB)
+DELTAARRAY_INLINE Sgd::Sgd(const SgdOptions& options) : o_(options) {
+  checkPositive(o_.learningRate, "Sgd", "learningRate");
+  DELTAARRAY_CHECK(o_.momentum >= 0.0 && o_.momentum < 1.0,
+                   "Sgd: momentum must be in [0, 1), got " << o_.momentum);
+}
+
+DELTAARRAY_INLINE void Sgd::step(Eigen::Ref<Eigen::VectorXd> params,
+                                 const Eigen::Ref<const Eigen::VectorXd>& grads) {
+  DELTAARRAY_CHECK(params.size() == grads.size() && (t_ == 0 || u_.size() == params.size()),
+                   "Sgd::step: parameters (" << params.size() << ") and gradients (" << grads.size()
+                                             << ") must match the first step's size " << u_.size()
+                                             << " (hint: reset())");
+  if (t_ == 0) u_.setZero(params.size());
+  ++t_;
+  if (o_.momentum == 0.0) {
+    params -= o_.learningRate * grads;
+    return;
+  }
+  u_ = o_.momentum * u_ - o_.learningRate * grads;
+  params += u_;
+}
+#endif
 
 }  // namespace deltaarray::nn

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "deltaarray/core/compiled_lib.hpp"
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/random.hpp"
 #include "deltaarray/learning/nn/loss.hpp"
@@ -38,19 +39,7 @@ enum class TrainStatus {
 
 /// The name of @p s as a snake_case token, e.g. "target_reached" (as every toString of the
 /// library).
-inline const char* toString(TrainStatus s) {
-  switch (s) {
-    case TrainStatus::kTargetReached:
-      return "target_reached";
-    case TrainStatus::kDiverged:
-      return "diverged";
-    case TrainStatus::kStoppedByCallback:
-      return "stopped_by_callback";
-    case TrainStatus::kCompleted:
-      break;
-  }
-  return "completed";
-}
+const char* toString(TrainStatus s);
 
 /// Result of a training run.
 struct TrainResult {
@@ -203,5 +192,23 @@ TrainResult fit(Sequential& net, Optimizer& optimizer, ConstBatchRef inputs, Con
                 const TrainOptions& options) {
   return fit(net, optimizer, inputs, targets, options, [](int, double) {});
 }
+
+// Definitions: inline in the header-only mode, compiled once into
+// deltaarray::compiled in the compiled mode (core/compiled_lib.hpp).
+#if !defined(DELTAARRAY_COMPILED_LIB) || defined(DELTAARRAY_COMPILING_LIB)
+DELTAARRAY_INLINE const char* toString(TrainStatus s) {
+  switch (s) {
+    case TrainStatus::kTargetReached:
+      return "target_reached";
+    case TrainStatus::kDiverged:
+      return "diverged";
+    case TrainStatus::kStoppedByCallback:
+      return "stopped_by_callback";
+    case TrainStatus::kCompleted:
+      break;
+  }
+  return "completed";
+}
+#endif
 
 }  // namespace deltaarray::nn
