@@ -2,7 +2,9 @@
 # The test command: installs what is missing, then configures, builds and runs every test in
 # three builds (docs/design.md "The test loop" has the measurements behind this layout):
 #  1. Release, g++ -O3: every test program (each GoogleTest case a ctest test), the replay
-#     page in headless Chromium, the package tests, the compile-fail tests.
+#     page in headless Chromium, the package tests, the compile-fail tests. In the compiled
+#     mode (DELTAARRAY_COMPILED_LIB, core/compiled_lib.hpp): the programs link
+#     deltaarray::compiled; build 3 is header-only, so each run tests both modes.
 #  2. Release, clang -O3: the examples (each run in its --quick form, also under mpirun) and
 #     the benchmarks' smoke runs. clang compiles them in about 0.6x g++'s CPU time; g++ still
 #     compiles every library header and every template the tests instantiate (build 1).
@@ -49,7 +51,7 @@ report() {
 step "configure: Release (g++), Release (clang), ASan + UBSan (clang)"
 # Build 1. The replay page's browser test must run here: without Chromium configuring fails.
 cmake -S "$root" -B "$build/release" -DCMAKE_BUILD_TYPE=Release -DDELTAARRAY_REQUIRE_BROWSER=ON \
-  -DDELTAARRAY_BUILD_EXAMPLES=OFF -DDELTAARRAY_BUILD_BENCHMARKS=OFF
+  -DDELTAARRAY_BUILD_EXAMPLES=OFF -DDELTAARRAY_BUILD_BENCHMARKS=OFF -DDELTAARRAY_COMPILED_LIB=ON
 # Build 2: no test program, the examples with one precompiled header (examples/CMakeLists.txt).
 cmake -S "$root" -B "$build/programs" -DCMAKE_CXX_COMPILER="${DELTAARRAY_PROGRAMS_CXX:-clang++}" \
   -DCMAKE_BUILD_TYPE=Release -DDELTAARRAY_TEST_MODULES=none -DDELTAARRAY_EXAMPLES_PCH=ON
