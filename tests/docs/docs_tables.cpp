@@ -14,6 +14,10 @@
 ///   DOCS/ARG/<variant>/seed_<N>.json, one row a variant, in the order and with the command line
 ///   of DOCS/ARG/variants.txt (lines "<variant> <command line>"); scripts/main_job_table.sh runs
 ///   them and writes those files.
+/// KINDs `pose-control`, `pose-control-paths`, `robustness`, `fault-detection`: the block is a
+///   table computed from DOCS/ARG, the summary.json that example wrote (those examples write
+///   no table.md): pose_control's scenes or its paths, robustness's cells (one row a condition,
+///   one column a policy), fault_detection's conditions.
 ///
 /// Usage: docs_tables [--write] DOCS
 ///   Without --write: exit 0 when every block equals what its files give; else exit 1, naming
@@ -172,11 +176,153 @@ std::string translateSeedsTable(const fs::path& dir) {
   return table.str();
 }
 
+/// The number @p key of @p summary formatted with @p spec, "—" where it is null or absent.
+std::string numberCell(const Json& summary, const std::string& key, const char* spec) {
+  const double v = numberOr(summary, key);
+  return std::isnan(v) ? std::string("—") : format(spec, v);
+}
+
+/// "mean ± sd" of the summary numbers KEY_mean and KEY_std.
+std::string meanStdCell(const Json& summary, const std::string& key, const char* spec) {
+  return numberCell(summary, key + "_mean", spec) + " ± " + numberCell(summary, key + "_std", spec);
+}
+
+/// pose_control's scenes (summary.json `ideal`, `defect`, `square`): final errors, success,
+/// time to goal, and the last gait cycle's worst tick.
+std::string poseControlTable(const fs::path& file) {
+  const Json summary = Json::parse(readText(file));
+  deltaarray::io::MarkdownTable table({"scene", "position (spacings)", "max", "heading (deg)",
+                                       "max", "last cycle: max error, mean / worst (spacings)",
+                                       "last cycle: max heading, mean / worst (deg)", "success",
+                                       "time to goal (s)", "failed"});
+  const std::pair<const char*, const char*> scenes[] = {
+      {"ideal", "hex, ideal"}, {"defect", "hex, z-defects"}, {"square", "square array, ideal"}};
+  for (const auto& [key, name] : scenes) {
+    const Json& s = summary.at(key);
+    table.row({name, meanStdCell(s, "position_error_spacings", "%.4f"),
+               numberCell(s, "position_error_spacings_max", "%.4f"),
+               meanStdCell(s, "yaw_error_deg", "%.3f"), numberCell(s, "yaw_error_deg_max", "%.2f"),
+               numberCell(s, "last_cycle_max_error_spacings_mean", "%.4f") + " / " +
+                   numberCell(s, "last_cycle_max_error_spacings_max", "%.4f"),
+               numberCell(s, "last_cycle_max_heading_deg_mean", "%.2f") + " / " +
+                   numberCell(s, "last_cycle_max_heading_deg_max", "%.2f"),
+               std::to_string(s.at("succeeded").integer()) + "/" +
+                   std::to_string(s.at("tasks").integer()),
+               meanStdCell(s, "time_to_goal_s", "%.1f"), std::to_string(s.at("failed").integer())});
+  }
+  return table.str();
+}
+
+/// pose_control's paths (summary.json `paths`): cross-track, along-track and heading errors.
+std::string poseControlPathsTable(const fs::path& file) {
+  const Json paths = Json::parse(readText(file)).at("paths");
+  deltaarray::io::MarkdownTable table({"path", "status", "cross-track RMS (mm)", "max (mm)",
+                                       "along-track RMS (mm)", "heading RMS (deg)", "max (deg)"});
+  for (const char* name : {"square", "circle"}) {
+    const Json& p = paths.at(name);
+    table.row(
+        {name, p.at("status").string(), numberCell(p, "rms_cross_track_mm", "%.3f"),
+         numberCell(p, "max_cross_track_mm", "%.3f"), numberCell(p, "rms_along_track_mm", "%.2f"),
+         numberCell(p, "rms_yaw_error_deg", "%.3f"), numberCell(p, "max_yaw_error_deg", "%.2f")});
+  }
+  return table.str();
+}
+
+/// A cell's failed rollouts: the sum of its `failed` counts by status.
+long long failedRollouts(const Json& cell) {
+  long long n = 0;
+  for (const auto& [status, count] : cell.at("failed").members())
+    n += count.integer();
+  return n;
+}
+
+/// robustness's cells (summary.json `cells`): one row a condition (faults, sensing, z-defects,
+/// object, in the order of the file), one column a policy (in the order they first appear);
+/// a cell "success %, mean position error in spacings[, N failed]", "—" where the policy did
+/// not run under the condition (the open-loop attractor is not run again with the camera).
+std::string robustnessTable(const fs::path& file) {
+  const Json summary = Json::parse(readText(file));
+  std::vector<std::string> policies;
+  std::vector<std::string> conditions;
+  std::vector<std::vector<std::string>> rows;     // per condition: its four describing cells
+  std::vector<std::vector<std::string>> cellsOf;  // per condition: one cell per policy
+  for (const Json& cell : summary.at("cells").items()) {
+    const Json& c = cell.at("condition");
+    const std::vector<std::string> head{c.at("faults").string(), c.at("sensing").string(),
+                                        c.at("z_defects").boolean() ? "on" : "off",
+                                        c.at("object").string()};
+    std::string key;
+    for (const std::string& h : head)
+      key += h + "|";
+    const std::string& policy = cell.at("policy").string();
+    auto p = std::find(policies.begin(), policies.end(), policy);
+    const std::size_t column = static_cast<std::size_t>(p - policies.begin());
+    if (p == policies.end()) policies.push_back(policy);
+    auto r = std::find(conditions.begin(), conditions.end(), key);
+    const std::size_t row = static_cast<std::size_t>(r - conditions.begin());
+    if (r == conditions.end()) {
+      conditions.push_back(key);
+      rows.push_back(head);
+      cellsOf.emplace_back();
+    }
+    std::vector<std::string>& cells = cellsOf[row];
+    if (cells.size() <= column) cells.resize(column + 1, "—");
+    std::string text = format("%.0f %%", 100.0 * cell.at("success_rate").number()) + ", " +
+                       numberCell(cell, "position_error_spacings_mean", "%.3f");
+    const long long failed = failedRollouts(cell);
+    if (failed > 0) text += ", " + std::to_string(failed) + " failed";
+    cells[column] = text;
+  }
+  std::vector<std::string> header{"faults", "sensing", "z-defects", "object"};
+  header.insert(header.end(), policies.begin(), policies.end());
+  deltaarray::io::MarkdownTable table(header);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    std::vector<std::string> line = rows[k];
+    cellsOf[k].resize(policies.size(), "—");
+    line.insert(line.end(), cellsOf[k].begin(), cellsOf[k].end());
+    table.row(line);
+  }
+  return table.str();
+}
+
+/// fault_detection's conditions (summary.json `cells`): top-k and top-2k hit rates through the
+/// camera (bold) and with perfect sensing, chance, and the pose tasks' outcome.
+std::string faultDetectionTable(const fs::path& file) {
+  const Json summary = Json::parse(readText(file));
+  deltaarray::io::MarkdownTable table({"faults", "probe", "tasks with observed faults (faults)",
+                                       "top-k, camera", "top-k, perfect", "top-2k, camera",
+                                       "top-2k, perfect", "chance k / 2k", "task success",
+                                       "position error (spacings)", "heading error (deg)"});
+  for (const Json& cell : summary.at("cells").items()) {
+    const Json& camera = cell.at("camera");
+    const Json& perfect = cell.at("perfect");
+    table.row({cell.at("faults").string(), cell.at("probe").boolean() ? "on" : "off",
+               std::to_string(camera.at("tasks_with_observed_faults").integer()) + " (" +
+                   std::to_string(camera.at("observed_faults").integer()) + ")",
+               "**" + numberCell(camera, "hit_rate_top_k", "%.2f") + "**",
+               numberCell(perfect, "hit_rate_top_k", "%.2f"),
+               numberCell(camera, "hit_rate_top_2k", "%.2f"),
+               numberCell(perfect, "hit_rate_top_2k", "%.2f"),
+               numberCell(camera, "chance_top_k", "%.2f") + " / " +
+                   numberCell(camera, "chance_top_2k", "%.2f"),
+               format("%.0f %%", 100.0 * cell.at("success_rate").number()),
+               numberCell(cell, "position_error_spacings_mean", "%.4f"),
+               numberCell(cell, "yaw_error_deg_mean", "%.2f")});
+  }
+  return table.str();
+}
+
 /// What the block `KIND ARG` must hold.
 std::string expectedBlock(const fs::path& docs, const std::string& kind, const std::string& arg) {
   if (kind == "file") return readText(docs / arg);
   if (kind == "translate-seeds") return translateSeedsTable(docs / arg);
-  throw std::runtime_error("unknown kind '" + kind + "' (expected file or translate-seeds)");
+  if (kind == "pose-control") return poseControlTable(docs / arg);
+  if (kind == "pose-control-paths") return poseControlPathsTable(docs / arg);
+  if (kind == "robustness") return robustnessTable(docs / arg);
+  if (kind == "fault-detection") return faultDetectionTable(docs / arg);
+  throw std::runtime_error("unknown kind '" + kind +
+                           "' (expected file, translate-seeds, pose-control, pose-control-paths, "
+                           "robustness or fault-detection)");
 }
 
 /// Checks (or rewrites) every generated block of one Markdown file; returns the number of
