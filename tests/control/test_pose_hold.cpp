@@ -32,6 +32,11 @@ TEST(PoseHold, HoldsWithinTheToleranceAndReleasesBeyondTheLargerOne) {
   o.hold.heading = 0.01;
   o.hold.releasePosition = 0.003;
   o.hold.releaseHeading = 0.03;
+  o.hold.settle = 0;
+  o.hold.fallbackPosition = 0.001;  // the fallback band as the tight one: no fallback
+  o.hold.fallbackHeading = 0.01;
+  o.hold.fallbackReleasePosition = 0.003;
+  o.hold.fallbackReleaseHeading = 0.03;
   da::PoseFeedback law(pose_hold_test::kGoal, 0.08, 0.07, o);
   const da::Pose2& g = pose_hold_test::kGoal;
   EXPECT_FALSE(law.holding());  // before any measurement
@@ -50,6 +55,7 @@ TEST(PoseHold, HoldsWithinTheToleranceAndReleasesBeyondTheLargerOne) {
   law.measure(da::Pose2(g.x, g.y - 0.0031, g.yaw));
   EXPECT_FALSE(law.holding());  // the position drifted out
   law.measure(g);
+  EXPECT_TRUE(law.holding());
   // The law's command is the law's, held or not: the controller fades the gait.
   EXPECT_EQ(law.command().v, law.commandFor(g).v);
   law.setGoal(da::Pose2(0.1, 0.1, 0.0));
@@ -68,8 +74,91 @@ TEST(PoseHold, HoldsWithinTheToleranceAndReleasesBeyondTheLargerOne) {
   // On by default, with tolerances well inside the tasks' (0.05 spacings, 1 deg).
   const da::PoseHoldOptions defaults;
   EXPECT_TRUE(defaults.enabled);
-  EXPECT_LT(defaults.releasePosition, 0.05 * pose_hold_test::Grid::kDefaultSpacing);
-  EXPECT_LE(defaults.releaseHeading, 1.0 * da::kPi / 180.0);
+  EXPECT_LT(defaults.fallbackReleasePosition, 0.05 * pose_hold_test::Grid::kDefaultSpacing);
+  EXPECT_LE(defaults.fallbackReleaseHeading, 1.0 * da::kPi / 180.0);
+}
+
+// The defaults' two bands (issue 25 D6, second design): the hold starts only in the tight
+// band while the law converges, so the error it freezes is small; the fallback band takes
+// over after `patience` measurements or once the gait has carried the part out again.
+TEST(PoseHold, TightBandFirstFallbackAfterPatienceOrOnceThePartRocks) {
+  const da::PoseHoldOptions h;  // the defaults
+  const da::Pose2& g = pose_hold_test::kGoal;
+  auto at = [&](double dx) { return da::Pose2(g.x + dx, g.y, g.yaw); };
+  const double between = 0.5 * (h.position + h.fallbackPosition);  // in the fallback band only
+  ASSERT_LT(h.position, between);
+  ASSERT_LT(between, h.fallbackPosition);
+  {  // Converging: not held in the fallback band before the patience has passed ...
+    da::PoseFeedback law(g, 0.08, 0.07);
+    for (int i = 0; i < h.patience; ++i) {
+      law.measure(at(between));
+      ASSERT_FALSE(law.holding()) << "measurement " << i;
+    }
+    law.measure(at(0.3 * h.position));  // ... but at once in the tight band
+    EXPECT_TRUE(law.holding());
+    EXPECT_FALSE(law.holdingByFallback());
+    // Not released while the gait fades out (settle), even by a swing beyond every band ...
+    for (int i = 0; i < h.settle; ++i) {
+      law.measure(at(3.0 * h.fallbackReleasePosition));
+      ASSERT_TRUE(law.holding()) << "settle measurement " << i;
+    }
+    // ... then held up to the tight release, and released just beyond it (a creep).
+    law.measure(at(0.99 * h.releasePosition));
+    EXPECT_TRUE(law.holding());
+    law.measure(at(1.01 * h.releasePosition));
+    EXPECT_FALSE(law.holding());
+    // Still within the fallback band: the part is steady, the next hold is a tight one.
+    law.measure(at(between));
+    EXPECT_FALSE(law.holding());
+    law.measure(at(0.5 * h.position));
+    EXPECT_TRUE(law.holding());
+    EXPECT_FALSE(law.holdingByFallback());
+  }
+  {  // Never reaching the tight band: held in the fallback band after the patience.
+    da::PoseFeedback law(g, 0.08, 0.07);
+    law.measure(at(0.01));  // far: the count has not started
+    law.measure(at(0.01));
+    for (int i = 0; i < h.patience; ++i)
+      law.measure(at(between));
+    EXPECT_FALSE(law.holding());
+    law.measure(at(3.0 * h.fallbackPosition));  // the count runs on outside the band
+    EXPECT_FALSE(law.holding());
+    law.measure(at(between));
+    EXPECT_TRUE(law.holding());
+    EXPECT_TRUE(law.holdingByFallback());
+    for (int i = 0; i < h.settle; ++i)
+      law.measure(at(between));
+    law.measure(at(0.99 * h.fallbackReleasePosition));
+    EXPECT_TRUE(law.holding());
+    law.measure(at(1.01 * h.fallbackReleasePosition));
+    EXPECT_FALSE(law.holding());
+    law.setGoal(g);  // a new goal: the count starts again
+    law.measure(at(between));
+    EXPECT_FALSE(law.holding());
+  }
+  {  // Rocking: held in the tight band, released, and carried out of the fallback band by
+     // the gait: from then on held in the fallback band at once, released beyond its release.
+    da::PoseFeedback law(g, 0.08, 0.07);
+    law.measure(at(0.0));
+    ASSERT_TRUE(law.holding());
+    for (int i = 0; i < h.settle; ++i)
+      law.measure(at(0.0));
+    law.measure(at(1.5 * h.fallbackPosition));  // released ...
+    EXPECT_FALSE(law.holding());
+    law.measure(at(1.5 * h.fallbackPosition));  // ... and out of the fallback band under the gait
+    EXPECT_FALSE(law.holding());
+    law.measure(at(between));
+    EXPECT_TRUE(law.holding());
+    EXPECT_TRUE(law.holdingByFallback());
+    for (int i = 0; i < h.settle; ++i)
+      law.measure(at(between));
+    law.measure(at(1.01 * h.releasePosition));  // beyond the tight release: still held
+    EXPECT_TRUE(law.holding());
+    law.measure(at(1.01 * h.fallbackReleasePosition));
+    EXPECT_FALSE(law.holding());
+    law.measure(at(0.5 * h.position));  // even the tight band gives a fallback hold now
+    EXPECT_TRUE(law.holdingByFallback());
+  }
 }
 
 TEST(PoseHold, RejectsBadTolerancesNamingThem) {
@@ -88,6 +177,23 @@ TEST(PoseHold, RejectsBadTolerancesNamingThem) {
   expectInvalid([&] { da::PoseFeedback(pose_hold_test::kGoal, 0.05, 0.07, o); },
                 "PoseFeedback: options.hold.releasePosition must be finite and >= "
                 "options.hold.position");
+  o = {};
+  o.hold.fallbackReleasePosition = 0.5 * o.hold.fallbackPosition;
+  expectInvalid([&] { da::PoseFeedback(pose_hold_test::kGoal, 0.05, 0.07, o); },
+                "options.hold.fallbackReleasePosition must be finite and >= "
+                "options.hold.fallbackPosition");
+  o = {};
+  o.hold.fallbackHeading = 0.5 * o.hold.heading;
+  expectInvalid([&] { da::PoseFeedback(pose_hold_test::kGoal, 0.05, 0.07, o); },
+                "options.hold.fallbackHeading must be finite and >= options.hold.heading");
+  o = {};
+  o.hold.patience = -1;
+  expectInvalid([&] { da::PoseFeedback(pose_hold_test::kGoal, 0.05, 0.07, o); },
+                "PoseFeedback: options.hold.patience (measurements) must be >= 0, got -1");
+  o = {};
+  o.hold.settle = -2;
+  expectInvalid([&] { da::PoseFeedback(pose_hold_test::kGoal, 0.05, 0.07, o); },
+                "PoseFeedback: options.hold.settle (measurements) must be >= 0, got -2");
   o = {};
   o.hold.releaseHeading = kNaN;
   expectInvalid([&] { da::PoseFeedback(pose_hold_test::kGoal, 0.05, 0.07, o); },
@@ -111,9 +217,9 @@ TEST(PoseHold, ControllerStandsLevelThenBlendsBackIntoTheGait) {
   da::PoseFeedbackOptions noHold;
   noHold.hold.enabled = false;
   auto gait = pose_hold_test::controller(noHold);
-  // A measurement 0.1 mm from the goal: the law holds; the controller learns it in
+  // A measurement 0.01 mm from the goal: the law holds; the controller learns it in
   // observeObject() (after the measurement, as on the next tick of a rollout).
-  const da::Pose2 near(kGoal.x + 0.0001, kGoal.y, kGoal.yaw);
+  const da::Pose2 near(kGoal.x + 0.00001, kGoal.y, kGoal.yaw);
   for (Controller* c : {&held, &gait}) {
     c->observeObject(0.0, near.position(), near.yaw, true);
     c->field().measure(near);
@@ -157,7 +263,10 @@ TEST(PoseHold, ControllerStandsLevelThenBlendsBackIntoTheGait) {
     EXPECT_LT(largestStep, 2e-6 * 0.1);  // no jump: 2 us of motion at 0.1 m/s at most
   };
   expectSmooth(t0 + 0.005, t0 + blend - 0.005);
-  // Released (2 mm out, beyond the default 1 mm): back into the gait over a blend.
+  // Released (2 mm out, beyond every release band, once the hold has settled): back into the
+  // gait over a blend.
+  for (int i = 0; i < held.field().options().hold.settle; ++i)
+    held.field().measure(near);
   const da::Pose2 far(kGoal.x + 0.002, kGoal.y, kGoal.yaw);
   held.field().measure(far);
   gait.field().measure(far);

@@ -16,33 +16,68 @@
 
 namespace deltaarray {
 
-/// When a PoseFeedback holds a reached goal (holding()), with hysteresis: the hold starts once
-/// both errors of the measured pose are within the hold tolerances and ends once either
-/// exceeds its release tolerance. While it holds, an ArrayController stops the gait and stands
-/// the fingertips level (ArrayController::hold); see PoseFeedback::holding().
+/// When a PoseFeedback holds a reached goal (holding()), with hysteresis and two bands.
+/// - The tight band: the hold starts once both errors of the measured pose are within
+///   (position, heading) and ends once either exceeds (releasePosition, releaseHeading).
+/// - The fallback band, for goals the law does not keep in the tight band: the hold starts
+///   once both errors are within (fallbackPosition, fallbackHeading), either `patience`
+///   measurements after the error first entered that band without reaching the tight one, or
+///   at once after the error, some hold having started, left the fallback band again (the
+///   gait rocks the part at this goal); it ends beyond the fallback's release tolerances.
+/// - No hold ends during its first `settle` measurements (the gait is still fading out).
+/// While it holds, an ArrayController stops the gait and stands the fingertips level
+/// (ArrayController::hold); see PoseFeedback::holding().
 ///
 /// On by default. A demanding user expects a part that has reached its goal to stay put: with
 /// the gait running at the goal the two phase groups keep taking turns to lift the part, and
 /// where one row of fingertips carries it the part rocks about that row every cycle (measured
 /// 8.5-14 deg of tilt and 1.1-1.6 mm of centre swing on 3 of 15 simulated pose tasks, issue 25).
+/// Why two bands: a hold freezes the error it starts at, and a held part creeps (on z-defects
+/// it rests tilted on three fingertips and slides at the regularized friction's speed for the
+/// tilt's share of its weight, 0.13 mm/s, docs/physics.md, "A held plate's creep"), so the
+/// hold starts late and ends early where the law converges (its error reaches 0.01 mm at most
+/// goals); one band of 0.25 mm with a 1 mm release (the first design) froze 0.14 mm on average
+/// and let the creep reach 1 mm on translate's seeds 1-10 (docs/results.md, "The hold").
 /// Turn it off (`enabled = false`) to keep the gait running, e.g. to compare with the law alone.
 struct PoseHoldOptions {
   bool enabled = true;
-  /// The hold starts when |goal - p| <= position, m (> 0). 0.25 mm: well inside the tasks'
-  /// success tolerance (0.05 spacings, 1.9 mm on the 37.5 mm grid), and reached within a few
-  /// cycles by the simulated law (its error averages 0.08 mm over a cycle at the goal), so the
-  /// error it freezes is small.
-  double position = 0.00025;
-  /// The hold starts when the heading error is <= heading, rad (> 0): 0.25 deg.
-  double heading = 0.25 * kPi / 180.0;
-  /// The hold ends when |goal - p| > releasePosition, m (>= position): 1 mm, above the shift
-  /// of the measured centre when a rocking part settles level and above the simulator's
-  /// resting creep over a rollout (regularized friction, docs/physics.md: about 0.06 mm/s). A
-  /// release of 0.5 mm and 0.5 deg ended the hold on 2 of translate's 10 seeds, which then
-  /// rocked again (their error too large to hold again while rocking).
-  double releasePosition = 0.001;
-  /// The hold ends when the heading error is > releaseHeading, rad (>= heading): 1 deg.
-  double releaseHeading = 1.0 * kPi / 180.0;
+  /// The hold starts when |goal - p| <= position, m (> 0). 0.05 mm: the law's error at the
+  /// goal falls to 0.01 mm on most of translate's seeds without a hold, so it gets there
+  /// within a few ticks, and the error it freezes is small.
+  double position = 0.00005;
+  /// The hold starts when the heading error is <= heading, rad (> 0): 0.1 deg.
+  double heading = 0.1 * kPi / 180.0;
+  /// A hold started in the tight band ends when |goal - p| > releasePosition, m
+  /// (>= position): 0.1 mm, so that the creep of a part held on z-defects (0.13 mm/s) hands
+  /// it back to the law within a second instead of sliding on.
+  double releasePosition = 0.0001;
+  /// A hold started in the tight band ends when the heading error is > releaseHeading, rad
+  /// (>= heading): 0.5 deg.
+  double releaseHeading = 0.5 * kPi / 180.0;
+  /// Measurements (ticks, in the library's rollouts; >= 0) at the start of a hold at which it
+  /// is not released: 10 ticks, the controller's blend (ControllerOptions::holdBlendTime,
+  /// 0.5 s) at the rollouts' 0.05 s ticks. Until the gait has faded out, a part that rocks
+  /// still swings, and a tight release would hand it straight back to the rocking gait.
+  int settle = 10;
+  /// Measurements (ticks, in the library's rollouts; >= 0) after the error first entered the
+  /// fallback band without reaching the tight one, after which the hold starts in the
+  /// fallback band. 20 ticks: two cycles of the paper's gait. The count starts again with the
+  /// goal (PoseFeedback::setGoal) and after each hold started in the tight band; it runs on
+  /// while the error leaves the fallback band (a rocking part swings out and back).
+  int patience = 20;
+  /// The fallback band: the hold starts, after `patience`, when |goal - p| <=
+  /// fallbackPosition, m (>= position): 0.25 mm, the first design's band.
+  double fallbackPosition = 0.00025;
+  /// ... and the heading error is <= fallbackHeading, rad (>= heading): 0.25 deg.
+  double fallbackHeading = 0.25 * kPi / 180.0;
+  /// A hold started in the fallback band ends when |goal - p| > fallbackReleasePosition, m
+  /// (>= fallbackPosition): 0.25 mm, the band itself: the settle measurements keep the swing
+  /// of a part that stands level from ending the hold, and a part that creeps out is held
+  /// again as soon as the gait brings it back (a 1 mm release let the creep on z-defects reach
+  /// 1 mm; measured on translate's seeds 1-10, docs/results.md, "The hold").
+  double fallbackReleasePosition = 0.00025;
+  /// ... or the heading error is > fallbackReleaseHeading, rad (>= fallbackHeading): 1 deg.
+  double fallbackReleaseHeading = 1.0 * kPi / 180.0;
 };
 
 /// Settings of a PoseFeedback besides its goal and its speed budget.
@@ -135,18 +170,7 @@ class PoseFeedback {
                      "PoseFeedback: options.symmetry must be >= 1 (turns of 2 pi / n that leave "
                      "the footprint unchanged), got "
                          << options.symmetry);
-    checkPositive(options.hold.position, "PoseFeedback", "options.hold.position (m)");
-    checkPositive(options.hold.heading, "PoseFeedback", "options.hold.heading (rad)");
-    DELTAARRAY_CHECK(std::isfinite(options.hold.releasePosition) &&
-                         options.hold.releasePosition >= options.hold.position,
-                     "PoseFeedback: options.hold.releasePosition must be finite and >= "
-                     "options.hold.position ("
-                         << options.hold.position << " m), got " << options.hold.releasePosition);
-    DELTAARRAY_CHECK(std::isfinite(options.hold.releaseHeading) &&
-                         options.hold.releaseHeading >= options.hold.heading,
-                     "PoseFeedback: options.hold.releaseHeading must be finite and >= "
-                     "options.hold.heading ("
-                         << options.hold.heading << " rad), got " << options.hold.releaseHeading);
+    checkHold(options.hold);
     setGoal(goal);
     maxSpeed_ = maxSpeed;
     radius_ = footprintRadius;
@@ -177,14 +201,41 @@ class PoseFeedback {
     const double position = (goal_.position() - pose.position()).norm();
     const double heading = std::abs(headingError(pose.yaw));
     const PoseHoldOptions& h = options_.hold;
-    holding_ = holding_ ? position <= h.releasePosition && heading <= h.releaseHeading
-                        : position <= h.position && heading <= h.heading;
+    if (holding_) {
+      // The first measurements of a hold are not judged: the controller blends the gait out
+      // over them, and a rocking part still swings (up to 1.8 mm) until it stands level.
+      if (heldFor_ < h.settle) {
+        ++heldFor_;
+        return;
+      }
+      holding_ = fallbackHold_
+                     ? position <= h.fallbackReleasePosition && heading <= h.fallbackReleaseHeading
+                     : position <= h.releasePosition && heading <= h.releaseHeading;
+      return;
+    }
+    const bool inFallback = position <= h.fallbackPosition && heading <= h.fallbackHeading;
+    // Once a hold has started, a part the gait carries out of the fallback band again does
+    // not stay at this goal under the gait (it rocks): from then on it is held in the
+    // fallback band.
+    unsteady_ = unsteady_ || (reached_ && !inFallback);
+    if (!unsteady_ && position <= h.position && heading <= h.heading) {
+      startHold(false);
+      waiting_ = false;  // the law converges: the fallback waits afresh after this hold
+      waited_ = 0;
+      return;
+    }
+    waiting_ = waiting_ || inFallback;
+    if (waiting_ && waited_ <= h.patience) ++waited_;
+    if (inFallback && (unsteady_ || waited_ > h.patience)) startHold(true);
   }
 
   /// Whether the goal counts as reached and held (options.hold; false when the hold is
   /// disabled, before the first measurement and after setGoal()): an ArrayController with this
   /// law stops the gait while it is true (see the class documentation).
   bool holding() const { return holding_; }
+  /// Whether the current hold started in the fallback band (PoseHoldOptions::patience);
+  /// false while not holding.
+  bool holdingByFallback() const { return holding_ && fallbackHold_; }
 
   /// The twist (about the measured centre) the law gives for a measured @p pose and a
   /// feed-forward twist (the reference's velocity, PathTracker), capped; the field is not
@@ -220,6 +271,11 @@ class PoseFeedback {
     checkPose(goal, "PoseFeedback", "goal");
     goal_ = Pose2(goal.x, goal.y, wrapAngle(goal.yaw));
     holding_ = false;
+    fallbackHold_ = false;
+    reached_ = false;
+    unsteady_ = false;
+    waiting_ = false;
+    waited_ = 0;
   }
 
   /// The current command: a twist about center(), m/s and rad/s.
@@ -247,6 +303,45 @@ class PoseFeedback {
   Twist2 command_;
   Vec2 center_ = Vec2::Zero();
   bool holding_ = false;
+  bool fallbackHold_ = false;  // the hold started in the fallback band
+  bool waiting_ = false;       // the error has entered the fallback band: patience counts
+  int waited_ = 0;             // measurements counted, up to patience + 1
+  int heldFor_ = 0;            // measurements of the current hold, up to settle
+  bool reached_ = false;       // a hold has started since the goal was set
+  bool unsteady_ = false;      // since then the error has left the fallback band
+
+  void startHold(bool fallback) {
+    holding_ = true;
+    heldFor_ = 0;
+    fallbackHold_ = fallback;
+    reached_ = true;
+  }
+
+  static void checkHold(const PoseHoldOptions& h) {
+    checkPositive(h.position, "PoseFeedback", "options.hold.position (m)");
+    checkPositive(h.heading, "PoseFeedback", "options.hold.heading (rad)");
+    // Each bound is finite and at least the one it must contain.
+    auto atLeast = [](double value, double bound, const char* name, const char* boundName) {
+      DELTAARRAY_CHECK(std::isfinite(value) && value >= bound,
+                       "PoseFeedback: options.hold."
+                           << name << " must be finite and >= options.hold." << boundName << " ("
+                           << bound << "), got " << value);
+    };
+    atLeast(h.releasePosition, h.position, "releasePosition", "position");
+    atLeast(h.releaseHeading, h.heading, "releaseHeading", "heading");
+    atLeast(h.fallbackPosition, h.position, "fallbackPosition", "position");
+    atLeast(h.fallbackHeading, h.heading, "fallbackHeading", "heading");
+    atLeast(h.fallbackReleasePosition, h.fallbackPosition, "fallbackReleasePosition",
+            "fallbackPosition");
+    atLeast(h.fallbackReleaseHeading, h.fallbackHeading, "fallbackReleaseHeading",
+            "fallbackHeading");
+    DELTAARRAY_CHECK(
+        h.settle >= 0,
+        "PoseFeedback: options.hold.settle (measurements) must be >= 0, got " << h.settle);
+    DELTAARRAY_CHECK(
+        h.patience >= 0,
+        "PoseFeedback: options.hold.patience (measurements) must be >= 0, got " << h.patience);
+  }
 };
 
 static_assert(is_velocity_field_v<PoseFeedback>,
