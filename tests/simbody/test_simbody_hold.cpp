@@ -2,11 +2,13 @@
 // where the gait rocks it about one row of fingertips (the goal of `translate --seed 8`)
 // stays put once the controller holds it, and keeps rocking without the hold. The library's
 // path (poseJobs, runTranslation: observeObject reads the law's hold), as pose_control runs it.
+#include <deltaarray/kinematics/defects.hpp>
 #include <deltaarray/tasks/pose_task.hpp>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -90,4 +92,84 @@ TEST(SimbodyHold, AHeldPlateStaysPutWhereTheGaitRocksIt) {
   EXPECT_LT(held.errors.maxPosition, 2.5e-4);  // within the hold's tolerance of its goal
   EXPECT_LT(held.errors.maxHeading, 0.25 * kDeg);
   EXPECT_LT(held.errors.maxPosition, gait.errors.maxPosition);
+}
+
+namespace simbody_hold_test {
+struct Creep {
+  double speed = 0.0;  ///< the centre's x-y displacement over [from, end] / the time, m/s
+  double tilt = 0.0;   ///< mean tilt over it, rad
+  int contacts = 0;    ///< contacts at the end
+};
+
+/// A plate held from the first tick at @p goal and never released, for @p ticks ticks, on the
+/// scene @p scene: its creep from @p from s to the end.
+Creep heldCreep(const Pose2& goal, const simbody::SceneOptions& scene, int ticks, double from) {
+  const Grid grid;
+  const ObjectSpec plate = nineCellSquare(grid);
+  PoseControlSettings settings = simulatedPoseControl();
+  PoseHoldOptions& h = settings.law.hold;
+  h.position = h.heading = h.fallbackPosition = h.fallbackHeading = 1.0;  // held at once
+  h.releasePosition = h.releaseHeading = 1.0;                             // and never released
+  h.fallbackReleasePosition = h.fallbackReleaseHeading = 1.0;
+  auto law = [&] {
+    return PoseFeedback(goal, settings.maxSpeed, plate.footprintCircumradius(), settings.law);
+  };
+  Ctrl prototype(grid, TwoPhase{}, Ellipse{EllipseParams{}}, law());
+  prototype.setActivation(FootprintActivation(plate, settings.activation));
+  RolloutWorkers<Ctrl, simbody::ArraySimulator<Ctrl>> workers(1, prototype, [&](Ctrl& c) {
+    return std::make_unique<simbody::ArraySimulator<Ctrl>>(c, plate, scene);
+  });
+  PoseTask task;
+  task.start = goal;
+  task.goal = goal;
+  auto jobs = poseJobs(std::vector<PoseTask>{task}, [&](const PoseTask&) { return law(); });
+  TranslationOptions options;
+  options.ticks = ticks;
+  options.keepRecord = true;
+  const TranslationOutcome out = runTranslation(workers, 0, jobs[0], options);
+  EXPECT_TRUE(out.ok()) << out.statusName() << ": " << out.message;
+  Creep c;
+  if (out.trajectory.empty()) return c;
+  std::size_t i0 = 0;
+  while (i0 + 1 < out.trajectory.size() && out.trajectory[i0].t < from)
+    ++i0;
+  const ObjectSample& a = out.trajectory[i0];
+  const ObjectSample& b = out.trajectory.back();
+  c.speed = (b.position.head<2>() - a.position.head<2>()).norm() / (b.t - a.t);
+  for (std::size_t i = i0; i < out.trajectory.size(); ++i)
+    c.tilt += out.trajectory[i].tilt();
+  c.tilt /= static_cast<double>(out.trajectory.size() - i0);
+  c.contacts = b.contacts;
+  return c;
+}
+}  // namespace simbody_hold_test
+
+// What a held plate's creep is (docs/physics.md, "A held plate's creep"): on z-defects it rests
+// tilted on three fingertips and slides at the regularized friction's speed for the tilt's
+// share of its weight, v = v_tr tan(tilt) / (2 mu), so ten times slower at a tenth of the
+// transition velocity; on level fingertips it barely creeps. Integrated at accuracy 1e-3,
+// where the integrator's chatter (mean |v| 0.28 mm/s at 1e-2) is gone.
+TEST(SimbodyHold, AHeldPlateCreepsAtTheRegularizedFrictionsSpeedForItsTilt) {
+  const Pose2 goal(0.1171, 0.1591, -98.2 * kPi / 180.0);  // translate --seed 8's goal
+  simbody::SceneOptions scene = simbody::poseControlScene();
+  scene.accuracy = 1e-3;
+  const simbody_hold_test::Creep level = simbody_hold_test::heldCreep(goal, scene, 50, 1.0);
+  scene.baseZOffsets =
+      drawBaseZOffsets(simbody_hold_test::Grid::kSize, EllipseParams{}.d2, Rng::derive(8, 1))
+          .col(2);  // translate --seed 8 --defects
+  const simbody_hold_test::Creep tilted = simbody_hold_test::heldCreep(goal, scene, 50, 1.0);
+  scene.contact.transitionVelocity = 0.001;
+  const simbody_hold_test::Creep stiff = simbody_hold_test::heldCreep(goal, scene, 50, 1.0);
+  const double mu = scene.contact.friction;
+  const double predicted = 0.01 * std::tan(tilted.tilt) / (2.0 * mu);
+  std::printf(
+      "[ info ] held creep: level %.4f mm/s (tilt %.3f deg); z-defects %.4f mm/s (tilt %.3f "
+      "deg, %d contacts; v_tr tan(tilt) / (2 mu) = %.4f mm/s); v_tr 0.001: %.4f mm/s\n",
+      level.speed * 1e3, level.tilt / kPi * 180, tilted.speed * 1e3, tilted.tilt / kPi * 180,
+      tilted.contacts, predicted * 1e3, stiff.speed * 1e3);
+  EXPECT_GT(tilted.tilt, 0.5 * kPi / 180);  // the bases' offsets tilt the "level" stand
+  EXPECT_LE(tilted.contacts, 4);
+  EXPECT_NEAR(tilted.speed, predicted, 0.15 * predicted);
+  EXPECT_LT(stiff.speed, 0.2 * tilted.speed);  // creep scales with v_tr
+  EXPECT_LT(level.speed, 0.1 * tilted.speed);
 }

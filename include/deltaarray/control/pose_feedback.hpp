@@ -48,9 +48,10 @@ struct PoseHoldOptions {
   /// The hold starts when the heading error is <= heading, rad (> 0): 0.1 deg.
   double heading = 0.1 * kPi / 180.0;
   /// A hold started in the tight band ends when |goal - p| > releasePosition, m
-  /// (>= position): 0.1 mm, so that the creep of a part held on z-defects (0.13 mm/s) hands
-  /// it back to the law within a second instead of sliding on.
-  double releasePosition = 0.0001;
+  /// (>= position): 0.05 mm, the band itself (once settled), so that the creep of a part held
+  /// on z-defects (0.13 mm/s) hands it back to the law within a second instead of sliding on
+  /// (0.1 mm: final error 0.0042 spacings on z-defects against 0.0031; docs/results.md).
+  double releasePosition = 0.00005;
   /// A hold started in the tight band ends when the heading error is > releaseHeading, rad
   /// (>= heading): 0.5 deg.
   double releaseHeading = 0.5 * kPi / 180.0;
