@@ -155,8 +155,8 @@ class PoseFeedback {
   /// @param options gains, rotation share and symmetry (see PoseFeedbackOptions).
   /// @throws invalid_argument for a goal outside the position range (core/ranges.hpp), a
   ///   non-positive maxSpeed, footprintRadius or gain, a rotation share outside (0, 1), a
-  ///   symmetry < 1, or hold tolerances that are not > 0 or whose release tolerances are below
-  ///   them.
+  ///   symmetry < 1, or hold tolerances that are not > 0, whose release tolerances are below
+  ///   them, whose fallback band is inside the tight one, or a negative settle or patience.
   PoseFeedback(const Pose2& goal, double maxSpeed, double footprintRadius,
                const PoseFeedbackOptions& options = {}) {
     checkPositive(maxSpeed, "PoseFeedback", "maxSpeed (m/s)");
@@ -192,7 +192,9 @@ class PoseFeedback {
 
   /// Closes the loop: the command becomes commandFor(@p pose, @p feedForward) and its centre
   /// the measured one; with the hold enabled, holding() is updated (PoseHoldOptions: it starts
-  /// within the hold tolerances, ends beyond the release ones). Allocation-free.
+  /// in the tight band, or in the fallback band after the patience or once the part has left
+  /// it again, and ends beyond the band's release tolerances once settled). Call it once a
+  /// tick: the settle and patience counts are in measurements. Allocation-free.
   /// @throws invalid_argument for a pose outside the position range (core/ranges.hpp) or a
   ///   non-finite feed-forward (command and hold kept).
   void measure(const Pose2& pose, const Twist2& feedForward = Twist2()) {
@@ -264,8 +266,8 @@ class PoseFeedback {
                                   : wrapAngle(goal_.yaw - yaw, symmetryPeriod_);
   }
 
-  /// Replaces the goal (a path's reference each tick, PathTracker); the hold ends until a
-  /// measurement within the hold tolerances of the new goal.
+  /// Replaces the goal (a path's reference each tick, PathTracker); the hold ends until the
+  /// new goal is reached (PoseHoldOptions: the patience and the rocking rule start afresh).
   /// @throws invalid_argument for a goal outside the position range (core/ranges.hpp; the
   ///   goal and the hold are kept).
   void setGoal(const Pose2& goal) {
