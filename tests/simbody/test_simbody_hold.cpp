@@ -102,11 +102,14 @@ struct Creep {
   int contacts = 0;    ///< contacts at the end
 };
 
-/// A plate held from the first tick at @p goal and never released, for @p ticks ticks, on the
-/// scene @p scene: its creep from @p from s to the end.
-Creep heldCreep(const Pose2& goal, const simbody::SceneOptions& scene, int ticks, double from) {
+/// A plate held from the first tick at @p goal and never released, for @p ticks ticks, in
+/// @p world (its object replaced by the nine-cell plate) on the Simbody engine with
+/// @p engine: its creep from @p from s to the end.
+Creep heldCreep(const Pose2& goal, World world, const simbody::EngineOptions& engine, int ticks,
+                double from) {
   const Grid grid;
   const ObjectSpec plate = nineCellSquare(grid);
+  world.object = plate;
   PoseControlSettings settings = simulatedPoseControl();
   PoseHoldOptions& h = settings.law.hold;
   h.position = h.heading = h.fallbackPosition = h.fallbackHeading = 1.0;  // held at once
@@ -118,7 +121,7 @@ Creep heldCreep(const Pose2& goal, const simbody::SceneOptions& scene, int ticks
   Ctrl prototype(grid, TwoPhase{}, Ellipse{EllipseParams{}}, law());
   prototype.setActivation(FootprintActivation(plate, settings.activation));
   RolloutWorkers<Ctrl, simbody::ArraySimulator<Ctrl>> workers(1, prototype, [&](Ctrl& c) {
-    return std::make_unique<simbody::ArraySimulator<Ctrl>>(c, plate, scene);
+    return std::make_unique<simbody::ArraySimulator<Ctrl>>(c, world, engine);
   });
   PoseTask task;
   task.start = goal;
@@ -152,16 +155,18 @@ Creep heldCreep(const Pose2& goal, const simbody::SceneOptions& scene, int ticks
 // where the integrator's chatter (mean |v| 0.28 mm/s at 1e-2) is gone.
 TEST(SimbodyHold, AHeldPlateCreepsAtTheRegularizedFrictionsSpeedForItsTilt) {
   const Pose2 goal(0.1171, 0.1591, -98.2 * kPi / 180.0);  // translate --seed 8's goal
-  simbody::SceneOptions scene = simbody::poseControlScene();
-  scene.accuracy = 1e-3;
-  const simbody_hold_test::Creep level = simbody_hold_test::heldCreep(goal, scene, 50, 1.0);
-  scene.baseZOffsets =
+  simbody::EngineOptions engine = simbody::poseControlOptions();
+  engine.accuracy = 1e-3;
+  World world;
+  const simbody_hold_test::Creep level = simbody_hold_test::heldCreep(goal, world, engine, 50, 1.0);
+  world.baseZOffsets =
       drawBaseZOffsets(simbody_hold_test::Grid::kSize, EllipseParams{}.d2, Rng::derive(8, 1))
           .col(2);  // translate --seed 8 --defects
-  const simbody_hold_test::Creep tilted = simbody_hold_test::heldCreep(goal, scene, 50, 1.0);
-  scene.contact.transitionVelocity = 0.001;
-  const simbody_hold_test::Creep stiff = simbody_hold_test::heldCreep(goal, scene, 50, 1.0);
-  const double mu = scene.contact.friction;
+  const simbody_hold_test::Creep tilted =
+      simbody_hold_test::heldCreep(goal, world, engine, 50, 1.0);
+  world.contact.transitionVelocity = 0.001;
+  const simbody_hold_test::Creep stiff = simbody_hold_test::heldCreep(goal, world, engine, 50, 1.0);
+  const double mu = world.contact.dynamicFriction;
   const double predicted = 0.01 * std::tan(tilted.tilt) / (2.0 * mu);
   std::printf(
       "[ info ] held creep: level %.4f mm/s (tilt %.3f deg); z-defects %.4f mm/s (tilt %.3f "
