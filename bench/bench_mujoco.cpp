@@ -162,7 +162,9 @@ void BM_SimbodyArray(benchmark::State& state) {
   const Grid grid;
   const bool carry = state.range(0) != 0;
   Uniform<Grid> ctrl = controller(grid, carry);
-  simbody::ArraySimulator<Uniform<Grid>> sim(ctrl, test::nineCells(grid));
+  World world;
+  world.object = test::nineCells(grid);
+  simbody::ArraySimulator<Uniform<Grid>> sim(ctrl, world, simbody::EngineOptions{});
   RolloutRequest rq;
   rq.start.position = grid.bounds().center();
   rq.ticks = kTicks;

@@ -254,7 +254,9 @@ double simbodyCarrySpeed(double theta) {
   const HexGrid<8, 8> grid(0.0375);
   using Ctrl = ArrayController<HexGrid<8, 8>, Partition, Ellipse, UniformField>;
   Ctrl ctrl(grid, Partition{}, Ellipse(EllipseParams{}), UniformField::fromAngle(theta, 0.05));
-  simbody::ArraySimulator<Ctrl> sim(ctrl, nineCells(grid));
+  World world;
+  world.object = nineCells(grid);
+  simbody::ArraySimulator<Ctrl> sim(ctrl, world, simbody::EngineOptions{});
   RolloutRequest rq;
   rq.start.position = grid.bounds().center();
   rq.ticks = 60;
@@ -290,14 +292,17 @@ double meanYawRate(const ObjectTrajectory& traj) {
 
 // The plate at the array's centre turned by TwistField::rotation(centre, 0.3 rad/s) for 5 s
 // on both engines: {MuJoCo's, Simbody's} yaw rate (rad/s). Simbody at accuracy 1e-2, the
-// setting measured to match its tight references on rotation scenes (poseControlScene()).
+// setting measured to match its tight references on rotation scenes
+// (simbody::poseControlOptions()).
 template <typename Grid>
 std::pair<double, double> yawRates() {
   using Ctrl = ArrayController<Grid, TwoPhase, Ellipse, TwistField>;
   const Grid grid(Grid::kDefaultSpacing);
   const Vec2 c = grid.bounds().center();
   Ctrl ctrl(grid, TwoPhase{}, Ellipse{}, TwistField::rotation(c, 0.3));
-  simbody::ArraySimulator<Ctrl> sim(ctrl, nineCells(grid), simbody::poseControlScene());
+  World world;
+  world.object = nineCells(grid);
+  simbody::ArraySimulator<Ctrl> sim(ctrl, world, simbody::poseControlOptions());
   RolloutRequest rq;
   rq.start.position = c;
   rq.ticks = 100;
@@ -329,9 +334,10 @@ TEST(MujocoPhysics, DropReboundsAsHighAsOnSimbody) {
   const HexGrid<8, 8> grid(0.0375);
   UniformHex ctrl(grid, TwoPhase{}, Ellipse(EllipseParams{0.01, 0.0, 0.5}),
                   UniformField(Vec2::Zero()));
-  simbody::SceneOptions so;
-  so.tickLength = 5e-4;  // samples fine enough to see the rebound's top
-  simbody::ArraySimulator<UniformHex> sim(ctrl, nineCells(grid), so);
+  World world;
+  world.object = nineCells(grid);
+  world.tickLength = 5e-4;  // samples fine enough to see the rebound's top
+  simbody::ArraySimulator<UniformHex> sim(ctrl, world, simbody::EngineOptions{});
   RolloutRequest rq;
   rq.start.position = grid.bounds().center();
   const double touchBottom = sim.restingBottomZ(rq.start.position, 0.0);
