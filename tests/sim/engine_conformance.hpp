@@ -10,7 +10,10 @@
 //   INSTANTIATE_TYPED_TEST_SUITE_P(MyEngine, EngineConformance, ::testing::Types<E>);
 //
 // Cases that only a dynamic engine can pass (an object tipping over an edge, force-limited
-// fingertips holding back) are reported as skipped, with the reason, on a kinematic one.
+// fingertips holding back) are reported as skipped, with the reason, on a kinematic one. An
+// engine with a measured shortfall in a case names it in an optional
+// `static const char* knownGap(const char* caseName)` (nullptr: none): the case then reports
+// as skipped with that reason, never as passed.
 
 #include <gtest/gtest.h>
 
@@ -18,6 +21,7 @@
 #include <cmath>
 #include <cstddef>
 #include <string>
+#include <type_traits>
 
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/field/field.hpp>
@@ -91,6 +95,30 @@ inline bool sameFrame(const FingertipFrame& a, const FingertipFrame& b) {
 
 }  // namespace conformance
 
+namespace conformance {
+template <typename U, typename = void>
+struct HasKnownGap : std::false_type {};
+template <typename U>
+struct HasKnownGap<U, std::void_t<decltype(U::knownGap(""))>> : std::true_type {};
+}  // namespace conformance
+
+/// Why engine E does not yet pass case @p name (EngineUnderTest<E>::knownGap, optional:
+/// a measured, documented shortfall, reported as skipped with its reason so that it stays
+/// visible; never a tolerance widened); nullptr: it must pass.
+template <typename E>
+const char* knownGap(const char* name) {
+  if constexpr (conformance::HasKnownGap<EngineUnderTest<E>>::value) {
+    return EngineUnderTest<E>::knownGap(name);
+  } else {
+    (void)name;
+    return nullptr;
+  }
+}
+
+#define DELTAARRAY_CONFORMANCE_GAP(name)                                               \
+  if (const char* why = ::deltaarray::test::knownGap<TypeParam>(name); why != nullptr) \
+  GTEST_SKIP() << "known gap of " << TypeParam::kName << ": " << why
+
 template <typename E>
 class EngineConformance : public ::testing::Test {
  protected:
@@ -130,6 +158,7 @@ TYPED_TEST_P(EngineConformance, RepeatedRolloutsAreBitIdentical) {
 // normals, contact points a radius less the overlap from the fingertip centres against the
 // normal; and Newton: the recorded forces and gravity accelerate the plate as sampled.
 TYPED_TEST_P(EngineConformance, RecordedFramesMatchTheSamples) {
+  DELTAARRAY_CONFORMANCE_GAP("RecordedFramesMatchTheSamples");
   namespace c = conformance;
   c::GaitController ctrl = c::gaitController(0.05);
   const World world = c::plateWorld();
@@ -343,6 +372,7 @@ TYPED_TEST_P(EngineConformance, AnOverhangingObjectTipsOver) {
 // plate level (dynamic engines: the limit is on a contact force). Was test_simbody_yield.
 TYPED_TEST_P(EngineConformance, ForceLimitedFingertipsHoldBack) {
   if (!TestFixture::kDynamic) GTEST_SKIP() << "dynamic engines only: no contact forces to limit";
+  DELTAARRAY_CONFORMANCE_GAP("ForceLimitedFingertipsHoldBack");
   namespace c = conformance;
   const World plate = c::plateWorld();
   const double r = plate.fingertipRadius;

@@ -181,6 +181,21 @@ class Engine {
   /// re-evaluates the forward dynamics there.
   void fingertipsChanged();
 
+  /// The object's rotation world_R_body and origin now (m), exactly as MuJoCo's collision
+  /// saw them at time(): the box or cylinder geom's frame (geom_xmat, geom_xpos), which is
+  /// the body frame (the geom sits at the body origin). The optional pose member the
+  /// protocol's tunnelling and yield tests use (sim/simulator.hpp, has_engine_pose): body()'s
+  /// quaternion, renormalised and turned back into a matrix, differs from it by rounding.
+  void pose(Mat3& world_R_body, Vec3& origin) const {
+    const mjData* d = data_.get();
+    const std::size_t g = static_cast<std::size_t>(objectGeom_);
+    for (int r = 0; r < 3; ++r) {
+      origin[r] = d->geom_xpos[3 * g + static_cast<std::size_t>(r)];
+      for (int c = 0; c < 3; ++c)
+        world_R_body(r, c) = d->geom_xmat[9 * g + static_cast<std::size_t>(3 * r + c)];
+    }
+  }
+
   /// The contact mapping of the current rollout (after reset()).
   const ContactMapping& mapping() const { return mapping_; }
   /// The options (validated).

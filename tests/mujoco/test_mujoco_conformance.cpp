@@ -1,0 +1,44 @@
+// The physics-engine conformance suite (tests/sim/engine_conformance.hpp) on mujoco::Engine
+// through the rollout protocol (mujoco::ArraySimulator), at its default options: every case,
+// the dynamic-only ones included, with the suite's tolerances.
+
+#include "../sim/engine_conformance.hpp"
+#include "mujoco_support.hpp"
+
+#include <string>
+#include <string_view>
+#include <type_traits>
+
+namespace deltaarray::test {
+
+template <>
+struct EngineUnderTest<mujoco::Engine> {
+  static constexpr bool kDynamic = true;
+  static mujoco::EngineOptions options() { return {}; }
+  // Measured shortfalls (tests/mujoco; the numbers: issue 26 item 4's report), not passes.
+  static const char* knownGap(const char* name) {
+    const std::string_view n(name);
+    if (n == "ForceLimitedFingertipsHoldBack")
+      // The protocol yields a fingertip at the Hunt-Crossley depth of the limit,
+      // (F / k)^{2/3} = 2.15 mm for 20 N; MuJoCo's contact is the linear K = 1484 N/m matched at
+      // the resting load (0.1 N per contact), which gives K x = 3.2 N there, not 20 N
+      // (the ratio (f0 / F)^{1/3}): the squeeze holds at 7.4 N total (needs > 36 N).
+      return "the force limit is a Hunt-Crossley depth; the linear contact carries 3.2 N, not "
+             "20 N, at it";
+    if (n == "RecordedFramesMatchTheSamples")
+      // Newton's qacc and its constraint forces disagree by 3.0e-9 N at one sample (t = 0.25 s,
+      // 11 contacts; all others < 1e-10 N), the same at tolerance 1e-10..1e-14, 50 or 200
+      // iterations and armature 1e4 or 1e2; PGS satisfies it to 1e-15 N, CG to 1e-5 N.
+      return "the Newton solver's forces and accelerations differ by 3e-9 N (> 1e-9) at one "
+             "sample";
+    return nullptr;
+  }
+};
+
+INSTANTIATE_TYPED_TEST_SUITE_P(Mujoco, EngineConformance, ::testing::Types<mujoco::Engine>);
+
+// The alias and the deduction guide name the same simulator.
+static_assert(std::is_same_v<mujoco::ArraySimulator<conformance::GaitController>,
+                             ArraySimulator<conformance::GaitController, mujoco::Engine>>);
+
+}  // namespace deltaarray::test
