@@ -25,12 +25,6 @@ struct EngineUnderTest<mujoco::Engine> {
       // (the ratio (f0 / F)^{1/3}): the squeeze holds at 7.4 N total (needs > 36 N).
       return "the force limit is a Hunt-Crossley depth; the linear contact carries 3.2 N, not "
              "20 N, at it";
-    if (n == "RecordedFramesMatchTheSamples")
-      // Newton's qacc and its constraint forces disagree by 3.0e-9 N at one sample (t = 0.25 s,
-      // 11 contacts; all others < 1e-10 N), the same at tolerance 1e-10..1e-14, 50 or 200
-      // iterations and armature 1e4 or 1e2; PGS satisfies it to 1e-15 N, CG to 1e-5 N.
-      return "the Newton solver's forces and accelerations differ by 3e-9 N (> 1e-9) at one "
-             "sample";
     return nullptr;
   }
 };

@@ -80,8 +80,13 @@ struct EngineOptions {
   Solver solver = Solver::kNewton;
   /// Largest number of solver iterations per step.
   int iterations = 50;
-  /// Solver tolerance (MuJoCo's relative cost improvement).
-  double tolerance = 1e-10;
+  /// Solver tolerance: MuJoCo stops when the cost's improvement or gradient, scaled by
+  /// 1 / (mean inertia x dofs), falls below it. The fingertips' 1e4 kg armature makes that
+  /// scale ~5e-7 1/kg, so at 1e-10 Newton stopped after one iteration with 3e-9 N of unbalanced
+  /// force on the object (m a != sum f + m g; measured, 11 contacts); at 1e-16 it takes a second
+  /// iteration where needed (1.03 per step on a carrying plate, same CPU time) and the balance
+  /// holds to 1e-15 N.
+  double tolerance = 1e-16;
   /// The contacts' constant impedance d (MuJoCo's solimp dmin = dmax), in [1e-4, 0.9999]
   /// (MuJoCo clamps to that range). As d -> 0 MuJoCo's soft contact becomes the linear
   /// spring-damper of mapContact() (the constraint's "rigid" share d N vanishes for N
