@@ -11,7 +11,9 @@
 #include <utility>
 #include <vector>
 
+#include "deltaarray/core/compiled_lib.hpp"
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/interrupt.hpp"
 #include "deltaarray/core/random.hpp"
 #include "deltaarray/learning/nn/loss.hpp"
 #include "deltaarray/learning/nn/sequential.hpp"
@@ -38,19 +40,7 @@ enum class TrainStatus {
 
 /// The name of @p s as a snake_case token, e.g. "target_reached" (as every toString of the
 /// library).
-inline const char* toString(TrainStatus s) {
-  switch (s) {
-    case TrainStatus::kTargetReached:
-      return "target_reached";
-    case TrainStatus::kDiverged:
-      return "diverged";
-    case TrainStatus::kStoppedByCallback:
-      return "stopped_by_callback";
-    case TrainStatus::kCompleted:
-      break;
-  }
-  return "completed";
-}
+const char* toString(TrainStatus s);
 
 /// Result of a training run.
 struct TrainResult {
@@ -142,13 +132,15 @@ class Trainer {
 
   /// Runs options().epochs epochs (or until the target loss, divergence or the callback).
   /// @param callback `bool(int epoch, double loss)` (false stops) or `void(int, double)`.
-  /// @throws invalid_argument on bad data (see checkData()).
+  /// @throws invalid_argument on bad data (see checkData()); interrupted_error once Ctrl-C was
+  ///   pressed (core/interrupt.hpp), before the next epoch starts.
   template <typename Callback>
   TrainResult run(ConstBatchRef inputs, ConstBatchRef targets, Callback&& callback) {
     checkData(inputs, targets);
     TrainResult r;
     r.lossHistory.reserve(static_cast<std::size_t>(o_.epochs));
     for (int e = 0; e < o_.epochs; ++e) {
+      throwIfInterrupted("Trainer::run");  // Ctrl-C (core/interrupt.hpp)
       const double loss = epoch(inputs, targets);
       if (!std::isfinite(loss)) {
         r.status = TrainStatus::kDiverged;
@@ -203,5 +195,23 @@ TrainResult fit(Sequential& net, Optimizer& optimizer, ConstBatchRef inputs, Con
                 const TrainOptions& options) {
   return fit(net, optimizer, inputs, targets, options, [](int, double) {});
 }
+
+// Definitions: inline in the header-only mode, compiled once into
+// deltaarray::compiled in the compiled mode (core/compiled_lib.hpp).
+#if !defined(DELTAARRAY_COMPILED_LIB) || defined(DELTAARRAY_COMPILING_LIB)
+DELTAARRAY_INLINE const char* toString(TrainStatus s) {
+  switch (s) {
+    case TrainStatus::kTargetReached:
+      return "target_reached";
+    case TrainStatus::kDiverged:
+      return "diverged";
+    case TrainStatus::kStoppedByCallback:
+      return "stopped_by_callback";
+    case TrainStatus::kCompleted:
+      break;
+  }
+  return "completed";
+}
+#endif
 
 }  // namespace deltaarray::nn
