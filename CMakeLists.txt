@@ -109,6 +109,8 @@ if((DELTAARRAY_WITH_MUJOCO OR DELTAARRAY_REQUIRE_MUJOCO) AND NOT DELTAARRAY_CORE
     add_library(deltaarray::mujoco ALIAS deltaarray_mujoco)
     set_target_properties(deltaarray_mujoco PROPERTIES EXPORT_NAME mujoco)
     target_link_libraries(deltaarray_mujoco INTERFACE deltaarray MuJoCo::MuJoCo)
+    # What links the engine can name it (deltaarray/simbody/engines.hpp's withEngine).
+    target_compile_definitions(deltaarray_mujoco INTERFACE DELTAARRAY_HAVE_MUJOCO=1)
     list(APPEND deltaarray_export_targets deltaarray_mujoco)
     message(STATUS "deltaarray: MuJoCo ${MuJoCo_VERSION} found, deltaarray::mujoco enabled")
   else()

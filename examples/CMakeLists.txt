@@ -31,7 +31,13 @@ foreach(src IN LISTS example_sources)
     if(NOT DELTAARRAY_HAS_SIMBODY)
       continue()
     endif()
-    deltaarray_program(${stem} SOURCES ${src} SIMBODY)
+    # The physics examples run on either engine (--engine, deltaarray/simbody/engines.hpp):
+    # MuJoCo too when it is found.
+    if(DELTAARRAY_HAS_MUJOCO)
+      deltaarray_program(${stem} SOURCES ${src} SIMBODY MUJOCO)
+    else()
+      deltaarray_program(${stem} SOURCES ${src} SIMBODY)
+    endif()
     list(APPEND simbody_example_stems ${stem})
   else()
     deltaarray_program(${stem} SOURCES ${src})
@@ -90,6 +96,21 @@ if(DELTAARRAY_BUILD_TESTS)
       COMMAND translate --policy feedback --out ${CMAKE_BINARY_DIR}/example-out/translate_feedback)
     set_tests_properties(example.translate_feedback PROPERTIES LABELS example TIMEOUT 600
       PASS_REGULAR_EXPRESSION "= 0\\.0[0-9][0-9] delta spacings\n")
+    # The main job on MuJoCo (--engine, deltaarray/simbody/engines.hpp) meets the same goal
+    # (about 1.6 CPU s).
+    if(DELTAARRAY_HAS_MUJOCO)
+      add_test(NAME example.translate_mujoco
+        COMMAND translate --engine mujoco --out ${CMAKE_BINARY_DIR}/example-out/translate_mujoco)
+      set_tests_properties(example.translate_mujoco PROPERTIES LABELS example TIMEOUT 600
+        PASS_REGULAR_EXPRESSION "final heading error -?0\\.[0-9]+ deg\nfinal error [0-9.]+ m = 0\\.0[0-4][0-9] delta spacings\n")
+    endif()
+    # An engine the program does not know is a usage error naming the flag and the choices.
+    add_test(NAME example.translate_unknown_engine
+      COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:translate>
+        "-DARGS=--engine|bullet|--out|${CMAKE_BINARY_DIR}/example-out/translate_bullet"
+        "-DEXPECT=translate: --engine expects one of simbody.mujoco, got 'bullet'"
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_usage_error.cmake)
+    set_tests_properties(example.translate_unknown_engine PROPERTIES LABELS example TIMEOUT 60)
     # The paper's open-loop attractor runs too (no accuracy asked of it here).
     add_test(NAME example.translate_attractor
       COMMAND translate --policy attractor --out ${CMAKE_BINARY_DIR}/example-out/translate_attractor)

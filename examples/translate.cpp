@@ -2,12 +2,13 @@
 // deltaarray-ctest:
 /// @file
 /// The main job (paper Sec. VI, and beyond it): an 8x8 hex delta array carries a cuboid of
-/// about nine cells from a start to a goal pose with a 2-phase gait, simulated in Simbody.
+/// about nine cells from a start to a goal pose with a 2-phase gait, simulated in Simbody
+/// (default) or MuJoCo (--engine mujoco, when built with it).
 /// Prints the final position and heading errors; writes the path (CSV, SVG), its replay page.
 ///
 ///   translate [--out DIR] [--seed N] [--ticks N] [--policy pose|attractor|feedback]
 ///             [--gain K] [--footprint auto|on|off] [--margin M] [--hold on|off] [--defects]
-///             [--start X,Y] [--goal X,Y[,YAW_DEG]]
+///             [--start X,Y] [--goal X,Y[,YAW_DEG]] [--engine simbody|mujoco]
 ///
 /// Start and goal (position and heading) are drawn from --seed unless given (metres and degrees,
 /// world frame). Policies: `pose` (the default and the most accurate) closes the loop on the
@@ -29,6 +30,7 @@
 #include <deltaarray/kinematics/kinematics.hpp>
 #include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
+#include <deltaarray/simbody/engines.hpp>
 #include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/pose_task.hpp>
 #include <deltaarray/tasks/translation_task.hpp>
@@ -70,6 +72,7 @@ struct Args {
   std::optional<double> margin;
   std::optional<Vec2> start;
   std::optional<examples::PoseArg> goal;
+  std::string engine = "simbody";
 };
 
 // The command line, through the examples' shared parser (common/cli.hpp).
@@ -92,7 +95,8 @@ Args parse(int argc, char** argv) {
       .real("--margin", a.margin, -0.05, 0.05, "m", "activation margin (default 0, pose -0.01)")
       .flag("--defects", a.defects, "add the paper's z-defects, drawn from --seed")
       .point("--start", a.start, "m", "start, world frame (default: drawn from --seed)")
-      .pose("--goal", a.goal, "m", "goal, world frame (default: drawn from --seed)");
+      .pose("--goal", a.goal, "m", "goal, world frame (default: drawn from --seed)")
+      .choice("--engine", a.engine, {"simbody", "mujoco"}, "the physics engine");
   cli.parse(argc, argv);
   a.ticks = static_cast<int>(ticks);
   return a;
@@ -120,8 +124,8 @@ void writeSvg(const std::string& file, const Ctrl& ctrl, const ObjectSpec& obj,
   svg.save(file);
 }
 
-int translate(int argc, char** argv) {
-  const Args args = parse(argc, argv);
+template <typename Engine>
+int translate(const Args& args) {
   const Grid grid(Grid::kDefaultSpacing);
   const double side = std::sqrt(9.0 * grid.cellArea());
   const ObjectSpec obj = ObjectSpec::cuboid(side, side, 0.010, 0.10);
@@ -145,11 +149,12 @@ int translate(int argc, char** argv) {
   posePolicy.law.hold.enabled = args.hold == "on";
   World world;
   world.object = obj;
-  const simbody::EngineOptions engine =
-      pose ? simbody::poseControlOptions() : simbody::EngineOptions{};
+  const typename Engine::Options engine =
+      pose ? poseControlOptionsFor<Engine>() : typename Engine::Options{};
   if (args.defects)
     world.baseZOffsets =
         drawBaseZOffsets(Grid::kSize, ellipse.d2, Rng::derive(args.seed, 1)).col(2);
+  checkEngineAccepts<Engine>(world, Grid::kSize, engine);  // before anything runs
 
   RolloutRequest rq;
   rq.start.position = start.position();
@@ -178,7 +183,7 @@ int translate(int argc, char** argv) {
       measure(Pose2(s.position.head<2>(), s.heading()));
       fields.add(ctrl.grid(), ctrl.field());
     };
-    ArraySimulator sim(ctrl, world, engine);
+    ArraySimulator<std::decay_t<decltype(ctrl)>, Engine> sim(ctrl, world, engine);
     const Stopwatch t0;
     RolloutResult result = sim.rollout(rq);
     wall = t0.seconds();
@@ -216,9 +221,9 @@ int translate(int argc, char** argv) {
   const ObjectSample& last = r.trajectory.back();
   const PoseOutcome o = poseOutcome(r.trajectory, goal, kAtGoal);
   const LastCycleErrors cycle = lastCycleErrors(r.trajectory, goal, ellipse.period);
-  std::printf("deltaarray translate: 8x8 hex array (spacing %.1f mm), 2-phase gait, %s%s\n",
+  std::printf("deltaarray translate: 8x8 hex array (spacing %.1f mm), 2-phase gait, %s%s, %s\n",
               grid.spacing() * 1e3, caption.substr(0, caption.find(':')).c_str(),
-              args.defects ? ", z-defects" : "");
+              args.defects ? ", z-defects" : "", Engine::kName);
   std::printf("object: cuboid %.1f x %.1f x %.1f mm, %.3f kg (%.1f cells); seed %llu\n",
               obj.sizeX * 1e3, obj.sizeY * 1e3, obj.thickness * 1e3, obj.mass,
               obj.footprintArea() / grid.cellArea(), static_cast<unsigned long long>(args.seed));
@@ -242,6 +247,7 @@ int translate(int argc, char** argv) {
       cycle.meanHeading * kDegPerRad, cycle.maxHeading * kDegPerRad);
   auto valid = [&](double v) { return r.ok() ? io::Json(v) : io::Json(nullptr); };
   io::Json summary;
+  summary["engine"] = Engine::kName;
   summary["policy"] = pose ? "pose_feedback" : attractor ? "radial_attractor" : "position_feedback";
   summary["footprint_activation"] = footprint;
   summary["hold"] = pose && posePolicy.law.hold.enabled;
@@ -272,5 +278,9 @@ int translate(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return examples::run("translate", [&] { return translate(argc, argv); });
+  return examples::run("translate", [&] {
+    const Args args = parse(argc, argv);
+    return withEngine(args.engine,
+                      [&](auto tag) { return translate<typename decltype(tag)::Engine>(args); });
+  });
 }
