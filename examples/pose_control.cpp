@@ -28,6 +28,7 @@
 #include <deltaarray/report/report.hpp>
 #include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
+#include <deltaarray/simbody/engines.hpp>
 #include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/tasks.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
@@ -60,26 +61,26 @@ struct Setup {
   da::World scene;  // the ideal array (the object set in makeWorkers())
 };
 
-template <typename Field, typename Grid>
+template <typename Engine, typename Field, typename Grid>
 auto makeWorkers(const Setup& x, const Grid& grid, const Field& field, const da::World& scene) {
   using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, Field>;
   Controller prototype(grid, da::TwoPhase{}, kGait, field);
   prototype.setActivation(da::FootprintActivation(x.object, x.settings.activation));
   da::World world = scene;
   world.object = x.object;
-  return da::RolloutWorkers<Controller, da::simbody::ArraySimulator<Controller>>::withEngineArgs(
-      x.opt.threads, prototype, world, da::simbody::poseControlOptions());
+  return da::RolloutWorkers<Controller, da::ArraySimulator<Controller, Engine>>::withEngineArgs(
+      x.opt.threads, prototype, world, da::poseControlOptionsFor<Engine>());
 }
 
 /// The pose tasks of one array: the same code for every grid type.
-template <typename Grid>
+template <typename Engine, typename Grid>
 da::io::Json poseTasks(const Setup& x, const Grid& grid, const da::World& scene,
                        const std::string& name) {
   const double s = grid.spacing();
   // Start and goal headings are random: the footprint at any heading must stay on the array.
   const da::TaskRegion region(grid, x.radius + 0.005, da::TaskRegion::Shape::kDisc);
   const auto tasks = da::samplePoseTasks(region, x.tasks, da::Rng::derive(x.opt.seed, 1), 2 * s);
-  auto workers = makeWorkers(
+  auto workers = makeWorkers<Engine>(
       x, grid, da::PoseFeedback(Pose2(), x.settings.maxSpeed, x.radius, x.settings.law), scene);
   auto jobs = da::poseJobs(tasks, [&](const da::PoseTask& t) {
     return da::PoseFeedback(t.goal, x.settings.maxSpeed, x.radius, x.settings.law);
@@ -165,14 +166,14 @@ da::PosePath tangentPath(bool square, const da::Vec2& c, double a, double speed,
 }
 
 /// One path followed on the ideal hex array; errors from @p settle seconds on.
-template <typename Grid>
+template <typename Engine, typename Grid>
 da::io::Json trackPath(const Setup& x, const Grid& grid, const std::string& name,
                        const da::PosePath& path, double settle) {
   da::checkPathOnArray(grid, x.object, path, "pose_control");
   da::PoseFeedbackOptions law = x.settings.law;
   law.symmetry = 1;  // the heading follows the tangent: a full turn must be tracked as one
   const da::PathTracker tracker(path, x.settings.maxSpeed, x.radius, law);
-  auto workers = makeWorkers(x, grid, tracker, x.scene);
+  auto workers = makeWorkers<Engine>(x, grid, tracker, x.scene);
   const int ticks = static_cast<int>(std::ceil(path.endTime() / x.scene.tickLength));
   const auto out = examples::runTranslations(workers, {da::trackingJob(tracker)}, {ticks, true});
   const da::TrackingErrors e = da::trackingErrors(path, out[0], settle, 1);
@@ -197,11 +198,8 @@ da::io::Json trackPath(const Setup& x, const Grid& grid, const std::string& name
   return j;
 }
 
-int exampleMain(int argc, char** argv) {
-  Setup x;
-  x.opt = examples::parseCommon("pose_control", argc, argv, "out/pose_control",
-                                "pose tasks and path tracking with PoseFeedback (issue 12)",
-                                examples::kAllCommon | examples::kReplay);
+template <typename Engine>
+int exampleMain(Setup x) {
   const da::Stopwatch wallStart;
   if (x.opt.quick) x.tasks = 2, x.ticks = 200;
   const da::HexGrid8x8 hex;
@@ -213,6 +211,7 @@ int exampleMain(int argc, char** argv) {
       da::drawBaseZOffsets(da::HexGrid8x8::kSize, kGait.lift(), da::Rng::derive(x.opt.seed, 1000))
           .col(2);
   da::io::Json summary;
+  summary["engine"] = Engine::kName;
   summary["seed"] = x.opt.seed;
   summary["quick"] = x.opt.quick;
   summary["tasks"] = x.tasks;
@@ -225,8 +224,12 @@ int exampleMain(int argc, char** argv) {
   summary["heading_gain_per_s"] = x.settings.law.headingGain;
   summary["rotation_share"] = x.settings.law.rotationShare;
   summary["activation_margin_m"] = x.settings.activation.margin;
-  summary["ideal"] = poseTasks(x, hex, x.scene, "ideal");
-  summary["defect"] = poseTasks(x, hex, defects, "defect");
+  // A world the engine cannot represent is refused here, before anything runs.
+  da::World world = x.scene;
+  world.object = x.object;
+  da::checkEngineAccepts<Engine>(world, da::HexGrid8x8::kSize, da::poseControlOptionsFor<Engine>());
+  summary["ideal"] = poseTasks<Engine>(x, hex, x.scene, "ideal");
+  summary["defect"] = poseTasks<Engine>(x, hex, defects, "defect");
 
   // Paths around the array's centre, slow against the caps (0.04 m/s, 0.54 rad/s).
   const da::Vec2 c = hex.bounds().center();
@@ -234,11 +237,13 @@ int exampleMain(int argc, char** argv) {
   constexpr double kSettle = 2.0;  // s: the gait starts from rest
   da::io::Json paths;
   paths["settle_s"] = kSettle;
-  paths["square"] = trackPath(x, hex, "square", tangentPath(true, c, a, 0.01, 0.2), kSettle);
-  paths["circle"] = trackPath(x, hex, "circle", tangentPath(false, c, a, 0.01, 0.0), kSettle);
+  paths["square"] =
+      trackPath<Engine>(x, hex, "square", tangentPath(true, c, a, 0.01, 0.2), kSettle);
+  paths["circle"] =
+      trackPath<Engine>(x, hex, "circle", tangentPath(false, c, a, 0.01, 0.0), kSettle);
   summary["paths"] = paths;
 
-  summary["square"] = poseTasks(x, da::SquareGrid<8, 8>(), x.scene, "square");
+  summary["square"] = poseTasks<Engine>(x, da::SquareGrid<8, 8>(), x.scene, "square");
   const double seconds = wallStart.seconds();
   summary["wall_seconds"] = seconds;
   summary["threads"] = x.opt.threads;
@@ -251,5 +256,15 @@ int exampleMain(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return examples::run("pose_control", [&] { return exampleMain(argc, argv); });
+  return examples::run("pose_control", [&] {
+    Setup x;
+    std::string engine = "simbody";
+    x.opt.out = "out/pose_control";
+    examples::Cli cli("pose_control", "pose tasks and path tracking with PoseFeedback (issue 12)");
+    cli.common(x.opt, examples::kAllCommon | examples::kReplay)
+        .choice("--engine", engine, {"simbody", "mujoco"}, "the physics engine");
+    cli.parse(argc, argv);
+    return da::withEngine(engine,
+                          [&](auto tag) { return exampleMain<typename decltype(tag)::Engine>(x); });
+  });
 }
