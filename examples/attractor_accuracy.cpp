@@ -24,6 +24,7 @@
 #include <deltaarray/learning/learning.hpp>
 #include <deltaarray/report/report.hpp>
 #include <deltaarray/sim/sim.hpp>
+#include <deltaarray/simbody/engines.hpp>
 #include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/tasks.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
@@ -49,13 +50,15 @@ using Model = da::nn::InverseModel<Grid::kRows, Grid::kCols>;
 constexpr double kGain = 2.0;  // attractor gains kx = ky, 1/s
 const da::Ellipse kGait({0.008, 0.004, 0.5});
 
-using Workers = da::RolloutWorkers<Controller, da::simbody::ArraySimulator<Controller>>;
+template <typename Engine>
+using Workers = da::RolloutWorkers<Controller, da::ArraySimulator<Controller, Engine>>;
 using Job = da::TranslationJob<Table>;
 // Closed loop: the same controller with the feedback law as its field.
 using FeedbackController =
     da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::PositionFeedback>;
+template <typename Engine>
 using FeedbackWorkers =
-    da::RolloutWorkers<FeedbackController, da::simbody::ArraySimulator<FeedbackController>>;
+    da::RolloutWorkers<FeedbackController, da::ArraySimulator<FeedbackController, Engine>>;
 constexpr double kFeedbackGain = 3.0;       // 1/s
 constexpr double kFeedbackMaxSpeed = 0.05;  // m/s
 
@@ -104,6 +107,7 @@ struct Variant {
   da::TranslationEvaluation evaluation[kScenes][kPolicies];
 };
 
+template <typename Engine>
 Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
   Variant v;
   v.suffix = footprint ? "_footprint" : "";
@@ -117,7 +121,7 @@ Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
                          da::PositionFeedback(Vec2::Zero(), kFeedbackGain, kFeedbackMaxSpeed)));
   for (int s = 0; s < kScenes; ++s) {
     const std::string scene = kSceneName[s] + v.suffix;
-    auto workers = Workers::withEngineArgs(x.opt.threads, prototype, x.scenes[s]);
+    auto workers = Workers<Engine>::withEngineArgs(x.opt.threads, prototype, x.scenes[s]);
     // Self-supervised dataset: each task's goal is the attractor centre; the label is where
     // the object ended. The paper's MLP and TC models learn goal -> field from it.
     const std::vector<Job> jobs = da::translationJobs(
@@ -144,7 +148,7 @@ Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
     }
     // Evaluation of every policy on the same tasks.
     auto feedbackWorkers =
-        FeedbackWorkers::withEngineArgs(x.opt.threads, feedbackPrototype, x.scenes[s]);
+        FeedbackWorkers<Engine>::withEngineArgs(x.opt.threads, feedbackPrototype, x.scenes[s]);
     for (int p = 0; p < kPolicies; ++p) {
       const std::string name = kPolicyName[p] + ("_" + scene);
       da::ProgressReporter pr("evaluate " + name, static_cast<long>(x.tasks.size()));
@@ -182,15 +186,8 @@ Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
   return v;
 }
 
-int exampleMain(int argc, char** argv) {
-  Setup x;
-  x.opt.out = "out/attractor_accuracy";
-  std::string variants = "both";
-  examples::Cli cli("attractor_accuracy", "the paper's Table (Sec. VI) and Figs. 6-7");
-  cli.common(x.opt, examples::kAllCommon | examples::kReplay)
-      .choice("--variants", variants, {"plain", "footprint", "both"},
-              "without and/or with footprint activation");
-  cli.parse(argc, argv);
+template <typename Engine>
+int exampleMain(Setup& x, const std::string& variants) {
   const examples::Options& opt = x.opt;
   const da::Stopwatch wallStart;
   const int nEval = opt.quick ? 3 : 30;
@@ -210,7 +207,10 @@ int exampleMain(int argc, char** argv) {
     x.data[s] = da::sampleTasks(region, nData, da::Rng::derive(opt.seed, 10 + unsigned(s)), 0.0);
   x.tasks = da::sampleTasks(region, nEval, da::Rng::derive(opt.seed, 1), 2 * grid.spacing());
 
+  // A world the engine cannot represent is refused here, before anything runs.
+  da::checkEngineAccepts<Engine>(x.scenes[kIdeal], Grid::kSize, typename Engine::Options{});
   da::io::Json summary;
+  summary["engine"] = Engine::kName;
   summary["seed"] = opt.seed;
   summary["quick"] = opt.quick;
   summary["tasks"] = nEval;
@@ -220,7 +220,7 @@ int exampleMain(int argc, char** argv) {
   std::vector<Variant> done;
   for (bool footprint : {false, true})
     if (variants == "both" || (variants == "footprint") == footprint)
-      done.push_back(runVariant(x, footprint, summary));
+      done.push_back(runVariant<Engine>(x, footprint, summary));
 
   // The paper's Table beside ours (its units not stated; ours in mm and delta spacings).
   // Position feedback and footprint activation are not in the paper.
@@ -277,5 +277,17 @@ int exampleMain(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return examples::run("attractor_accuracy", [&] { return exampleMain(argc, argv); });
+  return examples::run("attractor_accuracy", [&] {
+    Setup x;
+    x.opt.out = "out/attractor_accuracy";
+    std::string variants = "both", engine = "simbody";
+    examples::Cli cli("attractor_accuracy", "the paper's Table (Sec. VI) and Figs. 6-7");
+    cli.common(x.opt, examples::kAllCommon | examples::kReplay)
+        .choice("--variants", variants, {"plain", "footprint", "both"},
+                "without and/or with footprint activation")
+        .choice("--engine", engine, {"simbody", "mujoco"}, "the physics engine");
+    cli.parse(argc, argv);
+    return da::withEngine(
+        engine, [&](auto tag) { return exampleMain<typename decltype(tag)::Engine>(x, variants); });
+  });
 }
