@@ -24,6 +24,7 @@
 #include <deltaarray/report/report.hpp>
 #include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
+#include <deltaarray/simbody/engines.hpp>
 #include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/tasks.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
@@ -89,7 +90,7 @@ struct Setup {
 
 // Runs policy @p policy's jobs on controllers whose field starts as @p field, in the
 // condition's scene.
-template <typename Field, typename Jobs>
+template <typename Engine, typename Field, typename Jobs>
 std::vector<da::TranslationOutcome> run(const Setup& x, const Condition& c,
                                         const da::FaultSet& faults, const da::Ellipse& gait,
                                         const Field& field, int policy, const Jobs& jobs) {
@@ -113,9 +114,10 @@ std::vector<da::TranslationOutcome> run(const Setup& x, const Condition& c,
   if (c.defects)
     scene.baseZOffsets =
         da::drawBaseZOffsets(Grid::kSize, kGait.lift(), da::Rng::derive(x.opt.seed, 1000)).col(2);
+  da::checkEngineAccepts<Engine>(scene, Grid::kSize, da::poseControlOptionsFor<Engine>());
   auto workers =
-      da::RolloutWorkers<Controller, da::simbody::ArraySimulator<Controller>>::withEngineArgs(
-          x.opt.threads, prototype, scene, da::simbody::poseControlOptions());
+      da::RolloutWorkers<Controller, da::ArraySimulator<Controller, Engine>>::withEngineArgs(
+          x.opt.threads, prototype, scene, da::poseControlOptionsFor<Engine>());
   Jobs all = jobs;  // --replay N: task N keeps its record for its replay page
   const da::report::TaskReplay replay(all, x.opt.replay, x.grid);
   auto out = examples::runTranslations(workers, all, {x.ticks, true});
@@ -129,6 +131,7 @@ std::vector<da::TranslationOutcome> run(const Setup& x, const Condition& c,
 }
 
 // One cell: a policy under a condition.
+template <typename Engine>
 da::io::Json runCell(const Setup& x, const Condition& c, int policy,
                      std::vector<std::vector<double>>& heat, da::report::HardestCells& hardest) {
   const da::FaultSet faults = da::faultCondition(x.grid, c.faults, x.opt.seed);
@@ -139,16 +142,17 @@ da::io::Json runCell(const Setup& x, const Condition& c, int policy,
     return da::CameraLoop(x.camera, 0.05, da::Rng::derive(t.seed, 9));
   };
   auto closedLoop = [&](const auto& prototype, auto lawOf) {  // through the camera or not
-    return c.camera ? run(x, c, faults, kLowGait, prototype, policy,
-                          da::sensedPoseJobs(tasks, lawOf, sensor))
-                    : run(x, c, faults, kLowGait, prototype, policy, da::poseJobs(tasks, lawOf));
+    return c.camera
+               ? run<Engine>(x, c, faults, kLowGait, prototype, policy,
+                             da::sensedPoseJobs(tasks, lawOf, sensor))
+               : run<Engine>(x, c, faults, kLowGait, prototype, policy, da::poseJobs(tasks, lawOf));
   };
   std::vector<da::TranslationOutcome> out;
   if (policy == kAttractor)
-    out = run(x, c, faults, kGait, da::RadialAttractor(Vec2::Zero(), 2.0, 2.0), policy,
-              da::translationJobs(tasks, [](const da::PoseTask& t) {
-                return da::RadialAttractor(t.goal.position(), 2.0, 2.0);
-              }));
+    out = run<Engine>(x, c, faults, kGait, da::RadialAttractor(Vec2::Zero(), 2.0, 2.0), policy,
+                      da::translationJobs(tasks, [](const da::PoseTask& t) {
+                        return da::RadialAttractor(t.goal.position(), 2.0, 2.0);
+                      }));
   else if (policy == kTranslationFeedback)
     out = closedLoop(da::PositionFeedback(Vec2::Zero(), 3.0, 0.05), [](const da::PoseTask& t) {
       return da::PositionFeedback(t.goal.position(), 3.0, 0.05);
@@ -184,18 +188,8 @@ da::io::Json runCell(const Setup& x, const Condition& c, int policy,
   return j;
 }
 
-int exampleMain(int argc, char** argv) {
-  Setup x;
-  x.opt.out = "out/robustness";
-  std::string matrix = "all";
-  std::string only = "all";
-  examples::Cli cli("robustness", "faults, a camera and object variation (issue 14)");
-  cli.common(x.opt, examples::kAllCommon | examples::kReplay)
-      .choice("--matrix", matrix, {"nominal", "objects", "all"},
-              "the nominal object's conditions, the other objects', or both")
-      .choice("--faults", only, {"all", "none", "3_dead", "6_dead", "1_stuck_raised", "3_weak"},
-              "only the conditions with these faults");
-  cli.parse(argc, argv);
+template <typename Engine>
+int exampleMain(Setup& x, const std::string& matrix, const std::string& only) {
   if (x.opt.quick) {
     x.tasks = 1;
     x.ticks = 150;
@@ -245,9 +239,10 @@ int exampleMain(int argc, char** argv) {
         heat.back().push_back(std::nan(""));
         continue;
       }
-      cells.push(runCell(x, c, p, heat, hardest));
+      cells.push(runCell<Engine>(x, c, p, heat, hardest));
     }
   }
+  summary["engine"] = Engine::kName;
   summary["cells"] = cells;
   summary["tasks_per_cell"] = x.tasks;
   summary["ticks"] = x.ticks;
@@ -268,5 +263,22 @@ int exampleMain(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return examples::run("robustness", [&] { return exampleMain(argc, argv); });
+  return examples::run("robustness", [&] {
+    Setup x;
+    std::string engine = "simbody";
+    x.opt.out = "out/robustness";
+    std::string matrix = "all";
+    std::string only = "all";
+    examples::Cli cli("robustness", "faults, a camera and object variation (issue 14)");
+    cli.common(x.opt, examples::kAllCommon | examples::kReplay)
+        .choice("--matrix", matrix, {"nominal", "objects", "all"},
+                "the nominal object's conditions, the other objects', or both")
+        .choice("--faults", only, {"all", "none", "3_dead", "6_dead", "1_stuck_raised", "3_weak"},
+                "only the conditions with these faults")
+        .choice("--engine", engine, {"simbody", "mujoco"}, "the physics engine");
+    cli.parse(argc, argv);
+    return da::withEngine(engine, [&](auto tag) {
+      return exampleMain<typename decltype(tag)::Engine>(x, matrix, only);
+    });
+  });
 }
