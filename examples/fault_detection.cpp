@@ -12,6 +12,7 @@
 #include <deltaarray/io/io.hpp>
 #include <deltaarray/report/report.hpp>
 #include <deltaarray/report/task_replay.hpp>
+#include <deltaarray/simbody/engines.hpp>
 #include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/fault_conditions.hpp>
 
@@ -156,6 +157,7 @@ struct Cell {
   std::vector<double> shown;  // camera scores of the first task with an observed fault
 };
 
+template <typename Engine>
 Cell runCell(const Setup& x, const std::string& fault, bool probe) {
   const da::FaultSet faults = da::faultCondition(x.grid, fault, x.opt.seed);
   const auto tasks = da::faultConditionTasks(x.grid, x.object, faults, x.tasks, x.opt.seed);
@@ -182,9 +184,10 @@ Cell runCell(const Setup& x, const std::string& fault, bool probe) {
   da::World scene;
   scene.object = x.object;
   scene.faults = faults;
+  da::checkEngineAccepts<Engine>(scene, Grid::kSize, da::poseControlOptionsFor<Engine>());
   auto workers =
-      da::RolloutWorkers<Controller, da::simbody::ArraySimulator<Controller>>::withEngineArgs(
-          x.opt.threads, prototype, scene, da::simbody::poseControlOptions());
+      da::RolloutWorkers<Controller, da::ArraySimulator<Controller, Engine>>::withEngineArgs(
+          x.opt.threads, prototype, scene, da::poseControlOptionsFor<Engine>());
   // --replay N: replay_<faults>_probe_<on|off>.html, the faults drawn (the controller does not
   // know them)
   const da::report::TaskReplay replay(jobs, x.opt.replay, x.grid);
@@ -210,29 +213,9 @@ Cell runCell(const Setup& x, const std::string& fault, bool probe) {
   return c;
 }
 
-int exampleMain(int argc, char** argv) {
-  Setup x;
-  x.opt.out = "out/fault_detection";
-  std::string motion = "displacement";
-  std::string only = "all";
-  unsigned window = 1;
-  unsigned tasks = 20;
-  bool flat = false;
-  examples::Cli cli("fault_detection", "per-delta anomaly scores of unknown faults (issue 14)");
-  cli.common(x.opt, examples::kAllCommon | examples::kReplay)
-      .choice("--motion", motion, {"displacement", "velocity"},
-              "pose differences over windows, or velocities")
-      .integer("--window", window, 1u, 100u, "TICKS", "ticks per displacement window")
-      .real("--amplitude", x.amplitude, 0.0, 0.05, "m/s", "probe speed")
-      .real("--until", x.until, 0.0, 1.0, "", "share of the rollout the probe is on for")
-      .real("--ridge", x.monitor.score.ridge, 1e-6, 1e3, "", "ridge towards healthy")
-      .flag("--flat", flat, "equal load shares")
-      .flag("--drag", x.monitor.score.drag, "fit the free drag")
-      .flag("--rank-effect", x.effectRank, "rank by |1 - e|, not by standard errors")
-      .integer("--tasks", tasks, 1u, 1000u, "N", "pose tasks per condition")
-      .choice("--faults", only, {"all", "3_dead", "6_dead", "3_weak", "1_stuck_raised"},
-              "one condition");
-  cli.parse(argc, argv);
+template <typename Engine>
+int exampleMain(Setup& x, const std::string& motion, const std::string& only, unsigned window,
+                unsigned tasks, bool flat) {
   x.monitor.velocity = motion == "velocity";
   x.monitor.window = static_cast<int>(window);
   x.tasks = x.opt.quick ? 2 : static_cast<int>(tasks);
@@ -242,6 +225,7 @@ int exampleMain(int argc, char** argv) {
   if (only != "all" || x.opt.quick) conditions = {x.opt.quick ? "6_dead" : only};
   const da::Stopwatch t0;
   da::io::Json summary;
+  summary["engine"] = Engine::kName;
   da::io::Json cells = da::io::Json::array();
   // The heat map's columns, per condition (their labels at saveHeatMap below).
   enum HeatColumn : int {
@@ -257,7 +241,7 @@ int exampleMain(int argc, char** argv) {
   for (const std::string& c : conditions) {
     heat.emplace_back(kHeatColumns, 0.0);
     for (bool probe : {false, true}) {
-      Cell r = runCell(x, c, probe);
+      Cell r = runCell<Engine>(x, c, probe);
       cells.push(r.json);
       heat.back()[probe ? kPerfectProbe : kPerfectOff] = r.hit[kPerfect];
       heat.back()[probe ? kCameraProbe : kCameraOff] = r.hit[kCamera];
@@ -295,5 +279,33 @@ int exampleMain(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return examples::run("fault_detection", [&] { return exampleMain(argc, argv); });
+  return examples::run("fault_detection", [&] {
+    Setup x;
+    std::string engine = "simbody";
+    x.opt.out = "out/fault_detection";
+    std::string motion = "displacement";
+    std::string only = "all";
+    unsigned window = 1;
+    unsigned tasks = 20;
+    bool flat = false;
+    examples::Cli cli("fault_detection", "per-delta anomaly scores of unknown faults (issue 14)");
+    cli.common(x.opt, examples::kAllCommon | examples::kReplay)
+        .choice("--motion", motion, {"displacement", "velocity"},
+                "pose differences over windows, or velocities")
+        .integer("--window", window, 1u, 100u, "TICKS", "ticks per displacement window")
+        .real("--amplitude", x.amplitude, 0.0, 0.05, "m/s", "probe speed")
+        .real("--until", x.until, 0.0, 1.0, "", "share of the rollout the probe is on for")
+        .real("--ridge", x.monitor.score.ridge, 1e-6, 1e3, "", "ridge towards healthy")
+        .flag("--flat", flat, "equal load shares")
+        .flag("--drag", x.monitor.score.drag, "fit the free drag")
+        .flag("--rank-effect", x.effectRank, "rank by |1 - e|, not by standard errors")
+        .integer("--tasks", tasks, 1u, 1000u, "N", "pose tasks per condition")
+        .choice("--faults", only, {"all", "3_dead", "6_dead", "3_weak", "1_stuck_raised"},
+                "one condition")
+        .choice("--engine", engine, {"simbody", "mujoco"}, "the physics engine");
+    cli.parse(argc, argv);
+    return da::withEngine(engine, [&](auto tag) {
+      return exampleMain<typename decltype(tag)::Engine>(x, motion, only, window, tasks, flat);
+    });
+  });
 }
