@@ -21,6 +21,7 @@
 #include <deltaarray/io/io.hpp>
 #include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
+#include <deltaarray/simbody/engines.hpp>
 #include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/gait_episode.hpp>
 #include <deltaarray/tasks/metric_table.hpp>
@@ -68,7 +69,7 @@ struct Outcome {
 };
 
 /// One rollout of @p task; with a @p replay path, its replay page there too.
-template <typename Partition>
+template <typename Engine, typename Partition>
 RolloutResult run(const Task& task, const std::string& replay) {
   const Grid grid(Grid::kDefaultSpacing);
   ArrayController ctrl(grid, Partition{}, Ellipse{}, UniformField{});
@@ -77,7 +78,7 @@ RolloutResult run(const Task& task, const std::string& replay) {
       ObjectSpec::cuboid(side, side, kThickness, kDensity * side * side * kThickness);
   World world;
   world.object = obj;
-  ArraySimulator sim(ctrl, world, simbody::EngineOptions{});
+  ArraySimulator<decltype(ctrl), Engine> sim(ctrl, world, typename Engine::Options{});
   // Start behind the centre so that the path crosses the middle of the array (the fastest
   // gait travels at about 45 mm/s: the object stays over the array).
   GaitEpisodeOptions episode;
@@ -99,14 +100,15 @@ RolloutResult run(const Task& task, const std::string& replay) {
 }
 
 /// run() with the partition of @p task's gait (2, 3 or 4 phases).
+template <typename Engine>
 RolloutResult runGait(const Task& task, const std::string& replay) {
   switch (task.phases) {
     case 2:
-      return run<TwoPhase>(task, replay);
+      return run<Engine, TwoPhase>(task, replay);
     case 3:
-      return run<ThreePhase>(task, replay);
+      return run<Engine, ThreePhase>(task, replay);
     default:
-      return run<FourPhase>(task, replay);
+      return run<Engine, FourPhase>(task, replay);
   }
 }
 
@@ -134,11 +136,11 @@ MetricMeans meansOf(const std::vector<Outcome>& outcomes, Study study, int phase
 
 // ---- the study ------------------------------------------------------------------------------
 
-int gaitComparison(int argc, char** argv) {
-  const auto opt = examples::parseCommon(
-      "gait_comparison", argc, argv, "out/gait_comparison",
-      "gait-pattern study (Sec. IV-A, Figs. 3 and 4)",
-      examples::kOut | examples::kThreads | examples::kQuick | examples::kReplay);
+template <typename Engine>
+int gaitComparison(const examples::Options& opt) {
+  // A world the engine cannot represent is refused here, before anything runs (the tasks
+  // differ only in the object's size).
+  checkEngineAccepts<Engine>(World{}, Grid::kSize, typename Engine::Options{});
   const std::vector<int> gaits = {2, 3, 4};
   const std::vector<std::string> names = {"2-phase", "3-phase", "4-phase"};
   const auto directions =
@@ -163,7 +165,7 @@ int gaitComparison(int argc, char** argv) {
   parallelFor(long(tasks.size()), {opt.threads}, [&](long i, unsigned) {
     const Task& t = tasks[std::size_t(i)];
     const std::string page = replay == unsigned(i) ? opt.out + "/replay.html" : "";
-    outcomes[std::size_t(i)] = {t, runGait(t, page)};
+    outcomes[std::size_t(i)] = {t, runGait<Engine>(t, page)};
   });
   const double wall = t0.seconds();
 
@@ -194,6 +196,7 @@ int gaitComparison(int argc, char** argv) {
     run["max_tilt_deg"] = maxTiltOf(o.result.trajectory) * 180.0 / kPi;
   }
   io::writeText(opt.out + "/runs.csv", io::recordsCsv(runs));
+  summary["engine"] = Engine::kName;
   summary["quick"] = opt.quick;
   summary["ticks"] = ticks;
   summary["tick_length_s"] = World{}.tickLength;
@@ -278,5 +281,15 @@ int gaitComparison(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return examples::run("gait_comparison", [&] { return gaitComparison(argc, argv); });
+  return examples::run("gait_comparison", [&] {
+    examples::Options opt;
+    opt.out = "out/gait_comparison";
+    std::string engine = "simbody";
+    examples::Cli cli("gait_comparison", "gait-pattern study (Sec. IV-A, Figs. 3 and 4)");
+    cli.common(opt, examples::kOut | examples::kThreads | examples::kQuick | examples::kReplay)
+        .choice("--engine", engine, {"simbody", "mujoco"}, "the physics engine");
+    cli.parse(argc, argv);
+    return withEngine(
+        engine, [&](auto tag) { return gaitComparison<typename decltype(tag)::Engine>(opt); });
+  });
 }
