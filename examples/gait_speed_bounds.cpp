@@ -14,6 +14,7 @@
 #include <deltaarray/learning/reps.hpp>
 #include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
+#include <deltaarray/simbody/engines.hpp>
 #include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/tasks.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
@@ -22,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "common/cli.hpp"
@@ -64,19 +66,27 @@ std::string str(const Measure& m, double boundA) {
 
 template <int P>
 using Controller = da::ArrayController<Grid, da::PhasePartition<P>, Traj, da::UniformField>;
-template <int P>
-using Bench = da::RolloutWorkers<Controller<P>, da::simbody::ArraySimulator<Controller<P>>>;
-template <int P>
-Bench<P> makeBench(unsigned threads, double maxStepSize) {  // 0: the engine's default
+template <typename Engine, int P>
+using Bench = da::RolloutWorkers<Controller<P>, da::ArraySimulator<Controller<P>, Engine>>;
+// Engine's options with steps of at most @p maxStepSize (s; 0: the engine's default). Only
+// Simbody's steps are error-controlled; MuJoCo's fixed step (5e-4 s) is below every cap used.
+template <typename Engine>
+typename Engine::Options stepCapped(double maxStepSize) {
+  typename Engine::Options options;
+  if constexpr (std::is_same_v<Engine, da::simbody::Engine>) options.maxStepSize = maxStepSize;
+  return options;
+}
+template <typename Engine, int P>
+Bench<Engine, P> makeBench(unsigned threads, double maxStepSize) {  // 0: the engine's default
   const Grid grid;
   const double side = std::sqrt(9.0 * grid.cellArea());
   da::World world;
   world.object = da::ObjectSpec::cuboid(side, side, 0.01, 0.1);
-  da::simbody::EngineOptions engine;
-  engine.maxStepSize = maxStepSize;
+  const typename Engine::Options engine = stepCapped<Engine>(maxStepSize);
+  da::checkEngineAccepts<Engine>(world, Grid::kSize, engine);  // before anything runs
   const Controller<P> prototype(grid, da::PhasePartition<P>{}, Traj::fromEllipse(kEllipse),
                                 da::UniformField(da::Vec2::Zero()));
-  return Bench<P>::withEngineArgs(threads, prototype, world, engine);
+  return Bench<Engine, P>::withEngineArgs(threads, prototype, world, engine);
 }
 // A profile's kind in profiles.csv: the ellipse, a hop, or kRepsProfile + r, the mean
 // learned by REPS run r.
@@ -91,8 +101,8 @@ struct Profile {
   double count = 0;      // a hop's raised Gaussians
 };
 // Evaluates every weight vector in the kDirections directions, in parallel.
-template <int P>
-std::vector<Measure> evaluate(Bench<P>& b, const std::vector<Profile>& ws,
+template <typename Engine, int P>
+std::vector<Measure> evaluate(Bench<Engine, P>& b, const std::vector<Profile>& ws,
                               da::ProgressReporter* progress = nullptr) {
   const auto setUp = [&](long i, Controller<P>& c) {
     c.trajectory().profile().setWeights(ws[std::size_t(i / kDirections)].w);
@@ -114,13 +124,13 @@ struct RepsRun {
   da::GaitReturn reward;
 };
 
-template <int P>
+template <typename Engine, int P>
 void study(const examples::Options& opt, da::io::CsvWriter& profilesCsv,
            da::io::CsvWriter& episodesCsv, da::io::Json& gaits, da::io::LinePlot& plot) {
   const da::GaitSpeedBounds exact = da::gaitSpeedBounds(kEllipse, da::PhasePartition<P>{});
   const double a = exact.fastestGroupMean;
   // Steps of at most 1 ms: with a 50 ms cap (one tick) hops' fast fingertips cut into the object.
-  Bench<P> bench = makeBench<P>(opt.threads, 1e-3);
+  Bench<Engine, P> bench = makeBench<Engine, P>(opt.threads, 1e-3);
   // The ellipse (in Gaussian form, as learn_gait starts) and the hopping family.
   std::vector<Profile> ps{{Traj::Profile::ellipseWeights(kEllipse.lift())}};
   const std::vector<double> amps =
@@ -164,7 +174,8 @@ void study(const examples::Options& opt, da::io::CsvWriter& profilesCsv,
   if (da::report::saveGaitReplay(page, bench, ps[best].w, 0.0, kEpisode,
                                  std::to_string(P) + "-phase, the fastest hopping profile, 0 deg"))
     std::printf("wrote %s\n", page.c_str());
-  Bench<P> plain = makeBench<P>(opt.threads, 0.0);  // learn_gait's scene: the default step cap
+  Bench<Engine, P> plain =
+      makeBench<Engine, P>(opt.threads, 0.0);  // learn_gait's scene: the default step cap
   const Measure ellipseDefault = evaluate(plain, {ps[0]})[0];
   // REPS as learn_gait's (its seed for run 0).
   const std::vector<RepsRun> runs{
@@ -210,6 +221,7 @@ void study(const examples::Options& opt, da::io::CsvWriter& profilesCsv,
     std::printf("%d-phase REPS %-21s %s; episodes' flight mean %.1f%%, max %.1f%%\n", P,
                 run.name.c_str(), str(m, a).c_str(), 100 * flightSum / episodes, 100 * flightMax);
   }
+  g["engine"] = Engine::kName;
   g["bounds_a_b_mps"] = std::vector<double>{a, exact.peakSpeed};
   g["ellipse"] = json(ms[0], a);
   g["ellipse_default_scene"] = json(ellipseDefault, a);
@@ -230,9 +242,12 @@ void study(const examples::Options& opt, da::io::CsvWriter& profilesCsv,
 int main(int argc, char** argv) {
   // Any error (a bad flag included) is a message and exit code 2, as in every example.
   return examples::run("gait_speed_bounds", [&] {
-    const auto opt =
-        examples::parseCommon("gait_speed_bounds", argc, argv, "out/gait_speed_bounds",
-                              "gait_speed_bounds: speed bounds and flight of z profiles");
+    examples::Options opt;
+    opt.out = "out/gait_speed_bounds";
+    std::string engine = "simbody";
+    examples::Cli cli("gait_speed_bounds", "speed bounds and flight of z profiles");
+    cli.common(opt).choice("--engine", engine, {"simbody", "mujoco"}, "the physics engine");
+    cli.parse(argc, argv);
     da::io::CsvWriter profiles({"phases", "kind", "amplitude_m", "first", "count",
                                 "kinematic_speed_mps", "speed_mps", "speed_over_bound_a",
                                 "flight_fraction", "vertical_m", "accel_mps2", "ok_of_3"});
@@ -240,9 +255,12 @@ int main(int argc, char** argv) {
                                 "speed_mps", "flight_fraction", "vertical_m", "accel_mps2"});
     da::io::LinePlot plot("speed vs flight fraction", "flight fraction", "speed / bound (a)");
     da::io::Json gaits = da::io::Json::array();  // 2, 3, 4 phases
-    study<2>(opt, profiles, episodes, gaits, plot);
-    study<3>(opt, profiles, episodes, gaits, plot);
-    study<4>(opt, profiles, episodes, gaits, plot);
+    da::withEngine(engine, [&](auto tag) {
+      using Engine = typename decltype(tag)::Engine;
+      study<Engine, 2>(opt, profiles, episodes, gaits, plot);
+      study<Engine, 3>(opt, profiles, episodes, gaits, plot);
+      study<Engine, 4>(opt, profiles, episodes, gaits, plot);
+    });
     plot.add("bound (a)", {0.0, 0.5}, {1.0, 1.0});
     plot.add("bound (b), 2-phase", {0.0, 0.5}, {da::kPi / 2, da::kPi / 2});
     gaits.save(opt.out + "/summary.json");
