@@ -20,6 +20,7 @@
 #include <deltaarray/learning/reps.hpp>
 #include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
+#include <deltaarray/simbody/engines.hpp>
 #include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/tasks.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
@@ -59,12 +60,12 @@ constexpr double kContactTolerance = 3e-4;
 
 template <int P>
 using Controller = da::ArrayController<Grid, da::PhasePartition<P>, Traj, da::UniformField>;
-template <int P>
-using Workers = da::RolloutWorkers<Controller<P>, da::simbody::ArraySimulator<Controller<P>>>;
+template <typename Engine, int P>
+using Workers = da::RolloutWorkers<Controller<P>, da::ArraySimulator<Controller<P>, Engine>>;
 
 // @p weights in the kDirections directions, in parallel.
-template <int P>
-std::vector<da::GaitEpisode> evaluate(Workers<P>& workers, const Weights& weights) {
+template <typename Engine, int P>
+std::vector<da::GaitEpisode> evaluate(Workers<Engine, P>& workers, const Weights& weights) {
   return examples::runGaitEpisodes(
       workers, kDirections,
       [&](long k, Controller<P>& c) {
@@ -88,14 +89,15 @@ double meanSpeed(const std::vector<da::GaitEpisode>& es) {
   return m.measured ? m.speed : std::numeric_limits<double>::quiet_NaN();
 }
 
-template <int P>
+template <typename Engine, int P>
 da::io::Json learn(const examples::Options& opt, const da::ObjectSpec& object, int epochs,
                    da::io::LinePlot& curves, da::io::LinePlot& profiles, std::vector<double>& xs) {
   const Controller<P> prototype(Grid{}, da::PhasePartition<P>{}, Traj::fromEllipse(kEllipse),
                                 da::UniformField::fromAngle(0.0, 1.0));
   da::World world;
   world.object = object;
-  auto workers = Workers<P>::withEngineArgs(opt.threads, prototype, world);
+  da::checkEngineAccepts<Engine>(world, Grid::kSize, typename Engine::Options{});  // first
+  auto workers = Workers<Engine, P>::withEngineArgs(opt.threads, prototype, world);
   const Weights start = Traj::Profile::ellipseWeights(kEllipse.lift());
   da::RepsOptions ro;
   ro.epsilon = 0.5;
@@ -125,8 +127,8 @@ da::io::Json learn(const examples::Options& opt, const da::ObjectSpec& object, i
     progress.advance();
   }
   const Weights learned = reps.policy().mean();
-  const auto base = evaluate<P>(workers, start);
-  const auto mine = evaluate<P>(workers, learned);
+  const auto base = evaluate<Engine, P>(workers, start);
+  const auto mine = evaluate<Engine, P>(workers, learned);
   const std::string page = opt.out + "/replay_" + std::to_string(P) + "phase.html";
   if (da::report::saveGaitReplay(page, workers, learned, 0.0, kEpisode,
                                  std::to_string(P) + "-phase learned gait, 0 deg"))
@@ -196,10 +198,8 @@ da::io::Json learn(const examples::Options& opt, const da::ObjectSpec& object, i
   return j;
 }
 
-int exampleMain(int argc, char** argv) {
-  const auto opt =
-      examples::parseCommon("learn_gait", argc, argv, "out/learn_gait",
-                            "learn_gait: REPS over the Gaussian z profile (Sec. V, Fig. 5)");
+template <typename Engine>
+int exampleMain(const examples::Options& opt) {
   const da::Stopwatch t0;
   const int epochs = opt.quick ? 4 : 40;
   const Grid grid;
@@ -209,13 +209,14 @@ int exampleMain(int argc, char** argv) {
   da::io::LinePlot profiles("learned z profiles", "cycle fraction", "z (mm)");
   std::vector<double> xs;
   da::io::Json summary;
+  summary["engine"] = Engine::kName;
   summary["gaussians"] = kGaussians;
   summary["samples_per_epoch"] = kSamplesPerEpoch;
   summary["quick"] = opt.quick;
   da::io::Json gaits = da::io::Json::array();
-  gaits.push(learn<2>(opt, object, epochs, curves, profiles, xs));
-  gaits.push(learn<3>(opt, object, epochs, curves, profiles, xs));
-  gaits.push(learn<4>(opt, object, epochs, curves, profiles, xs));
+  gaits.push(learn<Engine, 2>(opt, object, epochs, curves, profiles, xs));
+  gaits.push(learn<Engine, 3>(opt, object, epochs, curves, profiles, xs));
+  gaits.push(learn<Engine, 4>(opt, object, epochs, curves, profiles, xs));
   summary["gaits"] = gaits;
   summary["wall_seconds"] = t0.seconds();
   summary["interrupted"] = da::interruptRequested();  // Ctrl-C: a partial run
@@ -229,5 +230,14 @@ int exampleMain(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return examples::run("learn_gait", [&] { return exampleMain(argc, argv); });
+  return examples::run("learn_gait", [&] {
+    examples::Options opt;
+    opt.out = "out/learn_gait";
+    std::string engine = "simbody";
+    examples::Cli cli("learn_gait", "REPS over the Gaussian z profile (Sec. V, Fig. 5)");
+    cli.common(opt).choice("--engine", engine, {"simbody", "mujoco"}, "the physics engine");
+    cli.parse(argc, argv);
+    return da::withEngine(
+        engine, [&](auto tag) { return exampleMain<typename decltype(tag)::Engine>(opt); });
+  });
 }
