@@ -23,8 +23,9 @@ struct EngineUnderTest<mujoco::Engine> {
       // (F / k)^{2/3} = 2.15 mm for 20 N; MuJoCo's contact is the linear K = 1484 N/m matched at
       // the resting load (0.1 N per contact), which gives K x = 3.2 N there, not 20 N
       // (the ratio (f0 / F)^{1/3}): the squeeze holds at 7.4 N total (needs > 36 N).
+      // So mujoco::Engine refuses a force-limited world (test_mujoco_engine.cpp).
       return "the force limit is a Hunt-Crossley depth; the linear contact carries 3.2 N, not "
-             "20 N, at it";
+             "20 N, at it (the engine refuses a force-limited world)";
     return nullptr;
   }
 };

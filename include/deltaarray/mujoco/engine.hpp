@@ -145,8 +145,9 @@ class Engine {
   /// @param options the engine's knobs (validated).
   /// @throws invalid_argument for an invalid world or options, a fingertip count that is not
   ///   the source's, or a world MuJoCo cannot represent: static friction above dynamic
-  ///   friction (MuJoCo has one Coulomb coefficient), or zero gravity with no
-  ///   Options::referenceLoad (the contact stiffness is matched at the resting load).
+  ///   friction (MuJoCo has one Coulomb coefficient), zero gravity with no
+  ///   Options::referenceLoad (the contact stiffness is matched at the resting load), or a
+  ///   fingertip force limit (World::yield; see docs/physics.md "MuJoCo engine").
   Engine(const World& world, int fingertips, const FingertipSource& source,
          const Options& options = Options());
 
@@ -276,6 +277,15 @@ inline Engine::Engine(const World& world, int fingertips, const FingertipSource&
                           << "static friction (" << world_.contact.staticFriction
                           << ") must equal its dynamic friction (" << world_.contact.dynamicFriction
                           << ")");
+  // The protocol yields a fingertip at the Hunt-Crossley depth of the limit; the linear
+  // contact, matched at the resting load, carries a fraction (f0 / F)^{1/3} of the limit
+  // there (measured: 3.2 N at the depth of 20 N, docs/physics.md "MuJoCo engine").
+  DELTAARRAY_CHECK(!world_.yield.limited(),
+                   kWhere << ": a fingertip force limit (world.yield.maxForce = "
+                          << world_.yield.maxForce << " N) is not supported: the limit is a "
+                          << "Hunt-Crossley depth, and MuJoCo's linear contact, matched at the "
+                          << "resting load, carries only a fraction of the limit at it (hint: "
+                          << "the Simbody engine)");
   DELTAARRAY_CHECK(world_.gravity > 0.0 || options_.referenceLoad > 0.0,
                    kWhere << ": with zero gravity nothing rests on the fingertips to match the "
                           << "contact stiffness at (hint: set Options::referenceLoad, N per "
