@@ -18,6 +18,7 @@
 #include <deltaarray/report/report.hpp>
 #include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
+#include <deltaarray/simbody/engines.hpp>
 #include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/tasks.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
@@ -40,7 +41,8 @@ using Grid = da::HexGrid8x8;
 using Table = da::GridTableField<Grid>;
 using Field = da::WallTableField<Grid>;
 using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, Field>;
-using Workers = da::RolloutWorkers<Controller, da::simbody::ArraySimulator<Controller>>;
+template <typename Engine>
+using Workers = da::RolloutWorkers<Controller, da::ArraySimulator<Controller, Engine>>;
 using Job = da::TranslationJob<Field>;
 constexpr double kGain = 2.0;
 constexpr double kTipRadius = 0.006;           // the scene's default fingertip radius
@@ -83,11 +85,8 @@ Field singleWall(const Grid& grid, const Vec2& start, const Vec2& goal, double h
                        da::wallMask(grid, w, true, 0.0, 0.45 * grid.spacing()));
 }
 
-int exampleMain(int argc, char** argv) {
-  const auto opt =
-      examples::parseCommon("hybrid_walls", argc, argv, "out/hybrid_walls",
-                            "hybrid_walls: attractor + raised walls (Sec. VI-B, Fig. 8)",
-                            examples::kAllCommon | examples::kReplay);
+template <typename Engine>
+int exampleMain(const examples::Options& opt) {
   const da::Stopwatch t0;
   const int nData = opt.quick ? 16 : 2000;
   const int nEval = opt.quick ? 3 : 20;
@@ -109,10 +108,13 @@ int exampleMain(int argc, char** argv) {
   wallOptions.wallHeight = 0.010;
   const Controller prototype(grid, da::TwoPhase{}, kWallGait, plain(grid, Vec2::Zero()),
                              wallOptions);
-  Workers workers = Workers::withEngineArgs(opt.threads, prototype, scene);
+  // A world the engine cannot represent (MuJoCo: the force limit) is refused here, first.
+  da::checkEngineAccepts<Engine>(scene, Grid::kSize, typename Engine::Options{});
+  Workers<Engine> workers = Workers<Engine>::withEngineArgs(opt.threads, prototype, scene);
   Controller footprinted = prototype;  // only the deltas under the object move
   footprinted.setActivation(da::FootprintActivation(object));
-  Workers footprintWorkers = Workers::withEngineArgs(opt.threads, footprinted, scene);
+  Workers<Engine> footprintWorkers =
+      Workers<Engine>::withEngineArgs(opt.threads, footprinted, scene);
 
   // ---- dataset: random start and stop point, the corner fixture designed for it ----------
   const auto samples = da::sampleCornerWallTasks(grid, region, nData, opt.seed, 3 * grid.spacing(),
@@ -216,7 +218,7 @@ int exampleMain(int argc, char** argv) {
   for (std::size_t p = 0; p < kPolicies; ++p) {
     const std::string name = kPolicyName[p];
     da::ProgressReporter pr("evaluate " + name, nEval);
-    Workers& w = p == kAttractorFootprint ? footprintWorkers : workers;
+    Workers<Engine>& w = p == kAttractorFootprint ? footprintWorkers : workers;
     const da::report::TaskReplay replay(policyJobs[p], opt.replay, grid);  // --replay N
     res[p] = examples::runTranslations(w, policyJobs[p], evalOptions, &pr);
     const std::string page = opt.out + "/replay_" + name + ".html";
@@ -233,6 +235,7 @@ int exampleMain(int argc, char** argv) {
 
   // ---- report --------------------------------------------------------------------------------
   da::io::Json summary;
+  summary["engine"] = Engine::kName;
   summary["dataset_size"] = nData;
   summary["dataset_used"] = static_cast<double>(n);
   summary["dataset_no_wall_found"] = invalid;
@@ -280,5 +283,15 @@ int exampleMain(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return examples::run("hybrid_walls", [&] { return exampleMain(argc, argv); });
+  return examples::run("hybrid_walls", [&] {
+    examples::Options opt;
+    opt.out = "out/hybrid_walls";
+    std::string engine = "simbody";
+    examples::Cli cli("hybrid_walls", "attractor + raised walls (Sec. VI-B, Fig. 8)");
+    cli.common(opt, examples::kAllCommon | examples::kReplay)
+        .choice("--engine", engine, {"simbody", "mujoco"}, "the physics engine");
+    cli.parse(argc, argv);
+    return da::withEngine(
+        engine, [&](auto tag) { return exampleMain<typename decltype(tag)::Engine>(opt); });
+  });
 }
