@@ -5,6 +5,8 @@
 #include "../sim/engine_conformance.hpp"
 #include "mujoco_support.hpp"
 
+#include <cmath>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -36,4 +38,32 @@ INSTANTIATE_TYPED_TEST_SUITE_P(Mujoco, EngineConformance, ::testing::Types<mujoc
 static_assert(std::is_same_v<mujoco::ArraySimulator<conformance::GaitController>,
                              ArraySimulator<conformance::GaitController, mujoco::Engine>>);
 
+}  // namespace deltaarray::test
+
+namespace deltaarray::test {
+namespace {
+
+// Fingertips that go non-finite mid-rollout end it as diverged at that tick through the
+// protocol on MuJoCo: no exception, no NaN in the results (issue 26's bad input).
+TEST(MujocoThroughTheProtocol, ANonFiniteStepEndsAsDiverged) {
+  namespace c = conformance;
+  auto ctrl = c::stillController(
+      [](double, double t) { return t > 0.2 ? std::numeric_limits<double>::quiet_NaN() : 0.0; });
+  mujoco::ArraySimulator<decltype(ctrl)> sim(ctrl, c::plateWorld(), mujoco::EngineOptions{});
+  RolloutRequest rq;
+  rq.start.position = c::kGrid.bounds().center();
+  rq.ticks = 10;
+  const RolloutResult r = sim.rollout(rq);
+  EXPECT_EQ(r.status, RolloutStatus::kDiverged) << r.message;
+  EXPECT_FALSE(r.message.empty());
+  ASSERT_TRUE(r.failedTick.has_value());
+  EXPECT_EQ(*r.failedTick, 5);  // the tick (0.2, 0.25] s
+  EXPECT_FALSE(r.metrics.has_value());
+  for (const ObjectSample& s : r.trajectory) {
+    EXPECT_TRUE(s.position.allFinite()) << "t = " << s.t;
+    EXPECT_TRUE(std::isfinite(s.normalForce)) << "t = " << s.t;
+  }
+}
+
+}  // namespace
 }  // namespace deltaarray::test
