@@ -80,8 +80,13 @@ struct EngineOptions {
   Solver solver = Solver::kNewton;
   /// Largest number of solver iterations per step.
   int iterations = 50;
-  /// Solver tolerance (MuJoCo's relative cost improvement).
-  double tolerance = 1e-10;
+  /// Solver tolerance: MuJoCo stops when the cost's improvement or gradient, scaled by
+  /// 1 / (mean inertia x dofs), falls below it. The fingertips' 1e4 kg armature makes that
+  /// scale ~5e-7 1/kg, so at 1e-10 Newton stopped after one iteration with 3e-9 N of unbalanced
+  /// force on the object (m a != sum f + m g; measured, 11 contacts); at 1e-16 it takes a second
+  /// iteration where needed (1.03 per step on a carrying plate, same CPU time) and the balance
+  /// holds to 1e-15 N.
+  double tolerance = 1e-16;
   /// The contacts' constant impedance d (MuJoCo's solimp dmin = dmax), in [1e-4, 0.9999]
   /// (MuJoCo clamps to that range). As d -> 0 MuJoCo's soft contact becomes the linear
   /// spring-damper of mapContact() (the constraint's "rigid" share d N vanishes for N
@@ -140,8 +145,9 @@ class Engine {
   /// @param options the engine's knobs (validated).
   /// @throws invalid_argument for an invalid world or options, a fingertip count that is not
   ///   the source's, or a world MuJoCo cannot represent: static friction above dynamic
-  ///   friction (MuJoCo has one Coulomb coefficient), or zero gravity with no
-  ///   Options::referenceLoad (the contact stiffness is matched at the resting load).
+  ///   friction (MuJoCo has one Coulomb coefficient), zero gravity with no
+  ///   Options::referenceLoad (the contact stiffness is matched at the resting load), or a
+  ///   fingertip force limit (World::yield; see docs/physics.md "MuJoCo engine").
   Engine(const World& world, int fingertips, const FingertipSource& source,
          const Options& options = Options());
 
@@ -180,6 +186,21 @@ class Engine {
   /// Re-reads the fingertips at time() (the source changed, e.g. a fingertip yielded) and
   /// re-evaluates the forward dynamics there.
   void fingertipsChanged();
+
+  /// The object's rotation world_R_body and origin now (m), exactly as MuJoCo's collision
+  /// saw them at time(): the box or cylinder geom's frame (geom_xmat, geom_xpos), which is
+  /// the body frame (the geom sits at the body origin). The optional pose member the
+  /// protocol's tunnelling and yield tests use (sim/simulator.hpp, has_engine_pose): body()'s
+  /// quaternion, renormalised and turned back into a matrix, differs from it by rounding.
+  void pose(Mat3& world_R_body, Vec3& origin) const {
+    const mjData* d = data_.get();
+    const std::size_t g = static_cast<std::size_t>(objectGeom_);
+    for (int r = 0; r < 3; ++r) {
+      origin[r] = d->geom_xpos[3 * g + static_cast<std::size_t>(r)];
+      for (int c = 0; c < 3; ++c)
+        world_R_body(r, c) = d->geom_xmat[9 * g + static_cast<std::size_t>(3 * r + c)];
+    }
+  }
 
   /// The contact mapping of the current rollout (after reset()).
   const ContactMapping& mapping() const { return mapping_; }
@@ -256,6 +277,15 @@ inline Engine::Engine(const World& world, int fingertips, const FingertipSource&
                           << "static friction (" << world_.contact.staticFriction
                           << ") must equal its dynamic friction (" << world_.contact.dynamicFriction
                           << ")");
+  // The protocol yields a fingertip at the Hunt-Crossley depth of the limit; the linear
+  // contact, matched at the resting load, carries a fraction (f0 / F)^{1/3} of the limit
+  // there (measured: 3.2 N at the depth of 20 N, docs/physics.md "MuJoCo engine").
+  DELTAARRAY_CHECK(!world_.yield.limited(),
+                   kWhere << ": a fingertip force limit (world.yield.maxForce = "
+                          << world_.yield.maxForce << " N) is not supported: the limit is a "
+                          << "Hunt-Crossley depth, and MuJoCo's linear contact, matched at the "
+                          << "resting load, carries only a fraction of the limit at it (hint: "
+                          << "the Simbody engine)");
   DELTAARRAY_CHECK(world_.gravity > 0.0 || options_.referenceLoad > 0.0,
                    kWhere << ": with zero gravity nothing rests on the fingertips to match the "
                           << "contact stiffness at (hint: set Options::referenceLoad, N per "

@@ -1,0 +1,69 @@
+// The physics-engine conformance suite (tests/sim/engine_conformance.hpp) on mujoco::Engine
+// through the rollout protocol (mujoco::ArraySimulator), at its default options: every case,
+// the dynamic-only ones included, with the suite's tolerances.
+
+#include "../sim/engine_conformance.hpp"
+#include "mujoco_support.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <type_traits>
+
+namespace deltaarray::test {
+
+template <>
+struct EngineUnderTest<mujoco::Engine> {
+  static constexpr bool kDynamic = true;
+  static mujoco::EngineOptions options() { return {}; }
+  // Measured shortfalls (tests/mujoco; the numbers: issue 26 item 4's report), not passes.
+  static const char* knownGap(const char* name) {
+    const std::string_view n(name);
+    if (n == "ForceLimitedFingertipsHoldBack")
+      // The protocol yields a fingertip at the Hunt-Crossley depth of the limit,
+      // (F / k)^{2/3} = 2.15 mm for 20 N; MuJoCo's contact is the linear K = 1484 N/m matched at
+      // the resting load (0.1 N per contact), which gives K x = 3.2 N there, not 20 N
+      // (the ratio (f0 / F)^{1/3}): the squeeze holds at 7.4 N total (needs > 36 N).
+      // So mujoco::Engine refuses a force-limited world (test_mujoco_engine.cpp).
+      return "the force limit is a Hunt-Crossley depth; the linear contact carries 3.2 N, not "
+             "20 N, at it (the engine refuses a force-limited world)";
+    return nullptr;
+  }
+};
+
+INSTANTIATE_TYPED_TEST_SUITE_P(Mujoco, EngineConformance, ::testing::Types<mujoco::Engine>);
+
+// The alias and the deduction guide name the same simulator.
+static_assert(std::is_same_v<mujoco::ArraySimulator<conformance::GaitController>,
+                             ArraySimulator<conformance::GaitController, mujoco::Engine>>);
+
+}  // namespace deltaarray::test
+
+namespace deltaarray::test {
+namespace {
+
+// Fingertips that go non-finite mid-rollout end it as diverged at that tick through the
+// protocol on MuJoCo: no exception, no NaN in the results (issue 26's bad input).
+TEST(MujocoThroughTheProtocol, ANonFiniteStepEndsAsDiverged) {
+  namespace c = conformance;
+  auto ctrl = c::stillController(
+      [](double, double t) { return t > 0.2 ? std::numeric_limits<double>::quiet_NaN() : 0.0; });
+  mujoco::ArraySimulator<decltype(ctrl)> sim(ctrl, c::plateWorld(), mujoco::EngineOptions{});
+  RolloutRequest rq;
+  rq.start.position = c::kGrid.bounds().center();
+  rq.ticks = 10;
+  const RolloutResult r = sim.rollout(rq);
+  EXPECT_EQ(r.status, RolloutStatus::kDiverged) << r.message;
+  EXPECT_FALSE(r.message.empty());
+  ASSERT_TRUE(r.failedTick.has_value());
+  EXPECT_EQ(*r.failedTick, 5);  // the tick (0.2, 0.25] s
+  EXPECT_FALSE(r.metrics.has_value());
+  for (const ObjectSample& s : r.trajectory) {
+    EXPECT_TRUE(s.position.allFinite()) << "t = " << s.t;
+    EXPECT_TRUE(std::isfinite(s.normalForce)) << "t = " << s.t;
+  }
+}
+
+}  // namespace
+}  // namespace deltaarray::test
