@@ -32,7 +32,8 @@ struct EngineUnderTest<mujoco::Engine> {
   }
 };
 
-INSTANTIATE_TYPED_TEST_SUITE_P(Mujoco, EngineConformance, ::testing::Types<mujoco::Engine>);
+INSTANTIATE_TYPED_TEST_SUITE_P(Mujoco, EngineConformance, ::testing::Types<mujoco::Engine>,
+                               EngineName);
 
 // The alias and the deduction guide name the same simulator.
 static_assert(std::is_same_v<mujoco::ArraySimulator<conformance::GaitController>,

@@ -7,7 +7,12 @@
 //     static constexpr bool kDynamic = ...;  // resolves contact forces and rigid-body motion
 //     static E::Options options();          // the options the suite runs it with
 //   };
-//   INSTANTIATE_TYPED_TEST_SUITE_P(MyEngine, EngineConformance, ::testing::Types<E>);
+//   INSTANTIATE_TYPED_TEST_SUITE_P(MyEngine, EngineConformance, ::testing::Types<E>,
+//                                  EngineName);
+//
+// (EngineName names the instantiation after E::kName; giving it also keeps clang's
+// -Wgnu-zero-variadic-macro-arguments quiet in C++17, where GoogleTest's macro takes a
+// variadic name-generator argument.)
 //
 // Cases that only a dynamic engine can pass (an object tipping over an edge, force-limited
 // fingertips holding back) are reported as skipped, with the reason, on a kinematic one. An
@@ -129,6 +134,15 @@ class EngineConformance : public ::testing::Test {
 };
 
 TYPED_TEST_SUITE_P(EngineConformance);
+
+/// Names an instantiation's tests after the engine (E::kName), e.g.
+/// Simbody/EngineConformance/simbody.ObjectRests.
+struct EngineName {
+  template <typename E>
+  static std::string GetName(int) {
+    return E::kName;
+  }
+};
 
 // The same request on the same simulator gives the same numbers, bit for bit: trajectory,
 // frames, step count and flight time.

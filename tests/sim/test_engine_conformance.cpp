@@ -13,6 +13,7 @@ struct EngineUnderTest<KinematicEngine> {
   static KinematicEngine::Options options() { return {}; }
 };
 
-INSTANTIATE_TYPED_TEST_SUITE_P(Kinematic, EngineConformance, ::testing::Types<KinematicEngine>);
+INSTANTIATE_TYPED_TEST_SUITE_P(Kinematic, EngineConformance, ::testing::Types<KinematicEngine>,
+                               EngineName);
 
 }  // namespace deltaarray::test

@@ -12,6 +12,7 @@ struct EngineUnderTest<simbody::Engine> {
   static simbody::EngineOptions options() { return {}; }
 };
 
-INSTANTIATE_TYPED_TEST_SUITE_P(Simbody, EngineConformance, ::testing::Types<simbody::Engine>);
+INSTANTIATE_TYPED_TEST_SUITE_P(Simbody, EngineConformance, ::testing::Types<simbody::Engine>,
+                               EngineName);
 
 }  // namespace deltaarray::test
