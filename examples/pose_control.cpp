@@ -18,7 +18,8 @@
 // heading must follow the tangent through whole turns. Gains, speed budget and activation
 // margin come from a small sweep (docs/results.md, "Pose control"): PoseFeedback's defaults
 // (k = 3 / s, 0.05 m/s, share 0.5) and margin 0 left the object rocking on a single row of
-// deltas at some goals and the circle's turn rate capped.
+// deltas at some goals and the circle's turn rate capped. --hold off turns off the hold of a
+// reached goal (PoseHoldOptions, on by default), for the side-by-side in docs/results.md.
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/gait/gait.hpp>
@@ -224,6 +225,7 @@ int exampleMain(Setup x) {
   summary["heading_gain_per_s"] = x.settings.law.headingGain;
   summary["rotation_share"] = x.settings.law.rotationShare;
   summary["activation_margin_m"] = x.settings.activation.margin;
+  summary["hold"] = x.settings.law.hold.enabled;
   // A world the engine cannot represent is refused here, before anything runs.
   da::World world = x.scene;
   world.object = x.object;
@@ -259,11 +261,15 @@ int main(int argc, char** argv) {
   return examples::run("pose_control", [&] {
     Setup x;
     std::string engine = "simbody";
+    std::string hold = "on";
     x.opt.out = "out/pose_control";
     examples::Cli cli("pose_control", "pose tasks and path tracking with PoseFeedback (issue 12)");
     cli.common(x.opt, examples::kAllCommon | examples::kReplay)
-        .choice("--engine", engine, {"simbody", "mujoco"}, "the physics engine");
+        .choice("--engine", engine, {"simbody", "mujoco"}, "the physics engine")
+        .choice("--hold", hold, {"on", "off"},
+                "hold a reached goal (stop the gait, fingertips level)");
     cli.parse(argc, argv);
+    x.settings.law.hold.enabled = hold == "on";
     return da::withEngine(engine,
                           [&](auto tag) { return exampleMain<typename decltype(tag)::Engine>(x); });
   });
