@@ -96,18 +96,7 @@ inline BodyState levelStart(const ObjectSpec& obj, const FingertipSource& source
 /// The object's state and contact totals as an ObjectSample at the engine's time.
 template <typename Engine>
 ObjectSample sampleOf(const Engine& e) {
-  const BodyState b = e.body();
-  const ContactSummary c = e.contacts();
-  ObjectSample s;
-  s.t = e.time();
-  s.position = b.position;
-  s.orientation = b.orientation;
-  s.linearVelocity = b.linearVelocity;
-  s.angularVelocity = b.angularVelocity;
-  s.linearAcceleration = b.linearAcceleration;
-  s.contacts = c.contacts;
-  s.normalForce = c.normalForce;
-  return s;
+  return objectSample(e.time(), e.body(), e.contacts());
 }
 
 /// What a bare rollout returns.

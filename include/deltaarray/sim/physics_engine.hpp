@@ -49,6 +49,7 @@
 
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/sim/fingertip_record.hpp"
+#include "deltaarray/sim/object_trajectory.hpp"
 #include "deltaarray/sim/world.hpp"
 
 namespace deltaarray {
@@ -96,6 +97,21 @@ struct ContactSummary {
   Vec3 torque = Vec3::Zero();
   double potentialEnergy = 0.0;  ///< elastic energy stored in the contacts, J
 };
+
+/// The sample of the object at time @p t: its state @p b (at the body origin, the geometric
+/// centre) with the contact totals of @p c; what the rollout protocol records each tick.
+inline ObjectSample objectSample(double t, const BodyState& b, const ContactSummary& c) {
+  ObjectSample s;
+  s.t = t;
+  s.position = b.position;
+  s.orientation = b.orientation;
+  s.linearVelocity = b.linearVelocity;
+  s.angularVelocity = b.angularVelocity;
+  s.linearAcceleration = b.linearAcceleration;
+  s.contacts = c.contacts;
+  s.normalForce = c.normalForce;
+  return s;
+}
 
 /// How one internal step went.
 struct StepStatus {

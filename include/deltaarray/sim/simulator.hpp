@@ -486,19 +486,10 @@ ObjectSample RolloutCore<Engine>::sample(ContactSummary* summary, FingertipFrame
   // Position, velocity and acceleration of the body origin: the geometric centre, not the
   // centre of mass (ObjectSpec); the two coincide without a comOffset.
   const BodyState b = engine_.body();
-  ObjectSample s;
-  s.t = engine_.time();
-  s.position = b.position;
-  s.orientation = b.orientation;
-  s.linearVelocity = b.linearVelocity;
-  s.angularVelocity = b.angularVelocity;
-  s.linearAcceleration = b.linearAcceleration;
   const ContactSummary cs = engine_.contacts(frame);
-  if (frame) activationAt(s.t, frame->activation);
-  s.contacts = cs.contacts;
-  s.normalForce = cs.normalForce;
+  if (frame) activationAt(engine_.time(), frame->activation);
   if (summary) *summary = cs;
-  return s;
+  return objectSample(engine_.time(), b, cs);
 }
 
 template <typename Engine>
