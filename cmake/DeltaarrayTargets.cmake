@@ -15,6 +15,12 @@ endif()
 # The compiled mode's library is ours too: the same warnings and sanitizers.
 if(TARGET deltaarray_compiled)
   target_link_libraries(deltaarray_compiled PRIVATE $<BUILD_INTERFACE:deltaarray_dev_flags>)
+  if(DELTAARRAY_SANITIZE)
+    # It holds the training loops and the estimator (src/): unoptimised under the sanitizers
+    # they ran test_learning_nn 148 s instead of 11 (the test command, 2026-12-25), as
+    # deltaarray_sanitizer_optimize (tests/) says of the programs that run such loops.
+    target_compile_options(deltaarray_compiled PRIVATE -O1)
+  endif()
 endif()
 
 # deltaarray_program(<name> SOURCES <src>... [SIMBODY] [MUJOCO] [HEADER_ONLY] [LIBS <lib>...]):

@@ -1,22 +1,28 @@
 #!/usr/bin/env bash
 # The test command: installs what is missing, then configures, builds and runs every test in
 # three builds (docs/design.md "The test loop" has the measurements behind this layout):
-#  1. Release, g++ -O3: every test program (each GoogleTest case a ctest test), the replay
-#     page in headless Chromium, the package tests, the compile-fail tests. In the compiled
-#     mode (DELTAARRAY_COMPILED_LIB, core/compiled_lib.hpp): the programs link
-#     deltaarray::compiled; build 3 is header-only, so each run tests both modes.
+#  1. Release, g++ -O3: the checks of the toolchain and the package (DELTAARRAY_UNIT_TESTS=OFF,
+#     tests/CMakeLists.txt): the compile-fail tests (their diagnostics), the package tests (an
+#     installed and an added consumer project; the installed one includes every header), the
+#     replay page in headless Chromium, the compiled mode (DELTAARRAY_COMPILED_LIB,
+#     core/compiled_lib.hpp) against the header-only one, the batched field's bits under
+#     AVX2/AVX-512.
 #  2. Release, clang -O3: the examples (each run in its --quick form, also under mpirun) and
-#     the benchmarks' smoke runs. clang compiles them in about 0.6x g++'s CPU time; g++ still
-#     compiles every library header and every template the tests instantiate (build 1).
+#     the benchmarks' smoke runs.
 #  3. AddressSanitizer + UndefinedBehaviorSanitizer with assertions on, the library as C++20,
 #     compiled by clang at -O0 (programs that run long numerical loops at -O1, marked in
-#     tests/: deltaarray_sanitizer_optimize), every test program run once.
-# Two compilers accept the code (clang found two bugs g++ accepted). The three builds compile
-# at the same time, and then their three test sets run at the same time: the work is
-# compiling, so this keeps both cores busy to the end (one build after another left a core
-# idle while a build's last, longest translation units compiled). A line says when each build
-# and each test set is done; their output is printed when all are; any failure fails the
-# command.
+#     tests/: deltaarray_sanitizer_optimize): every unit-test program, run once, in the
+#     compiled mode (they link deltaarray::compiled; the examples are header-only, so each run
+#     tests both modes).
+# The unit tests are compiled once, by clang under the sanitizers: a second, g++ -O3 build of
+# them cost 610 CPU s and put the command over its 10-minute budget (842 s on 2 idle cores).
+# DELTAARRAY_TEST_FULL=1 adds them to build 1 (every GoogleTest case a ctest test of its own):
+# the check before a release.
+# The three builds compile at the same time, and then their three test sets run at the same
+# time: the work is compiling, so this keeps both cores busy to the end (one build after
+# another left a core idle while a build's last, longest translation units compiled). A line
+# says when each build and each test set is done; their output is printed when all are; any
+# failure fails the command.
 # DELTAARRAY_PROGRAMS_CXX and DELTAARRAY_SANITIZE_CXX choose the compilers of builds 2 and 3
 # (default clang++); JOBS the parallel jobs of each build and test set (default: the cores).
 set -euo pipefail
@@ -50,8 +56,11 @@ report() {
 
 step "configure: Release (g++), Release (clang), ASan + UBSan (clang)"
 # Build 1. The replay page's browser test must run here: without Chromium configuring fails.
+unit_tests=OFF
+[ "${DELTAARRAY_TEST_FULL:-0}" = 1 ] && unit_tests=ON
 cmake -S "$root" -B "$build/release" -DCMAKE_BUILD_TYPE=Release -DDELTAARRAY_REQUIRE_BROWSER=ON \
-  -DDELTAARRAY_BUILD_EXAMPLES=OFF -DDELTAARRAY_BUILD_BENCHMARKS=OFF -DDELTAARRAY_COMPILED_LIB=ON
+  -DDELTAARRAY_BUILD_EXAMPLES=OFF -DDELTAARRAY_BUILD_BENCHMARKS=OFF -DDELTAARRAY_COMPILED_LIB=ON \
+  -DDELTAARRAY_UNIT_TESTS=$unit_tests
 # Build 2: no test program, the examples with one precompiled header (examples/CMakeLists.txt).
 cmake -S "$root" -B "$build/programs" -DCMAKE_CXX_COMPILER="${DELTAARRAY_PROGRAMS_CXX:-clang++}" \
   -DCMAKE_BUILD_TYPE=Release -DDELTAARRAY_TEST_MODULES=none -DDELTAARRAY_EXAMPLES_PCH=ON
@@ -60,7 +69,7 @@ cmake -S "$root" -B "$build/programs" -DCMAKE_CXX_COMPILER="${DELTAARRAY_PROGRAM
 # Simbody stay C++17 (Simbody 3.7's headers are not C++20 clean; cmake/DeltaarrayTargets.cmake).
 cmake -S "$root" -B "$build/asan" -DCMAKE_CXX_COMPILER="${DELTAARRAY_SANITIZE_CXX:-clang++}" \
   -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O0 -g0" \
-  -DDELTAARRAY_SANITIZE=ON -DDELTAARRAY_CXX_STANDARD=20 \
+  -DDELTAARRAY_SANITIZE=ON -DDELTAARRAY_CXX_STANDARD=20 -DDELTAARRAY_COMPILED_LIB=ON \
   -DDELTAARRAY_BUILD_BENCHMARKS=OFF -DDELTAARRAY_BUILD_EXAMPLES=OFF \
   -DDELTAARRAY_TEST_GRANULARITY=program
 
@@ -73,7 +82,7 @@ printf '.PHONY: all release asan programs\nall: release asan programs\nrelease a
   "$build" "$build" "$build" > "$build/builds.mk"
 make -j "$jobs" -f "$build/builds.mk" all
 failed=0
-report "$build/release" build.log "Release, g++: build (the tests)" || failed=1
+report "$build/release" build.log "Release, g++: build (toolchain and package checks)" || failed=1
 report "$build/programs" build.log "Release, clang: build (the examples and the benchmarks)" ||
   failed=1
 report "$build/asan" build.log "ASan + UBSan, C++20, clang: build (the test suite)" || failed=1
@@ -81,17 +90,18 @@ report "$build/asan" build.log "ASan + UBSan, C++20, clang: build (the test suit
 
 step "tests: the three sets at once (output below when all are done)"
 # The Release set has the longest chains (install, then the package consumers; the
-# compile-fail builds one after another): it gets the jobs, the others one each.
+# compile-fail compiles) and the sanitizer set the longest programs: they get the jobs, the
+# examples' runs one.
 in_background "$build/release" ctest.log ctest --test-dir "$build/release" -j "$jobs" \
   --output-on-failure
 in_background "$build/programs" ctest.log ctest --test-dir "$build/programs" -j 1 \
   --output-on-failure
 in_background "$build/asan" ctest.log env ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
-  UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir "$build/asan" -j 1 \
+  UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir "$build/asan" -j "$jobs" \
   --output-on-failure -LE compile_fail
 wait
 report "$build/release" ctest.log \
-  "Release, g++: all tests, the browser test, packaging, compile-fail" || failed=1
+  "Release, g++: compile-fail, packaging, the browser test, the modes, the ISA bits" || failed=1
 report "$build/programs" ctest.log \
   "Release, clang: the examples' runs and the benchmarks' smoke runs" || failed=1
 report "$build/asan" ctest.log "ASan + UBSan, C++20, clang: the test suite" || failed=1

@@ -24,6 +24,14 @@ if(NOT DELTAARRAY_TEST_GRANULARITY MATCHES "^(case|program)$")
     "'${DELTAARRAY_TEST_GRANULARITY}'")
 endif()
 
+# Whether the unit-test programs are built. OFF builds only the checks that are about the
+# toolchain and the package, not the library's behaviour: the compile-fail tests, the package
+# consumers, the replay page in a browser, the two modes' agreement (learning.modes_agree), the
+# batched field's bits under AVX2/AVX-512, the docs tables and the replay assets. The test
+# command's g++ build is such a build; its sanitizer build runs the unit tests
+# (scripts/test.sh; why: docs/design.md "The test loop").
+option(DELTAARRAY_UNIT_TESTS "Build the unit-test programs (OFF: only the toolchain and package checks)" ON)
+
 # deltaarray_register_gtest(<program> [PREFIX <prefix>]): <program>'s cases as ctest tests
 # (labelled unit), per DELTAARRAY_TEST_GRANULARITY.
 function(deltaarray_register_gtest name)
@@ -40,6 +48,9 @@ endfunction()
 # deltaarray_test(<name> SOURCES <src>... [SIMBODY] [LIBS ...]): one test executable whose
 # GoogleTest cases are registered with ctest (deltaarray_register_gtest).
 function(deltaarray_test name)
+  if(NOT DELTAARRAY_UNIT_TESTS)
+    return()
+  endif()
   deltaarray_program(${name} ${ARGN} LIBS GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common)
   if(DELTAARRAY_UNITY_TESTS)
@@ -68,6 +79,9 @@ endfunction()
 # EIGEN_RUNTIME_NO_MALLOC and an eigen_assert that throws, also in Release where NDEBUG
 # would compile the guard out (tests/common/eigen_no_malloc.hpp, force-included first).
 function(deltaarray_guard_allocations target)
+  if(NOT DELTAARRAY_UNIT_TESTS)
+    return()  # only unit-test programs guard their allocations
+  endif()
   target_compile_options(${target} PRIVATE
     -include ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common/eigen_no_malloc.hpp)
 endfunction()
@@ -79,7 +93,7 @@ endfunction()
 # CPU s, test_tasks 13 against 28), but Eigen unoptimised runs 7-14x slower (test_simbody 174
 # against 23 s, test_learning_nn 99 against 8.5 s); measured on the project's 2-core VM.
 function(deltaarray_sanitizer_optimize target)
-  if(DELTAARRAY_SANITIZE)
+  if(DELTAARRAY_SANITIZE AND DELTAARRAY_UNIT_TESTS)
     target_compile_options(${target} PRIVATE -O1)
   endif()
 endfunction()

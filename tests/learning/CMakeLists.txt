@@ -10,8 +10,10 @@ deltaarray_sanitizer_optimize(test_learning_nn)
 
 # The two modes give the same results, bit for bit (core/compiled_lib.hpp): one program built
 # header-only and against deltaarray::compiled, their outputs compared. Where the build has the
-# compiled mode (DELTAARRAY_COMPILED_LIB: the test command's Release build).
-if(TARGET deltaarray::compiled)
+# compiled mode (DELTAARRAY_COMPILED_LIB), unsanitized (the test command's g++ build; its
+# sanitizer build is in the compiled mode too, and would only compare the same two programs
+# again, instrumented, for 21 more CPU s of compiling).
+if(TARGET deltaarray::compiled AND NOT DELTAARRAY_SANITIZE)
   deltaarray_program(learning_modes_compiled SOURCES modes_results.cpp)
   deltaarray_program(learning_modes_header_only SOURCES modes_results.cpp HEADER_ONLY)
   add_test(NAME learning.modes_agree COMMAND ${CMAKE_COMMAND}

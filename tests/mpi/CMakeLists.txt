@@ -10,7 +10,7 @@
 # The serializer's byte packing needs no MPI: its tests are built in every build.
 deltaarray_test(test_mpi_serialize SOURCES test_serialize.cpp)
 
-if(NOT DELTAARRAY_HAS_MPI)
+if(NOT DELTAARRAY_HAS_MPI OR NOT DELTAARRAY_UNIT_TESTS)
   return()
 endif()
 set(env ${DELTAARRAY_MPI_TEST_ENV})

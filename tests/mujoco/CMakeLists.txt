@@ -1,5 +1,8 @@
 # The MuJoCo engine (deltaarray::mujoco): its contract and its physics, the latter also
 # against the Simbody engine on the same scenes when Simbody is found. One executable.
+if(NOT DELTAARRAY_UNIT_TESTS)
+  return()  # unit tests only
+endif()
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 if(DELTAARRAY_HAS_SIMBODY)
   deltaarray_test(test_mujoco SOURCES ${sources} MUJOCO SIMBODY)

@@ -1,5 +1,8 @@
 # Physical validation of the Simbody adapter. One executable; its cases are registered with
 # ctest one by one. Total runtime in Release: see docs/physics.md (well under a minute).
+if(NOT DELTAARRAY_UNIT_TESTS)
+  return()  # unit tests only
+endif()
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 deltaarray_test(test_simbody SOURCES ${sources} SIMBODY)
 # test_simbody_nomalloc.cpp proves our part of a force evaluation allocates nothing: every TU
