@@ -73,4 +73,36 @@ TEST(RolloutProtocol, NamesItsEngineAndTicksAsTheWorldSays) {
   EXPECT_EQ(r.trajectory.back().t, 3 * 0.02);
 }
 
+// An engine whose contact law is not Hunt-Crossley: 0.01 mm per newton.
+class LinearLawEngine : public da::test::KinematicEngine {
+ public:
+  using KinematicEngine::KinematicEngine;
+  double depthAtForce(double newtons) const { return 1e-5 * newtons; }
+};
+static_assert(da::detail::has_engine_depth_at_force<LinearLawEngine>::value);
+static_assert(!da::detail::has_engine_depth_at_force<da::test::KinematicEngine>::value);
+
+// A force-limited fingertip yields at the engine's own depth of the limit when the engine
+// has depthAtForce() (asked after every reset: an engine may map its contact per rollout),
+// at the world's Hunt-Crossley depth (F / k)^{2/3} otherwise. The old protocol always used
+// Hunt-Crossley's, which the MuJoCo engine's contact does not follow below the resting load.
+TEST(RolloutProtocol, YieldsAtTheEnginesDepthAtForceWhenItHasOne) {
+  SideController ctrl;
+  da::World world = plate();
+  world.yield.maxForce = 20.0;
+  const double hc = std::pow(20.0 / world.contact.stiffness, 2.0 / 3.0);
+  da::RolloutRequest rq;
+  rq.start.position = ctrl.grid().bounds().center();
+  rq.ticks = 2;
+  da::ArraySimulator<SideController, LinearLawEngine> own(ctrl, world);
+  EXPECT_EQ(own.yieldDepth(), hc);  // no rollout yet: nothing asked of the engine
+  ASSERT_TRUE(own.rollout(rq).ok());
+  EXPECT_DOUBLE_EQ(own.yieldDepth(), 1e-5 * 20.0);
+  Simulator plain(ctrl, world);
+  ASSERT_TRUE(plain.rollout(rq).ok());
+  EXPECT_EQ(plain.yieldDepth(), hc);
+  Simulator unlimited(ctrl, plate());
+  EXPECT_EQ(unlimited.yieldDepth(), std::numeric_limits<double>::infinity());
+}
+
 }  // namespace rollout_protocol_test

@@ -49,8 +49,9 @@ struct FingertipYieldOptions {
 /// @param spec the object; @p R, @p p its orientation and centre (world frame).
 /// @param setpoints fingertip-centre setpoints, one row per fingertip, world frame, m.
 /// @param radius fingertip sphere radius, m.
-/// @param yieldDepth the penetration at which the elastic force reaches the limit, m
-///   (for Hunt-Crossley f = k x^{3/2}: (maxForce / k)^{2/3}).
+/// @param yieldDepth the penetration at which the elastic force reaches the limit, m: the
+///   engine's depthAtForce(maxForce) when it has one (sim/physics_engine.hpp), else the
+///   world's Hunt-Crossley f = k x^{3/2} gives (maxForce / k)^{2/3}.
 ///
 /// Moving a sphere along its contact normal changes its depth one for one (the normal joins
 /// the closest surface point to the centre), so one correction lands exactly at yieldDepth.

@@ -32,10 +32,19 @@
 /// - `void fingertipsChanged()`: the source now answers differently at the current time
 ///   (a force-limited fingertip yielded): recompute whatever depends on the fingertips.
 ///
-/// Optional: `void pose(Mat3& world_R_body, Vec3& origin) const`, the object's pose as the
-/// engine holds it; the protocol's per-step tunnelling and yield geometry then use that exact
-/// rotation (the one the engine's contact uses) instead of rebuilding it from body()
-/// (deltaarray::detail::has_engine_pose, sim/simulator.hpp).
+/// Optional:
+/// - `void pose(Mat3& world_R_body, Vec3& origin) const`, the object's pose as the engine
+///   holds it; the protocol's per-step tunnelling and yield geometry then use that exact
+///   rotation (the one the engine's contact uses) instead of rebuilding it from body()
+///   (deltaarray::detail::has_engine_pose, sim/simulator.hpp);
+/// - `double depthAtForce(double newtons) const`, the penetration (m) at which one contact's
+///   elastic force at rest is @p newtons in the engine's own contact law, asked after
+///   reset() (an engine may map its contact per rollout). A force-limited world
+///   (World::yield) yields each fingertip at depthAtForce(maxForce); without the member, at
+///   the world's Hunt-Crossley depth (maxForce / k)^{2/3}, which is right for an engine
+///   whose contact is that law (detail::has_engine_depth_at_force). An engine whose contact
+///   differs from Hunt-Crossley between the resting load and the limit must provide it, or
+///   its fingertips yield at a force other than the limit.
 ///
 /// An engine is not thread safe; one per thread (RolloutWorkers).
 
@@ -154,6 +163,15 @@ struct has_engine_step<E, std::void_t<decltype(StepStatus(std::declval<E&>().ste
                                       decltype(long(std::declval<const E&>().steps())),
                                       decltype(double(std::declval<const E&>().lastStepSize()))>>
     : std::true_type {};
+
+/// Whether E has the optional `double depthAtForce(double newtons) const` (see the file's
+/// documentation).
+template <typename E, typename = void>
+struct has_engine_depth_at_force : std::false_type {};
+template <typename E>
+struct has_engine_depth_at_force<
+    E, std::void_t<decltype(double(std::declval<const E&>().depthAtForce(0.0)))>> : std::true_type {
+};
 
 template <typename E, typename = void>
 struct has_engine_state : std::false_type {};

@@ -109,6 +109,12 @@ class RolloutCore : private FingertipSource {
     forgetFingertips();
   }
 
+  /// The penetration at which a force-limited fingertip yields (World::yield), m: the
+  /// engine's depthAtForce(maxForce) as of the last rollout's reset when the engine has that
+  /// member (sim/physics_engine.hpp), otherwise (and before the first rollout) the world's
+  /// Hunt-Crossley depth (maxForce / k)^{2/3}; infinity without a limit.
+  double yieldDepth() const { return yieldDepth_; }
+
   /// World z at which the bottom of the object, centred at @p xy with heading @p yaw, rests
   /// on the highest fingertip at time @p t, m; -infinity when no fingertip is below it.
   double restingBottomZ(const Vec2& xy, double yaw, double t = 0.0) const;
@@ -238,7 +244,8 @@ class RolloutCore : private FingertipSource {
   // setpoints while yielded_; zero outside rollout().
   PointMatrix yieldOffsets_;
   bool yielded_ = false;
-  double yieldDepth_ = 0.0;  // penetration at which the elastic force reaches the limit, m
+  // Penetration at which the elastic force reaches the limit, m (yieldDepth()).
+  double yieldDepth_ = 0.0;
   // Faulty fingertips (World::faults): their rest points, refreshed from the controller
   // after every cache invalidation, and the weak ones' lags, which run only inside rollout().
   mutable FaultedFingertips faulted_;
@@ -358,6 +365,8 @@ RolloutCore<Engine>::RolloutCore(int deltas, World world, const typename Engine:
   P_.resize(deltas_, 3);
   V_.resize(deltas_, 3);
   yieldOffsets_.setZero(deltas_, 3);
+  // Hunt-Crossley's depth of the limit; an engine with depthAtForce() replaces it at every
+  // rollout's reset.
   yieldDepth_ = std::pow(world_.yield.maxForce / world_.contact.stiffness, 2.0 / 3.0);
   cacheP_.resize(deltas_, 3);
   cacheV_.resize(deltas_, 3);
@@ -527,6 +536,17 @@ RolloutResult RolloutCore<Engine>::runRollout(const RolloutRequest& request) {
   }
   try {
     engine_.reset(start, motion);
+    if constexpr (has_engine_depth_at_force<Engine>::value) {
+      // The engine's own contact law, mapped by reset(): where its force reaches the limit.
+      if (world_.yield.limited()) {
+        yieldDepth_ = engine_.depthAtForce(world_.yield.maxForce);
+        DELTAARRAY_CHECK(std::isfinite(yieldDepth_) && yieldDepth_ > 0.0,
+                         "ArraySimulator::rollout: the engine ("
+                             << Engine::kName << ") gave a yield depth of " << yieldDepth_
+                             << " m for " << world_.yield.maxForce
+                             << " N, expected finite and > 0");
+      }
+    }
   } catch (...) {
     faulted_.stop();
     invalidateFingertipCache();
