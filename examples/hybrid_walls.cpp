@@ -108,7 +108,7 @@ int exampleMain(const examples::Options& opt) {
   wallOptions.wallHeight = 0.010;
   const Controller prototype(grid, da::TwoPhase{}, kWallGait, plain(grid, Vec2::Zero()),
                              wallOptions);
-  // A world the engine cannot represent (MuJoCo: the force limit) is refused here, first.
+  // A world the engine cannot represent is refused here, first.
   da::checkEngineAccepts<Engine>(scene, Grid::kSize, typename Engine::Options{});
   Workers<Engine> workers = Workers<Engine>::withEngineArgs(opt.threads, prototype, scene);
   Controller footprinted = prototype;  // only the deltas under the object move

@@ -48,9 +48,6 @@ TEST(MujocoEngine, RefusesWhatItCannotRepresentAndBadInputByName) {
   EXPECT_NO_THROW(mujoco::Engine(w, 64, s.source, o));
   expectInvalid([&] { mujoco::Engine e(s.world, 63, s.source); }, "the source has 64 fingertips");
   w = s.world;
-  w.yield.maxForce = 20.0;  // its linear contact carries 3.2 N at the limit's yield depth
-  expectInvalid([&] { mujoco::Engine e(w, 64, s.source); }, "force limit (world.yield.maxForce");
-  w = s.world;
   w.fingertipRadius = -1.0;
   expectInvalid([&] { mujoco::Engine e(w, 64, s.source); }, "fingertipRadius");
   o = {};

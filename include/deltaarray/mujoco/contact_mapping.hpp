@@ -18,6 +18,12 @@
 /// - The world's regularized Coulomb friction has slope d f_t / d v_t = 2 mu f_n / v_tr at
 ///   zero slip; MuJoCo's soft friction is viscous below the cone with a slope fixed by the
 ///   normal damping and the impedance ratio, which the engine sets to match this slope at f0.
+/// - Above the reference load, optionally (ContactMapping::huntCrossleyAbove; the MuJoCo
+///   engine sets it for a world with a fingertip force limit): the elastic force follows
+///   Hunt-Crossley itself, f = max(K x, k x^{3/2}). The secant K x meets k x^{3/2} exactly at
+///   x0 (K = k sqrt(x0)), so the law is continuous, the linear one up to the resting load and
+///   the world's from there up to any force limit: a linear contact matched at f0 carries
+///   only (f0 / F)^{1/3} of a limit F at its Hunt-Crossley depth (3.2 N of 20 N, measured).
 
 #include <algorithm>
 #include <cmath>
@@ -37,6 +43,38 @@ struct ContactMapping {
   double restitution = 0.0;           ///< Hunt-Crossley's (and the linear contact's) e there
   double damping = 0.0;               ///< C, N s/m
   double frictionSlope = 0.0;         ///< 2 mu f0 / v_tr, the friction's slope at zero slip, N s/m
+  /// k of the world's Hunt-Crossley law, N/m^{3/2}, when the elastic force follows it above
+  /// the reference load (f = max(K x, k x^{3/2})); 0: linear, K x, at every depth.
+  double huntCrossleyAbove = 0.0;
+
+  /// Whether the elastic force follows Hunt-Crossley above the reference load.
+  bool stiffens() const { return huntCrossleyAbove > 0.0; }
+  /// Elastic (rest) force at penetration @p x (m, >= 0), N: K x, or max(K x, k x^{3/2}).
+  double elasticForce(double x) const {
+    if (stiffens() && x > referencePenetration) return huntCrossleyAbove * x * std::sqrt(x);
+    return stiffness * x;
+  }
+  /// The secant stiffness elasticForce(x) / x at penetration @p x (m, > 0), N/m: K up to x0,
+  /// k sqrt(x) above it when the contact stiffens.
+  double secantStiffness(double x) const {
+    if (stiffens() && x > referencePenetration) return huntCrossleyAbove * std::sqrt(x);
+    return stiffness;
+  }
+  /// Elastic energy stored at penetration @p x (m, >= 0), J: the integral of elasticForce().
+  double elasticEnergy(double x) const {
+    if (!stiffens() || x <= referencePenetration) return 0.5 * stiffness * x * x;
+    const double x0 = referencePenetration;
+    return 0.5 * stiffness * x0 * x0 +
+           0.4 * huntCrossleyAbove * (x * x * std::sqrt(x) - x0 * x0 * std::sqrt(x0));
+  }
+  /// The penetration at which the elastic force is @p newtons (inverse of elasticForce()), m.
+  /// @throws invalid_argument unless @p newtons is finite and > 0.
+  double depthAtForce(double newtons) const {
+    checkPositive(newtons, "mujoco::ContactMapping::depthAtForce", "newtons (N)");
+    if (stiffens() && newtons > referenceLoad)
+      return std::pow(newtons / huntCrossleyAbove, 2.0 / 3.0);
+    return newtons / stiffness;
+  }
 };
 
 namespace detail {
@@ -105,10 +143,14 @@ inline double linearRestitution(double stiffness, double damping, double mass) {
 ///   object's weight m g over the number of fingertips under it).
 /// @param contactMass the mass one contact stops in a drop, kg (e.g. m / that number).
 /// @param impactSpeed the speed to match the restitution at, m/s.
+/// @param huntCrossleyAboveLoad whether the elastic force follows the world's Hunt-Crossley
+///   law above @p referenceLoad (ContactMapping::huntCrossleyAbove); the stiffness, damping
+///   and friction slope are the same either way.
 /// @throws invalid_argument for an invalid contact, or f0, the mass or the speed not finite
 ///   and > 0.
 inline ContactMapping mapContact(const ContactModel& contact, double referenceLoad,
-                                 double contactMass, double impactSpeed) {
+                                 double contactMass, double impactSpeed,
+                                 bool huntCrossleyAboveLoad = false) {
   contact.validate();
   checkPositive(referenceLoad, "mujoco::mapContact", "referenceLoad (N)");
   checkPositive(contactMass, "mujoco::mapContact", "contactMass (kg)");
@@ -130,6 +172,7 @@ inline ContactMapping mapContact(const ContactModel& contact, double referenceLo
   }
   m.damping = 0.5 * (lo + hi);
   m.frictionSlope = 2.0 * contact.dynamicFriction * referenceLoad / contact.transitionVelocity;
+  if (huntCrossleyAboveLoad) m.huntCrossleyAbove = contact.stiffness;
   return m;
 }
 

@@ -18,7 +18,11 @@
 ///   other), condim 3 (sliding friction, no torsion, as the world has), elliptic cone, the
 ///   Newton solver, MuJoCo's direct (negative) solref: the world's Hunt-Crossley contact
 ///   mapped to a linear spring-damper (mapContact(), docs/physics.md "MuJoCo engine") at a
-///   small constant impedance, where MuJoCo's soft constraint is that spring-damper.
+///   small constant impedance, where MuJoCo's soft constraint is that spring-damper. In a
+///   world with a fingertip force limit (World::yield) the elastic force follows Hunt-Crossley
+///   above the resting load, max(K x, k x^{3/2}) (ContactMapping::huntCrossleyAbove): after
+///   MuJoCo's position stage each deeper contact's stiffness row (efc_KBIP) is scaled to that
+///   law's secant, so a fingertip at the limit presses with the limit at a physical depth.
 /// - Stepping: semi-implicit Euler, one mj_Euler per step() from the forward dynamics
 ///   computed at the step's start; the fingertips are then put where the source says at the
 ///   step's end and mj_forward evaluates the new state, so body() and contacts() describe
@@ -145,15 +149,15 @@ class Engine {
   /// @param options the engine's knobs (validated).
   /// @throws invalid_argument for an invalid world or options, a fingertip count that is not
   ///   the source's, or a world MuJoCo cannot represent: static friction above dynamic
-  ///   friction (MuJoCo has one Coulomb coefficient), zero gravity with no
-  ///   Options::referenceLoad (the contact stiffness is matched at the resting load), or a
-  ///   fingertip force limit (World::yield; see docs/physics.md "MuJoCo engine").
+  ///   friction (MuJoCo has one Coulomb coefficient), or zero gravity with no
+  ///   Options::referenceLoad (the contact stiffness is matched at the resting load).
   Engine(const World& world, int fingertips, const FingertipSource& source,
          const Options& options = Options());
 
   /// Puts the object at @p start at t = 0, the fingertips where the source has them at 0,
   /// and maps the contact for this rollout (Options::referenceLoad 0: the weight over the
-  /// fingertips under the start footprint).
+  /// fingertips under the start footprint; Hunt-Crossley above that load when the world has
+  /// a fingertip force limit).
   /// @throws invalid_argument for a non-finite start, or a motion (or start speed) whose
   ///   travel per step exceeds Options::kStepTravel fingertip radii or whose period has
   ///   fewer than Options::kStepsPerPeriod steps (hint: a smaller timestep).
@@ -180,7 +184,8 @@ class Engine {
   /// The fingertip-object contacts now (the constraint forces of the forward dynamics at
   /// time()); with @p frame, also every fingertip's position, force on the object (world),
   /// normal (object -> fingertip), point on the object's surface and depth (allocates).
-  /// potentialEnergy is the linear springs' K x^2 / 2.
+  /// potentialEnergy is the contact law's elastic energy (ContactMapping::elasticEnergy():
+  /// K x^2 / 2 for the linear contact).
   ContactSummary contacts(FingertipFrame* frame = nullptr) const;
 
   /// Re-reads the fingertips at time() (the source changed, e.g. a fingertip yielded) and
@@ -200,6 +205,19 @@ class Engine {
       for (int c = 0; c < 3; ++c)
         world_R_body(r, c) = d->geom_xmat[9 * g + static_cast<std::size_t>(3 * r + c)];
     }
+  }
+
+  /// The penetration at which one contact's elastic force at rest is @p newtons, m: the
+  /// inverse of this rollout's contact law (mapping().depthAtForce()). The optional member of
+  /// the plug-in interface the rollout protocol yields force-limited fingertips at
+  /// (sim/physics_engine.hpp): MuJoCo's law is not the world's Hunt-Crossley below the
+  /// resting load, and it is mapped per rollout, so the depth is asked after reset().
+  /// @throws invalid_argument before reset(), or unless @p newtons is finite and > 0.
+  double depthAtForce(double newtons) const {
+    DELTAARRAY_CHECK(ready_,
+                     "mujoco::Engine::depthAtForce: call reset() first (the contact "
+                     "is mapped per rollout)");
+    return mapping_.depthAtForce(newtons);
   }
 
   /// The contact mapping of the current rollout (after reset()).
@@ -222,6 +240,10 @@ class Engine {
   };
 
   std::string buildMjcf() const;
+  /// MuJoCo's forward dynamics at the current state: mj_forward, or, when the contact
+  /// stiffens (ContactMapping::stiffens()), its position stage, then every contact deeper
+  /// than the reference depth given its law's secant stiffness, then the rest of mj_forward.
+  void forward();
   /// Writes the source's fingertips at @p t into the MuJoCo state; false (and nothing
   /// written) when they are not finite.
   bool applyFingertips(double t);
@@ -277,15 +299,6 @@ inline Engine::Engine(const World& world, int fingertips, const FingertipSource&
                           << "static friction (" << world_.contact.staticFriction
                           << ") must equal its dynamic friction (" << world_.contact.dynamicFriction
                           << ")");
-  // The protocol yields a fingertip at the Hunt-Crossley depth of the limit; the linear
-  // contact, matched at the resting load, carries a fraction (f0 / F)^{1/3} of the limit
-  // there (measured: 3.2 N at the depth of 20 N, docs/physics.md "MuJoCo engine").
-  DELTAARRAY_CHECK(!world_.yield.limited(),
-                   kWhere << ": a fingertip force limit (world.yield.maxForce = "
-                          << world_.yield.maxForce << " N) is not supported: the limit is a "
-                          << "Hunt-Crossley depth, and MuJoCo's linear contact, matched at the "
-                          << "resting load, carries only a fraction of the limit at it (hint: "
-                          << "the Simbody engine)");
   DELTAARRAY_CHECK(world_.gravity > 0.0 || options_.referenceLoad > 0.0,
                    kWhere << ": with zero gravity nothing rests on the fingertips to match the "
                           << "contact stiffness at (hint: set Options::referenceLoad, N per "
@@ -497,7 +510,12 @@ inline void Engine::reset(const BodyState& start, const FingertipMotion& motion)
   const int under = std::max(1, supportingFingertips(R, start.position));
   const double load =
       options_.referenceLoad > 0.0 ? options_.referenceLoad : o.mass * world_.gravity / under;
-  mapping_ = mapContact(world_.contact, load, o.mass / under, options_.impactSpeed);
+  // With a force limit the contact must carry it at a physical depth: a linear contact
+  // matched at the resting load holds a fraction (f0 / F)^{1/3} of the limit at its
+  // Hunt-Crossley depth (3.2 N of 20 N, docs/physics.md "MuJoCo engine"), so the elastic
+  // force follows Hunt-Crossley above the resting load. Without one the contact stays linear.
+  mapping_ = mapContact(world_.contact, load, o.mass / under, options_.impactSpeed,
+                        world_.yield.limited());
 
   mjModel* m = model_.get();
   // MuJoCo's direct solref (-S, -B) at constant impedance d gives a contact whose force at
@@ -538,7 +556,7 @@ inline void Engine::reset(const BodyState& start, const FingertipMotion& motion)
   time_ = 0.0;
   d->time = 0.0;
   applyFingertips(0.0);  // finite: checked above
-  mj_forward(m, d);
+  forward();
   steps_ = 0;
   lastStep_ = 0.0;
   ready_ = true;
@@ -573,7 +591,7 @@ inline StepStatus Engine::step(double tEnd) {
     why << "the fingertip source gave a non-finite position or velocity at t = " << t << " s";
     return {false, why.str()};
   }
-  mj_forward(m, d);
+  forward();
   if (!objectFinite(true)) return {false, "non-finite object acceleration after a MuJoCo step"};
   if (warningCount() != warnings) {
     for (int i = 0; i < mjNWARNING; ++i) {
@@ -637,7 +655,7 @@ inline ContactSummary Engine::contacts(FingertipFrame* frame) const {
     ++out.contacts;
     out.normalForce += local[0];
     out.maxPenetration = std::max(out.maxPenetration, depth);
-    out.potentialEnergy += 0.5 * mapping_.stiffness * depth * depth;
+    out.potentialEnergy += mapping_.elasticEnergy(depth);
     if (frame) {
       frame->forces.row(tip) = f.transpose();
       frame->normals.row(tip) = normal.transpose();
@@ -651,7 +669,34 @@ inline ContactSummary Engine::contacts(FingertipFrame* frame) const {
 inline void Engine::fingertipsChanged() {
   DELTAARRAY_CHECK(ready_, "mujoco::Engine::fingertipsChanged: call reset() first");
   // A non-finite answer leaves the last fingertips; the next step() reports it.
-  if (applyFingertips(time_)) mj_forward(model_.get(), data_.get());
+  if (applyFingertips(time_)) forward();
+}
+
+inline void Engine::forward() {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  if (!mapping_.stiffens()) {
+    mj_forward(m, d);
+    return;
+  }
+  // mj_forward is the position stage (mj_fwdPosition, mj_sensorPos; energy is not enabled)
+  // followed by mj_forwardSkip(mjSTAGE_POS). The position stage builds each constraint row's
+  // stiffness, damping and impedance (efc_KBIP); the velocity stage turns them into the
+  // reference acceleration aref = -B v - K I r, and the solver's force at rest is
+  // aref / efc_R. Scaling a normal row's K by s scales its elastic force by s and nothing
+  // else (R and I do not depend on K), so each contact deeper than x0 gets the secant of
+  // max(K x, k x^{3/2}) at its own depth.
+  mj_fwdPosition(m, d);
+  mj_sensorPos(m, d);
+  const double x0 = mapping_.referencePenetration;
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& con = d->contact[c];
+    const double depth = -con.dist;
+    if (!(depth > x0) || con.efc_address < 0) continue;
+    // The contact's first row is its normal (elliptic cone, or condim 1).
+    d->efc_KBIP[4 * con.efc_address] *= mapping_.secantStiffness(depth) / mapping_.stiffness;
+  }
+  mj_forwardSkip(m, d, mjSTAGE_POS, 0);
 }
 
 static_assert(checkPhysicsEngine<Engine>());
