@@ -25,7 +25,8 @@
 ///   law's secant, so a fingertip at the limit presses with the limit at a physical depth.
 /// - Stepping: semi-implicit Euler, one mj_Euler per step() from the forward dynamics
 ///   computed at the step's start; the fingertips are then put where the source says at the
-///   step's end and mj_forward evaluates the new state, so body() and contacts() describe
+///   step's end and the forward dynamics (mj_forward, or its stiffened equivalent in a
+///   force-limited world) evaluates the new state, so body() and contacts() describe
 ///   time() exactly. The last step of a tick is shortened to end on it.
 
 #include <mujoco/mujoco.h>
