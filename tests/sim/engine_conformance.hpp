@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <type_traits>
 
@@ -44,9 +45,13 @@ struct EngineUnderTest;
 namespace conformance {
 
 using Grid = HexGrid<8, 8>;
-using GaitController = ArrayController<Grid, TwoPhase, Ellipse, UniformField>;
+template <typename Partition>
+using GaitControllerOf = ArrayController<Grid, Partition, Ellipse, UniformField>;
+using GaitController = GaitControllerOf<TwoPhase>;
 
 inline const Grid kGrid(0.0375);
+/// The paper's gait cycle: d1 = 8 mm, d2 = 4 mm, period 0.5 s.
+inline const Ellipse kEllipse(EllipseParams{0.008, 0.004, 0.5});
 
 /// The paper's object: a flat square of about nine cells in area (100 g).
 inline World plateWorld() {
@@ -56,12 +61,53 @@ inline World plateWorld() {
   return world;
 }
 
-/// The paper's gait carrying along +x at @p speed (m/s, the field's).
-inline GaitController gaitController(double speed) {
+/// The paper's gait (@p Partition's groups) carrying along +x at @p speed (m/s, the field's).
+template <typename Partition = TwoPhase>
+GaitControllerOf<Partition> gaitController(double speed) {
   ControllerOptions o;
   o.restHeight = 0.002;
-  return GaitController(kGrid, TwoPhase{}, Ellipse(EllipseParams{0.008, 0.004, 0.5}),
-                        UniformField::fromAngle(0.0, speed), o);
+  return GaitControllerOf<Partition>(kGrid, Partition{}, kEllipse,
+                                     UniformField::fromAngle(0.0, speed), o);
+}
+
+/// The no-slip share of @p Partition's gait: the time average of the highest group's forward
+/// speed per unit of the fingertips' speed at the top of their stroke, <h'(psi_g*(t))>
+/// (GaitSpeedBounds::highestGroupMean at a stroke of 1 / omega; docs/gait_speed.md, bound
+/// (a): (P / pi) sin(pi / P) for P phases, 0.637, 0.827, 0.900). A flat rigid object that
+/// rests on the highest fingertips and does not slip on them moves at this share of the
+/// field's velocity wherever the stroke is not saturated (|V| <= d1 omega), since the
+/// controller's stroke |V| / omega makes each fingertip's top speed |V|.
+template <typename Partition>
+double noSlipShare() {
+  return gaitSpeedBounds(kEllipse, Partition{}, kEllipse.period() / kTwoPi).highestGroupMean;
+}
+
+/// How far from the no-slip prediction (noSlipShare) a carrying speed or yaw rate may be,
+/// as a share of it. The prediction is a rigid plate resting level on the highest group
+/// and moving with it. Two things of a physical contact make it slip: the regularised
+/// friction transmits the hand-offs' accelerations only with a slip of order v_tr (Simbody,
+/// 2 phases: -1.1 % in speed and -0.7 % in yaw rate at v_tr = 10 mm/s, -0.03 % and -0.01 % at
+/// 1 mm/s), and with 4 phases the highest group's two or three fingertips under the plate,
+/// 75 mm apart, do not hold it level: it tilts 3-4 deg onto the next group (-1.1 % Simbody,
+/// -0.6 % MuJoCo, not changed by v_tr). Measured at the suite's scenes (1.5 s, the last
+/// 1 s): speeds -1.1 to -0.1 % (Simbody), -0.6 to +0.02 % (MuJoCo); yaw rates -0.9 to
+/// -0.5 % and -0.6 to -0.2 %. 2.5 % is the cross-engine goal (issue 26); it still tells the
+/// gaits apart (the 4-phase prediction is 8.9 % above the 3-phase one).
+inline constexpr double kNoSlipTolerance = 0.025;
+
+/// The mean yaw rate of @p traj from its first sample at or after @p from (s) to its end:
+/// the unwrapped heading change over the time, rad/s.
+inline double meanYawRateAfter(const ObjectTrajectory& traj, double from) {
+  double turned = 0.0, t0 = 0.0, previous = 0.0;
+  bool started = false;
+  for (const ObjectSample& s : traj) {
+    if (s.t < from) continue;
+    if (started) turned += std::remainder(s.heading() - previous, kTwoPi);
+    if (!started) t0 = s.t;
+    started = true;
+    previous = s.heading();
+  }
+  return turned / (traj.back().t - t0);
 }
 
 /// Every fingertip at its cell centre, z = @p z(x, t); at rest.
@@ -239,6 +285,171 @@ TYPED_TEST_P(EngineConformance, APlateAtRestIsOkAndCarriesItsWeight) {
   const Vec2 drift = (r.trajectory.back().position - r.trajectory[20].position).head<2>();
   EXPECT_LT(drift.norm(), 1e-4);
   EXPECT_EQ(sim.name(), TypeParam::kName);
+}
+
+// A plate released 5 mm above level motionless fingertips falls freely until its first
+// contact: in every sample before it the plate moves at -g t and accelerates at -g, not
+// sideways, and over every tick it drops between its velocities at the tick's ends times the
+// tick (what any integrator whose position step uses a velocity of its step does: exact,
+// semi-implicit Euler; so within g t dt / 2 of z0 - g t^2 / 2). The first sample in contact is
+// within one tick of the landing time sqrt(2 h / g); then it bounces, settles and the rollout
+// is ok: at rest (moved under 0.1 mm in the last 0.2 s) at its resting height (within 0.1 mm
+// below the touching one: the contact's sink, 67 um), on its weight (normal force m g within
+// 1 % over the last 0.2 s).
+TYPED_TEST_P(EngineConformance, AReleasedPlateFallsFreelyLandsOnTimeAndRests) {
+  namespace c = conformance;
+  auto ctrl = c::levelController();
+  World world = c::plateWorld();
+  world.tickLength = 0.005;  // samples fine enough to time the landing
+  typename TestFixture::template Simulator<decltype(ctrl)> sim(ctrl, world, TestFixture::options());
+  constexpr double kLift = 0.005;  // m
+  RolloutRequest rq;
+  rq.start.position = c::kGrid.bounds().center();
+  const double touch = sim.restingBottomZ(rq.start.position, 0.0);
+  rq.start.bottomZ = touch + kLift;
+  rq.ticks = 100;  // 0.5 s
+  const RolloutResult r = sim.rollout(rq);
+  ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
+  const double g = world.gravity, dt = world.tickLength;
+  const ObjectTrajectory& traj = r.trajectory;
+  std::optional<double> landed;  // the first sample in contact, s
+  for (std::size_t k = 0; k < traj.size(); ++k) {
+    const ObjectSample& s = traj[k];
+    if (s.contacts > 0) {
+      landed = s.t;
+      break;
+    }
+    EXPECT_NEAR(s.linearVelocity.z(), -g * s.t, 1e-9) << "t = " << s.t;
+    EXPECT_NEAR(s.linearAcceleration.z(), -g, 1e-9) << "t = " << s.t;
+    EXPECT_LT((s.position - traj[0].position).head<2>().norm(), 1e-12) << "t = " << s.t;
+    EXPECT_LT(s.linearVelocity.head<2>().norm(), 1e-12) << "t = " << s.t;
+    EXPECT_EQ(s.normalForce, 0.0) << "t = " << s.t;
+    if (k == 0) continue;
+    const double drop = s.position.z() - traj[k - 1].position.z();
+    EXPECT_LE(drop, traj[k - 1].linearVelocity.z() * dt + 1e-12) << "t = " << s.t;
+    EXPECT_GE(drop, s.linearVelocity.z() * dt - 1e-12) << "t = " << s.t;
+  }
+  ASSERT_TRUE(landed.has_value()) << "never touched the fingertips";
+  EXPECT_NEAR(*landed, std::sqrt(2.0 * kLift / g), dt);
+  const ObjectSample& last = traj.back();
+  const std::size_t settled = traj.size() - 1 - static_cast<std::size_t>(std::lround(0.2 / dt));
+  EXPECT_LT((last.position - traj[settled].position).norm(), 1e-4);
+  const double bottom = last.position.z() - 0.5 * world.object.thickness;
+  EXPECT_LE(bottom, touch + 1e-9);
+  EXPECT_GT(bottom, touch - 1e-4);
+  double normal = 0.0;
+  for (std::size_t k = settled; k < traj.size(); ++k)
+    normal += traj[k].normalForce;
+  normal /= static_cast<double>(traj.size() - settled);
+  EXPECT_NEAR(normal / (world.object.mass * g), 1.0, 0.01);
+}
+
+// A uniform field carries the plate at the no-slip speed of 2, 3 and 4 phases
+// (conformance::noSlipShare: 31.8, 41.4 and 45.0 mm/s at 50 mm/s), measured over the two
+// cycles after the first one, within kNoSlipTolerance.
+TYPED_TEST_P(EngineConformance, UniformFieldCarriesAtTheNoSlipSpeed) {
+  DELTAARRAY_CONFORMANCE_GAP("UniformFieldCarriesAtTheNoSlipSpeed");
+  namespace c = conformance;
+  constexpr double kSpeed = 0.05;  // m/s, below the stroke's saturation d1 omega = 0.1 m/s
+  auto speedOf = [&](auto partition) {
+    using Partition = decltype(partition);
+    auto ctrl = c::gaitController<Partition>(kSpeed);
+    typename TestFixture::template Simulator<decltype(ctrl)> sim(ctrl, c::plateWorld(),
+                                                                 TestFixture::options());
+    RolloutRequest rq;
+    rq.start.position = c::kGrid.bounds().center();
+    rq.ticks = 30;  // 1.5 s
+    rq.metrics.skipTime = 0.5;
+    rq.metrics.direction = Vec2(1.0, 0.0);
+    const RolloutResult r = sim.rollout(rq);
+    EXPECT_TRUE(r.ok()) << Partition::kPhases << " phases: " << r.message;
+    return r.metrics ? r.metrics->averageSpeedAlong : 0.0;
+  };
+  const double two = kSpeed * c::noSlipShare<TwoPhase>();
+  const double three = kSpeed * c::noSlipShare<ThreePhase>();
+  const double four = kSpeed * c::noSlipShare<FourPhase>();
+  EXPECT_NEAR(speedOf(TwoPhase{}), two, c::kNoSlipTolerance * two);
+  EXPECT_NEAR(speedOf(ThreePhase{}), three, c::kNoSlipTolerance * three);
+  EXPECT_NEAR(speedOf(FourPhase{}), four, c::kNoSlipTolerance * four);
+}
+
+// A rotation field about the array's centre turns the plate centred there at the no-slip
+// share of its rate (0.3 rad/s: 0.191, 0.248, 0.270 rad/s for 2, 3, 4 phases; every fingertip
+// asks for the same rigid rotation), measured over the two cycles after the first one, within
+// kNoSlipTolerance, and keeps its centre in place (within 1 mm).
+TYPED_TEST_P(EngineConformance, RotationFieldTurnsAtTheNoSlipYawRate) {
+  DELTAARRAY_CONFORMANCE_GAP("RotationFieldTurnsAtTheNoSlipYawRate");
+  namespace c = conformance;
+  constexpr double kRate = 0.3;  // rad/s: fingertips <= 52 mm/s on the array, unsaturated
+  const Vec2 centre = c::kGrid.bounds().center();
+  auto rateOf = [&](auto partition) {
+    using Partition = decltype(partition);
+    ControllerOptions o;
+    o.restHeight = 0.002;
+    using Ctrl = ArrayController<c::Grid, Partition, Ellipse, TwistField>;
+    Ctrl ctrl(c::kGrid, Partition{}, c::kEllipse, TwistField::rotation(centre, kRate), o);
+    typename TestFixture::template Simulator<Ctrl> sim(ctrl, c::plateWorld(),
+                                                       TestFixture::options());
+    RolloutRequest rq;
+    rq.start.position = centre;
+    rq.ticks = 30;  // 1.5 s
+    const RolloutResult r = sim.rollout(rq);
+    EXPECT_TRUE(r.ok()) << Partition::kPhases << " phases: " << r.message;
+    EXPECT_LT((r.trajectory.back().position - r.trajectory.front().position).head<2>().norm(), 1e-3)
+        << Partition::kPhases << " phases";
+    return c::meanYawRateAfter(r.trajectory, 0.5);
+  };
+  const double two = kRate * c::noSlipShare<TwoPhase>();
+  const double three = kRate * c::noSlipShare<ThreePhase>();
+  const double four = kRate * c::noSlipShare<FourPhase>();
+  EXPECT_NEAR(rateOf(TwoPhase{}), two, c::kNoSlipTolerance * two);
+  EXPECT_NEAR(rateOf(ThreePhase{}), three, c::kNoSlipTolerance * three);
+  EXPECT_NEAR(rateOf(FourPhase{}), four, c::kNoSlipTolerance * four);
+}
+
+// A fingertip that jumps through the plate between two engine steps (beside it at mid-height,
+// then beside its far side, from t = 0.1234 s) ends the rollout as tunnelled at that tick,
+// naming the fingertip: the contact was never resolved. The same jump that stays clear of
+// the plate (to beside it, farther out) is no tunnelling: the rollout is ok.
+TYPED_TEST_P(EngineConformance, AFingertipJumpThroughThePlateIsTunnelled) {
+  namespace c = conformance;
+  const World world = c::plateWorld();
+  const double r = world.fingertipRadius, half = 0.5 * world.object.sizeX;
+  const Vec2 centre = c::kGrid.bounds().center();
+  // A fingertip whose cell lies off the plate's footprint, so that it carries none of it.
+  const int jumper = *c::kGrid.cellContaining(centre + Vec2(0.0, half + 2.0 * r));
+  constexpr double kJumpTime = 0.1234;  // s, in tick 3
+  struct Jump {
+    const c::Grid& grid() const { return c::kGrid; }
+    void setpoints(double t, PointMatrix& P, PointMatrix& V) const {
+      for (int i = 0; i < c::Grid::kSize; ++i)
+        P.row(i) << c::kGrid.center(i).x(), c::kGrid.center(i).y(), 0.0;
+      V.setZero();
+      P.row(jumper) << (t < kJumpTime ? from : to), centre.y(), zMid;
+    }
+    Vec2 centre;
+    double from, to, zMid;
+    int jumper;
+  };
+  const double zMid = r + 0.5 * world.object.thickness;  // the plate's mid-height
+  const double left = centre.x() - half - 2.0 * r;       // a radius clear of its side
+  RolloutRequest rq;
+  rq.start.position = centre;
+  rq.ticks = 10;
+  Jump through{centre, left, centre.x() + half + 2.0 * r, zMid, jumper};
+  typename TestFixture::template Simulator<Jump> sim(through, world, TestFixture::options());
+  const RolloutResult cut = sim.rollout(rq);
+  EXPECT_EQ(cut.status, RolloutStatus::kTunnelled) << toString(cut.status) << ": " << cut.message;
+  EXPECT_EQ(cut.failedTick.value_or(-1), 3);
+  EXPECT_EQ(cut.ticksCompleted, 2);
+  EXPECT_EQ(cut.trajectory.size(), 3u);
+  EXPECT_FALSE(cut.metrics.has_value());
+  EXPECT_NE(cut.message.find("fingertip " + std::to_string(jumper)), std::string::npos)
+      << cut.message;
+  Jump aside{centre, left, left - 0.05, zMid, jumper};
+  typename TestFixture::template Simulator<Jump> clear(aside, world, TestFixture::options());
+  const RolloutResult ok = clear.rollout(rq);
+  EXPECT_TRUE(ok.ok()) << toString(ok.status) << ": " << ok.message;
 }
 
 // Carried off the array's edge, the rollout ends before its last tick with a status and no
@@ -436,10 +647,11 @@ TYPED_TEST_P(EngineConformance, ForceLimitedFingertipsHoldBack) {
     ASSERT_GT(s.orientation.toRotationMatrix()(2, 2), std::cos(0.05)) << "t = " << s.t << " s";
 }
 
-REGISTER_TYPED_TEST_SUITE_P(EngineConformance, RepeatedRolloutsAreBitIdentical,
-                            RecordedFramesMatchTheSamples, APlateAtRestIsOkAndCarriesItsWeight,
-                            CarriedOffTheEdgeTheRolloutEnds, StopWhenStopsAtItsTick,
-                            FaultsPlaceTheRecordedFingertips, AnOverhangingObjectTipsOver,
-                            ForceLimitedFingertipsHoldBack);
+REGISTER_TYPED_TEST_SUITE_P(
+    EngineConformance, RepeatedRolloutsAreBitIdentical, RecordedFramesMatchTheSamples,
+    APlateAtRestIsOkAndCarriesItsWeight, CarriedOffTheEdgeTheRolloutEnds, StopWhenStopsAtItsTick,
+    FaultsPlaceTheRecordedFingertips, AnOverhangingObjectTipsOver, ForceLimitedFingertipsHoldBack,
+    AReleasedPlateFallsFreelyLandsOnTimeAndRests, UniformFieldCarriesAtTheNoSlipSpeed,
+    RotationFieldTurnsAtTheNoSlipYawRate, AFingertipJumpThroughThePlateIsTunnelled);
 
 }  // namespace deltaarray::test
