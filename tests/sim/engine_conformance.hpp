@@ -53,10 +53,10 @@ inline const Grid kGrid(0.0375);
 /// The paper's gait cycle: d1 = 8 mm, d2 = 4 mm, period 0.5 s.
 inline const Ellipse kEllipse(EllipseParams{0.008, 0.004, 0.5});
 
-/// The paper's object: a flat square of about nine cells in area (100 g).
-inline World plateWorld() {
+/// The paper's object: a flat square of about nine cells in area (100 g); of @p cells cells.
+inline World plateWorld(double cells = 9.0) {
   World world;
-  const double side = std::sqrt(9.0 * kGrid.cellArea());
+  const double side = std::sqrt(cells * kGrid.cellArea());
   world.object = ObjectSpec::cuboid(side, side, 0.01, 0.1);
   return world;
 }
@@ -83,17 +83,24 @@ double noSlipShare() {
 }
 
 /// How far from the no-slip prediction (noSlipShare) a carrying speed or yaw rate may be,
-/// as a share of it. The prediction is a rigid plate resting level on the highest group
-/// and moving with it. Two things of a physical contact make it slip: the regularised
-/// friction transmits the hand-offs' accelerations only with a slip of order v_tr (Simbody,
-/// 2 phases: -1.1 % in speed and -0.7 % in yaw rate at v_tr = 10 mm/s, -0.03 % and -0.01 % at
-/// 1 mm/s), and with 4 phases the highest group's two or three fingertips under the plate,
-/// 75 mm apart, do not hold it level: it tilts 3-4 deg onto the next group (-1.1 % Simbody,
-/// -0.6 % MuJoCo, not changed by v_tr). Measured at the suite's scenes (1.5 s, the last
-/// 1 s): speeds -1.1 to -0.1 % (Simbody), -0.6 to +0.02 % (MuJoCo); yaw rates -0.9 to
-/// -0.5 % and -0.6 to -0.2 %. 2.5 % is the cross-engine goal (issue 26); it still tells the
-/// gaits apart (the 4-phase prediction is 8.9 % above the 3-phase one).
+/// as a share of it; the no-slip cases carry a 16-cell plate (kNoSlipCells). The prediction
+/// is a rigid plate resting level on the highest group and moving with it. A physical
+/// contact departs from it by slip: the regularised friction transmits the hand-offs'
+/// accelerations only with a slip of order v_tr (Simbody, 16 cells: speeds -1.24 / -0.54 /
+/// -0.56 % for 2 / 3 / 4 phases at v_tr = 10 mm/s, -0.39 / -0.03 / +0.19 % at 1 mm/s).
+/// Measured at the suite's scenes and two other starts (docs/physics.md, "The no-slip
+/// cases"): speeds -1.35 to +0.24 % (Simbody), -0.51 to -0.05 % (MuJoCo); yaw rates -1.10 to
+/// -0.47 % and -0.61 to -0.07 %. 2.5 % is the cross-engine goal (issue 26); it still tells
+/// the gaits apart (the 4-phase prediction is 8.9 % above the 3-phase one).
 inline constexpr double kNoSlipTolerance = 0.025;
+
+/// The no-slip cases' plate, in cells (a 140 mm square). The prediction needs the highest
+/// group alone to hold the plate level. The paper's 9-cell plate (105 mm) covers two or three
+/// fingertips of a 4-phase group (a lattice of 75 mm on the hex array), which at some
+/// positions do not surround its centre: it tilts 4-6 deg onto the next group and is carried
+/// 4-6 % below the prediction (started 30 mm left of the centre: -6.0 % Simbody, -4.1 %
+/// MuJoCo; 12 cells: -0.4 %, -0.5 %; 16 cells: within 0.6 % on both, tilting under 0.6 deg).
+inline constexpr double kNoSlipCells = 16.0;
 
 /// The mean yaw rate of @p traj from its first sample at or after @p from (s) to its end:
 /// the unwrapped heading change over the time, rad/s.
@@ -344,7 +351,7 @@ TYPED_TEST_P(EngineConformance, AReleasedPlateFallsFreelyLandsOnTimeAndRests) {
   EXPECT_NEAR(normal / (world.object.mass * g), 1.0, 0.01);
 }
 
-// A uniform field carries the plate at the no-slip speed of 2, 3 and 4 phases
+// A uniform field carries the 16-cell plate at the no-slip speed of 2, 3 and 4 phases
 // (conformance::noSlipShare: 31.8, 41.4 and 45.0 mm/s at 50 mm/s), measured over the two
 // cycles after the first one, within kNoSlipTolerance.
 TYPED_TEST_P(EngineConformance, UniformFieldCarriesAtTheNoSlipSpeed) {
@@ -354,10 +361,11 @@ TYPED_TEST_P(EngineConformance, UniformFieldCarriesAtTheNoSlipSpeed) {
   auto speedOf = [&](auto partition) {
     using Partition = decltype(partition);
     auto ctrl = c::gaitController<Partition>(kSpeed);
-    typename TestFixture::template Simulator<decltype(ctrl)> sim(ctrl, c::plateWorld(),
-                                                                 TestFixture::options());
+    typename TestFixture::template Simulator<decltype(ctrl)> sim(
+        ctrl, c::plateWorld(c::kNoSlipCells), TestFixture::options());
     RolloutRequest rq;
-    rq.start.position = c::kGrid.bounds().center();
+    // Left of the centre, so that the plate stays over the array for the 68 mm it travels.
+    rq.start.position = c::kGrid.bounds().center() + Vec2(-0.03, 0.01);
     rq.ticks = 30;  // 1.5 s
     rq.metrics.skipTime = 0.5;
     rq.metrics.direction = Vec2(1.0, 0.0);
@@ -373,7 +381,7 @@ TYPED_TEST_P(EngineConformance, UniformFieldCarriesAtTheNoSlipSpeed) {
   EXPECT_NEAR(speedOf(FourPhase{}), four, c::kNoSlipTolerance * four);
 }
 
-// A rotation field about the array's centre turns the plate centred there at the no-slip
+// A rotation field about the array's centre turns the 16-cell plate centred there at the no-slip
 // share of its rate (0.3 rad/s: 0.191, 0.248, 0.270 rad/s for 2, 3, 4 phases; every fingertip
 // asks for the same rigid rotation), measured over the two cycles after the first one, within
 // kNoSlipTolerance, and keeps its centre in place (within 1 mm).
@@ -388,7 +396,7 @@ TYPED_TEST_P(EngineConformance, RotationFieldTurnsAtTheNoSlipYawRate) {
     o.restHeight = 0.002;
     using Ctrl = ArrayController<c::Grid, Partition, Ellipse, TwistField>;
     Ctrl ctrl(c::kGrid, Partition{}, c::kEllipse, TwistField::rotation(centre, kRate), o);
-    typename TestFixture::template Simulator<Ctrl> sim(ctrl, c::plateWorld(),
+    typename TestFixture::template Simulator<Ctrl> sim(ctrl, c::plateWorld(c::kNoSlipCells),
                                                        TestFixture::options());
     RolloutRequest rq;
     rq.start.position = centre;
