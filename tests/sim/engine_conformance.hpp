@@ -301,8 +301,9 @@ TYPED_TEST_P(EngineConformance, APlateAtRestIsOkAndCarriesItsWeight) {
 // semi-implicit Euler; so within g t dt / 2 of z0 - g t^2 / 2). The first sample in contact is
 // within one tick of the landing time sqrt(2 h / g); then it bounces, settles and the rollout
 // is ok: at rest (moved under 0.1 mm in the last 0.2 s) at its resting height (within 0.1 mm
-// below the touching one: the contact's sink, 67 um), on its weight (normal force m g within
-// 1 % over the last 0.2 s).
+// below the touching one: the contacts sink 55 um on both engines), on its weight (normal
+// force m g within 1 % over the last 0.2 s). (Simbody's semi-explicit Euler at its default
+// accuracy lands 0.37 mm lower than the exact fall, MuJoCo's 0.07 mm: both within the rule.)
 TYPED_TEST_P(EngineConformance, AReleasedPlateFallsFreelyLandsOnTimeAndRests) {
   namespace c = conformance;
   auto ctrl = c::levelController();
