@@ -3,17 +3,28 @@
 // forces resolved. The object rests on the highest fingertips under its footprint and moves
 // with them: its horizontal velocity is the mean of the supporting fingertips' (those within
 // Options::supportTolerance of the highest top), its yaw rate their mean rigid rotation about
-// their centroid; without a fingertip under it, it falls freely under gravity until it lands.
-// Each supporting fingertip carries an equal share of m g straight up (so the normal force
-// of an object at rest is m g exactly) at a nominal overlap of Options::contactDepth.
+// their centroid, both kept at 1 - Options::slip of that; without a fingertip under it, it
+// falls freely under gravity until it lands. Each supporting fingertip carries an equal share
+// of m g straight up (so the normal force of an object at rest is m g exactly) at a nominal
+// overlap of Options::contactDepth.
 //
 // It runs the whole rollout protocol (deltaarray::ArraySimulator) fast and without Simbody:
 // fingertip composition (faults, base offsets), recording, statuses, stop rules, callbacks.
-// It does not tilt, slide, bounce or collide sideways.
+// It does not tilt, bounce or collide sideways. It is the one engine the tests of tasks/ and
+// mpi/ run on (with carrier_controller.hpp's controller, whose fingertip velocities say how
+// the object moves), and it passes the conformance suite's cases that need no dynamics
+// (tests/sim/test_engine_conformance.cpp).
+//
+// What a test may set (Options): a slip ratio (the object keeps a known fraction of the
+// support's motion), and a top fingertip speed beyond which reset() refuses the motion as
+// "cannot be resolved", as an engine with a step cap does (simbody::Engine). What a test may
+// read: resets() and start(), the rollouts the protocol started and where.
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <optional>
 
 #include <Eigen/Geometry>
 
@@ -30,10 +41,21 @@ class KinematicEngine {
     double timestep = 0.005;         ///< fixed internal step, s
     double supportTolerance = 1e-4;  ///< fingertip tops this close to the highest carry, m
     double contactDepth = 1e-6;      ///< nominal overlap of a supporting fingertip, m
+    /// Fraction of the support's motion the object loses, in [0, 1]: it moves at (1 - slip)
+    /// times the supporting fingertips' velocity and yaw rate (0: it rides them exactly).
+    double slip = 0.0;
+    /// reset() refuses a fingertip motion faster than this (FingertipMotion::peakSpeed), m/s;
+    /// infinity: none.
+    double maxFingertipSpeed = std::numeric_limits<double>::infinity();
     void validate() const {
-      checkPositive(timestep, "KinematicEngine::Options", "timestep (s)");
-      checkNonNegative(supportTolerance, "KinematicEngine::Options", "supportTolerance (m)");
-      checkPositive(contactDepth, "KinematicEngine::Options", "contactDepth (m)");
+      constexpr const char* kWhere = "KinematicEngine::Options";
+      checkPositive(timestep, kWhere, "timestep (s)");
+      checkNonNegative(supportTolerance, kWhere, "supportTolerance (m)");
+      checkPositive(contactDepth, kWhere, "contactDepth (m)");
+      checkInRange(slip, 0.0, 1.0, kWhere, "slip");
+      DELTAARRAY_CHECK(maxFingertipSpeed > 0.0, kWhere << ": maxFingertipSpeed (m/s) must be > 0 "
+                                                          "(infinity: no limit), got "
+                                                       << maxFingertipSpeed);
     }
   };
   static constexpr const char* kName = "kinematic";
@@ -50,7 +72,14 @@ class KinematicEngine {
     V_.resize(fingertips, 3);
   }
 
-  void reset(const BodyState& start, const FingertipMotion&) {
+  void reset(const BodyState& start, const FingertipMotion& motion) {
+    DELTAARRAY_CHECK(motion.peakSpeed <= options_.maxFingertipSpeed,
+                     "KinematicEngine::reset: the fingertip motion cannot be resolved: a peak "
+                     "fingertip speed of "
+                         << motion.peakSpeed << " m/s exceeds Options::maxFingertipSpeed "
+                         << options_.maxFingertipSpeed << " m/s");
+    ++resets_;
+    start_ = start;
     t_ = 0.0;
     steps_ = 0;
     lastStep_ = 0.0;
@@ -63,6 +92,11 @@ class KinematicEngine {
   }
 
   StepStatus step(double tEnd) {
+    // The fingertips changed since the last settle (the controller, in onTick): move with
+    // them from now on, not with the support of before (as a dynamic engine's next force
+    // evaluation would).
+    const std::optional<std::uint64_t> revision = source_.revision();
+    if (!revision || revision != settledRevision_) settle();
     const double h = tEnd - t_ <= options_.timestep ? tEnd - t_ : options_.timestep;
     const double t1 = tEnd - t_ <= options_.timestep ? tEnd : t_ + options_.timestep;
     if (falling_) {
@@ -88,6 +122,10 @@ class KinematicEngine {
   double time() const { return t_; }
   long steps() const { return steps_; }
   double lastStepSize() const { return lastStep_; }
+  /// Rollouts started (reset() calls that were accepted) since construction.
+  long resets() const { return resets_; }
+  /// The start state of the last rollout, as the protocol placed it.
+  const BodyState& start() const { return start_; }
 
   BodyState body() const {
     BodyState b;
@@ -156,6 +194,7 @@ class KinematicEngine {
   // The support at t_: lands a falling object that reached it, lifts a resting one onto it,
   // and takes the supporting fingertips' motion; lets it fall when nothing is under it.
   void settle() {
+    settledRevision_ = source_.revision();
     source_.fingertips(t_, P_, V_);
     const int n = static_cast<int>(P_.rows());
     tops_.resize(n);
@@ -193,10 +232,11 @@ class KinematicEngine {
       num += r.x() * v.y() - r.y() * v.x();
       den += r.squaredNorm();
     }
-    yawRate_ = den > 0.0 ? num / den : 0.0;
-    // The object's centre moves as the rigid motion of the support carries it.
+    const double keep = 1.0 - options_.slip;
+    yawRate_ = den > 0.0 ? keep * (num / den) : 0.0;
+    // The object's centre moves as the rigid motion of the support carries it (less the slip).
     const Vec2 arm = position_.head<2>() - centroid;
-    velocity_.head<2>() = mean + yawRate_ * Vec2(-arm.y(), arm.x());
+    velocity_.head<2>() = keep * mean + yawRate_ * Vec2(-arm.y(), arm.x());
     velocity_.z() = 0.0;
   }
 
@@ -215,6 +255,9 @@ class KinematicEngine {
   Vec3 velocity_ = Vec3::Zero();
   double yawRate_ = 0.0;
   bool falling_ = true;
+  std::optional<std::uint64_t> settledRevision_;  // the source's revision at the last settle()
+  long resets_ = 0;
+  BodyState start_;
 };
 
 static_assert(checkPhysicsEngine<KinematicEngine>());
