@@ -1,25 +1,26 @@
-// Batches of translation rollouts, their evaluation and the inverse-model datasets, run on a
-// kinematic stand-in engine (the object moves with the field at its centre) so the logic is
-// tested without a physics engine; tests/simbody runs the same code on Simbody.
+// Batches of translation rollouts, their evaluation and the inverse-model datasets, run
+// through the rollout protocol (deltaarray::ArraySimulator) on the kinematic test engine with
+// the carrier controller (tests/common): the object moves with the field at its centre, an
+// Euler step a tick, so the logic is tested without a physics engine; tests/simbody runs the
+// same code on Simbody.
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/field/field.hpp>
-#include <deltaarray/gait/gait.hpp>
 #include <deltaarray/grid/grid.hpp>
 #include <deltaarray/sim/sim.hpp>
 #include <deltaarray/tasks/tasks.hpp>
-#include <deltaarray/trajectory/trajectory.hpp>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <map>
-#include <memory>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
 
+#include "carrier_controller.hpp"
+#include "kinematic_engine.hpp"
 #include "test_support.hpp"
 
 namespace da = deltaarray;
@@ -29,65 +30,16 @@ using namespace deltaarray::test;
 namespace {
 
 using Grid = da::HexGrid<4, 4>;
-using AttractorController =
-    da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::RadialAttractor>;
-using UniformController = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::UniformField>;
-using FeedbackController =
-    da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::PositionFeedback>;
-const da::Ellipse kGait({0.008, 0.004, 0.5});
-
-// Moves the object's centre with the controller's field evaluated there; leaves the array
-// like the real engine does. Counts its rollouts.
-template <typename Controller>
-class KinematicEngine {
- public:
-  explicit KinematicEngine(Controller& c) : controller_(&c) {}
-
-  da::RolloutResult rollout(const da::RolloutRequest& req) {
-    req.validate();
-    ++rollouts;
-    da::RolloutResult r;
-    da::ObjectSample s;
-    s.position << req.start.position, 0.01;
-    r.trajectory.push_back(s);
-    const da::Box2 bounds = controller_->grid().bounds();
-    for (int tick = 1; tick <= req.ticks; ++tick) {
-      const Vec2 p = s.position.head<2>();
-      s.position.head<2>() = p + kTick * controller_->field().velocity(0, p);
-      s.t = tick * kTick;
-      r.trajectory.push_back(s);
-      r.ticksCompleted = tick;
-      if (!bounds.contains(Vec2(s.position.head<2>()))) {
-        r.status = da::RolloutStatus::kLeftArray;
-        r.failedTick = tick;
-        break;
-      }
-      if (req.onTick && tick < req.ticks) req.onTick(tick, s);
-      if (req.stopWhen && tick < req.ticks)
-        if (const auto why = req.stopWhen(tick, s)) {
-          r.status = da::RolloutStatus::kStopped;
-          r.message = *why;
-          break;
-        }
-    }
-    return r;
-  }
-
-  int rollouts = 0;
-  static constexpr double kTick = 0.05;
-
- private:
-  Controller* controller_;
-};
+using AttractorController = CarrierController<Grid, da::RadialAttractor>;
+using UniformController = CarrierController<Grid, da::UniformField>;
+using FeedbackController = CarrierController<Grid, da::PositionFeedback>;
 
 template <typename Controller>
-using Workers = da::RolloutWorkers<Controller, KinematicEngine<Controller>>;
+using Workers = da::RolloutWorkers<Controller, da::ArraySimulator<Controller, KinematicEngine>>;
 
 template <typename Controller>
 Workers<Controller> makeWorkers(unsigned threads, const typename Controller::FieldType& field) {
-  return Workers<Controller>(
-      threads, Controller(Grid{}, da::TwoPhase{}, kGait, field),
-      [](Controller& c) { return std::make_unique<KinematicEngine<Controller>>(c); });
+  return Workers<Controller>::withEngineArgs(threads, Controller(Grid{}, field), da::World{});
 }
 
 std::vector<da::TranslationJob<da::RadialAttractor>> attractorJobs(
@@ -164,7 +116,9 @@ TEST(RunTranslations, AJobCanKeepItsRecordAlone) {
 }
 
 // Ctrl-C (core/interrupt.hpp) during a batch: the rollout running ends after its tick, and
-// so does every job left, each an outcome with status stopped saying why.
+// so does every job left, each an outcome with status stopped saying why. (The rollout asks
+// stopWhen before onTick, RolloutRequest: an interrupt requested in tick 1's feedback stops
+// its rollout at tick 2.)
 TEST(RunTranslations, AnInterruptStopsEveryRolloutAfterItsTick) {
   const ClearInterruptAtExit clear;
   const auto tasks = da::sampleTasks(da::TaskRegion(Grid(), 0.02), 3, 11);
@@ -177,11 +131,13 @@ TEST(RunTranslations, AnInterruptStopsEveryRolloutAfterItsTick) {
   opt.ticks = 30;
   opt.keepRecord = true;
   const auto out = da::runTranslations(w, jobs, opt);
-  for (const da::TranslationOutcome& o : out) {
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const da::TranslationOutcome& o = out[k];
     EXPECT_TRUE(o.ran);
     EXPECT_EQ(o.status, da::RolloutStatus::kStopped);
     EXPECT_EQ(o.message, da::kInterrupted);
-    EXPECT_EQ(o.trajectory.size(), 2u);  // the start and one tick
+    // The start and the tick the interrupt came in (job 0: after its first tick's feedback).
+    EXPECT_EQ(o.trajectory.size(), k == 0 ? 3u : 2u) << "job " << k;
   }
   da::clearInterrupt();
   jobs[0].feedback = nullptr;
@@ -229,7 +185,7 @@ TEST(EvaluateTranslations, FailedAndSkippedRolloutsAreCountedApartNeverAveraged)
   EXPECT_EQ(out[1].statusName(), "left_array");
   EXPECT_FALSE(out[2].ran);
   EXPECT_EQ(out[2].statusName(), "wall_under_start");
-  EXPECT_EQ(w.engine(0).rollouts + w.engine(1).rollouts, 2);
+  EXPECT_EQ(w.engine(0).engine().resets() + w.engine(1).engine().resets(), 2);
   const std::vector<Vec2> goals(3, Vec2(0.05, 0.05));
   const auto e = da::evaluateTranslations(out, goals);
   EXPECT_EQ(e.errors.count, 1);
@@ -364,7 +320,7 @@ TEST(PositionFeedback, IsAFieldThatHoldsItsLastMeasurement) {
 
 TEST(RolloutWorkers, WithEngineArgsBuildsOneEngineOnEachWorkersController) {
   auto w = Workers<UniformController>::withEngineArgs(
-      2, UniformController(Grid{}, da::TwoPhase{}, kGait, da::UniformField(Vec2(0.001, 0.0))));
+      2, UniformController(Grid{}, da::UniformField(Vec2(0.001, 0.0))), da::World{});
   ASSERT_EQ(w.size(), 2u);
   w.controller(1).field() = da::UniformField(Vec2(0.0, 0.001));
   da::RolloutRequest req;

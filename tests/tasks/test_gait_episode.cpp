@@ -1,14 +1,12 @@
-// Gait episodes (tasks/gait_episode.hpp) on a kinematic stand-in engine: the object slides
-// with a fixed fraction of the field's velocity, so speed, flight and the left-array rule
-// have known values.
-#include <deltaarray/control/control.hpp>
+// Gait episodes (tasks/gait_episode.hpp) through the rollout protocol on the kinematic test
+// engine (tests/common): the carrier controller's fingertips move at the field's velocity
+// (1 m/s, saturated) and the engine's slip keeps a known fraction of it, so speed, flight and
+// the left-array rule have known values.
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/field/field.hpp>
-#include <deltaarray/gait/gait.hpp>
 #include <deltaarray/grid/grid.hpp>
 #include <deltaarray/sim/sim.hpp>
 #include <deltaarray/tasks/tasks.hpp>
-#include <deltaarray/trajectory/trajectory.hpp>
 
 #include <gtest/gtest.h>
 
@@ -17,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "carrier_controller.hpp"
+#include "kinematic_engine.hpp"
 #include "test_support.hpp"
 
 namespace gait_episode_test {
@@ -25,51 +25,21 @@ namespace da = deltaarray;
 using da::Vec2;
 
 using Grid = da::HexGrid<8, 8>;
-using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::UniformField>;
+using Controller = da::test::CarrierController<Grid, da::UniformField>;
+using Engine = da::test::KinematicEngine;
+using Simulator = da::ArraySimulator<Controller, Engine>;
+using Workers = da::RolloutWorkers<Controller, Simulator>;
 
-// The object slides at `scale` times the field's velocity, 0.05 s per tick, and is airborne
-// a fixed 0.5 s; it throws (refuses) when told to.
-class SlidingEngine {
- public:
-  explicit SlidingEngine(Controller& c) : controller_(&c) {}
+/// The engine's options for an object carried at @p speed by the saturated field (1 m/s).
+inline Engine::Options carriedAt(double speed) {
+  Engine::Options o;
+  o.slip = 1.0 - speed;
+  return o;
+}
 
-  da::RolloutResult rollout(const da::RolloutRequest& req) {
-    if (refuse) throw da::invalid_argument("SlidingEngine: motion cannot be resolved");
-    lastStart = req.start.position;
-    da::RolloutResult r;
-    da::ObjectSample s;
-    s.position << req.start.position, 0.01;
-    r.trajectory.push_back(s);
-    const Vec2 v = scale * controller_->field().velocity(0, Vec2::Zero());
-    for (int tick = 1; tick <= req.ticks; ++tick) {
-      s.t = 0.05 * tick;
-      s.position.head<2>() += 0.05 * v;
-      s.linearVelocity.head<2>() = v;
-      r.trajectory.push_back(s);
-      r.ticksCompleted = tick;
-      if (!controller_->grid().bounds().contains(Vec2(s.position.head<2>()))) {
-        r.status = da::RolloutStatus::kLeftArray;
-        break;
-      }
-    }
-    r.airborneTime = 0.5;
-    if (r.ok()) r.metrics = da::computeMetrics(r.trajectory, req.metrics);
-    return r;
-  }
-
-  double scale = 0.01;  // 1 cm/s at the default field speed
-  bool refuse = false;
-  Vec2 lastStart = Vec2::Zero();
-
- private:
-  Controller* controller_;
-};
-
-using Workers = da::RolloutWorkers<Controller, SlidingEngine>;
-
-Workers makeWorkers(unsigned threads) {
-  return Workers::withEngineArgs(
-      threads, Controller(Grid{}, da::TwoPhase{}, da::Ellipse{}, da::UniformField(Vec2::Zero())));
+Workers makeWorkers(unsigned threads, const Engine::Options& options = carriedAt(0.01)) {
+  return Workers::withEngineArgs(threads, Controller(Grid{}, da::UniformField(Vec2::Zero())),
+                                 da::World{}, options);
 }
 
 }  // namespace gait_episode_test
@@ -80,33 +50,49 @@ using da::Vec2;
 
 TEST(GaitEpisode, MeasuresSpeedAlongTheDirectionAndTheFlightFraction) {
   auto w = ge::makeWorkers(1);
+  // The fingertips drop 5 mm at t = 1.0025 s (after the skipped 0.5 s): the object flies.
+  constexpr double kDrop = 0.005;
+  w.controller(0).dropTime = 1.0025;
+  w.controller(0).dropDepth = kDrop;
   const double theta = da::kPi / 3;
   const Vec2 u(std::cos(theta), std::sin(theta));
   const da::GaitEpisode e = da::runGaitEpisode(w.controller(0), w.engine(0), theta);
   EXPECT_TRUE(e.measured);
   EXPECT_EQ(e.status, da::RolloutStatus::kOk);
   EXPECT_FALSE(e.refused);
-  EXPECT_NEAR(e.speed, 0.01, 1e-12);  // the saturated field: 1 m/s, scaled by the engine
-  EXPECT_NEAR(e.vertical, 0.0, 1e-15);
-  EXPECT_NEAR(e.accel, 0.0, 1e-9);
-  EXPECT_NEAR(e.flight, 0.5 / (2.5 - 0.5), 1e-12);  // airborne 0.5 s of the measured 2 s
+  EXPECT_NEAR(e.speed, 0.01, 1e-12);  // the saturated field: 1 m/s, 1 % kept by the engine
   // The field pushes along theta; the object starts 7 cm behind the array's centre.
   EXPECT_TRUE(w.controller(0).field().velocity().isApprox(u));
-  EXPECT_TRUE(w.engine(0).lastStart.isApprox(ge::Grid{}.bounds().center() - 0.07 * u));
+  EXPECT_TRUE(da::Vec2(w.engine(0).engine().start().position.head<2>())
+                  .isApprox(ge::Grid{}.bounds().center() - 0.07 * u));
+  // The episode's rollout once more: the episode reports its metrics, and its flight over
+  // the measured 2 s (the 5 mm fall, sqrt(2 h / g), in whole 5 ms engine steps).
+  const da::RolloutResult r = w.engine(0).rollout(da::gaitEpisodeRequest(w.controller(0), theta));
+  ASSERT_TRUE(r.metrics.has_value());
+  EXPECT_EQ(e.vertical, r.metrics->maxVerticalDeviation);
+  EXPECT_GT(e.vertical, 0.4 * kDrop);
+  EXPECT_EQ(e.accel, r.metrics->maxAcceleration);
+  const double fall = std::sqrt(2.0 * kDrop / 9.81);
+  EXPECT_GE(r.airborneTime, fall);
+  EXPECT_LT(r.airborneTime, fall + 0.005);
+  EXPECT_NEAR(e.flight, r.airborneTime / (2.5 - 0.5), 1e-15);
 }
 
 TEST(GaitEpisode, LeavingTheArrayIsMeasuredOnlyAfterEnoughSamples) {
-  auto w = ge::makeWorkers(1);
   const da::GaitEpisodeOptions o;  // more than 20 samples are measured
   const da::Box2 bounds = ge::Grid{}.bounds();
   const double toEdge = bounds.max().x() - (bounds.center().x() - o.startOffset);
-  w.engine(0).scale = toEdge / (0.05 * 40);  // leaves at tick 40 or 41: measured
-  const da::GaitEpisode late = da::runGaitEpisode(w.controller(0), w.engine(0), 0.0, o);
+  const double lateSpeed = toEdge / (0.05 * 40);  // leaves at tick 40 or 41: measured
+  auto lateWorkers = ge::makeWorkers(1, ge::carriedAt(lateSpeed));
+  const da::GaitEpisode late =
+      da::runGaitEpisode(lateWorkers.controller(0), lateWorkers.engine(0), 0.0, o);
   EXPECT_EQ(late.status, da::RolloutStatus::kLeftArray);
   EXPECT_TRUE(late.measured);
-  EXPECT_NEAR(late.speed, w.engine(0).scale, 1e-9);
-  w.engine(0).scale = toEdge / (0.05 * 10);  // leaves at tick 10 or 11: not measured
-  const da::GaitEpisode early = da::runGaitEpisode(w.controller(0), w.engine(0), 0.0, o);
+  EXPECT_NEAR(late.speed, lateSpeed, 1e-9);
+  const double earlySpeed = toEdge / (0.05 * 10);  // leaves at tick 10 or 11: not measured
+  auto earlyWorkers = ge::makeWorkers(1, ge::carriedAt(earlySpeed));
+  const da::GaitEpisode early =
+      da::runGaitEpisode(earlyWorkers.controller(0), earlyWorkers.engine(0), 0.0, o);
   EXPECT_EQ(early.status, da::RolloutStatus::kLeftArray);
   EXPECT_FALSE(early.measured);
   EXPECT_EQ(early.speed, 0.0);
@@ -114,8 +100,9 @@ TEST(GaitEpisode, LeavingTheArrayIsMeasuredOnlyAfterEnoughSamples) {
 }
 
 TEST(GaitEpisode, ARefusedRolloutIsAFailedEpisodeAndBadInputThrows) {
-  auto w = ge::makeWorkers(1);
-  w.engine(0).refuse = true;
+  ge::Engine::Options slow = ge::carriedAt(0.01);
+  slow.maxFingertipSpeed = 0.5;  // the saturated field moves the fingertips at 1 m/s
+  auto w = ge::makeWorkers(1, slow);
   const da::GaitEpisode e = da::runGaitEpisode(w.controller(0), w.engine(0), 0.0);
   EXPECT_TRUE(e.refused);
   EXPECT_FALSE(e.measured);
@@ -153,7 +140,7 @@ TEST(GaitEpisode, TheRequestIsTheEpisodes) {
   EXPECT_LT((w.controller(0).field().velocity(5, Vec2::Zero()) - o.fieldSpeed * u).norm(), 1e-15);
   // runGaitEpisode runs exactly this request: the engine saw its start.
   da::runGaitEpisode(w.controller(0), w.engine(0), theta, o);
-  EXPECT_EQ(w.engine(0).lastStart, rq.start.position);
+  EXPECT_EQ(da::Vec2(w.engine(0).engine().start().position.head<2>()), rq.start.position);
   da::test::expectInvalid([&] { da::gaitEpisodeRequest(w.controller(0), da::test::kInf, o); },
                           "gaitEpisodeRequest: direction theta (rad)");
   o.ticks = 0;

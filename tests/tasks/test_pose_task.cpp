@@ -1,6 +1,7 @@
 // Pose tasks: the sampler, the SE(2) error modulo symmetry, the evaluation of a batch (failed
 // rollouts counted apart), pose and tracking jobs, tracking errors, and the start heading and
-// kept headings of runTranslation (on a kinematic stand-in engine).
+// kept headings of runTranslation (through the rollout protocol on the kinematic test engine,
+// tests/common, the object turning in place).
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/grid/grid.hpp>
@@ -13,6 +14,8 @@
 #include <memory>
 #include <vector>
 
+#include "carrier_controller.hpp"
+#include "kinematic_engine.hpp"
 #include "test_support.hpp"
 
 namespace pose_task_test {
@@ -46,39 +49,16 @@ struct Law {
   std::shared_ptr<da::PosePath> path_;
 };
 
-// The controller and engine of a rollout: the object turns at 0.1 rad/s from its start.
-struct Controller {
-  using FieldType = Law;
-  Law& field() { return law; }
-  Law law;
-};
-struct TurningEngine {
-  explicit TurningEngine(Controller& c) : controller(&c) {}
-  da::RolloutResult rollout(const da::RolloutRequest& req) {
-    startYaw = req.start.yaw;
-    da::RolloutResult r;
-    for (int tick = 0; tick <= req.ticks; ++tick) {
-      da::ObjectSample s;
-      s.t = 0.05 * tick;
-      s.position << req.start.position, 0.01;
-      s.orientation = Eigen::AngleAxisd(req.start.yaw + 0.1 * s.t, da::Vec3::UnitZ());
-      r.trajectory.push_back(s);
-      if (tick > 0 && tick < req.ticks && req.stopWhen) {
-        if (auto why = req.stopWhen(tick, s)) {
-          r.status = da::RolloutStatus::kStopped;
-          r.message = *why;
-          r.ticksCompleted = tick;
-          return r;
-        }
-      }
-      if (tick > 0 && tick < req.ticks && req.onTick) req.onTick(tick, s);
-    }
-    r.ticksCompleted = req.ticks;
-    return r;
-  }
-  Controller* controller;
-  double startYaw = 0.0;
-};
+// The workers of a rollout: the fingertips turn the object in place at 0.1 rad/s about its
+// start (the carrier controller with a law that only measures: no field moves it).
+using Controller = da::test::CarrierController<da::HexGrid<8, 8>, Law>;
+using Workers =
+    da::RolloutWorkers<Controller, da::ArraySimulator<Controller, da::test::KinematicEngine>>;
+inline Workers turningWorkers() {
+  Controller turning;
+  turning.yawRate = 0.1;
+  return Workers::withEngineArgs(1, turning, da::World{});
+}
 
 }  // namespace pose_task_test
 
@@ -191,12 +171,12 @@ TEST(PoseJobs, TheLawMeasuresTheStartPoseAndThenEveryTickAndTheStartHeadingIsUse
   EXPECT_EQ(jobs[1].field->measurements, 1);
   EXPECT_EQ(jobs[1].field->last.yaw, -2.0);
 
-  auto workers =
-      da::RolloutWorkers<pt::Controller, pt::TurningEngine>::withEngineArgs(1, pt::Controller{});
+  auto workers = pt::turningWorkers();
   const auto out = da::runTranslations(workers, jobs, {10, true});
-  EXPECT_EQ(workers.engine(0).startYaw, -2.0);
-  EXPECT_EQ(workers.controller(0).law.measurements, 1 + 9);  // start, then ticks 1..9
-  EXPECT_NEAR(workers.controller(0).law.last.yaw, -2.0 + 0.1 * 0.45, 1e-12);
+  const Eigen::Quaterniond startYaw(Eigen::AngleAxisd(-2.0, da::Vec3::UnitZ()));
+  EXPECT_LT(workers.engine(0).engine().start().orientation.angularDistance(startYaw), 1e-15);
+  EXPECT_EQ(workers.controller(0).field().measurements, 1 + 9);  // start, then ticks 1..9
+  EXPECT_NEAR(workers.controller(0).field().last.yaw, -2.0 + 0.1 * 0.45, 1e-12);
   ASSERT_EQ(out[1].headings.size(), 11u);
   ASSERT_EQ(out[1].times.size(), 11u);
   EXPECT_NEAR(out[1].headings[4], -2.0 + 0.1 * 0.2, 1e-12);
@@ -228,15 +208,14 @@ TEST(SensedPoseJobs, TheLawMeasuresWhatTheSensorSeesAndALostSensorStopsTheRollou
       [](const da::PoseTask&) { return SideSensor(); });
   EXPECT_EQ(jobs[0].field->measurements, 1);  // the known start
   EXPECT_EQ(jobs[0].field->last.x, 0.05);
-  auto workers =
-      da::RolloutWorkers<pt::Controller, pt::TurningEngine>::withEngineArgs(1, pt::Controller{});
+  auto workers = pt::turningWorkers();
   const auto out = da::runTranslations(workers, jobs, {10, true});
   EXPECT_EQ(out[0].status, da::RolloutStatus::kStopped);
   EXPECT_EQ(out[0].statusName(), "stopped");
   EXPECT_NE(out[0].message.find("lost at 0.35"), std::string::npos) << out[0].message;
   // Ticks 1..6 fed (t = 0.05 .. 0.30), the one at t = 0.1 seen nothing: 1 + 5 measurements.
-  EXPECT_EQ(workers.controller(0).law.measurements, 1 + 5);
-  EXPECT_NEAR(workers.controller(0).law.last.x, 0.05 + 0.001, 1e-12);
+  EXPECT_EQ(workers.controller(0).field().measurements, 1 + 5);
+  EXPECT_NEAR(workers.controller(0).field().last.x, 0.05 + 0.001, 1e-12);
 }
 
 TEST(TrackingJob, StartsAtThePathsFirstPoseMeasuredAtItsStartTime) {
