@@ -20,6 +20,9 @@ endif()
 
 deltaarray_program(test_mpi SOURCES test_mpi.cpp LIBS deltaarray::mpi GTest::gtest)
 deltaarray_program(mpi_failure_driver SOURCES failure_driver.cpp LIBS deltaarray::mpi)
+# Both run their rollouts on the kinematic test engine (tests/common).
+target_include_directories(test_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+target_include_directories(mpi_failure_driver PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 
 deltaarray_mpi_launch(launch2 2)
 add_test(NAME mpi.unit.np1 COMMAND test_mpi)

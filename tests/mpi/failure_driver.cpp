@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "kinematic_engine.hpp"
+#include "translation_jobs.hpp"
 
 int main(int argc, char** argv) {
   namespace dm = deltaarray::mpi;

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "kinematic_engine.hpp"
+#include "translation_jobs.hpp"
 
 namespace test_mpi {
 
@@ -220,14 +220,14 @@ TEST(MpiRunTranslations, RanksThatDisagreeOnTheJobsAllThrow) {
 
 TEST(MpiRunTranslations, AJobThatThrowsIsAnOutcomeNamingItAndTheOthersAreKept) {
   auto jobs = makeJobs(7, 42);
-  jobs[5].startYaw = mpi_test::kThrowYaw;  // in the last rank's block
+  jobs[5].start = mpi_test::kOffArray;  // in the last rank's block
   auto workers = makeWorkers(2);
   const auto out = dm::runTranslations(MPI_COMM_WORLD, workers, jobs, {20});
   ASSERT_EQ(out.size(), 7u);
   EXPECT_TRUE(out[5].failed());
   EXPECT_EQ(out[5].statusName(), "error");
-  EXPECT_NE(out[5].error.find("deltaarray::mpi::runTranslations: job 5 of 7 threw: "
-                              "KinematicEngine: asked to fail"),
+  EXPECT_NE(out[5].error.find(std::string("deltaarray::mpi::runTranslations: job 5 of 7 threw: ") +
+                              mpi_test::kOffArrayError),
             std::string::npos)
       << out[5].error;
   // The others bit-identical to a single process's, the failed one with the same error.

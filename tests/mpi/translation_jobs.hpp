@@ -1,89 +1,39 @@
 #pragma once
-// A kinematic stand-in engine for the MPI tests (as tests/tasks uses one): the object moves
-// with the controller's field at its centre, plus a small seeded wobble so that every
-// outcome carries full-precision doubles (bit-identity is then a real check). It records
-// fingertips when asked, and throws on a job whose start heading is kThrowYaw (a rank that
-// fails during its share).
+// The workers and jobs of the MPI tests: translation rollouts through the rollout protocol
+// (deltaarray::ArraySimulator) on the kinematic test engine with the carrier controller
+// (tests/common), as tests/tasks runs them: the object follows each job's attractor field,
+// so every outcome carries full-precision doubles (bit-identity is then a real check). A job
+// whose start is kOffArray throws (the protocol refuses it): a job that fails during a
+// rank's share.
 
-#include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/field/field.hpp>
-#include <deltaarray/gait/gait.hpp>
 #include <deltaarray/grid/grid.hpp>
 #include <deltaarray/sim/sim.hpp>
 #include <deltaarray/tasks/tasks.hpp>
-#include <deltaarray/trajectory/trajectory.hpp>
 
-#include <cmath>
-#include <memory>
-#include <stdexcept>
-#include <string>
+#include <cstdint>
+#include <utility>
 #include <vector>
+
+#include "carrier_controller.hpp"
+#include "kinematic_engine.hpp"
 
 namespace mpi_test {
 
 namespace da = deltaarray;
 using Grid = da::HexGrid<4, 4>;
-using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::RadialAttractor>;
-inline constexpr double kThrowYaw = 1.25;
-
-class KinematicEngine {
- public:
-  explicit KinematicEngine(Controller& c) : controller_(&c) {}
-
-  da::RolloutResult rollout(const da::RolloutRequest& req) {
-    req.validate();
-    if (req.start.yaw == kThrowYaw)
-      throw std::runtime_error("KinematicEngine: asked to fail at start (" +
-                               std::to_string(req.start.position.x()) + ", " +
-                               std::to_string(req.start.position.y()) + ")");
-    da::RolloutResult r;
-    da::ObjectSample s;
-    s.position << req.start.position, 0.01;
-    s.orientation = Eigen::AngleAxisd(req.start.yaw, da::Vec3::UnitZ());
-    r.trajectory.push_back(s);
-    const da::Box2 bounds = controller_->grid().bounds();
-    for (int tick = 1; tick <= req.ticks; ++tick) {
-      const da::Vec2 p = s.position.head<2>();
-      const da::Vec2 wobble(1e-4 * std::sin(37.0 * p.y() + tick), 1e-4 * std::cos(29.0 * p.x()));
-      s.position.head<2>() = p + kTick * controller_->field().velocity(0, p) + wobble;
-      s.linearVelocity.head<2>() = (s.position.head<2>() - p) / kTick;
-      s.normalForce = std::exp(-p.squaredNorm());
-      s.t = tick * kTick;
-      r.trajectory.push_back(s);
-      r.ticksCompleted = tick;
-      if (req.recordFingertips) {
-        da::FingertipFrame f = da::FingertipFrame::zero(3, s.t);
-        f.positions.col(0).setConstant(p.x());
-        f.depths << std::sqrt(2.0) * tick, -0.0, std::log1p(p.y());
-        f.activation = Eigen::Vector3d(1.0, 1.0 / (1.0 + tick), std::exp(p.x()) - 1.0);
-        r.fingertips.push_back(f);
-      }
-      if (!bounds.contains(da::Vec2(s.position.head<2>()))) {
-        r.status = da::RolloutStatus::kLeftArray;
-        r.failedTick = tick;
-        r.message = "left the array at tick " + std::to_string(tick);
-        break;
-      }
-      if (req.onTick && tick < req.ticks) req.onTick(tick, s);
-    }
-    r.yieldedSteps = static_cast<long>(1000.0 * std::abs(s.position.x()));
-    return r;
-  }
-
-  static constexpr double kTick = 0.05;
-
- private:
-  Controller* controller_;
-};
-
-using Workers = da::RolloutWorkers<Controller, KinematicEngine>;
+using Controller = da::test::CarrierController<Grid, da::RadialAttractor>;
+using Workers =
+    da::RolloutWorkers<Controller, da::ArraySimulator<Controller, da::test::KinematicEngine>>;
+/// A start off the array: the rollout protocol throws for it.
+inline const da::Vec2 kOffArray(1.0, 1.0);
+/// The start of the message a job started at kOffArray throws with.
+inline constexpr const char* kOffArrayError = "ArraySimulator::rollout: the object's centre (1, 1)";
 
 inline Workers makeWorkers(unsigned threads) {
-  return Workers(threads,
-                 Controller(Grid{}, da::TwoPhase{}, da::Ellipse({0.008, 0.004, 0.5}),
-                            da::RadialAttractor(da::Vec2::Zero(), 0.5, 0.5)),
-                 [](Controller& c) { return std::make_unique<KinematicEngine>(c); });
+  return Workers::withEngineArgs(
+      threads, Controller(Grid{}, da::RadialAttractor(da::Vec2::Zero(), 0.5, 0.5)), da::World{});
 }
 
 /// @p n jobs from seeded random tasks: attractor fields, one skipped job, one with its full
