@@ -50,8 +50,9 @@ using da::Vec2;
 
 TEST(GaitEpisode, MeasuresSpeedAlongTheDirectionAndTheFlightFraction) {
   auto w = ge::makeWorkers(1);
-  // The fingertips drop 5 mm at t = 1.0025 s (after the skipped 0.5 s): the object flies.
-  constexpr double kDrop = 0.005;
+  // The fingertips drop 2 cm at t = 1.0025 s (after the skipped 0.5 s): the object flies,
+  // still falling at the sample of t = 1.05 s.
+  constexpr double kDrop = 0.02;
   w.controller(0).dropTime = 1.0025;
   w.controller(0).dropDepth = kDrop;
   const double theta = da::kPi / 3;
@@ -66,12 +67,13 @@ TEST(GaitEpisode, MeasuresSpeedAlongTheDirectionAndTheFlightFraction) {
   EXPECT_TRUE(da::Vec2(w.engine(0).engine().start().position.head<2>())
                   .isApprox(ge::Grid{}.bounds().center() - 0.07 * u));
   // The episode's rollout once more: the episode reports its metrics, and its flight over
-  // the measured 2 s (the 5 mm fall, sqrt(2 h / g), in whole 5 ms engine steps).
+  // the measured 2 s (the fall, sqrt(2 h / g), in whole 5 ms engine steps).
   const da::RolloutResult r = w.engine(0).rollout(da::gaitEpisodeRequest(w.controller(0), theta));
   ASSERT_TRUE(r.metrics.has_value());
   EXPECT_EQ(e.vertical, r.metrics->maxVerticalDeviation);
   EXPECT_GT(e.vertical, 0.4 * kDrop);
   EXPECT_EQ(e.accel, r.metrics->maxAcceleration);
+  EXPECT_GT(e.accel, 1.0);  // m/s^2: the fall, between the samples of 1.0 and 1.1 s
   const double fall = std::sqrt(2.0 * kDrop / 9.81);
   EXPECT_GE(r.airborneTime, fall);
   EXPECT_LT(r.airborneTime, fall + 0.005);
