@@ -7,9 +7,11 @@
 #include <limits>
 #include <string>
 
+#include <deltaarray/field/field.hpp>
 #include <deltaarray/grid/grid.hpp>
 #include <deltaarray/sim/sim.hpp>
 
+#include "carrier_controller.hpp"
 #include "kinematic_engine.hpp"
 #include "test_support.hpp"
 
@@ -71,6 +73,51 @@ TEST(RolloutProtocol, NamesItsEngineAndTicksAsTheWorldSays) {
   const da::RolloutResult r = sim.rollout(rq);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_EQ(r.trajectory.back().t, 3 * 0.02);
+}
+
+// A controller changed in onTick moves the object from the next engine step on (ArraySimulator:
+// changes apply to the next force evaluation): here the whole next tick at the new speed.
+TEST(RolloutProtocol, AControllerChangedInOnTickMovesTheObjectFromTheNextStep) {
+  using Carrier = da::test::CarrierController<Grid, da::UniformField>;
+  Carrier ctrl(Grid{0.0375}, da::UniformField(Vec2::Zero()));
+  da::ArraySimulator<Carrier, da::test::KinematicEngine> sim(ctrl, plate());
+  da::RolloutRequest rq;
+  rq.start.position = ctrl.grid().bounds().center();
+  rq.ticks = 3;
+  rq.onTick = [&](int, const da::ObjectSample&) { ctrl.field() = da::UniformField(Vec2(0.01, 0)); };
+  const da::RolloutResult r = sim.rollout(rq);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.trajectory[1].position.x(), rq.start.position.x());
+  EXPECT_NEAR(r.trajectory[2].position.x() - rq.start.position.x(), 0.05 * 0.01, 1e-15);
+}
+
+TEST(KinematicEngine, RefusesBadOptionsAndAFingertipMotionFasterThanItsLimit) {
+  using Carrier = da::test::CarrierController<Grid, da::UniformField>;
+  Carrier ctrl(Grid{0.0375}, da::UniformField(Vec2(0.2, 0.0)));
+  using Sim = da::ArraySimulator<Carrier, da::test::KinematicEngine>;
+  da::test::KinematicEngine::Options o;
+  o.slip = 1.5;
+  da::test::expectInvalid([&] { Sim(ctrl, plate(), o); },
+                          "KinematicEngine::Options: slip must be in [0, 1], got 1.5");
+  o.slip = 0.5;
+  o.maxFingertipSpeed = 0.0;
+  da::test::expectInvalid([&] { Sim(ctrl, plate(), o); },
+                          "KinematicEngine::Options: maxFingertipSpeed (m/s) must be > 0");
+  o.maxFingertipSpeed = 0.1;
+  Sim sim(ctrl, plate(), o);
+  da::RolloutRequest rq;
+  rq.start.position = ctrl.grid().bounds().center();
+  rq.ticks = 2;
+  da::test::expectInvalid([&] { sim.rollout(rq); },
+                          "KinematicEngine::reset: the fingertip motion cannot be resolved: a "
+                          "peak fingertip speed of 0.2 m/s exceeds");
+  EXPECT_EQ(sim.engine().resets(), 0);
+  o.maxFingertipSpeed = 0.2;  // the limit itself is allowed; half the speed is slipped
+  Sim slipping(ctrl, plate(), o);
+  const da::RolloutResult r = slipping.rollout(rq);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(slipping.engine().resets(), 1);
+  EXPECT_NEAR(r.trajectory.back().position.x() - rq.start.position.x(), 2 * 0.05 * 0.1, 1e-15);
 }
 
 }  // namespace rollout_protocol_test
