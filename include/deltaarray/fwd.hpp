@@ -57,6 +57,9 @@ struct PoseFeedbackOptions;
 class PoseFeedback;
 class PathTracker;
 
+// geometry/
+class PlanarShape;
+
 // sim/
 struct ObjectSpec;
 class ArrayEngine;

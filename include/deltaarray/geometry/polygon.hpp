@@ -1,0 +1,216 @@
+#pragma once
+/// @file
+/// Simple polygons in the plane: their exact area moments (the shoelace formulas), the closest
+/// point of the outline with the signed distance to it, and the checks that make an outline
+/// usable (at least 3 distinct finite vertices, positive area, no self-intersection,
+/// counter-clockwise).
+///
+/// A polygon is the 2 x n matrix of its vertices, one column each, in order along the
+/// outline; the last vertex joins the first. Edge k runs from vertex k to vertex k + 1 (mod n).
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "deltaarray/core/error.hpp"
+#include "deltaarray/core/types.hpp"
+
+namespace deltaarray {
+
+/// A polygon's vertices, one column (x; y) each, m, in order along the outline.
+using Polygon2 = Eigen::Matrix2Xd;
+
+/// Zeroth, first and second area moments of a planar region.
+struct AreaMoments {
+  double area = 0.0;             ///< m^2
+  Vec2 centroid = Vec2::Zero();  ///< m, in the frame the region was given in
+  /// Second moments about the centroid along the frame's axes, m^4:
+  /// [[Jxx, Jxy], [Jxy, Jyy]] with Jxx = integral of x^2 dA, Jxy = integral of x y dA,
+  /// Jyy = integral of y^2 dA, x and y measured from the centroid.
+  Mat2 secondMoments = Mat2::Zero();
+};
+
+/// The point of an outline closest to a query point, and how far the query point lies inside.
+struct OutlinePoint {
+  Vec2 point = Vec2::Zero();    ///< the closest point of the outline, m
+  double signedDistance = 0.0;  ///< distance from the query point to it, m: > 0 inside, < 0 outside
+  int edge = -1;  ///< the edge it lies on (edge k: vertex k to k + 1); -1 for a circle
+};
+
+/// Twice the signed area of @p polygon, m^2: positive when its vertices run counter-clockwise
+/// (the shoelace sum of x_k y_{k+1} - x_{k+1} y_k).
+inline double twiceSignedArea(const Polygon2& polygon) {
+  double sum = 0.0;
+  const Eigen::Index n = polygon.cols();
+  for (Eigen::Index j = n - 1, k = 0; k < n; j = k++)
+    sum += polygon(0, j) * polygon(1, k) - polygon(0, k) * polygon(1, j);
+  return sum;
+}
+
+/// Area, centroid and second moments about the centroid of the region @p polygon bounds, by
+/// the exact polygon formulas (Green's theorem over each edge; Steger, "On the calculation of
+/// arbitrary moments of polygons", 1996):
+///   A = 1/2 sum c_k,  c_k = x_k y_{k+1} - x_{k+1} y_k,
+///   centroid = 1/(6 A) sum (p_k + p_{k+1}) c_k,
+///   Jxx = 1/12 sum (x_k^2 + x_k x_{k+1} + x_{k+1}^2) c_k  (Jyy alike in y),
+///   Jxy = 1/24 sum (2 x_k y_k + x_k y_{k+1} + x_{k+1} y_k + 2 x_{k+1} y_{k+1}) c_k,
+/// the second moments summed over the vertices taken relative to the centroid (which keeps
+/// them accurate far from the origin).
+/// @param polygon a simple counter-clockwise polygon, m (checkSimplePolygon()).
+/// @throws invalid_argument for fewer than 3 vertices or a signed area that is not > 0.
+inline AreaMoments polygonAreaMoments(const Polygon2& polygon) {
+  const Eigen::Index n = polygon.cols();
+  DELTAARRAY_CHECK(n >= 3, "polygonAreaMoments: expected at least 3 vertices, got " << n);
+  AreaMoments m;
+  const double twiceArea = twiceSignedArea(polygon);
+  DELTAARRAY_CHECK(twiceArea > 0.0,
+                   "polygonAreaMoments: expected a counter-clockwise polygon of positive area, "
+                   "got signed area "
+                       << 0.5 * twiceArea << " m^2");
+  m.area = 0.5 * twiceArea;
+  Vec2 first = Vec2::Zero();
+  for (Eigen::Index j = n - 1, k = 0; k < n; j = k++) {
+    const Vec2 a = polygon.col(j), b = polygon.col(k);
+    first += (a + b) * (a.x() * b.y() - b.x() * a.y());
+  }
+  m.centroid = first / (3.0 * twiceArea);
+  double jxx = 0.0, jyy = 0.0, jxy = 0.0;
+  for (Eigen::Index j = n - 1, k = 0; k < n; j = k++) {
+    const Vec2 a = polygon.col(j) - m.centroid, b = polygon.col(k) - m.centroid;
+    const double c = a.x() * b.y() - b.x() * a.y();
+    jxx += (a.x() * a.x() + a.x() * b.x() + b.x() * b.x()) * c;
+    jyy += (a.y() * a.y() + a.y() * b.y() + b.y() * b.y()) * c;
+    jxy += (2.0 * a.x() * a.y() + a.x() * b.y() + b.x() * a.y() + 2.0 * b.x() * b.y()) * c;
+  }
+  m.secondMoments << jxx / 12.0, jxy / 24.0, jxy / 24.0, jyy / 12.0;
+  return m;
+}
+
+/// The point of @p polygon's outline closest to @p p, the edge it lies on, and the signed
+/// distance from @p p to it (> 0 inside, < 0 outside, 0 on the outline), m. One pass over the
+/// edges: each edge's closest point, and the parity of the edges a ray from @p p towards +x
+/// crosses (half-open in y, so a ray through a vertex counts it once). Allocation-free.
+/// @param polygon a simple polygon (either orientation), m; @param p a finite point, m, same
+///   frame (neither is checked: a hot path).
+inline OutlinePoint closestOutlinePoint(const Polygon2& polygon, const Vec2& p) {
+  DELTAARRAY_ASSERT(polygon.cols() >= 3 && p.allFinite());
+  OutlinePoint out;
+  double best = std::numeric_limits<double>::infinity();
+  bool inside = false;
+  const Eigen::Index n = polygon.cols();
+  for (Eigen::Index j = n - 1, k = 0; k < n; j = k++) {
+    const Vec2 a = polygon.col(j), b = polygon.col(k);
+    const Vec2 ab = b - a;
+    const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    const Vec2 q = a + t * ab;
+    const double d2 = (p - q).squaredNorm();
+    if (d2 < best) {
+      best = d2;
+      out.point = q;
+      out.edge = static_cast<int>(j);
+    }
+    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) * ab.x() / ab.y())
+      inside = !inside;
+  }
+  const double d = std::sqrt(best);
+  out.signedDistance = inside ? d : -d;
+  return out;
+}
+
+namespace detail {
+
+/// The z component of the cross product of @p a and @p b (twice the signed area of the
+/// triangle they span).
+inline double cross2(const Vec2& a, const Vec2& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+/// Distance from @p p to the segment from @p a to @p b, m.
+inline double pointSegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
+/// Distance between the segments ab and cd, m: 0 when they cross; otherwise the closest pair
+/// of points has an endpoint in it.
+inline double segmentDistance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  const double o1 = cross2(b - a, c - a), o2 = cross2(b - a, d - a);
+  const double o3 = cross2(d - c, a - c), o4 = cross2(d - c, b - c);
+  if (((o1 > 0.0 && o2 < 0.0) || (o1 < 0.0 && o2 > 0.0)) &&
+      ((o3 > 0.0 && o4 < 0.0) || (o3 < 0.0 && o4 > 0.0)))
+    return 0.0;
+  return std::min({pointSegmentDistance(a, c, d), pointSegmentDistance(b, c, d),
+                   pointSegmentDistance(c, a, b), pointSegmentDistance(d, a, b)});
+}
+
+/// The largest distance from a vertex or an edge midpoint of @p a to the outline of @p b, m
+/// (0 when each lies on it).
+inline double outlineGap(const Polygon2& a, const Polygon2& b) {
+  double gap = 0.0;
+  const Eigen::Index n = a.cols();
+  for (Eigen::Index j = n - 1, k = 0; k < n; j = k++) {
+    const Vec2 vertex = a.col(k), midpoint = 0.5 * (a.col(j) + a.col(k));
+    gap = std::max({gap, std::abs(closestOutlinePoint(b, vertex).signedDistance),
+                    std::abs(closestOutlinePoint(b, midpoint).signedDistance)});
+  }
+  return gap;
+}
+
+/// The diagonal of @p polygon's bounding box, m: the length scale its tolerances are relative to.
+inline double boundingDiagonal(const Polygon2& polygon) {
+  return (polygon.rowwise().maxCoeff() - polygon.rowwise().minCoeff()).norm();
+}
+
+}  // namespace detail
+
+/// Relative tolerance of the polygon checks: two vertices closer than this times the bounding
+/// box's diagonal coincide, edges that close meet, and an area below it times the diagonal
+/// squared is zero. (1e-9: far above rounding, far below any part's size.)
+inline constexpr double kPolygonRelativeTolerance = 1e-9;
+
+/// Checks that @p polygon is a usable outline, else throws naming @p where: at least 3
+/// vertices, all finite and distinct, positive area, no two edges meeting but neighbours at
+/// their shared vertex (no self-intersection, no edge folding back on the one before), and
+/// counter-clockwise. A clockwise outline is refused, not reversed: reversing would hide a
+/// mirrored or mistyped outline and renumber the edges the queries report.
+/// Tolerances: kPolygonRelativeTolerance. Checks every pair of edges: O(n^2).
+/// @throws invalid_argument naming @p where, what was expected and what came.
+inline void checkSimplePolygon(const Polygon2& polygon, const char* where) {
+  const Eigen::Index n = polygon.cols();
+  DELTAARRAY_CHECK(n >= 3, where << ": expected an outline of at least 3 vertices, got " << n);
+  checkAllFinite(polygon, where, "vertices (m)");
+  const double length = kPolygonRelativeTolerance * detail::boundingDiagonal(polygon);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = i + 1; j < n; ++j)
+      DELTAARRAY_CHECK((polygon.col(i) - polygon.col(j)).norm() > length,
+                       where << ": expected distinct vertices, got vertices " << i << " and " << j
+                             << " both at (" << polygon(0, i) << ", " << polygon(1, i) << ") m");
+  const double area = 0.5 * twiceSignedArea(polygon);
+  DELTAARRAY_CHECK(
+      std::abs(area) > length * detail::boundingDiagonal(polygon),
+      where << ": expected an outline of positive area, got area " << area
+            << " m^2 (collinear vertices, or lobes of a crossing outline that cancel)");
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Vec2 a = polygon.col(i), b = polygon.col((i + 1) % n), c = polygon.col((i + 2) % n);
+    DELTAARRAY_CHECK(detail::pointSegmentDistance(c, a, b) > length &&
+                         detail::pointSegmentDistance(a, b, c) > length,
+                     where << ": expected a simple outline, got edges " << i << " and "
+                           << (i + 1) % n << " folding back on each other at vertex " << (i + 1) % n
+                           << " (" << b.x() << ", " << b.y() << ") m");
+  }
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;  // neighbours through vertex 0
+      DELTAARRAY_CHECK(detail::segmentDistance(polygon.col(i), polygon.col((i + 1) % n),
+                                               polygon.col(j), polygon.col((j + 1) % n)) > length,
+                       where << ": expected a simple outline (no self-intersection), got edges "
+                             << i << " and " << j << " meeting (edge k joins vertex k to k + 1)");
+    }
+  DELTAARRAY_CHECK(area > 0.0, where << ": expected a counter-clockwise outline (positive signed "
+                                        "area), got a clockwise one (signed area "
+                                     << area << " m^2): reverse the vertex order");
+}
+
+}  // namespace deltaarray
