@@ -13,3 +13,14 @@ set_tests_properties(docs.tables_fixture_stale PROPERTIES
   PASS_REGULAR_EXPRESSION "stale.md: the block 'file table.md' differs.*1 differ from their result files")
 set_tests_properties(docs.tables docs.tables_fixture_fresh docs.tables_fixture_stale
   PROPERTIES LABELS docs)
+
+# The benchmark shapes' figure (geometry/benchmark_shapes.hpp) drawn again and compared with
+# the committed one, so that a change to a shape comes with its figure
+# (`benchmark_shapes_figure docs/figures/shapes/benchmark_shapes.svg` rewrites it).
+deltaarray_program(benchmark_shapes_figure SOURCES benchmark_shapes_figure.cpp)
+add_test(NAME docs.benchmark_shapes_figure COMMAND ${CMAKE_COMMAND}
+  -DPROGRAM=$<TARGET_FILE:benchmark_shapes_figure>
+  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/benchmark_shapes.svg
+  -DCOMMITTED=${PROJECT_SOURCE_DIR}/docs/figures/shapes/benchmark_shapes.svg
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_same_figure.cmake)
+set_tests_properties(docs.benchmark_shapes_figure PROPERTIES LABELS docs)
