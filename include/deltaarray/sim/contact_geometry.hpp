@@ -78,7 +78,10 @@ inline SphereContact sphereObjectContact(const ObjectSpec& spec, const Vec3& cen
   const double qr = std::min(rho, R);
   const double qz = std::clamp(center.z(), -hz, hz);
   const Vec3 q(radial.x() * qr, radial.y() * qr, qz);
-  if ((center - q).squaredNorm() > 0.0) return detail::outsideContact(center, q, radius);
+  // Outside is decided on the centre, not by q == centre: radial * rho can round a centre
+  // inside the solid 1 ulp away from itself, which took it for a contact from outside with
+  // depth ~ radius and a normal of rounding noise.
+  if (rho > R || std::abs(center.z()) > hz) return detail::outsideContact(center, q, radius);
   const double side = R - rho, cap = hz - std::abs(center.z());
   c.touching = true;
   if (cap <= side) {
