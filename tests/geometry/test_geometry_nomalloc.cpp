@@ -1,8 +1,8 @@
-// Proof that PlanarShape's per-tick queries (contains, signedDistance, projectOntoOutline)
-// never touch the heap, for every benchmark shape (polygons convex and not, and the circle):
-// Eigen's allocation guard (EIGEN_RUNTIME_NO_MALLOC, kept on in Release by
-// tests/common/eigen_no_malloc.hpp, force-included into this program) and a count of every
-// global operator new.
+// Proof that PlanarShape's per-tick queries (contains, signedDistance, projectOntoOutline,
+// and sphereShapeContact over them) never touch the heap, for every benchmark shape (polygons
+// convex and not, and the circle): Eigen's allocation guard (EIGEN_RUNTIME_NO_MALLOC, kept on in
+// Release by tests/common/eigen_no_malloc.hpp, force-included into this program) and a count of
+// every global operator new.
 #include <deltaarray/core/random.hpp>
 #include <deltaarray/geometry/geometry.hpp>
 
@@ -35,6 +35,9 @@ TEST(GeometryNoAllocation, OutlineQueriesOfEveryBenchmarkShape) {
         sum += shape.signedDistance(p);
         const da::OutlinePoint q = shape.projectOntoOutline(p);
         sum += q.point.x() + q.point.y() + q.signedDistance;
+        const da::SphereContact c =
+            da::sphereShapeContact(shape, da::Vec3(p.x(), p.y(), 0.004), 0.008);
+        sum += c.depth + c.normal.sum() + c.point.sum();
       }
     });
     EXPECT_EQ(news, 0);

@@ -2,42 +2,19 @@
 /// @file
 /// Sphere-versus-object contact geometry (cuboid and disk), engine-agnostic: the rollout
 /// protocol's start and tunnelling checks, and the narrow phase an engine with its own
-/// contact force (simbody::FingertipContactForce) may use for every fingertip.
+/// contact force (simbody::FingertipContactForce) may use for every fingertip. Its result,
+/// SphereContact, is geometry/sphere_contact.hpp's, which gives the same contact for any
+/// PlanarShape (sphereShapeContact).
 
 #include <algorithm>
 #include <cmath>
 #include <utility>
 
 #include "deltaarray/core/types.hpp"
+#include "deltaarray/geometry/sphere_contact.hpp"
 #include "deltaarray/sim/object.hpp"
 
 namespace deltaarray {
-
-/// Contact between a sphere and the object, in the object's body frame.
-struct SphereContact {
-  bool touching = false;        ///< true when the sphere overlaps the object (depth > 0)
-  double depth = 0.0;           ///< overlap along the normal, m (> 0 when touching)
-  Vec3 normal = Vec3::UnitZ();  ///< unit, from the object's surface towards the sphere centre
-  Vec3 point = Vec3::Zero();    ///< contact point on the object's surface, body frame, m
-};
-
-namespace detail {
-/// Contact of a sphere at @p center with a solid whose closest surface point is @p q
-/// (q != center: the centre is outside): along q -> centre, depth radius - distance; none
-/// when they are a radius or more apart.
-inline SphereContact outsideContact(const Vec3& center, const Vec3& q, double radius) {
-  SphereContact c;
-  const Vec3 d = center - q;
-  const double dist2 = d.squaredNorm();
-  if (dist2 >= radius * radius) return c;
-  const double dist = std::sqrt(dist2);
-  c.touching = true;
-  c.depth = radius - dist;
-  c.normal = d / dist;
-  c.point = q;
-  return c;
-}
-}  // namespace detail
 
 /// Overlap of a sphere of @p radius centred at @p center (object body frame, m) with the
 /// object @p spec (a box of half sides sizeX/2, sizeY/2, thickness/2, or a disk).
