@@ -7,3 +7,5 @@ list(REMOVE_ITEM sources ${CMAKE_CURRENT_SOURCE_DIR}/test_geometry_nomalloc.cpp)
 deltaarray_test(test_geometry SOURCES ${sources})
 deltaarray_test(test_geometry_nomalloc SOURCES test_geometry_nomalloc.cpp)
 deltaarray_guard_allocations(test_geometry_nomalloc)
+# Grid integrations over a few hundred thousand points: optimised in the sanitizer build too.
+deltaarray_sanitizer_optimize(test_geometry)

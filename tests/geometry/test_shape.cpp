@@ -96,27 +96,28 @@ TEST(PlanarShapeFrame, VerticesAreTheInputLessTheCentroid) {
   EXPECT_NEAR(da::polygonAreaMoments(s.vertices()).centroid.norm(), 0.0, 1e-15);
 }
 
-// The 3-D inertia of the extrusion against a 3-D midpoint rule (300 x 300 in the plane, 16
-// layers through the thickness), about the centre of mass, for each integration outline (one
-// with a product of inertia: the parallelogram). The part is made as thick as it is wide, so
-// that the thickness's own term (m h^2 / 12) weighs as much as the outline's.
+// The 3-D inertia of the extrusion against 3-D quadrature about the centre of mass: the
+// midpoint rule on 300 x 300 in the plane, two Gauss-Legendre points through the thickness
+// (exact for z^2), for each integration outline (one with a product of inertia: the
+// parallelogram). The part is made about as thick as it is wide, so that the thickness's own
+// term (m h^2 / 12) weighs as much as the outline's.
 TEST(PlanarShapeMass, InertiaMatchesThreeDimensionalIntegration) {
   constexpr double kThick = 0.08;
+  const double gauss = 0.5 * kThick / std::sqrt(3.0);  // the nodes at z = +-gauss
   for (const NamedOutline& o : integrationOutlines()) {
     SCOPED_TRACE(o.name);
     const PlanarShape s = PlanarShape::polygon(o.vertices, kThick, kMass);
     const da::Box2 box = da::test::boxOf(s.vertices());
-    constexpr int kIn = 300, kUp = 16;
+    constexpr int kIn = 300;
     const Vec2 h = box.sizes() / kIn;
-    const double dz = kThick / kUp;
     Mat3 sum = Mat3::Zero();
     double count = 0.0;
     for (int i = 0; i < kIn; ++i)
       for (int j = 0; j < kIn; ++j) {
         const Vec2 p = box.min() + Vec2((i + 0.5) * h.x(), (j + 0.5) * h.y());
         if (!s.contains(p)) continue;
-        for (int k = 0; k < kUp; ++k) {
-          const Vec3 r(p.x(), p.y(), -0.5 * kThick + (k + 0.5) * dz);
+        for (double z : {-gauss, gauss}) {
+          const Vec3 r(p.x(), p.y(), z);
           sum += r.squaredNorm() * Mat3::Identity() - r * r.transpose();
           count += 1.0;
         }
