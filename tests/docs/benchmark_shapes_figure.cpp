@@ -32,6 +32,12 @@ std::vector<da::Vec2> pointsOf(const da::Polygon2& polygon, const da::Vec2& offs
   return out;
 }
 
+// One colour a shape: io's palette has eight, the set ten.
+const char* fillOf(int index) {
+  static const char* kExtra[] = {"#bcbd22", "#7f7f7f"};
+  return index < 8 ? da::io::paletteColor(index) : kExtra[(index - 8) % 2];
+}
+
 std::string labelOf(const char* name, const da::PlanarShape& shape) {
   const std::string symmetry = shape.hasContinuousSymmetry()
                                    ? std::string("continuous")
@@ -65,8 +71,7 @@ int main(int argc, char** argv) {
         canvas.polygon(pointsOf(grid.cellPolygon(i), offset), "#f2f2f2", "#bbbbbb", 0.6);
       const da::PlanarShape shape = da::benchmarkShape(name);
       const da::Vec2 centre = array.center() + offset;
-      canvas.polygon(pointsOf(shape.outline(), centre), da::io::paletteColor(index), "#333333", 1.2,
-                     0.55);
+      canvas.polygon(pointsOf(shape.outline(), centre), fillOf(index), "#333333", 1.2, 0.55);
       canvas.circle(centre, 0.0025, "#222222");
       canvas.text(da::Vec2(centre.x(), corner.y() - 0.6 * kLabelM), labelOf(name, shape), 16.0,
                   "middle");
