@@ -101,15 +101,19 @@ inline OutlinePoint closestOutlinePoint(const Polygon2& polygon, const Vec2& p) 
   for (Eigen::Index j = n - 1, k = 0; k < n; j = k++) {
     const Vec2 a = polygon.col(j), b = polygon.col(k);
     const Vec2 ab = b - a;
-    const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-    const Vec2 q = a + t * ab;
+    // The foot of p on the edge's line, clamped to the edge (divided only when inside it).
+    const double along = (p - a).dot(ab), length2 = ab.squaredNorm();
+    const Vec2 q = along <= 0.0 ? a : along >= length2 ? b : Vec2(a + (along / length2) * ab);
     const double d2 = (p - q).squaredNorm();
     if (d2 < best) {
       best = d2;
       out.point = q;
       out.edge = static_cast<int>(j);
     }
-    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) * ab.x() / ab.y())
+    // The ray crosses the edge when the edge straddles p's y and p lies on its left as it
+    // runs up (on its right as it runs down): a sign, no division.
+    const double left = ab.x() * (p.y() - a.y()) - ab.y() * (p.x() - a.x());
+    if ((a.y() > p.y()) != (b.y() > p.y()) && (ab.y() > 0.0 ? left > 0.0 : left < 0.0))
       inside = !inside;
   }
   const double d = std::sqrt(best);

@@ -68,6 +68,11 @@ inline Vec2 outwardNormal(const PlanarShape& shape, const Vec2& p, const Outline
 inline SphereContact sphereShapeContact(const PlanarShape& shape, const Vec3& center,
                                         double radius) {
   const double hz = 0.5 * shape.thickness();
+  // Out of reach beyond the faces or the bounding circle: no contact, without the outline
+  // (the fingertips away from the part, most of an array's).
+  const double reach = shape.boundingRadius() + radius;
+  if (std::abs(center.z()) >= hz + radius || center.head<2>().squaredNorm() >= reach * reach)
+    return SphereContact{};
   const Vec2 p = center.head<2>();
   const OutlinePoint q = shape.projectOntoOutline(p);
   const bool inPlane = q.signedDistance >= 0.0;
