@@ -52,6 +52,11 @@ if(DELTAARRAY_COMPILED_LIB)
   list(APPEND deltaarray_export_targets deltaarray_compiled)
 endif()
 
+# ---- the physics engines ------------------------------------------------------------------
+# Each engine's target defines DELTAARRAY_HAVE_<ENGINE>=1 for what links it and appends itself
+# to deltaarray_engine_targets, which deltaarray::engines links (below).
+set(deltaarray_engine_targets "")
+
 # ---- deltaarray::simbody: the Simbody adapter (only when Simbody is found) --------------
 set(DELTAARRAY_HAS_SIMBODY OFF)
 if(DELTAARRAY_WITH_SIMBODY AND NOT DELTAARRAY_CORE_ONLY)
@@ -65,7 +70,9 @@ if(DELTAARRAY_WITH_SIMBODY AND NOT DELTAARRAY_CORE_ONLY)
     # warnings never show in our builds or in our users'.
     target_include_directories(deltaarray_simbody SYSTEM INTERFACE ${Simbody_INCLUDE_DIR})
     target_link_libraries(deltaarray_simbody INTERFACE deltaarray SimTKsimbody SimTKmath SimTKcommon)
+    target_compile_definitions(deltaarray_simbody INTERFACE DELTAARRAY_HAVE_SIMBODY=1)
     list(APPEND deltaarray_export_targets deltaarray_simbody)
+    list(APPEND deltaarray_engine_targets deltaarray_simbody)
     message(STATUS "deltaarray: Simbody ${Simbody_VERSION} found, deltaarray::simbody enabled")
   else()
     message(STATUS "deltaarray: Simbody not found, deltaarray::simbody disabled")
@@ -109,13 +116,28 @@ if((DELTAARRAY_WITH_MUJOCO OR DELTAARRAY_REQUIRE_MUJOCO) AND NOT DELTAARRAY_CORE
     add_library(deltaarray::mujoco ALIAS deltaarray_mujoco)
     set_target_properties(deltaarray_mujoco PROPERTIES EXPORT_NAME mujoco)
     target_link_libraries(deltaarray_mujoco INTERFACE deltaarray MuJoCo::MuJoCo)
-    # What links the engine can name it (deltaarray/simbody/engines.hpp's withEngine).
     target_compile_definitions(deltaarray_mujoco INTERFACE DELTAARRAY_HAVE_MUJOCO=1)
     list(APPEND deltaarray_export_targets deltaarray_mujoco)
+    list(APPEND deltaarray_engine_targets deltaarray_mujoco)
     message(STATUS "deltaarray: MuJoCo ${MuJoCo_VERSION} found, deltaarray::mujoco enabled")
   else()
     message(STATUS "deltaarray: MuJoCo not found, deltaarray::mujoco disabled")
   endif()
+endif()
+
+# ---- deltaarray::engines: every engine found, chosen by name at run time -----------------
+# deltaarray/engines/engines.hpp (withEngine, the engines' names) includes each engine whose
+# macro the linked targets define, so it needs every engine's target: this one links them all.
+# It exists when at least one engine was found.
+if(deltaarray_engine_targets)
+  add_library(deltaarray_engines INTERFACE)
+  add_library(deltaarray::engines ALIAS deltaarray_engines)
+  set_target_properties(deltaarray_engines PROPERTIES EXPORT_NAME engines)
+  target_link_libraries(deltaarray_engines INTERFACE ${deltaarray_engine_targets})
+  list(APPEND deltaarray_export_targets deltaarray_engines)
+  string(REPLACE "deltaarray_" "" engine_names "${deltaarray_engine_targets}")
+  list(JOIN engine_names ", " engine_names)
+  message(STATUS "deltaarray: deltaarray::engines enabled (${engine_names})")
 endif()
 
 # ---- install and package config ---------------------------------------------------------

@@ -17,17 +17,19 @@ if(TARGET deltaarray_compiled)
   target_link_libraries(deltaarray_compiled PRIVATE $<BUILD_INTERFACE:deltaarray_dev_flags>)
 endif()
 
-# deltaarray_program(<name> SOURCES <src>... [SIMBODY] [MUJOCO] [HEADER_ONLY] [LIBS <lib>...]):
-# with DELTAARRAY_COMPILED_LIB ON our programs are built in the compiled mode (they link
-# deltaarray::compiled, core/compiled_lib.hpp) unless HEADER_ONLY.
+# deltaarray_program(<name> SOURCES <src>... [SIMBODY] [MUJOCO] [ENGINES] [HEADER_ONLY]
+#                    [LIBS <lib>...]): SIMBODY and MUJOCO link one engine, ENGINES every engine
+# found (deltaarray::engines, for deltaarray/engines/engines.hpp). With DELTAARRAY_COMPILED_LIB
+# ON our programs are built in the compiled mode (they link deltaarray::compiled,
+# core/compiled_lib.hpp) unless HEADER_ONLY.
 function(deltaarray_program name)
-  cmake_parse_arguments(ARG "SIMBODY;MUJOCO;HEADER_ONLY" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "SIMBODY;MUJOCO;ENGINES;HEADER_ONLY" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   # Simbody 3.7's own headers do not compile as C++20 (its Vec/Mat comparison operators become
   # ambiguous with the rewritten candidates of C++20's operator==), so programs that include
   # them stay C++17 whatever DELTAARRAY_CXX_STANDARD says.
   set(standard ${DELTAARRAY_CXX_STANDARD})
-  if(ARG_SIMBODY)
+  if(ARG_SIMBODY OR (ARG_ENGINES AND DELTAARRAY_HAS_SIMBODY))
     set(standard 17)
   endif()
   set_target_properties(${name} PROPERTIES CXX_STANDARD ${standard}
@@ -41,6 +43,9 @@ function(deltaarray_program name)
   endif()
   if(ARG_MUJOCO)
     target_link_libraries(${name} PRIVATE deltaarray::mujoco)
+  endif()
+  if(ARG_ENGINES)
+    target_link_libraries(${name} PRIVATE deltaarray::engines)
   endif()
 endfunction()
 

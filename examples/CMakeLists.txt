@@ -31,13 +31,9 @@ foreach(src IN LISTS example_sources)
     if(NOT DELTAARRAY_HAS_SIMBODY)
       continue()
     endif()
-    # The physics examples run on either engine (--engine, deltaarray/simbody/engines.hpp):
-    # MuJoCo too when it is found.
-    if(DELTAARRAY_HAS_MUJOCO)
-      deltaarray_program(${stem} SOURCES ${src} SIMBODY MUJOCO)
-    else()
-      deltaarray_program(${stem} SOURCES ${src} SIMBODY)
-    endif()
+    # The physics examples run on every engine found (--engine, deltaarray/engines/engines.hpp;
+    # Simbody is their default).
+    deltaarray_program(${stem} SOURCES ${src} ENGINES)
     list(APPEND simbody_example_stems ${stem})
   else()
     deltaarray_program(${stem} SOURCES ${src})
@@ -51,8 +47,8 @@ foreach(src IN LISTS example_sources)
 endforeach()
 
 # The Simbody examples parse the same headers: with DELTAARRAY_EXAMPLES_PCH they share one
-# precompiled header of them (the library's umbrellas, deltaarray::simbody and, when built,
-# deltaarray::mpi).
+# precompiled header of them (the library's umbrellas, the engines of deltaarray::engines and,
+# when built, deltaarray::mpi).
 # Measured with clang 14 -O3 on the project's 2-core VM: fault_detection.cpp 25.8 -> 18.0 CPU s,
 # hybrid_walls.cpp 22.1 -> 14.0, the header itself 13 s; a header of the third-party libraries
 # alone saves 1-3 s. With g++ 12 it saves nothing (its 680 MB header takes as long to load as
@@ -66,7 +62,7 @@ if(DELTAARRAY_EXAMPLES_PCH AND DELTAARRAY_HAS_SIMBODY)
       set(pch_owner ${stem})
       set(pch_headers <deltaarray/deltaarray.hpp> <deltaarray/control/anomaly_score.hpp>
         <deltaarray/learning/learning.hpp> <deltaarray/tasks/tasks.hpp>
-        <deltaarray/simbody/simbody.hpp>)
+        <deltaarray/engines/engines.hpp>)
       if(DELTAARRAY_HAS_MPI)
         list(APPEND pch_headers <deltaarray/mpi/mpi.hpp>)
       endif()
@@ -96,7 +92,7 @@ if(DELTAARRAY_BUILD_TESTS)
       COMMAND translate --policy feedback --out ${CMAKE_BINARY_DIR}/example-out/translate_feedback)
     set_tests_properties(example.translate_feedback PROPERTIES LABELS example TIMEOUT 600
       PASS_REGULAR_EXPRESSION "= 0\\.0[0-9][0-9] delta spacings\n")
-    # The main job on MuJoCo (--engine, deltaarray/simbody/engines.hpp) meets the same goal
+    # The main job on MuJoCo (--engine, deltaarray/engines/engines.hpp) meets the same goal
     # (about 1.6 CPU s).
     if(DELTAARRAY_HAS_MUJOCO)
       add_test(NAME example.translate_mujoco

@@ -16,6 +16,7 @@
 // Writes table.md, summary.json, tasks.csv, dataset CSVs, Fig. 6 paths and Fig. 7 arrows.
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
+#include <deltaarray/engines/engines.hpp>
 #include <deltaarray/field/field.hpp>
 #include <deltaarray/gait/gait.hpp>
 #include <deltaarray/grid/grid.hpp>
@@ -24,8 +25,6 @@
 #include <deltaarray/learning/learning.hpp>
 #include <deltaarray/report/report.hpp>
 #include <deltaarray/sim/sim.hpp>
-#include <deltaarray/simbody/engines.hpp>
-#include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/tasks.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
 
@@ -280,12 +279,13 @@ int main(int argc, char** argv) {
   return examples::run("attractor_accuracy", [&] {
     Setup x;
     x.opt.out = "out/attractor_accuracy";
-    std::string variants = "both", engine = "simbody";
+    std::string variants = "both";
+    std::string engine = da::defaultEngine();
     examples::Cli cli("attractor_accuracy", "the paper's Table (Sec. VI) and Figs. 6-7");
     cli.common(x.opt, examples::kAllCommon | examples::kReplay)
         .choice("--variants", variants, {"plain", "footprint", "both"},
                 "without and/or with footprint activation")
-        .choice("--engine", engine, {"simbody", "mujoco"}, "the physics engine");
+        .choice("--engine", engine, da::engineNames(), "the physics engine");
     cli.parse(argc, argv);
     return da::withEngine(
         engine, [&](auto tag) { return exampleMain<typename decltype(tag)::Engine>(x, variants); });

@@ -9,11 +9,11 @@
 // tasks' success and error. Writes summary.json, hit_rates.svg and scores.svg.
 #include <deltaarray/control/anomaly_score.hpp>
 #include <deltaarray/deltaarray.hpp>
+#include <deltaarray/engines/engines.hpp>
 #include <deltaarray/io/io.hpp>
 #include <deltaarray/report/report.hpp>
 #include <deltaarray/report/task_replay.hpp>
-#include <deltaarray/simbody/engines.hpp>
-#include <deltaarray/simbody/simbody.hpp>
+#include <deltaarray/sim/sim.hpp>
 #include <deltaarray/tasks/fault_conditions.hpp>
 
 #include <algorithm>
@@ -184,10 +184,10 @@ Cell runCell(const Setup& x, const std::string& fault, bool probe) {
   da::World scene;
   scene.object = x.object;
   scene.faults = faults;
-  da::checkEngineAccepts<Engine>(scene, Grid::kSize, da::poseControlOptionsFor<Engine>());
+  da::checkEngineAccepts<Engine>(scene, Grid::kSize, Engine::Options::poseControl());
   auto workers =
       da::RolloutWorkers<Controller, da::ArraySimulator<Controller, Engine>>::withEngineArgs(
-          x.opt.threads, prototype, scene, da::poseControlOptionsFor<Engine>());
+          x.opt.threads, prototype, scene, Engine::Options::poseControl());
   // --replay N: replay_<faults>_probe_<on|off>.html, the faults drawn (the controller does not
   // know them)
   const da::report::TaskReplay replay(jobs, x.opt.replay, x.grid);
@@ -281,7 +281,7 @@ int exampleMain(Setup& x, const std::string& motion, const std::string& only, un
 int main(int argc, char** argv) {
   return examples::run("fault_detection", [&] {
     Setup x;
-    std::string engine = "simbody";
+    std::string engine = da::defaultEngine();
     x.opt.out = "out/fault_detection";
     std::string motion = "displacement";
     std::string only = "all";
@@ -302,7 +302,7 @@ int main(int argc, char** argv) {
         .integer("--tasks", tasks, 1u, 1000u, "N", "pose tasks per condition")
         .choice("--faults", only, {"all", "3_dead", "6_dead", "3_weak", "1_stuck_raised"},
                 "one condition")
-        .choice("--engine", engine, {"simbody", "mujoco"}, "the physics engine");
+        .choice("--engine", engine, da::engineNames(), "the physics engine");
     cli.parse(argc, argv);
     return da::withEngine(engine, [&](auto tag) {
       return exampleMain<typename decltype(tag)::Engine>(x, motion, only, window, tasks, flat);

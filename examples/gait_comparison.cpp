@@ -15,14 +15,13 @@
 
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
+#include <deltaarray/engines/engines.hpp>
 #include <deltaarray/field/field.hpp>
 #include <deltaarray/gait/gait.hpp>
 #include <deltaarray/grid/grid.hpp>
 #include <deltaarray/io/io.hpp>
 #include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
-#include <deltaarray/simbody/engines.hpp>
-#include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/gait_episode.hpp>
 #include <deltaarray/tasks/metric_table.hpp>
 #include <deltaarray/tasks/statistics.hpp>
@@ -284,10 +283,10 @@ int main(int argc, char** argv) {
   return examples::run("gait_comparison", [&] {
     examples::Options opt;
     opt.out = "out/gait_comparison";
-    std::string engine = "simbody";
+    std::string engine = defaultEngine();
     examples::Cli cli("gait_comparison", "gait-pattern study (Sec. IV-A, Figs. 3 and 4)");
     cli.common(opt, examples::kOut | examples::kThreads | examples::kQuick | examples::kReplay)
-        .choice("--engine", engine, {"simbody", "mujoco"}, "the physics engine");
+        .choice("--engine", engine, engineNames(), "the physics engine");
     cli.parse(argc, argv);
     return withEngine(
         engine, [&](auto tag) { return gaitComparison<typename decltype(tag)::Engine>(opt); });

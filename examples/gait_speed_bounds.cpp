@@ -6,6 +6,7 @@
 // hopping z profiles; REPS from the ellipse and the fastest hop (episodes.csv: every episode).
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
+#include <deltaarray/engines/engines.hpp>
 #include <deltaarray/field/field.hpp>
 #include <deltaarray/gait/gait.hpp>
 #include <deltaarray/grid/grid.hpp>
@@ -14,8 +15,6 @@
 #include <deltaarray/learning/reps.hpp>
 #include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
-#include <deltaarray/simbody/engines.hpp>
-#include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/tasks.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
 
@@ -23,7 +22,6 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 #include "common/cli.hpp"
@@ -68,21 +66,15 @@ template <int P>
 using Controller = da::ArrayController<Grid, da::PhasePartition<P>, Traj, da::UniformField>;
 template <typename Engine, int P>
 using Bench = da::RolloutWorkers<Controller<P>, da::ArraySimulator<Controller<P>, Engine>>;
-// Engine's options with steps of at most @p maxStepSize (s; 0: the engine's default). Only
-// Simbody's steps are error-controlled; MuJoCo's fixed step (5e-4 s) is below every cap used.
-template <typename Engine>
-typename Engine::Options stepCapped(double maxStepSize) {
-  typename Engine::Options options;
-  if constexpr (std::is_same_v<Engine, da::simbody::Engine>) options.maxStepSize = maxStepSize;
-  return options;
-}
 template <typename Engine, int P>
 Bench<Engine, P> makeBench(unsigned threads, double maxStepSize) {  // 0: the engine's default
   const Grid grid;
   const double side = std::sqrt(9.0 * grid.cellArea());
   da::World world;
   world.object = da::ObjectSpec::cuboid(side, side, 0.01, 0.1);
-  const typename Engine::Options engine = stepCapped<Engine>(maxStepSize);
+  // Steps of at most maxStepSize: Simbody's error-controlled steps get that cap; MuJoCo's fixed
+  // step (5e-4 s) is below every cap used.
+  const typename Engine::Options engine = Engine::Options::stepsAtMost(maxStepSize);
   da::checkEngineAccepts<Engine>(world, Grid::kSize, engine);  // before anything runs
   const Controller<P> prototype(grid, da::PhasePartition<P>{}, Traj::fromEllipse(kEllipse),
                                 da::UniformField(da::Vec2::Zero()));
@@ -244,9 +236,9 @@ int main(int argc, char** argv) {
   return examples::run("gait_speed_bounds", [&] {
     examples::Options opt;
     opt.out = "out/gait_speed_bounds";
-    std::string engine = "simbody";
+    std::string engine = da::defaultEngine();
     examples::Cli cli("gait_speed_bounds", "speed bounds and flight of z profiles");
-    cli.common(opt).choice("--engine", engine, {"simbody", "mujoco"}, "the physics engine");
+    cli.common(opt).choice("--engine", engine, da::engineNames(), "the physics engine");
     cli.parse(argc, argv);
     da::io::CsvWriter profiles({"phases", "kind", "amplitude_m", "first", "count",
                                 "kinematic_speed_mps", "speed_mps", "speed_over_bound_a",

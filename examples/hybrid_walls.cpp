@@ -10,6 +10,7 @@
 // The wall gait lifts 1.5 mm, not 4 (docs/results.md, "Hybrid walls": rocking and dives).
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
+#include <deltaarray/engines/engines.hpp>
 #include <deltaarray/field/field.hpp>
 #include <deltaarray/gait/gait.hpp>
 #include <deltaarray/grid/grid.hpp>
@@ -18,8 +19,6 @@
 #include <deltaarray/report/report.hpp>
 #include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
-#include <deltaarray/simbody/engines.hpp>
-#include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/tasks.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
 
@@ -286,10 +285,10 @@ int main(int argc, char** argv) {
   return examples::run("hybrid_walls", [&] {
     examples::Options opt;
     opt.out = "out/hybrid_walls";
-    std::string engine = "simbody";
+    std::string engine = da::defaultEngine();
     examples::Cli cli("hybrid_walls", "attractor + raised walls (Sec. VI-B, Fig. 8)");
     cli.common(opt, examples::kAllCommon | examples::kReplay)
-        .choice("--engine", engine, {"simbody", "mujoco"}, "the physics engine");
+        .choice("--engine", engine, da::engineNames(), "the physics engine");
     cli.parse(argc, argv);
     return da::withEngine(
         engine, [&](auto tag) { return exampleMain<typename decltype(tag)::Engine>(opt); });

@@ -12,6 +12,7 @@
 // periods (Fig. 5) and the learning curves.
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
+#include <deltaarray/engines/engines.hpp>
 #include <deltaarray/field/field.hpp>
 #include <deltaarray/gait/gait.hpp>
 #include <deltaarray/grid/grid.hpp>
@@ -20,8 +21,6 @@
 #include <deltaarray/learning/reps.hpp>
 #include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
-#include <deltaarray/simbody/engines.hpp>
-#include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/tasks.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
 
@@ -233,9 +232,9 @@ int main(int argc, char** argv) {
   return examples::run("learn_gait", [&] {
     examples::Options opt;
     opt.out = "out/learn_gait";
-    std::string engine = "simbody";
+    std::string engine = da::defaultEngine();
     examples::Cli cli("learn_gait", "REPS over the Gaussian z profile (Sec. V, Fig. 5)");
-    cli.common(opt).choice("--engine", engine, {"simbody", "mujoco"}, "the physics engine");
+    cli.common(opt).choice("--engine", engine, da::engineNames(), "the physics engine");
     cli.parse(argc, argv);
     return da::withEngine(
         engine, [&](auto tag) { return exampleMain<typename decltype(tag)::Engine>(opt); });

@@ -22,6 +22,7 @@
 // reached goal (PoseHoldOptions, on by default), for the side-by-side in docs/results.md.
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
+#include <deltaarray/engines/engines.hpp>
 #include <deltaarray/gait/gait.hpp>
 #include <deltaarray/grid/grid.hpp>
 #include <deltaarray/io/io.hpp>
@@ -29,8 +30,6 @@
 #include <deltaarray/report/report.hpp>
 #include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
-#include <deltaarray/simbody/engines.hpp>
-#include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/tasks.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
 
@@ -70,7 +69,7 @@ auto makeWorkers(const Setup& x, const Grid& grid, const Field& field, const da:
   da::World world = scene;
   world.object = x.object;
   return da::RolloutWorkers<Controller, da::ArraySimulator<Controller, Engine>>::withEngineArgs(
-      x.opt.threads, prototype, world, da::poseControlOptionsFor<Engine>());
+      x.opt.threads, prototype, world, Engine::Options::poseControl());
 }
 
 /// The pose tasks of one array: the same code for every grid type.
@@ -229,7 +228,7 @@ int exampleMain(Setup x) {
   // A world the engine cannot represent is refused here, before anything runs.
   da::World world = x.scene;
   world.object = x.object;
-  da::checkEngineAccepts<Engine>(world, da::HexGrid8x8::kSize, da::poseControlOptionsFor<Engine>());
+  da::checkEngineAccepts<Engine>(world, da::HexGrid8x8::kSize, Engine::Options::poseControl());
   summary["ideal"] = poseTasks<Engine>(x, hex, x.scene, "ideal");
   summary["defect"] = poseTasks<Engine>(x, hex, defects, "defect");
 
@@ -260,12 +259,12 @@ int exampleMain(Setup x) {
 int main(int argc, char** argv) {
   return examples::run("pose_control", [&] {
     Setup x;
-    std::string engine = "simbody";
+    std::string engine = da::defaultEngine();
     std::string hold = "on";
     x.opt.out = "out/pose_control";
     examples::Cli cli("pose_control", "pose tasks and path tracking with PoseFeedback (issue 12)");
     cli.common(x.opt, examples::kAllCommon | examples::kReplay)
-        .choice("--engine", engine, {"simbody", "mujoco"}, "the physics engine")
+        .choice("--engine", engine, da::engineNames(), "the physics engine")
         .choice("--hold", hold, {"on", "off"},
                 "hold a reached goal (stop the gait, fingertips level)");
     cli.parse(argc, argv);

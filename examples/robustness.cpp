@@ -16,6 +16,7 @@
 // summary.json (`cells`), heatmap.svg, and the paths of the three hardest closed-loop cells.
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
+#include <deltaarray/engines/engines.hpp>
 #include <deltaarray/field/field.hpp>
 #include <deltaarray/gait/gait.hpp>
 #include <deltaarray/grid/grid.hpp>
@@ -24,8 +25,6 @@
 #include <deltaarray/report/report.hpp>
 #include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
-#include <deltaarray/simbody/engines.hpp>
-#include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/tasks.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
 
@@ -114,10 +113,10 @@ std::vector<da::TranslationOutcome> run(const Setup& x, const Condition& c,
   if (c.defects)
     scene.baseZOffsets =
         da::drawBaseZOffsets(Grid::kSize, kGait.lift(), da::Rng::derive(x.opt.seed, 1000)).col(2);
-  da::checkEngineAccepts<Engine>(scene, Grid::kSize, da::poseControlOptionsFor<Engine>());
+  da::checkEngineAccepts<Engine>(scene, Grid::kSize, Engine::Options::poseControl());
   auto workers =
       da::RolloutWorkers<Controller, da::ArraySimulator<Controller, Engine>>::withEngineArgs(
-          x.opt.threads, prototype, scene, da::poseControlOptionsFor<Engine>());
+          x.opt.threads, prototype, scene, Engine::Options::poseControl());
   Jobs all = jobs;  // --replay N: task N keeps its record for its replay page
   const da::report::TaskReplay replay(all, x.opt.replay, x.grid);
   auto out = examples::runTranslations(workers, all, {x.ticks, true});
@@ -265,7 +264,7 @@ int exampleMain(Setup& x, const std::string& matrix, const std::string& only) {
 int main(int argc, char** argv) {
   return examples::run("robustness", [&] {
     Setup x;
-    std::string engine = "simbody";
+    std::string engine = da::defaultEngine();
     x.opt.out = "out/robustness";
     std::string matrix = "all";
     std::string only = "all";
@@ -275,7 +274,7 @@ int main(int argc, char** argv) {
                 "the nominal object's conditions, the other objects', or both")
         .choice("--faults", only, {"all", "none", "3_dead", "6_dead", "1_stuck_raised", "3_weak"},
                 "only the conditions with these faults")
-        .choice("--engine", engine, {"simbody", "mujoco"}, "the physics engine");
+        .choice("--engine", engine, da::engineNames(), "the physics engine");
     cli.parse(argc, argv);
     return da::withEngine(engine, [&](auto tag) {
       return exampleMain<typename decltype(tag)::Engine>(x, matrix, only);

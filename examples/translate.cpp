@@ -23,6 +23,7 @@
 
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
+#include <deltaarray/engines/engines.hpp>
 #include <deltaarray/field/field.hpp>
 #include <deltaarray/gait/gait.hpp>
 #include <deltaarray/grid/grid.hpp>
@@ -30,8 +31,6 @@
 #include <deltaarray/kinematics/kinematics.hpp>
 #include <deltaarray/report/task_replay.hpp>
 #include <deltaarray/sim/sim.hpp>
-#include <deltaarray/simbody/engines.hpp>
-#include <deltaarray/simbody/simbody.hpp>
 #include <deltaarray/tasks/pose_task.hpp>
 #include <deltaarray/tasks/translation_task.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
@@ -72,7 +71,7 @@ struct Args {
   std::optional<double> margin;
   std::optional<Vec2> start;
   std::optional<examples::PoseArg> goal;
-  std::string engine = "simbody";
+  std::string engine = defaultEngine();
 };
 
 // The command line, through the examples' shared parser (common/cli.hpp).
@@ -96,7 +95,7 @@ Args parse(int argc, char** argv) {
       .flag("--defects", a.defects, "add the paper's z-defects, drawn from --seed")
       .point("--start", a.start, "m", "start, world frame (default: drawn from --seed)")
       .pose("--goal", a.goal, "m", "goal, world frame (default: drawn from --seed)")
-      .choice("--engine", a.engine, {"simbody", "mujoco"}, "the physics engine");
+      .choice("--engine", a.engine, engineNames(), "the physics engine");
   cli.parse(argc, argv);
   a.ticks = static_cast<int>(ticks);
   return a;
@@ -150,7 +149,7 @@ int translate(const Args& args) {
   World world;
   world.object = obj;
   const typename Engine::Options engine =
-      pose ? poseControlOptionsFor<Engine>() : typename Engine::Options{};
+      pose ? Engine::Options::poseControl() : typename Engine::Options{};
   if (args.defects)
     world.baseZOffsets =
         drawBaseZOffsets(Grid::kSize, ellipse.d2, Rng::derive(args.seed, 1)).col(2);

@@ -86,8 +86,9 @@ endfunction()
 
 # Every module's tests live in tests/<module>/ (mirroring include/deltaarray/<module>/).
 # "all": every directory here with a CMakeLists.txt (a new module's tests are built in an
-# existing build tree too), simbody/ when Simbody is found, mujoco/ when MuJoCo is found and package/ (the consumer
-# projects) unless the build is sanitized or core-only; "none": no test program, only the
+# existing build tree too), simbody/ when Simbody is found, mujoco/ when MuJoCo is found,
+# engines/ when either is (deltaarray::engines) and package/ (the consumer projects) unless the
+# build is sanitized or core-only; "none": no test program, only the
 # runs of the examples and benchmarks (DELTAARRAY_BUILD_TESTS registers them: the test
 # command's second Release build); or a list of directories.
 set(DELTAARRAY_TEST_MODULES "all" CACHE STRING
@@ -99,7 +100,7 @@ elseif(modules STREQUAL "all")
   file(GLOB entries RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
   set(modules "")
   foreach(entry IN LISTS entries)
-    if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${entry} AND NOT entry MATCHES "^(simbody|mujoco|package|common)$")
+    if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${entry} AND NOT entry MATCHES "^(simbody|mujoco|engines|package|common)$")
       list(APPEND modules ${entry})
     endif()
   endforeach()
@@ -108,6 +109,9 @@ elseif(modules STREQUAL "all")
   endif()
   if(DELTAARRAY_HAS_MUJOCO)
     list(APPEND modules mujoco)
+  endif()
+  if(TARGET deltaarray::engines)
+    list(APPEND modules engines)
   endif()
   if(NOT DELTAARRAY_CORE_ONLY AND NOT DELTAARRAY_SANITIZE)
     list(APPEND modules package)
@@ -119,6 +123,9 @@ foreach(module IN LISTS modules)
   endif()
   if(module STREQUAL "mujoco" AND NOT DELTAARRAY_HAS_MUJOCO)
     continue()  # listed by name, but the build has no MuJoCo target
+  endif()
+  if(module STREQUAL "engines" AND NOT TARGET deltaarray::engines)
+    continue()  # listed by name, but the build has no engine
   endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

@@ -293,7 +293,7 @@ double meanYawRate(const ObjectTrajectory& traj) {
 // The plate at the array's centre turned by TwistField::rotation(centre, 0.3 rad/s) for 5 s
 // on both engines: {MuJoCo's, Simbody's} yaw rate (rad/s). Simbody at accuracy 1e-2, the
 // setting measured to match its tight references on rotation scenes
-// (simbody::poseControlOptions()).
+// (simbody::EngineOptions::poseControl()).
 template <typename Grid>
 std::pair<double, double> yawRates() {
   using Ctrl = ArrayController<Grid, TwoPhase, Ellipse, TwistField>;
@@ -302,7 +302,7 @@ std::pair<double, double> yawRates() {
   Ctrl ctrl(grid, TwoPhase{}, Ellipse{}, TwistField::rotation(c, 0.3));
   World world;
   world.object = nineCells(grid);
-  simbody::ArraySimulator<Ctrl> sim(ctrl, world, simbody::poseControlOptions());
+  simbody::ArraySimulator<Ctrl> sim(ctrl, world, simbody::EngineOptions::poseControl());
   RolloutRequest rq;
   rq.start.position = c;
   rq.ticks = 100;

@@ -40,7 +40,7 @@ Swing runAtGoal(const Pose2& goal, bool hold) {
   prototype.setActivation(FootprintActivation(plate, settings.activation));
   RolloutWorkers<Ctrl, simbody::ArraySimulator<Ctrl>> workers(1, prototype, [&](Ctrl& c) {
     return std::make_unique<simbody::ArraySimulator<Ctrl>>(c, worldOf(plate),
-                                                           simbody::poseControlOptions());
+                                                           simbody::EngineOptions::poseControl());
   });
   PoseTask task;
   task.start = goal;
@@ -155,7 +155,7 @@ Creep heldCreep(const Pose2& goal, World world, const simbody::EngineOptions& en
 // where the integrator's chatter (mean |v| 0.28 mm/s at 1e-2) is gone.
 TEST(SimbodyHold, AHeldPlateCreepsAtTheRegularizedFrictionsSpeedForItsTilt) {
   const Pose2 goal(0.1171, 0.1591, -98.2 * kPi / 180.0);  // translate --seed 8's goal
-  simbody::EngineOptions engine = simbody::poseControlOptions();
+  simbody::EngineOptions engine = simbody::EngineOptions::poseControl();
   engine.accuracy = 1e-3;
   World world;
   const simbody_hold_test::Creep level = simbody_hold_test::heldCreep(goal, world, engine, 50, 1.0);

@@ -104,6 +104,21 @@ struct EngineOptions {
   static constexpr double kStepTravel = 0.25;
   static constexpr double kStepsPerPeriod = 20.0;
 
+  /// The options pose control runs with (a preset, deltaarray/engines/engines.hpp): the
+  /// defaults, which meet the pose goals (docs/physics.md, "Cross-engine: `translate` seeds
+  /// 1-10 and `pose_control`").
+  static EngineOptions poseControl() { return EngineOptions{}; }
+
+  /// The defaults with steps of at most @p maxStepSize s, 0: the defaults (a preset,
+  /// deltaarray/engines/engines.hpp): the timestep is fixed, so the smaller of the two.
+  /// @throws invalid_argument for a negative or non-finite @p maxStepSize.
+  static EngineOptions stepsAtMost(double maxStepSize) {
+    checkNonNegative(maxStepSize, "mujoco::EngineOptions::stepsAtMost", "maxStepSize (s)");
+    EngineOptions options;
+    if (maxStepSize > 0.0 && maxStepSize < options.timestep) options.timestep = maxStepSize;
+    return options;
+  }
+
   /// @throws invalid_argument for a timestep not finite and > 0, an unknown solver or
   ///   fingertip model, iterations < 1, a tolerance not finite and > 0, an impedance outside
   ///   [1e-4, 0.9999], a negative or non-finite reference load, or an impact speed not

@@ -197,4 +197,29 @@ constexpr bool checkPhysicsEngine() {
   return true;
 }
 
+/// Builds engine E once for @p world with @p fingertips still fingertips and discards it: a
+/// world (or options) E cannot represent is refused here, with E's named error, before a
+/// program starts its rollouts (e.g. in worker threads).
+/// @param fingertips number of fingertips (the grid's size).
+/// @throws invalid_argument what E's constructor throws (and World::validate()).
+template <typename E>
+void checkEngineAccepts(const World& world, int fingertips, const typename E::Options& options) {
+  static_assert(checkPhysicsEngine<E>());
+  class Still final : public FingertipSource {
+   public:
+    explicit Still(int n) : n_(n) {}
+    int fingertipCount() const override { return n_; }
+    void fingertips(double, PointMatrix& P, PointMatrix& V) const override {
+      P.setZero();
+      V.setZero();
+    }
+
+   private:
+    int n_;
+  };
+  const Still source(fingertips);
+  const E engine(world, fingertips, source, options);
+  (void)engine;
+}
+
 }  // namespace deltaarray

@@ -4,7 +4,8 @@
 /// metrics, rollout requests and results, the world description, the physics-engine
 /// interface and the rollout protocol over it (ArraySimulator), the fault model (dead, stuck,
 /// weak deltas) and the simulated camera.
-/// No physics engine is included; the Simbody engine is deltaarray/simbody/simbody.hpp.
+/// No physics engine is included: each is its own module (deltaarray/simbody/simbody.hpp,
+/// deltaarray/mujoco/mujoco.hpp), and deltaarray/engines/engines.hpp chooses one by name.
 
 #include "deltaarray/sim/camera.hpp"
 #include "deltaarray/sim/contact_geometry.hpp"

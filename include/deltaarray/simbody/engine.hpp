@@ -98,6 +98,27 @@ struct EngineOptions {
   /// Largest number of capped steps per tick before a motion counts as unresolvable.
   static constexpr double kMaxStepsPerTick = 1000.0;
 
+  /// The options pose control runs with (a preset, deltaarray/engines/engines.hpp): the
+  /// defaults at integrator accuracy 1e-2, the cheapest setting measured to match the tight
+  /// references on rotation and twist scenes (docs/physics.md, "Rotation and twist scenes": at
+  /// the default 0.1, 6 of 30 scenes show tilts or jumps no tight run shows); it costs about 2x
+  /// the CPU of the default.
+  static EngineOptions poseControl() {
+    EngineOptions options;
+    options.accuracy = 1e-2;
+    return options;
+  }
+
+  /// The defaults with integrator steps of at most @p maxStepSize s, 0: the automatic cap (a
+  /// preset, deltaarray/engines/engines.hpp).
+  /// @throws invalid_argument for a negative or non-finite @p maxStepSize.
+  static EngineOptions stepsAtMost(double maxStepSize) {
+    checkNonNegative(maxStepSize, "simbody::EngineOptions::stepsAtMost", "maxStepSize (s)");
+    EngineOptions options;
+    options.maxStepSize = maxStepSize;
+    return options;
+  }
+
   /// @throws invalid_argument for an unknown integrator, accuracy outside (0, 1) or a
   ///   negative or non-finite maxStepSize.
   void validate() const {
@@ -111,16 +132,6 @@ struct EngineOptions {
     checkNonNegative(maxStepSize, kWhere, "maxStepSize (s)");
   }
 };
-
-/// The engine options pose control runs with: the defaults at integrator accuracy 1e-2, the
-/// cheapest setting measured to match the tight references on rotation and twist scenes
-/// (docs/physics.md, "Rotation and twist scenes": at the default 0.1, 6 of 30 scenes show
-/// tilts or jumps no tight run shows); it costs about 2x the CPU of the default.
-inline EngineOptions poseControlOptions() {
-  EngineOptions options;
-  options.accuracy = 1e-2;
-  return options;
-}
 
 /// The physics engine (is_physics_engine) in Simbody: a free body for the object, one force
 /// element for every fingertip's contact, an error-controlled integrator stepped directly.
