@@ -15,7 +15,7 @@
 
 #include "mujoco_support.hpp"
 
-#if DELTAARRAY_BENCH_WITH_SIMBODY
+#if DELTAARRAY_HAVE_SIMBODY
 #include <deltaarray/simbody/simbody.hpp>
 #endif
 
@@ -154,7 +154,7 @@ BENCHMARK(BM_MujocoSweep)
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 
-#if DELTAARRAY_BENCH_WITH_SIMBODY
+#if DELTAARRAY_HAVE_SIMBODY
 // The same scenes on the Simbody engine at its defaults (one rollout of 1 s per iteration:
 // the start placement and metrics included, a small share).
 template <typename Grid>

@@ -2,8 +2,7 @@
 # against the Simbody engine on the same scenes when Simbody is found. One executable.
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 if(DELTAARRAY_HAS_SIMBODY)
-  deltaarray_test(test_mujoco SOURCES ${sources} MUJOCO SIMBODY)
-  target_compile_definitions(test_mujoco PRIVATE DELTAARRAY_TEST_WITH_SIMBODY=1)
+  deltaarray_test(test_mujoco SOURCES ${sources} MUJOCO SIMBODY)  # DELTAARRAY_HAVE_SIMBODY
 else()
   deltaarray_test(test_mujoco SOURCES ${sources} MUJOCO)
 endif()

@@ -11,7 +11,7 @@
 #include "mujoco_support.hpp"
 #include "test_support.hpp"
 
-#if DELTAARRAY_TEST_WITH_SIMBODY
+#if DELTAARRAY_HAVE_SIMBODY
 #include <deltaarray/simbody/simbody.hpp>
 #endif
 
@@ -246,7 +246,7 @@ double mujocoCarrySpeed(double theta, const mujoco::EngineOptions& options = {})
   return computeMetrics(r.trajectory, mo).averageSpeedAlong;
 }
 
-#if DELTAARRAY_TEST_WITH_SIMBODY
+#if DELTAARRAY_HAVE_SIMBODY
 // The Simbody engine's average speed along theta on the same scene (its defaults, whose
 // speeds agree with accuracy 1e-2 to 0.4 %).
 template <typename Partition = TwoPhase>
