@@ -11,7 +11,7 @@
 #include "mujoco_support.hpp"
 #include "test_support.hpp"
 
-#if DELTAARRAY_TEST_WITH_SIMBODY
+#if DELTAARRAY_HAVE_SIMBODY
 #include <deltaarray/simbody/simbody.hpp>
 #endif
 
@@ -246,7 +246,7 @@ double mujocoCarrySpeed(double theta, const mujoco::EngineOptions& options = {})
   return computeMetrics(r.trajectory, mo).averageSpeedAlong;
 }
 
-#if DELTAARRAY_TEST_WITH_SIMBODY
+#if DELTAARRAY_HAVE_SIMBODY
 // The Simbody engine's average speed along theta on the same scene (its defaults, whose
 // speeds agree with accuracy 1e-2 to 0.4 %).
 template <typename Partition = TwoPhase>
@@ -293,7 +293,7 @@ double meanYawRate(const ObjectTrajectory& traj) {
 // The plate at the array's centre turned by TwistField::rotation(centre, 0.3 rad/s) for 5 s
 // on both engines: {MuJoCo's, Simbody's} yaw rate (rad/s). Simbody at accuracy 1e-2, the
 // setting measured to match its tight references on rotation scenes
-// (simbody::poseControlOptions()).
+// (simbody::EngineOptions::poseControl()).
 template <typename Grid>
 std::pair<double, double> yawRates() {
   using Ctrl = ArrayController<Grid, TwoPhase, Ellipse, TwistField>;
@@ -302,7 +302,7 @@ std::pair<double, double> yawRates() {
   Ctrl ctrl(grid, TwoPhase{}, Ellipse{}, TwistField::rotation(c, 0.3));
   World world;
   world.object = nineCells(grid);
-  simbody::ArraySimulator<Ctrl> sim(ctrl, world, simbody::poseControlOptions());
+  simbody::ArraySimulator<Ctrl> sim(ctrl, world, simbody::EngineOptions::poseControl());
   RolloutRequest rq;
   rq.start.position = c;
   rq.ticks = 100;
