@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Sphere-versus-object contact geometry (cuboid and disk), engine-agnostic: the rollout
+/// Sphere-versus-object contact geometry (cuboid, disk and polygon), engine-agnostic: the rollout
 /// protocol's start and tunnelling checks, and the narrow phase an engine with its own
 /// contact force (simbody::FingertipContactForce) may use for every fingertip. Its result,
 /// SphereContact, is geometry/sphere_contact.hpp's, which gives the same contact for any
@@ -17,13 +17,16 @@
 namespace deltaarray {
 
 /// Overlap of a sphere of @p radius centred at @p center (object body frame, m) with the
-/// object @p spec (a box of half sides sizeX/2, sizeY/2, thickness/2, or a disk).
+/// object @p spec (a box of half sides sizeX/2, sizeY/2, thickness/2, a disk, or a polygon:
+/// sphereShapeContact() of its planarShape).
 ///
 /// Outside the solid the normal joins the closest surface point to the centre and the depth
 /// is radius - distance. A centre inside the solid (deep penetration) is pushed out through
 /// the nearest face, with depth radius + distance to that face.
 inline SphereContact sphereObjectContact(const ObjectSpec& spec, const Vec3& center,
                                          double radius) {
+  if (spec.shape == ObjectShape::kPolygon)
+    return sphereShapeContact(*spec.planarShape, center, radius);
   SphereContact c;
   const double hz = 0.5 * spec.thickness;
   if (spec.shape == ObjectShape::kCuboid) {
@@ -80,7 +83,10 @@ inline SphereContact sphereObjectContact(const ObjectSpec& spec, const Vec3& cen
 /// The grown solid has sharp edges (a box of half sides size/2 + margin; a cylinder of radius
 /// R + margin and half height thickness/2 + margin), so near an edge it reaches up to
 /// (sqrt(3) - 1) margin further than the exact rounded offset: conservative for detection.
-/// A solid shrunk to nothing is never met.
+/// A solid shrunk to nothing is never met. A polygon is grown exactly in the plane (its outline
+/// offset by @p margin, rounded at the vertices) and by @p margin in z; with a negative margin
+/// only the clipped segment's ends are tested against the shrunk outline (a segment crossing
+/// it with both ends outside is missed; the simulator passes margins >= 0).
 inline bool segmentMeetsGrownObject(const ObjectSpec& spec, const Vec3& a, const Vec3& b,
                                     double margin) {
   const double hz = 0.5 * spec.thickness + margin;
@@ -97,6 +103,18 @@ inline bool segmentMeetsGrownObject(const ObjectSpec& spec, const Vec3& a, const
     return lo <= hi;
   };
   if (!slab(a.z(), d.z(), hz)) return false;
+  if (spec.shape == ObjectShape::kPolygon) {
+    // The part of the segment between the faces meets the grown prism when one of its ends
+    // is within margin of the outline's inside, or it passes within margin of an edge.
+    const PlanarShape& shape = *spec.planarShape;
+    const Vec2 p0 = (a + lo * d).head<2>(), p1 = (a + hi * d).head<2>();
+    if (shape.signedDistance(p0) >= -margin || shape.signedDistance(p1) >= -margin) return true;
+    if (margin < 0.0) return false;
+    const Polygon2& v = shape.vertices();
+    for (Eigen::Index j = v.cols() - 1, k = 0; k < v.cols(); j = k++)
+      if (detail::segmentDistance(p0, p1, v.col(j), v.col(k)) <= margin) return true;
+    return false;
+  }
   if (spec.shape == ObjectShape::kCuboid) {
     const double hx = 0.5 * spec.sizeX + margin, hy = 0.5 * spec.sizeY + margin;
     if (hx <= 0.0 || hy <= 0.0) return false;

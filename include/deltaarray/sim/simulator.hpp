@@ -386,7 +386,9 @@ double RolloutCore<Engine>::restingBottomZ(const Vec2& xy, double yaw, double t)
     const Vec2 d = P_.row(i).head<2>().transpose() - xy;
     const Vec2 local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
     double horiz = 0.0;  // horizontal distance from the sphere centre to the footprint
-    if (spec.shape == ObjectShape::kCuboid) {
+    if (spec.shape == ObjectShape::kPolygon) {
+      horiz = std::max(0.0, -spec.footprintSignedDistanceLocal(local));  // 0 inside
+    } else if (spec.shape == ObjectShape::kCuboid) {
       horiz = Vec2(std::max(0.0, std::abs(local.x()) - 0.5 * spec.sizeX),
                    std::max(0.0, std::abs(local.y()) - 0.5 * spec.sizeY))
                   .norm();
