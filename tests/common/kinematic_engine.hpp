@@ -65,9 +65,6 @@ class KinematicEngine {
       : world_(world), source_(source), options_(options) {
     world.validate(fingertips);
     options.validate();
-    DELTAARRAY_CHECK(
-        world.object.shape == ObjectShape::kCuboid || world.object.shape == ObjectShape::kDisk,
-        "KinematicEngine: only cuboids and disks are supported");
     P_.resize(fingertips, 3);
     V_.resize(fingertips, 3);
   }
@@ -179,7 +176,9 @@ class KinematicEngine {
     const Vec2 d = P_.row(i).head<2>().transpose() - position_.head<2>();
     const Vec2 local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
     double horiz = 0.0;
-    if (spec.shape == ObjectShape::kCuboid) {
+    if (spec.shape == ObjectShape::kPolygon) {
+      horiz = std::max(0.0, -spec.footprintSignedDistanceLocal(local));  // 0 inside
+    } else if (spec.shape == ObjectShape::kCuboid) {
       horiz = Vec2(std::max(0.0, std::abs(local.x()) - 0.5 * spec.sizeX),
                    std::max(0.0, std::abs(local.y()) - 0.5 * spec.sizeY))
                   .norm();

@@ -1,6 +1,7 @@
 // io/replay.hpp: the data a replay page embeds decodes to the record, the page is
 // self-contained and small, and bad records or paths are refused before any file is written.
 // (The page itself runs in a real browser in tests/io/browser/.)
+#include <deltaarray/geometry/geometry.hpp>
 #include <deltaarray/io/json.hpp>
 #include <deltaarray/io/replay.hpp>
 
@@ -301,6 +302,11 @@ TEST(WriteReplay, BadRecordsAreRefusedBeforeAnyFileIsWritten) {
           [](C& c) { c.scene.finalError = da::test::kNaN; });
   refused("writeReplay: scene.object: ObjectSpec: sizeX (m) must be finite and > 0, got -1",
           [](C& c) { c.scene.object.sizeX = -1.0; });
+  // A polygon is not drawn as its bounding square: refused by name (issue 27).
+  refused(
+      "writeReplay: scene.object must be a cuboid or a disk (the replay does not draw polygon "
+      "outlines yet: issue 27), got a polygon footprint of 10 vertices",
+      [](C& c) { c.scene.object = da::ObjectSpec::shaped(da::benchmarkShape("star")); });
   refused("writeReplay: scene.cells[2] must have at least 3 vertices, got 2",
           [](C& c) { c.scene.cells[2].resize(2); });
   refused(

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "deltaarray/geometry/geometry.hpp"
 #include "deltaarray/grid/grid.hpp"
 #include "deltaarray/sim/sim.hpp"
 #include "deltaarray/tasks/tasks.hpp"
@@ -134,6 +135,12 @@ TEST(CornerWalls, BadInputNamesTheFunctionAndTheValue) {
   EXPECT_NE(errorOf([&] {
               cornerWalls(grid, p, Vec2(0.2, 0.2), ObjectSpec::disk(0.05, 0.01, 0.1), 0.0, kTip);
             }).find("cuboid"),
+            std::string::npos);
+  // A polygon has no pair of faces to seat against: refused by name, not taken for its box.
+  EXPECT_NE(errorOf([&] {
+              cornerWalls(grid, p, Vec2(0.2, 0.2), ObjectSpec::shaped(benchmarkShape("star")), 0.0,
+                          kTip);
+            }).find("needs a cuboid object (faces to seat against), got a polygon footprint"),
             std::string::npos);
   EXPECT_NE(
       errorOf([&] { cornerWalls(grid, p, Vec2(0.2, 0.2), object, 0.0, -1.0); }).find("tipRadius"),

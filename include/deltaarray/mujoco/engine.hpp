@@ -295,6 +295,13 @@ inline Engine::Engine(const World& world, int fingertips, const FingertipSource&
                           << " fingertips, expected " << fingertips);
   world_.validate(fingertips);
   options_.validate();
+  // The scene below has a box or a cylinder geom; a non-convex outline needs its convex
+  // pieces (geometry/convex_partition.hpp) as mesh geoms, not done yet.
+  DELTAARRAY_CHECK(world_.object.shape != ObjectShape::kPolygon,
+                   kWhere << ": polygon objects are not supported yet (convex pieces as meshes: "
+                             "issue 27), got a "
+                          << world_.object.footprintDescription()
+                          << " (hint: a cuboid or a disk, or the Simbody engine)");
   DELTAARRAY_CHECK(world_.contact.staticFriction == world_.contact.dynamicFriction,
                    kWhere << ": MuJoCo has one Coulomb friction coefficient, so the world's "
                           << "static friction (" << world_.contact.staticFriction

@@ -250,8 +250,11 @@ inline Engine::Engine(const World& world, int fingertips, const FingertipSource&
   // position and the start pose all refer to it); the centre of mass at spec_.comOffset.
   // Simbody takes the inertia about the body origin: the central one shifted by the parallel
   // axis theorem (ObjectSpec::inertiaAboutGeometricCentre()).
-  const Vec3 I = spec_.principalInertia();
-  const SimTK::Inertia central(SimTK::Vec3(I.x(), I.y(), I.z()));
+  // A cuboid's and a disk's body axes are principal; a polygon's need not be (the products
+  // of inertia of ObjectSpec::inertia()).
+  const Mat3 I = spec_.inertia();
+  const SimTK::Inertia central(SimTK::Vec3(I(0, 0), I(1, 1), I(2, 2)),
+                               SimTK::Vec3(I(0, 1), I(0, 2), I(1, 2)));
   const Vec3& c = spec_.comOffset;
   const SimTK::Vec3 com(c.x(), c.y(), c.z());
   const SimTK::Body::Rigid body(
@@ -265,7 +268,10 @@ inline Engine::Engine(const World& world, int fingertips, const FingertipSource&
   defaultState_ = system_.realizeTopology();
   // About the body origin (the geometric centre, whatever comOffset is): stepCapAt() adds it
   // to the origin's speed.
-  boundRadius_ = std::hypot(0.5 * spec_.sizeX, 0.5 * spec_.sizeY, 0.5 * spec_.thickness);
+  // A polygon's from its outline (its sizeX and sizeY are a bounding square's, looser).
+  boundRadius_ = spec_.shape == ObjectShape::kPolygon
+                     ? std::hypot(spec_.footprintCircumradius(), 0.5 * spec_.thickness)
+                     : std::hypot(0.5 * spec_.sizeX, 0.5 * spec_.sizeY, 0.5 * spec_.thickness);
 }
 
 inline SimTK::State Engine::makeState(const BodyState& b) const {

@@ -146,8 +146,10 @@ CornerWalls designCornerWalls(const Grid& grid, const Vec2& start, const Vec2& g
   checkPositive(tipRadius, kWhere, "tipRadius (m)");
   options.validate();
   object.validate();
-  DELTAARRAY_CHECK(object.shape == ObjectShape::kCuboid,
-                   kWhere << ": the corner fixture needs a cuboid object (faces to seat against)");
+  DELTAARRAY_CHECK(
+      object.shape == ObjectShape::kCuboid,
+      kWhere << ": the corner fixture needs a cuboid object (faces to seat against), got a "
+             << object.footprintDescription());
   DELTAARRAY_CHECK((goal - start).norm() > 0.0,
                    kWhere << ": start and goal must differ, both are (" << goal.transpose() << ")");
   const Vec2 ex(std::cos(yaw), std::sin(yaw)), ey(-std::sin(yaw), std::cos(yaw));

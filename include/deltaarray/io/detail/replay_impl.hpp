@@ -118,6 +118,12 @@ inline void validateReplay(const ReplayScene& scene, const ObjectTrajectory& tra
   } catch (const invalid_argument& e) {
     DELTAARRAY_CHECK(false, where << ": scene.object: " << e.what());
   }
+  // The page draws a box or a cylinder from sizeX and sizeY: a polygon would be drawn as its
+  // bounding square, so it is refused until the page draws outlines (issue 27).
+  DELTAARRAY_CHECK(scene.object.shape != ObjectShape::kPolygon,
+                   where << ": scene.object must be a cuboid or a disk (the replay does not draw "
+                            "polygon outlines yet: issue 27), got a "
+                         << scene.object.footprintDescription());
   DELTAARRAY_CHECK(replayBounded(scene.object.sizeX) && replayBounded(scene.object.sizeY),
                    where << ": scene.object must be at most "
                          << deltaarray::detail::kReplayMaxCoordinate << " m across, got "
