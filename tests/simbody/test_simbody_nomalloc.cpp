@@ -17,6 +17,8 @@
 #include <cstdio>
 #include <string>
 
+#include <deltaarray/geometry/geometry.hpp>
+
 #include "counting_new.hpp"
 #include "test_support.hpp"
 
@@ -33,11 +35,12 @@ using Controller = ArrayController<Grid, TwoPhase, Ellipse, RadialAttractor>;
 
 using deltaarray::test::allocationsDuring;
 
-TEST(SimbodyNoAllocation, ContactEvaluationAtNewTimesAndItsReuse) {
+// Contact evaluations of @p object at 50 new times allocate nothing, and see real contacts.
+void expectContactEvaluationAllocationFree(const ObjectSpec& object) {
   const Grid grid(Grid::kDefaultSpacing);
   const Vec2 c = grid.bounds().center();
   Controller ctrl(grid, TwoPhase{}, Ellipse{}, RadialAttractor(c + Vec2(0.06, 0.04), 2.0, 2.0));
-  simbody::ArraySimulator<Controller> sim(ctrl, worldOf(nineCellSquare(grid)));
+  simbody::ArraySimulator<Controller> sim(ctrl, worldOf(object));
   ObjectStart start;
   start.position = c - Vec2(0.05, 0.03);
   SimTK::State state = sim.engine().makeState(sim.startState(start));
@@ -57,6 +60,16 @@ TEST(SimbodyNoAllocation, ContactEvaluationAtNewTimesAndItsReuse) {
     touching += first.contacts > 0;
   }
   EXPECT_GT(touching, 0);  // the loop saw real contacts, not only broad-phase misses
+}
+
+TEST(SimbodyNoAllocation, ContactEvaluationAtNewTimesAndItsReuse) {
+  expectContactEvaluationAllocationFree(nineCellSquare(Grid(Grid::kDefaultSpacing)));
+}
+
+// A polygon object (not convex: the star's concave corners) keeps the tick allocation-free:
+// its outline is shared, never copied, and its queries run over the stored vertices.
+TEST(SimbodyNoAllocation, ContactEvaluationOfAPolygonObject) {
+  expectContactEvaluationAllocationFree(ObjectSpec::shaped(benchmarkShape("star")));
 }
 
 TEST(SimbodyNoAllocation, ReportsSimbodysOwnAllocationsPerStep) {
