@@ -6,7 +6,9 @@
 #include <string>
 
 #include "deltaarray/geometry/geometry.hpp"
+#include "deltaarray/grid/grid.hpp"
 #include "deltaarray/sim/sim.hpp"
+#include "kinematic_engine.hpp"
 
 // A named namespace: test_sim is a unity build.
 namespace sim_polygon_object_test {
@@ -137,6 +139,52 @@ TEST(SimPolygonObject, AShapeAndItsKindMustAgree) {
   heavier.mass = 0.2;
   EXPECT_NE(thrownBy([&] { heavier.validate(); }).find("thickness and mass must be"),
             std::string::npos);
+}
+
+// Level fingertips at z = 0 on the 8x8 array, fingertip 0 moved to `raised` when set.
+class RaisedTip {
+ public:
+  using Grid = HexGrid<8, 8>;
+  const Grid& grid() const { return grid_; }
+  void setpoints(double, PointMatrix& P, PointMatrix& V) const {
+    for (int i = 0; i < Grid::kSize; ++i) {
+      P.row(i) << grid_.center(i).x(), grid_.center(i).y(), 0.0;
+      V.row(i).setZero();
+    }
+    if (raise) P.row(0) = raised.transpose();
+  }
+  bool raise = false;
+  Vec3 raised = Vec3::Zero();
+
+ private:
+  Grid grid_{0.0375};
+};
+
+// The start placement rests the polygon on the fingertips under its outline: not on one in
+// a notch of the star (inside its bounding square), on one under its body.
+TEST(SimPolygonObject, StartsRestingOnTheFingertipsUnderTheOutline) {
+  World world;
+  world.object = star();
+  const double r = world.fingertipRadius, h = world.object.thickness;
+  RaisedTip ctrl;
+  const Vec2 c = ctrl.grid().bounds().center();
+  ArraySimulator<RaisedTip, test::KinematicEngine> sim(ctrl, world);
+  ObjectStart start;
+  start.position = c;
+  const double notch = kPi / 2.0 + kPi / 5.0;
+  const Vec2 inNotch = 0.07 * Vec2(std::cos(notch), std::sin(notch));
+  ASSERT_GT(-world.object.footprintSignedDistanceLocal(inNotch), 2.0 * r);
+  ctrl.raise = true;
+  ctrl.raised = Vec3(c.x() + inNotch.x(), c.y() + inNotch.y(), 0.004);
+  EXPECT_NEAR(sim.startState(start).position.z(), r + 0.5 * h, 1e-15);
+  ctrl.raised = Vec3(c.x(), c.y() + 0.05, 0.004);  // under the +y tip
+  EXPECT_NEAR(sim.startState(start).position.z(), 0.004 + r + 0.5 * h, 1e-15);
+  ctrl.raise = false;
+  RolloutRequest rq;
+  rq.start.position = c;
+  rq.ticks = 3;
+  const RolloutResult result = sim.rollout(rq);
+  EXPECT_TRUE(result.ok()) << result.message;
 }
 
 }  // namespace sim_polygon_object_test
