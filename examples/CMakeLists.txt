@@ -101,16 +101,9 @@ if(DELTAARRAY_BUILD_TESTS)
         PASS_REGULAR_EXPRESSION "final heading error -?0\\.[0-9]+ deg\nfinal error [0-9.]+ m = 0\\.0[0-4][0-9] delta spacings\n")
     endif()
     # A world the engine cannot represent is refused before anything runs, with the engine's
-    # named error (MuJoCo: hybrid_walls' fingertip force limit).
-    if(DELTAARRAY_HAS_MUJOCO AND TARGET hybrid_walls)
-      add_test(NAME example.hybrid_walls_mujoco_refused
-        COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:hybrid_walls>
-          "-DARGS=--quick|--engine|mujoco|--out|${CMAKE_BINARY_DIR}/example-out/hybrid_walls_mujoco"
-          "-DEXPECT=hybrid_walls: mujoco::Engine: a fingertip force limit"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_usage_error.cmake)
-      set_tests_properties(example.hybrid_walls_mujoco_refused PROPERTIES LABELS example
-        TIMEOUT 60)
-    endif()
+    # named error: tested where each engine refuses (tests/mujoco/test_mujoco_engine.cpp: a
+    # polygon object). hybrid_walls' force-limited world, refused by MuJoCo until its
+    # depthAtForce, now runs on it (--quick: 25-47 s, too long for the test command's runs).
     # An engine the program does not know is a usage error naming the flag and the choices.
     add_test(NAME example.translate_unknown_engine
       COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:translate>

@@ -20,6 +20,9 @@ endif()
 
 deltaarray_program(test_mpi SOURCES test_mpi.cpp LIBS deltaarray::mpi GTest::gtest)
 deltaarray_program(mpi_failure_driver SOURCES failure_driver.cpp LIBS deltaarray::mpi)
+# Whole rollouts on the kinematic test engine: at -O0 under the sanitizers test_mpi ran 31 s
+# on each of its two launches (the test command, 2026-12-25).
+deltaarray_sanitizer_optimize(test_mpi)
 # Both run their rollouts on the kinematic test engine (tests/common).
 target_include_directories(test_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_include_directories(mpi_failure_driver PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
