@@ -7,7 +7,7 @@
 #     replay page in headless Chromium, the compiled mode (DELTAARRAY_COMPILED_LIB,
 #     core/compiled_lib.hpp) against the header-only one, the batched field's bits under
 #     AVX2/AVX-512.
-#  2. Release, clang -O3: the examples (each run in its --quick form, also under mpirun) and
+#  2. Release, clang -O1: the examples (each run in its --quick form, also under mpirun) and
 #     the benchmarks' smoke runs.
 #  3. AddressSanitizer + UndefinedBehaviorSanitizer with assertions on, the library as C++20,
 #     compiled by clang at -O0 (programs that run long numerical loops at -O1, marked in
@@ -62,8 +62,11 @@ cmake -S "$root" -B "$build/release" -DCMAKE_BUILD_TYPE=Release -DDELTAARRAY_REQ
   -DDELTAARRAY_BUILD_EXAMPLES=OFF -DDELTAARRAY_BUILD_BENCHMARKS=OFF -DDELTAARRAY_COMPILED_LIB=ON \
   -DDELTAARRAY_UNIT_TESTS=$unit_tests
 # Build 2: no test program, the examples with one precompiled header (examples/CMakeLists.txt).
+# At -O1: their runs check what the examples write and refuse, not their speed, and clang -O1
+# compiles them in 0.6-0.9x the CPU time of -O3 (docs/design.md "The test loop").
 cmake -S "$root" -B "$build/programs" -DCMAKE_CXX_COMPILER="${DELTAARRAY_PROGRAMS_CXX:-clang++}" \
-  -DCMAKE_BUILD_TYPE=Release -DDELTAARRAY_TEST_MODULES=none -DDELTAARRAY_EXAMPLES_PCH=ON
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
+  -DDELTAARRAY_TEST_MODULES=none -DDELTAARRAY_EXAMPLES_PCH=ON
 # Build 3 finds three kinds of bug: sanitizers on every test, the library compiled as C++20
 # (its concepts instead of the C++17 traits), and by a second compiler. Programs that include
 # Simbody stay C++17 (Simbody 3.7's headers are not C++20 clean; cmake/DeltaarrayTargets.cmake).
@@ -83,7 +86,7 @@ printf '.PHONY: all release asan programs\nall: release asan programs\nrelease a
 make -j "$jobs" -f "$build/builds.mk" all
 failed=0
 report "$build/release" build.log "Release, g++: build (toolchain and package checks)" || failed=1
-report "$build/programs" build.log "Release, clang: build (the examples and the benchmarks)" ||
+report "$build/programs" build.log "Release, clang -O1: build (the examples and the benchmarks)" ||
   failed=1
 report "$build/asan" build.log "ASan + UBSan, C++20, clang: build (the test suite)" || failed=1
 [ "$failed" = 0 ]
