@@ -2,8 +2,8 @@
 // A kinematic rollout record for the replay tests (no physics engine): an 8x8 hex array runs
 // the 2-phase ellipse gait with a radial attractor (two raised wall deltas, a dead, a stuck
 // and a weak delta, the dead one in the controller's fault mask) while a 90 x 50 mm cuboid
-// glides from start to goal, turning, resting on the highest fingertip under it. Every number
-// is known, so a replay of it can be checked against the record exactly.
+// (or any object given) glides from start to goal, turning, resting on the highest fingertip under
+// it. Every number is known, so a replay of it can be checked against the record exactly.
 
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
@@ -35,9 +35,12 @@ inline Pose2 syntheticPose(const Pose2& a, const Pose2& b, double u) {
 
 /// The kinematic record of @p ticks ticks of @p tickLength s (see the file comment); the
 /// field is recorded every tick when @p fieldEveryTick; with @p footprint only the deltas
-/// under the object run their gait (footprint activation), the others park.
+/// under the object run their gait (footprint activation), the others park. @p object is the
+/// carried object (the file comment's cuboid unless given: any shape, a polygon too).
 inline ReplayCase syntheticReplay(int ticks, double tickLength = 0.05, bool fieldEveryTick = false,
-                                  bool footprint = false) {
+                                  bool footprint = false,
+                                  const ObjectSpec& object = ObjectSpec::cuboid(0.09, 0.05, 0.01,
+                                                                                0.1)) {
   using Grid = HexGrid<8, 8>;
   using Field = WithWalls<RadialAttractor>;
   const Grid grid;
@@ -55,7 +58,6 @@ inline ReplayCase syntheticReplay(int ticks, double tickLength = 0.05, bool fiel
   FaultSet mask(Grid::kSize);
   mask.setDead(1);
   ctrl.setFaultMask(mask);
-  const ObjectSpec object = ObjectSpec::cuboid(0.09, 0.05, 0.01, 0.1);
   if (footprint) {
     ctrl.setActivation(FootprintActivation(object));
     ctrl.observeObject(0.0, start.position(), start.yaw, true);

@@ -14,6 +14,8 @@
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "replay_fixture.hpp"
 #include "test_support.hpp"
@@ -134,6 +136,39 @@ TEST(ReplayData, DecodesToTheRecord) {
   EXPECT_EQ(d.at("field").size(), 1u);
   EXPECT_EQ(d.at("object").at("shape").string(), "cuboid");
   EXPECT_NEAR(d.at("object").at("sizeY").number(), 0.05, 1e-12);
+}
+
+// The object's outline, which the page draws every shape from: the body-frame vertices of the
+// shape exactly (not quantised), in order: a polygon's (a star, 10 vertices, not convex), a
+// cuboid's corners, a disk's 48-gon; its shape named.
+TEST(ReplayData, WritesTheObjectsOutlineFromItsVertices) {
+  auto written = [](const da::ObjectSpec& object) {
+    const da::test::ReplayCase c = da::test::syntheticReplay(5, 0.05, false, true, object);
+    return Json::parse(da::io::replayData(c.scene, c.trajectory, c.fingertips)).at("object");
+  };
+  const std::vector<std::pair<da::ObjectSpec, std::string>> objects = {
+      {da::ObjectSpec::shaped(da::benchmarkShape("star")), "polygon"},
+      {da::ObjectSpec::shaped(da::benchmarkShape("cross")), "polygon"},
+      {da::ObjectSpec::cuboid(0.09, 0.05, 0.01, 0.1), "cuboid"},
+      {da::ObjectSpec::disk(0.03, 0.01, 0.1), "disk"}};
+  for (const auto& [object, name] : objects) {
+    const Json o = written(object);
+    EXPECT_EQ(o.at("shape").string(), name);
+    const std::vector<da::Vec2> want = object.footprintOutline(da::Vec2::Zero(), 0.0);
+    ASSERT_EQ(o.at("outline").size(), want.size()) << name;
+    for (std::size_t k = 0; k < want.size(); ++k)
+      EXPECT_EQ(numbers(o.at("outline").at(k)), (std::vector<double>{want[k].x(), want[k].y()}))
+          << name << " vertex " << k;
+  }
+  // The star's are its PlanarShape's own vertices (body frame at the centroid), in order.
+  const da::PlanarShape star = da::benchmarkShape("star");
+  const Json o = written(da::ObjectSpec::shaped(star));
+  ASSERT_EQ(o.at("outline").size(), 10u);
+  for (Eigen::Index k = 0; k < star.vertices().cols(); ++k) {
+    const Json& v = o.at("outline").at(static_cast<std::size_t>(k));
+    EXPECT_EQ(v.at(0).number(), star.vertices()(0, k)) << "vertex " << k;
+    EXPECT_EQ(v.at(1).number(), star.vertices()(1, k)) << "vertex " << k;
+  }
 }
 
 // Footprint activation: per frame, the deltas whose weight is below 1/2, as the contacts; a
@@ -302,11 +337,6 @@ TEST(WriteReplay, BadRecordsAreRefusedBeforeAnyFileIsWritten) {
           [](C& c) { c.scene.finalError = da::test::kNaN; });
   refused("writeReplay: scene.object: ObjectSpec: sizeX (m) must be finite and > 0, got -1",
           [](C& c) { c.scene.object.sizeX = -1.0; });
-  // A polygon is not drawn as its bounding square: refused by name (issue 27).
-  refused(
-      "writeReplay: scene.object must be a cuboid or a disk (the replay does not draw polygon "
-      "outlines yet: issue 27), got a polygon footprint of 10 vertices",
-      [](C& c) { c.scene.object = da::ObjectSpec::shaped(da::benchmarkShape("star")); });
   refused("writeReplay: scene.cells[2] must have at least 3 vertices, got 2",
           [](C& c) { c.scene.cells[2].resize(2); });
   refused(

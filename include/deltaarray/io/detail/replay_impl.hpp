@@ -118,12 +118,6 @@ inline void validateReplay(const ReplayScene& scene, const ObjectTrajectory& tra
   } catch (const invalid_argument& e) {
     DELTAARRAY_CHECK(false, where << ": scene.object: " << e.what());
   }
-  // The page draws a box or a cylinder from sizeX and sizeY: a polygon would be drawn as its
-  // bounding square, so it is refused until the page draws outlines (issue 27).
-  DELTAARRAY_CHECK(scene.object.shape != ObjectShape::kPolygon,
-                   where << ": scene.object must be a cuboid or a disk (the replay does not draw "
-                            "polygon outlines yet: issue 27), got a "
-                         << scene.object.footprintDescription());
   DELTAARRAY_CHECK(replayBounded(scene.object.sizeX) && replayBounded(scene.object.sizeY),
                    where << ": scene.object must be at most "
                          << deltaarray::detail::kReplayMaxCoordinate << " m across, got "
@@ -338,13 +332,27 @@ inline std::string replayData(const ReplayScene& scene, const ObjectTrajectory& 
   o.key("object");
   o.open('{');
   o.key("shape");
-  o.string(scene.object.shape == ObjectShape::kDisk ? "disk" : "cuboid");
+  o.string(scene.object.shape == ObjectShape::kDisk     ? "disk"
+           : scene.object.shape == ObjectShape::kCuboid ? "cuboid"
+                                                        : "polygon");
   o.key("sizeX");
   o.number(scene.object.sizeX);
   o.key("sizeY");
   o.number(scene.object.sizeY);
   o.key("thickness");
   o.number(scene.object.thickness);
+  // The page draws every shape from these vertices (body frame, m, counter-clockwise, full
+  // precision): ObjectSpec::footprintOutline at the origin, so the replay draws the outline the
+  // SVG figures and the footprint queries use (a disk as its 48-gon).
+  o.key("outline");
+  o.open('[');
+  for (const Vec2& v : scene.object.footprintOutline(Vec2::Zero(), 0.0)) {
+    o.open('[');
+    o.number(v.x());
+    o.number(v.y());
+    o.close(']');
+  }
+  o.close(']');
   o.close('}');
   auto pose = [&](const char* key, const std::optional<Pose2>& p) {
     o.key(key);

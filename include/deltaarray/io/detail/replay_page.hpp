@@ -120,6 +120,11 @@ inline constexpr const char* kReplayPageAfterData[] = {
 // - "faults": per fault kind (sim/faults.hpp kFaultKinds) its name, colour, mark ("cross",
 //   "square" or "dashed_ring"), meaning and its "deltas" (indices). Version 2: version 1 had
 //   "faults" as {dead, stuck, weak} index lists.
+// - "object": "shape" ("cuboid", "disk" or "polygon"), "sizeX", "sizeY" (a polygon's: twice
+//   its bounding radius), "thickness" (m) and "outline": the footprint's vertices as [x, y]
+//   (body frame, m, not quantised, counter-clockwise; a disk as a 48-gon), from which every
+//   shape is drawn. "polygon" and "outline" were added within version 2: each page carries
+//   its own data, so no older page reads them.
 // No library, no network: canvas 2D, requestAnimationFrame while playing.
 (function () {
   'use strict';
@@ -180,14 +185,20 @@ inline constexpr const char* kReplayPageAfterData[] = {
   }
   function yawOf(q) { return Math.atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3])); }
   function tiltOf(q) { var z = rotate(q, [0, 0, 1]); return Math.acos(Math.max(-1, Math.min(1, z[2]))); }
-  var O = D.object, HX = O.sizeX / 2, HY = O.sizeY / 2, HZ = O.thickness / 2;
-  var RADIUS = O.shape === 'disk' ? HX : Math.hypot(HX, HY);
+  var O = D.object, HZ = O.thickness / 2;
+  // Every shape is drawn from its outline's vertices (body frame, m): a cuboid's corners, a
+  // disk's 48-gon, a polygon's vertices.
+  var RADIUS = O.outline.reduce(function (r, v) { return Math.max(r, Math.hypot(v[0], v[1])); }, 0);
   function outline(z) {  // body-frame footprint outline at height z
-    var pts = [];
-    if (O.shape === 'disk') { for (var a = 0; a < 48; ++a) pts.push([HX * Math.cos(a * Math.PI / 24), HX * Math.sin(a * Math.PI / 24), z]); }
-    else pts = [[-HX, -HY, z], [HX, -HY, z], [HX, HY, z], [-HX, HY, z]];
-    return pts;
+    return O.outline.map(function (v) { return [v[0], v[1], z]; });
   }
+  // The heading mark's length: from the centre along body x to the outline's farthest
+  // crossing of that axis (a cuboid's or disk's half-size x; a star's tip, not its bounding circle).
+  var HEAD = O.outline.reduce(function (r, a, j) {
+    var b = O.outline[(j + 1) % O.outline.length];
+    if ((a[1] <= 0) === (b[1] <= 0)) return r;  // this edge does not cross the x axis
+    return Math.max(r, a[0] + (b[0] - a[0]) * (0 - a[1]) / (b[1] - a[1]));
+  }, 0);
   var BOTTOM = outline(-HZ), TOP = outline(HZ);
   function bodyToWorld(k, v) { var r = rotate(quat(k), v); return [r[0] + P[7 * k], r[1] + P[7 * k + 1], r[2] + P[7 * k + 2]]; }
   function poseOutline(p) {  // a planar pose [x, y, yaw]
@@ -344,7 +355,7 @@ inline constexpr const char* kReplayPageAfterData[] = {
       ctx.fillStyle = 'rgba(44,160,44,0.22)'; ctx.fill();
       ctx.lineWidth = 2; ctx.strokeStyle = OBJECT; ctx.stroke();
     }
-    var ox = cx(P[7 * k]), oy = cy(P[7 * k + 1]), head = px(bodyToWorld(k, [HX, 0, -HZ]));
+    var ox = cx(P[7 * k]), oy = cy(P[7 * k + 1]), head = px(bodyToWorld(k, [HEAD, 0, -HZ]));
     if (!S.test) {
       ctx.lineWidth = 2.2; ctx.strokeStyle = OBJECT;
       ctx.beginPath(); ctx.moveTo(ox, oy); ctx.lineTo(head[0], head[1]); ctx.stroke();
@@ -362,7 +373,8 @@ inline constexpr const char* kReplayPageAfterData[] = {
     p.slice().reverse().forEach(function (q) { while (hi.length > 1 && cross(hi[hi.length - 2], hi[hi.length - 1], q) <= 0) hi.pop(); hi.push(q); });
     return lo.slice(0, -1).concat(hi.slice(0, -1));
   }
-  function drawSide(k) {  // a window along the direction of travel, following the object
+)deltaarray_page",
+    R"deltaarray_page(  function drawSide(k) {  // a window along the direction of travel, following the object
     var ctx = h, W = 400, H = 230, c = [P[7 * k], P[7 * k + 1]], half = RADIUS + D.spacing;
     var s = (W - 20) / (2 * half), n = [-travel[1], travel[0]];
     var zTop = Math.max(zMax + D.tipRadius, P[7 * k + 2] + RADIUS * 0.3 + HZ) , zLow = zMin - D.tipRadius;
@@ -375,8 +387,7 @@ inline constexpr const char* kReplayPageAfterData[] = {
     for (var zl = Math.ceil(zLow * 100) / 100 - 0.01; zl <= zTop + 0.02; zl += 0.01) {
       var y = sz(zl);
       if (y < 0 || y > H) continue;
-)deltaarray_page",
-    R"deltaarray_page(      ctx.beginPath(); ctx.moveTo(0, y); ctx.lineTo(W, y); ctx.stroke();
+      ctx.beginPath(); ctx.moveTo(0, y); ctx.lineTo(W, y); ctx.stroke();
       ctx.textAlign = 'right'; ctx.fillText((zl * 1000).toFixed(0) + ' mm', W - 3, y - 2); ctx.textAlign = 'left';
     }
     var m = 3 * N * k, r = Math.max(1.5, D.tipRadius * s), shown = 0;
