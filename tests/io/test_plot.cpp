@@ -1,5 +1,6 @@
 // Charts (io/plot.hpp): where things are drawn, failures marked, bad input rejected.
 #include <deltaarray/field/field.hpp>
+#include <deltaarray/geometry/geometry.hpp>
 #include <deltaarray/grid/grid.hpp>
 #include <deltaarray/io/array_figure.hpp>
 #include <deltaarray/io/plot.hpp>
@@ -184,6 +185,37 @@ TEST(RolloutFigure, APoseIsItsFootprintAndAHeadingMarkAlongBodyX) {
   // Heading pi / 2: the mark points up the page (pixel y falls), half the body-x side long.
   EXPECT_NEAR(std::stod(m[3]), std::stod(m[1]), 1e-6);
   EXPECT_NEAR(std::stod(m[2]) - std::stod(m[4]), 0.02 * svg.scale(), 1e-3);
+}
+
+// A polygon's heading mark reaches its outline along body +x, not its bounding circle: a
+// rectangle given as a polygon's reaches where the cuboid's does; a star's (tip or notch on
+// the axis) ends on its outline, at the farthest crossing; a polygon pose is drawn from its
+// vertices (one <polygon> of 10 points).
+TEST(RolloutFigure, APolygonsHeadingMarkEndsOnItsOutline) {
+  EXPECT_EQ(da::io::headingMarkLength(da::ObjectSpec::cuboid(0.04, 0.02, 0.01, 0.1)), 0.02);
+  EXPECT_EQ(da::io::headingMarkLength(da::ObjectSpec::disk(0.03, 0.01, 0.1)), 0.03);
+  da::Polygon2 rect(2, 4);
+  rect << -0.02, 0.02, 0.02, -0.02, -0.01, -0.01, 0.01, 0.01;
+  EXPECT_NEAR(
+      da::io::headingMarkLength(da::ObjectSpec::shaped(da::PlanarShape::polygon(rect, 0.01, 0.1))),
+      0.02, 1e-15);
+  for (const char* name : {"star", "cross", "triangle"}) {
+    const da::ObjectSpec object = da::ObjectSpec::shaped(da::benchmarkShape(name));
+    const double l = da::io::headingMarkLength(object);
+    EXPECT_GT(l, 0.0) << name;
+    EXPECT_LE(l, object.planarShape->boundingRadius()) << name;
+    EXPECT_NEAR(object.footprintSignedDistanceLocal(da::Vec2(l, 0.0)), 0.0, 1e-12) << name;
+    for (double beyond = 1e-6; beyond < object.planarShape->boundingRadius(); beyond += 1e-4)
+      EXPECT_LT(object.footprintSignedDistanceLocal(da::Vec2(l + beyond, 0.0)), 0.0) << name;
+  }
+  const da::HexGrid<3, 4> grid;
+  da::io::SvgCanvas svg = da::io::arrayCanvas(grid, 300.0);
+  da::io::drawPose(svg, da::ObjectSpec::shaped(da::benchmarkShape("star")),
+                   da::Pose2(grid.bounds().center(), 0.3), "none", "#123456");
+  const std::string out = svg.str();
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(out, m, std::regex("<polygon points=\"([^\"]*)\""))) << out;
+  EXPECT_EQ(da::test::countOf(m[1].str(), ","), 10u);  // one "x,y" per vertex
 }
 
 TEST(ArrayFigure, DeltaScoresShadeTheirCellsAndLabelTheHighOnes) {

@@ -63,13 +63,31 @@ inline void drawHeading(SvgCanvas& canvas, const ObjectSample& sample, double le
   canvas.line(c, c + length * Vec2(std::cos(yaw), std::sin(yaw)), colour, width);
 }
 
+/// How far the heading mark of @p object reaches (m): from the centre along body +x to the
+/// outline's farthest crossing of that half-axis: half a cuboid's sizeX, a disk's radius, a
+/// polygon's edge or vertex there (a star's tip or notch, not its bounding circle); 0 for a
+/// polygon whose outline does not cross the half-axis. The replay page (assets/replay/page.js)
+/// draws its mark by the same rule.
+inline double headingMarkLength(const ObjectSpec& object) {
+  if (object.shape != ObjectShape::kPolygon) return 0.5 * object.sizeX;
+  const Polygon2& v = object.planarShape->vertices();
+  double length = 0.0;
+  for (Eigen::Index k = 0; k < v.cols(); ++k) {
+    const Vec2 a = v.col(k), b = v.col((k + 1) % v.cols());
+    if ((a.y() <= 0.0) == (b.y() <= 0.0)) continue;  // half-open: a vertex on the axis once
+    length = std::max(length, a.x() + (b.x() - a.x()) * (0.0 - a.y()) / (b.y() - a.y()));
+  }
+  return length;
+}
+
 /// The footprint of @p object at @p sample's pose with its heading mark (drawFootprint and
-/// drawHeading, the mark from the centre to the edge along the body x axis).
+/// drawHeading, the mark from the centre to the outline along the body x axis:
+/// headingMarkLength()).
 inline void drawPose(SvgCanvas& canvas, const ObjectSpec& object, const ObjectSample& sample,
                      const std::string& fill, const std::string& stroke, double opacity = 1.0,
                      const std::string& dash = "") {
   drawFootprint(canvas, object, sample, fill, stroke, opacity, dash);
-  drawHeading(canvas, sample, 0.5 * object.sizeX, stroke);
+  drawHeading(canvas, sample, headingMarkLength(object), stroke);
 }
 
 /// drawPose() of an object lying level at @p pose (centre, m; heading, rad), e.g. a goal.
