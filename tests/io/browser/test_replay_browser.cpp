@@ -4,6 +4,7 @@
 // per sample, draw the object where the record puts it at any tick it is sent to (read back
 // through its query API and measured in a screenshot), answer its keys and controls, and
 // report its frame time. One browser serves every case (ctest runs this program as one test).
+#include <deltaarray/geometry/geometry.hpp>
 #include <deltaarray/io/replay.hpp>
 
 #include <gtest/gtest.h>
@@ -409,6 +410,59 @@ TEST_F(ReplayInBrowser, FrameTimeIsMeasuredInThePage) {
   EXPECT_EQ(r.at("frames").number(), 120.0);
   EXPECT_GT(draw.at("mean").number(), 0.0);
   EXPECT_LT(draw.at("p95").number(), 50.0);  // a gross regression, not the 16.7 ms goal
+}
+
+// A replay of a star (10 vertices, not convex) draws the star's outline, not a box: in a
+// screenshot in test mode every pixel whose centre lies more than 1.5 px inside the outline
+// (at the record's pose) is fully covered and every one more than 1.5 px outside (within 4 px
+// of its bounding circle, on the white canvas) is not, and
+// the covered area is the star's within 0.5 % (its bounding square would be 2.4 times it).
+// Last, and the page it opened is left for the first one again.
+TEST_F(ReplayInBrowser, AStarIsDrawnFromItsOutline) {
+  const da::PlanarShape shape = da::benchmarkShape("star");
+  const da::ObjectSpec star = da::ObjectSpec::shaped(shape);
+  const da::test::ReplayCase c = da::test::syntheticReplay(60, 0.05, true, true, star);
+  const fs::path file = dir_ / "star.html";
+  da::io::writeReplay(file.string(), c.scene, c.trajectory, c.fingertips);
+  constexpr int kTick = 40;
+  page().navigate("file://" + file.string() + "#tick=" + std::to_string(kTick) + "&test");
+  const Json st = page().evaluate(
+      "new Promise(r => requestAnimationFrame(() => requestAnimationFrame(() => "
+      "r(replay.state()))))");
+  ASSERT_EQ(st.at("tick").number(), kTick);
+  ASSERT_TRUE(st.at("test").boolean());
+  EXPECT_EQ(page().evaluate("window.replayErrors.length").number(), 0.0);
+  const Image im = decodePng(page().screenshot());
+  const da::ObjectSample& s = c.trajectory[kTick];
+  const da::Vec2 centre = s.position.head<2>();
+  const double scale = page().evaluate("replay.scale()").number();
+  const Json p0 = pixel(centre.x(), centre.y());  // y up: the similarity tested above
+  const double px0 = p0.at("x").number(), py0 = p0.at("y").number();
+  int inside = 0, outside = 0, wrong = 0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) {
+      const da::Vec2 w = centre + da::Vec2(x + 0.5 - px0, -(y + 0.5 - py0)) / scale;
+      if ((w - centre).norm() * scale > shape.boundingRadius() * scale + 4.0) continue;  // canvas
+      const double d = star.footprintSignedDistance(centre, s.heading(), w) * scale;     // px
+      const unsigned char* rgb = im.at(x, y);
+      const bool full = rgb[0] == 255 && rgb[1] == 0 && rgb[2] == 255;
+      const bool none = rgb[0] == 255 && rgb[1] == 255 && rgb[2] == 255;
+      if (d > 1.5) {
+        ++inside;
+        wrong += !full;
+      } else if (d < -1.5) {
+        ++outside;
+        wrong += !none;
+      }
+    }
+  EXPECT_GT(inside, 1000);
+  EXPECT_EQ(wrong, 0) << "of " << inside << " pixels inside and " << outside << " outside";
+  const Blob b = magenta(im);
+  const double area = shape.area() * scale * scale;
+  EXPECT_NEAR(b.area, area, 0.005 * area) << "scale " << scale << " px/m";
+  EXPECT_NEAR(b.x, px0, 0.5);
+  EXPECT_NEAR(b.y, py0, 0.5);
+  page().navigate(url() + "#tick=" + std::to_string(kOpenTick));
 }
 
 }  // namespace replay_browser
