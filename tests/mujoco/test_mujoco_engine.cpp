@@ -50,11 +50,6 @@ TEST(MujocoEngine, RefusesWhatItCannotRepresentAndBadInputByName) {
   EXPECT_NO_THROW(mujoco::Engine(w, 64, s.source, o));
   expectInvalid([&] { mujoco::Engine e(s.world, 63, s.source); }, "the source has 64 fingertips");
   w = s.world;
-  w.object = ObjectSpec::shaped(benchmarkShape("star"));  // not a box or a cylinder geom
-  expectInvalid([&] { mujoco::Engine e(w, 64, s.source); },
-                "mujoco::Engine: polygon objects are not supported yet (convex pieces as meshes: "
-                "issue 27), got a polygon footprint of 10 vertices");
-  w = s.world;
   w.fingertipRadius = -1.0;
   expectInvalid([&] { mujoco::Engine e(w, 64, s.source); }, "fingertipRadius");
   o = {};

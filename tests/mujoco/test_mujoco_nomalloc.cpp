@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <deltaarray/geometry/geometry.hpp>
+
 #include "counting_new.hpp"
 #include "mujoco_support.hpp"
 #include "test_support.hpp"
@@ -16,13 +18,15 @@ namespace mujoco_nomalloc_test {
 
 using namespace deltaarray;
 
-TEST(MujocoNoAllocation, StepsBodyAndContactsOfACarriedPlate) {
+// Steps a carried @p object for 0.3 s counting the heap allocations of step(), body(),
+// contacts() and fingertipsChanged().
+void expectCarryAllocationFree(const ObjectSpec& object) {
   const HexGrid<8, 8> grid(0.0375);
   using Ctrl = ArrayController<HexGrid<8, 8>, TwoPhase, Ellipse, UniformField>;
   Ctrl ctrl(grid, TwoPhase{}, Ellipse(EllipseParams{}), UniformField::fromAngle(0.5, 0.05));
   test::ControllerSource<Ctrl> source(ctrl);
   World w;
-  w.object = test::nineCells(grid);
+  w.object = object;
   mujoco::Engine e(w, 64, source);
   e.reset(test::levelStart(w.object, source, w.fingertipRadius, grid.bounds().center(), 0.0),
           FingertipMotion{test::peakSpeed(source, 0.5), 0.5});
@@ -42,6 +46,15 @@ TEST(MujocoNoAllocation, StepsBodyAndContactsOfACarriedPlate) {
   EXPECT_EQ(n, 0);
   EXPECT_TRUE(ok);
   EXPECT_GT(touching, 300);  // the loop saw real contacts
+}
+
+TEST(MujocoNoAllocation, StepsBodyAndContactsOfACarriedPlate) {
+  expectCarryAllocationFree(test::nineCells(HexGrid<8, 8>(0.0375)));
+}
+
+// A polygon: one mesh geom per convex piece, several contacts per fingertip at most.
+TEST(MujocoNoAllocation, StepsBodyAndContactsOfACarriedStar) {
+  expectCarryAllocationFree(ObjectSpec::shaped(benchmarkShape("star")));
 }
 
 }  // namespace mujoco_nomalloc_test

@@ -4,8 +4,10 @@
 /// interface of sim/physics_engine.hpp (target deltaarray::mujoco).
 ///
 /// - The object is a free body whose frame sits at the shape's geometric centre (a box geom,
-///   or a cylinder geom for a disk), its centre of mass at ObjectSpec::comOffset with the
-///   uniform shape's inertia about it.
+///   or a cylinder geom for a disk; a polygon as one convex mesh geom per piece of its convex
+///   partition, geometry/convex_partition.hpp, each piece extruded to the thickness), its
+///   centre of mass at ObjectSpec::comOffset with the uniform shape's inertia about it
+///   (ObjectSpec::inertia(), set explicitly: never inferred from the geoms).
 /// - Each fingertip is a sphere on a body with three slide joints (x, y, z) whose positions
 ///   *and velocities* are prescribed from the FingertipSource before every force evaluation
 ///   (EngineOptions::fingertips, FingertipModel::kPrescribedJoints). Not mocap bodies: MuJoCo
@@ -44,6 +46,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
+#include "deltaarray/geometry/convex_partition.hpp"
 #include "deltaarray/mujoco/contact_mapping.hpp"
 #include "deltaarray/sim/physics_engine.hpp"
 #include "deltaarray/sim/world.hpp"
@@ -209,17 +212,18 @@ class Engine {
   void fingertipsChanged();
 
   /// The object's rotation world_R_body and origin now (m), exactly as MuJoCo's collision
-  /// saw them at time(): the box or cylinder geom's frame (geom_xmat, geom_xpos), which is
-  /// the body frame (the geom sits at the body origin). The optional pose member the
+  /// saw them at time(): the body frame (xmat, xpos), which is a box or cylinder geom's frame
+  /// exactly (the geom sits at the body origin: MuJoCo copies the body's frame to it; a
+  /// polygon's mesh geoms sit at their pieces' centroids). The optional pose member the
   /// protocol's tunnelling and yield tests use (sim/simulator.hpp, has_engine_pose): body()'s
   /// quaternion, renormalised and turned back into a matrix, differs from it by rounding.
   void pose(Mat3& world_R_body, Vec3& origin) const {
     const mjData* d = data_.get();
-    const std::size_t g = static_cast<std::size_t>(objectGeom_);
+    const std::size_t b = static_cast<std::size_t>(objectBody_);
     for (int r = 0; r < 3; ++r) {
-      origin[r] = d->geom_xpos[3 * g + static_cast<std::size_t>(r)];
+      origin[r] = d->xpos[3 * b + static_cast<std::size_t>(r)];
       for (int c = 0; c < 3; ++c)
-        world_R_body(r, c) = d->geom_xmat[9 * g + static_cast<std::size_t>(3 * r + c)];
+        world_R_body(r, c) = d->xmat[9 * b + static_cast<std::size_t>(3 * r + c)];
     }
   }
 
@@ -286,10 +290,12 @@ class Engine {
   std::unique_ptr<mjModel, ModelDeleter> model_;
   std::unique_ptr<mjData, DataDeleter> data_;
   ContactMapping mapping_;
-  int objectBody_ = -1, objectGeom_ = -1;
+  int objectBody_ = -1;
+  std::vector<Polygon2> pieces_;  // a polygon's convex pieces (body frame), else empty
   int objectQpos_ = 0, objectDof_ = 0;
   std::vector<int> tipQpos_, tipDof_, tipMocap_;  // per fingertip: first of x, y, z
   std::vector<int> geomTip_;                      // per geom: fingertip index, -1: none
+  mutable std::vector<unsigned char> touched_;    // per fingertip: counted by contacts()
   double boundRadius_ = 0.0;                      // object's bounding radius about its origin
   mutable PointMatrix P_, V_;
   double time_ = 0.0;
@@ -310,13 +316,6 @@ inline Engine::Engine(const World& world, int fingertips, const FingertipSource&
                           << " fingertips, expected " << fingertips);
   world_.validate(fingertips);
   options_.validate();
-  // The scene below has a box or a cylinder geom; a non-convex outline needs its convex
-  // pieces (geometry/convex_partition.hpp) as mesh geoms, not done yet.
-  DELTAARRAY_CHECK(world_.object.shape != ObjectShape::kPolygon,
-                   kWhere << ": polygon objects are not supported yet (convex pieces as meshes: "
-                             "issue 27), got a "
-                          << world_.object.footprintDescription()
-                          << " (hint: a cuboid or a disk, or the Simbody engine)");
   DELTAARRAY_CHECK(world_.contact.staticFriction == world_.contact.dynamicFriction,
                    kWhere << ": MuJoCo has one Coulomb friction coefficient, so the world's "
                           << "static friction (" << world_.contact.staticFriction
@@ -327,7 +326,10 @@ inline Engine::Engine(const World& world, int fingertips, const FingertipSource&
                           << "contact stiffness at (hint: set Options::referenceLoad, N per "
                           << "contact)");
   const ObjectSpec& o = world_.object;
-  boundRadius_ = std::hypot(0.5 * o.sizeX, 0.5 * o.sizeY, 0.5 * o.thickness);
+  boundRadius_ = std::hypot(o.footprintCircumradius(), 0.5 * o.thickness);
+  // MuJoCo collides a sphere with a mesh through the mesh's convex hull: a polygon goes in as
+  // its convex pieces.
+  if (o.shape == ObjectShape::kPolygon) pieces_ = convexPartition(*o.planarShape);
   P_.setZero(fingertips_, 3);
   V_.setZero(fingertips_, 3);
 
@@ -352,7 +354,6 @@ inline Engine::Engine(const World& world, int fingertips, const FingertipSource&
 
   const mjModel* m = model_.get();
   objectBody_ = mj_name2id(m, mjOBJ_BODY, "object");
-  objectGeom_ = mj_name2id(m, mjOBJ_GEOM, "object");
   const int freeJoint = m->body_jntadr[objectBody_];
   objectQpos_ = m->jnt_qposadr[freeJoint];
   objectDof_ = m->jnt_dofadr[freeJoint];
@@ -360,6 +361,7 @@ inline Engine::Engine(const World& world, int fingertips, const FingertipSource&
   tipDof_.assign(static_cast<std::size_t>(fingertips_), -1);
   tipMocap_.assign(static_cast<std::size_t>(fingertips_), -1);
   geomTip_.assign(static_cast<std::size_t>(m->ngeom), -1);
+  touched_.assign(static_cast<std::size_t>(fingertips_), 0);
   for (int i = 0; i < fingertips_; ++i) {
     const std::string name = "tip" + std::to_string(i);
     const int b = mj_name2id(m, mjOBJ_BODY, name.c_str());
@@ -379,6 +381,8 @@ inline std::string Engine::buildMjcf() const {
   const double mu = world_.contact.dynamicFriction;
   // Frictionless contacts need no tangential rows.
   const int condim = mu > 0.0 ? 3 : 1;
+  const int objectGeoms = std::max(1, static_cast<int>(pieces_.size()));
+  const int contactCapacity = fingertips_ * objectGeoms;
   std::ostringstream x;
   x.precision(17);
   // solref/solimp/impratio are placeholders: reset() writes the mapped values.
@@ -390,27 +394,48 @@ inline std::string Engine::buildMjcf() const {
                                            : (options_.solver == Solver::kCG ? "CG" : "PGS"))
     << "\" iterations=\"" << options_.iterations << "\" tolerance=\"" << options_.tolerance
     << "\"/>\n"
-    // At most one contact per fingertip (sphere-box and sphere-cylinder give one), each of
-    // condim rows.
-    << "  <size nconmax=\"" << fingertips_ << "\" njmax=\"" << condim * fingertips_ << "\"/>\n"
+    // One contact per fingertip and object geom at most (sphere-box, sphere-cylinder and
+    // sphere-convex mesh give one), each of condim rows.
+    << "  <size nconmax=\"" << contactCapacity << "\" njmax=\"" << condim * contactCapacity
+    << "\"/>\n"
     << "  <default><geom margin=\"0\" condim=\"" << condim << "\" friction=\"" << mu
     << " 0 0\" solmix=\"1\"/></default>\n"
-    << "  <worldbody>\n"
+    << "\"/>\n";
+  // A polygon's pieces: prisms of the piece's outline at z = -+ thickness / 2 (body frame).
+  if (!pieces_.empty()) {
+    x << "  <asset>\n";
+    for (std::size_t k = 0; k < pieces_.size(); ++k) {
+      x << "    <mesh name=\"piece" << k << "\" vertex=\"";
+      for (const double z : {-0.5 * o.thickness, 0.5 * o.thickness})
+        for (Eigen::Index v = 0; v < pieces_[k].cols(); ++v)
+          x << pieces_[k](0, v) << " " << pieces_[k](1, v) << " " << z << " ";
+      x << "\"/>\n";
+    }
+    x << "  </asset>\n";
+  }
+  // The inertia about the centre of mass, body axes: fullinertia (Ixx Iyy Izz Ixy Ixz Iyz)
+  // carries a polygon's products of inertia (MuJoCo diagonalises it itself).
+  const Mat3 I = o.inertia();
+  x << "  <worldbody>\n"
     << "    <body name=\"object\">\n"
     << "      <freejoint/>\n"
     << "      <inertial pos=\"" << o.comOffset.x() << " " << o.comOffset.y() << " "
-    << o.comOffset.z() << "\" mass=\"" << o.mass << "\" diaginertia=\"" << o.principalInertia().x()
-    << " " << o.principalInertia().y() << " " << o.principalInertia().z() << "\"/>\n";
-  if (o.shape == ObjectShape::kCuboid) {
-    x << "      <geom name=\"object\" type=\"box\" size=\"" << 0.5 * o.sizeX << " " << 0.5 * o.sizeY
-      << " " << 0.5 * o.thickness << "\"";
-  } else {
-    x << "      <geom name=\"object\" type=\"cylinder\" size=\"" << o.radius() << " "
-      << 0.5 * o.thickness << "\"";
-  }
+    << o.comOffset.z() << "\" mass=\"" << o.mass << "\" fullinertia=\"" << I(0, 0) << " " << I(1, 1)
+    << " " << I(2, 2) << " " << I(0, 1) << " " << I(0, 2) << " " << I(1, 2) << "\"/>\n";
   // The object collides with fingertips only (contype 0, conaffinity 1); fingertips
   // (contype 1, conaffinity 0) never with each other.
-  x << " contype=\"0\" conaffinity=\"1\"/>\n    </body>\n";
+  const char* const collides = " contype=\"0\" conaffinity=\"1\"/>\n";
+  if (o.shape == ObjectShape::kCuboid) {
+    x << "      <geom type=\"box\" size=\"" << 0.5 * o.sizeX << " " << 0.5 * o.sizeY << " "
+      << 0.5 * o.thickness << "\"" << collides;
+  } else if (o.shape == ObjectShape::kDisk) {
+    x << "      <geom type=\"cylinder\" size=\"" << o.radius() << " " << 0.5 * o.thickness << "\""
+      << collides;
+  } else {
+    for (std::size_t k = 0; k < pieces_.size(); ++k)
+      x << "      <geom type=\"mesh\" mesh=\"piece" << k << "\"" << collides;
+  }
+  x << "    </body>\n";
   // Fingertip bodies: light, on slide joints of large armature (contact forces do not move
   // them within a step: 1e4 kg against the object's grams), or mocap.
   for (int i = 0; i < fingertips_; ++i) {
@@ -656,11 +681,12 @@ inline ContactSummary Engine::contacts(FingertipFrame* frame) const {
   Vec3 origin;
   for (int k = 0; k < 3; ++k)
     origin[k] = d->qpos[objectQpos_ + k];
+  std::fill(touched_.begin(), touched_.end(), 0);
   for (int c = 0; c < d->ncon; ++c) {
     const mjContact& con = d->contact[c];
     const double depth = -con.dist;
     if (!(depth > 0.0) || con.efc_address < 0) continue;
-    const bool objectSecond = con.geom2 == objectGeom_;
+    const bool objectSecond = geomTip_[static_cast<std::size_t>(con.geom1)] >= 0;
     const int tip = geomTip_[static_cast<std::size_t>(objectSecond ? con.geom1 : con.geom2)];
     if (tip < 0) continue;
     mjtNum local[6];
@@ -675,15 +701,22 @@ inline ContactSummary Engine::contacts(FingertipFrame* frame) const {
     const Vec3 pos(con.pos[0], con.pos[1], con.pos[2]);   // midway between the surfaces
     out.force += f;
     out.torque += (pos - origin).cross(f);
-    ++out.contacts;
+    // A fingertip counts once, however many of a polygon's pieces it touches.
+    unsigned char& seen = touched_[static_cast<std::size_t>(tip)];
+    out.contacts += seen == 0;
+    seen = 1;
     out.normalForce += local[0];
     out.maxPenetration = std::max(out.maxPenetration, depth);
     out.potentialEnergy += mapping_.elasticEnergy(depth);
+    // A fingertip over the edge between two of a polygon's pieces touches both: its force is
+    // their sum, its normal, point and depth the deeper contact's.
     if (frame) {
-      frame->forces.row(tip) = f.transpose();
-      frame->normals.row(tip) = normal.transpose();
-      frame->points.row(tip) = (pos + 0.5 * depth * normal).transpose();
-      frame->depths[tip] = depth;
+      frame->forces.row(tip) += f.transpose();
+      if (depth > frame->depths[tip]) {
+        frame->normals.row(tip) = normal.transpose();
+        frame->points.row(tip) = (pos + 0.5 * depth * normal).transpose();
+        frame->depths[tip] = depth;
+      }
     }
   }
   return out;
