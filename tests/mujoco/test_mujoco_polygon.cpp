@@ -83,6 +83,33 @@ double speedAlongX(const ObjectTrajectory& trajectory) {
   return computeMetrics(trajectory, mo).averageSpeedAlong;
 }
 
+// The body MuJoCo compiled: one mesh geom per convex piece, and the shape's mass and full
+// inertia (the parallelogram's has products of inertia: MuJoCo diagonalises it into
+// body_inertia and body_iquat), not the meshes'.
+TEST(MujocoPolygon, TheBodyIsTheConvexPiecesWithTheShapesInertia) {
+  World w;
+  w.object = star();
+  const FunctionSource source = deltaarray::test::stillSource(kPolygonGrid);
+  const mujoco::Engine starEngine(w, 64, source);
+  const int pieces = static_cast<int>(convexPartition(*w.object.planarShape).size());
+  EXPECT_GT(pieces, 1);  // a non-convex outline
+  EXPECT_EQ(starEngine.model()->ngeom, 64 + pieces);
+  w.object = ObjectSpec::shaped(benchmarkShape("parallelogram"));
+  const Mat3 I = w.object.inertia();
+  ASSERT_GT(std::abs(I(0, 1)), 0.01 * I(0, 0));  // not principal in the body axes
+  const mujoco::Engine e(w, 64, source);
+  const mjModel* m = e.model();
+  const int b = mj_name2id(m, mjOBJ_BODY, "object");
+  EXPECT_DOUBLE_EQ(m->body_mass[b], w.object.mass);
+  const Eigen::Quaterniond q(m->body_iquat[4 * b], m->body_iquat[4 * b + 1],
+                             m->body_iquat[4 * b + 2], m->body_iquat[4 * b + 3]);
+  const Vec3 principal(m->body_inertia[3 * b], m->body_inertia[3 * b + 1],
+                       m->body_inertia[3 * b + 2]);
+  const Mat3 R = q.normalized().toRotationMatrix();
+  const Mat3 compiled = R * principal.asDiagonal() * R.transpose();
+  EXPECT_LT((compiled - I).norm(), 1e-9 * I.norm()) << compiled << "\n vs\n" << I;
+}
+
 TEST(MujocoPolygon, TheStarRestsAtItsWeightAndStaysPut) {
   const ObjectSpec s = star();
   PolygonRested r(s, 3.0);
