@@ -323,9 +323,9 @@ TEST(PoseFeedback, RejectsBadInputNamingTheFunctionAndTheValue) {
   o.rotationShare = 0.0;
   expectInvalid([&] { da::PoseFeedback(goal, 0.05, 0.07, o); }, "rotationShare must be in (0, 1)");
   o = {};
-  o.symmetry = 0;
+  o.symmetry = -1;
   expectInvalid([&] { da::PoseFeedback(goal, 0.05, 0.07, o); },
-                "PoseFeedback: options.symmetry must be >= 1");
+                "PoseFeedback: options.symmetry must be >= 0");
   da::PoseFeedback f(goal, 0.05, 0.07);
   f.measure(Pose2(0.0, 0.1, 0.2));
   const Twist2 before = f.command();

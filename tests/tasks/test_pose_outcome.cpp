@@ -58,8 +58,8 @@ TEST(PoseOutcome, HeadingsWrapAndRespectTheShapesSymmetry) {
   EXPECT_NEAR(da::poseOutcome(turned, da::Pose2(0, 0, da::kPi), tolerance).headingError,
               0.01 - da::kPi / 2, 1e-12);  // wrapped: the short way round
   EXPECT_TRUE(da::poseOutcome(turned, da::Pose2(0, 0, 0), tolerance, 4).timeToGoal.has_value());
-  da::test::expectInvalid([&] { da::poseOutcome(turned, da::Pose2(), tolerance, 0); },
-                          "poseError: symmetry must be >= 1, got 0");
+  da::test::expectInvalid([&] { da::poseOutcome(turned, da::Pose2(), tolerance, -1); },
+                          "poseError: symmetry must be >= 0 (0: continuous), got -1");
   da::test::expectInvalid([&] { da::poseOutcome(da::ObjectTrajectory{}, da::Pose2(), tolerance); },
                           "poseOutcome: the trajectory is empty");
   da::test::expectInvalid(

@@ -105,7 +105,7 @@ TEST(PoseError, DistanceAndHeadingToTheNearestEquivalentGoal) {
               80 * da::kRadPerDeg, 1e-12);
   EXPECT_TRUE(da::within(e, {0.005, 1.01 * da::kRadPerDeg}));
   EXPECT_FALSE(da::within(e, {0.0049, 1.01 * da::kRadPerDeg}));
-  da::test::expectInvalid([&] { da::poseError(goal, goal, 0); }, "poseError: symmetry");
+  da::test::expectInvalid([&] { da::poseError(goal, goal, -1); }, "poseError: symmetry");
 }
 
 TEST(EvaluatePoses, FinalErrorsTimesToGoalAndFailuresCountedApart) {

@@ -92,7 +92,9 @@ struct PoseFeedbackOptions {
   /// (1 - share) maxSpeed, the angular-speed cap share maxSpeed / footprintRadius.
   double rotationShare = 0.5;
   /// n >= 1: the footprint looks the same after a turn of 2 pi / n (a rectangle 2, a square
-  /// 4, an equilateral triangle 3), so the heading goal is the nearest of goal.yaw + 2 pi k / n.
+  /// 4, an equilateral triangle 3), so the heading goal is the nearest of goal.yaw + 2 pi k / n;
+  /// 0: continuous symmetry (a disk), every heading meets the goal (heading error 0). The
+  /// object's own: ObjectSpec::symmetryOrder().
   int symmetry = 1;
   /// Holding a reached goal (see PoseHoldOptions; on by default).
   PoseHoldOptions hold;
@@ -103,7 +105,7 @@ struct PoseFeedbackOptions {
 ///
 /// For a measured pose (p, theta) and an optional feed-forward twist (v_ff, omega_ff):
 /// @code
-/// e_theta = wrapAngle(goal.yaw - theta, 2 pi / n)              // in (-pi / n, pi / n]
+/// e_theta = wrapAngle(goal.yaw - theta, 2 pi / n)              // in (-pi / n, pi / n]; n = 0: 0
 /// v       = v_ff + k_p (goal.position - p),   |v| capped at maxLinearSpeed()
 /// omega   = omega_ff + k_theta e_theta,       |omega| capped at maxAngularSpeed()
 /// V_i     = v + omega x r_i,   r_i = p_i - c, shortened to length R beyond R
@@ -155,7 +157,7 @@ class PoseFeedback {
   /// @param options gains, rotation share and symmetry (see PoseFeedbackOptions).
   /// @throws invalid_argument for a goal outside the position range (core/ranges.hpp), a
   ///   non-positive maxSpeed, footprintRadius or gain, a rotation share outside (0, 1), a
-  ///   symmetry < 1, or hold tolerances that are not > 0, whose release tolerances are below
+  ///   negative symmetry, or hold tolerances that are not > 0, whose release tolerances are below
   ///   them, whose fallback band is inside the tight one, or a negative settle or patience.
   PoseFeedback(const Pose2& goal, double maxSpeed, double footprintRadius,
                const PoseFeedbackOptions& options = {}) {
@@ -167,9 +169,9 @@ class PoseFeedback {
         std::isfinite(options.rotationShare) && options.rotationShare > 0.0 &&
             options.rotationShare < 1.0,
         "PoseFeedback: options.rotationShare must be in (0, 1), got " << options.rotationShare);
-    DELTAARRAY_CHECK(options.symmetry >= 1,
-                     "PoseFeedback: options.symmetry must be >= 1 (turns of 2 pi / n that leave "
-                     "the footprint unchanged), got "
+    DELTAARRAY_CHECK(options.symmetry >= 0,
+                     "PoseFeedback: options.symmetry must be >= 0 (turns of 2 pi / n that leave "
+                     "the footprint unchanged; 0: every turn), got "
                          << options.symmetry);
     checkHold(options.hold);
     setGoal(goal);
@@ -178,7 +180,6 @@ class PoseFeedback {
     options_ = options;
     maxLinear_ = (1.0 - options.rotationShare) * maxSpeed;
     maxAngular_ = options.rotationShare * maxSpeed / footprintRadius;
-    symmetryPeriod_ = kTwoPi / options.symmetry;
   }
 
   /// VelocityField: v + omega x r for the current command, r = @p world_p - c shortened to
@@ -260,10 +261,10 @@ class PoseFeedback {
   }
 
   /// The heading error to the nearest equivalent goal heading, rad in (-pi / n, pi / n]:
-  /// wrapAngle(goal.yaw - @p yaw, 2 pi / n). Not validated (NaN in, NaN out).
+  /// symmetricHeadingError(goal.yaw - @p yaw, n) (0 for continuous symmetry, n = 0). Not
+  /// validated (NaN in, NaN out).
   double headingError(double yaw) const {
-    return options_.symmetry == 1 ? wrapAngle(goal_.yaw - yaw)
-                                  : wrapAngle(goal_.yaw - yaw, symmetryPeriod_);
+    return symmetricHeadingError(goal_.yaw - yaw, options_.symmetry);
   }
 
   /// Replaces the goal (a path's reference each tick, PathTracker); the hold ends until the
@@ -302,7 +303,6 @@ class PoseFeedback {
   PoseFeedbackOptions options_;
   double maxLinear_ = 0.5;
   double maxAngular_ = 0.5;
-  double symmetryPeriod_ = kTwoPi;
   Twist2 command_;
   Vec2 center_ = Vec2::Zero();
   bool holding_ = false;

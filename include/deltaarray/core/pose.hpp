@@ -33,6 +33,16 @@ inline double wrapAngle(double angle, double period) {
   return r;
 }
 
+/// The heading error @p angle (rad) to the nearest equivalent heading of a footprint of
+/// @p symmetry-fold symmetry (it looks the same after a turn of 2 pi / symmetry): wrapped to
+/// (-pi / symmetry, pi / symmetry]. @p symmetry 0 is continuous symmetry (a disk; as
+/// PlanarShape::kContinuousSymmetry): every heading is equivalent, the error is 0. @p symmetry
+/// must be >= 0 (not checked).
+inline double symmetricHeadingError(double angle, int symmetry) {
+  if (symmetry == 0) return 0.0 * angle;  // NaN stays NaN
+  return symmetry == 1 ? wrapAngle(angle) : wrapAngle(angle, kTwoPi / symmetry);
+}
+
 /// The planar vector omega x r for omega about +z: omega (-r_y, r_x).
 inline Vec2 crossZ(double omega, const Vec2& r) {
   return Vec2(-omega * r.y(), omega * r.x());

@@ -36,8 +36,9 @@ struct ReplayInfo {
   std::string title;          ///< the page's first line
   std::optional<Pose2> goal;  ///< the goal (unset: none)
   bool goalHeading = true;    ///< false: a goal position only
-  int symmetry = 1;  ///< the object looks the same after 2 pi / symmetry (its heading error)
-  FaultSet faults;   ///< the scene's faults, unknown to the controller
+  /// the object looks the same after 2 pi / symmetry (its heading error; 0: continuous)
+  int symmetry = 1;
+  FaultSet faults;  ///< the scene's faults, unknown to the controller
 };
 
 /// The goal a field steers to, if it tells: a pose feedback's pose, a position feedback's
@@ -198,7 +199,7 @@ bool saveReplay(const std::string& path, const Controller& controller, const Obj
   io::setReplayOutcome(scene, status, trajectory);
   if (scene.goal && scene.goalHeading)
     scene.finalHeadingError =
-        wrapAngle(trajectory.back().heading() - scene.goal->yaw, kTwoPi / info.symmetry);
+        symmetricHeadingError(trajectory.back().heading() - scene.goal->yaw, info.symmetry);
   io::writeReplay(path, scene, trajectory, fingertips);
   return true;
 }

@@ -161,6 +161,17 @@ struct ObjectSpec {
     return shape == ObjectShape::kCuboid ? 0.5 * std::hypot(sizeX, sizeY) : radius();
   }
 
+  /// The footprint's symmetry order n: a turn of 2 pi / n about the geometric centre maps it
+  /// onto itself, so pose tasks and PoseFeedback take heading errors modulo 2 pi / n
+  /// (PoseFeedbackOptions::symmetry, poseError). A polygon: its PlanarShape's declared order;
+  /// a cuboid: 4 when square, else 2; a disk: PlanarShape::kContinuousSymmetry (0, every
+  /// heading is equivalent). comOffset does not change it (the footprint is what is seen).
+  int symmetryOrder() const {
+    if (shape == ObjectShape::kPolygon) return planarShape->symmetryOrder();
+    if (shape == ObjectShape::kDisk) return PlanarShape::kContinuousSymmetry;
+    return sizeX == sizeY ? 4 : 2;
+  }
+
   /// Principal moments of inertia about the centre of mass (body axes), kg m^2: those of the
   /// uniform shape about its centroid, whatever comOffset is.
   ///

@@ -73,12 +73,14 @@ struct PoseTolerance {
 };
 
 /// The error of @p pose against @p goal for a footprint of @p symmetry-fold symmetry (it
-/// looks the same after a turn of 2 pi / symmetry; a square: 4), as PoseFeedback measures it.
-/// @throws invalid_argument for a symmetry < 1.
+/// looks the same after a turn of 2 pi / symmetry; a square: 4; ObjectSpec::symmetryOrder()),
+/// as PoseFeedback measures it. Symmetry 0 is continuous (a disk): the heading error is 0.
+/// @throws invalid_argument for a negative symmetry.
 inline PoseError poseError(const Pose2& pose, const Pose2& goal, int symmetry = 1) {
-  DELTAARRAY_CHECK(symmetry >= 1, "poseError: symmetry must be >= 1, got " << symmetry);
+  DELTAARRAY_CHECK(symmetry >= 0,
+                   "poseError: symmetry must be >= 0 (0: continuous), got " << symmetry);
   return {(pose.position() - goal.position()).norm(),
-          std::abs(wrapAngle(goal.yaw - pose.yaw, kTwoPi / symmetry))};
+          std::abs(symmetricHeadingError(goal.yaw - pose.yaw, symmetry))};
 }
 
 /// True when both errors of @p e are within @p tolerance.
@@ -100,7 +102,7 @@ struct PoseErrorTrace {
 
 /// The errors of every kept sample of @p outcome against @p goal (poseError).
 /// @throws invalid_argument when the path, headings and times differ in length, or for a
-///   symmetry < 1.
+///   negative symmetry.
 inline PoseErrorTrace poseErrorTrace(const TranslationOutcome& outcome, const Pose2& goal,
                                      int symmetry = 1) {
   DELTAARRAY_CHECK(
@@ -136,8 +138,8 @@ struct PoseOutcome {
 
 /// The outcome of @p trajectory (every sample of a rollout) against @p goal.
 /// @throws invalid_argument for an empty trajectory, a goal that is not finite or outside
-///   the position range (core/ranges.hpp), a tolerance that is not positive, or a symmetry
-///   < 1.
+///   the position range (core/ranges.hpp), a tolerance that is not positive, or a negative
+///   symmetry.
 inline PoseOutcome poseOutcome(const ObjectTrajectory& trajectory, const Pose2& goal,
                                const PoseTolerance& tolerance, int symmetry = 1) {
   DELTAARRAY_CHECK(!trajectory.empty(), "poseOutcome: the trajectory is empty");
@@ -152,7 +154,7 @@ inline PoseOutcome poseOutcome(const ObjectTrajectory& trajectory, const Pose2& 
     const PoseError e = poseError(pose, goal, symmetry);
     if (!o.timeToGoal && within(e, tolerance)) o.timeToGoal = trajectory[k].t;
     o.positionError = e.position;
-    o.headingError = wrapAngle(pose.yaw - goal.yaw, kTwoPi / symmetry);
+    o.headingError = symmetricHeadingError(pose.yaw - goal.yaw, symmetry);
   }
   return o;
 }
@@ -177,7 +179,8 @@ LastCycleErrors lastCycleErrorsOf(std::size_t n, const Pose2& goal, double perio
   DELTAARRAY_CHECK(n > 0, where << ": expected at least one sample, got none");
   DELTAARRAY_CHECK(goal.isFinite(), where << ": expected a finite goal, got " << goal);
   checkPositive(period, where, "period (s)");
-  DELTAARRAY_CHECK(symmetry >= 1, where << ": symmetry must be >= 1, got " << symmetry);
+  DELTAARRAY_CHECK(symmetry >= 0,
+                   where << ": symmetry must be >= 0 (0: continuous), got " << symmetry);
   double tLast = 0.0;
   Pose2 pose;
   sample(n - 1, tLast, pose);
@@ -206,7 +209,7 @@ LastCycleErrors lastCycleErrorsOf(std::size_t n, const Pose2& goal, double perio
 /// gait's period; times in (t_last - period, t_last]), for a footprint of @p symmetry-fold
 /// symmetry (poseError).
 /// @throws invalid_argument for an empty trajectory, a non-finite goal, a period that is not
-///   > 0, or a symmetry < 1.
+///   > 0, or a negative symmetry.
 inline LastCycleErrors lastCycleErrors(const ObjectTrajectory& trajectory, const Pose2& goal,
                                        double period, int symmetry = 1) {
   return detail::lastCycleErrorsOf(trajectory.size(), goal, period, symmetry, "lastCycleErrors",
@@ -266,7 +269,7 @@ struct PoseEvaluation {
 /// Evaluates @p outcomes against the goals of @p tasks (same order) for a footprint of
 /// @p symmetry-fold symmetry. Times to goal need kept paths (NaN otherwise), and so do the
 /// errors over the last gait cycle, computed for a @p gaitPeriod (s) > 0 (0: not computed).
-/// @throws invalid_argument when the sizes differ, for a symmetry < 1 or for a gait period
+/// @throws invalid_argument when the sizes differ, for a negative symmetry or for a gait period
 ///   that is negative or not finite.
 inline PoseEvaluation evaluatePoses(const std::vector<TranslationOutcome>& outcomes,
                                     const std::vector<PoseTask>& tasks, int symmetry,
@@ -420,12 +423,14 @@ struct TrackingErrors {
 
 /// The errors of @p outcome's kept samples at times t >= @p from (s) against @p path: the
 /// pose seen from the reference, e = between(path.pose(t), pose) (PathTracker::error):
-/// cross-track |e.y|, along-track |e.x|, heading |wrapAngle(e.yaw, 2 pi / symmetry)|. Zero
+/// cross-track |e.y|, along-track |e.x|, heading |symmetricHeadingError(e.yaw,
+/// symmetry)|. Zero
 /// errors and no samples when none is that late.
-/// @throws invalid_argument for a path not kept (keepPath) or a symmetry < 1.
+/// @throws invalid_argument for a path not kept (keepPath) or a negative symmetry.
 inline TrackingErrors trackingErrors(const PosePath& path, const TranslationOutcome& outcome,
                                      double from, int symmetry = 1) {
-  DELTAARRAY_CHECK(symmetry >= 1, "trackingErrors: symmetry must be >= 1, got " << symmetry);
+  DELTAARRAY_CHECK(symmetry >= 0,
+                   "trackingErrors: symmetry must be >= 0 (0: continuous), got " << symmetry);
   DELTAARRAY_CHECK(
       outcome.headings.size() == outcome.path.size() && outcome.times.size() == outcome.path.size(),
       "trackingErrors: expected a kept path (keepPath) with one heading and time per sample");
@@ -434,7 +439,7 @@ inline TrackingErrors trackingErrors(const PosePath& path, const TranslationOutc
   for (std::size_t k = 0; k < outcome.path.size(); ++k) {
     if (outcome.times[k] < from) continue;
     const Pose2 err = between(path.pose(outcome.times[k]), poseAt(outcome, k));
-    const double heading = std::abs(wrapAngle(err.yaw, kTwoPi / symmetry));
+    const double heading = std::abs(symmetricHeadingError(err.yaw, symmetry));
     cross2 += err.y * err.y;
     along2 += err.x * err.x;
     heading2 += heading * heading;
