@@ -111,6 +111,31 @@ if(DELTAARRAY_BUILD_TESTS)
         "-DEXPECT=translate: --engine expects one of simbody.mujoco, got 'bullet'"
         -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_usage_error.cmake)
     set_tests_properties(example.translate_unknown_engine PROPERTIES LABELS example TIMEOUT 60)
+    # --shape takes the ten benchmark names and lists them; --polygon a simple counter-clockwise
+    # outline, else a usage error naming the flag (each exits before anything runs).
+    set(_translate_usage
+      "unknown_shape|--shape|blob|translate: --shape expects one of block.cross.diamond.hexagon.star.triangle.parallelogram.semicircle.trapezium.disc, got 'blob'"
+      "polygon_too_few|--polygon|0,0%3B0.05,0|translate: --polygon expects at least 3 points x1,y1.x2,y2.* got 2"
+      "polygon_not_numbers|--polygon|0,0%3B0.05,zero%3B0,0.05|translate: --polygon expects points x1,y1.x2,y2.* got '0.05,zero'"
+      "polygon_self_intersecting|--polygon|0,0%3B0.06,0.04%3B0.06,0%3B0,0.05|translate: --polygon expects a simple counter-clockwise outline: PlanarShape::polygon: expected a simple outline \\(no self-intersection\\)"
+      "polygon_clockwise|--polygon|0,0%3B0,0.05%3B0.05,0|translate: --polygon expects a simple counter-clockwise outline: PlanarShape::polygon: expected a counter-clockwise outline"
+      "shape_and_polygon|--shape|star|--polygon|0,0%3B0.05,0%3B0,0.05|translate: --shape and --polygon are exclusive")
+    foreach(_case IN LISTS _translate_usage)
+      string(FIND "${_case}" "|" _bar)
+      string(SUBSTRING "${_case}" 0 ${_bar} _name)
+      math(EXPR _bar "${_bar} + 1")
+      string(SUBSTRING "${_case}" ${_bar} -1 _rest)
+      string(FIND "${_rest}" "|translate: " _at REVERSE)
+      string(SUBSTRING "${_rest}" 0 ${_at} _args)
+      math(EXPR _at "${_at} + 1")
+      string(SUBSTRING "${_rest}" ${_at} -1 _expect)
+      add_test(NAME example.translate_${_name}
+        COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:translate>
+          "-DARGS=${_args}|--out|${CMAKE_BINARY_DIR}/example-out/translate_${_name}"
+          "-DEXPECT=${_expect}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_usage_error.cmake)
+      set_tests_properties(example.translate_${_name} PROPERTIES LABELS example TIMEOUT 60)
+    endforeach()
     # The paper's open-loop attractor runs too (no accuracy asked of it here).
     add_test(NAME example.translate_attractor
       COMMAND translate --policy attractor --out ${CMAKE_BINARY_DIR}/example-out/translate_attractor)

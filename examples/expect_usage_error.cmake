@@ -3,8 +3,10 @@
 #
 #   cmake -DPROGRAM=<exe> -DARGS="--threads|-1" -DEXPECT=<regex> -P expect_usage_error.cmake
 #
-# ARGS separates the program's arguments with '|' (a ';' would split the ctest command).
+# ARGS separates the program's arguments with '|' (a ';' would split the ctest command); a
+# ';' inside an argument is written %3B.
 string(REPLACE "|" ";" args "${ARGS}")
+string(REPLACE "%3B" "\\;" args "${args}")
 execute_process(COMMAND "${PROGRAM}" ${args}
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 60)
 if(NOT rc STREQUAL "2")

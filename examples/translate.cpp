@@ -9,6 +9,7 @@
 ///   translate [--out DIR] [--seed N] [--ticks N] [--policy pose|attractor|feedback]
 ///             [--gain K] [--footprint auto|on|off] [--margin M] [--hold on|off] [--defects]
 ///             [--start X,Y] [--goal X,Y[,YAW_DEG]] [--engine simbody|mujoco]
+///             [--shape NAME | --polygon "X1,Y1;X2,Y2;..."]
 ///
 /// Start and goal (position and heading) are drawn from --seed unless given (metres and degrees,
 /// world frame). Policies: `pose` (the default and the most accurate) closes the loop on the
@@ -20,12 +21,18 @@
 /// reached (PoseHoldOptions), so the object stays put; off keeps the gait running. Besides the
 /// final sample, the errors over the last gait cycle (mean and largest) are reported. --defects
 /// adds the paper's z-defects: base offsets uniform in (-d2/4, d2/4), drawn from the seed.
+/// --shape NAME carries one of the ten benchmark parts instead (geometry/benchmark_shapes.hpp:
+/// block, cross, ..., disc; the area of the plate), --polygon any simple counter-clockwise
+/// outline (metres, body frame; 10 mm thick, 0.1 kg). Pose goals are met at any heading the
+/// outline's symmetry makes equivalent (ObjectSpec::symmetryOrder; the default square plate:
+/// 4). An engine that cannot carry a polygon refuses it by name before anything runs.
 
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/engines/engines.hpp>
 #include <deltaarray/field/field.hpp>
 #include <deltaarray/gait/gait.hpp>
+#include <deltaarray/geometry/benchmark_shapes.hpp>
 #include <deltaarray/grid/grid.hpp>
 #include <deltaarray/io/io.hpp>
 #include <deltaarray/kinematics/kinematics.hpp>
@@ -72,6 +79,8 @@ struct Args {
   std::optional<Vec2> start;
   std::optional<examples::PoseArg> goal;
   std::string engine = defaultEngine();
+  std::optional<std::string> shape;    // a benchmark part (geometry/benchmark_shapes.hpp)
+  std::optional<PlanarShape> polygon;  // --polygon's outline, checked
 };
 
 // The command line, through the examples' shared parser (common/cli.hpp).
@@ -96,7 +105,25 @@ Args parse(int argc, char** argv) {
       .point("--start", a.start, "m", "start, world frame (default: drawn from --seed)")
       .pose("--goal", a.goal, "m", "goal, world frame (default: drawn from --seed)")
       .choice("--engine", a.engine, engineNames(), "the physics engine");
+  std::vector<std::string> shapes(benchmarkShapeNames().begin(), benchmarkShapeNames().end());
+  std::optional<std::vector<Vec2>> vertices;
+  cli.choice("--shape", a.shape, shapes,
+             "carry this benchmark part instead of the cuboid plate (the plate's area)")
+      .points("--polygon", vertices, 3, "m",
+              "carry this simple counter-clockwise outline instead (body frame; 10 mm thick, "
+              "0.1 kg)");
   cli.parse(argc, argv);
+  if (a.shape && vertices) cli.fail("--shape and --polygon are exclusive: give one");
+  if (vertices) {
+    Polygon2 outline(2, static_cast<Eigen::Index>(vertices->size()));
+    for (std::size_t k = 0; k < vertices->size(); ++k)
+      outline.col(static_cast<Eigen::Index>(k)) = (*vertices)[k];
+    try {
+      a.polygon = PlanarShape::polygon(outline, kBenchmarkShapeThickness, kBenchmarkShapeMass);
+    } catch (const invalid_argument& e) {
+      cli.fail(std::string("--polygon expects a simple counter-clockwise outline: ") + e.what());
+    }
+  }
   a.ticks = static_cast<int>(ticks);
   return a;
 }
@@ -127,7 +154,10 @@ template <typename Engine>
 int translate(const Args& args) {
   const Grid grid(Grid::kDefaultSpacing);
   const double side = std::sqrt(9.0 * grid.cellArea());
-  const ObjectSpec obj = ObjectSpec::cuboid(side, side, 0.010, 0.10);
+  const ObjectSpec obj = args.polygon ? ObjectSpec::shaped(*args.polygon)
+                         : args.shape ? ObjectSpec::shaped(benchmarkShape(*args.shape))
+                                      : ObjectSpec::cuboid(side, side, 0.010, 0.10);
+  const int symmetry = obj.symmetryOrder();  // goal headings equivalent under the outline
   // The seed's task, drawn as the experiments draw theirs (start and goal at least two
   // spacings apart, the object over the array at any heading); --start and --goal override it.
   const TaskRegion region(grid, obj.footprintCircumradius() + 0.005, TaskRegion::Shape::kDisc);
@@ -144,7 +174,7 @@ int translate(const Args& args) {
   const bool pose = args.policy == "pose";
   const double gain = args.gain.value_or(attractor ? 2.0 : 3.0);
   const bool footprint = args.footprint == "on" || (args.footprint == "auto" && pose);
-  PoseControlSettings posePolicy = simulatedPoseControl();  // docs/results.md
+  PoseControlSettings posePolicy = simulatedPoseControl(symmetry);  // docs/results.md
   posePolicy.law.hold.enabled = args.hold == "on";
   World world;
   world.object = obj;
@@ -186,7 +216,7 @@ int translate(const Args& args) {
     const Stopwatch t0;
     RolloutResult result = sim.rollout(rq);
     wall = t0.seconds();
-    const PoseOutcome o = poseOutcome(result.trajectory, goal, kAtGoal);
+    const PoseOutcome o = poseOutcome(result.trajectory, goal, kAtGoal, symmetry);
     std::ostringstream c;
     c << std::fixed << std::setprecision(2) << args.policy
       << (footprint ? " + footprint activation" : "") << ": " << toString(result.status)
@@ -196,7 +226,7 @@ int translate(const Args& args) {
     caption = c.str();
     writeSvg(args.out + "/path.svg", ctrl, obj, result, goal, caption);
     const std::string replayPath = args.out + "/replay.html";
-    if (report::saveReplay(replayPath, ctrl, obj, result, &fields, {caption, goal}))
+    if (report::saveReplay(replayPath, ctrl, obj, result, &fields, {caption, goal, {}, symmetry}))
       std::printf("wrote %s\n", replayPath.c_str());
     return result;
   };
@@ -218,14 +248,21 @@ int translate(const Args& args) {
   r.trajectory.saveCsv(args.out + "/trajectory.csv");
 
   const ObjectSample& last = r.trajectory.back();
-  const PoseOutcome o = poseOutcome(r.trajectory, goal, kAtGoal);
-  const LastCycleErrors cycle = lastCycleErrors(r.trajectory, goal, ellipse.period);
+  const PoseOutcome o = poseOutcome(r.trajectory, goal, kAtGoal, symmetry);
+  const LastCycleErrors cycle = lastCycleErrors(r.trajectory, goal, ellipse.period, symmetry);
   std::printf("deltaarray translate: 8x8 hex array (spacing %.1f mm), 2-phase gait, %s%s, %s\n",
               grid.spacing() * 1e3, caption.substr(0, caption.find(':')).c_str(),
               args.defects ? ", z-defects" : "", Engine::kName);
-  std::printf("object: cuboid %.1f x %.1f x %.1f mm, %.3f kg (%.1f cells); seed %llu\n",
-              obj.sizeX * 1e3, obj.sizeY * 1e3, obj.thickness * 1e3, obj.mass,
-              obj.footprintArea() / grid.cellArea(), static_cast<unsigned long long>(args.seed));
+  const std::string shapeName = args.polygon ? "polygon" : args.shape.value_or("cuboid");
+  if (obj.shape == ObjectShape::kCuboid)
+    std::printf("object: cuboid %.1f x %.1f x %.1f mm, %.3f kg (%.1f cells); seed %llu\n",
+                obj.sizeX * 1e3, obj.sizeY * 1e3, obj.thickness * 1e3, obj.mass,
+                obj.footprintArea() / grid.cellArea(), static_cast<unsigned long long>(args.seed));
+  else
+    std::printf("object: %s, %s, %.1f mm thick, %.3f kg (%.1f cells), symmetry %d; seed %llu\n",
+                shapeName.c_str(), obj.footprintDescription().c_str(), obj.thickness * 1e3,
+                obj.mass, obj.footprintArea() / grid.cellArea(), symmetry,
+                static_cast<unsigned long long>(args.seed));
   std::printf("start (%.4f, %.4f) m, %.1f deg -> goal (%.4f, %.4f) m, %.1f deg; distance %.4f m\n",
               start.x, start.y, start.yaw * kDegPerRad, goal.x, goal.y, goal.yaw * kDegPerRad,
               (goal.position() - start.position()).norm());
@@ -247,6 +284,18 @@ int translate(const Args& args) {
   auto valid = [&](double v) { return r.ok() ? io::Json(v) : io::Json(nullptr); };
   io::Json summary;
   summary["engine"] = Engine::kName;
+  summary["shape"] = shapeName;          // "cuboid", a benchmark name or "polygon"
+  summary["symmetry_order"] = symmetry;  // 0: continuous (a disk)
+  if (args.polygon) {
+    // As given; the object's position (every pose above) is the outline's centroid.
+    io::Json vertices = io::Json::array();
+    const Polygon2& v = args.polygon->vertices();
+    const Vec2& centroid = args.polygon->inputCentroid();
+    for (Eigen::Index k = 0; k < v.cols(); ++k)
+      vertices.push(std::vector<double>{v(0, k) + centroid.x(), v(1, k) + centroid.y()});
+    summary["polygon_vertices_m"] = vertices;
+    summary["polygon_centroid_m"] = std::vector<double>{centroid.x(), centroid.y()};
+  }
   summary["policy"] = pose ? "pose_feedback" : attractor ? "radial_attractor" : "position_feedback";
   summary["footprint_activation"] = footprint;
   summary["hold"] = pose && posePolicy.law.hold.enabled;

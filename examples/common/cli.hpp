@@ -247,6 +247,51 @@ class Cli {
                });
   }
 
+  /// As choice(), for a value without a default (unset unless given).
+  Cli& choice(const std::string& name, std::optional<std::string>& target,
+              const std::vector<std::string>& choices, const std::string& help) {
+    std::string list;
+    for (const std::string& c : choices)
+      list += (list.empty() ? "" : "|") + c;
+    return add(name, list, help, true, [this, name, list, choices, &target](const std::string& v) {
+      if (std::find(choices.begin(), choices.end(), v) == choices.end())
+        fail(name + " expects one of " + list + ", got '" + v + "'");
+      target = v;
+    });
+  }
+
+  /// Points "x1,y1;x2,y2;..." (unit @p unit): at least @p minCount pairs of finite numbers,
+  /// pairs separated by ';', the numbers of a pair by one ','. Unset unless given.
+  Cli& points(const std::string& name, std::optional<std::vector<deltaarray::Vec2>>& target,
+              std::size_t minCount, const std::string& unit, const std::string& help) {
+    return add(name, "X1,Y1;X2,Y2;...", help, true,
+               [this, name, &target, minCount, unit](const std::string& v) {
+                 std::vector<deltaarray::Vec2> out;
+                 for (std::size_t begin = 0;;) {
+                   const std::size_t semi = v.find(';', begin);
+                   const std::string pair =
+                       v.substr(begin, semi == std::string::npos ? semi : semi - begin);
+                   const std::size_t comma = pair.find(',');
+                   std::optional<double> x, y;
+                   if (comma != std::string::npos) {
+                     x = wholeNumber(pair.substr(0, comma));
+                     y = wholeNumber(pair.substr(comma + 1));
+                   }
+                   if (!x || !y)
+                     fail(name + " expects points x1,y1;x2,y2;... (" + unit + "), got '" + pair +
+                          "' in '" + v + "'");
+                   out.emplace_back(*x, *y);
+                   if (semi == std::string::npos) break;
+                   begin = semi + 1;
+                 }
+                 if (out.size() < minCount)
+                   fail(name + " expects at least " + std::to_string(minCount) +
+                        " points x1,y1;x2,y2;... (" + unit + "), got " +
+                        std::to_string(out.size()) + " in '" + v + "'");
+                 target = std::move(out);
+               });
+  }
+
   /// The output folder --out DIR: parse() creates it and checks that it is writable.
   Cli& out(std::string& dir, const std::string& help) {
     text("--out", dir, "DIR", help);
