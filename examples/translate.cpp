@@ -226,11 +226,7 @@ int translate(const Args& args) {
     caption = c.str();
     writeSvg(args.out + "/path.svg", ctrl, obj, result, goal, caption);
     const std::string replayPath = args.out + "/replay.html";
-    // The replay page does not draw polygon outlines yet (io/, issue 27): none for a polygon.
-    if (obj.shape == ObjectShape::kPolygon)
-      std::printf("no replay.html: the replay does not draw polygon outlines yet\n");
-    else if (report::saveReplay(replayPath, ctrl, obj, result, &fields,
-                                {caption, goal, {}, symmetry}))
+    if (report::saveReplay(replayPath, ctrl, obj, result, &fields, {caption, goal, {}, symmetry}))
       std::printf("wrote %s\n", replayPath.c_str());
     return result;
   };
@@ -323,8 +319,7 @@ int translate(const Args& args) {
   summary["wall_s"] = wall;
   summary["interrupted"] = interruptRequested();  // Ctrl-C: a partial run
   summary.save(args.out + "/summary.json");
-  std::printf("wrote %s: trajectory.csv, path.svg, %ssummary.json\n", args.out.c_str(),
-              obj.shape == ObjectShape::kPolygon ? "" : "replay.html, ");
+  std::printf("wrote %s: trajectory.csv, path.svg, replay.html, summary.json\n", args.out.c_str());
   return r.ok() ? 0 : 1;
 }
 
