@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -127,6 +128,47 @@ BareRollout runTicks(Engine& e, int ticks, double tick,
   }
   out.steps = e.steps();
   return out;
+}
+
+/// An object resting on the 8x8 hex array's level, still fingertips, off-centre and turned
+/// (the Simbody plate test's pose), run for @p seconds at @p options: the resting scene of
+/// the MuJoCo physics and polygon tests.
+struct Rested {
+  HexGrid<8, 8> grid{0.0375};
+  World world;
+  FunctionSource source = stillSource(grid);
+  BareRollout run;
+  std::optional<mujoco::Engine> engine;
+  Rested(const ObjectSpec& object, double seconds, const mujoco::EngineOptions& options = {}) {
+    world.object = object;
+    engine.emplace(world, 64, source, options);
+    engine->reset(levelStart(world.object, source, world.fingertipRadius,
+                             grid.bounds().center() + Vec2(0.004, -0.003), 0.3),
+                  FingertipMotion{});
+    run = runTicks(*engine, static_cast<int>(std::lround(seconds / 0.05)), 0.05);
+  }
+};
+
+/// How far a resting object moved from sample @p settled of @p run (by then at rest) to the
+/// last: horizontally and vertically (m), and its turn about z (rad, magnitude).
+struct RestDrift {
+  double horizontal = 0.0;
+  double vertical = 0.0;
+  double yaw = 0.0;
+};
+inline RestDrift restDrift(const BareRollout& run, std::size_t settled = 10) {
+  DELTAARRAY_CHECK(settled < run.trajectory.size(),
+                   "restDrift: expected a settled sample within the run's "
+                       << run.trajectory.size() << ", got " << settled);
+  const ObjectSample& from = run.trajectory[settled];
+  const ObjectSample& last = run.trajectory.back();
+  RestDrift d;
+  d.horizontal = (last.position - from.position).head<2>().norm();
+  d.vertical = std::abs(last.position.z() - from.position.z());
+  d.yaw = std::abs(rollPitchYaw(last.orientation.toRotationMatrix() *
+                                from.orientation.toRotationMatrix().transpose())
+                       .z());
+  return d;
 }
 
 /// Peak fingertip speed of @p source over @p span s (64 samples).

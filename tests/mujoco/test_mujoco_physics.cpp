@@ -23,6 +23,7 @@ using deltaarray::test::ControllerSource;
 using deltaarray::test::FunctionSource;
 using deltaarray::test::levelStart;
 using deltaarray::test::nineCells;
+using deltaarray::test::Rested;
 using deltaarray::test::runTicks;
 
 using UniformHex = ArrayController<HexGrid<8, 8>, TwoPhase, Ellipse, UniformField>;
@@ -51,24 +52,6 @@ TEST(MujocoContactMapping, MatchesHuntCrossleysRestingDepthAndRestitution) {
   deltaarray::test::expectInvalid([&] { mujoco::mapContact(hc, 0.0, mass, v); }, "referenceLoad");
 }
 
-// The paper's plate resting on 8x8 level fingertips, off-centre and turned (the Simbody
-// test's pose), run for @p seconds at @p options; returns the engine.
-struct Rested {
-  HexGrid<8, 8> grid{0.0375};
-  World world;
-  FunctionSource source = deltaarray::test::stillSource(grid);
-  BareRollout run;
-  std::optional<mujoco::Engine> engine;
-  Rested(const ObjectSpec& object, double seconds, const mujoco::EngineOptions& options = {}) {
-    world.object = object;
-    engine.emplace(world, 64, source, options);
-    engine->reset(levelStart(world.object, source, world.fingertipRadius,
-                             grid.bounds().center() + Vec2(0.004, -0.003), 0.3),
-                  FingertipMotion{});
-    run = runTicks(*engine, static_cast<int>(std::lround(seconds / 0.05)), 0.05);
-  }
-};
-
 TEST(MujocoPhysics, RestingPlateWeighsItsWeightAtTheMappedDepth) {
   Rested r(nineCells(HexGrid<8, 8>(0.0375)), 4.0);
   ASSERT_FALSE(r.run.failure) << *r.run.failure;
@@ -95,14 +78,10 @@ TEST(MujocoPhysics, RestingPlateWeighsItsWeightAtTheMappedDepth) {
   // Drift over the last 3.5 s: the viscous friction below the cone creeps like the
   // regularized Coulomb friction of the Simbody engine (docs/physics.md; Simbody drifts
   // 0.08 mm in this pose at accuracy 1e-2, 0.6 mm at its default 0.1): < 0.2 mm.
-  const ObjectSample& settled = r.run.trajectory[10];
-  const ObjectSample& last = r.run.trajectory.back();
-  EXPECT_LT((last.position - settled.position).head<2>().norm(), 2e-4);
-  EXPECT_LT(std::abs(last.position.z() - settled.position.z()), 1e-6);
-  const double yaw = rollPitchYaw(last.orientation.toRotationMatrix() *
-                                  settled.orientation.toRotationMatrix().transpose())
-                         .z();
-  EXPECT_LT(std::abs(yaw), 0.005);
+  const deltaarray::test::RestDrift drift = deltaarray::test::restDrift(r.run);
+  EXPECT_LT(drift.horizontal, 2e-4);
+  EXPECT_LT(drift.vertical, 1e-6);
+  EXPECT_LT(drift.yaw, 0.005);
 }
 
 TEST(MujocoPhysics, OffsetCentreOfMassIsHeldAtItsTorqueAboutTheGeometricCentre) {

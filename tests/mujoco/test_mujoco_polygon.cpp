@@ -26,6 +26,7 @@ using deltaarray::test::ControllerSource;
 using deltaarray::test::FunctionSource;
 using deltaarray::test::levelStart;
 using deltaarray::test::nineCells;
+using deltaarray::test::Rested;
 using deltaarray::test::runTicks;
 
 using PolygonGrid = HexGrid<8, 8>;
@@ -45,23 +46,6 @@ ObjectSpec nineCellRectangle() {
   v << -hx, hx, hx, -hx, -hy, -hy, hy, hy;
   return ObjectSpec::shaped(PlanarShape::polygon(v, box.thickness, box.mass, 4));
 }
-
-// @p object resting on the level fingertips for @p seconds, off-centre and turned (the plate
-// test's pose).
-struct PolygonRested {
-  World world;
-  FunctionSource source = deltaarray::test::stillSource(kPolygonGrid);
-  BareRollout run;
-  std::optional<mujoco::Engine> engine;
-  PolygonRested(const ObjectSpec& object, double seconds) {
-    world.object = object;
-    engine.emplace(world, 64, source);
-    engine->reset(levelStart(world.object, source, world.fingertipRadius,
-                             kPolygonGrid.bounds().center() + Vec2(0.004, -0.003), 0.3),
-                  FingertipMotion{});
-    run = runTicks(*engine, static_cast<int>(std::lround(seconds / 0.05)), 0.05);
-  }
-};
 
 // @p object carried by the uniform field along +x at 0.05 m/s for @p ticks ticks of 0.05 s
 // from the array's centre.
@@ -112,7 +96,7 @@ TEST(MujocoPolygon, TheBodyIsTheConvexPiecesWithTheShapesInertia) {
 
 TEST(MujocoPolygon, TheStarRestsAtItsWeightAndStaysPut) {
   const ObjectSpec s = star();
-  PolygonRested r(s, 3.0);
+  Rested r(s, 3.0);
   ASSERT_FALSE(r.run.failure) << *r.run.failure;
   const ContactSummary cs = r.engine->contacts();
   const double weight = s.mass * r.world.gravity;
@@ -121,16 +105,12 @@ TEST(MujocoPolygon, TheStarRestsAtItsWeightAndStaysPut) {
   EXPECT_NEAR(cs.normalForce, weight, 0.01 * weight);
   EXPECT_NEAR(cs.force.z(), weight, 1e-3 * weight);
   EXPECT_GE(cs.contacts, 3);
-  const ObjectSample& settled = r.run.trajectory[10];
-  const ObjectSample& last = r.run.trajectory.back();
-  EXPECT_LT((last.position - settled.position).head<2>().norm(), 2e-4);
+  const deltaarray::test::RestDrift drift = deltaarray::test::restDrift(r.run);
+  EXPECT_LT(drift.horizontal, 2e-4);
   // MuJoCo's sphere-mesh depths (MPR, below) wander by a few um as the fingertips'
   // portals change; the plate's analytic box holds 1e-6 m (measured here: 1.5e-6 m).
-  EXPECT_LT(std::abs(last.position.z() - settled.position.z()), 5e-6);
-  const double yaw = rollPitchYaw(last.orientation.toRotationMatrix() *
-                                  settled.orientation.toRotationMatrix().transpose())
-                         .z();
-  EXPECT_LT(std::abs(yaw), 0.005);
+  EXPECT_LT(drift.vertical, 5e-6);
+  EXPECT_LT(drift.yaw, 0.005);
 }
 
 // Not equal: MuJoCo collides a sphere with a box analytically but with a mesh through its
@@ -144,7 +124,7 @@ TEST(MujocoPolygon, TheStarRestsAtItsWeightAndStaysPut) {
 // 3.3e-5 m over 1 s of gait (of 3.2e-2 m travelled, 0.1 %).
 TEST(MujocoPolygon, ARectanglePolygonRestsAndCarriesAsTheCuboid) {
   const ObjectSpec cuboid = nineCells(kPolygonGrid);
-  const PolygonRested box(cuboid, 1.0), poly(nineCellRectangle(), 1.0);
+  const Rested box(cuboid, 1.0), poly(nineCellRectangle(), 1.0);
   ASSERT_FALSE(box.run.failure) << *box.run.failure;
   ASSERT_FALSE(poly.run.failure) << *poly.run.failure;
   const double heightGap =
