@@ -236,28 +236,14 @@ class Cli {
   /// One of @p choices (e.g. --policy pose|attractor|feedback).
   Cli& choice(const std::string& name, std::string& target, const std::vector<std::string>& choices,
               const std::string& help) {
-    std::string list;
-    for (const std::string& c : choices)
-      list += (list.empty() ? "" : "|") + c;
-    return add(name, list, help + " (default " + target + ")", true,
-               [this, name, list, choices, &target](const std::string& v) {
-                 if (std::find(choices.begin(), choices.end(), v) == choices.end())
-                   fail(name + " expects one of " + list + ", got '" + v + "'");
-                 target = v;
-               });
+    return oneOf(name, choices, help + " (default " + target + ")",
+                 [&target](const std::string& v) { target = v; });
   }
 
   /// As choice(), for a value without a default (unset unless given).
   Cli& choice(const std::string& name, std::optional<std::string>& target,
               const std::vector<std::string>& choices, const std::string& help) {
-    std::string list;
-    for (const std::string& c : choices)
-      list += (list.empty() ? "" : "|") + c;
-    return add(name, list, help, true, [this, name, list, choices, &target](const std::string& v) {
-      if (std::find(choices.begin(), choices.end(), v) == choices.end())
-        fail(name + " expects one of " + list + ", got '" + v + "'");
-      target = v;
-    });
+    return oneOf(name, choices, help, [&target](const std::string& v) { target = v; });
   }
 
   /// Points "x1,y1;x2,y2;..." (unit @p unit): at least @p minCount pairs of finite numbers,
@@ -382,6 +368,20 @@ class Cli {
     bool takesValue;
     std::function<void(const std::string&)> apply;
   };
+
+  // A value that must be one of @p choices (the usage line lists them, a|b|c), then @p set.
+  template <typename Set>
+  Cli& oneOf(const std::string& name, const std::vector<std::string>& choices,
+             const std::string& help, Set set) {
+    std::string list;
+    for (const std::string& c : choices)
+      list += (list.empty() ? "" : "|") + c;
+    return add(name, list, help, true, [this, name, list, choices, set](const std::string& v) {
+      if (std::find(choices.begin(), choices.end(), v) == choices.end())
+        fail(name + " expects one of " + list + ", got '" + v + "'");
+      set(v);
+    });
+  }
 
   Cli& add(const std::string& name, const std::string& metavar, const std::string& help,
            bool takesValue, std::function<void(const std::string&)> apply) {
