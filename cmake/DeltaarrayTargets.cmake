@@ -55,6 +55,45 @@ function(deltaarray_program name)
   endif()
 endfunction()
 
+# deltaarray_shared_pch(<target>): with DELTAARRAY_PROGRAMS_PCH (and Simbody found), <target>
+# compiles with the programs' one precompiled header: the library's umbrellas, the engines of
+# deltaarray::engines and, when built, deltaarray::mpi. The first target given builds it, the
+# others reuse it, so each gets the flags that header needs: every engine and MPI linked, C++17
+# (Simbody 3.7's headers are not C++20 clean, deltaarray_program).
+# Measured with clang 14 on the project's 2-core VM: fault_detection.cpp 25.8 -> 18.0 CPU s and
+# hybrid_walls.cpp 22.1 -> 14.0 at -O3, the header itself 13 s; at -O1 bench_simbody.cpp
+# 15.4 -> 10.5, bench_mujoco.cpp 13.8 -> 9.4, bench_learning.cpp 13.8 -> 10.1, bench_control.cpp
+# 13.5 -> 11.7 (bench_kinematics.cpp, 3 s, is left out: it includes little). A header of the
+# third-party libraries alone saves 1-3 s. With g++ 12 it saves nothing (its 680 MB header takes
+# as long to load as the headers to parse). The test command's clang build of the examples and
+# benchmarks turns it on; off, each program compiles as written, so a forgotten include is
+# noticed.
+option(DELTAARRAY_PROGRAMS_PCH
+  "Compile the Simbody examples and the benchmarks with one precompiled header" OFF)
+function(deltaarray_shared_pch target)
+  if(NOT DELTAARRAY_PROGRAMS_PCH OR NOT DELTAARRAY_HAS_SIMBODY)
+    return()
+  endif()
+  target_link_libraries(${target} PRIVATE deltaarray::engines)
+  if(DELTAARRAY_HAS_MPI)
+    target_link_libraries(${target} PRIVATE deltaarray::mpi)
+  endif()
+  set_target_properties(${target} PROPERTIES CXX_STANDARD 17)
+  get_property(owner GLOBAL PROPERTY deltaarray_pch_owner)
+  if(owner)
+    target_precompile_headers(${target} REUSE_FROM ${owner})
+    return()
+  endif()
+  set_property(GLOBAL PROPERTY deltaarray_pch_owner ${target})
+  set(headers <deltaarray/deltaarray.hpp> <deltaarray/control/anomaly_score.hpp>
+    <deltaarray/learning/learning.hpp> <deltaarray/tasks/tasks.hpp>
+    <deltaarray/engines/engines.hpp>)
+  if(DELTAARRAY_HAS_MPI)
+    list(APPEND headers <deltaarray/mpi/mpi.hpp>)
+  endif()
+  target_precompile_headers(${target} PRIVATE ${headers})
+endfunction()
+
 # deltaarray_mpi_launch(<out-var> <ranks>): the command line that starts <ranks> ranks with
 # the MPI launcher FindMPI found, for tests. Open MPI refuses more ranks than cores unless
 # oversubscribed (CI has 2 cores shared with other jobs), and refuses to run as root unless

@@ -46,32 +46,11 @@ foreach(src IN LISTS example_sources)
   endif()
 endforeach()
 
-# The Simbody examples parse the same headers: with DELTAARRAY_EXAMPLES_PCH they share one
-# precompiled header of them (the library's umbrellas, the engines of deltaarray::engines and,
-# when built, deltaarray::mpi).
-# Measured with clang 14 -O3 on the project's 2-core VM: fault_detection.cpp 25.8 -> 18.0 CPU s,
-# hybrid_walls.cpp 22.1 -> 14.0, the header itself 13 s; a header of the third-party libraries
-# alone saves 1-3 s. With g++ 12 it saves nothing (its 680 MB header takes as long to load as
-# the headers to parse). The test command's clang build of the examples turns it on; off, each
-# example compiles as written, so an include an example forgot is noticed.
-option(DELTAARRAY_EXAMPLES_PCH "Compile the Simbody examples with one precompiled header" OFF)
-if(DELTAARRAY_EXAMPLES_PCH AND DELTAARRAY_HAS_SIMBODY)
-  set(pch_owner "")
-  foreach(stem IN LISTS simbody_example_stems)
-    if(pch_owner STREQUAL "")
-      set(pch_owner ${stem})
-      set(pch_headers <deltaarray/deltaarray.hpp> <deltaarray/control/anomaly_score.hpp>
-        <deltaarray/learning/learning.hpp> <deltaarray/tasks/tasks.hpp>
-        <deltaarray/engines/engines.hpp>)
-      if(DELTAARRAY_HAS_MPI)
-        list(APPEND pch_headers <deltaarray/mpi/mpi.hpp>)
-      endif()
-      target_precompile_headers(${stem} PRIVATE ${pch_headers})
-    else()
-      target_precompile_headers(${stem} REUSE_FROM ${pch_owner})
-    endif()
-  endforeach()
-endif()
+# The Simbody examples parse the same headers: with DELTAARRAY_PROGRAMS_PCH they share one
+# precompiled header with the benchmarks (deltaarray_shared_pch, cmake/DeltaarrayTargets.cmake).
+foreach(stem IN LISTS simbody_example_stems)
+  deltaarray_shared_pch(${stem})
+endforeach()
 
 # Every example runs in ctest (the experiments in their reduced --quick form), so an example
 # that crashes or rejects its own defaults fails the suite. Outputs go to the build tree.

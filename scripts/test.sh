@@ -61,12 +61,13 @@ unit_tests=OFF
 cmake -S "$root" -B "$build/release" -DCMAKE_BUILD_TYPE=Release -DDELTAARRAY_REQUIRE_BROWSER=ON \
   -DDELTAARRAY_BUILD_EXAMPLES=OFF -DDELTAARRAY_BUILD_BENCHMARKS=OFF -DDELTAARRAY_COMPILED_LIB=ON \
   -DDELTAARRAY_UNIT_TESTS=$unit_tests
-# Build 2: no test program, the examples with one precompiled header (examples/CMakeLists.txt).
+# Build 2: no test program; the examples and benchmarks with one precompiled header
+# (deltaarray_shared_pch, cmake/DeltaarrayTargets.cmake).
 # At -O1: their runs check what the examples write and refuse, not their speed, and clang -O1
 # compiles them in 0.6-0.9x the CPU time of -O3 (docs/design.md "The test loop").
 cmake -S "$root" -B "$build/programs" -DCMAKE_CXX_COMPILER="${DELTAARRAY_PROGRAMS_CXX:-clang++}" \
   -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
-  -DDELTAARRAY_TEST_MODULES=none -DDELTAARRAY_EXAMPLES_PCH=ON
+  -DDELTAARRAY_TEST_MODULES=none -DDELTAARRAY_PROGRAMS_PCH=ON
 # Build 3 finds three kinds of bug: sanitizers on every test, the library compiled as C++20
 # (its concepts instead of the C++17 traits), and by a second compiler. Programs that include
 # Simbody stay C++17 (Simbody 3.7's headers are not C++20 clean; cmake/DeltaarrayTargets.cmake).
