@@ -190,7 +190,9 @@ int exampleMain(Setup& x, const std::string& variants) {
   const examples::Options& opt = x.opt;
   const da::Stopwatch wallStart;
   const int nEval = opt.quick ? 3 : 30;
-  const int nData = opt.quick ? 16 : 1000;
+  // --quick checks the plumbing: 8 rollouts per dataset train both models (16 cost 14.6 CPU s
+  // of the run's, 8 cost 10.4, clang -O1).
+  const int nData = opt.quick ? 8 : 1000;
   x.run.ticks = opt.quick ? 200 : 400;
   x.run.keepPath = true;  // Fig. 6
 
