@@ -144,6 +144,31 @@ TEST(PlanarShapeMass, RectangleAndCircleMatchTheCuboidAndTheDisk) {
   EXPECT_DOUBLE_EQ(disc.boundingRadius(), 0.05);
 }
 
+// A centred rectangle given as a polygon has the cuboid's inertia bit for bit, its products
+// of inertia exact zeros (polygonAreaMoments' weighted means, PlanarShape::inertia() in the
+// cuboid's form): what lets the engines carry it byte for byte as the cuboid (tests/simbody).
+// 1000 seeded sizes, thicknesses and masses, each outline from two starting vertices. (With
+// Steger's sums for Jxx, Jyy and Jxy, and m / A J + m h^2 / 12, most sizes differed in the
+// last bit and the products were ~1e-21, not 0.)
+TEST(PlanarShapeMass, ACentredRectangleHasTheCuboidsInertiaBitForBit) {
+  da::Rng rng(27);
+  for (int k = 0; k < 1000; ++k) {
+    const double sx = rng.uniform(0.01, 0.5), sy = rng.uniform(0.01, 0.5);
+    const double h = rng.uniform(0.002, 0.05), m = rng.uniform(0.01, 2.0);
+    const double hx = 0.5 * sx, hy = 0.5 * sy;
+    const Mat3 cuboid = da::ObjectSpec::cuboid(sx, sy, h, m).inertia();
+    for (const Polygon2& v : {polygonOf({{-hx, -hy}, {hx, -hy}, {hx, hy}, {-hx, hy}}),
+                              polygonOf({{hx, hy}, {-hx, hy}, {-hx, -hy}, {hx, -hy}})}) {
+      const PlanarShape rect = PlanarShape::polygon(v, h, m, 2);
+      ASSERT_TRUE(rect.inertia() == cuboid) << "sides " << sx << " x " << sy << "\npolygon\n"
+                                            << rect.inertia() << "\ncuboid\n"
+                                            << cuboid << "\ndifference\n"
+                                            << rect.inertia() - cuboid;
+      ASSERT_TRUE(rect.inputCentroid().isZero(0.0));
+    }
+  }
+}
+
 // The bounding radius is the farthest vertex from the centroid.
 TEST(PlanarShapeFrame, BoundingRadiusIsTheFarthestVertexFromTheCentroid) {
   const PlanarShape tri = shapeOf(polygonOf({{0, 0}, {0.1, 0}, {0.05, 0.05 * std::sqrt(3.0)}}), 3);

@@ -39,9 +39,11 @@ constexpr double kTipRadius = 0.008;
 
 }  // namespace
 
-// A rectangle as a polygon touches as the cuboid does, a circle as the disk, within 1e-12, at
-// 20000 random sphere centres (seed 13) over and around them: above and below the faces, past
-// the side walls and the corners, and deep inside.
+// A centred rectangle as a polygon touches as the cuboid does bit for bit (closestOutlinePoint's
+// foot p - d n keeps a side wall's along-edge coordinate exact, as the box's clamp does; the
+// foot a + t (b - a) gave 10 % of these contacts a normal or a point an ulp off), and a circle
+// as the disk within 1e-12, at 20000 random sphere centres (seed 13) over and around them:
+// above and below the faces, past the side walls and the corners, and deep inside.
 TEST(SphereShapeContact, RectangleAndCircleMatchTheCuboidAndDiskCode) {
   const double sx = 0.1, sy = 0.06, r = 0.05;
   const PlanarShape rect = PlanarShape::polygon(da::test::polygonOf({{-0.5 * sx, -0.5 * sy},
@@ -59,7 +61,7 @@ TEST(SphereShapeContact, RectangleAndCircleMatchTheCuboidAndDiskCode) {
     const double y = rng.uniform(-0.07, 0.07);
     const Vec3 c(x, y, rng.uniform(-0.015, 0.015));
     const SphereContact expectedRect = da::sphereObjectContact(cuboid, c, kTipRadius);
-    ASSERT_TRUE(sameContact(da::sphereShapeContact(rect, c, kTipRadius), expectedRect, 1e-12))
+    ASSERT_TRUE(sameContact(da::sphereShapeContact(rect, c, kTipRadius), expectedRect, 0.0))
         << "rectangle, centre " << c.transpose();
     ASSERT_TRUE(sameContact(da::sphereShapeContact(disc, c, kTipRadius),
                             da::sphereObjectContact(disk, c, kTipRadius), 1e-12))

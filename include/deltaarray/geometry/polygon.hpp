@@ -28,6 +28,11 @@ struct AreaMoments {
   /// [[Jxx, Jxy], [Jxy, Jyy]] with Jxx = integral of x^2 dA, Jxy = integral of x y dA,
   /// Jyy = integral of y^2 dA, x and y measured from the centroid.
   Mat2 secondMoments = Mat2::Zero();
+  /// 12 secondMoments / area, m^2: the squared sides of the centred rectangle with the same
+  /// area and second moments (a centred rectangle's own sides squared, [[sx^2, 0], [0, sy^2]],
+  /// bit for bit: polygonAreaMoments()). What the inertia is computed from, in the cuboid's
+  /// form m / 12 (s^2 + h^2).
+  Mat2 sidesSquared = Mat2::Zero();
 };
 
 /// The point of an outline closest to a query point, and how far the query point lies inside.
@@ -52,10 +57,16 @@ inline double twiceSignedArea(const Polygon2& polygon) {
 /// arbitrary moments of polygons", 1996):
 ///   A = 1/2 sum c_k,  c_k = x_k y_{k+1} - x_{k+1} y_k,
 ///   centroid = 1/(6 A) sum (p_k + p_{k+1}) c_k,
-///   Jxx = 1/12 sum (x_k^2 + x_k x_{k+1} + x_{k+1}^2) c_k  (Jyy alike in y),
-///   Jxy = 1/24 sum (2 x_k y_k + x_k y_{k+1} + x_{k+1} y_k + 2 x_{k+1} y_{k+1}) c_k,
-/// the second moments summed over the vertices taken relative to the centroid (which keeps
-/// them accurate far from the origin).
+///   Jxy = 1/24 sum (x_k (2 y_k + y_{k+1}) + x_{k+1} (y_k + 2 y_{k+1})) c_k,
+/// and Jxx, Jyy as area-weighted means over the trapezoids between each edge and an axis:
+///   12 Jyy / A = sum (A_k / A) 2 (y_k^2 + y_{k+1}^2),  A_k = (x_k - x_{k+1}) (y_k + y_{k+1}) / 2
+/// (A_k: the signed area between edge k and the x axis, y^2 averaging (y_k^2 + y_{k+1}^2) / 6
+/// over it; 12 Jxx / A alike with x and y swapped and A_k = (y_{k+1} - y_k) (x_k + x_{k+1}) / 2),
+/// the second moments taken with the vertices relative to the centroid (which keeps them
+/// accurate far from the origin). Written so, a centred rectangle's are exact: its edges along
+/// x have weights 1/2 (exact), those along y weight 0, and 2 (y_k^2 + y_{k+1}^2) = sy^2 bit for
+/// bit, so AreaMoments::sidesSquared is [[sx^2, 0], [0, sy^2]] as the cuboid's inertia computes
+/// it (the products of inertia are exact zeros: each edge's Jxy term is).
 /// @param polygon a simple counter-clockwise polygon, m (checkSimplePolygon()).
 /// @throws invalid_argument for fewer than 3 vertices or a signed area that is not > 0.
 inline AreaMoments polygonAreaMoments(const Polygon2& polygon) {
@@ -74,49 +85,84 @@ inline AreaMoments polygonAreaMoments(const Polygon2& polygon) {
     first += (a + b) * (a.x() * b.y() - b.x() * a.y());
   }
   m.centroid = first / (3.0 * twiceArea);
-  double jxx = 0.0, jyy = 0.0, jxy = 0.0;
+  // The trapezoids' areas first (their weights need the totals), then the weighted means.
+  double besideY = 0.0, besideX = 0.0;  // sums of the trapezoids against the y and x axes
   for (Eigen::Index j = n - 1, k = 0; k < n; j = k++) {
     const Vec2 a = polygon.col(j) - m.centroid, b = polygon.col(k) - m.centroid;
-    const double c = a.x() * b.y() - b.x() * a.y();
-    jxx += (a.x() * a.x() + a.x() * b.x() + b.x() * b.x()) * c;
-    jyy += (a.y() * a.y() + a.y() * b.y() + b.y() * b.y()) * c;
-    jxy += (2.0 * a.x() * a.y() + a.x() * b.y() + b.x() * a.y() + 2.0 * b.x() * b.y()) * c;
+    besideY += 0.5 * (b.y() - a.y()) * (a.x() + b.x());
+    besideX += 0.5 * (a.x() - b.x()) * (a.y() + b.y());
   }
-  m.secondMoments << jxx / 12.0, jxy / 24.0, jxy / 24.0, jyy / 12.0;
+  double sxx = 0.0, syy = 0.0, jxy = 0.0;
+  for (Eigen::Index j = n - 1, k = 0; k < n; j = k++) {
+    const Vec2 a = polygon.col(j) - m.centroid, b = polygon.col(k) - m.centroid;
+    const double wx = 0.5 * (b.y() - a.y()) * (a.x() + b.x()) / besideY;
+    const double wy = 0.5 * (a.x() - b.x()) * (a.y() + b.y()) / besideX;
+    sxx += wx * (2.0 * (a.x() * a.x() + b.x() * b.x()));
+    syy += wy * (2.0 * (a.y() * a.y() + b.y() * b.y()));
+    const double c = a.x() * b.y() - b.x() * a.y();
+    // x_k (2 y_k + y_{k+1}) + x_{k+1} (y_k + 2 y_{k+1}): the same sum, grouped so that an
+    // edge along an axis and centred on the other adds an exact 0 (x_{k+1} = -x_k with equal
+    // y, or equal x with y_{k+1} = -y_k), as a centred rectangle's products of inertia are.
+    jxy += (a.x() * (2.0 * a.y() + b.y()) + b.x() * (a.y() + 2.0 * b.y())) * c;
+  }
+  const double sxy = jxy / (2.0 * m.area);  // 12 (jxy / 24) / A
+  m.sidesSquared << sxx, sxy, sxy, syy;
+  m.secondMoments = m.sidesSquared * (m.area / 12.0);
   return m;
 }
 
 /// The point of @p polygon's outline closest to @p p, the edge it lies on, and the signed
 /// distance from @p p to it (> 0 inside, < 0 outside, 0 on the outline), m. One pass over the
-/// edges: each edge's closest point, and the parity of the edges a ray from @p p towards +x
-/// crosses (half-open in y, so a ray through a vertex counts it once). Allocation-free.
+/// edges: each edge's squared distance to @p p (to its line where the foot falls inside the
+/// edge, else to the nearer end), and the parity of the edges a ray from @p p towards +x
+/// crosses (half-open in y, so a ray through a vertex counts it once); then the nearest edge's
+/// point. Allocation-free.
+///
+/// A foot inside an edge is p - d n, with n the edge's unit normal and d = (p - a) . n the
+/// signed distance to its line (a: the edge's first vertex), not a + t (b - a): for an edge
+/// along an axis n is exact, so the foot keeps p's coordinate along the edge bit for bit and
+/// the distance is one rounded difference, as a box's clamp gives them (a rectangle's contacts
+/// equal the cuboid code's exactly, tests/geometry).
 /// @param polygon a simple polygon (either orientation), m; @param p a finite point, m, same
 ///   frame (neither is checked: a hot path).
 inline OutlinePoint closestOutlinePoint(const Polygon2& polygon, const Vec2& p) {
   DELTAARRAY_ASSERT(polygon.cols() >= 3 && p.allFinite());
   OutlinePoint out;
   double best = std::numeric_limits<double>::infinity();
+  int bestEnd = 0;  // where on the nearest edge: -1 its first vertex, 1 its last, 0 between
   bool inside = false;
   const Eigen::Index n = polygon.cols();
   for (Eigen::Index j = n - 1, k = 0; k < n; j = k++) {
     const Vec2 a = polygon.col(j), b = polygon.col(k);
     const Vec2 ab = b - a;
-    // The foot of p on the edge's line, clamped to the edge (divided only when inside it).
+    // ab x (p - a): |ab| times p's distance from the edge's line, > 0 on its left.
+    const double left = ab.x() * (p.y() - a.y()) - ab.y() * (p.x() - a.x());
     const double along = (p - a).dot(ab), length2 = ab.squaredNorm();
-    const Vec2 q = along <= 0.0 ? a : along >= length2 ? b : Vec2(a + (along / length2) * ab);
-    const double d2 = (p - q).squaredNorm();
+    const int end = along <= 0.0 ? -1 : along >= length2 ? 1 : 0;
+    const double d2 = end < 0   ? (p - a).squaredNorm()
+                      : end > 0 ? (p - b).squaredNorm()
+                                : left * left / length2;
     if (d2 < best) {
       best = d2;
-      out.point = q;
+      bestEnd = end;
       out.edge = static_cast<int>(j);
     }
     // The ray crosses the edge when the edge straddles p's y and p lies on its left as it
     // runs up (on its right as it runs down): a sign, no division.
-    const double left = ab.x() * (p.y() - a.y()) - ab.y() * (p.x() - a.x());
     if ((a.y() > p.y()) != (b.y() > p.y()) && (ab.y() > 0.0 ? left > 0.0 : left < 0.0))
       inside = !inside;
   }
-  const double d = std::sqrt(best);
+  const Vec2 a = polygon.col(out.edge), b = polygon.col((out.edge + 1) % n);
+  double d = std::sqrt(best);
+  if (bestEnd != 0) {
+    out.point = bestEnd < 0 ? a : b;
+  } else {
+    const Vec2 ab = b - a;
+    const Vec2 normal = Vec2(ab.y(), -ab.x()) / ab.norm();
+    const double offset = (p - a).dot(normal);
+    out.point = p - offset * normal;
+    d = std::abs(offset);
+  }
   out.signedDistance = inside ? d : -d;
   return out;
 }

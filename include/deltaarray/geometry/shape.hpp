@@ -72,6 +72,7 @@ class PlanarShape {
     s.area_ = m.area;
     s.inputCentroid_ = m.centroid;
     s.secondMoments_ = m.secondMoments;
+    s.sidesSquared_ = m.sidesSquared;
     s.vertices_ = vertices.colwise() - m.centroid;
     s.boundingRadius_ = s.vertices_.colwise().norm().maxCoeff();
     const double gap = s.symmetryGap(kTwoPi / symmetryOrder);
@@ -98,6 +99,7 @@ class PlanarShape {
     s.area_ = kPi * radius * radius;
     const double j = 0.25 * kPi * radius * radius * radius * radius;  // integral of x^2 dA
     s.secondMoments_ = j * Mat2::Identity();
+    s.sidesSquared_ = 3.0 * radius * radius * Mat2::Identity();  // 12 j / area
     s.boundingRadius_ = radius;
     return s;
   }
@@ -128,19 +130,21 @@ class PlanarShape {
   const Mat2& secondMoments() const { return secondMoments_; }
 
   /// Inertia of the extruded solid about its centre of mass (the body origin), body axes,
-  /// kg m^2. With density rho = mass / (area thickness) and the faces at z = +-h/2:
-  ///   Ixx = (m / A) Jyy + m h^2 / 12,  Iyy = (m / A) Jxx + m h^2 / 12,
-  ///   Izz = (m / A) (Jxx + Jyy),       Ixy = -(m / A) Jxy,  Ixz = Iyz = 0
-  /// (J: secondMoments(); h^2 / 12 is the slab's own second moment in z per unit mass).
+  /// kg m^2. With the faces at z = +-h/2 and S = 12 J / A (AreaMoments::sidesSquared; J:
+  /// secondMoments()):
+  ///   Ixx = m / 12 (Syy + h^2),  Iyy = m / 12 (Sxx + h^2),  Izz = m / 12 (Sxx + Syy),
+  ///   Ixy = -m / 12 Sxy,         Ixz = Iyz = 0,
+  /// the cuboid's formula (ObjectSpec::principalInertia()) with the rectangle's squared sides
+  /// replaced by S, and rounded as it is: a centred rectangle's inertia equals the cuboid's bit
+  /// for bit (so the engines carry the two alike, tests/simbody test_simbody_polygon.cpp).
   Mat3 inertia() const {
-    const double k = mass_ / area_;
-    const double slab = mass_ * thickness_ * thickness_ / 12.0;
-    const Mat2& J = secondMoments_;
+    const double k = mass_ / 12.0, h2 = thickness_ * thickness_;
+    const Mat2& S = sidesSquared_;
     Mat3 I = Mat3::Zero();
-    I(0, 0) = k * J(1, 1) + slab;
-    I(1, 1) = k * J(0, 0) + slab;
-    I(2, 2) = k * (J(0, 0) + J(1, 1));
-    I(0, 1) = I(1, 0) = -k * J(0, 1);
+    I(0, 0) = k * (S(1, 1) + h2);
+    I(1, 1) = k * (S(0, 0) + h2);
+    I(2, 2) = k * (S(0, 0) + S(1, 1));
+    I(0, 1) = I(1, 0) = -k * S(0, 1);
     return I;
   }
 
@@ -215,6 +219,7 @@ class PlanarShape {
   double area_ = 0.0;
   Vec2 inputCentroid_ = Vec2::Zero();
   Mat2 secondMoments_ = Mat2::Zero();
+  Mat2 sidesSquared_ = Mat2::Zero();  // 12 secondMoments_ / area_ (AreaMoments)
   double boundingRadius_ = 0.0;
 };
 
