@@ -5,9 +5,13 @@
 #include <random>
 #include <string>
 
+#include "deltaarray/control/control.hpp"
+#include "deltaarray/field/field.hpp"
+#include "deltaarray/gait/gait.hpp"
 #include "deltaarray/geometry/geometry.hpp"
 #include "deltaarray/grid/grid.hpp"
 #include "deltaarray/sim/sim.hpp"
+#include "deltaarray/trajectory/trajectory.hpp"
 #include "kinematic_engine.hpp"
 
 // A named namespace: test_sim is a unity build.
@@ -185,6 +189,47 @@ TEST(SimPolygonObject, StartsRestingOnTheFingertipsUnderTheOutline) {
   rq.ticks = 3;
   const RolloutResult result = sim.rollout(rq);
   EXPECT_TRUE(result.ok()) << result.message;
+}
+
+// On the kinematic engine too a centred rectangle given as a polygon carries as the cuboid
+// does, bit for bit: 1 s of the 2-phase uniform-field gait (as tests/simbody's), whose support
+// follows the fingertips under the footprint (the shape's signed distance,
+// closestOutlinePoint's foot p - d n: exact beside a side wall, as the box's excess is).
+TEST(SimPolygonObject, ARectangleCarriesAsTheCuboidOnTheKinematicEngine) {
+  using Grid = HexGrid<8, 8>;
+  using Gait = ArrayController<Grid, TwoPhase, Ellipse, UniformField>;
+  const Grid grid(0.0375);
+  const double side = std::sqrt(9.0 * grid.cellArea()), h = 0.5 * side;
+  Polygon2 v(2, 4);
+  v << -h, h, h, -h, -h, -h, h, h;
+  auto carry = [&](const ObjectSpec& object) {
+    ControllerOptions o;
+    o.restHeight = 0.002;
+    Gait ctrl(grid, TwoPhase{}, Ellipse(EllipseParams{0.008, 0.004, 0.5}),
+              UniformField::fromAngle(0.0, 0.03), o);
+    World world;
+    world.object = object;
+    ArraySimulator<Gait, test::KinematicEngine> sim(ctrl, world);
+    RolloutRequest rq;
+    rq.start.position = grid.bounds().center() - Vec2(0.03, 0.0);
+    rq.ticks = 20;
+    return sim.rollout(rq);
+  };
+  const RolloutResult box = carry(ObjectSpec::cuboid(side, side, 0.01, 0.1));
+  const RolloutResult poly = carry(ObjectSpec::shaped(PlanarShape::polygon(v, 0.01, 0.1, 4)));
+  ASSERT_TRUE(box.ok()) << box.message;
+  ASSERT_TRUE(poly.ok()) << poly.message;
+  ASSERT_EQ(box.trajectory.size(), poly.trajectory.size());
+  EXPECT_EQ(box.steps, poly.steps);
+  for (std::size_t k = 0; k < box.trajectory.size(); ++k) {
+    const ObjectSample &a = box.trajectory[k], &b = poly.trajectory[k];
+    ASSERT_TRUE(a.position == b.position && a.orientation.coeffs() == b.orientation.coeffs() &&
+                a.linearVelocity == b.linearVelocity && a.angularVelocity == b.angularVelocity &&
+                a.contacts == b.contacts)
+        << "sample " << k << ": " << (a.position - b.position).norm() << " m apart";
+  }
+  // The gait did carry it.
+  EXPECT_GT(box.trajectory.back().position.x() - box.trajectory.front().position.x(), 0.005);
 }
 
 }  // namespace sim_polygon_object_test

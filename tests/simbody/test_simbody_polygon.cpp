@@ -64,14 +64,33 @@ std::pair<double, double> gap(const RolloutResult& a, const RolloutResult& b, st
   return {position, angle};
 }
 
-// Not byte-equal: sphereShapeContact's closest point on a side wall is the foot on the edge,
-// a + t (b - a), which can round the along-edge coordinate an ulp off the box code's clamp
-// (within 1e-12 m, tests/geometry), its products of inertia round to 4e-21 kg m^2, not 0; and
-// the gait's lifts and landings amplify an ulp ~10x per
-// tick, so over 1 s not even the cuboid keeps 1e-9 m against itself with its side one ulp
-// longer (3.5e-5 to 1.8e-4 m in five gaits measured). So: within 1e-9 m over the first 5 ticks
-// (0.25 s, before the amplification; measured 1.8e-13 m), and the 1 s spread of the cuboid
-// under a one-ulp change shown here as the reason.
+// Every sample of the two trajectories equal bit for bit, and the step counts.
+::testing::AssertionResult sameTrajectory(const RolloutResult& a, const RolloutResult& b) {
+  if (a.trajectory.size() != b.trajectory.size() || a.steps != b.steps)
+    return ::testing::AssertionFailure()
+           << a.trajectory.size() << " samples in " << a.steps << " steps against "
+           << b.trajectory.size() << " in " << b.steps;
+  for (std::size_t k = 0; k < a.trajectory.size(); ++k) {
+    const ObjectSample &p = a.trajectory[k], &q = b.trajectory[k];
+    if (p.t != q.t || p.position != q.position ||
+        p.orientation.coeffs() != q.orientation.coeffs() || p.linearVelocity != q.linearVelocity ||
+        p.angularVelocity != q.angularVelocity || p.linearAcceleration != q.linearAcceleration ||
+        p.contacts != q.contacts || p.normalForce != q.normalForce)
+      return ::testing::AssertionFailure()
+             << "sample " << k << " (t = " << p.t << " s) differs: positions "
+             << (p.position - q.position).norm() << " m apart, orientations "
+             << p.orientation.angularDistance(q.orientation) << " rad";
+  }
+  return ::testing::AssertionSuccess();
+}
+
+// Byte-equal over 1 s: the rectangle's contacts are the box code's bit for bit
+// (closestOutlinePoint's foot p - d n, tests/geometry) and so are its mass properties
+// (PlanarShape::inertia() in the cuboid's form, exact zeros for the products of inertia).
+// Equality, not a tolerance: the gait's lifts and landings amplify an ulp ~10x per tick, so
+// the cuboid against itself with its side one ulp longer is > 1e-9 m off within 1 s (shown
+// here), and the old formulas (the foot a + t (b - a), Steger's second moments) were 7.8e-5 m
+// off by 1 s.
 TEST(SimbodyPolygon, ARectanglePolygonCarriesAsTheCuboidDoes) {
   const ObjectSpec cuboid = nineCellSquare(kGrid);
   const RolloutResult box = carry(cuboid);
@@ -81,21 +100,24 @@ TEST(SimbodyPolygon, ARectanglePolygonCarriesAsTheCuboidDoes) {
   ASSERT_TRUE(box.ok()) << box.message;
   ASSERT_TRUE(poly.ok()) << poly.message;
   ASSERT_TRUE(ulp.ok()) << ulp.message;
-  ASSERT_EQ(box.trajectory.size(), poly.trajectory.size());
-  const auto early = gap(box, poly, 6);  // t = 0 and ticks 1-5
-  EXPECT_LT(early.first, 1e-9);
-  EXPECT_LT(early.second, 1e-9);
-  const auto late = gap(box, poly, box.trajectory.size());
-  const auto spread = gap(box, ulp, box.trajectory.size());
-  std::printf(
-      "[ info ] rectangle polygon vs cuboid: %.3g m, %.3g rad over 0.25 s; %.3g m, %.3g "
-      "rad over 1 s (the cuboid vs itself one ulp longer: %.3g m)\n",
-      early.first, early.second, late.first, late.second, spread.first);
-  EXPECT_GT(spread.first, 1e-9);  // why the 1 s comparison cannot hold 1e-9 m
-  // Over 1 s the two carry the plate alike (a sanity bound, 1 mm, far above the ulp spread).
-  EXPECT_LT(late.first, 1e-3);
+  EXPECT_TRUE(sameTrajectory(box, poly));
+  EXPECT_GT(gap(box, ulp, box.trajectory.size()).first, 1e-9);
   // The plate did move: the comparison is of a carried trajectory, not of one at rest.
   EXPECT_GT(box.trajectory.back().position.x() - box.trajectory.front().position.x(), 0.005);
+}
+
+// The same for a rectangle of other sides (90 x 123 mm, symmetry 2): nothing in the
+// equality is particular to the square plate.
+TEST(SimbodyPolygon, AnOblongRectanglePolygonCarriesAsItsCuboidDoes) {
+  const double hx = 0.045, hy = 0.0615;
+  const ObjectSpec box = ObjectSpec::cuboid(2.0 * hx, 2.0 * hy, 0.01, 0.1);
+  Polygon2 v(2, 4);
+  v << -hx, hx, hx, -hx, -hy, -hy, hy, hy;
+  const RolloutResult a = carry(box);
+  const RolloutResult b = carry(ObjectSpec::shaped(PlanarShape::polygon(v, 0.01, 0.1, 2)));
+  ASSERT_TRUE(a.ok()) << a.message;
+  ASSERT_TRUE(b.ok()) << b.message;
+  EXPECT_TRUE(sameTrajectory(a, b));
 }
 
 TEST(SimbodyPolygon, TheStarGoesWhereTheUniformFieldPoints) {
