@@ -1,8 +1,8 @@
-// Proof that PlanarShape's per-tick queries (contains, signedDistance, projectOntoOutline,
-// and sphereShapeContact over them) never touch the heap, for every benchmark shape (polygons
-// convex and not, and the circle): Eigen's allocation guard (EIGEN_RUNTIME_NO_MALLOC, kept on in
-// Release by tests/common/eigen_no_malloc.hpp, force-included into this program) and a count of
-// every global operator new.
+// Proof that PlanarShape's per-tick queries (contains, signedDistance, signedDistanceBound,
+// projectOntoOutline, and sphereShapeContact over them) never touch the heap, for every benchmark
+// shape (polygons convex and not, and the circle): Eigen's allocation guard
+// (EIGEN_RUNTIME_NO_MALLOC, kept on in Release by tests/common/eigen_no_malloc.hpp, force-included
+// into this program) and a count of every global operator new.
 #include <deltaarray/core/random.hpp>
 #include <deltaarray/geometry/geometry.hpp>
 
@@ -32,7 +32,7 @@ TEST(GeometryNoAllocation, OutlineQueriesOfEveryBenchmarkShape) {
     const long news = da::test::allocationsDuring([&] {
       for (const da::Vec2& p : points) {
         inside += shape.contains(p);
-        sum += shape.signedDistance(p);
+        sum += shape.signedDistance(p) + shape.signedDistanceBound(p);
         const da::OutlinePoint q = shape.projectOntoOutline(p);
         sum += q.point.x() + q.point.y() + q.signedDistance;
         const da::SphereContact c =

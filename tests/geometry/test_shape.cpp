@@ -390,3 +390,38 @@ TEST(PlanarShapeInput, BadNumbersAreNamedErrors) {
   expectInvalid([&] { PlanarShape::circle(0.05, kThickness, kMass).outline(2); },
                 "PlanarShape::outline: expected circleVertices >= 3, got 2");
 }
+
+// signedDistanceBound keeps its promise: b > 0 only inside with signedDistance > b, b < 0
+// only outside with signedDistance < b, at 20000 seeded points per benchmark shape (some far
+// off its bounding box); and it is informative away from the outline (nonzero for most points
+// more than a grid cell's diagonal from it). 0 for a circle.
+TEST(PlanarShapeQueries, SignedDistanceBoundIsAStrictBound) {
+  da::Rng rng(31);
+  for (const char* name : da::benchmarkShapeNames()) {
+    SCOPED_TRACE(name);
+    const PlanarShape shape = da::benchmarkShape(name);
+    const double R = 1.5 * shape.boundingRadius();
+    int far = 0, told = 0;
+    for (int k = 0; k < 20000; ++k) {
+      const Vec2 p(rng.uniform(-R, R), rng.uniform(-R, R));
+      const double b = shape.signedDistanceBound(p), d = shape.signedDistance(p);
+      if (shape.isCircle()) {
+        ASSERT_EQ(b, 0.0);
+        continue;
+      }
+      if (b > 0.0) {
+        ASSERT_GT(d, b) << p.transpose();
+      }
+      if (b < 0.0) {
+        ASSERT_LT(d, b) << p.transpose();
+      }
+      if (std::abs(d) > 0.015) {  // 2.2 cell diagonals of the largest shape's 32-cell grid
+        ++far;
+        told += b != 0.0;
+      }
+    }
+    if (!shape.isCircle()) {
+      EXPECT_GT(told, 0.9 * far);
+    }
+  }
+}

@@ -166,3 +166,34 @@ TEST(DiskContact, DeepCentreIsPushedOutThroughTheNearerFace) {
   e.point = Vec3(c.x(), c.y(), 0.5 * kPlateThickness);
   EXPECT_TRUE(sameContact(s, e, 1e-17));
 }
+
+// The bound grid's early outs change no contact: for every benchmark shape, at 40000 seeded
+// centres over and around it (seed 29; z over the faces' reach, radii of 2 to 10 mm),
+// sphereShapeContact equals the full computation (detail::sphereOutlineContact) bit for bit.
+// The draw reaches both early outs often: centres the grid places beyond the radius outside,
+// and deep inside ones.
+TEST(SphereShapeContact, TheEarlyOutsGiveTheFullComputationsContact) {
+  da::Rng rng(29);
+  for (const char* name : da::benchmarkShapeNames()) {
+    SCOPED_TRACE(name);
+    const PlanarShape shape = da::benchmarkShape(name);
+    if (shape.isCircle()) continue;  // no grid: one path
+    const double R = shape.boundingRadius() + 0.01, hz = 0.5 * shape.thickness();
+    int rejected = 0, accepted = 0;
+    for (int k = 0; k < 40000; ++k) {
+      const Vec3 c(rng.uniform(-R, R), rng.uniform(-R, R), rng.uniform(-hz - 0.01, hz + 0.01));
+      const double r = rng.uniform(0.002, 0.01);
+      const SphereContact fast = da::sphereShapeContact(shape, c, r);
+      const SphereContact full = da::detail::sphereOutlineContact(shape, c, r);
+      ASSERT_EQ(fast.touching, full.touching) << c.transpose();
+      ASSERT_TRUE(fast.depth == full.depth && fast.normal == full.normal &&
+                  fast.point == full.point)
+          << "centre " << c.transpose() << " radius " << r;
+      const double bound = shape.signedDistanceBound(c.head<2>());
+      rejected += bound <= -r;
+      accepted += bound > 0.0 && hz - std::abs(c.z()) <= bound;
+    }
+    EXPECT_GT(rejected, 4000);
+    EXPECT_GT(accepted, 2000);
+  }
+}

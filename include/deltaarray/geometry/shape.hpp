@@ -75,6 +75,7 @@ class PlanarShape {
     s.sidesSquared_ = m.sidesSquared;
     s.vertices_ = vertices.colwise() - m.centroid;
     s.boundingRadius_ = s.vertices_.colwise().norm().maxCoeff();
+    s.buildBoundGrid();
     const double gap = s.symmetryGap(kTwoPi / symmetryOrder);
     DELTAARRAY_CHECK(gap <= symmetryTolerance,
                      where << ": expected the declared symmetry order " << symmetryOrder
@@ -181,6 +182,25 @@ class PlanarShape {
     return closestOutlinePoint(vertices_, p).signedDistance;
   }
 
+  /// A bound on signedDistance(@p p) from a coarse grid built with the shape (O(1), for the
+  /// narrow phase's early outs, sphereShapeContact): a value b > 0 says @p p is inside with
+  /// signedDistance(p) > b, b < 0 that it is outside with signedDistance(p) < b (at least -b
+  /// from the outline's region), 0 that the grid cannot tell (near the outline). Strict with
+  /// a margin of kPolygonRelativeTolerance times the bounding box's diagonal, far above the
+  /// rounding of signedDistance(). Always 0 for a circle. Allocation-free.
+  /// @param p body frame, m, finite (not checked: a hot path).
+  double signedDistanceBound(const Vec2& p) const {
+    if (boundCells_.size() == 0) return 0.0;
+    const Vec2 u = (p - boundOrigin_) * boundInvCell_;
+    const double fx = std::floor(u.x()), fy = std::floor(u.y());
+    if (fx >= 0.0 && fy >= 0.0 && fx < boundColumns_ && fy < boundRows_)
+      return boundCells_(static_cast<Eigen::Index>(fx), static_cast<Eigen::Index>(fy));
+    // Off the grid: outside the outline's bounding box, as far from the region as from the box.
+    const Vec2 lo = boundOrigin_, hi = boundOrigin_ + boundExtent_;
+    const double off = (lo - p).cwiseMax(p - hi).cwiseMax(0.0).norm();
+    return off > boundMargin_ ? boundMargin_ - off : 0.0;
+  }
+
   /// True when body-frame point @p p lies inside the outline or on it. Allocation-free.
   bool contains(const Vec2& p) const { return signedDistance(p) >= 0.0; }
 
@@ -203,6 +223,36 @@ class PlanarShape {
   PlanarShape(OutlineKind kind, double thickness, double mass, int symmetryOrder)
       : kind_(kind), thickness_(thickness), mass_(mass), symmetryOrder_(symmetryOrder) {}
 
+  /// Cells per side of the longer side of the bound grid (signedDistanceBound()): 32 x up to
+  /// 32 doubles, 8 kB; a cell of the benchmark star is 6 mm, below a fingertip's radius.
+  static constexpr int kBoundGridCells = 32;
+
+  /// Fills the bound grid over the outline's bounding box: each cell holds the signed distance
+  /// of its centre less half its diagonal (towards 0) and the margin, so that every point of
+  /// the cell is at least that far inside (> 0) or outside (< 0); 0 where the cell may meet
+  /// the outline.
+  void buildBoundGrid() {
+    const Vec2 lo = vertices_.rowwise().minCoeff(), hi = vertices_.rowwise().maxCoeff();
+    const Vec2 size = hi - lo;
+    const double cell = size.maxCoeff() / kBoundGridCells;
+    boundMargin_ = kPolygonRelativeTolerance * size.norm();
+    boundOrigin_ = lo;
+    boundInvCell_ = 1.0 / cell;
+    boundColumns_ = std::max(1.0, std::ceil(size.x() / cell));
+    boundRows_ = std::max(1.0, std::ceil(size.y() / cell));
+    boundExtent_ = Vec2(boundColumns_ * cell, boundRows_ * cell);
+    const auto nx = static_cast<Eigen::Index>(boundColumns_);
+    const auto ny = static_cast<Eigen::Index>(boundRows_);
+    boundCells_.resize(nx, ny);
+    const double slack = 0.5 * std::sqrt(2.0) * cell + boundMargin_;
+    for (Eigen::Index i = 0; i < nx; ++i)
+      for (Eigen::Index j = 0; j < ny; ++j) {
+        const Vec2 c = lo + cell * Vec2(static_cast<double>(i) + 0.5, static_cast<double>(j) + 0.5);
+        const double d = closestOutlinePoint(vertices_, c).signedDistance;
+        boundCells_(i, j) = d > slack ? d - slack : d < -slack ? d + slack : 0.0;
+      }
+  }
+
   /// How far the outline turned by @p angle (rad) about the centroid lies from itself, m: the
   /// largest distance of a vertex or edge midpoint of either to the other outline.
   double symmetryGap(double angle) const {
@@ -221,6 +271,14 @@ class PlanarShape {
   Mat2 secondMoments_ = Mat2::Zero();
   Mat2 sidesSquared_ = Mat2::Zero();  // 12 secondMoments_ / area_ (AreaMoments)
   double boundingRadius_ = 0.0;
+  // The bound grid (buildBoundGrid(); empty for a circle): cell (i, j) covers
+  // boundOrigin_ + [i, i + 1) x [j, j + 1) cells of 1 / boundInvCell_.
+  Eigen::MatrixXd boundCells_;
+  Vec2 boundOrigin_ = Vec2::Zero();
+  Vec2 boundExtent_ = Vec2::Zero();
+  double boundInvCell_ = 0.0;
+  double boundColumns_ = 0.0, boundRows_ = 0.0;
+  double boundMargin_ = 0.0;
 };
 
 }  // namespace deltaarray

@@ -50,6 +50,41 @@ inline Vec2 outwardNormal(const PlanarShape& shape, const Vec2& p, const Outline
   const Vec2 edge = v.col((q.edge + 1) % v.cols()) - v.col(q.edge);
   return Vec2(edge.y(), -edge.x()).normalized();  // counter-clockwise: outside on the right
 }
+
+/// The contact through the face nearer to @p center (a centre inside the solid, the face
+/// nearer than the side wall), faces at z = +-@p hz: depth radius + the face's distance.
+inline SphereContact faceContact(const Vec3& center, double hz, double radius) {
+  SphereContact c;
+  c.touching = true;
+  c.depth = radius + (hz - std::abs(center.z()));
+  c.normal = Vec3(0.0, 0.0, center.z() >= 0.0 ? 1.0 : -1.0);
+  c.point = Vec3(center.x(), center.y(), c.normal.z() * hz);
+  return c;
+}
+
+/// sphereShapeContact() without its broad phase and early outs, the same result for any
+/// centre: the contact from the outline's closest point (O(vertices)).
+inline SphereContact sphereOutlineContact(const PlanarShape& shape, const Vec3& center,
+                                          double radius) {
+  const double hz = 0.5 * shape.thickness();
+  const Vec2 p = center.head<2>();
+  const OutlinePoint q = shape.projectOntoOutline(p);
+  const bool inPlane = q.signedDistance >= 0.0;
+  const double qz = std::clamp(center.z(), -hz, hz);
+  if (!inPlane || std::abs(center.z()) > hz) {
+    const Vec2 qxy = inPlane ? p : q.point;
+    return outsideContact(center, Vec3(qxy.x(), qxy.y(), qz), radius);
+  }
+  const double side = q.signedDistance, cap = hz - std::abs(center.z());
+  if (cap <= side) return faceContact(center, hz, radius);
+  SphereContact c;
+  c.touching = true;
+  const Vec2 n = outwardNormal(shape, p, q);
+  c.depth = radius + side;
+  c.normal = Vec3(n.x(), n.y(), 0.0);
+  c.point = Vec3(q.point.x(), q.point.y(), center.z());
+  return c;
+}
 }  // namespace detail
 
 /// Overlap of a sphere of @p radius (m) centred at @p center (body frame, m) with @p shape's
@@ -64,7 +99,9 @@ inline Vec2 outwardNormal(const PlanarShape& shape, const Vec2& p, const Outline
 ///
 /// In a concave corner the sphere can overlap two side walls at once; this is the contact
 /// with the nearer (the closest point of the solid), as a cuboid's corner gives one contact.
-/// Allocation-free (O(vertices)). @p center must be finite (not checked: a hot path).
+/// Allocation-free: O(1) for a centre the shape's bound grid places farther than @p radius
+/// outside the outline or deep inside it (PlanarShape::signedDistanceBound()), O(vertices)
+/// near the outline. @p center must be finite (not checked: a hot path).
 inline SphereContact sphereShapeContact(const PlanarShape& shape, const Vec3& center,
                                         double radius) {
   const double hz = 0.5 * shape.thickness();
@@ -73,28 +110,20 @@ inline SphereContact sphereShapeContact(const PlanarShape& shape, const Vec3& ce
   const double reach = shape.boundingRadius() + radius;
   if (std::abs(center.z()) >= hz + radius || center.head<2>().squaredNorm() >= reach * reach)
     return SphereContact{};
+  // The early outs of the shape's bound grid, each the exact result of the full computation
+  // (tests/geometry compares them bit for bit): a centre over the outline's region farther
+  // than the radius from it meets nothing (between a star's arms), one deep enough inside
+  // meets a face or, beyond the faces, is an outside contact through its own x-y.
   const Vec2 p = center.head<2>();
-  const OutlinePoint q = shape.projectOntoOutline(p);
-  const bool inPlane = q.signedDistance >= 0.0;
-  const double qz = std::clamp(center.z(), -hz, hz);
-  if (!inPlane || std::abs(center.z()) > hz) {
-    const Vec2 qxy = inPlane ? p : q.point;
-    return detail::outsideContact(center, Vec3(qxy.x(), qxy.y(), qz), radius);
+  const double bound = shape.signedDistanceBound(p);
+  if (bound <= -radius) return SphereContact{};
+  if (bound > 0.0) {
+    if (std::abs(center.z()) > hz)
+      return detail::outsideContact(center, Vec3(p.x(), p.y(), std::clamp(center.z(), -hz, hz)),
+                                    radius);
+    if (hz - std::abs(center.z()) <= bound) return detail::faceContact(center, hz, radius);
   }
-  SphereContact c;
-  c.touching = true;
-  const double side = q.signedDistance, cap = hz - std::abs(center.z());
-  if (cap <= side) {
-    c.depth = radius + cap;
-    c.normal = Vec3(0.0, 0.0, center.z() >= 0.0 ? 1.0 : -1.0);
-    c.point = Vec3(center.x(), center.y(), c.normal.z() * hz);
-  } else {
-    const Vec2 n = detail::outwardNormal(shape, p, q);
-    c.depth = radius + side;
-    c.normal = Vec3(n.x(), n.y(), 0.0);
-    c.point = Vec3(q.point.x(), q.point.y(), center.z());
-  }
-  return c;
+  return detail::sphereOutlineContact(shape, center, radius);
 }
 
 }  // namespace deltaarray
