@@ -425,3 +425,22 @@ TEST(PlanarShapeQueries, SignedDistanceBoundIsAStrictBound) {
     }
   }
 }
+
+// The shape's queries, with its edge normals stored, give closestOutlinePoint's answer on its
+// vertices (normals computed on the fly) bit for bit: 5000 seeded points per benchmark polygon.
+TEST(PlanarShapeQueries, StoredEdgeNormalsChangeNoAnswer) {
+  da::Rng rng(37);
+  for (const char* name : da::benchmarkShapeNames()) {
+    SCOPED_TRACE(name);
+    const PlanarShape shape = da::benchmarkShape(name);
+    if (shape.isCircle()) continue;
+    const double R = 1.2 * shape.boundingRadius();
+    for (int k = 0; k < 5000; ++k) {
+      const Vec2 p(rng.uniform(-R, R), rng.uniform(-R, R));
+      const da::OutlinePoint a = shape.projectOntoOutline(p);
+      const da::OutlinePoint b = da::closestOutlinePoint(shape.vertices(), p);
+      ASSERT_TRUE(a.point == b.point && a.edge == b.edge && a.signedDistance == b.signedDistance)
+          << p.transpose();
+    }
+  }
+}

@@ -111,21 +111,20 @@ inline AreaMoments polygonAreaMoments(const Polygon2& polygon) {
   return m;
 }
 
-/// The point of @p polygon's outline closest to @p p, the edge it lies on, and the signed
-/// distance from @p p to it (> 0 inside, < 0 outside, 0 on the outline), m. One pass over the
-/// edges: each edge's squared distance to @p p (to its line where the foot falls inside the
-/// edge, else to the nearer end), and the parity of the edges a ray from @p p towards +x
-/// crosses (half-open in y, so a ray through a vertex counts it once); then the nearest edge's
-/// point. Allocation-free.
-///
-/// A foot inside an edge is p - d n, with n the edge's unit normal and d = (p - a) . n the
-/// signed distance to its line (a: the edge's first vertex), not a + t (b - a): for an edge
-/// along an axis n is exact, so the foot keeps p's coordinate along the edge bit for bit and
-/// the distance is one rounded difference, as a box's clamp gives them (a rectangle's contacts
-/// equal the cuboid code's exactly, tests/geometry).
-/// @param polygon a simple polygon (either orientation), m; @param p a finite point, m, same
-///   frame (neither is checked: a hot path).
-inline OutlinePoint closestOutlinePoint(const Polygon2& polygon, const Vec2& p) {
+namespace detail {
+
+/// The unit normal of the edge from @p a to @p b (on its right: outward for a
+/// counter-clockwise outline).
+inline Vec2 edgeNormal(const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  return Vec2(ab.y(), -ab.x()) / ab.norm();
+}
+
+/// closestOutlinePoint() with the edges' unit normals (edgeNormal(), one column per edge)
+/// precomputed in @p normals, or computed for the nearest edge when @p normals is null: the
+/// same result either way, bit for bit.
+inline OutlinePoint closestOutlinePoint(const Polygon2& polygon, const Polygon2* normals,
+                                        const Vec2& p) {
   DELTAARRAY_ASSERT(polygon.cols() >= 3 && p.allFinite());
   OutlinePoint out;
   double best = std::numeric_limits<double>::infinity();
@@ -157,14 +156,33 @@ inline OutlinePoint closestOutlinePoint(const Polygon2& polygon, const Vec2& p) 
   if (bestEnd != 0) {
     out.point = bestEnd < 0 ? a : b;
   } else {
-    const Vec2 ab = b - a;
-    const Vec2 normal = Vec2(ab.y(), -ab.x()) / ab.norm();
+    const Vec2 normal = normals ? Vec2(normals->col(out.edge)) : edgeNormal(a, b);
     const double offset = (p - a).dot(normal);
     out.point = p - offset * normal;
     d = std::abs(offset);
   }
   out.signedDistance = inside ? d : -d;
   return out;
+}
+
+}  // namespace detail
+
+/// The point of @p polygon's outline closest to @p p, the edge it lies on, and the signed
+/// distance from @p p to it (> 0 inside, < 0 outside, 0 on the outline), m. One pass over the
+/// edges: each edge's squared distance to @p p (to its line where the foot falls inside the
+/// edge, else to the nearer end), and the parity of the edges a ray from @p p towards +x
+/// crosses (half-open in y, so a ray through a vertex counts it once); then the nearest edge's
+/// point. Allocation-free.
+///
+/// A foot inside an edge is p - d n, with n the edge's unit normal and d = (p - a) . n the
+/// signed distance to its line (a: the edge's first vertex), not a + t (b - a): for an edge
+/// along an axis n is exact, so the foot keeps p's coordinate along the edge bit for bit and
+/// the distance is one rounded difference, as a box's clamp gives them (a rectangle's contacts
+/// equal the cuboid code's exactly, tests/geometry).
+/// @param polygon a simple polygon (either orientation), m; @param p a finite point, m, same
+///   frame (neither is checked: a hot path).
+inline OutlinePoint closestOutlinePoint(const Polygon2& polygon, const Vec2& p) {
+  return detail::closestOutlinePoint(polygon, nullptr, p);
 }
 
 namespace detail {
@@ -202,8 +220,8 @@ inline double outlineGap(const Polygon2& a, const Polygon2& b) {
   const Eigen::Index n = a.cols();
   for (Eigen::Index j = n - 1, k = 0; k < n; j = k++) {
     const Vec2 vertex = a.col(k), midpoint = 0.5 * (a.col(j) + a.col(k));
-    gap = std::max({gap, std::abs(closestOutlinePoint(b, vertex).signedDistance),
-                    std::abs(closestOutlinePoint(b, midpoint).signedDistance)});
+    gap = std::max({gap, std::abs(deltaarray::closestOutlinePoint(b, vertex).signedDistance),
+                    std::abs(deltaarray::closestOutlinePoint(b, midpoint).signedDistance)});
   }
   return gap;
 }

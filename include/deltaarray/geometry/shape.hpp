@@ -75,6 +75,10 @@ class PlanarShape {
     s.sidesSquared_ = m.sidesSquared;
     s.vertices_ = vertices.colwise() - m.centroid;
     s.boundingRadius_ = s.vertices_.colwise().norm().maxCoeff();
+    s.normals_.resize(2, s.vertices_.cols());
+    for (Eigen::Index j = 0; j < s.vertices_.cols(); ++j)
+      s.normals_.col(j) =
+          detail::edgeNormal(s.vertices_.col(j), s.vertices_.col((j + 1) % s.vertices_.cols()));
     s.buildBoundGrid();
     const double gap = s.symmetryGap(kTwoPi / symmetryOrder);
     DELTAARRAY_CHECK(gap <= symmetryTolerance,
@@ -166,7 +170,7 @@ class PlanarShape {
   /// where every outline point is closest, the one on +x. Allocation-free.
   /// @param p finite (not checked: a hot path).
   OutlinePoint projectOntoOutline(const Vec2& p) const {
-    if (!isCircle()) return closestOutlinePoint(vertices_, p);
+    if (!isCircle()) return detail::closestOutlinePoint(vertices_, &normals_, p);
     const double rho = p.norm();
     OutlinePoint out;
     out.point = rho > 0.0 ? Vec2(p * (radius_ / rho)) : Vec2(radius_, 0.0);
@@ -179,7 +183,7 @@ class PlanarShape {
   /// ObjectSpec::footprintSignedDistanceLocal. Allocation-free.
   double signedDistance(const Vec2& p) const {
     if (isCircle()) return radius_ - p.norm();
-    return closestOutlinePoint(vertices_, p).signedDistance;
+    return detail::closestOutlinePoint(vertices_, &normals_, p).signedDistance;
   }
 
   /// A bound on signedDistance(@p p) from a coarse grid built with the shape (O(1), for the
@@ -262,6 +266,7 @@ class PlanarShape {
 
   OutlineKind kind_;
   Polygon2 vertices_;
+  Polygon2 normals_;  // edge k's outward unit normal (detail::edgeNormal), for the queries
   double radius_ = 0.0;
   double thickness_;
   double mass_;
