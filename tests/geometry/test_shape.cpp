@@ -144,6 +144,31 @@ TEST(PlanarShapeMass, RectangleAndCircleMatchTheCuboidAndTheDisk) {
   EXPECT_DOUBLE_EQ(disc.boundingRadius(), 0.05);
 }
 
+// A centred rectangle given as a polygon has the cuboid's inertia bit for bit, its products
+// of inertia exact zeros (polygonAreaMoments' weighted means, PlanarShape::inertia() in the
+// cuboid's form): what lets the engines carry it byte for byte as the cuboid (tests/simbody).
+// 1000 seeded sizes, thicknesses and masses, each outline from two starting vertices. (With
+// Steger's sums for Jxx, Jyy and Jxy, and m / A J + m h^2 / 12, most sizes differed in the
+// last bit and the products were ~1e-21, not 0.)
+TEST(PlanarShapeMass, ACentredRectangleHasTheCuboidsInertiaBitForBit) {
+  da::Rng rng(27);
+  for (int k = 0; k < 1000; ++k) {
+    const double sx = rng.uniform(0.01, 0.5), sy = rng.uniform(0.01, 0.5);
+    const double h = rng.uniform(0.002, 0.05), m = rng.uniform(0.01, 2.0);
+    const double hx = 0.5 * sx, hy = 0.5 * sy;
+    const Mat3 cuboid = da::ObjectSpec::cuboid(sx, sy, h, m).inertia();
+    for (const Polygon2& v : {polygonOf({{-hx, -hy}, {hx, -hy}, {hx, hy}, {-hx, hy}}),
+                              polygonOf({{hx, hy}, {-hx, hy}, {-hx, -hy}, {hx, -hy}})}) {
+      const PlanarShape rect = PlanarShape::polygon(v, h, m, 2);
+      ASSERT_TRUE(rect.inertia() == cuboid) << "sides " << sx << " x " << sy << "\npolygon\n"
+                                            << rect.inertia() << "\ncuboid\n"
+                                            << cuboid << "\ndifference\n"
+                                            << rect.inertia() - cuboid;
+      ASSERT_TRUE(rect.inputCentroid().isZero(0.0));
+    }
+  }
+}
+
 // The bounding radius is the farthest vertex from the centroid.
 TEST(PlanarShapeFrame, BoundingRadiusIsTheFarthestVertexFromTheCentroid) {
   const PlanarShape tri = shapeOf(polygonOf({{0, 0}, {0.1, 0}, {0.05, 0.05 * std::sqrt(3.0)}}), 3);
@@ -364,4 +389,58 @@ TEST(PlanarShapeInput, BadNumbersAreNamedErrors) {
                 "PlanarShape::radius: expected a circle, got a polygon of 4 vertices");
   expectInvalid([&] { PlanarShape::circle(0.05, kThickness, kMass).outline(2); },
                 "PlanarShape::outline: expected circleVertices >= 3, got 2");
+}
+
+// signedDistanceBound keeps its promise: b > 0 only inside with signedDistance > b, b < 0
+// only outside with signedDistance < b, at 20000 seeded points per benchmark shape (some far
+// off its bounding box); and it is informative away from the outline (nonzero for most points
+// more than a grid cell's diagonal from it). 0 for a circle.
+TEST(PlanarShapeQueries, SignedDistanceBoundIsAStrictBound) {
+  da::Rng rng(31);
+  for (const char* name : da::benchmarkShapeNames()) {
+    SCOPED_TRACE(name);
+    const PlanarShape shape = da::benchmarkShape(name);
+    const double R = 1.5 * shape.boundingRadius();
+    int far = 0, told = 0;
+    for (int k = 0; k < 20000; ++k) {
+      const Vec2 p(rng.uniform(-R, R), rng.uniform(-R, R));
+      const double b = shape.signedDistanceBound(p), d = shape.signedDistance(p);
+      if (shape.isCircle()) {
+        ASSERT_EQ(b, 0.0);
+        continue;
+      }
+      if (b > 0.0) {
+        ASSERT_GT(d, b) << p.transpose();
+      }
+      if (b < 0.0) {
+        ASSERT_LT(d, b) << p.transpose();
+      }
+      if (std::abs(d) > 0.015) {  // 2.2 cell diagonals of the largest shape's 32-cell grid
+        ++far;
+        told += b != 0.0;
+      }
+    }
+    if (!shape.isCircle()) {
+      EXPECT_GT(told, 0.9 * far);
+    }
+  }
+}
+
+// The shape's queries, with its edge normals stored, give closestOutlinePoint's answer on its
+// vertices (normals computed on the fly) bit for bit: 5000 seeded points per benchmark polygon.
+TEST(PlanarShapeQueries, StoredEdgeNormalsChangeNoAnswer) {
+  da::Rng rng(37);
+  for (const char* name : da::benchmarkShapeNames()) {
+    SCOPED_TRACE(name);
+    const PlanarShape shape = da::benchmarkShape(name);
+    if (shape.isCircle()) continue;
+    const double R = 1.2 * shape.boundingRadius();
+    for (int k = 0; k < 5000; ++k) {
+      const Vec2 p(rng.uniform(-R, R), rng.uniform(-R, R));
+      const da::OutlinePoint a = shape.projectOntoOutline(p);
+      const da::OutlinePoint b = da::closestOutlinePoint(shape.vertices(), p);
+      ASSERT_TRUE(a.point == b.point && a.edge == b.edge && a.signedDistance == b.signedDistance)
+          << p.transpose();
+    }
+  }
 }

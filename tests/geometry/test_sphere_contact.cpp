@@ -39,9 +39,11 @@ constexpr double kTipRadius = 0.008;
 
 }  // namespace
 
-// A rectangle as a polygon touches as the cuboid does, a circle as the disk, within 1e-12, at
-// 20000 random sphere centres (seed 13) over and around them: above and below the faces, past
-// the side walls and the corners, and deep inside.
+// A centred rectangle as a polygon touches as the cuboid does bit for bit (closestOutlinePoint's
+// foot p - d n keeps a side wall's along-edge coordinate exact, as the box's clamp does; the
+// foot a + t (b - a) gave 10 % of these contacts a normal or a point an ulp off), and a circle
+// as the disk within 1e-12, at 20000 random sphere centres (seed 13) over and around them:
+// above and below the faces, past the side walls and the corners, and deep inside.
 TEST(SphereShapeContact, RectangleAndCircleMatchTheCuboidAndDiskCode) {
   const double sx = 0.1, sy = 0.06, r = 0.05;
   const PlanarShape rect = PlanarShape::polygon(da::test::polygonOf({{-0.5 * sx, -0.5 * sy},
@@ -59,7 +61,7 @@ TEST(SphereShapeContact, RectangleAndCircleMatchTheCuboidAndDiskCode) {
     const double y = rng.uniform(-0.07, 0.07);
     const Vec3 c(x, y, rng.uniform(-0.015, 0.015));
     const SphereContact expectedRect = da::sphereObjectContact(cuboid, c, kTipRadius);
-    ASSERT_TRUE(sameContact(da::sphereShapeContact(rect, c, kTipRadius), expectedRect, 1e-12))
+    ASSERT_TRUE(sameContact(da::sphereShapeContact(rect, c, kTipRadius), expectedRect, 0.0))
         << "rectangle, centre " << c.transpose();
     ASSERT_TRUE(sameContact(da::sphereShapeContact(disc, c, kTipRadius),
                             da::sphereObjectContact(disk, c, kTipRadius), 1e-12))
@@ -163,4 +165,35 @@ TEST(DiskContact, DeepCentreIsPushedOutThroughTheNearerFace) {
   e.normal = Vec3::UnitZ();
   e.point = Vec3(c.x(), c.y(), 0.5 * kPlateThickness);
   EXPECT_TRUE(sameContact(s, e, 1e-17));
+}
+
+// The bound grid's early outs change no contact: for every benchmark shape, at 40000 seeded
+// centres over and around it (seed 29; z over the faces' reach, radii of 2 to 10 mm),
+// sphereShapeContact equals the full computation (detail::sphereOutlineContact) bit for bit.
+// The draw reaches both early outs often: centres the grid places beyond the radius outside,
+// and deep inside ones.
+TEST(SphereShapeContact, TheEarlyOutsGiveTheFullComputationsContact) {
+  da::Rng rng(29);
+  for (const char* name : da::benchmarkShapeNames()) {
+    SCOPED_TRACE(name);
+    const PlanarShape shape = da::benchmarkShape(name);
+    if (shape.isCircle()) continue;  // no grid: one path
+    const double R = shape.boundingRadius() + 0.01, hz = 0.5 * shape.thickness();
+    int rejected = 0, accepted = 0;
+    for (int k = 0; k < 40000; ++k) {
+      const Vec3 c(rng.uniform(-R, R), rng.uniform(-R, R), rng.uniform(-hz - 0.01, hz + 0.01));
+      const double r = rng.uniform(0.002, 0.01);
+      const SphereContact fast = da::sphereShapeContact(shape, c, r);
+      const SphereContact full = da::detail::sphereOutlineContact(shape, c, r);
+      ASSERT_EQ(fast.touching, full.touching) << c.transpose();
+      ASSERT_TRUE(fast.depth == full.depth && fast.normal == full.normal &&
+                  fast.point == full.point)
+          << "centre " << c.transpose() << " radius " << r;
+      const double bound = shape.signedDistanceBound(c.head<2>());
+      rejected += bound <= -r;
+      accepted += bound > 0.0 && hz - std::abs(c.z()) <= bound;
+    }
+    EXPECT_GT(rejected, 4000);
+    EXPECT_GT(accepted, 2000);
+  }
 }

@@ -72,8 +72,14 @@ class PlanarShape {
     s.area_ = m.area;
     s.inputCentroid_ = m.centroid;
     s.secondMoments_ = m.secondMoments;
+    s.sidesSquared_ = m.sidesSquared;
     s.vertices_ = vertices.colwise() - m.centroid;
     s.boundingRadius_ = s.vertices_.colwise().norm().maxCoeff();
+    s.normals_.resize(2, s.vertices_.cols());
+    for (Eigen::Index j = 0; j < s.vertices_.cols(); ++j)
+      s.normals_.col(j) =
+          detail::edgeNormal(s.vertices_.col(j), s.vertices_.col((j + 1) % s.vertices_.cols()));
+    s.buildBoundGrid();
     const double gap = s.symmetryGap(kTwoPi / symmetryOrder);
     DELTAARRAY_CHECK(gap <= symmetryTolerance,
                      where << ": expected the declared symmetry order " << symmetryOrder
@@ -98,6 +104,7 @@ class PlanarShape {
     s.area_ = kPi * radius * radius;
     const double j = 0.25 * kPi * radius * radius * radius * radius;  // integral of x^2 dA
     s.secondMoments_ = j * Mat2::Identity();
+    s.sidesSquared_ = 3.0 * radius * radius * Mat2::Identity();  // 12 j / area
     s.boundingRadius_ = radius;
     return s;
   }
@@ -128,19 +135,21 @@ class PlanarShape {
   const Mat2& secondMoments() const { return secondMoments_; }
 
   /// Inertia of the extruded solid about its centre of mass (the body origin), body axes,
-  /// kg m^2. With density rho = mass / (area thickness) and the faces at z = +-h/2:
-  ///   Ixx = (m / A) Jyy + m h^2 / 12,  Iyy = (m / A) Jxx + m h^2 / 12,
-  ///   Izz = (m / A) (Jxx + Jyy),       Ixy = -(m / A) Jxy,  Ixz = Iyz = 0
-  /// (J: secondMoments(); h^2 / 12 is the slab's own second moment in z per unit mass).
+  /// kg m^2. With the faces at z = +-h/2 and S = 12 J / A (AreaMoments::sidesSquared; J:
+  /// secondMoments()):
+  ///   Ixx = m / 12 (Syy + h^2),  Iyy = m / 12 (Sxx + h^2),  Izz = m / 12 (Sxx + Syy),
+  ///   Ixy = -m / 12 Sxy,         Ixz = Iyz = 0,
+  /// the cuboid's formula (ObjectSpec::principalInertia()) with the rectangle's squared sides
+  /// replaced by S, and rounded as it is: a centred rectangle's inertia equals the cuboid's bit
+  /// for bit (so the engines carry the two alike, tests/simbody test_simbody_polygon.cpp).
   Mat3 inertia() const {
-    const double k = mass_ / area_;
-    const double slab = mass_ * thickness_ * thickness_ / 12.0;
-    const Mat2& J = secondMoments_;
+    const double k = mass_ / 12.0, h2 = thickness_ * thickness_;
+    const Mat2& S = sidesSquared_;
     Mat3 I = Mat3::Zero();
-    I(0, 0) = k * J(1, 1) + slab;
-    I(1, 1) = k * J(0, 0) + slab;
-    I(2, 2) = k * (J(0, 0) + J(1, 1));
-    I(0, 1) = I(1, 0) = -k * J(0, 1);
+    I(0, 0) = k * (S(1, 1) + h2);
+    I(1, 1) = k * (S(0, 0) + h2);
+    I(2, 2) = k * (S(0, 0) + S(1, 1));
+    I(0, 1) = I(1, 0) = -k * S(0, 1);
     return I;
   }
 
@@ -161,7 +170,7 @@ class PlanarShape {
   /// where every outline point is closest, the one on +x. Allocation-free.
   /// @param p finite (not checked: a hot path).
   OutlinePoint projectOntoOutline(const Vec2& p) const {
-    if (!isCircle()) return closestOutlinePoint(vertices_, p);
+    if (!isCircle()) return detail::closestOutlinePoint(vertices_, &normals_, p);
     const double rho = p.norm();
     OutlinePoint out;
     out.point = rho > 0.0 ? Vec2(p * (radius_ / rho)) : Vec2(radius_, 0.0);
@@ -174,7 +183,26 @@ class PlanarShape {
   /// ObjectSpec::footprintSignedDistanceLocal. Allocation-free.
   double signedDistance(const Vec2& p) const {
     if (isCircle()) return radius_ - p.norm();
-    return closestOutlinePoint(vertices_, p).signedDistance;
+    return detail::closestOutlinePoint(vertices_, &normals_, p).signedDistance;
+  }
+
+  /// A bound on signedDistance(@p p) from a coarse grid built with the shape (O(1), for the
+  /// narrow phase's early outs, sphereShapeContact): a value b > 0 says @p p is inside with
+  /// signedDistance(p) > b, b < 0 that it is outside with signedDistance(p) < b (at least -b
+  /// from the outline's region), 0 that the grid cannot tell (near the outline). Strict with
+  /// a margin of kPolygonRelativeTolerance times the bounding box's diagonal, far above the
+  /// rounding of signedDistance(). Always 0 for a circle. Allocation-free.
+  /// @param p body frame, m, finite (not checked: a hot path).
+  double signedDistanceBound(const Vec2& p) const {
+    if (boundCells_.size() == 0) return 0.0;
+    const Vec2 u = (p - boundOrigin_) * boundInvCell_;
+    const double fx = std::floor(u.x()), fy = std::floor(u.y());
+    if (fx >= 0.0 && fy >= 0.0 && fx < boundColumns_ && fy < boundRows_)
+      return boundCells_(static_cast<Eigen::Index>(fx), static_cast<Eigen::Index>(fy));
+    // Off the grid: outside the outline's bounding box, as far from the region as from the box.
+    const Vec2 lo = boundOrigin_, hi = boundOrigin_ + boundExtent_;
+    const double off = (lo - p).cwiseMax(p - hi).cwiseMax(0.0).norm();
+    return off > boundMargin_ ? boundMargin_ - off : 0.0;
   }
 
   /// True when body-frame point @p p lies inside the outline or on it. Allocation-free.
@@ -199,6 +227,36 @@ class PlanarShape {
   PlanarShape(OutlineKind kind, double thickness, double mass, int symmetryOrder)
       : kind_(kind), thickness_(thickness), mass_(mass), symmetryOrder_(symmetryOrder) {}
 
+  /// Cells per side of the longer side of the bound grid (signedDistanceBound()): 32 x up to
+  /// 32 doubles, 8 kB; a cell of the benchmark star is 6 mm, below a fingertip's radius.
+  static constexpr int kBoundGridCells = 32;
+
+  /// Fills the bound grid over the outline's bounding box: each cell holds the signed distance
+  /// of its centre less half its diagonal (towards 0) and the margin, so that every point of
+  /// the cell is at least that far inside (> 0) or outside (< 0); 0 where the cell may meet
+  /// the outline.
+  void buildBoundGrid() {
+    const Vec2 lo = vertices_.rowwise().minCoeff(), hi = vertices_.rowwise().maxCoeff();
+    const Vec2 size = hi - lo;
+    const double cell = size.maxCoeff() / kBoundGridCells;
+    boundMargin_ = kPolygonRelativeTolerance * size.norm();
+    boundOrigin_ = lo;
+    boundInvCell_ = 1.0 / cell;
+    boundColumns_ = std::max(1.0, std::ceil(size.x() / cell));
+    boundRows_ = std::max(1.0, std::ceil(size.y() / cell));
+    boundExtent_ = Vec2(boundColumns_ * cell, boundRows_ * cell);
+    const auto nx = static_cast<Eigen::Index>(boundColumns_);
+    const auto ny = static_cast<Eigen::Index>(boundRows_);
+    boundCells_.resize(nx, ny);
+    const double slack = 0.5 * std::sqrt(2.0) * cell + boundMargin_;
+    for (Eigen::Index i = 0; i < nx; ++i)
+      for (Eigen::Index j = 0; j < ny; ++j) {
+        const Vec2 c = lo + cell * Vec2(static_cast<double>(i) + 0.5, static_cast<double>(j) + 0.5);
+        const double d = closestOutlinePoint(vertices_, c).signedDistance;
+        boundCells_(i, j) = d > slack ? d - slack : d < -slack ? d + slack : 0.0;
+      }
+  }
+
   /// How far the outline turned by @p angle (rad) about the centroid lies from itself, m: the
   /// largest distance of a vertex or edge midpoint of either to the other outline.
   double symmetryGap(double angle) const {
@@ -208,6 +266,7 @@ class PlanarShape {
 
   OutlineKind kind_;
   Polygon2 vertices_;
+  Polygon2 normals_;  // edge k's outward unit normal (detail::edgeNormal), for the queries
   double radius_ = 0.0;
   double thickness_;
   double mass_;
@@ -215,7 +274,16 @@ class PlanarShape {
   double area_ = 0.0;
   Vec2 inputCentroid_ = Vec2::Zero();
   Mat2 secondMoments_ = Mat2::Zero();
+  Mat2 sidesSquared_ = Mat2::Zero();  // 12 secondMoments_ / area_ (AreaMoments)
   double boundingRadius_ = 0.0;
+  // The bound grid (buildBoundGrid(); empty for a circle): cell (i, j) covers
+  // boundOrigin_ + [i, i + 1) x [j, j + 1) cells of 1 / boundInvCell_.
+  Eigen::MatrixXd boundCells_;
+  Vec2 boundOrigin_ = Vec2::Zero();
+  Vec2 boundExtent_ = Vec2::Zero();
+  double boundInvCell_ = 0.0;
+  double boundColumns_ = 0.0, boundRows_ = 0.0;
+  double boundMargin_ = 0.0;
 };
 
 }  // namespace deltaarray
