@@ -112,14 +112,18 @@ if(DELTAARRAY_BUILD_TESTS)
         -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_usage_error.cmake)
     set_tests_properties(example.translate_unknown_engine PROPERTIES LABELS example TIMEOUT 60)
     # --shape takes the ten benchmark names and lists them; --polygon a simple counter-clockwise
-    # outline, else a usage error naming the flag (each exits before anything runs).
+    # outline that fits on the array at every heading, and --symmetry an order it has, else a
+    # usage error naming the flag (each exits before anything runs).
     set(_translate_usage
       "unknown_shape|--shape|blob|translate: --shape expects one of block.cross.diamond.hexagon.star.triangle.parallelogram.semicircle.trapezium.disc, got 'blob'"
       "polygon_too_few|--polygon|0,0%3B0.05,0|translate: --polygon expects at least 3 points x1,y1.x2,y2.* got 2"
       "polygon_not_numbers|--polygon|0,0%3B0.05,zero%3B0,0.05|translate: --polygon expects points x1,y1.x2,y2.* got '0.05,zero'"
       "polygon_self_intersecting|--polygon|0,0%3B0.06,0.04%3B0.06,0%3B0,0.05|translate: --polygon expects a simple counter-clockwise outline: PlanarShape::polygon: expected a simple outline \\(no self-intersection\\)"
       "polygon_clockwise|--polygon|0,0%3B0,0.05%3B0.05,0|translate: --polygon expects a simple counter-clockwise outline: PlanarShape::polygon: expected a counter-clockwise outline"
-      "shape_and_polygon|--shape|star|--polygon|0,0%3B0.05,0%3B0,0.05|translate: --shape and --polygon are exclusive")
+      "shape_and_polygon|--shape|star|--polygon|0,0%3B0.05,0%3B0,0.05|translate: --shape and --polygon are exclusive"
+      "polygon_too_large|--polygon|-0.3,-0.3%3B0.3,-0.3%3B0.3,0.3%3B-0.3,0.3|translate: --polygon: the object's polygon footprint of 4 vertices \\(area 0.36 m\\^2, bounding radius 0.424264 m\\) does not fit on the array of 64 deltas .* at every heading"
+      "polygon_symmetry_missing|--polygon|-0.05,-0.05%3B0.05,-0.05%3B0.05,0.05%3B-0.05,0.05|--symmetry|3|translate: --symmetry 3 expects an order the --polygon outline has: PlanarShape::polygon: expected the declared symmetry order 3"
+      "symmetry_without_polygon|--shape|star|--symmetry|5|translate: --symmetry declares --polygon's symmetry order, got no --polygon")
     foreach(_case IN LISTS _translate_usage)
       string(FIND "${_case}" "|" _bar)
       string(SUBSTRING "${_case}" 0 ${_bar} _name)

@@ -9,7 +9,7 @@
 ///   translate [--out DIR] [--seed N] [--ticks N] [--policy pose|attractor|feedback]
 ///             [--gain K] [--footprint auto|on|off] [--margin M] [--hold on|off] [--defects]
 ///             [--start X,Y] [--goal X,Y[,YAW_DEG]] [--engine simbody|mujoco]
-///             [--shape NAME | --polygon "X1,Y1;X2,Y2;..."]
+///             [--shape NAME | --polygon "X1,Y1;X2,Y2;..." [--symmetry N]]
 ///
 /// Start and goal (position and heading) are drawn from --seed unless given (metres and degrees,
 /// world frame). Policies: `pose` (the default and the most accurate) closes the loop on the
@@ -23,9 +23,11 @@
 /// adds the paper's z-defects: base offsets uniform in (-d2/4, d2/4), drawn from the seed.
 /// --shape NAME carries one of the ten benchmark parts instead (geometry/benchmark_shapes.hpp:
 /// block, cross, ..., disc; the area of the plate), --polygon any simple counter-clockwise
-/// outline (metres, body frame; 10 mm thick, 0.1 kg). Pose goals are met at any heading the
-/// outline's symmetry makes equivalent (ObjectSpec::symmetryOrder; the default square plate:
-/// 4). An engine that cannot carry a polygon refuses it by name before anything runs.
+/// outline (metres, body frame; 10 mm thick, 0.1 kg) with --symmetry N its symmetry order
+/// (default 1; checked against the outline, summary.json's symmetry_order). Pose goals are
+/// met at any heading the outline's symmetry makes equivalent (ObjectSpec::symmetryOrder; the
+/// default square plate: 4). An object that does not fit on the array at every heading
+/// (anyHeadingRegion), or that an engine cannot carry, is refused by name before anything runs.
 
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
@@ -81,6 +83,7 @@ struct Args {
   std::string engine = defaultEngine();
   std::optional<std::string> shape;    // a benchmark part (geometry/benchmark_shapes.hpp)
   std::optional<PlanarShape> polygon;  // --polygon's outline, checked
+  std::optional<unsigned> symmetry;    // --polygon's declared symmetry order (default 1)
 };
 
 // The command line, through the examples' shared parser (common/cli.hpp).
@@ -111,9 +114,16 @@ Args parse(int argc, char** argv) {
              "carry this benchmark part instead of the cuboid plate (the plate's area)")
       .points("--polygon", vertices, 3, "m",
               "carry this simple counter-clockwise outline instead (body frame; 10 mm thick, "
-              "0.1 kg)");
+              "0.1 kg)")
+      .integer("--symmetry", a.symmetry, 1u, 1000u, "N",
+               "--polygon's symmetry order: a turn of 360 / N deg maps it onto itself (checked "
+               "against the outline; default 1)");
   cli.parse(argc, argv);
   if (a.shape && vertices) cli.fail("--shape and --polygon are exclusive: give one");
+  if (a.symmetry && !vertices)
+    cli.fail(
+        "--symmetry declares --polygon's symmetry order, got no --polygon (a --shape part "
+        "and the plate have their own)");
   if (vertices) {
     Polygon2 outline(2, static_cast<Eigen::Index>(vertices->size()));
     for (std::size_t k = 0; k < vertices->size(); ++k)
@@ -122,6 +132,15 @@ Args parse(int argc, char** argv) {
       a.polygon = PlanarShape::polygon(outline, kBenchmarkShapeThickness, kBenchmarkShapeMass);
     } catch (const invalid_argument& e) {
       cli.fail(std::string("--polygon expects a simple counter-clockwise outline: ") + e.what());
+    }
+    // The outline first (its errors are --polygon's), then the declared order against it.
+    const int order = static_cast<int>(a.symmetry.value_or(1u));
+    try {
+      a.polygon =
+          PlanarShape::polygon(outline, kBenchmarkShapeThickness, kBenchmarkShapeMass, order);
+    } catch (const invalid_argument& e) {
+      cli.fail("--symmetry " + std::to_string(order) +
+               " expects an order the --polygon outline has: " + e.what());
     }
   }
   a.ticks = static_cast<int>(ticks);
@@ -160,7 +179,12 @@ int translate(const Args& args) {
   const int symmetry = obj.symmetryOrder();  // goal headings equivalent under the outline
   // The seed's task, drawn as the experiments draw theirs (start and goal at least two
   // spacings apart, the object over the array at any heading); --start and --goal override it.
-  const TaskRegion region(grid, obj.footprintCircumradius() + 0.005, TaskRegion::Shape::kDisc);
+  // An object that cannot fit is refused here, naming the flag that gave it, before anything
+  // runs.
+  const char* where = args.polygon ? "translate: --polygon"
+                      : args.shape ? "translate: --shape"
+                                   : "translate";
+  const TaskRegion region = anyHeadingRegion(grid, obj, 0.005, where);
   const TranslationTask task = sampleTasks(region, 1, args.seed, 2.0 * grid.spacing())[0];
   const Pose2 start(args.start.value_or(task.start), 0.0);
   const double drawnYaw = Rng(task.seed).uniform(-kPi, kPi);

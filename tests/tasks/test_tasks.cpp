@@ -3,6 +3,7 @@
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/field/field.hpp>
 #include <deltaarray/gait/gait.hpp>
+#include <deltaarray/geometry/geometry.hpp>
 #include <deltaarray/grid/grid.hpp>
 #include <deltaarray/tasks/tasks.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
@@ -118,6 +119,50 @@ void expectDrawnFootprintsOnTheArray() {
 TEST(TaskRegion, EveryDrawnTaskKeepsTheFootprintOnAHexOrSquareArray) {
   expectDrawnFootprintsOnTheArray<da::HexGrid<8, 8>>();
   expectDrawnFootprintsOnTheArray<da::SquareGrid<8, 8>>();
+}
+
+// Where an object first meets the array (translate, faultConditionTasks): one that fits at
+// every heading gets the region its disc keeps on the array; one that does not is refused
+// by name, with its footprint and the array, before anything is drawn or run.
+TEST(AnyHeadingRegion, TheRegionOfAnObjectThatFitsAndANamedErrorForOneThatDoesNot) {
+  const da::HexGrid<8, 8> grid;
+  const da::ObjectSpec star = da::ObjectSpec::shaped(da::benchmarkShape("star"));
+  const da::TaskRegion region = da::anyHeadingRegion(grid, star, 0.005, "here");
+  EXPECT_EQ(region.margin(), star.footprintCircumradius() + 0.005);
+  EXPECT_EQ(region.shape(), da::TaskRegion::Shape::kDisc);
+  EXPECT_TRUE(region.contains(grid.bounds().center()));
+  // Larger than the array: TaskRegion refused only its margin, naming neither the object nor
+  // the caller.
+  da::Polygon2 square(2, 4);
+  square << -0.3, 0.3, 0.3, -0.3, -0.3, -0.3, 0.3, 0.3;
+  const da::ObjectSpec large = da::ObjectSpec::shaped(da::PlanarShape::polygon(square, 0.01, 0.1));
+  const std::string m =
+      da::test::thrownMessage([&] { da::anyHeadingRegion(grid, large, 0.005, "translate"); });
+  EXPECT_EQ(m.rfind("translate: the object's polygon footprint of 4 vertices (area 0.36 m^2, "
+                    "bounding radius 0.424264 m) does not fit on the array of 64 deltas (spacing "
+                    "0.0375 m, spanning",
+                    0),
+            0u)
+      << m;
+  EXPECT_NE(
+      m.find("at every heading: expected a point of the array with the disc of its "
+             "bounding radius 0.424264 m + clearance 0.005 m about it on the array, got none"),
+      std::string::npos)
+      << m;
+  // Inside the bounding box, not on the array: the hex rows' zigzag leaves no point with this
+  // disc on it. TaskRegion took it and every draw failed; now it is refused where it is built.
+  const double r = 0.5 * grid.bounds().sizes().minCoeff() - 1e-4;
+  const da::ObjectSpec disk = da::ObjectSpec::disk(r, 0.01, 0.1);
+  const da::TaskRegion empty(grid, r, da::TaskRegion::Shape::kDisc);
+  da::Rng rng(1);
+  da::test::expectInvalid([&] { empty.sample(rng); }, "got none in 10000 draws");
+  da::test::expectInvalid([&] { da::anyHeadingRegion(grid, disk, 0.0, "here"); },
+                          "here: the object's disk footprint of radius");
+  da::test::expectInvalid([&] { da::anyHeadingRegion(grid, star, -0.001, "here"); },
+                          "here: clearance (m) must be finite and >= 0, got -0.001");
+  // The fault-condition tasks draw from it.
+  da::test::expectInvalid([&] { da::faultConditionTasks(grid, large, da::FaultSet(64), 3, 1); },
+                          "faultConditionTasks: the object's polygon footprint of 4 vertices");
 }
 
 TEST(TaskRegion, ExcludesTheBoxCornersAHexArraysZigzagLeavesOff) {

@@ -132,16 +132,21 @@ TEST(CornerWalls, BadInputNamesTheFunctionAndTheValue) {
             std::string::npos);
   EXPECT_NE(errorOf([&] { cornerWalls(grid, p, Vec2(0.2, 0.2), object, NAN, kTip); }).find("yaw"),
             std::string::npos);
-  EXPECT_NE(errorOf([&] {
-              cornerWalls(grid, p, Vec2(0.2, 0.2), ObjectSpec::disk(0.05, 0.01, 0.1), 0.0, kTip);
-            }).find("cuboid"),
-            std::string::npos);
-  // A polygon has no pair of faces to seat against: refused by name, not taken for its box.
-  EXPECT_NE(errorOf([&] {
+  // A polygon or a circle has no pair of faces to seat against: refused by its kind, not
+  // taken for its box.
+  const std::string needs =
+      "cornerWalls: the corner fixture needs a cuboid object (two faces at right angles to seat "
+      "against), got a ";
+  EXPECT_EQ(errorOf([&] {
               cornerWalls(grid, p, Vec2(0.2, 0.2), ObjectSpec::shaped(benchmarkShape("star")), 0.0,
                           kTip);
-            }).find("needs a cuboid object (faces to seat against), got a polygon footprint"),
-            std::string::npos);
+            }).rfind(needs + "polygon: polygon footprint of 10 vertices", 0),
+            0u);
+  EXPECT_EQ(errorOf([&] {
+              cornerWalls(grid, p, Vec2(0.2, 0.2), ObjectSpec::shaped(benchmarkShape("disc")), 0.0,
+                          kTip);
+            }).rfind(needs + "circle: disk footprint of radius", 0),
+            0u);
   EXPECT_NE(
       errorOf([&] { cornerWalls(grid, p, Vec2(0.2, 0.2), object, 0.0, -1.0); }).find("tipRadius"),
       std::string::npos);
@@ -171,6 +176,25 @@ TEST(SampleCornerWallTask, CompleteFixturesClearOfTheStartAndSeeded) {
     EXPECT_FALSE(wallTouchesFootprint(grid, t->walls.mask, object, t->start, 0.0, kTip, 0.003));
   }
   EXPECT_GE(found, 18);
+}
+
+// A polygon is refused before any draw, by its kind: a draw that fails for distance alone
+// (here every one: 1 m apart on a 0.3 m array) never reached the design's check, and the
+// sampler returned nothing, as if unlucky.
+TEST(SampleCornerWallTask, APolygonOrCircleIsRefusedBeforeAnyDraw) {
+  const Grid grid;
+  const TaskRegion region(grid, 0.06);
+  for (const char* name : {"cross", "disc"}) {
+    const ObjectSpec object = ObjectSpec::shaped(benchmarkShape(name));
+    Rng rng(3);
+    const std::string e =
+        errorOf([&] { sampleCornerWallTask(grid, region, rng, 1.0, object, 0.0, kTip, 0.003); });
+    EXPECT_EQ(e.rfind("sampleCornerWallTask: the corner fixture needs a cuboid object", 0), 0u)
+        << name << ": " << e;
+    EXPECT_NE(e.find(std::string("got a ") + (object.planarShape ? "polygon" : "circle")),
+              std::string::npos)
+        << e;
+  }
 }
 
 TEST(CornerWalls, AWallThroughTheStartFootprintIsRefused) {

@@ -71,7 +71,8 @@ FaultSet faultCondition(const Grid& grid, const std::string& name, std::uint64_t
 /// heading, with a 5 mm margin) and kept in order; when @p faults holds stuck deltas, only the
 /// tasks whose straight path from start to goal passes within half the footprint's side
 /// (half the square root of its area) of one of them. Fewer than @p n when fewer qualify.
-/// @throws invalid_argument for a fault set of the wrong size, or as samplePoseTasks().
+/// @throws invalid_argument for a fault set of the wrong size, an object that does not fit on
+///   the array at every heading (anyHeadingRegion()), or as samplePoseTasks().
 template <typename Grid>
 std::vector<PoseTask> faultConditionTasks(const Grid& grid, const ObjectSpec& object,
                                           const FaultSet& faults, int n, std::uint64_t seed) {
@@ -81,8 +82,7 @@ std::vector<PoseTask> faultConditionTasks(const Grid& grid, const ObjectSpec& ob
   constexpr int kCandidatesPerTask = 20;
   constexpr std::uint64_t kTaskStream = 1;
   const double half = 0.5 * std::sqrt(object.footprintArea());
-  const TaskRegion region(grid, object.footprintCircumradius() + kRegionMargin,
-                          TaskRegion::Shape::kDisc);  // any heading
+  const TaskRegion region = anyHeadingRegion(grid, object, kRegionMargin, "faultConditionTasks");
   std::vector<int> stuck;
   for (int i = 0; i < Grid::kSize; ++i)
     if (faults.kind(i) == FaultKind::kStuck) stuck.push_back(i);

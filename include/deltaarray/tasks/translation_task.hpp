@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -158,6 +159,51 @@ class TaskRegion {
   Shape shape_ = Shape::kSquare;
   std::vector<Edge> outline_;
 };
+
+/// Points a side of the array's bounding box that anyHeadingRegion() probes for room: a
+/// region thinner than 1 / kFitProbes of the box is taken as none (TaskRegion::sample()
+/// would need thousands of draws to hit it).
+inline constexpr int kFitProbes = 64;
+
+/// The region where @p object's centre may lie with its whole footprint on @p grid at any
+/// heading, @p clearance (m) to spare: TaskRegion(grid, object.footprintCircumradius() +
+/// clearance, TaskRegion::Shape::kDisc), the region the translation and pose experiments
+/// draw their starts and goals from. This is where an object first meets the array, before
+/// any rollout runs: an object that does not fit is refused here by name, not left to
+/// TaskRegion's margin or to kMaxDraws failed draws. The test is TaskRegion::contains() (exact)
+/// at the bounding box's centre and on a kFitProbes x kFitProbes lattice over the box.
+/// @throws invalid_argument naming @p where for a negative or non-finite clearance, or an
+///   object whose bounding disc lies nowhere on the array: "the object's <footprint> does
+///   not fit on the array ... at every heading".
+template <typename Grid>
+TaskRegion anyHeadingRegion(const Grid& grid, const ObjectSpec& object, double clearance,
+                            const char* where) {
+  assertGridTopology<Grid>();
+  checkNonNegative(clearance, where, "clearance (m)");
+  const double radius = object.footprintCircumradius();
+  const double margin = radius + clearance;
+  const Box2 bounds = grid.bounds();
+  std::optional<TaskRegion> region;
+  bool fits = false;
+  if ((bounds.sizes().array() > 2.0 * margin).all()) {  // else TaskRegion refuses the margin
+    region.emplace(grid, margin, TaskRegion::Shape::kDisc);
+    fits = region->contains(bounds.center());
+    const Vec2 step = region->box().sizes() / kFitProbes;
+    for (int i = 0; i <= kFitProbes && !fits; ++i)
+      for (int j = 0; j <= kFitProbes && !fits; ++j)
+        fits = region->contains(region->box().min() + Vec2(i * step.x(), j * step.y()));
+  }
+  DELTAARRAY_CHECK(fits, where << ": the object's " << object.footprintDescription()
+                               << " does not fit on the array of " << Grid::kSize
+                               << " deltas (spacing " << grid.spacing() << " m, spanning ("
+                               << bounds.min().x() << ", " << bounds.min().y() << ") to ("
+                               << bounds.max().x() << ", " << bounds.max().y()
+                               << ") m) at every heading: expected a point of the array with "
+                                  "the disc of its bounding radius "
+                               << radius << " m + clearance " << clearance
+                               << " m about it on the array, got none");
+  return *region;
+}
 
 /// @p n tasks with start and goal drawn independently and uniformly from @p region, each at
 /// least @p minDistance apart (m), with per-task seeds derived from @p seed. Every start and

@@ -134,6 +134,19 @@ struct CornerWalls {
 };
 
 namespace detail {
+
+/// Requires @p object to be a cuboid: the corner fixture seats two faces at right angles
+/// against its walls. A polygon (ObjectSpec::shaped) or a circle (a disk) has no such pair
+/// and is refused by its kind, not taken for its bounding box.
+/// @throws invalid_argument naming @p where and the object's kind and footprint otherwise.
+inline void checkCornerFixtureObject(const ObjectSpec& object, const char* where) {
+  DELTAARRAY_CHECK(object.shape == ObjectShape::kCuboid,
+                   where << ": the corner fixture needs a cuboid object (two faces at right "
+                            "angles to seat against), got a "
+                         << (object.shape == ObjectShape::kPolygon ? "polygon" : "circle") << ": "
+                         << object.footprintDescription()
+                         << " (corner walls are designed for cuboids only)");
+}
 template <typename Grid>
 CornerWalls designCornerWalls(const Grid& grid, const Vec2& start, const Vec2& goal,
                               const ObjectSpec& object, double yaw, double tipRadius,
@@ -146,10 +159,7 @@ CornerWalls designCornerWalls(const Grid& grid, const Vec2& start, const Vec2& g
   checkPositive(tipRadius, kWhere, "tipRadius (m)");
   options.validate();
   object.validate();
-  DELTAARRAY_CHECK(
-      object.shape == ObjectShape::kCuboid,
-      kWhere << ": the corner fixture needs a cuboid object (faces to seat against), got a "
-             << object.footprintDescription());
+  checkCornerFixtureObject(object, kWhere);
   DELTAARRAY_CHECK((goal - start).norm() > 0.0,
                    kWhere << ": start and goal must differ, both are (" << goal.transpose() << ")");
   const Vec2 ex(std::cos(yaw), std::sin(yaw)), ey(-std::sin(yaw), std::cos(yaw));
@@ -224,7 +234,7 @@ void checkWallsClear(const Grid& grid, const WallMask& mask, const ObjectSpec& o
 /// options.minTips deltas can reach is left out and the attractor does not pull beyond the
 /// goal on its axis.
 /// @throws invalid_argument for non-finite input, a start or goal outside the position range
-///   (core/ranges.hpp), start == goal, a non-cuboid object, a
+///   (core/ranges.hpp), start == goal, a polygon or circle object (named by its kind), a
 ///   non-positive tipRadius, bad options, or a wall fingertip that would touch the object
 ///   where it starts (checkWallsClear).
 template <typename Grid>
@@ -247,8 +257,9 @@ struct CornerWallTask {
 /// @p region, at least @p minDistance (m) apart, kept when both walls stand and no wall tip
 /// comes within @p startClearance (m) of the object's footprint at the start (heading
 /// @p yaw). Up to @p maxTries draws, all from @p rng; nothing when none was kept.
-/// @throws invalid_argument for a negative or non-finite distance, maxTries < 1, or input
-///   cornerWalls rejects.
+/// @throws invalid_argument for a negative or non-finite distance, maxTries < 1, a polygon or
+///   circle object (before any draw: detail::checkCornerFixtureObject), or input cornerWalls
+///   rejects.
 template <typename Grid>
 std::optional<CornerWallTask> sampleCornerWallTask(const Grid& grid, const TaskRegion& region,
                                                    Rng& rng, double minDistance,
@@ -259,6 +270,9 @@ std::optional<CornerWallTask> sampleCornerWallTask(const Grid& grid, const TaskR
   checkNonNegative(minDistance, "sampleCornerWallTask", "minDistance (m)");
   checkNonNegative(startClearance, "sampleCornerWallTask", "startClearance (m)");
   DELTAARRAY_CHECK(maxTries >= 1, "sampleCornerWallTask: maxTries must be >= 1, got " << maxTries);
+  // Before any draw: a draw that fails for distance alone would otherwise never reach the
+  // design's check, and nothing found would look like bad luck.
+  detail::checkCornerFixtureObject(object, "sampleCornerWallTask");
   for (int attempt = 0; attempt < maxTries; ++attempt) {
     CornerWallTask t;
     t.start = region.sample(rng);
