@@ -16,6 +16,16 @@ template <>
 struct EngineUnderTest<mujoco::Engine> {
   static constexpr bool kDynamic = true;
   static mujoco::EngineOptions options() { return {}; }
+  // Measured shortfall: MuJoCo's soft contacts share a load through the constraint solver,
+  // not each by its own depth, so equal depths need not carry equal forces and the mapped
+  // law (depthAtForce) holds for one contact, not for several under one body.
+  static const char* knownGap(const char* name) {
+    if (std::string(name) == "ANonConvexPlateRestsLevelAtItsContactDepth")
+      return "the cross rests level at equal depths, but 91.2 um, 7.6 % short of "
+             "depthAtForce(m g / 5) = 98.7 um, its five fingertips carrying 0.181 or 0.219 N "
+             "(-8 / +11 % of the share): the solver, not each contact's depth, splits the load";
+    return nullptr;
+  }
 };
 
 INSTANTIATE_TYPED_TEST_SUITE_P(Mujoco, EngineConformance, ::testing::Types<mujoco::Engine>,

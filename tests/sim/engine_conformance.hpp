@@ -25,13 +25,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
+#include <limits>
 #include <optional>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/field/field.hpp>
 #include <deltaarray/gait/gait.hpp>
+#include <deltaarray/geometry/shape.hpp>
 #include <deltaarray/grid/grid.hpp>
 #include <deltaarray/sim/sim.hpp>
 #include <deltaarray/trajectory/trajectory.hpp>
@@ -58,6 +62,18 @@ inline World plateWorld(double cells = 9.0) {
   World world;
   const double side = std::sqrt(cells * kGrid.cellArea());
   world.object = ObjectSpec::cuboid(side, side, 0.01, 0.1);
+  return world;
+}
+
+/// The no-slip cases' plate (@p cells cells) as a polygon, not convex: its four corners cut by
+/// squares of a seventh of its side (a 20 mm notch each way at 16 cells), 100 g.
+inline World notchedPlateWorld(double cells) {
+  World world = plateWorld(cells);
+  const double h = 0.5 * world.object.sizeX, n = h - world.object.sizeX / 7.0;
+  Polygon2 v(2, 12);
+  v << n, n, h, h, n, n, -n, -n, -h, -h, -n, -n,  // x
+      -h, -n, -n, n, n, h, h, n, n, -n, -n, -h;   // y
+  world.object = ObjectSpec::shaped(PlanarShape::polygon(v, 0.01, 0.1, 4));
   return world;
 }
 
@@ -150,6 +166,97 @@ inline bool sameFrame(const FingertipFrame& a, const FingertipFrame& b) {
          a.normals == b.normals && a.points == b.points && a.depths == b.depths &&
          a.activation == b.activation;
 }
+
+/// Whether body-frame point @p p lies in the convex hull of @p outline (or on it): on the
+/// inner side of every hull edge, the hull edges being the vertex pairs with every vertex on
+/// their left (O(n^3): for the test's 12-vertex cross).
+inline bool insideConvexHull(const Polygon2& outline, const Vec2& p) {
+  const Eigen::Index n = outline.cols();
+  auto cross = [](const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); };
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (i == j) continue;
+      const Vec2 a = outline.col(i), e = Vec2(outline.col(j)) - a;
+      bool hullEdge = true;
+      for (Eigen::Index k = 0; k < n && hullEdge; ++k)
+        hullEdge = cross(e, Vec2(outline.col(k)) - a) >= -1e-12;
+      if (hullEdge && cross(e, p - a) < 0.0) return false;
+    }
+  return true;
+}
+
+/// The shape cases' scene: a cross (a plus sign, not convex, symmetry 4; arms 36 mm wide, span
+/// 100 mm) centred on the cell centre nearest the array's centre, at the whole-degree heading
+/// at which the fingertip centres lie farthest (at least a fingertip radius + 1 mm) from its
+/// outline and some lie in its concave notches (inside the convex hull, outside the outline):
+/// those (`notch`) stand kNotchRaise above the others, all still. (The benchmark cross, arms
+/// 46.8 mm wide, leaves a fingertip within a radius of its outline at every heading on this
+/// lattice.) The cross and the hex lattice are both symmetric under a half turn about that
+/// centre, and so are the fingertips under the material (`under`): a plate resting level on
+/// them at equal depths, each carrying m g / under.size(), is in equilibrium, and the only one
+/// (the elastic energy is strictly convex in height and tilt).
+struct NotchScene {
+  /// How far the notch fingertips stand above the others, m: an engine that took the convex
+  /// hull (or the bounding box) for the outline would rest the plate on them.
+  static constexpr double kNotchRaise = 0.003;
+  static constexpr double kHalfArm = 0.018;   ///< m
+  static constexpr double kHalfSpan = 0.050;  ///< m
+  World world;
+  Vec2 centre = Vec2::Zero();
+  double yaw = 0.0;
+  std::vector<int> under;  ///< fingertips under the material
+  std::vector<int> notch;  ///< fingertips under a notch
+  Eigen::VectorXd z;       ///< every fingertip centre's height, m
+
+  NotchScene() : z(Eigen::VectorXd::Zero(Grid::kSize)) {
+    const double w = kHalfArm, l = kHalfSpan;
+    Polygon2 plus(2, 12);
+    plus << w, w, l, l, w, w, -w, -w, -l, -l, -w, -w,  // x
+        -l, -w, -w, w, w, l, l, w, w, -w, -w, -l;      // y
+    world.object = ObjectSpec::shaped(PlanarShape::polygon(plus, 0.01, 0.1, 4));
+    // Ticks of 5 ms: the plate lands from zero depth and rings (damping ratio 0.04 at the
+    // default dissipation, decaying e-fold in 65 ms). At the default 50 ms ticks Simbody did
+    // not settle it (measured: this plate, and the 9-cell cuboid, put down at rest over a
+    // fingertip bounced 2-4 mm clear in the first 0.3 s; cause not found).
+    world.tickLength = 0.005;
+    centre = kGrid.center(*kGrid.cellContaining(kGrid.bounds().center()));
+    const PlanarShape& shape = *world.object.planarShape;
+    double best = world.fingertipRadius + 0.001;  // the least clearance taken
+    for (int deg = 0; deg < 90; ++deg) {
+      const double a = deg * kRadPerDeg;
+      std::vector<int> u, n;
+      double clearance = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < Grid::kSize; ++i) {
+        const Vec2 local = Eigen::Rotation2Dd(-a) * (kGrid.center(i) - centre);
+        const double d = shape.signedDistance(local);
+        clearance = std::min(clearance, std::abs(d));
+        if (d > 0.0) u.push_back(i);
+        if (d < 0.0 && insideConvexHull(shape.vertices(), local)) n.push_back(i);
+      }
+      if (clearance <= best || n.empty()) continue;
+      best = clearance;
+      yaw = a;
+      under = u;
+      notch = n;
+    }
+    for (int i : notch)
+      z[i] = kNotchRaise;
+  }
+  /// A controller holding every fingertip still at its cell centre and height z.
+  struct Still {
+    const Grid& grid() const { return kGrid; }
+    void setpoints(double, PointMatrix& P, PointMatrix& V) const {
+      for (int i = 0; i < Grid::kSize; ++i)
+        P.row(i) << kGrid.center(i).x(), kGrid.center(i).y(), heights[i];
+      V.setZero();
+    }
+    Vec3 restPoint(int i) const {
+      return Vec3(kGrid.center(i).x(), kGrid.center(i).y(), heights[i]);
+    }
+    Eigen::VectorXd heights;
+  };
+  Still controller() const { return Still{z}; }
+};
 
 }  // namespace conformance
 
@@ -354,16 +461,17 @@ TYPED_TEST_P(EngineConformance, AReleasedPlateFallsFreelyLandsOnTimeAndRests) {
 
 // A uniform field carries the 16-cell plate at the no-slip speed of 2, 3 and 4 phases
 // (conformance::noSlipShare: 31.8, 41.4 and 45.0 mm/s at 50 mm/s), measured over the two
-// cycles after the first one, within kNoSlipTolerance.
+// cycles after the first one, within kNoSlipTolerance; and so does it the same plate with its
+// corners notched, a polygon (conformance::notchedPlateWorld), at 2 phases.
 TYPED_TEST_P(EngineConformance, UniformFieldCarriesAtTheNoSlipSpeed) {
   DELTAARRAY_CONFORMANCE_GAP("UniformFieldCarriesAtTheNoSlipSpeed");
   namespace c = conformance;
   constexpr double kSpeed = 0.05;  // m/s, below the stroke's saturation d1 omega = 0.1 m/s
-  auto speedOf = [&](auto partition) {
+  auto speedOf = [&](auto partition, const World& world) {
     using Partition = decltype(partition);
     auto ctrl = c::gaitController<Partition>(kSpeed);
-    typename TestFixture::template Simulator<decltype(ctrl)> sim(
-        ctrl, c::plateWorld(c::kNoSlipCells), TestFixture::options());
+    typename TestFixture::template Simulator<decltype(ctrl)> sim(ctrl, world,
+                                                                 TestFixture::options());
     RolloutRequest rq;
     // Left of the centre, so that the plate stays over the array for the 68 mm it travels.
     rq.start.position = c::kGrid.bounds().center() + Vec2(-0.03, 0.01);
@@ -377,9 +485,14 @@ TYPED_TEST_P(EngineConformance, UniformFieldCarriesAtTheNoSlipSpeed) {
   const double two = kSpeed * c::noSlipShare<TwoPhase>();
   const double three = kSpeed * c::noSlipShare<ThreePhase>();
   const double four = kSpeed * c::noSlipShare<FourPhase>();
-  EXPECT_NEAR(speedOf(TwoPhase{}), two, c::kNoSlipTolerance * two);
-  EXPECT_NEAR(speedOf(ThreePhase{}), three, c::kNoSlipTolerance * three);
-  EXPECT_NEAR(speedOf(FourPhase{}), four, c::kNoSlipTolerance * four);
+  const World plate = c::plateWorld(c::kNoSlipCells);
+  EXPECT_NEAR(speedOf(TwoPhase{}, plate), two, c::kNoSlipTolerance * two);
+  EXPECT_NEAR(speedOf(ThreePhase{}, plate), three, c::kNoSlipTolerance * three);
+  EXPECT_NEAR(speedOf(FourPhase{}, plate), four, c::kNoSlipTolerance * four);
+  const double notched = speedOf(TwoPhase{}, c::notchedPlateWorld(c::kNoSlipCells));
+  std::printf("[ info ] %s: notched plate at 2 phases: %.3f mm/s, no-slip %.3f mm/s\n",
+              TypeParam::kName, notched * 1e3, two * 1e3);
+  EXPECT_NEAR(notched, two, c::kNoSlipTolerance * two) << "the notched plate";
 }
 
 // A rotation field about the array's centre turns the 16-cell plate centred there at the no-slip
@@ -656,11 +769,100 @@ TYPED_TEST_P(EngineConformance, ForceLimitedFingertipsHoldBack) {
     ASSERT_GT(s.orientation.toRotationMatrix()(2, 2), std::cos(0.05)) << "t = " << s.t << " s";
 }
 
+// A cross (not convex) on still fingertips, those under its concave notches
+// (inside its convex hull, outside the outline) standing 3 mm higher (conformance::NotchScene):
+// a notch fingertip never touches the plate, in any recorded frame, and every fingertip under
+// the material does, together carrying the weight (within 1 %), the plate level (tilt under
+// 1e-4 rad) and in place (0.1 mm).
+// An engine that collided the fingertips with the outline's convex hull or its bounding box
+// would rest the plate on the raised notch fingertips.
+TYPED_TEST_P(EngineConformance, AFingertipUnderAConcaveNotchCarriesNothing) {
+  namespace c = conformance;
+  const c::NotchScene scene;
+  ASSERT_FALSE(scene.notch.empty()) << "no heading puts a fingertip in a notch, clear of the edge";
+  ASSERT_GE(scene.under.size(), 3u);
+  c::NotchScene::Still ctrl = scene.controller();
+  typename TestFixture::template Simulator<c::NotchScene::Still> sim(ctrl, scene.world,
+                                                                     TestFixture::options());
+  RolloutRequest rq;
+  rq.start.position = scene.centre;
+  rq.start.yaw = scene.yaw;
+  rq.ticks = 100;  // 0.5 s
+  rq.recordFingertips = true;
+  const RolloutResult r = sim.rollout(rq);
+  ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
+  for (const FingertipFrame& f : r.fingertips)
+    for (int i : scene.notch) {
+      EXPECT_FALSE(f.touching(i)) << "notch fingertip " << i << " at t = " << f.t;
+      EXPECT_EQ(f.forces.row(i).norm(), 0.0) << "notch fingertip " << i << " at t = " << f.t;
+    }
+  const FingertipFrame& last = r.fingertips.back();
+  const double weight = scene.world.object.mass * scene.world.gravity;
+  double carried = 0.0;
+  for (int i : scene.under) {
+    EXPECT_TRUE(last.touching(i)) << "fingertip " << i << " under the material";
+    EXPECT_GT(last.normalForce(i), 0.0) << "fingertip " << i << " under the material";
+    carried += last.normalForce(i);
+  }
+  EXPECT_NEAR(carried, weight, 0.01 * weight);
+  const ObjectSample& end = r.trajectory.back();
+  const Mat3 R = end.orientation.toRotationMatrix();
+  EXPECT_LT(std::hypot(R(0, 2), R(1, 2)), 1e-4) << "tilted";
+  EXPECT_LT((end.position.head<2>() - scene.centre).norm(), 1e-4);
+}
+
+// The same cross at rest settles level at the depth its contact law gives each fingertip under
+// the material for its share of the weight: depthAtForce(m g / n) where the engine has it
+// (sim/physics_engine.hpp), else the world's Hunt-Crossley (m g / (n k))^{2/3}; the plate's
+// bottom that depth below the fingertips' tops and every recorded depth at it (within 2 %),
+// each fingertip carrying its share m g / n (within 1 %: the scene is symmetric under a half
+// turn, conformance::NotchScene),
+// tilted under 2e-5 rad (1.4 um over the cross's 70 mm half-span, 2 % of a 60 um depth).
+// Dynamic engines only: the kinematic one has no contact law.
+TYPED_TEST_P(EngineConformance, ANonConvexPlateRestsLevelAtItsContactDepth) {
+  if (!TestFixture::kDynamic)
+    GTEST_SKIP() << "dynamic engines only: a kinematic object rests on the fingertip tops at a "
+                    "nominal overlap, without a contact law";
+  DELTAARRAY_CONFORMANCE_GAP("ANonConvexPlateRestsLevelAtItsContactDepth");
+  namespace c = conformance;
+  const c::NotchScene scene;
+  ASSERT_GE(scene.under.size(), 3u);
+  c::NotchScene::Still ctrl = scene.controller();
+  typename TestFixture::template Simulator<c::NotchScene::Still> sim(ctrl, scene.world,
+                                                                     TestFixture::options());
+  RolloutRequest rq;
+  rq.start.position = scene.centre;
+  rq.start.yaw = scene.yaw;
+  rq.ticks = 100;  // 0.5 s
+  rq.recordFingertips = true;
+  const RolloutResult r = sim.rollout(rq);
+  ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
+  const World& w = scene.world;
+  const double share = w.object.mass * w.gravity / static_cast<double>(scene.under.size());
+  double depth = std::pow(share / w.contact.stiffness, 2.0 / 3.0);
+  if constexpr (detail::has_engine_depth_at_force<TypeParam>::value)
+    depth = sim.engine().depthAtForce(share);
+  const ObjectSample& end = r.trajectory.back();
+  const double bottom = end.position.z() - 0.5 * w.object.thickness;
+  std::printf("[ info ] %s: cross at rest on %zu fingertips: sunk %.3f um, law %.3f um\n",
+              TypeParam::kName, scene.under.size(), (w.fingertipRadius - bottom) * 1e6,
+              depth * 1e6);
+  EXPECT_NEAR(w.fingertipRadius - bottom, depth, 0.02 * depth);
+  const FingertipFrame& last = r.fingertips.back();
+  for (int i : scene.under) {
+    EXPECT_NEAR(last.depths[i], depth, 0.02 * depth) << "fingertip " << i;
+    EXPECT_NEAR(last.normalForce(i), share, 0.01 * share) << "fingertip " << i;
+  }
+  const Mat3 R = end.orientation.toRotationMatrix();
+  EXPECT_LT(std::hypot(R(0, 2), R(1, 2)), 2e-5) << "tilted";
+}
+
 REGISTER_TYPED_TEST_SUITE_P(
     EngineConformance, RepeatedRolloutsAreBitIdentical, RecordedFramesMatchTheSamples,
     APlateAtRestIsOkAndCarriesItsWeight, CarriedOffTheEdgeTheRolloutEnds, StopWhenStopsAtItsTick,
     FaultsPlaceTheRecordedFingertips, AnOverhangingObjectTipsOver, ForceLimitedFingertipsHoldBack,
     AReleasedPlateFallsFreelyLandsOnTimeAndRests, UniformFieldCarriesAtTheNoSlipSpeed,
-    RotationFieldTurnsAtTheNoSlipYawRate, AFingertipJumpThroughThePlateIsTunnelled);
+    RotationFieldTurnsAtTheNoSlipYawRate, AFingertipJumpThroughThePlateIsTunnelled,
+    AFingertipUnderAConcaveNotchCarriesNothing, ANonConvexPlateRestsLevelAtItsContactDepth);
 
 }  // namespace deltaarray::test
