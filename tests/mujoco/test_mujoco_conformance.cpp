@@ -16,14 +16,15 @@ template <>
 struct EngineUnderTest<mujoco::Engine> {
   static constexpr bool kDynamic = true;
   static mujoco::EngineOptions options() { return {}; }
-  // Measured shortfall: MuJoCo's soft contacts share a load through the constraint solver,
-  // not each by its own depth, so equal depths need not carry equal forces and the mapped
-  // law (depthAtForce) holds for one contact, not for several under one body.
+  // Measured shortfall, cause not isolated (docs/physics.md, "Polygon objects": a polygon
+  // collides through its convex pieces' meshes, libccd's MPR giving the portal's depth and
+  // normal, not the closest points'; the likely one): at equal depths its fingertips do not
+  // carry equal forces, and the mapped law (depthAtForce) does not give its resting depth.
   static const char* knownGap(const char* name) {
     if (std::string(name) == "ANonConvexPlateRestsLevelAtItsContactDepth")
-      return "the cross rests level at equal depths, but 91.2 um, 7.6 % short of "
-             "depthAtForce(m g / 5) = 98.7 um, its five fingertips carrying 0.181 or 0.219 N "
-             "(-8 / +11 % of the share): the solver, not each contact's depth, splits the load";
+      return "the cross rests level at equal depths (within 0.03 um), but at 91.2 um, 7.6 % "
+             "short of depthAtForce(m g / 5) = 98.7 um: the two fingertips in its y arm carry "
+             "0.219 N, the centre and the x arm's two 0.181 N (+11 / -8 % of the share)";
     return nullptr;
   }
 };

@@ -30,6 +30,7 @@
 #include <optional>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <deltaarray/control/control.hpp>
@@ -167,12 +168,13 @@ inline bool sameFrame(const FingertipFrame& a, const FingertipFrame& b) {
          a.activation == b.activation;
 }
 
-/// Whether body-frame point @p p lies in the convex hull of @p outline (or on it): on the
-/// inner side of every hull edge, the hull edges being the vertex pairs with every vertex on
-/// their left (O(n^3): for the test's 12-vertex cross).
-inline bool insideConvexHull(const Polygon2& outline, const Vec2& p) {
+/// The convex hull of a polygon @p outline as its edges' lines, for insideConvexHull(): each
+/// a vertex and the direction to the next hull vertex (a vertex pair with every vertex on its
+/// left; O(n^3), once per scene).
+inline std::vector<std::pair<Vec2, Vec2>> convexHullEdges(const Polygon2& outline) {
   const Eigen::Index n = outline.cols();
   auto cross = [](const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); };
+  std::vector<std::pair<Vec2, Vec2>> edges;
   for (Eigen::Index i = 0; i < n; ++i)
     for (Eigen::Index j = 0; j < n; ++j) {
       if (i == j) continue;
@@ -180,8 +182,15 @@ inline bool insideConvexHull(const Polygon2& outline, const Vec2& p) {
       bool hullEdge = true;
       for (Eigen::Index k = 0; k < n && hullEdge; ++k)
         hullEdge = cross(e, Vec2(outline.col(k)) - a) >= -1e-12;
-      if (hullEdge && cross(e, p - a) < 0.0) return false;
+      if (hullEdge) edges.emplace_back(a, e);
     }
+  return edges;
+}
+
+/// Whether point @p p lies in the convex hull of edges @p hull (convexHullEdges()) or on it.
+inline bool insideConvexHull(const std::vector<std::pair<Vec2, Vec2>>& hull, const Vec2& p) {
+  for (const auto& [a, e] : hull)
+    if (e.x() * (p.y() - a.y()) - e.y() * (p.x() - a.x()) < 0.0) return false;
   return true;
 }
 
@@ -221,6 +230,7 @@ struct NotchScene {
     world.tickLength = 0.005;
     centre = kGrid.center(*kGrid.cellContaining(kGrid.bounds().center()));
     const PlanarShape& shape = *world.object.planarShape;
+    const std::vector<std::pair<Vec2, Vec2>> hull = convexHullEdges(shape.vertices());
     double best = world.fingertipRadius + 0.001;  // the least clearance taken
     for (int deg = 0; deg < 90; ++deg) {
       const double a = deg * kRadPerDeg;
@@ -231,7 +241,7 @@ struct NotchScene {
         const double d = shape.signedDistance(local);
         clearance = std::min(clearance, std::abs(d));
         if (d > 0.0) u.push_back(i);
-        if (d < 0.0 && insideConvexHull(shape.vertices(), local)) n.push_back(i);
+        if (d < 0.0 && insideConvexHull(hull, local)) n.push_back(i);
       }
       if (clearance <= best || n.empty()) continue;
       best = clearance;
@@ -787,7 +797,7 @@ TYPED_TEST_P(EngineConformance, AFingertipUnderAConcaveNotchCarriesNothing) {
   RolloutRequest rq;
   rq.start.position = scene.centre;
   rq.start.yaw = scene.yaw;
-  rq.ticks = 100;  // 0.5 s
+  rq.ticks = 100;  // 0.5 s: the landing's ringing decays (NotchScene)
   rq.recordFingertips = true;
   const RolloutResult r = sim.rollout(rq);
   ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
