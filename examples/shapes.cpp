@@ -1,0 +1,438 @@
+// deltaarray: simbody
+// deltaarray-ctest: --quick --replay 0
+//
+// Parts of any planar shape (issue 27, item 6; beyond the paper): the ten benchmark shapes
+// (geometry/benchmark_shapes.hpp: block, cross, diamond, hexagon, star, triangle,
+// parallelogram, semicircle, trapezium, disc; each the 9-cell plate's area, 10 mm, 0.1 kg)
+// carried on the 8x8 hex array to 20 random goal poses each, and the paper's open-loop
+// attractor run on every shape.
+//
+// Tasks: start and goal positions uniform over the points where the disc of the shape's
+// bounding radius (about its centroid) plus --clearance (5 mm) lies wholly on the array, at
+// least 2 spacings apart, both headings uniform: the whole outline is on the array at any
+// heading. This is conservative: an elongated shape (the parallelogram, the diamond) at a given
+// heading fits at points the disc rules out, so its tasks come from a smaller region than its
+// outline needs. Where the disc leaves no room for two points 2 spacings apart (the
+// parallelogram: bounding radius 117 mm on an array about 270 mm tall), the start and goal
+// poses are drawn one by one instead, uniform over the array's box and headings, each redrawn
+// until its whole outline is on the array (summary.json: task_region "pose_by_pose"); the part
+// may then overhang the array's edge while it turns between them. A shape that fits neither
+// way is refused by name before any rollout runs.
+//
+// Closed loop, scenes `ideal` and `defect` (the paper's z-defects: base offsets uniform in
+// (-d2/4, d2/4) for the paper's d2 = 4 mm, one draw for every shape): PoseFeedback through the
+// camera of the robustness experiments (robustnessCameraLoop: 30 Hz, 50 ms late, 0.5 mm and
+// 0.5 degree noise, 10 % of the frames dropped, a Kalman filter predicting to the present),
+// footprint activation on, every shape with the one setting simulatedPoseControl(symmetry)
+// (no gain tuned per shape), on the robustness experiment's low gait (1.5 mm lift: it rocks a
+// part less). Heading errors up to the shape's symmetry (ObjectSpec::symmetryOrder(); the
+// disc: continuous, error 0). Success: the rollout ran to the end and its final pose is within
+// 0.05 spacings and 1 degree of the goal.
+//
+// Open loop, `attractor`: the paper's radial attractor (gain 2 / s on both axes) to each task's
+// goal position on the paper's 4 mm gait, every delta active (no footprint activation, as in
+// the paper), the ideal array, perfect knowledge of nothing (open loop: no sensing); where it
+// stops is reported per shape (position only: it does not steer the heading).
+//
+// Writes summary.json (`shapes` -> name -> `ideal`, `defect`, `attractor`), tasks_<shape>.csv
+// (every task of every scene), traces_missed.csv (the error traces of the tasks that missed),
+// paths_<shape>_<scene>.svg (the first three tasks' paths with the outline every 2 s),
+// overview.svg (per shape: success, errors, attractor stop error); with --replay N the replay
+// page of task N of every shape and scene, replay_<shape>_<scene>.html.
+//
+// --quick (ctest): all ten shapes, one task each, the ideal scene and the attractor, 100
+// ticks: 4.6 s wall at clang -O1 (the test command's build), 2 threads, an idle machine.
+#include <deltaarray/control/control.hpp>
+#include <deltaarray/core/core.hpp>
+#include <deltaarray/engines/engines.hpp>
+#include <deltaarray/field/field.hpp>
+#include <deltaarray/gait/gait.hpp>
+#include <deltaarray/geometry/benchmark_shapes.hpp>
+#include <deltaarray/grid/grid.hpp>
+#include <deltaarray/io/io.hpp>
+#include <deltaarray/kinematics/defects.hpp>
+#include <deltaarray/report/report.hpp>
+#include <deltaarray/report/task_replay.hpp>
+#include <deltaarray/sim/sim.hpp>
+#include <deltaarray/tasks/tasks.hpp>
+#include <deltaarray/trajectory/trajectory.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "common/cli.hpp"
+
+namespace da = deltaarray;
+using da::Pose2;
+
+namespace {
+
+using Grid = da::HexGrid8x8;
+const da::Ellipse kGait({0.008, 0.004, 0.5});      // the paper's: the attractor's and z-defects'
+const da::Ellipse kLowGait({0.008, 0.0015, 0.5});  // the closed loop's (robustness.cpp)
+constexpr double kAttractorGain = 2.0;             // 1/s, the paper's
+constexpr double kPathEvery = 2.0;                 // s between outlines in the path figures
+constexpr std::size_t kPathsShown = 3;             // tasks drawn per path figure
+// Scenes, in tasks_<shape>.csv's `scene` column.
+enum Scene : int { kIdeal, kDefect, kAttractor };
+const char* const kSceneNames[] = {"ideal", "defect", "attractor"};
+
+struct Setup {
+  examples::Options opt;
+  Grid grid;
+  int tasks = 20;
+  int ticks = 700;
+  double clearance = 0.005;  // m, beyond the bounding radius
+  std::string only = "all";  // --shape
+  da::CameraLoopOptions camera = da::robustnessCameraLoop();
+  da::World ideal;
+  da::World defects;  // the ideal array plus the z-defects
+  const da::World& scene(Scene s) const { return s == kDefect ? defects : ideal; }
+};
+
+/// One benchmark shape and its tasks.
+struct Part {
+  std::string name;
+  da::ObjectSpec object;
+  int symmetry = 1;
+  double margin = 0.0;      // m: radius of the disc kept on the array
+  bool poseByPose = false;  // the disc left no room: start and goal poses drawn one by one
+  std::vector<da::PoseTask> tasks;
+};
+
+/// Whether the whole outline of @p object at @p pose lies on the array (checkFootprintOnArray).
+bool outlineOnArray(const Grid& grid, const da::ObjectSpec& object, const Pose2& pose) {
+  try {
+    da::checkFootprintOnArray(grid, object, pose, "shapes", "pose");
+    return true;
+  } catch (const da::invalid_argument&) {
+    return false;
+  }
+}
+
+/// A pose uniform over the array's bounding box and headings, redrawn from @p rng until the
+/// whole outline lies on the array (and, with @p from, it is @p minDistance or more from it).
+/// @throws invalid_argument naming the shape after TaskRegion::kMaxDraws draws.
+Pose2 drawPose(const Grid& grid, const Part& p, da::Rng& rng, const Pose2* from,
+               double minDistance) {
+  const da::Box2 box = grid.bounds();
+  for (int draws = 0; draws < da::TaskRegion::kMaxDraws; ++draws) {
+    const double x = rng.uniform(box.min().x(), box.max().x());
+    const double y = rng.uniform(box.min().y(), box.max().y());
+    const Pose2 pose(x, y, da::wrapAngle(rng.uniform(-da::kPi, da::kPi)));
+    if (outlineOnArray(grid, p.object, pose) &&
+        (!from || (pose.position() - from->position()).norm() >= minDistance))
+      return pose;
+  }
+  DELTAARRAY_CHECK(false, "shapes: the " << p.name << " cannot be placed on the array: no pose "
+                                         << (from ? "2 spacings from the start " : "")
+                                         << "with its whole outline on it in "
+                                         << da::TaskRegion::kMaxDraws << " draws");
+  return Pose2();
+}
+
+/// The shape @p name with its tasks (the file comment: the disc region, else pose by pose); a
+/// shape that cannot be placed on the array is refused here, by name, before any rollout runs.
+Part makePart(const Setup& x, const std::string& name) {
+  Part p;
+  p.name = name;
+  p.object = da::ObjectSpec::shaped(da::benchmarkShape(name));
+  p.symmetry = p.object.symmetryOrder();
+  p.margin = p.object.footprintCircumradius() + x.clearance;
+  const double minDistance = 2.0 * x.grid.spacing();
+  try {
+    const da::TaskRegion region(x.grid, p.margin, da::TaskRegion::Shape::kDisc);
+    p.tasks = da::samplePoseTasks(region, x.tasks, da::Rng::derive(x.opt.seed, 1), minDistance);
+    return p;
+  } catch (const da::invalid_argument& e) {
+    std::fprintf(stderr,
+                 "shapes: the %s's disc of %.2f mm (bounding radius %.2f mm + %.0f mm clearance) "
+                 "leaves no room for its tasks (%s): its tasks are drawn pose by pose\n",
+                 name.c_str(), p.margin * 1e3, p.object.footprintCircumradius() * 1e3,
+                 x.clearance * 1e3, e.what());
+  }
+  p.poseByPose = true;
+  for (int k = 0; k < x.tasks; ++k) {
+    da::Rng rng(da::Rng::derive(da::Rng::derive(x.opt.seed, 1), static_cast<std::uint64_t>(k)));
+    da::PoseTask t;
+    t.start = drawPose(x.grid, p, rng, nullptr, 0.0);
+    t.goal = drawPose(x.grid, p, rng, &t.start, minDistance);
+    t.seed = rng.bits();
+    p.tasks.push_back(t);
+  }
+  return p;
+}
+
+/// What a scene gives back for the figures and the CSV.
+struct SceneResult {
+  da::io::Json json;
+  da::PoseEvaluation ev;
+  std::vector<da::TranslationOutcome> out;
+};
+
+/// Runs @p jobs (field type Field) on controllers built from @p prototype in @p scene,
+/// writing task N's replay page with --replay N.
+template <typename Engine, typename Controller, typename Jobs>
+std::vector<da::TranslationOutcome> runJobs(const Setup& x, const Part& p,
+                                            const Controller& prototype, const da::World& scene,
+                                            Jobs jobs, Scene s, da::ProgressReporter& progress) {
+  da::World world = scene;
+  world.object = p.object;
+  auto workers =
+      da::RolloutWorkers<Controller, da::ArraySimulator<Controller, Engine>>::withEngineArgs(
+          x.opt.threads, prototype, world, Engine::Options::poseControl());
+  const da::report::TaskReplay replay(jobs, x.opt.replay, x.grid);
+  auto out = examples::runTranslations(workers, jobs, {x.ticks, true}, &progress);
+  const std::string name = p.name + "_" + kSceneNames[s];
+  const std::string replayPath = x.opt.out + "/replay_" + name + ".html";
+  if (replay.save(replayPath, workers.controller(0), p.object, out, p.tasks,
+                  {"shapes, " + name, {}, {}, s == kAttractor ? 1 : p.symmetry}))
+    std::printf("wrote %s\n", replayPath.c_str());
+  return out;
+}
+
+/// One scene of one shape: its rollouts, evaluation, JSON entry, per-task rows and traces.
+template <typename Engine>
+SceneResult runScene(const Setup& x, const Part& p, Scene s, da::ProgressReporter& progress,
+                     da::io::CsvWriter& csv, da::io::CsvWriter& missedTraces, int shapeIndex) {
+  const double spacing = x.grid.spacing();
+  SceneResult r;
+  if (s == kAttractor) {
+    using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::RadialAttractor>;
+    const Controller prototype(
+        x.grid, da::TwoPhase{}, kGait,
+        da::RadialAttractor(da::Vec2::Zero(), kAttractorGain, kAttractorGain));
+    r.out = runJobs<Engine>(x, p, prototype, x.scene(s),
+                            da::translationJobs(p.tasks,
+                                                [](const da::PoseTask& t) {
+                                                  return da::RadialAttractor(t.goal.position(),
+                                                                             kAttractorGain,
+                                                                             kAttractorGain);
+                                                }),
+                            s, progress);
+  } else {
+    const da::PoseControlSettings settings = da::simulatedPoseControl(p.symmetry);
+    const double radius = p.object.footprintCircumradius();
+    auto law = [&](const Pose2& goal) {
+      return da::PoseFeedback(goal, settings.maxSpeed, radius, settings.law);
+    };
+    using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::PoseFeedback>;
+    Controller prototype(x.grid, da::TwoPhase{}, kLowGait, law(Pose2()));
+    prototype.setActivation(da::FootprintActivation(p.object, settings.activation));
+    const double tick = x.ideal.tickLength;
+    r.out = runJobs<Engine>(x, p, prototype, x.scene(s),
+                            da::sensedPoseJobs(
+                                p.tasks, [&](const da::PoseTask& t) { return law(t.goal); },
+                                [&](const da::PoseTask& t) {
+                                  return da::CameraLoop(x.camera, tick, da::Rng::derive(t.seed, 9));
+                                }),
+                            s, progress);
+  }
+  // The attractor does not steer the heading: its success is the position's alone.
+  const int symmetry = s == kAttractor ? 1 : p.symmetry;
+  const da::PoseTolerance tolerance{0.05 * spacing,
+                                    s == kAttractor ? da::kPi : 1.0 * da::kRadPerDeg};
+  const double period = s == kAttractor ? kGait.period() : kLowGait.period();
+  r.ev = da::evaluatePoses(r.out, p.tasks, symmetry, tolerance, period);
+  r.json = da::report::poseEvaluationJson(r.ev, spacing);
+  std::map<std::string, int> failed = r.ev.statuses;  // by status, the ok ones left out
+  failed.erase("ok");
+  r.json["failed"] = failed;
+  // The tasks that missed, each with its status and final errors (why: traces_missed.csv).
+  da::io::Json missed = da::io::Json::array();
+  for (std::size_t k : r.ev.missed) {
+    da::io::Json m;
+    m["task"] = static_cast<int>(k);
+    m["status"] = r.out[k].statusName();
+    m["position_error_spacings"] = r.ev.perTaskPosition[k] / spacing;
+    m["yaw_error_deg"] = r.ev.perTaskHeading[k] * da::kDegPerRad;
+    m["last_cycle_max_error_spacings"] = r.ev.perTaskLastCycleMaxPosition[k] / spacing;
+    missed.push(m);
+    if (s != kAttractor)
+      std::fprintf(stderr, "%s %s task %zu: %s, final error %.4f spacings, %.3f deg\n",
+                   p.name.c_str(), kSceneNames[s], k, r.out[k].statusName().c_str(),
+                   r.ev.perTaskPosition[k] / spacing, r.ev.perTaskHeading[k] * da::kDegPerRad);
+    if (r.out[k].path.empty()) continue;
+    const da::PoseErrorTrace trace = da::poseErrorTrace(r.out[k], p.tasks[k].goal, symmetry);
+    for (std::size_t i = 0; i < trace.times.size(); ++i)
+      missedTraces.row({double(shapeIndex), double(s), double(k), trace.times[i],
+                        trace.position[i] / spacing, trace.heading[i] * da::kDegPerRad});
+  }
+  r.json["missed"] = missed;
+  for (std::size_t k = 0; k < p.tasks.size(); ++k) {
+    const da::PoseTask& t = p.tasks[k];
+    const da::TranslationOutcome& o = r.out[k];
+    csv.row({double(s), double(k), t.start.x, t.start.y, t.start.yaw, t.goal.x, t.goal.y,
+             t.goal.yaw, o.final.x(), o.final.y(), o.finalYaw, r.ev.perTaskPosition[k] / spacing,
+             r.ev.perTaskHeading[k] * da::kDegPerRad, r.ev.perTaskLastCycleMaxPosition[k] / spacing,
+             r.ev.perTaskTimeToGoal[k], double(o.status), o.ok() ? 1.0 : 0.0});
+  }
+  // The first tasks' paths.
+  const std::size_t shown = std::min(kPathsShown, p.tasks.size());
+  std::vector<Pose2> goals;
+  for (std::size_t k = 0; k < shown; ++k)
+    goals.push_back(p.tasks[k].goal);
+  const std::vector<da::TranslationOutcome> first(r.out.begin(), r.out.begin() + long(shown));
+  char caption[200];
+  std::snprintf(caption, sizeof caption,
+                "%s, %s: success %d/%d; start filled, outline every %.0f s, goal dashed",
+                p.name.c_str(), kSceneNames[s], r.ev.succeeded, r.ev.tasks, kPathEvery);
+  da::report::savePoseFigure(x.opt.out + "/paths_" + p.name + "_" + kSceneNames[s] + ".svg", x.grid,
+                             p.object, goals, first, caption, kPathEvery);
+  std::printf(
+      "%-13s %-9s success %2d/%d, position %.4f ± %.4f spacings, heading %.3f ± %.3f "
+      "deg, time to goal %.1f s (%d reached), failed %d\n",
+      p.name.c_str(), kSceneNames[s], r.ev.succeeded, r.ev.tasks, r.ev.position.mean / spacing,
+      r.ev.position.stddev / spacing, r.ev.heading.mean * da::kDegPerRad,
+      r.ev.heading.stddev * da::kDegPerRad, r.ev.timeToGoal.mean, r.ev.timeToGoal.count,
+      r.ev.position.failed);
+  return r;
+}
+
+/// The overview: per shape, success and mean errors of the hardest closed-loop scene run
+/// (z-defects, or ideal in --quick), and the attractor's mean stop error.
+void saveOverview(const std::string& file, const std::vector<std::string>& names,
+                  const std::vector<const da::PoseEvaluation*>& closed, const char* scene,
+                  const std::vector<const da::PoseEvaluation*>& attractor, double spacing) {
+  da::io::BarPlot success(std::string("closed loop, ") + scene + ": success rate", "success rate");
+  da::io::BarPlot position(std::string("closed loop, ") + scene + ": mean final position error",
+                           "spacings");
+  da::io::BarPlot heading(
+      std::string("closed loop, ") + scene + ": mean final heading error (up to symmetry)", "deg");
+  da::io::BarPlot stop("open-loop attractor: mean stop error", "spacings");
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    success.add(names[k], closed[k]->successRate());
+    position.add(names[k], closed[k]->position.mean / spacing);
+    heading.add(names[k], closed[k]->heading.mean * da::kDegPerRad);
+    stop.add(names[k], attractor[k]->position.mean / spacing);
+  }
+  constexpr double kWidth = 1100.0, kPanel = 260.0;
+  da::io::SvgWriter svg(kWidth, 4 * kPanel);
+  success.draw(svg, {0, 0, kWidth, kPanel});
+  position.draw(svg, {0, kPanel, kWidth, kPanel});
+  heading.draw(svg, {0, 2 * kPanel, kWidth, kPanel});
+  stop.draw(svg, {0, 3 * kPanel, kWidth, kPanel});
+  svg.save(file);
+}
+
+template <typename Engine>
+int exampleMain(Setup x) {
+  const da::Stopwatch wallStart;
+  if (x.opt.quick) x.tasks = 1, x.ticks = 100;
+  x.defects.baseZOffsets =
+      da::drawBaseZOffsets(Grid::kSize, kGait.lift(), da::Rng::derive(x.opt.seed, 1000)).col(2);
+  // Every shape and its tasks first: a shape that does not fit, or a world the engine cannot
+  // represent, is refused before anything runs.
+  std::vector<Part> parts;
+  for (const char* name : da::benchmarkShapeNames())
+    if (x.only == "all" || x.only == name) parts.push_back(makePart(x, name));
+  for (const Part& p : parts) {
+    da::World world = x.defects;
+    world.object = p.object;
+    da::checkEngineAccepts<Engine>(world, Grid::kSize, Engine::Options::poseControl());
+  }
+  std::vector<Scene> scenes = {kIdeal, kDefect, kAttractor};
+  if (x.opt.quick) scenes = {kIdeal, kAttractor};
+
+  da::io::Json summary;
+  summary["engine"] = Engine::kName;
+  summary["seed"] = x.opt.seed;
+  summary["quick"] = x.opt.quick;
+  summary["tasks"] = x.tasks;
+  summary["ticks"] = x.ticks;
+  summary["tick_length_s"] = x.ideal.tickLength;
+  summary["min_start_goal_distance_spacings"] = 2.0;
+  summary["clearance_m"] = x.clearance;
+  summary["closed_loop_gait_lift_m"] = kLowGait.lift();
+  summary["attractor_gait_lift_m"] = kGait.lift();
+  summary["attractor_gain_per_s"] = kAttractorGain;
+  summary["attractor_footprint_activation"] = false;
+  summary["z_defect_d2_m"] = kGait.lift();
+  summary["camera_rate_hz"] = x.camera.camera.rate;
+  summary["camera_latency_s"] = x.camera.camera.latency;
+  summary["camera_position_noise_m"] = x.camera.camera.positionNoise;
+  summary["camera_heading_noise_rad"] = x.camera.camera.headingNoise;
+  summary["camera_dropout"] = x.camera.camera.dropoutProbability;
+  const da::PoseControlSettings settings = da::simulatedPoseControl();
+  summary["max_speed_m_per_s"] = settings.maxSpeed;
+  summary["position_gain_per_s"] = settings.law.positionGain;
+  summary["heading_gain_per_s"] = settings.law.headingGain;
+  summary["activation_margin_m"] = settings.activation.margin;
+  summary["success_position_spacings"] = 0.05;
+  summary["success_heading_deg"] = 1.0;
+
+  da::ProgressReporter progress("shapes",
+                                static_cast<long>(parts.size() * scenes.size()) * x.tasks);
+  da::io::CsvWriter missedTraces(
+      {"shape", "scene", "task", "t", "position_error_spacings", "yaw_error_deg"});
+  da::io::Json shapes;
+  std::vector<SceneResult> closed, attractor;  // for the overview
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const Part& p = parts[i];
+    da::io::CsvWriter csv({"scene", "task", "start_x", "start_y", "start_yaw", "goal_x", "goal_y",
+                           "goal_yaw", "final_x", "final_y", "final_yaw", "position_error_spacings",
+                           "yaw_error_deg", "last_cycle_max_error_spacings", "time_to_goal_s",
+                           "status", "ok"});
+    da::io::Json j;
+    j["shape_index"] = static_cast<int>(i);  // the `shape` column of traces_missed.csv
+    j["symmetry_order"] = p.symmetry;
+    j["bounding_radius_m"] = p.object.footprintCircumradius();
+    j["task_region"] = p.poseByPose ? "pose_by_pose" : "disc";
+    j["task_region_disc_m"] = p.margin;
+    j["area_cells"] = p.object.footprintArea() / x.grid.cellArea();
+    for (Scene s : scenes) {
+      SceneResult r = runScene<Engine>(x, p, s, progress, csv, missedTraces, int(i));
+      j[kSceneNames[s]] = r.json;
+      (s == kAttractor ? attractor : closed).push_back(std::move(r));
+    }
+    csv.save(x.opt.out + "/tasks_" + p.name + ".csv");
+    shapes[p.name] = j;
+    names.push_back(p.name);
+  }
+  missedTraces.save(x.opt.out + "/traces_missed.csv");
+  // The overview shows the last closed-loop scene of each shape: z-defects (ideal in --quick).
+  const std::size_t perShape = scenes.size() - 1;
+  std::vector<const da::PoseEvaluation*> hardest, stops;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    hardest.push_back(&closed[i * perShape + perShape - 1].ev);
+    stops.push_back(&attractor[i].ev);
+  }
+  saveOverview(x.opt.out + "/overview.svg", names, hardest, kSceneNames[scenes[perShape - 1]],
+               stops, x.grid.spacing());
+  summary["shapes"] = shapes;
+  const double seconds = wallStart.seconds();
+  summary["wall_seconds"] = seconds;
+  summary["threads"] = x.opt.threads;
+  summary["interrupted"] = da::interruptRequested();  // Ctrl-C: a partial run
+  summary.save(x.opt.out + "/summary.json");
+  std::printf("wrote %s (%zu shapes x %zu scenes, %d tasks each) in %.0f s on %u threads\n",
+              x.opt.out.c_str(), parts.size(), scenes.size(), x.tasks, seconds, x.opt.threads);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return examples::run("shapes", [&] {
+    Setup x;
+    std::string engine = da::defaultEngine();
+    x.opt.out = "out/shapes";
+    std::vector<std::string> shapes = {"all"};
+    shapes.insert(shapes.end(), da::benchmarkShapeNames().begin(), da::benchmarkShapeNames().end());
+    examples::Cli cli("shapes", "pose control of the ten benchmark shapes (issue 27)");
+    cli.common(x.opt, examples::kAllCommon | examples::kReplay)
+        .choice("--engine", engine, da::engineNames(), "the physics engine")
+        .choice("--shape", x.only, shapes, "only this benchmark shape")
+        .real("--clearance", x.clearance, 0.0, 0.5, "m",
+              "kept on the array beyond each shape's bounding radius");
+    cli.parse(argc, argv);
+    return da::withEngine(engine,
+                          [&](auto tag) { return exampleMain<typename decltype(tag)::Engine>(x); });
+  });
+}
