@@ -34,6 +34,11 @@
 // the paper), the ideal array, perfect knowledge of nothing (open loop: no sensing); where it
 // stops is reported per shape (position only: it does not steer the heading).
 //
+// Every rollout runs --ticks 400 ticks of 0.05 s (20 s): the pose tasks of pose_control reach
+// their goals in 3.7 s on average (docs/results.md), so 20 s leaves room for the longer moves
+// and the slower shapes (time_to_goal in summary.json says how much), and it keeps both
+// engines' full runs within the session (MuJoCo: about 5 ms of CPU a tick here, Simbody 1.3).
+//
 // Writes summary.json (`shapes` -> name -> `ideal`, `defect`, `attractor`), tasks_<shape>.csv
 // (every task of every scene), traces_missed.csv (the error traces of the tasks that missed),
 // paths_<shape>_<scene>.svg (the first three tasks' paths with the outline every 2 s),
@@ -86,7 +91,7 @@ struct Setup {
   examples::Options opt;
   Grid grid;
   int tasks = 20;
-  int ticks = 700;
+  unsigned ticks = 400;      // 20 s (the file comment)
   double clearance = 0.005;  // m, beyond the bounding radius
   std::string only = "all";  // --shape
   da::CameraLoopOptions camera = da::robustnessCameraLoop();
@@ -187,7 +192,7 @@ std::vector<da::TranslationOutcome> runJobs(const Setup& x, const Part& p,
       da::RolloutWorkers<Controller, da::ArraySimulator<Controller, Engine>>::withEngineArgs(
           x.opt.threads, prototype, world, Engine::Options::poseControl());
   const da::report::TaskReplay replay(jobs, x.opt.replay, x.grid);
-  auto out = examples::runTranslations(workers, jobs, {x.ticks, true}, &progress);
+  auto out = examples::runTranslations(workers, jobs, {static_cast<int>(x.ticks), true}, &progress);
   const std::string name = p.name + "_" + kSceneNames[s];
   const std::string replayPath = x.opt.out + "/replay_" + name + ".html";
   if (replay.save(replayPath, workers.controller(0), p.object, out, p.tasks,
@@ -323,7 +328,7 @@ void saveOverview(const std::string& file, const std::vector<std::string>& names
 template <typename Engine>
 int exampleMain(Setup x) {
   const da::Stopwatch wallStart;
-  if (x.opt.quick) x.tasks = 1, x.ticks = 100;
+  if (x.opt.quick) x.tasks = 1, x.ticks = 100u;
   x.defects.baseZOffsets =
       da::drawBaseZOffsets(Grid::kSize, kGait.lift(), da::Rng::derive(x.opt.seed, 1000)).col(2);
   // Every shape and its tasks first: a shape that does not fit, or a world the engine cannot
@@ -344,7 +349,7 @@ int exampleMain(Setup x) {
   summary["seed"] = x.opt.seed;
   summary["quick"] = x.opt.quick;
   summary["tasks"] = x.tasks;
-  summary["ticks"] = x.ticks;
+  summary["ticks"] = static_cast<int>(x.ticks);
   summary["tick_length_s"] = x.ideal.tickLength;
   summary["min_start_goal_distance_spacings"] = 2.0;
   summary["clearance_m"] = x.clearance;
@@ -429,6 +434,7 @@ int main(int argc, char** argv) {
     cli.common(x.opt, examples::kAllCommon | examples::kReplay)
         .choice("--engine", engine, da::engineNames(), "the physics engine")
         .choice("--shape", x.only, shapes, "only this benchmark shape")
+        .integer("--ticks", x.ticks, 1u, 100000u, "N", "controller ticks of every rollout")
         .real("--clearance", x.clearance, 0.0, 0.5, "m",
               "kept on the array beyond each shape's bounding radius");
     cli.parse(argc, argv);
