@@ -40,13 +40,14 @@
 // engines' full runs within the session (MuJoCo: about 5 ms of CPU a tick here, Simbody 1.3).
 //
 // Writes summary.json (`shapes` -> name -> `ideal`, `defect`, `attractor`), tasks_<shape>.csv
-// (every task of every scene), traces_missed.csv (the error traces of the tasks that missed),
-// paths_<shape>_<scene>.svg (the first three tasks' paths with the outline every 2 s),
-// overview.svg (per shape: success, errors, attractor stop error); with --replay N the replay
-// page of task N of every shape and scene, replay_<shape>_<scene>.html.
+// (every task of every scene), traces_missed.csv (the error traces of the closed-loop tasks
+// that missed), paths_<shape>_<scene>.svg (the first three tasks' paths with the outline every
+// 2 s), overview.svg (per shape: success, errors, attractor stop error); with --replay N the
+// replay page of task N of every shape and scene, replay_<shape>_<scene>.html.
 //
 // --quick (ctest): all ten shapes, one task each, the ideal scene and the attractor, 100
-// ticks: 4.6 s wall at clang -O1 (the test command's build), 2 threads, an idle machine.
+// ticks: 2.7 CPU s at clang -O1 (the test command's build; 2.5 at -O3), on one thread (one
+// task per scene), so about as much wall time on an idle machine (7.7 s on the shared one).
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/engines/engines.hpp>
@@ -67,6 +68,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -94,7 +96,8 @@ struct Setup {
   unsigned ticks = 400;      // 20 s (the file comment)
   double clearance = 0.005;  // m, beyond the bounding radius
   std::string only = "all";  // --shape
-  da::CameraLoopOptions camera = da::robustnessCameraLoop();
+  bool camera = true;        // --sensing camera (false: perfect, the simulator's pose)
+  da::CameraLoopOptions cameraLoop = da::robustnessCameraLoop();
   da::World ideal;
   da::World defects;  // the ideal array plus the z-defects
   const da::World& scene(Scene s) const { return s == kDefect ? defects : ideal; }
@@ -230,13 +233,19 @@ SceneResult runScene(const Setup& x, const Part& p, Scene s, da::ProgressReporte
     Controller prototype(x.grid, da::TwoPhase{}, kLowGait, law(Pose2()));
     prototype.setActivation(da::FootprintActivation(p.object, settings.activation));
     const double tick = x.ideal.tickLength;
-    r.out = runJobs<Engine>(x, p, prototype, x.scene(s),
-                            da::sensedPoseJobs(
-                                p.tasks, [&](const da::PoseTask& t) { return law(t.goal); },
-                                [&](const da::PoseTask& t) {
-                                  return da::CameraLoop(x.camera, tick, da::Rng::derive(t.seed, 9));
-                                }),
-                            s, progress);
+    auto lawOf = [&](const da::PoseTask& t) { return law(t.goal); };
+    if (x.camera)
+      r.out =
+          runJobs<Engine>(x, p, prototype, x.scene(s),
+                          da::sensedPoseJobs(p.tasks, lawOf,
+                                             [&](const da::PoseTask& t) {
+                                               return da::CameraLoop(x.cameraLoop, tick,
+                                                                     da::Rng::derive(t.seed, 9));
+                                             }),
+                          s, progress);
+    else  // --sensing perfect: the diagnosis of the camera's share of the errors
+      r.out =
+          runJobs<Engine>(x, p, prototype, x.scene(s), da::poseJobs(p.tasks, lawOf), s, progress);
   }
   // The attractor does not steer the heading: its success is the position's alone.
   const int symmetry = s == kAttractor ? 1 : p.symmetry;
@@ -262,7 +271,7 @@ SceneResult runScene(const Setup& x, const Part& p, Scene s, da::ProgressReporte
       std::fprintf(stderr, "%s %s task %zu: %s, final error %.4f spacings, %.3f deg\n",
                    p.name.c_str(), kSceneNames[s], k, r.out[k].statusName().c_str(),
                    r.ev.perTaskPosition[k] / spacing, r.ev.perTaskHeading[k] * da::kDegPerRad);
-    if (r.out[k].path.empty()) continue;
+    if (s == kAttractor || r.out[k].path.empty()) continue;  // the closed loops' misses
     const da::PoseErrorTrace trace = da::poseErrorTrace(r.out[k], p.tasks[k].goal, symmetry);
     for (std::size_t i = 0; i < trace.times.size(); ++i)
       missedTraces.row({double(shapeIndex), double(s), double(k), trace.times[i],
@@ -297,6 +306,31 @@ SceneResult runScene(const Setup& x, const Part& p, Scene s, da::ProgressReporte
       r.ev.heading.stddev * da::kDegPerRad, r.ev.timeToGoal.mean, r.ev.timeToGoal.count,
       r.ev.position.failed);
   return r;
+}
+
+/// The error of the pose the law acts on through the camera loop for a part at rest: rms over
+/// 60 s after 5 s of warm-up, position (m) and heading (rad), and the largest heading error.
+struct RestEstimate {
+  double position = 0.0, heading = 0.0, maxHeading = 0.0;
+};
+RestEstimate estimateAtRest(const Setup& x) {
+  da::CameraLoop loop(x.cameraLoop, x.ideal.tickLength, da::Rng::derive(x.opt.seed, 7));
+  const Pose2 truth(0.15, 0.13, 0.3);
+  RestEstimate e;
+  int n = 0;
+  for (int i = 0; i <= 1300; ++i) {
+    const double t = i * x.ideal.tickLength;
+    const std::optional<Pose2> seen = loop.step(t, truth);
+    if (t < 5.0 || !seen) continue;
+    const double heading = std::abs(da::wrapAngle(seen->yaw - truth.yaw));
+    e.position += (seen->position() - truth.position()).squaredNorm();
+    e.heading += heading * heading;
+    e.maxHeading = std::max(e.maxHeading, heading);
+    ++n;
+  }
+  e.position = std::sqrt(e.position / n);
+  e.heading = std::sqrt(e.heading / n);
+  return e;
 }
 
 /// The overview: per shape, success and mean errors of the hardest closed-loop scene run
@@ -358,11 +392,19 @@ int exampleMain(Setup x) {
   summary["attractor_gain_per_s"] = kAttractorGain;
   summary["attractor_footprint_activation"] = false;
   summary["z_defect_d2_m"] = kGait.lift();
-  summary["camera_rate_hz"] = x.camera.camera.rate;
-  summary["camera_latency_s"] = x.camera.camera.latency;
-  summary["camera_position_noise_m"] = x.camera.camera.positionNoise;
-  summary["camera_heading_noise_rad"] = x.camera.camera.headingNoise;
-  summary["camera_dropout"] = x.camera.camera.dropoutProbability;
+  summary["camera_rate_hz"] = x.cameraLoop.camera.rate;
+  summary["camera_latency_s"] = x.cameraLoop.camera.latency;
+  summary["camera_position_noise_m"] = x.cameraLoop.camera.positionNoise;
+  summary["camera_heading_noise_rad"] = x.cameraLoop.camera.headingNoise;
+  summary["camera_dropout"] = x.cameraLoop.camera.dropoutProbability;
+  summary["sensing"] = x.camera ? "camera" : "perfect";
+  // What the law sees of a part at rest through this camera loop (the misses' diagnosis).
+  const RestEstimate rest = estimateAtRest(x);
+  summary["camera_estimate_at_rest_rms_position_m"] = rest.position;
+  summary["camera_estimate_at_rest_rms_heading_deg"] = rest.heading * da::kDegPerRad;
+  summary["camera_estimate_at_rest_max_heading_deg"] = rest.maxHeading * da::kDegPerRad;
+  std::printf("camera loop, a part at rest: estimate rms error %.3f mm, %.3f deg (max %.3f deg)\n",
+              rest.position * 1e3, rest.heading * da::kDegPerRad, rest.maxHeading * da::kDegPerRad);
   const da::PoseControlSettings settings = da::simulatedPoseControl();
   summary["max_speed_m_per_s"] = settings.maxSpeed;
   summary["position_gain_per_s"] = settings.law.positionGain;
@@ -427,6 +469,7 @@ int main(int argc, char** argv) {
   return examples::run("shapes", [&] {
     Setup x;
     std::string engine = da::defaultEngine();
+    std::string sensing = "camera";
     x.opt.out = "out/shapes";
     std::vector<std::string> shapes = {"all"};
     shapes.insert(shapes.end(), da::benchmarkShapeNames().begin(), da::benchmarkShapeNames().end());
@@ -435,9 +478,12 @@ int main(int argc, char** argv) {
         .choice("--engine", engine, da::engineNames(), "the physics engine")
         .choice("--shape", x.only, shapes, "only this benchmark shape")
         .integer("--ticks", x.ticks, 1u, 100000u, "N", "controller ticks of every rollout")
+        .choice("--sensing", sensing, {"camera", "perfect"},
+                "the closed loop sees the part through the camera, or its true pose")
         .real("--clearance", x.clearance, 0.0, 0.5, "m",
               "kept on the array beyond each shape's bounding radius");
     cli.parse(argc, argv);
+    x.camera = sensing == "camera";
     return da::withEngine(engine,
                           [&](auto tag) { return exampleMain<typename decltype(tag)::Engine>(x); });
   });
