@@ -93,10 +93,11 @@ struct Setup {
   examples::Options opt;
   Grid grid;
   int tasks = 20;
-  unsigned ticks = 400;      // 20 s (the file comment)
-  double clearance = 0.005;  // m, beyond the bounding radius
-  std::string only = "all";  // --shape
-  bool camera = true;        // --sensing camera (false: perfect, the simulator's pose)
+  unsigned ticks = 400;               // 20 s (the file comment)
+  double clearance = 0.005;           // m, beyond the bounding radius
+  std::string only = "all";           // --shape
+  bool camera = true;                 // --sensing camera (false: perfect, the simulator's pose)
+  da::Ellipse closedGait = kLowGait;  // --gait low (paper: kGait, the diagnosis of stalls)
   da::CameraLoopOptions cameraLoop = da::robustnessCameraLoop();
   da::World ideal;
   da::World defects;  // the ideal array plus the z-defects
@@ -230,7 +231,7 @@ SceneResult runScene(const Setup& x, const Part& p, Scene s, da::ProgressReporte
       return da::PoseFeedback(goal, settings.maxSpeed, radius, settings.law);
     };
     using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::PoseFeedback>;
-    Controller prototype(x.grid, da::TwoPhase{}, kLowGait, law(Pose2()));
+    Controller prototype(x.grid, da::TwoPhase{}, x.closedGait, law(Pose2()));
     prototype.setActivation(da::FootprintActivation(p.object, settings.activation));
     const double tick = x.ideal.tickLength;
     auto lawOf = [&](const da::PoseTask& t) { return law(t.goal); };
@@ -251,7 +252,7 @@ SceneResult runScene(const Setup& x, const Part& p, Scene s, da::ProgressReporte
   const int symmetry = s == kAttractor ? 1 : p.symmetry;
   const da::PoseTolerance tolerance{0.05 * spacing,
                                     s == kAttractor ? da::kPi : 1.0 * da::kRadPerDeg};
-  const double period = s == kAttractor ? kGait.period() : kLowGait.period();
+  const double period = s == kAttractor ? kGait.period() : x.closedGait.period();
   r.ev = da::evaluatePoses(r.out, p.tasks, symmetry, tolerance, period);
   r.json = da::report::poseEvaluationJson(r.ev, spacing);
   std::map<std::string, int> failed = r.ev.statuses;  // by status, the ok ones left out
@@ -387,7 +388,7 @@ int exampleMain(Setup x) {
   summary["tick_length_s"] = x.ideal.tickLength;
   summary["min_start_goal_distance_spacings"] = 2.0;
   summary["clearance_m"] = x.clearance;
-  summary["closed_loop_gait_lift_m"] = kLowGait.lift();
+  summary["closed_loop_gait_lift_m"] = x.closedGait.lift();
   summary["attractor_gait_lift_m"] = kGait.lift();
   summary["attractor_gain_per_s"] = kAttractorGain;
   summary["attractor_footprint_activation"] = false;
@@ -470,6 +471,7 @@ int main(int argc, char** argv) {
     Setup x;
     std::string engine = da::defaultEngine();
     std::string sensing = "camera";
+    std::string gait = "low";
     x.opt.out = "out/shapes";
     std::vector<std::string> shapes = {"all"};
     shapes.insert(shapes.end(), da::benchmarkShapeNames().begin(), da::benchmarkShapeNames().end());
@@ -480,10 +482,13 @@ int main(int argc, char** argv) {
         .integer("--ticks", x.ticks, 1u, 100000u, "N", "controller ticks of every rollout")
         .choice("--sensing", sensing, {"camera", "perfect"},
                 "the closed loop sees the part through the camera, or its true pose")
+        .choice("--gait", gait, {"low", "paper"},
+                "the closed loop's gait: the 1.5 mm lift, or the paper's 4 mm")
         .real("--clearance", x.clearance, 0.0, 0.5, "m",
               "kept on the array beyond each shape's bounding radius");
     cli.parse(argc, argv);
     x.camera = sensing == "camera";
+    if (gait == "paper") x.closedGait = kGait;
     return da::withEngine(engine,
                           [&](auto tag) { return exampleMain<typename decltype(tag)::Engine>(x); });
   });
