@@ -14,10 +14,11 @@
 ///   DOCS/ARG/<variant>/seed_<N>.json, one row a variant, in the order and with the command line
 ///   of DOCS/ARG/variants.txt (lines "<variant> <command line>"); scripts/main_job_table.sh runs
 ///   them and writes those files.
-/// KINDs `pose-control`, `pose-control-paths`, `robustness`, `fault-detection`: the block is a
-///   table computed from DOCS/ARG, the summary.json that example wrote (those examples write
-///   no table.md): pose_control's scenes or its paths, robustness's cells (one row a condition,
-///   one column a policy), fault_detection's conditions.
+/// KINDs `pose-control`, `pose-control-paths`, `robustness`, `fault-detection`, `shapes`: the
+///   block is a table computed from DOCS/ARG, the summary.json that example wrote (those
+///   examples write no table.md): pose_control's scenes or its paths, robustness's cells (one
+///   row a condition, one column a policy), fault_detection's conditions, shapes' shapes (one
+///   row a shape: its closed-loop scenes and the attractor's stop error).
 ///
 /// Usage: docs_tables [--write] DOCS
 ///   Without --write: exit 0 when every block equals what its files give; else exit 1, naming
@@ -312,6 +313,41 @@ std::string faultDetectionTable(const fs::path& file) {
   return table.str();
 }
 
+/// A scene's failed rollouts by status ("tipped 2, left_array 1"), or "0".
+std::string failedByStatus(const Json& scene) {
+  std::string text;
+  for (const auto& [status, count] : scene.at("failed").members())
+    text += (text.empty() ? "" : ", ") + status + " " + std::to_string(count.integer());
+  return text.empty() ? "0" : text;
+}
+
+/// shapes' shapes (summary.json `shapes`, in its order): per closed-loop scene (ideal,
+/// z-defects; the camera on in both) success, final position and heading errors and time to
+/// goal, its failed rollouts by status; the open-loop attractor's stop error.
+std::string shapesTable(const fs::path& file) {
+  const Json summary = Json::parse(readText(file));
+  deltaarray::io::MarkdownTable table(
+      {"shape", "symmetry", "ideal: success", "position (spacings)", "heading (deg)",
+       "time to goal (s)", "z-defects: success", "position (spacings)", "heading (deg)",
+       "time to goal (s)", "failed (ideal; z-defects)", "attractor stop error (spacings)"});
+  for (const auto& [name, shape] : summary.at("shapes").members()) {
+    const long long symmetry = shape.at("symmetry_order").integer();
+    std::vector<std::string> row{name, symmetry == 0 ? "continuous" : std::to_string(symmetry)};
+    for (const char* scene : {"ideal", "defect"}) {
+      const Json& s = shape.at(scene);
+      row.push_back(std::to_string(s.at("succeeded").integer()) + "/" +
+                    std::to_string(s.at("tasks").integer()));
+      row.push_back(meanStdCell(s, "position_error_spacings", "%.4f"));
+      row.push_back(meanStdCell(s, "yaw_error_deg", "%.3f"));
+      row.push_back(numberCell(s, "time_to_goal_s_mean", "%.1f"));
+    }
+    row.push_back(failedByStatus(shape.at("ideal")) + "; " + failedByStatus(shape.at("defect")));
+    row.push_back(meanStdCell(shape.at("attractor"), "position_error_spacings", "%.3f"));
+    table.row(row);
+  }
+  return table.str();
+}
+
 /// What the block `KIND ARG` must hold.
 std::string expectedBlock(const fs::path& docs, const std::string& kind, const std::string& arg) {
   if (kind == "file") return readText(docs / arg);
@@ -320,9 +356,10 @@ std::string expectedBlock(const fs::path& docs, const std::string& kind, const s
   if (kind == "pose-control-paths") return poseControlPathsTable(docs / arg);
   if (kind == "robustness") return robustnessTable(docs / arg);
   if (kind == "fault-detection") return faultDetectionTable(docs / arg);
+  if (kind == "shapes") return shapesTable(docs / arg);
   throw std::runtime_error("unknown kind '" + kind +
                            "' (expected file, translate-seeds, pose-control, pose-control-paths, "
-                           "robustness or fault-detection)");
+                           "robustness, fault-detection or shapes)");
 }
 
 /// Checks (or rewrites) every generated block of one Markdown file; returns the number of
