@@ -31,13 +31,17 @@
 //
 // Open loop, `attractor`: the paper's radial attractor (gain 2 / s on both axes) to each task's
 // goal position on the paper's 4 mm gait, every delta active (no footprint activation, as in
-// the paper), the ideal array, perfect knowledge of nothing (open loop: no sensing); where it
-// stops is reported per shape (position only: it does not steer the heading).
+// the paper), the ideal array, no sensing (open loop); where it stops is reported per shape
+// (position only: it does not steer the heading).
+//
+// For diagnosis: --shape NAME runs one shape, --sensing perfect closes the loop on the true
+// pose instead of the camera's estimate, --gait paper runs the closed loop on the 4 mm gait;
+// summary.json records the camera loop's error on a part at rest (what the hold decides on).
 //
 // Every rollout runs --ticks 400 ticks of 0.05 s (20 s): the pose tasks of pose_control reach
 // their goals in 3.7 s on average (docs/results.md), so 20 s leaves room for the longer moves
-// and the slower shapes (time_to_goal in summary.json says how much), and it keeps both
-// engines' full runs within the session (MuJoCo: about 5 ms of CPU a tick here, Simbody 1.3).
+// and the slower shapes (the slowest task of the full runs: 15.4 s), and it keeps both
+// engines' full runs within the session (MuJoCo: 5.0 ms of CPU a tick here, Simbody 1.2).
 //
 // Writes summary.json (`shapes` -> name -> `ideal`, `defect`, `attractor`), tasks_<shape>.csv
 // (every task of every scene), traces_missed.csv (the error traces of the closed-loop tasks
