@@ -35,7 +35,9 @@
 // (position only: it does not steer the heading).
 //
 // For diagnosis: --shape NAME runs one shape, --sensing perfect closes the loop on the true
-// pose instead of the camera's estimate, --gait paper runs the closed loop on the 4 mm gait;
+// pose instead of the camera's estimate, --gait paper runs the closed loop on the 4 mm gait,
+// --estimator default filters the frames with PoseEstimatorOptions' defaults (1e-4 m^2/s^3 and
+// 0.03 rad^2/s^3 of process noise instead of 1e-3 and 0.3);
 // summary.json records the camera loop's error on a part at rest (what the hold decides on).
 //
 // Every rollout runs --ticks 400 ticks of 0.05 s (20 s): the pose tasks of pose_control reach
@@ -402,6 +404,9 @@ int exampleMain(Setup x) {
   summary["camera_position_noise_m"] = x.cameraLoop.camera.positionNoise;
   summary["camera_heading_noise_rad"] = x.cameraLoop.camera.headingNoise;
   summary["camera_dropout"] = x.cameraLoop.camera.dropoutProbability;
+  summary["estimator_acceleration_density"] = x.cameraLoop.estimator.accelerationDensity;
+  summary["estimator_angular_acceleration_density"] =
+      x.cameraLoop.estimator.angularAccelerationDensity;
   summary["sensing"] = x.camera ? "camera" : "perfect";
   // What the law sees of a part at rest through this camera loop (the misses' diagnosis).
   const RestEstimate rest = estimateAtRest(x);
@@ -476,6 +481,7 @@ int main(int argc, char** argv) {
     std::string engine = da::defaultEngine();
     std::string sensing = "camera";
     std::string gait = "low";
+    std::string estimator = "robustness";
     x.opt.out = "out/shapes";
     std::vector<std::string> shapes = {"all"};
     shapes.insert(shapes.end(), da::benchmarkShapeNames().begin(), da::benchmarkShapeNames().end());
@@ -488,11 +494,19 @@ int main(int argc, char** argv) {
                 "the closed loop sees the part through the camera, or its true pose")
         .choice("--gait", gait, {"low", "paper"},
                 "the closed loop's gait: the 1.5 mm lift, or the paper's 4 mm")
+        .choice("--estimator", estimator, {"robustness", "default"},
+                "the camera loop's filter: robustnessCameraLoop's, or PoseEstimatorOptions' "
+                "defaults (less process noise)")
         .real("--clearance", x.clearance, 0.0, 0.5, "m",
               "kept on the array beyond each shape's bounding radius");
     cli.parse(argc, argv);
     x.camera = sensing == "camera";
     if (gait == "paper") x.closedGait = kGait;
+    if (estimator == "default") {  // the library's smoother filter (bandwidth about 10 rad/s)
+      x.cameraLoop.estimator.accelerationDensity = da::PoseEstimatorOptions{}.accelerationDensity;
+      x.cameraLoop.estimator.angularAccelerationDensity =
+          da::PoseEstimatorOptions{}.angularAccelerationDensity;
+    }
     return da::withEngine(engine,
                           [&](auto tag) { return exampleMain<typename decltype(tag)::Engine>(x); });
   });
