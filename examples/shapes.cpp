@@ -36,9 +36,10 @@
 //
 // For diagnosis: --shape NAME runs one shape, --sensing perfect closes the loop on the true
 // pose instead of the camera's estimate, --gait paper runs the closed loop on the 4 mm gait,
-// --estimator default filters the frames with PoseEstimatorOptions' defaults (1e-4 m^2/s^3 and
-// 0.03 rad^2/s^3 of process noise instead of 1e-3 and 0.3);
-// summary.json records the camera loop's error on a part at rest (what the hold decides on).
+// --margin M sets the footprint activation's margin, --estimator default filters the frames with
+// PoseEstimatorOptions' defaults (1e-4 m^2/s^3 and 0.03 rad^2/s^3 of process noise instead of 1e-3
+// and 0.3); summary.json records the camera loop's error on a part at rest (what the hold decides
+// on).
 //
 // Every rollout runs --ticks 400 ticks of 0.05 s (20 s): the pose tasks of pose_control reach
 // their goals in 3.7 s on average (docs/results.md), so 20 s leaves room for the longer moves
@@ -103,6 +104,7 @@ struct Setup {
   double clearance = 0.005;           // m, beyond the bounding radius
   std::string only = "all";           // --shape
   bool camera = true;                 // --sensing camera (false: perfect, the simulator's pose)
+  std::optional<double> margin;       // --margin: the activation margin (unset: the setting's)
   da::Ellipse closedGait = kLowGait;  // --gait low (paper: kGait, the diagnosis of stalls)
   da::CameraLoopOptions cameraLoop = da::robustnessCameraLoop();
   da::World ideal;
@@ -238,7 +240,9 @@ SceneResult runScene(const Setup& x, const Part& p, Scene s, da::ProgressReporte
     };
     using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::PoseFeedback>;
     Controller prototype(x.grid, da::TwoPhase{}, x.closedGait, law(Pose2()));
-    prototype.setActivation(da::FootprintActivation(p.object, settings.activation));
+    da::FootprintActivationOptions activation = settings.activation;
+    activation.margin = x.margin.value_or(activation.margin);
+    prototype.setActivation(da::FootprintActivation(p.object, activation));
     const double tick = x.ideal.tickLength;
     auto lawOf = [&](const da::PoseTask& t) { return law(t.goal); };
     if (x.camera)
@@ -419,7 +423,7 @@ int exampleMain(Setup x) {
   summary["max_speed_m_per_s"] = settings.maxSpeed;
   summary["position_gain_per_s"] = settings.law.positionGain;
   summary["heading_gain_per_s"] = settings.law.headingGain;
-  summary["activation_margin_m"] = settings.activation.margin;
+  summary["activation_margin_m"] = x.margin.value_or(settings.activation.margin);
   summary["success_position_spacings"] = 0.05;
   summary["success_heading_deg"] = 1.0;
 
@@ -494,6 +498,8 @@ int main(int argc, char** argv) {
                 "the closed loop sees the part through the camera, or its true pose")
         .choice("--gait", gait, {"low", "paper"},
                 "the closed loop's gait: the 1.5 mm lift, or the paper's 4 mm")
+        .real("--margin", x.margin, -0.05, 0.05, "m",
+              "footprint activation margin (default simulatedPoseControl's, -0.01)")
         .choice("--estimator", estimator, {"robustness", "default"},
                 "the camera loop's filter: robustnessCameraLoop's, or PoseEstimatorOptions' "
                 "defaults (less process noise)")
