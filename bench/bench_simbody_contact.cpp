@@ -83,9 +83,10 @@ class Replay : public FingertipSource {
       : P_(std::move(P)), V_(std::move(V)), tick_(tick) {}
   int fingertipCount() const override { return static_cast<int>(P_.front().rows()); }
   void fingertips(double t, PointMatrix& P, PointMatrix& V) const override {
+    // Asked only at the recorded samples' times (.at: anything else is a bug here).
     const auto k = static_cast<std::size_t>(std::lround(t / tick_));
-    P = P_[k];
-    V = V_[k];
+    P = P_.at(k);
+    V = V_.at(k);
   }
 
  private:
@@ -125,13 +126,8 @@ struct Recording {
     }
     source = std::make_unique<Replay>(P, V, world.tickLength);
     engine = std::make_unique<simbody::Engine>(world, n, *source, simbody::EngineOptions{});
-    // The force element's broad phase (FingertipContactForce's bound, repeated here).
-    const ObjectSpec& o = world.object;
-    const double hz = 0.5 * o.thickness;
-    const double bound =
-        (o.shape == ObjectShape::kPolygon ? std::hypot(o.footprintCircumradius(), hz)
-                                          : std::hypot(0.5 * o.sizeX, 0.5 * o.sizeY, hz)) +
-        world.fingertipRadius;
+    // The force element's broad phase (FingertipContactForce's bound).
+    const double bound = world.object.boundingSphereRadius() + world.fingertipRadius;
     for (std::size_t k = 0; k < r.trajectory.size(); ++k) {
       const ObjectSample& s = r.trajectory[k];
       BodyState b;
@@ -207,7 +203,10 @@ void BM_SimbodyShapeStep(benchmark::State& state) {
   long steps = 0;
   for (auto _ : state) {
     const RolloutResult r = sim.rollout(rq);
-    if (!r.ok()) state.SkipWithError("rollout did not finish");
+    if (!r.ok()) {
+      state.SkipWithError("rollout did not finish");
+      break;
+    }
     steps += r.steps;
   }
   state.counters["steps"] = static_cast<double>(steps) / static_cast<double>(state.iterations());

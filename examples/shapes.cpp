@@ -44,7 +44,8 @@
 // Every rollout runs --ticks 400 ticks of 0.05 s (20 s): the pose tasks of pose_control reach
 // their goals in 3.7 s on average (docs/results.md), so 20 s leaves room for the longer moves
 // and the slower shapes (the slowest task of the full runs: 15.4 s), and it keeps both
-// engines' full runs within the session (MuJoCo: 5.0 ms of CPU a tick here, Simbody 1.2).
+// engines' full runs within the session (MuJoCo: 5.0 ms of CPU a tick here, Simbody 1.2: each
+// full run's CPU time over its 240 000 ticks).
 //
 // Writes summary.json (`shapes` -> name -> `ideal`, `defect`, `attractor`), tasks_<shape>.csv
 // (every task of every scene), traces_missed.csv (the error traces of the closed-loop tasks
@@ -122,16 +123,6 @@ struct Part {
   std::vector<da::PoseTask> tasks;
 };
 
-/// Whether the whole outline of @p object at @p pose lies on the array (checkFootprintOnArray).
-bool outlineOnArray(const Grid& grid, const da::ObjectSpec& object, const Pose2& pose) {
-  try {
-    da::checkFootprintOnArray(grid, object, pose, "shapes", "pose");
-    return true;
-  } catch (const da::invalid_argument&) {
-    return false;
-  }
-}
-
 /// A pose uniform over the array's bounding box and headings, redrawn from @p rng until the
 /// whole outline lies on the array (and, with @p from, it is @p minDistance or more from it).
 /// @throws invalid_argument naming the shape after TaskRegion::kMaxDraws draws.
@@ -142,7 +133,7 @@ Pose2 drawPose(const Grid& grid, const Part& p, da::Rng& rng, const Pose2* from,
     const double x = rng.uniform(box.min().x(), box.max().x());
     const double y = rng.uniform(box.min().y(), box.max().y());
     const Pose2 pose(x, y, da::wrapAngle(rng.uniform(-da::kPi, da::kPi)));
-    if (outlineOnArray(grid, p.object, pose) &&
+    if (!da::footprintOffArray(grid, p.object, pose) &&
         (!from || (pose.position() - from->position()).norm() >= minDistance))
       return pose;
   }
@@ -163,7 +154,7 @@ Part makePart(const Setup& x, const std::string& name) {
   p.margin = p.object.footprintCircumradius() + x.clearance;
   const double minDistance = 2.0 * x.grid.spacing();
   try {
-    const da::TaskRegion region(x.grid, p.margin, da::TaskRegion::Shape::kDisc);
+    const da::TaskRegion region = da::anyHeadingRegion(x.grid, p.object, x.clearance, "shapes");
     p.tasks = da::samplePoseTasks(region, x.tasks, da::Rng::derive(x.opt.seed, 1), minDistance);
     return p;
   } catch (const da::invalid_argument& e) {
@@ -325,20 +316,24 @@ struct RestEstimate {
   double position = 0.0, heading = 0.0, maxHeading = 0.0;
 };
 RestEstimate estimateAtRest(const Setup& x) {
+  constexpr double kWarmUp = 5.0, kWindow = 60.0;  // s
   da::CameraLoop loop(x.cameraLoop, x.ideal.tickLength, da::Rng::derive(x.opt.seed, 7));
   const Pose2 truth(0.15, 0.13, 0.3);
   RestEstimate e;
   int n = 0;
-  for (int i = 0; i <= 1300; ++i) {
+  const auto ticks = static_cast<int>(std::lround((kWarmUp + kWindow) / x.ideal.tickLength));
+  for (int i = 0; i <= ticks; ++i) {
     const double t = i * x.ideal.tickLength;
     const std::optional<Pose2> seen = loop.step(t, truth);
-    if (t < 5.0 || !seen) continue;
+    if (t < kWarmUp || !seen) continue;
     const double heading = std::abs(da::wrapAngle(seen->yaw - truth.yaw));
     e.position += (seen->position() - truth.position()).squaredNorm();
     e.heading += heading * heading;
     e.maxHeading = std::max(e.maxHeading, heading);
     ++n;
   }
+  DELTAARRAY_CHECK(n > 0, "shapes: expected camera frames of a part at rest after "
+                              << kWarmUp << " s, got none in " << kWindow << " s");
   e.position = std::sqrt(e.position / n);
   e.heading = std::sqrt(e.heading / n);
   return e;
@@ -373,7 +368,10 @@ void saveOverview(const std::string& file, const std::vector<std::string>& names
 template <typename Engine>
 int exampleMain(Setup x) {
   const da::Stopwatch wallStart;
-  if (x.opt.quick) x.tasks = 1, x.ticks = 100u;
+  if (x.opt.quick) {
+    x.tasks = 1;
+    x.ticks = 100u;
+  }
   x.defects.baseZOffsets =
       da::drawBaseZOffsets(Grid::kSize, kGait.lift(), da::Rng::derive(x.opt.seed, 1000)).col(2);
   // Every shape and its tasks first: a shape that does not fit, or a world the engine cannot

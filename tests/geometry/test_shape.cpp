@@ -444,3 +444,36 @@ TEST(PlanarShapeQueries, StoredEdgeNormalsChangeNoAnswer) {
     }
   }
 }
+
+// The stored edge normals are the ones detail::edgeNormal gives for each edge (the normal
+// sphereShapeContact takes at a point on the outline).
+TEST(PlanarShapeQueries, EdgeNormalIsTheOutwardUnitNormalOfEachEdge) {
+  const PlanarShape star = da::benchmarkShape("star");
+  const Polygon2& v = star.vertices();
+  for (Eigen::Index k = 0; k < v.cols(); ++k) {
+    const Vec2 n = star.edgeNormal(k);
+    const Vec2 edge = v.col((k + 1) % v.cols()) - v.col(k);
+    EXPECT_NEAR(n.norm(), 1.0, 1e-15) << "edge " << k;
+    EXPECT_NEAR(n.dot(edge), 0.0, 1e-15) << "edge " << k;
+    // On the edge's right (edge x n < 0): outward, the outline running counter-clockwise.
+    EXPECT_LT(edge.x() * n.y() - edge.y() * n.x(), 0.0) << "edge " << k;
+    EXPECT_FALSE(star.contains(Vec2(0.5 * (v.col(k) + v.col((k + 1) % v.cols())) + 1e-4 * n)))
+        << "edge " << k << ": 0.1 mm along it from the edge's middle is still inside";
+  }
+}
+
+// A non-finite point (a diverged state reaching a query) violates the queries' precondition:
+// asserted where assertions are on; without them it has no closest point (NaN, edge -1)
+// instead of a read of edge -1.
+TEST(PlanarShapeQueries, ANonFinitePointHasNoClosestPoint) {
+  const PlanarShape star = da::benchmarkShape("star");
+  const Vec2 nan(std::numeric_limits<double>::quiet_NaN(), 0.0);
+#ifdef NDEBUG
+  const da::OutlinePoint q = star.projectOntoOutline(nan);
+  EXPECT_EQ(q.edge, -1);
+  EXPECT_TRUE(std::isnan(q.signedDistance));
+  EXPECT_TRUE(std::isnan(q.point.x()) && std::isnan(q.point.y()));
+#else
+  EXPECT_DEATH(static_cast<void>(star.projectOntoOutline(nan)), "allFinite");
+#endif
+}

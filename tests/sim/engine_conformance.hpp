@@ -173,7 +173,6 @@ inline bool sameFrame(const FingertipFrame& a, const FingertipFrame& b) {
 /// left; O(n^3), once per scene).
 inline std::vector<std::pair<Vec2, Vec2>> convexHullEdges(const Polygon2& outline) {
   const Eigen::Index n = outline.cols();
-  auto cross = [](const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); };
   std::vector<std::pair<Vec2, Vec2>> edges;
   for (Eigen::Index i = 0; i < n; ++i)
     for (Eigen::Index j = 0; j < n; ++j) {
@@ -181,7 +180,7 @@ inline std::vector<std::pair<Vec2, Vec2>> convexHullEdges(const Polygon2& outlin
       const Vec2 a = outline.col(i), e = Vec2(outline.col(j)) - a;
       bool hullEdge = true;
       for (Eigen::Index k = 0; k < n && hullEdge; ++k)
-        hullEdge = cross(e, Vec2(outline.col(k)) - a) >= -1e-12;
+        hullEdge = ::deltaarray::detail::cross2(e, Vec2(outline.col(k)) - a) >= -1e-12;
       if (hullEdge) edges.emplace_back(a, e);
     }
   return edges;
@@ -190,7 +189,7 @@ inline std::vector<std::pair<Vec2, Vec2>> convexHullEdges(const Polygon2& outlin
 /// Whether point @p p lies in the convex hull of edges @p hull (convexHullEdges()) or on it.
 inline bool insideConvexHull(const std::vector<std::pair<Vec2, Vec2>>& hull, const Vec2& p) {
   for (const auto& [a, e] : hull)
-    if (e.x() * (p.y() - a.y()) - e.y() * (p.x() - a.x()) < 0.0) return false;
+    if (::deltaarray::detail::cross2(e, p - a) < 0.0) return false;
   return true;
 }
 
@@ -827,7 +826,8 @@ TYPED_TEST_P(EngineConformance, AFingertipUnderAConcaveNotchCarriesNothing) {
 // bottom that depth below the fingertips' tops and every recorded depth at it (within 2 %),
 // each fingertip carrying its share m g / n (within 1 %: the scene is symmetric under a half
 // turn, conformance::NotchScene),
-// tilted under 2e-5 rad (1.4 um over the cross's 70 mm half-span, 2 % of a 60 um depth).
+// tilted under 2e-5 rad (1.1 um at the cross's farthest vertex, 53 mm out: about 1 % of
+// its 99 um depth).
 // Dynamic engines only: the kinematic one has no contact law.
 TYPED_TEST_P(EngineConformance, ANonConvexPlateRestsLevelAtItsContactDepth) {
   if (!TestFixture::kDynamic)

@@ -219,15 +219,8 @@ TEST(SimPolygonObject, ARectangleCarriesAsTheCuboidOnTheKinematicEngine) {
   const RolloutResult poly = carry(ObjectSpec::shaped(PlanarShape::polygon(v, 0.01, 0.1, 4)));
   ASSERT_TRUE(box.ok()) << box.message;
   ASSERT_TRUE(poly.ok()) << poly.message;
-  ASSERT_EQ(box.trajectory.size(), poly.trajectory.size());
   EXPECT_EQ(box.steps, poly.steps);
-  for (std::size_t k = 0; k < box.trajectory.size(); ++k) {
-    const ObjectSample &a = box.trajectory[k], &b = poly.trajectory[k];
-    ASSERT_TRUE(a.position == b.position && a.orientation.coeffs() == b.orientation.coeffs() &&
-                a.linearVelocity == b.linearVelocity && a.angularVelocity == b.angularVelocity &&
-                a.contacts == b.contacts)
-        << "sample " << k << ": " << (a.position - b.position).norm() << " m apart";
-  }
+  EXPECT_TRUE(box.trajectory == poly.trajectory);  // every field of every sample, bit for bit
   // The gait did carry it.
   EXPECT_GT(box.trajectory.back().position.x() - box.trajectory.front().position.x(), 0.005);
 }

@@ -66,22 +66,13 @@ std::pair<double, double> gap(const RolloutResult& a, const RolloutResult& b, st
 
 // Every sample of the two trajectories equal bit for bit, and the step counts.
 ::testing::AssertionResult sameTrajectory(const RolloutResult& a, const RolloutResult& b) {
-  if (a.trajectory.size() != b.trajectory.size() || a.steps != b.steps)
-    return ::testing::AssertionFailure()
-           << a.trajectory.size() << " samples in " << a.steps << " steps against "
-           << b.trajectory.size() << " in " << b.steps;
-  for (std::size_t k = 0; k < a.trajectory.size(); ++k) {
-    const ObjectSample &p = a.trajectory[k], &q = b.trajectory[k];
-    if (p.t != q.t || p.position != q.position ||
-        p.orientation.coeffs() != q.orientation.coeffs() || p.linearVelocity != q.linearVelocity ||
-        p.angularVelocity != q.angularVelocity || p.linearAcceleration != q.linearAcceleration ||
-        p.contacts != q.contacts || p.normalForce != q.normalForce)
-      return ::testing::AssertionFailure()
-             << "sample " << k << " (t = " << p.t << " s) differs: positions "
-             << (p.position - q.position).norm() << " m apart, orientations "
-             << p.orientation.angularDistance(q.orientation) << " rad";
-  }
-  return ::testing::AssertionSuccess();
+  if (a.trajectory == b.trajectory && a.steps == b.steps) return ::testing::AssertionSuccess();
+  const std::size_t n = std::min(a.trajectory.size(), b.trajectory.size());
+  const auto [position, angle] = gap(a, b, n);
+  return ::testing::AssertionFailure()
+         << a.trajectory.size() << " samples in " << a.steps << " steps against "
+         << b.trajectory.size() << " in " << b.steps << "; up to " << position << " m and " << angle
+         << " rad apart";
 }
 
 // Byte-equal over 1 s: the rectangle's contacts are the box code's bit for bit

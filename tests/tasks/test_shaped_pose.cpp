@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "test_support.hpp"
 
@@ -45,12 +46,15 @@ TEST(ShapedPose, TheStarsHeadingErrorIsTakenModuloAFifthOfATurn) {
 TEST(ShapedPose, TheOnArrayCheckRefusesAStarWhoseTipOverhangs) {
   const da::HexGrid<8, 8> grid;
   const auto fits = [&](const da::Pose2& pose) {
+    const bool on = !da::footprintOffArray(grid, star(), pose);
+    bool accepted = true;  // the check refuses exactly the poses the query puts off the array
     try {
       da::checkFootprintOnArray(grid, star(), pose, "f", "goal");
-      return true;
     } catch (const da::invalid_argument&) {
-      return false;
+      accepted = false;
     }
+    EXPECT_EQ(on, accepted) << pose.x << ", " << pose.y << ", " << pose.yaw;
+    return on;
   };
   // The highest centre (1 mm steps down the middle) at which the star fits turned half a
   // turn (its highest point an inner corner, 37.74 mm up); there the tip on +y (98.81 mm) at
@@ -65,6 +69,13 @@ TEST(ShapedPose, TheOnArrayCheckRefusesAStarWhoseTipOverhangs) {
   da::test::expectInvalid(
       [&] { da::checkFootprintOnArray(grid, star(), da::Pose2(c, 0.0), "f", "goal"); },
       "f: goal must keep the object's whole footprint on the array; at (");
+  // The point it reports is off the array, at the tip's end of the outline (above the centre).
+  const std::optional<da::Vec2> off = da::footprintOffArray(grid, star(), da::Pose2(c, 0.0));
+  ASSERT_TRUE(off.has_value());
+  EXPECT_FALSE(grid.cellContaining(*off).has_value());
+  EXPECT_GT(off->y(), c.y());
+  // A non-finite pose is off the array (the query is for drawing poses; the check names it).
+  EXPECT_TRUE(da::footprintOffArray(grid, star(), da::Pose2(std::nan(""), c.y(), 0.0)));
 }
 
 }  // namespace shaped_pose_test

@@ -151,6 +151,12 @@ inline OutlinePoint closestOutlinePoint(const Polygon2& polygon, const Polygon2*
     if ((a.y() > p.y()) != (b.y() > p.y()) && (ab.y() > 0.0 ? left > 0.0 : left < 0.0))
       inside = !inside;
   }
+  // A non-finite p (a diverged state in a release build) is nearer no edge: it has no
+  // closest point, and the answer says so rather than read edge -1.
+  if (out.edge < 0) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return OutlinePoint{Vec2::Constant(nan), nan, -1};
+  }
   const Vec2 a = polygon.col(out.edge), b = polygon.col((out.edge + 1) % n);
   double d = std::sqrt(best);
   if (bestEnd != 0) {

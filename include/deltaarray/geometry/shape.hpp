@@ -165,6 +165,14 @@ class PlanarShape {
   /// circle (any turn does).
   double symmetryAngle() const { return hasContinuousSymmetry() ? 0.0 : kTwoPi / symmetryOrder_; }
 
+  /// The outward unit normal of a polygon's edge @p k (vertex k to k + 1; 0 <= k < the vertex
+  /// count), as the outline queries use it (detail::edgeNormal, stored at construction).
+  /// @pre a polygon (not isCircle()), k in range (asserted).
+  Vec2 edgeNormal(Eigen::Index k) const {
+    DELTAARRAY_ASSERT(!isCircle() && k >= 0 && k < normals_.cols());
+    return normals_.col(k);
+  }
+
   /// The point of the outline closest to body-frame point @p p (m), the edge it lies on
   /// (-1 for a circle) and the signed distance to it (> 0 inside, m). At a circle's centre,
   /// where every outline point is closest, the one on +x. Allocation-free.

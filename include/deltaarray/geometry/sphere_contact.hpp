@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/geometry/polygon.hpp"
 #include "deltaarray/geometry/shape.hpp"
@@ -46,9 +47,7 @@ inline Vec2 outwardNormal(const PlanarShape& shape, const Vec2& p, const Outline
   const double length = d.norm();
   if (length > 0.0) return d / length;
   if (shape.isCircle()) return q.point / shape.radius();
-  const Polygon2& v = shape.vertices();
-  const Vec2 edge = v.col((q.edge + 1) % v.cols()) - v.col(q.edge);
-  return Vec2(edge.y(), -edge.x()).normalized();  // counter-clockwise: outside on the right
+  return shape.edgeNormal(q.edge);  // counter-clockwise: outside on the right
 }
 
 /// The contact through the face nearer to @p center (a centre inside the solid, the face
@@ -101,9 +100,11 @@ inline SphereContact sphereOutlineContact(const PlanarShape& shape, const Vec3& 
 /// with the nearer (the closest point of the solid), as a cuboid's corner gives one contact.
 /// Allocation-free: O(1) for a centre the shape's bound grid places farther than @p radius
 /// outside the outline or deep inside it (PlanarShape::signedDistanceBound()), O(vertices)
-/// near the outline. @p center must be finite (not checked: a hot path).
+/// near the outline. @p center must be finite and @p radius > 0 (asserted, not checked: a hot
+/// path; a non-finite centre gives no contact or a non-finite one, never a read out of bounds).
 inline SphereContact sphereShapeContact(const PlanarShape& shape, const Vec3& center,
                                         double radius) {
+  DELTAARRAY_ASSERT(radius > 0.0);
   const double hz = 0.5 * shape.thickness();
   // Out of reach beyond the faces or the bounding circle: no contact, without the outline
   // (the fingertips away from the part, most of an array's).
@@ -116,7 +117,7 @@ inline SphereContact sphereShapeContact(const PlanarShape& shape, const Vec3& ce
   // meets a face or, beyond the faces, is an outside contact through its own x-y.
   const Vec2 p = center.head<2>();
   const double bound = shape.signedDistanceBound(p);
-  if (bound <= -radius) return SphereContact{};
+  if (bound < 0.0 && bound <= -radius) return SphereContact{};  // 0: the grid cannot tell
   if (bound > 0.0) {
     if (std::abs(center.z()) > hz)
       return detail::outsideContact(center, Vec3(p.x(), p.y(), std::clamp(center.z(), -hz, hz)),

@@ -161,6 +161,15 @@ struct ObjectSpec {
     return shape == ObjectShape::kCuboid ? 0.5 * std::hypot(sizeX, sizeY) : radius();
   }
 
+  /// Radius of a sphere about the geometric centre that holds the whole solid, m: the engines'
+  /// broad phase. A polygon's from its outline's bounding radius; a cuboid's and a disk's from
+  /// sizeX and sizeY (a disk's is its bounding square's, looser).
+  double boundingSphereRadius() const {
+    const double hz = 0.5 * thickness;
+    return shape == ObjectShape::kPolygon ? std::hypot(footprintCircumradius(), hz)
+                                          : std::hypot(0.5 * sizeX, 0.5 * sizeY, hz);
+  }
+
   /// The footprint's symmetry order n: a turn of 2 pi / n about the geometric centre maps it
   /// onto itself, so pose tasks and PoseFeedback take heading errors modulo 2 pi / n
   /// (PoseFeedbackOptions::symmetry, poseError). A polygon: its PlanarShape's declared order;

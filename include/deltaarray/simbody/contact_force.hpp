@@ -71,11 +71,7 @@ class FingertipContactForce : public SimTK::Force::Custom::Implementation {
     P_.resize(source.fingertipCount(), 3);
     V_.resize(source.fingertipCount(), 3);
     // Broad phase about the body origin, the geometric centre the geometry is centred on.
-    // A polygon's from its outline (its sizeX and sizeY are a bounding square's, looser).
-    boundRadius_ = (spec.shape == ObjectShape::kPolygon
-                        ? std::hypot(spec.footprintCircumradius(), 0.5 * spec.thickness)
-                        : std::hypot(0.5 * spec.sizeX, 0.5 * spec.sizeY, 0.5 * spec.thickness)) +
-                   fingertipRadius;
+    boundRadius_ = spec.boundingSphereRadius() + fingertipRadius;
   }
 
   /// Adds the net contact force and torque to the object's entry of @p bodyForces.

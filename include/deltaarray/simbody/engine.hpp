@@ -279,10 +279,7 @@ inline Engine::Engine(const World& world, int fingertips, const FingertipSource&
   defaultState_ = system_.realizeTopology();
   // About the body origin (the geometric centre, whatever comOffset is): stepCapAt() adds it
   // to the origin's speed.
-  // A polygon's from its outline (its sizeX and sizeY are a bounding square's, looser).
-  boundRadius_ = spec_.shape == ObjectShape::kPolygon
-                     ? std::hypot(spec_.footprintCircumradius(), 0.5 * spec_.thickness)
-                     : std::hypot(0.5 * spec_.sizeX, 0.5 * spec_.sizeY, 0.5 * spec_.thickness);
+  boundRadius_ = spec_.boundingSphereRadius();
 }
 
 inline SimTK::State Engine::makeState(const BodyState& b) const {

@@ -172,20 +172,23 @@ inline constexpr int kFitProbes = 64;
 /// any rollout runs: an object that does not fit is refused here by name, not left to
 /// TaskRegion's margin or to kMaxDraws failed draws. The test is TaskRegion::contains() (exact)
 /// at the bounding box's centre and on a kFitProbes x kFitProbes lattice over the box.
-/// @throws invalid_argument naming @p where for a negative or non-finite clearance, or an
-///   object whose bounding disc lies nowhere on the array: "the object's <footprint> does
+/// @throws invalid_argument naming @p where for a negative or non-finite clearance, as
+///   ObjectSpec::validate() for an invalid object, or an object whose bounding disc lies
+///   nowhere on the array: "the object's <footprint> does
 ///   not fit on the array ... at every heading".
 template <typename Grid>
 TaskRegion anyHeadingRegion(const Grid& grid, const ObjectSpec& object, double clearance,
                             const char* where) {
   assertGridTopology<Grid>();
   checkNonNegative(clearance, where, "clearance (m)");
+  object.validate();
   const double radius = object.footprintCircumradius();
   const double margin = radius + clearance;
   const Box2 bounds = grid.bounds();
   std::optional<TaskRegion> region;
   bool fits = false;
-  if ((bounds.sizes().array() > 2.0 * margin).all()) {  // else TaskRegion refuses the margin
+  // TaskRegion's own test of the shrunk box, the same expression, so the two never disagree.
+  if (((bounds.max().array() - margin) - (bounds.min().array() + margin)).minCoeff() > 0.0) {
     region.emplace(grid, margin, TaskRegion::Shape::kDisc);
     fits = region->contains(bounds.center());
     const Vec2 step = region->box().sizes() / kFitProbes;
@@ -246,17 +249,14 @@ void checkOnArray(const Grid& grid, const Vec2& goal, const char* where, const c
                          << b.min().y() << ") to (" << b.max().x() << ", " << b.max().y() << ") m");
 }
 
-/// Requires the whole footprint of @p object at @p pose to lie on @p grid (its outline,
-/// sampled every few millimetres, over cells). @throws invalid_argument naming @p where and
-/// @p what, the pose, and the first point of the footprint that is off the array (a pose
-/// outside the position range, core/ranges.hpp, by that range).
+/// The first point of the footprint of @p object at @p pose that lies off @p grid (its
+/// outline, sampled every 2 mm, tested against the cells), or none when the whole footprint
+/// lies on the array; a non-finite pose is off it. For drawing poses (redrawn until one fits);
+/// checkFootprintOnArray() is the named refusal.
 template <typename Grid>
-void checkFootprintOnArray(const Grid& grid, const ObjectSpec& object, const Pose2& pose,
-                           const char* where, const char* what) {
-  const Box2 b = grid.bounds();
-  DELTAARRAY_CHECK(pose.isFinite(), where << ": " << what << " must be a finite pose, got ("
-                                          << pose.x << ", " << pose.y << ", " << pose.yaw << ")");
-  checkPose(pose, where, what);
+std::optional<Vec2> footprintOffArray(const Grid& grid, const ObjectSpec& object,
+                                      const Pose2& pose) {
+  if (!pose.isFinite()) return Vec2(pose.x, pose.y);
   const std::vector<Vec2> outline = object.footprintOutline(pose.position(), pose.yaw);
   for (std::size_t k = 0; k < outline.size(); ++k) {
     const Vec2& a = outline[k];
@@ -264,15 +264,30 @@ void checkFootprintOnArray(const Grid& grid, const ObjectSpec& object, const Pos
     const int steps = 1 + static_cast<int>((c - a).norm() / 0.002);
     for (int j = 0; j < steps; ++j) {
       const Vec2 p = a + (c - a) * (static_cast<double>(j) / steps);
-      DELTAARRAY_CHECK(grid.cellContaining(p).has_value(),
-                       where << ": " << what << " must keep the object's whole footprint on the "
-                             << "array; at (" << pose.x << ", " << pose.y << ") m, heading "
-                             << pose.yaw * 180.0 / kPi << " deg it reaches (" << p.x() << ", "
-                             << p.y() << ") m, off the array spanning (" << b.min().x() << ", "
-                             << b.min().y() << ") to (" << b.max().x() << ", " << b.max().y()
-                             << ") m");
+      if (!grid.cellContaining(p)) return p;
     }
   }
+  return std::nullopt;
+}
+
+/// Requires the whole footprint of @p object at @p pose to lie on @p grid
+/// (footprintOffArray()). @throws invalid_argument naming @p where and @p what, the pose, and
+/// the first point of the footprint that is off the array (a pose outside the position range,
+/// core/ranges.hpp, by that range).
+template <typename Grid>
+void checkFootprintOnArray(const Grid& grid, const ObjectSpec& object, const Pose2& pose,
+                           const char* where, const char* what) {
+  const Box2 b = grid.bounds();
+  DELTAARRAY_CHECK(pose.isFinite(), where << ": " << what << " must be a finite pose, got ("
+                                          << pose.x << ", " << pose.y << ", " << pose.yaw << ")");
+  checkPose(pose, where, what);
+  const std::optional<Vec2> off = footprintOffArray(grid, object, pose);
+  DELTAARRAY_CHECK(!off, where << ": " << what << " must keep the object's whole footprint on the "
+                               << "array; at (" << pose.x << ", " << pose.y << ") m, heading "
+                               << pose.yaw * 180.0 / kPi << " deg it reaches (" << off->x() << ", "
+                               << off->y() << ") m, off the array spanning (" << b.min().x() << ", "
+                               << b.min().y() << ") to (" << b.max().x() << ", " << b.max().y()
+                               << ") m");
 }
 
 /// Requires the whole footprint of @p object to stay on @p grid along @p path: at every
