@@ -265,6 +265,16 @@ struct NotchScene {
     Eigen::VectorXd heights;
   };
   Still controller() const { return Still{z}; }
+  /// The scene's rollout: the plate put down at its pose, 100 ticks (0.5 s: the landing's
+  /// ringing decays), the fingertips recorded.
+  RolloutRequest request() const {
+    RolloutRequest rq;
+    rq.start.position = centre;
+    rq.start.yaw = yaw;
+    rq.ticks = 100;
+    rq.recordFingertips = true;
+    return rq;
+  }
 };
 
 }  // namespace conformance
@@ -793,11 +803,7 @@ TYPED_TEST_P(EngineConformance, AFingertipUnderAConcaveNotchCarriesNothing) {
   c::NotchScene::Still ctrl = scene.controller();
   typename TestFixture::template Simulator<c::NotchScene::Still> sim(ctrl, scene.world,
                                                                      TestFixture::options());
-  RolloutRequest rq;
-  rq.start.position = scene.centre;
-  rq.start.yaw = scene.yaw;
-  rq.ticks = 100;  // 0.5 s: the landing's ringing decays (NotchScene)
-  rq.recordFingertips = true;
+  const RolloutRequest rq = scene.request();
   const RolloutResult r = sim.rollout(rq);
   ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
   for (const FingertipFrame& f : r.fingertips)
@@ -840,11 +846,7 @@ TYPED_TEST_P(EngineConformance, ANonConvexPlateRestsLevelAtItsContactDepth) {
   c::NotchScene::Still ctrl = scene.controller();
   typename TestFixture::template Simulator<c::NotchScene::Still> sim(ctrl, scene.world,
                                                                      TestFixture::options());
-  RolloutRequest rq;
-  rq.start.position = scene.centre;
-  rq.start.yaw = scene.yaw;
-  rq.ticks = 100;  // 0.5 s
-  rq.recordFingertips = true;
+  const RolloutRequest rq = scene.request();
   const RolloutResult r = sim.rollout(rq);
   ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
   const World& w = scene.world;
