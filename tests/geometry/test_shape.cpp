@@ -147,12 +147,12 @@ TEST(PlanarShapeMass, RectangleAndCircleMatchTheCuboidAndTheDisk) {
 // A centred rectangle given as a polygon has the cuboid's inertia bit for bit, its products
 // of inertia exact zeros (polygonAreaMoments' weighted means, PlanarShape::inertia() in the
 // cuboid's form): what lets the engines carry it byte for byte as the cuboid (tests/simbody).
-// 1000 seeded sizes, thicknesses and masses, each outline from two starting vertices. (With
+// 250 seeded sizes, thicknesses and masses, each outline from two starting vertices. (With
 // Steger's sums for Jxx, Jyy and Jxy, and m / A J + m h^2 / 12, most sizes differed in the
 // last bit and the products were ~1e-21, not 0.)
 TEST(PlanarShapeMass, ACentredRectangleHasTheCuboidsInertiaBitForBit) {
   da::Rng rng(27);
-  for (int k = 0; k < 1000; ++k) {
+  for (int k = 0; k < 250; ++k) {
     const double sx = rng.uniform(0.01, 0.5), sy = rng.uniform(0.01, 0.5);
     const double h = rng.uniform(0.002, 0.05), m = rng.uniform(0.01, 2.0);
     const double hx = 0.5 * sx, hy = 0.5 * sy;

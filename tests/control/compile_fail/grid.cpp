@@ -1,5 +1,5 @@
 // Must not compile: the square grid has no 3-phase colouring.
-#include <deltaarray/control/control.hpp>
+#include <deltaarray/control/array_controller.hpp>
 #include <deltaarray/field/field.hpp>
 #include <deltaarray/gait/gait.hpp>
 #include <deltaarray/grid/grid.hpp>

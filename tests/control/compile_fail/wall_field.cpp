@@ -1,7 +1,7 @@
 // Must not compile: a wall field (raised(), wallOffset(), mask()) without inner(), the field
 // without its walls (issue 25: it used to fail deep inside the tick, or not at all until a
 // wall design read it, with no message naming it).
-#include <deltaarray/control/control.hpp>
+#include <deltaarray/control/array_controller.hpp>
 #include <deltaarray/field/field.hpp>
 #include <deltaarray/gait/gait.hpp>
 #include <deltaarray/grid/grid.hpp>

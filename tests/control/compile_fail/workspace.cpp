@@ -1,6 +1,6 @@
 // Must not compile: a "workspace" from before the clamp derivative joined the contract: it
 // clamps, but has no clampVelocity(int, Vec3, Vec3).
-#include <deltaarray/control/control.hpp>
+#include <deltaarray/control/array_controller.hpp>
 #include <deltaarray/field/field.hpp>
 #include <deltaarray/gait/gait.hpp>
 #include <deltaarray/grid/grid.hpp>
