@@ -84,21 +84,32 @@ step "build: the three at once, $jobs compile jobs in all (output below when all
 # project's 2-core VM: caches and memory bandwidth are shared.)
 printf '.PHONY: all release asan programs\nall: release asan programs\nrelease asan programs:\n\t+@$(MAKE) -C "%s/$@" > "%s/$@/build.log" 2>&1; rc=$$?; echo $$rc > "%s/$@/build.log.rc"; echo "  $@: build done (exit $$rc) at $$(date +%%T)"\n' \
   "$build" "$build" "$build" > "$build/builds.mk"
+# The examples' runs start as soon as their build is done, at nice 10: the build that is still
+# compiling (the sanitizers', the last) keeps the cores it uses, and the runs take the cycles
+# its last translation units leave idle.
+rm -f "$build"/*/build.log.rc "$build"/*/ctest.log.rc
+(
+  while [ ! -f "$build/programs/build.log.rc" ]; do sleep 1; done
+  if [ "$(cat "$build/programs/build.log.rc")" = 0 ]; then
+    in_background "$build/programs" ctest.log nice -n 10 ctest --test-dir "$build/programs" \
+      -j 1 --output-on-failure
+    wait
+  fi
+) &
+programs_tests=$!
 make -j "$jobs" -f "$build/builds.mk" all
 failed=0
 report "$build/release" build.log "Release, g++: build (toolchain and package checks)" || failed=1
 report "$build/programs" build.log "Release, clang -O1: build (the examples and the benchmarks)" ||
   failed=1
 report "$build/asan" build.log "ASan + UBSan, C++20, clang: build (the test suite)" || failed=1
-[ "$failed" = 0 ]
+[ "$failed" = 0 ] || { wait "$programs_tests"; exit 1; }
 
 step "tests: the three sets at once (output below when all are done)"
 # The Release set has the longest chains (install, then the package consumers; the
 # compile-fail compiles) and the sanitizer set the longest programs: they get the jobs, the
-# examples' runs one.
+# examples' runs (started above, after their build) one.
 in_background "$build/release" ctest.log ctest --test-dir "$build/release" -j "$jobs" \
-  --output-on-failure
-in_background "$build/programs" ctest.log ctest --test-dir "$build/programs" -j 1 \
   --output-on-failure
 in_background "$build/asan" ctest.log env ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
   UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir "$build/asan" -j "$jobs" \
