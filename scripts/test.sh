@@ -19,8 +19,9 @@
 # DELTAARRAY_TEST_FULL=1 adds them to build 1 (every GoogleTest case a ctest test of its own):
 # the check before a release.
 # The three builds compile at the same time, and then their three test sets run at the same
-# time: the work is compiling, so this keeps both cores busy to the end (one build after
-# another left a core idle while a build's last, longest translation units compiled). A line
+# time (the examples' runs as soon as their build is done, at nice 10): the work is compiling,
+# so this keeps both cores busy to the end (one build after another left a core idle while a
+# build's last, longest translation units compiled). A line
 # says when each build and each test set is done; their output is printed when all are; any
 # failure fails the command.
 # DELTAARRAY_PROGRAMS_CXX and DELTAARRAY_SANITIZE_CXX choose the compilers of builds 2 and 3
