@@ -109,11 +109,13 @@ report "$build/asan" build.log "ASan + UBSan, C++20, clang: build (the test suit
 step "tests: the three sets at once (output below when all are done)"
 # The Release set has the longest chains (install, then the package consumers; the
 # compile-fail compiles) and the sanitizer set the longest programs: they get the jobs, the
-# examples' runs (started above, after their build) one.
-in_background "$build/release" ctest.log ctest --test-dir "$build/release" -j "$jobs" \
-  --output-on-failure
+# examples' runs (started above, after their build) one. At the examples' nice 10 too, so the
+# three sets share the cores evenly from here (at nice 0 these two left the examples' runs the
+# last set, 17 s after them).
+in_background "$build/release" ctest.log nice -n 10 ctest --test-dir "$build/release" \
+  -j "$jobs" --output-on-failure
 in_background "$build/asan" ctest.log env ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
-  UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir "$build/asan" -j "$jobs" \
+  UBSAN_OPTIONS=print_stacktrace=1 nice -n 10 ctest --test-dir "$build/asan" -j "$jobs" \
   --output-on-failure -LE compile_fail
 wait
 report "$build/release" ctest.log \
