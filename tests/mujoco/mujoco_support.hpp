@@ -158,8 +158,8 @@ struct RestDrift {
 };
 inline RestDrift restDrift(const BareRollout& run, std::size_t settled = 10) {
   DELTAARRAY_CHECK(settled < run.trajectory.size(),
-                   "restDrift: expected a settled sample within the run's "
-                       << run.trajectory.size() << ", got " << settled);
+                   "restDrift: expected a settled sample within the run's " << run.trajectory.size()
+                                                                            << ", got " << settled);
   const ObjectSample& from = run.trajectory[settled];
   const ObjectSample& last = run.trajectory.back();
   RestDrift d;
