@@ -23,11 +23,12 @@
 // (-d2/4, d2/4) for the paper's d2 = 4 mm, one draw for every shape): PoseFeedback through the
 // camera of the robustness experiments (robustnessCameraLoop: 30 Hz, 50 ms late, 0.5 mm and
 // 0.5 degree noise, 10 % of the frames dropped, a Kalman filter predicting to the present),
-// footprint activation on, every shape with the one setting simulatedPoseControl(symmetry)
-// (no gain tuned per shape), on the robustness experiment's low gait (1.5 mm lift: it rocks a
-// part less). Heading errors up to the shape's symmetry (ObjectSpec::symmetryOrder(); the
-// disc: continuous, error 0). Success: the rollout ran to the end and its final pose is within
-// 0.05 spacings and 1 degree of the goal.
+// footprint activation on, every shape with the one setting cameraPoseControl(symmetry) (the
+// pose law's settings for this camera: gains lower than simulatedPoseControl's, the hold
+// judged on a still part's averaged estimates; no gain tuned per shape), on the robustness
+// experiment's low gait (1.5 mm lift: it rocks a part less). Heading errors up to the shape's
+// symmetry (ObjectSpec::symmetryOrder(); the disc: continuous, error 0). Success: the rollout ran
+// to the end and its final pose is within 0.05 spacings and 1 degree of the goal.
 //
 // Open loop, `attractor`: the paper's radial attractor (gain 2 / s on both axes) to each task's
 // goal position on the paper's 4 mm gait, every delta active (no footprint activation, as in
@@ -39,7 +40,8 @@
 // --margin M sets the footprint activation's margin, --estimator default filters the frames with
 // PoseEstimatorOptions' defaults (1e-4 m^2/s^3 and 0.03 rad^2/s^3 of process noise instead of 1e-3
 // and 0.3); summary.json records the camera loop's error on a part at rest (what the hold decides
-// on).
+// on); --law perfect runs the camera loop with the settings for perfect sensing
+// (simulatedPoseControl: gains 10 / s, the hold judged on each estimate).
 //
 // Every rollout runs --ticks 400 ticks of 0.05 s (20 s): the pose tasks of pose_control reach
 // their goals in 3.7 s on average (docs/results.md), so 20 s leaves room for the longer moves
@@ -105,12 +107,18 @@ struct Setup {
   double clearance = 0.005;           // m, beyond the bounding radius
   std::string only = "all";           // --shape
   bool camera = true;                 // --sensing camera (false: perfect, the simulator's pose)
+  bool cameraLaw = true;              // --law camera (cameraPoseControl) or perfect (simulated)
   std::optional<double> margin;       // --margin: the activation margin (unset: the setting's)
   da::Ellipse closedGait = kLowGait;  // --gait low (paper: kGait, the diagnosis of stalls)
   da::CameraLoopOptions cameraLoop = da::robustnessCameraLoop();
   da::World ideal;
   da::World defects;  // the ideal array plus the z-defects
   const da::World& scene(Scene s) const { return s == kDefect ? defects : ideal; }
+  /// The closed loop's settings for a part of @p symmetry-fold symmetry.
+  da::PoseControlSettings law(int symmetry) const {
+    return camera && cameraLaw ? da::cameraPoseControl(symmetry)
+                               : da::simulatedPoseControl(symmetry);
+  }
 };
 
 /// One benchmark shape and its tasks.
@@ -224,7 +232,7 @@ SceneResult runScene(const Setup& x, const Part& p, Scene s, da::ProgressReporte
                                                 }),
                             s, progress);
   } else {
-    const da::PoseControlSettings settings = da::simulatedPoseControl(p.symmetry);
+    const da::PoseControlSettings settings = x.law(p.symmetry);
     const double radius = p.object.footprintCircumradius();
     auto law = [&](const Pose2& goal) {
       return da::PoseFeedback(goal, settings.maxSpeed, radius, settings.law);
@@ -410,6 +418,7 @@ int exampleMain(Setup x) {
   summary["estimator_angular_acceleration_density"] =
       x.cameraLoop.estimator.angularAccelerationDensity;
   summary["sensing"] = x.camera ? "camera" : "perfect";
+  summary["law"] = x.camera && x.cameraLaw ? "cameraPoseControl" : "simulatedPoseControl";
   // What the law sees of a part at rest through this camera loop (the misses' diagnosis).
   const RestEstimate rest = estimateAtRest(x);
   summary["camera_estimate_at_rest_rms_position_m"] = rest.position;
@@ -417,10 +426,11 @@ int exampleMain(Setup x) {
   summary["camera_estimate_at_rest_max_heading_deg"] = rest.maxHeading * da::kDegPerRad;
   std::printf("camera loop, a part at rest: estimate rms error %.3f mm, %.3f deg (max %.3f deg)\n",
               rest.position * 1e3, rest.heading * da::kDegPerRad, rest.maxHeading * da::kDegPerRad);
-  const da::PoseControlSettings settings = da::simulatedPoseControl();
+  const da::PoseControlSettings settings = x.law(1);
   summary["max_speed_m_per_s"] = settings.maxSpeed;
   summary["position_gain_per_s"] = settings.law.positionGain;
   summary["heading_gain_per_s"] = settings.law.headingGain;
+  summary["hold_averaged_measurements"] = settings.law.hold.average;
   summary["activation_margin_m"] = x.margin.value_or(settings.activation.margin);
   summary["success_position_spacings"] = 0.05;
   summary["success_heading_deg"] = 1.0;
@@ -484,6 +494,7 @@ int main(int argc, char** argv) {
     std::string sensing = "camera";
     std::string gait = "low";
     std::string estimator = "robustness";
+    std::string law = "camera";
     x.opt.out = "out/shapes";
     std::vector<std::string> shapes = {"all"};
     shapes.insert(shapes.end(), da::benchmarkShapeNames().begin(), da::benchmarkShapeNames().end());
@@ -498,6 +509,10 @@ int main(int argc, char** argv) {
                 "the closed loop's gait: the 1.5 mm lift, or the paper's 4 mm")
         .real("--margin", x.margin, -0.05, 0.05, "m",
               "footprint activation margin (default simulatedPoseControl's, -0.01)")
+        .choice("--law", law, {"camera", "perfect"},
+                "through the camera, the law's settings for a noisy camera (cameraPoseControl: "
+                "lower gains, the hold judged on averaged estimates) or those for perfect sensing "
+                "(simulatedPoseControl)")
         .choice("--estimator", estimator, {"robustness", "default"},
                 "the camera loop's filter: robustnessCameraLoop's, or PoseEstimatorOptions' "
                 "defaults (less process noise)")
@@ -505,6 +520,7 @@ int main(int argc, char** argv) {
               "kept on the array beyond each shape's bounding radius");
     cli.parse(argc, argv);
     x.camera = sensing == "camera";
+    x.cameraLaw = law == "camera";
     if (gait == "paper") x.closedGait = kGait;
     if (estimator == "default") {  // the library's smoother filter (bandwidth about 10 rad/s)
       x.cameraLoop.estimator.accelerationDensity = da::PoseEstimatorOptions{}.accelerationDensity;

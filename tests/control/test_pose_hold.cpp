@@ -161,6 +161,65 @@ TEST(PoseHold, TightBandFirstFallbackAfterPatienceOrOnceThePartRocks) {
   }
 }
 
+// A noisy camera (issue 27): a settled hold is judged on the mean of `average` measurements.
+// A still part whose single estimates scatter beyond the release band is kept; one that is
+// off the goal, or creeps off it, is released, and only on the mean.
+TEST(PoseHold, NoisyHoldJudgesTheMeanOfASettledParts) {
+  const da::PoseHoldOptions h = da::noisyPoseHold();
+  ASSERT_GT(h.average, 2);
+  da::PoseFeedbackOptions o;
+  o.hold = h;
+  const da::Pose2& g = pose_hold_test::kGoal;
+  auto at = [&](double dx, double dyaw) { return da::Pose2(g.x + dx, g.y, g.yaw + dyaw); };
+  const double beyond = 1.5 * h.releaseHeading;  // each estimate beyond the band
+  auto settled = [&](da::PoseFeedback& law) {
+    law.measure(g);
+    EXPECT_TRUE(law.holding());
+    for (int i = 0; i < h.settle; ++i)
+      law.measure(at(0.0, 5.0 * beyond));  // a swing while the gait fades: not judged
+    EXPECT_TRUE(law.holding());
+  };
+  {  // Estimates alternating +-beyond about the goal: every one out of band, their mean 0.
+    da::PoseFeedback law(g, 0.08, 0.07, o);
+    settled(law);
+    for (int i = 0; i < 10 * h.average; ++i) {
+      law.measure(
+          at(i % 2 ? 0.9 * h.releasePosition : -0.9 * h.releasePosition, i % 2 ? beyond : -beyond));
+      ASSERT_TRUE(law.holding()) << "measurement " << i;
+    }
+    // The same estimates judged one by one (the defaults' average of 1) end the hold.
+    da::PoseFeedbackOptions single = o;
+    single.hold.average = 1;
+    da::PoseFeedback one(g, 0.08, 0.07, single);
+    settled(one);
+    one.measure(at(0.0, beyond));
+    EXPECT_FALSE(one.holding());
+  }
+  {  // A part held off the goal: released once the mean is full, not before.
+    da::PoseFeedback law(g, 0.08, 0.07, o);
+    settled(law);
+    for (int i = 0; i + 1 < h.average; ++i) {
+      law.measure(at(0.0, beyond));
+      ASSERT_TRUE(law.holding()) << "measurement " << i;
+    }
+    law.measure(at(0.0, beyond));
+    EXPECT_FALSE(law.holding());
+  }
+  {  // A creep off the goal after a long good hold: the exponential mean follows it.
+    da::PoseFeedback law(g, 0.08, 0.07, o);
+    settled(law);
+    for (int i = 0; i < 20 * h.average; ++i)
+      law.measure(g);
+    int released = -1;
+    for (int i = 0; i < 20 * h.average && released < 0; ++i) {
+      law.measure(at(2.0 * h.releasePosition, 0.0));
+      if (!law.holding()) released = i;
+    }
+    EXPECT_GT(released, 0);  // not at once: the mean remembers the good hold
+    EXPECT_LT(released, 2 * h.average);
+  }
+}
+
 TEST(PoseHold, RejectsBadTolerancesNamingThem) {
   using da::test::expectInvalid;
   using da::test::kNaN;
@@ -194,6 +253,10 @@ TEST(PoseHold, RejectsBadTolerancesNamingThem) {
   o.hold.settle = -2;
   expectInvalid([&] { da::PoseFeedback(pose_hold_test::kGoal, 0.05, 0.07, o); },
                 "PoseFeedback: options.hold.settle (measurements) must be >= 0, got -2");
+  o = {};
+  o.hold.average = 0;
+  expectInvalid([&] { da::PoseFeedback(pose_hold_test::kGoal, 0.05, 0.07, o); },
+                "PoseFeedback: options.hold.average (measurements) must be >= 1, got 0");
   o = {};
   o.hold.releaseHeading = kNaN;
   expectInvalid([&] { da::PoseFeedback(pose_hold_test::kGoal, 0.05, 0.07, o); },

@@ -79,7 +79,43 @@ struct PoseHoldOptions {
   double fallbackReleasePosition = 0.00025;
   /// ... or the heading error is > fallbackReleaseHeading, rad (>= fallbackHeading): 1 deg.
   double fallbackReleaseHeading = 1.0 * kPi / 180.0;
+  /// Measurements (>= 1) whose mean a settled hold is judged on: 1 judges each measurement
+  /// alone (a sensor without noise). A held part stands still once the gait has faded (the
+  /// settle), so the mean of n noisy measurements of it errs sqrt(n) times less than one: a
+  /// camera loop's estimate of a part at rest errs 0.83 mm and 0.56 deg rms
+  /// (robustnessCameraLoop, measured in examples/shapes.cpp), beyond every band above, and a
+  /// hold judged on single estimates starts and ends on the noise. From the end of the settle
+  /// on the errors are averaged (a running mean over the first `average` measurements, then
+  /// an exponential mean of that length, so that a creep is still seen), and no judgement is
+  /// made before `average` of them (see noisyPoseHold()).
+  int average = 1;
 };
+
+/// The hold for a pose seen through a noisy camera (CameraLoop): one band, started on a single
+/// estimate and judged, once settled, on the mean of 20 (PoseHoldOptions::average; 1 s at the
+/// rollouts' 0.05 s ticks). Made for robustnessCameraLoop(), whose estimate of a part at rest
+/// errs 0.83 mm and 0.56 deg rms (measured, examples/shapes.cpp): the mean of 20 errs about
+/// 0.19 mm and 0.13 deg (as independent draws; the estimates are correlated over about a tick).
+/// - Start: 0.5 mm and 0.3 deg on one estimate, which a part at the goal meets on about one
+///   tick in eight (the noise alone), so a hold starts soon after the part arrives.
+/// - Release: 0.5 mm and 0.4 deg on the mean, inside the tasks' 0.05 spacings and 1 deg by
+///   about four of the mean's standard deviations in heading, so a hold that ends was off the
+///   goal, and one that lasts is within 0.4 deg (and creeps out of it within a second).
+/// A hold started on a lucky estimate of a part off the goal is released after the settle and
+/// the average (1.5 s) and the law carries the part on: the decisions of PoseHoldOptions'
+/// defaults (0.05 mm, 0.1 deg, judged on each measurement) are below this camera's noise.
+inline PoseHoldOptions noisyPoseHold() {
+  constexpr double kDeg = kPi / 180.0;
+  PoseHoldOptions h;
+  h.position = h.releasePosition = 0.0005;
+  h.heading = 0.3 * kDeg;
+  h.releaseHeading = 0.4 * kDeg;
+  h.fallbackPosition = h.fallbackReleasePosition = h.position;  // no fallback band
+  h.fallbackHeading = h.heading;
+  h.fallbackReleaseHeading = h.releaseHeading;
+  h.average = 20;
+  return h;
+}
 
 /// Settings of a PoseFeedback besides its goal and its speed budget.
 struct PoseFeedbackOptions {
@@ -212,9 +248,19 @@ class PoseFeedback {
         ++heldFor_;
         return;
       }
+      double judgedPosition = position, judgedHeading = heading;
+      if (h.average > 1) {  // the still part's mean error (PoseHoldOptions::average)
+        const Vec3 error(goal_.x - pose.x, goal_.y - pose.y, headingError(pose.yaw));
+        if (averaged_ < h.average) ++averaged_;
+        meanError_ += (error - meanError_) / double(averaged_);
+        if (averaged_ < h.average) return;
+        judgedPosition = meanError_.head<2>().norm();
+        judgedHeading = std::abs(meanError_.z());
+      }
       holding_ = fallbackHold_
-                     ? position <= h.fallbackReleasePosition && heading <= h.fallbackReleaseHeading
-                     : position <= h.releasePosition && heading <= h.releaseHeading;
+                     ? judgedPosition <= h.fallbackReleasePosition &&
+                           judgedHeading <= h.fallbackReleaseHeading
+                     : judgedPosition <= h.releasePosition && judgedHeading <= h.releaseHeading;
       return;
     }
     const bool inFallback = position <= h.fallbackPosition && heading <= h.fallbackHeading;
@@ -306,16 +352,20 @@ class PoseFeedback {
   Twist2 command_;
   Vec2 center_ = Vec2::Zero();
   bool holding_ = false;
-  bool fallbackHold_ = false;  // the hold started in the fallback band
-  bool waiting_ = false;       // the error has entered the fallback band: patience counts
-  int waited_ = 0;             // measurements counted, up to patience + 1
-  int heldFor_ = 0;            // measurements of the current hold, up to settle
-  bool reached_ = false;       // a hold has started since the goal was set
-  bool unsteady_ = false;      // since then the error has left the fallback band
+  bool fallbackHold_ = false;      // the hold started in the fallback band
+  bool waiting_ = false;           // the error has entered the fallback band: patience counts
+  int waited_ = 0;                 // measurements counted, up to patience + 1
+  int heldFor_ = 0;                // measurements of the current hold, up to settle
+  bool reached_ = false;           // a hold has started since the goal was set
+  bool unsteady_ = false;          // since then the error has left the fallback band
+  int averaged_ = 0;               // measurements in meanError_, up to hold.average
+  Vec3 meanError_ = Vec3::Zero();  // the settled hold's mean (goal - p, heading error)
 
   void startHold(bool fallback) {
     holding_ = true;
     heldFor_ = 0;
+    averaged_ = 0;
+    meanError_.setZero();
     fallbackHold_ = fallback;
     reached_ = true;
   }
@@ -341,6 +391,9 @@ class PoseFeedback {
     DELTAARRAY_CHECK(
         h.settle >= 0,
         "PoseFeedback: options.hold.settle (measurements) must be >= 0, got " << h.settle);
+    DELTAARRAY_CHECK(
+        h.average >= 1,
+        "PoseFeedback: options.hold.average (measurements) must be >= 1, got " << h.average);
     DELTAARRAY_CHECK(
         h.patience >= 0,
         "PoseFeedback: options.hold.patience (measurements) must be >= 0, got " << h.patience);
@@ -370,6 +423,31 @@ inline PoseControlSettings simulatedPoseControl(int symmetry = 1) {
   s.law = PoseFeedbackOptions{10.0, 10.0, 0.5, symmetry, PoseHoldOptions{}};
   s.maxSpeed = 0.08;
   s.activation.margin = -0.010;
+  return s;
+}
+
+/// Pose control through a noisy camera (a CameraLoop of robustnessCameraLoop()'s noise:
+/// 0.5 mm and 0.5 deg a frame): simulatedPoseControl(@p symmetry) with position and heading
+/// gains 5 / s and the averaged hold (noisyPoseHold()). Why both (measured in
+/// examples/shapes.cpp, the ten benchmark shapes with z-defects, Simbody, docs/results.md
+/// "Parts of any shape"):
+/// - The hold: judged on single estimates, a part at rest is held and released on the noise
+///   (the estimate errs 0.83 mm and 0.56 deg rms, its bands are 0.05-0.25 mm and 0.1-1 deg),
+///   and 28 of the 34 misses were a part left 1-3 deg off its heading.
+/// - The gains: the law turns the estimate's noise into commands (10 / s x 0.56 deg is a
+///   5.6 deg/s jitter of the asked turn rate), and between holds the gait carries the part
+///   1-3 deg and 1-1.5 mm about the goal; lower gains stir it less, at the price of a slower
+///   approach (time to goal 3.7 -> 4.0 s for the block).
+/// - 5 / s: of 4, 5 and 6 / s (seed 1, z-defects, Simbody: the shapes meeting success >= 19
+///   of 20 and mean errors <= 0.02 spacings and 0.5 deg, the parallelogram's stalls apart):
+///   4 / s: 8 of 9 (a semicircle task stalled 13 deg off); 5 / s: 9; 6 / s: 8 (the cross 17 of
+///   20). Chosen on the tasks it is reported on; MuJoCo's run and another seed check it
+///   (docs/results.md).
+inline PoseControlSettings cameraPoseControl(int symmetry = 1) {
+  constexpr double kGain = 5.0;  // 1/s
+  PoseControlSettings s = simulatedPoseControl(symmetry);
+  s.law.positionGain = s.law.headingGain = kGain;
+  s.law.hold = noisyPoseHold();
   return s;
 }
 
