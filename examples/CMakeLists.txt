@@ -213,6 +213,8 @@ if(DELTAARRAY_BUILD_TESTS)
     "translate: --start expects two numbers x,y in m, got 'nan,0'")
   example_usage_error(replay_out_of_range pose_control "--quick|--replay|2|--out|${CMAKE_BINARY_DIR}/example-out/pose_control_bad"
     "pose_control: TaskReplay: expected a job number below 2, got 2")
+  example_usage_error(task_out_of_range shapes "--shape|parallelogram|--task|20|--out|${CMAKE_BINARY_DIR}/example-out/shapes_bad"
+    "shapes: --task expects a task number below 20, got 20")
   example_usage_error(missing_value topology_swap "--out"
     "topology_swap: --out expects DIR, got nothing")
   foreach(stem attractor_accuracy hybrid_walls learn_gait translate)

@@ -39,7 +39,14 @@
 // --margin M sets the footprint activation's margin, --estimator default filters the frames with
 // PoseEstimatorOptions' defaults (1e-4 m^2/s^3 and 0.03 rad^2/s^3 of process noise instead of 1e-3
 // and 0.3); summary.json records the camera loop's error on a part at rest (what the hold decides
-// on).
+// on); --phases 3 runs the closed loop on ThreePhase instead of TwoPhase (the parallelogram's
+// stalls on z-defects, docs/results.md); --task N runs task N alone (its number kept in the
+// output; --replay 0 is its page) and writes its per-tick record: trace_<shape>_<scene>.csv, a
+// row a tick (pose, roll and pitch, the measured twist and the one the law gives for the true
+// pose, the hold, contacts, activation, normal forces), and contacts_<shape>_<scene>.csv, a row
+// per tick and delta for every delta that touches the part or is not parked (its gait group,
+// activation weight, normal force, fingertip height and base offset, how far inside the
+// footprint its centre lies and where in the part's frame).
 //
 // Every rollout runs --ticks 400 ticks of 0.05 s (20 s): the pose tasks of pose_control reach
 // their goals in 3.7 s on average (docs/results.md), so 20 s leaves room for the longer moves
@@ -106,6 +113,8 @@ struct Setup {
   std::string only = "all";           // --shape
   bool camera = true;                 // --sensing camera (false: perfect, the simulator's pose)
   std::optional<double> margin;       // --margin: the activation margin (unset: the setting's)
+  std::optional<unsigned> task;       // --task: run this task alone and write its traces
+  unsigned phases = 2;                // --phases: the closed loop's gait partition (2 or 3)
   da::Ellipse closedGait = kLowGait;  // --gait low (paper: kGait, the diagnosis of stalls)
   da::CameraLoopOptions cameraLoop = da::robustnessCameraLoop();
   da::World ideal;
@@ -121,7 +130,18 @@ struct Part {
   double margin = 0.0;      // m: radius of the disc kept on the array
   bool poseByPose = false;  // the disc left no room: start and goal poses drawn one by one
   std::vector<da::PoseTask> tasks;
+  std::size_t firstTask = 0;  // the number of tasks[0] (--task N: N)
 };
+
+/// --task: keeps only task *x.task of @p p's tasks (its number in Part::firstTask).
+/// @throws invalid_argument when there is no such task.
+void keepOnlyTask(const Setup& x, Part& p) {
+  if (!x.task) return;
+  DELTAARRAY_CHECK(*x.task < p.tasks.size(), "shapes: --task expects a task number below "
+                                                 << p.tasks.size() << ", got " << *x.task);
+  p.tasks = {p.tasks[*x.task]};
+  p.firstTask = *x.task;
+}
 
 /// A pose uniform over the array's bounding box and headings, redrawn from @p rng until the
 /// whole outline lies on the array (and, with @p from, it is @p minDistance or more from it).
@@ -156,6 +176,7 @@ Part makePart(const Setup& x, const std::string& name) {
   try {
     const da::TaskRegion region = da::anyHeadingRegion(x.grid, p.object, x.clearance, "shapes");
     p.tasks = da::samplePoseTasks(region, x.tasks, da::Rng::derive(x.opt.seed, 1), minDistance);
+    keepOnlyTask(x, p);
     return p;
   } catch (const da::invalid_argument& e) {
     std::fprintf(stderr,
@@ -173,6 +194,7 @@ Part makePart(const Setup& x, const std::string& name) {
     t.seed = rng.bits();
     p.tasks.push_back(t);
   }
+  keepOnlyTask(x, p);
   return p;
 }
 
@@ -191,6 +213,9 @@ std::vector<da::TranslationOutcome> runJobs(const Setup& x, const Part& p,
                                             Jobs jobs, Scene s, da::ProgressReporter& progress) {
   da::World world = scene;
   world.object = p.object;
+  if (x.task)  // --task: its record, for saveTaskTrace()
+    for (auto& job : jobs)
+      job.keepRecord = true;
   auto workers =
       da::RolloutWorkers<Controller, da::ArraySimulator<Controller, Engine>>::withEngineArgs(
           x.opt.threads, prototype, world, Engine::Options::poseControl());
@@ -201,6 +226,153 @@ std::vector<da::TranslationOutcome> runJobs(const Setup& x, const Part& p,
   if (replay.save(replayPath, workers.controller(0), p.object, out, p.tasks,
                   {"shapes, " + name, {}, {}, s == kAttractor ? 1 : p.symmetry}))
     std::printf("wrote %s\n", replayPath.c_str());
+  return out;
+}
+
+/// --task N: the per-tick record of the closed-loop rollout @p o (the file comment) into
+/// trace_<shape>_<scene>.csv and contacts_<shape>_<scene>.csv. The commanded twist is what
+/// @p law (the task's, as the rollout started) gives for the true pose after each tick: the
+/// command of the next tick exactly with --sensing perfect, the camera's estimate's otherwise.
+void saveTaskTrace(const Setup& x, const Part& p, Scene s, const da::TranslationOutcome& o,
+                   da::PoseFeedback law, const std::vector<int>& groups) {
+  DELTAARRAY_CHECK(o.fingertips.size() == o.trajectory.size() && !o.trajectory.empty(),
+                   "shapes: --task expected the rollout's record, got "
+                       << o.trajectory.size() << " samples and " << o.fingertips.size()
+                       << " fingertip frames");
+  const double spacing = x.grid.spacing();
+  const Eigen::VectorXd& offsets = x.scene(s).baseZOffsets;
+  da::io::CsvWriter ticks({"t",
+                           "x",
+                           "y",
+                           "yaw_deg",
+                           "roll_deg",
+                           "pitch_deg",
+                           "tilt_deg",
+                           "z_mm",
+                           "vx",
+                           "vy",
+                           "omega",
+                           "cmd_vx",
+                           "cmd_vy",
+                           "cmd_omega",
+                           "holding",
+                           "position_error_spacings",
+                           "heading_error_deg",
+                           "contacts",
+                           "active",
+                           "touching_active",
+                           "touching_parked",
+                           "active_not_touching",
+                           "normal_force_sum",
+                           "normal_force_max",
+                           "normal_force_max_delta"});
+  da::io::CsvWriter deltas({"t", "delta", "group", "weight", "touching", "normal_force", "tip_z_mm",
+                            "base_offset_mm", "inside_mm", "local_x_mm", "local_y_mm"});
+  for (std::size_t k = 0; k < o.trajectory.size(); ++k) {
+    const da::ObjectSample& q = o.trajectory[k];
+    const da::FingertipFrame& f = o.fingertips[k];
+    const Pose2 pose(q.position.x(), q.position.y(), q.heading());
+    // The command in force during the tick that ended at this sample: the law's after the
+    // sample before it (the start pose: the jobs measure it first).
+    const da::Twist2 cmd = law.command();
+    const bool holding = law.holding();
+    const da::Mat3 R = q.orientation.toRotationMatrix();
+    int active = 0, touchingActive = 0, touchingParked = 0, activeFree = 0, strongest = -1;
+    double sum = 0.0, strongestForce = 0.0;
+    for (int i = 0; i < f.size(); ++i) {
+      const bool touching = f.touching(i);
+      const double weight = f.activation.size() > 0 ? f.activation[i] : 1.0;
+      const bool on = !f.parked(i);
+      const double force = touching ? f.normalForce(i) : 0.0;
+      active += on ? 1 : 0;
+      touchingActive += touching && on ? 1 : 0;
+      touchingParked += touching && !on ? 1 : 0;
+      activeFree += on && !touching ? 1 : 0;
+      sum += force;
+      if (force > strongestForce) {
+        strongestForce = force;
+        strongest = i;
+      }
+      // The delta's centre in the part's frame (at its measured pose).
+      const da::Vec2 local = Eigen::Rotation2Dd(-pose.yaw) * (x.grid.center(i) - pose.position());
+      if (touching || weight > 0.0)
+        deltas.row(
+            {q.t, double(i), double(groups[static_cast<std::size_t>(i)]), weight,
+             touching ? 1.0 : 0.0, force, f.positions(i, 2) * 1e3,
+             offsets.size() > 0 ? offsets[i] * 1e3 : 0.0,
+             p.object.footprintSignedDistance(pose.position(), pose.yaw, x.grid.center(i)) * 1e3,
+             local.x() * 1e3, local.y() * 1e3});
+    }
+    ticks.row({q.t,
+               pose.x,
+               pose.y,
+               pose.yaw * da::kDegPerRad,
+               std::atan2(R(2, 1), R(2, 2)) * da::kDegPerRad,
+               -std::asin(std::clamp(R(2, 0), -1.0, 1.0)) * da::kDegPerRad,
+               std::acos(std::clamp(R(2, 2), -1.0, 1.0)) * da::kDegPerRad,
+               q.position.z() * 1e3,
+               q.linearVelocity.x(),
+               q.linearVelocity.y(),
+               q.angularVelocity.z(),
+               cmd.v.x(),
+               cmd.v.y(),
+               cmd.omega,
+               holding ? 1.0 : 0.0,
+               (law.goal().position() - pose.position()).norm() / spacing,
+               da::symmetricHeadingError(law.goal().yaw - pose.yaw, p.symmetry) * da::kDegPerRad,
+               double(f.contacts()),
+               double(active),
+               double(touchingActive),
+               double(touchingParked),
+               double(activeFree),
+               sum,
+               strongestForce,
+               double(strongest)});
+    if (k > 0) law.measure(pose);  // sample 0 is the start, which the law measured already
+  }
+  const std::string name = p.name + "_" + kSceneNames[s];
+  ticks.save(x.opt.out + "/trace_" + name + ".csv");
+  deltas.save(x.opt.out + "/contacts_" + name + ".csv");
+  std::printf("wrote %s/trace_%s.csv and contacts_%s.csv (task %zu)\n", x.opt.out.c_str(),
+              name.c_str(), name.c_str(), p.firstTask);
+}
+
+/// The closed loop of scene @p s (ideal or z-defects) on the gait partition @p Partition
+/// (--phases: TwoPhase, or ThreePhase for the diagnosis of the stalls).
+template <typename Engine, typename Partition>
+std::vector<da::TranslationOutcome> runClosedLoop(const Setup& x, const Part& p, Scene s,
+                                                  da::ProgressReporter& progress) {
+  std::vector<da::TranslationOutcome> out;
+  const da::PoseControlSettings settings = da::simulatedPoseControl(p.symmetry);
+  const double radius = p.object.footprintCircumradius();
+  auto law = [&](const Pose2& goal) {
+    return da::PoseFeedback(goal, settings.maxSpeed, radius, settings.law);
+  };
+  using Controller = da::ArrayController<Grid, Partition, da::Ellipse, da::PoseFeedback>;
+  Controller prototype(x.grid, Partition{}, x.closedGait, law(Pose2()));
+  da::FootprintActivationOptions activation = settings.activation;
+  activation.margin = x.margin.value_or(activation.margin);
+  prototype.setActivation(da::FootprintActivation(p.object, activation));
+  const double tick = x.ideal.tickLength;
+  auto lawOf = [&](const da::PoseTask& t) { return law(t.goal); };
+  if (x.camera)
+    out = runJobs<Engine>(x, p, prototype, x.scene(s),
+                          da::sensedPoseJobs(p.tasks, lawOf,
+                                             [&](const da::PoseTask& t) {
+                                               return da::CameraLoop(x.cameraLoop, tick,
+                                                                     da::Rng::derive(t.seed, 9));
+                                             }),
+                          s, progress);
+  else  // --sensing perfect: the diagnosis of the camera's share of the errors
+    out = runJobs<Engine>(x, p, prototype, x.scene(s), da::poseJobs(p.tasks, lawOf), s, progress);
+  if (x.task) {  // the law as the rollout started: the task's, having measured its start
+    da::PoseFeedback start = law(p.tasks[0].goal);
+    start.measure(p.tasks[0].start);
+    std::vector<int> groups;
+    for (int i = 0; i < Grid::kSize; ++i)
+      groups.push_back(Partition{}.group(x.grid, i));
+    saveTaskTrace(x, p, s, out[0], start, groups);
+  }
   return out;
 }
 
@@ -224,30 +396,8 @@ SceneResult runScene(const Setup& x, const Part& p, Scene s, da::ProgressReporte
                                                 }),
                             s, progress);
   } else {
-    const da::PoseControlSettings settings = da::simulatedPoseControl(p.symmetry);
-    const double radius = p.object.footprintCircumradius();
-    auto law = [&](const Pose2& goal) {
-      return da::PoseFeedback(goal, settings.maxSpeed, radius, settings.law);
-    };
-    using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::PoseFeedback>;
-    Controller prototype(x.grid, da::TwoPhase{}, x.closedGait, law(Pose2()));
-    da::FootprintActivationOptions activation = settings.activation;
-    activation.margin = x.margin.value_or(activation.margin);
-    prototype.setActivation(da::FootprintActivation(p.object, activation));
-    const double tick = x.ideal.tickLength;
-    auto lawOf = [&](const da::PoseTask& t) { return law(t.goal); };
-    if (x.camera)
-      r.out =
-          runJobs<Engine>(x, p, prototype, x.scene(s),
-                          da::sensedPoseJobs(p.tasks, lawOf,
-                                             [&](const da::PoseTask& t) {
-                                               return da::CameraLoop(x.cameraLoop, tick,
-                                                                     da::Rng::derive(t.seed, 9));
-                                             }),
-                          s, progress);
-    else  // --sensing perfect: the diagnosis of the camera's share of the errors
-      r.out =
-          runJobs<Engine>(x, p, prototype, x.scene(s), da::poseJobs(p.tasks, lawOf), s, progress);
+    r.out = x.phases == 3 ? runClosedLoop<Engine, da::ThreePhase>(x, p, s, progress)
+                          : runClosedLoop<Engine, da::TwoPhase>(x, p, s, progress);
   }
   // The attractor does not steer the heading: its success is the position's alone.
   const int symmetry = s == kAttractor ? 1 : p.symmetry;
@@ -263,7 +413,8 @@ SceneResult runScene(const Setup& x, const Part& p, Scene s, da::ProgressReporte
   da::io::Json missed = da::io::Json::array();
   for (std::size_t k : r.ev.missed) {
     da::io::Json m;
-    m["task"] = static_cast<int>(k);
+    const std::size_t number = p.firstTask + k;  // the task's number (--task N: N)
+    m["task"] = static_cast<int>(number);
     m["status"] = r.out[k].statusName();
     m["position_error_spacings"] = r.ev.perTaskPosition[k] / spacing;
     m["yaw_error_deg"] = r.ev.perTaskHeading[k] * da::kDegPerRad;
@@ -271,22 +422,23 @@ SceneResult runScene(const Setup& x, const Part& p, Scene s, da::ProgressReporte
     missed.push(m);
     if (s != kAttractor)
       std::fprintf(stderr, "%s %s task %zu: %s, final error %.4f spacings, %.3f deg\n",
-                   p.name.c_str(), kSceneNames[s], k, r.out[k].statusName().c_str(),
+                   p.name.c_str(), kSceneNames[s], number, r.out[k].statusName().c_str(),
                    r.ev.perTaskPosition[k] / spacing, r.ev.perTaskHeading[k] * da::kDegPerRad);
     if (s == kAttractor || r.out[k].path.empty()) continue;  // the closed loops' misses
     const da::PoseErrorTrace trace = da::poseErrorTrace(r.out[k], p.tasks[k].goal, symmetry);
     for (std::size_t i = 0; i < trace.times.size(); ++i)
-      missedTraces.row({double(shapeIndex), double(s), double(k), trace.times[i],
+      missedTraces.row({double(shapeIndex), double(s), double(number), trace.times[i],
                         trace.position[i] / spacing, trace.heading[i] * da::kDegPerRad});
   }
   r.json["missed"] = missed;
   for (std::size_t k = 0; k < p.tasks.size(); ++k) {
     const da::PoseTask& t = p.tasks[k];
     const da::TranslationOutcome& o = r.out[k];
-    csv.row({double(s), double(k), t.start.x, t.start.y, t.start.yaw, t.goal.x, t.goal.y,
-             t.goal.yaw, o.final.x(), o.final.y(), o.finalYaw, r.ev.perTaskPosition[k] / spacing,
-             r.ev.perTaskHeading[k] * da::kDegPerRad, r.ev.perTaskLastCycleMaxPosition[k] / spacing,
-             r.ev.perTaskTimeToGoal[k], double(o.status), o.ok() ? 1.0 : 0.0});
+    csv.row({double(s), double(p.firstTask + k), t.start.x, t.start.y, t.start.yaw, t.goal.x,
+             t.goal.y, t.goal.yaw, o.final.x(), o.final.y(), o.finalYaw,
+             r.ev.perTaskPosition[k] / spacing, r.ev.perTaskHeading[k] * da::kDegPerRad,
+             r.ev.perTaskLastCycleMaxPosition[k] / spacing, r.ev.perTaskTimeToGoal[k],
+             double(o.status), o.ok() ? 1.0 : 0.0});
   }
   // The first tasks' paths.
   const std::size_t shown = std::min(kPathsShown, p.tasks.size());
@@ -397,6 +549,7 @@ int exampleMain(Setup x) {
   summary["min_start_goal_distance_spacings"] = 2.0;
   summary["clearance_m"] = x.clearance;
   summary["closed_loop_gait_lift_m"] = x.closedGait.lift();
+  summary["closed_loop_gait_phases"] = static_cast<int>(x.phases);
   summary["attractor_gait_lift_m"] = kGait.lift();
   summary["attractor_gain_per_s"] = kAttractorGain;
   summary["attractor_footprint_activation"] = false;
@@ -496,6 +649,10 @@ int main(int argc, char** argv) {
                 "the closed loop sees the part through the camera, or its true pose")
         .choice("--gait", gait, {"low", "paper"},
                 "the closed loop's gait: the 1.5 mm lift, or the paper's 4 mm")
+        .integer("--phases", x.phases, 2u, 3u, "N",
+                 "the closed loop's gait phases: 2 (TwoPhase, rows) or 3 (ThreePhase)")
+        .integer("--task", x.task, 0u, 1000000u, "N",
+                 "run task N alone and write its per-tick traces (trace_*.csv, contacts_*.csv)")
         .real("--margin", x.margin, -0.05, 0.05, "m",
               "footprint activation margin (default simulatedPoseControl's, -0.01)")
         .choice("--estimator", estimator, {"robustness", "default"},
