@@ -18,7 +18,11 @@ namespace deltaarray {
 /// the paper. Every interior delta has six neighbours.
 ///
 /// Phase colourings (paper Fig. 2), in axial coordinates q = col - floor(row / 2), r = row:
-/// - 2 phases: rows alternate (r mod 2); nearest same-group deltas 1 spacing apart.
+/// - 2 phases: rows alternate (r mod 2); nearest same-group deltas 1 spacing apart. Each group
+///   is a set of rows 2 row pitches (sqrt(3) spacings) apart: a part narrower than 3 row pitches
+///   lying along the rows between two of them rests on one row of each group, a line that
+///   cannot carry it alone: its weight stays on both groups and it barely moves (measured for
+///   the parallelogram on z-defects, docs/results.md). With 3 phases every row holds every group.
 /// - 3 phases: (q - r) mod 3, no two neighbours alike; same-group deltas sqrt(3) spacings apart.
 /// - 4 phases: (q mod 2) + 2 (r mod 2); same-group deltas 2 spacings apart.
 /// (1 phase, every delta together, is also supported.)
