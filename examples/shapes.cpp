@@ -543,7 +543,10 @@ int exampleMain(Setup x) {
   summary["engine"] = Engine::kName;
   summary["seed"] = x.opt.seed;
   summary["quick"] = x.opt.quick;
-  summary["tasks"] = x.tasks;
+  // The tasks each shape and scene runs: --task N runs task N alone (its number: "task").
+  const int tasksRun = x.task ? 1 : x.tasks;
+  summary["tasks"] = tasksRun;
+  if (x.task) summary["task"] = static_cast<int>(*x.task);
   summary["ticks"] = static_cast<int>(x.ticks);
   summary["tick_length_s"] = x.ideal.tickLength;
   summary["min_start_goal_distance_spacings"] = 2.0;
@@ -579,7 +582,7 @@ int exampleMain(Setup x) {
   summary["success_heading_deg"] = 1.0;
 
   da::ProgressReporter progress("shapes",
-                                static_cast<long>(parts.size() * scenes.size()) * x.tasks);
+                                static_cast<long>(parts.size() * scenes.size()) * tasksRun);
   da::io::CsvWriter missedTraces(
       {"shape", "scene", "task", "t", "position_error_spacings", "yaw_error_deg"});
   da::io::Json shapes;
@@ -624,7 +627,7 @@ int exampleMain(Setup x) {
   summary["interrupted"] = da::interruptRequested();  // Ctrl-C: a partial run
   summary.save(x.opt.out + "/summary.json");
   std::printf("wrote %s (%zu shapes x %zu scenes, %d tasks each) in %.0f s on %u threads\n",
-              x.opt.out.c_str(), parts.size(), scenes.size(), x.tasks, seconds, x.opt.threads);
+              x.opt.out.c_str(), parts.size(), scenes.size(), tasksRun, seconds, x.opt.threads);
   return 0;
 }
 
