@@ -26,7 +26,9 @@
 // footprint activation on, every shape with the one setting cameraPoseControl(symmetry) (the
 // pose law's settings for this camera: gains lower than simulatedPoseControl's, the hold
 // judged on a still part's averaged estimates; no gain tuned per shape), on the robustness
-// experiment's low gait (1.5 mm lift: it rocks a part less). Heading errors up to the shape's
+// experiment's low gait (1.5 mm lift: it rocks a part less) in three phases (ThreePhase: the
+// two-phase rows cannot hand a narrow part lying along them from one row to the next, measured
+// on the parallelogram with z-defects, docs/results.md). Heading errors up to the shape's
 // symmetry (ObjectSpec::symmetryOrder(); the disc: continuous, error 0). Success: the rollout ran
 // to the end and its final pose is within 0.05 spacings and 1 degree of the goal.
 //
@@ -42,7 +44,7 @@
 // and 0.3); summary.json records the camera loop's error on a part at rest (what the hold decides
 // on); --law perfect runs the camera loop with the settings for perfect sensing
 // (simulatedPoseControl: gains 10 / s, the hold judged on each estimate).
-// --phases 3 runs the closed loop on ThreePhase instead of TwoPhase (the parallelogram's
+// --phases 2 runs the closed loop on TwoPhase instead of ThreePhase (the parallelogram's
 // stalls on z-defects, docs/results.md); --task N runs task N alone (its number kept in the
 // output; --replay 0 is its page) and writes its per-tick record: trace_<shape>_<scene>.csv, a
 // row a tick (pose, roll and pitch, the measured twist and the one the law gives for the true
@@ -118,7 +120,7 @@ struct Setup {
   bool cameraLaw = true;              // --law camera (cameraPoseControl) or perfect (simulated)
   std::optional<double> margin;       // --margin: the activation margin (unset: the setting's)
   std::optional<unsigned> task;       // --task: run this task alone and write its traces
-  unsigned phases = 2;                // --phases: the closed loop's gait partition (2 or 3)
+  unsigned phases = 3;                // --phases: the closed loop's gait partition (2 or 3)
   da::Ellipse closedGait = kLowGait;  // --gait low (paper: kGait, the diagnosis of stalls)
   da::CameraLoopOptions cameraLoop = da::robustnessCameraLoop();
   da::World ideal;
@@ -347,7 +349,7 @@ void saveTaskTrace(const Setup& x, const Part& p, Scene s, const da::Translation
 }
 
 /// The closed loop of scene @p s (ideal or z-defects) on the gait partition @p Partition
-/// (--phases: TwoPhase, or ThreePhase for the diagnosis of the stalls).
+/// (--phases: ThreePhase, or TwoPhase for the diagnosis of the stalls).
 template <typename Engine, typename Partition>
 std::vector<da::TranslationOutcome> runClosedLoop(const Setup& x, const Part& p, Scene s,
                                                   da::ProgressReporter& progress) {
@@ -665,7 +667,7 @@ int main(int argc, char** argv) {
         .choice("--gait", gait, {"low", "paper"},
                 "the closed loop's gait: the 1.5 mm lift, or the paper's 4 mm")
         .integer("--phases", x.phases, 2u, 3u, "N",
-                 "the closed loop's gait phases: 2 (TwoPhase, rows) or 3 (ThreePhase)")
+                 "the closed loop's gait phases: 3 (ThreePhase) or 2 (TwoPhase, rows)")
         .integer("--task", x.task, 0u, 1000000u, "N",
                  "run task N alone and write its per-tick traces (trace_*.csv, contacts_*.csv)")
         .real("--margin", x.margin, -0.05, 0.05, "m",
