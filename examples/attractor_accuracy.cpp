@@ -190,10 +190,10 @@ int exampleMain(Setup& x, const std::string& variants) {
   const examples::Options& opt = x.opt;
   const da::Stopwatch wallStart;
   const int nEval = opt.quick ? 3 : 30;
-  // --quick checks the plumbing: 8 rollouts per dataset train both models (16 cost 14.6 CPU s
-  // of the run's, 8 cost 10.4, clang -O1).
+  // --quick checks the plumbing: 8 rollouts per dataset train both models, every rollout
+  // 100 ticks (5 s; clang -O1: 16 of 200 ticks cost 14.6 CPU s, 8 of 200 10.1, 8 of 100 5.3).
   const int nData = opt.quick ? 8 : 1000;
-  x.run.ticks = opt.quick ? 200 : 400;
+  x.run.ticks = opt.quick ? 100 : 400;
   x.run.keepPath = true;  // Fig. 6
 
   const Grid& grid = x.grid;
