@@ -163,13 +163,31 @@ if(DELTAARRAY_BUILD_TESTS)
   # (--replay 1: the replayed task lies in rank 1's block, its page is still rank 0's)
   # process on two threads: summary.json without its wall-clock time (wall_seconds) and
   # thread count (threads), every other file byte for byte (expect_same_under_mpi.cmake).
+  # The one process is example.pose_control's own run (its ctest line is that run's
+  # arguments, --threads 2 included: a fixture), so the quick run is not computed a third
+  # time (3.1 CPU s, clang -O1).
   # Ranks started with different seeds fail, every one of them, without hanging.
   if(DELTAARRAY_HAS_MPI AND TARGET pose_control)
+    string(REPLACE ";--threads;2" "" mpi_args "${ctest_args_pose_control}")
+    if(mpi_args STREQUAL ctest_args_pose_control OR NOT mpi_args MATCHES "--replay;1")
+      message(FATAL_ERROR "examples/pose_control.cpp: its ctest line must end in --threads 2 and "
+        "replay task 1 (example.mpi.pose_control compares that run with 2 ranks), got "
+        "'${ctest_args_pose_control}'")
+    endif()
+    # That run starts from an empty directory, so that only its own files are compared.
+    add_test(NAME example.pose_control.clear_out
+      COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_BINARY_DIR}/example-out/pose_control)
+    set_tests_properties(example.pose_control.clear_out PROPERTIES LABELS example
+      FIXTURES_SETUP pose_control_out)
+    set_tests_properties(example.pose_control PROPERTIES FIXTURES_REQUIRED pose_control_out
+      FIXTURES_SETUP pose_control_single)
     deltaarray_mpi_launch(launch2 2)
     add_test(NAME example.mpi.pose_control
       COMMAND ${CMAKE_COMMAND} "-DLAUNCH=${launch2}" -DPROGRAM=$<TARGET_FILE:pose_control>
-        "-DARGS=--quick;--replay;1" -DOUT=${CMAKE_BINARY_DIR}/example-out/mpi_pose_control
+        "-DARGS=${mpi_args}" -DSINGLE=${CMAKE_BINARY_DIR}/example-out/pose_control
+        -DOUT=${CMAKE_BINARY_DIR}/example-out/mpi_pose_control
         "-DIGNORE=wall_seconds;threads" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_same_under_mpi.cmake)
+    set_tests_properties(example.mpi.pose_control PROPERTIES FIXTURES_REQUIRED pose_control_single)
     deltaarray_mpi_launch(launch1 1)  # rank 0 with --seed 1, rank 1 with --seed 2
     set(mismatch_out ${CMAKE_BINARY_DIR}/example-out/mpi_mismatch)
     add_test(NAME example.mpi.seed_mismatch

@@ -3,8 +3,18 @@ cmake_minimum_required(VERSION 3.21)
 # ${LAUNCH} (2 ranks) on 1 thread per rank (--out ${OUT}/mpi), and requires the same files:
 # summary.json equal once the top-level members ${IGNORE} (wall-clock time, thread count)
 # are removed, every other file byte for byte. Rank 1 writes nothing into ${OUT}/mpi.
+# With ${SINGLE}, the directory of a run already made alone (${PROGRAM} ${ARGS} --threads 2
+# --out ${SINGLE}: another test's, a fixture) stands for the first run.
 file(REMOVE_RECURSE ${OUT})
-foreach(run single mpi)
+set(runs single mpi)
+if(DEFINED SINGLE)
+  if(NOT EXISTS ${SINGLE}/summary.json)
+    message(FATAL_ERROR "no summary.json in ${SINGLE} (the run alone, made first)")
+  endif()
+  file(COPY ${SINGLE}/ DESTINATION ${OUT}/single)
+  set(runs mpi)
+endif()
+foreach(run IN LISTS runs)
   if(run STREQUAL "single")
     set(cmd ${PROGRAM} ${ARGS} --threads 2 --out ${OUT}/single)
   else()

@@ -1,5 +1,5 @@
 // deltaarray: simbody
-// deltaarray-ctest: --quick --replay 0
+// deltaarray-ctest: --quick --replay 1 --threads 2
 //
 // Pose control (issue 12, item 6): the array carries a square cuboid of about nine cells in
 // area to a goal pose (position and heading) with PoseFeedback closed on the measured pose,
