@@ -733,9 +733,12 @@ TYPED_TEST_P(EngineConformance, AnOverhangingObjectTipsOver) {
 }
 
 // Force-limited fingertips (World::yield): a plate squeezed between a wall fingertip and a
-// pusher driven 32 mm into its side ends unresolved without a limit (penetration beyond its
-// bound); with a 20 N limit the fingertips hold back, the squeeze stays at the limit and the
-// plate level (dynamic engines: the limit is on a contact force). Was test_simbody_yield.
+// pusher driven 16 mm into its side (0.04 m/s from t = 0.2 s) ends unresolved without a limit
+// (penetration beyond its bound when the pusher is 8 mm in, t = 0.4 s, on both engines); with
+// a 20 N limit the fingertips hold back, the squeeze stays at the limit (from t = 0.3 s) and
+// the plate level to the end (dynamic engines: the limit is on a contact force). Was
+// test_simbody_yield. 12 ticks: each tick at the limit costs Simbody about 1150 steps, 0.4 CPU
+// s under the sanitizers (the 20 ticks of before, 32 mm: 8.6 CPU s for the case, now 5.5).
 TYPED_TEST_P(EngineConformance, ForceLimitedFingertipsHoldBack) {
   if (!TestFixture::kDynamic) GTEST_SKIP() << "dynamic engines only: no contact forces to limit";
   DELTAARRAY_CONFORMANCE_GAP("ForceLimitedFingertipsHoldBack");
@@ -766,7 +769,7 @@ TYPED_TEST_P(EngineConformance, ForceLimitedFingertipsHoldBack) {
   Squeeze ctrl{centre, half, r, zMid, wall, pusher};
   RolloutRequest rq;
   rq.start.position = centre;
-  rq.ticks = 20;
+  rq.ticks = 12;
   typename TestFixture::template Simulator<Squeeze> hard(ctrl, plate, TestFixture::options());
   const RolloutResult jammed = hard.rollout(rq);
   EXPECT_EQ(jammed.status, RolloutStatus::kDiverged) << jammed.message;
