@@ -36,8 +36,13 @@ using Traj = da::GaussianZTrajectory<kN>;
 using Weights = Traj::Profile::Weights;
 const da::Ellipse kEllipse({0.008, 0.004, 0.5});  // learn_gait's
 // Episodes as learn_gait's (2.5 s; tasks/gait_episode.hpp), with the flight fraction; a
-// motion the simulator cannot resolve is refused: a failed episode.
-const da::GaitEpisodeOptions kEpisode;
+// motion the simulator cannot resolve is refused: a failed episode. --quick runs 25 ticks
+// (1.25 s: the 0.5 s of settling, then 1.5 gait cycles measured): 7.2 -> 3.9 CPU s, clang -O1.
+da::GaitEpisodeOptions episodeOptions(bool quick) {
+  da::GaitEpisodeOptions o;
+  if (quick) o.ticks = 25;
+  return o;
+}
 // A profile is evaluated in kDirections directions over a half turn: 0, 60 and 120 degrees.
 constexpr int kDirections = 3;
 
@@ -95,13 +100,14 @@ struct Profile {
 // Evaluates every weight vector in the kDirections directions, in parallel.
 template <typename Engine, int P>
 std::vector<Measure> evaluate(Bench<Engine, P>& b, const std::vector<Profile>& ws,
+                              const da::GaitEpisodeOptions& episode,
                               da::ProgressReporter* progress = nullptr) {
   const auto setUp = [&](long i, Controller<P>& c) {
     c.trajectory().profile().setWeights(ws[std::size_t(i / kDirections)].w);
     return double(i % kDirections) * da::kPi / kDirections;
   };
   const long episodes = long(kDirections * ws.size());
-  const auto ep = examples::runGaitEpisodes(b, episodes, setUp, kEpisode, progress);
+  const auto ep = examples::runGaitEpisodes(b, episodes, setUp, episode, progress);
   std::vector<Measure> out;
   for (std::size_t k = 0; k < ws.size(); ++k)
     out.push_back(da::meanOfMeasured(ep, kDirections * k, kDirections));
@@ -121,6 +127,7 @@ void study(const examples::Options& opt, da::io::CsvWriter& profilesCsv,
            da::io::CsvWriter& episodesCsv, da::io::Json& gaits, da::io::LinePlot& plot) {
   const da::GaitSpeedBounds exact = da::gaitSpeedBounds(kEllipse, da::PhasePartition<P>{});
   const double a = exact.fastestGroupMean;
+  const da::GaitEpisodeOptions episode = episodeOptions(opt.quick);
   // Steps of at most 1 ms: with a 50 ms cap (one tick) hops' fast fingertips cut into the object.
   Bench<Engine, P> bench = makeBench<Engine, P>(opt.threads, 1e-3);
   // The ellipse (in Gaussian form, as learn_gait starts) and the hopping family.
@@ -142,7 +149,7 @@ void study(const examples::Options& opt, da::io::CsvWriter& profilesCsv,
         ps.push_back({hop, kHopProfile, A, double(first), double(count)});
       }
   da::ProgressReporter sweep(std::to_string(P) + "-phase profiles", long(kDirections * ps.size()));
-  const std::vector<Measure> ms = evaluate(bench, ps, &sweep);
+  const std::vector<Measure> ms = evaluate(bench, ps, episode, &sweep);
   auto row = [&](const Profile& p, const Measure& m) {
     const double kinematic =
         da::gaitSpeedBounds(Traj(kEllipse, Traj::Profile(p.w)), da::PhasePartition<P>{})
@@ -163,12 +170,12 @@ void study(const examples::Options& opt, da::io::CsvWriter& profilesCsv,
   }
   plot.add(std::to_string(P) + "-phase profiles", px, py, true);
   const std::string page = opt.out + "/replay_" + std::to_string(P) + "phase_best_hop.html";
-  if (da::report::saveGaitReplay(page, bench, ps[best].w, 0.0, kEpisode,
+  if (da::report::saveGaitReplay(page, bench, ps[best].w, 0.0, episode,
                                  std::to_string(P) + "-phase, the fastest hopping profile, 0 deg"))
     std::printf("wrote %s\n", page.c_str());
   Bench<Engine, P> plain =
       makeBench<Engine, P>(opt.threads, 0.0);  // learn_gait's scene: the default step cap
-  const Measure ellipseDefault = evaluate(plain, {ps[0]})[0];
+  const Measure ellipseDefault = evaluate(plain, {ps[0]}, episode)[0];
   // REPS as learn_gait's (its seed for run 0).
   const std::vector<RepsRun> runs{
       {"ellipse_paper_return", ps[0].w, 0.3 * kEllipse.lift(), kPaperReturn},
@@ -192,7 +199,7 @@ void study(const examples::Options& opt, da::io::CsvWriter& profilesCsv,
         c.trajectory().profile().setWeights(w.col(k));
         return double((e + k) % kDirections) * da::kPi / kDirections;
       };
-      const auto ep = examples::runGaitEpisodes(bench, w.cols(), setUp, kEpisode);
+      const auto ep = examples::runGaitEpisodes(bench, w.cols(), setUp, episode);
       const Eigen::VectorXd returns = run.reward(ep);
       for (long k = 0; k < w.cols(); ++k) {
         const da::GaitEpisode& m = ep[std::size_t(k)];
@@ -204,7 +211,7 @@ void study(const examples::Options& opt, da::io::CsvWriter& profilesCsv,
       reps.tell(returns);
       progress.advance();
     }
-    const Measure m = evaluate(bench, {{reps.policy().mean()}})[0];
+    const Measure m = evaluate(bench, {{reps.policy().mean()}}, episode)[0];
     row({reps.policy().mean(), kRepsProfile + double(r)}, m);
     const double episodes = double(ro.samplesPerEpoch) * epochs;
     g["reps_" + run.name] = json(m, a);
