@@ -91,7 +91,9 @@ int exampleMain(const examples::Options& opt) {
   const int nEval = opt.quick ? 3 : 20;
   const int epochs = opt.quick ? 100 : 400;
   da::TranslationOptions runOptions;
-  runOptions.ticks = opt.quick ? 200 : 400;
+  // --quick checks the plumbing (the dataset, every model, every policy): rollouts of 100
+  // ticks, 5 s (200 cost 5.6 CPU s for the run, 100 2.4, clang -O1).
+  runOptions.ticks = opt.quick ? 100 : 400;
 
   const Grid grid;
   const double side = std::sqrt(9.0 * grid.cellArea());
