@@ -5,7 +5,9 @@ deltaarray_test(test_learning_reps SOURCES test_gaussian_policy.cpp test_reps.cp
 deltaarray_test(test_learning_nn
   SOURCES test_nn_layers.cpp test_nn_training.cpp test_nn_io.cpp)
 deltaarray_guard_allocations(test_learning_nn)
-deltaarray_sanitizer_optimize(test_learning_reps)
+# The network tests run long loops (at -O0 under the sanitizers 99 s against 8.5); the REPS
+# program stays at the build's -O0: clang ASan+UBSan compiles it in 12.9 CPU s and runs it in
+# 7.5 against 26.0 and 1.9 at -O1.
 deltaarray_sanitizer_optimize(test_learning_nn)
 
 # The two modes give the same results, bit for bit (core/compiled_lib.hpp): one program built
