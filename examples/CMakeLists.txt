@@ -82,7 +82,8 @@ if(DELTAARRAY_BUILD_TESTS)
     # A world the engine cannot represent is refused before anything runs, with the engine's
     # named error: tested where each engine refuses (tests/mujoco/test_mujoco_engine.cpp: a
     # polygon object). hybrid_walls' force-limited world, refused by MuJoCo until its
-    # depthAtForce, now runs on it (--quick: 25-47 s, too long for the test command's runs).
+    # depthAtForce, now runs on it (--quick: 25-47 s with rollouts of 200 ticks, too long for
+    # the test command's runs).
     # An engine the program does not know is a usage error naming the flag and the choices.
     add_test(NAME example.translate_unknown_engine
       COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:translate>
