@@ -1,10 +1,16 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-list(REMOVE_ITEM sources ${CMAKE_CURRENT_SOURCE_DIR}/test_batched_tick.cpp)
+list(REMOVE_ITEM sources ${CMAKE_CURRENT_SOURCE_DIR}/test_batched_tick.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/test_control_loops.cpp)
 deltaarray_test(test_control SOURCES ${sources})
 # Every TU of this executable guards Eigen's heap allocations (see test_no_allocation.cpp).
 deltaarray_guard_allocations(test_control)
-# Estimators, feedback laws and anomaly scores over many ticks: optimised under sanitizers.
-deltaarray_sanitizer_optimize(test_control)
+# The closed loops over many ticks (pose feedback from many starts, its speed budget, the
+# anomaly monitor) in a small program of their own, optimised under the sanitizers, and the
+# rest of the module's cases at the sanitizer build's -O0 (clang ASan+UBSan, CPU s to compile
+# + run: the one program at -O1 108.7 + 4.3; split, 34.7 + 8.8 at -O0 and 29.5 + 3.4 at -O1).
+# At -O0 the four loops took 94 % of the one program's 78.8 s run.
+deltaarray_test(test_control_loops SOURCES test_control_loops.cpp)
+deltaarray_sanitizer_optimize(test_control_loops)
 # The batched tick against its per-delta definition: some fifty controller types, so most of
 # the module's compile time (clang ASan+UBSan: 118 CPU s at -O1, 31 at -O0) and little run
 # time (1.9 s at -O0). Its own program: built beside test_control, and at -O0 under sanitizers.

@@ -1,6 +1,7 @@
-// Pose feedback: the law against hand values, the speed budget over the footprint and the
-// array, heading wrap-around and symmetry, convergence of a simulated object from many
-// starts, the controller running it (and a twist field) within the workspace, bad input.
+// Pose feedback: the law against hand values, heading wrap-around and symmetry, the
+// controller running it (and a twist field) within the workspace, bad input. Convergence of
+// a simulated object from many starts and the speed budget over the footprint and the array
+// are in test_control_loops.cpp (compiled at -O1 under the sanitizers).
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/field/field.hpp>
@@ -15,91 +16,13 @@
 #include <type_traits>
 #include <vector>
 
+#include "pose_feedback_support.hpp"
 #include "test_support.hpp"
 
 namespace da = deltaarray;
 using da::Pose2;
 using da::Twist2;
 using da::Vec2;
-
-namespace pose_feedback_test {
-
-using Grid = da::HexGrid<8, 8>;
-
-// The object as a kinematic body whose twist follows the command with a first-order lag
-// (time constant tau; tau = 0: it moves at the command). The heading is integrated
-// unwrapped, so the turn taken is visible.
-struct Plant {
-  Pose2 pose;         // heading unwrapped
-  Twist2 velocity;    // of the centre, and turn rate
-  double tau = 0.05;  // s
-  void step(const Twist2& command, double dt) {
-    const double a = tau > 0.0 ? 1.0 - std::exp(-dt / tau) : 1.0;
-    velocity.v += a * (command.v - velocity.v);
-    velocity.omega += a * (command.omega - velocity.omega);
-    pose.x += dt * velocity.v.x();
-    pose.y += dt * velocity.v.y();
-    pose.yaw += dt * velocity.omega;
-  }
-  Pose2 measured() const { return Pose2(pose.x, pose.y, da::wrapAngle(pose.yaw)); }
-};
-
-// The largest speed the field asks of any delta of the grid, and of any point of the
-// footprint disk (sampled on rings) about the measured centre.
-template <typename Field>
-double largestDeltaSpeed(const Field& f, const Grid& grid) {
-  double m = 0.0;
-  for (int i = 0; i < Grid::kSize; ++i)
-    m = std::max(m, f.velocity(i, grid.center(i)).norm());
-  return m;
-}
-double largestFootprintSpeed(const da::PoseFeedback& f) {
-  double m = 0.0;
-  for (int ring = 0; ring <= 4; ++ring)
-    for (int k = 0; k < 360; ++k) {
-      const double r = f.footprintRadius() * ring / 4, phi = da::kTwoPi * k / 360;
-      m = std::max(m, f.velocity(0, f.center() + r * Vec2(std::cos(phi), std::sin(phi))).norm());
-    }
-  return m;
-}
-
-// The smallest turn to any heading equivalent to the goal under n-fold symmetry.
-double shortestTurn(double from, double goal, int n) {
-  double best = 1e9;
-  for (int k = -2 * n; k <= 2 * n; ++k) {
-    const double d = goal + da::kTwoPi * k / n - from;
-    if (std::abs(d) < std::abs(best)) best = d;
-  }
-  return best;
-}
-
-struct Run {
-  Pose2 final;  // heading unwrapped
-  double worstDeltaSpeed = 0.0;
-  double worstFootprintSpeed = 0.0;
-};
-
-// Closes the loop for `seconds` at 100 Hz.
-Run simulate(da::PoseFeedback f, const Pose2& start, double seconds, double tau = 0.05) {
-  const Grid grid;
-  Plant plant;
-  plant.pose = start;
-  plant.tau = tau;
-  Run run;
-  const double dt = 0.01;
-  for (int k = 0; k < static_cast<int>(seconds / dt); ++k) {
-    f.measure(plant.measured());
-    run.worstDeltaSpeed = std::max(run.worstDeltaSpeed, largestDeltaSpeed(f, grid));
-    if (k % 50 == 0)
-      run.worstFootprintSpeed = std::max(run.worstFootprintSpeed, largestFootprintSpeed(f));
-    // The object's centre moves at the field's velocity there; it turns at the command's rate.
-    plant.step(Twist2(f.velocity(0, f.center()), f.command().omega), dt);
-  }
-  run.final = plant.pose;
-  return run;
-}
-
-}  // namespace pose_feedback_test
 
 TEST(PoseFeedback, CommandAndFieldAgainstHandValues) {
   // maxSpeed 0.1, R 0.07, share 0.5: caps 0.05 m/s and 0.05 / 0.07 rad/s.
@@ -173,39 +96,6 @@ TEST(PoseFeedback, SymmetryPicksTheNearestEquivalentHeading) {
   EXPECT_NEAR(g.headingError(0.3 + da::kPi - 0.1), 0.1, 1e-12);
 }
 
-TEST(PoseFeedback, DrivesASimulatedObjectToTheGoalFromManyStarts) {
-  const Pose2 goal(0.15, 0.13, 0.7);
-  const double maxSpeed = 0.05, radius = 0.07;
-  const std::vector<double> turns = {-da::kPi, -da::kPi + 0.01, -2.0,   -0.5, 0.0, 0.5,
-                                     2.0,      da::kPi - 0.01,  da::kPi};
-  for (int n : {1, 4}) {
-    da::PoseFeedbackOptions options;
-    options.symmetry = n;
-    const da::PoseFeedback law(goal, maxSpeed, radius, options);
-    int runs = 0;
-    for (int k = 0; k < 6; ++k)
-      for (double turn : turns) {
-        const double phi = da::kTwoPi * k / 6, dist = 0.02 + 0.015 * k;
-        const Pose2 start(goal.x + dist * std::cos(phi), goal.y + dist * std::sin(phi),
-                          goal.yaw + turn);
-        const auto run = pose_feedback_test::simulate(law, start, 20.0);
-        SCOPED_TRACE(::testing::Message() << "n " << n << ", start " << start);
-        EXPECT_NEAR(run.final.x, goal.x, 1e-6);
-        EXPECT_NEAR(run.final.y, goal.y, 1e-6);
-        // It took the shortest turn to an equivalent heading (a tie, turn = +-pi / n, may go
-        // either way), and ended on it.
-        const double expected = pose_feedback_test::shortestTurn(start.yaw, goal.yaw, n);
-        EXPECT_NEAR(std::abs(run.final.yaw - start.yaw), std::abs(expected), 1e-6);
-        EXPECT_NEAR(law.headingError(run.final.yaw), 0.0, 1e-6);
-        // The budget held on every tick, over the footprint and over the whole array.
-        EXPECT_LE(run.worstDeltaSpeed, maxSpeed * (1 + 1e-12));
-        EXPECT_LE(run.worstFootprintSpeed, maxSpeed * (1 + 1e-12));
-        ++runs;
-      }
-    EXPECT_EQ(runs, 54);
-  }
-}
-
 TEST(PoseFeedback, SquareEndsOnTheNearestQuarterTurn) {
   da::PoseFeedbackOptions square;
   square.symmetry = 4;
@@ -217,28 +107,6 @@ TEST(PoseFeedback, SquareEndsOnTheNearestQuarterTurn) {
   EXPECT_NEAR(b.final.yaw, -180 * deg, 1e-6);
   const auto c = pose_feedback_test::simulate(law, Pose2(0.1, 0.1, 30 * deg), 10.0);
   EXPECT_NEAR(c.final.yaw, 0.0, 1e-6);
-}
-
-TEST(PoseFeedback, TheBudgetHoldsForEveryShareAndIsUsed) {
-  const pose_feedback_test::Grid grid;
-  da::Rng rng(12);
-  for (double share : {0.1, 0.5, 0.9}) {
-    da::PoseFeedbackOptions options;
-    options.rotationShare = share;
-    options.positionGain = 20.0;
-    options.headingGain = 20.0;
-    da::PoseFeedback f(Pose2(0.15, 0.13, 0.0), 0.04, 0.06, options);
-    double largest = 0.0;
-    for (int k = 0; k < 300; ++k) {
-      f.measure(Pose2(rng.uniform(-0.1, 0.4), rng.uniform(-0.1, 0.4), rng.uniform(-4.0, 4.0)));
-      const double speed = std::max(pose_feedback_test::largestDeltaSpeed(f, grid),
-                                    pose_feedback_test::largestFootprintSpeed(f));
-      EXPECT_LE(speed, 0.04 * (1 + 1e-12));
-      largest = std::max(largest, speed);
-      EXPECT_LE(f.command().maxSpeedWithin(0.06), 0.04 * (1 + 1e-12));
-    }
-    EXPECT_GT(largest, 0.039);  // not a loose bound: both caps together reach it
-  }
 }
 
 TEST(PoseFeedback, ControllerRunsItWithoutSaturatingAnyStroke) {
