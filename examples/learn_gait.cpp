@@ -47,7 +47,13 @@ const da::Ellipse kEllipse({0.008, 0.004, 0.5});
 // a direction theta from the far side of the array, the field saturated (full stroke); the
 // return is GaitReturn's, each term of order one for the ellipse gait. An object carried off
 // the array's edge is measured before it left; tipping or divergence is a failed episode.
-const da::GaitEpisodeOptions kEpisode;
+// --quick runs 25 ticks (1.25 s: the 0.5 s of settling, then 1.5 gait cycles measured): 2.5
+// -> 1.25 CPU s, clang -O1.
+da::GaitEpisodeOptions episodeOptions(bool quick) {
+  da::GaitEpisodeOptions o;
+  if (quick) o.ticks = 25;
+  return o;
+}
 const da::GaitReturn kReturn;
 constexpr int kSamplesPerEpoch = 5;  // episodes per REPS epoch: the paper's setting
 // A gait is evaluated in kDirections directions over a half turn: 0, 60 and 120 degrees.
@@ -64,14 +70,15 @@ using Workers = da::RolloutWorkers<Controller<P>, da::ArraySimulator<Controller<
 
 // @p weights in the kDirections directions, in parallel.
 template <typename Engine, int P>
-std::vector<da::GaitEpisode> evaluate(Workers<Engine, P>& workers, const Weights& weights) {
+std::vector<da::GaitEpisode> evaluate(Workers<Engine, P>& workers, const Weights& weights,
+                                      const da::GaitEpisodeOptions& episode) {
   return examples::runGaitEpisodes(
       workers, kDirections,
       [&](long k, Controller<P>& c) {
         c.trajectory().profile().setWeights(weights);
         return static_cast<double>(k) * da::kPi / kDirections;
       },
-      kEpisode);
+      episode);
 }
 
 // The speeds of @p episodes (NaN where one was not measured).
@@ -98,6 +105,7 @@ da::io::Json learn(const examples::Options& opt, const da::ObjectSpec& object, i
   da::checkEngineAccepts<Engine>(world, Grid::kSize, typename Engine::Options{});  // first
   auto workers = Workers<Engine, P>::withEngineArgs(opt.threads, prototype, world);
   const Weights start = Traj::Profile::ellipseWeights(kEllipse.lift());
+  const da::GaitEpisodeOptions episode = episodeOptions(opt.quick);
   da::RepsOptions ro;
   ro.epsilon = 0.5;
   ro.samplesPerEpoch = kSamplesPerEpoch;
@@ -118,7 +126,7 @@ da::io::Json learn(const examples::Options& opt, const da::ObjectSpec& object, i
           c.trajectory().profile().setWeights(w.col(k));
           return static_cast<double>((e + k) % kDirections) * da::kPi / kDirections;
         },
-        kEpisode);
+        episode);
     const da::RepsUpdate up = reps.tell(kReturn(episodes));
     epochAxis.push_back(e);
     meanReturn.push_back(up.meanReturn);
@@ -126,10 +134,10 @@ da::io::Json learn(const examples::Options& opt, const da::ObjectSpec& object, i
     progress.advance();
   }
   const Weights learned = reps.policy().mean();
-  const auto base = evaluate<Engine, P>(workers, start);
-  const auto mine = evaluate<Engine, P>(workers, learned);
+  const auto base = evaluate<Engine, P>(workers, start, episode);
+  const auto mine = evaluate<Engine, P>(workers, learned, episode);
   const std::string page = opt.out + "/replay_" + std::to_string(P) + "phase.html";
-  if (da::report::saveGaitReplay(page, workers, learned, 0.0, kEpisode,
+  if (da::report::saveGaitReplay(page, workers, learned, 0.0, episode,
                                  std::to_string(P) + "-phase learned gait, 0 deg"))
     std::printf("wrote %s\n", page.c_str());
   const double vBase = meanSpeed(base);
