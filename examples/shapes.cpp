@@ -241,17 +241,28 @@ std::vector<da::TranslationOutcome> runJobs(const Setup& x, const Part& p,
 }
 
 /// --task N: the per-tick record of the closed-loop rollout @p o (the file comment) into
-/// trace_<shape>_<scene>.csv and contacts_<shape>_<scene>.csv. The commanded twist is what
-/// @p law (the task's, as the rollout started) gives for the true pose after each tick: the
-/// command of the next tick exactly with --sensing perfect, the camera's estimate's otherwise.
+/// trace_<shape>_<scene>.csv and contacts_<shape>_<scene>.csv. The command and the hold are
+/// those of the rollout's law: @p law (the task's, as the rollout started) measures after each
+/// tick what the rollout's did, the true pose or, through the camera, the estimate of the
+/// task's camera loop replayed from its seed (the camera draws only from its seed and the true
+/// poses, so the replay sees the rollout's frames).
 void saveTaskTrace(const Setup& x, const Part& p, Scene s, const da::TranslationOutcome& o,
                    da::PoseFeedback law, const std::vector<int>& groups) {
-  DELTAARRAY_CHECK(o.fingertips.size() == o.trajectory.size() && !o.trajectory.empty(),
-                   "shapes: --task expected the rollout's record, got "
-                       << o.trajectory.size() << " samples and " << o.fingertips.size()
-                       << " fingertip frames");
+  if (o.trajectory.empty() || o.fingertips.size() != o.trajectory.size()) {
+    std::fprintf(stderr,
+                 "shapes: task %zu of %s, %s: no per-tick record (status %s, %zu samples, %zu "
+                 "fingertip frames): no trace written\n",
+                 p.firstTask, p.name.c_str(), kSceneNames[s], o.statusName().c_str(),
+                 o.trajectory.size(), o.fingertips.size());
+    return;
+  }
   const double spacing = x.grid.spacing();
   const Eigen::VectorXd& offsets = x.scene(s).baseZOffsets;
+  std::optional<da::CameraLoop> camera;  // the rollout's, as sensedPoseJobs made it
+  if (x.camera) {
+    camera.emplace(x.cameraLoop, x.ideal.tickLength, da::Rng::derive(p.tasks[0].seed, 9));
+    camera->step(0.0, p.tasks[0].start);
+  }
   da::io::CsvWriter ticks({"t",
                            "x",
                            "y",
@@ -306,7 +317,7 @@ void saveTaskTrace(const Setup& x, const Part& p, Scene s, const da::Translation
       }
       // The delta's centre in the part's frame (at its measured pose).
       const da::Vec2 local = Eigen::Rotation2Dd(-pose.yaw) * (x.grid.center(i) - pose.position());
-      if (touching || weight > 0.0)
+      if (touching || on)
         deltas.row(
             {q.t, double(i), double(groups[static_cast<std::size_t>(i)]), weight,
              touching ? 1.0 : 0.0, force, f.positions(i, 2) * 1e3,
@@ -339,7 +350,11 @@ void saveTaskTrace(const Setup& x, const Part& p, Scene s, const da::Translation
                sum,
                strongestForce,
                double(strongest)});
-    if (k > 0) law.measure(pose);  // sample 0 is the start, which the law measured already
+    if (k == 0) continue;  // sample 0 is the start, which the law measured already
+    if (!camera)
+      law.measure(pose);
+    else if (const std::optional<Pose2> seen = camera->step(q.t, pose))
+      law.measure(*seen);
   }
   const std::string name = p.name + "_" + kSceneNames[s];
   ticks.save(x.opt.out + "/trace_" + name + ".csv");
@@ -535,6 +550,9 @@ int exampleMain(Setup x) {
     x.tasks = 1;
     x.ticks = 100u;
   }
+  // Before any task is drawn (a bad number must not look like a shape that leaves no room).
+  DELTAARRAY_CHECK(!x.task || *x.task < static_cast<unsigned>(x.tasks),
+                   "shapes: --task expects a task number below " << x.tasks << ", got " << *x.task);
   x.defects.baseZOffsets =
       da::drawBaseZOffsets(Grid::kSize, kGait.lift(), da::Rng::derive(x.opt.seed, 1000)).col(2);
   // Every shape and its tasks first: a shape that does not fit, or a world the engine cannot
@@ -589,7 +607,13 @@ int exampleMain(Setup x) {
   summary["max_speed_m_per_s"] = settings.maxSpeed;
   summary["position_gain_per_s"] = settings.law.positionGain;
   summary["heading_gain_per_s"] = settings.law.headingGain;
-  summary["hold_averaged_measurements"] = settings.law.hold.average;
+  const da::PoseHoldOptions& hold = settings.law.hold;
+  summary["hold_position_m"] = hold.position;
+  summary["hold_heading_deg"] = hold.heading * da::kDegPerRad;
+  summary["hold_release_position_m"] = hold.releasePosition;
+  summary["hold_release_heading_deg"] = hold.releaseHeading * da::kDegPerRad;
+  summary["hold_settle_measurements"] = hold.settle;
+  summary["hold_averaged_measurements"] = hold.average;
   summary["activation_margin_m"] = x.margin.value_or(settings.activation.margin);
   summary["success_position_spacings"] = 0.05;
   summary["success_heading_deg"] = 1.0;
@@ -671,11 +695,11 @@ int main(int argc, char** argv) {
         .integer("--task", x.task, 0u, 1000000u, "N",
                  "run task N alone and write its per-tick traces (trace_*.csv, contacts_*.csv)")
         .real("--margin", x.margin, -0.05, 0.05, "m",
-              "footprint activation margin (default simulatedPoseControl's, -0.01)")
+              "footprint activation margin (default the law's settings', -0.01)")
         .choice("--law", law, {"camera", "perfect"},
                 "through the camera, the law's settings for a noisy camera (cameraPoseControl: "
                 "lower gains, the hold judged on averaged estimates) or those for perfect sensing "
-                "(simulatedPoseControl)")
+                "(simulatedPoseControl); with --sensing perfect always the latter")
         .choice("--estimator", estimator, {"robustness", "default"},
                 "the camera loop's filter: robustnessCameraLoop's, or PoseEstimatorOptions' "
                 "defaults (less process noise)")

@@ -112,6 +112,31 @@ TEST(NoAllocation, MeasurementsAndFieldSamplesOfTheClosedLoopLaws) {
   EXPECT_TRUE(std::isfinite(sink));
 }
 
+TEST(NoAllocation, TheAveragedHoldJudgesWithoutAllocating) {
+  // PoseHoldOptions::average (a camera's noisy estimates of a held part): every branch of the
+  // hold, the mean filling and full, released and held again.
+  const da::Pose2 goal(0.15, 0.13, 1.0);
+  const da::PoseControlSettings settings = da::cameraPoseControl(4);
+  da::PoseFeedback law(goal, settings.maxSpeed, 0.07, settings.law);
+  law.measure(goal);  // warm-up
+  int held = 0, released = 0;
+  bool was = law.holding();
+  const long before = gNews.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int k = 0; k < 400; ++k) {
+    const double off = (k / 60) % 2 ? 0.002 : 0.0;  // off the goal, then back, in turns
+    const double noise = k % 2 ? 0.0002 : -0.0002;
+    law.measure(da::Pose2(goal.x + off + noise, goal.y, goal.yaw - noise));
+    held += law.holding() ? 1 : 0;
+    released += was && !law.holding() ? 1 : 0;
+    was = law.holding();
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(gNews.load(), before);
+  EXPECT_GT(held, 0);
+  EXPECT_GT(released, 1);
+}
+
 TEST(NoAllocation, BatchedTickPathsOnPartialBlocks) {
   // The batched tick's paths (issue 16): blocks with a partial tail (12 x 12 = 2 blocks + 16;
   // 5 x 7 = 35), strokes limited by the workspace with clamps in z (a 5 cm, 2 cm-lift ellipse

@@ -218,6 +218,29 @@ TEST(PoseHold, NoisyHoldJudgesTheMeanOfASettledParts) {
     EXPECT_GT(released, 0);  // not at once: the mean remembers the good hold
     EXPECT_LT(released, 2 * h.average);
   }
+  {  // Each hold starts its mean afresh: released by the mean, then held again at the goal.
+    da::PoseFeedback law(g, 0.08, 0.07, o);
+    settled(law);
+    for (int i = 0; i < h.average; ++i)
+      law.measure(at(0.0, beyond));
+    ASSERT_FALSE(law.holding());
+    law.measure(g);
+    ASSERT_TRUE(law.holding());
+    for (int i = 0; i < h.settle + 2 * h.average; ++i) {
+      law.measure(g);
+      ASSERT_TRUE(law.holding()) << "measurement " << i << " of the second hold";
+    }
+  }
+  // cameraPoseControl: simulatedPoseControl's settings with this hold and lower gains.
+  const da::PoseControlSettings camera = da::cameraPoseControl(3);
+  const da::PoseControlSettings perfect = da::simulatedPoseControl(3);
+  EXPECT_EQ(camera.law.symmetry, 3);
+  EXPECT_EQ(camera.law.hold.average, h.average);
+  EXPECT_EQ(camera.law.hold.releaseHeading, h.releaseHeading);
+  EXPECT_LT(camera.law.positionGain, perfect.law.positionGain);
+  EXPECT_LT(camera.law.headingGain, perfect.law.headingGain);
+  EXPECT_EQ(camera.maxSpeed, perfect.maxSpeed);
+  EXPECT_EQ(camera.activation.margin, perfect.activation.margin);
 }
 
 TEST(PoseHold, RejectsBadTolerancesNamingThem) {

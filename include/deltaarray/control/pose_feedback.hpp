@@ -25,6 +25,9 @@ namespace deltaarray {
 ///   at once after the error, some hold having started, left the fallback band again (the
 ///   gait rocks the part at this goal); it ends beyond the fallback's release tolerances.
 /// - No hold ends during its first `settle` measurements (the gait is still fading out).
+/// - With `average` > 1 a settled hold is judged on the mean of the errors measured since the
+///   settle (the release tolerances against the mean's), and not before `average` of them: no
+///   hold then ends during its first settle + average measurements.
 /// While it holds, an ArrayController stops the gait and stands the fingertips level
 /// (ArrayController::hold); see PoseFeedback::holding().
 ///
@@ -83,8 +86,9 @@ struct PoseHoldOptions {
   /// alone (a sensor without noise). A held part stands still once the gait has faded (the
   /// settle), so the mean of n noisy measurements of it errs sqrt(n) times less than one: a
   /// camera loop's estimate of a part at rest errs 0.83 mm and 0.56 deg rms
-  /// (robustnessCameraLoop, measured in examples/shapes.cpp), beyond every band above, and a
-  /// hold judged on single estimates starts and ends on the noise. From the end of the settle
+  /// (robustnessCameraLoop, measured in examples/shapes.cpp), beyond the start bands above and
+  /// about the release ones, and a hold judged on single estimates starts and ends on the
+  /// noise. From the end of the settle
   /// on the errors are averaged (a running mean over the first `average` measurements, then
   /// an exponential mean of that length, so that a creep is still seen), and no judgement is
   /// made before `average` of them (see noisyPoseHold()).
@@ -104,13 +108,15 @@ struct PoseHoldOptions {
 /// A hold started on a lucky estimate of a part off the goal is released after the settle and
 /// the average (1.5 s) and the law carries the part on: the decisions of PoseHoldOptions'
 /// defaults (0.05 mm, 0.1 deg, judged on each measurement) are below this camera's noise.
+/// The fallback band is the tight one, so the two kinds of hold decide alike (and
+/// holdingByFallback() says only which rule started a hold).
 inline PoseHoldOptions noisyPoseHold() {
   constexpr double kDeg = kPi / 180.0;
   PoseHoldOptions h;
   h.position = h.releasePosition = 0.0005;
   h.heading = 0.3 * kDeg;
   h.releaseHeading = 0.4 * kDeg;
-  h.fallbackPosition = h.fallbackReleasePosition = h.position;  // no fallback band
+  h.fallbackPosition = h.fallbackReleasePosition = h.position;  // the fallback band: the same
   h.fallbackHeading = h.heading;
   h.fallbackReleaseHeading = h.releaseHeading;
   h.average = 20;
@@ -194,7 +200,8 @@ class PoseFeedback {
   /// @throws invalid_argument for a goal outside the position range (core/ranges.hpp), a
   ///   non-positive maxSpeed, footprintRadius or gain, a rotation share outside (0, 1), a
   ///   negative symmetry, or hold tolerances that are not > 0, whose release tolerances are below
-  ///   them, whose fallback band is inside the tight one, or a negative settle or patience.
+  ///   them, whose fallback band is inside the tight one, a negative settle or patience, or an
+  ///   average below 1.
   PoseFeedback(const Pose2& goal, double maxSpeed, double footprintRadius,
                const PoseFeedbackOptions& options = {}) {
     checkPositive(maxSpeed, "PoseFeedback", "maxSpeed (m/s)");
@@ -230,8 +237,9 @@ class PoseFeedback {
   /// Closes the loop: the command becomes commandFor(@p pose, @p feedForward) and its centre
   /// the measured one; with the hold enabled, holding() is updated (PoseHoldOptions: it starts
   /// in the tight band, or in the fallback band after the patience or once the part has left
-  /// it again, and ends beyond the band's release tolerances once settled). Call it once a
-  /// tick: the settle and patience counts are in measurements. Allocation-free.
+  /// it again, and ends beyond the band's release tolerances once settled, judged on the mean
+  /// of `average` measurements when that is > 1). Call it once a tick: the settle, patience and
+  /// average counts are in measurements. Allocation-free.
   /// @throws invalid_argument for a pose outside the position range (core/ranges.hpp) or a
   ///   non-finite feed-forward (command and hold kept).
   void measure(const Pose2& pose, const Twist2& feedForward = Twist2()) {
