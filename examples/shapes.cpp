@@ -55,9 +55,9 @@
 //
 // Every rollout runs --ticks 400 ticks of 0.05 s (20 s): the pose tasks of pose_control reach
 // their goals in 3.7 s on average (docs/results.md), so 20 s leaves room for the longer moves
-// and the slower shapes (the slowest task of the full runs: 15.4 s), and it keeps both
-// engines' full runs within the session (MuJoCo: 5.0 ms of CPU a tick here, Simbody 1.2: each
-// full run's CPU time over its 240 000 ticks).
+// and the slower shapes (the slowest task of the first full runs, two phases: 15.4 s), and it
+// keeps both engines' full runs within the session (MuJoCo: 5.1 ms of CPU a tick here, Simbody
+// 0.9: each full run's CPU time over its 240 000 ticks).
 //
 // Writes summary.json (`shapes` -> name -> `ideal`, `defect`, `attractor`), tasks_<shape>.csv
 // (every task of every scene), traces_missed.csv (the error traces of the closed-loop tasks
@@ -66,8 +66,8 @@
 // replay page of task N of every shape and scene, replay_<shape>_<scene>.html.
 //
 // --quick (ctest): all ten shapes, one task each, the ideal scene and the attractor, 100
-// ticks: 2.7 CPU s at clang -O1 (the test command's build; 2.5 at -O3), on one thread (one
-// task per scene), so about as much wall time on an idle machine (7.7 s on the shared one).
+// ticks: 2.4 CPU s at clang -O3 (2.7 at -O1, the test command's build, on two phases), on one
+// thread (one task per scene), so about as much wall time on an idle machine.
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/engines/engines.hpp>
