@@ -10,4 +10,5 @@
 #include "deltaarray/geometry/convex_partition.hpp"
 #include "deltaarray/geometry/polygon.hpp"
 #include "deltaarray/geometry/shape.hpp"
+#include "deltaarray/geometry/shape_gap.hpp"
 #include "deltaarray/geometry/sphere_contact.hpp"
