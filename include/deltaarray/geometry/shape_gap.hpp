@@ -31,26 +31,6 @@ struct ShapeGap {
 
 namespace detail {
 
-/// The rigid map of one placed part's body-frame points into another's body frame.
-struct RelativePlacement {
-  double c = 1.0, s = 0.0;  // the rotation's cosine and sine
-  Vec2 t = Vec2::Zero();    // the translation, m
-  Vec2 operator()(const Vec2& p) const {
-    return Vec2(c * p.x() - s * p.y(), s * p.x() + c * p.y()) + t;
-  }
-};
-
-/// The map of @p b's body frame into @p a's.
-inline RelativePlacement placementIn(const Pose2& a, const Pose2& b) {
-  const double ca = std::cos(a.yaw), sa = std::sin(a.yaw);
-  const Vec2 d = b.position() - a.position();
-  RelativePlacement m;
-  m.c = std::cos(b.yaw - a.yaw);
-  m.s = std::sin(b.yaw - a.yaw);
-  m.t = Vec2(ca * d.x() + sa * d.y(), -sa * d.x() + ca * d.y());
-  return m;
-}
-
 /// A circle of @p radius centred at @p center (in @p shape's body frame) against @p shape.
 inline ShapeGap circleGap(const PlanarShape& shape, const Vec2& center, double radius) {
   // The centre's distance to the region: 0 inside, -signedDistance outside.
@@ -64,48 +44,46 @@ inline ShapeGap circleGap(const PlanarShape& shape, const Vec2& center, double r
 /// Whether convex polygons @p p and @p q (counter-clockwise, one frame) share inside points:
 /// no edge normal of either separates their projections by more than @p touch (m; a gap or
 /// overlap within it is a touch). The separating axis theorem: exact for convex polygons.
+/// The interval [min, max] of @p polygon's vertices projected on @p n.
+inline Vec2 projection(const Polygon2& polygon, const Vec2& n) {
+  Vec2 range(std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity());
+  for (Eigen::Index k = 0; k < polygon.cols(); ++k) {
+    const double x = n.dot(polygon.col(k));
+    range = Vec2(std::min(range.x(), x), std::max(range.y(), x));
+  }
+  return range;
+}
+
 inline bool convexInteriorsMeet(const Polygon2& p, const Polygon2& q, double touch) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
   auto separates = [&](const Polygon2& edges) {
     for (Eigen::Index j = edges.cols() - 1, k = 0; k < edges.cols(); j = k++) {
       const Vec2 n = edgeNormal(edges.col(j), edges.col(k));
-      double pMin = kInf, pMax = -kInf, qMin = kInf, qMax = -kInf;
-      for (Eigen::Index k2 = 0; k2 < p.cols(); ++k2) {
-        pMin = std::min(pMin, n.dot(p.col(k2)));
-        pMax = std::max(pMax, n.dot(p.col(k2)));
-      }
-      for (Eigen::Index k2 = 0; k2 < q.cols(); ++k2) {
-        qMin = std::min(qMin, n.dot(q.col(k2)));
-        qMax = std::max(qMax, n.dot(q.col(k2)));
-      }
-      if (pMax <= qMin + touch || qMax <= pMin + touch) return true;
+      const Vec2 onP = projection(p, n), onQ = projection(q, n);
+      if (onP.y() <= onQ.x() + touch || onQ.y() <= onP.x() + touch) return true;
     }
     return false;
   };
   return !separates(p) && !separates(q);
 }
 
-/// Two polygons, @p b's vertices mapped into @p a's frame by @p m: the gap between their
-/// edges; the overlap from their convex pieces (convexPartition()), pair by pair.
-inline ShapeGap polygonGap(const PlanarShape& a, const PlanarShape& b, const RelativePlacement& m) {
+/// Two polygons, @p aTb the pose of @p b's body frame in @p a's (between()): the gap between
+/// their edges; the overlap from their convex pieces (convexPartition()), pair by pair.
+inline ShapeGap polygonGap(const PlanarShape& a, const PlanarShape& b, const Pose2& aTb) {
   const Polygon2& va = a.vertices();
   const Polygon2& vb = b.vertices();
   const Eigen::Index na = va.cols(), nb = vb.cols();
   ShapeGap g;
   g.distance = std::numeric_limits<double>::infinity();
   for (Eigen::Index j = nb - 1, k = 0; k < nb; j = k++) {
-    const Vec2 p = m(vb.col(j)), q = m(vb.col(k));
+    const Vec2 p = aTb.transform(vb.col(j)), q = aTb.transform(vb.col(k));
     for (Eigen::Index u = na - 1, w = 0; w < na; u = w++)
       g.distance = std::min(g.distance, segmentDistance(va.col(u), va.col(w), p, q));
   }
   // A touch: within rounding of the placement (1e-12 of the parts' size).
   const double touch = 1e-12 * (a.boundingRadius() + b.boundingRadius());
   if (g.distance > touch) {  // the outlines apart: disjoint, or one inside the other
-    RelativePlacement back;  // the inverse of m: a's frame into b's
-    back.c = m.c;
-    back.s = -m.s;
-    back.t = -Vec2(m.c * m.t.x() + m.s * m.t.y(), -m.s * m.t.x() + m.c * m.t.y());
-    g.overlap = a.signedDistance(m(vb.col(0))) > 0.0 || b.signedDistance(back(va.col(0))) > 0.0;
+    g.overlap = a.signedDistance(aTb.transform(vb.col(0))) > 0.0 ||
+                b.signedDistance(inverse(aTb).transform(va.col(0))) > 0.0;
     if (g.overlap) g.distance = 0.0;
     return g;
   }
@@ -113,7 +91,7 @@ inline ShapeGap polygonGap(const PlanarShape& a, const PlanarShape& b, const Rel
   std::vector<Polygon2> piecesB = convexPartition(vb);
   for (Polygon2& piece : piecesB)
     for (Eigen::Index k = 0; k < piece.cols(); ++k)
-      piece.col(k) = m(piece.col(k));
+      piece.col(k) = aTb.transform(piece.col(k));
   for (const Polygon2& pa : piecesA)
     for (const Polygon2& pb : piecesB)
       if (convexInteriorsMeet(pa, pb, touch)) {
@@ -141,18 +119,11 @@ inline ShapeGap shapeGap(const PlanarShape& a, const Pose2& poseA, const PlanarS
                          const Pose2& poseB) {
   checkPose(poseA, "shapeGap", "poseA");
   checkPose(poseB, "shapeGap", "poseB");
-  if (a.isCircle() && b.isCircle()) {
-    const double d = (poseA.position() - poseB.position()).norm() - a.radius() - b.radius();
-    ShapeGap g;
-    g.overlap = d < 0.0;
-    g.distance = std::max(0.0, d);
-    return g;
-  }
-  if (b.isCircle())
-    return detail::circleGap(a, detail::placementIn(poseA, poseB)(Vec2::Zero()), b.radius());
-  if (a.isCircle())
-    return detail::circleGap(b, detail::placementIn(poseB, poseA)(Vec2::Zero()), a.radius());
-  return detail::polygonGap(a, b, detail::placementIn(poseA, poseB));
+  // A circle against either kind from its centre (PlanarShape::signedDistance is exact for
+  // both): the other's body frame holds the centre.
+  if (b.isCircle()) return detail::circleGap(a, between(poseA, poseB).position(), b.radius());
+  if (a.isCircle()) return detail::circleGap(b, between(poseB, poseA).position(), a.radius());
+  return detail::polygonGap(a, b, between(poseA, poseB));
 }
 
 }  // namespace deltaarray
