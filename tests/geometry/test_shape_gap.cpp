@@ -125,19 +125,26 @@ TEST(ShapeGap, AgreesWithBruteForceOnTheBenchmarkShapes) {
     for (const Vec2& p : sa)
       for (const Vec2& q : sb)
         sampled = std::min(sampled, (p - q).norm());
-    // Interior points of a (a grid over its bounding disc) strictly inside both.
-    bool shared = false;
+    // Interior points of a (an n x n grid over its bounding disc) strictly inside both.
     const Eigen::Rotation2Dd ra(pa.yaw), rb(pb.yaw);
     const double reach = a.boundingRadius();
-    for (int i = 0; i < 60 && !shared; ++i)
-      for (int j = 0; j < 60 && !shared; ++j) {
-        const Vec2 local(reach * (2.0 * (i + 0.5) / 60 - 1), reach * (2.0 * (j + 0.5) / 60 - 1));
-        const Vec2 w = ra * local + pa.position();
-        shared = a.signedDistance(local) > 1e-9 &&
-                 b.signedDistance(rb.inverse() * (w - pb.position())) > 1e-9;
-      }
+    auto sharedPoint = [&](int n) {
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          const Vec2 local(reach * (2.0 * (i + 0.5) / n - 1), reach * (2.0 * (j + 0.5) / n - 1));
+          const Vec2 w = ra * local + pa.position();
+          if (a.signedDistance(local) > 1e-9 &&
+              b.signedDistance(rb.inverse() * (w - pb.position())) > 1e-9)
+            return true;
+        }
+      return false;
+    };
+    const bool shared = sharedPoint(60);
     const double step = (a.boundingRadius() + b.boundingRadius()) * da::kTwoPi / kPoints;
     if (shared) EXPECT_TRUE(g.overlap) << "trial " << trial;
+    // And the other way: an overlap has a shared inside point (on a finer grid where the
+    // coarse one found none): touching placements must not read as overlaps.
+    if (g.overlap && !shared) EXPECT_TRUE(sharedPoint(400)) << "trial " << trial;
     if (g.overlap) {
       ++overlaps;
       EXPECT_EQ(g.distance, 0.0);

@@ -41,9 +41,6 @@ inline ShapeGap circleGap(const PlanarShape& shape, const Vec2& center, double r
   return g;
 }
 
-/// Whether convex polygons @p p and @p q (counter-clockwise, one frame) share inside points:
-/// no edge normal of either separates their projections by more than @p touch (m; a gap or
-/// overlap within it is a touch). The separating axis theorem: exact for convex polygons.
 /// The interval [min, max] of @p polygon's vertices projected on @p n.
 inline Vec2 projection(const Polygon2& polygon, const Vec2& n) {
   Vec2 range(std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity());
@@ -54,6 +51,9 @@ inline Vec2 projection(const Polygon2& polygon, const Vec2& n) {
   return range;
 }
 
+/// Whether convex polygons @p p and @p q (counter-clockwise, one frame) share inside points:
+/// no edge normal of either separates their projections by more than @p touch (m; a gap or
+/// overlap within it is a touch). The separating axis theorem: exact for convex polygons.
 inline bool convexInteriorsMeet(const Polygon2& p, const Polygon2& q, double touch) {
   auto separates = [&](const Polygon2& edges) {
     for (Eigen::Index j = edges.cols() - 1, k = 0; k < edges.cols(); j = k++) {
@@ -70,28 +70,24 @@ inline bool convexInteriorsMeet(const Polygon2& p, const Polygon2& q, double tou
 /// their edges; the overlap from their convex pieces (convexPartition()), pair by pair.
 inline ShapeGap polygonGap(const PlanarShape& a, const PlanarShape& b, const Pose2& aTb) {
   const Polygon2& va = a.vertices();
-  const Polygon2& vb = b.vertices();
+  const Polygon2 vb = (aTb.rotation() * b.vertices()).colwise() + aTb.position();  // a's frame
   const Eigen::Index na = va.cols(), nb = vb.cols();
   ShapeGap g;
   g.distance = std::numeric_limits<double>::infinity();
-  for (Eigen::Index j = nb - 1, k = 0; k < nb; j = k++) {
-    const Vec2 p = aTb.transform(vb.col(j)), q = aTb.transform(vb.col(k));
+  for (Eigen::Index j = nb - 1, k = 0; k < nb; j = k++)
     for (Eigen::Index u = na - 1, w = 0; w < na; u = w++)
-      g.distance = std::min(g.distance, segmentDistance(va.col(u), va.col(w), p, q));
-  }
+      g.distance =
+          std::min(g.distance, segmentDistance(va.col(u), va.col(w), vb.col(j), vb.col(k)));
   // A touch: within rounding of the placement (1e-12 of the parts' size).
   const double touch = 1e-12 * (a.boundingRadius() + b.boundingRadius());
   if (g.distance > touch) {  // the outlines apart: disjoint, or one inside the other
-    g.overlap = a.signedDistance(aTb.transform(vb.col(0))) > 0.0 ||
+    g.overlap = a.signedDistance(vb.col(0)) > 0.0 ||
                 b.signedDistance(inverse(aTb).transform(va.col(0))) > 0.0;
     if (g.overlap) g.distance = 0.0;
     return g;
   }
   const std::vector<Polygon2> piecesA = convexPartition(va);
-  std::vector<Polygon2> piecesB = convexPartition(vb);
-  for (Polygon2& piece : piecesB)
-    for (Eigen::Index k = 0; k < piece.cols(); ++k)
-      piece.col(k) = aTb.transform(piece.col(k));
+  const std::vector<Polygon2> piecesB = convexPartition(vb);  // b's outline in a's frame
   for (const Polygon2& pa : piecesA)
     for (const Polygon2& pb : piecesB)
       if (convexInteriorsMeet(pa, pb, touch)) {
