@@ -61,12 +61,10 @@ class TaskRegion {
       : margin_(margin), shape_(shape) {
     assertGridTopology<Grid>();
     checkNonNegative(margin, "TaskRegion", "margin (m)");
-    box_ = grid.bounds();
-    box_.min().array() += margin;
-    box_.max().array() -= margin;
-    DELTAARRAY_CHECK(!box_.isEmpty() && (box_.max() - box_.min()).minCoeff() > 0.0,
-                     "TaskRegion: margin " << margin << " m leaves no room on an array of "
-                                           << grid.bounds().sizes().transpose() << " m");
+    box_ = shrunkBounds(grid, margin);
+    DELTAARRAY_CHECK(leavesRoom(grid, margin), "TaskRegion: margin "
+                                                   << margin << " m leaves no room on an array of "
+                                                   << grid.bounds().sizes().transpose() << " m");
     // The outline: a cell's edge is on it when the point just outside its midpoint is off
     // the array (cells tile the plane, so a shared edge has a cell on its other side).
     const double probe = 1e-6 * grid.spacing();
@@ -79,6 +77,14 @@ class TaskRegion {
         if (!grid.cellContaining(0.5 * (a + b) + probe * outward)) outline_.push_back({a, b});
       }
     }
+  }
+
+  /// Whether @p margin (m) leaves room on @p grid's array: the constructor's precondition,
+  /// for callers that fall back to something else where it does not.
+  template <typename Grid>
+  static bool leavesRoom(const Grid& grid, double margin) {
+    const Box2 box = shrunkBounds(grid, margin);
+    return !box.isEmpty() && (box.max() - box.min()).minCoeff() > 0.0;
   }
 
   /// The array's bounding box shrunk by the margin: every point of the region lies in it.
@@ -127,6 +133,15 @@ class TaskRegion {
   struct Edge {
     Vec2 a, b;
   };
+  /// @p grid's bounding box shrunk by @p margin on every side (empty or inverted when it
+  /// leaves no room).
+  template <typename Grid>
+  static Box2 shrunkBounds(const Grid& grid, double margin) {
+    Box2 box = grid.bounds();
+    box.min().array() += margin;
+    box.max().array() -= margin;
+    return box;
+  }
   /// Whether edge @p e meets the closed square of half-side margin_ around @p p (the segment
   /// clipped to the square, Liang-Barsky, is not empty).
   bool meetsSquare(const Edge& e, const Vec2& p) const {
@@ -187,8 +202,7 @@ TaskRegion anyHeadingRegion(const Grid& grid, const ObjectSpec& object, double c
   const Box2 bounds = grid.bounds();
   std::optional<TaskRegion> region;
   bool fits = false;
-  // TaskRegion's own test of the shrunk box, the same expression, so the two never disagree.
-  if (((bounds.max().array() - margin) - (bounds.min().array() + margin)).minCoeff() > 0.0) {
+  if (TaskRegion::leavesRoom(grid, margin)) {
     region.emplace(grid, margin, TaskRegion::Shape::kDisc);
     fits = region->contains(bounds.center());
     const Vec2 step = region->box().sizes() / kFitProbes;
