@@ -126,10 +126,11 @@ struct Setup {
   da::World ideal;
   da::World defects;  // the ideal array plus the z-defects
   const da::World& scene(Scene s) const { return s == kDefect ? defects : ideal; }
+  /// Whether the closed loop runs the settings for a noisy camera (cameraPoseControl).
+  bool noisyLaw() const { return camera && cameraLaw; }
   /// The closed loop's settings for a part of @p symmetry-fold symmetry.
   da::PoseControlSettings law(int symmetry) const {
-    return camera && cameraLaw ? da::cameraPoseControl(symmetry)
-                               : da::simulatedPoseControl(symmetry);
+    return noisyLaw() ? da::cameraPoseControl(symmetry) : da::simulatedPoseControl(symmetry);
   }
 };
 
@@ -316,14 +317,13 @@ void saveTaskTrace(const Setup& x, const Part& p, Scene s, const da::Translation
         strongest = i;
       }
       // The delta's centre in the part's frame (at its measured pose).
-      const da::Vec2 local = Eigen::Rotation2Dd(-pose.yaw) * (x.grid.center(i) - pose.position());
+      const da::Vec2 local = da::inverse(pose).transform(x.grid.center(i));
       if (touching || on)
-        deltas.row(
-            {q.t, double(i), double(groups[static_cast<std::size_t>(i)]), weight,
-             touching ? 1.0 : 0.0, force, f.positions(i, 2) * 1e3,
-             offsets.size() > 0 ? offsets[i] * 1e3 : 0.0,
-             p.object.footprintSignedDistance(pose.position(), pose.yaw, x.grid.center(i)) * 1e3,
-             local.x() * 1e3, local.y() * 1e3});
+        deltas.row({q.t, double(i), double(groups[static_cast<std::size_t>(i)]), weight,
+                    touching ? 1.0 : 0.0, force, f.positions(i, 2) * 1e3,
+                    offsets.size() > 0 ? offsets[i] * 1e3 : 0.0,
+                    p.object.footprintSignedDistanceLocal(local) * 1e3, local.x() * 1e3,
+                    local.y() * 1e3});
     }
     ticks.row({q.t,
                pose.x,
@@ -341,7 +341,7 @@ void saveTaskTrace(const Setup& x, const Part& p, Scene s, const da::Translation
                cmd.omega,
                holding ? 1.0 : 0.0,
                (law.goal().position() - pose.position()).norm() / spacing,
-               da::symmetricHeadingError(law.goal().yaw - pose.yaw, p.symmetry) * da::kDegPerRad,
+               law.headingError(pose.yaw) * da::kDegPerRad,
                double(f.contacts()),
                double(active),
                double(touchingActive),
@@ -595,7 +595,7 @@ int exampleMain(Setup x) {
   summary["estimator_angular_acceleration_density"] =
       x.cameraLoop.estimator.angularAccelerationDensity;
   summary["sensing"] = x.camera ? "camera" : "perfect";
-  summary["law"] = x.camera && x.cameraLaw ? "cameraPoseControl" : "simulatedPoseControl";
+  summary["law"] = x.noisyLaw() ? "cameraPoseControl" : "simulatedPoseControl";
   // What the law sees of a part at rest through this camera loop (the misses' diagnosis).
   const RestEstimate rest = estimateAtRest(x);
   summary["camera_estimate_at_rest_rms_position_m"] = rest.position;

@@ -128,8 +128,8 @@ Args parse(int argc, char** argv) {
     Polygon2 outline(2, static_cast<Eigen::Index>(vertices->size()));
     for (std::size_t k = 0; k < vertices->size(); ++k)
       outline.col(static_cast<Eigen::Index>(k)) = (*vertices)[k];
-    try {
-      a.polygon = PlanarShape::polygon(outline, kBenchmarkShapeThickness, kBenchmarkShapeMass);
+    try {  // PlanarShape::polygon's own check of the outline, without building it
+      checkSimplePolygon(outline, "PlanarShape::polygon");
     } catch (const invalid_argument& e) {
       cli.fail(std::string("--polygon expects a simple counter-clockwise outline: ") + e.what());
     }

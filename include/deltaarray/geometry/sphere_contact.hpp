@@ -117,7 +117,7 @@ inline SphereContact sphereShapeContact(const PlanarShape& shape, const Vec3& ce
   // meets a face or, beyond the faces, is an outside contact through its own x-y.
   const Vec2 p = center.head<2>();
   const double bound = shape.signedDistanceBound(p);
-  if (bound < 0.0 && bound <= -radius) return SphereContact{};  // 0: the grid cannot tell
+  if (bound <= -radius) return SphereContact{};  // radius > 0; 0: the grid cannot tell
   if (bound > 0.0) {
     if (std::abs(center.z()) > hz)
       return detail::outsideContact(center, Vec3(p.x(), p.y(), std::clamp(center.z(), -hz, hz)),
