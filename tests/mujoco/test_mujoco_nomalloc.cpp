@@ -57,4 +57,40 @@ TEST(MujocoNoAllocation, StepsBodyAndContactsOfACarriedStar) {
   expectCarryAllocationFree(ObjectSpec::shaped(benchmarkShape("star")));
 }
 
+// Several parts (issue 28): a plate and a star carried side by side, their contacts asked for
+// with the multi-part members (perPart sized once, before the count), and the part-to-part
+// contacts.
+TEST(MujocoNoAllocation, StepsBodiesAndContactsOfTwoCarriedParts) {
+  const HexGrid<8, 8> grid(0.0375);
+  using Ctrl = ArrayController<HexGrid<8, 8>, TwoPhase, Ellipse, UniformField>;
+  Ctrl ctrl(grid, TwoPhase{}, Ellipse(EllipseParams{}), UniformField::fromAngle(0.5, 0.05));
+  test::ControllerSource<Ctrl> source(ctrl);
+  World w;
+  w.object = ObjectSpec::cuboid(0.08, 0.08, 0.01, 0.1);
+  w.otherParts = {ObjectSpec::shaped(benchmarkShape("star"))};
+  mujoco::Engine e(w, 64, source);
+  const Vec2 c = grid.bounds().center();
+  e.reset({test::levelStart(w.object, source, w.fingertipRadius, c - Vec2(0.075, 0.0), 0.0),
+           test::levelStart(w.otherParts[0], source, w.fingertipRadius, c + Vec2(0.085, 0.0), 0.0)},
+          FingertipMotion{test::peakSpeed(source, 0.5), 0.5});
+  std::vector<ContactSummary> perPart(2);
+  int touching = 0;
+  bool ok = true;
+  const long n = test::allocationsDuring([&] {
+    for (int tick = 1; tick <= 6; ++tick) {
+      while (e.time() < 0.05 * tick) {
+        ok = ok && e.step(0.05 * tick).ok;
+        e.contacts(perPart);
+        const PartContactSummary pc = e.partContacts();
+        touching += perPart[0].contacts > 0 && perPart[1].contacts > 0 && pc.contacts == 0 &&
+                    e.body(0).position.allFinite() && e.body(1).position.allFinite();
+      }
+      e.fingertipsChanged();
+    }
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_TRUE(ok);
+  EXPECT_GT(touching, 300);  // the loop saw both parts carried, apart
+}
+
 }  // namespace mujoco_nomalloc_test

@@ -280,6 +280,30 @@ struct NotchScene {
 }  // namespace conformance
 
 namespace conformance {
+
+/// Two square plates (100 g) of side @p side side by side along x, @p gap (m) apart, the first
+/// centred at @p first, on motionless level fingertips: the world and the two starts.
+struct TwoPlates {
+  World world;
+  RolloutRequest request;
+  double side = 0.0;
+  TwoPlates(double side_, double gap, const Vec2& first) : side(side_) {
+    world.object = ObjectSpec::cuboid(side, side, 0.01, 0.1);
+    world.otherParts = {world.object};
+    request.start.position = first;
+    request.otherStarts.resize(1);
+    request.otherStarts[0].position = first + Vec2(side + gap, 0.0);
+  }
+};
+
+/// Why engine E cannot run the several-parts cases (nullptr: it can).
+template <typename E>
+constexpr const char* multiPartGap() {
+  if constexpr (!EngineUnderTest<E>::kDynamic) return "a kinematic engine has no part contact";
+  if constexpr (!is_multi_part_engine_v<E>) return "not a multi-part engine (is_multi_part_engine)";
+  return nullptr;
+}
+
 template <typename U, typename = void>
 struct HasKnownGap : std::false_type {};
 template <typename U>
@@ -872,12 +896,94 @@ TYPED_TEST_P(EngineConformance, ANonConvexPlateRestsLevelAtItsContactDepth) {
   EXPECT_LT(std::hypot(R(0, 2), R(1, 2)), 2e-5) << "tilted";
 }
 
+// Several parts (issue 28). Two 85 mm plates 1 mm apart, pushed into each other by 1 N each
+// (World::appliedForces, at their centres of mass; more than the fingertips' friction holds),
+// slide together and come to rest pressed at 1 N: over the last second (of 2 s) the part-to-part
+// contact carries the push (its normal force within 2 % of 1 N: the fingertips' regularised
+// friction carries nothing at rest), the plates stand (their centres move under 0.1 mm: on
+// MuJoCo they shift by up to 51 um as its box-box contact switches between 6 and 8 points, and
+// their vertical velocities chatter at +-1.5 mm/s with a period of two 0.5 ms steps, gone at
+// 0.1 ms steps; measured), and they overlap by at most 0.5 mm, measured from their centres'
+// distance (side - overlap, the plates staying square to x) and as the engine reports it (the
+// deepest part-to-part contact). On frictionless fingertips the pressed pair is not at rest: the
+// plates turn together and slide past each other along their common face (MuJoCo, measured).
+TYPED_TEST_P(EngineConformance, TwoPartsPressedTogetherAtOneNewtonRestWithinHalfAMillimetre) {
+  if constexpr (conformance::multiPartGap<TypeParam>() != nullptr) {
+    GTEST_SKIP() << conformance::multiPartGap<TypeParam>();
+  } else {
+    namespace c = conformance;
+    auto ctrl = c::levelController();
+    c::TwoPlates scene(0.085, 0.001, c::kGrid.bounds().center() - Vec2(0.043, 0.0));
+    scene.world.appliedForces = {Vec3(1.0, 0.0, 0.0), Vec3(-1.0, 0.0, 0.0)};
+    typename TestFixture::template Simulator<decltype(ctrl)> sim(ctrl, scene.world,
+                                                                 TestFixture::options());
+    RolloutRequest rq = scene.request;
+    rq.ticks = 40;  // at rest by 0.35 s (MuJoCo)
+    double force = 0.0, deepest = 0.0;
+    int samples = 0;
+    rq.onPartsTick = [&](int tick, const std::vector<ObjectSample>&) {
+      if (tick < 20) return;
+      const PartContactSummary pc = sim.engine().partContacts();
+      force += pc.normalForce;
+      deepest = std::max(deepest, pc.maxPenetration);
+      ++samples;
+    };
+    const RolloutResult r = sim.rollout(rq);
+    ASSERT_TRUE(r.ok()) << r.message;
+    ASSERT_EQ(r.otherTrajectories.size(), 1u);
+    ASSERT_GT(samples, 0);
+    EXPECT_NEAR(force / samples, 1.0, 0.02);
+    EXPECT_LE(deepest, 0.0005);
+    EXPECT_LE(r.maxPartPenetration, 0.0005);
+    for (std::size_t k = 20; k < r.trajectory.size(); ++k) {
+      const ObjectSample &a = r.trajectory[k], &b = r.otherTrajectories[0][k];
+      EXPECT_GE(b.position.x() - a.position.x(), scene.side - 0.0005) << "at t = " << a.t;
+      EXPECT_LT((a.position - r.trajectory[20].position).norm(), 1e-4) << "at t = " << a.t;
+      EXPECT_LT((b.position - r.otherTrajectories[0][20].position).norm(), 1e-4)
+          << "at t = " << a.t;
+    }
+  }
+}
+
+// A plate sliding at 0.1 m/s into a resting one 1 mm ahead, both released 20 mm above the
+// fingertips: the collision, in flight, sets the resting plate moving, and the two plates'
+// momentum along x when they land (t = 0.05 s, fallen 12 mm) is the start's within 2 %. Not on
+// a floor of fingertips: one is flat only away from the plates' edges and their contacts' rims,
+// and on frictionless fingertips a 75 mm plate sliding at 20 mm/s alone pitches and speeds up
+// by 32 % in 0.35 s (MuJoCo, measured; the rim of a contact, not the collision).
+TYPED_TEST_P(EngineConformance, APartSlidingIntoARestingOneConservesMomentum) {
+  if constexpr (conformance::multiPartGap<TypeParam>() != nullptr) {
+    GTEST_SKIP() << conformance::multiPartGap<TypeParam>();
+  } else {
+    namespace c = conformance;
+    auto ctrl = c::levelController();
+    c::TwoPlates scene(0.085, 0.001, c::kGrid.bounds().center() - Vec2(0.043, 0.0));
+    typename TestFixture::template Simulator<decltype(ctrl)> sim(ctrl, scene.world,
+                                                                 TestFixture::options());
+    RolloutRequest rq = scene.request;
+    const double v0 = 0.1, above = 0.020;
+    rq.start.velocity = Vec3(v0, 0.0, 0.0);
+    rq.start.bottomZ = sim.restingBottomZ(rq.start.position, 0.0) + above;
+    rq.otherStarts[0].bottomZ = rq.start.bottomZ;
+    rq.ticks = 1;
+    const RolloutResult r = sim.rollout(rq);
+    ASSERT_TRUE(r.ok()) << r.message;
+    const ObjectSample &a = r.trajectory.back(), &b = r.otherTrajectories[0].back();
+    EXPECT_EQ(a.contacts + b.contacts, 0) << "landed before the end of the tick";
+    EXPECT_GT(b.linearVelocity.x(), 0.3 * v0) << "the resting plate was not hit";
+    const double m = scene.world.object.mass;
+    EXPECT_NEAR((m * a.linearVelocity.x() + m * b.linearVelocity.x()) / (m * v0), 1.0, 0.02);
+  }
+}
+
 REGISTER_TYPED_TEST_SUITE_P(
     EngineConformance, RepeatedRolloutsAreBitIdentical, RecordedFramesMatchTheSamples,
     APlateAtRestIsOkAndCarriesItsWeight, CarriedOffTheEdgeTheRolloutEnds, StopWhenStopsAtItsTick,
     FaultsPlaceTheRecordedFingertips, AnOverhangingObjectTipsOver, ForceLimitedFingertipsHoldBack,
     AReleasedPlateFallsFreelyLandsOnTimeAndRests, UniformFieldCarriesAtTheNoSlipSpeed,
     RotationFieldTurnsAtTheNoSlipYawRate, AFingertipJumpThroughThePlateIsTunnelled,
-    AFingertipUnderAConcaveNotchCarriesNothing, ANonConvexPlateRestsLevelAtItsContactDepth);
+    AFingertipUnderAConcaveNotchCarriesNothing, ANonConvexPlateRestsLevelAtItsContactDepth,
+    TwoPartsPressedTogetherAtOneNewtonRestWithinHalfAMillimetre,
+    APartSlidingIntoARestingOneConservesMomentum);
 
 }  // namespace deltaarray::test

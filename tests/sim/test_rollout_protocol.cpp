@@ -58,6 +58,37 @@ TEST(RolloutProtocol, RefusesNonFiniteFingertipsAtTheStart) {
   da::test::expectInvalid([&] { sim.rollout(rq); }, "the fingertips at t = 0 are not finite");
 }
 
+// A world of several parts needs a multi-part engine (sim/physics_engine.hpp): one that holds
+// one part refuses it, by name, before anything runs; and a world's per-part lists are sized
+// by its parts.
+TEST(RolloutProtocol, RefusesSeveralPartsOnAOnePartEngine) {
+  static_assert(!da::is_multi_part_engine_v<da::test::KinematicEngine>);
+  SideController ctrl;
+  da::World world = plate();
+  world.otherParts = {da::ObjectSpec::disk(0.03, 0.01, 0.05)};
+  EXPECT_EQ(world.partCount(), 2);
+  EXPECT_EQ(world.part(1).shape, da::ObjectShape::kDisk);
+  da::test::expectInvalid([&] { (void)world.part(2); }, "World::part");
+  da::test::expectInvalid([&] { Simulator sim(ctrl, world); },
+                          "the world has 2 parts, but the engine (kinematic) holds one");
+  world.otherParts.clear();
+  world.appliedForces = {da::Vec3::Zero(), da::Vec3::Zero()};
+  da::test::expectInvalid([&] { world.validate(Grid::kSize); },
+                          "appliedForces must be empty or have one entry per part (1), got 2");
+  // One part: no other starts.
+  world.appliedForces.clear();
+  Simulator sim(ctrl, world);
+  da::RolloutRequest rq;
+  rq.start.position = ctrl.grid().bounds().center();
+  rq.ticks = 1;
+  rq.otherStarts.resize(1);
+  rq.otherStarts[0].position = rq.start.position;
+  da::test::expectInvalid([&] { (void)sim.rollout(rq); },
+                          "expected one start per part beside the object (0");
+  rq.otherStarts[0].velocity = da::Vec3(20.0, 0.0, 0.0);
+  da::test::expectInvalid([&] { (void)sim.rollout(rq); }, "otherStarts[0].velocity");
+}
+
 TEST(RolloutProtocol, NamesItsEngineAndTicksAsTheWorldSays) {
   SideController ctrl;
   da::World world = plate();

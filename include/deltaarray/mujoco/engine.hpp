@@ -16,10 +16,17 @@
 ///   array carries the object by friction from moving fingertips (measured: the mocap model
 ///   carries a plate at a fraction of the speed, docs/physics.md). The slide joints carry a
 ///   large armature so that contact forces do not move them within a step.
-/// - Contacts: fingertip-object only (contype/conaffinity; fingertips never touch each
-///   other), condim 3 (sliding friction, no torsion, as the world has), elliptic cone, the
-///   Newton solver, MuJoCo's direct (negative) solref: the world's Hunt-Crossley contact
-///   mapped to a linear spring-damper (mapContact(), docs/physics.md "MuJoCo engine") at a
+/// - Several parts (World::otherParts): one free body per part ("object" for part 0, "part1",
+///   ...), each with its own contact mapping (its own weight over its own fingertips; MuJoCo
+///   takes a fingertip-part contact's parameters from the part's geom, which has the higher
+///   priority), and an explicit <pair> for every two pieces of two parts: World::partContact
+///   mapped as the fingertips' (mapContact()), matched at Options::partReferenceLoad and
+///   following Hunt-Crossley above it, so that a part pressed on another sinks into it as
+///   deep as the world's law says at any load above that reference.
+/// - Contacts: fingertip-part and part-part only (contype/conaffinity and the pairs;
+///   fingertips never touch each other), condim 3 (sliding friction, no torsion, as the world has),
+///   elliptic cone, the Newton solver, MuJoCo's direct (negative) solref: the world's Hunt-Crossley
+///   contact mapped to a linear spring-damper (mapContact(), docs/physics.md "MuJoCo engine") at a
 ///   small constant impedance, where MuJoCo's soft constraint is that spring-damper. In a
 ///   world with a fingertip force limit (World::yield) the elastic force follows Hunt-Crossley
 ///   above the resting load, max(K x, k x^{3/2}) (ContactMapping::huntCrossleyAbove): after
@@ -45,8 +52,10 @@
 #include <vector>
 
 #include "deltaarray/core/error.hpp"
+#include "deltaarray/core/pose.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/geometry/convex_partition.hpp"
+#include "deltaarray/geometry/shape_gap.hpp"
 #include "deltaarray/mujoco/contact_mapping.hpp"
 #include "deltaarray/sim/physics_engine.hpp"
 #include "deltaarray/sim/world.hpp"
@@ -105,12 +114,20 @@ struct EngineOptions {
   double referenceLoad = 0.0;
   /// Impact speed the restitution is matched at, m/s: that of a drop from 5 mm.
   double impactSpeed = 0.31321;
+  /// Load a part-to-part contact's linear stiffness is matched at, N (> 0); above it the
+  /// contact follows the world's Hunt-Crossley law (ContactMapping::huntCrossleyAbove), so
+  /// only lighter contacts than this are stiffer than the world's law. Parts touch by their
+  /// sides: there is no resting load to match at, as there is for the fingertips.
+  double partReferenceLoad = 0.05;
   /// Fingertips as prescribed joints (default) or mocap bodies (see FingertipModel).
   FingertipModel fingertips = FingertipModel::kPrescribedJoints;
   /// Largest fingertip (or object point) travel per step, in fingertip radii, and fewest
   /// steps per fingertip cycle, that reset() accepts a motion for (as Simbody's step cap).
   static constexpr double kStepTravel = 0.25;
   static constexpr double kStepsPerPeriod = 20.0;
+  /// Smallest gap between two level parts at the start that reset() accepts, m, unless they
+  /// overlap (see reset()).
+  static constexpr double kMinPartGap = 1e-6;
 
   /// The options pose control runs with (a preset, deltaarray/engines/engines.hpp): the
   /// defaults, which meet the pose goals (docs/physics.md, "Cross-engine: `translate` seeds
@@ -130,7 +147,7 @@ struct EngineOptions {
   /// @throws invalid_argument for a timestep not finite and > 0, an unknown solver or
   ///   fingertip model, iterations < 1, a tolerance not finite and > 0, an impedance outside
   ///   [1e-4, 0.9999], a negative or non-finite reference load, or an impact speed not
-  ///   finite and > 0.
+  ///   finite and > 0, or a part reference load not finite and > 0.
   void validate() const {
     constexpr const char* kWhere = "mujoco::EngineOptions";
     checkPositive(timestep, kWhere, "timestep (s)");
@@ -146,11 +163,13 @@ struct EngineOptions {
     checkInRange(impedance, 1e-4, 0.9999, kWhere, "impedance (MuJoCo's solimp d)");
     checkNonNegative(referenceLoad, kWhere, "referenceLoad (N)");
     checkPositive(impactSpeed, kWhere, "impactSpeed (m/s)");
+    checkPositive(partReferenceLoad, kWhere, "partReferenceLoad (N)");
   }
 };
 
-/// The array's world in MuJoCo: a physics engine (sim/physics_engine.hpp). Of the World it
-/// builds the object, the fingertip radius, the contact and gravity; the tick, base offsets,
+/// The array's world in MuJoCo: a physics engine (sim/physics_engine.hpp), and one of several
+/// parts (is_multi_part_engine). Of the World it builds the parts, the fingertip radius, the
+/// contacts, gravity and the applied forces; the tick, base offsets,
 /// faults, force limit and termination are the rollout protocol's (they reach the engine
 /// through the FingertipSource and fingertipsChanged()). Not thread safe; one per thread.
 /// Movable, not copyable.
@@ -182,6 +201,16 @@ class Engine {
   ///   fewer than Options::kStepsPerPeriod steps (hint: a smaller timestep).
   void reset(const BodyState& start, const FingertipMotion& motion);
 
+  /// reset() for a world of several parts: part k at @p starts[k]; each part's fingertip
+  /// contact is mapped at its own weight over the fingertips under its start.
+  /// @throws invalid_argument as reset(), naming the part, unless there is one start per part,
+  ///   or for two level parts that start closer than Options::kMinPartGap without
+  ///   overlapping (MuJoCo 2.2's box-box test gives them a bogus deep contact).
+  void reset(const std::vector<BodyState>& starts, const FingertipMotion& motion);
+
+  /// The number of parts (World::partCount()).
+  int partCount() const { return static_cast<int>(parts_.size()); }
+
   /// One step of Options::timestep, shortened to end on @p tEnd when that is nearer (the
   /// remaining time is split into equal steps, so no sliver step is left).
   /// @returns ok, or not ok with a message when the source gave a non-finite fingertip, the
@@ -198,14 +227,30 @@ class Engine {
 
   /// The object now: pose and velocities of its body origin (the geometric centre), and the
   /// origin's linear acceleration from the forward dynamics at time().
-  BodyState body() const;
+  BodyState body() const { return body(0); }
+  /// body() of part @p part. @throws invalid_argument for a part index out of range.
+  BodyState body(int part) const;
 
   /// The fingertip-object contacts now (the constraint forces of the forward dynamics at
   /// time()); with @p frame, also every fingertip's position, force on the object (world),
   /// normal (object -> fingertip), point on the object's surface and depth (allocates).
   /// potentialEnergy is the contact law's elastic energy (ContactMapping::elasticEnergy():
   /// K x^2 / 2 for the linear contact).
-  ContactSummary contacts(FingertipFrame* frame = nullptr) const;
+  ContactSummary contacts(FingertipFrame* frame = nullptr) const {
+    ContactSummary out;
+    contactsInto(&out, 1, frame);
+    return out;
+  }
+  /// contacts() of every part: @p perPart[k] is part k's fingertip contacts (resized to
+  /// partCount(): allocates only when it grows), @p frame every fingertip's contact with any
+  /// part (a fingertip touching two parts: the sum of its forces, the deeper contact's normal,
+  /// point and depth).
+  void contacts(std::vector<ContactSummary>& perPart, FingertipFrame* frame = nullptr) const {
+    perPart.resize(parts_.size());
+    contactsInto(perPart.data(), partCount(), frame);
+  }
+  /// The part-to-part contacts now (none in a world of one part).
+  PartContactSummary partContacts() const;
 
   /// Re-reads the fingertips at time() (the source changed, e.g. a fingertip yielded) and
   /// re-evaluates the forward dynamics there.
@@ -217,9 +262,12 @@ class Engine {
   /// polygon's mesh geoms sit at their pieces' centroids). The optional pose member the
   /// protocol's tunnelling and yield tests use (sim/simulator.hpp, has_engine_pose): body()'s
   /// quaternion, renormalised and turned back into a matrix, differs from it by rounding.
-  void pose(Mat3& world_R_body, Vec3& origin) const {
+  void pose(Mat3& world_R_body, Vec3& origin) const { pose(0, world_R_body, origin); }
+  /// pose() of part @p part (an index in [0, partCount()), unchecked: the protocol's per-step
+  /// geometry asks for it).
+  void pose(int part, Mat3& world_R_body, Vec3& origin) const {
     const mjData* d = data_.get();
-    const std::size_t b = static_cast<std::size_t>(objectBody_);
+    const std::size_t b = static_cast<std::size_t>(parts_[static_cast<std::size_t>(part)].body);
     for (int r = 0; r < 3; ++r) {
       origin[r] = d->xpos[3 * b + static_cast<std::size_t>(r)];
       for (int c = 0; c < 3; ++c)
@@ -237,11 +285,20 @@ class Engine {
     DELTAARRAY_CHECK(ready_,
                      "mujoco::Engine::depthAtForce: call reset() first (the contact "
                      "is mapped per rollout)");
-    return mapping_.depthAtForce(newtons);
+    return parts_.front().mapping.depthAtForce(newtons);
   }
 
-  /// The contact mapping of the current rollout (after reset()).
-  const ContactMapping& mapping() const { return mapping_; }
+  /// The fingertip contact mapping of the current rollout (after reset()): part 0's.
+  const ContactMapping& mapping() const { return parts_.front().mapping; }
+  /// The fingertip contact mapping of part @p part in the current rollout (after reset()).
+  /// @throws invalid_argument for a part index out of range.
+  const ContactMapping& mapping(int part) const {
+    checkIndex(part, partCount(), "mujoco::Engine::mapping", "part");
+    return parts_[static_cast<std::size_t>(part)].mapping;
+  }
+  /// The part-to-part contact mapping (Options::partReferenceLoad; after reset() in a world
+  /// of several parts).
+  const ContactMapping& partMapping() const { return partMapping_; }
   /// The options (validated).
   const Options& options() const { return options_; }
   /// The compiled MuJoCo model (read only: the engine owns it).
@@ -259,7 +316,24 @@ class Engine {
     void operator()(mjData* d) const { mj_deleteData(d); }
   };
 
+  /// One part: its body, state addresses, convex pieces and this rollout's contact mapping.
+  struct Part {
+    ObjectSpec spec;
+    int body = -1;
+    int qpos = 0, dof = 0;         // of its free joint
+    std::vector<Polygon2> pieces;  // a polygon's convex pieces (body frame), else empty
+    double boundRadius = 0.0;      // bounding radius about its origin, m
+    ContactMapping mapping;        // its fingertip contacts'
+  };
+
   std::string buildMjcf() const;
+  /// The MJCF body of part @p k.
+  void writePart(std::ostringstream& x, int k) const;
+  /// contacts() of parts [0, @p count) into @p out, and @p frame over every part.
+  void contactsInto(ContactSummary* out, int count, FingertipFrame* frame) const;
+  /// Maps part @p k's fingertip contact at its start (@p R, @p p) and writes its geoms' and
+  /// the part-to-part pairs' parameters into the model.
+  void mapPart(int k, const Mat3& R, const Vec3& p);
   /// MuJoCo's forward dynamics at the current state: mj_forward, or, when the contact
   /// stiffens (ContactMapping::stiffens()), its position stage, then every contact deeper
   /// than the reference depth given its law's secant stiffness, then the rest of mj_forward.
@@ -278,9 +352,27 @@ class Engine {
   /// rest on: those whose sphere reaches the footprint and whose top lies within the
   /// Hunt-Crossley depth of the weight shared among them, (m g / N / k)^{2/3}, of the highest
   /// such top.
-  int supportingFingertips(const Mat3& R, const Vec3& p) const;
-  /// Finite object state (qpos, qvel) and, with @p acceleration, qacc.
+  int supportingFingertips(const ObjectSpec& o, const Mat3& R, const Vec3& p) const;
+  /// Finite part states (qpos, qvel) and, with @p acceleration, qacc.
   bool objectFinite(bool acceleration) const;
+  /// Whether @p b is level (turned about z only).
+  static bool level(const BodyState& b) {
+    const Eigen::Quaterniond q = b.orientation.normalized();
+    return q.x() == 0.0 && q.y() == 0.0;
+  }
+  /// The heading and centre of a level @p b.
+  static Pose2 planarPose(const BodyState& b) {
+    const Eigen::Quaterniond q = b.orientation.normalized();
+    return Pose2(b.position.head<2>(), 2.0 * std::atan2(q.z(), q.w()));
+  }
+  /// The contact law of a contact between @p geom1 and @p geom2: the part-to-part mapping, or
+  /// the fingertip mapping of the part it touches.
+  const ContactMapping& lawOf(int geom1, int geom2) const {
+    const int p1 = geomPart_[static_cast<std::size_t>(geom1)];
+    const int p2 = geomPart_[static_cast<std::size_t>(geom2)];
+    if (p1 >= 0 && p2 >= 0) return partMapping_;
+    return parts_[static_cast<std::size_t>(std::max(p1, p2))].mapping;
+  }
 
   World world_;
   int fingertips_;
@@ -289,14 +381,14 @@ class Engine {
   std::string mjcf_;
   std::unique_ptr<mjModel, ModelDeleter> model_;
   std::unique_ptr<mjData, DataDeleter> data_;
-  ContactMapping mapping_;
-  int objectBody_ = -1;
-  std::vector<Polygon2> pieces_;  // a polygon's convex pieces (body frame), else empty
-  int objectQpos_ = 0, objectDof_ = 0;
+  std::vector<Part> parts_;                       // part k: World::part(k)
+  std::vector<PlanarShape> gapShapes_;            // their footprints (reset()'s gap check)
+  ContactMapping partMapping_;                    // part-to-part contacts'
   std::vector<int> tipQpos_, tipDof_, tipMocap_;  // per fingertip: first of x, y, z
   std::vector<int> geomTip_;                      // per geom: fingertip index, -1: none
-  mutable std::vector<unsigned char> touched_;    // per fingertip: counted by contacts()
-  double boundRadius_ = 0.0;                      // object's bounding radius about its origin
+  std::vector<int> geomPart_;                     // per geom: part index, -1: none
+  // Per part and fingertip (part-major): counted by contacts().
+  mutable std::vector<unsigned char> touched_;
   mutable PointMatrix P_, V_;
   double time_ = 0.0;
   double lastStep_ = 0.0;
@@ -316,20 +408,33 @@ inline Engine::Engine(const World& world, int fingertips, const FingertipSource&
                           << " fingertips, expected " << fingertips);
   world_.validate(fingertips);
   options_.validate();
-  DELTAARRAY_CHECK(world_.contact.staticFriction == world_.contact.dynamicFriction,
-                   kWhere << ": MuJoCo has one Coulomb friction coefficient, so the world's "
-                          << "static friction (" << world_.contact.staticFriction
-                          << ") must equal its dynamic friction (" << world_.contact.dynamicFriction
-                          << ")");
+  for (const auto& [name, contact] :
+       {std::pair<const char*, const ContactModel*>{"fingertip", &world_.contact},
+        {"part-to-part", &world_.partContact}}) {
+    DELTAARRAY_CHECK(contact->staticFriction == contact->dynamicFriction,
+                     kWhere << ": MuJoCo has one Coulomb friction coefficient, so the world's "
+                            << name << " static friction (" << contact->staticFriction
+                            << ") must equal its dynamic friction (" << contact->dynamicFriction
+                            << ")");
+    if (world_.partCount() == 1) break;  // no part-to-part contact to build
+  }
   DELTAARRAY_CHECK(world_.gravity > 0.0 || options_.referenceLoad > 0.0,
                    kWhere << ": with zero gravity nothing rests on the fingertips to match the "
                           << "contact stiffness at (hint: set Options::referenceLoad, N per "
                           << "contact)");
-  const ObjectSpec& o = world_.object;
-  boundRadius_ = std::hypot(o.footprintCircumradius(), 0.5 * o.thickness);
-  // MuJoCo collides a sphere with a mesh through the mesh's convex hull: a polygon goes in as
-  // its convex pieces.
-  if (o.shape == ObjectShape::kPolygon) pieces_ = convexPartition(*o.planarShape);
+  parts_.resize(static_cast<std::size_t>(world_.partCount()));
+  for (int k = 0; k < world_.partCount(); ++k) {
+    Part& part = parts_[static_cast<std::size_t>(k)];
+    part.spec = world_.part(k);
+    part.boundRadius = std::hypot(part.spec.footprintCircumradius(), 0.5 * part.spec.thickness);
+    // MuJoCo collides a sphere with a mesh through the mesh's convex hull: a polygon goes in
+    // as its convex pieces.
+    if (part.spec.shape == ObjectShape::kPolygon)
+      part.pieces = convexPartition(*part.spec.planarShape);
+  }
+  if (world_.partCount() > 1)
+    for (const Part& part : parts_)
+      gapShapes_.push_back(part.spec.footprintShape());
   P_.setZero(fingertips_, 3);
   V_.setZero(fingertips_, 3);
 
@@ -353,15 +458,22 @@ inline Engine::Engine(const World& world, int fingertips, const FingertipSource&
   DELTAARRAY_CHECK(data_ != nullptr, kWhere << ": MuJoCo could not allocate its data");
 
   const mjModel* m = model_.get();
-  objectBody_ = mj_name2id(m, mjOBJ_BODY, "object");
-  const int freeJoint = m->body_jntadr[objectBody_];
-  objectQpos_ = m->jnt_qposadr[freeJoint];
-  objectDof_ = m->jnt_dofadr[freeJoint];
+  geomPart_.assign(static_cast<std::size_t>(m->ngeom), -1);
+  for (int k = 0; k < partCount(); ++k) {
+    Part& part = parts_[static_cast<std::size_t>(k)];
+    const std::string name = k == 0 ? "object" : "part" + std::to_string(k);
+    part.body = mj_name2id(m, mjOBJ_BODY, name.c_str());
+    const int freeJoint = m->body_jntadr[part.body];
+    part.qpos = m->jnt_qposadr[freeJoint];
+    part.dof = m->jnt_dofadr[freeJoint];
+    for (int g = 0; g < m->body_geomnum[part.body]; ++g)
+      geomPart_[static_cast<std::size_t>(m->body_geomadr[part.body] + g)] = k;
+  }
   tipQpos_.assign(static_cast<std::size_t>(fingertips_), -1);
   tipDof_.assign(static_cast<std::size_t>(fingertips_), -1);
   tipMocap_.assign(static_cast<std::size_t>(fingertips_), -1);
   geomTip_.assign(static_cast<std::size_t>(m->ngeom), -1);
-  touched_.assign(static_cast<std::size_t>(fingertips_), 0);
+  touched_.assign(static_cast<std::size_t>(fingertips_) * parts_.size(), 0);
   for (int i = 0; i < fingertips_; ++i) {
     const std::string name = "tip" + std::to_string(i);
     const int b = mj_name2id(m, mjOBJ_BODY, name.c_str());
@@ -377,12 +489,22 @@ inline Engine::Engine(const World& world, int fingertips, const FingertipSource&
 }
 
 inline std::string Engine::buildMjcf() const {
-  const ObjectSpec& o = world_.object;
   const double mu = world_.contact.dynamicFriction;
+  const double muParts = world_.partContact.dynamicFriction;
   // Frictionless contacts need no tangential rows.
   const int condim = mu > 0.0 ? 3 : 1;
-  const int objectGeoms = std::max(1, static_cast<int>(pieces_.size()));
-  const int contactCapacity = fingertips_ * objectGeoms;
+  const int condimParts = muParts > 0.0 ? 3 : 1;
+  // One contact per fingertip and part geom at most (sphere-box, sphere-cylinder and
+  // sphere-convex mesh give one); up to 8 per pair of part geoms (box-box; MPR gives one).
+  int partGeoms = 0, pairs = 0;
+  for (std::size_t a = 0; a < parts_.size(); ++a) {
+    const int ga = std::max(1, static_cast<int>(parts_[a].pieces.size()));
+    for (std::size_t b = a + 1; b < parts_.size(); ++b)
+      pairs += ga * std::max(1, static_cast<int>(parts_[b].pieces.size()));
+    partGeoms += ga;
+  }
+  const int tipContacts = fingertips_ * partGeoms;
+  const int contactCapacity = tipContacts + 8 * pairs;
   std::ostringstream x;
   x.precision(17);
   // solref/solimp/impratio are placeholders: reset() writes the mapped values.
@@ -394,48 +516,33 @@ inline std::string Engine::buildMjcf() const {
                                            : (options_.solver == Solver::kCG ? "CG" : "PGS"))
     << "\" iterations=\"" << options_.iterations << "\" tolerance=\"" << options_.tolerance
     << "\"/>\n"
-    // One contact per fingertip and object geom at most (sphere-box, sphere-cylinder and
-    // sphere-convex mesh give one), each of condim rows.
-    << "  <size nconmax=\"" << contactCapacity << "\" njmax=\"" << condim * contactCapacity
-    << "\"/>\n"
+    << "  <size nconmax=\"" << contactCapacity << "\" njmax=\""
+    << condim * tipContacts + condimParts * 8 * pairs << "\"/>\n"
     << "  <default><geom margin=\"0\" condim=\"" << condim << "\" friction=\"" << mu
     << " 0 0\" solmix=\"1\"/></default>\n"
     << "\"/>\n";
   // A polygon's pieces: prisms of the piece's outline at z = -+ thickness / 2 (body frame).
-  if (!pieces_.empty()) {
+  bool meshes = false;
+  for (const Part& part : parts_)
+    meshes = meshes || !part.pieces.empty();
+  if (meshes) {
     x << "  <asset>\n";
-    for (std::size_t k = 0; k < pieces_.size(); ++k) {
-      x << "    <mesh name=\"piece" << k << "\" vertex=\"";
-      for (const double z : {-0.5 * o.thickness, 0.5 * o.thickness})
-        for (Eigen::Index v = 0; v < pieces_[k].cols(); ++v)
-          x << pieces_[k](0, v) << " " << pieces_[k](1, v) << " " << z << " ";
-      x << "\"/>\n";
+    for (std::size_t k = 0; k < parts_.size(); ++k) {
+      const Part& part = parts_[k];
+      for (std::size_t q = 0; q < part.pieces.size(); ++q) {
+        x << "    <mesh name=\"" << (k == 0 ? "" : "part" + std::to_string(k)) << "piece" << q
+          << "\" vertex=\"";
+        for (const double z : {-0.5 * part.spec.thickness, 0.5 * part.spec.thickness})
+          for (Eigen::Index v = 0; v < part.pieces[q].cols(); ++v)
+            x << part.pieces[q](0, v) << " " << part.pieces[q](1, v) << " " << z << " ";
+        x << "\"/>\n";
+      }
     }
     x << "  </asset>\n";
   }
-  // The inertia about the centre of mass, body axes: fullinertia (Ixx Iyy Izz Ixy Ixz Iyz)
-  // carries a polygon's products of inertia (MuJoCo diagonalises it itself).
-  const Mat3 I = o.inertia();
-  x << "  <worldbody>\n"
-    << "    <body name=\"object\">\n"
-    << "      <freejoint/>\n"
-    << "      <inertial pos=\"" << o.comOffset.x() << " " << o.comOffset.y() << " "
-    << o.comOffset.z() << "\" mass=\"" << o.mass << "\" fullinertia=\"" << I(0, 0) << " " << I(1, 1)
-    << " " << I(2, 2) << " " << I(0, 1) << " " << I(0, 2) << " " << I(1, 2) << "\"/>\n";
-  // The object collides with fingertips only (contype 0, conaffinity 1); fingertips
-  // (contype 1, conaffinity 0) never with each other.
-  const char* const collides = " contype=\"0\" conaffinity=\"1\"/>\n";
-  if (o.shape == ObjectShape::kCuboid) {
-    x << "      <geom type=\"box\" size=\"" << 0.5 * o.sizeX << " " << 0.5 * o.sizeY << " "
-      << 0.5 * o.thickness << "\"" << collides;
-  } else if (o.shape == ObjectShape::kDisk) {
-    x << "      <geom type=\"cylinder\" size=\"" << o.radius() << " " << 0.5 * o.thickness << "\""
-      << collides;
-  } else {
-    for (std::size_t k = 0; k < pieces_.size(); ++k)
-      x << "      <geom type=\"mesh\" mesh=\"piece" << k << "\"" << collides;
-  }
-  x << "    </body>\n";
+  x << "  <worldbody>\n";
+  for (int k = 0; k < partCount(); ++k)
+    writePart(x, k);
   // Fingertip bodies: light, on slide joints of large armature (contact forces do not move
   // them within a step: 1e4 kg against the object's grams), or mocap.
   for (int i = 0; i < fingertips_; ++i) {
@@ -451,8 +558,57 @@ inline std::string Engine::buildMjcf() const {
     x << "      <geom type=\"sphere\" size=\"" << world_.fingertipRadius
       << "\" contype=\"1\" conaffinity=\"0\"/>\n    </body>\n";
   }
-  x << "  </worldbody>\n</mujoco>\n";
+  x << "  </worldbody>\n";
+  // Part-to-part contacts: an explicit pair for every two geoms of two parts (the parts'
+  // geoms do not collide dynamically: contype 0). Its parameters are reset()'s.
+  if (pairs > 0) {
+    x << "  <contact>\n";
+    for (std::size_t a = 0; a < parts_.size(); ++a)
+      for (std::size_t b = a + 1; b < parts_.size(); ++b)
+        for (std::size_t ga = 0; ga < std::max<std::size_t>(1, parts_[a].pieces.size()); ++ga)
+          for (std::size_t gb = 0; gb < std::max<std::size_t>(1, parts_[b].pieces.size()); ++gb)
+            x << "    <pair geom1=\"p" << a << "g" << ga << "\" geom2=\"p" << b << "g" << gb
+              << "\" condim=\"" << condimParts << "\" friction=\"" << muParts << " " << muParts
+              << " 0 0 0\"/>\n";
+    x << "  </contact>\n";
+  }
+  x << "</mujoco>\n";
   return x.str();
+}
+
+inline void Engine::writePart(std::ostringstream& x, int k) const {
+  const Part& part = parts_[static_cast<std::size_t>(k)];
+  const ObjectSpec& o = part.spec;
+  // The inertia about the centre of mass, body axes: fullinertia (Ixx Iyy Izz Ixy Ixz Iyz)
+  // carries a polygon's products of inertia (MuJoCo diagonalises it itself).
+  const Mat3 I = o.inertia();
+  x << "    <body name=\"" << (k == 0 ? std::string("object") : "part" + std::to_string(k))
+    << "\">\n"
+    << "      <freejoint/>\n"
+    << "      <inertial pos=\"" << o.comOffset.x() << " " << o.comOffset.y() << " "
+    << o.comOffset.z() << "\" mass=\"" << o.mass << "\" fullinertia=\"" << I(0, 0) << " " << I(1, 1)
+    << " " << I(2, 2) << " " << I(0, 1) << " " << I(0, 2) << " " << I(1, 2) << "\"/>\n";
+  // A part collides with fingertips only (contype 0, conaffinity 1), and with other parts
+  // through the explicit pairs; fingertips (contype 1, conaffinity 0) never with each other.
+  // Priority 1 over the fingertips' 0: a fingertip contact takes the part's parameters (each
+  // part has its own mapping, reset()).
+  std::ostringstream tail;
+  tail << " contype=\"0\" conaffinity=\"1\" priority=\"1\"/>\n";
+  auto name = [&](std::size_t g) {
+    return " name=\"p" + std::to_string(k) + "g" + std::to_string(g) + "\"";
+  };
+  if (o.shape == ObjectShape::kCuboid) {
+    x << "      <geom" << name(0) << " type=\"box\" size=\"" << 0.5 * o.sizeX << " "
+      << 0.5 * o.sizeY << " " << 0.5 * o.thickness << "\"" << tail.str();
+  } else if (o.shape == ObjectShape::kDisk) {
+    x << "      <geom" << name(0) << " type=\"cylinder\" size=\"" << o.radius() << " "
+      << 0.5 * o.thickness << "\"" << tail.str();
+  } else {
+    for (std::size_t q = 0; q < part.pieces.size(); ++q)
+      x << "      <geom" << name(q) << " type=\"mesh\" mesh=\""
+        << (k == 0 ? "" : "part" + std::to_string(k)) << "piece" << q << "\"" << tail.str();
+  }
+  x << "    </body>\n";
 }
 
 inline bool Engine::applyFingertips(double t) {
@@ -476,17 +632,18 @@ inline bool Engine::applyFingertips(double t) {
 
 inline bool Engine::objectFinite(bool acceleration) const {
   const mjData* d = data_.get();
-  for (int k = 0; k < 7; ++k)
-    if (!std::isfinite(d->qpos[objectQpos_ + k])) return false;
-  for (int k = 0; k < 6; ++k) {
-    if (!std::isfinite(d->qvel[objectDof_ + k])) return false;
-    if (acceleration && !std::isfinite(d->qacc[objectDof_ + k])) return false;
+  for (const Part& part : parts_) {
+    for (int k = 0; k < 7; ++k)
+      if (!std::isfinite(d->qpos[part.qpos + k])) return false;
+    for (int k = 0; k < 6; ++k) {
+      if (!std::isfinite(d->qvel[part.dof + k])) return false;
+      if (acceleration && !std::isfinite(d->qacc[part.dof + k])) return false;
+    }
   }
   return true;
 }
 
-inline int Engine::supportingFingertips(const Mat3& R, const Vec3& p) const {
-  const ObjectSpec& o = world_.object;
+inline int Engine::supportingFingertips(const ObjectSpec& o, const Mat3& R, const Vec3& p) const {
   const double r = world_.fingertipRadius;
   const double weight = world_.gravity > 0.0 ? o.mass * world_.gravity : options_.referenceLoad;
   const double k = world_.contact.stiffness;
@@ -520,50 +677,26 @@ inline int Engine::supportingFingertips(const Mat3& R, const Vec3& p) const {
 }
 
 inline void Engine::reset(const BodyState& start, const FingertipMotion& motion) {
-  constexpr const char* kWhere = "mujoco::Engine::reset";
-  checkAllFinite(start.position, kWhere, "start.position (m)");
-  checkAllFinite(start.orientation.coeffs(), kWhere, "start.orientation");
-  DELTAARRAY_CHECK(start.orientation.norm() > 0.5,
-                   kWhere << ": start.orientation must be a unit quaternion, got norm "
-                          << start.orientation.norm());
-  checkAllFinite(start.linearVelocity, kWhere, "start.linearVelocity (m/s)");
-  checkAllFinite(start.angularVelocity, kWhere, "start.angularVelocity (rad/s)");
-  checkNonNegative(motion.peakSpeed, kWhere, "motion.peakSpeed (m/s)");
-  const double h = options_.timestep;
-  const double travel = Options::kStepTravel * world_.fingertipRadius;
-  const double speed =
-      motion.peakSpeed + start.linearVelocity.norm() + start.angularVelocity.norm() * boundRadius_;
-  DELTAARRAY_CHECK(speed * h <= travel,
-                   kWhere << ": the fingertips (peak " << motion.peakSpeed
-                          << " m/s) and the object's start (" << speed - motion.peakSpeed
-                          << " m/s at its edge) move " << speed * h << " m per step of " << h
-                          << " s, more than " << Options::kStepTravel << " fingertip radii ("
-                          << travel << " m) (hint: a smaller Options::timestep)");
-  if (motion.period) {
-    checkPositive(*motion.period, kWhere, "motion.period (s)");
-    DELTAARRAY_CHECK(*motion.period >= Options::kStepsPerPeriod * h,
-                     kWhere << ": a fingertip cycle of " << *motion.period << " s needs at least "
-                            << Options::kStepsPerPeriod << " steps, got steps of " << h
-                            << " s (hint: a smaller Options::timestep)");
-  }
-  const Eigen::Quaterniond q = start.orientation.normalized();
-  const Mat3 R = q.toRotationMatrix();
+  DELTAARRAY_CHECK(partCount() == 1, "mujoco::Engine::reset: this world has "
+                                         << partCount()
+                                         << " parts: give one start per part (the vector form)");
+  reset(std::vector<BodyState>{start}, motion);
+}
 
+inline void Engine::mapPart(int k, const Mat3& R, const Vec3& p) {
+  Part& part = parts_[static_cast<std::size_t>(k)];
+  const ObjectSpec& o = part.spec;
   // The contact mapping: the weight over the fingertips it would rest on from this start
   // (supportingFingertips()).
-  source_->fingertips(0.0, P_, V_);
-  checkAllFinite(P_, kWhere, "the source's fingertip positions at t = 0 (m)");
-  checkAllFinite(V_, kWhere, "the source's fingertip velocities at t = 0 (m/s)");
-  const ObjectSpec& o = world_.object;
-  const int under = std::max(1, supportingFingertips(R, start.position));
+  const int under = std::max(1, supportingFingertips(o, R, p));
   const double load =
       options_.referenceLoad > 0.0 ? options_.referenceLoad : o.mass * world_.gravity / under;
   // With a force limit the contact must carry it at a physical depth: a linear contact
   // matched at the resting load holds a fraction (f0 / F)^{1/3} of the limit at its
   // Hunt-Crossley depth (3.2 N of 20 N, docs/physics.md "MuJoCo engine"), so the elastic
   // force follows Hunt-Crossley above the resting load. Without one the contact stays linear.
-  mapping_ = mapContact(world_.contact, load, o.mass / under, options_.impactSpeed,
-                        world_.yield.limited());
+  part.mapping = mapContact(world_.contact, load, o.mass / under, options_.impactSpeed,
+                            world_.yield.limited());
 
   mjModel* m = model_.get();
   // MuJoCo's direct solref (-S, -B) at constant impedance d gives a contact whose force at
@@ -571,35 +704,136 @@ inline void Engine::reset(const BodyState& start, const FingertipMotion& motion)
   // (efc_diagApprox: the two bodies' translational invweight0); choose S and B so that this
   // is K x + C xdot.
   const double dImp = options_.impedance;
+  const mjtNum imp[mjNIMP] = {dImp, dImp, 1e-3, 0.5, 2.0};
   const int tipBody = m->geom_bodyid[m->body_geomadr[mj_name2id(m, mjOBJ_BODY, "tip0")]];
-  const double A = m->body_invweight0[2 * objectBody_] + m->body_invweight0[2 * tipBody];
-  const double S = mapping_.stiffness * (1.0 - dImp) * A;
-  const double B = mapping_.damping * (1.0 - dImp) * A;
+  const double A = m->body_invweight0[2 * part.body] + m->body_invweight0[2 * tipBody];
+  const double S = part.mapping.stiffness * (1.0 - dImp) * A;
+  const double B = part.mapping.damping * (1.0 - dImp) * A;
   for (int g = 0; g < m->ngeom; ++g) {
+    // The part's own geoms; part 0's mapping also goes to the fingertips' (unused: a part's
+    // geom has the priority).
+    const int owner = geomPart_[static_cast<std::size_t>(g)];
+    if (owner != k && !(k == 0 && owner < 0)) continue;
     m->geom_solref[mjNREF * g] = -S;
     m->geom_solref[mjNREF * g + 1] = -B;
-    const mjtNum imp[mjNIMP] = {dImp, dImp, 1e-3, 0.5, 2.0};
-    for (int k = 0; k < mjNIMP; ++k)
-      m->geom_solimp[mjNIMP * g + k] = imp[k];
+    for (int q = 0; q < mjNIMP; ++q)
+      m->geom_solimp[mjNIMP * g + q] = imp[q];
   }
+}
+
+inline void Engine::reset(const std::vector<BodyState>& starts, const FingertipMotion& motion) {
+  constexpr const char* kWhere = "mujoco::Engine::reset";
+  DELTAARRAY_CHECK(
+      static_cast<int>(starts.size()) == partCount(),
+      kWhere << ": expected one start per part (" << partCount() << "), got " << starts.size());
+  checkNonNegative(motion.peakSpeed, kWhere, "motion.peakSpeed (m/s)");
+  const double h = options_.timestep;
+  const double travel = Options::kStepTravel * world_.fingertipRadius;
+  for (int k = 0; k < partCount(); ++k) {
+    const BodyState& start = starts[static_cast<std::size_t>(k)];
+    // The one-part messages stay as they were; several parts name the part.
+    const std::string what = partCount() == 1 ? "start" : "starts[" + std::to_string(k) + "]";
+    checkAllFinite(start.position, kWhere, (what + ".position (m)").c_str());
+    checkAllFinite(start.orientation.coeffs(), kWhere, (what + ".orientation").c_str());
+    DELTAARRAY_CHECK(start.orientation.norm() > 0.5,
+                     kWhere << ": " << what << ".orientation must be a unit quaternion, got norm "
+                            << start.orientation.norm());
+    checkAllFinite(start.linearVelocity, kWhere, (what + ".linearVelocity (m/s)").c_str());
+    checkAllFinite(start.angularVelocity, kWhere, (what + ".angularVelocity (rad/s)").c_str());
+    const double speed =
+        motion.peakSpeed + start.linearVelocity.norm() +
+        start.angularVelocity.norm() * parts_[static_cast<std::size_t>(k)].boundRadius;
+    DELTAARRAY_CHECK(
+        speed * h <= travel,
+        kWhere << ": the fingertips (peak " << motion.peakSpeed << " m/s) and "
+               << (partCount() == 1 ? "the object's" : "part " + std::to_string(k) + "'s")
+               << " start (" << speed - motion.peakSpeed << " m/s at its edge) move " << speed * h
+               << " m per step of " << h << " s, more than " << Options::kStepTravel
+               << " fingertip radii (" << travel << " m) (hint: a smaller Options::timestep)");
+  }
+  if (motion.period) {
+    checkPositive(*motion.period, kWhere, "motion.period (s)");
+    DELTAARRAY_CHECK(*motion.period >= Options::kStepsPerPeriod * h,
+                     kWhere << ": a fingertip cycle of " << *motion.period << " s needs at least "
+                            << Options::kStepsPerPeriod << " steps, got steps of " << h
+                            << " s (hint: a smaller Options::timestep)");
+  }
+  // Two level parts whose sides touch within rounding (the starts of parts placed side by side)
+  // get a bogus contact from MuJoCo 2.2's box-box test: an 85 and a 50 mm square placed
+  // exactly touching overlap by about 1e-17 m after one step and are given a 46 mm deep contact
+  // that throws them apart at 16 m/s; 0.1 um into each other they meet as they should
+  // (measured). So level starts must be at least kMinPartGap apart.
+  for (int a = 0; a < partCount(); ++a)
+    for (int b = a + 1; b < partCount(); ++b) {
+      const BodyState &sa = starts[static_cast<std::size_t>(a)],
+                      &sb = starts[static_cast<std::size_t>(b)];
+      if (!level(sa) || !level(sb)) continue;
+      const ShapeGap gap = shapeGap(gapShapes_[static_cast<std::size_t>(a)], planarPose(sa),
+                                    gapShapes_[static_cast<std::size_t>(b)], planarPose(sb));
+      DELTAARRAY_CHECK(gap.overlap || gap.distance >= Options::kMinPartGap,
+                       kWhere << ": parts " << a << " and " << b << " start " << gap.distance
+                              << " m apart, closer than " << Options::kMinPartGap
+                              << " m without overlapping (hint: start them at least 1 um apart: "
+                                 "MuJoCo 2.2's box-box test gives parts that touch within "
+                                 "rounding a bogus deep contact)");
+    }
+  source_->fingertips(0.0, P_, V_);
+  checkAllFinite(P_, kWhere, "the source's fingertip positions at t = 0 (m)");
+  checkAllFinite(V_, kWhere, "the source's fingertip velocities at t = 0 (m/s)");
+
+  mjModel* m = model_.get();
+  for (int k = 0; k < partCount(); ++k) {
+    const BodyState& start = starts[static_cast<std::size_t>(k)];
+    mapPart(k, start.orientation.normalized().toRotationMatrix(), start.position);
+  }
+  const ContactMapping& tips = parts_.front().mapping;
   // Friction rows share the normal's damping b and have R / impratio: below the cone their
-  // force is C impratio v_t, which matches the world's slope 2 mu f0 / v_tr.
-  m->opt.impratio = mapping_.frictionSlope > 0.0 ? mapping_.frictionSlope / mapping_.damping : 1.0;
+  // force is C impratio v_t, which matches the world's slope 2 mu f0 / v_tr (part 0's: the
+  // option is one for every contact).
+  m->opt.impratio = tips.frictionSlope > 0.0 ? tips.frictionSlope / tips.damping : 1.0;
   m->opt.timestep = h;
+  if (m->npair > 0) {
+    // Part to part: the world's law between two parts, matched at the reference load, with
+    // Hunt-Crossley above it; the restitution of the two parts' reduced mass.
+    double lightest = std::numeric_limits<double>::infinity();
+    for (const Part& part : parts_)
+      lightest = std::min(lightest, part.spec.mass);
+    partMapping_ = mapContact(world_.partContact, options_.partReferenceLoad, 0.5 * lightest,
+                              options_.impactSpeed, true);
+    const double dImp = options_.impedance;
+    const mjtNum imp[mjNIMP] = {dImp, dImp, 1e-3, 0.5, 2.0};
+    for (int q = 0; q < m->npair; ++q) {
+      const double A = m->body_invweight0[2 * m->geom_bodyid[m->pair_geom1[q]]] +
+                       m->body_invweight0[2 * m->geom_bodyid[m->pair_geom2[q]]];
+      m->pair_solref[mjNREF * q] = -partMapping_.stiffness * (1.0 - dImp) * A;
+      m->pair_solref[mjNREF * q + 1] = -partMapping_.damping * (1.0 - dImp) * A;
+      for (int i = 0; i < mjNIMP; ++i)
+        m->pair_solimp[mjNIMP * q + i] = imp[i];
+    }
+  }
 
   mjData* d = data_.get();
   mj_resetData(m, d);
-  for (int k = 0; k < 3; ++k)
-    d->qpos[objectQpos_ + k] = start.position[k];
-  d->qpos[objectQpos_ + 3] = q.w();
-  d->qpos[objectQpos_ + 4] = q.x();
-  d->qpos[objectQpos_ + 5] = q.y();
-  d->qpos[objectQpos_ + 6] = q.z();
-  // Free joint: linear velocity of the origin in the world frame, angular in the body frame.
-  const Vec3 wLocal = R.transpose() * start.angularVelocity;
-  for (int k = 0; k < 3; ++k) {
-    d->qvel[objectDof_ + k] = start.linearVelocity[k];
-    d->qvel[objectDof_ + 3 + k] = wLocal[k];
+  for (int k = 0; k < partCount(); ++k) {
+    const BodyState& start = starts[static_cast<std::size_t>(k)];
+    const Part& part = parts_[static_cast<std::size_t>(k)];
+    const Eigen::Quaterniond q = start.orientation.normalized();
+    for (int c = 0; c < 3; ++c)
+      d->qpos[part.qpos + c] = start.position[c];
+    d->qpos[part.qpos + 3] = q.w();
+    d->qpos[part.qpos + 4] = q.x();
+    d->qpos[part.qpos + 5] = q.y();
+    d->qpos[part.qpos + 6] = q.z();
+    // Free joint: linear velocity of the origin in the world frame, angular in the body frame.
+    const Vec3 wLocal = q.toRotationMatrix().transpose() * start.angularVelocity;
+    for (int c = 0; c < 3; ++c) {
+      d->qvel[part.dof + c] = start.linearVelocity[c];
+      d->qvel[part.dof + 3 + c] = wLocal[c];
+    }
+    // At the centre of mass (xfrc_applied acts there), constant over the rollout.
+    if (!world_.appliedForces.empty())
+      for (int c = 0; c < 3; ++c)
+        d->xfrc_applied[6 * part.body + c] = world_.appliedForces[static_cast<std::size_t>(k)][c];
   }
   time_ = 0.0;
   d->time = 0.0;
@@ -609,7 +843,6 @@ inline void Engine::reset(const BodyState& start, const FingertipMotion& motion)
   lastStep_ = 0.0;
   ready_ = true;
 }
-
 inline StepStatus Engine::step(double tEnd) {
   constexpr const char* kWhere = "mujoco::Engine::step";
   DELTAARRAY_CHECK(ready_, kWhere << ": call reset() before stepping");
@@ -650,37 +883,37 @@ inline StepStatus Engine::step(double tEnd) {
   return {};
 }
 
-inline BodyState Engine::body() const {
+inline BodyState Engine::body(int part) const {
+  checkIndex(part, partCount(), "mujoco::Engine::body", "part");
+  const Part& p = parts_[static_cast<std::size_t>(part)];
   const mjData* d = data_.get();
   BodyState s;
   for (int k = 0; k < 3; ++k)
-    s.position[k] = d->qpos[objectQpos_ + k];
-  s.orientation = Eigen::Quaterniond(d->qpos[objectQpos_ + 3], d->qpos[objectQpos_ + 4],
-                                     d->qpos[objectQpos_ + 5], d->qpos[objectQpos_ + 6]);
+    s.position[k] = d->qpos[p.qpos + k];
+  s.orientation = Eigen::Quaterniond(d->qpos[p.qpos + 3], d->qpos[p.qpos + 4], d->qpos[p.qpos + 5],
+                                     d->qpos[p.qpos + 6]);
   s.orientation.normalize();
-  const Vec3 wLocal(d->qvel[objectDof_ + 3], d->qvel[objectDof_ + 4], d->qvel[objectDof_ + 5]);
+  const Vec3 wLocal(d->qvel[p.dof + 3], d->qvel[p.dof + 4], d->qvel[p.dof + 5]);
   for (int k = 0; k < 3; ++k) {
-    s.linearVelocity[k] = d->qvel[objectDof_ + k];
+    s.linearVelocity[k] = d->qvel[p.dof + k];
     // The free joint's translational velocity is d/dt of the origin's world position, so
     // its acceleration is the origin's.
-    s.linearAcceleration[k] = d->qacc[objectDof_ + k];
+    s.linearAcceleration[k] = d->qacc[p.dof + k];
   }
   s.angularVelocity = s.orientation.toRotationMatrix() * wLocal;
   return s;
 }
 
-inline ContactSummary Engine::contacts(FingertipFrame* frame) const {
+inline void Engine::contactsInto(ContactSummary* out, int count, FingertipFrame* frame) const {
   const mjModel* m = model_.get();
   const mjData* d = data_.get();
-  ContactSummary out;
+  for (int k = 0; k < count; ++k)
+    out[k] = ContactSummary{};
   if (frame) {
     *frame = FingertipFrame::zero(fingertips_, time_);
     source_->fingertips(time_, P_, V_);
     frame->positions = P_;
   }
-  Vec3 origin;
-  for (int k = 0; k < 3; ++k)
-    origin[k] = d->qpos[objectQpos_ + k];
   std::fill(touched_.begin(), touched_.end(), 0);
   for (int c = 0; c < d->ncon; ++c) {
     const mjContact& con = d->contact[c];
@@ -688,7 +921,9 @@ inline ContactSummary Engine::contacts(FingertipFrame* frame) const {
     if (!(depth > 0.0) || con.efc_address < 0) continue;
     const bool objectSecond = geomTip_[static_cast<std::size_t>(con.geom1)] >= 0;
     const int tip = geomTip_[static_cast<std::size_t>(objectSecond ? con.geom1 : con.geom2)];
-    if (tip < 0) continue;
+    if (tip < 0) continue;  // part to part
+    const int k = geomPart_[static_cast<std::size_t>(objectSecond ? con.geom2 : con.geom1)];
+    if (k >= count && !frame) continue;
     mjtNum local[6];
     mj_contactForce(m, d, c, local);
     // The force on geom2 in the contact frame (rows: normal from geom1 to geom2, tangents).
@@ -699,17 +934,24 @@ inline ContactSummary Engine::contacts(FingertipFrame* frame) const {
     if (!objectSecond) f = -f;
     const Vec3 normal = objectSecond ? Vec3(-n12) : n12;  // object -> fingertip
     const Vec3 pos(con.pos[0], con.pos[1], con.pos[2]);   // midway between the surfaces
-    out.force += f;
-    out.torque += (pos - origin).cross(f);
-    // A fingertip counts once, however many of a polygon's pieces it touches.
-    unsigned char& seen = touched_[static_cast<std::size_t>(tip)];
-    out.contacts += seen == 0;
-    seen = 1;
-    out.normalForce += local[0];
-    out.maxPenetration = std::max(out.maxPenetration, depth);
-    out.potentialEnergy += mapping_.elasticEnergy(depth);
-    // A fingertip over the edge between two of a polygon's pieces touches both: its force is
-    // their sum, its normal, point and depth the deeper contact's.
+    if (k < count) {
+      const Part& part = parts_[static_cast<std::size_t>(k)];
+      ContactSummary& s = out[k];
+      const Vec3 origin(d->qpos[part.qpos], d->qpos[part.qpos + 1], d->qpos[part.qpos + 2]);
+      s.force += f;
+      s.torque += (pos - origin).cross(f);
+      // A fingertip counts once per part, however many of a polygon's pieces it touches.
+      unsigned char& seen =
+          touched_[static_cast<std::size_t>(k) * static_cast<std::size_t>(fingertips_) +
+                   static_cast<std::size_t>(tip)];
+      s.contacts += seen == 0;
+      seen = 1;
+      s.normalForce += local[0];
+      s.maxPenetration = std::max(s.maxPenetration, depth);
+      s.potentialEnergy += part.mapping.elasticEnergy(depth);
+    }
+    // A fingertip over the edge between two of a polygon's pieces (or two parts) touches
+    // both: its force is their sum, its normal, point and depth the deeper contact's.
     if (frame) {
       frame->forces.row(tip) += f.transpose();
       if (depth > frame->depths[tip]) {
@@ -718,6 +960,25 @@ inline ContactSummary Engine::contacts(FingertipFrame* frame) const {
         frame->depths[tip] = depth;
       }
     }
+  }
+}
+
+inline PartContactSummary Engine::partContacts() const {
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
+  PartContactSummary out;
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& con = d->contact[c];
+    const double depth = -con.dist;
+    if (!(depth > 0.0) || con.efc_address < 0) continue;
+    if (geomPart_[static_cast<std::size_t>(con.geom1)] < 0 ||
+        geomPart_[static_cast<std::size_t>(con.geom2)] < 0)
+      continue;
+    mjtNum local[6];
+    mj_contactForce(m, d, c, local);
+    ++out.contacts;
+    out.normalForce += local[0];
+    out.maxPenetration = std::max(out.maxPenetration, depth);
   }
   return out;
 }
@@ -731,7 +992,10 @@ inline void Engine::fingertipsChanged() {
 inline void Engine::forward() {
   const mjModel* m = model_.get();
   mjData* d = data_.get();
-  if (!mapping_.stiffens()) {
+  bool stiffens = partMapping_.stiffens() && m->npair > 0;
+  for (const Part& part : parts_)
+    stiffens = stiffens || part.mapping.stiffens();
+  if (!stiffens) {
     mj_forward(m, d);
     return;
   }
@@ -740,21 +1004,22 @@ inline void Engine::forward() {
   // stiffness, damping and impedance (efc_KBIP); the velocity stage turns them into the
   // reference acceleration aref = -B v - K I r, and the solver's force at rest is
   // aref / efc_R. Scaling a normal row's K by s scales its elastic force by s and nothing
-  // else (R and I do not depend on K), so each contact deeper than x0 gets the secant of
-  // max(K x, k x^{3/2}) at its own depth.
+  // else (R and I do not depend on K), so each contact deeper than its law's x0 gets the
+  // secant of max(K x, k x^{3/2}) at its own depth.
   mj_fwdPosition(m, d);
   mj_sensorPos(m, d);
-  const double x0 = mapping_.referencePenetration;
   for (int c = 0; c < d->ncon; ++c) {
     const mjContact& con = d->contact[c];
+    const ContactMapping& law = lawOf(con.geom1, con.geom2);
     const double depth = -con.dist;
-    if (!(depth > x0) || con.efc_address < 0) continue;
+    if (!law.stiffens() || !(depth > law.referencePenetration) || con.efc_address < 0) continue;
     // The contact's first row is its normal (elliptic cone, or condim 1).
-    d->efc_KBIP[4 * con.efc_address] *= mapping_.secantStiffness(depth) / mapping_.stiffness;
+    d->efc_KBIP[4 * con.efc_address] *= law.secantStiffness(depth) / law.stiffness;
   }
   mj_forwardSkip(m, d, mjSTAGE_POS, 0);
 }
 
 static_assert(checkPhysicsEngine<Engine>());
+static_assert(is_multi_part_engine_v<Engine>);
 
 }  // namespace deltaarray::mujoco

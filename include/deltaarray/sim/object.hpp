@@ -266,6 +266,19 @@ struct ObjectSpec {
     return -q.cwiseMax(0.0).norm();
   }
 
+  /// The footprint as a PlanarShape (its thickness and mass the spec's): a polygon's own
+  /// outline, a cuboid as its rectangle (symmetry order 2, or 4 when square), a disk as a
+  /// circle. For the geometry of several parts (geometry/shape_gap.hpp); allocates.
+  PlanarShape footprintShape() const {
+    if (shape == ObjectShape::kPolygon) return *planarShape;
+    if (shape == ObjectShape::kDisk) return PlanarShape::circle(radius(), thickness, mass);
+    const double hx = 0.5 * sizeX, hy = 0.5 * sizeY;
+    Polygon2 v(2, 4);
+    v << -hx, hx, hx, -hx,  // x
+        -hy, -hy, hy, hy;   // y
+    return PlanarShape::polygon(v, thickness, mass, sizeX == sizeY ? 4 : 2);
+  }
+
   /// The footprint's outline with centre @p center and heading @p yaw (rad), world frame,
   /// counter-clockwise: a cuboid's four corners, a polygon's vertices, a disk as a regular
   /// @p diskVertices-gon.

@@ -46,6 +46,23 @@
 ///   differs from Hunt-Crossley between the resting load and the limit must provide it, or
 ///   its fingertips yield at a force other than the limit.
 ///
+/// Several parts (World::otherParts; issue 28). An engine that can hold them is a multi-part
+/// engine (is_multi_part_engine) and has, beside the members above (which are then part 0's:
+/// body(), contacts(), pose()):
+/// - `int partCount() const`: World::partCount();
+/// - `void reset(const std::vector<BodyState>& starts, const FingertipMotion&)`: part k at
+///   starts[k] (one per part);
+/// - `BodyState body(int part) const`;
+/// - `void contacts(std::vector<ContactSummary>& perPart, FingertipFrame* frame) const`:
+///   every part's fingertip contacts (perPart resized to partCount()), and with @p frame
+///   every fingertip's contact with any part;
+/// - `PartContactSummary partContacts() const`: the part-to-part contacts now;
+/// - optional: `void pose(int part, Mat3&, Vec3&) const`, as pose() for part @p part.
+/// Its constructor builds every part, their contact by World::partContact and the applied
+/// forces (World::appliedForces). An engine that is not a multi-part engine is refused a
+/// world of several parts by the rollout protocol (sim/simulator.hpp); its constructor should
+/// refuse one too.
+///
 /// An engine is not thread safe; one per thread (RolloutWorkers).
 
 #include <cstdint>
@@ -53,6 +70,7 @@
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -105,6 +123,13 @@ struct ContactSummary {
   /// Net torque about the body origin, world frame, N m.
   Vec3 torque = Vec3::Zero();
   double potentialEnergy = 0.0;  ///< elastic energy stored in the contacts, J
+};
+
+/// Totals of the part-to-part contacts at one instant (a world of several parts).
+struct PartContactSummary {
+  int contacts = 0;             ///< contact points between two parts' pieces
+  double normalForce = 0.0;     ///< sum of their normal-force magnitudes, N
+  double maxPenetration = 0.0;  ///< largest overlap of two parts, m
 };
 
 /// The sample of the object at time @p t: its state @p b (at the body origin, the geometric
@@ -181,6 +206,28 @@ struct has_engine_state<E, std::void_t<decltype(BodyState(std::declval<const E&>
                                            std::declval<FingertipFrame*>()))),
                                        decltype(std::declval<E&>().fingertipsChanged())>>
     : std::true_type {};
+
+template <typename E, typename = void>
+struct has_multi_part_members : std::false_type {};
+template <typename E>
+struct has_multi_part_members<
+    E,
+    std::void_t<decltype(int(std::declval<const E&>().partCount())),
+                decltype(std::declval<E&>().reset(std::declval<const std::vector<BodyState>&>(),
+                                                  std::declval<const FingertipMotion&>())),
+                decltype(BodyState(std::declval<const E&>().body(0))),
+                decltype(std::declval<const E&>().contacts(
+                    std::declval<std::vector<ContactSummary>&>(), std::declval<FingertipFrame*>())),
+                decltype(PartContactSummary(std::declval<const E&>().partContacts()))>>
+    : std::true_type {};
+
+/// Whether an engine has the optional `void pose(int part, Mat3&, Vec3&) const`.
+template <typename E, typename = void>
+struct has_engine_part_pose : std::false_type {};
+template <typename E>
+struct has_engine_part_pose<E, std::void_t<decltype(std::declval<const E&>().pose(
+                                   0, std::declval<Mat3&>(), std::declval<Vec3&>()))>>
+    : std::true_type {};
 }  // namespace detail
 
 /// Whether E is a physics engine (see the file's documentation for the members).
@@ -192,6 +239,13 @@ struct is_physics_engine
           detail::has_engine_step<E>::value && detail::has_engine_state<E>::value> {};
 template <typename E>
 inline constexpr bool is_physics_engine_v = is_physics_engine<E>::value;
+
+/// Whether E is a physics engine that can hold several parts (the file's documentation).
+template <typename E>
+struct is_multi_part_engine
+    : std::bool_constant<is_physics_engine_v<E> && detail::has_multi_part_members<E>::value> {};
+template <typename E>
+inline constexpr bool is_multi_part_engine_v = is_multi_part_engine<E>::value;
 
 /// Fails to compile, with a message naming the missing member, unless E is a physics engine.
 template <typename E>

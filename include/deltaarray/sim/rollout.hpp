@@ -6,6 +6,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/ranges.hpp"
@@ -66,7 +67,10 @@ struct ObjectStart {
 
 /// One rollout: start pose, number of control ticks, and what to measure.
 struct RolloutRequest {
-  ObjectStart start;
+  ObjectStart start;  ///< the object's (part 0's)
+  /// Where the other parts start (World::otherParts; issue 28): one per part beside the
+  /// object, in order; empty in a world of one part.
+  std::vector<ObjectStart> otherStarts;
   int ticks = 400;  ///< control ticks to run (the paper evaluates after 400 timesteps)
   /// Options for the metrics computed at the end (goal, direction, spacing, settling).
   MetricsOptions metrics;
@@ -81,6 +85,9 @@ struct RolloutRequest {
   /// rollout there (status kStopped, the reason its message), e.g. a closed loop whose
   /// measurement stream stopped; nothing to go on.
   std::function<std::optional<std::string>(int tick, const ObjectSample& sample)> stopWhen;
+  /// As onTick, with every part's sample (parts[k]: part k; parts[0] is onTick's), called
+  /// after onTick: the place to close the loops of several parts.
+  std::function<void(int tick, const std::vector<ObjectSample>& parts)> onPartsTick;
   /// Record every fingertip's position and contact with each trajectory sample
   /// (RolloutResult::fingertips): for diagnosis and replays; costs memory, not speed.
   bool recordFingertips = false;
@@ -88,14 +95,21 @@ struct RolloutRequest {
   /// @throws invalid_argument for a non-finite start, a start position or bottomZ outside the
   ///   position range, a start speed above kMaxSpeedMps (core/ranges.hpp), or ticks < 1.
   void validate() const {
-    checkPositions(start.position, "RolloutRequest", "start.position (m)");
-    checkFinite(start.yaw, "RolloutRequest", "start.yaw (rad)");
-    if (start.bottomZ) checkPosition(*start.bottomZ, "RolloutRequest", "start.bottomZ (m)");
-    checkAllFinite(start.velocity, "RolloutRequest", "start.velocity (m/s)");
-    // hypot, not norm(): components beyond 1e154 would square to infinity.
-    checkSpeed(std::hypot(start.velocity.x(), start.velocity.y(), start.velocity.z()),
-               "RolloutRequest", "start speed |start.velocity|");
+    validateStart(start, "start");
+    for (std::size_t k = 0; k < otherStarts.size(); ++k)
+      validateStart(otherStarts[k], "otherStarts[" + std::to_string(k) + "]");
     DELTAARRAY_CHECK(ticks >= 1, "RolloutRequest: ticks must be >= 1, got " << ticks);
+  }
+
+ private:
+  static void validateStart(const ObjectStart& s, const std::string& name) {
+    checkPositions(s.position, "RolloutRequest", (name + ".position (m)").c_str());
+    checkFinite(s.yaw, "RolloutRequest", (name + ".yaw (rad)").c_str());
+    if (s.bottomZ) checkPosition(*s.bottomZ, "RolloutRequest", (name + ".bottomZ (m)").c_str());
+    checkAllFinite(s.velocity, "RolloutRequest", (name + ".velocity (m/s)").c_str());
+    // hypot, not norm(): components beyond 1e154 would square to infinity.
+    checkSpeed(std::hypot(s.velocity.x(), s.velocity.y(), s.velocity.z()), "RolloutRequest",
+               ("start speed |" + name + ".velocity|").c_str());
   }
 };
 
@@ -109,10 +123,14 @@ struct RolloutResult {
   std::optional<int> failedTick;
   /// Human-readable reason when status is not ok.
   std::string message;
-  ObjectTrajectory trajectory;
+  ObjectTrajectory trajectory;  ///< the object's (part 0's)
+  /// The other parts' trajectories (World::otherParts, in order), sampled with trajectory.
+  std::vector<ObjectTrajectory> otherTrajectories;
+  /// The largest overlap of two parts at any sample, m (0 in a world of one part).
+  double maxPartPenetration = 0.0;
   /// One frame per sample of trajectory when RolloutRequest::recordFingertips; else empty.
   FingertipRecord fingertips;
-  /// The paper's metrics of the trajectory; present only when status is ok.
+  /// The paper's metrics of the object's trajectory; present only when status is ok.
   std::optional<ObjectMetrics> metrics;
   /// Engine steps taken (for benchmarks).
   long steps = 0;

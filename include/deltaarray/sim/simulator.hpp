@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// ArraySimulator: the delta array and one carried object on a physics engine, and the
-/// rollout protocol every engine shares, written once over the engine interface of
-/// sim/physics_engine.hpp.
+/// ArraySimulator: the delta array and its carried parts (one object, or several: World::
+/// otherParts) on a physics engine, and the rollout protocol every engine shares, written once
+/// over the engine interface of sim/physics_engine.hpp.
 ///
 /// The engine moves bodies and resolves contact. The protocol does the rest: it places the
 /// object at the start and checks the placement (geometry, sim/contact_geometry.hpp), samples
@@ -13,6 +13,12 @@
 /// frame) per tick, and ends the rollout with a status: the engine's failure, tunnelling,
 /// the termination rules, RolloutRequest::stopWhen; then it calls onTick and forgets its
 /// cached setpoints. The metrics come from the recorded trajectory.
+///
+/// With several parts (a multi-part engine, is_multi_part_engine) the placement, the
+/// tunnelling test, the samples and the termination rules are each part's; the starts must
+/// not overlap (geometry/shape_gap.hpp); a rollout ends when any part's does, its message
+/// naming the part. The force limit (World::yield) is one part's only: a world of several
+/// parts with a force limit is refused.
 
 #include <algorithm>
 #include <cmath>
@@ -23,11 +29,13 @@
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include <Eigen/Geometry>
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
+#include "deltaarray/geometry/shape_gap.hpp"
 #include "deltaarray/sim/contact_geometry.hpp"
 #include "deltaarray/sim/engine.hpp"
 #include "deltaarray/sim/faults.hpp"
@@ -98,7 +106,9 @@ class RolloutCore : private FingertipSource {
   /// The object's state at t = 0 of a rollout from @p start: level at heading start.yaw,
   /// its bottom on the highest fingertip under it (or at start.bottomZ), moving at
   /// start.velocity without spin. Validated as in rollout().
-  BodyState startState(const ObjectStart& start) const;
+  BodyState startState(const ObjectStart& start) const { return startState(0, start); }
+  /// startState() of part @p part (World::part()).
+  BodyState startState(int part, const ObjectStart& start) const;
 
   /// Forgets the cached fingertip setpoints (and the faulty deltas' rest points). Call after
   /// changing the controller (its field, trajectory or base offsets) while driving the
@@ -117,7 +127,11 @@ class RolloutCore : private FingertipSource {
 
   /// World z at which the bottom of the object, centred at @p xy with heading @p yaw, rests
   /// on the highest fingertip at time @p t, m; -infinity when no fingertip is below it.
-  double restingBottomZ(const Vec2& xy, double yaw, double t = 0.0) const;
+  double restingBottomZ(const Vec2& xy, double yaw, double t = 0.0) const {
+    return restingBottomZ(world_.object, xy, yaw, t);
+  }
+  /// restingBottomZ() of a part @p part (ObjectSpec) centred at @p xy with heading @p yaw.
+  double restingBottomZ(const ObjectSpec& part, const Vec2& xy, double yaw, double t) const;
 
   /// The world (validated).
   const World& world() const { return world_; }
@@ -207,21 +221,44 @@ class RolloutCore : private FingertipSource {
   /// The fastest fingertip over one cycle of the controller's trajectory (one tick without
   /// one), from 64 samples of its setpoints.
   FingertipMotion sampleMotion() const;
-  /// The object's rotation and origin now (has_engine_pose).
-  void objectPose(Mat3& R, Vec3& p) const {
+  /// Part @p k's rotation and origin now (has_engine_pose, has_engine_part_pose).
+  void objectPose(int k, Mat3& R, Vec3& p) const {
     if constexpr (has_engine_pose<Engine>::value) {
-      engine_.pose(R, p);
+      if (k == 0) return engine_.pose(R, p);
+    }
+    if constexpr (is_multi_part_engine_v<Engine> && has_engine_part_pose<Engine>::value) {
+      engine_.pose(k, R, p);
     } else {
-      const BodyState b = engine_.body();
+      const BodyState b = bodyOf(k);
       R = b.orientation.toRotationMatrix();
       p = b.position;
     }
   }
-  int tunnellingFingertip() const;
+  /// Part @p k's state now.
+  BodyState bodyOf(int k) const {
+    if constexpr (is_multi_part_engine_v<Engine>) {
+      if (k > 0) return engine_.body(k);
+    }
+    return engine_.body();
+  }
+  /// A fingertip that tunnelled into a part in the last step (-1: none), and the part.
+  int tunnellingFingertip(int& part) const;
   ObjectSample sample(ContactSummary* summary = nullptr, FingertipFrame* frame = nullptr) const;
+  /// Every part's sample now into samples_ (summaries into summaries_).
+  void sampleParts(FingertipFrame* frame) const;
+  /// The starts of every part, validated: each placed (startState()), and no two overlapping.
+  std::vector<BodyState> partStarts(const RolloutRequest& request) const;
   bool yieldStep(double step);
   static World validated(World world, int deltas) {
     world.validate(deltas);
+    DELTAARRAY_CHECK(world.partCount() == 1 || is_multi_part_engine_v<Engine>,
+                     "ArraySimulator: the world has "
+                         << world.partCount() << " parts, but the engine (" << Engine::kName
+                         << ") holds one (hint: an engine with is_multi_part_engine)");
+    DELTAARRAY_CHECK(world.partCount() == 1 || !world.yield.limited(),
+                     "ArraySimulator: force-limited fingertips (World::yield) yield against one "
+                     "part; the world has "
+                         << world.partCount() << " (hint: no force limit with several parts)");
     return world;
   }
 
@@ -250,9 +287,12 @@ class RolloutCore : private FingertipSource {
   // after every cache invalidation, and the weak ones' lags, which run only inside rollout().
   mutable FaultedFingertips faulted_;
   mutable bool faultRestValid_ = false;
-  // Fingertip centres in the object frame after the previous engine step, for the swept
+  // Fingertip centres in each part's frame after the previous engine step, for the swept
   // tunnelling test; a row of NaN: not known yet.
-  mutable PointMatrix prevLocal_;
+  mutable std::vector<PointMatrix> prevLocal_;
+  // A world of several parts: every part's sample and fingertip contacts (sampleParts()).
+  mutable std::vector<ObjectSample> samples_;
+  mutable std::vector<ContactSummary> summaries_;
   // Last: built from the world and this fingertip source, which must exist by then.
   Engine engine_;
 };
@@ -375,10 +415,10 @@ RolloutCore<Engine>::RolloutCore(int deltas, World world, const typename Engine:
 }
 
 template <typename Engine>
-double RolloutCore<Engine>::restingBottomZ(const Vec2& xy, double yaw, double t) const {
+double RolloutCore<Engine>::restingBottomZ(const ObjectSpec& spec, const Vec2& xy, double yaw,
+                                           double t) const {
   invalidateFingertipCache();  // the controller may have changed since the last evaluation
   fingertips(t, P_, V_);
-  const ObjectSpec& spec = world_.object;
   const double r = world_.fingertipRadius;
   const double c = std::cos(yaw), s = std::sin(yaw);
   double top = -std::numeric_limits<double>::infinity();
@@ -402,25 +442,28 @@ double RolloutCore<Engine>::restingBottomZ(const Vec2& xy, double yaw, double t)
 }
 
 template <typename Engine>
-BodyState RolloutCore<Engine>::startState(const ObjectStart& start) const {
+BodyState RolloutCore<Engine>::startState(int part, const ObjectStart& start) const {
   constexpr const char* kWhere = "ArraySimulator::rollout";
+  const ObjectSpec& spec = world_.part(part);
+  // Several parts: the messages name the part ("the object" is part 0 of one).
+  const std::string which = world_.partCount() == 1 ? "the object" : "part " + std::to_string(part);
   checkAllFinite(start.position, kWhere, "start.position (m)");
   checkFinite(start.yaw, kWhere, "start.yaw (rad)");
   const Box2 bounds = arrayBounds();
   DELTAARRAY_CHECK(onArray(start.position),
-                   kWhere << ": the object's centre (" << start.position.x() << ", "
+                   kWhere << ": " << which << "'s centre (" << start.position.x() << ", "
                           << start.position.y() << ") m is off the array (hint: the array "
                           << "spans " << bounds.min().transpose() << " to "
                           << bounds.max().transpose() << " m)");
-  const double rest = restingBottomZ(start.position, start.yaw, 0.0);
-  DELTAARRAY_CHECK(std::isfinite(rest), kWhere << ": no fingertip lies under the object at ("
+  const double rest = restingBottomZ(spec, start.position, start.yaw, 0.0);
+  DELTAARRAY_CHECK(std::isfinite(rest), kWhere << ": no fingertip lies under " << which << " at ("
                                                << start.position.x() << ", " << start.position.y()
                                                << ") m");
   double bottom = rest;
   if (start.bottomZ) {
     checkFinite(*start.bottomZ, kWhere, "start.bottomZ (m)");
     DELTAARRAY_CHECK(*start.bottomZ >= rest - 1e-12,
-                     kWhere << ": the object would start intersecting a fingertip: bottom z "
+                     kWhere << ": " << which << " would start intersecting a fingertip: bottom z "
                             << *start.bottomZ << " m is below the highest fingertip top " << rest
                             << " m (hint: leave bottomZ unset to rest on them)");
     bottom = *start.bottomZ;
@@ -428,8 +471,7 @@ BodyState RolloutCore<Engine>::startState(const ObjectStart& start) const {
   // A level pose at heading yaw, at the body origin (the geometric centre): the start pose is
   // the shape's, wherever the centre of mass lies.
   BodyState body;
-  body.position =
-      Vec3(start.position.x(), start.position.y(), bottom + 0.5 * world_.object.thickness);
+  body.position = Vec3(start.position.x(), start.position.y(), bottom + 0.5 * spec.thickness);
   body.orientation =
       Eigen::Quaterniond(std::cos(0.5 * start.yaw), 0.0, 0.0, std::sin(0.5 * start.yaw));
   checkAllFinite(start.velocity, kWhere, "start.velocity (m/s)");
@@ -444,11 +486,12 @@ BodyState RolloutCore<Engine>::startState(const ObjectStart& start) const {
   double depth = 0.0;
   for (int i = 0; i < deltas_; ++i) {
     const Vec3 local = R.transpose() * (P_.row(i).transpose() - body.position);
-    const SphereContact sc = sphereObjectContact(world_.object, local, world_.fingertipRadius);
+    const SphereContact sc = sphereObjectContact(spec, local, world_.fingertipRadius);
     if (sc.touching) depth = std::max(depth, sc.depth);
   }
-  DELTAARRAY_CHECK(depth <= 1e-9, kWhere << ": the object would start intersecting a fingertip by "
-                                         << depth << " m (hint: move it or raise bottomZ)");
+  DELTAARRAY_CHECK(depth <= 1e-9, kWhere << ": " << which
+                                         << " would start intersecting a fingertip by " << depth
+                                         << " m (hint: move it or raise bottomZ)");
   return body;
 }
 
@@ -468,26 +511,32 @@ FingertipMotion RolloutCore<Engine>::sampleMotion() const {
 }
 
 template <typename Engine>
-int RolloutCore<Engine>::tunnellingFingertip() const {
-  Mat3 R;
-  Vec3 p;
-  objectPose(R, p);
+int RolloutCore<Engine>::tunnellingFingertip(int& part) const {
   fingertips(engine_.time(), P_, V_);
   const double r = world_.fingertipRadius;
   // Depth > maxPen means the centre is within r - maxPen of the solid (or inside it).
   const double core = r - world_.termination.maxPenetrationFraction * r;
   int found = -1;
-  for (int i = 0; i < deltas_; ++i) {
-    const Vec3 now = R.transpose() * (P_.row(i).transpose() - p);
-    const Vec3 before = prevLocal_.row(i).transpose();
-    // Tunnelling: clear of the object (no contact) before the step, and the centre's path
-    // reached the core during it; a contact that deepens over several steps is not this.
-    // The cheap swept test first: it is false for almost every fingertip.
-    if (found < 0 && before.allFinite() && now.allFinite() &&
-        segmentMeetsGrownObject(world_.object, before, now, core) &&
-        !sphereObjectContact(world_.object, before, r).touching)
-      found = i;
-    prevLocal_.row(i) = now.transpose();
+  for (int k = 0; k < world_.partCount(); ++k) {
+    const ObjectSpec& spec = world_.part(k);
+    PointMatrix& prev = prevLocal_[static_cast<std::size_t>(k)];
+    Mat3 R;
+    Vec3 p;
+    objectPose(k, R, p);
+    for (int i = 0; i < deltas_; ++i) {
+      const Vec3 now = R.transpose() * (P_.row(i).transpose() - p);
+      const Vec3 before = prev.row(i).transpose();
+      // Tunnelling: clear of the part (no contact) before the step, and the centre's path
+      // reached the core during it; a contact that deepens over several steps is not this.
+      // The cheap swept test first: it is false for almost every fingertip.
+      if (found < 0 && before.allFinite() && now.allFinite() &&
+          segmentMeetsGrownObject(spec, before, now, core) &&
+          !sphereObjectContact(spec, before, r).touching) {
+        found = i;
+        part = k;
+      }
+      prev.row(i) = now.transpose();
+    }
   }
   return found;
 }
@@ -504,10 +553,56 @@ ObjectSample RolloutCore<Engine>::sample(ContactSummary* summary, FingertipFrame
 }
 
 template <typename Engine>
+void RolloutCore<Engine>::sampleParts(FingertipFrame* frame) const {
+  const int parts = world_.partCount();
+  samples_.resize(static_cast<std::size_t>(parts));
+  if constexpr (is_multi_part_engine_v<Engine>) {
+    engine_.contacts(summaries_, frame);
+    for (int k = 0; k < parts; ++k)
+      samples_[static_cast<std::size_t>(k)] =
+          objectSample(engine_.time(), bodyOf(k), summaries_[static_cast<std::size_t>(k)]);
+  } else {
+    summaries_.resize(1);
+    samples_[0] = sample(&summaries_[0], frame);
+    return;
+  }
+  if (frame) activationAt(engine_.time(), frame->activation);
+}
+
+template <typename Engine>
+std::vector<BodyState> RolloutCore<Engine>::partStarts(const RolloutRequest& request) const {
+  const int parts = world_.partCount();
+  DELTAARRAY_CHECK(static_cast<int>(request.otherStarts.size()) == parts - 1,
+                   "ArraySimulator::rollout: expected one start per part beside the object ("
+                       << parts - 1 << ", RolloutRequest::otherStarts), got "
+                       << request.otherStarts.size());
+  std::vector<BodyState> starts;
+  starts.push_back(startState(0, request.start));
+  if (parts == 1) return starts;
+  std::vector<PlanarShape> shapes;
+  std::vector<Pose2> poses;
+  for (int k = 0; k < parts; ++k) {
+    const ObjectStart& s = k == 0 ? request.start : request.otherStarts[std::size_t(k - 1)];
+    if (k > 0) starts.push_back(startState(k, s));
+    shapes.push_back(world_.part(k).footprintShape());
+    poses.emplace_back(s.position, s.yaw);
+  }
+  for (int a = 0; a < parts; ++a)
+    for (int b = a + 1; b < parts; ++b) {
+      const std::size_t ia = static_cast<std::size_t>(a), ib = static_cast<std::size_t>(b);
+      DELTAARRAY_CHECK(!shapeGap(shapes[ia], poses[ia], shapes[ib], poses[ib]).overlap,
+                       "ArraySimulator::rollout: parts " << a << " and " << b
+                                                         << " overlap at the start (hint: "
+                                                            "move one; parts may touch)");
+    }
+  return starts;
+}
+
+template <typename Engine>
 bool RolloutCore<Engine>::yieldStep(double step) {
   Mat3 R;
   Vec3 p;
-  objectPose(R, p);
+  objectPose(0, R, p);
   commandedFingertips(engine_.time(), P_, V_);
   const bool changed = yieldFingertips(world_.object, R, p, P_, world_.fingertipRadius, yieldDepth_,
                                        world_.yield.recoverySpeed * step, yieldOffsets_);
@@ -528,7 +623,9 @@ RolloutResult RolloutCore<Engine>::runRollout(const RolloutRequest& request) {
   yieldOffsets_.setZero();
   yielded_ = false;
   invalidateFingertipCache();
-  const BodyState start = startState(request.start);
+  const int parts = world_.partCount();
+  const std::vector<BodyState> starts = partStarts(request);
+  const BodyState& start = starts.front();
   if (faulted_.anyWeak()) {
     // The lags start on their targets at t = 0, where startState() put them.
     controllerSetpoints(0.0, P_, V_);
@@ -537,7 +634,15 @@ RolloutResult RolloutCore<Engine>::runRollout(const RolloutRequest& request) {
     invalidateFingertipCache();
   }
   try {
-    engine_.reset(start, motion);
+    if constexpr (is_multi_part_engine_v<Engine>) {
+      if (parts > 1) {
+        engine_.reset(starts, motion);
+      } else {
+        engine_.reset(start, motion);
+      }
+    } else {
+      engine_.reset(start, motion);
+    }
     if constexpr (has_engine_depth_at_force<Engine>::value) {
       // The engine's own contact law, mapped by reset(): where its force reaches the limit.
       if (world_.yield.limited()) {
@@ -555,10 +660,28 @@ RolloutResult RolloutCore<Engine>::runRollout(const RolloutRequest& request) {
     throw;
   }
   result.trajectory.reserve(static_cast<std::size_t>(request.ticks) + 1);
+  result.otherTrajectories.resize(static_cast<std::size_t>(parts - 1));
+  for (ObjectTrajectory& other : result.otherTrajectories)
+    other.reserve(static_cast<std::size_t>(request.ticks) + 1);
   FingertipFrame frame;
   FingertipFrame* const record = request.recordFingertips ? &frame : nullptr;
   if (record) result.fingertips.reserve(static_cast<std::size_t>(request.ticks) + 1);
-  result.trajectory.push_back(sample(nullptr, record));
+  // The other parts' samples of this instant (samples_), and the part-to-part overlap.
+  auto recordOthers = [&] {
+    for (int k = 1; k < parts; ++k)
+      result.otherTrajectories[static_cast<std::size_t>(k - 1)].push_back(
+          samples_[static_cast<std::size_t>(k)]);
+    if constexpr (is_multi_part_engine_v<Engine>)
+      result.maxPartPenetration =
+          std::max(result.maxPartPenetration, engine_.partContacts().maxPenetration);
+  };
+  if (parts == 1) {
+    result.trajectory.push_back(sample(nullptr, record));
+  } else {
+    sampleParts(record);
+    result.trajectory.push_back(samples_.front());
+    recordOthers();
+  }
   if (record) result.fingertips.push_back(frame);
 
   const Box2 bounds = arrayBounds();
@@ -567,9 +690,12 @@ RolloutResult RolloutCore<Engine>::runRollout(const RolloutRequest& request) {
     result.failedTick = tick;
     result.message = std::move(why);
   };
+  // In flight: the object (part 0) touches no fingertip.
   bool airborne = engine_.contacts().contacts == 0;
-  prevLocal_.setConstant(deltas_, 3, std::numeric_limits<double>::quiet_NaN());
-  tunnellingFingertip();
+  prevLocal_.assign(static_cast<std::size_t>(parts),
+                    PointMatrix::Constant(deltas_, 3, std::numeric_limits<double>::quiet_NaN()));
+  int tunnelPart = 0;
+  tunnellingFingertip(tunnelPart);
   int tunnel = -1;
   double yieldTime = 0.0;  // when the yield offsets were last updated, s
   double lagTime = 0.0;    // when the weak fingertips' lags were last advanced, s
@@ -605,7 +731,7 @@ RolloutResult RolloutCore<Engine>::runRollout(const RolloutRequest& request) {
         const bool nowAirborne = engine_.contacts().contacts == 0;
         if (now > t0) result.airborneTime += 0.5 * (now - t0) * (airborne + nowAirborne);
         airborne = nowAirborne;
-        if ((tunnel = tunnellingFingertip()) >= 0) break;
+        if ((tunnel = tunnellingFingertip(tunnelPart)) >= 0) break;
       }
     } catch (const std::exception& e) {
       stop(RolloutStatus::kDiverged, tick, std::string("engine failed: ") + e.what());
@@ -616,31 +742,64 @@ RolloutResult RolloutCore<Engine>::runRollout(const RolloutRequest& request) {
       break;
     }
     if (tunnel >= 0) {
+      const std::string into = parts == 1 ? "the object" : "part " + std::to_string(tunnelPart);
       stop(RolloutStatus::kTunnelled, tick,
-           "fingertip " + std::to_string(tunnel) + " passed into the object within one " +
+           "fingertip " + std::to_string(tunnel) + " passed into " + into + " within one " +
                "engine step of " + std::to_string(engine_.lastStepSize()) +
                " s (hint: smaller steps, or a slower object)");
       break;
     }
-    if (!allFinite(engine_.body())) {
-      stop(RolloutStatus::kDiverged, tick, "non-finite state");
+    int nonFinite = -1;
+    for (int k = 0; k < parts && nonFinite < 0; ++k)
+      if (!allFinite(bodyOf(k))) nonFinite = k;
+    if (nonFinite >= 0) {
+      stop(RolloutStatus::kDiverged, tick,
+           parts == 1 ? std::string("non-finite state")
+                      : "non-finite state of part " + std::to_string(nonFinite));
       break;
     }
     ContactSummary cs;
-    const ObjectSample smp = sample(&cs, record);
-    if (!smp.allFinite()) {
+    ObjectSample smp;
+    bool finite = true;
+    if (parts == 1) {
+      smp = sample(&cs, record);
+      finite = smp.allFinite();
+    } else {
+      sampleParts(record);
+      smp = samples_.front();
+      cs = summaries_.front();
+      for (const ObjectSample& other : samples_)
+        finite = finite && other.allFinite();
+    }
+    if (!finite) {
       stop(RolloutStatus::kDiverged, tick, "non-finite acceleration or contact force");
       break;
     }
     fingertips(smp.t, P_, V_);
-    const TerminationContext context{bounds, P_.col(2).minCoeff(), world_.fingertipRadius,
-                                     cs.maxPenetration};
-    const std::optional<Termination> end = checkTermination(smp, context, world_.termination);
+    // The first part whose rules end the rollout (a diverged one first: its sample is not a
+    // result).
+    std::optional<Termination> end;
+    int endPart = 0;
+    for (int k = 0; k < parts; ++k) {
+      const std::size_t ik = static_cast<std::size_t>(k);
+      const TerminationContext context{
+          bounds, P_.col(2).minCoeff(), world_.fingertipRadius,
+          parts == 1 ? cs.maxPenetration : summaries_[ik].maxPenetration};
+      std::optional<Termination> e =
+          checkTermination(parts == 1 ? smp : samples_[ik], context, world_.termination);
+      if (e && (!end || e->status == RolloutStatus::kDiverged)) {
+        end = std::move(e);
+        endPart = k;
+      }
+      if (end && end->status == RolloutStatus::kDiverged) break;
+    }
+    if (end && parts > 1) end->message = "part " + std::to_string(endPart) + ": " + end->message;
     if (end && end->status == RolloutStatus::kDiverged) {  // the sample is not a result
       stop(end->status, tick, end->message);
       break;
     }
     result.trajectory.push_back(smp);
+    if (parts > 1) recordOthers();
     if (record) result.fingertips.push_back(frame);
     result.ticksCompleted = tick;
     if (end) {
@@ -653,8 +812,12 @@ RolloutResult RolloutCore<Engine>::runRollout(const RolloutRequest& request) {
         break;
       }
     }
-    if (request.onTick && tick < request.ticks) {
-      request.onTick(tick, smp);
+    if ((request.onTick || request.onPartsTick) && tick < request.ticks) {
+      if (request.onTick) request.onTick(tick, smp);
+      if (request.onPartsTick) {
+        if (parts == 1) samples_.assign(1, smp);
+        request.onPartsTick(tick, samples_);
+      }
       invalidateFingertipCache();
     }
   }

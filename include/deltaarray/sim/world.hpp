@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
@@ -51,11 +53,24 @@ struct ContactModel {
 
 /// Everything simulated that is not the controller. Defaults are the measured scene of
 /// docs/physics.md.
+///
+/// Several parts (issue 28): `object` is part 0 and `otherParts` the parts beside it, part k
+/// >= 1 being otherParts[k - 1]; they touch each other by `partContact`. Every part is a free
+/// body of its own; an engine that cannot hold several refuses such a world (its constructor
+/// says so).
 struct World {
-  ObjectSpec object = ObjectSpec::cuboid(0.1, 0.1, 0.01, 0.1);  ///< the carried object
-  double fingertipRadius = 0.006;                               ///< fingertip sphere radius, m
-  ContactModel contact;                                         ///< fingertip-object contact
-  double gravity = 9.81;                                        ///< m/s^2, along -z
+  ObjectSpec object = ObjectSpec::cuboid(0.1, 0.1, 0.01, 0.1);  ///< the carried object: part 0
+  /// The parts carried beside object (default: none): part k >= 1 is otherParts[k - 1].
+  std::vector<ObjectSpec> otherParts;
+  /// The contact between two parts (their side faces, or a part pushed onto another): the
+  /// same law as the fingertips' (ContactModel).
+  ContactModel partContact;
+  /// A constant force on each part at its centre of mass, world frame, N: a pusher, or a
+  /// test's load. Empty (the default): none; otherwise one entry per part (partCount()).
+  std::vector<Vec3> appliedForces;
+  double fingertipRadius = 0.006;  ///< fingertip sphere radius, m
+  ContactModel contact;            ///< fingertip-object contact
+  double gravity = 9.81;           ///< m/s^2, along -z
   /// Length of one control tick, s: the interval at which the trajectory is recorded and
   /// statuses are checked. 0.05 s is CoppeliaSim's default time step, so 400 ticks = 20 s.
   double tickLength = 0.05;
@@ -71,11 +86,28 @@ struct World {
   /// When a rollout stops (tip angle, penetration bound).
   TerminationOptions termination;
 
-  /// @throws invalid_argument for any invalid value (see each field), or baseZOffsets and
-  ///   faults not sized for @p deltas.
+  /// The number of parts: 1 + otherParts.size().
+  int partCount() const { return 1 + static_cast<int>(otherParts.size()); }
+  /// Part @p k (0: object). @throws invalid_argument for k outside [0, partCount()).
+  const ObjectSpec& part(int k) const {
+    checkIndex(k, partCount(), "World::part", "part index");
+    return k == 0 ? object : otherParts[static_cast<std::size_t>(k - 1)];
+  }
+
+  /// @throws invalid_argument for any invalid value (see each field), baseZOffsets and
+  ///   faults not sized for @p deltas, or appliedForces neither empty nor one finite force per
+  ///   part.
   void validate(int deltas) const {
     constexpr const char* kWhere = "World";
     object.validate();
+    for (const ObjectSpec& other : otherParts)
+      other.validate();
+    partContact.validate();
+    DELTAARRAY_CHECK(appliedForces.empty() || static_cast<int>(appliedForces.size()) == partCount(),
+                     kWhere << ": appliedForces must be empty or have one entry per part ("
+                            << partCount() << "), got " << appliedForces.size());
+    for (const Vec3& f : appliedForces)
+      checkAllFinite(f, kWhere, "appliedForces (N)");
     checkPositive(fingertipRadius, kWhere, "fingertipRadius (m)");
     contact.validate();
     checkNonNegative(gravity, kWhere, "gravity (m/s^2)");

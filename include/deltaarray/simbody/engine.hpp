@@ -256,6 +256,11 @@ inline Engine::Engine(const World& world, int fingertips, const FingertipSource&
       forces_(system_) {
   world.validate(fingertips);
   options_.validate();
+  DELTAARRAY_CHECK(world.otherParts.empty(),
+                   "simbody::Engine: the world has "
+                       << world.partCount()
+                       << " parts, but this engine holds one: its part-to-part contact is not "
+                          "built yet (hint: the MuJoCo engine holds several)");
   SimTK::Force::UniformGravity(forces_, matter_, SimTK::Vec3(0, 0, -world.gravity));
   // The body frame sits at the shape's geometric centre (the contact geometry, the sample's
   // position and the start pose all refer to it); the centre of mass at spec_.comOffset.
@@ -274,6 +279,11 @@ inline Engine::Engine(const World& world, int fingertips, const FingertipSource&
           : SimTK::MassProperties(spec_.mass, SimTK::Vec3(0), central));
   object_ =
       SimTK::MobilizedBody::Free(matter_.Ground(), SimTK::Transform(), body, SimTK::Transform());
+  // A constant force at the centre of mass (World::appliedForces).
+  if (!world.appliedForces.empty()) {
+    const Vec3& f = world.appliedForces.front();
+    SimTK::Force::ConstantForce(forces_, object_, com, SimTK::Vec3(f.x(), f.y(), f.z()));
+  }
   contact_ = new FingertipContactForce(object_, spec_, radius_, world.contact, source);
   SimTK::Force::Custom(forces_, contact_);  // the force subsystem owns contact_
   defaultState_ = system_.realizeTopology();
