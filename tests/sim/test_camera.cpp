@@ -1,11 +1,16 @@
 // The simulated camera (sim/camera.hpp): frames exactly 1 / rate apart and delivered a latency
 // later, the truth interpolated between ticks, the noise's standard deviations and the dropout
 // fraction over many frames, independence of the tick length and of the dropout draws,
-// determinism for a seed, and every bad input.
+// determinism for a seed, and every bad input. The one-part camera's frames are its documented
+// draw sequence bit for bit (it shares MultiPartCamera's machinery since issue 28), and the
+// N-part camera: a detection per visible part with its shape class, shuffled, dropouts per
+// detection, empty frames, determinism and its bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <vector>
 
 #include "deltaarray/sim/camera.hpp"
@@ -351,6 +356,283 @@ TEST(Camera, BadInput) {
   // The failed calls changed nothing: the stream goes on.
   camera.observe(1.2, Pose2());
   EXPECT_EQ(camera.drain(1.2).size(), 5u);  // frames 30 .. 34, captured 1 .. 1.1333 s
+}
+
+// The one-part camera, bit for bit, against its documented draws (the class comment): per
+// frame one uniform (the dropout) and three normals from Rng(seed), the truth interpolated
+// between the two observe() calls around the capture time. This pins the seeded outputs the
+// experiments rely on; it passed on the camera before it was built on detail::CameraCore (and
+// the frames of 72 configurations and of CameraLoop were compared byte for byte across that
+// change).
+TEST(Camera, OnePartFramesAreTheDocumentedDrawsBitForBit) {
+  for (double dropout : {0.0, 0.3}) {
+    for (double tick : {0.001, 0.007, 0.04}) {
+      CameraOptions o;
+      o.seed = 21;
+      o.dropoutProbability = dropout;
+      o.startTime = 0.013;
+      SimulatedCamera camera(o);
+      auto truth = [](double t) {
+        return Pose2(0.1 + 0.04 * t, 0.12 - 0.03 * t, wrapAngle(3.0 + 1.5 * t));
+      };
+      Rng rng(o.seed);
+      std::vector<PoseMeasurement> expected;
+      std::int64_t k = 0;
+      double prev = 0.0;
+      for (long step = 0;; ++step) {
+        const double t = 0.2 + static_cast<double>(step) * tick;
+        if (t > 3.0) break;
+        camera.observe(t, truth(t));
+        if (step == 0) {
+          while (camera.captureTime(k) < t)
+            ++k;
+        }
+        for (double tk = camera.captureTime(k); tk <= t; tk = camera.captureTime(++k)) {
+          const bool lost = rng.uniform01() < dropout;
+          const double nx = rng.normal(), ny = rng.normal(), nh = rng.normal();
+          if (lost) continue;
+          const Pose2 seen =
+              step == 0 ? truth(t) : interpolate(truth(prev), truth(t), (tk - prev) / (t - prev));
+          PoseMeasurement m;
+          m.captureTime = tk;
+          m.arrivalTime = tk + o.latency;
+          m.frame = k;
+          m.pose = Pose2(seen.x + o.positionNoise * nx, seen.y + o.positionNoise * ny,
+                         wrapAngle(seen.yaw + o.headingNoise * nh));
+          expected.push_back(m);
+        }
+        prev = t;
+      }
+      const std::vector<PoseMeasurement> got = camera.drain(3.0);
+      ASSERT_GT(got.size(), 40u);
+      ASSERT_LE(got.size(), expected.size());
+      EXPECT_EQ(got.size() + camera.pending(), expected.size());
+      for (std::size_t i = 0; i < got.size(); ++i) {
+        EXPECT_EQ(got[i].frame, expected[i].frame);
+        EXPECT_EQ(got[i].captureTime, expected[i].captureTime);
+        EXPECT_EQ(got[i].arrivalTime, expected[i].arrivalTime);
+        EXPECT_TRUE(deltaarray::test::sameUpToContraction(got[i].pose.x, expected[i].pose.x, 1.0));
+        EXPECT_TRUE(deltaarray::test::sameUpToContraction(got[i].pose.y, expected[i].pose.y, 1.0));
+        EXPECT_TRUE(
+            deltaarray::test::sameUpToContraction(got[i].pose.yaw, expected[i].pose.yaw, 4.0));
+      }
+    }
+  }
+}
+
+// N parts on lines of their own (part i at y = 0.05 i), headings turning.
+Pose2 partTruth(double t, std::size_t i) {
+  const double s = static_cast<double>(i);
+  return Pose2(0.02 + 0.03 * t + 0.01 * s, 0.05 * s, wrapAngle(0.4 * s + (0.2 + 0.1 * s) * t));
+}
+
+// Every frame of an N-part camera fed partTruth at ticks of @p tick up to @p end (copied out of
+// the views).
+struct CopiedFrame {
+  DetectionFrame header;
+  std::vector<PartDetection> detections;
+};
+std::vector<CopiedFrame> runMultiCamera(MultiPartCamera& camera, double tick, double end) {
+  std::vector<CopiedFrame> out;
+  std::vector<Pose2> truths(camera.parts());
+  for (long k = 0;; ++k) {
+    const double t = static_cast<double>(k) * tick;
+    if (t > end) break;
+    for (std::size_t i = 0; i < truths.size(); ++i)
+      truths[i] = partTruth(t, i);
+    camera.observe(t, truths);
+    camera.deliver(t, [&](const DetectionFrame& f) {
+      out.push_back({f, std::vector<PartDetection>(f.begin(), f.end())});
+      out.back().header.detections = nullptr;  // the view dies with the call
+    });
+  }
+  return out;
+}
+
+TEST(MultiPartCamera, WithOnePartItIsTheOnePartCamera) {
+  CameraOptions o;
+  o.seed = 17;
+  o.dropoutProbability = 0.2;
+  SimulatedCamera one(o);
+  MultiPartCamera multi(o, {3});
+  std::vector<PoseMeasurement> a;
+  std::vector<PartDetection> b;
+  std::size_t emptyFrames = 0;
+  for (long k = 0; k <= 1000; ++k) {
+    const double t = 0.003 * static_cast<double>(k);
+    one.observe(t, partTruth(t, 0));
+    multi.observe(t, {partTruth(t, 0)});
+    one.deliver(t, [&](const PoseMeasurement& m) { a.push_back(m); });
+    multi.deliver(t, [&](const DetectionFrame& f) {
+      ASSERT_LE(f.size(), 1u);
+      emptyFrames += f.size() == 0 ? 1 : 0;
+      for (const PartDetection& d : f)
+        b.push_back(d);
+    });
+  }
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_GT(emptyFrames, 0u);  // dropped frames are handed out empty
+  EXPECT_EQ(static_cast<std::int64_t>(emptyFrames + b.size() + multi.pendingFrames()),
+            multi.framesCaptured());
+  EXPECT_EQ(one.framesDropped(), multi.detectionsDropped());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].frame, b[i].measurement.frame);
+    EXPECT_EQ(a[i].arrivalTime, b[i].measurement.arrivalTime);
+    EXPECT_EQ(a[i].pose.x, b[i].measurement.pose.x);
+    EXPECT_EQ(a[i].pose.y, b[i].measurement.pose.y);
+    EXPECT_EQ(a[i].pose.yaw, b[i].measurement.pose.yaw);
+    EXPECT_EQ(b[i].shapeClass, 3);
+    EXPECT_EQ(b[i].truePart, 0);
+  }
+}
+
+TEST(MultiPartCamera, AFrameReportsEveryPartOnceWithItsClassInAShuffledOrder) {
+  CameraOptions o = noiseless();
+  o.seed = 4;
+  MultiPartCamera camera(o, {0, 1, 1});
+  EXPECT_EQ(camera.parts(), 3u);
+  EXPECT_EQ(camera.shapeClass(2), 1);
+  const std::vector<CopiedFrame> frames = runMultiCamera(camera, 0.002, 20.0);
+  ASSERT_EQ(frames.size(), 599u);  // frames 0 .. 598 arrived by 20 s
+  std::map<std::vector<int>, int> orders;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const CopiedFrame& f = frames[k];
+    EXPECT_EQ(f.header.frame, static_cast<std::int64_t>(k));
+    EXPECT_DOUBLE_EQ(f.header.captureTime, static_cast<double>(k) / 30.0);
+    EXPECT_NEAR(f.header.arrivalTime - f.header.captureTime, 0.05, 1e-12);
+    ASSERT_EQ(f.detections.size(), 3u);
+    std::vector<int> order;
+    for (const PartDetection& d : f.detections) {
+      ASSERT_GE(d.truePart, 0);
+      ASSERT_LT(d.truePart, 3);
+      const auto i = static_cast<std::size_t>(d.truePart);
+      order.push_back(d.truePart);
+      EXPECT_EQ(d.shapeClass, camera.shapeClass(i));
+      EXPECT_EQ(d.measurement.frame, f.header.frame);
+      EXPECT_EQ(d.measurement.captureTime, f.header.captureTime);
+      const Pose2 truth = partTruth(d.measurement.captureTime, i);
+      EXPECT_NEAR(d.measurement.pose.x, truth.x, 1e-12);
+      EXPECT_NEAR(d.measurement.pose.y, truth.y, 1e-12);
+      EXPECT_NEAR(wrapAngle(d.measurement.pose.yaw - truth.yaw), 0.0, 1e-12);
+    }
+    std::vector<int> sorted = order;
+    std::sort(sorted.begin(), sorted.end());
+    EXPECT_EQ(sorted, (std::vector<int>{0, 1, 2}));  // each part once
+    ++orders[order];
+  }
+  // All 3! orders, each about a sixth of the time (binomial sd sqrt(599 / 6 * 5 / 6) = 9.1).
+  ASSERT_EQ(orders.size(), 6u);
+  for (const auto& [order, n] : orders)
+    EXPECT_NEAR(n, 599.0 / 6.0, 40.0) << order[0] << order[1] << order[2];
+}
+
+TEST(MultiPartCamera, DetectionsAreDroppedIndependentlyAndEmptyFramesDelivered) {
+  CameraOptions o;
+  o.seed = 8;
+  o.dropoutProbability = 0.5;
+  MultiPartCamera camera(o, {0, 0});
+  const std::vector<CopiedFrame> frames = runMultiCamera(camera, 0.01, 400.0);
+  const double n = static_cast<double>(frames.size());
+  ASSERT_GT(n, 11900.0);
+  std::size_t counts[3] = {0, 0, 0};
+  for (const CopiedFrame& f : frames)
+    ++counts[f.detections.size()];
+  // Independent halves: 0, 1 and 2 detections a quarter, a half, a quarter of the frames
+  // (binomial sd <= 0.0046: 0.02 is more than 4).
+  EXPECT_NEAR(static_cast<double>(counts[0]) / n, 0.25, 0.02);
+  EXPECT_NEAR(static_cast<double>(counts[1]) / n, 0.50, 0.02);
+  EXPECT_NEAR(static_cast<double>(counts[2]) / n, 0.25, 0.02);
+  EXPECT_EQ(camera.framesDelivered(), static_cast<std::int64_t>(frames.size()));
+  EXPECT_EQ(camera.framesCaptured(),
+            camera.framesDelivered() + static_cast<std::int64_t>(camera.pendingFrames()));
+  std::int64_t delivered = 0;
+  for (const CopiedFrame& f : frames)
+    delivered += static_cast<std::int64_t>(f.detections.size());
+  EXPECT_EQ(camera.detectionsDelivered(), delivered);
+}
+
+TEST(MultiPartCamera, APartsNoiseDoesNotDependOnTheDropoutsAndIsSeeded) {
+  CameraOptions all;
+  all.seed = 12;
+  CameraOptions some = all;
+  some.dropoutProbability = 0.4;
+  MultiPartCamera a(all, {0, 1, 2}), b(some, {0, 1, 2}), c(some, {0, 1, 2});
+  const std::vector<CopiedFrame> full = runMultiCamera(a, 0.004, 3.0);
+  const std::vector<CopiedFrame> thinned = runMultiCamera(b, 0.004, 3.0);
+  const std::vector<CopiedFrame> again = runMultiCamera(c, 0.004, 3.0);
+  ASSERT_EQ(full.size(), thinned.size());
+  ASSERT_EQ(thinned.size(), again.size());
+  std::size_t seen = 0;
+  for (std::size_t k = 0; k < thinned.size(); ++k) {
+    ASSERT_EQ(thinned[k].detections.size(), again[k].detections.size());
+    for (std::size_t j = 0; j < thinned[k].detections.size(); ++j) {
+      const PartDetection& d = thinned[k].detections[j];
+      const PartDetection& e = again[k].detections[j];  // the same seed: the same frames
+      EXPECT_EQ(d.truePart, e.truePart);
+      EXPECT_EQ(d.measurement.pose.x, e.measurement.pose.x);
+      EXPECT_EQ(d.measurement.pose.yaw, e.measurement.pose.yaw);
+      for (const PartDetection& f : full[k].detections) {  // the same noise without dropouts
+        if (f.truePart != d.truePart) continue;
+        EXPECT_EQ(f.measurement.pose.x, d.measurement.pose.x);
+        EXPECT_EQ(f.measurement.pose.y, d.measurement.pose.y);
+        EXPECT_EQ(f.measurement.pose.yaw, d.measurement.pose.yaw);
+        ++seen;
+      }
+    }
+  }
+  EXPECT_GT(seen, full.size());
+  EXPECT_LT(seen, 3 * full.size());
+  CameraOptions other = some;
+  other.seed = 13;
+  MultiPartCamera d(other, {0, 1, 2});
+  const std::vector<CopiedFrame> z = runMultiCamera(d, 0.004, 3.0);
+  bool differs = false;
+  for (std::size_t k = 0; k < z.size() && !differs; ++k)
+    differs = z[k].detections.size() != thinned[k].detections.size();
+  EXPECT_TRUE(differs);
+}
+
+TEST(MultiPartCamera, BadInput) {
+  expectInvalid([] { MultiPartCamera c(CameraOptions{}, {}); },
+                "MultiPartCamera: expected at least one part's shape class, got none");
+  expectInvalid(
+      [] {
+        MultiPartCamera c(CameraOptions{}, {0, -2});
+      },
+      "MultiPartCamera: shape class of part 1 must be >= 0, got -2");
+  CameraOptions bad;
+  bad.rate = 0.0;
+  expectInvalid([&] { MultiPartCamera c(bad, {0}); },
+                "CameraOptions: rate (frames/s) must be finite and > 0");
+  MultiPartCamera camera(CameraOptions{}, {0, 1});
+  expectInvalid([&] { camera.shapeClass(2); },
+                "MultiPartCamera::shapeClass: part index must be in [0, 2), got 2");
+  expectInvalid([&] { camera.observe(0.0, {Pose2()}); },
+                "MultiPartCamera::observe: expected one true pose per part, 2, got 1");
+  expectInvalid(
+      [&] {
+        camera.observe(0.0, {Pose2(), Pose2(kNaN, 0.0, 0.0)});
+      },
+      "MultiPartCamera::observe: true pose must be finite");
+  expectInvalid(
+      [&] {
+        camera.observe(kInf, {Pose2(), Pose2()});
+      },
+      "MultiPartCamera::observe: time t (s) must be finite");
+  expectInvalid([&] { camera.deliver(0.0, [](const DetectionFrame&) {}); },
+                "MultiPartCamera::deliver: frames due by t = 0");
+  camera.observe(1.0, {Pose2(), Pose2()});
+  expectInvalid(
+      [&] {
+        camera.observe(0.5, {Pose2(), Pose2()});
+      },
+      "MultiPartCamera::observe: time must not go backwards, got 0.5 after 1");
+  EXPECT_EQ(camera.deliver(1.05, [](const DetectionFrame&) {}), 1);
+  expectInvalid([&] { camera.deliver(1.0, [](const DetectionFrame&) {}); },
+                "MultiPartCamera::deliver: time must not go backwards, got 1 after 1.05");
+  // The failed calls changed nothing.
+  camera.observe(1.2, {Pose2(), Pose2()});
+  EXPECT_EQ(camera.deliver(1.2, [](const DetectionFrame&) {}), 4);  // frames 31 .. 34
 }
 
 }  // namespace camera_test
