@@ -1,6 +1,6 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 list(REMOVE_ITEM sources ${CMAKE_CURRENT_SOURCE_DIR}/test_batched_tick.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/test_control_loops.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/test_control_loops.cpp ${CMAKE_CURRENT_SOURCE_DIR}/test_part_tracker.cpp)
 deltaarray_test(test_control SOURCES ${sources})
 # Every TU of this executable guards Eigen's heap allocations (see test_no_allocation.cpp).
 deltaarray_guard_allocations(test_control)
@@ -11,6 +11,10 @@ deltaarray_guard_allocations(test_control)
 # At -O0 the four loops took 94 % of the one program's 78.8 s run.
 deltaarray_test(test_control_loops SOURCES test_control_loops.cpp)
 deltaarray_sanitizer_optimize(test_control_loops)
+# The part tracker (issue 28: one camera, many parts) needs only the camera and the estimator,
+# not the controllers: a small program of its own, its allocations counted (counting_new.hpp).
+deltaarray_test(test_part_tracker SOURCES test_part_tracker.cpp)
+deltaarray_guard_allocations(test_part_tracker)
 # The batched tick against its per-delta definition: some fifty controller types, so most of
 # the module's compile time (clang ASan+UBSan: 118 CPU s at -O1, 31 at -O0) and little run
 # time (1.9 s at -O0). Its own program: built beside test_control, and at -O0 under sanitizers.
