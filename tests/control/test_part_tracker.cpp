@@ -279,7 +279,9 @@ TEST(PartTracker, TheAssignmentIsOptimalAndIndependentOfTheReportOrder) {
     EXPECT_NEAR(costOf(tracks, dets, got.detectionOfTrack, o), best, 1e-12) << "trial " << trial;
     for (std::size_t j = 0; j < nd; ++j) {
       const int i = got.trackOfDetection[j];
-      if (i >= 0) EXPECT_EQ(got.detectionOfTrack[static_cast<std::size_t>(i)], static_cast<int>(j));
+      if (i >= 0) {
+        EXPECT_EQ(got.detectionOfTrack[static_cast<std::size_t>(i)], static_cast<int>(j));
+      }
     }
     partial += got.matched < std::min(nt, nd) ? 1 : 0;
     // The same detections reversed: the same part for every track, the same estimates.

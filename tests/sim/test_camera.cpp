@@ -592,6 +592,37 @@ TEST(MultiPartCamera, APartsNoiseDoesNotDependOnTheDropoutsAndIsSeeded) {
   EXPECT_TRUE(differs);
 }
 
+TEST(MultiPartCamera, FramesInFlightBeyondTheBufferKeepTheirOrderAndDetections) {
+  CameraOptions o = noiseless();
+  o.rate = 100.0;
+  o.latency = 1.0;
+  o.dropoutProbability = 0.3;
+  o.seed = 6;
+  MultiPartCamera camera(o, {0, 1, 0});
+  camera.observe(0.0, {partTruth(0.0, 0), partTruth(0.0, 1), partTruth(0.0, 2)});
+  camera.observe(5.0, {partTruth(5.0, 0), partTruth(5.0, 1), partTruth(5.0, 2)});  // 500 frames
+  EXPECT_EQ(camera.pendingFrames(), 501u);
+  std::int64_t next = 0;
+  std::int64_t detections = 0;
+  const int n = camera.deliver(5.0, [&](const DetectionFrame& f) {
+    EXPECT_EQ(f.frame, next++);
+    for (const PartDetection& d : f) {
+      const Pose2 truth0 = partTruth(0.0, static_cast<std::size_t>(d.truePart));
+      const Pose2 truth5 = partTruth(5.0, static_cast<std::size_t>(d.truePart));
+      const Pose2 truth = interpolate(truth0, truth5, f.captureTime / 5.0);
+      EXPECT_NEAR(d.measurement.pose.x, truth.x, 1e-12);
+      EXPECT_NEAR(d.measurement.pose.y, truth.y, 1e-12);
+      EXPECT_EQ(d.shapeClass, camera.shapeClass(static_cast<std::size_t>(d.truePart)));
+      ++detections;
+    }
+  });
+  EXPECT_EQ(n, 401);  // captured by 4 s
+  EXPECT_EQ(camera.pendingFrames(), 100u);
+  EXPECT_EQ(camera.detectionsDelivered(), detections);
+  EXPECT_GT(detections, 401);
+  EXPECT_LT(detections, 3 * 401);
+}
+
 TEST(MultiPartCamera, BadInput) {
   expectInvalid([] { MultiPartCamera c(CameraOptions{}, {}); },
                 "MultiPartCamera: expected at least one part's shape class, got none");
