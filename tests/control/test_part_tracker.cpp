@@ -305,6 +305,22 @@ TEST(PartTracker, TheAssignmentIsOptimalAndIndependentOfTheReportOrder) {
   EXPECT_GT(partial, 20);  // the gate left pairs unmatched in many instances
 }
 
+TEST(PartTracker, TiesAreBrokenByTheCanonicalOrderNotTheReportOrder) {
+  // One track halfway between two detections: taking either costs the same. The one with the
+  // smaller x wins, whichever the camera reported first.
+  for (bool reversed : {false, true}) {
+    PartTracker tracker(PartTrackerOptions{}, 1, 2);
+    tracker.start({{0, 1, Pose2(0.25, 0.125, 0.0)}}, 0.0);
+    const Pose2 left(0.25 - 0.0078125, 0.125, 0.0), right(0.25 + 0.0078125, 0.125, 0.0);  // exact
+    const Frame f = reversed ? frameOf(0, {left, right}, {0, 0}, {7, 8})
+                             : frameOf(0, {right, left}, {0, 0}, {8, 7});
+    const FrameAssociation& a = tracker.update(f.view);
+    ASSERT_GE(a.detectionOfTrack[0], 0);
+    EXPECT_EQ(f.detections[static_cast<std::size_t>(a.detectionOfTrack[0])].truePart, 7);
+    EXPECT_EQ(a.unmatchedDetections, 1u);
+  }
+}
+
 TEST(PartTracker, HeadingsAreComparedUpToTheSymmetry) {
   // A square (4-fold) seen a quarter turn off matches and keeps its continuous heading; a
   // 1-fold part seen a quarter turn off is 0.09 m away at the default heading length: no match.
@@ -445,7 +461,8 @@ TEST(PartTracker, BadInput) {
   const Frame many = frameOf(1, {Pose2(), Pose2(), Pose2()}, {0, 0, 1}, {0, 0, 1});
   expectInvalid(
       [&] { tracker.update(many.view); },
-      "PartTracker::update: expected at most 2 detections per frame (the capacity), got 3");
+      "PartTracker::update: expected at most 2 detections per frame (the detection capacity), "
+      "got 3");
   const Frame nan = frameOf(1, {Pose2(0.0, kNaN, 0.0)}, {0}, {0});
   expectInvalid([&] { tracker.update(nan.view); },
                 "PartTracker::update: detected pose must be finite");

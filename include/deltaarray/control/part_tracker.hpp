@@ -121,11 +121,12 @@ struct FrameAssociation {
 ///   Chosen over an enumeration of permutations: its time is bounded (n^3 for n = tracks +
 ///   detections of a class, 4096 steps for 8 and 8) whatever the gate lets through, where an
 ///   enumeration with pruning degrades to 9^8 branches when many pairs are inside the gate.
-///   Its workspace is sized at construction for the capacity, so update() never allocates;
+///   Its workspace is sized at construction for the capacities, so update() never allocates;
 /// - ties are broken deterministically: the detections of a class are put in a canonical
 ///   order first (by x, then y, then heading, then report index), so that the association
 ///   does not depend on the order the camera reported them in, and among assignments of equal
-///   cost the method keeps the one its fixed scan order reaches first.
+///   cost the method keeps the one its fixed scan order reaches first (a track halfway between
+///   two detections takes the one first in the canonical order).
 ///
 /// A matched track fuses its detection, whose heading is first moved to the equivalent (under
 /// the symmetry) nearest the track's: a track of a square keeps a continuous heading. A track
@@ -141,24 +142,28 @@ struct FrameAssociation {
 /// follows part i of the list it was started with (countIdentitySwaps relies on it).
 class PartTracker {
  public:
-  /// An empty tracker that can hold up to @p capacity tracks and @p capacity detections per
-  /// frame: start() gives it its tracks.
+  /// An empty tracker that can hold up to @p capacity tracks and @p detectionCapacity
+  /// detections per frame (0: as many as tracks; more when the camera may see parts that are
+  /// not tracked): start() gives it its tracks.
   /// @throws invalid_argument for invalid @p options or a capacity of 0.
-  PartTracker(const PartTrackerOptions& options, std::size_t capacity)
-      : options_(options), capacity_(capacity) {
+  PartTracker(const PartTrackerOptions& options, std::size_t capacity,
+              std::size_t detectionCapacity = 0)
+      : options_(options),
+        capacity_(capacity),
+        detectionCapacity_(detectionCapacity == 0 ? capacity : detectionCapacity) {
     options.validate();
     DELTAARRAY_CHECK(capacity > 0, "PartTracker: capacity must be >= 1 (parts), got 0");
     estimators_.assign(capacity, PoseEstimator(options.estimator));
     parts_.reserve(capacity);
     classes_.reserve(capacity);
-    association_.trackOfDetection.reserve(capacity);
+    association_.trackOfDetection.reserve(detectionCapacity_);
     association_.detectionOfTrack.reserve(capacity);
     predicted_.resize(capacity);
     gate2_.resize(capacity);
-    order_.resize(capacity);
+    order_.resize(detectionCapacity_);
     rows_.resize(capacity);
-    cols_.resize(capacity);
-    const std::size_t k = 2 * capacity;  // tracks + detections of one class
+    cols_.resize(detectionCapacity_);
+    const std::size_t k = capacity + detectionCapacity_;  // tracks + detections of one class
     cost_.resize(k * k);
     u_.resize(k + 1);
     v_.resize(k + 1);
@@ -168,7 +173,8 @@ class PartTracker {
     used_.resize(k + 1);
   }
 
-  /// A tracker of @p parts (capacity parts.size()) started at @p startTime (s).
+  /// A tracker of @p parts (capacity and detection capacity parts.size()) started at
+  /// @p startTime (s).
   /// @throws invalid_argument as the constructor and start().
   PartTracker(const PartTrackerOptions& options, const std::vector<TrackedPart>& parts,
               double startTime)
@@ -231,7 +237,7 @@ class PartTracker {
   /// Associates @p frame's detections with the tracks and fuses the matched ones (see the
   /// class); returns what it did (valid until the next update() or start()). A frame
   /// captured before the start time is skipped. Allocation-free.
-  /// @throws invalid_argument before start(), for more detections than the capacity, a frame
+  /// @throws invalid_argument before start(), for more detections than detectionCapacity(), a frame
   ///   time outside the time range or an arrival before the capture, a frame captured before
   ///   the previous one, a detected pose outside the position range, or a shape class no
   ///   track has; nothing is changed then.
@@ -281,6 +287,8 @@ class PartTracker {
   std::size_t size() const { return parts_.size(); }
   /// The most tracks (and detections per frame) it can hold.
   std::size_t capacity() const { return capacity_; }
+  /// The most detections a frame may have.
+  std::size_t detectionCapacity() const { return detectionCapacity_; }
   /// Part @p i as it was started. @throws invalid_argument for @p i outside [0, size()).
   const TrackedPart& part(std::size_t i) const {
     checkTrack(i, "PartTracker::part");
@@ -333,9 +341,9 @@ class PartTracker {
 
   void checkFrame(const DetectionFrame& f) const {
     DELTAARRAY_CHECK(!parts_.empty(), kUpdate << ": no tracks (call start() first)");
-    DELTAARRAY_CHECK(f.size() <= capacity_, kUpdate << ": expected at most " << capacity_
-                                                    << " detections per frame (the capacity), got "
-                                                    << f.size());
+    DELTAARRAY_CHECK(f.size() <= detectionCapacity_,
+                     kUpdate << ": expected at most " << detectionCapacity_
+                             << " detections per frame (the detection capacity), got " << f.size());
     DELTAARRAY_CHECK(f.size() == 0 || f.detections != nullptr,
                      kUpdate << ": a frame of " << f.size() << " detections without their storage");
     checkTime(f.captureTime, kUpdate, "frame captureTime (s)");
@@ -483,6 +491,7 @@ class PartTracker {
 
   PartTrackerOptions options_;
   std::size_t capacity_ = 0;
+  std::size_t detectionCapacity_ = 0;
   std::vector<PoseEstimator> estimators_;  // capacity; the first size() are the tracks
   std::vector<TrackedPart> parts_;
   std::vector<int> classes_;  // the distinct shape classes, in the parts' order
