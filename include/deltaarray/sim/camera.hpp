@@ -429,8 +429,9 @@ class SimulatedCamera {
 /// (PartDetection::truePart); a controller must not use it.
 ///
 /// Frames are handed out in capture order by deliver(), as views into a ring buffer sized at
-/// construction for latency x rate frames of N detections, which grows only if a single
-/// observe() captures more: after construction nothing allocates.
+/// construction for latency x rate + 4 frames of N detections, which grows only if more are in
+/// flight at once (a tick longer than the latency): otherwise nothing allocates after
+/// construction.
 class MultiPartCamera {
  public:
   /// @param options the camera (CameraOptions::validate).
