@@ -21,6 +21,7 @@
 
 #include <cmath>
 #include <functional>
+#include <vector>
 
 namespace {
 
@@ -76,6 +77,42 @@ void BM_MujocoArray(benchmark::State& state) {
 }
 BENCHMARK_TEMPLATE(BM_MujocoArray, HexGrid<8, 8>)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_MujocoArray, HexGrid<16, 16>)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// Several parts (issue 28): range(0) parts of nine cells each in a 4 x 2 layout on a 16x16
+// hex array (0.15 m apart, 45 mm between neighbours), all carried by the uniform 2-phase field
+// (every fingertip gaits) for 1 s; they move together, so they do not touch. The goal: a 16x16
+// world with 8 parts at >= 10x real time on one core (sim_x >= 10).
+void BM_MujocoParts16x16(benchmark::State& state) {
+  using Grid = HexGrid<16, 16>;
+  const Grid grid;
+  const int parts = static_cast<int>(state.range(0));
+  const Uniform<Grid> ctrl = controller(grid, true);
+  test::ControllerSource<Uniform<Grid>> source(ctrl);
+  World world;
+  world.object = test::nineCells(grid);
+  world.otherParts.assign(static_cast<std::size_t>(parts - 1), world.object);
+  mujoco::Engine engine(world, Grid::kSize, source);
+  std::vector<BodyState> starts;
+  for (int k = 0; k < parts; ++k) {
+    const Vec2 at = grid.bounds().min() + Vec2(0.09 + 0.15 * (k % 4), 0.13 + 0.26 * (k / 4));
+    starts.push_back(test::levelStart(world.part(k), source, world.fingertipRadius, at, 0.0));
+  }
+  const FingertipMotion motion{test::peakSpeed(source, ctrl.period()), ctrl.period()};
+  long steps = 0;
+  double speed = 0.0;
+  for (auto _ : state) {
+    engine.reset(starts, motion);
+    for (int tick = 1; tick <= kTicks; ++tick)
+      while (engine.time() < tick * kTick)
+        if (const StepStatus st = engine.step(tick * kTick); !st.ok)
+          state.SkipWithError(st.message.c_str());
+    steps += engine.steps();
+    speed = (engine.body(parts - 1).position - starts.back().position).x() / (kTicks * kTick);
+    if (engine.partContacts().contacts > 0) state.SkipWithError("two parts touched");
+  }
+  report(state, steps, speed);
+}
+BENCHMARK(BM_MujocoParts16x16)->Arg(1)->Arg(8)->Unit(benchmark::kMillisecond);
 
 // The timestep and impedance sweep of docs/physics.md ("MuJoCo engine"): one iteration runs
 // the resting plate (4 s, 8x8, off-centre and turned), the 5 mm drop and 3 s of uniform-field
