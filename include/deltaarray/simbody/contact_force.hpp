@@ -21,6 +21,7 @@
 #include "deltaarray/sim/object.hpp"
 #include "deltaarray/sim/physics_engine.hpp"
 #include "deltaarray/sim/world.hpp"
+#include "deltaarray/simbody/contact_law.hpp"
 
 namespace deltaarray::simbody {
 
@@ -37,7 +38,8 @@ inline void toEigen(const SimTK::Transform& X, Mat3& R, Vec3& p) {
 /// The force element (a Force::Custom implementation) for all fingertips.
 ///
 /// Normal force: Hunt & Crossley, f_n = k x^{3/2} (1 + 3/2 c xdot) clamped at >= 0, in the
-/// form Simbody's HuntCrossleyForce uses (ContactModel). Friction opposes the tangential slip
+/// form Simbody's HuntCrossleyForce uses (ContactModel; simbody/contact_law.hpp, which the
+/// part-to-part contact of simbody/part_contact.hpp shares). Friction opposes the tangential slip
 /// velocity v_t with magnitude mu(s) f_n, s = |v_t| / v_tr:
 ///   mu(s) = mu_s s (2 - s)                              for s < 1,
 ///   mu(s) = mu_d + (mu_s - mu_d) / (1 + (s - 1)^2)      for s >= 1.
@@ -158,9 +160,6 @@ class FingertipContactForce : public SimTK::Force::Custom::Implementation {
       *frame = FingertipFrame::zero(static_cast<int>(P_.rows()), key.t);
       frame->positions = P_;
     }
-    const double k = params_.stiffness, c = params_.dissipation;
-    const double mus = params_.staticFriction, mud = params_.dynamicFriction;
-    const double vtr = params_.transitionVelocity;
     const Eigen::Index n = P_.rows();
     for (Eigen::Index i = 0; i < n; ++i) {
       const Vec3 tip = P_.row(i).transpose();
@@ -174,18 +173,10 @@ class FingertipContactForce : public SimTK::Force::Custom::Implementation {
       const Vec3 vRel = vObj - V_.row(i).transpose();  // object relative to fingertip
       const double xdot = vRel.dot(nrm);               // > 0: penetration growing
       const double x = sc.depth;
-      const double fe = k * x * std::sqrt(x);
-      const double fn = std::max(0.0, fe * (1.0 + 1.5 * c * xdot));  // finite inputs here
-      Vec3 f = -fn * nrm;  // fingertip pushes the object away
-      const Vec3 vt = vRel - xdot * nrm;
-      const double slip = vt.norm();
-      if (fn > 0.0 && mus > 0.0 && slip > 0.0) {
-        const double s = slip / vtr;
-        // mu(s) fn vt/|vt| (class docs): written without dividing by |vt| below vtr. With
-        // mu_s = mu_d the tail adds an exact 0: Coulomb's force, bit for bit.
-        const double mu = s < 1.0 ? mus : mud + (mus - mud) / (1.0 + (s - 1.0) * (s - 1.0));
-        f -= s < 1.0 ? (mu * fn * (2.0 - s) / vtr) * vt : (mu * fn / slip) * vt;
-      }
+      const double fe = hertzForce(params_, x);
+      const double fn = huntCrossleyForce(params_, fe, xdot);  // finite inputs here
+      Vec3 f = -fn * nrm;                                      // fingertip pushes the object away
+      addFriction(params_, fn, vRel - xdot * nrm, f);
       if (frame) {
         frame->forces.row(i) = f.transpose();
         frame->normals.row(i) = nrm.transpose();
