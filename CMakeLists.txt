@@ -61,7 +61,16 @@ set(deltaarray_engine_targets "")
 set(DELTAARRAY_HAS_SIMBODY OFF)
 if(DELTAARRAY_WITH_SIMBODY AND NOT DELTAARRAY_CORE_ONLY)
   find_package(Simbody 3.7 CONFIG QUIET)
-  if(Simbody_FOUND)
+  # libccd (Debian libccd-dev): the narrow phase of part-to-part contact
+  # (deltaarray/simbody/part_contact.hpp), which Simbody 3.7 has no tracker for. Found through
+  # pkg-config: libccd's own CMake config exports an unnamespaced target `ccd` and is not
+  # installed where every distribution's find_package looks. GLOBAL, so that a project that
+  # adds us with add_subdirectory sees the target deltaarray::simbody links.
+  find_package(PkgConfig QUIET)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(deltaarray_ccd QUIET IMPORTED_TARGET GLOBAL ccd>=2.0)
+  endif()
+  if(Simbody_FOUND AND deltaarray_ccd_FOUND)
     set(DELTAARRAY_HAS_SIMBODY ON)
     add_library(deltaarray_simbody INTERFACE)
     add_library(deltaarray::simbody ALIAS deltaarray_simbody)
@@ -69,11 +78,16 @@ if(DELTAARRAY_WITH_SIMBODY AND NOT DELTAARRAY_CORE_ONLY)
     # Simbody's headers are someone else's: include them as system headers so their
     # warnings never show in our builds or in our users'.
     target_include_directories(deltaarray_simbody SYSTEM INTERFACE ${Simbody_INCLUDE_DIR})
-    target_link_libraries(deltaarray_simbody INTERFACE deltaarray SimTKsimbody SimTKmath SimTKcommon)
+    target_link_libraries(deltaarray_simbody INTERFACE deltaarray SimTKsimbody SimTKmath SimTKcommon
+      PkgConfig::deltaarray_ccd)
     target_compile_definitions(deltaarray_simbody INTERFACE DELTAARRAY_HAVE_SIMBODY=1)
     list(APPEND deltaarray_export_targets deltaarray_simbody)
     list(APPEND deltaarray_engine_targets deltaarray_simbody)
-    message(STATUS "deltaarray: Simbody ${Simbody_VERSION} found, deltaarray::simbody enabled")
+    message(STATUS "deltaarray: Simbody ${Simbody_VERSION} and libccd ${deltaarray_ccd_VERSION} "
+      "found, deltaarray::simbody enabled")
+  elseif(Simbody_FOUND)
+    message(STATUS "deltaarray: Simbody found but libccd (pkg-config ccd >= 2.0, Debian "
+      "libccd-dev) not, deltaarray::simbody disabled")
   else()
     message(STATUS "deltaarray: Simbody not found, deltaarray::simbody disabled")
   endif()

@@ -3,12 +3,13 @@
 # and libpng-dev serve one test only: the replay page's, in a real browser (tests/io/browser).
 # clang and its sanitizer runtime (libclang-rt-14-dev) compile the test command's sanitizer
 # build (scripts/test.sh): a second compiler, and a faster one. libmujoco-dev: the MuJoCo
-# engine (deltaarray::mujoco, built when CMake finds it).
+# engine (deltaarray::mujoco, built when CMake finds it). libccd-dev: the part-to-part contact
+# of the Simbody engine (deltaarray/simbody/part_contact.hpp; deltaarray::simbody needs it).
 # Does nothing when they are all present; uses sudo when not run as root.
 set -euo pipefail
 
 packages=(cmake make g++ clang libclang-rt-14-dev pkg-config libeigen3-dev libgtest-dev
-          libgmock-dev libbenchmark-dev libsimbody-dev libmujoco-dev chromium libpng-dev libopenmpi-dev
+          libgmock-dev libbenchmark-dev libsimbody-dev libccd-dev libmujoco-dev chromium libpng-dev libopenmpi-dev
           openmpi-bin nodejs)
 missing=()
 for p in "${packages[@]}"; do
