@@ -16,8 +16,10 @@
 #include <atomic>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include <deltaarray/geometry/geometry.hpp>
+#include <deltaarray/simbody/part_contact.hpp>
 
 #include "counting_new.hpp"
 #include "test_support.hpp"
@@ -70,6 +72,36 @@ TEST(SimbodyNoAllocation, ContactEvaluationAtNewTimesAndItsReuse) {
 // its outline is shared, never copied, and its queries run over the stored vertices.
 TEST(SimbodyNoAllocation, ContactEvaluationOfAPolygonObject) {
   expectContactEvaluationAllocationFree(ObjectSpec::shaped(benchmarkShape("star")));
+}
+
+// Part-to-part contact (simbody/part_contact.hpp) on four parts pressed together, polygons
+// with several convex pieces among them: no operator new and no Eigen allocation once the
+// result is sized. libccd's MPR is C and allocates with malloc, which this count cannot see:
+// none per call, measured with a malloc interposer (docs/physics.md, "Part-to-part contact").
+TEST(SimbodyNoAllocation, PartContactEvaluation) {
+  const simbody::PartContacts contacts(
+      {ObjectSpec::cuboid(0.1, 0.1, 0.01, 0.1), ObjectSpec::shaped(benchmarkShape("cross")),
+       ObjectSpec::disk(0.04, 0.01, 0.1), ObjectSpec::shaped(benchmarkShape("star"))},
+      ContactModel{});
+  std::vector<simbody::PartPose> poses(4);
+  const Vec3 origins[] = {Vec3(0.0, 0.0, 0.0), Vec3(0.118, 0.01, 0.0), Vec3(0.0, -0.088, 0.0),
+                          Vec3(-0.143, 0.0, 0.0)};
+  for (std::size_t i = 0; i < poses.size(); ++i)
+    poses[i].origin = origins[i];
+  std::vector<simbody::PartVelocity> velocities(4);
+  velocities[1].linear = Vec3(-0.05, 0.02, 0.0);
+  velocities[3].angular = Vec3(0.0, 0.0, 1.0);
+  simbody::PartContactResult out = contacts.makeResult();
+  std::size_t seen = 0;
+  const long n = allocationsDuring([&] {
+    for (int k = 0; k < 20; ++k) {
+      poses[1].origin.x() = 0.118 - 0.0001 * k;  // new poses, deeper contacts
+      contacts.evaluate(poses, velocities, out);
+      seen += out.contacts.size();
+    }
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_GE(seen, 20u * 3u);  // the cross, the disk and the star each touch the box
 }
 
 TEST(SimbodyNoAllocation, ReportsSimbodysOwnAllocationsPerStep) {

@@ -31,3 +31,13 @@ if(TARGET deltaarray::mpi)
 elseif(deltaarray_HAS_MPI)
   message(FATAL_ERROR "deltaarray says it was built with MPI, but deltaarray::mpi is missing")
 endif()
+
+# deltaarray::simbody, when the package has it: a program on its part-to-part contact must
+# build and link libccd (found again by the package config through pkg-config).
+if(TARGET deltaarray::simbody)
+  add_executable(consumer_part_contact main_part_contact.cpp)
+  target_link_libraries(consumer_part_contact PRIVATE deltaarray::simbody)
+  message(STATUS "consumer: deltaarray::simbody found")
+elseif(deltaarray_HAS_SIMBODY)
+  message(FATAL_ERROR "deltaarray says it was built with Simbody, but deltaarray::simbody is missing")
+endif()
