@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
@@ -184,6 +186,12 @@ TEST(PartContacts, RandomPlacementsTouchExactlyWhenTheirOutlinesOverlap) {
         EXPECT_EQ(!out.contacts.empty(), overlap)
             << names[ia] << " at (0, 0, " << a.yaw << ") and " << names[ib] << " at (" << b.x
             << ", " << b.y << ", " << b.yaw << ")";
+        // Each force acts within both outlines' bounding circles, give or take the depth (a
+        // pressure centre gone astray would not).
+        for (const PartContact& c : out.contacts) {
+          EXPECT_LE(c.point.head<2>().norm(), sa.boundingRadius() + c.depth);
+          EXPECT_LE((c.point.head<2>() - b.position()).norm(), sb.boundingRadius() + c.depth);
+        }
         (overlap ? overlapping : apart) += 1;
       }
     }
@@ -293,6 +301,129 @@ TEST(PartContacts, DisksMeetAtTheirCentresDistanceShortfall) {
   // On the line of centres (a disk pushes through its centre: no torque about z).
   EXPECT_LT(std::abs(r.contacts[0].point.head<2>().dot(Vec2(-dir.y(), dir.x()))), 1e-6);
   EXPECT_LT(std::abs(r.torques[0].z()), 1e-9 * r.contacts[0].normalForce);
+}
+
+// Two boxes face to face, b (side sb) offset sideways by `offset`: the yaw lever of the force
+// on a (torque about z over the normal force) against the overlap face's centre, and the
+// pitch lever against the mid-plane z = 0 (m; the yaw one as a fraction of the overlap's length).
+struct FaceLeverError {
+  double yaw = 0.0;
+  double pitch = 0.0;  // m
+};
+FaceLeverError faceLeverError(const PartContacts& contacts, double sb, double offset) {
+  const double d = 0.3e-3;
+  const PartContactResult r =
+      evaluateAtRest(contacts, {levelPose(0, 0), levelPose(0.5 * (kSide + sb) - d, offset)});
+  EXPECT_EQ(r.contacts.size(), 1u);
+  if (r.contacts.size() != 1) return {};
+  const double lo = std::max(-0.5 * kSide, offset - 0.5 * sb);
+  const double hi = std::min(0.5 * kSide, offset + 0.5 * sb);
+  const double fn = r.contacts[0].normalForce;  // on a along -x: torque z = r_y fn
+  FaceLeverError e;
+  e.yaw = (r.torques[0].z() / fn - 0.5 * (lo + hi)) / (hi - lo);
+  e.pitch = r.torques[0].y() / fn;
+  return e;
+}
+
+TEST(PartContacts, FaceToFaceContactPushesAtTheOverlapCentre) {
+  // The pressure of two faces pressed flat together is uniform over their overlap: its centre
+  // is the overlap's, for every offset and size (aligned head-on, half the side, nearly off).
+  for (const double sb : {0.1, 0.05, 0.03}) {
+    const PartContacts contacts({box(), box(sb)}, ContactModel{});
+    for (const double offset : {0.0, 0.5 * sb, -0.013, 0.031, 0.5 * (kSide + sb) - 0.004}) {
+      const FaceLeverError e = faceLeverError(contacts, sb, offset);
+      EXPECT_NEAR(e.yaw, 0.0, 1e-9) << "sb " << sb << ", offset " << offset;
+      EXPECT_NEAR(e.pitch, 0.0, 1e-12) << "sb " << sb << ", offset " << offset;
+    }
+  }
+  // What MPR's one point gets wrong (docs/physics.md): reported, not asserted.
+  double worstYaw = 0.0, worstPitch = 0.0, aligned = 0.0;
+  for (const double sb : {0.1, 0.05, 0.03}) {
+    const PartContacts mpr({box(), box(sb)}, ContactModel{}, simbody::ContactPoint::kMprPoint);
+    for (double offset = -0.5 * (kSide + sb) + 0.002; offset < 0.5 * (kSide + sb) - 0.002;
+         offset += 0.001) {
+      const FaceLeverError e = faceLeverError(mpr, sb, offset);
+      worstYaw = std::max(worstYaw, std::abs(e.yaw));
+      worstPitch = std::max(worstPitch, std::abs(e.pitch));
+    }
+    aligned = std::max(aligned, std::abs(faceLeverError(mpr, sb, 0.0).yaw));
+  }
+  std::printf(
+      "[ info ] MPR's point, face to face: yaw lever off by up to %.0f %% of the overlap "
+      "(%.0f %% aligned head-on), pitch lever by up to %.2f mm (thickness %.0f mm)\n",
+      100 * worstYaw, 100 * aligned, 1e3 * worstPitch, 1e3 * kThickness);
+}
+
+TEST(PartContacts, TiltedFacePushesAtItsDepthWeightedCentre) {
+  // b turned by 0.1 deg: the depth along the overlap grows linearly, d(y) = dm + y tan(theta),
+  // and so does the pressure; its centre lies at y = tan(theta) L^2 / (12 dm), 4.8 mm here.
+  const double theta = 0.1 * kPi / 180.0, dm = 0.3e-3;
+  const double cx = 0.05 + 0.5 * kSide * std::cos(theta) - dm;
+  const PartContacts contacts({box(), box()}, ContactModel{});
+  const PartContactResult r = evaluateAtRest(
+      contacts, {levelPose(0, 0), levelPose(cx, 0.5 * kSide * std::sin(theta), theta)});
+  ASSERT_EQ(r.contacts.size(), 1u);
+  const double L = kSide * std::cos(theta);
+  const double yStar = std::tan(theta) * L * L / (12.0 * dm);
+  EXPECT_NEAR(r.contacts[0].point.y(), yStar, 1e-5);
+  EXPECT_NEAR(r.contacts[0].point.z(), 0.0, 1e-9);
+}
+
+TEST(PartContacts, PartLyingOnAnotherPushesAtTheFootprintsOverlap) {
+  // A 60 mm box lying 0.3 mm into a 100 mm one, off its centre: the pressure is uniform over
+  // the footprints' overlap, x in [10, 50] mm and y in [-50, 0] mm.
+  const double d = 0.3e-3;
+  const PartContacts contacts({box(), box(0.06)}, ContactModel{});
+  std::vector<PartPose> poses{levelPose(0, 0), levelPose(0.04, -0.03)};
+  poses[1].origin.z() = kThickness - d;
+  const PartContactResult r = evaluateAtRest(contacts, poses);
+  ASSERT_EQ(r.contacts.size(), 1u);
+  const PartContact& c = r.contacts[0];
+  EXPECT_NEAR(c.depth, d, 1e-9 * d);
+  EXPECT_LT((c.normal - Vec3::UnitZ()).norm(), 1e-9);
+  EXPECT_NEAR(c.point.x(), 0.03, 1e-12);
+  EXPECT_NEAR(c.point.y(), -0.025, 1e-12);
+  EXPECT_NEAR(c.point.z(), 0.5 * kThickness - 0.5 * d, 1e-12);
+  expectMomentumConserved(poses, r, c.normalForce);
+}
+
+TEST(PartContacts, PartLyingAcrossTwoPiecesOfAnotherFeelsOneContact) {
+  // A 30 mm box lying 0.3 mm into a cross, slid from its middle over the cut between the
+  // centre piece and the +x arm's (x = 23.4 mm) onto the arm: one face contact throughout,
+  // f = k d^{3/2} whether one piece pair or two carry it, centred under the box.
+  const double d = 0.3e-3;
+  const PlanarShape cross = benchmarkShape("cross");
+  const PartContacts contacts({ObjectSpec::shaped(cross), box(0.03)}, ContactModel{});
+  const double k = ContactModel{}.stiffness;
+  int straddling = 0;
+  for (const double x : {0.0, 0.015, 0.02, 0.0234, 0.03, 0.045}) {
+    std::vector<PartPose> poses{levelPose(0, 0), levelPose(x, 0.0)};
+    poses[1].origin.z() = kThickness - d;
+    const PartContactResult r = evaluateAtRest(contacts, poses);
+    ASSERT_FALSE(r.contacts.empty()) << x;
+    straddling += r.contacts.size() > 1;
+    double fn = 0.0, share = 0.0;
+    for (const PartContact& c : r.contacts) {
+      fn += c.normalForce;
+      share += c.share;
+    }
+    EXPECT_NEAR(fn, k * std::pow(d, 1.5), 1e-9 * fn) << x;
+    EXPECT_NEAR(share, 1.0, 1e-12) << x;
+    EXPECT_LT(r.torques[1].norm(), 1e-9 * fn * kSide) << x;  // pushed at its own centre
+    expectMomentumConserved(poses, r, fn);
+  }
+  EXPECT_GE(straddling, 2);  // the cut was crossed, by two piece pairs at once
+}
+
+TEST(PartContacts, DiskPushesABoxSideOnItsLineOfContact) {
+  // A disk's side on a box's face touches along a vertical line: the force acts at its middle.
+  const double d = 0.3e-3;
+  const PartContacts contacts({box(), ObjectSpec::disk(0.03, kThickness, 0.1)}, ContactModel{});
+  const PartContactResult r =
+      evaluateAtRest(contacts, {levelPose(0, 0), levelPose(0.08 - d, 0.02, 0.4)});
+  ASSERT_EQ(r.contacts.size(), 1u);
+  EXPECT_NEAR(r.contacts[0].depth, d, 1e-9);
+  EXPECT_LT((r.contacts[0].point - Vec3(0.05 - 0.5 * d, 0.02, 0.0)).norm(), 1e-9);
 }
 
 TEST(PartContacts, BadInputIsANamedError) {
