@@ -336,6 +336,17 @@ TEST(PartContacts, FaceToFaceContactPushesAtTheOverlapCentre) {
       EXPECT_NEAR(e.pitch, 0.0, 1e-12) << "sb " << sb << ", offset " << offset;
     }
   }
+  // Aligned head-on and turned: the faces' edges lie in each other's clipping planes up to
+  // rounding.
+  const PartContacts equal({box(), box()}, ContactModel{});
+  for (const double yaw : {0.1, 0.7, 1.3, 2.9}) {
+    const Mat3 R = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+    std::vector<PartPose> poses{levelPose(0, 0, yaw), levelPose(0, 0, yaw)};
+    poses[1].origin = R * Vec3(kSide - 0.3e-3, 0.0, 0.0);
+    const PartContactResult r = evaluateAtRest(equal, poses);
+    ASSERT_EQ(r.contacts.size(), 1u) << yaw;
+    EXPECT_LT(r.torques[0].norm(), 1e-9 * r.contacts[0].normalForce * kSide) << yaw;
+  }
   // What MPR's one point gets wrong (docs/physics.md): reported, not asserted.
   double worstYaw = 0.0, worstPitch = 0.0, aligned = 0.0;
   for (const double sb : {0.1, 0.05, 0.03}) {

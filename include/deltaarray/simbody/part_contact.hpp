@@ -146,6 +146,8 @@ class PartContacts {
   /// Sides of the regular polygon standing for a disk's cap in a pressure centre's clipping
   /// (circumscribed as a reference face, inscribed as an incident one).
   static constexpr int kDiskCapSides = 24;
+  /// A point this close to a clipping plane lies on it, m.
+  static constexpr double kClipTolerance = 1e-12;
 
   /// @param parts the parts, in the order of evaluate()'s poses (each validated; at least one).
   /// @param model the part-to-part contact law (validated): stiffness, dissipation, friction.
@@ -545,21 +547,29 @@ class PartContacts {
   }
 
   /// Sutherland-Hodgman: the part of polygon @p in (in order) with n . x <= offset, into
-  /// @p out.
+  /// @p out. A vertex within kClipTolerance of the plane counts as on it (inside, and no
+  /// crossing next to it): a face whose edge lies in a clipping plane (two boxes aligned
+  /// edge to edge) has its vertices there only up to rounding, and signs drawn from that
+  /// noise could add crossings a convex polygon does not have.
   static void clipPolygon(const std::vector<Vec3>& in, const Vec3& n, double offset,
                           std::vector<Vec3>& out) {
     out.clear();
     const std::size_t m = in.size();
+    const auto distance = [&](const Vec3& x) {
+      const double d = n.dot(x) - offset;
+      return std::abs(d) <= kClipTolerance ? 0.0 : d;
+    };
     for (std::size_t k = 0; k < m; ++k) {
       const Vec3& a = in[k];
       const Vec3& b = in[(k + 1) % m];
-      const double da = n.dot(a) - offset, db = n.dot(b) - offset;
+      const double da = distance(a), db = distance(b);
       if (da <= 0.0) out.push_back(a);
       if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0))
         out.push_back(a + (da / (da - db)) * (b - a));
       if (m == 2) break;  // a segment: one pass over its one edge
     }
-    if (m == 2 && out.size() == 1 && n.dot(in[1]) - offset <= 0.0) out.push_back(in[1]);
+    if (m == 2 && out.size() == 1 && distance(in[1]) <= 0.0) out.push_back(in[1]);
+    DELTAARRAY_ASSERT(out.size() <= m + 1);  // convex in, convex out: within the reserve
   }
 
   /// Replaces @p point by the centre of the pressure between placed pieces @p a and @p b in
