@@ -83,11 +83,11 @@ struct PartContact {
   double depth = 0.0;          ///< penetration, m (> 0)
   Vec3 normal = Vec3::Zero();  ///< unit, world frame, from partA towards partB
   Vec3 point = Vec3::Zero();   ///< where the force acts, world frame, m
-  /// The fraction of the Hunt-Crossley law this piece pair carries, in (0, 1]: 1 unless other
+  /// The fraction of the Hunt-Crossley law this piece pair carries, in [0, 1]: 1 unless other
   /// piece pairs of the same two parts press along the same normal (one face contact cut by
   /// the convex partition, a part lying across two pieces of another), which share the law
-  /// by the integrals of their depths over their patches (ContactPoint::kPressureCentre; with
-  /// kMprPoint every share is 1).
+  /// by the integrals of their depths over their patches (ContactPoint::kPressureCentre; a
+  /// patch without area among them gets 0; with kMprPoint every share is 1).
   double share = 1.0;
   double normalForce = 0.0;   ///< Hunt-Crossley normal force, N (>= 0), times share
   Vec3 force = Vec3::Zero();  ///< the force on partA, N, world frame (partB takes -force)
@@ -99,8 +99,8 @@ struct PartContactResult {
   std::vector<Vec3> forces;   ///< per part, net force on it, N, world frame
   std::vector<Vec3> torques;  ///< per part, net torque about its body origin, N m, world frame
   std::vector<PartContact> contacts;  ///< every contact, in the fixed pair order
-  double potentialEnergy = 0.0;       ///< elastic energy of the contacts, J (0.4 k x^{5/2} each)
-  double maxPenetration = 0.0;        ///< largest depth, m (0 without contact)
+  double potentialEnergy = 0.0;  ///< elastic energy of the contacts, J (0.4 share k x^{5/2} each)
+  double maxPenetration = 0.0;   ///< largest depth, m (0 without contact)
 
   /// evaluate()'s working memory for the pressure centres (ContactPoint::kPressureCentre):
   /// the clipping planes and polygons, reserved by makeResult(); no meaning to a caller.
@@ -119,8 +119,9 @@ enum class ContactPoint {
   /// (Sutherland-Hodgman), the pressure taken proportional to the local depth (a Winkler
   /// foundation), so that two faces pressed flat together push at their overlap's centroid.
   kPressureCentre,
-  /// libccd's MPR point: a combination of the support points of the last portal, a vertex of
-  /// the overlap for two faces pressed flat (docs/physics.md measures the torque it gets wrong).
+  /// libccd's MPR point: a combination of the support points of the last portal, for two faces
+  /// pressed flat anywhere from the overlap's centre to its corner (docs/physics.md measures
+  /// the torque it gets wrong).
   kMprPoint
 };
 
