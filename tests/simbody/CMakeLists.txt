@@ -10,6 +10,13 @@ deltaarray_test(test_simbody SOURCES ${sources} SIMBODY)
 # (tests/common/counting_new.hpp, included once).
 deltaarray_guard_allocations(test_simbody)
 deltaarray_sanitizer_optimize(test_simbody)  # whole rollouts
+# part_contact_malloc.cpp counts every malloc, libccd's (C) included, by replacing glibc's:
+# its own program (the replacement is program-wide), on Linux and unsanitized only (the
+# sanitizers replace malloc themselves).
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND NOT DELTAARRAY_SANITIZE)
+  deltaarray_test(test_simbody_part_contact_malloc
+    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/part_contact_malloc.cpp SIMBODY)
+endif()
 if(DELTAARRAY_TEST_GRANULARITY STREQUAL "program")
   # The longest program (about 20 s under the sanitizers): ctest starts it first.
   set_tests_properties(test_simbody PROPERTIES COST 1000)

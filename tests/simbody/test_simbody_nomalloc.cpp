@@ -76,8 +76,8 @@ TEST(SimbodyNoAllocation, ContactEvaluationOfAPolygonObject) {
 
 // Part-to-part contact (simbody/part_contact.hpp) on four parts pressed together, polygons
 // with several convex pieces among them: no operator new and no Eigen allocation once the
-// result is sized. libccd's MPR is C and allocates with malloc, which this count cannot see:
-// none per call, measured with a malloc interposer (docs/physics.md, "Part-to-part contact").
+// result is sized. libccd is C and allocates with malloc, which this count cannot see:
+// part_contact_malloc.cpp counts malloc itself.
 TEST(SimbodyNoAllocation, PartContactEvaluation) {
   const simbody::PartContacts contacts(
       {ObjectSpec::cuboid(0.1, 0.1, 0.01, 0.1), ObjectSpec::shaped(benchmarkShape("cross")),
