@@ -947,7 +947,8 @@ TYPED_TEST_P(EngineConformance, TwoPartsPressedTogetherAtOneNewtonRestWithinHalf
 
 // A plate sliding at 0.1 m/s into a resting one 1 mm ahead, both released 20 mm above the
 // fingertips: the collision, in flight, sets the resting plate moving, and the two plates'
-// momentum along x when they land (t = 0.05 s, fallen 12 mm) is the start's within 2 %. Not on
+// momentum along x when they land (t = 0.05 s, fallen 12 mm) is the start's within 2 %, and they
+// part no faster than they met. Not on
 // a floor of fingertips: one is flat only away from the plates' edges and their contacts' rims,
 // and on frictionless fingertips a 75 mm plate sliding at 20 mm/s alone pitches and speeds up
 // by 32 % in 0.35 s (MuJoCo, measured; the rim of a contact, not the collision).
@@ -973,6 +974,9 @@ TYPED_TEST_P(EngineConformance, APartSlidingIntoARestingOneConservesMomentum) {
     EXPECT_GT(b.linearVelocity.x(), 0.3 * v0) << "the resting plate was not hit";
     const double m = scene.world.object.mass;
     EXPECT_NEAR((m * a.linearVelocity.x() + m * b.linearVelocity.x()) / (m * v0), 1.0, 0.02);
+    // And the collision makes no energy: they part at most as fast as they met (restitution
+    // <= 1; Simbody's cap without kPartStepTravel rebounded at 2.33, measured).
+    EXPECT_LE(b.linearVelocity.x() - a.linearVelocity.x(), v0);
   }
 }
 

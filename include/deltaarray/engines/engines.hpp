@@ -40,7 +40,8 @@ struct EngineEntry {
 /// one built is the default). Entry I's engine is EngineSlot<I>::type.
 inline constexpr EngineEntry kEngines[] = {
     {"simbody", "Simbody",
-     "install Simbody 3.7 (libsimbody-dev) and reconfigure with DELTAARRAY_WITH_SIMBODY=ON"},
+     "install Simbody 3.7 and libccd (libsimbody-dev libccd-dev) and reconfigure with "
+     "DELTAARRAY_WITH_SIMBODY=ON"},
     {"mujoco", "MuJoCo", "install libmujoco-dev and reconfigure with DELTAARRAY_WITH_MUJOCO=ON"},
 };
 

@@ -13,6 +13,8 @@
 #include <cstring>
 #include <limits>
 #include <optional>
+#include <utility>
+#include <vector>
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
@@ -22,6 +24,7 @@
 #include "deltaarray/sim/physics_engine.hpp"
 #include "deltaarray/sim/world.hpp"
 #include "deltaarray/simbody/contact_law.hpp"
+#include "deltaarray/simbody/part_contact.hpp"
 
 namespace deltaarray::simbody {
 
@@ -205,6 +208,66 @@ class FingertipContactForce : public SimTK::Force::Custom::Implementation {
   mutable std::uint64_t memoRevision_ = 0;
   mutable MemoKey memoKey_;
   mutable ContactSummary memo_;
+};
+
+/// The contact of several parts with one another (issue 28) as a Simbody force element: at
+/// every evaluation it reads every part's pose and velocity, evaluates PartContacts (libccd's
+/// MPR on their convex pieces, the Hunt-Crossley law with friction) and applies each part's
+/// net force and torque about its body origin. Allocation-free per evaluation.
+class PartContactForce : public SimTK::Force::Custom::Implementation {
+ public:
+  /// @param bodies the parts' free bodies, in the order of @p contacts' parts (one each).
+  /// @param contacts the parts' contact model.
+  /// @throws invalid_argument unless there is one body per part.
+  PartContactForce(std::vector<SimTK::MobilizedBody> bodies, PartContacts contacts)
+      : bodies_(std::move(bodies)), contacts_(std::move(contacts)) {
+    DELTAARRAY_CHECK(static_cast<int>(bodies_.size()) == contacts_.partCount(),
+                     "PartContactForce: expected one body per part ("
+                         << contacts_.partCount() << "), got " << bodies_.size());
+    poses_.resize(bodies_.size());
+    velocities_.resize(bodies_.size());
+    result_ = contacts_.makeResult();
+  }
+
+  /// Adds every part's net part-to-part force and torque to its entry of @p bodyForces.
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                 SimTK::Vector_<SimTK::Vec3>& /*particleForces*/,
+                 SimTK::Vector& /*mobilityForces*/) const override {
+    const PartContactResult& r = evaluate(state);
+    for (std::size_t k = 0; k < bodies_.size(); ++k) {
+      // Simbody applies body forces at the body origin (torque about it), expressed in Ground.
+      SimTK::SpatialVec& f = bodyForces[bodies_[k].getMobilizedBodyIndex()];
+      f[0] += SimTK::Vec3(r.torques[k].x(), r.torques[k].y(), r.torques[k].z());
+      f[1] += SimTK::Vec3(r.forces[k].x(), r.forces[k].y(), r.forces[k].z());
+    }
+  }
+
+  /// Elastic energy stored in the part-to-part contacts, J.
+  SimTK::Real calcPotentialEnergy(const SimTK::State& state) const override {
+    return evaluate(state).potentialEnergy;
+  }
+
+  /// The contacts at @p state (realized to Velocity stage); valid until the next call.
+  const PartContactResult& evaluate(const SimTK::State& state) const {
+    for (std::size_t k = 0; k < bodies_.size(); ++k) {
+      detail::toEigen(bodies_[k].getBodyTransform(state), poses_[k].world_R_body, poses_[k].origin);
+      const SimTK::SpatialVec& v = bodies_[k].getBodyVelocity(state);
+      velocities_[k].angular = Vec3(v[0][0], v[0][1], v[0][2]);
+      velocities_[k].linear = Vec3(v[1][0], v[1][1], v[1][2]);
+    }
+    contacts_.evaluate(poses_, velocities_, result_);
+    return result_;
+  }
+
+  /// The parts' contact model.
+  const PartContacts& contacts() const { return contacts_; }
+
+ private:
+  std::vector<SimTK::MobilizedBody> bodies_;
+  PartContacts contacts_;
+  mutable std::vector<PartPose> poses_;
+  mutable std::vector<PartVelocity> velocities_;
+  mutable PartContactResult result_;
 };
 
 }  // namespace deltaarray::simbody

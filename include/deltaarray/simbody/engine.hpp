@@ -2,9 +2,11 @@
 /// @file
 /// simbody::Engine: the physics engine of sim/physics_engine.hpp in Simbody. The fingertips
 /// are kinematic spheres that follow the rollout protocol's FingertipSource exactly (as the
-/// paper's prescribed x/y/z joints do); the object is a Simbody free body; their contact is
-/// one FingertipContactForce. Its own knobs (integrator, accuracy, step cap) are in
-/// EngineOptions; the world (object, contact, gravity, tick) in deltaarray::World.
+/// paper's prescribed x/y/z joints do); each part (the object, and World::otherParts) is a
+/// Simbody free body with one FingertipContactForce; several parts touch each other through
+/// one PartContactForce (libccd's MPR on their convex pieces, simbody/part_contact.hpp). Its
+/// own knobs (integrator, accuracy, step cap) are in EngineOptions; the world (parts, contact,
+/// gravity, tick) in deltaarray::World.
 
 #include "deltaarray/simbody/detail/simbody_include.hpp"
 
@@ -14,6 +16,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/types.hpp"
@@ -21,6 +24,7 @@
 #include "deltaarray/sim/physics_engine.hpp"
 #include "deltaarray/sim/world.hpp"
 #include "deltaarray/simbody/contact_force.hpp"
+#include "deltaarray/simbody/part_contact.hpp"
 
 namespace deltaarray::simbody {
 
@@ -95,6 +99,13 @@ struct EngineOptions {
   static constexpr double kStepsPerPeriod = 20.0;
   /// Largest fingertip travel per capped step, in fingertip radii.
   static constexpr double kStepTravel = 0.25;
+  /// Largest distance two parts may close on each other in one automatically capped step, m
+  /// (several parts). A step that lands in a part-to-part contact it did not see coming stores
+  /// elastic energy for free, as with the fingertips: a plate flying at 0.1 m/s into another
+  /// rebounded at 2.33 times the closing speed under the fingertips' cap alone (1.5 mm per
+  /// step), at 0.833 (the world's Hunt-Crossley restitution there) with 0.1 mm per step, as
+  /// with 10 um (measured).
+  static constexpr double kPartStepTravel = 1e-4;
   /// Largest number of capped steps per tick before a motion counts as unresolvable.
   static constexpr double kMaxStepsPerTick = 1000.0;
 
@@ -133,8 +144,9 @@ struct EngineOptions {
   }
 };
 
-/// The physics engine (is_physics_engine) in Simbody: a free body for the object, one force
-/// element for every fingertip's contact, an error-controlled integrator stepped directly.
+/// The physics engine (is_physics_engine, and is_multi_part_engine) in Simbody: a free body per
+/// part, one force element for every part's fingertip contacts, one for the parts' contacts
+/// with each other, an error-controlled integrator stepped directly.
 ///
 /// Beyond the interface it gives access to the Simbody system, for driving it yourself
 /// (system(), objectBody(), makeState(), contactSummary()).
@@ -145,9 +157,10 @@ class Engine {
   using Options = EngineOptions;
   static constexpr const char* kName = "simbody";
 
-  /// Builds the system: the object world.object as a free body under world.gravity, and
-  /// one contact force for @p fingertips spheres of world.fingertipRadius following
-  /// @p source (which must outlive the engine).
+  /// Builds the system: every part (World::part()) as a free body under world.gravity (and
+  /// World::appliedForces), one contact force per part for @p fingertips spheres of
+  /// world.fingertipRadius following @p source (which must outlive the engine), and with
+  /// several parts their contact with each other (World::partContact).
   /// @throws invalid_argument for an invalid world or options.
   Engine(const World& world, int fingertips, const FingertipSource& source, const Options& options);
   Engine(const Engine&) = delete;
@@ -159,6 +172,12 @@ class Engine {
   ///   start speed above maxResolvableObjectSpeed() (30 m/s less the fingertips' peak speed
   ///   for the defaults).
   void reset(const BodyState& start, const FingertipMotion& motion);
+  /// reset() for a world of several parts: part k at @p starts[k].
+  /// @throws invalid_argument as reset() (the start speed: each part's), or unless there is
+  ///   one start per part.
+  void reset(const std::vector<BodyState>& starts, const FingertipMotion& motion);
+  /// The number of parts (World::partCount()).
+  int partCount() const { return static_cast<int>(parts_.size()); }
   /// One integrator step, ending at @p tEnd or before. Not ok (the rollout diverges) when
   /// the object moves faster than the automatic step cap resolves, the integrator fails, or
   /// the state turns non-finite.
@@ -171,29 +190,45 @@ class Engine {
   double lastStepSize() const { return integ_ ? integ_->getPreviousStepSizeTaken() : 0.0; }
   /// The object now (realizes the state to Acceleration stage). @throws invalid_argument
   ///   before reset().
-  BodyState body() const;
-  /// Every fingertip's contact now. @throws invalid_argument before reset().
+  BodyState body() const { return body(0); }
+  /// body() of part @p part. @throws invalid_argument before reset() or for a part index out
+  ///   of range.
+  BodyState body(int part) const;
+  /// Every fingertip's contact with the object (part 0) now. @throws invalid_argument before
+  ///   reset().
   ContactSummary contacts(FingertipFrame* frame = nullptr) const {
     return contactSummary(current(), frame);
   }
+  /// Every part's fingertip contacts now (@p perPart resized to partCount()); with @p frame,
+  /// every fingertip's contact with any part (a fingertip touching two: the sum of its
+  /// forces, the deeper contact's normal, point and depth; allocates).
+  void contacts(std::vector<ContactSummary>& perPart, FingertipFrame* frame = nullptr) const;
+  /// The part-to-part contacts now (none in a world of one part).
+  PartContactSummary partContacts() const;
   /// The fingertips moved under the state's cached forces: recompute them.
   void fingertipsChanged();
   /// The object's rotation world_R_body and origin now (m), as the contact force sees them
   /// (realizes the state to Position stage): the optional pose member the protocol's
   /// tunnelling and yield tests use (sim/simulator.hpp, has_engine_pose).
-  void pose(Mat3& R, Vec3& p) const {
+  void pose(Mat3& R, Vec3& p) const { pose(0, R, p); }
+  /// pose() of part @p part (an index in [0, partCount()), unchecked).
+  void pose(int part, Mat3& R, Vec3& p) const {
     const SimTK::State& state = current();
     system_.realize(state, SimTK::Stage::Position);
-    detail::toEigen(object_.getBodyTransform(state), R, p);
+    detail::toEigen(parts_[static_cast<std::size_t>(part)].body.getBodyTransform(state), R, p);
   }
 
-  /// The state of a rollout's start at @p body (t = 0).
-  SimTK::State makeState(const BodyState& body) const;
+  /// The state of a rollout's start at @p body (t = 0), the object's (one part).
+  SimTK::State makeState(const BodyState& body) const {
+    return makeState(std::vector<BodyState>{body});
+  }
+  /// The state of a rollout's start with part k at @p bodies[k] (t = 0).
+  SimTK::State makeState(const std::vector<BodyState>& bodies) const;
   /// Contact totals at @p state (realizes it to Velocity stage); with @p frame, also every
   /// fingertip's contact.
   ContactSummary contactSummary(const SimTK::State& state, FingertipFrame* frame = nullptr) const {
     system_.realize(state, SimTK::Stage::Velocity);
-    return contact_->summarize(state, frame);
+    return parts_.front().contact->summarize(state, frame);
   }
   /// The fastest object point (m/s) whose automatic step cap stays at or above the floor
   /// tick / kMaxStepsPerTick, given the fingertips' peak speed of the last reset().
@@ -206,7 +241,12 @@ class Engine {
   /// The Simbody system (for driving it yourself, e.g. with your own integrator).
   const SimTK::MultibodySystem& system() const { return system_; }
   /// The object's free mobilized body.
-  const SimTK::MobilizedBody::Free& objectBody() const { return object_; }
+  const SimTK::MobilizedBody::Free& objectBody() const { return parts_.front().body; }
+  /// Part @p part's free mobilized body. @throws invalid_argument for an index out of range.
+  const SimTK::MobilizedBody::Free& partBody(int part) const {
+    checkIndex(part, partCount(), "simbody::Engine::partBody", "part");
+    return parts_[static_cast<std::size_t>(part)].body;
+  }
 
  private:
   const SimTK::State& current() const {
@@ -217,23 +257,30 @@ class Engine {
   double resolveStepCap(const FingertipMotion& motion);
   double stepCapAt(const SimTK::State& state) const;
 
-  ObjectSpec spec_;
+  /// One part: its spec, free body, fingertip contact and bounding-sphere radius.
+  struct Part {
+    ObjectSpec spec;
+    SimTK::MobilizedBody::Free body;
+    FingertipContactForce* contact = nullptr;  // owned by forces_
+    double boundRadius = 0.0;                  // about the body origin, m
+  };
+
+  std::vector<Part> parts_;  // part k: World::part(k)
   double radius_;
   double tickLength_;
   Options options_;
   SimTK::MultibodySystem system_;
   SimTK::SimbodyMatterSubsystem matter_;
   SimTK::GeneralForceSubsystem forces_;
-  SimTK::MobilizedBody::Free object_;
-  FingertipContactForce* contact_ = nullptr;  // owned by forces_
+  PartContactForce* partContact_ = nullptr;  // owned by forces_; null with one part
   SimTK::State defaultState_;
   std::unique_ptr<SimTK::Integrator> integ_;
   double stepCap_ = 0.0;       // the rollout's largest integrator step, s (resolveStepCap())
   double peakTipSpeed_ = 0.0;  // over one cycle, m/s (reset())
-  double boundRadius_ = 0.0;   // the object's bounding-sphere radius, m
 };
 
 static_assert(checkPhysicsEngine<Engine>());
+static_assert(is_multi_part_engine_v<Engine>);
 
 // ---- definitions ------------------------------------------------------------------------
 
@@ -248,63 +295,81 @@ inline bool allFinite(const SimTK::Vector& v) {
 
 inline Engine::Engine(const World& world, int fingertips, const FingertipSource& source,
                       const Options& options)
-    : spec_(world.object),
-      radius_(world.fingertipRadius),
+    : radius_(world.fingertipRadius),
       tickLength_(world.tickLength),
       options_(options),
       matter_(system_),
       forces_(system_) {
   world.validate(fingertips);
   options_.validate();
-  DELTAARRAY_CHECK(world.otherParts.empty(),
-                   "simbody::Engine: the world has "
-                       << world.partCount()
-                       << " parts, but this engine holds one: its part-to-part contact is not "
-                          "built yet (hint: the MuJoCo engine holds several)");
   SimTK::Force::UniformGravity(forces_, matter_, SimTK::Vec3(0, 0, -world.gravity));
-  // The body frame sits at the shape's geometric centre (the contact geometry, the sample's
-  // position and the start pose all refer to it); the centre of mass at spec_.comOffset.
-  // Simbody takes the inertia about the body origin: the central one shifted by the parallel
-  // axis theorem (ObjectSpec::inertiaAboutGeometricCentre()).
-  // A cuboid's and a disk's body axes are principal; a polygon's need not be (the products
-  // of inertia of ObjectSpec::inertia()).
-  const Mat3 I = spec_.inertia();
-  const SimTK::Inertia central(SimTK::Vec3(I(0, 0), I(1, 1), I(2, 2)),
-                               SimTK::Vec3(I(0, 1), I(0, 2), I(1, 2)));
-  const Vec3& c = spec_.comOffset;
-  const SimTK::Vec3 com(c.x(), c.y(), c.z());
-  const SimTK::Body::Rigid body(
-      spec_.hasComOffset()
-          ? SimTK::MassProperties(spec_.mass, com, central.shiftFromMassCenter(-com, spec_.mass))
-          : SimTK::MassProperties(spec_.mass, SimTK::Vec3(0), central));
-  object_ =
-      SimTK::MobilizedBody::Free(matter_.Ground(), SimTK::Transform(), body, SimTK::Transform());
-  // A constant force at the centre of mass (World::appliedForces).
-  if (!world.appliedForces.empty()) {
-    const Vec3& f = world.appliedForces.front();
-    SimTK::Force::ConstantForce(forces_, object_, com, SimTK::Vec3(f.x(), f.y(), f.z()));
+  parts_.resize(static_cast<std::size_t>(world.partCount()));
+  for (int k = 0; k < world.partCount(); ++k) {
+    Part& part = parts_[static_cast<std::size_t>(k)];
+    part.spec = world.part(k);
+    const ObjectSpec& spec = part.spec;
+    // The body frame sits at the shape's geometric centre (the contact geometry, the sample's
+    // position and the start pose all refer to it); the centre of mass at spec.comOffset.
+    // Simbody takes the inertia about the body origin: the central one shifted by the
+    // parallel axis theorem (ObjectSpec::inertiaAboutGeometricCentre()). A cuboid's and a
+    // disk's body axes are principal; a polygon's need not be (the products of inertia of
+    // ObjectSpec::inertia()).
+    const Mat3 I = spec.inertia();
+    const SimTK::Inertia central(SimTK::Vec3(I(0, 0), I(1, 1), I(2, 2)),
+                                 SimTK::Vec3(I(0, 1), I(0, 2), I(1, 2)));
+    const Vec3& c = spec.comOffset;
+    const SimTK::Vec3 com(c.x(), c.y(), c.z());
+    const SimTK::Body::Rigid body(
+        spec.hasComOffset()
+            ? SimTK::MassProperties(spec.mass, com, central.shiftFromMassCenter(-com, spec.mass))
+            : SimTK::MassProperties(spec.mass, SimTK::Vec3(0), central));
+    part.body =
+        SimTK::MobilizedBody::Free(matter_.Ground(), SimTK::Transform(), body, SimTK::Transform());
+    // A constant force at the centre of mass (World::appliedForces).
+    if (!world.appliedForces.empty()) {
+      const Vec3& f = world.appliedForces[static_cast<std::size_t>(k)];
+      SimTK::Force::ConstantForce(forces_, part.body, com, SimTK::Vec3(f.x(), f.y(), f.z()));
+    }
+    part.contact = new FingertipContactForce(part.body, spec, radius_, world.contact, source);
+    SimTK::Force::Custom(forces_, part.contact);  // the force subsystem owns it
+    // About the body origin (the geometric centre, whatever comOffset is): stepCapAt() adds it
+    // to the origin's speed.
+    part.boundRadius = spec.boundingSphereRadius();
   }
-  contact_ = new FingertipContactForce(object_, spec_, radius_, world.contact, source);
-  SimTK::Force::Custom(forces_, contact_);  // the force subsystem owns contact_
+  if (world.partCount() > 1) {
+    std::vector<SimTK::MobilizedBody> bodies;
+    std::vector<ObjectSpec> specs;
+    for (const Part& part : parts_) {
+      bodies.push_back(part.body);
+      specs.push_back(part.spec);
+    }
+    partContact_ =
+        new PartContactForce(std::move(bodies), PartContacts(std::move(specs), world.partContact));
+    SimTK::Force::Custom(forces_, partContact_);  // the force subsystem owns it
+  }
   defaultState_ = system_.realizeTopology();
-  // About the body origin (the geometric centre, whatever comOffset is): stepCapAt() adds it
-  // to the origin's speed.
-  boundRadius_ = spec_.boundingSphereRadius();
 }
 
-inline SimTK::State Engine::makeState(const BodyState& b) const {
+inline SimTK::State Engine::makeState(const std::vector<BodyState>& bodies) const {
+  DELTAARRAY_CHECK(static_cast<int>(bodies.size()) == partCount(),
+                   "simbody::Engine::makeState: expected one state per part ("
+                       << partCount() << "), got " << bodies.size());
   SimTK::State state = defaultState_;
   state.setTime(0.0);
-  // Free mobilizer q = (quaternion w, x, y, z; position of the body origin).
-  const Eigen::Quaterniond& q = b.orientation;
-  object_.setQ(state, SimTK::Vec7(q.w(), q.x(), q.y(), q.z(), b.position.x(), b.position.y(),
-                                  b.position.z()));
   state.updU() = 0.0;
-  if (!b.angularVelocity.isZero(0.0))
-    object_.setUToFitAngularVelocity(
-        state, SimTK::Vec3(b.angularVelocity.x(), b.angularVelocity.y(), b.angularVelocity.z()));
-  object_.setUToFitLinearVelocity(
-      state, SimTK::Vec3(b.linearVelocity.x(), b.linearVelocity.y(), b.linearVelocity.z()));
+  for (int k = 0; k < partCount(); ++k) {
+    const BodyState& b = bodies[static_cast<std::size_t>(k)];
+    const SimTK::MobilizedBody::Free& body = parts_[static_cast<std::size_t>(k)].body;
+    // Free mobilizer q = (quaternion w, x, y, z; position of the body origin).
+    const Eigen::Quaterniond& q = b.orientation;
+    body.setQ(state, SimTK::Vec7(q.w(), q.x(), q.y(), q.z(), b.position.x(), b.position.y(),
+                                 b.position.z()));
+    if (!b.angularVelocity.isZero(0.0))
+      body.setUToFitAngularVelocity(
+          state, SimTK::Vec3(b.angularVelocity.x(), b.angularVelocity.y(), b.angularVelocity.z()));
+    body.setUToFitLinearVelocity(
+        state, SimTK::Vec3(b.linearVelocity.x(), b.linearVelocity.y(), b.linearVelocity.z()));
+  }
   return state;
 }
 
@@ -341,11 +406,22 @@ inline double Engine::resolveStepCap(const FingertipMotion& motion) {
 inline double Engine::stepCapAt(const SimTK::State& state) const {
   if (options_.maxStepSize > 0.0) return stepCap_;
   system_.realize(state, SimTK::Stage::Velocity);
-  // Fastest object point: origin speed + |w| x the bound radius about the origin.
-  const double speed = peakTipSpeed_ + object_.getBodyOriginVelocity(state).norm() +
-                       object_.getBodyAngularVelocity(state).norm() * boundRadius_;
+  // Fastest point of any part: origin speed + |w| x the bound radius about the origin; and the
+  // two fastest parts' sum, which bounds how fast any two parts close on each other.
+  double fastest = 0.0, second = 0.0;
+  for (const Part& part : parts_) {
+    const double v = part.body.getBodyOriginVelocity(state).norm() +
+                     part.body.getBodyAngularVelocity(state).norm() * part.boundRadius;
+    second = std::max(second, std::min(fastest, v));
+    fastest = std::max(fastest, v);
+  }
+  const double speed = peakTipSpeed_ + fastest;
   const double travel = Options::kStepTravel * radius_;
-  return speed * stepCap_ > travel ? travel / speed : stepCap_;
+  double cap = speed * stepCap_ > travel ? travel / speed : stepCap_;
+  const double closing = fastest + second;
+  if (parts_.size() > 1 && closing * cap > Options::kPartStepTravel)
+    cap = Options::kPartStepTravel / closing;
+  return cap;
 }
 
 inline std::unique_ptr<SimTK::Integrator> Engine::makeIntegrator() const {
@@ -377,18 +453,32 @@ inline std::unique_ptr<SimTK::Integrator> Engine::makeIntegrator() const {
 }
 
 inline void Engine::reset(const BodyState& start, const FingertipMotion& motion) {
+  DELTAARRAY_CHECK(partCount() == 1, "simbody::Engine::reset: this world has "
+                                         << partCount()
+                                         << " parts: give one start per part (the vector form)");
+  reset(std::vector<BodyState>{start}, motion);
+}
+
+inline void Engine::reset(const std::vector<BodyState>& starts, const FingertipMotion& motion) {
+  DELTAARRAY_CHECK(static_cast<int>(starts.size()) == partCount(),
+                   "simbody::Engine::reset: expected one start per part ("
+                       << partCount() << "), got " << starts.size());
   stepCap_ = resolveStepCap(motion);
   // A start the step cap cannot resolve would take unbounded steps per tick (1e4 m/s: 333 337
   // steps in the first tick): refuse it before anything runs.
-  const double speed = start.linearVelocity.norm();
-  DELTAARRAY_CHECK(speed <= maxResolvableObjectSpeed(),
-                   "simbody::Engine::reset: start speed |start.velocity| must be at most "
-                       << maxResolvableObjectSpeed() << " m/s (" << Options::kStepTravel
-                       << " fingertip radii per integrator step at " << Options::kMaxStepsPerTick
-                       << " steps per tick of " << tickLength_
-                       << " s, less the fingertips' peak speed " << peakTipSpeed_ << " m/s), got "
-                       << speed << " m/s (hint: a longer tick or a slower start)");
-  const SimTK::State state = makeState(start);
+  for (std::size_t k = 0; k < starts.size(); ++k) {
+    const double speed = starts[k].linearVelocity.norm();
+    DELTAARRAY_CHECK(
+        speed <= maxResolvableObjectSpeed(),
+        "simbody::Engine::reset: start speed |"
+            << (partCount() == 1 ? std::string("start") : "starts[" + std::to_string(k) + "]")
+            << ".velocity| must be at most " << maxResolvableObjectSpeed() << " m/s ("
+            << Options::kStepTravel << " fingertip radii per integrator step at "
+            << Options::kMaxStepsPerTick << " steps per tick of " << tickLength_
+            << " s, less the fingertips' peak speed " << peakTipSpeed_ << " m/s), got " << speed
+            << " m/s (hint: a longer tick or a slower start)");
+  }
+  const SimTK::State state = makeState(starts);
   integ_ = makeIntegrator();
   // The integrator is stepped directly, not through a SimTK::TimeStepper: the scene has no
   // events, so the stepper's per-step event bookkeeping (scheduled event and report times,
@@ -431,21 +521,58 @@ inline StepStatus Engine::step(double tEnd) {
   return status;
 }
 
-inline BodyState Engine::body() const {
+inline BodyState Engine::body(int part) const {
+  checkIndex(part, partCount(), "simbody::Engine::body", "part");
+  const SimTK::MobilizedBody::Free& object = parts_[static_cast<std::size_t>(part)].body;
   const SimTK::State& state = current();
   system_.realize(state, SimTK::Stage::Acceleration);
   BodyState b;
-  const SimTK::Transform& X = object_.getBodyTransform(state);
+  const SimTK::Transform& X = object.getBodyTransform(state);
   const SimTK::Quaternion q = X.R().convertRotationToQuaternion();
   b.position = Vec3(X.p()[0], X.p()[1], X.p()[2]);
   b.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
-  const SimTK::Vec3& v = object_.getBodyOriginVelocity(state);
-  const SimTK::Vec3& w = object_.getBodyAngularVelocity(state);
-  const SimTK::Vec3& a = object_.getBodyOriginAcceleration(state);
+  const SimTK::Vec3& v = object.getBodyOriginVelocity(state);
+  const SimTK::Vec3& w = object.getBodyAngularVelocity(state);
+  const SimTK::Vec3& a = object.getBodyOriginAcceleration(state);
   b.linearVelocity = Vec3(v[0], v[1], v[2]);
   b.angularVelocity = Vec3(w[0], w[1], w[2]);
   b.linearAcceleration = Vec3(a[0], a[1], a[2]);
   return b;
+}
+
+inline void Engine::contacts(std::vector<ContactSummary>& perPart, FingertipFrame* frame) const {
+  const SimTK::State& state = current();
+  system_.realize(state, SimTK::Stage::Velocity);
+  perPart.resize(parts_.size());
+  FingertipFrame other;
+  for (std::size_t k = 0; k < parts_.size(); ++k) {
+    FingertipFrame* into = frame == nullptr ? nullptr : (k == 0 ? frame : &other);
+    perPart[k] = parts_[k].contact->summarize(state, into);
+    if (k == 0 || frame == nullptr) continue;
+    // Merge part k's fingertip contacts into the frame.
+    for (Eigen::Index i = 0; i < other.depths.size(); ++i) {
+      if (!(other.depths[i] > 0.0)) continue;
+      frame->forces.row(i) += other.forces.row(i);
+      if (other.depths[i] > frame->depths[i]) {
+        frame->normals.row(i) = other.normals.row(i);
+        frame->points.row(i) = other.points.row(i);
+        frame->depths[i] = other.depths[i];
+      }
+    }
+  }
+}
+
+inline PartContactSummary Engine::partContacts() const {
+  PartContactSummary out;
+  if (partContact_ == nullptr) return out;
+  const SimTK::State& state = current();
+  system_.realize(state, SimTK::Stage::Velocity);
+  const PartContactResult& r = partContact_->evaluate(state);
+  out.contacts = static_cast<int>(r.contacts.size());
+  for (const PartContact& c : r.contacts)
+    out.normalForce += c.normalForce;
+  out.maxPenetration = r.maxPenetration;
+  return out;
 }
 
 inline void Engine::fingertipsChanged() {
