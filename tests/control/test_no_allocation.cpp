@@ -14,11 +14,13 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <new>
 #include <string>
+#include <vector>
 
 #include "counting_new.hpp"
 
@@ -319,4 +321,44 @@ TEST(NoAllocation, HoldingPoseFeedbackTicks) {
     Eigen::internal::set_is_malloc_allowed(true);
     EXPECT_EQ(gNews.load(), before);
   }
+}
+
+TEST(NoAllocation, ThreePartTicksObservationsAndHolds) {
+  // Several parts (issue 28): the owners' observation, each part's law and hold, and the ticks
+  // with deltas changing hands, with capacity fixed when the controller took the activation.
+  using Grid = da::HexGrid<16, 16>;
+  using Fields = da::PartFields<da::PoseFeedback>;
+  const Grid grid;
+  const da::Vec2 lo = grid.bounds().min(), span = grid.bounds().sizes();
+  std::array<da::Pose2, 3> poses{};
+  std::vector<da::PoseFeedback> laws;
+  for (int k = 0; k < 3; ++k) {
+    poses[static_cast<std::size_t>(k)] =
+        da::Pose2(lo.x() + (0.2 + 0.3 * k) * span.x(), lo.y() + 0.5 * span.y(), 0.1 * k);
+    laws.emplace_back(poses[static_cast<std::size_t>(k)], 0.08, 0.07);
+  }
+  da::ArrayController<Grid, da::TwoPhase, da::Ellipse, Fields> c(
+      grid, da::TwoPhase{}, da::Ellipse{}, Fields(laws, Grid::kSize));
+  const da::ObjectSpec plate = da::ObjectSpec::cuboid(0.1, 0.1, 0.01, 0.1);
+  c.setActivation(da::FootprintActivation({plate, plate, plate}, {}));
+  c.observeParts(0.0, poses, true);
+  da::PointMatrix p = c.makeSetpointMatrix(), v = p;
+  c.setpoints(0.0, p, v);
+  const long before = gNews.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int k = 1; k < 100; ++k) {
+    const double t = 0.05 * k;
+    // Part 0 stays at its goal (held); parts 1 and 2 move a spacing and back.
+    for (std::size_t j = 1; j < 3; ++j)
+      poses[j].y = lo.y() + 0.5 * span.y() + grid.spacing() * std::sin(0.5 * t * double(j));
+    for (int j = 0; j < 3; ++j)
+      c.field().part(j).measure(poses[static_cast<std::size_t>(j)]);
+    c.observeParts(t, poses);
+    if (k == 50) c.holdPart(2, t, true);
+    c.setpoints(t + 0.01, p);
+    c.setpoints(t + 0.02, p, v);
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(gNews.load(), before);
+  EXPECT_TRUE(c.partHolding(0));
 }

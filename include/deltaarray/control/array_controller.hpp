@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "deltaarray/control/footprint_activation.hpp"
+#include "deltaarray/control/part_fields.hpp"
 #include "deltaarray/control/workspace.hpp"
 #include "deltaarray/core/detail/simd.hpp"
 #include "deltaarray/core/error.hpp"
@@ -74,6 +75,9 @@ struct TickReport {
   int blending = 0;  ///< deltas between their gait and their parking point
   int faulty = 0;    ///< deltas parked because the fault mask marks them (not in `parked`)
   int held = 0;      ///< gait deltas standing level for a hold, or blending to or from it
+  /// Deltas that two or more footprints claimed at the last observation (several parts:
+  /// FootprintActivation::kConflict); they park (counted in `parked` or `blending` too).
+  int conflicts = 0;
 };
 
 /// The array's gait controller (paper Sec. IV-VI).
@@ -97,6 +101,13 @@ struct TickReport {
 ///    on all of them instead of being handed from one phase group to the other.
 /// Wall deltas (fields with walls) hold still at the wall height instead, and deltas known to
 /// be faulty (setFaultMask) are parked before anything else.
+///
+/// Several parts (issue 28): with a FootprintActivation of N parts and a PartFields field of N
+/// fields, observeParts() gives each delta its owner (the part whose footprint covers it; none
+/// or two: parked, the latter counted in TickReport::conflicts), each delta's velocity is its
+/// owner's field's, and step 6 uses its owner's hold (holdPart(); hold() holds every part).
+/// One part is the same controller: with footprint activation a delta always follows its
+/// owner's hold, and with one part that is the controller's own hold.
 ///
 /// The trigonometry and the trajectory are evaluated once per phase group, not per delta,
 /// so a tick costs a few flops per delta. Those run over blocks of 64 deltas as structure of
@@ -216,10 +227,19 @@ class ArrayController {
   /// Footprint-aware activation (footprint_activation.hpp): from now on only the deltas under
   /// the object's footprint run their gait, the others park; observeObject() tells the
   /// controller where the object is. A default-constructed FootprintActivation turns it off.
-  /// Allocates (once). @throws invalid_argument if a parked fingertip would leave the
-  ///   workspace (parkDepth below its floor).
+  /// Allocates (once). With a PartFields field, the activation has one part per field, and the
+  /// owners it starts with are the field's. Each part starts with the controller's hold.
+  /// @throws invalid_argument if a parked fingertip would leave the workspace (parkDepth below
+  ///   its floor), or for a PartFields field of another number of parts or deltas.
   void setActivation(FootprintActivation activation) {
     if (activation.enabled()) {
+      if constexpr (is_part_fields_v<Field>) {
+        DELTAARRAY_CHECK(activation.parts() == field_.parts() && field_.deltas() == kSize,
+                         "ArrayController::setActivation: expected an activation of "
+                             << field_.parts() << " parts (the field's) on " << kSize
+                             << " deltas, got " << activation.parts() << " parts; the field has "
+                             << field_.deltas() << " deltas");
+      }
       activation.resize(kSize);
       for (int i = 0; i < kSize; ++i) {
         Vec3 parked(0.0, 0.0, -activation.options().parkDepth);
@@ -230,6 +250,10 @@ class ArrayController {
       }
     }
     activation_ = std::move(activation);
+    partHolds_.assign(static_cast<std::size_t>(activation_.parts()), hold_);
+    if constexpr (is_part_fields_v<Field>) {
+      if (activation_.enabled()) field_.assignOwners(activation_);
+    }
   }
   const FootprintActivation& activation() const { return activation_; }
   /// Footprint activation weight of delta @p i at time @p t: 1 runs its gait, 0 parked,
@@ -300,35 +324,88 @@ class ArrayController {
   /// a rollout). With a field that holds a reached goal (`bool holding() const`,
   /// PoseFeedback), the controller also holds or releases as the field last decided:
   /// hold(@p t, field().holding(), @p instant). Otherwise does nothing. Allocation-free.
-  /// @throws invalid_argument for a non-finite pose or a footprint that covers no delta.
+  /// Several parts: observeParts().
+  /// @throws invalid_argument for a non-finite pose, a footprint that covers no delta, or an
+  ///   activation of several parts.
   void observeObject(double t, const Vec2& center, double yaw, bool instant = false) {
     activation_.observe(t, centers_, center, yaw, instant);
+    if constexpr (is_part_fields_v<Field>) {
+      if (activation_.enabled()) field_.assignOwners(activation_);
+    }
     if constexpr (detail::has_hold_state_v<Field>) hold(t, field_.holding(), instant);
+  }
+
+  /// The parts are at @p poses (world x, y, m, heading, rad; one per part of the activation,
+  /// in its order; any container with size() and operator[] giving a Pose2) at time @p t (s),
+  /// as measured or estimated: each delta's owner and blend follow
+  /// FootprintActivation::observeParts() (@p instant: at once, for the start of a rollout);
+  /// with a PartFields field its owners become the activation's and, where its part fields
+  /// hold a reached goal (PoseFeedback), each part holds or releases as its own field last
+  /// decided (holdPart()). Allocation-free.
+  /// @return the conflicts (deltas under two footprints, parked) and the uncovered parts
+  ///   (FootprintActivation::partStatus(): a failure of that part; the others go on).
+  /// @throws invalid_argument without footprint activation, for a number of poses other than
+  ///   its parts, or as FootprintActivation::observeParts (nothing is changed then).
+  template <typename Poses>
+  PartsObservation observeParts(double t, const Poses& poses, bool instant = false) {
+    DELTAARRAY_CHECK(activation_.enabled(),
+                     "ArrayController::observeParts: expected footprint activation (hint: "
+                     "setActivation with one ObjectSpec per part), got none");
+    const PartsObservation seen = activation_.observeParts(t, centers_, poses, instant);
+    if constexpr (is_part_fields_v<Field>) {
+      field_.assignOwners(activation_);
+      if constexpr (detail::has_hold_state_v<typename Field::PartField>) {
+        for (int k = 0; k < field_.parts(); ++k)
+          setHold(partHolds_[static_cast<std::size_t>(k)], t, field_.part(k).holding(), instant);
+      }
+    }
+    return seen;
   }
 
   /// Holds (@p on) or releases the object from time @p t (s): every fingertip in its gait
   /// blends, along a smoothstep in time over ControllerOptions::holdBlendTime, to the level
   /// stand (its rest point at the gait's highest z plus carryHeight: no stroke, no lift) or
   /// back into its gait (@p instant: at once). Parked, faulty and wall deltas are not moved. A
-  /// call that changes nothing (the same @p on) keeps the blend under way. Allocation-free.
+  /// call that changes nothing (the same @p on) keeps the blend under way. With footprint
+  /// activation every part holds or releases (holdPart()). Allocation-free.
   /// @throws invalid_argument for a non-finite @p t.
   void hold(double t, bool on, bool instant = false) {
     checkFinite(t, "ArrayController::hold", "time t (s)");
-    if (on == holdOn_ && !instant) return;
-    // The stand's height from the gait as it is now (trajectory() may have changed it).
-    if (on) holdZ_ = gaitZRange().second + options_.carryHeight;
-    holdLevel_ = instant ? (on ? 1.0 : 0.0) : holdRamp(t);
-    holdOn_ = on;
-    holdSince_ = t;
+    for (HoldState& h : partHolds_)
+      setHold(h, t, on, instant);
+    setHold(hold_, t, on, instant);
   }
   /// Whether the controller is holding, or blending into the hold (hold()).
-  bool holding() const { return holdOn_; }
+  bool holding() const { return hold_.on; }
   /// The hold's weight at time @p t (s), in [0, 1]: 0 the gait, 1 the level stand.
   /// @throws invalid_argument for a non-finite @p t.
   double holdWeight(double t) const {
     checkFinite(t, "ArrayController::holdWeight", "time t (s)");
     double rate = 0.0;
-    return holdWeightAt(t, rate);
+    return holdWeightAt(hold_, t, rate);
+  }
+
+  /// hold() for part @p k of the footprint activation alone: the deltas it owns blend to the
+  /// level stand (@p on) or back into their gait from time @p t (s); the other parts' deltas
+  /// are not moved. Allocation-free.
+  /// @throws invalid_argument without footprint activation, for a bad part or a non-finite @p t.
+  void holdPart(int k, double t, bool on, bool instant = false) {
+    checkIndex(k, static_cast<long>(partHolds_.size()), "ArrayController::holdPart", "part");
+    checkFinite(t, "ArrayController::holdPart", "time t (s)");
+    setHold(partHolds_[static_cast<std::size_t>(k)], t, on, instant);
+  }
+  /// Whether part @p k holds, or blends into its hold. @throws invalid_argument for a bad part.
+  bool partHolding(int k) const {
+    checkIndex(k, static_cast<long>(partHolds_.size()), "ArrayController::partHolding", "part");
+    return partHolds_[static_cast<std::size_t>(k)].on;
+  }
+  /// Part @p k's hold weight at time @p t (s), in [0, 1] (holdWeight() of its deltas).
+  /// @throws invalid_argument for a bad part or a non-finite @p t.
+  double partHoldWeight(int k, double t) const {
+    checkIndex(k, static_cast<long>(partHolds_.size()), "ArrayController::partHoldWeight", "part");
+    checkFinite(t, "ArrayController::partHoldWeight", "time t (s)");
+    double rate = 0.0;
+    return holdWeightAt(partHolds_[static_cast<std::size_t>(k)], t, rate);
   }
   /// Height of the level stand above the rest point: the gait's highest z plus carryHeight, m
   /// (of the gait when the hold last started, or at construction).
@@ -423,11 +500,12 @@ class ArrayController {
               << ", z " << s.z << " m, dz " << s.dz << " m/rad");
     }
 
-    c.hold = holdWeightAt(t, c.holdRate);
+    c.hold = holdWeightAt(hold_, t, c.holdRate);
 
     TickReport report;
     if (activation_.enabled()) {
       tickWithActivation<WithVelocity>(c, out, vout, report);
+      report.conflicts = activation_.conflicts();
       return report;
     }
     if (c.hold > 0.0) {  // the hold's blend is per delta (gaitOffset)
@@ -450,18 +528,34 @@ class ArrayController {
     double holdRate = 0.0;  // its time derivative, 1/s
   };
 
-  /// The hold's linear ramp at time t, from its level at the last change towards its target.
-  double holdRamp(double t) const {
-    const double step = std::max(0.0, t - holdSince_) / options_.holdBlendTime;
-    return holdOn_ ? std::min(1.0, holdLevel_ + step) : std::max(0.0, holdLevel_ - step);
+  /// A hold (the controller's, or one part's): its target and its ramp at its last change.
+  struct HoldState {
+    bool on = false;     // the target: the level stand
+    double level = 0.0;  // the ramp at the last change
+    double since = 0.0;  // time of the last change, s
+  };
+
+  /// Sets hold @p h's target to @p on from time t (hold()'s rule; t checked by the caller).
+  void setHold(HoldState& h, double t, bool on, bool instant) {
+    if (on == h.on && !instant) return;
+    // The stand's height from the gait as it is now (trajectory() may have changed it).
+    if (on) holdZ_ = gaitZRange().second + options_.carryHeight;
+    h.level = instant ? (on ? 1.0 : 0.0) : holdRamp(h, t);
+    h.on = on;
+    h.since = t;
   }
-  /// The hold's weight at time t (smoothstep of its ramp: continuous setpoint velocities at
+  /// Hold @p h's linear ramp at time t, from its level at the last change towards its target.
+  double holdRamp(const HoldState& h, double t) const {
+    const double step = std::max(0.0, t - h.since) / options_.holdBlendTime;
+    return h.on ? std::min(1.0, h.level + step) : std::max(0.0, h.level - step);
+  }
+  /// Hold @p h's weight at time t (smoothstep of its ramp: continuous setpoint velocities at
   /// both ends, as FootprintActivation::weight) and its rate into @p rate, 1/s.
-  double holdWeightAt(double t, double& rate) const {
-    const double r = holdRamp(t);
-    const double target = holdOn_ ? 1.0 : 0.0;
-    const bool moving = r != target && t > holdSince_;
-    rate = moving ? 6.0 * r * (1.0 - r) * (holdOn_ ? 1.0 : -1.0) / options_.holdBlendTime : 0.0;
+  double holdWeightAt(const HoldState& h, double t, double& rate) const {
+    const double r = holdRamp(h, t);
+    const double target = h.on ? 1.0 : 0.0;
+    const bool moving = r != target && t > h.since;
+    rate = moving ? 6.0 * r * (1.0 - r) * (h.on ? 1.0 : -1.0) / options_.holdBlendTime : 0.0;
     return r * r * (3.0 - 2.0 * r);
   }
 
@@ -485,7 +579,14 @@ class ArrayController {
           v.setZero();
           ++report.parked;
         } else {
-          gaitOffset<WithVelocity>(i, c, weight, weightRate, p, v, report);
+          // A delta in a gait has an owner (FootprintActivation: it changes hands parked), and
+          // follows that part's hold.
+          const int owner = activation_.owner(i);
+          DELTAARRAY_ASSERT(owner >= 0);
+          double holdRate = 0.0;
+          const double hold =
+              holdWeightAt(partHolds_[static_cast<std::size_t>(owner)], t, holdRate);
+          gaitOffset<WithVelocity>(i, c, weight, weightRate, hold, holdRate, p, v, report);
         }
       }
       writeRow<WithVelocity>(out, vout, i, p, v);
@@ -810,15 +911,15 @@ class ArrayController {
         return;
       }
     }
-    gaitOffset<WithVelocity>(i, c, weight, weightRate, p, v, report);
+    gaitOffset<WithVelocity>(i, c, weight, weightRate, c.hold, c.holdRate, p, v, report);
   }
 
   /// deltaOffset() of a delta in its gait, at activation weight @p weight in (0, 1] (rate
-  /// @p weightRate, 1/s).
+  /// @p weightRate, 1/s) and hold weight @p hold (rate @p holdRate, 1/s).
   template <bool WithVelocity>
   EIGEN_ALWAYS_INLINE void gaitOffset(int i, const TickConstants& c, double weight,
-                                      double weightRate, Vec3& p, Vec3& v,
-                                      TickReport& report) const {
+                                      double weightRate, double hold, double holdRate, Vec3& p,
+                                      Vec3& v, TickReport& report) const {
     const Vec2 center(centers_(i, 0), centers_(i, 1));
     const Vec2 vel = field_.velocity(i, center);
     double speed = std::sqrt(vel.x() * vel.x() + vel.y() * vel.y());
@@ -843,12 +944,12 @@ class ArrayController {
     const CycleSample& s = c.samples[static_cast<std::size_t>(group_[static_cast<std::size_t>(i)])];
     p << stroke * s.h * u, s.z + options_.carryHeight;
     if constexpr (WithVelocity) v << (stroke * s.dh * c.omega) * u, s.dz * c.omega;
-    if (c.hold > 0.0) {
+    if (hold > 0.0) {
       // The hold: blended with the level stand L, p = (1 - w) p + w L, whose velocity is
       // (1 - w) v + w' (L - p).
       const Vec3 level(0.0, 0.0, holdZ_);
-      if constexpr (WithVelocity) v = (1.0 - c.hold) * v + c.holdRate * (level - p);
-      p = (1.0 - c.hold) * p + c.hold * level;
+      if constexpr (WithVelocity) v = (1.0 - hold) * v + holdRate * (level - p);
+      p = (1.0 - hold) * p + hold * level;
       ++report.held;
     }
     const Vec3 before = p;
@@ -933,10 +1034,9 @@ class ArrayController {
   FaultSet faultMask_;                     // the known faults (empty: none)
   std::vector<std::uint8_t> faultMasked_;  // 1: masked; empty when nothing is
   double faultParkDepth_ = kFaultParkDepth;
-  double holdZ_ = 0.0;      // the level stand's z above rest, m (holdHeight())
-  bool holdOn_ = false;     // hold()'s target
-  double holdLevel_ = 0.0;  // the hold's ramp at its last change
-  double holdSince_ = 0.0;  // time of its last change, s
+  double holdZ_ = 0.0;                // the level stand's z above rest, m (holdHeight())
+  HoldState hold_;                    // hold()'s
+  std::vector<HoldState> partHolds_;  // per part of the activation (empty without one)
 };
 
 }  // namespace deltaarray

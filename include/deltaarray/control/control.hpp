@@ -10,6 +10,7 @@
 #include "deltaarray/control/feedback.hpp"
 #include "deltaarray/control/footprint_activation.hpp"
 #include "deltaarray/control/lift_over.hpp"
+#include "deltaarray/control/part_fields.hpp"
 #include "deltaarray/control/path_tracker.hpp"
 #include "deltaarray/control/pose_estimator.hpp"
 #include "deltaarray/control/pose_feedback.hpp"
