@@ -14,6 +14,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -153,6 +154,83 @@ void BM_ObserveObject(benchmark::State& state) {
   setDeltaCounters(state, Grid::kSize);
 }
 
+// Several parts (issue 28): N 9-cell plates in a row-major layout of up to four columns, a
+// pose law each (PartFields<PoseFeedback>), each part a spacing or more from the next.
+template <typename Grid>
+struct PartsScene {
+  using Fields = da::PartFields<da::PoseFeedback>;
+  using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, Fields>;
+  std::vector<da::Pose2> poses;
+  Controller controller;
+
+  PartsScene(const Grid& grid, int parts)
+      : poses(layout(grid, parts)), controller(grid, da::TwoPhase{}, da::Ellipse{}, fields(grid)) {
+    const double side = std::sqrt(9.0 * grid.cellArea());
+    controller.setActivation(da::FootprintActivation(
+        std::vector<da::ObjectSpec>(poses.size(), da::ObjectSpec::cuboid(side, side, 0.01, 0.1)),
+        {}));
+    for (int k = 0; k < parts; ++k) {
+      // Off its goal by a spacing: every part runs its gait (no hold).
+      const da::Pose2& goal = poses[static_cast<std::size_t>(k)];
+      controller.field().part(k).measure(da::Pose2(goal.x - grid.spacing(), goal.y, goal.yaw));
+    }
+    controller.observeParts(0.0, poses, true);
+  }
+
+  static std::vector<da::Pose2> layout(const Grid& grid, int parts) {
+    const int cols = std::min(parts, 4), rows = (parts + 3) / 4;
+    const da::Box2 b = grid.bounds();
+    std::vector<da::Pose2> out;
+    for (int k = 0; k < parts; ++k) {
+      const double fx = (k % cols + 0.5) / cols, fy = (k / cols + 0.5) / rows;
+      out.emplace_back(b.min().x() + fx * b.sizes().x(), b.min().y() + fy * b.sizes().y(), 0.0);
+    }
+    return out;
+  }
+  Fields fields(const Grid& grid) const {
+    std::vector<da::PoseFeedback> laws;
+    for (const da::Pose2& goal : poses)
+      laws.emplace_back(goal, 0.08, std::sqrt(4.5 * grid.cellArea()));
+    return Fields(std::move(laws), Grid::kSize);
+  }
+};
+
+// The tick with N parts: every delta under a part runs that part's law, the others park.
+// "active" counts the deltas in a gait.
+template <typename Grid, int Parts>
+void BM_TickParts(benchmark::State& state) {
+  const Grid grid;
+  PartsScene<Grid> scene(grid, Parts);
+  const auto& controller = scene.controller;
+  da::PointMatrix setpoints = controller.makeSetpointMatrix();
+  double t = 0.0;
+  da::TickReport report;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(report = controller.setpoints(t, setpoints));
+    benchmark::ClobberMemory();
+    t += 1e-3;
+  }
+  state.counters["active"] = Grid::kSize - report.parked;
+  setDeltaCounters(state, Grid::kSize);
+}
+
+// observeParts with N parts: each delta's owner from the footprints, every tick.
+template <typename Grid, int Parts>
+void BM_ObserveParts(benchmark::State& state) {
+  const Grid grid;
+  PartsScene<Grid> scene(grid, Parts);
+  std::vector<da::Pose2> poses = scene.poses;
+  double t = 0.0;
+  for (auto _ : state) {
+    for (da::Pose2& pose : poses)
+      pose.yaw = 0.1 * std::sin(t);
+    benchmark::DoNotOptimize(scene.controller.observeParts(t, poses));
+    benchmark::ClobberMemory();
+    t += 0.05;
+  }
+  setDeltaCounters(state, Grid::kSize);
+}
+
 // The field alone: its velocity at every delta centre.
 template <typename Grid, typename Field>
 void BM_Field(benchmark::State& state) {
@@ -235,6 +313,17 @@ BENCHMARK_TEMPLATE(BM_TickWithVelocity, Hex8);
 BENCHMARK_TEMPLATE(BM_TickFootprint, Hex8, false);
 BENCHMARK_TEMPLATE(BM_TickFootprint, Hex8, true);
 BENCHMARK_TEMPLATE(BM_ObserveObject, Hex8);
+
+// Several parts on the 16x16 array (issue 28): the tick and the observation with 1, 4 and 8
+// parts, beside one part through the one-part path (an attractor field).
+BENCHMARK_TEMPLATE(BM_TickFootprint, da::HexGrid<16, 16>, false);
+BENCHMARK_TEMPLATE(BM_TickParts, da::HexGrid<16, 16>, 1);
+BENCHMARK_TEMPLATE(BM_TickParts, da::HexGrid<16, 16>, 4);
+BENCHMARK_TEMPLATE(BM_TickParts, da::HexGrid<16, 16>, 8);
+BENCHMARK_TEMPLATE(BM_ObserveObject, da::HexGrid<16, 16>);
+BENCHMARK_TEMPLATE(BM_ObserveParts, da::HexGrid<16, 16>, 1);
+BENCHMARK_TEMPLATE(BM_ObserveParts, da::HexGrid<16, 16>, 4);
+BENCHMARK_TEMPLATE(BM_ObserveParts, da::HexGrid<16, 16>, 8);
 
 // Scaling in the number of deltas.
 BENCHMARK_TEMPLATE(BM_Tick, da::HexGrid<32, 32>, 2, da::RadialAttractor);

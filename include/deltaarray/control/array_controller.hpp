@@ -567,6 +567,13 @@ class ArrayController {
                                             Eigen::MatrixBase<V>& vout, TickReport& report) const {
     const double t = c.t;
     const double parkZ = -activation_.options().parkDepth;  // inside: setActivation checked
+    // Whether some part's hold weighs at t: if none does (the usual case), no delta needs its
+    // owner's (a zero weight has a zero rate).
+    bool partHold = false;
+    for (const HoldState& h : partHolds_) {
+      double rate = 0.0;
+      partHold = partHold || holdWeightAt(h, t, rate) > 0.0;
+    }
     for (int i = 0; i < kSize; ++i) {
       Vec3 p, v;
       if (const GaitExit exit = gaitExit(i); exit != GaitExit::kNone) {
@@ -583,9 +590,9 @@ class ArrayController {
           // follows that part's hold.
           const int owner = activation_.owner(i);
           DELTAARRAY_ASSERT(owner >= 0);
-          double holdRate = 0.0;
-          const double hold =
-              holdWeightAt(partHolds_[static_cast<std::size_t>(owner)], t, holdRate);
+          double hold = 0.0, holdRate = 0.0;
+          if (partHold)
+            hold = holdWeightAt(partHolds_[static_cast<std::size_t>(owner)], t, holdRate);
           gaitOffset<WithVelocity>(i, c, weight, weightRate, hold, holdRate, p, v, report);
         }
       }
