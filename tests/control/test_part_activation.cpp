@@ -311,6 +311,21 @@ TEST(PartActivation, EachPoseFeedbackDecidesItsOwnPartsHold) {
   EXPECT_GE(moving, 1);
 }
 
+TEST(PartActivation, OneFieldThatHoldsHoldsEveryPartAsObserveObjectDoes) {
+  using Controller = da::ArrayController<Grid, da::TwoPhase, da::Ellipse, da::PoseFeedback>;
+  const Grid grid;
+  const da::Pose2 goal = at(grid, 0.5, 0.5, 0.2);
+  Controller c(grid, da::TwoPhase{}, kGait, da::PoseFeedback(goal, 0.05, 0.05));
+  c.setActivation(da::FootprintActivation({kPlate}, {}));
+  c.field().measure(goal);
+  ASSERT_TRUE(c.field().holding());
+  const std::array<da::Pose2, 1> poses{goal};
+  c.observeParts(0.0, poses, true);
+  EXPECT_TRUE(c.holding());
+  EXPECT_TRUE(c.partHolding(0));
+  EXPECT_EQ(c.partHoldWeight(0, 0.1), 1.0);
+}
+
 // One part through the multi-part path (PartFields of one field, observeParts) is the one-part
 // controller (observeObject), bit for bit, through blends, conflicts aside, and a hold.
 TEST(PartActivation, OnePartThroughTheMultiPartPathIsTheOnePartController) {

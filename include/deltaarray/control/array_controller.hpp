@@ -341,7 +341,8 @@ class ArrayController {
   /// FootprintActivation::observeParts() (@p instant: at once, for the start of a rollout);
   /// with a PartFields field its owners become the activation's and, where its part fields
   /// hold a reached goal (PoseFeedback), each part holds or releases as its own field last
-  /// decided (holdPart()). Allocation-free.
+  /// decided (holdPart()); with one field that holds (PoseFeedback itself), every part as it
+  /// decided (hold(), as observeObject()). Allocation-free.
   /// @return the conflicts (deltas under two footprints, parked) and the uncovered parts
   ///   (FootprintActivation::partStatus(): a failure of that part; the others go on).
   /// @throws invalid_argument without footprint activation, for a number of poses other than
@@ -358,6 +359,8 @@ class ArrayController {
         for (int k = 0; k < field_.parts(); ++k)
           setHold(partHolds_[static_cast<std::size_t>(k)], t, field_.part(k).holding(), instant);
       }
+    } else if constexpr (detail::has_hold_state_v<Field>) {
+      hold(t, field_.holding(), instant);  // one field for every part, as observeObject()
     }
     return seen;
   }
