@@ -119,8 +119,12 @@ class FootprintActivation {
   }
 
   bool enabled() const { return enabled_; }
-  /// The part (the first, with several parts). Enabled only.
-  const ObjectSpec& object() const { return parts_.front(); }
+  /// The part (the first, with several parts); a default ObjectSpec when disabled (as before
+  /// there were several).
+  const ObjectSpec& object() const {
+    static const ObjectSpec kNone{};
+    return parts_.empty() ? kNone : parts_.front();
+  }
   /// Number of parts (0 when disabled).
   int parts() const { return static_cast<int>(parts_.size()); }
   /// Part @p k. @throws invalid_argument for a bad index.
