@@ -81,7 +81,11 @@ BENCHMARK_TEMPLATE(BM_MujocoArray, HexGrid<16, 16>)->Arg(0)->Arg(1)->Unit(benchm
 // Several parts (issue 28): range(0) parts of nine cells each in a 4 x 2 layout on a 16x16
 // hex array (0.15 m apart, 45 mm between neighbours), all carried by the uniform 2-phase field
 // (every fingertip gaits) for 1 s; they move together, so they do not touch. The goal: a 16x16
-// world with 8 parts at >= 10x real time on one core (sim_x >= 10).
+// world with 8 parts at >= 10x real time on one core (sim_x >= 10). Measured (2026-12-25, the
+// project's VM, clang -O3): 2.56x (195 us per 0.5 ms step; one part: 4.39x, 114 us), not met:
+// 88 % of the time is MuJoCo's own pipeline over the 256 fingertips' 768 prescribed slide
+// joints (perf: kinematics, composite inertia, factorisation, RNE; our code about 2 %), against
+// 37 us per step for the 8x8 array's 64.
 void BM_MujocoParts16x16(benchmark::State& state) {
   using Grid = HexGrid<16, 16>;
   const Grid grid;

@@ -495,15 +495,19 @@ inline std::string Engine::buildMjcf() const {
   const int condim = mu > 0.0 ? 3 : 1;
   const int condimParts = muParts > 0.0 ? 3 : 1;
   // One contact per fingertip and part geom at most (sphere-box, sphere-cylinder and
-  // sphere-convex mesh give one); up to 8 per pair of part geoms (box-box; MPR gives one).
-  int partGeoms = 0, pairs = 0;
+  // sphere-convex mesh give one), and a fingertip meets at most two parts at once (two parts
+  // side by side); up to 8 per pair of part geoms (box-box; MPR gives one). The bound sizes
+  // MuJoCo's stack: at a fingertip and part geom each for 8 nine-cell plates on 16x16 (2048
+  // contacts) mj_makeData allocated and cleared 2.3 GB (measured; 366 MB with this bound).
+  int partGeoms = 0, mostGeoms = 0, pairs = 0;
   for (std::size_t a = 0; a < parts_.size(); ++a) {
     const int ga = std::max(1, static_cast<int>(parts_[a].pieces.size()));
     for (std::size_t b = a + 1; b < parts_.size(); ++b)
       pairs += ga * std::max(1, static_cast<int>(parts_[b].pieces.size()));
     partGeoms += ga;
+    mostGeoms = std::max(mostGeoms, ga);
   }
-  const int tipContacts = fingertips_ * partGeoms;
+  const int tipContacts = fingertips_ * std::min(partGeoms, 2 * mostGeoms);
   const int contactCapacity = tipContacts + 8 * pairs;
   std::ostringstream x;
   x.precision(17);
