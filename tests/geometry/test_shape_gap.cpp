@@ -162,6 +162,26 @@ TEST(ShapeGap, AgreesWithBruteForceOnTheBenchmarkShapes) {
   EXPECT_GT(apart, 3);
 }
 
+TEST(ShapeGap, AStarWhoseEdgesLieOnOneLineIsStillASimpleOutline) {
+  // A pentagram's outline has its edges pairwise on five lines; turned and placed, the
+  // orientations of one edge's ends against the other's line are rounding noise of either
+  // sign, and segmentDistance took two such edges 44 mm apart for crossing (distance 0):
+  // shapeGap then refused the star as self-intersecting (earClippingTriangulation threw) on
+  // this placement, met by the multi-part planner.
+  const da::PlanarShape star = da::benchmarkShape("star");
+  const da::PlanarShape block = da::benchmarkShape("block");
+  const Pose2 pose(0.022746899277115262, 0.010056397447839122, 1.8507032513878832);
+  const da::Polygon2 v = (pose.rotation() * star.vertices()).colwise() + pose.position();
+  const double apart = da::detail::segmentDistance(v.col(4), v.col(5), v.col(7), v.col(8));
+  EXPECT_GT(apart, 0.03);
+  EXPECT_NEAR(apart, (v.col(5) - v.col(7)).norm(), 1e-12);  // the near ends, on one line
+  const da::ShapeGap g = da::shapeGap(block, Pose2(), star, pose);
+  EXPECT_TRUE(g.overlap);
+  EXPECT_EQ(g.distance, 0.0);
+  // Segments that do cross still meet at distance 0.
+  EXPECT_EQ(da::detail::segmentDistance(Vec2(0, 0), Vec2(1, 1), Vec2(0, 1), Vec2(1, 0)), 0.0);
+}
+
 TEST(ShapeGap, RejectsPosesOutsideTheRangeNamingThem) {
   const da::PlanarShape a = shape_gap_test::square(0.1);
   da::test::expectInvalid([&] { da::shapeGap(a, Pose2(da::test::kNaN, 0, 0), a, Pose2()); },

@@ -208,13 +208,20 @@ inline double pointSegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b) 
 }
 
 /// Distance between the segments ab and cd, m: 0 when they cross; otherwise the closest pair
-/// of points has an endpoint in it.
+/// of points has an endpoint in it. A crossing is taken only where every endpoint lies
+/// clearly off the other segment's line (orientations above rounding, 1e-12 of the squared
+/// length scale): for segments on one line (a pentagram's edges, placed and turned, lie
+/// pairwise on five lines) the orientations are rounding noise of either sign, and an
+/// endpoint that does lie on the other segment is found by the endpoint distances anyway.
 inline double segmentDistance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
   const double o1 = cross2(b - a, c - a), o2 = cross2(b - a, d - a);
   const double o3 = cross2(d - c, a - c), o4 = cross2(d - c, b - c);
-  if (((o1 > 0.0 && o2 < 0.0) || (o1 < 0.0 && o2 > 0.0)) &&
-      ((o3 > 0.0 && o4 < 0.0) || (o3 < 0.0 && o4 > 0.0)))
-    return 0.0;
+  const double scale = (b - a).norm() + (d - c).norm();
+  const double noise = 1e-12 * scale * scale;
+  auto apart = [noise](double p, double q) {
+    return (p > noise && q < -noise) || (p < -noise && q > noise);
+  };
+  if (apart(o1, o2) && apart(o3, o4)) return 0.0;
   return std::min({pointSegmentDistance(a, c, d), pointSegmentDistance(b, c, d),
                    pointSegmentDistance(c, a, b), pointSegmentDistance(d, a, b)});
 }
