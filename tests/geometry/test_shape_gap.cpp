@@ -153,6 +153,9 @@ TEST(ShapeGap, AgreesWithBruteForceOnTheBenchmarkShapes) {
       EXPECT_LE(g.distance, sampled + 1e-12) << "trial " << trial;
       EXPECT_GE(g.distance, sampled - step) << "trial " << trial;
     }
+    // shapeDistance: the same distance, 0 for an overlap.
+    EXPECT_NEAR(da::shapeDistance(a, pa, b, pb), g.distance, 1e-12) << "trial " << trial;
+    EXPECT_NEAR(da::shapeDistance(b, pb, a, pa), g.distance, 1e-12) << "trial " << trial;
     // Symmetric in its arguments.
     const da::ShapeGap h = da::shapeGap(b, pb, a, pa);
     EXPECT_EQ(h.overlap, g.overlap) << "trial " << trial;
@@ -188,4 +191,6 @@ TEST(ShapeGap, RejectsPosesOutsideTheRangeNamingThem) {
                           "shapeGap: poseA must be finite");
   da::test::expectInvalid([&] { da::shapeGap(a, Pose2(), a, Pose2(0, 1e9, 0)); },
                           "shapeGap: poseB must have x and y within");
+  da::test::expectInvalid([&] { da::shapeDistance(a, Pose2(da::test::kNaN, 0, 0), a, Pose2()); },
+                          "shapeDistance: poseA must be finite");
 }

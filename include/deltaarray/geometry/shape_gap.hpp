@@ -66,18 +66,23 @@ inline bool convexInteriorsMeet(const Polygon2& p, const Polygon2& q, double tou
   return !separates(p) && !separates(q);
 }
 
+/// The smallest distance between the edges of polygons @p va and @p vb (one frame), m.
+inline double edgeDistance(const Polygon2& va, const Polygon2& vb) {
+  const Eigen::Index na = va.cols(), nb = vb.cols();
+  double d = std::numeric_limits<double>::infinity();
+  for (Eigen::Index j = nb - 1, k = 0; k < nb; j = k++)
+    for (Eigen::Index u = na - 1, w = 0; w < na; u = w++)
+      d = std::min(d, segmentDistance(va.col(u), va.col(w), vb.col(j), vb.col(k)));
+  return d;
+}
+
 /// Two polygons, @p aTb the pose of @p b's body frame in @p a's (between()): the gap between
 /// their edges; the overlap from their convex pieces (convexPartition()), pair by pair.
 inline ShapeGap polygonGap(const PlanarShape& a, const PlanarShape& b, const Pose2& aTb) {
   const Polygon2& va = a.vertices();
   const Polygon2 vb = (aTb.rotation() * b.vertices()).colwise() + aTb.position();  // a's frame
-  const Eigen::Index na = va.cols(), nb = vb.cols();
   ShapeGap g;
-  g.distance = std::numeric_limits<double>::infinity();
-  for (Eigen::Index j = nb - 1, k = 0; k < nb; j = k++)
-    for (Eigen::Index u = na - 1, w = 0; w < na; u = w++)
-      g.distance =
-          std::min(g.distance, segmentDistance(va.col(u), va.col(w), vb.col(j), vb.col(k)));
+  g.distance = edgeDistance(va, vb);
   // A touch: within rounding of the placement (1e-12 of the parts' size).
   const double touch = 1e-12 * (a.boundingRadius() + b.boundingRadius());
   if (g.distance > touch) {  // the outlines apart: disjoint, or one inside the other
@@ -120,6 +125,29 @@ inline ShapeGap shapeGap(const PlanarShape& a, const Pose2& poseA, const PlanarS
   if (b.isCircle()) return detail::circleGap(a, between(poseA, poseB).position(), b.radius());
   if (a.isCircle()) return detail::circleGap(b, between(poseB, poseA).position(), a.radius());
   return detail::polygonGap(a, b, between(poseA, poseB));
+}
+
+/// shapeGap()'s distance alone, m, where telling an overlap from a touch does not matter
+/// (both 0): the polygons' edges without the convex partition shapeGap() needs to tell them
+/// apart when the edges meet (the cost of a plan's sweeps, where most candidate placements
+/// that meet another part do overlap it). 0 also when one outline lies inside the other.
+/// @throws invalid_argument as shapeGap().
+inline double shapeDistance(const PlanarShape& a, const Pose2& poseA, const PlanarShape& b,
+                            const Pose2& poseB) {
+  checkPose(poseA, "shapeDistance", "poseA");
+  checkPose(poseB, "shapeDistance", "poseB");
+  if (b.isCircle())
+    return detail::circleGap(a, between(poseA, poseB).position(), b.radius()).distance;
+  if (a.isCircle())
+    return detail::circleGap(b, between(poseB, poseA).position(), a.radius()).distance;
+  const Pose2 aTb = between(poseA, poseB);
+  const Polygon2 vb = (aTb.rotation() * b.vertices()).colwise() + aTb.position();  // a's frame
+  const double d = detail::edgeDistance(a.vertices(), vb);
+  // Edges apart: disjoint, or one inside the other (then a vertex of it inside the other).
+  if (d > 0.0 && (a.signedDistance(vb.col(0)) > 0.0 ||
+                  b.signedDistance(inverse(aTb).transform(a.vertices().col(0))) > 0.0))
+    return 0.0;
+  return d;
 }
 
 }  // namespace deltaarray
