@@ -10,6 +10,7 @@
 #include <deltaarray/learning/reps_dual.hpp>
 #include <deltaarray/sim/faults.hpp>
 #include <deltaarray/sim/rollout.hpp>
+#include <deltaarray/tasks/multi_part_plan.hpp>
 #include <deltaarray/tasks/wall_contacts.hpp>
 
 #include <initializer_list>
@@ -45,4 +46,8 @@ TEST(EnumNames, EveryToStringIsADistinctSnakeToken) {
   expectSnakeTokens({RolloutStatus::kOk, RolloutStatus::kLeftArray, RolloutStatus::kTipped,
                      RolloutStatus::kDiverged, RolloutStatus::kTunnelled, RolloutStatus::kStopped});
   expectSnakeTokens({ContactSite::kSide, ContactSite::kTop, ContactSite::kBottom});
+  expectSnakeTokens({PlanStatus::kSolved, PlanStatus::kInfeasibleStart, PlanStatus::kInfeasibleGoal,
+                     PlanStatus::kBudget, PlanStatus::kDeadlock});
+  expectSnakeTokens({PlanOrder::kLongestFirst, PlanOrder::kShortestFirst, PlanOrder::kGiven,
+                     PlanOrder::kDependencies});
 }

@@ -6,6 +6,7 @@
 #include "deltaarray/tasks/fault_conditions.hpp"
 #include "deltaarray/tasks/gait_episode.hpp"
 #include "deltaarray/tasks/metric_table.hpp"
+#include "deltaarray/tasks/multi_part_plan.hpp"
 #include "deltaarray/tasks/pose_task.hpp"
 #include "deltaarray/tasks/statistics.hpp"
 #include "deltaarray/tasks/translation_task.hpp"

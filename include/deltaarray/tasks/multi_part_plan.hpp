@@ -1,0 +1,876 @@
+#pragma once
+/// @file
+/// Conflict-free SE(2) plans for several parts on one array (issue 28, item 3): prioritized
+/// planning over space-time reservations of each part's footprint plus a clearance, one
+/// PosePath per part for a PathTracker.
+///
+/// **The algorithm.** Each part alone is planned first (its time alone, for the makespan
+/// ratio and for the order). Then the parts are planned one after another in priority order
+/// (PlanOrder; by default the longest time alone first), each by A* in space-time
+/// (x, y, yaw, t) around the paths of the parts planned before it, which it must keep
+/// `clearance` from at every instant; a part that arrived stays reserved at its goal for
+/// ever. A part that finds no path is moved to the front of the order and the plan starts
+/// again (at most `maxRestarts` times): prioritized planning with re-prioritization
+/// (Bennewitz, Burgard and Thrun 2002 search the orders; moving the failed part first is the
+/// simplest deterministic step of that search). Deterministic: no randomness, ties broken by
+/// insertion order.
+///
+/// **The lattice**, per part, anchored at its start: positions start + h (i, j) for the
+/// position step h; headings start.yaw + k psi for the heading step psi rounded so that a
+/// whole number of steps makes a turn divisible by the footprint's symmetry order n (states
+/// whose headings differ by 2 pi / n are one state); times startTime + m dt. Moves: wait one
+/// time step; one of the 8 position neighbours and/or one heading step either way (26 moves;
+/// a disc, continuous symmetry, keeps its heading: 8), each lasting the fewest whole time
+/// steps that keep |v| <= maxLinearSpeed and |omega| <= maxAngularSpeed; from a node within
+/// one position step of the goal in x and in y and one heading step of an equivalent goal
+/// heading, a last move straight to the exact goal pose (the nearest equivalent heading).
+/// Cost: time. Heuristic: max(|p - goal| / v, |heading error up to symmetry| / omega), a lower
+/// bound of any move sequence's time (each move's duration is at least both), so A* returns
+/// the earliest arrival on the lattice. Once every earlier part has arrived the world is
+/// static: states later than that are keyed without their time, so the search space is finite
+/// and an exhausted search is a proof (on the lattice) that no path exists.
+///
+/// **The sweep between samples** (why a move cannot jump through a conflict). Along a move the
+/// gap g(t) between two footprints (shapeDistance()) changes at most as fast as their points
+/// move relative to each other, V = |v_a| + |omega_a| R_a + |v_b| + |omega_b| R_b (this move's
+/// speeds, the other path's largest ones until it ends, 0 after; R the bounding radii). So
+/// between samples g(t_a) and g(t_b), both >= the clearance c, the gap is at least
+/// (g(t_a) + g(t_b) - V (t_b - t_a)) / 2. A move is checked at its two ends (cached per lattice
+/// state: every move out of a state shares its first sample) and, wherever that bound falls
+/// below c, at the midpoint of the interval, recursively, down to intervals of
+/// V (t_b - t_a) <= 2 eta (eta = sweptTolerance), whose bound is c - eta. So every instant
+/// of a plan keeps g >= c - eta, and g >= c wherever the parts do not pass within eta of the
+/// clearance. Far apart, the two end samples settle a move; cheap lower bounds (the centres'
+/// distance minus both bounding radii, each outline against the other's bounding circle)
+/// replace the exact distance where they already exceed c. Moves are checked lazily, when
+/// A* expands the state they lead to (most states found are never expanded).
+///
+/// **Re-planning.** A part that falls behind its plan by more than a bound (its
+/// PathTracker::error() at the controller's time) makes the caller re-plan every part from
+/// the measured poses at that time: replanMultiPart() (planMultiPart() with the starts
+/// replaced and the paths starting at that time), then a new PathTracker per part on the new
+/// paths. The measured poses must hold the clearance; if a lagging part already broke it, the
+/// plan is kInfeasibleStart and the caller holds the parts.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <queue>
+#include <sstream>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <utility>
+#include <vector>
+
+#include "deltaarray/core/error.hpp"
+#include "deltaarray/core/pose.hpp"
+#include "deltaarray/core/pose_path.hpp"
+#include "deltaarray/core/ranges.hpp"
+#include "deltaarray/core/types.hpp"
+#include "deltaarray/geometry/shape.hpp"
+#include "deltaarray/geometry/shape_gap.hpp"
+#include "deltaarray/sim/object.hpp"
+#include "deltaarray/tasks/translation_task.hpp"
+
+namespace deltaarray {
+
+/// How a multi-part plan ended.
+enum class PlanStatus {
+  kSolved,           ///< every part has a conflict-free path to its goal
+  kInfeasibleStart,  ///< a start outside its part's region, or two starts closer than the
+                     ///< clearance (or overlapping)
+  kInfeasibleGoal,   ///< a goal outside its part's region, two goals closer than the
+                     ///< clearance, or a goal the part cannot reach even alone
+  kBudget,           ///< a part found no path within its (or the total) expansion budget
+  kDeadlock,         ///< a part has no path at all around the earlier parts' reservations
+                     ///< (its goal or its way blocked by them for ever), in every order tried
+};
+
+/// "solved", "infeasible_start", "infeasible_goal", "budget", "deadlock".
+inline const char* toString(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kSolved:
+      return "solved";
+    case PlanStatus::kInfeasibleStart:
+      return "infeasible_start";
+    case PlanStatus::kInfeasibleGoal:
+      return "infeasible_goal";
+    case PlanStatus::kBudget:
+      return "budget";
+    case PlanStatus::kDeadlock:
+      return "deadlock";
+  }
+  return "unknown";
+}
+
+/// The first priority order of a multi-part plan.
+enum class PlanOrder {
+  kLongestFirst,   ///< longest time alone first (ties: lower index): the part that sets the
+                   ///< makespan gets the free array, the quick ones fit around it
+  kShortestFirst,  ///< shortest time alone first
+  kGiven,          ///< the parts' order
+  /// From the paths alone: a part before those whose paths pass its start, after those
+  /// whose paths pass its goal; otherwise (and in a cycle) longest first.
+  kDependencies,
+};
+
+/// "longest_first", "shortest_first", "given", "dependencies".
+inline const char* toString(PlanOrder o) {
+  switch (o) {
+    case PlanOrder::kLongestFirst:
+      return "longest_first";
+    case PlanOrder::kShortestFirst:
+      return "shortest_first";
+    case PlanOrder::kGiven:
+      return "given";
+    case PlanOrder::kDependencies:
+      return "dependencies";
+  }
+  return "unknown";
+}
+
+/// One part of a multi-part plan.
+struct PlanPart {
+  /// The footprint, body frame at its centroid (footprintShape() of an ObjectSpec); its
+  /// symmetryOrder() makes headings 2 pi / n apart equivalent (at the goal and in the search).
+  PlanarShape footprint;
+  Pose2 start;  ///< world x, y (m), heading (rad)
+  Pose2 goal;   ///< world x, y (m), heading (rad), reached up to the footprint's symmetry
+  /// Where the centre may go, at every instant of the path (checked at the lattice nodes and
+  /// midway along each move; the start and the goal must lie in it). The caller's choice:
+  /// anyHeadingRegion(grid, spec, 0, ...), the disc of the footprint's bounding radius,
+  /// keeps the whole footprint on the array at every heading; TaskRegion(grid, 0.5 R, kDisc)
+  /// lets it overhang by up to half its radius (the measurements in docs/design.md use both).
+  TaskRegion region;
+};
+
+/// The footprint of @p spec as a PlanarShape, body frame at the geometric centre: a polygon
+/// its own outline, a cuboid its rectangle (symmetry 4 when square, else 2), a disk a circle.
+/// @throws invalid_argument as ObjectSpec::validate().
+inline PlanarShape footprintShape(const ObjectSpec& spec) {
+  spec.validate();
+  if (spec.shape == ObjectShape::kPolygon) return *spec.planarShape;
+  if (spec.shape == ObjectShape::kDisk)
+    return PlanarShape::circle(spec.radius(), spec.thickness, spec.mass);
+  const double hx = 0.5 * spec.sizeX, hy = 0.5 * spec.sizeY;
+  Polygon2 v(2, 4);
+  v << -hx, hx, hx, -hx,  //
+      -hy, -hy, hy, hy;
+  return PlanarShape::polygon(v, spec.thickness, spec.mass, spec.symmetryOrder());
+}
+
+/// Settings of planMultiPart(). The defaults suit the paper's array (spacing 37.5 mm) under
+/// simulatedPoseControl() (a speed budget of 0.08 m/s, half of it for turning: 0.04 m/s, and
+/// 0.04 m/s over the footprint's radius, 0.4-0.7 rad/s for the benchmark shapes; a
+/// PathTracker with that budget has the caps PathTracker::maxLinearSpeed() and
+/// maxAngularSpeed() to pass here).
+struct MultiPartPlanOptions {
+  /// Smallest gap between two footprints at every instant, m (>= 0; one grid spacing keeps
+  /// every delta under at most one part). 0: touching is allowed, overlap is not.
+  double clearance = 0.0375;
+  double maxLinearSpeed = 0.04;   ///< a path's largest centre speed, m/s (> 0)
+  double maxAngularSpeed = 0.5;   ///< a path's largest turn rate, rad/s (> 0)
+  double positionStep = 0.01875;  ///< h, m (> 0): half a spacing
+  /// psi, rad, in (0, pi / 2]; rounded down to 2 pi / (n m), n the symmetry order.
+  double headingStep = kPi / 12.0;
+  double timeStep = 0.25;  ///< dt, s (> 0)
+  /// eta, m (> 0): the plan keeps every gap >= clearance - eta at every instant (the file
+  /// comment); smaller costs more shapeGap() samples where parts pass close.
+  double sweptTolerance = 0.5e-3;
+  long maxExpansionsPerPart = 100000;  ///< A* node expansions of one search (> 0)
+  /// Expansions of the whole plan (> 0): the searches alone, every part, every restart.
+  long maxExpansionsTotal = 2000000;
+  PlanOrder order = PlanOrder::kLongestFirst;
+  /// Re-prioritizations at most (>= 0); -1: the number of parts.
+  int maxRestarts = -1;
+  double startTime = 0.0;  ///< s: the paths start here (the controller's time)
+};
+
+/// A multi-part plan: a status, and when solved one PosePath per part.
+struct MultiPartPlan {
+  PlanStatus status = PlanStatus::kSolved;
+  int part = -1;        ///< the part the status names (-1 when solved)
+  std::string message;  ///< what failed, naming the part; empty when solved
+  /// One per part when solved (in the parts' order), from startTime; empty otherwise.
+  std::vector<PosePath> paths;
+  std::vector<int> order;  ///< the priority order of the last attempt, highest first
+  /// Each part's time alone (planned with no other part on the array), s; NaN where not
+  /// planned (a status before the searches, or a part that failed alone).
+  std::vector<double> aloneTimes;
+  double makespan = std::numeric_limits<double>::quiet_NaN();  ///< last arrival - startTime, s
+  long expansions = 0;                                         ///< A* expansions, all searches
+  /// Exact gaps the sweeps computed (shapeDistance(), or shapeGap() at clearance 0), all
+  /// searches: where the time goes.
+  long shapeGaps = 0;
+  int restarts = 0;  ///< re-prioritizations made
+
+  bool solved() const { return status == PlanStatus::kSolved; }
+  /// The longest of aloneTimes, s (NaN if any is NaN).
+  double longestAloneTime() const {
+    double m = 0.0;
+    for (double t : aloneTimes)
+      m = std::isnan(t) ? t : std::max(m, t);
+    return aloneTimes.empty() ? std::numeric_limits<double>::quiet_NaN() : m;
+  }
+  /// makespan / longestAloneTime(): the issue's goal is <= 1.5. NaN unless solved; 1 when
+  /// every part stays where it is.
+  double makespanRatio() const {
+    const double alone = longestAloneTime();
+    if (!solved()) return std::numeric_limits<double>::quiet_NaN();
+    return alone > 0.0 ? makespan / alone : 1.0;
+  }
+};
+
+namespace detail {
+
+/// A planned part seen by the parts planned after it.
+struct PlanReservation {
+  const PlanarShape* shape = nullptr;
+  const PosePath* path = nullptr;
+  /// The fastest any point of the footprint moves along the path, m/s: |v| + |omega| R.
+  double pointSpeed = 0.0;
+};
+
+/// One part's space-time A* around a set of reservations.
+class PartSearch {
+ public:
+  enum class Outcome { kFound, kBudget, kExhausted };
+
+  PartSearch(const PlanPart& part, const MultiPartPlanOptions& o,
+             const std::vector<PlanReservation>& reserved)
+      : part_(part), o_(o), reserved_(reserved) {
+    symmetry_ = part.footprint.symmetryOrder();
+    radius_ = part.footprint.boundingRadius();
+    if (symmetry_ == PlanarShape::kContinuousSymmetry) {
+      headingCount_ = 1;
+      keyPeriod_ = 1;
+      psi_ = 0.0;
+    } else {
+      const int perSymmetry =
+          std::max(1, static_cast<int>(std::ceil(kTwoPi / symmetry_ / o.headingStep - 1e-9)));
+      headingCount_ = perSymmetry * symmetry_;
+      keyPeriod_ = perSymmetry;
+      psi_ = kTwoPi / headingCount_;
+    }
+    // The heuristic's turning time from each heading (states 2 pi / n apart share one).
+    turnTime_.resize(static_cast<std::size_t>(keyPeriod_));
+    for (int k = 0; k < keyPeriod_; ++k)
+      turnTime_[static_cast<std::size_t>(k)] =
+          std::abs(symmetricHeadingError(part.goal.yaw - (part.start.yaw + k * psi_), symmetry_)) /
+          o.maxAngularSpeed;
+    for (const PlanReservation& r : reserved_)
+      lastEnd_ = std::max(lastEnd_, r.path->endTime());
+    gaps_.resize(reserved_.size());
+    staticStep_ = lastEnd_ > o.startTime
+                      ? static_cast<long>(std::ceil((lastEnd_ - o.startTime) / o.timeStep))
+                      : 0;
+  }
+
+  /// Runs the search with at most @p budget expansions.
+  Outcome run(long budget) {
+    nodes_.clear();
+    open_ = {};
+    closed_.clear();
+    nodes_.push_back(Node{0, 0, 0, 0, -1, false});
+    open_.push(Entry{heuristic(nodes_[0]), 0, 0});
+    while (!open_.empty()) {
+      const Entry e = open_.top();
+      open_.pop();
+      const Node n = nodes_[static_cast<std::size_t>(e.id)];
+      const Key key = keyOf(n);
+      if (closed_.count(key) != 0) continue;  // reached as early by another way
+      if (expansions_ >= budget) return Outcome::kBudget;
+      ++expansions_;
+      // Lazy: the move into a state is swept when the state comes up, not when it is found
+      // (most states found are never expanded); a state reached by a conflicting move stays
+      // open for its other ways in.
+      if (n.parent >= 0 && !moveFree(n, key)) continue;
+      closed_.insert(key);
+      if (n.goal) {
+        if (sweepFree(poseOf(n), 0.0, Vec2::Zero(), n.t, std::max(n.t, staticStep_), nullptr,
+                      nullptr)) {
+          goalNode_ = e.id;
+          return Outcome::kFound;
+        }
+        continue;  // an earlier part passes the goal later: arrive later
+      }
+      expand(e.id);
+    }
+    return Outcome::kExhausted;
+  }
+
+  long expansions() const { return expansions_; }
+  /// shapeGap() calls the search made (the sweep's cost where parts pass close).
+  long exactGaps() const { return exactGaps_; }
+
+  /// The found path, consecutive moves of one velocity and turn rate merged (a turn per
+  /// segment below pi, PosePath's limit), from startTime.
+  PosePath path() const {
+    std::vector<int> chain;
+    for (int id = goalNode_; id >= 0; id = nodes_[static_cast<std::size_t>(id)].parent)
+      chain.push_back(id);
+    std::reverse(chain.begin(), chain.end());
+    std::vector<Pose2> w;
+    std::vector<long> steps;
+    for (int id : chain) {
+      const Node& n = nodes_[static_cast<std::size_t>(id)];
+      const Pose2 p = poseOf(n);
+      if (!steps.empty() && n.t == steps.back()) continue;  // a zero-time last move: same pose
+      if (w.size() >= 2) {
+        const std::size_t k = w.size() - 1;
+        const double dPrev = static_cast<double>(steps[k] - steps[k - 1]);
+        const double dNew = static_cast<double>(n.t - steps[k]);
+        const Vec2 vPrev = (w[k].position() - w[k - 1].position()) / dPrev;
+        const Vec2 vNew = (p.position() - w[k].position()) / dNew;
+        const double wPrev = (w[k].yaw - w[k - 1].yaw) / dPrev;
+        const double wNew = (p.yaw - w[k].yaw) / dNew;
+        const double scale = o_.positionStep;
+        const bool same = (vPrev - vNew).norm() <= 1e-9 * scale && std::abs(wPrev - wNew) <= 1e-9 &&
+                          std::abs(p.yaw - w[k - 1].yaw) < 3.0;
+        if (same) {
+          w[k] = p;
+          steps[k] = n.t;
+          continue;
+        }
+      }
+      w.push_back(p);
+      steps.push_back(n.t);
+    }
+    if (w.size() == 1) {  // never moved: hold the start for one step
+      w.push_back(w.front());
+      steps.push_back(1);
+    }
+    std::vector<double> times(steps.size());
+    for (std::size_t k = 0; k < steps.size(); ++k)
+      times[k] = timeOf(steps[k]);
+    return PosePath(std::move(w), std::move(times));
+  }
+
+ private:
+  struct Node {
+    int i, j;    ///< position on the lattice, steps from the start
+    int k;       ///< heading steps from the start's (unwrapped); the goal: the last node's
+    long t;      ///< time steps from startTime
+    int parent;  ///< -1: the root
+    bool goal;   ///< the exact goal pose
+  };
+  struct Entry {
+    double f;
+    long g;
+    int id;
+    bool operator<(const Entry& b) const {  // priority_queue: the largest on top
+      if (f != b.f) return f > b.f;
+      if (g != b.g) return g < b.g;  // deeper first among equal f
+      return id > b.id;
+    }
+  };
+  struct Key {
+    int i, j, k;
+    long t;
+    bool operator==(const Key& b) const { return i == b.i && j == b.j && k == b.k && t == b.t; }
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& key) const {
+      std::uint64_t h = 1469598103934665603ULL;
+      for (std::uint64_t v : {static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.i)),
+                              static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.j)),
+                              static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.k)),
+                              static_cast<std::uint64_t>(key.t)})
+        h = (h ^ v) * 1099511628211ULL;
+      return static_cast<std::size_t>(h ^ (h >> 29));
+    }
+  };
+
+  Key keyOf(const Node& n) const {
+    const long t = std::min(n.t, staticStep_);
+    if (n.goal) return Key{std::numeric_limits<int>::min(), 0, 0, t};
+    const int k = ((n.k % keyPeriod_) + keyPeriod_) % keyPeriod_;
+    return Key{n.i, n.j, k, t};
+  }
+
+  double timeOf(long step) const { return o_.startTime + static_cast<double>(step) * o_.timeStep; }
+
+  Pose2 latticePose(int i, int j, int k) const {
+    return Pose2(part_.start.x + i * o_.positionStep, part_.start.y + j * o_.positionStep,
+                 part_.start.yaw + k * psi_);
+  }
+  /// The exact goal with the equivalent heading nearest @p yaw.
+  Pose2 goalFrom(double yaw) const {
+    return Pose2(part_.goal.position(),
+                 yaw + symmetricHeadingError(part_.goal.yaw - yaw, symmetry_));
+  }
+  Pose2 poseOf(const Node& n) const {
+    const Pose2 p = latticePose(n.i, n.j, n.k);
+    return n.goal ? goalFrom(p.yaw) : p;
+  }
+
+  double heuristic(const Node& n) const {
+    if (n.goal) return 0.0;
+    const Pose2 p = poseOf(n);
+    const double d = (p.position() - part_.goal.position()).norm() / o_.maxLinearSpeed;
+    const int k = ((n.k % keyPeriod_) + keyPeriod_) % keyPeriod_;
+    return std::max(d, turnTime_[static_cast<std::size_t>(k)]) / o_.timeStep;
+  }
+
+  /// The fewest time steps (>= 1) of a move of @p distance (m) and @p turn (rad).
+  long stepsFor(double distance, double turn) const {
+    const double t = std::max(distance / o_.maxLinearSpeed, std::abs(turn) / o_.maxAngularSpeed);
+    long steps = std::max(1L, static_cast<long>(std::ceil(t / o_.timeStep)));
+    // ceil of a quotient rounded up by one ulp is one step too many: keep the fewest whose
+    // duration still covers t (so the caps hold exactly, not within rounding).
+    if (steps > 1 && static_cast<double>(steps - 1) * o_.timeStep >= t) --steps;
+    return steps;
+  }
+
+  /// Whether the centre may be at lattice half-point (@p i2, @p j2) / 2 (nodes at even
+  /// coordinates, move midpoints between), cached.
+  bool inRegion(int i2, int j2) {
+    const Key key{i2, j2, 0, 0};
+    const auto it = region_.find(key);
+    if (it != region_.end()) return it->second;
+    const Vec2 p = part_.start.position() + 0.5 * o_.positionStep * Vec2(i2, j2);
+    const bool inside = part_.region.contains(p);
+    region_.emplace(key, inside);
+    return inside;
+  }
+
+  /// The gap from the footprint at @p pose to reservation @p r at time @p t, or a lower bound
+  /// of it when that already exceeds the clearance; negative for an overlap. The bounds, from
+  /// the cheapest: the centres' distance minus both bounding radii; each outline against the
+  /// other's bounding circle (PlanarShape::signedDistance, O(vertices)); then shapeDistance()
+  /// (O(n m)), or shapeGap() at clearance 0 (where a touch is allowed and an overlap is not).
+  double gapTo(const Pose2& pose, const PlanReservation& r, double t) const {
+    const Pose2 q = r.path->pose(t);
+    const PlanarShape& other = *r.shape;
+    const double rOther = other.boundingRadius();
+    double bound = (pose.position() - q.position()).norm() - radius_ - rOther;
+    if (bound >= o_.clearance) return bound;
+    bound = std::max(bound, -part_.footprint.signedDistance(between(pose, q).position()) - rOther);
+    if (bound >= o_.clearance) return bound;
+    bound = std::max(bound, -other.signedDistance(between(q, pose).position()) - radius_);
+    if (bound >= o_.clearance) return bound;
+    ++exactGaps_;
+    // With a clearance an overlap and a touch are both conflicts: the distance is enough.
+    if (o_.clearance > 0.0) return shapeDistance(part_.footprint, pose, other, q);
+    const ShapeGap g = shapeGap(part_.footprint, pose, other, q);
+    return g.overlap ? -1.0 : g.distance;
+  }
+
+  /// gapTo() at a lattice state (@p key: a node at its time step), cached per reservation:
+  /// every move out of a node starts with the same sample.
+  double cachedGap(std::size_t r, const Key& key, const Pose2& pose, double t) const {
+    auto& cache = gaps_[r];
+    const auto it = cache.find(key);
+    if (it != cache.end()) return it->second;
+    const double g = gapTo(pose, reserved_[r], t);
+    cache.emplace(key, g);
+    return g;
+  }
+
+  /// Whether the part moving from @p a at time step @p step0 to a + (@p dp, @p turn) at
+  /// @p step1, linearly, keeps the clearance from every reservation (the file comment's
+  /// sweep). @p from and @p to: the lattice states at the two ends (cached gaps), or null.
+  bool sweepFree(const Pose2& a, double turn, const Vec2& dp, long step0, long step1,
+                 const Key* from, const Key* to) const {
+    const double c = o_.clearance;
+    const double t0 = timeOf(step0), t1 = timeOf(step1);
+    const double duration = t1 - t0;
+    // This move's own bound of its points' speed: |v| + |omega| R.
+    const double own = duration > 0.0 ? (dp.norm() + std::abs(turn) * radius_) / duration : 0.0;
+    for (std::size_t ri = 0; ri < reserved_.size(); ++ri) {
+      const PlanReservation& r = reserved_[ri];
+      auto poseAt = [&](double t) {
+        const double s = duration > 0.0 ? (t - t0) / duration : 0.0;
+        return Pose2(a.position() + s * dp, a.yaw + s * turn);
+      };
+      auto gapAt = [&](double t, const Key* key) {
+        return key ? cachedGap(ri, *key, poseAt(t), t) : gapTo(poseAt(t), r, t);
+      };
+      const double g0 = gapAt(t0, from);
+      if (g0 < c) return false;
+      if (duration <= 0.0) continue;
+      const double g1 = gapAt(t1, to);
+      if (g1 < c) return false;
+      if (!intervalFree(t0, g0, t1, g1, own, r.pointSpeed, r.path->endTime(), gapAt)) return false;
+    }
+    return true;
+  }
+
+  /// Whether the gap stays >= clearance - sweptTolerance between samples @p ga at @p ta and
+  /// @p gb at @p tb (both >= clearance): it changes at most at V = @p own + @p moving (the
+  /// latter until the reservation's @p end), so it is at least (ga + gb - V (tb - ta)) / 2 in
+  /// between; where that is not enough, the midpoint is sampled and both halves checked, down
+  /// to halves V (tb - ta) <= 2 sweptTolerance long.
+  template <typename GapAt>
+  bool intervalFree(double ta, double ga, double tb, double gb, double own, double moving,
+                    double end, GapAt& gapAt) const {
+    const double c = o_.clearance;
+    const double v = own + (ta < end ? moving : 0.0);
+    if (ga + gb - v * (tb - ta) >= 2.0 * c) return true;
+    if (v * (tb - ta) <= 2.0 * o_.sweptTolerance) return true;
+    const double tm = 0.5 * (ta + tb);
+    const double gm = gapAt(tm, nullptr);
+    if (gm < c) return false;
+    return intervalFree(ta, ga, tm, gm, own, moving, end, gapAt) &&
+           intervalFree(tm, gm, tb, gb, own, moving, end, gapAt);
+  }
+
+  void push(const Node& n) {
+    if (closed_.count(keyOf(n)) != 0) return;
+    nodes_.push_back(n);
+    const int id = static_cast<int>(nodes_.size()) - 1;
+    open_.push(Entry{static_cast<double>(n.t) + heuristic(n), n.t, id});
+  }
+
+  /// Whether the move from @p n's parent into @p n (state @p key) keeps the clearance.
+  bool moveFree(const Node& n, const Key& key) const {
+    const Node& from = nodes_[static_cast<std::size_t>(n.parent)];
+    const Pose2 a = poseOf(from);
+    const Pose2 b = poseOf(n);
+    const double turn = n.goal ? b.yaw - a.yaw : (n.k - from.k) * psi_;
+    const Key fromKey = keyOf(from);
+    return sweepFree(a, turn, b.position() - a.position(), from.t, n.t, &fromKey, &key);
+  }
+
+  void expand(int id) {
+    const Node n = nodes_[static_cast<std::size_t>(id)];
+    const Pose2 here = poseOf(n);
+    // Wait: only until the world is static (later, waiting changes nothing).
+    if (n.t < staticStep_) push(Node{n.i, n.j, n.k, n.t + 1, id, false});
+    const int turns = headingCount_ > 1 ? 1 : 0;
+    for (int dk = -turns; dk <= turns; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          if (di == 0 && dj == 0 && dk == 0) continue;
+          if (!inRegion(2 * (n.i + di), 2 * (n.j + dj)) || !inRegion(2 * n.i + di, 2 * n.j + dj))
+            continue;
+          const double distance = o_.positionStep * std::hypot(di, dj);
+          push(Node{n.i + di, n.j + dj, n.k + dk, n.t + stepsFor(distance, dk * psi_), id, false});
+        }
+    // The last move, to the exact goal.
+    const Vec2 toGoal = part_.goal.position() - here.position();
+    const double headingError = symmetricHeadingError(part_.goal.yaw - here.yaw, symmetry_);
+    const double near = o_.positionStep * (1.0 + 1e-9);
+    if (std::abs(toGoal.x()) <= near && std::abs(toGoal.y()) <= near &&
+        std::abs(headingError) <= psi_ * (1.0 + 1e-9) &&
+        part_.region.contains(here.position() + 0.5 * toGoal)) {
+      const bool there = toGoal.squaredNorm() == 0.0 && headingError == 0.0;
+      push(
+          Node{n.i, n.j, n.k, n.t + (there ? 0 : stepsFor(toGoal.norm(), headingError)), id, true});
+    }
+  }
+
+  const PlanPart& part_;
+  const MultiPartPlanOptions& o_;
+  const std::vector<PlanReservation>& reserved_;
+  int symmetry_ = 1;
+  double radius_ = 0.0;
+  int headingCount_ = 1;  ///< heading steps in a full turn
+  int keyPeriod_ = 1;     ///< heading steps in 2 pi / symmetry
+  double psi_ = 0.0;
+  std::vector<double> turnTime_;  ///< |heading error| / maxAngularSpeed per heading key, s
+  double lastEnd_ = -std::numeric_limits<double>::infinity();  ///< last reservation's end, s
+  long staticStep_ = 0;  ///< from this time step on the world is static
+  std::vector<Node> nodes_;
+  std::priority_queue<Entry> open_;
+  std::unordered_set<Key, KeyHash> closed_;  ///< states expanded (reached at their earliest)
+  std::unordered_map<Key, bool, KeyHash> region_;
+  /// gapTo() at lattice states, one map per reservation.
+  mutable std::vector<std::unordered_map<Key, double, KeyHash>> gaps_;
+  mutable long exactGaps_ = 0;  ///< shapeGap() calls
+  long expansions_ = 0;
+  int goalNode_ = -1;
+};
+
+/// Whether footprints @p a at @p pa and @p b at @p pb keep @p clearance (and do not overlap).
+inline bool keepsClearance(const PlanarShape& a, const Pose2& pa, const PlanarShape& b,
+                           const Pose2& pb, double clearance) {
+  const ShapeGap g = shapeGap(a, pa, b, pb);
+  return !g.overlap && g.distance >= clearance;
+}
+
+/// Whether the part of @p shape moving along @p path comes closer than @p clearance to
+/// @p shapeB resting at @p pose, sampled every half time step (an estimate for the order, not
+/// a check of the plan).
+inline bool passesBy(const PlanarShape& shape, const PosePath& path, const PlanarShape& shapeB,
+                     const Pose2& pose, const MultiPartPlanOptions& o) {
+  for (double t = path.startTime();; t += 0.5 * o.timeStep) {
+    const double at = std::min(t, path.endTime());
+    if (!keepsClearance(shape, path.pose(at), shapeB, pose, o.clearance)) return true;
+    if (at >= path.endTime()) return false;
+  }
+}
+
+/// PlanOrder::kDependencies: from the paths alone, part j goes before part i when i's path
+/// alone passes j's start (j leaves first, i plans around it) and after it when that path
+/// passes j's goal (i passes before j parks); a pair with both, or a cycle, keeps the order
+/// of @p byLength (longest time alone first), which also orders the parts free to go.
+inline std::vector<int> dependencyOrder(const std::vector<PlanPart>& parts,
+                                        const std::vector<PosePath>& alone,
+                                        const std::vector<int>& byLength,
+                                        const MultiPartPlanOptions& o) {
+  const std::size_t n = parts.size();
+  std::vector<std::vector<char>> before(n, std::vector<char>(n, 0));  // before[a][b]: a first
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) {
+      if (i == j) continue;
+      const bool start =
+          passesBy(parts[i].footprint, alone[i], parts[j].footprint, parts[j].start, o);
+      const bool goal =
+          passesBy(parts[i].footprint, alone[i], parts[j].footprint, parts[j].goal, o);
+      if (start && !goal) before[j][i] = 1;
+      if (goal && !start) before[i][j] = 1;
+    }
+  std::vector<int> order;
+  std::vector<char> placed(n, 0);
+  while (order.size() < n) {
+    int pick = -1;
+    for (int k : byLength) {  // the first unplaced part with no unplaced part before it
+      const auto kk = static_cast<std::size_t>(k);
+      if (placed[kk]) continue;
+      bool free = true;
+      for (std::size_t a = 0; a < n && free; ++a)
+        free = placed[a] || !before[a][kk];
+      if (free) {
+        pick = k;
+        break;
+      }
+    }
+    if (pick < 0)  // a cycle: the longest unplaced part goes first
+      for (int k : byLength)
+        if (!placed[static_cast<std::size_t>(k)]) {
+          pick = k;
+          break;
+        }
+    placed[static_cast<std::size_t>(pick)] = 1;
+    order.push_back(pick);
+  }
+  return order;
+}
+
+inline void checkPlanInput(const std::vector<PlanPart>& parts, const MultiPartPlanOptions& o,
+                           const char* where) {
+  DELTAARRAY_CHECK(!parts.empty(), where << ": expected at least one part, got none");
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    DELTAARRAY_CHECK(parts[k].start.isFinite() && parts[k].goal.isFinite(),
+                     where << ": part " << k << " needs a finite start and goal, got "
+                           << parts[k].start << " and " << parts[k].goal);
+    checkPose(parts[k].start, where, "a part's start");
+    checkPose(parts[k].goal, where, "a part's goal");
+  }
+  checkNonNegative(o.clearance, where, "options.clearance (m)");
+  checkPositive(o.maxLinearSpeed, where, "options.maxLinearSpeed (m/s)");
+  checkPositive(o.maxAngularSpeed, where, "options.maxAngularSpeed (rad/s)");
+  checkPositive(o.positionStep, where, "options.positionStep (m)");
+  DELTAARRAY_CHECK(
+      std::isfinite(o.headingStep) && o.headingStep > 0.0 && o.headingStep <= 0.5 * kPi,
+      where << ": options.headingStep (rad) must be in (0, pi / 2], got " << o.headingStep);
+  checkPositive(o.timeStep, where, "options.timeStep (s)");
+  checkPositive(o.sweptTolerance, where, "options.sweptTolerance (m)");
+  DELTAARRAY_CHECK(
+      o.maxExpansionsPerPart > 0,
+      where << ": options.maxExpansionsPerPart must be > 0, got " << o.maxExpansionsPerPart);
+  DELTAARRAY_CHECK(o.maxExpansionsTotal > 0, where
+                                                 << ": options.maxExpansionsTotal must be > 0, got "
+                                                 << o.maxExpansionsTotal);
+  DELTAARRAY_CHECK(o.maxRestarts >= -1,
+                   where << ": options.maxRestarts must be >= 0 (or -1: the number of parts), got "
+                         << o.maxRestarts);
+  checkTime(o.startTime, where, "options.startTime (s)");
+}
+
+/// The first status the starts and goals alone decide (kSolved: none).
+inline MultiPartPlan checkLayout(const std::vector<PlanPart>& parts, double clearance) {
+  MultiPartPlan plan;
+  auto fail = [&](PlanStatus s, std::size_t k, const std::string& m) {
+    plan.status = s;
+    plan.part = static_cast<int>(k);
+    plan.message = m;
+    return plan;
+  };
+  for (int pass = 0; pass < 2; ++pass) {
+    const bool starts = pass == 0;
+    const char* what = starts ? "start" : "goal";
+    const PlanStatus s = starts ? PlanStatus::kInfeasibleStart : PlanStatus::kInfeasibleGoal;
+    for (std::size_t a = 0; a < parts.size(); ++a) {
+      const Pose2& pa = starts ? parts[a].start : parts[a].goal;
+      if (!parts[a].region.contains(pa.position())) {
+        std::ostringstream m;
+        m << "part " << a << ": its " << what << " " << pa << " lies outside its region";
+        return fail(s, a, m.str());
+      }
+      for (std::size_t b = 0; b < a; ++b) {
+        const Pose2& pb = starts ? parts[b].start : parts[b].goal;
+        const ShapeGap g = shapeGap(parts[a].footprint, pa, parts[b].footprint, pb);
+        if (g.overlap || g.distance < clearance) {
+          std::ostringstream m;
+          m << "part " << a << ": its " << what << " " << pa << " and part " << b << "'s " << pb
+            << (g.overlap ? " overlap" : " are closer than the clearance") << " (gap " << g.distance
+            << " m, clearance " << clearance << " m)";
+          return fail(s, a, m.str());
+        }
+      }
+    }
+  }
+  return plan;
+}
+
+}  // namespace detail
+
+/// Conflict-free paths for @p parts (the file comment: prioritized planning over space-time
+/// reservations). Every path keeps each footprint's centre in its part's region, |v| <=
+/// options.maxLinearSpeed and |omega| <= options.maxAngularSpeed (PosePath::maxLinearSpeed(),
+/// maxAngularSpeed()), and every pair of footprints at least options.clearance -
+/// options.sweptTolerance apart at every instant (the arrived ones at their goals for ever);
+/// each path ends at its part's exact goal position and a heading equivalent to its goal's
+/// under the footprint's symmetry. An unplannable task is a status, never an exception or a
+/// hang: kInfeasibleStart / kInfeasibleGoal from the layout, kBudget when a search ran out of
+/// expansions (per part or in total), kDeadlock when every order tried left a part with no
+/// path; MultiPartPlan::part and message name the part.
+/// @param parts footprints, starts, goals and regions.
+/// @param options clearance, caps, lattice, budgets, order, start time.
+/// @throws invalid_argument naming planMultiPart for no parts, a non-finite start or goal or
+///   one outside the position range, a negative clearance, a speed, step or tolerance that is
+///   not > 0, a heading step above pi / 2, a budget that is not > 0, maxRestarts < -1, or a
+///   start time outside the time range (core/ranges.hpp).
+inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
+                                   const MultiPartPlanOptions& options) {
+  detail::checkPlanInput(parts, options, "planMultiPart");
+  const std::size_t n = parts.size();
+  MultiPartPlan plan = detail::checkLayout(parts, options.clearance);
+  plan.aloneTimes.assign(n, std::numeric_limits<double>::quiet_NaN());
+  if (!plan.solved()) return plan;
+  long left = options.maxExpansionsTotal;
+  auto budgetFor = [&] { return std::min(options.maxExpansionsPerPart, left); };
+  auto failure = [&](detail::PartSearch::Outcome outcome, std::size_t k, bool alone,
+                     std::size_t earlier) {
+    std::ostringstream m;
+    m << "part " << k;
+    if (outcome == detail::PartSearch::Outcome::kBudget) {
+      plan.status = PlanStatus::kBudget;
+      m << ": no path within " << (left <= 0 ? "the plan's total budget of " : "its budget of ")
+        << (left <= 0 ? options.maxExpansionsTotal : options.maxExpansionsPerPart) << " expansions"
+        << (alone ? " (planned alone)" : "");
+    } else if (alone) {
+      plan.status = PlanStatus::kInfeasibleGoal;
+      m << ": its goal " << parts[k].goal << " cannot be reached from its start " << parts[k].start
+        << " inside its region, even alone";
+    } else {
+      plan.status = PlanStatus::kDeadlock;
+      m << ": no path around the " << earlier
+        << " parts planned before it (its goal or its way is blocked by them for ever), in "
+           "every order tried";
+    }
+    plan.part = static_cast<int>(k);
+    plan.message = m.str();
+  };
+
+  // Each part alone: its time alone, and the first order.
+  const std::vector<detail::PlanReservation> none;
+  std::vector<PosePath> alone;
+  alone.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    detail::PartSearch search(parts[k], options, none);
+    const auto outcome = search.run(budgetFor());
+    left -= search.expansions();
+    plan.expansions += search.expansions();
+    plan.shapeGaps += search.exactGaps();
+    if (outcome != detail::PartSearch::Outcome::kFound) {
+      failure(outcome, k, true, 0);
+      return plan;
+    }
+    alone.push_back(search.path());
+    plan.aloneTimes[k] = alone.back().endTime() - options.startTime;
+  }
+  std::vector<int> order(n);
+  for (std::size_t k = 0; k < n; ++k)
+    order[k] = static_cast<int>(k);
+  if (options.order != PlanOrder::kGiven) {
+    const bool longest = options.order != PlanOrder::kShortestFirst;
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      const double ta = plan.aloneTimes[static_cast<std::size_t>(a)];
+      const double tb = plan.aloneTimes[static_cast<std::size_t>(b)];
+      return longest ? ta > tb : ta < tb;
+    });
+  }
+  if (options.order == PlanOrder::kDependencies)
+    order = detail::dependencyOrder(parts, alone, order, options);
+
+  const int maxRestarts = options.maxRestarts < 0 ? static_cast<int>(n) : options.maxRestarts;
+  for (;;) {
+    plan.order = order;
+    std::vector<PosePath> paths;  // in priority order
+    paths.reserve(n);
+    std::vector<detail::PlanReservation> reserved;
+    reserved.reserve(n);
+    std::size_t failed = n;
+    for (std::size_t p = 0; p < n; ++p) {
+      const auto k = static_cast<std::size_t>(order[p]);
+      detail::PartSearch search(parts[k], options, reserved);
+      const auto outcome = search.run(budgetFor());
+      left -= search.expansions();
+      plan.expansions += search.expansions();
+      plan.shapeGaps += search.exactGaps();
+      if (outcome != detail::PartSearch::Outcome::kFound) {
+        failure(outcome, k, false, p);
+        failed = p;
+        break;
+      }
+      paths.push_back(search.path());
+      const double pointSpeed =
+          paths.back().maxLinearSpeed() +
+          paths.back().maxAngularSpeed() * parts[k].footprint.boundingRadius();
+      reserved.push_back(detail::PlanReservation{&parts[k].footprint, nullptr, pointSpeed});
+      // pointers into paths stay valid: reserved to n above
+      for (std::size_t q = 0; q < reserved.size(); ++q)
+        reserved[q].path = &paths[q];
+    }
+    if (failed == n) {
+      plan.status = PlanStatus::kSolved;
+      plan.part = -1;
+      plan.message.clear();
+      plan.makespan = 0.0;
+      std::vector<const PosePath*> byPart(n, nullptr);
+      for (std::size_t p = 0; p < n; ++p)
+        byPart[static_cast<std::size_t>(order[p])] = &paths[p];
+      for (std::size_t k = 0; k < n; ++k) {
+        plan.paths.push_back(*byPart[k]);
+        plan.makespan = std::max(plan.makespan, byPart[k]->endTime() - options.startTime);
+      }
+      return plan;
+    }
+    if (failed == 0 || plan.restarts >= maxRestarts || left <= 0) return plan;
+    // Re-prioritize: the part that failed goes first.
+    const int k = order[failed];
+    order.erase(order.begin() + static_cast<long>(failed));
+    order.insert(order.begin(), k);
+    ++plan.restarts;
+  }
+}
+
+/// Re-planning from the measured poses (the file comment): planMultiPart() of @p parts with
+/// each start replaced by @p current (one pose per part, measured at time @p t, s) and the
+/// paths starting at @p t. Use: when a part's PathTracker::error(t, pose) exceeds the
+/// caller's bound, call this with every part's measured pose and give each part a new
+/// PathTracker on its new path; the goals and regions are unchanged.
+/// @throws invalid_argument naming replanMultiPart for a number of poses other than the number
+///   of parts, a non-finite t, or as planMultiPart.
+inline MultiPartPlan replanMultiPart(std::vector<PlanPart> parts, const std::vector<Pose2>& current,
+                                     double t, MultiPartPlanOptions options) {
+  DELTAARRAY_CHECK(current.size() == parts.size(),
+                   "replanMultiPart: expected one current pose per part ("
+                       << parts.size() << "), got " << current.size());
+  checkTime(t, "replanMultiPart", "time t (s)");
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    DELTAARRAY_CHECK(current[k].isFinite(), "replanMultiPart: current pose "
+                                                << k << " must be finite, got " << current[k]);
+    parts[k].start = current[k];
+  }
+  options.startTime = t;
+  return planMultiPart(parts, options);
+}
+
+}  // namespace deltaarray

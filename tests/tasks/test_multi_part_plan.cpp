@@ -1,0 +1,321 @@
+// Multi-part plans (issue 28, item 3): conflict-free paths, the statuses, the bad input.
+
+#include <gtest/gtest.h>
+
+#include <deltaarray/geometry/benchmark_shapes.hpp>
+#include <deltaarray/geometry/shape_gap.hpp>
+#include <deltaarray/grid/hex_grid.hpp>
+#include <deltaarray/tasks/multi_part_plan.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace {
+
+using deltaarray::HexGrid;
+using deltaarray::MultiPartPlan;
+using deltaarray::MultiPartPlanOptions;
+using deltaarray::PlanarShape;
+using deltaarray::PlanPart;
+using deltaarray::PlanStatus;
+using deltaarray::Pose2;
+using deltaarray::TaskRegion;
+
+using PlanGrid16 = HexGrid<16, 16>;
+
+/// The region where @p shape lies wholly on the 16 x 16 array at any heading.
+TaskRegion planRegion16(const PlanarShape& shape) {
+  return deltaarray::anyHeadingRegion(PlanGrid16(), deltaarray::ObjectSpec::shaped(shape), 0.0,
+                                      "test_multi_part_plan");
+}
+
+PlanPart planPart16(const std::string& shape, const Pose2& start, const Pose2& goal) {
+  const PlanarShape s = deltaarray::benchmarkShape(shape);
+  return PlanPart{s, start, goal, planRegion16(s)};
+}
+
+/// Every 0.01 s until all parts rest, every pair keeps the clearance (within the swept
+/// tolerance the plan promises) and never overlaps; every path ends at its goal.
+void expectConflictFree(const std::vector<PlanPart>& parts, const MultiPartPlan& plan,
+                        const MultiPartPlanOptions& o) {
+  ASSERT_EQ(plan.paths.size(), parts.size());
+  double end = 0.0;
+  for (const auto& p : plan.paths)
+    end = std::max(end, p.endTime());
+  double smallest = std::numeric_limits<double>::infinity();
+  for (double t = o.startTime; t <= end + 0.5; t += 0.01)
+    for (std::size_t a = 0; a < parts.size(); ++a)
+      for (std::size_t b = 0; b < a; ++b) {
+        const deltaarray::ShapeGap g = deltaarray::shapeGap(
+            parts[a].footprint, plan.paths[a].pose(t), parts[b].footprint, plan.paths[b].pose(t));
+        ASSERT_FALSE(g.overlap) << "parts " << a << " and " << b << " overlap at t = " << t;
+        smallest = std::min(smallest, g.distance);
+        ASSERT_GE(g.distance, o.clearance - o.sweptTolerance - 1e-9)
+            << "parts " << a << " and " << b << " at t = " << t;
+      }
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    const Pose2 last = plan.paths[k].waypoints().back();
+    EXPECT_LT((last.position() - parts[k].goal.position()).norm(), 1e-12) << "part " << k;
+    EXPECT_LT(std::abs(deltaarray::symmetricHeadingError(parts[k].goal.yaw - last.yaw,
+                                                         parts[k].footprint.symmetryOrder())),
+              1e-9)
+        << "part " << k;
+    EXPECT_LE(plan.paths[k].maxLinearSpeed(), o.maxLinearSpeed) << "part " << k;
+    EXPECT_LE(plan.paths[k].maxAngularSpeed(), o.maxAngularSpeed) << "part " << k;
+    EXPECT_DOUBLE_EQ(plan.paths[k].startTime(), o.startTime);
+  }
+  EXPECT_GE(smallest, o.clearance - o.sweptTolerance - 1e-9);
+}
+
+/// Two blocks in one row of the 16 x 16 array, trading places.
+std::vector<PlanPart> planSwapTask() {
+  const PlanGrid16 grid;
+  const double y = grid.bounds().center().y();
+  return {planPart16("block", Pose2(0.16, y, 0.0), Pose2(0.44, y, 0.0)),
+          planPart16("block", Pose2(0.44, y, 0.0), Pose2(0.16, y, 0.0))};
+}
+
+/// Four parts on the 16 x 16 array: two along rows in opposite directions, two along
+/// columns across both rows' lanes.
+std::vector<PlanPart> planLanesTask() {
+  const PlanGrid16 grid;
+  const deltaarray::Vec2 c = grid.bounds().center();
+  return {planPart16("block", Pose2(c.x() - 0.2, c.y() - 0.1, 0.0),
+                     Pose2(c.x() + 0.2, c.y() - 0.1, 0.0)),
+          planPart16("hexagon", Pose2(c.x() + 0.2, c.y() + 0.1, 0.0),
+                     Pose2(c.x() - 0.2, c.y() + 0.1, 0.0)),
+          planPart16("disc", Pose2(c.x() - 0.06, c.y() + 0.14, 0.0),
+                     Pose2(c.x() - 0.06, c.y() - 0.14, 0.0)),
+          planPart16("triangle", Pose2(c.x() + 0.08, c.y() - 0.14, 0.0),
+                     Pose2(c.x() + 0.08, c.y() + 0.14, 1.0))};
+}
+
+TEST(MultiPartPlan, TwoPartsSwappingAlongARowNeverCollide) {
+  const std::vector<PlanPart> parts = planSwapTask();
+  const MultiPartPlanOptions o;
+  const MultiPartPlan plan = deltaarray::planMultiPart(parts, o);
+  ASSERT_EQ(plan.status, PlanStatus::kSolved) << plan.message;
+  expectConflictFree(parts, plan, o);
+  // Alone each goes straight: 0.28 m at 0.0375 m/s (two time steps of 0.25 s a half spacing).
+  EXPECT_NEAR(plan.aloneTimes[0], 7.5, 1e-9);
+  // The first in the order goes straight, the other round it (prioritized planning: a swap
+  // in a row costs the second part a detour of a footprint and the clearance each way).
+  const auto first = static_cast<std::size_t>(plan.order[0]);
+  const auto second = static_cast<std::size_t>(plan.order[1]);
+  EXPECT_DOUBLE_EQ(plan.paths[first].endTime(), plan.aloneTimes[first]);
+  EXPECT_GT(plan.paths[second].endTime(), plan.aloneTimes[second] + 1.0);
+  EXPECT_DOUBLE_EQ(plan.makespan, plan.paths[second].endTime());
+}
+
+TEST(MultiPartPlan, APartWhoseGoalIsAnothersStartWaitsForIt) {
+  const PlanGrid16 grid;
+  const double y = grid.bounds().center().y() - 0.08;
+  // Part 0, a block, goes to part 1's start; part 1, a diamond standing on a corner (its
+  // 195 mm diagonal along y), leaves upwards. Part 0 is 4 s from its goal alone, part 1 needs
+  // 5 s to clear it (0.0523 + 0.0974 + 0.0375 m up): part 0 has to wait.
+  const double x0 = 0.20;
+  const double x1 = x0 + 0.5 * std::sqrt(deltaarray::kBenchmarkShapeArea) + 0.05625 + 0.0385;
+  const std::vector<PlanPart> parts = {planPart16("block", Pose2(x0, y, 0.0), Pose2(x1, y, 0.0)),
+                                       planPart16("diamond", Pose2(x1, y, 0.5 * deltaarray::kPi),
+                                                  Pose2(x1, y + 0.2, 0.5 * deltaarray::kPi))};
+  for (const auto order : {deltaarray::PlanOrder::kLongestFirst, deltaarray::PlanOrder::kGiven,
+                           deltaarray::PlanOrder::kDependencies}) {
+    MultiPartPlanOptions o;
+    o.order = order;
+    const MultiPartPlan plan = deltaarray::planMultiPart(parts, o);
+    ASSERT_EQ(plan.status, PlanStatus::kSolved) << plan.message;
+    expectConflictFree(parts, plan, o);
+    // Longest first puts part 1 first (5.5 s against 4 s alone); so do the dependencies (part
+    // 0's way alone ends at part 1's start: part 1 leaves first).
+    if (order != deltaarray::PlanOrder::kGiven) {
+      EXPECT_EQ(plan.order, (std::vector<int>{1, 0}));
+      EXPECT_GT(plan.paths[0].endTime(), plan.aloneTimes[0] + 0.5);   // it waited
+      EXPECT_DOUBLE_EQ(plan.paths[1].endTime(), plan.aloneTimes[1]);  // first: unhindered
+    }
+  }
+}
+
+TEST(MultiPartPlan, OverlappingStartsAreInfeasible) {
+  std::vector<PlanPart> parts = planSwapTask();
+  parts[1].start = Pose2(parts[0].start.x + 0.05, parts[0].start.y, 0.0);
+  const MultiPartPlan plan = deltaarray::planMultiPart(parts, MultiPartPlanOptions());
+  EXPECT_EQ(plan.status, PlanStatus::kInfeasibleStart);
+  EXPECT_EQ(plan.part, 1);
+  EXPECT_NE(plan.message.find("part 1"), std::string::npos) << plan.message;
+  EXPECT_NE(plan.message.find("overlap"), std::string::npos) << plan.message;
+  EXPECT_TRUE(plan.paths.empty());
+}
+
+TEST(MultiPartPlan, GoalsCloserThanTheClearanceAreInfeasible) {
+  std::vector<PlanPart> parts = planSwapTask();
+  // Blocks side by side, 20 mm apart: no overlap, but less than the 37.5 mm clearance.
+  const double side = std::sqrt(deltaarray::kBenchmarkShapeArea);
+  parts[1].goal = Pose2(parts[0].goal.x - side - 0.02, parts[0].goal.y, 0.0);
+  const MultiPartPlan plan = deltaarray::planMultiPart(parts, MultiPartPlanOptions());
+  EXPECT_EQ(plan.status, PlanStatus::kInfeasibleGoal);
+  EXPECT_EQ(plan.part, 1);
+  EXPECT_NE(plan.message.find("clearance"), std::string::npos) << plan.message;
+  // And a goal off its region.
+  parts = planSwapTask();
+  parts[0].goal = Pose2(0.01, parts[0].goal.y, 0.0);
+  EXPECT_EQ(deltaarray::planMultiPart(parts, MultiPartPlanOptions()).status,
+            PlanStatus::kInfeasibleGoal);
+}
+
+TEST(MultiPartPlan, ATinyBudgetIsAStatusNamingThePart) {
+  const std::vector<PlanPart> parts = planSwapTask();
+  MultiPartPlanOptions o;
+  o.maxExpansionsPerPart = 5;
+  const MultiPartPlan plan = deltaarray::planMultiPart(parts, o);
+  EXPECT_EQ(plan.status, PlanStatus::kBudget);
+  EXPECT_EQ(plan.part, 0);
+  EXPECT_NE(plan.message.find("part 0"), std::string::npos) << plan.message;
+  EXPECT_LE(plan.expansions, 5);
+  // The total budget too: enough for both parts alone, not for the plan together.
+  o.maxExpansionsPerPart = 100000;
+  o.maxExpansionsTotal = 2 * deltaarray::planMultiPart({parts[0]}, o).expansions + 10;
+  const MultiPartPlan total = deltaarray::planMultiPart(parts, o);
+  EXPECT_EQ(total.status, PlanStatus::kBudget);
+  EXPECT_NE(total.message.find("total"), std::string::npos) << total.message;
+  EXPECT_LE(total.expansions, o.maxExpansionsTotal);
+}
+
+TEST(MultiPartPlan, PartsThatCannotPassInACorridorAreADeadlock) {
+  // An array two rows high: the centres of discs kept 25 mm inside its outline lie on one
+  // line (one lattice row), and two discs cannot trade places in any order.
+  const HexGrid<2, 16> corridor;
+  const TaskRegion strip(corridor, 0.025, TaskRegion::Shape::kDisc);
+  const double y = strip.box().center().y();
+  const PlanarShape disc = PlanarShape::circle(0.03, 0.01, 0.1);
+  const std::vector<PlanPart> parts = {
+      PlanPart{disc, Pose2(0.2, y, 0.0), Pose2(0.4, y, 0.0), strip},
+      PlanPart{disc, Pose2(0.4, y, 0.0), Pose2(0.2, y, 0.0), strip}};
+  ASSERT_FALSE(strip.contains(deltaarray::Vec2(0.3, y + 0.01875)));  // no second row
+  const MultiPartPlan plan = deltaarray::planMultiPart(parts, MultiPartPlanOptions());
+  EXPECT_EQ(plan.status, PlanStatus::kDeadlock) << plan.message;
+  EXPECT_GE(plan.part, 0);
+  EXPECT_NE(plan.message.find("part " + std::to_string(plan.part)), std::string::npos);
+  EXPECT_EQ(plan.restarts, 2);  // each part was put first once, then the tries ran out
+  // Alone each has its way along the line: 0.2 m in steps of 18.75 mm every 0.5 s.
+  EXPECT_NEAR(plan.aloneTimes[0], 5.5, 1e-9);
+  EXPECT_NEAR(plan.aloneTimes[1], 5.5, 1e-9);
+}
+
+TEST(MultiPartPlan, TheSameTaskGivesTheSamePaths) {
+  const std::vector<PlanPart> parts = planLanesTask();
+  const MultiPartPlanOptions o;
+  const MultiPartPlan a = deltaarray::planMultiPart(parts, o);
+  const MultiPartPlan b = deltaarray::planMultiPart(parts, o);
+  ASSERT_EQ(a.status, PlanStatus::kSolved) << a.message;
+  ASSERT_EQ(a.paths.size(), b.paths.size());
+  for (std::size_t k = 0; k < a.paths.size(); ++k) {
+    EXPECT_EQ(a.paths[k].times(), b.paths[k].times());
+    ASSERT_EQ(a.paths[k].size(), b.paths[k].size());
+    for (int w = 0; w < a.paths[k].size(); ++w) {
+      EXPECT_EQ(a.paths[k].waypoint(w).x, b.paths[k].waypoint(w).x);
+      EXPECT_EQ(a.paths[k].waypoint(w).y, b.paths[k].waypoint(w).y);
+      EXPECT_EQ(a.paths[k].waypoint(w).yaw, b.paths[k].waypoint(w).yaw);
+    }
+  }
+  EXPECT_EQ(a.expansions, b.expansions);
+}
+
+TEST(MultiPartPlan, FourPartsCrossingLanesOnA16x16Array) {
+  const std::vector<PlanPart> parts = planLanesTask();
+  MultiPartPlanOptions o;
+  o.maxExpansionsTotal = 400000;  // the budget of the test: well under a second
+  const MultiPartPlan plan = deltaarray::planMultiPart(parts, o);
+  ASSERT_EQ(plan.status, PlanStatus::kSolved) << plan.message;
+  expectConflictFree(parts, plan, o);
+  EXPECT_GE(plan.makespan, plan.longestAloneTime() - 1e-9);
+  // The column movers cross the row movers' lanes: some part has to give way.
+  bool gaveWay = false;
+  for (std::size_t k = 0; k < parts.size(); ++k)
+    gaveWay = gaveWay || plan.paths[k].endTime() > plan.aloneTimes[k] + 0.5;
+  EXPECT_TRUE(gaveWay);
+  // Merged moves: a path is a few straight segments, not one per lattice step.
+  for (const auto& p : plan.paths)
+    EXPECT_LT(p.size(), 20);
+}
+
+TEST(MultiPartPlan, ReplanningFromMeasuredPosesStartsThere) {
+  const std::vector<PlanPart> parts = planSwapTask();
+  const MultiPartPlanOptions o;
+  const MultiPartPlan first = deltaarray::planMultiPart(parts, o);
+  ASSERT_TRUE(first.solved()) << first.message;
+  // At t = 3 s part 0 lags 20 mm behind its plan; part 1 is on it.
+  const double t = 3.0;
+  const Pose2 lagging = first.paths[0].pose(t);
+  const std::vector<Pose2> measured = {Pose2(lagging.x - 0.02, lagging.y, lagging.yaw),
+                                       first.paths[1].pose(t)};
+  const MultiPartPlan again = deltaarray::replanMultiPart(parts, measured, t, o);
+  ASSERT_TRUE(again.solved()) << again.message;
+  std::vector<PlanPart> from = parts;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    from[k].start = measured[k];
+    EXPECT_EQ(again.paths[k].waypoint(0).x, measured[k].x);
+    EXPECT_EQ(again.paths[k].waypoint(0).y, measured[k].y);
+  }
+  MultiPartPlanOptions at = o;
+  at.startTime = t;
+  expectConflictFree(from, again, at);
+}
+
+TEST(MultiPartPlan, BadInputThrowsNamingTheFunction) {
+  const std::vector<PlanPart> parts = planSwapTask();
+  auto throwsWith = [&](const std::vector<PlanPart>& p, const MultiPartPlanOptions& o,
+                        const std::string& what) {
+    try {
+      deltaarray::planMultiPart(p, o);
+      ADD_FAILURE() << "no throw for " << what;
+    } catch (const deltaarray::invalid_argument& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("planMultiPart"), std::string::npos) << m;
+      EXPECT_NE(m.find(what), std::string::npos) << m;
+    }
+  };
+  MultiPartPlanOptions o;
+  throwsWith({}, o, "at least one part");
+  std::vector<PlanPart> nan = parts;
+  nan[1].goal.yaw = std::nan("");
+  throwsWith(nan, o, "finite");
+  o.clearance = -0.01;
+  throwsWith(parts, o, "clearance");
+  o = MultiPartPlanOptions();
+  o.maxLinearSpeed = 0.0;
+  throwsWith(parts, o, "maxLinearSpeed");
+  o = MultiPartPlanOptions();
+  o.maxAngularSpeed = 0.0;
+  throwsWith(parts, o, "maxAngularSpeed");
+  o = MultiPartPlanOptions();
+  o.positionStep = 0.0;
+  throwsWith(parts, o, "positionStep");
+  o = MultiPartPlanOptions();
+  o.timeStep = 0.0;
+  throwsWith(parts, o, "timeStep");
+  o = MultiPartPlanOptions();
+  o.headingStep = 0.0;
+  throwsWith(parts, o, "headingStep");
+  o = MultiPartPlanOptions();
+  o.maxExpansionsPerPart = 0;
+  throwsWith(parts, o, "maxExpansionsPerPart");
+  EXPECT_THROW(deltaarray::replanMultiPart(parts, {Pose2()}, 1.0, MultiPartPlanOptions()),
+               deltaarray::invalid_argument);
+}
+
+TEST(MultiPartPlan, FootprintShapeOfASpec) {
+  const PlanarShape plate =
+      deltaarray::footprintShape(deltaarray::ObjectSpec::cuboid(0.1, 0.06, 0.01, 0.1));
+  EXPECT_EQ(plate.symmetryOrder(), 2);
+  EXPECT_NEAR(plate.area(), 0.006, 1e-15);
+  EXPECT_TRUE(deltaarray::footprintShape(deltaarray::ObjectSpec::disk(0.05, 0.01, 0.1)).isCircle());
+  EXPECT_EQ(
+      deltaarray::footprintShape(deltaarray::ObjectSpec::shaped(deltaarray::benchmarkShape("star")))
+          .symmetryOrder(),
+      5);
+}
+
+}  // namespace
