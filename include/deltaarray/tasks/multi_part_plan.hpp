@@ -6,7 +6,8 @@
 ///
 /// **The algorithm.** Each part alone is planned first (its time alone, for the makespan
 /// ratio and for the order). Then the parts are planned one after another in priority order
-/// (PlanOrder; by default the longest time alone first), each by A* in space-time
+/// (PlanOrder; by default from the alone paths: a part before those whose way passes its
+/// start, after those whose way passes its goal, else longest first), each by A* in space-time
 /// (x, y, yaw, t) around the paths of the parts planned before it, which it must keep
 /// `clearance` from at every instant; a part that arrived stays reserved at its goal for
 /// ever. A part that finds no path is moved to the front of the order and the plan starts
@@ -183,7 +184,9 @@ struct MultiPartPlanOptions {
   long maxExpansionsPerPart = 100000;  ///< A* node expansions of one search (> 0)
   /// Expansions of the whole plan (> 0): the searches alone, every part, every restart.
   long maxExpansionsTotal = 2000000;
-  PlanOrder order = PlanOrder::kLongestFirst;
+  /// The first order. kDependencies solved the most random tasks (docs/design.md, issue
+  /// 28: 16 of 20 four-part tasks on the 16 x 16 array against 13 longest first).
+  PlanOrder order = PlanOrder::kDependencies;
   /// Re-prioritizations at most (>= 0); -1: the number of parts.
   int maxRestarts = -1;
   double startTime = 0.0;  ///< s: the paths start here (the controller's time)
