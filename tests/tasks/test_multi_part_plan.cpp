@@ -165,6 +165,19 @@ TEST(MultiPartPlan, GoalsCloserThanTheClearanceAreInfeasible) {
             PlanStatus::kInfeasibleGoal);
 }
 
+TEST(MultiPartPlan, AGoalAtItsRegionsEdgeIsReached) {
+  // A disc whose centre may come within half its radius of the array's outline, sent to the
+  // top left corner (a random task of the measurement): the lattice nodes within one step of
+  // the goal all lie outside its region, so the last move needs to come from further.
+  const PlanarShape disc = deltaarray::benchmarkShape("disc");
+  const TaskRegion region(PlanGrid16(), 0.5 * disc.boundingRadius(), TaskRegion::Shape::kDisc);
+  const std::vector<PlanPart> parts = {PlanPart{disc, Pose2(0.495146, 0.0891906, 1.58297),
+                                                Pose2(0.0242523, 0.452768, -0.373812), region}};
+  const MultiPartPlan plan = deltaarray::planMultiPart(parts, MultiPartPlanOptions());
+  ASSERT_EQ(plan.status, PlanStatus::kSolved) << plan.message;
+  EXPECT_LT((plan.paths[0].waypoints().back().position() - parts[0].goal.position()).norm(), 1e-12);
+}
+
 TEST(MultiPartPlan, ATinyBudgetIsAStatusNamingThePart) {
   const std::vector<PlanPart> parts = planSwapTask();
   MultiPartPlanOptions o;

@@ -23,8 +23,10 @@
 /// time step; one of the 8 position neighbours and/or one heading step either way (26 moves;
 /// a disc, continuous symmetry, keeps its heading: 8), each lasting the fewest whole time
 /// steps that keep |v| <= maxLinearSpeed and |omega| <= maxAngularSpeed; from a node within
-/// one position step of the goal in x and in y and one heading step of an equivalent goal
-/// heading, a last move straight to the exact goal pose (the nearest equivalent heading).
+/// two position steps of the goal in x and in y (one would leave a goal at its region's
+/// edge without a node to come from: measured, 1 part in 160) and one heading step of an
+/// equivalent goal heading, a last move straight to the exact goal pose (the nearest
+/// equivalent heading).
 /// Cost: time. Heuristic: max(|p - goal| / v, |heading error up to symmetry| / omega), a lower
 /// bound of any move sequence's time (each move's duration is at least both), so A* returns
 /// the earliest arrival on the lattice. Once every earlier part has arrived the world is
@@ -556,7 +558,7 @@ class PartSearch {
     // The last move, to the exact goal.
     const Vec2 toGoal = part_.goal.position() - here.position();
     const double headingError = symmetricHeadingError(part_.goal.yaw - here.yaw, symmetry_);
-    const double near = o_.positionStep * (1.0 + 1e-9);
+    const double near = 2.0 * o_.positionStep * (1.0 + 1e-9);
     if (std::abs(toGoal.x()) <= near && std::abs(toGoal.y()) <= near &&
         std::abs(headingError) <= psi_ * (1.0 + 1e-9) &&
         part_.region.contains(here.position() + 0.5 * toGoal)) {
