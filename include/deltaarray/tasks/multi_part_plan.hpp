@@ -186,8 +186,9 @@ struct MultiPartPlanOptions {
   long maxExpansionsPerPart = 100000;  ///< A* node expansions of one search (> 0)
   /// Expansions of the whole plan (> 0): the searches alone, every part, every restart.
   long maxExpansionsTotal = 2000000;
-  /// The first order. kDependencies solved the most random tasks (docs/design.md, issue
-  /// 28: 16 of 20 four-part tasks on the 16 x 16 array against 13 longest first).
+  /// The first order. kDependencies solved as many random tasks as the best order, with the
+  /// fewest restarts and expansions (docs/design.md, issue 28: 16 of 20 four-part tasks on
+  /// the 16 x 16 array, against 13 longest first).
   PlanOrder order = PlanOrder::kDependencies;
   /// Re-prioritizations at most (>= 0); -1: the number of parts.
   int maxRestarts = -1;
