@@ -183,7 +183,9 @@ struct MultiPartPlanOptions {
   /// eta, m (> 0): the plan keeps every gap >= clearance - eta at every instant (the file
   /// comment); smaller costs more shapeGap() samples where parts pass close.
   double sweptTolerance = 0.5e-3;
-  long maxExpansionsPerPart = 100000;  ///< A* node expansions of one search (> 0)
+  /// A* node expansions of one search (> 0). Memory grows with it: about 0.7 kB an
+  /// expansion (the lazy sweeps keep every state found; 68 MB peak at 100 000, measured).
+  long maxExpansionsPerPart = 100000;
   /// Expansions of the whole plan (> 0): the searches alone, every part, every restart.
   long maxExpansionsTotal = 2000000;
   /// The first order. kDependencies solved as many random tasks as the best order, with the
