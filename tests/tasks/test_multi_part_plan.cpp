@@ -320,15 +320,14 @@ TEST(MultiPartPlan, BadInputThrowsNamingTheFunction) {
 }
 
 TEST(MultiPartPlan, FootprintShapeOfASpec) {
-  const PlanarShape plate =
-      deltaarray::footprintShape(deltaarray::ObjectSpec::cuboid(0.1, 0.06, 0.01, 0.1));
+  const PlanarShape plate = deltaarray::ObjectSpec::cuboid(0.1, 0.06, 0.01, 0.1).footprintShape();
   EXPECT_EQ(plate.symmetryOrder(), 2);
   EXPECT_NEAR(plate.area(), 0.006, 1e-15);
-  EXPECT_TRUE(deltaarray::footprintShape(deltaarray::ObjectSpec::disk(0.05, 0.01, 0.1)).isCircle());
-  EXPECT_EQ(
-      deltaarray::footprintShape(deltaarray::ObjectSpec::shaped(deltaarray::benchmarkShape("star")))
-          .symmetryOrder(),
-      5);
+  EXPECT_TRUE(deltaarray::ObjectSpec::disk(0.05, 0.01, 0.1).footprintShape().isCircle());
+  EXPECT_EQ(deltaarray::ObjectSpec::shaped(deltaarray::benchmarkShape("star"))
+                .footprintShape()
+                .symmetryOrder(),
+            5);
 }
 
 }  // namespace

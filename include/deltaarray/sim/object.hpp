@@ -266,17 +266,20 @@ struct ObjectSpec {
     return -q.cwiseMax(0.0).norm();
   }
 
-  /// The footprint as a PlanarShape (its thickness and mass the spec's): a polygon's own
-  /// outline, a cuboid as its rectangle (symmetry order 2, or 4 when square), a disk as a
-  /// circle. For the geometry of several parts (geometry/shape_gap.hpp); allocates.
+  /// The footprint as a PlanarShape, body frame at the geometric centre (its thickness and
+  /// mass the spec's): a polygon's own outline, a cuboid as its rectangle (symmetryOrder(): 4
+  /// when square, else 2), a disk as a circle. For the geometry of several parts
+  /// (geometry/shape_gap.hpp, tasks/multi_part_plan.hpp); allocates.
+  /// @throws invalid_argument as validate().
   PlanarShape footprintShape() const {
+    validate();
     if (shape == ObjectShape::kPolygon) return *planarShape;
     if (shape == ObjectShape::kDisk) return PlanarShape::circle(radius(), thickness, mass);
     const double hx = 0.5 * sizeX, hy = 0.5 * sizeY;
     Polygon2 v(2, 4);
     v << -hx, hx, hx, -hx,  // x
         -hy, -hy, hy, hy;   // y
-    return PlanarShape::polygon(v, thickness, mass, sizeX == sizeY ? 4 : 2);
+    return PlanarShape::polygon(v, thickness, mass, symmetryOrder());
   }
 
   /// The footprint's outline with centre @p center and heading @p yaw (rad), world frame,

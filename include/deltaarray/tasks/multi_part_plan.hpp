@@ -137,7 +137,7 @@ inline const char* toString(PlanOrder o) {
 
 /// One part of a multi-part plan.
 struct PlanPart {
-  /// The footprint, body frame at its centroid (footprintShape() of an ObjectSpec); its
+  /// The footprint, body frame at its centroid (ObjectSpec::footprintShape()); its
   /// symmetryOrder() makes headings 2 pi / n apart equivalent (at the goal and in the search).
   PlanarShape footprint;
   Pose2 start;  ///< world x, y (m), heading (rad)
@@ -149,21 +149,6 @@ struct PlanPart {
   /// lets it overhang by up to half its radius (the measurements in docs/design.md use both).
   TaskRegion region;
 };
-
-/// The footprint of @p spec as a PlanarShape, body frame at the geometric centre: a polygon
-/// its own outline, a cuboid its rectangle (symmetry 4 when square, else 2), a disk a circle.
-/// @throws invalid_argument as ObjectSpec::validate().
-inline PlanarShape footprintShape(const ObjectSpec& spec) {
-  spec.validate();
-  if (spec.shape == ObjectShape::kPolygon) return *spec.planarShape;
-  if (spec.shape == ObjectShape::kDisk)
-    return PlanarShape::circle(spec.radius(), spec.thickness, spec.mass);
-  const double hx = 0.5 * spec.sizeX, hy = 0.5 * spec.sizeY;
-  Polygon2 v(2, 4);
-  v << -hx, hx, hx, -hx,  //
-      -hy, -hy, hy, hy;
-  return PlanarShape::polygon(v, spec.thickness, spec.mass, spec.symmetryOrder());
-}
 
 /// Settings of planMultiPart(). The defaults suit the paper's array (spacing 37.5 mm) under
 /// simulatedPoseControl() (a speed budget of 0.08 m/s, half of it for turning: 0.04 m/s, and
