@@ -208,20 +208,23 @@ inline double pointSegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b) 
 }
 
 /// Distance between the segments ab and cd, m: 0 when they cross; otherwise the closest pair
-/// of points has an endpoint in it. A crossing is taken only where every endpoint lies
-/// clearly off the other segment's line (orientations above rounding, 1e-12 of the squared
-/// length scale): for segments on one line (a pentagram's edges, placed and turned, lie
-/// pairwise on five lines) the orientations are rounding noise of either sign, and an
-/// endpoint that does lie on the other segment is found by the endpoint distances anyway.
+/// of points has an endpoint in it. A crossing is the orientations' strict signs, except for
+/// segments on one line (both endpoints of one within rounding, 1e-12 of the squared length
+/// scale, of the other's line): there the orientations are rounding noise of either sign (a
+/// pentagram's edges, placed and turned, lie pairwise on five lines, 44 mm apart) and an
+/// endpoint that does lie on the other segment is found by the endpoint distances anyway. A
+/// segment through a vertex (one endpoint of an edge on it, within rounding) still crosses by
+/// the strict signs: of the two edges at the vertex, the one whose far ends lie on opposite
+/// sides (a segment through a star's tip and inner corner meets no edge inside).
 inline double segmentDistance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
   const double o1 = cross2(b - a, c - a), o2 = cross2(b - a, d - a);
   const double o3 = cross2(d - c, a - c), o4 = cross2(d - c, b - c);
   const double scale = (b - a).norm() + (d - c).norm();
   const double noise = 1e-12 * scale * scale;
-  auto apart = [noise](double p, double q) {
-    return (p > noise && q < -noise) || (p < -noise && q > noise);
-  };
-  if (apart(o1, o2) && apart(o3, o4)) return 0.0;
+  const bool oneLine = (std::abs(o1) <= noise && std::abs(o2) <= noise) ||
+                       (std::abs(o3) <= noise && std::abs(o4) <= noise);
+  auto apart = [](double p, double q) { return (p > 0.0 && q < 0.0) || (p < 0.0 && q > 0.0); };
+  if (!oneLine && apart(o1, o2) && apart(o3, o4)) return 0.0;
   return std::min({pointSegmentDistance(a, c, d), pointSegmentDistance(b, c, d),
                    pointSegmentDistance(c, a, b), pointSegmentDistance(d, a, b)});
 }
