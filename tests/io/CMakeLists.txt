@@ -45,12 +45,15 @@ endif()
 deltaarray_program(replay_assets SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/replay_assets.cpp)
 add_test(NAME io.replay_assets COMMAND replay_assets ${PROJECT_SOURCE_DIR})
 set_tests_properties(io.replay_assets PROPERTIES LABELS unit)
-# The script is checked by its own tool: Node's parser (Debian package nodejs).
+# The scripts are checked by their own tool: Node's parser (Debian package nodejs).
 find_program(DELTAARRAY_NODE NAMES node nodejs DOC "Node.js, to check the replay page's script")
 if(DELTAARRAY_NODE)
   add_test(NAME io.replay_page_js COMMAND ${DELTAARRAY_NODE} --check
     ${PROJECT_SOURCE_DIR}/assets/replay/page.js)
   set_tests_properties(io.replay_page_js PROPERTIES LABELS unit)
+  add_test(NAME io.replay_parts_js COMMAND ${DELTAARRAY_NODE} --check
+    ${PROJECT_SOURCE_DIR}/assets/replay/parts.js)
+  set_tests_properties(io.replay_parts_js PROPERTIES LABELS unit)
 elseif(DELTAARRAY_REQUIRE_BROWSER)
   message(FATAL_ERROR "deltaarray: DELTAARRAY_REQUIRE_BROWSER is ON but Node.js (Debian package "
     "nodejs), which checks the replay page's script, was not found (scripts/install-deps.sh)")

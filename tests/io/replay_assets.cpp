@@ -1,12 +1,15 @@
 /// @file
 /// replay_assets: the replay page's real files (assets/replay/page.html, page.css, page.js)
-/// inlined into include/deltaarray/io/detail/replay_page.hpp, so that the installed header
+/// and the overlay of a page of several parts (parts.js) inlined into
+/// include/deltaarray/io/detail/replay_page.hpp, so that the installed header
 /// stays self-contained and the page's script and style stay files that their own tools check
-/// (ctest io.replay_page_js runs `node --check` on page.js).
+/// (ctest io.replay_page_js runs `node --check` on page.js and parts.js).
 ///
-/// page.html is the page with four marks: `@TITLE@` and `@DATA@` where io::writeReplay puts the
-/// title and the data, a line `@STYLE@` for page.css and a line `@SCRIPT@` for page.js. The
-/// header holds the three stretches of text around the title and the data, each as string
+/// page.html is the page with five marks: `@TITLE@` and `@DATA@` where io::writeReplay puts the
+/// title and the data, a line `@STYLE@` for page.css, a line `@SCRIPT@` for page.js and a line
+/// `@PARTS@` where a page of several parts has parts.js in a script element (a one-part page
+/// has nothing there, so its bytes do not depend on parts.js). The header holds the stretches
+/// of text around the title, the data and the parts' script, and that script, each as string
 /// literals of at most kMaxLiteral bytes, cut at line ends (some compilers limit a literal's
 /// length: MSVC to about 16 kB).
 ///
@@ -80,8 +83,10 @@ std::string header(const fs::path& root) {
   page = replaceOnce(page, "@SCRIPT@\n", readText(assets / "page.js"));
   const std::size_t title = page.find("@TITLE@");
   const std::size_t data = page.find("@DATA@");
-  if (title == std::string::npos || data == std::string::npos || data < title)
-    throw std::runtime_error("page.html must hold @TITLE@ and then @DATA@");
+  const std::size_t parts = page.find("@PARTS@\n");
+  if (title == std::string::npos || data == std::string::npos || parts == std::string::npos ||
+      data < title || parts < data || page.find("@PARTS@", parts + 1) != std::string::npos)
+    throw std::runtime_error("page.html must hold @TITLE@, then @DATA@, then a line @PARTS@");
   std::string out =
       "#pragma once\n"
       "/// @file\n"
@@ -91,8 +96,10 @@ std::string header(const fs::path& root) {
       "/// assets differ). Not API.\n"
       "///\n"
       "/// The page is kReplayPageBeforeTitle, the title (HTML-escaped), kReplayPageBeforeData,\n"
-      "/// the JSON of replayData(), kReplayPageAfterData; each an array of pieces to append in\n"
-      "/// order. The data's encoding is documented in assets/replay/page.js.\n"
+      "/// the JSON of replayData(), kReplayPageAfterData, on a page of several parts\n"
+      "/// kReplayPageParts (the overlay script, assets/replay/parts.js), and kReplayPageEnd;\n"
+      "/// each an array of pieces to append in order. The data's encoding is documented in\n"
+      "/// assets/replay/page.js and parts.js.\n"
       "\n"
       "namespace deltaarray::detail {\n\n";
   out += literalArray("kReplayPageBeforeTitle", page.substr(0, title),
@@ -101,8 +108,14 @@ std::string header(const fs::path& root) {
   out += literalArray("kReplayPageBeforeData", page.substr(title + 7, data - title - 7),
                       "From the title's end to the data: the style, the page's body.");
   out += "\n";
-  out += literalArray("kReplayPageAfterData", page.substr(data + 6),
-                      "From the data's end to the page's end: the script.");
+  out += literalArray("kReplayPageAfterData", page.substr(data + 6, parts - data - 6),
+                      "From the data's end to the script's end.");
+  out += "\n";
+  out +=
+      literalArray("kReplayPageParts", "<script>\n" + readText(assets / "parts.js") + "</script>\n",
+                   "Only on a page of several parts: the parts' overlay script.");
+  out += "\n";
+  out += literalArray("kReplayPageEnd", page.substr(parts + 8), "The page's end.");
   return out + "\n}  // namespace deltaarray::detail\n";
 }
 

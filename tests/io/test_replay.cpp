@@ -386,4 +386,173 @@ TEST(WriteReplay, ATitleThatIsNotUtf8IsRefused) {
   EXPECT_EQ(dir.entries(), 0u);
 }
 
+// ---- several parts ---------------------------------------------------------------------------
+
+// Three parts on the synthetic record: part 0 its cuboid, parts 1 and 2 a star and a disk on
+// copies of its trajectory shifted and turned, each with a goal and a planned path.
+std::vector<da::io::ReplayPart> threeParts(const da::test::ReplayCase& c) {
+  std::vector<da::io::ReplayPart> parts(3);
+  const da::ObjectSpec shapes[] = {c.scene.object,
+                                   da::ObjectSpec::shaped(da::benchmarkShape("star")),
+                                   da::ObjectSpec::disk(0.02, 0.01, 0.1)};
+  const char* labels[] = {"0 cuboid", "1 star", "2 <disk> & co"};
+  for (std::size_t k = 0; k < 3; ++k) {
+    da::io::ReplayPart& p = parts[k];
+    p.label = labels[k];
+    p.object = shapes[k];
+    const da::Vec3 shift(-0.05 * static_cast<double>(k), 0.04 * static_cast<double>(k), 0.0);
+    for (da::ObjectSample s : c.trajectory) {
+      s.position += shift;
+      s.orientation =
+          Eigen::AngleAxisd(0.2 * static_cast<double>(k), da::Vec3::UnitZ()) * s.orientation;
+      p.trajectory.push_back(s);
+    }
+    const da::ObjectSample& last = p.trajectory.back();
+    p.goal =
+        da::Pose2(last.position.head<2>() + da::Vec2(0.001, 0.0), 0.1 * static_cast<double>(k));
+    p.planned = {p.trajectory.front().position.head<2>(),
+                 da::Vec2(0.1, 0.05 * static_cast<double>(k)), p.goal->position()};
+  }
+  return parts;
+}
+
+// The data holds every part: its label, its own outline, its goal, its planned path and (after
+// part 0, the page's object) its poses, each decoding to what went in.
+TEST(ReplayParts, TheDataHoldsEveryPartsLabelOutlineGoalPathAndPoses) {
+  const da::test::ReplayCase c = da::test::syntheticReplay(30);
+  const std::vector<da::io::ReplayPart> parts = threeParts(c);
+  const Json d = Json::parse(da::io::replayData(c.scene, parts, c.fingertips));
+  const double pose = d.at("units").at("pose").number(),
+               quat = d.at("units").at("quaternion").number();
+  ASSERT_EQ(d.at("parts").size(), parts.size());
+  // Part 0 is the page's object: its outline and poses; the start its first sample, no goal
+  // (the overlay draws every part's).
+  EXPECT_EQ(d.at("object").at("outline").size(),
+            parts[0].object.footprintOutline(da::Vec2::Zero(), 0.0).size());
+  EXPECT_EQ(d.at("goal").type(), Json::Type::kNull);
+  EXPECT_NEAR(d.at("start").at(0).number(), c.trajectory.front().position.x(), 1e-12);
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    const Json& p = d.at("parts").at(k);
+    EXPECT_EQ(p.at("label").string(), parts[k].label);
+    const std::vector<da::Vec2> outline = parts[k].object.footprintOutline(da::Vec2::Zero(), 0.0);
+    ASSERT_EQ(p.at("outline").size(), outline.size()) << "part " << k;
+    for (std::size_t i = 0; i < outline.size(); ++i) {
+      EXPECT_EQ(p.at("outline").at(i).at(0).number(), outline[i].x());
+      EXPECT_EQ(p.at("outline").at(i).at(1).number(), outline[i].y());
+    }
+    EXPECT_EQ(p.at("thickness").number(), parts[k].object.thickness);
+    EXPECT_EQ(p.at("goal").at(0).number(), parts[k].goal->x);
+    EXPECT_EQ(p.at("goal").at(2).number(), parts[k].goal->yaw);
+    const std::vector<double> planned = numbers(p.at("planned"));
+    ASSERT_EQ(planned.size(), 2 * parts[k].planned.size());
+    for (std::size_t i = 0; i < parts[k].planned.size(); ++i) {
+      EXPECT_NEAR(planned[2 * i] * pose, parts[k].planned[i].x(), 0.5 * pose + 1e-12);
+      EXPECT_NEAR(planned[2 * i + 1] * pose, parts[k].planned[i].y(), 0.5 * pose + 1e-12);
+    }
+    const std::vector<double> poses = numbers(k == 0 ? d.at("pose") : p.at("pose"));
+    EXPECT_EQ(k == 0, !p.contains("pose")) << "part " << k;
+    ASSERT_EQ(poses.size(), 7 * c.trajectory.size());
+    for (std::size_t i = 0; i < c.trajectory.size(); ++i) {
+      const da::ObjectSample& s = parts[k].trajectory[i];
+      EXPECT_NEAR(poses[7 * i] * pose, s.position.x(), 0.5 * pose + 1e-12);
+      EXPECT_NEAR(poses[7 * i + 1] * pose, s.position.y(), 0.5 * pose + 1e-12);
+      const Eigen::Quaterniond q(poses[7 * i + 3] * quat, poses[7 * i + 4] * quat,
+                                 poses[7 * i + 5] * quat, poses[7 * i + 6] * quat);
+      EXPECT_LT(q.angularDistance(s.orientation), 1e-5) << "part " << k << " sample " << i;
+    }
+  }
+}
+
+// A multi-part page carries the overlay script once, its labels escaped; a one-part page has
+// no byte of it (its bytes are those of before several parts existed).
+TEST(ReplayParts, OnlyAPageOfSeveralPartsHasTheOverlay) {
+  const da::test::ReplayCase c = da::test::syntheticReplay(20);
+  const std::string many = da::io::replayHtml(c.scene, threeParts(c), c.fingertips);
+  const std::string one = da::io::replayHtml(c.scene, c.trajectory, c.fingertips);
+  EXPECT_EQ(da::test::countOf(many, "window.replayParts = {"), 1u);
+  EXPECT_EQ(da::test::countOf(many, "</script>"), 4u);
+  EXPECT_EQ(many.find("<disk>"), std::string::npos);  // the label cannot open an element
+  EXPECT_EQ(one.find("replayParts"), std::string::npos);
+  EXPECT_EQ(da::test::countOf(one, "</script>"), 3u);
+  // One part through the list: the one-part page's script and the overlay around its data.
+  EXPECT_EQ(many.rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_EQ(one.substr(one.rfind("</script>")), many.substr(many.rfind("</script>")));
+}
+
+TEST(ReplayParts, APlannedPathIsItsWaypointsPositions) {
+  const da::PosePath path({da::Pose2(0.0, 0.0, 0.0), da::Pose2(0.1, 0.0, 0.0),
+                           da::Pose2(0.1, 0.0, 1.0), da::Pose2(0.1, 0.2, 1.0)},
+                          {0.0, 1.0, 2.0, 3.0});
+  const std::vector<da::Vec2> p = da::io::replayPlannedPath(path);
+  ASSERT_EQ(p.size(), 3u);  // the turn in place adds no point
+  EXPECT_EQ(p[1], da::Vec2(0.1, 0.0));
+  EXPECT_EQ(p[2], da::Vec2(0.1, 0.2));
+}
+
+// @p t with sample @p i changed by @p change, and without its last @p drop samples.
+template <typename Change>
+da::ObjectTrajectory changed(const da::ObjectTrajectory& t, std::size_t i, Change&& change,
+                             std::size_t drop = 0) {
+  da::ObjectTrajectory out;
+  for (std::size_t k = 0; k + drop < t.size(); ++k) {
+    da::ObjectSample s = t[k];
+    if (k == i) change(s);
+    out.push_back(s);
+  }
+  return out;
+}
+
+// Mismatched parts are refused naming the function, the part and what came; no file is written.
+TEST(ReplayParts, MismatchedPartsAreRefusedBeforeAnyFileIsWritten) {
+  const TempDir dir("bad-parts");
+  const std::string file = (dir.path / "replay.html").string();
+  const da::test::ReplayCase c = da::test::syntheticReplay(8);
+  auto refused = [&](const std::string& needle, auto&& spoil) {
+    std::vector<da::io::ReplayPart> parts = threeParts(c);
+    spoil(parts);
+    da::test::expectInvalid([&] { da::io::writeReplay(file, c.scene, parts, c.fingertips); },
+                            needle);
+    EXPECT_EQ(dir.entries(), 0u) << "after: " << needle;
+  };
+  using Parts = std::vector<da::io::ReplayPart>;
+  refused("writeReplay: expected at least one part, got none", [](Parts& p) { p.clear(); });
+  refused("writeReplay: part 1 must have as many samples as part 0 (9), got 8", [](Parts& p) {
+    p[1].trajectory = changed(
+        p[1].trajectory, 0, [](auto&) {}, 1);
+  });
+  refused("writeReplay: part 2: sample 3 must be at part 0's time 0.15", [](Parts& p) {
+    p[2].trajectory = changed(p[2].trajectory, 3, [](da::ObjectSample& x) { x.t += 1e-3; });
+  });
+  refused("writeReplay: part 2: trajectory sample 4 must have a unit quaternion", [](Parts& p) {
+    p[2].trajectory =
+        changed(p[2].trajectory, 4, [](da::ObjectSample& x) { x.orientation.coeffs() *= 2.0; });
+  });
+  refused("writeReplay: part 1: goal must be a finite pose within 1000 m, got (nan",
+          [](Parts& p) { p[1].goal->x = da::test::kNaN; });
+  refused("writeReplay: part 0: planned[1] must be finite, within 1000 m",
+          [](Parts& p) { p[0].planned[1].y() = da::test::kInf; });
+  std::vector<da::io::ReplayPart> parts = threeParts(c);
+  parts[1].trajectory = changed(
+      parts[1].trajectory, 0, [](auto&) {}, 1);
+  da::test::expectInvalid([&] { da::io::replayData(c.scene, parts, c.fingertips); },
+                          "replayData: part 1 must have as many samples");
+  // replayParts: one entry per part of the rollout, or none where that is allowed.
+  da::RolloutResult r;
+  r.trajectory = c.trajectory;
+  r.otherTrajectories = {parts[2].trajectory};
+  const std::vector<da::ObjectSpec> objects = {parts[0].object, parts[2].object};
+  da::test::expectInvalid([&] { da::io::replayParts(r, objects, {"0"}, {}, {}); },
+                          "replayParts: expected one entry of labels per part (2), got 1");
+  da::test::expectInvalid(
+      [&] {
+        da::io::replayParts(r, objects, {"0", "1"}, {da::Pose2()}, {});
+      },
+      "replayParts: expected one entry of goals per part (2) or none, got 1");
+  const std::vector<da::io::ReplayPart> two = da::io::replayParts(r, objects, {"0", "1"}, {}, {});
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two[1].trajectory.back().position, parts[2].trajectory.back().position);
+  EXPECT_FALSE(two[1].goal.has_value());
+  EXPECT_NO_THROW(da::io::replayData(c.scene, two, c.fingertips));
+}
+
 }  // namespace replay_test

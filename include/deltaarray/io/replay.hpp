@@ -29,6 +29,10 @@
 /// is written by io/json.hpp's JsonWriter (the few non-integer numbers, such as the start and
 /// goal poses, with the digits that read back to the same double; strings must be UTF-8 and
 /// have '<', '>', '&' escaped).
+///
+/// Several parts (ReplayPart, the overloads taking a part list): part 0 is drawn as the one
+/// object of a one-part page; an overlay script, only on such a page, draws every part's
+/// outline, label, goal and planned path in its colour. A one-part page has no byte of it.
 
 #include <cmath>
 #include <cstddef>
@@ -41,6 +45,7 @@
 
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/pose.hpp"
+#include "deltaarray/core/pose_path.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/field/field_traits.hpp"
 #include "deltaarray/grid/grid_traits.hpp"
@@ -175,6 +180,65 @@ inline void writeReplay(const std::string& path, const ReplayScene& scene,
                         const RolloutResult& result) {
   writeReplay(path, scene, result.trajectory, result.fingertips);
 }
+
+/// One of several parts on a replay page (replayData(scene, parts, fingertips)): its shape,
+/// its record, a label, its goal and its planned path. World frame, SI units.
+struct ReplayPart {
+  std::string label;            ///< drawn beside the part and in the legend, e.g. "0 star"
+  ObjectSpec object;            ///< the part's shape and size (its footprint outline is drawn)
+  ObjectTrajectory trajectory;  ///< its record: the same sample times as every other part's
+  std::optional<Pose2> goal;    ///< its goal pose, drawn as a faint outline (unset: none)
+  std::vector<Vec2> planned;    ///< its planned path, world x-y, m (none: not drawn)
+};
+
+/// The polyline of @p path's positions, m: its waypoints' positions (the position moves
+/// linearly between waypoints, so this is the path exactly), a waypoint at the position of
+/// the one before it (a turn in place) left out. For ReplayPart::planned.
+inline std::vector<Vec2> replayPlannedPath(const PosePath& path) {
+  std::vector<Vec2> out;
+  for (const Pose2& w : path.waypoints())
+    if (out.empty() || w.position() != out.back()) out.push_back(w.position());
+  return out;
+}
+
+/// The parts of a multi-part rollout: part 0 from @p result's trajectory, part k > 0 from
+/// otherTrajectories[k - 1], each with @p objects[k], @p labels[k], @p goals[k] and
+/// replayPlannedPath(@p paths[k]) (@p goals and @p paths may be empty: none).
+/// @throws invalid_argument "replayParts: ..." when the sizes do not match the rollout's parts.
+inline std::vector<ReplayPart> replayParts(const RolloutResult& result,
+                                           const std::vector<ObjectSpec>& objects,
+                                           const std::vector<std::string>& labels,
+                                           const std::vector<Pose2>& goals,
+                                           const std::vector<PosePath>& paths);
+
+/// Checks a replay of several parts: validateReplay() of @p scene with each part's object and
+/// record (part k's messages name "part k"); at least one part, and every part's samples at
+/// part 0's times; finite, bounded goals and planned paths. @p scene's object, start and goal
+/// are not used: each part brings its own (the page draws part 0 as the one-part page draws its
+/// object, with the start outline of its first sample; its goal and the others' as the parts);
+/// its status and final errors are the page's (say, the task's status and its worst part's).
+/// @throws invalid_argument naming @p where, what was expected and what came.
+inline void validateReplay(const ReplayScene& scene, const std::vector<ReplayPart>& parts,
+                           const FingertipRecord& fingertips, const char* where = "validateReplay");
+
+/// The data of a replay of several parts: the one-part data of part 0 (its object, its
+/// trajectory; no start or goal of the scene) and a "parts" array, per part its label, outline,
+/// thickness, goal, planned path and, for parts after the first, its poses.
+/// @throws invalid_argument as validateReplay(scene, parts, fingertips).
+inline std::string replayData(const ReplayScene& scene, const std::vector<ReplayPart>& parts,
+                              const FingertipRecord& fingertips);
+
+/// The page of a replay of several parts: the one-part page with the parts' overlay script
+/// (assets/replay/parts.js), which draws every part's outline, label, faint goal and dashed
+/// planned path in the part's colour. @throws as validateReplay(scene, parts, fingertips).
+inline std::string replayHtml(const ReplayScene& scene, const std::vector<ReplayPart>& parts,
+                              const FingertipRecord& fingertips);
+
+/// writeReplay() of several parts: validated first, written all or nothing.
+/// @throws invalid_argument as validateReplay(scene, parts, fingertips) (before any file is
+///   opened); std::runtime_error "writeReplay: cannot write PATH: reason".
+inline void writeReplay(const std::string& path, const ReplayScene& scene,
+                        const std::vector<ReplayPart>& parts, const FingertipRecord& fingertips);
 
 }  // namespace deltaarray::io
 

@@ -3,7 +3,8 @@
 // and must render it without a JavaScript error and without fetching anything, hold one frame
 // per sample, draw the object where the record puts it at any tick it is sent to (read back
 // through its query API and measured in a screenshot), answer its keys and controls, and
-// report its frame time. One browser serves every case (ctest runs this program as one test).
+// report its frame time; a page of two parts draws both. One browser serves every case (ctest
+// runs this program as one test).
 #include <deltaarray/geometry/geometry.hpp>
 #include <deltaarray/io/replay.hpp>
 
@@ -462,6 +463,67 @@ TEST_F(ReplayInBrowser, AStarIsDrawnFromItsOutline) {
   EXPECT_NEAR(b.area, area, 0.005 * area) << "scale " << scale << " px/m";
   EXPECT_NEAR(b.x, px0, 0.5);
   EXPECT_NEAR(b.y, py0, 0.5);
+  page().navigate(url() + "#tick=" + std::to_string(kOpenTick));
+}
+
+// A page of two parts (io::writeReplay of a ReplayPart list): in test mode both parts are
+// filled #ff00ff, part 0 by the page and part 1 by the parts' overlay, so the screenshot's
+// magenta is both footprints where the record puts them: area within 0.5 %, centroid (the
+// area-weighted one of the two centres) within half a pixel. The overlay redraws on every
+// frame the page draws, also a seek, and names every part in the legend.
+TEST_F(ReplayInBrowser, APageOfTwoPartsDrawsBothWhereTheRecordSays) {
+  const da::test::ReplayCase c = da::test::syntheticReplay(60, 0.05, false, true);
+  const da::Box2 b = da::HexGrid<8, 8>().bounds();
+  std::vector<da::io::ReplayPart> parts(2);
+  parts[0] = {"0 cuboid", c.scene.object, c.trajectory, c.scene.goal, {}};
+  // Part 1: a small plate on the array's right, clear of part 0 at every tick.
+  parts[1].label = "1 plate";
+  parts[1].object = da::ObjectSpec::cuboid(0.05, 0.03, 0.01, 0.05);
+  const da::Pose2 from(b.min() + da::Vec2(0.85, 0.2).cwiseProduct(b.sizes()), 0.0);
+  const da::Pose2 to(b.min() + da::Vec2(0.85, 0.5).cwiseProduct(b.sizes()), 1.0);
+  for (std::size_t k = 0; k < c.trajectory.size(); ++k) {
+    da::ObjectSample s = c.trajectory[k];
+    const da::Pose2 p = da::test::syntheticPose(from, to, static_cast<double>(k) / 60.0);
+    s.position.head<2>() = p.position();
+    s.orientation = Eigen::AngleAxisd(p.yaw, da::Vec3::UnitZ());
+    parts[1].trajectory.push_back(s);
+  }
+  parts[1].goal = to;
+  parts[1].planned = {from.position(), to.position()};
+  const fs::path file = dir_ / "two_parts.html";
+  da::io::writeReplay(file.string(), c.scene, parts, c.fingertips);
+  constexpr int kTick = 30;
+  page().navigate("file://" + file.string() + "#tick=" + std::to_string(kTick) + "&test");
+  const Json st = page().evaluate(
+      "new Promise(r => requestAnimationFrame(() => requestAnimationFrame(() => "
+      "r(replay.state()))))");
+  ASSERT_EQ(st.at("tick").number(), kTick);
+  ASSERT_TRUE(st.at("test").boolean());
+  EXPECT_EQ(page().evaluate("window.replayErrors.length").number(), 0.0);
+  EXPECT_EQ(page().evaluate("replayParts.count").number(), 2.0);
+  EXPECT_EQ(page().evaluate("replayParts.drawn()").number(), kTick);
+  const Image im = decodePng(page().screenshot());
+  const Blob blob = magenta(im);
+  const double scale = page().evaluate("replay.scale()").number();
+  const double a0 = c.scene.object.sizeX * c.scene.object.sizeY * scale * scale;
+  const double a1 = parts[1].object.sizeX * parts[1].object.sizeY * scale * scale;
+  EXPECT_NEAR(blob.area, a0 + a1, 0.005 * (a0 + a1)) << "scale " << scale << " px/m";
+  const da::ObjectSample &s0 = c.trajectory[kTick], &s1 = parts[1].trajectory[kTick];
+  const Json p0 = pixel(s0.position.x(), s0.position.y()),
+             p1 = pixel(s1.position.x(), s1.position.y());
+  EXPECT_NEAR(blob.x, (a0 * p0.at("x").number() + a1 * p1.at("x").number()) / (a0 + a1), 0.5);
+  EXPECT_NEAR(blob.y, (a0 * p0.at("y").number() + a1 * p1.at("y").number()) / (a0 + a1), 0.5);
+  // A seek draws the overlay over the new frame before anything else runs (a microtask).
+  EXPECT_EQ(page()
+                .evaluate("new Promise(r => { replay.seek(12); queueMicrotask(() => "
+                          "r(replayParts.drawn())); })")
+                .number(),
+            12.0);
+  const std::string legend =
+      page().evaluate("document.getElementById('legend').textContent").string();
+  for (const char* label :
+       {"0 cuboid (goal faint, plan dashed)", "1 plate (goal faint, plan dashed)"})
+    EXPECT_NE(legend.find(label), std::string::npos) << label << " not in: " << legend;
   page().navigate(url() + "#tick=" + std::to_string(kOpenTick));
 }
 

@@ -232,9 +232,47 @@ static_assert(fieldsAre<FingertipFrame>("t", "positions", "forces", "normals", "
               "replayData: FingertipFrame's fields changed: decide whether the replay shows the "
               "new one, then update this list (io/detail/replay_impl.hpp)");
 
-inline std::string replayData(const ReplayScene& scene, const ObjectTrajectory& trajectory,
-                              const FingertipRecord& fingertips) {
-  validateReplay(scene, trajectory, fingertips, "replayData");
+}  // namespace deltaarray::io
+
+namespace deltaarray::detail {
+
+/// "outline": @p object's footprint vertices (body frame, m, counter-clockwise, full precision):
+/// ObjectSpec::footprintOutline at the origin, so the replay draws the outline the SVG figures
+/// and the footprint queries use (a disk as its 48-gon).
+inline void replayOutline(io::JsonWriter& o, const ObjectSpec& object) {
+  o.key("outline");
+  o.open('[');
+  for (const Vec2& v : object.footprintOutline(Vec2::Zero(), 0.0)) {
+    o.open('[');
+    o.number(v.x());
+    o.number(v.y());
+    o.close(']');
+  }
+  o.close(']');
+}
+
+/// "pose": per sample of @p trajectory x, y, z (pose units) and qw, qx, qy, qz (quaternion units).
+inline void replayPoses(io::JsonWriter& o, const ObjectTrajectory& trajectory) {
+  o.key("pose");
+  o.open('[');
+  for (const ObjectSample& s : trajectory) {
+    for (int c = 0; c < 3; ++c)
+      o.integer(replayQuantise(s.position[c], kReplayPoseUnit));
+    const Eigen::Quaterniond q = s.orientation.normalized();
+    o.integer(replayQuantise(q.w(), kReplayQuatUnit));
+    o.integer(replayQuantise(q.x(), kReplayQuatUnit));
+    o.integer(replayQuantise(q.y(), kReplayQuatUnit));
+    o.integer(replayQuantise(q.z(), kReplayQuatUnit));
+  }
+  o.close(']');
+}
+
+/// The replay's data of a validated record, @p more (called with the writer) adding keys
+/// before the final '}': nothing for a one-part page, the parts of a multi-part one.
+template <typename More>
+std::string replayJson(const io::ReplayScene& scene, const ObjectTrajectory& trajectory,
+                       const FingertipRecord& fingertips, More&& more) {
+  using namespace deltaarray::io;
   using deltaarray::detail::replayQuantise;
   const std::size_t n = scene.centres.size(), frames = trajectory.size();
   // Compact, and '<', '>', '&' escaped in strings: the text sits in the page's script
@@ -341,18 +379,7 @@ inline std::string replayData(const ReplayScene& scene, const ObjectTrajectory& 
   o.number(scene.object.sizeY);
   o.key("thickness");
   o.number(scene.object.thickness);
-  // The page draws every shape from these vertices (body frame, m, counter-clockwise, full
-  // precision): ObjectSpec::footprintOutline at the origin, so the replay draws the outline the
-  // SVG figures and the footprint queries use (a disk as its 48-gon).
-  o.key("outline");
-  o.open('[');
-  for (const Vec2& v : scene.object.footprintOutline(Vec2::Zero(), 0.0)) {
-    o.open('[');
-    o.number(v.x());
-    o.number(v.y());
-    o.close(']');
-  }
-  o.close(']');
+  replayOutline(o, scene.object);  // the page draws every shape from these vertices
   o.close('}');
   auto pose = [&](const char* key, const std::optional<Pose2>& p) {
     o.key(key);
@@ -385,18 +412,7 @@ inline std::string replayData(const ReplayScene& scene, const ObjectTrajectory& 
     lastT = q;
   }
   o.close(']');
-  o.key("pose");
-  o.open('[');
-  for (const ObjectSample& s : trajectory) {
-    for (int c = 0; c < 3; ++c)
-      o.integer(replayQuantise(s.position[c], deltaarray::detail::kReplayPoseUnit));
-    const Eigen::Quaterniond q = s.orientation.normalized();
-    o.integer(replayQuantise(q.w(), deltaarray::detail::kReplayQuatUnit));
-    o.integer(replayQuantise(q.x(), deltaarray::detail::kReplayQuatUnit));
-    o.integer(replayQuantise(q.y(), deltaarray::detail::kReplayQuatUnit));
-    o.integer(replayQuantise(q.z(), deltaarray::detail::kReplayQuatUnit));
-  }
-  o.close(']');
+  replayPoses(o, trajectory);
   // Fingertips: x, y from the cell centre and z, in length units; each frame as its
   // difference from the previous one (the first from zero), so a still fingertip costs "0".
   o.key("tips");
@@ -451,32 +467,180 @@ inline std::string replayData(const ReplayScene& scene, const ObjectTrajectory& 
     o.close(']');
   }
   o.close(']');
+  more(o);
   o.close('}');
   return std::move(o.str());
 }
 
-inline std::string replayHtml(const ReplayScene& scene, const ObjectTrajectory& trajectory,
-                              const FingertipRecord& fingertips) {
-  const std::string data = replayData(scene, trajectory, fingertips);
-  const std::string title =
-      deltaarray::detail::replayHtmlEscape(scene.title.empty() ? "deltaarray replay" : scene.title);
+/// The page around @p data titled @p title, with the parts' overlay script when @p parts.
+inline std::string replayPage(const std::string& title, const std::string& data, bool parts) {
   std::string html;
-  html.reserve(data.size() + 40000);
-  for (const char* piece : deltaarray::detail::kReplayPageBeforeTitle)
+  html.reserve(data.size() + 50000);
+  for (const char* piece : kReplayPageBeforeTitle)
     html += piece;
-  html += title;
-  for (const char* piece : deltaarray::detail::kReplayPageBeforeData)
+  html += replayHtmlEscape(title.empty() ? "deltaarray replay" : title);
+  for (const char* piece : kReplayPageBeforeData)
     html += piece;
   html += data;
-  for (const char* piece : deltaarray::detail::kReplayPageAfterData)
+  for (const char* piece : kReplayPageAfterData)
+    html += piece;
+  if (parts)
+    for (const char* piece : kReplayPageParts)
+      html += piece;
+  for (const char* piece : kReplayPageEnd)
     html += piece;
   return html;
+}
+
+/// @p scene as the one-part page of @p parts' part 0 shows it: its object, no start (its first
+/// sample) and no goal (the overlay draws every part's).
+inline io::ReplayScene replayPartScene(const io::ReplayScene& scene, const io::ReplayPart& part) {
+  io::ReplayScene s = scene;
+  s.object = part.object;
+  s.start.reset();
+  s.goal.reset();
+  return s;
+}
+
+}  // namespace deltaarray::detail
+
+namespace deltaarray::io {
+
+inline std::string replayData(const ReplayScene& scene, const ObjectTrajectory& trajectory,
+                              const FingertipRecord& fingertips) {
+  validateReplay(scene, trajectory, fingertips, "replayData");
+  return deltaarray::detail::replayJson(scene, trajectory, fingertips, [](JsonWriter&) {});
+}
+
+inline std::string replayHtml(const ReplayScene& scene, const ObjectTrajectory& trajectory,
+                              const FingertipRecord& fingertips) {
+  return deltaarray::detail::replayPage(scene.title, replayData(scene, trajectory, fingertips),
+                                        false);
 }
 
 inline void writeReplay(const std::string& path, const ReplayScene& scene,
                         const ObjectTrajectory& trajectory, const FingertipRecord& fingertips) {
   validateReplay(scene, trajectory, fingertips, "writeReplay");
   writeTextAtomically(path, replayHtml(scene, trajectory, fingertips), "writeReplay");
+}
+
+}  // namespace deltaarray::io
+
+namespace deltaarray::io {
+
+inline std::vector<ReplayPart> replayParts(const RolloutResult& result,
+                                           const std::vector<ObjectSpec>& objects,
+                                           const std::vector<std::string>& labels,
+                                           const std::vector<Pose2>& goals,
+                                           const std::vector<PosePath>& paths) {
+  const std::size_t n = 1 + result.otherTrajectories.size();
+  auto sized = [&](std::size_t size, const char* what, bool optional) {
+    DELTAARRAY_CHECK(size == n || (optional && size == 0), "replayParts: expected one entry of "
+                                                               << what << " per part (" << n
+                                                               << (optional ? ") or none" : ")")
+                                                               << ", got " << size);
+  };
+  sized(objects.size(), "objects", false);
+  sized(labels.size(), "labels", false);
+  sized(goals.size(), "goals", true);
+  sized(paths.size(), "paths", true);
+  std::vector<ReplayPart> out(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    out[k].label = labels[k];
+    out[k].object = objects[k];
+    out[k].trajectory = k == 0 ? result.trajectory : result.otherTrajectories[k - 1];
+    if (!goals.empty()) out[k].goal = goals[k];
+    if (!paths.empty()) out[k].planned = replayPlannedPath(paths[k]);
+  }
+  return out;
+}
+
+inline void validateReplay(const ReplayScene& scene, const std::vector<ReplayPart>& parts,
+                           const FingertipRecord& fingertips, const char* where) {
+  using deltaarray::detail::kReplayMaxCoordinate;
+  using deltaarray::detail::replayBounded;
+  DELTAARRAY_CHECK(!parts.empty(), where << ": expected at least one part, got none");
+  const ObjectTrajectory& first = parts[0].trajectory;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    const ReplayPart& p = parts[k];
+    const std::string at = std::string(where) + ": part " + std::to_string(k);
+    DELTAARRAY_CHECK(p.trajectory.size() == first.size(),
+                     at << " must have as many samples as part 0 (" << first.size() << "), got "
+                        << p.trajectory.size());
+    // Before the record's checks: a part off part 0's clock is the part's fault, not its
+    // fingertip frames'.
+    for (std::size_t i = 0; i < first.size(); ++i)
+      DELTAARRAY_CHECK(
+          std::abs(p.trajectory[i].t - first[i].t) <= 1e-9 * std::max(1.0, std::abs(first[i].t)),
+          at << ": sample " << i << " must be at part 0's time " << first[i].t << " s, got "
+             << p.trajectory[i].t << " s");
+    validateReplay(deltaarray::detail::replayPartScene(scene, p), p.trajectory, fingertips,
+                   at.c_str());
+    DELTAARRAY_CHECK(
+        !p.goal ||
+            (replayBounded(p.goal->x) && replayBounded(p.goal->y) && std::isfinite(p.goal->yaw)),
+        at << ": goal must be a finite pose within " << kReplayMaxCoordinate << " m, got ("
+           << p.goal->x << ", " << p.goal->y << ", " << p.goal->yaw << ")");
+    for (std::size_t i = 0; i < p.planned.size(); ++i)
+      DELTAARRAY_CHECK(replayBounded(p.planned[i].x()) && replayBounded(p.planned[i].y()),
+                       at << ": planned[" << i << "] must be finite, within "
+                          << kReplayMaxCoordinate << " m, got (" << p.planned[i].x() << ", "
+                          << p.planned[i].y() << ")");
+  }
+}
+
+inline std::string replayData(const ReplayScene& scene, const std::vector<ReplayPart>& parts,
+                              const FingertipRecord& fingertips) {
+  validateReplay(scene, parts, fingertips, "replayData");
+  using deltaarray::detail::kReplayPoseUnit;
+  using deltaarray::detail::replayQuantise;
+  // Per part: its label, outline (body frame, m, as "object"'s), thickness, goal, planned path
+  // (x, y in pose units) and, after part 0 (the page's "pose"), its poses as "pose" is.
+  return deltaarray::detail::replayJson(deltaarray::detail::replayPartScene(scene, parts[0]),
+                                        parts[0].trajectory, fingertips, [&](JsonWriter& o) {
+                                          o.key("parts");
+                                          o.open('[');
+                                          for (const ReplayPart& p : parts) {
+                                            o.open('{');
+                                            o.key("label");
+                                            o.string(p.label);
+                                            deltaarray::detail::replayOutline(o, p.object);
+                                            o.key("thickness");
+                                            o.number(p.object.thickness);
+                                            o.key("goal");
+                                            if (p.goal) {
+                                              o.open('[');
+                                              o.number(p.goal->x);
+                                              o.number(p.goal->y);
+                                              o.number(p.goal->yaw);
+                                              o.close(']');
+                                            } else {
+                                              o.null();
+                                            }
+                                            o.key("planned");
+                                            o.open('[');
+                                            for (const Vec2& v : p.planned) {
+                                              o.integer(replayQuantise(v.x(), kReplayPoseUnit));
+                                              o.integer(replayQuantise(v.y(), kReplayPoseUnit));
+                                            }
+                                            o.close(']');
+                                            if (&p != &parts[0])
+                                              deltaarray::detail::replayPoses(o, p.trajectory);
+                                            o.close('}');
+                                          }
+                                          o.close(']');
+                                        });
+}
+
+inline std::string replayHtml(const ReplayScene& scene, const std::vector<ReplayPart>& parts,
+                              const FingertipRecord& fingertips) {
+  return deltaarray::detail::replayPage(scene.title, replayData(scene, parts, fingertips), true);
+}
+
+inline void writeReplay(const std::string& path, const ReplayScene& scene,
+                        const std::vector<ReplayPart>& parts, const FingertipRecord& fingertips) {
+  validateReplay(scene, parts, fingertips, "writeReplay");
+  writeTextAtomically(path, replayHtml(scene, parts, fingertips), "writeReplay");
 }
 
 }  // namespace deltaarray::io
