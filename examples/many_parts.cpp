@@ -1,5 +1,5 @@
 // deltaarray: simbody
-// deltaarray-ctest: --quick
+// deltaarray-ctest: --quick --replay 0
 //
 // Several parts at once (issue 28, item 5; beyond the paper): N parts of mixed benchmark
 // shapes (geometry/benchmark_shapes.hpp, each the 9-cell plate's area, 10 mm, 0.1 kg) carried
@@ -36,8 +36,11 @@
 // task's parts: start and goal outlines, the planned paths dashed, the travelled ones solid)
 // and summary.json (an object per scenario: success_rate, position_error_spacings_mean,
 // yaw_error_deg_mean, makespan_ratio, unplanned_contacts, failed by status, identity_swaps,
-// replans). --quick: 1 task per scenario, at most 30 s each. Not yet built: item (c), the
-// sorting scenario, and --replay (docs/design.md, "Several parts").
+// replans). --quick: 1 task per scenario, at most 30 s each. --replay N: replay_<scenario>.html,
+// the replay page of task N of each scenario run (io/replay.hpp's page of several parts: every
+// part's outline and label, its goal faint and its last plan dashed, the fingertips of all;
+// only that task records its fingertips). Not yet built: item (c), the sorting scenario
+// (docs/design.md, "Several parts").
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/engines/engines.hpp>
@@ -181,8 +184,19 @@ da::MultiPartPlan plan(const Grid& grid, const std::vector<da::ObjectSpec>& spec
   return da::planMultiPart(parts, o);
 }
 
+/// Labels of @p task's parts for the replay: "k shape".
+std::vector<std::string> partLabels(const Task& task) {
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < task.shapes.size(); ++k)
+    out.push_back(std::to_string(k) + " " + da::benchmarkShapeNames()[std::size_t(task.shapes[k])]);
+  return out;
+}
+
+/// Runs @p task; with @p replayPath, records its fingertips and field every tick and writes its
+/// replay page there, titled @p title (every part, its label, goal and last plan).
 template <typename Engine, typename Grid>
-Outcome runTask(const Setup& x, const Grid& grid, const Task& task) {
+Outcome runTask(const Setup& x, const Grid& grid, const Task& task,
+                const std::string* replayPath = nullptr, const std::string& title = "") {
   using Controller =
       da::ArrayController<Grid, da::ThreePhase, da::Ellipse, da::PartFields<da::PoseFeedback>>;
   const std::size_t n = task.shapes.size();
@@ -204,6 +218,9 @@ Outcome runTask(const Setup& x, const Grid& grid, const Task& task) {
   da::MultiPartPlan p = plan(grid, specs, task.starts, task.goals, 0.0, *slowest);
   if (!p.solved()) {
     out.status = std::string("plan_") + da::toString(p.status);
+    if (replayPath)  // nothing ran: no record to replay
+      std::printf("no %s: %s has no rollout (%s)\n", replayPath->c_str(), title.c_str(),
+                  out.status.c_str());
     return out;
   }
   out.alone = p.longestAloneTime();
@@ -233,6 +250,9 @@ Outcome runTask(const Setup& x, const Grid& grid, const Task& task) {
     rq.otherStarts.push_back(s);
   }
   rq.ticks = int(std::lround(x.maxSeconds / world.tickLength));
+  rq.recordFingertips = replayPath != nullptr;     // the replayed task only: it costs memory
+  std::vector<std::vector<da::Vec2>> fieldFrames;  // the field every tick, for the replay
+  if (replayPath) fieldFrames.push_back(da::io::replayFieldArrows(ctrl));
   std::vector<Pose2> truths(n), seen(n);
   std::vector<bool> final(n, false);
   double allWithinSince = -1.0, heldSince = -1.0;
@@ -286,6 +306,7 @@ Outcome runTask(const Setup& x, const Grid& grid, const Task& task) {
     out.conflicts += ctrl.observeParts(t, seen).conflicts;
     heldSince = held ? (heldSince < 0.0 ? t : heldSince) : -1.0;
     if (held && t - heldSince >= kStopAfterHeld) stop = "every part held";
+    if (replayPath) fieldFrames.push_back(da::io::replayFieldArrows(ctrl));
   };
   rq.stopWhen = [&](int, const da::ObjectSample&) { return stop; };
   const da::RolloutResult r = sim.rollout(rq);
@@ -309,6 +330,26 @@ Outcome runTask(const Setup& x, const Grid& grid, const Task& task) {
                   out.heading.back() <= kSuccessHeading;
   }
   if (allWithinSince >= 0.0) out.makespan = allWithinSince;
+  if (replayPath && r.trajectory.size() >= 2) {  // a replay needs a tick
+    da::io::ReplayScene scene = da::io::replayScene(ctrl, specs[0]);
+    // The page marks any status but "ok" as bad: a rollout that ended well with a part
+    // outside the success tolerance is not ok.
+    scene.status = out.success ? "ok" : out.status == "ok" ? "outside_tolerance" : out.status;
+    scene.title = title + " (" + scene.status + ")";
+    // One frame per sample: none is taken after the last tick (nothing follows it), and a
+    // stopped tick returns before it.
+    const std::vector<da::Vec2> last = fieldFrames.back();
+    fieldFrames.resize(r.trajectory.size(), last);
+    scene.fieldFrames = std::move(fieldFrames);
+    // The worst part's errors (up to its symmetry), m and rad.
+    scene.finalError = *std::max_element(out.position.begin(), out.position.end()) * grid.spacing();
+    scene.finalHeadingError =
+        *std::max_element(out.heading.begin(), out.heading.end()) / da::kDegPerRad;
+    da::io::writeReplay(*replayPath, scene,
+                        da::io::replayParts(r, specs, partLabels(task), task.goals, paths),
+                        r.fingertips);
+    std::printf("wrote %s\n", replayPath->c_str());
+  }
   return out;
 }
 
@@ -345,7 +386,11 @@ da::io::Json runScenario(const Setup& x, const Scenario& sc, da::ProgressReporte
                                               da::Rng::derive(x.opt.seed, std::uint64_t(sc.parts)));
   std::vector<Outcome> outcomes(tasks.size());
   da::parallelFor(long(tasks.size()), {x.opt.threads, &progress}, [&](long i, unsigned) {
-    outcomes[std::size_t(i)] = runTask<Engine>(x, grid, tasks[std::size_t(i)]);
+    const std::string replay = x.opt.out + "/replay_" + sc.name + ".html";
+    const bool replayed = x.opt.replay && long(*x.opt.replay) == i;
+    outcomes[std::size_t(i)] =
+        runTask<Engine>(x, grid, tasks[std::size_t(i)], replayed ? &replay : nullptr,
+                        std::string("many_parts, ") + sc.name + ": task " + std::to_string(i));
   });
   da::io::Json rows = da::io::Json::array();
   std::map<std::string, int> failed;
@@ -462,11 +507,16 @@ int main(int argc, char** argv) {
     for (const Scenario& sc : kScenarios)
       scenarios.push_back(sc.name);
     examples::Cli cli("many_parts", "several parts at once, each to its own pose (issue 28)");
-    cli.common(x.opt, examples::kOut | examples::kSeed | examples::kThreads | examples::kQuick)
+    cli.common(x.opt, examples::kOut | examples::kSeed | examples::kThreads | examples::kQuick |
+                          examples::kReplay)
         .choice("--engine", engine, da::engineNames(), "the physics engine")
         .choice("--scenario", x.only, scenarios, "only this scenario")
         .integer("--tasks", x.tasks, 1u, 1000u, "N", "tasks per scenario");
     cli.parse(argc, argv);
+    const unsigned tasks = x.opt.quick ? 1u : x.tasks;  // --quick runs one task a scenario
+    if (x.opt.replay && *x.opt.replay >= tasks)
+      cli.fail("--replay expects a task number below " + std::to_string(tasks) + " (--tasks" +
+               (x.opt.quick ? ", 1 with --quick" : "") + "), got " + std::to_string(*x.opt.replay));
     return da::withEngine(engine,
                           [&](auto tag) { return exampleMain<typename decltype(tag)::Engine>(x); });
   });
