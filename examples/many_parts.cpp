@@ -53,6 +53,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -77,6 +78,9 @@ struct Setup {
   unsigned tasks = 20;
   double maxSeconds = 60.0;  // a rollout's length at most, s
   std::string only = "all";  // --scenario
+  bool planOnly = false;     // --plan-only: plan the tasks, simulate nothing
+  unsigned priorityNodes = unsigned(da::MultiPartPlanOptions().maxPriorityNodes);
+  unsigned parkings = unsigned(da::MultiPartPlanOptions().maxParkings);
 };
 
 struct Scenario {
@@ -167,7 +171,7 @@ struct Outcome {
 };
 
 template <typename Grid>
-da::MultiPartPlan plan(const Grid& grid, const std::vector<da::ObjectSpec>& specs,
+da::MultiPartPlan plan(const Setup& x, const Grid& grid, const std::vector<da::ObjectSpec>& specs,
                        const std::vector<Pose2>& from, const std::vector<Pose2>& goals, double t,
                        const da::PoseFeedback& slowest) {
   std::vector<da::PlanPart> parts;
@@ -178,7 +182,134 @@ da::MultiPartPlan plan(const Grid& grid, const std::vector<da::ObjectSpec>& spec
   o.maxLinearSpeed = kPlanSpeedShare * slowest.maxLinearSpeed();
   o.maxAngularSpeed = kPlanSpeedShare * slowest.maxAngularSpeed();
   o.startTime = t;
+  o.maxPriorityNodes = int(x.priorityNodes);
+  o.maxParkings = int(x.parkings);
   return da::planMultiPart(parts, o);
+}
+
+/// Part @p spec's pose law at @p start (cameraPoseControl of its symmetry).
+da::PoseFeedback lawOf(const da::ObjectSpec& spec, const Pose2& start) {
+  const da::PoseControlSettings s = da::cameraPoseControl(spec.symmetryOrder());
+  return da::PoseFeedback(start, s.maxSpeed, spec.footprintCircumradius(), s.law);
+}
+
+/// The plan's caps: the slowest part's law (the largest footprint turns slowest).
+std::vector<da::PoseFeedback>::const_iterator slowestOf(const std::vector<da::PoseFeedback>& laws) {
+  return std::min_element(laws.begin(), laws.end(), [](const auto& a, const auto& b) {
+    return a.maxAngularSpeed() < b.maxAngularSpeed();
+  });
+}
+
+/// What planning one task gave (--plan-only).
+struct PlanOutcome {
+  std::string status;
+  std::string message;   // the plan's, naming the part that failed
+  double seconds = 0.0;  // wall time of the plan
+  double ratio = std::numeric_limits<double>::quiet_NaN();  // makespan over longest alone
+  long expansions = 0;
+  int priorityNodes = 0;
+};
+
+template <typename Grid>
+PlanOutcome planTask(const Setup& x, const Grid& grid, const Task& task) {
+  std::vector<da::ObjectSpec> specs;
+  std::vector<da::PoseFeedback> laws;
+  for (std::size_t k = 0; k < task.shapes.size(); ++k) {
+    specs.push_back(specOf(task.shapes[k]));
+    laws.push_back(lawOf(specs[k], task.starts[k]));
+  }
+  const da::Stopwatch clock;
+  const da::MultiPartPlan p = plan(x, grid, specs, task.starts, task.goals, 0.0, *slowestOf(laws));
+  PlanOutcome out;
+  out.seconds = clock.seconds();
+  out.status = da::toString(p.status);
+  out.message = p.message;
+  out.ratio = p.makespanRatio();
+  out.expansions = p.expansions;
+  out.priorityNodes = p.priorityNodes;
+  return out;
+}
+
+/// The median of @p v (NaN when empty).
+double median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 == 1 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+/// --plan-only: the plans of scenario @p sc's tasks, without simulating them;
+/// plans_<scenario>.csv and the scenario's summary object.
+template <typename Grid>
+da::io::Json planScenario(const Setup& x, const Scenario& sc, da::ProgressReporter& progress) {
+  const Grid grid;
+  const std::vector<Task> tasks = sampleTasks(grid, sc.parts, int(x.tasks),
+                                              da::Rng::derive(x.opt.seed, std::uint64_t(sc.parts)));
+  std::vector<PlanOutcome> outcomes(tasks.size());
+  da::parallelFor(long(tasks.size()), {x.opt.threads, &progress}, [&](long i, unsigned) {
+    outcomes[std::size_t(i)] = planTask(x, grid, tasks[std::size_t(i)]);
+  });
+  da::io::Json rows = da::io::Json::array();
+  std::map<std::string, int> failed;
+  std::vector<double> seconds;
+  std::vector<double> ratios;
+  int solved = 0;
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    const PlanOutcome& o = outcomes[i];
+    seconds.push_back(o.seconds);
+    if (o.status == "solved") {
+      ++solved;
+      ratios.push_back(o.ratio);
+    } else {
+      ++failed[o.status];
+    }
+    da::io::Json row;
+    row["task"] = int(i);
+    row["status"] = o.status;
+    row["plan_s"] = o.seconds;
+    row["makespan_ratio"] = numberOrNull(o.ratio);
+    row["expansions"] = double(o.expansions);
+    row["priority_nodes"] = o.priorityNodes;
+    // The layout, to reproduce a task: "shape x y yaw > x y yaw" per part, m and rad.
+    std::string layout;
+    const Task& t = tasks[i];
+    for (std::size_t k = 0; k < t.shapes.size(); ++k) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf, "%s%s %.17g %.17g %.17g > %.17g %.17g %.17g",
+                    k > 0 ? "; " : "", da::benchmarkShapeNames()[std::size_t(t.shapes[k])],
+                    t.starts[k].x, t.starts[k].y, t.starts[k].yaw, t.goals[k].x, t.goals[k].y,
+                    t.goals[k].yaw);
+      layout += buf;
+    }
+    row["layout"] = layout;
+    std::string message = o.message;  // a CSV field: no commas
+    std::replace(message.begin(), message.end(), ',', ';');
+    row["message"] = message;
+    rows.push(row);
+  }
+  da::io::writeText(x.opt.out + "/plans_" + sc.name + ".csv", da::io::recordsCsv(rows));
+  double ratioMean = 0.0;
+  for (double r : ratios)
+    ratioMean += r / double(ratios.size());
+  const double ratioMax = ratios.empty() ? NAN : *std::max_element(ratios.begin(), ratios.end());
+  const double secondsMax =
+      seconds.empty() ? NAN : *std::max_element(seconds.begin(), seconds.end());
+  da::io::Json j;
+  j["tasks"] = int(tasks.size());
+  j["parts"] = sc.parts;
+  j["grid"] = std::to_string(sc.gridSide) + "x" + std::to_string(sc.gridSide);
+  j["plans_solved"] = solved;
+  j["plan_seconds_median"] = numberOrNull(median(seconds));
+  j["plan_seconds_max"] = numberOrNull(secondsMax);
+  j["plan_makespan_ratio_mean"] = numberOrNull(ratios.empty() ? NAN : ratioMean);
+  j["plan_makespan_ratio_max"] = numberOrNull(ratioMax);
+  j["failed"] = failed;
+  std::printf(
+      "%-13s solved %2d/%zu, plan time median %.3f s max %.3f s, makespan ratio mean "
+      "%.2f max %.2f\n",
+      sc.name, solved, tasks.size(), median(seconds), secondsMax, ratios.empty() ? NAN : ratioMean,
+      ratioMax);
+  return j;
 }
 
 template <typename Engine, typename Grid>
@@ -192,16 +323,11 @@ Outcome runTask(const Setup& x, const Grid& grid, const Task& task) {
   std::vector<da::TrackedPart> tracked;
   for (std::size_t k = 0; k < n; ++k) {
     specs.push_back(specOf(task.shapes[k]));
-    const int symmetry = specs[k].symmetryOrder();
-    const da::PoseControlSettings s = da::cameraPoseControl(symmetry);
-    laws.emplace_back(task.starts[k], s.maxSpeed, specs[k].footprintCircumradius(), s.law);
-    tracked.push_back({task.shapes[k], symmetry, task.starts[k]});
+    laws.push_back(lawOf(specs[k], task.starts[k]));
+    tracked.push_back({task.shapes[k], specs[k].symmetryOrder(), task.starts[k]});
   }
-  // The plan's caps: the slowest part's (the largest footprint turns slowest).
-  const auto slowest = std::min_element(laws.begin(), laws.end(), [](const auto& a, const auto& b) {
-    return a.maxAngularSpeed() < b.maxAngularSpeed();
-  });
-  da::MultiPartPlan p = plan(grid, specs, task.starts, task.goals, 0.0, *slowest);
+  const auto slowest = slowestOf(laws);
+  da::MultiPartPlan p = plan(x, grid, specs, task.starts, task.goals, 0.0, *slowest);
   if (!p.solved()) {
     out.status = std::string("plan_") + da::toString(p.status);
     return out;
@@ -263,7 +389,7 @@ Outcome runTask(const Setup& x, const Grid& grid, const Task& task) {
           behind || (t < paths[k].endTime() &&
                      (paths[k].pose(t).position() - seen[k].position()).norm() > grid.spacing());
     if (behind && out.replans < kMaxReplans) {
-      const da::MultiPartPlan again = plan(grid, specs, seen, task.goals, t, *slowest);
+      const da::MultiPartPlan again = plan(x, grid, specs, seen, task.goals, t, *slowest);
       ++out.replans;
       if (again.solved()) {
         paths = again.paths;
@@ -438,8 +564,16 @@ int exampleMain(Setup x) {
   summary["success_heading_deg"] = kSuccessHeading;
   summary["plan_speed_share"] = kPlanSpeedShare;
   summary["max_seconds"] = x.maxSeconds;
+  summary["plan_only"] = x.planOnly;
+  summary["max_priority_nodes"] = int(x.priorityNodes);
+  summary["max_parkings"] = int(x.parkings);
   for (const Scenario& sc : kScenarios) {
     if (x.only != "all" && x.only != sc.name) continue;
+    if (x.planOnly) {
+      summary[sc.name] = sc.gridSide == 8 ? planScenario<da::HexGrid<8, 8>>(x, sc, progress)
+                                          : planScenario<da::HexGrid<16, 16>>(x, sc, progress);
+      continue;
+    }
     summary[sc.name] = sc.gridSide == 8 ? runScenario<Engine, da::HexGrid<8, 8>>(x, sc, progress)
                                         : runScenario<Engine, da::HexGrid<16, 16>>(x, sc, progress);
   }
@@ -465,7 +599,14 @@ int main(int argc, char** argv) {
     cli.common(x.opt, examples::kOut | examples::kSeed | examples::kThreads | examples::kQuick)
         .choice("--engine", engine, da::engineNames(), "the physics engine")
         .choice("--scenario", x.only, scenarios, "only this scenario")
-        .integer("--tasks", x.tasks, 1u, 1000u, "N", "tasks per scenario");
+        .integer("--tasks", x.tasks, 1u, 1000u, "N", "tasks per scenario")
+        .flag("--plan-only", x.planOnly,
+              "plan every task and write the plans' statuses, times and makespan ratios "
+              "(plans_<scenario>.csv, summary.json); simulate nothing")
+        .integer("--priority-nodes", x.priorityNodes, 0u, 100000u, "N",
+                 "nodes of priority-based search after prioritized planning fails (0: none)")
+        .integer("--parkings", x.parkings, 0u, 1000u, "N",
+                 "parking poses a blocked part tries per part in its way (0: no step-aside)");
     cli.parse(argc, argv);
     return da::withEngine(engine,
                           [&](auto tag) { return exampleMain<typename decltype(tag)::Engine>(x); });

@@ -217,6 +217,45 @@ TEST(MultiPartPlan, PartsThatCannotPassInACorridorAreADeadlock) {
   EXPECT_NEAR(plan.aloneTimes[1], 5.5, 1e-9);
 }
 
+TEST(MultiPartPlan, APartInTheWayStepsAsideWherePrioritizedPlanningDeadlocks) {
+  // A random task of examples/many_parts (hex8_3parts, seed 1, task 17), the example's
+  // regions (the centre up to half its bounding radius off the array) and clearance.
+  using PlanGrid8 = HexGrid<8, 8>;
+  auto part = [](const std::string& shape, const Pose2& start, const Pose2& goal) {
+    const PlanarShape s = deltaarray::benchmarkShape(shape);
+    return PlanPart{s, start, goal,
+                    TaskRegion(PlanGrid8(), 0.5 * s.boundingRadius(), TaskRegion::Shape::kDisc)};
+  };
+  const std::vector<PlanPart> parts = {
+      part("disc", Pose2(0.19454565462961512, 0.071614092352961151, -2.9006465968233037),
+           Pose2(0.18865236935444879, 0.19393321232293204, -1.4845593623702269)),
+      part("hexagon", Pose2(0.027306180377400367, 0.06218715939349323, 0.18382938410478422),
+           Pose2(0.2246646304512489, 0.024664344934606772, -2.3175425067057334)),
+      part("hexagon", Pose2(0.11023098049398272, 0.20017545374496065, -0.38492576786301713),
+           Pose2(0.050528562181279969, 0.030028377855069763, -0.35528581474829268))};
+  MultiPartPlanOptions o;
+  o.clearance = PlanGrid8().spacing();
+  // The example's caps: 60 % of simulatedPoseControl's (0.08 m/s, half for turning) for the
+  // slowest-turning part (the largest bounding radius).
+  double radius = 0.0;
+  for (const PlanPart& p : parts)
+    radius = std::max(radius, p.footprint.boundingRadius());
+  o.maxLinearSpeed = 0.6 * 0.04;
+  o.maxAngularSpeed = 0.6 * 0.04 / radius;
+  // Prioritized planning alone, in every order it tries: a deadlock.
+  MultiPartPlanOptions prioritized = o;
+  prioritized.maxParkings = 0;
+  prioritized.maxPriorityNodes = 0;
+  const MultiPartPlan before = deltaarray::planMultiPart(parts, prioritized);
+  EXPECT_EQ(before.status, PlanStatus::kDeadlock) << before.message;
+  // With the step-aside repair a part parks out of another's way, then goes on.
+  const MultiPartPlan plan = deltaarray::planMultiPart(parts, o);
+  ASSERT_EQ(plan.status, PlanStatus::kSolved) << plan.message;
+  EXPECT_GE(plan.stepAsides, 1);
+  expectConflictFree(parts, plan, o);
+  EXPECT_GE(plan.makespan, plan.longestAloneTime() - 1e-9);
+}
+
 TEST(MultiPartPlan, TheSameTaskGivesTheSamePaths) {
   const std::vector<PlanPart> parts = planLanesTask();
   const MultiPartPlanOptions o;
@@ -315,6 +354,12 @@ TEST(MultiPartPlan, BadInputThrowsNamingTheFunction) {
   o = MultiPartPlanOptions();
   o.maxExpansionsPerPart = 0;
   throwsWith(parts, o, "maxExpansionsPerPart");
+  o = MultiPartPlanOptions();
+  o.maxParkings = -1;
+  throwsWith(parts, o, "maxParkings");
+  o = MultiPartPlanOptions();
+  o.maxPriorityNodes = -1;
+  throwsWith(parts, o, "maxPriorityNodes");
   EXPECT_THROW(deltaarray::replanMultiPart(parts, {Pose2()}, 1.0, MultiPartPlanOptions()),
                deltaarray::invalid_argument);
 }

@@ -16,6 +16,21 @@
 /// simplest deterministic step of that search). Deterministic: no randomness, ties broken by
 /// insertion order.
 ///
+/// **Step aside.** Prioritized planning fixes a part's path before the later parts are
+/// planned, so a later part standing in its way can only dodge it in time, never make it
+/// wait. Where a part finds no path, before re-prioritizing, it tries to park (detail::
+/// stepAside(), at most MultiPartPlanOptions::maxParkings poses per earlier part its way
+/// alone crosses): to a nearby pose clear of that earlier part's start and goal, planned
+/// around the parts before that one; the earlier part and those between are re-planned around
+/// it parked; then it goes on from there, waiting as long as it needs (one path, two legs).
+///
+/// **Priority-based search.** If every order tried fails, a depth-first search over partial
+/// priority orders (PBS, Ma et al. 2019: detail::priorityBasedSearch(), at most
+/// MultiPartPlanOptions::maxPriorityNodes nodes) resolves conflicts pair by pair, planning
+/// each part around the parts above it only. Both are incomplete; the measurements in
+/// docs/design.md say what each added (PBS little: the failures left are ones no order
+/// solves).
+///
 /// **The lattice**, per part, anchored at its start: positions start + h (i, j) for the
 /// position step h; headings start.yaw + k psi for the heading step psi rounded so that a
 /// whole number of steps makes a turn divisible by the footprint's symmetry order n (states
@@ -60,6 +75,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <queue>
 #include <sstream>
 #include <string>
@@ -90,6 +106,7 @@ enum class PlanStatus {
   kBudget,           ///< a part found no path within its (or the total) expansion budget
   kDeadlock,         ///< a part has no path at all around the earlier parts' reservations
                      ///< (its goal or its way blocked by them for ever), in every order tried
+                     ///< (re-prioritizations, step-asides, priority-based search's nodes)
 };
 
 /// "solved", "infeasible_start", "infeasible_goal", "budget", "deadlock".
@@ -179,6 +196,12 @@ struct MultiPartPlanOptions {
   PlanOrder order = PlanOrder::kDependencies;
   /// Re-prioritizations at most (>= 0); -1: the number of parts.
   int maxRestarts = -1;
+  /// Nodes of priority-based search at most (>= 0), run when prioritized planning fails (the
+  /// file comment); 0: prioritized planning alone.
+  int maxPriorityNodes = 200;
+  /// Parking poses a part that found no path tries per earlier part in its way (>= 0; the
+  /// file comment's step-aside repair); 0: no repair.
+  int maxParkings = 4;
   double startTime = 0.0;  ///< s: the paths start here (the controller's time)
 };
 
@@ -198,7 +221,9 @@ struct MultiPartPlan {
   /// Exact gaps the sweeps computed (shapeDistance(), or shapeGap() at clearance 0), all
   /// searches: where the time goes.
   long shapeGaps = 0;
-  int restarts = 0;  ///< re-prioritizations made
+  int restarts = 0;       ///< re-prioritizations made
+  int priorityNodes = 0;  ///< nodes of priority-based search expanded (0: not needed)
+  int stepAsides = 0;     ///< step-aside repairs made (in every attempt)
 
   bool solved() const { return status == PlanStatus::kSolved; }
   /// The longest of aloneTimes, s (NaN if any is NaN).
@@ -226,6 +251,29 @@ struct PlanReservation {
   /// The fastest any point of the footprint moves along the path, m/s: |v| + |omega| R.
   double pointSpeed = 0.0;
 };
+
+/// The gap from footprint @p a at @p pa to footprint @p b at @p pb, or a lower bound of it
+/// when that already exceeds @p clearance; negative for an overlap. The bounds, from the
+/// cheapest: the centres' distance minus both bounding radii; each outline against the
+/// other's bounding circle (PlanarShape::signedDistance, O(vertices)); then shapeDistance()
+/// (O(n m)), or shapeGap() at clearance 0 (where a touch is allowed and an overlap is not),
+/// counted in @p exactGaps.
+inline double footprintGap(const PlanarShape& a, const Pose2& pa, const PlanarShape& b,
+                           const Pose2& pb, double clearance, long& exactGaps) {
+  const double ra = a.boundingRadius();
+  const double rb = b.boundingRadius();
+  double bound = (pa.position() - pb.position()).norm() - ra - rb;
+  if (bound >= clearance) return bound;
+  bound = std::max(bound, -a.signedDistance(between(pa, pb).position()) - rb);
+  if (bound >= clearance) return bound;
+  bound = std::max(bound, -b.signedDistance(between(pb, pa).position()) - ra);
+  if (bound >= clearance) return bound;
+  ++exactGaps;
+  // With a clearance an overlap and a touch are both conflicts: the distance is enough.
+  if (clearance > 0.0) return shapeDistance(a, pa, b, pb);
+  const ShapeGap g = shapeGap(a, pa, b, pb);
+  return g.overlap ? -1.0 : g.distance;
+}
 
 /// One part's space-time A* around a set of reservations.
 class PartSearch {
@@ -430,26 +478,9 @@ class PartSearch {
     return inside;
   }
 
-  /// The gap from the footprint at @p pose to reservation @p r at time @p t, or a lower bound
-  /// of it when that already exceeds the clearance; negative for an overlap. The bounds, from
-  /// the cheapest: the centres' distance minus both bounding radii; each outline against the
-  /// other's bounding circle (PlanarShape::signedDistance, O(vertices)); then shapeDistance()
-  /// (O(n m)), or shapeGap() at clearance 0 (where a touch is allowed and an overlap is not).
+  /// The gap from the footprint at @p pose to reservation @p r at time @p t (footprintGap()).
   double gapTo(const Pose2& pose, const PlanReservation& r, double t) const {
-    const Pose2 q = r.path->pose(t);
-    const PlanarShape& other = *r.shape;
-    const double rOther = other.boundingRadius();
-    double bound = (pose.position() - q.position()).norm() - radius_ - rOther;
-    if (bound >= o_.clearance) return bound;
-    bound = std::max(bound, -part_.footprint.signedDistance(between(pose, q).position()) - rOther);
-    if (bound >= o_.clearance) return bound;
-    bound = std::max(bound, -other.signedDistance(between(q, pose).position()) - radius_);
-    if (bound >= o_.clearance) return bound;
-    ++exactGaps_;
-    // With a clearance an overlap and a touch are both conflicts: the distance is enough.
-    if (o_.clearance > 0.0) return shapeDistance(part_.footprint, pose, other, q);
-    const ShapeGap g = shapeGap(part_.footprint, pose, other, q);
-    return g.overlap ? -1.0 : g.distance;
+    return footprintGap(part_.footprint, pose, *r.shape, r.path->pose(t), o_.clearance, exactGaps_);
   }
 
   /// gapTo() at a lattice state (@p key: a node at its time step), cached per reservation:
@@ -644,6 +675,342 @@ inline std::vector<int> dependencyOrder(const std::vector<PlanPart>& parts,
   return order;
 }
 
+/// The fastest any point of @p shape moves along @p path, m/s: |v| + |omega| R.
+inline double pointSpeedOf(const PlanarShape& shape, const PosePath& path) {
+  return path.maxLinearSpeed() + path.maxAngularSpeed() * shape.boundingRadius();
+}
+
+/// Whether footprints @p a along @p pa and @p b along @p pb (each resting at its end pose
+/// after its end) keep the clearance at every instant, within options.sweptTolerance: the
+/// file comment's sweep, between two whole paths (samples every time step, bisected where
+/// the gap's rate bound does not settle an interval). A "true" is a guarantee (every gap >=
+/// clearance - sweptTolerance), a "false" a sample closer than the clearance.
+inline bool pathsKeepClearance(const PlanarShape& a, const PosePath& pa, const PlanarShape& b,
+                               const PosePath& pb, const MultiPartPlanOptions& o, long& exactGaps) {
+  const double c = o.clearance;
+  const double va = pointSpeedOf(a, pa);
+  const double vb = pointSpeedOf(b, pb);
+  const double endA = pa.endTime();
+  const double endB = pb.endTime();
+  auto gapAt = [&](double t) { return footprintGap(a, pa.pose(t), b, pb.pose(t), c, exactGaps); };
+  // Iterative bisection (an explicit stack: no recursion depth to think about).
+  struct Interval {
+    double ta, ga, tb, gb;
+  };
+  std::vector<Interval> stack;
+  auto intervalFree = [&](double ta0, double ga0, double tb0, double gb0) {
+    stack.assign(1, Interval{ta0, ga0, tb0, gb0});
+    while (!stack.empty()) {
+      const Interval iv = stack.back();
+      stack.pop_back();
+      const double v = (iv.ta < endA ? va : 0.0) + (iv.ta < endB ? vb : 0.0);
+      if (iv.ga + iv.gb - v * (iv.tb - iv.ta) >= 2.0 * c) continue;
+      if (v * (iv.tb - iv.ta) <= 2.0 * o.sweptTolerance) continue;
+      const double tm = 0.5 * (iv.ta + iv.tb);
+      const double gm = gapAt(tm);
+      if (gm < c) return false;
+      stack.push_back(Interval{tm, gm, iv.tb, iv.gb});
+      stack.push_back(Interval{iv.ta, iv.ga, tm, gm});
+    }
+    return true;
+  };
+  const double t0 = std::max(pa.startTime(), pb.startTime());
+  const double t1 = std::max(endA, endB);
+  double ta = t0;
+  double ga = gapAt(ta);
+  if (ga < c) return false;
+  for (long step = 1; ta < t1; ++step) {
+    const double tb = std::min(t1, t0 + static_cast<double>(step) * o.timeStep);
+    const double gb = gapAt(tb);
+    if (gb < c || !intervalFree(ta, ga, tb, gb)) return false;
+    ta = tb;
+    ga = gb;
+  }
+  return true;
+}
+
+/// The step-aside repair of prioritized planning (the file comment): part order[@p p], which
+/// found no path around the parts before it (@p paths, in priority order), parks out of the
+/// way of an earlier part order[q] whose path its path alone (@p aloneK) crosses: to a
+/// parking pose P (its lattice positions nearest its start, up to 8 steps each way, at its
+/// start heading, that keep the clearance from order[q]'s start and goal; at most
+/// options.maxParkings tried per blocker) planned around the parts before order[q]; then order[q]
+/// and the parts between are re-planned around it parked; then it goes on from P (waiting there as
+/// long as needed) around them all. On success @p paths holds the re-planned paths and the part's
+/// own (both legs, one path) at the back; false leaves @p paths as it was.
+inline bool stepAside(const std::vector<PlanPart>& parts, const MultiPartPlanOptions& o,
+                      const std::vector<int>& order, std::size_t p, const PosePath& aloneK,
+                      std::vector<PosePath>& paths, long& left, MultiPartPlan& plan) {
+  const auto k = static_cast<std::size_t>(order[p]);
+  const PlanPart& part = parts[k];
+  using Around = std::vector<std::pair<std::size_t, const PosePath*>>;
+  auto search = [&](const PlanPart& which, const MultiPartPlanOptions& oo, const Around& around,
+                    PosePath& out) {
+    if (left <= 0) return false;
+    std::vector<PlanReservation> reserved;
+    for (const auto& a : around)
+      reserved.push_back(PlanReservation{&parts[a.first].footprint, a.second,
+                                         pointSpeedOf(parts[a.first].footprint, *a.second)});
+    PartSearch s(which, oo, reserved);
+    const auto outcome = s.run(std::min(o.maxExpansionsPerPart, left));
+    left -= s.expansions();
+    plan.expansions += s.expansions();
+    plan.shapeGaps += s.exactGaps();
+    if (outcome != PartSearch::Outcome::kFound) return false;
+    out = s.path();
+    return true;
+  };
+  const int reach = 8;  // parking positions within 8 lattice steps of the start, each way
+  for (std::size_t q = 0; q < p; ++q) {
+    const auto j = static_cast<std::size_t>(order[q]);
+    long gaps = 0;
+    if (pathsKeepClearance(part.footprint, aloneK, parts[j].footprint, paths[q], o, gaps)) continue;
+    // Parking poses, nearest first (ties: the loop's order).
+    std::vector<std::pair<int, Pose2>> candidates;
+    for (int dj = -reach; dj <= reach; ++dj)
+      for (int di = -reach; di <= reach; ++di) {
+        if (di == 0 && dj == 0) continue;
+        const Pose2 park(part.start.x + di * o.positionStep, part.start.y + dj * o.positionStep,
+                         part.start.yaw);
+        if (!part.region.contains(park.position())) continue;
+        candidates.emplace_back(di * di + dj * dj, park);
+      }
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    int tried = 0;
+    for (const auto& candidate : candidates) {
+      if (tried >= o.maxParkings || left <= 0) break;
+      const Pose2& park = candidate.second;
+      // Clear of the blocker's start and goal (where it rests); its way it re-plans round P
+      // (measured: asking P clear of its whole current path solved fewer, 6 against 8 of 20
+      // two-part tasks on the 8x8 array).
+      if (!keepsClearance(parts[j].footprint, parts[j].start, part.footprint, park, o.clearance) ||
+          !keepsClearance(parts[j].footprint, parts[j].goal, part.footprint, park, o.clearance))
+        continue;
+      ++tried;
+      Around base;
+      for (std::size_t r = 0; r < q; ++r)
+        base.emplace_back(static_cast<std::size_t>(order[r]), &paths[r]);
+      PosePath toPark = aloneK;
+      if (!search(PlanPart{part.footprint, part.start, park, part.region}, o, base, toPark))
+        continue;
+      std::vector<PosePath> again;  // order[q .. p - 1], re-planned around the parked part
+      again.reserve(p - q);
+      Around around = base;
+      around.emplace_back(k, &toPark);
+      bool ok = true;
+      for (std::size_t r = q; r < p && ok; ++r) {
+        const auto m = static_cast<std::size_t>(order[r]);
+        PosePath path = paths[r];
+        ok = search(parts[m], o, around, path);
+        if (!ok) break;
+        again.push_back(std::move(path));
+        around.clear();
+        around = base;
+        around.emplace_back(k, &toPark);
+        for (std::size_t s = 0; s < again.size(); ++s)
+          around.emplace_back(static_cast<std::size_t>(order[q + s]), &again[s]);
+      }
+      if (!ok) continue;
+      Around others = base;
+      for (std::size_t s = 0; s < again.size(); ++s)
+        others.emplace_back(static_cast<std::size_t>(order[q + s]), &again[s]);
+      MultiPartPlanOptions later = o;
+      later.startTime = toPark.endTime();
+      PosePath onward = aloneK;
+      if (!search(PlanPart{part.footprint, toPark.waypoints().back(), part.goal, part.region},
+                  later, others, onward))
+        continue;
+      std::vector<Pose2> w = toPark.waypoints();
+      std::vector<double> t = toPark.times();
+      w.insert(w.end(), onward.waypoints().begin() + 1, onward.waypoints().end());
+      t.insert(t.end(), onward.times().begin() + 1, onward.times().end());
+      for (std::size_t s = 0; s < again.size(); ++s)
+        paths[q + s] = std::move(again[s]);
+      paths.emplace_back(std::move(w), std::move(t));
+      ++plan.stepAsides;
+      return true;
+    }
+  }
+  return false;
+}
+
+/// Priority-based search (PBS; Ma, Harabor, Stuckey, Li and Koenig 2019, "Searching with
+/// consistent prioritization for multi-agent path finding"): a depth-first search over
+/// partial priority orders. A node holds a transitively closed relation "a above b" and one
+/// path per part, each planned (PartSearch) around the parts above it only; the root has
+/// no relation and the paths alone. The first pair without a relation whose paths break the
+/// clearance (pathsKeepClearance(), pairs in index order) branches: a above b, or b above a;
+/// in each child the lower part and every part below it whose path now conflicts with a part
+/// above it is re-planned, in a topological order; a child where a search fails is pruned;
+/// of the two, the one with the smaller sum of arrival times is searched first. Unlike
+/// prioritized planning, a part's path is not fixed before it knows the parts that must pass
+/// it: the part above another can be one whose way crosses the other's start, and the lower
+/// one then steps aside (its search finds the dodge) before the upper one passes.
+/// Incomplete (as prioritized planning is), bounded by options.maxPriorityNodes expanded
+/// nodes and by @p left expansions in all. Fills @p plan: solved with its paths, or
+/// kDeadlock (every branch pruned by an exhausted search) / kBudget (a search or the node
+/// budget ran out), naming the part that failed last.
+inline void priorityBasedSearch(const std::vector<PlanPart>& parts, const MultiPartPlanOptions& o,
+                                const std::vector<PosePath>& alone, long& left,
+                                MultiPartPlan& plan) {
+  const std::size_t n = parts.size();
+  struct PbsNode {
+    std::vector<std::vector<char>> above;  ///< above[a][b]: a is planned before b, b around a
+    std::vector<PosePath> paths;
+    std::vector<long> ids;  ///< a path's identity, for the conflict cache
+    double cost = 0.0;      ///< sum of arrival times, s
+  };
+  long nextId = 0;
+  std::map<std::pair<long, long>, bool> keeps;  // (id, id): pathsKeepClearance()
+  auto clear = [&](const PbsNode& node, std::size_t a, std::size_t b) {
+    const std::pair<long, long> key(std::min(node.ids[a], node.ids[b]),
+                                    std::max(node.ids[a], node.ids[b]));
+    const auto it = keeps.find(key);
+    if (it != keeps.end()) return it->second;
+    const bool k = pathsKeepClearance(parts[a].footprint, node.paths[a], parts[b].footprint,
+                                      node.paths[b], o, plan.shapeGaps);
+    keeps.emplace(key, k);
+    return k;
+  };
+  auto ancestors = [&](const PbsNode& node, std::size_t k) {
+    int count = 0;
+    for (std::size_t h = 0; h < n; ++h)
+      count += node.above[h][k];
+    return count;
+  };
+  // The order of the parts in @p node: fewer parts above first (a topological order of a
+  // transitively closed relation), ties by index.
+  auto topological = [&](const PbsNode& node) {
+    std::vector<int> order(n);
+    std::vector<int> count(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      order[k] = static_cast<int>(k);
+      count[k] = ancestors(node, k);
+    }
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return count[static_cast<std::size_t>(a)] < count[static_cast<std::size_t>(b)];
+    });
+    return order;
+  };
+  bool outOfBudget = false;
+  auto searchFailed = [&](PartSearch::Outcome outcome, std::size_t k, std::size_t above) {
+    plan.part = static_cast<int>(k);
+    std::ostringstream m;
+    m << "part " << k;
+    if (outcome == PartSearch::Outcome::kBudget) {
+      outOfBudget = true;
+      m << ": no path within " << (left <= 0 ? "the plan's total budget of " : "its budget of ")
+        << (left <= 0 ? o.maxExpansionsTotal : o.maxExpansionsPerPart) << " expansions around the "
+        << above << " parts above it (priority-based search)";
+    } else {
+      m << ": no path around the " << above
+        << " parts above it (its goal or its way is blocked by them for ever), in every "
+           "priority order tried (prioritized planning and priority-based search)";
+    }
+    plan.message = m.str();
+  };
+  // Re-plans part @p k of @p node around the parts above it; false when its search fails.
+  auto replan = [&](PbsNode& node, std::size_t k) {
+    std::vector<PlanReservation> reserved;
+    for (std::size_t h = 0; h < n; ++h)
+      if (node.above[h][k])
+        reserved.push_back(PlanReservation{&parts[h].footprint, &node.paths[h],
+                                           pointSpeedOf(parts[h].footprint, node.paths[h])});
+    PartSearch search(parts[k], o, reserved);
+    const auto outcome = search.run(std::min(o.maxExpansionsPerPart, left));
+    left -= search.expansions();
+    plan.expansions += search.expansions();
+    plan.shapeGaps += search.exactGaps();
+    if (outcome != PartSearch::Outcome::kFound) {
+      searchFailed(outcome, k, reserved.size());
+      return false;
+    }
+    node.cost += search.path().endTime() - node.paths[k].endTime();
+    node.paths[k] = search.path();
+    node.ids[k] = nextId++;
+    return true;
+  };
+  // The child of @p parent with @p hi above @p lo, re-planned; false when pruned.
+  auto branch = [&](const PbsNode& parent, std::size_t hi, std::size_t lo, PbsNode& child) {
+    if (parent.above[lo][hi]) return false;  // the opposite order is already fixed
+    child = parent;
+    for (std::size_t a = 0; a < n; ++a) {
+      if (a != hi && !child.above[a][hi]) continue;
+      for (std::size_t b = 0; b < n; ++b)
+        if (b == lo || parent.above[lo][b]) child.above[a][b] = 1;
+    }
+    for (int kk : topological(child)) {
+      const auto k = static_cast<std::size_t>(kk);
+      if (k != lo && !child.above[lo][k]) continue;  // neither lo nor below it: unchanged
+      bool conflict = k == lo;
+      for (std::size_t h = 0; h < n && !conflict; ++h)
+        conflict = child.above[h][k] && !clear(child, h, k);
+      if (conflict && !replan(child, k)) return false;
+    }
+    return true;
+  };
+
+  PbsNode root;
+  root.above.assign(n, std::vector<char>(n, 0));
+  root.paths = alone;
+  for (std::size_t k = 0; k < n; ++k) {
+    root.ids.push_back(nextId++);
+    root.cost += alone[k].endTime();
+  }
+  std::vector<PbsNode> stack;
+  stack.push_back(std::move(root));
+  while (!stack.empty()) {
+    if (plan.priorityNodes >= o.maxPriorityNodes || left <= 0) {
+      // Out of expansions: a budget; out of nodes: the orders tried all failed, a deadlock.
+      outOfBudget = outOfBudget || left <= 0;
+      plan.part = std::max(plan.part, 0);
+      std::ostringstream m;
+      m << "part " << plan.part << ": no conflict-free plan within "
+        << (left <= 0 ? o.maxExpansionsTotal : o.maxPriorityNodes)
+        << (left <= 0 ? " expansions in all (the plan's total budget)"
+                      : " nodes of priority-based search")
+        << "; the last failure: " << plan.message;
+      plan.message = m.str();
+      break;
+    }
+    PbsNode node = std::move(stack.back());
+    stack.pop_back();
+    ++plan.priorityNodes;
+    std::size_t ca = n, cb = n;
+    for (std::size_t b = 1; b < n && ca == n; ++b)
+      for (std::size_t a = 0; a < b && ca == n; ++a)
+        if (!node.above[a][b] && !node.above[b][a] && !clear(node, a, b)) {
+          ca = a;
+          cb = b;
+        }
+    if (ca == n) {  // no conflict left
+      plan.status = PlanStatus::kSolved;
+      plan.part = -1;
+      plan.message.clear();
+      plan.order = topological(node);
+      plan.paths = std::move(node.paths);
+      plan.makespan = 0.0;
+      for (const PosePath& p : plan.paths)
+        plan.makespan = std::max(plan.makespan, p.endTime() - o.startTime);
+      return;
+    }
+    PbsNode first, second;
+    const bool haveFirst = branch(node, ca, cb, first);
+    const bool haveSecond = branch(node, cb, ca, second);
+    // Depth first, the cheaper child on top.
+    if (haveFirst && haveSecond && first.cost <= second.cost) {
+      stack.push_back(std::move(second));
+      stack.push_back(std::move(first));
+    } else {
+      if (haveFirst) stack.push_back(std::move(first));
+      if (haveSecond) stack.push_back(std::move(second));
+    }
+  }
+  plan.status = outOfBudget ? PlanStatus::kBudget : PlanStatus::kDeadlock;
+  if (plan.part < 0) plan.part = 0;
+}
+
 inline void checkPlanInput(const std::vector<PlanPart>& parts, const MultiPartPlanOptions& o,
                            const char* where) {
   DELTAARRAY_CHECK(!parts.empty(), where << ": expected at least one part, got none");
@@ -669,6 +1036,10 @@ inline void checkPlanInput(const std::vector<PlanPart>& parts, const MultiPartPl
   DELTAARRAY_CHECK(o.maxExpansionsTotal > 0, where
                                                  << ": options.maxExpansionsTotal must be > 0, got "
                                                  << o.maxExpansionsTotal);
+  DELTAARRAY_CHECK(o.maxParkings >= 0,
+                   where << ": options.maxParkings must be >= 0, got " << o.maxParkings);
+  DELTAARRAY_CHECK(o.maxPriorityNodes >= 0,
+                   where << ": options.maxPriorityNodes must be >= 0, got " << o.maxPriorityNodes);
   DELTAARRAY_CHECK(o.maxRestarts >= -1,
                    where << ": options.maxRestarts must be >= 0 (or -1: the number of parts), got "
                          << o.maxRestarts);
@@ -714,21 +1085,23 @@ inline MultiPartPlan checkLayout(const std::vector<PlanPart>& parts, double clea
 }  // namespace detail
 
 /// Conflict-free paths for @p parts (the file comment: prioritized planning over space-time
-/// reservations). Every path keeps each footprint's centre in its part's region, |v| <=
-/// options.maxLinearSpeed and |omega| <= options.maxAngularSpeed (PosePath::maxLinearSpeed(),
-/// maxAngularSpeed()), and every pair of footprints at least options.clearance -
-/// options.sweptTolerance apart at every instant (the arrived ones at their goals for ever);
-/// each path ends at its part's exact goal position and a heading equivalent to its goal's
-/// under the footprint's symmetry. An unplannable task is a status, never an exception or a
-/// hang: kInfeasibleStart / kInfeasibleGoal from the layout, kBudget when a search ran out of
-/// expansions (per part or in total), kDeadlock when every order tried left a part with no
-/// path; MultiPartPlan::part and message name the part.
+/// reservations, the step-aside repair, then priority-based search). Every path keeps each
+/// footprint's centre in its part's region, |v| <= options.maxLinearSpeed and |omega| <=
+/// options.maxAngularSpeed (PosePath::maxLinearSpeed(), maxAngularSpeed()), and every pair of
+/// footprints at least options.clearance - options.sweptTolerance apart at every instant (the
+/// arrived ones at their goals for ever); each path ends at its part's exact goal position and a
+/// heading equivalent to its goal's under the footprint's symmetry. An unplannable task is a
+/// status, never an exception or a hang: kInfeasibleStart / kInfeasibleGoal from the layout,
+/// kBudget when a search ran out of expansions (per part or in total) or priority-based search its
+/// nodes, kDeadlock when every order tried left a part with no path; MultiPartPlan::part and
+/// message name the part.
 /// @param parts footprints, starts, goals and regions.
 /// @param options clearance, caps, lattice, budgets, order, start time.
 /// @throws invalid_argument naming planMultiPart for no parts, a non-finite start or goal or
 ///   one outside the position range, a negative clearance, a speed, step or tolerance that is
-///   not > 0, a heading step above pi / 2, a budget that is not > 0, maxRestarts < -1, or a
-///   start time outside the time range (core/ranges.hpp).
+///   not > 0, a heading step above pi / 2, a budget that is not > 0, maxRestarts < -1,
+///   maxParkings or maxPriorityNodes < 0, or a start time outside the time range
+///   (core/ranges.hpp).
 inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
                                    const MultiPartPlanOptions& options) {
   detail::checkPlanInput(parts, options, "planMultiPart");
@@ -807,19 +1180,22 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
       left -= search.expansions();
       plan.expansions += search.expansions();
       plan.shapeGaps += search.exactGaps();
-      if (outcome != detail::PartSearch::Outcome::kFound) {
+      if (outcome == detail::PartSearch::Outcome::kExhausted && options.maxParkings > 0 &&
+          detail::stepAside(parts, options, order, p, alone[k], paths, left, plan)) {
+        // paths before p may have changed: point the reservations at them again below
+      } else if (outcome != detail::PartSearch::Outcome::kFound) {
         failure(outcome, k, false, p);
         failed = p;
         break;
+      } else {
+        paths.push_back(search.path());
       }
-      paths.push_back(search.path());
-      const double pointSpeed =
-          paths.back().maxLinearSpeed() +
-          paths.back().maxAngularSpeed() * parts[k].footprint.boundingRadius();
-      reserved.push_back(detail::PlanReservation{&parts[k].footprint, nullptr, pointSpeed});
-      // pointers into paths stay valid: reserved to n above
-      for (std::size_t q = 0; q < reserved.size(); ++q)
+      reserved.push_back(detail::PlanReservation{&parts[k].footprint, nullptr, 0.0});
+      // pointers into paths stay valid (reserved to n above); a step-aside changed some
+      for (std::size_t q = 0; q < reserved.size(); ++q) {
         reserved[q].path = &paths[q];
+        reserved[q].pointSpeed = detail::pointSpeedOf(*reserved[q].shape, paths[q]);
+      }
     }
     if (failed == n) {
       plan.status = PlanStatus::kSolved;
@@ -835,13 +1211,16 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
       }
       return plan;
     }
-    if (failed == 0 || plan.restarts >= maxRestarts || left <= 0) return plan;
+    if (failed == 0 || plan.restarts >= maxRestarts || left <= 0) break;
     // Re-prioritize: the part that failed goes first.
     const int k = order[failed];
     order.erase(order.begin() + static_cast<long>(failed));
     order.insert(order.begin(), k);
     ++plan.restarts;
   }
+  if (options.maxPriorityNodes == 0 || left <= 0) return plan;
+  detail::priorityBasedSearch(parts, options, alone, left, plan);
+  return plan;
 }
 
 /// Re-planning from the measured poses (the file comment): planMultiPart() of @p parts with
