@@ -13,8 +13,9 @@
 //   spacing from the parts drawn before it (the layouts are feasible; the way between them
 //   need not be);
 // - the plan: prioritized planning over space-time reservations of every footprint plus one
-//   spacing of clearance (tasks/multi_part_plan.hpp), at 60 % of each part's speed caps, so
-//   that the law can catch up with its reference; a plan that fails is the task's status;
+//   spacing of clearance, with the step-aside repair (tasks/multi_part_plan.hpp; --parkings 0:
+//   without it), at 60 % of each part's speed caps, so that the law can catch up with its
+//   reference; a plan that fails is the task's status;
 // - the control: one ArrayController on the ThreePhase gait with the low 1.5 mm lift
 //   (shapes.cpp's closed loop), footprint activation of every part (each delta belongs to
 //   the part over it, or parks), one PoseFeedback per part (cameraPoseControl(symmetry):
@@ -36,8 +37,11 @@
 // task's parts: start and goal outlines, the planned paths dashed, the travelled ones solid)
 // and summary.json (an object per scenario: success_rate, position_error_spacings_mean,
 // yaw_error_deg_mean, makespan_ratio, unplanned_contacts, failed by status, identity_swaps,
-// replans). --quick: 1 task per scenario, at most 30 s each. Not yet built: item (c), the
-// sorting scenario, and --replay (docs/design.md, "Several parts").
+// replans). --quick: 1 task per scenario, at most 30 s each. --plan-only: the plans alone, no
+// simulation: plans_<scenario>.csv (per task: status, plan time, makespan ratio, step-asides,
+// layout, message) and summary.json (plans_solved, plan_seconds_median / _max,
+// plan_makespan_ratio_mean / _max, failed by status; the table in docs/design.md, "Planning"). Not
+// yet built: item (c), the sorting scenario, and --replay (docs/design.md, "Several parts").
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/engines/engines.hpp>
@@ -79,7 +83,6 @@ struct Setup {
   double maxSeconds = 60.0;  // a rollout's length at most, s
   std::string only = "all";  // --scenario
   bool planOnly = false;     // --plan-only: plan the tasks, simulate nothing
-  unsigned priorityNodes = unsigned(da::MultiPartPlanOptions().maxPriorityNodes);
   unsigned parkings = unsigned(da::MultiPartPlanOptions().maxParkings);
 };
 
@@ -182,7 +185,6 @@ da::MultiPartPlan plan(const Setup& x, const Grid& grid, const std::vector<da::O
   o.maxLinearSpeed = kPlanSpeedShare * slowest.maxLinearSpeed();
   o.maxAngularSpeed = kPlanSpeedShare * slowest.maxAngularSpeed();
   o.startTime = t;
-  o.maxPriorityNodes = int(x.priorityNodes);
   o.maxParkings = int(x.parkings);
   return da::planMultiPart(parts, o);
 }
@@ -207,7 +209,7 @@ struct PlanOutcome {
   double seconds = 0.0;  // wall time of the plan
   double ratio = std::numeric_limits<double>::quiet_NaN();  // makespan over longest alone
   long expansions = 0;
-  int priorityNodes = 0;
+  int stepAsides = 0;
 };
 
 template <typename Grid>
@@ -226,7 +228,7 @@ PlanOutcome planTask(const Setup& x, const Grid& grid, const Task& task) {
   out.message = p.message;
   out.ratio = p.makespanRatio();
   out.expansions = p.expansions;
-  out.priorityNodes = p.priorityNodes;
+  out.stepAsides = p.stepAsides;
   return out;
 }
 
@@ -269,7 +271,7 @@ da::io::Json planScenario(const Setup& x, const Scenario& sc, da::ProgressReport
     row["plan_s"] = o.seconds;
     row["makespan_ratio"] = numberOrNull(o.ratio);
     row["expansions"] = double(o.expansions);
-    row["priority_nodes"] = o.priorityNodes;
+    row["step_asides"] = o.stepAsides;
     // The layout, to reproduce a task: "shape x y yaw > x y yaw" per part, m and rad.
     std::string layout;
     const Task& t = tasks[i];
@@ -565,7 +567,6 @@ int exampleMain(Setup x) {
   summary["plan_speed_share"] = kPlanSpeedShare;
   summary["max_seconds"] = x.maxSeconds;
   summary["plan_only"] = x.planOnly;
-  summary["max_priority_nodes"] = int(x.priorityNodes);
   summary["max_parkings"] = int(x.parkings);
   for (const Scenario& sc : kScenarios) {
     if (x.only != "all" && x.only != sc.name) continue;
@@ -603,8 +604,6 @@ int main(int argc, char** argv) {
         .flag("--plan-only", x.planOnly,
               "plan every task and write the plans' statuses, times and makespan ratios "
               "(plans_<scenario>.csv, summary.json); simulate nothing")
-        .integer("--priority-nodes", x.priorityNodes, 0u, 100000u, "N",
-                 "nodes of priority-based search after prioritized planning fails (0: none)")
         .integer("--parkings", x.parkings, 0u, 1000u, "N",
                  "parking poses a blocked part tries per part in its way (0: no step-aside)");
     cli.parse(argc, argv);

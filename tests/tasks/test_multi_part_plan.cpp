@@ -245,7 +245,6 @@ TEST(MultiPartPlan, APartInTheWayStepsAsideWherePrioritizedPlanningDeadlocks) {
   // Prioritized planning alone, in every order it tries: a deadlock.
   MultiPartPlanOptions prioritized = o;
   prioritized.maxParkings = 0;
-  prioritized.maxPriorityNodes = 0;
   const MultiPartPlan before = deltaarray::planMultiPart(parts, prioritized);
   EXPECT_EQ(before.status, PlanStatus::kDeadlock) << before.message;
   // With the step-aside repair a part parks out of another's way, then goes on.
@@ -357,9 +356,6 @@ TEST(MultiPartPlan, BadInputThrowsNamingTheFunction) {
   o = MultiPartPlanOptions();
   o.maxParkings = -1;
   throwsWith(parts, o, "maxParkings");
-  o = MultiPartPlanOptions();
-  o.maxPriorityNodes = -1;
-  throwsWith(parts, o, "maxPriorityNodes");
   EXPECT_THROW(deltaarray::replanMultiPart(parts, {Pose2()}, 1.0, MultiPartPlanOptions()),
                deltaarray::invalid_argument);
 }

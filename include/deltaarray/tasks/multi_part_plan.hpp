@@ -23,13 +23,11 @@
 /// alone crosses): to a nearby pose clear of that earlier part's start and goal, planned
 /// around the parts before that one; the earlier part and those between are re-planned around
 /// it parked; then it goes on from there, waiting as long as it needs (one path, two legs).
-///
-/// **Priority-based search.** If every order tried fails, a depth-first search over partial
-/// priority orders (PBS, Ma et al. 2019: detail::priorityBasedSearch(), at most
-/// MultiPartPlanOptions::maxPriorityNodes nodes) resolves conflicts pair by pair, planning
-/// each part around the parts above it only. Both are incomplete; the measurements in
-/// docs/design.md say what each added (PBS little: the failures left are ones no order
-/// solves).
+/// Incomplete, as prioritized planning is. Priority-based search (PBS, Ma et al. 2019: a
+/// depth-first search over partial priority orders, each part planned around those above it)
+/// was built after the re-prioritizations and solved no task more on the measured sets
+/// (docs/design.md; in the history of this file): the failures left are ones no priority
+/// order solves.
 ///
 /// **The lattice**, per part, anchored at its start: positions start + h (i, j) for the
 /// position step h; headings start.yaw + k psi for the heading step psi rounded so that a
@@ -75,7 +73,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <map>
 #include <queue>
 #include <sstream>
 #include <string>
@@ -106,7 +103,7 @@ enum class PlanStatus {
   kBudget,           ///< a part found no path within its (or the total) expansion budget
   kDeadlock,         ///< a part has no path at all around the earlier parts' reservations
                      ///< (its goal or its way blocked by them for ever), in every order tried
-                     ///< (re-prioritizations, step-asides, priority-based search's nodes)
+                     ///< (re-prioritizations and step-asides)
 };
 
 /// "solved", "infeasible_start", "infeasible_goal", "budget", "deadlock".
@@ -196,9 +193,6 @@ struct MultiPartPlanOptions {
   PlanOrder order = PlanOrder::kDependencies;
   /// Re-prioritizations at most (>= 0); -1: the number of parts.
   int maxRestarts = -1;
-  /// Nodes of priority-based search at most (>= 0), run when prioritized planning fails (the
-  /// file comment); 0: prioritized planning alone.
-  int maxPriorityNodes = 200;
   /// Parking poses a part that found no path tries per earlier part in its way (>= 0; the
   /// file comment's step-aside repair); 0: no repair.
   int maxParkings = 4;
@@ -221,9 +215,8 @@ struct MultiPartPlan {
   /// Exact gaps the sweeps computed (shapeDistance(), or shapeGap() at clearance 0), all
   /// searches: where the time goes.
   long shapeGaps = 0;
-  int restarts = 0;       ///< re-prioritizations made
-  int priorityNodes = 0;  ///< nodes of priority-based search expanded (0: not needed)
-  int stepAsides = 0;     ///< step-aside repairs made (in every attempt)
+  int restarts = 0;    ///< re-prioritizations made
+  int stepAsides = 0;  ///< step-aside repairs made (in every attempt)
 
   bool solved() const { return status == PlanStatus::kSolved; }
   /// The longest of aloneTimes, s (NaN if any is NaN).
@@ -835,182 +828,6 @@ inline bool stepAside(const std::vector<PlanPart>& parts, const MultiPartPlanOpt
   return false;
 }
 
-/// Priority-based search (PBS; Ma, Harabor, Stuckey, Li and Koenig 2019, "Searching with
-/// consistent prioritization for multi-agent path finding"): a depth-first search over
-/// partial priority orders. A node holds a transitively closed relation "a above b" and one
-/// path per part, each planned (PartSearch) around the parts above it only; the root has
-/// no relation and the paths alone. The first pair without a relation whose paths break the
-/// clearance (pathsKeepClearance(), pairs in index order) branches: a above b, or b above a;
-/// in each child the lower part and every part below it whose path now conflicts with a part
-/// above it is re-planned, in a topological order; a child where a search fails is pruned;
-/// of the two, the one with the smaller sum of arrival times is searched first. Unlike
-/// prioritized planning, a part's path is not fixed before it knows the parts that must pass
-/// it: the part above another can be one whose way crosses the other's start, and the lower
-/// one then steps aside (its search finds the dodge) before the upper one passes.
-/// Incomplete (as prioritized planning is), bounded by options.maxPriorityNodes expanded
-/// nodes and by @p left expansions in all. Fills @p plan: solved with its paths, or
-/// kDeadlock (every branch pruned by an exhausted search) / kBudget (a search or the node
-/// budget ran out), naming the part that failed last.
-inline void priorityBasedSearch(const std::vector<PlanPart>& parts, const MultiPartPlanOptions& o,
-                                const std::vector<PosePath>& alone, long& left,
-                                MultiPartPlan& plan) {
-  const std::size_t n = parts.size();
-  struct PbsNode {
-    std::vector<std::vector<char>> above;  ///< above[a][b]: a is planned before b, b around a
-    std::vector<PosePath> paths;
-    std::vector<long> ids;  ///< a path's identity, for the conflict cache
-    double cost = 0.0;      ///< sum of arrival times, s
-  };
-  long nextId = 0;
-  std::map<std::pair<long, long>, bool> keeps;  // (id, id): pathsKeepClearance()
-  auto clear = [&](const PbsNode& node, std::size_t a, std::size_t b) {
-    const std::pair<long, long> key(std::min(node.ids[a], node.ids[b]),
-                                    std::max(node.ids[a], node.ids[b]));
-    const auto it = keeps.find(key);
-    if (it != keeps.end()) return it->second;
-    const bool k = pathsKeepClearance(parts[a].footprint, node.paths[a], parts[b].footprint,
-                                      node.paths[b], o, plan.shapeGaps);
-    keeps.emplace(key, k);
-    return k;
-  };
-  auto ancestors = [&](const PbsNode& node, std::size_t k) {
-    int count = 0;
-    for (std::size_t h = 0; h < n; ++h)
-      count += node.above[h][k];
-    return count;
-  };
-  // The order of the parts in @p node: fewer parts above first (a topological order of a
-  // transitively closed relation), ties by index.
-  auto topological = [&](const PbsNode& node) {
-    std::vector<int> order(n);
-    std::vector<int> count(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      order[k] = static_cast<int>(k);
-      count[k] = ancestors(node, k);
-    }
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-      return count[static_cast<std::size_t>(a)] < count[static_cast<std::size_t>(b)];
-    });
-    return order;
-  };
-  bool outOfBudget = false;
-  auto searchFailed = [&](PartSearch::Outcome outcome, std::size_t k, std::size_t above) {
-    plan.part = static_cast<int>(k);
-    std::ostringstream m;
-    m << "part " << k;
-    if (outcome == PartSearch::Outcome::kBudget) {
-      outOfBudget = true;
-      m << ": no path within " << (left <= 0 ? "the plan's total budget of " : "its budget of ")
-        << (left <= 0 ? o.maxExpansionsTotal : o.maxExpansionsPerPart) << " expansions around the "
-        << above << " parts above it (priority-based search)";
-    } else {
-      m << ": no path around the " << above
-        << " parts above it (its goal or its way is blocked by them for ever), in every "
-           "priority order tried (prioritized planning and priority-based search)";
-    }
-    plan.message = m.str();
-  };
-  // Re-plans part @p k of @p node around the parts above it; false when its search fails.
-  auto replan = [&](PbsNode& node, std::size_t k) {
-    std::vector<PlanReservation> reserved;
-    for (std::size_t h = 0; h < n; ++h)
-      if (node.above[h][k])
-        reserved.push_back(PlanReservation{&parts[h].footprint, &node.paths[h],
-                                           pointSpeedOf(parts[h].footprint, node.paths[h])});
-    PartSearch search(parts[k], o, reserved);
-    const auto outcome = search.run(std::min(o.maxExpansionsPerPart, left));
-    left -= search.expansions();
-    plan.expansions += search.expansions();
-    plan.shapeGaps += search.exactGaps();
-    if (outcome != PartSearch::Outcome::kFound) {
-      searchFailed(outcome, k, reserved.size());
-      return false;
-    }
-    node.cost += search.path().endTime() - node.paths[k].endTime();
-    node.paths[k] = search.path();
-    node.ids[k] = nextId++;
-    return true;
-  };
-  // The child of @p parent with @p hi above @p lo, re-planned; false when pruned.
-  auto branch = [&](const PbsNode& parent, std::size_t hi, std::size_t lo, PbsNode& child) {
-    if (parent.above[lo][hi]) return false;  // the opposite order is already fixed
-    child = parent;
-    for (std::size_t a = 0; a < n; ++a) {
-      if (a != hi && !child.above[a][hi]) continue;
-      for (std::size_t b = 0; b < n; ++b)
-        if (b == lo || parent.above[lo][b]) child.above[a][b] = 1;
-    }
-    for (int kk : topological(child)) {
-      const auto k = static_cast<std::size_t>(kk);
-      if (k != lo && !child.above[lo][k]) continue;  // neither lo nor below it: unchanged
-      bool conflict = k == lo;
-      for (std::size_t h = 0; h < n && !conflict; ++h)
-        conflict = child.above[h][k] && !clear(child, h, k);
-      if (conflict && !replan(child, k)) return false;
-    }
-    return true;
-  };
-
-  PbsNode root;
-  root.above.assign(n, std::vector<char>(n, 0));
-  root.paths = alone;
-  for (std::size_t k = 0; k < n; ++k) {
-    root.ids.push_back(nextId++);
-    root.cost += alone[k].endTime();
-  }
-  std::vector<PbsNode> stack;
-  stack.push_back(std::move(root));
-  while (!stack.empty()) {
-    if (plan.priorityNodes >= o.maxPriorityNodes || left <= 0) {
-      // Out of expansions: a budget; out of nodes: the orders tried all failed, a deadlock.
-      outOfBudget = outOfBudget || left <= 0;
-      plan.part = std::max(plan.part, 0);
-      std::ostringstream m;
-      m << "part " << plan.part << ": no conflict-free plan within "
-        << (left <= 0 ? o.maxExpansionsTotal : o.maxPriorityNodes)
-        << (left <= 0 ? " expansions in all (the plan's total budget)"
-                      : " nodes of priority-based search")
-        << "; the last failure: " << plan.message;
-      plan.message = m.str();
-      break;
-    }
-    PbsNode node = std::move(stack.back());
-    stack.pop_back();
-    ++plan.priorityNodes;
-    std::size_t ca = n, cb = n;
-    for (std::size_t b = 1; b < n && ca == n; ++b)
-      for (std::size_t a = 0; a < b && ca == n; ++a)
-        if (!node.above[a][b] && !node.above[b][a] && !clear(node, a, b)) {
-          ca = a;
-          cb = b;
-        }
-    if (ca == n) {  // no conflict left
-      plan.status = PlanStatus::kSolved;
-      plan.part = -1;
-      plan.message.clear();
-      plan.order = topological(node);
-      plan.paths = std::move(node.paths);
-      plan.makespan = 0.0;
-      for (const PosePath& p : plan.paths)
-        plan.makespan = std::max(plan.makespan, p.endTime() - o.startTime);
-      return;
-    }
-    PbsNode first, second;
-    const bool haveFirst = branch(node, ca, cb, first);
-    const bool haveSecond = branch(node, cb, ca, second);
-    // Depth first, the cheaper child on top.
-    if (haveFirst && haveSecond && first.cost <= second.cost) {
-      stack.push_back(std::move(second));
-      stack.push_back(std::move(first));
-    } else {
-      if (haveFirst) stack.push_back(std::move(first));
-      if (haveSecond) stack.push_back(std::move(second));
-    }
-  }
-  plan.status = outOfBudget ? PlanStatus::kBudget : PlanStatus::kDeadlock;
-  if (plan.part < 0) plan.part = 0;
-}
-
 inline void checkPlanInput(const std::vector<PlanPart>& parts, const MultiPartPlanOptions& o,
                            const char* where) {
   DELTAARRAY_CHECK(!parts.empty(), where << ": expected at least one part, got none");
@@ -1038,8 +855,6 @@ inline void checkPlanInput(const std::vector<PlanPart>& parts, const MultiPartPl
                                                  << o.maxExpansionsTotal);
   DELTAARRAY_CHECK(o.maxParkings >= 0,
                    where << ": options.maxParkings must be >= 0, got " << o.maxParkings);
-  DELTAARRAY_CHECK(o.maxPriorityNodes >= 0,
-                   where << ": options.maxPriorityNodes must be >= 0, got " << o.maxPriorityNodes);
   DELTAARRAY_CHECK(o.maxRestarts >= -1,
                    where << ": options.maxRestarts must be >= 0 (or -1: the number of parts), got "
                          << o.maxRestarts);
@@ -1085,22 +900,21 @@ inline MultiPartPlan checkLayout(const std::vector<PlanPart>& parts, double clea
 }  // namespace detail
 
 /// Conflict-free paths for @p parts (the file comment: prioritized planning over space-time
-/// reservations, the step-aside repair, then priority-based search). Every path keeps each
+/// reservations with the step-aside repair). Every path keeps each
 /// footprint's centre in its part's region, |v| <= options.maxLinearSpeed and |omega| <=
 /// options.maxAngularSpeed (PosePath::maxLinearSpeed(), maxAngularSpeed()), and every pair of
 /// footprints at least options.clearance - options.sweptTolerance apart at every instant (the
 /// arrived ones at their goals for ever); each path ends at its part's exact goal position and a
 /// heading equivalent to its goal's under the footprint's symmetry. An unplannable task is a
 /// status, never an exception or a hang: kInfeasibleStart / kInfeasibleGoal from the layout,
-/// kBudget when a search ran out of expansions (per part or in total) or priority-based search its
-/// nodes, kDeadlock when every order tried left a part with no path; MultiPartPlan::part and
-/// message name the part.
+/// kBudget when a search ran out of expansions (per part or in total), kDeadlock when every order
+/// tried left a part with no path; MultiPartPlan::part and message name the part.
 /// @param parts footprints, starts, goals and regions.
 /// @param options clearance, caps, lattice, budgets, order, start time.
 /// @throws invalid_argument naming planMultiPart for no parts, a non-finite start or goal or
 ///   one outside the position range, a negative clearance, a speed, step or tolerance that is
 ///   not > 0, a heading step above pi / 2, a budget that is not > 0, maxRestarts < -1,
-///   maxParkings or maxPriorityNodes < 0, or a start time outside the time range
+///   maxParkings < 0, or a start time outside the time range
 ///   (core/ranges.hpp).
 inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
                                    const MultiPartPlanOptions& options) {
@@ -1211,16 +1025,13 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
       }
       return plan;
     }
-    if (failed == 0 || plan.restarts >= maxRestarts || left <= 0) break;
+    if (failed == 0 || plan.restarts >= maxRestarts || left <= 0) return plan;
     // Re-prioritize: the part that failed goes first.
     const int k = order[failed];
     order.erase(order.begin() + static_cast<long>(failed));
     order.insert(order.begin(), k);
     ++plan.restarts;
   }
-  if (options.maxPriorityNodes == 0 || left <= 0) return plan;
-  detail::priorityBasedSearch(parts, options, alone, left, plan);
-  return plan;
 }
 
 /// Re-planning from the measured poses (the file comment): planMultiPart() of @p parts with
