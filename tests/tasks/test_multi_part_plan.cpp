@@ -253,6 +253,12 @@ TEST(MultiPartPlan, APartInTheWayStepsAsideWherePrioritizedPlanningDeadlocks) {
   EXPECT_GE(plan.stepAsides, 1);
   expectConflictFree(parts, plan, o);
   EXPECT_GE(plan.makespan, plan.longestAloneTime() - 1e-9);
+  // Deterministic, the repair too.
+  const MultiPartPlan again = deltaarray::planMultiPart(parts, o);
+  ASSERT_EQ(again.paths.size(), plan.paths.size());
+  for (std::size_t k = 0; k < plan.paths.size(); ++k)
+    EXPECT_EQ(again.paths[k].times(), plan.paths[k].times()) << "part " << k;
+  EXPECT_EQ(again.expansions, plan.expansions);
 }
 
 TEST(MultiPartPlan, TheSameTaskGivesTheSamePaths) {
