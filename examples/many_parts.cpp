@@ -34,8 +34,8 @@
 // between footprints, so every contact is unplanned).
 //
 // Writes tasks_<scenario>.csv (a row per task and part), paths_<scenario>.svg (the first
-// task's parts: start and goal outlines, the planned paths dashed, the travelled ones solid)
-// and summary.json (an object per scenario: success_rate, position_error_spacings_mean,
+// planned task's parts: start and goal outlines, the planned paths dashed, the travelled ones
+// solid) and summary.json (an object per scenario: success_rate, position_error_spacings_mean,
 // yaw_error_deg_mean, makespan_ratio, unplanned_contacts, failed by status, identity_swaps,
 // replans). --quick: 1 task per scenario, at most 30 s each. --replay N: replay_<scenario>.html,
 // the replay page of task N of each scenario run (io/replay.hpp's page of several parts: every
@@ -481,7 +481,7 @@ Outcome runTask(const Setup& x, const Grid& grid, const Task& task,
   return out;
 }
 
-/// paths_<scenario>.svg: the first task's parts.
+/// paths_<scenario>.svg: @p task's parts.
 template <typename Grid>
 void savePaths(const std::string& path, const Grid& grid, const Task& task, const Outcome& o) {
   da::io::SvgCanvas canvas = da::io::arrayCanvas(grid);
@@ -568,8 +568,12 @@ da::io::Json runScenario(const Setup& x, const Scenario& sc, da::ProgressReporte
     }
   }
   da::io::writeText(x.opt.out + "/tasks_" + sc.name + ".csv", da::io::recordsCsv(rows));
+  // The figure: the first task that was planned (else the first: its starts and goals).
+  std::size_t shown = 0;
+  while (shown + 1 < tasks.size() && outcomes[shown].paths.empty())
+    ++shown;
   if (!tasks.empty())
-    savePaths(x.opt.out + "/paths_" + sc.name + ".svg", grid, tasks[0], outcomes[0]);
+    savePaths(x.opt.out + "/paths_" + sc.name + ".svg", grid, tasks[shown], outcomes[shown]);
   da::io::Json j;
   j["tasks"] = int(tasks.size());
   j["parts"] = sc.parts;
