@@ -324,9 +324,7 @@ BENCHMARK_TEMPLATE(BM_ObserveObject, da::HexGrid<16, 16>);
 BENCHMARK_TEMPLATE(BM_ObserveParts, da::HexGrid<16, 16>, 1);
 BENCHMARK_TEMPLATE(BM_ObserveParts, da::HexGrid<16, 16>, 4);
 BENCHMARK_TEMPLATE(BM_ObserveParts, da::HexGrid<16, 16>, 8);
-BENCHMARK_TEMPLATE(BM_TickParts, da::HexGrid<32, 32>, 8);
 BENCHMARK_TEMPLATE(BM_TickParts, da::HexGrid<32, 32>, 32);
-BENCHMARK_TEMPLATE(BM_ObserveParts, da::HexGrid<32, 32>, 32);
 
 // Scaling in the number of deltas.
 BENCHMARK_TEMPLATE(BM_Tick, da::HexGrid<32, 32>, 2, da::RadialAttractor);

@@ -30,14 +30,15 @@
 // Success: every part within 0.05 spacings and 1 degree (up to its symmetry) of its goal at
 // the end. Makespan: the first time every part is within that tolerance and stays there,
 // over the longest time alone of the plan (the slowest part planned with no other on the
-// array). Unplanned contacts: ticks with any part-to-part contact (the plan keeps one spacing
-// between footprints, so every contact is unplanned).
+// array). Unplanned contacts: part-to-part contacts begun, after any engine step
+// (RolloutResult::partContactEvents; the plan keeps one spacing between footprints, so every
+// contact is unplanned); unplanned_contact_ticks: ticks that ended in one.
 //
 // Writes tasks_<scenario>.csv (a row per task and part), paths_<scenario>.svg (the first
 // planned task's parts: start and goal outlines, the planned paths dashed, the travelled ones
 // solid) and summary.json (an object per scenario: success_rate, position_error_spacings_mean,
 // yaw_error_deg_mean, makespan_ratio, unplanned_contacts, failed by status, identity_swaps,
-// replans). --quick: 1 task per scenario, at most 30 s each. --replay N: replay_<scenario>.html,
+// replans). --quick: 1 task per scenario, at most 10 s each. --replay N: replay_<scenario>.html,
 // the replay page of task N of each scenario run (io/replay.hpp's page of several parts: every
 // part's outline and label, its goal faint and its last plan dashed, the fingertips of all;
 // only that task records its fingertips). --plan-only: the plans alone, no simulation:
@@ -76,6 +77,7 @@ namespace {
 const da::Ellipse kLowGait({0.008, 0.0015, 0.5});  // shapes.cpp's closed loop
 constexpr double kPlanSpeedShare = 0.6;            // of the law's caps, for the plan
 constexpr int kMaxReplans = 3;
+constexpr double kReplanCooldown = 1.0;    // s between two re-plans
 constexpr double kSuccessPosition = 0.05;  // spacings
 constexpr double kSuccessHeading = 1.0;    // deg
 constexpr double kStopAfterHeld = 2.0;     // s every part held before the rollout stops
@@ -170,7 +172,8 @@ struct Outcome {
   bool success = false;
   double makespan = std::numeric_limits<double>::quiet_NaN();  // s (NaN: never all within)
   double alone = std::numeric_limits<double>::quiet_NaN();     // the plan's longest alone, s
-  int contactTicks = 0, conflicts = 0, replans = 0;
+  int contactEvents = 0;  // part-to-part contacts begun (after any engine step)
+  int contactTicks = 0, conflicts = 0, replans = 0, replanFailures = 0;
   std::int64_t swaps = 0;
   std::vector<da::ObjectTrajectory> trajectories;  // per part (figures)
   std::vector<da::PosePath> paths;                 // the last plan's
@@ -384,6 +387,7 @@ Outcome runTask(const Setup& x, const Grid& grid, const Task& task,
   std::vector<Pose2> truths(n), seen(n);
   std::vector<bool> final(n, false);
   double allWithinSince = -1.0, heldSince = -1.0;
+  double lastReplan = -kReplanCooldown;  // s
   std::optional<std::string> stop;
   rq.onPartsTick = [&](int, const std::vector<da::ObjectSample>& samples) {
     const double t = samples[0].t;
@@ -410,12 +414,18 @@ Outcome runTask(const Setup& x, const Grid& grid, const Task& task,
       behind =
           behind || (t < paths[k].endTime() &&
                      (paths[k].pose(t).position() - seen[k].position()).norm() > grid.spacing());
-    if (behind && out.replans < kMaxReplans) {
+    // At most kMaxReplans attempts, kReplanCooldown apart (a failed one keeps the old paths,
+    // and the part stays behind).
+    if (behind && out.replans + out.replanFailures < kMaxReplans &&
+        t >= lastReplan + kReplanCooldown) {
+      lastReplan = t;
       const da::MultiPartPlan again = plan(x, grid, specs, seen, task.goals, t, *slowest);
-      ++out.replans;
       if (again.solved()) {
+        ++out.replans;
         paths = again.paths;
         std::fill(final.begin(), final.end(), false);
+      } else {
+        ++out.replanFailures;
       }
     }
     bool held = true;
@@ -438,6 +448,7 @@ Outcome runTask(const Setup& x, const Grid& grid, const Task& task,
   };
   rq.stopWhen = [&](int, const da::ObjectSample&) { return stop; };
   const da::RolloutResult r = sim.rollout(rq);
+  out.contactEvents = r.partContactEvents;
   out.trajectories.push_back(r.trajectory);
   out.trajectories.insert(out.trajectories.end(), r.otherTrajectories.begin(),
                           r.otherTrajectories.end());
@@ -522,7 +533,7 @@ da::io::Json runScenario(const Setup& x, const Scenario& sc, da::ProgressReporte
   });
   da::io::Json rows = da::io::Json::array();
   std::map<std::string, int> failed;
-  int successes = 0, contacts = 0, replans = 0;
+  int successes = 0, contacts = 0, contactTicks = 0, replans = 0, replanFailures = 0;
   std::int64_t swaps = 0;
   double position = 0.0, heading = 0.0, ratio = 0.0;
   int errors = 0, ratios = 0;
@@ -531,9 +542,11 @@ da::io::Json runScenario(const Setup& x, const Scenario& sc, da::ProgressReporte
     const Outcome& o = outcomes[i];
     successes += o.success;
     if (o.status != "ok") ++failed[o.status];
-    contacts += o.contactTicks;
+    contacts += o.contactEvents;
+    contactTicks += o.contactTicks;
     swaps += o.swaps;
     replans += o.replans;
+    replanFailures += o.replanFailures;
     if (std::isfinite(o.makespan) && o.alone > 0.0) {
       ratio += o.makespan / o.alone;
       ++ratios;
@@ -561,9 +574,11 @@ da::io::Json runScenario(const Setup& x, const Scenario& sc, da::ProgressReporte
       row["success"] = o.success;
       row["makespan_s"] = numberOrNull(o.makespan);
       row["longest_alone_s"] = numberOrNull(o.alone);
+      row["contacts"] = o.contactEvents;
       row["contact_ticks"] = o.contactTicks;
       row["identity_swaps"] = double(o.swaps);
       row["replans"] = o.replans;
+      row["replan_failures"] = o.replanFailures;
       rows.push(row);
     }
   }
@@ -584,12 +599,14 @@ da::io::Json runScenario(const Setup& x, const Scenario& sc, da::ProgressReporte
   j["makespan_ratio"] = numberOrNull(ratios > 0 ? ratio / ratios : NAN);
   j["makespan_ratio_tasks"] = ratios;
   j["unplanned_contacts"] = contacts;
+  j["unplanned_contact_ticks"] = contactTicks;
   j["identity_swaps"] = double(swaps);
   j["replans"] = replans;
+  j["replan_failures"] = replanFailures;
   j["failed"] = failed;
   std::printf(
       "%-13s success %2d/%zu, position %.4f spacings, heading %.3f deg, makespan ratio "
-      "%.2f (%d tasks), contact ticks %d, swaps %lld, replans %d\n",
+      "%.2f (%d tasks), contacts %d, swaps %lld, replans %d\n",
       sc.name, successes, tasks.size(), errors > 0 ? position / errors : NAN,
       errors > 0 ? heading / errors : NAN, ratios > 0 ? ratio / ratios : NAN, ratios, contacts,
       static_cast<long long>(swaps), replans);
@@ -601,7 +618,7 @@ int exampleMain(Setup x) {
   const da::Stopwatch wall;
   if (x.opt.quick) {
     x.tasks = 1;
-    x.maxSeconds = 30.0;
+    x.maxSeconds = 10.0;
   }
   long total = 0;
   for (const Scenario& sc : kScenarios)

@@ -798,7 +798,8 @@ inline void Engine::reset(const std::vector<BodyState>& starts, const FingertipM
   m->opt.timestep = h;
   if (m->npair > 0) {
     // Part to part: the world's law between two parts, matched at the reference load, with
-    // Hunt-Crossley above it; the restitution of the two parts' reduced mass.
+    // Hunt-Crossley above it; the restitution matched for half the lightest part's mass (two
+    // such parts' reduced mass), one mapping for every pair.
     double lightest = std::numeric_limits<double>::infinity();
     for (const Part& part : parts_)
       lightest = std::min(lightest, part.spec.mass);

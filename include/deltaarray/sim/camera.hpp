@@ -137,6 +137,8 @@ class CameraCore {
     checkTime(t, names_.observe, "time t (s)");
     DELTAARRAY_CHECK(n == parts(), names_.observe << ": expected one true pose per part, "
                                                   << parts() << ", got " << n);
+    DELTAARRAY_CHECK(truths != nullptr,
+                     names_.observe << ": expected the true poses, got a null pointer");
     for (std::size_t i = 0; i < n; ++i)
       checkPose(truths[i], names_.observe, "true pose");
     const bool first = !observed_;

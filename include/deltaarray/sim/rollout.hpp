@@ -126,8 +126,11 @@ struct RolloutResult {
   ObjectTrajectory trajectory;  ///< the object's (part 0's)
   /// The other parts' trajectories (World::otherParts, in order), sampled with trajectory.
   std::vector<ObjectTrajectory> otherTrajectories;
-  /// The largest overlap of two parts at any sample, m (0 in a world of one part).
+  /// The largest overlap of two parts after any engine step, m (0 in a world of one part).
   double maxPartPenetration = 0.0;
+  /// Part-to-part contacts that began (an engine step with two parts in contact after one
+  /// without, or at the start): a collision between two ticks counts; 0 with one part.
+  int partContactEvents = 0;
   /// One frame per sample of trajectory when RolloutRequest::recordFingertips; else empty.
   FingertipRecord fingertips;
   /// The paper's metrics of the object's trajectory; present only when status is ok.

@@ -593,7 +593,8 @@ std::vector<BodyState> RolloutCore<Engine>::partStarts(const RolloutRequest& req
       DELTAARRAY_CHECK(!shapeGap(shapes[ia], poses[ia], shapes[ib], poses[ib]).overlap,
                        "ArraySimulator::rollout: parts " << a << " and " << b
                                                          << " overlap at the start (hint: "
-                                                            "move one; parts may touch)");
+                                                            "move one; parts may touch, on "
+                                                            "MuJoCo at least 1 um apart)");
     }
   return starts;
 }
@@ -694,6 +695,12 @@ RolloutResult RolloutCore<Engine>::runRollout(const RolloutRequest& request) {
   bool airborne = engine_.contacts().contacts == 0;
   prevLocal_.assign(static_cast<std::size_t>(parts),
                     PointMatrix::Constant(deltas_, 3, std::numeric_limits<double>::quiet_NaN()));
+  bool partsTouching = false;  // two parts in contact after the last step
+  if constexpr (is_multi_part_engine_v<Engine>)
+    if (parts > 1) {
+      partsTouching = engine_.partContacts().contacts > 0;
+      result.partContactEvents = partsTouching;
+    }
   int tunnelPart = 0;
   tunnellingFingertip(tunnelPart);
   int tunnel = -1;
@@ -726,6 +733,15 @@ RolloutResult RolloutCore<Engine>::runRollout(const RolloutRequest& request) {
           if (yieldStep(dt)) {
             engine_.fingertipsChanged();  // they moved under the engine's forces
             if (yielded_) ++result.yieldedSteps;
+          }
+        }
+        if constexpr (is_multi_part_engine_v<Engine>) {
+          // Part-to-part contact after every step: a collision between two ticks counts.
+          if (parts > 1) {
+            const PartContactSummary pc = engine_.partContacts();
+            result.maxPartPenetration = std::max(result.maxPartPenetration, pc.maxPenetration);
+            result.partContactEvents += pc.contacts > 0 && !partsTouching;
+            partsTouching = pc.contacts > 0;
           }
         }
         const bool nowAirborne = engine_.contacts().contacts == 0;

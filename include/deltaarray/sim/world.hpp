@@ -56,8 +56,8 @@ struct ContactModel {
 ///
 /// Several parts (issue 28): `object` is part 0 and `otherParts` the parts beside it, part k
 /// >= 1 being otherParts[k - 1]; they touch each other by `partContact`. Every part is a free
-/// body of its own; an engine that cannot hold several refuses such a world (its constructor
-/// says so).
+/// body of its own; the rollout protocol refuses such a world on an engine that holds one part
+/// (ArraySimulator's constructor; is_multi_part_engine, sim/physics_engine.hpp).
 struct World {
   ObjectSpec object = ObjectSpec::cuboid(0.1, 0.1, 0.01, 0.1);  ///< the carried object: part 0
   /// The parts carried beside object (default: none): part k >= 1 is otherParts[k - 1].

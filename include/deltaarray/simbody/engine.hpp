@@ -408,14 +408,16 @@ inline double Engine::stepCapAt(const SimTK::State& state) const {
   system_.realize(state, SimTK::Stage::Velocity);
   // Fastest point of any part: origin speed + |w| x the bound radius about the origin; and the
   // two fastest parts' sum, which bounds how fast any two parts close on each other.
-  double fastest = 0.0, second = 0.0;
+  // The fingertips' bound as one part's always was, (peak + |v|) + |w| R, in that order: a
+  // one-part rollout steps exactly as before several parts existed.
+  double speed = 0.0, fastest = 0.0, second = 0.0;
   for (const Part& part : parts_) {
-    const double v = part.body.getBodyOriginVelocity(state).norm() +
-                     part.body.getBodyAngularVelocity(state).norm() * part.boundRadius;
-    second = std::max(second, std::min(fastest, v));
-    fastest = std::max(fastest, v);
+    const double v = part.body.getBodyOriginVelocity(state).norm();
+    const double spin = part.body.getBodyAngularVelocity(state).norm() * part.boundRadius;
+    speed = std::max(speed, peakTipSpeed_ + v + spin);
+    second = std::max(second, std::min(fastest, v + spin));
+    fastest = std::max(fastest, v + spin);
   }
-  const double speed = peakTipSpeed_ + fastest;
   const double travel = Options::kStepTravel * radius_;
   double cap = speed * stepCap_ > travel ? travel / speed : stepCap_;
   const double closing = fastest + second;
