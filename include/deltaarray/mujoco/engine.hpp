@@ -21,8 +21,10 @@
 ///   takes a fingertip-part contact's parameters from the part's geom, which has the higher
 ///   priority), and an explicit <pair> for every two pieces of two parts: World::partContact
 ///   mapped as the fingertips' (mapContact()), matched at Options::partReferenceLoad and
-///   following Hunt-Crossley above it, so that a part pressed on another sinks into it as
-///   deep as the world's law says at any load above that reference.
+///   following Hunt-Crossley above it, so that each contact point sinks as deep as the
+///   world's law says at any load above that reference (per point: two boxes pressed face to
+///   face meet in 6-8 points, each carrying the law, where Simbody's part contact applies it
+///   once per face; docs/physics.md, "Several parts").
 /// - Contacts: fingertip-part and part-part only (contype/conaffinity and the pairs;
 ///   fingertips never touch each other), condim 3 (sliding friction, no torsion, as the world has),
 ///   elliptic cone, the Newton solver, MuJoCo's direct (negative) solref: the world's Hunt-Crossley

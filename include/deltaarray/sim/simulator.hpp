@@ -667,14 +667,11 @@ RolloutResult RolloutCore<Engine>::runRollout(const RolloutRequest& request) {
   FingertipFrame frame;
   FingertipFrame* const record = request.recordFingertips ? &frame : nullptr;
   if (record) result.fingertips.reserve(static_cast<std::size_t>(request.ticks) + 1);
-  // The other parts' samples of this instant (samples_), and the part-to-part overlap.
+  // The other parts' samples of this instant (samples_).
   auto recordOthers = [&] {
     for (int k = 1; k < parts; ++k)
       result.otherTrajectories[static_cast<std::size_t>(k - 1)].push_back(
           samples_[static_cast<std::size_t>(k)]);
-    if constexpr (is_multi_part_engine_v<Engine>)
-      result.maxPartPenetration =
-          std::max(result.maxPartPenetration, engine_.partContacts().maxPenetration);
   };
   if (parts == 1) {
     result.trajectory.push_back(sample(nullptr, record));
@@ -698,8 +695,10 @@ RolloutResult RolloutCore<Engine>::runRollout(const RolloutRequest& request) {
   bool partsTouching = false;  // two parts in contact after the last step
   if constexpr (is_multi_part_engine_v<Engine>)
     if (parts > 1) {
-      partsTouching = engine_.partContacts().contacts > 0;
+      const PartContactSummary pc = engine_.partContacts();
+      partsTouching = pc.contacts > 0;
       result.partContactEvents = partsTouching;
+      result.maxPartPenetration = pc.maxPenetration;
     }
   int tunnelPart = 0;
   tunnellingFingertip(tunnelPart);
