@@ -165,6 +165,35 @@ TEST(MultiPartPlan, GoalsCloserThanTheClearanceAreInfeasible) {
             PlanStatus::kInfeasibleGoal);
 }
 
+TEST(MultiPartPlan, AnImpossibleLayoutIsANamedErrorBeforeAnythingRuns) {
+  auto expectRefused = [](const std::vector<PlanPart>& parts, const std::string& what) {
+    try {
+      deltaarray::checkMultiPartTask(parts, PlanGrid16().spacing());
+      ADD_FAILURE() << "accepted: " << what;
+    } catch (const deltaarray::invalid_argument& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("checkMultiPartTask"), std::string::npos) << m;
+      EXPECT_NE(m.find(what), std::string::npos) << m;
+    }
+  };
+  EXPECT_NO_THROW(deltaarray::checkMultiPartTask(planSwapTask(), PlanGrid16().spacing()));
+  std::vector<PlanPart> parts = planSwapTask();
+  parts[1].goal = parts[0].goal;  // two parts given the same goal
+  expectRefused(parts, "part 1: its goal");
+  parts = planSwapTask();
+  const double side = std::sqrt(deltaarray::kBenchmarkShapeArea);
+  parts[1].goal = Pose2(parts[0].goal.x - side - 0.02, parts[0].goal.y, 0.0);
+  expectRefused(parts, "closer than the clearance");
+  parts = planSwapTask();
+  parts[1].start = Pose2(parts[0].start.x + 0.05, parts[0].start.y, 0.0);
+  expectRefused(parts, "overlap");
+  parts = planSwapTask();
+  parts[0].start = Pose2(0.01, parts[0].start.y, 0.0);
+  expectRefused(parts, "outside its region");
+  EXPECT_THROW(deltaarray::checkMultiPartTask({}, 0.01), deltaarray::invalid_argument);
+  EXPECT_THROW(deltaarray::checkMultiPartTask(planSwapTask(), -0.01), deltaarray::invalid_argument);
+}
+
 TEST(MultiPartPlan, AGoalAtItsRegionsEdgeIsReached) {
   // A disc whose centre may come within half its radius of the array's outline, sent to the
   // top left corner (a random task of the measurement): the lattice nodes within one step of

@@ -104,7 +104,8 @@ struct EngineOptions {
   /// elastic energy for free, as with the fingertips: a plate flying at 0.1 m/s into another
   /// rebounded at 2.33 times the closing speed under the fingertips' cap alone (1.5 mm per
   /// step), at 0.833 (the world's Hunt-Crossley restitution there) with 0.1 mm per step, as
-  /// with 10 um (measured).
+  /// with 10 um (measured). Two parts whose bounding spheres are g > 2 kPartStepTravel apart
+  /// may close by g / 2 in one step (Engine::stepCapAt()).
   static constexpr double kPartStepTravel = 1e-4;
   /// Largest number of capped steps per tick before a motion counts as unresolvable.
   static constexpr double kMaxStepsPerTick = 1000.0;
@@ -406,23 +407,36 @@ inline double Engine::resolveStepCap(const FingertipMotion& motion) {
 inline double Engine::stepCapAt(const SimTK::State& state) const {
   if (options_.maxStepSize > 0.0) return stepCap_;
   system_.realize(state, SimTK::Stage::Velocity);
-  // Fastest point of any part: origin speed + |w| x the bound radius about the origin; and the
-  // two fastest parts' sum, which bounds how fast any two parts close on each other.
+  // Fastest point of any part: origin speed + |w| x the bound radius about the origin.
   // The fingertips' bound as one part's always was, (peak + |v|) + |w| R, in that order: a
   // one-part rollout steps exactly as before several parts existed.
-  double speed = 0.0, fastest = 0.0, second = 0.0;
+  double speed = 0.0;
   for (const Part& part : parts_) {
     const double v = part.body.getBodyOriginVelocity(state).norm();
     const double spin = part.body.getBodyAngularVelocity(state).norm() * part.boundRadius;
     speed = std::max(speed, peakTipSpeed_ + v + spin);
-    second = std::max(second, std::min(fastest, v + spin));
-    fastest = std::max(fastest, v + spin);
   }
   const double travel = Options::kStepTravel * radius_;
   double cap = speed * stepCap_ > travel ? travel / speed : stepCap_;
-  const double closing = fastest + second;
-  if (parts_.size() > 1 && closing * cap > Options::kPartStepTravel)
-    cap = Options::kPartStepTravel / closing;
+  // Two parts close on each other at most at the sum of their fastest points' speeds. A pair
+  // whose bounding spheres are apart by a gap g may close by half of it in one step, a pair
+  // nearer (or overlapping) by kPartStepTravel: the fine steps are taken only where a contact
+  // can begin or goes on, not across the whole array while any two parts move.
+  for (std::size_t a = 0; a < parts_.size(); ++a) {
+    const Part& pa = parts_[a];
+    const double va = pa.body.getBodyOriginVelocity(state).norm() +
+                      pa.body.getBodyAngularVelocity(state).norm() * pa.boundRadius;
+    for (std::size_t b = 0; b < a; ++b) {
+      const Part& pb = parts_[b];
+      const double closing = va + pb.body.getBodyOriginVelocity(state).norm() +
+                             pb.body.getBodyAngularVelocity(state).norm() * pb.boundRadius;
+      const double gap =
+          (pa.body.getBodyOriginLocation(state) - pb.body.getBodyOriginLocation(state)).norm() -
+          pa.boundRadius - pb.boundRadius;
+      const double allowed = std::max(Options::kPartStepTravel, 0.5 * gap);
+      if (closing * cap > allowed) cap = allowed / closing;
+    }
+  }
   return cap;
 }
 

@@ -1056,4 +1056,27 @@ inline MultiPartPlan replanMultiPart(std::vector<PlanPart> parts, const std::vec
   return planMultiPart(parts, options);
 }
 
+/// Refuses a task of several parts whose layout alone makes it impossible, before anything
+/// runs (issue 28's bad input): a start or goal outside its part's region, two starts or two
+/// goals that overlap or come closer than @p clearance (two parts given the same goal are
+/// such goals). planMultiPart() reports the same cases as statuses (kInfeasibleStart,
+/// kInfeasibleGoal), as a re-plan from measured poses must (a lagging part may have broken the
+/// clearance: a state to handle, not a mistake); a caller that builds a task calls this first.
+/// An array that cannot hold the parts is one of these cases: pairwise-clear starts are a
+/// placement, so N parts that fit have one, and a layout that does not exist cannot be given.
+/// @param parts footprints, starts, goals and regions.
+/// @param clearance smallest gap between two footprints, m (>= 0).
+/// @throws invalid_argument naming checkMultiPartTask and the part for any of the above, or as
+///   planMultiPart's input checks (no parts, non-finite poses, a negative clearance).
+inline void checkMultiPartTask(const std::vector<PlanPart>& parts, double clearance) {
+  MultiPartPlanOptions o;
+  o.clearance = clearance;
+  detail::checkPlanInput(parts, o, "checkMultiPartTask");
+  const MultiPartPlan layout = detail::checkLayout(parts, clearance);
+  DELTAARRAY_CHECK(layout.solved(),
+                   "checkMultiPartTask: expected starts and goals inside their "
+                   "regions and at least the clearance apart, got "
+                       << layout.message);
+}
+
 }  // namespace deltaarray
