@@ -189,6 +189,79 @@ struct Case<Probed> {
   static double maxSpeed(const Probed& f) { return f.inner().maxSpeed() + f.options().amplitude; }
 };
 
+// The fields of sensorless orienting (field/squeeze.hpp, issue 30).
+template <>
+struct Case<da::SqueezeField> {
+  // A linear zone 40 mm wide, so the law is Lipschitz and the Jacobian defined off its edges.
+  static da::SqueezeField make() {
+    return da::SqueezeField(Vec2(0.14, 0.11), Vec2(0.8, 0.3), 0.03, 0.04);
+  }
+  // V = -speed clamp(2 d / w, -1, 1) n, d = n . (p - q), n the direction turned +90 deg.
+  static Vec2 law(const da::SqueezeField&, int, const Vec2& p) {
+    const Vec2 u = Vec2(0.8, 0.3).normalized();
+    const Vec2 n(-u.y(), u.x());
+    const double d = n.dot(p - Vec2(0.14, 0.11));
+    return -0.03 * std::clamp(2.0 * d / 0.04, -1.0, 1.0) * n;
+  }
+  static Mat2 jacobian(const da::SqueezeField& f, const Vec2& p) {
+    if (std::abs(f.signedDistance(p)) >= 0.5 * f.linearZone()) return Mat2::Zero();
+    return -f.speed() * (2.0 / f.linearZone()) * f.normal() * f.normal().transpose();
+  }
+  static double maxSpeed(const da::SqueezeField& f) { return f.speed(); }
+};
+template <>
+struct Case<da::UnitRadialField> {
+  static da::UnitRadialField make() { return da::UnitRadialField(Vec2(0.13, 0.12), 0.025, 0.03); }
+  // V = -speed (p - c) / max(|p - c|, r0).
+  static Vec2 law(const da::UnitRadialField& f, int, const Vec2& p) {
+    const Vec2 d = p - f.center();
+    return -f.speed() * d / std::max(d.norm(), f.coreRadius());
+  }
+  static Mat2 jacobian(const da::UnitRadialField& f, const Vec2& p) {
+    const Vec2 d = p - f.center();
+    if (d.norm() <= f.coreRadius()) return -f.speed() / f.coreRadius() * Mat2::Identity();
+    const Vec2 u = d.normalized();
+    return -f.speed() / d.norm() * (Mat2::Identity() - u * u.transpose());
+  }
+  static double maxSpeed(const da::UnitRadialField& f) { return f.speed(); }
+};
+using Universal = da::UniversalField;
+template <>
+struct Case<Universal> {
+  // A core of 30 mm (so the finite differences stay off the centre's 1 / r curvature).
+  static Universal make() {
+    return da::universalField(Vec2(0.13, 0.12), 0.025, Vec2(0.002, -0.001), 0.03);
+  }
+  static Vec2 law(const Universal& f, int i, const Vec2& p) {
+    return Case<da::UnitRadialField>::law(f.first(), i, p) + f.second().velocity();
+  }
+  static Mat2 jacobian(const Universal& f, const Vec2& p) {
+    return Case<da::UnitRadialField>::jacobian(f.first(), p);
+  }
+  static double maxSpeed(const Universal& f) {
+    return f.first().speed() + f.second().velocity().norm();
+  }
+};
+using Schedule = da::FieldSchedule<da::SqueezeField>;
+template <>
+struct Case<Schedule> {
+  // Three squeezes of 2 s; at 2.5 s the second (60 deg) runs.
+  static Schedule make() {
+    Schedule s = da::squeezeSchedule({0.0, da::kPi / 3.0, 2.0}, 2.0, Vec2(0.15, 0.12), 0.03, 0.02);
+    s.setTime(2.5);
+    return s;
+  }
+  static Vec2 law(const Schedule&, int, const Vec2& p) {
+    const Vec2 n(-std::sin(da::kPi / 3.0), std::cos(da::kPi / 3.0));
+    const double d = n.dot(p - Vec2(0.15, 0.12));
+    return -0.03 * std::clamp(2.0 * d / 0.02, -1.0, 1.0) * n;
+  }
+  static Mat2 jacobian(const Schedule& f, const Vec2& p) {
+    return Case<da::SqueezeField>::jacobian(f.stage(1).field, p);
+  }
+  static double maxSpeed(const Schedule& f) { return f.stage(1).field.speed(); }
+};
+
 }  // namespace field_conformance
 
 template <typename F>
@@ -199,10 +272,12 @@ class FieldConformance : public ::testing::Test {
   const F field = Case::make();
 };
 
-using FieldTypes = ::testing::Types<da::UniformField, da::RadialAttractor, field_conformance::Table,
-                                    field_conformance::Sum, field_conformance::Scaled,
-                                    field_conformance::Walled, da::PositionFeedback, da::TwistField,
-                                    da::PoseFeedback, field_conformance::Probed>;
+using FieldTypes =
+    ::testing::Types<da::UniformField, da::RadialAttractor, field_conformance::Table,
+                     field_conformance::Sum, field_conformance::Scaled, field_conformance::Walled,
+                     da::PositionFeedback, da::TwistField, da::PoseFeedback,
+                     field_conformance::Probed, da::SqueezeField, da::UnitRadialField,
+                     field_conformance::Universal, field_conformance::Schedule>;
 TYPED_TEST_SUITE(FieldConformance, FieldTypes);
 
 TYPED_TEST(FieldConformance, SatisfiesTheFieldTrait) {
