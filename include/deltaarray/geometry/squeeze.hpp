@@ -165,7 +165,8 @@ inline void momentsAbove(const Polygon2& polygon, double y0, double& area, Vec2&
   first = m / 6.0;
 }
 
-/// The ordinary and lifted stable rest headings of @p f reduced into one period above u_0.
+/// Sorts @p f's unstable rest headings into [0, T) and lifts the stable ones into
+/// (u_0, u_0 + T), the order SqueezeFunction::rest() reads them in.
 inline void arrangeSqueezeFunction(SqueezeFunction& f) {
   for (double& u : f.unstable)
     u = u - f.period * std::floor(u / f.period);
@@ -195,7 +196,7 @@ inline bool repeatsAfter(const std::vector<double>& a, double shift, double tole
 /// line): where the line bisects its area, the halves' centroids and the unit field's torque
 /// (SqueezeBalance; this file's comment gives the model). The bisecting offset is found by
 /// bisection to the rounding of the vertices (64 halvings of the part's height); the halves'
-/// moments are exact (detail::momentsAbove). O(64 vertices); allocates the turned outline.
+/// moments are exact (detail::momentsAbove). O(64 x vertices); allocates the turned outline.
 /// @throws invalid_argument naming squeezeBalance for a circle (any line through its centre
 ///   bisects it, every heading is at rest: squeezeFunction()) or a non-finite alpha.
 inline SqueezeBalance squeezeBalance(const PlanarShape& shape, double alpha) {
@@ -244,8 +245,8 @@ inline double squeezeTorque(const PlanarShape& shape, double alpha) {
 /// Rest headings closer than pi / samples apart can be missed in pairs (the default, 720,
 /// resolves 0.25 deg; the benchmark shapes' are tens of degrees apart).
 /// @throws invalid_argument naming squeezeFunction for a circle or any part whose torque
-///   vanishes at every sampled heading (continuous symmetry: the squeeze function is undefined,
-///   every heading is at rest), or fewer than 8 samples.
+///   vanishes at every sampled heading or never changes sign (continuous symmetry: the squeeze
+///   function is undefined, every heading is at rest), or fewer than 8 samples.
 inline SqueezeFunction squeezeFunction(const PlanarShape& shape, int samples = 720) {
   const char* where = "squeezeFunction";
   DELTAARRAY_CHECK(!shape.isCircle(),
@@ -285,8 +286,12 @@ inline SqueezeFunction squeezeFunction(const PlanarShape& shape, int samples = 7
     const double at = std::fmod(0.5 * (lo + hi), kPi);
     (si > 0 ? f.stable : f.unstable).push_back(at);
   }
-  // tau changes sign an even number of times around the circle, alternating.
-  DELTAARRAY_ASSERT(f.stable.size() == f.unstable.size() && !f.stable.empty());
+  // tau changes sign an even number of times around the circle, alternating; none (a torque
+  // of one sign but for rounding, or nonzero at a single sample) leaves nothing to rest at.
+  DELTAARRAY_CHECK(!f.stable.empty() && f.stable.size() == f.unstable.size(),
+                   where << ": the squeeze function is undefined: the torque does not change sign "
+                            "over the headings (its largest magnitude is near the zero threshold "
+                         << zero << " m^3)");
   const int m = static_cast<int>(f.stable.size());
   for (int k = m; k >= 1; --k) {
     if (m % k != 0) continue;
@@ -350,6 +355,7 @@ inline SqueezePlan planSqueezes(const SqueezeFunction& f) {
   DELTAARRAY_CHECK(m >= 1 && static_cast<int>(f.unstable.size()) == m,
                    where << ": expected a squeeze function with at least one step, got " << m
                          << " stable and " << f.unstable.size() << " unstable rest headings");
+  checkPositive(f.period, where, "squeeze function period (rad)");
   const double T = f.period;
   // Lifted: u(i) and st(i) for any i >= 0.
   auto u = [&](int i) { return f.unstable[static_cast<std::size_t>(i % m)] + (i / m) * T; };
