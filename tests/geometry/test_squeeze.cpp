@@ -274,6 +274,12 @@ TEST(SqueezeFunction, ADiscHasNoneAndSaysSo) {
   da::test::expectInvalid([&] { da::squeezeFunction(da::benchmarkShape("block"), 4); },
                           "at least 8 samples");
   da::test::expectInvalid([&] { da::planSqueezes(da::SqueezeFunction{}); }, "planSqueezes");
+  da::SqueezeFunction noPeriod;
+  noPeriod.stable = {0.5};
+  noPeriod.unstable = {0.0};
+  noPeriod.period = 0.0;
+  da::test::expectInvalid([&] { da::planSqueezes(noPeriod); },
+                          "planSqueezes: squeeze function period");
   da::test::expectInvalid(
       [&] { da::applySqueezes(da::squeezeFunction(rectangle(0.05, 0.03)), {da::test::kNaN}, 0.0); },
       "applySqueezes");
