@@ -78,7 +78,8 @@ struct SqueezeFunction {
 
   /// s(@p alpha): the heading (rad, relative to the line) a part squeezed from heading
   /// @p alpha comes to rest at, in alpha's own turn (|s(alpha) - alpha| < T); an unstable rest
-  /// heading stays. @pre a finite alpha (not checked).
+  /// heading stays. @pre a function squeezeFunction() built (at least one step) and a finite
+  /// alpha (neither checked: applySqueezes() checks both).
   double rest(double alpha) const {
     const double u0 = unstable.front();
     double turns = std::floor((alpha - u0) / period);
@@ -321,9 +322,15 @@ inline SqueezeFunction squeezeFunction(const PlanarShape& shape, int samples = 7
 
 /// The heading (rad, world) a part at heading @p heading ends at after squeezes about lines at
 /// @p angles (rad, world, in order), by the squeeze function @p f: each squeeze takes heading
-/// theta to phi + s(theta - phi). @throws invalid_argument for a non-finite angle or heading.
+/// theta to phi + s(theta - phi).
+/// @throws invalid_argument for a non-finite angle or heading, or a squeeze function without
+///   steps or period.
 inline double applySqueezes(const SqueezeFunction& f, const std::vector<double>& angles,
                             double heading) {
+  DELTAARRAY_CHECK(f.steps() >= 1 && f.unstable.size() == f.stable.size() && f.period > 0.0,
+                   "applySqueezes: expected a squeeze function with at least one step and a "
+                   "period > 0, got "
+                       << f.steps() << " steps, period " << f.period << " rad");
   checkFinite(heading, "applySqueezes", "heading (rad)");
   for (const double phi : angles) {
     checkFinite(phi, "applySqueezes", "squeeze angle (rad)");
