@@ -280,6 +280,8 @@ TEST(SqueezeFunction, ADiscHasNoneAndSaysSo) {
   noPeriod.period = 0.0;
   da::test::expectInvalid([&] { da::planSqueezes(noPeriod); },
                           "planSqueezes: squeeze function period");
+  da::test::expectInvalid([&] { da::applySqueezes(da::SqueezeFunction{}, {0.0}, 0.0); },
+                          "applySqueezes: expected a squeeze function with at least one step");
   da::test::expectInvalid(
       [&] { da::applySqueezes(da::squeezeFunction(rectangle(0.05, 0.03)), {da::test::kNaN}, 0.0); },
       "applySqueezes");
