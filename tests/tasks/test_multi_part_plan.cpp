@@ -196,7 +196,7 @@ TEST(MultiPartPlan, ATinyBudgetIsAStatusNamingThePart) {
   EXPECT_LE(total.expansions, o.maxExpansionsTotal);
 }
 
-TEST(MultiPartPlan, PartsThatCannotPassInACorridorAreADeadlock) {
+TEST(MultiPartPlan, PartsThatCannotPassInACorridorAreProvenInfeasible) {
   // An array two rows high: the centres of discs kept 25 mm inside its outline lie on one
   // line (one lattice row), and two discs cannot trade places in any order.
   const HexGrid<2, 16> corridor;
@@ -207,7 +207,10 @@ TEST(MultiPartPlan, PartsThatCannotPassInACorridorAreADeadlock) {
       PlanPart{disc, Pose2(0.2, y, 0.0), Pose2(0.4, y, 0.0), strip},
       PlanPart{disc, Pose2(0.4, y, 0.0), Pose2(0.2, y, 0.0), strip}};
   ASSERT_FALSE(strip.contains(deltaarray::Vec2(0.3, y + 0.01875)));  // no second row
-  const MultiPartPlan plan = deltaarray::planMultiPart(parts, MultiPartPlanOptions());
+  // Without the joint repair: prioritized planning and the step-aside, a deadlock.
+  MultiPartPlanOptions prioritized;
+  prioritized.maxJointExpansions = 0;
+  const MultiPartPlan plan = deltaarray::planMultiPart(parts, prioritized);
   EXPECT_EQ(plan.status, PlanStatus::kDeadlock) << plan.message;
   EXPECT_GE(plan.part, 0);
   EXPECT_NE(plan.message.find("part " + std::to_string(plan.part)), std::string::npos);
@@ -215,6 +218,88 @@ TEST(MultiPartPlan, PartsThatCannotPassInACorridorAreADeadlock) {
   // Alone each has its way along the line: 0.2 m in steps of 18.75 mm every 0.5 s.
   EXPECT_NEAR(plan.aloneTimes[0], 5.5, 1e-9);
   EXPECT_NEAR(plan.aloneTimes[1], 5.5, 1e-9);
+  // The joint search of the pair exhausts its state space: a proof (on the lattice) that no
+  // plan exists, not a deadlock; no re-prioritization after it.
+  const MultiPartPlan proof = deltaarray::planMultiPart(parts, MultiPartPlanOptions());
+  EXPECT_EQ(proof.status, PlanStatus::kInfeasiblePair) << proof.message;
+  EXPECT_EQ(proof.part, 1);
+  EXPECT_NE(proof.message.find("part 1 and part 0"), std::string::npos) << proof.message;
+  EXPECT_EQ(proof.restarts, 0);
+  EXPECT_TRUE(proof.paths.empty());
+}
+
+/// A random task of examples/many_parts (hex8_2parts, seed 1, task 5): a cross and a star on
+/// the 8x8 array, the example's regions (the centre up to half its bounding radius off the
+/// array), clearance and caps (60 % of simulatedPoseControl's 0.04 m/s for the largest
+/// bounding radius).
+std::vector<PlanPart> planTradeTask8(MultiPartPlanOptions& o) {
+  using PlanGrid8 = HexGrid<8, 8>;
+  auto part = [](const std::string& shape, const Pose2& start, const Pose2& goal) {
+    const PlanarShape s = deltaarray::benchmarkShape(shape);
+    return PlanPart{s, start, goal,
+                    TaskRegion(PlanGrid8(), 0.5 * s.boundingRadius(), TaskRegion::Shape::kDisc)};
+  };
+  const std::vector<PlanPart> parts = {
+      part("cross", Pose2(0.067386486647159016, 0.041900404441308103, -1.7096023615682632),
+           Pose2(0.062363775235180371, 0.1431372062238464, 0.72933281053038845)),
+      part("star", Pose2(0.23407129800702395, 0.095835045495969884, 0.11292881013360567),
+           Pose2(0.21790833611490285, 0.042515373458351866, -1.9092178294352804))};
+  o.clearance = PlanGrid8().spacing();
+  double radius = 0.0;
+  for (const PlanPart& p : parts)
+    radius = std::max(radius, p.footprint.boundingRadius());
+  o.maxLinearSpeed = 0.6 * 0.04;
+  o.maxAngularSpeed = 0.6 * 0.04 / radius;
+  return parts;
+}
+
+TEST(MultiPartPlan, TwoPartsInEachOthersWayAreSolvedJointly) {
+  MultiPartPlanOptions o;
+  const std::vector<PlanPart> parts = planTradeTask8(o);
+  // Prioritized planning with the step-aside, in both orders: a deadlock (the example's
+  // status for this task before the joint repair).
+  MultiPartPlanOptions prioritized = o;
+  prioritized.maxJointExpansions = 0;
+  const MultiPartPlan before = deltaarray::planMultiPart(parts, prioritized);
+  EXPECT_EQ(before.status, PlanStatus::kDeadlock) << before.message;
+  // Searched jointly, the pair moves at once, around each other.
+  const MultiPartPlan plan = deltaarray::planMultiPart(parts, o);
+  ASSERT_EQ(plan.status, PlanStatus::kSolved) << plan.message;
+  EXPECT_EQ(plan.jointRepairs, 1);
+  expectConflictFree(parts, plan, o);
+  // The sweep's guarantee, between the whole paths: every instant keeps clearance - eta.
+  long gaps = 0;
+  EXPECT_TRUE(deltaarray::detail::pathsKeepClearance(parts[0].footprint, plan.paths[0],
+                                                     parts[1].footprint, plan.paths[1], o, gaps));
+  EXPECT_GE(plan.makespan, plan.longestAloneTime() - 1e-9);
+  // Deterministic.
+  const MultiPartPlan again = deltaarray::planMultiPart(parts, o);
+  ASSERT_EQ(again.paths.size(), plan.paths.size());
+  for (std::size_t k = 0; k < plan.paths.size(); ++k)
+    EXPECT_EQ(again.paths[k].times(), plan.paths[k].times()) << "part " << k;
+  EXPECT_EQ(again.expansions, plan.expansions);
+}
+
+TEST(MultiPartPlan, AJointSearchOutOfBudgetIsAStatusNamingThePart) {
+  MultiPartPlanOptions o;
+  const std::vector<PlanPart> parts = planTradeTask8(o);
+  o.maxJointExpansions = 20;
+  const MultiPartPlan plan = deltaarray::planMultiPart(parts, o);
+  EXPECT_EQ(plan.status, PlanStatus::kBudget) << plan.message;
+  ASSERT_GE(plan.part, 0);
+  EXPECT_NE(plan.message.find("part " + std::to_string(plan.part)), std::string::npos)
+      << plan.message;
+  EXPECT_NE(plan.message.find("20 expansions of its joint search"), std::string::npos)
+      << plan.message;
+  EXPECT_EQ(plan.jointRepairs, 0);
+  // Two parts: one joint search is the whole answer, not repeated in the other order.
+  EXPECT_EQ(plan.restarts, 0);
+  // The plan's total budget bounds the joint search too: one expansion short of the plan's.
+  o.maxJointExpansions = MultiPartPlanOptions().maxJointExpansions;
+  o.maxExpansionsTotal = deltaarray::planMultiPart(parts, o).expansions - 1;
+  const MultiPartPlan total = deltaarray::planMultiPart(parts, o);
+  EXPECT_EQ(total.status, PlanStatus::kBudget) << total.message;
+  EXPECT_LE(total.expansions, o.maxExpansionsTotal);
 }
 
 TEST(MultiPartPlan, APartInTheWayStepsAsideWherePrioritizedPlanningDeadlocks) {
@@ -242,6 +327,7 @@ TEST(MultiPartPlan, APartInTheWayStepsAsideWherePrioritizedPlanningDeadlocks) {
     radius = std::max(radius, p.footprint.boundingRadius());
   o.maxLinearSpeed = 0.6 * 0.04;
   o.maxAngularSpeed = 0.6 * 0.04 / radius;
+  o.maxJointExpansions = 0;  // the step-aside alone (the joint repair solves it too)
   // Prioritized planning alone, in every order it tries: a deadlock.
   MultiPartPlanOptions prioritized = o;
   prioritized.maxParkings = 0;
@@ -362,6 +448,9 @@ TEST(MultiPartPlan, BadInputThrowsNamingTheFunction) {
   o = MultiPartPlanOptions();
   o.maxParkings = -1;
   throwsWith(parts, o, "maxParkings");
+  o = MultiPartPlanOptions();
+  o.maxJointExpansions = -1;
+  throwsWith(parts, o, "maxJointExpansions");
   EXPECT_THROW(deltaarray::replanMultiPart(parts, {Pose2()}, 1.0, MultiPartPlanOptions()),
                deltaarray::invalid_argument);
 }

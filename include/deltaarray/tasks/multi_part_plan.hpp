@@ -29,6 +29,39 @@
 /// (docs/design.md; in the history of this file): the failures left are ones no priority
 /// order solves.
 ///
+/// **Joint repair** (detail::JointSearch, detail::jointRepair()). Where the step-aside fails
+/// too, the failed part and an earlier part whose path its way alone crosses (at most two such
+/// blockers, highest priority first; if none crosses, the highest earlier parts) are searched
+/// jointly: A* over the pair's joint lattice state around the paths of every other earlier
+/// part, which stay as they were; on success the blocker's path is replaced and the later
+/// parts are planned around both. This is Standley's independence detection (2010) in its
+/// simplest form: parts are planned apart, a conflict is first resolved by re-planning one
+/// around the other (the priorities, the re-prioritizations, the step-aside), and only when
+/// that fails are the two merged into one agent searched in their joint space, the merge step
+/// of Sharon et al.'s meta-agent CBS (2012). Merged on failure rather than after a number of
+/// conflicts (MA-CBS's threshold), because prioritized planning has by then tried what one
+/// order can do; the pair is not kept merged for the restarts (MA-CBS keeps it: planning the
+/// merged pair first on a restart was measured, 9 of 20 three-part tasks either way, at 1.5x
+/// the time, and left out). A joint move is one move of each part (a lattice move, the move
+/// onto or off its exact goal, or staying), both lasting the longer one's time steps (the
+/// shorter is stretched: slower, within the caps); both staying is a wait, only until the
+/// other parts have arrived. Cost: time until both rest at their goals; heuristic: the
+/// larger of the two parts' exact times to their goals alone (Dijkstra from each goal over
+/// the part's own moves, which cost the same both ways), consistent, so the search returns
+/// the pair's earliest joint arrival. The sweep between two moving parts uses their points'
+/// relative speed |v_a - v_b| + |omega_a| R_a + |omega_b| R_b; their gap at a joint state is
+/// cached (it does not depend on time). With no other part (two parts; or any pair alone)
+/// the world is static, states are keyed without time and the joint state space is finite:
+/// an exhausted search proves that the pair cannot reach its goals together on the lattice
+/// (with these synchronized moves), so no plan of the task exists on it:
+/// PlanStatus::kInfeasiblePair, not a deadlock. Complete for two parts; for three or more it
+/// is not: the other parts' paths stay fixed and only pairs merge, so three parts that must
+/// all move at once stay a deadlock. Budgeted (MultiPartPlanOptions::maxJointExpansions per
+/// search, counted in the plan's total; a joint expansion tries some 28 x 28 joint moves,
+/// tens of single-part expansions' time); kBudget names the failed part and its blocker.
+/// Deterministic (ties by insertion order); the per-expansion move lists and sweep memos are
+/// reused, the node store and hash maps grow as the single search's do.
+///
 /// **The lattice**, per part, anchored at its start: positions start + h (i, j) for the
 /// position step h; headings start.yaw + k psi for the heading step psi rounded so that a
 /// whole number of steps makes a turn divisible by the footprint's symmetry order n (states
@@ -103,10 +136,14 @@ enum class PlanStatus {
   kBudget,           ///< a part found no path within its (or the total) expansion budget
   kDeadlock,         ///< a part has no path at all around the earlier parts' reservations
                      ///< (its goal or its way blocked by them for ever), in every order tried
-                     ///< (re-prioritizations and step-asides)
+                     ///< (re-prioritizations, step-asides and joint repairs)
+  /// Two parts that cannot reach their goals together on their lattices, even with no other
+  /// part on the array: the complete joint search of the pair exhausted (a proof on the
+  /// lattice, not in the plane). No plan of the whole task exists on the lattice.
+  kInfeasiblePair,
 };
 
-/// "solved", "infeasible_start", "infeasible_goal", "budget", "deadlock".
+/// "solved", "infeasible_start", "infeasible_goal", "budget", "deadlock", "infeasible_pair".
 inline const char* toString(PlanStatus s) {
   switch (s) {
     case PlanStatus::kSolved:
@@ -119,6 +156,8 @@ inline const char* toString(PlanStatus s) {
       return "budget";
     case PlanStatus::kDeadlock:
       return "deadlock";
+    case PlanStatus::kInfeasiblePair:
+      return "infeasible_pair";
   }
   return "unknown";
 }
@@ -196,6 +235,10 @@ struct MultiPartPlanOptions {
   /// Parking poses a part that found no path tries per earlier part in its way (>= 0; the
   /// file comment's step-aside repair); 0: no repair.
   int maxParkings = 4;
+  /// Expansions of one joint search of two parts (>= 0; the file comment's joint repair,
+  /// tried where the step-aside fails); 0: no joint repair. Each joint expansion tries up to
+  /// 28 x 28 joint moves (more at a goal): it costs tens of single-part expansions.
+  long maxJointExpansions = 50000;
   double startTime = 0.0;  ///< s: the paths start here (the controller's time)
 };
 
@@ -215,8 +258,9 @@ struct MultiPartPlan {
   /// Exact gaps the sweeps computed (shapeDistance(), or shapeGap() at clearance 0), all
   /// searches: where the time goes.
   long shapeGaps = 0;
-  int restarts = 0;    ///< re-prioritizations made
-  int stepAsides = 0;  ///< step-aside repairs made (in every attempt)
+  int restarts = 0;      ///< re-prioritizations made
+  int stepAsides = 0;    ///< step-aside repairs made (in every attempt)
+  int jointRepairs = 0;  ///< joint repairs made (in every attempt)
 
   bool solved() const { return status == PlanStatus::kSolved; }
   /// The longest of aloneTimes, s (NaN if any is NaN).
@@ -267,6 +311,8 @@ inline double footprintGap(const PlanarShape& a, const Pose2& pa, const PlanarSh
   const ShapeGap g = shapeGap(a, pa, b, pb);
   return g.overlap ? -1.0 : g.distance;
 }
+
+class JointSearch;
 
 /// One part's space-time A* around a set of reservations.
 class PartSearch {
@@ -347,16 +393,32 @@ class PartSearch {
     for (int id = goalNode_; id >= 0; id = nodes_[static_cast<std::size_t>(id)].parent)
       chain.push_back(id);
     std::reverse(chain.begin(), chain.end());
-    std::vector<Pose2> w;
+    std::vector<Pose2> poses;
     std::vector<long> steps;
     for (int id : chain) {
       const Node& n = nodes_[static_cast<std::size_t>(id)];
-      const Pose2 p = poseOf(n);
-      if (!steps.empty() && n.t == steps.back()) continue;  // a zero-time last move: same pose
+      poses.push_back(poseOf(n));
+      steps.push_back(n.t);
+    }
+    return pathThrough(poses, steps);
+  }
+
+ private:
+  friend class JointSearch;
+
+  /// The path through @p poses at time steps @p steps (non-decreasing), consecutive moves of
+  /// one velocity and turn rate merged (a turn per segment below pi, PosePath's limit).
+  PosePath pathThrough(const std::vector<Pose2>& poses, const std::vector<long>& stepOf) const {
+    std::vector<Pose2> w;
+    std::vector<long> steps;
+    for (std::size_t m = 0; m < poses.size(); ++m) {
+      const Pose2& p = poses[m];
+      const long t = stepOf[m];
+      if (!steps.empty() && t == steps.back()) continue;  // a zero-time last move: same pose
       if (w.size() >= 2) {
         const std::size_t k = w.size() - 1;
         const double dPrev = static_cast<double>(steps[k] - steps[k - 1]);
-        const double dNew = static_cast<double>(n.t - steps[k]);
+        const double dNew = static_cast<double>(t - steps[k]);
         const Vec2 vPrev = (w[k].position() - w[k - 1].position()) / dPrev;
         const Vec2 vNew = (p.position() - w[k].position()) / dNew;
         const double wPrev = (w[k].yaw - w[k - 1].yaw) / dPrev;
@@ -366,12 +428,12 @@ class PartSearch {
                           std::abs(p.yaw - w[k - 1].yaw) < 3.0;
         if (same) {
           w[k] = p;
-          steps[k] = n.t;
+          steps[k] = t;
           continue;
         }
       }
       w.push_back(p);
-      steps.push_back(n.t);
+      steps.push_back(t);
     }
     if (w.size() == 1) {  // never moved: hold the start for one step
       w.push_back(w.front());
@@ -383,7 +445,6 @@ class PartSearch {
     return PosePath(std::move(w), std::move(times));
   }
 
- private:
   struct Node {
     int i, j;    ///< position on the lattice, steps from the start
     int k;       ///< heading steps from the start's (unwrapped); the goal: the last node's
@@ -598,6 +659,415 @@ class PartSearch {
   /// gapTo() at lattice states, one map per reservation.
   mutable std::vector<std::unordered_map<Key, double, KeyHash>> gaps_;
   mutable long exactGaps_ = 0;  ///< shapeGap() calls
+  long expansions_ = 0;
+  int goalNode_ = -1;
+};
+
+/// The joint repair (the file comment): two parts' space-time A* over their joint lattice
+/// state, around a set of reservations of the other parts. A joint move is one move of each
+/// part (one of its lattice moves, the move onto or off its exact goal, or staying), both
+/// lasting the longer one's time steps (the shorter stretched: slower, within the caps); both
+/// staying is a wait of one time step, only until the world is static. Cost: time until both
+/// rest at their goals; heuristic: the larger of the two parts' own (a lower bound of both).
+/// With no reservation the world is static from the start: states are keyed without time and
+/// an exhausted search proves that the pair has no joint path on its lattices.
+class JointSearch {
+ public:
+  using Outcome = PartSearch::Outcome;
+
+  JointSearch(const PlanPart& a, const PlanPart& b, const MultiPartPlanOptions& o,
+              const std::vector<PlanReservation>& reserved)
+      : o_(o), a_(a, o, reserved), b_(b, o, reserved), reserved_(!reserved.empty()) {
+    staticStep_ = a_.staticStep_;
+    nearGoal(a_, nearGoal_[0]);
+    nearGoal(b_, nearGoal_[1]);
+    buildLattice(0);
+    buildLattice(1);
+  }
+
+  /// Runs the search with at most @p budget expansions.
+  Outcome run(long budget) {
+    nodes_.clear();
+    open_ = {};
+    seen_.clear();
+    const Node root{{PartState{0, 0, 0, false}, PartState{0, 0, 0, false}}, 0, -1};
+    nodes_.push_back(root);
+    seen_.emplace(keyOf(root), Seen{0, false});
+    open_.push(Entry{heuristic(root), 0, 0});
+    while (!open_.empty()) {
+      const Entry e = open_.top();
+      open_.pop();
+      const Node n = nodes_[static_cast<std::size_t>(e.id)];
+      Seen& seen = seen_[keyOf(n)];
+      if (seen.closed) continue;  // reached as early by another way
+      if (expansions_ >= budget) return Outcome::kBudget;
+      ++expansions_;
+      seen.closed = true;
+      if (n.s[0].goal && n.s[1].goal) {
+        const long until = std::max(n.t, staticStep_);
+        if (!reserved_ ||
+            (a_.sweepFree(poseOf(0, n.s[0]), 0.0, Vec2::Zero(), n.t, until, nullptr, nullptr) &&
+             b_.sweepFree(poseOf(1, n.s[1]), 0.0, Vec2::Zero(), n.t, until, nullptr, nullptr))) {
+          goalNode_ = e.id;
+          return Outcome::kFound;
+        }
+      }
+      expand(e.id);
+    }
+    return Outcome::kExhausted;
+  }
+
+  long expansions() const { return expansions_; }
+  long exactGaps() const { return exactGaps_ + a_.exactGaps() + b_.exactGaps(); }
+
+  /// Part @p which's (0: a, 1: b) path of the found joint path, from startTime; a part that
+  /// arrives first ends there (it rests at its goal while the other goes on).
+  PosePath path(int which) const {
+    const PartSearch& ps = which == 0 ? a_ : b_;
+    std::vector<int> chain;
+    for (int id = goalNode_; id >= 0; id = nodes_[static_cast<std::size_t>(id)].parent)
+      chain.push_back(id);
+    std::reverse(chain.begin(), chain.end());
+    std::vector<Pose2> poses;
+    std::vector<long> steps;
+    for (int id : chain) {
+      const Node& n = nodes_[static_cast<std::size_t>(id)];
+      poses.push_back(poseOf(which, n.s[which]));
+      steps.push_back(n.t);
+    }
+    // Resting at the goal to the end adds nothing: end at the arrival.
+    while (poses.size() > 1 && samePose(poses[poses.size() - 1], poses[poses.size() - 2])) {
+      poses.pop_back();
+      steps.pop_back();
+    }
+    return ps.pathThrough(poses, steps);
+  }
+
+ private:
+  /// One part's lattice state: as PartSearch's nodes (the goal: the exact goal pose, with the
+  /// heading equivalent nearest the lattice heading k it was entered from).
+  struct PartState {
+    int i, j, k;
+    bool goal;
+  };
+  struct Node {
+    PartState s[2];
+    long t;
+    int parent;
+  };
+  /// One part's move: where to, and its own fewest time steps (0: staying, or onto a goal
+  /// it already is on).
+  struct Move {
+    PartState to;
+    long steps;
+  };
+  struct Entry {
+    double f;
+    long g;
+    int id;
+    bool operator<(const Entry& b) const {
+      if (f != b.f) return f > b.f;
+      if (g != b.g) return g < b.g;
+      return id > b.id;
+    }
+  };
+  /// A joint state: the two parts' dense state indices (Lattice) in one number, and the
+  /// time step (capped at the static step).
+  struct Key {
+    std::uint64_t state;
+    long t;
+    bool operator==(const Key& b) const { return state == b.state && t == b.t; }
+  };
+  /// One part's lattice states, dense: positions over its region's box, headings up to its
+  /// symmetry, then its goal; and each state's time steps to the goal alone (the heuristic).
+  struct Lattice {
+    int i0 = 0, j0 = 0, ni = 0, nj = 0, period = 1;
+    std::vector<long> toGo;  ///< kUnreached: the goal cannot be reached from there, even alone
+    std::size_t goal() const { return toGo.size() - 1; }
+  };
+  static constexpr long kUnreached = std::numeric_limits<long>::max();
+  /// A state found: its earliest time step so far, and whether it was expanded.
+  struct Seen {
+    long t;
+    bool closed;
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& key) const {
+      std::uint64_t h = key.state * 0x9E3779B97F4A7C15ULL;
+      h ^= static_cast<std::uint64_t>(key.t) * 0xC2B2AE3D27D4EB4FULL;
+      return static_cast<std::size_t>(h ^ (h >> 31));
+    }
+  };
+
+  static bool samePose(const Pose2& a, const Pose2& b) {
+    return a.x == b.x && a.y == b.y && a.yaw == b.yaw;
+  }
+
+  const PartSearch& part(int which) const { return which == 0 ? a_ : b_; }
+  PartSearch& part(int which) { return which == 0 ? a_ : b_; }
+
+  static PartSearch::Node single(const PartState& s) {
+    return PartSearch::Node{s.i, s.j, s.k, 0, -1, s.goal};
+  }
+  Pose2 poseOf(int which, const PartState& s) const { return part(which).poseOf(single(s)); }
+
+  /// Part @p which's state @p s in its Lattice (every state the search makes lies in its
+  /// region, so in the box).
+  std::size_t indexOf(int which, const PartState& s) const {
+    const Lattice& l = lattice_[which];
+    if (s.goal) return l.goal();
+    const int k = ((s.k % l.period) + l.period) % l.period;
+    const auto cell = static_cast<std::size_t>(s.j - l.j0) * static_cast<std::size_t>(l.ni) +
+                      static_cast<std::size_t>(s.i - l.i0);
+    return cell * static_cast<std::size_t>(l.period) + static_cast<std::size_t>(k);
+  }
+
+  Key keyOf(const Node& n) const {
+    const std::uint64_t a = indexOf(0, n.s[0]);
+    const std::uint64_t b = indexOf(1, n.s[1]);
+    return Key{a * lattice_[1].toGo.size() + b, std::min(n.t, staticStep_)};
+  }
+
+  /// The larger of the two parts' time steps to their goals alone: a lower bound of the
+  /// pair's (each part's own is, and a joint move lasts at least either part's move).
+  double heuristic(const Node& n) const {
+    const long a = lattice_[0].toGo[indexOf(0, n.s[0])];
+    const long b = lattice_[1].toGo[indexOf(1, n.s[1])];
+    return static_cast<double>(std::max(a, b));
+  }
+
+  /// Part @p which's Lattice: the box, and Dijkstra's time steps to the goal from every state
+  /// over its own moves (which go both ways at the same cost: from the goal outwards).
+  void buildLattice(int which) {
+    PartSearch& ps = part(which);
+    Lattice& l = lattice_[which];
+    const double h = o_.positionStep;
+    const Box2& box = ps.part_.region.box();
+    const Vec2 start = ps.part_.start.position();
+    l.i0 = static_cast<int>(std::floor((box.min().x() - start.x()) / h)) - 1;
+    l.j0 = static_cast<int>(std::floor((box.min().y() - start.y()) / h)) - 1;
+    l.ni = static_cast<int>(std::ceil((box.max().x() - start.x()) / h)) + 2 - l.i0;
+    l.nj = static_cast<int>(std::ceil((box.max().y() - start.y()) / h)) + 2 - l.j0;
+    l.period = ps.keyPeriod_;
+    l.toGo.assign(static_cast<std::size_t>(l.ni) * static_cast<std::size_t>(l.nj) *
+                          static_cast<std::size_t>(l.period) +
+                      1,
+                  kUnreached);
+    // The goal entered from the lattice heading nearest the goal's: its moves off are to
+    // every state the goal move comes from.
+    const int kGoal =
+        ps.psi_ > 0.0
+            ? static_cast<int>(std::lround((ps.part_.goal.yaw - ps.part_.start.yaw) / ps.psi_))
+            : 0;
+    using Item = std::pair<long, std::size_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+    l.toGo[l.goal()] = 0;
+    open.emplace(0, l.goal());
+    std::vector<Move>& moves = moves_[which];
+    while (!open.empty()) {
+      const Item top = open.top();
+      open.pop();
+      if (top.first > l.toGo[top.second]) continue;
+      PartState s{0, 0, kGoal, true};
+      if (top.second != l.goal()) {
+        const auto per = static_cast<std::size_t>(l.period);
+        const std::size_t cell = top.second / per;
+        s = PartState{l.i0 + static_cast<int>(cell % static_cast<std::size_t>(l.ni)),
+                      l.j0 + static_cast<int>(cell / static_cast<std::size_t>(l.ni)),
+                      static_cast<int>(top.second % per), false};
+      }
+      movesOf(which, s, moves);
+      for (std::size_t m = 1; m < moves.size(); ++m) {
+        const std::size_t next = indexOf(which, moves[m].to);
+        const long cost = top.first + moves[m].steps;
+        if (cost < l.toGo[next]) {
+          l.toGo[next] = cost;
+          open.emplace(cost, next);
+        }
+      }
+    }
+  }
+
+  /// The lattice positions within two steps of @p ps's goal in x and in y (PartSearch's
+  /// last move, backwards: where a part leaves its goal for), in its region.
+  static void nearGoal(PartSearch& ps, std::vector<std::pair<int, int>>& out) {
+    const double h = ps.o_.positionStep;
+    const Vec2 d = ps.part_.goal.position() - ps.part_.start.position();
+    const int ci = static_cast<int>(std::lround(d.x() / h));
+    const int cj = static_cast<int>(std::lround(d.y() / h));
+    const double near = 2.0 * h * (1.0 + 1e-9);
+    for (int j = cj - 3; j <= cj + 3; ++j)
+      for (int i = ci - 3; i <= ci + 3; ++i) {
+        const Pose2 p = ps.latticePose(i, j, 0);
+        const Vec2 toGoal = ps.part_.goal.position() - p.position();
+        if (std::abs(toGoal.x()) <= near && std::abs(toGoal.y()) <= near &&
+            ps.inRegion(2 * i, 2 * j) && ps.part_.region.contains(p.position() + 0.5 * toGoal))
+          out.emplace_back(i, j);
+      }
+  }
+
+  /// Part @p which's moves out of @p s (the first: staying).
+  void movesOf(int which, const PartState& s, std::vector<Move>& out) {
+    out.clear();
+    out.push_back(Move{s, 0});
+    PartSearch& ps = part(which);
+    const double psi = ps.psi_;
+    if (!s.goal) {
+      const int turns = ps.headingCount_ > 1 ? 1 : 0;
+      for (int dk = -turns; dk <= turns; ++dk)
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int di = -1; di <= 1; ++di) {
+            if (di == 0 && dj == 0 && dk == 0) continue;
+            if (!ps.inRegion(2 * (s.i + di), 2 * (s.j + dj)) ||
+                !ps.inRegion(2 * s.i + di, 2 * s.j + dj))
+              continue;
+            const double distance = o_.positionStep * std::hypot(di, dj);
+            out.push_back(Move{PartState{s.i + di, s.j + dj, s.k + dk, false},
+                               ps.stepsFor(distance, dk * psi)});
+          }
+      const Pose2 here = ps.latticePose(s.i, s.j, s.k);
+      const Vec2 toGoal = ps.part_.goal.position() - here.position();
+      const double headingError = symmetricHeadingError(ps.part_.goal.yaw - here.yaw, ps.symmetry_);
+      const double near = 2.0 * o_.positionStep * (1.0 + 1e-9);
+      if (std::abs(toGoal.x()) <= near && std::abs(toGoal.y()) <= near &&
+          std::abs(headingError) <= psi * (1.0 + 1e-9) &&
+          ps.part_.region.contains(here.position() + 0.5 * toGoal)) {
+        const bool there = toGoal.squaredNorm() == 0.0 && headingError == 0.0;
+        out.push_back(Move{PartState{s.i, s.j, s.k, true},
+                           there ? 0 : ps.stepsFor(toGoal.norm(), headingError)});
+      }
+      return;
+    }
+    // Off the goal: to a lattice state it could have come from (the goal move backwards).
+    const Pose2 at = poseOf(which, s);
+    const int reach = ps.headingCount_ > 1 ? 2 : 0;
+    for (const auto& ij : nearGoal_[which])
+      for (int k = s.k - reach; k <= s.k + reach; ++k) {
+        const Pose2 p = ps.latticePose(ij.first, ij.second, k);
+        const double turn = p.yaw - at.yaw;
+        if (std::abs(turn) > psi * (1.0 + 1e-9)) continue;
+        const double distance = (p.position() - at.position()).norm();
+        if (distance == 0.0 && turn == 0.0) continue;  // the goal itself: a state apart
+        out.push_back(Move{PartState{ij.first, ij.second, k, false}, ps.stepsFor(distance, turn)});
+      }
+  }
+
+  /// Whether part @p which's move @p m from @p s, stretched to @p steps time steps from
+  /// @p step0, keeps the clearance from the reservations (PartSearch's sweep, its caches).
+  bool freeOfReserved(int which, const PartState& s, const Move& m, long step0, long steps) const {
+    const PartSearch& ps = part(which);
+    const Pose2 a = poseOf(which, s);
+    const Pose2 b = poseOf(which, m.to);
+    const PartSearch::Key from = ps.keyOf(PartSearch::Node{s.i, s.j, s.k, step0, -1, s.goal});
+    const PartSearch::Key to =
+        ps.keyOf(PartSearch::Node{m.to.i, m.to.j, m.to.k, step0 + steps, -1, m.to.goal});
+    return ps.sweepFree(a, b.yaw - a.yaw, b.position() - a.position(), step0, step0 + steps, &from,
+                        &to);
+  }
+
+  /// The gap between the two parts at joint state @p n (footprintGap()), cached per state: it
+  /// does not depend on time, and every move into a state ends with it.
+  double pairGap(const Node& n) {
+    Key key = keyOf(n);
+    key.t = 0;  // the same at every time
+    const auto it = pairGaps_.find(key);
+    if (it != pairGaps_.end()) return it->second;
+    const double g = footprintGap(a_.part_.footprint, poseOf(0, n.s[0]), b_.part_.footprint,
+                                  poseOf(1, n.s[1]), o_.clearance, exactGaps_);
+    pairGaps_.emplace(key, g);
+    return g;
+  }
+
+  /// Whether the two parts, moving linearly from @p a0, @p b0 to @p a1, @p b1 over time steps
+  /// @p step0 to @p step1 (gaps @p g0, @p g1 at the ends, both >= clearance), keep the
+  /// clearance from each other (the file comment's sweep, at the points' relative speed).
+  bool mutuallyFree(const Pose2& a0, const Pose2& a1, const Pose2& b0, const Pose2& b1, double g0,
+                    double g1, long step0, long step1) const {
+    const double c = o_.clearance;
+    const PlanarShape& fa = a_.part_.footprint;
+    const PlanarShape& fb = b_.part_.footprint;
+    if (step1 == step0) return true;
+    const double t0 = a_.timeOf(step0), t1 = a_.timeOf(step1);
+    const double duration = t1 - t0;
+    const Vec2 da = a1.position() - a0.position();
+    const Vec2 db = b1.position() - b0.position();
+    const double ta = a1.yaw - a0.yaw, tb = b1.yaw - b0.yaw;
+    // The points' relative speed: |v_a - v_b| + |omega_a| R_a + |omega_b| R_b (side by side,
+    // the same way, the gap hardly changes).
+    const double speed =
+        ((da - db).norm() + std::abs(ta) * a_.radius_ + std::abs(tb) * b_.radius_) / duration;
+    auto gapAt = [&](double t, const PartSearch::Key*) {
+      const double s = (t - t0) / duration;
+      return footprintGap(fa, Pose2(a0.position() + s * da, a0.yaw + s * ta), fb,
+                          Pose2(b0.position() + s * db, b0.yaw + s * tb), c, exactGaps_);
+    };
+    return a_.intervalFree(t0, g0, t1, g1, speed, 0.0, t1, gapAt);
+  }
+
+  void expand(int id) {
+    const Node n = nodes_[static_cast<std::size_t>(id)];
+    movesOf(0, n.s[0], moves_[0]);
+    movesOf(1, n.s[1], moves_[1]);
+    const Pose2 a0 = poseOf(0, n.s[0]);
+    const Pose2 b0 = poseOf(1, n.s[1]);
+    const double g0 = pairGap(n);
+    // Each part's move against the reservations, per stretched duration, computed once:
+    // -1 unknown, 0 conflict, 1 free.
+    long longest = 1;
+    for (const auto& ms : moves_)
+      for (const Move& m : ms)
+        longest = std::max(longest, m.steps);
+    const auto width = static_cast<std::size_t>(longest + 1);
+    for (int w = 0; w < 2; ++w)
+      reservedFree_[w].assign(moves_[w].size() * width, -1);
+    auto reservedOk = [&](int w, std::size_t m, long steps) {
+      if (!reserved_) return true;
+      signed char& known = reservedFree_[w][m * width + static_cast<std::size_t>(steps)];
+      if (known < 0) known = freeOfReserved(w, n.s[w], moves_[w][m], n.t, steps) ? 1 : 0;
+      return known == 1;
+    };
+    for (std::size_t ma = 0; ma < moves_[0].size(); ++ma)
+      for (std::size_t mb = 0; mb < moves_[1].size(); ++mb) {
+        const Move& a = moves_[0][ma];
+        const Move& b = moves_[1][mb];
+        long steps = std::max(a.steps, b.steps);
+        if (ma == 0 && mb == 0) {  // both stay: a wait, until the world is static
+          if (n.t >= staticStep_) continue;
+          steps = 1;
+        }
+        const Node m{{a.to, b.to}, n.t + steps, id};
+        const double h = heuristic(m);
+        if (h >= static_cast<double>(kUnreached)) continue;  // a part that cannot get home
+        const Key key = keyOf(m);
+        const auto known = seen_.find(key);
+        if (known != seen_.end() && (known->second.closed || known->second.t <= m.t)) continue;
+        const double g1 = pairGap(m);
+        if (g1 < o_.clearance) continue;
+        if (!reservedOk(0, ma, steps) || !reservedOk(1, mb, steps)) continue;
+        if (!mutuallyFree(a0, poseOf(0, a.to), b0, poseOf(1, b.to), g0, g1, n.t, m.t)) continue;
+        if (known != seen_.end())
+          known->second.t = m.t;
+        else
+          seen_.emplace(key, Seen{m.t, false});
+        nodes_.push_back(m);
+        const int next = static_cast<int>(nodes_.size()) - 1;
+        open_.push(Entry{static_cast<double>(m.t) + h, m.t, next});
+      }
+  }
+
+  const MultiPartPlanOptions& o_;
+  PartSearch a_, b_;       ///< each part's lattice, caches and sweep against the reservations
+  bool reserved_ = false;  ///< any reservation at all (none: the pair alone, a static world)
+  long staticStep_ = 0;
+  std::vector<std::pair<int, int>> nearGoal_[2];
+  Lattice lattice_[2];
+  std::vector<Move> moves_[2];                ///< per expansion, reused
+  std::vector<signed char> reservedFree_[2];  ///< per expansion, reused
+  std::vector<Node> nodes_;
+  std::priority_queue<Entry> open_;
+  std::unordered_map<Key, Seen, KeyHash> seen_;
+  std::unordered_map<Key, double, KeyHash> pairGaps_;  ///< pairGap() per state (time 0)
+  mutable long exactGaps_ = 0;
   long expansions_ = 0;
   int goalNode_ = -1;
 };
@@ -828,6 +1298,67 @@ inline bool stepAside(const std::vector<PlanPart>& parts, const MultiPartPlanOpt
   return false;
 }
 
+/// The joint repair (the file comment): part order[@p p], which found no path around the
+/// parts before it (@p paths, in priority order) and no step-aside, is searched jointly
+/// (JointSearch) with an earlier part order[q] whose path its path alone (@p aloneK) crosses
+/// (if none does: each earlier part, highest priority first), around the paths of every other
+/// earlier part. On success paths[q] holds order[q]'s new path and the part's own is at the
+/// back. @p blocker: the last order[q] tried (-1: none); @p proven: an exhausted search had
+/// no other part around (the pair alone on the array: no joint path on the lattice).
+/// @return kFound, or kBudget if a search ran out of its budget, else kExhausted.
+inline PartSearch::Outcome jointRepair(const std::vector<PlanPart>& parts,
+                                       const MultiPartPlanOptions& o, const std::vector<int>& order,
+                                       std::size_t p, const PosePath& aloneK,
+                                       std::vector<PosePath>& paths, long& left,
+                                       MultiPartPlan& plan, int& blocker, bool& proven) {
+  const auto k = static_cast<std::size_t>(order[p]);
+  std::vector<std::size_t> candidates;
+  for (std::size_t q = 0; q < p; ++q) {
+    long gaps = 0;
+    if (!pathsKeepClearance(parts[k].footprint, aloneK,
+                            parts[static_cast<std::size_t>(order[q])].footprint, paths[q], o, gaps))
+      candidates.push_back(q);
+  }
+  if (candidates.empty())
+    for (std::size_t q = 0; q < p; ++q)
+      candidates.push_back(q);
+  auto outcome = PartSearch::Outcome::kExhausted;
+  blocker = -1;
+  proven = false;
+  std::vector<PlanReservation> reserved;
+  reserved.reserve(p);
+  const std::size_t tries = 2;  // joint searches at most (each costs up to its budget)
+  if (candidates.size() > tries) candidates.resize(tries);
+  for (std::size_t q : candidates) {
+    if (left <= 0) return PartSearch::Outcome::kBudget;
+    const auto j = static_cast<std::size_t>(order[q]);
+    blocker = static_cast<int>(j);
+    reserved.clear();
+    for (std::size_t r = 0; r < p; ++r)
+      if (r != q) {
+        const PlanarShape& shape = parts[static_cast<std::size_t>(order[r])].footprint;
+        reserved.push_back(PlanReservation{&shape, &paths[r], pointSpeedOf(shape, paths[r])});
+      }
+    JointSearch search(parts[j], parts[k], o, reserved);
+    const auto found = search.run(std::min(o.maxJointExpansions, left));
+    left -= search.expansions();
+    plan.expansions += search.expansions();
+    plan.shapeGaps += search.exactGaps();
+    if (found == PartSearch::Outcome::kFound) {
+      paths[q] = search.path(0);
+      paths.push_back(search.path(1));
+      ++plan.jointRepairs;
+      return found;
+    }
+    if (found == PartSearch::Outcome::kBudget) outcome = found;
+    if (found == PartSearch::Outcome::kExhausted && reserved.empty()) {
+      proven = true;
+      return found;
+    }
+  }
+  return outcome;
+}
+
 inline void checkPlanInput(const std::vector<PlanPart>& parts, const MultiPartPlanOptions& o,
                            const char* where) {
   DELTAARRAY_CHECK(!parts.empty(), where << ": expected at least one part, got none");
@@ -855,6 +1386,9 @@ inline void checkPlanInput(const std::vector<PlanPart>& parts, const MultiPartPl
                                                  << o.maxExpansionsTotal);
   DELTAARRAY_CHECK(o.maxParkings >= 0,
                    where << ": options.maxParkings must be >= 0, got " << o.maxParkings);
+  DELTAARRAY_CHECK(
+      o.maxJointExpansions >= 0,
+      where << ": options.maxJointExpansions must be >= 0, got " << o.maxJointExpansions);
   DELTAARRAY_CHECK(o.maxRestarts >= -1,
                    where << ": options.maxRestarts must be >= 0 (or -1: the number of parts), got "
                          << o.maxRestarts);
@@ -900,21 +1434,23 @@ inline MultiPartPlan checkLayout(const std::vector<PlanPart>& parts, double clea
 }  // namespace detail
 
 /// Conflict-free paths for @p parts (the file comment: prioritized planning over space-time
-/// reservations with the step-aside repair). Every path keeps each
+/// reservations with the step-aside and joint repairs). Every path keeps each
 /// footprint's centre in its part's region, |v| <= options.maxLinearSpeed and |omega| <=
 /// options.maxAngularSpeed (PosePath::maxLinearSpeed(), maxAngularSpeed()), and every pair of
 /// footprints at least options.clearance - options.sweptTolerance apart at every instant (the
 /// arrived ones at their goals for ever); each path ends at its part's exact goal position and a
 /// heading equivalent to its goal's under the footprint's symmetry. An unplannable task is a
 /// status, never an exception or a hang: kInfeasibleStart / kInfeasibleGoal from the layout,
-/// kBudget when a search ran out of expansions (per part or in total), kDeadlock when every order
-/// tried left a part with no path; MultiPartPlan::part and message name the part.
+/// kBudget when a search ran out of expansions (per part, per joint search or in total),
+/// kInfeasiblePair when the complete joint search of two parts with no other part around
+/// exhausted (no plan exists on the lattice), kDeadlock when every order tried left a part with
+/// no path; MultiPartPlan::part and message name the part.
 /// @param parts footprints, starts, goals and regions.
 /// @param options clearance, caps, lattice, budgets, order, start time.
 /// @throws invalid_argument naming planMultiPart for no parts, a non-finite start or goal or
 ///   one outside the position range, a negative clearance, a speed, step or tolerance that is
 ///   not > 0, a heading step above pi / 2, a budget that is not > 0, maxRestarts < -1,
-///   maxParkings < 0, or a start time outside the time range
+///   maxParkings < 0, maxJointExpansions < 0, or a start time outside the time range
 ///   (core/ranges.hpp).
 inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
                                    const MultiPartPlanOptions& options) {
@@ -925,15 +1461,21 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
   if (!plan.solved()) return plan;
   long left = options.maxExpansionsTotal;
   auto budgetFor = [&] { return std::min(options.maxExpansionsPerPart, left); };
+  // blocker: the part of the last joint repair tried (-1: none).
   auto failure = [&](detail::PartSearch::Outcome outcome, std::size_t k, bool alone,
-                     std::size_t earlier) {
+                     std::size_t earlier, int blocker) {
     std::ostringstream m;
     m << "part " << k;
     if (outcome == detail::PartSearch::Outcome::kBudget) {
       plan.status = PlanStatus::kBudget;
-      m << ": no path within " << (left <= 0 ? "the plan's total budget of " : "its budget of ")
-        << (left <= 0 ? options.maxExpansionsTotal : options.maxExpansionsPerPart) << " expansions"
-        << (alone ? " (planned alone)" : "");
+      m << ": no path within " << (left <= 0 ? "the plan's total budget of " : "its budget of ");
+      if (left <= 0)
+        m << options.maxExpansionsTotal << " expansions";
+      else if (blocker >= 0)
+        m << options.maxJointExpansions << " expansions of its joint search with part " << blocker;
+      else
+        m << options.maxExpansionsPerPart << " expansions";
+      m << (alone ? " (planned alone)" : "");
     } else if (alone) {
       plan.status = PlanStatus::kInfeasibleGoal;
       m << ": its goal " << parts[k].goal << " cannot be reached from its start " << parts[k].start
@@ -959,7 +1501,7 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
     plan.expansions += search.expansions();
     plan.shapeGaps += search.exactGaps();
     if (outcome != detail::PartSearch::Outcome::kFound) {
-      failure(outcome, k, true, 0);
+      failure(outcome, k, true, 0, -1);
       return plan;
     }
     alone.push_back(search.path());
@@ -980,6 +1522,16 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
     order = detail::dependencyOrder(parts, alone, order, options);
 
   const int maxRestarts = options.maxRestarts < 0 ? static_cast<int>(n) : options.maxRestarts;
+  using Outcome = detail::PartSearch::Outcome;
+  auto infeasiblePair = [&](std::size_t k, int blocker) {
+    plan.status = PlanStatus::kInfeasiblePair;
+    plan.part = static_cast<int>(k);
+    std::ostringstream m;
+    m << "part " << k << " and part " << blocker
+      << " cannot reach their goals together on the lattice, even with no other part on "
+         "the array (their complete joint search exhausted)";
+    plan.message = m.str();
+  };
   for (;;) {
     plan.order = order;
     std::vector<PosePath> paths;  // in priority order
@@ -994,12 +1546,25 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
       left -= search.expansions();
       plan.expansions += search.expansions();
       plan.shapeGaps += search.exactGaps();
-      if (outcome == detail::PartSearch::Outcome::kExhausted && options.maxParkings > 0 &&
+      Outcome repair = outcome;
+      int blocker = -1;
+      bool proven = false;
+      if (outcome == Outcome::kExhausted && options.maxParkings > 0 &&
           detail::stepAside(parts, options, order, p, alone[k], paths, left, plan)) {
         // paths before p may have changed: point the reservations at them again below
-      } else if (outcome != detail::PartSearch::Outcome::kFound) {
-        failure(outcome, k, false, p);
+      } else if (outcome == Outcome::kExhausted && options.maxJointExpansions > 0 &&
+                 (repair = detail::jointRepair(parts, options, order, p, alone[k], paths, left,
+                                               plan, blocker, proven)) == Outcome::kFound) {
+        // the blocker's path changed: as after a step-aside
+      } else if (outcome != Outcome::kFound) {
+        if (proven) {
+          infeasiblePair(k, blocker);
+          return plan;
+        }
+        failure(repair, k, false, p, blocker);
         failed = p;
+        // Two parts: the joint search was complete; no other order can do better.
+        if (n == 2 && blocker >= 0) return plan;
         break;
       } else {
         paths.push_back(search.path());
@@ -1025,10 +1590,28 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
       }
       return plan;
     }
-    if (failed == 0 || plan.restarts >= maxRestarts || left <= 0) return plan;
-    // Re-prioritize: the part that failed goes first.
+    if (failed == 0 || plan.restarts >= maxRestarts || left <= 0) {
+      // A deadlock of three or more parts: is it one pair's, with no other part at all? The
+      // failed part with each other one alone (complete): an exhausted search is a proof.
+      if (plan.status != PlanStatus::kDeadlock || options.maxJointExpansions == 0) return plan;
+      const auto k = static_cast<std::size_t>(plan.part);
+      for (std::size_t j = 0; j < n && left > 0; ++j) {
+        if (j == k) continue;
+        detail::JointSearch joint(parts[j], parts[k], options, none);
+        const auto found = joint.run(std::min(options.maxJointExpansions, left));
+        left -= joint.expansions();
+        plan.expansions += joint.expansions();
+        plan.shapeGaps += joint.exactGaps();
+        if (found == Outcome::kExhausted) {
+          infeasiblePair(k, static_cast<int>(j));
+          break;
+        }
+      }
+      return plan;
+    }
     const int k = order[failed];
     order.erase(order.begin() + static_cast<long>(failed));
+    // Re-prioritize: the part that failed goes first.
     order.insert(order.begin(), k);
     ++plan.restarts;
   }
