@@ -289,8 +289,7 @@ TEST(MultiPartPlan, AJointSearchOutOfBudgetIsAStatusNamingThePart) {
   ASSERT_GE(plan.part, 0);
   EXPECT_NE(plan.message.find("part " + std::to_string(plan.part)), std::string::npos)
       << plan.message;
-  EXPECT_NE(plan.message.find("20 expansions of its joint search"), std::string::npos)
-      << plan.message;
+  EXPECT_NE(plan.message.find("its joint search with part"), std::string::npos) << plan.message;
   EXPECT_EQ(plan.jointRepairs, 0);
   // Two parts: one joint search is the whole answer, not repeated in the other order.
   EXPECT_EQ(plan.restarts, 0);

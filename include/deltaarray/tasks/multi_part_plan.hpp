@@ -57,10 +57,16 @@
 /// PlanStatus::kInfeasiblePair, not a deadlock. Complete for two parts; for three or more it
 /// is not: the other parts' paths stay fixed and only pairs merge, so three parts that must
 /// all move at once stay a deadlock. Budgeted (MultiPartPlanOptions::maxJointExpansions per
-/// search, counted in the plan's total; a joint expansion tries some 28 x 28 joint moves,
-/// tens of single-part expansions' time); kBudget names the failed part and its blocker.
+/// pair alone, a tenth of it around other parts, counted in the plan's total; a joint
+/// expansion tries some 28 x 28 joint moves, tens of single-part expansions' time); kBudget
+/// names the failed part and its blocker.
 /// Deterministic (ties by insertion order); the per-expansion move lists and sweep memos are
-/// reused, the node store and hash maps grow as the single search's do.
+/// reused, the node store and hash maps grow as the single search's do. Measured
+/// (`many_parts --plan-only --threads 1`, seed 1, 20 tasks a scenario, clang 14 -O3 on one
+/// core of the shared 2-core AMD EPYC; docs/design.md, "Planning"): solved 8 -> 18 of 20 on
+/// the 8x8 array with 2 parts (the other 2 proven infeasible on the lattice), 6 -> 10 with 3,
+/// 18 -> 18 on the 16x16 array with 4, 0 -> 0 with 8; plan time median 0.22 / 0.28 / 0.88 /
+/// 10 s, the newly solved tasks' makespan ratios up to 1.9.
 ///
 /// **The lattice**, per part, anchored at its start: positions start + h (i, j) for the
 /// position step h; headings start.yaw + k psi for the heading step psi rounded so that a
@@ -235,8 +241,9 @@ struct MultiPartPlanOptions {
   /// Parking poses a part that found no path tries per earlier part in its way (>= 0; the
   /// file comment's step-aside repair); 0: no repair.
   int maxParkings = 4;
-  /// Expansions of one joint search of two parts (>= 0; the file comment's joint repair,
-  /// tried where the step-aside fails); 0: no joint repair. Each joint expansion tries up to
+  /// Expansions of one joint search of two parts alone (>= 0; the file comment's joint
+  /// repair, tried where the step-aside fails), a tenth of it around other parts; 0: no joint
+  /// repair. Each joint expansion tries up to
   /// 28 x 28 joint moves (more at a goal): it costs tens of single-part expansions.
   long maxJointExpansions = 50000;
   double startTime = 0.0;  ///< s: the paths start here (the controller's time)
@@ -1298,6 +1305,15 @@ inline bool stepAside(const std::vector<PlanPart>& parts, const MultiPartPlanOpt
   return false;
 }
 
+/// The expansions of one joint search: options.maxJointExpansions for a pair alone, a tenth of
+/// it (at least 1) @p around other parts (their arrivals put time into the joint states: the
+/// search rarely ends within the full budget there, and each expansion sweeps against every
+/// other part; measured on many_parts' 16 x 16 four-part tasks: a failed search of 50 000
+/// expansions took 25 s).
+inline long jointBudget(const MultiPartPlanOptions& o, bool around) {
+  return around ? std::max(1L, o.maxJointExpansions / 10) : o.maxJointExpansions;
+}
+
 /// The joint repair (the file comment): part order[@p p], which found no path around the
 /// parts before it (@p paths, in priority order) and no step-aside, is searched jointly
 /// (JointSearch) with an earlier part order[q] whose path its path alone (@p aloneK) crosses
@@ -1340,7 +1356,7 @@ inline PartSearch::Outcome jointRepair(const std::vector<PlanPart>& parts,
         reserved.push_back(PlanReservation{&shape, &paths[r], pointSpeedOf(shape, paths[r])});
       }
     JointSearch search(parts[j], parts[k], o, reserved);
-    const auto found = search.run(std::min(o.maxJointExpansions, left));
+    const auto found = search.run(std::min(jointBudget(o, !reserved.empty()), left));
     left -= search.expansions();
     plan.expansions += search.expansions();
     plan.shapeGaps += search.exactGaps();
@@ -1468,13 +1484,15 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
     m << "part " << k;
     if (outcome == detail::PartSearch::Outcome::kBudget) {
       plan.status = PlanStatus::kBudget;
-      m << ": no path within " << (left <= 0 ? "the plan's total budget of " : "its budget of ");
       if (left <= 0)
-        m << options.maxExpansionsTotal << " expansions";
+        m << ": no path within the plan's total budget of " << options.maxExpansionsTotal
+          << " expansions";
       else if (blocker >= 0)
-        m << options.maxJointExpansions << " expansions of its joint search with part " << blocker;
+        m << ": no path within the budget of its joint search with part " << blocker
+          << " (options.maxJointExpansions = " << options.maxJointExpansions
+          << ", a tenth around other parts)";
       else
-        m << options.maxExpansionsPerPart << " expansions";
+        m << ": no path within its budget of " << options.maxExpansionsPerPart << " expansions";
       m << (alone ? " (planned alone)" : "");
     } else if (alone) {
       plan.status = PlanStatus::kInfeasibleGoal;
