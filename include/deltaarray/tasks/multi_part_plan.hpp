@@ -227,8 +227,12 @@ struct MultiPartPlanOptions {
   /// eta, m (> 0): the plan keeps every gap >= clearance - eta at every instant (the file
   /// comment); smaller costs more shapeGap() samples where parts pass close.
   double sweptTolerance = 0.5e-3;
-  /// A* node expansions of one search (> 0). Memory grows with it: about 0.7 kB an
-  /// expansion (the lazy sweeps keep every state found; 68 MB peak at 100 000, measured).
+  /// A* node expansions of one search (> 0), counting the states whose move in failed its
+  /// lazy sweep (most of them where a part waits beside an earlier one: measured on a 16 x 16
+  /// four-part task, 10 000-33 000 states closed in 100 000 expansions). Memory grows with
+  /// it: about 0.7 kB an expansion (the lazy sweeps keep every state found; 68 MB peak at
+  /// 100 000, measured). 200 000 solved fewer of many_parts' 16 x 16 four-part tasks (16
+  /// against 18 of 20: the plan's total is spent sooner; docs/design.md).
   long maxExpansionsPerPart = 100000;
   /// Expansions of the whole plan (> 0): the searches alone, every part, every restart.
   long maxExpansionsTotal = 2000000;
