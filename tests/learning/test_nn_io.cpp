@@ -4,6 +4,7 @@
 
 #include "test_support.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <functional>
@@ -162,6 +163,32 @@ TEST(ModelIo, WrongShapeIsAClearError) {
               (InverseModel<8, 8>::load(is2));
             }).find("must map 2 inputs to 128 outputs, got 2 -> 32"),
             std::string::npos);
+}
+
+// Issue 29: a goal outside the region the model was trained on is flagged, and a model that
+// does not know its region (loaded from a file) says so instead of answering.
+TEST(ModelIo, GoalsOutsideTheTrainedRegionAreFlagged) {
+  auto model = InverseModel<4, 4>::mlp(1);
+  Eigen::MatrixXd goals(2, 3);
+  goals << 0.00, 0.10, 0.05, 0.02, 0.04, 0.08;
+  const Eigen::MatrixXd fields = Eigen::MatrixXd::Zero(InverseModel<4, 4>::kOutputs, 3);
+  Adam adam(AdamOptions{1e-3});
+  TrainOptions train;
+  train.epochs = 1;
+  expectInvalid([&] { (void)model.extrapolates(deltaarray::Vec2(0.05, 0.05)); },
+                "InverseModel::extrapolates: the model has no trained region");
+  model.fit(goals, fields, adam, train);
+  EXPECT_FALSE(model.extrapolates(deltaarray::Vec2(0.05, 0.05)));
+  EXPECT_FALSE(model.extrapolates(deltaarray::Vec2(0.10, 0.08)));  // the box's corner
+  EXPECT_TRUE(model.extrapolates(deltaarray::Vec2(0.101, 0.05)));
+  EXPECT_TRUE(model.extrapolates(deltaarray::Vec2(0.05, 0.019)));
+  expectInvalid([&] { (void)model.extrapolates(deltaarray::Vec2(std::nan(""), 0.05)); },
+                "InverseModel::extrapolates: goal must be finite");
+  std::stringstream file;
+  model.save(file);
+  const auto back = InverseModel<4, 4>::load(file);
+  expectInvalid([&] { (void)back.extrapolates(deltaarray::Vec2(0.05, 0.05)); },
+                "loaded from a file");
 }
 
 TEST(ModelIo, TruncatedFilesAreRejectedAtEveryLength) {

@@ -144,8 +144,25 @@ class InverseModel {
                      "InverseModel::fit: goals must be 2 x N with N >= 1, got "
                          << goals.rows() << " x " << goals.cols());
     std_.fit(goals);
+    regionMin_ = goals.rowwise().minCoeff();
+    regionMax_ = goals.rowwise().maxCoeff();
+    hasRegion_ = true;
     const Eigen::MatrixXd z = std_.transform(goals);
     return nn::fit(net_, optimizer, z, fields, options);
+  }
+
+  /// Whether @p goal (m) lies outside the region the model was trained on, the box of the
+  /// goals of the last fit() (per coordinate, their minimum to their maximum): a prediction
+  /// there is the network's extrapolation, not a fit, and is to be flagged or refused.
+  /// @throws invalid_argument for a non-finite goal, or for a model without a trained region
+  ///   (never fitted, or loaded: a model file holds the network, not its training data).
+  bool extrapolates(const Vec2& goal) const {
+    checkAllFinite(goal, "InverseModel::extrapolates", "goal");
+    DELTAARRAY_CHECK(hasRegion_,
+                     "InverseModel::extrapolates: the model has no trained region "
+                     "(it was not fitted here, e.g. loaded from a file); fit it, or "
+                     "check goals against the training data's bounds");
+    return (goal.array() < regionMin_.array()).any() || (goal.array() > regionMax_.array()).any();
   }
 
   /// Predicts the field for @p goal (m) into @p vx, @p vy.
@@ -244,6 +261,9 @@ class InverseModel {
   Sequential net_;
   Standardizer std_;
   Eigen::MatrixXd input_;
+  Vec2 regionMin_ = Vec2::Zero();  // box of the training goals (extrapolates())
+  Vec2 regionMax_ = Vec2::Zero();
+  bool hasRegion_ = false;
 };
 
 // Definitions: inline in the header-only mode, compiled once into
