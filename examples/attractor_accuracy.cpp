@@ -549,6 +549,12 @@ Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
       }
       diagnosis["extrapolated_" + std::string(kPolicyName[p])] = extrapolated;
     }
+    for (int m = 0; m < kModels; ++m) {  // the paper's networks: goals beyond their data
+      int extrapolated = 0;
+      for (const da::TranslationTask& t : x.tasks)
+        extrapolated += models[m].extrapolates(t.goal) ? 1 : 0;
+      diagnosis["extrapolated_" + std::string(kPolicyName[kMlp + m])] = extrapolated;
+    }
     summary["diagnosis_" + scene] = diagnosis;
     // Evaluation of every policy on the same tasks.
     auto feedbackWorkers =
