@@ -61,6 +61,10 @@
 /// replace the exact distance where they already exceed c. Moves are checked lazily, when
 /// A* expands the state they lead to (most states found are never expanded).
 ///
+/// **Streams.** planPartAround() plans one part around fixed reservations (the parts already
+/// moving keep their paths): a newly fed part of a stream, or one part re-planned around all
+/// the others; either keeps a conflict-free set so (examples/many_parts.cpp's sorting).
+///
 /// **Re-planning.** A part that falls behind its plan by more than a bound (its
 /// PathTracker::error() at the controller's time) makes the caller re-plan every part from
 /// the measured poses at that time: replanMultiPart() (planMultiPart() with the starts
@@ -1054,6 +1058,81 @@ inline MultiPartPlan replanMultiPart(std::vector<PlanPart> parts, const std::vec
   }
   options.startTime = t;
   return planMultiPart(parts, options);
+}
+
+/// A part already planned, as a later part sees it (planPartAround()): its footprint and its
+/// path, resting at the path's end pose after its end.
+struct ReservedPart {
+  PlanarShape footprint;  ///< body frame at its centroid (ObjectSpec::footprintShape())
+  PosePath path;          ///< its plan, in the controller's time
+};
+
+/// A stream's step of prioritized planning (a newly fed part planned around the parts already
+/// moving, whose paths stay as they are): @p part planned by the same space-time A* as
+/// planMultiPart() (one search, no restart or step-aside: the others are fixed) around
+/// @p reserved, from options.startTime. Since every reserved path is kept and the new one
+/// keeps options.clearance from each at every instant (within options.sweptTolerance), a set
+/// of paths conflict-free before stays so with it; re-planning one part of such a set around
+/// all the others keeps it so too. A reserved part rests at its path's end for ever: a part
+/// that leaves the array (taken off at an exit) is given a path that ends off it.
+/// @param part footprint, start, goal and region of the new part.
+/// @param reserved the parts already planned (their paths may start before startTime).
+/// @param options clearance, caps, lattice, options.maxExpansionsPerPart as the budget, start
+///   time (maxExpansionsTotal, order, maxRestarts and maxParkings are not used).
+/// @return kSolved with one path; kInfeasibleStart for a start outside the region or closer
+///   than the clearance to a reserved part at the start time; kInfeasibleGoal for a goal
+///   outside the region; kBudget, or kDeadlock when no path exists around the reservations
+///   (on the lattice); part 0 and a message naming the reserved part or the budget.
+/// @throws invalid_argument naming planPartAround as planMultiPart for the part and options.
+inline MultiPartPlan planPartAround(const PlanPart& part, const std::vector<ReservedPart>& reserved,
+                                    const MultiPartPlanOptions& options) {
+  const std::vector<PlanPart> one{part};
+  detail::checkPlanInput(one, options, "planPartAround");
+  MultiPartPlan plan = detail::checkLayout(one, options.clearance);
+  plan.aloneTimes.assign(1, std::numeric_limits<double>::quiet_NaN());
+  if (!plan.solved()) return plan;
+  for (std::size_t r = 0; r < reserved.size(); ++r) {
+    const Pose2 at = reserved[r].path.pose(options.startTime);
+    if (!detail::keepsClearance(part.footprint, part.start, reserved[r].footprint, at,
+                                options.clearance)) {
+      std::ostringstream m;
+      m << "part 0: its start " << part.start << " is closer than the clearance "
+        << options.clearance << " m to reserved part " << r << " at " << at
+        << " (t = " << options.startTime << " s)";
+      plan.status = PlanStatus::kInfeasibleStart;
+      plan.part = 0;
+      plan.message = m.str();
+      return plan;
+    }
+  }
+  std::vector<detail::PlanReservation> around;
+  around.reserve(reserved.size());
+  for (const ReservedPart& r : reserved)
+    around.push_back(
+        detail::PlanReservation{&r.footprint, &r.path, detail::pointSpeedOf(r.footprint, r.path)});
+  detail::PartSearch search(part, options, around);
+  const auto outcome = search.run(options.maxExpansionsPerPart);
+  plan.expansions = search.expansions();
+  plan.shapeGaps = search.exactGaps();
+  plan.order = {0};
+  if (outcome != detail::PartSearch::Outcome::kFound) {
+    std::ostringstream m;
+    plan.part = 0;
+    if (outcome == detail::PartSearch::Outcome::kBudget) {
+      plan.status = PlanStatus::kBudget;
+      m << "part 0: no path within its budget of " << options.maxExpansionsPerPart
+        << " expansions around " << reserved.size() << " reserved parts";
+    } else {
+      plan.status = PlanStatus::kDeadlock;
+      m << "part 0: no path around the " << reserved.size()
+        << " reserved parts (its goal or its way is blocked by them for ever)";
+    }
+    plan.message = m.str();
+    return plan;
+  }
+  plan.paths.push_back(search.path());
+  plan.makespan = plan.paths[0].endTime() - options.startTime;
+  return plan;
 }
 
 }  // namespace deltaarray
