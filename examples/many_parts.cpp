@@ -45,7 +45,54 @@
 // plans_<scenario>.csv (per task: status, plan time, makespan ratio, step-asides, layout,
 // message) and summary.json (plans_solved, plan_seconds_median / _max,
 // plan_makespan_ratio_mean / _max, failed by status; the table in docs/design.md, "Planning").
-// Not yet built: item (c), the sorting scenario (docs/design.md, "Several parts").
+//
+// Scenario `sorting` (item (c)): a stream of --sort-parts parts (100) of three shapes
+// (--sort-shapes, block, hexagon and disc by default; drawn uniformly, each at a uniform
+// heading it keeps), one fed every T s (--sort-interval, 3 s), on the 16x16 array:
+// - the feeder zone: three entry slots along the left edge (a slot's centre where the part
+//   overhangs by at most half its radius, the slots two bounding radii, a spacing and a
+//   quarter apart); a fed part joins the queue; the head enters at the free slot nearest its
+//   exit (clear by one spacing of every part on the array, and a plan found from it), else
+//   it waits; several may enter at one instant;
+// - the exits: the top edge (first shape), the right edge (second) and the bottom edge
+//   (third), each the point of its shape's region furthest out from the array's middle (the
+//   top and bottom ones a fifth of the width right of it); the exit zone is the disc of one
+//   spacing around it: a part whose true centre enters an exit zone is taken off there,
+//   delivered if it is its shape's, a misroute if not;
+// - routing: prioritized planning in a stream (planPartAround, tasks/multi_part_plan.hpp): a
+//   part entering is planned once around the paths of the parts already on the array, which
+//   keep theirs; a part's reservation is its path, held 1 s at the exit (the lag of a part
+//   behind its plan) and then leaving the array outwards (its diameter and the clearance, at
+//   twice the plan's speed), so that a part taken off frees its exit for the next one; a part
+//   a spacing behind its plan is re-planned around all the others (at most 3 times, 1 s
+//   apart), which keeps the set conflict-free;
+// - the simulated world has a fixed set of bodies, so the stream runs in windows: one rollout
+//   per window with the parts on the array then, from the last window's true poses placed at
+//   rest, with new laws and a new camera loop whose tracks start at the last estimates; a
+//   window ends at the next feed (T) or a tick after a part left. The cost of the reset is
+//   measured: three parts fed at once run 12 s in one rollout and in windows of min(T, 6 s),
+//   the largest difference of their final poses (window_reset_*; the camera's draws differ
+//   after the first window, so this is an upper bound of the reset's own cost);
+// - a jam: a part not delivered 20 s after its planned arrival (taken off), a part whose
+//   track is lost (taken off), or a part at the head of the queue for more than 30 s (the
+//   feeder blocked); jams counts all three (jams_feeder, jams_progress, jams_lost_track);
+// - throughput: parts_per_min, deliveries per minute from the first delivery to the last
+//   (the stream's steady rate; parts_per_min_overall: over the whole run); a run stops when
+//   every part is through, or at twice the feeding time and a minute (unfinished: the parts
+//   left on the array or queued then);
+// - keeping up with T: at most 2 parts waiting at any feed (the one fed then included), no
+//   jam and none unfinished (a queue that grows is not kept up with). The sweep
+//   (--sort-sweep, 4,5,6,7,8 s; --sort-sweep-parts streams, 30) runs each T and reports
+//   under largest_interval_kept_s the boundary found: the shortest T from which every longer
+//   T swept was kept up with (the issue's "largest T the array keeps up with" read as the
+//   boundary: any T longer than one kept up with is kept up with too), null if none.
+// Writes summary.json's `sorting` (parts, parts_per_min, misroutes, jams,
+// largest_interval_kept_s and the rest), parts_sorting.csv (per part: shape, fed, entered,
+// planned arrival, left, fate), sweep_sorting.csv, throughput_sorting.svg (parts fed, entered
+// and delivered over time; the deliveries of the last minute) and paths_sorting.svg (every
+// part's travelled track, coloured by shape, the slots and the exit zones). --quick: 2 parts,
+// T = 1 s, 2 s simulated, no sweep, no reset measurement. --replay and --plan-only do not
+// apply to it (--plan-only skips it).
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/engines/engines.hpp>
@@ -61,6 +108,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <optional>
@@ -89,6 +137,12 @@ struct Setup {
   std::string only = "all";  // --scenario
   bool planOnly = false;     // --plan-only: plan the tasks, simulate nothing
   unsigned parkings = unsigned(da::MultiPartPlanOptions().maxParkings);
+  // (c) sorting
+  std::vector<std::string> sortShapes = {"block", "hexagon", "disc"};  // --sort-shapes
+  unsigned sortParts = 100;                                            // --sort-parts
+  double sortInterval = 3.0;  // --sort-interval: T, s between two feeds
+  std::vector<double> sortSweep = {4.0, 5.0, 6.0, 7.0, 8.0};  // --sort-sweep: T swept, s
+  unsigned sortSweepParts = 30;                               // --sort-sweep-parts
 };
 
 struct Scenario {
@@ -613,6 +667,686 @@ da::io::Json runScenario(const Setup& x, const Scenario& sc, da::ProgressReporte
   return j;
 }
 
+// ---- (c) Sorting: a stream of parts from a feeder to the exit of each one's shape ----
+
+using SortGrid = da::HexGrid<16, 16>;
+constexpr int kSortClasses = 3;             // shapes in the stream
+constexpr double kTakeOffHold = 1.0;        // s a reservation stays at its exit after arrival
+constexpr double kTakeOffSpeedShare = 2.0;  // its way off the array, of the plan's speed
+constexpr double kJamAfter = 20.0;          // s past the planned arrival: not delivered, jammed
+constexpr double kFeederJam = 30.0;         // s at the head of the queue: the feeder is jammed
+constexpr std::size_t kQueueKept = 2;       // at most this many waiting at any feed: kept up
+constexpr long kAdmitBudget = 30000;        // A* expansions of one admission or re-plan
+constexpr int kSortReplans = 3;             // re-plans of one part at most
+constexpr double kTrackEvery = 0.25;        // s between two points of a part's drawn track
+
+/// Where the stream enters and leaves the 16 x 16 array.
+struct SortLayout {
+  std::vector<int> shapes;            // per class: benchmarkShapeNames() index
+  std::vector<da::ObjectSpec> specs;  // per class
+  std::vector<da::TaskRegion> regions;
+  std::vector<da::Vec2> slots;    // the feeder's entry points (left edge), any class
+  std::vector<da::Vec2> exits;    // per class: the exit point (top, right, bottom edge)
+  std::vector<da::Vec2> outward;  // per class: the exit edge's outward direction
+  double exitRadius = 0.0;        // m: the exit zone is the disc around the exit point
+};
+
+/// The last point of @p region from @p from along unit @p dir, in 1 mm steps.
+da::Vec2 edgePoint(const da::TaskRegion& region, const da::Vec2& from, const da::Vec2& dir) {
+  DELTAARRAY_CHECK(region.contains(from),
+                   "many_parts sorting: expected the edge search to start in "
+                   "the region, got "
+                       << from.transpose());
+  da::Vec2 p = from;
+  while (region.contains(p + 1e-3 * dir))
+    p += 1e-3 * dir;
+  return p;
+}
+
+/// The layout for @p names (three distinct benchmark shape names): named errors before anything
+/// runs for an unknown name, a repeated one, or a feeder whose slots cannot keep the clearance.
+SortLayout sortLayout(const SortGrid& grid, const std::vector<std::string>& names) {
+  DELTAARRAY_CHECK(int(names.size()) == kSortClasses, "many_parts sorting: expected "
+                                                          << kSortClasses << " shape names, got "
+                                                          << names.size());
+  SortLayout l;
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    (void)da::benchmarkShape(names[c]);  // names the known shapes for an unknown one
+    for (std::size_t d = 0; d < c; ++d)
+      DELTAARRAY_CHECK(names[d] != names[c], "many_parts sorting: expected "
+                                                 << kSortClasses << " different shapes, got "
+                                                 << names[c] << " twice");
+    const auto& all = da::benchmarkShapeNames();
+    l.shapes.push_back(int(std::find(all.begin(), all.end(), names[c]) - all.begin()));
+    l.specs.push_back(specOf(l.shapes.back()));
+    l.regions.push_back(regionOf(grid, l.specs.back()));
+  }
+  // The slots lie in every class's region: in the one of the largest margin.
+  std::size_t widest = 0;
+  double rmax = 0.0;
+  for (std::size_t c = 0; c < l.specs.size(); ++c)
+    if (l.specs[c].footprintCircumradius() > rmax) {
+      rmax = l.specs[c].footprintCircumradius();
+      widest = c;
+    }
+  const da::Box2 b = grid.bounds();
+  const da::Vec2 centre = b.center();
+  const double step = 2.0 * rmax + grid.spacing() + 0.25 * grid.spacing();  // bounding discs apart
+  for (int s = -1; s <= 1; ++s) {
+    const da::Vec2 from(centre.x(), centre.y() + s * step);
+    DELTAARRAY_CHECK(l.regions[widest].contains(from),
+                     "many_parts sorting: the feeder's slots, "
+                         << step << " m apart, do not fit on the array for " << names[widest]
+                         << " (radius " << rmax << " m)");
+    l.slots.push_back(edgePoint(l.regions[widest], from, da::Vec2(-1.0, 0.0)));
+  }
+  // Class 0 leaves at the top edge, 1 at the right, 2 at the bottom (the far edges).
+  const double w = b.sizes().x();
+  const da::Vec2 starts[] = {
+      {centre.x() + 0.2 * w, centre.y()}, centre, {centre.x() + 0.2 * w, centre.y()}};
+  const da::Vec2 dirs[] = {{0.0, 1.0}, {1.0, 0.0}, {0.0, -1.0}};
+  for (int c = 0; c < kSortClasses; ++c) {
+    l.exits.push_back(edgePoint(l.regions[std::size_t(c)], starts[c], dirs[c]));
+    l.outward.push_back(dirs[c]);
+  }
+  l.exitRadius = grid.spacing();
+  return l;
+}
+
+/// One law per class of @p layout (their caps set the plan's, as in the task scenarios).
+std::vector<da::PoseFeedback> classLawsOf(const SortLayout& layout) {
+  std::vector<da::PoseFeedback> laws;
+  for (const da::ObjectSpec& s : layout.specs)
+    laws.push_back(lawOf(s, Pose2(0.0, 0.0, 0.0)));
+  return laws;
+}
+
+/// One part of the stream.
+struct FedPart {
+  int cls = 0;        // 0 .. kSortClasses - 1
+  double yaw = 0.0;   // rad: as fed, and kept to its exit
+  double feed = 0.0;  // s: when it comes to the feeder
+};
+
+/// @p n parts, one every @p interval s (all at t = 0 when @p interval is 0), classes and headings
+/// drawn from @p seed.
+std::vector<FedPart> sortStream(int n, double interval, std::uint64_t seed) {
+  da::Rng rng(seed);
+  std::vector<FedPart> out;
+  for (int i = 0; i < n; ++i) {
+    FedPart p;
+    p.cls = int(rng.below(std::uint64_t(kSortClasses)));
+    p.yaw = da::wrapAngle(rng.uniform(-da::kPi, da::kPi));
+    p.feed = i * interval;
+    out.push_back(p);
+  }
+  return out;
+}
+
+/// What a sorting run gave.
+struct SortOutcome {
+  int parts = 0, delivered = 0, misroutes = 0, feederJams = 0, progressJams = 0, lostJams = 0;
+  int unfinished = 0;  // on the array or queued when the run's time was up
+  int contacts = 0, contactTicks = 0, replans = 0, replanFailures = 0, admitFailures = 0;
+  int windows = 0;
+  std::int64_t swaps = 0;
+  std::size_t maxQueue = 0;   // parts waiting at a feed, the one fed then included
+  double endTime = 0.0;       // s simulated
+  double planSeconds = 0.0;   // wall time in planPartAround (admissions and re-plans)
+  double buildSeconds = 0.0;  // wall time building the simulators (one per window)
+  std::string status = "ok";
+  std::vector<double> fedTimes, enteredTimes, deliveredTimes;  // s
+  std::vector<Pose2> finalPoses;  // per part: its last true pose (the reset measurement)
+  std::vector<std::vector<da::Vec2>> tracks;  // per part: true centre every kTrackEvery
+  std::vector<int> classes;
+  std::vector<double> enteredAt, leftAt;           // per part, s (NaN: never)
+  std::vector<std::string> fate;                   // per part: delivered, misrouted, jammed, ...
+  std::vector<std::optional<da::PosePath>> plans;  // per part: its last plan
+
+  int jams() const { return feederJams + progressJams + lostJams; }
+  bool keptUp() const { return maxQueue <= kQueueKept && jams() == 0 && unfinished == 0; }
+};
+
+/// A part on the array.
+struct OnArray {
+  int id = 0;  // in the stream
+  Pose2 truth, seen;
+  da::PosePath path;      // its plan to its exit
+  da::PosePath reserved;  // path, held kTakeOffHold at the exit, then off the array
+  int replans = 0;
+  double lastReplan = -1e9;
+};
+
+/// @p path held kTakeOffHold at its end, then moved off the array along @p outward by its
+/// footprint's diameter and the clearance at kTakeOffSpeedShare of @p speed: the reservation a
+/// later part plans around (a part taken off leaves its exit free).
+da::PosePath takeOffReservation(const da::PosePath& path, const da::Vec2& outward, double radius,
+                                double clearance, double speed) {
+  std::vector<Pose2> w = path.waypoints();
+  std::vector<double> t = path.times();
+  const Pose2 end = w.back();
+  const double away = 2.0 * radius + clearance;
+  w.push_back(end);
+  t.push_back(t.back() + kTakeOffHold);
+  w.push_back(Pose2(end.position() + away * outward, end.yaw));
+  t.push_back(t.back() + away / (kTakeOffSpeedShare * speed));
+  return da::PosePath(std::move(w), std::move(t));
+}
+
+/// Runs the stream @p stream through @p layout's feeder and exits, in rollouts of at most
+/// @p window s (each from the last one's true poses, at rest), until every part is delivered or
+/// jammed or @p maxTime s have passed.
+template <typename Engine>
+SortOutcome runSorting(const SortLayout& layout, const std::vector<FedPart>& stream, double window,
+                       double maxTime, std::uint64_t seed) {
+  using Controller =
+      da::ArrayController<SortGrid, da::ThreePhase, da::Ellipse, da::PartFields<da::PoseFeedback>>;
+  const SortGrid grid;
+  const double c = grid.spacing();
+  SortOutcome out;
+  const std::size_t n = stream.size();
+  out.parts = int(n);
+  out.tracks.resize(n);
+  out.plans.resize(n);
+  out.finalPoses.resize(n);
+  out.enteredAt.assign(n, std::numeric_limits<double>::quiet_NaN());
+  out.leftAt.assign(n, std::numeric_limits<double>::quiet_NaN());
+  out.fate.assign(n, "unfinished");
+  for (const FedPart& p : stream)
+    out.classes.push_back(p.cls);
+  // The plan's caps: the slowest class's law (as the task scenarios).
+  const std::vector<da::PoseFeedback> classLaws = classLawsOf(layout);
+  const auto slowest = slowestOf(classLaws);
+  da::MultiPartPlanOptions po;
+  po.clearance = c;
+  po.maxLinearSpeed = kPlanSpeedShare * slowest->maxLinearSpeed();
+  po.maxAngularSpeed = kPlanSpeedShare * slowest->maxAngularSpeed();
+  po.maxExpansionsPerPart = kAdmitBudget;
+  auto footprint = [&](int id) {
+    return layout.specs[std::size_t(stream[std::size_t(id)].cls)].footprintShape();
+  };
+  auto reservationOf = [&](int id, const da::PosePath& path) {
+    const int cls = stream[std::size_t(id)].cls;
+    return takeOffReservation(path, layout.outward[std::size_t(cls)],
+                              layout.specs[std::size_t(cls)].footprintCircumradius(), c,
+                              po.maxLinearSpeed);
+  };
+  // Plans part @p id from @p from at @p t around every part on the array but @p skip.
+  std::vector<OnArray> active;
+  auto planAround = [&](int id, const Pose2& from, double t, int skip) {
+    const int cls = stream[std::size_t(id)].cls;
+    std::vector<da::ReservedPart> reserved;
+    for (const OnArray& a : active)
+      if (a.id != skip) reserved.push_back({footprint(a.id), a.reserved});
+    da::MultiPartPlanOptions o = po;
+    o.startTime = t;
+    const da::PlanPart part{footprint(id), from,
+                            Pose2(layout.exits[std::size_t(cls)], stream[std::size_t(id)].yaw),
+                            layout.regions[std::size_t(cls)]};
+    const da::Stopwatch clock;
+    da::MultiPartPlan p = da::planPartAround(part, reserved, o);
+    out.planSeconds += clock.seconds();
+    return p;
+  };
+
+  std::vector<int> queue;  // stream ids waiting at the feeder, first first
+  std::vector<bool> feederJammed(n, false);
+  std::size_t nextFeed = 0;
+  int headOf = -1;         // the part at the head of the queue
+  double headSince = 0.0;  // s: since when
+  double t = 0.0;
+  auto remove = [&](std::size_t k) { active.erase(active.begin() + long(k)); };
+  for (;;) {
+    while (nextFeed < n && stream[nextFeed].feed <= t + 1e-9) {
+      queue.push_back(int(nextFeed));
+      out.fedTimes.push_back(stream[nextFeed].feed);
+      ++nextFeed;
+      out.maxQueue = std::max(out.maxQueue, queue.size());
+    }
+    // The feeder: the head enters at the first slot (in turn) clear of every part on the array
+    // that a plan around them leaves.
+    while (!queue.empty()) {
+      const int id = queue.front();
+      // The slots nearest the part's exit first (the shortest way, the fewest crossings).
+      const da::Vec2& exit = layout.exits[std::size_t(stream[std::size_t(id)].cls)];
+      std::vector<std::size_t> slots(layout.slots.size());
+      for (std::size_t s = 0; s < slots.size(); ++s)
+        slots[s] = s;
+      std::stable_sort(slots.begin(), slots.end(), [&](std::size_t a, std::size_t b) {
+        return (layout.slots[a] - exit).norm() < (layout.slots[b] - exit).norm();
+      });
+      bool entered = false;
+      for (std::size_t slot : slots) {
+        if (entered) break;
+        const Pose2 at(layout.slots[slot], stream[std::size_t(id)].yaw);
+        bool clear = true;
+        for (const OnArray& a : active) {
+          const da::ShapeGap g = da::shapeGap(footprint(id), at, footprint(a.id), a.truth);
+          clear = clear && !g.overlap && g.distance >= c;
+        }
+        if (!clear) continue;
+        const da::MultiPartPlan p = planAround(id, at, t, -1);
+        if (!p.solved()) {
+          ++out.admitFailures;
+          continue;
+        }
+        OnArray a{id, at, at, p.paths[0], reservationOf(id, p.paths[0])};
+        out.plans[std::size_t(id)] = a.path;
+        active.push_back(a);
+        out.enteredTimes.push_back(t);
+        out.enteredAt[std::size_t(id)] = t;
+        out.tracks[std::size_t(id)].push_back(at.position());
+        entered = true;
+      }
+      if (!entered) break;
+      queue.erase(queue.begin());
+    }
+    if (!queue.empty() && headOf != queue.front()) {  // a new head of the queue
+      headOf = queue.front();
+      headSince = t;
+    }
+    if (!queue.empty() && !feederJammed[std::size_t(queue.front())] && t - headSince > kFeederJam) {
+      feederJammed[std::size_t(queue.front())] = true;
+      ++out.feederJams;
+    }
+    if (active.empty()) {
+      if (nextFeed >= n) {
+        if (queue.empty()) break;  // every part through
+        // Nothing on the array and the head cannot enter: it never will.
+        out.feederJams += int(!feederJammed[std::size_t(queue.front())]);
+        queue.erase(queue.begin());
+        continue;
+      }
+      t = stream[nextFeed].feed;  // an empty array: on to the next feed
+      continue;
+    }
+    if (t >= maxTime - 1e-9) break;
+    double until = std::min(t + window, maxTime);
+    if (nextFeed < n) until = std::min(until, stream[nextFeed].feed);
+
+    // One window: a rollout of the parts on the array, from their true poses at rest.
+    const std::size_t m = active.size();
+    std::vector<da::ObjectSpec> specs;
+    std::vector<da::PoseFeedback> laws;
+    std::vector<da::TrackedPart> tracked;
+    std::vector<Pose2> seen(m), truths(m);
+    for (std::size_t k = 0; k < m; ++k) {
+      const int cls = stream[std::size_t(active[k].id)].cls;
+      specs.push_back(layout.specs[std::size_t(cls)]);
+      laws.push_back(lawOf(specs[k], active[k].seen));
+      tracked.push_back(
+          {layout.shapes[std::size_t(cls)], specs[k].symmetryOrder(), active[k].seen});
+      seen[k] = active[k].seen;
+      truths[k] = active[k].truth;
+    }
+    da::World world;
+    world.object = specs[0];
+    world.otherParts.assign(specs.begin() + 1, specs.end());
+    Controller ctrl(grid, da::ThreePhase{}, kLowGait,
+                    da::PartFields<da::PoseFeedback>(laws, SortGrid::kSize));
+    ctrl.setActivation(da::FootprintActivation(specs, da::cameraPoseControl().activation));
+    ctrl.observeParts(0.0, seen, true);
+    da::MultiPartCameraLoopOptions cam;
+    cam.camera = da::robustnessCameraLoop().camera;
+    cam.tracker.estimator = da::robustnessCameraLoop().estimator;
+    cam.hold = da::HoldPolicy::kPredict;
+    da::MultiPartCameraLoop loop(cam, tracked, world.tickLength, 0.0,
+                                 da::Rng::derive(seed, std::uint64_t(out.windows)));
+    const da::Stopwatch buildClock;
+    da::ArraySimulator<Controller, Engine> sim(ctrl, world, Engine::Options::poseControl());
+    out.buildSeconds += buildClock.seconds();
+    da::RolloutRequest rq;
+    rq.start.position = truths[0].position();
+    rq.start.yaw = truths[0].yaw;
+    for (std::size_t k = 1; k < m; ++k) {
+      da::ObjectStart s;
+      s.position = truths[k].position();
+      s.yaw = truths[k].yaw;
+      rq.otherStarts.push_back(s);
+    }
+    const double t0 = t;
+    rq.ticks = std::max(1, int(std::lround((until - t0) / world.tickLength)));
+    // What ends a part's stay: delivered (to its exit or another's), jammed, lost.
+    enum class Leave { kStays, kDelivered, kMisrouted, kJammed, kLost };
+    std::vector<Leave> leave(m, Leave::kStays);
+    std::vector<bool> final(m, false);
+    std::vector<double> nextTrack(m, t0 + kTrackEvery);
+    std::optional<std::string> stop;
+    rq.onPartsTick = [&](int, const std::vector<da::ObjectSample>& samples) {
+      const double local = samples[0].t;
+      const double now = t0 + local;
+      for (std::size_t k = 0; k < m; ++k) {
+        truths[k] = Pose2(samples[k].position.head<2>(), samples[k].heading());
+        if (now >= nextTrack[k]) {
+          out.tracks[std::size_t(active[k].id)].push_back(truths[k].position());
+          nextTrack[k] += kTrackEvery;
+        }
+      }
+      if (sim.engine().partContacts().contacts > 0) ++out.contactTicks;
+      const std::vector<std::optional<Pose2>>& est = loop.step(local, truths);
+      for (std::size_t k = 0; k < m; ++k) {
+        if (leave[k] != Leave::kStays) continue;
+        if (!est[k]) {
+          leave[k] = Leave::kLost;
+          continue;
+        }
+        seen[k] = *est[k];
+        const int cls = stream[std::size_t(active[k].id)].cls;
+        // Taken off where the true centre enters an exit zone: its own or another's.
+        for (int e = 0; e < kSortClasses; ++e)
+          if ((truths[k].position() - layout.exits[std::size_t(e)]).norm() <= layout.exitRadius)
+            leave[k] = e == cls ? Leave::kDelivered : Leave::kMisrouted;
+        if (leave[k] == Leave::kStays && now > active[k].path.endTime() + kJamAfter)
+          leave[k] = Leave::kJammed;
+      }
+      for (std::size_t k = 0; k < m; ++k) {
+        if (leave[k] != Leave::kStays) {
+          stop = "a part left the array";
+          continue;
+        }
+        OnArray& a = active[k];
+        // More than a spacing behind its plan: re-planned around every other part.
+        if (now < a.path.endTime() &&
+            (a.path.pose(now).position() - seen[k].position()).norm() > c &&
+            a.replans < kSortReplans && now >= a.lastReplan + kReplanCooldown) {
+          a.lastReplan = now;
+          const da::MultiPartPlan again = planAround(a.id, seen[k], now, a.id);
+          if (again.solved()) {
+            ++a.replans;
+            ++out.replans;
+            a.path = again.paths[0];
+            a.reserved = reservationOf(a.id, a.path);
+            out.plans[std::size_t(a.id)] = a.path;
+            final[k] = false;
+          } else {
+            ++out.replanFailures;
+          }
+        }
+        da::PoseFeedback& law = ctrl.field().part(int(k));
+        if (now < a.path.endTime()) {
+          law.setGoal(a.path.pose(now));
+          law.measure(seen[k], a.path.twist(now));
+        } else {
+          if (!final[k]) law.setGoal(a.path.waypoints().back());
+          final[k] = true;
+          law.measure(seen[k]);
+        }
+      }
+      ctrl.observeParts(local, seen);
+    };
+    rq.stopWhen = [&](int, const da::ObjectSample&) { return stop; };
+    const da::RolloutResult r = sim.rollout(rq);
+    ++out.windows;
+    out.contacts += r.partContactEvents;
+    out.swaps += loop.identitySwaps();
+    t = t0 + r.ticksCompleted * world.tickLength;
+    if (!r.ok() && r.status != da::RolloutStatus::kStopped) {
+      out.status = da::toString(r.status) + std::string(": ") + r.message;
+      break;
+    }
+    for (std::size_t k = m; k-- > 0;) {
+      active[k].truth = truths[k];
+      active[k].seen = seen[k];
+      out.finalPoses[std::size_t(active[k].id)] = truths[k];
+      const std::size_t id = std::size_t(active[k].id);
+      switch (leave[k]) {
+        case Leave::kStays:
+          continue;
+        case Leave::kDelivered:
+          ++out.delivered;
+          out.deliveredTimes.push_back(t);
+          out.fate[id] = "delivered";
+          break;
+        case Leave::kMisrouted:
+          ++out.misroutes;
+          out.fate[id] = "misrouted";
+          break;
+        case Leave::kJammed:
+          ++out.progressJams;
+          out.fate[id] = "jammed";
+          break;
+        case Leave::kLost:
+          ++out.lostJams;
+          out.fate[id] = "lost_track";
+          break;
+      }
+      out.leftAt[id] = t;
+      remove(k);
+    }
+  }
+  out.endTime = t;
+  out.unfinished = int(active.size() + queue.size() + (n - nextFeed));
+  std::sort(out.deliveredTimes.begin(), out.deliveredTimes.end());
+  return out;
+}
+
+/// Deliveries per minute from the first delivery to the last (the stream's steady rate; NaN with
+/// fewer than two).
+double steadyRate(const SortOutcome& o) {
+  const std::vector<double>& d = o.deliveredTimes;
+  if (d.size() < 2 || d.back() <= d.front()) return std::numeric_limits<double>::quiet_NaN();
+  return 60.0 * double(d.size() - 1) / (d.back() - d.front());
+}
+
+/// throughput_sorting.svg: parts fed, entered and delivered over time, and the deliveries of the
+/// last minute.
+void saveThroughput(const std::string& path, const SortOutcome& o, double interval) {
+  auto cumulative = [](const std::vector<double>& times, std::vector<double>& xs,
+                       std::vector<double>& ys) {
+    xs = {0.0};
+    ys = {0.0};
+    for (std::size_t k = 0; k < times.size(); ++k) {
+      xs.push_back(times[k]);
+      ys.push_back(double(k));
+      xs.push_back(times[k]);
+      ys.push_back(double(k + 1));
+    }
+  };
+  char title[96];
+  std::snprintf(title, sizeof title, "sorting: parts over time (T = %g s)", interval);
+  da::io::LinePlot counts(title, "t (s)", "parts");
+  std::vector<double> xs, ys;
+  cumulative(o.fedTimes, xs, ys);
+  counts.add("fed", xs, ys);
+  cumulative(o.enteredTimes, xs, ys);
+  counts.add("entered", xs, ys);
+  cumulative(o.deliveredTimes, xs, ys);
+  counts.add("delivered", xs, ys);
+  da::io::LinePlot rate("deliveries in the last 60 s", "t (s)", "parts per minute");
+  std::vector<double> rx, ry;
+  for (double t = 60.0; t <= o.endTime + 1e-9; t += 1.0) {
+    rx.push_back(t);
+    ry.push_back(double(std::count_if(o.deliveredTimes.begin(), o.deliveredTimes.end(),
+                                      [&](double d) { return d > t - 60.0 && d <= t; })));
+  }
+  if (rx.empty()) {  // a run shorter than a minute: none to draw
+    rx = {0.0};
+    ry = {std::numeric_limits<double>::quiet_NaN()};
+  }
+  rate.add("delivered", rx, ry);
+  rate.add("fed (60 / T)", {rx.front(), rx.back()}, {60.0 / interval, 60.0 / interval});
+  da::io::SvgWriter svg(1100, 420);
+  counts.legendInside().draw(svg, {0, 0, 550, 420});
+  rate.legendInside().yFromZero().draw(svg, {550, 0, 550, 420});
+  svg.save(path);
+}
+
+/// paths_sorting.svg: the feeder's slots, the exit zones and every part's travelled track,
+/// coloured by its shape.
+void saveSortPaths(const std::string& path, const SortLayout& layout, const SortOutcome& o,
+                   const std::vector<std::string>& names) {
+  const SortGrid grid;
+  da::io::SvgCanvas canvas = da::io::arrayCanvas(grid);
+  da::io::drawCells(canvas, grid, [](int) { return std::string("#f4f4f4"); });
+  const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c"};
+  for (std::size_t k = 0; k < o.tracks.size(); ++k)
+    if (o.tracks[k].size() >= 2) canvas.polyline(o.tracks[k], colours[o.classes[k]], 0.8, 0.45);
+  for (const da::Vec2& s : layout.slots) {
+    canvas.circle(s, 0.006, "#444");
+    canvas.text(s + da::Vec2(0.01, 0.01), "feed", 10.0);
+  }
+  for (int e = 0; e < kSortClasses; ++e) {
+    canvas.circle(layout.exits[std::size_t(e)], layout.exitRadius, colours[e], colours[e], 0.3);
+    canvas.text(layout.exits[std::size_t(e)] - 0.06 * layout.outward[std::size_t(e)],
+                names[std::size_t(e)], 11.0, "middle");
+  }
+  canvas.save(path);
+}
+
+template <typename Engine>
+da::io::Json sortingScenario(const Setup& x, da::ProgressReporter& progress) {
+  const SortGrid grid;
+  const SortLayout layout = sortLayout(grid, x.sortShapes);
+  const std::uint64_t seed = da::Rng::derive(x.opt.seed, 28003);
+  // A run's cap: twice the feeding time (a queue that grows still drains) and a minute for the
+  // last parts to cross; a run ends earlier when every part is through.
+  const double drain = 60.0;
+  auto maxTimeOf = [&](int parts, double interval) {
+    return x.opt.quick ? 2.0 : 2.0 * parts * interval + drain;
+  };
+  // The main run, the sweep of T and the window-reset measurement, as independent jobs.
+  std::vector<double> sweep = x.sortSweep;
+  const int sweepParts = int(x.sortSweepParts);
+  // The reset's cost: three parts fed at once, run kResetSpan s in one rollout and in windows of
+  // min(T, kResetSpan / 2), with the same plans (every admission comes before the first window);
+  // the camera's draws differ after the first window. Not in --quick (its budget).
+  constexpr double kResetSpan = 12.0;  // s: three parts, none delivered yet
+  const bool measureReset = !x.opt.quick;
+  std::vector<SortOutcome> sweepOut(sweep.size());
+  SortOutcome main, continuous, windowed;
+  const long jobs = 1 + long(sweep.size()) + (measureReset ? 2 : 0);
+  da::parallelFor(jobs, {x.opt.threads, &progress}, [&](long i, unsigned) {
+    const auto s = std::size_t(i - 1);
+    if (i == 0) {
+      main = runSorting<Engine>(layout, sortStream(int(x.sortParts), x.sortInterval, seed),
+                                x.sortInterval, maxTimeOf(int(x.sortParts), x.sortInterval),
+                                da::Rng::derive(seed, 1));
+    } else if (s < sweep.size()) {
+      sweepOut[s] =
+          runSorting<Engine>(layout, sortStream(sweepParts, sweep[s], da::Rng::derive(seed, 4)),
+                             sweep[s], maxTimeOf(sweepParts, sweep[s]), da::Rng::derive(seed, 5));
+    } else {
+      const bool one = s == sweep.size();
+      const std::vector<FedPart> three = sortStream(3, 0.0, da::Rng::derive(seed, 2));
+      (one ? continuous : windowed) = runSorting<Engine>(
+          layout, three, one ? kResetSpan : std::min(x.sortInterval, 0.5 * kResetSpan), kResetSpan,
+          da::Rng::derive(seed, 3));
+    }
+  });
+  // The reset's cost: the largest difference of a part's final pose.
+  std::optional<double> resetPosition, resetHeading;
+  for (std::size_t k = 0; measureReset && k < 3; ++k) {
+    const da::PoseError e =
+        da::poseError(continuous.finalPoses[k], windowed.finalPoses[k],
+                      layout.specs[std::size_t(continuous.classes[k])].symmetryOrder());
+    resetPosition = std::max(resetPosition.value_or(0.0), e.position / grid.spacing());
+    resetHeading = std::max(resetHeading.value_or(0.0), e.heading * da::kDegPerRad);
+  }
+  // The shortest interval kept up with (the boundary of the sweep: every longer one kept too).
+  std::optional<double> shortestKept;
+  da::io::Json sweepRows = da::io::Json::array();
+  for (std::size_t s = 0; s < sweep.size(); ++s) {
+    const SortOutcome& o = sweepOut[s];
+    da::io::Json row;
+    row["interval_s"] = sweep[s];
+    row["parts"] = o.parts;
+    row["delivered"] = o.delivered;
+    row["parts_per_min"] = numberOrNull(steadyRate(o));
+    row["misroutes"] = o.misroutes;
+    row["jams"] = o.jams();
+    row["unfinished"] = o.unfinished;
+    row["max_queue"] = double(o.maxQueue);
+    row["kept_up"] = o.keptUp();
+    row["status"] = o.status;
+    sweepRows.push(row);
+  }
+  // The boundary: the shortest T from which every longer T swept was kept up with.
+  for (std::size_t s = sweep.size(); s-- > 0;) {
+    if (!sweepOut[s].keptUp()) break;
+    shortestKept = sweep[s];
+  }
+  if (!sweep.empty())
+    da::io::writeText(x.opt.out + "/sweep_sorting.csv", da::io::recordsCsv(sweepRows));
+  saveThroughput(x.opt.out + "/throughput_sorting.svg", main, x.sortInterval);
+  saveSortPaths(x.opt.out + "/paths_sorting.svg", layout, main, x.sortShapes);
+  da::io::Json rows = da::io::Json::array();
+  for (std::size_t k = 0; k < main.classes.size(); ++k) {
+    da::io::Json row;
+    row["part"] = int(k);
+    row["shape"] = x.sortShapes[std::size_t(main.classes[k])];
+    row["fed_s"] = k < main.fedTimes.size() ? da::io::Json(main.fedTimes[k]) : da::io::Json();
+    row["entered_s"] = numberOrNull(main.enteredAt[k]);
+    row["planned_arrival_s"] = numberOrNull(main.plans[k] ? main.plans[k]->endTime() : NAN);
+    row["left_s"] = numberOrNull(main.leftAt[k]);
+    row["fate"] = main.fate[k];
+    rows.push(row);
+  }
+  da::io::writeText(x.opt.out + "/parts_sorting.csv", da::io::recordsCsv(rows));
+
+  da::io::Json j;
+  j["grid"] = "16x16";
+  std::string shapes;
+  for (const std::string& s : x.sortShapes)
+    shapes += (shapes.empty() ? "" : ",") + s;
+  j["shapes"] = shapes;
+  j["parts"] = main.parts;
+  j["interval_s"] = x.sortInterval;
+  j["delivered"] = main.delivered;
+  j["parts_per_min"] = numberOrNull(steadyRate(main));
+  j["parts_per_min_overall"] =
+      numberOrNull(main.endTime > 0.0 ? 60.0 * main.delivered / main.endTime : NAN);
+  j["misroutes"] = main.misroutes;
+  j["jams"] = main.jams();
+  j["jams_feeder"] = main.feederJams;
+  j["jams_progress"] = main.progressJams;
+  j["jams_lost_track"] = main.lostJams;
+  j["unfinished"] = main.unfinished;
+  j["max_queue"] = double(main.maxQueue);
+  j["kept_up"] = main.keptUp();
+  j["largest_interval_kept_s"] = shortestKept ? da::io::Json(*shortestKept) : da::io::Json();
+  j["sweep_intervals_s"] = sweep;
+  j["sweep_parts"] = sweepParts;
+  j["unplanned_contacts"] = main.contacts;
+  j["unplanned_contact_ticks"] = main.contactTicks;
+  j["identity_swaps"] = double(main.swaps);
+  j["replans"] = main.replans;
+  j["replan_failures"] = main.replanFailures;
+  j["admission_plan_failures"] = main.admitFailures;
+  double wait = 0.0, transit = 0.0;
+  int waits = 0, transits = 0;
+  for (std::size_t k = 0; k < main.classes.size(); ++k) {
+    if (std::isfinite(main.enteredAt[k])) {
+      wait += main.enteredAt[k] - main.fedTimes[k];
+      ++waits;
+    }
+    if (main.fate[k] == "delivered") {
+      transit += main.leftAt[k] - main.enteredAt[k];
+      ++transits;
+    }
+  }
+  j["feeder_wait_s_mean"] = numberOrNull(waits > 0 ? wait / waits : NAN);
+  j["transit_s_mean"] = numberOrNull(transits > 0 ? transit / transits : NAN);
+  j["plan_speed_mps"] = kPlanSpeedShare * slowestOf(classLawsOf(layout))->maxLinearSpeed();
+  j["windows"] = main.windows;
+  j["plan_seconds"] = main.planSeconds;
+  j["build_seconds"] = main.buildSeconds;
+  j["simulated_s"] = main.endTime;
+  j["status"] = main.status;
+  j["window_reset_position_spacings_max"] = numberOrNull(resetPosition.value_or(NAN));
+  j["window_reset_heading_deg_max"] = numberOrNull(resetHeading.value_or(NAN));
+  j["window_reset_span_s"] = kResetSpan;
+  j["window_reset_windows"] = measureReset ? windowed.windows : 0;
+  std::printf(
+      "sorting       %d parts every %.2f s: delivered %d, %.1f parts/min, misroutes %d, jams %d "
+      "(feeder %d, progress %d, lost %d), unfinished %d, max queue %zu, contacts %d, shortest T "
+      "kept %g s; window reset %.4f spacings %.3f deg\n",
+      main.parts, x.sortInterval, main.delivered, steadyRate(main), main.misroutes, main.jams(),
+      main.feederJams, main.progressJams, main.lostJams, main.unfinished, main.maxQueue,
+      main.contacts, shortestKept.value_or(NAN), resetPosition.value_or(NAN),
+      resetHeading.value_or(NAN));
+  return j;
+}
+
 template <typename Engine>
 int exampleMain(Setup x) {
   const da::Stopwatch wall;
@@ -620,7 +1354,13 @@ int exampleMain(Setup x) {
     x.tasks = 1;
     x.maxSeconds = 10.0;
   }
-  long total = 0;
+  if (x.opt.quick) {  // a handful of parts on a short run
+    x.sortParts = 2;
+    x.sortInterval = 1.0;
+    x.sortSweep.clear();  // no sweep and no reset measurement: the main run, 2 s
+  }
+  const bool sorting = !x.planOnly && (x.only == "all" || x.only == "sorting");
+  long total = sorting ? 1 + long(x.sortSweep.size()) + (x.opt.quick ? 0 : 2) : 0;
   for (const Scenario& sc : kScenarios)
     if (x.only == "all" || x.only == sc.name) total += x.tasks;
   da::ProgressReporter progress("many_parts", total);
@@ -644,6 +1384,7 @@ int exampleMain(Setup x) {
     summary[sc.name] = sc.gridSide == 8 ? runScenario<Engine, da::HexGrid<8, 8>>(x, sc, progress)
                                         : runScenario<Engine, da::HexGrid<16, 16>>(x, sc, progress);
   }
+  if (sorting) summary["sorting"] = sortingScenario<Engine>(x, progress);
   summary["wall_seconds"] = wall.seconds();
   summary["threads"] = x.opt.threads;
   summary.save(x.opt.out + "/summary.json");
@@ -662,6 +1403,8 @@ int main(int argc, char** argv) {
     std::vector<std::string> scenarios = {"all"};
     for (const Scenario& sc : kScenarios)
       scenarios.push_back(sc.name);
+    scenarios.push_back("sorting");
+    std::string sortShapes = "block,hexagon,disc", sortSweep = "4,5,6,7,8";
     examples::Cli cli("many_parts", "several parts at once, each to its own pose (issue 28)");
     cli.common(x.opt, examples::kOut | examples::kSeed | examples::kThreads | examples::kQuick |
                           examples::kReplay)
@@ -672,8 +1415,54 @@ int main(int argc, char** argv) {
               "plan every task and write the plans' statuses, times and makespan ratios "
               "(plans_<scenario>.csv, summary.json); simulate nothing")
         .integer("--parkings", x.parkings, 0u, 1000u, "N",
-                 "parking poses a blocked part tries per part in its way (0: no step-aside)");
+                 "parking poses a blocked part tries per part in its way (0: no step-aside)")
+        .text("--sort-shapes", sortShapes, "A,B,C",
+              "sorting: the three benchmark shapes of the stream, in the order of their exits "
+              "(top, right, bottom edge)")
+        .integer("--sort-parts", x.sortParts, 1u, 10000u, "N", "sorting: parts in the stream")
+        .real("--sort-interval", x.sortInterval, 0.5, 600.0, "s",
+              "sorting: T, the time between two parts fed")
+        .text("--sort-sweep", sortSweep, "T1,T2,...",
+              "sorting: the intervals swept for the shortest one kept up with, s")
+        .integer("--sort-sweep-parts", x.sortSweepParts, 1u, 10000u, "N",
+                 "sorting: parts of each swept stream");
     cli.parse(argc, argv);
+    // Comma lists: named errors before anything runs.
+    auto split = [](const std::string& v) {
+      std::vector<std::string> out(1);
+      for (char ch : v)
+        if (ch == ',')
+          out.emplace_back();
+        else
+          out.back() += ch;
+      return out;
+    };
+    x.sortShapes = split(sortShapes);
+    if (x.sortShapes.size() != 3)
+      cli.fail("--sort-shapes expects three shape names A,B,C, got '" + sortShapes + "'");
+    for (std::size_t k = 0; k < x.sortShapes.size(); ++k) {
+      const auto& names = da::benchmarkShapeNames();
+      std::string known;
+      for (const char* nm : names)
+        known += (known.empty() ? "" : ", ") + std::string(nm);
+      if (std::find(names.begin(), names.end(), x.sortShapes[k]) == names.end())
+        cli.fail("--sort-shapes: unknown shape '" + x.sortShapes[k] + "' (expected one of " +
+                 known + ")");
+      for (std::size_t d = 0; d < k; ++d)
+        if (x.sortShapes[d] == x.sortShapes[k])
+          cli.fail("--sort-shapes expects three different shapes, got '" + x.sortShapes[k] +
+                   "' twice");
+    }
+    x.sortSweep.clear();
+    for (const std::string& v : split(sortSweep)) {
+      char* end = nullptr;
+      const double t = std::strtod(v.c_str(), &end);
+      if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(t) || t < 0.5 || t > 600.0)
+        cli.fail("--sort-sweep expects intervals in [0.5, 600] s separated by commas, got '" +
+                 sortSweep + "'");
+      x.sortSweep.push_back(t);
+    }
+    std::sort(x.sortSweep.begin(), x.sortSweep.end());
     const unsigned tasks = x.opt.quick ? 1u : x.tasks;  // --quick runs one task a scenario
     if (x.opt.replay && *x.opt.replay >= tasks)
       cli.fail("--replay expects a task number below " + std::to_string(tasks) + " (--tasks" +
