@@ -1360,6 +1360,7 @@ int exampleMain(Setup x) {
     x.sortSweep.clear();  // no sweep and no reset measurement: the main run, 2 s
   }
   const bool sorting = !x.planOnly && (x.only == "all" || x.only == "sorting");
+  if (sorting) (void)sortLayout(SortGrid(), x.sortShapes);  // its named errors before any run
   long total = sorting ? 1 + long(x.sortSweep.size()) + (x.opt.quick ? 0 : 2) : 0;
   for (const Scenario& sc : kScenarios)
     if (x.only == "all" || x.only == sc.name) total += x.tasks;
