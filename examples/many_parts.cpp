@@ -59,7 +59,8 @@
 //   top and bottom ones a fifth of the width right of it); the exit zone is the disc of one
 //   spacing around it: a part whose true centre enters an exit zone is taken off there,
 //   delivered if it is its shape's, a misroute if not;
-// - routing: prioritized planning in a stream (planPartAround, tasks/multi_part_plan.hpp): a
+// - routing, at 60 % of the slowest law's caps as the task scenarios (--sort-speed-share):
+//   prioritized planning in a stream (planPartAround, tasks/multi_part_plan.hpp): a
 //   part entering is planned once around the paths of the parts already on the array, which
 //   keep theirs; a part's reservation is its path, held 1 s at the exit (the lag of a part
 //   behind its plan) and then leaving the array outwards (its diameter and the clearance, at
@@ -143,6 +144,7 @@ struct Setup {
   double sortInterval = 3.0;  // --sort-interval: T, s between two feeds
   std::vector<double> sortSweep = {4.0, 5.0, 6.0, 7.0, 8.0};  // --sort-sweep: T swept, s
   unsigned sortSweepParts = 30;                               // --sort-sweep-parts
+  double sortSpeedShare = kPlanSpeedShare;                    // --sort-speed-share
 };
 
 struct Scenario {
@@ -685,10 +687,11 @@ struct SortLayout {
   std::vector<int> shapes;            // per class: benchmarkShapeNames() index
   std::vector<da::ObjectSpec> specs;  // per class
   std::vector<da::TaskRegion> regions;
-  std::vector<da::Vec2> slots;    // the feeder's entry points (left edge), any class
-  std::vector<da::Vec2> exits;    // per class: the exit point (top, right, bottom edge)
-  std::vector<da::Vec2> outward;  // per class: the exit edge's outward direction
-  double exitRadius = 0.0;        // m: the exit zone is the disc around the exit point
+  std::vector<da::Vec2> slots;          // the feeder's entry points (left edge), any class
+  std::vector<da::Vec2> exits;          // per class: the exit point (top, right, bottom edge)
+  std::vector<da::Vec2> outward;        // per class: the exit edge's outward direction
+  double exitRadius = 0.0;              // m: the exit zone is the disc around the exit point
+  double speedShare = kPlanSpeedShare;  // of the slowest law's caps, for the plans
 };
 
 /// The last point of @p region from @p from along unit @p dir, in 1 mm steps.
@@ -859,8 +862,8 @@ SortOutcome runSorting(const SortLayout& layout, const std::vector<FedPart>& str
   const auto slowest = slowestOf(classLaws);
   da::MultiPartPlanOptions po;
   po.clearance = c;
-  po.maxLinearSpeed = kPlanSpeedShare * slowest->maxLinearSpeed();
-  po.maxAngularSpeed = kPlanSpeedShare * slowest->maxAngularSpeed();
+  po.maxLinearSpeed = layout.speedShare * slowest->maxLinearSpeed();
+  po.maxAngularSpeed = layout.speedShare * slowest->maxAngularSpeed();
   po.maxExpansionsPerPart = kAdmitBudget;
   auto footprint = [&](int id) {
     return layout.specs[std::size_t(stream[std::size_t(id)].cls)].footprintShape();
@@ -1196,7 +1199,8 @@ void saveSortPaths(const std::string& path, const SortLayout& layout, const Sort
 template <typename Engine>
 da::io::Json sortingScenario(const Setup& x, da::ProgressReporter& progress) {
   const SortGrid grid;
-  const SortLayout layout = sortLayout(grid, x.sortShapes);
+  SortLayout layout = sortLayout(grid, x.sortShapes);
+  layout.speedShare = x.sortSpeedShare;
   const std::uint64_t seed = da::Rng::derive(x.opt.seed, 28003);
   // A run's cap: twice the feeding time (a queue that grows still drains) and a minute for the
   // last parts to cross; a run ends earlier when every part is through.
@@ -1326,7 +1330,8 @@ da::io::Json sortingScenario(const Setup& x, da::ProgressReporter& progress) {
   }
   j["feeder_wait_s_mean"] = numberOrNull(waits > 0 ? wait / waits : NAN);
   j["transit_s_mean"] = numberOrNull(transits > 0 ? transit / transits : NAN);
-  j["plan_speed_mps"] = kPlanSpeedShare * slowestOf(classLawsOf(layout))->maxLinearSpeed();
+  j["plan_speed_share"] = layout.speedShare;
+  j["plan_speed_mps"] = layout.speedShare * slowestOf(classLawsOf(layout))->maxLinearSpeed();
   j["windows"] = main.windows;
   j["plan_seconds"] = main.planSeconds;
   j["build_seconds"] = main.buildSeconds;
@@ -1426,7 +1431,9 @@ int main(int argc, char** argv) {
         .text("--sort-sweep", sortSweep, "T1,T2,...",
               "sorting: the intervals swept for the shortest one kept up with, s")
         .integer("--sort-sweep-parts", x.sortSweepParts, 1u, 10000u, "N",
-                 "sorting: parts of each swept stream");
+                 "sorting: parts of each swept stream")
+        .real("--sort-speed-share", x.sortSpeedShare, 0.1, 1.0, "",
+              "sorting: the plans' speed caps as a share of the slowest law's");
     cli.parse(argc, argv);
     // Comma lists: named errors before anything runs.
     auto split = [](const std::string& v) {
