@@ -1169,7 +1169,7 @@ void saveThroughput(const std::string& path, const SortOutcome& o, double interv
   rate.add("delivered", rx, ry);
   rate.add("fed (60 / T)", {rx.front(), rx.back()}, {60.0 / interval, 60.0 / interval});
   da::io::SvgWriter svg(1100, 420);
-  counts.legendInside().draw(svg, {0, 0, 550, 420});
+  counts.draw(svg, {0, 0, 550, 420});
   rate.legendInside().yFromZero().draw(svg, {550, 0, 550, 420});
   svg.save(path);
 }
