@@ -186,11 +186,12 @@ double positionSpread(const std::vector<Rest>& rests) {
 
 /// The histogram of @p rests' headings modulo the period, the predicted stable bins in red.
 void saveHistogram(const std::string& file, const std::string& title,
-                   const std::vector<Rest>& rests, const da::SqueezeFunction& f) {
+                   const std::vector<Rest>& rests, const da::SqueezeFunction& f, double line) {
   const double binDeg = f.period * da::kDegPerRad / kHistogramBins;
   std::vector<double> counts(kHistogramBins, 0.0);
   for (const Rest& r : rests) {
-    const int bin = static_cast<int>(reduced(r.final.yaw, f.period) / f.period * kHistogramBins);
+    const int bin =
+        static_cast<int>(reduced(r.final.yaw - line, f.period) / f.period * kHistogramBins);
     counts[static_cast<std::size_t>(std::clamp(bin, 0, kHistogramBins - 1))] += 1.0;
   }
   da::io::BarPlot plot(title, "rollouts");
@@ -232,8 +233,9 @@ da::io::Json squeezeScene(const Setup& x, const std::string& name, const da::Pla
   int ran = 0;
   for (std::size_t k = 0; k < rests.size(); ++k) {
     const Rest& r = rests[k];
-    const double rest = reduced(r.final.yaw, f.period);
-    const double error = nearestError(r.final.yaw, f.stable, f.period);
+    // Rest headings relative to the last squeeze's line, as squeezeFunction() gives them.
+    const double rest = reduced(r.final.yaw - plan.angles.back(), f.period);
+    const double error = nearestError(r.final.yaw - plan.angles.back(), f.stable, f.period);
     const double planError = std::abs(da::wrapAngle(r.final.yaw - plan.finalHeading, f.period));
     const bool success = r.ok && planError <= kSuccessDeg * da::kRadPerDeg;
     measured.push(rest * da::kDegPerRad);
@@ -251,7 +253,7 @@ da::io::Json squeezeScene(const Setup& x, const std::string& name, const da::Pla
                 name + ", " + kSceneNames[s] + ": measured rest heading mod " +
                     std::to_string(static_cast<int>(std::lround(f.period * da::kDegPerRad))) +
                     " deg (predicted stable bin in red)",
-                rests, f);
+                rests, f, plan.angles.back());
   da::io::Json j;
   j["measured_rest_deg"] = measured;
   j["rest_error_deg_max"] = worst * da::kDegPerRad;

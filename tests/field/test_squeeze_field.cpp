@@ -105,6 +105,14 @@ TEST(FieldSchedule, RunsEachStageForItsDurationThenHoldsTheLast) {
                                                            {da::UniformField(Vec2(3, 0)), 1.0}});
   z.setTime(1.0);
   EXPECT_EQ(z.velocity(0, Vec2::Zero()), Vec2(3, 0));
+  // So is a last stage of 0 s: after the end the last stage that ran holds.
+  da::FieldSchedule<da::UniformField> tail(
+      std::vector<Stage>{{da::UniformField(Vec2(1, 0)), 1.0}, {da::UniformField(Vec2(2, 0)), 0.0}});
+  for (const double t : {1.0, 5.0}) {
+    tail.setTime(t);
+    EXPECT_EQ(tail.current(), 0) << t;
+    EXPECT_EQ(tail.velocity(0, Vec2::Zero()), Vec2(1, 0)) << t;
+  }
 }
 
 TEST(FieldSchedule, BadSchedulesAreRefusedByName) {

@@ -177,6 +177,12 @@ TEST(ModelIo, GoalsOutsideTheTrainedRegionAreFlagged) {
   train.epochs = 1;
   expectInvalid([&] { (void)model.extrapolates(deltaarray::Vec2(0.05, 0.05)); },
                 "InverseModel::extrapolates: the model has no trained region");
+  // A fit refused for its targets (a NaN) leaves the model without a region.
+  Eigen::MatrixXd bad = fields;
+  bad(0, 1) = std::nan("");
+  EXPECT_THROW(model.fit(goals, bad, adam, train), deltaarray::invalid_argument);
+  expectInvalid([&] { (void)model.extrapolates(deltaarray::Vec2(0.05, 0.05)); },
+                "InverseModel::extrapolates: the model has no trained region");
   model.fit(goals, fields, adam, train);
   EXPECT_FALSE(model.extrapolates(deltaarray::Vec2(0.05, 0.05)));
   EXPECT_FALSE(model.extrapolates(deltaarray::Vec2(0.10, 0.08)));  // the box's corner

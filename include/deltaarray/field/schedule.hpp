@@ -3,6 +3,7 @@
 /// FieldSchedule: a sequence of fields, each for a duration, run open loop (the sensorless
 /// plans of issue 30: a sequence of squeezes at different angles).
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <utility>
@@ -57,10 +58,16 @@ class FieldSchedule {
     DELTAARRAY_CHECK(start <= kMaxTimeS, "FieldSchedule: the total duration must be <= "
                                              << kMaxTimeS << " s (core/ranges.hpp), got " << start);
     total_ = start;
+    // The last stage that runs: trailing stages of 0 s are skipped like the others (with
+    // none that runs, the last stage).
+    last_ = stages_.size() - 1;
+    while (last_ > 0 && stages_[last_].duration == 0.0)
+      --last_;
     setTime(0.0);
   }
 
-  /// Selects the stage of time @p t, s (before 0: the first; from duration() on: the last).
+  /// Selects the stage of time @p t, s (before 0: the first; from duration() on: the last
+  /// that lasts longer than 0 s).
   /// Allocation-free; O(log stages).
   /// @throws invalid_argument for a time outside the time range (the stage is kept).
   void setTime(double t) {
@@ -76,7 +83,7 @@ class FieldSchedule {
       else
         hi = mid;
     }
-    current_ = lo;
+    current_ = std::min(lo, last_);
   }
 
   /// VelocityField: the current stage's velocity, m/s.
@@ -119,6 +126,7 @@ class FieldSchedule {
   double total_ = 0.0;
   double time_ = 0.0;
   std::size_t current_ = 0;
+  std::size_t last_ = 0;  // the last stage that runs (the constructor)
 };
 
 }  // namespace deltaarray

@@ -68,7 +68,7 @@ class KnnRegressor {
   /// j mod folds, so the split is deterministic (shuffle the columns first if their order is
   /// not random). @param scores if not null, receives every candidate's held-out error.
   /// @throws invalid_argument as the constructor, for folds < 2 or > N, no candidate, or a
-  ///   candidate outside [1, N - N / folds - 1] (every training fold must hold k samples).
+  ///   candidate outside [1, N - ceil(N / folds)] (every training fold must hold k samples).
   static KnnRegressor crossValidate(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
                                     const std::vector<int>& candidates, int folds,
                                     std::vector<KnnFoldScore>* scores = nullptr) {

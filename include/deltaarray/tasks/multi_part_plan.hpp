@@ -52,9 +52,13 @@
 /// relative speed |v_a - v_b| + |omega_a| R_a + |omega_b| R_b; their gap at a joint state is
 /// cached (it does not depend on time). With no other part (two parts; or any pair alone)
 /// the world is static, states are keyed without time and the joint state space is finite:
-/// an exhausted search proves that the pair cannot reach its goals together on the lattice
-/// (with these synchronized moves), so no plan of the task exists on it:
-/// PlanStatus::kInfeasiblePair, not a deadlock. Complete for two parts; for three or more it
+/// an exhausted search proves that the pair cannot reach its goals together with these
+/// synchronized joint moves (each joint move starts both parts' moves at once and stretches the
+/// shorter to the longer; a plan in which one part starts a move while the other is inside one,
+/// or that passes within sweptTolerance below the clearance, is not among them):
+/// PlanStatus::kInfeasiblePair, not a deadlock. It is not a proof that no plan of the
+/// prioritized planner's kind exists, let alone one in the plane. Complete, in that sense, for
+/// two parts; for three or more it
 /// is not: the other parts' paths stay fixed and only pairs merge, so three parts that must
 /// all move at once stay a deadlock. Budgeted (MultiPartPlanOptions::maxJointExpansions per
 /// pair alone, a tenth of it around other parts, counted in the plan's total; a joint
@@ -64,7 +68,7 @@
 /// reused, the node store and hash maps grow as the single search's do. Measured
 /// (`many_parts --plan-only --threads 1`, seed 1, 20 tasks a scenario, clang 14 -O3 on one
 /// core of the shared 2-core AMD EPYC; docs/design.md, "Planning"): solved 8 -> 18 of 20 on
-/// the 8x8 array with 2 parts (the other 2 proven infeasible on the lattice), 6 -> 10 with 3,
+/// the 8x8 array with 2 parts (the other 2 without a synchronized joint path), 6 -> 10 with 3,
 /// 18 -> 18 on the 16x16 array with 4, 0 -> 0 with 8; plan time median 0.22 / 0.28 / 0.88 /
 /// 10 s, the newly solved tasks' makespan ratios up to 1.9.
 ///
@@ -147,9 +151,9 @@ enum class PlanStatus {
   kDeadlock,         ///< a part has no path at all around the earlier parts' reservations
                      ///< (its goal or its way blocked by them for ever), in every order tried
                      ///< (re-prioritizations, step-asides and joint repairs)
-  /// Two parts that cannot reach their goals together on their lattices, even with no other
-  /// part on the array: the complete joint search of the pair exhausted (a proof on the
-  /// lattice, not in the plane). No plan of the whole task exists on the lattice.
+  /// Two parts that cannot reach their goals together on their lattices with synchronized
+  /// joint moves, even with no other part on the array: the joint search of the pair
+  /// exhausted (a proof for those moves only, not for every lattice plan, nor in the plane).
   kInfeasiblePair,
 };
 
@@ -1466,8 +1470,8 @@ inline MultiPartPlan checkLayout(const std::vector<PlanPart>& parts, double clea
 /// heading equivalent to its goal's under the footprint's symmetry. An unplannable task is a
 /// status, never an exception or a hang: kInfeasibleStart / kInfeasibleGoal from the layout,
 /// kBudget when a search ran out of expansions (per part, per joint search or in total),
-/// kInfeasiblePair when the complete joint search of two parts with no other part around
-/// exhausted (no plan exists on the lattice), kDeadlock when every order tried left a part with
+/// kInfeasiblePair when the joint search of two parts with no other part around exhausted (no
+/// synchronized joint path on the lattice), kDeadlock when every order tried left a part with
 /// no path; MultiPartPlan::part and message name the part.
 /// @param parts footprints, starts, goals and regions.
 /// @param options clearance, caps, lattice, budgets, order, start time.
@@ -1554,8 +1558,8 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
     plan.part = static_cast<int>(k);
     std::ostringstream m;
     m << "part " << k << " and part " << blocker
-      << " cannot reach their goals together on the lattice, even with no other part on "
-         "the array (their complete joint search exhausted)";
+      << " have no synchronized joint path to their goals on the lattice, even with no "
+         "other part on the array (their joint search exhausted)";
     plan.message = m.str();
   };
   for (;;) {
@@ -1618,7 +1622,8 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
     }
     if (failed == 0 || plan.restarts >= maxRestarts || left <= 0) {
       // A deadlock of three or more parts: is it one pair's, with no other part at all? The
-      // failed part with each other one alone (complete): an exhausted search is a proof.
+      // failed part with each other one alone: an exhausted search proves there is no
+      // synchronized joint path for that pair.
       if (plan.status != PlanStatus::kDeadlock || options.maxJointExpansions == 0) return plan;
       const auto k = static_cast<std::size_t>(plan.part);
       for (std::size_t j = 0; j < n && left > 0; ++j) {

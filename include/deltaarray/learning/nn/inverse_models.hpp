@@ -144,11 +144,13 @@ class InverseModel {
                      "InverseModel::fit: goals must be 2 x N with N >= 1, got "
                          << goals.rows() << " x " << goals.cols());
     std_.fit(goals);
+    const Eigen::MatrixXd z = std_.transform(goals);
+    TrainResult result = nn::fit(net_, optimizer, z, fields, options);
+    // The trained region only once the fit succeeded: a refused call leaves it as it was.
     regionMin_ = goals.rowwise().minCoeff();
     regionMax_ = goals.rowwise().maxCoeff();
     hasRegion_ = true;
-    const Eigen::MatrixXd z = std_.transform(goals);
-    return nn::fit(net_, optimizer, z, fields, options);
+    return result;
   }
 
   /// Whether @p goal (m) lies outside the region the model was trained on, the box of the
