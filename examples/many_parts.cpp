@@ -177,11 +177,12 @@ da::TaskRegion regionOf(const Grid& grid, const da::ObjectSpec& spec) {
   return da::TaskRegion(grid, 0.5 * spec.footprintCircumradius(), da::TaskRegion::Shape::kDisc);
 }
 
-/// A pose of part @p k in its region, one spacing clear of the parts before it in @p poses.
+/// A pose of part @p k in @p region (its regionOf()), one spacing clear of the parts before it
+/// in @p poses.
 template <typename Grid>
-std::optional<Pose2> drawClear(const Grid& grid, const std::vector<da::PlanarShape>& shapes,
+std::optional<Pose2> drawClear(const Grid& grid, const da::TaskRegion& region,
+                               const std::vector<da::PlanarShape>& shapes,
                                const std::vector<Pose2>& poses, std::size_t k, da::Rng& rng) {
-  const da::TaskRegion region(grid, 0.5 * shapes[k].boundingRadius(), da::TaskRegion::Shape::kDisc);
   for (int attempt = 0; attempt < 200; ++attempt) {
     const Pose2 p(region.sample(rng), da::wrapAngle(rng.uniform(-da::kPi, da::kPi)));
     bool clear = true;
@@ -205,14 +206,18 @@ std::vector<Task> sampleTasks(const Grid& grid, int parts, int n, std::uint64_t 
     t.seed = da::Rng::derive(seed, std::uint64_t(i));
     da::Rng rng(t.seed);
     std::vector<da::PlanarShape> shapes;
+    std::vector<da::TaskRegion> regions;
     for (int k = 0; k < parts; ++k) {
       t.shapes.push_back(int(rng.below(da::benchmarkShapeNames().size())));
-      shapes.push_back(specOf(t.shapes.back()).footprintShape());
+      const da::ObjectSpec spec = specOf(t.shapes.back());
+      shapes.push_back(spec.footprintShape());
+      regions.push_back(regionOf(grid, spec));
     }
     bool ok = true;
     for (auto* layout : {&t.starts, &t.goals})
       for (int k = 0; k < parts && ok; ++k) {
-        const std::optional<Pose2> p = drawClear(grid, shapes, *layout, std::size_t(k), rng);
+        const std::optional<Pose2> p =
+            drawClear(grid, regions[std::size_t(k)], shapes, *layout, std::size_t(k), rng);
         ok = p.has_value();
         if (ok) layout->push_back(*p);
       }
