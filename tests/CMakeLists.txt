@@ -32,31 +32,45 @@ endif()
 # (scripts/test.sh; why: docs/design.md "The test loop").
 option(DELTAARRAY_UNIT_TESTS "Build the unit-test programs (OFF: only the toolchain and package checks)" ON)
 
-# deltaarray_register_gtest(<program> [PREFIX <prefix>]): <program>'s cases as ctest tests
-# (labelled unit), per DELTAARRAY_TEST_GRANULARITY.
+# deltaarray_register_gtest(<program> [PREFIX <prefix>] [SHARDS <n>]): <program>'s cases as
+# ctest tests (labelled unit), per DELTAARRAY_TEST_GRANULARITY. SHARDS splits a long program
+# into <n> ctest tests with GoogleTest's own sharding (GTEST_TOTAL_SHARDS, GTEST_SHARD_INDEX:
+# case i runs in shard i mod n), <program>.shard<i>, so `ctest -j` runs its halves at once
+# (program granularity only; in case granularity every case is a test already).
 function(deltaarray_register_gtest name)
-  cmake_parse_arguments(ARG "" "PREFIX" "" ${ARGN})
+  cmake_parse_arguments(ARG "" "PREFIX;SHARDS" "" ${ARGN})
   if(DELTAARRAY_TEST_GRANULARITY STREQUAL "program")
-    add_test(NAME ${ARG_PREFIX}${name} COMMAND ${name})
-    set_tests_properties(${ARG_PREFIX}${name} PROPERTIES LABELS unit TIMEOUT 1200)
+    if(NOT ARG_SHARDS OR ARG_SHARDS LESS 2)
+      add_test(NAME ${ARG_PREFIX}${name} COMMAND ${name})
+      set_tests_properties(${ARG_PREFIX}${name} PROPERTIES LABELS unit TIMEOUT 1200)
+      return()
+    endif()
+    math(EXPR last "${ARG_SHARDS} - 1")
+    foreach(i RANGE ${last})
+      set(test ${ARG_PREFIX}${name}.shard${i})
+      add_test(NAME ${test} COMMAND ${name})
+      set_tests_properties(${test} PROPERTIES LABELS unit TIMEOUT 1200
+        ENVIRONMENT "GTEST_TOTAL_SHARDS=${ARG_SHARDS};GTEST_SHARD_INDEX=${i}")
+    endforeach()
   else()
     gtest_discover_tests(${name} TEST_PREFIX "${ARG_PREFIX}" DISCOVERY_TIMEOUT 120
       PROPERTIES LABELS unit)
   endif()
 endfunction()
 
-# deltaarray_test(<name> SOURCES <src>... [SIMBODY] [LIBS ...]): one test executable whose
-# GoogleTest cases are registered with ctest (deltaarray_register_gtest).
+# deltaarray_test(<name> SOURCES <src>... [SIMBODY] [LIBS ...] [SHARDS <n>]): one test
+# executable whose GoogleTest cases are registered with ctest (deltaarray_register_gtest).
 function(deltaarray_test name)
   if(NOT DELTAARRAY_UNIT_TESTS)
     return()
   endif()
-  deltaarray_program(${name} ${ARGN} LIBS GTest::gtest GTest::gtest_main)
+  cmake_parse_arguments(ARG "" "SHARDS" "" ${ARGN})
+  deltaarray_program(${name} ${ARG_UNPARSED_ARGUMENTS} LIBS GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common)
   if(DELTAARRAY_UNITY_TESTS)
     set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   endif()
-  deltaarray_register_gtest(${name})
+  deltaarray_register_gtest(${name} SHARDS "${ARG_SHARDS}")
 endfunction()
 
 # deltaarray_compile_fail(<test> <source> <regex>): <source> (a misuse of a template) must fail

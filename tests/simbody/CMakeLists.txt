@@ -4,7 +4,7 @@ if(NOT DELTAARRAY_UNIT_TESTS)
   return()  # unit tests only
 endif()
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-deltaarray_test(test_simbody SOURCES ${sources} SIMBODY)
+deltaarray_test(test_simbody SOURCES ${sources} SIMBODY SHARDS 2)
 # test_simbody_nomalloc.cpp proves our part of a force evaluation allocates nothing: every TU
 # guards Eigen's heap (as test_control's), and its counting operator new is program-wide
 # (tests/common/counting_new.hpp, included once).
@@ -18,6 +18,7 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND NOT DELTAARRAY_SANITIZE)
     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/part_contact_malloc.cpp SIMBODY)
 endif()
 if(DELTAARRAY_TEST_GRANULARITY STREQUAL "program")
-  # The longest program (about 20 s under the sanitizers): ctest starts it first.
-  set_tests_properties(test_simbody PROPERTIES COST 1000)
+  # The longest program (74 s under the sanitizers in the test command at 78bea0a, whose
+  # sanitizer set then ended 20 s after the other two): two shards, which ctest starts first.
+  set_tests_properties(test_simbody.shard0 test_simbody.shard1 PROPERTIES COST 1000)
 endif()
