@@ -42,9 +42,11 @@
 // the replay page of task N of each scenario run (io/replay.hpp's page of several parts: every
 // part's outline and label, its goal faint and its last plan dashed, the fingertips of all;
 // only that task records its fingertips). --plan-only: the plans alone, no simulation:
-// plans_<scenario>.csv (per task: status, plan time, makespan ratio, step-asides, layout,
-// message) and summary.json (plans_solved, plan_seconds_median / _max,
-// plan_makespan_ratio_mean / _max, failed by status; the table in docs/design.md, "Planning").
+// plans_<scenario>.csv (per task: status, plan time, makespan ratio, expansions, step-asides,
+// joint repairs, order samples tried and the one kept, layout, message) and summary.json
+// (plans_solved, plan_seconds_median / _max, plan_makespan_ratio_mean / _max, failed by
+// status; the table in docs/design.md, "Planning"). --order-samples N and --plan-heuristic
+// set the planner's MultiPartPlanOptions::orderSamples and heuristic (the defaults: 8, lattice).
 //
 // Scenario `sorting` (item (c)): a stream of --sort-parts parts (100) of three shapes
 // (--sort-shapes, block, hexagon and disc by default; drawn uniformly, each at a uniform
@@ -138,6 +140,8 @@ struct Setup {
   std::string only = "all";  // --scenario
   bool planOnly = false;     // --plan-only: plan the tasks, simulate nothing
   unsigned parkings = unsigned(da::MultiPartPlanOptions().maxParkings);
+  unsigned orderSamples = unsigned(da::MultiPartPlanOptions().orderSamples);
+  std::string heuristic = da::toString(da::MultiPartPlanOptions().heuristic);
   // (c) sorting
   std::vector<std::string> sortShapes = {"block", "hexagon", "disc"};  // --sort-shapes
   unsigned sortParts = 100;                                            // --sort-parts
@@ -253,6 +257,9 @@ da::MultiPartPlan plan(const Setup& x, const Grid& grid, const std::vector<da::O
   o.maxAngularSpeed = kPlanSpeedShare * slowest.maxAngularSpeed();
   o.startTime = t;
   o.maxParkings = int(x.parkings);
+  o.orderSamples = int(x.orderSamples);
+  o.heuristic = x.heuristic == "straight_line" ? da::PlanHeuristic::kStraightLine
+                                               : da::PlanHeuristic::kLattice;
   return da::planMultiPart(parts, o);
 }
 
@@ -285,6 +292,9 @@ struct PlanOutcome {
   double ratio = std::numeric_limits<double>::quiet_NaN();  // makespan over longest alone
   long expansions = 0;
   int stepAsides = 0;
+  int jointRepairs = 0;
+  int orderSamples = 0;  // random first orders tried after the first
+  int bestSample = -1;   // the one whose plan was kept (-1: the first order's)
 };
 
 template <typename Grid>
@@ -304,6 +314,9 @@ PlanOutcome planTask(const Setup& x, const Grid& grid, const Task& task) {
   out.ratio = p.makespanRatio();
   out.expansions = p.expansions;
   out.stepAsides = p.stepAsides;
+  out.jointRepairs = p.jointRepairs;
+  out.orderSamples = p.orderSamples;
+  out.bestSample = p.bestSample;
   return out;
 }
 
@@ -347,6 +360,9 @@ da::io::Json planScenario(const Setup& x, const Scenario& sc, da::ProgressReport
     row["makespan_ratio"] = numberOrNull(o.ratio);
     row["expansions"] = double(o.expansions);
     row["step_asides"] = o.stepAsides;
+    row["joint_repairs"] = o.jointRepairs;
+    row["order_samples"] = o.orderSamples;
+    row["best_sample"] = o.bestSample;
     // The layout, to reproduce a task: "shape x y yaw > x y yaw" per part, m and rad.
     std::string layout;
     const Task& t = tasks[i];
@@ -1385,6 +1401,8 @@ int exampleMain(Setup x) {
   summary["max_seconds"] = x.maxSeconds;
   summary["plan_only"] = x.planOnly;
   summary["max_parkings"] = int(x.parkings);
+  summary["order_samples"] = int(x.orderSamples);
+  summary["plan_heuristic"] = x.heuristic;
   for (const Scenario& sc : kScenarios) {
     if (x.only != "all" && x.only != sc.name) continue;
     if (x.planOnly) {
@@ -1427,6 +1445,10 @@ int main(int argc, char** argv) {
               "(plans_<scenario>.csv, summary.json); simulate nothing")
         .integer("--parkings", x.parkings, 0u, 1000u, "N",
                  "parking poses a blocked part tries per part in its way (0: no step-aside)")
+        .integer("--order-samples", x.orderSamples, 0u, 1000u, "N",
+                 "random priority orders a plan tries after its first (0: the first only)")
+        .choice("--plan-heuristic", x.heuristic, {"lattice", "straight_line"},
+                "the single-part searches' heuristic")
         .text("--sort-shapes", sortShapes, "A,B,C",
               "sorting: the three benchmark shapes of the stream, in the order of their exits "
               "(top, right, bottom edge)")

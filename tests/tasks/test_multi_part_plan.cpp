@@ -239,6 +239,7 @@ TEST(MultiPartPlan, PartsThatCannotPassInACorridorAreProvenInfeasible) {
   // Without the joint repair: prioritized planning and the step-aside, a deadlock.
   MultiPartPlanOptions prioritized;
   prioritized.maxJointExpansions = 0;
+  prioritized.orderSamples = 0;  // the first attempt's re-prioritizations alone
   const MultiPartPlan plan = deltaarray::planMultiPart(parts, prioritized);
   EXPECT_EQ(plan.status, PlanStatus::kDeadlock) << plan.message;
   EXPECT_GE(plan.part, 0);
@@ -356,6 +357,14 @@ TEST(MultiPartPlan, APartInTheWayStepsAsideWherePrioritizedPlanningDeadlocks) {
   o.maxLinearSpeed = 0.6 * 0.04;
   o.maxAngularSpeed = 0.6 * 0.04 / radius;
   o.maxJointExpansions = 0;  // the step-aside alone (the joint repair solves it too)
+  o.orderSamples = 0;        // and no other first order (one of them solves it too)
+  // The straight-line heuristic the case was found with (the lattice one's searches take
+  // other paths of the same arrivals, on which prioritized planning solves it alone).
+  o.heuristic = deltaarray::PlanHeuristic::kStraightLine;
+  o.orderSamples = 0;  // and no other first order (one of them solves it too)
+  // The straight-line heuristic the case was found with (the lattice one's searches take
+  // other paths of the same arrivals, on which prioritized planning solves it alone).
+  o.heuristic = deltaarray::PlanHeuristic::kStraightLine;
   // Prioritized planning alone, in every order it tries: a deadlock.
   MultiPartPlanOptions prioritized = o;
   prioritized.maxParkings = 0;

@@ -13,8 +13,19 @@
 /// ever. A part that finds no path is moved to the front of the order and the plan starts
 /// again (at most `maxRestarts` times): prioritized planning with re-prioritization
 /// (Bennewitz, Burgard and Thrun 2002 search the orders; moving the failed part first is the
-/// simplest deterministic step of that search). Deterministic: no randomness, ties broken by
-/// insertion order.
+/// simplest deterministic step of that search). Deterministic: ties broken by insertion
+/// order; the order samples below draw from a seeded Rng.
+///
+/// **Order samples** (MultiPartPlanOptions::orderSamples). The first order (kDependencies) is
+/// one guess; after its attempt (with its re-prioritizations and repairs) up to orderSamples
+/// random first orders (seeded Rng, never one tried) are each attempted the same way, within
+/// maxSampleExpansions together (and the plan's maxExpansionsTotal), each within
+/// maxExpansionsPerSample: where the first attempt failed, until one solves; where it solved
+/// more than sampleAboveRatio times the longest time alone (some part waited or went round),
+/// until one is within it, keeping the smallest makespan (Bennewitz, Burgard and Thrun 2002 search
+/// the orders by hill climbing; random restarts are the simplest form). A failure keeps the first
+/// attempt's status; an exhausted joint search of a pair alone (kInfeasiblePair) ends the samples,
+/// since no order changes it.
 ///
 /// **Step aside.** Prioritized planning fixes a part's path before the later parts are
 /// planned, so a later part standing in its way can only dodge it in time, never make it
@@ -70,7 +81,8 @@
 /// core of the shared 2-core AMD EPYC; docs/design.md, "Planning"): solved 8 -> 18 of 20 on
 /// the 8x8 array with 2 parts (the other 2 without a synchronized joint path), 6 -> 10 with 3,
 /// 18 -> 18 on the 16x16 array with 4, 0 -> 0 with 8; plan time median 0.22 / 0.28 / 0.88 /
-/// 10 s, the newly solved tasks' makespan ratios up to 1.9.
+/// 10 s, the newly solved tasks' makespan ratios up to 1.9. With the lattice heuristic and the
+/// order samples since: 18 / 10 / 19 / 0, makespan ratio max 1.90 / 1.67 / 1.67.
 ///
 /// **The lattice**, per part, anchored at its start: positions start + h (i, j) for the
 /// position step h; headings start.yaw + k psi for the heading step psi rounded so that a
@@ -83,11 +95,18 @@
 /// edge without a node to come from: measured, 1 part in 160) and one heading step of an
 /// equivalent goal heading, a last move straight to the exact goal pose (the nearest
 /// equivalent heading).
-/// Cost: time. Heuristic: max(|p - goal| / v, |heading error up to symmetry| / omega), a lower
-/// bound of any move sequence's time (each move's duration is at least both), so A* returns
-/// the earliest arrival on the lattice. Once every earlier part has arrived the world is
-/// static: states later than that are keyed without their time, so the search space is finite
-/// and an exhausted search is a proof (on the lattice) that no path exists.
+/// Cost: time. Heuristic (PlanHeuristic::kLattice, the default): the part's exact time to its
+/// goal on its lattice with no other part on the array (detail::LatticeDistances, a backward
+/// Dijkstra over its own moves, built once per part and shared by its searches and its joint
+/// ones), the cost of a relaxed problem, so admissible and consistent: A* returns the earliest
+/// arrival on the lattice, and a state from which the part cannot reach its goal even alone is
+/// never pushed. The straight-line bound max(|p - goal| / v, |heading error up to symmetry| /
+/// omega) (kStraightLine) misses that a diagonal or a turn costs whole time steps (a half
+/// spacing takes 4 steps straight, 5 diagonally at many_parts' caps): the lattice one cut the
+/// median expansions of many_parts' plans by a quarter to a half (docs/design.md, "Planning"). Once
+/// every earlier part has arrived the world is static: states later than that are keyed without
+/// their time, so the search space is finite and an exhausted search is a proof (on the lattice)
+/// that no path exists.
 ///
 /// **The sweep between samples** (why a move cannot jump through a conflict). Along a move the
 /// gap g(t) between two footprints (shapeDistance()) changes at most as fast as their points
@@ -131,6 +150,7 @@
 #include "deltaarray/core/error.hpp"
 #include "deltaarray/core/pose.hpp"
 #include "deltaarray/core/pose_path.hpp"
+#include "deltaarray/core/random.hpp"
 #include "deltaarray/core/ranges.hpp"
 #include "deltaarray/core/types.hpp"
 #include "deltaarray/geometry/shape.hpp"
@@ -202,6 +222,33 @@ inline const char* toString(PlanOrder o) {
   return "unknown";
 }
 
+/// The single-part search's lower bound of a state's time to its goal (every one admissible
+/// and consistent, so each search returns the same earliest arrival; they differ in the
+/// states expanded on the way).
+enum class PlanHeuristic {
+  /// The part's exact time to its goal on its lattice with no other part on the array
+  /// (detail::LatticeDistances: a backward Dijkstra over its own moves, built once per part):
+  /// counts the lattice's detours (a diagonal or a turn costs whole time steps; the region's
+  /// edges).
+  kLattice,
+  /// max(|p - goal| / v, |heading error up to symmetry| / omega): the straight line.
+  kStraightLine,
+  kNone,  ///< 0: Dijkstra in space-time (for checks)
+};
+
+/// "lattice", "straight_line", "none".
+inline const char* toString(PlanHeuristic h) {
+  switch (h) {
+    case PlanHeuristic::kLattice:
+      return "lattice";
+    case PlanHeuristic::kStraightLine:
+      return "straight_line";
+    case PlanHeuristic::kNone:
+      return "none";
+  }
+  return "unknown";
+}
+
 /// One part of a multi-part plan.
 struct PlanPart {
   /// The footprint, body frame at its centroid (ObjectSpec::footprintShape()); its
@@ -258,6 +305,24 @@ struct MultiPartPlanOptions {
   /// repair. Each joint expansion tries up to
   /// 28 x 28 joint moves (more at a goal): it costs tens of single-part expansions.
   long maxJointExpansions = 50000;
+  /// Random first orders tried after the first attempt (>= 0; the file comment's order
+  /// samples): where it failed, until one solves; where it solved above the longest time alone,
+  /// keeping the smallest makespan. 0: the first attempt only.
+  int orderSamples = 8;
+  /// Where the first attempt solved, samples run only while the best makespan is above this
+  /// times the longest time alone (>= 1; 1: until no order is left or the budget is spent).
+  double sampleAboveRatio = 1.25;
+  /// Expansions of one order sample at most (> 0): a sample that needs many more than a plain
+  /// attempt is in restarts and repairs, rarely the shortest plan.
+  long maxExpansionsPerSample = 200000;
+  /// Expansions of all the order samples together (>= 0), out of what the first attempt left
+  /// of maxExpansionsTotal (which bounds the whole plan): bounds what the samples add to a
+  /// plan's time.
+  long maxSampleExpansions = 1000000;
+  std::uint64_t orderSeed = 1;  ///< the order samples' Rng seed
+  /// The single-part searches' heuristic (the joint searches always take the larger of the
+  /// parts' kLattice ones).
+  PlanHeuristic heuristic = PlanHeuristic::kLattice;
   double startTime = 0.0;  ///< s: the paths start here (the controller's time)
 };
 
@@ -268,18 +333,22 @@ struct MultiPartPlan {
   std::string message;  ///< what failed, naming the part; empty when solved
   /// One per part when solved (in the parts' order), from startTime; empty otherwise.
   std::vector<PosePath> paths;
-  std::vector<int> order;  ///< the priority order of the last attempt, highest first
+  /// The priority order of the plan's last attempt (after its re-prioritizations), highest
+  /// first: of the order sample kept when one was (bestSample), else of the first attempt.
+  std::vector<int> order;
   /// Each part's time alone (planned with no other part on the array), s; NaN where not
   /// planned (a status before the searches, or a part that failed alone).
   std::vector<double> aloneTimes;
   double makespan = std::numeric_limits<double>::quiet_NaN();  ///< last arrival - startTime, s
-  long expansions = 0;                                         ///< A* expansions, all searches
+  long expansions = 0;  ///< A* expansions, all searches and samples
   /// Exact gaps the sweeps computed (shapeDistance(), or shapeGap() at clearance 0), all
   /// searches: where the time goes.
   long shapeGaps = 0;
-  int restarts = 0;      ///< re-prioritizations made
+  int restarts = 0;      ///< re-prioritizations made (in every attempt)
   int stepAsides = 0;    ///< step-aside repairs made (in every attempt)
   int jointRepairs = 0;  ///< joint repairs made (in every attempt)
+  int orderSamples = 0;  ///< random first orders tried after the first (options.orderSamples)
+  int bestSample = -1;   ///< the sample whose plan this is (-1: the first order's)
 
   bool solved() const { return status == PlanStatus::kSolved; }
   /// The longest of aloneTimes, s (NaN if any is NaN).
@@ -333,13 +402,45 @@ inline double footprintGap(const PlanarShape& a, const Pose2& pa, const PlanarSh
 
 class JointSearch;
 
+/// One part's lattice state (a PartSearch node without its time): position steps from the
+/// start, heading steps from the start's (unwrapped), or the exact goal pose (its heading the
+/// goal's equivalent nearest lattice heading k).
+struct LatticeState {
+  int i, j, k;
+  bool goal;
+};
+
+/// One move on a part's lattice: where to, and its own fewest time steps (0: staying, or onto
+/// a goal it already is on).
+struct LatticeMove {
+  LatticeState to;
+  long steps;
+};
+
+/// One part's lattice states, dense (positions over its region's box, headings up to its
+/// symmetry, then its goal), and each state's time steps to the goal with no other part on the
+/// array: Dijkstra from the goal over the part's own moves (which cost the same both ways),
+/// PartSearch::buildDistances(). The exact cost of a relaxed problem (the other parts gone),
+/// so an admissible and consistent heuristic for the part's search and, taking the larger of
+/// the parts', for a joint one.
+struct LatticeDistances {
+  static constexpr long kUnreached = std::numeric_limits<long>::max();
+  int i0 = 0, j0 = 0, ni = 0, nj = 0, period = 1;
+  /// Per state; kUnreached: the goal cannot be reached from there, even alone.
+  std::vector<long> toGo;
+  std::size_t goal() const { return toGo.size() - 1; }
+};
+
 /// One part's space-time A* around a set of reservations.
 class PartSearch {
  public:
   enum class Outcome { kFound, kBudget, kExhausted };
 
+  /// @p distances: the part's LatticeDistances (the same start, goal, region and options), or
+  /// null to build them here (a few milliseconds on the 16 x 16 array).
   PartSearch(const PlanPart& part, const MultiPartPlanOptions& o,
-             const std::vector<PlanReservation>& reserved)
+             const std::vector<PlanReservation>& reserved,
+             const LatticeDistances* distances = nullptr)
       : part_(part), o_(o), reserved_(reserved) {
     symmetry_ = part.footprint.symmetryOrder();
     radius_ = part.footprint.boundingRadius();
@@ -366,7 +467,19 @@ class PartSearch {
     staticStep_ = lastEnd_ > o.startTime
                       ? static_cast<long>(std::ceil((lastEnd_ - o.startTime) / o.timeStep))
                       : 0;
+    findNearGoal();
+    if (distances != nullptr) {
+      distances_ = distances;
+    } else {
+      buildDistances(own_);
+      distances_ = &own_;
+    }
   }
+  PartSearch(const PartSearch&) = delete;  // distances_ may point into own_
+  PartSearch& operator=(const PartSearch&) = delete;
+
+  /// The part's LatticeDistances (the heuristic's table), to reuse for its later searches.
+  const LatticeDistances& distances() const { return *distances_; }
 
   /// Runs the search with at most @p budget expansions.
   Outcome run(long budget) {
@@ -521,8 +634,13 @@ class PartSearch {
     return n.goal ? goalFrom(p.yaw) : p;
   }
 
+  /// A lower bound of the time steps from @p n to the goal (MultiPartPlanOptions::heuristic);
+  /// LatticeDistances::kUnreached where the part cannot reach its goal from there even alone.
   double heuristic(const Node& n) const {
     if (n.goal) return 0.0;
+    if (o_.heuristic == PlanHeuristic::kLattice)
+      return static_cast<double>(distances_->toGo[indexOf(LatticeState{n.i, n.j, n.k, false})]);
+    if (o_.heuristic == PlanHeuristic::kNone) return 0.0;
     const Pose2 p = poseOf(n);
     const double d = (p.position() - part_.goal.position()).norm() / o_.maxLinearSpeed;
     const int k = ((n.k % keyPeriod_) + keyPeriod_) % keyPeriod_;
@@ -617,9 +735,11 @@ class PartSearch {
 
   void push(const Node& n) {
     if (closed_.count(keyOf(n)) != 0) return;
+    const double h = heuristic(n);
+    if (h >= static_cast<double>(LatticeDistances::kUnreached)) return;  // no way home, even alone
     nodes_.push_back(n);
     const int id = static_cast<int>(nodes_.size()) - 1;
-    open_.push(Entry{static_cast<double>(n.t) + heuristic(n), n.t, id});
+    open_.push(Entry{static_cast<double>(n.t) + h, n.t, id});
   }
 
   /// Whether the move from @p n's parent into @p n (state @p key) keeps the clearance.
@@ -660,6 +780,131 @@ class PartSearch {
     }
   }
 
+  /// State @p s's index in the part's LatticeDistances (every state the search makes lies in
+  /// its region, so in the box).
+  std::size_t indexOf(const LatticeState& s) const {
+    const LatticeDistances& l = *distances_;
+    if (s.goal) return l.goal();
+    const int k = ((s.k % l.period) + l.period) % l.period;
+    const auto cell = static_cast<std::size_t>(s.j - l.j0) * static_cast<std::size_t>(l.ni) +
+                      static_cast<std::size_t>(s.i - l.i0);
+    return cell * static_cast<std::size_t>(l.period) + static_cast<std::size_t>(k);
+  }
+
+  /// The lattice positions within two steps of the goal in x and in y (the last move,
+  /// backwards: where the part leaves its goal for), in its region.
+  void findNearGoal() {
+    const double h = o_.positionStep;
+    const Vec2 d = part_.goal.position() - part_.start.position();
+    const int ci = static_cast<int>(std::lround(d.x() / h));
+    const int cj = static_cast<int>(std::lround(d.y() / h));
+    const double near = 2.0 * h * (1.0 + 1e-9);
+    for (int j = cj - 3; j <= cj + 3; ++j)
+      for (int i = ci - 3; i <= ci + 3; ++i) {
+        const Pose2 p = latticePose(i, j, 0);
+        const Vec2 toGoal = part_.goal.position() - p.position();
+        if (std::abs(toGoal.x()) <= near && std::abs(toGoal.y()) <= near &&
+            inRegion(2 * i, 2 * j) && part_.region.contains(p.position() + 0.5 * toGoal))
+          nearGoal_.emplace_back(i, j);
+      }
+  }
+
+  /// The part's moves out of @p s (the first: staying), as expand() makes them, and off the
+  /// goal the goal move backwards.
+  void movesOf(const LatticeState& s, std::vector<LatticeMove>& out) {
+    out.clear();
+    out.push_back(LatticeMove{s, 0});
+    const double psi = psi_;
+    if (!s.goal) {
+      const int turns = headingCount_ > 1 ? 1 : 0;
+      for (int dk = -turns; dk <= turns; ++dk)
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int di = -1; di <= 1; ++di) {
+            if (di == 0 && dj == 0 && dk == 0) continue;
+            if (!inRegion(2 * (s.i + di), 2 * (s.j + dj)) || !inRegion(2 * s.i + di, 2 * s.j + dj))
+              continue;
+            const double distance = o_.positionStep * std::hypot(di, dj);
+            out.push_back(LatticeMove{LatticeState{s.i + di, s.j + dj, s.k + dk, false},
+                                      stepsFor(distance, dk * psi)});
+          }
+      const Pose2 here = latticePose(s.i, s.j, s.k);
+      const Vec2 toGoal = part_.goal.position() - here.position();
+      const double headingError = symmetricHeadingError(part_.goal.yaw - here.yaw, symmetry_);
+      const double near = 2.0 * o_.positionStep * (1.0 + 1e-9);
+      if (std::abs(toGoal.x()) <= near && std::abs(toGoal.y()) <= near &&
+          std::abs(headingError) <= psi * (1.0 + 1e-9) &&
+          part_.region.contains(here.position() + 0.5 * toGoal)) {
+        const bool there = toGoal.squaredNorm() == 0.0 && headingError == 0.0;
+        out.push_back(LatticeMove{LatticeState{s.i, s.j, s.k, true},
+                                  there ? 0 : stepsFor(toGoal.norm(), headingError)});
+      }
+      return;
+    }
+    // Off the goal: to a lattice state it could have come from (the goal move backwards).
+    const Pose2 at = poseOf(Node{s.i, s.j, s.k, 0, -1, true});
+    const int reach = headingCount_ > 1 ? 2 : 0;
+    for (const auto& ij : nearGoal_)
+      for (int k = s.k - reach; k <= s.k + reach; ++k) {
+        const Pose2 p = latticePose(ij.first, ij.second, k);
+        const double turn = p.yaw - at.yaw;
+        if (std::abs(turn) > psi * (1.0 + 1e-9)) continue;
+        const double distance = (p.position() - at.position()).norm();
+        if (distance == 0.0 && turn == 0.0) continue;  // the goal itself: a state apart
+        out.push_back(
+            LatticeMove{LatticeState{ij.first, ij.second, k, false}, stepsFor(distance, turn)});
+      }
+  }
+
+  /// The part's LatticeDistances into @p l: the box, and Dijkstra's time steps to the goal
+  /// from every state over its own moves (which go both ways at the same cost: from the goal
+  /// outwards).
+  void buildDistances(LatticeDistances& l) {
+    const double h = o_.positionStep;
+    const Box2& box = part_.region.box();
+    const Vec2 start = part_.start.position();
+    l.i0 = static_cast<int>(std::floor((box.min().x() - start.x()) / h)) - 1;
+    l.j0 = static_cast<int>(std::floor((box.min().y() - start.y()) / h)) - 1;
+    l.ni = static_cast<int>(std::ceil((box.max().x() - start.x()) / h)) + 2 - l.i0;
+    l.nj = static_cast<int>(std::ceil((box.max().y() - start.y()) / h)) + 2 - l.j0;
+    l.period = keyPeriod_;
+    l.toGo.assign(static_cast<std::size_t>(l.ni) * static_cast<std::size_t>(l.nj) *
+                          static_cast<std::size_t>(l.period) +
+                      1,
+                  LatticeDistances::kUnreached);
+    distances_ = &l;  // indexOf() below reads the box from it
+    // The goal entered from the lattice heading nearest the goal's: its moves off are to
+    // every state the goal move comes from.
+    const int kGoal =
+        psi_ > 0.0 ? static_cast<int>(std::lround((part_.goal.yaw - part_.start.yaw) / psi_)) : 0;
+    using Item = std::pair<long, std::size_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+    l.toGo[l.goal()] = 0;
+    open.emplace(0, l.goal());
+    std::vector<LatticeMove> moves;
+    while (!open.empty()) {
+      const Item top = open.top();
+      open.pop();
+      if (top.first > l.toGo[top.second]) continue;
+      LatticeState s{0, 0, kGoal, true};
+      if (top.second != l.goal()) {
+        const auto per = static_cast<std::size_t>(l.period);
+        const std::size_t cell = top.second / per;
+        s = LatticeState{l.i0 + static_cast<int>(cell % static_cast<std::size_t>(l.ni)),
+                         l.j0 + static_cast<int>(cell / static_cast<std::size_t>(l.ni)),
+                         static_cast<int>(top.second % per), false};
+      }
+      movesOf(s, moves);
+      for (std::size_t m = 1; m < moves.size(); ++m) {
+        const std::size_t next = indexOf(moves[m].to);
+        const long cost = top.first + moves[m].steps;
+        if (cost < l.toGo[next]) {
+          l.toGo[next] = cost;
+          open.emplace(cost, next);
+        }
+      }
+    }
+  }
+
   const PlanPart& part_;
   const MultiPartPlanOptions& o_;
   const std::vector<PlanReservation>& reserved_;
@@ -680,6 +925,9 @@ class PartSearch {
   mutable long exactGaps_ = 0;  ///< shapeGap() calls
   long expansions_ = 0;
   int goalNode_ = -1;
+  std::vector<std::pair<int, int>> nearGoal_;  ///< findNearGoal()
+  LatticeDistances own_;                       ///< built here when none was given
+  const LatticeDistances* distances_ = nullptr;
 };
 
 /// The joint repair (the file comment): two parts' space-time A* over their joint lattice
@@ -694,14 +942,12 @@ class JointSearch {
  public:
   using Outcome = PartSearch::Outcome;
 
+  /// @p da, @p db: the parts' LatticeDistances, or null to build them here.
   JointSearch(const PlanPart& a, const PlanPart& b, const MultiPartPlanOptions& o,
-              const std::vector<PlanReservation>& reserved)
-      : o_(o), a_(a, o, reserved), b_(b, o, reserved), reserved_(!reserved.empty()) {
+              const std::vector<PlanReservation>& reserved, const LatticeDistances* da = nullptr,
+              const LatticeDistances* db = nullptr)
+      : o_(o), a_(a, o, reserved, da), b_(b, o, reserved, db), reserved_(!reserved.empty()) {
     staticStep_ = a_.staticStep_;
-    nearGoal(a_, nearGoal_[0]);
-    nearGoal(b_, nearGoal_[1]);
-    buildLattice(0);
-    buildLattice(1);
   }
 
   /// Runs the search with at most @p budget expansions.
@@ -763,22 +1009,12 @@ class JointSearch {
   }
 
  private:
-  /// One part's lattice state: as PartSearch's nodes (the goal: the exact goal pose, with the
-  /// heading equivalent nearest the lattice heading k it was entered from).
-  struct PartState {
-    int i, j, k;
-    bool goal;
-  };
+  using PartState = LatticeState;
+  using Move = LatticeMove;
   struct Node {
     PartState s[2];
     long t;
     int parent;
-  };
-  /// One part's move: where to, and its own fewest time steps (0: staying, or onto a goal
-  /// it already is on).
-  struct Move {
-    PartState to;
-    long steps;
   };
   struct Entry {
     double f;
@@ -797,14 +1033,7 @@ class JointSearch {
     long t;
     bool operator==(const Key& b) const { return state == b.state && t == b.t; }
   };
-  /// One part's lattice states, dense: positions over its region's box, headings up to its
-  /// symmetry, then its goal; and each state's time steps to the goal alone (the heuristic).
-  struct Lattice {
-    int i0 = 0, j0 = 0, ni = 0, nj = 0, period = 1;
-    std::vector<long> toGo;  ///< kUnreached: the goal cannot be reached from there, even alone
-    std::size_t goal() const { return toGo.size() - 1; }
-  };
-  static constexpr long kUnreached = std::numeric_limits<long>::max();
+  static constexpr long kUnreached = LatticeDistances::kUnreached;
   /// A state found: its earliest time step so far, and whether it was expanded.
   struct Seen {
     long t;
@@ -830,145 +1059,26 @@ class JointSearch {
   }
   Pose2 poseOf(int which, const PartState& s) const { return part(which).poseOf(single(s)); }
 
-  /// Part @p which's state @p s in its Lattice (every state the search makes lies in its
-  /// region, so in the box).
-  std::size_t indexOf(int which, const PartState& s) const {
-    const Lattice& l = lattice_[which];
-    if (s.goal) return l.goal();
-    const int k = ((s.k % l.period) + l.period) % l.period;
-    const auto cell = static_cast<std::size_t>(s.j - l.j0) * static_cast<std::size_t>(l.ni) +
-                      static_cast<std::size_t>(s.i - l.i0);
-    return cell * static_cast<std::size_t>(l.period) + static_cast<std::size_t>(k);
-  }
+  /// Part @p which's state @p s in its LatticeDistances.
+  std::size_t indexOf(int which, const PartState& s) const { return part(which).indexOf(s); }
 
   Key keyOf(const Node& n) const {
     const std::uint64_t a = indexOf(0, n.s[0]);
     const std::uint64_t b = indexOf(1, n.s[1]);
-    return Key{a * lattice_[1].toGo.size() + b, std::min(n.t, staticStep_)};
+    return Key{a * b_.distances().toGo.size() + b, std::min(n.t, staticStep_)};
   }
 
   /// The larger of the two parts' time steps to their goals alone: a lower bound of the
   /// pair's (each part's own is, and a joint move lasts at least either part's move).
   double heuristic(const Node& n) const {
-    const long a = lattice_[0].toGo[indexOf(0, n.s[0])];
-    const long b = lattice_[1].toGo[indexOf(1, n.s[1])];
+    const long a = a_.distances().toGo[indexOf(0, n.s[0])];
+    const long b = b_.distances().toGo[indexOf(1, n.s[1])];
     return static_cast<double>(std::max(a, b));
   }
 
-  /// Part @p which's Lattice: the box, and Dijkstra's time steps to the goal from every state
-  /// over its own moves (which go both ways at the same cost: from the goal outwards).
-  void buildLattice(int which) {
-    PartSearch& ps = part(which);
-    Lattice& l = lattice_[which];
-    const double h = o_.positionStep;
-    const Box2& box = ps.part_.region.box();
-    const Vec2 start = ps.part_.start.position();
-    l.i0 = static_cast<int>(std::floor((box.min().x() - start.x()) / h)) - 1;
-    l.j0 = static_cast<int>(std::floor((box.min().y() - start.y()) / h)) - 1;
-    l.ni = static_cast<int>(std::ceil((box.max().x() - start.x()) / h)) + 2 - l.i0;
-    l.nj = static_cast<int>(std::ceil((box.max().y() - start.y()) / h)) + 2 - l.j0;
-    l.period = ps.keyPeriod_;
-    l.toGo.assign(static_cast<std::size_t>(l.ni) * static_cast<std::size_t>(l.nj) *
-                          static_cast<std::size_t>(l.period) +
-                      1,
-                  kUnreached);
-    // The goal entered from the lattice heading nearest the goal's: its moves off are to
-    // every state the goal move comes from.
-    const int kGoal =
-        ps.psi_ > 0.0
-            ? static_cast<int>(std::lround((ps.part_.goal.yaw - ps.part_.start.yaw) / ps.psi_))
-            : 0;
-    using Item = std::pair<long, std::size_t>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
-    l.toGo[l.goal()] = 0;
-    open.emplace(0, l.goal());
-    std::vector<Move>& moves = moves_[which];
-    while (!open.empty()) {
-      const Item top = open.top();
-      open.pop();
-      if (top.first > l.toGo[top.second]) continue;
-      PartState s{0, 0, kGoal, true};
-      if (top.second != l.goal()) {
-        const auto per = static_cast<std::size_t>(l.period);
-        const std::size_t cell = top.second / per;
-        s = PartState{l.i0 + static_cast<int>(cell % static_cast<std::size_t>(l.ni)),
-                      l.j0 + static_cast<int>(cell / static_cast<std::size_t>(l.ni)),
-                      static_cast<int>(top.second % per), false};
-      }
-      movesOf(which, s, moves);
-      for (std::size_t m = 1; m < moves.size(); ++m) {
-        const std::size_t next = indexOf(which, moves[m].to);
-        const long cost = top.first + moves[m].steps;
-        if (cost < l.toGo[next]) {
-          l.toGo[next] = cost;
-          open.emplace(cost, next);
-        }
-      }
-    }
-  }
-
-  /// The lattice positions within two steps of @p ps's goal in x and in y (PartSearch's
-  /// last move, backwards: where a part leaves its goal for), in its region.
-  static void nearGoal(PartSearch& ps, std::vector<std::pair<int, int>>& out) {
-    const double h = ps.o_.positionStep;
-    const Vec2 d = ps.part_.goal.position() - ps.part_.start.position();
-    const int ci = static_cast<int>(std::lround(d.x() / h));
-    const int cj = static_cast<int>(std::lround(d.y() / h));
-    const double near = 2.0 * h * (1.0 + 1e-9);
-    for (int j = cj - 3; j <= cj + 3; ++j)
-      for (int i = ci - 3; i <= ci + 3; ++i) {
-        const Pose2 p = ps.latticePose(i, j, 0);
-        const Vec2 toGoal = ps.part_.goal.position() - p.position();
-        if (std::abs(toGoal.x()) <= near && std::abs(toGoal.y()) <= near &&
-            ps.inRegion(2 * i, 2 * j) && ps.part_.region.contains(p.position() + 0.5 * toGoal))
-          out.emplace_back(i, j);
-      }
-  }
-
-  /// Part @p which's moves out of @p s (the first: staying).
+  /// Part @p which's moves out of @p s (the first: staying; PartSearch::movesOf()).
   void movesOf(int which, const PartState& s, std::vector<Move>& out) {
-    out.clear();
-    out.push_back(Move{s, 0});
-    PartSearch& ps = part(which);
-    const double psi = ps.psi_;
-    if (!s.goal) {
-      const int turns = ps.headingCount_ > 1 ? 1 : 0;
-      for (int dk = -turns; dk <= turns; ++dk)
-        for (int dj = -1; dj <= 1; ++dj)
-          for (int di = -1; di <= 1; ++di) {
-            if (di == 0 && dj == 0 && dk == 0) continue;
-            if (!ps.inRegion(2 * (s.i + di), 2 * (s.j + dj)) ||
-                !ps.inRegion(2 * s.i + di, 2 * s.j + dj))
-              continue;
-            const double distance = o_.positionStep * std::hypot(di, dj);
-            out.push_back(Move{PartState{s.i + di, s.j + dj, s.k + dk, false},
-                               ps.stepsFor(distance, dk * psi)});
-          }
-      const Pose2 here = ps.latticePose(s.i, s.j, s.k);
-      const Vec2 toGoal = ps.part_.goal.position() - here.position();
-      const double headingError = symmetricHeadingError(ps.part_.goal.yaw - here.yaw, ps.symmetry_);
-      const double near = 2.0 * o_.positionStep * (1.0 + 1e-9);
-      if (std::abs(toGoal.x()) <= near && std::abs(toGoal.y()) <= near &&
-          std::abs(headingError) <= psi * (1.0 + 1e-9) &&
-          ps.part_.region.contains(here.position() + 0.5 * toGoal)) {
-        const bool there = toGoal.squaredNorm() == 0.0 && headingError == 0.0;
-        out.push_back(Move{PartState{s.i, s.j, s.k, true},
-                           there ? 0 : ps.stepsFor(toGoal.norm(), headingError)});
-      }
-      return;
-    }
-    // Off the goal: to a lattice state it could have come from (the goal move backwards).
-    const Pose2 at = poseOf(which, s);
-    const int reach = ps.headingCount_ > 1 ? 2 : 0;
-    for (const auto& ij : nearGoal_[which])
-      for (int k = s.k - reach; k <= s.k + reach; ++k) {
-        const Pose2 p = ps.latticePose(ij.first, ij.second, k);
-        const double turn = p.yaw - at.yaw;
-        if (std::abs(turn) > psi * (1.0 + 1e-9)) continue;
-        const double distance = (p.position() - at.position()).norm();
-        if (distance == 0.0 && turn == 0.0) continue;  // the goal itself: a state apart
-        out.push_back(Move{PartState{ij.first, ij.second, k, false}, ps.stepsFor(distance, turn)});
-      }
+    part(which).movesOf(s, out);
   }
 
   /// Whether part @p which's move @p m from @p s, stretched to @p steps time steps from
@@ -1078,8 +1188,6 @@ class JointSearch {
   PartSearch a_, b_;       ///< each part's lattice, caches and sweep against the reservations
   bool reserved_ = false;  ///< any reservation at all (none: the pair alone, a static world)
   long staticStep_ = 0;
-  std::vector<std::pair<int, int>> nearGoal_[2];
-  Lattice lattice_[2];
   std::vector<Move> moves_[2];                ///< per expansion, reused
   std::vector<signed char> reservedFree_[2];  ///< per expansion, reused
   std::vector<Node> nodes_;
@@ -1221,19 +1329,21 @@ inline bool pathsKeepClearance(const PlanarShape& a, const PosePath& pa, const P
 /// long as needed) around them all. On success @p paths holds the re-planned paths and the part's
 /// own (both legs, one path) at the back; false leaves @p paths as it was.
 inline bool stepAside(const std::vector<PlanPart>& parts, const MultiPartPlanOptions& o,
-                      const std::vector<int>& order, std::size_t p, const PosePath& aloneK,
-                      std::vector<PosePath>& paths, long& left, MultiPartPlan& plan) {
+                      const std::vector<LatticeDistances>& tables, const std::vector<int>& order,
+                      std::size_t p, const PosePath& aloneK, std::vector<PosePath>& paths,
+                      long& left, MultiPartPlan& plan) {
   const auto k = static_cast<std::size_t>(order[p]);
   const PlanPart& part = parts[k];
   using Around = std::vector<std::pair<std::size_t, const PosePath*>>;
-  auto search = [&](const PlanPart& which, const MultiPartPlanOptions& oo, const Around& around,
-                    PosePath& out) {
+  // table: which's LatticeDistances, or null (a start or goal of its own: built there)
+  auto search = [&](const PlanPart& which, const LatticeDistances* table,
+                    const MultiPartPlanOptions& oo, const Around& around, PosePath& out) {
     if (left <= 0) return false;
     std::vector<PlanReservation> reserved;
     for (const auto& a : around)
       reserved.push_back(PlanReservation{&parts[a.first].footprint, a.second,
                                          pointSpeedOf(parts[a.first].footprint, *a.second)});
-    PartSearch s(which, oo, reserved);
+    PartSearch s(which, oo, reserved, table);
     const auto outcome = s.run(std::min(o.maxExpansionsPerPart, left));
     left -= s.expansions();
     plan.expansions += s.expansions();
@@ -1274,7 +1384,8 @@ inline bool stepAside(const std::vector<PlanPart>& parts, const MultiPartPlanOpt
       for (std::size_t r = 0; r < q; ++r)
         base.emplace_back(static_cast<std::size_t>(order[r]), &paths[r]);
       PosePath toPark = aloneK;
-      if (!search(PlanPart{part.footprint, part.start, park, part.region}, o, base, toPark))
+      if (!search(PlanPart{part.footprint, part.start, park, part.region}, nullptr, o, base,
+                  toPark))
         continue;
       std::vector<PosePath> again;  // order[q .. p - 1], re-planned around the parked part
       again.reserve(p - q);
@@ -1284,7 +1395,7 @@ inline bool stepAside(const std::vector<PlanPart>& parts, const MultiPartPlanOpt
       for (std::size_t r = q; r < p && ok; ++r) {
         const auto m = static_cast<std::size_t>(order[r]);
         PosePath path = paths[r];
-        ok = search(parts[m], o, around, path);
+        ok = search(parts[m], &tables[m], o, around, path);
         if (!ok) break;
         again.push_back(std::move(path));
         around.clear();
@@ -1301,7 +1412,7 @@ inline bool stepAside(const std::vector<PlanPart>& parts, const MultiPartPlanOpt
       later.startTime = toPark.endTime();
       PosePath onward = aloneK;
       if (!search(PlanPart{part.footprint, toPark.waypoints().back(), part.goal, part.region},
-                  later, others, onward))
+                  nullptr, later, others, onward))
         continue;
       std::vector<Pose2> w = toPark.waypoints();
       std::vector<double> t = toPark.times();
@@ -1335,10 +1446,12 @@ inline long jointBudget(const MultiPartPlanOptions& o, bool around) {
 /// no other part around (the pair alone on the array: no joint path on the lattice).
 /// @return kFound, or kBudget if a search ran out of its budget, else kExhausted.
 inline PartSearch::Outcome jointRepair(const std::vector<PlanPart>& parts,
-                                       const MultiPartPlanOptions& o, const std::vector<int>& order,
-                                       std::size_t p, const PosePath& aloneK,
-                                       std::vector<PosePath>& paths, long& left,
-                                       MultiPartPlan& plan, int& blocker, bool& proven) {
+                                       const MultiPartPlanOptions& o,
+                                       const std::vector<LatticeDistances>& tables,
+                                       const std::vector<int>& order, std::size_t p,
+                                       const PosePath& aloneK, std::vector<PosePath>& paths,
+                                       long& left, MultiPartPlan& plan, int& blocker,
+                                       bool& proven) {
   const auto k = static_cast<std::size_t>(order[p]);
   std::vector<std::size_t> candidates;
   for (std::size_t q = 0; q < p; ++q) {
@@ -1367,7 +1480,7 @@ inline PartSearch::Outcome jointRepair(const std::vector<PlanPart>& parts,
         const PlanarShape& shape = parts[static_cast<std::size_t>(order[r])].footprint;
         reserved.push_back(PlanReservation{&shape, &paths[r], pointSpeedOf(shape, paths[r])});
       }
-    JointSearch search(parts[j], parts[k], o, reserved);
+    JointSearch search(parts[j], parts[k], o, reserved, &tables[j], &tables[k]);
     const auto found = search.run(std::min(jointBudget(o, !reserved.empty()), left));
     left -= search.expansions();
     plan.expansions += search.expansions();
@@ -1417,6 +1530,16 @@ inline void checkPlanInput(const std::vector<PlanPart>& parts, const MultiPartPl
   DELTAARRAY_CHECK(
       o.maxJointExpansions >= 0,
       where << ": options.maxJointExpansions must be >= 0, got " << o.maxJointExpansions);
+  DELTAARRAY_CHECK(o.orderSamples >= 0,
+                   where << ": options.orderSamples must be >= 0, got " << o.orderSamples);
+  DELTAARRAY_CHECK(std::isfinite(o.sampleAboveRatio) && o.sampleAboveRatio >= 1.0,
+                   where << ": options.sampleAboveRatio must be >= 1, got " << o.sampleAboveRatio);
+  DELTAARRAY_CHECK(
+      o.maxExpansionsPerSample > 0,
+      where << ": options.maxExpansionsPerSample must be > 0, got " << o.maxExpansionsPerSample);
+  DELTAARRAY_CHECK(
+      o.maxSampleExpansions >= 0,
+      where << ": options.maxSampleExpansions must be >= 0, got " << o.maxSampleExpansions);
   DELTAARRAY_CHECK(o.maxRestarts >= -1,
                    where << ": options.maxRestarts must be >= 0 (or -1: the number of parts), got "
                          << o.maxRestarts);
@@ -1462,8 +1585,8 @@ inline MultiPartPlan checkLayout(const std::vector<PlanPart>& parts, double clea
 }  // namespace detail
 
 /// Conflict-free paths for @p parts (the file comment: prioritized planning over space-time
-/// reservations with the step-aside and joint repairs). Every path keeps each
-/// footprint's centre in its part's region, |v| <= options.maxLinearSpeed and |omega| <=
+/// reservations with the step-aside and joint repairs, then the order samples). Every path keeps
+/// each footprint's centre in its part's region, |v| <= options.maxLinearSpeed and |omega| <=
 /// options.maxAngularSpeed (PosePath::maxLinearSpeed(), maxAngularSpeed()), and every pair of
 /// footprints at least options.clearance - options.sweptTolerance apart at every instant (the
 /// arrived ones at their goals for ever); each path ends at its part's exact goal position and a
@@ -1478,7 +1601,9 @@ inline MultiPartPlan checkLayout(const std::vector<PlanPart>& parts, double clea
 /// @throws invalid_argument naming planMultiPart for no parts, a non-finite start or goal or
 ///   one outside the position range, a negative clearance, a speed, step or tolerance that is
 ///   not > 0, a heading step above pi / 2, a budget that is not > 0, maxRestarts < -1,
-///   maxParkings < 0, maxJointExpansions < 0, or a start time outside the time range
+///   maxParkings < 0, maxJointExpansions < 0, orderSamples < 0, sampleAboveRatio < 1,
+///   maxExpansionsPerSample <= 0, maxSampleExpansions < 0, or a start time outside the time
+///   range
 ///   (core/ranges.hpp).
 inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
                                    const MultiPartPlanOptions& options) {
@@ -1524,8 +1649,11 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
   const std::vector<detail::PlanReservation> none;
   std::vector<PosePath> alone;
   alone.reserve(n);
+  std::vector<detail::LatticeDistances> tables;  // each part's heuristic, built once
+  tables.reserve(n);
   for (std::size_t k = 0; k < n; ++k) {
     detail::PartSearch search(parts[k], options, none);
+    tables.push_back(search.distances());
     const auto outcome = search.run(budgetFor());
     left -= search.expansions();
     plan.expansions += search.expansions();
@@ -1537,19 +1665,19 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
     alone.push_back(search.path());
     plan.aloneTimes[k] = alone.back().endTime() - options.startTime;
   }
-  std::vector<int> order(n);
+  std::vector<int> firstOrder(n);
   for (std::size_t k = 0; k < n; ++k)
-    order[k] = static_cast<int>(k);
+    firstOrder[k] = static_cast<int>(k);
   if (options.order != PlanOrder::kGiven) {
     const bool longest = options.order != PlanOrder::kShortestFirst;
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    std::stable_sort(firstOrder.begin(), firstOrder.end(), [&](int a, int b) {
       const double ta = plan.aloneTimes[static_cast<std::size_t>(a)];
       const double tb = plan.aloneTimes[static_cast<std::size_t>(b)];
       return longest ? ta > tb : ta < tb;
     });
   }
   if (options.order == PlanOrder::kDependencies)
-    order = detail::dependencyOrder(parts, alone, order, options);
+    firstOrder = detail::dependencyOrder(parts, alone, firstOrder, options);
 
   const int maxRestarts = options.maxRestarts < 0 ? static_cast<int>(n) : options.maxRestarts;
   using Outcome = detail::PartSearch::Outcome;
@@ -1562,90 +1690,148 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
          "other part on the array (their joint search exhausted)";
     plan.message = m.str();
   };
-  for (;;) {
-    plan.order = order;
-    std::vector<PosePath> paths;  // in priority order
-    paths.reserve(n);
-    std::vector<detail::PlanReservation> reserved;
-    reserved.reserve(n);
-    std::size_t failed = n;
-    for (std::size_t p = 0; p < n; ++p) {
-      const auto k = static_cast<std::size_t>(order[p]);
-      detail::PartSearch search(parts[k], options, reserved);
-      const auto outcome = search.run(budgetFor());
-      left -= search.expansions();
-      plan.expansions += search.expansions();
-      plan.shapeGaps += search.exactGaps();
-      Outcome repair = outcome;
-      int blocker = -1;
-      bool proven = false;
-      if (outcome == Outcome::kExhausted && options.maxParkings > 0 &&
-          detail::stepAside(parts, options, order, p, alone[k], paths, left, plan)) {
-        // paths before p may have changed: point the reservations at them again below
-      } else if (outcome == Outcome::kExhausted && options.maxJointExpansions > 0 &&
-                 (repair = detail::jointRepair(parts, options, order, p, alone[k], paths, left,
-                                               plan, blocker, proven)) == Outcome::kFound) {
-        // the blocker's path changed: as after a step-aside
-      } else if (outcome != Outcome::kFound) {
-        if (proven) {
-          infeasiblePair(k, blocker);
-          return plan;
-        }
-        failure(repair, k, false, p, blocker);
-        failed = p;
-        // Two parts: the joint search was complete; no other order can do better.
-        if (n == 2 && blocker >= 0) return plan;
-        break;
-      } else {
-        paths.push_back(search.path());
-      }
-      reserved.push_back(detail::PlanReservation{&parts[k].footprint, nullptr, 0.0});
-      // pointers into paths stay valid (reserved to n above); a step-aside changed some
-      for (std::size_t q = 0; q < reserved.size(); ++q) {
-        reserved[q].path = &paths[q];
-        reserved[q].pointSpeed = detail::pointSpeedOf(*reserved[q].shape, paths[q]);
-      }
-    }
-    if (failed == n) {
-      plan.status = PlanStatus::kSolved;
-      plan.part = -1;
-      plan.message.clear();
-      plan.makespan = 0.0;
-      std::vector<const PosePath*> byPart(n, nullptr);
-      for (std::size_t p = 0; p < n; ++p)
-        byPart[static_cast<std::size_t>(order[p])] = &paths[p];
-      for (std::size_t k = 0; k < n; ++k) {
-        plan.paths.push_back(*byPart[k]);
-        plan.makespan = std::max(plan.makespan, byPart[k]->endTime() - options.startTime);
-      }
-      return plan;
-    }
-    if (failed == 0 || plan.restarts >= maxRestarts || left <= 0) {
-      // A deadlock of three or more parts: is it one pair's, with no other part at all? The
-      // failed part with each other one alone: an exhausted search proves there is no
-      // synchronized joint path for that pair.
-      if (plan.status != PlanStatus::kDeadlock || options.maxJointExpansions == 0) return plan;
-      const auto k = static_cast<std::size_t>(plan.part);
-      for (std::size_t j = 0; j < n && left > 0; ++j) {
-        if (j == k) continue;
-        detail::JointSearch joint(parts[j], parts[k], options, none);
-        const auto found = joint.run(std::min(options.maxJointExpansions, left));
-        left -= joint.expansions();
-        plan.expansions += joint.expansions();
-        plan.shapeGaps += joint.exactGaps();
-        if (found == Outcome::kExhausted) {
-          infeasiblePair(k, static_cast<int>(j));
+  // One prioritized plan from the first order @p order (its re-prioritizations, step-asides
+  // and joint repairs) into plan, spending left.
+  auto attempt = [&](std::vector<int> order) {
+    for (;;) {
+      plan.order = order;
+      std::vector<PosePath> paths;  // in priority order
+      paths.reserve(n);
+      std::vector<detail::PlanReservation> reserved;
+      reserved.reserve(n);
+      std::size_t failed = n;
+      for (std::size_t p = 0; p < n; ++p) {
+        const auto k = static_cast<std::size_t>(order[p]);
+        detail::PartSearch search(parts[k], options, reserved, &tables[k]);
+        const auto outcome = search.run(budgetFor());
+        left -= search.expansions();
+        plan.expansions += search.expansions();
+        plan.shapeGaps += search.exactGaps();
+        Outcome repair = outcome;
+        int blocker = -1;
+        bool proven = false;
+        if (outcome == Outcome::kExhausted && options.maxParkings > 0 &&
+            detail::stepAside(parts, options, tables, order, p, alone[k], paths, left, plan)) {
+          // paths before p may have changed: point the reservations at them again below
+        } else if (outcome == Outcome::kExhausted && options.maxJointExpansions > 0 &&
+                   (repair = detail::jointRepair(parts, options, tables, order, p, alone[k], paths,
+                                                 left, plan, blocker, proven)) == Outcome::kFound) {
+          // the blocker's path changed: as after a step-aside
+        } else if (outcome != Outcome::kFound) {
+          if (proven) {
+            infeasiblePair(k, blocker);
+            return;
+          }
+          failure(repair, k, false, p, blocker);
+          failed = p;
+          // Two parts: the joint search was complete; no other order can do better.
+          if (n == 2 && blocker >= 0) return;
           break;
+        } else {
+          paths.push_back(search.path());
+        }
+        reserved.push_back(detail::PlanReservation{&parts[k].footprint, nullptr, 0.0});
+        // pointers into paths stay valid (reserved to n above); a step-aside changed some
+        for (std::size_t q = 0; q < reserved.size(); ++q) {
+          reserved[q].path = &paths[q];
+          reserved[q].pointSpeed = detail::pointSpeedOf(*reserved[q].shape, paths[q]);
         }
       }
-      return plan;
+      if (failed == n) {
+        plan.status = PlanStatus::kSolved;
+        plan.part = -1;
+        plan.message.clear();
+        plan.makespan = 0.0;
+        std::vector<const PosePath*> byPart(n, nullptr);
+        for (std::size_t p = 0; p < n; ++p)
+          byPart[static_cast<std::size_t>(order[p])] = &paths[p];
+        for (std::size_t k = 0; k < n; ++k) {
+          plan.paths.push_back(*byPart[k]);
+          plan.makespan = std::max(plan.makespan, byPart[k]->endTime() - options.startTime);
+        }
+        return;
+      }
+      if (failed == 0 || plan.restarts >= maxRestarts || left <= 0) {
+        // A deadlock of three or more parts: is it one pair's, with no other part at all? The
+        // failed part with each other one alone: an exhausted search proves there is no
+        // synchronized joint path for that pair.
+        if (plan.status != PlanStatus::kDeadlock || options.maxJointExpansions == 0) return;
+        const auto k = static_cast<std::size_t>(plan.part);
+        for (std::size_t j = 0; j < n && left > 0; ++j) {
+          if (j == k) continue;
+          detail::JointSearch joint(parts[j], parts[k], options, none, &tables[j], &tables[k]);
+          const auto found = joint.run(std::min(options.maxJointExpansions, left));
+          left -= joint.expansions();
+          plan.expansions += joint.expansions();
+          plan.shapeGaps += joint.exactGaps();
+          if (found == Outcome::kExhausted) {
+            infeasiblePair(k, static_cast<int>(j));
+            break;
+          }
+        }
+        return;
+      }
+      const int k = order[failed];
+      order.erase(order.begin() + static_cast<long>(failed));
+      // Re-prioritize: the part that failed goes first.
+      order.insert(order.begin(), k);
+      ++plan.restarts;
     }
-    const int k = order[failed];
-    order.erase(order.begin() + static_cast<long>(failed));
-    // Re-prioritize: the part that failed goes first.
-    order.insert(order.begin(), k);
-    ++plan.restarts;
+  };
+  attempt(firstOrder);
+  if (n < 2 || options.orderSamples == 0 || plan.status == PlanStatus::kInfeasiblePair) return plan;
+  // Two parts searched jointly: the pair alone, whose joint search returned its earliest joint
+  // arrival; the other order found no shorter one in any of many_parts' 16 such tasks.
+  if (n == 2 && plan.jointRepairs > 0) return plan;
+  // Order samples (the file comment): random first orders, each a whole attempt, together
+  // within options.maxSampleExpansions and what is left of the plan's total; the first solved
+  // plan of the smallest makespan is kept, a failure's status is the first attempt's.
+  const double longest = plan.longestAloneTime();
+  const double tolerance = 1e-9 * (1.0 + longest);  // a makespan at the longest alone: optimal
+  MultiPartPlan best = plan;
+  long sampleLeft = std::min(options.maxSampleExpansions, left);  // within the plan's total
+  std::size_t permutations = 1;  // n!, capped: distinct first orders
+  for (std::size_t m = 2; m <= n && permutations < 1000000; ++m)
+    permutations *= m;
+  std::vector<std::vector<int>> tried{firstOrder};
+  Rng rng(options.orderSeed);
+  MultiPartPlan totals = plan;  // the counters of every attempt
+  for (int sample = 0; sample < options.orderSamples && sampleLeft > 0; ++sample) {
+    if (best.solved() && best.makespan <= options.sampleAboveRatio * longest + tolerance) break;
+    if (tried.size() >= permutations) break;
+    std::vector<int> next = firstOrder;
+    do {  // a first order not tried yet (Fisher-Yates on Rng: the same on every platform)
+      for (std::size_t a = n - 1; a > 0; --a)
+        std::swap(next[a], next[static_cast<std::size_t>(rng.below(a + 1))]);
+    } while (std::find(tried.begin(), tried.end(), next) != tried.end());
+    tried.push_back(next);
+    plan = MultiPartPlan{};
+    plan.aloneTimes = best.aloneTimes;
+    left = std::min(options.maxExpansionsPerSample, sampleLeft);
+    attempt(next);
+    sampleLeft -= plan.expansions;
+    ++totals.orderSamples;
+    totals.expansions += plan.expansions;
+    totals.shapeGaps += plan.shapeGaps;
+    totals.restarts += plan.restarts;
+    totals.stepAsides += plan.stepAsides;
+    totals.jointRepairs += plan.jointRepairs;
+    const bool proof = plan.status == PlanStatus::kInfeasiblePair;  // whatever the order
+    if ((plan.solved() && (!best.solved() || plan.makespan < best.makespan - tolerance)) ||
+        (proof && !best.solved())) {
+      best = std::move(plan);
+      totals.bestSample = sample;
+    }
+    if (proof) break;
   }
+  best.expansions = totals.expansions;
+  best.shapeGaps = totals.shapeGaps;
+  best.restarts = totals.restarts;
+  best.stepAsides = totals.stepAsides;
+  best.jointRepairs = totals.jointRepairs;
+  best.orderSamples = totals.orderSamples;
+  best.bestSample = totals.bestSample;
+  return best;
 }
 
 /// Re-planning from the measured poses (the file comment): planMultiPart() of @p parts with
@@ -1711,7 +1897,7 @@ struct ReservedPart {
 /// @param part footprint, start, goal and region of the new part.
 /// @param reserved the parts already planned (their paths may start before startTime).
 /// @param options clearance, caps, lattice, options.maxExpansionsPerPart as the budget, start
-///   time (maxExpansionsTotal, order, maxRestarts and maxParkings are not used).
+///   time (maxExpansionsTotal, order, maxRestarts, maxParkings and the order samples are not used).
 /// @return kSolved with one path; kInfeasibleStart for a start outside the region or closer
 ///   than the clearance to a reserved part at the start time; kInfeasibleGoal for a goal
 ///   outside the region; kBudget, or kDeadlock when no path exists around the reservations
