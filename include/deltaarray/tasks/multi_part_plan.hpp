@@ -1781,7 +1781,7 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
   attempt(firstOrder);
   if (n < 2 || options.orderSamples == 0 || plan.status == PlanStatus::kInfeasiblePair) return plan;
   // Two parts searched jointly: the pair alone, whose joint search returned its earliest joint
-  // arrival; the other order found no shorter one in any of many_parts' 16 such tasks.
+  // arrival; the other order found no shorter one in any of many_parts' 11 such tasks.
   if (n == 2 && plan.jointRepairs > 0) return plan;
   // Order samples (the file comment): random first orders, each a whole attempt, together
   // within options.maxSampleExpansions and what is left of the plan's total; the first solved
