@@ -18,8 +18,11 @@
 //    the mean residual) and three corrections, each an attractor at a learned centre: the
 //    stop point's residual learned forward, a start-and-goal input, and data aggregation
 //    (half the rollouts, then two rounds of the learned policy relabelled).
+//    What more rollouts buy: --rollouts N per dataset (default 1000, the paper's; a dataset
+//    of N holds the first N/2 rollouts of one of 2N, same seed), and in every run the
+//    diagnosis' learning curve (learning_curve_<array>.svg) on 1/8, 1/4, 1/2 and all of them.
 // Writes table.md, summary.json (with diagnosis_<array>), tasks.csv, dataset CSVs, loss
-// curves (losses_<array>.csv), Fig. 6 paths, Fig. 7 arrows and residual maps.
+// curves (losses_<array>.csv), Fig. 6 paths, Fig. 7 arrows, residual maps and learning curves.
 #include <deltaarray/control/control.hpp>
 #include <deltaarray/core/core.hpp>
 #include <deltaarray/engines/engines.hpp>
@@ -40,6 +43,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -268,6 +272,46 @@ da::io::Json knnJson(const da::KnnRegressor& m, const std::vector<da::KnnFoldSco
   return j;
 }
 
+/// What more rollouts buy, from one dataset: the held-out (cross-validated) error of the kNN
+/// bar and of the residual kNN, and the local scatter, on its first eighth, quarter, half and
+/// all of its rollouts (the dataset tasks are drawn one after another, so a run with more
+/// --rollouts holds a shorter run's dataset as its first rollouts).
+/// Also drawn, the three against the rollouts used, as the SVG @p path (with two points or more).
+da::io::Json learningCurve(const da::InverseDataset& dataset,
+                           const std::vector<da::TranslationTask>& tasks, double spacing,
+                           const std::string& path, const std::string& title) {
+  da::io::Json curve = da::io::Json::array();
+  std::vector<double> used, bar, residual, scatter;
+  const int n = int(tasks.size());
+  for (int part : {8, 4, 2, 1}) {
+    const Samples sub = samplesOf(dataset, tasks, n / part);
+    if (sub.size() < 2 * kScatterNeighbours) continue;  // too few for the local fits
+    std::vector<da::KnnFoldScore> scores;
+    da::io::Json row;
+    row["rollouts"] = n / part;
+    row["samples"] = sub.size();
+    row["knn_goal_held_out_spacings"] = knnJson(fitKnn(sub.final, sub.centre - sub.final, &scores),
+                                                scores, spacing)["held_out_mean_spacings"];
+    row["residual_knn_held_out_spacings"] =
+        knnJson(fitKnn(sub.centre, sub.final - sub.centre, &scores), scores,
+                spacing)["held_out_mean_spacings"];
+    row["scatter_spacings"] = localScatter(sub, kScatterNeighbours) / spacing;
+    used.push_back(double(n / part));
+    bar.push_back(row["knn_goal_held_out_spacings"].number());
+    residual.push_back(row["residual_knn_held_out_spacings"].number());
+    scatter.push_back(row["scatter_spacings"].number());
+    curve.push(row);
+  }
+  if (used.size() >= 2) {
+    da::io::LinePlot plot(title, "rollouts in the dataset", "spacings");
+    plot.add({"kNN bar final -> centre, held out", used, bar, "#1f77b4", true});
+    plot.add({"kNN centre -> final (residual), held out", used, residual, "#2ca02c", true});
+    plot.add({"local scatter (16 nearest centres)", used, scatter, "#7f7f7f", true});
+    plot.yFromZero().legendInside().save(path);
+  }
+  return curve;
+}
+
 /// Map of the mean residual (final - centre) of the rollouts whose centre lies in each delta's
 /// cell: cells shaded by its length (mm), arrows from the delta centres scaled by
 /// kResidualArrowScale. Returns how much of the residual's variance the cell means explain on
@@ -386,6 +430,7 @@ struct Setup {
   std::vector<da::TranslationTask> data[kScenes];  // the dataset tasks, per array
   std::vector<da::TranslationTask> tasks;          // the evaluation tasks, every policy's
   da::TranslationOptions run;
+  std::optional<unsigned> rollouts;  // per dataset (--rollouts; 1000, or 8 with --quick)
 };
 
 /// One variant of the whole experiment: datasets, trained models and the evaluation of every
@@ -470,6 +515,9 @@ Variant runVariant(const Setup& x, bool footprint, da::io::Json& summary) {
     diagnosis["knn_goal"] = knnJson(corr.bar, scores, spacing);
     corr.residual = fitKnn(samples.centre, samples.final - samples.centre, &scores);
     diagnosis["residual_knn"] = knnJson(corr.residual, scores, spacing);
+    diagnosis["learning_curve"] =
+        learningCurve(dataset, x.data[s], spacing, x.opt.out + "/learning_curve_" + scene + ".svg",
+                      "what more rollouts buy, " + scene + " array");
     double bestCv = std::numeric_limits<double>::infinity();
     da::io::Json travel = da::io::Json::array();
     for (double w : kTravelWeights) {
@@ -607,7 +655,7 @@ int exampleMain(Setup& x, const std::string& variants) {
   // 60 ticks (3 s; clang -O1: 16 of 200 ticks cost 14.6 CPU s, 8 of 200 10.1, 8 of 100 5.3;
   // 60 since issue 29, whose corrections about double the rollouts: 2 x 2 aggregation
   // rollouts and 4 more policies on the 3 tasks, per array and variant).
-  const int nData = opt.quick ? 8 : 1000;
+  const int nData = int(x.rollouts.value_or(opt.quick ? 8u : 1000u));
   x.run.ticks = opt.quick ? 60 : 400;
   x.run.keepPath = true;  // Fig. 6
 
@@ -700,6 +748,8 @@ int main(int argc, char** argv) {
     std::string engine = da::defaultEngine();
     examples::Cli cli("attractor_accuracy", "the paper's Table (Sec. VI) and Figs. 6-7");
     cli.common(x.opt, examples::kAllCommon | examples::kReplay)
+        .integer("--rollouts", x.rollouts, 8u, 100000u, "N",
+                 "rollouts per dataset (default 1000, --quick 8)")
         .choice("--variants", variants, {"plain", "footprint", "both"},
                 "without and/or with footprint activation")
         .choice("--engine", engine, da::engineNames(), "the physics engine");
