@@ -14,11 +14,13 @@
 ///   DOCS/ARG/<variant>/seed_<N>.json, one row a variant, in the order and with the command line
 ///   of DOCS/ARG/variants.txt (lines "<variant> <command line>"); scripts/main_job_table.sh runs
 ///   them and writes those files.
-/// KINDs `pose-control`, `pose-control-paths`, `robustness`, `fault-detection`, `shapes`: the
-///   block is a table computed from DOCS/ARG, the summary.json that example wrote (those
-///   examples write no table.md): pose_control's scenes or its paths, robustness's cells (one
-///   row a condition, one column a policy), fault_detection's conditions, shapes' shapes (one
-///   row a shape: its closed-loop scenes and the attractor's stop error).
+/// KINDs `pose-control`, `pose-control-paths`, `robustness`, `fault-detection`, `shapes`,
+///   `sensorless`: the block is a table computed from DOCS/ARG, the summary.json that example
+///   wrote (those examples write no table.md): pose_control's scenes or its paths, robustness's
+///   cells (one row a condition, one column a policy), fault_detection's conditions, shapes'
+///   shapes (one row a shape: its closed-loop scenes and the attractor's stop error),
+///   sensorless' shapes (one row a shape and scene: predicted and measured rests, the plan's
+///   success, the universal field's).
 ///
 /// Usage: docs_tables [--write] DOCS
 ///   Without --write: exit 0 when every block equals what its files give; else exit 1, naming
@@ -348,6 +350,57 @@ std::string shapesTable(const fs::path& file) {
   return table.str();
 }
 
+/// sensorless' shapes (summary.json `shapes`, in its order), a row per shape and scene: the
+/// squeeze function's period and predicted stable rest, the measured most common rest (its
+/// share of the starts), the rests within 5 degrees of a predicted stable and of a predicted
+/// unstable rest, the plan's success (3 degrees), the largest rest error, the position spread,
+/// the mean time a rollout ran, and the universal field's success where the shape has one; a
+/// shape without a squeeze function in one row that says so.
+std::string sensorlessTable(const fs::path& file) {
+  const Json summary = Json::parse(readText(file));
+  deltaarray::io::MarkdownTable table(
+      {"shape", "scene", "period T (deg)", "predicted stable rest (deg)",
+       "measured: most common rest (deg, share)", "rests within 5 deg of the stable",
+       "of the unstable", "plan success (3 deg)", "largest rest error (deg)",
+       "position spread (spacings)", "time (s)", "universal field: success"});
+  const long long starts = summary.at("starts").integer();
+  auto rate = [&](const Json& scene, const char* key) {
+    return std::to_string(std::lround(scene.at(key).number() * static_cast<double>(starts))) + "/" +
+           std::to_string(starts);
+  };
+  for (const auto& [name, shape] : summary.at("shapes").members()) {
+    if (!shape.contains("period_deg")) {
+      table.row({name, "—", "—", "undefined (continuous symmetry)", "—", "—", "—", "—", "—", "—",
+                 "—", "—"});
+      continue;
+    }
+    // Headings modulo T in [0, T); one that would print as T (to 0.1 deg) is 0 modulo T.
+    const double period = shape.at("period_deg").number();
+    auto modT = [&](double deg) {
+      double r = std::fmod(deg, period);
+      if (r < 0.0) r += period;
+      return period - r < 0.05 ? 0.0 : r;
+    };
+    std::string stable;
+    for (const Json& s : shape.at("predicted_rest_deg").items())
+      stable += (stable.empty() ? "" : ", ") + format("%.1f", modT(s.number()));
+    for (const char* scene : {"ideal", "defect"}) {
+      if (!shape.contains(scene)) continue;
+      const Json& s = shape.at(scene);
+      table.row({name, std::string(scene) == "ideal" ? "ideal" : "z-defects",
+                 numberCell(shape, "period_deg", "%.0f"), stable,
+                 format("%.1f", modT(s.at("measured_rest_mode_deg").number())) + " (" +
+                     format("%.0f %%", 100.0 * s.at("measured_rest_mode_share").number()) + ")",
+                 rate(s, "rest_match_rate"), rate(s, "unstable_rest_rate"),
+                 "**" + rate(s, "plan_success_rate") + "**",
+                 numberCell(s, "rest_error_deg_max", "%.1f"),
+                 numberCell(s, "position_spread_spacings", "%.3f"), numberCell(s, "time_s", "%.1f"),
+                 s.contains("universal_success_rate") ? rate(s, "universal_success_rate") : "—"});
+    }
+  }
+  return table.str();
+}
+
 /// What the block `KIND ARG` must hold.
 std::string expectedBlock(const fs::path& docs, const std::string& kind, const std::string& arg) {
   if (kind == "file") return readText(docs / arg);
@@ -357,9 +410,10 @@ std::string expectedBlock(const fs::path& docs, const std::string& kind, const s
   if (kind == "robustness") return robustnessTable(docs / arg);
   if (kind == "fault-detection") return faultDetectionTable(docs / arg);
   if (kind == "shapes") return shapesTable(docs / arg);
+  if (kind == "sensorless") return sensorlessTable(docs / arg);
   throw std::runtime_error("unknown kind '" + kind +
                            "' (expected file, translate-seeds, pose-control, pose-control-paths, "
-                           "robustness, fault-detection or shapes)");
+                           "robustness, fault-detection, shapes or sensorless)");
 }
 
 /// Checks (or rewrites) every generated block of one Markdown file; returns the number of
