@@ -23,33 +23,20 @@ if(TARGET deltaarray::compiled)
   message(STATUS "consumer: deltaarray::compiled found, built in the compiled mode")
 endif()
 
-# Through add_subdirectory the optional targets are the build tree's own, which its programs
-# already link (the examples and the engine tests), so only the installed package builds a
-# program on each: its config must find their dependencies again (MPI; Simbody and libccd,
-# through pkg-config). 15 CPU s of g++ -O3 and two links fewer in the test command.
-set(build_optional ON)
-if(CONSUMER_MODE STREQUAL "add_subdirectory")
-  set(build_optional OFF)
-endif()
-
 # deltaarray::mpi, when the package has it: a program on it must build (and link MPI).
 if(TARGET deltaarray::mpi)
-  if(build_optional)
-    add_executable(consumer_mpi main_mpi.cpp)
-    target_link_libraries(consumer_mpi PRIVATE deltaarray::mpi)
-  endif()
+  add_executable(consumer_mpi main_mpi.cpp)
+  target_link_libraries(consumer_mpi PRIVATE deltaarray::mpi)
   message(STATUS "consumer: deltaarray::mpi found")
 elseif(deltaarray_HAS_MPI)
   message(FATAL_ERROR "deltaarray says it was built with MPI, but deltaarray::mpi is missing")
 endif()
 
 # deltaarray::simbody, when the package has it: a program on its part-to-part contact must
-# build and link libccd.
+# build and link libccd (found again by the package config through pkg-config).
 if(TARGET deltaarray::simbody)
-  if(build_optional)
-    add_executable(consumer_part_contact main_part_contact.cpp)
-    target_link_libraries(consumer_part_contact PRIVATE deltaarray::simbody)
-  endif()
+  add_executable(consumer_part_contact main_part_contact.cpp)
+  target_link_libraries(consumer_part_contact PRIVATE deltaarray::simbody)
   message(STATUS "consumer: deltaarray::simbody found")
 elseif(deltaarray_HAS_SIMBODY)
   message(FATAL_ERROR "deltaarray says it was built with Simbody, but deltaarray::simbody is missing")
