@@ -32,24 +32,29 @@ endif()
 # (scripts/test.sh; why: docs/design.md "The test loop").
 option(DELTAARRAY_UNIT_TESTS "Build the unit-test programs (OFF: only the toolchain and package checks)" ON)
 
-# deltaarray_register_gtest(<program> [PREFIX <prefix>] [SHARDS <n>]): <program>'s cases as
-# ctest tests (labelled unit), per DELTAARRAY_TEST_GRANULARITY. SHARDS splits a long program
-# into <n> ctest tests with GoogleTest's own sharding (GTEST_TOTAL_SHARDS, GTEST_SHARD_INDEX:
-# case i runs in shard i mod n), <program>.shard<i>, so `ctest -j` runs its halves at once
-# (program granularity only; in case granularity every case is a test already).
+# deltaarray_register_gtest(<program> [PREFIX <prefix>] [SHARDS <n>] [COST <c>]): <program>'s
+# cases as ctest tests (labelled unit), per DELTAARRAY_TEST_GRANULARITY. SHARDS splits a long
+# program into <n> ctest tests with GoogleTest's own sharding (GTEST_TOTAL_SHARDS,
+# GTEST_SHARD_INDEX: case i runs in shard i mod n), <program>.shard<i>, so `ctest -j` runs its
+# parts at once; COST (ctest's property: the highest start first) goes to each (program
+# granularity only; in case granularity every case is a test already).
 function(deltaarray_register_gtest name)
-  cmake_parse_arguments(ARG "" "PREFIX;SHARDS" "" ${ARGN})
+  cmake_parse_arguments(ARG "" "PREFIX;SHARDS;COST" "" ${ARGN})
   if(DELTAARRAY_TEST_GRANULARITY STREQUAL "program")
+    set(cost)
+    if(ARG_COST)
+      set(cost COST ${ARG_COST})
+    endif()
     if(NOT ARG_SHARDS OR ARG_SHARDS LESS 2)
       add_test(NAME ${ARG_PREFIX}${name} COMMAND ${name})
-      set_tests_properties(${ARG_PREFIX}${name} PROPERTIES LABELS unit TIMEOUT 1200)
+      set_tests_properties(${ARG_PREFIX}${name} PROPERTIES LABELS unit TIMEOUT 1200 ${cost})
       return()
     endif()
     math(EXPR last "${ARG_SHARDS} - 1")
     foreach(i RANGE ${last})
       set(test ${ARG_PREFIX}${name}.shard${i})
       add_test(NAME ${test} COMMAND ${name})
-      set_tests_properties(${test} PROPERTIES LABELS unit TIMEOUT 1200
+      set_tests_properties(${test} PROPERTIES LABELS unit TIMEOUT 1200 ${cost}
         ENVIRONMENT "GTEST_TOTAL_SHARDS=${ARG_SHARDS};GTEST_SHARD_INDEX=${i}")
     endforeach()
   else()
@@ -58,19 +63,19 @@ function(deltaarray_register_gtest name)
   endif()
 endfunction()
 
-# deltaarray_test(<name> SOURCES <src>... [SIMBODY] [LIBS ...] [SHARDS <n>]): one test
-# executable whose GoogleTest cases are registered with ctest (deltaarray_register_gtest).
+# deltaarray_test(<name> SOURCES <src>... [SIMBODY] [LIBS ...] [SHARDS <n>] [COST <c>]): one
+# test executable whose GoogleTest cases are registered with ctest (deltaarray_register_gtest).
 function(deltaarray_test name)
   if(NOT DELTAARRAY_UNIT_TESTS)
     return()
   endif()
-  cmake_parse_arguments(ARG "" "SHARDS" "" ${ARGN})
+  cmake_parse_arguments(ARG "" "SHARDS;COST" "" ${ARGN})
   deltaarray_program(${name} ${ARG_UNPARSED_ARGUMENTS} LIBS GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common)
   if(DELTAARRAY_UNITY_TESTS)
     set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   endif()
-  deltaarray_register_gtest(${name} SHARDS "${ARG_SHARDS}")
+  deltaarray_register_gtest(${name} SHARDS "${ARG_SHARDS}" COST "${ARG_COST}")
 endfunction()
 
 # deltaarray_compile_fail(<test> <source> <regex>): <source> (a misuse of a template) must fail

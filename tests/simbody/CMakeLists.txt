@@ -4,7 +4,9 @@ if(NOT DELTAARRAY_UNIT_TESTS)
   return()  # unit tests only
 endif()
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-deltaarray_test(test_simbody SOURCES ${sources} SIMBODY SHARDS 2)
+# The longest program (74 s under the sanitizers in the test command at 78bea0a, whose
+# sanitizer set then ended 20 s after the other two): two shards, which ctest starts first.
+deltaarray_test(test_simbody SOURCES ${sources} SIMBODY SHARDS 2 COST 1000)
 # test_simbody_nomalloc.cpp proves our part of a force evaluation allocates nothing: every TU
 # guards Eigen's heap (as test_control's), and its counting operator new is program-wide
 # (tests/common/counting_new.hpp, included once).
@@ -16,9 +18,4 @@ deltaarray_sanitizer_optimize(test_simbody)  # whole rollouts
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND NOT DELTAARRAY_SANITIZE)
   deltaarray_test(test_simbody_part_contact_malloc
     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/part_contact_malloc.cpp SIMBODY)
-endif()
-if(DELTAARRAY_TEST_GRANULARITY STREQUAL "program")
-  # The longest program (74 s under the sanitizers in the test command at 78bea0a, whose
-  # sanitizer set then ended 20 s after the other two): two shards, which ctest starts first.
-  set_tests_properties(test_simbody.shard0 test_simbody.shard1 PROPERTIES COST 1000)
 endif()
