@@ -30,6 +30,11 @@
 /// orientations apart only modulo T (SqueezeFunction::period: pi / k for the largest k the
 /// rest orientations repeat with).
 ///
+/// **The array.** discreteSqueezeFunction() samples the field only at the deltas under the
+/// part (SqueezeLattice gives that model): offset-averaged it is the continuum again; with the
+/// lattice fixed to the line and the part at the discrete force balance it departs from it
+/// (docs/results.md, "Orienting without a camera", compares both with the measured rests).
+///
 /// Depends on core and the geometry module only; the fields themselves are in field/.
 
 #include <algorithm>
@@ -191,6 +196,54 @@ inline bool repeatsAfter(const std::vector<double>& a, double shift, double tole
   return true;
 }
 
+/// The rest headings of a torque curve @p torque (rad -> m^3) of period @p range (rad): it is
+/// sampled at @p samples headings over [0, range), each sign change refined by bisection to
+/// 1e-12 rad, a fall through zero a stable rest heading (into @p f.stable), a rise an
+/// unstable one (@p f.unstable), reduced modulo range. |tau| <= @p zero counts as zero: a run
+/// of such samples between two of opposite signs is one rest heading; a zero touched without
+/// a sign change is not reported. @throws invalid_argument naming @p where when the torque
+/// vanishes at every sample or never changes sign (squeezeFunction()'s messages).
+template <typename Torque>
+void findRestHeadings(Torque&& torque, double range, int samples, double zero, const char* where,
+                      SqueezeFunction& f) {
+  const double step = range / samples;
+  std::vector<double> tau(static_cast<std::size_t>(samples));
+  for (int i = 0; i < samples; ++i)
+    tau[static_cast<std::size_t>(i)] = torque(i * step);
+  auto sign = [&](double t) { return t > zero ? 1 : t < -zero ? -1 : 0; };
+  std::vector<int> nonzero;
+  for (int i = 0; i < samples; ++i)
+    if (sign(tau[static_cast<std::size_t>(i)]) != 0) nonzero.push_back(i);
+  DELTAARRAY_CHECK(!nonzero.empty(),
+                   where << ": the squeeze function is undefined: the torque vanishes at every "
+                            "heading (below "
+                         << zero << " m^3), as for a part of continuous symmetry");
+  for (std::size_t q = 0; q < nonzero.size(); ++q) {
+    const int i = nonzero[q];
+    const bool wraps = q + 1 == nonzero.size();
+    const int j = wraps ? nonzero.front() : nonzero[q + 1];
+    const int si = sign(tau[static_cast<std::size_t>(i)]);
+    if (si == sign(tau[static_cast<std::size_t>(j)])) continue;
+    double lo = i * step, hi = j * step + (wraps ? range : 0.0);
+    while (hi - lo > 1e-12) {
+      const double mid = 0.5 * (lo + hi);
+      const double t = torque(mid);
+      if ((t > 0.0) == (si > 0))
+        lo = mid;
+      else
+        hi = mid;
+    }
+    const double at = std::fmod(0.5 * (lo + hi), range);
+    (si > 0 ? f.stable : f.unstable).push_back(at);
+  }
+  // tau changes sign an even number of times around the circle, alternating; none (a torque
+  // of one sign but for rounding, or nonzero at a single sample) leaves nothing to rest at.
+  DELTAARRAY_CHECK(!f.stable.empty() && f.stable.size() == f.unstable.size(),
+                   where << ": the squeeze function is undefined: the torque does not change sign "
+                            "over the headings (its largest magnitude is near the zero threshold "
+                         << zero << " m^3)");
+}
+
 }  // namespace detail
 
 /// The balance of @p shape across a squeeze line at heading @p alpha (rad, relative to the
@@ -256,43 +309,9 @@ inline SqueezeFunction squeezeFunction(const PlanarShape& shape, int samples = 7
                             "so there is nothing to plan");
   DELTAARRAY_CHECK(samples >= 8, where << ": expected at least 8 samples, got " << samples);
   const double zero = 1e-12 * shape.area() * shape.boundingRadius();
-  const double step = kPi / samples;
-  std::vector<double> tau(static_cast<std::size_t>(samples));
-  for (int i = 0; i < samples; ++i)
-    tau[static_cast<std::size_t>(i)] = squeezeTorque(shape, i * step);
-  auto sign = [&](double t) { return t > zero ? 1 : t < -zero ? -1 : 0; };
-  std::vector<int> nonzero;
-  for (int i = 0; i < samples; ++i)
-    if (sign(tau[static_cast<std::size_t>(i)]) != 0) nonzero.push_back(i);
-  DELTAARRAY_CHECK(!nonzero.empty(),
-                   where << ": the squeeze function is undefined: the torque vanishes at every "
-                            "heading (below "
-                         << zero << " m^3), as for a part of continuous symmetry");
   SqueezeFunction f;
-  for (std::size_t q = 0; q < nonzero.size(); ++q) {
-    const int i = nonzero[q];
-    const bool wraps = q + 1 == nonzero.size();
-    const int j = wraps ? nonzero.front() : nonzero[q + 1];
-    const int si = sign(tau[static_cast<std::size_t>(i)]);
-    if (si == sign(tau[static_cast<std::size_t>(j)])) continue;
-    double lo = i * step, hi = j * step + (wraps ? kPi : 0.0);
-    while (hi - lo > 1e-12) {
-      const double mid = 0.5 * (lo + hi);
-      const double t = squeezeTorque(shape, mid);
-      if ((t > 0.0) == (si > 0))
-        lo = mid;
-      else
-        hi = mid;
-    }
-    const double at = std::fmod(0.5 * (lo + hi), kPi);
-    (si > 0 ? f.stable : f.unstable).push_back(at);
-  }
-  // tau changes sign an even number of times around the circle, alternating; none (a torque
-  // of one sign but for rounding, or nonzero at a single sample) leaves nothing to rest at.
-  DELTAARRAY_CHECK(!f.stable.empty() && f.stable.size() == f.unstable.size(),
-                   where << ": the squeeze function is undefined: the torque does not change sign "
-                            "over the headings (its largest magnitude is near the zero threshold "
-                         << zero << " m^3)");
+  detail::findRestHeadings([&](double a) { return squeezeTorque(shape, a); }, kPi, samples, zero,
+                           where, f);
   const int m = static_cast<int>(f.stable.size());
   for (int k = m; k >= 1; --k) {
     if (m % k != 0) continue;
@@ -425,6 +444,297 @@ inline SqueezePlan planSqueezes(const SqueezeFunction& f) {
 /// planSqueezes(squeezeFunction(@p shape)). @throws invalid_argument as those.
 inline SqueezePlan planSqueezes(const PlanarShape& shape) {
   return planSqueezes(squeezeFunction(shape));
+}
+
+/// The array a squeeze acts through, for discreteSqueezeFunction(): the part rests on the
+/// fingertips of the deltas under it, not on a pressure spread over its area.
+///
+/// **The discrete model.** The deltas' bases form a lattice {o + i a + j b} (in the squeeze
+/// line's frame: x along the line, y along its normal; for a line at angle phi from world x,
+/// the world basis turned by -phi). Every lattice point inside the part's outline is a
+/// supporting fingertip, pushed by the field there with one equal weight (the first model:
+/// every supporting delta alike; a contact-weighted model would weight each by its normal
+/// force); those outside push nothing (no edge pushes: docs/design.md measured them minor).
+/// The field is the squeeze's, -s(y) along y, s(y) = sign(y) or, with a linear zone of width
+/// w, clamp(2 y / w, -1, 1) (SqueezeField). The part's position relative to the lattice is
+/// unknown and changes as it moves along the line and rocks across it: by default the
+/// part stands where the continuum model puts it (the line bisecting its area:
+/// squeezeBalance()) and the lattice's offset o is averaged over one period, o = u a + v b
+/// with u, v at the midpoints of an offsets x offsets grid over [0, 1); `balanced` instead
+/// fixes the lattice to the line and finds the part's place across it. Torque and force are
+/// per unit field speed and scaled by the lattice's cell area |a x b|, so that a dense
+/// lattice converges to the continuum (squeezeTorque(), m^3).
+struct SqueezeLattice {
+  Vec2 a = Vec2(1.0, 0.0);  ///< first basis vector, line frame, m
+  Vec2 b = Vec2(0.0, 1.0);  ///< second basis vector, line frame, m
+  double linearZone = 0.0;  ///< w, the field's linear band about the line, m (0: sign field)
+  int offsets = 8;          ///< lattice offsets per basis direction (offsets^2 in all)
+  /// false: the lattice's offset averaged over its whole cell, the part standing where the
+  /// line bisects its area (then the mean is the continuum torque up to the offsets'
+  /// quadrature error: averaging a lattice sum over a uniform offset is integrating over the
+  /// area, whatever the lattice; only the spread says what one position does). true: the
+  /// lattice is fixed to the line (as on an array, whose line is fixed to its deltas), its
+  /// point @p origin in the line frame, and the part stands where the discrete normal force
+  /// falls through zero across the line (the fall nearest the continuum's position: the force
+  /// jumps as deltas cross the outline and can fall more than once; at a jump the deltas on
+  /// the outline carry the share that balances it), averaged over offsets^2 positions along the
+  /// line over one period |a| (requires a along the line, a.y = 0).
+  bool balanced = false;
+  Vec2 origin = Vec2::Zero();  ///< with balanced: a lattice point in the line frame, m
+
+  /// A hexagonal array of @p spacing (m; HexGrid's rows along world x) under a line at
+  /// @p lineAngle rad from world x, with a linear zone @p linearZone m.
+  static SqueezeLattice hex(double spacing, double lineAngle = 0.0, double linearZone = 0.0,
+                            int offsets = 8) {
+    const Mat2 turn = Eigen::Rotation2Dd(-lineAngle).toRotationMatrix();
+    SqueezeLattice l;
+    l.a = turn * Vec2(spacing, 0.0);
+    l.b = turn * Vec2(0.5 * spacing, 0.86602540378443864676 * spacing);
+    l.linearZone = linearZone;
+    l.offsets = offsets;
+    return l;
+  }
+
+  /// hex() fixed to a line along the array's rows at @p lineOffset m above a row of deltas
+  /// (balanced: the part at the discrete force balance). The 8x8 array's centre line, as
+  /// examples/sensorless.cpp squeezes about, lies midway between two rows: lineOffset =
+  /// (sqrt(3) / 4) spacing.
+  static SqueezeLattice hexRows(double spacing, double lineOffset, double linearZone = 0.0,
+                                int offsets = 8) {
+    SqueezeLattice l = hex(spacing, 0.0, linearZone, offsets);
+    l.balanced = true;
+    l.origin = Vec2(0.0, -lineOffset);
+    return l;
+  }
+};
+
+/// The discrete squeeze torque at one heading (discreteSqueezeTorque()): its mean over the
+/// lattice offsets and how it spreads.
+struct DiscreteSqueezeTorque {
+  double mean = 0.0;    ///< mean torque over the offsets, m^3 (> 0 turns the part towards +alpha)
+  double spread = 0.0;  ///< their standard deviation, m^3
+  double minimum = 0.0, maximum = 0.0;  ///< the extreme offsets' torques, m^3
+  /// The share of the offsets whose torque has the mean's sign (0 for a zero mean).
+  double agreement = 0.0;
+  /// The mean force along the normal, m^2 (the continuum's is 0 at the bisecting offset):
+  /// how far the discrete support is from the continuum's translational balance (balanced:
+  /// 0, the supports on the outline at the balance's jump sharing what balances it).
+  double force = 0.0;
+  double supports = 0.0;  ///< the mean number of lattice points under the part
+};
+
+namespace detail {
+
+/// Whether @p p lies inside @p polygon (crossing number; boundary points either way).
+inline bool insidePolygon(const Polygon2& polygon, const Vec2& p) {
+  bool in = false;
+  const Eigen::Index n = polygon.cols();
+  for (Eigen::Index j = n - 1, k = 0; k < n; j = k++) {
+    const double ay = polygon(1, j), by = polygon(1, k);
+    if ((ay > p.y()) != (by > p.y())) {
+      const double x = polygon(0, j) + (p.y() - ay) / (by - ay) * (polygon(0, k) - polygon(0, j));
+      if (p.x() < x) in = !in;
+    }
+  }
+  return in;
+}
+
+inline void checkSqueezeLattice(const SqueezeLattice& l, const char* where) {
+  checkAllFinite(l.a, where, "lattice basis vector a (m)");
+  checkAllFinite(l.b, where, "lattice basis vector b (m)");
+  const double cell = std::abs(cross2(l.a, l.b));
+  DELTAARRAY_CHECK(
+      cell > 1e-12 * l.a.squaredNorm() && cell > 1e-12 * l.b.squaredNorm() && cell > 0.0,
+      where << ": expected a lattice basis spanning the plane, got a = (" << l.a.transpose()
+            << ") m, b = (" << l.b.transpose() << ") m (cell area " << cell << " m^2)");
+  checkNonNegative(l.linearZone, where, "linear zone width (m)");
+  checkFinite(l.linearZone, where, "linear zone width (m)");
+  DELTAARRAY_CHECK(l.offsets >= 1 && l.offsets <= 1024,
+                   where << ": expected 1..1024 lattice offsets per direction, got " << l.offsets);
+  if (l.balanced) {
+    checkAllFinite(l.origin, where, "lattice origin (m)");
+    DELTAARRAY_CHECK(l.a.y() == 0.0, where << ": a balanced lattice needs its basis vector a "
+                                              "along the line (a.y = 0), got a = ("
+                                           << l.a.transpose() << ") m");
+  }
+}
+
+/// The discrete torque and normal force (per unit field speed, times the cell area) on the
+/// outline @p turned (centroid at the origin, line frame axes) from the lattice points
+/// @p origin + i a + j b within @p radius of it, the line at y = @p line; @p count the
+/// supporting points.
+inline void latticeSum(const Polygon2& turned, double line, double radius, const SqueezeLattice& l,
+                       const Vec2& origin, double& tau, double& force, int& count) {
+  const double cell = std::abs(cross2(l.a, l.b));
+  const double inverseHalfZone = l.linearZone > 0.0 ? 2.0 / l.linearZone : 0.0;
+  // The indices of the lattice points nearest the centroid, and a range covering the disc of
+  // the bounding radius: |i a + j b| <= reach bounds |i| by reach |b| / cell (and j alike).
+  const Mat2 basis = (Mat2() << l.a, l.b).finished();
+  const Vec2 centre = basis.inverse() * (-origin);
+  const double reach = radius + l.a.norm() + l.b.norm();
+  const int ni = static_cast<int>(std::ceil(reach * l.b.norm() / cell));
+  const int nj = static_cast<int>(std::ceil(reach * l.a.norm() / cell));
+  const int ci = static_cast<int>(std::lround(centre.x())),
+            cj = static_cast<int>(std::lround(centre.y()));
+  tau = 0.0;
+  force = 0.0;
+  count = 0;
+  for (int i = ci - ni; i <= ci + ni; ++i)
+    for (int j = cj - nj; j <= cj + nj; ++j) {
+      const Vec2 p = origin + i * l.a + j * l.b;
+      if (p.squaredNorm() > radius * radius || !insidePolygon(turned, p)) continue;
+      const double d = p.y() - line;
+      const double sv = inverseHalfZone > 0.0 ? std::min(std::max(d * inverseHalfZone, -1.0), 1.0)
+                                              : (d > 0.0   ? 1.0
+                                                 : d < 0.0 ? -1.0
+                                                           : 0.0);
+      tau += -sv * p.x();
+      force += -sv;
+      ++count;
+    }
+  tau *= cell;
+  force *= cell;
+}
+
+/// discreteSqueezeTorque() without the checks: @p turned the outline at the heading, centroid
+/// at the origin, @p offset the line's y there (squeezeBalance().offset).
+inline DiscreteSqueezeTorque discreteTorqueAt(const Polygon2& turned, double offset, double radius,
+                                              const SqueezeLattice& l) {
+  const int n = l.offsets;
+  const int positions = n * n;
+  DiscreteSqueezeTorque out;
+  out.minimum = std::numeric_limits<double>::infinity();
+  out.maximum = -out.minimum;
+  double sum2 = 0.0;
+  std::vector<double> torques(static_cast<std::size_t>(positions));
+  for (int k = 0; k < positions; ++k) {
+    double tau = 0.0, force = 0.0;
+    int count = 0;
+    if (!l.balanced) {
+      // The lattice's offset from the centroid, (u, v) on the cell's midpoint grid.
+      const Vec2 o = ((k / n + 0.5) / n) * l.a + ((k % n + 0.5) / n) * l.b;
+      latticeSum(turned, offset, radius, l, o, tau, force, count);
+    } else {
+      // The part's centroid at (x, y) in the line frame: the lattice seen from it is
+      // origin - (x, y), the line at -y. x steps over one period along the line. The force
+      // across the line, F(y), is > 0 with the part below the line and < 0 above, but jumps
+      // as points cross the outline and need not be monotone: of its falls through zero (the
+      // stable balances) the one nearest the continuum's position (-offset) is taken, found
+      // by steps of a sixteenth of the row pitch outwards from it, then bisection.
+      const double x = (k + 0.5) / positions * l.a.x();
+      auto forceAt = [&](double y) {
+        latticeSum(turned, -y, radius, l, l.origin - Vec2(x, y), tau, force, count);
+        return force;
+      };
+      const double h = std::abs(cross2(l.a, l.b)) / l.a.norm() / 16.0;
+      const int steps = static_cast<int>(std::ceil(2.0 * radius / h));
+      double lo = -offset, hi = -offset;
+      bool found = false;
+      for (int q = 0; q <= 2 * steps && !found; ++q) {
+        const int step = q % 2 == 0 ? q / 2 : -(q + 1) / 2;  // 0, -1, 1, -2, 2, ...
+        lo = -offset + step * h;
+        hi = lo + h;
+        found = forceAt(lo) > 0.0 && forceAt(hi) <= 0.0;
+      }
+      if (!found) {  // no fall within the part's reach (not expected): the continuum's place
+        lo = hi = -offset;
+      }
+      for (int it = 0; it < 60 && hi - lo > 1e-12 * radius; ++it) {
+        const double y = 0.5 * (lo + hi);
+        (forceAt(y) > 0.0 ? lo : hi) = y;
+      }
+      // The balance is usually a jump (a delta or a row of them on the outline): that edge
+      // carries what balances the force, so the torque is the two sides' mixed in the share
+      // that makes the force vanish (rounding alone would otherwise decide the edge).
+      const double fLo = forceAt(lo);
+      const double tLo = tau;
+      const int cLo = count;
+      const double fHi = forceAt(hi);
+      const double share = fLo > fHi ? fLo / (fLo - fHi) : 0.0;
+      tau = tLo + share * (tau - tLo);
+      force = fLo + share * (fHi - fLo);
+      count = share < 0.5 ? cLo : count;
+    }
+    torques[static_cast<std::size_t>(k)] = tau;
+    out.mean += tau;
+    sum2 += tau * tau;
+    out.force += force;
+    out.supports += count;
+    out.minimum = std::min(out.minimum, tau);
+    out.maximum = std::max(out.maximum, tau);
+  }
+  const double samples = static_cast<double>(positions);
+  out.mean /= samples;
+  out.force /= samples;
+  out.supports /= samples;
+  out.spread = std::sqrt(std::max(0.0, sum2 / samples - out.mean * out.mean));
+  if (out.mean != 0.0) {
+    int same = 0;
+    for (const double t : torques)
+      same += (t > 0.0) == (out.mean > 0.0) && t != 0.0 ? 1 : 0;
+    out.agreement = same / samples;
+  }
+  return out;
+}
+
+}  // namespace detail
+
+/// The discrete squeeze torque on @p shape at heading @p alpha (rad, relative to the line) on
+/// the array @p lattice (SqueezeLattice gives the model): the sum over the lattice points
+/// inside the outline of r x V, r from the centroid, times the cell area, averaged over the
+/// lattice's offsets; with its spread over them, the mean normal force and the mean number
+/// of supporting points. O(offsets^2 x the points within the bounding radius x vertices);
+/// allocates the turned outline and the offsets' torques.
+/// @throws invalid_argument naming discreteSqueezeTorque for a circle, a non-finite alpha, or
+///   a bad lattice (non-finite or degenerate basis, negative or non-finite linear zone,
+///   offsets outside 1..1024).
+inline DiscreteSqueezeTorque discreteSqueezeTorque(const PlanarShape& shape, double alpha,
+                                                   const SqueezeLattice& lattice) {
+  const char* where = "discreteSqueezeTorque";
+  DELTAARRAY_CHECK(!shape.isCircle(), where << ": expected a polygon, got a circle (continuous "
+                                               "symmetry: its squeeze function is undefined)");
+  checkFinite(alpha, where, "heading alpha (rad)");
+  detail::checkSqueezeLattice(lattice, where);
+  const SqueezeBalance b = squeezeBalance(shape, alpha);
+  const Polygon2 turned = Eigen::Rotation2Dd(alpha).toRotationMatrix() * shape.vertices();
+  return detail::discreteTorqueAt(turned, b.offset, shape.boundingRadius(), lattice);
+}
+
+/// The discrete squeeze function of @p shape on the array @p lattice: the rest headings of
+/// discreteSqueezeTorque()'s mean, stable where it falls through zero, found as
+/// squeezeFunction() finds the continuum's (@p samples headings over one period, bisection,
+/// the zero threshold 1e-12 A R). The period is the one the model keeps whatever the lattice:
+/// 2 pi / n for the part's symmetry order n when n is even, pi / n when odd (a turn by 2 pi / n
+/// maps the outline onto itself at every lattice offset; a turn by pi reflects part, line,
+/// field and lattice through the centroid, which maps the offsets' grid onto itself); it may
+/// be longer than the continuum function's if the part's declared order is below its true one.
+/// The same function serves every squeeze angle only if the lattice looks the same from each
+/// line (it does not in general: a hex lattice repeats every 60 degrees of line angle):
+/// build it with the lattice turned for the line it will be used with.
+/// @throws invalid_argument naming discreteSqueezeFunction for a circle, fewer than 8
+///   samples, a bad lattice (as discreteSqueezeTorque()), or a mean torque that vanishes at
+///   every heading or never changes sign (the part too small for the lattice to turn it).
+inline SqueezeFunction discreteSqueezeFunction(const PlanarShape& shape,
+                                               const SqueezeLattice& lattice, int samples = 180) {
+  const char* where = "discreteSqueezeFunction";
+  DELTAARRAY_CHECK(!shape.isCircle(),
+                   where << ": the squeeze function of a circle (a disc) is undefined: it has "
+                            "continuous symmetry, every heading is at rest on a squeeze field");
+  DELTAARRAY_CHECK(samples >= 8, where << ": expected at least 8 samples, got " << samples);
+  detail::checkSqueezeLattice(lattice, where);
+  const int n = shape.symmetryOrder();
+  SqueezeFunction f;
+  f.period = n % 2 == 0 ? kTwoPi / n : kPi / n;
+  const double zero = 1e-12 * shape.area() * shape.boundingRadius();
+  const double radius = shape.boundingRadius();
+  auto torque = [&](double a) {
+    const SqueezeBalance b = squeezeBalance(shape, a);
+    const Polygon2 turned = Eigen::Rotation2Dd(a).toRotationMatrix() * shape.vertices();
+    return detail::discreteTorqueAt(turned, b.offset, radius, lattice).mean;
+  };
+  detail::findRestHeadings(torque, f.period, samples, zero, where, f);
+  detail::arrangeSqueezeFunction(f);
+  return f;
 }
 
 namespace detail {
