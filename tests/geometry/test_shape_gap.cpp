@@ -141,10 +141,14 @@ TEST(ShapeGap, AgreesWithBruteForceOnTheBenchmarkShapes) {
     };
     const bool shared = sharedPoint(60);
     const double step = (a.boundingRadius() + b.boundingRadius()) * da::kTwoPi / kPoints;
-    if (shared) EXPECT_TRUE(g.overlap) << "trial " << trial;
+    if (shared) {
+      EXPECT_TRUE(g.overlap) << "trial " << trial;
+    }
     // And the other way: an overlap has a shared inside point (on a finer grid where the
     // coarse one found none): touching placements must not read as overlaps.
-    if (g.overlap && !shared) EXPECT_TRUE(sharedPoint(400)) << "trial " << trial;
+    if (g.overlap && !shared) {
+      EXPECT_TRUE(sharedPoint(400)) << "trial " << trial;
+    }
     if (g.overlap) {
       ++overlaps;
       EXPECT_EQ(g.distance, 0.0);
