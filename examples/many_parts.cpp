@@ -293,6 +293,7 @@ struct PlanOutcome {
   long expansions = 0;
   int stepAsides = 0;
   int jointRepairs = 0;
+  int groupRepairs = 0;  // three parts searched jointly
   int orderSamples = 0;  // random first orders tried after the first
   int bestSample = -1;   // the one whose plan was kept (-1: the first order's)
 };
@@ -315,6 +316,7 @@ PlanOutcome planTask(const Setup& x, const Grid& grid, const Task& task) {
   out.expansions = p.expansions;
   out.stepAsides = p.stepAsides;
   out.jointRepairs = p.jointRepairs;
+  out.groupRepairs = p.groupRepairs;
   out.orderSamples = p.orderSamples;
   out.bestSample = p.bestSample;
   return out;
@@ -361,6 +363,7 @@ da::io::Json planScenario(const Setup& x, const Scenario& sc, da::ProgressReport
     row["expansions"] = double(o.expansions);
     row["step_asides"] = o.stepAsides;
     row["joint_repairs"] = o.jointRepairs;
+    row["group_repairs"] = o.groupRepairs;
     row["order_samples"] = o.orderSamples;
     row["best_sample"] = o.bestSample;
     // The layout, to reproduce a task: "shape x y yaw > x y yaw" per part, m and rad.

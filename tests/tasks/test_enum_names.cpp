@@ -47,7 +47,8 @@ TEST(EnumNames, EveryToStringIsADistinctSnakeToken) {
                      RolloutStatus::kDiverged, RolloutStatus::kTunnelled, RolloutStatus::kStopped});
   expectSnakeTokens({ContactSite::kSide, ContactSite::kTop, ContactSite::kBottom});
   expectSnakeTokens({PlanStatus::kSolved, PlanStatus::kInfeasibleStart, PlanStatus::kInfeasibleGoal,
-                     PlanStatus::kBudget, PlanStatus::kDeadlock, PlanStatus::kInfeasiblePair});
+                     PlanStatus::kBudget, PlanStatus::kDeadlock, PlanStatus::kInfeasiblePair,
+                     PlanStatus::kInfeasibleGroup});
   expectSnakeTokens({PlanOrder::kLongestFirst, PlanOrder::kShortestFirst, PlanOrder::kGiven,
                      PlanOrder::kDependencies});
 }

@@ -357,6 +357,7 @@ TEST(MultiPartPlan, APartInTheWayStepsAsideWherePrioritizedPlanningDeadlocks) {
   o.maxLinearSpeed = 0.6 * 0.04;
   o.maxAngularSpeed = 0.6 * 0.04 / radius;
   o.maxJointExpansions = 0;  // the step-aside alone (the joint repair solves it too)
+  o.maxGroupExpansions = 0;  // nor the group repair (it solves it too)
   o.orderSamples = 0;        // and no other first order (one of them solves it too)
   // The straight-line heuristic the case was found with (the lattice one's searches take
   // other paths of the same arrivals, on which prioritized planning solves it alone).

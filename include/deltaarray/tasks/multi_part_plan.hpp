@@ -69,20 +69,40 @@
 /// or that passes within sweptTolerance below the clearance, is not among them):
 /// PlanStatus::kInfeasiblePair, not a deadlock. It is not a proof that no plan of the
 /// prioritized planner's kind exists, let alone one in the plane. Complete, in that sense, for
-/// two parts; for three or more it
-/// is not: the other parts' paths stay fixed and only pairs merge, so three parts that must
-/// all move at once stay a deadlock. Budgeted (MultiPartPlanOptions::maxJointExpansions per
-/// pair alone, a tenth of it around other parts, counted in the plan's total; a joint
-/// expansion tries some 28 x 28 joint moves, tens of single-part expansions' time); kBudget
-/// names the failed part and its blocker.
-/// Deterministic (ties by insertion order); the per-expansion move lists and sweep memos are
-/// reused, the node store and hash maps grow as the single search's do. Measured
+/// two parts; for three or more the group repair below merges a third. Budgeted
+/// (MultiPartPlanOptions::maxJointExpansions per pair alone, a tenth of it around other parts,
+/// counted in the plan's total; a joint expansion tries some 28 x 28 joint moves, tens of
+/// single-part expansions' time); kBudget names the failed part and its blocker. Deterministic
+/// (ties by insertion order); the per-expansion move lists and sweep memos are reused, the node
+/// store and hash maps grow as the single search's do. Measured
 /// (`many_parts --plan-only --threads 1`, seed 1, 20 tasks a scenario, clang 14 -O3 on one
 /// core of the shared 2-core AMD EPYC; docs/design.md, "Planning"): solved 8 -> 18 of 20 on
 /// the 8x8 array with 2 parts (the other 2 without a synchronized joint path), 6 -> 10 with 3,
 /// 18 -> 18 on the 16x16 array with 4, 0 -> 0 with 8; plan time median 0.22 / 0.28 / 0.88 /
 /// 10 s, the newly solved tasks' makespan ratios up to 1.9. With the lattice heuristic and the
 /// order samples since: 18 / 10 / 19 / 0, makespan ratio max 1.90 / 1.67 / 1.67.
+///
+/// **Group repair** (detail::groupRepair(), the same detail::JointSearch over three parts).
+/// With three or more parts, where the pair repair fails too, the failed part is merged with
+/// the two parts its way alone conflicts with most (instants within the clearance of an
+/// earlier part's path or a later part's way alone; ties: the higher priority), the merge of
+/// MA-CBS / independence detection one part further; the three are searched jointly around the
+/// paths of the earlier parts outside the group (which stay), then the parts after are planned
+/// around them all (the order becomes: the earlier parts outside, the group, the rest). The
+/// joint state is the three parts' lattice states (one 64-bit key: each part's dense
+/// LatticeDistances index in a mixed radix, and the time step), a joint move one move of each
+/// part, up to 28^3, enumerated part by part and cut as soon as a part's new state cannot reach
+/// its goal alone or comes within the clearance of a part already chosen (the gaps of each pair
+/// of moves looked up once per expansion); cost and heuristic as the pair's (the largest of the
+/// exact per-part times: the cost is the last arrival, so the sum would not be admissible).
+/// A group of three with no other part around that exhausts its search is
+/// PlanStatus::kInfeasibleGroup (a proof for synchronized joint moves only, as the pair's);
+/// a search of the three alone does not depend on the order, so its result is kept for the
+/// plan's later attempts (restarts, samples) and not repeated. Budgeted by
+/// MultiPartPlanOptions::maxGroupExpansions (100 000 a group alone, a tenth around other parts,
+/// in the plan's total); kBudget names the group. Measured (many_parts --plan-only, seed 1,
+/// clang -O3, one core): 100 000 group expansions of three 8x8 parts alone take 3-6 s and
+/// 62 MB peak (the whole plan-only run of hex8_3parts); docs/design.md has what it bought.
 ///
 /// **The lattice**, per part, anchored at its start: positions start + h (i, j) for the
 /// position step h; headings start.yaw + k psi for the heading step psi rounded so that a
@@ -135,10 +155,12 @@
 /// plan is kInfeasibleStart and the caller holds the parts.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <queue>
 #include <sstream>
 #include <string>
@@ -175,9 +197,14 @@ enum class PlanStatus {
   /// joint moves, even with no other part on the array: the joint search of the pair
   /// exhausted (a proof for those moves only, not for every lattice plan, nor in the plane).
   kInfeasiblePair,
+  /// Three parts that cannot reach their goals together on their lattices with synchronized
+  /// joint moves, even with no other part on the array: the group search of the three alone
+  /// exhausted (detail::JointSearch; a proof for those moves only, as kInfeasiblePair's).
+  kInfeasibleGroup,
 };
 
-/// "solved", "infeasible_start", "infeasible_goal", "budget", "deadlock", "infeasible_pair".
+/// "solved", "infeasible_start", "infeasible_goal", "budget", "deadlock", "infeasible_pair",
+/// "infeasible_group".
 inline const char* toString(PlanStatus s) {
   switch (s) {
     case PlanStatus::kSolved:
@@ -192,6 +219,8 @@ inline const char* toString(PlanStatus s) {
       return "deadlock";
     case PlanStatus::kInfeasiblePair:
       return "infeasible_pair";
+    case PlanStatus::kInfeasibleGroup:
+      return "infeasible_group";
   }
   return "unknown";
 }
@@ -305,6 +334,11 @@ struct MultiPartPlanOptions {
   /// repair. Each joint expansion tries up to
   /// 28 x 28 joint moves (more at a goal): it costs tens of single-part expansions.
   long maxJointExpansions = 50000;
+  /// Expansions of one group search of three parts alone (>= 0; the file comment's group
+  /// repair, tried where the joint repair of a pair fails, with three or more parts), a tenth
+  /// of it around other parts; 0: no group repair. Each group expansion tries up to 28^3 joint
+  /// moves, most cut at the first or second part's choice.
+  long maxGroupExpansions = 100000;
   /// Random first orders tried after the first attempt (>= 0; the file comment's order
   /// samples): where it failed, until one solves; where it solved above the longest time alone,
   /// keeping the smallest makespan. 0: the first attempt only.
@@ -347,6 +381,7 @@ struct MultiPartPlan {
   int restarts = 0;      ///< re-prioritizations made (in every attempt)
   int stepAsides = 0;    ///< step-aside repairs made (in every attempt)
   int jointRepairs = 0;  ///< joint repairs made (in every attempt)
+  int groupRepairs = 0;  ///< group repairs (three parts searched jointly) made (in every attempt)
   int orderSamples = 0;  ///< random first orders tried after the first (options.orderSamples)
   int bestSample = -1;   ///< the sample whose plan this is (-1: the first order's)
 
@@ -930,32 +965,64 @@ class PartSearch {
   const LatticeDistances* distances_ = nullptr;
 };
 
-/// The joint repair (the file comment): two parts' space-time A* over their joint lattice
-/// state, around a set of reservations of the other parts. A joint move is one move of each
-/// part (one of its lattice moves, the move onto or off its exact goal, or staying), both
-/// lasting the longer one's time steps (the shorter stretched: slower, within the caps); both
-/// staying is a wait of one time step, only until the world is static. Cost: time until both
-/// rest at their goals; heuristic: the larger of the two parts' own (a lower bound of both).
-/// With no reservation the world is static from the start: states are keyed without time and
-/// an exhausted search proves that the pair has no joint path on its lattices.
+/// The joint repairs (the file comment): a group of two or three parts' space-time A* over their
+/// joint lattice state, around a set of reservations of the other parts. A joint move is one
+/// move of each part (one of its lattice moves, the move onto or off its exact goal, or
+/// staying), all lasting the longest one's time steps (the shorter stretched: slower, within
+/// the caps); all staying is a wait of one time step, only until the world is static. Cost:
+/// time until every part rests at its goal; heuristic: the largest of the parts' own (a lower
+/// bound of the group's: each part's own is, and a joint move lasts at least each part's move),
+/// so consistent. A joint move is enumerated part by part and cut as soon as a part's new state
+/// cannot reach its goal alone or comes closer than the clearance to a part already chosen
+/// (the gap at a joint state is cached per pair of part states: it does not depend on time);
+/// the sweeps against the reservations and between the parts come last. With no reservation the
+/// world is static from the start: states are keyed without time and an exhausted search proves
+/// that the group has no synchronized joint path on its lattices.
 class JointSearch {
  public:
   using Outcome = PartSearch::Outcome;
+  static constexpr std::size_t kMaxParts = 3;  ///< the largest group
 
-  /// @p da, @p db: the parts' LatticeDistances, or null to build them here.
+  /// @p group: the parts (2 to kMaxParts); @p tables: their LatticeDistances, one per part (a
+  /// null entry: built here).
+  JointSearch(const std::vector<const PlanPart*>& group, const MultiPartPlanOptions& o,
+              const std::vector<PlanReservation>& reserved,
+              const std::vector<const LatticeDistances*>& tables)
+      : o_(o), count_(group.size()), reserved_(!reserved.empty()) {
+    DELTAARRAY_CHECK(count_ >= 2 && count_ <= kMaxParts && tables.size() == count_,
+                     "JointSearch: expected 2 to " << kMaxParts
+                                                   << " parts with one table each, got " << count_
+                                                   << " parts and " << tables.size() << " tables");
+    std::uint64_t stride = 1;
+    for (std::size_t w = 0; w < count_; ++w) {
+      parts_[w] = std::make_unique<PartSearch>(*group[w], o, reserved, tables[w]);
+      stride_[w] = stride;
+      const auto states = static_cast<std::uint64_t>(parts_[w]->distances().toGo.size());
+      // The joint state in one number: the product of the parts' state counts must fit.
+      DELTAARRAY_CHECK(stride <= std::numeric_limits<std::uint64_t>::max() / states,
+                       "JointSearch: expected a joint lattice of at most 2^64 states, got more ("
+                           << count_ << " parts)");
+      stride *= states;
+    }
+    staticStep_ = parts_[0]->staticStep_;
+  }
+  /// Two parts: JointSearch({&a, &b}, o, reserved, {da, db}).
   JointSearch(const PlanPart& a, const PlanPart& b, const MultiPartPlanOptions& o,
               const std::vector<PlanReservation>& reserved, const LatticeDistances* da = nullptr,
               const LatticeDistances* db = nullptr)
-      : o_(o), a_(a, o, reserved, da), b_(b, o, reserved, db), reserved_(!reserved.empty()) {
-    staticStep_ = a_.staticStep_;
-  }
+      : JointSearch(std::vector<const PlanPart*>{&a, &b}, o, reserved,
+                    std::vector<const LatticeDistances*>{da, db}) {}
 
   /// Runs the search with at most @p budget expansions.
   Outcome run(long budget) {
     nodes_.clear();
     open_ = {};
     seen_.clear();
-    const Node root{{PartState{0, 0, 0, false}, PartState{0, 0, 0, false}}, 0, -1};
+    Node root{};
+    root.t = 0;
+    root.parent = -1;
+    for (std::size_t w = 0; w < count_; ++w)
+      root.s[w] = PartState{0, 0, 0, false};
     nodes_.push_back(root);
     seen_.emplace(keyOf(root), Seen{0, false});
     open_.push(Entry{heuristic(root), 0, 0});
@@ -968,14 +1035,9 @@ class JointSearch {
       if (expansions_ >= budget) return Outcome::kBudget;
       ++expansions_;
       seen.closed = true;
-      if (n.s[0].goal && n.s[1].goal) {
-        const long until = std::max(n.t, staticStep_);
-        if (!reserved_ ||
-            (a_.sweepFree(poseOf(0, n.s[0]), 0.0, Vec2::Zero(), n.t, until, nullptr, nullptr) &&
-             b_.sweepFree(poseOf(1, n.s[1]), 0.0, Vec2::Zero(), n.t, until, nullptr, nullptr))) {
-          goalNode_ = e.id;
-          return Outcome::kFound;
-        }
+      if (atGoals(n)) {
+        goalNode_ = e.id;
+        return Outcome::kFound;
       }
       expand(e.id);
     }
@@ -983,12 +1045,19 @@ class JointSearch {
   }
 
   long expansions() const { return expansions_; }
-  long exactGaps() const { return exactGaps_ + a_.exactGaps() + b_.exactGaps(); }
+  long exactGaps() const {
+    long g = exactGaps_;
+    for (std::size_t w = 0; w < count_; ++w)
+      g += parts_[w]->exactGaps();
+    return g;
+  }
+  /// Joint states stored (every one found; 64 bytes each, with the hash maps' entries the
+  /// search's memory).
+  std::size_t nodes() const { return nodes_.size(); }
 
-  /// Part @p which's (0: a, 1: b) path of the found joint path, from startTime; a part that
-  /// arrives first ends there (it rests at its goal while the other goes on).
-  PosePath path(int which) const {
-    const PartSearch& ps = which == 0 ? a_ : b_;
+  /// Part @p which's (its index in the group) path of the found joint path, from startTime; a
+  /// part that arrives early ends there (it rests at its goal while the others go on).
+  PosePath path(std::size_t which) const {
     std::vector<int> chain;
     for (int id = goalNode_; id >= 0; id = nodes_[static_cast<std::size_t>(id)].parent)
       chain.push_back(id);
@@ -1005,14 +1074,14 @@ class JointSearch {
       poses.pop_back();
       steps.pop_back();
     }
-    return ps.pathThrough(poses, steps);
+    return part(which).pathThrough(poses, steps);
   }
 
  private:
   using PartState = LatticeState;
   using Move = LatticeMove;
   struct Node {
-    PartState s[2];
+    std::array<PartState, kMaxParts> s;
     long t;
     int parent;
   };
@@ -1026,8 +1095,8 @@ class JointSearch {
       return id > b.id;
     }
   };
-  /// A joint state: the two parts' dense state indices (Lattice) in one number, and the
-  /// time step (capped at the static step).
+  /// A joint state: the parts' dense state indices (LatticeDistances) in one number (mixed
+  /// radix), and the time step (capped at the static step).
   struct Key {
     std::uint64_t state;
     long t;
@@ -1046,44 +1115,70 @@ class JointSearch {
       return static_cast<std::size_t>(h ^ (h >> 31));
     }
   };
+  struct IndexHash {
+    std::size_t operator()(std::uint64_t v) const {
+      const std::uint64_t h = v * 0x9E3779B97F4A7C15ULL;
+      return static_cast<std::size_t>(h ^ (h >> 31));
+    }
+  };
+  /// One part's moves out of the expanded state, with what the enumeration needs of each.
+  struct Moves {
+    std::vector<Move> moves;      ///< PartSearch::movesOf(): the first is staying
+    std::vector<std::size_t> to;  ///< the move's end in the part's LatticeDistances
+    std::vector<long> toGo;       ///< its time steps to the goal alone there
+    std::vector<Pose2> pose;      ///< the pose there
+    std::vector<signed char> ok;  ///< freeOfReserved() per move and stretched duration
+  };
 
   static bool samePose(const Pose2& a, const Pose2& b) {
     return a.x == b.x && a.y == b.y && a.yaw == b.yaw;
   }
 
-  const PartSearch& part(int which) const { return which == 0 ? a_ : b_; }
-  PartSearch& part(int which) { return which == 0 ? a_ : b_; }
+  const PartSearch& part(std::size_t which) const { return *parts_[which]; }
 
   static PartSearch::Node single(const PartState& s) {
     return PartSearch::Node{s.i, s.j, s.k, 0, -1, s.goal};
   }
-  Pose2 poseOf(int which, const PartState& s) const { return part(which).poseOf(single(s)); }
+  Pose2 poseOf(std::size_t which, const PartState& s) const {
+    return part(which).poseOf(single(s));
+  }
 
   /// Part @p which's state @p s in its LatticeDistances.
-  std::size_t indexOf(int which, const PartState& s) const { return part(which).indexOf(s); }
+  std::size_t indexOf(std::size_t which, const PartState& s) const {
+    return part(which).indexOf(s);
+  }
 
   Key keyOf(const Node& n) const {
-    const std::uint64_t a = indexOf(0, n.s[0]);
-    const std::uint64_t b = indexOf(1, n.s[1]);
-    return Key{a * b_.distances().toGo.size() + b, std::min(n.t, staticStep_)};
+    std::uint64_t state = 0;
+    for (std::size_t w = 0; w < count_; ++w)
+      state += stride_[w] * indexOf(w, n.s[w]);
+    return Key{state, std::min(n.t, staticStep_)};
   }
 
-  /// The larger of the two parts' time steps to their goals alone: a lower bound of the
-  /// pair's (each part's own is, and a joint move lasts at least either part's move).
+  /// The largest of the parts' time steps to their goals alone.
   double heuristic(const Node& n) const {
-    const long a = a_.distances().toGo[indexOf(0, n.s[0])];
-    const long b = b_.distances().toGo[indexOf(1, n.s[1])];
-    return static_cast<double>(std::max(a, b));
+    long h = 0;
+    for (std::size_t w = 0; w < count_; ++w)
+      h = std::max(h, part(w).distances().toGo[indexOf(w, n.s[w])]);
+    return static_cast<double>(h);
   }
 
-  /// Part @p which's moves out of @p s (the first: staying; PartSearch::movesOf()).
-  void movesOf(int which, const PartState& s, std::vector<Move>& out) {
-    part(which).movesOf(s, out);
+  /// Whether every part is at its goal and, around reservations, may rest there for ever.
+  bool atGoals(const Node& n) const {
+    for (std::size_t w = 0; w < count_; ++w)
+      if (!n.s[w].goal) return false;
+    if (!reserved_) return true;
+    const long until = std::max(n.t, staticStep_);
+    for (std::size_t w = 0; w < count_; ++w)
+      if (!part(w).sweepFree(poseOf(w, n.s[w]), 0.0, Vec2::Zero(), n.t, until, nullptr, nullptr))
+        return false;
+    return true;
   }
 
   /// Whether part @p which's move @p m from @p s, stretched to @p steps time steps from
   /// @p step0, keeps the clearance from the reservations (PartSearch's sweep, its caches).
-  bool freeOfReserved(int which, const PartState& s, const Move& m, long step0, long steps) const {
+  bool freeOfReserved(std::size_t which, const PartState& s, const Move& m, long step0,
+                      long steps) const {
     const PartSearch& ps = part(which);
     const Pose2 a = poseOf(which, s);
     const Pose2 b = poseOf(which, m.to);
@@ -1094,29 +1189,33 @@ class JointSearch {
                         &to);
   }
 
-  /// The gap between the two parts at joint state @p n (footprintGap()), cached per state: it
-  /// does not depend on time, and every move into a state ends with it.
-  double pairGap(const Node& n) {
-    Key key = keyOf(n);
-    key.t = 0;  // the same at every time
-    const auto it = pairGaps_.find(key);
-    if (it != pairGaps_.end()) return it->second;
-    const double g = footprintGap(a_.part_.footprint, poseOf(0, n.s[0]), b_.part_.footprint,
-                                  poseOf(1, n.s[1]), o_.clearance, exactGaps_);
-    pairGaps_.emplace(key, g);
+  /// The pair (@p x < @p y) of the group as an index: (0, 1), (0, 2), (1, 2).
+  static std::size_t pairOf(std::size_t x, std::size_t y) { return x + y - 1; }
+
+  /// The gap between parts @p x < @p y at their states of indices @p ix, @p iy and poses
+  /// @p px, @p py (footprintGap()), cached per pair of states: it does not depend on time.
+  double pairGap(std::size_t x, std::size_t y, std::size_t ix, std::size_t iy, const Pose2& px,
+                 const Pose2& py) {
+    auto& cache = pairGaps_[pairOf(x, y)];
+    const std::uint64_t key = static_cast<std::uint64_t>(ix) * part(y).distances().toGo.size() + iy;
+    const auto it = cache.find(key);
+    if (it != cache.end()) return it->second;
+    const double g = footprintGap(part(x).part_.footprint, px, part(y).part_.footprint, py,
+                                  o_.clearance, exactGaps_);
+    cache.emplace(key, g);
     return g;
   }
 
-  /// Whether the two parts, moving linearly from @p a0, @p b0 to @p a1, @p b1 over time steps
-  /// @p step0 to @p step1 (gaps @p g0, @p g1 at the ends, both >= clearance), keep the
+  /// Whether parts @p x and @p y, moving linearly from @p a0, @p b0 to @p a1, @p b1 over time
+  /// steps @p step0 to @p step1 (gaps @p g0, @p g1 at the ends, both >= clearance), keep the
   /// clearance from each other (the file comment's sweep, at the points' relative speed).
-  bool mutuallyFree(const Pose2& a0, const Pose2& a1, const Pose2& b0, const Pose2& b1, double g0,
-                    double g1, long step0, long step1) const {
+  bool mutuallyFree(std::size_t x, std::size_t y, const Pose2& a0, const Pose2& a1, const Pose2& b0,
+                    const Pose2& b1, double g0, double g1, long step0, long step1) const {
     const double c = o_.clearance;
-    const PlanarShape& fa = a_.part_.footprint;
-    const PlanarShape& fb = b_.part_.footprint;
+    const PartSearch& pa = part(x);
+    const PartSearch& pb = part(y);
     if (step1 == step0) return true;
-    const double t0 = a_.timeOf(step0), t1 = a_.timeOf(step1);
+    const double t0 = pa.timeOf(step0), t1 = pa.timeOf(step1);
     const double duration = t1 - t0;
     const Vec2 da = a1.position() - a0.position();
     const Vec2 db = b1.position() - b0.position();
@@ -1124,76 +1223,143 @@ class JointSearch {
     // The points' relative speed: |v_a - v_b| + |omega_a| R_a + |omega_b| R_b (side by side,
     // the same way, the gap hardly changes).
     const double speed =
-        ((da - db).norm() + std::abs(ta) * a_.radius_ + std::abs(tb) * b_.radius_) / duration;
+        ((da - db).norm() + std::abs(ta) * pa.radius_ + std::abs(tb) * pb.radius_) / duration;
     auto gapAt = [&](double t, const PartSearch::Key*) {
       const double s = (t - t0) / duration;
-      return footprintGap(fa, Pose2(a0.position() + s * da, a0.yaw + s * ta), fb,
-                          Pose2(b0.position() + s * db, b0.yaw + s * tb), c, exactGaps_);
+      return footprintGap(pa.part_.footprint, Pose2(a0.position() + s * da, a0.yaw + s * ta),
+                          pb.part_.footprint, Pose2(b0.position() + s * db, b0.yaw + s * tb), c,
+                          exactGaps_);
     };
-    return a_.intervalFree(t0, g0, t1, g1, speed, 0.0, t1, gapAt);
+    return pa.intervalFree(t0, g0, t1, g1, speed, 0.0, t1, gapAt);
   }
 
   void expand(int id) {
     const Node n = nodes_[static_cast<std::size_t>(id)];
-    movesOf(0, n.s[0], moves_[0]);
-    movesOf(1, n.s[1], moves_[1]);
-    const Pose2 a0 = poseOf(0, n.s[0]);
-    const Pose2 b0 = poseOf(1, n.s[1]);
-    const double g0 = pairGap(n);
-    // Each part's move against the reservations, per stretched duration, computed once:
-    // -1 unknown, 0 conflict, 1 free.
     long longest = 1;
-    for (const auto& ms : moves_)
-      for (const Move& m : ms)
-        longest = std::max(longest, m.steps);
-    const auto width = static_cast<std::size_t>(longest + 1);
-    for (int w = 0; w < 2; ++w)
-      reservedFree_[w].assign(moves_[w].size() * width, -1);
-    auto reservedOk = [&](int w, std::size_t m, long steps) {
-      if (!reserved_) return true;
-      signed char& known = reservedFree_[w][m * width + static_cast<std::size_t>(steps)];
-      if (known < 0) known = freeOfReserved(w, n.s[w], moves_[w][m], n.t, steps) ? 1 : 0;
-      return known == 1;
-    };
-    for (std::size_t ma = 0; ma < moves_[0].size(); ++ma)
-      for (std::size_t mb = 0; mb < moves_[1].size(); ++mb) {
-        const Move& a = moves_[0][ma];
-        const Move& b = moves_[1][mb];
-        long steps = std::max(a.steps, b.steps);
-        if (ma == 0 && mb == 0) {  // both stay: a wait, until the world is static
-          if (n.t >= staticStep_) continue;
-          steps = 1;
-        }
-        const Node m{{a.to, b.to}, n.t + steps, id};
-        const double h = heuristic(m);
-        if (h >= static_cast<double>(kUnreached)) continue;  // a part that cannot get home
-        const Key key = keyOf(m);
-        const auto known = seen_.find(key);
-        if (known != seen_.end() && (known->second.closed || known->second.t <= m.t)) continue;
-        const double g1 = pairGap(m);
-        if (g1 < o_.clearance) continue;
-        if (!reservedOk(0, ma, steps) || !reservedOk(1, mb, steps)) continue;
-        if (!mutuallyFree(a0, poseOf(0, a.to), b0, poseOf(1, b.to), g0, g1, n.t, m.t)) continue;
-        if (known != seen_.end())
-          known->second.t = m.t;
-        else
-          seen_.emplace(key, Seen{m.t, false});
-        nodes_.push_back(m);
-        const int next = static_cast<int>(nodes_.size()) - 1;
-        open_.push(Entry{static_cast<double>(m.t) + h, m.t, next});
+    for (std::size_t w = 0; w < count_; ++w) {
+      Moves& ms = moves_[w];
+      parts_[w]->movesOf(n.s[w], ms.moves);
+      const std::size_t count = ms.moves.size();
+      ms.to.resize(count);
+      ms.toGo.resize(count);
+      ms.pose.resize(count);
+      const LatticeDistances& table = part(w).distances();
+      for (std::size_t m = 0; m < count; ++m) {
+        ms.to[m] = indexOf(w, ms.moves[m].to);
+        ms.toGo[m] = table.toGo[ms.to[m]];
+        ms.pose[m] = poseOf(w, ms.moves[m].to);
+        longest = std::max(longest, ms.moves[m].steps);
       }
+    }
+    width_ = static_cast<std::size_t>(longest + 1);
+    for (std::size_t w = 0; w < count_; ++w) {
+      moves_[w].ok.assign(moves_[w].moves.size() * width_, -1);
+      // moves_[w]'s first move is staying: its pose and index are the expanded state's
+      from_[w] = moves_[w].pose[0];
+    }
+    for (std::size_t y = 1; y < count_; ++y)
+      for (std::size_t x = 0; x < y; ++x) {
+        const std::size_t pair = pairOf(x, y);
+        g0_[pair] =
+            pairGap(x, y, moves_[x].to[0], moves_[y].to[0], moves_[x].pose[0], moves_[y].pose[0]);
+        // Dense per expansion (NaN: not looked up yet): a three-part enumeration asks each
+        // pair of moves many times, the hash map once.
+        moveGaps_[pair].assign(moves_[x].moves.size() * moves_[y].moves.size(),
+                               std::numeric_limits<double>::quiet_NaN());
+      }
+    choose(n, id, 0);
   }
 
+  /// Part @p w's move of the joint move being enumerated, then the later parts' (choice_).
+  void choose(const Node& n, int id, std::size_t w) {
+    const Moves& ms = moves_[w];
+    for (std::size_t m = 0; m < ms.moves.size(); ++m) {
+      if (ms.toGo[m] >= kUnreached) continue;  // a part that cannot get home
+      bool clear = true;
+      for (std::size_t x = 0; x < w && clear; ++x) {
+        const std::size_t mx = choice_[x];
+        const std::size_t pair = pairOf(x, w);
+        double& g = moveGaps_[pair][mx * ms.moves.size() + m];
+        if (std::isnan(g))
+          g = pairGap(x, w, moves_[x].to[mx], ms.to[m], moves_[x].pose[mx], ms.pose[m]);
+        g1_[pair] = g;
+        clear = g >= o_.clearance;
+      }
+      if (!clear) continue;
+      choice_[w] = m;
+      if (w + 1 < count_)
+        choose(n, id, w + 1);
+      else
+        finish(n, id);
+    }
+  }
+
+  /// The joint move choice_ out of node @p id (@p n): pushed if it is new or earlier, and every
+  /// part's move keeps the clearance from the reservations and from the others.
+  void finish(const Node& n, int id) {
+    long steps = 0;
+    bool stay = true;
+    long h = 0;
+    Node m{};
+    for (std::size_t w = 0; w < count_; ++w) {
+      const std::size_t c = choice_[w];
+      steps = std::max(steps, moves_[w].moves[c].steps);
+      stay = stay && c == 0;
+      h = std::max(h, moves_[w].toGo[c]);
+      m.s[w] = moves_[w].moves[c].to;
+    }
+    if (stay) {  // all stay: a wait, until the world is static
+      if (n.t >= staticStep_) return;
+      steps = 1;
+    }
+    m.t = n.t + steps;
+    m.parent = id;
+    const Key key = keyOf(m);
+    const auto known = seen_.find(key);
+    if (known != seen_.end() && (known->second.closed || known->second.t <= m.t)) return;
+    if (reserved_)
+      for (std::size_t w = 0; w < count_; ++w) {
+        Moves& ms = moves_[w];
+        signed char& ok = ms.ok[choice_[w] * width_ + static_cast<std::size_t>(steps)];
+        if (ok < 0) ok = freeOfReserved(w, n.s[w], ms.moves[choice_[w]], n.t, steps) ? 1 : 0;
+        if (ok == 0) return;
+      }
+    for (std::size_t y = 1; y < count_; ++y)
+      for (std::size_t x = 0; x < y; ++x) {
+        const std::size_t pair = pairOf(x, y);
+        if (!mutuallyFree(x, y, from_[x], moves_[x].pose[choice_[x]], from_[y],
+                          moves_[y].pose[choice_[y]], g0_[pair], g1_[pair], n.t, m.t))
+          return;
+      }
+    if (known != seen_.end())
+      known->second.t = m.t;
+    else
+      seen_.emplace(key, Seen{m.t, false});
+    nodes_.push_back(m);
+    const int next = static_cast<int>(nodes_.size()) - 1;
+    open_.push(Entry{static_cast<double>(m.t) + static_cast<double>(h), m.t, next});
+  }
+
+  static constexpr std::size_t kPairs = kMaxParts * (kMaxParts - 1) / 2;
   const MultiPartPlanOptions& o_;
-  PartSearch a_, b_;       ///< each part's lattice, caches and sweep against the reservations
-  bool reserved_ = false;  ///< any reservation at all (none: the pair alone, a static world)
+  std::size_t count_ = 0;  ///< parts in the group
+  /// Each part's lattice, caches and sweep against the reservations.
+  std::array<std::unique_ptr<PartSearch>, kMaxParts> parts_;
+  std::array<std::uint64_t, kMaxParts> stride_{};  ///< keyOf()'s mixed radix
+  bool reserved_ = false;  ///< any reservation at all (none: the group alone, a static world)
   long staticStep_ = 0;
-  std::vector<Move> moves_[2];                ///< per expansion, reused
-  std::vector<signed char> reservedFree_[2];  ///< per expansion, reused
+  // Per expansion, reused (no allocation once they have grown).
+  std::array<Moves, kMaxParts> moves_;
+  std::array<Pose2, kMaxParts> from_;
+  std::array<std::size_t, kMaxParts> choice_{};
+  std::array<double, kPairs> g0_{}, g1_{};  ///< pair gaps at the expanded and the new state
+  std::array<std::vector<double>, kPairs> moveGaps_;  ///< pair gaps per pair of moves
+  std::size_t width_ = 1;                             ///< Moves::ok's stride: the longest move + 1
   std::vector<Node> nodes_;
   std::priority_queue<Entry> open_;
   std::unordered_map<Key, Seen, KeyHash> seen_;
-  std::unordered_map<Key, double, KeyHash> pairGaps_;  ///< pairGap() per state (time 0)
+  /// pairGap() per pair of part states, one map per pair of the group.
+  std::array<std::unordered_map<std::uint64_t, double, IndexHash>, kPairs> pairGaps_;
   mutable long exactGaps_ = 0;
   long expansions_ = 0;
   int goalNode_ = -1;
@@ -1437,6 +1603,135 @@ inline long jointBudget(const MultiPartPlanOptions& o, bool around) {
   return around ? std::max(1L, o.maxJointExpansions / 10) : o.maxJointExpansions;
 }
 
+/// The expansions of one group search: options.maxGroupExpansions for a group alone, a tenth of
+/// it (at least 1) @p around other parts (as jointBudget()).
+inline long groupBudget(const MultiPartPlanOptions& o, bool around) {
+  return around ? std::max(1L, o.maxGroupExpansions / 10) : o.maxGroupExpansions;
+}
+
+/// The instants, every half time step of @p path, at which @p shape along it comes closer than
+/// the clearance to @p shapeB along @p pathB (each resting at its end after it): how much two
+/// parts' ways conflict (an estimate for choosing a group, not a check of the plan).
+inline int conflictSamples(const PlanarShape& shape, const PosePath& path,
+                           const PlanarShape& shapeB, const PosePath& pathB,
+                           const MultiPartPlanOptions& o) {
+  int conflicts = 0;
+  const double end = std::max(path.endTime(), pathB.endTime());
+  for (double t = std::max(path.startTime(), pathB.startTime());; t += 0.5 * o.timeStep) {
+    const double at = std::min(t, end);
+    if (!keepsClearance(shape, path.pose(at), shapeB, pathB.pose(at), o.clearance)) ++conflicts;
+    if (at >= end) return conflicts;
+  }
+}
+
+/// A group search of three parts alone (no other part around), kept for the plan's later
+/// attempts: its result does not depend on the order (the group is searched by part index).
+struct GroupMemo {
+  std::vector<int> group;  ///< the parts, ascending
+  PartSearch::Outcome outcome = PartSearch::Outcome::kExhausted;
+  std::vector<PosePath> paths;  ///< when found: one per part of group
+};
+
+/// The group repair (the file comment): part order[@p p], which found no path around the parts
+/// before it (@p paths, in priority order), no step-aside and no joint repair with one other
+/// part, is searched jointly (JointSearch) with the two parts its way alone (@p alone) conflicts
+/// with most (conflictSamples() against an earlier part's path, a later part's way alone; ties:
+/// the higher priority), around the paths of the earlier parts outside the group. On success
+/// @p order puts the earlier parts outside the group first (their paths unchanged), then the
+/// group's, then the later ones, and @p paths holds the paths of all but the later ones in that
+/// order. @p group: the three parts (ascending; searched in that order, so that a search of the
+/// three alone is the same in every attempt: kept in @p memo and not repeated), or empty when
+/// fewer than three parts; @p proven: an exhausted search had no other part around (the three
+/// alone: no joint path on the lattice).
+/// @return kFound, kBudget if the search ran out of its budget, else kExhausted.
+inline PartSearch::Outcome groupRepair(
+    const std::vector<PlanPart>& parts, const MultiPartPlanOptions& o,
+    const std::vector<LatticeDistances>& tables, std::vector<int>& order, std::size_t p,
+    const std::vector<PosePath>& alone, std::vector<PosePath>& paths, long& left,
+    MultiPartPlan& plan, std::vector<int>& group, bool& proven, std::vector<GroupMemo>& memo) {
+  const std::size_t n = order.size();
+  const auto k = static_cast<std::size_t>(order[p]);
+  group.clear();
+  proven = false;
+  if (n < JointSearch::kMaxParts) return PartSearch::Outcome::kExhausted;
+  std::vector<std::pair<int, std::size_t>> ranked;  // (conflicts, position in the order)
+  for (std::size_t q = 0; q < n; ++q) {
+    if (q == p) continue;
+    const auto j = static_cast<std::size_t>(order[q]);
+    ranked.emplace_back(conflictSamples(parts[k].footprint, alone[k], parts[j].footprint,
+                                        q < p ? paths[q] : alone[j], o),
+                        q);
+  }
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<std::size_t> members{p, ranked[0].second, ranked[1].second};  // positions
+  for (std::size_t q : members)
+    group.push_back(order[q]);
+  std::sort(group.begin(), group.end());
+  auto inGroup = [&](std::size_t q) {
+    return std::find(members.begin(), members.end(), q) != members.end();
+  };
+  bool around = false;
+  for (std::size_t r = 0; r < p && !around; ++r)
+    around = !inGroup(r);
+  auto apply = [&](const std::vector<PosePath>& found) {
+    std::vector<int> reordered;
+    std::vector<PosePath> kept;
+    reordered.reserve(n);
+    kept.reserve(n);
+    for (std::size_t r = 0; r < p; ++r)
+      if (!inGroup(r)) {
+        reordered.push_back(order[r]);
+        kept.push_back(std::move(paths[r]));
+      }
+    for (std::size_t w = 0; w < group.size(); ++w) {
+      reordered.push_back(group[w]);
+      kept.push_back(found[w]);
+    }
+    for (std::size_t r = p + 1; r < n; ++r)
+      if (!inGroup(r)) reordered.push_back(order[r]);
+    order = std::move(reordered);
+    paths = std::move(kept);
+    ++plan.groupRepairs;
+  };
+  if (!around)
+    for (const GroupMemo& known : memo)
+      if (known.group == group) {
+        proven = known.outcome == PartSearch::Outcome::kExhausted;
+        if (known.outcome == PartSearch::Outcome::kFound) apply(known.paths);
+        return known.outcome;
+      }
+  if (left <= 0) return PartSearch::Outcome::kBudget;
+  std::vector<PlanReservation> reserved;
+  for (std::size_t r = 0; r < p; ++r)
+    if (!inGroup(r)) {
+      const PlanarShape& shape = parts[static_cast<std::size_t>(order[r])].footprint;
+      reserved.push_back(PlanReservation{&shape, &paths[r], pointSpeedOf(shape, paths[r])});
+    }
+  std::vector<const PlanPart*> who;
+  std::vector<const LatticeDistances*> their;
+  for (int m : group) {
+    who.push_back(&parts[static_cast<std::size_t>(m)]);
+    their.push_back(&tables[static_cast<std::size_t>(m)]);
+  }
+  JointSearch search(who, o, reserved, their);
+  const long budget = std::min(groupBudget(o, around), left);
+  const auto outcome = search.run(budget);
+  left -= search.expansions();
+  plan.expansions += search.expansions();
+  plan.shapeGaps += search.exactGaps();
+  std::vector<PosePath> found;
+  if (outcome == PartSearch::Outcome::kFound)
+    for (std::size_t w = 0; w < group.size(); ++w)
+      found.push_back(search.path(w));
+  // A search cut by the plan's total, not by its own budget, may get further next time.
+  if (!around && (outcome != PartSearch::Outcome::kBudget || budget == groupBudget(o, false)))
+    memo.push_back(GroupMemo{group, outcome, found});
+  proven = outcome == PartSearch::Outcome::kExhausted && !around;
+  if (outcome == PartSearch::Outcome::kFound) apply(found);
+  return outcome;
+}
+
 /// The joint repair (the file comment): part order[@p p], which found no path around the
 /// parts before it (@p paths, in priority order) and no step-aside, is searched jointly
 /// (JointSearch) with an earlier part order[q] whose path its path alone (@p aloneK) crosses
@@ -1530,6 +1825,9 @@ inline void checkPlanInput(const std::vector<PlanPart>& parts, const MultiPartPl
   DELTAARRAY_CHECK(
       o.maxJointExpansions >= 0,
       where << ": options.maxJointExpansions must be >= 0, got " << o.maxJointExpansions);
+  DELTAARRAY_CHECK(
+      o.maxGroupExpansions >= 0,
+      where << ": options.maxGroupExpansions must be >= 0, got " << o.maxGroupExpansions);
   DELTAARRAY_CHECK(o.orderSamples >= 0,
                    where << ": options.orderSamples must be >= 0, got " << o.orderSamples);
   DELTAARRAY_CHECK(std::isfinite(o.sampleAboveRatio) && o.sampleAboveRatio >= 1.0,
@@ -1594,17 +1892,17 @@ inline MultiPartPlan checkLayout(const std::vector<PlanPart>& parts, double clea
 /// status, never an exception or a hang: kInfeasibleStart / kInfeasibleGoal from the layout,
 /// kBudget when a search ran out of expansions (per part, per joint search or in total),
 /// kInfeasiblePair when the joint search of two parts with no other part around exhausted (no
-/// synchronized joint path on the lattice), kDeadlock when every order tried left a part with
+/// synchronized joint path on the lattice), kInfeasibleGroup when that of three did,
+/// kDeadlock when every order tried left a part with
 /// no path; MultiPartPlan::part and message name the part.
 /// @param parts footprints, starts, goals and regions.
 /// @param options clearance, caps, lattice, budgets, order, start time.
 /// @throws invalid_argument naming planMultiPart for no parts, a non-finite start or goal or
 ///   one outside the position range, a negative clearance, a speed, step or tolerance that is
 ///   not > 0, a heading step above pi / 2, a budget that is not > 0, maxRestarts < -1,
-///   maxParkings < 0, maxJointExpansions < 0, orderSamples < 0, sampleAboveRatio < 1,
-///   maxExpansionsPerSample <= 0, maxSampleExpansions < 0, or a start time outside the time
-///   range
-///   (core/ranges.hpp).
+///   maxParkings < 0, maxJointExpansions < 0, maxGroupExpansions < 0, orderSamples < 0,
+///   sampleAboveRatio < 1, maxExpansionsPerSample <= 0, maxSampleExpansions < 0, or a start time
+///   outside the time range (core/ranges.hpp).
 inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
                                    const MultiPartPlanOptions& options) {
   detail::checkPlanInput(parts, options, "planMultiPart");
@@ -1615,8 +1913,9 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
   long left = options.maxExpansionsTotal;
   auto budgetFor = [&] { return std::min(options.maxExpansionsPerPart, left); };
   // blocker: the part of the last joint repair tried (-1: none).
+  // group: the parts of the last group repair tried (empty: none).
   auto failure = [&](detail::PartSearch::Outcome outcome, std::size_t k, bool alone,
-                     std::size_t earlier, int blocker) {
+                     std::size_t earlier, int blocker, const std::vector<int>& group) {
     std::ostringstream m;
     m << "part " << k;
     if (outcome == detail::PartSearch::Outcome::kBudget) {
@@ -1624,6 +1923,11 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
       if (left <= 0)
         m << ": no path within the plan's total budget of " << options.maxExpansionsTotal
           << " expansions";
+      else if (group.size() == 3)
+        m << ": no path within the budget of its group search with parts " << group[0] << ", "
+          << group[1] << " and " << group[2]
+          << " (options.maxGroupExpansions = " << options.maxGroupExpansions
+          << ", a tenth around other parts)";
       else if (blocker >= 0)
         m << ": no path within the budget of its joint search with part " << blocker
           << " (options.maxJointExpansions = " << options.maxJointExpansions
@@ -1659,7 +1963,7 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
     plan.expansions += search.expansions();
     plan.shapeGaps += search.exactGaps();
     if (outcome != detail::PartSearch::Outcome::kFound) {
-      failure(outcome, k, true, 0, -1);
+      failure(outcome, k, true, 0, -1, {});
       return plan;
     }
     alone.push_back(search.path());
@@ -1690,6 +1994,16 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
          "other part on the array (their joint search exhausted)";
     plan.message = m.str();
   };
+  auto infeasibleGroup = [&](const std::vector<int>& group) {
+    plan.status = PlanStatus::kInfeasibleGroup;
+    plan.part = group.back();
+    std::ostringstream m;
+    m << "parts " << group[0] << ", " << group[1] << " and " << group[2]
+      << " have no synchronized joint path to their goals on the lattice, even with no other "
+         "part on the array (their group search exhausted)";
+    plan.message = m.str();
+  };
+  std::vector<detail::GroupMemo> groupMemo;  // the group searches alone, for every attempt
   // One prioritized plan from the first order @p order (its re-prioritizations, step-asides
   // and joint repairs) into plan, spending left.
   auto attempt = [&](std::vector<int> order) {
@@ -1710,6 +2024,9 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
         Outcome repair = outcome;
         int blocker = -1;
         bool proven = false;
+        std::vector<int> group;  // the group repair's three parts (empty: none tried)
+        bool groupProven = false;
+        Outcome groupOutcome = Outcome::kExhausted;
         if (outcome == Outcome::kExhausted && options.maxParkings > 0 &&
             detail::stepAside(parts, options, tables, order, p, alone[k], paths, left, plan)) {
           // paths before p may have changed: point the reservations at them again below
@@ -1717,12 +2034,27 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
                    (repair = detail::jointRepair(parts, options, tables, order, p, alone[k], paths,
                                                  left, plan, blocker, proven)) == Outcome::kFound) {
           // the blocker's path changed: as after a step-aside
+        } else if (outcome == Outcome::kExhausted && !proven && n >= 3 &&
+                   options.maxGroupExpansions > 0 &&
+                   (groupOutcome = detail::groupRepair(parts, options, tables, order, p, alone,
+                                                       paths, left, plan, group, groupProven,
+                                                       groupMemo)) == Outcome::kFound) {
+          // the order and the paths before the group changed: p goes on after the group
+          plan.order = order;
         } else if (outcome != Outcome::kFound) {
           if (proven) {
             infeasiblePair(k, blocker);
             return;
           }
-          failure(repair, k, false, p, blocker);
+          if (groupProven) {
+            infeasibleGroup(group);
+            return;
+          }
+          // A budget either repair ran out of is the failure's (not a proof of a deadlock);
+          // the message names the group's when it was that one's.
+          const bool groupBudget = !group.empty() && groupOutcome == Outcome::kBudget;
+          if (groupBudget) repair = Outcome::kBudget;
+          failure(repair, k, false, p, blocker, groupBudget ? group : std::vector<int>{});
           failed = p;
           // Two parts: the joint search was complete; no other order can do better.
           if (n == 2 && blocker >= 0) return;
@@ -1730,12 +2062,15 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
         } else {
           paths.push_back(search.path());
         }
-        reserved.push_back(detail::PlanReservation{&parts[k].footprint, nullptr, 0.0});
-        // pointers into paths stay valid (reserved to n above); a step-aside changed some
-        for (std::size_t q = 0; q < reserved.size(); ++q) {
-          reserved[q].path = &paths[q];
-          reserved[q].pointSpeed = detail::pointSpeedOf(*reserved[q].shape, paths[q]);
+        // One reservation per path planned (a repair changed some, a group repair the order):
+        // pointers into paths stay valid (reserved to n above).
+        reserved.clear();
+        for (std::size_t q = 0; q < paths.size(); ++q) {
+          const PlanarShape& shape = parts[static_cast<std::size_t>(order[q])].footprint;
+          reserved.push_back(
+              detail::PlanReservation{&shape, &paths[q], detail::pointSpeedOf(shape, paths[q])});
         }
+        p = paths.size() - 1;  // after a group repair, past its later member
       }
       if (failed == n) {
         plan.status = PlanStatus::kSolved;
@@ -1779,7 +2114,9 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
     }
   };
   attempt(firstOrder);
-  if (n < 2 || options.orderSamples == 0 || plan.status == PlanStatus::kInfeasiblePair) return plan;
+  if (n < 2 || options.orderSamples == 0 || plan.status == PlanStatus::kInfeasiblePair ||
+      plan.status == PlanStatus::kInfeasibleGroup)
+    return plan;
   // Two parts searched jointly: the pair alone, whose joint search returned its earliest joint
   // arrival; the other order found no shorter one in any of many_parts' 11 such tasks.
   if (n == 2 && plan.jointRepairs > 0) return plan;
@@ -1816,7 +2153,9 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
     totals.restarts += plan.restarts;
     totals.stepAsides += plan.stepAsides;
     totals.jointRepairs += plan.jointRepairs;
-    const bool proof = plan.status == PlanStatus::kInfeasiblePair;  // whatever the order
+    totals.groupRepairs += plan.groupRepairs;
+    const bool proof = plan.status == PlanStatus::kInfeasiblePair ||
+                       plan.status == PlanStatus::kInfeasibleGroup;  // whatever the order
     if ((plan.solved() && (!best.solved() || plan.makespan < best.makespan - tolerance)) ||
         (proof && !best.solved())) {
       best = std::move(plan);
@@ -1829,6 +2168,7 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
   best.restarts = totals.restarts;
   best.stepAsides = totals.stepAsides;
   best.jointRepairs = totals.jointRepairs;
+  best.groupRepairs = totals.groupRepairs;
   best.orderSamples = totals.orderSamples;
   best.bestSample = totals.bestSample;
   return best;
