@@ -43,10 +43,10 @@
 // part's outline and label, its goal faint and its last plan dashed, the fingertips of all;
 // only that task records its fingertips). --plan-only: the plans alone, no simulation:
 // plans_<scenario>.csv (per task: status, plan time, makespan ratio, expansions, step-asides,
-// joint repairs, order samples tried and the one kept, layout, message) and summary.json
-// (plans_solved, plan_seconds_median / _max, plan_makespan_ratio_mean / _max, failed by
-// status; the table in docs/design.md, "Planning"). --order-samples N and --plan-heuristic
-// set the planner's MultiPartPlanOptions::orderSamples and heuristic (the defaults: 8, lattice).
+// joint repairs, group repairs, order samples tried and the one kept, layout, message) and
+// summary.json (plans_solved, plan_seconds_median / _max, plan_makespan_ratio_mean / _max, failed
+// by status; the table in docs/design.md, "Planning"). --order-samples N and --plan-heuristic set
+// the planner's MultiPartPlanOptions::orderSamples and heuristic (the defaults: 8, lattice).
 //
 // Scenario `sorting` (item (c)): a stream of --sort-parts parts (100) of three shapes
 // (--sort-shapes, block, hexagon and disc by default; drawn uniformly, each at a uniform

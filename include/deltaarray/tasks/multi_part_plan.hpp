@@ -99,10 +99,11 @@
 /// PlanStatus::kInfeasibleGroup (a proof for synchronized joint moves only, as the pair's);
 /// a search of the three alone does not depend on the order, so its result is kept for the
 /// plan's later attempts (restarts, samples) and not repeated. Budgeted by
-/// MultiPartPlanOptions::maxGroupExpansions (100 000 a group alone, a tenth around other parts,
-/// in the plan's total); kBudget names the group. Measured (many_parts --plan-only, seed 1,
-/// clang -O3, one core): 100 000 group expansions of three 8x8 parts alone take 3-6 s and
-/// 62 MB peak (the whole plan-only run of hex8_3parts); docs/design.md has what it bought.
+/// MultiPartPlanOptions::maxGroupExpansions (100 000 a group alone, a hundredth around other
+/// parts, in the plan's total; and at most 10 joint states stored per expansion of it); kBudget
+/// names the group. Measured (many_parts --plan-only, seed 1, clang -O3, one core): 100 000 group
+/// expansions of three 8x8 parts alone take 3-6 s and 62 MB peak (the whole plan-only run of
+/// hex8_3parts); docs/design.md has what it bought.
 ///
 /// **The lattice**, per part, anchored at its start: positions start + h (i, j) for the
 /// position step h; headings start.yaw + k psi for the heading step psi rounded so that a
@@ -335,9 +336,9 @@ struct MultiPartPlanOptions {
   /// 28 x 28 joint moves (more at a goal): it costs tens of single-part expansions.
   long maxJointExpansions = 50000;
   /// Expansions of one group search of three parts alone (>= 0; the file comment's group
-  /// repair, tried where the joint repair of a pair fails, with three or more parts), a tenth
-  /// of it around other parts; 0: no group repair. Each group expansion tries up to 28^3 joint
-  /// moves, most cut at the first or second part's choice.
+  /// repair, tried where the joint repair of a pair fails, with three or more parts), a
+  /// hundredth of it around other parts; 0: no group repair. Each group expansion tries up to 28^3
+  /// joint moves, most cut at the first or second part's choice.
   long maxGroupExpansions = 100000;
   /// Random first orders tried after the first attempt (>= 0; the file comment's order
   /// samples): where it failed, until one solves; where it solved above the longest time alone,
@@ -1013,8 +1014,10 @@ class JointSearch {
       : JointSearch(std::vector<const PlanPart*>{&a, &b}, o, reserved,
                     std::vector<const LatticeDistances*>{da, db}) {}
 
-  /// Runs the search with at most @p budget expansions.
-  Outcome run(long budget) {
+  /// Runs the search with at most @p budget expansions and @p maxNodes joint states stored (a
+  /// group's far-apart parts pass nearly all 28^3 joint moves: the states found, not the
+  /// expansions, bound its time and memory there).
+  Outcome run(long budget, std::size_t maxNodes = std::numeric_limits<std::size_t>::max()) {
     nodes_.clear();
     open_ = {};
     seen_.clear();
@@ -1032,7 +1035,7 @@ class JointSearch {
       const Node n = nodes_[static_cast<std::size_t>(e.id)];
       Seen& seen = seen_[keyOf(n)];
       if (seen.closed) continue;  // reached as early by another way
-      if (expansions_ >= budget) return Outcome::kBudget;
+      if (expansions_ >= budget || nodes_.size() >= maxNodes) return Outcome::kBudget;
       ++expansions_;
       seen.closed = true;
       if (atGoals(n)) {
@@ -1603,10 +1606,12 @@ inline long jointBudget(const MultiPartPlanOptions& o, bool around) {
   return around ? std::max(1L, o.maxJointExpansions / 10) : o.maxJointExpansions;
 }
 
-/// The expansions of one group search: options.maxGroupExpansions for a group alone, a tenth of
-/// it (at least 1) @p around other parts (as jointBudget()).
+/// The expansions of one group search: options.maxGroupExpansions for a group alone, a
+/// hundredth of it (at least 1) @p around other parts: there the search is repeated in every
+/// restart and order sample (a group alone's result is kept), each expansion sweeps against the
+/// others, and a tenth kept one 16 x 16 four-part plan of many_parts running for minutes.
 inline long groupBudget(const MultiPartPlanOptions& o, bool around) {
-  return around ? std::max(1L, o.maxGroupExpansions / 10) : o.maxGroupExpansions;
+  return around ? std::max(1L, o.maxGroupExpansions / 100) : o.maxGroupExpansions;
 }
 
 /// The instants, every half time step of @p path, at which @p shape along it comes closer than
@@ -1716,7 +1721,9 @@ inline PartSearch::Outcome groupRepair(
   }
   JointSearch search(who, o, reserved, their);
   const long budget = std::min(groupBudget(o, around), left);
-  const auto outcome = search.run(budget);
+  // At most 10 joint states stored per expansion of the budget (64 bytes each, with the hash
+  // map's entry about 130): 130 MB for a group alone at the default.
+  const auto outcome = search.run(budget, static_cast<std::size_t>(budget) * 10);
   left -= search.expansions();
   plan.expansions += search.expansions();
   plan.shapeGaps += search.exactGaps();
@@ -1927,7 +1934,7 @@ inline MultiPartPlan planMultiPart(const std::vector<PlanPart>& parts,
         m << ": no path within the budget of its group search with parts " << group[0] << ", "
           << group[1] << " and " << group[2]
           << " (options.maxGroupExpansions = " << options.maxGroupExpansions
-          << ", a tenth around other parts)";
+          << ", a hundredth around other parts)";
       else if (blocker >= 0)
         m << ": no path within the budget of its joint search with part " << blocker
           << " (options.maxJointExpansions = " << options.maxJointExpansions
