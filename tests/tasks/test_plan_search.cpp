@@ -165,6 +165,9 @@ TEST(PlanSearch, RefusesBadSampleOptionsNamingItself) {
   o.maxExpansionsPerSample = 0;
   EXPECT_THROW(deltaarray::planMultiPart(parts, o), deltaarray::invalid_argument);
   o = searchOptions8(parts);
+  o.heuristic = static_cast<deltaarray::PlanHeuristic>(7);  // no such heuristic
+  EXPECT_THROW(deltaarray::planMultiPart(parts, o), deltaarray::invalid_argument);
+  o = searchOptions8(parts);
   o.maxSampleExpansions = -1;
   try {
     deltaarray::planMultiPart(parts, o);

@@ -1848,6 +1848,11 @@ inline void checkPlanInput(const std::vector<PlanPart>& parts, const MultiPartPl
   DELTAARRAY_CHECK(o.maxRestarts >= -1,
                    where << ": options.maxRestarts must be >= 0 (or -1: the number of parts), got "
                          << o.maxRestarts);
+  DELTAARRAY_CHECK(o.heuristic == PlanHeuristic::kLattice ||
+                       o.heuristic == PlanHeuristic::kStraightLine ||
+                       o.heuristic == PlanHeuristic::kNone,
+                   where << ": options.heuristic must be lattice, straight_line or none, got "
+                         << static_cast<int>(o.heuristic));
   checkTime(o.startTime, where, "options.startTime (s)");
 }
 
