@@ -793,27 +793,43 @@ class PartSearch {
     const Pose2 here = poseOf(n);
     // Wait: only until the world is static (later, waiting changes nothing).
     if (n.t < staticStep_) push(Node{n.i, n.j, n.k, n.t + 1, id, false});
+    forEachLatticeStep(n.i, n.j, [&](int di, int dj, int dk, long steps) {
+      push(Node{n.i + di, n.j + dj, n.k + dk, n.t + steps, id, false});
+    });
+    // The last move, to the exact goal.
+    const long toGoal = goalMoveSteps(here);
+    if (toGoal >= 0) push(Node{n.i, n.j, n.k, n.t + toGoal, id, true});
+  }
+
+  /// Calls @p f(di, dj, dk, steps) for every lattice move from cell (i, j), at any heading
+  /// index, that stays in the region (its end and its midpoint), in the order the search
+  /// pushes them.
+  template <typename F>
+  void forEachLatticeStep(int i, int j, F&& f) {
     const int turns = headingCount_ > 1 ? 1 : 0;
     for (int dk = -turns; dk <= turns; ++dk)
       for (int dj = -1; dj <= 1; ++dj)
         for (int di = -1; di <= 1; ++di) {
           if (di == 0 && dj == 0 && dk == 0) continue;
-          if (!inRegion(2 * (n.i + di), 2 * (n.j + dj)) || !inRegion(2 * n.i + di, 2 * n.j + dj))
-            continue;
+          if (!inRegion(2 * (i + di), 2 * (j + dj)) || !inRegion(2 * i + di, 2 * j + dj)) continue;
           const double distance = o_.positionStep * std::hypot(di, dj);
-          push(Node{n.i + di, n.j + dj, n.k + dk, n.t + stepsFor(distance, dk * psi_), id, false});
+          f(di, dj, dk, stepsFor(distance, dk * psi_));
         }
-    // The last move, to the exact goal.
+  }
+
+  /// The time steps of the last move from the lattice pose @p here to the exact goal, or -1
+  /// where there is none (the goal more than two steps away in x or y, or a heading step, or
+  /// the move's midpoint outside the region); 0 when @p here is the goal.
+  long goalMoveSteps(const Pose2& here) const {
     const Vec2 toGoal = part_.goal.position() - here.position();
     const double headingError = symmetricHeadingError(part_.goal.yaw - here.yaw, symmetry_);
     const double near = 2.0 * o_.positionStep * (1.0 + 1e-9);
-    if (std::abs(toGoal.x()) <= near && std::abs(toGoal.y()) <= near &&
-        std::abs(headingError) <= psi_ * (1.0 + 1e-9) &&
-        part_.region.contains(here.position() + 0.5 * toGoal)) {
-      const bool there = toGoal.squaredNorm() == 0.0 && headingError == 0.0;
-      push(
-          Node{n.i, n.j, n.k, n.t + (there ? 0 : stepsFor(toGoal.norm(), headingError)), id, true});
-    }
+    if (std::abs(toGoal.x()) > near || std::abs(toGoal.y()) > near ||
+        std::abs(headingError) > psi_ * (1.0 + 1e-9) ||
+        !part_.region.contains(here.position() + 0.5 * toGoal))
+      return -1;
+    const bool there = toGoal.squaredNorm() == 0.0 && headingError == 0.0;
+    return there ? 0 : stepsFor(toGoal.norm(), headingError);
   }
 
   /// State @p s's index in the part's LatticeDistances (every state the search makes lies in
@@ -850,30 +866,12 @@ class PartSearch {
   void movesOf(const LatticeState& s, std::vector<LatticeMove>& out) {
     out.clear();
     out.push_back(LatticeMove{s, 0});
-    const double psi = psi_;
     if (!s.goal) {
-      const int turns = headingCount_ > 1 ? 1 : 0;
-      for (int dk = -turns; dk <= turns; ++dk)
-        for (int dj = -1; dj <= 1; ++dj)
-          for (int di = -1; di <= 1; ++di) {
-            if (di == 0 && dj == 0 && dk == 0) continue;
-            if (!inRegion(2 * (s.i + di), 2 * (s.j + dj)) || !inRegion(2 * s.i + di, 2 * s.j + dj))
-              continue;
-            const double distance = o_.positionStep * std::hypot(di, dj);
-            out.push_back(LatticeMove{LatticeState{s.i + di, s.j + dj, s.k + dk, false},
-                                      stepsFor(distance, dk * psi)});
-          }
-      const Pose2 here = latticePose(s.i, s.j, s.k);
-      const Vec2 toGoal = part_.goal.position() - here.position();
-      const double headingError = symmetricHeadingError(part_.goal.yaw - here.yaw, symmetry_);
-      const double near = 2.0 * o_.positionStep * (1.0 + 1e-9);
-      if (std::abs(toGoal.x()) <= near && std::abs(toGoal.y()) <= near &&
-          std::abs(headingError) <= psi * (1.0 + 1e-9) &&
-          part_.region.contains(here.position() + 0.5 * toGoal)) {
-        const bool there = toGoal.squaredNorm() == 0.0 && headingError == 0.0;
-        out.push_back(LatticeMove{LatticeState{s.i, s.j, s.k, true},
-                                  there ? 0 : stepsFor(toGoal.norm(), headingError)});
-      }
+      forEachLatticeStep(s.i, s.j, [&](int di, int dj, int dk, long steps) {
+        out.push_back(LatticeMove{LatticeState{s.i + di, s.j + dj, s.k + dk, false}, steps});
+      });
+      const long toGoal = goalMoveSteps(latticePose(s.i, s.j, s.k));
+      if (toGoal >= 0) out.push_back(LatticeMove{LatticeState{s.i, s.j, s.k, true}, toGoal});
       return;
     }
     // Off the goal: to a lattice state it could have come from (the goal move backwards).
@@ -883,7 +881,7 @@ class PartSearch {
       for (int k = s.k - reach; k <= s.k + reach; ++k) {
         const Pose2 p = latticePose(ij.first, ij.second, k);
         const double turn = p.yaw - at.yaw;
-        if (std::abs(turn) > psi * (1.0 + 1e-9)) continue;
+        if (std::abs(turn) > psi_ * (1.0 + 1e-9)) continue;
         const double distance = (p.position() - at.position()).norm();
         if (distance == 0.0 && turn == 0.0) continue;  // the goal itself: a state apart
         out.push_back(
